@@ -1,0 +1,35 @@
+# Two commands: `make verify` (the whole job) and `make test` (the tests).
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+# reinstall whenever pyproject.toml changes
+STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml 2>/dev/null | cksum | cut -d' ' -f1)
+
+.PHONY: verify test test-fast bench install clean
+
+install: $(STAMP)
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet -e '.[test]'
+	rm -f $(VENV)/.installed-*
+	touch $@
+
+## make verify: run every claim, write reports/results.json, the figures and reports/proof-check.pdf
+verify: $(STAMP)
+	$(PY) -m verify --install-tex $(ARGS)
+
+## make test: the test suite, including a quick end-to-end pipeline (pytest's "no tests" exit 5 fails)
+test: $(STAMP)
+	@$(PY) -m pytest $(PYTEST_ARGS); rc=$$?; \
+	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests -- failing"; exit 1; fi; exit $$rc
+
+test-fast: $(STAMP)
+	$(MAKE) test PYTEST_ARGS="-m 'not slow'"
+
+## make bench: reports/bench.json (each fast path against a plain baseline, measured in one run)
+bench: $(STAMP)
+	$(PY) -m verify.bench
+
+clean:
+	rm -rf .cache reports/build reports/figures reports/results.json reports/bench.json reports/proof-check.tex reports/proof-check.pdf

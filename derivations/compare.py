@@ -1,0 +1,120 @@
+"""Printed versus derived: decide whether two expressions are identical, exactly.
+
+:func:`identical` returns ``True`` only when SymPy reduces the difference to zero (a
+proof); ``False`` only with a witness point at which the difference is certainly
+non-zero (evaluated with 50 significant digits, far above the rounding error);
+``None`` when neither could be shown (the caller must report ``failed``, never pass).
+:func:`compare` wraps that into an errata entry of ``CLAIMS.md``'s shape.
+"""
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+import sympy as sp
+
+__all__ = ["Comparison", "identical", "compare", "zero"]
+
+_DIGITS = 50
+_NONZERO = sp.Float("1e-30")
+
+
+def _simplifiers():
+    yield lambda e: sp.expand(e)
+    yield lambda e: sp.cancel(sp.together(e))
+    yield lambda e: sp.simplify(e)
+    yield lambda e: sp.simplify(sp.expand_trig(sp.trigsimp(e)))
+    yield lambda e: sp.simplify(sp.radsimp(sp.expand(e)))
+
+
+def zero(expr: sp.Expr) -> bool:
+    """True if SymPy proves ``expr == 0`` identically (under the symbols' assumptions)."""
+    expr = sp.sympify(expr)
+    if expr == 0:
+        return True
+    for f in _simplifiers():
+        try:
+            if f(expr) == 0:
+                return True
+        except Exception:  # a simplifier that fails proves nothing
+            continue
+    return False
+
+
+def _sample_point(symbols, domain: Mapping[sp.Symbol, tuple[float, float]], rng: random.Random):
+    point = {}
+    for sym in symbols:
+        lo, hi = domain.get(sym, (0.2, 1.9) if sym.is_positive else (-1.9, -0.2) if sym.is_negative else (-1.9, 1.9))
+        point[sym] = sp.Rational(round(rng.uniform(lo, hi), 4)).limit_denominator(10**4)
+    return point
+
+
+def identical(a, b, domain: Mapping[sp.Symbol, tuple[float, float]] | None = None, trials: int = 12,
+              seed: int = 7) -> tuple[bool | None, dict[str, Any] | None]:
+    """Decide ``a == b`` identically; returns ``(verdict, witness)``.
+
+    ``domain`` maps symbols to the intervals where the identity is meant to hold
+    (defaults: by the symbol's sign assumption). The witness, when ``a != b``, records
+    the rational point and both sides' values.
+    """
+    a, b = sp.sympify(a), sp.sympify(b)
+    diff = a - b
+    if zero(diff):
+        return True, None
+    rng = random.Random(seed)
+    syms = sorted(diff.free_symbols, key=str)
+    for _ in range(trials):
+        pt = _sample_point(syms, domain or {}, rng)
+        try:
+            va, vb = a.subs(pt).evalf(_DIGITS), b.subs(pt).evalf(_DIGITS)
+            dv = sp.N(va - vb, _DIGITS)
+        except (TypeError, ValueError, ZeroDivisionError):
+            continue
+        if dv.is_real is False or not dv.is_finite:
+            continue
+        if abs(dv) > _NONZERO:
+            return False, {"point": {str(k): str(v) for k, v in pt.items()},
+                           "printed_value": str(sp.N(va, 15)), "derived_value": str(sp.N(vb, 15)),
+                           "difference": str(sp.N(dv, 15))}
+    return None, None
+
+
+@dataclass
+class Comparison:
+    """One printed formula held against its derived twin."""
+
+    name: str
+    location: str
+    printed: sp.Expr
+    derived: sp.Expr
+    verdict: bool | None
+    witness: dict[str, Any] | None = None
+    erratum: dict[str, Any] | None = field(default=None)
+
+    def evidence(self) -> dict[str, Any]:
+        """JSON-ready summary for a claim's evidence."""
+        return {"name": self.name, "location": self.location,
+                "identical": {True: "yes (symbolic proof)", False: "no", None: "undecided"}[self.verdict],
+                "printed": str(self.printed), "derived": str(self.derived),
+                **({"witness": self.witness} if self.witness else {})}
+
+
+def compare(name: str, printed, derived, *, location: str, kind_if_different: str, detail: str,
+            claim: str | None = None, domain=None) -> Comparison:
+    """Compare a printed formula with the derived one; a proven difference yields an erratum.
+
+    ``kind_if_different`` is the consequence of a mismatch (``typo``, ``notation``,
+    ``hypothesis`` or ``false``), judged by the caller from the formula's role: ``false``
+    when the formula *is* the claim, ``typo`` when the text elsewhere uses the right one.
+    """
+    verdict, witness = identical(printed, derived, domain)
+    cmp = Comparison(name, location, sp.sympify(printed), sp.sympify(derived), verdict, witness)
+    if verdict is False:
+        cmp.erratum = {"kind": kind_if_different, "location": location,
+                       "printed": str(printed), "derived": str(derived),
+                       "printed_latex": sp.latex(printed), "derived_latex": sp.latex(derived),
+                       "detail": detail, "witness": witness}
+        if claim:
+            cmp.erratum["claim"] = claim
+    return cmp

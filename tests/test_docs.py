@@ -1,0 +1,26 @@
+"""Every public module, class and function of the toolkit has a docstring."""
+import importlib
+import inspect
+import pkgutil
+
+import pytest
+
+import derivations
+import verify
+
+MODULES = sorted({m.name for pkg in (verify, derivations)
+                  for m in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + ".") if not m.name.endswith("__main__")})
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_public_api_is_documented(name):
+    mod = importlib.import_module(name)
+    assert (mod.__doc__ or "").strip(), f"module {name} has no docstring"
+    public = getattr(mod, "__all__", None) or [n for n in vars(mod) if not n.startswith("_")]
+    missing = []
+    for attr in public:
+        obj = getattr(mod, attr)
+        if (inspect.isfunction(obj) or inspect.isclass(obj)) and obj.__module__ == name:
+            if not (obj.__doc__ or "").strip():
+                missing.append(attr)
+    assert not missing, f"undocumented in {name}: {missing}"

@@ -1,0 +1,6 @@
+"""``python -m verify``: run the claims, write results.json and the report."""
+import sys
+
+from .cli import main
+
+sys.exit(main())

@@ -1,0 +1,89 @@
+"""``make bench``: measure each fast path against a plain baseline in the same run -> ``reports/bench.json``.
+
+Each entry is ``{name, value, unit, baseline, ratio}``: ``value`` is the fast path's
+figure, ``baseline`` the plain implementation's on the same work, ``ratio`` how many
+times faster the fast path is. Timing assertions belong here, never in the tests.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from .runner import ROOT, environment, write_json_atomic
+
+__all__ = ["Benchmark", "measure", "BENCHMARKS", "main"]
+
+
+@dataclass(frozen=True)
+class Benchmark:
+    """One measured comparison (rates: higher is better; the ratio is fast / baseline)."""
+
+    name: str
+    value: float
+    unit: str
+    baseline: float
+    ratio: float
+    detail: str = ""
+
+
+def measure(fn: Callable[[], object], min_seconds: float = 0.2, repeat: int = 3) -> float:
+    """Best wall time of one call of ``fn`` over ``repeat`` rounds of at least ``min_seconds``."""
+    best = math.inf
+    for _ in range(repeat):
+        n, t0 = 0, time.perf_counter()
+        while True:
+            fn()
+            n += 1
+            elapsed = time.perf_counter() - t0
+            if elapsed >= min_seconds:
+                break
+        best = min(best, elapsed / n)
+    return best
+
+
+def bench_transition_surface() -> Benchmark:
+    """Eq. (9) on many angles: lambdified NumPy against per-point exact SymPy evaluation."""
+    import sympy as sp
+    from derivations.paths import transition_surface
+    from derivations.symbols import b, l, rho_v, s
+    from .params import DEFAULTS
+    p = DEFAULTS
+    T = transition_surface()
+    num = {l: p.l, b: p.b, rho_v: p.rho_v}
+    ex, ey = T.x.subs(num), T.y.subs(num)
+    fx, fy = sp.lambdify(s, ex, "numpy"), sp.lambdify(s, ey, "numpy")
+    ss = np.linspace(p.s_c, p.S, 100_000)
+    t_fast = measure(lambda: (fx(ss), fy(ss)))
+    few = ss[:: len(ss) // 50][:50]
+    t_slow = measure(lambda: [(float(ex.subs(s, v)), float(ey.subs(s, v))) for v in few], min_seconds=0.5, repeat=1)
+    fast_rate, slow_rate = len(ss) / t_fast, len(few) / t_slow
+    # the two must agree, or the comparison means nothing
+    err = max(abs(fx(v) - float(ex.subs(s, v))) + abs(fy(v) - float(ey.subs(s, v))) for v in few[:10])
+    return Benchmark("transition_surface_points", fast_rate, "points/s", slow_rate, fast_rate / slow_rate,
+                     f"lambdified NumPy vs SymPy subs per point; max disagreement {err:.1e}")
+
+
+BENCHMARKS: list[Callable[[], Benchmark]] = [bench_transition_surface]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run every benchmark and write ``reports/bench.json``."""
+    out = ROOT / "reports" / "bench.json"
+    results = []
+    for fn in BENCHMARKS:
+        b = fn()
+        results.append(asdict(b))
+        print(f"{b.name:32s} {b.value:12.4g} {b.unit:12s} baseline {b.baseline:10.4g}  x{b.ratio:.1f}  {b.detail}")
+    write_json_atomic(out, {"schema": 1, "benchmarks": results, "environment": environment()})
+    print(f"wrote {out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

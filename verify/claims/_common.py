@@ -1,0 +1,82 @@
+"""Helpers shared by the claim checks: turn comparisons and symbolic facts into methods and evidence."""
+from __future__ import annotations
+
+from typing import Iterable
+
+import sympy as sp
+
+from derivations.compare import Comparison, zero
+from ..registry import Outcome, Status
+
+
+def add_comparisons(out: Outcome, comparisons: Iterable[Comparison], key: str = "printed_vs_derived") -> list[Comparison]:
+    """Record comparisons in the evidence and their errata in the outcome; return them."""
+    comparisons = list(comparisons)
+    out.evidence.setdefault(key, []).extend(c.evidence() for c in comparisons)
+    for c in comparisons:
+        if c.erratum is not None:
+            out.errata.append(c.erratum)
+    return comparisons
+
+
+def identity_method(out: Outcome, name: str, comparisons: Iterable[Comparison], what: str) -> Status:
+    """One method deciding that printed formulas which *are* the claim equal the derived ones.
+
+    All identical (proved) -> ``certified``; any proven different -> ``refuted`` (the witness
+    is in the evidence); otherwise ``failed`` (undecided — never passed).
+    """
+    comparisons = list(comparisons)
+    bad = [c.name for c in comparisons if c.verdict is False]
+    open_ = [c.name for c in comparisons if c.verdict is None]
+    if bad:
+        st, detail = Status.REFUTED, f"{what}: printed differs from derived for {', '.join(bad)} (witness in evidence)"
+    elif open_:
+        st, detail = Status.FAILED, f"{what}: SymPy could not decide {', '.join(open_)}"
+    else:
+        st, detail = Status.CERTIFIED, f"{what}: {len(comparisons)} printed formula(s) identical to the derived ones (SymPy, exact)"
+    out.method(name, st, detail)
+    return st
+
+
+def facts_method(out: Outcome, name: str, facts: dict[str, bool | None], what: str) -> Status:
+    """One method from named exact facts (each ``True`` proved, ``False`` disproved, ``None`` undecided)."""
+    out.evidence.setdefault("facts", {}).update({k: {True: "proved", False: "disproved", None: "undecided"}[v]
+                                                 for k, v in facts.items()})
+    bad = [k for k, v in facts.items() if v is False]
+    open_ = [k for k, v in facts.items() if v is None]
+    if bad:
+        st, detail = Status.REFUTED, f"{what}: disproved: {'; '.join(bad)}"
+    elif open_:
+        st, detail = Status.FAILED, f"{what}: undecided: {'; '.join(open_)}"
+    else:
+        st, detail = Status.CERTIFIED, f"{what}: {len(facts)} exact fact(s) proved"
+    out.method(name, st, detail)
+    return st
+
+
+def is_zero(expr) -> bool | None:
+    """``True`` if proved identically zero, ``None`` otherwise (a failed simplification proves nothing)."""
+    return True if zero(expr) else None
+
+
+def tex(expr) -> str:
+    """LaTeX for the report."""
+    return sp.latex(expr)
+
+
+def nonnegative_sum(expr, terms, hypotheses=()) -> bool | None:
+    """Prove ``expr >= 0`` by the exact identity ``expr = sum(terms)`` with each term non-negative.
+
+    A term is accepted when SymPy's assumptions show it non-negative, or when it is
+    listed in ``hypotheses`` (a constraint of the problem, e.g. ``Ve - v1`` for ``v1 <= Ve``).
+    """
+    if not zero(sp.expand(expr - sum(terms))):
+        return None
+    hyp = [sp.sympify(h) for h in hypotheses]
+    for term in terms:
+        if term.is_nonnegative:
+            continue
+        if any(zero(term - h) for h in hyp):
+            continue
+        return None
+    return True

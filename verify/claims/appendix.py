@@ -1,0 +1,239 @@
+"""Appendix A checks: ``lemma-5`` ... ``lemma-11`` (Theorem 4 and 5 come with the partition, issue 3)."""
+from __future__ import annotations
+
+import math
+
+import sympy as sp
+
+from derivations import printed
+from derivations.compare import compare
+from derivations.paths import QUADRANTS, barrier, retro_path, switching, transition_surface
+from derivations.quartic import eliminate_s, polar
+from derivations.symbols import factor_radicands, RHO_V_OF_W, SQRT_1_MINUS_RHO_V2_OF_W, Ve, Vp, b, l, phi, r, rho_d, rho_v, s, tau
+from ..registry import Context, Outcome, check
+from ._common import add_comparisons, facts_method, identity_method, is_zero, tex
+
+_Sn, _Cn = sp.symbols("S_n C_n", positive=True)
+_Q1 = {s: (0.05, 1.5)}  # sample s inside quadrant I for numeric witnesses
+
+
+def _ratios(expr):
+    """Write Ve and b through rho_v and rho_d (Eqs. (3)-(4))."""
+    return sp.simplify(sp.sympify(expr).subs({Ve: rho_v * Vp, b: rho_d * l}))
+
+
+@check("lemma-5")
+def lemma_5(ctx: Context) -> Outcome:
+    """Integrate the straight retro-time paths (Eq. (A.1)) and find where they meet the y-axis."""
+    out = Outcome()
+    P = retro_path()
+    pA1p, pA1m, p11 = printed.eqA1(+1), printed.eqA1(-1), printed.eq11()
+    cmps = add_comparisons(out, [
+        compare("(A.1) x, front arc", pA1p[0], P.forward[0], location="Eq. (A.1)", kind_if_different="false", detail="Eq. (A.1) with +"),
+        compare("(A.1) y, front arc", pA1p[1], P.forward[1], location="Eq. (A.1)", kind_if_different="false", detail="Eq. (A.1) with +"),
+        compare("(A.1) x, back arc", pA1m[0], P.backward[0], location="Eq. (A.1)", kind_if_different="false", detail="Eq. (A.1) with -"),
+        compare("(A.1) y, back arc", pA1m[1], P.backward[1], location="Eq. (A.1)", kind_if_different="false", detail="Eq. (A.1) with -"),
+        compare("(11) x", p11[0], P.forward[0], location="Eq. (11)", kind_if_different="false", detail="Eq. (11)"),
+        compare("(11) y", p11[1], P.forward[1], location="Eq. (11)", kind_if_different="false", detail="Eq. (11)"),
+        compare("tau_c", printed.tau_c_lemma4(), P.tau_c, location="proof of Lemma 4", kind_if_different="false", detail="retro-time of reaching the y-axis"),
+        compare("y_c (Lemma 5)", printed.y_c_lemma5(), P.y_axis_hit_forward, location="Lemma 5, Sec. 4.2", kind_if_different="false", detail="where the paths meet the y-axis"),
+        compare("y_c (Lemma 1, b)", printed.y_c_lemma1(), P.y_axis_hit_forward, location="proof of Lemma 1, b)", kind_if_different="false", detail="the same point as in Lemma 5"),
+    ])
+    identity_method(out, "sympy-derivation", cmps, "paths integrated from the terminal circle with the evader along the normal")
+    facts = {"x(tau) = sin s (l - Ve tau): every path with sin s != 0 meets the y-axis at tau_c = l/Ve, independently of s":
+             is_zero(P.forward[0] - sp.sin(s) * (l - Ve * tau)),
+             "the back-arc paths meet it at y = -l/rho_v (the US behind the robot)": is_zero(P.y_axis_hit_backward + Vp * l / Ve)}
+    facts_method(out, "y-axis-crossing", facts, "Lemma 5 for both arcs")
+    out.evidence["y_c_at_parameters"] = ctx.params.y_c
+    out.derive(r"x(\tau),\,y(\tau)\ \text{front}", tex(sp.Matrix(P.forward).T))
+    out.derive(r"x(\tau),\,y(\tau)\ \text{back}", tex(sp.Matrix(P.backward).T))
+    out.derive(r"\tau_c", tex(P.tau_c))
+    out.derive(r"y(\tau_c)", tex(P.y_axis_hit_forward))
+    return out
+
+
+@check("lemma-6")
+def lemma_6(ctx: Context) -> Outcome:
+    """Find, quadrant by quadrant, which switching function changes sign along the straight path and when."""
+    out = Outcome()
+    W = switching()
+    printed_tau = printed.tau_s_lemma6()
+    facts, table = {}, {}
+    for q, (ss, cs) in QUADRANTS.items():
+        case = W.cases[q]
+        sub = {sp.sin(s): ss * _Sn, sp.cos(s): cs * _Cn}
+        expect = "u2" if ss > 0 else "u1"  # printed: s in [0, pi] -> u2 first, otherwise u1
+        other = "u1" if expect == "u2" else "u2"
+        facts[f"quadrant {q}: {expect} switches, {other} keeps its sign"] = (
+            True if case.get("switches") == expect and case.get(other) == "constant sign" else False)
+        facts[f"quadrant {q}: the switching function is linear in tau with non-zero slope (a real sign change)"] = (
+            True if case.get("slope") is not None and case["slope"].is_nonzero else None)
+        ptau = printed_tau.subs(sub)
+        facts[f"quadrant {q}: tau_s = |b cos s / (Vp sin s)|"] = (
+            is_zero(ptau - case["tau_s"]) if "tau_s" in case else False)
+        table[q] = {"switches": case.get("switches"), "tau_s": str(case.get("tau_s")),
+                    "sigma1": str(case["sigma1"]), "sigma2": str(case["sigma2"])}
+    q1 = W.cases["I"]
+    facts["quadrant I: u2 switches from +Vp to -Vp (sigma2 < 0 before, > 0 after), as Sec. 4.2 says"] = (
+        True if q1["initial_signs"][1] == -1 and q1["slope"].is_positive else False)
+    facts_method(out, "sympy-derivation", facts, "switching functions along the straight retro-time paths")
+    cmps = add_comparisons(out, [compare("tau_s (Lemma 4, quadrant I)", printed.tau_s_lemma4(), W.tau_s,
+                                         location="proof of Lemma 4", kind_if_different="false", detail="switching time", domain=_Q1)])
+    identity_method(out, "tau_s-quadrant-I", cmps, "Lemma 4's tau_s equals Lemma 6's in quadrant I")
+    out.evidence["by_quadrant"] = table
+    out.errata.append({
+        "kind": "notation", "location": "Lemma 6",
+        "printed": "if s in [0, pi], u2* switches first, otherwise u1*", "derived": "s in (0, pi): u2 switches; s in (-pi, 0): u1 switches; s in {0, pi}: no switch",
+        "printed_latex": r"s \in [0,\pi]", "derived_latex": r"s \in (0,\pi)",
+        "detail": "at s = 0 and s = pi the path runs along the y-axis, sin s = 0, tau_s is undefined and no control ever switches (the switching functions keep the sign of -cos s).",
+    })
+    out.derive(r"\sigma_1(\tau),\ \sigma_2(\tau)\ \text{(quadrant I, } S_n=|\sin s|,\ C_n=|\cos s|)",
+               tex(sp.Matrix([q1["sigma1"], q1["sigma2"]]).T))
+    out.derive(r"\tau_s", tex(W.tau_s_abs))
+    return out
+
+
+@check("lemma-8")
+def lemma_8(ctx: Context) -> Outcome:
+    """Prove tau_c <= tau_s iff s <= atan(rho_v rho_d) on (0, pi/2)."""
+    out = Outcome()
+    W, P = switching(), retro_path()
+    gap = _ratios(W.tau_s - P.tau_c)
+    factor = l / (rho_v * Vp * sp.tan(s))
+    facts = {
+        "tau_s - tau_c = l/(Ve tan s) (rho_v rho_d - tan s)": is_zero(gap - factor * (rho_v * rho_d - sp.tan(s))),
+        "l/(Ve tan s) > 0 for s in (0, pi/2)": True if factor.subs(sp.tan(s), _Sn).is_positive else None,
+        "tan is strictly increasing on (0, pi/2), so tan s <= rho_v rho_d iff s <= atan(rho_v rho_d)":
+            True if sp.is_strictly_increasing(sp.tan(s), sp.Interval.open(0, sp.pi / 2)) else None,
+        "s = 0: the path runs along the y-axis (x = 0 for all tau)": is_zero(P.forward[0].subs(s, 0)),
+    }
+    facts_method(out, "sympy-derivation", facts, "the paths reaching the y-axis before the switch")
+    cmps = add_comparisons(out, [
+        compare("s_c (Sec. 5, Lemma 8)", printed.s_c_section5(), W.s_c, location="Sec. 5, Lemma 8",
+                kind_if_different="false", detail="the last UP angle whose path reaches the y-axis"),
+    ])
+    identity_method(out, "s_c-printed-vs-derived", cmps, "s_c = atan(rho_v rho_d)")
+    add_comparisons(out, [
+        compare("tan^{-1}(rho_v, rho_d) (Lemma 4)", printed.s_c_lemma4(), W.s_c, location="proof of Lemma 4 (twice)",
+                kind_if_different="typo", claim="lemma-4",
+                detail="Lemma 4 writes tan^{-1}(rho_v, rho_d); read as a two-argument arctangent it is atan(rho_v/rho_d), "
+                       "a different angle; the proof means Lemma 8's atan(rho_v rho_d)."),
+    ], key="misprints")
+    p = ctx.params
+    out.evidence["at_parameters"] = {"s_c_rad": p.s_c, "s_c_deg": math.degrees(p.s_c),
+                                     "atan2(rho_v, rho_d)_deg": math.degrees(math.atan2(p.rho_v, p.rho_d))}
+    out.derive(r"\tau_s - \tau_c", tex(sp.factor(gap)))
+    out.derive("s_c", tex(W.s_c))
+    return out
+
+
+@check("lemma-9")
+def lemma_9(ctx: Context) -> Outcome:
+    """Prove that paths with s in (s_c, S] switch before reaching the y-axis, inside quadrant I."""
+    out = Outcome()
+    W, P = switching(), retro_path()
+    x_at_switch = sp.simplify(P.forward[0].subs(tau, W.tau_s))
+    gap = _ratios(W.tau_s - P.tau_c)
+    factor = l / (rho_v * Vp * sp.tan(s))
+    facts = {
+        "tau_s - tau_c = l/(Ve tan s)(rho_v rho_d - tan s) < 0 for s in (s_c, pi/2)": is_zero(gap - factor * (rho_v * rho_d - sp.tan(s))),
+        "x(tau_s) = sin s (l - Ve tau_s) > 0 iff tau_s < tau_c: the switch happens inside quadrant I":
+            is_zero(x_at_switch - sp.sin(s) * (l - Ve * W.tau_s)),
+        "cos S = rho_v > 0 and S lies in [0, pi] (the range of acos), so S < pi/2 and (s_c, S] lies in (0, pi/2)":
+            True if sp.cos(sp.acos(rho_v)) == rho_v and rho_v.is_positive else None,
+    }
+    facts_method(out, "sympy-derivation", facts, "the paths ending at the switch")
+    p = ctx.params
+    out.evidence["interval_at_parameters_deg"] = [math.degrees(p.s_c), math.degrees(p.S)]
+    out.evidence["interval_nonempty"] = p.s_c < p.S
+    out.evidence["note"] = "(s_c, S] is non-empty exactly when the barrier does not close (Lemma 7)"
+    out.derive(r"x(\tau_s)", tex(x_at_switch))
+    return out
+
+
+@check("lemma-7")
+def lemma_7(ctx: Context) -> Outcome:
+    """Derive the barrier from the BUP: tangency, straightness, end point, and when it meets the y-axis."""
+    out = Outcome()
+    B, T = barrier(), transition_surface()
+    S = sp.acos(Ve / Vp)
+    ts_end = [sp.simplify(e.subs(rho_v, Ve / Vp).subs(s, S)) for e in (T.x, T.y)]
+    facts = {
+        "n . f = 0 at the BUP under straight motion (the barrier is semipermeable there)": is_zero(B.tangency),
+        "omega = 0 until the switch, so the costate is constant and the path is affine in tau (d^2/dtau^2 = 0): a straight segment":
+            is_zero(retro_path().forward[0].diff(tau, 2)) and is_zero(retro_path().forward[1].diff(tau, 2)),
+        "the segment ends at the TS end point, Eq. (9) at s = S": is_zero(B.end[0] - ts_end[0]) and is_zero(B.end[1] - ts_end[1]),
+        "tau_s(S) - tau_c = l/(Ve tan S)(rho_v rho_d - tan S)": is_zero(B.gap_factorization_residual),
+    }
+    facts_method(out, "sympy-derivation", facts, "the barrier from the BUP")
+    # the printed condition against the derived one, exactly, with rho_v = w(w+2)/(w^2+2w+2) in (0, 1)
+    tanS_w = SQRT_1_MINUS_RHO_V2_OF_W / RHO_V_OF_W
+    printed_cond = printed.barrier_meets_y_axis_lemma7()
+    lhs_minus_rhs = sp.simplify(factor_radicands((printed_cond.lhs - printed_cond.rhs).subs(rho_v, RHO_V_OF_W)))
+    derived_gap = sp.simplify(factor_radicands((rho_v * rho_d - sp.tan(sp.acos(rho_v))).subs(rho_v, RHO_V_OF_W)))
+    same = sp.simplify(lhs_minus_rhs * rho_d - derived_gap)
+    facts2 = {"printed 'rho_v >= |tan S|/rho_d' equals 'rho_v rho_d - tan S >= 0' (times rho_d > 0), for every rho_v in (0,1)":
+              is_zero(same), "tan S > 0 for rho_v in (0, 1)": True if tanS_w.is_positive else None}
+    facts_method(out, "condition-printed-vs-derived", facts2, "Lemma 7's condition")
+    p = ctx.params
+    out.evidence["at_parameters"] = {"rho_v": p.rho_v, "tan_S_over_rho_d": math.tan(p.S) / p.rho_d,
+                                     "barrier_meets_y_axis": p.barrier_closes}
+    out.derive(r"\text{BUP}", tex(sp.Matrix(B.start).T))
+    out.derive(r"\text{direction}", tex(sp.Matrix(B.direction).T))
+    out.derive(r"\text{end} = (x(S), y(S))", tex(sp.Matrix(B.end).T))
+    out.derive(r"\tau_s(S) - \tau_c", tex(B.meets_y_axis_gap))
+    return out
+
+
+@check("lemma-11")
+def lemma_11(ctx: Context) -> Outcome:
+    """Derive the polar radius of the barrier line and compare with Eq. (A.3)."""
+    out = Outcome()
+    B = barrier()
+    cmps = add_comparisons(out, [compare("r_B", printed.barrier_radius_A3(), B.radius, location="Eq. (A.3)",
+                                         kind_if_different="false", detail="the barrier radius",
+                                         domain={phi: (0.05, 1.5), Ve: (0.1, 0.9), Vp: (1.0, 1.9)})])
+    identity_method(out, "sympy-derivation", cmps, "r_B from the line through the BUP along the barrier direction")
+    S = sp.acos(Ve / Vp)
+    end_r = sp.sqrt(B.end[0] ** 2 + B.end[1] ** 2)
+    phi_ts = sp.atan2(B.end[0], B.end[1])
+    facts = {"r_B(S) = l (the barrier starts at the BUP)": is_zero(B.radius.subs(phi, S) - l)}
+    p = ctx.params
+    num = {Ve: p.Ve_max, Vp: p.Vp_max, l: p.l, b: p.b}
+    phi_ts_v = float(phi_ts.subs(num))
+    rb_ts = float(B.radius.subs(num).subs(phi, phi_ts_v))
+    out.evidence["at_parameters"] = {"phi_TS_deg": math.degrees(phi_ts_v), "phi_B_deg": math.degrees(p.S),
+                                     "r_B(phi_TS)": rb_ts, "|TS(S)|": float(end_r.subs(num))}
+    facts["r_B(phi_TS) = |(x(S), y(S))| at the given parameters (50 digits)"] = (
+        True if abs(sp.N(B.radius.subs(num).subs(phi, phi_ts.subs(num)) - end_r.subs(num), 50)) < 1e-40 else False)
+    facts_method(out, "end-points", facts, "the barrier radius at both ends")
+    out.derive("r_B", tex(B.radius))
+    return out
+
+
+@check("lemma-10")
+def lemma_10(ctx: Context) -> Outcome:
+    """Eliminate s from Eq. (9) by resultants and a Gröbner basis; compare with the printed (A.2)."""
+    out = Outcome()
+    E = eliminate_s()
+    F_derived = polar(E.generator)
+    cmps = add_comparisons(out, [compare("(A.2)", printed.quartic_A2(), F_derived, location="Eq. (A.2)",
+                                         kind_if_different="false", detail="the TS quartic of Lemma 10")])
+    identity_method(out, "resultant-elimination", cmps, "(A.2) against the generator of the elimination ideal, in polar form")
+    irreducible = [f for f, _ in E.resultant_factors]
+    facts = {
+        "the resultant has the Gröbner generator as its only non-constant factor": True if len(irreducible) == 1 and is_zero(sp.expand(irreducible[0]) - sp.expand(E.generator) * sp.cancel(irreducible[0] / E.generator)) and sp.cancel(irreducible[0] / E.generator).is_number else None,
+        "generator = x^2((b+x)^2 + y^2) - (l(b+x) - b rho_v y)^2 exactly (coefficient ratio 1)": True if E.generator_vs_closed_form == 1 else None,
+        "the generator vanishes identically on Eq. (9)": is_zero(E.on_curve_residual),
+    }
+    facts_method(out, "elimination-facts", facts, "the elimination of s")
+    out.evidence["normalisation"] = (
+        "(A.2) is the polar form of the elimination-ideal generator normalised to a unit coefficient of x^4 "
+        f"(the resultant is {sp.sstr(E.resultant_content)} times it); (A.2)'s r^4 sin^2 phi cos^2 phi + r^4 sin^4 phi "
+        "is r^4 sin^2 phi left unsimplified. On the TS, tan s = (b + x)/y, which is how s disappears.")
+    out.evidence["zero_set"] = ("F = 0 is the whole curve of Eq. (9) for every s with sin s != 0 (both signs of "
+                                "x sqrt((b+x)^2+y^2) = l(b+x) - b rho_v y): the TS is only its arc s in (s_c, S]")
+    out.derive(r"\mathrm{Res}", tex(sp.factor(E.resultant)))
+    out.derive(r"F(x,y)", tex(E.closed_form))
+    out.derive(r"F(r,\phi)", tex(sp.collect(sp.expand(sp.trigsimp(F_derived)), r)))
+    return out

@@ -1,0 +1,168 @@
+"""The claim catalogue of ``CLAIMS.md``: every id, its place in the paper, dependencies and expectation.
+
+This is the one place where claims are declared. Checks attach to these ids from the
+modules beside this one (``model``, ``strategies``, ``appendix``, ``image``, ...).
+``expected`` is what the toolkit finds for the default parameters; a claim with no
+check yet expects ``skipped`` and names the issue that will implement it.
+"""
+from __future__ import annotations
+
+from ..registry import REGISTRY, Claim, Status
+
+C, V, S_ = Status.CERTIFIED, Status.VERIFIED, Status.SKIPPED
+
+_SEC3 = "3 System model"
+_SEC4 = "4 Motion strategies"
+_SEC5 = "5 The value of information"
+_SEC6 = "6 The image-based strategy"
+_APPA = "A Previous supporting results"
+
+
+def _claim(id, title, location, statement, section, depends=(), methods=(), expected=S_,
+           expected_reason="", requires_capture=False, pending=(), issue=None):
+    if expected is S_ and not expected_reason:
+        expected_reason = f"not implemented (issue {issue})" if issue else "not implemented"
+    REGISTRY.add(Claim(id=id, title=title, location=location, statement=statement, section=section,
+                       depends=tuple(depends), methods=tuple(methods), expected=expected,
+                       expected_reason=expected_reason, requires_capture=requires_capture,
+                       pending=tuple(pending)))
+
+
+# --- Section 3 -------------------------------------------------------------------------------
+_claim("eq-1", "Reduced-space kinematics", "Eq. (1)",
+       "The reduced-space kinematics follow from the DDR's unicycle kinematics and an evader "
+       "moving at speed v1 in direction v2, written in the robot's frame.",
+       _SEC3, methods=("sympy-derivation",), expected=C)
+_claim("eq-2", "Wheel speeds to (nu, omega) and the turn-rate bound", "Eq. (2)",
+       "omega = (u2-u1)/(2b), nu = (u1+u2)/2, and |omega| <= (Vp_max - |nu|)/b for u1, u2 in "
+       "[-Vp_max, Vp_max]; the bound is tight.",
+       _SEC3, methods=("sympy-derivation", "exact-polytope-image"), expected=C)
+
+# --- Section 4 -------------------------------------------------------------------------------
+_claim("isaacs-hamiltonian", "Isaacs Hamiltonian, main equation and optimal controls", "Sec. 4.4, Eq. (8)",
+       "The Hamiltonian of Eq. (1) with payoff = capture time, the main equation, the pursuer's "
+       "bang-bang controls as signs of two switching functions, and the evader's optimal controls "
+       "v1* = Ve_max, (sin v2*, cos v2*) = grad V/|grad V|.",
+       _SEC4, depends=("eq-1", "eq-2"), methods=("sympy-derivation", "costate-vs-grad-V (issue 4)"),
+       expected=C, pending=("numerical costate against CasADi multipliers (issue 4)",))
+_claim("adjoint", "Adjoint equations", "Sec. 4.4",
+       "|grad V| is constant along optimal paths and the evader's optimal motion is a straight "
+       "line in the realistic space, under both pursuer controls.",
+       _SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "ocp-multipliers (issue 4)"),
+       expected=C, pending=("OCP multipliers against grad V (issue 4)",))
+_claim("usable-part", "The usable part", "Sec. 4.2",
+       "The usable part is the arc |s| < S = arccos(rho_v) of the terminal circle.",
+       _SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "geometric partition (issue 3)"),
+       expected=C, pending=("geometric part against the partition (issue 3)",))
+_claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
+       "US and I: straight; II and III: rotate in place toward the evader; DS: randomized; merged "
+       "regions R_S, R_R, for all four quadrants by symmetry.",
+       _SEC4, depends=("isaacs-hamiltonian", "eq-9", "lemma-7", "lemma-5"), issue=3)
+_claim("universal-surface", "The universal surface", "Sec. 4.2, Table 1",
+       "On the US (the y-axis beyond y_c) the time-optimal pursuer motion is a straight line, with "
+       "the evader running directly away.",
+       _SEC4, depends=("lemma-5", "table-1"), issue=4)
+_claim("dispersal-surface", "The dispersal surface", "Sec. 4.2",
+       "On the DS an optimal strategy is not unique and the alternatives give the same value.",
+       _SEC4, depends=("table-1",), issue=4)
+_claim("partition-ocp", "Partition against minimum-time optimal control", "Sec. 4.2-4.3",
+       "At sampled states in every region, minimum-time solutions give the same first pursuer "
+       "action and the same capture time as the analytic synthesis.",
+       _SEC4, depends=("table-1", "theorem-5"), issue=4)
+
+# --- Section 5 -------------------------------------------------------------------------------
+_claim("lemma-1", "Straight-line region grows as the evader slows", "Lemma 1",
+       "For Ve' < Ve, R_S(Ve) is contained in R_S(Ve').",
+       _SEC5, depends=("usable-part", "lemma-5", "eq-9", "lemma-7", "lemma-8"), requires_capture=True, issue=3)
+_claim("eq-9", "The transition surface", "Eqs. (9)-(10), Lemma 6",
+       "The transition surface is the retro-time trajectory of Eq. (11) at the switching time of Lemma 6.",
+       _SEC5, depends=("lemma-6", "lemma-9"), methods=("sympy-derivation", "characteristics (issue 3)"),
+       expected=C, pending=("numerical check against the characteristics (issue 3)",))
+_claim("remark-2", "Three regions of the first quadrant", "Remark 2, Fig. 4",
+       "The first quadrant splits into R_S, R_S' - R_S, R_R', and the strategies differ exactly on R_S' - R_S.",
+       _SEC5, depends=("lemma-1",), requires_capture=True, issue=3)
+_claim("theorem-1", "Pi_P(Ve) can capture strictly earlier", "Theorem 1, Fig. 5",
+       "From q1 with the evader at constant Ve = 0.3, Pi_P(Ve) captures strictly earlier than Pi_P(Ve_max).",
+       _SEC5, depends=("remark-2", "table-1"), requires_capture=True, issue=5)
+_claim("corollary-1", "Innumerably many such scenarios", "Corollary 1",
+       "The set Omega of initial states where Pi_P(Ve) is strictly faster has positive area.",
+       _SEC5, depends=("theorem-1",), requires_capture=True, issue=5)
+_claim("proposition-1", "Pi_P(Ve) attains the value at constant speed", "Proposition 1",
+       "Against an evader at constant Ve, Pi_P(Ve)'s closed-loop capture time equals the game value.",
+       _SEC5, depends=("table-1", "isaacs-hamiltonian"), requires_capture=True, issue=5)
+_claim("proposition-2", "Pi_P(Ve) never worse at constant speed", "Proposition 2",
+       "For constant Ve, J(Pi_P(Ve)) <= J(Pi_P(Ve_max)) against Gamma_P(Ve).",
+       _SEC5, depends=("proposition-1",), requires_capture=True, issue=5)
+_claim("lemma-2", "A cycle without capture", "Lemma 2, Fig. 6",
+       "There is an evader behaviour switching between Ve_max and Ve for which Pi_P(Ve(t)) cycles "
+       "forever without capture, while Pi_P(Ve_max) captures.",
+       _SEC5, depends=("remark-2", "theorem-4"), requires_capture=True, issue=5)
+_claim("theorem-2", "Instantaneous speed alone does not help", "Theorem 2",
+       "The strategies agree on R_S and R_R', differ on R_S' - R_S, and Lemma 2 witnesses start in R_S' - R_S.",
+       _SEC5, depends=("lemma-1", "lemma-2", "theorem-1"), requires_capture=True, issue=5)
+
+# --- Section 6 -------------------------------------------------------------------------------
+_claim("observation-6-1", "The unified projection and its restriction", "Observation 6.1",
+       "pi_{xi,psi} is not bijective on R^3; its restriction to the plane z = z0 is a bijection onto its image.",
+       _SEC6, issue=6)
+_claim("mirror-table", "Mirror parameters (xi, psi)", "Sec. 6.1, table",
+       "The (xi, psi) of the parabolic and hyperbolic mirrors reproduce ray-traced mirror images.",
+       _SEC6, depends=("observation-6-1",), issue=6)
+_claim("proposition-3", "Polar coordinates of a projected point", "Proposition 3",
+       "r_bar = r(xi+psi)/(xi sqrt(r^2+z0^2) - z0), phi_bar = phi.",
+       _SEC6, depends=("observation-6-1",), methods=("sympy-derivation", "ray-traced mirrors (issue 6)"),
+       expected=C, pending=("numerical check against ray-traced mirrors (issue 6)",))
+_claim("lemma-3", "g is strictly increasing", "Lemma 3",
+       "g(r) = r(xi+psi)/(xi sqrt(r^2+z0^2) - z0) is strictly increasing on r >= 0.",
+       _SEC6, depends=("proposition-3",), methods=("sympy-derivation", "arb-branch-and-bound (issue 6)"),
+       expected=C, pending=("Arb certificate over mirror parameter boxes (issue 6)",))
+_claim("proposition-4", "Order along rays is preserved", "Proposition 4",
+       "For points on one ray, r_bar_1 < r_bar_2 iff r_1 < r_2.",
+       _SEC6, depends=("lemma-3",), issue=6)
+_claim("observation-6-2", "The roots of F_phi", "Observation 6.2",
+       "F_phi has degree four; R_phi is non-empty, has at most four elements, exactly one on the TS, all exceed l.",
+       _SEC6, depends=("lemma-10",), methods=("sympy-degree", "roots-vs-TS (issue 3)", "sos-or-arb (issue 6)"),
+       expected=C, requires_capture=True,
+       pending=("parts 2a-2c: roots against the TS (issue 3)", "part 2d: certificate that all roots exceed l (issue 6)"))
+_claim("lemma-4", "The smallest root lies on the TS", "Lemma 4, Fig. 10",
+       "For phi in (0, phi_TS), r_phi = min R_phi lies on the TS.",
+       _SEC6, depends=("observation-6-2", "eq-9"), requires_capture=True, issue=3)
+_claim("theorem-3", "The image-based control law", "Theorem 3",
+       "The image-space controls equal the state-space controls at every state.",
+       _SEC6, depends=("proposition-4", "lemma-4", "lemma-11", "theorem-5"), requires_capture=True, issue=6)
+_claim("commutative-diagram", "Congruent strategies", "Sec. 6.4",
+       "pi_Im o pi = pi_RS.", _SEC6, depends=("theorem-3",), requires_capture=True, issue=6)
+_claim("image-robustness", "Cost and robustness of the image law", "Sec. 6.3, Sec. 7",
+       "The image law is computationally cheap and robust to noise and occlusion.",
+       _SEC6, depends=("theorem-3",), requires_capture=True, issue=6)
+
+# --- Appendix A ------------------------------------------------------------------------------
+_claim("theorem-4", "Capture from everywhere", "Theorem 4",
+       "Capture from everywhere iff rho_v < |tan S| / rho_d.",
+       _APPA, depends=("lemma-7",), issue=3)
+_claim("lemma-5", "The US starts at y_c", "Lemma 5, Eq. (A.1)",
+       "Trajectories of Eq. (A.1) reaching the y-axis reach it at y = l / rho_v.",
+       _APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation",), expected=C)
+_claim("lemma-6", "The switching time", "Lemma 6",
+       "tau_s = |b cos s / (Vp_max sin s)|; u2* switches first for s in [0, pi], otherwise u1*.",
+       _APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation",), expected=C)
+_claim("lemma-7", "The barrier", "Lemma 7",
+       "The barrier is a straight segment and meets the y-axis iff rho_v >= |tan S| / rho_d.",
+       _APPA, depends=("usable-part", "lemma-6"), methods=("sympy-derivation", "phase diagram (issue 3)"),
+       expected=C, pending=("phase diagram over (rho_v, rho_d) against the partition (issue 3)",))
+_claim("lemma-8", "UP angles reaching the y-axis", "Lemma 8",
+       "Retro-time trajectories reaching the y-axis have s in [0, arctan(rho_v rho_d)].",
+       _APPA, depends=("lemma-5", "lemma-6"), methods=("sympy-derivation",), expected=C)
+_claim("lemma-9", "UP angles ending at the switch", "Lemma 9",
+       "Straight trajectories with s in (arctan(rho_v rho_d), arccos(rho_v)] terminate when the DDR switches.",
+       _APPA, depends=("lemma-6", "lemma-8"), methods=("sympy-derivation",), expected=C)
+_claim("lemma-10", "The transition-surface quartic", "Lemma 10, Eq. (A.2)",
+       "Eliminating s from Eq. (9) gives the quartic (A.2); if its right side is > 0 the state is above the TS.",
+       _APPA, depends=("eq-9",), methods=("resultant-elimination", "sign property (issue 3)"),
+       expected=C, pending=("the stated sign property against the partition (issue 3)",))
+_claim("lemma-11", "The barrier radius", "Lemma 11, Eq. (A.3)",
+       "On the BS, r = r_B = Vp_max l sin S / (Vp_max sin phi - Ve_max sin(phi - S)).",
+       _APPA, depends=("lemma-7",), methods=("sympy-derivation",), expected=C)
+_claim("theorem-5", "State-feedback controls of [17]", "Theorem 5",
+       "The controls as stated (the sign test of Lemma 10 and the barrier test) match the geometric partition.",
+       _APPA, depends=("lemma-10", "lemma-11", "table-1"), requires_capture=True, issue=3)

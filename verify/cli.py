@@ -1,0 +1,114 @@
+"""The command line: ``python -m verify [--only ID ...] [--quick] [--params FILE] ...``.
+
+Exit codes
+----------
+0  every claim ended as the registry expects (a claim skipped because its hypotheses
+   fail for the given parameters counts as expected)
+1  at least one claim deviates from its expected status (for example ``refuted`` or
+   ``failed`` where ``certified`` was expected)
+2  bad usage or invalid parameters (the message names the field and the allowed range)
+3  at least one check crashed (status ``error``)
+4  the claims are as expected but the PDF report failed to build
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .params import DEFAULTS, GameParameters, ParameterError
+from .registry import REGISTRY, UnknownClaimError
+from .runner import ROOT, RunConfig, run_claims, unexpected, write_json_atomic
+
+__all__ = ["main", "build_parser", "EXIT_OK", "EXIT_DEVIATION", "EXIT_USAGE", "EXIT_ERROR", "EXIT_REPORT"]
+
+EXIT_OK, EXIT_DEVIATION, EXIT_USAGE, EXIT_ERROR, EXIT_REPORT = 0, 1, 2, 3, 4
+_MARK = {"certified": "OK", "verified": "ok", "refuted": "XX", "failed": "??", "error": "!!", "skipped": "--"}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser (documented in ``README.md``)."""
+    p = argparse.ArgumentParser(prog="python -m verify", description=__doc__.split("\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog=__doc__[__doc__.index("Exit codes"):])
+    p.add_argument("--only", nargs="+", metavar="ID", help="check only these claims (prints their verdicts; "
+                   "writes JSON only with --json, never the PDF)")
+    p.add_argument("--quick", action="store_true", help="small sample counts (for tests and a first look)")
+    p.add_argument("--params", type=Path, metavar="FILE", help="TOML parameter file (see README)")
+    p.add_argument("--json", type=Path, metavar="PATH", help="where to write results.json (default reports/results.json)")
+    p.add_argument("--no-pdf", action="store_true", help="write the JSON and the .tex, skip the PDF")
+    p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes (default 2)")
+    p.add_argument("--no-cache", action="store_true", help="ignore and do not write the result cache")
+    p.add_argument("--install-tex", action="store_true",
+                   help="if pdflatex is missing and we are root with apt-get, install TeX Live")
+    p.add_argument("--list", action="store_true", help="list the claim ids and exit")
+    p.add_argument("--figures", type=Path, metavar="DIR", help="figure directory (default reports/figures)")
+    return p
+
+
+def _print_table(results: dict, stream) -> None:
+    for cid, rec in results["claims"].items():
+        flag = "" if rec["status"] == rec["expected"] or rec.get("hypothesis_failed") else f"   <-- expected {rec['expected']}"
+        cached = " (cached)" if rec.get("cached") else ""
+        print(f"  [{_MARK.get(rec['status'], '  ')}] {cid:22s} {rec['status']:10s} {rec.get('seconds', 0):7.2f}s{cached}{flag}",
+              file=stream)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the toolkit; returns the exit code (see the module docstring)."""
+    args = build_parser().parse_args(argv)
+    from . import claims  # noqa: F401  (registers the checks)
+    if args.list:
+        for claim in REGISTRY:
+            print(f"{claim.id:22s} {claim.location:28s} {claim.title}")
+        return EXIT_OK
+    try:
+        params = GameParameters.from_toml(args.params) if args.params else DEFAULTS
+    except ParameterError as exc:
+        print(f"error: invalid parameters: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    if args.jobs < 1:
+        print(f"error: --jobs must be >= 1, got {args.jobs}", file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        ids = tuple(REGISTRY[i].id for i in args.only) if args.only else None
+    except UnknownClaimError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    figure_dir = args.figures or ROOT / "reports" / "figures"
+    cfg = RunConfig(params=params, ids=ids, quick=args.quick, jobs=args.jobs,
+                    cache_dir=None if args.no_cache else ROOT / ".cache" / "claims", figure_dir=figure_dir,
+                    progress=sys.stderr.isatty())
+    results = run_claims(cfg)
+    json_path = args.json or (None if ids else ROOT / "reports" / "results.json")
+    if json_path:
+        write_json_atomic(json_path, results)
+    counts: dict[str, int] = {}
+    for rec in results["claims"].values():
+        counts[rec["status"]] = counts.get(rec["status"], 0) + 1
+    print(f"{len(results['claims'])} claims: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items()))
+          + f"; {len(results['errata'])} errata; {results['timing']['total_seconds']:.1f}s "
+          f"({results['timing']['cache_hits']} cached)")
+    _print_table(results, sys.stdout)
+    if json_path:
+        print(f"results: {json_path}")
+    code = EXIT_OK
+    if any(r["status"] == "error" for r in results["claims"].values()):
+        code = EXIT_ERROR
+    elif unexpected(results):
+        code = EXIT_DEVIATION
+        print("deviations from the expected statuses: " + ", ".join(f"{c} ({s}, expected {e})" for c, s, e in unexpected(results)),
+              file=sys.stderr)
+    if ids is None and json_path:
+        from .report import build_report
+        tex = Path(json_path).parent / "proof-check.tex"
+        res = build_report(Path(json_path), figure_dir, tex, pdf=not args.no_pdf, auto_install_tex=args.install_tex)
+        print(res.message)
+        if not res.ok and code == EXIT_OK:
+            code = EXIT_REPORT
+    return code
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,172 @@
+"""The game parameters: one immutable, validated object (Section 3, Eqs. (3)-(4)).
+
+Every number the toolkit uses about the robot, the evader and the scenario of
+Theorem 1 comes from :class:`GameParameters`. Derived quantities (``rho_v``,
+``rho_d``, ``S``, ``s_c``, ``y_c``, ...) are properties, so they can never go out
+of step with the primary values.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import asdict, dataclass, field, fields
+from fractions import Fraction
+from pathlib import Path
+from typing import Any, Mapping
+
+__all__ = ["GameParameters", "ParameterError", "DEFAULTS"]
+
+
+class ParameterError(ValueError):
+    """An invalid parameter value or parameter file; the message names the field and the allowed range."""
+
+
+def _check_number(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, Fraction)):
+        raise ParameterError(f"{name}: expected a number, got {value!r} ({type(value).__name__})")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ParameterError(f"{name}: must be finite, got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class GameParameters:
+    """Parameters of the DDR-versus-omnidirectional-evader game.
+
+    Parameters
+    ----------
+    l : float
+        Capture distance (robot radius), ``l > 0``.
+    b : float
+        Distance from the robot centre to each wheel, ``0 < b <= l`` (Section 3, below Eq. (4)).
+    Vp_max : float
+        Maximum wheel (tangential) speed of the pursuer, ``Vp_max > 0``.
+    Ve_max : float
+        Maximum potential speed of the evader, ``0 < Ve_max < Vp_max`` (otherwise the
+        usable part is empty: ``S = arccos(rho_v)`` needs ``rho_v < 1``).
+    Ve : float
+        The lower evader speed of Section 5, ``0 < Ve < Ve_max``.
+    q1 : tuple of float
+        Initial state of Theorem 1 in the reduced space, outside the capture disc.
+    """
+
+    l: float = 1.0
+    b: float = 0.75
+    Vp_max: float = 1.0
+    Ve_max: float = 0.6
+    Ve: float = 0.3
+    q1: tuple[float, float] = field(default=(0.8363, 0.6261))
+
+    def __post_init__(self) -> None:
+        for name in ("l", "b", "Vp_max", "Ve_max", "Ve"):
+            object.__setattr__(self, name, _check_number(name, getattr(self, name)))
+        q1 = self.q1
+        if isinstance(q1, (str, bytes)) or not hasattr(q1, "__len__") or len(q1) != 2:
+            raise ParameterError(f"q1: expected a pair [x, y], got {q1!r}")
+        q1 = (_check_number("q1[0]", q1[0]), _check_number("q1[1]", q1[1]))
+        object.__setattr__(self, "q1", q1)
+        if self.l <= 0:
+            raise ParameterError(f"l: capture distance must be > 0, got {self.l}")
+        if self.b <= 0:
+            raise ParameterError(f"b: wheel offset must be > 0, got {self.b}")
+        if self.b > self.l:
+            raise ParameterError(f"b: must satisfy b <= l (Eq. (4): l >= b), got b = {self.b} > l = {self.l}")
+        if self.Vp_max <= 0:
+            raise ParameterError(f"Vp_max: must be > 0, got {self.Vp_max}")
+        if self.Ve_max <= 0:
+            raise ParameterError(f"Ve_max: must be > 0, got {self.Ve_max}")
+        if self.Ve_max >= self.Vp_max:
+            raise ParameterError(
+                f"Ve_max: must satisfy 0 < Ve_max < Vp_max (rho_v < 1, else the usable part is empty), "
+                f"got Ve_max = {self.Ve_max} >= Vp_max = {self.Vp_max}")
+        if not 0 < self.Ve < self.Ve_max:
+            raise ParameterError(f"Ve: the lower evader speed must satisfy 0 < Ve < Ve_max = {self.Ve_max}, got {self.Ve}")
+        if math.hypot(*q1) <= self.l:
+            raise ParameterError(f"q1: the initial state must lie outside the capture disc |q1| > l = {self.l}, got {q1}")
+
+    # ----- derived quantities -------------------------------------------------------------
+    @property
+    def rho_v(self) -> float:
+        """Speed ratio ``Ve_max / Vp_max`` (Eq. (3))."""
+        return self.Ve_max / self.Vp_max
+
+    @property
+    def rho_d(self) -> float:
+        """Length ratio ``b / l`` (Eq. (4))."""
+        return self.b / self.l
+
+    @property
+    def S(self) -> float:
+        """Usable-part angle ``S = arccos(rho_v)`` (Section 4.2, Lemma 7)."""
+        return math.acos(self.rho_v)
+
+    @property
+    def s_c(self) -> float:
+        """Last UP angle whose retro-time path reaches the y-axis, ``arctan(rho_v rho_d)`` (Lemma 8)."""
+        return math.atan(self.rho_v * self.rho_d)
+
+    @property
+    def y_c(self) -> float:
+        """Lower end of the universal surface, ``l / rho_v`` (Lemma 5)."""
+        return self.l / self.rho_v
+
+    @property
+    def barrier_closes(self) -> bool:
+        """True when ``rho_v >= tan(S) / rho_d`` (Lemma 7, Theorem 4): capture is not possible everywhere."""
+        return self.rho_v >= math.tan(self.S) / self.rho_d
+
+    def exact(self) -> dict[str, Fraction]:
+        """The primary values as exact rationals (from their shortest decimal representation)."""
+        return {f.name: Fraction(repr(getattr(self, f.name)))
+                for f in fields(self) if f.name != "q1"}
+
+    def to_dict(self) -> dict[str, Any]:
+        """Primary and derived values, JSON-ready."""
+        d = asdict(self)
+        d["q1"] = list(self.q1)
+        d["derived"] = {k: getattr(self, k) for k in ("rho_v", "rho_d", "S", "s_c", "y_c", "barrier_closes")}
+        return d
+
+    # ----- construction -------------------------------------------------------------------
+    @classmethod
+    def from_mapping(cls, data: Mapping[str, Any], source: str = "parameters") -> "GameParameters":
+        """Build from a mapping (a parsed TOML table); unknown keys are rejected.
+
+        The mapping may hold the fields at the top level or under a ``[game]`` table.
+        """
+        if not isinstance(data, Mapping):
+            raise ParameterError(f"{source}: expected a table of parameters, got {type(data).__name__}")
+        data = dict(data)
+        if "game" in data:
+            game = data.pop("game")
+            if not isinstance(game, Mapping):
+                raise ParameterError(f"{source}: [game] must be a table")
+            if data:
+                raise ParameterError(f"{source}: unknown top-level keys {sorted(data)} (allowed: [game])")
+            data = dict(game)
+        allowed = {f.name for f in fields(cls)}
+        unknown = sorted(set(data) - allowed)
+        if unknown:
+            raise ParameterError(f"{source}: unknown parameter(s) {unknown}; allowed: {sorted(allowed)}")
+        try:
+            return cls(**data)
+        except ParameterError as exc:
+            raise ParameterError(f"{source}: {exc}") from None
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> "GameParameters":
+        """Load from a TOML file (see ``README.md`` for the format)."""
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except OSError as exc:
+            raise ParameterError(f"{path}: cannot read parameter file ({exc.strerror})") from None
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise ParameterError(f"{path}: malformed TOML ({exc})") from None
+        return cls.from_mapping(data, source=str(path))
+
+
+DEFAULTS = GameParameters()
