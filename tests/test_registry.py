@@ -38,17 +38,8 @@ def fake(monkeypatch):
     return reg
 
 
-CATALOGUE_IDS = [
-    "eq-1", "eq-2", "isaacs-hamiltonian", "adjoint", "usable-part", "table-1", "universal-surface",
-    "dispersal-surface", "partition-ocp", "lemma-1", "eq-9", "remark-2", "theorem-1", "corollary-1",
-    "proposition-1", "proposition-2", "lemma-2", "theorem-2", "observation-6-1", "mirror-table", "proposition-3",
-    "lemma-3", "proposition-4", "observation-6-2", "lemma-4", "theorem-3", "commutative-diagram", "image-robustness",
-    "theorem-4", "lemma-5", "lemma-6", "lemma-7", "lemma-8", "lemma-9", "lemma-10", "lemma-11", "theorem-5",
-]
-
-
-def test_registry_holds_exactly_the_catalogue():
-    assert sorted(REGISTRY.ids()) == sorted(CATALOGUE_IDS)
+def test_registry_holds_exactly_the_catalogue(catalogue_ids):
+    assert sorted(REGISTRY.ids()) == sorted(catalogue_ids)
 
 
 def test_registry_matches_claims_md_when_present(root):
@@ -64,9 +55,9 @@ def test_registry_matches_claims_md_when_present(root):
     assert ids == set(REGISTRY.ids())
 
 
-def test_catalogue_order_respects_dependencies():
+def test_catalogue_order_respects_dependencies(catalogue_ids):
     order = REGISTRY.order()
-    assert len(order) == len(CATALOGUE_IDS)
+    assert len(order) == len(catalogue_ids)
     pos = {c: i for i, c in enumerate(order)}
     assert set(order) == set(REGISTRY.ids())
     for claim in REGISTRY:

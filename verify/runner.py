@@ -20,6 +20,7 @@ import time
 import traceback
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
+from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
 from typing import Any, Callable, Iterable
@@ -194,6 +195,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     """Run the selected claims and return the ``results.json`` document (not yet written)."""
     registry = _load_checks()
     t_start = time.perf_counter()
+    started = datetime.now(timezone.utc).isoformat(timespec="seconds")
     order = registry.order(cfg.ids)
     code, versions = code_hash(), _versions()
     records: dict[str, dict[str, Any]] = {}
@@ -252,17 +254,18 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     bar.close()
 
     claims_out = {}
-    for cid in order:
+    for cid in [c for c in registry.ids() if c in chosen]:  # catalogue order; `depends` gives the graph
         rec = records[cid]
         claims_out[cid] = {"status": rec["status"], "expected": rec["expected"], **registry[cid].metadata(),
                            **{k: v for k, v in rec.items() if k not in ("status", "expected")}}
-    errata = [e for cid in order for e in records[cid].get("errata", [])]
+    errata = [e for cid in claims_out for e in records[cid].get("errata", [])]
     total = time.perf_counter() - t_start
     return {
         "schema": SCHEMA,
         "paper": "Image Feedback based Optimal Control and the Value of Information in a Differential Game",
         "parameters": cfg.params.to_dict(),
-        "run": {"quick": cfg.quick, "jobs": cfg.jobs, "only": list(cfg.ids) if cfg.ids else None},
+        "run": {"quick": cfg.quick, "jobs": cfg.jobs, "only": list(cfg.ids) if cfg.ids else None,
+                "started": started, "finished": datetime.now(timezone.utc).isoformat(timespec="seconds")},
         "claims": claims_out,
         "errata": errata,
         "environment": environment(),

@@ -1,0 +1,69 @@
+"""The whole pipeline, quick: `python -m verify --quick` writes a JSON that parses and a PDF."""
+import json
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+
+SYMBOLIC = ["eq-1", "eq-2", "isaacs-hamiltonian", "adjoint", "usable-part", "lemma-5", "lemma-6", "lemma-7", "lemma-8",
+            "lemma-9", "eq-9", "lemma-10", "lemma-11", "observation-6-2", "proposition-3", "lemma-3"]
+TEX = shutil.which("pdflatex") is not None and shutil.which("latexmk") is not None
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("e2e")
+    proc = subprocess.run([sys.executable, "-m", "verify", "--quick", "--no-cache", "--json", str(out / "results.json"),
+                           "--figures", str(out / "figures")], capture_output=True, text=True, timeout=900)
+    return out, proc
+
+
+def test_exit_code_and_summary(run):
+    out, proc = run
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "37 claims" in proc.stdout
+
+
+def test_json_lists_every_catalogue_id(run, catalogue_ids):
+    out, _ = run
+    data = json.loads((out / "results.json").read_text())
+    assert data["schema"] == 1
+    assert sorted(data["claims"]) == sorted(catalogue_ids)
+    for cid, rec in data["claims"].items():
+        assert rec["status"] in {"certified", "verified", "refuted", "failed", "error", "skipped"}
+        assert rec["status"] == rec["expected"], cid
+        assert isinstance(rec["seconds"], float)
+    for cid in SYMBOLIC:
+        assert data["claims"][cid]["status"] == "certified", cid
+    assert {"python", "packages", "git_commit"} <= set(data["environment"])
+    kinds = {e["kind"] for e in data["errata"]}
+    assert kinds <= {"typo", "notation", "hypothesis", "false"} and "false" not in kinds
+    assert all({"claim", "kind", "printed", "derived", "detail"} <= set(e) for e in data["errata"])
+
+
+def test_figures_exist(run):
+    out, _ = run
+    data = json.loads((out / "results.json").read_text())
+    figs = [f for rec in data["claims"].values() for f in rec["figures"]]
+    assert figs
+    for f in figs:
+        assert (out / "figures" / f).stat().st_size > 1000
+        assert (out / "figures" / f).with_suffix(".png").exists()
+
+
+def test_tex_written(run, catalogue_ids):
+    out, _ = run
+    tex = (out / "proof-check.tex").read_text()
+    for cid in catalogue_ids:
+        assert cid in tex
+
+
+@pytest.mark.skipif(not TEX, reason="pdflatex/latexmk not installed (.ci/run installs them)")
+def test_pdf_built(run):
+    out, proc = run
+    pdf = out / "proof-check.pdf"
+    assert pdf.exists(), proc.stdout + proc.stderr
+    assert pdf.read_bytes()[:5] == b"%PDF-"
+    assert pdf.stat().st_size > 20_000

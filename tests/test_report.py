@@ -1,0 +1,490 @@
+"""Tests of the PDF report stage: escaping, the dependency graph, rendering, TeX handling, the build."""
+from __future__ import annotations
+
+import copy
+import json
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+from verify.report import (TEX_PACKAGES, BuildResult, build_pdf, build_report, dependency_graph_tikz,
+                           ensure_tex, render_tex, tex_available)
+from verify.report import graph as rgraph
+from verify.report import latex as rlatex
+from verify.report import tex as rtex
+
+needs_tex = pytest.mark.skipif(not tex_available(), reason="pdflatex/latexmk not installed")
+
+SPECIALS = "_ % & # $ \\ { } ~ ^ < > |"
+UNICODE = "ρ ≤ ∘ √ − ≥ θ ∈ é ²"
+
+
+# ----- fixtures -----------------------------------------------------------------------------------
+def _claim(status: str, expected: str, section: str, depends=(), **extra) -> dict:
+    rec = {
+        "status": status, "expected": expected, "title": f"A {status} claim", "location": "Lemma 1",
+        "statement": "A statement.", "section": section, "depends": list(depends),
+        "planned_methods": [], "pending": [], "expected_reason": "", "methods": [],
+        "evidence": {}, "errata": [], "figures": [], "derivation": [], "seconds": 0.25, "cached": False,
+    }
+    rec.update(extra)
+    return rec
+
+
+@pytest.fixture(scope="module")
+def figure_dir(tmp_path_factory) -> Path:
+    """A figure directory holding one real figure as both PDF and PNG."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    d = tmp_path_factory.mktemp("figs")
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.plot([0, 1, 2], [0, 1, 4])
+    ax.set_title("rho_v vs t")
+    for ext in ("pdf", "png"):
+        fig.savefig(d / f"fig_ok.{ext}")
+    fig.savefig(d / "odd#name.png")
+    plt.close(fig)
+    return d
+
+
+@pytest.fixture()
+def synthetic() -> dict:
+    """A results document with every status, special characters, long evidence and every erratum kind."""
+    long_matrix = (r"\left[\begin{matrix}" + " & ".join(rf"\sin{{\left(\theta_{{{i}}} + \psi \right)}}"
+                                                        for i in range(8)) + r"\end{matrix}\right]")
+    long_latex = " + ".join(rf"\frac{{x_{{{i}}}^{{2}}}}{{\sqrt{{1 + \rho_v^{{{i}}}}}}}" for i in range(30))
+    errata_alpha = [
+        {"claim": "alpha-1", "kind": "typo", "printed": "x_1 ≤ 100% & #2", "derived": "x_2 ≥ {a} ~ ^b",
+         "detail": "Index off by one; nothing else changes. Path C:\\temp\\x."},
+        {"claim": "alpha-1", "kind": "notation", "printed": "ρ used for two things", "derived": "ρ_v and ρ_d",
+         "detail": "Notation <clash> | resolved.", "location": "Eq. (3) & Eq. (4)"},
+    ]
+    errata_gamma = [
+        {"claim": "gamma", "kind": "hypothesis", "printed": "b < l", "derived": "b <= l suffices",
+         "detail": "The proof needs only b <= l.", "printed_latex": r"b < l", "derived_latex": r"b \le l"},
+        {"claim": "gamma", "kind": "false", "printed": "S = arcsin(ρ_v)", "derived": "S = arccos(ρ_v)",
+         "detail": "Changes the usable part.", "printed_latex": r"S = \arcsin\left(\rho_{v}\right)",
+         "derived_latex": long_latex},
+    ]
+    claims = {
+        "alpha-1": _claim(
+            "certified", "certified", "3 System model",
+            title=f"Special characters {SPECIALS} and {UNICODE}",
+            statement="For all x ∈ R: f∘g(x) ≤ √x − 1 holds with 100% certainty & more -- really.",
+            location="Lemma 10, Eq. (A.2)",
+            methods=[{"name": "sympy_identity", "status": "certified", "detail": "simplify(lhs - rhs) == 0 {exact}"},
+                     {"name": "dense-sampling", "status": "verified", "detail": "10^6 samples, tol 1e-12 $"}],
+            evidence={
+                "samples": 1000000, "tolerance": 1e-12, "max_abs_residual": 3.141592653589793e-15,
+                "domain": {"x": [-1.0, 1.0], "y_range": [0, 2]}, "exact": True, "nothing": None,
+                "grid": [i * 0.001 for i in range(1000)],
+                "points": [[i, i * 0.5] for i in range(50)],
+                "labels": ["a_b", "c%d", "e&f"],
+                "non_finite": ["inf", "-inf", "nan"],
+                "key_with_{special}_chars%": "value with \\ and ~",
+                "nested": {"level1": {"level2": {"level3": {"level4": {"level5": [1, 2, 3]}}}}},
+                "table": [{"case": i, "ok": i % 2 == 0, "note": f"row {i} ρ"} for i in range(30)],
+                "multi_line": "line one\nline two with a very long tail " + "x" * 150,
+                "long_text": "word " * 400,
+            },
+            derivation=[{"label": "Short identity", "latex": r"\omega = \frac{u_{2} - u_{1}}{2 b}"},
+                        {"label": "A very long expression (ρ_v ≤ 1)", "latex": long_latex},
+                        {"label": "Unicode symbol from sympy", "latex": "ρ_{v} \\le 1"},
+                        {"label": "A wide matrix", "latex": long_matrix}],
+            figures=["fig_ok.png", "missing_fig.pdf", "odd#name.png"],
+            errata=errata_alpha,
+        ),
+        "beta_2": _claim(
+            "verified", "verified", "A Previous supporting results", ["alpha-1"],
+            methods=[{"name": "dense-sampling", "status": "verified",
+                      "detail": "n = 4096 samples on [0, 1]^2, tolerance 1e-9"}],
+            evidence={"samples": 4096, "domain": "[0, 1]^2", "tolerance": 1e-9},
+            pending=["interval-arithmetic (issue 7)"], cached=True,
+        ),
+        "gamma": _claim(
+            "refuted", "refuted", "4 Motion strategies", ["beta_2", "alpha-1"],
+            expected_reason="the printed angle is wrong",
+            methods=[{"name": "counterexample", "status": "refuted", "detail": "x = 0.5 violates it"}],
+            evidence={"counterexample": {"x": 0.5, "lhs": -0.25, "rhs": 0.125}}, errata=errata_gamma,
+        ),
+        "delta": _claim("failed", "verified", "4 Motion strategies", ["gamma"],
+                        methods=[{"name": "bisection", "status": "failed", "detail": "did not converge"}]),
+        "epsilon": _claim(
+            "error", "certified", "4 Motion strategies", ["alpha-1"],
+            error="ZeroDivisionError: division by zero in ρ_v ≤ 1 & 100%",
+            traceback=("Traceback (most recent call last):\n  File \"verify/claims/x.py\", line 3, in check\n"
+                       "    return 1 / 0  # ρ ≤ 0 " + "y" * 200 + "\n\\end{Verbatim} sneaky\n"
+                       "ZeroDivisionError: division by zero\n"),
+            methods=[{"name": "check", "status": "error", "detail": "ZeroDivisionError: division by zero"}],
+        ),
+        "zeta": _claim("skipped", "certified", "5 The value of information", ["gamma"],
+                       skip_reason="hypothesis fails: the barrier closes (rho_v >= tan(S)/rho_d)",
+                       hypothesis_failed=True),
+        "eta": _claim("skipped", "certified", "Odd section & 50% _name_", ["zeta", "not-in-this-run"],
+                      skip_reason="not implemented", planned_methods=["sympy-derivation"]),
+        "theta": _claim("skipped", "skipped", "A Previous supporting results", ["beta_2", "eta"],
+                        expected_reason="not implemented (issue 6)", skip_reason="not implemented (issue 6)"),
+    }
+    return {
+        "schema": 1,
+        "paper": "Image Feedback based Optimal Control & the Value of Information #1",
+        "parameters": {"l": 1.0, "b": 0.75, "Vp_max": 1.0, "Ve_max": 0.6, "Ve": 0.3, "q1": [0.8363, 0.6261],
+                       "derived": {"rho_v": 0.6, "rho_d": 0.75, "S": 0.9272952180016123,
+                                   "s_c": 0.42285392613294065, "y_c": 1.6666666666666667,
+                                   "barrier_closes": False}},
+        "run": {"quick": True, "jobs": 2, "only": None},
+        "claims": claims,
+        "errata": errata_alpha + errata_gamma,
+        "environment": {"python": "3.11.7", "platform": "Linux-x86_64_test", "packages": {"sympy": "1.14.0"},
+                        "git_commit": "0123456789abcdef-dirty", "cpu_count": 2},
+        "timing": {"total_seconds": 1.5, "claim_seconds": 1.25, "cache_hits": 1, "claims_run": 7},
+    }
+
+
+@pytest.fixture(scope="module")
+def catalogue() -> dict:
+    """A results document for the real claim catalogue, every claim skipped (like a fresh run)."""
+    import verify.claims  # noqa: F401  (declares the catalogue)
+    from verify.registry import REGISTRY
+
+    claims = {}
+    for cid in REGISTRY.order():
+        c = REGISTRY[cid]
+        claims[cid] = {"status": "skipped", "expected": str(c.expected), **c.metadata(),
+                       "methods": [{"name": m, "status": "skipped", "detail": "not implemented"} for m in c.methods],
+                       "evidence": {}, "errata": [], "figures": [], "derivation": [],
+                       "skip_reason": c.expected_reason or "not implemented", "seconds": 0.0, "cached": False}
+    return {"schema": 1, "paper": "Image Feedback based Optimal Control and the Value of Information in a "
+                                  "Differential Game",
+            "parameters": {"l": 1.0, "derived": {"rho_v": 0.6}}, "run": {"quick": False, "jobs": 1, "only": None},
+            "claims": claims, "errata": [],
+            "environment": {"python": "3.11", "platform": "test", "packages": {}, "git_commit": None, "cpu_count": 1},
+            "timing": {"total_seconds": 0.0, "claim_seconds": 0.0, "cache_hits": 0, "claims_run": len(claims)}}
+
+
+# ----- escaping -------------------------------------------------------------------------------------
+@pytest.mark.parametrize("char, escaped", [
+    ("\\", r"\textbackslash{}"), ("&", r"\&"), ("%", r"\%"), ("$", r"\$"), ("#", r"\#"), ("_", r"\_"),
+    ("{", r"\{"), ("}", r"\}"), ("~", r"\textasciitilde{}"), ("^", r"\textasciicircum{}"),
+    ("<", r"\textless{}"), (">", r"\textgreater{}"), ("|", r"\textbar{}"),
+])
+def test_escape_each_special_character(char, escaped):
+    assert rlatex.latex_escape(f"a{char}b") == f"a{escaped}b"
+
+
+@pytest.mark.parametrize("char, escaped", [
+    ("ρ", r"\ensuremath{\rho}"), ("≤", r"\ensuremath{\le}"), ("∘", r"\ensuremath{\circ}"),
+    ("√", r"\ensuremath{\surd}"), ("−", r"\ensuremath{-}"), ("é", "e"),
+])
+def test_escape_unicode(char, escaped):
+    assert rlatex.latex_escape(char) == escaped
+
+
+def test_escape_output_is_ascii_and_dash_safe():
+    out = rlatex.latex_escape(SPECIALS + UNICODE + " ☃ a--b\nnext\tline")
+    assert out.isascii()
+    assert "--" not in out.replace(r"\ensuremath{-}", "")
+    assert "\n" not in out and "\t" not in out
+    assert "[U+2603]" in out
+    assert rlatex.latex_escape(None) == ""
+    assert rlatex.latex_escape(42) == "42"
+
+
+def test_breakable_escape_allows_breaks_in_identifiers():
+    assert rlatex.latex_escape("a_b", breakable=True) == r"a\_\allowbreak{}b"
+    assert rlatex.latex_escape("x-y", breakable=True) == r"x-\allowbreak{}y"
+
+
+def test_plain_text_is_ascii():
+    assert rlatex.plain_text("ρ ≤ 1 — done") == "rho <= 1 - done"
+    assert rlatex.plain_text("a\tb\r\nc").isascii()
+
+
+def test_claim_label_is_safe_and_injective():
+    assert rlatex.claim_label("lemma-10") == "claim:lemma-10"
+    assert rlatex.claim_label("a_b") != rlatex.claim_label("a b")
+    assert re.fullmatch(r"claim:[A-Za-z0-9.+-]+", rlatex.claim_label("weird {id}#ρ"))
+
+
+def test_format_number():
+    assert rlatex.format_number(0.1234567891) == r"\ensuremath{0.123457}"
+    assert rlatex.format_number(-2.5e-12) == r"\ensuremath{-2.5\times 10^{-12}}"
+    assert rlatex.format_number(1e20) == r"\ensuremath{10^{20}}"
+    assert rlatex.format_number(7) == r"\ensuremath{7}"
+    assert rlatex.format_number(True) == r"\texttt{true}"
+    assert rlatex.format_number(None) == r"\emph{null}"
+    assert rlatex.format_number(float("inf")) == r"\ensuremath{\infty}"
+
+
+def test_evidence_is_shortened_and_escaped():
+    out = rlatex.render_evidence({"grid_points": list(range(1000, 2000)), "x%": "a&b", "tuples": [[1, 2]] * 40,
+                                  "items": [{"k": i} for i in range(50)]})
+    assert r"\item[{grid\_\allowbreak{}points}]" in out
+    assert r"(1000 values, min \ensuremath{1000}, max \ensuremath{1999})" in out
+    assert r"\ensuremath{1005}" in out and "1006" not in out  # only the first few numbers are listed
+    assert r"(40 entries)" in out
+    assert "and 30 more (50 in all)" in out
+    assert r"x\%" in out and r"a\&b" in out
+    deep = rlatex.render_evidence({"a": {"b": {"c": {"d": {"e": {"f": 1}}}}}})
+    assert deep.count(r"\begin{evidence}") == 4  # deeper levels become one line of JSON
+    records = rlatex.render_evidence([{"case": i, "ok": True} for i in range(25)])
+    assert r"\begin{tabular}{@{}ll@{}}" in records and "and 5 more (25 in all)" in records
+
+
+def test_split_math_cuts_only_at_top_level():
+    assert rlatex._split_math(r"a + b - c = d", width=2) == ["a", "+ b", "- c", "= d"]
+    assert rlatex._split_math(r"a + b - c = d", width=4) == ["a + b", "- c = d"]
+    assert rlatex._split_math(r"\left(a + b\right) \frac{c + d}{e}", width=3) is None
+    assert rlatex._split_math(r"\begin{matrix}a + b\end{matrix}", width=3) is None
+    assert rlatex._split_math(r"x \leftarrow y + z", width=3) == [r"x \leftarrow y", "+ z"]
+    assert rlatex._split_math(r"\{a + b\} + [c", width=3) is None  # unbalanced: do not guess
+
+
+# ----- dependency graph ------------------------------------------------------------------------------
+def _parse_tikz(tikz: str) -> tuple[dict[str, str], set[tuple[str, str]]]:
+    """Node names -> labels, and the set of (from label, to label) edges of a drawn graph."""
+    nodes = dict(re.findall(r"\\node\[[^\]]*\] \((n\d+)\) at \([^)]*\) \{\\hyperref\[([^\]]+)\]", tikz))
+    edges = set()
+    for src, dst in re.findall(r"\\draw\[dep\] \((n\d+)\)(?: -- \([^)]*\))*? -- \((n\d+)\);", tikz):
+        edges.add((nodes[src], nodes[dst]))
+    return nodes, edges
+
+
+@pytest.mark.parametrize("doc", ["synthetic", "catalogue"])
+def test_graph_nodes_edges_and_layers(doc, request):
+    claims = request.getfixturevalue(doc)["claims"]
+    tikz = dependency_graph_tikz(claims)
+    assert tikz.startswith(r"\begin{tikzpicture}") and tikz.rstrip().endswith(r"\end{tikzpicture}")
+    nodes, edges = _parse_tikz(tikz)
+    labels = {rlatex.claim_label(c): c for c in claims}
+    assert sorted(nodes.values()) == sorted(labels)  # every claim exactly once
+    expected_edges = {(rlatex.claim_label(d), rlatex.claim_label(c))
+                      for c, r in claims.items() for d in r["depends"] if d in claims}
+    assert edges == expected_edges
+    layout = rgraph.layout_graph(claims)
+    for c, r in claims.items():
+        for d in r["depends"]:
+            if d in claims:
+                assert layout.layer_of[d] < layout.layer_of[c], (d, c)
+    assert sorted(c for layer in layout.layers for c in layer) == sorted(claims)
+    # Boxes of a layer do not overlap.
+    for layer in layout.layers:
+        xs = [layout.x[c] for c in layer]
+        assert xs == sorted(xs)
+
+
+def test_graph_layering_is_longest_path():
+    claims = {"a": {"depends": []}, "b": {"depends": ["a"]}, "c": {"depends": ["b"]}, "d": {"depends": ["a", "c"]}}
+    layout = rgraph.layout_graph(claims)
+    assert layout.layer_of == {"a": 0, "b": 1, "c": 2, "d": 3}
+    assert len(layout.routes[("a", "d")]) == 2  # a long edge passes two dummy points
+    assert layout.crossings == 0
+
+
+def test_graph_cycle_raises():
+    with pytest.raises(ValueError, match="cycle"):
+        rgraph.layout_graph({"a": {"depends": ["c"]}, "b": {"depends": ["a"]}, "c": {"depends": ["b"]}})
+    with pytest.raises(ValueError, match="cycle"):
+        dependency_graph_tikz({"a": {"depends": ["a"], "status": "skipped", "expected": "skipped"}})
+
+
+def test_graph_marks_status_and_deviation(synthetic):
+    tikz = dependency_graph_tikz(synthetic["claims"])
+    assert "fill=stcertified" in tikz and "fill=sterror" in tikz
+    line = next(l for l in tikz.splitlines() if "claim:delta" in l)
+    assert "deviates" in line  # failed but expected verified
+    line = next(l for l in tikz.splitlines() if "claim:zeta" in l)
+    assert "deviates" not in line  # a failed hypothesis is not a deviation
+
+
+def test_graph_crossing_reduction_untangles_a_swap():
+    # Catalogue order puts the children in the opposite order of their parents.
+    claims = {"p": {"depends": []}, "q": {"depends": []}, "y": {"depends": ["q"]}, "x": {"depends": ["p"]}}
+    assert rgraph.layout_graph(claims).crossings == 0
+
+
+# ----- rendering -------------------------------------------------------------------------------------
+def test_render_synthetic(synthetic, figure_dir, tmp_path):
+    out = render_tex(synthetic, figure_dir, tmp_path / "out" / "proof-check.tex")
+    assert out == tmp_path / "out" / "proof-check.tex"
+    tex = out.read_text()
+    assert tex.isascii()
+    for cid in synthetic["claims"]:
+        assert rf"\label{{{rlatex.claim_label(cid)}}}" in tex
+        assert rlatex.latex_escape(cid) in tex
+    assert r"\section{Errata}" in tex
+    assert tex.count(r"\kindbox{false}") >= 3  # legend, errata section, the claim's errata
+    for kind in ("typo", "notation", "hypothesis"):
+        assert rf"\kindbox{{{kind}}}{{{kind}}}" in tex
+    assert r"\fiteq{b \le l}" in tex  # printed/derived LaTeX in math mode
+    rel = Path(os.path.relpath(figure_dir / "fig_ok.pdf", out.parent)).as_posix()
+    assert rf"\includegraphics[width=0.75\linewidth,height=0.38\textheight,keepaspectratio]{{{rel}}}" in tex
+    assert r"\texttt{missing\_\allowbreak{}fig.\allowbreak{}pdf} is missing from the figure directory" in tex
+    assert r"\texttt{odd\#name.\allowbreak{}png} has a path that LaTeX cannot include" in tex
+    # The long sum is broken into lines; the matrix cannot be, and is shrunk to fit instead.
+    assert "\\begin{align*}\n" + r"&\fiteq[0.95\linewidth]{\frac{x_{0}^{2}}" in tex
+    assert r"&\quad\fiteq[0.9\linewidth]{+ \frac{x_{" in tex
+    assert r"\fiteq{\left[\begin{matrix}\sin{\left(\theta_{0} + \psi \right)}" in tex
+    assert r"\[" + "\n" + r"\omega = \frac{u_{2} - u_{1}}{2 b}" + "\n" + r"\]" in tex
+    assert r"\begin{Verbatim}" in tex and r"\end {Verbatim} sneaky" in tex
+    assert "DEVIATIONS: 3 of 8 claims not as expected" in tex  # delta, epsilon, eta; not zeta
+    assert "Quick run" in tex
+    assert r"\texttt{not-in-this-run}~(not in this run)" in tex
+    # Sections follow the paper: numbered sections, then appendices, then anything else.
+    order = [tex.index(s) for s in (r"\section{Paper Section 3", r"\section{Paper Section 4",
+                                    r"\section{Paper Section 5", r"\section{Paper Appendix A",
+                                    r"\section{\texorpdfstring{Odd section")]
+    assert order == sorted(order)
+
+
+def test_render_tolerates_minimal_documents(tmp_path):
+    doc = {"schema": 1, "claims": {"x": {"status": "mystery", "expected": "certified", "depends": []}}}
+    tex = render_tex(doc, tmp_path, tmp_path / "min.tex").read_text()
+    assert r"\statusbox{unknown}{mystery}" in tex
+    empty = render_tex({"schema": 1, "claims": {}}, tmp_path, tmp_path / "empty.tex").read_text()
+    assert "No claim decided yet" in empty and "No errata were found." in empty
+
+
+def test_verdict_when_everything_is_as_expected(synthetic, figure_dir, tmp_path):
+    doc = copy.deepcopy(synthetic)
+    for cid in ("delta", "epsilon", "eta"):
+        doc["claims"][cid]["expected"] = doc["claims"][cid]["status"]
+    doc["errata"] = doc["errata"][:1]
+    tex = render_tex(doc, figure_dir, tmp_path / "p.tex").read_text()
+    assert "All 3 decided claims as expected" in tex
+    assert ("2 not yet implemented; 1 skipped because their hypotheses fail; 1 undecided; 1 crashed; "
+            "1 erratum") in tex
+    assert "DEVIATIONS" not in tex
+    assert r"Refuted:}} \hyperref[claim:gamma]" in tex
+
+
+# ----- TeX detection and installation ------------------------------------------------------------------
+def test_install_command():
+    assert rtex.install_command(root=True) == (
+        "apt-get install -y --no-install-recommends texlive-latex-base texlive-latex-recommended "
+        "texlive-fonts-recommended texlive-pictures latexmk")
+    assert rtex.install_command(root=False).startswith("sudo apt-get install -y --no-install-recommends ")
+    assert TEX_PACKAGES[-1] == "latexmk"
+
+
+@pytest.fixture()
+def no_tex(monkeypatch):
+    """Pretend pdflatex and latexmk are missing (apt-get is still found)."""
+    real_which = rtex.shutil.which
+    installed = {"done": False}
+
+    def which(name, *a, **k):
+        if name in ("pdflatex", "latexmk") and not installed["done"]:
+            return None
+        if name == "apt-get":
+            return "/usr/bin/apt-get"
+        return real_which(name, *a, **k)
+
+    monkeypatch.setattr(rtex.shutil, "which", which)
+    return installed
+
+
+def test_ensure_tex_without_auto_install_gives_the_command(no_tex, monkeypatch):
+    monkeypatch.setattr(rtex.os, "geteuid", lambda: 1000, raising=False)
+    ok, msg = ensure_tex(auto_install=False)
+    assert not ok and "sudo " + rtex.install_command(root=True) in msg
+    ok, msg = ensure_tex(auto_install=True)  # not root: never installs
+    assert not ok and "sudo apt-get install" in msg
+
+
+def test_ensure_tex_installs_as_root_and_updates_only_after_a_failure(no_tex, monkeypatch):
+    monkeypatch.setattr(rtex.os, "geteuid", lambda: 0, raising=False)
+    calls = []
+
+    def fake_stream(cmd, out):
+        calls.append(cmd[:2])
+        if cmd[1] == "install" and len(calls) == 1:
+            return 100  # no package lists yet
+        if cmd[1] == "install":
+            no_tex["done"] = True
+        return 0
+
+    monkeypatch.setattr(rtex, "_stream", fake_stream)
+    ok, msg = ensure_tex(auto_install=True)
+    assert ok, msg
+    assert calls == [["apt-get", "install"], ["apt-get", "update"], ["apt-get", "install"]]
+
+
+def test_ensure_tex_reports_failed_installation(no_tex, monkeypatch):
+    monkeypatch.setattr(rtex.os, "geteuid", lambda: 0, raising=False)
+    monkeypatch.setattr(rtex, "_stream", lambda cmd, out: 1)
+    ok, msg = ensure_tex(auto_install=True)
+    assert not ok and "apt-get install -y --no-install-recommends" in msg and "sudo" not in msg
+
+
+def test_build_report_without_tex_writes_tex_only(synthetic, figure_dir, tmp_path, no_tex, monkeypatch):
+    monkeypatch.setattr(rtex.os, "geteuid", lambda: 1000, raising=False)
+    results = tmp_path / "results.json"
+    results.write_text(json.dumps(synthetic))
+    res = build_report(results, figure_dir, tmp_path / "r" / "proof-check.tex")
+    assert res.ok and res.pdf is None
+    assert "sudo apt-get install -y --no-install-recommends texlive-latex-base" in res.message
+    assert (tmp_path / "r" / "proof-check.tex").exists()
+
+
+def test_build_report_pdf_false_and_schema_check(synthetic, figure_dir, tmp_path):
+    results = tmp_path / "results.json"
+    results.write_text(json.dumps(synthetic))
+    res = build_report(results, figure_dir, tmp_path / "t.tex", pdf=False)
+    assert res == BuildResult(None, True, f"wrote {tmp_path / 't.tex'}", [])
+    results.write_text(json.dumps({**synthetic, "schema": 2}))
+    with pytest.raises(ValueError, match="schema"):
+        build_report(results, figure_dir, tmp_path / "t.tex", pdf=False)
+
+
+def test_log_parsing_finds_wrapped_undefined_references():
+    label = "claim:" + "x" * 60 + "-tail"
+    line = f"LaTeX Warning: Reference `{label}' on page 3 undefined on input line 120."
+    wrapped = "\n".join(line[i:i + 79] for i in range(0, len(line), 79))  # TeX wraps log lines at 79
+    log = (wrapped + "\n\n"
+           "LaTeX Warning: Citation `knuth' on page 1 undefined on input line 5.\n"
+           "Package hyperref Warning: Token not allowed in a PDF string\n"
+           "LaTeX Warning: There were undefined references.\n")
+    warnings = rlatex._log_warnings(log)
+    assert len(warnings) == 3
+    assert warnings[0] == line
+    assert "knuth" in warnings[1] and "There were undefined references" in warnings[2]
+
+
+# ----- building PDFs ------------------------------------------------------------------------------------
+@needs_tex
+def test_build_pdf_synthetic_end_to_end(synthetic, figure_dir, tmp_path):
+    tex = render_tex(synthetic, figure_dir, tmp_path / "out" / "proof-check.tex")
+    res = build_pdf(tex, timeout=120)
+    assert res.ok, res.message
+    assert res.warnings == []
+    assert res.pdf == tmp_path / "out" / "proof-check.pdf"
+    assert res.pdf.read_bytes()[:4] == b"%PDF"
+    assert (tmp_path / "out" / "build" / "proof-check.log").exists()
+
+
+@needs_tex
+def test_build_report_catalogue_end_to_end(catalogue, tmp_path):
+    results = tmp_path / "results.json"
+    results.write_text(json.dumps(catalogue))
+    res = build_report(results, tmp_path / "figures", tmp_path / "reports" / "proof-check.tex")
+    assert res.ok and res.warnings == [], res.message
+    assert res.pdf.read_bytes().startswith(b"%PDF")
+
+
+@needs_tex
+def test_build_pdf_reports_errors_and_undefined_references(tmp_path):
+    broken = tmp_path / "broken.tex"
+    broken.write_text("\\documentclass{article}\\begin{document}\\undefinedmacro\\end{document}\n")
+    res = build_pdf(broken, timeout=60)
+    assert not res.ok and res.pdf is None and "Undefined control sequence" in res.message
+    dangling = tmp_path / "dangling.tex"
+    dangling.write_text("\\documentclass{article}\\begin{document}See \\ref{nowhere}.\\end{document}\n")
+    res = build_pdf(dangling, timeout=60)
+    assert not res.ok
+    assert any("nowhere" in w for w in res.warnings)
+    assert any("There were undefined references" in w for w in res.warnings)

@@ -1,0 +1,337 @@
+"""The claim dependency graph, laid out in Python and drawn as TikZ code.
+
+The layout is a small Sugiyama-style pipeline:
+
+1. *layering* by longest path from the roots, so every dependency sits in a
+   strictly earlier layer than the claims that use it;
+2. *dummy nodes* on edges that span more than one layer, so long edges are
+   routed between the boxes instead of through them;
+3. *crossing reduction* by alternating down/up barycentre sweeps, each followed
+   by adjacent exchanges that remove crossings, keeping the ordering with the
+   fewest crossings;
+4. *coordinates* by pulling each node towards the mean position of its
+   neighbours while keeping the boxes of a layer apart.
+
+Layers run from top (the roots) to bottom; arrows point from a dependency to
+the claim that depends on it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Hashable, Mapping
+
+from .latex import STATUS_COLOURS, claim_label, latex_escape
+
+__all__ = ["GraphLayout", "layout_graph", "dependency_graph_tikz"]
+
+# Geometry in centimetres (TikZ's default unit).
+_LAYER_GAP = 1.25      # vertical distance between layers
+_CHAR_WIDTH = 0.13     # estimated width of one \scriptsize sans-serif character
+_BOX_PADDING = 0.35    # inner sep on both sides plus the rounded border
+_NODE_GAP = 0.45       # minimum white space between two boxes of a layer
+_DUMMY_WIDTH = 0.15    # room an edge passing through a layer needs
+_SWEEPS = 12           # barycentre sweeps (alternating down and up)
+_PLACEMENT_ROUNDS = 6  # coordinate relaxation rounds
+
+
+@dataclass(frozen=True)
+class GraphLayout:
+    """A layered drawing of the dependency graph.
+
+    Attributes
+    ----------
+    layers : tuple of tuple of str
+        The claim ids of each layer, in drawing order (left to right); layer 0
+        holds the claims without dependencies.
+    layer_of : Mapping[str, int]
+        The layer of each claim id.
+    edges : tuple of (str, str)
+        ``(dependency, dependent)`` pairs, one per declared dependency whose
+        both ends are in the graph.
+    x : Mapping[str, float]
+        Horizontal position of each claim's box centre, in cm.
+    routes : Mapping[(str, str), tuple of (float, float)]
+        For each edge, the intermediate points (x, y) in cm through which it
+        passes the layers it spans; empty for edges between adjacent layers.
+    crossings : int
+        The number of edge crossings of the chosen ordering (counted on the
+        segments between adjacent layers).
+    """
+
+    layers: tuple[tuple[str, ...], ...]
+    layer_of: Mapping[str, int]
+    edges: tuple[tuple[str, str], ...]
+    x: Mapping[str, float]
+    routes: Mapping[tuple[str, str], tuple[tuple[float, float], ...]]
+    crossings: int
+
+    def y(self, claim_id: str) -> float:
+        """Vertical position (cm) of a claim's layer; layer 0 is at the top.
+
+        Parameters
+        ----------
+        claim_id : str
+            A claim id of the graph.
+
+        Returns
+        -------
+        float
+            ``-layer * gap``, so that later layers are drawn lower.
+        """
+        return -self.layer_of[claim_id] * _LAYER_GAP
+
+
+def _edges(claims: Mapping[str, Mapping[str, Any]]) -> list[tuple[str, str]]:
+    """The ``(dependency, dependent)`` pairs among the given claims.
+
+    Dependencies on ids outside ``claims`` (a run restricted with ``--only``)
+    are dropped: there is no node to draw them from.
+    """
+    edges = []
+    for cid, rec in claims.items():
+        for dep in dict.fromkeys(rec.get("depends") or ()):
+            if dep == cid:
+                raise ValueError(f"dependency cycle: claim {cid!r} depends on itself")
+            if dep in claims:
+                edges.append((dep, cid))
+    return edges
+
+
+def _longest_path_layers(ids: list[str], edges: list[tuple[str, str]]) -> dict[str, int]:
+    """Layer of each node = length of the longest dependency chain below it (Kahn's order)."""
+    preds: dict[str, list[str]] = {v: [] for v in ids}
+    succs: dict[str, list[str]] = {v: [] for v in ids}
+    for u, v in edges:
+        preds[v].append(u)
+        succs[u].append(v)
+    missing = {v: len(preds[v]) for v in ids}
+    ready = [v for v in ids if missing[v] == 0]
+    layer: dict[str, int] = {}
+    while ready:
+        v = ready.pop(0)
+        layer[v] = 1 + max((layer[p] for p in preds[v]), default=-1)
+        for w in succs[v]:
+            missing[w] -= 1
+            if missing[w] == 0:
+                ready.append(w)
+    if len(layer) < len(ids):
+        stuck = [v for v in ids if v not in layer]
+        raise ValueError(f"dependency cycle among claims: {', '.join(stuck)}")
+    return layer
+
+
+def _crossings(order: list[list[Hashable]], down: dict[Hashable, list[Hashable]]) -> int:
+    """Edge crossings between adjacent layers (pairs of segments whose ends are inverted)."""
+    total = 0
+    for upper, lower in zip(order, order[1:]):
+        pos_l = {n: i for i, n in enumerate(lower)}
+        segs = [(i, pos_l[m]) for i, n in enumerate(upper) for m in down[n]]
+        for i, (a1, b1) in enumerate(segs):
+            for a2, b2 in segs[i + 1:]:
+                if (a1 - a2) * (b1 - b2) < 0:
+                    total += 1
+    return total
+
+
+def _width(node: Hashable) -> float:
+    """Estimated width (cm) of a node: a box for a claim id, a thin slot for a dummy."""
+    return _BOX_PADDING + _CHAR_WIDTH * len(node) if isinstance(node, str) else _DUMMY_WIDTH
+
+
+def _place(desired: list[float], gaps: list[float]) -> list[float]:
+    """Positions as close to ``desired`` as a left and a right pass allow, keeping ``gaps``.
+
+    Both passes keep consecutive positions at least ``gaps[i]`` apart, and so
+    does their average, which removes the one-sided drift of either pass.
+    """
+    n = len(desired)
+    left = list(desired)
+    for i in range(1, n):
+        left[i] = max(desired[i], left[i - 1] + gaps[i - 1])
+    right = list(desired)
+    for i in range(n - 2, -1, -1):
+        right[i] = min(desired[i], right[i + 1] - gaps[i])
+    return [(a + b) / 2 for a, b in zip(left, right)]
+
+
+def layout_graph(claims: Mapping[str, Mapping[str, Any]]) -> GraphLayout:
+    """Lay the claim dependency graph out in layers.
+
+    Parameters
+    ----------
+    claims : Mapping[str, Mapping[str, Any]]
+        ``results["claims"]``: each record's ``depends`` list names the claims
+        it uses. Dependencies on ids that are not keys are ignored.
+
+    Returns
+    -------
+    GraphLayout
+        Layers (longest path from the roots), the order within each layer
+        after barycentre crossing reduction, and coordinates.
+
+    Raises
+    ------
+    ValueError
+        If the dependencies contain a cycle.
+    """
+    ids = list(claims)
+    edges = _edges(claims)
+    layer_of = _longest_path_layers(ids, edges)
+    n_layers = 1 + max(layer_of.values(), default=-1)
+
+    # Split long edges into unit segments through dummy nodes (tuples, so they never clash with ids).
+    chains: dict[tuple[str, str], list[Hashable]] = {}
+    node_layer: dict[Hashable, int] = dict(layer_of)
+    for u, v in edges:
+        chain: list[Hashable] = [u]
+        for k in range(layer_of[u] + 1, layer_of[v]):
+            dummy = ("dummy", u, v, k)
+            node_layer[dummy] = k
+            chain.append(dummy)
+        chain.append(v)
+        chains[(u, v)] = chain
+    up: dict[Hashable, list[Hashable]] = {n: [] for n in node_layer}
+    down: dict[Hashable, list[Hashable]] = {n: [] for n in node_layer}
+    for chain in chains.values():
+        for a, b in zip(chain, chain[1:]):
+            down[a].append(b)
+            up[b].append(a)
+
+    order: list[list[Hashable]] = [[] for _ in range(n_layers)]
+    for n in node_layer:  # claims in catalogue order first, then dummies
+        order[node_layer[n]].append(n)
+
+    def sweep(downward: bool) -> None:
+        """Reorder each layer by the mean position of its neighbours in the previous layer swept."""
+        layers = range(1, n_layers) if downward else range(n_layers - 2, -1, -1)
+        for li in layers:
+            ref = order[li - 1] if downward else order[li + 1]
+            ref_pos = {n: i for i, n in enumerate(ref)}
+            own_pos = {n: i for i, n in enumerate(order[li])}
+            nbrs = up if downward else down
+
+            def bary(n: Hashable) -> float:
+                ns = nbrs[n]
+                # A node without neighbours on that side keeps its place (scaled to the reference layer).
+                if not ns:
+                    return own_pos[n] * max(len(ref), 1) / max(len(order[li]), 1)
+                return sum(ref_pos[m] for m in ns) / len(ns)
+
+            order[li].sort(key=bary)  # stable: ties keep their previous order
+
+    def transpose() -> None:
+        """Swap neighbours in a layer while that removes crossings with the adjacent layers."""
+        improved = True
+        while improved:
+            improved = False
+            for li, layer in enumerate(order):
+                above = {n: i for i, n in enumerate(order[li - 1])} if li > 0 else {}
+                below = {n: i for i, n in enumerate(order[li + 1])} if li + 1 < n_layers else {}
+
+                def cost(a: Hashable, b: Hashable) -> int:
+                    # Crossings among the edges of a and b when a is left of b.
+                    return (sum(above[p] > above[q] for p in up[a] for q in up[b])
+                            + sum(below[p] > below[q] for p in down[a] for q in down[b]))
+
+                for j in range(len(layer) - 1):
+                    a, b = layer[j], layer[j + 1]
+                    if cost(b, a) < cost(a, b):
+                        layer[j], layer[j + 1] = b, a
+                        improved = True
+
+    best = [list(layer) for layer in order]
+    best_crossings = _crossings(order, down)
+    for i in range(_SWEEPS):
+        sweep(downward=i % 2 == 0)
+        transpose()
+        c = _crossings(order, down)
+        if c < best_crossings:
+            best, best_crossings = [list(layer) for layer in order], c
+    order = best
+
+    # Coordinates: start packed and centred, then relax towards neighbours' mean.
+    x: dict[Hashable, float] = {}
+    gaps = [[(_width(a) + _width(b)) / 2 + _NODE_GAP for a, b in zip(layer, layer[1:])] for layer in order]
+    for layer, g in zip(order, gaps):
+        pos = [0.0]
+        for gap in g:
+            pos.append(pos[-1] + gap)
+        shift = pos[-1] / 2 if pos else 0.0
+        x.update({n: p - shift for n, p in zip(layer, pos)})
+    for i in range(_PLACEMENT_ROUNDS):
+        layers = range(n_layers) if i % 2 == 0 else range(n_layers - 1, -1, -1)
+        for li in layers:
+            layer = order[li]
+            desired = []
+            for n in layer:
+                ns = up[n] + down[n]
+                desired.append(sum(x[m] for m in ns) / len(ns) if ns else x[n])
+            x.update(zip(layer, _place(desired, gaps[li])))
+
+    routes = {
+        edge: tuple((round(x[d], 3), -node_layer[d] * _LAYER_GAP) for d in chain[1:-1])
+        for edge, chain in chains.items()
+    }
+    return GraphLayout(
+        layers=tuple(tuple(n for n in layer if isinstance(n, str)) for layer in order),
+        layer_of=layer_of,
+        edges=tuple(edges),
+        x={n: round(x[n], 3) for n in ids},
+        routes=routes,
+        crossings=best_crossings,
+    )
+
+
+def _deviates(rec: Mapping[str, Any]) -> bool:
+    """Status differs from the expectation (a failed hypothesis is not a deviation)."""
+    return rec.get("status") != rec.get("expected") and not rec.get("hypothesis_failed")
+
+
+def dependency_graph_tikz(claims: Mapping[str, Mapping[str, Any]]) -> str:
+    """Draw the claim dependency graph as a ``tikzpicture``.
+
+    Parameters
+    ----------
+    claims : Mapping[str, Mapping[str, Any]]
+        ``results["claims"]`` (id -> record with ``status``, ``expected`` and
+        ``depends``), in any order.
+
+    Returns
+    -------
+    str
+        A complete ``\\begin{tikzpicture} ... \\end{tikzpicture}``. Each claim
+        is a rounded box with its id, filled with the colour ``st<status>``
+        and lettered in ``sttext<status>`` (both defined by the report
+        template; unknown statuses use ``stunknown``), linked to the label
+        ``claim:<id>``; a claim whose status deviates from its expectation
+        gets a thick red dashed border. Arrows run from a dependency to its
+        dependent. Needs ``\\usetikzlibrary{arrows.meta}`` and hyperref.
+
+    Raises
+    ------
+    ValueError
+        If the dependencies contain a cycle.
+    """
+    layout = layout_graph(claims)
+    name = {cid: f"n{i}" for i, cid in enumerate(claims)}
+    lines = [
+        r"\begin{tikzpicture}[",
+        r"  claim/.style={draw=black!70, rounded corners=2pt, inner sep=2.5pt, minimum height=4.5mm,",
+        r"                font=\scriptsize\sffamily, line width=0.4pt},",
+        r"  deviates/.style={draw=red!80!black, line width=1.2pt, dash pattern=on 2pt off 1pt},",
+        r"  dep/.style={-{Stealth[length=1.6mm, width=1.2mm]}, draw=black!55, line width=0.45pt,",
+        r"              rounded corners=4pt},",
+        r"]",
+    ]
+    for cid, rec in claims.items():
+        status = rec.get("status")
+        key = status if status in STATUS_COLOURS else "unknown"
+        style = f"claim, fill=st{key}, text=sttext{key}" + (", deviates" if _deviates(rec) else "")
+        # An explicit colour inside the link: hyperref's link colour would be unreadable on dark fills.
+        text = rf"\hyperref[{claim_label(cid)}]{{\textcolor{{sttext{key}}}{{{latex_escape(cid)}}}}}"
+        lines.append(rf"\node[{style}] ({name[cid]}) at ({layout.x[cid]:.3f},{layout.y(cid):.3f}) {{{text}}};")
+    for u, v in layout.edges:
+        via = "".join(f" -- ({px:.3f},{py:.3f})" for px, py in layout.routes[(u, v)])
+        lines.append(rf"\draw[dep] ({name[u]}){via} -- ({name[v]});")
+    lines.append(r"\end{tikzpicture}")
+    return "\n".join(lines) + "\n"
