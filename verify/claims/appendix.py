@@ -18,8 +18,10 @@ _Q1 = {s: (0.05, 1.5)}  # sample s inside quadrant I for numeric witnesses
 
 
 def _ratios(expr):
-    """Write Ve and b through rho_v and rho_d (Eqs. (3)-(4))."""
-    return sp.simplify(sp.sympify(expr).subs({Ve: rho_v * Vp, b: rho_d * l}))
+    """Write Ve and b through rho_v and rho_d, by the printed definitions Eqs. (3)-(4)."""
+    rv, rd = printed.eq3_eq4()
+    sub = {Ve: sp.solve(sp.Eq(rho_v, rv), Ve)[0], b: sp.solve(sp.Eq(rho_d, rd), b)[0]}
+    return sp.simplify(sp.sympify(expr).subs(sub))
 
 
 @check("lemma-5")

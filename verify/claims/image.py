@@ -1,13 +1,16 @@
 """Section 6 checks: ``proposition-3``, ``lemma-3`` (symbolic parts) and ``observation-6-2`` part 1."""
 from __future__ import annotations
 
+import math
+
 import sympy as sp
 
 from derivations import printed
 from derivations.camera import k_neg, k_pos, projection, radial_map, xi_unit
 from derivations.compare import compare
+from derivations.paths import barrier
 from derivations.quartic import eliminate_s, polar
-from derivations.symbols import d, d_fv, phi, psi, r, xi, z0
+from derivations.symbols import Ve, Vp, b, d, d_fv, l, phi, psi, r, xi, z0
 from ..figures import radial_map_figure
 from ..registry import Context, Outcome, check
 from ._common import add_comparisons, facts_method, identity_method, is_zero, tex
@@ -127,12 +130,17 @@ def observation_6_2(ctx: Context) -> Outcome:
     F = polar(eliminate_s().generator)
     poly = sp.Poly(sp.expand(F), r)
     lead = sp.simplify(poly.LC())
+    p = ctx.params
+    end = [float(e.subs({Ve: p.Ve_max, Vp: p.Vp_max, l: p.l, b: p.b})) for e in barrier().end]
+    phi_ts = math.atan2(end[0], end[1])  # the TS/BS junction (x(S), y(S))
     facts = {
         "F_phi is a polynomial in r of degree 4": True if poly.degree() == 4 else False,
         "its leading coefficient is sin^2 phi": is_zero(lead - sp.sin(phi) ** 2),
-        "sin^2 phi > 0 on (0, phi_TS), since 0 < phi_TS < pi/2 when the barrier does not close": True if ctx.params.barrier_closes is False else None,
+        f"sin^2 phi > 0 on (0, phi_TS): 0 < phi_TS = {math.degrees(phi_ts):.6g} deg < 90 deg at these parameters":
+            True if 0 < phi_ts < math.pi / 2 else False,
     }
     facts_method(out, "sympy-degree", facts, "part (1): degree four")
+    out.evidence["phi_TS_deg"] = math.degrees(phi_ts)
     out.evidence["coefficients"] = [str(sp.factor(sp.trigsimp(c))) for c in poly.all_coeffs()]
     out.derive(r"F_\phi(r)", tex(sum(sp.factor(sp.trigsimp(c)) * r**k for k, c in zip(range(4, -1, -1), poly.all_coeffs()))))
     return out
