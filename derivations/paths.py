@@ -66,7 +66,7 @@ def usable_part() -> UsablePart:
     rho_sol = sp.solve(sp.Eq(me_q1, 0), rho)
     return UsablePart(nf_no_omega + om_coef * omega, om_coef, penetration,
                       sp.Abs(sp.cos(s)) > Ve / Vp, sp.acos(Ve / Vp),
-                      (1 / (Vp * _Cn - Ve)).subs(_Cn, sp.cos(s)) if rho_sol else sp.nan, me_q1, sig)
+                      rho_sol[0].subs(_Cn, sp.cos(s)) if len(rho_sol) == 1 else sp.nan, me_q1, sig)
 
 
 @dataclass(frozen=True)

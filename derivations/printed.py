@@ -42,7 +42,7 @@ def eq3_eq4():
     return Ve / Vp, b / l
 
 
-def eq8(rho_sym=None):
+def eq8():
     """Eq. (8): ``v1* = Ve_max``, ``sin v2* = V_x/rho``, ``cos v2* = V_y/rho``, ``rho = sqrt(V_x^2 + V_y^2)``."""
     rho = sp.sqrt(Vx**2 + Vy**2)
     return Ve, Vx / rho, Vy / rho

@@ -67,8 +67,9 @@ def tex(expr) -> str:
 def nonnegative_sum(expr, terms, hypotheses=()) -> bool | None:
     """Prove ``expr >= 0`` by the exact identity ``expr = sum(terms)`` with each term non-negative.
 
-    A term is accepted when SymPy's assumptions show it non-negative, or when it is
-    listed in ``hypotheses`` (a constraint of the problem, e.g. ``Ve - v1`` for ``v1 <= Ve``).
+    A term is accepted when SymPy's assumptions show it non-negative, or when it is a
+    non-negative multiple of one of ``hypotheses`` (constraints of the problem known to be
+    non-negative, e.g. ``Ve - v1`` for ``v1 <= Ve``).
     """
     if not zero(sp.expand(expr - sum(terms))):
         return None
@@ -76,7 +77,7 @@ def nonnegative_sum(expr, terms, hypotheses=()) -> bool | None:
     for term in terms:
         if term.is_nonnegative:
             continue
-        if any(zero(term - h) for h in hyp):
+        if any(sp.cancel(term / h).is_nonnegative for h in hyp):
             continue
         return None
     return True

@@ -11,6 +11,8 @@ from derivations.hamiltonian import adjoint, isaacs
 from derivations.paths import usable_part
 from derivations.symbols import Ve, Vp, nu, s, u1, u2, v1, v2
 from ..registry import Context, Outcome, check
+
+_C = sp.Symbol("C", positive=True)  # |cos s| off the axis
 from ._common import add_comparisons, facts_method, identity_method, is_zero, nonnegative_sum, tex
 
 
@@ -81,9 +83,10 @@ def usable_part_claim(ctx: Context) -> Outcome:
         "n . f = -nu cos s + v1 cos(s - v2) on the terminal circle": is_zero(sp.expand_trig(U.normal_velocity - expected_nf)),
         "max over v1 in [0, Ve], v2 of v1 cos(s - v2) is Ve: Ve - v1 cos(s - v2) = (Ve - v1) + 2 v1 sin^2((s - v2)/2) >= 0, zero at v1 = Ve, v2 = s":
             nonnegative_sum(Ve - v1 * sp.cos(s - v2), [Ve - v1, 2 * v1 * sp.sin((s - v2) / 2) ** 2], hypotheses=[Ve - v1]),
-        "min over |nu| <= Vp of -nu cos s is -Vp |cos s|: -nu cos s + Vp|cos s| = |cos s| (Vp - nu sign(cos s)) >= 0, zero at nu = Vp sign(cos s)":
-            nonnegative_sum(-nu * sp.cos(s) + Vp * sp.Abs(sp.cos(s)), [sp.Abs(sp.cos(s)) * (Vp - nu * sp.sign(sp.cos(s)))],
-                            hypotheses=[sp.Abs(sp.cos(s)) * (Vp - nu * sp.sign(sp.cos(s)))]),
+        "min over |nu| <= Vp of -nu cos s is -Vp |cos s| (zero gap at nu = Vp sign(cos s)): with C = |cos s| > 0, "
+        "cos s > 0: -nu C + Vp C = C (Vp - nu) >= 0; cos s < 0: nu C + Vp C = C (Vp + nu) >= 0":
+            nonnegative_sum(-nu * _C + Vp * _C, [_C * (Vp - nu)], hypotheses=[Vp - nu])
+            and nonnegative_sum(nu * _C + Vp * _C, [_C * (Vp + nu)], hypotheses=[Vp + nu]),
         "quadrant I: grad V = rho n with rho = 1/(Vp cos s - Ve) solves the main equation (rho > 0 iff cos s > rho_v)":
             is_zero(U.main_equation_q1.subs(sp.Symbol("rho", positive=True), 1 / (Vp * sp.Symbol("C_n", positive=True) - Ve))),
         "quadrant I: sigma1 = sigma2 = -rho cos s / 2 < 0 at the terminal point, so u1 = u2 = +Vp (straight, Table 1)":
