@@ -48,13 +48,16 @@ def test_altered_printed_formula_is_refuted_with_an_erratum(monkeypatch, tmp_pat
     monkeypatch.setattr(printed, attr, altered)
     rec = run_one(claim, DEFAULTS, True, str(tmp_path))
     assert rec["status"] == "refuted"
+    first = [m for m in rec["methods"] if m["name"] in ("resultant-elimination", "sympy-derivation")][0]
+    assert first["status"] == "refuted"
     false = [e for e in rec["errata"] if e["kind"] == "false"]
     assert false and false[0]["witness"]["difference"] != "0"
 
 
 def test_untouched_printed_formula_certifies(tmp_path):
     rec = run_one("lemma-10", DEFAULTS, True, str(tmp_path))
-    assert rec["status"] == "certified" and not [e for e in rec["errata"] if e["kind"] == "false"]
+    elimination = [m for m in rec["methods"] if m["name"] == "resultant-elimination"]
+    assert elimination[0]["status"] == "certified" and not [e for e in rec["errata"] if e["kind"] == "false"]
 
 
 def test_typo_erratum_comes_from_the_comparison(monkeypatch, tmp_path):

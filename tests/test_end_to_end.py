@@ -8,7 +8,9 @@ import pytest
 
 
 SYMBOLIC = ["eq-1", "eq-2", "isaacs-hamiltonian", "adjoint", "usable-part", "lemma-5", "lemma-6", "lemma-7", "lemma-8",
-            "lemma-9", "eq-9", "lemma-10", "lemma-11", "observation-6-2", "proposition-3", "lemma-3"]
+            "lemma-9", "eq-9", "lemma-11", "proposition-3", "lemma-3"]
+#: what the toolkit finds wrong in the paper (see the errata): these must stay found
+REFUTED = ["lemma-10", "theorem-5"]
 TEX = shutil.which("pdflatex") is not None and shutil.which("latexmk") is not None
 
 
@@ -37,9 +39,13 @@ def test_json_lists_every_catalogue_id(run, catalogue_ids):
         assert isinstance(rec["seconds"], float)
     for cid in SYMBOLIC:
         assert data["claims"][cid]["status"] == "certified", cid
+    for cid in REFUTED:
+        assert data["claims"][cid]["status"] == "refuted", cid
+    assert data["claims"]["observation-6-2"]["status"] == "verified"
     assert {"python", "packages", "git_commit"} <= set(data["environment"])
     kinds = {e["kind"] for e in data["errata"]}
-    assert kinds <= {"typo", "notation", "hypothesis", "false"} and "false" not in kinds
+    assert kinds <= {"typo", "notation", "hypothesis", "false"}
+    assert [e["claim"] for e in data["errata"] if e["kind"] == "false"] == ["theorem-5"]
     assert all({"claim", "kind", "printed", "derived", "detail"} <= set(e) for e in data["errata"])
 
 

@@ -10,7 +10,8 @@ from derivations.compare import compare
 from derivations.paths import QUADRANTS, barrier, retro_path, switching, transition_surface
 from derivations.quartic import eliminate_s, polar
 from derivations.symbols import factor_radicands, RHO_V_OF_W, SQRT_1_MINUS_RHO_V2_OF_W, Ve, Vp, b, l, phi, r, rho_d, rho_v, s, tau
-from ..registry import Context, Outcome, check
+from ..registry import Context, Outcome, Status, check
+from .partition import sign_property_outcome, theorem5_outcome
 from ._common import add_comparisons, facts_method, identity_method, is_zero, tex
 
 _Sn, _Cn = sp.symbols("S_n C_n", positive=True)
@@ -235,7 +236,19 @@ def lemma_10(ctx: Context) -> Outcome:
         "is r^4 sin^2 phi left unsimplified. On the TS, tan s = (b + x)/y, which is how s disappears.")
     out.evidence["zero_set"] = ("F = 0 is the whole curve of Eq. (9) for every s with sin s != 0 (both signs of "
                                 "x sqrt((b+x)^2+y^2) = l(b+x) - b rho_v y): the TS is only its arc s in (s_c, S]")
+    if ctx.params.barrier_closes:
+        out.method("sign-property", Status.SKIPPED, "the barrier closes: there is no TS to be above")
+    else:
+        sign_property_outcome(out, ctx)
     out.derive(r"\mathrm{Res}", tex(sp.factor(E.resultant)))
     out.derive(r"F(x,y)", tex(E.closed_form))
     out.derive(r"F(r,\phi)", tex(sp.collect(sp.expand(sp.trigsimp(F_derived)), r)))
+    return out
+
+
+@check("theorem-5")
+def theorem_5(ctx: Context) -> Outcome:
+    """Theorem 5's state-feedback controls against the geometric partition, on a dense grid."""
+    out = Outcome()
+    theorem5_outcome(out, ctx)
     return out

@@ -121,12 +121,13 @@ _claim("proposition-4", "Order along rays is preserved", "Proposition 4",
        _SEC6, depends=("lemma-3",), issue=6)
 _claim("observation-6-2", "The roots of F_phi", "Observation 6.2",
        "F_phi has degree four; R_phi is non-empty, has at most four elements, exactly one on the TS, all exceed l.",
-       _SEC6, depends=("lemma-10",), methods=("sympy-degree", "roots-vs-TS (issue 3)", "sos-or-arb (issue 6)"),
-       expected=C, requires_capture=True,
-       pending=("parts 2a-2c: roots against the TS (issue 3)", "part 2d: certificate that all roots exceed l (issue 6)"))
+       _SEC6, depends=("lemma-10", "eq-9"), methods=("sympy-degree", "roots-vs-TS", "sos-or-arb (issue 6)"),
+       expected=V, expected_reason="parts 2a, 2c, 2d are confirmed numerically on dense phi; the 2d certificate is issue 6",
+       requires_capture=True, pending=("part 2d: certificate that all roots exceed l (issue 6)",))
 _claim("lemma-4", "The smallest root lies on the TS", "Lemma 4, Fig. 10",
        "For phi in (0, phi_TS), r_phi = min R_phi lies on the TS.",
-       _SEC6, depends=("observation-6-2", "eq-9"), requires_capture=True, issue=3)
+       _SEC6, depends=("observation-6-2", "eq-9"), methods=("min-root-vs-TS",), expected=V,
+       expected_reason="numerical over dense phi (a certificate is not attempted)", requires_capture=True)
 _claim("theorem-3", "The image-based control law", "Theorem 3",
        "The image-space controls equal the state-space controls at every state.",
        _SEC6, depends=("proposition-4", "lemma-4", "lemma-11", "theorem-5"), requires_capture=True, issue=6)
@@ -158,11 +159,14 @@ _claim("lemma-9", "UP angles ending at the switch", "Lemma 9",
        _APPA, depends=("lemma-6", "lemma-8"), methods=("sympy-derivation",), expected=C)
 _claim("lemma-10", "The transition-surface quartic", "Lemma 10, Eq. (A.2)",
        "Eliminating s from Eq. (9) gives the quartic (A.2); if its right side is > 0 the state is above the TS.",
-       _APPA, depends=("eq-9",), methods=("resultant-elimination", "sign property (issue 3)"),
-       expected=C, pending=("the stated sign property against the partition (issue 3)",))
+       _APPA, depends=("eq-9",), methods=("resultant-elimination", "sign-property-as-stated", "sign-property-on-(0,phi_TS)"),
+       expected=Status.REFUTED, expected_reason=("the quartic is certified, but F > 0 also holds inside Region I next to "
+                                                 "the barrier (phi in [phi_TS, S]); on (0, phi_TS) the property holds"))
 _claim("lemma-11", "The barrier radius", "Lemma 11, Eq. (A.3)",
        "On the BS, r = r_B = Vp_max l sin S / (Vp_max sin phi - Ve_max sin(phi - S)).",
        _APPA, depends=("lemma-7",), methods=("sympy-derivation",), expected=C)
 _claim("theorem-5", "State-feedback controls of [17]", "Theorem 5",
        "The controls as stated (the sign test of Lemma 10 and the barrier test) match the geometric partition.",
-       _APPA, depends=("lemma-10", "lemma-11", "table-1"), requires_capture=True, issue=3)
+       _APPA, depends=("lemma-10", "lemma-11", "lemma-4"), methods=("dense-grid-vs-partition",),
+       expected=Status.REFUTED, expected_reason=("the sign test gives 'straight' on a wedge above the TS next to the US, "
+                                                 "where F_phi has three positive roots"), requires_capture=True)

@@ -13,6 +13,7 @@ from derivations.quartic import eliminate_s, polar
 from derivations.symbols import Ve, Vp, b, d, d_fv, l, phi, psi, r, xi, z0
 from ..figures import radial_map_figure
 from ..registry import Context, Outcome, check
+from .partition import roots_outcome
 from ._common import add_comparisons, facts_method, identity_method, is_zero, tex
 
 _CAM = {xi: (0.05, 0.95), psi: (0.1, 1.9), z0: (-1.9, -0.3)}
@@ -140,7 +141,16 @@ def observation_6_2(ctx: Context) -> Outcome:
             True if 0 < phi_ts < math.pi / 2 else False,
     }
     facts_method(out, "sympy-degree", facts, "part (1): degree four")
+    roots_outcome(out, ctx, lemma4=False)
     out.evidence["phi_TS_deg"] = math.degrees(phi_ts)
     out.evidence["coefficients"] = [str(sp.factor(sp.trigsimp(c))) for c in poly.all_coeffs()]
     out.derive(r"F_\phi(r)", tex(sum(sp.factor(sp.trigsimp(c)) * r**k for k, c in zip(range(4, -1, -1), poly.all_coeffs()))))
+    return out
+
+
+@check("lemma-4")
+def lemma_4(ctx: Context) -> Outcome:
+    """``r_phi = min R_phi`` lies on the TS, for dense ``phi`` in ``(0, phi_TS)``."""
+    out = Outcome()
+    roots_outcome(out, ctx, lemma4=True)
     return out

@@ -1,0 +1,186 @@
+"""The partition of the reduced space (Fig. 2) and the pursuer's control at any state (Table 1).
+
+A state is classified by inverting the straight retro-time paths exactly: the path from
+the UP angle ``s`` reaches ``(x, y)`` at the retro-time ``tau`` solving
+``x^2 + (y - Vp tau)^2 = (l - V tau)^2`` (Eq. (11); ``V`` the partition's evader speed),
+and the state is in Region I iff the smaller root has ``V tau <= l`` (not past the
+y-axis, Lemma 5), ``tau < tau_s(s)`` (before the switch, Lemma 6; the TS itself rotates,
+as Theorem 5 (1a) says) and ``s <= S`` (from the usable part; the BS, ``s = S``, goes
+straight — Theorem 5 leaves it unassigned). All three tests are polynomial in
+``(x, y, tau)``; no angle is computed on the fast path.
+
+The other quadrants follow by the symmetries of Eq. (1): ``x -> -x`` swaps ``u1`` and
+``u2``; ``y -> -y`` (driving backwards) negates both. The x-axis beyond ``l`` is the
+dispersal surface (rotating towards the front or towards the back tie there).
+"""
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from ..params import GameParameters
+from .surfaces import SingularSurfaces
+
+__all__ = ["Region", "Classification", "Partition"]
+
+
+class Region(enum.IntEnum):
+    """Region codes of :meth:`Partition.classify` (``R_S`` = REGION_I | US; ``R_R`` = ROTATE)."""
+
+    CAPTURED = 0   # |x| <= l: inside the capture disc (terminal)
+    REGION_I = 1   # straight line (Table 1), including the segment Y of the y-axis below y_c
+    US = 2         # universal surface: the y-axis beyond y_c, straight
+    ROTATE = 3     # Regions II and III: rotate in place toward the evader
+    DS = 4         # dispersal surface: the x-axis beyond l, randomized
+
+
+#: how close (relative) to a boundary a state must be for the classifier to say so
+BOUNDARY_RTOL = 1e-12
+
+
+@dataclass(frozen=True)
+class Classification:
+    """The classifier's answer for an array of states (all arrays have the states' shape).
+
+    ``u1``, ``u2`` are the pursuer's wheel speeds (``nan`` inside the disc and on the DS);
+    ``near_boundary`` flags states within floating-point distance of a region boundary,
+    where the answer follows the convention but a perturbation at rounding level could
+    change it; ``tau_straight`` is the retro-time of the straight path through the state
+    (``nan`` outside Region I), which is the capture time there.
+    """
+
+    region: np.ndarray
+    u1: np.ndarray
+    u2: np.ndarray
+    near_boundary: np.ndarray
+    tau_straight: np.ndarray
+
+    @property
+    def straight(self) -> np.ndarray:
+        """``R_S``: Region I or the US."""
+        return (self.region == Region.REGION_I) | (self.region == Region.US)
+
+
+@dataclass(frozen=True)
+class Partition:
+    """``P(V)``: the partition for the robot of ``params`` against an evader of maximum speed ``V``."""
+
+    surfaces: SingularSurfaces
+
+    @classmethod
+    def from_params(cls, params: GameParameters, speed: float | None = None) -> "Partition":
+        """``P(speed)``; ``speed`` defaults to ``Ve_max``."""
+        return cls(SingularSurfaces.from_params(params, speed))
+
+    @property
+    def speed(self) -> float:
+        """The evader speed this partition is built for."""
+        return self.surfaces.speed
+
+    @cached_property
+    def _c(self):
+        S = self.surfaces
+        return S.l, S.b, S.Vp, S.speed, S.y_c
+
+    # ----- quadrant I, fast path ---------------------------------------------------------------
+    def _region_I_q1(self, X: np.ndarray, Y: np.ndarray):
+        """Region-I test for ``X, Y >= 0`` outside the disc: (inside, tau, smallest |margin|)."""
+        l, b, Vp, V, _ = self._c
+        A = Vp * Vp - V * V
+        B = Y * Vp - l * V
+        C = X * X + Y * Y - l * l
+        disc = B * B - A * C
+        with np.errstate(invalid="ignore", divide="ignore"):
+            root = np.sqrt(np.maximum(disc, 0.0))
+            tau = np.where(B > 0, C / (B + root), np.nan)  # the smaller root, without cancellation
+            reach = l - V * tau                               # >= 0: not past the y-axis
+            g_switch = b * (Y - Vp * tau) - Vp * tau * X      # > 0: before the switch (TS = 0)
+            g_up = (Y - Vp * tau) - (V / Vp) * reach          # >= 0: s <= S (BS = 0)
+        ok = (disc >= 0) & (B > 0) & (reach >= 0) & (g_switch > 0) & (g_up >= 0)
+        scale = (1.0 + X + Y) ** 2 * max(l, b, 1.0)
+        margins = np.stack([np.abs(disc) / scale ** 2 * max(l, 1.0) ** 2, np.abs(g_switch) / scale,
+                            np.abs(g_up) / (1.0 + X + Y), np.abs(reach) / max(l, 1.0)])
+        margins = np.where(np.isfinite(margins), margins, np.inf)
+        return ok, np.where(ok, tau, np.nan), margins
+
+    def classify(self, x, y) -> Classification:
+        """Classify states ``(x, y)`` (arrays of any broadcastable shape) in the whole plane.
+
+        Conventions on the boundaries: the capture circle ``|x| = l`` is captured; the TS
+        rotates (Theorem 5 (1a)); the BS and the segment Y of the y-axis go straight; the
+        US goes straight; the x-axis beyond ``l`` is the DS.
+        """
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        l, b, Vp, V, y_c = self._c
+        X, Y = np.abs(x), np.abs(y)
+        r = np.hypot(X, Y)
+        captured = r <= l
+        on_y_axis = (X == 0) & ~captured
+        on_x_axis = (Y == 0) & ~captured
+        inside, tau, margins = self._region_I_q1(X, Y)
+        region = np.where(inside, Region.REGION_I, Region.ROTATE).astype(np.int8)
+        region = np.where(on_y_axis, np.where(Y >= y_c, Region.US, Region.REGION_I), region)
+        region = np.where(on_x_axis, Region.DS, region)
+        region = np.where(captured, Region.CAPTURED, region)
+        # which margins matter: the Region-I tests off the axes, the distance to the axes and the circle
+        tol = BOUNDARY_RTOL
+        near = (np.min(margins, axis=0) <= tol) & ~on_y_axis & ~on_x_axis
+        near |= (X <= tol * (1 + Y)) & ~on_y_axis
+        near |= (Y <= tol * (1 + X)) & ~on_x_axis
+        near |= np.abs(r - l) <= tol * (1 + r)
+        near |= on_y_axis & (np.abs(Y - y_c) <= tol * (1 + Y))
+        straight = (region == Region.REGION_I) | (region == Region.US)
+        rotate = region == Region.ROTATE
+        # quadrant I controls, then the symmetries: x < 0 swaps the wheels, y < 0 drives backwards
+        u1 = np.where(straight | rotate, Vp, np.nan)
+        u2 = np.where(straight, Vp, np.where(rotate, -Vp, np.nan))
+        left = x < 0
+        u1, u2 = np.where(left, u2, u1), np.where(left, u1, u2)
+        back = y < 0
+        u1, u2 = np.where(back, -u1, u1), np.where(back, -u2, u2)
+        tau = np.where(region == Region.REGION_I, tau, np.nan)
+        return Classification(region, u1, u2, near, tau)
+
+    def ds_controls(self, x, toward_front) -> tuple[np.ndarray, np.ndarray]:
+        """The two rotations tied on the DS: toward the front (``toward_front=True``) or the back.
+
+        On the positive x-axis, turning clockwise brings the evader ahead (then drive forward),
+        counter-clockwise brings it behind (then drive backward); mirrored for ``x < 0``.
+        """
+        Vp = self.surfaces.Vp
+        x, front = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(toward_front, dtype=bool))
+        u1 = np.where(front, Vp, -Vp)
+        u2 = -u1
+        left = x < 0
+        return np.where(left, u2, u1), np.where(left, u1, u2)
+
+    # ----- the plain baseline: one root solve per state -----------------------------------------
+    def classify_baseline(self, x: float, y: float) -> Region:
+        """Classify one state by polar angle against ``r_TS(phi)`` (a scalar root solve) and ``r_B(phi)``.
+
+        Independent of :meth:`classify`'s inversion; used to cross-check it and as the
+        benchmark baseline.
+        """
+        from scipy.optimize import brentq
+        S = self.surfaces
+        l, _, _, _, y_c = self._c
+        X, Y = abs(float(x)), abs(float(y))
+        r = math.hypot(X, Y)
+        if r <= l:
+            return Region.CAPTURED
+        if X == 0:
+            return Region.US if Y >= y_c else Region.REGION_I
+        if Y == 0:
+            return Region.DS
+        ph = math.atan2(X, Y)
+        if ph < S.phi_TS:
+            sv = brentq(lambda q: float(S.ts_angle(q)) - ph, S.s_c, S.usable_part_angle, xtol=1e-15, rtol=1e-15)
+            tx, ty = S.transition_surface(sv)
+            return Region.REGION_I if r < math.hypot(float(tx), float(ty)) else Region.ROTATE
+        if ph <= S.usable_part_angle:
+            return Region.REGION_I if r <= float(S.barrier_radius(ph)) else Region.ROTATE
+        return Region.ROTATE
