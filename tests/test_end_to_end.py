@@ -7,8 +7,9 @@ import sys
 import pytest
 
 
-SYMBOLIC = ["eq-1", "eq-2", "isaacs-hamiltonian", "adjoint", "usable-part", "lemma-5", "lemma-6", "lemma-7", "lemma-8",
-            "lemma-9", "eq-9", "lemma-11", "proposition-3", "lemma-3"]
+SYMBOLIC = ["eq-1", "eq-2", "isaacs-hamiltonian", "adjoint", "lemma-5", "lemma-6", "lemma-8", "lemma-9", "lemma-11",
+            "proposition-3", "lemma-3"]
+NUMERIC = ["usable-part", "eq-9", "lemma-7", "table-1", "lemma-1", "remark-2", "theorem-4", "lemma-4", "observation-6-2"]
 #: what the toolkit finds wrong in the paper (see the errata): these must stay found
 REFUTED = ["lemma-10", "theorem-5"]
 TEX = shutil.which("pdflatex") is not None and shutil.which("latexmk") is not None
@@ -41,7 +42,8 @@ def test_json_lists_every_catalogue_id(run, catalogue_ids):
         assert data["claims"][cid]["status"] == "certified", cid
     for cid in REFUTED:
         assert data["claims"][cid]["status"] == "refuted", cid
-    assert data["claims"]["observation-6-2"]["status"] == "verified"
+    for cid in NUMERIC:
+        assert data["claims"][cid]["status"] == "verified", cid
     assert {"python", "packages", "git_commit"} <= set(data["environment"])
     kinds = {e["kind"] for e in data["errata"]}
     assert kinds <= {"typo", "notation", "hypothesis", "false"}

@@ -22,7 +22,8 @@ from derivations.quartic import eliminate_s  # noqa: E402
 from derivations.symbols import Ve, Vp, b, l, psi, r, rho_v, s, tau, x, y, z0  # noqa: E402
 from .params import GameParameters  # noqa: E402
 
-__all__ = ["save", "singular_surfaces_figure", "radial_map_figure"]
+__all__ = ["save", "singular_surfaces_figure", "radial_map_figure", "phase_diagram_figure", "partition_figure",
+           "two_partitions_figure", "fig10_roots_figure"]
 
 
 def save(fig, figure_dir: Path, name: str) -> str:
@@ -94,4 +95,124 @@ def radial_map_figure(figure_dir: Path, name: str = "radial_map") -> str:
     ax.set_ylabel("$g(r)$")
     ax.set_title("Lemma 3: $g$ increases iff $\\xi+\\psi>0$ ($z_0=-1$)")
     ax.legend(fontsize=7)
+    return save(fig, figure_dir, name)
+
+
+def phase_diagram_figure(RV, RD, closes, p: GameParameters, figure_dir: Path, name: str = "phase_diagram") -> str:
+    """Theorem 4 / Lemma 7: where the barrier closes over ``(rho_v, rho_d)``, with the paper's example marked."""
+    fig, ax = plt.subplots(figsize=(4.8, 4.0))
+    ax.contourf(RV, RD, closes.astype(float), levels=[-0.5, 0.5, 1.5], colors=["#d8efd8", "#f3d0d0"])
+    rv = np.linspace(0.02, 0.98, 400)
+    ax.plot(rv, np.sqrt(1 - rv**2) / rv**2, "k", lw=1.5, label=r"$\rho_v = \tan S/\rho_d$")
+    ax.plot([p.rho_v], [p.rho_d], "b*", ms=10, label="paper's example")
+    ax.plot([p.Ve / p.Vp_max], [p.rho_d], "c*", ms=8, label=r"$V_e$ partition")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.set_xlabel(r"$\rho_v = V_e^{\max}/V_p^{\max}$")
+    ax.set_ylabel(r"$\rho_d = b/l$")
+    ax.text(0.25, 0.5, "capture everywhere\n(TS exists)", ha="center", fontsize=8)
+    ax.text(0.85, 0.85, "barrier\ncloses", ha="center", fontsize=8)
+    ax.legend(loc="lower left", fontsize=7)
+    ax.set_title("Theorem 4 / Lemma 7")
+    return save(fig, figure_dir, name)
+
+
+def _draw_partition(ax, p: GameParameters, speed: float, color: str, label: str, extent: float, fill: bool = False):
+    from .game import Partition
+    P = Partition.from_params(p, speed)
+    S = P.surfaces
+    ss = np.linspace(S.s_c, S.usable_part_angle, 300)
+    tx, ty = S.transition_surface(ss)
+    up = np.linspace(0, S.usable_part_angle, 100)
+    ax.plot(S.l * np.sin(up), S.l * np.cos(up), color=color, lw=3)
+    ax.plot(tx, ty, color=color, lw=1.8, label=f"{label}: TS")
+    ax.plot([S.bup[0], S.barrier_end[0]], [S.bup[1], S.barrier_end[1]], color=color, lw=1.8, ls="--")
+    ax.plot([0, 0], [S.y_c, extent], color=color, lw=3, alpha=0.6)
+    return P
+
+
+def partition_figure(p: GameParameters, figure_dir: Path, name: str = "fig2b_partition", extent: float = 4.0) -> str:
+    """Fig. 2(b): ``R_S`` (straight) and ``R_R`` (rotate) of ``P(Ve_max)`` over all four quadrants, from the classifier."""
+    from .game import Partition, Region
+    P = Partition.from_params(p)
+    g = np.linspace(-extent, extent, 801)
+    X, Y = np.meshgrid(g, g)
+    c = P.classify(X, Y)
+    fig, ax = plt.subplots(figsize=(5.4, 5.4))
+    img = np.where(c.region == Region.CAPTURED, 0, np.where(c.straight, 1, 2))
+    ax.contourf(X, Y, img, levels=[-0.5, 0.5, 1.5, 2.5], colors=["white", "#9ecae1", "#fdd0a2"])
+    ax.plot([-extent, -p.l], [0, 0], color="tab:orange", lw=2.5)
+    ax.plot([p.l, extent], [0, 0], color="tab:orange", lw=2.5, label="DS")
+    ax.plot([0, 0], [P.surfaces.y_c, extent], color="tab:blue", lw=3, label="US")
+    ax.plot([0, 0], [-P.surfaces.y_c, -extent], color="tab:blue", lw=3)
+    th = np.linspace(0, 2 * np.pi, 400)
+    ax.plot(p.l * np.sin(th), p.l * np.cos(th), color="0.3", lw=1)
+    ax.fill([], [], color="#9ecae1", label="$R_S$: straight")
+    ax.fill([], [], color="#fdd0a2", label="$R_R$: rotate")
+    ax.set_aspect("equal")
+    ax.set_xlabel("$x$")
+    ax.set_ylabel("$y$ (heading)")
+    ax.set_title(f"Fig. 2(b): the partition $P(V_e^{{\\max}})$, $V_e^{{\\max}}={p.Ve_max:g}$")
+    ax.legend(loc="upper right", fontsize=7)
+    return save(fig, figure_dir, name)
+
+
+def two_partitions_figure(p: GameParameters, figure_dir: Path, name: str = "fig3_fig4_two_partitions", extent: float = 3.0) -> str:
+    """Figs. 3 and 4: ``P(Ve_max)`` and ``P(Ve)`` in quadrant I, the ``s`` intervals, and ``R_S' - R_S`` shaded."""
+    from .game import Partition
+    A, B = Partition.from_params(p), Partition.from_params(p, p.Ve)
+    g = np.linspace(0, extent, 700)
+    X, Y = np.meshgrid(g, g)
+    a, c = A.classify(X, Y), B.classify(X, Y)
+    band = c.straight & ~a.straight
+    fig, ax = plt.subplots(figsize=(5.4, 5.4))
+    ax.contourf(X, Y, band.astype(float), levels=[0.5, 1.5], colors=["#c7e9c0"])
+    _draw_partition(ax, p, p.Ve_max, "tab:red", f"$P(V_e^{{\\max}}={p.Ve_max:g})$", extent)
+    _draw_partition(ax, p, p.Ve, "tab:purple", f"$P(V_e={p.Ve:g})$", extent)
+    th = np.linspace(0, np.pi / 2, 200)
+    ax.plot(p.l * np.sin(th), p.l * np.cos(th), color="0.5", lw=0.8)
+    for ang, lab in [(A.surfaces.s_c, "$s_c$"), (A.surfaces.usable_part_angle, "$S$"), (B.surfaces.s_c, "$s_c'$"),
+                     (B.surfaces.usable_part_angle, "$S'$")]:
+        ax.plot([0, 1.12 * p.l * np.sin(ang)], [0, 1.12 * p.l * np.cos(ang)], color="0.4", lw=0.6, ls=":")
+        ax.text(1.17 * p.l * np.sin(ang), 1.17 * p.l * np.cos(ang), lab, fontsize=8)
+    ax.fill([], [], color="#c7e9c0", label="$R_S' - R_S$ (Fig. 4)")
+    ax.plot(*p.q1, "ko", ms=4)
+    ax.text(p.q1[0] + 0.05, p.q1[1], "$q_1$", fontsize=8)
+    ax.set_xlim(0, extent)
+    ax.set_ylim(0, extent)
+    ax.set_aspect("equal")
+    ax.set_xlabel("$x$")
+    ax.set_ylabel("$y$")
+    ax.set_title("Figs. 3-4: two partitions and $R_S' - R_S$")
+    ax.legend(loc="upper right", fontsize=7)
+    return save(fig, figure_dir, name)
+
+
+def fig10_roots_figure(p: GameParameters, figure_dir: Path, name: str = "fig10_roots") -> str:
+    """Fig. 10 and Observation 6.2: the TS, the zero set of (A.2), and the roots of ``F_phi`` on two rays."""
+    from .game import SingularSurfaces
+    from .game.surfaces import quartic_positive_roots
+    S = SingularSurfaces.from_params(p)
+    fig, ax = plt.subplots(figsize=(5.0, 5.0))
+    ss = np.linspace(S.s_c, S.usable_part_angle, 300)
+    tx, ty = S.transition_surface(ss)
+    ax.plot(tx, ty, color="tab:red", lw=2, label="TS")
+    F = sp.lambdify((x, y), eliminate_s().generator.subs(_numeric(p)), "numpy")
+    g = np.linspace(0, 6, 600)
+    X, Y = np.meshgrid(g, g)
+    ax.contour(X, Y, F(X, Y), levels=[0], colors="tab:orange", linewidths=0.8, linestyles="--")
+    ax.plot([], [], color="tab:orange", ls="--", lw=0.8, label="$F=0$")
+    for ph, col in [(0.3, "tab:green"), (0.04, "tab:purple")]:
+        R = quartic_positive_roots(S, ph)
+        ax.plot([0, 6 * np.sin(ph)], [0, 6 * np.cos(ph)], color=col, lw=0.7)
+        ax.plot(R * np.sin(ph), R * np.cos(ph), "o", color=col, ms=4, label=f"$R_\\phi$, $\\phi={ph:g}$")
+    th = np.linspace(0, np.pi / 2, 200)
+    ax.plot(p.l * np.sin(th), p.l * np.cos(th), color="0.5", lw=0.8)
+    ax.set_xlim(0, 3)
+    ax.set_ylim(0, 6)
+    ax.set_aspect("equal")
+    ax.set_xlabel("$x$")
+    ax.set_ylabel("$y$")
+    ax.set_title(r"Fig. 10: $r_\phi = \min R_\phi$ on the TS")
+    ax.legend(loc="upper right", fontsize=7)
     return save(fig, figure_dir, name)

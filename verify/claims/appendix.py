@@ -11,6 +11,7 @@ from derivations.paths import QUADRANTS, barrier, retro_path, switching, transit
 from derivations.quartic import eliminate_s, polar
 from derivations.symbols import factor_radicands, RHO_V_OF_W, SQRT_1_MINUS_RHO_V2_OF_W, Ve, Vp, b, l, phi, r, rho_d, rho_v, s, tau
 from ..registry import Context, Outcome, Status, check
+from .geometry import barrier_phase_diagram
 from .partition import sign_property_outcome, theorem5_outcome
 from ._common import add_comparisons, facts_method, identity_method, is_zero, tex
 
@@ -178,6 +179,12 @@ def lemma_7(ctx: Context) -> Outcome:
     facts2 = {"printed 'rho_v >= |tan S|/rho_d' equals 'rho_v rho_d - tan S >= 0' (times rho_d > 0), for every rho_v in (0,1)":
               is_zero(same), "tan S > 0 for rho_v in (0, 1)": True if tanS_w.is_positive else None}
     facts_method(out, "condition-printed-vs-derived", facts2, "Lemma 7's condition")
+    pd = barrier_phase_diagram(ctx, ctx.samples(401, 81))
+    pd.pop("arrays")
+    out.evidence["phase_diagram"] = pd
+    out.method("phase-diagram", Status.VERIFIED if pd["disagree"] == 0 else Status.REFUTED,
+               f"over a {pd['grid'][0]}x{pd['grid'][1]} grid of (rho_v, rho_d): the barrier (derived end point) reaches "
+               f"the y-axis exactly where rho_v >= tan(S)/rho_d; {pd['disagree']} disagree")
     p = ctx.params
     out.evidence["at_parameters"] = {"rho_v": p.rho_v, "tan_S_over_rho_d": math.tan(p.S) / p.rho_d,
                                      "barrier_meets_y_axis": p.barrier_closes}

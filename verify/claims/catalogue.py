@@ -52,12 +52,14 @@ _claim("adjoint", "Adjoint equations", "Sec. 4.4",
        expected=C, pending=("OCP multipliers against grad V (issue 4)",))
 _claim("usable-part", "The usable part", "Sec. 4.2",
        "The usable part is the arc |s| < S = arccos(rho_v) of the terminal circle.",
-       _SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "geometric partition (issue 3)"),
-       expected=C, pending=("geometric part against the partition (issue 3)",))
+       _SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "S-printed-vs-derived", "geometric-partition"),
+       expected=V, expected_reason="certified symbolically; the geometric part is checked on dense angles")
 _claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
        "US and I: straight; II and III: rotate in place toward the evader; DS: randomized; merged "
        "regions R_S, R_R, for all four quadrants by symmetry.",
-       _SEC4, depends=("isaacs-hamiltonian", "eq-9", "lemma-7", "lemma-5"), issue=3)
+       _SEC4, depends=("isaacs-hamiltonian", "eq-9", "lemma-7", "lemma-5"),
+       methods=("symmetry", "characteristics-vs-partition"), expected=V,
+       expected_reason="numerical characteristics against the partition; Regions II/III are checked merged as R_R")
 _claim("universal-surface", "The universal surface", "Sec. 4.2, Table 1",
        "On the US (the y-axis beyond y_c) the time-optimal pursuer motion is a straight line, with "
        "the evader running directly away.",
@@ -73,14 +75,17 @@ _claim("partition-ocp", "Partition against minimum-time optimal control", "Sec. 
 # --- Section 5 -------------------------------------------------------------------------------
 _claim("lemma-1", "Straight-line region grows as the evader slows", "Lemma 1",
        "For Ve' < Ve, R_S(Ve) is contained in R_S(Ve').",
-       _SEC5, depends=("usable-part", "lemma-5", "eq-9", "lemma-7", "lemma-8"), requires_capture=True, issue=3)
+       _SEC5, depends=("usable-part", "lemma-5", "eq-9", "lemma-7", "lemma-8"), requires_capture=True,
+       methods=("proof-steps", "dense-sampling"), expected=V,
+       expected_reason="proof steps a), b), c-iii) certified; the inclusion itself by dense sampling over speed pairs")
 _claim("eq-9", "The transition surface", "Eqs. (9)-(10), Lemma 6",
        "The transition surface is the retro-time trajectory of Eq. (11) at the switching time of Lemma 6.",
-       _SEC5, depends=("lemma-6", "lemma-9"), methods=("sympy-derivation", "characteristics (issue 3)"),
-       expected=C, pending=("numerical check against the characteristics (issue 3)",))
+       _SEC5, depends=("lemma-6", "lemma-9"), methods=("sympy-derivation", "end-points", "characteristics"),
+       expected=V, expected_reason="certified symbolically and confirmed against numerically integrated characteristics")
 _claim("remark-2", "Three regions of the first quadrant", "Remark 2, Fig. 4",
        "The first quadrant splits into R_S, R_S' - R_S, R_R', and the strategies differ exactly on R_S' - R_S.",
-       _SEC5, depends=("lemma-1",), requires_capture=True, issue=3)
+       _SEC5, depends=("lemma-1",), requires_capture=True, methods=("dense-sampling",), expected=V,
+       expected_reason="dense sampling of quadrant I")
 _claim("theorem-1", "Pi_P(Ve) can capture strictly earlier", "Theorem 1, Fig. 5",
        "From q1 with the evader at constant Ve = 0.3, Pi_P(Ve) captures strictly earlier than Pi_P(Ve_max).",
        _SEC5, depends=("remark-2", "table-1"), requires_capture=True, issue=5)
@@ -140,7 +145,9 @@ _claim("image-robustness", "Cost and robustness of the image law", "Sec. 6.3, Se
 # --- Appendix A ------------------------------------------------------------------------------
 _claim("theorem-4", "Capture from everywhere", "Theorem 4",
        "Capture from everywhere iff rho_v < |tan S| / rho_d.",
-       _APPA, depends=("lemma-7",), issue=3)
+       _APPA, depends=("lemma-7",), methods=("phase-diagram", "simulation (issue 5)"), expected=V,
+       expected_reason="the boundary against the barrier geometry; capture/escape by simulation is issue 5",
+       pending=("capture from everywhere / escape on each side, by simulation (issue 5)",))
 _claim("lemma-5", "The US starts at y_c", "Lemma 5, Eq. (A.1)",
        "Trajectories of Eq. (A.1) reaching the y-axis reach it at y = l / rho_v.",
        _APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation",), expected=C)
@@ -149,8 +156,8 @@ _claim("lemma-6", "The switching time", "Lemma 6",
        _APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation",), expected=C)
 _claim("lemma-7", "The barrier", "Lemma 7",
        "The barrier is a straight segment and meets the y-axis iff rho_v >= |tan S| / rho_d.",
-       _APPA, depends=("usable-part", "lemma-6"), methods=("sympy-derivation", "phase diagram (issue 3)"),
-       expected=C, pending=("phase diagram over (rho_v, rho_d) against the partition (issue 3)",))
+       _APPA, depends=("usable-part", "lemma-6"), methods=("sympy-derivation", "condition-printed-vs-derived", "phase-diagram"),
+       expected=V, expected_reason="certified symbolically; the phase diagram is a numerical grid")
 _claim("lemma-8", "UP angles reaching the y-axis", "Lemma 8",
        "Retro-time trajectories reaching the y-axis have s in [0, arctan(rho_v rho_d)].",
        _APPA, depends=("lemma-5", "lemma-6"), methods=("sympy-derivation",), expected=C)

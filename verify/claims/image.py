@@ -153,4 +153,6 @@ def lemma_4(ctx: Context) -> Outcome:
     """``r_phi = min R_phi`` lies on the TS, for dense ``phi`` in ``(0, phi_TS)``."""
     out = Outcome()
     roots_outcome(out, ctx, lemma4=True)
+    from ..figures import fig10_roots_figure
+    out.figures.append(fig10_roots_figure(ctx.params, ctx.figure_dir))
     return out

@@ -8,6 +8,7 @@ from derivations.compare import compare
 from derivations.paths import barrier, transition_surface
 from derivations.symbols import Ve, Vp, l, rho_d, rho_v, s
 from ..figures import singular_surfaces_figure
+from .geometry import characteristics_vs_eq9
 from ..registry import Context, Outcome, check
 from ._common import add_comparisons, facts_method, identity_method, is_zero, tex
 
@@ -37,6 +38,7 @@ def eq_9(ctx: Context) -> Outcome:
             and is_zero(sp.simplify(T.y.subs(s, S) - end[1])),
     }
     facts_method(out, "end-points", facts, "the TS joins the US and the barrier")
+    characteristics_vs_eq9(out, ctx)
     out.figures.append(singular_surfaces_figure(ctx.params, ctx.figure_dir))
     out.derive("x(s)", tex(T.x))
     out.derive("y(s)", tex(sp.simplify(T.y)))

@@ -13,6 +13,7 @@ from derivations.symbols import Ve, Vp, nu, s, u1, u2, v1, v2
 from ..registry import Context, Outcome, check
 
 _C = sp.Symbol("C", positive=True)  # |cos s| off the axis
+from .geometry import usable_part_geometric
 from ._common import add_comparisons, facts_method, identity_method, is_zero, nonnegative_sum, tex
 
 
@@ -99,6 +100,7 @@ def usable_part_claim(ctx: Context) -> Outcome:
     cmps = add_comparisons(out, [compare("S", printed.usable_part_angle(), U.angle, location="Sec. 4.2",
                                          kind_if_different="false", detail="the usable-part angle")])
     identity_method(out, "S-printed-vs-derived", cmps, "S = acos(rho_v)")
+    usable_part_geometric(out, ctx)
     p = ctx.params
     out.evidence["at_parameters"] = {"S_rad": p.S, "S_deg": math.degrees(p.S), "rho_v": p.rho_v,
                                      "arcs": {"front (robot drives forward)": f"|s| < {math.degrees(p.S):.4f} deg",

@@ -1,0 +1,288 @@
+"""Checks that need the partition or the numerical characteristics (issue 3).
+
+``table-1``, ``lemma-1``, ``remark-2``, ``theorem-4`` are registered here; ``eq-9``,
+``usable-part`` and ``lemma-7`` get extra methods from the helpers below.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import sympy as sp
+
+from derivations.model import reduced_kinematics
+from derivations.symbols import b as b_sym, rho_v as rv_sym, s as s_sym, u1, u2, v2, x as x_sym, y as y_sym
+from derivations.paths import transition_surface
+from ..game import Partition, Region, SingularSurfaces
+from ..game.characteristics import retro_characteristic, up_costate, us_tributary_costate
+from ..params import GameParameters
+from ..registry import Context, Outcome, Status, check
+from ._common import facts_method, is_zero
+
+__all__ = ["characteristics_vs_eq9", "usable_part_geometric", "barrier_phase_diagram", "symmetry_facts"]
+
+
+def characteristics_vs_eq9(out: Outcome, ctx: Context) -> None:
+    """Eq. (9) against the first switch of numerically integrated characteristics (state + costate)."""
+    S = SingularSurfaces.from_params(ctx.params)
+    ss = np.linspace(S.s_c, S.usable_part_angle, ctx.samples(60, 12) + 2)[1:-1]
+    worst, misses = 0.0, []
+    for sv in ss:
+        c = retro_characteristic(S, [S.l * math.sin(sv), S.l * math.cos(sv)], up_costate(S, sv), t_max=4 * S.l / S.speed)
+        ev = c.events[0] if c.events else None
+        if ev is None or ev[0] != "switch2":
+            misses.append({"s": float(sv), "first_event": ev})
+            continue
+        tx, ty = (float(v) for v in S.transition_surface(sv))
+        worst = max(worst, math.hypot(ev[2] - tx, ev[3] - ty) / math.hypot(tx, ty), abs(ev[1] - S.tau_s(sv)) / S.tau_s(sv))
+    out.evidence["characteristics"] = {"angles": int(len(ss)), "worst_relative_error": worst, "tolerance": 1e-8,
+                                       "misses": misses[:5], "integrator": "solve_ivp RK45, rtol 1e-11, event location"}
+    ok = not misses and worst <= 1e-8
+    out.method("characteristics", Status.VERIFIED if ok else Status.REFUTED,
+               f"first switch (u2) of {len(ss)} numerically integrated characteristics from s in (s_c, S) against Eq. (9): "
+               f"worst relative error {worst:.1e} (tolerance 1e-8)" + (f"; {len(misses)} did not switch first" if misses else ""))
+
+
+def usable_part_geometric(out: Outcome, ctx: Context) -> None:
+    """Just outside the circle, the partition goes straight exactly on the two usable arcs (all four quadrants)."""
+    P = Partition.from_params(ctx.params)
+    S = P.surfaces
+    s_ = np.linspace(-math.pi, math.pi, ctx.samples(20001, 2001))
+    eps = 1e-7
+    rr = S.l * (1 + eps)
+    # the BS is tangent to the circle at the BUP (r_B'(S) = 0), so Region I's width at angle S - d is O(d^2):
+    # stay 100 sqrt(eps) away from the BUP angles
+    far = np.min(np.abs(np.angle(np.exp(1j * s_[:, None]) / np.exp(1j * np.array([S.usable_part_angle, -S.usable_part_angle,
+                 math.pi - S.usable_part_angle, S.usable_part_angle - math.pi])[None, :]))), axis=1) > 100 * math.sqrt(eps)
+    s_ = s_[far]
+    c = P.classify(rr * np.sin(s_), rr * np.cos(s_))
+    want = np.abs(np.cos(s_)) > S.rho_v
+    bad = (c.straight != want) & ~c.near_boundary & (c.region != Region.DS)
+    from derivations.paths import barrier
+    from derivations.symbols import phi as phi_sym, Ve as Ve_sym, Vp as Vp_sym
+    rb = barrier().radius
+    tangent = is_zero(sp.simplify(sp.diff(rb, phi_sym).subs(phi_sym, sp.acos(Ve_sym / Vp_sym))))
+    facts_method(out, "BS-tangent-at-BUP", {"r_B'(S) = 0: the barrier leaves the BUP tangentially to the circle": tangent},
+                 "the geometry at the BUP")
+    out.evidence["geometric"] = {"angles": int(len(s_)), "radius": rr, "disagreements": int(bad.sum()),
+                                 "excluded_near_BUP": "angles within 100 sqrt(1e-7) rad of +-S, pi +- S",
+                                 "straight_angles_deg": "|s| < S or |s - 180| < S", "S_deg": math.degrees(S.usable_part_angle)}
+    out.method("geometric-partition", Status.VERIFIED if not bad.any() else Status.REFUTED,
+               f"at r = l(1 + 1e-7) the partition goes straight exactly where |cos s| > rho_v, at {len(s_)} angles"
+               + (f"; {int(bad.sum())} disagree" if bad.any() else ""))
+
+
+def symmetry_facts() -> dict:
+    """Eq. (1) is invariant under ``x -> -x`` (swap ``u1, u2``, ``v2 -> -v2``) and ``y -> -y`` (negate ``u``, ``v2 -> pi - v2``)."""
+    k = reduced_kinematics()
+    fx, fy = k.xdot, k.ydot
+    mx = {x_sym: -x_sym, u1: u2, u2: u1, v2: -v2}
+    my = {y_sym: -y_sym, u1: -u1, u2: -u2, v2: sp.pi - v2}
+    return {
+        "x -> -x with u1 <-> u2 and v2 -> -v2 maps Eq. (1) to itself (mirror through the y-axis)":
+            is_zero(fx.subs(mx, simultaneous=True) + fx) and is_zero(fy.subs(mx, simultaneous=True) - fy),
+        "y -> -y with u -> -u and v2 -> pi - v2 maps Eq. (1) to itself (driving backwards)":
+            is_zero(fx.subs(my, simultaneous=True) - fx) and is_zero(fy.subs(my, simultaneous=True) + fy),
+    }
+
+
+@check("table-1")
+def table_1(ctx: Context) -> Outcome:
+    """Table 1's controls per region against numerical characteristics, and the quadrant symmetries."""
+    out = Outcome()
+    P = Partition.from_params(ctx.params)
+    S = P.surfaces
+    facts_method(out, "symmetry", symmetry_facts(), "the other quadrants and the DS tie follow by symmetry")
+    n_s = ctx.samples(40, 10)
+    tally = {"I": [0, 0], "II": [0, 0], "III": [0, 0]}
+    bad = []
+    ends = {"II": {}, "III": {}}
+
+    dominated = {"II": 0, "III": 0}
+
+    def record(label, X, u, want_u, want_region, value=None):
+        c = P.classify(X[0], X[1])
+        keep = ~c.near_boundary & (np.hypot(X[0], X[1]) > S.l * (1 + 1e-9)) & (X[1] > 1e-9) & (X[0] > 1e-9)
+        ok = (c.region == want_region) & np.all(u == np.array(want_u)[:, None], axis=0)
+        if value is not None:
+            # a rotating characteristic that crosses the BS into Region I is beaten there by the straight path
+            dom = keep & ~ok & (c.region == Region.REGION_I) & (c.tau_straight < value - 1e-9)
+            dominated[label] += int(dom.sum())
+            keep &= ~dom
+        tally[label][0] += int(keep.sum())
+        tally[label][1] += int((keep & ~ok).sum())
+        for i in np.flatnonzero(keep & ~ok)[:2]:
+            bad.append({"family": label, "x": float(X[0, i]), "y": float(X[1, i]), "u": u[:, i].tolist(),
+                        "region": Region(int(c.region[i])).name})
+
+    Vp = S.Vp
+    for sv in np.linspace(0.02, S.usable_part_angle - 1e-4, n_s):
+        ch = retro_characteristic(S, [S.l * math.sin(sv), S.l * math.cos(sv)], up_costate(S, sv), t_max=6 * S.l / S.speed)
+        first = ch.events[0][1] if ch.events else ch.t[-1]
+        pre = (ch.t > 0) & (ch.t < first * (1 - 1e-6))
+        record("I", ch.X[:, pre], ch.u[:, pre], (Vp, Vp), Region.REGION_I)
+        if ch.events and ch.events[0][0] == "switch2":
+            end = ch.events[1] if len(ch.events) > 1 else ("t_max", ch.t[-1])
+            post = (ch.t > first * (1 + 1e-6)) & (ch.t < end[1] * (1 - 1e-6))
+            record("II", ch.X[:, post], ch.u[:, post], (Vp, -Vp), Region.ROTATE, value=ch.t[post])
+            ends["II"][end[0]] = ends["II"].get(end[0], 0) + 1
+    for y0 in S.y_c * np.geomspace(1.0 + 1e-3, 20.0, n_s):
+        ch = retro_characteristic(S, [0.0, y0], us_tributary_costate(S, y0), initial_u=(Vp, -Vp), t_max=10 * S.l / S.speed)
+        end = ch.events[0] if ch.events else ("t_max", ch.t[-1])
+        post = (ch.t > 0) & (ch.t < end[1] * (1 - 1e-6))
+        record("III", ch.X[:, post], ch.u[:, post], (Vp, -Vp), Region.ROTATE)
+        ends["III"][end[0]] = ends["III"].get(end[0], 0) + 1
+    us = P.classify(np.zeros(5), S.y_c * np.array([1.0, 1.5, 3.0, 10.0, 100.0]))
+    from ..figures import partition_figure
+    out.figures.append(partition_figure(ctx.params, ctx.figure_dir))
+    out.evidence.update({
+        "samples_and_disagreements": {k: {"states": v[0], "disagree": v[1]} for k, v in tally.items()},
+        "disagreements": bad[:8], "where_characteristics_end": ends,
+        "rotating_samples_inside_Region_I_beaten_by_the_straight_path": dominated,
+        "US_straight": bool(np.all(us.region == Region.US) and np.all(us.u1 == Vp) and np.all(us.u2 == Vp)),
+        "method": ("retro-time characteristics integrated numerically with Isaacs' controls chosen from the switching "
+                   "functions (no assumed structure): from the UP (Region I, then Region II after the u2 switch) and from "
+                   "the US with the rotation-branch costate (Region III); each sample's control and the partition's region compared"),
+        "note": ("Region II characteristics, continued in retro-time, cross the BS into Region I near the BUP, where the "
+                 "straight path reaches the state sooner (they are not optimal beyond the BS), and end on the non-usable "
+                 "part of the capture circle; Region III ones end on the DS "
+                 "(x-axis). The II/III frontier (tributary) and the fan of characteristics at (0, y_c) are not yet drawn "
+                 "(issue 3 continues), so Regions II and III are checked as R_R."),
+    })
+    n_bad = sum(v[1] for v in tally.values())
+    n_all = sum(v[0] for v in tally.values())
+    ok = n_bad == 0 and out.evidence["US_straight"]
+    out.method("characteristics-vs-partition", Status.VERIFIED if ok else Status.REFUTED,
+               f"{n_all} states on {2 * n_s} characteristics: controls (Vp, Vp) in Region I and on the US, (Vp, -Vp) in "
+               f"Regions II and III; {n_bad} disagree")
+    return out
+
+
+def _speed_pairs(p: GameParameters, quick: bool):
+    fr = [0.15, 0.35, 0.55, 0.75, 0.95] if not quick else [0.25, 0.75]
+    return [(a * p.Ve_max, b_ * p.Ve_max) for a in fr + [1.0] for b_ in fr if b_ < a]
+
+
+@check("lemma-1")
+def lemma_1(ctx: Context) -> Outcome:
+    """R_S(V) in R_S(V') for V' < V: the proof's steps symbolically, and dense sampling over speed pairs."""
+    out = Outcome()
+    T = transition_surface()
+    S_ = sp.acos(rv_sym)
+    facts = {
+        "a) S = acos(rho_v) decreases with rho_v (dS/drho_v = -1/sqrt(1 - rho_v^2) < 0), so UP in UP'":
+            is_zero(sp.diff(S_, rv_sym) + 1 / sp.sqrt(1 - rv_sym**2)),
+        "b) y_c = l/rho_v decreases with rho_v, so Y in Y'": True if sp.diff(1 / rv_sym, rv_sym).is_negative else None,
+        "c-iii) at fixed s in (0, pi/2): dx/drho_v = -b cos s < 0 and dy/drho_v = -b cos^2 s / sin s < 0":
+            is_zero(sp.diff(T.x, rv_sym) + b_sym * sp.cos(s_sym))
+            and is_zero(sp.diff(T.y, rv_sym) + b_sym * sp.cos(s_sym) ** 2 / sp.sin(s_sym)),
+    }
+    facts_method(out, "proof-steps", facts, "steps a), b), c-iii) of the proof")
+    out.evidence["proof_gap"] = ("step c-iii) infers 'TS below TS'' from x(s) < x'(s) and y(s) < y'(s) at equal s; "
+                                 "componentwise order at equal s does not by itself place a point of TS inside R_S'. "
+                                 "Steps c-i), c-ii) and d) are checked through the conclusion, by sampling.")
+    p = ctx.params
+    pairs = _speed_pairs(p, ctx.quick)
+    rng = np.random.default_rng(ctx.seed)
+    n = ctx.samples(200_000, 20_000)
+    x, y = rng.uniform(-1, 1, (2, n)) * 5 * p.l
+    checked, viol, skipped = 0, [], 0
+    for V, V2 in pairs:
+        A, B = Partition.from_params(p, V), Partition.from_params(p, V2)
+        if A.surfaces.barrier_closes:
+            skipped += 1
+            continue
+        # add states just inside R_S(V): on its TS and BS, shrunk by 1e-9
+        S = A.surfaces
+        ss = np.linspace(S.s_c, S.usable_part_angle, 400)
+        tx, ty = S.transition_surface(ss)
+        xs = np.concatenate([x, tx * (1 - 1e-9), np.linspace(S.bup[0], S.barrier_end[0], 200) * (1 - 1e-9)])
+        ys = np.concatenate([y, ty * (1 - 1e-9), np.linspace(S.bup[1], S.barrier_end[1], 200) * (1 - 1e-9)])
+        a, c = A.classify(xs, ys), B.classify(xs, ys)
+        sel = a.straight & ~a.near_boundary & ~c.near_boundary
+        checked += int(sel.sum())
+        bad = sel & ~c.straight
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            viol.append({"V": V, "V_prime": V2, "x": float(xs[i]), "y": float(ys[i]), "count": int(bad.sum())})
+    out.evidence["sampling"] = {"speed_pairs": len(pairs), "pairs_with_closed_barrier_skipped": skipped,
+                                "states_of_R_S_checked": checked, "violations": viol[:5],
+                                "domain": "[-5l, 5l]^2 uniform plus states within 1e-9 of the TS and BS of R_S(V)"}
+    out.method("dense-sampling", Status.VERIFIED if not viol else Status.REFUTED,
+               f"{checked} states of R_S(V) over {len(pairs) - skipped} speed pairs all lie in R_S(V')"
+               + (f"; {len(viol)} pairs violate it" if viol else ""))
+    return out
+
+
+@check("remark-2")
+def remark_2(ctx: Context) -> Outcome:
+    """Quadrant I splits into R_S, R_S' - R_S and R_R'; the strategies differ exactly on R_S' - R_S."""
+    out = Outcome()
+    p = ctx.params
+    A, B = Partition.from_params(p), Partition.from_params(p, p.Ve)
+    rng = np.random.default_rng(ctx.seed + 1)
+    n = ctx.samples(400_000, 40_000)
+    x, y = rng.uniform(1e-6, 5 * p.l, (2, n))
+    a, c = A.classify(x, y), B.classify(x, y)
+    keep = ~a.near_boundary & ~c.near_boundary & (a.region != Region.CAPTURED)
+    rs, rs2 = a.straight & keep, c.straight & keep
+    band = rs2 & ~rs
+    rr2 = keep & ~rs2
+    differ = keep & ((a.u1 != c.u1) | (a.u2 != c.u2))
+    parts = {"R_S": int(rs.sum()), "R_S' - R_S": int(band.sum()), "R_R'": int(rr2.sum())}
+    facts_ok = {
+        "every sampled state lies in exactly one of R_S, R_S' - R_S, R_R'": int(keep.sum()) == sum(parts.values()) and not (rs & ~rs2).any(),
+        "the controls differ exactly on R_S' - R_S": bool(np.array_equal(differ, band)),
+        "on R_S' - R_S, Pi_P(Ve) goes straight and Pi_P(Ve_max) rotates": bool(np.all(c.u2[band] == p.Vp_max) and np.all(a.u2[band] == -p.Vp_max)),
+    }
+    out.evidence.update({"samples": int(keep.sum()), "counts": parts, "facts": {k: bool(v) for k, v in facts_ok.items()},
+                         "area_fraction_of_band_in_[0,5l]^2": float(band.sum() / keep.sum())})
+    out.method("dense-sampling", Status.VERIFIED if all(facts_ok.values()) else Status.REFUTED,
+               f"{int(keep.sum())} states of quadrant I (0 < x, y < 5l): " + "; ".join(f"{k}: {v}" for k, v in facts_ok.items()))
+    from ..figures import two_partitions_figure
+    out.figures.append(two_partitions_figure(p, ctx.figure_dir))
+    out.errata.append({
+        "claim": "theorem-2", "kind": "typo", "location": "proof of Theorem 2, second case",
+        "printed": "within R_S' \\ R_S, Pi_P(Ve_max) dictates a straight line and Pi_P(Ve) rotation on site",
+        "derived": "within R_S' \\ R_S, Pi_P(Ve) goes straight (R_S' is its straight region) and Pi_P(Ve_max) rotates",
+        "detail": ("the two strategies are swapped in the text; Lemma 2's proof and Remark 2 have them the right way round "
+                   f"(checked on {int(band.sum())} sampled states of R_S' - R_S)."),
+    })
+    return out
+
+
+def barrier_phase_diagram(ctx: Context, n: int) -> dict:
+    """Over ``(rho_v, rho_d)`` in ``(0, 1) x (0, 1]``: the analytic boundary against the barrier's geometry."""
+    rv = np.linspace(0.02, 0.98, n)
+    rd = np.linspace(0.02, 1.0, n)
+    RV, RD = np.meshgrid(rv, rd, indexing="ij")
+    S = np.arccos(RV)
+    analytic_closes = RV >= np.tan(S) / RD
+    # geometry: the barrier segment from the BUP to its end (Lemma 7, derived); does it reach x <= 0? (l = Vp = 1)
+    from derivations.paths import barrier
+    from derivations.symbols import Ve, Vp, b, l
+    fx = sp.lambdify((Ve, b), barrier().end[0].subs({Vp: 1, l: 1}), "numpy")
+    x_end = fx(RV, RD)
+    geometric_closes = x_end <= 0
+    margin = np.abs(RV - np.tan(S) / RD)
+    decided = margin > 1e-12
+    agree = analytic_closes == geometric_closes
+    return {"grid": [n, n], "agree": int((agree & decided).sum()), "disagree": int((~agree & decided).sum()),
+            "on_boundary_within_1e-12": int((~decided).sum()), "closing_fraction": float(analytic_closes.mean()),
+            "arrays": (RV, RD, analytic_closes)}
+
+
+@check("theorem-4")
+def theorem_4(ctx: Context) -> Outcome:
+    """The capture condition's boundary in (rho_v, rho_d) against where the barrier reaches the y-axis."""
+    out = Outcome()
+    pd = barrier_phase_diagram(ctx, ctx.samples(401, 81))
+    RV, RD, closes = pd.pop("arrays")
+    from ..figures import phase_diagram_figure
+    out.figures.append(phase_diagram_figure(RV, RD, closes, ctx.params, ctx.figure_dir))
+    out.evidence["phase_diagram"] = pd
+    out.method("phase-diagram", Status.VERIFIED if pd["disagree"] == 0 else Status.REFUTED,
+               f"{pd['agree']} grid points: rho_v >= tan(S)/rho_d exactly where the barrier segment reaches the y-axis "
+               f"(the TS vanishes); {pd['disagree']} disagree")
+    out.evidence["pending"] = "capture from everywhere on the open side, and escape on the other, by simulation (issue 5)"
+    return out
