@@ -68,7 +68,26 @@ def bench_transition_surface() -> Benchmark:
                      f"lambdified NumPy vs SymPy subs per point; max disagreement {err:.1e}")
 
 
-BENCHMARKS: list[Callable[[], Benchmark]] = [bench_transition_surface]
+def bench_classifier() -> Benchmark:
+    """The partition classifier (vectorized exact inversion) against the per-state root-solve baseline, one core."""
+    from .game import Partition
+    from .params import DEFAULTS
+    P = Partition.from_params(DEFAULTS)
+    rng = np.random.default_rng(0)
+    x, y = rng.uniform(-4, 4, (2, 2_000_000))
+    P.classify(x[:100], y[:100])
+    t_fast = measure(lambda: P.classify(x, y), min_seconds=0.5)
+    xs, ys = x[:2000], y[:2000]
+    t_slow = measure(lambda: [P.classify_baseline(a, b) for a, b in zip(xs, ys)], min_seconds=0.5, repeat=1)
+    fast_rate, slow_rate = len(x) / t_fast, len(xs) / t_slow
+    fast = P.classify(xs, ys)
+    base = np.array([P.classify_baseline(a, b) for a, b in zip(xs, ys)])
+    agree = int(np.sum(fast.region == base))
+    return Benchmark("partition_classifier", fast_rate, "states/s", slow_rate, fast_rate / slow_rate,
+                     f"float64, one core, 2e6 uniform states in [-4, 4]^2; agrees with the baseline on {agree}/{len(xs)}")
+
+
+BENCHMARKS: list[Callable[[], Benchmark]] = [bench_transition_surface, bench_classifier]
 
 
 def main(argv: list[str] | None = None) -> int:

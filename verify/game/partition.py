@@ -87,63 +87,74 @@ class Partition:
         return S.l, S.b, S.Vp, S.speed, S.y_c
 
     # ----- quadrant I, fast path ---------------------------------------------------------------
-    def _region_I_q1(self, X: np.ndarray, Y: np.ndarray):
-        """Region-I test for ``X, Y >= 0`` outside the disc: (inside, tau, smallest |margin|)."""
-        l, b, Vp, V, _ = self._c
-        A = Vp * Vp - V * V
+    def _classify_block(self, x: np.ndarray, y: np.ndarray, region, u1, u2, near, tau_out) -> None:
+        """Classify one contiguous block into the output slices (in place; one pass of temporaries)."""
+        l, b, Vp, V, y_c = self._c
+        rv = V / Vp
+        tol = BOUNDARY_RTOL
+        X, Y = np.abs(x), np.abs(y)
+        r2 = X * X + Y * Y
         B = Y * Vp - l * V
-        C = X * X + Y * Y - l * l
-        disc = B * B - A * C
+        C = r2 - l * l
+        disc = B * B - (Vp * Vp - V * V) * C
         with np.errstate(invalid="ignore", divide="ignore"):
-            root = np.sqrt(np.maximum(disc, 0.0))
-            tau = np.where(B > 0, C / (B + root), np.nan)  # the smaller root, without cancellation
-            reach = l - V * tau                               # >= 0: not past the y-axis
-            g_switch = b * (Y - Vp * tau) - Vp * tau * X      # > 0: before the switch (TS = 0)
-            g_up = (Y - Vp * tau) - (V / Vp) * reach          # >= 0: s <= S (BS = 0)
-        ok = (disc >= 0) & (B > 0) & (reach >= 0) & (g_switch > 0) & (g_up >= 0)
-        scale = (1.0 + X + Y) ** 2 * max(l, b, 1.0)
-        margins = np.stack([np.abs(disc) / scale ** 2 * max(l, 1.0) ** 2, np.abs(g_switch) / scale,
-                            np.abs(g_up) / (1.0 + X + Y), np.abs(reach) / max(l, 1.0)])
-        margins = np.where(np.isfinite(margins), margins, np.inf)
-        return ok, np.where(ok, tau, np.nan), margins
+            tau = C / (B + np.sqrt(disc))                    # the smaller root, no cancellation (nan if disc < 0)
+            reach = l - V * tau                              # >= 0: not past the y-axis (Lemma 5)
+            g_sw = b * (Y - Vp * tau) - Vp * tau * X         # > 0: before the switch (the TS is 0)
+            g_up = (Y - Vp * tau) - rv * reach               # >= 0: s <= S (the BS is 0)
+            inside = (B > 0) & (reach >= 0) & (g_sw > 0) & (g_up >= 0)   # nan compares False
+            s1 = 1.0 + X + Y
+            m = np.abs(g_sw) / (s1 * s1 * max(l, b, 1.0))
+            np.minimum(m, np.abs(g_up) / s1, out=m)
+            np.minimum(m, np.abs(reach) / max(l, 1.0), out=m)
+            np.minimum(m, np.abs(disc) / (s1 ** 4 * max(l, b, 1.0) ** 2) * max(l, 1.0) ** 2, out=m)
+        captured = C <= 0
+        on_y = (X == 0) & ~captured
+        on_x = (Y == 0) & ~captured
+        reg = np.where(inside, np.int8(Region.REGION_I), np.int8(Region.ROTATE))
+        reg[on_y] = np.where(Y[on_y] >= y_c, Region.US, Region.REGION_I)
+        reg[on_x] = Region.DS
+        reg[captured] = Region.CAPTURED
+        region[...] = reg
+        nb = (m <= tol) & ~on_y & ~on_x                      # nan margins (no straight path) compare False
+        nb |= (X <= tol * (1 + Y)) & ~on_y
+        nb |= (Y <= tol * (1 + X)) & ~on_x
+        nb |= np.abs(np.sqrt(r2) - l) <= tol * (1 + l)
+        nb[on_y] |= np.abs(Y[on_y] - y_c) <= tol * (1 + y_c)
+        near[...] = nb
+        # quadrant I: straight (Vp, Vp), rotate (Vp, -Vp); x < 0 swaps the wheels, y < 0 negates both
+        q2 = np.where((reg == Region.REGION_I) | (reg == Region.US), Vp, -Vp)
+        sy = np.where(y < 0, -1.0, 1.0)
+        left = x < 0
+        a = sy * np.where(left, q2, Vp)
+        c = sy * np.where(left, Vp, q2)
+        undefined = captured | on_x
+        a[undefined] = np.nan
+        c[undefined] = np.nan
+        u1[...] = a
+        u2[...] = c
+        tau[reg != Region.REGION_I] = np.nan
+        tau_out[...] = tau
 
-    def classify(self, x, y) -> Classification:
+    def classify(self, x, y, block: int = 1 << 16) -> Classification:
         """Classify states ``(x, y)`` (arrays of any broadcastable shape) in the whole plane.
 
         Conventions on the boundaries: the capture circle ``|x| = l`` is captured; the TS
         rotates (Theorem 5 (1a)); the BS and the segment Y of the y-axis go straight; the
-        US goes straight; the x-axis beyond ``l`` is the DS.
+        US goes straight; the x-axis beyond ``l`` is the DS. Work is done in cache-sized blocks.
         """
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        l, b, Vp, V, y_c = self._c
-        X, Y = np.abs(x), np.abs(y)
-        r = np.hypot(X, Y)
-        captured = r <= l
-        on_y_axis = (X == 0) & ~captured
-        on_x_axis = (Y == 0) & ~captured
-        inside, tau, margins = self._region_I_q1(X, Y)
-        region = np.where(inside, Region.REGION_I, Region.ROTATE).astype(np.int8)
-        region = np.where(on_y_axis, np.where(Y >= y_c, Region.US, Region.REGION_I), region)
-        region = np.where(on_x_axis, Region.DS, region)
-        region = np.where(captured, Region.CAPTURED, region)
-        # which margins matter: the Region-I tests off the axes, the distance to the axes and the circle
-        tol = BOUNDARY_RTOL
-        near = (np.min(margins, axis=0) <= tol) & ~on_y_axis & ~on_x_axis
-        near |= (X <= tol * (1 + Y)) & ~on_y_axis
-        near |= (Y <= tol * (1 + X)) & ~on_x_axis
-        near |= np.abs(r - l) <= tol * (1 + r)
-        near |= on_y_axis & (np.abs(Y - y_c) <= tol * (1 + Y))
-        straight = (region == Region.REGION_I) | (region == Region.US)
-        rotate = region == Region.ROTATE
-        # quadrant I controls, then the symmetries: x < 0 swaps the wheels, y < 0 drives backwards
-        u1 = np.where(straight | rotate, Vp, np.nan)
-        u2 = np.where(straight, Vp, np.where(rotate, -Vp, np.nan))
-        left = x < 0
-        u1, u2 = np.where(left, u2, u1), np.where(left, u1, u2)
-        back = y < 0
-        u1, u2 = np.where(back, -u1, u1), np.where(back, -u2, u2)
-        tau = np.where(region == Region.REGION_I, tau, np.nan)
-        return Classification(region, u1, u2, near, tau)
+        shape = x.shape
+        xf, yf = np.ascontiguousarray(x).ravel(), np.ascontiguousarray(y).ravel()
+        n = xf.size
+        region = np.empty(n, np.int8)
+        u1, u2, tau = np.empty(n), np.empty(n), np.empty(n)
+        near = np.empty(n, bool)
+        for k in range(0, n, block):
+            sl = slice(k, min(n, k + block))
+            self._classify_block(xf[sl], yf[sl], region[sl], u1[sl], u2[sl], near[sl], tau[sl])
+        return Classification(region.reshape(shape), u1.reshape(shape), u2.reshape(shape), near.reshape(shape),
+                              tau.reshape(shape))
 
     def ds_controls(self, x, toward_front) -> tuple[np.ndarray, np.ndarray]:
         """The two rotations tied on the DS: toward the front (``toward_front=True``) or the back.
