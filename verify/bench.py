@@ -21,7 +21,7 @@ __all__ = ["Benchmark", "measure", "BENCHMARKS", "main"]
 
 @dataclass(frozen=True)
 class Benchmark:
-    """One measured comparison (rates: higher is better; the ratio is fast / baseline)."""
+    """One measured comparison; ``ratio`` is how many times better the fast path is (rates: fast/baseline, times: baseline/fast)."""
 
     name: str
     value: float
@@ -87,7 +87,24 @@ def bench_classifier() -> Benchmark:
                      f"float64, one core, 2e6 uniform states in [-4, 4]^2; agrees with the baseline on {agree}/{len(xs)}")
 
 
-BENCHMARKS: list[Callable[[], Benchmark]] = [bench_transition_surface, bench_classifier]
+def bench_value_field() -> Benchmark:
+    """``V`` and the evader direction on a 401 x 401 grid (vectorized inversion) against per-state calls."""
+    from .game import Synthesis
+    from .params import DEFAULTS
+    Sy = Synthesis.from_params(DEFAULTS)
+    Sy.value(0.5, 2.0)  # builds the characteristic tables (cached)
+    g = np.linspace(-4, 4, 401)
+    X, Y = np.meshgrid(g, g)
+    t_fast = measure(lambda: Sy.value(X, Y).evader_direction, min_seconds=0.1, repeat=1)
+    pts = np.stack([X.ravel()[::997], Y.ravel()[::997]], axis=1)[:100]
+    t_slow = measure(lambda: [Sy.value(a, b) for a, b in pts], min_seconds=0.2, repeat=1)
+    grid_seconds = t_fast
+    baseline_seconds = t_slow / len(pts) * X.size
+    return Benchmark("value_and_direction_401x401", grid_seconds, "s", baseline_seconds, baseline_seconds / grid_seconds,
+                     "target < 1 s (issue 3); baseline = one call per state, extrapolated from 100 states")
+
+
+BENCHMARKS: list[Callable[[], Benchmark]] = [bench_transition_surface, bench_classifier, bench_value_field]
 
 
 def main(argv: list[str] | None = None) -> int:

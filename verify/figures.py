@@ -23,7 +23,7 @@ from derivations.symbols import Ve, Vp, b, l, psi, r, rho_v, s, tau, x, y, z0  #
 from .params import GameParameters  # noqa: E402
 
 __all__ = ["save", "singular_surfaces_figure", "radial_map_figure", "phase_diagram_figure", "partition_figure",
-           "two_partitions_figure", "fig10_roots_figure"]
+           "two_partitions_figure", "fig10_roots_figure", "regions_figure", "value_function_figure"]
 
 
 def save(fig, figure_dir: Path, name: str) -> str:
@@ -215,4 +215,61 @@ def fig10_roots_figure(p: GameParameters, figure_dir: Path, name: str = "fig10_r
     ax.set_ylabel("$y$")
     ax.set_title(r"Fig. 10: $r_\phi = \min R_\phi$ on the TS")
     ax.legend(loc="upper right", fontsize=7)
+    return save(fig, figure_dir, name)
+
+
+def regions_figure(p: GameParameters, figure_dir: Path, name: str = "fig2a_regions", extent: float = 3.5) -> str:
+    """Fig. 2(a): Regions I, II, III (and the fan at ``(0, y_c)``) of quadrant I from the synthesis, with the surfaces."""
+    from .game import Synthesis
+    Sy = Synthesis.from_params(p)
+    S = Sy.partition.surfaces
+    g = np.linspace(1e-4, extent, 500)
+    X, Y = np.meshgrid(g, g)
+    F = Sy.value(X, Y)
+    fam = np.where(F.family == 6, 5, F.family).astype(float)
+    fig, ax = plt.subplots(figsize=(5.6, 5.6))
+    colors = ["white", "#9ecae1", "#6baed6", "#fdae6b", "#e7969c", "#c7e9c0"]  # captured, I, US, II, fan, III
+    ax.contourf(X, Y, fam, levels=np.arange(-0.5, 6.0, 1.0), colors=colors)
+    for code, lab, col in [(1, "Region I", colors[1]), (3, "Region II", colors[3]), (4, "fan at $(0, y_c)$", colors[4]),
+                           (5, "Region III", colors[5])]:
+        ax.fill([], [], color=col, label=lab)
+    ss = np.linspace(S.s_c, S.usable_part_angle, 300)
+    tx, ty = S.transition_surface(ss)
+    ax.plot(tx, ty, color="tab:red", lw=2, label="TS")
+    ax.plot([S.bup[0], S.barrier_end[0]], [S.bup[1], S.barrier_end[1]], color="magenta", lw=2, label="BS")
+    ax.plot([0, 0], [S.y_c, extent], color="tab:blue", lw=3, label="US")
+    ax.plot([p.l, extent], [0, 0], color="tab:orange", lw=3, label="DS")
+    up = np.linspace(0, S.usable_part_angle, 100)
+    ax.plot(p.l * np.sin(up), p.l * np.cos(up), "k", lw=3, label="UP")
+    ax.set_xlim(0, extent)
+    ax.set_ylim(0, extent)
+    ax.set_aspect("equal")
+    ax.set_xlabel("$x$")
+    ax.set_ylabel("$y$")
+    ax.set_title("Fig. 2(a): regions of quadrant I (synthesis)")
+    ax.legend(loc="upper right", fontsize=6.5)
+    return save(fig, figure_dir, name)
+
+
+def value_function_figure(p: GameParameters, figure_dir: Path, name: str = "value_function", extent: float = 4.0) -> str:
+    """Contours of the capture time ``V`` with the evader's optimal directions (Eq. (8)), whole plane."""
+    from .game import Synthesis
+    Sy = Synthesis.from_params(p)
+    g = np.linspace(-extent, extent, 241)
+    X, Y = np.meshgrid(g, g)
+    F = Sy.value(X, Y)
+    fig, ax = plt.subplots(figsize=(5.6, 5.6))
+    cs = ax.contour(X, Y, F.V, levels=np.arange(0.5, np.nanmax(F.V), 0.5), cmap="viridis", linewidths=0.8)
+    ax.clabel(cs, fontsize=6, fmt="%.1f")
+    q = np.linspace(-extent, extent, 17)
+    QX, QY = np.meshgrid(q, q)
+    Fq = Sy.value(QX, QY)
+    dx, dy = Fq.evader_direction
+    ax.quiver(QX, QY, dx, dy, color="tab:red", scale=30, width=0.003)
+    th = np.linspace(0, 2 * np.pi, 300)
+    ax.plot(p.l * np.sin(th), p.l * np.cos(th), "k", lw=1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("$x$")
+    ax.set_ylabel("$y$ (heading)")
+    ax.set_title("Capture time $V$ and the evader's optimal direction")
     return save(fig, figure_dir, name)

@@ -145,10 +145,12 @@ def table_1(ctx: Context) -> Outcome:
                    "the US with the rotation-branch costate (Region III); each sample's control and the partition's region compared"),
         "note": ("Region II characteristics, continued in retro-time, cross the BS into Region I near the BUP, where the "
                  "straight path reaches the state sooner (they are not optimal beyond the BS), and end on the non-usable "
-                 "part of the capture circle; Region III ones end on the DS "
-                 "(x-axis). The II/III frontier (tributary) and the fan of characteristics at (0, y_c) are not yet drawn "
-                 "(issue 3 continues), so Regions II and III are checked as R_R."),
+                 "part of the capture circle; Region III ones end on the DS (x-axis). Between the last Region II "
+                 "characteristic (from the TS at s_c) and the first Region III one (from the US at y_c) a fan of "
+                 "characteristics leaves the corner (0, y_c), where the TS and the US meet with different costates; the "
+                 "paper's tributary is the edge of that thin fan."),
     })
+    synthesis_outcome(out, ctx)
     n_bad = sum(v[1] for v in tally.values())
     n_all = sum(v[0] for v in tally.values())
     ok = n_bad == 0 and out.evidence["US_straight"]
@@ -156,6 +158,47 @@ def table_1(ctx: Context) -> Outcome:
                f"{n_all} states on {2 * n_s} characteristics: controls (Vp, Vp) in Region I and on the US, (Vp, -Vp) in "
                f"Regions II and III; {n_bad} disagree")
     return out
+
+
+def synthesis_outcome(out: Outcome, ctx: Context) -> None:
+    """The value function of the synthesis: the main equation with finite-difference gradients, continuity across the TS."""
+    from ..game import Synthesis
+    from ..figures import regions_figure, value_function_figure
+    Sy = Synthesis.from_params(ctx.params)
+    S = Sy.partition.surfaces
+    rng = np.random.default_rng(ctx.seed + 2)
+    n = ctx.samples(20000, 3000)
+    x, y = rng.uniform(-4, 4, (2, n)) * S.l
+    F = Sy.value(x, y)
+    h = 1e-6 * S.l
+    Fs = [Sy.value(x + h, y), Sy.value(x - h, y), Sy.value(x, y + h), Sy.value(x, y - h)]
+    same = (F.family > 0) & (F.family != 6) & np.all([G.family == F.family for G in Fs], axis=0)
+    gx, gy = (Fs[0].V - Fs[1].V) / (2 * h), (Fs[2].V - Fs[3].V) / (2 * h)
+    res_fd = np.abs(Sy.main_equation_residual(x, y, gx, gy))[same]
+    res_cost = np.abs(Sy.main_equation_residual(x, y, F.Vx, F.Vy))[same]
+    grad_err = (np.hypot(gx - F.Vx, gy - F.Vy) / np.hypot(F.Vx, F.Vy))[same]
+    ss = np.linspace(S.s_c, S.usable_part_angle, 202)[1:-1]
+    tx, ty = S.transition_surface(ss)
+    jumps = []
+    for d in (1e-5, 1e-7):
+        a, b_ = Sy.value(tx * (1 - d), ty * (1 - d)), Sy.value(tx * (1 + d), ty * (1 + d))
+        jumps.append(float(np.max(np.abs(a.V - b_.V))))
+    counts = {name: int((F.family == code).sum()) for name, code in
+              [("captured", 0), ("I", 1), ("US", 2), ("II", 3), ("fan", 4), ("III", 5), ("DS", 6), ("unresolved", -1)]}
+    out.evidence["synthesis"] = {
+        "samples": n, "families": counts, "compared_off_the_surfaces": int(same.sum()),
+        "main_equation_residual_with_finite_difference_gradient_max": float(res_fd.max()),
+        "main_equation_residual_with_costate_max": float(res_cost.max()),
+        "finite_difference_vs_costate_gradient_relative_max": float(grad_err.max()),
+        "jump_across_TS_at_relative_offsets_1e-5_1e-7": jumps, "finite_difference_step": h}
+    ok = counts["unresolved"] == 0 and res_fd.max() < 1e-4 and grad_err.max() < 1e-4 and jumps[1] < 10 * jumps[0] + 1e-9
+    out.method("synthesis", Status.VERIFIED if ok else Status.FAILED,
+               f"V from the characteristics on {n} states of [-4l, 4l]^2: main-equation residual with finite-difference "
+               f"grad V <= {res_fd.max():.1e}; finite-difference vs costate gradient <= {grad_err.max():.1e}; "
+               f"jump across the TS {jumps[0]:.1e} -> {jumps[1]:.1e} as the offset shrinks 1e-5 -> 1e-7; "
+               f"{counts['unresolved']} unresolved")
+    out.figures.append(regions_figure(ctx.params, ctx.figure_dir))
+    out.figures.append(value_function_figure(ctx.params, ctx.figure_dir))
 
 
 def _speed_pairs(p: GameParameters, quick: bool):

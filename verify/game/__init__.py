@@ -1,5 +1,8 @@
-"""The game for given parameters: the singular surfaces and the partition (issue 3 builds on these)."""
+"""The game for given parameters: the singular surfaces, the partition, the synthesis of optimal play, the strategies."""
 from .partition import Classification, Partition, Region
+from .strategies import ConstantSpeed, DegradingSpeed, EvaderStrategy, PartitionStrategy, SwitchingSpeed
 from .surfaces import SingularSurfaces
+from .synthesis import Synthesis, ValueField
 
-__all__ = ["Classification", "Partition", "Region", "SingularSurfaces"]
+__all__ = ["Classification", "Partition", "Region", "SingularSurfaces", "Synthesis", "ValueField", "PartitionStrategy",
+           "EvaderStrategy", "ConstantSpeed", "SwitchingSpeed", "DegradingSpeed"]
