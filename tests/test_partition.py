@@ -3,6 +3,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from verify.game import Partition, Region, SingularSurfaces
 from verify.params import DEFAULTS, GameParameters
@@ -90,6 +92,18 @@ def test_region_I_capture_time_is_the_straight_retro_time(part):
     np.testing.assert_allclose(c.tau_straight[inside], tau[inside], rtol=1e-9, atol=1e-12)
 
 
+@settings(max_examples=40, deadline=None)
+@given(b=st.floats(0.05, 1.0), V=st.floats(0.05, 0.95), frac=st.floats(0.01, 0.99), seed=st.integers(0, 2**31 - 1))
+def test_lemma_1_nesting_property_hypothesis(b, V, frac, seed):
+    """Property (hypothesis): R_S(V) is contained in R_S(V') for every V' = frac V < V."""
+    p = GameParameters(l=1.0, b=b, Vp_max=1.0, Ve_max=0.99, Ve=0.5, q1=(2.0, 2.0))
+    A, B = Partition.from_params(p, V), Partition.from_params(p, frac * V)
+    assume(not A.surfaces.barrier_closes)
+    x, y = np.random.default_rng(seed).uniform(-4, 4, (2, 20000))
+    a, c = A.classify(x, y), B.classify(x, y)
+    assert not (a.straight & ~c.straight & ~a.near_boundary & ~c.near_boundary).any()
+
+
 @pytest.mark.parametrize("seed", range(8))
 def test_lemma_1_nesting_property(seed):
     """R_S(V) is contained in R_S(V') for V' < V (random robots and speeds)."""
@@ -111,3 +125,17 @@ def test_bad_speed_is_rejected():
         SingularSurfaces.from_params(DEFAULTS, 1.5)
     with pytest.raises(ValueError):
         Partition.from_params(DEFAULTS, -0.1)
+
+
+def test_curves_in_four_quadrants_are_mirror_images():
+    S = SingularSurfaces.from_params(DEFAULTS)
+    c = S.curves(n=50)
+    for name in ("UP", "TS", "BS"):
+        (x1, y1), (x2, y2), (x3, y3), (x4, y4) = c[name]
+        np.testing.assert_array_equal(x2, -x1)
+        np.testing.assert_array_equal(y3, -y1)
+        np.testing.assert_array_equal(x4, x1)
+    # every TS point is on the partition's boundary in every quadrant
+    P = Partition.from_params(DEFAULTS)
+    for x, y in c["TS"]:
+        assert P.classify(x[1:-1], y[1:-1]).near_boundary.all()

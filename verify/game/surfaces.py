@@ -143,6 +143,26 @@ class SingularSurfaces:
         x, y = self.transition_surface(self.ts_parameter(phi_))
         return np.hypot(x, y)
 
+    def curves(self, n: int = 200, extent: float | None = None) -> dict[str, list[tuple[FloatArray, FloatArray]]]:
+        """Every singular surface as sampled curves in all four quadrants (mirrored by the symmetries of Eq. (1)).
+
+        Keys ``UP``, ``TS``, ``BS``, ``US``, ``DS``; each value is a list of ``(x, y)`` arrays
+        (shape ``(n,)``), one per quadrant (the axes' surfaces: one per half-axis).
+        ``extent`` (default ``4 y_c``) bounds the unbounded US and DS.
+        """
+        extent = 4 * self.y_c if extent is None else extent
+        S = self.usable_part_angle
+        up = np.linspace(0, S, n)
+        q1 = {"UP": (self.l * np.sin(up), self.l * np.cos(up)),
+              "TS": self.transition_surface(np.linspace(self.s_c, S, n)),
+              "BS": (np.linspace(self.bup[0], self.barrier_end[0], n), np.linspace(self.bup[1], self.barrier_end[1], n))}
+        out = {k: [(sx * v[0], sy * v[1]) for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))] for k, v in q1.items()}
+        t = np.linspace(self.y_c, extent, n)
+        out["US"] = [(np.zeros(n), t), (np.zeros(n), -t)]
+        t = np.linspace(self.l, extent, n)
+        out["DS"] = [(t, np.zeros(n)), (-t, np.zeros(n))]
+        return out
+
     def ts_angle_is_monotone(self, n: int = 4001) -> bool:
         """Whether the TS angle increases strictly with ``s`` on ``(s_c, S]`` (sampled; the bisection needs it)."""
         a = self.ts_angle(np.linspace(self.s_c, self.usable_part_angle, n)[1:])

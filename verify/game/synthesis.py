@@ -274,6 +274,20 @@ class Synthesis:
         Gy = np.where(yf < 0, -Gy, Gy)
         return ValueField(Vv.reshape(shape), Gx.reshape(shape), Gy.reshape(shape), fam_code.reshape(shape))
 
+    def tributaries(self, n: int = 200) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """The two edges of the fan at ``(0, y_c)``, quadrant I: the last Region II characteristic
+        (``"II_edge"``, from the TS at ``s_c``) and the first Region III one (``"III_edge"``, from the US
+        at ``y_c``); the paper's tributary separating Regions II and III lies between them."""
+        out = {}
+        for fam, name in ((self.families[0], "II_edge"), (self.families[2], "III_edge")):
+            q = np.array([fam.q_lo * (1 + 1e-12)])
+            end = float(np.minimum(self._sigma_end(fam, q)[0], 40.0))
+            sig = np.linspace(0.0, end, n)
+            X, _ = self._state(fam, np.full(n, q[0]), sig)
+            keep = X[1] >= 0
+            out[name] = (X[0][keep], X[1][keep])
+        return out
+
     def main_equation_residual(self, x, y, Vx, Vy):
         """``min_u max_v H = 1 - Vp(|sigma1| + |sigma2|) + V |grad V|`` at states and costates (zero on optimal play)."""
         l, b, Vp, V, _, _ = self._k
