@@ -12,7 +12,7 @@ from functools import lru_cache
 import sympy as sp
 
 from .model import reduced_kinematics
-from .symbols import Ve, Vp, Vx, Vy, b, omega, t, u1, u2, v1, v2, x, y
+from .symbols import Ve, Vp, Vx, Vy, omega, t, u1, u2, v1, v2, x, y
 
 __all__ = ["Isaacs", "isaacs", "Adjoint", "adjoint"]
 

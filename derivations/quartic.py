@@ -13,7 +13,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .symbols import b, l, phi, r, rho_v, s, x, y
+from .symbols import b, l, phi, r, rho_v, x, y
 
 __all__ = ["Elimination", "eliminate_s", "polar"]
 

@@ -1,5 +1,4 @@
 """The partition classifier: symmetry, the per-state baseline, hand-computed states, Region I's closed form, Lemma 1."""
-import math
 
 import numpy as np
 import pytest

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from verify.game import (ConstantSpeed, DegradingSpeed, EvaderStrategy, PartitionStrategy, Region, Synthesis,
+from verify.game import (ConstantSpeed, DegradingSpeed, EvaderStrategy, PartitionStrategy, Synthesis,
                          SwitchingSpeed)
 from verify.params import DEFAULTS, GameParameters
 

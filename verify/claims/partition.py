@@ -58,13 +58,17 @@ def _point(x, y, **extra) -> dict:
     return {"x": float(x), "y": float(y), "r": float(math.hypot(x, y)), "phi": float(math.atan2(x, y)), **extra}
 
 
-def sign_property_outcome(out: Outcome, ctx: Context) -> None:
-    """Lemma 10's sign property, as stated (all of quadrant I) and on ``phi`` in ``(0, phi_TS)``."""
+def _dense_samples(ctx: Context):
+    """The partition's surfaces, dense quadrant-I samples, their classification and polar coordinates."""
     P = Partition.from_params(ctx.params)
     S = P.surfaces
     x, y = polar_samples(S, n_phi=ctx.samples(400, 120), n_r=ctx.samples(200, 60))
-    c = P.classify(x, y)
-    r, ph = np.hypot(x, y), np.arctan2(x, y)
+    return S, x, y, P.classify(x, y), np.hypot(x, y), np.arctan2(x, y)
+
+
+def sign_property_outcome(out: Outcome, ctx: Context) -> None:
+    """Lemma 10's sign property, as stated (all of quadrant I) and on ``phi`` in ``(0, phi_TS)``."""
+    S, x, y, c, r, ph = _dense_samples(ctx)
     F = quartic_value(S, r, ph)
     ok = ~c.near_boundary & quartic_sign_is_reliable(S, r, ph)
     positive = ok & (F > 0)
@@ -108,11 +112,7 @@ def sign_property_outcome(out: Outcome, ctx: Context) -> None:
 
 def theorem5_outcome(out: Outcome, ctx: Context) -> None:
     """Theorem 5's controls against the geometric partition on dense quadrant-I samples."""
-    P = Partition.from_params(ctx.params)
-    S = P.surfaces
-    x, y = polar_samples(S, n_phi=ctx.samples(400, 120), n_r=ctx.samples(200, 60))
-    c = P.classify(x, y)
-    r, ph = np.hypot(x, y), np.arctan2(x, y)
+    S, x, y, c, r, ph = _dense_samples(ctx)
     rotate, straight = theorem5_law(S, x, y)
     ok = ~c.near_boundary & quartic_sign_is_reliable(S, r, ph) & (np.abs(r - S.barrier_radius(ph)) > 1e-12 * r)
     geo_straight = c.straight
@@ -219,8 +219,8 @@ def roots_outcome(out: Outcome, ctx: Context, lemma4: bool) -> None:
     out.method("2b-at-most-four", Status.CERTIFIED if not over4 else Status.REFUTED,
                "degree four (part 1), so at most four roots" if not over4 else "more than four roots found")
     out.method("2c-exactly-one-on-TS", Status.VERIFIED if not not_one else Status.REFUTED,
-               f"exactly one root on the TS arc s in (s_c, S] at every angle; the others lie on Eq. (9) at other s "
-               f"(examples in the evidence)" if not not_one else f"{len(not_one)} angles violate it")
+               "exactly one root on the TS arc s in (s_c, S] at every angle; the others lie on Eq. (9) at other s "
+               "(examples in the evidence)" if not not_one else f"{len(not_one)} angles violate it")
     out.method("2d-all-above-l-sampled", Status.VERIFIED if not below_l else Status.REFUTED,
                "every root exceeds l at every sampled angle (a certificate over the whole interval is issue 6)"
                if not below_l else f"{len(below_l)} angles have a root <= l")

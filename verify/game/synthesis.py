@@ -23,7 +23,6 @@ smallest value is the game's (the others are not optimal there).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -140,7 +139,7 @@ class Synthesis:
     def _sigma_end(self, fam: Family, q):
         """Retro-time where the characteristic leaves the rotation's validity (switch, disc, x-axis)."""
         l, b, _, V, _, om = self._k
-        P0, th, rho = fam.P0(q), fam.d_angle(q), fam.rho0(q)
+        P0, th = fam.P0(q), fam.d_angle(q)
         # x lam_y - y lam_x is constant along the rotation; sigma1 < 0 needs cos(th + D) > c0 / (b rho)
         c0_over_rho = P0[0] * np.cos(th) - P0[1] * np.sin(th)
         arg = np.clip(c0_over_rho / b, -1, 1)
