@@ -95,3 +95,16 @@ def test_strategies():
     assert d[0] == 0.6 and abs(d[1] - 0.2) < 1e-12
     with pytest.raises(ValueError):
         SwitchingSpeed((1.0, 0.5), (0.1, 0.2, 0.3))
+
+
+def test_classify_names_every_region():
+    syn = Synthesis.from_params(DEFAULTS)
+    S = syn.partition.surfaces
+    tx, ty = (float(v) for v in S.transition_surface(0.7))
+    pts = {"I": (tx * 0.98, ty * 0.98), "II": (tx * 1.02, ty * 1.02), "III": (2.0, 2.0), "US": (0.0, 3.0),
+           "DS": (2.0, 0.0), "captured": (0.2, 0.2)}
+    x = np.array([p[0] for p in pts.values()])
+    y = np.array([p[1] for p in pts.values()])
+    codes, u1, u2 = syn.classify(x, y)
+    assert [Synthesis.REGION_NAMES[int(c)] for c in codes] == list(pts)
+    assert (u1[0], u2[0]) == (1.0, 1.0) and (u1[1], u2[1]) == (1.0, -1.0)

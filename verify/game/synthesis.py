@@ -273,6 +273,19 @@ class Synthesis:
         Gy = np.where(yf < 0, -Gy, Gy)
         return ValueField(Vv.reshape(shape), Gx.reshape(shape), Gy.reshape(shape), fam_code.reshape(shape))
 
+    #: region names of :meth:`classify` (the family codes of :class:`ValueField`)
+    REGION_NAMES = {-1: "unresolved", 0: "captured", 1: "I", 2: "US", 3: "II", 4: "fan", 5: "III", 6: "DS"}
+
+    def classify(self, x, y):
+        """Regions I, II, III (and the fan), US, DS, captured, with the pursuer's controls: ``(codes, u1, u2)``.
+
+        The codes are :attr:`REGION_NAMES`; the controls are the partition's (Table 1), ``nan``
+        inside the disc and on the DS (where :class:`~verify.game.strategies.PartitionStrategy` draws one).
+        """
+        F = self.value(x, y)
+        c = self.partition.classify(x, y)
+        return F.family, c.u1, c.u2
+
     def tributaries(self, n: int = 200) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """The two edges of the fan at ``(0, y_c)``, quadrant I: the last Region II characteristic
         (``"II_edge"``, from the TS at ``s_c``) and the first Region III one (``"III_edge"``, from the US
