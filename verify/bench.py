@@ -104,7 +104,37 @@ def bench_value_field() -> Benchmark:
                      "target < 1 s (issue 3); baseline = one call per state, extrapolated from 100 states")
 
 
-BENCHMARKS: list[Callable[[], Benchmark]] = [bench_transition_surface, bench_classifier, bench_value_field]
+def bench_ocp() -> list[Benchmark]:
+    """CasADi solves: median wall time of one structured and one general solve, and batch throughput on two cores vs one."""
+    from .ocp import general_min_time, solve_batch, structured_min_time
+    from .params import DEFAULTS
+    rng = np.random.default_rng(1)
+    pts = [(float(a), float(c)) for a, c in rng.uniform(-3, 3, (12, 2)) if math.hypot(a, c) > 1.2][:8]
+    structured_min_time(DEFAULTS, 2.0, 2.0, 0.5, 0.6)
+    general_min_time(DEFAULTS, 2.0, 2.0, 0.5, 0.6, N=60)
+    ts, tg = [], []
+    for a, c in pts:
+        t0 = time.perf_counter()
+        structured_min_time(DEFAULTS, a, c, 0.5, 0.6)
+        ts.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        general_min_time(DEFAULTS, a, c, 0.5, 0.6, N=60, guesses=2)
+        tg.append(time.perf_counter() - t0)
+    med_s, med_g = float(np.median(ts)), float(np.median(tg))
+    batch = pts * 2
+    t0 = time.perf_counter()
+    solve_batch(DEFAULTS, batch, 0.6, jobs=1, general=False)
+    one = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    solve_batch(DEFAULTS, batch, 0.6, jobs=2, general=False)
+    two = time.perf_counter() - t0
+    return [Benchmark("ocp_structured_solve_median", med_s, "s", med_g, med_g / med_s,
+                      "baseline = the general multiple-shooting solve (N = 60) on the same states; ratio general/structured"),
+            Benchmark("ocp_batch_states_per_second", len(batch) / two, "states/s", len(batch) / one, one / two,
+                      "evader optimum per state (outer maximization of the structured OCP); two cores vs one")]
+
+
+BENCHMARKS: list[Callable[[], Benchmark]] = [bench_transition_surface, bench_classifier, bench_value_field, bench_ocp]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -112,9 +142,10 @@ def main(argv: list[str] | None = None) -> int:
     out = ROOT / "reports" / "bench.json"
     results = []
     for fn in BENCHMARKS:
-        b = fn()
-        results.append(asdict(b))
-        print(f"{b.name:32s} {b.value:12.4g} {b.unit:12s} baseline {b.baseline:10.4g}  x{b.ratio:.1f}  {b.detail}")
+        got = fn()
+        for b in (got if isinstance(got, list) else [got]):
+            results.append(asdict(b))
+            print(f"{b.name:32s} {b.value:12.4g} {b.unit:12s} baseline {b.baseline:10.4g}  x{b.ratio:.1f}  {b.detail}")
     write_json_atomic(out, {"schema": 1, "benchmarks": results, "environment": environment()})
     print(f"wrote {out}", file=sys.stderr)
     return 0

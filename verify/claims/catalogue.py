@@ -63,14 +63,23 @@ _claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
 _claim("universal-surface", "The universal surface", "Sec. 4.2, Table 1",
        "On the US (the y-axis beyond y_c) the time-optimal pursuer motion is a straight line, with "
        "the evader running directly away.",
-       _SEC4, depends=("lemma-5", "table-1"), issue=4)
+       _SEC4, depends=("lemma-5", "table-1"), methods=("radial-flight-consistency", "evader-optimality-ocp"),
+       expected=Status.REFUTED, expected_reason=("an evader running on a straight line off the axis forces a later "
+                                                 "capture than radial flight (CasADi lower bound on the value)"),
+       requires_capture=True)
 _claim("dispersal-surface", "The dispersal surface", "Sec. 4.2",
        "On the DS an optimal strategy is not unique and the alternatives give the same value.",
-       _SEC4, depends=("table-1",), issue=4)
+       _SEC4, depends=("table-1",), methods=("mirror-tie",), expected=V,
+       expected_reason="turning to the front and to the back tie against the evader's best line (CasADi)",
+       requires_capture=True)
 _claim("partition-ocp", "Partition against minimum-time optimal control", "Sec. 4.2-4.3",
        "At sampled states in every region, minimum-time solutions give the same first pursuer "
        "action and the same capture time as the analytic synthesis.",
-       _SEC4, depends=("table-1", "theorem-5"), issue=4)
+       _SEC4, depends=("table-1", "theorem-5"), methods=("first-action", "capture-time", "general-confirms-structure"),
+       expected=Status.REFUTED, expected_reason=("Regions I, II and the surfaces around them agree; in Region III and "
+                                                 "beside the US the evader can force a later capture than the synthesis of "
+                                                 "the paper's Region III play (rotate until aligned, then straight)"),
+       requires_capture=True)
 
 # --- Section 5 -------------------------------------------------------------------------------
 _claim("lemma-1", "Straight-line region grows as the evader slows", "Lemma 1",

@@ -148,7 +148,8 @@ def table_1(ctx: Context) -> Outcome:
                  "part of the capture circle; Region III ones end on the DS (x-axis). Between the last Region II "
                  "characteristic (from the TS at s_c) and the first Region III one (from the US at y_c) a fan of "
                  "characteristics leaves the corner (0, y_c), where the TS and the US meet with different costates; the "
-                 "paper's tributary is the edge of that thin fan."),
+                 "paper's tributary is the edge of that thin fan. The synthesised value in Region III is checked against "
+                 "CasADi in partition-ocp, where it falls below the evader's straight-line bound."),
     })
     synthesis_outcome(out, ctx)
     n_bad = sum(v[1] for v in tally.values())

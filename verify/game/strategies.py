@@ -4,7 +4,8 @@
 (Table 1, all quadrants; on the DS a seeded random choice between the two tied
 rotations). ``EvaderStrategy(speed=V)`` is the evader's optimal feedback for ``P(V)``
 (Eq. (8): run along ``grad V`` of that partition's synthesis) at the speed its schedule
-gives. Schedules give the evader's instantaneous maximum speed ``Ve(t)``.
+gives (in Region III and on the US that synthesis is not optimal for the evader: see
+:mod:`verify.game.synthesis`). Schedules give the evader's instantaneous maximum speed ``Ve(t)``.
 """
 from __future__ import annotations
 

@@ -19,7 +19,13 @@ follow by the symmetries of Eq. (1)):
 
 The inverse (state -> characteristic) is a nearest-sample start from a table of each
 family, refined by vectorized Newton steps; where several families reach a state, the
-smallest value is the game's (the others are not optimal there).
+smallest value is taken (the others are not optimal there).
+
+Caveat, found by the CasADi check (``partition-ocp``, ``universal-surface``): in Region III and on
+the US the value built here — the paper's description of that play, rotate until aligned and
+then run straight with the evader fleeing along the axis — is *below* what an evader running on
+one straight line off the axis can force against the pursuer's best reply, so it is not the game
+value there; Regions I and II agree with the optimal control to 1e-7.
 """
 from __future__ import annotations
 

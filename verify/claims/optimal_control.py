@@ -1,0 +1,208 @@
+"""Checks by CasADi minimum-time optimal control (issue 4): ``partition-ocp``, ``universal-surface``, ``dispersal-surface``.
+
+The OCP side never uses the partition or the synthesis: for each state the evader's best
+straight line is found by an outer maximization of the pursuer's minimum time, which is
+a lower bound on the game value (the evader can commit to that line, and the pursuer's best
+response to it is what the inner problem computes); the general multiple-shooting solve
+confirms the structure of the pursuer's response.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..game import Partition, Synthesis
+from ..ocp import solve_batch, structured_min_time
+from ..params import GameParameters
+from ..registry import Context, Outcome, Status, check
+
+__all__ = ["variant_parameters", "partition_label"]
+
+
+def variant_parameters(p: GameParameters) -> list[GameParameters]:
+    """The paper's parameters and two others with the barrier open (a narrow and a wide robot)."""
+    out = [p]
+    for b_frac, v_frac in ((0.4, 0.75), (1.0, 0.5)):
+        q = GameParameters(l=p.l, b=b_frac * p.l, Vp_max=p.Vp_max, Ve_max=v_frac * p.Vp_max,
+                           Ve=0.5 * v_frac * p.Vp_max, q1=p.q1)
+        if not q.barrier_closes:
+            out.append(q)
+    return out
+
+
+def partition_label(u1: float, u2: float) -> str:
+    """The first action named as the OCP names it."""
+    if not (math.isfinite(u1) and math.isfinite(u2)):
+        return "none"
+    if u1 == u2:
+        return "straight" if u1 > 0 else "backward"
+    return "rotate_cw" if u1 > u2 else "rotate_ccw"
+
+
+def _stratified_states(p: GameParameters, per: int, rng) -> list[tuple[str, float, float]]:
+    Sy = Synthesis.from_params(p)
+    S = Sy.partition.surfaces
+    l = p.l
+    x, y = rng.uniform(-4, 4, (2, 40000)) * l
+    keep = np.hypot(x, y) > 1.03 * l   # strata near the BS below are kept outside the disc the same way
+    x, y = x[keep], y[keep]
+    fam = Sy.value(x, y).family
+    out = []
+    for code, name in ((1, "I"), (3, "II"), (5, "III")):
+        idx = np.flatnonzero(fam == code)
+        for i in rng.choice(idx, size=min(per, idx.size), replace=False):
+            out.append((name, float(x[i]), float(y[i])))
+    k = max(1, per // 2)
+    sgn = lambda: (rng.choice([-1.0, 1.0]), rng.choice([-1.0, 1.0]))
+    for sv in rng.uniform(S.s_c + 0.02, S.usable_part_angle - 0.02, k):
+        tx, ty = (float(v) for v in S.transition_surface(sv))
+        for f, name in ((0.98, "below TS"), (1.02, "above TS")):
+            a, c = sgn()
+            out.append((name, a * tx * f, c * ty * f))
+    for t in rng.uniform(0.2, 0.8, k):
+        bx, by = S.bup[0] + t * (S.barrier_end[0] - S.bup[0]), S.bup[1] + t * (S.barrier_end[1] - S.bup[1])
+        for f, name in ((0.98, "inside BS"), (1.02, "outside BS")):
+            a, c = sgn()
+            if math.hypot(bx * f, by * f) > 1.01 * l:
+                out.append((name, a * bx * f, c * by * f))
+    for yy in rng.uniform(S.y_c * 1.1, 4 * l, k):
+        a, c = sgn()
+        out.append(("beside US", a * 0.03 * l, c * yy))
+    for xx in rng.uniform(1.2 * l, 4 * l, k):
+        a, c = sgn()
+        out.append(("beside DS", a * xx, c * 0.03 * l))
+    return out
+
+
+@check("partition-ocp")
+def partition_ocp(ctx: Context) -> Outcome:
+    """First pursuer action and capture time: CasADi minimum-time play against the partition and the synthesis."""
+    out = Outcome()
+    rng = np.random.default_rng(ctx.seed + 4)
+    per = ctx.samples(16, 2)
+    rows, summary = [], {}
+    for k, p in enumerate(variant_parameters(ctx.params)):
+        states = _stratified_states(p, per, rng)
+        res = solve_batch(p, [(a, c) for _, a, c in states], p.Ve_max, jobs=2)
+        part, Sy = Partition.from_params(p), Synthesis.from_params(p)
+        xs = np.array([a for _, a, _ in states])
+        ys = np.array([c for _, _, c in states])
+        cl, F = part.classify(xs, ys), Sy.value(xs, ys)
+        for (stratum, a, c), r, u1, u2, V in zip(states, res, cl.u1, cl.u2, F.V):
+            act = partition_label(float(u1), float(u2))
+            dv = r["value"] - float(V)
+            rows.append({"params": k, "stratum": stratum, "x": a, "y": c, "partition_action": act, "ocp_action": r["action"],
+                         "ocp_value": r["value"], "synthesis_value": float(V), "value_gap": dv,
+                         "general_action": r.get("general_action"), "general_T": r.get("general_T"),
+                         "general_switches": r.get("general_switches"), "general_converged": r.get("general_converged")})
+    for row in rows:
+        s = summary.setdefault(row["stratum"], {"n": 0, "action_agree": 0, "value_agree": 0, "worst_value_gap": 0.0})
+        s["n"] += 1
+        s["action_agree"] += row["partition_action"] == row["ocp_action"]
+        ok_v = abs(row["value_gap"]) <= 1e-4 * (1 + row["synthesis_value"])
+        s["value_agree"] += ok_v
+        s["worst_value_gap"] = max(s["worst_value_gap"], abs(row["value_gap"]))
+    n = len(rows)
+    act_bad = [r for r in rows if r["partition_action"] != r["ocp_action"]]
+    val_bad = [r for r in rows if abs(r["value_gap"]) > 1e-4 * (1 + r["synthesis_value"])]
+    gen_ok = [r for r in rows if r["general_converged"]]
+    gen_confirms = [r for r in gen_ok if r["general_action"] == r["ocp_action"] and (r["general_switches"] or 0) <= 1
+                    and abs(r["general_T"] - r["ocp_value"]) <= 2e-3 * (1 + r["ocp_value"])]
+    out.evidence.update({
+        "states": n, "parameter_sets": [q.to_dict() for q in variant_parameters(ctx.params)], "by_stratum": summary,
+        "first_action_disagreements": act_bad[:10], "capture_time_disagreements": sorted(val_bad, key=lambda r: -abs(r["value_gap"]))[:10],
+        "general_solves_converged": len(gen_ok), "general_confirms_structure": len(gen_confirms),
+        "note": ("ocp_value is the evader's best straight line against the pursuer's best response (a lower bound on the game "
+                 "value); a positive value_gap means the synthesis' value is below what the evader can force.")})
+    strata_bad = sorted({r["stratum"] for r in act_bad})
+    out.method("first-action", Status.VERIFIED if not act_bad else Status.REFUTED,
+               f"{n - len(act_bad)} of {n} states: the OCP's first pursuer action equals the partition's"
+               + (f"; the others are in {strata_bad} (beside the DS an evader committed to a line can make the "
+                  "anticipating pursuer prefer the other turn)" if act_bad else ""))
+    worst = max((abs(r["value_gap"]) for r in rows), default=0.0)
+    by = {k: f"{v['value_agree']}/{v['n']}" for k, v in summary.items()}
+    out.method("capture-time", Status.VERIFIED if not val_bad else Status.REFUTED,
+               f"{n - len(val_bad)} of {n} states agree to 1e-4 (1 + V); worst gap {worst:.3g}; by stratum {by}")
+    out.method("general-confirms-structure", Status.VERIFIED if len(gen_confirms) == len(gen_ok) and gen_ok else Status.FAILED,
+               f"the multiple-shooting solve (60 intervals, no assumed structure) converged at {len(gen_ok)} of {n} states and "
+               f"confirmed rotate-then-straight (at most one switch, same first action, same time to 2e-3) at {len(gen_confirms)}")
+    return out
+
+
+@check("universal-surface")
+def universal_surface(ctx: Context) -> Outcome:
+    """On the US: is straight-on pursuit with the evader running directly away optimal? The value against the OCP bound."""
+    out = Outcome()
+    p = ctx.params
+    Sy = Synthesis.from_params(p)
+    S = Sy.partition.surfaces
+    ys = S.y_c * np.array([1.05, 1.5, 2.0, 3.0, 5.0] if not ctx.quick else [1.5, 3.0])
+    states = [(0.0, float(v)) for v in ys] + [(0.0, -float(v)) for v in ys[:2]]
+    res = solve_batch(p, states, p.Ve_max, jobs=2)
+    rows = []
+    for (a, c), r in zip(states, res):
+        formula = (abs(c) - p.l) / (p.Vp_max - p.Ve_max)
+        radial = structured_min_time(p, a, c, 0.0 if c > 0 else math.pi, p.Ve_max)
+        rows.append({"x": a, "y": c, "US_value": formula, "ocp_value": r["value"], "gain": r["value"] - formula,
+                     "evader_best_alpha_deg": math.degrees(r["alpha"]), "pursuer_reply": r["action"],
+                     "against_radial_flight": {"T": radial.T, "first_action": radial.first_action}})
+    gains = [row["gain"] for row in rows]
+    consistent = all(abs(row["against_radial_flight"]["T"] - row["US_value"]) <= 1e-6 * (1 + row["US_value"]) for row in rows)
+    out.evidence.update({"states": rows, "domain": f"the y-axis at |y| in {list(np.round(ys, 4))}"})
+    out.method("radial-flight-consistency", Status.VERIFIED if consistent else Status.REFUTED,
+               "against an evader running directly away the pursuer's best reply is straight pursuit with T = (|y| - l)/(Vp - Ve)"
+               if consistent else "the radial-flight time differs from the US formula")
+    bad = [row for row in rows if row["gain"] > 1e-6 * (1 + row["US_value"])]
+    if bad:
+        w = max(bad, key=lambda r: r["gain"])
+        out.method("evader-optimality-ocp", Status.REFUTED,
+                   f"at {len(bad)} of {len(rows)} US states a straight line off the axis forces a later capture: at (0, {w['y']:.4g}) "
+                   f"running {w['evader_best_alpha_deg']:.3g} deg off the heading gives {w['ocp_value']:.6g} > {w['US_value']:.6g} "
+                   "against the pursuer's best reply (a lower bound on the value)")
+        out.errata.append({
+            "kind": "false", "location": "Sec. 4.2, Table 1 (US), Lemma 5",
+            "printed": "on the US the pursuer goes straight and the evader runs directly away (V = (y - l)/(Vp - Ve))",
+            "derived": f"the evader does better by running obliquely: at (0, {w['y']:.4g}) it forces {w['ocp_value']:.6g} > {w['US_value']:.6g}",
+            "detail": ("CasADi minimum-time replies (rotate-then-straight, confirmed by an unstructured multiple-shooting solve) to an "
+                       "evader running on a straight line off the axis; since the evader can commit to that line, the value on the US "
+                       "is at least that, above the printed one. Radial flight is the evader's worst straight line near the axis "
+                       "(the pursuer then needs no turn)."),
+            "witness": w,
+        })
+    else:
+        out.method("evader-optimality-ocp", Status.VERIFIED, "no straight line beats radial flight on the sampled US states")
+    return out
+
+
+@check("dispersal-surface")
+def dispersal_surface(ctx: Context) -> Outcome:
+    """On the DS (the x-axis): the two tied pursuer actions (turn to the front or to the back) give the same value."""
+    out = Outcome()
+    p = ctx.params
+    Sy = Synthesis.from_params(p)
+    xs = p.l * np.array([1.3, 2.0, 3.0, 5.0] if not ctx.quick else [2.0, 3.5])
+    states = [(float(v), 0.0) for v in xs] + [(-float(xs[0]), 0.0)]
+    res = solve_batch(p, states, p.Ve_max, jobs=2)
+    rows, ties = [], 0
+    for (a, c), r in zip(states, res):
+        # the two plays the DS ties: turn clockwise and drive forwards, or counter-clockwise and drive backwards
+        # (mirrored for x < 0), each the pursuer's best of its kind against the evader's best line
+        cw = (1, 1) if a > 0 else (-1, 1)
+        ccw = (-1, -1) if a > 0 else (1, -1)
+        front = structured_min_time(p, a, c, r["alpha"], p.Ve_max, combos=(cw,))
+        back = structured_min_time(p, a, c, r["alpha"], p.Ve_max, combos=(ccw,))
+        tied = abs(front.T - back.T) <= 1e-7 * (1 + front.T) and front.first_action != back.first_action
+        ties += tied
+        rows.append({"x": a, "y": c, "ocp_value": r["value"], "alpha_deg": math.degrees(r["alpha"]),
+                     "front": {"T": front.T, "first_action": front.first_action},
+                     "back": {"T": back.T, "first_action": back.first_action}, "tied": tied,
+                     "synthesis_value": float(Sy.value(a, c).V)})
+    out.evidence.update({"states": rows})
+    out.method("mirror-tie", Status.VERIFIED if ties == len(rows) else Status.REFUTED,
+               f"{ties} of {len(rows)} DS states: turning to face the evader (then forwards) and turning to put it behind "
+               "(then backwards) give the same minimum time against the evader's best line: the optimal play is not unique")
+    gap = max(abs(r["ocp_value"] - r["synthesis_value"]) for r in rows)
+    out.evidence["synthesis_value_gap"] = (f"{gap:.3g}: the DS lies in Region III, whose synthesised value is below the OCP "
+                                           "bound (see partition-ocp); the paper states no value here")
+    return out

@@ -1,0 +1,296 @@
+"""Minimum-time optimal control with CasADi (IPOPT): an independent check of the partition and the value.
+
+The realistic space: the pursuer starts at the origin heading along the world y-axis, so
+the reduced and the world coordinates coincide at ``t = 0``; the evader starts at ``(x0, y0)``
+and runs on a straight line in the world (the adjoint shows that its optimal motion is
+one) in the direction ``alpha`` measured clockwise from the initial heading, at ``speed``.
+The pursuer's problem is solved two ways:
+
+* **general**: multiple shooting on ``N`` intervals with piecewise-constant wheel speeds in
+  ``[-Vp, Vp]`` and free final time, each interval integrated exactly (a unicycle arc); no
+  assumption on the control structure, several initial guesses;
+* **structured**: rotate in place for ``t1``, then drive straight for ``t2`` (both rotation
+  senses, forwards or backwards), closed-form positions, free ``t1, t2``.
+
+The evader's problem maximizes the pursuer's minimum time over ``alpha`` (outer scan and
+bounded refinement over the structured inner problem); its maximizer is the evader's
+optimal direction and its maximum the game value at that state. Functions are built once
+per process and reused.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from .params import GameParameters
+
+__all__ = ["PursuerSolution", "structured_min_time", "general_min_time", "EvaderOptimum", "evader_optimum",
+           "capture_time_closed_form", "solve_state", "solve_batch"]
+
+_IPOPT = {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
+          "ipopt.max_iter": 600, "ipopt.acceptable_tol": 1e-8}
+
+
+@dataclass
+class PursuerSolution:
+    """The pursuer's minimum time against one straight-line evader.
+
+    ``first_action`` is ``"straight"``, ``"rotate_cw"`` (clockwise, towards the right,
+    ``u = (+Vp, -Vp)``), ``"rotate_ccw"`` or ``"backward"``; ``phases`` the durations of the
+    rotation and straight phases (structured) or as read off the general solution;
+    ``converged`` is IPOPT's verdict; ``status`` its return status.
+    """
+
+    T: float
+    first_action: str
+    phases: tuple[float, float]
+    converged: bool
+    status: str
+    method: str
+    controls: np.ndarray | None = None   # (2, N) for the general formulation
+    times: np.ndarray | None = None
+    states: np.ndarray | None = None     # (3, N+1): px, py, theta
+    switches: int | None = None
+    extra: dict = field(default_factory=dict)
+
+
+def _evader_velocity(alpha: float, speed: float) -> np.ndarray:
+    return speed * np.array([math.sin(alpha), math.cos(alpha)])
+
+
+def capture_time_closed_form(params: GameParameters, x0, y0, alpha, speed, t1: float, rot: int, drive: int) -> float:
+    """Straight phase time after rotating ``t1`` (sense ``rot`` = +1 clockwise) and driving ``drive`` = +-1: smallest root."""
+    Vp, b, l = params.Vp_max, params.b, params.l
+    th = math.pi / 2 - rot * Vp * t1 / b
+    h = drive * Vp * np.array([math.cos(th), math.sin(th)])
+    E1 = np.array([x0, y0]) + _evader_velocity(alpha, speed) * t1
+    w = _evader_velocity(alpha, speed) - h
+    # |E1 + w t|^2 = l^2, first time
+    A, B, C = w @ w, 2 * E1 @ w, E1 @ E1 - l * l
+    if C <= 0:
+        return 0.0
+    disc = B * B - 4 * A * C
+    if A <= 0 or disc < 0 or B >= 0:
+        return math.inf
+    return (-B - math.sqrt(disc)) / (2 * A)
+
+
+@lru_cache(maxsize=8)
+def _structured_solver(l: float, b: float, Vp: float):
+    import casadi as ca
+    opti = ca.Opti()
+    t1, t2 = opti.variable(), opti.variable()
+    p = opti.parameter(6)  # x0, y0, ex, ey (evader velocity), rot, drive
+    th = ca.pi / 2 - p[4] * Vp * t1 / b
+    P = p[5] * Vp * t2 * ca.vertcat(ca.cos(th), ca.sin(th))
+    E = ca.vertcat(p[0], p[1]) + (t1 + t2) * ca.vertcat(p[2], p[3])
+    opti.minimize(t1 + t2)
+    opti.subject_to(ca.sumsqr(E - P) <= l * l)
+    opti.subject_to(opti.bounded(0, t1, math.pi * b / Vp))
+    opti.subject_to(t2 >= 0)
+    opti.solver("ipopt", _IPOPT)
+    return opti, t1, t2, p
+
+
+def structured_min_time(params: GameParameters, x0: float, y0: float, alpha: float, speed: float,
+                        combos=((1, 1), (1, -1), (-1, 1), (-1, -1))) -> PursuerSolution:
+    """Rotate-then-straight, solved with CasADi for each rotation sense and driving direction; the best is returned.
+
+    ``combos`` lists the ``(rot, drive)`` pairs allowed (``rot = +1`` clockwise, ``drive = +1``
+    forwards). Each combination starts from the best point of a dense scan of the closed form over ``t1``.
+    """
+    if math.hypot(x0, y0) <= params.l:
+        return PursuerSolution(0.0, "captured", (0.0, 0.0), True, "inside the capture disc", "structured")
+    opti, t1, t2, p = _structured_solver(params.l, params.b, params.Vp_max)
+    v = _evader_velocity(alpha, speed)
+    best = None
+    grid = np.linspace(0, math.pi * params.b / params.Vp_max, 121)
+    for rot, drive in combos:
+        ts = [capture_time_closed_form(params, x0, y0, alpha, speed, g, rot, drive) for g in grid]
+        k = int(np.argmin([g + t for g, t in zip(grid, ts)]))
+        if not math.isfinite(ts[k]):
+            continue
+        opti.set_value(p, [x0, y0, v[0], v[1], rot, drive])
+        opti.set_initial(t1, grid[k])
+        opti.set_initial(t2, ts[k])
+        try:
+            sol = opti.solve()
+            a, c = float(sol.value(t1)), float(sol.value(t2))
+            ok, status = True, sol.stats()["return_status"]
+        except RuntimeError:
+            a, c, ok, status = grid[k], ts[k], False, opti.stats()["return_status"]
+        T = a + c
+        if best is None or T < best.T - 1e-12:
+            if a <= 1e-7:
+                act = "straight" if drive > 0 else "backward"
+            else:
+                act = "rotate_cw" if rot > 0 else "rotate_ccw"
+            best = PursuerSolution(T, act, (a, c), ok, status, "structured", extra={"rot": rot, "drive": drive})
+    if best is None:
+        return PursuerSolution(math.inf, "none", (math.nan, math.nan), False, "no feasible structured play", "structured")
+    return best
+
+
+@lru_cache(maxsize=8)
+def _general_solver(l: float, b: float, Vp: float, N: int, T_max: float):
+    import casadi as ca
+    opti = ca.Opti()
+    Xs = opti.variable(3, N + 1)   # px, py, theta
+    U = opti.variable(2, N)
+    T = opti.variable()
+    p = opti.parameter(4)          # x0, y0, evader velocity
+    dt = T / N
+    opti.minimize(T)
+    opti.subject_to(Xs[:, 0] == ca.vertcat(0, 0, ca.pi / 2))
+    for k in range(N):
+        nu = (U[0, k] + U[1, k]) / 2
+        om = (U[1, k] - U[0, k]) / (2 * b)
+        z = om * dt / 2
+        sinc = ca.if_else(ca.fabs(z) < 1e-6, 1 - z * z / 6, ca.sin(z) / z)
+        mid = Xs[2, k] + z
+        nxt = ca.vertcat(Xs[0, k] + nu * dt * sinc * ca.cos(mid), Xs[1, k] + nu * dt * sinc * ca.sin(mid), Xs[2, k] + om * dt)
+        opti.subject_to(Xs[:, k + 1] == nxt)   # the exact arc of a unicycle with constant (nu, omega)
+    opti.subject_to(opti.bounded(-Vp, ca.vec(U), Vp))
+    opti.subject_to(opti.bounded(0, T, T_max))
+    E = ca.vertcat(p[0], p[1]) + T * ca.vertcat(p[2], p[3])
+    opti.subject_to(ca.sumsqr(E - Xs[:2, N]) <= l * l)
+    opti.solver("ipopt", _IPOPT)
+    return opti, Xs, U, T, p
+
+
+def _rollout(U: np.ndarray, dt: float, b: float) -> np.ndarray:
+    """Integrate piecewise-constant wheel speeds exactly from the origin, heading pi/2: shape ``(3, N+1)``."""
+    X = np.zeros((3, U.shape[1] + 1))
+    X[2, 0] = math.pi / 2
+    for k in range(U.shape[1]):
+        nu, om = (U[0, k] + U[1, k]) / 2, (U[1, k] - U[0, k]) / (2 * b)
+        z = om * dt / 2
+        sinc = 1 - z * z / 6 if abs(z) < 1e-6 else math.sin(z) / z
+        mid = X[2, k] + z
+        X[:, k + 1] = X[0, k] + nu * dt * sinc * math.cos(mid), X[1, k] + nu * dt * sinc * math.sin(mid), X[2, k] + om * dt
+    return X
+
+
+def _first_action(u1: float, u2: float, Vp: float) -> str:
+    if abs(u1 - u2) < 0.2 * Vp:
+        return "straight" if u1 + u2 > 0 else "backward"
+    return "rotate_cw" if u1 > u2 else "rotate_ccw"
+
+
+def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float, speed: float, N: int = 40,
+                     T_max: float | None = None, guesses: int = 3) -> PursuerSolution:
+    """Multiple shooting, no assumed structure; the best of ``guesses`` initial guesses (the last from the structured play)."""
+    if math.hypot(x0, y0) <= params.l:
+        return PursuerSolution(0.0, "captured", (0.0, 0.0), True, "inside the capture disc", "general")
+    Vp, b = params.Vp_max, params.b
+    r0 = math.hypot(x0, y0)
+    T_max = T_max if T_max is not None else 4 * (r0 + params.l) / (Vp - speed) + 4 * math.pi * b / Vp
+    opti, Xs, U, T, p = _general_solver(params.l, b, Vp, N, float(T_max))
+    v = _evader_velocity(alpha, speed)
+    opti.set_value(p, [x0, y0, v[0], v[1]])
+    st = structured_min_time(params, x0, y0, alpha, speed)
+    inits = []
+    Tg = st.T if math.isfinite(st.T) else r0 / (Vp - speed)
+    inits.append(("straight", np.tile([[Vp], [Vp]], (1, N)), Tg * 1.2))
+    side = 1 if x0 >= 0 else -1
+    inits.append(("rotate-toward", np.tile([[side * Vp], [-side * Vp]], (1, N)) * 0.5, Tg * 1.5))
+    if math.isfinite(st.T) and guesses >= 3:
+        rot, drive = st.extra["rot"], st.extra["drive"]
+        k1 = int(round(N * st.phases[0] / max(st.T, 1e-12)))
+        Ug = np.zeros((2, N))
+        Ug[:, :k1] = [[rot * Vp], [-rot * Vp]]
+        Ug[:, k1:] = [[drive * Vp], [drive * Vp]]
+        inits.append(("structured", Ug, st.T))
+    best = None
+    attempts = []
+    for name, Ug, Tg in inits[:guesses]:
+        attempts += [(name + "/rollout", Ug, Tg, _rollout(Ug, Tg / N, b)),  # states consistent with the controls
+                     (name + "/at-rest", Ug, Tg, np.tile([[0.0], [0.0], [math.pi / 2]], (1, N + 1)))]
+    for name, Ug, Tg, Xg in attempts:
+        if best is not None and best.converged and best.extra.get("attempts", 0) >= 2:
+            break
+        opti.set_initial(U, Ug)
+        opti.set_initial(T, Tg)
+        opti.set_initial(Xs, Xg)
+        try:
+            sol = opti.solve()
+            ok = True
+            Tv, Uv, Xv = float(sol.value(T)), np.array(sol.value(U)), np.array(sol.value(Xs))
+            status = sol.stats()["return_status"]
+        except RuntimeError:
+            ok = False
+            status = opti.stats()["return_status"]
+            Tv, Uv, Xv = float(opti.debug.value(T)), np.array(opti.debug.value(U)), np.array(opti.debug.value(Xs))
+        if ok and (best is None or not best.converged or Tv < best.T - 1e-9):
+            acts = [_first_action(Uv[0, k], Uv[1, k], Vp) for k in range(N)]
+            switches = sum(1 for a, c in zip(acts, acts[1:]) if a != c)
+            rot_t = Tv / N * sum(1 for a in acts if a.startswith("rotate"))
+            best = PursuerSolution(Tv, acts[0], (rot_t, Tv - rot_t), True, status, "general", controls=Uv,
+                                   times=np.linspace(0, Tv, N + 1), states=Xv, switches=switches,
+                                   extra={"initial_guess": name, "structured_T": st.T})
+        if best is not None:
+            best.extra["attempts"] = best.extra.get("attempts", 0) + 1
+        elif best is None and not ok:
+            best = PursuerSolution(math.nan, "none", (math.nan, math.nan), False, status, "general",
+                                   extra={"initial_guess": name})
+    return best
+
+
+@dataclass
+class EvaderOptimum:
+    """The evader's best straight-line direction ``alpha`` and the value (the pursuer's minimum time against it)."""
+
+    alpha: float
+    value: float
+    pursuer: PursuerSolution
+    scanned: int
+
+
+def evader_optimum(params: GameParameters, x0: float, y0: float, speed: float, n_scan: int = 72) -> EvaderOptimum:
+    """Maximize the structured minimum time over ``alpha``: a scan, then a bounded refinement around the best."""
+    from scipy.optimize import minimize_scalar
+    if math.hypot(x0, y0) <= params.l:
+        return EvaderOptimum(0.0, 0.0, structured_min_time(params, x0, y0, 0.0, speed), 0)
+    f = lambda a: structured_min_time(params, x0, y0, a, speed).T
+    grid = np.linspace(-math.pi, math.pi, n_scan, endpoint=False)
+    vals = np.array([f(a) for a in grid])
+    k = int(np.argmax(vals))
+    h = 2 * math.pi / n_scan
+    res = minimize_scalar(lambda a: -f(a), bounds=(grid[k] - h, grid[k] + h), method="bounded",
+                          options={"xatol": 1e-9})
+    a = float(res.x) if -res.fun >= vals[k] else float(grid[k])
+    return EvaderOptimum(a, f(a), structured_min_time(params, x0, y0, a, speed), n_scan + int(res.nfev))
+
+
+def solve_state(args) -> dict:
+    """One state for a batch: the evader's best straight line, the pursuer's structured and general responses.
+
+    ``args`` is ``(params_dict, x, y, speed, n_scan, general)``; returns plain floats and strings.
+    """
+    pd, x, y, speed, n_scan, do_general = args
+    p = GameParameters(**{k: pd[k] for k in ("l", "b", "Vp_max", "Ve_max", "Ve", "q1")})
+    e = evader_optimum(p, x, y, speed, n_scan=n_scan)
+    out = {"x": x, "y": y, "speed": speed, "value": e.value, "alpha": e.alpha, "action": e.pursuer.first_action,
+           "phases": list(e.pursuer.phases), "structured_converged": e.pursuer.converged}
+    if do_general and e.value > 0:
+        g = general_min_time(p, x, y, e.alpha, speed, N=60)
+        out.update(general_T=g.T, general_action=g.first_action, general_switches=g.switches,
+                   general_converged=g.converged, general_status=g.status)
+    return out
+
+
+def solve_batch(params: GameParameters, states, speed: float, jobs: int = 2, n_scan: int = 72, general: bool = True):
+    """Solve many states (a list of ``(x, y)``) in a process pool; results in order."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+    pd = {"l": params.l, "b": params.b, "Vp_max": params.Vp_max, "Ve_max": params.Ve_max, "Ve": params.Ve,
+          "q1": tuple(params.q1)}
+    work = [(pd, float(x), float(y), float(speed), n_scan, general) for x, y in states]
+    if jobs <= 1 or len(work) < 4:
+        return [solve_state(w) for w in work]
+    ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+        return list(pool.map(solve_state, work, chunksize=max(1, len(work) // (4 * jobs))))
