@@ -80,7 +80,7 @@ def partition_ocp(ctx: Context) -> Outcome:
     """First pursuer action and capture time: CasADi minimum-time play against the partition and the synthesis."""
     out = Outcome()
     rng = np.random.default_rng(ctx.seed + 4)
-    per = ctx.samples(16, 2)
+    per = ctx.samples(17, 2)  # >= 300 states over the three parameter sets in the default run
     rows, summary = [], {}
     for k, p in enumerate(variant_parameters(ctx.params)):
         states = _stratified_states(p, per, rng)
