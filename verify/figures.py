@@ -23,7 +23,8 @@ from derivations.symbols import Ve, Vp, b, l, psi, r, rho_v, s, tau, x, y, z0  #
 from .params import GameParameters  # noqa: E402
 
 __all__ = ["save", "singular_surfaces_figure", "radial_map_figure", "phase_diagram_figure", "partition_figure",
-           "two_partitions_figure", "fig10_roots_figure", "regions_figure", "value_function_figure"]
+           "two_partitions_figure", "fig10_roots_figure", "regions_figure", "value_function_figure",
+           "ocp_trajectories_figure"]
 
 
 def save(fig, figure_dir: Path, name: str) -> str:
@@ -275,4 +276,32 @@ def value_function_figure(p: GameParameters, figure_dir: Path, name: str = "valu
     ax.set_xlabel("$x$")
     ax.set_ylabel("$y$ (heading)")
     ax.set_title("Capture time $V$ and the evader's optimal direction")
+    return save(fig, figure_dir, name)
+
+
+def ocp_trajectories_figure(p: GameParameters, trajectories, figure_dir: Path, name: str = "ocp_trajectories",
+                            extent: float = 4.0) -> str:
+    """CasADi minimum-time trajectories, drawn in the reduced space over the partition ``P(Ve_max)``.
+
+    ``trajectories`` is a list of ``(x, y, label)`` arrays of reduced coordinates.
+    """
+    from .game import Partition
+    P = Partition.from_params(p)
+    g = np.linspace(-extent, extent, 601)
+    X, Y = np.meshgrid(g, g)
+    c = P.classify(X, Y)
+    img = np.where(c.region == 0, 0, np.where(c.straight, 1, 2))
+    fig, ax = plt.subplots(figsize=(5.6, 5.6))
+    ax.contourf(X, Y, img, levels=[-0.5, 0.5, 1.5, 2.5], colors=["white", "#c6dbef", "#fdd0a2"])
+    for xs, ys, lab in trajectories:
+        ax.plot(xs, ys, lw=1.3)
+        ax.plot(xs[0], ys[0], "ko", ms=3)
+    th = np.linspace(0, 2 * np.pi, 300)
+    ax.plot(p.l * np.sin(th), p.l * np.cos(th), "k", lw=1)
+    ax.set_aspect("equal")
+    ax.set_xlim(-extent, extent)
+    ax.set_ylim(-extent, extent)
+    ax.set_xlabel("$x$")
+    ax.set_ylabel("$y$ (heading)")
+    ax.set_title("CasADi minimum-time play in the reduced space over $P(V_e^{\\max})$")
     return save(fig, figure_dir, name)

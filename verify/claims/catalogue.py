@@ -85,7 +85,7 @@ _claim("partition-ocp", "Partition against minimum-time optimal control", "Sec. 
 _claim("lemma-1", "Straight-line region grows as the evader slows", "Lemma 1",
        "For Ve' < Ve, R_S(Ve) is contained in R_S(Ve').",
        _SEC5, depends=("usable-part", "lemma-5", "eq-9", "lemma-7", "lemma-8"), requires_capture=True,
-       methods=("proof-steps", "dense-sampling"), expected=V,
+       methods=("proof-steps", "dense-sampling", "ocp"), expected=V,
        expected_reason="proof steps a), b), c-iii) certified; the inclusion itself by dense sampling over speed pairs")
 _claim("eq-9", "The transition surface", "Eqs. (9)-(10), Lemma 6",
        "The transition surface is the retro-time trajectory of Eq. (11) at the switching time of Lemma 6.",

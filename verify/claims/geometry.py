@@ -255,7 +255,32 @@ def lemma_1(ctx: Context) -> Outcome:
     out.method("dense-sampling", Status.VERIFIED if not viol else Status.REFUTED,
                f"{checked} states of R_S(V) over {len(pairs) - skipped} speed pairs all lie in R_S(V')"
                + (f"; {len(viol)} pairs violate it" if viol else ""))
+    _lemma_1_ocp(out, ctx, pairs)
     return out
+
+
+def _lemma_1_ocp(out: Outcome, ctx: Context, pairs) -> None:
+    """States of R_S(V) confirmed to be straight-line states under V' < V by CasADi minimum-time play."""
+    from ..ocp import solve_batch
+    p = ctx.params
+    rng = np.random.default_rng(ctx.seed + 5)
+    chosen = pairs[:: max(1, len(pairs) // ctx.samples(4, 2))][: ctx.samples(4, 2)]
+    rows = []
+    for V, V2 in chosen:
+        A = Partition.from_params(p, V)
+        if A.surfaces.barrier_closes:
+            continue
+        x, y = rng.uniform(-2.5, 2.5, (2, 20000)) * p.l
+        c = A.classify(x, y)
+        idx = np.flatnonzero(c.straight & ~c.near_boundary & (np.hypot(x, y) > 1.05 * p.l))
+        pick = rng.choice(idx, size=min(ctx.samples(5, 2), idx.size), replace=False)
+        res = solve_batch(p, [(x[i], y[i]) for i in pick], V2, jobs=2, general=False)
+        rows += [{"V": V, "V_prime": V2, "x": r["x"], "y": r["y"], "ocp_action": r["action"], "value": r["value"]} for r in res]
+    bad = [r for r in rows if r["ocp_action"] not in ("straight", "backward")]
+    out.evidence["ocp"] = {"states": rows[:20], "count": len(rows), "not_straight": bad[:5]}
+    out.method("ocp", Status.VERIFIED if not bad and rows else Status.REFUTED if bad else Status.FAILED,
+               f"{len(rows) - len(bad)} of {len(rows)} states of R_S(V) (over {len(chosen)} speed pairs): the pursuer's "
+               "minimum-time reply to the evader's best straight line at the slower speed V' starts straight")
 
 
 @check("remark-2")

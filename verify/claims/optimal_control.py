@@ -124,10 +124,30 @@ def partition_ocp(ctx: Context) -> Outcome:
     by = {k: f"{v['value_agree']}/{v['n']}" for k, v in summary.items()}
     out.method("capture-time", Status.VERIFIED if not val_bad else Status.REFUTED,
                f"{n - len(val_bad)} of {n} states agree to 1e-4 (1 + V); worst gap {worst:.3g}; by stratum {by}")
+    out.figures.append(_trajectories_figure(ctx))
     out.method("general-confirms-structure", Status.VERIFIED if len(gen_confirms) == len(gen_ok) and gen_ok else Status.FAILED,
                f"the multiple-shooting solve (60 intervals, no assumed structure) converged at {len(gen_ok)} of {n} states and "
                f"confirmed rotate-then-straight (at most one switch, same first action, same time to 2e-3) at {len(gen_confirms)}")
     return out
+
+
+def _trajectories_figure(ctx: Context) -> str:
+    """A few general (unstructured) OCP solutions against the evader's best line, mapped to the reduced space."""
+    from ..figures import ocp_trajectories_figure
+    from ..ocp import evader_optimum, general_min_time
+    p = ctx.params
+    trajs = []
+    for x0, y0 in [(0.4, 1.4), (2.5, 1.0), (1.5, -2.0), (-3.0, 0.5), (0.3, 3.2), (-1.2, -1.4)][: ctx.samples(6, 2)]:
+        e = evader_optimum(p, x0, y0, p.Ve_max)
+        g = general_min_time(p, x0, y0, e.alpha, p.Ve_max, N=60)
+        if not g.converged:
+            continue
+        t = g.times
+        E = np.array([x0, y0])[:, None] + p.Ve_max * t[None, :] * np.array([[math.sin(e.alpha)], [math.cos(e.alpha)]])
+        rel = E - g.states[:2]
+        th = g.states[2]
+        trajs.append((rel[0] * np.sin(th) - rel[1] * np.cos(th), rel[0] * np.cos(th) + rel[1] * np.sin(th), ""))
+    return ocp_trajectories_figure(p, trajs, ctx.figure_dir)
 
 
 @check("universal-surface")
