@@ -2,7 +2,6 @@
 import math
 
 import numpy as np
-import pytest
 
 from verify.claims.optimal_control import partition_label
 from verify.game import Partition, Synthesis

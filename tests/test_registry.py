@@ -140,6 +140,15 @@ def test_summary_is_the_strongest_honest_one(statuses, expected):
     assert summarize(ms) is Status(expected)
 
 
+def test_certifying_methods_keep_a_claim_certified():
+    ms = [MethodResult("proof", Status.CERTIFIED, ""), MethodResult("numeric", Status.VERIFIED, "")]
+    assert summarize(ms) is Status.VERIFIED
+    assert summarize(ms, certifying=("proof",)) is Status.CERTIFIED
+    assert summarize(ms, certifying=("numeric",)) is Status.VERIFIED
+    bad = ms + [MethodResult("other", Status.REFUTED, "")]
+    assert summarize(bad, certifying=("proof",)) is Status.REFUTED
+
+
 def test_every_claim_has_metadata():
     for claim in REGISTRY:
         assert claim.title and claim.location and claim.statement and claim.section

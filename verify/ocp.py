@@ -144,7 +144,8 @@ def _general_solver(l: float, b: float, Vp: float, N: int, T_max: float):
     p = opti.parameter(4)          # x0, y0, evader velocity
     dt = T / N
     opti.minimize(T)
-    opti.subject_to(Xs[:, 0] == ca.vertcat(0, 0, ca.pi / 2))
+    start = Xs[:, 0] == ca.vertcat(0, 0, ca.pi / 2)
+    opti.subject_to(start)
     for k in range(N):
         nu = (U[0, k] + U[1, k]) / 2
         om = (U[1, k] - U[0, k]) / (2 * b)
@@ -158,7 +159,7 @@ def _general_solver(l: float, b: float, Vp: float, N: int, T_max: float):
     E = ca.vertcat(p[0], p[1]) + T * ca.vertcat(p[2], p[3])
     opti.subject_to(ca.sumsqr(E - Xs[:2, N]) <= l * l)
     opti.solver("ipopt", _IPOPT)
-    return opti, Xs, U, T, p
+    return opti, Xs, U, T, p, start
 
 
 def _rollout(U: np.ndarray, dt: float, b: float) -> np.ndarray:
@@ -188,7 +189,7 @@ def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float,
     Vp, b = params.Vp_max, params.b
     r0 = math.hypot(x0, y0)
     T_max = T_max if T_max is not None else 4 * (r0 + params.l) / (Vp - speed) + 4 * math.pi * b / Vp
-    opti, Xs, U, T, p = _general_solver(params.l, b, Vp, N, float(T_max))
+    opti, Xs, U, T, p, start = _general_solver(params.l, b, Vp, N, float(T_max))
     v = _evader_velocity(alpha, speed)
     opti.set_value(p, [x0, y0, v[0], v[1]])
     st = structured_min_time(params, x0, y0, alpha, speed)
@@ -219,6 +220,7 @@ def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float,
             sol = opti.solve()
             ok = True
             Tv, Uv, Xv = float(sol.value(T)), np.array(sol.value(U)), np.array(sol.value(Xs))
+            lam0 = np.array(sol.value(opti.dual(start))).ravel()
             status = sol.stats()["return_status"]
         except RuntimeError:
             ok = False
@@ -230,7 +232,10 @@ def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float,
             rot_t = Tv / N * sum(1 for a in acts if a.startswith("rotate"))
             best = PursuerSolution(Tv, acts[0], (rot_t, Tv - rot_t), True, status, "general", controls=Uv,
                                    times=np.linspace(0, Tv, N + 1), states=Xv, switches=switches,
-                                   extra={"initial_guess": name, "structured_T": st.T})
+                                   extra={"initial_guess": name, "structured_T": st.T,
+                                          # multiplier of the initial-state constraint: -dT*/d(P0, theta0); by translation
+                                          # invariance lam0[:2] = dT*/dE0, the costate (grad V at the evader's optimum)
+                                          "costate0": lam0.tolist()})
         if best is not None:
             best.extra["attempts"] = best.extra.get("attempts", 0) + 1
         elif best is None and not ok:

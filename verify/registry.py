@@ -110,6 +110,7 @@ class Claim:
     parameters; ``expected_reason`` says why when it is not ``certified``/``verified``.
     ``requires_capture`` marks claims whose hypotheses include "the barrier does not close".
     ``pending`` names methods of the catalogue that no check implements yet (and the issue that will).
+    ``certifying`` names the methods that prove the whole claim on their own (see :func:`summarize`).
     """
 
     id: str
@@ -123,6 +124,7 @@ class Claim:
     expected_reason: str = ""
     requires_capture: bool = False
     pending: tuple[str, ...] = ()
+    certifying: tuple[str, ...] = ()
     check: Check | None = None
 
     def metadata(self) -> dict[str, Any]:
@@ -212,13 +214,16 @@ def check(claim_id: str) -> Callable[[Check], Check]:
 _SEVERITY = [Status.REFUTED, Status.ERROR, Status.FAILED]
 
 
-def summarize(methods: Iterable[MethodResult]) -> Status:
+def summarize(methods: Iterable[MethodResult], certifying: Iterable[str] = ()) -> Status:
     """The strongest honest summary of a claim's methods (``CLAIMS.md``, Statuses).
 
     One refuting method makes the claim ``refuted``; then ``error``, then ``failed``.
-    Otherwise ``certified`` only if every method that ran certified, ``verified`` if the
+    Otherwise ``certified`` if every method that ran certified, or if the claim names
+    ``certifying`` methods (those that prove the whole claim on their own) and all of them
+    certified, the other methods being numerical cross-checks that agreed; ``verified`` if the
     methods that ran certified or verified; ``skipped`` if no method ran.
     """
+    methods = list(methods)
     ran = [m.status for m in methods if m.status is not Status.SKIPPED]
     for bad in _SEVERITY:
         if bad in ran:
@@ -226,5 +231,8 @@ def summarize(methods: Iterable[MethodResult]) -> Status:
     if not ran:
         return Status.SKIPPED
     if all(s is Status.CERTIFIED for s in ran):
+        return Status.CERTIFIED
+    cert = set(certifying)
+    if cert and all(any(m.name == c and m.status is Status.CERTIFIED for m in methods) for c in cert):
         return Status.CERTIFIED
     return Status.VERIFIED

@@ -132,7 +132,7 @@ def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str)
             Path(figure_dir).mkdir(parents=True, exist_ok=True)
             outcome = claim.check(ctx)
             methods = list(outcome.methods)
-            status = summarize(methods)  # pending methods are listed below but do not count
+            status = summarize(methods, claim.certifying)  # pending methods are listed below but do not count
             methods += [MethodResult(p, Status.SKIPPED, "not implemented yet") for p in claim.pending]
             record.update(status=str(status), methods=[m.to_dict() for m in methods],
                           evidence=jsonable(outcome.evidence),

@@ -19,13 +19,13 @@ _APPA = "A Previous supporting results"
 
 
 def _claim(id, title, location, statement, section, depends=(), methods=(), expected=S_,
-           expected_reason="", requires_capture=False, pending=(), issue=None):
+           expected_reason="", requires_capture=False, pending=(), issue=None, certifying=()):
     if expected is S_ and not expected_reason:
         expected_reason = f"not implemented (issue {issue})" if issue else "not implemented"
     REGISTRY.add(Claim(id=id, title=title, location=location, statement=statement, section=section,
                        depends=tuple(depends), methods=tuple(methods), expected=expected,
                        expected_reason=expected_reason, requires_capture=requires_capture,
-                       pending=tuple(pending)))
+                       pending=tuple(pending), certifying=tuple(certifying)))
 
 
 # --- Section 3 -------------------------------------------------------------------------------
@@ -43,13 +43,13 @@ _claim("isaacs-hamiltonian", "Isaacs Hamiltonian, main equation and optimal cont
        "The Hamiltonian of Eq. (1) with payoff = capture time, the main equation, the pursuer's "
        "bang-bang controls as signs of two switching functions, and the evader's optimal controls "
        "v1* = Ve_max, (sin v2*, cos v2*) = grad V/|grad V|.",
-       _SEC4, depends=("eq-1", "eq-2"), methods=("sympy-derivation", "costate-vs-grad-V (issue 4)"),
-       expected=C, pending=("numerical costate against CasADi multipliers (issue 4)",))
+       _SEC4, depends=("eq-1", "eq-2"), methods=("sympy-derivation", "eq-8-printed-vs-derived"),
+       expected=C)
 _claim("adjoint", "Adjoint equations", "Sec. 4.4",
        "|grad V| is constant along optimal paths and the evader's optimal motion is a straight "
        "line in the realistic space, under both pursuer controls.",
-       _SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "ocp-multipliers (issue 4)"),
-       expected=C, pending=("OCP multipliers against grad V (issue 4)",))
+       _SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "ocp-multipliers"),
+       expected=C, certifying=("sympy-derivation",))
 _claim("usable-part", "The usable part", "Sec. 4.2",
        "The usable part is the arc |s| < S = arccos(rho_v) of the terminal circle.",
        _SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "S-printed-vs-derived", "geometric-partition"),

@@ -167,7 +167,6 @@ def universal_surface(ctx: Context) -> Outcome:
         rows.append({"x": a, "y": c, "US_value": formula, "ocp_value": r["value"], "gain": r["value"] - formula,
                      "evader_best_alpha_deg": math.degrees(r["alpha"]), "pursuer_reply": r["action"],
                      "against_radial_flight": {"T": radial.T, "first_action": radial.first_action}})
-    gains = [row["gain"] for row in rows]
     consistent = all(abs(row["against_radial_flight"]["T"] - row["US_value"]) <= 1e-6 * (1 + row["US_value"]) for row in rows)
     out.evidence.update({"states": rows, "domain": f"the y-axis at |y| in {list(np.round(ys, 4))}"})
     out.method("radial-flight-consistency", Status.VERIFIED if consistent else Status.REFUTED,
@@ -226,3 +225,35 @@ def dispersal_surface(ctx: Context) -> Outcome:
     out.evidence["synthesis_value_gap"] = (f"{gap:.3g}: the DS lies in Region III, whose synthesised value is below the OCP "
                                            "bound (see partition-ocp); the paper states no value here")
     return out
+
+
+def costate_outcome(out: Outcome, ctx: Context) -> None:
+    """The OCP's multipliers of the initial-state constraint against ``grad V`` of the synthesis (Regions I and II)."""
+    from ..ocp import evader_optimum, general_min_time
+    p = ctx.params
+    Sy = Synthesis.from_params(p)
+    rng = np.random.default_rng(ctx.seed + 6)
+    x, y = rng.uniform(-2.0, 2.0, (2, 20000)) * p.l
+    F = Sy.value(x, y)
+    pick = [i for code in (1, 3) for i in np.flatnonzero((F.family == code) & (np.hypot(x, y) > 1.05 * p.l))[: ctx.samples(4, 1)]]
+    N = 120
+    rows = []
+    for i in pick:
+        e = evader_optimum(p, float(x[i]), float(y[i]), p.Ve_max)
+        g = general_min_time(p, float(x[i]), float(y[i]), e.alpha, p.Ve_max, N=N)
+        if not g.converged:
+            rows.append({"x": float(x[i]), "y": float(y[i]), "converged": False})
+            continue
+        lam = np.array(g.extra["costate0"][:2])
+        grad = np.array([float(F.Vx[i]), float(F.Vy[i])])
+        rows.append({"x": float(x[i]), "y": float(y[i]), "family": int(F.family[i]), "ocp_costate": lam.tolist(),
+                     "grad_V": grad.tolist(), "relative_error": float(np.linalg.norm(lam - grad) / np.linalg.norm(grad)),
+                     "converged": True})
+    errs = [r["relative_error"] for r in rows if r["converged"]]
+    tol = 2e-2  # the switch is located only to one interval of the N = 120 grid (<= 2% of the capture time here)
+    out.evidence["ocp_multipliers"] = {"states": rows, "N": N, "tolerance": tol,
+                                       "meaning": "multiplier of the initial-state constraint = dT*/dE0 = grad V at the evader's optimum"}
+    ok = bool(errs) and max(errs) <= tol and len(errs) == len(rows)
+    out.method("ocp-multipliers", Status.VERIFIED if ok else Status.FAILED if not errs or len(errs) < len(rows) else Status.REFUTED,
+               f"CasADi/IPOPT multipliers at t = 0 against grad V at {len(errs)} states of Regions I and II: worst relative "
+               f"error {max(errs) if errs else float('nan'):.2e} (tolerance {tol:g}, the grid resolution of the switch)")

@@ -14,6 +14,7 @@ from ..registry import Context, Outcome, check
 
 _C = sp.Symbol("C", positive=True)  # |cos s| off the axis
 from .geometry import usable_part_geometric
+from .optimal_control import costate_outcome
 from ._common import add_comparisons, facts_method, identity_method, is_zero, nonnegative_sum, tex
 
 
@@ -66,6 +67,10 @@ def adjoint_equations(ctx: Context) -> Outcome:
         "rotation in place u1 = -u2 = Vp has nu = 0": True if nu_w.subs(rotate) == 0 else None,
     }
     facts_method(out, "sympy-derivation", facts, "adjoint equations dV/dt = -dH/dx")
+    if ctx.params.barrier_closes:
+        out.method("ocp-multipliers", "skipped", "the barrier closes: no synthesis to compare the costate with")
+    else:
+        costate_outcome(out, ctx)  # the numerical costate, shared with isaacs-hamiltonian's grad V
     out.derive(r"\dot V_x = -\partial H/\partial x", tex(A.Vx_dot))
     out.derive(r"\dot V_y = -\partial H/\partial y", tex(A.Vy_dot))
     out.derive(r"\tfrac{d}{dt}(V_x^2+V_y^2)", tex(A.norm_rate))
