@@ -14,7 +14,22 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any, Mapping
 
-__all__ = ["GameParameters", "ParameterError", "DEFAULTS"]
+__all__ = ["GameParameters", "ParameterError", "DEFAULTS", "usable_part_angle", "switch_limit_angle", "barrier_closes"]
+
+
+def usable_part_angle(rho_v: float) -> float:
+    """``S = arccos(rho_v)`` (Sec. 4.2, Lemma 7): the one home of this formula for any evader speed."""
+    return math.acos(rho_v)
+
+
+def switch_limit_angle(rho_v: float, rho_d: float) -> float:
+    """``s_c = arctan(rho_v rho_d)``: the last UP angle whose straight path reaches the y-axis (Lemma 8)."""
+    return math.atan(rho_v * rho_d)
+
+
+def barrier_closes(rho_v: float, rho_d: float) -> bool:
+    """Lemma 7 / Theorem 4: the barrier meets the y-axis iff ``rho_v >= tan(S) / rho_d``."""
+    return rho_v >= math.tan(usable_part_angle(rho_v)) / rho_d
 
 
 class ParameterError(ValueError):
@@ -99,12 +114,12 @@ class GameParameters:
     @property
     def S(self) -> float:
         """Usable-part angle ``S = arccos(rho_v)`` (Section 4.2, Lemma 7)."""
-        return math.acos(self.rho_v)
+        return usable_part_angle(self.rho_v)
 
     @property
     def s_c(self) -> float:
         """Last UP angle whose retro-time path reaches the y-axis, ``arctan(rho_v rho_d)`` (Lemma 8)."""
-        return math.atan(self.rho_v * self.rho_d)
+        return switch_limit_angle(self.rho_v, self.rho_d)
 
     @property
     def y_c(self) -> float:
@@ -114,7 +129,7 @@ class GameParameters:
     @property
     def barrier_closes(self) -> bool:
         """True when ``rho_v >= tan(S) / rho_d`` (Lemma 7, Theorem 4): capture is not possible everywhere."""
-        return self.rho_v >= math.tan(self.S) / self.rho_d
+        return barrier_closes(self.rho_v, self.rho_d)
 
     def exact(self) -> dict[str, Fraction]:
         """The primary values as exact rationals (from their shortest decimal representation)."""

@@ -15,7 +15,7 @@ from .geometry import barrier_phase_diagram
 from .partition import sign_property_outcome, theorem5_outcome
 from ._common import add_comparisons, facts_method, identity_method, is_zero, tex
 
-_Sn, _Cn = sp.symbols("S_n C_n", positive=True)
+from derivations.paths import _Cn, _Sn  # noqa: E402  (|sin s|, |cos s| of the quadrant case split)
 _Q1 = {s: (0.05, 1.5)}  # sample s inside quadrant I for numeric witnesses
 
 

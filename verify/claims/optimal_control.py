@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ..game import Partition, Synthesis
+from ..game import Synthesis
 from ..ocp import solve_batch, structured_min_time
 from ..params import GameParameters
 from ..registry import Context, Outcome, Status, check
@@ -40,10 +40,9 @@ def partition_label(u1: float, u2: float) -> str:
     return "rotate_cw" if u1 > u2 else "rotate_ccw"
 
 
-def _stratified_states(p: GameParameters, per: int, rng) -> list[tuple[str, float, float]]:
-    Sy = Synthesis.from_params(p)
+def _stratified_states(Sy: Synthesis, per: int, rng) -> list[tuple[str, float, float]]:
     S = Sy.partition.surfaces
-    l = p.l
+    l = S.l
     x, y = rng.uniform(-4, 4, (2, 40000)) * l
     keep = np.hypot(x, y) > 1.03 * l   # strata near the BS below are kept outside the disc the same way
     x, y = x[keep], y[keep]
@@ -83,9 +82,10 @@ def partition_ocp(ctx: Context) -> Outcome:
     per = ctx.samples(17, 2)  # >= 300 states over the three parameter sets in the default run
     rows, summary = [], {}
     for k, p in enumerate(variant_parameters(ctx.params)):
-        states = _stratified_states(p, per, rng)
+        Sy = Synthesis.from_params(p)   # built once per parameter set: its tables take seconds
+        states = _stratified_states(Sy, per, rng)
         res = solve_batch(p, [(a, c) for _, a, c in states], p.Ve_max, jobs=2)
-        part, Sy = Partition.from_params(p), Synthesis.from_params(p)
+        part = Sy.partition
         xs = np.array([a for _, a, _ in states])
         ys = np.array([c for _, _, c in states])
         cl, F = part.classify(xs, ys), Sy.value(xs, ys)

@@ -16,7 +16,8 @@ from scipy.integrate import solve_ivp
 
 from .surfaces import SingularSurfaces
 
-__all__ = ["Characteristic", "retro_characteristic", "up_costate", "us_tributary_costate"]
+__all__ = ["Characteristic", "retro_characteristic", "up_costate", "up_costate_magnitude", "rotation_costate_magnitude",
+           "us_tributary_costate"]
 
 
 @dataclass
@@ -40,24 +41,51 @@ class Characteristic:
         return next((e for e in self.events if e[0] == kind), None)
 
 
+def up_costate_magnitude(S: SingularSurfaces, s):
+    """``rho(s)`` with ``grad V = rho n`` on the UP: the main equation's root, lambdified from
+    :func:`derivations.paths.usable_part` (``1/(Vp cos s - V)``, infinite at the BUP); vectorized."""
+    import sympy as sp
+    from derivations.paths import usable_part
+    from derivations.symbols import Ve, Vp, s as s_sym
+    key = (S.Vp, S.speed)
+    f = _RHO_CACHE.get(key)
+    if f is None:
+        f = _RHO_CACHE[key] = sp.lambdify(s_sym, usable_part().costate_magnitude.subs({Vp: S.Vp, Ve: S.speed}), "numpy")
+    with np.errstate(divide="ignore"):
+        return np.asarray(f(np.asarray(s, dtype=float)), dtype=float)
+
+
+_RHO_CACHE: dict = {}
+
+
 def up_costate(S: SingularSurfaces, s: float) -> np.ndarray:
-    """The costate at the UP point of angle ``s``: ``rho n`` with ``rho = 1/(Vp cos s - V)`` (main equation)."""
-    return np.array([np.sin(s), np.cos(s)]) / (S.Vp * np.cos(s) - S.speed)
+    """The costate at the UP point of angle ``s``: ``rho(s) n`` (see :func:`up_costate_magnitude`)."""
+    return np.array([np.sin(s), np.cos(s)]) * up_costate_magnitude(S, s)
 
 
-def us_tributary_costate(S: SingularSurfaces, y0: float) -> np.ndarray:
-    """The costate of the rotating characteristic that leaves the US at ``(0, y0)``, ``y0 >= y_c``.
+def rotation_costate_magnitude(S: SingularSurfaces, y0, theta):
+    """``|grad V|`` at ``(0, y0)`` for the costate direction ``theta`` on the rotation branch of the main equation.
 
-    ``V_y = 1/(Vp - V)`` (continuity of ``V = (y - l)/(Vp - V)`` along the US) and ``V_x`` solves
-    the main equation on the rotation branch, ``-Vp y0 V_x / b + V |grad V| + 1 = 0``.
+    With ``u = (Vp, -Vp)`` at ``x = 0``, ``|sigma1| + |sigma2| = y0 V_x / b``, so the main equation reads
+    ``-Vp y0 rho sin(theta) / b + V rho + 1 = 0``.
     """
-    from scipy.optimize import brentq
+    return 1.0 / (S.Vp * np.asarray(y0, float) * np.sin(theta) / S.b - S.speed)
+
+
+def us_tributary_costate(S: SingularSurfaces, y0):
+    """``(V_x, V_y)`` of the rotating characteristic leaving the US at ``(0, y0)``, ``y0 >= y_c``; vectorized.
+
+    ``V_y = 1/(Vp - V)`` (continuity of ``V = (y - l)/(Vp - V)`` along the US) and ``V_x`` is the
+    root of the rotation-branch main equation ``-Vp y0 V_x / b + V |grad V| + 1 = 0`` with
+    ``Vp y0 V_x / b - 1 = V |grad V| >= 0`` (squared: a quadratic in ``V_x``).
+    """
+    y0 = np.asarray(y0, dtype=float)
     Vy = 1.0 / (S.Vp - S.speed)
-    f = lambda vx: -S.Vp * y0 * vx / S.b + S.speed * np.hypot(vx, Vy) + 1.0
-    lo, hi = S.b * Vy / y0, S.b * Vy / y0 + 1.0
-    while f(hi) > 0:
-        hi *= 2.0
-    return np.array([brentq(f, lo, hi, xtol=1e-15), Vy])
+    a = S.Vp * y0 / S.b
+    A = a * a - S.speed ** 2
+    with np.errstate(invalid="ignore"):
+        Vx = (a + np.sqrt(a * a - A * (1 - S.speed ** 2 * Vy * Vy))) / A
+    return np.stack([Vx, np.full_like(Vx, Vy)])
 
 
 def _sigmas(S, X, lam):

@@ -17,7 +17,7 @@ import sympy as sp
 
 from derivations.paths import barrier, transition_surface
 from derivations.symbols import Ve, Vp, b, l, phi, rho_v, s
-from ..params import GameParameters
+from ..params import GameParameters, barrier_closes, switch_limit_angle, usable_part_angle
 
 __all__ = ["SingularSurfaces", "quartic_coefficients", "quartic_value", "quartic_positive_roots"]
 
@@ -54,12 +54,12 @@ class SingularSurfaces:
     @property
     def usable_part_angle(self) -> float:
         """``S = arccos(rho_v)``: the BUP angle (Sec. 4.2)."""
-        return math.acos(self.rho_v)
+        return usable_part_angle(self.rho_v)
 
     @property
     def s_c(self) -> float:
         """``atan(rho_v rho_d)``: the last UP angle whose path reaches the y-axis (Lemma 8)."""
-        return math.atan(self.rho_v * self.b / self.l)
+        return switch_limit_angle(self.rho_v, self.b / self.l)
 
     @property
     def y_c(self) -> float:
@@ -68,8 +68,8 @@ class SingularSurfaces:
 
     @property
     def barrier_closes(self) -> bool:
-        """Lemma 7: the barrier meets the y-axis (``s_c >= S``), so capture is not possible everywhere."""
-        return self.s_c >= self.usable_part_angle
+        """Lemma 7: the barrier meets the y-axis, so capture is not possible everywhere."""
+        return barrier_closes(self.rho_v, self.b / self.l)
 
     def tau_s(self, s_: FloatArray) -> FloatArray:
         """Switching retro-time ``b cos s / (Vp sin s)`` (Lemma 6), quadrant I."""

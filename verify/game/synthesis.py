@@ -36,6 +36,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..params import GameParameters
+from .characteristics import rotation_costate_magnitude, up_costate_magnitude, us_tributary_costate
 from .partition import Partition, Region
 
 __all__ = ["Synthesis", "ValueField", "Family"]
@@ -92,15 +93,8 @@ class Synthesis:
         return S.l, S.b, S.Vp, S.speed, S.y_c, S.Vp / S.b
 
     def us_costate(self, y0):
-        """``(V_x, V_y)`` of the rotating characteristic leaving the US at ``(0, y0)`` (closed form of the main equation)."""
-        l, b, Vp, V, _, _ = self._k
-        y0 = np.asarray(y0, dtype=float)
-        Vy = 1.0 / (Vp - V)
-        a = Vp * y0 / b
-        A = a * a - V * V
-        disc = a * a - A * (1 - V * V * Vy * Vy)
-        Vx = (a + np.sqrt(disc)) / A          # the root with a Vx - 1 = V |grad V| >= 0
-        return Vx, np.full_like(Vx, Vy)
+        """``(V_x, V_y)`` of the rotating characteristic leaving the US at ``(0, y0)`` (see :func:`us_tributary_costate`)."""
+        return tuple(us_tributary_costate(self.partition.surfaces, y0))
 
     @cached_property
     def families(self) -> list[Family]:
@@ -114,12 +108,9 @@ class Synthesis:
             return np.stack([x, y])
 
         th3 = float(np.arctan2(*self.us_costate(y_c * (1 + 1e-12))))
-        def rho_II(q):
-            with np.errstate(divide="ignore"):  # infinite at the BUP (q = S)
-                return 1.0 / (Vp * np.cos(q) - V)
-        fam_II = Family("II", 3, sc, SS, ts_point, lambda q: q, rho_II, lambda q: S.tau_s(q))
+        fam_II = Family("II", 3, sc, SS, ts_point, lambda q: q, lambda q: up_costate_magnitude(S, q), lambda q: S.tau_s(q))
         fam_fan = Family("fan", 4, sc, th3, lambda q: np.stack([np.zeros_like(q), np.full_like(q, y_c)]), lambda q: q,
-                         lambda q: 1.0 / (Vp * y_c * np.sin(q) / b - V), lambda q: np.full_like(q, l / V))
+                         lambda q: rotation_costate_magnitude(S, y_c, q), lambda q: np.full_like(q, l / V))
 
         def d3(q):
             vx, vy = self.us_costate(q)
