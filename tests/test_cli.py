@@ -44,3 +44,19 @@ def test_bad_parameter_file_is_a_clear_usage_error(tmp_path, text, needle):
 
 def test_bad_jobs(capsys):
     assert main(["--jobs", "0", "--only", "eq-1"]) == EXIT_USAGE
+
+
+def test_quick_and_thorough_are_exclusive(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["--quick", "--thorough", "--only", "eq-1"])
+    assert exc.value.code == EXIT_USAGE
+    assert "not allowed with argument" in capsys.readouterr().err
+
+
+def test_thorough_is_documented_and_parsed(capsys):
+    from verify.cli import build_parser
+    assert build_parser().parse_args(["--thorough"]).thorough is True
+    assert build_parser().parse_args([]).thorough is False
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    assert "--thorough" in capsys.readouterr().out

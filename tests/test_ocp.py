@@ -55,3 +55,35 @@ def test_agreement_with_the_synthesis_in_regions_I_and_II():
     res = solve_batch(DEFAULTS, [(x[i], y[i]) for i in pick], DEFAULTS.Ve_max, jobs=2, general=False)
     for i, r in zip(pick, res):
         assert abs(r["value"] - float(F.V[i])) < 1e-5 * (1 + float(F.V[i])), (x[i], y[i], r)
+
+
+def test_a_warm_start_gives_the_cold_answer():
+    e = evader_optimum(DEFAULTS, 1.5, -1.2, DEFAULTS.Ve_max)
+    near = general_min_time(DEFAULTS, 1.6, -1.1, e.alpha, DEFAULTS.Ve_max, N=60)
+    cold = general_min_time(DEFAULTS, 1.5, -1.2, e.alpha, DEFAULTS.Ve_max, N=60)
+    warm = general_min_time(DEFAULTS, 1.5, -1.2, e.alpha, DEFAULTS.Ve_max, N=60, warm=near)
+    assert near.converged and cold.converged and warm.converged
+    assert warm.extra["warm_started"] and not cold.extra["warm_started"]
+    assert abs(warm.T - cold.T) < 1e-5 and warm.first_action == cold.first_action
+    other_n = general_min_time(DEFAULTS, 1.5, -1.2, e.alpha, DEFAULTS.Ve_max, N=40, warm=near)  # N differs: ignored
+    assert not other_n.extra["warm_started"] and other_n.converged
+
+
+def test_warm_batch_agrees_with_cold_and_keeps_the_order():
+    # two clusters away from the dispersal surface (where the two turns tie and either may be found)
+    states = [(0.5, 2.0), (1.5, -1.2), (0.6, 2.2), (1.7, -1.3), (0.4, 2.4), (1.6, -1.5)]
+    cold = solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, jobs=2, n_scan=36, warm_start=False)
+    warm = solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, jobs=1, n_scan=36)  # one chain through all six
+    assert [(r["x"], r["y"]) for r in warm] == states == [(r["x"], r["y"]) for r in cold]
+    for c, w in zip(cold, warm):
+        assert c["general_converged"] and w["general_converged"]
+        assert abs(w["general_T"] - c["general_T"]) < 1e-5, (c, w)
+        assert w["general_action"] == c["general_action"] and w["action"] == c["action"]
+
+
+def test_chunked_warm_batch_keeps_the_order():
+    rng = np.random.default_rng(3)
+    states = [(float(a), float(c)) for a, c in rng.uniform(1.5, 3.0, (9, 2)) * rng.choice([-1, 1], (9, 2))]
+    res = solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, jobs=2, n_scan=8)  # chunks over two workers
+    assert [(r["x"], r["y"]) for r in res] == states
+    assert all(r["general_converged"] for r in res)

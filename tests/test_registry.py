@@ -6,7 +6,7 @@ import pytest
 import verify.claims  # noqa: F401  (declares the catalogue and attaches the checks)
 import verify.runner as runner
 from verify.params import DEFAULTS
-from verify.registry import REGISTRY, Claim, MethodResult, Outcome, Registry, Status, UnknownClaimError, summarize
+from verify.registry import REGISTRY, Claim, Context, MethodResult, Outcome, Registry, Status, UnknownClaimError, summarize
 from verify.runner import RunConfig, run_claims, unexpected
 
 
@@ -123,6 +123,48 @@ def test_cache_hits_and_invalidation(fake, tmp_path):
     other = RunConfig(params=DEFAULTS, ids=("a",), quick=True, jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path,
                       progress=False)
     assert run_claims(other)["claims"]["a"]["cached"] is False  # a different run depth is a different key
+
+
+def test_thorough_depth_is_its_own_cache_key(fake, tmp_path):
+    cfg = RunConfig(params=DEFAULTS, ids=("a",), jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path, progress=False)
+    deep = RunConfig(params=DEFAULTS, ids=("a",), thorough=True, jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path,
+                     progress=False)
+    code, versions = runner.code_hash(), runner._versions()
+    assert runner._cache_key("a", cfg, code, versions) != runner._cache_key("a", deep, code, versions)
+    first = run_claims(cfg)
+    assert first["run"]["thorough"] is False and first["run"]["quick"] is False
+    assert run_claims(cfg)["claims"]["a"]["cached"] is True
+    res = run_claims(deep)
+    assert res["claims"]["a"]["cached"] is False  # a thorough run does not reuse the default run's results
+    assert res["run"]["thorough"] is True
+    assert run_claims(deep)["claims"]["a"]["cached"] is True
+
+
+def test_sample_counts_by_depth():
+    assert Context(params=DEFAULTS).samples(10, 2) == 10
+    assert Context(params=DEFAULTS).samples(10, 2, 50) == 10
+    assert Context(params=DEFAULTS, quick=True).samples(10, 2, 50) == 2
+    assert Context(params=DEFAULTS, thorough=True).samples(10, 2, 50) == 50
+    assert Context(params=DEFAULTS, thorough=True).samples(10, 2) == 10  # no thorough count: the full one
+    with pytest.raises(ValueError, match="quick or thorough"):
+        Context(params=DEFAULTS, quick=True, thorough=True)
+    with pytest.raises(ValueError, match="quick or thorough"):
+        RunConfig(params=DEFAULTS, quick=True, thorough=True)
+
+
+def test_run_one_passes_the_depth(monkeypatch, tmp_path):
+    seen = []
+
+    def spy(ctx):
+        seen.append((ctx.quick, ctx.thorough))
+        return _ok(ctx)
+    reg = Registry()
+    reg.add(Claim("a", "A", "Eq. (1)", "a holds", "S", expected=Status.CERTIFIED, check=spy))
+    monkeypatch.setattr(runner, "_load_checks", lambda: reg)
+    assert runner.run_one("a", DEFAULTS, False, str(tmp_path))["status"] == "certified"
+    assert runner.run_one("a", DEFAULTS, True, str(tmp_path))["status"] == "certified"
+    assert runner.run_one("a", DEFAULTS, False, str(tmp_path), thorough=True)["status"] == "certified"
+    assert seen == [(False, False), (True, False), (False, True)]
 
 
 @pytest.mark.parametrize("statuses, expected", [

@@ -1,4 +1,4 @@
-"""The command line: ``python -m verify [--only ID ...] [--quick] [--params FILE] ...``.
+"""The command line: ``python -m verify [--only ID ...] [--quick | --thorough] [--params FILE] ...``.
 
 Exit codes
 ----------
@@ -33,7 +33,10 @@ def build_parser() -> argparse.ArgumentParser:
                                 epilog=__doc__[__doc__.index("Exit codes"):])
     p.add_argument("--only", nargs="+", metavar="ID", help="check only these claims (prints their verdicts; "
                    "writes JSON only with --json, never the PDF)")
-    p.add_argument("--quick", action="store_true", help="small sample counts (for tests and a first look)")
+    depth = p.add_mutually_exclusive_group()
+    depth.add_argument("--quick", action="store_true", help="small sample counts (for tests and a first look)")
+    depth.add_argument("--thorough", action="store_true",
+                       help="larger sample counts (for example about 1000 states in partition-ocp); slower")
     p.add_argument("--params", type=Path, metavar="FILE", help="TOML parameter file (see README)")
     p.add_argument("--json", type=Path, metavar="PATH", help="where to write results.json (default reports/results.json)")
     p.add_argument("--no-pdf", action="store_true", help="write the JSON and the .tex, skip the PDF")
@@ -76,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     figure_dir = args.figures or ROOT / "reports" / "figures"
-    cfg = RunConfig(params=params, ids=ids, quick=args.quick, jobs=args.jobs,
+    cfg = RunConfig(params=params, ids=ids, quick=args.quick, thorough=args.thorough, jobs=args.jobs,
                     cache_dir=None if args.no_cache else ROOT / ".cache" / "claims", figure_dir=figure_dir,
                     progress=sys.stderr.isatty())
     results = run_claims(cfg)

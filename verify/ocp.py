@@ -95,6 +95,17 @@ def _structured_solver(l: float, b: float, Vp: float):
     return opti, t1, t2, p
 
 
+def _refine_closed_form(params, x0, y0, alpha, speed, grid, k, rot, drive, ipopt_status):
+    """Bounded 1-D minimization of ``t1 + straight time(t1)`` around grid point ``k``: ``(t1, t2, ok, status)``."""
+    from scipy.optimize import minimize_scalar
+    f = lambda t: t + capture_time_closed_form(params, x0, y0, alpha, speed, t, rot, drive)
+    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+    res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
+    a = float(res.x) if res.success and res.fun <= f(grid[k]) else float(grid[k])
+    c = capture_time_closed_form(params, x0, y0, alpha, speed, a, rot, drive)
+    return a, c, bool(res.success and math.isfinite(c)), f"{ipopt_status}; refined on the closed form"
+
+
 def structured_min_time(params: GameParameters, x0: float, y0: float, alpha: float, speed: float,
                         combos=((1, 1), (1, -1), (-1, 1), (-1, -1))) -> PursuerSolution:
     """Rotate-then-straight, solved with CasADi for each rotation sense and driving direction; the best is returned.
@@ -121,7 +132,10 @@ def structured_min_time(params: GameParameters, x0: float, y0: float, alpha: flo
             a, c = float(sol.value(t1)), float(sol.value(t2))
             ok, status = True, sol.stats()["return_status"]
         except RuntimeError:
-            a, c, ok, status = grid[k], ts[k], False, opti.stats()["return_status"]
+            # IPOPT can stop (e.g. "Infeasible_Problem_Detected") from a feasible start; the problem is 1-D in t1
+            # with t2 in closed form, so refine the scan's best point directly instead of keeping the grid point
+            a, c, ok, status = _refine_closed_form(params, x0, y0, alpha, speed, grid, k, rot, drive,
+                                                   opti.stats()["return_status"])
         T = a + c
         if best is None or T < best.T - 1e-12:
             if a <= 1e-7:
@@ -135,13 +149,14 @@ def structured_min_time(params: GameParameters, x0: float, y0: float, alpha: flo
 
 
 @lru_cache(maxsize=8)
-def _general_solver(l: float, b: float, Vp: float, N: int, T_max: float):
+def _general_solver(l: float, b: float, Vp: float, N: int):
     import casadi as ca
     opti = ca.Opti()
     Xs = opti.variable(3, N + 1)   # px, py, theta
     U = opti.variable(2, N)
     T = opti.variable()
     p = opti.parameter(4)          # x0, y0, evader velocity
+    T_max = opti.parameter()       # a parameter, not a constant: one solver per (l, b, Vp, N), not per state
     dt = T / N
     opti.minimize(T)
     start = Xs[:, 0] == ca.vertcat(0, 0, ca.pi / 2)
@@ -159,7 +174,7 @@ def _general_solver(l: float, b: float, Vp: float, N: int, T_max: float):
     E = ca.vertcat(p[0], p[1]) + T * ca.vertcat(p[2], p[3])
     opti.subject_to(ca.sumsqr(E - Xs[:2, N]) <= l * l)
     opti.solver("ipopt", _IPOPT)
-    return opti, Xs, U, T, p, start
+    return opti, Xs, U, T, p, start, T_max
 
 
 def _rollout(U: np.ndarray, dt: float, b: float) -> np.ndarray:
@@ -182,17 +197,25 @@ def _first_action(u1: float, u2: float, Vp: float) -> str:
 
 
 def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float, speed: float, N: int = 40,
-                     T_max: float | None = None, guesses: int = 3) -> PursuerSolution:
-    """Multiple shooting, no assumed structure; the best of ``guesses`` initial guesses (the last from the structured play)."""
+                     T_max: float | None = None, guesses: int = 3, warm: PursuerSolution | None = None) -> PursuerSolution:
+    """Multiple shooting, no assumed structure; the best of ``guesses`` initial guesses (the last from the structured play).
+
+    ``warm``, a converged general solution of a neighbouring state with the same ``N`` (its controls,
+    states and final time), is tried first, then the structured guess, then the others; as without
+    ``warm`` the search stops once the best converged solution has survived one more guess, and a
+    failed warm start leaves no trace. The problem is not convex: from a warm start the search can
+    reach a better local minimum than the cold guesses do.
+    """
     if math.hypot(x0, y0) <= params.l:
         return PursuerSolution(0.0, "captured", (0.0, 0.0), True, "inside the capture disc", "general")
     Vp, b = params.Vp_max, params.b
     r0 = math.hypot(x0, y0)
     T_max = T_max if T_max is not None else 4 * (r0 + params.l) / (Vp - speed) + 4 * math.pi * b / Vp
-    opti, Xs, U, T, p, start = _general_solver(params.l, b, Vp, N, float(T_max))
     v = _evader_velocity(alpha, speed)
-    opti.set_value(p, [x0, y0, v[0], v[1]])
     st = structured_min_time(params, x0, y0, alpha, speed)
+    opti, Xs, U, T, p, start, tmax = _general_solver(params.l, b, Vp, N)
+    opti.set_value(p, [x0, y0, v[0], v[1]])
+    opti.set_value(tmax, float(T_max))
     inits = []
     Tg = st.T if math.isfinite(st.T) else r0 / (Vp - speed)
     inits.append(("straight", np.tile([[Vp], [Vp]], (1, N)), Tg * 1.2))
@@ -210,6 +233,14 @@ def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float,
     for name, Ug, Tg in inits[:guesses]:
         attempts += [(name + "/rollout", Ug, Tg, _rollout(Ug, Tg / N, b)),  # states consistent with the controls
                      (name + "/at-rest", Ug, Tg, np.tile([[0.0], [0.0], [math.pi / 2]], (1, N + 1)))]
+    if (warm is not None and warm.converged and warm.controls is not None and warm.states is not None
+            and warm.controls.shape == (2, N) and 0 < warm.T < T_max):
+        # the neighbour's solution, then the structured guess (the usual winner; it also guards against a warm
+        # start from a worse local minimum), then the others in the usual order
+        names = [a[0] for a in attempts]
+        k = names.index("structured/rollout") if "structured/rollout" in names else None
+        attempts = ([("warm", warm.controls, warm.T, warm.states)] + ([attempts[k]] if k is not None else [])
+                    + [a for j, a in enumerate(attempts) if j != k])
     for name, Ug, Tg, Xg in attempts:
         if best is not None and best.converged and best.extra.get("attempts", 0) >= 2:
             break
@@ -226,6 +257,8 @@ def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float,
             ok = False
             status = opti.stats()["return_status"]
             Tv, Uv, Xv = float(opti.debug.value(T)), np.array(opti.debug.value(U)), np.array(opti.debug.value(Xs))
+        if name == "warm" and not ok:
+            continue  # a failed warm start leaves no trace: the usual guesses decide
         if ok and (best is None or not best.converged or Tv < best.T - 1e-9):
             acts = [_first_action(Uv[0, k], Uv[1, k], Vp) for k in range(N)]
             switches = sum(1 for a, c in zip(acts, acts[1:]) if a != c)
@@ -241,6 +274,7 @@ def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float,
         elif best is None and not ok:
             best = PursuerSolution(math.nan, "none", (math.nan, math.nan), False, status, "general",
                                    extra={"initial_guess": name})
+    best.extra["warm_started"] = attempts[0][0] == "warm"
     return best
 
 
@@ -270,32 +304,111 @@ def evader_optimum(params: GameParameters, x0: float, y0: float, speed: float, n
     return EvaderOptimum(a, f(a), structured_min_time(params, x0, y0, a, speed), n_scan + int(res.nfev))
 
 
-def solve_state(args) -> dict:
-    """One state for a batch: the evader's best straight line, the pursuer's structured and general responses.
-
-    ``args`` is ``(params_dict, x, y, speed, n_scan, general)``; returns plain floats and strings.
-    """
+def _solve_one(args, warm: PursuerSolution | None = None) -> tuple[dict, PursuerSolution | None]:
     pd, x, y, speed, n_scan, do_general = args
     p = GameParameters(**{k: pd[k] for k in ("l", "b", "Vp_max", "Ve_max", "Ve", "q1")})
     e = evader_optimum(p, x, y, speed, n_scan=n_scan)
     out = {"x": x, "y": y, "speed": speed, "value": e.value, "alpha": e.alpha, "action": e.pursuer.first_action,
            "phases": list(e.pursuer.phases), "structured_converged": e.pursuer.converged}
+    g = None
     if do_general and e.value > 0:
-        g = general_min_time(p, x, y, e.alpha, speed, N=60)
+        g = general_min_time(p, x, y, e.alpha, speed, N=60, warm=warm)
         out.update(general_T=g.T, general_action=g.first_action, general_switches=g.switches,
                    general_converged=g.converged, general_status=g.status)
+    return out, g
+
+
+def solve_state(args) -> dict:
+    """One state for a batch: the evader's best straight line, the pursuer's structured and general responses.
+
+    ``args`` is ``(params_dict, x, y, speed, n_scan, general)``; returns plain floats and strings.
+    """
+    return _solve_one(args)[0]
+
+
+def _solve_chain(work: list) -> list[dict]:
+    """Solve states in turn, each general solve warm-started from the last converged one before it."""
+    out, warm = [], None
+    for args in work:
+        rec, g = _solve_one(args, warm)
+        if g is not None and g.converged and g.controls is not None:
+            warm = g
+        out.append(rec)
     return out
 
 
-def solve_batch(params: GameParameters, states, speed: float, jobs: int = 2, n_scan: int = 72, general: bool = True):
-    """Solve many states (a list of ``(x, y)``) in a process pool; results in order."""
+def _neighbour_order(states: list[tuple[float, float]]) -> list[int]:
+    """A greedy nearest-neighbour chain through the states, from the one of smallest polar angle."""
+    if not states:
+        return []
+    pts = np.array(states, dtype=float).reshape(-1, 2)
+    left = np.ones(len(pts), dtype=bool)
+    i = int(np.lexsort((np.hypot(pts[:, 0], pts[:, 1]), np.arctan2(pts[:, 1], pts[:, 0])))[0])
+    order = []
+    while True:
+        order.append(i)
+        left[i] = False
+        if not left.any():
+            return order
+        d = np.hypot(*(pts[left] - pts[i]).T)
+        i = int(np.flatnonzero(left)[np.argmin(d)])
+
+
+def solve_batch(params: GameParameters, states, speed: float, jobs: int = 2, n_scan: int = 72, general: bool = True,
+                warm_start: bool = True):
+    """Solve many states (a list of ``(x, y)``) in a process pool; results in the order of ``states``.
+
+    With ``warm_start`` (and ``general``) the states are chained nearest neighbour to nearest
+    neighbour and cut into contiguous chunks, one task each; within a chunk every general solve
+    starts from the previous state's solution (:func:`general_min_time`, ``warm``).
+    """
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
     pd = {"l": params.l, "b": params.b, "Vp_max": params.Vp_max, "Ve_max": params.Ve_max, "Ve": params.Ve,
           "q1": tuple(params.q1)}
     work = [(pd, float(x), float(y), float(speed), n_scan, general) for x, y in states]
+    if not (warm_start and general):
+        if jobs <= 1 or len(work) < 4:
+            return [solve_state(w) for w in work]
+        ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+            return list(pool.map(solve_state, work, chunksize=max(1, len(work) // (4 * jobs))))
+    order = _neighbour_order([(w[1], w[2]) for w in work])
     if jobs <= 1 or len(work) < 4:
-        return [solve_state(w) for w in work]
-    ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
-        return list(pool.map(solve_state, work, chunksize=max(1, len(work) // (4 * jobs))))
+        chunks = [order]
+    else:
+        n = min(len(order), 4 * jobs)  # a few chunks per worker balance the load; each starts cold
+        chunks = [c.tolist() for c in np.array_split(np.array(order), n)]
+    if len(chunks) == 1:
+        solved = [_solve_chain([work[i] for i in chunks[0]])]
+    else:
+        ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+            solved = list(pool.map(_solve_chain, [[work[i] for i in c] for c in chunks]))
+    out: list = [None] * len(work)
+    for chunk, recs in zip(chunks, solved):
+        for i, rec in zip(chunk, recs):
+            out[i] = rec
+    return out
+
+
+def best_reply_scan(params: GameParameters, x0: float, y0: float, alpha: float, speed: float, t_hi: float,
+                    n: int = 20001) -> float:
+    """The pursuer's best rotate-then-straight reply to the straight-line evader ``alpha``, by a dense scan.
+
+    No solver: ``min over t1 in [0, t_hi]`` and the four (turn sense, drive sense) pairs of
+    ``t1 + straight time`` (closed form, :func:`capture_time_closed_form`), refined by a bounded
+    1-D search around the best grid point. An IPOPT-free check of :func:`structured_min_time`.
+    """
+    from scipy.optimize import minimize_scalar
+    best = math.inf
+    grid = np.linspace(0.0, t_hi, n)
+    for rot in (1, -1):
+        for drive in (1, -1):
+            f = lambda t1: t1 + capture_time_closed_form(params, x0, y0, alpha, speed, t1, rot, drive)
+            vals = np.array([f(t) for t in grid])
+            k = int(np.argmin(vals))
+            lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, n - 1)]
+            res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
+            best = min(best, float(vals[k]), float(res.fun) if res.success else math.inf)
+    return best

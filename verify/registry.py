@@ -87,16 +87,29 @@ class Outcome:
 
 @dataclass(frozen=True)
 class Context:
-    """What a check may use: the parameters, the run's depth, where figures go, and a seed."""
+    """What a check may use: the parameters, the run's depth, where figures go, and a seed.
+
+    The depth is ``quick`` (small samples), the default, or ``thorough`` (larger samples);
+    at most one of the two flags is set.
+    """
 
     params: GameParameters
     quick: bool = False
     figure_dir: Path = Path("reports/figures")
     seed: int = 20261212
+    thorough: bool = False
 
-    def samples(self, full: int, quick: int) -> int:
-        """The sample count for this run depth."""
-        return quick if self.quick else full
+    def __post_init__(self) -> None:
+        if self.quick and self.thorough:
+            raise ValueError("a run is either quick or thorough, not both")
+
+    def samples(self, full: int, quick: int, thorough: int | None = None) -> int:
+        """The sample count for this run depth; ``thorough`` defaults to ``full``."""
+        if self.quick:
+            return quick
+        if self.thorough and thorough is not None:
+            return thorough
+        return full
 
 
 Check = Callable[[Context], Outcome]

@@ -39,7 +39,10 @@ _PACKAGES = ("sympy", "numpy", "scipy", "matplotlib", "jinja2", "tqdm", "python-
 
 @dataclass(frozen=True)
 class RunConfig:
-    """How to run: which claims, parameters, depth, workers, where the cache and figures live."""
+    """How to run: which claims, parameters, depth, workers, where the cache and figures live.
+
+    The depth is ``quick``, the default, or ``thorough`` (larger samples); not both.
+    """
 
     params: GameParameters
     ids: tuple[str, ...] | None = None
@@ -48,6 +51,11 @@ class RunConfig:
     cache_dir: Path | None = ROOT / ".cache" / "claims"
     figure_dir: Path = ROOT / "reports" / "figures"
     progress: bool = True
+    thorough: bool = False
+
+    def __post_init__(self) -> None:
+        if self.quick and self.thorough:
+            raise ValueError("a run is either quick or thorough, not both")
 
 
 def code_hash(roots: Iterable[Path] = (ROOT / "verify", ROOT / "derivations")) -> str:
@@ -110,7 +118,7 @@ def _load_checks() -> Registry:
     return REGISTRY
 
 
-def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str) -> dict[str, Any]:
+def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str, thorough: bool = False) -> dict[str, Any]:
     """Run one claim's check, isolated: any exception becomes an ``error`` record."""
     registry = _load_checks()
     claim = registry[claim_id]
@@ -127,7 +135,7 @@ def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str)
                   f"Lemma 7 / Theorem 4), and this claim assumes capture from everywhere")
         record.update(status=str(Status.SKIPPED), skip_reason=reason, hypothesis_failed=True)
     else:
-        ctx = Context(params=params, quick=quick, figure_dir=Path(figure_dir))
+        ctx = Context(params=params, quick=quick, figure_dir=Path(figure_dir), thorough=thorough)
         try:
             Path(figure_dir).mkdir(parents=True, exist_ok=True)
             outcome = claim.check(ctx)
@@ -153,7 +161,7 @@ def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str)
 # ----- the cache ----------------------------------------------------------------------------
 def _cache_key(claim_id: str, cfg: RunConfig, code: str, versions: dict[str, str]) -> str:
     blob = json.dumps({"claim": claim_id, "code": code, "params": cfg.params.to_dict(), "quick": cfg.quick,
-                       "versions": versions, "python": platform.python_version(), "schema": SCHEMA},
+                       "thorough": cfg.thorough, "versions": versions, "python": platform.python_version(), "schema": SCHEMA},
                       sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:32]
 
@@ -228,7 +236,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     fig = str(cfg.figure_dir)
     if cfg.jobs <= 1 or len(todo) <= 1:
         for cid in todo:
-            finish(cid, run_one(cid, cfg.params, cfg.quick, fig), False)
+            finish(cid, run_one(cid, cfg.params, cfg.quick, fig, thorough=cfg.thorough), False)
     else:
         ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context("spawn")
         pending = list(todo)
@@ -238,7 +246,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
                 ready = [c for c in pending if all(d in records for d in deps[c])]
                 for cid in ready:
                     pending.remove(cid)
-                    running[pool.submit(run_one, cid, cfg.params, cfg.quick, fig)] = cid
+                    running[pool.submit(run_one, cid, cfg.params, cfg.quick, fig, thorough=cfg.thorough)] = cid
                 if not running:
                     raise RuntimeError(f"cannot schedule claims {pending}: unmet dependencies")
                 done, _ = wait(list(running), return_when=FIRST_COMPLETED)
@@ -264,7 +272,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
         "schema": SCHEMA,
         "paper": "Image Feedback based Optimal Control and the Value of Information in a Differential Game",
         "parameters": cfg.params.to_dict(),
-        "run": {"quick": cfg.quick, "jobs": cfg.jobs, "only": list(cfg.ids) if cfg.ids else None,
+        "run": {"quick": cfg.quick, "thorough": cfg.thorough, "jobs": cfg.jobs, "only": list(cfg.ids) if cfg.ids else None,
                 "started": started, "finished": datetime.now(timezone.utc).isoformat(timespec="seconds")},
         "claims": claims_out,
         "errata": errata,

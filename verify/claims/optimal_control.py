@@ -20,10 +20,14 @@ from ..registry import Context, Outcome, Status, check
 __all__ = ["variant_parameters", "partition_label"]
 
 
-def variant_parameters(p: GameParameters) -> list[GameParameters]:
-    """The paper's parameters and two others with the barrier open (a narrow and a wide robot)."""
+def variant_parameters(p: GameParameters, more: bool = False) -> list[GameParameters]:
+    """The paper's parameters and two others with the barrier open (a narrow and a wide robot).
+
+    ``more`` (the thorough run) adds two more: a slow evader and a wide robot against a fast one.
+    """
     out = [p]
-    for b_frac, v_frac in ((0.4, 0.75), (1.0, 0.5)):
+    fracs = ((0.4, 0.75), (1.0, 0.5)) + (((0.6, 0.3), (0.9, 0.7)) if more else ())
+    for b_frac, v_frac in fracs:
         q = GameParameters(l=p.l, b=b_frac * p.l, Vp_max=p.Vp_max, Ve_max=v_frac * p.Vp_max,
                            Ve=0.5 * v_frac * p.Vp_max, q1=p.q1)
         if not q.barrier_closes:
@@ -79,9 +83,10 @@ def partition_ocp(ctx: Context) -> Outcome:
     """First pursuer action and capture time: CasADi minimum-time play against the partition and the synthesis."""
     out = Outcome()
     rng = np.random.default_rng(ctx.seed + 4)
-    per = ctx.samples(17, 2)  # >= 300 states over the three parameter sets in the default run
+    per = ctx.samples(17, 2, 36)  # ~280 states over three parameter sets by default, ~1000 over five when thorough
+    params_sets = variant_parameters(ctx.params, more=ctx.thorough)
     rows, summary = [], {}
-    for k, p in enumerate(variant_parameters(ctx.params)):
+    for k, p in enumerate(params_sets):
         Sy = Synthesis.from_params(p)   # built once per parameter set: its tables take seconds
         states = _stratified_states(Sy, per, rng)
         res = solve_batch(p, [(a, c) for _, a, c in states], p.Ve_max, jobs=2)
@@ -110,7 +115,7 @@ def partition_ocp(ctx: Context) -> Outcome:
     gen_confirms = [r for r in gen_ok if r["general_action"] == r["ocp_action"] and (r["general_switches"] or 0) <= 1
                     and abs(r["general_T"] - r["ocp_value"]) <= 2e-3 * (1 + r["ocp_value"])]
     out.evidence.update({
-        "states": n, "parameter_sets": [q.to_dict() for q in variant_parameters(ctx.params)], "by_stratum": summary,
+        "states": n, "parameter_sets": [q.to_dict() for q in params_sets], "by_stratum": summary,
         "first_action_disagreements": act_bad[:10], "capture_time_disagreements": sorted(val_bad, key=lambda r: -abs(r["value_gap"]))[:10],
         "general_solves_converged": len(gen_ok), "general_confirms_structure": len(gen_confirms),
         "note": ("ocp_value is the evader's best straight line against the pursuer's best response (a lower bound on the game "
