@@ -134,7 +134,77 @@ def bench_ocp() -> list[Benchmark]:
                       "evader optimum per state (outer maximization of the structured OCP); two cores vs one")]
 
 
-BENCHMARKS: list[Callable[[], Benchmark]] = [bench_transition_surface, bench_classifier, bench_value_field, bench_ocp]
+def bench_ocp_warm_start() -> Benchmark:
+    """The OCP batch on 40 states with warm starts (neighbour chains) against independent cold solves, two workers.
+
+    Also times the general solves alone (the part warm starts act on), one core, and reports how far
+    the warm and cold answers differ: capture times and first actions.
+    """
+    from .ocp import _neighbour_order, general_min_time, solve_batch
+    from .params import DEFAULTS
+    p = DEFAULTS
+    rng = np.random.default_rng(7)
+    pts = [(float(a), float(c)) for a, c in rng.uniform(-3, 3, (80, 2)) if math.hypot(a, c) > 1.1 * p.l][:40]
+    general_min_time(p, 2.0, 2.0, 0.5, p.Ve_max, N=60)
+    t0 = time.perf_counter()
+    cold = solve_batch(p, pts, p.Ve_max, jobs=2, warm_start=False)
+    t_cold = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    warm = solve_batch(p, pts, p.Ve_max, jobs=2, warm_start=True)
+    t_warm = time.perf_counter() - t0
+    both = [(c, w) for c, w in zip(cold, warm) if c.get("general_converged") and w.get("general_converged")]
+    dT = max((abs(w["general_T"] - c["general_T"]) for c, w in both), default=math.nan)
+    lower = sum(w["general_T"] < c["general_T"] - 1e-7 for c, w in both)
+    acts = sum(c["general_action"] != w["general_action"] for c, w in both)
+    solves = {}
+    for on in (False, True):   # the general solves alone, in the same neighbour order, against the same evader lines
+        prev, t0 = None, time.perf_counter()
+        for i in _neighbour_order(pts):
+            g = general_min_time(p, *pts[i], cold[i]["alpha"], p.Ve_max, N=60, warm=prev if on else None)
+            prev = g if g.converged else prev
+        solves[on] = time.perf_counter() - t0
+    return Benchmark("ocp_warm_start_batch_seconds", t_warm, "s", t_cold, t_cold / t_warm,
+                     f"{len(pts)} states, default parameters, jobs = 2; general solves alone {solves[True]:.1f} s warm vs "
+                     f"{solves[False]:.1f} s cold (x{solves[False] / solves[True]:.1f}, one core); max |T_warm - T_cold| "
+                     f"{dT:.1e} over {len(both)} converged pairs, {lower} lower with the warm start, {acts} first-action "
+                     "disagreements (the evader's optimum, identical in both, dominates the batch)")
+
+
+def bench_simulator() -> list[Benchmark]:
+    """Closed-loop games (Pi_P(Ve) vs Gamma_P(Ve), random starts): batch on two cores vs one, and vs solve_ivp."""
+    from .game.partition import Partition
+    from .game.simulate import simulate, simulate_batch, simulate_reference
+    from .game.strategies import EvaderStrategy, PartitionStrategy
+    from .params import DEFAULTS as p
+    pi, gam = PartitionStrategy(p, p.Ve), EvaderStrategy(p, p.Ve)
+    rng = np.random.default_rng(5)
+    r, ph = rng.uniform(1.05, 4.0, 20000) * p.l, rng.uniform(-math.pi, math.pi, 20000)
+    X, Y = r * np.sin(ph), r * np.cos(ph)
+    t0 = time.perf_counter()
+    one = simulate(p, pi, gam, X, Y)
+    t1 = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    two = simulate_batch(p, pi, gam, X, Y, jobs=2)
+    t2 = time.perf_counter() - t0
+    same = float(np.nanmax(np.abs(one.capture_time - two.capture_time)))
+    c = Partition.from_params(p, p.Ve).classify(X, Y)
+    m = c.region == 1
+    err_I = float(np.max(np.abs(one.capture_time[m] - c.tau_straight[m])))
+    k = 4
+    t0 = time.perf_counter()
+    ref = np.array([simulate_reference(p, pi, gam, X[i], Y[i]) for i in range(k)])
+    t_ref = (time.perf_counter() - t0) / k
+    err_ref = float(np.nanmax(np.abs(ref - one.capture_time[:k])))
+    return [Benchmark("simulator_games_per_s_2_cores", X.size / t2, "games/s", X.size / t1, t1 / t2,
+                      f"{X.size} games; one core {X.size / t1:.0f}/s; same results to {same:.1g}; "
+                      f"Region I capture times vs the closed form: max error {err_I:.2g} ({int(m.sum())} games)"),
+            Benchmark("simulator_vs_solve_ivp", t_ref / (t1 / X.size), "x faster per game", t_ref, t_ref / (t1 / X.size),
+                      f"solve_ivp DOP853 rtol 1e-12 with events: {t_ref * 1e3:.0f} ms/game; exact simulator "
+                      f"{t1 / X.size * 1e6:.0f} us/game in batch; max capture-time difference {err_ref:.2g} on {k} games")]
+
+
+BENCHMARKS: list[Callable[[], Benchmark]] = [bench_transition_surface, bench_classifier, bench_value_field, bench_ocp,
+                                             bench_ocp_warm_start, bench_simulator]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -24,7 +24,7 @@ from .params import GameParameters  # noqa: E402
 
 __all__ = ["save", "singular_surfaces_figure", "radial_map_figure", "phase_diagram_figure", "partition_figure",
            "two_partitions_figure", "fig10_roots_figure", "regions_figure", "value_function_figure",
-           "ocp_trajectories_figure"]
+           "ocp_trajectories_figure", "theorem1_figure", "omega_map_figure", "lemma2_cycle_figure"]
 
 
 def save(fig, figure_dir: Path, name: str) -> str:
@@ -304,4 +304,121 @@ def ocp_trajectories_figure(p: GameParameters, trajectories, figure_dir: Path, n
     ax.set_xlabel("$x$")
     ax.set_ylabel("$y$ (heading)")
     ax.set_title("CasADi minimum-time play in the reduced space over $P(V_e^{\\max})$")
+    return save(fig, figure_dir, name)
+
+
+def theorem1_figure(p: GameParameters, traj_ve, traj_vmax, figure_dir: Path, name: str = "fig5_theorem1",
+                    extent: float = 1.6) -> str:
+    """Fig. 5: the plays of ``Pi_P(Ve)`` and ``Pi_P(Ve_max)`` from ``q1`` against ``Gamma_P(Ve)``, reduced and realistic space.
+
+    ``traj_ve``, ``traj_vmax`` are :class:`~verify.game.simulate.Trajectory` records.
+    """
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.8))
+    _draw_partition(a1, p, p.Ve_max, "tab:blue", "$P(V_e^{\\max})$", extent)
+    _draw_partition(a1, p, p.Ve, "tab:cyan", "$P(V_e)$", extent)
+    th = np.linspace(0, 2 * np.pi, 300)
+    a1.plot(p.l * np.sin(th), p.l * np.cos(th), "k", lw=1)
+    for tr, col, lab in ((traj_ve, "c", "$\\Pi_{P(V_e)}$"), (traj_vmax, "b", "$\\Pi_{P(V_e^{\\max})}$")):
+        d = tr.arrays()
+        a1.plot(d["x"], d["y"], color=col, lw=2, label=f"{lab}: $T$ = {d['t'][-1]:.4f}")
+        a2.plot(d["Px"], d["Py"], color=col, lw=2, label=f"pursuer, {lab}")
+        a2.plot(d["Ex"], d["Ey"], color=col, lw=1, ls="--", label=f"evader vs {lab}")
+        a2.plot(d["Px"][-1] + p.l * np.cos(th), d["Py"][-1] + p.l * np.sin(th), color=col, lw=0.6)
+    a1.plot(*p.q1, "ko", ms=4)
+    a1.annotate("$q_1$", p.q1, textcoords="offset points", xytext=(4, 4))
+    a1.set_xlim(0, extent)
+    a1.set_ylim(0, extent)
+    a1.set_aspect("equal")
+    a1.set_xlabel("$x$")
+    a1.set_ylabel("$y$")
+    a1.legend(fontsize=7, loc="upper right")
+    a1.set_title("reduced space")
+    a2.set_aspect("equal")
+    a2.legend(fontsize=7)
+    a2.set_title("realistic space")
+    return save(fig, figure_dir, name)
+
+
+def omega_map_figure(p: GameParameters, maps, extent: float, figure_dir: Path, name: str = "corollary1_omega") -> str:
+    """Corollary 1: the time ``Pi_P(Ve)`` saves over ``Pi_P(Ve_max)`` on ``R_S' - R_S`` (quadrant I), one panel per speed.
+
+    ``maps`` is a list of ``(Ve, array)`` with ``nan`` outside ``R_S' - R_S`` and 0 where it saves nothing.
+    """
+    fig, axes = plt.subplots(1, len(maps), figsize=(4.2 * len(maps), 4.0), squeeze=False)
+    th = np.linspace(0, np.pi / 2, 100)
+    for ax, (v, img) in zip(axes[0], maps):
+        im = ax.imshow(img, origin="lower", extent=(0, extent, 0, extent), cmap="viridis")
+        ax.plot(p.l * np.sin(th), p.l * np.cos(th), "k", lw=1)
+        ax.set_title(f"$V_e$ = {v:g}: time saved")
+        ax.set_xlabel("$x$")
+        ax.set_ylabel("$y$")
+        fig.colorbar(im, ax=ax, shrink=0.8)
+    return save(fig, figure_dir, name)
+
+
+def lemma2_cycle_figure(p: GameParameters, arcs: dict, capture: tuple, realistic: dict, figure_dir: Path,
+                        name: str = "fig6_lemma2_cycle", extent: float = 1.6, others=()) -> str:
+    """Fig. 6 / Lemma 2: the cycle's arcs C2 (rotate, ``Ve_max``) and C1 (straight, ``Ve``) over ``P(Ve_max)`` and ``P(Ve)``.
+
+    ``arcs`` holds ``"C2"``, ``"C1"`` (reduced ``(x, y)`` arrays), ``"q"``, ``"q2"``; ``capture`` is the reduced
+    ``(x, y)`` of ``Pi_P(Ve_max)`` against the same evader from ``q``; ``realistic`` holds ``Px, Py, Ex, Ey``
+    (and a ``title``) over some periods; ``others`` more closed orbits ``(x, y, label)`` for the first panel.
+    Panels: quadrant I with both partitions; the cycle in coordinates
+    along and across the chord ``q -> q2`` (the arcs nearly overlap at true scale); the realistic space.
+    """
+    from .game import Partition
+    A, B = Partition.from_params(p), Partition.from_params(p, p.Ve)
+    fig, axes = plt.subplots(1, 3, figsize=(15.5, 5.2))
+    g = np.linspace(0, extent, 500)
+    X, Y = np.meshgrid(g, g)
+    band = B.classify(X, Y).straight & ~A.classify(X, Y).straight
+    q, q2 = np.asarray(arcs["q"], float), np.asarray(arcs["q2"], float)
+    ax = axes[0]
+    ax.contourf(X, Y, band.astype(float), levels=[0.5, 1.5], colors=["#c7e9c0"])
+    _draw_partition(ax, p, p.Ve_max, "tab:red", f"$P(V_e^{{\\max}}={p.Ve_max:g})$", extent)
+    _draw_partition(ax, p, p.Ve, "tab:purple", f"$P(V_e={p.Ve:g})$", extent)
+    th = np.linspace(0, np.pi / 2, 300)
+    ax.plot(p.l * np.sin(th), p.l * np.cos(th), color="0.5", lw=0.8)
+    ax.plot(*capture, color="tab:gray", lw=1.0, ls="-.", label="$\\Pi_{P(V_e^{\\max})}$ from $q$: captured")
+    for xs, ys, lab in others:
+        ax.plot(xs, ys, color="k", lw=0.9, ls=":", label=lab)
+    ax.plot(*arcs["C2"], color="tab:orange", lw=2.2, label="C2: rotate, $V_e^{\\max}$")
+    ax.plot(*arcs["C1"], color="tab:blue", lw=1.2, label="C1: straight, $V_e$")
+    ax.plot(*q, "ko", ms=3)
+    ax.text(q[0], q[1], "  $q$", fontsize=8, va="top")
+    ax.fill([], [], color="#c7e9c0", label="$R_S' - R_S$")
+    ax.set_xlim(0, extent)
+    ax.set_ylim(0, extent)
+    ax.set_aspect("equal")
+    ax.set_xlabel("$x$")
+    ax.set_ylabel("$y$")
+    ax.set_title("Lemma 2 cycle over both partitions (quadrant I)")
+    ax.legend(loc="upper right", fontsize=6.5)
+    # chord coordinates: along (0 at q, 1 at q2) and across (signed, in units of l)
+    d = q2 - q
+    L2 = float(d @ d)
+    nrm = np.array([-d[1], d[0]]) / math.sqrt(L2)
+    ax = axes[1]
+    for key, col, lab in (("C2", "tab:orange", "C2: rotate in place, evader at $V_e^{\\max}$"),
+                          ("C1", "tab:blue", "C1: straight, evader at $V_e$")):
+        xs, ys = (np.asarray(v) - c for v, c in zip(arcs[key], q))
+        ax.plot((xs * d[0] + ys * d[1]) / L2, (xs * nrm[0] + ys * nrm[1]) / p.l, color=col, lw=2, label=lab)
+    ax.plot([0], [0], "ko", ms=4)
+    ax.plot([1], [0], "ks", ms=4)
+    ax.text(0, 0, "  $q$", fontsize=8, va="top")
+    ax.text(1, 0, "  $q_2$", fontsize=8, va="bottom")
+    ax.set_xlabel("along the chord $q \\to q_2$ (fraction)")
+    ax.set_ylabel("across the chord ($/l$)")
+    ax.set_title(f"the cycle, chord coordinates (|q2 - q| = {math.sqrt(L2):.3g} l)")
+    ax.legend(fontsize=7)
+    ax = axes[2]
+    ax.plot(realistic["Px"], realistic["Py"], color="tab:red", lw=1.0, label="pursuer")
+    ax.plot(realistic["Ex"], realistic["Ey"], color="tab:green", lw=1.0, label="evader")
+    ax.plot(realistic["Px"][0], realistic["Py"][0], "o", color="tab:red", ms=4)
+    ax.plot(realistic["Ex"][0], realistic["Ey"][0], "o", color="tab:green", ms=4)
+    ax.set_aspect("equal")
+    ax.set_xlabel("$X$")
+    ax.set_ylabel("$Y$")
+    ax.set_title(realistic.get("title", "realistic space"))
+    ax.legend(fontsize=7)
     return save(fig, figure_dir, name)

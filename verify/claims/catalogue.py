@@ -97,23 +97,36 @@ _claim("remark-2", "Three regions of the first quadrant", "Remark 2, Fig. 4",
        expected_reason="dense sampling of quadrant I")
 _claim("theorem-1", "Pi_P(Ve) can capture strictly earlier", "Theorem 1, Fig. 5",
        "From q1 with the evader at constant Ve = 0.3, Pi_P(Ve) captures strictly earlier than Pi_P(Ve_max).",
-       _SEC5, depends=("remark-2", "table-1"), requires_capture=True, issue=5)
+       _SEC5, depends=("remark-2", "table-1"), requires_capture=True,
+       methods=("exact-simulation", "independent-integration"), expected=V,
+       expected_reason="the paper's scenario simulated exactly (closed-form motions, events to ulps) and by solve_ivp")
 _claim("corollary-1", "Innumerably many such scenarios", "Corollary 1",
        "The set Omega of initial states where Pi_P(Ve) is strictly faster has positive area.",
-       _SEC5, depends=("theorem-1",), requires_capture=True, issue=5)
+       _SEC5, depends=("theorem-1",), requires_capture=True, methods=("exact-simulation-area",), expected=V,
+       expected_reason="cell counting on a grid of R_S' - R_S at three speeds, every cell simulated")
 _claim("proposition-1", "Pi_P(Ve) attains the value at constant speed", "Proposition 1",
        "Against an evader at constant Ve, Pi_P(Ve)'s closed-loop capture time equals the game value.",
-       _SEC5, depends=("table-1", "isaacs-hamiltonian"), requires_capture=True, issue=5)
+       _SEC5, depends=("table-1", "isaacs-hamiltonian"), requires_capture=True,
+       methods=("closed-loop-vs-synthesis", "closed-loop-vs-ocp"), expected=Status.REFUTED,
+       expected_reason=("Regions I and II agree with the CasADi value; in Region III the evader can force a later capture "
+                        "on a straight line than J(Pi_P(Ve), Gamma_P(Ve)), so that J is not the value there"))
 _claim("proposition-2", "Pi_P(Ve) never worse at constant speed", "Proposition 2",
        "For constant Ve, J(Pi_P(Ve)) <= J(Pi_P(Ve_max)) against Gamma_P(Ve).",
-       _SEC5, depends=("proposition-1",), requires_capture=True, issue=5)
+       _SEC5, depends=("proposition-1",), requires_capture=True, methods=("exact-simulation-grid",), expected=V,
+       expected_reason="a dense polar grid at five speeds, both strategies simulated against Gamma_P(Ve)")
 _claim("lemma-2", "A cycle without capture", "Lemma 2, Fig. 6",
        "There is an evader behaviour switching between Ve_max and Ve for which Pi_P(Ve(t)) cycles "
        "forever without capture, while Pi_P(Ve_max) captures.",
-       _SEC5, depends=("remark-2", "theorem-4"), requires_capture=True, issue=5)
+       _SEC5, depends=("remark-2", "theorem-4"), requires_capture=True,
+       methods=("return-map-root", "long-run", "pi-vmax-captures"), expected=V,
+       expected_reason=("an explicit two-arc cycle (scipy root on the exact return map) simulated for 1000 periods without "
+                        "capture; the cycle is unstable (a Floquet multiplier above one), reported with its drift"))
 _claim("theorem-2", "Instantaneous speed alone does not help", "Theorem 2",
        "The strategies agree on R_S and R_R', differ on R_S' - R_S, and Lemma 2 witnesses start in R_S' - R_S.",
-       _SEC5, depends=("lemma-1", "lemma-2", "theorem-1"), requires_capture=True, issue=5)
+       _SEC5, depends=("lemma-1", "lemma-2", "theorem-1"), requires_capture=True,
+       methods=("dense-grid-controls", "witness-sampling", "conclusion"), expected=V,
+       expected_reason=("the region-by-region comparison on a dense grid and Lemma 2 witnesses from R_S' - R_S; the "
+                        "theorem's argument about non-anticipative strategies is not itself computed"))
 
 # --- Section 6 -------------------------------------------------------------------------------
 _claim("observation-6-1", "The unified projection and its restriction", "Observation 6.1",

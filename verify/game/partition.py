@@ -87,9 +87,16 @@ class Partition:
         return S.l, S.b, S.Vp, S.speed, S.y_c
 
     # ----- quadrant I, fast path ---------------------------------------------------------------
-    def _classify_block(self, x: np.ndarray, y: np.ndarray, region, u1, u2, near, tau_out) -> None:
-        """Classify one contiguous block into the output slices (in place; one pass of temporaries)."""
-        l, b, Vp, V, y_c = self._c
+    def _classify_block(self, x: np.ndarray, y: np.ndarray, region, u1, u2, near, tau_out, V=None) -> None:
+        """Classify one contiguous block into the output slices (in place; one pass of temporaries).
+
+        ``V`` (an array like ``x``) classifies each state in the partition of its own evader speed.
+        """
+        l, b, Vp, V0, y_c = self._c
+        if V is None:
+            V = V0
+        else:
+            y_c = l * Vp / V
         rv = V / Vp
         tol = BOUNDARY_RTOL
         X, Y = np.abs(x), np.abs(y)
@@ -112,7 +119,8 @@ class Partition:
         on_y = (X == 0) & ~captured
         on_x = (Y == 0) & ~captured
         reg = np.where(inside, np.int8(Region.REGION_I), np.int8(Region.ROTATE))
-        reg[on_y] = np.where(Y[on_y] >= y_c, Region.US, Region.REGION_I)
+        y_c_axis = y_c[on_y] if np.ndim(y_c) else y_c
+        reg[on_y] = np.where(Y[on_y] >= y_c_axis, Region.US, Region.REGION_I)
         reg[on_x] = Region.DS
         reg[captured] = Region.CAPTURED
         region[...] = reg
@@ -120,7 +128,7 @@ class Partition:
         nb |= (X <= tol * (1 + Y)) & ~on_y
         nb |= (Y <= tol * (1 + X)) & ~on_x
         nb |= np.abs(np.sqrt(r2) - l) <= tol * (1 + l)
-        nb[on_y] |= np.abs(Y[on_y] - y_c) <= tol * (1 + y_c)
+        nb[on_y] |= np.abs(Y[on_y] - y_c_axis) <= tol * (1 + y_c_axis)
         near[...] = nb
         # quadrant I: straight (Vp, Vp), rotate (Vp, -Vp); x < 0 swaps the wheels, y < 0 negates both
         q2 = np.where((reg == Region.REGION_I) | (reg == Region.US), Vp, -Vp)
@@ -136,13 +144,23 @@ class Partition:
         tau[reg != Region.REGION_I] = np.nan
         tau_out[...] = tau
 
-    def classify(self, x, y, block: int = 1 << 16) -> Classification:
+    def classify(self, x, y, block: int = 1 << 16, speed=None) -> Classification:
         """Classify states ``(x, y)`` (arrays of any broadcastable shape) in the whole plane.
 
         Conventions on the boundaries: the capture circle ``|x| = l`` is captured; the TS
         rotates (Theorem 5 (1a)); the BS and the segment Y of the y-axis go straight; the
         US goes straight; the x-axis beyond ``l`` is the DS. Work is done in cache-sized blocks.
+        ``speed`` (broadcastable with ``x``, each in ``(0, Vp_max)``) classifies every state in the
+        partition of its own evader speed instead (``Pi_P(Ve(t))`` with a continuously varying speed).
         """
+        if speed is not None:
+            x, y, sp = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float),
+                                           np.asarray(speed, dtype=float))
+            if not np.all((sp > 0) & (sp < self.surfaces.Vp)):
+                raise ValueError(f"speed: every speed must lie in (0, Vp_max = {self.surfaces.Vp})")
+            spf = np.ascontiguousarray(sp).ravel()
+        else:
+            spf = None
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         shape = x.shape
         xf, yf = np.ascontiguousarray(x).ravel(), np.ascontiguousarray(y).ravel()
@@ -152,7 +170,8 @@ class Partition:
         near = np.empty(n, bool)
         for k in range(0, n, block):
             sl = slice(k, min(n, k + block))
-            self._classify_block(xf[sl], yf[sl], region[sl], u1[sl], u2[sl], near[sl], tau[sl])
+            self._classify_block(xf[sl], yf[sl], region[sl], u1[sl], u2[sl], near[sl], tau[sl],
+                                 None if spf is None else spf[sl])
         return Classification(region.reshape(shape), u1.reshape(shape), u2.reshape(shape), near.reshape(shape),
                               tau.reshape(shape))
 

@@ -1,11 +1,23 @@
-"""The players' strategies as objects (Sec. 5): ``Pi_P(V)``, ``Gamma_P(V)`` and evader speed schedules.
+"""The players' strategies as objects (Sec. 5): ``Pi_P(V)``, ``Pi_P(Ve(t))``, ``Gamma_P(V)`` and speed schedules.
 
-``PartitionStrategy(speed=V)`` is the pursuer's feedback from the partition ``P(V)``
-(Table 1, all quadrants; on the DS a seeded random choice between the two tied
-rotations). ``EvaderStrategy(speed=V)`` is the evader's optimal feedback for ``P(V)``
-(Eq. (8): run along ``grad V`` of that partition's synthesis) at the speed its schedule
-gives (in Region III and on the US that synthesis is not optimal for the evader: see
-:mod:`verify.game.synthesis`). Schedules give the evader's instantaneous maximum speed ``Ve(t)``.
+Pursuers (``controls(x, y, t, speed) -> (u1, u2)``, ``speed`` the evader's current maximum speed):
+
+* :class:`PartitionStrategy` ``(speed=V)``: ``Pi_P(V)``, the feedback of the fixed partition ``P(V)``
+  (Table 1, all quadrants; on the DS a seeded random choice between the two tied rotations).
+* :class:`InstantaneousPartitionStrategy`: ``Pi_P(Ve(t))``, the partition of the evader's
+  *instantaneous* speed (the strategy Theorem 2 is about).
+
+Evaders (a speed ``schedule`` and either a feedback ``direction(x, y, t)`` in the reduced frame or a
+fixed ``world_direction``):
+
+* :class:`EvaderStrategy` ``(speed=V)``: ``Gamma_P(V)``, Eq. (8) for ``P(V)``: run along ``grad V`` of
+  that partition's synthesis; ``speed=None`` plays ``Gamma_P(Ve(t))``, the synthesis of the schedule's
+  current speed (piecewise-constant schedules only). In Region III and on the US that synthesis is
+  not optimal for the evader: see :mod:`verify.game.synthesis`.
+* :class:`StraightLineEvader`: given controls, one fixed direction in the realistic space.
+
+Schedules give the evader's instantaneous maximum speed ``Ve(t)``, its integral (the distance run,
+in closed form) and the times where it jumps (events of the simulator).
 """
 from __future__ import annotations
 
@@ -14,13 +26,157 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..params import GameParameters
+from ..params import GameParameters, ParameterError
 from .partition import Partition, Region
 from .synthesis import Synthesis
 
-__all__ = ["PartitionStrategy", "EvaderStrategy", "ConstantSpeed", "SwitchingSpeed", "DegradingSpeed"]
+__all__ = ["PartitionStrategy", "InstantaneousPartitionStrategy", "EvaderStrategy", "StraightLineEvader",
+           "ConstantSpeed", "SwitchingSpeed", "DegradingSpeed"]
 
 
+# ----- speed schedules -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ConstantSpeed:
+    """``Ve(t) = value``."""
+
+    value: float
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.value) and self.value >= 0):
+            raise ParameterError(f"ConstantSpeed.value: must be a finite number >= 0, got {self.value!r}")
+
+    def __call__(self, t):
+        """The speed at times ``t``."""
+        return np.full(np.shape(t), self.value, dtype=float)
+
+    def distance(self, t0, tau):
+        """``int_{t0}^{t0+tau} Ve``."""
+        return self.value * np.asarray(tau, float)
+
+    def next_change(self, t):
+        """The first jump time after ``t`` (``inf``: none)."""
+        return np.full(np.shape(t), np.inf)
+
+    @property
+    def max_speed(self) -> float:
+        """The largest speed the schedule takes."""
+        return self.value
+
+    @property
+    def piecewise_constant(self) -> bool:
+        """Constant between its jump times."""
+        return True
+
+
+@dataclass(frozen=True)
+class SwitchingSpeed:
+    """Piecewise constant: ``speeds[k]`` on ``[times[k-1], times[k])`` (``times`` increasing, one fewer than speeds).
+
+    With ``period`` set, the pattern repeats: ``Ve(t) = Ve(t mod period)`` (then every time must lie in ``(0, period)``).
+    """
+
+    times: tuple[float, ...]
+    speeds: tuple[float, ...]
+    period: float | None = None
+
+    def __post_init__(self) -> None:
+        if len(self.speeds) != len(self.times) + 1:
+            raise ParameterError("SwitchingSpeed.speeds: need exactly one more speed than switching times")
+        if any(b <= a for a, b in zip(self.times, self.times[1:])):
+            raise ParameterError("SwitchingSpeed.times: must be strictly increasing")
+        if any(not (math.isfinite(v) and v >= 0) for v in self.speeds):
+            raise ParameterError(f"SwitchingSpeed.speeds: every speed must be finite and >= 0, got {self.speeds}")
+        if self.period is not None and not (self.period > 0 and all(0 < t < self.period for t in self.times)):
+            raise ParameterError("SwitchingSpeed.period: must be > 0 and exceed every switching time")
+
+    def _local(self, t):
+        t = np.asarray(t, float)
+        if self.period is None:
+            return t, np.zeros_like(t)
+        k = np.floor(t / self.period)
+        return t - k * self.period, k * self.period
+
+    def __call__(self, t):
+        """The speed at times ``t``."""
+        u, _ = self._local(t)
+        return np.asarray(self.speeds, float)[np.searchsorted(self.times, u, side="right")]
+
+    def distance(self, t0, tau):
+        """``int_{t0}^{t0+tau} Ve`` (the simulator never lets ``tau`` cross a jump, so one speed suffices)."""
+        return self(t0) * np.asarray(tau, float)
+
+    def next_change(self, t):
+        """The first jump time strictly after ``t`` (``inf``: none)."""
+        t = np.asarray(t, float)
+        u, base = self._local(t)
+        edges = np.asarray(self.times + ((self.period,) if self.period is not None else ()), float)
+        if edges.size == 0:
+            return np.full(np.shape(t), np.inf)
+        k = np.searchsorted(edges, u, side="right")
+        nxt = np.where(k < edges.size, base + edges[np.minimum(k, edges.size - 1)], np.inf)
+        # at an edge up to rounding, base + edge can round back to t itself: take the following edge then
+        for _ in range(2):
+            stuck = np.isfinite(nxt) & (nxt <= t)
+            if not stuck.any():
+                break
+            k = np.where(stuck, k + 1, k)
+            wrap = k >= edges.size
+            if self.period is not None:
+                base = np.where(stuck & wrap, base + self.period, base)
+                k = np.where(wrap, k - edges.size, k)
+                nxt = np.where(stuck, base + edges[k], nxt)
+            else:
+                nxt = np.where(stuck & wrap, np.inf, np.where(stuck, base + edges[np.minimum(k, edges.size - 1)], nxt))
+        return nxt
+
+    @property
+    def max_speed(self) -> float:
+        """The largest speed the schedule takes."""
+        return max(self.speeds)
+
+    @property
+    def piecewise_constant(self) -> bool:
+        """Constant between its jump times."""
+        return True
+
+
+@dataclass(frozen=True)
+class DegradingSpeed:
+    """A battery or fatigue model: ``Ve(t) = v_min + (v0 - v_min) exp(-t / tau)``."""
+
+    v0: float
+    v_min: float
+    tau: float
+
+    def __post_init__(self) -> None:
+        if not (0 <= self.v_min <= self.v0 and self.tau > 0):
+            raise ParameterError("DegradingSpeed: need 0 <= v_min <= v0 and tau > 0")
+
+    def __call__(self, t):
+        """The speed at times ``t``."""
+        return self.v_min + (self.v0 - self.v_min) * np.exp(-np.asarray(t, float) / self.tau)
+
+    def distance(self, t0, tau):
+        """``int_{t0}^{t0+tau} Ve`` in closed form."""
+        t0, tau = np.asarray(t0, float), np.asarray(tau, float)
+        return self.v_min * tau - (self.v0 - self.v_min) * self.tau * np.exp(-t0 / self.tau) * np.expm1(-tau / self.tau)
+
+    def next_change(self, t):
+        """No jumps."""
+        return np.full(np.shape(t), np.inf)
+
+    @property
+    def max_speed(self) -> float:
+        """The largest speed the schedule takes (at ``t = 0``)."""
+        return self.v0
+
+    @property
+    def piecewise_constant(self) -> bool:
+        """Continuously varying."""
+        return False
+
+
+# ----- pursuers ---------------------------------------------------------------------------------------
 @dataclass
 class PartitionStrategy:
     """``Pi_P(V)``: the pursuer's wheel speeds from the partition ``P(V)``; ``seed`` fixes the DS choices."""
@@ -34,79 +190,148 @@ class PartitionStrategy:
         self.partition = Partition.from_params(self.params, self.speed)
         self._rng = np.random.default_rng(self.seed)
 
-    def controls(self, x, y) -> tuple[np.ndarray, np.ndarray]:
-        """``(u1, u2)`` at states ``(x, y)``; ``nan`` inside the capture disc."""
-        c = self.partition.classify(x, y)
-        u1, u2 = c.u1.copy(), c.u2.copy()
-        ds = c.region == Region.DS
-        if ds.any():
-            a, b = self.partition.ds_controls(np.asarray(x, float)[ds] if np.ndim(x) else x,
-                                              self._rng.random(int(ds.sum())) < 0.5)
-            u1[ds], u2[ds] = a, b
-        return u1, u2
+    def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
+        """``(u1, u2)`` at states ``(x, y)``; ``nan`` inside the capture disc (``t`` and ``speed`` are not used)."""
+        return _partition_controls(self.partition, x, y, self._rng)
+
+    def name(self) -> str:
+        """``Pi_P(V)`` with the number."""
+        return f"Pi_P({self.speed:g})"
 
 
-@dataclass(frozen=True)
-class ConstantSpeed:
-    """``Ve(t) = value``."""
-
-    value: float
-
-    def __call__(self, t):
-        """The speed at times ``t``."""
-        return np.full(np.shape(t), self.value, dtype=float)
-
-
-@dataclass(frozen=True)
-class SwitchingSpeed:
-    """Piecewise constant: ``speeds[k]`` on ``[times[k-1], times[k])`` (``times`` increasing, one fewer than speeds)."""
-
-    times: tuple[float, ...]
-    speeds: tuple[float, ...]
-
-    def __post_init__(self) -> None:
-        if len(self.speeds) != len(self.times) + 1:
-            raise ValueError("speeds: need exactly one more speed than switching times")
-        if any(b <= a for a, b in zip(self.times, self.times[1:])):
-            raise ValueError("times: must be strictly increasing")
-
-    def __call__(self, t):
-        """The speed at times ``t``."""
-        return np.asarray(self.speeds, float)[np.searchsorted(self.times, np.asarray(t, float), side="right")]
-
-
-@dataclass(frozen=True)
-class DegradingSpeed:
-    """A battery or fatigue model: ``Ve(t) = v_min + (v0 - v_min) exp(-t / tau)``."""
-
-    v0: float
-    v_min: float
-    tau: float
-
-    def __post_init__(self) -> None:
-        if not (0 <= self.v_min <= self.v0 and self.tau > 0):
-            raise ValueError("DegradingSpeed: need 0 <= v_min <= v0 and tau > 0")
-
-    def __call__(self, t):
-        """The speed at times ``t``."""
-        return self.v_min + (self.v0 - self.v_min) * np.exp(-np.asarray(t, float) / self.tau)
+def _partition_controls(partition: Partition, x, y, rng, speed=None) -> tuple[np.ndarray, np.ndarray]:
+    c = partition.classify(x, y, speed=speed)
+    u1, u2 = c.u1.copy(), c.u2.copy()
+    ds = c.region == Region.DS
+    if ds.any():
+        xs = np.broadcast_to(np.asarray(x, float), c.region.shape)[ds]
+        a, b = partition.ds_controls(xs, rng.random(int(ds.sum())) < 0.5)
+        u1[ds], u2[ds] = a, b
+    return u1, u2
 
 
 @dataclass
-class EvaderStrategy:
-    """``Gamma_P(V)``: the evader runs along ``grad V`` of ``P(V)``'s synthesis at the schedule's speed."""
+class InstantaneousPartitionStrategy:
+    """``Pi_P(Ve(t))``: the controls of the partition of the evader's current maximum speed (Sec. 5)."""
 
     params: GameParameters
-    speed: float
-    schedule: object = None
+    seed: int = 0
 
     def __post_init__(self) -> None:
-        self.synthesis = Synthesis.from_params(self.params, self.speed)
+        self._partitions: dict[float, Partition] = {}
+        self._rng = np.random.default_rng(self.seed)
+
+    def partition(self, speed: float) -> Partition:
+        """``P(speed)``, built once per speed."""
+        key = float(speed)
+        if key not in self._partitions:
+            self._partitions[key] = Partition.from_params(self.params, key)
+        return self._partitions[key]
+
+    def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
+        """``(u1, u2)`` of ``P(speed)`` at states ``(x, y)`` (``speed``: one value or one per state)."""
+        if speed is None:
+            raise ValueError("speed: Pi_P(Ve(t)) needs the evader's current speed")
+        x, y, sp = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float), np.asarray(speed, float))
+        speeds = np.unique(sp)
+        if speeds.size <= 4:                                     # a few speeds: one cached partition each
+            u1, u2 = np.empty(x.shape), np.empty(x.shape)
+            for v in speeds:
+                m = sp == v
+                u1[m], u2[m] = _partition_controls(self.partition(v), x[m], y[m], self._rng)
+            return u1, u2
+        return _partition_controls(self.partition(self.params.Ve_max), x, y, self._rng, speed=sp)
+
+    def name(self) -> str:
+        """``Pi_P(Ve(t))``."""
+        return "Pi_P(Ve(t))"
+
+
+# ----- evaders ----------------------------------------------------------------------------------------
+@dataclass
+class EvaderStrategy:
+    """``Gamma_P(V)``: run along ``grad V`` of ``P(V)``'s synthesis at the schedule's speed.
+
+    ``speed=None``: ``Gamma_P(Ve(t))``, the synthesis of the schedule's current speed (one synthesis
+    per speed value, so the schedule must be piecewise constant).
+    """
+
+    params: GameParameters
+    speed: float | None
+    schedule: object = None
+    feedback = True
+
+    def __post_init__(self) -> None:
         if self.schedule is None:
+            if self.speed is None:
+                raise ValueError("schedule: Gamma_P(Ve(t)) needs a speed schedule")
             self.schedule = ConstantSpeed(self.speed)
+        if self.speed is None and not self.schedule.piecewise_constant:
+            raise ValueError("schedule: Gamma_P(Ve(t)) needs a piecewise-constant schedule (one synthesis per speed)")
+        self._syntheses: dict[float, Synthesis] = {}
+        if self.speed is not None:
+            self._syntheses[float(self.speed)] = Synthesis.from_params(self.params, self.speed)
+
+    @property
+    def synthesis(self) -> Synthesis:
+        """The synthesis of ``P(speed)`` (fixed-partition evaders only)."""
+        return self._synthesis_for(self.speed)
+
+    def _synthesis_for(self, v: float) -> Synthesis:
+        key = float(v)
+        if key not in self._syntheses:
+            self._syntheses[key] = Synthesis.from_params(self.params, key)
+        return self._syntheses[key]
+
+    def direction(self, x, y, t=0.0) -> tuple[np.ndarray, np.ndarray]:
+        """``(sin v2, cos v2)`` at states ``(x, y)`` and times ``t`` (reduced frame, Eq. (8))."""
+        x, y, t = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float), np.asarray(t, float))
+        if self.speed is not None:
+            return self.synthesis.value(x, y).evader_direction
+        sp = self.schedule(t)
+        sx, cy = np.empty(x.shape), np.empty(x.shape)
+        for v in np.unique(sp):
+            m = sp == v
+            sx[m], cy[m] = self._synthesis_for(v).value(x[m], y[m]).evader_direction
+        return sx, cy
+
+    def mode(self, x, y, t=0.0) -> np.ndarray:
+        """The branch of the feedback at states ``(x, y)``: the synthesis family (and the speed for ``Gamma_P(Ve(t))``).
+
+        The direction is smooth while the branch is unchanged; the simulator ends a segment where it changes.
+        """
+        x, y, t = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float), np.asarray(t, float))
+        sp = np.full(x.shape, float(self.speed)) if self.speed is not None else self.schedule(t)
+        fam = np.empty(x.shape, np.int64)
+        for v in np.unique(sp):
+            m = sp == v
+            fam[m] = self._synthesis_for(v).value(x[m], y[m]).family
+        return fam * 10**9 + np.round(sp * 1e6).astype(np.int64)
 
     def controls(self, x, y, t=0.0) -> tuple[np.ndarray, np.ndarray]:
         """``(v1, v2)`` at states ``(x, y)`` and time ``t``: speed and direction clockwise from the heading."""
-        F = self.synthesis.value(x, y)
-        sx, cy = F.evader_direction
-        return self.schedule(np.broadcast_to(t, np.shape(F.V))), np.arctan2(sx, cy) % (2 * math.pi)
+        sx, cy = self.direction(x, y, t)
+        return self.schedule(np.broadcast_to(t, np.shape(sx))), np.arctan2(sx, cy) % (2 * math.pi)
+
+    def name(self) -> str:
+        """``Gamma_P(V)`` with the number."""
+        return "Gamma_P(Ve(t))" if self.speed is None else f"Gamma_P({self.speed:g})"
+
+
+@dataclass(frozen=True)
+class StraightLineEvader:
+    """Given controls: the evader runs in the fixed realistic-space direction ``heading`` (radians, counter-
+    clockwise from the world x-axis) at the schedule's speed."""
+
+    heading: float
+    schedule: object
+    feedback = False
+
+    @property
+    def world_direction(self) -> np.ndarray:
+        """The unit vector of the run."""
+        return np.array([math.cos(self.heading), math.sin(self.heading)])
+
+    def name(self) -> str:
+        """``straight line`` with the heading."""
+        return f"straight line at {self.heading:.4g} rad"

@@ -1,0 +1,111 @@
+"""Lemma 2's cycle (verify.game.cycle) and the Theorem 2 comparison (verify.claims.cycle)."""
+import math
+
+import numpy as np
+import pytest
+
+from verify.game.cycle import (CycleError, CycleSchedule, check_start, cycle_guess, find_cycle, period_states, play_cycle,
+                               return_map)
+from verify.game.simulate import simulate
+from verify.game.strategies import EvaderStrategy, InstantaneousPartitionStrategy, SwitchingSpeed
+from verify.params import DEFAULTS, GameParameters
+
+#: a start of R_S' - R_S next to the BS of P(Ve_max) that admits a two-arc cycle for the defaults
+START = (0.8, 0.69)
+
+
+@pytest.fixture(scope="module")
+def cycle():
+    return find_cycle(DEFAULTS, START)
+
+
+def test_cycle_closes_outside_the_disc(cycle):
+    assert cycle.residual <= 1e-12
+    assert cycle.t_A > 0 and cycle.t_B > 0
+    assert cycle.min_distance_over_l > 1.0
+    assert cycle.checks["two_arc_cycle"] and cycle.checks["fraction_in_R_S'-R_S"] == 1.0
+    assert all(math.isfinite(abs(m)) for m in cycle.multipliers)
+    assert cycle.stable == (max(abs(m) for m in cycle.multipliers) < 1)
+
+
+def test_one_period_returns_to_q_with_the_plain_strategies(cycle):
+    """The brief's construction, independent of the helpers: one period of the exact simulator ends at q."""
+    p = DEFAULTS
+    ev = EvaderStrategy(p, None, SwitchingSpeed((cycle.t_A,), (p.Ve_max, p.Ve), period=cycle.period))
+    play = simulate(p, InstantaneousPartitionStrategy(p), ev, [cycle.q[0]], [cycle.q[1]], t_max=cycle.period, max_events=50)
+    assert play.ended_by[0] == "t_max"
+    assert math.hypot(play.x_end[0] - cycle.q[0], play.y_end[0] - cycle.q[1]) <= 1e-12
+
+
+def test_a_few_periods_stay_on_the_cycle(cycle):
+    play = play_cycle(DEFAULTS, cycle, 20.5)
+    assert play.ended_by[0] == "t_max" and not play.captured[0]
+    _, drift = period_states(cycle, play.trajectories[0])
+    assert drift.size == 20 and drift.max() <= 1e-10
+
+
+@pytest.mark.slow
+def test_pi_vmax_captures_against_the_same_behaviour(cycle):
+    play = play_cycle(DEFAULTS, cycle, 60.5, fixed=True, record=False)
+    assert play.captured[0]
+    assert play.capture_time[0] < 60 * cycle.period
+
+
+def test_schedule_edges_always_advance():
+    """SwitchingSpeed.next_change may return t itself at a rounded edge; CycleSchedule never does."""
+    s = CycleSchedule.of(DEFAULTS, 0.15051404041234567, 0.19905321123456789)
+    T = s.period
+    t = np.array([k * T + d for k in range(1, 400) for d in (0.0, s.times[0])])
+    t = np.concatenate([t, np.nextafter(t, 0), np.nextafter(t, 1)])
+    assert np.all(s.next_change(t) > t)
+    assert np.all(s(np.arange(1, 400) * T) == DEFAULTS.Ve_max)
+
+
+def test_start_inside_R_S_is_rejected():
+    with pytest.raises(CycleError, match="R_S of P\\(Ve_max\\)") as exc:
+        find_cycle(DEFAULTS, (0.2, 1.3))
+    assert exc.value.kind == "input"
+
+
+def test_start_outside_R_S_prime_is_rejected():
+    with pytest.raises(CycleError, match="not in Region I of P\\(Ve\\)"):
+        check_start(DEFAULTS, (2.5, 2.5))
+
+
+def test_barrier_closing_is_rejected():
+    p = GameParameters(l=1.0, b=1.0, Vp_max=1.0, Ve_max=0.8, Ve=0.3, q1=(0.9, 0.7))
+    assert p.barrier_closes
+    with pytest.raises(CycleError, match="barrier closes") as exc:
+        find_cycle(p, (0.9, 0.7))
+    assert exc.value.kind == "input"
+
+
+def test_q1_crosses_outside_R_S_prime():
+    """From the paper's q1 the rotating orbit re-crosses the characteristic just beyond the TS of P(Ve)."""
+    g = cycle_guess(DEFAULTS, DEFAULTS.q1)
+    assert not g.admits and "outside R_S'" in g.reason
+    with pytest.raises(CycleError) as exc:
+        find_cycle(DEFAULTS, DEFAULTS.q1)
+    assert exc.value.kind == "no-crossing"
+
+
+def test_return_map_batch_matches_single(cycle):
+    starts = np.array([[cycle.q[0], cycle.q[0] + 1e-4], [cycle.q[1], cycle.q[1]]])
+    ends, _ = return_map(DEFAULTS, cycle.q, cycle.t_A, cycle.t_B, starts=starts)
+    one, _ = return_map(DEFAULTS, cycle.q, cycle.t_A, cycle.t_B)
+    assert np.allclose(ends[:, 0], one[:, 0], atol=1e-13)
+
+
+def test_theorem_2_grid_has_no_counterexample():
+    from verify.claims.cycle import controls_by_region
+    g = controls_by_region(DEFAULTS, 120)
+    assert g["n_counterexamples"] == 0 and g["pi_ve_t_at_Ve_max_equals_pi_vmax"]
+    assert g["counts"]["R_S' - R_S"] > 0 and len(set(g["quadrants_of_band"].values())) == 1
+
+
+def test_catalogue_expects_verified():
+    from verify.claims import catalogue  # noqa: F401
+    from verify.registry import REGISTRY, Status
+    for cid in ("lemma-2", "theorem-2"):
+        c = REGISTRY[cid]
+        assert c.expected is Status.VERIFIED and c.check is not None and c.methods

@@ -1,0 +1,319 @@
+"""Checks of Lemma 2 and Theorem 2 (issue 5): the cycle without capture under ``Pi_P(Ve(t))``.
+
+``lemma-2``: an explicit closed orbit of Lemma 2's play (:mod:`verify.game.cycle`), simulated for 1000
+periods with the exact simulator, and ``Pi_P(Ve_max)`` capturing against the same evader behaviour.
+``theorem-2``: the region-by-region comparison of the two strategies on a dense grid, and whether sampled
+states of ``R_S' - R_S`` start a Lemma 2 witness.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..game import Partition, Region
+from ..game.cycle import Cycle, CycleError, search_cycle_cached, cycle_starts, find_cycle, period_states, play_cycle
+from ..game.strategies import InstantaneousPartitionStrategy, PartitionStrategy
+from ..params import GameParameters
+from ..registry import Context, Outcome, Status, check
+
+__all__ = ["lemma_2", "theorem_2", "controls_by_region", "witness_search"]
+
+#: periods of the long run of ``lemma-2`` (``t_max = (PERIODS + 0.5) * period``)
+PERIODS = 1000
+
+
+def witness_search(params: GameParameters) -> tuple[Cycle | None, dict]:
+    """The Lemma 2 witness of :func:`verify.game.cycle.search_cycle` (cached per parameter set)."""
+    return search_cycle_cached(params, 0.02)
+
+
+def _drift_summary(cyc: Cycle, traj) -> dict:
+    _, d = period_states(cyc, traj)
+    if not d.size:
+        return {"periods_with_state": 0, "first": math.nan, "max": math.nan, "last": math.nan}
+    at = {str(k): float(d[k - 1]) for k in (1, 10, 100, 200, 500, 1000) if k <= d.size}
+    lam = max(abs(m) for m in cyc.multipliers)
+    out = {"periods_with_state": int(d.size), "first": float(d[0]), "max": float(d.max()), "last": float(d[-1]), "at_period": at,
+           "largest_multiplier_modulus": lam}
+    if lam > 1:
+        out["periods_to_1e-3_from_1e-16_predicted"] = math.log(1e-3 / 1e-16) / math.log(lam)
+    return out
+
+
+def _q1_outcome(p: GameParameters, periods: int) -> tuple[dict, Cycle | None]:
+    """What happens from the paper's ``q1``: the closed orbit of the return map, even if it breaks the two-arc
+    structure, and ``periods`` periods of it."""
+    try:
+        c = find_cycle(p, p.q1, strict=False)
+    except CycleError as exc:
+        return {"q": list(p.q1), "result": exc.kind, "reason": str(exc)}, None
+    ev = c.evidence()
+    out = {"q": list(p.q1), "result": "two-arc cycle" if c.checks["two_arc_cycle"] else "closed orbit with an extra arc",
+           **{k: ev[k] for k in ("t_A", "t_B", "period", "closure_residual", "min_distance_over_l", "floquet_moduli", "stable")},
+           "fraction_in_R_S'-R_S": c.checks["fraction_in_R_S'-R_S"], "breaks": c.checks.get("breaks", "")}
+    play = play_cycle(p, c, periods + 0.5)
+    out["long_run"] = {"periods": periods, "ended_by": str(play.ended_by[0]), "drift": _drift_summary(c, play.trajectories[0])}
+    return out, c
+
+
+@check("lemma-2")
+def lemma_2(ctx: Context) -> Outcome:
+    """A closed orbit of ``Pi_P(Ve(t))`` against the switching evader, 1000 periods without capture; ``Pi_P(Ve_max)`` captures."""
+    out = Outcome()
+    p = ctx.params
+    cyc, report = witness_search(p)
+    out.evidence["search"] = report
+    out.evidence["q1_closed_orbit"], q1_orbit = _q1_outcome(p, ctx.samples(1000, 100))
+    if cyc is None:
+        fails = report.get("failures", [])
+        grid = report.get("grid", {})
+        st = Status.FAILED if any(f["kind"] == "not-converged" for f in fails) else Status.REFUTED
+        out.method("return-map-root", st,
+                   f"no two-arc cycle from q1 ({report['q1'].get('result')}) nor from the {grid.get('states_in_band', 0)} "
+                   f"grid states of R_S' - R_S around the BS of P(Ve_max) ({grid.get('admit_two_arc_cycle', 0)} "
+                   f"passed the crossing test; failures: {[f['kind'] for f in fails]})")
+        return out
+    ev = cyc.evidence()
+    out.evidence.update({k: ev[k] for k in ("q", "q2", "t_A", "t_B", "period", "closure_residual", "floquet_multipliers",
+                                            "floquet_moduli", "stable", "return_map_jacobian", "margin_time", "checks")})
+    lam = max(abs(m) for m in cyc.multipliers)
+    out.method("return-map-root", Status.VERIFIED,
+               f"from q = ({cyc.q[0]:.6g}, {cyc.q[1]:.6g}) in R_S' - R_S ({report['chosen']}): t_A = {cyc.t_A:.9g} at Ve_max "
+               f"(rotating, C2), t_B = {cyc.t_B:.9g} at Ve (straight, C1), period {cyc.period:.9g}; closure residual "
+               f"{cyc.residual:.2g} (scipy root on the exact return map); the recorded period rotates in P(Ve_max) and goes "
+               f"straight in P(Ve) throughout, min |x|/l = {cyc.min_distance_over_l:.6g}; Floquet multipliers "
+               f"{', '.join(f'{m.real:.6g}' + (f'{m.imag:+.3g}i' if abs(m.imag) > 1e-12 else '') for m in cyc.multipliers)} "
+               f"({'stable' if cyc.stable else f'unstable: the largest has modulus {lam:.6g} > 1'})")
+    # the long run
+    play = play_cycle(p, cyc, PERIODS + 0.5)
+    traj = play.trajectories[0]
+    a = traj.arrays()
+    drift = _drift_summary(cyc, traj)
+    captured = bool(play.captured[0])
+    ended = str(play.ended_by[0])
+    mind = float(np.min(np.hypot(a["x"], a["y"])) / p.l)
+    out.evidence.update({"periods_simulated": PERIODS, "t_max": (PERIODS + 0.5) * cyc.period, "long_run_ended_by": ended,
+                         "long_run_events": int(play.events[0]), "long_run_integrated_segments": int(play.integrated[0]),
+                         "min_distance_over_l": min(mind, cyc.min_distance_over_l), "drift": drift, "period": cyc.period})
+    if captured or ended != "t_max":
+        # captured while still on the cycle refutes it; captured after the orbit left an unstable cycle only shows that a
+        # fixed-time schedule cannot hold it that long (the cycle itself closes to rounding): the demonstration failed
+        on_cycle = not drift["max"] > 1e-6          # nan (no full period) counts as on the cycle
+        st = Status.REFUTED if captured and on_cycle else Status.FAILED
+        out.method("long-run", st, f"the play from q ended by {ended} at t = {float(play.t_end[0]):.6g} "
+                                   f"({float(play.t_end[0]) / cyc.period:.1f} periods); the largest distance from q at a period "
+                                   f"end was {drift['max']:.2g}" + ("" if on_cycle else f" (the cycle is unstable, multiplier "
+                                                                                         f"{lam:.6g}: the orbit left it first)"))
+    else:
+        note = ("the cycle attracts: the drift stays at rounding level" if cyc.stable else
+                f"the cycle is unstable (multiplier {lam:.6g}): the rounding errors grow geometrically, so the drift rises "
+                f"from {drift['first']:.2g} to {drift['last']:.2g} at period {drift['periods_with_state']}; the fixed-time "
+                "schedule follows the cycle over this horizon only because the start is exact to rounding, and would "
+                "leave it later unless the evader re-timed its switches")
+        out.method("long-run", Status.VERIFIED,
+                   f"{PERIODS} periods (t_max = {PERIODS + 0.5} periods, {int(play.events[0])} events, exact event-driven "
+                   f"simulator): never captured, min |x|/l = {mind:.6g}; distance from q at the period ends: first "
+                   f"{drift['first']:.2g}, max {drift['max']:.2g}, last {drift['last']:.2g}; {note}")
+    # Pi_P(Ve_max) against the same evader behaviour
+    fixed = play_cycle(p, cyc, PERIODS + 0.5, fixed=True)
+    ct = float(fixed.capture_time[0])
+    out.evidence["capture_time_pi_vmax"] = ct if fixed.captured[0] else None
+    out.evidence["capture_time_pi_vmax_in_periods"] = ct / cyc.period if fixed.captured[0] else None
+    out.method("pi-vmax-captures", Status.VERIFIED if fixed.captured[0] else Status.REFUTED,
+               (f"Pi_P(Ve_max) (PartitionStrategy(params, Ve_max)) against the same switching evader from q captures at "
+                f"t = {ct:.9g} ({ct / cyc.period:.2f} periods; it rotates wherever the state is outside its R_S, whatever the "
+                f"evader's speed, so phase B no longer brings the state back to q)")
+               if fixed.captured[0] else f"Pi_P(Ve_max) does not capture (ended by {fixed.ended_by[0]})")
+    out.figures.append(_figure(ctx, cyc, fixed.trajectories[0], traj, q1_orbit))
+    return out
+
+
+def _figure(ctx: Context, cyc: Cycle, capture_traj, long_traj, q1_orbit: Cycle | None) -> str:
+    from ..figures import lemma2_cycle_figure
+    a = cyc.trajectory.arrays()
+    A = a["t"] <= cyc.t_A
+    B = a["t"] >= cyc.t_A
+    arcs = {"C2": (a["x"][A], a["y"][A]), "C1": (a["x"][B], a["y"][B]), "q": cyc.q, "q2": cyc.q2}
+    c = capture_traj.arrays()
+    L = long_traj.arrays()
+    n = 80
+    keep = L["t"] <= n * cyc.period
+    real = {k: L[k][keep] for k in ("Px", "Py", "Ex", "Ey")}
+    real["title"] = f"realistic space, {n} periods of the cycle"
+    others = []
+    if q1_orbit is not None:
+        o = q1_orbit.trajectory.arrays()
+        others.append((o["x"], o["y"], "closed orbit from $q_1$ (extra short arc)"))
+    return lemma2_cycle_figure(ctx.params, arcs, (c["x"], c["y"]), real, ctx.figure_dir, others=others)
+
+
+def controls_by_region(params: GameParameters, n: int, extent: float = 4.0) -> dict:
+    """Theorem 2's case analysis on an ``n x n`` grid over ``[-extent, extent]^2 l``: where ``Pi_P(Ve_max)`` and
+    ``Pi_P(Ve(t))`` at ``Ve(t) = Ve`` agree (``R_S``, ``R_R'``) and differ (``R_S' - R_S``).
+
+    States inside the disc, on the DS and within rounding of a region boundary are left out (counted).
+    Returns counts and the counterexamples (at most 10 of each kind).
+    """
+    p = params
+    g = np.linspace(-extent, extent, n) * p.l
+    X, Y = (v.ravel() for v in np.meshgrid(g, g))
+    A, B = Partition.from_params(p), Partition.from_params(p, p.Ve)
+    a, b = A.classify(X, Y), B.classify(X, Y)
+    fixed, inst = PartitionStrategy(p, p.Ve_max), InstantaneousPartitionStrategy(p)
+    keep = (a.region != Region.CAPTURED) & (a.region != Region.DS) & (b.region != Region.DS) & ~a.near_boundary & ~b.near_boundary
+    X, Y, ast, bst = X[keep], Y[keep], a.straight[keep], b.straight[keep]
+    u_fix = fixed.controls(X, Y)
+    u_inst = inst.controls(X, Y, speed=p.Ve)
+    u_same = inst.controls(X, Y, speed=p.Ve_max)
+    differ = (u_fix[0] != u_inst[0]) | (u_fix[1] != u_inst[1])
+    R_S, band, R_R2, lemma1_bad = ast & bst, bst & ~ast, ~bst & ~ast, ast & ~bst
+
+    def pts(m):
+        return [[float(x), float(y)] for x, y in zip(X[m][:10], Y[m][:10])]
+    return {
+        "grid": f"{n} x {n} over [-{extent:g}, {extent:g}]^2 l", "states": int(keep.size), "compared": int(keep.sum()),
+        "left_out_disc_DS_or_boundary": int((~keep).sum()),
+        "counts": {"R_S": int(R_S.sum()), "R_S' - R_S": int(band.sum()), "R_R'": int(R_R2.sum()),
+                   "R_S - R_S'": int(lemma1_bad.sum())},
+        "agree_on_R_S": int((R_S & ~differ).sum()), "agree_on_R_R'": int((R_R2 & ~differ).sum()),
+        "differ_on_R_S'-R_S": int((band & differ).sum()),
+        "quadrants_of_band": {q: int((band & m).sum()) for q, m in (("I", (X > 0) & (Y > 0)), ("II", (X < 0) & (Y > 0)),
+                                                                     ("III", (X < 0) & (Y < 0)), ("IV", (X > 0) & (Y < 0)))},
+        "counterexamples": {"differ_outside_band": pts(differ & ~band), "agree_inside_band": pts(band & ~differ),
+                            "in_R_S_not_R_S'": pts(lemma1_bad)},
+        "n_counterexamples": int((differ & ~band).sum() + (band & ~differ).sum() + lemma1_bad.sum()),
+        "pi_ve_t_at_Ve_max_equals_pi_vmax": bool(np.array_equal(u_same[0], u_fix[0]) and np.array_equal(u_same[1], u_fix[1])),
+    }
+
+
+def _band_samples(p: GameParameters, rng, n_uniform: int, n_near: int, extent: float = 4.0) -> list[tuple[str, float, float]]:
+    """States of ``R_S' - R_S`` (all quadrants).
+
+    Uniform in ``[-extent, extent]^2 l``, and within ``0.1 l`` outside the BS of ``P(Ve_max)`` (mirrored).
+    """
+    A, B = Partition.from_params(p), Partition.from_params(p, p.Ve)
+    S = A.surfaces
+    out = []
+    x, y = rng.uniform(-extent, extent, (2, 200_000)) * p.l
+    a, b = A.classify(x, y), B.classify(x, y)
+    m = np.flatnonzero(b.straight & (b.region == Region.REGION_I) & ~a.straight & (a.region != Region.CAPTURED))
+    out += [("uniform", float(x[i]), float(y[i])) for i in m[:n_uniform]]
+    (bx, by), (ex, ey) = S.bup, S.barrier_end
+    d = np.array([ex - bx, ey - by])
+    nrm = np.array([d[1], -d[0]]) / np.hypot(*d)          # away from the origin side of the BS
+    t, o = rng.uniform(0, 1, 200_000), rng.uniform(0, 0.1 * p.l, 200_000)
+    sx, sy = rng.choice([-1.0, 1.0], 200_000), rng.choice([-1.0, 1.0], 200_000)
+    x = sx * (bx + t * d[0] + o * nrm[0])
+    y = sy * (by + t * d[1] + o * nrm[1])
+    a, b = A.classify(x, y), B.classify(x, y)
+    m = np.flatnonzero(b.straight & (b.region == Region.REGION_I) & ~a.straight & (a.region != Region.CAPTURED))
+    out += [("near the BS of P(Ve_max)", float(x[i]), float(y[i])) for i in m[:n_near]]
+    return out
+
+
+def _mirror_witnesses(p: GameParameters, cyc: Cycle) -> list[dict]:
+    """The witness mirrored into the other quadrants (the symmetries of Eq. (1)), each solved afresh."""
+    rows = []
+    for sx, sy, name in ((-1, 1, "II"), (-1, -1, "III"), (1, -1, "IV")):
+        q = (sx * cyc.q[0], sy * cyc.q[1])
+        try:
+            c = find_cycle(p, q)
+            rows.append({"quadrant": name, "q": list(q), "witness": True, "t_A": c.t_A, "t_B": c.t_B,
+                         "residual": c.residual, "min_distance_over_l": c.min_distance_over_l})
+        except CycleError as exc:
+            rows.append({"quadrant": name, "q": list(q), "witness": False, "kind": exc.kind, "reason": str(exc)})
+    return rows
+
+
+@check("theorem-2")
+def theorem_2(ctx: Context) -> Outcome:
+    """The strategies agree on R_S and R_R', differ exactly on R_S' - R_S, where Lemma 2 witnesses start."""
+    out = Outcome()
+    p = ctx.params
+    n = ctx.samples(400, 200, 1000)
+    grid = controls_by_region(p, n)
+    out.evidence["controls_by_region"] = grid
+    c = grid["counts"]
+    n_rs, n_band, n_rr, n_l1 = c["R_S"], c["R_S' - R_S"], c["R_R'"], c["R_S - R_S'"]
+    ok_a = grid["n_counterexamples"] == 0 and grid["pi_ve_t_at_Ve_max_equals_pi_vmax"]
+    out.method("dense-grid-controls", Status.VERIFIED if ok_a else Status.REFUTED,
+               f"{grid['compared']} grid states ({grid['grid']}, all quadrants; {grid['left_out_disc_DS_or_boundary']} in the "
+               f"disc, on the DS or within rounding of a boundary left out): Pi_P(Ve_max) and Pi_P(Ve(t)) at Ve(t) = Ve agree on "
+               f"all {n_rs} states of R_S and all {n_rr} of R_R', differ on all {n_band} of R_S' - R_S; "
+               f"{grid['n_counterexamples']} counterexamples; R_S - R_S' has {n_l1} states (Lemma 1); at "
+               f"Ve(t) = Ve_max the two coincide everywhere: {grid['pi_ve_t_at_Ve_max_equals_pi_vmax']}")
+    # (b) witnesses from sampled states of R_S' - R_S
+    rng = np.random.default_rng(ctx.seed + 25)
+    samples = _band_samples(p, rng, ctx.samples(12, 3), ctx.samples(8, 3))
+    starts = cycle_starts(p, [s[1] for s in samples], [s[2] for s in samples])
+    rows = []
+    for (stratum, x, y), s in zip(samples, starts):
+        row = {"stratum": stratum, "q": [x, y], "witness": False}
+        if s.admits:
+            try:
+                cyc = find_cycle(p, (x, y))
+                row.update(witness=True, t_A=cyc.t_A, t_B=cyc.t_B, residual=cyc.residual,
+                           floquet_moduli=[abs(m) for m in cyc.multipliers])
+            except CycleError as exc:
+                row.update(kind=exc.kind, reason=str(exc))
+        else:
+            row.update(kind="no-crossing", reason=s.reason)
+        rows.append(row)
+    witness, report = witness_search(p)
+    mirrored = _mirror_witnesses(p, witness) if witness is not None else []
+    by = {}
+    for r in rows:
+        d = by.setdefault(r["stratum"], {"states": 0, "witnesses": 0})
+        d["states"] += 1
+        d["witnesses"] += r["witness"]
+    map_ = _crossing_map(p, ctx.samples(0.05, 0.1, 0.025))
+    out.evidence.update({"sampled_states": rows, "by_stratum": by, "without_witness": [r for r in rows if not r["witness"]],
+                         "lemma_2_witness": None if witness is None else witness.evidence(),
+                         "mirrored_witnesses": mirrored, "quadrant_I_crossing_map": map_})
+    found = sum(r["witness"] for r in rows)
+    not_conv = [r for r in rows if r.get("kind") == "not-converged"]
+    n_all = found + (witness is not None) + sum(m["witness"] for m in mirrored)
+    fr = ", ".join(f"{k}: {v['witnesses']}/{v['states']}" for k, v in by.items())
+    st_b = Status.VERIFIED if n_all else (Status.FAILED if not_conv else Status.REFUTED)
+    out.method("witness-sampling", st_b,
+               f"{len(rows)} sampled states of R_S' - R_S start a checked two-arc Lemma 2 cycle at {found} ({fr}); the Lemma 2 "
+               f"witness {'exists' if witness is not None else 'was not found'}"
+               + (f" and its mirror images in quadrants II-IV close too ({sum(m['witness'] for m in mirrored)}/3)"
+                  if mirrored else "")
+               + f"; on a quadrant-I grid (spacing {map_['step_over_l']:g} l) {map_['admit']} of {map_['states']} states of "
+               f"R_S' - R_S ({map_['fraction']:.1%}) pass the crossing test, all within "
+               f"{map_['max_distance_to_BS_over_l']:.3g} l of "
+               "the BS of P(Ve_max): the witnesses start in a small part of R_S' - R_S next to it, elsewhere the rotating orbit "
+               "never comes back to the characteristic through the start")
+    ok_c = ok_a and n_all > 0
+    out.method("conclusion", Status.VERIFIED if ok_c else (Status.REFUTED if not ok_a else st_b),
+               "shown: the strategies coincide outside R_S' - R_S (a), and from states of R_S' - R_S an evader switching "
+               "between Ve_max and Ve makes Pi_P(Ve(t)) cycle on a closed orbit outside the capture disc (b; for the long run "
+               "and Pi_P(Ve_max)'s capture see lemma-2), so capture under Pi_P(Ve(t)) is not guaranteed. Not shown: that no "
+               "other use of Ve(t) could help, and the payoff part of the theorem beyond this: the paper's Theorem 2 is an "
+               "argument about non-anticipative strategies, not a computation")
+    return out
+
+
+def _crossing_map(p: GameParameters, step: float) -> dict:
+    """The crossing test of :func:`verify.game.cycle.cycle_starts` on a quadrant-I grid of ``R_S' - R_S``."""
+    A, B = Partition.from_params(p), Partition.from_params(p, p.Ve)
+    top = 1.05 * B.surfaces.y_c
+    g = np.arange(0.5 * step, top, step) * p.l
+    X, Y = (v.ravel() for v in np.meshgrid(g, g))
+    a, b = A.classify(X, Y), B.classify(X, Y)
+    m = (b.straight & (b.region == Region.REGION_I) & ~a.straight & (a.region != Region.CAPTURED)
+         & ~a.near_boundary & ~b.near_boundary)
+    X, Y = X[m], Y[m]
+    res = cycle_starts(p, X, Y)
+    ok = np.array([r.admits for r in res])
+    (bx, by), (ex, ey) = A.surfaces.bup, A.surfaces.barrier_end
+    d = np.array([ex - bx, ey - by])
+    t = np.clip(((X - bx) * d[0] + (Y - by) * d[1]) / (d @ d), 0, 1)
+    dist = np.hypot(X - (bx + t * d[0]), Y - (by + t * d[1]))
+    return {"step_over_l": step, "states": int(X.size), "admit": int(ok.sum()), "fraction": float(ok.mean()) if X.size else 0.0,
+            "max_distance_to_BS_over_l": float(dist[ok].max() / p.l) if ok.any() else math.nan,
+            "admitting_box": ([float(X[ok].min()), float(X[ok].max()), float(Y[ok].min()), float(Y[ok].max())]
+                              if ok.any() else None),
+            "simulator_failures": sum("simulator failed" in r.reason for r in res)}

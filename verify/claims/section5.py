@@ -1,0 +1,302 @@
+"""Checks of Section 5 by exact closed-loop simulation (issue 5): Theorem 1, Corollary 1, Propositions 1-2.
+
+Every capture time here is a closed-loop run of :func:`verify.game.simulate.simulate` (closed-form
+motions, events bisected to ulps; feedback that turns within a segment is integrated and counted).
+``J(Pi, Gamma)`` is the capture time of pursuer strategy ``Pi`` against evader strategy ``Gamma``.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..game import Partition, Synthesis
+from ..game.simulate import simulate, simulate_one, simulate_reference
+from ..game.strategies import EvaderStrategy, PartitionStrategy, StraightLineEvader
+from ..ocp import best_reply_scan, general_min_time, solve_batch
+from ..registry import Context, Outcome, Status, check
+
+__all__ = ["polar_grid", "region_margins", "section5_speeds"]
+
+#: capture times closer than this (relative) count as equal: the simulator's accuracy with integrated segments
+J_TOL = 1e-9
+
+
+def polar_grid(l: float, n_r: int, n_phi: int, r_max: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
+    """States on ``l < r <= r_max l`` (all quadrants), offset so no state lies on an axis: ``(x, y)`` of shape ``(n_r n_phi,)``."""
+    r = l * np.linspace(1.02, r_max, n_r)
+    ph = np.linspace(-math.pi, math.pi, n_phi, endpoint=False) + math.pi / n_phi / 2
+    R, PH = np.meshgrid(r, ph)
+    return (R * np.sin(PH)).ravel(), (R * np.cos(PH)).ravel()
+
+
+def section5_speeds(p, n: int) -> list[float]:
+    """``n`` lower evader speeds ``k Ve_max / (n + 1)``, the one nearest ``Ve`` replaced by ``Ve`` itself."""
+    v = [p.Ve_max * k / (n + 1) for k in range(1, n + 1)]
+    v[int(np.argmin([abs(a - p.Ve) for a in v]))] = p.Ve
+    return sorted(set(round(a, 12) for a in v))
+
+
+def region_margins(p, speed: float, x: float, y: float) -> dict:
+    """Where ``(x, y)`` lies in ``P(speed)`` and its distance to the capture circle and to each singular surface."""
+    part = Partition.from_params(p, speed)
+    c = part.classify(np.array([x]), np.array([y]))
+    d = {"region": ["captured", "I", "US", "rotate", "DS"][int(c.region[0])], "straight": bool(c.straight[0]),
+         "capture_circle": math.hypot(x, y) - p.l}
+    for name, curves in part.surfaces.curves(n=4000).items():
+        d[name] = float(min(np.min(np.hypot(cx - x, cy - y)) for cx, cy in curves))
+    return d
+
+
+# ----- Theorem 1 -------------------------------------------------------------------------------------
+@check("theorem-1")
+def theorem_1(ctx: Context) -> Outcome:
+    """From ``q1`` with the evader at constant ``Ve`` playing ``Gamma_P(Ve)``: ``J(Pi_P(Ve)) < J(Pi_P(Ve_max))``."""
+    from ..figures import theorem1_figure
+    out = Outcome()
+    p = ctx.params
+    q = tuple(p.q1)
+    gam = EvaderStrategy(p, p.Ve)
+    pi_ve, pi_vm = PartitionStrategy(p, p.Ve), PartitionStrategy(p, p.Ve_max)
+    T_ve, end_ve, tr_ve = simulate_one(p, pi_ve, gam, *q)
+    T_vm, end_vm, tr_vm = simulate_one(p, pi_vm, gam, *q)
+    out.evidence.update({
+        "parameters": {"l": p.l, "b": p.b, "Vp_max": p.Vp_max, "Ve_max": p.Ve_max, "Ve": p.Ve, "q1": list(q)},
+        "capture_time_pi_ve": T_ve, "capture_time_pi_vmax": T_vm, "time_saved": T_vm - T_ve,
+        "ended_by": {"pi_ve": end_ve, "pi_vmax": end_vm},
+        "switches": {"pi_ve": [e for e in tr_ve.events], "pi_vmax": [e for e in tr_vm.events]},
+        "margins": {"P(Ve_max)": region_margins(p, p.Ve_max, *q), "P(Ve)": region_margins(p, p.Ve, *q)},
+    })
+    if end_ve != "captured" or end_vm != "captured":
+        out.method("exact-simulation", Status.FAILED, f"a run did not end in capture: Pi_P(Ve) {end_ve}, Pi_P(Ve_max) {end_vm}")
+        return out
+    holds = T_ve < T_vm * (1 - J_TOL)
+    out.method("exact-simulation", Status.VERIFIED if holds else Status.REFUTED,
+               f"from q1 = {q}: J(Pi_P(Ve)) = {T_ve:.10g} {'<' if holds else '>='} J(Pi_P(Ve_max)) = {T_vm:.10g} "
+               f"against Gamma_P(Ve) at Ve = {p.Ve}; Pi_P(Ve) goes straight at once, Pi_P(Ve_max) rotates first")
+    # an independent integrator on the same two games
+    r_ve, r_vm = simulate_reference(p, pi_ve, gam, *q), simulate_reference(p, pi_vm, gam, *q)
+    gap = max(abs(r_ve - T_ve), abs(r_vm - T_vm))
+    out.evidence["solve_ivp_reference"] = {"pi_ve": r_ve, "pi_vmax": r_vm, "max_difference": gap}
+    out.method("independent-integration", Status.VERIFIED if gap <= 1e-8 else Status.REFUTED,
+               f"scipy solve_ivp (DOP853, rtol 1e-12) with event location gives both capture times to {gap:.2g}")
+    # robustness: perturbations of q1
+    rows = []
+    for rad in (1e-3, 1e-2, 3e-2):
+        a = np.linspace(0, 2 * math.pi, 16, endpoint=False)
+        X, Y = q[0] + rad * np.sin(a), q[1] + rad * np.cos(a)
+        J1 = simulate(p, pi_ve, gam, X, Y).capture_time
+        J2 = simulate(p, pi_vm, gam, X, Y).capture_time
+        ok = J1 < J2 * (1 - J_TOL)
+        rows.append({"radius": rad, "states": int(a.size), "pi_ve_faster": int(ok.sum()),
+                     "min_time_saved": float(np.nanmin(J2 - J1)), "max_time_saved": float(np.nanmax(J2 - J1))})
+    out.evidence["perturbations"] = rows
+    robust = all(r["pi_ve_faster"] == r["states"] for r in rows)
+    out.evidence["robust"] = (f"Pi_P(Ve) is strictly faster at every perturbed start up to radius {rows[-1]['radius']}"
+                              if robust else "the conclusion changes under some perturbations of q1 (see perturbations)")
+    out.figures.append(theorem1_figure(p, tr_ve, tr_vm, ctx.figure_dir))
+    return out
+
+
+# ----- Proposition 2 ---------------------------------------------------------------------------------
+def _pair_runs(p, speed, X, Y):
+    gam = EvaderStrategy(p, speed)
+    a = simulate(p, PartitionStrategy(p, speed), gam, X, Y)
+    b = simulate(p, PartitionStrategy(p, p.Ve_max), gam, X, Y)
+    return a, b
+
+
+@check("proposition-2")
+def proposition_2(ctx: Context) -> Outcome:
+    """For constant ``Ve``: ``J(Pi_P(Ve), Gamma_P(Ve)) <= J(Pi_P(Ve_max), Gamma_P(Ve))`` on a dense grid at several speeds."""
+    out = Outcome()
+    p = ctx.params
+    n_r, n_phi = (12, 16) if ctx.quick else (40, 72)
+    X, Y = polar_grid(p.l, n_r, n_phi)
+    speeds = section5_speeds(p, 3 if ctx.quick else 5)
+    rows, violations, worst = [], [], None
+    for v in speeds:
+        a, b = _pair_runs(p, v, X, Y)
+        ok = a.captured & b.captured
+        d = a.capture_time - b.capture_time
+        bad = ok & (d > J_TOL * (1 + b.capture_time))
+        for i in np.flatnonzero(bad)[:10]:
+            violations.append({"Ve": v, "x": float(X[i]), "y": float(Y[i]), "J_pi_ve": float(a.capture_time[i]),
+                               "J_pi_vmax": float(b.capture_time[i])})
+        i = int(np.nanargmax(np.where(ok, d, -np.inf)))
+        if worst is None or d[i] > worst["J_pi_ve_minus_J_pi_vmax"]:
+            worst = {"Ve": v, "x": float(X[i]), "y": float(Y[i]), "J_pi_ve_minus_J_pi_vmax": float(d[i])}
+        rows.append({"Ve": v, "states": int(X.size), "both_captured": int(ok.sum()), "violations": int(bad.sum()),
+                     "strictly_faster": int((ok & (d < -J_TOL * (1 + b.capture_time))).sum()),
+                     "max_time_saved": float(np.nanmax(-d)), "integrated_runs": int((b.integrated > 0).sum()),
+                     "not_captured": {k: int(v_) for k, v_ in zip(*np.unique(np.concatenate([a.ended_by[~a.captured],
+                                                                                              b.ended_by[~b.captured]]),
+                                                                                return_counts=True))}})
+    out.evidence.update({"grid": f"{n_r} radii in (1.02 l, 4 l] x {n_phi} angles, all quadrants", "speeds": rows,
+                         "worst_case": worst, "violations": violations, "tolerance": f"{J_TOL} relative"})
+    total = sum(r["violations"] for r in rows)
+    uncaptured = sum(r["states"] - r["both_captured"] for r in rows)
+    # a run ends "undefined" only where the synthesis has no characteristic (Gamma_P(Ve) undefined): that state is
+    # outside the domain of the check and is listed; any other ending (time, events, sliding) makes the check fail
+    other = sum(n for r in rows for k, n in r["not_captured"].items() if k != "undefined")
+    if total:
+        st = Status.REFUTED
+    elif other:
+        st = Status.FAILED
+    else:
+        st = Status.VERIFIED
+    out.method("exact-simulation-grid", st,
+               f"{len(speeds)} speeds x {X.size} states: {total} violations; worst J(Pi_P(Ve)) - J(Pi_P(Ve_max)) = "
+               f"{worst['J_pi_ve_minus_J_pi_vmax']:.3g}; {uncaptured} state(s) undecided "
+               f"({uncaptured - other} where the synthesis leaves Gamma_P(Ve) undefined, {other} ended otherwise)")
+    return out
+
+
+# ----- Corollary 1 -----------------------------------------------------------------------------------
+@check("corollary-1")
+def corollary_1(ctx: Context) -> Outcome:
+    """The set ``Omega`` (start in ``R_S' - R_S``, constant ``Ve``, ``Pi_P(Ve)`` strictly faster) has positive area."""
+    from ..figures import omega_map_figure
+    out = Outcome()
+    p = ctx.params
+    n = 60 if ctx.quick else 200
+    ext = 3.0 * p.l
+    g = (np.arange(n) + 0.5) / n * ext
+    GX, GY = np.meshgrid(g, g)                 # quadrant I; the others follow by the symmetries of Eq. (1)
+    cell = (ext / n) ** 2
+    maps, rows = [], []
+    for v in section5_speeds(p, 2 if ctx.quick else 3):
+        in_between = Partition.from_params(p, v).classify(GX, GY).straight & ~Partition.from_params(p).classify(GX, GY).straight
+        X, Y = GX[in_between], GY[in_between]
+        a, b = _pair_runs(p, v, X, Y)
+        saved = b.capture_time - a.capture_time
+        faster = a.captured & b.captured & (saved > J_TOL * (1 + b.capture_time))
+        # the paper's Omega also asks the play of Pi_P(Ve) to stay in R_S' - R_S until capture: Pi_P(Ve) runs
+        # straight on the P(Ve) characteristic, so sample that segment up to the capture point
+        stays = _straight_play_stays_between(p, v, X, Y, a.x_end, a.y_end)
+        omega = faster & stays
+        full = np.full(GX.shape, np.nan)
+        full[in_between] = np.where(faster, saved, 0.0)
+        maps.append((v, full))
+        rows.append({"Ve": v, "states_in_between": int(in_between.sum()), "faster": int(faster.sum()),
+                     "omega": int(omega.sum()), "area_between_q1_x4": 4 * cell * float(in_between.sum()),
+                     "area_omega_x4": 4 * cell * float(omega.sum()),
+                     "area_faster_x4": 4 * cell * float(faster.sum()), "max_time_saved": float(np.nanmax(saved))})
+    out.evidence.update({"grid": f"{n} x {n} cells on [0, {ext:g}]^2 (quadrant I, areas x4 by symmetry)", "speeds": rows})
+    positive = all(r["area_omega_x4"] > 0 for r in rows)
+    out.method("exact-simulation-area", Status.VERIFIED if positive else Status.REFUTED,
+               "; ".join(f"Ve = {r['Ve']:g}: area(Omega) = {r['area_omega_x4']:.4g} of {r['area_between_q1_x4']:.4g} "
+                         f"(R_S' - R_S)" for r in rows))
+    out.figures.append(omega_map_figure(p, maps, ext, ctx.figure_dir))
+    _degrading_evader(out, p, ctx.quick)
+    return out
+
+
+def _degrading_evader(out: Outcome, p, quick: bool) -> None:
+    """The introduction's motivation: an evader whose speed decays (battery, fatigue), ``Ve(t)`` from ``Ve_max`` to ``Ve``.
+
+    The evader runs along ``Gamma_P(Ve_max)``'s direction at its current speed; the pursuer plays
+    ``Pi_P(Ve_max)`` or ``Pi_P(Ve(t))`` (the partition of the instantaneous speed). A method of this
+    claim because Corollary 1's Omega is defined for a time-varying ``Ve(t) < Ve_max``.
+    """
+    from ..game.strategies import DegradingSpeed, InstantaneousPartitionStrategy
+    rng = np.random.default_rng(11)
+    r, ph = rng.uniform(1.1, 3.0, 6 if quick else 16) * p.l, rng.uniform(0, math.pi / 2, 6 if quick else 16)
+    X, Y = np.append(r * np.sin(ph), p.q1[0]), np.append(r * np.cos(ph), p.q1[1])
+    rows = []
+    for tau in ((0.5, 2.0) if quick else (0.3, 1.0, 3.0)):
+        sched = DegradingSpeed(p.Ve_max, p.Ve, tau)
+        ev = EvaderStrategy(p, p.Ve_max, sched)
+        a = simulate(p, InstantaneousPartitionStrategy(p), ev, X, Y)
+        b = simulate(p, PartitionStrategy(p, p.Ve_max), ev, X, Y)
+        ok = a.captured & b.captured
+        d = b.capture_time - a.capture_time
+        rows.append({"tau": tau, "states": int(X.size), "both_captured": int(ok.sum()),
+                     "pi_instantaneous_faster": int((ok & (d > J_TOL * (1 + b.capture_time))).sum()),
+                     "pi_instantaneous_slower": int((ok & (d < -J_TOL * (1 + b.capture_time))).sum()),
+                     "max_time_saved": float(np.nanmax(d)), "max_time_lost": float(np.nanmax(-d)),
+                     "q1": {"pi_ve_t": float(a.capture_time[-1]), "pi_vmax": float(b.capture_time[-1])}})
+    out.evidence["degrading_evader"] = {"schedule": "Ve(t) = Ve + (Ve_max - Ve) exp(-t/tau)", "rows": rows,
+                                        "evader": "Gamma_P(Ve_max)'s direction at the current speed"}
+    uncaught = sum(r_["states"] - r_["both_captured"] for r_ in rows)
+    faster = sum(r_["pi_instantaneous_faster"] for r_ in rows)
+    slower = sum(r_["pi_instantaneous_slower"] for r_ in rows)
+    st = Status.FAILED if uncaught else (Status.VERIFIED if faster else Status.REFUTED)
+    out.method("degrading-evader", st,
+               f"evader slowing from Ve_max to Ve: Pi_P(Ve(t)) captures strictly earlier than Pi_P(Ve_max) in {faster} "
+               f"and later in {slower} of {sum(r_['states'] for r_ in rows)} games ({len(rows)} decay times); "
+               f"{uncaught} not captured")
+
+
+def _straight_play_stays_between(p, v, X, Y, Xc, Yc, k: int = 64) -> np.ndarray:
+    """Whether the straight reduced-space segment from each start to its capture point stays in ``R_S' - R_S``."""
+    f = np.linspace(0, 1, k)[None, :-1]
+    SX, SY = X[:, None] + f * (Xc - X)[:, None], Y[:, None] + f * (Yc - Y)[:, None]
+    a = Partition.from_params(p, v).classify(SX, SY).straight
+    b = Partition.from_params(p).classify(SX, SY).straight
+    return np.all(a & ~b, axis=1)
+
+
+# ----- Proposition 1 ---------------------------------------------------------------------------------
+@check("proposition-1")
+def proposition_1(ctx: Context) -> Outcome:
+    """At constant ``Ve``: the closed-loop ``J(Pi_P(Ve), Gamma_P(Ve))`` against the value (CasADi, independent)."""
+    out = Outcome()
+    p = ctx.params
+    v = p.Ve
+    Sy = Synthesis.from_params(p, v)
+    rng = np.random.default_rng(ctx.seed)
+    per = ctx.samples(6, 2, 20)
+    x, y = rng.uniform(-4, 4, (2, 20000)) * p.l
+    keep = np.hypot(x, y) > 1.05 * p.l
+    x, y = x[keep], y[keep]
+    fam = Sy.value(x, y).family
+    states = []
+    for code, name in ((1, "I"), (3, "II"), (5, "III")):
+        idx = np.flatnonzero(fam == code)
+        states += [(name, float(x[i]), float(y[i])) for i in rng.choice(idx, size=min(per, idx.size), replace=False)]
+    X, Y = np.array([s[1] for s in states]), np.array([s[2] for s in states])
+    gam = EvaderStrategy(p, v)
+    play = simulate(p, PartitionStrategy(p, v), gam, X, Y)
+    V_syn = Sy.value(X, Y).V
+    ocp = solve_batch(p, list(zip(X, Y)), v, jobs=2, general=False)
+    rows, agree, below = [], 0, []
+    for (name, a, c), J, Vs, r in zip(states, play.capture_time, V_syn, ocp):
+        # the evader's best straight line (found by the OCP) played against Pi_P(Ve) itself
+        line = StraightLineEvader(math.pi / 2 - r["alpha"], gam.schedule)
+        pl_line = simulate(p, PartitionStrategy(p, v), line, [a], [c])
+        J_line = float(pl_line.capture_time[0]) if pl_line.captured[0] else str(pl_line.ended_by[0])
+        ok = abs(J - r["value"]) <= 1e-5 * (1 + r["value"])
+        agree += ok
+        row = {"region": name, "x": a, "y": c, "J_closed_loop": float(J), "synthesis_V": float(Vs), "ocp_value": r["value"],
+               "J_pi_ve_vs_best_line": J_line, "agree": bool(ok)}
+        rows.append(row)
+        if not ok and r["value"] > J:
+            # before calling it a counterexample, confirm the pursuer's best reply to that line without IPOPT
+            # (a dense closed-form scan of rotate-then-straight replies) and by the unstructured OCP
+            row["best_reply_scan"] = best_reply_scan(p, a, c, r["alpha"], v, t_hi=float(J) + 1.0, n=4001)
+            g = general_min_time(p, a, c, r["alpha"], v, N=60)
+            row["best_reply_general_ocp"] = g.T if g.converged else None
+            confirmed = row["best_reply_scan"] > J + 1e-6 and (g.T > J + 1e-6 if g.converged else False)
+            row["confirmed"] = bool(confirmed)
+            if confirmed:
+                below.append(row)
+    gap_syn = float(np.nanmax(np.abs(play.capture_time - V_syn)))
+    out.evidence.update({"speed": v, "states": rows, "closed_loop_vs_synthesis_max_gap": gap_syn,
+                         "evader_forces_more": below[:10]})
+    out.method("closed-loop-vs-synthesis", Status.VERIFIED if gap_syn <= 1e-8 else Status.REFUTED,
+               f"the simulated J(Pi_P(Ve), Gamma_P(Ve)) equals the synthesised V at {len(rows)} states to {gap_syn:.2g}")
+    by = {n: [r for r in rows if r["region"] == n] for n in ("I", "II", "III")}
+    summary = ", ".join(f"Region {n}: {sum(r['agree'] for r in rs)}/{len(rs)}" for n, rs in by.items())
+    if below:
+        w = max(below, key=lambda r: r["ocp_value"] - r["J_closed_loop"])
+        st = Status.REFUTED
+        detail = (f"closed loop against the OCP value (evader's best straight line, pursuer's best reply): {summary}. "
+                  f"At ({w['x']:.4g}, {w['y']:.4g}) (Region {w['region']}) J(Pi_P(Ve), Gamma_P(Ve)) = {w['J_closed_loop']:.6g} "
+                  f"but the evader can force {w['ocp_value']:.6g} on a straight line (against Pi_P(Ve) itself that line "
+                  f"gives: {w['J_pi_ve_vs_best_line']}): Gamma_P(Ve) is not the evader's best reply there, so J is not the value")
+    else:
+        st = Status.VERIFIED if agree == len(rows) else Status.FAILED
+        detail = f"closed loop against the OCP value: {summary}"
+    out.method("closed-loop-vs-ocp", st, detail)
+    return out
