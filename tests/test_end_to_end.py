@@ -12,7 +12,7 @@ SYMBOLIC = ["eq-1", "eq-2", "isaacs-hamiltonian", "adjoint", "lemma-5", "lemma-6
 NUMERIC = ["usable-part", "eq-9", "lemma-7", "table-1", "lemma-1", "remark-2", "theorem-4", "lemma-4", "observation-6-2",
            "dispersal-surface"]
 #: what the toolkit finds wrong in the paper (see the errata): these must stay found
-REFUTED = ["lemma-10", "theorem-5", "partition-ocp", "universal-surface"]
+REFUTED = ["lemma-10", "theorem-5", "partition-ocp", "universal-surface", "proposition-1"]
 TEX = shutil.which("pdflatex") is not None and shutil.which("latexmk") is not None
 
 
@@ -48,7 +48,7 @@ def test_json_lists_every_catalogue_id(run, catalogue_ids):
     assert {"python", "packages", "git_commit"} <= set(data["environment"])
     kinds = {e["kind"] for e in data["errata"]}
     assert kinds <= {"typo", "notation", "hypothesis", "false"}
-    assert sorted(e["claim"] for e in data["errata"] if e["kind"] == "false") == ["theorem-5", "universal-surface"]
+    assert sorted(e["claim"] for e in data["errata"] if e["kind"] == "false") == ["proposition-1", "theorem-5", "universal-surface"]
     assert all({"claim", "kind", "printed", "derived", "detail"} <= set(e) for e in data["errata"])
 
 

@@ -83,7 +83,7 @@ def partition_ocp(ctx: Context) -> Outcome:
     """First pursuer action and capture time: CasADi minimum-time play against the partition and the synthesis."""
     out = Outcome()
     rng = np.random.default_rng(ctx.seed + 4)
-    per = ctx.samples(17, 2, 36)  # ~280 states over three parameter sets by default, ~1000 over five when thorough
+    per = ctx.samples(18, 2, 36)  # >= 300 states over three parameter sets by default (issue 4), ~1000 over five when thorough
     params_sets = variant_parameters(ctx.params, more=ctx.thorough)
     rows, summary = [], {}
     for k, p in enumerate(params_sets):

@@ -295,6 +295,15 @@ def proposition_1(ctx: Context) -> Outcome:
                   f"At ({w['x']:.4g}, {w['y']:.4g}) (Region {w['region']}) J(Pi_P(Ve), Gamma_P(Ve)) = {w['J_closed_loop']:.6g} "
                   f"but the evader can force {w['ocp_value']:.6g} on a straight line (against Pi_P(Ve) itself that line "
                   f"gives: {w['J_pi_ve_vs_best_line']}): Gamma_P(Ve) is not the evader's best reply there, so J is not the value")
+        out.errata.append({
+            "kind": "false", "location": "Proposition 1",
+            "printed": "V(x(t_s)) = J(x(t_s), Pi_P(Ve), Gamma_P(Ve)) for an evader at constant Ve",
+            "derived": (f"at ({w['x']:.4g}, {w['y']:.4g}) (Region III of P({v:g})) J = {w['J_closed_loop']:.6g}, but an evader "
+                        f"on one straight line forces {w['best_reply_scan']:.6g} against the pursuer's best reply"),
+            "detail": ("the closed-loop J is simulated exactly; the bound is the pursuer's best rotate-then-straight reply to the "
+                       "line by a dense closed-form scan (no solver), matching IPOPT, and the unstructured OCP finds no faster "
+                       "reply. The proof's step 'Gamma_P(Ve) is optimal for the evader' fails where the partition's Region III "
+                       "play is not optimal (see partition-ocp, universal-surface); in Regions I and II the equality holds.")})
     else:
         st = Status.VERIFIED if agree == len(rows) else Status.FAILED
         detail = f"closed loop against the OCP value: {summary}"

@@ -71,10 +71,10 @@ class CycleError(ValueError):
 class CycleSchedule(SwitchingSpeed):
     """``Ve_max`` on ``[0, t_A)``, ``Ve`` on ``[t_A, t_A + t_B)``, repeated: a periodic :class:`SwitchingSpeed`.
 
-    The local phase ``t mod period`` is snapped to the schedule's edges within a few ulps. Without this,
-    ``SwitchingSpeed.next_change(t)`` returns ``t`` itself when ``t`` is an edge up to rounding (for example
-    ``t = k * period`` computed as a sum of segment lengths), the simulator then takes zero-length segments
-    and a long run ends by ``max_events`` instead of ``t_max``.
+    The local phase ``t mod period`` is snapped to the schedule's edges within a few ulps, so that a period
+    boundary reached as a sum of segment lengths reads as the edge itself (the speed after it), not as a
+    point a few ulps before it (which :meth:`SwitchingSpeed.next_change` would answer with a segment of a
+    few ulps).
     """
 
     @classmethod
