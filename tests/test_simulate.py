@@ -125,3 +125,18 @@ def test_batch_on_two_cores_matches_one(matched):
     a = simulate(P, *matched, X, Y)
     b = simulate_batch(P, *matched, X, Y, jobs=2)
     assert np.array_equal(a.capture_time, b.capture_time, equal_nan=True)
+
+
+class _HalfUndefined:
+    """Straight, except no control at all for states with x > 2 (a pursuer with holes)."""
+
+    def controls(self, x, y, t=None, speed=None):
+        x = np.asarray(x, float)
+        u = np.where(x > 2, np.nan, P.Vp_max)
+        return u, u.copy()
+
+
+def test_games_with_undefined_controls_end_alone(matched):
+    # the other games go on: the per-game masks stay aligned when a game is dropped mid-round
+    play = simulate(P, _HalfUndefined(), matched[1], [3.0, 0.0, 0.0], [1.0, 3.0, 2.0])
+    assert play.ended_by[0] == "undefined" and play.captured[1:].all()

@@ -203,8 +203,52 @@ def bench_simulator() -> list[Benchmark]:
                       f"{t1 / X.size * 1e6:.0f} us/game in batch; max capture-time difference {err_ref:.2g} on {k} games")]
 
 
+def bench_lemma3_certificate() -> Benchmark:
+    """The Lemma 3 Arb certificate (full derivative, hyperbolic box, r in [0, 1/2]) against plain interval bisection.
+
+    The fast path uses the gradient enclosure (monotonicity and the mean-value form) and splits
+    the most influential coordinate; the baseline evaluates the same function on the same box
+    by natural interval extension only, bisecting the widest coordinate. Both must prove it.
+    """
+    from .certify import lemma3_functions, mirror_domain, prove_positive
+    f = lemma3_functions()["full"]
+    hyp = mirror_domain()["hyperbolic"]
+    box = {"r": ("0", "1/2"), "xi": hyp["xi"], "psi": hyp["psi"], "z0": hyp["z0"]}
+    fast = prove_positive(f, box)
+    base = prove_positive(f, box, derivative=False, monotone=False, split="width")
+    if fast.verdict is not True or base.verdict is not True:
+        raise RuntimeError(f"a certificate failed: fast {fast.verdict}, baseline {base.verdict}")
+    return Benchmark("lemma3_arb_certificate", fast.seconds, "s", base.seconds, base.seconds / fast.seconds,
+                     f"dg/dr > 0 on r in [0, 1/2], hyperbolic box {hyp}: {fast.boxes} boxes (depth {fast.max_depth}) with "
+                     f"derivative refinement vs {base.boxes} boxes (depth {base.max_depth}) plain interval bisection")
+
+
+def bench_image_decisions() -> Benchmark:
+    """Theorem 3's image law (vectorized, table of g(r_TS) with exact fallback) against the state classifier, same states."""
+    from .game.partition import Partition
+    from .image.strategy import REALISTIC_MIRRORS, ImageStrategy, mirror_camera
+    from .params import DEFAULTS as p
+    cam = mirror_camera(**REALISTIC_MIRRORS["hyperbolic"])
+    st = ImageStrategy(p, cam)
+    part = Partition.from_params(p)
+    rng = np.random.default_rng(9)
+    n = 200_000
+    r, ph = 4 * p.y_c * np.sqrt(rng.random(n)), rng.uniform(-math.pi, math.pi, n)
+    X, Y = r * np.sin(ph), r * np.cos(ph)
+    xb, yb = cam.project_state(X, Y)
+    t_img = measure(lambda: st.decide(xb, yb))
+    t_state = measure(lambda: part.classify(X, Y))
+    t_rec = measure(lambda: st.reconstruct_and_classify(xb, yb))
+    same = int(np.sum(st.decide(xb, yb).u1 == part.classify(X, Y).u1))
+    return Benchmark("image_decisions", n / t_img, "decisions/s", n / t_state, t_state / t_img,
+                     f"{n} states, hyperbolic camera; state classifier {n / t_state:.3g}/s (the baseline), reconstruction "
+                     f"(invert g) then classify {n / t_rec:.3g}/s; {same} identical u1 (nan inside the disc excluded); "
+                     "ratio < 1 means the image law is slower than classifying the state directly")
+
+
 BENCHMARKS: list[Callable[[], Benchmark]] = [bench_transition_surface, bench_classifier, bench_value_field, bench_ocp,
-                                             bench_ocp_warm_start, bench_simulator]
+                                             bench_ocp_warm_start, bench_simulator, bench_lemma3_certificate,
+                                             bench_image_decisions]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -24,7 +24,8 @@ from .params import GameParameters  # noqa: E402
 
 __all__ = ["save", "singular_surfaces_figure", "radial_map_figure", "phase_diagram_figure", "partition_figure",
            "two_partitions_figure", "fig10_roots_figure", "regions_figure", "value_function_figure",
-           "ocp_trajectories_figure", "theorem1_figure", "omega_map_figure", "lemma2_cycle_figure"]
+           "ocp_trajectories_figure", "theorem1_figure", "omega_map_figure", "lemma2_cycle_figure",
+           "fig8_mirror_projection_figure", "image_partition_figure", "image_robustness_figure"]
 
 
 def save(fig, figure_dir: Path, name: str) -> str:
@@ -421,4 +422,127 @@ def lemma2_cycle_figure(p: GameParameters, arcs: dict, capture: tuple, realistic
     ax.set_ylabel("$Y$")
     ax.set_title(realistic.get("title", "realistic space"))
     ax.legend(fontsize=7)
+    return save(fig, figure_dir, name)
+
+
+def fig8_mirror_projection_figure(p: GameParameters, figure_dir: Path, name: str = "fig8_mirror_projection",
+                                  cameras=None, samples: int = 12, seed: int = 8) -> str:
+    """Fig. 8: the critical curves (UP, TS, BS, US, DS) of the reduced space projected by a parabolic and a hyperbolic mirror.
+
+    ``cameras`` is a list of ``(title, UnifiedCamera, Mirror)``; by default the printed parabolic
+    entry ``(d_fv, d, a) = (0.1, 0.3, 0.5)`` and the hyperbolic entry ``(0.1, 0.3, 0.5)``. A few
+    random evader detections are drawn where the unified model puts them (dots, coloured by the
+    control region) and where the ray-traced mirror puts them, divided by the fitted scale (crosses).
+    """
+    from .game.partition import Partition
+    from .game.surfaces import SingularSurfaces
+    from .image.mirrors import HyperbolicMirror, ParabolicMirror, fit_scale
+    from .image.projection import UnifiedCamera
+    if cameras is None:
+        cameras = [("parabolic, $d_{fv}=0.1$, $a=0.5$", UnifiedCamera.parabolic(0.1, 0.3, 0.5), ParabolicMirror(0.1)),
+                   ("hyperbolic, $d=0.3$, $d_{fv}=0.1$, $a=0.5$", UnifiedCamera.hyperbolic(0.1, 0.3, 0.5),
+                    HyperbolicMirror.from_table(0.3, 0.1))]
+    surf = SingularSurfaces.from_params(p)
+    curves = surf.curves(n=300)
+    colors = {"UP": "k", "TS": "tab:red", "BS": "magenta", "US": "tab:blue", "DS": "tab:green"}
+    rng = np.random.default_rng(seed)
+    ext = 4 * surf.y_c
+    rad = np.concatenate([rng.uniform(1.02 * p.l, 1.5 * p.l, samples // 2), rng.uniform(1.5 * p.l, ext, samples - samples // 2)])
+    ang = rng.uniform(-math.pi, math.pi, samples)
+    # a few detections near the front and back of the robot (Region I, the US), the rest at random
+    sx = np.concatenate([[0.15, -0.2, 0.1, 0.0], rad * np.sin(ang)])
+    sy = np.concatenate([[1.1, 1.15, -1.2, 2.5 * p.y_c], rad * np.cos(ang)])
+    samples = sx.size
+    straight = Partition.from_params(p).classify(sx, sy).straight
+    fig, axes = plt.subplots(1, len(cameras), figsize=(6.6 * len(cameras), 5.0))
+    for ax, (title, cam, mirror) in zip(np.atleast_1d(axes), cameras):
+        for key, segs in curves.items():
+            for k, (cx, cy) in enumerate(segs):
+                xb, yb = cam.project_state(cx, cy)
+                ax.plot(xb, yb, color=colors[key], lw=2.5 if key == "UP" else 1.3, label=key if k == 0 else None)
+        th = np.linspace(0, 2 * math.pi, 400)
+        gl = float(abs(cam.g(p.l)))
+        ax.plot(gl * np.sin(th), gl * np.cos(th), color="0.6", lw=0.8, label="image of the capture circle")
+        if cam.xi > 0:
+            rb = cam.image_radius_bound
+            ax.plot(rb * np.sin(th), rb * np.cos(th), color="0.8", lw=0.8, ls="--", label="image of the horizon")
+        xb, yb = cam.project_state(sx, sy)
+        P = np.column_stack([sx, sy, np.full(samples, cam.z0)])
+        tr = mirror.trace(P)
+        s, rel, _ = fit_scale(np.column_stack([xb, yb]), tr.image)
+        ax.scatter(xb[straight], yb[straight], s=22, color="tab:orange", zorder=3, label="evader, $R_S$ (straight)")
+        ax.scatter(xb[~straight], yb[~straight], s=22, color="tab:purple", zorder=3, label="evader, $R_R$ (rotate)")
+        ax.scatter(tr.image[:, 0] / s, tr.image[:, 1] / s, marker="x", s=40, color="k", lw=0.8, zorder=4,
+                   label=f"ray-traced / {s:.3g} (resid. {rel:.0e})")
+        ax.set_aspect("equal")
+        ax.set_xlabel(r"$\bar x$")
+        ax.set_ylabel(r"$\bar y$")
+        ax.set_title(f"{title}\n$\\xi={cam.xi:.3f}$, $\\psi={cam.psi:.3f}$", fontsize=9)
+        ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    fig.tight_layout()
+    return save(fig, figure_dir, name)
+
+
+def image_partition_figure(p: GameParameters, cameras: dict, figure_dir: Path, name: str = "theorem3_image_partition",
+                           detections: int = 1500, seed: int = 3) -> str:
+    """Theorem 3: the partition's boundaries in the image of each camera, with sample evader detections coloured by the image law."""
+    from .game.surfaces import SingularSurfaces
+    from .image.strategy import ImageStrategy
+    S = SingularSurfaces.from_params(p)
+    fig, axes = plt.subplots(1, len(cameras), figsize=(5.2 * len(cameras), 5.0))
+    axes = np.atleast_1d(axes)
+    rng = np.random.default_rng(seed)
+    ext = 4 * S.y_c
+    rr = p.l + (1.6 * S.y_c - p.l) * np.sqrt(rng.random(detections))   # detections near the straight region
+    aa = rng.uniform(-math.pi, math.pi, detections)
+    X, Y = rr * np.sin(aa), rr * np.cos(aa)
+    colors = {1: "tab:blue", 2: "tab:blue", 3: "tab:orange", 0: "0.6", 4: "k"}
+    for ax, (cname, cam) in zip(axes, cameras.items()):
+        st = ImageStrategy(p, cam)
+        for key, col in (("TS", "tab:red"), ("BS", "tab:purple"), ("US", "tab:green"), ("DS", "k")):
+            for k, (cx, cy) in enumerate(S.curves(n=400, extent=ext)[key]):
+                ax.plot(*cam.project_state(cx, cy), color=col, lw=1.4, label=key if k == 0 else None)
+        a = np.linspace(0, 2 * math.pi, 400)
+        ax.plot(*cam.project_state(p.l * np.sin(a), p.l * np.cos(a)), color="0.4", lw=1, label="capture circle")
+        xb, yb = cam.project_state(X, Y)
+        d = st.decide(xb, yb)
+        ax.scatter(xb, yb, s=2, c=[colors[int(v)] for v in d.region], alpha=0.6)
+        ax.scatter([], [], s=6, c="tab:blue", label="straight (R_S)")
+        ax.scatter([], [], s=6, c="tab:orange", label="rotate (R_R)")
+        ax.set_aspect("equal")
+        ax.set_xlabel(r"$\bar x$")
+        ax.set_ylabel(r"$\bar y$")
+        ax.set_title(f"{cname}: xi={cam.xi:.3g}, psi={cam.psi:.3g}, z0={cam.z0:.3g}", fontsize=9)
+        ax.legend(fontsize=6, loc="lower right")
+    fig.tight_layout()
+    return save(fig, figure_dir, name)
+
+
+def image_robustness_figure(curves: dict, exact_rows: list, fixed_rows: list, figure_dir: Path,
+                            name: str = "image_robustness") -> str:
+    """Misclassification rate against pixel noise (with the fraction of states near a boundary) and the closed-loop cost."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    ax = axes[0]
+    for (cname, c), col in zip(curves.items(), ("tab:blue", "tab:red")):
+        rows = [r for r in c["rows"] if r["sigma_px"] > 0]
+        s = [r["sigma_px"] for r in rows]
+        ax.loglog(s, [max(r["misclassification_rate"], 1e-7) for r in rows], "o-", color=col, label=f"{cname}: misclassified")
+        ax.loglog(s, [max(r["fraction_within_2_sigma_of_a_boundary"], 1e-7) for r in rows], "--", color=col,
+                  label=f"{cname}: within 2 sigma of a boundary")
+    ax.set_xlabel("pixel noise sigma (px)")
+    ax.set_ylabel("fraction of states")
+    ax.set_title("decision-level robustness")
+    ax.legend(fontsize=7)
+    ax = axes[1]
+    labels = sorted({r["pursuer"] for r in fixed_rows})
+    for lab in labels:
+        rows = [r for r in fixed_rows if r["pursuer"] == lab]
+        ax.plot([r["sigma_px"] for r in rows], [r["captured"] / r["games"] for r in rows], "o-", label=f"fixed-step: {lab}")
+    ax.plot([r["sigma_px"] for r in exact_rows], [1 - r["sliding"] / max(sum(r["endings"].values()), 1) for r in exact_rows],
+            "ks--", label="exact simulator: not sliding")
+    ax.set_xlabel("pixel noise sigma (px)")
+    ax.set_ylabel("fraction of games")
+    ax.set_title("closed loop vs Gamma_P(Ve_max)")
+    ax.legend(fontsize=6)
+    fig.tight_layout()
     return save(fig, figure_dir, name)

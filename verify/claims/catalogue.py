@@ -131,38 +131,63 @@ _claim("theorem-2", "Instantaneous speed alone does not help", "Theorem 2",
 # --- Section 6 -------------------------------------------------------------------------------
 _claim("observation-6-1", "The unified projection and its restriction", "Observation 6.1",
        "pi_{xi,psi} is not bijective on R^3; its restriction to the plane z = z0 is a bijection onto its image.",
-       _SEC6, issue=6)
+       _SEC6, methods=("sympy-non-injective", "sympy-injectivity", "round-trip"), expected=C,
+       certifying=("sympy-non-injective", "sympy-injectivity"),
+       expected_reason="proved with SymPy (explicit inverse) for z0 < 0 and xi + psi != 0; numerical round trip as a cross-check")
 _claim("mirror-table", "Mirror parameters (xi, psi)", "Sec. 6.1, table",
        "The (xi, psi) of the parabolic and hyperbolic mirrors reproduce ray-traced mirror images.",
-       _SEC6, depends=("observation-6-1",), issue=6)
+       _SEC6, depends=("observation-6-1",),
+       methods=("ray-trace-reflection", "ray-trace-parabolic", "sympy-closed-form", "ray-trace-hyperbolic-corrected",
+                "ray-trace-hyperbolic-printed"), expected=Status.REFUTED,
+       expected_reason=("the parabolic entry reproduces the orthographic ray trace exactly; the hyperbolic entry does not: d_fv must be "
+                        "a quarter of the latus rectum (not the focus-to-vertex distance) and the printed psi has the sign of "
+                        "2 d_fv - 1 flipped (xi + psi = 0 at d_fv = 1)"))
 _claim("proposition-3", "Polar coordinates of a projected point", "Proposition 3",
        "r_bar = r(xi+psi)/(xi sqrt(r^2+z0^2) - z0), phi_bar = phi.",
-       _SEC6, depends=("observation-6-1",), methods=("sympy-derivation", "ray-traced mirrors (issue 6)"),
-       expected=C, pending=("numerical check against ray-traced mirrors (issue 6)",))
+       _SEC6, depends=("observation-6-1",), methods=("sympy-derivation", "polar-angle", "ray-traced-mirrors"),
+       expected=C, certifying=("sympy-derivation", "polar-angle"))
 _claim("lemma-3", "g is strictly increasing", "Lemma 3",
        "g(r) = r(xi+psi)/(xi sqrt(r^2+z0^2) - z0) is strictly increasing on r >= 0.",
-       _SEC6, depends=("proposition-3",), methods=("sympy-derivation", "arb-branch-and-bound (issue 6)"),
-       expected=C, pending=("Arb certificate over mirror parameter boxes (issue 6)",))
+       _SEC6, depends=("proposition-3",), methods=("sympy-derivation", "exact-condition", "arb-branch-and-bound"),
+       expected=C, expected_reason=("exactly (SymPy): sign g' = sign(xi + psi) for xi >= 0, z0 < 0, r >= 0, so the lemma needs xi + psi > 0; "
+                                    "Arb: dg/dr > 0 on r in [0, 10] over boxes containing the printed table's (xi, psi, z0) for "
+                                    "realistic mirrors (d_fv in [0.005, 0.1] m, d in [0.01, 0.5] m, a in [0.1, 2] m)"))
 _claim("proposition-4", "Order along rays is preserved", "Proposition 4",
        "For points on one ray, r_bar_1 < r_bar_2 iff r_1 < r_2.",
-       _SEC6, depends=("lemma-3",), issue=6)
+       _SEC6, depends=("lemma-3",), methods=("sympy-sign", "dense-rays"), expected=C, certifying=("sympy-sign",),
+       expected_reason="proved for xi + psi > 0 (sign of dg/dr); dense rays for both mirror families as a cross-check")
 _claim("observation-6-2", "The roots of F_phi", "Observation 6.2",
        "F_phi has degree four; R_phi is non-empty, has at most four elements, exactly one on the TS, all exceed l.",
-       _SEC6, depends=("lemma-10", "eq-9"), methods=("sympy-degree", "roots-vs-TS", "sos-or-arb (issue 6)"),
-       expected=V, expected_reason="parts 2a, 2c, 2d are confirmed numerically on dense phi; the 2d certificate is issue 6",
-       requires_capture=True, pending=("part 2d: certificate that all roots exceed l (issue 6)",))
+       _SEC6, depends=("lemma-10", "eq-9"),
+       methods=("sympy-degree", "2a-nonempty", "2b-at-most-four", "2c-exactly-one-on-TS", "2d-all-above-l-sampled",
+                "2d-arb-certificate", "2d-sos-certificate"),
+       expected=V, expected_reason=("parts 1, 2b and 2d are certified (2d: Arb branch-and-bound and an exactly validated SOS "
+                                    "certificate, F < 0 on the closed sector phi in [0, phi_TS], r <= l, at the given parameters); "
+                                    "parts 2a and 2c are confirmed numerically on dense phi"),
+       requires_capture=True)
 _claim("lemma-4", "The smallest root lies on the TS", "Lemma 4, Fig. 10",
        "For phi in (0, phi_TS), r_phi = min R_phi lies on the TS.",
        _SEC6, depends=("observation-6-2", "eq-9"), methods=("min-root-vs-TS",), expected=V,
        expected_reason="numerical over dense phi (a certificate is not attempted)", requires_capture=True)
 _claim("theorem-3", "The image-based control law", "Theorem 3",
        "The image-space controls equal the state-space controls at every state.",
-       _SEC6, depends=("proposition-4", "lemma-4", "lemma-11", "theorem-5"), requires_capture=True, issue=6)
+       _SEC6, depends=("proposition-4", "lemma-4", "lemma-11", "theorem-5"), requires_capture=True,
+       methods=("dense-sampling", "polar-description", "reduction", "detects-wrong-camera", "closed-loop"), expected=V,
+       expected_reason=("10^6 random states per mirror and states 1e-9 beside every boundary agree; the reduction to "
+                        "Lemma 3 and Proposition 3 is exact, but the polar description of the partition it reduces to is "
+                        "verified numerically, not proved"))
 _claim("commutative-diagram", "Congruent strategies", "Sec. 6.4",
-       "pi_Im o pi = pi_RS.", _SEC6, depends=("theorem-3",), requires_capture=True, issue=6)
+       "pi_Im o pi = pi_RS.", _SEC6, depends=("theorem-3",), requires_capture=True,
+       methods=("boundary-images", "image-law-vs-partition"), expected=V,
+       expected_reason="numerical: region boundaries map to r_bar = g(r_b(phi)) and the image law equals the partition on dense states")
 _claim("image-robustness", "Cost and robustness of the image law", "Sec. 6.3, Sec. 7",
        "The image law is computationally cheap and robust to noise and occlusion.",
-       _SEC6, depends=("theorem-3",), requires_capture=True, issue=6)
+       _SEC6, depends=("theorem-3",), requires_capture=True,
+       methods=("decision-cost", "misclassification-vs-noise", "closed-loop-noise"), expected=V,
+       expected_reason=("a measurement: decision-level robustness (misclassification confined to states within 2 sigma "
+                        "of a boundary image); in closed loop any noise (and sampling) makes the law chatter at the US, "
+                        "recorded in the evidence; occlusion is not modelled"),
+       pending=("occlusion (missed detections) is not modelled",))
 
 # --- Appendix A ------------------------------------------------------------------------------
 _claim("theorem-4", "Capture from everywhere", "Theorem 4",

@@ -57,6 +57,44 @@ def proposition_3(ctx: Context) -> Outcome:
             True if lam.subs(k_pos, k_neg).is_negative else None,
     }
     facts_method(out, "polar-angle", facts, "phi_bar = phi")
+
+    def _ray_traced_method(out: Outcome, ctx: Context) -> None:
+        """Numerical method of Proposition 3: the formula r_bar = g(r), phi_bar = phi against ray-traced mirrors (one fitted scale each)."""
+        import numpy as np
+
+        from ..image.mirrors import HyperbolicMirror, ParabolicMirror
+        from ..image.projection import UnifiedCamera
+        from ..registry import Status
+        rng = np.random.default_rng(ctx.seed)
+        n = ctx.samples(3000, 400)
+        cases, worst_r, worst_phi = [], 0.0, 0.0
+        setups = [(ParabolicMirror(f), lambda a, f=f: UnifiedCamera.parabolic(f, 0.3, a), 0.3, f"parabolic d_fv={f}") for f in (0.05, 0.25)]
+        setups += [(HyperbolicMirror.from_table(dd, pp), lambda a, dd=dd, pp=pp: UnifiedCamera.hyperbolic(pp, dd, a), dd, f"hyperbolic d={dd} d_fv={pp}")
+                   for dd, pp in ((0.3, 0.1), (1.0, 0.25))]
+        for mirror, make, dd, label in setups:
+            for a in (0.2, 0.5, 1.5):
+                cam = make(a)
+                rr = np.concatenate([np.geomspace(1e-3, 20.0, n // 2), rng.uniform(0, 20.0, n - n // 2)])
+                ph = rng.uniform(-math.pi, math.pi, rr.size)
+                P = np.column_stack([rr * np.sin(ph), rr * np.cos(ph), np.full(rr.size, cam.z0)])
+                tr = mirror.trace(P)
+                ok = tr.ok
+                rt, pt = np.hypot(tr.image[ok, 0], tr.image[ok, 1]), np.arctan2(tr.image[ok, 0], tr.image[ok, 1])
+                g = cam.g(rr[ok])
+                s = float(g @ rt / (g @ g))
+                rel = float(np.linalg.norm(rt - s * g) / np.linalg.norm(rt))
+                dphi = float(np.max(np.abs(np.angle(np.exp(1j * (pt - ph[ok]))))))
+                worst_r, worst_phi = max(worst_r, rel), max(worst_phi, dphi)
+                cases.append({"mirror": label, "a": a, "z0": cam.z0, "traced": int(ok.sum()), "of": int(rr.size), "scale": s,
+                              "rel_residual": rel, "max_phi_error": dphi})
+        good = worst_r < 1e-9 and worst_phi < 1e-9 and all(c["traced"] == c["of"] for c in cases)
+        out.evidence["ray_traced"] = cases
+        out.method("ray-traced-mirrors", Status.VERIFIED if good else Status.FAILED,
+                   f"{len(cases)} ray-traced cameras (parabolic + orthographic, hyperbolic + pinhole at the second focus; the table's (xi, psi) "
+                   f"with d_fv read as p for the hyperbola, see mirror-table), {n} states each on z = z0: r_bar = g(r) up to one fitted scale "
+                   f"(worst relative residual {worst_r:.1e}), max |phi_bar - phi| = {worst_phi:.1e}")
+
+    _ray_traced_method(out, ctx)
     add_comparisons(out, [compare("y_bar in the proof", printed.prop3_proof_ybar(), P.on_plane[1], location="proof of Proposition 3",
                                   kind_if_different="typo", detail="the radicand swallows -z0: sqrt(x^2+y^2+z0^2-z0) for sqrt(x^2+y^2+z0^2) - z0",
                                   domain=_CAM)], key="misprints")
@@ -118,6 +156,25 @@ def lemma_3(ctx: Context) -> Outcome:
                                   kind_if_different="typo", claim="theorem-3", domain=_CAM,
                                   detail="Theorem 3 restates 'the function in Lemma 3' with the radicand swallowing -z0: "
                                          "sqrt(r^2 + z0^2 - z0) for sqrt(r^2 + z0^2) - z0")], key="misprints")
+    from ..certify import R_RANGE, lemma3_certificate
+    from ..registry import Status
+    full_r = ("0", "1") if ctx.quick else (R_RANGE if ctx.thorough else ("0", "4"))   # route 1 always covers R_RANGE
+    lc = lemma3_certificate(R_RANGE, full_r_range=full_r)
+    out.evidence["arb_certificate"] = lc
+    dom = lc["domain"]
+    fmt = lambda bx: ", ".join(f"{k} in [{a}, {b_}]" for k, (a, b_) in bx.items())  # noqa: E731
+    full_boxes = {fam: (c["boxes"], c["seconds"]) for fam, c in lc["full"].items()}
+    st = Status.CERTIFIED if lc["proven"] else (Status.REFUTED if lc["refuted"] else Status.FAILED)
+    out.method("arb-branch-and-bound", st,
+               f"dg/dr > 0 {'proven' if lc['proven'] else 'NOT proven'} by Arb ball arithmetic for r in [{lc['r'][0]}, {lc['r'][1]}] on the "
+               f"parabolic box ({fmt(dom['parabolic'])}) and the hyperbolic box ({fmt(dom['hyperbolic'])}); the boxes contain the printed "
+               f"table's (xi, psi, z0 = -(a+d)) for d_fv in [1/200, 1/10] m, d in [1/100, 1/2] m, a in [1/10, 2] m (containment proven by "
+               f"Arb: {'yes' if dom['proven'] else 'NO'}); xi + psi >= 1/100 on both. Route 1: the exact SymPy factorization "
+               f"dg/dr = (xi+psi) core/(q den^2) and each factor > 0 on the boxes. Route 2: the full unsimplified derivative by "
+               f"branch-and-bound with monotonicity and the mean-value form, for r in [{lc['r_full'][0]}, {lc['r_full'][1]}]"
+               f"{'' if lc['r_full'] == lc['r'] else ' (shorter r range outside a thorough run; route 1 covers the whole range rigorously)'}: "
+               + ", ".join(f"{fam} {n} boxes in {t:.1f} s" for fam, (n, t) in full_boxes.items())
+               + f"; {lc['boxes']} boxes, {lc['seconds']:.1f} s in all. Outside xi + psi > 0 the lemma is false (exact-condition).")
     out.figures.append(radial_map_figure(ctx.figure_dir))
     out.derive("g(r)", tex(R.g))
     out.derive("g'(r)", tex(R.dg_factored))
@@ -142,6 +199,34 @@ def observation_6_2(ctx: Context) -> Outcome:
     }
     facts_method(out, "sympy-degree", facts, "part (1): degree four")
     roots_outcome(out, ctx, lemma4=False)
+    from fractions import Fraction
+
+    from ..certify import observation_6_2_certificate
+    from ..registry import Status
+    oc = observation_6_2_certificate(p)
+    out.evidence["arb_certificate_2d"] = oc
+    oce = oc.get("certificate", {})
+    st = Status.CERTIFIED if oc["proven"] else (Status.REFUTED if oce.get("verdict") is False else Status.FAILED)
+    out.method("2d-arb-certificate", st,
+               (f"F(r, phi) < 0 proven by Arb branch-and-bound on the closed box phi in [0, {oc['phi_hi']}] (a dyadic bound above "
+                f"phi_TS in {oc['phi_TS']}), r in [0, l = {oc['params_exact']['l']}], with the parameters exactly "
+                f"(l, b, Vp, Ve) = ({oc['params_exact']['l']}, {oc['params_exact']['b']}, {oc['params_exact']['V_p']}, "
+                f"{oc['params_exact']['V_e']}): F <= -{oce['min_lower_bound']:.3g} there ({oce['boxes']} boxes, {oce['seconds']:.3f} s). "
+                "So for every phi in [0, phi_TS] (both ends included) F_phi has no root in [0, l]: every positive root exceeds l. "
+                "The endpoints need no separate argument: F(0, phi) = -l^2 b^2 and F(r, 0) = -b^2 (l - rho_v r)^2 < 0 for r <= l.")
+               if "certificate" in oc else f"not attempted: {oc.get('reason')}")
+    from ..certify import observation_6_2_sos
+    so = observation_6_2_sos(p)
+    out.evidence["sos_certificate_2d"] = so
+    # an optional second route: without a certificate at this degree it is inconclusive, not a failure of the claim
+    # when the Arb route has proven part 2d
+    out.method("2d-sos-certificate", Status.CERTIFIED if so["proven"] else (Status.SKIPPED if oc["proven"] else Status.FAILED),
+               (f"Putinar SOS certificate -F = s0 + sum s_i g_i on the closed sector {so['sector']} (phi in [0, phi_TS], "
+                f"tan phi_TS = {so['tan_phi_TS']}, r <= l), found by cvxpy + Clarabel, rounded to rationals and validated exactly: "
+                f"identity residual {so['identity_residual']}, every Gram matrix positive definite by exact LDL^T "
+                f"(s0's smallest pivot {float(Fraction(so['gram_s0_min_pivot'])):.3g}); Cartesian F identical to (A.2) in polar form "
+                f"({so['cartesian_form_equals_A2']}); {so['seconds']:.2f} s")
+               if so["proven"] else f"no exactly validated SOS certificate: {so.get('reason', so.get('statement'))}")
     out.evidence["phi_TS_deg"] = math.degrees(phi_ts)
     out.evidence["coefficients"] = [str(sp.factor(sp.trigsimp(c))) for c in poly.all_coeffs()]
     out.derive(r"F_\phi(r)", tex(sum(sp.factor(sp.trigsimp(c)) * r**k for k, c in zip(range(4, -1, -1), poly.all_coeffs()))))

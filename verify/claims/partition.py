@@ -222,5 +222,5 @@ def roots_outcome(out: Outcome, ctx: Context, lemma4: bool) -> None:
                "exactly one root on the TS arc s in (s_c, S] at every angle; the others lie on Eq. (9) at other s "
                "(examples in the evidence)" if not not_one else f"{len(not_one)} angles violate it")
     out.method("2d-all-above-l-sampled", Status.VERIFIED if not below_l else Status.REFUTED,
-               "every root exceeds l at every sampled angle (a certificate over the whole interval is issue 6)"
+               "every root exceeds l at every sampled angle (the certificate over the whole interval is the 2d-arb-certificate method)"
                if not below_l else f"{len(below_l)} angles have a root <= l")

@@ -233,7 +233,7 @@ def simulate(params: GameParameters, pursuer, evader, x0, y0, *, t0: float = 0.0
         if bad.any():                                           # only inside the disc; defensive
             _finish(st, idx[bad], "undefined")
             keep = ~bad
-            idx, t, x, y, v_now, u1, u2 = idx[keep], t[keep], x[keep], y[keep], v_now[keep], u1[keep], u2[keep]
+            idx, t, x, y, v_now, u1, u2, ax = (a[keep] for a in (idx, t, x, y, v_now, u1, u2, ax))
             if idx.size == 0:
                 continue
         nu, om = 0.5 * (u1 + u2), (u2 - u1) / (2 * b)
@@ -248,7 +248,8 @@ def simulate(params: GameParameters, pursuer, evader, x0, y0, *, t0: float = 0.0
         if undefined.any():
             _finish(st, idx[undefined], "undefined")
             keep = ~undefined
-            idx, t, x, y, v_now, u1, u2, nu, om, wx, wy = (a[keep] for a in (idx, t, x, y, v_now, u1, u2, nu, om, wx, wy))
+            idx, t, x, y, v_now, u1, u2, nu, om, wx, wy, ax = (a[keep] for a in (idx, t, x, y, v_now, u1, u2, nu, om, wx,
+                                                                                 wy, ax))
             if idx.size == 0:
                 continue
         ax = st.axis[idx]

@@ -1,0 +1,420 @@
+"""Section 6 checks of the image-based strategy (issue 6): theorem-3 and image-robustness.
+
+``theorem-3``: the image law of :mod:`verify.image.strategy` (decided from ``(x_bar, y_bar)`` only) against
+:meth:`Partition.classify` on dense random states and on states ``1e-9`` beside every boundary, for a
+parabolic and a hyperbolic camera of the printed table with ``xi + psi > 0``; the reduction of the
+theorem to Lemma 3, Proposition 3 and the polar description of the partition; the closed loop.
+``image-robustness``: the cost of one decision, misclassification under pixel noise, and the
+closed-loop cost of pixel noise (exact simulator; a FIXED-STEP loop for the pursuers with memory).
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import sympy as sp
+
+from derivations import printed
+from derivations.camera import projection, radial_map, xi_unit
+from derivations.symbols import d as d_sym, d_fv as dfv_sym
+from ..game.partition import Partition
+from ..game.simulate import simulate
+from ..game.strategies import EvaderStrategy, PartitionStrategy
+from ..image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisImagePursuer, ImageStrategy, NoisyImagePursuer,
+                              fixed_step_play, mirror_camera)
+from ..registry import Context, Outcome, Status, check
+
+__all__ = ["boundary_states", "compare_laws", "PIXELS_ACROSS"]
+
+#: the image of the horizon (radius (xi+psi)/xi) spans this many pixels: a 1000 px wide omnidirectional image
+PIXELS_ACROSS = 500
+#: the offset from every boundary at which equality is required (a disagreement there is a counterexample)
+OFFSET = 1e-9
+#: smaller offsets, reported as diagnostics (floating point may make them ambiguous)
+DIAG_OFFSETS = (1e-11, 1e-13, 1e-15, 0.0)
+
+
+def boundary_states(part: Partition, n: int, delta: float, extent: float | None = None) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """States ``delta`` beside every boundary of ``part`` (both sides, all four quadrants), keyed by boundary.
+
+    TS and BS points (Eq. (9), Lemma 7) and the capture circle are offset radially by ``+-delta``; the
+    rays ``phi = phi_TS`` and ``phi = S`` angularly by ``+-delta/r``; the y-axis (segment Y and US) and the
+    x-axis (DS) by ``+-delta`` across the axis; the US end ``(0, y_c)`` along the axis.
+    """
+    S = part.surfaces
+    extent = 4 * S.y_c if extent is None else extent
+    out = {}
+    tx, ty = S.transition_surface(np.linspace(S.s_c, S.usable_part_angle, n)[1:-1])
+    bx = np.linspace(S.bup[0], S.barrier_end[0], n)[1:-1]
+    by = np.linspace(S.bup[1], S.barrier_end[1], n)[1:-1]
+    a = np.linspace(0, math.pi / 2, n)[1:-1]
+    cx, cy = S.l * np.sin(a), S.l * np.cos(a)
+    for name, (px, py) in {"TS": (tx, ty), "BS": (bx, by), "capture_circle": (cx, cy)}.items():
+        rr = np.hypot(px, py)
+        f = np.concatenate([1 + delta / rr, 1 - delta / rr])
+        out[name] = (np.tile(px, 2) * f, np.tile(py, 2) * f)
+    rr = np.linspace(S.l * 1.001, extent, n)
+    for name, ang in {"ray_phi_TS": S.phi_TS, "ray_S": S.usable_part_angle}.items():
+        A = np.concatenate([ang + delta / rr, ang - delta / rr])
+        R = np.tile(rr, 2)
+        out[name] = (R * np.sin(A), R * np.cos(A))
+    t = np.linspace(S.l * 1.001, extent, n)
+    out["y_axis"] = (np.concatenate([np.full(n, delta), np.full(n, -delta)]), np.tile(t, 2))
+    out["x_axis"] = (np.tile(t, 2), np.concatenate([np.full(n, delta), np.full(n, -delta)]))
+    out["US_end"] = (np.zeros(2), np.array([S.y_c + delta, S.y_c - delta]))
+    for k, (x, y) in out.items():
+        out[k] = (np.concatenate([x, -x, -x, x]), np.concatenate([y, y, -y, -y]))
+    return out
+
+
+def compare_laws(strategy: ImageStrategy, camera: Camera, x, y, part: Partition | None = None) -> dict:
+    """Project ``(x, y)`` through ``camera``, decide with ``strategy``; compare with ``classify``: counts and examples."""
+    part = strategy.partition if part is None else part
+    xb, yb = camera.project_state(x, y)
+    d = strategy.decide(xb, yb)
+    c = part.classify(x, y)
+    same_u = ((d.u1 == c.u1) | (np.isnan(d.u1) & np.isnan(c.u1))) & ((d.u2 == c.u2) | (np.isnan(d.u2) & np.isnan(c.u2)))
+    bad = ~(same_u & (d.region == c.region))
+    idx = np.flatnonzero(bad)
+    ex = [{"x": float(x[i]), "y": float(y[i]), "x_bar": float(xb[i]), "y_bar": float(yb[i]),
+           "image_region": int(d.region[i]), "state_region": int(c.region[i]),
+           "image_u": [float(d.u1[i]), float(d.u2[i])], "state_u": [float(c.u1[i]), float(c.u2[i])],
+           "classifier_near_boundary": bool(c.near_boundary[i])} for i in idx[:10]]
+    return {"states": int(np.size(x)), "disagreements": int(bad.sum()),
+            "control_disagreements": int((~same_u).sum()),
+            "near_boundary_disagreements": int((bad & c.near_boundary).sum()),
+            "exact_fallbacks": int(d.exact_fallback), "examples": ex}
+
+
+def _random_states(rng, n: int, r_max: float):
+    r = r_max * np.sqrt(rng.random(n))
+    ph = rng.uniform(-math.pi, math.pi, n)
+    return r * np.sin(ph), r * np.cos(ph)
+
+
+def _cameras():
+    out = {}
+    for name, m in REALISTIC_MIRRORS.items():
+        out[name] = (m, mirror_camera(**m))
+    return out
+
+
+def _k_exact(m: dict):
+    xi_e, psi_e = printed.mirror_table()[m["kind"]]
+    sub = {d_sym: sp.nsimplify(m["d"]), dfv_sym: sp.nsimplify(m["d_fv"])}
+    return sp.nsimplify(sp.simplify((xi_e + psi_e).subs(sub)))
+
+
+# ----- Theorem 3 --------------------------------------------------------------------------------------
+@check("theorem-3")
+def theorem_3(ctx: Context) -> Outcome:
+    """Image law = state law: dense and boundary sampling for both mirrors, the reduction, the closed loop."""
+    from ..figures import image_partition_figure
+    out = Outcome()
+    p = ctx.params
+    part = Partition.from_params(p)
+    S = part.surfaces
+    n_rand = ctx.samples(10 ** 6, 10 ** 5)
+    n_bd = ctx.samples(20000, 2000)
+    rng = np.random.default_rng(ctx.seed)
+    r_max = 4 * S.y_c
+    cams = _cameras()
+    per_mirror, counter, diag, flagged = {}, 0, {}, 0
+    for name, (m, cam) in cams.items():
+        st = ImageStrategy(p, cam)
+        x, y = _random_states(rng, n_rand, r_max)
+        # exact axis and circle states too
+        x = np.concatenate([x, np.zeros(64), np.linspace(-r_max, r_max, 64), S.l * np.sin(np.linspace(0, 6.28, 64))])
+        y = np.concatenate([y, np.linspace(-r_max, r_max, 64), np.zeros(64), S.l * np.cos(np.linspace(0, 6.28, 64))])
+        rows = {"random": compare_laws(st, cam, x, y, part)}
+        for bname, (bx, by) in boundary_states(part, n_bd, OFFSET).items():
+            rows[f"{bname}+-{OFFSET:g}"] = compare_laws(st, cam, bx, by, part)
+        total = sum(v["states"] for v in rows.values())
+        bad = sum(v["disagreements"] - v["near_boundary_disagreements"] for v in rows.values())
+        flagged += sum(v["near_boundary_disagreements"] for v in rows.values())
+        counter += bad
+        dg = {}
+        for delta in DIAG_OFFSETS:
+            acc = {"states": 0, "disagreements": 0, "near_boundary_disagreements": 0}
+            for bname, (bx, by) in boundary_states(part, max(n_bd // 10, 50), delta).items():
+                c = compare_laws(st, cam, bx, by, part)
+                for k in acc:
+                    acc[k] += c[k]
+            dg[f"{delta:g}"] = acc
+        diag[name] = dg
+        per_mirror[name] = {"mirror": m, "xi": cam.xi, "psi": cam.psi, "z0": cam.z0, "xi_plus_psi": cam.k,
+                            "xi_plus_psi_exact": str(_k_exact(m)), "table_error": st.table_error,
+                            "table_band": st.table_band, "states": total, "counterexamples": bad, "rows": rows}
+    out.evidence["per_mirror"] = per_mirror
+    out.evidence["diagnostic_offsets"] = diag
+    tot = sum(v["states"] for v in per_mirror.values())
+    closest = min([OFFSET] + [float(k) for dg in diag.values() for k, v in dg.items()
+                              if v["disagreements"] == 0 and float(k) > 0])
+    amb = {n: [k for k, v in dg.items() if v["disagreements"]] for n, dg in diag.items()}
+    out.evidence["equality_verified_down_to_offset"] = closest
+    out.evidence["ambiguous_offsets"] = amb
+    out.method("dense-sampling", Status.VERIFIED if counter == 0 else Status.REFUTED,
+               f"{tot} states over both mirrors ({n_rand} random per mirror, r <= {r_max:.3g}, all quadrants, plus "
+               f"{OFFSET:g} beside the TS, BS, capture circle, rays phi_TS and S, both axes and the US end): "
+               f"{counter} disagreements in region or (u1, u2) ({flagged} more on states placed exactly on the capture "
+               "circle or an axis, each flagged near_boundary by the classifier: rounding decides their side, not counted); "
+               "equality also holds at every boundary offset down to "
+               f"{closest:g}; offsets with disagreements (floating-point ambiguous, not counted): {amb}")
+    # the polar description of the partition against classify: the identity camera (xi = 0, psi = 1, z0 = -1: g(r) = r)
+    ident = Camera(0.0, 1.0, -1.0)
+    st_id = ImageStrategy(p, ident)
+    x, y = _random_states(rng, n_rand, r_max)
+    pol = {"random": compare_laws(st_id, ident, x, y, part)}
+    for bname, (bx, by) in boundary_states(part, n_bd, OFFSET).items():
+        pol[bname] = compare_laws(st_id, ident, bx, by, part)
+    pbad = sum(v["disagreements"] for v in pol.values())
+    out.evidence["polar_description"] = {
+        "statement": ("quadrant I, r > l: straight iff (0 < phi <= phi_TS and r < r_TS(phi)) or (phi_TS < phi <= S and "
+                      "r <= r_B(phi)); phi = 0: straight (US beyond y_c); phi = pi/2: DS; else rotate"),
+        "rows": {k: {kk: v[kk] for kk in ("states", "disagreements")} for k, v in pol.items()}}
+    out.method("polar-description", Status.VERIFIED if pbad == 0 else Status.REFUTED,
+               f"the polar description (with r_TS by bisection of Eq. (9), r_B of (A.3)) equals Partition.classify on "
+               f"{sum(v['states'] for v in pol.values())} states (random and {OFFSET:g} beside every boundary): {pbad} "
+               "disagreements. This replaces Lemma 4 / Theorem 5's printed sign test (theorem-5 is refuted here: the "
+               "printed test is wrong on a wedge above the TS), so the reduction rests on the geometric partition")
+    # the reduction certificate
+    R, P = radial_map(), projection()
+    lam = P.scale.subs(sp.Symbol("xi", real=True), xi_unit)
+    ks = {n: _k_exact(m) for n, (m, _) in cams.items()}
+    facts = {
+        "g'(r) = (xi+psi)(xi z0^2 - z0 sqrt(r^2+z0^2)) / (sqrt(r^2+z0^2)(xi sqrt(r^2+z0^2) - z0)^2) (exact)":
+            sp.simplify(R.dg_factored_residual) == 0,
+        "xi z0^2 - z0 sqrt(r^2+z0^2) > 0 and xi sqrt(r^2+z0^2) - z0 > 0 (xi >= 0, z0 < 0): g strictly increasing iff xi+psi > 0":
+            bool(R.core_positive and R.denominator_positive),
+        "(x_bar, y_bar) = lambda (x, y) with lambda > 0 for xi + psi > 0: phi_bar = phi and sign(x_bar) = sign(x), sign(y_bar) = sign(y)":
+            bool(lam.is_positive),
+        **{f"xi + psi = {v} > 0 for the {n} camera (exact, printed table)": bool(v.is_positive) for n, v in ks.items()},
+    }
+    out.evidence["reduction_facts"] = {k: ("proved" if v else "not proved") for k, v in facts.items()}
+    out.evidence["reduction_argument"] = (
+        "The law compares r_bar = g(r) with g(r_TS(phi_bar)) (strict), g(r_B(phi_bar)) (non-strict), g(l) and g(y_c), and "
+        "reads the quadrant from the signs of x_bar, y_bar. With phi_bar = phi, equal signs (lambda > 0) and g strictly "
+        "increasing, r < r_TS(phi) iff g(r) < g(r_TS(phi)), r <= r_B(phi) iff g(r) <= g(r_B(phi)), r <= l iff g(r) <= g(l), "
+        "y >= y_c iff g(y) >= g(y_c), x = 0 iff x_bar = 0: so the law is the polar description of the partition, in exact "
+        "arithmetic, for every state. Theorem 3 is thereby reduced to the polar description (method polar-description, "
+        "numerical). Ingredients: lemma-3 and proposition-3 (certified symbolically in this toolkit; re-proved above).")
+    ok = all(facts.values())
+    out.method("reduction", Status.CERTIFIED if ok else Status.FAILED,
+               "exact: Lemma 3 (g' has the sign of xi + psi), Proposition 3 (lambda > 0, so phi_bar = phi and the quadrant "
+               "is kept) and xi + psi > 0 for both cameras imply that the image law is the polar description of the partition "
+               "(boundaries compared through the strictly increasing g). Certified for the reduction step only: the polar "
+               "description itself is verified numerically (polar-description), not proved, so the claim is verified"
+               if ok else f"an ingredient is not proved: {[k for k, v in facts.items() if not v]}")
+    # sensitivity: a reflected camera (xi + psi < 0) and a mismatched one must be detected
+    bad_cam = mirror_camera("hyperbolic", 1.0, 2.0, 1.2)
+    x, y = _random_states(rng, ctx.samples(10 ** 5, 2 * 10 ** 4), r_max)
+    neg = compare_laws(ImageStrategy(p, bad_cam, allow_negative=True), bad_cam, x, y, part)
+    hyp, par = cams["hyperbolic"][1], cams["parabolic"][1]
+    mis = compare_laws(ImageStrategy(p, par), hyp, x, y, part)
+    sens = {"reflected_camera": {"xi": bad_cam.xi, "psi": bad_cam.psi, "xi_plus_psi": bad_cam.k,
+                                 "states": neg["states"], "disagreements": neg["disagreements"]},
+            "mismatched_camera": {"law": "parabolic", "projection": "hyperbolic", "states": mis["states"],
+                                  "disagreements": mis["disagreements"]}}
+    out.evidence["sensitivity"] = sens
+    detected = neg["disagreements"] > 0 and mis["disagreements"] > 0
+    out.method("detects-wrong-camera", Status.VERIFIED if detected else Status.FAILED,
+               f"the same comparison with a reflected camera (printed hyperbolic, d = 1, d_fv = 2, xi + psi = {bad_cam.k:.3g} "
+               f"< 0: outside the hypothesis, the recorded Lemma 3 erratum) disagrees on {neg['disagreements']}/{neg['states']} "
+               f"states, with a law built for the parabolic camera but fed hyperbolic images on {mis['disagreements']}/"
+               f"{mis['states']}: the check can fail")
+    # closed loop: the image law as a pursuer in the exact simulator
+    gam = EvaderStrategy(p, p.Ve_max)
+    n_g = ctx.samples(16, 6)
+    r0 = rng.uniform(1.1, 4.0, n_g) * p.l
+    a0 = rng.uniform(-math.pi, math.pi, n_g)
+    X, Y = r0 * np.sin(a0), r0 * np.cos(a0)
+    ref = simulate(p, PartitionStrategy(p, p.Ve_max), gam, X, Y)
+    loop = {}
+    worst = 0.0
+    for name, (_, cam) in cams.items():
+        got = simulate(p, ImageStrategy(p, cam), gam, X, Y)
+        same_end = bool(np.all(got.ended_by == ref.ended_by))
+        dT = float(np.nanmax(np.abs(got.capture_time - ref.capture_time))) if np.any(ref.captured) else 0.0
+        worst = max(worst, dT if same_end else math.inf)
+        loop[name] = {"games": n_g, "same_endings": same_end, "max_capture_time_difference": dT,
+                      "events_image": int(got.events.sum()), "events_state": int(ref.events.sum())}
+    out.evidence["closed_loop"] = {"evader": "Gamma_P(Ve_max)", "starts": [[float(a), float(b)] for a, b in zip(X, Y)],
+                                   "capture_time_state_law": ref.capture_time.tolist(), "per_mirror": loop}
+    out.method("closed-loop", Status.VERIFIED if worst <= 1e-12 else Status.REFUTED,
+               f"exact simulator, {n_g} games against Gamma_P(Ve_max) per mirror: the image law through the camera and the "
+               f"state law give the same endings and capture times to {worst:.2g}")
+    out.errata.append({
+        "claim": "theorem-3", "kind": "typo", "location": "proof of Theorem 3, case (2)",
+        "printed": "there exists r_B such that (r_B, phi) in TS", "derived": "(r_B, phi) in BS (the barrier, Lemma 11)",
+        "detail": "case (2) is about the barrier; the point (r_B(phi), phi) lies on the BS, not on the TS"})
+    out.errata.append({
+        "claim": "theorem-3", "kind": "notation", "location": "Theorem 3 (statement)",
+        "printed": "phi in (0, phi_TS), [phi_TS, phi_B] (r_bar = g(r_B) unassigned), (phi_B, pi/2] rotate with r_bar >= g(l)",
+        "derived": "the law must also fix r_bar = g(r_B) (the BS goes straight), phi = 0 (the y-axis: straight, US beyond g(y_c)), "
+                   "phi = pi/2 (the DS: randomized, not rotate) and r_bar = g(l) (captured)",
+        "detail": ("the statement covers quadrant I up to measure-zero sets; the toolkit completes it with the conventions of "
+                   "Partition.classify, and needs phi = atan2(x, y) and xi + psi > 0 (recorded under proposition-3 and lemma-3)")})
+    out.figures.append(image_partition_figure(p, {n: c for n, (_, c) in cams.items()}, ctx.figure_dir))
+    return out
+
+
+# ----- image-robustness -------------------------------------------------------------------------------
+def _timeit(fn, min_seconds: float = 0.15, repeat: int = 3) -> float:
+    best = math.inf
+    for _ in range(repeat):
+        n, t0 = 0, time.perf_counter()
+        while True:
+            fn()
+            n += 1
+            el = time.perf_counter() - t0
+            if el >= min_seconds:
+                break
+        best = min(best, el / n)
+    return best
+
+
+def _boundary_tree(st: ImageStrategy, n: int = 4000, extent: float | None = None):
+    """A KD-tree of the image of every control boundary (TS, BS, capture circle, US, DS; all quadrants)."""
+    from scipy.spatial import cKDTree
+    S = st.surfaces
+    extent = 8 * S.y_c if extent is None else extent
+    cam = st.camera
+    pts = []
+    for name, curves in S.curves(n=n, extent=extent).items():
+        if name == "UP":
+            continue
+        for cx, cy in curves:
+            pts.append(np.stack(cam.project_state(cx, cy), axis=1))
+    a = np.linspace(0, 2 * math.pi, 4 * n)
+    pts.append(np.stack(cam.project_state(S.l * np.sin(a), S.l * np.cos(a)), axis=1))
+    return cKDTree(np.concatenate(pts))
+
+
+@check("image-robustness")
+def image_robustness(ctx: Context) -> Outcome:
+    """Cost per decision; misclassification under pixel noise; closed-loop cost of noise, hysteresis (fixed-step)."""
+    from ..figures import image_robustness_figure
+    out = Outcome()
+    p = ctx.params
+    part = Partition.from_params(p)
+    S = part.surfaces
+    rng = np.random.default_rng(ctx.seed + 7)
+    cams = _cameras()
+    r_max = 4 * S.y_c
+    # (a) cost per decision
+    n = ctx.samples(10 ** 5, 2 * 10 ** 4)
+    x, y = _random_states(rng, n, r_max)
+    cost = {}
+    for name, (_, cam) in cams.items():
+        st = ImageStrategy(p, cam)
+        xb, yb = cam.project_state(x, y)
+        t_img = _timeit(lambda: st.decide(xb, yb))
+        t_exact = _timeit(lambda: st.decide(xb, yb, exact=True), repeat=1)
+        t_state = _timeit(lambda: part.classify(x, y))
+        t_rec = _timeit(lambda: st.reconstruct_and_classify(xb, yb))
+        t_proj = _timeit(lambda: cam.project_state(x, y))
+        cost[name] = {"states": n, "image_decision_us": 1e6 * t_img / n, "image_decision_exact_ts_us": 1e6 * t_exact / n,
+                      "state_classify_us": 1e6 * t_state / n, "reconstruct_then_classify_us": 1e6 * t_rec / n,
+                      "projection_us": 1e6 * t_proj / n,
+                      "agree_reconstruction": int(np.sum(st.reconstruct_and_classify(xb, yb).region == st.decide(xb, yb).region))}
+    out.evidence["cost_per_decision"] = cost
+    c0 = cost["hyperbolic"]
+    out.method("decision-cost", Status.VERIFIED,
+               f"vectorized, {n} decisions (hyperbolic camera): image law {c0['image_decision_us']:.3g} us/decision (table of "
+               f"g(r_TS) with exact fallback; {c0['image_decision_exact_ts_us']:.3g} us with r_TS by bisection per call), "
+               f"state classifier {c0['state_classify_us']:.3g} us, reconstruction (invert g) then classify "
+               f"{c0['reconstruct_then_classify_us']:.3g} us. Measured, not a pass/fail test: the image law is cheap "
+               "(microseconds), but in this implementation not cheaper than classifying the state, because the state "
+               "classifier inverts the straight paths algebraically while the image law must evaluate boundary radii "
+               "per ray; what the image law saves is the reconstruction (and, per the paper, the 1-D trifocal tensor)")
+    # (b) misclassification under pixel noise
+    levels = [0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0]
+    nm = ctx.samples(2 * 10 ** 5, 3 * 10 ** 4)
+    x, y = _random_states(rng, nm, r_max)
+    x, y = x[np.hypot(x, y) > p.l], y[np.hypot(x, y) > p.l]
+    truth = part.classify(x, y)
+    curves, robust = {}, True
+    for name, (_, cam) in cams.items():
+        st = ImageStrategy(p, cam)
+        pix = cam.image_radius_bound / PIXELS_ACROSS
+        xb, yb = cam.project_state(x, y)
+        dist, _ = _boundary_tree(st).query(np.stack([xb, yb], axis=1))
+        rows = []
+        for lv in levels:
+            sig = lv * pix
+            nx, ny = rng.standard_normal(xb.size), rng.standard_normal(xb.size)
+            d = st.decide(xb + sig * nx, yb + sig * ny)
+            wrong = ~(((d.u1 == truth.u1) | (np.isnan(d.u1) & np.isnan(truth.u1)))
+                      & ((d.u2 == truth.u2) | (np.isnan(d.u2) & np.isnan(truth.u2))))
+            near2 = float(np.mean(dist < 2 * sig)) if sig > 0 else 0.0
+            far = int(np.sum(wrong & (dist > 6 * sig))) if sig > 0 else int(wrong.sum())
+            rate = float(np.mean(wrong))
+            ok = rate <= near2 + 1e-12 and far == 0
+            robust &= ok
+            rows.append({"sigma_px": lv, "sigma_image": sig, "misclassification_rate": rate,
+                         "fraction_within_2_sigma_of_a_boundary": near2, "misclassified_beyond_6_sigma": far,
+                         "within_criterion": ok})
+        curves[name] = {"pixel_size_image_units": pix, "states": int(xb.size), "rows": rows}
+    out.evidence["misclassification"] = curves
+    out.evidence["robust_means"] = ("decision-level robustness: at every noise level the misclassification rate is at most "
+                                    "the fraction of states whose image lies within 2 sigma of the image of a control "
+                                    "boundary, and no state farther than 6 sigma from every boundary image is misclassified")
+    out.method("misclassification-vs-noise", Status.VERIFIED if robust else Status.REFUTED,
+               f"Gaussian noise of {levels[1:]} px on the image point (pixel = horizon image radius / {PIXELS_ACROSS}), "
+               f"{curves['hyperbolic']['states']} states per mirror: the misclassification rate "
+               + ("stays within the fraction of states within 2 sigma of a boundary image, with no errors beyond 6 sigma"
+                  if robust else "breaks the criterion at " + str([(k, r["sigma_px"]) for k, c in curves.items()
+                                                                    for r in c["rows"] if not r["within_criterion"]])))
+    # (c) closed loop under noise: the exact simulator, noise drawn once per camera frame
+    cam = cams["hyperbolic"][1]
+    st = ImageStrategy(p, cam)
+    pix = cam.image_radius_bound / PIXELS_ACROSS
+    gam = EvaderStrategy(p, p.Ve_max)
+    n_g = ctx.samples(24, 8)
+    r0 = rng.uniform(1.1, 4.0, n_g) * p.l
+    a0 = rng.uniform(-math.pi, math.pi, n_g)
+    X, Y = r0 * np.sin(a0), r0 * np.cos(a0)
+    ref = simulate(p, PartitionStrategy(p, p.Ve_max), gam, X, Y)
+    fps = 10.0
+    loop_levels = [0.0, 0.5, 2.0, 8.0] if not ctx.quick else [0.0, 2.0]
+    exact_rows = []
+    for lv in loop_levels:
+        got = simulate(p, NoisyImagePursuer(st, lv * pix, fps=fps, seed=11), gam, X, Y)
+        ends = {str(k): int(v) for k, v in zip(*np.unique(got.ended_by, return_counts=True))}
+        cap = got.captured & ref.captured
+        exact_rows.append({"sigma_px": lv, "endings": ends, "sliding": ends.get("sliding", 0),
+                           "mean_capture_time_cost": float(np.mean(got.capture_time[cap] - ref.capture_time[cap])) if cap.any() else None,
+                           "where_sliding": [[float(a), float(b)] for a, b, e in zip(got.x_end, got.y_end, got.ended_by)
+                                             if e == "sliding"][:8]})
+    out.evidence["closed_loop_exact"] = {"games": n_g, "evader": "Gamma_P(Ve_max)", "fps": fps, "camera": "hyperbolic",
+                                         "noise": "one Gaussian draw per camera frame, a seeded hash of the frame index "
+                                                  "(shared by the games of one level); within a frame the detection moves "
+                                                  "with the state", "rows": exact_rows}
+    # (d) pursuers with memory: FIXED-STEP loop (sampled at 4 steps per frame)
+    dt = 1.0 / (4 * fps)
+    t_fixed = 15.0 if ctx.quick else 30.0
+    fixed_rows = []
+    for lv in loop_levels:
+        for label, mk in (("law", lambda s: NoisyImagePursuer(st, s, fps=fps, seed=11)),
+                          ("hysteresis band 8 px", lambda s: HysteresisImagePursuer(NoisyImagePursuer(st, s, fps=fps, seed=11),
+                                                                                    8 * pix)),
+                          ("hysteresis + straight in the 8 px US band (modified law)",
+                           lambda s: HysteresisImagePursuer(NoisyImagePursuer(st, s, fps=fps, seed=11), 8 * pix, us_layer=True))):
+            T, c, sw = fixed_step_play(p, mk(lv * pix), gam, X, Y, dt, t_max=t_fixed, memory=True)
+            both = c & ref.captured
+            fixed_rows.append({"sigma_px": lv, "pursuer": label, "captured": int(c.sum()), "games": n_g,
+                               "mean_capture_time_cost_vs_exact": float(np.mean(T[both] - ref.capture_time[both])) if both.any() else None,
+                               "mean_switches": float(sw.mean())})
+    out.evidence["closed_loop_fixed_step"] = {"dt": dt, "t_max": t_fixed, "note": "FIXED-STEP RK4 loop, not the exact simulator",
+                                              "rows": fixed_rows}
+    sl = {r["sigma_px"]: r["sliding"] for r in exact_rows}
+    out.method("closed-loop-noise", Status.VERIFIED,
+               f"measured (exact simulator, {n_g} games vs Gamma_P(Ve_max)): sliding runs per noise level (px) {sl}. Any "
+               "noise makes the law chatter at the universal surface: off the y-axis both sides rotate (in opposite "
+               "directions), only the exact axis drives straight, so with a noisy x_bar the state slides on a shifted axis "
+               "(Sec. 7's chattering). The fixed-step rows show the consequence: the law and the hysteresis band rotate back "
+               "and forth and lose capture wherever play reaches the US; driving straight inside the band (a modification of "
+               "the law) restores capture. Not a pass/fail test of the paper's claim, which is about a single decision")
+    out.figures.append(image_robustness_figure(curves, exact_rows, fixed_rows, ctx.figure_dir))
+    return out
