@@ -10,7 +10,6 @@ closed-loop cost of pixel noise (exact simulator; a FIXED-STEP loop for the purs
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import sympy as sp
@@ -261,17 +260,8 @@ def theorem_3(ctx: Context) -> Outcome:
 
 # ----- image-robustness -------------------------------------------------------------------------------
 def _timeit(fn, min_seconds: float = 0.15, repeat: int = 3) -> float:
-    best = math.inf
-    for _ in range(repeat):
-        n, t0 = 0, time.perf_counter()
-        while True:
-            fn()
-            n += 1
-            el = time.perf_counter() - t0
-            if el >= min_seconds:
-                break
-        best = min(best, el / n)
-    return best
+    from ..bench import measure        # the one timing helper (imported here: bench imports the runner)
+    return measure(fn, min_seconds=min_seconds, repeat=repeat)
 
 
 def _boundary_tree(st: ImageStrategy, n: int = 4000, extent: float | None = None):
