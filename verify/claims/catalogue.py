@@ -192,9 +192,9 @@ _claim("image-robustness", "Cost and robustness of the image law", "Sec. 6.3, Se
 # --- Appendix A ------------------------------------------------------------------------------
 _claim("theorem-4", "Capture from everywhere", "Theorem 4",
        "Capture from everywhere iff rho_v < |tan S| / rho_d.",
-       _APPA, depends=("lemma-7",), methods=("phase-diagram", "simulation (issue 5)"), expected=V,
-       expected_reason="the boundary against the barrier geometry; capture/escape by simulation is issue 5",
-       pending=("capture from everywhere / escape on each side, by simulation (issue 5)",))
+       _APPA, depends=("lemma-7",), methods=("phase-diagram", "capture-by-simulation"), expected=V,
+       expected_reason="the boundary against the barrier geometry; capture from every sampled state on the open side",
+       pending=("escape on the closed side by simulation (needs an evader strategy behind the barrier)",))
 _claim("lemma-5", "The US starts at y_c", "Lemma 5, Eq. (A.1)",
        "Trajectories of Eq. (A.1) reaching the y-axis reach it at y = l / rho_v.",
        _APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation",), expected=C)

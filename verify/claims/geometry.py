@@ -353,5 +353,47 @@ def theorem_4(ctx: Context) -> Outcome:
     out.method("phase-diagram", Status.VERIFIED if pd["disagree"] == 0 else Status.REFUTED,
                f"{pd['agree']} grid points: rho_v >= tan(S)/rho_d exactly where the barrier segment reaches the y-axis "
                f"(the TS vanishes); {pd['disagree']} disagree")
-    out.evidence["pending"] = "capture from everywhere on the open side, and escape on the other, by simulation (issue 5)"
+    _capture_by_simulation(out, ctx)
+    out.evidence["pending"] = ("escape on the closed side by simulation: it needs an evader strategy behind the barrier "
+                               "(the synthesis assumes an open barrier), not built")
     return out
+
+
+def _capture_by_simulation(out: Outcome, ctx: Context) -> None:
+    """The open side of Theorem 4: from every sampled state, ``Pi_P(Ve_max)`` captures against ``Gamma_P(Ve_max)``,
+    for several ``(rho_v, rho_d)`` with the barrier open. Evaders fleeing on straight lines are recorded too: against
+    them the feedback chatters on the US (only the exact axis drives straight), which the simulator reports as
+    ``sliding`` without following the Filippov motion, so those games decide nothing either way."""
+    from ..game.simulate import simulate
+    from ..game.strategies import ConstantSpeed, EvaderStrategy, PartitionStrategy, StraightLineEvader
+    from .section5 import polar_grid
+    p0 = ctx.params
+    pairs = [(p0.Ve_max, p0.b)] + ([] if ctx.quick else [(0.3, 0.4), (0.8, 0.9), (0.5, 0.2)])
+    rows, missed = [], []
+    n_r, n_phi = (6, 12) if ctx.quick else (14, 36)
+    for ve, b_ in pairs:
+        q = GameParameters(l=p0.l, b=b_ * p0.l, Vp_max=p0.Vp_max, Ve_max=ve * p0.Vp_max, Ve=0.5 * ve * p0.Vp_max, q1=p0.q1)
+        if q.barrier_closes:
+            continue
+        X, Y = polar_grid(q.l, n_r, n_phi, r_max=4.0)
+        pi = PartitionStrategy(q, q.Ve_max)
+        play = simulate(q, pi, EvaderStrategy(q, q.Ve_max), X, Y, t_max=200.0, max_events=1000)
+        ends = {str(k): int(v) for k, v in zip(*np.unique(play.ended_by, return_counts=True))}
+        for i in np.flatnonzero(~play.captured & (play.ended_by != "undefined"))[:5]:
+            missed.append({"rho_v": ve, "rho_d": q.rho_d, "x": float(X[i]), "y": float(Y[i]),
+                           "ended_by": str(play.ended_by[i]), "t_end": float(play.t_end[i])})
+        lines = {}
+        for k in (0, 2):
+            pl = simulate(q, pi, StraightLineEvader(math.radians(45 * k), ConstantSpeed(q.Ve_max)), X, Y,
+                          t_max=100.0, max_events=300)
+            lines[f"line {45 * k} deg"] = {str(a): int(c) for a, c in zip(*np.unique(pl.ended_by, return_counts=True))}
+        rows.append({"rho_v": ve, "rho_d": q.rho_d, "states": int(X.size), "against_Gamma": ends,
+                     "against_straight_lines (not counted)": lines})
+    out.evidence["capture_by_simulation"] = {"rows": rows, "not_captured": missed}
+    games = sum(r["states"] for r in rows)
+    undefined = sum(r["against_Gamma"].get("undefined", 0) for r in rows)
+    out.method("capture-by-simulation", Status.VERIFIED if not missed else Status.REFUTED,
+               (f"barrier open, {len(rows)} (rho_v, rho_d) pairs: Pi_P(Ve_max) captured in all {games - undefined} games against "
+                f"Gamma_P(Ve_max) ({undefined} runs reached the synthesis' gap beside (0, y_c) and are not counted); against "
+                "straight-line evaders the feedback chatters on the US (reported as sliding, not decided)")
+               if not missed else f"{len(missed)} games not captured with the barrier open (see capture_by_simulation)")
