@@ -112,9 +112,9 @@ class Partition:
             inside = (B > 0) & (reach >= 0) & (g_sw > 0) & (g_up >= 0)   # nan compares False
             s1 = 1.0 + X + Y
             m = np.abs(g_sw) / (s1 * s1 * max(l, b, 1.0))
-            np.minimum(m, np.abs(g_up) / s1, out=m)
-            np.minimum(m, np.abs(reach) / max(l, 1.0), out=m)
-            np.minimum(m, np.abs(disc) / (s1 ** 4 * max(l, b, 1.0) ** 2) * max(l, 1.0) ** 2, out=m)
+            np.fmin(m, np.abs(g_up) / s1, out=m)              # fmin: a nan margin (no real root) must not hide the others
+            np.fmin(m, np.abs(reach) / max(l, 1.0), out=m)
+            np.fmin(m, np.abs(disc) / (s1 ** 4 * max(l, b, 1.0) ** 2) * max(l, 1.0) ** 2, out=m)
         captured = C <= 0
         on_y = (X == 0) & ~captured
         on_x = (Y == 0) & ~captured
