@@ -25,7 +25,7 @@ import numpy as np
 from ..params import GameParameters
 from .surfaces import SingularSurfaces
 
-__all__ = ["Region", "Classification", "Partition"]
+__all__ = ["Region", "Classification", "Partition", "regions_of_quadrant_one", "table1_controls"]
 
 
 class Region(enum.IntEnum):
@@ -63,6 +63,40 @@ class Classification:
     def straight(self) -> np.ndarray:
         """``R_S``: Region I or the US."""
         return (self.region == Region.REGION_I) | (self.region == Region.US)
+
+
+def regions_of_quadrant_one(straight, X, Y, captured, y_c) -> np.ndarray:
+    """Region codes from the quadrant-I test ``straight`` at ``(X, Y) = (|x|, |y|)`` and the axes' conventions.
+
+    The y-axis is the US from ``y_c`` on (Region I's segment Y below), the x-axis beyond the disc is
+    the DS, ``captured`` wins. ``y_c`` is a number or one per state. Shared by the state classifier
+    and the image-based law (Theorem 3), which differ only in how they compute ``straight``.
+    """
+    on_y = (X == 0) & ~captured
+    on_x = (Y == 0) & ~captured
+    reg = np.where(straight, np.int8(Region.REGION_I), np.int8(Region.ROTATE))
+    y_c_axis = y_c[on_y] if np.ndim(y_c) else y_c
+    reg[on_y] = np.where(Y[on_y] >= y_c_axis, Region.US, Region.REGION_I)
+    reg[on_x] = Region.DS
+    reg[captured] = Region.CAPTURED
+    return reg
+
+
+def table1_controls(region, x, y, Vp: float) -> tuple[np.ndarray, np.ndarray]:
+    """Table 1's wheel speeds ``(u1, u2)`` for region codes at states ``(x, y)`` (``nan`` in the disc and on the DS).
+
+    Quadrant I: straight ``(Vp, Vp)`` in Region I and on the US, rotate ``(Vp, -Vp)`` elsewhere; the
+    symmetries of Eq. (1): ``x < 0`` swaps the wheels, ``y < 0`` negates both.
+    """
+    q2 = np.where((region == Region.REGION_I) | (region == Region.US), Vp, -Vp)
+    sy = np.where(y < 0, -1.0, 1.0)
+    left = x < 0
+    a = sy * np.where(left, q2, Vp)
+    c = sy * np.where(left, Vp, q2)
+    undefined = (region == Region.CAPTURED) | (region == Region.DS)
+    a[undefined] = np.nan
+    c[undefined] = np.nan
+    return a, c
 
 
 @dataclass(frozen=True)
@@ -118,29 +152,16 @@ class Partition:
         captured = C <= 0
         on_y = (X == 0) & ~captured
         on_x = (Y == 0) & ~captured
-        reg = np.where(inside, np.int8(Region.REGION_I), np.int8(Region.ROTATE))
-        y_c_axis = y_c[on_y] if np.ndim(y_c) else y_c
-        reg[on_y] = np.where(Y[on_y] >= y_c_axis, Region.US, Region.REGION_I)
-        reg[on_x] = Region.DS
-        reg[captured] = Region.CAPTURED
+        reg = regions_of_quadrant_one(inside, X, Y, captured, y_c)
         region[...] = reg
         nb = (m <= tol) & ~on_y & ~on_x                      # nan margins (no straight path) compare False
         nb |= (X <= tol * (1 + Y)) & ~on_y
         nb |= (Y <= tol * (1 + X)) & ~on_x
         nb |= np.abs(np.sqrt(r2) - l) <= tol * (1 + l)
+        y_c_axis = y_c[on_y] if np.ndim(y_c) else y_c
         nb[on_y] |= np.abs(Y[on_y] - y_c_axis) <= tol * (1 + y_c_axis)
         near[...] = nb
-        # quadrant I: straight (Vp, Vp), rotate (Vp, -Vp); x < 0 swaps the wheels, y < 0 negates both
-        q2 = np.where((reg == Region.REGION_I) | (reg == Region.US), Vp, -Vp)
-        sy = np.where(y < 0, -1.0, 1.0)
-        left = x < 0
-        a = sy * np.where(left, q2, Vp)
-        c = sy * np.where(left, Vp, q2)
-        undefined = captured | on_x
-        a[undefined] = np.nan
-        c[undefined] = np.nan
-        u1[...] = a
-        u2[...] = c
+        u1[...], u2[...] = table1_controls(reg, x, y, Vp)
         tau[reg != Region.REGION_I] = np.nan
         tau_out[...] = tau
 
@@ -187,6 +208,15 @@ class Partition:
         u2 = -u1
         left = x < 0
         return np.where(left, u2, u1), np.where(left, u1, u2)
+
+    def choose_on_ds(self, x, region, u1, u2, rng) -> tuple[np.ndarray, np.ndarray]:
+        """``(u1, u2)`` with a random one of the two tied rotations (:meth:`ds_controls`) drawn from ``rng`` on the DS."""
+        u1, u2 = np.array(u1, dtype=float), np.array(u2, dtype=float)
+        ds = region == Region.DS
+        if ds.any():
+            xs = np.broadcast_to(np.asarray(x, float), region.shape)[ds]
+            u1[ds], u2[ds] = self.ds_controls(xs, rng.random(int(ds.sum())) < 0.5)
+        return u1, u2
 
     # ----- the plain baseline: one root solve per state -----------------------------------------
     def classify_baseline(self, x: float, y: float) -> Region:

@@ -157,10 +157,6 @@ class _Batch:
         return _reduced(self.Px[idx], self.Py[idx], self.th[idx], self.Ex[idx], self.Ey[idx])
 
 
-def _speed(evader, t):
-    return evader.schedule(t)
-
-
 def _feedback_world(evader, Px, Py, th, Ex, Ey, t, on_axis=None):
     """The evader's feedback direction at the given poses, as a world unit vector (``on_axis``: read ``x`` as 0)."""
     x, y = _reduced(Px, Py, th, Ex, Ey)
@@ -227,7 +223,7 @@ def simulate(params: GameParameters, pursuer, evader, x0, y0, *, t0: float = 0.0
             (_, _), (eyx, eyy) = _frame(st.th[ia])
             st.Ex[ia], st.Ey[ia] = st.Px[ia] + y[ax] * eyx, st.Py[ia] + y[ax] * eyy
             x = np.where(ax, 0.0, x)
-        v_now = _speed(evader, t)
+        v_now = evader.schedule(t)
         u1, u2 = pursuer.controls(x, y, t, v_now)
         bad = ~(np.isfinite(u1) & np.isfinite(u2))
         if bad.any():                                           # only inside the disc; defensive
@@ -324,7 +320,7 @@ def simulate(params: GameParameters, pursuer, evader, x0, y0, *, t0: float = 0.0
             ja = np.flatnonzero(near_axis)
             tj = st.t[idx[ja]]
             zero = np.zeros(ja.size)
-            a1, a2 = pursuer.controls(zero, yr[ja], tj, _speed(evader, tj))
+            a1, a2 = pursuer.controls(zero, yr[ja], tj, evader.schedule(tj))
             straight = np.isfinite(a1) & (a1 == a2)
             if evader.feedback:
                 sx, _ = evader.direction(zero, yr[ja], tj)

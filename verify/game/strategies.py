@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..params import GameParameters, ParameterError
-from .partition import Partition, Region
+from .partition import Partition
 from .synthesis import Synthesis
 
 __all__ = ["PartitionStrategy", "InstantaneousPartitionStrategy", "EvaderStrategy", "StraightLineEvader",
@@ -201,13 +201,7 @@ class PartitionStrategy:
 
 def _partition_controls(partition: Partition, x, y, rng, speed=None) -> tuple[np.ndarray, np.ndarray]:
     c = partition.classify(x, y, speed=speed)
-    u1, u2 = c.u1.copy(), c.u2.copy()
-    ds = c.region == Region.DS
-    if ds.any():
-        xs = np.broadcast_to(np.asarray(x, float), c.region.shape)[ds]
-        a, b = partition.ds_controls(xs, rng.random(int(ds.sum())) < 0.5)
-        u1[ds], u2[ds] = a, b
-    return u1, u2
+    return partition.choose_on_ds(x, c.region, c.u1, c.u2, rng)
 
 
 @dataclass

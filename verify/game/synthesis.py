@@ -30,7 +30,7 @@ value there; Regions I and II agree with the optimal control to 1e-7.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -72,6 +72,11 @@ class Family:
         self.P0, self.d_angle, self.rho0, self.V0 = P0, d_angle, rho0, V0
 
 
+@lru_cache(maxsize=16)
+def _shared(cls, partition: Partition) -> "Synthesis":
+    return cls(partition)
+
+
 @dataclass(frozen=True)
 class Synthesis:
     """The synthesis for the partition ``P(V)``; build with :meth:`from_params`."""
@@ -80,11 +85,15 @@ class Synthesis:
 
     @classmethod
     def from_params(cls, params: GameParameters, speed: float | None = None) -> "Synthesis":
-        """The synthesis of ``P(speed)`` (default ``Ve_max``)."""
+        """The synthesis of ``P(speed)`` (default ``Ve_max``); built once per process for each partition.
+
+        Its tables take about two seconds and every caller (the evader's strategy, the checks, the
+        figures) needs the same ones, so syntheses are shared; they are immutable apart from that caching.
+        """
         part = Partition.from_params(params, speed)
         if part.surfaces.barrier_closes:
             raise ValueError("the barrier closes for these parameters: the synthesis assumes capture from everywhere")
-        return cls(part)
+        return _shared(cls, part)
 
     # ----- constants and families ---------------------------------------------------------------
     @cached_property

@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..game.partition import Partition, Region
+from ..game.partition import Partition, Region, regions_of_quadrant_one, table1_controls
 from ..params import GameParameters
 from .projection import UnifiedCamera
 
@@ -156,21 +156,8 @@ class ImageStrategy:
         if bs.any():
             bound[bs] = self.bs_image_radius(ph[bs])
         straight = np.where(ts, rb < bound, bs & (rb <= bound))
-        captured = rb <= self.g_l
-        on_y = (X == 0) & ~captured
-        on_x = (Y == 0) & ~captured
-        reg = np.where(straight, np.int8(Region.REGION_I), np.int8(Region.ROTATE))
-        reg[on_y] = np.where(Y[on_y] >= self.g_yc, Region.US, Region.REGION_I)
-        reg[on_x] = Region.DS
-        reg[captured] = Region.CAPTURED
-        q2 = np.where((reg == Region.REGION_I) | (reg == Region.US), Vp, -Vp)
-        sy = np.where(yb < 0, -1.0, 1.0)
-        left = xb < 0
-        u1 = sy * np.where(left, q2, Vp)
-        u2 = sy * np.where(left, Vp, q2)
-        undefined = captured | on_x
-        u1[undefined] = np.nan
-        u2[undefined] = np.nan
+        reg = regions_of_quadrant_one(straight, X, Y, rb <= self.g_l, self.g_yc)
+        u1, u2 = table1_controls(reg, xb, yb, Vp)
         bound = np.where(ts | bs, bound, self.g_l)
         return ImageDecision(reg, u1, u2, bound, rb - bound, fallback)
 
@@ -185,12 +172,7 @@ class ImageStrategy:
 
     # ----- as a pursuer in the simulator ------------------------------------------------------------------
     def _ds(self, xb, d: ImageDecision):
-        u1, u2 = d.u1.copy(), d.u2.copy()
-        ds = d.region == Region.DS
-        if ds.any():
-            a, b = self.partition.ds_controls(np.asarray(xb)[ds], self._rng.random(int(ds.sum())) < 0.5)
-            u1[ds], u2[ds] = a, b
-        return u1, u2
+        return self.partition.choose_on_ds(xb, d.region, d.u1, d.u2, self._rng)
 
     def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
         """``(u1, u2)`` at reduced states seen through the camera: project, then decide on the image (closed loop)."""
