@@ -18,6 +18,7 @@ CATALOGUE_IDS = [
     "proposition-1", "proposition-2", "lemma-2", "theorem-2", "observation-6-1", "mirror-table", "proposition-3",
     "lemma-3", "proposition-4", "observation-6-2", "lemma-4", "theorem-3", "commutative-diagram", "image-robustness",
     "theorem-4", "lemma-5", "lemma-6", "lemma-7", "lemma-8", "lemma-9", "lemma-10", "lemma-11", "theorem-5",
+    "value-hji", "value-bounds",
 ]
 
 

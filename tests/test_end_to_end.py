@@ -24,10 +24,10 @@ def run(tmp_path_factory):
     return out, proc
 
 
-def test_exit_code_and_summary(run):
+def test_exit_code_and_summary(run, catalogue_ids):
     out, proc = run
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert "37 claims" in proc.stdout
+    assert f"{len(catalogue_ids)} claims" in proc.stdout
 
 
 def test_json_lists_every_catalogue_id(run, catalogue_ids):

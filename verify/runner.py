@@ -34,6 +34,7 @@ __all__ = ["RunConfig", "run_claims", "write_json_atomic", "environment", "code_
 SCHEMA = 1
 ROOT = Path(__file__).resolve().parent.parent
 _PACKAGES = ("sympy", "numpy", "scipy", "matplotlib", "jinja2", "tqdm", "python-flint", "casadi",
+             "jax", "hj_reachability",
              "cvxpy", "clarabel")
 
 

@@ -224,3 +224,16 @@ _claim("theorem-5", "State-feedback controls of [17]", "Theorem 5",
        _APPA, depends=("lemma-10", "lemma-11", "lemma-4"), methods=("dense-grid-vs-partition",),
        expected=Status.REFUTED, expected_reason=("the sign test gives 'straight' on a wedge above the TS next to the US, "
                                                  "where F_phi has three positive roots"), requires_capture=True)
+
+# --- Beyond the paper: the game's true value --------------------------------------------------
+_BEYOND = "B Beyond the paper: the game's true value"
+_claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 (Eq. (1), (8)), beyond the paper",
+       "The value built by the paper's synthesis equals the viscosity solution of the Hamilton-Jacobi-Isaacs equation "
+       "of Eq. (1) (minimum capture time), family by family, at both speeds.",
+       _BEYOND, depends=("table-1", "universal-surface", "partition-ocp"), requires_capture=True,
+       methods=("hji-convergence", "synthesis-vs-hji"), issue=10)
+_claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
+       "At sampled states on and beside the y-axis, in Regions I-III and beside the DS, the value lies between what "
+       "the evader can force and what a pursuer feedback guarantees, and the HJI value lies between the two.",
+       _BEYOND, depends=("value-hji",), requires_capture=True,
+       methods=("lower-straight-line", "upper-feedback", "consistency"), issue=10)
