@@ -14,7 +14,7 @@ import sympy as sp
 
 from .symbols import Vp, b, nu, omega, t, u1, u2, v1, v2, x, y
 
-__all__ = ["Kinematics", "reduced_kinematics", "WheelMap", "wheel_map"]
+__all__ = ["Kinematics", "reduced_kinematics", "WheelMap", "wheel_map", "AffineForm", "affine_form"]
 
 
 @dataclass(frozen=True)
@@ -79,3 +79,36 @@ def wheel_map() -> WheelMap:
     verts = [(Vp, Vp), (Vp, -Vp), (-Vp, -Vp), (-Vp, Vp)]
     images = tuple(tuple(sp.simplify(c) for c in M * sp.Matrix(v)) for v in verts)
     return WheelMap(nu_, om_, M, images, (Vp - sp.Abs(nu)) / b)
+
+
+@dataclass(frozen=True)
+class AffineForm:
+    """Eq. (1) as ``qdot = f0 + G_u (u1, u2) + G_e (w1, w2)``, with ``(w1, w2) = v1 (sin v2, cos v2)``.
+
+    The evader's velocity in the robot's frame is ``w``, so the evader's control set is the
+    disc ``|w| <= Ve``; the pursuer's is the square ``[-Vp, Vp]^2``. ``residual`` is Eq. (1)
+    minus the affine form (zero: the split is exact).
+    """
+
+    f0: sp.Matrix
+    G_u: sp.Matrix
+    G_e: sp.Matrix
+    w: tuple[sp.Symbol, sp.Symbol]
+    residual: sp.Matrix
+
+
+@lru_cache(maxsize=None)
+def affine_form() -> AffineForm:
+    """Split Eq. (1) into drift, pursuer and evader parts (the form a level-set solver takes)."""
+    k = reduced_kinematics()
+    w1, w2 = sp.symbols("w_1 w_2", real=True)
+    q = sp.Matrix([k.xdot, k.ydot])
+    qw = q.subs({v1 * sp.sin(v2): w1, v1 * sp.cos(v2): w2})
+    zero = {u1: 0, u2: 0, w1: 0, w2: 0}
+    f0 = qw.subs(zero)
+    G_u = qw.jacobian([u1, u2])
+    G_e = qw.jacobian([w1, w2])
+    back = {w1: v1 * sp.sin(v2), w2: v1 * sp.cos(v2)}
+    affine = f0 + G_u * sp.Matrix([u1, u2]) + G_e * sp.Matrix([w1, w2])
+    residual = sp.simplify(q - affine.subs(back))
+    return AffineForm(f0, G_u, G_e, (w1, w2), residual)

@@ -1,0 +1,300 @@
+"""The game solved as a Hamilton-Jacobi-Isaacs PDE: an independent value, its convergence and its optimal controls.
+
+The minimum capture time ``T(q)`` of Eq. (1) (pursuer's wheels in ``[-Vp, Vp]^2`` minimizing,
+evader's velocity in the disc ``|w| <= V`` maximizing, target the capture disc ``|q| <= l``)
+is the first time the backward reachable tube of the disc covers ``q``. The tube is computed
+by ``hj_reachability`` (WENO5 in space, TVD-RK3 in time, Lax-Friedrichs dissipation), a
+level-set library independent of this project's synthesis: only Eq. (1) is shared, taken from
+``derivations.model.affine_form`` and lambdified to JAX (:mod:`._hji_worker`).
+
+* Symmetry: Eq. (1) is invariant under ``x -> -x`` (the wheels swapped) and ``y -> -y`` (both
+  wheel speeds negated), so the solve runs on the quarter plane with mirror boundary conditions
+  on both axes (:meth:`GridSpec.full_plane` gives the whole-plane solve it is checked against).
+* First reach: the time is folded in snapshot by snapshot (linear interpolation of the zero
+  crossing), so memory holds two value arrays, never the history.
+* Convergence: a sequence of grids ``h, h/2, h/4`` (:func:`grid_sequence`); at each state an
+  observed order and a Richardson-extrapolated value with a grid-convergence-index error
+  (:func:`extrapolate`).
+* Controls: the pursuer's bang-bang wheels ``u_i = -Vp sign(sigma_i(q, grad T))`` and the
+  evader's direction ``grad T / |grad T|`` (Isaacs' min-max, Eq. (8)), with the switching
+  functions from ``derivations.hamiltonian``.
+
+Fields are cached under ``.cache/hji/`` by a hash of the spec and the code (a lock file keeps
+two processes from solving the same field twice).
+"""
+from __future__ import annotations
+
+import fcntl
+import hashlib
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+from dataclasses import asdict, dataclass
+from functools import cached_property, lru_cache
+from importlib import metadata
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from ..params import GameParameters
+
+__all__ = ["GridSpec", "CaptureTimeField", "Extrapolated", "grid_sequence", "solve_field", "solve_sequence",
+           "extrapolate", "reference_domain", "DEPTHS"]
+
+_ROOT = Path(__file__).resolve().parents[2]
+CACHE_DIR = Path(os.environ.get("VERIFY_HJI_CACHE", _ROOT / ".cache" / "hji"))
+
+#: grid spacings (in units of ``l``) of each run depth: each sequence halves twice
+DEPTHS = {"quick": (0.2, 0.1, 0.05), "default": (0.1, 0.05, 0.025), "thorough": (0.05, 0.025, 0.0125)}
+
+
+def reference_domain(params: GameParameters, speed: float) -> tuple[float, float, float, float]:
+    """``(x_max, y_max, r_states, horizon)`` of the quarter-plane solve for one speed.
+
+    The states checked lie within ``r_states`` (``3.5 l``, and up to ``1.6 y_c`` along the
+    y-axis, so that the US is covered); the domain adds a margin of ``l`` (the evader flees
+    outward while the pursuer turns); the horizon is 25% beyond the US value at the top of
+    the state box, ``(y_s - l)/(Vp - V)``. A state not reached within the horizon gets no value.
+    """
+    l, Vp = params.l, params.Vp_max
+    y_c = l * Vp / speed
+    x_s, y_s = 3.5 * l, max(3.5 * l, 1.6 * y_c)
+    horizon = 1.25 * (y_s - l) / (Vp - speed)
+    return x_s + l, y_s + l, max(x_s, y_s), horizon
+
+
+@dataclass(frozen=True)
+class GridSpec:
+    """One level-set solve: the game's numbers, the grid spacing ``h``, the domain and the horizon (all floats).
+
+    ``domain`` is ``"quarter"`` (``[0, x_max] x [0, y_max]``, mirror boundaries on both axes) or
+    ``"full"`` (``[-x_max, x_max] x [-y_max, y_max]``, extrapolation at every edge).
+    """
+
+    l: float
+    b: float
+    Vp: float
+    speed: float
+    h: float
+    x_max: float
+    y_max: float
+    horizon: float
+    snapshot: float
+    domain: str = "quarter"
+    accuracy: str = "very_high"
+
+    @classmethod
+    def for_params(cls, params: GameParameters, speed: float, h: float, domain: str = "quarter",
+                   horizon: float | None = None) -> "GridSpec":
+        """The reference solve of :func:`reference_domain` at spacing ``h`` (units of ``l``)."""
+        if not 0 < speed < params.Vp_max:
+            raise ValueError(f"speed: must satisfy 0 < speed < Vp_max = {params.Vp_max}, got {speed}")
+        if not h > 0:
+            raise ValueError(f"h: the grid spacing must be > 0, got {h}")
+        xm, ym, _, hor = reference_domain(params, speed)
+        hh = h * params.l
+        return cls(params.l, params.b, params.Vp_max, float(speed), hh, xm, ym,
+                   float(horizon if horizon is not None else hor), hh / params.Vp_max, domain)
+
+    def full_plane(self) -> "GridSpec":
+        """The same solve on the whole plane (the check of the mirror boundary conditions)."""
+        return GridSpec(**{**asdict(self), "domain": "full"})
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """Nodes of the quarter (or of the whole plane)."""
+        nx, ny = int(round(self.x_max / self.h)) + 1, int(round(self.y_max / self.h)) + 1
+        return (nx, ny) if self.domain == "quarter" else (2 * nx - 1, 2 * ny - 1)
+
+    def key(self) -> str:
+        """Content hash of the spec, the solver code and the level-set library's version."""
+        h = hashlib.sha256(json.dumps(asdict(self), sort_keys=True).encode())
+        for path in (Path(__file__), Path(__file__).with_name("_hji_worker.py"), _ROOT / "derivations" / "model.py"):
+            h.update(path.read_bytes())
+        for pkg in ("jax", "hj_reachability"):
+            try:
+                h.update(metadata.version(pkg).encode())
+            except metadata.PackageNotFoundError:
+                h.update(b"missing")
+        return h.hexdigest()[:32]
+
+
+@lru_cache(maxsize=None)
+def _switching_functions():
+    """``sigma1, sigma2`` of ``derivations.hamiltonian`` as NumPy functions of ``(x, y, Vx, Vy, b)``."""
+    import sympy as sp
+
+    from derivations.hamiltonian import isaacs
+    from derivations.symbols import Vx, Vy, b, x, y
+    I = isaacs()
+    return sp.lambdify((x, y, Vx, Vy, b), I.sigma1, "numpy"), sp.lambdify((x, y, Vx, Vy, b), I.sigma2, "numpy")
+
+
+@dataclass(frozen=True)
+class CaptureTimeField:
+    """The first-reach time ``T`` on the grid of ``spec``: ``T`` has shape ``(len(x), len(y))``, ``inf`` where the
+    tube did not reach the node within the horizon; ``seconds`` is the solve's wall time."""
+
+    spec: GridSpec
+    x: np.ndarray
+    y: np.ndarray
+    T: np.ndarray
+    seconds: float
+
+    def _fold(self, x, y):
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        if self.spec.domain == "quarter":
+            return np.abs(x), np.abs(y), np.sign(x), np.sign(y)
+        return x, y, np.ones_like(x), np.ones_like(y)
+
+    def value(self, x, y) -> np.ndarray:
+        """Bilinear interpolation of ``T`` at states of any shape; ``nan`` outside the domain, ``inf`` not reached."""
+        X, Y, _, _ = self._fold(x, y)
+        fx = (X - self.x[0]) / self.spec.h
+        fy = (Y - self.y[0]) / self.spec.h
+        inside = (fx >= 0) & (fy >= 0) & (fx <= len(self.x) - 1) & (fy <= len(self.y) - 1)
+        i = np.clip(np.floor(fx).astype(int), 0, len(self.x) - 2)
+        j = np.clip(np.floor(fy).astype(int), 0, len(self.y) - 2)
+        a, c = fx - i, fy - j
+        T = self.T
+        corners = (T[i, j], T[i + 1, j], T[i, j + 1], T[i + 1, j + 1])
+        with np.errstate(invalid="ignore"):
+            w = ((1 - a) * (1 - c), a * (1 - c), (1 - a) * c, a * c)
+            out = sum(np.where(wk > 0, wk * ck, 0.0) for wk, ck in zip(w, corners))
+        reached = np.all([np.isfinite(ck) | (wk == 0) for wk, ck in zip(w, corners)], axis=0)
+        out = np.where(reached, out, np.inf)
+        return np.where(inside, out, np.nan)
+
+    @cached_property
+    def _gradient(self):
+        T = self.T
+        if self.spec.domain == "quarter":
+            # central differences across the symmetry axes too (the one-sided ones of np.gradient would be biased)
+            T = np.concatenate([T[1:2], T], axis=0)
+            T = np.concatenate([T[:, 1:2], T], axis=1)
+        with np.errstate(invalid="ignore"):
+            gx, gy = np.gradient(T, self.spec.h, self.spec.h)
+        if self.spec.domain == "quarter":
+            gx, gy = gx[1:, 1:], gy[1:, 1:]
+        return np.where(np.isfinite(gx), gx, np.nan), np.where(np.isfinite(gy), gy, np.nan)
+
+    def gradient(self, x, y) -> tuple[np.ndarray, np.ndarray]:
+        """``grad T`` at states (central differences on the grid, then bilinear; mirrored by the symmetries)."""
+        X, Y, sx, sy = self._fold(x, y)
+        gx, gy = self._gradient
+        out = []
+        for g in (gx, gy):
+            f = CaptureTimeField(self.spec, self.x, self.y, np.where(np.isfinite(g), g, np.inf), self.seconds)
+            v = f.value(X, Y)
+            out.append(np.where(np.isfinite(v), v, np.nan))
+        return out[0] * np.where(sx < 0, -1.0, 1.0), out[1] * np.where(sy < 0, -1.0, 1.0)
+
+    def pursuer_controls(self, x, y) -> tuple[np.ndarray, np.ndarray]:
+        """``u_i = -Vp sign(sigma_i(q, grad T))``: the pursuer's minimizing wheels read from the field (Eq. (8))."""
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        Vx, Vy = self.gradient(x, y)
+        s1, s2 = _switching_functions()
+        Vp = self.spec.Vp
+        return -Vp * np.sign(s1(x, y, Vx, Vy, self.spec.b)), -Vp * np.sign(s2(x, y, Vx, Vy, self.spec.b))
+
+    def evader_direction(self, x, y) -> tuple[np.ndarray, np.ndarray]:
+        """``(sin v2, cos v2) = grad T / |grad T|`` (Eq. (8)) from the field."""
+        Vx, Vy = self.gradient(x, y)
+        n = np.hypot(Vx, Vy)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return Vx / n, Vy / n
+
+
+def _run_worker(spec: GridSpec, out: Path, progress: bool) -> None:
+    with tempfile.TemporaryDirectory(prefix="hji-") as tmp:
+        spec_path = Path(tmp) / "spec.json"
+        spec_path.write_text(json.dumps({**asdict(spec), "progress": progress}))
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join([str(_ROOT)] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
+        env.setdefault("JAX_PLATFORMS", "cpu")
+        proc = subprocess.run([sys.executable, "-m", "verify.game._hji_worker", str(spec_path), str(out)],
+                              cwd=_ROOT, env=env, stdout=subprocess.PIPE, stderr=None if progress else subprocess.PIPE,
+                              text=True)
+        if proc.returncode != 0:
+            raise RuntimeError(f"the level-set solve failed (exit {proc.returncode}): {(proc.stderr or '')[-2000:]}")
+
+
+def solve_field(spec: GridSpec, progress: bool = True, cache: bool = True) -> CaptureTimeField:
+    """The field of ``spec``, from the cache or solved in a fresh interpreter (JAX never enters this process)."""
+    CACHE_DIR.mkdir(parents=True, exist_ok=True)
+    key = spec.key()
+    path = CACHE_DIR / f"{key}.npz"
+    with open(CACHE_DIR / f"{key}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # a second process asking for the same field waits for the first
+        if not (cache and path.exists()):
+            fd, tmp = tempfile.mkstemp(prefix=key, suffix=".npz", dir=CACHE_DIR)
+            os.close(fd)
+            try:
+                _run_worker(spec, Path(tmp), progress)
+                os.replace(tmp, path)
+            finally:
+                Path(tmp).unlink(missing_ok=True)
+        with np.load(path) as z:
+            return CaptureTimeField(spec, z["x"], z["y"], z["T"], float(z["seconds"]))
+
+
+def grid_sequence(params: GameParameters, speed: float, depth: str = "default") -> list[GridSpec]:
+    """The three nested grids of a run depth (``quick``, ``default``, ``thorough``), coarsest first."""
+    if depth not in DEPTHS:
+        raise ValueError(f"depth: one of {sorted(DEPTHS)}, got {depth!r}")
+    return [GridSpec.for_params(params, speed, h) for h in DEPTHS[depth]]
+
+
+def solve_sequence(params: GameParameters, speed: float, depth: str = "default",
+                   progress: bool = True) -> list[CaptureTimeField]:
+    """Solve (or load) the grid sequence of ``depth``, coarsest first."""
+    return [solve_field(s, progress=progress) for s in grid_sequence(params, speed, depth)]
+
+
+@dataclass(frozen=True)
+class Extrapolated:
+    """Per state (each of the states' shape): the finest value, the observed order, the extrapolated value and its
+    error estimate, and whether the three grids converge monotonically (the asymptotic range).
+
+    ``error`` is the grid convergence index ``Fs |T_3 - T_2| / (2^p - 1)`` with ``Fs = 1.25``
+    (Roache) where the convergence is monotone with ``p`` in ``[0.5, 4]``; elsewhere the finest
+    value is kept and ``error = 3 max(|T_1 - T_2|, |T_2 - T_3|)``.
+    """
+
+    values: np.ndarray      # (3, ...) coarsest first
+    finest: np.ndarray
+    order: np.ndarray
+    value: np.ndarray
+    error: np.ndarray
+    monotone: np.ndarray
+
+    @property
+    def reached(self) -> np.ndarray:
+        """All three grids reached the state within the horizon."""
+        return np.all(np.isfinite(self.values), axis=0)
+
+
+def extrapolate(fields: Sequence[CaptureTimeField], x, y) -> Extrapolated:
+    """Richardson extrapolation of three nested grids (spacing ratio 2) at states ``(x, y)``."""
+    if len(fields) != 3:
+        raise ValueError(f"extrapolation needs three grids, got {len(fields)}")
+    hs = [f.spec.h for f in fields]
+    if not all(math.isclose(hs[k], 2 * hs[k + 1], rel_tol=1e-12) for k in range(2)):
+        raise ValueError(f"the grids must halve: spacings {hs}")
+    T = np.stack([f.value(x, y) for f in fields])
+    d1, d2 = T[0] - T[1], T[1] - T[2]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = d1 / d2
+        p = np.log2(ratio)
+        mono = np.isfinite(p) & (d1 * d2 > 0) & (p >= 0.5) & (p <= 4.0)
+        denom = np.where(mono, 2.0 ** p - 1.0, 1.0)
+        value = np.where(mono, T[2] - d2 / denom, T[2])
+        error = np.where(mono, 1.25 * np.abs(d2) / denom, 3.0 * np.maximum(np.abs(d1), np.abs(d2)))
+    ok = np.all(np.isfinite(T), axis=0)
+    nan = np.full(T[2].shape, np.nan)
+    return Extrapolated(T, T[2], np.where(mono & ok, p, np.nan), np.where(ok, value, nan), np.where(ok, error, nan),
+                        mono & ok)
