@@ -48,7 +48,7 @@ def test_json_lists_every_catalogue_id(run, catalogue_ids):
     assert {"python", "packages", "git_commit"} <= set(data["environment"])
     kinds = {e["kind"] for e in data["errata"]}
     assert kinds <= {"typo", "notation", "hypothesis", "false"}
-    assert sorted(e["claim"] for e in data["errata"] if e["kind"] == "false") == ["proposition-1", "theorem-5", "universal-surface"]
+    assert sorted({e["claim"] for e in data["errata"] if e["kind"] == "false"}) == ["proposition-1", "theorem-5", "universal-surface"]
     assert all({"claim", "kind", "printed", "derived", "detail"} <= set(e) for e in data["errata"])
 
 

@@ -25,7 +25,8 @@ from .params import GameParameters  # noqa: E402
 __all__ = ["save", "singular_surfaces_figure", "radial_map_figure", "phase_diagram_figure", "partition_figure",
            "two_partitions_figure", "fig10_roots_figure", "regions_figure", "value_function_figure",
            "ocp_trajectories_figure", "theorem1_figure", "omega_map_figure", "lemma2_cycle_figure",
-           "fig8_mirror_projection_figure", "image_partition_figure", "image_robustness_figure"]
+           "fig8_mirror_projection_figure", "image_partition_figure", "image_robustness_figure", "hji_gap_figure",
+           "hji_controls_figure", "value_bounds_axis_figure"]
 
 
 def save(fig, figure_dir: Path, name: str) -> str:
@@ -545,4 +546,93 @@ def image_robustness_figure(curves: dict, exact_rows: list, fixed_rows: list, fi
     ax.set_title("closed loop vs Gamma_P(Ve_max)")
     ax.legend(fontsize=6)
     fig.tight_layout()
+    return save(fig, figure_dir, name)
+
+
+def _hji_box(p: GameParameters, speed: float, n: int = 161):
+    from .game import hji
+    _, _, x_s, y_s, _ = hji.reference_domain(p, speed)
+    X, Y = np.meshgrid(np.linspace(0, x_s, n), np.linspace(0, y_s, int(n * y_s / x_s)), indexing="xy")
+    return X, Y, x_s, y_s
+
+
+def hji_gap_figure(p: GameParameters, speed: float, fields, figure_dir: Path, name: str = "hji_gap") -> str:
+    """Quadrant I: the extrapolated HJI capture time minus the synthesis's ``V``, with the contours where the gap is
+    one and three HJI error bars, over the partition ``P(speed)``."""
+    from .game import Synthesis, hji
+    X, Y, x_s, y_s = _hji_box(p, speed)
+    E = hji.extrapolate(fields, X, Y)
+    V = Synthesis.from_params(p, speed=speed).value(X, Y).V
+    gap = np.where(np.hypot(X, Y) > p.l, E.value - V, np.nan)
+    fig, ax = plt.subplots(figsize=(5.4, 5.4 * min(y_s / x_s, 1.6)))
+    lim = float(np.nanpercentile(np.abs(gap), 99)) or 1e-3
+    pc = ax.pcolormesh(X, Y, gap, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
+    cb = fig.colorbar(pc, ax=ax, shrink=0.8)
+    cb.set_label(r"$T_{\mathrm{HJI}} - V_{\mathrm{synthesis}}$ (extrapolated)")
+    z = np.abs(gap) / E.error
+    ax.contour(X, Y, z, levels=[1.0], colors="0.35", linewidths=0.8, linestyles="--")
+    ax.contour(X, Y, z, levels=[3.0], colors="k", linewidths=1.0)
+    _draw_partition(ax, p, speed, "tab:green", f"P({speed:g})", y_s)
+    ax.plot([], [], color="0.35", ls="--", lw=0.8, label="gap = 1 error bar")
+    ax.plot([], [], color="k", lw=1.0, label="gap = 3 error bars")
+    th = np.linspace(0, np.pi / 2, 100)
+    ax.fill(np.r_[0, p.l * np.sin(th)], np.r_[0, p.l * np.cos(th)], color="0.85")
+    ax.set_xlim(0, x_s)
+    ax.set_ylim(0, y_s)
+    ax.set_aspect("equal")
+    ax.set_xlabel("$x$")
+    ax.set_ylabel("$y$ (heading)")
+    ax.legend(loc="upper right", fontsize=7)
+    ax.set_title(f"HJI value minus the paper's synthesis, $V_e = {speed:g}$", fontsize=10)
+    return save(fig, figure_dir, name)
+
+
+def hji_controls_figure(p: GameParameters, speed: float, field, figure_dir: Path, name: str = "hji_controls") -> str:
+    """Quadrant I: the pursuer's controls read from the HJI gradient (finest grid) over the partition of Table 1."""
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+    X, Y, x_s, y_s = _hji_box(p, speed, n=241)
+    u1, u2 = field.pursuer_controls(X, Y)
+    code = np.full(X.shape, np.nan)
+    code[(u1 > 0) & (u2 > 0)] = 0
+    code[u1 > u2] = 1
+    code[u1 < u2] = 2
+    code[(u1 < 0) & (u2 < 0)] = 3
+    code[np.hypot(X, Y) <= p.l] = np.nan
+    colors = ["#9ecae1", "#fdae6b", "#a1d99b", "#bcbddc"]
+    names = ["straight", "rotate cw (toward +x)", "rotate ccw", "backward"]
+    fig, ax = plt.subplots(figsize=(5.4, 5.4 * min(y_s / x_s, 1.6)))
+    ax.pcolormesh(X, Y, code, cmap=ListedColormap(colors), vmin=-0.5, vmax=3.5, shading="auto")
+    _draw_partition(ax, p, speed, "k", "Table 1", y_s)
+    ax.legend(handles=[Patch(color=c, label=n) for c, n in zip(colors, names)] +
+              [plt.Line2D([], [], color="k", label="Table 1: UP, TS, BS (dashed), US")], loc="upper right", fontsize=7)
+    ax.set_xlim(0, x_s)
+    ax.set_ylim(0, y_s)
+    ax.set_aspect("equal")
+    ax.set_xlabel("$x$")
+    ax.set_ylabel("$y$ (heading)")
+    ax.set_title(f"Pursuer controls from the HJI gradient, $h = {field.spec.h:g}$, $V_e = {speed:g}$", fontsize=10)
+    return save(fig, figure_dir, name)
+
+
+def value_bounds_axis_figure(p: GameParameters, rows: list, figure_dir: Path, name: str = "value_bounds_axis") -> str:
+    """Along the y-axis, both speeds: the lower bound, the HJI value with its error bar, the upper bound and the
+    synthesis against ``y`` (``rows``: the evidence records of ``value-bounds`` with ``x == 0``)."""
+    speeds = sorted({r["speed"] for r in rows}, reverse=True)
+    fig, axes = plt.subplots(1, len(speeds), figsize=(5.2 * len(speeds), 4.0), squeeze=False)
+    for ax, sp_ in zip(axes[0], speeds):
+        rr = sorted((r for r in rows if r["speed"] == sp_), key=lambda r: r["y"])
+        yv = np.array([r["y"] for r in rr])
+        get = lambda k: np.array([np.nan if r[k] is None else r[k] for r in rr], float)
+        ax.plot(yv, get("synthesis"), "k-", lw=1.2, label="synthesis (paper)")
+        ax.plot(yv, get("lower"), "v-", color="tab:blue", ms=4, label="lower: best straight line")
+        ax.plot(yv, get("upper"), "^-", color="tab:red", ms=4, label="upper: HJI pursuer vs worst evader found")
+        ax.errorbar(yv, get("hji"), yerr=get("hji_error"), fmt="o", color="tab:green", ms=3, capsize=2,
+                    label="HJI (extrapolated)")
+        ax.axvline(p.l * p.Vp_max / sp_, color="0.5", ls=":", lw=1)
+        ax.text(p.l * p.Vp_max / sp_, ax.get_ylim()[1], " $y_c$", va="top", fontsize=8, color="0.4")
+        ax.set_xlabel("$y$ on the axis ($x = 0$)")
+        ax.set_ylabel("capture time")
+        ax.set_title(f"$V_e = {sp_:g}$", fontsize=10)
+        ax.legend(fontsize=7, loc="upper left")
     return save(fig, figure_dir, name)

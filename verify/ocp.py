@@ -28,7 +28,7 @@ import numpy as np
 from .params import GameParameters
 
 __all__ = ["PursuerSolution", "structured_min_time", "general_min_time", "EvaderOptimum", "evader_optimum",
-           "capture_time_closed_form", "solve_state", "solve_batch"]
+           "capture_time_closed_form", "solve_state", "solve_batch", "best_reply_scan", "best_straight_line"]
 
 _IPOPT = {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
           "ipopt.max_iter": 600, "ipopt.acceptable_tol": 1e-8}
@@ -412,3 +412,61 @@ def best_reply_scan(params: GameParameters, x0: float, y0: float, alpha: float, 
             res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
             best = min(best, float(vals[k]), float(res.fun) if res.success else math.inf)
     return best
+
+
+def _reply_times(params: GameParameters, x0: float, y0: float, alpha, speed: float, t1) -> np.ndarray:
+    """:func:`capture_time_closed_form` vectorized: ``t1 + straight time`` for arrays ``alpha`` x ``t1``, each of the four
+    (turn sense, drive sense) pairs; shape ``(4,) + broadcast(alpha, t1).shape``."""
+    Vp, b, l = params.Vp_max, params.b, params.l
+    alpha, t1 = np.broadcast_arrays(np.asarray(alpha, float), np.asarray(t1, float))
+    ex, ey = speed * np.sin(alpha), speed * np.cos(alpha)
+    E1x, E1y = x0 + ex * t1, y0 + ey * t1
+    C = E1x * E1x + E1y * E1y - l * l
+    out = []
+    for rot in (1, -1):
+        th = np.pi / 2 - rot * Vp * t1 / b
+        for drive in (1, -1):
+            wx, wy = ex - drive * Vp * np.cos(th), ey - drive * Vp * np.sin(th)
+            A, B = wx * wx + wy * wy, 2 * (E1x * wx + E1y * wy)
+            disc = B * B - 4 * A * C
+            with np.errstate(invalid="ignore", divide="ignore"):
+                tt = (-B - np.sqrt(np.maximum(disc, 0.0))) / (2 * A)
+            tt = np.where((A > 0) & (disc >= 0) & (B < 0), tt, np.inf)
+            out.append(t1 + np.where(C <= 0, 0.0, tt))
+    return np.stack(out)
+
+
+def best_straight_line(params: GameParameters, x0: float, y0: float, speed: float, n_alpha: int = 144,
+                       n_t1: int = 2001) -> tuple[float, float]:
+    """The evader's best committed straight line against the pursuer's best rotate-then-straight reply, solver-free.
+
+    ``max over alpha`` of ``min over t1 in [0, pi b/Vp]`` and the four (turn, drive) pairs of the closed-form
+    capture time (:func:`capture_time_closed_form`): a scan over ``alpha`` (``n_alpha`` headings) and ``t1``
+    (``n_t1`` points), then a bounded search in ``alpha`` around the best heading with the reply refined in
+    ``t1`` on the closed form. Returns ``(value, alpha)``; ``alpha`` clockwise from the initial heading.
+    """
+    from scipy.optimize import minimize_scalar
+    if math.hypot(x0, y0) <= params.l:
+        return 0.0, 0.0
+    t_hi = math.pi * params.b / params.Vp_max
+    t1 = np.linspace(0.0, t_hi, n_t1)
+
+    def reply(a: float) -> float:
+        vals = _reply_times(params, x0, y0, a, speed, t1)
+        k_combo, k = np.unravel_index(int(np.argmin(vals)), vals.shape)
+        best = float(vals[k_combo, k])
+        rot, drive = ((1, 1), (1, -1), (-1, 1), (-1, -1))[k_combo]
+        f = lambda t: t + capture_time_closed_form(params, x0, y0, a, speed, t, rot, drive)
+        lo, hi = t1[max(k - 1, 0)], t1[min(k + 1, n_t1 - 1)]
+        res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-13})
+        return min(best, float(res.fun)) if res.success else best
+
+    grid = np.linspace(-math.pi, math.pi, n_alpha, endpoint=False)
+    coarse = _reply_times(params, x0, y0, grid[:, None], speed, np.linspace(0.0, t_hi, 241)[None, :]).min(axis=(0, 2))
+    k = int(np.argmax(coarse))
+    h = 2 * math.pi / n_alpha
+    res = minimize_scalar(lambda a: -reply(a), bounds=(grid[k] - h, grid[k] + h), method="bounded",
+                          options={"xatol": 1e-10})
+    a_best = float(res.x)
+    v_best, v_grid = reply(a_best), reply(float(grid[k]))
+    return (v_best, a_best) if v_best >= v_grid else (v_grid, float(grid[k]))

@@ -103,6 +103,11 @@ class Context:
         if self.quick and self.thorough:
             raise ValueError("a run is either quick or thorough, not both")
 
+    @property
+    def depth(self) -> str:
+        """``"quick"``, ``"default"`` or ``"thorough"``."""
+        return "quick" if self.quick else "thorough" if self.thorough else "default"
+
     def samples(self, full: int, quick: int, thorough: int | None = None) -> int:
         """The sample count for this run depth; ``thorough`` defaults to ``full``."""
         if self.quick:

@@ -1,8 +1,8 @@
 """The level-set solve of :mod:`verify.game.hji`, run in a fresh interpreter (``python -m verify.game._hji_worker``).
 
 JAX is multithreaded and not fork-safe, so it is imported only here, in a process of its own
-that nothing forks: the claims' worker pool never holds a JAX runtime. Input: a JSON spec
-(:meth:`verify.game.hji.GridSpec.to_json`); output: an ``.npz`` with the first-reach time field.
+that nothing forks: the claims' worker pool never holds a JAX runtime. Input: a JSON list of
+specs (:class:`verify.game.hji.GridSpec` as a dict) and output paths; output: one ``.npz`` per spec.
 """
 from __future__ import annotations
 
@@ -81,7 +81,9 @@ def solve(spec: dict, progress: bool = True) -> dict:
                                                hamiltonian_postprocessor=hj.solver.backwards_reachable_tube)
     values = jnp.linalg.norm(grid.states, axis=-1) - l
     prev = np.asarray(values, dtype=np.float64)
-    T = np.where(prev <= 0, 0.0, np.inf)
+    # captured means |q| <= l, decided in float64 (a float32 |q| - l on the circle can round either way)
+    X, Y = (np.asarray(c, dtype=np.float64) for c in np.meshgrid(*grid.coordinate_vectors, indexing="ij"))
+    T = np.where(np.hypot(X, Y) <= l * (1 + 1e-6), 0.0, np.inf)
     dt = spec["snapshot"]
     n_snap = int(np.ceil(horizon / dt - 1e-9))
     bar = None
@@ -110,10 +112,12 @@ def solve(spec: dict, progress: bool = True) -> dict:
 
 
 def main(argv: list[str]) -> int:
-    spec_path, out_path = argv[0], argv[1]
-    spec = json.loads(open(spec_path, encoding="utf-8").read())
-    res = solve(spec, progress=spec.get("progress", True))
-    np.savez(out_path, T=res["T"], x=res["x"], y=res["y"], seconds=res["seconds"])
+    """``argv[0]``: a JSON list of ``{"spec": ..., "out": path}``; each field is written to its ``.npz`` in turn."""
+    jobs = json.loads(open(argv[0], encoding="utf-8").read())
+    for job in jobs:
+        spec = job["spec"]
+        res = solve(spec, progress=spec.get("progress", True))
+        np.savez(job["out"], T=res["T"], x=res["x"], y=res["y"], seconds=res["seconds"])
     return 0
 
 

@@ -42,8 +42,8 @@ import numpy as np
 
 from ..params import GameParameters
 
-__all__ = ["GridSpec", "CaptureTimeField", "Extrapolated", "grid_sequence", "solve_field", "solve_sequence",
-           "extrapolate", "reference_domain", "DEPTHS"]
+__all__ = ["GridSpec", "CaptureTimeField", "Extrapolated", "grid_sequence", "solve_field", "solve_fields", "solve_sequence",
+           "extrapolate", "richardson", "reference_domain", "DEPTHS"]
 
 _ROOT = Path(__file__).resolve().parents[2]
 CACHE_DIR = Path(os.environ.get("VERIFY_HJI_CACHE", _ROOT / ".cache" / "hji"))
@@ -52,19 +52,19 @@ CACHE_DIR = Path(os.environ.get("VERIFY_HJI_CACHE", _ROOT / ".cache" / "hji"))
 DEPTHS = {"quick": (0.2, 0.1, 0.05), "default": (0.1, 0.05, 0.025), "thorough": (0.05, 0.025, 0.0125)}
 
 
-def reference_domain(params: GameParameters, speed: float) -> tuple[float, float, float, float]:
-    """``(x_max, y_max, r_states, horizon)`` of the quarter-plane solve for one speed.
+def reference_domain(params: GameParameters, speed: float) -> tuple[float, float, float, float, float]:
+    """``(x_max, y_max, x_states, y_states, horizon)`` of the quarter-plane solve for one speed.
 
-    The states checked lie within ``r_states`` (``3.5 l``, and up to ``1.6 y_c`` along the
-    y-axis, so that the US is covered); the domain adds a margin of ``l`` (the evader flees
+    The states checked lie in ``[0, 3 l] x [0, max(3 l, 1.5 y_c)]`` (so that the US is covered along the
+    y-axis); the domain adds a margin of ``l`` (the evader flees
     outward while the pursuer turns); the horizon is 25% beyond the US value at the top of
     the state box, ``(y_s - l)/(Vp - V)``. A state not reached within the horizon gets no value.
     """
     l, Vp = params.l, params.Vp_max
     y_c = l * Vp / speed
-    x_s, y_s = 3.5 * l, max(3.5 * l, 1.6 * y_c)
+    x_s, y_s = 3.0 * l, max(3.0 * l, 1.5 * y_c)
     horizon = 1.25 * (y_s - l) / (Vp - speed)
-    return x_s + l, y_s + l, max(x_s, y_s), horizon
+    return x_s + l, y_s + l, x_s, y_s, horizon
 
 
 @dataclass(frozen=True)
@@ -95,7 +95,7 @@ class GridSpec:
             raise ValueError(f"speed: must satisfy 0 < speed < Vp_max = {params.Vp_max}, got {speed}")
         if not h > 0:
             raise ValueError(f"h: the grid spacing must be > 0, got {h}")
-        xm, ym, _, hor = reference_domain(params, speed)
+        xm, ym, _, _, hor = reference_domain(params, speed)
         hh = h * params.l
         return cls(params.l, params.b, params.Vp_max, float(speed), hh, xm, ym,
                    float(horizon if horizon is not None else hor), hh / params.Vp_max, domain)
@@ -113,7 +113,7 @@ class GridSpec:
     def key(self) -> str:
         """Content hash of the spec, the solver code and the level-set library's version."""
         h = hashlib.sha256(json.dumps(asdict(self), sort_keys=True).encode())
-        for path in (Path(__file__), Path(__file__).with_name("_hji_worker.py"), _ROOT / "derivations" / "model.py"):
+        for path in (Path(__file__).with_name("_hji_worker.py"), _ROOT / "derivations" / "model.py"):  # what solves
             h.update(path.read_bytes())
         for pkg in ("jax", "hj_reachability"):
             try:
@@ -209,37 +209,60 @@ class CaptureTimeField:
             return Vx / n, Vy / n
 
 
-def _run_worker(spec: GridSpec, out: Path, progress: bool) -> None:
+def _run_worker(jobs: list[tuple[GridSpec, Path]], progress: bool) -> None:
+    """Solve ``jobs`` in one fresh interpreter (one JAX start-up for all of them)."""
     with tempfile.TemporaryDirectory(prefix="hji-") as tmp:
-        spec_path = Path(tmp) / "spec.json"
-        spec_path.write_text(json.dumps({**asdict(spec), "progress": progress}))
+        spec_path = Path(tmp) / "jobs.json"
+        spec_path.write_text(json.dumps([{"spec": {**asdict(s), "progress": progress}, "out": str(o)} for s, o in jobs]))
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join([str(_ROOT)] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
         env.setdefault("JAX_PLATFORMS", "cpu")
-        proc = subprocess.run([sys.executable, "-m", "verify.game._hji_worker", str(spec_path), str(out)],
+        proc = subprocess.run([sys.executable, "-m", "verify.game._hji_worker", str(spec_path)],
                               cwd=_ROOT, env=env, stdout=subprocess.PIPE, stderr=None if progress else subprocess.PIPE,
                               text=True)
         if proc.returncode != 0:
             raise RuntimeError(f"the level-set solve failed (exit {proc.returncode}): {(proc.stderr or '')[-2000:]}")
 
 
-def solve_field(spec: GridSpec, progress: bool = True, cache: bool = True) -> CaptureTimeField:
-    """The field of ``spec``, from the cache or solved in a fresh interpreter (JAX never enters this process)."""
+def solve_fields(specs: Sequence[GridSpec], progress: bool = True, cache: bool = True) -> list[CaptureTimeField]:
+    """The fields of ``specs``, from the cache or solved together in one fresh interpreter (JAX never enters this
+    process). A lock per field keeps two processes from solving the same one."""
     CACHE_DIR.mkdir(parents=True, exist_ok=True)
-    key = spec.key()
-    path = CACHE_DIR / f"{key}.npz"
-    with open(CACHE_DIR / f"{key}.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)  # a second process asking for the same field waits for the first
-        if not (cache and path.exists()):
-            fd, tmp = tempfile.mkstemp(prefix=key, suffix=".npz", dir=CACHE_DIR)
-            os.close(fd)
+    keys = [s.key() for s in specs]
+    paths = [CACHE_DIR / f"{k}.npz" for k in keys]
+    locks = []
+    try:
+        for k in sorted(set(keys)):  # a fixed order: no deadlock between two processes
+            fh = open(CACHE_DIR / f"{k}.lock", "w")
+            fcntl.flock(fh, fcntl.LOCK_EX)
+            locks.append(fh)
+        todo = {k: (s, p) for s, k, p in zip(specs, keys, paths) if not (cache and p.exists())}
+        if todo:
+            tmps = {}
             try:
-                _run_worker(spec, Path(tmp), progress)
-                os.replace(tmp, path)
+                for k in todo:
+                    fd, tmp = tempfile.mkstemp(prefix=k, suffix=".npz", dir=CACHE_DIR)
+                    os.close(fd)
+                    tmps[k] = Path(tmp)
+                _run_worker([(s, tmps[k]) for k, (s, _) in todo.items()], progress)
+                for k, (_, p) in todo.items():
+                    os.replace(tmps[k], p)
             finally:
-                Path(tmp).unlink(missing_ok=True)
-        with np.load(path) as z:
-            return CaptureTimeField(spec, z["x"], z["y"], z["T"], float(z["seconds"]))
+                for t in tmps.values():
+                    t.unlink(missing_ok=True)
+        out = []
+        for s, p in zip(specs, paths):
+            with np.load(p) as z:
+                out.append(CaptureTimeField(s, z["x"], z["y"], z["T"], float(z["seconds"])))
+        return out
+    finally:
+        for fh in locks:
+            fh.close()
+
+
+def solve_field(spec: GridSpec, progress: bool = True, cache: bool = True) -> CaptureTimeField:
+    """One field (see :func:`solve_fields`)."""
+    return solve_fields([spec], progress=progress, cache=cache)[0]
 
 
 def grid_sequence(params: GameParameters, speed: float, depth: str = "default") -> list[GridSpec]:
@@ -252,7 +275,7 @@ def grid_sequence(params: GameParameters, speed: float, depth: str = "default") 
 def solve_sequence(params: GameParameters, speed: float, depth: str = "default",
                    progress: bool = True) -> list[CaptureTimeField]:
     """Solve (or load) the grid sequence of ``depth``, coarsest first."""
-    return [solve_field(s, progress=progress) for s in grid_sequence(params, speed, depth)]
+    return solve_fields(grid_sequence(params, speed, depth), progress=progress)
 
 
 @dataclass(frozen=True)
@@ -278,6 +301,14 @@ class Extrapolated:
         return np.all(np.isfinite(self.values), axis=0)
 
 
+def richardson(values: np.ndarray, order: float) -> tuple[np.ndarray, np.ndarray]:
+    """Extrapolated value and GCI error ``1.25 |T_3 - T_2| / (2^p - 1)`` of three grids (``values`` shape ``(3, ...)``)
+    at one given order ``p`` (for example a family's median observed order: pointwise orders are noisy)."""
+    d2 = values[1] - values[2]
+    denom = 2.0 ** float(order) - 1.0
+    return values[2] - d2 / denom, 1.25 * np.abs(d2) / denom
+
+
 def extrapolate(fields: Sequence[CaptureTimeField], x, y) -> Extrapolated:
     """Richardson extrapolation of three nested grids (spacing ratio 2) at states ``(x, y)``."""
     if len(fields) != 3:
@@ -286,8 +317,8 @@ def extrapolate(fields: Sequence[CaptureTimeField], x, y) -> Extrapolated:
     if not all(math.isclose(hs[k], 2 * hs[k + 1], rel_tol=1e-12) for k in range(2)):
         raise ValueError(f"the grids must halve: spacings {hs}")
     T = np.stack([f.value(x, y) for f in fields])
-    d1, d2 = T[0] - T[1], T[1] - T[2]
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore"):  # unreached states are inf on some grid: nan, then masked
+        d1, d2 = T[0] - T[1], T[1] - T[2]
         ratio = d1 / d2
         p = np.log2(ratio)
         mono = np.isfinite(p) & (d1 * d2 > 0) & (p >= 0.5) & (p <= 4.0)

@@ -1,0 +1,114 @@
+"""The HJI level-set value (verify.game.hji), the sampled-data loop and the checks built on them (issue 10).
+
+The fields are the quick sequence (h = 0.2, 0.1, 0.05), solved once and cached under .cache/hji/.
+"""
+import numpy as np
+import pytest
+
+from verify import GameParameters
+from verify.claims.value import compare_families, family_extrapolation, hji_states
+from verify.game import PartitionStrategy, Synthesis, hji
+from verify.game.sampled import play_sampled, straight_evader
+from verify.ocp import best_straight_line, evader_optimum
+
+P = GameParameters()
+
+
+@pytest.fixture(scope="module")
+def fields():
+    return hji.solve_sequence(P, P.Ve_max, "quick", progress=False)
+
+
+def test_affine_split_of_eq1_is_exact():
+    from derivations.model import affine_form
+    assert all(e == 0 for e in affine_form().residual)
+
+
+def test_region_i_closed_form_within_the_error_bar(fields):
+    syn = Synthesis.from_params(P)
+    x, y = hji_states(P, P.Ve_max, 0.5)
+    F = syn.value(x, y)
+    E = hji.extrapolate(fields, x, y)
+    value, err, _ = family_extrapolation(E, F.family)
+    m = (F.family == 1) & E.reached
+    assert m.sum() >= 3
+    # Region I's V is the closed-form root of |q - (0, Vp V)| = l - Ve V (certified elsewhere)
+    assert np.all(np.abs(value[m] - F.V[m]) <= err[m] + 1e-6)
+
+
+def test_quarter_plane_equals_whole_plane(fields):
+    q = fields[0]
+    f = hji.solve_field(q.spec.full_plane(), progress=False)
+    X, Y = np.meshgrid(q.x, q.y, indexing="ij")
+    a, c = q.value(X, Y), f.value(X, Y)
+    both = np.isfinite(a) & np.isfinite(c)
+    assert both.sum() > 50
+    assert np.max(np.abs(a[both] - c[both])) < 1e-4
+    # and the whole plane is mirror symmetric
+    assert np.allclose(f.value(-X, Y)[both], c[both], atol=1e-4)
+    assert np.allclose(f.value(X, -Y)[both], c[both], atol=1e-4)
+
+
+@pytest.mark.slow
+def test_a_wrong_synthesis_is_caught():
+    # the default grids (about 25 s cold): at the quick ones Region II's error bar (~0.06) is wider than a 2% error
+    fields = hji.solve_sequence(P, P.Ve_max, "default", progress=False)
+    syn = Synthesis.from_params(P)
+    x, y = hji_states(P, P.Ve_max, 0.25)
+    F = syn.value(x, y)
+    E = hji.extrapolate(fields, x, y)
+    right = compare_families(E, F.V, F.family, x, y)
+    wrong_V = np.where(F.family == 3, 0.98 * F.V, F.V)     # V scaled by 0.98 in Region II
+    wrong = compare_families(E, wrong_V, F.family, x, y)
+    assert right["II"]["verdict"] != "disagrees"
+    assert wrong["II"]["verdict"] == "disagrees"
+
+
+def test_controls_from_the_gradient(fields):
+    f = fields[-1]
+    # on the axis below y_c the pursuer goes straight and the evader runs straight away
+    u1, u2 = f.pursuer_controls(np.array([0.0]), np.array([1.4]))
+    assert u1[0] == u2[0] == P.Vp_max
+    sx, cy = f.evader_direction(np.array([0.0]), np.array([1.4]))
+    assert abs(sx[0]) < 1e-9 and cy[0] > 0.99
+    # by the mirror symmetry x -> -x the turn reverses
+    a = f.pursuer_controls(np.array([1.2, -1.2]), np.array([1.2, 1.2]))
+    assert a[0][0] == a[1][1] and a[1][0] == a[0][1]
+
+
+def test_straight_line_bound_matches_ipopt():
+    for x0, y0 in ((0.0, 2.0), (1.0, 1.0)):
+        v, _ = best_straight_line(P, x0, y0, P.Ve_max)
+        e = evader_optimum(P, x0, y0, P.Ve_max)
+        assert abs(v - e.value) < 1e-6
+
+
+def test_bounds_bracket_region_i():
+    # Region I on the axis: the value (y - l)/(Vp - Ve) is forced by the line and guaranteed by going straight
+    x0, y0 = 0.0, 1.4
+    exact = (y0 - P.l) / (P.Vp_max - P.Ve_max)
+    lower, _ = best_straight_line(P, x0, y0, P.Ve_max)
+    straight = lambda x, y: (np.full_like(x, P.Vp_max), np.full_like(x, P.Vp_max))
+    heads = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    up = play_sampled(P, straight, straight_evader(heads), np.zeros(24), np.full(24, y0), P.Ve_max, dt=0.005).capture_time
+    assert lower <= exact + 1e-9 <= up.max() + 0.01
+    assert abs(lower - exact) < 1e-6
+
+
+def test_a_stalling_pursuer_is_caught():
+    # Pi_P(Ve_max) as printed chatters on the US: against an evader leaving the axis it never captures
+    paper = PartitionStrategy(P, P.Ve_max)
+    y0 = 1.3 * P.y_c
+    r = play_sampled(P, lambda x, y: paper.controls(x, y), straight_evader(np.pi / 2 - np.deg2rad(20)),
+                     [0.0], [y0], P.Ve_max, dt=0.01, t_max=20.0)
+    assert np.isinf(r.capture_time[0])
+    assert abs(r.mean_nu[0]) < 1e-9
+
+
+def test_grid_spec_rejects_bad_input():
+    with pytest.raises(ValueError, match="speed"):
+        hji.GridSpec.for_params(P, 1.5, 0.1)
+    with pytest.raises(ValueError, match="h"):
+        hji.GridSpec.for_params(P, 0.6, -0.1)
+    with pytest.raises(ValueError, match="depth"):
+        hji.grid_sequence(P, 0.6, "deep")

@@ -1,0 +1,389 @@
+"""Beyond the paper: the game's true value (issue 10): ``value-hji`` and ``value-bounds``.
+
+``value-hji`` holds the paper's synthesis (:class:`~verify.game.Synthesis`) against the level-set
+solution of the HJI equation (:mod:`verify.game.hji`), which shares nothing with it but Eq. (1).
+A family of the synthesis *agrees* where the extrapolated gap lies inside the HJI error bar, and
+*disagrees* only beyond three error bars, at states where the three grids converge monotonically
+(the asymptotic range); everything in between is undecided and counted as such.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..game import Synthesis
+from ..game import hji
+from ..params import GameParameters
+from ..registry import Context, Outcome, Status, check
+from .optimal_control import variant_parameters
+
+__all__ = ["hji_states", "compare_families", "family_extrapolation", "FAMILY_NAMES"]
+
+FAMILY_NAMES = Synthesis.REGION_NAMES
+
+
+def hji_states(params: GameParameters, speed: float, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """A lattice of quadrant I inside the HJI state box (:func:`~verify.game.hji.reference_domain`), outside the disc,
+    plus a column on the y-axis and one beside it (``x = 0.03 l``); ``step`` in units of ``l``."""
+    l = params.l
+    _, _, x_s, y_s, _ = hji.reference_domain(params, speed)
+    g = np.arange(step / 2, x_s + 1e-9, step) * l
+    h = np.arange(step / 2, y_s + 1e-9, step) * l
+    X, Y = np.meshgrid(g, h, indexing="ij")
+    ya = np.arange(1.1 * l, y_s + 1e-9, step / 2 * l)
+    x = np.concatenate([X.ravel(), np.zeros_like(ya), np.full_like(ya, 0.03 * l)])
+    y = np.concatenate([Y.ravel(), ya, ya])
+    keep = np.hypot(x, y) > 1.05 * l
+    return x[keep], y[keep]
+
+
+def family_extrapolation(E: hji.Extrapolated, family: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict]:
+    """HJI value and error per state with one order per synthesis family (the median of its pointwise observed
+    orders: a pointwise order can be coincidentally high and shrink its own error bar). Returns
+    ``(value, error, {family code: order})``; states outside the asymptotic range keep :func:`hji.extrapolate`'s."""
+    value, err = E.value.copy(), E.error.copy()
+    orders = {}
+    for code in sorted(set(int(c) for c in np.unique(family))):
+        m = (family == code) & E.reached
+        if code <= 0 or not np.isfinite(E.order[m]).any():
+            continue
+        orders[code] = p_f = float(np.nanmedian(E.order[m]))
+        mm = m & E.monotone
+        value[mm], err[mm] = hji.richardson(E.values[:, mm], p_f)
+    return value, err, orders
+
+
+def compare_families(E: hji.Extrapolated, V: np.ndarray, family: np.ndarray, x, y, tol: float = 1e-6) -> dict:
+    """Per synthesis family: per-grid and extrapolated gaps (HJI minus synthesis, signed), agreement counts, the
+    disagreeing states. ``tol`` is the synthesis's own accuracy, added to the error bar."""
+    out = {}
+    gaps_grid = E.values - V[None, :]
+    usable = E.reached & np.isfinite(V)
+    value, err, orders = family_extrapolation(E, family)
+    gap = value - V
+    err = err + tol
+    for code in sorted(set(int(c) for c in family[usable])):
+        if code <= 0:
+            continue
+        m = usable & (family == code)
+        idx = np.flatnonzero(m)
+        p_f = orders.get(code)
+        z = np.abs(gap[m]) / err[m]
+        agree = z <= 1
+        beyond = (z > 3) & E.monotone[m]
+        rows = sorted(({"x": float(x[i]), "y": float(y[i]), "synthesis": float(V[i]), "hji": float(value[i]),
+                        "gap": float(gap[i]), "error": float(err[i]), "pointwise_order": float(E.order[i])}
+                       for i, b in zip(idx, beyond) if b), key=lambda r: -abs(r["gap"]) / r["error"])
+        out[FAMILY_NAMES[code]] = {
+            "n": int(m.sum()),
+            "per_grid": [{"h": None, "median_gap": float(np.median(g[m])), "worst_gap": float(g[m][np.argmax(np.abs(g[m]))])}
+                         for g in gaps_grid],
+            "extrapolated_median_gap": float(np.median(gap[m])),
+            "extrapolated_worst_gap": float(gap[m][np.argmax(np.abs(gap[m]))]),
+            "median_error": float(np.median(err[m])),
+            "median_order": p_f,
+            "monotone": int(E.monotone[m].sum()),
+            "agree": int(agree.sum()), "undecided": int((~agree & ~beyond).sum()), "disagree": int(beyond.sum()),
+            "disagreeing_states": rows[:12],
+            "verdict": ("disagrees" if beyond.any() else "agrees" if agree.mean() >= 2 / 3 else "undecided"),
+        }
+    return out
+
+
+def _study(p: GameParameters, speed: float, fields, step: float):
+    """States, synthesis and extrapolation for one parameter set and speed on its three ``fields``."""
+    x, y = hji_states(p, speed, step)
+    F = Synthesis.from_params(p, speed=speed).value(x, y)
+    E = hji.extrapolate(fields, x, y)
+    fams = compare_families(E, F.V, F.family, x, y)
+    for fam in fams.values():
+        for row, f in zip(fam["per_grid"], fields):
+            row["h"] = f.spec.h
+    grids = [{"h": f.spec.h, "shape": list(f.spec.shape), "seconds": round(f.seconds, 2), "horizon": f.spec.horizon,
+              "domain": [f.spec.x_max, f.spec.y_max]} for f in fields]
+    unreached = int((~E.reached).sum())
+    return fields, (x, y), F, E, fams, grids, unreached
+
+
+@check("value-hji")
+def value_hji(ctx: Context) -> Outcome:
+    """The synthesis's V against the HJI capture time, per family, with observed orders and extrapolated gaps."""
+    from ..figures import hji_gap_figure, hji_controls_figure
+    out = Outcome()
+    p = ctx.params
+    depth = ctx.depth
+    step = 0.5 if ctx.quick else 0.25
+    cases = [(p, p.Ve_max, depth), (p, p.Ve, depth)]
+    if not ctx.quick:  # the other parameter sets of partition-ocp, one grid level coarser (the budget of issue 10)
+        coarser = "quick" if depth == "default" else "default"
+        cases += [(q, q.Ve_max, coarser) for q in variant_parameters(p)[1:]]
+    specs = [hji.grid_sequence(q, speed, dep) for q, speed, dep in cases]
+    mirror_spec = specs[0][0].full_plane()
+    solved = hji.solve_fields([s for seq in specs for s in seq] + [mirror_spec])  # one JAX start-up for all
+    studies, rows, all_verdicts = {}, [], {}
+    region_i_ok = []
+    for k, (q, speed, dep) in enumerate(cases):
+        fields, (x, y), F, E, fams, grids, unreached = _study(q, speed, solved[3 * k:3 * k + 3], step)
+        label = f"set{k}: b/l={q.rho_d:.3g}, V={speed:.3g}" + (" (paper)" if q is p else "")
+        studies[label] = {"parameters": {"l": q.l, "b": q.b, "Vp_max": q.Vp_max, "speed": speed}, "depth": dep,
+                          "grids": grids, "states": int(x.size), "unreached_within_horizon": unreached, "families": fams}
+        for name, fam in fams.items():
+            all_verdicts[f"{label} / {name}"] = fam["verdict"]
+            rows.append((label, name, fam))
+        if "I" in fams:
+            region_i_ok.append(fams["I"]["disagree"] == 0 and fams["I"]["agree"] >= 2 * fams["I"]["n"] / 3)
+        if q is p:
+            out.figures.append(hji_gap_figure(q, speed, fields, ctx.figure_dir, name=f"hji_gap_V{speed:g}".replace(".", "_")))
+            if speed == p.Ve_max:
+                out.figures.append(hji_controls_figure(q, speed, fields[-1], ctx.figure_dir))
+    # the mirror boundary conditions against the whole plane, on the coarsest grid of the paper's case
+    quarter, full = solved[0], solved[-1]
+    xs, ys = np.meshgrid(quarter.x, quarter.y, indexing="ij")
+    a, c = quarter.value(xs, ys), full.value(xs, ys)
+    both = np.isfinite(a) & np.isfinite(c)
+    mirror_diff = float(np.max(np.abs(a[both] - c[both]))) if both.any() else float("nan")
+    out.evidence.update({
+        "cases": studies, "verdicts": all_verdicts,
+        "mirror_check": {"h": quarter.spec.h, "nodes": int(both.sum()), "max_abs_difference": mirror_diff,
+                         "seconds_quarter": round(quarter.seconds, 2), "seconds_full": round(full.seconds, 2)},
+        "method": ("hj_reachability 0.7: WENO5 + TVD-RK3, Lax-Friedrichs dissipation, CFL 0.75, float32; the minimum "
+                   "capture time is the first time the backward reachable tube of the capture disc covers a state "
+                   "(linear interpolation between snapshots one grid spacing apart in time); the quarter plane with "
+                   "mirror boundaries; three grids halving h; per state the observed order p = log2(d1/d2) and the "
+                   "Richardson value with the grid convergence index 1.25|d2|/(2^p - 1) as its error (outside the "
+                   "asymptotic range: the finest value with 3 max|d|)"),
+        "gap_sign": "gap = HJI - synthesis: positive means the synthesis is below the value (the evader can force more)",
+    })
+    tol_mirror = 1e-4 * float(np.nanmax(a[both])) if both.any() else 0.0
+    conv_ok = all(region_i_ok) and bool(region_i_ok) and mirror_diff <= tol_mirror
+    out.method("hji-convergence", Status.VERIFIED if conv_ok else Status.FAILED,
+               f"the solver reproduces Region I's closed-form time within its own error bars in "
+               f"{sum(region_i_ok)}/{len(region_i_ok)} cases; quarter plane vs whole plane: max |dT| = {mirror_diff:.2e} "
+               f"(tolerance {tol_mirror:.1e}, float32 rounding over the horizon) on {int(both.sum())} nodes")
+    bad = sorted(k for k, v in all_verdicts.items() if v == "disagrees")
+    open_ = sorted(k for k, v in all_verdicts.items() if v == "undecided")
+    good = sorted(k for k, v in all_verdicts.items() if v == "agrees")
+    summary = "; ".join(f"{lab.split(':')[0]} {name}: {fam['extrapolated_median_gap']:+.3g} (median, error "
+                        f"{fam['median_error']:.2g}, {fam['disagree']}/{fam['n']} beyond 3 error bars)"
+                        for lab, name, fam in rows if fam["verdict"] == "disagrees")
+    if bad:
+        st = Status.REFUTED
+        detail = (f"the synthesis is not the value: {len(bad)} family/case pairs disagree beyond 3 HJI error bars "
+                  f"({summary}); agree: {', '.join(good) or 'none'}; undecided: {', '.join(open_) or 'none'}")
+    elif open_:
+        st, detail = Status.FAILED, f"undecided (gaps between 1 and 3 error bars): {', '.join(open_)}; agree: {', '.join(good)}"
+    else:
+        st, detail = Status.VERIFIED, f"every family agrees with the HJI value within its error bar: {', '.join(good)}"
+    out.method("synthesis-vs-hji", st, detail)
+    return out
+
+
+# ----- value-bounds ---------------------------------------------------------------------------------------------
+def bounds_states(p: GameParameters, speed: float, lattice: tuple[np.ndarray, np.ndarray], family: np.ndarray,
+                  reached: np.ndarray, rng, per_region: int) -> list[tuple[str, float, float]]:
+    """States for ``value-bounds`` at one speed: on the y-axis below and above ``y_c``, beside it, in Regions I, II
+    and III (drawn from the HJI lattice where all three grids reached them), and beside the DS."""
+    l = p.l
+    y_c = l * p.Vp_max / speed
+    _, _, _, y_s, _ = hji.reference_domain(p, speed)
+    out = []
+    for f in (0.7, 0.8, 0.9, 1.1, 1.2, 1.3, 1.4, 1.5):
+        if 1.05 * l < f * y_c <= y_s:
+            out.append(("axis below y_c" if f < 1 else "axis above y_c", 0.0, f * y_c))
+    for f in (1.1, 1.3, 1.5):
+        if f * y_c <= y_s:
+            out.append(("beside axis", 0.1 * l, f * y_c))
+    x, y = lattice
+    for code, name in ((1, "I"), (3, "II"), (5, "III")):
+        idx = np.flatnonzero((family == code) & reached & (x > 0.2 * l))
+        for i in rng.choice(idx, size=min(per_region, idx.size), replace=False):
+            out.append((name, float(x[i]), float(y[i])))
+    for xx in (1.5, 1.75, 2.0):
+        out.append(("beside DS", xx * l, 0.05 * l))
+    return out
+
+
+def _bounds_for_speed(p: GameParameters, speed: float, fields, states, ctx: Context, general: bool):
+    """Lower (best straight line), HJI (extrapolated) and upper (HJI pursuer against the worst evader found)."""
+    from ..game import EvaderStrategy, PartitionStrategy
+    from ..game.sampled import play_sampled, reduced_evader, straight_evader
+    from ..ocp import best_straight_line, general_min_time
+    xs = np.array([s[1] for s in states])
+    ys = np.array([s[2] for s in states])
+    syn = Synthesis.from_params(p, speed=speed)
+    F = syn.value(xs, ys)
+    # HJI with the family orders of the lattice (one order per family, as in value-hji)
+    lx, ly = hji_states(p, speed, 0.5 if ctx.quick else 0.25)
+    allx, ally = np.concatenate([lx, xs]), np.concatenate([ly, ys])
+    E = hji.extrapolate(fields, allx, ally)
+    fam_all = syn.value(allx, ally).family
+    hv, he, _ = family_extrapolation(E, fam_all)
+    hv, he = hv[lx.size:], he[lx.size:]
+    # lower: the evader's best committed line against the pursuer's best rotate-then-straight reply
+    lower, alphas, gen = [], [], []
+    for (kind, x0, y0) in states:
+        v, a = best_straight_line(p, x0, y0, speed)
+        g = None
+        if general and kind.startswith(("axis", "beside axis")):
+            sol = general_min_time(p, x0, y0, a, speed, N=40)
+            g = sol.T if sol.converged and np.isfinite(sol.T) else None
+        lower.append(min(v, g) if g is not None else v)
+        alphas.append(a)
+        gen.append(g)
+    lower = np.array(lower)
+    # upper: two pursuer feedbacks, sampled-data, each against a family of evaders; upper = the better guarantee
+    fine = fields[-1]
+    paper = PartitionStrategy(p, speed)
+    y_c = p.l * p.Vp_max / speed
+
+    def banded(x, y, band=0.05 * p.l):
+        # Pi_P(V) with a band on the US: straight while |x| < band above y_c (the law as printed stalls there)
+        u1, u2 = paper.controls(x, y)
+        on = (np.abs(x) < band) & (np.abs(y) >= y_c)
+        return np.where(on, p.Vp_max, u1), np.where(on, np.sign(y) * p.Vp_max, u2)
+
+    def hji_pursuer(x, y):
+        # where the field has no gradient (not reached within the horizon) the banded law takes over
+        u1, u2 = fine.pursuer_controls(x, y)
+        b1, b2 = banded(x, y)
+        ok = np.isfinite(u1) & np.isfinite(u2) & (u1 != 0)
+        return np.where(ok, u1, b1), np.where(ok, u2, b2)
+
+    pursuers = {"HJI-gradient pursuer": hji_pursuer, "Pi_P(V) with a US band": banded}
+    dt = {"quick": 0.02, "default": 0.01, "thorough": 0.005}[ctx.depth]
+    t_max = 1.5 * fine.spec.horizon
+    headings = np.linspace(0, 2 * np.pi, ctx.samples(12, 8, 32), endpoint=False)
+    evaders = {"HJI evader": reduced_evader(fine.evader_direction),
+               "synthesis evader Gamma_P": reduced_evader(EvaderStrategy(p, speed).direction),
+               "best straight line": straight_evader(np.pi / 2 - np.array(alphas))}
+    n = xs.size
+    rep_x, rep_y = np.repeat(xs, headings.size), np.repeat(ys, headings.size)
+    guarantees, worst_of = [], []
+    for pname, pursuer in pursuers.items():
+        times = {}
+        for name, ev in evaders.items():
+            times[name] = play_sampled(p, pursuer, ev, xs, ys, speed, dt=dt, t_max=t_max).capture_time
+        lines = play_sampled(p, pursuer, straight_evader(np.tile(headings, n)), rep_x, rep_y, speed, dt=dt,
+                             t_max=t_max).capture_time.reshape(n, headings.size)
+        times[f"{headings.size} straight lines"] = lines.max(axis=1)
+        stack = np.stack(list(times.values()))
+        guarantees.append(stack.max(axis=0))
+        worst_of.append([f"{pname} vs {list(times)[k]}" for k in np.argmax(stack, axis=0)])
+    G = np.stack(guarantees)
+    best_p = np.argmin(G, axis=0)
+    upper = G[best_p, np.arange(n)]
+    worst = [worst_of[k][i] for i, k in enumerate(best_p)]
+    rows = []
+    for i, (kind, x0, y0) in enumerate(states):
+        rows.append({"x": x0, "y": y0, "speed": speed, "kind": kind, "lower": float(lower[i]),
+                     "upper": float(upper[i]) if np.isfinite(upper[i]) else None,
+                     "hji": float(hv[i]) if np.isfinite(hv[i]) else None,
+                     "hji_error": float(he[i]) if np.isfinite(he[i]) else None,
+                     "synthesis": float(F.V[i]), "family": FAMILY_NAMES[int(F.family[i])],
+                     "lower_alpha": alphas[i], "lower_general_ocp": gen[i], "upper_worst_evader": worst[i]})
+    return rows, {"dt": dt, "t_max": t_max, "straight_line_headings": int(headings.size)}
+
+
+def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_max: float = 30.0) -> dict:
+    """The paper's feedback ``Pi_P(V)`` on the US against an evader that leaves the axis, in sampled data.
+
+    Off the axis above ``y_c`` both sides rotate toward it (Table 1, Region III), so the closed loop slides on
+    the axis; Filippov's solution there is the convex combination of the two in-place rotations that keeps
+    ``xdot = 0``: ``nu = 0``, ``omega = w_x / y``. The sampled loop shows the same: the pursuer turns to keep the
+    evader ahead and does not advance. Against the same evader the HJI pursuer captures.
+    """
+    from ..game import PartitionStrategy
+    from ..game.sampled import play_sampled, straight_evader
+    y_c = p.l * p.Vp_max / speed
+    y0 = np.array([1.2, 1.4]) * y_c
+    x0 = np.zeros_like(y0)
+    off = np.deg2rad(20.0)   # the evader runs 20 degrees off the pursuer's heading
+    ev = straight_evader(np.pi / 2 - off)
+    paper = PartitionStrategy(p, speed)
+    out = {"evader": "straight line 20 deg off the initial heading, at speed V", "y0": y0.tolist(), "runs": []}
+    hjip = play_sampled(p, lambda x, y: field.pursuer_controls(x, y), ev, x0, y0, speed, dt=dts[0], t_max=t_max)
+    for dt in dts:
+        r = play_sampled(p, lambda x, y: paper.controls(x, y), ev, x0, y0, speed, dt=dt, t_max=t_max)
+        out["runs"].append({"dt": dt, "capture_time": [None if not np.isfinite(t) else float(t) for t in r.capture_time],
+                            "mean_forward_speed": r.mean_nu.tolist(), "fraction_rotating": r.rotating.tolist()})
+    out["hji_pursuer_capture_time"] = [None if not np.isfinite(t) else float(t) for t in hjip.capture_time]
+    out["t_max"] = t_max
+    return out
+
+
+@check("value-bounds")
+def value_bounds(ctx: Context) -> Outcome:
+    """Two-sided bounds on the value at 60+ states, both speeds, with the HJI value between them."""
+    from ..figures import value_bounds_axis_figure
+    out = Outcome()
+    p = ctx.params
+    rng = np.random.default_rng(ctx.seed + 10)
+    per = ctx.samples(7, 3, 12)
+    rows, runs, stall = [], {}, None
+    for speed in (p.Ve_max, p.Ve):
+        fields = hji.solve_sequence(p, speed, ctx.depth)
+        lx, ly = hji_states(p, speed, 0.5 if ctx.quick else 0.25)
+        fam = Synthesis.from_params(p, speed=speed).value(lx, ly).family
+        reached = hji.extrapolate(fields, lx, ly).reached
+        states = bounds_states(p, speed, (lx, ly), fam, reached, rng, per)
+        r, info = _bounds_for_speed(p, speed, fields, states, ctx, general=not ctx.quick)
+        rows += r
+        runs[f"V={speed:g}"] = {**info, "grids": [f.spec.h for f in fields]}
+        if speed == p.Ve_max:
+            stall = filippov_stall(p, speed, fields[-1])
+    n = len(rows)
+    tol = 2 * max(i["dt"] for i in runs.values())  # the sampled loop's capture time is accurate to O(dt)
+    lo_bad = [r for r in rows if r["upper"] is not None and r["lower"] > r["upper"] + tol]
+    hji_bad = [r for r in rows if r["hji"] is not None and (r["hji"] + r["hji_error"] < r["lower"] - 1e-6 or
+                                                           (r["upper"] is not None and r["hji"] - r["hji_error"] > r["upper"] + tol))]
+    no_upper = [r for r in rows if r["upper"] is None]
+    above_syn = [r for r in rows if r["lower"] > r["synthesis"] + 1e-6 * (1 + r["synthesis"])]
+    out.evidence.update({
+        "states": rows, "runs": runs, "filippov_stall": stall,
+        "evader_classes": {"lower": "committed straight lines in the realistic space (scan of 144 headings, then a "
+                                    "bounded search) against the pursuer's best rotate-then-straight reply (closed form, "
+                                    "scanned and refined in t1); on and beside the axis the smaller of that and the general "
+                                    "multiple-shooting reply (IPOPT, 40 intervals) at the same line",
+                           "upper": ("two pursuer feedbacks sampled every dt (zero-order hold, exact motions over each hold): "
+                                     "the wheels read from the HJI gradient (finest grid), and Pi_P(V) with a band |x| < 0.05 l "
+                                     "on the US where it goes straight; evaders searched against each: the HJI-gradient "
+                                     "evader, the synthesis's Gamma_P(V), the lower bound's line and a fan of straight lines; "
+                                     "upper = the smaller of the two pursuers' latest captures found")},
+        "caveat": ("lower is a bound on the value up to the optimality of the pursuer's reply; upper bounds the value only "
+                   "as far as the evader search found the worst evader against that feedback"),
+        "lower_above_synthesis": len(above_syn),
+    })
+    out.method("lower-straight-line", Status.VERIFIED,
+               f"{n} states; the evader's best straight line forces more than the synthesis's V at {len(above_syn)} "
+               f"(by up to {max((r['lower'] - r['synthesis'] for r in above_syn), default=0.0):.3g})")
+    out.method("upper-feedback", Status.VERIFIED if not no_upper else Status.FAILED,
+               f"a pursuer feedback captured every evader searched from {n - len(no_upper)} of {n} states"
+               + (f"; not within t_max from {[(r['x'], r['y'], r['speed']) for r in no_upper[:5]]}" if no_upper else ""))
+    if lo_bad or hji_bad:
+        out.method("consistency", Status.REFUTED,
+                   f"lower > upper at {len(lo_bad)} states, HJI outside [lower, upper] by more than its error bar at "
+                   f"{len(hji_bad)}: {[(r['x'], r['y'], r['speed']) for r in (lo_bad + hji_bad)[:6]]}")
+    else:
+        out.method("consistency", Status.VERIFIED,
+                   f"lower <= upper (+{tol:g}, the sampled loop's resolution) and the HJI value within its error bar of "
+                   f"[lower, upper] at all {n} states")
+    paper_runs = stall["runs"]
+    stalled = all(t is None for run in paper_runs for t in run["capture_time"])
+    out.method("filippov-stall", Status.VERIFIED if stalled else Status.FAILED,
+               f"Pi_P({p.Ve_max:g}) in sampled data from the US (y = 1.2 y_c, 1.4 y_c) against an evader 20 deg off the axis: "
+               + "; ".join(f"dt = {run['dt']:g}: captures {run['capture_time']}, mean forward speed "
+                           f"{np.round(run['mean_forward_speed'], 3).tolist()}" for run in paper_runs)
+               + f"; the HJI pursuer captures at {np.round(np.array(stall['hji_pursuer_capture_time'], float), 3).tolist()}")
+    if stalled:
+        out.errata.append({
+            "claim": "universal-surface", "kind": "false",
+            "printed": "Table 1: on the US the pursuer moves straight; off it (Region III) it rotates in place toward the evader",
+            "derived": ("as a state feedback the law is ill-posed on the US: both sides rotate toward the axis, so the closed "
+                        "loop slides on it, and Filippov's solution is the average of the two rotations, nu = 0, omega = w_x/y: "
+                        "the pursuer turns to keep the evader ahead and never advances"),
+            "detail": (f"an evader leaving the axis at 20 deg is never captured by Pi_P({p.Ve_max:g}) sampled at dt = "
+                       f"{', '.join(str(r['dt']) for r in paper_runs)} within {stall['t_max']:g} (mean forward speed "
+                       f"{paper_runs[-1]['mean_forward_speed']}), while the HJI-gradient pursuer captures it at "
+                       f"{stall['hji_pursuer_capture_time']}; a band or sliding rule on the axis is needed"),
+        })
+    out.figures.append(value_bounds_axis_figure(p, [r for r in rows if r["x"] == 0.0], ctx.figure_dir))
+    return out
