@@ -251,6 +251,34 @@ BENCHMARKS: list[Callable[[], Benchmark]] = [bench_transition_surface, bench_cla
                                              bench_image_decisions]
 
 
+def bench_hji() -> list[Benchmark]:
+    """The level-set solve per grid (quick sequence, no cache) against the synthesis's ``V`` on the same nodes, its
+    cost growth per halving of ``h``, and the observed order in Region I (closed form known)."""
+    from .game import Synthesis, hji
+    from .params import DEFAULTS
+    specs = hji.grid_sequence(DEFAULTS, DEFAULTS.Ve_max, "quick")
+    fields = hji.solve_fields(specs, progress=False, cache=False)
+    Sy = Synthesis.from_params(DEFAULTS)
+    Sy.value(0.5, 2.0)  # builds the characteristic tables (cached) outside the timing
+    out = []
+    for f in fields:
+        X, Y = np.meshgrid(f.x, f.y, indexing="ij")
+        t_syn = measure(lambda: Sy.value(X, Y), min_seconds=0.1, repeat=1)
+        out.append(Benchmark(f"hji_solve_h{f.spec.h:g}", f.seconds, "s", t_syn, t_syn / f.seconds,
+                             f"{f.spec.shape[0]}x{f.spec.shape[1]} quarter-plane nodes, horizon {f.spec.horizon:.3g}; "
+                             f"baseline = the synthesis's V on the same nodes (ratio < 1: the PDE is the slower path)"))
+    growth = [fields[k + 1].seconds / fields[k].seconds for k in range(2)]
+    x, y = np.zeros(5), np.linspace(1.1, 1.6, 5)
+    E = hji.extrapolate(fields, x, y)
+    out.append(Benchmark("hji_cost_growth_per_halving", float(np.mean(growth)), "x", 8.0, 8.0 / float(np.mean(growth)),
+                         f"measured {['%.2f' % g for g in growth]}; baseline = 8 (nodes x4, CFL steps x2); observed order on "
+                         f"the axis in Region I: {np.round(E.order, 2).tolist()}"))
+    return out
+
+
+BENCHMARKS.append(bench_hji)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run every benchmark and write ``reports/bench.json``."""
     out = ROOT / "reports" / "bench.json"
