@@ -196,3 +196,18 @@ def test_every_claim_has_metadata():
         assert claim.title and claim.location and claim.statement and claim.section
         if claim.expected is Status.SKIPPED:
             assert claim.expected_reason
+
+
+@pytest.mark.parametrize("game", [
+    {"l": 5.0, "b": 3.75, "Vp_max": 10.0, "Ve_max": 6.0, "Ve": 3.0, "q1": (4.1815, 3.1305)},   # the paper's, scaled
+    {"l": 1.1979, "b": 0.612, "Vp_max": 1.6852, "Ve_max": 1.0705, "Ve": 0.5691, "q1": (1.351, 3.1329)},  # edge p11
+])
+def test_theorem_4_takes_the_users_ratios_once(game, tmp_path):
+    # the simulated (rho_v, rho_d) pairs were once scaled twice (Ve_max * Vp_max), giving a ParameterError
+    from verify.params import GameParameters
+    rec = runner.run_one("theorem-4", GameParameters(**game), True, str(tmp_path))
+    assert rec["status"] != "error", rec.get("error")
+    rows = rec["evidence"]["capture_by_simulation"]["rows"]
+    p = GameParameters(**game)
+    if rows:
+        assert abs(rows[0]["rho_v"] - p.rho_v) < 1e-12 and abs(rows[0]["rho_d"] - p.rho_d) < 1e-12

@@ -368,7 +368,8 @@ def _capture_by_simulation(out: Outcome, ctx: Context) -> None:
     from ..game.strategies import ConstantSpeed, EvaderStrategy, PartitionStrategy, StraightLineEvader
     from .section5 import polar_grid
     p0 = ctx.params
-    pairs = [(p0.Ve_max, p0.b)] + ([] if ctx.quick else [(0.3, 0.4), (0.8, 0.9), (0.5, 0.2)])
+    # (rho_v, rho_d) ratios: the user's own first, scaled by the user's Vp_max and l below
+    pairs = [(p0.rho_v, p0.rho_d)] + ([] if ctx.quick else [(0.3, 0.4), (0.8, 0.9), (0.5, 0.2)])
     rows, missed = [], []
     n_r, n_phi = (6, 12) if ctx.quick else (14, 36)
     for ve, b_ in pairs:
