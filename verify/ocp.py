@@ -28,7 +28,8 @@ import numpy as np
 from .params import GameParameters
 
 __all__ = ["PursuerSolution", "structured_min_time", "general_min_time", "EvaderOptimum", "evader_optimum",
-           "capture_time_closed_form", "solve_state", "solve_batch", "best_reply_scan", "best_straight_line"]
+           "capture_time_closed_form", "straight_times", "solve_state", "solve_batch", "best_reply_scan",
+           "best_straight_line"]
 
 _IPOPT = {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
           "ipopt.max_iter": 600, "ipopt.acceptable_tol": 1e-8}
@@ -61,21 +62,30 @@ def _evader_velocity(alpha: float, speed: float) -> np.ndarray:
     return speed * np.array([math.sin(alpha), math.cos(alpha)])
 
 
-def capture_time_closed_form(params: GameParameters, x0, y0, alpha, speed, t1: float, rot: int, drive: int) -> float:
-    """Straight phase time after rotating ``t1`` (sense ``rot`` = +1 clockwise) and driving ``drive`` = +-1: smallest root."""
+_COMBOS = ((1, 1), (1, -1), (-1, 1), (-1, -1))
+
+
+def straight_times(params: GameParameters, x0, y0, alpha, speed, t1, rot: int, drive: int) -> np.ndarray:
+    """Straight-phase time after rotating ``t1`` (sense ``rot`` = +1 clockwise) then driving ``drive`` = +-1, vectorized
+    over ``alpha`` and ``t1`` (broadcast): the smallest root of ``|E(t1) + w t| = l`` (``w`` the evader's velocity minus
+    the pursuer's); 0 if the evader is already within ``l`` at ``t1``, ``inf`` if the straight phase never captures."""
     Vp, b, l = params.Vp_max, params.b, params.l
-    th = math.pi / 2 - rot * Vp * t1 / b
-    h = drive * Vp * np.array([math.cos(th), math.sin(th)])
-    E1 = np.array([x0, y0]) + _evader_velocity(alpha, speed) * t1
-    w = _evader_velocity(alpha, speed) - h
-    # |E1 + w t|^2 = l^2, first time
-    A, B, C = w @ w, 2 * E1 @ w, E1 @ E1 - l * l
-    if C <= 0:
-        return 0.0
+    alpha, t1 = np.broadcast_arrays(np.asarray(alpha, float), np.asarray(t1, float))
+    ex, ey = speed * np.sin(alpha), speed * np.cos(alpha)
+    E1x, E1y = x0 + ex * t1, y0 + ey * t1
+    th = np.pi / 2 - rot * Vp * t1 / b
+    wx, wy = ex - drive * Vp * np.cos(th), ey - drive * Vp * np.sin(th)
+    A, B, C = wx * wx + wy * wy, 2 * (E1x * wx + E1y * wy), E1x * E1x + E1y * E1y - l * l
     disc = B * B - 4 * A * C
-    if A <= 0 or disc < 0 or B >= 0:
-        return math.inf
-    return (-B - math.sqrt(disc)) / (2 * A)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tt = (-B - np.sqrt(np.maximum(disc, 0.0))) / (2 * A)
+    tt = np.where((A > 0) & (disc >= 0) & (B < 0), tt, np.inf)
+    return np.where(C <= 0, 0.0, tt)
+
+
+def capture_time_closed_form(params: GameParameters, x0, y0, alpha, speed, t1: float, rot: int, drive: int) -> float:
+    """:func:`straight_times` at one point (for the scalar refinements)."""
+    return float(straight_times(params, x0, y0, alpha, speed, t1, rot, drive))
 
 
 @lru_cache(maxsize=8)
@@ -107,7 +117,7 @@ def _refine_closed_form(params, x0, y0, alpha, speed, grid, k, rot, drive, ipopt
 
 
 def structured_min_time(params: GameParameters, x0: float, y0: float, alpha: float, speed: float,
-                        combos=((1, 1), (1, -1), (-1, 1), (-1, -1))) -> PursuerSolution:
+                        combos=_COMBOS) -> PursuerSolution:
     """Rotate-then-straight, solved with CasADi for each rotation sense and driving direction; the best is returned.
 
     ``combos`` lists the ``(rot, drive)`` pairs allowed (``rot = +1`` clockwise, ``drive = +1``
@@ -120,8 +130,8 @@ def structured_min_time(params: GameParameters, x0: float, y0: float, alpha: flo
     best = None
     grid = np.linspace(0, math.pi * params.b / params.Vp_max, 121)
     for rot, drive in combos:
-        ts = [capture_time_closed_form(params, x0, y0, alpha, speed, g, rot, drive) for g in grid]
-        k = int(np.argmin([g + t for g, t in zip(grid, ts)]))
+        ts = straight_times(params, x0, y0, alpha, speed, grid, rot, drive)
+        k = int(np.argmin(grid + ts))
         if not math.isfinite(ts[k]):
             continue
         opti.set_value(p, [x0, y0, v[0], v[1], rot, drive])
@@ -397,43 +407,29 @@ def best_reply_scan(params: GameParameters, x0: float, y0: float, alpha: float, 
     """The pursuer's best rotate-then-straight reply to the straight-line evader ``alpha``, by a dense scan.
 
     No solver: ``min over t1 in [0, t_hi]`` and the four (turn sense, drive sense) pairs of
-    ``t1 + straight time`` (closed form, :func:`capture_time_closed_form`), refined by a bounded
-    1-D search around the best grid point. An IPOPT-free check of :func:`structured_min_time`.
+    ``t1 + straight time`` (closed form, :func:`straight_times`), refined by a bounded 1-D search
+    around the best grid point. An IPOPT-free check of :func:`structured_min_time`.
     """
+    return _best_reply(params, x0, y0, alpha, speed, np.linspace(0.0, t_hi, n))
+
+
+def _best_reply(params: GameParameters, x0: float, y0: float, alpha: float, speed: float, t1: np.ndarray) -> float:
+    """``min`` over the grid ``t1`` and the four (turn, drive) pairs of ``t1 + straight time``, each pair refined by a
+    bounded search around its best grid point."""
     from scipy.optimize import minimize_scalar
     best = math.inf
-    grid = np.linspace(0.0, t_hi, n)
-    for rot in (1, -1):
-        for drive in (1, -1):
-            f = lambda t1: t1 + capture_time_closed_form(params, x0, y0, alpha, speed, t1, rot, drive)
-            vals = np.array([f(t) for t in grid])
-            k = int(np.argmin(vals))
-            lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, n - 1)]
-            res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
-            best = min(best, float(vals[k]), float(res.fun) if res.success else math.inf)
+    for rot, drive in _COMBOS:
+        vals = t1 + straight_times(params, x0, y0, alpha, speed, t1, rot, drive)
+        k = int(np.argmin(vals))
+        best = min(best, float(vals[k]))
+        if not math.isfinite(vals[k]):
+            continue
+        f = lambda t: t + capture_time_closed_form(params, x0, y0, alpha, speed, t, rot, drive)
+        lo, hi = t1[max(k - 1, 0)], t1[min(k + 1, t1.size - 1)]
+        res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-13})
+        if res.success:
+            best = min(best, float(res.fun))
     return best
-
-
-def _reply_times(params: GameParameters, x0: float, y0: float, alpha, speed: float, t1) -> np.ndarray:
-    """:func:`capture_time_closed_form` vectorized: ``t1 + straight time`` for arrays ``alpha`` x ``t1``, each of the four
-    (turn sense, drive sense) pairs; shape ``(4,) + broadcast(alpha, t1).shape``."""
-    Vp, b, l = params.Vp_max, params.b, params.l
-    alpha, t1 = np.broadcast_arrays(np.asarray(alpha, float), np.asarray(t1, float))
-    ex, ey = speed * np.sin(alpha), speed * np.cos(alpha)
-    E1x, E1y = x0 + ex * t1, y0 + ey * t1
-    C = E1x * E1x + E1y * E1y - l * l
-    out = []
-    for rot in (1, -1):
-        th = np.pi / 2 - rot * Vp * t1 / b
-        for drive in (1, -1):
-            wx, wy = ex - drive * Vp * np.cos(th), ey - drive * Vp * np.sin(th)
-            A, B = wx * wx + wy * wy, 2 * (E1x * wx + E1y * wy)
-            disc = B * B - 4 * A * C
-            with np.errstate(invalid="ignore", divide="ignore"):
-                tt = (-B - np.sqrt(np.maximum(disc, 0.0))) / (2 * A)
-            tt = np.where((A > 0) & (disc >= 0) & (B < 0), tt, np.inf)
-            out.append(t1 + np.where(C <= 0, 0.0, tt))
-    return np.stack(out)
 
 
 def best_straight_line(params: GameParameters, x0: float, y0: float, speed: float, n_alpha: int = 144,
@@ -441,7 +437,7 @@ def best_straight_line(params: GameParameters, x0: float, y0: float, speed: floa
     """The evader's best committed straight line against the pursuer's best rotate-then-straight reply, solver-free.
 
     ``max over alpha`` of ``min over t1 in [0, pi b/Vp]`` and the four (turn, drive) pairs of the closed-form
-    capture time (:func:`capture_time_closed_form`): a scan over ``alpha`` (``n_alpha`` headings) and ``t1``
+    capture time (:func:`straight_times`): a scan over ``alpha`` (``n_alpha`` headings) and ``t1``
     (``n_t1`` points), then a bounded search in ``alpha`` around the best heading with the reply refined in
     ``t1`` on the closed form. Returns ``(value, alpha)``; ``alpha`` clockwise from the initial heading.
     """
@@ -450,19 +446,11 @@ def best_straight_line(params: GameParameters, x0: float, y0: float, speed: floa
         return 0.0, 0.0
     t_hi = math.pi * params.b / params.Vp_max
     t1 = np.linspace(0.0, t_hi, n_t1)
-
-    def reply(a: float) -> float:
-        vals = _reply_times(params, x0, y0, a, speed, t1)
-        k_combo, k = np.unravel_index(int(np.argmin(vals)), vals.shape)
-        best = float(vals[k_combo, k])
-        rot, drive = ((1, 1), (1, -1), (-1, 1), (-1, -1))[k_combo]
-        f = lambda t: t + capture_time_closed_form(params, x0, y0, a, speed, t, rot, drive)
-        lo, hi = t1[max(k - 1, 0)], t1[min(k + 1, n_t1 - 1)]
-        res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-13})
-        return min(best, float(res.fun)) if res.success else best
-
+    reply = lambda a: _best_reply(params, x0, y0, a, speed, t1)
     grid = np.linspace(-math.pi, math.pi, n_alpha, endpoint=False)
-    coarse = _reply_times(params, x0, y0, grid[:, None], speed, np.linspace(0.0, t_hi, 241)[None, :]).min(axis=(0, 2))
+    tc = np.linspace(0.0, t_hi, 241)[None, :]
+    coarse = np.min([(tc + straight_times(params, x0, y0, grid[:, None], speed, tc, rot, drive)).min(axis=1)
+                     for rot, drive in _COMBOS], axis=0)
     k = int(np.argmax(coarse))
     h = 2 * math.pi / n_alpha
     res = minimize_scalar(lambda a: -reply(a), bounds=(grid[k] - h, grid[k] + h), method="bounded",
