@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from verify import GameParameters
-from verify.claims.value import compare_families, family_extrapolation, hji_states
+from verify.claims.value import compare_families, hji_states
 from verify.game import PartitionStrategy, Synthesis, hji
 from verify.game.sampled import play_sampled, straight_evader
 from verify.ocp import best_straight_line, evader_optimum
@@ -29,7 +29,7 @@ def test_region_i_closed_form_within_the_error_bar(fields):
     x, y = hji_states(P, P.Ve_max, 0.5)
     F = syn.value(x, y)
     E = hji.extrapolate(fields, x, y)
-    value, err, _ = family_extrapolation(E, F.family)
+    value, err, _ = hji.group_extrapolation(E, F.family)
     m = (F.family == 1) & E.reached
     assert m.sum() >= 3
     # Region I's V is the closed-form root of |q - (0, Vp V)| = l - Ve V (certified elsewhere)
@@ -93,6 +93,19 @@ def test_bounds_bracket_region_i():
     up = play_sampled(P, straight, straight_evader(heads), np.zeros(24), np.full(24, y0), P.Ve_max, dt=0.005).capture_time
     assert lower <= exact + 1e-9 <= up.max() + 0.01
     assert abs(lower - exact) < 1e-6
+
+
+def test_the_us_band_regularises_the_paper_law():
+    from verify.game import BandedPartitionStrategy
+    band = BandedPartitionStrategy(P, P.Ve_max, band=0.05)
+    y0 = 1.3 * P.y_c
+    r = play_sampled(P, band.controls, straight_evader(np.pi / 2 - np.deg2rad(20)), [0.0], [y0], P.Ve_max, dt=0.01,
+                     t_max=20.0)
+    assert np.isfinite(r.capture_time[0])
+    u1, u2 = band.controls(np.array([0.01, 0.01]), np.array([y0, -y0]))
+    assert u1[0] == u2[0] == P.Vp_max and u1[1] == u2[1] == -P.Vp_max   # forward ahead, backward behind
+    with pytest.raises(ValueError, match="band"):
+        BandedPartitionStrategy(P, P.Ve_max, band=0.0)
 
 
 def test_a_stalling_pursuer_is_caught():

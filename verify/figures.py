@@ -561,15 +561,15 @@ def hji_gap_figure(p: GameParameters, speed: float, fields, figure_dir: Path, na
     one and three HJI error bars, over the partition ``P(speed)``."""
     from .game import Synthesis, hji
     X, Y, x_s, y_s = _hji_box(p, speed)
-    E = hji.extrapolate(fields, X, Y)
-    V = Synthesis.from_params(p, speed=speed).value(X, Y).V
-    gap = np.where(np.hypot(X, Y) > p.l, E.value - V, np.nan)
+    F = Synthesis.from_params(p, speed=speed).value(X, Y)
+    value, error, _ = hji.group_extrapolation(hji.extrapolate(fields, X, Y), F.family)  # as value-hji: family orders
+    gap = np.where(np.hypot(X, Y) > p.l, value - F.V, np.nan)
     fig, ax = plt.subplots(figsize=(5.4, 5.4 * min(y_s / x_s, 1.6)))
     lim = float(np.nanpercentile(np.abs(gap), 99)) or 1e-3
     pc = ax.pcolormesh(X, Y, gap, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
     cb = fig.colorbar(pc, ax=ax, shrink=0.8)
     cb.set_label(r"$T_{\mathrm{HJI}} - V_{\mathrm{synthesis}}$ (extrapolated)")
-    z = np.abs(gap) / E.error
+    z = np.abs(gap) / error
     ax.contour(X, Y, z, levels=[1.0], colors="0.35", linewidths=0.8, linestyles="--")
     ax.contour(X, Y, z, levels=[3.0], colors="k", linewidths=1.0)
     _draw_partition(ax, p, speed, "tab:green", f"P({speed:g})", y_s)

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..game import Synthesis
+from ..game import SingularSurfaces, Synthesis
 from ..game import hji
 from ..params import GameParameters
 from ..registry import Context, Outcome, Status, check
 from .optimal_control import variant_parameters
 
-__all__ = ["hji_states", "compare_families", "family_extrapolation", "FAMILY_NAMES"]
+__all__ = ["hji_states", "compare_families", "bounds_states", "filippov_stall", "FAMILY_NAMES"]
 
 FAMILY_NAMES = Synthesis.REGION_NAMES
 
@@ -36,29 +36,13 @@ def hji_states(params: GameParameters, speed: float, step: float) -> tuple[np.nd
     return x[keep], y[keep]
 
 
-def family_extrapolation(E: hji.Extrapolated, family: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict]:
-    """HJI value and error per state with one order per synthesis family (the median of its pointwise observed
-    orders: a pointwise order can be coincidentally high and shrink its own error bar). Returns
-    ``(value, error, {family code: order})``; states outside the asymptotic range keep :func:`hji.extrapolate`'s."""
-    value, err = E.value.copy(), E.error.copy()
-    orders = {}
-    for code in sorted(set(int(c) for c in np.unique(family))):
-        m = (family == code) & E.reached
-        if code <= 0 or not np.isfinite(E.order[m]).any():
-            continue
-        orders[code] = p_f = float(np.nanmedian(E.order[m]))
-        mm = m & E.monotone
-        value[mm], err[mm] = hji.richardson(E.values[:, mm], p_f)
-    return value, err, orders
-
-
 def compare_families(E: hji.Extrapolated, V: np.ndarray, family: np.ndarray, x, y, tol: float = 1e-6) -> dict:
     """Per synthesis family: per-grid and extrapolated gaps (HJI minus synthesis, signed), agreement counts, the
     disagreeing states. ``tol`` is the synthesis's own accuracy, added to the error bar."""
     out = {}
     gaps_grid = E.values - V[None, :]
     usable = E.reached & np.isfinite(V)
-    value, err, orders = family_extrapolation(E, family)
+    value, err, orders = hji.group_extrapolation(E, family)
     gap = value - V
     err = err + tol
     for code in sorted(set(int(c) for c in family[usable])):
@@ -183,7 +167,7 @@ def bounds_states(p: GameParameters, speed: float, lattice: tuple[np.ndarray, np
     """States for ``value-bounds`` at one speed: on the y-axis below and above ``y_c``, beside it, in Regions I, II
     and III (drawn from the HJI lattice where all three grids reached them), and beside the DS."""
     l = p.l
-    y_c = l * p.Vp_max / speed
+    y_c = SingularSurfaces.from_params(p, speed).y_c
     _, _, _, y_s, _ = hji.reference_domain(p, speed)
     out = []
     for f in (0.7, 0.8, 0.9, 1.1, 1.2, 1.3, 1.4, 1.5):
@@ -202,23 +186,18 @@ def bounds_states(p: GameParameters, speed: float, lattice: tuple[np.ndarray, np
     return out
 
 
-def _bounds_for_speed(p: GameParameters, speed: float, fields, states, ctx: Context, general: bool):
-    """Lower (best straight line), HJI (extrapolated) and upper (HJI pursuer against the worst evader found)."""
-    from ..game import EvaderStrategy, PartitionStrategy
+def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: dict, ctx: Context, general: bool):
+    """Lower (best straight line), HJI (extrapolated with the lattice's family ``orders``) and upper (two pursuer
+    feedbacks, each against the strongest evader found; the better guarantee)."""
+    from ..game import BandedPartitionStrategy, EvaderStrategy
     from ..game.sampled import play_sampled, reduced_evader, straight_evader
     from ..ocp import best_straight_line, general_min_time
     xs = np.array([s[1] for s in states])
     ys = np.array([s[2] for s in states])
-    syn = Synthesis.from_params(p, speed=speed)
-    F = syn.value(xs, ys)
-    # HJI with the family orders of the lattice (one order per family, as in value-hji)
-    lx, ly = hji_states(p, speed, 0.5 if ctx.quick else 0.25)
-    allx, ally = np.concatenate([lx, xs]), np.concatenate([ly, ys])
-    E = hji.extrapolate(fields, allx, ally)
-    fam_all = syn.value(allx, ally).family
-    hv, he, _ = family_extrapolation(E, fam_all)
-    hv, he = hv[lx.size:], he[lx.size:]
-    # lower: the evader's best committed line against the pursuer's best rotate-then-straight reply
+    F = Synthesis.from_params(p, speed=speed).value(xs, ys)
+    hv, he, _ = hji.group_extrapolation(hji.extrapolate(fields, xs, ys), F.family, orders)
+    # lower: the evader's best committed line against the pursuer's best rotate-then-straight reply; on and beside
+    # the axis the general multiple-shooting reply (no assumed structure) must not beat it
     lower, alphas, gen = [], [], []
     for (kind, x0, y0) in states:
         v, a = best_straight_line(p, x0, y0, speed)
@@ -227,28 +206,14 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, ctx: Cont
             sol = general_min_time(p, x0, y0, a, speed, N=40)
             g = sol.T if sol.converged and np.isfinite(sol.T) else None
         lower.append(min(v, g) if g is not None else v)
-        alphas.append(a)
+        alphas.append((v, a))
         gen.append(g)
+    structured = np.array([v for v, _ in alphas])
+    alphas = [a for _, a in alphas]
     lower = np.array(lower)
-    # upper: two pursuer feedbacks, sampled-data, each against a family of evaders; upper = the better guarantee
     fine = fields[-1]
-    paper = PartitionStrategy(p, speed)
-    y_c = p.l * p.Vp_max / speed
-
-    def banded(x, y, band=0.05 * p.l):
-        # Pi_P(V) with a band on the US: straight while |x| < band above y_c (the law as printed stalls there)
-        u1, u2 = paper.controls(x, y)
-        on = (np.abs(x) < band) & (np.abs(y) >= y_c)
-        return np.where(on, p.Vp_max, u1), np.where(on, np.sign(y) * p.Vp_max, u2)
-
-    def hji_pursuer(x, y):
-        # where the field has no gradient (not reached within the horizon) the banded law takes over
-        u1, u2 = fine.pursuer_controls(x, y)
-        b1, b2 = banded(x, y)
-        ok = np.isfinite(u1) & np.isfinite(u2) & (u1 != 0)
-        return np.where(ok, u1, b1), np.where(ok, u2, b2)
-
-    pursuers = {"HJI-gradient pursuer": hji_pursuer, "Pi_P(V) with a US band": banded}
+    banded = BandedPartitionStrategy(p, speed, band=0.05 * p.l)
+    pursuers = [hji.HJIPursuer(fine, banded), banded]
     dt = {"quick": 0.02, "default": 0.01, "thorough": 0.005}[ctx.depth]
     t_max = 1.5 * fine.spec.horizon
     headings = np.linspace(0, 2 * np.pi, ctx.samples(12, 8, 32), endpoint=False)
@@ -258,16 +223,15 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, ctx: Cont
     n = xs.size
     rep_x, rep_y = np.repeat(xs, headings.size), np.repeat(ys, headings.size)
     guarantees, worst_of = [], []
-    for pname, pursuer in pursuers.items():
-        times = {}
-        for name, ev in evaders.items():
-            times[name] = play_sampled(p, pursuer, ev, xs, ys, speed, dt=dt, t_max=t_max).capture_time
-        lines = play_sampled(p, pursuer, straight_evader(np.tile(headings, n)), rep_x, rep_y, speed, dt=dt,
+    for pursuer in pursuers:
+        times = {name: play_sampled(p, pursuer.controls, ev, xs, ys, speed, dt=dt, t_max=t_max).capture_time
+                 for name, ev in evaders.items()}
+        lines = play_sampled(p, pursuer.controls, straight_evader(np.tile(headings, n)), rep_x, rep_y, speed, dt=dt,
                              t_max=t_max).capture_time.reshape(n, headings.size)
         times[f"{headings.size} straight lines"] = lines.max(axis=1)
         stack = np.stack(list(times.values()))
         guarantees.append(stack.max(axis=0))
-        worst_of.append([f"{pname} vs {list(times)[k]}" for k in np.argmax(stack, axis=0)])
+        worst_of.append([f"{pursuer.name()} vs {list(times)[k]}" for k in np.argmax(stack, axis=0)])
     G = np.stack(guarantees)
     best_p = np.argmin(G, axis=0)
     upper = G[best_p, np.arange(n)]
@@ -279,7 +243,8 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, ctx: Cont
                      "hji": float(hv[i]) if np.isfinite(hv[i]) else None,
                      "hji_error": float(he[i]) if np.isfinite(he[i]) else None,
                      "synthesis": float(F.V[i]), "family": FAMILY_NAMES[int(F.family[i])],
-                     "lower_alpha": alphas[i], "lower_general_ocp": gen[i], "upper_worst_evader": worst[i]})
+                     "lower_alpha": alphas[i], "lower_structured": float(structured[i]), "lower_general_ocp": gen[i],
+                     "upper_worst_evader": worst[i]})
     return rows, {"dt": dt, "t_max": t_max, "straight_line_headings": int(headings.size)}
 
 
@@ -293,16 +258,16 @@ def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_
     """
     from ..game import PartitionStrategy
     from ..game.sampled import play_sampled, straight_evader
-    y_c = p.l * p.Vp_max / speed
+    y_c = SingularSurfaces.from_params(p, speed).y_c
     y0 = np.array([1.2, 1.4]) * y_c
     x0 = np.zeros_like(y0)
     off = np.deg2rad(20.0)   # the evader runs 20 degrees off the pursuer's heading
     ev = straight_evader(np.pi / 2 - off)
     paper = PartitionStrategy(p, speed)
     out = {"evader": "straight line 20 deg off the initial heading, at speed V", "y0": y0.tolist(), "runs": []}
-    hjip = play_sampled(p, lambda x, y: field.pursuer_controls(x, y), ev, x0, y0, speed, dt=dts[0], t_max=t_max)
+    hjip = play_sampled(p, field.pursuer_controls, ev, x0, y0, speed, dt=dts[0], t_max=t_max)
     for dt in dts:
-        r = play_sampled(p, lambda x, y: paper.controls(x, y), ev, x0, y0, speed, dt=dt, t_max=t_max)
+        r = play_sampled(p, paper.controls, ev, x0, y0, speed, dt=dt, t_max=t_max)
         out["runs"].append({"dt": dt, "capture_time": [None if not np.isfinite(t) else float(t) for t in r.capture_time],
                             "mean_forward_speed": r.mean_nu.tolist(), "fraction_rotating": r.rotating.tolist()})
     out["hji_pursuer_capture_time"] = [None if not np.isfinite(t) else float(t) for t in hjip.capture_time]
@@ -321,11 +286,12 @@ def value_bounds(ctx: Context) -> Outcome:
     rows, runs, stall = [], {}, None
     for speed in (p.Ve_max, p.Ve):
         fields = hji.solve_sequence(p, speed, ctx.depth)
-        lx, ly = hji_states(p, speed, 0.5 if ctx.quick else 0.25)
+        lx, ly = hji_states(p, speed, 0.5 if ctx.quick else 0.25)   # value-hji's lattice: its family orders
         fam = Synthesis.from_params(p, speed=speed).value(lx, ly).family
-        reached = hji.extrapolate(fields, lx, ly).reached
-        states = bounds_states(p, speed, (lx, ly), fam, reached, rng, per)
-        r, info = _bounds_for_speed(p, speed, fields, states, ctx, general=not ctx.quick)
+        E = hji.extrapolate(fields, lx, ly)
+        _, _, orders = hji.group_extrapolation(E, fam)
+        states = bounds_states(p, speed, (lx, ly), fam, E.reached, rng, per)
+        r, info = _bounds_for_speed(p, speed, fields, states, orders, ctx, general=not ctx.quick)
         rows += r
         runs[f"V={speed:g}"] = {**info, "grids": [f.spec.h for f in fields]}
         if speed == p.Ve_max:
@@ -352,9 +318,17 @@ def value_bounds(ctx: Context) -> Outcome:
                    "as far as the evader search found the worst evader against that feedback"),
         "lower_above_synthesis": len(above_syn),
     })
-    out.method("lower-straight-line", Status.VERIFIED,
+    # the bound holds only if the rotate-then-straight reply is the pursuer's best: the unstructured OCP must not beat it
+    # (2e-3 (1 + T): the 40-interval discretization, as in partition-ocp)
+    beaten = [r for r in rows if r["lower_general_ocp"] is not None
+              and r["lower_general_ocp"] < r["lower_structured"] - 2e-3 * (1 + r["lower_structured"])]
+    infinite = [r for r in rows if not np.isfinite(r["lower"])]
+    checked = sum(r["lower_general_ocp"] is not None for r in rows)
+    out.method("lower-straight-line", Status.VERIFIED if not (beaten or infinite) else Status.FAILED,
                f"{n} states; the evader's best straight line forces more than the synthesis's V at {len(above_syn)} "
-               f"(by up to {max((r['lower'] - r['synthesis'] for r in above_syn), default=0.0):.3g})")
+               f"(by up to {max((r['lower'] - r['synthesis'] for r in above_syn), default=0.0):.3g}); the general OCP "
+               f"reply beat the rotate-then-straight one at {len(beaten)} of {checked} states checked"
+               + (f"; no finite bound at {len(infinite)}" if infinite else ""))
     out.method("upper-feedback", Status.VERIFIED if not no_upper else Status.FAILED,
                f"a pursuer feedback captured every evader searched from {n - len(no_upper)} of {n} states"
                + (f"; not within t_max from {[(r['x'], r['y'], r['speed']) for r in no_upper[:5]]}" if no_upper else ""))

@@ -42,8 +42,8 @@ import numpy as np
 
 from ..params import GameParameters
 
-__all__ = ["GridSpec", "CaptureTimeField", "Extrapolated", "grid_sequence", "solve_field", "solve_fields", "solve_sequence",
-           "extrapolate", "richardson", "reference_domain", "DEPTHS"]
+__all__ = ["GridSpec", "CaptureTimeField", "HJIPursuer", "Extrapolated", "grid_sequence", "solve_field", "solve_fields",
+           "solve_sequence", "extrapolate", "group_extrapolation", "richardson", "reference_domain", "DEPTHS"]
 
 _ROOT = Path(__file__).resolve().parents[2]
 CACHE_DIR = Path(os.environ.get("VERIFY_HJI_CACHE", _ROOT / ".cache" / "hji"))
@@ -60,8 +60,9 @@ def reference_domain(params: GameParameters, speed: float) -> tuple[float, float
     outward while the pursuer turns); the horizon is 25% beyond the US value at the top of
     the state box, ``(y_s - l)/(Vp - V)``. A state not reached within the horizon gets no value.
     """
+    from .surfaces import SingularSurfaces
     l, Vp = params.l, params.Vp_max
-    y_c = l * Vp / speed
+    y_c = SingularSurfaces.from_params(params, speed).y_c   # Lemma 5 at this speed: sizes the box, nothing else
     x_s, y_s = 3.0 * l, max(3.0 * l, 1.5 * y_c)
     horizon = 1.25 * (y_s - l) / (Vp - speed)
     return x_s + l, y_s + l, x_s, y_s, horizon
@@ -151,23 +152,26 @@ class CaptureTimeField:
             return np.abs(x), np.abs(y), np.sign(x), np.sign(y)
         return x, y, np.ones_like(x), np.ones_like(y)
 
-    def value(self, x, y) -> np.ndarray:
-        """Bilinear interpolation of ``T`` at states of any shape; ``nan`` outside the domain, ``inf`` not reached."""
-        X, Y, _, _ = self._fold(x, y)
+    def _interp(self, A: np.ndarray, X, Y) -> np.ndarray:
+        """Bilinear interpolation of the node array ``A`` at folded states; ``nan`` outside the domain, ``inf`` where a
+        corner with positive weight is not finite."""
         fx = (X - self.x[0]) / self.spec.h
         fy = (Y - self.y[0]) / self.spec.h
         inside = (fx >= 0) & (fy >= 0) & (fx <= len(self.x) - 1) & (fy <= len(self.y) - 1)
         i = np.clip(np.floor(fx).astype(int), 0, len(self.x) - 2)
         j = np.clip(np.floor(fy).astype(int), 0, len(self.y) - 2)
         a, c = fx - i, fy - j
-        T = self.T
-        corners = (T[i, j], T[i + 1, j], T[i, j + 1], T[i + 1, j + 1])
+        corners = (A[i, j], A[i + 1, j], A[i, j + 1], A[i + 1, j + 1])
+        w = ((1 - a) * (1 - c), a * (1 - c), (1 - a) * c, a * c)
         with np.errstate(invalid="ignore"):
-            w = ((1 - a) * (1 - c), a * (1 - c), (1 - a) * c, a * c)
             out = sum(np.where(wk > 0, wk * ck, 0.0) for wk, ck in zip(w, corners))
-        reached = np.all([np.isfinite(ck) | (wk == 0) for wk, ck in zip(w, corners)], axis=0)
-        out = np.where(reached, out, np.inf)
-        return np.where(inside, out, np.nan)
+        known = np.all([np.isfinite(ck) | (wk == 0) for wk, ck in zip(w, corners)], axis=0)
+        return np.where(inside, np.where(known, out, np.inf), np.nan)
+
+    def value(self, x, y) -> np.ndarray:
+        """Bilinear interpolation of ``T`` at states of any shape; ``nan`` outside the domain, ``inf`` not reached."""
+        X, Y, _, _ = self._fold(x, y)
+        return self._interp(self.T, X, Y)
 
     @cached_property
     def _gradient(self):
@@ -183,15 +187,14 @@ class CaptureTimeField:
         return np.where(np.isfinite(gx), gx, np.nan), np.where(np.isfinite(gy), gy, np.nan)
 
     def gradient(self, x, y) -> tuple[np.ndarray, np.ndarray]:
-        """``grad T`` at states (central differences on the grid, then bilinear; mirrored by the symmetries)."""
+        """``grad T`` at states (central differences on the grid, then bilinear; mirrored by the symmetries); ``nan``
+        where a neighbouring node was not reached."""
         X, Y, sx, sy = self._fold(x, y)
-        gx, gy = self._gradient
         out = []
-        for g in (gx, gy):
-            f = CaptureTimeField(self.spec, self.x, self.y, np.where(np.isfinite(g), g, np.inf), self.seconds)
-            v = f.value(X, Y)
-            out.append(np.where(np.isfinite(v), v, np.nan))
-        return out[0] * np.where(sx < 0, -1.0, 1.0), out[1] * np.where(sy < 0, -1.0, 1.0)
+        for g, sgn in zip(self._gradient, (sx, sy)):
+            v = self._interp(np.where(np.isfinite(g), g, np.inf), X, Y)
+            out.append(np.where(np.isfinite(v), v, np.nan) * np.where(sgn < 0, -1.0, 1.0))
+        return out[0], out[1]
 
     def pursuer_controls(self, x, y) -> tuple[np.ndarray, np.ndarray]:
         """``u_i = -Vp sign(sigma_i(q, grad T))``: the pursuer's minimizing wheels read from the field (Eq. (8))."""
@@ -207,6 +210,26 @@ class CaptureTimeField:
         n = np.hypot(Vx, Vy)
         with np.errstate(invalid="ignore", divide="ignore"):
             return Vx / n, Vy / n
+
+
+@dataclass(frozen=True)
+class HJIPursuer:
+    """The pursuer strategy read from a field: :meth:`CaptureTimeField.pursuer_controls`, and ``fallback``'s controls
+    where the field gives none (states the tube did not reach within the horizon, or a zero switching function)."""
+
+    field: CaptureTimeField
+    fallback: object
+
+    def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
+        """``(u1, u2)`` at states ``(x, y)``."""
+        u1, u2 = self.field.pursuer_controls(x, y)
+        b1, b2 = self.fallback.controls(x, y)
+        ok = np.isfinite(u1) & np.isfinite(u2) & (u1 != 0) & (u2 != 0)
+        return np.where(ok, u1, b1), np.where(ok, u2, b2)
+
+    def name(self) -> str:
+        """``HJI pursuer`` with the grid."""
+        return f"HJI-gradient pursuer (h = {self.field.spec.h:g}, else {self.fallback.name()})"
 
 
 def _run_worker(jobs: list[tuple[GridSpec, Path]], progress: bool) -> None:
@@ -307,6 +330,30 @@ def richardson(values: np.ndarray, order: float) -> tuple[np.ndarray, np.ndarray
     d2 = values[1] - values[2]
     denom = 2.0 ** float(order) - 1.0
     return values[2] - d2 / denom, 1.25 * np.abs(d2) / denom
+
+
+def group_extrapolation(E: Extrapolated, groups: np.ndarray, orders: dict | None = None
+                        ) -> tuple[np.ndarray, np.ndarray, dict]:
+    """Values and errors with one order per group of states (for example the synthesis families): the median of the
+    group's pointwise observed orders, since a pointwise order can be coincidentally high and shrink its own error
+    bar; or the given ``orders`` (``{group: p}``, for example measured on a denser set of states). Returns
+    ``(value, error, {group: order})``; states outside the asymptotic range keep :func:`extrapolate`'s."""
+    value, err = E.value.copy(), E.error.copy()
+    used = {}
+    for g in np.unique(groups):
+        m = (groups == g) & E.reached
+        if orders is not None:
+            if int(g) not in orders:
+                continue
+            p_g = orders[int(g)]
+        elif np.isfinite(E.order[m]).any():
+            p_g = float(np.nanmedian(E.order[m]))
+        else:
+            continue
+        used[int(g)] = p_g
+        mm = m & E.monotone
+        value[mm], err[mm] = richardson(E.values[:, mm], p_g)
+    return value, err, used
 
 
 def extrapolate(fields: Sequence[CaptureTimeField], x, y) -> Extrapolated:

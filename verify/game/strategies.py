@@ -30,8 +30,8 @@ from ..params import GameParameters, ParameterError
 from .partition import Partition
 from .synthesis import Synthesis
 
-__all__ = ["PartitionStrategy", "InstantaneousPartitionStrategy", "EvaderStrategy", "StraightLineEvader",
-           "ConstantSpeed", "SwitchingSpeed", "DegradingSpeed"]
+__all__ = ["PartitionStrategy", "BandedPartitionStrategy", "InstantaneousPartitionStrategy", "EvaderStrategy",
+           "StraightLineEvader", "ConstantSpeed", "SwitchingSpeed", "DegradingSpeed"]
 
 
 # ----- speed schedules -------------------------------------------------------------------------------
@@ -202,6 +202,38 @@ class PartitionStrategy:
 def _partition_controls(partition: Partition, x, y, rng, speed=None) -> tuple[np.ndarray, np.ndarray]:
     c = partition.classify(x, y, speed=speed)
     return partition.choose_on_ds(x, c.region, c.u1, c.u2, rng)
+
+
+@dataclass
+class BandedPartitionStrategy:
+    """``Pi_P(V)`` regularised on the US: straight while ``|x| < band`` beyond ``y_c`` (both half-planes of ``y``).
+
+    As printed (Table 1) the law is ill-posed there: both sides rotate toward the axis and the closed
+    loop stalls (the Filippov average of the two rotations, see ``value-bounds``); inside the band the
+    pursuer drives along its heading (forward where ``y > 0``, backward where ``y < 0``).
+    """
+
+    params: GameParameters
+    speed: float
+    band: float
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if not self.band > 0:
+            raise ParameterError(f"band: must be > 0, got {self.band}")
+        self._paper = PartitionStrategy(self.params, self.speed, self.seed)
+
+    def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
+        """``(u1, u2)`` at states ``(x, y)``."""
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        u1, u2 = self._paper.controls(x, y)
+        on = (np.abs(x) < self.band) & (np.abs(y) >= self._paper.partition.surfaces.y_c)
+        drive = np.where(y >= 0, 1.0, -1.0) * self.params.Vp_max
+        return np.where(on, drive, u1), np.where(on, drive, u2)
+
+    def name(self) -> str:
+        """``Pi_P(V)`` with the band."""
+        return f"Pi_P({self.speed:g}) with a US band {self.band:g}"
 
 
 @dataclass
