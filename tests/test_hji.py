@@ -50,11 +50,12 @@ def test_quarter_plane_equals_whole_plane(fields):
 
 
 @pytest.mark.slow
-def test_a_wrong_synthesis_is_caught():
-    # the default grids (about 25 s cold): at the quick ones Region II's error bar (~0.06) is wider than a 2% error
-    fields = hji.solve_sequence(P, P.Ve_max, "default", progress=False)
-    syn = Synthesis.from_params(P)
-    x, y = hji_states(P, P.Ve_max, 0.25)
+@pytest.mark.parametrize("speed", [P.Ve_max, P.Ve])
+def test_a_wrong_synthesis_is_caught(speed):
+    # the default grids (about 25 s cold each): at the quick ones Region II's error bar (~0.06) is wider than a 2% error
+    fields = hji.solve_sequence(P, speed, "default", progress=False)
+    syn = Synthesis.from_params(P, speed=speed)
+    x, y = hji_states(P, speed, 0.25)
     F = syn.value(x, y)
     E = hji.extrapolate(fields, x, y)
     right = compare_families(E, F.V, F.family, x, y)
@@ -125,3 +126,14 @@ def test_grid_spec_rejects_bad_input():
         hji.GridSpec.for_params(P, 0.6, -0.1)
     with pytest.raises(ValueError, match="depth"):
         hji.grid_sequence(P, 0.6, "deep")
+
+
+def test_coarse_grids_do_not_cry_wolf():
+    # edge parameters p11 at the quick grids: an observed order ~2.5 once shrank the error bars into a false
+    # Region II "disagreement" (the default grids show the order near 0.5 and agreement); orders are capped
+    p = GameParameters(l=1.1979, b=0.612, Vp_max=1.6852, Ve_max=1.0705, Ve=0.5691, q1=(1.351, 3.1329))
+    fields = hji.solve_sequence(p, p.Ve, "quick", progress=False)
+    x, y = hji_states(p, p.Ve, 0.25)
+    F = Synthesis.from_params(p, speed=p.Ve).value(x, y)
+    fam = compare_families(hji.extrapolate(fields, x, y), F.V, F.family, x, y)
+    assert fam["II"]["verdict"] != "disagrees"

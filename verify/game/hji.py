@@ -43,7 +43,8 @@ import numpy as np
 from ..params import GameParameters
 
 __all__ = ["GridSpec", "CaptureTimeField", "HJIPursuer", "Extrapolated", "grid_sequence", "solve_field", "solve_fields",
-           "solve_sequence", "extrapolate", "group_extrapolation", "richardson", "reference_domain", "DEPTHS"]
+           "solve_sequence", "extrapolate", "group_extrapolation", "richardson", "reference_domain", "DEPTHS",
+           "MAX_TRUSTED_ORDER"]
 
 _ROOT = Path(__file__).resolve().parents[2]
 CACHE_DIR = Path(os.environ.get("VERIFY_HJI_CACHE", _ROOT / ".cache" / "hji"))
@@ -307,8 +308,9 @@ class Extrapolated:
     error estimate, and whether the three grids converge monotonically (the asymptotic range).
 
     ``error`` is the grid convergence index ``Fs |T_3 - T_2| / (2^p - 1)`` with ``Fs = 1.25``
-    (Roache) where the convergence is monotone with ``p`` in ``[0.5, 4]``; elsewhere the finest
-    value is kept and ``error = 3 max(|T_1 - T_2|, |T_2 - T_3|)``.
+    (Roache) where the convergence is monotone with ``p`` in ``[0.5, 4]``, ``p`` capped at
+    :data:`MAX_TRUSTED_ORDER` for the value and the error (``order`` is the observed one); elsewhere
+    the finest value is kept and ``error = 3 max(|T_1 - T_2|, |T_2 - T_3|)``.
     """
 
     values: np.ndarray      # (3, ...) coarsest first
@@ -324,11 +326,19 @@ class Extrapolated:
         return np.all(np.isfinite(self.values), axis=0)
 
 
+#: the highest convergence order an error bar may assume. The value is Lipschitz but not C^1 across the singular
+#: surfaces (US, TS, DS, the tributaries), where level-set schemes converge at first order at best; a higher order
+#: observed on three grids is pre-asymptotic (at edge parameters p11 the quick grids showed p ~ 2.5 and a false
+#: 3-error-bar "disagreement" in Region II that the default grids, at p ~ 0.5, dissolve), so it is not trusted.
+MAX_TRUSTED_ORDER = 1.0
+
+
 def richardson(values: np.ndarray, order: float) -> tuple[np.ndarray, np.ndarray]:
     """Extrapolated value and GCI error ``1.25 |T_3 - T_2| / (2^p - 1)`` of three grids (``values`` shape ``(3, ...)``)
-    at one given order ``p`` (for example a family's median observed order: pointwise orders are noisy)."""
+    at one given order ``p`` (for example a family's median observed order: pointwise orders are noisy), capped at
+    :data:`MAX_TRUSTED_ORDER`."""
     d2 = values[1] - values[2]
-    denom = 2.0 ** float(order) - 1.0
+    denom = 2.0 ** min(float(order), MAX_TRUSTED_ORDER) - 1.0
     return values[2] - d2 / denom, 1.25 * np.abs(d2) / denom
 
 
@@ -369,7 +379,7 @@ def extrapolate(fields: Sequence[CaptureTimeField], x, y) -> Extrapolated:
         ratio = d1 / d2
         p = np.log2(ratio)
         mono = np.isfinite(p) & (d1 * d2 > 0) & (p >= 0.5) & (p <= 4.0)
-        denom = np.where(mono, 2.0 ** p - 1.0, 1.0)
+        denom = np.where(mono, 2.0 ** np.minimum(p, MAX_TRUSTED_ORDER) - 1.0, 1.0)
         value = np.where(mono, T[2] - d2 / denom, T[2])
         error = np.where(mono, 1.25 * np.abs(d2) / denom, 3.0 * np.maximum(np.abs(d1), np.abs(d2)))
     ok = np.all(np.isfinite(T), axis=0)
