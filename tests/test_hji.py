@@ -137,3 +137,14 @@ def test_coarse_grids_do_not_cry_wolf():
     F = Synthesis.from_params(p, speed=p.Ve).value(x, y)
     fam = compare_families(hji.extrapolate(fields, x, y), F.V, F.family, x, y)
     assert fam["II"]["verdict"] != "disagrees"
+
+
+def test_a_wide_error_bar_is_not_agreement(fields):
+    # the same gaps with error bars inflated beyond the resolution: no family may "agree"
+    syn = Synthesis.from_params(P)
+    x, y = hji_states(P, P.Ve_max, 0.5)
+    F = syn.value(x, y)
+    E = hji.extrapolate(fields, x, y)
+    wide = hji.Extrapolated(E.values, E.finest, E.order, E.value, E.error + 1.0, np.zeros_like(E.monotone))
+    fams = compare_families(wide, F.V, F.family, x, y)
+    assert fams and all(f["verdict"] == "undecided" for f in fams.values())

@@ -233,7 +233,7 @@ _claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4
        _BEYOND, depends=("table-1", "universal-surface", "partition-ocp"), requires_capture=True,
        methods=("hji-convergence", "synthesis-vs-hji"), expected=Status.FAILED,
        expected_reason=("undecided at the default grids (h = 0.1, 0.05, 0.025 l): Regions I and II agree within the HJI error "
-                        "bars; on the US and in Region III at Ve_max the HJI value lies above the synthesis by about 0.21 "
+                        "bars (resolved to 2% of V); on the US and in Region III at Ve_max the HJI value lies above the synthesis by about 0.21 "
                         "(median) against an error bar of about 0.12, short of the three error bars a disagreement needs "
                         "(value-bounds brackets the value above the synthesis there)"))
 _claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",

@@ -16,7 +16,7 @@ from ..params import GameParameters
 from ..registry import Context, Outcome, Status, check
 from .optimal_control import variant_parameters
 
-__all__ = ["hji_states", "compare_families", "bounds_states", "filippov_stall", "FAMILY_NAMES"]
+__all__ = ["hji_states", "compare_families", "bounds_states", "filippov_stall", "FAMILY_NAMES", "RESOLUTION"]
 
 FAMILY_NAMES = Synthesis.REGION_NAMES
 
@@ -36,9 +36,17 @@ def hji_states(params: GameParameters, speed: float, step: float) -> tuple[np.nd
     return x[keep], y[keep]
 
 
+#: the finest relative difference value-hji claims to resolve: a family agrees only where its median HJI error bar is
+#: at most this fraction of its median value (a gap inside a wide error bar is no evidence of agreement)
+RESOLUTION = 0.02
+
+
 def compare_families(E: hji.Extrapolated, V: np.ndarray, family: np.ndarray, x, y, tol: float = 1e-6) -> dict:
     """Per synthesis family: per-grid and extrapolated gaps (HJI minus synthesis, signed), agreement counts, the
-    disagreeing states. ``tol`` is the synthesis's own accuracy, added to the error bar."""
+    disagreeing states. ``tol`` is the synthesis's own accuracy, added to the error bar.
+
+    Verdicts: ``disagrees`` if a state of the asymptotic range lies beyond three error bars; ``agrees`` if two thirds
+    of the states lie within one and the error bars resolve :data:`RESOLUTION`; otherwise ``undecided``."""
     out = {}
     gaps_grid = E.values - V[None, :]
     usable = E.reached & np.isfinite(V)
@@ -68,7 +76,10 @@ def compare_families(E: hji.Extrapolated, V: np.ndarray, family: np.ndarray, x, 
             "monotone": int(E.monotone[m].sum()),
             "agree": int(agree.sum()), "undecided": int((~agree & ~beyond).sum()), "disagree": int(beyond.sum()),
             "disagreeing_states": rows[:12],
-            "verdict": ("disagrees" if beyond.any() else "agrees" if agree.mean() >= 2 / 3 else "undecided"),
+            "resolved": bool(np.median(err[m]) <= RESOLUTION * np.median(V[m])),
+            "verdict": ("disagrees" if beyond.any() else
+                        "agrees" if agree.mean() >= 2 / 3 and np.median(err[m]) <= RESOLUTION * np.median(V[m])
+                        else "undecided"),
         }
     return out
 
@@ -104,7 +115,7 @@ def value_hji(ctx: Context) -> Outcome:
     mirror_spec = specs[0][0].full_plane()
     solved = hji.solve_fields([s for seq in specs for s in seq] + [mirror_spec])  # one JAX start-up for all
     studies, rows, all_verdicts = {}, [], {}
-    region_i_ok = []
+    region_i_ok, region_i_bars = [], []
     for k, (q, speed, dep) in enumerate(cases):
         fields, (x, y), F, E, fams, grids, unreached = _study(q, speed, solved[3 * k:3 * k + 3], step)
         label = f"set{k}: b/l={q.rho_d:.3g}, V={speed:.3g}" + (" (paper)" if q is p else "")
@@ -113,8 +124,9 @@ def value_hji(ctx: Context) -> Outcome:
         for name, fam in fams.items():
             all_verdicts[f"{label} / {name}"] = fam["verdict"]
             rows.append((label, name, fam))
-        if "I" in fams:
+        if "I" in fams:  # honest error bars: Region I's closed form inside them (their width is reported, not judged)
             region_i_ok.append(fams["I"]["disagree"] == 0 and fams["I"]["agree"] >= 2 * fams["I"]["n"] / 3)
+            region_i_bars.append(fams["I"]["median_error"])
         if q is p:
             out.figures.append(hji_gap_figure(q, speed, fields, ctx.figure_dir, name=f"hji_gap_V{speed:g}".replace(".", "_")))
             if speed == p.Ve_max:
@@ -141,7 +153,8 @@ def value_hji(ctx: Context) -> Outcome:
     conv_ok = all(region_i_ok) and bool(region_i_ok) and mirror_diff <= tol_mirror
     out.method("hji-convergence", Status.VERIFIED if conv_ok else Status.FAILED,
                f"the solver reproduces Region I's closed-form time within its own error bars in "
-               f"{sum(region_i_ok)}/{len(region_i_ok)} cases; quarter plane vs whole plane: max |dT| = {mirror_diff:.2e} "
+               f"{sum(region_i_ok)}/{len(region_i_ok)} cases (median bars {', '.join(f'{e:.2g}' for e in region_i_bars)}); "
+               f"quarter plane vs whole plane: max |dT| = {mirror_diff:.2e} "
                f"(tolerance {tol_mirror:.1e}, float32 rounding over the horizon) on {int(both.sum())} nodes")
     bad = sorted(k for k, v in all_verdicts.items() if v == "disagrees")
     open_ = sorted(k for k, v in all_verdicts.items() if v == "undecided")
@@ -154,9 +167,11 @@ def value_hji(ctx: Context) -> Outcome:
         detail = (f"the synthesis is not the value: {len(bad)} family/case pairs disagree beyond 3 HJI error bars "
                   f"({summary}); agree: {', '.join(good) or 'none'}; undecided: {', '.join(open_) or 'none'}")
     elif open_:
-        st, detail = Status.FAILED, f"undecided (gaps between 1 and 3 error bars): {', '.join(open_)}; agree: {', '.join(good)}"
+        st, detail = Status.FAILED, (f"undecided (gaps between 1 and 3 error bars, or error bars wider than "
+                                     f"{RESOLUTION:.0%} of V): {', '.join(open_)}; agree: {', '.join(good)}")
     else:
-        st, detail = Status.VERIFIED, f"every family agrees with the HJI value within its error bar: {', '.join(good)}"
+        st, detail = Status.VERIFIED, (f"every family agrees with the HJI value within its error bar, resolved to "
+                                       f"{RESOLUTION:.0%}: {', '.join(good)}")
     out.method("synthesis-vs-hji", st, detail)
     return out
 
