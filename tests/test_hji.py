@@ -148,3 +148,10 @@ def test_a_wide_error_bar_is_not_agreement(fields):
     wide = hji.Extrapolated(E.values, E.finest, E.order, E.value, E.error + 1.0, np.zeros_like(E.monotone))
     fams = compare_families(wide, F.V, F.family, x, y)
     assert fams and all(f["verdict"] == "undecided" for f in fams.values())
+
+
+def test_the_box_stays_bounded_for_a_slow_evader():
+    # edge parameters p05 (Ve = 0.01 Vp): y_c = 100 l once asked for a grid of ten million nodes
+    p = GameParameters(Ve=0.01)
+    spec = hji.GridSpec.for_params(p, p.Ve, 0.025)
+    assert spec.y_max <= 7.0 * p.l and spec.shape[0] * spec.shape[1] < 100_000

@@ -56,15 +56,17 @@ DEPTHS = {"quick": (0.2, 0.1, 0.05), "default": (0.1, 0.05, 0.025), "thorough": 
 def reference_domain(params: GameParameters, speed: float) -> tuple[float, float, float, float, float]:
     """``(x_max, y_max, x_states, y_states, horizon)`` of the quarter-plane solve for one speed.
 
-    The states checked lie in ``[0, 3 l] x [0, max(3 l, 1.5 y_c)]`` (so that the US is covered along the
-    y-axis); the domain adds a margin of ``l`` (the evader flees
+    The states checked lie in ``[0, 3 l] x [0, min(max(3 l, 1.5 y_c), 6 l)]`` (so that the US is covered along
+    the y-axis where it starts within ``4 l``); the domain adds a margin of ``l`` (the evader flees
     outward while the pursuer turns); the horizon is 25% beyond the US value at the top of
     the state box, ``(y_s - l)/(Vp - V)``. A state not reached within the horizon gets no value.
     """
     from .surfaces import SingularSurfaces
     l, Vp = params.l, params.Vp_max
     y_c = SingularSurfaces.from_params(params, speed).y_c   # Lemma 5 at this speed: sizes the box, nothing else
-    x_s, y_s = 3.0 * l, max(3.0 * l, 1.5 * y_c)
+    # the US is covered up to 1.5 y_c, but the box stays below 6 l (a slow evader puts y_c far out: Ve = 0.01 Vp gives
+    # y_c = 100 l, a grid of 10^7 nodes; the US then lies outside the box and is not checked)
+    x_s, y_s = 3.0 * l, min(max(3.0 * l, 1.5 * y_c), 6.0 * l)
     horizon = 1.25 * (y_s - l) / (Vp - speed)
     return x_s + l, y_s + l, x_s, y_s, horizon
 
