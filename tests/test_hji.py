@@ -155,3 +155,16 @@ def test_the_box_stays_bounded_for_a_slow_evader():
     p = GameParameters(Ve=0.01)
     spec = hji.GridSpec.for_params(p, p.Ve, 0.025)
     assert spec.y_max <= 7.0 * p.l and spec.shape[0] * spec.shape[1] < 100_000
+
+
+def test_the_pursuit_law_drives_at_the_speed_its_turn_leaves():
+    from verify.game import PursuitStrategy
+    law = PursuitStrategy(P)
+    x = np.array([0.0, 0.5, -0.5, 3.0, 0.0])
+    y = np.array([2.0, 2.0, 2.0, 0.1, -2.0])
+    u1, u2 = law.controls(x, y)
+    nu, om = (u1 + u2) / 2, (u2 - u1) / (2 * P.b)
+    assert np.allclose(np.abs(nu) + P.b * np.abs(om), P.Vp_max)       # Eq. (2)'s bound, tight
+    assert u1[0] == u2[0] == P.Vp_max and u1[4] == u2[4] == -P.Vp_max  # straight at an evader ahead / behind
+    assert om[1] < 0 < om[2]                                           # toward the evader (clockwise to the right)
+    assert np.all(np.abs(u1) <= P.Vp_max + 1e-12) and np.all(np.abs(u2) <= P.Vp_max + 1e-12)

@@ -202,9 +202,9 @@ def bounds_states(p: GameParameters, speed: float, lattice: tuple[np.ndarray, np
 
 
 def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: dict, ctx: Context, general: bool):
-    """Lower (best straight line), HJI (extrapolated with the lattice's family ``orders``) and upper (two pursuer
-    feedbacks, each against the strongest evader found; the better guarantee)."""
-    from ..game import BandedPartitionStrategy, EvaderStrategy
+    """Lower (best straight line), HJI (extrapolated with the lattice's family ``orders``) and upper (three pursuer
+    feedbacks, each against the strongest evader found; the best guarantee)."""
+    from ..game import BandedPartitionStrategy, EvaderStrategy, PursuitStrategy
     from ..game.sampled import play_sampled, reduced_evader, straight_evader
     from ..ocp import best_straight_line, general_min_time
     xs = np.array([s[1] for s in states])
@@ -228,7 +228,7 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: d
     lower = np.array(lower)
     fine = fields[-1]
     banded = BandedPartitionStrategy(p, speed, band=0.05 * p.l)
-    pursuers = [hji.HJIPursuer(fine, banded), banded]
+    pursuers = [hji.HJIPursuer(fine, banded), banded, PursuitStrategy(p)]
     dt = {"quick": 0.02, "default": 0.01, "thorough": 0.005}[ctx.depth]
     t_max = 1.5 * fine.spec.horizon
     headings = np.linspace(0, 2 * np.pi, ctx.samples(12, 8, 32), endpoint=False)
@@ -324,11 +324,12 @@ def value_bounds(ctx: Context) -> Outcome:
                                     "bounded search) against the pursuer's best rotate-then-straight reply (closed form, "
                                     "scanned and refined in t1); on and beside the axis the smaller of that and the general "
                                     "multiple-shooting reply (IPOPT, 40 intervals) at the same line",
-                           "upper": ("two pursuer feedbacks sampled every dt (zero-order hold, exact motions over each hold): "
-                                     "the wheels read from the HJI gradient (finest grid), and Pi_P(V) with a band |x| < 0.05 l "
-                                     "on the US where it goes straight; evaders searched against each: the HJI-gradient "
-                                     "evader, the synthesis's Gamma_P(V), the lower bound's line and a fan of straight lines; "
-                                     "upper = the smaller of the two pursuers' latest captures found")},
+                           "upper": ("three pursuer feedbacks sampled every dt (zero-order hold, exact motions over each "
+                                     "hold): the wheels read from the HJI gradient (finest grid), Pi_P(V) with a band "
+                                     "|x| < 0.05 l on the US where it goes straight, and a continuous pursuit law; evaders "
+                                     "searched against each: the HJI-gradient evader, the synthesis's Gamma_P(V), the lower "
+                                     "bound's line and a fan of straight lines; upper = the smallest of the pursuers' latest "
+                                     "captures found")},
         "caveat": ("lower is a bound on the value up to the optimality of the pursuer's reply; upper bounds the value only "
                    "as far as the evader search found the worst evader against that feedback"),
         "lower_above_synthesis": len(above_syn),

@@ -30,7 +30,8 @@ from ..params import GameParameters, ParameterError
 from .partition import Partition
 from .synthesis import Synthesis
 
-__all__ = ["PartitionStrategy", "BandedPartitionStrategy", "InstantaneousPartitionStrategy", "EvaderStrategy",
+__all__ = ["PartitionStrategy", "BandedPartitionStrategy", "PursuitStrategy", "InstantaneousPartitionStrategy",
+           "EvaderStrategy",
            "StraightLineEvader", "ConstantSpeed", "SwitchingSpeed", "DegradingSpeed"]
 
 
@@ -234,6 +235,46 @@ class BandedPartitionStrategy:
     def name(self) -> str:
         """``Pi_P(V)`` with the band."""
         return f"Pi_P({self.speed:g}) with a US band {self.band:g}"
+
+
+@dataclass
+class PursuitStrategy:
+    """A continuous pursuit law (not the paper's): turn toward the evader's bearing off the axis of travel, at the full
+    turn rate beyond ``phi0`` and proportionally inside it, driving at the largest speed the turn leaves (Eq. (2):
+    ``|nu| = Vp - b |omega|``); forward when the evader is ahead (``y >= 0``), backward when it is behind.
+
+    Well posed in closed loop (no chattering on the US), it gives ``value-bounds`` a guarantee where the
+    bang-bang laws stall in sampled data.
+    """
+
+    params: GameParameters
+    phi0: float = 0.2
+
+    def __post_init__(self) -> None:
+        if not 0 < self.phi0 <= math.pi / 2:
+            raise ParameterError(f"phi0: must satisfy 0 < phi0 <= pi/2, got {self.phi0}")
+        import sympy as sp
+
+        from derivations.model import wheel_map
+        from derivations.symbols import b, nu, omega
+        W = wheel_map()
+        inv = W.matrix.inv() * sp.Matrix([nu, omega])   # (u1, u2) from (nu, omega): Eq. (2) inverted
+        self._wheels = sp.lambdify((nu, omega, b), list(inv), "numpy")
+
+    def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
+        """``(u1, u2)`` at states ``(x, y)``."""
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        Vp, b = self.params.Vp_max, self.params.b
+        ahead = np.where(y >= 0, 1.0, -1.0)
+        bearing = np.arctan2(x, ahead * y)   # clockwise off the axis of travel
+        om = -ahead * np.clip(bearing / self.phi0, -1.0, 1.0) * Vp / b
+        nu = ahead * (Vp - b * np.abs(om))
+        u1, u2 = self._wheels(nu, om, b)
+        return np.asarray(u1, float), np.asarray(u2, float)
+
+    def name(self) -> str:
+        """``pursuit`` with its gain angle."""
+        return f"pursuit law (phi0 = {self.phi0:g})"
 
 
 @dataclass
