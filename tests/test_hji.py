@@ -168,3 +168,13 @@ def test_the_pursuit_law_drives_at_the_speed_its_turn_leaves():
     assert u1[0] == u2[0] == P.Vp_max and u1[4] == u2[4] == -P.Vp_max  # straight at an evader ahead / behind
     assert om[1] < 0 < om[2]                                           # toward the evader (clockwise to the right)
     assert np.all(np.abs(u1) <= P.Vp_max + 1e-12) and np.all(np.abs(u2) <= P.Vp_max + 1e-12)
+
+
+@pytest.mark.slow
+def test_value_bounds_with_the_us_beyond_the_box(tmp_path):
+    # edge parameters p08 (rho_v = 0.1): y_c = 10 l lies beyond the state box, so no axis state exists; the axis
+    # figure once crashed on the empty list
+    import verify.runner as runner
+    p = GameParameters(Ve_max=0.1, Ve=0.05)
+    rec = runner.run_one("value-bounds", p, True, str(tmp_path))
+    assert rec["status"] != "error", rec.get("error")

@@ -375,5 +375,9 @@ def value_bounds(ctx: Context) -> Outcome:
                        f"{paper_runs[-1]['mean_forward_speed']}), while the HJI-gradient pursuer captures it at "
                        f"{stall['hji_pursuer_capture_time']}; a band or sliding rule on the axis is needed"),
         })
-    out.figures.append(value_bounds_axis_figure(p, [r for r in rows if r["x"] == 0.0], ctx.figure_dir))
+    axis = [r for r in rows if r["x"] == 0.0]
+    if axis:  # a slow evader's US starts beyond the state box (y_c > 4 l): no axis states to draw
+        out.figures.append(value_bounds_axis_figure(p, axis, ctx.figure_dir))
+    else:
+        out.evidence["axis_figure"] = "no states on the y-axis inside the box (y_c beyond it at both speeds)"
     return out
