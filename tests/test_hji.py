@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from verify import GameParameters
-from verify.claims.value import compare_families, hji_states
+from verify.game.reference import compare_families, hji_states
 from verify.game import PartitionStrategy, Synthesis, hji
 from verify.game.sampled import play_sampled, straight_evader
 from verify.ocp import best_straight_line, evader_optimum

@@ -129,6 +129,8 @@ class Claim:
     ``requires_capture`` marks claims whose hypotheses include "the barrier does not close".
     ``pending`` names methods of the catalogue that no check implements yet (and the issue that will).
     ``certifying`` names the methods that prove the whole claim on their own (see :func:`summarize`).
+    ``expected_at`` overrides ``expected`` at a run depth (``(("thorough", Status.REFUTED),)``): for a check whose
+    default grids cannot decide what its finest ones do (see :meth:`expected_for`).
     """
 
     id: str
@@ -143,14 +145,20 @@ class Claim:
     requires_capture: bool = False
     pending: tuple[str, ...] = ()
     certifying: tuple[str, ...] = ()
+    expected_at: tuple[tuple[str, Status], ...] = ()
     check: Check | None = None
+
+    def expected_for(self, depth: str = "default") -> Status:
+        """The expected status in a run of ``depth`` (``quick``, ``default``, ``thorough``)."""
+        return dict(self.expected_at).get(depth, self.expected)
 
     def metadata(self) -> dict[str, Any]:
         """The parts of the claim that go into ``results.json`` beside its result."""
         return {"title": self.title, "location": self.location, "statement": self.statement,
                 "section": self.section, "depends": list(self.depends),
                 "planned_methods": list(self.methods), "pending": list(self.pending),
-                "expected_reason": self.expected_reason}
+                "expected_reason": self.expected_reason,
+                **({"expected_at": {d: str(st) for d, st in self.expected_at}} if self.expected_at else {})}
 
 
 class Registry:

@@ -124,7 +124,8 @@ def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str,
     registry = _load_checks()
     claim = registry[claim_id]
     t0 = time.perf_counter()
-    record: dict[str, Any] = {"status": None, "expected": str(claim.expected), "methods": [],
+    depth = "quick" if quick else "thorough" if thorough else "default"
+    record: dict[str, Any] = {"status": None, "expected": str(claim.expected_for(depth)), "methods": [],
                               "evidence": {}, "errata": [], "figures": [], "derivation": []}
     if claim.check is None:
         reason = claim.expected_reason or "not implemented"
@@ -256,7 +257,8 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
                     try:
                         record = fut.result()
                     except Exception as exc:  # the worker itself died
-                        record = {"status": str(Status.ERROR), "expected": str(registry[cid].expected),
+                        record = {"status": str(Status.ERROR), "expected": str(registry[cid].expected_for(
+                            "quick" if cfg.quick else "thorough" if cfg.thorough else "default")),
                                   "methods": [], "evidence": {}, "errata": [], "figures": [],
                                   "derivation": [], "error": f"worker failed: {exc!r}", "seconds": 0.0}
                     finish(cid, record, False)

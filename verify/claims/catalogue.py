@@ -19,13 +19,13 @@ _APPA = "A Previous supporting results"
 
 
 def _claim(id, title, location, statement, section, depends=(), methods=(), expected=S_,
-           expected_reason="", requires_capture=False, pending=(), issue=None, certifying=()):
+           expected_reason="", requires_capture=False, pending=(), issue=None, certifying=(), expected_at=()):
     if expected is S_ and not expected_reason:
         expected_reason = f"not implemented (issue {issue})" if issue else "not implemented"
     REGISTRY.add(Claim(id=id, title=title, location=location, statement=statement, section=section,
                        depends=tuple(depends), methods=tuple(methods), expected=expected,
                        expected_reason=expected_reason, requires_capture=requires_capture,
-                       pending=tuple(pending), certifying=tuple(certifying)))
+                       pending=tuple(pending), certifying=tuple(certifying), expected_at=tuple(expected_at)))
 
 
 # --- Section 3 -------------------------------------------------------------------------------
@@ -69,8 +69,9 @@ _claim("universal-surface", "The universal surface", "Sec. 4.2, Table 1",
        requires_capture=True)
 _claim("dispersal-surface", "The dispersal surface", "Sec. 4.2",
        "On the DS an optimal strategy is not unique and the alternatives give the same value.",
-       _SEC4, depends=("table-1",), methods=("mirror-tie",), expected=V,
-       expected_reason="turning to the front and to the back tie against the evader's best line (CasADi)",
+       _SEC4, depends=("table-1", "value-hji"), methods=("mirror-tie", "hji-corner"), expected=V,
+       expected_reason=("turning to the front and to the back tie against the evader's best line (CasADi); the HJI value "
+                        "has a ridge with a corner there and its pursuer takes the two tied rotations on the two sides"),
        requires_capture=True)
 _claim("partition-ocp", "Partition against minimum-time optimal control", "Sec. 4.2-4.3",
        "At sampled states in every region, minimum-time solutions give the same first pursuer "
@@ -106,8 +107,8 @@ _claim("corollary-1", "Innumerably many such scenarios", "Corollary 1",
        expected_reason="cell counting on a grid of R_S' - R_S at three speeds, every cell simulated")
 _claim("proposition-1", "Pi_P(Ve) attains the value at constant speed", "Proposition 1",
        "Against an evader at constant Ve, Pi_P(Ve)'s closed-loop capture time equals the game value.",
-       _SEC5, depends=("table-1", "isaacs-hamiltonian"), requires_capture=True,
-       methods=("closed-loop-vs-synthesis", "closed-loop-vs-ocp"), expected=Status.REFUTED,
+       _SEC5, depends=("table-1", "isaacs-hamiltonian", "value-hji"), requires_capture=True,
+       methods=("closed-loop-vs-synthesis", "closed-loop-vs-ocp", "closed-loop-vs-hji"), expected=Status.REFUTED,
        expected_reason=("Regions I and II agree with the CasADi value; in Region III the evader can force a later capture "
                         "on a straight line than J(Pi_P(Ve), Gamma_P(Ve)), so that J is not the value there"))
 _claim("proposition-2", "Pi_P(Ve) never worse at constant speed", "Proposition 2",
@@ -192,9 +193,10 @@ _claim("image-robustness", "Cost and robustness of the image law", "Sec. 6.3, Se
 # --- Appendix A ------------------------------------------------------------------------------
 _claim("theorem-4", "Capture from everywhere", "Theorem 4",
        "Capture from everywhere iff rho_v < |tan S| / rho_d.",
-       _APPA, depends=("lemma-7",), methods=("phase-diagram", "capture-by-simulation"), expected=V,
-       expected_reason="the boundary against the barrier geometry; capture from every sampled state on the open side",
-       pending=("escape on the closed side by simulation (needs an evader strategy behind the barrier)",))
+       _APPA, depends=("lemma-7",), methods=("phase-diagram", "capture-by-simulation", "hji-capture-basin"), expected=V,
+       expected_reason=("the boundary against the barrier geometry; capture from every sampled state on the open side; "
+                        "the HJI tube of the capture disc stops growing where the barrier closes (escape) and grows "
+                        "where it is open"))
 _claim("lemma-5", "The US starts at y_c", "Lemma 5, Eq. (A.1)",
        "Trajectories of Eq. (A.1) reaching the y-axis reach it at y = l / rho_v.",
        _APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation",), expected=C)
@@ -230,16 +232,19 @@ _BEYOND = "B Beyond the paper: the game's true value"
 _claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 (Eq. (1), (8)), beyond the paper",
        "The value built by the paper's synthesis equals the viscosity solution of the Hamilton-Jacobi-Isaacs equation "
        "of Eq. (1) (minimum capture time), family by family, at both speeds.",
-       _BEYOND, depends=("table-1", "universal-surface", "partition-ocp"), requires_capture=True,
-       methods=("hji-convergence", "synthesis-vs-hji"), expected=Status.FAILED,
-       expected_reason=("undecided at the default grids (h = 0.1, 0.05, 0.025 l): Regions I and II agree within the HJI error "
-                        "bars (resolved to 2% of V); on the US and in Region III at Ve_max the HJI value lies above the synthesis by about 0.21 "
-                        "(median) against an error bar of about 0.12, short of the three error bars a disagreement needs "
-                        "(value-bounds brackets the value above the synthesis there)"))
+       _BEYOND, depends=("table-1",), requires_capture=True,
+       methods=("hji-convergence", "synthesis-vs-hji", "optimal-play"), expected=Status.FAILED,
+       expected_at=(("thorough", Status.REFUTED),),
+       expected_reason=("undecided at the default grids (h = 0.1, 0.05, 0.025 l at Ve_max): Regions I and II agree within "
+                        "the HJI error bars (resolved to 2% of V); on the US and in Region III at Ve_max the HJI value lies "
+                        "above the synthesis by about 0.21 (median) against an error bar of about 0.12, short of the three "
+                        "error bars a disagreement needs. Refuted under --thorough (h down to 0.0125 l): US +0.21 +- 0.066, "
+                        "Region III +0.23 +- 0.057. The evader's optimal heading from the US is oblique (HJI and the best "
+                        "straight line agree), so the value has a corner on the axis"))
 _claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
        "At sampled states on and beside the y-axis, in Regions I-III and beside the DS, the value lies between what "
        "the evader can force and what a pursuer feedback guarantees, and the HJI value lies between the two.",
        _BEYOND, depends=("value-hji",), requires_capture=True,
        methods=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall"), expected=V,
-       expected_reason=("numerical bounds: straight-line evaders against the best reply (lower), two sampled-data pursuer "
+       expected_reason=("numerical bounds: straight-line evaders against the best reply (lower), three sampled-data pursuer "
                         "feedbacks against the strongest evaders found (upper), the HJI value between them"))

@@ -354,9 +354,70 @@ def theorem_4(ctx: Context) -> Outcome:
                f"{pd['agree']} grid points: rho_v >= tan(S)/rho_d exactly where the barrier segment reaches the y-axis "
                f"(the TS vanishes); {pd['disagree']} disagree")
     _capture_by_simulation(out, ctx)
-    out.evidence["pending"] = ("escape on the closed side by simulation: it needs an evader strategy behind the barrier "
-                               "(the synthesis assumes an open barrier), not built")
+    _capture_basin_by_hji(out, ctx)
     return out
+
+
+#: (rho_v, rho_d) pairs on both sides of Theorem 4's boundary (at rho_v = 0.85 the barrier closes for rho_d >= 0.729)
+BASIN_PAIRS = ((0.85, 1.0), (0.85, 0.4))
+
+
+def capture_basin(fields, l: float, horizon: float) -> dict:
+    """Whether the HJI backward reachable tube of the capture disc stops growing: the nodes of ``[0, 2 l]^2`` outside
+    the disc first reached in the second half of the horizon, on each grid. For a time-invariant game a tube that does
+    not grow over an interval never grows again (R(t + d) = Pre_d(R(t))), so a stationary tube with unreached states
+    is a bounded capture basin: the states outside it escape."""
+    rows = []
+    for f in fields:
+        X, Y = np.meshgrid(f.x, f.y, indexing="ij")
+        box = (np.hypot(X, Y) > l * (1 + 1e-9)) & (X <= 2 * l + 1e-9) & (Y <= 2 * l + 1e-9)
+        T = f.T[box]
+        reached = np.isfinite(T)
+        late = reached & (T > horizon / 2)
+        rows.append({"h": f.spec.h, "nodes": int(box.sum()), "reached": int(reached.sum()),
+                     "reached_in_second_half": int(late.sum()),
+                     "max_first_reach_time": float(T[reached].max()) if reached.any() else None,
+                     "basin_radius": float(np.hypot(X[box][reached], Y[box][reached]).max()) if reached.any() else None})
+    stationary = all(r["reached_in_second_half"] == 0 and r["reached"] < r["nodes"] for r in rows)
+    growing = all(r["reached_in_second_half"] > 0 for r in rows)
+    return {"grids": rows, "stationary": stationary, "growing": growing}
+
+
+def _capture_basin_by_hji(out: Outcome, ctx: Context) -> None:
+    """``hji-capture-basin``: Theorem 4's two sides by the level-set solution (independent of the barrier's geometry):
+    where the barrier closes the tube of the capture disc stops growing (escape outside it), where it is open the
+    tube still grows at the end of the horizon. Two grids (one in ``--quick``): a tube that stalls on a coarse grid
+    only can be the grid's artefact (at rho_v = 0.9 h = 0.1 l stalls although the barrier is open)."""
+    from ..game import hji
+    p0 = ctx.params
+    l, Vp = p0.l, p0.Vp_max
+    hs = (0.1,) if ctx.quick else (0.1, 0.05)
+    horizon = 4.0 * l / Vp
+    cases = []
+    for rv, rd in BASIN_PAIRS:
+        q = GameParameters(l=l, b=rd * l, Vp_max=Vp, Ve_max=rv * Vp, Ve=0.5 * rv * Vp, q1=p0.q1)
+        specs = [hji.GridSpec(l=l, b=rd * l, Vp=Vp, speed=rv * Vp, h=h * l, x_max=2.5 * l, y_max=2.5 * l,
+                              horizon=horizon, snapshot=h * l / Vp) for h in hs]
+        cases.append((rv, rd, q, specs))
+    fields = hji.solve_fields([s for *_, specs in cases for s in specs])
+    rows, k, agree = [], 0, 0
+    for rv, rd, q, specs in cases:
+        b = capture_basin(fields[k:k + len(specs)], l, horizon)
+        k += len(specs)
+        closes = q.barrier_closes
+        ok = b["stationary"] if closes else b["growing"]
+        agree += ok
+        rows.append({"rho_v": rv, "rho_d": rd, "barrier_closes": closes, **b, "agrees_with_theorem_4": ok})
+    out.evidence["hji_capture_basin"] = {"pairs": rows, "horizon": horizon, "state_box": "[0, 2 l]^2 outside the disc"}
+    desc = "; ".join(f"(rho_v, rho_d) = ({r['rho_v']:g}, {r['rho_d']:g}), barrier {'closed' if r['barrier_closes'] else 'open'}: "
+                     + ("tube stationary after t = " + ", ".join(f"{g['max_first_reach_time']:.3g}" for g in r["grids"])
+                        + f" of {horizon:g} (basin radius {r['grids'][-1]['basin_radius']:.3g} l; the rest escapes)"
+                        if r["stationary"] else
+                        "tube still growing at the horizon (" + ", ".join(f"{g['reached_in_second_half']}" for g in r["grids"])
+                        + " nodes first reached in its second half)" if r["growing"] else "neither stationary nor growing")
+                     for r in rows)
+    out.method("hji-capture-basin", Status.VERIFIED if agree == len(rows) else Status.FAILED,
+               f"level-set tube of the capture disc on grids h = {list(hs)} l: {desc}")
 
 
 def _capture_by_simulation(out: Outcome, ctx: Context) -> None:

@@ -226,10 +226,59 @@ def dispersal_surface(ctx: Context) -> Outcome:
     out.method("mirror-tie", Status.VERIFIED if ties == len(rows) else Status.REFUTED,
                f"{ties} of {len(rows)} DS states: turning to face the evader (then forwards) and turning to put it behind "
                "(then backwards) give the same minimum time against the evader's best line: the optimal play is not unique")
-    gap = max(abs(r["ocp_value"] - r["synthesis_value"]) for r in rows)
-    out.evidence["synthesis_value_gap"] = (f"{gap:.3g}: the DS lies in Region III, whose synthesised value is below the OCP "
-                                           "bound (see partition-ocp); the paper states no value here")
+    gap = max(rows, key=lambda r: abs(r["synthesis_value"] - r["ocp_value"]))
+    out.evidence["synthesis_value_gap"] = (
+        f"synthesis - OCP bound up to {gap['synthesis_value'] - gap['ocp_value']:+.3g} (at x = {gap['x']:g}): the evader's "
+        "best committed line is a weak lower bound on the DS, where the evader gains by waiting for the pursuer's choice; "
+        "the paper states no value here (the HJI value below is the reference)")
+    _ds_against_hji(out, p, rows, ctx)
     return out
+
+
+def _ds_against_hji(out: Outcome, p: GameParameters, rows: list, ctx: Context) -> None:
+    """``hji-corner``: on the DS the HJI value has a ridge with a corner (non-zero one-sided slope across the x-axis), and
+    the HJI pursuer's controls just above and below it are the two tied rotations; the DS value against the reference.
+
+    The one-sided slope ``(T(x, 0) - T(x, d)) / d`` is Richardson-extrapolated over the three grids at ``d = 0.05 l``
+    and ``0.1 l``: a corner keeps the slope as ``d`` halves, a smooth ridge (``T_y = 0``) halves it.
+    """
+    from ..game.reference import ValueReference, ridge_has_corner, ridge_slopes
+    R = ValueReference.solve(p, p.Ve_max, ctx.depth)
+    fields = R.fields
+    ds_rows = []
+    for r in rows:
+        x0 = abs(r["x"])
+        ds = np.array([0.05, 0.1]) * p.l
+        res = ridge_slopes(fields, x0, ds)
+        if res is None:
+            ds_rows.append({"x": r["x"], "inside_hji_box": False})
+            continue
+        slopes, errs = (a.tolist() for a in res)
+        up = fields[-1].pursuer_controls(np.array([x0]), np.array([2 * fields[-1].spec.h]))
+        dn = fields[-1].pursuer_controls(np.array([x0]), np.array([-2 * fields[-1].spec.h]))
+        omega_up, omega_dn = float(up[1][0] - up[0][0]), float(dn[1][0] - dn[0][0])   # sign of (u2 - u1)/(2b)
+        ref = R.value(np.array([r["x"]]), np.array([0.0]))
+        corner = ridge_has_corner(res[0], res[1])
+        ds_rows.append({"x": r["x"], "inside_hji_box": True, "one_sided_slope": slopes, "slope_error": errs,
+                        "d": ds.tolist(), "corner": corner,
+                        "hji_rotation_sense_above_below": [float(np.sign(omega_up)), float(np.sign(omega_dn))],
+                        "hji_value": float(ref.hji[0]), "hji_error": float(ref.hji_error[0]),
+                        "synthesis_value": r["synthesis_value"], "ocp_lower_bound": r["ocp_value"]})
+    inside = [d for d in ds_rows if d["inside_hji_box"]]
+    out.evidence["hji_on_ds"] = {"states": ds_rows, "grids": [f.spec.h for f in fields]}
+    if not inside:
+        out.method("hji-corner", Status.SKIPPED, "no DS state inside the HJI state box within its horizon")
+        return
+    ok = all(d["corner"] and abs(d["hji_rotation_sense_above_below"][0]) == 1   # nan or 0: not a rotation
+             and d["hji_rotation_sense_above_below"][0] == -d["hji_rotation_sense_above_below"][1]
+             and d["ocp_lower_bound"] <= d["hji_value"] + d["hji_error"] for d in inside)
+    vals = "; ".join(f"x = {d['x']:g}: HJI {d['hji_value']:.4g} +- {d['hji_error']:.2g}, synthesis {d['synthesis_value']:.4g}, "
+                     f"line bound {d['ocp_lower_bound']:.4g}, one-sided slope {d['one_sided_slope'][0]:.3g} +- "
+                     f"{d['slope_error'][0]:.2g} (at d = 0.05 l) vs {d['one_sided_slope'][1]:.3g} (0.1 l)" for d in inside)
+    out.method("hji-corner", Status.VERIFIED if ok else Status.FAILED,
+               f"the HJI value has a ridge with a corner on the DS at {len(inside)} of {len(ds_rows)} states (the others "
+               f"lie beyond the HJI box or its horizon), the HJI pursuer rotates one way just above the axis and the other "
+               f"way just below (the two tied actions), and the line bound lies below the HJI value: {vals}")
 
 
 def costate_outcome(out: Outcome, ctx: Context) -> None:

@@ -308,4 +308,55 @@ def proposition_1(ctx: Context) -> Outcome:
         st = Status.VERIFIED if agree == len(rows) else Status.FAILED
         detail = f"closed loop against the OCP value: {summary}"
     out.method("closed-loop-vs-ocp", st, detail)
+    _closed_loop_vs_hji(out, p, v, X, Y, play.capture_time, [s[0] for s in states], ctx)
     return out
+
+
+def _closed_loop_vs_hji(out: Outcome, p, v: float, X, Y, J, regions, ctx: Context) -> None:
+    """``closed-loop-vs-hji``: the closed-loop ``J(Pi_P(V), Gamma_P(V))`` against the HJI value (issue 10's reference,
+    independent of the synthesis) within its error bar, at ``V = Ve`` and at ``V = Ve_max`` (Proposition 1 holds for any
+    constant speed); a disagreement counts beyond three error bars, the rule of ``value-hji``."""
+    from ..game.reference import FAMILY_NAMES, ValueReference
+    cases = {}
+    for speed in dict.fromkeys((v, p.Ve_max)):
+        if speed == v:
+            Js, names = np.asarray(J, float), list(regions)
+        else:
+            play = simulate(p, PartitionStrategy(p, speed), EvaderStrategy(p, speed), X, Y)
+            Js = np.where(play.captured, play.capture_time, np.nan)
+            names = [FAMILY_NAMES.get(int(c), str(int(c))) for c in Synthesis.from_params(p, speed).value(X, Y).family]
+        R = ValueReference.solve(p, speed, ctx.depth)
+        ref = R.value(X, Y)
+        rows, by = [], {}
+        for i, name in enumerate(names):
+            d = by.setdefault(name, {"n": 0, "within": 0, "beyond": 0, "outside_box": 0})
+            if not (np.isfinite(ref.hji[i]) and np.isfinite(Js[i])):
+                d["outside_box"] += 1
+                continue
+            z = abs(Js[i] - ref.hji[i]) / ref.hji_error[i]
+            d["n"] += 1
+            d["within"] += bool(z <= 1)
+            d["beyond"] += bool(z > 3)
+            rows.append({"region": name, "x": float(X[i]), "y": float(Y[i]), "J": float(Js[i]), "hji": float(ref.hji[i]),
+                         "hji_error": float(ref.hji_error[i]), "beyond_3_bars": bool(z > 3)})
+        cases[f"V={speed:g}"] = {"speed": speed, "grids": [f.spec.h for f in R.fields], "by_region": by, "states": rows}
+    out.evidence["closed_loop_vs_hji"] = cases
+    beyond = sum(d["beyond"] for c in cases.values() for d in c["by_region"].values())
+    all_within = all(d["within"] == d["n"] for c in cases.values() for d in c["by_region"].values())
+    parts = []
+    for label, c in cases.items():
+        gaps = [r["hji"] - r["J"] for r in c["states"]]
+        med = float(np.median([r["hji_error"] for r in c["states"]])) if c["states"] else float("nan")
+        regs = ", ".join(f"{k}: {d['within']}/{d['n']} within one bar, {d['beyond']} beyond three"
+                         + (f", {d['outside_box']} outside the box" if d["outside_box"] else "")
+                         for k, d in c["by_region"].items())
+        parts.append(f"{label} (h = {c['grids']} l): {regs}; HJI - J in [{min(gaps, default=0):+.3g}, "
+                     f"{max(gaps, default=0):+.3g}], median bar {med:.2g}")
+    st = Status.REFUTED if beyond else Status.VERIFIED if all_within and cases else Status.FAILED
+    max_line = max((r["ocp_value"] - r["J_closed_loop"] for r in out.evidence.get("evader_forces_more", [])), default=0.0)
+    note = (f"; the straight-line counterexample of closed-loop-vs-ocp (the line forces up to {max_line:.2g} more than J "
+            f"at V = {v:g}) lies inside the bars there, so the HJI value neither confirms nor contradicts it"
+            if max_line > 0 else "")
+    out.method("closed-loop-vs-hji", st, "J(Pi_P(V), Gamma_P(V)) against the HJI value: " + "; ".join(parts) + note
+               + ("; J lies below the value beyond three error bars: Gamma_P(V) is not the evader's best reply there"
+                  if beyond else ""))

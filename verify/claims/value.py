@@ -8,80 +8,18 @@ A family of the synthesis *agrees* where the extrapolated gap lies inside the HJ
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..game import SingularSurfaces, Synthesis
 from ..game import hji
+from ..game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
 from ..params import GameParameters
 from ..registry import Context, Outcome, Status, check
 from .optimal_control import variant_parameters
 
-__all__ = ["hji_states", "compare_families", "bounds_states", "filippov_stall", "FAMILY_NAMES", "RESOLUTION"]
-
-FAMILY_NAMES = Synthesis.REGION_NAMES
-
-
-def hji_states(params: GameParameters, speed: float, step: float) -> tuple[np.ndarray, np.ndarray]:
-    """A lattice of quadrant I inside the HJI state box (:func:`~verify.game.hji.reference_domain`), outside the disc,
-    plus a column on the y-axis and one beside it (``x = 0.03 l``); ``step`` in units of ``l``."""
-    l = params.l
-    _, _, x_s, y_s, _ = hji.reference_domain(params, speed)
-    g = np.arange(step / 2, x_s + 1e-9, step) * l
-    h = np.arange(step / 2, y_s + 1e-9, step) * l
-    X, Y = np.meshgrid(g, h, indexing="ij")
-    ya = np.arange(1.1 * l, y_s + 1e-9, step / 2 * l)
-    x = np.concatenate([X.ravel(), np.zeros_like(ya), np.full_like(ya, 0.03 * l)])
-    y = np.concatenate([Y.ravel(), ya, ya])
-    keep = np.hypot(x, y) > 1.05 * l
-    return x[keep], y[keep]
-
-
-#: the finest relative difference value-hji claims to resolve: a family agrees only where its median HJI error bar is
-#: at most this fraction of its median value (a gap inside a wide error bar is no evidence of agreement)
-RESOLUTION = 0.02
-
-
-def compare_families(E: hji.Extrapolated, V: np.ndarray, family: np.ndarray, x, y, tol: float = 1e-6) -> dict:
-    """Per synthesis family: per-grid and extrapolated gaps (HJI minus synthesis, signed), agreement counts, the
-    disagreeing states. ``tol`` is the synthesis's own accuracy, added to the error bar.
-
-    Verdicts: ``disagrees`` if a state of the asymptotic range lies beyond three error bars; ``agrees`` if two thirds
-    of the states lie within one and the error bars resolve :data:`RESOLUTION`; otherwise ``undecided``."""
-    out = {}
-    gaps_grid = E.values - V[None, :]
-    usable = E.reached & np.isfinite(V)
-    value, err, orders = hji.group_extrapolation(E, family)
-    gap = value - V
-    err = err + tol
-    for code in sorted(set(int(c) for c in family[usable])):
-        if code <= 0:
-            continue
-        m = usable & (family == code)
-        idx = np.flatnonzero(m)
-        p_f = orders.get(code)
-        z = np.abs(gap[m]) / err[m]
-        agree = z <= 1
-        beyond = (z > 3) & E.monotone[m]
-        rows = sorted(({"x": float(x[i]), "y": float(y[i]), "synthesis": float(V[i]), "hji": float(value[i]),
-                        "gap": float(gap[i]), "error": float(err[i]), "pointwise_order": float(E.order[i])}
-                       for i, b in zip(idx, beyond) if b), key=lambda r: -abs(r["gap"]) / r["error"])
-        out[FAMILY_NAMES[code]] = {
-            "n": int(m.sum()),
-            "per_grid": [{"h": None, "median_gap": float(np.median(g[m])), "worst_gap": float(g[m][np.argmax(np.abs(g[m]))])}
-                         for g in gaps_grid],
-            "extrapolated_median_gap": float(np.median(gap[m])),
-            "extrapolated_worst_gap": float(gap[m][np.argmax(np.abs(gap[m]))]),
-            "median_error": float(np.median(err[m])),
-            "median_order": p_f,
-            "monotone": int(E.monotone[m].sum()),
-            "agree": int(agree.sum()), "undecided": int((~agree & ~beyond).sum()), "disagree": int(beyond.sum()),
-            "disagreeing_states": rows[:12],
-            "resolved": bool(np.median(err[m]) <= RESOLUTION * np.median(V[m])),
-            "verdict": ("disagrees" if beyond.any() else
-                        "agrees" if agree.mean() >= 2 / 3 and np.median(err[m]) <= RESOLUTION * np.median(V[m])
-                        else "undecided"),
-        }
-    return out
+__all__ = ["bounds_states", "filippov_stall", "axis_structure"]
 
 
 def _study(p: GameParameters, speed: float, fields, step: float):
@@ -99,6 +37,52 @@ def _study(p: GameParameters, speed: float, fields, step: float):
     return fields, (x, y), F, E, fams, grids, unreached
 
 
+def axis_structure(p: GameParameters, speed: float, fields, fractions=(1.1, 1.3, 1.5, 1.7)) -> dict:
+    """Optimal play beside the US (issue 10, item 4): the HJI evader's heading at the y-axis against the heading of the
+    evader's best straight line from the axis, and the width of the band where the HJI pursuer drives straight.
+
+    The HJI heading ``atan2(T_x, T_y)`` is read on the finest grid at ``x = d, 2d, 3d`` (``d = max(0.1 l, 4 h)``, beyond
+    the grid's straight band around the axis) and extrapolated linearly to ``x = 0+``; its error is the quadratic
+    correction plus the change from the next coarser grid. The line's heading is ill-conditioned (its value is flat at
+    the maximum), so it is given as the interval of headings whose line forces within the HJI error bar of the best.
+    """
+    from ..ocp import best_reply_scan, best_straight_line
+    l = p.l
+    y_c = SingularSurfaces.from_params(p, speed).y_c
+    _, _, _, y_s, _ = hji.reference_domain(p, speed)
+    fine, mid = fields[-1], fields[-2]
+    d = max(0.1 * l, 4 * fine.spec.h)
+    rows = []
+    for f in fractions:
+        y0 = f * y_c
+        if not (1.05 * l < y0 <= y_s):
+            continue
+        xs = np.array([d, 2 * d, 3 * d])
+        heads = []
+        for fld in (fine, mid):
+            ex, ey = fld.evader_direction(xs, np.full(3, y0))
+            heads.append(np.degrees(np.arctan2(ex, ey)))
+        h1, h2, h3 = heads[0]
+        lin, quad = 2 * h1 - h2, 3 * h1 - 3 * h2 + h3
+        err = abs(lin - quad) + float(np.max(np.abs(heads[0] - heads[1])))
+        v_line, a_line = best_straight_line(p, 0.0, y0, speed)
+        v_radial = best_reply_scan(p, 0.0, y0, 0.0, speed, t_hi=v_line + 1.0, n=1001)
+        u1, u2 = fine.pursuer_controls(np.linspace(0, 4 * d, 161), np.full(161, y0))
+        straight = (u1 > 0) & (u2 > 0)
+        band = float(np.linspace(0, 4 * d, 161)[np.argmin(straight)]) if not straight.all() else None
+        rows.append({"y": y0, "y_over_y_c": f, "hji_heading_deg": float(lin), "hji_heading_error_deg": float(err),
+                     "line_heading_deg": abs(math.degrees(a_line)), "line_value": v_line, "radial_line_value": v_radial,
+                     "straight_band_half_width": band, "h": fine.spec.h})
+    # radial flight (the paper's US) is refuted by the HJI heading beyond three of its error bars, the rule of value-hji
+    # rows where a grid did not reach the offsets (nan) are reported, not counted
+    decided = [r for r in rows if np.isfinite(r["hji_heading_deg"]) and np.isfinite(r["hji_heading_error_deg"])]
+    return {"rows": rows, "offset": d, "decided_rows": len(decided),
+            "oblique": bool(decided) and all(r["hji_heading_deg"] > 3 * r["hji_heading_error_deg"] for r in decided),
+            "line_oblique": bool(rows) and all(r["line_value"] > r["radial_line_value"] + 1e-9 for r in rows),
+            "max_heading_difference_deg": max((abs(r["hji_heading_deg"] - r["line_heading_deg"]) for r in decided),
+                                              default=float("nan"))}
+
+
 @check("value-hji")
 def value_hji(ctx: Context) -> Outcome:
     """The synthesis's V against the HJI capture time, per family, with observed orders and extrapolated gaps."""
@@ -107,10 +91,11 @@ def value_hji(ctx: Context) -> Outcome:
     p = ctx.params
     depth = ctx.depth
     step = 0.5 if ctx.quick else 0.25
-    cases = [(p, p.Ve_max, depth), (p, p.Ve, depth)]
-    if not ctx.quick:  # the other parameter sets of partition-ocp, one grid level coarser (the budget of issue 10)
-        coarser = "quick" if depth == "default" else "default"
-        cases += [(q, q.Ve_max, coarser) for q in variant_parameters(p)[1:]]
+    # Ve_max at the run's depth, Ve one level coarser (hji.reference_depth); the other parameter sets of partition-ocp
+    # one level coarser too (the budget of issue 10)
+    cases = [(p, speed, hji.reference_depth(p, speed, depth)) for speed in (p.Ve_max, p.Ve)]
+    if not ctx.quick:
+        cases += [(q, q.Ve_max, hji.COARSER[depth]) for q in variant_parameters(p)[1:]]
     specs = [hji.grid_sequence(q, speed, dep) for q, speed, dep in cases]
     mirror_spec = specs[0][0].full_plane()
     solved = hji.solve_fields([s for seq in specs for s in seq] + [mirror_spec])  # one JAX start-up for all
@@ -156,6 +141,7 @@ def value_hji(ctx: Context) -> Outcome:
                f"{sum(region_i_ok)}/{len(region_i_ok)} cases (median bars {', '.join(f'{e:.2g}' for e in region_i_bars)}); "
                f"quarter plane vs whole plane: max |dT| = {mirror_diff:.2e} "
                f"(tolerance {tol_mirror:.1e}, float32 rounding over the horizon) on {int(both.sum())} nodes")
+    _structure_method(out, p, solved[:3])
     bad = sorted(k for k, v in all_verdicts.items() if v == "disagrees")
     open_ = sorted(k for k, v in all_verdicts.items() if v == "undecided")
     good = sorted(k for k, v in all_verdicts.items() if v == "agrees")
@@ -174,6 +160,36 @@ def value_hji(ctx: Context) -> Outcome:
                                        f"{RESOLUTION:.0%}: {', '.join(good)}")
     out.method("synthesis-vs-hji", st, detail)
     return out
+
+
+def _structure_method(out: Outcome, p: GameParameters, fields) -> None:
+    """``optimal-play``: the structure of the true solution beside the US at ``Ve_max`` (item 4 of issue 10)."""
+    speed = p.Ve_max
+    st = axis_structure(p, speed, fields)
+    x, y = hji_states(p, speed, 0.25)
+    fam = Synthesis.from_params(p, speed=speed).value(x, y).family
+    st["pursuer_controls_by_family"] = {FAMILY_NAMES[c]: control_structure(fields[-1], x[fam == c], y[fam == c])
+                                        for c in sorted(set(int(c) for c in fam)) if c > 0}
+    out.evidence["optimal_play_beside_US"] = st
+    rows = st["rows"]
+    if not rows:
+        out.method("optimal-play", Status.SKIPPED, "the US starts beyond the HJI state box")
+        return
+    heads = ", ".join(f"{r['y_over_y_c']:g} y_c: {r['hji_heading_deg']:.1f} +- {r['hji_heading_error_deg']:.1f} deg (line "
+                      f"{r['line_heading_deg']:.1f})" for r in rows if np.isfinite(r["hji_heading_error_deg"]))
+    if st["decided_rows"] < len(rows):
+        heads += f" ({len(rows) - st['decided_rows']} higher y not reached by a grid within the horizon)"
+    bands = ", ".join(f"{r['straight_band_half_width']:.3g}" for r in rows if r["straight_band_half_width"] is not None)
+    ok = st["oblique"] and st["line_oblique"]
+    out.method("optimal-play", Status.VERIFIED if ok else Status.FAILED,
+               (f"beside the US at Ve_max the evader's optimal heading is oblique, not radial (Table 1), by two independent "
+                f"methods: the HJI gradient at x = 0+ gives {heads} (beyond 3 error bars from radial: {st['oblique']}), "
+                f"and the best straight line from the axis beats radial flight at every y ({st['line_oblique']}); the two "
+                f"headings differ by at most {st['max_heading_difference_deg']:.2g} deg. So the value has a corner on the "
+                f"axis (the evader picks a side) and the US is not universal. The pursuer's controls of Table 1 survive: "
+                f"straight on the axis, rotating beside it (wheel patterns by family in the evidence); the HJI straight "
+                f"band around the axis has half-width {bands} l at h = {rows[0]['h']:g} l (about 4 h: the grid's smearing "
+                f"of the corner)"))
 
 
 # ----- value-bounds ---------------------------------------------------------------------------------------------
@@ -300,7 +316,7 @@ def value_bounds(ctx: Context) -> Outcome:
     per = ctx.samples(7, 3, 12)
     rows, runs, stall = [], {}, None
     for speed in (p.Ve_max, p.Ve):
-        fields = hji.solve_sequence(p, speed, ctx.depth)
+        fields = hji.solve_sequence(p, speed, hji.reference_depth(p, speed, ctx.depth))
         lx, ly = hji_states(p, speed, 0.5 if ctx.quick else 0.25)   # value-hji's lattice: its family orders
         fam = Synthesis.from_params(p, speed=speed).value(lx, ly).family
         E = hji.extrapolate(fields, lx, ly)

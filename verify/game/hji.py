@@ -43,7 +43,8 @@ import numpy as np
 from ..params import GameParameters
 
 __all__ = ["GridSpec", "CaptureTimeField", "HJIPursuer", "Extrapolated", "grid_sequence", "solve_field", "solve_fields",
-           "solve_sequence", "extrapolate", "group_extrapolation", "richardson", "reference_domain", "DEPTHS",
+           "solve_sequence", "extrapolate", "group_extrapolation", "richardson", "reference_domain", "reference_depth",
+           "DEPTHS", "COARSER",
            "MAX_TRUSTED_ORDER"]
 
 _ROOT = Path(__file__).resolve().parents[2]
@@ -51,6 +52,18 @@ CACHE_DIR = Path(os.environ.get("VERIFY_HJI_CACHE", _ROOT / ".cache" / "hji"))
 
 #: grid spacings (in units of ``l``) of each run depth: each sequence halves twice
 DEPTHS = {"quick": (0.2, 0.1, 0.05), "default": (0.1, 0.05, 0.025), "thorough": (0.05, 0.025, 0.0125)}
+
+#: one grid level coarser than a run depth (``quick`` has none coarser)
+COARSER = {"quick": "quick", "default": "quick", "thorough": "default"}
+
+
+def reference_depth(params: GameParameters, speed: float, depth: str) -> str:
+    """The grid depth used at ``speed`` in a run of ``depth``: the run's own at ``Ve_max``, where the synthesis fails and
+    the gap must be resolved, one level coarser at any other speed (the 90 s budget of issue 10: at the paper's
+    ``Ve = 0.3`` the coarse grids already resolve every family to 2%, and the finest default grid there costs 50 s)."""
+    if depth not in DEPTHS:
+        raise ValueError(f"depth: one of {sorted(DEPTHS)}, got {depth!r}")
+    return depth if math.isclose(speed, params.Ve_max) else COARSER[depth]
 
 
 def reference_domain(params: GameParameters, speed: float) -> tuple[float, float, float, float, float]:
