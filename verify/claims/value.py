@@ -19,7 +19,7 @@ from ..params import GameParameters
 from ..registry import Context, Outcome, Status, check
 from .optimal_control import variant_parameters
 
-__all__ = ["bounds_states", "filippov_stall", "axis_structure"]
+__all__ = ["bounds_states", "filippov_stall", "axis_structure", "line_candidate"]
 
 
 def _study(p: GameParameters, speed: float, fields, step: float):
@@ -162,6 +162,33 @@ def value_hji(ctx: Context) -> Outcome:
     return out
 
 
+def line_candidate(p: GameParameters, speed: float, fields, per_family: int = 12, seed: int = 0) -> dict:
+    """A candidate corrected synthesis on the US, in Region III and on the DS, held against the HJI value: the evader
+    commits to its best straight line (the adjoint equations make its optimal motion straight) and the pursuer replies
+    with its best rotate-then-straight play (``ocp.best_straight_line``). Per family: the HJI value minus the
+    candidate (median, range), the median error bar and the states beyond three bars. Positive gaps beyond the bars
+    mean the evader does better than any committed line: its optimal play there reacts to the pursuer's."""
+    from ..ocp import best_straight_line
+    x, y = hji_states(p, speed, 0.25)
+    F = Synthesis.from_params(p, speed=speed).value(x, y)
+    hv, he, _ = hji.group_extrapolation(hji.extrapolate(fields, x, y), F.family)
+    rng = np.random.default_rng(seed)
+    out = {}
+    for code in (2, 5, 6):
+        idx = np.flatnonzero((F.family == code) & np.isfinite(hv))
+        if idx.size == 0:
+            continue
+        idx = np.sort(rng.choice(idx, size=min(per_family, idx.size), replace=False))
+        L = np.array([best_straight_line(p, float(x[i]), float(y[i]), speed)[0] for i in idx])
+        gap, bar = hv[idx] - L, he[idx]
+        out[FAMILY_NAMES[code]] = {"n": int(idx.size), "median_gap": float(np.median(gap)), "min_gap": float(gap.min()),
+                                   "max_gap": float(gap.max()), "median_error": float(np.median(bar)),
+                                   "beyond_3_bars": int((np.abs(gap) > 3 * bar).sum()),
+                                   "within_1_bar": int((np.abs(gap) <= bar).sum()),
+                                   "synthesis_median_gap": float(np.median(hv[idx] - F.V[idx]))}
+    return out
+
+
 def _structure_method(out: Outcome, p: GameParameters, fields) -> None:
     """``optimal-play``: the structure of the true solution beside the US at ``Ve_max`` (item 4 of issue 10)."""
     speed = p.Ve_max
@@ -171,6 +198,13 @@ def _structure_method(out: Outcome, p: GameParameters, fields) -> None:
     st["pursuer_controls_by_family"] = {FAMILY_NAMES[c]: control_structure(fields[-1], x[fam == c], y[fam == c])
                                         for c in sorted(set(int(c) for c in fam)) if c > 0}
     out.evidence["optimal_play_beside_US"] = st
+    cand = line_candidate(p, speed, fields)
+    out.evidence["corrected_synthesis_candidate"] = {
+        "construction": "evader on its best committed straight line, pursuer's best rotate-then-straight reply",
+        "families": cand, "grids": [f.spec.h for f in fields],
+        "reading": ("HJI minus candidate: within the error bars the candidate is the value; beyond them (positive) the "
+                    "evader's optimal play reacts to the pursuer and no committed-line construction gives the value; "
+                    "the reference there stays the HJI field")}
     rows = st["rows"]
     if not rows:
         out.method("optimal-play", Status.SKIPPED, "the US starts beyond the HJI state box")

@@ -212,13 +212,18 @@ class CaptureTimeField:
             out.append(np.where(np.isfinite(v), v, np.nan) * np.where(sgn < 0, -1.0, 1.0))
         return out[0], out[1]
 
-    def pursuer_controls(self, x, y) -> tuple[np.ndarray, np.ndarray]:
-        """``u_i = -Vp sign(sigma_i(q, grad T))``: the pursuer's minimizing wheels read from the field (Eq. (8))."""
+    def switching_functions(self, x, y) -> tuple[np.ndarray, np.ndarray]:
+        """``sigma_1, sigma_2`` of ``derivations.hamiltonian`` at states ``(x, y)`` with ``grad T`` from the field."""
         x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
         Vx, Vy = self.gradient(x, y)
         s1, s2 = _switching_functions()
+        return s1(x, y, Vx, Vy, self.spec.b), s2(x, y, Vx, Vy, self.spec.b)
+
+    def pursuer_controls(self, x, y) -> tuple[np.ndarray, np.ndarray]:
+        """``u_i = -Vp sign(sigma_i(q, grad T))``: the pursuer's minimizing wheels read from the field (Eq. (8))."""
+        s1, s2 = self.switching_functions(x, y)
         Vp = self.spec.Vp
-        return -Vp * np.sign(s1(x, y, Vx, Vy, self.spec.b)), -Vp * np.sign(s2(x, y, Vx, Vy, self.spec.b))
+        return -Vp * np.sign(s1), -Vp * np.sign(s2)
 
     def evader_direction(self, x, y) -> tuple[np.ndarray, np.ndarray]:
         """``(sin v2, cos v2) = grad T / |grad T|`` (Eq. (8)) from the field."""

@@ -171,19 +171,16 @@ def control_structure(field_: hji.CaptureTimeField, x, y, zero_tol: float = 0.05
 
     Returns the counts of the pursuer's wheel patterns (``straight`` ``(+,+)``, ``back`` ``(-,-)``, rotations
     ``(-,+)``/``(+,-)``), the states where a switching function is within ``zero_tol`` of zero relative to
-    ``Vp |grad T| max(|q|, b)`` (candidates for a singular arc or a switching surface), and the evader's heading
+    ``|grad T| max(|q|, b)`` (candidates for a singular arc or a switching surface), and the evader's heading
     relative to the radial direction (``0`` = running straight away, the paper's US claim), in degrees.
     """
-    from .hji import _switching_functions
     x, y = np.asarray(x, float), np.asarray(y, float)
     u1, u2 = field_.pursuer_controls(x, y)
+    s1, s2 = field_.switching_functions(x, y)
     Vx, Vy = field_.gradient(x, y)
-    s1, s2 = _switching_functions()
-    b, Vp = field_.spec.b, field_.spec.Vp
-    scale = np.hypot(Vx, Vy) * np.maximum(np.hypot(x, y), b)
+    scale = np.hypot(Vx, Vy) * np.maximum(np.hypot(x, y), field_.spec.b)
     with np.errstate(invalid="ignore", divide="ignore"):
-        z1 = np.abs(s1(x, y, Vx, Vy, b)) / scale
-        z2 = np.abs(s2(x, y, Vx, Vy, b)) / scale
+        z1, z2 = np.abs(s1) / scale, np.abs(s2) / scale
     ok = np.isfinite(u1) & np.isfinite(u2)
     pattern = np.select([~ok, (u1 == 0) | (u2 == 0), (u1 > 0) & (u2 > 0), (u1 < 0) & (u2 < 0), u1 < u2],
                         ["none", "singular (sigma = 0)", "straight", "back", "rotate (-,+)"], "rotate (+,-)")
