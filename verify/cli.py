@@ -13,7 +13,9 @@ Exit codes
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
 from pathlib import Path
 
 from .params import DEFAULTS, GameParameters, ParameterError
@@ -57,6 +59,19 @@ def _print_table(results: dict, stream) -> None:
               file=stream)
 
 
+def _writable(path: Path) -> bool:
+    """Whether ``path`` can be written atomically: its directory exists (or can be made) and takes a new file."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if path.is_dir():
+            return False
+        with tempfile.NamedTemporaryFile(dir=path.parent, prefix=".probe-", delete=True):
+            pass
+        return True   # the atomic write replaces the file from a temporary beside it: the directory is what matters
+    except OSError:
+        return False
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the toolkit; returns the exit code (see the module docstring)."""
     args = build_parser().parse_args(argv)
@@ -70,20 +85,24 @@ def main(argv: list[str] | None = None) -> int:
     except ParameterError as exc:
         print(f"error: invalid parameters: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    if args.jobs < 1:
-        print(f"error: --jobs must be >= 1, got {args.jobs}", file=sys.stderr)
+    max_jobs = max(2, 4 * (os.cpu_count() or 1))   # beyond that, workers only compete for the cores
+    if not 1 <= args.jobs <= max_jobs:
+        print(f"error: --jobs must satisfy 1 <= N <= {max_jobs} (4 x the cores), got {args.jobs}", file=sys.stderr)
         return EXIT_USAGE
     try:
         ids = tuple(REGISTRY[i].id for i in args.only) if args.only else None
     except UnknownClaimError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_USAGE
+    json_path = args.json or (None if ids else ROOT / "reports" / "results.json")
+    if json_path and not _writable(Path(json_path)):   # before the run, not after it
+        print(f"error: --json: cannot write {json_path} (the directory is missing or not writable)", file=sys.stderr)
+        return EXIT_USAGE
     figure_dir = args.figures or ROOT / "reports" / "figures"
     cfg = RunConfig(params=params, ids=ids, quick=args.quick, thorough=args.thorough, jobs=args.jobs,
                     cache_dir=None if args.no_cache else ROOT / ".cache" / "claims", figure_dir=figure_dir,
                     progress=sys.stderr.isatty())
     results = run_claims(cfg)
-    json_path = args.json or (None if ids else ROOT / "reports" / "results.json")
     if json_path:
         write_json_atomic(json_path, results)
     counts: dict[str, int] = {}

@@ -77,7 +77,7 @@ class GameParameters:
         for name in ("l", "b", "Vp_max", "Ve_max", "Ve"):
             object.__setattr__(self, name, _check_number(name, getattr(self, name)))
         q1 = self.q1
-        if isinstance(q1, (str, bytes)) or not hasattr(q1, "__len__") or len(q1) != 2:
+        if isinstance(q1, (str, bytes, Mapping)) or not hasattr(q1, "__len__") or len(q1) != 2:
             raise ParameterError(f"q1: expected a pair [x, y], got {q1!r}")
         q1 = (_check_number("q1[0]", q1[0]), _check_number("q1[1]", q1[1]))
         object.__setattr__(self, "q1", q1)
@@ -177,6 +177,8 @@ class GameParameters:
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
             raise ParameterError(f"{path}: cannot read parameter file ({exc.strerror})") from None
+        except UnicodeDecodeError as exc:
+            raise ParameterError(f"{path}: not UTF-8 text (byte {exc.start}: {exc.reason}); TOML files are UTF-8") from None
         try:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:

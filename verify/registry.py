@@ -97,6 +97,7 @@ class Context:
     quick: bool = False
     figure_dir: Path = Path("reports/figures")
     seed: int = 20261212
+    jobs: int = 2          # worker processes a check may use inside itself (the run's --jobs)
     thorough: bool = False
 
     def __post_init__(self) -> None:

@@ -119,7 +119,8 @@ def _load_checks() -> Registry:
     return REGISTRY
 
 
-def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str, thorough: bool = False) -> dict[str, Any]:
+def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str, thorough: bool = False,
+            jobs: int = 2) -> dict[str, Any]:
     """Run one claim's check, isolated: any exception becomes an ``error`` record."""
     registry = _load_checks()
     claim = registry[claim_id]
@@ -137,7 +138,7 @@ def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str,
                   f"Lemma 7 / Theorem 4), and this claim assumes capture from everywhere")
         record.update(status=str(Status.SKIPPED), skip_reason=reason, hypothesis_failed=True)
     else:
-        ctx = Context(params=params, quick=quick, figure_dir=Path(figure_dir), thorough=thorough)
+        ctx = Context(params=params, quick=quick, figure_dir=Path(figure_dir), thorough=thorough, jobs=jobs)
         try:
             Path(figure_dir).mkdir(parents=True, exist_ok=True)
             outcome = claim.check(ctx)
@@ -168,15 +169,41 @@ def _cache_key(claim_id: str, cfg: RunConfig, code: str, versions: dict[str, str
     return hashlib.sha256(blob.encode()).hexdigest()[:32]
 
 
+def _record_digest(record: dict[str, Any]) -> str:
+    return hashlib.sha256(json.dumps(record, sort_keys=True, default=str).encode()).hexdigest()
+
+
+#: the fields a cached record must have, with their types
+_RECORD_FIELDS = {"status": str, "expected": str, "methods": list, "evidence": dict, "errata": list, "figures": list}
+
+
+def _valid_record(record: Any) -> bool:
+    """The schema of a run record: the fields and types of :data:`_RECORD_FIELDS`, a known status, methods as dicts."""
+    if not isinstance(record, dict):
+        return False
+    if any(not isinstance(record.get(k), t) for k, t in _RECORD_FIELDS.items()):
+        return False
+    statuses = {str(s) for s in Status}
+    return (record["status"] in statuses and record["status"] != str(Status.ERROR)
+            and all(isinstance(m, dict) and m.get("status") in statuses for m in record["methods"])
+            and all(isinstance(f, str) for f in record["figures"]))
+
+
 def _cache_get(cfg: RunConfig, key: str) -> dict[str, Any] | None:
+    """A cached record, or ``None`` if there is none or it fails the schema or its digest (a damaged or hand-edited
+    file is recomputed, never reported)."""
     if cfg.cache_dir is None:
         return None
     path = Path(cfg.cache_dir) / f"{key}.json"
     try:
-        record = json.loads(path.read_text())
+        blob = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
-    if not all((Path(cfg.figure_dir) / f).exists() for f in record.get("figures", [])):
+    if not (isinstance(blob, dict) and set(blob) == {"record", "digest"} and _valid_record(blob["record"])
+            and blob["digest"] == _record_digest(blob["record"])):
+        return None
+    record = blob["record"]
+    if not all((Path(cfg.figure_dir) / f).exists() for f in record["figures"]):
         return None  # a figure was deleted: recompute
     return record
 
@@ -184,7 +211,8 @@ def _cache_get(cfg: RunConfig, key: str) -> dict[str, Any] | None:
 def _cache_put(cfg: RunConfig, key: str, record: dict[str, Any]) -> None:
     if cfg.cache_dir is None or record.get("status") == str(Status.ERROR):
         return  # never cache crashes
-    write_json_atomic(Path(cfg.cache_dir) / f"{key}.json", record)
+    stored = json.loads(json.dumps(record))   # the digest is of what is read back (int keys become strings)
+    write_json_atomic(Path(cfg.cache_dir) / f"{key}.json", {"record": stored, "digest": _record_digest(stored)})
 
 
 # ----- the run ------------------------------------------------------------------------------
@@ -238,7 +266,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     fig = str(cfg.figure_dir)
     if cfg.jobs <= 1 or len(todo) <= 1:
         for cid in todo:
-            finish(cid, run_one(cid, cfg.params, cfg.quick, fig, thorough=cfg.thorough), False)
+            finish(cid, run_one(cid, cfg.params, cfg.quick, fig, thorough=cfg.thorough, jobs=cfg.jobs), False)
     else:
         ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context("spawn")
         pending = list(todo)
@@ -248,7 +276,8 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
                 ready = [c for c in pending if all(d in records for d in deps[c])]
                 for cid in ready:
                     pending.remove(cid)
-                    running[pool.submit(run_one, cid, cfg.params, cfg.quick, fig, thorough=cfg.thorough)] = cid
+                    running[pool.submit(run_one, cid, cfg.params, cfg.quick, fig, thorough=cfg.thorough,
+                                         jobs=cfg.jobs)] = cid
                 if not running:
                     raise RuntimeError(f"cannot schedule claims {pending}: unmet dependencies")
                 done, _ = wait(list(running), return_when=FIRST_COMPLETED)

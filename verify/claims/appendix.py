@@ -209,7 +209,8 @@ def lemma_11(ctx: Context) -> Outcome:
     phi_ts = sp.atan2(B.end[0], B.end[1])
     facts = {"r_B(S) = l (the barrier starts at the BUP)": is_zero(B.radius.subs(phi, S) - l)}
     p = ctx.params
-    num = {Ve: p.Ve_max, Vp: p.Vp_max, l: p.l, b: p.b}
+    ex = p.exact()   # exact rationals: a 50-digit comparison of float-substituted expressions would be 16-digit noise
+    num = {Ve: sp.Rational(ex["Ve_max"]), Vp: sp.Rational(ex["Vp_max"]), l: sp.Rational(ex["l"]), b: sp.Rational(ex["b"])}
     phi_ts_v = float(phi_ts.subs(num))
     rb_ts = float(B.radius.subs(num).subs(phi, phi_ts_v))
     out.evidence["at_parameters"] = {"phi_TS_deg": math.degrees(phi_ts_v), "phi_B_deg": math.degrees(p.S),

@@ -57,7 +57,7 @@ _claim("usable-part", "The usable part", "Sec. 4.2",
 _claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
        "US and I: straight; II and III: rotate in place toward the evader; DS: randomized; merged "
        "regions R_S, R_R, for all four quadrants by symmetry.",
-       _SEC4, depends=("isaacs-hamiltonian", "eq-9", "lemma-7", "lemma-5"),
+       _SEC4, depends=("isaacs-hamiltonian", "eq-9", "lemma-7", "lemma-5"), requires_capture=True,
        methods=("symmetry", "synthesis", "characteristics-vs-partition"), expected=V,
        expected_reason="numerical characteristics and the synthesis of V against the partition")
 _claim("universal-surface", "The universal surface", "Sec. 4.2, Table 1",

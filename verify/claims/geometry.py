@@ -274,7 +274,7 @@ def _lemma_1_ocp(out: Outcome, ctx: Context, pairs) -> None:
         c = A.classify(x, y)
         idx = np.flatnonzero(c.straight & ~c.near_boundary & (np.hypot(x, y) > 1.05 * p.l))
         pick = rng.choice(idx, size=min(ctx.samples(5, 2), idx.size), replace=False)
-        res = solve_batch(p, [(x[i], y[i]) for i in pick], V2, jobs=2, general=False)
+        res = solve_batch(p, [(x[i], y[i]) for i in pick], V2, jobs=ctx.jobs, general=False)
         rows += [{"V": V, "V_prime": V2, "x": r["x"], "y": r["y"], "ocp_action": r["action"], "value": r["value"]} for r in res]
     bad = [r for r in rows if r["ocp_action"] not in ("straight", "backward")]
     out.evidence["ocp"] = {"states": rows[:20], "count": len(rows), "not_straight": bad[:5]}

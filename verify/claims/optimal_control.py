@@ -89,7 +89,7 @@ def partition_ocp(ctx: Context) -> Outcome:
     for k, p in enumerate(params_sets):
         Sy = Synthesis.from_params(p)   # built once per parameter set: its tables take seconds
         states = _stratified_states(Sy, per, rng)
-        res = solve_batch(p, [(a, c) for _, a, c in states], p.Ve_max, jobs=2)
+        res = solve_batch(p, [(a, c) for _, a, c in states], p.Ve_max, jobs=ctx.jobs)
         part = Sy.partition
         xs = np.array([a for _, a, _ in states])
         ys = np.array([c for _, _, c in states])
@@ -164,7 +164,7 @@ def universal_surface(ctx: Context) -> Outcome:
     S = Sy.partition.surfaces
     ys = S.y_c * np.array([1.05, 1.5, 2.0, 3.0, 5.0] if not ctx.quick else [1.5, 3.0])
     states = [(0.0, float(v)) for v in ys] + [(0.0, -float(v)) for v in ys[:2]]
-    res = solve_batch(p, states, p.Ve_max, jobs=2)
+    res = solve_batch(p, states, p.Ve_max, jobs=ctx.jobs)
     rows = []
     for (a, c), r in zip(states, res):
         formula = (abs(c) - p.l) / (p.Vp_max - p.Ve_max)
@@ -207,7 +207,7 @@ def dispersal_surface(ctx: Context) -> Outcome:
     Sy = Synthesis.from_params(p)
     xs = p.l * np.array([1.3, 2.0, 3.0, 5.0] if not ctx.quick else [2.0, 3.5])
     states = [(float(v), 0.0) for v in xs] + [(-float(xs[0]), 0.0)]
-    res = solve_batch(p, states, p.Ve_max, jobs=2)
+    res = solve_batch(p, states, p.Ve_max, jobs=ctx.jobs)
     rows, ties = [], 0
     for (a, c), r in zip(states, res):
         # the two plays the DS ties: turn clockwise and drive forwards, or counter-clockwise and drive backwards

@@ -41,7 +41,9 @@ def theorem5_law(surfaces, x, y):
 
 def extra_root_wedge(surfaces, n: int = 2000) -> dict:
     """Where ``F_phi`` has more than one positive root on ``(0, phi_TS)``: the largest such ``phi``, by bisection."""
-    phis = np.linspace(0, surfaces.phi_TS, n + 1)[1:-1]
+    # uniform and log-spaced angles: for a slow evader the wedge is thinner than phi_TS / n (Ve = 0.1: phi* ~ 1e-5)
+    phis = np.union1d(np.linspace(0, surfaces.phi_TS, n + 1)[1:-1],
+                      np.geomspace(1e-9 * surfaces.phi_TS, surfaces.phi_TS, n // 4, endpoint=False))
     counts = np.array([len(quartic_positive_roots(surfaces, p)) for p in phis])
     multi = phis[counts > 1]
     if not len(multi):
@@ -134,11 +136,18 @@ def theorem5_outcome(out: Outcome, ctx: Context) -> None:
         "disagreements": int(wrong.sum()), "unassigned_by_theorem5": int(unassigned.sum()),
         "counterexamples": ex, "extra_roots": wedge,
         "domain": "quadrant I, l < r <= 8 l, phi in (0, pi/2), radii within 1e-9 of the TS and BS and angles within 1e-9 of the axes"})
-    if wrong.any():
+    if wrong.any() and wedge["phi_star"] is None:
+        # no angle with extra roots was sampled: the wedge explanation does not apply, so the states are listed as found
+        out.method("dense-grid-vs-partition", Status.REFUTED,
+                   f"{int(wrong.sum())} of {n} states get the wrong control (phi up to {ph[wrong].max():.4g}); the search "
+                   f"for angles where F_phi has extra positive roots found none (at most {wedge['max_roots']}), so the cause "
+                   "is not located: see the counterexamples and their roots")
+    elif wrong.any():
         out.method("dense-grid-vs-partition", Status.REFUTED,
                    f"{int(wrong.sum())} of {n} states get the wrong control; all have phi < {ph[wrong].max():.4g}, where F_phi "
                    f"has three positive roots (phi < phi* = {wedge['phi_star']:.6g}): F < 0 between the 2nd and 3rd root "
                    "although the state is above the TS (rotation)")
+    if wrong.any() and wedge["phi_star"] is not None:
         i = int(idx[0])
         out.errata.append({
             "kind": "false", "location": "Theorem 5 (1a), (2a)",
@@ -152,7 +161,7 @@ def theorem5_outcome(out: Outcome, ctx: Context) -> None:
                        "Theorem 5 says straight, the partition rotates."),
             "witness": ex[0] if ex else None,
         })
-    else:
+    if not wrong.any():
         out.method("dense-grid-vs-partition", Status.VERIFIED, f"all {n} states agree")
     if unassigned.any():
         out.evidence["note_unassigned"] = "Theorem 5 assigns no control on the BS (r = r_B) nor on the y-axis (phi = 0)"

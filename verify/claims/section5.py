@@ -259,7 +259,7 @@ def proposition_1(ctx: Context) -> Outcome:
     gam = EvaderStrategy(p, v)
     play = simulate(p, PartitionStrategy(p, v), gam, X, Y)
     V_syn = Sy.value(X, Y).V
-    ocp = solve_batch(p, list(zip(X, Y)), v, jobs=2, general=False)
+    ocp = solve_batch(p, list(zip(X, Y)), v, jobs=ctx.jobs, general=False)
     rows, agree, below = [], 0, []
     for (name, a, c), J, Vs, r in zip(states, play.capture_time, V_syn, ocp):
         # the evader's best straight line (found by the OCP) played against Pi_P(Ve) itself

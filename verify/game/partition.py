@@ -185,6 +185,11 @@ class Partition:
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         shape = x.shape
         xf, yf = np.ascontiguousarray(x).ravel(), np.ascontiguousarray(y).ravel()
+        bad = ~(np.isfinite(xf) & np.isfinite(yf))
+        if bad.any():   # a nan or inf would otherwise fall through every test into Region III, with controls
+            i = int(np.argmax(bad))
+            raise ValueError(f"x, y: every state must be finite; {int(bad.sum())} of {xf.size} are not "
+                             f"(the first at flat index {i}: ({xf[i]}, {yf[i]}))")
         n = xf.size
         region = np.empty(n, np.int8)
         u1, u2, tau = np.empty(n), np.empty(n), np.empty(n)

@@ -1,0 +1,112 @@
+"""Regression tests for the defects of issue 11 ("sound at every parameter"): each reproduces the defect first."""
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import verify.runner as runner
+from verify.cli import main
+from verify.game import Partition, Synthesis
+from verify.params import DEFAULTS, GameParameters, ParameterError
+from verify.registry import Context
+from verify.runner import RunConfig, run_claims, run_one
+
+from test_registry import fake  # noqa: F401  (the fake registry fixture)
+
+
+def _params(**kw):
+    return GameParameters(**{**dict(l=1.0, b=0.75, Vp_max=1.0, Ve_max=0.6, Ve=0.3, q1=DEFAULTS.q1), **kw})
+
+
+def test_lemma_11_is_exact_at_float_parameters(tmp_path):
+    """Defect 2: a 50-digit comparison of float-substituted expressions refuted a true identity (b = 0.999)."""
+    rec = run_one("lemma-11", _params(b=0.999, Ve_max=0.5, Ve=0.25, q1=(0.9, 0.9)), True, str(tmp_path))
+    assert rec["status"] == "certified", rec["methods"]
+
+
+def test_table_1_is_skipped_with_a_closed_barrier(tmp_path):
+    """Defect 3: Ve_max = 0.95 closes the barrier; table-1 crashed in the synthesis instead of skipping."""
+    rec = run_one("table-1", _params(Ve_max=0.95, Ve=0.5), True, str(tmp_path))
+    assert rec["status"] == "skipped" and "barrier closes" in rec["skip_reason"]
+
+
+def test_theorem_5_at_a_slow_evader(tmp_path):
+    """Defect 4: at Ve_max = 0.1 the extra-root wedge is thinner than the uniform angle grid (phi* ~ 2e-3): the
+    check crashed formatting phi* = None. The log-spaced angles find it."""
+    rec = run_one("theorem-5", _params(Ve_max=0.1, Ve=0.05), True, str(tmp_path))
+    assert rec["status"] == "refuted", rec.get("error")
+    assert rec["evidence"]["extra_roots"]["phi_star"] is not None
+    for ex in rec["evidence"]["counterexamples"]:
+        assert len(ex["roots_of_F_phi"]) == 3
+
+
+@pytest.mark.parametrize("blob", ["[]", "{}", '{"record": {}, "digest": "x"}', "null"])
+def test_a_damaged_cache_file_is_recomputed(fake, tmp_path, blob):  # noqa: F811
+    """Defect 6: a cache file that is JSON but not a record broke every later run."""
+    cfg = RunConfig(params=DEFAULTS, ids=("a",), jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path, progress=False)
+    first_status = run_claims(cfg)["claims"]["a"]["status"]
+    (path,) = (tmp_path / "cache").glob("*.json")
+    path.write_text(blob)
+    res = run_claims(cfg)
+    assert res["claims"]["a"]["cached"] is False and res["claims"]["a"]["status"] == first_status
+
+
+def test_a_forged_cached_status_is_not_reported(fake, tmp_path):  # noqa: F811
+    cfg = RunConfig(params=DEFAULTS, ids=("a",), jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path, progress=False)
+    first_status = run_claims(cfg)["claims"]["a"]["status"]
+    (path,) = (tmp_path / "cache").glob("*.json")
+    blob = json.loads(path.read_text())
+    blob["record"]["status"] = "refuted" if first_status != "refuted" else "certified"   # hand-edited, old digest
+    path.write_text(json.dumps(blob))
+    res = run_claims(cfg)
+    assert res["claims"]["a"]["cached"] is False and res["claims"]["a"]["status"] == first_status
+    assert run_claims(cfg)["claims"]["a"]["cached"] is True    # and an honest record is still reused
+
+
+def test_unwritable_json_is_refused_before_the_run(capsys):
+    """Defect 7: --json to an unwritable place failed with a traceback after the whole run."""
+    assert main(["--only", "eq-1", "--json", "/proc/no-such-dir/r.json"]) == 2
+    assert "--json" in capsys.readouterr().err
+
+
+def test_non_utf8_and_inline_table_parameter_files(tmp_path):
+    """Defect 8: a non-UTF-8 file and q1 as an inline table gave tracebacks."""
+    bad = tmp_path / "latin1.toml"
+    bad.write_bytes(b"b = 0.5\n# caf\xe9\n")
+    with pytest.raises(ParameterError, match="UTF-8"):
+        GameParameters.from_toml(bad)
+    inline = tmp_path / "inline.toml"
+    inline.write_text("q1 = {x = 2, y = 2}\n")
+    with pytest.raises(ParameterError, match="q1"):
+        GameParameters.from_toml(inline)
+
+
+@pytest.mark.parametrize("jobs", ["0", "1000"])
+def test_jobs_is_bounded(jobs, capsys):
+    """Defect 9: --jobs had no upper bound."""
+    assert main(["--only", "eq-1", "--jobs", jobs]) == 2
+    assert "--jobs" in capsys.readouterr().err
+
+
+def test_jobs_reaches_the_checks(monkeypatch, tmp_path):
+    """Defect 9: --jobs 1 still forked 2 workers inside checks (solve_batch(..., jobs=2))."""
+    seen = {}
+    import verify.claims.section5 as s5
+
+    def spy(p, states, speed, jobs=2, **kw):
+        seen["jobs"] = jobs
+        raise RuntimeError("stop here")
+    monkeypatch.setattr(s5, "solve_batch", spy)
+    run_one("proposition-1", DEFAULTS, True, str(tmp_path), jobs=1)
+    assert seen["jobs"] == 1
+    assert Context(params=DEFAULTS, jobs=3).jobs == 3
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_states_are_rejected(bad):
+    """Defect 11: classify mapped nan and inf to Region III with controls; Synthesis.value failed with a scipy message."""
+    with pytest.raises(ValueError, match="finite"):
+        Partition.from_params(DEFAULTS).classify([1.5, bad], [1.0, 2.0])
+    with pytest.raises(ValueError, match="finite"):
+        Synthesis.from_params(DEFAULTS).value([1.5, 2.0], [bad, 2.0])
