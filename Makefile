@@ -32,4 +32,4 @@ bench: $(STAMP)
 	$(PY) -m verify.bench
 
 clean:
-	rm -rf .cache reports/build reports/figures reports/results.json reports/bench.json reports/proof-check.tex reports/proof-check.pdf
+	rm -rf .cache reports/build reports/figures reports/results.json reports/bench.json reports/proof-check.tex reports/proof-check.pdf reports/*.lock

@@ -110,3 +110,91 @@ def test_non_finite_states_are_rejected(bad):
         Partition.from_params(DEFAULTS).classify([1.5, bad], [1.0, 2.0])
     with pytest.raises(ValueError, match="finite"):
         Synthesis.from_params(DEFAULTS).value([1.5, 2.0], [bad, 2.0])
+
+
+def test_two_runs_cannot_write_one_json(tmp_path, capsys):
+    """Defect 10: two concurrent runs to the same --json both exited 0 and one run's results were lost."""
+    from verify.cli import _json_lock
+    target = tmp_path / "r.json"
+    held = _json_lock(target)
+    try:
+        assert held
+        assert main(["--only", "eq-1", "--json", str(target)]) == 2
+        assert "another run" in capsys.readouterr().err
+        assert not target.exists()
+    finally:
+        held.close()
+    assert main(["--only", "eq-1", "--json", str(target), "--no-cache"]) == 0 and target.exists()
+
+
+def _descendants(pid: int) -> set[int]:
+    """Pids of all live descendants of ``pid`` (from /proc)."""
+    parents = {}
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                parents[int(d.name)] = int((d / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                pass
+    out, frontier = set(), {pid}
+    while frontier:
+        frontier = {c for c, p in parents.items() if p in frontier} - out
+        out |= frontier
+    return out
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return (Path("/proc") / str(pid) / "stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc")
+def test_sigterm_leaves_no_workers_behind(tmp_path):
+    """Defect 9: after SIGTERM the forked workers were orphaned and kept computing."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    proc = subprocess.Popen([sys.executable, "-m", "verify", "--only", "partition-ocp", "lemma-2", "--no-cache",
+                             "--jobs", "2", "--json", str(tmp_path / "r.json")], cwd=Path(__file__).resolve().parents[1],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    kids: set[int] = set()
+    deadline = time.time() + 60
+    while time.time() < deadline and len(kids) < 2:
+        time.sleep(0.5)
+        kids = _descendants(proc.pid)
+    assert len(kids) >= 2, "the run never started its workers"
+    os.kill(proc.pid, signal.SIGTERM)
+    proc.wait(timeout=30)
+    deadline = time.time() + 15
+    while time.time() < deadline and any(_alive(k) for k in kids):
+        time.sleep(0.5)
+    assert not [k for k in kids if _alive(k)]
+
+
+def test_theorem_1_uses_q1_where_it_fits():
+    from verify.claims.section5 import theorem_1_scenario
+    q, how = theorem_1_scenario(DEFAULTS)
+    assert q == tuple(DEFAULTS.q1) and "given q1" in how
+
+
+@pytest.mark.slow
+def test_theorem_1_searches_a_scenario_and_never_counts_nan_as_refuted(tmp_path):
+    """Defect 5: at b = 0.3, Ve_max = 0.95, Ve = 0.9 the paper's q1 is not in R_S' - R_S (the statement said nothing
+    there), the solve_ivp cross-check returned nan and was counted as refuted, and the check ran for minutes."""
+    p = _params(b=0.3, Ve_max=0.95, Ve=0.9)
+    rec = run_one("theorem-1", p, True, str(tmp_path))
+    ev = rec["evidence"]
+    assert ev["scenario_start"] != list(p.q1) and "not in R_S' - R_S" in ev["scenario"]
+    q = ev["scenario_start"]
+    assert Partition.from_params(p, p.Ve).classify(*q).straight and not Partition.from_params(p).classify(*q).straight
+    methods = {m["name"]: m for m in rec["methods"]}
+    assert methods["exact-simulation"]["status"] == "verified"
+    ref = ev.get("solve_ivp_reference", {})
+    finite = [isinstance(ref.get(k), float) and np.isfinite(ref[k]) for k in ("pi_ve", "pi_vmax")]  # nan is stored as null
+    if not all(finite):
+        assert methods["independent-integration"]["status"] in ("failed", "skipped")

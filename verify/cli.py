@@ -72,6 +72,19 @@ def _writable(path: Path) -> bool:
         return False
 
 
+def _json_lock(path: Path):
+    """An exclusive lock on ``path``'s lock file for the whole run (two runs to one ``results.json`` would silently
+    lose one run's results): the open file holding it, or ``False`` if another run holds it."""
+    import fcntl
+    fh = open(path.with_name(path.name + ".lock"), "w")
+    try:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        fh.close()
+        return False
+    return fh
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the toolkit; returns the exit code (see the module docstring)."""
     args = build_parser().parse_args(argv)
@@ -102,33 +115,41 @@ def main(argv: list[str] | None = None) -> int:
     cfg = RunConfig(params=params, ids=ids, quick=args.quick, thorough=args.thorough, jobs=args.jobs,
                     cache_dir=None if args.no_cache else ROOT / ".cache" / "claims", figure_dir=figure_dir,
                     progress=sys.stderr.isatty())
-    results = run_claims(cfg)
-    if json_path:
-        write_json_atomic(json_path, results)
-    counts: dict[str, int] = {}
-    for rec in results["claims"].values():
-        counts[rec["status"]] = counts.get(rec["status"], 0) + 1
-    print(f"{len(results['claims'])} claims: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items()))
-          + f"; {len(results['errata'])} errata; {results['timing']['total_seconds']:.1f}s "
-          f"({results['timing']['cache_hits']} cached)")
-    _print_table(results, sys.stdout)
-    if json_path:
-        print(f"results: {json_path}")
-    code = EXIT_OK
-    if any(r["status"] == "error" for r in results["claims"].values()):
-        code = EXIT_ERROR
-    elif unexpected(results):
-        code = EXIT_DEVIATION
-        print("deviations from the expected statuses: " + ", ".join(f"{c} ({s}, expected {e})" for c, s, e in unexpected(results)),
-              file=sys.stderr)
-    if ids is None and json_path:
-        from .report import build_report
-        tex = Path(json_path).parent / "proof-check.tex"
-        res = build_report(Path(json_path), figure_dir, tex, pdf=not args.no_pdf, auto_install_tex=args.install_tex)
-        print(res.message)
-        if not res.ok and code == EXIT_OK:
-            code = EXIT_REPORT
-    return code
+    lock = _json_lock(Path(json_path)) if json_path else None
+    if lock is False:
+        print(f"error: --json: another run is writing {json_path}; wait for it or choose another path", file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        results = run_claims(cfg)
+        if json_path:
+            write_json_atomic(json_path, results)
+        counts: dict[str, int] = {}
+        for rec in results["claims"].values():
+            counts[rec["status"]] = counts.get(rec["status"], 0) + 1
+        print(f"{len(results['claims'])} claims: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items()))
+              + f"; {len(results['errata'])} errata; {results['timing']['total_seconds']:.1f}s "
+              f"({results['timing']['cache_hits']} cached)")
+        _print_table(results, sys.stdout)
+        if json_path:
+            print(f"results: {json_path}")
+        code = EXIT_OK
+        if any(r["status"] == "error" for r in results["claims"].values()):
+            code = EXIT_ERROR
+        elif unexpected(results):
+            code = EXIT_DEVIATION
+            print("deviations from the expected statuses: " + ", ".join(f"{c} ({s}, expected {e})" for c, s, e in unexpected(results)),
+                  file=sys.stderr)
+        if ids is None and json_path:
+            from .report import build_report
+            tex = Path(json_path).parent / "proof-check.tex"
+            res = build_report(Path(json_path), figure_dir, tex, pdf=not args.no_pdf, auto_install_tex=args.install_tex)
+            print(res.message)
+            if not res.ok and code == EXIT_OK:
+                code = EXIT_REPORT
+        return code
+    finally:
+        if lock:
+            lock.close()
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -372,16 +372,14 @@ def solve_batch(params: GameParameters, states, speed: float, jobs: int = 2, n_s
     neighbour and cut into contiguous chunks, one task each; within a chunk every general solve
     starts from the previous state's solution (:func:`general_min_time`, ``warm``).
     """
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
+    from ._procs import fork_pool
     pd = {"l": params.l, "b": params.b, "Vp_max": params.Vp_max, "Ve_max": params.Ve_max, "Ve": params.Ve,
           "q1": tuple(params.q1)}
     work = [(pd, float(x), float(y), float(speed), n_scan, general) for x, y in states]
     if not (warm_start and general):
         if jobs <= 1 or len(work) < 4:
             return [solve_state(w) for w in work]
-        ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+        with fork_pool(jobs) as pool:
             return list(pool.map(solve_state, work, chunksize=max(1, len(work) // (4 * jobs))))
     order = _neighbour_order([(w[1], w[2]) for w in work])
     if jobs <= 1 or len(work) < 4:
@@ -392,8 +390,7 @@ def solve_batch(params: GameParameters, states, speed: float, jobs: int = 2, n_s
     if len(chunks) == 1:
         solved = [_solve_chain([work[i] for i in chunks[0]])]
     else:
-        ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+        with fork_pool(jobs) as pool:
             solved = list(pool.map(_solve_chain, [[work[i] for i in c] for c in chunks]))
     out: list = [None] * len(work)
     for chunk, recs in zip(chunks, solved):

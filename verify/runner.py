@@ -10,7 +10,6 @@ from __future__ import annotations
 import hashlib
 import math
 import json
-import multiprocessing as mp
 import os
 import platform
 import subprocess
@@ -18,7 +17,7 @@ import sys
 import tempfile
 import time
 import traceback
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, wait
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from importlib import metadata
@@ -26,6 +25,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterable
 
 from ._jsonable import jsonable
+from ._procs import fork_pool
 from .params import GameParameters
 from .registry import REGISTRY, Context, HypothesisNotMet, MethodResult, Registry, Status, summarize
 
@@ -268,10 +268,9 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
         for cid in todo:
             finish(cid, run_one(cid, cfg.params, cfg.quick, fig, thorough=cfg.thorough, jobs=cfg.jobs), False)
     else:
-        ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context("spawn")
         pending = list(todo)
         running: dict[Any, str] = {}
-        with ProcessPoolExecutor(max_workers=cfg.jobs, mp_context=ctx) as pool:
+        with fork_pool(cfg.jobs) as pool:
             while pending or running:
                 ready = [c for c in pending if all(d in records for d in deps[c])]
                 for cid in ready:

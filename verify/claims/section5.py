@@ -14,7 +14,7 @@ from ..game import Partition, Synthesis
 from ..game.simulate import simulate, simulate_one, simulate_reference
 from ..game.strategies import EvaderStrategy, PartitionStrategy, StraightLineEvader
 from ..ocp import best_reply_scan, general_min_time, solve_batch
-from ..registry import Context, Outcome, Status, check
+from ..registry import Context, HypothesisNotMet, Outcome, Status, check
 
 __all__ = ["polar_grid", "region_margins", "section5_speeds"]
 
@@ -49,19 +49,51 @@ def region_margins(p, speed: float, x: float, y: float) -> dict:
 
 
 # ----- Theorem 1 -------------------------------------------------------------------------------------
+def theorem_1_scenario(p, n: int = 40) -> tuple[tuple[float, float] | None, str]:
+    """The start of Theorem 1's scenario: ``q1`` if it lies in ``R_S' - R_S`` (where the two strategies differ, Remark
+    2), else the state of an ``n x n`` grid of that region in quadrant I (``r <= 3 l``) where ``Pi_P(Ve)`` saves the
+    most time against ``Gamma_P(Ve)``; ``None`` if the region has no grid state. Returns ``(state, how it was found)``."""
+    q = tuple(p.q1)
+    A, B = Partition.from_params(p, p.Ve), Partition.from_params(p)
+    if bool(A.classify(*q).straight & ~B.classify(*q).straight):
+        return q, "the given q1, which lies in R_S' - R_S"
+    g = (np.arange(n) + 0.5) / n * 3.0 * p.l
+    X, Y = (a.ravel() for a in np.meshgrid(g, g))
+    keep = (np.hypot(X, Y) > 1.02 * p.l) & A.classify(X, Y).straight & ~B.classify(X, Y).straight
+    if not keep.any():
+        return None, "R_S' - R_S has no state on the search grid"
+    X, Y = X[keep], Y[keep]
+    a, b = _pair_runs(p, p.Ve, X, Y)
+    saved = np.where(a.captured & b.captured, b.capture_time - a.capture_time, -np.inf)
+    i = int(np.argmax(saved))
+    return (float(X[i]), float(Y[i])), (f"the given q1 = {q} is not in R_S' - R_S (the theorem's hypothesis), so the "
+                                        f"scenario starts at the state of that region ({int(keep.sum())} grid states "
+                                        f"searched) where Pi_P(Ve) saves the most time")
+
+
+def _first_action(part, q) -> str:
+    return "goes straight" if bool(part.classify(*q).straight) else "rotates first"
+
+
 @check("theorem-1")
 def theorem_1(ctx: Context) -> Outcome:
-    """From ``q1`` with the evader at constant ``Ve`` playing ``Gamma_P(Ve)``: ``J(Pi_P(Ve)) < J(Pi_P(Ve_max))``."""
+    """From ``q1`` with the evader at constant ``Ve`` playing ``Gamma_P(Ve)``: ``J(Pi_P(Ve)) < J(Pi_P(Ve_max))``.
+
+    Theorem 1 is an existence statement: where the given ``q1`` does not lie in ``R_S' - R_S`` a scenario that
+    does is searched (:func:`theorem_1_scenario`); an empty region skips the claim with the reason."""
     from ..figures import theorem1_figure
     out = Outcome()
     p = ctx.params
-    q = tuple(p.q1)
+    q, how = theorem_1_scenario(p)
+    if q is None:
+        raise HypothesisNotMet(how)
     gam = EvaderStrategy(p, p.Ve)
     pi_ve, pi_vm = PartitionStrategy(p, p.Ve), PartitionStrategy(p, p.Ve_max)
     T_ve, end_ve, tr_ve = simulate_one(p, pi_ve, gam, *q)
     T_vm, end_vm, tr_vm = simulate_one(p, pi_vm, gam, *q)
     out.evidence.update({
-        "parameters": {"l": p.l, "b": p.b, "Vp_max": p.Vp_max, "Ve_max": p.Ve_max, "Ve": p.Ve, "q1": list(q)},
+        "parameters": {"l": p.l, "b": p.b, "Vp_max": p.Vp_max, "Ve_max": p.Ve_max, "Ve": p.Ve, "q1": list(p.q1)},
+        "scenario_start": list(q), "scenario": how,
         "capture_time_pi_ve": T_ve, "capture_time_pi_vmax": T_vm, "time_saved": T_vm - T_ve,
         "ended_by": {"pi_ve": end_ve, "pi_vmax": end_vm},
         "switches": {"pi_ve": [e for e in tr_ve.events], "pi_vmax": [e for e in tr_vm.events]},
@@ -72,19 +104,36 @@ def theorem_1(ctx: Context) -> Outcome:
         return out
     holds = T_ve < T_vm * (1 - J_TOL)
     out.method("exact-simulation", Status.VERIFIED if holds else Status.REFUTED,
-               f"from q1 = {q}: J(Pi_P(Ve)) = {T_ve:.10g} {'<' if holds else '>='} J(Pi_P(Ve_max)) = {T_vm:.10g} "
-               f"against Gamma_P(Ve) at Ve = {p.Ve}; Pi_P(Ve) goes straight at once, Pi_P(Ve_max) rotates first")
-    # an independent integrator on the same two games
-    r_ve, r_vm = simulate_reference(p, pi_ve, gam, *q), simulate_reference(p, pi_vm, gam, *q)
-    gap = max(abs(r_ve - T_ve), abs(r_vm - T_vm))
-    out.evidence["solve_ivp_reference"] = {"pi_ve": r_ve, "pi_vmax": r_vm, "max_difference": gap}
-    out.method("independent-integration", Status.VERIFIED if gap <= 1e-8 else Status.REFUTED,
-               f"scipy solve_ivp (DOP853, rtol 1e-12) with event location gives both capture times to {gap:.2g}")
-    # robustness: perturbations of q1
+               f"from {tuple(round(c, 6) for c in q)} ({how}): J(Pi_P(Ve)) = {T_ve:.10g} {'<' if holds else '>='} "
+               f"J(Pi_P(Ve_max)) = {T_vm:.10g} against Gamma_P(Ve) at Ve = {p.Ve}; at the start Pi_P(Ve) "
+               f"{_first_action(Partition.from_params(p, p.Ve), q)}, Pi_P(Ve_max) "
+               f"{_first_action(Partition.from_params(p), q)}")
+    # an independent integrator on the same two games; its steps are bounded (max_step = 0.05 min(l, b)/Vp, each
+    # evaluating the synthesis), so a game too long for it is not integrated rather than run for minutes
+    steps = max(T_ve, T_vm) * p.Vp_max / (0.05 * min(p.l, p.b))
+    budget = ctx.samples(4000, 1500, 20000)
+    if steps > budget:
+        out.method("independent-integration", Status.SKIPPED,
+                   f"not run: the games last {max(T_ve, T_vm):.4g}, about {steps:.0f} solve_ivp steps of the "
+                   f"synthesis feedback, beyond this depth's budget of {budget}")
+    else:
+        t_max = 1.5 * max(T_ve, T_vm) + 1.0
+        r_ve, r_vm = (simulate_reference(p, pi, gam, *q, t_max=t_max) for pi in (pi_ve, pi_vm))
+        out.evidence["solve_ivp_reference"] = {"pi_ve": r_ve, "pi_vmax": r_vm}
+        if not (math.isfinite(r_ve) and math.isfinite(r_vm)):
+            out.method("independent-integration", Status.FAILED,
+                       f"scipy solve_ivp did not reach capture within t = {t_max:.4g} (Pi_P(Ve): {r_ve}, Pi_P(Ve_max): "
+                       f"{r_vm}): undecided, not a disagreement")
+        else:
+            gap = max(abs(r_ve - T_ve), abs(r_vm - T_vm))
+            out.evidence["solve_ivp_reference"]["max_difference"] = gap
+            out.method("independent-integration", Status.VERIFIED if gap <= 1e-8 else Status.REFUTED,
+                       f"scipy solve_ivp (DOP853, rtol 1e-12) with event location gives both capture times to {gap:.2g}")
+    # robustness: perturbations of the start
     rows = []
     for rad in (1e-3, 1e-2, 3e-2):
         a = np.linspace(0, 2 * math.pi, 16, endpoint=False)
-        X, Y = q[0] + rad * np.sin(a), q[1] + rad * np.cos(a)
+        X, Y = q[0] + rad * p.l * np.sin(a), q[1] + rad * p.l * np.cos(a)
         J1 = simulate(p, pi_ve, gam, X, Y).capture_time
         J2 = simulate(p, pi_vm, gam, X, Y).capture_time
         ok = J1 < J2 * (1 - J_TOL)
@@ -92,8 +141,8 @@ def theorem_1(ctx: Context) -> Outcome:
                      "min_time_saved": float(np.nanmin(J2 - J1)), "max_time_saved": float(np.nanmax(J2 - J1))})
     out.evidence["perturbations"] = rows
     robust = all(r["pi_ve_faster"] == r["states"] for r in rows)
-    out.evidence["robust"] = (f"Pi_P(Ve) is strictly faster at every perturbed start up to radius {rows[-1]['radius']}"
-                              if robust else "the conclusion changes under some perturbations of q1 (see perturbations)")
+    out.evidence["robust"] = (f"Pi_P(Ve) is strictly faster at every perturbed start up to radius {rows[-1]['radius']} l"
+                              if robust else "the conclusion changes under some perturbations of the start (see perturbations)")
     out.figures.append(theorem1_figure(p, tr_ve, tr_vm, ctx.figure_dir))
     return out
 

@@ -113,6 +113,8 @@ def solve(spec: dict, progress: bool = True) -> dict:
 
 def main(argv: list[str]) -> int:
     """``argv[0]``: a JSON list of ``{"spec": ..., "out": path}``; each field is written to its ``.npz`` in turn."""
+    from verify._procs import die_with_parent
+    die_with_parent()   # a run stopped by SIGTERM must not leave the solver computing
     jobs = json.loads(open(argv[0], encoding="utf-8").read())
     for job in jobs:
         spec = job["spec"]

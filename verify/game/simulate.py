@@ -626,7 +626,7 @@ def simulate_batch(params: GameParameters, pursuer, evader, x0, y0, jobs: int = 
     """:func:`simulate` split over ``jobs`` forked processes (contiguous chunks; results in the input order)."""
     global _POOL_GAME
     import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
+    from .._procs import fork_pool
     X, Y = np.broadcast_arrays(np.atleast_1d(np.asarray(x0, float)), np.atleast_1d(np.asarray(y0, float)))
     X, Y = X.ravel(), Y.ravel()
     if jobs <= 1 or X.size < 2 * jobs or "fork" not in mp.get_all_start_methods():
@@ -634,7 +634,7 @@ def simulate_batch(params: GameParameters, pursuer, evader, x0, y0, jobs: int = 
     edges = np.linspace(0, X.size, jobs + 1).astype(int)
     _POOL_GAME = (params, pursuer, evader, X, Y, {k: v for k, v in kw.items() if k != "record"})
     try:
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("fork")) as pool:
+        with fork_pool(jobs) as pool:
             parts = list(pool.map(_pool_chunk, list(zip(edges[:-1], edges[1:]))))
     finally:
         _POOL_GAME = None
