@@ -1,0 +1,37 @@
+"""Issue 11, item 2: random valid parameters through the cheap checks at ``--quick``: no ``error``, no traceback, and
+``skipped`` only with the failed hypothesis as the reason."""
+import math
+import tempfile
+
+import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+from verify.params import GameParameters
+from verify.runner import RunConfig, run_claims
+
+#: checks that take a few seconds at --quick
+CHEAP = ("usable-part", "eq-9", "remark-2", "table-1", "theorem-1", "lemma-4", "lemma-5", "lemma-6", "lemma-7",
+         "lemma-8", "lemma-9", "lemma-11", "theorem-5")
+
+
+@st.composite
+def game_parameters(draw):
+    l = draw(st.floats(0.5, 5.0))
+    Vp = draw(st.floats(0.5, 5.0))
+    Ve_max = draw(st.floats(0.05, 0.97)) * Vp
+    r, a = draw(st.floats(1.05, 3.0)), draw(st.floats(0.0, 2 * math.pi))
+    return GameParameters(l=l, b=draw(st.floats(0.05, 1.0)) * l, Vp_max=Vp, Ve_max=Ve_max,
+                          Ve=draw(st.floats(0.05, 0.95)) * Ve_max, q1=(r * l * math.sin(a), r * l * math.cos(a)))
+
+
+@pytest.mark.slow
+@settings(max_examples=6, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(game_parameters())
+def test_random_parameters_end_decided_or_skipped_with_a_reason(p):
+    with tempfile.TemporaryDirectory() as tmp:
+        res = run_claims(RunConfig(params=p, ids=CHEAP, quick=True, jobs=1, cache_dir=None, figure_dir=tmp,
+                                   progress=False))
+    for cid, rec in res["claims"].items():
+        assert rec["status"] != "error", (cid, p, rec.get("error"), rec.get("traceback", "")[-2000:])
+        if rec["status"] == "skipped":
+            assert rec.get("hypothesis_failed") and rec["skip_reason"].startswith("hypothesis fails"), (cid, p, rec)
