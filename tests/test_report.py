@@ -488,3 +488,10 @@ def test_build_pdf_reports_errors_and_undefined_references(tmp_path):
     assert not res.ok
     assert any("nowhere" in w for w in res.warnings)
     assert any("There were undefined references" in w for w in res.warnings)
+
+
+def test_nested_evidence_shows_floats_to_six_digits():
+    """Long floats in one-line JSON evidence ran off the page (overfull boxes); results.json keeps every digit."""
+    from verify.report.latex import _compact
+    s = _compact({"hji": 5.926250589460475, "rows": [{"e": 0.05835057587890047}], "n": 3, "inf": float("inf")})
+    assert "5.92625" in s and "5.926250589" not in s and "0.0583506" in s

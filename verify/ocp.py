@@ -423,7 +423,8 @@ def _best_reply(params: GameParameters, x0: float, y0: float, alpha: float, spee
             continue
         f = lambda t: t + capture_time_closed_form(params, x0, y0, alpha, speed, t, rot, drive)
         lo, hi = t1[max(k - 1, 0)], t1[min(k + 1, t1.size - 1)]
-        res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-13})
+        with np.errstate(invalid="ignore"):   # the bracket may touch an infinite (no capture) reply: inf - inf inside
+            res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-13})
         if res.success:
             best = min(best, float(res.fun))
     return best
@@ -450,8 +451,9 @@ def best_straight_line(params: GameParameters, x0: float, y0: float, speed: floa
                      for rot, drive in _COMBOS], axis=0)
     k = int(np.argmax(coarse))
     h = 2 * math.pi / n_alpha
-    res = minimize_scalar(lambda a: -reply(a), bounds=(grid[k] - h, grid[k] + h), method="bounded",
-                          options={"xatol": 1e-10})
+    with np.errstate(invalid="ignore"):
+        res = minimize_scalar(lambda a: -reply(a), bounds=(grid[k] - h, grid[k] + h), method="bounded",
+                              options={"xatol": 1e-10})
     a_best = float(res.x)
     v_best, v_grid = reply(a_best), reply(float(grid[k]))
     return (v_best, a_best) if v_best >= v_grid else (v_grid, float(grid[k]))

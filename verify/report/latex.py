@@ -382,9 +382,20 @@ def _records_table(rows: list[dict[str, Any]]) -> str | None:
     return "\n".join(lines)
 
 
+def _short_floats(value: Any) -> Any:
+    """Floats to 6 significant digits, recursively (for display only: results.json keeps every digit)."""
+    if isinstance(value, float):
+        return float(f"{value:.6g}") if math.isfinite(value) else value
+    if isinstance(value, dict):
+        return {k: _short_floats(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_short_floats(v) for v in value]
+    return value
+
+
 def _compact(value: Any, limit: int = 300) -> str:
-    """Deeply nested evidence as one escaped JSON line (beyond the LaTeX list depth)."""
-    s = json.dumps(value, ensure_ascii=False, separators=(", ", ": "))
+    """Deeply nested evidence as one escaped JSON line (beyond the LaTeX list depth), floats to 6 digits."""
+    s = json.dumps(_short_floats(value), ensure_ascii=False, separators=(", ", ": "))
     if len(s) > limit:
         s = s[:limit] + " ..."
     return r"\texttt{\small " + latex_escape(s, breakable=True) + "}"
