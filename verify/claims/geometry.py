@@ -15,7 +15,7 @@ from derivations.symbols import b as b_sym, rho_v as rv_sym, s as s_sym, u1, u2,
 from derivations.paths import transition_surface
 from ..game import Partition, Region, SingularSurfaces
 from ..game.characteristics import retro_characteristic, up_costate, us_tributary_costate
-from ..params import GameParameters
+from ..params import GameParameters, barrier_closes
 from ..registry import Context, Outcome, Status, check
 from ._common import facts_method, is_zero
 
@@ -395,16 +395,15 @@ def _capture_basin_by_hji(out: Outcome, ctx: Context) -> None:
     horizon = 4.0 * l / Vp
     cases = []
     for rv, rd in BASIN_PAIRS:
-        q = GameParameters(l=l, b=rd * l, Vp_max=Vp, Ve_max=rv * Vp, Ve=0.5 * rv * Vp, q1=p0.q1)
         specs = [hji.GridSpec(l=l, b=rd * l, Vp=Vp, speed=rv * Vp, h=h * l, x_max=2.5 * l, y_max=2.5 * l,
                               horizon=horizon, snapshot=h * l / Vp) for h in hs]
-        cases.append((rv, rd, q, specs))
+        cases.append((rv, rd, specs))
     fields = hji.solve_fields([s for *_, specs in cases for s in specs])
     rows, k, agree = [], 0, 0
-    for rv, rd, q, specs in cases:
+    for rv, rd, specs in cases:
         b = capture_basin(fields[k:k + len(specs)], l, horizon)
         k += len(specs)
-        closes = q.barrier_closes
+        closes = barrier_closes(rv, rd)   # Theorem 4's condition (Lemma 7), against which the tube is judged
         ok = b["stationary"] if closes else b["growing"]
         agree += ok
         rows.append({"rho_v": rv, "rho_d": rd, "barrier_closes": closes, **b, "agrees_with_theorem_4": ok})

@@ -229,8 +229,8 @@ def dispersal_surface(ctx: Context) -> Outcome:
     gap = max(rows, key=lambda r: abs(r["synthesis_value"] - r["ocp_value"]))
     out.evidence["synthesis_value_gap"] = (
         f"synthesis - OCP bound up to {gap['synthesis_value'] - gap['ocp_value']:+.3g} (at x = {gap['x']:g}): the evader's "
-        "best committed line is a weak lower bound on the DS, where the evader gains by waiting for the pursuer's choice; "
-        "the paper states no value here (the HJI value below is the reference)")
+        "best committed line is a weak lower bound on the DS (hji-corner: the HJI value lies above both); the paper "
+        "states no value here")
     _ds_against_hji(out, p, rows, ctx)
     return out
 

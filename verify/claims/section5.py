@@ -401,7 +401,8 @@ def _closed_loop_vs_hji(out: Outcome, p, v: float, X, Y, J, regions, ctx: Contex
                          for k, d in c["by_region"].items())
         parts.append(f"{label} (h = {c['grids']} l): {regs}; HJI - J in [{min(gaps, default=0):+.3g}, "
                      f"{max(gaps, default=0):+.3g}], median bar {med:.2g}")
-    st = Status.REFUTED if beyond else Status.VERIFIED if all_within and cases else Status.FAILED
+    compared = all(c["states"] for c in cases.values())   # a speed with no state inside the HJI box decides nothing
+    st = Status.REFUTED if beyond else Status.VERIFIED if all_within and compared else Status.FAILED
     max_line = max((r["ocp_value"] - r["J_closed_loop"] for r in out.evidence.get("evader_forces_more", [])), default=0.0)
     note = (f"; the straight-line counterexample of closed-loop-vs-ocp (the line forces up to {max_line:.2g} more than J "
             f"at V = {v:g}) lies inside the bars there, so the HJI value neither confirms nor contradicts it"

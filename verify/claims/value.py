@@ -43,8 +43,10 @@ def axis_structure(p: GameParameters, speed: float, fields, fractions=(1.1, 1.3,
 
     The HJI heading ``atan2(T_x, T_y)`` is read on the finest grid at ``x = d, 2d, 3d`` (``d = max(0.1 l, 4 h)``, beyond
     the grid's straight band around the axis) and extrapolated linearly to ``x = 0+``; its error is the quadratic
-    correction plus the change from the next coarser grid. The line's heading is ill-conditioned (its value is flat at
-    the maximum), so it is given as the interval of headings whose line forces within the HJI error bar of the best.
+    correction plus the change from the next coarser grid. Radial flight is refuted where that heading exceeds three
+    of its error bars; independently, the best straight line from the axis must beat the radial line. The two
+    headings' difference is reported, not judged (the line's value is flat at its maximum, so its heading is
+    ill-conditioned).
     """
     from ..ocp import best_reply_scan, best_straight_line
     l = p.l
@@ -101,8 +103,11 @@ def value_hji(ctx: Context) -> Outcome:
     solved = hji.solve_fields([s for seq in specs for s in seq] + [mirror_spec])  # one JAX start-up for all
     studies, rows, all_verdicts = {}, [], {}
     region_i_ok, region_i_bars = [], []
+    paper_fast = None
     for k, (q, speed, dep) in enumerate(cases):
         fields, (x, y), F, E, fams, grids, unreached = _study(q, speed, solved[3 * k:3 * k + 3], step)
+        if k == 0:   # the paper's parameters at Ve_max: the lattice the structure below is read on
+            paper_fast = (fields, x, y, F, E)
         label = f"set{k}: b/l={q.rho_d:.3g}, V={speed:.3g}" + (" (paper)" if q is p else "")
         studies[label] = {"parameters": {"l": q.l, "b": q.b, "Vp_max": q.Vp_max, "speed": speed}, "depth": dep,
                           "grids": grids, "states": int(x.size), "unreached_within_horizon": unreached, "families": fams}
@@ -141,7 +146,7 @@ def value_hji(ctx: Context) -> Outcome:
                f"{sum(region_i_ok)}/{len(region_i_ok)} cases (median bars {', '.join(f'{e:.2g}' for e in region_i_bars)}); "
                f"quarter plane vs whole plane: max |dT| = {mirror_diff:.2e} "
                f"(tolerance {tol_mirror:.1e}, float32 rounding over the horizon) on {int(both.sum())} nodes")
-    _structure_method(out, p, solved[:3])
+    _structure_method(out, p, *paper_fast)
     bad = sorted(k for k, v in all_verdicts.items() if v == "disagrees")
     open_ = sorted(k for k, v in all_verdicts.items() if v == "undecided")
     good = sorted(k for k, v in all_verdicts.items() if v == "agrees")
@@ -162,16 +167,16 @@ def value_hji(ctx: Context) -> Outcome:
     return out
 
 
-def line_candidate(p: GameParameters, speed: float, fields, per_family: int = 12, seed: int = 0) -> dict:
+def line_candidate(p: GameParameters, speed: float, x, y, F, E: hji.Extrapolated, per_family: int = 12,
+                   seed: int = 0) -> dict:
     """A candidate corrected synthesis on the US, in Region III and on the DS, held against the HJI value: the evader
     commits to its best straight line (the adjoint equations make its optimal motion straight) and the pursuer replies
     with its best rotate-then-straight play (``ocp.best_straight_line``). Per family: the HJI value minus the
     candidate (median, range), the median error bar and the states beyond three bars. Positive gaps beyond the bars
-    mean the evader does better than any committed line: its optimal play there reacts to the pursuer's."""
+    mean the evader does better than any committed line: its optimal play there reacts to the pursuer's. ``x, y`` is
+    value-hji's lattice with its synthesis ``F`` and extrapolation ``E``."""
     from ..ocp import best_straight_line
-    x, y = hji_states(p, speed, 0.25)
-    F = Synthesis.from_params(p, speed=speed).value(x, y)
-    hv, he, _ = hji.group_extrapolation(hji.extrapolate(fields, x, y), F.family)
+    hv, he, _ = hji.group_extrapolation(E, F.family)
     rng = np.random.default_rng(seed)
     out = {}
     for code in (2, 5, 6):
@@ -189,16 +194,16 @@ def line_candidate(p: GameParameters, speed: float, fields, per_family: int = 12
     return out
 
 
-def _structure_method(out: Outcome, p: GameParameters, fields) -> None:
-    """``optimal-play``: the structure of the true solution beside the US at ``Ve_max`` (item 4 of issue 10)."""
+def _structure_method(out: Outcome, p: GameParameters, fields, x, y, F, E: hji.Extrapolated) -> None:
+    """``optimal-play``: the structure of the true solution beside the US at ``Ve_max`` (item 4 of issue 10), on
+    value-hji's lattice ``x, y`` (synthesis ``F``, extrapolation ``E``) of the paper's parameters."""
     speed = p.Ve_max
     st = axis_structure(p, speed, fields)
-    x, y = hji_states(p, speed, 0.25)
-    fam = Synthesis.from_params(p, speed=speed).value(x, y).family
+    fam = F.family
     st["pursuer_controls_by_family"] = {FAMILY_NAMES[c]: control_structure(fields[-1], x[fam == c], y[fam == c])
                                         for c in sorted(set(int(c) for c in fam)) if c > 0}
     out.evidence["optimal_play_beside_US"] = st
-    cand = line_candidate(p, speed, fields)
+    cand = line_candidate(p, speed, x, y, F, E)
     out.evidence["corrected_synthesis_candidate"] = {
         "construction": "evader on its best committed straight line, pursuer's best rotate-then-straight reply",
         "families": cand, "grids": [f.spec.h for f in fields],

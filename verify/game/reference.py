@@ -128,7 +128,7 @@ class ValueReference:
         F = Synthesis.from_params(params, speed=speed).value(x, y)
         E = hji.extrapolate(fields, x, y)
         fams = compare_families(E, F.V, F.family, x, y)
-        _, _, orders = hji.group_extrapolation(E, F.family)
+        orders = {f["code"]: f["median_order"] for f in fams.values() if f["median_order"] is not None}
         return cls(params, float(speed), tuple(fields), fams, orders)
 
     @classmethod
