@@ -1,25 +1,42 @@
 """Shared fixtures."""
+import re
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 SHARED = ROOT.parent / "shared"
+CLAIMS_MD = SHARED / "CLAIMS.md"
+
+
+def claims_md_ids(path: Path = CLAIMS_MD) -> list[str] | None:
+    """The claim ids of ``CLAIMS.md`` in their order (the list items that start with backquoted ids), or ``None``
+    when the file is not beside this checkout."""
+    if not path.exists():
+        return None
+    ids: list[str] = []
+    for line in path.read_text(encoding="utf-8").splitlines():
+        m = re.match(r"^- (`[a-z0-9-]+`(?:, `[a-z0-9-]+`)*)", line)
+        if m:
+            ids.extend(i for i in re.findall(r"`([a-z0-9-]+)`", m.group(1)) if i not in ids)
+    return ids
+
+
+def _registry_ids() -> list[str]:
+    import verify.claims  # noqa: F401  (declares the catalogue)
+    from verify.registry import REGISTRY
+    return REGISTRY.ids()
+
+
+#: the public contract: the claim ids of CLAIMS.md when it is present (compared to the registry by
+#: tests/test_registry.py), else the registry's own (derived, never typed: adding a claim touches the
+#: catalogue and the module of its check only)
+CATALOGUE_IDS = claims_md_ids() or _registry_ids()
 
 
 @pytest.fixture(scope="session")
 def root() -> Path:
     return ROOT
-
-#: the public contract: the claim ids of CLAIMS.md
-CATALOGUE_IDS = [
-    "eq-1", "eq-2", "isaacs-hamiltonian", "adjoint", "usable-part", "table-1", "universal-surface",
-    "dispersal-surface", "partition-ocp", "lemma-1", "eq-9", "remark-2", "theorem-1", "corollary-1",
-    "proposition-1", "proposition-2", "lemma-2", "theorem-2", "observation-6-1", "mirror-table", "proposition-3",
-    "lemma-3", "proposition-4", "observation-6-2", "lemma-4", "theorem-3", "commutative-diagram", "image-robustness",
-    "theorem-4", "lemma-5", "lemma-6", "lemma-7", "lemma-8", "lemma-9", "lemma-10", "lemma-11", "theorem-5",
-    "value-hji", "value-bounds",
-]
 
 
 @pytest.fixture(scope="session")

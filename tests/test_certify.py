@@ -1,11 +1,16 @@
 """The Arb branch-and-bound of ``verify.certify``: it proves true inequalities and cannot be fooled by false ones."""
+import ast
 from fractions import Fraction
+from pathlib import Path
+
+import pytest
 
 import sympy as sp
 from flint import arb
 
-from verify.certify import (ArbFunction, _ipow, _isqrt, _ldl_pivots, interval, lemma3_functions, mirror_domain,
-                            observation_6_2_certificate, observation_6_2_sos, prove_positive)
+from verify.certify import (ArbFunction, CertificateError, _ipow, _isqrt, _ldl_pivots, dyadic_above, interval,
+                            lemma3_functions, mirror_domain, observation_6_2_certificate, observation_6_2_sos,
+                            prove_positive, sos_certificate)
 from verify.params import DEFAULTS, GameParameters
 
 x, y = sp.symbols("x y", real=True)
@@ -115,3 +120,74 @@ def test_observation_6_2_sos_is_exact():
 def test_ldl_detects_indefinite():
     assert all(p > 0 for p in _ldl_pivots([[Fraction(2), Fraction(1)], [Fraction(1), Fraction(2)]]))
     assert not all(p > 0 for p in _ldl_pivots([[Fraction(1), Fraction(2)], [Fraction(2), Fraction(1)]]))
+
+
+# ----- the package's structure and its guards --------------------------------------------------------
+CERTIFY = Path(__file__).resolve().parents[1] / "verify" / "certify"
+
+
+def test_general_prover_imports_nothing_paper_specific():
+    tree = ast.parse((CERTIFY / "prover.py").read_text())
+    mods = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            assert node.level == 0, f"relative import in prover.py: from {'.' * node.level}{node.module or ''}"
+            mods.add(node.module.split(".")[0])
+        elif isinstance(node, ast.Import):
+            mods.update(a.name.split(".")[0] for a in node.names)
+    assert mods <= {"__future__", "heapq", "itertools", "time", "dataclasses", "fractions", "typing", "sympy", "flint",
+                    "cvxpy", "numpy"}, mods
+
+
+def test_no_assert_guards_a_proof_step():
+    """``python -O`` strips asserts: a proof step must be guarded by an explicit check."""
+    for f in sorted(CERTIFY.glob("*.py")):
+        found = [n.lineno for n in ast.walk(ast.parse(f.read_text())) if isinstance(n, ast.Assert)]
+        assert not found, f"{f.name}: assert on lines {found}"
+
+
+def _upper_exact(x: arb) -> Fraction:
+    man, exp = (int(v) for v in x.upper().man_exp())
+    return Fraction(man) * Fraction(2) ** exp
+
+
+@pytest.mark.parametrize("x", [arb(7) / 3, -arb(7) / 3, arb(0), arb(2) ** -25, arb(1) / 3 + arb(0, "1e-9"),
+                               # magnitudes where int(float(upper) * 2**bits) + 1 (the former formula) is not above x
+                               arb(10**12) + arb(2) ** -40, arb(10**15) / 3, arb(2) ** 60 + arb(2) ** -30])
+def test_dyadic_above_is_exactly_above_the_ball(x):
+    for bits in (0, 20, 30):
+        q = Fraction(int(dyadic_above(x, bits).p), int(dyadic_above(x, bits).q))
+        up = _upper_exact(x)
+        assert q > up and q - up <= Fraction(1, 2**bits) and (q * 2**bits).denominator == 1
+
+
+@pytest.mark.parametrize("x", [arb.nan(), arb(0, float("inf")), arb("inf") / arb("inf")])
+def test_dyadic_above_rejects_a_non_finite_enclosure(x):
+    with pytest.raises(CertificateError, match="non-finite"):
+        dyadic_above(x, 20)
+
+
+def test_observation_6_2_fails_honestly_without_a_bound_above_phi_ts(monkeypatch):
+    """The guarded step (a rational bound above phi_TS) under a non-finite enclosure: not proven, with the reason."""
+    import verify.certify.paper as paper
+    monkeypatch.setattr(paper, "enclosure", lambda *e: tuple(arb("inf") for _ in e))   # atan(inf / inf) is nan
+    oc = observation_6_2_certificate(DEFAULTS)
+    assert oc["proven"] is False and "no rigorous bound above phi_TS" in oc["reason"] and "certificate" not in oc
+
+
+def test_observation_6_2_sos_fails_honestly_without_a_bound_above_tan_phi_ts(monkeypatch):
+    import verify.certify.paper as paper
+    monkeypatch.setattr(paper, "enclosure", lambda *e: tuple(arb.nan() for _ in e))
+    p = GameParameters(l=1.0, b=0.5, Vp_max=1.0, Ve_max=0.4, Ve=0.2, q1=(2.0, 2.0))   # tan(phi_TS) irrational
+    so = observation_6_2_sos(p)
+    assert so["proven"] is False and "no rigorous bound above tan(phi_TS)" in so["reason"]
+
+
+def test_sos_certificate_validates_a_true_bound_and_not_a_false_one():
+    disc = [1 - x**2 - y**2]
+    ok = sos_certificate(2 - x**2 - y**2, disc, [x, y], [sp.Integer(1), x, y], [sp.Integer(1)])
+    assert ok["validated"] and ok["identity_residual"] == "0" and Fraction(ok["gram_s0_min_pivot"]) > 0
+    bad = sos_certificate(x**2 + y**2 - sp.Rational(1, 2), disc, [x, y], [sp.Integer(1), x, y], [sp.Integer(1)])
+    assert bad["validated"] is False and bad["reason"]    # negative at the origin: no certificate can exist
+    with pytest.raises(ValueError, match="monomials"):
+        sos_certificate(2 - x**2, disc, [x, y], [1 + x], [sp.Integer(1)])

@@ -8,10 +8,13 @@ import pytest
 from verify.cli import EXIT_OK, EXIT_USAGE, main
 
 
-def test_list_names_every_claim(capsys):
+def test_list_names_every_claim(capsys, catalogue_ids):
     assert main(["--list"]) == EXIT_OK
     out = capsys.readouterr().out
     assert "lemma-10" in out and "theorem-3" in out
+    from verify.registry import REGISTRY
+    listed = [line.split()[0] for line in out.splitlines()]
+    assert listed == REGISTRY.ids() and sorted(listed) == sorted(catalogue_ids)   # every id, in catalogue order
 
 
 def test_only_one_claim(capsys, tmp_path):

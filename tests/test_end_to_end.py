@@ -6,6 +6,8 @@ import sys
 
 import pytest
 
+from verify.registry import ERRATUM_KINDS, RunRecord, Status
+
 
 SYMBOLIC = ["eq-1", "eq-2", "isaacs-hamiltonian", "adjoint", "lemma-5", "lemma-6", "lemma-8", "lemma-9", "lemma-11",
             "proposition-3", "lemma-3"]
@@ -35,10 +37,14 @@ def test_json_lists_every_catalogue_id(run, catalogue_ids):
     data = json.loads((out / "results.json").read_text())
     assert data["schema"] == 1
     assert sorted(data["claims"]) == sorted(catalogue_ids)
+    record_fields = set(RunRecord.FIELDS)
     for cid, rec in data["claims"].items():
-        assert rec["status"] in {"certified", "verified", "refuted", "failed", "error", "skipped"}
+        assert rec["status"] in {str(s) for s in Status}
         assert rec["status"] == rec["expected"], cid
         assert isinstance(rec["seconds"], float)
+        RunRecord.from_dict({k: v for k, v in rec.items() if k in record_fields})   # the run record's schema
+        undeclared = [m["name"] for m in rec["methods"] if m["name"] not in rec["planned_methods"]]
+        assert not undeclared, (cid, undeclared)   # every method a check reports is declared in the catalogue
     for cid in SYMBOLIC:
         assert data["claims"][cid]["status"] == "certified", cid
     for cid in REFUTED:
@@ -47,7 +53,7 @@ def test_json_lists_every_catalogue_id(run, catalogue_ids):
         assert data["claims"][cid]["status"] == "verified", cid
     assert {"python", "packages", "git_commit"} <= set(data["environment"])
     kinds = {e["kind"] for e in data["errata"]}
-    assert kinds <= {"typo", "notation", "hypothesis", "false"}
+    assert kinds <= set(ERRATUM_KINDS)
     assert sorted({e["claim"] for e in data["errata"] if e["kind"] == "false"}) == ["proposition-1", "theorem-5", "universal-surface"]
     assert all({"claim", "kind", "printed", "derived", "detail"} <= set(e) for e in data["errata"])
 

@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from verify.claims.optimal_control import partition_label
 from verify.game import Partition, Synthesis
@@ -87,3 +88,32 @@ def test_chunked_warm_batch_keeps_the_order():
     res = solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, jobs=2, n_scan=8)  # chunks over two workers
     assert [(r["x"], r["y"]) for r in res] == states
     assert all(r["general_converged"] for r in res)
+
+
+def test_solver_free_outer_maximization_agrees_with_ipopt():
+    """The default outer maximization (closed-form scan, IPOPT reply) against IPOPT's own, state by state."""
+    states = [(0.4, 1.4), (2.5, 1.0), (-1.2, -1.4)]
+    scan = solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, jobs=1, general=False)
+    ipopt = solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, jobs=1, general=False, outer="ipopt")
+    for s, i in zip(scan, ipopt):
+        assert s["outer"] == "scan" and i["outer"] == "ipopt"
+        assert abs(s["value"] - i["value"]) < 1e-7 * (1 + i["value"]), (s, i)
+        assert abs(s["scan_value"] - s["ipopt_reply_T"]) < 1e-7 * (1 + s["value"])
+        assert s["action"] == i["action"]
+    with pytest.raises(ValueError, match="outer"):
+        solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, outer="newton")
+
+
+def test_beside_the_dispersal_surface_the_two_turns_tie():
+    """Against the evader's best line beside the DS the pursuer's two rotation senses give the same time (the max-min
+    lies where they cross); away from it one sense is strictly better."""
+    from verify.ocp import best_straight_line, is_turn_tie, reply_by_turn_sense
+    _, a = best_straight_line(DEFAULTS, 2.0, 0.03, DEFAULTS.Ve_max)
+    cw, ccw, none = reply_by_turn_sense(DEFAULTS, 2.0, 0.03, a, DEFAULTS.Ve_max)
+    assert abs(cw - ccw) < 1e-6 * cw and is_turn_tie((cw, ccw, none))
+    _, a = best_straight_line(DEFAULTS, 0.5, 2.0, DEFAULTS.Ve_max)
+    cw, ccw, none = reply_by_turn_sense(DEFAULTS, 0.5, 2.0, a, DEFAULTS.Ve_max)
+    assert abs(cw - ccw) > 1e-2 and not is_turn_tie((cw, ccw, none))
+    _, a = best_straight_line(DEFAULTS, 0.05, 1.3, DEFAULTS.Ve_max)   # Region I beside the axis: no turn needed
+    t = reply_by_turn_sense(DEFAULTS, 0.05, 1.3, a, DEFAULTS.Ve_max)
+    assert t[0] == t[1] == t[2] and not is_turn_tie(t)

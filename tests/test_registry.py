@@ -1,4 +1,5 @@
-"""The claims registry and the runner: ordering, isolation of failures, unknown ids, caching, summaries."""
+"""The claims registry and the runner: ordering, isolation of failures, unknown ids, caching, summaries; the
+catalogue's declared methods (parametrized over the registry); the typed records and their one schema."""
 import json
 
 import pytest
@@ -22,11 +23,15 @@ def _boom(ctx):
 
 
 def _registry():
-    reg = Registry()
-    reg.add(Claim("a", "A", "Eq. (1)", "a holds", "S", expected=Status.CERTIFIED, check=_ok))
-    reg.add(Claim("b", "B", "Eq. (2)", "b holds", "S", depends=("a",), expected=Status.CERTIFIED, check=_boom))
-    reg.add(Claim("c", "C", "Eq. (3)", "c holds", "S", depends=("b",), expected=Status.CERTIFIED, check=_ok))
-    reg.add(Claim("d", "D", "Eq. (4)", "d holds", "S", requires_capture=True, expected=Status.CERTIFIED, check=_ok))
+    from verify.claims.catalogue import capture_from_everywhere
+    reg = Registry(paper="A paper")
+    reg.hypothesis("capture", capture_from_everywhere)
+    ex = ("exact",)
+    reg.add(Claim("a", "A", "Eq. (1)", "a holds", "S", methods=ex, expected=Status.CERTIFIED, check=_ok))
+    reg.add(Claim("b", "B", "Eq. (2)", "b holds", "S", depends=("a",), methods=ex, expected=Status.CERTIFIED, check=_boom))
+    reg.add(Claim("c", "C", "Eq. (3)", "c holds", "S", depends=("b",), methods=ex, expected=Status.CERTIFIED, check=_ok))
+    reg.add(Claim("d", "D", "Eq. (4)", "d holds", "S", methods=ex, requires=("capture",), expected=Status.CERTIFIED,
+                  check=_ok))
     reg.add(Claim("e", "E", "Eq. (5)", "e holds", "S", expected=Status.SKIPPED, expected_reason="not implemented (issue 9)"))
     return reg
 
@@ -42,17 +47,13 @@ def test_registry_holds_exactly_the_catalogue(catalogue_ids):
     assert sorted(REGISTRY.ids()) == sorted(catalogue_ids)
 
 
-def test_registry_matches_claims_md_when_present(root):
-    import re
-    path = root.parent / "shared" / "CLAIMS.md"
-    if not path.exists():
+def test_registry_matches_claims_md_when_present():
+    from conftest import claims_md_ids
+    ids = claims_md_ids()
+    if ids is None:
         pytest.skip("../shared/CLAIMS.md is not beside this checkout")
-    ids = set()
-    for line in path.read_text().splitlines():
-        m = re.match(r"^- (`[a-z0-9-]+`(?:, `[a-z0-9-]+`)*)", line)
-        if m:
-            ids.update(re.findall(r"`([a-z0-9-]+)`", m.group(1)))
-    assert ids == set(REGISTRY.ids())
+    assert ids and len(ids) == len(set(ids))
+    assert set(ids) == set(REGISTRY.ids())
 
 
 def test_catalogue_order_respects_dependencies(catalogue_ids):
@@ -129,7 +130,7 @@ def test_thorough_depth_is_its_own_cache_key(fake, tmp_path):
     cfg = RunConfig(params=DEFAULTS, ids=("a",), jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path, progress=False)
     deep = RunConfig(params=DEFAULTS, ids=("a",), thorough=True, jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path,
                      progress=False)
-    code, versions = runner.code_hash(), runner._versions()
+    code, versions = runner.code_hash(), runner.versions()
     assert runner._cache_key("a", cfg, code, versions) != runner._cache_key("a", deep, code, versions)
     first = run_claims(cfg)
     assert first["run"]["thorough"] is False and first["run"]["quick"] is False
@@ -159,7 +160,7 @@ def test_run_one_passes_the_depth(monkeypatch, tmp_path):
         seen.append((ctx.quick, ctx.thorough))
         return _ok(ctx)
     reg = Registry()
-    reg.add(Claim("a", "A", "Eq. (1)", "a holds", "S", expected=Status.CERTIFIED, check=spy))
+    reg.add(Claim("a", "A", "Eq. (1)", "a holds", "S", methods=("exact",), expected=Status.CERTIFIED, check=spy))
     monkeypatch.setattr(runner, "_load_checks", lambda: reg)
     assert runner.run_one("a", DEFAULTS, False, str(tmp_path))["status"] == "certified"
     assert runner.run_one("a", DEFAULTS, True, str(tmp_path))["status"] == "certified"
@@ -211,3 +212,331 @@ def test_theorem_4_takes_the_users_ratios_once(game, tmp_path):
     p = GameParameters(**game)
     if rows:
         assert abs(rows[0]["rho_v"] - p.rho_v) < 1e-12 and abs(rows[0]["rho_d"] - p.rho_d) < 1e-12
+
+
+# ----- the catalogue declares every method a check reports (parametrized over the registry) -------------------------
+def _method_literals():
+    """Statically, per claims module function: the method names it reports (``out.method("...")``,
+    ``identity_method(out, "...")``, ``facts_method(out, "...")``), the functions it calls, and the places where
+    a method name is not a string literal; and which function is the check of each claim (``@check("id")``)."""
+    import ast
+    from pathlib import Path
+    emitters = {"identity_method": 1, "facts_method": 1}
+    folder = Path(verify.claims.__file__).parent
+    funcs, checks = {}, {}
+    for path in sorted(folder.glob("*.py")):
+        mod = path.stem
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        imported = {a.asname or a.name: (node.module, a.name) for node in tree.body
+                    if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module for a in node.names}
+        for node in tree.body:
+            if not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                continue
+            names, calls, dynamic = set(), set(), []
+            for sub in ast.walk(node):
+                if not isinstance(sub, ast.Call):
+                    continue
+                f, idx = sub.func, None
+                if isinstance(f, ast.Attribute) and f.attr == "method":
+                    idx = 0
+                elif isinstance(f, ast.Name) and f.id in emitters:
+                    idx = emitters[f.id]
+                if idx is not None and len(sub.args) > idx:
+                    arg = sub.args[idx]
+                    if isinstance(arg, ast.Constant) and isinstance(arg.value, str):
+                        names.add(arg.value)
+                    else:
+                        dynamic.append(f"{path.name}:{sub.lineno}")
+                if isinstance(f, ast.Name):
+                    calls.add(imported.get(f.id, (mod, f.id)))
+            funcs[(mod, node.name)] = (names, calls, dynamic)
+            for d in node.decorator_list:
+                if isinstance(d, ast.Call) and getattr(d.func, "id", None) == "check":
+                    checks[d.args[0].value] = (mod, node.name)
+    return funcs, checks
+
+
+_FUNCS, _CHECKS = _method_literals()
+
+
+def _reach(claim_id):
+    """The claims-module functions the check of ``claim_id`` can call (transitively), ``_common`` excluded
+    (its helpers take the method name from their caller)."""
+    seen, todo = set(), [_CHECKS[claim_id]]
+    while todo:
+        key = todo.pop()
+        if key in seen or key not in _FUNCS or key[0] == "_common":
+            continue
+        seen.add(key)
+        todo.extend(_FUNCS[key][1])
+    return seen
+
+
+@pytest.mark.parametrize("claim", list(REGISTRY), ids=lambda c: c.id)
+def test_claim_has_a_check_and_declares_its_methods(claim):
+    assert claim.check is not None, f"{claim.id}: no check attached"
+    assert claim.methods, f"{claim.id}: no methods declared"
+    assert len(set(claim.methods)) == len(claim.methods)
+    assert set(claim.certifying) <= set(claim.methods), claim.certifying
+    assert set(claim.pending) <= set(claim.methods), claim.pending
+    assert set(claim.requires) <= set(REGISTRY.hypotheses()), claim.requires
+    for dep in claim.depends:
+        assert dep in REGISTRY
+
+
+@pytest.mark.parametrize("claim", list(REGISTRY), ids=lambda c: c.id)
+def test_catalogue_and_check_agree_on_the_methods(claim):
+    """Statically: every declared method (not pending) can be reported by the check, and every method name the check
+    can report is declared, for this claim or (a helper shared by two checks) for another claim reaching the same
+    function. A run enforces the exact rule (an undeclared method is an ``error``); this catches typos without one."""
+    assert claim.id in _CHECKS, f"{claim.id}: no @check in verify/claims"
+    reach = _reach(claim.id)
+    reported = set().union(*(_FUNCS[k][0] for k in reach))
+    dynamic = [d for k in reach for d in _FUNCS[k][2]]
+    assert not dynamic, f"{claim.id}: method names that are not literals (cannot be checked statically): {dynamic}"
+    never = set(claim.methods) - set(claim.pending) - reported
+    assert not never, f"{claim.id}: declared but never reported by the check: {sorted(never)}"
+    for key in reach:
+        for name in _FUNCS[key][0] - set(claim.methods):
+            others = [c.id for c in REGISTRY if c.id != claim.id and c.id in _CHECKS and key in _reach(c.id)
+                      and name in c.methods]
+            assert others, f"{claim.id}: {key[0]}.{key[1]} reports {name!r}, which no claim reaching it declares"
+
+
+def test_every_hypothesis_is_registered_once():
+    assert REGISTRY.hypotheses() == ["capture"]
+    with pytest.raises(ValueError, match="twice"):
+        REGISTRY.hypothesis("capture", lambda p: None)
+
+
+def test_certifying_and_pending_must_be_declared():
+    reg = Registry()
+    with pytest.raises(ValueError, match="certifying names undeclared method.*'sympy-derivaton'"):
+        reg.add(Claim("x", "X", "", "", "S", methods=("sympy-derivation",), certifying=("sympy-derivaton",)))
+    with pytest.raises(ValueError, match="pending names undeclared"):
+        reg.add(Claim("y", "Y", "", "", "S", methods=("a",), pending=("b",)))
+    with pytest.raises(ValueError, match="declares a method twice"):
+        reg.add(Claim("z", "Z", "", "", "S", methods=("a", "a")))
+    assert reg.ids() == []
+
+
+def _typo(ctx):
+    out = Outcome()
+    out.method("sympy-derivation", Status.CERTIFIED, "proved")
+    out.method("sympy-derivaton", Status.VERIFIED, "a typo")
+    return out
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_an_undeclared_method_is_an_error_not_a_verdict(monkeypatch, tmp_path, jobs):
+    """A typo in a method name could silently turn a certified claim into a verified one: the runner refuses it."""
+    reg = Registry()
+    reg.add(Claim("t", "T", "", "", "S", methods=("sympy-derivation", "dense"), certifying=("sympy-derivation",),
+                  expected=Status.CERTIFIED, check=_typo))
+    reg.add(Claim("a", "A", "", "", "S", methods=("exact",), expected=Status.CERTIFIED, check=_ok))
+    monkeypatch.setattr(runner, "_load_checks", lambda: reg)
+    res = run_claims(RunConfig(params=DEFAULTS, jobs=jobs, cache_dir=tmp_path / "c", figure_dir=tmp_path, progress=False))
+    t = res["claims"]["t"]
+    assert t["status"] == "error" and "'sympy-derivaton'" in t["error"] and "declared: sympy-derivation, dense" in t["error"]
+    assert [m["name"] for m in t["methods"]] == ["sympy-derivation", "sympy-derivaton", "check"]
+    assert res["claims"]["a"]["status"] == "certified"   # the run goes on
+    assert ("t", "error", "certified") in unexpected(res)
+    again = run_claims(RunConfig(params=DEFAULTS, jobs=1, cache_dir=tmp_path / "c", figure_dir=tmp_path, progress=False))
+    assert again["claims"]["t"]["cached"] is False and again["claims"]["t"]["status"] == "error"   # never cached
+    assert again["claims"]["a"]["cached"] is True
+
+
+def test_pending_methods_are_listed_skipped_with_their_reason(monkeypatch, tmp_path):
+    reg = Registry()
+    reg.add(Claim("a", "A", "", "", "S", methods=("exact", "occlusion"), pending=("occlusion",),
+                  pending_detail="missed detections are not modelled", expected=Status.CERTIFIED, check=_ok))
+    monkeypatch.setattr(runner, "_load_checks", lambda: reg)
+    rec = runner.run_one("a", DEFAULTS, True, str(tmp_path))
+    assert rec["status"] == "certified"
+    assert rec["methods"][-1] == {"name": "occlusion", "status": "skipped",
+                                  "detail": "not implemented yet: missed detections are not modelled"}
+
+
+# ----- typed records with one schema ---------------------------------------------------------------------------------
+from verify.registry import ERRATUM_KINDS, Erratum, RecordError, RunRecord, deviates  # noqa: E402
+
+
+def test_erratum_kinds_are_those_of_claims_md():
+    import re
+    from conftest import CLAIMS_MD
+    assert set(ERRATUM_KINDS) == {"typo", "notation", "hypothesis", "false"}
+    if CLAIMS_MD.exists():
+        text = CLAIMS_MD.read_text(encoding="utf-8")
+        line = re.search(r'"kind": ([^,]*(?:\| [^,]*)*),', text).group(1)
+        assert set(re.findall(r'"([a-z]+)"', line)) == set(ERRATUM_KINDS)
+
+
+def test_erratum_round_trip_keeps_every_field():
+    data = {"claim": "lemma-6", "kind": "notation", "location": "Lemma 6", "printed": "s in [0, pi]",
+            "derived": "s in (0, pi)", "printed_latex": r"s \in [0,\pi]", "derived_latex": r"s \in (0,\pi)",
+            "detail": "at s = 0 no control switches", "witness": {"s": 0.0}, "note": "an extra field"}
+    e = Erratum.from_dict(data)
+    assert e.extra == {"note": "an extra field"} and e.witness == {"s": 0.0}
+    assert e.to_dict() == data
+    assert Erratum.from_dict(e.to_dict()) == e
+    short = Erratum("typo", "a", "b", "why")
+    assert short.to_dict() == {"kind": "typo", "printed": "a", "derived": "b", "detail": "why"}
+    assert short.for_claim("eq-1").claim == "eq-1" and e.for_claim("eq-1").claim == "lemma-6"
+
+
+@pytest.mark.parametrize("bad, message", [
+    ({"kind": "misprint", "printed": "a", "derived": "b", "detail": "c"}, "kind 'misprint' is not one of"),
+    ({"kind": "typo", "printed": "a", "derived": "b"}, "missing detail"),
+    ({"kind": "typo", "printed": 1, "derived": "b", "detail": "c"}, "printed: expected a string"),
+    ({"kind": "typo", "printed": "a", "derived": "b", "detail": "c", "location": 3}, "location"),
+    ([], "expected an object"),
+])
+def test_erratum_schema_rejects(bad, message):
+    with pytest.raises(RecordError, match=message):
+        Erratum.from_dict(bad)
+
+
+def test_outcome_erratum_helper():
+    out = Outcome()
+    e = out.erratum("hypothesis", "p", "d", "why", location="Lemma 3", witness={"x": 1}, printed_latex="p")
+    assert out.errata == [e] and e.location == "Lemma 3" and e.printed_latex == "p" and e.extra == {}
+    with pytest.raises(RecordError, match="kind"):
+        out.erratum("wrong", "p", "d", "why")
+
+
+def _erratum_check(kind="typo", claim=None):
+    def fn(ctx):
+        out = _ok(ctx)
+        out.erratum(kind, "printed", "derived", "why", **({"claim": claim} if claim else {}))
+        out.errata.append({"kind": "notation", "printed": "p", "derived": "d", "detail": "a plain dict still works"})
+        return out
+    return fn
+
+
+def test_errata_are_attributed_and_validated(monkeypatch, tmp_path):
+    reg = Registry()
+    reg.add(Claim("a", "A", "", "", "S", methods=("exact",), expected=Status.CERTIFIED, check=_erratum_check()))
+    reg.add(Claim("b", "B", "", "", "S", methods=("exact",), expected=Status.CERTIFIED, check=_erratum_check(claim="a")))
+    reg.add(Claim("c", "C", "", "", "S", methods=("exact",), expected=Status.CERTIFIED, check=_erratum_check(claim="zz")))
+    reg.add(Claim("d", "D", "", "", "S", methods=("exact",), expected=Status.CERTIFIED, check=_erratum_check(kind="bad")))
+    monkeypatch.setattr(runner, "_load_checks", lambda: reg)
+    res = run_claims(RunConfig(params=DEFAULTS, jobs=1, cache_dir=None, figure_dir=tmp_path, progress=False))
+    c = res["claims"]
+    assert [e["claim"] for e in c["a"]["errata"]] == ["a", "a"]
+    assert [e["claim"] for e in c["b"]["errata"]] == ["a", "b"]     # an erratum may belong to another claim
+    assert c["c"]["status"] == "error" and "unknown claim id(s) 'zz'" in c["c"]["error"]
+    assert c["d"]["status"] == "error" and "kind 'bad'" in c["d"]["error"]
+    assert all({"claim", "kind", "printed", "derived", "detail"} <= set(e) for e in res["errata"])
+
+
+def test_run_record_round_trip_of_a_real_record(tmp_path):
+    rec = runner.run_one("lemma-6", DEFAULTS, True, str(tmp_path))
+    assert rec["status"] == "certified" and rec["errata"]
+    assert RunRecord.from_dict(rec).to_dict() == rec
+    assert RunRecord.from_dict(json.loads(json.dumps(rec))).to_dict() == rec
+
+
+def _good():
+    return {"status": "certified", "expected": "certified", "methods": [{"name": "m", "status": "certified", "detail": ""}],
+            "evidence": {}, "errata": [], "figures": [], "derivation": [], "seconds": 0.5}
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"status": "proven"}, "unknown status 'proven'"),
+    ({"expected": None}, "unknown status"),
+    ({"colour": "red"}, "unknown field"),
+    ({"methods": [{"name": "m", "status": "certified"}]}, "missing detail"),
+    ({"methods": [{"name": "m", "status": "great", "detail": ""}]}, "unknown status 'great'"),
+    ({"methods": {}}, "methods must be a list"),
+    ({"evidence": []}, "evidence"),
+    ({"errata": [{"kind": "typo", "printed": "a", "derived": "b", "detail": "c"}]}, "naming their claim"),
+    ({"figures": ["/etc/passwd"]}, "figures"),
+    ({"figures": ["../x.pdf"]}, "figures"),
+    ({"derivation": [{"label": "x"}]}, "derivation"),
+    ({"seconds": "1"}, "seconds"),
+    ({"seconds": -1.0}, "seconds"),
+    ({"skip_reason": "why"}, "skip_reason is given exactly when"),
+    ({"status": "skipped"}, "skip_reason is given exactly when"),
+    ({"status": "error", "error": None}, "error"),
+    ({"error": "boom"}, "error is given exactly when"),
+    ({"hypothesis_failed": True}, "hypothesis_failed"),
+    ({"hypothesis_failed": False}, "written only when true"),
+    ({"cached": "yes"}, "cached"),
+    ({"traceback": "tb"}, "traceback"),
+])
+def test_run_record_schema_rejects(change, message):
+    data = {**_good(), **change}
+    data = {k: v for k, v in data.items() if v is not None or k != "error"}
+    with pytest.raises(RecordError, match=message):
+        RunRecord.from_dict(data)
+
+
+def test_run_record_schema_missing_fields():
+    for key in _good():
+        with pytest.raises(RecordError, match=f"missing {key}"):
+            RunRecord.from_dict({k: v for k, v in _good().items() if k != key})
+    assert RunRecord.from_dict(_good()).to_dict() == _good()
+
+
+def test_a_forged_status_with_a_recomputed_digest_is_not_trusted(fake, tmp_path):
+    """The digest is no secret: a record whose status is not the summary of its methods is recomputed."""
+    cfg = RunConfig(params=DEFAULTS, ids=("a",), jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path, progress=False)
+    assert run_claims(cfg)["claims"]["a"]["status"] == "certified"
+    (path,) = (tmp_path / "cache").glob("*.json")
+    blob = json.loads(path.read_text())
+    for forged in ({"status": "refuted"}, {"expected": "refuted"},
+                   {"methods": [{"name": "exakt", "status": "certified", "detail": "fine"}]}):
+        record = {**blob["record"], **forged}
+        path.write_text(json.dumps({"record": record, "digest": runner._record_digest(record)}))
+        res = run_claims(cfg)
+        assert res["claims"]["a"]["cached"] is False and res["claims"]["a"]["status"] == "certified", forged
+    assert run_claims(cfg)["claims"]["a"]["cached"] is True
+
+
+def test_deviates_is_the_one_rule(capsys):
+    from verify import cli
+    assert deviates({"status": "refuted", "expected": "certified"})
+    assert not deviates({"status": "certified", "expected": "certified"})
+    assert not deviates({"status": "skipped", "expected": "certified", "hypothesis_failed": True})
+    results = {"claims": {"x": {"status": "refuted", "expected": "certified", "seconds": 1.0},
+                          "y": {"status": "skipped", "expected": "verified", "hypothesis_failed": True, "seconds": 0.0}}}
+    assert unexpected(results) == [("x", "refuted", "certified")]
+    cli._print_table(results, __import__("sys").stdout)
+    lines = capsys.readouterr().out.splitlines()
+    assert "expected certified" in lines[0] and "expected" not in lines[1]
+
+
+def test_the_runner_knows_nothing_of_the_paper():
+    from pathlib import Path
+    src = Path(runner.__file__).read_text(encoding="utf-8")
+    for word in ("barrier", "Lemma", "Theorem", "Differential Game", "rho_v", "capture"):
+        assert word not in src, word
+    assert REGISTRY.paper.startswith("Image Feedback based Optimal Control")
+
+
+def test_an_unregistered_hypothesis_is_an_error(monkeypatch, tmp_path):
+    reg = Registry()
+    reg.add(Claim("a", "A", "", "", "S", methods=("exact",), requires=("convexity",), expected=Status.CERTIFIED, check=_ok))
+    monkeypatch.setattr(runner, "_load_checks", lambda: reg)
+    rec = runner.run_one("a", DEFAULTS, True, str(tmp_path))
+    assert rec["status"] == "error" and "'convexity'" in rec["error"]
+
+
+def test_results_name_the_registry_paper(fake, tmp_path):
+    res = run_claims(RunConfig(params=DEFAULTS, ids=("a",), jobs=1, cache_dir=None, figure_dir=tmp_path, progress=False))
+    assert res["paper"] == "A paper"
+
+
+def test_the_runner_starts_the_longest_chain_first():
+    """List scheduling by upward rank: a claim's rank is its seconds plus its longest chain of dependents."""
+    from verify.runner import _upward_rank
+    reg = REGISTRY
+    ids = ["table-1", "value-hji", "proposition-1", "lemma-5"]
+    seconds = {"table-1": 4.0, "value-hji": 70.0, "proposition-1": 10.0, "lemma-5": 0.1}
+    rank = _upward_rank(reg, ids, seconds)
+    assert rank["proposition-1"] == 10.0
+    assert rank["value-hji"] == 80.0                      # value-hji then proposition-1
+    assert rank["table-1"] == 84.0                        # table-1 then value-hji then proposition-1
+    assert rank["lemma-5"] == pytest.approx(84.1)           # table-1 depends on lemma-5
+    # no measured seconds: the catalogue's cost hint
+    assert _upward_rank(reg, ["value-hji"], {})["value-hji"] == reg["value-hji"].cost > 1

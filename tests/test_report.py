@@ -11,8 +11,13 @@ import pytest
 
 from verify.report import (TEX_PACKAGES, BuildResult, build_pdf, build_report, dependency_graph_tikz,
                            ensure_tex, render_tex, tex_available)
+from verify.registry import Status
+from verify.report import build as rbuild
+from verify.report import equations as requations
+from verify.report import escape as rescape
+from verify.report import evidence as revidence
 from verify.report import graph as rgraph
-from verify.report import latex as rlatex
+from verify.report import records as rrecords
 from verify.report import tex as rtex
 
 needs_tex = pytest.mark.skipif(not tex_available(), reason="pdflatex/latexmk not installed")
@@ -173,7 +178,7 @@ def catalogue() -> dict:
     ("<", r"\textless{}"), (">", r"\textgreater{}"), ("|", r"\textbar{}"),
 ])
 def test_escape_each_special_character(char, escaped):
-    assert rlatex.latex_escape(f"a{char}b") == f"a{escaped}b"
+    assert rescape.latex_escape(f"a{char}b") == f"a{escaped}b"
 
 
 @pytest.mark.parametrize("char, escaped", [
@@ -181,47 +186,47 @@ def test_escape_each_special_character(char, escaped):
     ("√", r"\ensuremath{\surd}"), ("−", r"\ensuremath{-}"), ("é", "e"),
 ])
 def test_escape_unicode(char, escaped):
-    assert rlatex.latex_escape(char) == escaped
+    assert rescape.latex_escape(char) == escaped
 
 
 def test_escape_output_is_ascii_and_dash_safe():
-    out = rlatex.latex_escape(SPECIALS + UNICODE + " ☃ a--b\nnext\tline")
+    out = rescape.latex_escape(SPECIALS + UNICODE + " ☃ a--b\nnext\tline")
     assert out.isascii()
     assert "--" not in out.replace(r"\ensuremath{-}", "")
     assert "\n" not in out and "\t" not in out
     assert "[U+2603]" in out
-    assert rlatex.latex_escape(None) == ""
-    assert rlatex.latex_escape(42) == "42"
+    assert rescape.latex_escape(None) == ""
+    assert rescape.latex_escape(42) == "42"
 
 
 def test_breakable_escape_allows_breaks_in_identifiers():
-    assert rlatex.latex_escape("a_b", breakable=True) == r"a\_\allowbreak{}b"
-    assert rlatex.latex_escape("x-y", breakable=True) == r"x-\allowbreak{}y"
+    assert rescape.latex_escape("a_b", breakable=True) == r"a\_\allowbreak{}b"
+    assert rescape.latex_escape("x-y", breakable=True) == r"x-\allowbreak{}y"
 
 
 def test_plain_text_is_ascii():
-    assert rlatex.plain_text("ρ ≤ 1 — done") == "rho <= 1 - done"
-    assert rlatex.plain_text("a\tb\r\nc").isascii()
+    assert rescape.plain_text("ρ ≤ 1 — done") == "rho <= 1 - done"
+    assert rescape.plain_text("a\tb\r\nc").isascii()
 
 
 def test_claim_label_is_safe_and_injective():
-    assert rlatex.claim_label("lemma-10") == "claim:lemma-10"
-    assert rlatex.claim_label("a_b") != rlatex.claim_label("a b")
-    assert re.fullmatch(r"claim:[A-Za-z0-9.+-]+", rlatex.claim_label("weird {id}#ρ"))
+    assert rescape.claim_label("lemma-10") == "claim:lemma-10"
+    assert rescape.claim_label("a_b") != rescape.claim_label("a b")
+    assert re.fullmatch(r"claim:[A-Za-z0-9.+-]+", rescape.claim_label("weird {id}#ρ"))
 
 
 def test_format_number():
-    assert rlatex.format_number(0.1234567891) == r"\ensuremath{0.123457}"
-    assert rlatex.format_number(-2.5e-12) == r"\ensuremath{-2.5\times 10^{-12}}"
-    assert rlatex.format_number(1e20) == r"\ensuremath{10^{20}}"
-    assert rlatex.format_number(7) == r"\ensuremath{7}"
-    assert rlatex.format_number(True) == r"\texttt{true}"
-    assert rlatex.format_number(None) == r"\emph{null}"
-    assert rlatex.format_number(float("inf")) == r"\ensuremath{\infty}"
+    assert rescape.format_number(0.1234567891) == r"\ensuremath{0.123457}"
+    assert rescape.format_number(-2.5e-12) == r"\ensuremath{-2.5\times 10^{-12}}"
+    assert rescape.format_number(1e20) == r"\ensuremath{10^{20}}"
+    assert rescape.format_number(7) == r"\ensuremath{7}"
+    assert rescape.format_number(True) == r"\texttt{true}"
+    assert rescape.format_number(None) == r"\emph{null}"
+    assert rescape.format_number(float("inf")) == r"\ensuremath{\infty}"
 
 
 def test_evidence_is_shortened_and_escaped():
-    out = rlatex.render_evidence({"grid_points": list(range(1000, 2000)), "x%": "a&b", "tuples": [[1, 2]] * 40,
+    out = revidence.render_evidence({"grid_points": list(range(1000, 2000)), "x%": "a&b", "tuples": [[1, 2]] * 40,
                                   "items": [{"k": i} for i in range(50)]})
     assert r"\item[{grid\_\allowbreak{}points}]" in out
     assert r"(1000 values, min \ensuremath{1000}, max \ensuremath{1999})" in out
@@ -229,19 +234,19 @@ def test_evidence_is_shortened_and_escaped():
     assert r"(40 entries)" in out
     assert "and 30 more (50 in all)" in out
     assert r"x\%" in out and r"a\&b" in out
-    deep = rlatex.render_evidence({"a": {"b": {"c": {"d": {"e": {"f": 1}}}}}})
+    deep = revidence.render_evidence({"a": {"b": {"c": {"d": {"e": {"f": 1}}}}}})
     assert deep.count(r"\begin{evidence}") == 4  # deeper levels become one line of JSON
-    records = rlatex.render_evidence([{"case": i, "ok": True} for i in range(25)])
+    records = revidence.render_evidence([{"case": i, "ok": True} for i in range(25)])
     assert r"\begin{tabular}{@{}ll@{}}" in records and "and 5 more (25 in all)" in records
 
 
 def test_split_math_cuts_only_at_top_level():
-    assert rlatex._split_math(r"a + b - c = d", width=2) == ["a", "+ b", "- c", "= d"]
-    assert rlatex._split_math(r"a + b - c = d", width=4) == ["a + b", "- c = d"]
-    assert rlatex._split_math(r"\left(a + b\right) \frac{c + d}{e}", width=3) is None
-    assert rlatex._split_math(r"\begin{matrix}a + b\end{matrix}", width=3) is None
-    assert rlatex._split_math(r"x \leftarrow y + z", width=3) == [r"x \leftarrow y", "+ z"]
-    assert rlatex._split_math(r"\{a + b\} + [c", width=3) is None  # unbalanced: do not guess
+    assert requations.split_math(r"a + b - c = d", width=2) == ["a", "+ b", "- c", "= d"]
+    assert requations.split_math(r"a + b - c = d", width=4) == ["a + b", "- c = d"]
+    assert requations.split_math(r"\left(a + b\right) \frac{c + d}{e}", width=3) is None
+    assert requations.split_math(r"\begin{matrix}a + b\end{matrix}", width=3) is None
+    assert requations.split_math(r"x \leftarrow y + z", width=3) == [r"x \leftarrow y", "+ z"]
+    assert requations.split_math(r"\{a + b\} + [c", width=3) is None  # unbalanced: do not guess
 
 
 # ----- dependency graph ------------------------------------------------------------------------------
@@ -260,9 +265,9 @@ def test_graph_nodes_edges_and_layers(doc, request):
     tikz = dependency_graph_tikz(claims)
     assert tikz.startswith(r"\begin{tikzpicture}") and tikz.rstrip().endswith(r"\end{tikzpicture}")
     nodes, edges = _parse_tikz(tikz)
-    labels = {rlatex.claim_label(c): c for c in claims}
+    labels = {rescape.claim_label(c): c for c in claims}
     assert sorted(nodes.values()) == sorted(labels)  # every claim exactly once
-    expected_edges = {(rlatex.claim_label(d), rlatex.claim_label(c))
+    expected_edges = {(rescape.claim_label(d), rescape.claim_label(c))
                       for c, r in claims.items() for d in r["depends"] if d in claims}
     assert edges == expected_edges
     layout = rgraph.layout_graph(claims)
@@ -307,6 +312,61 @@ def test_graph_crossing_reduction_untangles_a_swap():
     assert rgraph.layout_graph(claims).crossings == 0
 
 
+# ----- statuses ----------------------------------------------------------------------------------------
+def _luminance(hex_colour: str) -> float:
+    """WCAG relative luminance of an HTML hex colour."""
+    def channel(c: int) -> float:
+        c = c / 255
+        return c / 12.92 if c <= 0.03928 else ((c + 0.055) / 1.055) ** 2.4
+    r, g, b = (int(hex_colour[i:i + 2], 16) for i in (0, 2, 4))
+    return 0.2126 * channel(r) + 0.7152 * channel(g) + 0.0722 * channel(b)
+
+
+@pytest.mark.parametrize("status", list(Status))
+def test_status_carries_its_meaning_and_a_readable_colour(status):
+    assert Status(status.value) is status and status == status.value and str(status) == status.value
+    assert status.meaning.strip() and "\n" not in status.meaning
+    assert re.fullmatch(r"[0-9A-F]{6}", status.colour)
+    assert status.text_colour in ("white", "black")
+    # the text colour is the more legible of the two on the fill (WCAG contrast ratio)
+    fill = _luminance(status.colour)
+    contrast = {"white": 1.05 / (fill + 0.05), "black": (fill + 0.05) / 0.05}
+    assert contrast[status.text_colour] == max(contrast.values())
+
+
+def test_statuses_have_distinct_colours():
+    assert len({s.colour for s in Status}) == len(Status)
+
+
+def test_status_key_maps_unknown_words_to_unknown():
+    assert [rrecords.status_key(s) for s in Status] == [s.value for s in Status]
+    assert rrecords.status_key("verified") == "verified"
+    for odd in ("mystery", None, 3, ["verified"], {"a": 1}):  # unhashable values too: no exception
+        assert rrecords.status_key(odd) == rrecords.UNKNOWN
+
+
+def test_report_colours_and_legend_come_from_status(tmp_path):
+    """The template defines each status's colours and states its meaning from Status alone."""
+    tex = render_tex({"schema": 1, "claims": {}}, tmp_path, tmp_path / "s.tex").read_text()
+    for s in Status:
+        assert rf"\definecolor{{st{s}}}{{HTML}}{{{s.colour}}}" in tex
+        assert rf"\colorlet{{sttext{s}}}{{{s.text_colour}}}" in tex
+        assert rf"\statusbox{{{s}}}{{{s}}} & {rescape.latex_escape(s.meaning)} \\" in tex
+    # a status of a newer schema still has colours
+    assert r"\definecolor{stunknown}" in tex and r"\colorlet{sttextunknown}" in tex
+
+
+def test_graph_colours_every_status_the_template_defines(tmp_path):
+    claims = {s.value: {"status": s.value, "expected": s.value, "depends": []} for s in Status}
+    claims["odd"] = {"status": "mystery", "expected": "mystery", "depends": []}
+    tikz = dependency_graph_tikz(claims)
+    tex = render_tex({"schema": 1, "claims": {}}, tmp_path, tmp_path / "g.tex").read_text()
+    keys = set(re.findall(r"fill=st(\w+), text=sttext\1", tikz))
+    assert keys == {s.value for s in Status} | {"unknown"}
+    for key in keys:
+        assert rf"\definecolor{{st{key}}}" in tex and rf"\colorlet{{sttext{key}}}" in tex
+
+
 # ----- rendering -------------------------------------------------------------------------------------
 def test_render_synthetic(synthetic, figure_dir, tmp_path):
     out = render_tex(synthetic, figure_dir, tmp_path / "out" / "proof-check.tex")
@@ -314,8 +374,8 @@ def test_render_synthetic(synthetic, figure_dir, tmp_path):
     tex = out.read_text()
     assert tex.isascii()
     for cid in synthetic["claims"]:
-        assert rf"\label{{{rlatex.claim_label(cid)}}}" in tex
-        assert rlatex.latex_escape(cid) in tex
+        assert rf"\label{{{rescape.claim_label(cid)}}}" in tex
+        assert rescape.latex_escape(cid) in tex
     assert r"\section{Errata}" in tex
     assert tex.count(r"\kindbox{false}") >= 3  # legend, errata section, the claim's errata
     for kind in ("typo", "notation", "hypothesis"):
@@ -449,7 +509,7 @@ def test_log_parsing_finds_wrapped_undefined_references():
            "LaTeX Warning: Citation `knuth' on page 1 undefined on input line 5.\n"
            "Package hyperref Warning: Token not allowed in a PDF string\n"
            "LaTeX Warning: There were undefined references.\n")
-    warnings = rlatex._log_warnings(log)
+    warnings = rbuild._log_warnings(log)
     assert len(warnings) == 3
     assert warnings[0] == line
     assert "knuth" in warnings[1] and "There were undefined references" in warnings[2]
@@ -492,6 +552,61 @@ def test_build_pdf_reports_errors_and_undefined_references(tmp_path):
 
 def test_nested_evidence_shows_floats_to_six_digits():
     """Long floats in one-line JSON evidence ran off the page (overfull boxes); results.json keeps every digit."""
-    from verify.report.latex import _compact
-    s = _compact({"hji": 5.926250589460475, "rows": [{"e": 0.05835057587890047}], "n": 3, "inf": float("inf")})
+    s = revidence.compact({"hji": 5.926250589460475, "rows": [{"e": 0.05835057587890047}], "n": 3, "inf": float("inf")})
     assert "5.92625" in s and "5.926250589" not in s and "0.0583506" in s
+
+
+# ----- structure of the package -----------------------------------------------------------------------
+def _report_imports() -> dict[str, set[str]]:
+    """Module of ``verify.report`` -> the modules of ``verify.report`` it imports (lazy imports too)."""
+    import ast
+
+    import verify.report
+
+    pkg = Path(verify.report.__file__).parent
+    graph = {}
+    for path in sorted(pkg.glob("*.py")):
+        found = set()
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.level == 1:
+                found |= {node.module.split(".")[0]} if node.module else {a.name for a in node.names}
+            elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("verify.report."):
+                found.add(node.module.split(".")[2])
+            elif isinstance(node, ast.Import):
+                found |= {a.name.split(".")[2] for a in node.names if a.name.startswith("verify.report.")}
+        graph[path.stem] = {m for m in found if (pkg / f"{m}.py").exists()}
+    return graph
+
+
+def test_report_modules_are_layered():
+    """Each module of ``verify.report`` has one job and imports only the jobs below it (so never in a circle).
+
+    Circles anywhere in ``verify`` are caught by ``tests/test_imports.py``; this pins the report's layers.
+    """
+    graph = _report_imports()
+    below = {  # module -> the report modules it may import
+        "escape": set(), "tex": set(), "records": set(), "equations": {"escape"}, "evidence": {"escape"},
+        "graph": {"escape", "records"}, "context": {"escape", "equations", "records", "graph"},
+        "render": {"context", "escape", "evidence"}, "build": {"render", "tex"},
+        "__init__": {"build", "graph", "render", "tex"},
+    }
+    assert set(graph) == set(below)  # in particular no latex.py: it was split by job
+    for module, uses in graph.items():
+        assert uses <= below[module], (module, uses - below[module])
+
+
+def test_statuses_are_declared_only_by_status():
+    """No report module, nor the template, keeps its own table of status meanings or colours."""
+    import verify.report
+    from verify.report.render import TEMPLATE_DIR, TEMPLATE_NAME
+
+    pkg = Path(verify.report.__file__).parent
+    for path in pkg.glob("*.py"):
+        text = path.read_text(encoding="utf-8")
+        for s in Status:
+            assert s.colour not in text and s.meaning not in text, (path.name, s)
+        assert "STATUS_COLOURS" not in text and "STATUS_MEANING" not in text, path.name
+    template = (TEMPLATE_DIR / TEMPLATE_NAME).read_text(encoding="utf-8")
+    assert not any(s.meaning in template for s in Status)
+    # the only status colours the template spells out are those of an unknown status
+    assert set(re.findall(r"\\(?:definecolor|colorlet)\{st(?:text)?(\w+)\}", template)) == {"unknown"}

@@ -14,7 +14,8 @@ from typing import Callable
 
 import numpy as np
 
-from .runner import ROOT, environment, write_json_atomic
+from ._io import ROOT, environment, write_json_atomic
+from ._timing import measure
 
 __all__ = ["Benchmark", "measure", "BENCHMARKS", "main"]
 
@@ -29,21 +30,6 @@ class Benchmark:
     baseline: float
     ratio: float
     detail: str = ""
-
-
-def measure(fn: Callable[[], object], min_seconds: float = 0.2, repeat: int = 3) -> float:
-    """Best wall time of one call of ``fn`` over ``repeat`` rounds of at least ``min_seconds``."""
-    best = math.inf
-    for _ in range(repeat):
-        n, t0 = 0, time.perf_counter()
-        while True:
-            fn()
-            n += 1
-            elapsed = time.perf_counter() - t0
-            if elapsed >= min_seconds:
-                break
-        best = min(best, elapsed / n)
-    return best
 
 
 def bench_transition_surface() -> Benchmark:

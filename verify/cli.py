@@ -18,9 +18,10 @@ import sys
 import tempfile
 from pathlib import Path
 
+from ._io import ROOT, write_json_atomic
 from .params import DEFAULTS, GameParameters, ParameterError
-from .registry import REGISTRY, UnknownClaimError
-from .runner import ROOT, RunConfig, run_claims, unexpected, write_json_atomic
+from .registry import REGISTRY, UnknownClaimError, deviates
+from .runner import RunConfig, run_claims, unexpected
 
 __all__ = ["main", "build_parser", "EXIT_OK", "EXIT_DEVIATION", "EXIT_USAGE", "EXIT_ERROR", "EXIT_REPORT"]
 
@@ -53,7 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _print_table(results: dict, stream) -> None:
     for cid, rec in results["claims"].items():
-        flag = "" if rec["status"] == rec["expected"] or rec.get("hypothesis_failed") else f"   <-- expected {rec['expected']}"
+        flag = f"   <-- expected {rec['expected']}" if deviates(rec) else ""
         cached = " (cached)" if rec.get("cached") else ""
         print(f"  [{_MARK.get(rec['status'], '  ')}] {cid:22s} {rec['status']:10s} {rec.get('seconds', 0):7.2f}s{cached}{flag}",
               file=stream)
@@ -135,9 +136,9 @@ def main(argv: list[str] | None = None) -> int:
         code = EXIT_OK
         if any(r["status"] == "error" for r in results["claims"].values()):
             code = EXIT_ERROR
-        elif unexpected(results):
+        elif deviations := unexpected(results):
             code = EXIT_DEVIATION
-            print("deviations from the expected statuses: " + ", ".join(f"{c} ({s}, expected {e})" for c, s, e in unexpected(results)),
+            print("deviations from the expected statuses: " + ", ".join(f"{c} ({s}, expected {e})" for c, s, e in deviations),
                   file=sys.stderr)
         if ids is None and json_path:
             from .report import build_report

@@ -29,7 +29,7 @@ from .params import GameParameters
 
 __all__ = ["PursuerSolution", "structured_min_time", "general_min_time", "EvaderOptimum", "evader_optimum",
            "capture_time_closed_form", "straight_times", "solve_state", "solve_batch", "best_reply_scan",
-           "best_straight_line"]
+           "best_straight_line", "reply_by_turn_sense", "is_turn_tie"]
 
 _IPOPT = {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
           "ipopt.max_iter": 600, "ipopt.acceptable_tol": 1e-8}
@@ -207,14 +207,16 @@ def _first_action(u1: float, u2: float, Vp: float) -> str:
 
 
 def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float, speed: float, N: int = 40,
-                     T_max: float | None = None, guesses: int = 3, warm: PursuerSolution | None = None) -> PursuerSolution:
+                     T_max: float | None = None, guesses: int = 3, warm: PursuerSolution | None = None,
+                     structured: PursuerSolution | None = None) -> PursuerSolution:
     """Multiple shooting, no assumed structure; the best of ``guesses`` initial guesses (the last from the structured play).
 
     ``warm``, a converged general solution of a neighbouring state with the same ``N`` (its controls,
     states and final time), is tried first, then the structured guess, then the others; as without
     ``warm`` the search stops once the best converged solution has survived one more guess, and a
     failed warm start leaves no trace. The problem is not convex: from a warm start the search can
-    reach a better local minimum than the cold guesses do.
+    reach a better local minimum than the cold guesses do. ``structured``, the
+    :func:`structured_min_time` reply at the same state and ``alpha`` if the caller has it, saves solving it again.
     """
     if math.hypot(x0, y0) <= params.l:
         return PursuerSolution(0.0, "captured", (0.0, 0.0), True, "inside the capture disc", "general")
@@ -222,7 +224,7 @@ def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float,
     r0 = math.hypot(x0, y0)
     T_max = T_max if T_max is not None else 4 * (r0 + params.l) / (Vp - speed) + 4 * math.pi * b / Vp
     v = _evader_velocity(alpha, speed)
-    st = structured_min_time(params, x0, y0, alpha, speed)
+    st = structured if structured is not None else structured_min_time(params, x0, y0, alpha, speed)
     opti, Xs, U, T, p, start, tmax = _general_solver(params.l, b, Vp, N)
     opti.set_value(p, [x0, y0, v[0], v[1]])
     opti.set_value(tmax, float(T_max))
@@ -315,14 +317,26 @@ def evader_optimum(params: GameParameters, x0: float, y0: float, speed: float, n
 
 
 def _solve_one(args, warm: PursuerSolution | None = None) -> tuple[dict, PursuerSolution | None]:
-    pd, x, y, speed, n_scan, do_general = args
+    pd, x, y, speed, n_scan, do_general, outer = args
     p = GameParameters(**{k: pd[k] for k in ("l", "b", "Vp_max", "Ve_max", "Ve", "q1")})
-    e = evader_optimum(p, x, y, speed, n_scan=n_scan)
-    out = {"x": x, "y": y, "speed": speed, "value": e.value, "alpha": e.alpha, "action": e.pursuer.first_action,
-           "phases": list(e.pursuer.phases), "structured_converged": e.pursuer.converged}
+    if outer == "ipopt":
+        e = evader_optimum(p, x, y, speed, n_scan=n_scan)
+        value, alpha, reply = e.value, e.alpha, e.pursuer
+        out = {"x": x, "y": y, "speed": speed, "value": value, "alpha": alpha, "outer": "ipopt"}
+    else:
+        # the outer maximization solver-free (closed-form best replies, :func:`best_straight_line`); IPOPT then
+        # solves the pursuer's reply at the evader's line: the lower bound is the smaller of the two replies
+        scan_value, alpha = best_straight_line(p, x, y, speed, n_alpha=2 * n_scan)
+        reply = structured_min_time(p, x, y, alpha, speed)
+        value = min(scan_value, reply.T)
+        out = {"x": x, "y": y, "speed": speed, "value": value, "alpha": alpha, "outer": "scan",
+               "scan_value": scan_value, "ipopt_reply_T": reply.T}
+    out.update(action=reply.first_action, phases=list(reply.phases), structured_converged=reply.converged)
+    if value > 0:
+        out["turn_times"] = list(reply_by_turn_sense(p, x, y, alpha, speed))   # (clockwise, counter-clockwise, none)
     g = None
-    if do_general and e.value > 0:
-        g = general_min_time(p, x, y, e.alpha, speed, N=60, warm=warm)
+    if do_general and value > 0:
+        g = general_min_time(p, x, y, alpha, speed, N=60, warm=warm, structured=reply)
         out.update(general_T=g.T, general_action=g.first_action, general_switches=g.switches,
                    general_converged=g.converged, general_status=g.status)
     return out, g
@@ -331,7 +345,7 @@ def _solve_one(args, warm: PursuerSolution | None = None) -> tuple[dict, Pursuer
 def solve_state(args) -> dict:
     """One state for a batch: the evader's best straight line, the pursuer's structured and general responses.
 
-    ``args`` is ``(params_dict, x, y, speed, n_scan, general)``; returns plain floats and strings.
+    ``args`` is ``(params_dict, x, y, speed, n_scan, general, outer)``; returns plain floats and strings.
     """
     return _solve_one(args)[0]
 
@@ -365,17 +379,25 @@ def _neighbour_order(states: list[tuple[float, float]]) -> list[int]:
 
 
 def solve_batch(params: GameParameters, states, speed: float, jobs: int = 2, n_scan: int = 72, general: bool = True,
-                warm_start: bool = True):
+                warm_start: bool = True, outer: str = "scan"):
     """Solve many states (a list of ``(x, y)``) in a process pool; results in the order of ``states``.
+
+    ``outer`` is how the evader's best straight line is found: ``"scan"`` (default) by the solver-free
+    closed-form maximization :func:`best_straight_line` over ``2 n_scan`` headings, IPOPT then solving the
+    pursuer's reply to that line (``value`` is the smaller of the two replies, ``scan_value`` and
+    ``ipopt_reply_T`` both recorded); ``"ipopt"`` by :func:`evader_optimum` (an IPOPT solve per scanned
+    heading, ``n_scan`` of them): about 20 times slower, kept to confirm the scan on a sample.
 
     With ``warm_start`` (and ``general``) the states are chained nearest neighbour to nearest
     neighbour and cut into contiguous chunks, one task each; within a chunk every general solve
     starts from the previous state's solution (:func:`general_min_time`, ``warm``).
     """
+    if outer not in ("scan", "ipopt"):
+        raise ValueError(f"outer must be 'scan' or 'ipopt', not {outer!r}")
     from ._procs import fork_pool
     pd = {"l": params.l, "b": params.b, "Vp_max": params.Vp_max, "Ve_max": params.Ve_max, "Ve": params.Ve,
           "q1": tuple(params.q1)}
-    work = [(pd, float(x), float(y), float(speed), n_scan, general) for x, y in states]
+    work = [(pd, float(x), float(y), float(speed), n_scan, general, outer) for x, y in states]
     if not (warm_start and general):
         if jobs <= 1 or len(work) < 4:
             return [solve_state(w) for w in work]
@@ -410,12 +432,13 @@ def best_reply_scan(params: GameParameters, x0: float, y0: float, alpha: float, 
     return _best_reply(params, x0, y0, alpha, speed, np.linspace(0.0, t_hi, n))
 
 
-def _best_reply(params: GameParameters, x0: float, y0: float, alpha: float, speed: float, t1: np.ndarray) -> float:
-    """``min`` over the grid ``t1`` and the four (turn, drive) pairs of ``t1 + straight time``, each pair refined by a
-    bounded search around its best grid point."""
+def _best_reply(params: GameParameters, x0: float, y0: float, alpha: float, speed: float, t1: np.ndarray,
+                combos=_COMBOS) -> float:
+    """``min`` over the grid ``t1`` and the (turn, drive) pairs ``combos`` of ``t1 + straight time``, each pair refined
+    by a bounded search around its best grid point."""
     from scipy.optimize import minimize_scalar
     best = math.inf
-    for rot, drive in _COMBOS:
+    for rot, drive in combos:
         vals = t1 + straight_times(params, x0, y0, alpha, speed, t1, rot, drive)
         k = int(np.argmin(vals))
         best = min(best, float(vals[k]))
@@ -428,6 +451,31 @@ def _best_reply(params: GameParameters, x0: float, y0: float, alpha: float, spee
         if res.success:
             best = min(best, float(res.fun))
     return best
+
+
+def reply_by_turn_sense(params: GameParameters, x0: float, y0: float, alpha: float, speed: float,
+                        n_t1: int = 2001) -> tuple[float, float, float]:
+    """The pursuer's best rotate-then-straight reply to the line ``alpha`` by rotation sense, solver-free:
+    ``(T clockwise, T counter-clockwise, T without rotation)`` (either drive direction; a reply with no rotation
+    is among both senses' replies, so a pursuer that need not turn has equal first two entries).
+
+    Against the evader's best line beside the dispersal surface the two senses are equal and both beat driving
+    straight away (the evader's maximum of the pursuer's minimum lies where the two turns cross): there the OCP's
+    first action is a tie, not a choice (:func:`is_turn_tie`).
+    """
+    t1 = np.linspace(0.0, math.pi * params.b / params.Vp_max, n_t1)
+    cw, ccw = (_best_reply(params, x0, y0, alpha, speed, t1, combos=((rot, 1), (rot, -1))) for rot in (1, -1))
+    none = float(min(straight_times(params, x0, y0, alpha, speed, 0.0, 1, d) for d in (1, -1)))
+    return cw, ccw, none
+
+
+def is_turn_tie(times, rtol: float = 1e-6) -> bool:
+    """Whether the two rotation senses of :func:`reply_by_turn_sense` tie to ``rtol (1 + T)`` and both beat not turning."""
+    cw, ccw, none = (float(t) for t in times)
+    if not (math.isfinite(cw) and math.isfinite(ccw)):
+        return False
+    tol = rtol * (1 + min(cw, ccw))
+    return abs(cw - ccw) <= tol and max(cw, ccw) < none - tol
 
 
 def best_straight_line(params: GameParameters, x0: float, y0: float, speed: float, n_alpha: int = 144,

@@ -4,32 +4,83 @@ A *claim* is one statement of the paper, keyed by its catalogue id (``CLAIMS.md`
 A *check* is a small function registered under that id: it receives a
 :class:`Context` and returns an :class:`Outcome` holding one :class:`MethodResult`
 per method that decided it, the evidence, the errata it found and the figures it drew.
-The registry knows the claims' declared dependencies and orders them.
+The registry knows the claims' declared dependencies and orders them, the hypotheses
+claims may require (registered by the catalogue, which knows the paper) and the paper's title.
+
+The records a run produces are typed, with one schema each, used both when a record is
+written and when it is read back from the cache: :class:`MethodResult`, :class:`Erratum`
+and :class:`RunRecord` (``to_dict`` writes the JSON form, ``from_dict`` reads and validates it,
+raising :class:`RecordError`).
 """
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any, Callable, Iterable, Mapping
 
+from ._jsonable import jsonable
 from .params import GameParameters
 
 __all__ = [
     "Status", "MethodResult", "Outcome", "Claim", "Context", "HypothesisNotMet",
     "UnknownClaimError", "REGISTRY", "Registry", "check", "summarize",
+    "ERRATUM_KINDS", "Erratum", "RecordError", "RunRecord", "deviates",
 ]
 
 
 class Status(str, enum.Enum):
-    """The statuses of ``CLAIMS.md``, plus ``skipped``."""
+    """The statuses of ``CLAIMS.md``, plus ``skipped``, each with its meaning and its colour.
 
-    CERTIFIED = "certified"
-    VERIFIED = "verified"
-    REFUTED = "refuted"
-    FAILED = "failed"
-    ERROR = "error"
-    SKIPPED = "skipped"
+    Each member is declared once, here, with everything the toolkit says about it:
+    the word written to ``results.json``, the one-line meaning (after the Statuses
+    section of ``CLAIMS.md``) and the colours the report and its dependency graph
+    show it in. A member compares equal to its word (``Status.REFUTED ==
+    "refuted"``), and ``Status("refuted")`` looks it up.
+
+    Attributes
+    ----------
+    meaning : str
+        What the status says about a claim, in one line.
+    colour : str
+        The fill colour, as an xcolor ``HTML`` hex code (``006400``).
+    text_colour : str
+        The xcolor name of the text colour readable on that fill (``white`` or ``black``).
+    """
+
+    CERTIFIED = ("certified", "exact symbolic identity, or a rigorous certificate over a stated domain",
+                 "006400", "white")  # dark green
+    VERIFIED = ("verified", "numerically confirmed; the sample count, domain and tolerance are recorded in "
+                "the evidence", "5CB85C", "black")  # green
+    REFUTED = ("refuted", "a counterexample was found", "D32F2F", "white")  # red
+    FAILED = ("failed", "the check ran but could not decide the claim", "F0960F", "black")  # orange
+    ERROR = ("error", "the check crashed; its message and traceback are recorded and the run goes on",
+             "9C27B0", "white")  # purple
+    SKIPPED = ("skipped", "not implemented yet, or the claim's hypotheses fail for these parameters",
+               "C8C8C8", "black")  # grey
+
+    def __new__(cls, value: str, meaning: str, colour: str, text_colour: str) -> "Status":
+        """Create a member whose value is ``value`` and which carries its meaning and colours."""
+        obj = str.__new__(cls, value)
+        obj._value_ = value
+        obj._meaning, obj._colour, obj._text_colour = meaning, colour, text_colour
+        return obj
+
+    @property
+    def meaning(self) -> str:
+        """What the status says about a claim, in one line (``CLAIMS.md``, Statuses)."""
+        return self._meaning
+
+    @property
+    def colour(self) -> str:
+        """The fill colour of the status in the report and the graph, an xcolor ``HTML`` hex code."""
+        return self._colour
+
+    @property
+    def text_colour(self) -> str:
+        """The xcolor name of the text colour on :attr:`colour` (``white`` or ``black``)."""
+        return self._text_colour
 
     def __str__(self) -> str:  # so f-strings and JSON show the plain word
         return self.value
@@ -46,17 +97,145 @@ class HypothesisNotMet(Exception):
     """Raised by a check whose hypotheses fail for the given parameters; the claim is ``skipped``."""
 
 
+class RecordError(ValueError):
+    """A record (method result, erratum, run record) that does not follow its schema."""
+
+
+def _need(ok: bool, what: str) -> None:
+    if not ok:
+        raise RecordError(what)
+
+
+def _keys(data: Any, what: str, required: Iterable[str], optional: Iterable[str] = (), extra: bool = False) -> None:
+    """``data`` is a mapping with every ``required`` key and (unless ``extra``) no key beyond ``optional``."""
+    _need(isinstance(data, Mapping), f"{what}: expected an object, got {type(data).__name__}")
+    missing = [k for k in required if k not in data]
+    _need(not missing, f"{what}: missing {', '.join(missing)}")
+    if not extra:
+        unknown = sorted(set(data) - set(required) - set(optional))
+        _need(not unknown, f"{what}: unknown field(s) {', '.join(map(str, unknown))}")
+
+
+def _status(value: Any, what: str) -> Status:
+    try:
+        return Status(value)
+    except ValueError:
+        raise RecordError(f"{what}: unknown status {value!r} (one of {', '.join(str(s) for s in Status)})") from None
+
+
+def _text(value: Any, what: str, optional: bool = False) -> None:
+    _need(isinstance(value, str) or (optional and value is None),
+          f"{what}: expected a string{' or null' if optional else ''}, got {type(value).__name__}")
+
+
 @dataclass(frozen=True)
 class MethodResult:
-    """One method's verdict on a claim (for example ``sympy-identity`` or ``dense-sampling``)."""
+    """One method's verdict on a claim (for example ``sympy-identity`` or ``dense-sampling``).
+
+    The JSON form is ``{"name", "status", "detail"}``; the name must be one the catalogue
+    declares for the claim (the runner checks it).
+    """
 
     name: str
     status: Status
     detail: str
 
+    def __post_init__(self) -> None:
+        _text(self.name, "method name")
+        object.__setattr__(self, "status", _status(self.status, f"method {self.name!r}"))
+        _text(self.detail, f"method {self.name!r}: detail")
+
     def to_dict(self) -> dict[str, str]:
         """JSON form."""
         return {"name": self.name, "status": str(self.status), "detail": self.detail}
+
+    @classmethod
+    def from_dict(cls, data: Any) -> "MethodResult":
+        """Read and validate the JSON form; raises :class:`RecordError`."""
+        _keys(data, "method", ("name", "status", "detail"))
+        return cls(data["name"], _status(data["status"], f"method {data['name']!r}"), data["detail"])
+
+
+#: the kinds of erratum (``CLAIMS.md``, Printed versus derived) and what each means
+ERRATUM_KINDS: dict[str, str] = {
+    "typo": "changes nothing once corrected",
+    "notation": "a symbol or convention is used inconsistently; the mathematics is unaffected",
+    "hypothesis": "an assumption is stronger, weaker or other than what the proof needs",
+    "false": "changes a result of the paper",
+}
+
+
+@dataclass(frozen=True)
+class Erratum:
+    """A place where the paper's printed text differs from what the toolkit derives (``CLAIMS.md``).
+
+    Parameters
+    ----------
+    kind : str
+        One of :data:`ERRATUM_KINDS`.
+    printed, derived : str
+        What the paper prints and what holds, in plain text.
+    detail : str
+        Why, with the witness in words.
+    location : str, optional
+        Where in the paper.
+    claim : str, optional
+        The claim the erratum belongs to; the runner fills in the id of the check that found it.
+    printed_latex, derived_latex : str, optional
+        The two sides typeset, for the report.
+    witness : object, optional
+        A reproducible witness (point, parameters, values), JSON-serializable after
+        :func:`verify._jsonable.jsonable`.
+    extra : mapping, optional
+        Further fields, written beside the others (kept so that nothing a check records is lost).
+    """
+
+    kind: str
+    printed: str
+    derived: str
+    detail: str
+    location: str | None = None
+    claim: str | None = None
+    printed_latex: str | None = None
+    derived_latex: str | None = None
+    witness: Any = None
+    extra: Mapping[str, Any] = field(default_factory=dict)
+
+    #: the named fields of the JSON form, in their order (``extra`` follows them)
+    FIELDS = ("claim", "kind", "location", "printed", "derived", "printed_latex", "derived_latex", "detail",
+              "witness")
+
+    def __post_init__(self) -> None:
+        _need(isinstance(self.kind, str) and self.kind in ERRATUM_KINDS,
+              f"erratum: kind {self.kind!r} is not one of {', '.join(ERRATUM_KINDS)} (CLAIMS.md)")
+        for name in ("printed", "derived", "detail"):
+            _text(getattr(self, name), f"erratum: {name}")
+        for name in ("location", "claim", "printed_latex", "derived_latex"):
+            _text(getattr(self, name), f"erratum: {name}", optional=True)
+        _need(isinstance(self.extra, Mapping) and all(isinstance(k, str) for k in self.extra),
+              "erratum: extra must map names to values")
+        clash = set(self.extra) & set(self.FIELDS)
+        _need(not clash, f"erratum: extra repeats the field(s) {', '.join(sorted(clash))}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form: the fields in the order of ``CLAIMS.md``, those left ``None`` omitted, then ``extra``."""
+        out = {k: getattr(self, k) for k in self.FIELDS if getattr(self, k) is not None}
+        out.update(self.extra)
+        return jsonable(out)
+
+    @classmethod
+    def from_dict(cls, data: Any) -> "Erratum":
+        """Read and validate the JSON form (unknown fields go to ``extra``); raises :class:`RecordError`."""
+        _keys(data, "erratum", ("kind", "printed", "derived", "detail"), extra=True)
+        known = {k: data[k] for k in cls.FIELDS if k in data}
+        return cls(**known, extra={k: v for k, v in data.items() if k not in cls.FIELDS})
+
+    def for_claim(self, claim_id: str) -> "Erratum":
+        """This erratum, attributed to ``claim_id`` unless it names its claim already."""
+        if self.claim is not None:
+            return self
+        return Erratum(**{k: getattr(self, k) for k in self.FIELDS if k != "claim"}, claim=claim_id,
+                       extra=dict(self.extra))
 
 
 @dataclass
@@ -64,13 +243,14 @@ class Outcome:
     """What a check returns.
 
     ``derivation`` is a list of ``{"label", "latex"}`` items typeset in the report;
-    ``errata`` entries follow ``CLAIMS.md`` (``claim``, ``kind``, ``printed``, ``derived``, ``detail``);
-    ``figures`` are paths relative to the figure directory.
+    ``errata`` are :class:`Erratum` records (add them with :meth:`erratum`);
+    ``figures`` are paths relative to the figure directory. Every method name must be
+    declared for the claim in the catalogue: the runner turns an undeclared one into ``error``.
     """
 
     methods: list[MethodResult] = field(default_factory=list)
     evidence: dict[str, Any] = field(default_factory=dict)
-    errata: list[dict[str, Any]] = field(default_factory=list)
+    errata: list[Erratum] = field(default_factory=list)
     figures: list[str] = field(default_factory=list)
     derivation: list[dict[str, str]] = field(default_factory=list)
 
@@ -84,13 +264,22 @@ class Outcome:
         """Add one typeset line of the derivation."""
         self.derivation.append({"label": label, "latex": latex})
 
+    def erratum(self, kind: str, printed: str, derived: str, detail: str, **fields: Any) -> Erratum:
+        """Record one erratum (the fields of :class:`Erratum`; unknown keywords go to its ``extra``) and return it."""
+        known = {k: fields.pop(k) for k in list(fields) if k in Erratum.FIELDS}
+        result = Erratum(kind=kind, printed=printed, derived=derived, detail=detail, **known, extra=fields)
+        self.errata.append(result)
+        return result
+
 
 @dataclass(frozen=True)
 class Context:
     """What a check may use: the parameters, the run's depth, where figures go, and a seed.
 
     The depth is ``quick`` (small samples), the default, or ``thorough`` (larger samples);
-    at most one of the two flags is set.
+    at most one of the two flags is set. Checks choose by depth only through :meth:`samples`
+    (counts) and :meth:`pick` (any value), never by testing the flags themselves, so every
+    choice has its three values in one place.
     """
 
     params: GameParameters
@@ -111,11 +300,28 @@ class Context:
 
     def samples(self, full: int, quick: int, thorough: int | None = None) -> int:
         """The sample count for this run depth; ``thorough`` defaults to ``full``."""
-        if self.quick:
+        return self.pick(full, quick=quick, thorough=thorough)
+
+    def pick(self, default: Any, *, quick: Any = None, thorough: Any = None) -> Any:
+        """Any value chosen by run depth (grid sizes, lists of levels, flags): the one mechanism checks use.
+
+        Parameters
+        ----------
+        default : object
+            The value at the default depth.
+        quick, thorough : object, optional
+            The values under ``--quick`` and ``--thorough``; each falls back to ``default`` when ``None``.
+
+        Returns
+        -------
+        object
+            ``quick`` in a quick run, ``thorough`` in a thorough one, else ``default`` (``None`` falls back).
+        """
+        if self.quick and quick is not None:
             return quick
         if self.thorough and thorough is not None:
             return thorough
-        return full
+        return default
 
 
 Check = Callable[[Context], Outcome]
@@ -127,9 +333,11 @@ class Claim:
 
     ``expected`` is the status the toolkit is expected to end with for the default
     parameters; ``expected_reason`` says why when it is not ``certified``/``verified``.
-    ``requires_capture`` marks claims whose hypotheses include "the barrier does not close".
-    ``pending`` names methods of the catalogue that no check implements yet (and the issue that will).
-    ``certifying`` names the methods that prove the whole claim on their own (see :func:`summarize`).
+    ``methods`` declares every method name the check may report (a check reporting another is an ``error``).
+    ``requires`` names hypotheses registered with :meth:`Registry.hypothesis` (for example ``"capture"``):
+    where one fails for the parameters, the claim is ``skipped`` with the hypothesis's reason.
+    ``pending`` names declared methods that no check implements yet, ``pending_detail`` says why.
+    ``certifying`` names the declared methods that prove the whole claim on their own (see :func:`summarize`).
     ``expected_at`` overrides ``expected`` at a run depth (``(("thorough", Status.REFUTED),)``): for a check whose
     default grids cannot decide what its finest ones do (see :meth:`expected_for`).
     """
@@ -143,11 +351,17 @@ class Claim:
     methods: tuple[str, ...] = ()
     expected: Status = Status.SKIPPED
     expected_reason: str = ""
-    requires_capture: bool = False
+    requires: tuple[str, ...] = ()
     pending: tuple[str, ...] = ()
     certifying: tuple[str, ...] = ()
     expected_at: tuple[tuple[str, Status], ...] = ()
     check: Check | None = None
+    pending_detail: str = ""
+    cost: float = 1.0   # rough seconds at the default depth: a scheduling hint only (longest work first)
+
+    def undeclared(self, names: Iterable[str]) -> list[str]:
+        """The names among ``names`` that are not declared :attr:`methods` of this claim (each once, in order)."""
+        return [n for n in dict.fromkeys(names) if n not in self.methods]
 
     def expected_for(self, depth: str = "default") -> Status:
         """The expected status in a run of ``depth`` (``quick``, ``default``, ``thorough``)."""
@@ -162,18 +376,66 @@ class Claim:
                 **({"expected_at": {d: str(st) for d, st in self.expected_at}} if self.expected_at else {})}
 
 
-class Registry:
-    """The ordered set of claims; ids are the public contract."""
+Hypothesis = Callable[[GameParameters], "str | None"]
 
-    def __init__(self) -> None:
+
+class Registry:
+    """The ordered set of claims; ids are the public contract.
+
+    Parameters
+    ----------
+    paper : str
+        The title of the paper the claims come from (written into ``results.json``).
+
+    The registry also holds the named hypotheses claims may require (:meth:`hypothesis`):
+    the catalogue registers them, so the runner needs no knowledge of the paper.
+    """
+
+    def __init__(self, paper: str = "") -> None:
         self._claims: dict[str, Claim] = {}
+        self._hypotheses: dict[str, Hypothesis] = {}
+        self.paper = paper
 
     def add(self, claim: Claim) -> Claim:
-        """Declare a claim; ids are unique."""
+        """Declare a claim; ids are unique, ``certifying`` and ``pending`` name declared methods."""
         if claim.id in self._claims:
             raise ValueError(f"claim {claim.id!r} declared twice")
+        if len(set(claim.methods)) != len(claim.methods):
+            raise ValueError(f"claim {claim.id!r} declares a method twice: {', '.join(claim.methods)}")
+        for role in ("certifying", "pending"):
+            stray = claim.undeclared(getattr(claim, role))
+            if stray:
+                raise ValueError(f"claim {claim.id!r}: {role} names undeclared method(s) {', '.join(map(repr, stray))} "
+                                 f"(declared: {', '.join(claim.methods) or 'none'})")
         self._claims[claim.id] = claim
         return claim
+
+    def hypothesis(self, name: str, test: Hypothesis) -> Hypothesis:
+        """Register the hypothesis ``name``: ``test(params)`` returns ``None`` if it holds, else the reason it fails."""
+        if name in self._hypotheses:
+            raise ValueError(f"hypothesis {name!r} registered twice")
+        self._hypotheses[name] = test
+        return test
+
+    def hypotheses(self) -> list[str]:
+        """The names of the registered hypotheses."""
+        return list(self._hypotheses)
+
+    def unmet(self, claim: Claim, params: GameParameters) -> str | None:
+        """The reason the first of ``claim.requires`` that fails for ``params`` does, or ``None`` if all hold.
+
+        Raises ``KeyError`` for a hypothesis nobody registered (a catalogue error).
+        """
+        for name in claim.requires:
+            try:
+                test = self._hypotheses[name]
+            except KeyError:
+                raise KeyError(f"claim {claim.id!r} requires the hypothesis {name!r}, which is not registered "
+                               f"(registered: {', '.join(self._hypotheses) or 'none'})") from None
+            reason = test(params)
+            if reason:
+                return reason
+        return None
 
     def __getitem__(self, claim_id: str) -> Claim:
         try:
@@ -263,3 +525,106 @@ def summarize(methods: Iterable[MethodResult], certifying: Iterable[str] = ()) -
     if cert and all(any(m.name == c and m.status is Status.CERTIFIED for m in methods) for c in cert):
         return Status.CERTIFIED
     return Status.VERIFIED
+
+
+@dataclass
+class RunRecord:
+    """What one claim's run produced: the record ``results.json`` holds per claim (beside the claim's metadata).
+
+    The one schema of a run record, used when the runner writes one and when it reads one back
+    from the cache (:meth:`from_dict`). ``skip_reason`` is set exactly when the claim is
+    ``skipped``; ``hypothesis_failed`` marks a skip because a required hypothesis fails for the
+    parameters (not a deviation, see :func:`deviates`); ``error`` and ``traceback`` describe a
+    crash (``error`` is set exactly when the status is ``error``); ``cached`` says whether the
+    record was read from the cache. Fields left ``None`` (or ``hypothesis_failed`` left false)
+    are omitted from the JSON form.
+    """
+
+    status: Status
+    expected: Status
+    methods: list[MethodResult] = field(default_factory=list)
+    evidence: dict[str, Any] = field(default_factory=dict)
+    errata: list[Erratum] = field(default_factory=list)
+    figures: list[str] = field(default_factory=list)
+    derivation: list[dict[str, str]] = field(default_factory=list)
+    seconds: float = 0.0
+    skip_reason: str | None = None
+    hypothesis_failed: bool = False
+    error: str | None = None
+    traceback: str | None = None
+    cached: bool | None = None
+
+    #: the fields of the JSON form, in their order
+    FIELDS = ("status", "expected", "methods", "evidence", "errata", "figures", "derivation", "skip_reason",
+              "hypothesis_failed", "error", "traceback", "seconds", "cached")
+
+    def __post_init__(self) -> None:
+        self.status = _status(self.status, "record")
+        self.expected = _status(self.expected, "record: expected")
+        self.validate()
+
+    def validate(self) -> None:
+        """Check every field's type and the fields' consistency; raises :class:`RecordError`."""
+        _need(isinstance(self.methods, list) and all(isinstance(m, MethodResult) for m in self.methods),
+              "record: methods must be a list of MethodResult")
+        _need(isinstance(self.evidence, dict) and all(isinstance(k, str) for k in self.evidence),
+              "record: evidence must be an object with string keys")
+        _need(isinstance(self.errata, list) and all(isinstance(e, Erratum) and e.claim is not None for e in self.errata),
+              "record: errata must be a list of Erratum naming their claim")
+        _need(isinstance(self.figures, list) and all(
+            isinstance(f, str) and f and not Path(f).is_absolute() and ".." not in Path(f).parts for f in self.figures),
+            "record: figures must be relative paths inside the figure directory")
+        _need(isinstance(self.derivation, list) and all(
+            isinstance(d, dict) and set(d) == {"label", "latex"} and all(isinstance(v, str) for v in d.values())
+            for d in self.derivation), "record: derivation must be a list of {label, latex} strings")
+        _need(isinstance(self.seconds, (int, float)) and not isinstance(self.seconds, bool)
+              and math.isfinite(self.seconds) and self.seconds >= 0, "record: seconds must be a finite number >= 0")
+        for name in ("skip_reason", "error", "traceback"):
+            _text(getattr(self, name), f"record: {name}", optional=True)
+        _need(isinstance(self.hypothesis_failed, bool), "record: hypothesis_failed must be a boolean")
+        _need(self.cached is None or isinstance(self.cached, bool), "record: cached must be a boolean")
+        skipped, crashed = self.status is Status.SKIPPED, self.status is Status.ERROR
+        _need(skipped == (self.skip_reason is not None), "record: a skip_reason is given exactly when the status is skipped")
+        _need(crashed == (self.error is not None), "record: an error is given exactly when the status is error")
+        _need(not self.hypothesis_failed or skipped, "record: hypothesis_failed needs the status skipped")
+        _need(self.traceback is None or crashed, "record: a traceback needs the status error")
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form (the field order of the class; ``None`` and a false ``hypothesis_failed`` omitted)."""
+        out: dict[str, Any] = {}
+        for name in self.FIELDS:
+            value = getattr(self, name)
+            if value is None or (name == "hypothesis_failed" and not value):
+                continue
+            if name in ("status", "expected"):
+                value = str(value)
+            elif name in ("methods", "errata"):
+                value = [v.to_dict() for v in value]
+            elif name in ("figures", "derivation"):
+                value = [dict(v) if isinstance(v, dict) else v for v in value]
+            out[name] = value
+        return out
+
+    @classmethod
+    def from_dict(cls, data: Any) -> "RunRecord":
+        """Read and validate the JSON form; raises :class:`RecordError` on anything outside the schema."""
+        required = ("status", "expected", "methods", "evidence", "errata", "figures", "derivation", "seconds")
+        _keys(data, "record", required, cls.FIELDS)
+        _need(isinstance(data["methods"], list), "record: methods must be a list")
+        _need(isinstance(data["errata"], list), "record: errata must be a list")
+        _need("hypothesis_failed" not in data or data["hypothesis_failed"] is True,
+              "record: hypothesis_failed is written only when true")
+        fields = {k: data[k] for k in cls.FIELDS if k in data}
+        fields["methods"] = [MethodResult.from_dict(m) for m in data["methods"]]
+        fields["errata"] = [Erratum.from_dict(e) for e in data["errata"]]
+        return cls(**fields)
+
+
+def deviates(record: Mapping[str, Any]) -> bool:
+    """Whether a claim's record (``results.json``) ended otherwise than the catalogue expects.
+
+    The one rule, for the runner's exit code, the command line's table and the report: the
+    status differs from ``expected``, and the claim was not skipped because one of its
+    hypotheses fails for the parameters (that is a correct answer, not a deviation).
+    """
+    return record.get("status") != record.get("expected") and not record.get("hypothesis_failed")

@@ -1,41 +1,40 @@
 """Run claims in dependency order on a process pool, cache their results, write ``results.json``.
 
-A crashing check becomes ``error`` with its message; the run goes on. A claim whose
-``requires_capture`` hypothesis fails for the parameters is ``skipped`` with the reason.
-Each result is cached under a hash of the code (``verify/``, ``derivations/``), the
-parameters, the run depth and the package versions, so a rerun with nothing changed is fast.
+The runner is generic: it knows claims, checks and records (:mod:`verify.registry`), not the paper.
+A crashing check becomes ``error`` with its message; the run goes on. So does a check that reports
+a method the catalogue does not declare for its claim (a typo there could otherwise turn a certified
+claim into a verified one). A claim one of whose ``requires`` hypotheses (registered by the
+catalogue) fails for the parameters is ``skipped`` with the hypothesis's reason. Each result is a
+:class:`~verify.registry.RunRecord`, validated when written and when read back from the cache; it is
+cached under a hash of the code (``verify/``, ``derivations/``), the parameters, the run depth and
+the package versions, so a rerun with nothing changed is fast.
 """
 from __future__ import annotations
 
 import hashlib
-import math
 import json
-import os
+import math
 import platform
-import subprocess
 import sys
-import tempfile
 import time
 import traceback
 from concurrent.futures import FIRST_COMPLETED, wait
 from dataclasses import dataclass
 from datetime import datetime, timezone
-from importlib import metadata
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any, Callable, Iterable, Mapping
 
+from ._io import ROOT, environment, versions, write_json_atomic
 from ._jsonable import jsonable
 from ._procs import fork_pool
 from .params import GameParameters
-from .registry import REGISTRY, Context, HypothesisNotMet, MethodResult, Registry, Status, summarize
+from .registry import (REGISTRY, Claim, Context, Erratum, HypothesisNotMet, MethodResult, Outcome, RecordError, Registry,
+                       RunRecord, Status, deviates, summarize)
 
-__all__ = ["RunConfig", "run_claims", "write_json_atomic", "environment", "code_hash", "SCHEMA"]
+__all__ = ["RunConfig", "run_claims", "run_one", "unexpected", "write_json_atomic", "environment", "code_hash",
+           "SCHEMA", "ROOT"]
 
 SCHEMA = 1
-ROOT = Path(__file__).resolve().parent.parent
-_PACKAGES = ("sympy", "numpy", "scipy", "matplotlib", "jinja2", "tqdm", "python-flint", "casadi",
-             "jax", "hj_reachability",
-             "cvxpy", "clarabel")
 
 
 @dataclass(frozen=True)
@@ -69,96 +68,108 @@ def code_hash(roots: Iterable[Path] = (ROOT / "verify", ROOT / "derivations")) -
     return h.hexdigest()
 
 
-def _versions() -> dict[str, str]:
-    out = {}
-    for name in _PACKAGES:
-        try:
-            out[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            pass
-    return out
-
-
-def _git_commit() -> str | None:
-    try:
-        r = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True, timeout=10)
-        commit = r.stdout.strip() if r.returncode == 0 else None
-        if commit:
-            dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
-                                   capture_output=True, text=True, timeout=10).stdout.strip()
-            return commit + ("-dirty" if dirty else "")
-    except (OSError, subprocess.SubprocessError):
-        pass
-    return None
-
-
-def environment() -> dict[str, Any]:
-    """Python, platform, package versions and git commit, for the reproducibility appendix."""
-    return {"python": platform.python_version(), "platform": platform.platform(),
-            "packages": _versions(), "git_commit": _git_commit(), "cpu_count": os.cpu_count()}
-
-
-def write_json_atomic(path: Path, data: Any) -> None:
-    """Write JSON to ``path`` through a temporary file and an atomic rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            json.dump(data, fh, indent=1, sort_keys=False)
-            fh.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 # ----- one claim ----------------------------------------------------------------------------
 def _load_checks() -> Registry:
     from . import claims  # noqa: F401  (registers every check)
     return REGISTRY
 
 
+def _depth(quick: bool, thorough: bool) -> str:
+    return "quick" if quick else "thorough" if thorough else "default"
+
+
+def _crash(expected: Status, message: str, tb: str | None = None, **kept: Any) -> RunRecord:
+    """An ``error`` record: the message as the one method ``check`` and as ``error``."""
+    methods = list(kept.pop("methods", [])) + [MethodResult("check", Status.ERROR, message)]
+    return RunRecord(Status.ERROR, expected, methods=methods, error=message, traceback=tb, **kept)
+
+
+def _as_erratum(e: Erratum | Mapping[str, Any]) -> Erratum:
+    return e if isinstance(e, Erratum) else Erratum.from_dict(e)
+
+
+def _from_outcome(registry: Registry, claim: Claim, expected: Status, outcome: Outcome) -> RunRecord:
+    """The record of a check that returned: its methods summarized, or ``error`` if it broke the catalogue's contract."""
+    if not isinstance(outcome, Outcome):
+        return _crash(expected, f"the check returned {type(outcome).__name__}, not an Outcome")
+    methods = list(outcome.methods)
+    errata = [_as_erratum(e).for_claim(claim.id) for e in outcome.errata]
+    status = summarize(methods, claim.certifying)  # pending methods are listed below but do not count
+    detail = f"not implemented yet: {claim.pending_detail}" if claim.pending_detail else "not implemented yet"
+    listed = methods + [MethodResult(p, Status.SKIPPED, detail) for p in claim.pending]
+    kept = dict(methods=listed, evidence=jsonable(outcome.evidence), errata=errata,
+                figures=jsonable(list(outcome.figures)), derivation=jsonable(outcome.derivation))
+    problems = []
+    undeclared = claim.undeclared(m.name for m in methods)
+    if undeclared:
+        problems.append(f"the check reported method(s) {', '.join(map(repr, undeclared))} that the catalogue does not "
+                        f"declare for {claim.id!r} (declared: {', '.join(claim.methods) or 'none'})")
+    strays = sorted({e.claim for e in errata if e.claim not in registry})
+    if strays:
+        problems.append(f"erratum for unknown claim id(s) {', '.join(map(repr, strays))}")
+    if problems:
+        return _crash(expected, "catalogue mismatch: " + "; ".join(problems), **kept)
+    return RunRecord(status, expected, **kept,
+                     skip_reason=("; ".join(m.detail for m in listed) or "no method ran") if status is Status.SKIPPED else None)
+
+
+def _run(registry: Registry, claim: Claim, expected: Status, ctx: Context) -> RunRecord:
+    """The record of one claim's check (no timing), every failure inside it turned into a record."""
+    if claim.check is None:
+        return RunRecord(Status.SKIPPED, expected, skip_reason=claim.expected_reason or "not implemented",
+                         methods=[MethodResult(m, Status.SKIPPED, "not implemented") for m in claim.methods])
+    try:
+        reason = registry.unmet(claim, ctx.params)
+    except Exception as exc:  # an unregistered or crashing hypothesis test
+        return _crash(expected, f"{type(exc).__name__}: {exc}", traceback.format_exc(limit=8))
+    if reason:
+        return RunRecord(Status.SKIPPED, expected, skip_reason=f"hypothesis fails: {reason}", hypothesis_failed=True)
+    try:
+        Path(ctx.figure_dir).mkdir(parents=True, exist_ok=True)
+        return _from_outcome(registry, claim, expected, claim.check(ctx))
+    except HypothesisNotMet as exc:
+        return RunRecord(Status.SKIPPED, expected, skip_reason=f"hypothesis fails: {exc}", hypothesis_failed=True)
+    except Exception as exc:  # isolate the failure; the rest of the run goes on
+        return _crash(expected, f"{type(exc).__name__}: {exc}", traceback.format_exc(limit=8))
+
+
 def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str, thorough: bool = False,
             jobs: int = 2) -> dict[str, Any]:
-    """Run one claim's check, isolated: any exception becomes an ``error`` record."""
+    """Run one claim's check, isolated: any exception becomes an ``error`` record.
+
+    Parameters
+    ----------
+    claim_id : str
+        A catalogue id.
+    params : GameParameters
+        The game.
+    quick, thorough : bool
+        The run depth (at most one set).
+    figure_dir : str
+        Where the check writes its figures.
+    jobs : int
+        Worker processes the check may use inside itself.
+
+    Returns
+    -------
+    dict
+        The JSON form of the claim's :class:`~verify.registry.RunRecord`.
+    """
     registry = _load_checks()
     claim = registry[claim_id]
     t0 = time.perf_counter()
-    depth = "quick" if quick else "thorough" if thorough else "default"
-    record: dict[str, Any] = {"status": None, "expected": str(claim.expected_for(depth)), "methods": [],
-                              "evidence": {}, "errata": [], "figures": [], "derivation": []}
-    if claim.check is None:
-        reason = claim.expected_reason or "not implemented"
-        record.update(status=str(Status.SKIPPED), skip_reason=reason)
-        record["methods"] = [{"name": m, "status": "skipped", "detail": "not implemented"} for m in claim.methods]
-    elif claim.requires_capture and params.barrier_closes:
-        reason = (f"hypothesis fails: the barrier closes for these parameters "
-                  f"(rho_v = {params.rho_v:.6g} >= tan(S)/rho_d = {math.tan(params.S) / params.rho_d:.6g}, "
-                  f"Lemma 7 / Theorem 4), and this claim assumes capture from everywhere")
-        record.update(status=str(Status.SKIPPED), skip_reason=reason, hypothesis_failed=True)
-    else:
-        ctx = Context(params=params, quick=quick, figure_dir=Path(figure_dir), thorough=thorough, jobs=jobs)
-        try:
-            Path(figure_dir).mkdir(parents=True, exist_ok=True)
-            outcome = claim.check(ctx)
-            methods = list(outcome.methods)
-            status = summarize(methods, claim.certifying)  # pending methods are listed below but do not count
-            methods += [MethodResult(p, Status.SKIPPED, "not implemented yet") for p in claim.pending]
-            record.update(status=str(status), methods=[m.to_dict() for m in methods],
-                          evidence=jsonable(outcome.evidence),
-                          errata=[jsonable({"claim": claim_id, **e}) for e in outcome.errata],
-                          figures=list(outcome.figures), derivation=jsonable(outcome.derivation))
-            if status is Status.SKIPPED:
-                record["skip_reason"] = "; ".join(m.detail for m in methods) or "no method ran"
-        except HypothesisNotMet as exc:
-            record.update(status=str(Status.SKIPPED), skip_reason=f"hypothesis fails: {exc}", hypothesis_failed=True)
-        except Exception as exc:  # isolate the failure; the rest of the run goes on
-            tb = traceback.format_exc(limit=8)
-            record.update(status=str(Status.ERROR), error=f"{type(exc).__name__}: {exc}", traceback=tb,
-                          methods=[{"name": "check", "status": "error", "detail": f"{type(exc).__name__}: {exc}"}])
-    record["seconds"] = round(time.perf_counter() - t0, 4)
-    return record
+    expected = claim.expected_for(_depth(quick, thorough))
+    ctx = Context(params=params, quick=quick, figure_dir=Path(figure_dir), thorough=thorough, jobs=jobs)
+    record = _run(registry, claim, expected, ctx)
+    record.seconds = round(time.perf_counter() - t0, 4)
+    try:
+        record.validate()
+        out = record.to_dict()
+        json.dumps(out)   # the record must be writable as it is
+    except (RecordError, TypeError, ValueError) as exc:  # a check produced something outside the schema
+        out = _crash(expected, f"the record does not follow the schema: {type(exc).__name__}: {exc}",
+                     seconds=record.seconds).to_dict()
+    return out
 
 
 # ----- the cache ----------------------------------------------------------------------------
@@ -173,25 +184,29 @@ def _record_digest(record: dict[str, Any]) -> str:
     return hashlib.sha256(json.dumps(record, sort_keys=True, default=str).encode()).hexdigest()
 
 
-#: the fields a cached record must have, with their types
-_RECORD_FIELDS = {"status": str, "expected": str, "methods": list, "evidence": dict, "errata": list, "figures": list}
+def _trusted(record: Any, claim: Claim, expected: Status, registry: Registry) -> RunRecord | None:
+    """``record`` read back as a :class:`RunRecord` if it follows the schema and agrees with the catalogue, else ``None``.
+
+    Besides the schema: never an ``error``; the expected status is the catalogue's; every method is declared;
+    every erratum names a known claim; and the status is the summary of the methods (a hand-edited status
+    with a recomputed digest is still caught).
+    """
+    try:
+        rec = RunRecord.from_dict(record)
+    except (RecordError, TypeError, ValueError):
+        return None
+    if rec.status is Status.ERROR or rec.expected is not expected:
+        return None
+    if claim.undeclared(m.name for m in rec.methods) or any(e.claim not in registry for e in rec.errata):
+        return None
+    if summarize(rec.methods, claim.certifying) is not rec.status:
+        return None
+    return rec
 
 
-def _valid_record(record: Any) -> bool:
-    """The schema of a run record: the fields and types of :data:`_RECORD_FIELDS`, a known status, methods as dicts."""
-    if not isinstance(record, dict):
-        return False
-    if any(not isinstance(record.get(k), t) for k, t in _RECORD_FIELDS.items()):
-        return False
-    statuses = {str(s) for s in Status}
-    return (record["status"] in statuses and record["status"] != str(Status.ERROR)
-            and all(isinstance(m, dict) and m.get("status") in statuses for m in record["methods"])
-            and all(isinstance(f, str) for f in record["figures"]))
-
-
-def _cache_get(cfg: RunConfig, key: str) -> dict[str, Any] | None:
-    """A cached record, or ``None`` if there is none or it fails the schema or its digest (a damaged or hand-edited
-    file is recomputed, never reported)."""
+def _cache_get(cfg: RunConfig, key: str, claim: Claim, registry: Registry) -> dict[str, Any] | None:
+    """A cached record, or ``None`` if there is none or it fails its digest, the schema or the catalogue
+    (see :func:`_trusted`): a damaged or hand-edited file is recomputed, never reported."""
     if cfg.cache_dir is None:
         return None
     path = Path(cfg.cache_dir) / f"{key}.json"
@@ -199,19 +214,23 @@ def _cache_get(cfg: RunConfig, key: str) -> dict[str, Any] | None:
         blob = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
-    if not (isinstance(blob, dict) and set(blob) == {"record", "digest"} and _valid_record(blob["record"])
+    if not (isinstance(blob, dict) and set(blob) == {"record", "digest"}
             and blob["digest"] == _record_digest(blob["record"])):
         return None
-    record = blob["record"]
-    if not all((Path(cfg.figure_dir) / f).exists() for f in record["figures"]):
+    expected = claim.expected_for(_depth(cfg.quick, cfg.thorough))
+    rec = _trusted(blob["record"], claim, expected, registry)
+    if rec is None:
+        return None
+    if not all((Path(cfg.figure_dir) / f).exists() for f in rec.figures):
         return None  # a figure was deleted: recompute
-    return record
+    return blob["record"]
 
 
 def _cache_put(cfg: RunConfig, key: str, record: dict[str, Any]) -> None:
     if cfg.cache_dir is None or record.get("status") == str(Status.ERROR):
         return  # never cache crashes
     stored = json.loads(json.dumps(record))   # the digest is of what is read back (int keys become strings)
+    RunRecord.from_dict(stored)               # the schema on write, as on read (raises on a malformed record)
     write_json_atomic(Path(cfg.cache_dir) / f"{key}.json", {"record": stored, "digest": _record_digest(stored)})
 
 
@@ -229,15 +248,62 @@ def _progress(total: int, enabled: bool):
         return _Null()
 
 
+def _durations_path(cfg: RunConfig, depth: str) -> Path | None:
+    return None if cfg.cache_dir is None else Path(cfg.cache_dir) / "durations" / f"{depth}.json"
+
+
+def _durations(cfg: RunConfig, depth: str) -> dict[str, float]:
+    """Each claim's seconds in the last run at this depth (any code version), for scheduling; ``{}`` if none."""
+    path = _durations_path(cfg, depth)
+    try:
+        data = json.loads(path.read_text(encoding="utf-8")) if path is not None else {}
+    except (OSError, ValueError):
+        return {}
+    if not isinstance(data, dict):
+        return {}
+    return {k: float(v) for k, v in data.items() if isinstance(k, str) and isinstance(v, (int, float))
+            and math.isfinite(v) and v >= 0}
+
+
+def _remember_durations(cfg: RunConfig, depth: str, records: dict[str, dict[str, Any]]) -> None:
+    path = _durations_path(cfg, depth)
+    if path is None:
+        return
+    known = _durations(cfg, depth)
+    known.update({cid: float(r["seconds"]) for cid, r in records.items()
+                  if not r.get("cached") and isinstance(r.get("seconds"), (int, float))})
+    try:
+        write_json_atomic(path, known)
+    except OSError:
+        pass   # a scheduling hint: never fail a run over it
+
+
+def _upward_rank(registry: Registry, ids: list[str], seconds: dict[str, float]) -> dict[str, float]:
+    """Longest path (in expected seconds) from each claim through the claims that depend on it, within ``ids``: the
+    list-scheduling priority. A claim's seconds are its last measured ones, else its catalogue ``cost``."""
+    chosen = set(ids)
+    users: dict[str, list[str]] = {c: [] for c in ids}
+    for c in ids:
+        for d in registry[c].depends:
+            if d in chosen:
+                users[d].append(c)
+    rank: dict[str, float] = {}
+    for c in reversed(registry.order(ids)):   # dependents first
+        own = seconds.get(c, registry[c].cost)
+        rank[c] = own + max((rank[u] for u in users[c]), default=0.0)
+    return rank
+
+
 def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = None) -> dict[str, Any]:
     """Run the selected claims and return the ``results.json`` document (not yet written)."""
     registry = _load_checks()
     t_start = time.perf_counter()
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
     order = registry.order(cfg.ids)
-    code, versions = code_hash(), _versions()
+    code, installed = code_hash(), versions()
+    depth = _depth(cfg.quick, cfg.thorough)
     records: dict[str, dict[str, Any]] = {}
-    keys = {cid: _cache_key(cid, cfg, code, versions) for cid in order}
+    keys = {cid: _cache_key(cid, cfg, code, installed) for cid in order}
     bar = _progress(len(order), cfg.progress)
     hits = 0
 
@@ -255,7 +321,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
 
     todo = []
     for cid in order:
-        hit = _cache_get(cfg, keys[cid])
+        hit = _cache_get(cfg, keys[cid], registry[cid], registry)
         if hit is not None:
             finish(cid, hit, True)
         else:
@@ -270,10 +336,13 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     else:
         pending = list(todo)
         running: dict[Any, str] = {}
+        rank = _upward_rank(registry, todo, _durations(cfg, depth))
         with fork_pool(cfg.jobs) as pool:
             while pending or running:
-                ready = [c for c in pending if all(d in records for d in deps[c])]
-                for cid in ready:
+                # one claim per free worker, the longest remaining chain first (a FIFO queue would run them in
+                # catalogue order and leave a long claim for last)
+                ready = sorted((c for c in pending if all(d in records for d in deps[c])), key=lambda c: -rank[c])
+                for cid in ready[:max(0, cfg.jobs - len(running))]:
                     pending.remove(cid)
                     running[pool.submit(run_one, cid, cfg.params, cfg.quick, fig, thorough=cfg.thorough,
                                          jobs=cfg.jobs)] = cid
@@ -285,12 +354,11 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
                     try:
                         record = fut.result()
                     except Exception as exc:  # the worker itself died
-                        record = {"status": str(Status.ERROR), "expected": str(registry[cid].expected_for(
-                            "quick" if cfg.quick else "thorough" if cfg.thorough else "default")),
-                                  "methods": [], "evidence": {}, "errata": [], "figures": [],
-                                  "derivation": [], "error": f"worker failed: {exc!r}", "seconds": 0.0}
+                        record = RunRecord(Status.ERROR, registry[cid].expected_for(depth),
+                                           error=f"worker failed: {exc!r}").to_dict()
                     finish(cid, record, False)
     bar.close()
+    _remember_durations(cfg, depth, records)
 
     claims_out = {}
     for cid in [c for c in registry.ids() if c in chosen]:  # catalogue order; `depends` gives the graph
@@ -301,7 +369,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     total = time.perf_counter() - t_start
     return {
         "schema": SCHEMA,
-        "paper": "Image Feedback based Optimal Control and the Value of Information in a Differential Game",
+        "paper": registry.paper,
         "parameters": cfg.params.to_dict(),
         "run": {"quick": cfg.quick, "thorough": cfg.thorough, "jobs": cfg.jobs, "only": list(cfg.ids) if cfg.ids else None,
                 "started": started, "finished": datetime.now(timezone.utc).isoformat(timespec="seconds")},
@@ -315,13 +383,9 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
 
 
 def unexpected(results: dict[str, Any]) -> list[tuple[str, str, str]]:
-    """Claims whose status differs from the registry's expectation.
+    """Claims whose status differs from the registry's expectation (:func:`verify.registry.deviates`).
 
     A claim skipped because its hypotheses fail for the given parameters is not a
     deviation. Returns ``(id, status, expected)`` triples.
     """
-    out = []
-    for cid, rec in results["claims"].items():
-        if rec["status"] != rec["expected"] and not rec.get("hypothesis_failed"):
-            out.append((cid, rec["status"], rec["expected"]))
-    return out
+    return [(cid, rec["status"], rec["expected"]) for cid, rec in results["claims"].items() if deviates(rec)]

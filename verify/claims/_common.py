@@ -6,7 +6,7 @@ from typing import Iterable
 import sympy as sp
 
 from derivations.compare import Comparison, zero
-from ..registry import Outcome, Status
+from ..registry import Erratum, Outcome, Status
 
 
 def add_comparisons(out: Outcome, comparisons: Iterable[Comparison], key: str = "printed_vs_derived") -> list[Comparison]:
@@ -15,7 +15,7 @@ def add_comparisons(out: Outcome, comparisons: Iterable[Comparison], key: str = 
     out.evidence.setdefault(key, []).extend(c.evidence() for c in comparisons)
     for c in comparisons:
         if c.erratum is not None:
-            out.errata.append(c.erratum)
+            out.errata.append(Erratum.from_dict(c.erratum))
     return comparisons
 
 

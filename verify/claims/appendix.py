@@ -85,12 +85,12 @@ def lemma_6(ctx: Context) -> Outcome:
                                          location="proof of Lemma 4", kind_if_different="false", detail="switching time", domain=_Q1)])
     identity_method(out, "tau_s-quadrant-I", cmps, "Lemma 4's tau_s equals Lemma 6's in quadrant I")
     out.evidence["by_quadrant"] = table
-    out.errata.append({
-        "kind": "notation", "location": "Lemma 6",
-        "printed": "if s in [0, pi], u2* switches first, otherwise u1*", "derived": "s in (0, pi): u2 switches; s in (-pi, 0): u1 switches; s in {0, pi}: no switch",
-        "printed_latex": r"s \in [0,\pi]", "derived_latex": r"s \in (0,\pi)",
-        "detail": "at s = 0 and s = pi the path runs along the y-axis, sin s = 0, tau_s is undefined and no control ever switches (the switching functions keep the sign of -cos s).",
-    })
+    out.erratum(
+        kind="notation", location="Lemma 6",
+        printed="if s in [0, pi], u2* switches first, otherwise u1*", derived="s in (0, pi): u2 switches; s in (-pi, 0): u1 switches; s in {0, pi}: no switch",
+        printed_latex=r"s \in [0,\pi]", derived_latex=r"s \in (0,\pi)",
+        detail="at s = 0 and s = pi the path runs along the y-axis, sin s = 0, tau_s is undefined and no control ever switches (the switching functions keep the sign of -cos s).",
+    )
     out.derive(r"\sigma_1(\tau),\ \sigma_2(\tau)\ \text{(quadrant I, } S_n=|\sin s|,\ C_n=|\cos s|)",
                tex(sp.Matrix([q1["sigma1"], q1["sigma2"]]).T))
     out.derive(r"\tau_s", tex(W.tau_s_abs))

@@ -155,21 +155,21 @@ def observation_6_1(ctx: Context) -> Outcome:
     out.evidence["composite_is_onto"] = {"camera": "hyperbolic d=0.3 d_fv=0.1", "max_error": onto,
                                          "note": "every plane point has a preimage on the sphere; only the south pole's image, "
                                                  "the image centre, is missed by pi_Omega on S_xi = {-1 < z' < xi}"}
-    out.errata.append({
-        "kind": "hypothesis", "location": "Observation 6.1 (2)",
-        "printed": "f: Omega_z0 -> Omega_Im, f(p) = pi_{xi,psi}(p), is a bijection (for a fixed z0)",
-        "derived": "a bijection iff xi + psi != 0, for z0 < 0 (as Sec. 6.2 has); its inverse is r = h(r_bar), phi = phi_bar (+ pi if xi+psi < 0)",
-        "detail": ("with xi + psi = 0 every point maps to the image centre. The printed hyperbolic table entry gives xi + psi = "
-                   "2d(1 - d_fv)/sqrt(d^2 + 4 d_fv^2) = 0 at d_fv = 1 (any d): e.g. d = 1, d_fv = 1, xi = -psi = 1/sqrt(5). "
-                   "For z0 > 0 part of the plane leaves the domain z/||p|| < xi."),
-    })
-    out.errata.append({
-        "kind": "notation", "location": "Sec. 6.1, S_xi and Observation 6.1 (1)",
-        "printed": "S_xi = {-1 < z' < xi}; pi_Omega is not surjective", "derived": "S_xi = {-1 <= z' < xi}; then pi_Omega is onto Omega_psi",
-        "detail": ("the domain D(pi) = {z/||p|| < xi} contains the negative z-axis, whose sphere image (the south pole) is excluded from S_xi; "
-                   "pi_Omega misses only the image centre, and the composite pi_{xi,psi} is onto Omega_psi (checked: max error "
-                   f"{onto:.1e}). The observation's conclusion (not bijective) stands, because pi_S2 is not injective."),
-    })
+    out.erratum(
+        kind="hypothesis", location="Observation 6.1 (2)",
+        printed="f: Omega_z0 -> Omega_Im, f(p) = pi_{xi,psi}(p), is a bijection (for a fixed z0)",
+        derived="a bijection iff xi + psi != 0, for z0 < 0 (as Sec. 6.2 has); its inverse is r = h(r_bar), phi = phi_bar (+ pi if xi+psi < 0)",
+        detail=("with xi + psi = 0 every point maps to the image centre. The printed hyperbolic table entry gives xi + psi = "
+                "2d(1 - d_fv)/sqrt(d^2 + 4 d_fv^2) = 0 at d_fv = 1 (any d): e.g. d = 1, d_fv = 1, xi = -psi = 1/sqrt(5). "
+                "For z0 > 0 part of the plane leaves the domain z/||p|| < xi."),
+    )
+    out.erratum(
+        kind="notation", location="Sec. 6.1, S_xi and Observation 6.1 (1)",
+        printed="S_xi = {-1 < z' < xi}; pi_Omega is not surjective", derived="S_xi = {-1 <= z' < xi}; then pi_Omega is onto Omega_psi",
+        detail=("the domain D(pi) = {z/||p|| < xi} contains the negative z-axis, whose sphere image (the south pole) is excluded from S_xi; "
+                "pi_Omega misses only the image centre, and the composite pi_{xi,psi} is onto Omega_psi (checked: max error "
+                f"{onto:.1e}). The observation's conclusion (not bijective) stands, because pi_S2 is not injective."),
+    )
     out.derive(r"r = f^{-1}(\bar r)", tex(inverse_radius_expr()))
     return out
 
@@ -279,28 +279,28 @@ def mirror_table(ctx: Context) -> Outcome:
     # errata
     if wl is not None:
         L = wl["literal_focus_vertex_reading"]
-        out.errata.append({
-            "kind": "notation", "location": "Sec. 6.1, below the table",
-            "printed": "In both cases, d_fv is the distance from the focus of the mirror to its vertex",
-            "derived": "hyperbolic: d_fv = p = b^2/(2a), a quarter of the latus rectum (focus-to-vertex = (d + 2p - sqrt(d^2+4p^2))/2 < p); parabolic: as printed",
-            "detail": (f"witness: hyperbolic mirror with foci d = {wl['d']} apart and focus-to-vertex distance {wl['d_fv']}: the printed "
-                       f"xi = {wl['xi_printed']:.6f}, the ray trace needs xi = 2e/(1+e^2) = {L['xi_needed']:.6f}; best one-scale fit "
-                       f"relative residual {L['rel_residual']:.3%} (max pointwise {L['max_rel_error']:.3%}). Reading d_fv as p the printed "
-                       "xi reproduces the ray trace exactly (residual < 1e-9)."),
-        })
+        out.erratum(
+            kind="notation", location="Sec. 6.1, below the table",
+            printed="In both cases, d_fv is the distance from the focus of the mirror to its vertex",
+            derived="hyperbolic: d_fv = p = b^2/(2a), a quarter of the latus rectum (focus-to-vertex = (d + 2p - sqrt(d^2+4p^2))/2 < p); parabolic: as printed",
+            detail=(f"witness: hyperbolic mirror with foci d = {wl['d']} apart and focus-to-vertex distance {wl['d_fv']}: the printed "
+                    f"xi = {wl['xi_printed']:.6f}, the ray trace needs xi = 2e/(1+e^2) = {L['xi_needed']:.6f}; best one-scale fit "
+                    f"relative residual {L['rel_residual']:.3%} (max pointwise {L['max_rel_error']:.3%}). Reading d_fv as p the printed "
+                    "xi reproduces the ray trace exactly (residual < 1e-9)."),
+        )
     w1 = next((c for c in hyp_cases if c["d_fv"] == 1.0), None)
     w2 = next((c for c in hyp_cases if c["d_fv"] > 1.0), None)
-    out.errata.append({
-        "kind": "typo", "location": "Sec. 6.1, table (hyperbolic psi)",
-        "printed": "psi = d(1 - 2 d_fv)/sqrt(d^2 + 4 d_fv^2)", "derived": "psi = d(2 d_fv - 1)/sqrt(d^2 + 4 d_fv^2)",
-        "printed_latex": r"\psi = \frac{d(1-2d_{fv})}{\sqrt{d^2+4d_{fv}^2}}", "derived_latex": r"\psi = \frac{d(2d_{fv}-1)}{\sqrt{d^2+4d_{fv}^2}}",
-        "detail": ("the sign of 2 d_fv - 1 is flipped relative to the parabolic column: with the derived value xi + psi = 2 d d_fv/sqrt(d^2+4d_fv^2) > 0, "
-                   "the pinhole ray trace (focal length d) is reproduced with scale 1 and d -> infinity gives the parabolic entry (1, 2 d_fv - 1); "
-                   "the printed value gives xi + psi = 2d(1 - d_fv)/sqrt(d^2+4d_fv^2), which depends on the unit of length, "
-                   + (f"vanishes at d_fv = 1 (d = {w1['d']}: xi + psi = {w1['xi_plus_psi_printed']:.1e}, every point images to the centre, "
-                      f"while the traced image is not a point; fitted scale {w1['scale_printed']:.3g}) " if w1 else "")
-                   + (f"and is negative for d_fv > 1 (d = {w2['d']}, d_fv = {w2['d_fv']}: fitted scale {w2['scale_printed']:.4g}, the image reflected)." if w2 else "")),
-    })
+    out.erratum(
+        kind="typo", location="Sec. 6.1, table (hyperbolic psi)",
+        printed="psi = d(1 - 2 d_fv)/sqrt(d^2 + 4 d_fv^2)", derived="psi = d(2 d_fv - 1)/sqrt(d^2 + 4 d_fv^2)",
+        printed_latex=r"\psi = \frac{d(1-2d_{fv})}{\sqrt{d^2+4d_{fv}^2}}", derived_latex=r"\psi = \frac{d(2d_{fv}-1)}{\sqrt{d^2+4d_{fv}^2}}",
+        detail=("the sign of 2 d_fv - 1 is flipped relative to the parabolic column: with the derived value xi + psi = 2 d d_fv/sqrt(d^2+4d_fv^2) > 0, "
+                "the pinhole ray trace (focal length d) is reproduced with scale 1 and d -> infinity gives the parabolic entry (1, 2 d_fv - 1); "
+                "the printed value gives xi + psi = 2d(1 - d_fv)/sqrt(d^2+4d_fv^2), which depends on the unit of length, "
+                + (f"vanishes at d_fv = 1 (d = {w1['d']}: xi + psi = {w1['xi_plus_psi_printed']:.1e}, every point images to the centre, "
+                   f"while the traced image is not a point; fitted scale {w1['scale_printed']:.3g}) " if w1 else "")
+                + (f"and is negative for d_fv > 1 (d = {w2['d']}, d_fv = {w2['d_fv']}: fitted scale {w2['scale_printed']:.4g}, the image reflected)." if w2 else "")),
+    )
     out.figures.append(_fig8(ctx))
     return out
 
@@ -348,12 +348,12 @@ def proposition_4(ctx: Context) -> Outcome:
     rb, pb = cr.image_polar(np.array([0.0, 0.0]), np.array([1.0, 2.0]))
     out.evidence["reversed_case"] = {"camera": "printed hyperbolic d = 1, d_fv = 2, a = 0.5", "xi_plus_psi": cr.k, "g(1)": g1, "g(2)": g2,
                                      "image radius (1, 2)": rb.tolist(), "phi_bar (phi = 0)": pb.tolist()}
-    out.errata.append({
-        "kind": "hypothesis", "location": "Proposition 4",
-        "printed": "r_bar_1 < r_bar_2 iff r_1 < r_2 (with p_bar = (r_bar, phi))", "derived": "holds iff xi + psi > 0",
-        "detail": (f"with the printed hyperbolic entry d = 1, d_fv = 2 (xi + psi = {cr.k:.4f}): g(1) = {g1:.5f} > g(2) = {g2:.5f}, and the true "
-                   f"image of (0, 1), (0, 2) lies at phi_bar = {pb[0]:.4f} (not phi = 0) with radii {rb[0]:.5f} < {rb[1]:.5f}."),
-    })
+    out.erratum(
+        kind="hypothesis", location="Proposition 4",
+        printed="r_bar_1 < r_bar_2 iff r_1 < r_2 (with p_bar = (r_bar, phi))", derived="holds iff xi + psi > 0",
+        detail=(f"with the printed hyperbolic entry d = 1, d_fv = 2 (xi + psi = {cr.k:.4f}): g(1) = {g1:.5f} > g(2) = {g2:.5f}, and the true "
+                f"image of (0, 1), (0, 2) lies at phi_bar = {pb[0]:.4f} (not phi = 0) with radii {rb[0]:.5f} < {rb[1]:.5f}."),
+    )
     return out
 
 

@@ -3,11 +3,34 @@
 This is the one place where claims are declared. Checks attach to these ids from the
 modules beside this one (``model``, ``strategies``, ``appendix``, ``image``, ...).
 ``expected`` is what the toolkit finds for the default parameters; a claim with no
-check yet expects ``skipped`` and names the issue that will implement it.
+check yet expects ``skipped`` and names the issue that will implement it. ``methods``
+declares every method a claim's check reports (the runner rejects any other name).
+
+The catalogue is also where the paper's knowledge the generic runner needs lives: the
+paper's title, and the hypotheses claims require (``capture``: the barrier does not close,
+Lemma 7 / Theorem 4), registered with the registry.
+Adding a claim touches this file and the module that implements its check.
 """
 from __future__ import annotations
 
+import math
+
+from ..params import GameParameters
 from ..registry import REGISTRY, Claim, Status
+
+REGISTRY.paper = "Image Feedback based Optimal Control and the Value of Information in a Differential Game"
+
+
+def capture_from_everywhere(params: GameParameters) -> str | None:
+    """The hypothesis ``capture``: ``None`` if the barrier is open for ``params`` (Theorem 4), else why it fails."""
+    if not params.barrier_closes:
+        return None
+    return (f"the barrier closes for these parameters "
+            f"(rho_v = {params.rho_v:.6g} >= tan(S)/rho_d = {math.tan(params.S) / params.rho_d:.6g}, "
+            f"Lemma 7 / Theorem 4), and this claim assumes capture from everywhere")
+
+
+REGISTRY.hypothesis("capture", capture_from_everywhere)
 
 C, V, S_ = Status.CERTIFIED, Status.VERIFIED, Status.SKIPPED
 
@@ -19,13 +42,22 @@ _APPA = "A Previous supporting results"
 
 
 def _claim(id, title, location, statement, section, depends=(), methods=(), expected=S_,
-           expected_reason="", requires_capture=False, pending=(), issue=None, certifying=(), expected_at=()):
+           expected_reason="", requires_capture=False, pending=(), issue=None, certifying=(), expected_at=(),
+           pending_detail="", cost=None):
     if expected is S_ and not expected_reason:
         expected_reason = f"not implemented (issue {issue})" if issue else "not implemented"
     REGISTRY.add(Claim(id=id, title=title, location=location, statement=statement, section=section,
                        depends=tuple(depends), methods=tuple(methods), expected=expected,
-                       expected_reason=expected_reason, requires_capture=requires_capture,
-                       pending=tuple(pending), certifying=tuple(certifying), expected_at=tuple(expected_at)))
+                       expected_reason=expected_reason, requires=("capture",) if requires_capture else (),
+                       pending=tuple(pending), certifying=tuple(certifying), expected_at=tuple(expected_at),
+                       pending_detail=pending_detail, cost=float(cost if cost is not None else _COSTS.get(id, 1.0))))
+
+
+#: rough seconds of the heavy checks at the default depth on 2 cores (measured; see the README's timing table): the
+#: runner starts the longest chains first. A hint for scheduling only; a run's own timings (the cache) take over.
+_COSTS = {"partition-ocp": 45, "image-robustness": 25, "lemma-2": 25, "value-hji": 75, "corollary-1": 20,
+          "proposition-2": 15, "theorem-4": 40, "value-bounds": 35, "commutative-diagram": 13, "proposition-1": 12,
+          "lemma-1": 11, "lemma-3": 11, "adjoint": 10, "theorem-3": 9}
 
 
 # --- Section 3 -------------------------------------------------------------------------------
@@ -52,7 +84,7 @@ _claim("adjoint", "Adjoint equations", "Sec. 4.4",
        expected=C, certifying=("sympy-derivation",))
 _claim("usable-part", "The usable part", "Sec. 4.2",
        "The usable part is the arc |s| < S = arccos(rho_v) of the terminal circle.",
-       _SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "S-printed-vs-derived", "geometric-partition"),
+       _SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "S-printed-vs-derived", "BS-tangent-at-BUP", "geometric-partition"),
        expected=V, expected_reason="certified symbolically; the geometric part is checked on dense angles")
 _claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
        "US and I: straight; II and III: rotate in place toward the evader; DS: randomized; merged "
@@ -103,7 +135,8 @@ _claim("theorem-1", "Pi_P(Ve) can capture strictly earlier", "Theorem 1, Fig. 5"
        expected_reason="the paper's scenario simulated exactly (closed-form motions, events to ulps) and by solve_ivp")
 _claim("corollary-1", "Innumerably many such scenarios", "Corollary 1",
        "The set Omega of initial states where Pi_P(Ve) is strictly faster has positive area.",
-       _SEC5, depends=("theorem-1",), requires_capture=True, methods=("exact-simulation-area",), expected=V,
+       _SEC5, depends=("theorem-1",), requires_capture=True, methods=("exact-simulation-area", "degrading-evader"),
+       expected=V,
        expected_reason="cell counting on a grid of R_S' - R_S at three speeds, every cell simulated")
 _claim("proposition-1", "Pi_P(Ve) attains the value at constant speed", "Proposition 1",
        "Against an evader at constant Ve, Pi_P(Ve)'s closed-loop capture time equals the game value.",
@@ -184,11 +217,11 @@ _claim("commutative-diagram", "Congruent strategies", "Sec. 6.4",
 _claim("image-robustness", "Cost and robustness of the image law", "Sec. 6.3, Sec. 7",
        "The image law is computationally cheap and robust to noise and occlusion.",
        _SEC6, depends=("theorem-3",), requires_capture=True,
-       methods=("decision-cost", "misclassification-vs-noise", "closed-loop-noise"), expected=V,
+       methods=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion"), expected=V,
        expected_reason=("a measurement: decision-level robustness (misclassification confined to states within 2 sigma "
                         "of a boundary image); in closed loop any noise (and sampling) makes the law chatter at the US, "
                         "recorded in the evidence; occlusion is not modelled"),
-       pending=("occlusion (missed detections) is not modelled",))
+       pending=("occlusion",), pending_detail="occlusion (missed detections) is not modelled")
 
 # --- Appendix A ------------------------------------------------------------------------------
 _claim("theorem-4", "Capture from everywhere", "Theorem 4",
@@ -199,28 +232,29 @@ _claim("theorem-4", "Capture from everywhere", "Theorem 4",
                         "where it is open"))
 _claim("lemma-5", "The US starts at y_c", "Lemma 5, Eq. (A.1)",
        "Trajectories of Eq. (A.1) reaching the y-axis reach it at y = l / rho_v.",
-       _APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation",), expected=C)
+       _APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation", "y-axis-crossing"), expected=C)
 _claim("lemma-6", "The switching time", "Lemma 6",
        "tau_s = |b cos s / (Vp_max sin s)|; u2* switches first for s in [0, pi], otherwise u1*.",
-       _APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation",), expected=C)
+       _APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation", "tau_s-quadrant-I"), expected=C)
 _claim("lemma-7", "The barrier", "Lemma 7",
        "The barrier is a straight segment and meets the y-axis iff rho_v >= |tan S| / rho_d.",
        _APPA, depends=("usable-part", "lemma-6"), methods=("sympy-derivation", "condition-printed-vs-derived", "phase-diagram"),
        expected=V, expected_reason="certified symbolically; the phase diagram is a numerical grid")
 _claim("lemma-8", "UP angles reaching the y-axis", "Lemma 8",
        "Retro-time trajectories reaching the y-axis have s in [0, arctan(rho_v rho_d)].",
-       _APPA, depends=("lemma-5", "lemma-6"), methods=("sympy-derivation",), expected=C)
+       _APPA, depends=("lemma-5", "lemma-6"), methods=("sympy-derivation", "s_c-printed-vs-derived"), expected=C)
 _claim("lemma-9", "UP angles ending at the switch", "Lemma 9",
        "Straight trajectories with s in (arctan(rho_v rho_d), arccos(rho_v)] terminate when the DDR switches.",
        _APPA, depends=("lemma-6", "lemma-8"), methods=("sympy-derivation",), expected=C)
 _claim("lemma-10", "The transition-surface quartic", "Lemma 10, Eq. (A.2)",
        "Eliminating s from Eq. (9) gives the quartic (A.2); if its right side is > 0 the state is above the TS.",
-       _APPA, depends=("eq-9",), methods=("resultant-elimination", "sign-property-as-stated", "sign-property-on-(0,phi_TS)"),
+       _APPA, depends=("eq-9",), methods=("resultant-elimination", "elimination-facts", "sign-property-as-stated",
+                                            "sign-property-on-(0,phi_TS)", "sign-property"),
        expected=Status.REFUTED, expected_reason=("the quartic is certified, but F > 0 also holds inside Region I next to "
                                                  "the barrier (phi in [phi_TS, S]); on (0, phi_TS) the property holds"))
 _claim("lemma-11", "The barrier radius", "Lemma 11, Eq. (A.3)",
        "On the BS, r = r_B = Vp_max l sin S / (Vp_max sin phi - Ve_max sin(phi - S)).",
-       _APPA, depends=("lemma-7",), methods=("sympy-derivation",), expected=C)
+       _APPA, depends=("lemma-7",), methods=("sympy-derivation", "end-points"), expected=C)
 _claim("theorem-5", "State-feedback controls of [17]", "Theorem 5",
        "The controls as stated (the sign test of Lemma 10 and the barrier test) match the geometric partition.",
        _APPA, depends=("lemma-10", "lemma-11", "lemma-4"), methods=("dense-grid-vs-partition",),

@@ -202,8 +202,8 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
     out.figures.append(value_function_figure(ctx.params, ctx.figure_dir))
 
 
-def _speed_pairs(p: GameParameters, quick: bool):
-    fr = [0.15, 0.35, 0.55, 0.75, 0.95] if not quick else [0.25, 0.75]
+def _speed_pairs(p: GameParameters, fr: list[float]):
+    """Pairs ``(V, V')`` with ``V' < V`` from the fractions ``fr`` of ``Ve_max`` (and ``V = Ve_max``)."""
     return [(a * p.Ve_max, b_ * p.Ve_max) for a in fr + [1.0] for b_ in fr if b_ < a]
 
 
@@ -226,7 +226,9 @@ def lemma_1(ctx: Context) -> Outcome:
                                  "componentwise order at equal s does not by itself place a point of TS inside R_S'. "
                                  "Steps c-i), c-ii) and d) are checked through the conclusion, by sampling.")
     p = ctx.params
-    pairs = _speed_pairs(p, ctx.quick)
+    # fractions of Ve_max: 15 speed pairs by default, 3 in a quick run, 55 in a thorough one
+    pairs = _speed_pairs(p, ctx.pick([0.15, 0.35, 0.55, 0.75, 0.95], quick=[0.25, 0.75],
+                                     thorough=[0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.95]))
     rng = np.random.default_rng(ctx.seed)
     n = ctx.samples(200_000, 20_000)
     x, y = rng.uniform(-1, 1, (2, n)) * 5 * p.l
@@ -310,13 +312,13 @@ def remark_2(ctx: Context) -> Outcome:
                f"{int(keep.sum())} states of quadrant I (0 < x, y < 5l): " + "; ".join(f"{k}: {v}" for k, v in facts_ok.items()))
     from ..figures import two_partitions_figure
     out.figures.append(two_partitions_figure(p, ctx.figure_dir))
-    out.errata.append({
-        "claim": "theorem-2", "kind": "typo", "location": "proof of Theorem 2, second case",
-        "printed": "within R_S' \\ R_S, Pi_P(Ve_max) dictates a straight line and Pi_P(Ve) rotation on site",
-        "derived": "within R_S' \\ R_S, Pi_P(Ve) goes straight (R_S' is its straight region) and Pi_P(Ve_max) rotates",
-        "detail": ("the two strategies are swapped in the text; Lemma 2's proof and Remark 2 have them the right way round "
-                   f"(checked on {int(band.sum())} sampled states of R_S' - R_S)."),
-    })
+    out.erratum(
+        claim="theorem-2", kind="typo", location="proof of Theorem 2, second case",
+        printed="within R_S' \\ R_S, Pi_P(Ve_max) dictates a straight line and Pi_P(Ve) rotation on site",
+        derived="within R_S' \\ R_S, Pi_P(Ve) goes straight (R_S' is its straight region) and Pi_P(Ve_max) rotates",
+        detail=("the two strategies are swapped in the text; Lemma 2's proof and Remark 2 have them the right way round "
+                f"(checked on {int(band.sum())} sampled states of R_S' - R_S)."),
+    )
     return out
 
 
@@ -386,12 +388,13 @@ def capture_basin(fields, l: float, horizon: float) -> dict:
 def _capture_basin_by_hji(out: Outcome, ctx: Context) -> None:
     """``hji-capture-basin``: Theorem 4's two sides by the level-set solution (independent of the barrier's geometry):
     where the barrier closes the tube of the capture disc stops growing (escape outside it), where it is open the
-    tube still grows at the end of the horizon. Two grids (one in ``--quick``): a tube that stalls on a coarse grid
-    only can be the grid's artefact (at rho_v = 0.9 h = 0.1 l stalls although the barrier is open)."""
+    tube still grows at the end of the horizon. Two grids (one in ``--quick``, three in ``--thorough``): a tube that
+    stalls on a coarse grid only can be the grid's artefact (at rho_v = 0.9 h = 0.1 l stalls although the barrier is
+    open)."""
     from ..game import hji
     p0 = ctx.params
     l, Vp = p0.l, p0.Vp_max
-    hs = (0.1,) if ctx.quick else (0.1, 0.05)
+    hs = ctx.pick((0.1, 0.05), quick=(0.1,), thorough=(0.1, 0.05, 0.025))
     horizon = 4.0 * l / Vp
     cases = []
     for rv, rd in BASIN_PAIRS:
@@ -429,9 +432,9 @@ def _capture_by_simulation(out: Outcome, ctx: Context) -> None:
     from .section5 import polar_grid
     p0 = ctx.params
     # (rho_v, rho_d) ratios: the user's own first, scaled by the user's Vp_max and l below
-    pairs = [(p0.rho_v, p0.rho_d)] + ([] if ctx.quick else [(0.3, 0.4), (0.8, 0.9), (0.5, 0.2)])
+    pairs = [(p0.rho_v, p0.rho_d)] + ctx.pick([(0.3, 0.4), (0.8, 0.9), (0.5, 0.2)], quick=[])
     rows, missed = [], []
-    n_r, n_phi = (6, 12) if ctx.quick else (14, 36)
+    n_r, n_phi = ctx.pick((14, 36), quick=(6, 12), thorough=(20, 48))
     for ve, b_ in pairs:
         q = GameParameters(l=p0.l, b=b_ * p0.l, Vp_max=p0.Vp_max, Ve_max=ve * p0.Vp_max, Ve=0.5 * ve * p0.Vp_max, q1=p0.q1)
         if q.barrier_closes:

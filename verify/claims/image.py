@@ -100,21 +100,21 @@ def proposition_3(ctx: Context) -> Outcome:
                                   domain=_CAM)], key="misprints")
     cx = _hyperbolic_counterexample()
     out.evidence["hypothesis_counterexample"] = cx
-    out.errata.append({
-        "kind": "hypothesis", "location": "proof of Proposition 3; table of Sec. 6.1",
-        "printed": "xi in [0,1] and psi >= 0, so |xi + psi| = xi + psi", "derived": "needs only xi + psi > 0; the printed table violates psi >= 0",
-        "printed_latex": r"\psi \ge 0", "derived_latex": r"\xi + \psi > 0",
-        "detail": ("the printed table gives psi = 2 d_fv - 1 < 0 (parabolic, d_fv < 1/2) and psi = d(1 - 2 d_fv)/sqrt(d^2 + 4 d_fv^2) < 0 "
-                   "(hyperbolic, d_fv > 1/2), so the proof's hypothesis does not follow from it. The formula holds exactly when "
-                   f"xi + psi > 0; for the hyperbolic entry with d_fv > 1 it fails (example: {cx['mirror']}, xi + psi = {cx['xi_plus_psi']}: "
-                   "the image is the reflection of the point through the centre). Whether the table itself is right is the mirror-table claim."),
-    })
-    out.errata.append({
-        "kind": "notation", "location": "Sec. 6.3 (polar coordinates), proof of Proposition 3",
-        "printed": "phi = tan^{-1}(x/y); tan(phi_bar) = tan(phi) hence phi_bar = phi", "derived": "phi = atan2(x, y); phi_bar = phi because (x_bar, y_bar) = lambda (x, y), lambda > 0",
-        "printed_latex": r"\phi = \tan^{-1}(x/y)", "derived_latex": r"\phi = \operatorname{atan2}(x, y)",
-        "detail": "equal tangents leave phi_bar = phi + pi open; the angle must be the four-quadrant one and the proof needs the sign of lambda.",
-    })
+    out.erratum(
+        kind="hypothesis", location="proof of Proposition 3; table of Sec. 6.1",
+        printed="xi in [0,1] and psi >= 0, so |xi + psi| = xi + psi", derived="needs only xi + psi > 0; the printed table violates psi >= 0",
+        printed_latex=r"\psi \ge 0", derived_latex=r"\xi + \psi > 0",
+        detail=("the printed table gives psi = 2 d_fv - 1 < 0 (parabolic, d_fv < 1/2) and psi = d(1 - 2 d_fv)/sqrt(d^2 + 4 d_fv^2) < 0 "
+                "(hyperbolic, d_fv > 1/2), so the proof's hypothesis does not follow from it. The formula holds exactly when "
+                f"xi + psi > 0; for the hyperbolic entry with d_fv > 1 it fails (example: {cx['mirror']}, xi + psi = {cx['xi_plus_psi']}: "
+                "the image is the reflection of the point through the centre). Whether the table itself is right is the mirror-table claim."),
+    )
+    out.erratum(
+        kind="notation", location="Sec. 6.3 (polar coordinates), proof of Proposition 3",
+        printed="phi = tan^{-1}(x/y); tan(phi_bar) = tan(phi) hence phi_bar = phi", derived="phi = atan2(x, y); phi_bar = phi because (x_bar, y_bar) = lambda (x, y), lambda > 0",
+        printed_latex=r"\phi = \tan^{-1}(x/y)", derived_latex=r"\phi = \operatorname{atan2}(x, y)",
+        detail="equal tangents leave phi_bar = phi + pi open; the angle must be the four-quadrant one and the proof needs the sign of lambda.",
+    )
     out.derive(r"\pi_{\Omega_\psi}(x_s,y_s,z_s)", tex(sp.Matrix(P.ray_to_plane).T))
     out.derive(r"(\bar x, \bar y)\big|_{z=z_0}", tex(sp.Matrix(P.on_plane).T))
     out.derive(r"\bar r\ (k = \xi+\psi > 0)", tex(R.rbar_from_norm))
@@ -144,21 +144,21 @@ def lemma_3(ctx: Context) -> Outcome:
     out.evidence["exact_domain"] = "xi >= 0 (in particular xi in [0, 1]), z0 < 0, r >= 0: g' > 0 everywhere iff xi + psi > 0"
     cx = _hyperbolic_counterexample()
     out.evidence["counterexample_outside_domain"] = cx
-    out.errata.append({
-        "kind": "hypothesis", "location": "proof of Lemma 3",
-        "printed": "dg/dr > 0 iff xi sqrt(r^2+z0^2) - z0 - r^2 xi (r^2+z0^2)^{-1/2} > 0", "derived": "dg/dr > 0 iff (xi + psi)(...) > 0",
-        "printed_latex": r"g'(r) > 0 \iff \xi\sqrt{r^2+z_0^2} - z_0 - r^2\xi(r^2+z_0^2)^{-1/2} > 0",
-        "derived_latex": r"\operatorname{sign} g'(r) = \operatorname{sign}(\xi+\psi)",
-        "detail": ("the proof drops the factor (xi + psi); the lemma holds iff xi + psi > 0. With the printed hyperbolic table entry "
-                   f"d = 1, d_fv = 2 (xi + psi = {cx['xi_plus_psi']}), g(1) = {cx['g(1)']:.6f} > g(2) = {cx['g(2)']:.6f} at z0 = -1."),
-    })
+    out.erratum(
+        kind="hypothesis", location="proof of Lemma 3",
+        printed="dg/dr > 0 iff xi sqrt(r^2+z0^2) - z0 - r^2 xi (r^2+z0^2)^{-1/2} > 0", derived="dg/dr > 0 iff (xi + psi)(...) > 0",
+        printed_latex=r"g'(r) > 0 \iff \xi\sqrt{r^2+z_0^2} - z_0 - r^2\xi(r^2+z_0^2)^{-1/2} > 0",
+        derived_latex=r"\operatorname{sign} g'(r) = \operatorname{sign}(\xi+\psi)",
+        detail=("the proof drops the factor (xi + psi); the lemma holds iff xi + psi > 0. With the printed hyperbolic table entry "
+                f"d = 1, d_fv = 2 (xi + psi = {cx['xi_plus_psi']}), g(1) = {cx['g(1)']:.6f} > g(2) = {cx['g(2)']:.6f} at z0 = -1."),
+    )
     add_comparisons(out, [compare("g in Theorem 3", printed.theorem3_g(), printed.lemma3_g(), location="Theorem 3 (last line)",
                                   kind_if_different="typo", claim="theorem-3", domain=_CAM,
                                   detail="Theorem 3 restates 'the function in Lemma 3' with the radicand swallowing -z0: "
                                          "sqrt(r^2 + z0^2 - z0) for sqrt(r^2 + z0^2) - z0")], key="misprints")
     from ..certify import R_RANGE, lemma3_certificate
     from ..registry import Status
-    full_r = ("0", "1") if ctx.quick else (R_RANGE if ctx.thorough else ("0", "4"))   # route 1 always covers R_RANGE
+    full_r = ctx.pick(("0", "4"), quick=("0", "1"), thorough=R_RANGE)   # route 1 always covers R_RANGE
     lc = lemma3_certificate(R_RANGE, full_r_range=full_r)
     out.evidence["arb_certificate"] = lc
     dom = lc["domain"]

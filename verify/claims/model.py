@@ -60,14 +60,14 @@ def eq_2(ctx: Context) -> Outcome:
     }
     facts_method(out, "exact-polytope-image", facts,
                  "image of the control square = {|nu| + b|omega| <= Vp}: the bound holds and every boundary point is attained")
-    out.errata.append({
-        "kind": "notation", "location": "Eq. (2), third line",
-        "printed": "|omega^max| <= (Vp_max - |nu|)/b", "derived": "|omega| <= omega_max(nu) = (Vp_max - |nu|)/b, with equality attained",
-        "printed_latex": r"|\omega^{\max}| \le \frac{1}{b}(V_p^{\max} - |\nu|)",
-        "derived_latex": r"|\omega| \le \omega^{\max}(\nu) = \frac{1}{b}(V_p^{\max} - |\nu|)",
-        "detail": ("the printed inequality bounds the bound itself; what holds (and is tight) is |omega| <= (Vp - |nu|)/b. "
-                   "The citation '[2,?]' beside it is unresolved in the text."),
-    })
+    out.erratum(
+        kind="notation", location="Eq. (2), third line",
+        printed="|omega^max| <= (Vp_max - |nu|)/b", derived="|omega| <= omega_max(nu) = (Vp_max - |nu|)/b, with equality attained",
+        printed_latex=r"|\omega^{\max}| \le \frac{1}{b}(V_p^{\max} - |\nu|)",
+        derived_latex=r"|\omega| \le \omega^{\max}(\nu) = \frac{1}{b}(V_p^{\max} - |\nu|)",
+        detail=("the printed inequality bounds the bound itself; what holds (and is tight) is |omega| <= (Vp - |nu|)/b. "
+                "The citation '[2,?]' beside it is unresolved in the text."),
+    )
     out.evidence["vertex_images"] = [[str(a), str(c)] for a, c in W.vertex_images]
     out.derive(r"(\nu,\omega)^T = M (u_1,u_2)^T,\; M", tex(W.matrix))
     out.derive(r"\text{vertex images}", r",\;".join(f"({tex(a)}, {tex(c)})" for a, c in W.vertex_images))

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from ..game import Synthesis
-from ..ocp import solve_batch, structured_min_time
+from ..ocp import is_turn_tie, solve_batch, structured_min_time
 from ..params import GameParameters
 from ..registry import Context, Outcome, Status, check
 
@@ -42,6 +42,18 @@ def partition_label(u1: float, u2: float) -> str:
     if u1 == u2:
         return "straight" if u1 > 0 else "backward"
     return "rotate_cw" if u1 > u2 else "rotate_ccw"
+
+
+#: two rotation senses whose replies differ by at most this (relative) are tied (the solves are accurate to ~1e-8)
+TURN_TIE_TOL = 1e-6
+
+
+def _turn_tie(r: dict, partition_action: str) -> bool:
+    """Whether the OCP's first action is a tie between the two rotation senses (and the partition rotates too)."""
+    tt = r.get("turn_times")
+    if not tt or not (str(r.get("action")).startswith("rotate") and partition_action.startswith("rotate")):
+        return False
+    return is_turn_tie(tt, TURN_TIE_TOL)
 
 
 def _stratified_states(Sy: Synthesis, per: int, rng) -> list[tuple[str, float, float]]:
@@ -84,12 +96,20 @@ def partition_ocp(ctx: Context) -> Outcome:
     out = Outcome()
     rng = np.random.default_rng(ctx.seed + 4)
     per = ctx.samples(18, 2, 36)  # >= 300 states over three parameter sets by default (issue 4), ~1000 over five when thorough
-    params_sets = variant_parameters(ctx.params, more=ctx.thorough)
-    rows, summary = [], {}
+    params_sets = variant_parameters(ctx.params, more=ctx.pick(False, thorough=True))
+    rows, summary, confirm = [], {}, []
     for k, p in enumerate(params_sets):
         Sy = Synthesis.from_params(p)   # built once per parameter set: its tables take seconds
         states = _stratified_states(Sy, per, rng)
         res = solve_batch(p, [(a, c) for _, a, c in states], p.Ve_max, jobs=ctx.jobs)
+        # the outer maximization ran solver-free (closed-form scan); IPOPT's own outer maximization confirms it
+        # at the first state of every stratum
+        first = sorted({name: i for i, (name, _, _) in reversed(list(enumerate(states)))}.values())
+        conf = solve_batch(p, [states[i][1:] for i in first], p.Ve_max, jobs=ctx.jobs, general=False, outer="ipopt")
+        for i, r in zip(first, conf):
+            confirm.append({"params": k, "stratum": states[i][0], "x": states[i][1], "y": states[i][2],
+                            "scan_value": res[i]["value"], "ipopt_value": r["value"],
+                            "scan_minus_ipopt": res[i]["value"] - r["value"]})
         part = Sy.partition
         xs = np.array([a for _, a, _ in states])
         ys = np.array([c for _, _, c in states])
@@ -100,7 +120,8 @@ def partition_ocp(ctx: Context) -> Outcome:
             rows.append({"params": k, "stratum": stratum, "x": a, "y": c, "partition_action": act, "ocp_action": r["action"],
                          "ocp_value": r["value"], "synthesis_value": float(V), "value_gap": dv,
                          "general_action": r.get("general_action"), "general_T": r.get("general_T"),
-                         "general_switches": r.get("general_switches"), "general_converged": r.get("general_converged")})
+                         "general_switches": r.get("general_switches"), "general_converged": r.get("general_converged"),
+                         "turn_times": r.get("turn_times"), "turn_tie": _turn_tie(r, act)})
     for row in rows:
         s = summary.setdefault(row["stratum"], {"n": 0, "action_agree": 0, "value_agree": 0, "worst_value_gap": 0.0})
         s["n"] += 1
@@ -109,46 +130,72 @@ def partition_ocp(ctx: Context) -> Outcome:
         s["value_agree"] += ok_v
         s["worst_value_gap"] = max(s["worst_value_gap"], abs(row["value_gap"]))
     n = len(rows)
-    act_bad = [r for r in rows if r["partition_action"] != r["ocp_action"]]
+    act_tied = [r for r in rows if r["partition_action"] != r["ocp_action"] and r["turn_tie"]]
+    act_bad = [r for r in rows if r["partition_action"] != r["ocp_action"] and not r["turn_tie"]]
     val_bad = [r for r in rows if abs(r["value_gap"]) > 1e-4 * (1 + r["synthesis_value"])]
     gen_ok = [r for r in rows if r["general_converged"]]
-    gen_confirms = [r for r in gen_ok if r["general_action"] == r["ocp_action"] and (r["general_switches"] or 0) <= 1
+    gen_confirms = [r for r in gen_ok if (r["general_action"] == r["ocp_action"]
+                                          or (r["turn_tie"] and str(r["general_action"]).startswith("rotate")))
+                    and (r["general_switches"] or 0) <= 1
                     and abs(r["general_T"] - r["ocp_value"]) <= 2e-3 * (1 + r["ocp_value"])]
     out.evidence.update({
         "states": n, "parameter_sets": [q.to_dict() for q in params_sets], "by_stratum": summary,
-        "first_action_disagreements": act_bad[:10], "capture_time_disagreements": sorted(val_bad, key=lambda r: -abs(r["value_gap"]))[:10],
+        "first_action_disagreements": act_bad[:10], "first_action_ties": len(act_tied), "tied_examples": act_tied[:5],
+        "tie_rule": (f"the OCP's two rotation senses give the same time to {TURN_TIE_TOL:g} (1 + T) against the evader's "
+                     "line (ocp.reply_by_turn_sense; the solves are accurate to ~1e-8): the OCP prefers neither, so a "
+                     "partition action of the other rotation is a tie, and so is a general solve's"),
+        "capture_time_disagreements": sorted(val_bad, key=lambda r: -abs(r["value_gap"]))[:10],
         "general_solves_converged": len(gen_ok), "general_confirms_structure": len(gen_confirms),
         "note": ("ocp_value is the evader's best straight line against the pursuer's best response (a lower bound on the game "
                  "value); a positive value_gap means the synthesis' value is below what the evader can force.")})
     strata_bad = sorted({r["stratum"] for r in act_bad})
+    tied_strata = sorted({r["stratum"] for r in act_tied})
     out.method("first-action", Status.VERIFIED if not act_bad else Status.REFUTED,
-               f"{n - len(act_bad)} of {n} states: the OCP's first pursuer action equals the partition's"
-               + (f"; the others are in {strata_bad} (beside the DS an evader committed to a line can make the "
-                  "anticipating pursuer prefer the other turn)" if act_bad else ""))
+               f"{n - len(act_bad) - len(act_tied)} of {n} states: the OCP's first pursuer action equals the partition's"
+               + (f"; at {len(act_tied)} (in {tied_strata}) the partition takes the other rotation where the OCP's two "
+                  f"rotation senses tie to {TURN_TIE_TOL:g} (1 + T) against the evader's best line (its maximum lies where "
+                  "the two turns cross)" if act_tied else "")
+               + (f"; {len(act_bad)} disagree, in {strata_bad}" if act_bad else ""))
     worst = max((abs(r["value_gap"]) for r in rows), default=0.0)
     by = {k: f"{v['value_agree']}/{v['n']}" for k, v in summary.items()}
-    out.method("capture-time", Status.VERIFIED if not val_bad else Status.REFUTED,
-               f"{n - len(val_bad)} of {n} states agree to 1e-4 (1 + V); worst gap {worst:.3g}; by stratum {by}")
+    # the scan maximizes over twice IPOPT's headings: it may find a better line (scan above), never a worse one
+    # beyond the two refinements' tolerance (1e-9 in alpha; the maximum is flat, so ~1e-8 in value)
+    scan_short = [c for c in confirm if c["scan_minus_ipopt"] < -1e-6 * (1 + c["ipopt_value"])]
+    out.evidence["outer_maximization"] = {
+        "method": ("solver-free closed-form scan over 144 headings and 2001 rotation times with bounded refinements "
+                   "(ocp.best_straight_line), IPOPT solving the pursuer's reply to the line found; value = the smaller "
+                   "reply. Confirmed by IPOPT's own outer maximization (72 headings, each an IPOPT solve) at the first "
+                   "state of every stratum"),
+        "confirmed_states": len(confirm), "scan_below_ipopt": len(scan_short),
+        "largest_abs_difference": max((abs(c["scan_minus_ipopt"]) for c in confirm), default=None),
+        "states": confirm}
+    cap_status = Status.REFUTED if val_bad else Status.VERIFIED
+    if scan_short:
+        cap_status = Status.FAILED
+    out.method("capture-time", cap_status,
+               f"{n - len(val_bad)} of {n} states agree to 1e-4 (1 + V); worst gap {worst:.3g}; by stratum {by}; the "
+               f"solver-free outer maximization agrees with IPOPT's at {len(confirm) - len(scan_short)} of {len(confirm)} "
+               f"sampled states" + (" (undecided: the scan found a worse line than IPOPT)" if scan_short else ""))
     out.figures.append(_trajectories_figure(ctx))
     out.method("general-confirms-structure", Status.VERIFIED if len(gen_confirms) == len(gen_ok) and gen_ok else Status.FAILED,
                f"the multiple-shooting solve (60 intervals, no assumed structure) converged at {len(gen_ok)} of {n} states and "
-               f"confirmed rotate-then-straight (at most one switch, same first action, same time to 2e-3) at {len(gen_confirms)}")
+               f"confirmed rotate-then-straight (at most one switch, same first action or either rotation where the OCP ties, same time to 2e-3) at {len(gen_confirms)}")
     return out
 
 
 def _trajectories_figure(ctx: Context) -> str:
     """A few general (unstructured) OCP solutions against the evader's best line, mapped to the reduced space."""
     from ..figures import ocp_trajectories_figure
-    from ..ocp import evader_optimum, general_min_time
+    from ..ocp import best_straight_line, general_min_time
     p = ctx.params
     trajs = []
     for x0, y0 in [(0.4, 1.4), (2.5, 1.0), (1.5, -2.0), (-3.0, 0.5), (0.3, 3.2), (-1.2, -1.4)][: ctx.samples(6, 2)]:
-        e = evader_optimum(p, x0, y0, p.Ve_max)
-        g = general_min_time(p, x0, y0, e.alpha, p.Ve_max, N=60)
+        _, alpha = best_straight_line(p, x0, y0, p.Ve_max)
+        g = general_min_time(p, x0, y0, alpha, p.Ve_max, N=60)
         if not g.converged:
             continue
         t = g.times
-        E = np.array([x0, y0])[:, None] + p.Ve_max * t[None, :] * np.array([[math.sin(e.alpha)], [math.cos(e.alpha)]])
+        E = np.array([x0, y0])[:, None] + p.Ve_max * t[None, :] * np.array([[math.sin(alpha)], [math.cos(alpha)]])
         rel = E - g.states[:2]
         th = g.states[2]
         trajs.append((rel[0] * np.sin(th) - rel[1] * np.cos(th), rel[0] * np.cos(th) + rel[1] * np.sin(th), ""))
@@ -162,7 +209,7 @@ def universal_surface(ctx: Context) -> Outcome:
     p = ctx.params
     Sy = Synthesis.from_params(p)
     S = Sy.partition.surfaces
-    ys = S.y_c * np.array([1.05, 1.5, 2.0, 3.0, 5.0] if not ctx.quick else [1.5, 3.0])
+    ys = S.y_c * np.array(ctx.pick([1.05, 1.5, 2.0, 3.0, 5.0], quick=[1.5, 3.0]))
     states = [(0.0, float(v)) for v in ys] + [(0.0, -float(v)) for v in ys[:2]]
     res = solve_batch(p, states, p.Ve_max, jobs=ctx.jobs)
     rows = []
@@ -184,16 +231,16 @@ def universal_surface(ctx: Context) -> Outcome:
                    f"at {len(bad)} of {len(rows)} US states a straight line off the axis forces a later capture: at (0, {w['y']:.4g}) "
                    f"running {w['evader_best_alpha_deg']:.3g} deg off the heading gives {w['ocp_value']:.6g} > {w['US_value']:.6g} "
                    "against the pursuer's best reply (a lower bound on the value)")
-        out.errata.append({
-            "kind": "false", "location": "Sec. 4.2, Table 1 (US), Lemma 5",
-            "printed": "on the US the pursuer goes straight and the evader runs directly away (V = (y - l)/(Vp - Ve))",
-            "derived": f"the evader does better by running obliquely: at (0, {w['y']:.4g}) it forces {w['ocp_value']:.6g} > {w['US_value']:.6g}",
-            "detail": ("CasADi minimum-time replies (rotate-then-straight, confirmed by an unstructured multiple-shooting solve) to an "
-                       "evader running on a straight line off the axis; since the evader can commit to that line, the value on the US "
-                       "is at least that, above the printed one. Radial flight is the evader's worst straight line near the axis "
-                       "(the pursuer then needs no turn)."),
-            "witness": w,
-        })
+        out.erratum(
+            kind="false", location="Sec. 4.2, Table 1 (US), Lemma 5",
+            printed="on the US the pursuer goes straight and the evader runs directly away (V = (y - l)/(Vp - Ve))",
+            derived=f"the evader does better by running obliquely: at (0, {w['y']:.4g}) it forces {w['ocp_value']:.6g} > {w['US_value']:.6g}",
+            detail=("CasADi minimum-time replies (rotate-then-straight, confirmed by an unstructured multiple-shooting solve) to an "
+                    "evader running on a straight line off the axis; since the evader can commit to that line, the value on the US "
+                    "is at least that, above the printed one. Radial flight is the evader's worst straight line near the axis "
+                    "(the pursuer then needs no turn)."),
+            witness=w,
+        )
     else:
         out.method("evader-optimality-ocp", Status.VERIFIED, "no straight line beats radial flight on the sampled US states")
     return out
@@ -205,7 +252,7 @@ def dispersal_surface(ctx: Context) -> Outcome:
     out = Outcome()
     p = ctx.params
     Sy = Synthesis.from_params(p)
-    xs = p.l * np.array([1.3, 2.0, 3.0, 5.0] if not ctx.quick else [2.0, 3.5])
+    xs = p.l * np.array(ctx.pick([1.3, 2.0, 3.0, 5.0], quick=[2.0, 3.5]))
     states = [(float(v), 0.0) for v in xs] + [(-float(xs[0]), 0.0)]
     res = solve_batch(p, states, p.Ve_max, jobs=ctx.jobs)
     rows, ties = [], 0
@@ -282,32 +329,55 @@ def _ds_against_hji(out: Outcome, p: GameParameters, rows: list, ctx: Context) -
 
 
 def costate_outcome(out: Outcome, ctx: Context) -> None:
-    """The OCP's multipliers of the initial-state constraint against ``grad V`` of the synthesis (Regions I and II)."""
-    from ..ocp import evader_optimum, general_min_time
+    """The OCP's multipliers of the initial-state constraint against ``grad V`` of the synthesis (Regions I and II).
+
+    ``dT*/dE0 = grad V`` holds where the evader's best committed line is its optimal play, with a unique pursuer
+    reply: states where the line's bound differs from the synthesis' value (beyond partition-ocp's 1e-4 (1 + V)) or
+    where the pursuer's two rotation senses tie against it (the max-min sits on a crossing, whose multiplier is one
+    branch's) are excluded with the reason, and the next sampled state of the family is taken.
+    """
+    from ..ocp import best_straight_line, general_min_time, reply_by_turn_sense
     p = ctx.params
     Sy = Synthesis.from_params(p)
     rng = np.random.default_rng(ctx.seed + 6)
     x, y = rng.uniform(-2.0, 2.0, (2, 20000)) * p.l
     F = Sy.value(x, y)
-    pick = [i for code in (1, 3) for i in np.flatnonzero((F.family == code) & (np.hypot(x, y) > 1.05 * p.l))[: ctx.samples(4, 1)]]
+    want = ctx.samples(4, 1)
     N = 120
-    rows = []
-    for i in pick:
-        e = evader_optimum(p, float(x[i]), float(y[i]), p.Ve_max)
-        g = general_min_time(p, float(x[i]), float(y[i]), e.alpha, p.Ve_max, N=N)
-        if not g.converged:
-            rows.append({"x": float(x[i]), "y": float(y[i]), "converged": False})
-            continue
-        lam = np.array(g.extra["costate0"][:2])
-        grad = np.array([float(F.Vx[i]), float(F.Vy[i])])
-        rows.append({"x": float(x[i]), "y": float(y[i]), "family": int(F.family[i]), "ocp_costate": lam.tolist(),
-                     "grad_V": grad.tolist(), "relative_error": float(np.linalg.norm(lam - grad) / np.linalg.norm(grad)),
-                     "converged": True})
+    rows, excluded = [], []
+    for code in (1, 3):
+        taken = 0
+        for i in np.flatnonzero((F.family == code) & (np.hypot(x, y) > 1.05 * p.l))[: 10 * want]:
+            if taken == want:
+                break
+            xi, yi, Vi = float(x[i]), float(y[i]), float(F.V[i])
+            bound, alpha = best_straight_line(p, xi, yi, p.Ve_max)
+            turns = reply_by_turn_sense(p, xi, yi, alpha, p.Ve_max)
+            if abs(bound - Vi) > 1e-4 * (1 + Vi):
+                excluded.append({"x": xi, "y": yi, "family": code, "reason": "line bound differs from the synthesis",
+                                 "line_bound": bound, "synthesis_value": Vi})
+                continue
+            if is_turn_tie(turns, TURN_TIE_TOL):
+                excluded.append({"x": xi, "y": yi, "family": code, "reason": "the two rotation senses tie",
+                                 "turn_times": list(turns)})
+                continue
+            taken += 1
+            g = general_min_time(p, xi, yi, alpha, p.Ve_max, N=N)
+            if not g.converged:
+                rows.append({"x": xi, "y": yi, "converged": False})
+                continue
+            lam = np.array(g.extra["costate0"][:2])
+            grad = np.array([float(F.Vx[i]), float(F.Vy[i])])
+            rows.append({"x": xi, "y": yi, "family": int(F.family[i]), "ocp_costate": lam.tolist(),
+                         "grad_V": grad.tolist(), "relative_error": float(np.linalg.norm(lam - grad) / np.linalg.norm(grad)),
+                         "converged": True})
     errs = [r["relative_error"] for r in rows if r["converged"]]
     tol = 2e-2  # the switch is located only to one interval of the N = 120 grid (<= 2% of the capture time here)
-    out.evidence["ocp_multipliers"] = {"states": rows, "N": N, "tolerance": tol,
+    out.evidence["ocp_multipliers"] = {"states": rows, "excluded": excluded, "N": N, "tolerance": tol,
                                        "meaning": "multiplier of the initial-state constraint = dT*/dE0 = grad V at the evader's optimum"}
     ok = bool(errs) and max(errs) <= tol and len(errs) == len(rows)
     out.method("ocp-multipliers", Status.VERIFIED if ok else Status.FAILED if not errs or len(errs) < len(rows) else Status.REFUTED,
                f"CasADi/IPOPT multipliers at t = 0 against grad V at {len(errs)} states of Regions I and II: worst relative "
-               f"error {max(errs) if errs else float('nan'):.2e} (tolerance {tol:g}, the grid resolution of the switch)")
+               f"error {max(errs) if errs else float('nan'):.2e} (tolerance {tol:g}, the grid resolution of the switch)"
+               + (f"; {len(excluded)} sampled state(s) excluded (line bound off the synthesis, or a tie of the two turns)"
+                  if excluded else ""))

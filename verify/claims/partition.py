@@ -99,17 +99,17 @@ def sign_property_outcome(out: Outcome, ctx: Context) -> None:
                    f"grid reaching 1e-9 of the TS, the BS and the axes)")
     if bad.any():
         k = int(np.argmax(bad))
-        out.errata.append({
-            "kind": "hypothesis", "location": "Lemma 10",
-            "printed": "if the right term of (A.2) is > 0, the state is above the TS (in R_R)",
-            "derived": "true for phi in (0, phi_TS) only; near the barrier F > 0 inside Region I",
-            "printed_latex": r"F(r,\phi) > 0 \Rightarrow (r,\phi) \in R_R",
-            "derived_latex": r"F(r,\phi) > 0,\ 0<\phi<\phi_{TS} \Rightarrow (r,\phi) \in R_R",
-            "detail": (f"counterexample: (x, y) = ({x[k]:.6g}, {y[k]:.6g}), phi = {ph[k]:.6g} in [phi_TS, S] = "
-                       f"[{S.phi_TS:.6g}, {S.usable_part_angle:.6g}], F = {F[k]:.3g} > 0, but the state is in Region I "
-                       "(its straight path from the UP reaches it before the switch). Theorem 5 applies the test only "
-                       "on (0, phi_TS), where it holds."),
-        })
+        out.erratum(
+            kind="hypothesis", location="Lemma 10",
+            printed="if the right term of (A.2) is > 0, the state is above the TS (in R_R)",
+            derived="true for phi in (0, phi_TS) only; near the barrier F > 0 inside Region I",
+            printed_latex=r"F(r,\phi) > 0 \Rightarrow (r,\phi) \in R_R",
+            derived_latex=r"F(r,\phi) > 0,\ 0<\phi<\phi_{TS} \Rightarrow (r,\phi) \in R_R",
+            detail=(f"counterexample: (x, y) = ({x[k]:.6g}, {y[k]:.6g}), phi = {ph[k]:.6g} in [phi_TS, S] = "
+                    f"[{S.phi_TS:.6g}, {S.usable_part_angle:.6g}], F = {F[k]:.3g} > 0, but the state is in Region I "
+                    "(its straight path from the UP reaches it before the switch). Theorem 5 applies the test only "
+                    "on (0, phi_TS), where it holds."),
+        )
 
 
 def theorem5_outcome(out: Outcome, ctx: Context) -> None:
@@ -149,18 +149,18 @@ def theorem5_outcome(out: Outcome, ctx: Context) -> None:
                    "although the state is above the TS (rotation)")
     if wrong.any() and wedge["phi_star"] is not None:
         i = int(idx[0])
-        out.errata.append({
-            "kind": "false", "location": "Theorem 5 (1a), (2a)",
-            "printed": "phi in (0, phi_TS): rotate iff the Lemma 10 equation >= 0, straight iff < 0",
-            "derived": "rotate iff r >= r_phi = min R_phi (as Theorem 3 does); the sign test fails where F_phi has three positive roots",
-            "printed_latex": r"\phi\in(0,\phi_{TS}):\ F(r,\phi) \ge 0 \iff (r,\phi)\in R_R",
-            "derived_latex": r"\phi\in(0,\phi_{TS}):\ r \ge r_\phi = \min R_\phi \iff (r,\phi)\in R_R",
-            "detail": (f"for phi < phi* = {wedge['phi_star']:.6g} rad, F_phi has positive roots r_TS < r_2 < r_3 (the extra two lie on "
-                       "the continuation of Eq. (9) to s near -pi, not on the TS); between r_2 and r_3, F < 0 but the state is above "
-                       f"the TS, in R_R. Example: (x, y) = ({x[i]:.6g}, {y[i]:.6g}), F = {quartic_value(S, r[i], ph[i]):.3g}: "
-                       "Theorem 5 says straight, the partition rotates."),
-            "witness": ex[0] if ex else None,
-        })
+        out.erratum(
+            kind="false", location="Theorem 5 (1a), (2a)",
+            printed="phi in (0, phi_TS): rotate iff the Lemma 10 equation >= 0, straight iff < 0",
+            derived="rotate iff r >= r_phi = min R_phi (as Theorem 3 does); the sign test fails where F_phi has three positive roots",
+            printed_latex=r"\phi\in(0,\phi_{TS}):\ F(r,\phi) \ge 0 \iff (r,\phi)\in R_R",
+            derived_latex=r"\phi\in(0,\phi_{TS}):\ r \ge r_\phi = \min R_\phi \iff (r,\phi)\in R_R",
+            detail=(f"for phi < phi* = {wedge['phi_star']:.6g} rad, F_phi has positive roots r_TS < r_2 < r_3 (the extra two lie on "
+                    "the continuation of Eq. (9) to s near -pi, not on the TS); between r_2 and r_3, F < 0 but the state is above "
+                    f"the TS, in R_R. Example: (x, y) = ({x[i]:.6g}, {y[i]:.6g}), F = {quartic_value(S, r[i], ph[i]):.3g}: "
+                    "Theorem 5 says straight, the partition rotates."),
+            witness=ex[0] if ex else None,
+        )
     if not wrong.any():
         out.method("dense-grid-vs-partition", Status.VERIFIED, f"all {n} states agree")
     if unassigned.any():

@@ -110,14 +110,14 @@ def usable_part_claim(ctx: Context) -> Outcome:
     out.evidence["at_parameters"] = {"S_rad": p.S, "S_deg": math.degrees(p.S), "rho_v": p.rho_v,
                                      "arcs": {"front (robot drives forward)": f"|s| < {math.degrees(p.S):.4f} deg",
                                               "back (robot drives backward)": f"|s - 180 deg| < {math.degrees(p.S):.4f} deg"}}
-    out.errata.append({
-        "kind": "notation", "location": "Sec. 4.2",
-        "printed": "the usable part is an arc |s| < S", "derived": "two arcs: |s| < S and |s - pi| < S",
-        "printed_latex": r"\mathrm{UP} = \{|s| < S\}", "derived_latex": r"\mathrm{UP} = \{|\cos s| > \rho_v\} = \{|s| < S\} \cup \{|s-\pi| < S\}",
-        "detail": ("the DDR can also drive backwards (u1 = u2 = -Vp), so the terminal circle has a second usable arc "
-                   "behind the robot, the mirror image under y -> -y; the paper's single arc is the front one "
-                   "(quadrants I-II), and its statement holds there."),
-    })
+    out.erratum(
+        kind="notation", location="Sec. 4.2",
+        printed="the usable part is an arc |s| < S", derived="two arcs: |s| < S and |s - pi| < S",
+        printed_latex=r"\mathrm{UP} = \{|s| < S\}", derived_latex=r"\mathrm{UP} = \{|\cos s| > \rho_v\} = \{|s| < S\} \cup \{|s-\pi| < S\}",
+        detail=("the DDR can also drive backwards (u1 = u2 = -Vp), so the terminal circle has a second usable arc "
+                "behind the robot, the mirror image under y -> -y; the paper's single arc is the front one "
+                "(quadrants I-II), and its statement holds there."),
+    )
     out.derive(r"n\cdot f\big|_{r=l}", tex(U.normal_velocity))
     out.derive(r"\max_v \min_u n\cdot f", tex(U.penetration))
     out.derive(r"\rho\big|_{\mathrm{UP}}", tex(U.costate_magnitude))

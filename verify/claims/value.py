@@ -85,6 +85,15 @@ def axis_structure(p: GameParameters, speed: float, fields, fractions=(1.1, 1.3,
                                               default=float("nan"))}
 
 
+def _lattice_step(ctx: Context) -> float:
+    """The step (in ``l``) of the lattice of states ``value-hji`` compares on, and ``value-bounds`` reads orders on.
+
+    The thorough depth keeps the default lattice: it refines the HJI grids instead (``hji.DEPTHS``), and the
+    catalogue's thorough expectation of ``value-hji`` was measured on this lattice.
+    """
+    return ctx.pick(0.25, quick=0.5)
+
+
 @check("value-hji")
 def value_hji(ctx: Context) -> Outcome:
     """The synthesis's V against the HJI capture time, per family, with observed orders and extrapolated gaps."""
@@ -92,11 +101,11 @@ def value_hji(ctx: Context) -> Outcome:
     out = Outcome()
     p = ctx.params
     depth = ctx.depth
-    step = 0.5 if ctx.quick else 0.25
+    step = _lattice_step(ctx)
     # Ve_max at the run's depth, Ve one level coarser (hji.reference_depth); the other parameter sets of partition-ocp
     # one level coarser too (the budget of issue 10)
     cases = [(p, speed, hji.reference_depth(p, speed, depth)) for speed in (p.Ve_max, p.Ve)]
-    if not ctx.quick:
+    if ctx.pick(True, quick=False):
         cases += [(q, q.Ve_max, hji.COARSER[depth]) for q in variant_parameters(p)[1:]]
     specs = [hji.grid_sequence(q, speed, dep) for q, speed, dep in cases]
     mirror_spec = specs[0][0].full_plane()
@@ -284,7 +293,7 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: d
     fine = fields[-1]
     banded = BandedPartitionStrategy(p, speed, band=0.05 * p.l)
     pursuers = [hji.HJIPursuer(fine, banded), banded, PursuitStrategy(p)]
-    dt = {"quick": 0.02, "default": 0.01, "thorough": 0.005}[ctx.depth]
+    dt = ctx.pick(0.01, quick=0.02, thorough=0.005)
     t_max = 1.5 * fine.spec.horizon
     headings = np.linspace(0, 2 * np.pi, ctx.samples(12, 8, 32), endpoint=False)
     evaders = {"HJI evader": reduced_evader(fine.evader_direction),
@@ -356,12 +365,12 @@ def value_bounds(ctx: Context) -> Outcome:
     rows, runs, stall = [], {}, None
     for speed in (p.Ve_max, p.Ve):
         fields = hji.solve_sequence(p, speed, hji.reference_depth(p, speed, ctx.depth))
-        lx, ly = hji_states(p, speed, 0.5 if ctx.quick else 0.25)   # value-hji's lattice: its family orders
+        lx, ly = hji_states(p, speed, _lattice_step(ctx))   # value-hji's lattice: its family orders
         fam = Synthesis.from_params(p, speed=speed).value(lx, ly).family
         E = hji.extrapolate(fields, lx, ly)
         _, _, orders = hji.group_extrapolation(E, fam)
         states = bounds_states(p, speed, (lx, ly), fam, E.reached, rng, per)
-        r, info = _bounds_for_speed(p, speed, fields, states, orders, ctx, general=not ctx.quick)
+        r, info = _bounds_for_speed(p, speed, fields, states, orders, ctx, general=ctx.pick(True, quick=False))
         rows += r
         runs[f"V={speed:g}"] = {**info, "grids": [f.spec.h for f in fields]}
         if speed == p.Ve_max:
@@ -419,17 +428,17 @@ def value_bounds(ctx: Context) -> Outcome:
                            f"{np.round(run['mean_forward_speed'], 3).tolist()}" for run in paper_runs)
                + f"; the HJI pursuer captures at {np.round(np.array(stall['hji_pursuer_capture_time'], float), 3).tolist()}")
     if stalled:
-        out.errata.append({
-            "claim": "universal-surface", "kind": "false",
-            "printed": "Table 1: on the US the pursuer moves straight; off it (Region III) it rotates in place toward the evader",
-            "derived": ("as a state feedback the law is ill-posed on the US: both sides rotate toward the axis, so the closed "
-                        "loop slides on it, and Filippov's solution is the average of the two rotations, nu = 0, omega = w_x/y: "
-                        "the pursuer turns to keep the evader ahead and never advances"),
-            "detail": (f"an evader leaving the axis at 20 deg is never captured by Pi_P({p.Ve_max:g}) sampled at dt = "
-                       f"{', '.join(str(r['dt']) for r in paper_runs)} within {stall['t_max']:g} (mean forward speed "
-                       f"{paper_runs[-1]['mean_forward_speed']}), while the HJI-gradient pursuer captures it at "
-                       f"{stall['hji_pursuer_capture_time']}; a band or sliding rule on the axis is needed"),
-        })
+        out.erratum(
+            claim="universal-surface", kind="false",
+            printed="Table 1: on the US the pursuer moves straight; off it (Region III) it rotates in place toward the evader",
+            derived=("as a state feedback the law is ill-posed on the US: both sides rotate toward the axis, so the closed "
+                     "loop slides on it, and Filippov's solution is the average of the two rotations, nu = 0, omega = w_x/y: "
+                     "the pursuer turns to keep the evader ahead and never advances"),
+            detail=(f"an evader leaving the axis at 20 deg is never captured by Pi_P({p.Ve_max:g}) sampled at dt = "
+                    f"{', '.join(str(r['dt']) for r in paper_runs)} within {stall['t_max']:g} (mean forward speed "
+                    f"{paper_runs[-1]['mean_forward_speed']}), while the HJI-gradient pursuer captures it at "
+                    f"{stall['hji_pursuer_capture_time']}; a band or sliding rule on the axis is needed"),
+        )
     axis = [r for r in rows if r["x"] == 0.0]
     if axis:  # a slow evader's US starts beyond the state box (y_c > 4 l): no axis states to draw
         out.figures.append(value_bounds_axis_figure(p, axis, ctx.figure_dir))

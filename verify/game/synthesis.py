@@ -203,28 +203,27 @@ class Synthesis:
         qa, sa, Xa = q_tab[idx[act]].copy(), s_tab[idx[act]].copy(), X[:, act]
         scale = (abs(fam.q_hi - fam.q_lo) if fam.name != "III" else None)
         _, _, _, V, _, om = self._k
-        err = np.seterr(invalid="ignore", divide="ignore")
-        live = np.arange(act.size)
-        for _ in range(iters):
-            qq, ss, TT = qa[live], sa[live], Xa[:, live]
-            Fv, ang = self._state(fam, qq, ss)
-            F = Fv - TT
-            conv = np.hypot(*F) <= 1e-14 * (1 + np.hypot(*TT))
-            if conv.all():
-                break
-            hq = 1e-7 * (np.abs(qq) + 1.0)
-            Fq = (self._state(fam, qq + hq, ss)[0] - Fv) / hq
-            # dX/dsigma = om J X - V R d, with R d = (sin, cos) of the rotated direction
-            Fs = np.stack([om * Fv[1] - V * np.sin(ang), -om * Fv[0] - V * np.cos(ang)])
-            det = Fq[0] * Fs[1] - Fq[1] * Fs[0]
-            dq = np.nan_to_num((F[0] * Fs[1] - F[1] * Fs[0]) / det)
-            ds = np.nan_to_num((Fq[0] * F[1] - Fq[1] * F[0]) / det)
-            lim = 0.1 * (scale if scale else np.abs(qq) + 1.0)
-            qa[live] = qq - np.where(conv, 0.0, np.clip(dq, -lim, lim))
-            sa[live] = ss - np.where(conv, 0.0, np.clip(ds, -1.0, 1.0))
-            live = live[~conv]
-        F, _ = self._state(fam, qa, sa)
-        np.seterr(**err)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            live = np.arange(act.size)
+            for _ in range(iters):
+                qq, ss, TT = qa[live], sa[live], Xa[:, live]
+                Fv, ang = self._state(fam, qq, ss)
+                F = Fv - TT
+                conv = np.hypot(*F) <= 1e-14 * (1 + np.hypot(*TT))
+                if conv.all():
+                    break
+                hq = 1e-7 * (np.abs(qq) + 1.0)
+                Fq = (self._state(fam, qq + hq, ss)[0] - Fv) / hq
+                # dX/dsigma = om J X - V R d, with R d = (sin, cos) of the rotated direction
+                Fs = np.stack([om * Fv[1] - V * np.sin(ang), -om * Fv[0] - V * np.cos(ang)])
+                det = Fq[0] * Fs[1] - Fq[1] * Fs[0]
+                dq = np.nan_to_num((F[0] * Fs[1] - F[1] * Fs[0]) / det)
+                ds = np.nan_to_num((Fq[0] * F[1] - Fq[1] * F[0]) / det)
+                lim = 0.1 * (scale if scale else np.abs(qq) + 1.0)
+                qa[live] = qq - np.where(conv, 0.0, np.clip(dq, -lim, lim))
+                sa[live] = ss - np.where(conv, 0.0, np.clip(ds, -1.0, 1.0))
+                live = live[~conv]
+            F, _ = self._state(fam, qa, sa)
         res = np.hypot(*(F - Xa))
         oka = (res <= 1e-9 * (1 + np.hypot(*Xa))) & (qa >= fam.q_lo - 1e-12) & (qa <= fam.q_hi + 1e-12) & (sa >= -1e-12)
         oka &= sa <= self._sigma_end(fam, np.clip(qa, fam.q_lo, fam.q_hi)) * (1 + 1e-9) + 1e-12

@@ -20,7 +20,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Hashable, Mapping
 
-from .latex import STATUS_COLOURS, claim_label, latex_escape
+from ..registry import deviates
+from .escape import claim_label, latex_escape
+from .records import status_key
 
 __all__ = ["GraphLayout", "layout_graph", "dependency_graph_tikz"]
 
@@ -282,11 +284,6 @@ def layout_graph(claims: Mapping[str, Mapping[str, Any]]) -> GraphLayout:
     )
 
 
-def _deviates(rec: Mapping[str, Any]) -> bool:
-    """Status differs from the expectation (a failed hypothesis is not a deviation)."""
-    return rec.get("status") != rec.get("expected") and not rec.get("hypothesis_failed")
-
-
 def dependency_graph_tikz(claims: Mapping[str, Mapping[str, Any]]) -> str:
     """Draw the claim dependency graph as a ``tikzpicture``.
 
@@ -324,9 +321,8 @@ def dependency_graph_tikz(claims: Mapping[str, Mapping[str, Any]]) -> str:
         r"]",
     ]
     for cid, rec in claims.items():
-        status = rec.get("status")
-        key = status if status in STATUS_COLOURS else "unknown"
-        style = f"claim, fill=st{key}, text=sttext{key}" + (", deviates" if _deviates(rec) else "")
+        key = status_key(rec.get("status"))
+        style = f"claim, fill=st{key}, text=sttext{key}" + (", deviates" if deviates(rec) else "")
         # An explicit colour inside the link: hyperref's link colour would be unreadable on dark fills.
         text = rf"\hyperref[{claim_label(cid)}]{{\textcolor{{sttext{key}}}{{{latex_escape(cid)}}}}}"
         lines.append(rf"\node[{style}] ({name[cid]}) at ({layout.x[cid]:.3f},{layout.y(cid):.3f}) {{{text}}};")

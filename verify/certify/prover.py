@@ -1,4 +1,6 @@
-"""Rigorous certificates by Arb ball arithmetic: a generic branch-and-bound and the Section 6 uses of it.
+"""A general rigorous prover by Arb ball arithmetic (python-flint): branch-and-bound and exact SOS validation.
+
+Nothing here knows the paper; its certificates are in :mod:`verify.certify.paper`.
 
 :func:`prove_positive` proves ``f > 0`` on a box by recursive bisection with
 ``python-flint`` ``arb`` balls (rigorous enclosures, outward rounded). On every box
@@ -9,21 +11,16 @@ sign is replaced by the end point where ``f`` is smaller) and the mean-value for
 bisected; a point where the enclosure of ``f`` is ``<= 0`` ends the search with a
 witness.
 
-Two uses (Sec. 6, Appendix A):
-
-* :func:`lemma3_certificate`: ``dg/dr > 0`` (Lemma 3) on boxes of ``(r, xi, psi, z0)``
-  that contain the printed mirror table's image of realistic mirror sizes and heights
-  (:func:`mirror_domain`), with the full derivative and with its derived factors.
-* :func:`observation_6_2_certificate`: Observation 6.2 (2d) at given game parameters,
-  ``F(r, phi) < 0`` (Eq. (A.2)) on the closed box ``[0, phi_hi] x [0, l]`` with
-  ``phi_hi >= phi_TS`` rigorous, so no root of ``F_phi`` lies in ``(0, l]``.
+:func:`sos_certificate` searches a Putinar certificate ``p = s0 + sum_i s_i g_i`` (``s_i``
+sums of squares) with cvxpy + Clarabel, rounds it to rationals, makes the identity exact
+and validates every Gram matrix by an exact rational LDL^T (:func:`_ldl_pivots`).
 
 Box end points are exact rationals (``flint.fmpq``); bisection points are exact
 midpoints, so the boxes tile the initial box exactly. Constants of a SymPy
 expression are converted exactly (floats through their shortest decimal). The
 functions must be real on the box: a square root is taken of the non-negative part
-of its argument's enclosure (all square roots used here have arguments bounded
-below by a positive constant on the boxes).
+of its argument's enclosure (the caller makes sure square-root arguments are bounded
+below by a positive constant on its boxes).
 """
 from __future__ import annotations
 
@@ -37,13 +34,17 @@ from typing import Callable, Mapping, Sequence
 import sympy as sp
 from flint import arb, fmpq
 
-__all__ = ["ArbFunction", "Certificate", "prove_positive", "interval", "mirror_domain", "lemma3_functions",
-           "lemma3_certificate", "observation_6_2_certificate", "observation_6_2_sos"]
+__all__ = ["ArbFunction", "Certificate", "CertificateError", "Number", "prove_positive", "interval", "to_fmpq",
+           "enclosure", "dyadic_above", "sos_certificate"]
 
 Number = int | float | Fraction | fmpq | str | sp.Rational
 
 
-def _q(v: Number) -> fmpq:
+class CertificateError(ArithmeticError):
+    """A step of a proof could not be carried out rigorously (for example a non-finite enclosure)."""
+
+
+def to_fmpq(v: Number) -> fmpq:
     """An exact rational from an int, Fraction, SymPy rational, decimal string or float (shortest decimal)."""
     if isinstance(v, fmpq):
         return v
@@ -53,6 +54,9 @@ def _q(v: Number) -> fmpq:
         v = Fraction(str(sp.Rational(str(v))))
     v = Fraction(v)
     return fmpq(v.numerator, v.denominator)
+
+
+_q = to_fmpq
 
 
 # ----- interval helpers (tight where plain ball arithmetic is not) ---------------------------------------
@@ -391,212 +395,67 @@ def prove_positive(f: ArbFunction, box: Mapping[str, tuple[Number, Number]], *, 
     return cert
 
 
-# ----- Lemma 3 ------------------------------------------------------------------------------------------
-#: realistic mirror sizes and heights (metres): focus-vertex distance, focus-camera distance, height
-MIRROR_RANGES = {"d_fv": ("1/200", "1/10"), "d": ("1/100", "1/2"), "a": ("1/10", "2")}
-#: radii of the reduced space covered: [0, 10] (ten capture radii at the default l = 1)
-R_RANGE = ("0", "10")
-
-
-def mirror_domain(ranges: Mapping[str, tuple[Number, Number]] = MIRROR_RANGES, max_boxes: int = 20_000) -> dict:
-    """Boxes of ``(xi, psi, z0)`` containing the printed table's image of the mirror ranges, proven by Arb.
-
-    Parabolic: ``xi = 1``, ``psi = 2 d_fv - 1`` (linear: the end points are exact).
-    Hyperbolic: ``xi = d / sqrt(d^2 + 4 d_fv^2)``, ``psi = d (1 - 2 d_fv) / sqrt(d^2 + 4 d_fv^2)``; the
-    bounds ``xi_lo < xi < 1``, ``psi_lo < psi < psi_hi`` (decimals rounded outward from the corner
-    values) are each proven by :func:`prove_positive` over the ``(d, d_fv)`` box. ``z0 = -(a + d)``.
+# ----- constants: enclosures and rational bounds -----------------------------------------------------
+def enclosure(*exprs: sp.Expr) -> tuple[arb, ...]:
+    """Arb enclosures of constant SymPy expressions (no free symbols), one per expression.
 
     Parameters
     ----------
-    ranges : mapping
-        ``d_fv``, ``d``, ``a`` -> (lo, hi).
-    max_boxes : int
-        Budget of each containment proof.
+    *exprs : sympy.Expr
+        Constant expressions (numbers, ``pi``, the functions :func:`_emit` translates).
 
     Returns
     -------
-    dict
-        ``{"parabolic": {xi, psi, z0}, "hyperbolic": {...}, "proofs": [...], "proven": bool}`` with
-        interval end points as strings.
+    tuple of arb
+        A ball containing each expression's value.
     """
-    import math
-    dfv, dd, aa = (tuple(_q(v) for v in ranges[k]) for k in ("d_fv", "d", "a"))
-    z0 = (-(aa[1] + dd[1]), -(aa[0] + dd[0]))
-    para = {"xi": (fmpq(1), fmpq(1)), "psi": (2 * dfv[0] - 1, 2 * dfv[1] - 1), "z0": z0}
-    ds, fs = sp.symbols("d d_fv", positive=True)
-    q = sp.sqrt(ds**2 + 4 * fs**2)
-    xi_h, psi_h = ds / q, ds * (1 - 2 * fs) / q
-
-    def fl(e, dv, fv):
-        return float(e.subs({ds: sp.Rational(int(dv.p), int(dv.q)), fs: sp.Rational(int(fv.p), int(fv.q))}))
-    corners = [(a, b) for a in dd for b in dfv]
-    xs = [fl(xi_h, a, b) for a, b in corners]
-    ps = [fl(psi_h, a, b) for a, b in corners]
-    xi_lo = _q(Fraction(math.floor(min(xs) * 1000), 1000))
-    psi_lo = _q(Fraction(math.floor(min(ps) * 1000), 1000))
-    psi_hi = _q(Fraction(math.ceil(max(ps) * 1000), 1000))
-    box = {"d": dd, "d_fv": dfv}
-    proofs = []
-    for name, expr in ((f"xi - {xi_lo}", xi_h - sp.Rational(str(xi_lo))), ("1 - xi", 1 - xi_h),
-                       (f"psi - {psi_lo}", psi_h - sp.Rational(str(psi_lo))), (f"{psi_hi} - psi", sp.Rational(str(psi_hi)) - psi_h)):
-        c = prove_positive(ArbFunction.from_sympy(expr, [ds, fs]), box, max_boxes=max_boxes)
-        proofs.append({"claim": f"{name} > 0 on the (d, d_fv) box", "verdict": c.verdict, "boxes": c.boxes,
-                       "seconds": round(c.seconds, 4)})
-    hyp = {"xi": (xi_lo, fmpq(1)), "psi": (psi_lo, psi_hi), "z0": z0}
-
-    def s(b):
-        return {k: (str(v[0]), str(v[1])) for k, v in b.items()}
-    return {"ranges_m": {k: tuple(map(str, v)) for k, v in ranges.items()}, "parabolic": s(para), "hyperbolic": s(hyp),
-            "proofs": proofs, "proven": all(p["verdict"] is True for p in proofs)}
+    extra = set().union(*(sp.sympify(e).free_symbols for e in exprs)) if exprs else set()
+    if extra:
+        raise ValueError(f"not a constant: free symbols {sorted(map(str, extra))}")
+    return _compile(list(exprs), [])()
 
 
-def lemma3_functions() -> dict[str, ArbFunction | sp.Expr]:
-    """The Lemma 3 derivative (from ``derivations.camera.radial_map``) and its factors, as Arb functions.
-
-    Returns
-    -------
-    dict
-        ``full``: ``dg/dr`` in ``(r, xi, psi, z0)``, exactly ``sp.diff(g, r)`` (unsimplified);
-        ``full_k``: the same with ``psi = k - xi`` (coordinates ``(r, xi, k, z0)``);
-        ``core``: ``xi z0^2 - z0 sqrt(r^2 + z0^2)``; ``q``: ``sqrt(r^2+z0^2)``; ``den``:
-        ``xi sqrt(r^2+z0^2) - z0``; ``k``: ``xi + psi``; ``residual``: the SymPy residual of
-        ``dg/dr = (xi+psi) core / (q den^2)`` (zero when the factorization is exact).
-    """
-    from derivations.camera import radial_map, xi_unit
-    from derivations.symbols import psi, r, xi, z0
-    R = radial_map()
-    rr, xx, pp, zz, kk = sp.symbols("r xi psi z0 k", real=True)
-    sub = {r: rr, xi_unit: xx, xi: xx, psi: pp, z0: zz}
-    dg = R.dg.subs(sub, simultaneous=True)
-    q = sp.sqrt(rr**2 + zz**2)
-    core = R.core.subs(sub, simultaneous=True)
-    den = xx * q - zz
-    resid = sp.simplify(dg - (xx + pp) * core / (q * den**2))
-    return {"full": ArbFunction.from_sympy(dg, [rr, xx, pp, zz]),
-            "full_k": ArbFunction.from_sympy(dg.subs(pp, kk - xx), [rr, xx, kk, zz]),
-            "core": ArbFunction.from_sympy(core, [rr, xx, zz]), "q": ArbFunction.from_sympy(q, [rr, zz]),
-            "den": ArbFunction.from_sympy(den, [rr, xx, zz]), "k": ArbFunction.from_sympy(xx + pp, [xx, pp]),
-            "residual": resid, "dg": dg}
-
-
-def lemma3_certificate(r_range: tuple[Number, Number] = R_RANGE, ranges: Mapping = MIRROR_RANGES, full: bool = True,
-                       max_boxes: int = 1_000_000, derivative: bool = True, monotone: bool = True,
-                       full_r_range: tuple[Number, Number] | None = None) -> dict:
-    """Certify ``dg/dr > 0`` on the mirror-family boxes of :func:`mirror_domain`, by factors and (optionally) in full.
+def dyadic_above(x: arb, bits: int) -> fmpq:
+    """The least multiple of ``2**-bits`` strictly above the upper end of the ball ``x``, checked rigorously.
 
     Parameters
     ----------
-    r_range : (lo, hi)
-        Radii of the reduced space covered.
-    ranges : mapping
-        Mirror ranges (see :data:`MIRROR_RANGES`).
-    full : bool
-        Also run the branch-and-bound on the full (unsimplified) derivative.
-    full_r_range : (lo, hi), optional
-        Radii for the full-derivative route (default ``r_range``; a quick run uses a shorter one).
-    max_boxes : int
-        Budget per branch-and-bound run.
-    derivative, monotone : bool
-        Refinements passed to :func:`prove_positive`.
+    x : arb
+        A finite ball.
+    bits : int
+        Binary digits after the point (``bits >= 0``).
 
     Returns
     -------
-    dict
-        ``proven`` (all certificates True), ``refuted`` (some verdict False: a rigorous point with
-        ``dg/dr <= 0``), ``domain`` (the family boxes), ``factor`` and ``full`` results per family,
-        total ``boxes`` and ``seconds``.
+    fmpq
+        ``q = (floor(2**bits * upper(x)) + 1) / 2**bits``, so ``q > y`` for every ``y`` in ``x``.
+
+    Raises
+    ------
+    CertificateError
+        If ``x`` is not finite (``nan`` or an infinite radius) or ``q`` is not above its upper end (checked
+        exactly, in rationals).
     """
-    t0 = time.perf_counter()
-    dom = mirror_domain(ranges)
-    fns = lemma3_functions()
-    rlo, rhi = r_range
-    flo, fhi = r_range if full_r_range is None else full_r_range
-    out = {"domain": dom, "r": (str(_q(rlo)), str(_q(rhi))), "r_full": (str(_q(flo)), str(_q(fhi))),
-           "factorization_exact": fns["residual"] == 0, "factor": {}, "full": {}}
-    verdicts = []
-    ok = dom["proven"] and out["factorization_exact"]
-    boxes = sum(p["boxes"] for p in dom["proofs"])
-    for fam in ("parabolic", "hyperbolic"):
-        b = dom[fam]
-        base = {"r": (rlo, rhi), "xi": b["xi"], "z0": b["z0"]}
-        facs = {"k = xi + psi": (fns["k"], {"xi": b["xi"], "psi": b["psi"]}),
-                "core = xi z0^2 - z0 sqrt(r^2+z0^2)": (fns["core"], base),
-                "q = sqrt(r^2+z0^2)": (fns["q"], {"r": (rlo, rhi), "z0": b["z0"]}),
-                "den = xi sqrt(r^2+z0^2) - z0": (fns["den"], base)}
-        res = {}
-        for name, (fn, bx) in facs.items():
-            c = prove_positive(fn, bx, max_boxes=max_boxes)
-            res[name] = c.to_evidence()
-            ok = ok and c.verdict is True
-            verdicts.append(c.verdict)
-            boxes += c.boxes
-        out["factor"][fam] = res
-        if full:
-            c = prove_positive(fns["full"], {**base, "r": (flo, fhi), "psi": b["psi"]}, max_boxes=max_boxes,
-                               derivative=derivative, monotone=monotone)
-            out["full"][fam] = c.to_evidence()
-            ok = ok and c.verdict is True
-            verdicts.append(c.verdict)
-            boxes += c.boxes
-    out["proven"] = bool(ok)
-    out["refuted"] = any(v is False for v in verdicts)
-    out["boxes"] = boxes
-    out["seconds"] = time.perf_counter() - t0
-    return out
+    if bits < 0:
+        raise ValueError(f"bits must be >= 0, not {bits}")
+    if not isinstance(x, arb):
+        x = arb(x)
+    if x.is_nan() or not x.is_finite():
+        raise CertificateError(f"no rational bound above a non-finite enclosure {x}")
+    up = x.upper()
+    if not up.is_exact():   # upper() is an exact point; anything else is not a bound we can round exactly
+        raise CertificateError(f"the upper end of {x} is not exact")
+    man, exp = (int(v) for v in up.man_exp())
+    up_q = fmpq(man << exp) if exp >= 0 else fmpq(man, 1 << -exp)      # the upper end, as an exact rational
+    shift = exp + bits
+    n = man << shift if shift >= 0 else man >> -shift                  # floor(2**bits * upper), exactly
+    q = fmpq(n + 1, 1 << bits)
+    if not q > up_q:   # exact rational comparison (arb(q) could round q itself)
+        raise CertificateError(f"the dyadic bound {q} is not above the upper end {up_q} of {x}")
+    return q
 
 
-# ----- Observation 6.2 (2d) -------------------------------------------------------------------------
-def observation_6_2_certificate(params, max_boxes: int = 200_000, derivative: bool = True) -> dict:
-    """Certify ``F(r, phi) < 0`` (Eq. (A.2)) on ``[0, phi_hi] x [0, l]`` with ``phi_hi >= phi_TS`` rigorous.
-
-    The parameters are taken exactly (``params.exact()``: shortest decimals). ``phi_TS`` is the
-    polar angle ``atan(x_end / y_end)`` of the TS/BS junction (``derivations.paths.barrier().end``),
-    enclosed in Arb; ``phi_hi`` is a dyadic number above its enclosure. Since ``F < 0`` on the
-    closed box, ``F_phi`` has no root in ``(0, l]`` (indeed in ``[0, l]``) for every ``phi`` in
-    ``[0, phi_TS]``, the endpoints included: every positive root exceeds ``l`` (Observation 6.2 (2d)).
-
-    Parameters
-    ----------
-    params : GameParameters
-        The game (``l``, ``b``, ``Vp_max``, ``Ve_max``).
-    max_boxes : int
-        Budget of the branch-and-bound.
-    derivative : bool
-        Use the mean-value form and monotonicity.
-
-    Returns
-    -------
-    dict
-        ``proven``, ``phi_TS`` (enclosure), ``phi_hi``, the certificate and the exact parameters.
-    """
-    from derivations.paths import barrier
-    from derivations.printed import quartic_A2
-    from derivations.symbols import Ve, Vp, b, l, phi, r, rho_v
-    ex = params.exact()
-    num = {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
-           Ve: sp.Rational(str(ex["Ve_max"]))}
-    num[rho_v] = num[Ve] / num[Vp]
-    xe, ye = (sp.nsimplify(sp.sympify(e).subs(num)) for e in barrier().end)
-    fx = _compile([xe, ye], [])
-    xa, ya = fx()
-    if not (xa > 0 and ya > 0):
-        return {"proven": False, "reason": "the TS/BS junction is not in the open first quadrant"}
-    phi_ts = (xa / ya).atan()
-    up = phi_ts.upper()
-    phi_hi = fmpq(int(float(up) * 2**20) + 1, 2**20)   # dyadic, > the enclosure's upper end
-    assert arb(phi_hi) > phi_ts
-    pp, rr = sp.symbols("phi r", real=True)
-    F = sp.expand(quartic_A2().subs(num).subs({phi: pp, r: rr}, simultaneous=True))
-    fn = ArbFunction.from_sympy(-F, [pp, rr])
-    c = prove_positive(fn, {"phi": (0, phi_hi), "r": (0, num[l])}, max_boxes=max_boxes, derivative=derivative,
-                       monotone=derivative)
-    return {"proven": c.verdict is True, "phi_TS": phi_ts.str(12, radius=True), "phi_TS_deg": float(phi_ts) * 180 / 3.141592653589793,
-            "phi_hi": str(phi_hi), "junction": [str(xe), str(ye)],
-            "params_exact": {str(k): str(v) for k, v in num.items()}, "certificate": c.to_evidence(),
-            "statement": f"-F(r, phi) > 0 for phi in [0, {phi_hi}] (contains [0, phi_TS]) and r in [0, {num[l]}]"}
-
-
-# ----- Observation 6.2 (2d) by an exactly validated SOS (Putinar) certificate -------------------------
+# ----- exactly validated SOS (Putinar) certificates -------------------------------------------------
 def _ldl_pivots(M: list[list[Fraction]]) -> list[Fraction]:
     """Pivots of the exact LDL^T factorization of a symmetric rational matrix (all > 0 iff positive definite)."""
     n = len(M)
@@ -614,108 +473,102 @@ def _ldl_pivots(M: list[list[Fraction]]) -> list[Fraction]:
     return piv
 
 
-def observation_6_2_sos(params, denominator: int = 2**24) -> dict:
-    """Certify ``F < 0`` on the closed sector ``r <= l``, ``0 <= phi <= phi_TS`` by an exact SOS identity.
+def sos_certificate(target: sp.Expr, constraints: Sequence[sp.Expr], variables: Sequence[sp.Symbol],
+                    basis0: Sequence[sp.Expr], basis: Sequence[sp.Expr], *, denominator: int = 2**24,
+                    margin0: float = 1e-3, margin: float = 1e-5) -> dict:
+    """Find and exactly validate ``target = s0 + sum_i s_i g_i`` with ``s0, s_i`` sums of squares.
 
-    In Cartesian coordinates ``F = x^2((b+x)^2 + y^2) - (l(b+x) - b rho_v y)^2`` (Eq. (A.2); the
-    ``lemma-10`` check proves the two forms identical). The sector is
-    ``K = {x >= 0, y >= 0, t y - x >= 0, l^2 - x^2 - y^2 >= 0}`` with ``t = x_end / y_end =
-    tan(phi_TS)`` when that is rational (the default parameters: ``t = 53/96``), otherwise a
-    rational upper bound (``K`` then contains the sector). A Putinar certificate
-    ``-F = s0 + sum_i s_i g_i`` (``g_i`` the constraints and their pairwise products of degree 2,
-    ``s_i`` SOS) is found with cvxpy + Clarabel, rounded to rationals, the identity is made exact
-    by the least-norm correction of ``s0``'s Gram matrix, and every Gram matrix is checked
-    positive definite by an exact rational LDL^T. Then ``-F >= s0 >= lambda_min(Q0) > 0`` on ``K``.
+    ``s0 = m0^T Q0 m0`` over the monomials ``basis0`` and ``s_i = m^T Q_i m`` over ``basis``. The Gram
+    matrices are found by an SDP (cvxpy + Clarabel, ``Q0 >= margin0 I``, ``Q_i >= margin I``), rounded to
+    multiples of ``1/denominator``, the identity is made exact by the least-norm correction of ``Q0``
+    (spread evenly over the entries of each monomial) and checked by exact expansion; every Gram matrix
+    is then checked positive definite by an exact rational LDL^T. When ``validated``, ``target > 0``
+    wherever every ``g_i >= 0`` (``target >= s0 >= lambda_min(Q0) |m0|^2 > 0``, ``basis0`` containing 1).
 
     Parameters
     ----------
-    params : GameParameters
-        The game; taken exactly (shortest decimals).
+    target : sympy.Expr
+        The polynomial to prove positive; rational coefficients.
+    constraints : sequence of sympy.Expr
+        The ``g_i`` (rational polynomials), one multiplier each.
+    variables : sequence of sympy.Symbol
+        The polynomial variables.
+    basis0 : sequence of sympy.Expr
+        Monomials of ``s0`` (each a product of powers of ``variables`` with coefficient 1).
+    basis : sequence of sympy.Expr
+        Polynomials of the multipliers ``s_i``.
     denominator : int
-        Rounding grid of the multipliers' Gram matrices.
+        Rounding grid of the Gram matrices.
+    margin0, margin : float
+        Eigenvalue floors the SDP imposes on ``Q0`` and the ``Q_i`` (the exact check decides, not these).
 
     Returns
     -------
     dict
-        ``proven``, the sector, the solver status, the smallest exact LDL pivot of each Gram matrix,
-        the residual of the identity (``"0"`` when exact) and the time.
+        ``validated`` (bool), ``solver_status``; after a solved SDP ``identity_residual`` (``"0"`` when exact),
+        ``gram_s0_min_pivot``, ``gram_multiplier_min_pivots``; ``reason`` when not validated.
     """
     import cvxpy as cp
     import numpy as np
-    from derivations.paths import barrier
-    from derivations.symbols import Ve, Vp, b, l
-    t0 = time.perf_counter()
-    ex = params.exact()
-    L, B_, VP, VE = (sp.Rational(str(ex[k])) for k in ("l", "b", "Vp_max", "Ve_max"))
-    rho = VE / VP
-    xe, ye = (sp.nsimplify(sp.sympify(e).subs({l: L, b: B_, Vp: VP, Ve: VE})) for e in barrier().end)
-    if not (sp.sympify(xe).is_positive and sp.sympify(ye).is_positive):
-        return {"proven": False, "reason": "the TS/BS junction is not in the open first quadrant", "seconds": time.perf_counter() - t0}
-    tan_ts = sp.nsimplify(xe / ye)
-    if tan_ts.is_Rational:
-        t = tan_ts
-    else:
-        up = (_compile([tan_ts], [])()[0]).upper()
-        t = sp.Rational(int(float(up) * 2**30) + 1, 2**30)
-        assert arb(_q(t)) > _compile([tan_ts], [])()[0]
-    x, y = sp.symbols("x y", real=True)
-    F = sp.expand(x**2 * ((B_ + x) ** 2 + y**2) - (L * (B_ + x) - B_ * rho * y) ** 2)
-    from derivations.printed import quartic_A2
-    from derivations.quartic import polar
-    from derivations.symbols import phi as phi_s, r as r_s, rho_v as rho_s, x as x_s, y as y_s
-    a2 = quartic_A2().subs({l: L, b: B_, rho_s: rho})
-    same = sp.simplify(sp.expand_trig(polar(F.subs({x: x_s, y: y_s})) - a2)) == 0
-    target = sp.Poly(-F, x, y)
-    g_lin = [x, y, t * y - x]
-    gs = [L**2 - x**2 - y**2] + g_lin + [sp.expand(a * c) for a, c in itertools.combinations(g_lin, 2)]
-    B0 = [x**i * y**j for i in range(3) for j in range(3 - i)]
-    B1 = [sp.Integer(1), x, y]
-    Q0 = cp.Variable((6, 6), PSD=True)
-    Qs = [cp.Variable((3, 3), PSD=True) for _ in gs]
+    xs = tuple(variables)
+    B0, B1 = list(basis0), list(basis)
+    n0, n1 = len(B0), len(B1)
+    for m in B0:
+        pm = sp.Poly(m, *xs)
+        if len(pm.terms()) != 1 or pm.LC() != 1:
+            raise ValueError(f"basis0 must consist of monomials with coefficient 1, not {m}")
+    gs = list(constraints)
+    Q0 = cp.Variable((n0, n0), PSD=True)
+    Qs = [cp.Variable((n1, n1), PSD=True) for _ in gs]
     eqs: dict = {}
     for i, a in enumerate(B0):
         for j, c in enumerate(B0):
-            m = sp.Poly(a * c, x, y).monoms()[0]
+            m = sp.Poly(a * c, *xs).monoms()[0]
             eqs[m] = eqs.get(m, 0) + Q0[i, j]
     for g, Q in zip(gs, Qs):
         for i, a in enumerate(B1):
             for j, c in enumerate(B1):
-                for m, cf in sp.Poly(sp.expand(a * c * g), x, y).terms():
+                for m, cf in sp.Poly(sp.expand(a * c * g), *xs).terms():
                     eqs[m] = eqs.get(m, 0) + float(cf) * Q[i, j]
-    T = dict(target.terms())
-    cons = [Q0 >> 1e-3 * np.eye(6)] + [Q >> 1e-5 * np.eye(3) for Q in Qs]
+    T = dict(sp.Poly(target, *xs).terms())
+    missing = set(T) - set(eqs)
+    if any(T[m] != 0 for m in missing):
+        return {"validated": False, "solver_status": None,
+                "reason": "the target has monomials no multiplier or s0 can produce"}
+    cons = [Q0 >> margin0 * np.eye(n0)] + [Q >> margin * np.eye(n1) for Q in Qs]
     cons += [e == float(T.get(m, 0)) for m, e in eqs.items()]
     prob = cp.Problem(cp.Minimize(0), cons)
     try:
         prob.solve(solver=cp.CLARABEL)
     except cp.SolverError as exc:  # pragma: no cover - solver failure is reported, not raised
-        return {"proven": False, "reason": f"solver error: {exc}"}
-    del phi_s, r_s
-    out = {"sector": f"x >= 0, y >= 0, {t} y - x >= 0, x^2 + y^2 <= {L**2}", "t": str(t), "tan_phi_TS": str(tan_ts),
-           "cartesian_form_equals_A2": bool(same),
-           "solver_status": prob.status, "multipliers": [str(g) for g in gs]}
+        return {"validated": False, "solver_status": None, "reason": f"solver error: {exc}"}
+    out = {"validated": False, "solver_status": prob.status}
     if prob.status not in ("optimal", "optimal_inaccurate"):
-        out.update(proven=False, reason="the SDP found no certificate", seconds=time.perf_counter() - t0)
+        out["reason"] = "the SDP found no certificate"
         return out
 
     def rnd(M):
         M = np.asarray(M)
         n = M.shape[0]
-        return [[Fraction(round(float((M[i, j] + M[j, i]) / 2) * denominator), denominator) for j in range(n)] for i in range(n)]
+        return [[Fraction(round(float((M[i, j] + M[j, i]) / 2) * denominator), denominator) for j in range(n)]
+                for i in range(n)]
+
+    def sq(Q, B):
+        return sum(sp.Rational(Q[i][j].numerator, Q[i][j].denominator) * B[i] * B[j]
+                   for i in range(len(B)) for j in range(len(B)))
     Qr = [rnd(Q.value) for Q in Qs]
-    rem = -F
+    rem = target
     for g, Q in zip(gs, Qr):
-        s_ = sum(sp.Rational(Q[i][j].numerator, Q[i][j].denominator) * B1[i] * B1[j] for i in range(3) for j in range(3))
-        rem -= sp.expand(s_ * g)
-    rem = dict(sp.Poly(sp.expand(rem), x, y).terms())
+        rem -= sp.expand(sq(Q, B1) * g)
+    rem = dict(sp.Poly(sp.expand(rem), *xs).terms())
     Q0r = rnd(Q0.value)
     classes: dict = {}
     for i, a in enumerate(B0):
         for j, c in enumerate(B0):
-            classes.setdefault(sp.Poly(a * c, x, y).monoms()[0], []).append((i, j))
+            classes.setdefault(sp.Poly(a * c, *xs).monoms()[0], []).append((i, j))
     extra = set(rem) - set(classes)
     if any(rem[m] != 0 for m in extra):
-        out.update(proven=False, reason="the remainder has monomials outside s0's support")
+        out["reason"] = "the remainder has monomials outside s0's support"
         return out
     for m, cells in classes.items():
         want = Fraction(str(sp.Rational(rem.get(m, 0))))
@@ -724,17 +577,17 @@ def observation_6_2_sos(params, denominator: int = 2**24) -> dict:
         for i, j in cells:
             Q0r[i][j] += corr
     # the identity, exactly
-    s0 = sum(sp.Rational(Q0r[i][j].numerator, Q0r[i][j].denominator) * B0[i] * B0[j] for i in range(6) for j in range(6))
-    total = s0
+    total = sq(Q0r, B0)
     for g, Q in zip(gs, Qr):
-        total += sum(sp.Rational(Q[i][j].numerator, Q[i][j].denominator) * B1[i] * B1[j] for i in range(3) for j in range(3)) * g
-    resid = sp.expand(total + F)
-    sym = all(Q0r[i][j] == Q0r[j][i] for i in range(6) for j in range(6))
+        total += sq(Q, B1) * g
+    resid = sp.expand(total - target)
+    sym = all(Q0r[i][j] == Q0r[j][i] for i in range(n0) for j in range(n0))
     piv0 = _ldl_pivots(Q0r)
     pivs = [_ldl_pivots(Q) for Q in Qr]
-    ok = same and resid == 0 and sym and all(p > 0 for p in piv0) and all(p > 0 for ps in pivs for p in ps)
-    out.update(proven=bool(ok), identity_residual=str(resid), gram_s0_min_pivot=str(min(piv0)),
-               gram_multiplier_min_pivots=[str(min(ps)) for ps in pivs], seconds=time.perf_counter() - t0,
-               statement=(f"-F = s0 + sum s_i g_i exactly, all Gram matrices positive definite (exact LDL^T): F < 0 on {out['sector']}"
-                          if ok else "validation failed"))
+    ok = resid == 0 and sym and all(p > 0 for p in piv0) and all(p > 0 for ps in pivs for p in ps)
+    out.update(validated=bool(ok), identity_residual=str(resid), gram_s0_min_pivot=str(min(piv0)),
+               gram_multiplier_min_pivots=[str(min(ps)) for ps in pivs])
+    if not ok:
+        out["reason"] = ("the rounded identity is not exact" if resid != 0 else
+                         "a Gram matrix is not symmetric" if not sym else "a Gram matrix is not positive definite")
     return out

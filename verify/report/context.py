@@ -1,0 +1,257 @@
+"""The report template's data: every variable of ``proof-check.tex.j2``, from ``results.json``.
+
+:func:`template_context` reads the runner's JSON, fills in defaults for missing
+keys (so partial documents still render), orders the claims by the paper's
+sections, numbers the errata, resolves figures to files LaTeX can include and
+draws the dependency graph. Free text is left unescaped: the template escapes
+it with its filters (see :mod:`verify.report.render`).
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import os
+import re
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+from ..registry import ERRATUM_KINDS, deviates
+from .equations import display_math
+from .escape import claim_label, safe_math
+from .graph import dependency_graph_tikz
+from .records import STATUSES, UNKNOWN, status_key
+
+__all__ = ["template_context"]
+
+# What the primary and derived parameters mean (from verify/params.py), for the appendix.
+_PARAMETER_NOTES = {
+    "l": "capture distance (robot radius)",
+    "b": "distance from the robot centre to each wheel",
+    "Vp_max": "maximum wheel speed of the pursuer",
+    "Ve_max": "maximum speed of the evader",
+    "Ve": "the lower evader speed of Section 5",
+    "q1": "initial state of Theorem 1 (reduced space)",
+    "rho_v": "speed ratio Ve_max / Vp_max, Eq. (3)",
+    "rho_d": "length ratio b / l, Eq. (4)",
+    "S": "usable-part angle arccos(rho_v)",
+    "s_c": "arctan(rho_v rho_d), Lemma 8",
+    "y_c": "lower end of the universal surface l / rho_v, Lemma 5",
+    "barrier_closes": "rho_v >= tan(S) / rho_d (Lemma 7, Theorem 4)",
+}
+
+
+def _section_key(section: str) -> tuple:
+    """Order the paper's sections: numbered ones by number, then appendices by letter."""
+    m = re.match(r"\s*(\d+)(?:\.(\d+))?\b", section)
+    if m:
+        return (0, int(m.group(1)), int(m.group(2) or 0), section)
+    m = re.match(r"\s*([A-Z])\b", section)
+    if m:
+        return (1, m.group(1), 0, section)
+    return (2, section, 0, section)
+
+
+def _section_title(section: str) -> str:
+    """``3 System model`` -> ``Paper Section 3: System model``; ``A ...`` -> ``Paper Appendix A: ...``."""
+    m = re.match(r"\s*(\d+(?:\.\d+)*)\s+(.*)$", section)
+    if m:
+        return f"Paper Section {m.group(1)}: {m.group(2)}"
+    m = re.match(r"\s*([A-Z])\s+(.*)$", section)
+    if m:
+        return f"Paper Appendix {m.group(1)}: {m.group(2)}"
+    return section or "Unsectioned claims"
+
+
+def _plural(n: int, one: str, many: str | None = None) -> str:
+    """``1 erratum``, ``3 errata``."""
+    return f"{n} {one if n == 1 else (many or one + 's')}"
+
+
+def _verdict(claims: Mapping[str, Mapping[str, Any]], errata: list) -> dict[str, Any]:
+    """The counts and lists the title page states."""
+    words = [s.value for s in STATUSES]
+    by_status = {s: [c for c, r in claims.items() if r.get("status") == s] for s in words}
+    others = [c for c, r in claims.items() if r.get("status") not in words]
+    decided = by_status["certified"] + by_status["verified"] + by_status["refuted"]
+    hyp = [c for c in by_status["skipped"] if claims[c].get("hypothesis_failed")]
+    not_impl = [c for c in by_status["skipped"] if c not in hyp]
+    deviations = [c for c, r in claims.items() if deviates(r)]
+    parts = [_plural(len(not_impl), "not yet implemented", "not yet implemented")]
+    if hyp:
+        parts.append(f"{len(hyp)} skipped because their hypotheses fail")
+    if by_status["failed"]:
+        parts.append(f"{len(by_status['failed'])} undecided")
+    if by_status["error"]:
+        parts.append(f"{len(by_status['error'])} crashed")
+    if others:
+        parts.append(_plural(len(others), "with an unknown status", "with an unknown status"))
+    parts.append(_plural(len(errata), "erratum", "errata"))
+    if deviations:
+        headline = f"DEVIATIONS: {len(deviations)} of {_plural(len(claims), 'claim')} not as expected"
+    elif decided:
+        headline = ("The decided claim is as expected" if len(decided) == 1
+                    else f"All {len(decided)} decided claims as expected")
+    else:
+        headline = "No claim decided yet"
+    return {
+        "ok": not deviations,
+        "headline": headline,
+        "details": "; ".join(parts),
+        "deviations": deviations,
+        "refuted": by_status["refuted"],
+        "errors": by_status["error"],
+        "counts": [(s, len(by_status[s])) for s in words] + ([(UNKNOWN, len(others))] if others else []),
+        "total": len(claims),
+    }
+
+
+# Characters that \includegraphics cannot take literally (spaces, dots and underscores are fine).
+_UNSAFE_PATH = "%#{}\\&$~^"
+
+
+def _figures(paths: Iterable[str], figure_dir: Path, tex_dir: Path) -> list[dict[str, Any]]:
+    """Resolve each figure to a file LaTeX can include (PDF preferred over PNG), or mark it missing."""
+    out = []
+    for rel in paths or ():
+        base = figure_dir / rel
+        stem = base.with_suffix("") if base.suffix.lower() in (".pdf", ".png", ".jpg", ".jpeg") else base
+        candidates = [stem.with_suffix(".pdf"), stem.with_suffix(".png"), base,
+                      stem.with_suffix(".jpg"), stem.with_suffix(".jpeg")]
+        found = next((p for p in candidates if p.is_file() and p.suffix.lower() in (".pdf", ".png", ".jpg", ".jpeg")),
+                     None)
+        entry: dict[str, Any] = {"name": rel, "path": None, "problem": "is missing from the figure directory"}
+        if found is not None:
+            try:
+                include = Path(os.path.relpath(found.resolve(), tex_dir.resolve())).as_posix()
+            except ValueError:  # another drive (Windows)
+                include = found.resolve().as_posix()
+            if set(include) & set(_UNSAFE_PATH):
+                entry["problem"] = "has a path that LaTeX cannot include (special characters)"
+            else:
+                entry.update(path=include, problem="")
+        out.append(entry)
+    return out
+
+
+def _erratum(e: Mapping[str, Any], known: set[str], numbers: list[Mapping[str, Any]]) -> dict[str, Any]:
+    """One erratum with every field the template shows (absent ones empty).
+
+    ``numbers`` is the top-level errata list: an erratum's number is its place there.
+    """
+    kind = str(e.get("kind") or "")
+    number = next((str(i) for i, other in enumerate(numbers, 1) if other == e), "")
+    return {
+        "number": number,
+        "claim": str(e.get("claim") or ""),
+        "linked": e.get("claim") in known,
+        "kind": kind or "unspecified",
+        "kind_key": kind if kind in ERRATUM_KINDS else UNKNOWN,
+        "location": e.get("location") or "",
+        "printed": e.get("printed") or "",
+        "derived": e.get("derived") or "",
+        "printed_latex": safe_math(e["printed_latex"]) if e.get("printed_latex") else "",
+        "derived_latex": safe_math(e["derived_latex"]) if e.get("derived_latex") else "",
+        "detail": e.get("detail") or "",
+    }
+
+
+def _claim_context(cid: str, rec: Mapping[str, Any], claims: Mapping[str, Any], used_by: dict[str, list[str]],
+                   top_errata: list[Mapping[str, Any]], figure_dir: Path, tex_dir: Path) -> dict[str, Any]:
+    """Everything the template shows of one claim, with defaults for missing keys."""
+    status = rec.get("status") or UNKNOWN
+    expected = rec.get("expected") or UNKNOWN
+    return {
+        "id": cid,
+        "label": claim_label(cid),
+        "title": rec.get("title") or cid,
+        "location": rec.get("location") or "",
+        "statement": rec.get("statement") or "",
+        "section": rec.get("section") or "",
+        "status": status,
+        "status_key": status_key(status),
+        "expected": expected,
+        "expected_key": status_key(expected),
+        "expected_reason": rec.get("expected_reason") or "",
+        "deviates": deviates(rec),
+        "hypothesis_failed": bool(rec.get("hypothesis_failed")),
+        "depends": [d for d in rec.get("depends") or ()],
+        "used_by": used_by.get(cid, []),
+        "methods": [{"name": m.get("name", ""), "status": m.get("status", UNKNOWN),
+                     "status_key": status_key(m.get("status")),
+                     "detail": m.get("detail", "")} for m in rec.get("methods") or ()],
+        "planned_methods": list(rec.get("planned_methods") or ()),
+        "pending": list(rec.get("pending") or ()),
+        "evidence": rec.get("evidence") or {},
+        "errata": [_erratum(e, set(claims), top_errata) for e in rec.get("errata") or ()],
+        "figures": _figures(rec.get("figures") or (), figure_dir, tex_dir),
+        "derivation": [{"label": d.get("label", ""), "display": display_math(d.get("latex", ""))}
+                       for d in rec.get("derivation") or ()],
+        "skip_reason": rec.get("skip_reason") or "",
+        "error": rec.get("error") or "",
+        "traceback": rec.get("traceback") or "",
+        "seconds": rec.get("seconds"),
+        "cached": bool(rec.get("cached")),
+    }
+
+
+def template_context(results: Mapping[str, Any], figure_dir: Path, tex_dir: Path) -> dict[str, Any]:
+    """The template's variables, computed from the parsed ``results.json``.
+
+    Parameters
+    ----------
+    results : Mapping[str, Any]
+        The parsed ``results.json`` (schema 1); missing optional keys get defaults.
+    figure_dir : Path
+        The directory the claims' ``figures`` paths are relative to.
+    tex_dir : Path
+        The directory of the ``.tex`` file: figures are included relative to it.
+
+    Returns
+    -------
+    dict
+        The variables of ``proof-check.tex.j2``: the title page's ``verdict``,
+        the ``claims`` (also ``claims_by_id``) grouped into ``sections`` in the
+        paper's order, the ``errata``, the dependency ``graph`` as TikZ, the
+        ``parameters``, ``derived`` quantities, ``environment``, ``packages``
+        and ``timing`` of the run, and the ``statuses``
+        (:class:`~verify.registry.Status` members, which carry their meaning and
+        colours) and ``errata_kinds`` the legends explain.
+    """
+    claims: Mapping[str, Mapping[str, Any]] = results.get("claims") or {}
+    used_by: dict[str, list[str]] = {c: [] for c in claims}
+    for cid, rec in claims.items():
+        for dep in rec.get("depends") or ():
+            if dep in used_by:
+                used_by[dep].append(cid)
+    top_errata = list(results.get("errata") or ())
+    items = [_claim_context(c, r, claims, used_by, top_errata, figure_dir, tex_dir) for c, r in claims.items()]
+    sections: dict[str, list[dict[str, Any]]] = {}
+    for item in items:
+        sections.setdefault(item["section"], []).append(item)
+    errata = [_erratum(e, set(claims), top_errata) for e in top_errata]
+    params = dict(results.get("parameters") or {})
+    derived = params.pop("derived", {}) or {}
+    env = dict(results.get("environment") or {})
+    packages = env.pop("packages", {}) or {}
+    return {
+        "paper": results.get("paper") or "(untitled paper)",
+        "schema": results.get("schema"),
+        # the run's own time when the JSON records it, else the day of rendering
+        "date": (results.get("run") or {}).get("finished") or _dt.date.today().isoformat(),
+        "commit": env.get("git_commit"),
+        "run": results.get("run") or {},
+        "claims": items,
+        "claims_by_id": {item["id"]: item for item in items},
+        "known": set(claims),
+        "sections": [{"title": _section_title(s), "claims": sections[s]}
+                     for s in sorted(sections, key=_section_key)],
+        "verdict": _verdict(claims, errata),
+        "errata": errata,
+        "graph": dependency_graph_tikz(claims) if claims else "",
+        "parameters": [(k, v, _PARAMETER_NOTES.get(k, "")) for k, v in params.items()],
+        "derived": [(k, v, _PARAMETER_NOTES.get(k, "")) for k, v in derived.items()],
+        "environment": env,
+        "packages": packages,
+        "timing": results.get("timing") or {},
+        "statuses": STATUSES,
+        "errata_kinds": ERRATUM_KINDS,
+    }

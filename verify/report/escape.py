@@ -1,0 +1,280 @@
+"""Free text to LaTeX: escaping, transliteration, labels, numbers and verbatim blocks.
+
+Every piece of free text the report takes from ``results.json`` goes through
+:func:`latex_escape` (or :func:`plain_text` where no markup may appear: PDF
+bookmarks and verbatim blocks). Math from SymPy is trusted and only made safe for
+pdflatex by :func:`safe_math`. The output of every function here is pure ASCII.
+"""
+from __future__ import annotations
+
+import math
+import re
+import unicodedata
+from typing import Any
+
+__all__ = ["latex_escape", "plain_text", "heading", "claim_label", "format_number", "safe_math", "verbatim"]
+
+_VERBATIM_WIDTH = 96    # columns of a verbatim block (tracebacks, multi-line strings)
+
+_SPECIAL = {
+    "\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",
+    "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}",
+    "<": r"\textless{}", ">": r"\textgreater{}", "|": r"\textbar{}",
+}
+
+_GREEK = {
+    "α": "alpha", "β": "beta", "γ": "gamma", "δ": "delta", "ε": "varepsilon", "ϵ": "epsilon",
+    "ζ": "zeta", "η": "eta", "θ": "theta", "ϑ": "vartheta", "ι": "iota", "κ": "kappa",
+    "λ": "lambda", "μ": "mu", "ν": "nu", "ξ": "xi", "π": "pi", "ϖ": "varpi", "ρ": "rho",
+    "ϱ": "varrho", "σ": "sigma", "ς": "varsigma", "τ": "tau", "υ": "upsilon", "φ": "varphi",
+    "ϕ": "phi", "χ": "chi", "ψ": "psi", "ω": "omega",
+    "Γ": "Gamma", "Δ": "Delta", "Θ": "Theta", "Λ": "Lambda", "Ξ": "Xi", "Π": "Pi",
+    "Σ": "Sigma", "Υ": "Upsilon", "Φ": "Phi", "Ψ": "Psi", "Ω": "Omega",
+}
+# Capital Greek letters that look like Latin ones have no macro.
+_GREEK_LATIN = {"Α": "A", "Β": "B", "Ε": "E", "Ζ": "Z", "Η": "H", "Ι": "I", "Κ": "K", "Μ": "M",
+                "Ν": "N", "Ο": "O", "Ρ": "P", "Τ": "T", "Χ": "X", "ο": "o"}
+
+# Unicode -> (LaTeX for text mode, plain ASCII for PDF bookmarks and verbatim blocks).
+_UNICODE: dict[str, tuple[str, str]] = {
+    **{ch: (rf"\ensuremath{{\{name}}}", name) for ch, name in _GREEK.items()},
+    **{ch: (latin, latin) for ch, latin in _GREEK_LATIN.items()},
+    "≤": (r"\ensuremath{\le}", "<="), "≥": (r"\ensuremath{\ge}", ">="), "≠": (r"\ensuremath{\neq}", "!="),
+    "≈": (r"\ensuremath{\approx}", "~="), "≡": (r"\ensuremath{\equiv}", "=="), "∼": (r"\ensuremath{\sim}", "~"),
+    "∘": (r"\ensuremath{\circ}", "o"), "√": (r"\ensuremath{\surd}", "sqrt"), "∞": (r"\ensuremath{\infty}", "inf"),
+    "±": (r"\ensuremath{\pm}", "+/-"), "∓": (r"\ensuremath{\mp}", "-/+"), "×": (r"\ensuremath{\times}", "x"),
+    "·": (r"\ensuremath{\cdot}", "."), "⋅": (r"\ensuremath{\cdot}", "."), "÷": (r"\ensuremath{\div}", "/"),
+    "∈": (r"\ensuremath{\in}", " in "), "∉": (r"\ensuremath{\notin}", " not in "),
+    "⊂": (r"\ensuremath{\subset}", " subset "), "⊆": (r"\ensuremath{\subseteq}", " subseteq "),
+    "∪": (r"\ensuremath{\cup}", " u "), "∩": (r"\ensuremath{\cap}", " n "), "∅": (r"\ensuremath{\emptyset}", "{}"),
+    "∀": (r"\ensuremath{\forall}", "for all "), "∃": (r"\ensuremath{\exists}", "exists "),
+    "¬": (r"\ensuremath{\neg}", "not "), "∧": (r"\ensuremath{\wedge}", " and "), "∨": (r"\ensuremath{\vee}", " or "),
+    "→": (r"\ensuremath{\to}", "->"), "←": (r"\ensuremath{\leftarrow}", "<-"), "↦": (r"\ensuremath{\mapsto}", "|->"),
+    "⇒": (r"\ensuremath{\Rightarrow}", "=>"), "⇔": (r"\ensuremath{\Leftrightarrow}", "<=>"),
+    "↔": (r"\ensuremath{\leftrightarrow}", "<->"), "∂": (r"\ensuremath{\partial}", "d"),
+    "∇": (r"\ensuremath{\nabla}", "nabla"), "∑": (r"\ensuremath{\sum}", "sum"), "∏": (r"\ensuremath{\prod}", "prod"),
+    "∫": (r"\ensuremath{\int}", "int"), "‖": (r"\ensuremath{\|}", "||"), "∥": (r"\ensuremath{\parallel}", "||"),
+    "⊥": (r"\ensuremath{\perp}", "_|_"), "∠": (r"\ensuremath{\angle}", "angle"), "°": (r"\ensuremath{^\circ}", " deg"),
+    "′": (r"\ensuremath{'}", "'"), "″": (r"\ensuremath{''}", "''"), "ℓ": (r"\ensuremath{\ell}", "l"),
+    "ℝ": (r"\ensuremath{\mathbb{R}}", "R"), "ℕ": (r"\ensuremath{\mathbb{N}}", "N"), "ℤ": (r"\ensuremath{\mathbb{Z}}", "Z"),
+    "ℚ": (r"\ensuremath{\mathbb{Q}}", "Q"), "ℂ": (r"\ensuremath{\mathbb{C}}", "C"),
+    "−": (r"\ensuremath{-}", "-"), "–": ("--", "-"), "—": ("---", "-"), "‐": ("-", "-"), "‑": ("-", "-"),
+    "…": (r"\ldots{}", "..."), "‘": ("`", "'"), "’": ("'", "'"), "“": ("``", '"'), "”": ("''", '"'),
+    "«": ("<<", "<<"), "»": (">>", ">>"), "\u00a0": ("~", " "), "\u2009": (r"\,", " "), "\u202f": (r"\,", " "),
+    "§": (r"\S{}", "Sec. "), "¶": (r"\P{}", "P"), "†": (r"\dag{}", "+"), "‡": (r"\ddag{}", "++"),
+    "•": (r"\ensuremath{\bullet}", "*"), "✓": ("yes", "yes"), "✗": ("no", "no"),
+    "⁄": ("/", "/"), "∗": (r"\ensuremath{\ast}", "*"), "⋆": (r"\ensuremath{\star}", "*"),
+    **{ch: (rf"\ensuremath{{^{{{d}}}}}", f"^{d}") for ch, d in zip("⁰¹²³⁴⁵⁶⁷⁸⁹", "0123456789")},
+    **{ch: (rf"\ensuremath{{_{{{d}}}}}", f"_{d}") for ch, d in zip("₀₁₂₃₄₅₆₇₈₉", "0123456789")},
+}
+
+
+def _fold(ch: str) -> str:
+    """ASCII for a character without an entry in the table: strip accents, else name the code point."""
+    decomposed = unicodedata.normalize("NFKD", ch)
+    ascii_part = "".join(c for c in decomposed if ord(c) < 128)
+    if ascii_part:
+        return ascii_part
+    if unicodedata.combining(ch):
+        return ""
+    return f"[U+{ord(ch):04X}]"
+
+
+def latex_escape(text: Any, breakable: bool = False) -> str:
+    """Escape free text for LaTeX text mode.
+
+    Parameters
+    ----------
+    text : Any
+        The text; anything else is converted with ``str`` (``None`` gives "").
+    breakable : bool, optional
+        Also allow line breaks after ``_``, ``-``, ``/``, ``=`` and ``.``
+        between letters, for identifiers and paths in narrow table columns.
+
+    Returns
+    -------
+    str
+        Text in which ``\\ & % $ # _ { } ~ ^ < > |`` print literally, ``--``
+        does not become a dash, line breaks and tabs become spaces, and every
+        non-ASCII character is replaced by a math symbol (``ρ`` ->
+        ``\\ensuremath{\\rho}``, ``≤`` -> ``\\ensuremath{\\le}``), its
+        unaccented letter, or ``[U+XXXX]``, so that the output is pure ASCII.
+    """
+    if text is None:
+        return ""
+    s = str(text)
+    out = []
+    for i, ch in enumerate(s):
+        if ch in _SPECIAL:
+            out.append(_SPECIAL[ch])
+            if breakable and ch == "_":
+                out.append(r"\allowbreak{}")
+        elif ch == "-":
+            # "--" would be an en dash: keep each hyphen separate. Typewriter fonts do not
+            # break at hyphens by themselves, so breakable text allows it explicitly.
+            out.append("-{}" if s[i + 1:i + 2] == "-" else "-")
+            if breakable:
+                out.append(r"\allowbreak{}")
+        elif ch in "\n\r\t\f\v":
+            out.append(" ")
+        elif ord(ch) < 32 or ord(ch) == 127:
+            continue
+        elif ord(ch) < 128:
+            out.append(ch)
+            if breakable and (ch in "/=*,(" or (ch == "." and s[i + 1:i + 2].isalpha())):
+                out.append(r"\allowbreak{}")
+        elif ch in _UNICODE:
+            out.append(_UNICODE[ch][0])
+        else:
+            out.append(latex_escape(_fold(ch)))
+    return "".join(out)
+
+
+def plain_text(text: Any) -> str:
+    """Pure ASCII version of ``text`` without markup (for verbatim blocks and PDF strings).
+
+    Parameters
+    ----------
+    text : Any
+        The text; converted with ``str`` (``None`` gives "").
+
+    Returns
+    -------
+    str
+        ``text`` with every non-ASCII character transliterated (``ρ`` -> ``rho``,
+        ``≤`` -> ``<=``) and control characters other than newline removed.
+    """
+    if text is None:
+        return ""
+    out = []
+    for ch in str(text).replace("\r\n", "\n").expandtabs(4):
+        if ch in _UNICODE:
+            out.append(_UNICODE[ch][1])
+        elif ord(ch) >= 128:
+            out.append(_fold(ch))
+        elif ch == "\n" or 32 <= ord(ch) < 127:
+            out.append(ch)
+    return "".join(out)
+
+
+def heading(text: Any) -> str:
+    """Escaped text for a sectioning command, with an ASCII form for the PDF bookmarks.
+
+    Parameters
+    ----------
+    text : Any
+        The heading's free text.
+
+    Returns
+    -------
+    str
+        :func:`latex_escape` of ``text``; when escaping changed it, wrapped in
+        ``\\texorpdfstring`` with a plain ASCII form for the bookmarks.
+    """
+    tex = latex_escape(text)
+    if tex == text:
+        return tex
+    # In bookmarks only letters, digits and simple punctuation survive cleanly.
+    pdf = re.sub(r"[\\{}$&%#^~_<>|]", " ", plain_text(text).replace("\n", " "))
+    return rf"\texorpdfstring{{{tex}}}{{{' '.join(pdf.split())}}}"
+
+
+def claim_label(claim_id: str) -> str:
+    """The LaTeX label of a claim's section.
+
+    Parameters
+    ----------
+    claim_id : str
+        A claim id (normally a slug such as ``lemma-10``).
+
+    Returns
+    -------
+    str
+        ``claim:<id>`` with every character outside ``[A-Za-z0-9.-]`` replaced by
+        ``+<hex code>+``, so that the label is safe for ``\\label`` and
+        ``\\hyperref`` and distinct ids keep distinct labels.
+    """
+    safe = "".join(c if c.isascii() and (c.isalnum() or c in ".-") else f"+{ord(c):x}+" for c in str(claim_id))
+    return f"claim:{safe}"
+
+
+def format_number(value: Any, digits: int = 6) -> str:
+    """Typeset a JSON number (or ``true``/``false``/``null``) for text mode.
+
+    Parameters
+    ----------
+    value : Any
+        An int, float, bool or None; anything else is escaped as text.
+    digits : int, optional
+        Significant digits of floats (``%.6g`` by default).
+
+    Returns
+    -------
+    str
+        Numbers in math mode (so that minus signs are minus signs), with
+        exponents as ``\\times 10^{n}``; ``\\texttt{true}``/``\\texttt{false}``;
+        ``\\emph{null}``.
+    """
+    if isinstance(value, bool):
+        return rf"\texttt{{{str(value).lower()}}}"
+    if value is None:
+        return r"\emph{null}"
+    if isinstance(value, int):
+        return rf"\ensuremath{{{value}}}"
+    if isinstance(value, float):
+        if math.isnan(value):
+            return r"\texttt{nan}"
+        if math.isinf(value):
+            return r"\ensuremath{-\infty}" if value < 0 else r"\ensuremath{\infty}"
+        s = f"{value:.{digits}g}"
+        if "e" in s:
+            mantissa, exponent = s.split("e")
+            mantissa = "" if mantissa == "1" else ("-" if mantissa == "-1" else mantissa + r"\times ")
+            return rf"\ensuremath{{{mantissa}10^{{{int(exponent)}}}}}"
+        return rf"\ensuremath{{{s}}}"
+    return latex_escape(value)
+
+
+def safe_math(latex: str) -> str:
+    """Trusted math content, made safe for pdflatex without changing its meaning.
+
+    Parameters
+    ----------
+    latex : str
+        Math-mode LaTeX (``sympy.latex`` output, or an erratum's formula).
+
+    Returns
+    -------
+    str
+        ``latex`` without blank lines (a paragraph break inside math is an
+        error) and with every non-ASCII character replaced by its LaTeX symbol
+        (sympy prints a symbol named ``ρ`` as ``ρ``).
+    """
+    text = re.sub(r"\n\s*\n", "\n", str(latex)).strip()
+    return "".join(ch if ord(ch) < 128 else (_UNICODE[ch][0] if ch in _UNICODE else latex_escape(_fold(ch)))
+                   for ch in text)
+
+
+def verbatim(text: str) -> str:
+    """A fancyvrb block of ASCII text, hard-wrapped so that nothing runs off the page.
+
+    Parameters
+    ----------
+    text : str
+        Multi-line text (a traceback, say); it goes through :func:`plain_text`.
+
+    Returns
+    -------
+    str
+        A ``Verbatim`` environment whose lines are at most 96
+        columns (longer ones continue, indented, on the next line); an
+        ``\\end{Verbatim}`` inside the text cannot close it.
+    """
+    lines = []
+    for line in plain_text(text).rstrip("\n").split("\n"):
+        while len(line) > _VERBATIM_WIDTH:
+            lines.append(line[:_VERBATIM_WIDTH])
+            line = "    " + line[_VERBATIM_WIDTH:]
+        lines.append(line)
+    body = "\n".join(lines).replace(r"\end{Verbatim}", r"\end {Verbatim}")
+    return "\\begin{Verbatim}[fontsize=\\footnotesize,frame=leftline]\n" + body + "\n\\end{Verbatim}"

@@ -1,0 +1,93 @@
+"""Render ``results.json`` to LaTeX with Jinja2.
+
+The template (``reports/templates/proof-check.tex.j2``) uses LaTeX-friendly
+delimiters so that it stays readable as LaTeX::
+
+    \\BLOCK{ for c in claims }   block statement
+    \\VAR{ c.title | e }         expression (``e`` escapes free text)
+    \\#{ ... }                   comment
+    %% if x                     line statement
+    %# ...                      line comment
+
+Every piece of free text from the JSON goes through
+:func:`~verify.report.escape.latex_escape` (the ``e`` and ``eb`` filters); the
+derivation strings are ``sympy.latex`` output and are inserted untouched, as
+math-mode content. The template's variables come from
+:func:`verify.report.context.template_context`.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import jinja2
+
+from .context import template_context
+from .escape import claim_label, format_number, heading, latex_escape, safe_math, verbatim
+from .evidence import format_value, render_evidence
+
+__all__ = ["TEMPLATE_DIR", "TEMPLATE_NAME", "render_tex"]
+
+#: The template directory (in the repository, beside the reports it renders).
+TEMPLATE_DIR = Path(__file__).resolve().parents[2] / "reports" / "templates"
+TEMPLATE_NAME = "proof-check.tex.j2"
+
+
+def _environment() -> jinja2.Environment:
+    """The Jinja2 environment: LaTeX-friendly delimiters, no autoescaping, the report's filters."""
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(TEMPLATE_DIR)),
+        block_start_string=r"\BLOCK{", block_end_string="}",
+        variable_start_string=r"\VAR{", variable_end_string="}",
+        comment_start_string=r"\#{", comment_end_string="}",
+        line_statement_prefix="%%", line_comment_prefix="%#",
+        trim_blocks=True, lstrip_blocks=True, autoescape=False,
+        undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
+    )
+    env.filters.update(
+        e=latex_escape,
+        escape=latex_escape,
+        eb=lambda s: latex_escape(s, breakable=True),
+        heading=heading,
+        num=format_number,
+        value=format_value,
+        evidence=render_evidence,
+        label=claim_label,
+        verbatim=verbatim,
+        math=safe_math,
+        seconds=lambda s: "--" if s is None else f"{float(s):.2f}",
+    )
+    return env
+
+
+def render_tex(results: dict, figure_dir: Path, out_tex: Path) -> Path:
+    """Render results (the parsed results.json dict) to a .tex file.
+
+    Figures are referenced relative to out_tex's directory.
+
+    Parameters
+    ----------
+    results : dict
+        The parsed ``results.json`` (schema 1). Missing optional keys get
+        defaults, so partial documents still render.
+    figure_dir : Path
+        The directory the claims' ``figures`` paths are relative to. A figure
+        is included as PDF when ``name.pdf`` exists, else as PNG; a missing
+        one, or one whose path holds characters LaTeX cannot take in a file
+        name (``% # { } \\ & $ ~ ^``), is replaced by a note.
+    out_tex : Path
+        Where to write the LaTeX source; its directory is created.
+
+    Returns
+    -------
+    Path
+        ``out_tex``.
+    """
+    out_tex = Path(out_tex)
+    out_tex.parent.mkdir(parents=True, exist_ok=True)
+    ctx = template_context(results, Path(figure_dir), out_tex.parent)
+    text = _environment().get_template(TEMPLATE_NAME).render(**ctx).lstrip("\n")
+    tmp = out_tex.with_name(out_tex.name + ".tmp")
+    tmp.write_text(text, encoding="ascii", errors="replace")
+    os.replace(tmp, out_tex)  # never leave a half-written .tex behind
+    return out_tex
