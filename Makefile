@@ -19,8 +19,9 @@ $(STAMP): pyproject.toml
 verify: $(STAMP)
 	$(PY) -m verify --install-tex $(ARGS)
 
-## make test: the test suite, including a quick end-to-end pipeline (pytest's "no tests" exit 5 fails)
+## make test: ruff (pyproject's [tool.ruff]), then the test suite, including a quick end-to-end pipeline (pytest's "no tests" exit 5 fails)
 test: $(STAMP)
+	$(PY) -m ruff check verify derivations tests
 	@$(PY) -m pytest $(PYTEST_ARGS); rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests -- failing"; exit 1; fi; exit $$rc
 

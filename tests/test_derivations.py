@@ -733,7 +733,7 @@ def test_camera_projection(seed):
     rng = rng_for(seed, 11)
     Pj = camera.projection()
     z0 = -rng.uniform(0.2, 3.0)
-    for name, xi, psi in _camera_cases(seed):
+    for _name, xi, psi in _camera_cases(seed):
         k = xi + psi
         xy = rng.uniform(-5, 5, (300, 2))
         p = np.column_stack([xy, np.full(len(xy), z0)])
@@ -770,7 +770,7 @@ def test_camera_radial_map_derivative_and_monotonicity(seed):
     rng = rng_for(seed, 12)
     G = camera.radial_map()
     z0 = -rng.uniform(0.2, 3.0)
-    for name, xi, psi in _camera_cases(seed):
+    for _name, xi, psi in _camera_cases(seed):
         k = xi + psi
         vals = {"xi": xi, "psi": psi, "z_0": z0}
         r = rng.uniform(0.01, 20, 200)

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 from verify.claims.image_strategy import boundary_states, compare_laws
-from verify.game.partition import Partition
+from verify.game.partition import Partition, Region
 from verify.game.simulate import simulate
 from verify.game.strategies import EvaderStrategy, PartitionStrategy
 from verify.image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisImagePursuer, ImageStrategy, NoisyImagePursuer,
-                                   fixed_step_play, frame_noise, mirror_camera)
+                                   fixed_step_play, fixed_step_play_many, frame_noise, mirror_camera)
 from verify.params import DEFAULTS as P
 
 CAMS = {k: mirror_camera(**m) for k, m in REALISTIC_MIRRORS.items()}
@@ -135,5 +135,161 @@ def test_fixed_step_with_us_band_captures(strategies):
     gam = EvaderStrategy(P, P.Ve_max)
     X, Y = np.array([0.5, 2.0]), np.array([1.6, 0.7])
     h = HysteresisImagePursuer(NoisyImagePursuer(st, 1 * pix, fps=10, seed=1), 8 * pix, us_layer=True)
-    T, cap, _ = fixed_step_play(P, h, gam, X, Y, dt=0.025, t_max=20.0, memory=True)
+    _, cap, _ = fixed_step_play(P, h, gam, X, Y, dt=0.025, t_max=20.0, memory=True)
     assert cap.all()
+
+
+# ----- the vectorized closed loops against the loop they replace -----------------------------------------------
+class _RefNoisy:
+    """The noisy image law as it was written before the fused evaluation (one pursuer, its own call)."""
+
+    def __init__(self, st, sigma, fps, seed):
+        self.st, self.sigma, self.fps, self.seed = st, sigma, fps, seed
+
+    def detect(self, x, y, t):
+        xb, yb = self.st.camera.project_state(x, y)
+        if self.sigma == 0:
+            return xb, yb
+        n1, n2 = frame_noise(self.seed, np.floor(np.asarray(t, float) * self.fps))
+        return xb + self.sigma * n1, yb + self.sigma * n2
+
+    def controls(self, x, y, t):
+        xb, yb = self.detect(x, y, t)
+        u1, u2 = self.st._ds(xb, self.st.decide(xb, yb))
+        bad = ~np.isfinite(u1)
+        if bad.any():
+            sy = np.where(np.asarray(yb)[bad] < 0, -1.0, 1.0) * self.st.surfaces.Vp
+            u1[bad], u2[bad] = sy, sy
+        return u1, u2
+
+
+class _RefHysteresis:
+    """The hysteresis pursuer as it was written before the fused evaluation."""
+
+    def __init__(self, noisy, band, us_layer=False):
+        self.noisy, self.band, self.us_layer, self.memory_array = noisy, band, us_layer, None
+
+    def controls(self, x, y, t):
+        st = self.noisy.st
+        xb, yb = self.noisy.detect(x, y, t)
+        d = st.decide(xb, yb)
+        u1, u2 = self.noisy.controls(x, y, t)
+        if self.us_layer:
+            on = (np.abs(xb) < self.band) & (np.abs(yb) >= st.g_yc)
+            sy = np.where(yb < 0, -1.0, 1.0) * st.surfaces.Vp
+            u1, u2 = np.where(on, sy, u1), np.where(on, sy, u2)
+            if self.memory_array is None or self.band <= 0:
+                return u1, u2
+            m = np.asarray(self.memory_array, float).reshape(-1, 2)
+            hold = (np.abs(d.margin) < self.band) & ~on & (d.region != Region.CAPTURED) & np.isfinite(m[:, 0])
+            return np.where(hold, m[:, 0], u1), np.where(hold, m[:, 1], u2)
+        if self.memory_array is None or self.band <= 0:
+            return u1, u2
+        m = np.asarray(self.memory_array, float).reshape(-1, 2)
+        hold = (np.abs(d.margin) < self.band) | (np.abs(xb) < self.band) | (np.abs(yb) < self.band)
+        hold &= (d.region != Region.CAPTURED) & np.isfinite(m[:, 0])
+        return np.where(hold, m[:, 0], u1), np.where(hold, m[:, 1], u2)
+
+
+def _ref_one_game(params, pursuer, evader, x0, y0, dt, t_max):
+    """The fixed-step RK4 loop for ONE game (scalar bookkeeping; the controls' memory is the previous step's)."""
+    l, b, V = params.l, params.b, params.Ve_max
+    x, y, last, switches = float(x0), float(y0), None, 0
+    if math.hypot(x, y) <= l:
+        return 0.0, 0
+
+    def rhs(x, y, nu, om, t):
+        sx, cy = evader.direction(np.array([x]), np.array([y]), np.array([t]))
+        sx, cy = float(np.nan_to_num(sx)[0]), float(np.nan_to_num(cy)[0])
+        return om * y + V * sx, -nu - om * x + V * cy
+
+    for k in range(math.ceil(t_max / dt)):
+        t = k * dt
+        pursuer.memory_array = np.array([[np.nan, np.nan] if last is None else last])
+        u = pursuer.controls(np.array([x]), np.array([y]), np.array([t]))
+        u1, u2 = (float(v[0]) if np.isfinite(v[0]) else 0.0 for v in u)
+        switches += last is not None and (last[0] != u1 or last[1] != u2)
+        last = (u1, u2)
+        nu, om = 0.5 * (u1 + u2), (u2 - u1) / (2 * b)
+        k1 = rhs(x, y, nu, om, t)
+        k2 = rhs(x + 0.5 * dt * k1[0], y + 0.5 * dt * k1[1], nu, om, t + 0.5 * dt)
+        k3 = rhs(x + 0.5 * dt * k2[0], y + 0.5 * dt * k2[1], nu, om, t + 0.5 * dt)
+        k4 = rhs(x + dt * k3[0], y + dt * k3[1], nu, om, t + dt)
+        xn = x + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+        yn = y + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        r0, r1 = np.hypot(x, y), np.hypot(xn, yn)
+        if r1 <= l:
+            return t + float(np.clip((r0 - l) / max(r0 - r1, 1e-300), 0.0, 1.0)) * dt, switches
+        x, y = xn, yn
+    return math.nan, switches
+
+
+def _pursuer_pairs(st, pix):
+    """The fused pursuers and their reference twins: law, hysteresis, hysteresis with the US layer, two noise levels."""
+    out = []
+    for s in (0.0, 2 * pix):
+        out.append((NoisyImagePursuer(st, s, fps=10, seed=11), _RefNoisy(st, s, 10, 11)))
+        out.append((HysteresisImagePursuer(NoisyImagePursuer(st, s, fps=10, seed=11), 8 * pix),
+                    _RefHysteresis(_RefNoisy(st, s, 10, 11), 8 * pix)))
+        out.append((HysteresisImagePursuer(NoisyImagePursuer(st, s, fps=10, seed=11), 8 * pix, us_layer=True),
+                    _RefHysteresis(_RefNoisy(st, s, 10, 11), 8 * pix, us_layer=True)))
+    return out
+
+
+def test_fused_controls_equal_the_per_pursuer_law(strategies):
+    st = strategies["hyperbolic"]
+    pix = CAMS["hyperbolic"].image_radius_bound / 500
+    rng = np.random.default_rng(9)
+    x, y = _random(3000, seed=9, r_max=5)
+    x, y = x[np.hypot(x, y) > 1.01], y[np.hypot(x, y) > 1.01]
+    x = np.concatenate([x, rng.uniform(-0.02, 0.02, 500)])          # near the US: the bands matter
+    y = np.concatenate([y, rng.uniform(1.5, 4.0, 500) * rng.choice([-1, 1], 500)])
+    t = rng.uniform(0, 5, x.size)
+    mem = np.where(rng.random((x.size, 1)) < 0.1, np.nan, rng.choice([-1.0, 1.0], (x.size, 2)) * st.surfaces.Vp)
+    law = None
+    for new, ref in _pursuer_pairs(st, pix):
+        if hasattr(new, "memory_array"):
+            new.memory_array = ref.memory_array = mem
+        a, b = new.controls(x, y, t), ref.controls(x, y, t)
+        assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+        if isinstance(new, HysteresisImagePursuer):                  # the band and the memory are exercised
+            assert np.any(a[0] != law[0])
+        else:
+            law = a
+
+
+def test_fixed_step_play_many_equals_one_game_at_a_time(strategies):
+    st = strategies["hyperbolic"]
+    pix = CAMS["hyperbolic"].image_radius_bound / 500
+    gam = EvaderStrategy(P, P.Ve_max)
+    X, Y = np.array([0.005, 2.0, -0.8]), np.array([1.75, 0.7, -1.3])    # near the US, near the TS, behind
+    pairs = _pursuer_pairs(st, pix)
+    dt, t_max = 0.025, 1.5
+    T, cap, sw = fixed_step_play_many(P, [q for q, _ in pairs], gam, X, Y, dt, t_max=t_max, memory=True)
+    assert T.shape == (len(pairs), X.size) and sw.sum() > 0
+    for i, (_, ref) in enumerate(pairs):
+        for j in range(X.size):
+            Tr, swr = _ref_one_game(P, ref, gam, X[j], Y[j], dt, t_max)
+            assert (math.isnan(Tr) and not cap[i, j]) or T[i, j] == Tr, (i, j, T[i, j], Tr)
+            assert sw[i, j] == swr, (i, j, sw[i, j], swr)
+    # a pursuer without law parameters is called on its own games; fixed_step_play is the one-pursuer case
+    mixed = [PartitionStrategy(P, P.Ve_max), pairs[4][0]]
+    Tm, cm, swm = fixed_step_play_many(P, mixed, gam, X, Y, dt, t_max=t_max, memory=True)
+    for i, q in enumerate(mixed):
+        T1, c1, sw1 = fixed_step_play(P, q, gam, X, Y, dt, t_max=t_max, memory=True)
+        assert np.array_equal(Tm[i], T1, equal_nan=True) and np.array_equal(cm[i], c1) and np.array_equal(swm[i], sw1)
+    assert np.array_equal(Tm[1], T[4], equal_nan=True)
+
+
+def test_bounded_boundary_query_gives_the_exact_distances(strategies):
+    from verify.claims.image_strategy import _boundary_tree
+    st = strategies["hyperbolic"]
+    x, y = _random(4000, seed=10, r_max=7)
+    pts = np.stack(CAMS["hyperbolic"].project_state(x, y), axis=1)
+    tree = _boundary_tree(st)
+    full, _ = tree.query(pts)
+    bound = 0.05
+    part, _ = tree.query(pts, distance_upper_bound=bound)
+    found = np.isfinite(part)
+    assert found.any() and not found.all()
+    assert np.array_equal(part[found], full[found]) and np.all(full[~found] >= bound)

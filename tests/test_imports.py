@@ -10,7 +10,6 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-import pytest
 
 PACKAGE = "verify"
 ROOT = Path(__file__).resolve().parent.parent

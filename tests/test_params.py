@@ -28,7 +28,8 @@ def test_barrier_closing_parameters_are_accepted_and_flagged():
 
 
 def test_frozen():
-    with pytest.raises(Exception):
+    import dataclasses
+    with pytest.raises(dataclasses.FrozenInstanceError):
         DEFAULTS.l = 2.0  # type: ignore[misc]
 
 

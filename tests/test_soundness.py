@@ -5,7 +5,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import verify.runner as runner
 from verify.cli import main
 from verify.game import Partition, Synthesis
 from verify.params import DEFAULTS, GameParameters, ParameterError

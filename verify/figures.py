@@ -233,7 +233,7 @@ def regions_figure(p: GameParameters, figure_dir: Path, name: str = "fig2a_regio
     fig, ax = plt.subplots(figsize=(5.6, 5.6))
     colors = ["white", "#9ecae1", "#6baed6", "#fdae6b", "#e7969c", "#c7e9c0"]  # captured, I, US, II, fan, III
     ax.contourf(X, Y, fam, levels=np.arange(-0.5, 6.0, 1.0), colors=colors)
-    for code, lab, col in [(1, "Region I", colors[1]), (3, "Region II", colors[3]), (4, "fan at $(0, y_c)$", colors[4]),
+    for _code, lab, col in [(1, "Region I", colors[1]), (3, "Region II", colors[3]), (4, "fan at $(0, y_c)$", colors[4]),
                            (5, "Region III", colors[5])]:
         ax.fill([], [], color=col, label=lab)
     ss = np.linspace(S.s_c, S.usable_part_angle, 300)
@@ -295,7 +295,7 @@ def ocp_trajectories_figure(p: GameParameters, trajectories, figure_dir: Path, n
     img = np.where(c.region == 0, 0, np.where(c.straight, 1, 2))
     fig, ax = plt.subplots(figsize=(5.6, 5.6))
     ax.contourf(X, Y, img, levels=[-0.5, 0.5, 1.5, 2.5], colors=["white", "#c6dbef", "#fdd0a2"])
-    for xs, ys, lab in trajectories:
+    for xs, ys, _lab in trajectories:
         ax.plot(xs, ys, lw=1.3)
         ax.plot(xs[0], ys[0], "ko", ms=3)
     th = np.linspace(0, 2 * np.pi, 300)

@@ -399,7 +399,7 @@ def commutative_diagram(ctx: Context) -> Outcome:
     per_cam = []
     cams = cameras(corrected=False) + [lab_c for lab_c in cameras(corrected=True) if "hyperbolic" in lab_c[0]]
     for lab, cam in cams:
-        for key, segs in curves.items():
+        for _key, segs in curves.items():
             for cx, cy in segs:
                 rb, pb = cam.image_polar(cx, cy)
                 rr = np.hypot(cx, cy)

@@ -71,7 +71,7 @@ def proposition_3(ctx: Context) -> Outcome:
         setups = [(ParabolicMirror(f), lambda a, f=f: UnifiedCamera.parabolic(f, 0.3, a), 0.3, f"parabolic d_fv={f}") for f in (0.05, 0.25)]
         setups += [(HyperbolicMirror.from_table(dd, pp), lambda a, dd=dd, pp=pp: UnifiedCamera.hyperbolic(pp, dd, a), dd, f"hyperbolic d={dd} d_fv={pp}")
                    for dd, pp in ((0.3, 0.1), (1.0, 0.25))]
-        for mirror, make, dd, label in setups:
+        for mirror, make, _dd, label in setups:
             for a in (0.2, 0.5, 1.5):
                 cam = make(a)
                 rr = np.concatenate([np.geomspace(1e-3, 20.0, n // 2), rng.uniform(0, 20.0, n - n // 2)])

@@ -21,10 +21,10 @@ from ..game.partition import Partition
 from ..game.simulate import simulate
 from ..game.strategies import EvaderStrategy, PartitionStrategy
 from ..image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisImagePursuer, ImageStrategy, NoisyImagePursuer,
-                              fixed_step_play, mirror_camera)
+                              fixed_step_play_many, mirror_camera)
 from ..registry import Context, Outcome, Status, check
 
-__all__ = ["boundary_states", "compare_laws", "PIXELS_ACROSS"]
+__all__ = ["PIXELS_ACROSS", "boundary_states", "compare_laws"]
 
 #: the image of the horizon (radius (xi+psi)/xi) spans this many pixels: a 1000 px wide omnidirectional image
 PIXELS_ACROSS = 500
@@ -136,7 +136,7 @@ def theorem_3(ctx: Context) -> Outcome:
         dg = {}
         for delta in DIAG_OFFSETS:
             acc = {"states": 0, "disagreements": 0, "near_boundary_disagreements": 0}
-            for bname, (bx, by) in boundary_states(part, max(n_bd // 10, 50), delta).items():
+            for bx, by in boundary_states(part, max(n_bd // 10, 50), delta).values():
                 c = compare_laws(st, cam, bx, by, part)
                 for k in acc:
                     acc[k] += c[k]
@@ -243,24 +243,30 @@ def theorem_3(ctx: Context) -> Outcome:
     out.method("closed-loop", Status.VERIFIED if worst <= 1e-12 else Status.REFUTED,
                f"exact simulator, {n_g} games against Gamma_P(Ve_max) per mirror: the image law through the camera and the "
                f"state law give the same endings and capture times to {worst:.2g}")
-    out.errata.append({
-        "claim": "theorem-3", "kind": "typo", "location": "proof of Theorem 3, case (2)",
-        "printed": "there exists r_B such that (r_B, phi) in TS", "derived": "(r_B, phi) in BS (the barrier, Lemma 11)",
-        "detail": "case (2) is about the barrier; the point (r_B(phi), phi) lies on the BS, not on the TS"})
-    out.errata.append({
-        "claim": "theorem-3", "kind": "notation", "location": "Theorem 3 (statement)",
-        "printed": "phi in (0, phi_TS), [phi_TS, phi_B] (r_bar = g(r_B) unassigned), (phi_B, pi/2] rotate with r_bar >= g(l)",
-        "derived": "the law must also fix r_bar = g(r_B) (the BS goes straight), phi = 0 (the y-axis: straight, US beyond g(y_c)), "
-                   "phi = pi/2 (the DS: randomized, not rotate) and r_bar = g(l) (captured)",
-        "detail": ("the statement covers quadrant I up to measure-zero sets; the toolkit completes it with the conventions of "
-                   "Partition.classify, and needs phi = atan2(x, y) and xi + psi > 0 (recorded under proposition-3 and lemma-3)")})
+    out.erratum(
+        claim="theorem-3", kind="typo", location="proof of Theorem 3, case (2)",
+        printed="there exists r_B such that (r_B, phi) in TS", derived="(r_B, phi) in BS (the barrier, Lemma 11)",
+        detail="case (2) is about the barrier; the point (r_B(phi), phi) lies on the BS, not on the TS")
+    out.erratum(
+        claim="theorem-3", kind="notation", location="Theorem 3 (statement)",
+        printed="phi in (0, phi_TS), [phi_TS, phi_B] (r_bar = g(r_B) unassigned), (phi_B, pi/2] rotate with r_bar >= g(l)",
+        derived="the law must also fix r_bar = g(r_B) (the BS goes straight), phi = 0 (the y-axis: straight, US beyond g(y_c)), "
+                "phi = pi/2 (the DS: randomized, not rotate) and r_bar = g(l) (captured)",
+        detail=("the statement covers quadrant I up to measure-zero sets; the toolkit completes it with the conventions of "
+                "Partition.classify, and needs phi = atan2(x, y) and xi + psi > 0 (recorded under proposition-3 and lemma-3)"))
     out.figures.append(image_partition_figure(p, {n: c for n, (_, c) in cams.items()}, ctx.figure_dir))
     return out
 
 
 # ----- image-robustness -------------------------------------------------------------------------------
-def _timeit(fn, min_seconds: float = 0.15, repeat: int = 3) -> float:
-    from ..bench import measure        # the one timing helper (imported here: bench imports the runner)
+def _timeit(fn, min_seconds: float = 0.05, repeat: int = 3) -> float:
+    """Best seconds per call of ``fn`` over ``repeat`` rounds of at least ``min_seconds`` (:func:`verify._timing.measure`).
+
+    At the sample sizes used here a call of the timed functions takes from a few milliseconds (projection,
+    classification) to about 0.25 s (the exact-TS decision), so a round of 50 ms holds one to about ten calls;
+    the best of three rounds is reported (one round for the exact-TS decision, whose single call is long).
+    """
+    from .._timing import measure      # the one timing helper (shared with verify.bench)
     return measure(fn, min_seconds=min_seconds, repeat=repeat)
 
 
@@ -299,11 +305,11 @@ def image_robustness(ctx: Context) -> Outcome:
     for name, (_, cam) in cams.items():
         st = ImageStrategy(p, cam)
         xb, yb = cam.project_state(x, y)
-        t_img = _timeit(lambda: st.decide(xb, yb))
-        t_exact = _timeit(lambda: st.decide(xb, yb, exact=True), repeat=1)
+        t_img = _timeit(lambda st=st, xb=xb, yb=yb: st.decide(xb, yb))
+        t_exact = _timeit(lambda st=st, xb=xb, yb=yb: st.decide(xb, yb, exact=True), repeat=1)
         t_state = _timeit(lambda: part.classify(x, y))
-        t_rec = _timeit(lambda: st.reconstruct_and_classify(xb, yb))
-        t_proj = _timeit(lambda: cam.project_state(x, y))
+        t_rec = _timeit(lambda st=st, xb=xb, yb=yb: st.reconstruct_and_classify(xb, yb))
+        t_proj = _timeit(lambda cam=cam: cam.project_state(x, y))
         cost[name] = {"states": n, "image_decision_us": 1e6 * t_img / n, "image_decision_exact_ts_us": 1e6 * t_exact / n,
                       "state_classify_us": 1e6 * t_state / n, "reconstruct_then_classify_us": 1e6 * t_rec / n,
                       "projection_us": 1e6 * t_proj / n,
@@ -329,7 +335,12 @@ def image_robustness(ctx: Context) -> Outcome:
         st = ImageStrategy(p, cam)
         pix = cam.image_radius_bound / PIXELS_ACROSS
         xb, yb = cam.project_state(x, y)
-        dist, _ = _boundary_tree(st).query(np.stack([xb, yb], axis=1))
+        tree, pts = _boundary_tree(st), np.stack([xb, yb], axis=1)
+        # the distance to the nearest boundary-image point, exact below a bound above the largest 2 sigma (inf beyond,
+        # where every "within 2 sigma" test is false anyway); the misclassified states get it exactly (the 6 sigma
+        # test). The same numbers as one unbounded query, which costs about ten times more (far points visit many leaves)
+        bound = 2 * max(levels) * pix * (1 + 1e-9)
+        dist, _ = tree.query(pts, distance_upper_bound=bound)
         rows = []
         for lv in levels:
             sig = lv * pix
@@ -337,6 +348,9 @@ def image_robustness(ctx: Context) -> Outcome:
             d = st.decide(xb + sig * nx, yb + sig * ny)
             wrong = ~(((d.u1 == truth.u1) | (np.isnan(d.u1) & np.isnan(truth.u1)))
                       & ((d.u2 == truth.u2) | (np.isnan(d.u2) & np.isnan(truth.u2))))
+            unknown = wrong & ~np.isfinite(dist)
+            if unknown.any():
+                dist[unknown] = tree.query(pts[unknown])[0]
             near2 = float(np.mean(dist < 2 * sig)) if sig > 0 else 0.0
             far = int(np.sum(wrong & (dist > 6 * sig))) if sig > 0 else int(wrong.sum())
             rate = float(np.mean(wrong))
@@ -367,7 +381,7 @@ def image_robustness(ctx: Context) -> Outcome:
     X, Y = r0 * np.sin(a0), r0 * np.cos(a0)
     ref = simulate(p, PartitionStrategy(p, p.Ve_max), gam, X, Y)
     fps = 10.0
-    loop_levels = [0.0, 0.5, 2.0, 8.0] if not ctx.quick else [0.0, 2.0]
+    loop_levels = ctx.pick([0.0, 0.5, 2.0, 8.0], quick=[0.0, 2.0])
     exact_rows = []
     for lv in loop_levels:
         got = simulate(p, NoisyImagePursuer(st, lv * pix, fps=fps, seed=11), gam, X, Y)
@@ -383,19 +397,20 @@ def image_robustness(ctx: Context) -> Outcome:
                                                   "with the state", "rows": exact_rows}
     # (d) pursuers with memory: FIXED-STEP loop (sampled at 4 steps per frame)
     dt = 1.0 / (4 * fps)
-    t_fixed = 15.0 if ctx.quick else 30.0
+    t_fixed = ctx.pick(30.0, quick=15.0)
+    kinds = (("law", lambda s: NoisyImagePursuer(st, s, fps=fps, seed=11)),
+             ("hysteresis band 8 px", lambda s: HysteresisImagePursuer(NoisyImagePursuer(st, s, fps=fps, seed=11), 8 * pix)),
+             ("hysteresis + straight in the 8 px US band (modified law)",
+              lambda s: HysteresisImagePursuer(NoisyImagePursuer(st, s, fps=fps, seed=11), 8 * pix, us_layer=True)))
+    runs = [(lv, label, mk(lv * pix)) for lv in loop_levels for label, mk in kinds]
+    # all levels and pursuers in one lockstep loop (each game stepped as by fixed_step_play on its own)
+    Ts, cs, sws = fixed_step_play_many(p, [q for _, _, q in runs], gam, X, Y, dt, t_max=t_fixed, memory=True)
     fixed_rows = []
-    for lv in loop_levels:
-        for label, mk in (("law", lambda s: NoisyImagePursuer(st, s, fps=fps, seed=11)),
-                          ("hysteresis band 8 px", lambda s: HysteresisImagePursuer(NoisyImagePursuer(st, s, fps=fps, seed=11),
-                                                                                    8 * pix)),
-                          ("hysteresis + straight in the 8 px US band (modified law)",
-                           lambda s: HysteresisImagePursuer(NoisyImagePursuer(st, s, fps=fps, seed=11), 8 * pix, us_layer=True))):
-            T, c, sw = fixed_step_play(p, mk(lv * pix), gam, X, Y, dt, t_max=t_fixed, memory=True)
-            both = c & ref.captured
-            fixed_rows.append({"sigma_px": lv, "pursuer": label, "captured": int(c.sum()), "games": n_g,
-                               "mean_capture_time_cost_vs_exact": float(np.mean(T[both] - ref.capture_time[both])) if both.any() else None,
-                               "mean_switches": float(sw.mean())})
+    for (lv, label, _), T, c, sw in zip(runs, Ts, cs, sws):
+        both = c & ref.captured
+        fixed_rows.append({"sigma_px": lv, "pursuer": label, "captured": int(c.sum()), "games": n_g,
+                           "mean_capture_time_cost_vs_exact": float(np.mean(T[both] - ref.capture_time[both])) if both.any() else None,
+                           "mean_switches": float(sw.mean())})
     out.evidence["closed_loop_fixed_step"] = {"dt": dt, "t_max": t_fixed, "note": "FIXED-STEP RK4 loop, not the exact simulator",
                                               "rows": fixed_rows}
     sl = {r["sigma_px"]: r["sliding"] for r in exact_rows}

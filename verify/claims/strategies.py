@@ -11,11 +11,11 @@ from derivations.hamiltonian import adjoint, isaacs
 from derivations.paths import usable_part
 from derivations.symbols import Ve, Vp, nu, s, u1, u2, v1, v2
 from ..registry import Context, Outcome, check
-
-_C = sp.Symbol("C", positive=True)  # |cos s| off the axis
+from ._common import add_comparisons, facts_method, identity_method, is_zero, nonnegative_sum, tex
 from .geometry import usable_part_geometric
 from .optimal_control import costate_outcome
-from ._common import add_comparisons, facts_method, identity_method, is_zero, nonnegative_sum, tex
+
+_C = sp.Symbol("C", positive=True)  # |cos s| off the axis
 
 
 @check("isaacs-hamiltonian")

@@ -38,8 +38,9 @@ from ..game.partition import Partition, Region, regions_of_quadrant_one, table1_
 from ..params import GameParameters
 from .projection import UnifiedCamera
 
-__all__ = ["Camera", "ImageDecision", "ImageStrategy", "NoisyImagePursuer", "HysteresisImagePursuer",
-           "fixed_step_play", "frame_noise", "mirror_camera", "REALISTIC_MIRRORS"]
+__all__ = ["HYSTERESIS", "HYSTERESIS_US", "LAW", "REALISTIC_MIRRORS", "Camera", "HysteresisImagePursuer", "ImageDecision",
+           "ImageStrategy", "NoisyImagePursuer", "fixed_step_play", "fixed_step_play_many", "frame_noise",
+           "image_law_controls", "mirror_camera"]
 
 
 #: the camera of the image law: one class for the unified model (:class:`verify.image.projection.UnifiedCamera`)
@@ -209,6 +210,76 @@ def frame_noise(seed: int, frame) -> tuple[np.ndarray, np.ndarray]:
     return rad * np.cos(2 * math.pi * u2), rad * np.sin(2 * math.pi * u2)
 
 
+#: what :func:`image_law_controls` does with a state: the law on the detection, the law with a hysteresis band,
+#: or the hysteresis band with straight driving in the band of the US (a modification, not the paper's law)
+LAW, HYSTERESIS, HYSTERESIS_US = 0, 1, 2
+
+
+def image_law_controls(strategy: ImageStrategy, x, y, t, sigma, fps: float, seed: int, band=0.0, kind=LAW,
+                       memory=None) -> tuple[np.ndarray, np.ndarray]:
+    """The image law on noisy detections, with or without a hysteresis band, for states with their own parameters.
+
+    One vectorized evaluation of what :class:`NoisyImagePursuer` (``kind = LAW``) and
+    :class:`HysteresisImagePursuer` (``HYSTERESIS``, ``HYSTERESIS_US``) decide, so that games of
+    different noise levels and pursuers can be stepped together (:func:`fixed_step_play_many`).
+
+    Parameters
+    ----------
+    strategy : ImageStrategy
+        The law (its camera makes the detection).
+    x, y, t : array_like
+        Reduced states and times, shape ``(n,)``.
+    sigma : float or array_like
+        Gaussian pixel noise in image units, per state (``0``: the exact projection).
+    fps, seed : float, int
+        The camera's frame rate and the noise seed (:func:`frame_noise` of ``floor(t fps)``), shared by all states.
+    band : float or array_like
+        The hysteresis band in image units, per state (ignored for ``LAW``).
+    kind : int or array_like
+        ``LAW``, ``HYSTERESIS`` or ``HYSTERESIS_US``, per state.
+    memory : array_like or None
+        The previous controls, one row ``(u1, u2)`` per state (``nan``: none), or ``None`` (no memory).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(u1, u2)``. A detection inside the capture disc's image drives straight on (``sign(y_bar) Vp``).
+        With ``HYSTERESIS`` the previous control is kept within ``band`` of the radial boundary image on the
+        detection's ray or of an axis; with ``HYSTERESIS_US`` the pursuer drives straight within ``band`` of
+        the US and keeps the previous control within ``band`` of the radial boundary image elsewhere.
+    """
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    t = np.zeros(x.shape) if t is None else np.broadcast_to(np.asarray(t, float), x.shape)
+    sigma = np.broadcast_to(np.asarray(sigma, float), x.shape)
+    xb, yb = strategy.camera.project_state(x, y)
+    noisy = sigma != 0
+    if noisy.any():
+        n1, n2 = frame_noise(seed, np.floor(t * fps))
+        xb, yb = np.where(noisy, xb + sigma * n1, xb), np.where(noisy, yb + sigma * n2, yb)
+    d = strategy.decide(xb, yb)
+    u1, u2 = strategy._ds(xb, d)
+    bad = ~np.isfinite(u1)
+    if bad.any():
+        sy = np.where(yb[bad] < 0, -1.0, 1.0) * strategy.surfaces.Vp
+        u1[bad], u2[bad] = sy, sy
+    kind = np.broadcast_to(np.asarray(kind), x.shape)
+    if not np.any(kind != LAW):
+        return u1, u2
+    band = np.broadcast_to(np.asarray(band, float), x.shape)
+    us = kind == HYSTERESIS_US
+    on = us & (np.abs(xb) < band) & (np.abs(yb) >= strategy.g_yc)
+    if on.any():
+        sy = np.where(yb < 0, -1.0, 1.0) * strategy.surfaces.Vp
+        u1, u2 = np.where(on, sy, u1), np.where(on, sy, u2)
+    if memory is None:
+        return u1, u2
+    m = np.asarray(memory, float).reshape(-1, 2)
+    near = np.abs(d.margin) < band
+    hold = ((kind == HYSTERESIS) & (near | (np.abs(xb) < band) | (np.abs(yb) < band))) | (us & near & ~on)
+    hold &= (band > 0) & (d.region != Region.CAPTURED) & np.isfinite(m[:, 0])
+    return np.where(hold, m[:, 0], u1), np.where(hold, m[:, 1], u2)
+
+
 @dataclass
 class NoisyImagePursuer:
     """The image law on noisy detections: Gaussian pixel noise ``sigma`` (image units), one draw per camera frame.
@@ -231,16 +302,13 @@ class NoisyImagePursuer:
         n1, n2 = frame_noise(self.seed, np.floor(np.asarray(t, float) * self.fps))
         return xb + self.sigma * n1, yb + self.sigma * n2
 
+    def law_parameters(self) -> tuple:
+        """``(strategy, fps, seed, sigma, band, kind)``: this pursuer as arguments of :func:`image_law_controls`."""
+        return self.strategy, self.fps, self.seed, self.sigma, 0.0, LAW
+
     def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
         """``(u1, u2)`` from the noisy detection (a detection inside the capture disc's image: drive straight on)."""
-        t = np.zeros(np.shape(x)) if t is None else np.broadcast_to(np.asarray(t, float), np.shape(x))
-        xb, yb = self.detect(x, y, t)
-        u1, u2 = self.strategy._ds(xb, self.strategy.decide(xb, yb))
-        bad = ~np.isfinite(u1)
-        if bad.any():
-            sy = np.where(np.asarray(yb)[bad] < 0, -1.0, 1.0) * self.strategy.surfaces.Vp
-            u1[bad], u2[bad] = sy, sy
-        return u1, u2
+        return image_law_controls(self.strategy, x, y, t, self.sigma, self.fps, self.seed)
 
 
 @dataclass
@@ -259,27 +327,15 @@ class HysteresisImagePursuer:
     memory_array: np.ndarray | None = None
     us_layer: bool = False
 
+    def law_parameters(self) -> tuple:
+        """``(strategy, fps, seed, sigma, band, kind)``: this pursuer as arguments of :func:`image_law_controls`."""
+        n = self.noisy
+        return n.strategy, n.fps, n.seed, n.sigma, self.band, HYSTERESIS_US if self.us_layer else HYSTERESIS
+
     def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
         """``(u1, u2)``: the law outside the band, ``memory`` inside it."""
-        t = np.zeros(np.shape(x)) if t is None else np.broadcast_to(np.asarray(t, float), np.shape(x))
-        xb, yb = self.noisy.detect(x, y, t)
-        d = self.noisy.strategy.decide(xb, yb)
-        u1, u2 = self.noisy.controls(x, y, t)
-        if self.us_layer:                                       # not the paper's law: straight within the band of the US
-            on = (np.abs(xb) < self.band) & (np.abs(yb) >= self.noisy.strategy.g_yc)
-            sy = np.where(yb < 0, -1.0, 1.0) * self.noisy.strategy.surfaces.Vp
-            u1, u2 = np.where(on, sy, u1), np.where(on, sy, u2)
-            if self.memory_array is None or self.band <= 0:
-                return u1, u2
-            m = np.asarray(self.memory_array, float).reshape(-1, 2)
-            hold = (np.abs(d.margin) < self.band) & ~on & (d.region != Region.CAPTURED) & np.isfinite(m[:, 0])
-            return np.where(hold, m[:, 0], u1), np.where(hold, m[:, 1], u2)
-        if self.memory_array is None or self.band <= 0:
-            return u1, u2
-        m = np.asarray(self.memory_array, float).reshape(-1, 2)
-        hold = (np.abs(d.margin) < self.band) | (np.abs(xb) < self.band) | (np.abs(yb) < self.band)
-        hold &= (d.region != Region.CAPTURED) & np.isfinite(m[:, 0])
-        return np.where(hold, m[:, 0], u1), np.where(hold, m[:, 1], u2)
+        st, fps, seed, sigma, band, kind = self.law_parameters()
+        return image_law_controls(st, x, y, t, sigma, fps, seed, band, kind, self.memory_array)
 
 
 def fixed_step_play(params: GameParameters, pursuer, evader, x0, y0, dt: float, t_max: float = 30.0,
@@ -295,8 +351,72 @@ def fixed_step_play(params: GameParameters, pursuer, evader, x0, y0, dt: float, 
     segment) is exact but far too slow (about 0.1 s per segment). Returns
     ``(capture_time, captured, switches)`` arrays; ``switches`` counts control changes per game.
     """
-    X = np.atleast_1d(np.asarray(x0, float)).copy()
-    Y = np.atleast_1d(np.asarray(y0, float)).copy()
+    T, c, sw = fixed_step_play_many(params, [pursuer], evader, x0, y0, dt, t_max=t_max, memory=memory)
+    return T[0], c[0], sw[0]
+
+
+def fixed_step_play_many(params: GameParameters, pursuers, evader, x0, y0, dt: float, t_max: float = 30.0,
+                         memory: bool = False):
+    """:func:`fixed_step_play` of every pursuer of ``pursuers`` from the same starts, all games in one lockstep loop.
+
+    Each game is stepped exactly as by :func:`fixed_step_play` (the arithmetic is per game), but the
+    evader's feedback is evaluated once per RK4 stage for the games of all pursuers, and pursuers that
+    are the image law on one :class:`ImageStrategy`, frame rate and noise seed
+    (:class:`NoisyImagePursuer`, :class:`HysteresisImagePursuer`) decide in one call of
+    :func:`image_law_controls`; other pursuers are called on their own games. One difference from
+    separate runs: a detection exactly on the DS image (``y_bar == 0``) draws its tied rotation from the
+    strategy's generator, and those draws come in another order when the games are interleaved.
+
+    Parameters
+    ----------
+    params : GameParameters
+        The game.
+    pursuers : sequence
+        Pursuers with ``controls(x, y, t)`` (and ``memory_array`` when ``memory``).
+    evader : object
+        An evader with a feedback ``direction(x, y, t)``.
+    x0, y0 : array_like
+        Initial reduced states, shape ``(n,)``, played by every pursuer.
+    dt, t_max : float
+        The step and the time bound.
+    memory : bool
+        Give each pursuer its games' previous controls (see :func:`fixed_step_play`).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(capture_time, captured, switches)``, each of shape ``(len(pursuers), n)``, row ``i`` for ``pursuers[i]``.
+    """
+    pursuers = list(pursuers)
+    X0 = np.atleast_1d(np.asarray(x0, float)).ravel()
+    Y0 = np.atleast_1d(np.asarray(y0, float)).ravel()
+    n, k = X0.size, len(pursuers)
+    block = np.repeat(np.arange(k), n)                           # the pursuer of every game
+    specs = [q.law_parameters() if hasattr(q, "law_parameters") else None for q in pursuers]
+    fused = all(s is not None for s in specs) and all(s[0] is specs[0][0] and s[1:3] == specs[0][1:3] for s in specs)
+    if fused:
+        st, fps, seed = specs[0][:3]
+        sigma, band, kind = (np.array([s[j] for s in specs])[block] for j in (3, 4, 5))
+
+        def controls(idx, x, y, t, last):
+            return image_law_controls(st, x, y, t, sigma[idx], fps, seed, band[idx], kind[idx], last)
+    else:
+        def controls(idx, x, y, t, last):
+            u1, u2 = np.empty(idx.size), np.empty(idx.size)
+            for i, q in enumerate(pursuers):
+                s = np.flatnonzero(block[idx] == i)
+                if s.size:
+                    if last is not None:
+                        q.memory_array = last[s]
+                    u1[s], u2[s] = q.controls(x[s], y[s], t[s])
+            return u1, u2
+    T, cap, sw = _lockstep(params, controls, evader, np.tile(X0, k), np.tile(Y0, k), dt, t_max, memory)
+    return T.reshape(k, n), cap.reshape(k, n), sw.reshape(k, n)
+
+
+def _lockstep(params: GameParameters, controls, evader, X, Y, dt: float, t_max: float, memory: bool):
+    """The loop of :func:`fixed_step_play_many`: ``controls(idx, x, y, t, last)`` decides for the live games ``idx``."""
+    X, Y = X.copy(), Y.copy()
     n = X.size
     l, b, V = params.l, params.b, params.Ve_max
     T = np.full(n, np.nan)
@@ -304,7 +424,7 @@ def fixed_step_play(params: GameParameters, pursuer, evader, x0, y0, dt: float, 
     T[~alive] = 0.0
     last = np.full((n, 2), np.nan)
     switches = np.zeros(n, np.int64)
-    steps = int(math.ceil(t_max / dt))
+    steps = math.ceil(t_max / dt)
 
     def rhs(x, y, nu, om, t):
         sx, cy = evader.direction(x, y, t)
@@ -319,12 +439,10 @@ def fixed_step_play(params: GameParameters, pursuer, evader, x0, y0, dt: float, 
         t = k * dt
         x, y = X[idx], Y[idx]
         tt = np.full(idx.size, t)
-        if memory:
-            pursuer.memory_array = last[idx]
-        u1, u2 = pursuer.controls(x, y, tt)
+        prev = last[idx]
+        u1, u2 = controls(idx, x, y, tt, prev if memory else None)
         u1 = np.where(np.isfinite(u1), u1, 0.0)
         u2 = np.where(np.isfinite(u2), u2, 0.0)
-        prev = last[idx]
         switches[idx] += (np.isfinite(prev[:, 0]) & ((prev[:, 0] != u1) | (prev[:, 1] != u2))).astype(np.int64)
         last[idx, 0], last[idx, 1] = u1, u2
         nu, om = 0.5 * (u1 + u2), (u2 - u1) / (2 * b)
