@@ -1,5 +1,6 @@
 """Every public module, class and function of the toolkit has a docstring."""
 import importlib
+from pathlib import Path
 import inspect
 import pkgutil
 
@@ -24,3 +25,11 @@ def test_public_api_is_documented(name):
             if not (obj.__doc__ or "").strip():
                 missing.append(attr)
     assert not missing, f"undocumented in {name}: {missing}"
+
+
+def test_the_readme_status_table_is_the_registry_s():
+    """The statuses and their meanings are declared once (verify.registry.Status); the README shows the same words."""
+    from verify.registry import Status
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text(encoding="utf-8")
+    for st in Status:
+        assert f"| `{st}` | {st.meaning} |" in readme, st
