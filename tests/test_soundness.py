@@ -211,3 +211,24 @@ def test_ocp_multipliers_skip_ties_and_states_off_the_synthesis():
     assert m.status is Status.VERIFIED, m.detail
     assert ev["excluded"] and all(e["reason"] for e in ev["excluded"])
     assert {r["family"] for r in ev["states"]} == {1, 3}
+
+
+def test_eq_9_characteristics_are_skipped_where_the_ts_is_empty(tmp_path):
+    """Edge files p04/p06 (the barrier closes, s_c > S): the characteristics method sampled s outside (s_c, S), none
+    switched on the TS, and a true formula was refuted."""
+    rec = run_one("eq-9", _params(Ve_max=0.95, Ve=0.5), True, str(tmp_path))
+    methods = {m["name"]: m for m in rec["methods"]}
+    assert methods["characteristics"]["status"] == "skipped" and "empty" in methods["characteristics"]["detail"]
+    assert rec["status"] == "certified", rec["methods"]
+    rec = run_one("eq-9", DEFAULTS, True, str(tmp_path))
+    assert {m["name"]: m["status"] for m in rec["methods"]}["characteristics"] == "verified"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kw", [dict(b=1.0, Ve_max=0.78, Ve=0.4, q1=(0.9, 0.7)),             # p07: the TS a 0.8 deg arc
+                                dict(l=5.0, b=3.75, Vp_max=10.0, Ve_max=6.0, Ve=3.0, q1=(4.1815, 3.1305))])  # p09: scaled
+def test_partition_ocp_at_a_short_ts_and_at_scaled_units(kw, tmp_path):
+    """Edge files p07/p08 (a TS shorter than the strata's margins) and p09 (l = 5: the figure's states were inside the
+    disc) ended partition-ocp in error."""
+    rec = run_one("partition-ocp", _params(**kw), True, str(tmp_path))
+    assert rec["status"] in ("verified", "refuted", "failed"), rec.get("error")

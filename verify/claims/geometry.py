@@ -25,6 +25,13 @@ __all__ = ["characteristics_vs_eq9", "usable_part_geometric", "barrier_phase_dia
 def characteristics_vs_eq9(out: Outcome, ctx: Context) -> None:
     """Eq. (9) against the first switch of numerically integrated characteristics (state + costate)."""
     S = SingularSurfaces.from_params(ctx.params)
+    if not S.s_c < S.usable_part_angle:
+        # (s_c, S) is empty: the TS has no point (the barrier closes, Theorem 4) and Eq. (9) describes nothing
+        out.evidence["characteristics"] = {"s_c": S.s_c, "S": S.usable_part_angle}
+        out.method("characteristics", Status.SKIPPED,
+                   f"hypothesis fails: s_c = {S.s_c:.6g} >= S = {S.usable_part_angle:.6g}, so the TS (s in (s_c, S)) is "
+                   f"empty for these parameters (the barrier closes: {ctx.params.barrier_closes})")
+        return
     ss = np.linspace(S.s_c, S.usable_part_angle, ctx.samples(60, 12) + 2)[1:-1]
     worst, misses = 0.0, []
     for sv in ss:

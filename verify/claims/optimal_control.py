@@ -70,7 +70,9 @@ def _stratified_states(Sy: Synthesis, per: int, rng) -> list[tuple[str, float, f
             out.append((name, float(x[i]), float(y[i])))
     k = max(1, per // 2)
     sgn = lambda: (rng.choice([-1.0, 1.0]), rng.choice([-1.0, 1.0]))
-    for sv in rng.uniform(S.s_c + 0.02, S.usable_part_angle - 0.02, k):
+    margin = min(0.02, 0.1 * (S.usable_part_angle - S.s_c))   # the TS may be a short arc (barrier just open)
+    ts_angles = rng.uniform(S.s_c + margin, S.usable_part_angle - margin, k) if margin > 0 else []
+    for sv in ts_angles:
         tx, ty = (float(v) for v in S.transition_surface(sv))
         for f, name in ((0.98, "below TS"), (1.02, "above TS")):
             a, c = sgn()
@@ -190,9 +192,10 @@ def _trajectories_figure(ctx: Context) -> str:
     p = ctx.params
     trajs = []
     for x0, y0 in [(0.4, 1.4), (2.5, 1.0), (1.5, -2.0), (-3.0, 0.5), (0.3, 3.2), (-1.2, -1.4)][: ctx.samples(6, 2)]:
+        x0, y0 = x0 * p.l, y0 * p.l          # in units of l: outside the disc at every scale
         _, alpha = best_straight_line(p, x0, y0, p.Ve_max)
         g = general_min_time(p, x0, y0, alpha, p.Ve_max, N=60)
-        if not g.converged:
+        if not g.converged or g.times is None:
             continue
         t = g.times
         E = np.array([x0, y0])[:, None] + p.Ve_max * t[None, :] * np.array([[math.sin(alpha)], [math.cos(alpha)]])
