@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from verify.game.cycle import (CycleError, CycleSchedule, check_start, cycle_guess, find_cycle, period_states, play_cycle,
-                               return_map)
+                               play_cycles, return_map)
 from verify.game.simulate import simulate
 from verify.game.strategies import EvaderStrategy, InstantaneousPartitionStrategy, SwitchingSpeed
 from verify.params import DEFAULTS, GameParameters
@@ -109,3 +109,16 @@ def test_catalogue_expects_verified():
     for cid in ("lemma-2", "theorem-2"):
         c = REGISTRY[cid]
         assert c.expected is Status.VERIFIED and c.check is not None and c.methods
+
+
+def test_long_runs_in_one_batch_equal_each_alone(cycle):
+    """lemma-2 plays its long runs as one batch (play_cycles): the same trajectories as one run at a time."""
+    runs = [(cycle, 6.5, False), (cycle, 4.5, True)]
+    together = play_cycles(DEFAULTS, runs)
+    for (c, periods, fixed), play in zip(runs, together):
+        alone = play_cycle(DEFAULTS, c, periods, fixed=fixed)
+        for f in ("capture_time", "ended_by", "t_end", "x_end", "y_end", "events", "integrated"):
+            assert np.array_equal(getattr(play, f), getattr(alone, f), equal_nan=f != "ended_by"), f
+        a, b = play.trajectories[0].arrays(), alone.trajectories[0].arrays()
+        assert all(np.array_equal(a[k], b[k], equal_nan=True) for k in a)
+    assert together[1].integrated[0] > 0           # Pi_P(Ve_max) rotates in phase B: its integrated steps are deferred

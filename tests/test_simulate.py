@@ -140,3 +140,139 @@ def test_games_with_undefined_controls_end_alone(matched):
     # the other games go on: the per-game masks stay aligned when a game is dropped mid-round
     play = simulate(P, _HalfUndefined(), matched[1], [3.0, 0.0, 0.0], [1.0, 3.0, 2.0])
     assert play.ended_by[0] == "undefined" and play.captured[1:].all()
+
+
+# ----- the protocols, the batched matches and the speculative bisection (issue 11) -------------------------------
+from verify.game import simulate as _sim  # noqa: E402
+from verify.game.protocols import Evader, FeedbackEvader, OpenLoopEvader, Pursuer, SpeedSchedule  # noqa: E402
+from verify.game.simulate import Match, simulate_matches  # noqa: E402
+from verify.game.strategies import DegradingSpeed, InstantaneousPartitionStrategy  # noqa: E402
+
+
+def _same(a, b):
+    for f in ("capture_time", "ended_by", "t_end", "x_end", "y_end", "events", "integrated", "max_drift"):
+        u, v = getattr(a, f), getattr(b, f)
+        assert np.array_equal(u, v, equal_nan=u.dtype.kind == "f"), f
+
+
+def _mixed_matches():
+    """Feedback and open-loop evaders, constant, switching and decaying speeds, closed-form and integrated play."""
+    X, Y = _starts(8, seed=5)
+    gam = EvaderStrategy(P, P.Ve)
+    return [Match(PartitionStrategy(P, P.Ve), gam, X, Y),
+            Match(PartitionStrategy(P, P.Ve_max), gam, X, Y),                       # mismatched: integrated segments
+            Match(PartitionStrategy(P, P.Ve), StraightLineEvader(0.4, ConstantSpeed(P.Ve)), X[:4], Y[:4]),
+            Match(InstantaneousPartitionStrategy(P), EvaderStrategy(P, P.Ve_max), X[:3], Y[:3],
+                  schedule=DegradingSpeed(P.Ve_max, P.Ve, 0.5)),
+            Match(InstantaneousPartitionStrategy(P), EvaderStrategy(P, None, SwitchingSpeed((0.15,), (P.Ve_max, P.Ve),
+                                                                                        period=0.35)),
+                  [0.8], [0.69], t_max=1.2)]
+
+
+def test_matches_in_one_batch_equal_each_alone():
+    """simulate_matches evaluates shared strategies once per round; every game's result is the one it has alone."""
+    ms = _mixed_matches()
+    together = simulate_matches(P, ms)
+    assert sum(p.integrated.sum() for p in together) > 0
+    for m, play in zip(ms, together):
+        alone = simulate(P, m.pursuer, m.evader, m.x0, m.y0, schedule=m.schedule,
+                         **({"t_max": m.t_max} if m.t_max else {}))
+        _same(play, alone)
+
+
+def test_speculative_bisection_equals_one_halving_per_call(monkeypatch):
+    """Several halvings per call (the default: trees and chains) take the same midpoints as the plain bisection, so the
+    same runs."""
+    ms = _mixed_matches()
+    fast = simulate_matches(P, ms)
+    monkeypatch.setattr(_sim, "_SPECULATE", 1)
+    monkeypatch.setattr(_sim, "_SPECULATE_WATCHED", 1)
+    monkeypatch.setattr(_sim, "_CHAIN", 0)
+    for a, b in zip(fast, simulate_matches(P, ms)):
+        _same(a, b)
+
+
+def test_batched_closed_form_runs_agree_with_solve_ivp():
+    """The batched event-driven runs against the independent solve_ivp integration (Eq. (1) in the reduced frame)."""
+    gam = EvaderStrategy(P, P.Ve)
+    cases = [(PartitionStrategy(P, P.Ve), gam, (1.2, 1.5)), (PartitionStrategy(P, P.Ve_max), gam, tuple(P.q1)),
+             (PartitionStrategy(P, P.Ve), StraightLineEvader(1.0, ConstantSpeed(P.Ve)), (-1.2, 1.8)),
+             (PartitionStrategy(P, P.Ve), StraightLineEvader(2.5, ConstantSpeed(P.Ve)), (2.0, 0.5))]
+    plays = simulate_matches(P, [Match(pi, ev, [q[0]], [q[1]]) for pi, ev, q in cases])
+    for (pi, ev, q), play in zip(cases, plays):
+        assert play.captured[0]
+        ref = simulate_reference(P, pi, ev, *q)
+        assert abs(play.capture_time[0] - ref) < 1e-9, (q, play.capture_time[0], ref)
+
+
+def test_the_strategies_implement_the_protocols():
+    for obj in (PartitionStrategy(P, P.Ve), InstantaneousPartitionStrategy(P)):
+        assert isinstance(obj, Pursuer)
+    for obj in (EvaderStrategy(P, P.Ve), StraightLineEvader(0.0, ConstantSpeed(0.1))):
+        assert isinstance(obj, Evader) and not hasattr(obj, "feedback")      # a kind, not a flag
+    assert isinstance(EvaderStrategy(P, P.Ve), FeedbackEvader)
+    assert isinstance(StraightLineEvader(0.0, ConstantSpeed(0.1)), OpenLoopEvader)
+    for s in (ConstantSpeed(0.1), SwitchingSpeed((1.0,), (0.1, 0.2)), DegradingSpeed(0.5, 0.1, 1.0)):
+        assert isinstance(s, SpeedSchedule)
+
+
+class _OldStyleEvader:
+    """The pre-protocol evader: a flag and a reduced-frame direction, no heading."""
+
+    feedback = True
+    schedule = ConstantSpeed(0.2)
+
+    def direction(self, x, y, t=0.0):
+        return np.zeros(np.shape(x)), np.ones(np.shape(x))
+
+
+class _NoControls:
+    def decide(self, x, y):
+        return x, y
+
+
+def test_objects_without_the_protocol_are_rejected_clearly(matched):
+    with pytest.raises(TypeError, match=r"evader: _OldStyleEvader does not implement the Evader protocol.*heading.*"
+                                        r"FeedbackEvader"):
+        simulate(P, matched[0], _OldStyleEvader(), [2.0], [2.0])
+    with pytest.raises(TypeError, match=r"pursuer: _NoControls does not implement the Pursuer protocol.*controls"):
+        simulate(P, _NoControls(), matched[1], [2.0], [2.0])
+    with pytest.raises(TypeError, match=r"matches\[0\]\.schedule: .*SpeedSchedule protocol"):
+        simulate_matches(P, [Match(matched[0], matched[1], [2.0], [2.0], schedule=0.3)])
+    with pytest.raises(TypeError, match="expected a Match"):
+        simulate_matches(P, [(matched[0], matched[1], [2.0], [2.0])])
+
+
+class _RunAhead(FeedbackEvader):
+    """A user-defined feedback evader: always straight away from the pursuer (reduced frame), as a FeedbackEvader."""
+
+    schedule = ConstantSpeed(0.3)
+
+    def direction_at(self, x, y, t, speed):
+        r = np.hypot(x, y)
+        return x / r, y / r
+
+    def branch(self, x, y, t, speed, games=None):
+        return np.zeros(np.shape(x), np.int64)
+
+
+def test_a_new_feedback_evader_needs_only_the_protocol():
+    play = simulate(P, PartitionStrategy(P, 0.3), _RunAhead(), [0.0], [2.0])
+    # on the y-axis ahead of the pursuer, running straight away: Region I's closed form (y - l) / (Vp - V)
+    assert play.captured[0] and abs(play.capture_time[0] - (2.0 - P.l) / (P.Vp_max - 0.3)) < 1e-9
+
+
+def test_sampled_loop_takes_the_same_protocols():
+    """play_sampled calls the same Pursuer/Evader protocols (a plain function is wrapped), per-game lines included."""
+    from verify.game.sampled import FunctionPursuer, play_sampled, reduced_evader, straight_evader
+    pi = PartitionStrategy(P, P.Ve)
+    X, Y = _starts(6, seed=2)
+    heads = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+    a = play_sampled(P, pi, straight_evader(heads), X, Y, P.Ve, dt=0.02, t_max=8.0)
+    b = play_sampled(P, pi.controls, straight_evader(heads), X, Y, P.Ve, dt=0.02, t_max=8.0)
+    assert np.array_equal(a.capture_time, b.capture_time)
+    assert isinstance(FunctionPursuer(pi.controls), Pursuer) and isinstance(reduced_evader(lambda x, y: (x, y)), Evader)
+    with pytest.raises(ValueError, match="one angle per game"):
+        straight_evader(heads).heading(X, Y, np.zeros(6), np.zeros(6), np.full(6, 0.3))
+    with pytest.raises(TypeError, match="Evader protocol"):
+        play_sampled(P, pi, _OldStyleEvader(), X, Y, P.Ve)

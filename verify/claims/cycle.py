@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from ..game import Partition, Region
-from ..game.cycle import Cycle, CycleError, search_cycle_cached, cycle_starts, find_cycle, period_states, play_cycle
+from ..game.cycle import Cycle, CycleError, cycle_starts, find_cycle, period_states, play_cycles, search_cycle_cached
 from ..game.strategies import InstantaneousPartitionStrategy, PartitionStrategy
 from ..params import GameParameters
 from ..registry import Context, Outcome, Status, check
@@ -41,9 +41,9 @@ def _drift_summary(cyc: Cycle, traj) -> dict:
     return out
 
 
-def _q1_outcome(p: GameParameters, periods: int) -> tuple[dict, Cycle | None]:
+def _q1_orbit(p: GameParameters) -> tuple[dict, Cycle | None]:
     """What happens from the paper's ``q1``: the closed orbit of the return map, even if it breaks the two-arc
-    structure, and ``periods`` periods of it."""
+    structure (its long run is added by :func:`_q1_long_run`)."""
     try:
         c = find_cycle(p, p.q1, strict=False)
     except CycleError as exc:
@@ -52,9 +52,12 @@ def _q1_outcome(p: GameParameters, periods: int) -> tuple[dict, Cycle | None]:
     out = {"q": list(p.q1), "result": "two-arc cycle" if c.checks["two_arc_cycle"] else "closed orbit with an extra arc",
            **{k: ev[k] for k in ("t_A", "t_B", "period", "closure_residual", "min_distance_over_l", "floquet_moduli", "stable")},
            "fraction_in_R_S'-R_S": c.checks["fraction_in_R_S'-R_S"], "breaks": c.checks.get("breaks", "")}
-    play = play_cycle(p, c, periods + 0.5)
-    out["long_run"] = {"periods": periods, "ended_by": str(play.ended_by[0]), "drift": _drift_summary(c, play.trajectories[0])}
     return out, c
+
+
+def _q1_long_run(out: dict, c: Cycle, periods: int, play) -> None:
+    """``periods`` periods of the orbit from ``q1`` (``play``, simulated for ``periods + 0.5``)."""
+    out["long_run"] = {"periods": periods, "ended_by": str(play.ended_by[0]), "drift": _drift_summary(c, play.trajectories[0])}
 
 
 @check("lemma-2")
@@ -64,7 +67,15 @@ def lemma_2(ctx: Context) -> Outcome:
     p = ctx.params
     cyc, report = witness_search(p)
     out.evidence["search"] = report
-    out.evidence["q1_closed_orbit"], q1_orbit = _q1_outcome(p, ctx.samples(1000, 100))
+    q1_info, q1_orbit = _q1_orbit(p)
+    out.evidence["q1_closed_orbit"] = q1_info
+    # the long runs (the orbit from q1, the witness under Pi_P(Ve(t)) and under Pi_P(Ve_max)) in one simulator batch
+    q1_periods = ctx.samples(1000, 100)
+    runs = ([(q1_orbit, q1_periods + 0.5, False)] if q1_orbit is not None else []) + (
+        [(cyc, PERIODS + 0.5, False), (cyc, PERIODS + 0.5, True)] if cyc is not None else [])
+    plays = play_cycles(p, runs) if runs else []
+    if q1_orbit is not None:
+        _q1_long_run(q1_info, q1_orbit, q1_periods, plays.pop(0))
     if cyc is None:
         fails = report.get("failures", [])
         grid = report.get("grid", {})
@@ -86,7 +97,7 @@ def lemma_2(ctx: Context) -> Outcome:
                f"{', '.join(f'{m.real:.6g}' + (f'{m.imag:+.3g}i' if abs(m.imag) > 1e-12 else '') for m in cyc.multipliers)} "
                f"({'stable' if cyc.stable else f'unstable: the largest has modulus {lam:.6g} > 1'})")
     # the long run
-    play = play_cycle(p, cyc, PERIODS + 0.5)
+    play, fixed = plays
     traj = play.trajectories[0]
     a = traj.arrays()
     drift = _drift_summary(cyc, traj)
@@ -115,8 +126,7 @@ def lemma_2(ctx: Context) -> Outcome:
                    f"{PERIODS} periods (t_max = {PERIODS + 0.5} periods, {int(play.events[0])} events, exact event-driven "
                    f"simulator): never captured, min |x|/l = {mind:.6g}; distance from q at the period ends: first "
                    f"{drift['first']:.2g}, max {drift['max']:.2g}, last {drift['last']:.2g}; {note}")
-    # Pi_P(Ve_max) against the same evader behaviour
-    fixed = play_cycle(p, cyc, PERIODS + 0.5, fixed=True)
+    # Pi_P(Ve_max) against the same evader behaviour (played in the batch above)
     ct = float(fixed.capture_time[0])
     out.evidence["capture_time_pi_vmax"] = ct if fixed.captured[0] else None
     out.evidence["capture_time_pi_vmax_in_periods"] = ct / cyc.period if fixed.captured[0] else None

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from ..game import Partition, Synthesis
-from ..game.simulate import simulate, simulate_one, simulate_reference
+from ..game.simulate import Match, simulate, simulate_matches, simulate_one, simulate_reference
 from ..game.strategies import EvaderStrategy, PartitionStrategy, StraightLineEvader
 from ..ocp import best_reply_scan, general_min_time, solve_batch
 from ..registry import Context, HypothesisNotMet, Outcome, Status, check
@@ -130,12 +130,12 @@ def theorem_1(ctx: Context) -> Outcome:
             out.method("independent-integration", Status.VERIFIED if gap <= 1e-8 else Status.REFUTED,
                        f"scipy solve_ivp (DOP853, rtol 1e-12) with event location gives both capture times to {gap:.2g}")
     # robustness: perturbations of the start
-    rows = []
-    for rad in (1e-3, 1e-2, 3e-2):
-        a = np.linspace(0, 2 * math.pi, 16, endpoint=False)
-        X, Y = q[0] + rad * p.l * np.sin(a), q[1] + rad * p.l * np.cos(a)
-        J1 = simulate(p, pi_ve, gam, X, Y).capture_time
-        J2 = simulate(p, pi_vm, gam, X, Y).capture_time
+    rows, radii = [], (1e-3, 1e-2, 3e-2)
+    a = np.linspace(0, 2 * math.pi, 16, endpoint=False)
+    starts = [(q[0] + rad * p.l * np.sin(a), q[1] + rad * p.l * np.cos(a)) for rad in radii]
+    plays = simulate_matches(p, [Match(pi, gam, X, Y) for X, Y in starts for pi in (pi_ve, pi_vm)])   # one batch
+    for k, rad in enumerate(radii):
+        J1, J2 = plays[2 * k].capture_time, plays[2 * k + 1].capture_time
         ok = J1 < J2 * (1 - J_TOL)
         rows.append({"radius": rad, "states": int(a.size), "pi_ve_faster": int(ok.sum()),
                      "min_time_saved": float(np.nanmin(J2 - J1)), "max_time_saved": float(np.nanmax(J2 - J1))})
@@ -149,10 +149,18 @@ def theorem_1(ctx: Context) -> Outcome:
 
 # ----- Proposition 2 ---------------------------------------------------------------------------------
 def _pair_runs(p, speed, X, Y):
-    gam = EvaderStrategy(p, speed)
-    a = simulate(p, PartitionStrategy(p, speed), gam, X, Y)
-    b = simulate(p, PartitionStrategy(p, p.Ve_max), gam, X, Y)
-    return a, b
+    return _pair_runs_many(p, [(speed, X, Y)])[0]
+
+
+def _pair_runs_many(p, cases):
+    """``J(Pi_P(v), Gamma_P(v))`` and ``J(Pi_P(Ve_max), Gamma_P(v))`` from states ``(X, Y)`` for every ``(v, X, Y)`` of
+    ``cases``, all in one simulator batch (the two runs of a speed share the evader): a list of ``(a, b)`` Plays."""
+    matches = []
+    for v, X, Y in cases:
+        gam = EvaderStrategy(p, v)
+        matches += [Match(PartitionStrategy(p, v), gam, X, Y), Match(PartitionStrategy(p, p.Ve_max), gam, X, Y)]
+    plays = simulate_matches(p, matches)
+    return [(plays[2 * k], plays[2 * k + 1]) for k in range(len(cases))]
 
 
 @check("proposition-2")
@@ -160,12 +168,11 @@ def proposition_2(ctx: Context) -> Outcome:
     """For constant ``Ve``: ``J(Pi_P(Ve), Gamma_P(Ve)) <= J(Pi_P(Ve_max), Gamma_P(Ve))`` on a dense grid at several speeds."""
     out = Outcome()
     p = ctx.params
-    n_r, n_phi = (12, 16) if ctx.quick else (40, 72)
+    n_r, n_phi = ctx.samples(40, 12), ctx.samples(72, 16)
     X, Y = polar_grid(p.l, n_r, n_phi)
-    speeds = section5_speeds(p, 3 if ctx.quick else 5)
+    speeds = section5_speeds(p, ctx.samples(5, 3))
     rows, violations, worst = [], [], None
-    for v in speeds:
-        a, b = _pair_runs(p, v, X, Y)
+    for v, (a, b) in zip(speeds, _pair_runs_many(p, [(v, X, Y) for v in speeds])):
         ok = a.captured & b.captured
         d = a.capture_time - b.capture_time
         bad = ok & (d > J_TOL * (1 + b.capture_time))
@@ -208,16 +215,18 @@ def corollary_1(ctx: Context) -> Outcome:
     from ..figures import omega_map_figure
     out = Outcome()
     p = ctx.params
-    n = 60 if ctx.quick else 200
+    n = ctx.samples(200, 60)
     ext = 3.0 * p.l
     g = (np.arange(n) + 0.5) / n * ext
     GX, GY = np.meshgrid(g, g)                 # quadrant I; the others follow by the symmetries of Eq. (1)
     cell = (ext / n) ** 2
     maps, rows = [], []
-    for v in section5_speeds(p, 2 if ctx.quick else 3):
-        in_between = Partition.from_params(p, v).classify(GX, GY).straight & ~Partition.from_params(p).classify(GX, GY).straight
+    speeds = section5_speeds(p, ctx.samples(3, 2))
+    outside_R_S = ~Partition.from_params(p).classify(GX, GY).straight
+    between = [Partition.from_params(p, v).classify(GX, GY).straight & outside_R_S for v in speeds]
+    runs = _pair_runs_many(p, [(v, GX[m], GY[m]) for v, m in zip(speeds, between)])   # all speeds in one batch
+    for v, in_between, (a, b) in zip(speeds, between, runs):
         X, Y = GX[in_between], GY[in_between]
-        a, b = _pair_runs(p, v, X, Y)
         saved = b.capture_time - a.capture_time
         faster = a.captured & b.captured & (saved > J_TOL * (1 + b.capture_time))
         # the paper's Omega also asks the play of Pi_P(Ve) to stay in R_S' - R_S until capture: Pi_P(Ve) runs
@@ -237,11 +246,11 @@ def corollary_1(ctx: Context) -> Outcome:
                "; ".join(f"Ve = {r['Ve']:g}: area(Omega) = {r['area_omega_x4']:.4g} of {r['area_between_q1_x4']:.4g} "
                          f"(R_S' - R_S)" for r in rows))
     out.figures.append(omega_map_figure(p, maps, ext, ctx.figure_dir))
-    _degrading_evader(out, p, ctx.quick)
+    _degrading_evader(out, p, ctx)
     return out
 
 
-def _degrading_evader(out: Outcome, p, quick: bool) -> None:
+def _degrading_evader(out: Outcome, p, ctx: Context) -> None:
     """The introduction's motivation: an evader whose speed decays (battery, fatigue), ``Ve(t)`` from ``Ve_max`` to ``Ve``.
 
     The evader runs along ``Gamma_P(Ve_max)``'s direction at its current speed; the pursuer plays
@@ -250,14 +259,16 @@ def _degrading_evader(out: Outcome, p, quick: bool) -> None:
     """
     from ..game.strategies import DegradingSpeed, InstantaneousPartitionStrategy
     rng = np.random.default_rng(11)
-    r, ph = rng.uniform(1.1, 3.0, 6 if quick else 16) * p.l, rng.uniform(0, math.pi / 2, 6 if quick else 16)
+    k = ctx.samples(16, 6)
+    r, ph = rng.uniform(1.1, 3.0, k) * p.l, rng.uniform(0, math.pi / 2, k)
     X, Y = np.append(r * np.sin(ph), p.q1[0]), np.append(r * np.cos(ph), p.q1[1])
     rows = []
-    for tau in ((0.5, 2.0) if quick else (0.3, 1.0, 3.0)):
-        sched = DegradingSpeed(p.Ve_max, p.Ve, tau)
-        ev = EvaderStrategy(p, p.Ve_max, sched)
-        a = simulate(p, InstantaneousPartitionStrategy(p), ev, X, Y)
-        b = simulate(p, PartitionStrategy(p, p.Ve_max), ev, X, Y)
+    taus = ctx.pick((0.3, 1.0, 3.0), quick=(0.5, 2.0))
+    ev = EvaderStrategy(p, p.Ve_max)       # one evader object for every schedule: evaluated once per round
+    plays = simulate_matches(p, [Match(pi, ev, X, Y, schedule=DegradingSpeed(p.Ve_max, p.Ve, tau)) for tau in taus
+                                 for pi in (InstantaneousPartitionStrategy(p), PartitionStrategy(p, p.Ve_max))])
+    for i, tau in enumerate(taus):
+        a, b = plays[2 * i], plays[2 * i + 1]
         ok = a.captured & b.captured
         d = b.capture_time - a.capture_time
         rows.append({"tau": tau, "states": int(X.size), "both_captured": int(ok.sum()),
@@ -310,10 +321,10 @@ def proposition_1(ctx: Context) -> Outcome:
     V_syn = Sy.value(X, Y).V
     ocp = solve_batch(p, list(zip(X, Y)), v, jobs=ctx.jobs, general=False)
     rows, agree, below = [], 0, []
-    for (name, a, c), J, Vs, r in zip(states, play.capture_time, V_syn, ocp):
-        # the evader's best straight line (found by the OCP) played against Pi_P(Ve) itself
-        line = StraightLineEvader(math.pi / 2 - r["alpha"], gam.schedule)
-        pl_line = simulate(p, PartitionStrategy(p, v), line, [a], [c])
+    # the evader's best straight line (found by the OCP) played against Pi_P(Ve) itself, every state in one batch
+    lines = simulate_matches(p, [Match(PartitionStrategy(p, v), StraightLineEvader(math.pi / 2 - r["alpha"], gam.schedule),
+                                       [a], [c]) for (_, a, c), r in zip(states, ocp)])
+    for (name, a, c), J, Vs, r, pl_line in zip(states, play.capture_time, V_syn, ocp, lines):
         J_line = float(pl_line.capture_time[0]) if pl_line.captured[0] else str(pl_line.ended_by[0])
         ok = abs(J - r["value"]) <= 1e-5 * (1 + r["value"])
         agree += ok
@@ -344,15 +355,15 @@ def proposition_1(ctx: Context) -> Outcome:
                   f"At ({w['x']:.4g}, {w['y']:.4g}) (Region {w['region']}) J(Pi_P(Ve), Gamma_P(Ve)) = {w['J_closed_loop']:.6g} "
                   f"but the evader can force {w['ocp_value']:.6g} on a straight line (against Pi_P(Ve) itself that line "
                   f"gives: {w['J_pi_ve_vs_best_line']}): Gamma_P(Ve) is not the evader's best reply there, so J is not the value")
-        out.errata.append({
-            "kind": "false", "location": "Proposition 1",
-            "printed": "V(x(t_s)) = J(x(t_s), Pi_P(Ve), Gamma_P(Ve)) for an evader at constant Ve",
-            "derived": (f"at ({w['x']:.4g}, {w['y']:.4g}) (Region III of P({v:g})) J = {w['J_closed_loop']:.6g}, but an evader "
-                        f"on one straight line forces {w['best_reply_scan']:.6g} against the pursuer's best reply"),
-            "detail": ("the closed-loop J is simulated exactly; the bound is the pursuer's best rotate-then-straight reply to the "
-                       "line by a dense closed-form scan (no solver), matching IPOPT, and the unstructured OCP finds no faster "
-                       "reply. The proof's step 'Gamma_P(Ve) is optimal for the evader' fails where the partition's Region III "
-                       "play is not optimal (see partition-ocp, universal-surface); in Regions I and II the equality holds.")})
+        out.erratum(
+            kind="false", location="Proposition 1",
+            printed="V(x(t_s)) = J(x(t_s), Pi_P(Ve), Gamma_P(Ve)) for an evader at constant Ve",
+            derived=(f"at ({w['x']:.4g}, {w['y']:.4g}) (Region III of P({v:g})) J = {w['J_closed_loop']:.6g}, but an evader "
+                     f"on one straight line forces {w['best_reply_scan']:.6g} against the pursuer's best reply"),
+            detail=("the closed-loop J is simulated exactly; the bound is the pursuer's best rotate-then-straight reply to the "
+                    "line by a dense closed-form scan (no solver), matching IPOPT, and the unstructured OCP finds no faster "
+                    "reply. The proof's step 'Gamma_P(Ve) is optimal for the evader' fails where the partition's Region III "
+                    "play is not optimal (see partition-ocp, universal-surface); in Regions I and II the equality holds."))
     else:
         st = Status.VERIFIED if agree == len(rows) else Status.FAILED
         detail = f"closed loop against the OCP value: {summary}"

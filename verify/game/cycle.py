@@ -46,11 +46,11 @@ from scipy.optimize import root
 
 from ..params import GameParameters
 from .partition import Partition, Region
-from .simulate import Trajectory, simulate
+from .simulate import Match, Trajectory, simulate, simulate_matches
 from .strategies import ConstantSpeed, EvaderStrategy, InstantaneousPartitionStrategy, PartitionStrategy, SwitchingSpeed
 
 __all__ = ["CycleError", "CycleSchedule", "CycleStart", "Cycle", "check_start", "return_map", "cycle_guess",
-           "cycle_starts", "find_cycle", "search_cycle", "search_cycle_cached", "play_cycle", "period_states"]
+           "cycle_starts", "find_cycle", "search_cycle", "search_cycle_cached", "play_cycle", "play_cycles", "period_states"]
 
 
 class CycleError(ValueError):
@@ -502,12 +502,20 @@ def play_cycle(params: GameParameters, cycle: Cycle, periods: float, *, fixed: b
     ``fixed=False``: against ``Pi_P(Ve(t))`` (the cycle); ``fixed=True``: against ``Pi_P(Ve_max)``
     (``PartitionStrategy(params, Ve_max)``), which Lemma 2 says captures. Returns the ``Play``.
     """
+    return play_cycles(params, [(cycle, periods, fixed)], record=record, samples=samples, max_events=max_events)[0]
+
+
+def play_cycles(params: GameParameters, runs, *, record: bool = True, samples: int = 24, max_events: int | None = None):
+    """:func:`play_cycle` for several ``(cycle, periods, fixed)`` runs in one simulator batch (the same Plays, in order).
+
+    The runs share the players (one ``Gamma_P(Ve(t))`` evader, each run with its cycle's schedule), so
+    the simulator evaluates them together round by round.
+    """
     L = _loop(params)
-    ev = L.with_schedule(cycle.schedule())
-    pur = L.fixed if fixed else L.pursuer
-    max_events = int(10 * periods + 200) if max_events is None else max_events
-    return simulate(params, pur, ev, [cycle.q[0]], [cycle.q[1]], t_max=periods * cycle.period, max_events=max_events,
-                    record=record, samples=samples)
+    matches = [Match(L.fixed if fixed else L.pursuer, L.evader, [c.q[0]], [c.q[1]], schedule=c.schedule(),
+                     t_max=periods * c.period, max_events=int(10 * periods + 200) if max_events is None else max_events)
+               for c, periods, fixed in runs]
+    return simulate_matches(params, matches, record=record, samples=samples)
 
 
 def period_states(cycle: Cycle, traj: Trajectory) -> tuple[np.ndarray, np.ndarray]:

@@ -7,10 +7,12 @@ Over each hold the motions are exact: the pursuer drives the arc of its constant
 end of a hold and its time interpolated linearly in the distance (error ``O(dt^2)`` for a transversal
 capture). Everything is vectorized over games.
 
-Feedbacks: a pursuer is a callable ``(x, y) -> (u1, u2)`` on reduced states (arrays); an evader is
-a callable ``(x, y, th, games) -> (wx, wy)`` giving its unit world direction (``th`` the pursuer's heading,
-``games`` the indices of the games still running),
-see :func:`reduced_evader` and :func:`straight_evader`.
+The players are the protocols of :mod:`verify.game.protocols`, as for the exact simulator: a
+pursuer's ``controls(x, y, t, speed)`` (or a plain function ``(x, y) -> (u1, u2)``, see
+:class:`FunctionPursuer`) and an evader's ``heading(x, y, theta, t, speed, games)``; the evader runs at
+the constant ``speed`` of :func:`play_sampled`. :func:`reduced_evader` makes a feedback evader of a
+reduced-frame direction function, :func:`straight_evader` open-loop straight lines (one per game or
+shared).
 """
 from __future__ import annotations
 
@@ -20,35 +22,79 @@ from typing import Callable
 import numpy as np
 
 from ..params import GameParameters
-from .simulate import _frame, _pose, _reduced
+from .protocols import Evader, FeedbackEvader, OpenLoopEvader, Pursuer, require
+from .simulate import _pose, _reduced
 
-__all__ = ["SampledPlay", "play_sampled", "reduced_evader", "straight_evader"]
-
-Pursuer = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
-Evader = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+__all__ = ["SampledPlay", "play_sampled", "reduced_evader", "straight_evader", "FunctionPursuer", "ReducedEvader",
+           "StraightLines"]
 
 
-def reduced_evader(direction: Callable) -> Evader:
-    """An evader feedback given in the reduced frame, ``(x, y) -> (sin v2, cos v2)``, as a world direction."""
-    def world(x, y, th, games):
-        sx, cy = direction(x, y)
-        sx, cy = np.nan_to_num(sx), np.nan_to_num(cy, nan=1.0)
-        (exx, exy), (eyx, eyy) = _frame(th)
-        wx, wy = sx * exx + cy * eyx, sx * exy + cy * eyy
+@dataclass(frozen=True)
+class FunctionPursuer:
+    """A pursuer given as a plain function ``(x, y) -> (u1, u2)`` of reduced states (a :class:`Pursuer`)."""
+
+    fn: Callable
+
+    def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
+        """``fn(x, y)``."""
+        return self.fn(x, y)
+
+
+@dataclass(frozen=True, eq=False)
+class ReducedEvader(FeedbackEvader):
+    """A feedback evader from a reduced-frame direction function ``direction(x, y) -> (sin v2, cos v2)``.
+
+    Where the function gives ``nan`` the evader runs along the pursuer's heading (``(0, 1)``); the world
+    direction is normalized.
+    """
+
+    direction: Callable
+    schedule: object = None
+
+    def direction_at(self, x, y, t, speed) -> tuple[np.ndarray, np.ndarray]:
+        """``direction(x, y)`` with ``nan`` replaced by ``(0, 1)``."""
+        sx, cy = self.direction(x, y)
+        return np.nan_to_num(sx), np.nan_to_num(cy, nan=1.0)
+
+    def heading(self, x, y, theta, t, speed, games=None) -> tuple[np.ndarray, np.ndarray]:
+        """The unit world direction (see :meth:`verify.game.protocols.Evader.heading`)."""
+        wx, wy = super().heading(x, y, theta, t, speed, games)
         n = np.hypot(wx, wy)
         n = np.where(n > 0, n, 1.0)
         return wx / n, wy / n
-    return world
+
+    def branch(self, x, y, t, speed, games=None) -> np.ndarray:
+        """One branch: the sampled loop holds the direction per step and never asks."""
+        return np.zeros(np.shape(x), np.int64)
 
 
-def straight_evader(heading) -> Evader:
-    """Committed straight lines: world headings (radians from the world x-axis), one per game (array) or shared."""
-    heading = np.asarray(heading, float)
+@dataclass(frozen=True, eq=False)
+class StraightLines(OpenLoopEvader):
+    """Committed straight lines: world headings ``angles`` (radians from the world x-axis), one per game or shared."""
 
-    def world(x, y, th, games):
-        h = heading[games] if heading.ndim else np.broadcast_to(heading, np.shape(x))
+    angles: np.ndarray
+    schedule: object = None
+
+    def world_heading(self, t, games=None) -> tuple[np.ndarray, np.ndarray]:
+        """``(cos, sin)`` of the games' angles."""
+        h = np.asarray(self.angles, float)
+        if h.ndim:
+            if games is None:
+                raise ValueError("games: StraightLines with one angle per game needs the games' indices")
+            h = h[games]
+        else:
+            h = np.broadcast_to(h, np.shape(t))
         return np.cos(h), np.sin(h)
-    return world
+
+
+def reduced_evader(direction: Callable) -> ReducedEvader:
+    """An evader feedback given in the reduced frame, ``(x, y) -> (sin v2, cos v2)``, as an :class:`Evader`."""
+    return ReducedEvader(direction)
+
+
+def straight_evader(heading) -> StraightLines:
+    """Committed straight lines: world headings (radians from the world x-axis), one per game (array) or shared."""
+    return StraightLines(np.asarray(heading, float))
 
 
 @dataclass(frozen=True)
@@ -63,9 +109,16 @@ class SampledPlay:
     t_max: float
 
 
-def play_sampled(params: GameParameters, pursuer: Pursuer, evader: Evader, x0, y0, speed: float,
+def play_sampled(params: GameParameters, pursuer: Pursuer | Callable, evader: Evader, x0, y0, speed: float,
                  dt: float = 0.01, t_max: float = 30.0) -> SampledPlay:
-    """Play games from reduced states ``(x0, y0)`` (the pursuer at the origin heading along the world y-axis)."""
+    """Play games from reduced states ``(x0, y0)`` (the pursuer at the origin heading along the world y-axis).
+
+    ``pursuer``: a :class:`~verify.game.protocols.Pursuer` or a function ``(x, y) -> (u1, u2)``;
+    ``evader``: an :class:`~verify.game.protocols.Evader`, run at ``speed`` (its ``games`` are the indices of ``x0``).
+    """
+    if not isinstance(pursuer, Pursuer):
+        pursuer = FunctionPursuer(pursuer) if callable(pursuer) else require(pursuer, Pursuer, "pursuer")
+    require(evader, Evader, "evader")
     x0, y0 = (np.asarray(v, float).ravel() for v in np.broadcast_arrays(x0, y0))
     n = x0.size
     l, b = params.l, params.b
@@ -79,10 +132,11 @@ def play_sampled(params: GameParameters, pursuer: Pursuer, evader: Evader, x0, y
     d_prev = np.hypot(x0, y0)
     while live.size and t < t_max - 1e-12:
         x, y = _reduced(Px[live], Py[live], th[live], Ex[live], Ey[live])
-        u1, u2 = pursuer(x, y)
+        tt, vv = np.full(live.size, t), np.full(live.size, float(speed))
+        u1, u2 = pursuer.controls(x, y, tt, vv)
         u1, u2 = np.nan_to_num(u1), np.nan_to_num(u2)
         nu, om = (u1 + u2) / 2, (u2 - u1) / (2 * b)
-        wx, wy = evader(x, y, th[live], live)
+        wx, wy = evader.heading(x, y, th[live], tt, vv, games=live)
         Px[live], Py[live], th[live] = _pose(Px[live], Py[live], th[live], nu, om, dt)
         Ex[live] += speed * wx * dt
         Ey[live] += speed * wy * dt

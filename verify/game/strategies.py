@@ -7,15 +7,18 @@ Pursuers (``controls(x, y, t, speed) -> (u1, u2)``, ``speed`` the evader's curre
 * :class:`InstantaneousPartitionStrategy`: ``Pi_P(Ve(t))``, the partition of the evader's
   *instantaneous* speed (the strategy Theorem 2 is about).
 
-Evaders (a speed ``schedule`` and either a feedback ``direction(x, y, t)`` in the reduced frame or a
-fixed ``world_direction``):
+Evaders (the :class:`~verify.game.protocols.Evader` protocol: a speed ``schedule``, the world
+``heading(x, y, theta, t, speed)`` of the run and the feedback's ``branch``):
 
 * :class:`EvaderStrategy` ``(speed=V)``: ``Gamma_P(V)``, Eq. (8) for ``P(V)``: run along ``grad V`` of
   that partition's synthesis; ``speed=None`` plays ``Gamma_P(Ve(t))``, the synthesis of the schedule's
   current speed (piecewise-constant schedules only). In Region III and on the US that synthesis is
   not optimal for the evader: see :mod:`verify.game.synthesis`.
-* :class:`StraightLineEvader`: given controls, one fixed direction in the realistic space.
+* :class:`StraightLineEvader`: given controls, one fixed direction in the realistic space (an
+  :class:`~verify.game.protocols.OpenLoopEvader`).
 
+Every class here implements its protocol of :mod:`verify.game.protocols` (the pursuers
+:class:`~verify.game.protocols.Pursuer`, the schedules :class:`~verify.game.protocols.SpeedSchedule`).
 Schedules give the evader's instantaneous maximum speed ``Ve(t)``, its integral (the distance run,
 in closed form) and the times where it jumps (events of the simulator).
 """
@@ -28,6 +31,7 @@ import numpy as np
 
 from ..params import GameParameters, ParameterError
 from .partition import Partition
+from .protocols import FeedbackEvader, OpenLoopEvader
 from .synthesis import Synthesis
 
 __all__ = ["PartitionStrategy", "BandedPartitionStrategy", "PursuitStrategy", "InstantaneousPartitionStrategy",
@@ -300,13 +304,8 @@ class InstantaneousPartitionStrategy:
         if speed is None:
             raise ValueError("speed: Pi_P(Ve(t)) needs the evader's current speed")
         x, y, sp = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float), np.asarray(speed, float))
-        speeds = np.unique(sp)
-        if speeds.size <= 4:                                     # a few speeds: one cached partition each
-            u1, u2 = np.empty(x.shape), np.empty(x.shape)
-            for v in speeds:
-                m = sp == v
-                u1[m], u2[m] = _partition_controls(self.partition(v), x[m], y[m], self._rng)
-            return u1, u2
+        # one code path, every state in the partition of its own speed: a state's controls do not depend on which
+        # other states share the call (the simulator batches games and trial states)
         return _partition_controls(self.partition(self.params.Ve_max), x, y, self._rng, speed=sp)
 
     def name(self) -> str:
@@ -316,17 +315,18 @@ class InstantaneousPartitionStrategy:
 
 # ----- evaders ----------------------------------------------------------------------------------------
 @dataclass
-class EvaderStrategy:
+class EvaderStrategy(FeedbackEvader):
     """``Gamma_P(V)``: run along ``grad V`` of ``P(V)``'s synthesis at the schedule's speed.
 
-    ``speed=None``: ``Gamma_P(Ve(t))``, the synthesis of the schedule's current speed (one synthesis
-    per speed value, so the schedule must be piecewise constant).
+    ``speed=None``: ``Gamma_P(Ve(t))``, the synthesis of the evader's current speed (one synthesis
+    per speed value, so the schedule must be piecewise constant). A feedback evader of
+    :mod:`verify.game.protocols`: :meth:`direction_at` in the reduced frame, :meth:`branch` the
+    synthesis family.
     """
 
     params: GameParameters
     speed: float | None
     schedule: object = None
-    feedback = True
 
     def __post_init__(self) -> None:
         if self.schedule is None:
@@ -351,11 +351,16 @@ class EvaderStrategy:
         return self._syntheses[key]
 
     def direction(self, x, y, t=0.0) -> tuple[np.ndarray, np.ndarray]:
-        """``(sin v2, cos v2)`` at states ``(x, y)`` and times ``t`` (reduced frame, Eq. (8))."""
+        """``(sin v2, cos v2)`` at states ``(x, y)`` and times ``t`` (reduced frame, Eq. (8)), at the schedule's speed."""
         x, y, t = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float), np.asarray(t, float))
+        return self.direction_at(x, y, t, None if self.speed is not None else self.schedule(t))
+
+    def direction_at(self, x, y, t, speed) -> tuple[np.ndarray, np.ndarray]:
+        """``(sin v2, cos v2)`` at states ``(x, y)`` for the evader's current speed ``speed`` (used by
+        ``Gamma_P(Ve(t))`` only; ``Gamma_P(V)`` runs ``P(V)``'s synthesis at any speed)."""
         if self.speed is not None:
             return self.synthesis.value(x, y).evader_direction
-        sp = self.schedule(t)
+        x, y, sp = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float), np.asarray(speed, float))
         sx, cy = np.empty(x.shape), np.empty(x.shape)
         for v in np.unique(sp):
             m = sp == v
@@ -363,12 +368,18 @@ class EvaderStrategy:
         return sx, cy
 
     def mode(self, x, y, t=0.0) -> np.ndarray:
+        """:meth:`branch` at the schedule's speed at times ``t``."""
+        x, y, t = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float), np.asarray(t, float))
+        return self.branch(x, y, t, None if self.speed is not None else self.schedule(t))
+
+    def branch(self, x, y, t, speed, games=None) -> np.ndarray:
         """The branch of the feedback at states ``(x, y)``: the synthesis family (and the speed for ``Gamma_P(Ve(t))``).
 
         The direction is smooth while the branch is unchanged; the simulator ends a segment where it changes.
         """
-        x, y, t = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float), np.asarray(t, float))
-        sp = np.full(x.shape, float(self.speed)) if self.speed is not None else self.schedule(t)
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        sp = np.full(x.shape, float(self.speed)) if self.speed is not None else np.broadcast_to(
+            np.asarray(speed, float), x.shape)
         fam = np.empty(x.shape, np.int64)
         for v in np.unique(sp):
             m = sp == v
@@ -386,19 +397,23 @@ class EvaderStrategy:
 
 
 @dataclass(frozen=True)
-class StraightLineEvader:
-    """Given controls: the evader runs in the fixed realistic-space direction ``heading`` (radians, counter-
-    clockwise from the world x-axis) at the schedule's speed."""
+class StraightLineEvader(OpenLoopEvader):
+    """Given controls: the evader runs in the fixed realistic-space direction ``angle`` (radians, counter-
+    clockwise from the world x-axis) at the schedule's speed (an open-loop evader of :mod:`verify.game.protocols`)."""
 
-    heading: float
+    angle: float
     schedule: object
-    feedback = False
 
     @property
     def world_direction(self) -> np.ndarray:
         """The unit vector of the run."""
-        return np.array([math.cos(self.heading), math.sin(self.heading)])
+        return np.array([math.cos(self.angle), math.sin(self.angle)])
+
+    def world_heading(self, t, games=None) -> tuple[np.ndarray, np.ndarray]:
+        """:attr:`world_direction` at every time ``t``."""
+        shape = np.shape(t)
+        return np.full(shape, math.cos(self.angle)), np.full(shape, math.sin(self.angle))
 
     def name(self) -> str:
         """``straight line`` with the heading."""
-        return f"straight line at {self.heading:.4g} rad"
+        return f"straight line at {self.angle:.4g} rad"

@@ -180,7 +180,7 @@ class Synthesis:
         out = []
         for fam in self.families:
             q, sig, X = self._table(fam)
-            tree = cKDTree(X.T)
+            tree = cKDTree(X.T, compact_nodes=False)   # the fan's samples are degenerate: compact nodes made queries ~30x slower
             # the table's own sample spacing bounds how far a state of the family can be from its nearest sample
             spacing = float(np.max(tree.query(X.T, k=2)[0][:, 1]))
             out.append((fam, q, sig, tree, 4.0 * spacing))
