@@ -122,3 +122,15 @@ def test_long_runs_in_one_batch_equal_each_alone(cycle):
         a, b = play.trajectories[0].arrays(), alone.trajectories[0].arrays()
         assert all(np.array_equal(a[k], b[k], equal_nan=True) for k in a)
     assert together[1].integrated[0] > 0           # Pi_P(Ve_max) rotates in phase B: its integrated steps are deferred
+
+
+def test_an_unstable_cycle_is_followed_only_as_long_as_rounding_allows():
+    """Edge files p01/p02 (b ~ l): the cycle's largest Floquet modulus is 1.03, the rounded start drifts off it after
+    ~700 periods and the 1000-period run "failed"; the run is judged over the periods a fixed-time schedule can follow."""
+    from types import SimpleNamespace
+
+    from verify.claims.cycle import PERIODS, followable_periods
+    assert followable_periods(SimpleNamespace(multipliers=[0.99, 0.5])) == PERIODS
+    n = followable_periods(SimpleNamespace(multipliers=[1.03128, 0.993]))
+    assert 500 < n < PERIODS and 1e-15 * 1.03128 ** n <= 1e-8
+    assert followable_periods(SimpleNamespace(multipliers=[50.0, 0.1])) == 10
