@@ -59,7 +59,8 @@ def _turn_tie(r: dict, partition_action: str) -> bool:
 def _stratified_states(Sy: Synthesis, per: int, rng) -> list[tuple[str, float, float]]:
     S = Sy.partition.surfaces
     l = S.l
-    x, y = rng.uniform(-4, 4, (2, 40000)) * l
+    ext = max(4 * l, 2 * S.y_c)        # 4 l, or farther when the US starts beyond it (a small disc, a fast evader)
+    x, y = rng.uniform(-1, 1, (2, 40000)) * ext
     keep = np.hypot(x, y) > 1.03 * l   # strata near the BS below are kept outside the disc the same way
     x, y = x[keep], y[keep]
     fam = Sy.value(x, y).family
@@ -83,10 +84,10 @@ def _stratified_states(Sy: Synthesis, per: int, rng) -> list[tuple[str, float, f
             a, c = sgn()
             if math.hypot(bx * f, by * f) > 1.01 * l:
                 out.append((name, a * bx * f, c * by * f))
-    for yy in rng.uniform(S.y_c * 1.1, 4 * l, k):
+    for yy in rng.uniform(S.y_c * 1.1, ext, k):
         a, c = sgn()
         out.append(("beside US", a * 0.03 * l, c * yy))
-    for xx in rng.uniform(1.2 * l, 4 * l, k):
+    for xx in rng.uniform(1.2 * l, ext, k):
         a, c = sgn()
         out.append(("beside DS", a * xx, c * 0.03 * l))
     return out
