@@ -93,8 +93,7 @@ def lemma_2(ctx: Context) -> Outcome:
         fails = report.get("failures", [])
         grid = report.get("grid", {})
         # Lemma 2 states that a cycle exists: a search that finds none on its grid decides nothing (undecided)
-        st = Status.FAILED
-        out.method("return-map-root", st,
+        out.method("return-map-root", Status.FAILED,
                    f"no two-arc cycle from q1 ({report['q1'].get('result')}) nor from the {grid.get('states_in_band', 0)} "
                    f"grid states of R_S' - R_S around the BS of P(Ve_max) ({grid.get('admit_two_arc_cycle', 0)} "
                    f"passed the crossing test; failures: {[f['kind'] for f in fails]})")
@@ -127,8 +126,8 @@ def lemma_2(ctx: Context) -> Outcome:
                          "long_run_events": int(play.events[0]), "long_run_integrated_segments": int(play.integrated[0]),
                          "min_distance_over_l": min(mind, cyc.min_distance_over_l), "drift": drift, "period": cyc.period})
     if captured or ended != "t_max":
-        # captured while still on the cycle refutes it; captured after the orbit left an unstable cycle only shows that a
-        # fixed-time schedule cannot hold it that long (the cycle itself closes to rounding): the demonstration failed
+        # captured while still on the cycle refutes it; an orbit that left an unstable cycle after the periods rounding
+        # lets a fixed-time schedule follow it shows what a run can (verified over those); leaving it sooner: undecided
         on_cycle = not drift["max"] > 1e-6          # nan (no full period) counts as on the cycle
         t_end_periods = float(play.t_end[0]) / cyc.period
         if not on_cycle and not cyc.stable and t_end_periods >= n_follow:
@@ -328,8 +327,8 @@ def theorem_2(ctx: Context) -> Outcome:
                "never comes back to the characteristic through the start")
     ok_c = ok_a and n_all > 0
     out.method("conclusion", Status.VERIFIED if ok_c else (Status.REFUTED if not ok_a else st_b),
-               ("" if ok_c else "NOT shown at these parameters: (a) failed or no witness of (b) was found. What the check "
-                "shows when it passes: ") + "shown: the strategies coincide outside R_S' - R_S (a), and from states of R_S' - R_S an evader switching "
+               ("" if ok_c else "NOT shown at these parameters ((a) failed or no witness of (b) was found); when it "
+                "passes, ") + "shown: the strategies coincide outside R_S' - R_S (a), and from states of R_S' - R_S an evader switching "
                "between Ve_max and Ve makes Pi_P(Ve(t)) cycle on a closed orbit outside the capture disc (b; for the long run "
                "and Pi_P(Ve_max)'s capture see lemma-2), so capture under Pi_P(Ve(t)) is not guaranteed. Not shown: that no "
                "other use of Ve(t) could help, and the payoff part of the theorem beyond this: the paper's Theorem 2 is an "

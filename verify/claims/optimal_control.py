@@ -46,6 +46,9 @@ def partition_label(u1: float, u2: float) -> str:
 
 #: two rotation senses whose replies differ by at most this (relative) are tied (the solves are accurate to ~1e-8)
 TURN_TIE_TOL = 1e-6
+#: an OCP line bound and the synthesis' value agree to this (relative, ``(1 + V)``): partition-ocp's capture-time
+#: verdict and the states ocp-multipliers compares at
+VALUE_RTOL = 1e-4
 
 
 def _turn_tie(r: dict, partition_action: str) -> bool:
@@ -107,7 +110,10 @@ def partition_ocp(ctx: Context) -> Outcome:
         res = solve_batch(p, [(a, c) for _, a, c in states], p.Ve_max, jobs=ctx.jobs)
         # the outer maximization ran solver-free (closed-form scan); IPOPT's own outer maximization confirms it
         # at the first state of every stratum
-        first = sorted({name: i for i, (name, _, _) in reversed(list(enumerate(states)))}.values())
+        first_of: dict[str, int] = {}
+        for i, (name, _, _) in enumerate(states):
+            first_of.setdefault(name, i)
+        first = list(first_of.values())
         conf = solve_batch(p, [states[i][1:] for i in first], p.Ve_max, jobs=ctx.jobs, general=False, outer="ipopt")
         for i, r in zip(first, conf):
             confirm.append({"params": k, "stratum": states[i][0], "x": states[i][1], "y": states[i][2],
@@ -129,13 +135,13 @@ def partition_ocp(ctx: Context) -> Outcome:
         s = summary.setdefault(row["stratum"], {"n": 0, "action_agree": 0, "value_agree": 0, "worst_value_gap": 0.0})
         s["n"] += 1
         s["action_agree"] += row["partition_action"] == row["ocp_action"]
-        ok_v = abs(row["value_gap"]) <= 1e-4 * (1 + row["synthesis_value"])
+        ok_v = abs(row["value_gap"]) <= VALUE_RTOL * (1 + row["synthesis_value"])
         s["value_agree"] += ok_v
         s["worst_value_gap"] = max(s["worst_value_gap"], abs(row["value_gap"]))
     n = len(rows)
     act_tied = [r for r in rows if r["partition_action"] != r["ocp_action"] and r["turn_tie"]]
     act_bad = [r for r in rows if r["partition_action"] != r["ocp_action"] and not r["turn_tie"]]
-    val_bad = [r for r in rows if abs(r["value_gap"]) > 1e-4 * (1 + r["synthesis_value"])]
+    val_bad = [r for r in rows if abs(r["value_gap"]) > VALUE_RTOL * (1 + r["synthesis_value"])]
     gen_ok = [r for r in rows if r["general_converged"]]
     gen_confirms = [r for r in gen_ok if (r["general_action"] == r["ocp_action"]
                                           or (r["turn_tie"] and str(r["general_action"]).startswith("rotate")))
@@ -357,7 +363,7 @@ def costate_outcome(out: Outcome, ctx: Context) -> None:
             xi, yi, Vi = float(x[i]), float(y[i]), float(F.V[i])
             bound, alpha = best_straight_line(p, xi, yi, p.Ve_max)
             turns = reply_by_turn_sense(p, xi, yi, alpha, p.Ve_max)
-            if abs(bound - Vi) > 1e-4 * (1 + Vi):
+            if abs(bound - Vi) > VALUE_RTOL * (1 + Vi):
                 excluded.append({"x": xi, "y": yi, "family": code, "reason": "line bound differs from the synthesis",
                                  "line_bound": bound, "synthesis_value": Vi})
                 continue
