@@ -276,3 +276,24 @@ def test_sampled_loop_takes_the_same_protocols():
         straight_evader(heads).heading(X, Y, np.zeros(6), np.zeros(6), np.full(6, 0.3))
     with pytest.raises(TypeError, match="Evader protocol"):
         play_sampled(P, pi, _OldStyleEvader(), X, Y, P.Ve)
+
+
+def test_sampled_matches_equal_each_match_played_alone():
+    """play_sampled_matches: several pursuers and evaders in one lockstep loop give, game for game, the numbers of
+    play_sampled run on each match alone (a per-game straight line keeps its match-local game index)."""
+    from verify.game.sampled import play_sampled, play_sampled_matches, reduced_evader, straight_evader
+    from verify.game.simulate import Match
+    pi, pi_slow = PartitionStrategy(P, P.Ve_max), PartitionStrategy(P, P.Ve)
+    gam = reduced_evader(EvaderStrategy(P, P.Ve_max).direction)
+    X, Y = _starts(5, seed=4)
+    heads = np.linspace(0, 2 * np.pi, 5, endpoint=False)
+    matches = [Match(pi, gam, X, Y), Match(pi_slow.controls, straight_evader(heads), X, Y),
+               Match(pi, straight_evader(heads[::-1]), X[:3], Y[:3])]
+    together = play_sampled_matches(P, matches, P.Ve_max, dt=0.02, t_max=10.0)
+    assert [t.capture_time.size for t in together] == [5, 5, 3]
+    for m, got in zip(matches, together):
+        alone = play_sampled(P, m.pursuer, m.evader, m.x0, m.y0, P.Ve_max, dt=0.02, t_max=10.0)
+        for field in ("capture_time", "mean_nu", "rotating"):
+            assert np.array_equal(getattr(got, field), getattr(alone, field), equal_nan=True)
+    with pytest.raises(ValueError, match="at least one match"):
+        play_sampled_matches(P, [], P.Ve_max)

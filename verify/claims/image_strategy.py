@@ -18,7 +18,7 @@ from derivations import printed
 from derivations.camera import projection, radial_map, xi_unit
 from derivations.symbols import d as d_sym, d_fv as dfv_sym
 from ..game.partition import Partition
-from ..game.simulate import simulate
+from ..game.simulate import Match, simulate_matches
 from ..game.strategies import EvaderStrategy, PartitionStrategy
 from ..image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisImagePursuer, ImageStrategy, NoisyImagePursuer,
                               fixed_step_play_many, mirror_camera)
@@ -228,11 +228,11 @@ def theorem_3(ctx: Context) -> Outcome:
     r0 = rng.uniform(1.1, 4.0, n_g) * p.l
     a0 = rng.uniform(-math.pi, math.pi, n_g)
     X, Y = r0 * np.sin(a0), r0 * np.cos(a0)
-    ref = simulate(p, PartitionStrategy(p, p.Ve_max), gam, X, Y)
+    ref, *gots = simulate_matches(p, [Match(PartitionStrategy(p, p.Ve_max), gam, X, Y)]
+                                  + [Match(ImageStrategy(p, cam), gam, X, Y) for _, cam in cams.values()])
     loop = {}
     worst = 0.0
-    for name, (_, cam) in cams.items():
-        got = simulate(p, ImageStrategy(p, cam), gam, X, Y)
+    for (name, _), got in zip(cams.items(), gots):
         same_end = bool(np.all(got.ended_by == ref.ended_by))
         dT = float(np.nanmax(np.abs(got.capture_time - ref.capture_time))) if np.any(ref.captured) else 0.0
         worst = max(worst, dT if same_end else math.inf)
@@ -379,12 +379,14 @@ def image_robustness(ctx: Context) -> Outcome:
     r0 = rng.uniform(1.1, 4.0, n_g) * p.l
     a0 = rng.uniform(-math.pi, math.pi, n_g)
     X, Y = r0 * np.sin(a0), r0 * np.cos(a0)
-    ref = simulate(p, PartitionStrategy(p, p.Ve_max), gam, X, Y)
     fps = 10.0
     loop_levels = ctx.pick([0.0, 0.5, 2.0, 8.0], quick=[0.0, 2.0])
+    # the state law and every noise level in one batch (each game as simulated alone)
+    ref, *noisy = simulate_matches(p, [Match(PartitionStrategy(p, p.Ve_max), gam, X, Y)]
+                                   + [Match(NoisyImagePursuer(st, lv * pix, fps=fps, seed=11), gam, X, Y)
+                                      for lv in loop_levels])
     exact_rows = []
-    for lv in loop_levels:
-        got = simulate(p, NoisyImagePursuer(st, lv * pix, fps=fps, seed=11), gam, X, Y)
+    for lv, got in zip(loop_levels, noisy):
         ends = {str(k): int(v) for k, v in zip(*np.unique(got.ended_by, return_counts=True))}
         cap = got.captured & ref.captured
         exact_rows.append({"sigma_px": lv, "endings": ends, "sliding": ends.get("sliding", 0),

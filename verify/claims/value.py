@@ -269,7 +269,8 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: d
     """Lower (best straight line), HJI (extrapolated with the lattice's family ``orders``) and upper (three pursuer
     feedbacks, each against the strongest evader found; the best guarantee)."""
     from ..game import BandedPartitionStrategy, EvaderStrategy, PursuitStrategy
-    from ..game.sampled import play_sampled, reduced_evader, straight_evader
+    from ..game.sampled import play_sampled_matches, reduced_evader, straight_evader
+    from ..game.simulate import Match
     from ..ocp import best_straight_line, general_min_time
     xs = np.array([s[1] for s in states])
     ys = np.array([s[2] for s in states])
@@ -301,13 +302,17 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: d
                "best straight line": straight_evader(np.pi / 2 - np.array(alphas))}
     n = xs.size
     rep_x, rep_y = np.repeat(xs, headings.size), np.repeat(ys, headings.size)
+    lines = straight_evader(np.tile(headings, n))
+    # every pursuer against every evader in one lockstep loop (each player called once per hold on all its games)
+    matches = []
+    for pursuer in pursuers:
+        controls = pursuer.controls   # one bound method per pursuer: its games are evaluated together
+        matches += [Match(controls, ev, xs, ys) for ev in evaders.values()] + [Match(controls, lines, rep_x, rep_y)]
+    plays = iter(play_sampled_matches(p, matches, speed, dt=dt, t_max=t_max))
     guarantees, worst_of = [], []
     for pursuer in pursuers:
-        times = {name: play_sampled(p, pursuer.controls, ev, xs, ys, speed, dt=dt, t_max=t_max).capture_time
-                 for name, ev in evaders.items()}
-        lines = play_sampled(p, pursuer.controls, straight_evader(np.tile(headings, n)), rep_x, rep_y, speed, dt=dt,
-                             t_max=t_max).capture_time.reshape(n, headings.size)
-        times[f"{headings.size} straight lines"] = lines.max(axis=1)
+        times = {name: next(plays).capture_time for name in evaders}
+        times[f"{headings.size} straight lines"] = next(plays).capture_time.reshape(n, headings.size).max(axis=1)
         stack = np.stack(list(times.values()))
         guarantees.append(stack.max(axis=0))
         worst_of.append([f"{pursuer.name()} vs {list(times)[k]}" for k in np.argmax(stack, axis=0)])

@@ -7,6 +7,7 @@ specs (:class:`verify.game.hji.GridSpec` as a dict) and output paths; output: on
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 
@@ -111,10 +112,21 @@ def solve(spec: dict, progress: bool = True) -> dict:
     return {"T": T, "x": xs, "y": ys, "seconds": time.perf_counter() - t0}
 
 
+def _one_core() -> None:
+    """Keep XLA on one core: its CPU thread pool spins on these small grids. Measured on 2 cores, the finest default
+    field (161 x 161) takes 17.6 s wall at 141% CPU unpinned and 17.0 s at 99% pinned, so the second core is pure
+    waste that slows the claims running beside the solve."""
+    if hasattr(os, "sched_getaffinity"):
+        cpus = sorted(os.sched_getaffinity(0))
+        if len(cpus) > 1:
+            os.sched_setaffinity(0, {cpus[os.getpid() % len(cpus)]})
+
+
 def main(argv: list[str]) -> int:
     """``argv[0]``: a JSON list of ``{"spec": ..., "out": path}``; each field is written to its ``.npz`` in turn."""
     from verify._procs import die_with_parent
     die_with_parent()   # a run stopped by SIGTERM must not leave the solver computing
+    _one_core()         # before JAX starts its thread pool
     jobs = json.loads(open(argv[0], encoding="utf-8").read())
     for job in jobs:
         spec = job["spec"]

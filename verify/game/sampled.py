@@ -23,9 +23,9 @@ import numpy as np
 
 from ..params import GameParameters
 from .protocols import Evader, FeedbackEvader, OpenLoopEvader, Pursuer, require
-from .simulate import _pose, _reduced
+from .simulate import Match, _pose, _reduced, _Roster
 
-__all__ = ["SampledPlay", "play_sampled", "reduced_evader", "straight_evader", "FunctionPursuer", "ReducedEvader",
+__all__ = ["SampledPlay", "play_sampled", "play_sampled_matches", "reduced_evader", "straight_evader", "FunctionPursuer", "ReducedEvader",
            "StraightLines"]
 
 
@@ -116,10 +116,39 @@ def play_sampled(params: GameParameters, pursuer: Pursuer | Callable, evader: Ev
     ``pursuer``: a :class:`~verify.game.protocols.Pursuer` or a function ``(x, y) -> (u1, u2)``;
     ``evader``: an :class:`~verify.game.protocols.Evader`, run at ``speed`` (its ``games`` are the indices of ``x0``).
     """
-    if not isinstance(pursuer, Pursuer):
-        pursuer = FunctionPursuer(pursuer) if callable(pursuer) else require(pursuer, Pursuer, "pursuer")
-    require(evader, Evader, "evader")
-    x0, y0 = (np.asarray(v, float).ravel() for v in np.broadcast_arrays(x0, y0))
+    return play_sampled_matches(params, [Match(pursuer, evader, x0, y0)], speed, dt=dt, t_max=t_max)[0]
+
+
+def play_sampled_matches(params: GameParameters, matches, speed: float, dt: float = 0.01,
+                         t_max: float = 30.0) -> list[SampledPlay]:
+    """Play several :class:`~verify.game.simulate.Match` es in one lockstep loop: one :class:`SampledPlay` per match,
+    as :func:`play_sampled` gives for each alone (the arithmetic is per game; each distinct pursuer or evader object
+    is called once per hold on all its live games, and an evader's ``games`` are indices within its match).
+
+    A match's ``pursuer`` may be a plain function ``(x, y) -> (u1, u2)``; its ``schedule``, ``t_max`` and
+    ``max_events`` are not used (every evader runs at ``speed`` until ``t_max``).
+    """
+    matches = list(matches)
+    if not matches:
+        raise ValueError("matches: need at least one match")
+    pursuers, starts = [], []
+    wrapped: dict[int, FunctionPursuer] = {}
+    for i, m in enumerate(matches):
+        pu = m.pursuer
+        if not isinstance(pu, Pursuer):
+            if callable(pu):   # one wrapper per function, so that games sharing it are evaluated together
+                pu = wrapped.setdefault(id(m.pursuer), FunctionPursuer(m.pursuer))
+            else:
+                require(pu, Pursuer, f"matches[{i}].pursuer")
+        require(m.evader, Evader, f"matches[{i}].evader")
+        pursuers.append(pu)
+        starts.append(tuple(np.asarray(v, float).ravel() for v in np.broadcast_arrays(m.x0, m.y0)))
+    sizes = [a.size for a, _ in starts]
+    gid = np.repeat(np.arange(len(matches)), sizes)
+    local = np.arange(gid.size) - np.repeat(np.cumsum([0] + sizes[:-1]), sizes)
+    who_p, who_e = _Roster(pursuers, gid), _Roster([m.evader for m in matches], gid)
+    x0 = np.concatenate([a for a, _ in starts])
+    y0 = np.concatenate([c for _, c in starts])
     n = x0.size
     l, b = params.l, params.b
     Px, Py, th = np.zeros(n), np.zeros(n), np.full(n, np.pi / 2)
@@ -133,10 +162,11 @@ def play_sampled(params: GameParameters, pursuer: Pursuer | Callable, evader: Ev
     while live.size and t < t_max - 1e-12:
         x, y = _reduced(Px[live], Py[live], th[live], Ex[live], Ey[live])
         tt, vv = np.full(live.size, t), np.full(live.size, float(speed))
-        u1, u2 = pursuer.controls(x, y, tt, vv)
+        u1, u2 = who_p.call(live, lambda pu, *a: pu.controls(*a), (x, y, tt, vv), (float, float))
         u1, u2 = np.nan_to_num(u1), np.nan_to_num(u2)
         nu, om = (u1 + u2) / 2, (u2 - u1) / (2 * b)
-        wx, wy = evader.heading(x, y, th[live], tt, vv, games=live)
+        wx, wy = who_e.call(live, lambda e, g, *a: e.heading(*a, games=g), (local[live], x, y, th[live], tt, vv),
+                            (float, float))
         Px[live], Py[live], th[live] = _pose(Px[live], Py[live], th[live], nu, om, dt)
         Ex[live] += speed * wx * dt
         Ey[live] += speed * wy * dt
@@ -152,4 +182,6 @@ def play_sampled(params: GameParameters, pursuer: Pursuer | Callable, evader: Ev
         t += dt
         live = live[~hit]
     with np.errstate(invalid="ignore", divide="ignore"):
-        return SampledPlay(T, nu_sum / steps, rot / steps, dt, t_max)
+        mean_nu, rotating = nu_sum / steps, rot / steps
+    cut = np.cumsum([0] + sizes)
+    return [SampledPlay(T[i:j], mean_nu[i:j], rotating[i:j], dt, t_max) for i, j in zip(cut[:-1], cut[1:])]

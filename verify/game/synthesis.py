@@ -137,10 +137,11 @@ class Synthesis:
         _, _, _, V, _, om = self._k
         P0 = fam.P0(q)
         th = fam.d_angle(q)
-        rel = P0 - V * sig * np.stack([np.sin(th), np.cos(th)])
+        Vs = V * sig
+        r0, r1 = P0[0] - Vs * np.sin(th), P0[1] - Vs * np.cos(th)
         D = om * sig
         c, s = np.cos(D), np.sin(D)
-        return np.stack([c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1]]), th + D
+        return np.stack([c * r0 + s * r1, -s * r0 + c * r1]), th + D
 
     def _sigma_end(self, fam: Family, q):
         """Retro-time where the characteristic leaves the rotation's validity (switch, disc, x-axis)."""
@@ -207,21 +208,27 @@ class Synthesis:
             live = np.arange(act.size)
             for _ in range(iters):
                 qq, ss, TT = qa[live], sa[live], Xa[:, live]
-                Fv, ang = self._state(fam, qq, ss)
+                hq = 1e-7 * (np.abs(qq) + 1.0)
+                # the iterate and its q-shifted twin in one call (elementwise: the same numbers, half the overhead)
+                m = qq.size
+                both, ang2 = self._state(fam, np.concatenate([qq, qq + hq]), np.concatenate([ss, ss]))
+                Fv, ang = both[:, :m], ang2[:m]
                 F = Fv - TT
                 conv = np.hypot(*F) <= 1e-14 * (1 + np.hypot(*TT))
                 if conv.all():
                     break
-                hq = 1e-7 * (np.abs(qq) + 1.0)
-                Fq = (self._state(fam, qq + hq, ss)[0] - Fv) / hq
+                Fq = (both[:, m:] - Fv) / hq
                 # dX/dsigma = om J X - V R d, with R d = (sin, cos) of the rotated direction
                 Fs = np.stack([om * Fv[1] - V * np.sin(ang), -om * Fv[0] - V * np.cos(ang)])
                 det = Fq[0] * Fs[1] - Fq[1] * Fs[0]
-                dq = np.nan_to_num((F[0] * Fs[1] - F[1] * Fs[0]) / det)
-                ds = np.nan_to_num((Fq[0] * F[1] - Fq[1] * F[0]) / det)
                 lim = 0.1 * (scale if scale else np.abs(qq) + 1.0)
-                qa[live] = qq - np.where(conv, 0.0, np.clip(dq, -lim, lim))
-                sa[live] = ss - np.where(conv, 0.0, np.clip(ds, -1.0, 1.0))
+                # clipped Newton steps; a singular Jacobian (nan) does not move the iterate, an infinite step is clipped
+                dq = np.clip((F[0] * Fs[1] - F[1] * Fs[0]) / det, -lim, lim)
+                ds = np.clip((Fq[0] * F[1] - Fq[1] * F[0]) / det, -1.0, 1.0)
+                dq[conv | np.isnan(dq)] = 0.0
+                ds[conv | np.isnan(ds)] = 0.0
+                qa[live] = qq - dq
+                sa[live] = ss - ds
                 live = live[~conv]
             F, _ = self._state(fam, qa, sa)
         res = np.hypot(*(F - Xa))
