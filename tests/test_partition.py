@@ -138,3 +138,18 @@ def test_curves_in_four_quadrants_are_mirror_images():
     P = Partition.from_params(DEFAULTS)
     for x, y in c["TS"]:
         assert P.classify(x[1:-1], y[1:-1]).near_boundary.all()
+
+
+def test_classify_without_margins_gives_the_same_regions_and_controls(part):
+    """``margins=False`` (the strategies' fast path) skips only the boundary flags: regions, controls and the
+    straight-path time are the same to the bit, including on the axes, the circle and at mixed speeds."""
+    rng = np.random.default_rng(5)
+    l = part.surfaces.l
+    x = np.concatenate([rng.uniform(-5, 5, 4000) * l, [0.0, 0.0, l, 2 * l, 0.0], np.zeros(50)])
+    y = np.concatenate([rng.uniform(-5, 5, 4000) * l, [l, 3 * l, 0.0, 0.0, part.surfaces.y_c],
+                        np.linspace(0.5, 4, 50) * part.surfaces.y_c])
+    for speed in (None, rng.uniform(0.2, 0.9, x.size) * part.surfaces.Vp):
+        full, fast = part.classify(x, y, speed=speed), part.classify(x, y, speed=speed, margins=False)
+        assert fast.near_boundary is None and full.near_boundary is not None
+        for name in ("region", "u1", "u2", "tau_straight"):
+            assert np.array_equal(getattr(full, name), getattr(fast, name), equal_nan=True), name

@@ -434,7 +434,7 @@ def _capture_by_simulation(out: Outcome, ctx: Context) -> None:
     for several ``(rho_v, rho_d)`` with the barrier open. Evaders fleeing on straight lines are recorded too: against
     them the feedback chatters on the US (only the exact axis drives straight), which the simulator reports as
     ``sliding`` without following the Filippov motion, so those games decide nothing either way."""
-    from ..game.simulate import simulate
+    from ..game.simulate import Match, simulate_matches
     from ..game.strategies import ConstantSpeed, EvaderStrategy, PartitionStrategy, StraightLineEvader
     from .section5 import polar_grid
     p0 = ctx.params
@@ -448,16 +448,17 @@ def _capture_by_simulation(out: Outcome, ctx: Context) -> None:
             continue
         X, Y = polar_grid(q.l, n_r, n_phi, r_max=4.0)
         pi = PartitionStrategy(q, q.Ve_max)
-        play = simulate(q, pi, EvaderStrategy(q, q.Ve_max), X, Y, t_max=200.0, max_events=1000)
+        # Gamma_P and the two straight lines in one batch (each game as simulated alone)
+        play, *line_plays = simulate_matches(
+            q, [Match(pi, EvaderStrategy(q, q.Ve_max), X, Y, t_max=200.0, max_events=1000)]
+            + [Match(pi, StraightLineEvader(math.radians(45 * k), ConstantSpeed(q.Ve_max)), X, Y, t_max=100.0,
+                     max_events=300) for k in (0, 2)])
         ends = {str(k): int(v) for k, v in zip(*np.unique(play.ended_by, return_counts=True))}
         for i in np.flatnonzero(~play.captured & (play.ended_by != "undefined"))[:5]:
             missed.append({"rho_v": ve, "rho_d": q.rho_d, "x": float(X[i]), "y": float(Y[i]),
                            "ended_by": str(play.ended_by[i]), "t_end": float(play.t_end[i])})
-        lines = {}
-        for k in (0, 2):
-            pl = simulate(q, pi, StraightLineEvader(math.radians(45 * k), ConstantSpeed(q.Ve_max)), X, Y,
-                          t_max=100.0, max_events=300)
-            lines[f"line {45 * k} deg"] = {str(a): int(c) for a, c in zip(*np.unique(pl.ended_by, return_counts=True))}
+        lines = {f"line {45 * k} deg": {str(a): int(c) for a, c in zip(*np.unique(pl.ended_by, return_counts=True))}
+                 for k, pl in zip((0, 2), line_plays)}
         rows.append({"rho_v": ve, "rho_d": q.rho_d, "states": int(X.size), "against_Gamma": ends,
                      "against_straight_lines (not counted)": lines})
     out.evidence["capture_by_simulation"] = {"rows": rows, "not_captured": missed}

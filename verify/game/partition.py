@@ -38,6 +38,9 @@ class Region(enum.IntEnum):
     DS = 4         # dispersal surface: the x-axis beyond l, randomized
 
 
+# the codes as plain int8 for the hot paths (an Enum attribute lookup costs a microsecond, per call)
+_CAPTURED, _I, _US, _ROTATE, _DS = (np.int8(r) for r in Region)
+
 #: how close (relative) to a boundary a state must be for the classifier to say so
 BOUNDARY_RTOL = 1e-12
 
@@ -49,14 +52,14 @@ class Classification:
     ``u1``, ``u2`` are the pursuer's wheel speeds (``nan`` inside the disc and on the DS);
     ``near_boundary`` flags states within floating-point distance of a region boundary,
     where the answer follows the convention but a perturbation at rounding level could
-    change it; ``tau_straight`` is the retro-time of the straight path through the state
+    change it (``None`` from ``classify(..., margins=False)``); ``tau_straight`` is the retro-time of the straight path through the state
     (``nan`` outside Region I), which is the capture time there.
     """
 
     region: np.ndarray
     u1: np.ndarray
     u2: np.ndarray
-    near_boundary: np.ndarray
+    near_boundary: np.ndarray | None
     tau_straight: np.ndarray
 
     @property
@@ -74,11 +77,11 @@ def regions_of_quadrant_one(straight, X, Y, captured, y_c) -> np.ndarray:
     """
     on_y = (X == 0) & ~captured
     on_x = (Y == 0) & ~captured
-    reg = np.where(straight, np.int8(Region.REGION_I), np.int8(Region.ROTATE))
+    reg = np.where(straight, _I, _ROTATE)
     y_c_axis = y_c[on_y] if np.ndim(y_c) else y_c
-    reg[on_y] = np.where(Y[on_y] >= y_c_axis, Region.US, Region.REGION_I)
-    reg[on_x] = Region.DS
-    reg[captured] = Region.CAPTURED
+    reg[on_y] = np.where(Y[on_y] >= y_c_axis, _US, _I)
+    reg[on_x] = _DS
+    reg[captured] = _CAPTURED
     return reg
 
 
@@ -88,12 +91,12 @@ def table1_controls(region, x, y, Vp: float) -> tuple[np.ndarray, np.ndarray]:
     Quadrant I: straight ``(Vp, Vp)`` in Region I and on the US, rotate ``(Vp, -Vp)`` elsewhere; the
     symmetries of Eq. (1): ``x < 0`` swaps the wheels, ``y < 0`` negates both.
     """
-    q2 = np.where((region == Region.REGION_I) | (region == Region.US), Vp, -Vp)
+    q2 = np.where((region == _I) | (region == _US), Vp, -Vp)
     sy = np.where(y < 0, -1.0, 1.0)
     left = x < 0
     a = sy * np.where(left, q2, Vp)
     c = sy * np.where(left, Vp, q2)
-    undefined = (region == Region.CAPTURED) | (region == Region.DS)
+    undefined = (region == _CAPTURED) | (region == _DS)
     a[undefined] = np.nan
     c[undefined] = np.nan
     return a, c
@@ -124,7 +127,8 @@ class Partition:
     def _classify_block(self, x: np.ndarray, y: np.ndarray, region, u1, u2, near, tau_out, V=None) -> None:
         """Classify one contiguous block into the output slices (in place; one pass of temporaries).
 
-        ``V`` (an array like ``x``) classifies each state in the partition of its own evader speed.
+        ``V`` (an array like ``x``) classifies each state in the partition of its own evader speed;
+        ``near`` ``None`` skips the boundary margins (half the work, for callers that need only the controls).
         """
         l, b, Vp, V0, y_c = self._c
         if V is None:
@@ -144,16 +148,22 @@ class Partition:
             g_sw = b * (Y - Vp * tau) - Vp * tau * X         # > 0: before the switch (the TS is 0)
             g_up = (Y - Vp * tau) - rv * reach               # >= 0: s <= S (the BS is 0)
             inside = (B > 0) & (reach >= 0) & (g_sw > 0) & (g_up >= 0)   # nan compares False
+        captured = C <= 0
+        reg = regions_of_quadrant_one(inside, X, Y, captured, y_c)
+        region[...] = reg
+        u1[...], u2[...] = table1_controls(reg, x, y, Vp)
+        tau[reg != _I] = np.nan
+        tau_out[...] = tau
+        if near is None:
+            return
+        with np.errstate(invalid="ignore", divide="ignore"):
             s1 = 1.0 + X + Y
             m = np.abs(g_sw) / (s1 * s1 * max(l, b, 1.0))
             np.fmin(m, np.abs(g_up) / s1, out=m)              # fmin: a nan margin (no real root) must not hide the others
             np.fmin(m, np.abs(reach) / max(l, 1.0), out=m)
             np.fmin(m, np.abs(disc) / (s1 ** 4 * max(l, b, 1.0) ** 2) * max(l, 1.0) ** 2, out=m)
-        captured = C <= 0
         on_y = (X == 0) & ~captured
         on_x = (Y == 0) & ~captured
-        reg = regions_of_quadrant_one(inside, X, Y, captured, y_c)
-        region[...] = reg
         nb = (m <= tol) & ~on_y & ~on_x                      # nan margins (no straight path) compare False
         nb |= (X <= tol * (1 + Y)) & ~on_y
         nb |= (Y <= tol * (1 + X)) & ~on_x
@@ -161,11 +171,8 @@ class Partition:
         y_c_axis = y_c[on_y] if np.ndim(y_c) else y_c
         nb[on_y] |= np.abs(Y[on_y] - y_c_axis) <= tol * (1 + y_c_axis)
         near[...] = nb
-        u1[...], u2[...] = table1_controls(reg, x, y, Vp)
-        tau[reg != Region.REGION_I] = np.nan
-        tau_out[...] = tau
 
-    def classify(self, x, y, block: int = 1 << 16, speed=None) -> Classification:
+    def classify(self, x, y, block: int = 1 << 16, speed=None, margins: bool = True) -> Classification:
         """Classify states ``(x, y)`` (arrays of any broadcastable shape) in the whole plane.
 
         Conventions on the boundaries: the capture circle ``|x| = l`` is captured; the TS
@@ -173,6 +180,8 @@ class Partition:
         US goes straight; the x-axis beyond ``l`` is the DS. Work is done in cache-sized blocks.
         ``speed`` (broadcastable with ``x``, each in ``(0, Vp_max)``) classifies every state in the
         partition of its own evader speed instead (``Pi_P(Ve(t))`` with a continuously varying speed).
+        ``margins=False`` skips the boundary-margin test (``near`` is then ``None``): the strategies need only the
+        region and the controls, and the simulator asks for them at millions of trial states.
         """
         if speed is not None:
             x, y, sp = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float),
@@ -193,13 +202,13 @@ class Partition:
         n = xf.size
         region = np.empty(n, np.int8)
         u1, u2, tau = np.empty(n), np.empty(n), np.empty(n)
-        near = np.empty(n, bool)
+        near = np.empty(n, bool) if margins else None
         for k in range(0, n, block):
             sl = slice(k, min(n, k + block))
-            self._classify_block(xf[sl], yf[sl], region[sl], u1[sl], u2[sl], near[sl], tau[sl],
+            self._classify_block(xf[sl], yf[sl], region[sl], u1[sl], u2[sl], near[sl] if margins else None, tau[sl],
                                  None if spf is None else spf[sl])
-        return Classification(region.reshape(shape), u1.reshape(shape), u2.reshape(shape), near.reshape(shape),
-                              tau.reshape(shape))
+        return Classification(region.reshape(shape), u1.reshape(shape), u2.reshape(shape),
+                              near.reshape(shape) if margins else None, tau.reshape(shape))
 
     def ds_controls(self, x, toward_front) -> tuple[np.ndarray, np.ndarray]:
         """The two rotations tied on the DS: toward the front (``toward_front=True``) or the back.
@@ -217,7 +226,7 @@ class Partition:
     def choose_on_ds(self, x, region, u1, u2, rng) -> tuple[np.ndarray, np.ndarray]:
         """``(u1, u2)`` with a random one of the two tied rotations (:meth:`ds_controls`) drawn from ``rng`` on the DS."""
         u1, u2 = np.array(u1, dtype=float), np.array(u2, dtype=float)
-        ds = region == Region.DS
+        ds = region == _DS
         if ds.any():
             xs = np.broadcast_to(np.asarray(x, float), region.shape)[ds]
             u1[ds], u2[ds] = self.ds_controls(xs, rng.random(int(ds.sum())) < 0.5)

@@ -205,7 +205,7 @@ class PartitionStrategy:
 
 
 def _partition_controls(partition: Partition, x, y, rng, speed=None) -> tuple[np.ndarray, np.ndarray]:
-    c = partition.classify(x, y, speed=speed)
+    c = partition.classify(x, y, speed=speed, margins=False)
     return partition.choose_on_ds(x, c.region, c.u1, c.u2, rng)
 
 

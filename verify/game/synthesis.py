@@ -245,7 +245,7 @@ class Synthesis:
         xf, yf = x.ravel(), y.ravel()
         X, Y = np.abs(xf), np.abs(yf)
         l, b, Vp, V, y_c, _ = self._k
-        c = self.partition.classify(X, Y)
+        c = self.partition.classify(X, Y, margins=False)
         Vv = np.full(X.shape, np.nan)
         Gx, Gy = np.full(X.shape, np.nan), np.full(X.shape, np.nan)
         fam_code = np.full(X.shape, -1, np.int8)
