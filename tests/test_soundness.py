@@ -232,3 +232,18 @@ def test_partition_ocp_at_a_short_ts_and_at_scaled_units(kw, tmp_path):
     disc) ended partition-ocp in error."""
     rec = run_one("partition-ocp", _params(**kw), True, str(tmp_path))
     assert rec["status"] in ("verified", "refuted", "failed"), rec.get("error")
+
+
+def test_sampled_holds_are_short_enough_for_a_narrow_robot():
+    """Edge file p03 (b = 0.05 l): value-bounds' upper bound failed at 9 of 40 states because a 0.02 hold turns the
+    pursuer 0.4 rad, the held rotation overshoots and the loop chatters. With the rotation-limited hold pure pursuit
+    captures from all five of those states; with the 0.02 hold it captured from one."""
+    from verify.game import EvaderStrategy, PursuitStrategy
+    from verify.game.sampled import play_sampled, reduced_evader, rotation_limited_hold
+    p = _params(b=0.05, q1=(0.8363, 0.6261))
+    assert rotation_limited_hold(DEFAULTS, 0.01) == 0.01 and rotation_limited_hold(p, 0.02) == pytest.approx(0.005)
+    ev = reduced_evader(EvaderStrategy(p, p.Ve_max).direction)
+    x, y = np.array([0.25, 1.25, 0.25, 2.25, 1.5]), np.array([1.25, 0.75, 1.75, 1.75, 0.05])
+    coarse = play_sampled(p, PursuitStrategy(p).controls, ev, x, y, p.Ve_max, dt=0.02, t_max=20.0)
+    fine = play_sampled(p, PursuitStrategy(p).controls, ev, x, y, p.Ve_max, dt=rotation_limited_hold(p, 0.02), t_max=20.0)
+    assert np.isfinite(fine.capture_time).all() and np.isfinite(coarse.capture_time).sum() <= 1

@@ -10,6 +10,7 @@ import math
 import sys
 import time
 from dataclasses import asdict, dataclass
+from pathlib import Path
 from typing import Callable
 
 import numpy as np
@@ -265,19 +266,147 @@ def bench_hji() -> list[Benchmark]:
 BENCHMARKS.append(bench_hji)
 
 
+def bench_ocp_expand() -> Benchmark:
+    """A general multiple-shooting solve (N = 40) on the expanded SX graph against the MX graph as built."""
+    from .ocp import best_straight_line, general_min_time
+    from .params import DEFAULTS as p
+    states = [(1.2, 2.0), (2.0, 1.0), (0.5, 2.5), (2.5, 2.5), (1.8, 0.4), (0.2, 1.8)]
+    lines = [best_straight_line(p, x, y, p.Ve_max)[1] for x, y in states]
+    times, values = {}, {}
+    for expand in (True, False):
+        general_min_time(p, 2.0, 2.0, 0.5, p.Ve_max, N=40, expand=expand)   # builds the solver outside the timing
+        t0 = time.perf_counter()
+        values[expand] = [general_min_time(p, x, y, a, p.Ve_max, N=40, expand=expand).T for (x, y), a in zip(states, lines)]
+        times[expand] = (time.perf_counter() - t0) / len(states)
+    dT = max(abs(a - c) for a, c in zip(values[True], values[False]))
+    return Benchmark("ocp_general_solve_expanded", times[True], "s", times[False], times[False] / times[True],
+                     f"{len(states)} states against the evader's best line, default parameters, one core; the same "
+                     f"optima to {dT:.1e} (IPOPT tol 1e-10)")
+
+
+def bench_outer_scan() -> Benchmark:
+    """The evader's best straight line: the solver-free closed-form scan against IPOPT's outer maximization."""
+    from .ocp import best_straight_line, evader_optimum
+    from .params import DEFAULTS as p
+    states = [(1.2, 2.0), (2.0, 1.0), (0.5, 2.5), (2.5, 0.6)]
+    t0 = time.perf_counter()
+    scan = [best_straight_line(p, x, y, p.Ve_max)[0] for x, y in states]
+    t_scan = (time.perf_counter() - t0) / len(states)
+    t0 = time.perf_counter()
+    opt = [evader_optimum(p, x, y, p.Ve_max).value for x, y in states]
+    t_opt = (time.perf_counter() - t0) / len(states)
+    d = max(c - a for a, c in zip(scan, opt))
+    return Benchmark("ocp_outer_scan_seconds_per_state", t_scan, "s", t_opt, t_opt / t_scan,
+                     f"{len(states)} states at Ve_max; largest IPOPT-minus-scan value {d:+.1e} (partition-ocp takes the "
+                     "smaller of the scan and an IPOPT reply to its line, and confirms the scan with IPOPT on a sample)")
+
+
+def bench_batched_matches() -> list[Benchmark]:
+    """Several pursuer/evader groups in one lockstep batch against one call per group: the exact simulator
+    (Gamma_P and two straight lines, as in ``theorem-4``) and the sampled loop (as in ``value-bounds``)."""
+    from .claims.section5 import polar_grid
+    from .game.sampled import play_sampled, play_sampled_matches, reduced_evader, straight_evader
+    from .game.simulate import Match, simulate, simulate_matches
+    from .game.strategies import BandedPartitionStrategy, ConstantSpeed, EvaderStrategy, PartitionStrategy, StraightLineEvader
+    from .params import GameParameters
+    q = GameParameters(l=1.0, b=0.4, Vp_max=1.0, Ve_max=0.3, Ve=0.15, q1=(2.0, 2.0))
+    X, Y = polar_grid(q.l, 8, 18, r_max=4.0)
+    pi = PartitionStrategy(q, q.Ve_max)
+    matches = [Match(pi, EvaderStrategy(q, q.Ve_max), X, Y, t_max=200.0, max_events=1000)] + [
+        Match(pi, StraightLineEvader(math.radians(a), ConstantSpeed(q.Ve_max)), X, Y, t_max=100.0, max_events=300)
+        for a in (0.0, 90.0)]
+    simulate_matches(q, matches[:1])
+    t0 = time.perf_counter()
+    alone = [simulate(q, m.pursuer, m.evader, m.x0, m.y0, t_max=m.t_max, max_events=m.max_events) for m in matches]
+    t_alone = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    together = simulate_matches(q, matches)
+    t_batch = time.perf_counter() - t0
+    same = all(np.array_equal(a.capture_time, b.capture_time, equal_nan=True) for a, b in zip(alone, together))
+    from .params import DEFAULTS as p
+    rng = np.random.default_rng(3)
+    xs, ys = rng.uniform(-2.5, 2.5, 12), rng.uniform(0.5, 3.0, 12)
+    pursuers = [PartitionStrategy(p, p.Ve_max).controls, BandedPartitionStrategy(p, p.Ve_max, band=0.05).controls]
+    evaders = [reduced_evader(EvaderStrategy(p, p.Ve_max).direction), straight_evader(np.linspace(0, 6, 12))]
+    pairs = [(pu, ev) for pu in pursuers for ev in evaders]
+    t0 = time.perf_counter()
+    sep = [play_sampled(p, pu, ev, xs, ys, p.Ve_max, dt=0.02, t_max=15.0) for pu, ev in pairs]
+    t_sep = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    one = play_sampled_matches(p, [Match(pu, ev, xs, ys) for pu, ev in pairs], p.Ve_max, dt=0.02, t_max=15.0)
+    t_one = time.perf_counter() - t0
+    same_s = all(np.array_equal(a.capture_time, b.capture_time) for a, b in zip(sep, one))
+    return [Benchmark("simulate_matches_seconds", t_batch, "s", t_alone, t_alone / t_batch,
+                      f"{len(matches)} groups of {X.size} games (rho_v = 0.3, rho_d = 0.4); identical results: {same}"),
+            Benchmark("play_sampled_matches_seconds", t_one, "s", t_sep, t_sep / t_one,
+                      f"{len(pairs)} pursuer/evader pairs of {xs.size} games, dt = 0.02; identical results: {same_s}")]
+
+
+def bench_classify_without_margins() -> Benchmark:
+    """The classifier as the strategies call it (batches of ~120 trial states, no boundary margins) against the
+    full classification on the same batches."""
+    from .game import Partition
+    from .params import DEFAULTS
+    P = Partition.from_params(DEFAULTS)
+    rng = np.random.default_rng(2)
+    batches = [rng.uniform(-4, 4, (2, 121)) for _ in range(400)]
+    t_fast = measure(lambda: [P.classify(x, y, margins=False) for x, y in batches], min_seconds=0.3)
+    t_full = measure(lambda: [P.classify(x, y) for x, y in batches], min_seconds=0.3)
+    n = 121 * len(batches)
+    return Benchmark("partition_controls_small_batches", n / t_fast, "states/s", n / t_full, t_full / t_fast,
+                     "batches of 121 states (the exact simulator's speculative bisection); the same regions and controls")
+
+
+def bench_cold_claims() -> Benchmark:
+    """The whole claim set cold (no claim or HJI cache, default depth, 2 jobs) in a fresh process: the claims' wall
+    time against the sum of the claims' own times (ratio: how well the two workers are packed)."""
+    import json
+    import os
+    import subprocess
+    import tempfile
+    with tempfile.TemporaryDirectory(prefix="bench-cold-") as tmp:
+        env = {**os.environ, "VERIFY_HJI_CACHE": str(Path(tmp) / "hji")}
+        out = Path(tmp) / "results.json"
+        subprocess.run([sys.executable, "-m", "verify", "--no-pdf", "--no-cache", "--jobs", "2", "--json", str(out),
+                        "--figures", str(Path(tmp) / "figures")], cwd=ROOT, env=env, check=False,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        res = json.loads(out.read_text(encoding="utf-8"))
+    wall = float(res["timing"]["total_seconds"])
+    per = {k: float(v["seconds"]) for k, v in res["claims"].items()}
+    top = ", ".join(f"{k} {s:.0f} s" for k, s in sorted(per.items(), key=lambda kv: -kv[1])[:6])
+    return Benchmark("claims_cold_wall_seconds", wall, "s", sum(per.values()), sum(per.values()) / wall,
+                     f"{len(per)} claims, budget 150 s (issue 11); baseline = the sum of the claims' own times; "
+                     f"slowest: {top}")
+
+
+BENCHMARKS += [bench_ocp_expand, bench_outer_scan, bench_batched_matches, bench_classify_without_margins,
+               bench_cold_claims]
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run every benchmark and write ``reports/bench.json``."""
+    """Run every benchmark and write ``reports/bench.json``; ``--only WORD`` runs the benchmarks whose function name
+    contains ``WORD`` (repeatable) and writes nothing."""
+    import argparse
+    ap = argparse.ArgumentParser(prog="python -m verify.bench", description="fast paths against plain baselines")
+    ap.add_argument("--only", action="append", default=[], metavar="WORD",
+                    help="run only the benchmarks whose function name contains WORD (results are printed, not written)")
+    args = ap.parse_args(argv)
+    chosen = [fn for fn in BENCHMARKS if not args.only or any(w in fn.__name__ for w in args.only)]
+    if not chosen:
+        ap.error(f"--only: no benchmark matches {args.only}; they are {[fn.__name__ for fn in BENCHMARKS]}")
     out = ROOT / "reports" / "bench.json"
     results = []
-    for fn in BENCHMARKS:
+    for fn in chosen:
         got = fn()
         for b in (got if isinstance(got, list) else [got]):
             results.append(asdict(b))
             print(f"{b.name:32s} {b.value:12.4g} {b.unit:12s} baseline {b.baseline:10.4g}  x{b.ratio:.1f}  {b.detail}")
+    if args.only:
+        return 0
     write_json_atomic(out, {"schema": 1, "benchmarks": results, "environment": environment()})
     print(f"wrote {out}", file=sys.stderr)
     return 0
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))

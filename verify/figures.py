@@ -1,13 +1,22 @@
-"""Figures drawn from the derivations (vector PDF for the report, PNG beside it).
+"""Figures drawn from the derivations and the checks' results.
 
-Each function takes the parameters and the figure directory and returns the file name
-(relative to that directory) of the PDF it wrote. Nothing here re-derives a formula:
-the curves are the SymPy results of :mod:`derivations`, lambdified.
+Each ``*_figure`` function takes its inputs and returns a :class:`matplotlib.figure.Figure`; it never
+touches the filesystem. The inputs are the :class:`~verify.params.GameParameters` (plus an ``extent``
+or a few drawing options) and, where a figure draws data a check computed, one small frozen dataclass
+defined here that names that data and states its shapes (:class:`PhaseDiagram`, :class:`OcpTrajectories`,
+:class:`Theorem1Plays`, :class:`OmegaMaps`, :class:`CycleDrawing`, :class:`RobustnessCurves`,
+:class:`HjiFields`, :class:`AxisBounds`). The caller saves the figure under a name of its choosing,
+in a check with ``ctx.save_figure(fig, name)`` (:meth:`verify.registry.Context.save_figure`), which
+calls :func:`save`, the one place that writes ``name.pdf`` (for the report) and ``name.png`` and closes
+the figure. Nothing here re-derives a formula: the curves are the SymPy results of :mod:`derivations`,
+lambdified.
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import matplotlib
 
@@ -22,15 +31,23 @@ from derivations.quartic import eliminate_s  # noqa: E402
 from derivations.symbols import Ve, Vp, b, l, psi, r, rho_v, s, tau, x, y, z0  # noqa: E402
 from .params import GameParameters  # noqa: E402
 
-__all__ = ["save", "singular_surfaces_figure", "radial_map_figure", "phase_diagram_figure", "partition_figure",
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from .game.hji import CaptureTimeField
+    from .game.simulate import Trajectory
+    from .image.projection import UnifiedCamera
+
+__all__ = ["save", "PhaseDiagram", "OcpTrajectories", "Theorem1Plays", "OmegaMaps", "CycleDrawing", "RobustnessCurves",
+           "HjiFields", "AxisBounds", "singular_surfaces_figure", "radial_map_figure", "phase_diagram_figure", "partition_figure",
            "two_partitions_figure", "fig10_roots_figure", "regions_figure", "value_function_figure",
            "ocp_trajectories_figure", "theorem1_figure", "omega_map_figure", "lemma2_cycle_figure",
            "fig8_mirror_projection_figure", "image_partition_figure", "image_robustness_figure", "hji_gap_figure",
            "hji_controls_figure", "value_bounds_axis_figure"]
 
 
-def save(fig, figure_dir: Path, name: str) -> str:
-    """Write ``name.pdf`` and ``name.png``; return ``name.pdf``."""
+def save(fig: Figure, figure_dir: Path, name: str) -> str:
+    """Write ``name.pdf`` and ``name.png`` into ``figure_dir`` (created if missing), close ``fig``; return ``name.pdf``."""
     figure_dir = Path(figure_dir)
     figure_dir.mkdir(parents=True, exist_ok=True)
     fig.savefig(figure_dir / f"{name}.pdf", bbox_inches="tight")
@@ -39,11 +56,162 @@ def save(fig, figure_dir: Path, name: str) -> str:
     return f"{name}.pdf"
 
 
+# ----- the data a figure draws ----------------------------------------------------------------------
+
+_Curve = tuple  # (x, y, label): two 1-D arrays of reduced coordinates of the same length, and a legend label
+
+
+@dataclass(frozen=True)
+class PhaseDiagram:
+    """Where the barrier closes over a grid of ratios (Theorem 4 / Lemma 7), for :func:`phase_diagram_figure`.
+
+    Parameters
+    ----------
+    rho_v, rho_d : numpy.ndarray
+        Meshgrids of one shape ``(m, n)``: ``rho_v = Ve_max / Vp_max`` and ``rho_d = b / l`` at each node.
+    closes : numpy.ndarray
+        Booleans of the same shape: ``True`` where the barrier closes (reaches the y-axis) at that node.
+    """
+
+    rho_v: np.ndarray
+    rho_d: np.ndarray
+    closes: np.ndarray
+
+
+@dataclass(frozen=True)
+class OcpTrajectories:
+    """Minimum-time trajectories of the optimal-control solver in the reduced space, for :func:`ocp_trajectories_figure`.
+
+    Parameters
+    ----------
+    paths : sequence of (numpy.ndarray, numpy.ndarray, str)
+        One ``(x, y, label)`` per solve: 1-D arrays of the reduced coordinates along it, of one length, the
+        first entry the start (marked with a dot); the label is not drawn.
+    """
+
+    paths: Sequence[_Curve]
+
+
+@dataclass(frozen=True)
+class Theorem1Plays:
+    """The two plays of Fig. 5, from ``q1`` against ``Gamma_P(Ve)``, for :func:`theorem1_figure`.
+
+    Parameters
+    ----------
+    pi_ve, pi_vmax : verify.game.simulate.Trajectory
+        The plays of ``Pi_P(Ve)`` and of ``Pi_P(Ve_max)``; each ``arrays()`` gives 1-D arrays of one length
+        (``t``, the reduced ``x, y``, the realistic ``Px, Py, Ex, Ey``), the last entry at capture.
+    """
+
+    pi_ve: Trajectory
+    pi_vmax: Trajectory
+
+
+@dataclass(frozen=True)
+class OmegaMaps:
+    """The time ``Pi_P(Ve)`` saves over ``Pi_P(Ve_max)`` on ``R_S' - R_S``, per speed, for :func:`omega_map_figure`.
+
+    Parameters
+    ----------
+    maps : sequence of (float, numpy.ndarray)
+        One ``(Ve, saved)`` per panel: ``saved`` of shape ``(n, n)`` on cell centres of ``[0, extent]^2`` (quadrant I,
+        row index ``y``, column index ``x``), ``nan`` outside ``R_S' - R_S`` and 0 where nothing is saved.
+    extent : float
+        The side of that square, in the units of the parameters.
+    """
+
+    maps: Sequence[tuple[float, np.ndarray]]
+    extent: float
+
+
+@dataclass(frozen=True)
+class CycleDrawing:
+    """The Lemma 2 cycle and the plays around it, for :func:`lemma2_cycle_figure`.
+
+    Parameters
+    ----------
+    c2, c1 : (numpy.ndarray, numpy.ndarray)
+        Reduced ``(x, y)`` of the cycle's arcs: C2 (rotate in place, evader at ``Ve_max``) from ``q`` to ``q2``, then
+        C1 (straight, evader at ``Ve``) back to ``q``; 1-D arrays, each pair of one length.
+    q, q2 : (float, float)
+        The cycle's corners in the reduced space.
+    capture : (numpy.ndarray, numpy.ndarray)
+        Reduced ``(x, y)`` of ``Pi_P(Ve_max)`` against the same evader from ``q`` until capture.
+    realistic : mapping of str to numpy.ndarray
+        ``Px, Py, Ex, Ey``: 1-D arrays of one length, both players in the plane over some periods of the cycle.
+    realistic_title : str
+        The title of the realistic-space panel.
+    others : sequence of (numpy.ndarray, numpy.ndarray, str)
+        More closed orbits ``(x, y, label)`` for the first panel.
+    """
+
+    c2: tuple[np.ndarray, np.ndarray]
+    c1: tuple[np.ndarray, np.ndarray]
+    q: tuple[float, float]
+    q2: tuple[float, float]
+    capture: tuple[np.ndarray, np.ndarray]
+    realistic: Mapping[str, np.ndarray]
+    realistic_title: str = "realistic space"
+    others: Sequence[_Curve] = ()
+
+
+@dataclass(frozen=True)
+class RobustnessCurves:
+    """The image law under pixel noise, for :func:`image_robustness_figure`.
+
+    Parameters
+    ----------
+    curves : mapping of str to mapping
+        Per camera (at most two), ``{"rows": [...]}`` with one row per noise level: ``sigma_px``,
+        ``misclassification_rate`` and ``fraction_within_2_sigma_of_a_boundary`` (rows with ``sigma_px == 0`` are skipped).
+    exact_rows : sequence of mapping
+        The exact simulator per noise level: ``sigma_px``, ``sliding`` (games ended sliding) and ``endings``
+        (a mapping of how games ended to counts).
+    fixed_rows : sequence of mapping
+        The fixed-step closed loop per pursuer and noise level: ``pursuer`` (a label), ``sigma_px``, ``captured``, ``games``.
+    """
+
+    curves: Mapping[str, Mapping[str, Any]]
+    exact_rows: Sequence[Mapping[str, Any]]
+    fixed_rows: Sequence[Mapping[str, Any]]
+
+
+@dataclass(frozen=True)
+class HjiFields:
+    """One HJI study at one evader speed, for :func:`hji_gap_figure` and :func:`hji_controls_figure`.
+
+    Parameters
+    ----------
+    speed : float
+        The evader's speed the fields were solved for (the partition drawn is ``P(speed)``).
+    fields : sequence of verify.game.hji.CaptureTimeField
+        The first-reach times on the study's grid sequence, coarsest first (three grids for Richardson extrapolation);
+        the controls are read from the last, finest one.
+    """
+
+    speed: float
+    fields: Sequence[CaptureTimeField]
+
+
+@dataclass(frozen=True)
+class AxisBounds:
+    """The value bounds on the y-axis, for :func:`value_bounds_axis_figure`.
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        The evidence records of ``value-bounds`` with ``x == 0``, one per state and speed: ``speed``, ``y``,
+        ``synthesis``, ``lower``, ``upper``, ``hji``, ``hji_error`` (``None`` where undecided, drawn as a gap).
+    """
+
+    rows: Sequence[Mapping[str, Any]]
+
+
 def _numeric(p: GameParameters) -> dict:
     return {l: p.l, b: p.b, Vp: p.Vp_max, Ve: p.Ve_max, rho_v: p.rho_v}
 
 
-def singular_surfaces_figure(p: GameParameters, figure_dir: Path, name: str = "surfaces_q1") -> str:
+def singular_surfaces_figure(p: GameParameters) -> Figure:
     """Quadrant I: UP, the straight paths, the TS (Eq. (9)), the barrier, the US, and the zero set of (A.2)."""
     num = _numeric(p)
     T, B, P = transition_surface(), barrier(), retro_path()
@@ -82,10 +250,10 @@ def singular_surfaces_figure(p: GameParameters, figure_dir: Path, name: str = "s
     ax.set_ylabel("$y$")
     ax.set_title(f"Singular surfaces, quadrant I ($\\rho_v={p.rho_v:g}$, $\\rho_d={p.rho_d:g}$)")
     ax.legend(loc="upper right", fontsize=7)
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def radial_map_figure(figure_dir: Path, name: str = "radial_map") -> str:
+def radial_map_figure() -> Figure:
     """``g(r)`` of Lemma 3 for several ``(xi, psi)``, both signs of ``xi + psi``; ``z0 = -1``."""
     g = radial_map().g
     fig, ax = plt.subplots(figsize=(5.2, 3.4))
@@ -98,13 +266,13 @@ def radial_map_figure(figure_dir: Path, name: str = "radial_map") -> str:
     ax.set_ylabel("$g(r)$")
     ax.set_title("Lemma 3: $g$ increases iff $\\xi+\\psi>0$ ($z_0=-1$)")
     ax.legend(fontsize=7)
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def phase_diagram_figure(RV, RD, closes, p: GameParameters, figure_dir: Path, name: str = "phase_diagram") -> str:
+def phase_diagram_figure(p: GameParameters, data: PhaseDiagram) -> Figure:
     """Theorem 4 / Lemma 7: where the barrier closes over ``(rho_v, rho_d)``, with the paper's example marked."""
     fig, ax = plt.subplots(figsize=(4.8, 4.0))
-    ax.contourf(RV, RD, closes.astype(float), levels=[-0.5, 0.5, 1.5], colors=["#d8efd8", "#f3d0d0"])
+    ax.contourf(data.rho_v, data.rho_d, np.asarray(data.closes).astype(float), levels=[-0.5, 0.5, 1.5], colors=["#d8efd8", "#f3d0d0"])
     rv = np.linspace(0.02, 0.98, 400)
     ax.plot(rv, np.sqrt(1 - rv**2) / rv**2, "k", lw=1.5, label=r"$\rho_v = \tan S/\rho_d$")
     ax.plot([p.rho_v], [p.rho_d], "b*", ms=10, label="paper's example")
@@ -117,7 +285,7 @@ def phase_diagram_figure(RV, RD, closes, p: GameParameters, figure_dir: Path, na
     ax.text(0.85, 0.85, "barrier\ncloses", ha="center", fontsize=8)
     ax.legend(loc="lower left", fontsize=7)
     ax.set_title("Theorem 4 / Lemma 7")
-    return save(fig, figure_dir, name)
+    return fig
 
 
 def _draw_partition(ax, p: GameParameters, speed: float, color: str, label: str, extent: float, fill: bool = False):
@@ -134,7 +302,7 @@ def _draw_partition(ax, p: GameParameters, speed: float, color: str, label: str,
     return P
 
 
-def partition_figure(p: GameParameters, figure_dir: Path, name: str = "fig2b_partition", extent: float = 4.0) -> str:
+def partition_figure(p: GameParameters, extent: float = 4.0) -> Figure:
     """Fig. 2(b): ``R_S`` (straight) and ``R_R`` (rotate) of ``P(Ve_max)`` over all four quadrants, from the classifier."""
     from .game import Partition, Region
     P = Partition.from_params(p)
@@ -157,10 +325,10 @@ def partition_figure(p: GameParameters, figure_dir: Path, name: str = "fig2b_par
     ax.set_ylabel("$y$ (heading)")
     ax.set_title(f"Fig. 2(b): the partition $P(V_e^{{\\max}})$, $V_e^{{\\max}}={p.Ve_max:g}$")
     ax.legend(loc="upper right", fontsize=7)
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def two_partitions_figure(p: GameParameters, figure_dir: Path, name: str = "fig3_fig4_two_partitions", extent: float = 3.0) -> str:
+def two_partitions_figure(p: GameParameters, extent: float = 3.0) -> Figure:
     """Figs. 3 and 4: ``P(Ve_max)`` and ``P(Ve)`` in quadrant I, the ``s`` intervals, and ``R_S' - R_S`` shaded."""
     from .game import Partition
     A, B = Partition.from_params(p), Partition.from_params(p, p.Ve)
@@ -188,10 +356,10 @@ def two_partitions_figure(p: GameParameters, figure_dir: Path, name: str = "fig3
     ax.set_ylabel("$y$")
     ax.set_title("Figs. 3-4: two partitions and $R_S' - R_S$")
     ax.legend(loc="upper right", fontsize=7)
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def fig10_roots_figure(p: GameParameters, figure_dir: Path, name: str = "fig10_roots") -> str:
+def fig10_roots_figure(p: GameParameters) -> Figure:
     """Fig. 10 and Observation 6.2: the TS, the zero set of (A.2), and the roots of ``F_phi`` on two rays."""
     from .game import SingularSurfaces
     from .game.surfaces import quartic_positive_roots
@@ -218,10 +386,10 @@ def fig10_roots_figure(p: GameParameters, figure_dir: Path, name: str = "fig10_r
     ax.set_ylabel("$y$")
     ax.set_title(r"Fig. 10: $r_\phi = \min R_\phi$ on the TS")
     ax.legend(loc="upper right", fontsize=7)
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def regions_figure(p: GameParameters, figure_dir: Path, name: str = "fig2a_regions", extent: float = 3.5) -> str:
+def regions_figure(p: GameParameters, extent: float = 3.5) -> Figure:
     """Fig. 2(a): Regions I, II, III (and the fan at ``(0, y_c)``) of quadrant I from the synthesis, with the surfaces."""
     from .game import Synthesis
     Sy = Synthesis.from_params(p)
@@ -254,10 +422,10 @@ def regions_figure(p: GameParameters, figure_dir: Path, name: str = "fig2a_regio
     ax.set_ylabel("$y$")
     ax.set_title("Fig. 2(a): regions of quadrant I (synthesis)")
     ax.legend(loc="upper right", fontsize=6.5)
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def value_function_figure(p: GameParameters, figure_dir: Path, name: str = "value_function", extent: float = 4.0) -> str:
+def value_function_figure(p: GameParameters, extent: float = 4.0) -> Figure:
     """Contours of the capture time ``V`` with the evader's optimal directions (Eq. (8)), whole plane."""
     from .game import Synthesis
     Sy = Synthesis.from_params(p)
@@ -278,15 +446,11 @@ def value_function_figure(p: GameParameters, figure_dir: Path, name: str = "valu
     ax.set_xlabel("$x$")
     ax.set_ylabel("$y$ (heading)")
     ax.set_title("Capture time $V$ and the evader's optimal direction")
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def ocp_trajectories_figure(p: GameParameters, trajectories, figure_dir: Path, name: str = "ocp_trajectories",
-                            extent: float = 4.0) -> str:
-    """CasADi minimum-time trajectories, drawn in the reduced space over the partition ``P(Ve_max)``.
-
-    ``trajectories`` is a list of ``(x, y, label)`` arrays of reduced coordinates.
-    """
+def ocp_trajectories_figure(p: GameParameters, data: OcpTrajectories, extent: float = 4.0) -> Figure:
+    """CasADi minimum-time trajectories (``data.paths``), drawn in the reduced space over the partition ``P(Ve_max)``."""
     from .game import Partition
     P = Partition.from_params(p)
     g = np.linspace(-extent, extent, 601)
@@ -295,7 +459,7 @@ def ocp_trajectories_figure(p: GameParameters, trajectories, figure_dir: Path, n
     img = np.where(c.region == 0, 0, np.where(c.straight, 1, 2))
     fig, ax = plt.subplots(figsize=(5.6, 5.6))
     ax.contourf(X, Y, img, levels=[-0.5, 0.5, 1.5, 2.5], colors=["white", "#c6dbef", "#fdd0a2"])
-    for xs, ys, _lab in trajectories:
+    for xs, ys, _lab in data.paths:
         ax.plot(xs, ys, lw=1.3)
         ax.plot(xs[0], ys[0], "ko", ms=3)
     th = np.linspace(0, 2 * np.pi, 300)
@@ -306,21 +470,17 @@ def ocp_trajectories_figure(p: GameParameters, trajectories, figure_dir: Path, n
     ax.set_xlabel("$x$")
     ax.set_ylabel("$y$ (heading)")
     ax.set_title("CasADi minimum-time play in the reduced space over $P(V_e^{\\max})$")
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def theorem1_figure(p: GameParameters, traj_ve, traj_vmax, figure_dir: Path, name: str = "fig5_theorem1",
-                    extent: float = 1.6) -> str:
-    """Fig. 5: the plays of ``Pi_P(Ve)`` and ``Pi_P(Ve_max)`` from ``q1`` against ``Gamma_P(Ve)``, reduced and realistic space.
-
-    ``traj_ve``, ``traj_vmax`` are :class:`~verify.game.simulate.Trajectory` records.
-    """
+def theorem1_figure(p: GameParameters, plays: Theorem1Plays, extent: float = 1.6) -> Figure:
+    """Fig. 5: the plays of ``Pi_P(Ve)`` and ``Pi_P(Ve_max)`` from ``q1`` against ``Gamma_P(Ve)``, reduced and realistic space."""
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.8))
     _draw_partition(a1, p, p.Ve_max, "tab:blue", "$P(V_e^{\\max})$", extent)
     _draw_partition(a1, p, p.Ve, "tab:cyan", "$P(V_e)$", extent)
     th = np.linspace(0, 2 * np.pi, 300)
     a1.plot(p.l * np.sin(th), p.l * np.cos(th), "k", lw=1)
-    for tr, col, lab in ((traj_ve, "c", "$\\Pi_{P(V_e)}$"), (traj_vmax, "b", "$\\Pi_{P(V_e^{\\max})}$")):
+    for tr, col, lab in ((plays.pi_ve, "c", "$\\Pi_{P(V_e)}$"), (plays.pi_vmax, "b", "$\\Pi_{P(V_e^{\\max})}$")):
         d = tr.arrays()
         a1.plot(d["x"], d["y"], color=col, lw=2, label=f"{lab}: $T$ = {d['t'][-1]:.4f}")
         a2.plot(d["Px"], d["Py"], color=col, lw=2, label=f"pursuer, {lab}")
@@ -338,14 +498,12 @@ def theorem1_figure(p: GameParameters, traj_ve, traj_vmax, figure_dir: Path, nam
     a2.set_aspect("equal")
     a2.legend(fontsize=7)
     a2.set_title("realistic space")
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def omega_map_figure(p: GameParameters, maps, extent: float, figure_dir: Path, name: str = "corollary1_omega") -> str:
-    """Corollary 1: the time ``Pi_P(Ve)`` saves over ``Pi_P(Ve_max)`` on ``R_S' - R_S`` (quadrant I), one panel per speed.
-
-    ``maps`` is a list of ``(Ve, array)`` with ``nan`` outside ``R_S' - R_S`` and 0 where it saves nothing.
-    """
+def omega_map_figure(p: GameParameters, data: OmegaMaps) -> Figure:
+    """Corollary 1: the time ``Pi_P(Ve)`` saves over ``Pi_P(Ve_max)`` on ``R_S' - R_S`` (quadrant I), one panel per speed."""
+    maps, extent = data.maps, data.extent
     fig, axes = plt.subplots(1, len(maps), figsize=(4.2 * len(maps), 4.0), squeeze=False)
     th = np.linspace(0, np.pi / 2, 100)
     for ax, (v, img) in zip(axes[0], maps):
@@ -355,16 +513,12 @@ def omega_map_figure(p: GameParameters, maps, extent: float, figure_dir: Path, n
         ax.set_xlabel("$x$")
         ax.set_ylabel("$y$")
         fig.colorbar(im, ax=ax, shrink=0.8)
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def lemma2_cycle_figure(p: GameParameters, arcs: dict, capture: tuple, realistic: dict, figure_dir: Path,
-                        name: str = "fig6_lemma2_cycle", extent: float = 1.6, others=()) -> str:
+def lemma2_cycle_figure(p: GameParameters, data: CycleDrawing, extent: float = 1.6) -> Figure:
     """Fig. 6 / Lemma 2: the cycle's arcs C2 (rotate, ``Ve_max``) and C1 (straight, ``Ve``) over ``P(Ve_max)`` and ``P(Ve)``.
 
-    ``arcs`` holds ``"C2"``, ``"C1"`` (reduced ``(x, y)`` arrays), ``"q"``, ``"q2"``; ``capture`` is the reduced
-    ``(x, y)`` of ``Pi_P(Ve_max)`` against the same evader from ``q``; ``realistic`` holds ``Px, Py, Ex, Ey``
-    (and a ``title``) over some periods; ``others`` more closed orbits ``(x, y, label)`` for the first panel.
     Panels: quadrant I with both partitions; the cycle in coordinates
     along and across the chord ``q -> q2`` (the arcs nearly overlap at true scale); the realistic space.
     """
@@ -374,15 +528,16 @@ def lemma2_cycle_figure(p: GameParameters, arcs: dict, capture: tuple, realistic
     g = np.linspace(0, extent, 500)
     X, Y = np.meshgrid(g, g)
     band = B.classify(X, Y).straight & ~A.classify(X, Y).straight
-    q, q2 = np.asarray(arcs["q"], float), np.asarray(arcs["q2"], float)
+    q, q2 = np.asarray(data.q, float), np.asarray(data.q2, float)
+    arcs, realistic = {"C2": data.c2, "C1": data.c1}, data.realistic
     ax = axes[0]
     ax.contourf(X, Y, band.astype(float), levels=[0.5, 1.5], colors=["#c7e9c0"])
     _draw_partition(ax, p, p.Ve_max, "tab:red", f"$P(V_e^{{\\max}}={p.Ve_max:g})$", extent)
     _draw_partition(ax, p, p.Ve, "tab:purple", f"$P(V_e={p.Ve:g})$", extent)
     th = np.linspace(0, np.pi / 2, 300)
     ax.plot(p.l * np.sin(th), p.l * np.cos(th), color="0.5", lw=0.8)
-    ax.plot(*capture, color="tab:gray", lw=1.0, ls="-.", label="$\\Pi_{P(V_e^{\\max})}$ from $q$: captured")
-    for xs, ys, lab in others:
+    ax.plot(*data.capture, color="tab:gray", lw=1.0, ls="-.", label="$\\Pi_{P(V_e^{\\max})}$ from $q$: captured")
+    for xs, ys, lab in data.others:
         ax.plot(xs, ys, color="k", lw=0.9, ls=":", label=lab)
     ax.plot(*arcs["C2"], color="tab:orange", lw=2.2, label="C2: rotate, $V_e^{\\max}$")
     ax.plot(*arcs["C1"], color="tab:blue", lw=1.2, label="C1: straight, $V_e$")
@@ -421,13 +576,12 @@ def lemma2_cycle_figure(p: GameParameters, arcs: dict, capture: tuple, realistic
     ax.set_aspect("equal")
     ax.set_xlabel("$X$")
     ax.set_ylabel("$Y$")
-    ax.set_title(realistic.get("title", "realistic space"))
+    ax.set_title(data.realistic_title)
     ax.legend(fontsize=7)
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def fig8_mirror_projection_figure(p: GameParameters, figure_dir: Path, name: str = "fig8_mirror_projection",
-                                  cameras=None, samples: int = 12, seed: int = 8) -> str:
+def fig8_mirror_projection_figure(p: GameParameters, cameras=None, samples: int = 12, seed: int = 8) -> Figure:
     """Fig. 8: the critical curves (UP, TS, BS, US, DS) of the reduced space projected by a parabolic and a hyperbolic mirror.
 
     ``cameras`` is a list of ``(title, UnifiedCamera, Mirror)``; by default the printed parabolic
@@ -481,12 +635,15 @@ def fig8_mirror_projection_figure(p: GameParameters, figure_dir: Path, name: str
         ax.set_title(f"{title}\n$\\xi={cam.xi:.3f}$, $\\psi={cam.psi:.3f}$", fontsize=9)
         ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     fig.tight_layout()
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def image_partition_figure(p: GameParameters, cameras: dict, figure_dir: Path, name: str = "theorem3_image_partition",
-                           detections: int = 1500, seed: int = 3) -> str:
-    """Theorem 3: the partition's boundaries in the image of each camera, with sample evader detections coloured by the image law."""
+def image_partition_figure(p: GameParameters, cameras: Mapping[str, UnifiedCamera], detections: int = 1500,
+                           seed: int = 3) -> Figure:
+    """Theorem 3: the partition's boundaries in the image of each camera, with sample evader detections coloured by the image law.
+
+    ``cameras`` maps a panel title to its :class:`~verify.image.projection.UnifiedCamera`, one panel each.
+    """
     from .game.surfaces import SingularSurfaces
     from .image.strategy import ImageStrategy
     S = SingularSurfaces.from_params(p)
@@ -516,12 +673,12 @@ def image_partition_figure(p: GameParameters, cameras: dict, figure_dir: Path, n
         ax.set_title(f"{cname}: xi={cam.xi:.3g}, psi={cam.psi:.3g}, z0={cam.z0:.3g}", fontsize=9)
         ax.legend(fontsize=6, loc="lower right")
     fig.tight_layout()
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def image_robustness_figure(curves: dict, exact_rows: list, fixed_rows: list, figure_dir: Path,
-                            name: str = "image_robustness") -> str:
+def image_robustness_figure(data: RobustnessCurves) -> Figure:
     """Misclassification rate against pixel noise (with the fraction of states near a boundary) and the closed-loop cost."""
+    curves, exact_rows, fixed_rows = data.curves, data.exact_rows, data.fixed_rows
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     ax = axes[0]
     for (cname, c), col in zip(curves.items(), ("tab:blue", "tab:red")):
@@ -546,7 +703,7 @@ def image_robustness_figure(curves: dict, exact_rows: list, fixed_rows: list, fi
     ax.set_title("closed loop vs Gamma_P(Ve_max)")
     ax.legend(fontsize=6)
     fig.tight_layout()
-    return save(fig, figure_dir, name)
+    return fig
 
 
 def _hji_box(p: GameParameters, speed: float, n: int = 161):
@@ -556,10 +713,11 @@ def _hji_box(p: GameParameters, speed: float, n: int = 161):
     return X, Y, x_s, y_s
 
 
-def hji_gap_figure(p: GameParameters, speed: float, fields, figure_dir: Path, name: str = "hji_gap") -> str:
+def hji_gap_figure(p: GameParameters, study: HjiFields) -> Figure:
     """Quadrant I: the extrapolated HJI capture time minus the synthesis's ``V``, with the contours where the gap is
     one and three HJI error bars, over the partition ``P(speed)``."""
     from .game import Synthesis, hji
+    speed, fields = study.speed, study.fields
     X, Y, x_s, y_s = _hji_box(p, speed)
     F = Synthesis.from_params(p, speed=speed).value(X, Y)
     value, error, _ = hji.group_extrapolation(hji.extrapolate(fields, X, Y), F.family)  # as value-hji: family orders
@@ -584,13 +742,14 @@ def hji_gap_figure(p: GameParameters, speed: float, fields, figure_dir: Path, na
     ax.set_ylabel("$y$ (heading)")
     ax.legend(loc="upper right", fontsize=7)
     ax.set_title(f"HJI value minus the paper's synthesis, $V_e = {speed:g}$", fontsize=10)
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def hji_controls_figure(p: GameParameters, speed: float, field, figure_dir: Path, name: str = "hji_controls") -> str:
-    """Quadrant I: the pursuer's controls read from the HJI gradient (finest grid) over the partition of Table 1."""
+def hji_controls_figure(p: GameParameters, study: HjiFields) -> Figure:
+    """Quadrant I: the pursuer's controls read from the HJI gradient (finest grid of ``study``) over the partition of Table 1."""
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
+    speed, field = study.speed, study.fields[-1]
     X, Y, x_s, y_s = _hji_box(p, speed, n=241)
     u1, u2 = field.pursuer_controls(X, Y)
     code = np.full(X.shape, np.nan)
@@ -612,12 +771,13 @@ def hji_controls_figure(p: GameParameters, speed: float, field, figure_dir: Path
     ax.set_xlabel("$x$")
     ax.set_ylabel("$y$ (heading)")
     ax.set_title(f"Pursuer controls from the HJI gradient, $h = {field.spec.h:g}$, $V_e = {speed:g}$", fontsize=10)
-    return save(fig, figure_dir, name)
+    return fig
 
 
-def value_bounds_axis_figure(p: GameParameters, rows: list, figure_dir: Path, name: str = "value_bounds_axis") -> str:
+def value_bounds_axis_figure(p: GameParameters, data: AxisBounds) -> Figure:
     """Along the y-axis, both speeds: the lower bound, the HJI value with its error bar, the upper bound and the
-    synthesis against ``y`` (``rows``: the evidence records of ``value-bounds`` with ``x == 0``)."""
+    synthesis against ``y`` (``data.rows``: the evidence records of ``value-bounds`` with ``x == 0``)."""
+    rows = data.rows
     speeds = sorted({r["speed"] for r in rows}, reverse=True)
     fig, axes = plt.subplots(1, len(speeds), figsize=(5.2 * len(speeds), 4.0), squeeze=False)
     for ax, sp_ in zip(axes[0], speeds):
@@ -635,4 +795,4 @@ def value_bounds_axis_figure(p: GameParameters, rows: list, figure_dir: Path, na
         ax.set_ylabel("capture time")
         ax.set_title(f"$V_e = {sp_:g}$", fontsize=10)
         ax.legend(fontsize=7, loc="upper left")
-    return save(fig, figure_dir, name)
+    return fig

@@ -160,7 +160,9 @@ def structured_min_time(params: GameParameters, x0: float, y0: float, alpha: flo
 
 
 @lru_cache(maxsize=8)
-def _general_solver(l: float, b: float, Vp: float, N: int):
+def _general_solver(l: float, b: float, Vp: float, N: int, expand: bool = True):
+    """The multiple-shooting NLP, built once per ``(l, b, Vp, N)``; ``expand=False`` keeps the MX graph (the
+    baseline of ``make bench``)."""
     import casadi as ca
     opti = ca.Opti()
     Xs = opti.variable(3, N + 1)   # px, py, theta
@@ -184,7 +186,7 @@ def _general_solver(l: float, b: float, Vp: float, N: int):
     opti.subject_to(opti.bounded(0, T, T_max))
     E = ca.vertcat(p[0], p[1]) + T * ca.vertcat(p[2], p[3])
     opti.subject_to(ca.sumsqr(E - Xs[:2, N]) <= l * l)
-    opti.solver("ipopt", _IPOPT)
+    opti.solver("ipopt", {**_IPOPT, "expand": bool(expand)})
     return opti, Xs, U, T, p, start, T_max
 
 
@@ -209,7 +211,7 @@ def _first_action(u1: float, u2: float, Vp: float) -> str:
 
 def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float, speed: float, N: int = 40,
                      T_max: float | None = None, guesses: int = 3, warm: PursuerSolution | None = None,
-                     structured: PursuerSolution | None = None) -> PursuerSolution:
+                     structured: PursuerSolution | None = None, expand: bool = True) -> PursuerSolution:
     """Multiple shooting, no assumed structure; the best of ``guesses`` initial guesses (the last from the structured play).
 
     ``warm``, a converged general solution of a neighbouring state with the same ``N`` (its controls,
@@ -218,6 +220,7 @@ def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float,
     failed warm start leaves no trace. The problem is not convex: from a warm start the search can
     reach a better local minimum than the cold guesses do. ``structured``, the
     :func:`structured_min_time` reply at the same state and ``alpha`` if the caller has it, saves solving it again.
+    ``expand=False`` solves on the unexpanded MX graph (the same optimum, about twice slower: ``make bench``).
     """
     if math.hypot(x0, y0) <= params.l:
         return PursuerSolution(0.0, "captured", (0.0, 0.0), True, "inside the capture disc", "general")
@@ -226,7 +229,7 @@ def general_min_time(params: GameParameters, x0: float, y0: float, alpha: float,
     T_max = T_max if T_max is not None else 4 * (r0 + params.l) / (Vp - speed) + 4 * math.pi * b / Vp
     v = _evader_velocity(alpha, speed)
     st = structured if structured is not None else structured_min_time(params, x0, y0, alpha, speed)
-    opti, Xs, U, T, p, start, tmax = _general_solver(params.l, b, Vp, N)
+    opti, Xs, U, T, p, start, tmax = _general_solver(params.l, b, Vp, N, expand)
     opti.set_value(p, [x0, y0, v[0], v[1]])
     opti.set_value(tmax, float(T_max))
     inits = []

@@ -298,6 +298,15 @@ class Context:
         """``"quick"``, ``"default"`` or ``"thorough"``."""
         return "quick" if self.quick else "thorough" if self.thorough else "default"
 
+    def save_figure(self, fig: Any, name: str) -> str:
+        """Write ``fig`` as ``name.pdf`` and ``name.png`` into :attr:`figure_dir` and close it; return ``name.pdf``.
+
+        The figure functions of :mod:`verify.figures` only draw; a check saves what they return here,
+        under the name the report refers to (for ``Outcome.figures``).
+        """
+        from .figures import save   # lazily: matplotlib is loaded only by checks that draw
+        return save(fig, self.figure_dir, name)
+
     def samples(self, full: int, quick: int, thorough: int | None = None) -> int:
         """The sample count for this run depth; ``thorough`` defaults to ``full``."""
         return self.pick(full, quick=quick, thorough=thorough)

@@ -307,7 +307,7 @@ def mirror_table(ctx: Context) -> Outcome:
 
 def _fig8(ctx: Context) -> str:
     from ..figures import fig8_mirror_projection_figure
-    return fig8_mirror_projection_figure(ctx.params, ctx.figure_dir)
+    return ctx.save_figure(fig8_mirror_projection_figure(ctx.params), "fig8_mirror_projection")
 
 
 # ---------------------------------------------------------------------------------------------

@@ -170,22 +170,22 @@ def lemma_2(ctx: Context) -> Outcome:
 
 
 def _figure(ctx: Context, cyc: Cycle, capture_traj, long_traj, q1_orbit: Cycle | None) -> str:
-    from ..figures import lemma2_cycle_figure
+    from ..figures import CycleDrawing, lemma2_cycle_figure
     a = cyc.trajectory.arrays()
     A = a["t"] <= cyc.t_A
     B = a["t"] >= cyc.t_A
-    arcs = {"C2": (a["x"][A], a["y"][A]), "C1": (a["x"][B], a["y"][B]), "q": cyc.q, "q2": cyc.q2}
     c = capture_traj.arrays()
     L = long_traj.arrays()
     n = 80
     keep = L["t"] <= n * cyc.period
     real = {k: L[k][keep] for k in ("Px", "Py", "Ex", "Ey")}
-    real["title"] = f"realistic space, {n} periods of the cycle"
     others = []
     if q1_orbit is not None:
         o = q1_orbit.trajectory.arrays()
         others.append((o["x"], o["y"], "closed orbit from $q_1$ (extra short arc)"))
-    return lemma2_cycle_figure(ctx.params, arcs, (c["x"], c["y"]), real, ctx.figure_dir, others=others)
+    data = CycleDrawing(c2=(a["x"][A], a["y"][A]), c1=(a["x"][B], a["y"][B]), q=cyc.q, q2=cyc.q2, capture=(c["x"], c["y"]),
+                        realistic=real, realistic_title=f"realistic space, {n} periods of the cycle", others=tuple(others))
+    return ctx.save_figure(lemma2_cycle_figure(ctx.params, data), "fig6_lemma2_cycle")
 
 
 def controls_by_region(params: GameParameters, n: int, extent: float = 4.0) -> dict:

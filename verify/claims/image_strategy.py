@@ -254,7 +254,7 @@ def theorem_3(ctx: Context) -> Outcome:
                 "phi = pi/2 (the DS: randomized, not rotate) and r_bar = g(l) (captured)",
         detail=("the statement covers quadrant I up to measure-zero sets; the toolkit completes it with the conventions of "
                 "Partition.classify, and needs phi = atan2(x, y) and xi + psi > 0 (recorded under proposition-3 and lemma-3)"))
-    out.figures.append(image_partition_figure(p, {n: c for n, (_, c) in cams.items()}, ctx.figure_dir))
+    out.figures.append(ctx.save_figure(image_partition_figure(p, {n: c for n, (_, c) in cams.items()}), "theorem3_image_partition"))
     return out
 
 
@@ -290,7 +290,7 @@ def _boundary_tree(st: ImageStrategy, n: int = 4000, extent: float | None = None
 @check("image-robustness")
 def image_robustness(ctx: Context) -> Outcome:
     """Cost per decision; misclassification under pixel noise; closed-loop cost of noise, hysteresis (fixed-step)."""
-    from ..figures import image_robustness_figure
+    from ..figures import RobustnessCurves, image_robustness_figure
     out = Outcome()
     p = ctx.params
     part = Partition.from_params(p)
@@ -423,5 +423,5 @@ def image_robustness(ctx: Context) -> Outcome:
                "(Sec. 7's chattering). The fixed-step rows show the consequence: the law and the hysteresis band rotate back "
                "and forth and lose capture wherever play reaches the US; driving straight inside the band (a modification of "
                "the law) restores capture. Not a pass/fail test of the paper's claim, which is about a single decision")
-    out.figures.append(image_robustness_figure(curves, exact_rows, fixed_rows, ctx.figure_dir))
+    out.figures.append(ctx.save_figure(image_robustness_figure(RobustnessCurves(curves, exact_rows, fixed_rows)), "image_robustness"))
     return out

@@ -194,7 +194,7 @@ def partition_ocp(ctx: Context) -> Outcome:
 
 def _trajectories_figure(ctx: Context) -> str:
     """A few general (unstructured) OCP solutions against the evader's best line, mapped to the reduced space."""
-    from ..figures import ocp_trajectories_figure
+    from ..figures import OcpTrajectories, ocp_trajectories_figure
     from ..ocp import best_straight_line, general_min_time
     p = ctx.params
     trajs = []
@@ -209,7 +209,7 @@ def _trajectories_figure(ctx: Context) -> str:
         rel = E - g.states[:2]
         th = g.states[2]
         trajs.append((rel[0] * np.sin(th) - rel[1] * np.cos(th), rel[0] * np.cos(th) + rel[1] * np.sin(th), ""))
-    return ocp_trajectories_figure(p, trajs, ctx.figure_dir)
+    return ctx.save_figure(ocp_trajectories_figure(p, OcpTrajectories(tuple(trajs))), "ocp_trajectories")
 
 
 @check("universal-surface")

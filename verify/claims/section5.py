@@ -81,7 +81,7 @@ def theorem_1(ctx: Context) -> Outcome:
 
     Theorem 1 is an existence statement: where the given ``q1`` does not lie in ``R_S' - R_S`` a scenario that
     does is searched (:func:`theorem_1_scenario`); an empty region skips the claim with the reason."""
-    from ..figures import theorem1_figure
+    from ..figures import Theorem1Plays, theorem1_figure
     out = Outcome()
     p = ctx.params
     q, how = theorem_1_scenario(p)
@@ -143,7 +143,7 @@ def theorem_1(ctx: Context) -> Outcome:
     robust = all(r["pi_ve_faster"] == r["states"] for r in rows)
     out.evidence["robust"] = (f"Pi_P(Ve) is strictly faster at every perturbed start up to radius {rows[-1]['radius']} l"
                               if robust else "the conclusion changes under some perturbations of the start (see perturbations)")
-    out.figures.append(theorem1_figure(p, tr_ve, tr_vm, ctx.figure_dir))
+    out.figures.append(ctx.save_figure(theorem1_figure(p, Theorem1Plays(tr_ve, tr_vm)), "fig5_theorem1"))
     return out
 
 
@@ -212,7 +212,7 @@ def proposition_2(ctx: Context) -> Outcome:
 @check("corollary-1")
 def corollary_1(ctx: Context) -> Outcome:
     """The set ``Omega`` (start in ``R_S' - R_S``, constant ``Ve``, ``Pi_P(Ve)`` strictly faster) has positive area."""
-    from ..figures import omega_map_figure
+    from ..figures import OmegaMaps, omega_map_figure
     out = Outcome()
     p = ctx.params
     n = ctx.samples(200, 60)
@@ -245,7 +245,7 @@ def corollary_1(ctx: Context) -> Outcome:
     out.method("exact-simulation-area", Status.VERIFIED if positive else Status.REFUTED,
                "; ".join(f"Ve = {r['Ve']:g}: area(Omega) = {r['area_omega_x4']:.4g} of {r['area_between_q1_x4']:.4g} "
                          f"(R_S' - R_S)" for r in rows))
-    out.figures.append(omega_map_figure(p, maps, ext, ctx.figure_dir))
+    out.figures.append(ctx.save_figure(omega_map_figure(p, OmegaMaps(maps, ext)), "corollary1_omega"))
     _degrading_evader(out, p, ctx)
     return out
 

@@ -97,7 +97,7 @@ def _lattice_step(ctx: Context) -> float:
 @check("value-hji")
 def value_hji(ctx: Context) -> Outcome:
     """The synthesis's V against the HJI capture time, per family, with observed orders and extrapolated gaps."""
-    from ..figures import hji_gap_figure, hji_controls_figure
+    from ..figures import HjiFields, hji_gap_figure, hji_controls_figure
     out = Outcome()
     p = ctx.params
     depth = ctx.depth
@@ -127,9 +127,10 @@ def value_hji(ctx: Context) -> Outcome:
             region_i_ok.append(fams["I"]["disagree"] == 0 and fams["I"]["agree"] >= 2 * fams["I"]["n"] / 3)
             region_i_bars.append(fams["I"]["median_error"])
         if q is p:
-            out.figures.append(hji_gap_figure(q, speed, fields, ctx.figure_dir, name=f"hji_gap_V{speed:g}".replace(".", "_")))
+            study = HjiFields(speed, tuple(fields))
+            out.figures.append(ctx.save_figure(hji_gap_figure(q, study), f"hji_gap_V{speed:g}".replace(".", "_")))
             if speed == p.Ve_max:
-                out.figures.append(hji_controls_figure(q, speed, fields[-1], ctx.figure_dir))
+                out.figures.append(ctx.save_figure(hji_controls_figure(q, study), "hji_controls"))
     # the mirror boundary conditions against the whole plane, on the coarsest grid of the paper's case
     quarter, full = solved[0], solved[-1]
     xs, ys = np.meshgrid(quarter.x, quarter.y, indexing="ij")
@@ -269,7 +270,7 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: d
     """Lower (best straight line), HJI (extrapolated with the lattice's family ``orders``) and upper (three pursuer
     feedbacks, each against the strongest evader found; the best guarantee)."""
     from ..game import BandedPartitionStrategy, EvaderStrategy, PursuitStrategy
-    from ..game.sampled import play_sampled_matches, reduced_evader, straight_evader
+    from ..game.sampled import play_sampled_matches, reduced_evader, rotation_limited_hold, straight_evader
     from ..game.simulate import Match
     from ..ocp import best_straight_line, general_min_time
     xs = np.array([s[1] for s in states])
@@ -294,7 +295,8 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: d
     fine = fields[-1]
     banded = BandedPartitionStrategy(p, speed, band=0.05 * p.l)
     pursuers = [hji.HJIPursuer(fine, banded), banded, PursuitStrategy(p)]
-    dt = ctx.pick(0.01, quick=0.02, thorough=0.005)
+    # the run depth's hold, short enough that a rotating pursuer turns at most 0.1 rad per hold (b = 0.05 l needs 0.005)
+    dt = rotation_limited_hold(p, ctx.pick(0.01, quick=0.02, thorough=0.005))
     t_max = 1.5 * fine.spec.horizon
     headings = np.linspace(0, 2 * np.pi, ctx.samples(12, 8, 32), endpoint=False)
     evaders = {"HJI evader": reduced_evader(fine.evader_direction),
@@ -362,7 +364,7 @@ def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_
 @check("value-bounds")
 def value_bounds(ctx: Context) -> Outcome:
     """Two-sided bounds on the value at 60+ states, both speeds, with the HJI value between them."""
-    from ..figures import value_bounds_axis_figure
+    from ..figures import AxisBounds, value_bounds_axis_figure
     out = Outcome()
     p = ctx.params
     rng = np.random.default_rng(ctx.seed + 10)
@@ -446,7 +448,7 @@ def value_bounds(ctx: Context) -> Outcome:
         )
     axis = [r for r in rows if r["x"] == 0.0]
     if axis:  # a slow evader's US starts beyond the state box (y_c > 4 l): no axis states to draw
-        out.figures.append(value_bounds_axis_figure(p, axis, ctx.figure_dir))
+        out.figures.append(ctx.save_figure(value_bounds_axis_figure(p, AxisBounds(tuple(axis))), "value_bounds_axis"))
     else:
         out.evidence["axis_figure"] = "no states on the y-axis inside the box (y_c beyond it at both speeds)"
     return out

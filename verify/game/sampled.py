@@ -25,7 +25,7 @@ from ..params import GameParameters
 from .protocols import Evader, FeedbackEvader, OpenLoopEvader, Pursuer, require
 from .simulate import Match, _pose, _reduced, _Roster
 
-__all__ = ["SampledPlay", "play_sampled", "play_sampled_matches", "reduced_evader", "straight_evader", "FunctionPursuer", "ReducedEvader",
+__all__ = ["SampledPlay", "play_sampled", "play_sampled_matches", "rotation_limited_hold", "reduced_evader", "straight_evader", "FunctionPursuer", "ReducedEvader",
            "StraightLines"]
 
 
@@ -107,6 +107,19 @@ class SampledPlay:
     rotating: np.ndarray
     dt: float
     t_max: float
+
+
+def rotation_limited_hold(params: GameParameters, dt: float, max_turn: float = 0.1) -> float:
+    """The hold ``min(dt, max_turn b / Vp_max)``: a pursuer rotating in place (``omega = Vp_max / b``) turns at most
+    ``max_turn`` radians per hold.
+
+    A longer hold makes a held rotation overshoot the evader's bearing, and the sampled loop chatters where the
+    continuous feedback would align (at ``b = 0.05 l`` a 0.02 hold turns 0.4 rad: pure pursuit then misses games it
+    wins with 0.005 holds).
+    """
+    if not (dt > 0 and max_turn > 0):
+        raise ValueError(f"dt, max_turn: must be > 0, got {dt}, {max_turn}")
+    return min(float(dt), max_turn * params.b / params.Vp_max)
 
 
 def play_sampled(params: GameParameters, pursuer: Pursuer | Callable, evader: Evader, x0, y0, speed: float,

@@ -1,0 +1,132 @@
+"""The figure functions only draw: each returns a Figure and writes nothing; the check context saves it."""
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+from verify import figures as F  # noqa: E402
+from verify.params import DEFAULTS  # noqa: E402
+from verify.registry import Context  # noqa: E402
+
+
+def _trajectory(x0: float, y0: float, n: int = 20):
+    from verify.game.simulate import Trajectory
+    t = np.linspace(0.0, 1.0, n)
+    x, y = x0 * (1 - 0.3 * t), y0 * (1 - 0.3 * t)
+    return Trajectory(t=list(t), x=list(x), y=list(y), Px=list(t), Py=list(0.5 * t), theta=list(0 * t),
+                      Ex=list(t + x), Ey=list(0.5 * t + y), u1=list(1 + 0 * t), u2=list(1 + 0 * t))
+
+
+def _phase_diagram(p):
+    rv, rd = np.meshgrid(np.linspace(0.02, 0.98, 21), np.linspace(0.02, 0.98, 21))
+    return F.phase_diagram_figure(p, F.PhaseDiagram(rv, rd, rd > np.sqrt(1 - rv**2) / rv**2))
+
+
+def _omega(p):
+    n, ext = 12, 3.0 * p.l
+    g = (np.arange(n) + 0.5) / n * ext
+    X, Y = np.meshgrid(g, g)
+    saved = np.where(np.hypot(X, Y) > 1.5 * p.l, 0.1 * X, np.nan)
+    return F.omega_map_figure(p, F.OmegaMaps(((p.Ve, saved), (0.5 * (p.Ve + p.Ve_max), 0.5 * saved)), ext))
+
+
+def _cycle(p):
+    s = np.linspace(0.0, 1.0, 15)
+    q, q2 = (0.9, 0.7), (0.95, 0.75)
+    c2 = (q[0] + 0.05 * s, q[1] + 0.05 * s + 0.01 * np.sin(math.pi * s))
+    c1 = (q2[0] - 0.05 * s, q2[1] - 0.05 * s)
+    real = {"Px": np.cos(s), "Py": np.sin(s), "Ex": 2 * np.cos(s), "Ey": 2 * np.sin(s)}
+    data = F.CycleDrawing(c2=c2, c1=c1, q=q, q2=q2, capture=(q[0] * (1 - s), q[1] * (1 - s)), realistic=real,
+                          realistic_title="realistic space, a few periods", others=((c1[0], c1[1], "another orbit"),))
+    return F.lemma2_cycle_figure(p, data)
+
+
+def _robustness(p):
+    rows = [{"sigma_px": s, "misclassification_rate": 1e-3 * s, "fraction_within_2_sigma_of_a_boundary": 2e-3 * s}
+            for s in (0.0, 0.5, 1.0, 2.0)]
+    exact = [{"sigma_px": s, "sliding": k, "endings": {"captured": 4 - k, "sliding": k}} for k, s in enumerate((0.0, 1.0, 2.0))]
+    fixed = [{"pursuer": lab, "sigma_px": s, "captured": 3, "games": 4} for lab in ("image", "state") for s in (0.0, 1.0, 2.0)]
+    return F.image_robustness_figure(F.RobustnessCurves({"parabolic": {"rows": rows}, "hyperbolic": {"rows": rows}},
+                                                        exact, fixed))
+
+
+def _axis_bounds(p):
+    rows = [{"speed": v, "y": y, "synthesis": y / (p.Vp_max - v), "lower": 0.9 * y, "upper": 1.2 * y,
+             "hji": None if k == 0 else y, "hji_error": None if k == 0 else 0.01}
+            for v in (p.Ve_max, p.Ve) for k, y in enumerate((1.5, 2.0, 3.0))]
+    return F.value_bounds_axis_figure(p, F.AxisBounds(tuple(rows)))
+
+
+def _hji_controls(p):
+    # a stand-in for the finest CaptureTimeField: the figure only reads its controls and its grid step
+    field = SimpleNamespace(spec=SimpleNamespace(h=0.05),
+                            pursuer_controls=lambda X, Y: (np.ones_like(X), np.where(X > 1.0, -1.0, 1.0)))
+    return F.hji_controls_figure(p, F.HjiFields(p.Ve_max, (field,)))
+
+
+def _image_partition(p):
+    from verify.image.projection import UnifiedCamera
+    return F.image_partition_figure(p, {"parabolic": UnifiedCamera.parabolic(0.1, 0.3, 0.5)}, detections=200)
+
+
+CASES = {
+    "singular_surfaces_figure": lambda p: F.singular_surfaces_figure(p),
+    "radial_map_figure": lambda p: F.radial_map_figure(),
+    "phase_diagram_figure": _phase_diagram,
+    "partition_figure": lambda p: F.partition_figure(p),
+    "two_partitions_figure": lambda p: F.two_partitions_figure(p),
+    "fig10_roots_figure": lambda p: F.fig10_roots_figure(p),
+    "regions_figure": lambda p: F.regions_figure(p),
+    "value_function_figure": lambda p: F.value_function_figure(p),
+    "ocp_trajectories_figure": lambda p: F.ocp_trajectories_figure(
+        p, F.OcpTrajectories(((np.linspace(0.5, 1.5, 10), np.linspace(2.0, 1.2, 10), ""),
+                              (np.linspace(-2.0, -1.1, 8), np.linspace(0.5, 0.2, 8), "")))),
+    "theorem1_figure": lambda p: F.theorem1_figure(p, F.Theorem1Plays(_trajectory(*p.q1), _trajectory(*p.q1, n=30))),
+    "omega_map_figure": _omega,
+    "lemma2_cycle_figure": _cycle,
+    "fig8_mirror_projection_figure": lambda p: F.fig8_mirror_projection_figure(p),
+    "image_partition_figure": _image_partition,
+    "image_robustness_figure": _robustness,
+    "hji_controls_figure": _hji_controls,
+    "value_bounds_axis_figure": _axis_bounds,
+}
+# drawn only from real HJI solves (three grids, Richardson extrapolation): covered by the pipeline's run
+HEAVY = {"hji_gap_figure"}
+
+
+def test_every_figure_function_is_tested_or_listed_heavy():
+    funcs = {n for n in F.__all__ if n.endswith("_figure")}
+    assert funcs == set(CASES) | HEAVY
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_figure_function_returns_a_figure_and_writes_nothing(name, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    saved = []
+    monkeypatch.setattr(Figure, "savefig", lambda self, *a, **k: saved.append(a))
+    fig = CASES[name](DEFAULTS)
+    try:
+        assert isinstance(fig, Figure)
+        assert fig.axes, "the figure has no axes"
+        assert not saved, "a figure function saved its figure"
+        assert list(tmp_path.iterdir()) == []
+    finally:
+        plt.close(fig)
+
+
+def test_context_save_figure_writes_pdf_and_png(tmp_path):
+    ctx = Context(params=DEFAULTS, quick=True, figure_dir=tmp_path / "figs")
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1])
+    assert ctx.save_figure(fig, "demo") == "demo.pdf"
+    assert sorted(f.name for f in (tmp_path / "figs").iterdir()) == ["demo.pdf", "demo.png"]
+    assert all((tmp_path / "figs" / f).stat().st_size > 0 for f in ("demo.pdf", "demo.png"))
+    assert not plt.fignum_exists(fig.number), "save_figure leaves the figure open"
