@@ -134,3 +134,18 @@ def test_an_unstable_cycle_is_followed_only_as_long_as_rounding_allows():
     n = followable_periods(SimpleNamespace(multipliers=[1.03128, 0.993]))
     assert 500 < n < PERIODS and 1e-15 * 1.03128 ** n <= 1e-8
     assert followable_periods(SimpleNamespace(multipliers=[50.0, 0.1])) == 10
+
+
+def test_witness_search_refines_then_falls_back_to_the_paper_example():
+    """Edge files p08 and p03: at rho_v = 0.2 the 0.02 l grid misses the thin crossing region and the 0.005 l grid finds
+    a witness at the run's parameters; at b = 0.05 l no grid state admits a two-arc cycle at all, and the existence
+    statement is decided by the paper's example, which the report names."""
+    from verify.claims.cycle import _witness_origin, witness_search
+    from verify.params import GameParameters
+    p03 = GameParameters(l=1.0, b=0.05, Vp_max=1.0, Ve_max=0.6, Ve=0.3, q1=(0.8363, 0.6261))
+    cyc, report, at = witness_search(p03)
+    assert cyc is not None and at == DEFAULTS and report["parameters"] == "paper example"
+    assert [r["grid"]["admit_two_arc_cycle"] for r in report["searches_at_run_parameters"]] == [0, 0]
+    assert "AT THE PAPER'S EXAMPLE" in _witness_origin(report, p03)
+    cyc, report, at = witness_search(DEFAULTS)
+    assert cyc is not None and at is DEFAULTS and report["parameters"] == "run" and _witness_origin(report, DEFAULTS) == ""

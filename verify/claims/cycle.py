@@ -14,7 +14,7 @@ import numpy as np
 from ..game import Partition, Region
 from ..game.cycle import Cycle, CycleError, cycle_starts, find_cycle, period_states, play_cycles, search_cycle_cached
 from ..game.strategies import InstantaneousPartitionStrategy, PartitionStrategy
-from ..params import GameParameters
+from ..params import DEFAULTS, GameParameters
 from ..registry import Context, Outcome, Status, check
 
 __all__ = ["lemma_2", "theorem_2", "controls_by_region", "witness_search"]
@@ -36,9 +36,41 @@ def followable_periods(c: Cycle, start_error: float = 1e-15, drift: float = 1e-8
     return int(max(10, min(PERIODS, math.floor(math.log(drift / start_error) / math.log(lam)))))
 
 
-def witness_search(params: GameParameters) -> tuple[Cycle | None, dict]:
-    """The Lemma 2 witness of :func:`verify.game.cycle.search_cycle` (cached per parameter set)."""
-    return search_cycle_cached(params, 0.02)
+#: grid spacings (in l) of the witness search at the run's parameters: the usual grid, then a finer one
+WITNESS_STEPS = (0.02, 0.005)
+
+
+def witness_search(params: GameParameters) -> tuple[Cycle | None, dict, GameParameters]:
+    """The Lemma 2 witness: ``(cycle, report, the parameters it is found at)``.
+
+    :func:`verify.game.cycle.search_cycle` at ``params`` on the grids of :data:`WITNESS_STEPS`; where neither holds a
+    two-arc cycle (the crossing test is necessary and sufficient for one from a grid start), at the paper's example
+    (:data:`~verify.params.DEFAULTS`, its Fig. 6): Lemma 2 says that such scenarios exist, and a scenario is a game
+    and a play. The report says where the witness comes from (``"parameters"``: ``"run"`` or ``"paper example"``)
+    and keeps the searches at ``params``.
+    """
+    tried = []
+    for step in WITNESS_STEPS:
+        cyc, report = search_cycle_cached(params, step)
+        tried.append(report)
+        if cyc is not None:
+            return cyc, {**report, "parameters": "run", "searches_at_run_parameters": tried[:-1]}, params
+    if params == DEFAULTS:
+        return None, {**tried[0], "parameters": "run", "searches_at_run_parameters": tried}, params
+    cyc, report = search_cycle_cached(DEFAULTS, WITNESS_STEPS[0])
+    return cyc, {**report, "parameters": "paper example", "searches_at_run_parameters": tried}, DEFAULTS
+
+
+def _witness_origin(report: dict, params: GameParameters) -> str:
+    """A sentence saying where the witness was found (empty at the run's parameters)."""
+    if report.get("parameters") != "paper example":
+        return ""
+    grids = ", ".join(f"{r['grid']['step_over_l']:g} l: {r['grid']['states_in_band']} states, "
+                      f"{r['grid']['admit_two_arc_cycle']} admit" for r in report["searches_at_run_parameters"] if "grid" in r)
+    return (f"AT THE PAPER'S EXAMPLE (rho_v = {DEFAULTS.rho_v:g}, rho_d = {DEFAULTS.rho_d:g}), not at these parameters "
+            f"(rho_v = {params.rho_v:.4g}, rho_d = {params.rho_d:.4g}): here no grid state of R_S' - R_S starts a two-arc "
+            f"cycle ({grids}; q1: {report['searches_at_run_parameters'][0]['q1'].get('result')}), so Lemma 2's "
+            "construction does not occur at these parameters; its existence statement rests on the example. ")
 
 
 def _drift_summary(cyc: Cycle, traj) -> dict:
@@ -77,16 +109,21 @@ def _q1_long_run(out: dict, c: Cycle, periods: int, play) -> None:
 def lemma_2(ctx: Context) -> Outcome:
     """A closed orbit of ``Pi_P(Ve(t))`` against the switching evader, 1000 periods without capture; ``Pi_P(Ve_max)`` captures."""
     out = Outcome()
-    p = ctx.params
-    cyc, report = witness_search(p)
+    cyc, report, p = witness_search(ctx.params)   # p: the witness's parameters (the run's, or the paper's example)
     out.evidence["search"] = report
-    q1_info, q1_orbit = _q1_orbit(p)
+    out.evidence["witness_parameters"] = {"l": p.l, "b": p.b, "Vp_max": p.Vp_max, "Ve_max": p.Ve_max, "Ve": p.Ve,
+                                          "at": report["parameters"]}
+    q1_info, q1_orbit = _q1_orbit(ctx.params)
     out.evidence["q1_closed_orbit"] = q1_info
     # the long runs (the orbit from q1, the witness under Pi_P(Ve(t)) and under Pi_P(Ve_max)) in one simulator batch
+    # (two when the witness is the paper's example: one game per batch)
     q1_periods = ctx.samples(1000, 100)
-    runs = ([(q1_orbit, q1_periods + 0.5, False)] if q1_orbit is not None else []) + (
-        [(cyc, PERIODS + 0.5, False), (cyc, PERIODS + 0.5, True)] if cyc is not None else [])
-    plays = play_cycles(p, runs) if runs else []
+    q1_runs = [(q1_orbit, q1_periods + 0.5, False)] if q1_orbit is not None else []
+    w_runs = [(cyc, PERIODS + 0.5, False), (cyc, PERIODS + 0.5, True)] if cyc is not None else []
+    if p is ctx.params:
+        plays = play_cycles(p, q1_runs + w_runs) if q1_runs + w_runs else []
+    else:
+        plays = (play_cycles(ctx.params, q1_runs) if q1_runs else []) + (play_cycles(p, w_runs) if w_runs else [])
     if q1_orbit is not None:
         _q1_long_run(q1_info, q1_orbit, q1_periods, plays.pop(0))
     if cyc is None:
@@ -102,7 +139,7 @@ def lemma_2(ctx: Context) -> Outcome:
     out.evidence.update({k: ev[k] for k in ("q", "q2", "t_A", "t_B", "period", "closure_residual", "floquet_multipliers",
                                             "floquet_moduli", "stable", "return_map_jacobian", "margin_time", "checks")})
     lam = max(abs(m) for m in cyc.multipliers)
-    out.method("return-map-root", Status.VERIFIED,
+    out.method("return-map-root", Status.VERIFIED, _witness_origin(report, ctx.params) +
                f"from q = ({cyc.q[0]:.6g}, {cyc.q[1]:.6g}) in R_S' - R_S ({report['chosen']}): t_A = {cyc.t_A:.9g} at Ve_max "
                f"(rotating, C2), t_B = {cyc.t_B:.9g} at Ve (straight, C1), period {cyc.period:.9g}; closure residual "
                f"{cyc.residual:.2g} (scipy root on the exact return map); the recorded period rotates in P(Ve_max) and goes "
@@ -165,11 +202,11 @@ def lemma_2(ctx: Context) -> Outcome:
                 f"t = {ct:.9g} ({ct / cyc.period:.2f} periods; it rotates wherever the state is outside its R_S, whatever the "
                 f"evader's speed, so phase B no longer brings the state back to q)")
                if fixed.captured[0] else f"Pi_P(Ve_max) does not capture (ended by {fixed.ended_by[0]})")
-    out.figures.append(_figure(ctx, cyc, fixed.trajectories[0], traj, q1_orbit))
+    out.figures.append(_figure(ctx, p, cyc, fixed.trajectories[0], traj, q1_orbit if p is ctx.params else None))
     return out
 
 
-def _figure(ctx: Context, cyc: Cycle, capture_traj, long_traj, q1_orbit: Cycle | None) -> str:
+def _figure(ctx: Context, p: GameParameters, cyc: Cycle, capture_traj, long_traj, q1_orbit: Cycle | None) -> str:
     from ..figures import CycleDrawing, lemma2_cycle_figure
     a = cyc.trajectory.arrays()
     A = a["t"] <= cyc.t_A
@@ -185,7 +222,7 @@ def _figure(ctx: Context, cyc: Cycle, capture_traj, long_traj, q1_orbit: Cycle |
         others.append((o["x"], o["y"], "closed orbit from $q_1$ (extra short arc)"))
     data = CycleDrawing(c2=(a["x"][A], a["y"][A]), c1=(a["x"][B], a["y"][B]), q=cyc.q, q2=cyc.q2, capture=(c["x"], c["y"]),
                         realistic=real, realistic_title=f"realistic space, {n} periods of the cycle", others=tuple(others))
-    return ctx.save_figure(lemma2_cycle_figure(ctx.params, data), "fig6_lemma2_cycle")
+    return ctx.save_figure(lemma2_cycle_figure(p, data), "fig6_lemma2_cycle")
 
 
 def controls_by_region(params: GameParameters, n: int, extent: float = 4.0) -> dict:
@@ -300,8 +337,8 @@ def theorem_2(ctx: Context) -> Outcome:
         else:
             row.update(kind="no-crossing", reason=s.reason)
         rows.append(row)
-    witness, report = witness_search(p)
-    mirrored = _mirror_witnesses(p, witness) if witness is not None else []
+    witness, report, pw = witness_search(p)
+    mirrored = _mirror_witnesses(pw, witness) if witness is not None else []
     by = {}
     for r in rows:
         d = by.setdefault(r["stratum"], {"states": 0, "witnesses": 0})
@@ -315,20 +352,24 @@ def theorem_2(ctx: Context) -> Outcome:
     n_all = found + (witness is not None) + sum(m["witness"] for m in mirrored)
     fr = ", ".join(f"{k}: {v['witnesses']}/{v['states']}" for k, v in by.items())
     st_b = Status.VERIFIED if n_all else Status.FAILED   # no witness found on the samples: undecided, not a refutation
+    origin = _witness_origin(report, p)
     out.method("witness-sampling", st_b,
                f"{len(rows)} sampled states of R_S' - R_S start a checked two-arc Lemma 2 cycle at {found} ({fr}); the Lemma 2 "
                f"witness {'exists' if witness is not None else 'was not found'}"
+               + (f" ({origin.strip()})" if origin and witness is not None else "")
                + (f" and its mirror images in quadrants II-IV close too ({sum(m['witness'] for m in mirrored)}/3)"
                   if mirrored else "")
                + f"; on a quadrant-I grid (spacing {map_['step_over_l']:g} l) {map_['admit']} of {map_['states']} states of "
-               f"R_S' - R_S ({map_['fraction']:.1%}) pass the crossing test, all within "
-               f"{map_['max_distance_to_BS_over_l']:.3g} l of "
-               "the BS of P(Ve_max): the witnesses start in a small part of R_S' - R_S next to it, elsewhere the rotating orbit "
-               "never comes back to the characteristic through the start")
+               f"R_S' - R_S ({map_['fraction']:.1%}) pass the crossing test"
+               + (f", all within {map_['max_distance_to_BS_over_l']:.3g} l of the BS of P(Ve_max): the witnesses start in a "
+                  "small part of R_S' - R_S next to it, elsewhere the rotating orbit never comes back to the characteristic "
+                  "through the start" if map_["admit"] else
+                  " (the crossing region, if any, is narrower than this grid)"))
     ok_c = ok_a and n_all > 0
     out.method("conclusion", Status.VERIFIED if ok_c else (Status.REFUTED if not ok_a else st_b),
                ("" if ok_c else "NOT shown at these parameters ((a) failed or no witness of (b) was found); when it "
-                "passes, ") + "shown: the strategies coincide outside R_S' - R_S (a), and from states of R_S' - R_S an evader switching "
+                "passes, ") + ("(b) by the paper's example, where these parameters have no witness; " if ok_c and origin
+                               and found == 0 else "") + "shown: the strategies coincide outside R_S' - R_S (a), and from states of R_S' - R_S an evader switching "
                "between Ve_max and Ve makes Pi_P(Ve(t)) cycle on a closed orbit outside the capture disc (b; for the long run "
                "and Pi_P(Ve_max)'s capture see lemma-2), so capture under Pi_P(Ve(t)) is not guaranteed. Not shown: that no "
                "other use of Ve(t) could help, and the payoff part of the theorem beyond this: the paper's Theorem 2 is an "
