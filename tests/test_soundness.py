@@ -247,3 +247,15 @@ def test_sampled_holds_are_short_enough_for_a_narrow_robot():
     coarse = play_sampled(p, PursuitStrategy(p).controls, ev, x, y, p.Ve_max, dt=0.02, t_max=20.0)
     fine = play_sampled(p, PursuitStrategy(p).controls, ev, x, y, p.Ve_max, dt=rotation_limited_hold(p, 0.02), t_max=20.0)
     assert np.isfinite(fine.capture_time).all() and np.isfinite(coarse.capture_time).sum() <= 1
+
+
+def test_table_1_region_iii_characteristics_beaten_by_the_straight_path(tmp_path):
+    """Edge file p07 (barrier just open, rho_v = 0.78, rho_d = 1): Region III characteristics from the US just above y_c
+    dip into Region I near (0, y_c), where the straight path is shorter; 26 such samples were counted as disagreements
+    and table-1 was refuted. They are dominated, as Region II's beyond the BS, and counted as such."""
+    rec = run_one("table-1", _params(b=1.0, Ve_max=0.78, Ve=0.4, q1=(0.9, 0.7)), True, str(tmp_path))
+    methods = {m["name"]: m["status"] for m in rec["methods"]}
+    assert methods["characteristics-vs-partition"] == "verified", rec["methods"]
+    ev = rec["evidence"]
+    assert ev["rotating_samples_inside_Region_I_beaten_by_the_straight_path"]["III"] > 0
+    assert all(v["disagree"] == 0 for v in ev["samples_and_disagreements"].values())

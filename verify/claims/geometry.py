@@ -137,7 +137,10 @@ def table_1(ctx: Context) -> Outcome:
         ch = retro_characteristic(S, [0.0, y0], us_tributary_costate(S, y0), initial_u=(Vp, -Vp), t_max=10 * S.l / S.speed)
         end = ch.events[0] if ch.events else ("t_max", ch.t[-1])
         post = (ch.t > 0) & (ch.t < end[1] * (1 - 1e-6))
-        record("III", ch.X[:, post], ch.u[:, post], (Vp, -Vp), Region.ROTATE)
+        # its value: the US's (y0 - l)/(Vp - V) plus the retro-time; where it dips into Region I near (0, y_c) (a barrier
+        # just open, p07) the straight path is shorter there, as for Region II across the BS
+        record("III", ch.X[:, post], ch.u[:, post], (Vp, -Vp), Region.ROTATE,
+               value=(y0 - S.l) / (Vp - S.speed) + ch.t[post])
         ends["III"][end[0]] = ends["III"].get(end[0], 0) + 1
     us = P.classify(np.zeros(5), S.y_c * np.array([1.0, 1.5, 3.0, 10.0, 100.0]))
     from ..figures import partition_figure
