@@ -259,3 +259,21 @@ def test_table_1_region_iii_characteristics_beaten_by_the_straight_path(tmp_path
     ev = rec["evidence"]
     assert ev["rotating_samples_inside_Region_I_beaten_by_the_straight_path"]["III"] > 0
     assert all(v["disagree"] == 0 for v in ev["samples_and_disagreements"].values())
+
+
+def test_an_image_law_calling_capture_one_ulp_outside_the_circle_is_capture():
+    """Edge file p08 (Ve_max = 0.1): through the parabolic mirror the image law says captured at |q| = l (1 + 2e-16),
+    the simulator ended those games as undefined and theorem-3's closed loop was refuted; the capture times agree."""
+    from verify.claims.image_strategy import _cameras, _image_endings
+    from verify.game.simulate import Match, simulate_matches
+    from verify.game.strategies import EvaderStrategy, PartitionStrategy
+    from verify.image.strategy import ImageStrategy
+    p = _params(Ve_max=0.1, Ve=0.05, q1=(0.8363, 0.6261))
+    X, Y = np.array([-0.13009180248653507, -0.2354394480016943]), np.array([2.841751205097122, 2.312065413389156])
+    gam = EvaderStrategy(p, p.Ve_max)
+    ref, img = simulate_matches(p, [Match(PartitionStrategy(p, p.Ve_max), gam, X, Y),
+                                    Match(ImageStrategy(p, _cameras()["parabolic"][1]), gam, X, Y)])
+    ended, T, on_circle = _image_endings(img, p.l)
+    assert list(img.ended_by) == ["undefined", "undefined"] and on_circle == 2   # the defect, reproduced
+    assert list(ended) == list(ref.ended_by) == ["captured", "captured"]
+    assert np.array_equal(T, ref.capture_time)

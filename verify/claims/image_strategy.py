@@ -105,6 +105,22 @@ def _k_exact(m: dict):
     return sp.nsimplify(sp.simplify((xi_e + psi_e).subs(sub)))
 
 
+#: how far outside the capture circle (relative) an image law's "captured" still counts as capture: the projection
+#: rounds |q| = l (1 + 2e-16) onto g(l) (p08, parabolic mirror); a thousand ulps is far below any play's resolution
+CIRCLE_RTOL = 1e-13
+
+
+def _image_endings(play, l: float) -> tuple[np.ndarray, np.ndarray, int]:
+    """A play of an image law: ``(endings, capture times, how many games the law ended on the circle)``.
+
+    The image law returns no control once the image says captured; where that happens within :data:`CIRCLE_RTOL` of
+    the capture circle the simulator's ``undefined`` is the capture, at ``t_end``.
+    """
+    at_circle = (play.ended_by == "undefined") & (np.hypot(play.x_end, play.y_end) <= l * (1 + CIRCLE_RTOL))
+    return (np.where(at_circle, "captured", play.ended_by), np.where(at_circle, play.t_end, play.capture_time),
+            int(at_circle.sum()))
+
+
 # ----- Theorem 3 --------------------------------------------------------------------------------------
 @check("theorem-3")
 def theorem_3(ctx: Context) -> Outcome:
@@ -233,16 +249,22 @@ def theorem_3(ctx: Context) -> Outcome:
     loop = {}
     worst = 0.0
     for (name, _), got in zip(cams.items(), gots):
-        same_end = bool(np.all(got.ended_by == ref.ended_by))
-        dT = float(np.nanmax(np.abs(got.capture_time - ref.capture_time))) if np.any(ref.captured) else 0.0
+        ended, T_got, on_circle = _image_endings(got, p.l)
+        same_end = bool(np.all(ended == ref.ended_by))
+        dT = float(np.nanmax(np.abs(T_got - ref.capture_time))) if np.any(ref.captured) else 0.0
         worst = max(worst, dT if same_end else math.inf)
         loop[name] = {"games": n_g, "same_endings": same_end, "max_capture_time_difference": dT,
+                      "captured_on_the_circle_by_the_image": on_circle,
                       "events_image": int(got.events.sum()), "events_state": int(ref.events.sum())}
     out.evidence["closed_loop"] = {"evader": "Gamma_P(Ve_max)", "starts": [[float(a), float(b)] for a, b in zip(X, Y)],
                                    "capture_time_state_law": ref.capture_time.tolist(), "per_mirror": loop}
     out.method("closed-loop", Status.VERIFIED if worst <= 1e-12 else Status.REFUTED,
                f"exact simulator, {n_g} games against Gamma_P(Ve_max) per mirror: the image law through the camera and the "
-               f"state law give the same endings and capture times to {worst:.2g}")
+               f"state law give the same endings and capture times to {worst:.2g}"
+               + (f" (the image law ended {sum(v['captured_on_the_circle_by_the_image'] for v in loop.values())} games "
+                  f"by calling capture within {CIRCLE_RTOL:g} l of the circle, where the projection rounds |q| onto g(l): "
+                  "counted as captured there)" if any(v["captured_on_the_circle_by_the_image"] for v in loop.values()) else "")
+               + ("" if worst <= 1e-12 else ": the laws differ"))
     out.erratum(
         claim="theorem-3", kind="typo", location="proof of Theorem 3, case (2)",
         printed="there exists r_B such that (r_B, phi) in TS", derived="(r_B, phi) in BS (the barrier, Lemma 11)",
