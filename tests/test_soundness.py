@@ -277,3 +277,20 @@ def test_an_image_law_calling_capture_one_ulp_outside_the_circle_is_capture():
     assert list(img.ended_by) == ["undefined", "undefined"] and on_circle == 2   # the defect, reproduced
     assert list(ended) == list(ref.ended_by) == ["captured", "captured"]
     assert np.array_equal(T, ref.capture_time)
+
+
+@pytest.mark.slow
+def test_corollary_1_is_decided_by_faster_starts_not_by_the_proofs_construction(tmp_path):
+    """Edge files p08 and p10: corollary-1 was refuted at p08 because the proof's Omega (the play stays in R_S' - R_S)
+    is empty there although Pi_P(Ve) is strictly faster from every start of the band, and at p10 because 14 uniform
+    starts of the degrading-evader runs missed the thin band (an existence statement is not refuted by missing it)."""
+    p08 = _params(Ve_max=0.1, Ve=0.05, q1=(0.8363, 0.6261))
+    rec = run_one("corollary-1", p08, True, str(tmp_path))
+    assert rec["status"] == "verified", rec["methods"]
+    m = {x["name"]: x for x in rec["methods"]}
+    assert "proof's Omega is empty" in m["exact-simulation-area"]["detail"]
+    assert all(r["area_omega_x4"] == 0 < r["area_faster_x4"] for r in rec["evidence"]["speeds"])
+    p10 = _params(b=0.3, Ve_max=0.95, Ve=0.9, q1=(1.2, 0.4))
+    rec = run_one("corollary-1", p10, True, str(tmp_path))
+    m = {x["name"]: x["status"] for x in rec["methods"]}
+    assert rec["status"] == "verified" and m["degrading-evader"] in ("verified", "skipped"), rec["methods"]

@@ -241,10 +241,17 @@ def corollary_1(ctx: Context) -> Outcome:
                      "area_omega_x4": 4 * cell * float(omega.sum()),
                      "area_faster_x4": 4 * cell * float(faster.sum()), "max_time_saved": float(np.nanmax(saved))})
     out.evidence.update({"grid": f"{n} x {n} cells on [0, {ext:g}]^2 (quadrant I, areas x4 by symmetry)", "speeds": rows})
-    positive = all(r["area_omega_x4"] > 0 for r in rows)
+    # the statement: innumerably many scenarios where Pi_P(Ve) is strictly faster (positive area of such starts); the
+    # proof's Omega (the play also stays in R_S' - R_S until capture) is one way to build them, reported beside
+    positive = all(r["area_faster_x4"] > 0 for r in rows)
+    proof_set_empty = [r["Ve"] for r in rows if r["area_faster_x4"] > 0 and not r["area_omega_x4"] > 0]
     out.method("exact-simulation-area", Status.VERIFIED if positive else Status.REFUTED,
-               "; ".join(f"Ve = {r['Ve']:g}: area(Omega) = {r['area_omega_x4']:.4g} of {r['area_between_q1_x4']:.4g} "
-                         f"(R_S' - R_S)" for r in rows))
+               "; ".join(f"Ve = {r['Ve']:g}: Pi_P(Ve) strictly faster from an area {r['area_faster_x4']:.4g} of the "
+                         f"{r['area_between_q1_x4']:.4g} of R_S' - R_S, of which the proof's Omega (the play stays in "
+                         f"R_S' - R_S until capture) {r['area_omega_x4']:.4g}" for r in rows)
+               + (f". At Ve = {', '.join(f'{v:g}' for v in proof_set_empty)} the proof's Omega is empty (every faster play "
+                  "leaves R_S' - R_S before capture): the corollary holds, its proof's construction does not witness it here"
+                  if proof_set_empty else ""))
     out.figures.append(ctx.save_figure(omega_map_figure(p, OmegaMaps(maps, ext)), "corollary1_omega"))
     _degrading_evader(out, p, ctx)
     return out
@@ -260,8 +267,13 @@ def _degrading_evader(out: Outcome, p, ctx: Context) -> None:
     from ..game.strategies import DegradingSpeed, InstantaneousPartitionStrategy
     rng = np.random.default_rng(11)
     k = ctx.samples(16, 6)
-    r, ph = rng.uniform(1.1, 3.0, k) * p.l, rng.uniform(0, math.pi / 2, k)
-    X, Y = np.append(r * np.sin(ph), p.q1[0]), np.append(r * np.cos(ph), p.q1[1])
+    # starts in quadrant I, those of R_S'(Ve) - R_S first: only there can the two laws differ once the evader has slowed
+    # (elsewhere both play alike; at Ve close to Ve_max the band is thin and uniform starts missed it, p10)
+    r, ph = rng.uniform(1.001, 3.0, 20000) * p.l, rng.uniform(0, math.pi / 2, 20000)
+    cx, cy = r * np.sin(ph), r * np.cos(ph)
+    band = Partition.from_params(p, p.Ve).classify(cx, cy).straight & ~Partition.from_params(p).classify(cx, cy).straight
+    pick = np.concatenate([np.flatnonzero(band), np.flatnonzero(~band)])[:k]
+    X, Y = np.append(cx[pick], p.q1[0]), np.append(cy[pick], p.q1[1])
     rows = []
     taus = ctx.pick((0.3, 1.0, 3.0), quick=(0.5, 2.0))
     ev = EvaderStrategy(p, p.Ve_max)       # one evader object for every schedule: evaluated once per round
@@ -281,11 +293,17 @@ def _degrading_evader(out: Outcome, p, ctx: Context) -> None:
     uncaught = sum(r_["states"] - r_["both_captured"] for r_ in rows)
     faster = sum(r_["pi_instantaneous_faster"] for r_ in rows)
     slower = sum(r_["pi_instantaneous_slower"] for r_ in rows)
-    st = Status.FAILED if uncaught else (Status.VERIFIED if faster else Status.REFUTED)
+    # an existence statement: a faster game shows it; none found among these starts decides nothing (the method is
+    # then not counted, and the claim rests on the constant-speed starts of exact-simulation-area)
+    st = Status.FAILED if uncaught else (Status.VERIFIED if faster else Status.SKIPPED)
+    out.evidence["degrading_evader"]["starts_in_R_S'(Ve)-R_S"] = int(min(k, band.sum()))
     out.method("degrading-evader", st,
                f"evader slowing from Ve_max to Ve: Pi_P(Ve(t)) captures strictly earlier than Pi_P(Ve_max) in {faster} "
-               f"and later in {slower} of {sum(r_['states'] for r_ in rows)} games ({len(rows)} decay times); "
-               f"{uncaught} not captured")
+               f"and later in {slower} of {sum(r_['states'] for r_ in rows)} games ({len(rows)} decay times; "
+               f"{int(min(k, band.sum()))} of the {k} starts per decay time in R_S'(Ve) - R_S, plus q1); "
+               f"{uncaught} not captured" + ("" if faster or uncaught else ": no faster game among these starts (at the "
+                                                                 "slowest speed the two laws differ on a thin band only), "
+                                                                 "so this method decides nothing and is not counted"))
 
 
 def _straight_play_stays_between(p, v, X, Y, Xc, Yc, k: int = 64) -> np.ndarray:
