@@ -294,3 +294,19 @@ def test_corollary_1_is_decided_by_faster_starts_not_by_the_proofs_construction(
     rec = run_one("corollary-1", p10, True, str(tmp_path))
     m = {x["name"]: x["status"] for x in rec["methods"]}
     assert rec["status"] == "verified" and m["degrading-evader"] in ("verified", "skipped"), rec["methods"]
+
+
+def test_the_mirror_check_stops_where_the_tube_reaches_a_far_edge():
+    """Edge files p08, p12 (slow evaders, long horizons): the quarter and the whole plane differed by 1.1 in T after the
+    tube reached the outer edges, whose extrapolation differs between the two domains, and hji-convergence failed;
+    before that time they agree to 1.4e-5. The cut-off is the earliest first-reach time on an outer edge."""
+    from types import SimpleNamespace
+    from verify.claims.value import _outer_edge_first_reach
+    T = np.full((5, 6), np.inf)
+    T[1:3, 1:3] = [[0.5, 1.0], [1.5, 2.0]]
+    quarter = SimpleNamespace(T=T.copy(), spec=SimpleNamespace(domain="quarter"))
+    assert _outer_edge_first_reach(quarter) == np.inf           # never reached: nothing cut (the paper's parameters)
+    quarter.T[-1, 2], quarter.T[0, 0] = 3.0, 0.1                 # the low edges are the mirror axes: not far edges
+    assert _outer_edge_first_reach(quarter) == 3.0
+    full = SimpleNamespace(T=quarter.T.copy(), spec=SimpleNamespace(domain="full"))
+    assert _outer_edge_first_reach(full) == 0.1

@@ -94,6 +94,15 @@ def _lattice_step(ctx: Context) -> float:
     return ctx.pick(0.25, quick=0.5)
 
 
+def _outer_edge_first_reach(field) -> float:
+    """The earliest capture time on the far edges of a field's domain (all four for the whole plane; ``inf``: never)."""
+    T = field.T
+    edges = [T[-1, :], T[:, -1]] + ([T[0, :], T[:, 0]] if field.spec.domain == "full" else [])
+    e = np.concatenate(edges)
+    e = e[np.isfinite(e)]
+    return float(e.min()) if e.size else math.inf
+
+
 @check("value-hji")
 def value_hji(ctx: Context) -> Outcome:
     """The synthesis's V against the HJI capture time, per family, with observed orders and extrapolated gaps."""
@@ -131,15 +140,19 @@ def value_hji(ctx: Context) -> Outcome:
             out.figures.append(ctx.save_figure(hji_gap_figure(q, study), f"hji_gap_V{speed:g}".replace(".", "_")))
             if speed == p.Ve_max:
                 out.figures.append(ctx.save_figure(hji_controls_figure(q, study), "hji_controls"))
-    # the mirror boundary conditions against the whole plane, on the coarsest grid of the paper's case
+    # the mirror boundary conditions against the whole plane, on the coarsest grid of the paper's case, at the nodes
+    # reached before the tube first touches an outer edge of either domain: from then on the edges' extrapolation
+    # feeds in and the two solves differ by their far boundaries, not by the mirror (a slow evader's long horizon)
     quarter, full = solved[0], solved[-1]
     xs, ys = np.meshgrid(quarter.x, quarter.y, indexing="ij")
     a, c = quarter.value(xs, ys), full.value(xs, ys)
-    both = np.isfinite(a) & np.isfinite(c)
+    t_edge = min(_outer_edge_first_reach(quarter), _outer_edge_first_reach(full))
+    both = np.isfinite(a) & np.isfinite(c) & (np.maximum(a, c) < t_edge)
     mirror_diff = float(np.max(np.abs(a[both] - c[both]))) if both.any() else float("nan")
     out.evidence.update({
         "cases": studies, "verdicts": all_verdicts,
         "mirror_check": {"h": quarter.spec.h, "nodes": int(both.sum()), "max_abs_difference": mirror_diff,
+                         "outer_edge_first_reached_at": t_edge if math.isfinite(t_edge) else None,
                          "seconds_quarter": round(quarter.seconds, 2), "seconds_full": round(full.seconds, 2)},
         "method": ("hj_reachability 0.7: WENO5 + TVD-RK3, Lax-Friedrichs dissipation, CFL 0.75, float32; the minimum "
                    "capture time is the first time the backward reachable tube of the capture disc covers a state "
@@ -155,7 +168,9 @@ def value_hji(ctx: Context) -> Outcome:
                f"the solver reproduces Region I's closed-form time within its own error bars in "
                f"{sum(region_i_ok)}/{len(region_i_ok)} cases (median bars {', '.join(f'{e:.2g}' for e in region_i_bars)}); "
                f"quarter plane vs whole plane: max |dT| = {mirror_diff:.2e} "
-               f"(tolerance {tol_mirror:.1e}, float32 rounding over the horizon) on {int(both.sum())} nodes")
+               f"(tolerance {tol_mirror:.1e}, float32 rounding over the horizon) on {int(both.sum())} nodes"
+               + (f" reached before the tube touches an outer edge (t = {t_edge:.3g}; later the far boundaries differ)"
+                  if math.isfinite(t_edge) else ""))
     _structure_method(out, p, *paper_fast)
     bad = sorted(k for k, v in all_verdicts.items() if v == "disagrees")
     open_ = sorted(k for k, v in all_verdicts.items() if v == "undecided")
