@@ -310,3 +310,13 @@ def test_the_mirror_check_stops_where_the_tube_reaches_a_far_edge():
     assert _outer_edge_first_reach(quarter) == 3.0
     full = SimpleNamespace(T=quarter.T.copy(), spec=SimpleNamespace(domain="full"))
     assert _outer_edge_first_reach(full) == 0.1
+
+
+def test_an_undefined_heading_inside_an_integrated_step_is_rejected_not_raised(tmp_path):
+    """Edge file p13: a Runge-Kutta stage after a nan heading (the synthesis undefined at a trial state) reached the
+    classifier as a nan state, which it rightly rejects (defect 11): corollary-1 ended in error. The stage now has no
+    feedback, the step is rejected and retried shorter (a nan error no longer makes the step size nan)."""
+    p = GameParameters(l=1.6804, b=1.3699, Vp_max=1.4117, Ve_max=0.6959, Ve=0.6789, q1=(1.2847, 2.9676))
+    rec = run_one("corollary-1", p, True, str(tmp_path))
+    assert rec["status"] != "error", rec.get("error")
+    assert {m["name"]: m["status"] for m in rec["methods"]}["degrading-evader"] in ("verified", "skipped")

@@ -668,7 +668,15 @@ class _Segment:
         Px, Py, th = _pose(col(self.P0x), col(self.P0y), col(self.th0), col(self.nu), col(self.om), tt)
         games = np.broadcast_to(col(self.idx), np.shape(t))
         v = self.st.pl.speed(games, t)
-        wx, wy = _heading_at(self.st.pl, games, Px, Py, th, Ex, Ey, t, v=v)
+        fin = np.isfinite(Ex) & np.isfinite(Ey) & np.isfinite(Px) & np.isfinite(Py) & np.isfinite(th)
+        if fin.all():
+            wx, wy = _heading_at(self.st.pl, games, Px, Py, th, Ex, Ey, t, v=v)
+        else:   # a stage after an undefined heading (nan): no feedback there, and the step is rejected
+            wx, wy = np.full(fin.shape, np.nan), np.full(fin.shape, np.nan)
+            if fin.any():
+                pick = lambda a: np.broadcast_to(a, fin.shape)[fin]   # noqa: E731
+                wx[fin], wy[fin] = _heading_at(self.st.pl, pick(games), pick(Px), pick(Py), pick(th), pick(Ex),
+                                               pick(Ey), pick(t), v=pick(v))
         # a trial stage inside the disc (past capture) has no feedback; the capture event ends the path first
         inside = np.hypot(Ex - Px, Ey - Py) <= self.st.p.l
         wx = np.where(inside, 0.0, wx)
@@ -728,7 +736,8 @@ class _Segment:
             tries[todo] += 1
             bad = ~(e <= tol)                                    # nan (undefined feedback) is rejected too
             todo = todo[bad]
-            h[todo] *= np.clip(0.9 * (tol / e[bad]) ** 0.2, 0.1, 0.5)
+            with np.errstate(invalid="ignore"):
+                h[todo] *= np.where(np.isnan(e[bad]), 0.1, np.clip(0.9 * (tol / e[bad]) ** 0.2, 0.1, 0.5))
             todo = todo[tries[todo] < 60]
             if defer:                                            # (a game sliding on the axis retries at once)
                 later = ~self.axis[jr[todo]]
