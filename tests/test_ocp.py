@@ -74,7 +74,7 @@ def test_warm_batch_agrees_with_cold_and_keeps_the_order():
     # two clusters away from the dispersal surface (where the two turns tie and either may be found)
     states = [(0.5, 2.0), (1.5, -1.2), (0.6, 2.2), (1.7, -1.3), (0.4, 2.4), (1.6, -1.5)]
     cold = solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, jobs=2, n_scan=36, warm_start=False)
-    warm = solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, jobs=1, n_scan=36)  # one chain through all six
+    warm = solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, jobs=1, n_scan=36, chains=1)  # one chain through all six
     assert [(r["x"], r["y"]) for r in warm] == states == [(r["x"], r["y"]) for r in cold]
     for c, w in zip(cold, warm):
         assert c["general_converged"] and w["general_converged"]
@@ -117,3 +117,14 @@ def test_beside_the_dispersal_surface_the_two_turns_tie():
     _, a = best_straight_line(DEFAULTS, 0.05, 1.3, DEFAULTS.Ve_max)   # Region I beside the axis: no turn needed
     t = reply_by_turn_sense(DEFAULTS, 0.05, 1.3, a, DEFAULTS.Ve_max)
     assert t[0] == t[1] == t[2] and not is_turn_tie(t)
+
+
+def test_batch_answers_do_not_depend_on_the_workers():
+    """The warm-start chains are cut the same way for any ``jobs`` (each chain starts cold), so a check gives the
+    same numbers whether the runner lets it fork workers or not."""
+    rng = np.random.default_rng(4)
+    states = [(float(a), float(c)) for a, c in rng.uniform(1.3, 2.8, (9, 2)) * rng.choice([-1, 1], (9, 2))]
+    one = solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, jobs=1, n_scan=8)
+    two = solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, jobs=2, n_scan=8)
+    for a, b in zip(one, two):
+        assert a["general_T"] == b["general_T"] and a["general_action"] == b["general_action"] and a["value"] == b["value"]

@@ -320,3 +320,4 @@ def test_an_undefined_heading_inside_an_integrated_step_is_rejected_not_raised(t
     rec = run_one("corollary-1", p, True, str(tmp_path))
     assert rec["status"] != "error", rec.get("error")
     assert {m["name"]: m["status"] for m in rec["methods"]}["degrading-evader"] in ("verified", "skipped")
+

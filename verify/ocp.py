@@ -382,8 +382,12 @@ def _neighbour_order(states: list[tuple[float, float]]) -> list[int]:
         i = int(np.flatnonzero(left)[np.argmin(d)])
 
 
+#: warm-start chains of :func:`solve_batch` (independent of the number of workers)
+_CHAINS = 8
+
+
 def solve_batch(params: GameParameters, states, speed: float, jobs: int = 2, n_scan: int = 72, general: bool = True,
-                warm_start: bool = True, outer: str = "scan"):
+                warm_start: bool = True, outer: str = "scan", chains: int | None = None):
     """Solve many states (a list of ``(x, y)``) in a process pool; results in the order of ``states``.
 
     ``outer`` is how the evader's best straight line is found: ``"scan"`` (default) by the solver-free
@@ -393,8 +397,9 @@ def solve_batch(params: GameParameters, states, speed: float, jobs: int = 2, n_s
     heading, ``n_scan`` of them): about 20 times slower, kept to confirm the scan on a sample.
 
     With ``warm_start`` (and ``general``) the states are chained nearest neighbour to nearest
-    neighbour and cut into contiguous chunks, one task each; within a chunk every general solve
-    starts from the previous state's solution (:func:`general_min_time`, ``warm``).
+    neighbour and cut into ``chains`` contiguous chunks (default eight, one below four states; never ``jobs``,
+    so the answers do not depend on the workers), one task each; within a chunk every general solve starts
+    from the previous state's solution (:func:`general_min_time`, ``warm``).
     """
     if outer not in ("scan", "ipopt"):
         raise ValueError(f"outer must be 'scan' or 'ipopt', not {outer!r}")
@@ -408,13 +413,12 @@ def solve_batch(params: GameParameters, states, speed: float, jobs: int = 2, n_s
         with fork_pool(jobs) as pool:
             return list(pool.map(solve_state, work, chunksize=max(1, len(work) // (4 * jobs))))
     order = _neighbour_order([(w[1], w[2]) for w in work])
-    if jobs <= 1 or len(work) < 4:
-        chunks = [order]
-    else:
-        n = min(len(order), 4 * jobs)  # a few chunks per worker balance the load; each starts cold
-        chunks = [c.tolist() for c in np.array_split(np.array(order), n)]
-    if len(chunks) == 1:
-        solved = [_solve_chain([work[i] for i in chunks[0]])]
+    # a fixed number of chains, whatever ``jobs``: each starts cold, so the answers do not depend on the workers
+    # (eight balance two to four workers; fewer than four states form one chain)
+    n_chains = chains if chains is not None else (1 if len(order) < 4 else min(len(order), _CHAINS))
+    chunks = [c.tolist() for c in np.array_split(np.array(order), max(1, min(len(order), n_chains)))]
+    if jobs <= 1 or len(chunks) == 1:
+        solved = [_solve_chain([work[i] for i in c]) for c in chunks]
     else:
         with fork_pool(jobs) as pool:
             solved = list(pool.map(_solve_chain, [[work[i] for i in c] for c in chunks]))

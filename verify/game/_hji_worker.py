@@ -115,11 +115,32 @@ def solve(spec: dict, progress: bool = True) -> dict:
 def _one_core() -> None:
     """Keep XLA on one core: its CPU thread pool spins on these small grids. Measured on 2 cores, the finest default
     field (161 x 161) takes 17.6 s wall at 141% CPU unpinned and 17.0 s at 99% pinned, so the second core is pure
-    waste that slows the claims running beside the solve."""
-    if hasattr(os, "sched_getaffinity"):
-        cpus = sorted(os.sched_getaffinity(0))
-        if len(cpus) > 1:
-            os.sched_setaffinity(0, {cpus[os.getpid() % len(cpus)]})
+    waste that slows the claims running beside the solve.
+
+    Two solvers at once (``value-hji`` and ``theorem-4`` in one run) must not share a core: each takes the first core
+    whose lock file (in the temporary directory) no other solver holds, and keeps the lock while it lives.
+    """
+    if not hasattr(os, "sched_getaffinity") or os.environ.get("VERIFY_HJI_PIN") == "0":
+        return
+    import fcntl
+    import tempfile
+    cpus = sorted(os.sched_getaffinity(0))
+    if len(cpus) < 2:
+        return
+    for cpu in cpus[::-1]:   # from the last core: the first is busier with the parent and the system
+        fh = open(os.path.join(tempfile.gettempdir(), f"verify-hji-cpu{cpu}.lock"), "w")
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            fh.close()
+            continue
+        _HELD.append(fh)     # held until the process exits
+        os.sched_setaffinity(0, {cpu})
+        return
+    # every core has a solver: leave the scheduler to share them
+
+
+_HELD: list = []
 
 
 def main(argv: list[str]) -> int:
