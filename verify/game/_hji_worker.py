@@ -119,6 +119,7 @@ def _one_core() -> None:
 
     Two solvers at once (``value-hji`` and ``theorem-4`` in one run) must not share a core: each takes the first core
     whose lock file (in the temporary directory) no other solver holds, and keeps the lock while it lives.
+    ``VERIFY_HJI_PIN=0`` in the environment leaves the solver unpinned (cold claims 174 s against 152-155 s pinned).
     """
     if not hasattr(os, "sched_getaffinity") or os.environ.get("VERIFY_HJI_PIN") == "0":
         return
