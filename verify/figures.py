@@ -50,7 +50,7 @@ def save(fig: Figure, figure_dir: Path, name: str) -> str:
     """Write ``name.pdf`` and ``name.png`` into ``figure_dir`` (created if missing), close ``fig``; return ``name.pdf``."""
     figure_dir = Path(figure_dir)
     figure_dir.mkdir(parents=True, exist_ok=True)
-    fig.savefig(figure_dir / f"{name}.pdf", bbox_inches="tight")
+    fig.savefig(figure_dir / f"{name}.pdf", bbox_inches="tight", dpi=200)   # dpi: of the rasterized meshes only
     fig.savefig(figure_dir / f"{name}.png", dpi=150, bbox_inches="tight")
     plt.close(fig)
     return f"{name}.pdf"
@@ -724,7 +724,8 @@ def hji_gap_figure(p: GameParameters, study: HjiFields) -> Figure:
     gap = np.where(np.hypot(X, Y) > p.l, value - F.V, np.nan)
     fig, ax = plt.subplots(figsize=(5.4, 5.4 * min(y_s / x_s, 1.6)))
     lim = float(np.nanpercentile(np.abs(gap), 99)) or 1e-3
-    pc = ax.pcolormesh(X, Y, gap, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
+    # rasterized: as vector PDF the 161 x 161 mesh is 26k paths and took seconds to write
+    pc = ax.pcolormesh(X, Y, gap, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto", rasterized=True)
     cb = fig.colorbar(pc, ax=ax, shrink=0.8)
     cb.set_label(r"$T_{\mathrm{HJI}} - V_{\mathrm{synthesis}}$ (extrapolated)")
     z = np.abs(gap) / error
@@ -761,7 +762,7 @@ def hji_controls_figure(p: GameParameters, study: HjiFields) -> Figure:
     colors = ["#9ecae1", "#fdae6b", "#a1d99b", "#bcbddc"]
     names = ["straight", "rotate cw (toward +x)", "rotate ccw", "backward"]
     fig, ax = plt.subplots(figsize=(5.4, 5.4 * min(y_s / x_s, 1.6)))
-    ax.pcolormesh(X, Y, code, cmap=ListedColormap(colors), vmin=-0.5, vmax=3.5, shading="auto")
+    ax.pcolormesh(X, Y, code, cmap=ListedColormap(colors), vmin=-0.5, vmax=3.5, shading="auto", rasterized=True)
     _draw_partition(ax, p, speed, "k", "Table 1", y_s)
     ax.legend(handles=[Patch(color=c, label=n) for c, n in zip(colors, names)] +
               [plt.Line2D([], [], color="k", label="Table 1: UP, TS, BS (dashed), US")], loc="upper right", fontsize=7)
