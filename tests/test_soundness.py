@@ -321,3 +321,13 @@ def test_an_undefined_heading_inside_an_integrated_step_is_rejected_not_raised(t
     assert rec["status"] != "error", rec.get("error")
     assert {m["name"]: m["status"] for m in rec["methods"]}["degrading-evader"] in ("verified", "skipped")
 
+
+
+def test_theorem_1_scenario_avoids_plays_that_slide_on_the_us(tmp_path):
+    """Edge file p07: the searched scenario of most time saved had Pi_P(Ve_max) land on the US and slide along it,
+    which solve_ivp (no sliding mode) chatters through: independent-integration ended undecided. Among the best
+    starts the search now takes one whose plays stay off the US, and the two integrators agree."""
+    rec = run_one("theorem-1", _params(b=1.0, Ve_max=0.78, Ve=0.4, q1=(0.9, 0.7)), True, str(tmp_path))
+    m = {x["name"]: x for x in rec["methods"]}
+    assert m["independent-integration"]["status"] == "verified", m["independent-integration"]["detail"]
+    assert "do not slide along a US" in rec["evidence"]["scenario"]

@@ -65,10 +65,31 @@ def theorem_1_scenario(p, n: int = 40) -> tuple[tuple[float, float] | None, str]
     X, Y = X[keep], Y[keep]
     a, b = _pair_runs(p, p.Ve, X, Y)
     saved = np.where(a.captured & b.captured, b.capture_time - a.capture_time, -np.inf)
-    i = int(np.argmax(saved))
+    best = [int(k) for k in np.argsort(-saved)[:12] if np.isfinite(saved[k]) and saved[k] > 0]
+    # of the best dozen, the first whose two plays never run along a US: there the feedback slides (only the exact
+    # axis goes straight), which the event-driven simulator follows and an independent integrator cannot (p07, p10)
+    i = next((k for k in best if not _slides_on_a_us(p, X[k], Y[k])), None)
+    if i is None and n < 120:   # a thin band (p10: 2 states on the 40 x 40 grid): a finer grid before giving in
+        return theorem_1_scenario(p, 3 * n)
+    if i is None:
+        i = best[0] if best else int(np.argmax(saved))
+    note = "" if not best or i == best[0] else " among those whose plays do not slide along a US"
     return (float(X[i]), float(Y[i])), (f"the given q1 = {q} is not in R_S' - R_S (the theorem's hypothesis), so the "
                                         f"scenario starts at the state of that region ({int(keep.sum())} grid states "
-                                        f"searched) where Pi_P(Ve) saves the most time")
+                                        f"searched) where Pi_P(Ve) saves the most time{note}")
+
+
+def _slides_on_a_us(p, x: float, y: float) -> bool:
+    """Whether ``Pi_P(Ve)`` or ``Pi_P(Ve_max)`` against ``Gamma_P(Ve)`` from ``(x, y)`` runs along the y-axis beyond the
+    nearer ``y_c`` (the recorded states within ``1e-12 l`` of the axis)."""
+    gam = EvaderStrategy(p, p.Ve)
+    y_c = min(p.l * p.Vp_max / p.Ve, p.l * p.Vp_max / p.Ve_max)
+    for speed in (p.Ve, p.Ve_max):
+        _, _, tr = simulate_one(p, PartitionStrategy(p, speed), gam, x, y)
+        a = tr.arrays()
+        if np.any((np.abs(a["x"]) <= 1e-12 * p.l) & (np.abs(a["y"]) >= y_c * (1 - 1e-9))):
+            return True
+    return False
 
 
 def _first_action(part, q) -> str:
