@@ -300,16 +300,18 @@ def test_the_mirror_check_stops_where_the_tube_reaches_a_far_edge():
     """Edge files p08, p12 (slow evaders, long horizons): the quarter and the whole plane differed by 1.1 in T after the
     tube reached the outer edges, whose extrapolation differs between the two domains, and hji-convergence failed;
     before that time they agree to 1.4e-5. The cut-off is the earliest first-reach time on an outer edge."""
-    from types import SimpleNamespace
-    from verify.claims.value import _outer_edge_first_reach
+    from verify.game.hji import CaptureTimeField, GridSpec
+
+    def field(T, domain):
+        spec = GridSpec(l=1.0, b=0.75, Vp=1.0, speed=0.6, h=0.5, x_max=2.0, y_max=2.5, horizon=3.0, snapshot=0.5,
+                        domain=domain)
+        return CaptureTimeField(spec, np.arange(T.shape[0]) * 0.5, np.arange(T.shape[1]) * 0.5, T, 0.0)
     T = np.full((5, 6), np.inf)
     T[1:3, 1:3] = [[0.5, 1.0], [1.5, 2.0]]
-    quarter = SimpleNamespace(T=T.copy(), spec=SimpleNamespace(domain="quarter"))
-    assert _outer_edge_first_reach(quarter) == np.inf           # never reached: nothing cut (the paper's parameters)
-    quarter.T[-1, 2], quarter.T[0, 0] = 3.0, 0.1                 # the low edges are the mirror axes: not far edges
-    assert _outer_edge_first_reach(quarter) == 3.0
-    full = SimpleNamespace(T=quarter.T.copy(), spec=SimpleNamespace(domain="full"))
-    assert _outer_edge_first_reach(full) == 0.1
+    assert field(T, "quarter").far_edge_first_reach() == np.inf   # never reached: nothing cut (the paper's parameters)
+    T[-1, 2], T[0, 0] = 3.0, 0.1                                     # the low edges are the mirror axes: not far edges
+    assert field(T, "quarter").far_edge_first_reach() == 3.0
+    assert field(T, "full").far_edge_first_reach() == 0.1
 
 
 def test_an_undefined_heading_inside_an_integrated_step_is_rejected_not_raised(tmp_path):

@@ -16,7 +16,7 @@ from ..game.strategies import EvaderStrategy, PartitionStrategy, StraightLineEva
 from ..ocp import best_reply_scan, general_min_time, solve_batch
 from ..registry import Context, HypothesisNotMet, Outcome, Status, check
 
-__all__ = ["polar_grid", "region_margins", "section5_speeds"]
+__all__ = ["polar_grid", "region_margins", "section5_speeds", "between_partitions"]
 
 #: capture times closer than this (relative) count as equal: the simulator's accuracy with integrated segments
 J_TOL = 1e-9
@@ -48,18 +48,24 @@ def region_margins(p, speed: float, x: float, y: float) -> dict:
     return d
 
 
+def between_partitions(p, speed: float, x, y) -> np.ndarray:
+    """``R_S'(speed) - R_S``: straight in ``P(speed)`` but not in ``P(Ve_max)``, where ``Pi_P(speed)`` and
+    ``Pi_P(Ve_max)`` differ (Remark 2)."""
+    return (Partition.from_params(p, speed).classify(x, y, margins=False).straight
+            & ~Partition.from_params(p).classify(x, y, margins=False).straight)
+
+
 # ----- Theorem 1 -------------------------------------------------------------------------------------
 def theorem_1_scenario(p, n: int = 40) -> tuple[tuple[float, float] | None, str]:
     """The start of Theorem 1's scenario: ``q1`` if it lies in ``R_S' - R_S`` (where the two strategies differ, Remark
     2), else the state of an ``n x n`` grid of that region in quadrant I (``r <= 3 l``) where ``Pi_P(Ve)`` saves the
     most time against ``Gamma_P(Ve)``; ``None`` if the region has no grid state. Returns ``(state, how it was found)``."""
     q = tuple(p.q1)
-    A, B = Partition.from_params(p, p.Ve), Partition.from_params(p)
-    if bool(A.classify(*q).straight & ~B.classify(*q).straight):
+    if bool(between_partitions(p, p.Ve, *q)):
         return q, "the given q1, which lies in R_S' - R_S"
     g = (np.arange(n) + 0.5) / n * 3.0 * p.l
     X, Y = (a.ravel() for a in np.meshgrid(g, g))
-    keep = (np.hypot(X, Y) > 1.02 * p.l) & A.classify(X, Y).straight & ~B.classify(X, Y).straight
+    keep = (np.hypot(X, Y) > 1.02 * p.l) & between_partitions(p, p.Ve, X, Y)
     if not keep.any():
         return None, "R_S' - R_S has no state on the search grid"
     X, Y = X[keep], Y[keep]
@@ -83,7 +89,7 @@ def _slides_on_a_us(p, x: float, y: float) -> bool:
     """Whether ``Pi_P(Ve)`` or ``Pi_P(Ve_max)`` against ``Gamma_P(Ve)`` from ``(x, y)`` runs along the y-axis beyond the
     nearer ``y_c`` (the recorded states within ``1e-12 l`` of the axis)."""
     gam = EvaderStrategy(p, p.Ve)
-    y_c = min(p.l * p.Vp_max / p.Ve, p.l * p.Vp_max / p.Ve_max)
+    y_c = Partition.from_params(p).surfaces.y_c     # Lemma 5 at Ve_max: the nearer of the two USs
     for speed in (p.Ve, p.Ve_max):
         _, _, tr = simulate_one(p, PartitionStrategy(p, speed), gam, x, y)
         a = tr.arrays()
@@ -292,7 +298,7 @@ def _degrading_evader(out: Outcome, p, ctx: Context) -> None:
     # (elsewhere both play alike; at Ve close to Ve_max the band is thin and uniform starts missed it, p10)
     r, ph = rng.uniform(1.001, 3.0, 20000) * p.l, rng.uniform(0, math.pi / 2, 20000)
     cx, cy = r * np.sin(ph), r * np.cos(ph)
-    band = Partition.from_params(p, p.Ve).classify(cx, cy).straight & ~Partition.from_params(p).classify(cx, cy).straight
+    band = between_partitions(p, p.Ve, cx, cy)
     pick = np.concatenate([np.flatnonzero(band), np.flatnonzero(~band)])[:k]
     X, Y = np.append(cx[pick], p.q1[0]), np.append(cy[pick], p.q1[1])
     rows = []

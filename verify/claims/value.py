@@ -94,15 +94,6 @@ def _lattice_step(ctx: Context) -> float:
     return ctx.pick(0.25, quick=0.5)
 
 
-def _outer_edge_first_reach(field) -> float:
-    """The earliest capture time on the far edges of a field's domain (all four for the whole plane; ``inf``: never)."""
-    T = field.T
-    edges = [T[-1, :], T[:, -1]] + ([T[0, :], T[:, 0]] if field.spec.domain == "full" else [])
-    e = np.concatenate(edges)
-    e = e[np.isfinite(e)]
-    return float(e.min()) if e.size else math.inf
-
-
 @check("value-hji")
 def value_hji(ctx: Context) -> Outcome:
     """The synthesis's V against the HJI capture time, per family, with observed orders and extrapolated gaps."""
@@ -146,7 +137,7 @@ def value_hji(ctx: Context) -> Outcome:
     quarter, full = solved[0], solved[-1]
     xs, ys = np.meshgrid(quarter.x, quarter.y, indexing="ij")
     a, c = quarter.value(xs, ys), full.value(xs, ys)
-    t_edge = min(_outer_edge_first_reach(quarter), _outer_edge_first_reach(full))
+    t_edge = min(quarter.far_edge_first_reach(), full.far_edge_first_reach())
     both = np.isfinite(a) & np.isfinite(c) & (np.maximum(a, c) < t_edge)
     mirror_diff = float(np.max(np.abs(a[both] - c[both]))) if both.any() else float("nan")
     out.evidence.update({

@@ -184,6 +184,16 @@ class CaptureTimeField:
         known = np.all([np.isfinite(ck) | (wk == 0) for wk, ck in zip(w, corners)], axis=0)
         return np.where(inside, np.where(known, out, np.inf), np.nan)
 
+    def far_edge_first_reach(self) -> float:
+        """The earliest capture time on the far edges of the domain (all four for the whole plane, the two away from
+        the mirror axes for the quarter; ``inf``: the tube never reaches one). From then on the edges' extrapolation
+        feeds into the solve."""
+        T = self.T
+        edges = [T[-1, :], T[:, -1]] + ([T[0, :], T[:, 0]] if self.spec.domain == "full" else [])
+        e = np.concatenate(edges)
+        e = e[np.isfinite(e)]
+        return float(e.min()) if e.size else math.inf
+
     def value(self, x, y) -> np.ndarray:
         """Bilinear interpolation of ``T`` at states of any shape; ``nan`` outside the domain, ``inf`` not reached."""
         X, Y, _, _ = self._fold(x, y)
