@@ -28,10 +28,25 @@ def _registry_ids() -> list[str]:
     return REGISTRY.ids()
 
 
-#: the public contract: the claim ids of CLAIMS.md when it is present (compared to the registry by
-#: tests/test_registry.py), else the registry's own (derived, never typed: adding a claim touches the
-#: catalogue and the module of its check only)
-CATALOGUE_IDS = claims_md_ids() or _registry_ids()
+def corrected_ids(listed: list[str]) -> list[str]:
+    """The registry's ``<id>-corrected`` claims whose ``<id>`` is in ``listed``: CLAIMS.md states the convention
+    (Corrected statements) instead of listing each one."""
+    import verify.claims  # noqa: F401
+    from verify.registry import REGISTRY
+    return [c.id for c in REGISTRY if c.corrects is not None and c.corrects in listed]
+
+
+def _catalogue_ids() -> list[str]:
+    listed = claims_md_ids()
+    if listed is None:
+        return _registry_ids()
+    return listed + corrected_ids(listed)
+
+
+#: the public contract: the claim ids of CLAIMS.md when it is present, with the ``<id>-corrected`` claims of its
+#: Corrected statements convention (compared to the registry by tests/test_registry.py), else the registry's own
+#: (derived, never typed: adding a claim touches the catalogue and the module of its check only)
+CATALOGUE_IDS = _catalogue_ids()
 
 
 @pytest.fixture(scope="session")

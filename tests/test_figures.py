@@ -126,7 +126,16 @@ def test_context_save_figure_writes_pdf_and_png(tmp_path):
     ctx = Context(params=DEFAULTS, quick=True, figure_dir=tmp_path / "figs")
     fig, ax = plt.subplots()
     ax.plot([0, 1], [0, 1])
-    assert ctx.save_figure(fig, "demo") == "demo.pdf"
+    assert ctx.save_figure(fig, "demo", "A diagonal line.") == {"file": "demo.pdf", "caption": "A diagonal line."}
     assert sorted(f.name for f in (tmp_path / "figs").iterdir()) == ["demo.pdf", "demo.png"]
     assert all((tmp_path / "figs" / f).stat().st_size > 0 for f in ("demo.pdf", "demo.png"))
     assert not plt.fignum_exists(fig.number), "save_figure leaves the figure open"
+
+
+@pytest.mark.parametrize("caption", ["", "   ", "demo", "demo.pdf"])
+def test_a_file_name_is_not_a_caption(tmp_path, caption):
+    ctx = Context(params=DEFAULTS, quick=True, figure_dir=tmp_path / "figs")
+    fig, ax = plt.subplots()
+    with pytest.raises(ValueError, match="caption"):
+        ctx.save_figure(fig, "demo", caption)
+    plt.close(fig)

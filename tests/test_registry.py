@@ -53,7 +53,21 @@ def test_registry_matches_claims_md_when_present():
     if ids is None:
         pytest.skip("../shared/CLAIMS.md is not beside this checkout")
     assert ids and len(ids) == len(set(ids))
-    assert set(ids) == set(REGISTRY.ids())
+    listed = [c.id for c in REGISTRY if c.corrects is None]
+    assert set(ids) == set(listed)
+    for claim in REGISTRY:   # the Corrected statements convention: `<id>-corrected`, `corrects: <id>`, <id> listed
+        if claim.corrects is not None:
+            assert claim.id == f"{claim.corrects}-corrected" and claim.corrects in ids
+
+
+def test_a_corrected_claim_must_name_a_declared_claim():
+    reg = Registry()
+    reg.add(Claim("x", "X", "", "", "S"))
+    with pytest.raises(ValueError, match="must be x-corrected"):
+        reg.add(Claim("y-corrected", "Y", "", "", "S", corrects="x"))
+    with pytest.raises(ValueError, match="not declared"):
+        reg.add(Claim("z-corrected", "Z", "", "", "S", corrects="z"))
+    assert reg.add(Claim("x-corrected", "X'", "", "", "S", corrects="x")).metadata()["corrects"] == "x"
 
 
 def test_catalogue_order_respects_dependencies(catalogue_ids):

@@ -100,7 +100,7 @@ def synthetic() -> dict:
                         {"label": "A very long expression (ρ_v ≤ 1)", "latex": long_latex},
                         {"label": "Unicode symbol from sympy", "latex": "ρ_{v} \\le 1"},
                         {"label": "A wide matrix", "latex": long_matrix}],
-            figures=["fig_ok.png", "missing_fig.pdf", "odd#name.png"],
+            figures=[{"file": f, "caption": "What " + f.split(".")[0].replace("_", " ") + " shows."} for f in ("fig_ok.png", "missing_fig.pdf", "odd#name.png")],
             errata=errata_alpha,
         ),
         "beta_2": _claim(
@@ -382,7 +382,8 @@ def test_render_synthetic(synthetic, figure_dir, tmp_path):
         assert rf"\kindbox{{{kind}}}{{{kind}}}" in tex
     assert r"\fiteq{b \le l}" in tex  # printed/derived LaTeX in math mode
     rel = Path(os.path.relpath(figure_dir / "fig_ok.pdf", out.parent)).as_posix()
-    assert rf"\includegraphics[width=0.75\linewidth,height=0.38\textheight,keepaspectratio]{{{rel}}}" in tex
+    assert rf"\includegraphics[width=\linewidth,height=0.42\textheight,keepaspectratio]{{{rel}}}" in tex
+    assert "What fig ok shows." in tex   # the caption, not the file name
     assert r"\texttt{missing\_\allowbreak{}fig.\allowbreak{}pdf} is missing from the figure directory" in tex
     assert r"\texttt{odd\#name.\allowbreak{}png} has a path that LaTeX cannot include" in tex
     # The long sum is broken into lines; the matrix cannot be, and is shrunk to fit instead.

@@ -244,14 +244,15 @@ class Outcome:
 
     ``derivation`` is a list of ``{"label", "latex"}`` items typeset in the report;
     ``errata`` are :class:`Erratum` records (add them with :meth:`erratum`);
-    ``figures`` are paths relative to the figure directory. Every method name must be
+    ``figures`` are ``{"file", "caption"}`` entries (:meth:`Context.save_figure`), files relative to the figure
+    directory. Every method name must be
     declared for the claim in the catalogue: the runner turns an undeclared one into ``error``.
     """
 
     methods: list[MethodResult] = field(default_factory=list)
     evidence: dict[str, Any] = field(default_factory=dict)
     errata: list[Erratum] = field(default_factory=list)
-    figures: list[str] = field(default_factory=list)
+    figures: list[dict[str, str]] = field(default_factory=list)
     derivation: list[dict[str, str]] = field(default_factory=list)
 
     def method(self, name: str, status: Status | str, detail: str) -> MethodResult:
@@ -298,14 +299,18 @@ class Context:
         """``"quick"``, ``"default"`` or ``"thorough"``."""
         return "quick" if self.quick else "thorough" if self.thorough else "default"
 
-    def save_figure(self, fig: Any, name: str) -> str:
-        """Write ``fig`` as ``name.pdf`` and ``name.png`` into :attr:`figure_dir` and close it; return ``name.pdf``.
+    def save_figure(self, fig: Any, name: str, caption: str) -> dict[str, str]:
+        """Write ``fig`` as ``name.pdf`` and ``name.png`` into :attr:`figure_dir`, close it, and return the
+        record's figure entry ``{"file": "name.pdf", "caption": caption}`` (for ``Outcome.figures``).
 
         The figure functions of :mod:`verify.figures` only draw; a check saves what they return here,
-        under the name the report refers to (for ``Outcome.figures``).
+        under the name the report refers to. ``caption`` says what the figure shows, in plain text (the
+        report typesets ``$...$`` as math); a file name is not a caption.
         """
         from .figures import save   # lazily: matplotlib is loaded only by checks that draw
-        return save(fig, self.figure_dir, name)
+        entry = {"file": save(fig, self.figure_dir, name), "caption": caption}
+        _need(_is_figure(entry), f"figure {name!r}: the caption must say what the figure shows (got {caption!r})")
+        return entry
 
     def samples(self, full: int, quick: int, thorough: int | None = None) -> int:
         """The sample count for this run depth; ``thorough`` defaults to ``full``."""
@@ -349,6 +354,8 @@ class Claim:
     ``certifying`` names the declared methods that prove the whole claim on their own (see :func:`summarize`).
     ``expected_at`` overrides ``expected`` at a run depth (``(("thorough", Status.REFUTED),)``): for a check whose
     default grids cannot decide what its finest ones do (see :meth:`expected_for`).
+    ``corrects`` names the claim this one corrects (``CLAIMS.md``, Corrected statements): a claim ``<id>-corrected``
+    states the strongest corrected form of the refuted claim ``<id>`` that the evidence supports.
     """
 
     id: str
@@ -367,6 +374,7 @@ class Claim:
     check: Check | None = None
     pending_detail: str = ""
     cost: float = 1.0   # rough seconds at the default depth: a scheduling hint only (longest work first)
+    corrects: str | None = None
 
     def undeclared(self, names: Iterable[str]) -> list[str]:
         """The names among ``names`` that are not declared :attr:`methods` of this claim (each once, in order)."""
@@ -382,7 +390,8 @@ class Claim:
                 "section": self.section, "depends": list(self.depends),
                 "planned_methods": list(self.methods), "pending": list(self.pending),
                 "expected_reason": self.expected_reason,
-                **({"expected_at": {d: str(st) for d, st in self.expected_at}} if self.expected_at else {})}
+                **({"expected_at": {d: str(st) for d, st in self.expected_at}} if self.expected_at else {}),
+                **({"corrects": self.corrects} if self.corrects else {})}
 
 
 Hypothesis = Callable[[GameParameters], "str | None"]
@@ -416,6 +425,11 @@ class Registry:
             if stray:
                 raise ValueError(f"claim {claim.id!r}: {role} names undeclared method(s) {', '.join(map(repr, stray))} "
                                  f"(declared: {', '.join(claim.methods) or 'none'})")
+        if claim.corrects is not None:
+            if claim.id != f"{claim.corrects}-corrected":
+                raise ValueError(f"claim {claim.id!r} corrects {claim.corrects!r}: its id must be {claim.corrects}-corrected")
+            if claim.corrects not in self._claims:
+                raise ValueError(f"claim {claim.id!r} corrects {claim.corrects!r}, which is not declared before it")
         self._claims[claim.id] = claim
         return claim
 
@@ -536,6 +550,15 @@ def summarize(methods: Iterable[MethodResult], certifying: Iterable[str] = ()) -
     return Status.VERIFIED
 
 
+def _is_figure(f: Any) -> bool:
+    """Whether ``f`` is a figure entry of a record: ``{"file": relative path, "caption": sentence}``."""
+    if not (isinstance(f, dict) and set(f) == {"file", "caption"}):
+        return False
+    file, caption = f["file"], f["caption"]
+    return (isinstance(file, str) and bool(file) and not Path(file).is_absolute() and ".." not in Path(file).parts
+            and isinstance(caption, str) and bool(caption.strip()) and caption.strip() not in (file, Path(file).stem))
+
+
 @dataclass
 class RunRecord:
     """What one claim's run produced: the record ``results.json`` holds per claim (beside the claim's metadata).
@@ -554,7 +577,7 @@ class RunRecord:
     methods: list[MethodResult] = field(default_factory=list)
     evidence: dict[str, Any] = field(default_factory=dict)
     errata: list[Erratum] = field(default_factory=list)
-    figures: list[str] = field(default_factory=list)
+    figures: list[dict[str, str]] = field(default_factory=list)
     derivation: list[dict[str, str]] = field(default_factory=list)
     seconds: float = 0.0
     skip_reason: str | None = None
@@ -580,9 +603,9 @@ class RunRecord:
               "record: evidence must be an object with string keys")
         _need(isinstance(self.errata, list) and all(isinstance(e, Erratum) and e.claim is not None for e in self.errata),
               "record: errata must be a list of Erratum naming their claim")
-        _need(isinstance(self.figures, list) and all(
-            isinstance(f, str) and f and not Path(f).is_absolute() and ".." not in Path(f).parts for f in self.figures),
-            "record: figures must be relative paths inside the figure directory")
+        _need(isinstance(self.figures, list) and all(_is_figure(f) for f in self.figures),
+              "record: figures must be {file, caption} objects: a relative path inside the figure directory and a "
+              "caption that says what the figure shows (not its file name)")
         _need(isinstance(self.derivation, list) and all(
             isinstance(d, dict) and set(d) == {"label", "latex"} and all(isinstance(v, str) for v in d.values())
             for d in self.derivation), "record: derivation must be a list of {label, latex} strings")

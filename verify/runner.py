@@ -221,7 +221,7 @@ def _cache_get(cfg: RunConfig, key: str, claim: Claim, registry: Registry) -> di
     rec = _trusted(blob["record"], claim, expected, registry)
     if rec is None:
         return None
-    if not all((Path(cfg.figure_dir) / f).exists() for f in rec.figures):
+    if not all((Path(cfg.figure_dir) / f["file"]).exists() for f in rec.figures):
         return None  # a figure was deleted: recompute
     return blob["record"]
 

@@ -307,7 +307,8 @@ def mirror_table(ctx: Context) -> Outcome:
 
 def _fig8(ctx: Context) -> str:
     from ..figures import fig8_mirror_projection_figure
-    return ctx.save_figure(fig8_mirror_projection_figure(ctx.params), "fig8_mirror_projection")
+    return ctx.save_figure(fig8_mirror_projection_figure(ctx.params), "fig8_mirror_projection",
+                           caption="Fig. 8 reproduced: the critical curves of the reduced space (UP, TS, BS, US, DS) as seen by the parabolic and the hyperbolic mirror of the printed table, projected by the unified model.")
 
 
 # ---------------------------------------------------------------------------------------------

@@ -43,14 +43,15 @@ _APPA = "A Previous supporting results"
 
 def _claim(id, title, location, statement, section, depends=(), methods=(), expected=S_,
            expected_reason="", requires_capture=False, pending=(), issue=None, certifying=(), expected_at=(),
-           pending_detail="", cost=None):
+           pending_detail="", cost=None, corrects=None):
     if expected is S_ and not expected_reason:
         expected_reason = f"not implemented (issue {issue})" if issue else "not implemented"
     REGISTRY.add(Claim(id=id, title=title, location=location, statement=statement, section=section,
                        depends=tuple(depends), methods=tuple(methods), expected=expected,
                        expected_reason=expected_reason, requires=("capture",) if requires_capture else (),
                        pending=tuple(pending), certifying=tuple(certifying), expected_at=tuple(expected_at),
-                       pending_detail=pending_detail, cost=float(cost if cost is not None else _COSTS.get(id, 1.0))))
+                       pending_detail=pending_detail, cost=float(cost if cost is not None else _COSTS.get(id, 1.0)),
+                       corrects=corrects))
 
 
 #: rough seconds of the heavy checks at the default depth on 2 cores (measured; see the README's timing table): the
@@ -282,3 +283,10 @@ _claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
        methods=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall"), expected=V,
        expected_reason=("numerical bounds: straight-line evaders against the best reply (lower), three sampled-data pursuer "
                         "feedbacks against the strongest evaders found (upper), the HJI value between them"))
+
+# --- Corrected statements (CLAIMS.md): `<id>-corrected`, corrects=<id>, decided by the same machinery ----------------
+_CORR = "C Corrected statements"
+# corrected: optimal_control (universal-surface, partition-ocp)
+# corrected: section5 (proposition-1)
+# corrected: camera (mirror-table)
+# corrected: appendix (lemma-10, theorem-5)

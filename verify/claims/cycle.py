@@ -222,7 +222,8 @@ def _figure(ctx: Context, p: GameParameters, cyc: Cycle, capture_traj, long_traj
         others.append((o["x"], o["y"], "closed orbit from $q_1$ (extra short arc)"))
     data = CycleDrawing(c2=(a["x"][A], a["y"][A]), c1=(a["x"][B], a["y"][B]), q=cyc.q, q2=cyc.q2, capture=(c["x"], c["y"]),
                         realistic=real, realistic_title=f"realistic space, {n} periods of the cycle", others=tuple(others))
-    return ctx.save_figure(lemma2_cycle_figure(p, data), "fig6_lemma2_cycle")
+    return ctx.save_figure(lemma2_cycle_figure(p, data), "fig6_lemma2_cycle",
+                           caption="Fig. 6 / Lemma 2: the witness cycle, arc C2 (rotating, evader at Ve_max) and arc C1 (straight, evader at Ve), over the partitions P(Ve_max) and P(Ve); across the chord, and in the realistic space.")
 
 
 def controls_by_region(params: GameParameters, n: int, extent: float = 4.0) -> dict:

@@ -144,7 +144,8 @@ def table_1(ctx: Context) -> Outcome:
         ends["III"][end[0]] = ends["III"].get(end[0], 0) + 1
     us = P.classify(np.zeros(5), S.y_c * np.array([1.0, 1.5, 3.0, 10.0, 100.0]))
     from ..figures import partition_figure
-    out.figures.append(ctx.save_figure(partition_figure(ctx.params), "fig2b_partition"))
+    out.figures.append(ctx.save_figure(partition_figure(ctx.params), "fig2b_partition",
+                                            caption="Fig. 2(b) reproduced: R_S (drive straight) and R_R (rotate in place) of P(Ve_max) over the four quadrants, from the toolkit's classifier."))
     out.evidence.update({
         "samples_and_disagreements": {k: {"states": v[0], "disagree": v[1]} for k, v in tally.items()},
         "disagreements": bad[:8], "where_characteristics_end": ends,
@@ -208,8 +209,10 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
                f"grad V <= {res_fd.max():.1e}; finite-difference vs costate gradient <= {grad_err.max():.1e}; "
                f"jump across the TS {jumps[0]:.1e} -> {jumps[1]:.1e} as the offset shrinks 1e-5 -> 1e-7; "
                f"{counts['unresolved']} unresolved")
-    out.figures.append(ctx.save_figure(regions_figure(ctx.params), "fig2a_regions"))
-    out.figures.append(ctx.save_figure(value_function_figure(ctx.params), "value_function"))
+    out.figures.append(ctx.save_figure(regions_figure(ctx.params), "fig2a_regions",
+                                            caption="Fig. 2(a) reproduced: Regions I, II and III of quadrant I (and the fan of paths at (0, y_c)) from the synthesis, with the singular surfaces."))
+    out.figures.append(ctx.save_figure(value_function_figure(ctx.params), "value_function",
+                                            caption="The synthesised capture time V (contours) and the evader's optimal heading of Eq. (8) (arrows) over the whole plane."))
 
 
 def _speed_pairs(p: GameParameters, fr: list[float]):
@@ -321,7 +324,8 @@ def remark_2(ctx: Context) -> Outcome:
     out.method("dense-sampling", Status.VERIFIED if all(facts_ok.values()) else Status.REFUTED,
                f"{int(keep.sum())} states of quadrant I (0 < x, y < 5l): " + "; ".join(f"{k}: {v}" for k, v in facts_ok.items()))
     from ..figures import two_partitions_figure
-    out.figures.append(ctx.save_figure(two_partitions_figure(p), "fig3_fig4_two_partitions"))
+    out.figures.append(ctx.save_figure(two_partitions_figure(p), "fig3_fig4_two_partitions",
+                                            caption="Figs. 3 and 4 reproduced: the partitions P(Ve_max) and P(Ve) of quadrant I, with R_S' - R_S (where the two strategies differ) shaded."))
     out.erratum(
         claim="theorem-2", kind="typo", location="proof of Theorem 2, second case",
         printed="within R_S' \\ R_S, Pi_P(Ve_max) dictates a straight line and Pi_P(Ve) rotation on site",
@@ -360,7 +364,8 @@ def theorem_4(ctx: Context) -> Outcome:
     pd = barrier_phase_diagram(ctx, ctx.samples(401, 81))
     RV, RD, closes = pd.pop("arrays")
     from ..figures import PhaseDiagram, phase_diagram_figure
-    out.figures.append(ctx.save_figure(phase_diagram_figure(ctx.params, PhaseDiagram(RV, RD, closes)), "phase_diagram"))
+    out.figures.append(ctx.save_figure(phase_diagram_figure(ctx.params, PhaseDiagram(RV, RD, closes)), "phase_diagram",
+                                            caption="Theorem 4 / Lemma 7: where the barrier closes over (rho_v, rho_d) (red: the evader can escape), the boundary rho_v = tan(S)/rho_d, and the paper's example."))
     out.evidence["phase_diagram"] = pd
     out.method("phase-diagram", Status.VERIFIED if pd["disagree"] == 0 else Status.REFUTED,
                f"{pd['agree']} grid points: rho_v >= tan(S)/rho_d exactly where the barrier segment reaches the y-axis "

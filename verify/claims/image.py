@@ -175,7 +175,8 @@ def lemma_3(ctx: Context) -> Outcome:
                f"{'' if lc['r_full'] == lc['r'] else ' (shorter r range outside a thorough run; route 1 covers the whole range rigorously)'}: "
                + ", ".join(f"{fam} {n} boxes in {t:.1f} s" for fam, (n, t) in full_boxes.items())
                + f"; {lc['boxes']} boxes, {lc['seconds']:.1f} s in all. Outside xi + psi > 0 the lemma is false (exact-condition).")
-    out.figures.append(ctx.save_figure(radial_map_figure(), "radial_map"))
+    out.figures.append(ctx.save_figure(radial_map_figure(), "radial_map",
+                                            caption="Lemma 3: the radial map g(r) for several (xi, psi) at z0 = -1; it increases exactly when xi + psi > 0."))
     out.derive("g(r)", tex(R.g))
     out.derive("g'(r)", tex(R.dg_factored))
     return out
@@ -239,5 +240,6 @@ def lemma_4(ctx: Context) -> Outcome:
     out = Outcome()
     roots_outcome(out, ctx, lemma4=True)
     from ..figures import fig10_roots_figure
-    out.figures.append(ctx.save_figure(fig10_roots_figure(ctx.params), "fig10_roots"))
+    out.figures.append(ctx.save_figure(fig10_roots_figure(ctx.params), "fig10_roots",
+                                            caption="Fig. 10 and Observation 6.2: the TS, the zero set of the quartic (A.2), and the positive roots of F_phi on two rays."))
     return out

@@ -276,7 +276,8 @@ def theorem_3(ctx: Context) -> Outcome:
                 "phi = pi/2 (the DS: randomized, not rotate) and r_bar = g(l) (captured)",
         detail=("the statement covers quadrant I up to measure-zero sets; the toolkit completes it with the conventions of "
                 "Partition.classify, and needs phi = atan2(x, y) and xi + psi > 0 (recorded under proposition-3 and lemma-3)"))
-    out.figures.append(ctx.save_figure(image_partition_figure(p, {n: c for n, (_, c) in cams.items()}), "theorem3_image_partition"))
+    out.figures.append(ctx.save_figure(image_partition_figure(p, {n: c for n, (_, c) in cams.items()}), "theorem3_image_partition",
+                                            caption="Theorem 3: the partition's boundaries in the image of each camera, with sampled evader detections coloured by the control the image law picks."))
     return out
 
 
@@ -445,5 +446,6 @@ def image_robustness(ctx: Context) -> Outcome:
                "(Sec. 7's chattering). The fixed-step rows show the consequence: the law and the hysteresis band rotate back "
                "and forth and lose capture wherever play reaches the US; driving straight inside the band (a modification of "
                "the law) restores capture. Not a pass/fail test of the paper's claim, which is about a single decision")
-    out.figures.append(ctx.save_figure(image_robustness_figure(RobustnessCurves(curves, exact_rows, fixed_rows)), "image_robustness"))
+    out.figures.append(ctx.save_figure(image_robustness_figure(RobustnessCurves(curves, exact_rows, fixed_rows)), "image_robustness",
+                                            caption="Robustness of the image law: the misclassification rate against pixel noise, with the fraction of states near a boundary image, and the closed-loop capture time under noise."))
     return out

@@ -39,7 +39,8 @@ def eq_9(ctx: Context) -> Outcome:
     }
     facts_method(out, "end-points", facts, "the TS joins the US and the barrier")
     characteristics_vs_eq9(out, ctx)
-    out.figures.append(ctx.save_figure(singular_surfaces_figure(ctx.params), "surfaces_q1"))
+    out.figures.append(ctx.save_figure(singular_surfaces_figure(ctx.params), "surfaces_q1",
+                                            caption="Quadrant I: the usable part, the straight paths, the transition surface (Eq. (9)), the barrier, the universal surface and the zero set of (A.2)."))
     out.derive("x(s)", tex(T.x))
     out.derive("y(s)", tex(sp.simplify(T.y)))
     return out

@@ -209,7 +209,8 @@ def _trajectories_figure(ctx: Context) -> str:
         rel = E - g.states[:2]
         th = g.states[2]
         trajs.append((rel[0] * np.sin(th) - rel[1] * np.cos(th), rel[0] * np.cos(th) + rel[1] * np.sin(th), ""))
-    return ctx.save_figure(ocp_trajectories_figure(p, OcpTrajectories(tuple(trajs))), "ocp_trajectories")
+    return ctx.save_figure(ocp_trajectories_figure(p, OcpTrajectories(tuple(trajs))), "ocp_trajectories",
+                           caption="CasADi minimum-time trajectories in the reduced space, one per sampled region, over the partition P(Ve_max).")
 
 
 @check("universal-surface")

@@ -170,7 +170,8 @@ def theorem_1(ctx: Context) -> Outcome:
     robust = all(r["pi_ve_faster"] == r["states"] for r in rows)
     out.evidence["robust"] = (f"Pi_P(Ve) is strictly faster at every perturbed start up to radius {rows[-1]['radius']} l"
                               if robust else "the conclusion changes under some perturbations of the start (see perturbations)")
-    out.figures.append(ctx.save_figure(theorem1_figure(p, Theorem1Plays(tr_ve, tr_vm)), "fig5_theorem1"))
+    out.figures.append(ctx.save_figure(theorem1_figure(p, Theorem1Plays(tr_ve, tr_vm)), "fig5_theorem1",
+                                            caption="Fig. 5 reproduced (Theorem 1): the plays of Pi_P(Ve) and Pi_P(Ve_max) from the scenario's start against the evader at constant Ve, in the reduced and the realistic space."))
     return out
 
 
@@ -279,7 +280,8 @@ def corollary_1(ctx: Context) -> Outcome:
                + (f". At Ve = {', '.join(f'{v:g}' for v in proof_set_empty)} the proof's Omega is empty (every faster play "
                   "leaves R_S' - R_S before capture): the corollary holds, its proof's construction does not witness it here"
                   if proof_set_empty else ""))
-    out.figures.append(ctx.save_figure(omega_map_figure(p, OmegaMaps(maps, ext)), "corollary1_omega"))
+    out.figures.append(ctx.save_figure(omega_map_figure(p, OmegaMaps(maps, ext)), "corollary1_omega",
+                                            caption="Corollary 1: the time Pi_P(Ve) saves over Pi_P(Ve_max) on R_S' - R_S (quadrant I), one panel per evader speed; Omega is where it is positive."))
     _degrading_evader(out, p, ctx)
     return out
 

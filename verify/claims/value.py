@@ -128,9 +128,11 @@ def value_hji(ctx: Context) -> Outcome:
             region_i_bars.append(fams["I"]["median_error"])
         if q is p:
             study = HjiFields(speed, tuple(fields))
-            out.figures.append(ctx.save_figure(hji_gap_figure(q, study), f"hji_gap_V{speed:g}".replace(".", "_")))
+            out.figures.append(ctx.save_figure(hji_gap_figure(q, study), f"hji_gap_V{speed:g}".replace(".", "_"),
+                caption=f"The extrapolated HJI capture time minus the synthesis's V at evader speed {speed:g}, with the contours where the gap is one and three HJI error bars, over the partition."))
             if speed == p.Ve_max:
-                out.figures.append(ctx.save_figure(hji_controls_figure(q, study), "hji_controls"))
+                out.figures.append(ctx.save_figure(hji_controls_figure(q, study), "hji_controls",
+                caption="The pursuer's controls read from the HJI gradient (finest grid) over the partition of Table 1."))
     # the mirror boundary conditions against the whole plane, on the coarsest grid of the paper's case, at the nodes
     # reached before the tube first touches an outer edge of either domain: from then on the edges' extrapolation
     # feeds in and the two solves differ by their far boundaries, not by the mirror (a slow evader's long horizon)
@@ -454,7 +456,8 @@ def value_bounds(ctx: Context) -> Outcome:
         )
     axis = [r for r in rows if r["x"] == 0.0]
     if axis:  # a slow evader's US starts beyond the state box (y_c > 4 l): no axis states to draw
-        out.figures.append(ctx.save_figure(value_bounds_axis_figure(p, AxisBounds(tuple(axis))), "value_bounds_axis"))
+        out.figures.append(ctx.save_figure(value_bounds_axis_figure(p, AxisBounds(tuple(axis))), "value_bounds_axis",
+                caption="Along the y-axis at both speeds: the lower bound, the HJI value with its error bar, the upper bound and the synthesis's V against y."))
     else:
         out.evidence["axis_figure"] = "no states on the y-axis inside the box (y_c beyond it at both speeds)"
     return out

@@ -108,17 +108,21 @@ def _verdict(claims: Mapping[str, Mapping[str, Any]], errata: list) -> dict[str,
 _UNSAFE_PATH = "%#{}\\&$~^"
 
 
-def _figures(paths: Iterable[str], figure_dir: Path, tex_dir: Path) -> list[dict[str, Any]]:
-    """Resolve each figure to a file LaTeX can include (PDF preferred over PNG), or mark it missing."""
+def _figures(entries: Iterable[Mapping[str, str]], figure_dir: Path, tex_dir: Path) -> list[dict[str, Any]]:
+    """Resolve each figure entry (``{"file", "caption"}``) to a file LaTeX can include (PDF preferred over PNG), or
+    mark it missing."""
     out = []
-    for rel in paths or ():
+    for item in entries or ():
+        rel = str(item.get("file") or "") if isinstance(item, Mapping) else str(item)
+        caption = str(item.get("caption") or "") if isinstance(item, Mapping) else ""
         base = figure_dir / rel
         stem = base.with_suffix("") if base.suffix.lower() in (".pdf", ".png", ".jpg", ".jpeg") else base
         candidates = [stem.with_suffix(".pdf"), stem.with_suffix(".png"), base,
                       stem.with_suffix(".jpg"), stem.with_suffix(".jpeg")]
         found = next((p for p in candidates if p.is_file() and p.suffix.lower() in (".pdf", ".png", ".jpg", ".jpeg")),
                      None)
-        entry: dict[str, Any] = {"name": rel, "path": None, "problem": "is missing from the figure directory"}
+        entry: dict[str, Any] = {"name": rel, "caption": caption, "path": None,
+                                 "problem": "is missing from the figure directory"}
         if found is not None:
             try:
                 include = Path(os.path.relpath(found.resolve(), tex_dir.resolve())).as_posix()
