@@ -363,10 +363,10 @@ def test_an_undeclared_method_is_an_error_not_a_verdict(monkeypatch, tmp_path, j
 def test_pending_methods_are_listed_skipped_with_their_reason(monkeypatch, tmp_path):
     reg = Registry()
     reg.add(Claim("a", "A", "", "", "S", methods=("exact", "occlusion"), pending=("occlusion",),
-                  pending_detail="missed detections are not modelled", expected=Status.CERTIFIED, check=_ok))
+                  pending_detail="missed detections are not modelled", expected=Status.FAILED, check=_ok))
     monkeypatch.setattr(runner, "_load_checks", lambda: reg)
     rec = runner.run_one("a", DEFAULTS, True, str(tmp_path))
-    assert rec["status"] == "certified"
+    assert rec["status"] == "failed"   # an unimplemented part is not a pass (registry.STATUS_RULE)
     assert rec["methods"][-1] == {"name": "occlusion", "status": "skipped",
                                   "detail": "not implemented yet: missed detections are not modelled"}
 
@@ -554,3 +554,84 @@ def test_the_runner_starts_the_longest_chain_first():
     assert rank["lemma-5"] == pytest.approx(84.1)           # table-1 depends on lemma-5
     # no measured seconds: the catalogue's cost hint
     assert _upward_rank(reg, ["value-hji"], {})["value-hji"] == reg["value-hji"].cost > 1
+
+
+# --- the status rule and the erratum rule (registry.STATUS_RULE, registry.ERRATUM_RULE) ------------------------
+
+def _ms(**statuses):
+    return [MethodResult(name.replace("_", "-"), Status(st), "detail") for name, st in statuses.items()]
+
+
+@pytest.mark.parametrize("methods, certifying, pending, expected", [
+    # one refuting method decides, whatever else agreed or crashed
+    (dict(proof="certified", sampling="verified", counterexample="refuted"), (), (), "refuted"),
+    (dict(proof="certified", crash="error", counterexample="refuted"), (), (), "refuted"),
+    # an undecided method is not a pass, even beside a proof
+    (dict(proof="certified", solver="failed"), ("proof",), (), "failed"),
+    # a declared method that is not implemented keeps the claim from passing
+    (dict(proof="certified", occlusion="skipped"), ("proof",), ("occlusion",), "failed"),
+    # ... while a method skipped because it does not apply (not pending) does not
+    (dict(proof="certified", occlusion="skipped"), ("proof",), (), "certified"),
+    # certifying methods with agreeing cross-checks certify; without the certifying role the claim is verified
+    (dict(proof="certified", cross_check="verified"), ("proof",), (), "certified"),
+    (dict(proof="certified", cross_check="verified"), (), (), "verified"),
+    (dict(proof="verified", cross_check="certified"), ("proof",), (), "verified"),
+])
+def test_the_status_rule_on_synthetic_method_sets(methods, certifying, pending, expected):
+    assert summarize(_ms(**methods), certifying, pending) is Status(expected)
+
+
+def _erratum(kind, claim=None):
+    from verify.registry import Erratum
+    return Erratum(kind=kind, printed="p", derived="d", detail="witness", claim=claim)
+
+
+@pytest.mark.parametrize("status, kinds, broken", [
+    ("refuted", ["false"], False),
+    ("refuted", ["hypothesis", "typo"], False),
+    ("refuted", ["typo", "notation"], True),     # typo/notation never carry a refutation on their own
+    ("refuted", [], True),
+    ("verified", ["typo"], False),
+    ("verified", ["hypothesis"], False),         # a hypothesis stronger than needed: the claim still holds
+    ("verified", ["false"], True),               # something false printed, yet the claim passed?
+])
+def test_the_erratum_rule_within_one_record(status, kinds, broken):
+    from verify.registry import erratum_rule_problems
+    problems = erratum_rule_problems("x", status, [_erratum(k) for k in kinds])
+    assert bool(problems) is broken
+
+
+def test_an_erratum_about_another_claim_is_judged_across_the_run():
+    from verify.registry import erratum_rule_problems, rule_violations
+    about_y = _erratum("false", claim="y")
+    assert erratum_rule_problems("x", "verified", [about_y]) == []     # not x's own
+    records = {"x": {"status": "verified", "errata": [about_y.to_dict()]}, "y": {"status": "verified", "errata": []}}
+    assert rule_violations(records) and "'y'" in rule_violations(records)[0]
+    records["y"]["status"] = "refuted"
+    assert rule_violations(records) == []
+
+
+def _refuted_by_a_typo(ctx):
+    out = Outcome()
+    out.method("exact", Status.REFUTED, "x = 1 breaks it")
+    out.erratum("typo", "printed", "derived", "a sign")
+    return out
+
+
+def _pending_only(ctx):
+    out = Outcome()
+    out.method("exact", Status.CERTIFIED, "fine")
+    return out
+
+
+def test_the_runner_applies_both_rules(monkeypatch, tmp_path):
+    reg = Registry(paper="A paper")
+    reg.add(Claim("t", "T", "", "t holds", "S", methods=("exact",), expected=Status.REFUTED, check=_refuted_by_a_typo))
+    reg.add(Claim("p", "P", "", "p holds", "S", methods=("exact", "later"), pending=("later",),
+                  expected=Status.FAILED, check=_pending_only))
+    monkeypatch.setattr(runner, "_load_checks", lambda: reg)
+    res = run_claims(RunConfig(params=DEFAULTS, cache_dir=None, figure_dir=tmp_path, jobs=1))
+    assert res["claims"]["t"]["status"] == "error" and "erratum rule" in res["claims"]["t"]["error"]
+    assert res["claims"]["p"]["status"] == "failed"
+    assert [m["status"] for m in res["claims"]["p"]["methods"]] == ["certified", "skipped"]
+    assert res["run"]["rule_violations"] == []

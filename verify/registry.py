@@ -26,7 +26,8 @@ from .params import GameParameters
 __all__ = [
     "Status", "MethodResult", "Outcome", "Claim", "Context", "HypothesisNotMet",
     "UnknownClaimError", "REGISTRY", "Registry", "check", "summarize",
-    "ERRATUM_KINDS", "Erratum", "RecordError", "RunRecord", "deviates",
+    "ERRATUM_KINDS", "Erratum", "RecordError", "RunRecord", "deviates", "STATUS_RULE", "ERRATUM_RULE",
+    "REFUTING_KINDS", "erratum_rule_problems", "rule_violations",
 ]
 
 
@@ -525,21 +526,51 @@ def check(claim_id: str) -> Callable[[Check], Check]:
 
 _SEVERITY = [Status.REFUTED, Status.ERROR, Status.FAILED]
 
+#: the status rule, as the report and the README state it (one rule for every claim; :func:`summarize` applies it)
+STATUS_RULE = (
+    "A claim's status is computed from its methods' statuses, the strongest first: (1) one refuting method makes "
+    "the claim refuted; (2) else a crashed method makes it error; (3) else an undecided (failed) method, or a "
+    "declared method that is not implemented (pending), makes it failed: an undecided part is not a pass; "
+    "(4) else certified when every method that ran certified, or when the claim's certifying methods (each proves "
+    "the whole claim on its own) certified and the others, numerical cross-checks, agreed; (5) else verified; "
+    "(6) skipped when no method ran. A method's own status says what it decided: a lower bound on the value "
+    "refutes a claimed value only where it exceeds it beyond tolerance, and where it lies below it is no evidence "
+    "either way.")
 
-def summarize(methods: Iterable[MethodResult], certifying: Iterable[str] = ()) -> Status:
-    """The strongest honest summary of a claim's methods (``CLAIMS.md``, Statuses).
+#: the erratum rule (``CLAIMS.md``, Printed versus derived): how an erratum's kind relates to its claim's status
+ERRATUM_RULE = (
+    "A claim is refuted when a counterexample lies within the hypotheses the paper states for it (in its statement or "
+    "the standing assumptions of its section), at parameters the paper admits. A refuted claim carries at least one "
+    "erratum of kind false, when a counterexample lies where the paper uses the claim (a result that rests on it is "
+    "affected), or of kind hypothesis, when every counterexample lies outside the uses (adding the missing hypothesis "
+    "restores the claim and changes no use). A claim that is not refuted may carry hypothesis errata (its proof needs "
+    "an assumption the paper leaves implicit but every admissible instance satisfies), and any claim typo and "
+    "notation errata (they change nothing once corrected); an erratum of kind false names a refuted claim. A breach "
+    "within one claim's record makes that claim error; one across claims is listed in results.json under "
+    "run.rule_violations.")
 
-    One refuting method makes the claim ``refuted``; then ``error``, then ``failed``.
-    Otherwise ``certified`` if every method that ran certified, or if the claim names
-    ``certifying`` methods (those that prove the whole claim on their own) and all of them
-    certified, the other methods being numerical cross-checks that agreed; ``verified`` if the
-    methods that ran certified or verified; ``skipped`` if no method ran.
+#: the erratum kinds that can carry a refutation
+REFUTING_KINDS = ("false", "hypothesis")
+
+
+def summarize(methods: Iterable[MethodResult], certifying: Iterable[str] = (), pending: Iterable[str] = ()) -> Status:
+    """The strongest honest summary of a claim's methods (``CLAIMS.md``, Statuses; :data:`STATUS_RULE`).
+
+    One refuting method makes the claim ``refuted``; then ``error``, then ``failed`` (an undecided
+    method, or a ``pending`` one: declared but not implemented, listed as ``skipped``). Otherwise
+    ``certified`` if every method that ran certified, or if the claim names ``certifying`` methods (those
+    that prove the whole claim on their own) and all of them certified, the other methods being numerical
+    cross-checks that agreed; ``verified`` if the methods that ran certified or verified; ``skipped`` if no
+    method ran.
     """
     methods = list(methods)
+    waiting = set(pending)
     ran = [m.status for m in methods if m.status is not Status.SKIPPED]
     for bad in _SEVERITY:
         if bad in ran:
             return bad
+    if any(m.name in waiting and m.status is Status.SKIPPED for m in methods):
+        return Status.FAILED
     if not ran:
         return Status.SKIPPED
     if all(s is Status.CERTIFIED for s in ran):
@@ -548,6 +579,40 @@ def summarize(methods: Iterable[MethodResult], certifying: Iterable[str] = ()) -
     if cert and all(any(m.name == c and m.status is Status.CERTIFIED for m in methods) for c in cert):
         return Status.CERTIFIED
     return Status.VERIFIED
+
+
+def erratum_rule_problems(claim_id: str, status: Status | str, errata: Iterable["Erratum"]) -> list[str]:
+    """What in one claim's record breaks :data:`ERRATUM_RULE` (empty when nothing does).
+
+    Only the errata about ``claim_id`` itself count here; an erratum a check records about another
+    claim is checked across the run by :func:`rule_violations`.
+    """
+    status = Status(status)
+    own = [e for e in errata if (e.claim or claim_id) == claim_id]
+    problems = []
+    if status is Status.REFUTED and not any(e.kind in REFUTING_KINDS for e in own):
+        kinds = ", ".join(sorted({e.kind for e in own})) or "none"
+        problems.append(f"{claim_id!r} is refuted but records no erratum of kind false or hypothesis (kinds: {kinds})")
+    if status is not Status.REFUTED and any(e.kind == "false" for e in own):
+        problems.append(f"{claim_id!r} records an erratum of kind false but its status is {status}")
+    return problems
+
+
+def rule_violations(records: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """The breaches of :data:`ERRATUM_RULE` across a run's claim records (``results.json`` ``claims``).
+
+    An erratum of kind ``false`` that one claim's check records about another claim must name a claim
+    that ended ``refuted`` in the run (claims not in the run are not judged).
+    """
+    out = []
+    for cid, rec in records.items():
+        for e in rec.get("errata") or ():
+            about = e.get("claim") or cid
+            if about != cid and e.get("kind") == "false" and about in records \
+                    and records[about].get("status") != str(Status.REFUTED):
+                out.append(f"{cid!r} records an erratum of kind false about {about!r}, which ended "
+                           f"{records[about].get('status')}")
+    return out
 
 
 def _is_figure(f: Any) -> bool:

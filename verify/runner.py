@@ -29,7 +29,7 @@ from ._jsonable import jsonable
 from ._procs import fork_pool
 from .params import GameParameters
 from .registry import (REGISTRY, Claim, Context, Erratum, HypothesisNotMet, MethodResult, Outcome, RecordError, Registry,
-                       RunRecord, Status, deviates, summarize)
+                       RunRecord, Status, deviates, erratum_rule_problems, rule_violations, summarize)
 
 __all__ = ["RunConfig", "run_claims", "run_one", "unexpected", "write_json_atomic", "environment", "code_hash",
            "SCHEMA", "ROOT"]
@@ -94,9 +94,10 @@ def _from_outcome(registry: Registry, claim: Claim, expected: Status, outcome: O
         return _crash(expected, f"the check returned {type(outcome).__name__}, not an Outcome")
     methods = list(outcome.methods)
     errata = [_as_erratum(e).for_claim(claim.id) for e in outcome.errata]
-    status = summarize(methods, claim.certifying)  # pending methods are listed below but do not count
     detail = f"not implemented yet: {claim.pending_detail}" if claim.pending_detail else "not implemented yet"
-    listed = methods + [MethodResult(p, Status.SKIPPED, detail) for p in claim.pending]
+    listed = methods + [MethodResult(p, Status.SKIPPED, detail) for p in claim.pending
+                        if not any(m.name == p for m in methods)]
+    status = summarize(listed, claim.certifying, claim.pending)  # a pending method keeps the claim from passing
     kept = dict(methods=listed, evidence=jsonable(outcome.evidence), errata=errata,
                 figures=jsonable(list(outcome.figures)), derivation=jsonable(outcome.derivation))
     problems = []
@@ -109,6 +110,9 @@ def _from_outcome(registry: Registry, claim: Claim, expected: Status, outcome: O
         problems.append(f"erratum for unknown claim id(s) {', '.join(map(repr, strays))}")
     if problems:
         return _crash(expected, "catalogue mismatch: " + "; ".join(problems), **kept)
+    problems = erratum_rule_problems(claim.id, status, errata)
+    if problems:
+        return _crash(expected, "the erratum rule is broken: " + "; ".join(problems), **kept)
     return RunRecord(status, expected, **kept,
                      skip_reason=("; ".join(m.detail for m in listed) or "no method ran") if status is Status.SKIPPED else None)
 
@@ -199,7 +203,9 @@ def _trusted(record: Any, claim: Claim, expected: Status, registry: Registry) ->
         return None
     if claim.undeclared(m.name for m in rec.methods) or any(e.claim not in registry for e in rec.errata):
         return None
-    if summarize(rec.methods, claim.certifying) is not rec.status:
+    if summarize(rec.methods, claim.certifying, claim.pending) is not rec.status:
+        return None
+    if erratum_rule_problems(claim.id, rec.status, rec.errata):
         return None
     return rec
 
@@ -372,7 +378,8 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
         "paper": registry.paper,
         "parameters": cfg.params.to_dict(),
         "run": {"quick": cfg.quick, "thorough": cfg.thorough, "jobs": cfg.jobs, "only": list(cfg.ids) if cfg.ids else None,
-                "started": started, "finished": datetime.now(timezone.utc).isoformat(timespec="seconds")},
+                "started": started, "finished": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+                "rule_violations": rule_violations(claims_out)},
         "claims": claims_out,
         "errata": errata,
         "environment": environment(),
