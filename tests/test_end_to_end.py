@@ -56,6 +56,10 @@ def test_json_lists_every_catalogue_id(run, catalogue_ids):
     assert kinds <= set(ERRATUM_KINDS)
     assert sorted({e["claim"] for e in data["errata"] if e["kind"] == "false"}) == ["proposition-1", "theorem-5", "universal-surface"]
     assert all({"claim", "kind", "printed", "derived", "detail"} <= set(e) for e in data["errata"])
+    assert data["run"]["rule_violations"] == []   # registry.ERRATUM_RULE across claims
+    for cid, rec in data["claims"].items():       # every refuted claim has its corrected statement, decided
+        if rec.get("corrects") is None and rec["status"] == "refuted":
+            assert data["claims"][f"{cid}-corrected"]["status"] in ("certified", "verified"), cid
 
 
 def test_figures_exist(run):

@@ -254,7 +254,7 @@ def _parse_tikz(tikz: str) -> tuple[dict[str, str], set[tuple[str, str]]]:
     """Node names -> labels, and the set of (from label, to label) edges of a drawn graph."""
     nodes = dict(re.findall(r"\\node\[[^\]]*\] \((n\d+)\) at \([^)]*\) \{\\hyperref\[([^\]]+)\]", tikz))
     edges = set()
-    for src, dst in re.findall(r"\\draw\[dep\] \((n\d+)\)(?: -- \([^)]*\))*? -- \((n\d+)\);", tikz):
+    for src, dst in re.findall(r"\\draw\[dep(?:, fromrefuted)?\] \((n\d+)\)(?: -- \([^)]*\))*? -- \((n\d+)\);", tikz):
         edges.add((nodes[src], nodes[dst]))
     return nodes, edges
 
@@ -587,7 +587,8 @@ def test_report_modules_are_layered():
     graph = _report_imports()
     below = {  # module -> the report modules it may import
         "escape": set(), "tex": set(), "records": set(), "equations": {"escape"}, "evidence": {"escape"},
-        "graph": {"escape", "records"}, "context": {"escape", "equations", "records", "graph"},
+        "findings": set(), "graph": {"escape", "records", "findings"},
+        "context": {"escape", "equations", "records", "graph", "findings"},
         "render": {"context", "escape", "evidence"}, "build": {"render", "tex"},
         "__init__": {"build", "graph", "render", "tex"},
     }

@@ -31,6 +31,13 @@ from derivations.quartic import eliminate_s  # noqa: E402
 from derivations.symbols import Ve, Vp, b, l, psi, r, rho_v, s, tau, x, y, z0  # noqa: E402
 from .params import GameParameters  # noqa: E402
 
+# The report includes every figure at the text width (6.5 in): figures are drawn at that width, so that the fonts
+# below are their printed sizes (>= 8 pt); dense meshes are rasterized, everything else stays vector.
+WIDTH = 6.5
+matplotlib.rcParams.update({"font.size": 9, "axes.titlesize": 9, "axes.labelsize": 9, "xtick.labelsize": 8,
+                            "ytick.labelsize": 8, "legend.fontsize": 8, "figure.titlesize": 9,
+                            "legend.frameon": False, "pdf.fonttype": 42})
+
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
@@ -211,13 +218,40 @@ def _numeric(p: GameParameters) -> dict:
     return {l: p.l, b: p.b, Vp: p.Vp_max, Ve: p.Ve_max, rho_v: p.rho_v}
 
 
+def _length(sym: str, p: GameParameters, note: str = "") -> str:
+    """An axis label for a length coordinate: ``$x/l$`` when ``l = 1`` (the plotted numbers are then in units of
+    ``l``), else the symbol with the value of ``l`` stated."""
+    unit = f"${sym}/l$" if p.l == 1 else f"${sym}$ (length units, $l = {p.l:g}$)"
+    return f"{unit} {note}".strip()
+
+
+def _time(p: GameParameters, what: str = "capture time $T$") -> str:
+    """An axis label for a time: in units of ``l / Vp_max`` when both are 1."""
+    return f"{what} ($l/V_p^{{\\max}}$)" if p.l == 1 and p.Vp_max == 1 else f"{what} (time units)"
+
+
+def _square(height: float = 4.4):
+    """One equal-aspect panel at the text width; the room right of it holds a legend (``fig.legend`` 'outside')."""
+    return plt.subplots(figsize=(WIDTH, height), layout="constrained")
+
+
+def _legend_right(fig, ax, **kw) -> None:
+    """The legend of ``ax`` outside the axes, on the right of the figure (constrained layout keeps it on the page)."""
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside right upper", **kw)
+
+
+def _legend_below(fig, ax, ncols: int = 3, **kw) -> None:
+    """The legend of ``ax`` (shared by every panel) below the panels."""
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncols=ncols, **kw)
+
+
 def singular_surfaces_figure(p: GameParameters) -> Figure:
     """Quadrant I: UP, the straight paths, the TS (Eq. (9)), the barrier, the US, and the zero set of (A.2)."""
     num = _numeric(p)
     T, B, P = transition_surface(), barrier(), retro_path()
     fx = sp.lambdify(s, T.x.subs(num), "numpy")
     fy = sp.lambdify(s, T.y.subs(num), "numpy")
-    fig, ax = plt.subplots(figsize=(5.6, 5.6))
+    fig, ax = _square()
     th = np.linspace(0, math.pi / 2, 200)
     ax.plot(p.l * np.sin(th), p.l * np.cos(th), color="0.6", lw=1, label="terminal circle")
     up = np.linspace(0, p.S, 100)
@@ -226,10 +260,11 @@ def singular_surfaces_figure(p: GameParameters) -> Figure:
     px = sp.lambdify((s, tau), P.forward[0].subs(num), "numpy")
     py = sp.lambdify((s, tau), P.forward[1].subs(num), "numpy")
     tau_c = p.l / p.Ve_max
-    for sv in np.linspace(0.05, p.S, 9):
+    for k, sv in enumerate(np.linspace(0.05, p.S, 9)):
         tau_s = p.b * math.cos(sv) / (p.Vp_max * math.sin(sv))
         tt = np.linspace(0, min(tau_c, tau_s), 50)
-        ax.plot(px(sv, tt), py(sv, tt), color="tab:gray", lw=0.6, ls=":")
+        ax.plot(px(sv, tt), py(sv, tt), color="tab:gray", lw=0.8, ls=":",
+                label="straight retro-time paths" if k == 0 else None)
     if p.s_c < p.S:
         ss = np.linspace(p.s_c, p.S, 300)
         ax.plot(fx(ss), fy(ss), color="tab:red", lw=2, label="TS, Eq. (9)")
@@ -246,33 +281,35 @@ def singular_surfaces_figure(p: GameParameters) -> Figure:
     ax.set_xlim(0, top)
     ax.set_ylim(0, top)
     ax.set_aspect("equal")
-    ax.set_xlabel("$x$")
-    ax.set_ylabel("$y$")
+    ax.set_xlabel(_length("x", p))
+    ax.set_ylabel(_length("y", p))
     ax.set_title(f"Singular surfaces, quadrant I ($\\rho_v={p.rho_v:g}$, $\\rho_d={p.rho_d:g}$)")
-    ax.legend(loc="upper right", fontsize=7)
+    _legend_right(fig, ax)
     return fig
 
 
 def radial_map_figure() -> Figure:
     """``g(r)`` of Lemma 3 for several ``(xi, psi)``, both signs of ``xi + psi``; ``z0 = -1``."""
     g = radial_map().g
-    fig, ax = plt.subplots(figsize=(5.2, 3.4))
+    fig, ax = plt.subplots(figsize=(WIDTH, 3.4), layout="constrained")
     rr = np.linspace(0, 6, 300)
     for xv, pv in [(1.0, 1.0), (1.0, 0.2), (0.6, 0.5), (0.24, -0.73)]:
         f = sp.lambdify(r, g.subs({xi_unit: xv, psi: pv, z0: -1}), "numpy")
         ax.plot(rr, f(rr) * np.ones_like(rr), label=f"$\\xi={xv:g},\\ \\psi={pv:g}$")
     ax.axhline(0, color="0.5", lw=0.5)
-    ax.set_xlabel("$r$")
-    ax.set_ylabel("$g(r)$")
+    ax.set_xlabel("$r$, distance of the evader from the robot (units of $|z_0|$)")
+    ax.set_ylabel(r"$g(r) = \bar r$, image radius")
     ax.set_title("Lemma 3: $g$ increases iff $\\xi+\\psi>0$ ($z_0=-1$)")
-    ax.legend(fontsize=7)
+    _legend_right(fig, ax)
     return fig
 
 
 def phase_diagram_figure(p: GameParameters, data: PhaseDiagram) -> Figure:
     """Theorem 4 / Lemma 7: where the barrier closes over ``(rho_v, rho_d)``, with the paper's example marked."""
-    fig, ax = plt.subplots(figsize=(4.8, 4.0))
+    fig, ax = _square(height=4.0)
     ax.contourf(data.rho_v, data.rho_d, np.asarray(data.closes).astype(float), levels=[-0.5, 0.5, 1.5], colors=["#d8efd8", "#f3d0d0"])
+    ax.fill([], [], color="#d8efd8", label="barrier open: capture everywhere")
+    ax.fill([], [], color="#f3d0d0", label="barrier closes")
     rv = np.linspace(0.02, 0.98, 400)
     ax.plot(rv, np.sqrt(1 - rv**2) / rv**2, "k", lw=1.5, label=r"$\rho_v = \tan S/\rho_d$")
     ax.plot([p.rho_v], [p.rho_d], "b*", ms=10, label="paper's example")
@@ -283,8 +320,9 @@ def phase_diagram_figure(p: GameParameters, data: PhaseDiagram) -> Figure:
     ax.set_ylabel(r"$\rho_d = b/l$")
     ax.text(0.25, 0.5, "capture everywhere\n(TS exists)", ha="center", fontsize=8)
     ax.text(0.85, 0.85, "barrier\ncloses", ha="center", fontsize=8)
-    ax.legend(loc="lower left", fontsize=7)
-    ax.set_title("Theorem 4 / Lemma 7")
+    ax.set_aspect("equal")
+    _legend_right(fig, ax)
+    ax.set_title("Theorem 4 / Lemma 7: where the barrier closes")
     return fig
 
 
@@ -309,7 +347,7 @@ def partition_figure(p: GameParameters, extent: float = 4.0) -> Figure:
     g = np.linspace(-extent, extent, 801)
     X, Y = np.meshgrid(g, g)
     c = P.classify(X, Y)
-    fig, ax = plt.subplots(figsize=(5.4, 5.4))
+    fig, ax = _square()
     img = np.where(c.region == Region.CAPTURED, 0, np.where(c.straight, 1, 2))
     ax.contourf(X, Y, img, levels=[-0.5, 0.5, 1.5, 2.5], colors=["white", "#9ecae1", "#fdd0a2"])
     ax.plot([-extent, -p.l], [0, 0], color="tab:orange", lw=2.5)
@@ -317,14 +355,14 @@ def partition_figure(p: GameParameters, extent: float = 4.0) -> Figure:
     ax.plot([0, 0], [P.surfaces.y_c, extent], color="tab:blue", lw=3, label="US")
     ax.plot([0, 0], [-P.surfaces.y_c, -extent], color="tab:blue", lw=3)
     th = np.linspace(0, 2 * np.pi, 400)
-    ax.plot(p.l * np.sin(th), p.l * np.cos(th), color="0.3", lw=1)
+    ax.plot(p.l * np.sin(th), p.l * np.cos(th), color="0.3", lw=1, label="capture circle")
     ax.fill([], [], color="#9ecae1", label="$R_S$: straight")
     ax.fill([], [], color="#fdd0a2", label="$R_R$: rotate")
     ax.set_aspect("equal")
-    ax.set_xlabel("$x$")
-    ax.set_ylabel("$y$ (heading)")
+    ax.set_xlabel(_length("x", p))
+    ax.set_ylabel(_length("y", p, "(heading)"))
     ax.set_title(f"Fig. 2(b): the partition $P(V_e^{{\\max}})$, $V_e^{{\\max}}={p.Ve_max:g}$")
-    ax.legend(loc="upper right", fontsize=7)
+    _legend_right(fig, ax)
     return fig
 
 
@@ -336,7 +374,7 @@ def two_partitions_figure(p: GameParameters, extent: float = 3.0) -> Figure:
     X, Y = np.meshgrid(g, g)
     a, c = A.classify(X, Y), B.classify(X, Y)
     band = c.straight & ~a.straight
-    fig, ax = plt.subplots(figsize=(5.4, 5.4))
+    fig, ax = _square()
     ax.contourf(X, Y, band.astype(float), levels=[0.5, 1.5], colors=["#c7e9c0"])
     _draw_partition(ax, p, p.Ve_max, "tab:red", f"$P(V_e^{{\\max}}={p.Ve_max:g})$", extent)
     _draw_partition(ax, p, p.Ve, "tab:purple", f"$P(V_e={p.Ve:g})$", extent)
@@ -352,10 +390,12 @@ def two_partitions_figure(p: GameParameters, extent: float = 3.0) -> Figure:
     ax.set_xlim(0, extent)
     ax.set_ylim(0, extent)
     ax.set_aspect("equal")
-    ax.set_xlabel("$x$")
-    ax.set_ylabel("$y$")
+    ax.set_xlabel(_length("x", p))
+    ax.set_ylabel(_length("y", p))
     ax.set_title("Figs. 3-4: two partitions and $R_S' - R_S$")
-    ax.legend(loc="upper right", fontsize=7)
+    ax.plot([], [], color="0.4", lw=3, label="UP (thick), US (thick, faded)")
+    ax.plot([], [], color="0.4", lw=1.8, ls="--", label="BS (dashed)")
+    _legend_right(fig, ax)
     return fig
 
 
@@ -364,7 +404,7 @@ def fig10_roots_figure(p: GameParameters) -> Figure:
     from .game import SingularSurfaces
     from .game.surfaces import quartic_positive_roots
     S = SingularSurfaces.from_params(p)
-    fig, ax = plt.subplots(figsize=(5.0, 5.0))
+    fig, ax = _square(height=4.8)
     ss = np.linspace(S.s_c, S.usable_part_angle, 300)
     tx, ty = S.transition_surface(ss)
     ax.plot(tx, ty, color="tab:red", lw=2, label="TS")
@@ -375,17 +415,17 @@ def fig10_roots_figure(p: GameParameters) -> Figure:
     ax.plot([], [], color="tab:orange", ls="--", lw=0.8, label="$F=0$")
     for ph, col in [(0.3, "tab:green"), (0.04, "tab:purple")]:
         R = quartic_positive_roots(S, ph)
-        ax.plot([0, 6 * np.sin(ph)], [0, 6 * np.cos(ph)], color=col, lw=0.7)
-        ax.plot(R * np.sin(ph), R * np.cos(ph), "o", color=col, ms=4, label=f"$R_\\phi$, $\\phi={ph:g}$")
+        ax.plot([0, 6 * np.sin(ph)], [0, 6 * np.cos(ph)], color=col, lw=0.7, label=f"ray $\\phi={ph:g}$")
+        ax.plot(R * np.sin(ph), R * np.cos(ph), "o", color=col, ms=4, label=f"$R_\\phi$ (roots of $F_\\phi$), $\\phi={ph:g}$")
     th = np.linspace(0, np.pi / 2, 200)
-    ax.plot(p.l * np.sin(th), p.l * np.cos(th), color="0.5", lw=0.8)
+    ax.plot(p.l * np.sin(th), p.l * np.cos(th), color="0.5", lw=0.8, label="capture circle")
     ax.set_xlim(0, 3)
     ax.set_ylim(0, 6)
     ax.set_aspect("equal")
-    ax.set_xlabel("$x$")
-    ax.set_ylabel("$y$")
+    ax.set_xlabel(_length("x", p))
+    ax.set_ylabel(_length("y", p))
     ax.set_title(r"Fig. 10: $r_\phi = \min R_\phi$ on the TS")
-    ax.legend(loc="upper right", fontsize=7)
+    _legend_right(fig, ax)
     return fig
 
 
@@ -398,7 +438,7 @@ def regions_figure(p: GameParameters, extent: float = 3.5) -> Figure:
     X, Y = np.meshgrid(g, g)
     F = Sy.value(X, Y)
     fam = np.where(F.family == 6, 5, F.family).astype(float)
-    fig, ax = plt.subplots(figsize=(5.6, 5.6))
+    fig, ax = _square()
     colors = ["white", "#9ecae1", "#6baed6", "#fdae6b", "#e7969c", "#c7e9c0"]  # captured, I, US, II, fan, III
     ax.contourf(X, Y, fam, levels=np.arange(-0.5, 6.0, 1.0), colors=colors)
     for _code, lab, col in [(1, "Region I", colors[1]), (3, "Region II", colors[3]), (4, "fan at $(0, y_c)$", colors[4]),
@@ -418,10 +458,10 @@ def regions_figure(p: GameParameters, extent: float = 3.5) -> Figure:
     ax.set_xlim(0, extent)
     ax.set_ylim(0, extent)
     ax.set_aspect("equal")
-    ax.set_xlabel("$x$")
-    ax.set_ylabel("$y$")
+    ax.set_xlabel(_length("x", p))
+    ax.set_ylabel(_length("y", p))
     ax.set_title("Fig. 2(a): regions of quadrant I (synthesis)")
-    ax.legend(loc="upper right", fontsize=6.5)
+    _legend_right(fig, ax)
     return fig
 
 
@@ -432,20 +472,24 @@ def value_function_figure(p: GameParameters, extent: float = 4.0) -> Figure:
     g = np.linspace(-extent, extent, 241)
     X, Y = np.meshgrid(g, g)
     F = Sy.value(X, Y)
-    fig, ax = plt.subplots(figsize=(5.6, 5.6))
+    fig, ax = _square()
     cs = ax.contour(X, Y, F.V, levels=np.arange(0.5, np.nanmax(F.V), 0.5), cmap="viridis", linewidths=0.8)
-    ax.clabel(cs, fontsize=6, fmt="%.1f")
+    ax.clabel(cs, fontsize=8, fmt="%.1f")
+    cb = fig.colorbar(cs, ax=ax, shrink=0.7, location="bottom")
+    cb.set_label(_time(p, "capture time $V$"))
     q = np.linspace(-extent, extent, 17)
     QX, QY = np.meshgrid(q, q)
     Fq = Sy.value(QX, QY)
     dx, dy = Fq.evader_direction
-    ax.quiver(QX, QY, dx, dy, color="tab:red", scale=30, width=0.003)
+    ax.quiver(QX, QY, dx, dy, color="tab:red", scale=30, width=0.003, label="evader's optimal direction, Eq. (8)")
     th = np.linspace(0, 2 * np.pi, 300)
-    ax.plot(p.l * np.sin(th), p.l * np.cos(th), "k", lw=1)
+    ax.plot(p.l * np.sin(th), p.l * np.cos(th), "k", lw=1, label="capture circle")
+    ax.plot([], [], color=plt.get_cmap("viridis")(0.5), lw=0.8, label="level sets of $V$ (labelled)")
     ax.set_aspect("equal")
-    ax.set_xlabel("$x$")
-    ax.set_ylabel("$y$ (heading)")
+    ax.set_xlabel(_length("x", p))
+    ax.set_ylabel(_length("y", p, "(heading)"))
     ax.set_title("Capture time $V$ and the evader's optimal direction")
+    _legend_right(fig, ax)
     return fig
 
 
@@ -457,25 +501,28 @@ def ocp_trajectories_figure(p: GameParameters, data: OcpTrajectories, extent: fl
     X, Y = np.meshgrid(g, g)
     c = P.classify(X, Y)
     img = np.where(c.region == 0, 0, np.where(c.straight, 1, 2))
-    fig, ax = plt.subplots(figsize=(5.6, 5.6))
+    fig, ax = _square()
     ax.contourf(X, Y, img, levels=[-0.5, 0.5, 1.5, 2.5], colors=["white", "#c6dbef", "#fdd0a2"])
-    for xs, ys, _lab in data.paths:
-        ax.plot(xs, ys, lw=1.3)
-        ax.plot(xs[0], ys[0], "ko", ms=3)
+    for k, (xs, ys, _lab) in enumerate(data.paths):
+        ax.plot(xs, ys, lw=1.3, label=f"OCP solutions ({len(data.paths)}), one colour each" if k == 0 else None)
+        ax.plot(xs[0], ys[0], "ko", ms=3, label="start" if k == 0 else None)
     th = np.linspace(0, 2 * np.pi, 300)
-    ax.plot(p.l * np.sin(th), p.l * np.cos(th), "k", lw=1)
+    ax.plot(p.l * np.sin(th), p.l * np.cos(th), "k", lw=1, label="capture circle")
+    ax.fill([], [], color="#c6dbef", label="$R_S$: straight")
+    ax.fill([], [], color="#fdd0a2", label="$R_R$: rotate")
     ax.set_aspect("equal")
     ax.set_xlim(-extent, extent)
     ax.set_ylim(-extent, extent)
-    ax.set_xlabel("$x$")
-    ax.set_ylabel("$y$ (heading)")
-    ax.set_title("CasADi minimum-time play in the reduced space over $P(V_e^{\\max})$")
+    ax.set_xlabel(_length("x", p))
+    ax.set_ylabel(_length("y", p, "(heading)"))
+    ax.set_title("CasADi minimum-time play over $P(V_e^{\\max})$")
+    _legend_right(fig, ax)
     return fig
 
 
 def theorem1_figure(p: GameParameters, plays: Theorem1Plays, extent: float = 1.6) -> Figure:
     """Fig. 5: the plays of ``Pi_P(Ve)`` and ``Pi_P(Ve_max)`` from ``q1`` against ``Gamma_P(Ve)``, reduced and realistic space."""
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.8))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(WIDTH, 4.6), layout="constrained")
     _draw_partition(a1, p, p.Ve_max, "tab:blue", "$P(V_e^{\\max})$", extent)
     _draw_partition(a1, p, p.Ve, "tab:cyan", "$P(V_e)$", extent)
     th = np.linspace(0, 2 * np.pi, 300)
@@ -491,12 +538,17 @@ def theorem1_figure(p: GameParameters, plays: Theorem1Plays, extent: float = 1.6
     a1.set_xlim(0, extent)
     a1.set_ylim(0, extent)
     a1.set_aspect("equal")
-    a1.set_xlabel("$x$")
-    a1.set_ylabel("$y$")
-    a1.legend(fontsize=7, loc="upper right")
+    a1.set_xlabel(_length("x", p))
+    a1.set_ylabel(_length("y", p))
+    a1.plot([], [], color="tab:blue", lw=3, label="$P(V_e^{\\max})$: UP, US (thick), BS (dashed)")
+    a1.plot([], [], color="tab:cyan", lw=3, label="$P(V_e)$: UP, US (thick), BS (dashed)")
+    a1.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16))
     a1.set_title("reduced space")
     a2.set_aspect("equal")
-    a2.legend(fontsize=7)
+    a2.set_xlabel(_length("X", p))
+    a2.set_ylabel(_length("Y", p))
+    a2.plot([], [], color="0.4", lw=0.6, label="capture circle at the end")
+    a2.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16))
     a2.set_title("realistic space")
     return fig
 
@@ -504,15 +556,19 @@ def theorem1_figure(p: GameParameters, plays: Theorem1Plays, extent: float = 1.6
 def omega_map_figure(p: GameParameters, data: OmegaMaps) -> Figure:
     """Corollary 1: the time ``Pi_P(Ve)`` saves over ``Pi_P(Ve_max)`` on ``R_S' - R_S`` (quadrant I), one panel per speed."""
     maps, extent = data.maps, data.extent
-    fig, axes = plt.subplots(1, len(maps), figsize=(4.2 * len(maps), 4.0), squeeze=False)
+    fig, axes = plt.subplots(1, len(maps), figsize=(WIDTH, 1.3 + WIDTH / max(len(maps), 2)), squeeze=False,
+                             layout="constrained", sharey=True)
     th = np.linspace(0, np.pi / 2, 100)
-    for ax, (v, img) in zip(axes[0], maps):
-        im = ax.imshow(img, origin="lower", extent=(0, extent, 0, extent), cmap="viridis")
+    top = max([float(np.nanmax(img)) for _, img in maps if np.isfinite(img).any()] + [1e-12])
+    for k, (ax, (v, img)) in enumerate(zip(axes[0], maps)):
+        im = ax.imshow(img, origin="lower", extent=(0, extent, 0, extent), cmap="viridis", vmin=0.0, vmax=top)
         ax.plot(p.l * np.sin(th), p.l * np.cos(th), "k", lw=1)
-        ax.set_title(f"$V_e$ = {v:g}: time saved")
-        ax.set_xlabel("$x$")
-        ax.set_ylabel("$y$")
-        fig.colorbar(im, ax=ax, shrink=0.8)
+        ax.set_title(f"$V_e = {v:g}$")
+        ax.set_xlabel(_length("x", p))
+        if k == 0:
+            ax.set_ylabel(_length("y", p))
+    cb = fig.colorbar(im, ax=axes[0].tolist(), location="bottom", shrink=0.6)
+    cb.set_label(_time(p, "time saved $T_{\\Pi_P(V_e^{\\max})} - T_{\\Pi_P(V_e)}$ on $R_S' - R_S$ (blank: outside)"))
     return fig
 
 
@@ -524,7 +580,8 @@ def lemma2_cycle_figure(p: GameParameters, data: CycleDrawing, extent: float = 1
     """
     from .game import Partition
     A, B = Partition.from_params(p), Partition.from_params(p, p.Ve)
-    fig, axes = plt.subplots(1, 3, figsize=(15.5, 5.2))
+    fig, m = plt.subplot_mosaic([["A", "L"], ["B", "C"]], figsize=(WIDTH, 6.0), layout="constrained")
+    axes = [m["A"], m["B"], m["C"]]
     g = np.linspace(0, extent, 500)
     X, Y = np.meshgrid(g, g)
     band = B.classify(X, Y).straight & ~A.classify(X, Y).straight
@@ -547,10 +604,12 @@ def lemma2_cycle_figure(p: GameParameters, data: CycleDrawing, extent: float = 1
     ax.set_xlim(0, extent)
     ax.set_ylim(0, extent)
     ax.set_aspect("equal")
-    ax.set_xlabel("$x$")
-    ax.set_ylabel("$y$")
-    ax.set_title("Lemma 2 cycle over both partitions (quadrant I)")
-    ax.legend(loc="upper right", fontsize=6.5)
+    ax.set_xlabel(_length("x", p))
+    ax.set_ylabel(_length("y", p))
+    ax.set_title("the cycle over both partitions (quadrant I)")
+    ax.plot([], [], color="0.4", lw=1.8, ls="--", label="BS of each partition (dashed)")
+    m["L"].axis("off")
+    m["L"].legend(*ax.get_legend_handles_labels(), loc="center")
     # chord coordinates: along (0 at q, 1 at q2) and across (signed, in units of l)
     d = q2 - q
     L2 = float(d @ d)
@@ -564,20 +623,20 @@ def lemma2_cycle_figure(p: GameParameters, data: CycleDrawing, extent: float = 1
     ax.plot([1], [0], "ks", ms=4)
     ax.text(0, 0, "  $q$", fontsize=8, va="top")
     ax.text(1, 0, "  $q_2$", fontsize=8, va="bottom")
-    ax.set_xlabel("along the chord $q \\to q_2$ (fraction)")
+    ax.set_xlabel("along the chord $q \\to q_2$ (fraction of $|q_2 - q|$)")
     ax.set_ylabel("across the chord ($/l$)")
-    ax.set_title(f"the cycle, chord coordinates (|q2 - q| = {math.sqrt(L2):.3g} l)")
-    ax.legend(fontsize=7)
+    ax.set_title(f"chord coordinates ($|q_2 - q| = {math.sqrt(L2):.3g}\\,l$)")
+    ax.legend(loc="best")
     ax = axes[2]
     ax.plot(realistic["Px"], realistic["Py"], color="tab:red", lw=1.0, label="pursuer")
     ax.plot(realistic["Ex"], realistic["Ey"], color="tab:green", lw=1.0, label="evader")
     ax.plot(realistic["Px"][0], realistic["Py"][0], "o", color="tab:red", ms=4)
     ax.plot(realistic["Ex"][0], realistic["Ey"][0], "o", color="tab:green", ms=4)
     ax.set_aspect("equal")
-    ax.set_xlabel("$X$")
-    ax.set_ylabel("$Y$")
+    ax.set_xlabel(_length("X", p))
+    ax.set_ylabel(_length("Y", p))
     ax.set_title(data.realistic_title)
-    ax.legend(fontsize=7)
+    ax.legend(loc="best")
     return fig
 
 
@@ -609,8 +668,10 @@ def fig8_mirror_projection_figure(p: GameParameters, cameras=None, samples: int 
     sy = np.concatenate([[1.1, 1.15, -1.2, 2.5 * p.y_c], rad * np.cos(ang)])
     samples = sx.size
     straight = Partition.from_params(p).classify(sx, sy).straight
-    fig, axes = plt.subplots(1, len(cameras), figsize=(6.6 * len(cameras), 5.0))
-    for ax, (title, cam, mirror) in zip(np.atleast_1d(axes), cameras):
+    fig, axes = plt.subplots(1, len(cameras), figsize=(WIDTH, 1.6 + WIDTH / max(len(cameras), 2)), squeeze=False,
+                             layout="constrained")
+    axes = axes[0]
+    for ax, (title, cam, mirror) in zip(axes, cameras):
         for key, segs in curves.items():
             for k, (cx, cy) in enumerate(segs):
                 xb, yb = cam.project_state(cx, cy)
@@ -628,13 +689,12 @@ def fig8_mirror_projection_figure(p: GameParameters, cameras=None, samples: int 
         ax.scatter(xb[straight], yb[straight], s=22, color="tab:orange", zorder=3, label="evader, $R_S$ (straight)")
         ax.scatter(xb[~straight], yb[~straight], s=22, color="tab:purple", zorder=3, label="evader, $R_R$ (rotate)")
         ax.scatter(tr.image[:, 0] / s, tr.image[:, 1] / s, marker="x", s=40, color="k", lw=0.8, zorder=4,
-                   label=f"ray-traced / {s:.3g} (resid. {rel:.0e})")
+                   label="ray-traced image / fitted scale")
         ax.set_aspect("equal")
-        ax.set_xlabel(r"$\bar x$")
-        ax.set_ylabel(r"$\bar y$")
-        ax.set_title(f"{title}\n$\\xi={cam.xi:.3f}$, $\\psi={cam.psi:.3f}$", fontsize=9)
-        ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.0, 1.0))
-    fig.tight_layout()
+        ax.set_xlabel(r"$\bar x$ (image plane)")
+        ax.set_ylabel(r"$\bar y$ (image plane)")
+        ax.set_title(f"{title}\n$\\xi={cam.xi:.3f}$, $\\psi={cam.psi:.3f}$; scale {s:.3g}, residual {rel:.0e}")
+    _legend_below(fig, axes[0], ncols=3)
     return fig
 
 
@@ -647,8 +707,9 @@ def image_partition_figure(p: GameParameters, cameras: Mapping[str, UnifiedCamer
     from .game.surfaces import SingularSurfaces
     from .image.strategy import ImageStrategy
     S = SingularSurfaces.from_params(p)
-    fig, axes = plt.subplots(1, len(cameras), figsize=(5.2 * len(cameras), 5.0))
-    axes = np.atleast_1d(axes)
+    fig, axes = plt.subplots(1, len(cameras), figsize=(WIDTH, 1.5 + WIDTH / max(len(cameras), 2)), squeeze=False,
+                             layout="constrained")
+    axes = axes[0]
     rng = np.random.default_rng(seed)
     ext = 4 * S.y_c
     rr = p.l + (1.6 * S.y_c - p.l) * np.sqrt(rng.random(detections))   # detections near the straight region
@@ -664,15 +725,15 @@ def image_partition_figure(p: GameParameters, cameras: Mapping[str, UnifiedCamer
         ax.plot(*cam.project_state(p.l * np.sin(a), p.l * np.cos(a)), color="0.4", lw=1, label="capture circle")
         xb, yb = cam.project_state(X, Y)
         d = st.decide(xb, yb)
-        ax.scatter(xb, yb, s=2, c=[colors[int(v)] for v in d.region], alpha=0.6)
-        ax.scatter([], [], s=6, c="tab:blue", label="straight (R_S)")
-        ax.scatter([], [], s=6, c="tab:orange", label="rotate (R_R)")
+        ax.scatter(xb, yb, s=2, c=[colors[int(v)] for v in d.region], alpha=0.6, rasterized=True)
+        ax.scatter([], [], s=8, c="tab:blue", label="detection: straight ($R_S$)")
+        ax.scatter([], [], s=8, c="tab:orange", label="detection: rotate ($R_R$)")
+        ax.scatter([], [], s=8, c="0.6", label="detection: captured")
         ax.set_aspect("equal")
-        ax.set_xlabel(r"$\bar x$")
-        ax.set_ylabel(r"$\bar y$")
-        ax.set_title(f"{cname}: xi={cam.xi:.3g}, psi={cam.psi:.3g}, z0={cam.z0:.3g}", fontsize=9)
-        ax.legend(fontsize=6, loc="lower right")
-    fig.tight_layout()
+        ax.set_xlabel(r"$\bar x$ (image plane)")
+        ax.set_ylabel(r"$\bar y$ (image plane)")
+        ax.set_title(f"{cname}: $\\xi={cam.xi:.3g}$, $\\psi={cam.psi:.3g}$, $z_0={cam.z0:.3g}$")
+    _legend_below(fig, axes[0], ncols=4)
     return fig
 
 
@@ -722,12 +783,12 @@ def hji_gap_figure(p: GameParameters, study: HjiFields) -> Figure:
     F = Synthesis.from_params(p, speed=speed).value(X, Y)
     value, error, _ = hji.group_extrapolation(hji.extrapolate(fields, X, Y), F.family)  # as value-hji: family orders
     gap = np.where(np.hypot(X, Y) > p.l, value - F.V, np.nan)
-    fig, ax = plt.subplots(figsize=(5.4, 5.4 * min(y_s / x_s, 1.6)))
+    fig, ax = _square(height=min(1.4 + 3.4 * y_s / x_s, 6.0))
     lim = float(np.nanpercentile(np.abs(gap), 99)) or 1e-3
     # rasterized: as vector PDF the 161 x 161 mesh is 26k paths and took seconds to write
     pc = ax.pcolormesh(X, Y, gap, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto", rasterized=True)
-    cb = fig.colorbar(pc, ax=ax, shrink=0.8)
-    cb.set_label(r"$T_{\mathrm{HJI}} - V_{\mathrm{synthesis}}$ (extrapolated)")
+    cb = fig.colorbar(pc, ax=ax, shrink=0.8, location="bottom")
+    cb.set_label(_time(p, r"gap $T_{\mathrm{HJI}} - V_{\mathrm{synthesis}}$ (extrapolated)"))
     z = np.abs(gap) / error
     ax.contour(X, Y, z, levels=[1.0], colors="0.35", linewidths=0.8, linestyles="--")
     ax.contour(X, Y, z, levels=[3.0], colors="k", linewidths=1.0)
@@ -736,13 +797,16 @@ def hji_gap_figure(p: GameParameters, study: HjiFields) -> Figure:
     ax.plot([], [], color="k", lw=1.0, label="gap = 3 error bars")
     th = np.linspace(0, np.pi / 2, 100)
     ax.fill(np.r_[0, p.l * np.sin(th)], np.r_[0, p.l * np.cos(th)], color="0.85")
+    ax.fill([], [], color="0.85", label="capture disc")
+    ax.plot([], [], color="tab:green", lw=3, label="UP, US (thick)")
+    ax.plot([], [], color="tab:green", lw=1.8, ls="--", label="BS (dashed)")
     ax.set_xlim(0, x_s)
     ax.set_ylim(0, y_s)
     ax.set_aspect("equal")
-    ax.set_xlabel("$x$")
-    ax.set_ylabel("$y$ (heading)")
-    ax.legend(loc="upper right", fontsize=7)
-    ax.set_title(f"HJI value minus the paper's synthesis, $V_e = {speed:g}$", fontsize=10)
+    ax.set_xlabel(_length("x", p))
+    ax.set_ylabel(_length("y", p, "(heading)"))
+    _legend_right(fig, ax)
+    ax.set_title(f"HJI value minus the paper's synthesis, $V_e = {speed:g}$")
     return fig
 
 
@@ -761,17 +825,17 @@ def hji_controls_figure(p: GameParameters, study: HjiFields) -> Figure:
     code[np.hypot(X, Y) <= p.l] = np.nan
     colors = ["#9ecae1", "#fdae6b", "#a1d99b", "#bcbddc"]
     names = ["straight", "rotate cw (toward +x)", "rotate ccw", "backward"]
-    fig, ax = plt.subplots(figsize=(5.4, 5.4 * min(y_s / x_s, 1.6)))
+    fig, ax = _square(height=min(0.8 + 3.6 * y_s / x_s, 6.0))
     ax.pcolormesh(X, Y, code, cmap=ListedColormap(colors), vmin=-0.5, vmax=3.5, shading="auto", rasterized=True)
     _draw_partition(ax, p, speed, "k", "Table 1", y_s)
-    ax.legend(handles=[Patch(color=c, label=n) for c, n in zip(colors, names)] +
-              [plt.Line2D([], [], color="k", label="Table 1: UP, TS, BS (dashed), US")], loc="upper right", fontsize=7)
+    fig.legend(handles=[Patch(color=c, label=n) for c, n in zip(colors, names)] +
+               [plt.Line2D([], [], color="k", label="Table 1: UP, TS, BS (dashed), US")], loc="outside right upper")
     ax.set_xlim(0, x_s)
     ax.set_ylim(0, y_s)
     ax.set_aspect("equal")
-    ax.set_xlabel("$x$")
-    ax.set_ylabel("$y$ (heading)")
-    ax.set_title(f"Pursuer controls from the HJI gradient, $h = {field.spec.h:g}$, $V_e = {speed:g}$", fontsize=10)
+    ax.set_xlabel(_length("x", p))
+    ax.set_ylabel(_length("y", p, "(heading)"))
+    ax.set_title(f"Pursuer controls from the HJI gradient, $h = {field.spec.h:g}$, $V_e = {speed:g}$")
     return fig
 
 
@@ -780,7 +844,7 @@ def value_bounds_axis_figure(p: GameParameters, data: AxisBounds) -> Figure:
     synthesis against ``y`` (``data.rows``: the evidence records of ``value-bounds`` with ``x == 0``)."""
     rows = data.rows
     speeds = sorted({r["speed"] for r in rows}, reverse=True)
-    fig, axes = plt.subplots(1, len(speeds), figsize=(5.2 * len(speeds), 4.0), squeeze=False)
+    fig, axes = plt.subplots(1, len(speeds), figsize=(WIDTH, 3.9), squeeze=False, layout="constrained")
     for ax, sp_ in zip(axes[0], speeds):
         rr = sorted((r for r in rows if r["speed"] == sp_), key=lambda r: r["y"])
         yv = np.array([r["y"] for r in rr])
@@ -792,8 +856,8 @@ def value_bounds_axis_figure(p: GameParameters, data: AxisBounds) -> Figure:
                     label="HJI (extrapolated)")
         ax.axvline(p.l * p.Vp_max / sp_, color="0.5", ls=":", lw=1)
         ax.text(p.l * p.Vp_max / sp_, ax.get_ylim()[1], " $y_c$", va="top", fontsize=8, color="0.4")
-        ax.set_xlabel("$y$ on the axis ($x = 0$)")
-        ax.set_ylabel("capture time")
-        ax.set_title(f"$V_e = {sp_:g}$", fontsize=10)
-        ax.legend(fontsize=7, loc="upper left")
+        ax.set_xlabel(_length("y", p, "on the axis ($x = 0$)"))
+        ax.set_ylabel(_time(p))
+        ax.set_title(f"$V_e = {sp_:g}$")
+    _legend_below(fig, axes[0][0], ncols=2)
     return fig

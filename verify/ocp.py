@@ -342,7 +342,9 @@ def _solve_one(args, warm: PursuerSolution | None = None) -> tuple[dict, Pursuer
     if do_general and value > 0:
         g = general_min_time(p, x, y, alpha, speed, N=60, warm=warm, structured=reply)
         out.update(general_T=g.T, general_action=g.first_action, general_switches=g.switches,
-                   general_converged=g.converged, general_status=g.status)
+                   general_converged=g.converged, general_status=g.status,
+                   # the first interval's wheel speeds: a rotation shorter than one interval shows only as their difference
+                   general_u0=g.controls[:, 0].tolist() if g.controls is not None else None)
     return out, g
 
 

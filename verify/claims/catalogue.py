@@ -153,7 +153,7 @@ _claim("lemma-2", "A cycle without capture", "Lemma 2, Fig. 6",
        "There is an evader behaviour switching between Ve_max and Ve for which Pi_P(Ve(t)) cycles "
        "forever without capture, while Pi_P(Ve_max) captures.",
        _SEC5, depends=("remark-2", "theorem-4"), requires_capture=True,
-       methods=("return-map-root", "long-run", "pi-vmax-captures"), expected=V,
+       methods=("return-map-root", "long-run", "pi-vmax-captures", "fig6-q1"), expected=V,
        expected_reason=("an explicit two-arc cycle (scipy root on the exact return map) simulated for 1000 periods without "
                         "capture; the cycle is unstable (a Floquet multiplier above one), reported with its drift"))
 _claim("theorem-2", "Instantaneous speed alone does not help", "Theorem 2",
@@ -288,5 +288,22 @@ _claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
 _CORR = "C Corrected statements"
 # corrected: optimal_control (universal-surface, partition-ocp)
 # corrected: section5 (proposition-1)
+_claim("proposition-1-corrected", "Proposition 1 where it holds: Regions I and II", "Proposition 1 (corrected)",
+       "Changed against the paper: Regions I and II of P(Ve) only (not Region III nor the US, where a straight-line evader "
+       "forces a later capture), and the value equality as a numerical two-sided bracket. Against an evader at constant "
+       "Ve, at sampled states of Regions I and II: no evader committed to a straight line forces a later capture than "
+       "J = J(Pi_P(Ve), Gamma_P(Ve)) against the pursuer's best reply (lower bound L <= J + 1e-5 (1 + J)); the strongest "
+       "evaders searched force no later capture than J + 2 dt against the best sampled-data pursuer feedback (upper "
+       "estimate U, a bound on V only as far as the search goes); and J agrees with the HJI value within one error bar. "
+       "Where L reaches J, V lies in [L, U] with J, so |J - V| <= U - L; beside the DS the committed line stays below J "
+       "and only the HJI value speaks for J = V. Not shown: that Pi_P(Ve) guarantees J against every evader.",
+       _CORR, depends=("table-1", "value-hji"), requires_capture=True, corrects="proposition-1",
+       methods=("lower-bound-lines", "upper-bound-feedback", "hji-within-bars"), expected=Status.FAILED,
+       expected_reason=("undecided at the default depth: on value-bounds' 17 states of Regions I and II of P(0.3) no straight "
+                        "line forces more than J (it reaches J at 14, falls short beside the DS at 3) and the HJI value "
+                        "agrees within one bar at all 17, but at (0.375, 3.125) l next to the US the best sampled pursuer "
+                        "(dt = 0.01) concedes J + 0.021 to an evader searched, beyond the 2 dt = 0.02 resolution: the upper "
+                        "side is undecided there; |J - V| <= U - L <= 6.3e-4 where both sides are decided (13 states)"),
+       cost=10)
 # corrected: camera (mirror-table)
 # corrected: appendix (lemma-10, theorem-5)

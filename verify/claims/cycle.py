@@ -118,14 +118,17 @@ def lemma_2(ctx: Context) -> Outcome:
     # the long runs (the orbit from q1, the witness under Pi_P(Ve(t)) and under Pi_P(Ve_max)) in one simulator batch
     # (two when the witness is the paper's example: one game per batch)
     q1_periods = ctx.samples(1000, 100)
-    q1_runs = [(q1_orbit, q1_periods + 0.5, False)] if q1_orbit is not None else []
+    q1_runs = [(q1_orbit, q1_periods + 0.5, False), (q1_orbit, q1_periods + 0.5, True)] if q1_orbit is not None else []
     w_runs = [(cyc, PERIODS + 0.5, False), (cyc, PERIODS + 0.5, True)] if cyc is not None else []
     if p is ctx.params:
         plays = play_cycles(p, q1_runs + w_runs) if q1_runs + w_runs else []
     else:
         plays = (play_cycles(ctx.params, q1_runs) if q1_runs else []) + (play_cycles(p, w_runs) if w_runs else [])
+    q1_fixed = None
     if q1_orbit is not None:
         _q1_long_run(q1_info, q1_orbit, q1_periods, plays.pop(0))
+        q1_fixed = plays.pop(0)
+    _fig6_check(out, ctx.params, q1_info, q1_orbit, q1_fixed)
     if cyc is None:
         fails = report.get("failures", [])
         grid = report.get("grid", {})
@@ -204,6 +207,96 @@ def lemma_2(ctx: Context) -> Outcome:
                if fixed.captured[0] else f"Pi_P(Ve_max) does not capture (ended by {fixed.ended_by[0]})")
     out.figures.append(_figure(ctx, p, cyc, fixed.trajectories[0], traj, q1_orbit if p is ctx.params else None))
     return out
+
+
+#: q1 is printed to four decimals: a start within half a unit of the last digit is the paper's q1 as far as it is printed
+Q1_ROUNDING = 0.5e-4
+
+
+def _nearest_two_arc_start(p: GameParameters, n: int = 5) -> tuple[tuple[float, float] | None, int]:
+    """The state nearest ``q1`` on an ``n x n`` grid of its rounding box (``+- Q1_ROUNDING`` l) that starts a checked
+    two-arc cycle, tried in order of distance (stops at the first): ``(state or None, starts tried)``."""
+    d = np.linspace(-Q1_ROUNDING, Q1_ROUNDING, n) * p.l
+    cand = sorted(((float(a), float(b)) for a in d for b in d), key=lambda c: math.hypot(*c))
+    for k, (a, b) in enumerate(cand, 1):
+        q = (p.q1[0] + a, p.q1[1] + b)
+        try:
+            find_cycle(p, q)
+            return q, k
+        except CycleError:
+            continue
+    return None, len(cand)
+
+
+def _fig6_check(out: Outcome, p: GameParameters, info: dict, orbit: Cycle | None, fixed_play) -> None:
+    """``fig6-q1``: Lemma 2's Fig. 6 from the paper's ``q1``: does ``Pi_P(Ve(t))`` cycle as drawn (arc C2 rotating at
+    ``Ve_max`` to ``q2``, arc C1 straight at ``Ve`` back to ``q1``), and does ``Pi_P(Ve_max)`` capture?
+
+    Counted (verified) when the play from ``q1`` cycles without capture and ``Pi_P(Ve_max)`` captures; when the
+    example fails the method is not counted (skipped: Lemma 2 is an existence statement and rests on the witness of
+    ``return-map-root``) and the failure is an erratum on the proof's construction.
+    """
+    q = tuple(p.q1)
+    if orbit is None:
+        if info.get("result") == "input":
+            out.method("fig6-q1", Status.SKIPPED, f"q1 = {q} is not a Lemma 2 start at these parameters: {info['reason']}")
+            return
+        out.method("fig6-q1", Status.SKIPPED, f"not counted: from q1 = {q} the play has no closed orbit ({info['result']}: "
+                                              f"{info['reason']}); the lemma rests on the witness of return-map-root")
+        if p == DEFAULTS:
+            out.erratum(kind="hypothesis", location="proof of Lemma 2, Fig. 6",
+                        printed="from q1 in R_S' - R_S the play rotates (C2) to q2, goes straight (C1) back to q1, and repeats",
+                        derived=f"from q1 = {q} the return map has no closed orbit: {info['reason']}",
+                        detail=("the construction needs more than q1 in R_S' - R_S: the rotating orbit must come back to "
+                                "the straight characteristic through q1 inside R_S' (see theorem-2's crossing map); Lemma 2 "
+                                "itself survives by the witness of return-map-root"))
+        return
+    lr = info.get("long_run", {})
+    cycles = lr.get("ended_by") == "t_max"
+    captures = fixed_play is not None and bool(fixed_play.captured[0])
+    T = float(fixed_play.capture_time[0]) if captures else None
+    two_arc = info["result"] == "two-arc cycle"
+    ev = orbit.trajectory.events
+    extra = [e[0] for e in ev if e[1] == "switch" and orbit.t_A + 1e-12 < e[0] < orbit.period - 1e-12]
+    arc = (extra[0] - orbit.t_A) if extra else 0.0
+    near, tried = (None, 0) if two_arc else _nearest_two_arc_start(p)
+    fig = {"q1": list(q), "two_arc_from_q1": two_arc, "extra_rotation_at_Ve": arc, "t_A": orbit.t_A, "t_B": orbit.t_B,
+           "stable": orbit.stable, "floquet_moduli": [abs(m) for m in orbit.multipliers], "periods": lr.get("periods"),
+           "ended_by": lr.get("ended_by"), "drift_max": lr.get("drift", {}).get("max"),
+           "pi_vmax_capture_time": T, "rounding_box_half_width_over_l": Q1_ROUNDING,
+           "nearest_two_arc_start": None if near is None else list(near), "rounding_box_starts_tried": tried}
+    out.evidence["fig6_from_q1"] = fig
+    what = (f"from q1 = {q} (the paper's example parameters, Ve_max for t_A = {orbit.t_A:.9g}, Ve for t_B = "
+            f"{orbit.t_B:.9g}, repeated): Pi_P(Ve(t)) {'cycles' if cycles else 'does not cycle'} on a "
+            f"{'stable' if orbit.stable else 'unstable'} closed orbit (Floquet moduli "
+            f"{', '.join(f'{abs(m):.4g}' for m in orbit.multipliers)}), {lr.get('periods')} periods ended by "
+            f"{lr.get('ended_by')}, largest drift at a period end {fig['drift_max']:.2g}; Pi_P(Ve_max) against the same "
+            f"evader {'captures at T = ' + format(T, '.6g') if captures else 'does not capture'}")
+    if not (cycles and captures):
+        out.method("fig6-q1", Status.SKIPPED, "not counted (the lemma rests on the witness of return-map-root): " + what)
+        if p == DEFAULTS:
+            out.erratum(kind="hypothesis", location="proof of Lemma 2, Fig. 6",
+                        printed="from q1 the play cycles indefinitely under Pi_P(Ve), while Pi_P(Ve_max) captures",
+                        derived=what, detail=("the paper's own example does not behave as drawn; Lemma 2 (existence) "
+                                              "survives by the witness of return-map-root"))
+        return
+    if two_arc:
+        shape = "the two arcs of Fig. 6 (C2 rotating, C1 straight), as drawn"
+    else:
+        shape = (f"not exactly the two arcs of Fig. 6: q2 lies just beyond the TS of P(Ve), so at the speed change the "
+                 f"pursuer rotates {arc:.3g} longer before going straight (a third arc of about {arc * p.Vp_max / p.b:.2g} "
+                 "rad of the pursuer's heading)")
+        if near is not None:
+            shape += (f"; the start ({near[0]:.5f}, {near[1]:.5f}), within the printed rounding of q1 (+-{Q1_ROUNDING:g} l; "
+                      f"{tried} starts tried nearest first), starts a checked two-arc cycle: Fig. 6 is the paper's q1 as "
+                      "far as it is printed, no erratum")
+    out.method("fig6-q1", Status.VERIFIED, what + "; the orbit has " + shape)
+    if not two_arc and near is None and p == DEFAULTS:
+        out.erratum(kind="typo", location="proof of Lemma 2, Fig. 6",
+                    printed="at q2 the DDR applies Pi_P(Ve) and moves in a straight line along C1 back to q1",
+                    derived=f"from q1 = {q} the closed orbit rotates {arc:.3g} longer at Ve before the straight arc",
+                    detail=("a third arc too short to see; the orbit still closes outside the capture disc and Pi_P(Ve_max) "
+                            "captures, so the corrected figure changes nothing of the lemma"))
 
 
 def _figure(ctx: Context, p: GameParameters, cyc: Cycle, capture_traj, long_traj, q1_orbit: Cycle | None) -> str:
@@ -366,16 +459,63 @@ def theorem_2(ctx: Context) -> Outcome:
                   "small part of R_S' - R_S next to it, elsewhere the rotating orbit never comes back to the characteristic "
                   "through the start" if map_["admit"] else
                   " (the crossing region, if any, is narrower than this grid)"))
-    ok_c = ok_a and n_all > 0
-    out.method("conclusion", Status.VERIFIED if ok_c else (Status.REFUTED if not ok_a else st_b),
-               ("" if ok_c else "NOT shown at these parameters ((a) failed or no witness of (b) was found); when it "
-                "passes, ") + ("(b) by the paper's example, where these parameters have no witness; " if ok_c and origin
-                               and found == 0 else "") + "shown: the strategies coincide outside R_S' - R_S (a), and from states of R_S' - R_S an evader switching "
-               "between Ve_max and Ve makes Pi_P(Ve(t)) cycle on a closed orbit outside the capture disc (b; for the long run "
-               "and Pi_P(Ve_max)'s capture see lemma-2), so capture under Pi_P(Ve(t)) is not guaranteed. Not shown: that no "
-               "other use of Ve(t) could help, and the payoff part of the theorem beyond this: the paper's Theorem 2 is an "
-               "argument about non-anticipative strategies, not a computation")
+    _conclusion(out, ctx, ok_a, witness, pw, origin if found == 0 else "")
     return out
+
+
+#: periods of theorem-2's re-run of the Lemma 2 witness (lemma-2 runs PERIODS; here the followable horizon, capped)
+CONCLUSION_PERIODS = 200
+
+
+def conclusion_verdict(ok_a: bool, inst: dict | None, fixed: dict | None) -> tuple[Status, str]:
+    """Theorem 2's conclusion for one witness, from the two plays of the same switching evader (pure: testable).
+
+    ``inst``: the play of ``Pi_P(Ve(t))`` (``captured``, ``ended_by``, ``min_distance_over_l``, ``periods``);
+    ``fixed``: that of ``Pi_P(Ve_max)`` (``captured``, ``capture_time``). Verified only if the grid comparison (a)
+    holds, ``Pi_P(Ve(t))`` runs the whole horizon uncaptured outside the disc (``J = inf`` over it) and
+    ``Pi_P(Ve_max)`` captures at a finite time; (a) failing refutes; a witness that is captured or stops early, or
+    ``Pi_P(Ve_max)`` not capturing, decides nothing (failed).
+    """
+    if not ok_a:
+        return Status.REFUTED, "(a) failed: the strategies do not agree outside R_S' - R_S as the argument needs"
+    if inst is None or fixed is None:
+        return Status.FAILED, "no Lemma 2 witness was found, so neither 'nor capture' nor 'nor reduce J' is witnessed"
+    if inst["captured"] or inst["ended_by"] != "t_max" or not inst["min_distance_over_l"] > 1.0:
+        return Status.FAILED, (f"the witness does not witness it: Pi_P(Ve(t)) against the switching evader ended by "
+                               f"{inst['ended_by']} (captured: {inst['captured']}) within {inst['periods']} periods")
+    if not fixed["captured"]:
+        return Status.FAILED, "Pi_P(Ve_max) does not capture against the same evader: no finite J to compare with"
+    return Status.VERIFIED, ""
+
+
+def _conclusion(out: Outcome, ctx: Context, ok_a: bool, witness: Cycle | None, pw: GameParameters, origin: str) -> None:
+    """``conclusion``: the Lemma 2 witness re-played (lemma-2's machinery: :func:`play_cycles`) under ``Pi_P(Ve(t))`` and
+    under ``Pi_P(Ve_max)`` against the same switching evader, over the periods a fixed-time schedule can follow it."""
+    inst = fixed = None
+    n = 0
+    if witness is not None:
+        n = min(followable_periods(witness), ctx.samples(CONCLUSION_PERIODS, 50))
+        a, b = play_cycles(pw, [(witness, n + 0.5, False), (witness, n + 0.5, True)], record=True, samples=8)
+        tr = a.trajectories[0].arrays()
+        inst = {"captured": bool(a.captured[0]), "ended_by": str(a.ended_by[0]), "periods": n,
+                "t_end": float(a.t_end[0]), "min_distance_over_l": float(np.min(np.hypot(tr["x"], tr["y"])) / pw.l)}
+        fixed = {"captured": bool(b.captured[0]),
+                 "capture_time": float(b.capture_time[0]) if b.captured[0] else None}
+    st, why = conclusion_verdict(ok_a, inst, fixed)
+    out.evidence["conclusion_plays"] = {"periods": n, "pi_ve_t": inst, "pi_vmax": fixed,
+                                        "start": None if witness is None else list(witness.q)}
+    if st is Status.VERIFIED:
+        detail = (origin + f"from the Lemma 2 witness q = ({witness.q[0]:.6g}, {witness.q[1]:.6g}) in R_S' - R_S, the "
+                  f"switching evader (Ve_max for {witness.t_A:.6g}, Ve for {witness.t_B:.6g}, repeated) is not captured by "
+                  f"Pi_P(Ve(t)) over {n} periods (t = {inst['t_end']:.6g}; min |x|/l = {inst['min_distance_over_l']:.6g}: "
+                  f"J = inf over the simulated horizon) while Pi_P(Ve_max) captures it at T = {fixed['capture_time']:.6g}: "
+                  "for this evader the instantaneous-speed strategy neither reduces J(Pi_P(Ve_max), .) nor captures, so "
+                  "it guarantees neither; with (a), Pi_P(Ve(t)) differs from Pi_P(Ve_max) only on R_S' - R_S. Not "
+                  "computed: the theorem's quantifier over every pursuer strategy that uses Ve(t) alone (only Pi_P(Ve(t)) "
+                  "is played), and the horizon is finite (lemma-2 runs 1000 periods)")
+    else:
+        detail = why + ("; the theorem's quantifier over every strategy using Ve(t) alone is not computed in any case")
+    out.method("conclusion", st, detail)
 
 
 def _crossing_map(p: GameParameters, step: float) -> dict:

@@ -46,8 +46,8 @@ def partition_label(u1: float, u2: float) -> str:
 
 #: two rotation senses whose replies differ by at most this (relative) are tied (the solves are accurate to ~1e-8)
 TURN_TIE_TOL = 1e-6
-#: an OCP line bound and the synthesis' value agree to this (relative, ``(1 + V)``): partition-ocp's capture-time
-#: verdict and the states ocp-multipliers compares at
+#: an OCP line bound and the synthesis' value agree to this (relative, ``(1 + V)``) at the states ocp-multipliers
+#: compares at (a looser screen than partition-ocp's :data:`BOUND_RTOL`: the multipliers are compared to 2e-2)
 VALUE_RTOL = 1e-4
 
 
@@ -96,25 +96,162 @@ def _stratified_states(Sy: Synthesis, per: int, rng) -> list[tuple[str, float, f
     return out
 
 
-@check("partition-ocp")
-def partition_ocp(ctx: Context) -> Outcome:
-    """First pursuer action and capture time: CasADi minimum-time play against the partition and the synthesis."""
-    out = Outcome()
-    rng = np.random.default_rng(ctx.seed + 4)
-    per = ctx.samples(18, 2, 36)  # >= 300 states over three parameter sets by default (issue 4), ~1000 over five when thorough
-    params_sets = variant_parameters(ctx.params, more=ctx.pick(False, thorough=True))
-    rows, summary, confirm = [], {}, []
+#: a line bound ``L`` and the synthesis' ``V`` are told apart beyond ``BOUND_RTOL (1 + V)`` (see :func:`classify_bound`)
+BOUND_RTOL = 1e-5
+#: the unstructured (60-interval) reply and the rotate-then-straight one agree to this (relative): the multiple
+#: shooting grid places the switch only to one interval
+GENERAL_RTOL = 2e-3
+
+#: what each class of :func:`classify_bound` says about the synthesis' V, the paper's value
+BOUND_MEANING = {
+    "above": ("the evader's committed line forces a capture later than V against the pursuer's best reply: the value is "
+              "at least L > V, so V is not the value (counts against the synthesis)"),
+    "within": ("the evader's best line forces V (to the tolerance): the value is at least V, so V is attained from below "
+               "(a lower-bound match; that the pursuer can also hold the evader to V is not tested by this method)"),
+    "below": ("consistent, not confirmed: the evader's best committed line forces less than V, so the line is not the "
+              "evader's optimal play there and this method bounds the value neither at V nor above it"),
+    "undecided": "no finite bound (no reply found) or no synthesis value: neither confirms nor refutes",
+}
+
+#: the classes of :func:`classify_first_action` that neither confirm nor refute the partition's first action
+NEUTRAL_ACTIONS = ("turn tie", "other turn against a sub-optimal line")
+
+
+def lower_bound(row: dict) -> float:
+    """The evader's line bound at one solved state: the smaller of the rotate-then-straight reply and the converged
+    unstructured reply (both are pursuer plays against the same committed line; the value is at least the best reply)."""
+    L = float(row["ocp_value"])
+    g = row.get("general_T")
+    if row.get("general_converged") and g is not None and math.isfinite(g):
+        L = min(L, float(g))
+    return L
+
+
+def classify_bound(L: float, V: float, rtol: float = BOUND_RTOL) -> str:
+    """Compare a lower bound ``L`` on the game value (the evader's best committed straight line against the pursuer's
+    best reply, Sec. 4.4's adjoint: the evader's optimal motion is a straight line) with the synthesis' ``V``.
+
+    Returns ``"above"`` (``L > V + tol``: V is not the value), ``"within"`` (``|L - V| <= tol``: the line forces V),
+    ``"below"`` (``L < V - tol``: consistent with V, not a confirmation) or ``"undecided"`` (a side not finite), with
+    ``tol = rtol (1 + |V|)`` (:data:`BOUND_MEANING`). A bound below the synthesis never counts against it.
+    """
+    if not (math.isfinite(L) and math.isfinite(V)):
+        return "undecided"
+    tol = rtol * (1 + abs(V))
+    return "above" if L > V + tol else "below" if L < V - tol else "within"
+
+
+def classify_first_action(partition_action: str, ocp_action: str, turn_tie: bool, bound_class: str) -> str:
+    """The OCP's first pursuer action (its best reply to the evader's committed line) against the partition's (Table 1).
+
+    ``"agree"``; ``"turn tie"`` (both rotate, opposite senses, and the OCP's two senses give the same time to
+    :data:`TURN_TIE_TOL`: the OCP prefers neither); ``"other turn against a sub-optimal line"`` (both rotate, opposite
+    senses, at a state whose line bound lies below V: a pursuer that knows the evader's committed line, which is not
+    the evader's optimal play there, turns toward the side that line goes, which the game's pursuer cannot know);
+    ``"disagree"`` otherwise. The two middle classes neither confirm nor refute (:data:`NEUTRAL_ACTIONS`).
+    """
+    if partition_action == ocp_action:
+        return "agree"
+    if str(partition_action).startswith("rotate") and str(ocp_action).startswith("rotate"):
+        if turn_tie:
+            return "turn tie"
+        if bound_class == "below":
+            return "other turn against a sub-optimal line"
+    return "disagree"
+
+
+def classify_rows(rows: list[dict], rtol: float = BOUND_RTOL) -> list[dict]:
+    """Each solved row with its signed gap ``gap = L - V`` (:func:`lower_bound`), its :func:`classify_bound` class and
+    its :func:`classify_first_action` class (new dicts; the inputs are not changed)."""
+    out = []
+    for r in rows:
+        L, V = lower_bound(r), float(r["synthesis_value"])
+        cls = classify_bound(L, V, rtol)
+        out.append({**r, "lower_bound": L, "gap": L - V if math.isfinite(L) and math.isfinite(V) else None,
+                    "bound": cls,
+                    "action_class": classify_first_action(r["partition_action"], r["ocp_action"], bool(r.get("turn_tie")), cls)})
+    return out
+
+
+def stratum_table(rows: list[dict]) -> dict[str, dict]:
+    """Per stratum of classified rows (:func:`classify_rows`): counts of the bound classes, the signed gaps
+    ``L - V`` (min, max), and the first-action classes."""
+    out: dict[str, dict] = {}
+    for r in rows:
+        s = out.setdefault(r["stratum"], {"n": 0, "above": 0, "within": 0, "below": 0, "undecided": 0,
+                                          "min_gap": math.inf, "max_gap": -math.inf, "first_action": {}})
+        s["n"] += 1
+        s[r["bound"]] += 1
+        if r["gap"] is not None:
+            s["min_gap"], s["max_gap"] = min(s["min_gap"], r["gap"]), max(s["max_gap"], r["gap"])
+        s["first_action"][r["action_class"]] = s["first_action"].get(r["action_class"], 0) + 1
+    for s in out.values():
+        if not math.isfinite(s["min_gap"]):
+            s["min_gap"] = s["max_gap"] = None
+    return out
+
+
+def _fmt_table(table: dict[str, dict], strata=None) -> str:
+    """One line per stratum: ``name: above/within/below of n, L - V in [min, max]``."""
+    parts = []
+    for k, s in table.items():
+        if strata is not None and k not in strata:
+            continue
+        rng = (f"L - V in [{s['min_gap']:+.2g}, {s['max_gap']:+.2g}]" if s["min_gap"] is not None else "no finite gap")
+        parts.append(f"{k}: {s['above']} above / {s['within']} within / {s['below']} below of {s['n']}, {rng}")
+    return "; ".join(parts)
+
+
+#: intervals of the unstructured solve (:func:`~verify.ocp.solve_batch` uses 60)
+GENERAL_N = 60
+
+
+def _short_rotation_sense(r: dict) -> bool:
+    """Where the structured reply rotates for less than one interval of the unstructured grid (``t1 < T/N``), that
+    grid can only blend the rotation into its first interval's drive, so its first action reads as straight; the
+    first interval's turning sense (the sign of ``u1 - u2``, clockwise if positive) is what it resolves. True if that
+    sense is the OCP's rotation."""
+    ph, u0 = r.get("phases"), r.get("general_u0")
+    if not (ph and u0 and str(r["ocp_action"]).startswith("rotate") and r["general_action"] in ("straight", "backward")):
+        return False
+    if not (0 < ph[0] < r["ocp_value"] / GENERAL_N):
+        return False
+    turn = u0[0] - u0[1]
+    return turn > 0 if r["ocp_action"] == "rotate_cw" else turn < 0
+
+
+def _structure_confirmed(r: dict) -> bool:
+    """The unstructured reply confirms rotate-then-straight at a row: at most one switch, the same first action (either
+    rotation where the OCP's senses tie; the same turning sense of the first interval where the rotation is shorter
+    than one interval, :func:`_short_rotation_sense`) and the same time to :data:`GENERAL_RTOL`."""
+    return bool(r.get("general_converged")) and (
+        (r["general_action"] == r["ocp_action"] or (r.get("turn_tie") and str(r["general_action"]).startswith("rotate"))
+         or _short_rotation_sense(r))
+        and (r.get("general_switches") or 0) <= 1
+        and abs(r["general_T"] - r["ocp_value"]) <= GENERAL_RTOL * (1 + r["ocp_value"]))
+
+
+def _compute_solves(params: GameParameters, per: int, more: bool, seed: int, jobs: int) -> dict:
+    """The OCP solves of ``partition-ocp``: stratified states of :func:`variant_parameters`, each solved by
+    :func:`~verify.ocp.solve_batch` (the evader's best line, the structured and the general reply), IPOPT's own outer
+    maximization at the first state of every stratum, and the partition's action and the synthesis' V at each.
+
+    Returns plain data: ``{"parameter_sets", "rows", "confirm"}`` (rows unclassified: see :func:`classify_rows`).
+    """
+    rng = np.random.default_rng(seed + 4)
+    params_sets = variant_parameters(params, more=more)
+    rows, confirm = [], []
     for k, p in enumerate(params_sets):
         Sy = Synthesis.from_params(p)   # built once per parameter set: its tables take seconds
         states = _stratified_states(Sy, per, rng)
-        res = solve_batch(p, [(a, c) for _, a, c in states], p.Ve_max, jobs=ctx.jobs)
+        res = solve_batch(p, [(a, c) for _, a, c in states], p.Ve_max, jobs=jobs)
         # the outer maximization ran solver-free (closed-form scan); IPOPT's own outer maximization confirms it
         # at the first state of every stratum
         first_of: dict[str, int] = {}
         for i, (name, _, _) in enumerate(states):
             first_of.setdefault(name, i)
         first = list(first_of.values())
-        conf = solve_batch(p, [states[i][1:] for i in first], p.Ve_max, jobs=ctx.jobs, general=False, outer="ipopt")
+        conf = solve_batch(p, [states[i][1:] for i in first], p.Ve_max, jobs=jobs, general=False, outer="ipopt")
         for i, r in zip(first, conf):
             confirm.append({"params": k, "stratum": states[i][0], "x": states[i][1], "y": states[i][2],
                             "scan_value": res[i]["value"], "ipopt_value": r["value"],
@@ -125,70 +262,195 @@ def partition_ocp(ctx: Context) -> Outcome:
         cl, F = part.classify(xs, ys), Sy.value(xs, ys)
         for (stratum, a, c), r, u1, u2, V in zip(states, res, cl.u1, cl.u2, F.V):
             act = partition_label(float(u1), float(u2))
-            dv = r["value"] - float(V)
-            rows.append({"params": k, "stratum": stratum, "x": a, "y": c, "partition_action": act, "ocp_action": r["action"],
-                         "ocp_value": r["value"], "synthesis_value": float(V), "value_gap": dv,
+            rows.append({"params": k, "stratum": stratum, "x": a, "y": c, "alpha": r["alpha"], "partition_action": act,
+                         "ocp_action": r["action"], "ocp_value": r["value"], "synthesis_value": float(V),
                          "general_action": r.get("general_action"), "general_T": r.get("general_T"),
                          "general_switches": r.get("general_switches"), "general_converged": r.get("general_converged"),
+                         "general_status": r.get("general_status"), "general_u0": r.get("general_u0"),
+                         "phases": r.get("phases"),
                          "turn_times": r.get("turn_times"), "turn_tie": _turn_tie(r, act)})
-    for row in rows:
-        s = summary.setdefault(row["stratum"], {"n": 0, "action_agree": 0, "value_agree": 0, "worst_value_gap": 0.0})
-        s["n"] += 1
-        s["action_agree"] += row["partition_action"] == row["ocp_action"]
-        ok_v = abs(row["value_gap"]) <= VALUE_RTOL * (1 + row["synthesis_value"])
-        s["value_agree"] += ok_v
-        s["worst_value_gap"] = max(s["worst_value_gap"], abs(row["value_gap"]))
+    return {"parameter_sets": [q.to_dict() for q in params_sets], "rows": rows, "confirm": confirm}
+
+
+def _solves_cache_dir():
+    import os
+    from pathlib import Path
+    from .._io import ROOT
+    return Path(os.environ.get("VERIFY_OCP_CACHE", ROOT / ".cache" / "ocp"))
+
+
+def partition_solves(ctx: Context) -> dict:
+    """:func:`_compute_solves` at the run's parameters, depth and seed, shared by ``partition-ocp`` and
+    ``partition-ocp-corrected`` through a file cache.
+
+    The two claims run in different worker processes (``verify.runner``), so an in-process cache would not reach
+    the second; the solves (about 40 s) are written once under ``.cache/ocp/`` (``VERIFY_OCP_CACHE``) keyed by the
+    parameters, the depth's sample counts, the seed, the toolkit's code hash and the package versions, so a change
+    of any of them solves afresh; a lock file keeps two processes from solving the same set twice. The answers do not
+    depend on ``jobs`` (:func:`~verify.ocp.solve_batch` cuts its warm-start chains the same way for any).
+    """
+    import fcntl
+    import hashlib
+    import json
+    import os
+    import tempfile
+    from .._io import versions
+    from ..runner import code_hash
+    per = ctx.samples(18, 2, 36)  # >= 300 states over three parameter sets by default (issue 4), ~1000 over five when thorough
+    more = ctx.pick(False, thorough=True)
+    key_data = {"params": ctx.params.to_dict(), "per": per, "more": more, "seed": ctx.seed, "code": code_hash(),
+                "versions": versions(("numpy", "scipy", "casadi"))}
+    key = hashlib.sha256(json.dumps(key_data, sort_keys=True, default=str).encode()).hexdigest()[:32]
+    d = _solves_cache_dir()
+    d.mkdir(parents=True, exist_ok=True)
+    path = d / f"partition-{key}.json"
+    with open(d / f"partition-{key}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if path.exists():
+            try:
+                data = json.loads(path.read_text())
+                data["from_cache"] = True
+                return data
+            except (OSError, ValueError):
+                pass   # a damaged file: solve again
+        data = _compute_solves(ctx.params, per, more, ctx.seed, ctx.jobs)
+        fd, tmp = tempfile.mkstemp(prefix="partition-", suffix=".json", dir=d)
+        with os.fdopen(fd, "w") as fh:
+            json.dump(data, fh)   # inf and nan as JSON's Infinity/NaN: read back exactly
+        os.replace(tmp, path)
+        data["from_cache"] = False
+        return data
+
+
+def _outer_check(confirm: list[dict]) -> tuple[dict, list[dict]]:
+    """The scan's outer maximization against IPOPT's at the confirmation states: evidence and the states where the
+    scan found a worse line (beyond 1e-6 (1 + V): the two refinements' tolerances, the maximum being flat)."""
+    short = [c for c in confirm if c["scan_minus_ipopt"] < -1e-6 * (1 + c["ipopt_value"])]
+    return {"method": ("solver-free closed-form scan over 144 headings and 2001 rotation times with bounded refinements "
+                       "(ocp.best_straight_line), IPOPT solving the pursuer's reply to the line found; value = the smaller "
+                       "reply. Confirmed by IPOPT's own outer maximization (72 headings, each an IPOPT solve) at the first "
+                       "state of every stratum"),
+            "confirmed_states": len(confirm), "scan_below_ipopt": len(short),
+            "largest_abs_difference": max((abs(c["scan_minus_ipopt"]) for c in confirm), default=None),
+            "states": confirm}, short
+
+
+#: what the capture-time tolerance covers, stated in the evidence of both partition claims
+TOLERANCE_NOTE = (
+    f"L and V are told apart beyond {BOUND_RTOL:g} (1 + V). The pursuer's replies are solved to ~1e-9 (IPOPT tol 1e-10; "
+    "the closed-form reply refined to 1e-12 in the rotation time); the synthesis inverts its characteristics to a "
+    "residual of 1e-9 (1 + |X|); the evader's heading is located by a bounded search to about sqrt(eps)|alpha| + 1e-10 "
+    "(~5e-8 rad), which at a kinked maximum (the line where two pursuer replies cross) costs up to |dT/dalpha| x 5e-8, "
+    "below 1e-6 here; the scan and IPOPT's own outer maximization agree to the largest difference reported. A missed "
+    "heading only lowers L (any committed line is a lower bound), so the tolerance matters for 'within', never for "
+    "'above': L is a lower bound up to the optimality of the pursuer's reply, which the unstructured multiple-shooting "
+    "solve checks (L is the smaller of the two replies).")
+
+
+def _bound_erratum(out: Outcome, rows: list[dict], parameter_sets: list[dict], claim: str | None = None) -> dict:
+    """The ``false`` erratum of ``partition-ocp``'s capture time: the state where the evader's line exceeds V most."""
+    w = max((r for r in rows if r["bound"] == "above"), key=lambda r: r["gap"])
+    q = parameter_sets[w["params"]]
+    witness = {"parameters": {k: q[k] for k in ("l", "b", "Vp_max", "Ve_max", "Ve")}, "stratum": w["stratum"],
+               "x": w["x"], "y": w["y"], "evader_heading_alpha_rad": w.get("alpha"), "lower_bound_L": w["lower_bound"],
+               "synthesis_V": w["synthesis_value"], "L_minus_V": w["gap"], "pursuer_reply": w["ocp_action"],
+               "structured_reply_T": w["ocp_value"], "general_reply_T": w.get("general_T")}
+    strata = sorted({r["stratum"] for r in rows if r["bound"] == "above"})
+    out.erratum(
+        kind="false", location="Sec. 4.2-4.3, Table 1 (Region III, US)",
+        printed=("the time-optimal play of the partition (in Region III rotate in place until aligned, then straight, with "
+                 "the evader fleeing along the axis) gives the capture time, the same as minimum-time optimal control"),
+        derived=(f"in {', '.join(strata)} an evader committed to one straight line forces a later capture than the "
+                 f"synthesis of that play: at ({w['x']:.6g}, {w['y']:.6g}) with b = {q['b']:g}, Ve_max = {q['Ve_max']:g} "
+                 f"(l = {q['l']:g}, Vp = {q['Vp_max']:g}) the line bound is {w['lower_bound']:.6g} > V = "
+                 f"{w['synthesis_value']:.6g} (by {w['gap']:.3g})"),
+        detail=("CasADi/IPOPT minimum-time replies of the pursuer (rotate-then-straight, and an unstructured 60-interval "
+                "multiple-shooting solve that found no better reply) to an evader committed to its best straight line "
+                "(heading alpha, clockwise from the pursuer's initial heading); since the evader can commit to that "
+                "line, the value is at least the smaller reply, above the synthesis's V"),
+        witness=witness, **({"claim": claim} if claim else {}))
+    return witness
+
+
+@check("partition-ocp")
+def partition_ocp(ctx: Context) -> Outcome:
+    """First pursuer action and capture time: CasADi minimum-time play against the partition and the synthesis.
+
+    The OCP value at a state is the evader's best committed straight line against the pursuer's best reply: a LOWER
+    bound on the game value. It counts against the synthesis only where it exceeds V (:func:`classify_bound`); a bound
+    below V is consistent with it and confirms nothing.
+    """
+    out = Outcome()
+    data = partition_solves(ctx)
+    rows = classify_rows(data["rows"])
+    table = stratum_table(rows)
     n = len(rows)
-    act_tied = [r for r in rows if r["partition_action"] != r["ocp_action"] and r["turn_tie"]]
-    act_bad = [r for r in rows if r["partition_action"] != r["ocp_action"] and not r["turn_tie"]]
-    val_bad = [r for r in rows if abs(r["value_gap"]) > VALUE_RTOL * (1 + r["synthesis_value"])]
-    gen_ok = [r for r in rows if r["general_converged"]]
-    gen_confirms = [r for r in gen_ok if (r["general_action"] == r["ocp_action"]
-                                          or (r["turn_tie"] and str(r["general_action"]).startswith("rotate")))
-                    and (r["general_switches"] or 0) <= 1
-                    and abs(r["general_T"] - r["ocp_value"]) <= 2e-3 * (1 + r["ocp_value"])]
+    outer, scan_short = _outer_check(data["confirm"])
     out.evidence.update({
-        "states": n, "parameter_sets": [q.to_dict() for q in params_sets], "by_stratum": summary,
-        "first_action_disagreements": act_bad[:10], "first_action_ties": len(act_tied), "tied_examples": act_tied[:5],
+        "states": n, "parameter_sets": data["parameter_sets"], "by_stratum": table,
+        "bound_classes": BOUND_MEANING, "tolerance": TOLERANCE_NOTE, "outer_maximization": outer,
+        "solves_from_cache": data.get("from_cache", False),
+        "gap_sign": "gap = L - V, L the evader's line bound (a lower bound on the value), V the synthesis",
         "tie_rule": (f"the OCP's two rotation senses give the same time to {TURN_TIE_TOL:g} (1 + T) against the evader's "
                      "line (ocp.reply_by_turn_sense; the solves are accurate to ~1e-8): the OCP prefers neither, so a "
                      "partition action of the other rotation is a tie, and so is a general solve's"),
-        "capture_time_disagreements": sorted(val_bad, key=lambda r: -abs(r["value_gap"]))[:10],
-        "general_solves_converged": len(gen_ok), "general_confirms_structure": len(gen_confirms),
-        "note": ("ocp_value is the evader's best straight line against the pursuer's best response (a lower bound on the game "
-                 "value); a positive value_gap means the synthesis' value is below what the evader can force.")})
-    strata_bad = sorted({r["stratum"] for r in act_bad})
-    tied_strata = sorted({r["stratum"] for r in act_tied})
-    out.method("first-action", Status.VERIFIED if not act_bad else Status.REFUTED,
-               f"{n - len(act_bad) - len(act_tied)} of {n} states: the OCP's first pursuer action equals the partition's"
-               + (f"; at {len(act_tied)} (in {tied_strata}) the partition takes the other rotation where the OCP's two "
-                  f"rotation senses tie to {TURN_TIE_TOL:g} (1 + T) against the evader's best line (its maximum lies where "
-                  "the two turns cross)" if act_tied else "")
-               + (f"; {len(act_bad)} disagree, in {strata_bad}" if act_bad else ""))
-    worst = max((abs(r["value_gap"]) for r in rows), default=0.0)
-    by = {k: f"{v['value_agree']}/{v['n']}" for k, v in summary.items()}
-    # the scan maximizes over twice IPOPT's headings: it may find a better line (scan above), never a worse one
-    # beyond the two refinements' tolerance (1e-9 in alpha; the maximum is flat, so ~1e-8 in value)
-    scan_short = [c for c in confirm if c["scan_minus_ipopt"] < -1e-6 * (1 + c["ipopt_value"])]
-    out.evidence["outer_maximization"] = {
-        "method": ("solver-free closed-form scan over 144 headings and 2001 rotation times with bounded refinements "
-                   "(ocp.best_straight_line), IPOPT solving the pursuer's reply to the line found; value = the smaller "
-                   "reply. Confirmed by IPOPT's own outer maximization (72 headings, each an IPOPT solve) at the first "
-                   "state of every stratum"),
-        "confirmed_states": len(confirm), "scan_below_ipopt": len(scan_short),
-        "largest_abs_difference": max((abs(c["scan_minus_ipopt"]) for c in confirm), default=None),
-        "states": confirm}
-    cap_status = Status.REFUTED if val_bad else Status.VERIFIED
-    if scan_short:
-        cap_status = Status.FAILED
-    out.method("capture-time", cap_status,
-               f"{n - len(val_bad)} of {n} states agree to 1e-4 (1 + V); worst gap {worst:.3g}; by stratum {by}; the "
-               f"solver-free outer maximization agrees with IPOPT's at {len(confirm) - len(scan_short)} of {len(confirm)} "
-               f"sampled states" + (" (undecided: the scan found a worse line than IPOPT)" if scan_short else ""))
+        "rows_by_state": [{k: r[k] for k in ("params", "stratum", "x", "y", "partition_action", "ocp_action", "general_action",
+                                             "lower_bound", "synthesis_value", "gap", "bound", "action_class")} for r in rows],
+    })
+    # first action
+    acts = {c: [r for r in rows if r["action_class"] == c] for c in ("agree", "disagree") + NEUTRAL_ACTIONS}
+    bad = acts["disagree"]
+    out.evidence["first_action_disagreements"] = bad[:10]
+    out.evidence["first_action_neutral_examples"] = [r for c in NEUTRAL_ACTIONS for r in acts[c][:3]]
+    neutral = "; ".join(f"{len(acts[c])} {c} (in {sorted({r['stratum'] for r in acts[c]})})" for c in NEUTRAL_ACTIONS if acts[c])
+    decided = n - sum(len(acts[c]) for c in NEUTRAL_ACTIONS)
+    out.method("first-action", Status.VERIFIED if not bad and acts["agree"] else Status.REFUTED if bad else Status.FAILED,
+               f"{len(acts['agree'])} of {decided} decided states: the OCP's first pursuer action (its best reply to the "
+               f"evader's best line) equals the partition's" + (f"; {len(bad)} disagree, in {sorted({r['stratum'] for r in bad})}"
+                                                                 if bad else "")
+               + (f"; neither confirming nor refuting: {neutral} (a tie of the OCP's two rotation senses to "
+                  f"{TURN_TIE_TOL:g} (1 + T), or the other turn of a pursuer that knows a committed line that forces less "
+                  "than V)" if neutral else ""))
+    # capture time: a lower bound counts one way
+    above = [r for r in rows if r["bound"] == "above"]
+    within = [r for r in rows if r["bound"] == "within"]
+    below = [r for r in rows if r["bound"] == "below"]
+    out.evidence["capture_time_above"] = sorted(above, key=lambda r: -r["gap"])[:10]
+    out.evidence["capture_time_below_examples"] = sorted(below, key=lambda r: r["gap"])[:5]
+    summary = (f"{len(above)} above V, {len(within)} within, {len(below)} below (consistent, not confirmed) of {n} states "
+               f"(tolerance {BOUND_RTOL:g} (1 + V)); signed gaps L - V by stratum: {_fmt_table(table)}; the solver-free "
+               f"outer maximization agrees with IPOPT's at {len(data['confirm']) - len(scan_short)} of "
+               f"{len(data['confirm'])} sampled states")
+    if above:
+        w = _bound_erratum(out, rows, data["parameter_sets"])
+        out.method("capture-time", Status.REFUTED,
+                   f"the synthesis' V is not the value where the evader's committed line forces later capture: {summary}; "
+                   f"worst at ({w['x']:.4g}, {w['y']:.4g}) in {w['stratum']}: L = {w['lower_bound_L']:.6g} > V = "
+                   f"{w['synthesis_V']:.6g}")
+    elif scan_short or below or any(r["bound"] == "undecided" for r in rows):
+        out.method("capture-time", Status.FAILED,
+                   f"undecided: no bound above V, but V is not attained at every state: {summary}"
+                   + (" (the scan found a worse line than IPOPT)" if scan_short else ""))
+    else:
+        out.method("capture-time", Status.VERIFIED, f"the evader's best line forces V at every state: {summary}")
     out.figures.append(_trajectories_figure(ctx))
-    out.method("general-confirms-structure", Status.VERIFIED if len(gen_confirms) == len(gen_ok) and gen_ok else Status.FAILED,
+    gen_ok = [r for r in rows if r["general_converged"]]
+    unconf = [r for r in gen_ok if not _structure_confirmed(r)]
+    better = [r for r in unconf if r["general_T"] < r["ocp_value"] - GENERAL_RTOL * (1 + r["ocp_value"])]
+    out.evidence["general_not_confirming"] = [
+        {k: r.get(k) for k in ("params", "stratum", "x", "y", "ocp_action", "general_action", "general_switches",
+                               "ocp_value", "general_T", "general_status", "turn_tie", "turn_times")} for r in unconf]
+    short = [r for r in gen_ok if _structure_confirmed(r) and _short_rotation_sense(r)]
+    out.method("general-confirms-structure",
+               Status.VERIFIED if gen_ok and len(gen_ok) == n and not unconf else Status.FAILED,
                f"the multiple-shooting solve (60 intervals, no assumed structure) converged at {len(gen_ok)} of {n} states and "
-               f"confirmed rotate-then-straight (at most one switch, same first action or either rotation where the OCP ties, same time to 2e-3) at {len(gen_confirms)}")
+               f"confirmed rotate-then-straight (at most one switch, same first action or either rotation where the OCP "
+               f"ties, same time to {GENERAL_RTOL:g}) at {len(gen_ok) - len(unconf)}"
+               + (f" ({len(short)} of them where the structured rotation lasts less than one of the {GENERAL_N} intervals "
+                  f"(t1 < T/{GENERAL_N}): there the grid blends it into the first interval, read as straight, whose turning "
+                  f"sense u1 - u2 is the OCP's)" if short else "")
+               + (f"; not at {len(unconf)} (listed under general_not_confirming), of which {len(better)} with a shorter "
+                  "time than the structured reply" if unconf else ""))
     return out
 
 

@@ -345,6 +345,36 @@ def _straight_play_stays_between(p, v, X, Y, Xc, Yc, k: int = 64) -> np.ndarray:
 
 
 # ----- Proposition 1 ---------------------------------------------------------------------------------
+#: |L - J| <= LINE_TOL (1 + J) counts as equal: the OCP line value is converged to ~1e-7 (IPOPT, closed-form reply)
+LINE_TOL = 1e-5
+
+
+def line_bound_verdict(J: float, L: float, tol: float = LINE_TOL) -> str:
+    """A lower bound on the value against ``J``: ``"agree"``, ``"below"`` or ``"above"`` (Proposition 1).
+
+    ``L`` is what an evader committed to one straight line forces against the pursuer's best reply, a lower bound
+    on the value ``V``. Only ``L > J + tol (1 + J)`` contradicts ``J = V`` (the evader forces more than ``J``);
+    ``L < J - tol (1 + J)`` is consistent with ``J = V`` and no confirmation of it (the line is not the evader's
+    best play, or the search missed it); within the tolerance the bound reaches ``J``.
+    """
+    t = tol * (1 + abs(J))
+    if L > J + t:
+        return "above"
+    if L < J - t:
+        return "below"
+    return "agree"
+
+
+def _line_bound_counts(rows) -> str:
+    n = len(rows)
+    c = {k: sum(r["line_bound"] == k for r in rows) for k in ("agree", "below", "above")}
+    conf = sum(bool(r.get("confirmed")) for r in rows)
+    return (f"{c['agree']}/{n} agree" + (f", {c['below']} lower bound below J (consistent, not a confirmation)"
+                                          if c["below"] else "")
+            + (f", {c['above']} line forces more than J ({conf} confirmed by the closed-form scan and the general OCP)"
+               if c["above"] else ""))
+
+
 @check("proposition-1")
 def proposition_1(ctx: Context) -> Outcome:
     """At constant ``Ve``: the closed-loop ``J(Pi_P(Ve), Gamma_P(Ve))`` against the value (CasADi, independent)."""
@@ -373,12 +403,13 @@ def proposition_1(ctx: Context) -> Outcome:
                                        [a], [c]) for (_, a, c), r in zip(states, ocp)])
     for (name, a, c), J, Vs, r, pl_line in zip(states, play.capture_time, V_syn, ocp, lines):
         J_line = float(pl_line.capture_time[0]) if pl_line.captured[0] else str(pl_line.ended_by[0])
-        ok = abs(J - r["value"]) <= 1e-5 * (1 + r["value"])
+        verdict = line_bound_verdict(float(J), r["value"])
+        ok = verdict == "agree"
         agree += ok
         row = {"region": name, "x": a, "y": c, "J_closed_loop": float(J), "synthesis_V": float(Vs), "ocp_value": r["value"],
-               "J_pi_ve_vs_best_line": J_line, "agree": bool(ok)}
+               "J_pi_ve_vs_best_line": J_line, "agree": bool(ok), "line_bound": verdict}
         rows.append(row)
-        if not ok and r["value"] > J:
+        if verdict == "above":
             # before calling it a counterexample, confirm the pursuer's best reply to that line without IPOPT
             # (a dense closed-form scan of rotate-then-straight replies) and by the unstructured OCP
             row["best_reply_scan"] = best_reply_scan(p, a, c, r["alpha"], v, t_hi=float(J) + 1.0, n=4001)
@@ -394,7 +425,13 @@ def proposition_1(ctx: Context) -> Outcome:
     out.method("closed-loop-vs-synthesis", Status.VERIFIED if gap_syn <= 1e-8 else Status.REFUTED,
                f"the simulated J(Pi_P(Ve), Gamma_P(Ve)) equals the synthesised V at {len(rows)} states to {gap_syn:.2g}")
     by = {n: [r for r in rows if r["region"] == n] for n in ("I", "II", "III")}
-    summary = ", ".join(f"Region {n}: {sum(r['agree'] for r in rs)}/{len(rs)}" for n, rs in by.items())
+    summary = "; ".join(f"Region {n}: " + _line_bound_counts(rs) for n, rs in by.items())
+    short = [r for r in rows if r["line_bound"] == "below"]
+    if short:
+        summary += ("; where the line falls short of J it is a lower bound below J, consistent with J = V and no "
+                    "confirmation of it: " + ", ".join(f"({r['x']:.4g}, {r['y']:.4g}) Region {r['region']}: L = "
+                                                       f"{r['ocp_value']:.6g} < J = {r['J_closed_loop']:.6g}"
+                                                       for r in short[:3]))
     if below:
         w = max(below, key=lambda r: r["ocp_value"] - r["J_closed_loop"])
         st = Status.REFUTED
@@ -410,10 +447,13 @@ def proposition_1(ctx: Context) -> Outcome:
             detail=("the closed-loop J is simulated exactly; the bound is the pursuer's best rotate-then-straight reply to the "
                     "line by a dense closed-form scan (no solver), matching IPOPT, and the unstructured OCP finds no faster "
                     "reply. The proof's step 'Gamma_P(Ve) is optimal for the evader' fails where the partition's Region III "
-                    "play is not optimal (see partition-ocp, universal-surface); in Regions I and II the equality holds."))
+                    "play is not optimal (see partition-ocp, universal-surface); in Regions I and II no straight line forces more than J "
+                    "(proposition-1-corrected)."))
     else:
+        # a lower bound counts one way: only a line forcing more than J (confirmed) refutes; one below J decides nothing
         st = Status.VERIFIED if agree == len(rows) else Status.FAILED
-        detail = f"closed loop against the OCP value: {summary}"
+        detail = (f"closed loop against the OCP value: {summary}"
+                  + ("" if agree == len(rows) else "; undecided where the line does not reach J or is not confirmed"))
     out.method("closed-loop-vs-ocp", st, detail)
     _closed_loop_vs_hji(out, p, v, X, Y, play.capture_time, [s[0] for s in states], ctx)
     return out
@@ -468,3 +508,143 @@ def _closed_loop_vs_hji(out: Outcome, p, v: float, X, Y, J, regions, ctx: Contex
     out.method("closed-loop-vs-hji", st, "J(Pi_P(V), Gamma_P(V)) against the HJI value: " + "; ".join(parts) + note
                + ("; J lies below the value beyond three error bars: Gamma_P(V) is not the evader's best reply there"
                   if beyond else ""))
+
+
+# ----- Proposition 1, corrected ------------------------------------------------------------------------
+#: the families of the synthesis the corrected Proposition 1 holds on: Region I (straight) and Region II (rotate, then
+#: straight, below the TS); Region III (and the US) is where the straight-line evader of proposition-1 forces more
+CORRECTED_FAMILIES = {1: "I", 3: "II"}
+
+
+def bracket_verdicts(rows, tol_lower: float = LINE_TOL, tol_upper: float = 0.02) -> dict:
+    """The three decisions of ``proposition-1-corrected`` from per-state rows (pure: testable on synthetic rows).
+
+    Each row has ``J`` (the exact closed loop ``J(Pi_P(Ve), Gamma_P(Ve))``), ``lower`` (``L``: the evader's best
+    committed straight line against the pursuer's best reply, a lower bound on ``V``), ``upper`` (``U``: the latest
+    capture the strongest evaders searched force against the best of the sampled pursuer feedbacks, ``None`` if one
+    escaped), ``hji`` and ``hji_error`` (``None`` outside the HJI box). A lower bound counts one way: ``L > J + tol``
+    refutes ``J = V``, ``L < J - tol`` is consistent and decides nothing. ``U`` bounds ``V`` only as far as the
+    evader search goes, so ``U < J`` refutes nothing and ``U > J + tol_upper`` leaves the upper side undecided.
+    ``tol_lower`` is relative (``tol (1 + J)``); ``tol_upper`` absolute (the sampled loop's ``2 dt``).
+
+    Returns ``{"lower": (status, counts), "upper": ..., "hji": ..., "decided_equal": [...], "widths": [...]}``.
+    """
+    lo = {"agree": [], "below": [], "above": []}
+    up_ok, up_bad = [], []
+    h_within, h_mid, h_beyond, h_out = [], [], [], []
+    decided, widths = [], []
+    for r in rows:
+        J = r["J"]
+        v = line_bound_verdict(J, r["lower"], tol_lower)
+        lo[v].append(r)
+        u = r["upper"]
+        upper_ok = u is not None and math.isfinite(u) and u <= J + tol_upper
+        (up_ok if upper_ok else up_bad).append(r)
+        if v == "agree" and upper_ok:
+            decided.append(r)
+            widths.append(max(u - r["lower"], 0.0))
+        if r.get("hji") is None or r.get("hji_error") is None or not (r["hji_error"] > 0):
+            h_out.append(r)
+            continue
+        z = abs(J - r["hji"]) / r["hji_error"]
+        (h_within if z <= 1 else h_beyond if z > 3 else h_mid).append(r)
+    st_lo = Status.REFUTED if lo["above"] else Status.VERIFIED if rows else Status.FAILED
+    st_up = Status.VERIFIED if rows and not up_bad else Status.FAILED
+    st_h = (Status.REFUTED if h_beyond else Status.VERIFIED if h_within and not h_mid and not h_out else Status.FAILED)
+    return {"lower": (st_lo, lo), "upper": (st_up, (up_ok, up_bad)), "hji": (st_h, (h_within, h_mid, h_beyond, h_out)),
+            "decided_equal": decided, "widths": widths}
+
+
+def corrected_states(p, v: float, ctx: Context):
+    """States of Regions I and II of ``P(v)`` for ``proposition-1-corrected``: value-bounds' states
+    (:func:`~verify.claims.value.bounds_states`: on the y-axis below ``y_c``, in Regions I and II from the HJI lattice,
+    beside the DS) restricted to the two families, with the HJI fields and orders they are read on."""
+    from ..game import hji
+    from ..game.reference import hji_states
+    from .value import _lattice_step, bounds_states
+    fields = hji.solve_sequence(p, v, hji.reference_depth(p, v, ctx.depth))
+    lx, ly = hji_states(p, v, _lattice_step(ctx))
+    fam = Synthesis.from_params(p, speed=v).value(lx, ly).family
+    _, _, orders = hji.group_extrapolation(hji.extrapolate(fields, lx, ly), fam, None)
+    rng = np.random.default_rng(ctx.seed + 41)
+    states = bounds_states(p, v, (lx, ly), fam, hji.extrapolate(fields, lx, ly).reached, rng, ctx.samples(6, 3, 12))
+    xs, ys = np.array([s[1] for s in states]), np.array([s[2] for s in states])
+    keep = np.isin(Synthesis.from_params(p, speed=v).value(xs, ys).family, list(CORRECTED_FAMILIES))
+    return [s for s, k in zip(states, keep) if k], fields, orders
+
+
+@check("proposition-1-corrected")
+def proposition_1_corrected(ctx: Context) -> Outcome:
+    """Proposition 1 where it holds: Regions I and II of ``P(Ve)``, bracketed by a lower and an upper bound and the HJI value.
+
+    The same machinery as ``proposition-1`` and ``value-bounds``: ``J`` by the exact closed loop
+    (:func:`~verify.game.simulate.simulate`), ``L`` and ``U`` by value-bounds' ``_bounds_for_speed`` (best
+    committed straight line against the best reply; three sampled-data pursuer feedbacks against the strongest
+    evaders searched), the HJI value extrapolated over three grids with its error bar.
+    """
+    from .value import _bounds_for_speed
+    out = Outcome()
+    p = ctx.params
+    v = p.Ve
+    states, fields, orders = corrected_states(p, v, ctx)
+    if not states:
+        out.method("lower-bound-lines", Status.FAILED, f"no sampled state of Regions I or II of P({v:g}) inside the HJI box")
+        return out
+    xs, ys = np.array([s[1] for s in states]), np.array([s[2] for s in states])
+    play = simulate(p, PartitionStrategy(p, v), EvaderStrategy(p, v), xs, ys)
+    bounds, info = _bounds_for_speed(p, v, fields, states, orders, ctx, general=False)
+    rows = []
+    for b, J, cap, end in zip(bounds, play.capture_time, play.captured, play.ended_by):
+        rows.append({**b, "region": b["family"], "J": float(J) if cap else math.inf, "J_ended_by": str(end)})
+    uncaught = [r for r in rows if not math.isfinite(r["J"])]
+    tol_u = 2 * info["dt"]
+    d = bracket_verdicts([r for r in rows if math.isfinite(r["J"])], LINE_TOL, tol_u)
+    st_lo, lo = d["lower"]
+    st_up, (up_ok, up_bad) = d["upper"]
+    st_h, (hw, hm, hb, ho) = d["hji"]
+    if uncaught:
+        st_lo = st_lo if st_lo is Status.REFUTED else Status.FAILED
+    out.evidence.update({
+        "speed": v, "states": rows, "runs": info, "grids": [f.spec.h for f in fields],
+        "tolerances": {"lower": f"|L - J| <= {LINE_TOL:g} (1 + J): the line's best reply is converged to ~1e-7",
+                       "upper": f"U <= J + {tol_u:g} (2 dt, the sampled loop's resolution)",
+                       "hji": "|J - HJI| <= one error bar agrees; beyond three refutes; between: undecided"},
+        "decided_equal": [{"x": r["x"], "y": r["y"], "region": r["region"], "J": r["J"], "lower": r["lower"],
+                           "upper": r["upper"]} for r in d["decided_equal"]],
+        "max_bracket_width_where_decided": max(d["widths"], default=None),
+        "reading": ("L <= V always (up to the optimality of the pursuer's reply); V <= U only as far as the evader search "
+                    "found the worst evader; where L reaches J and U <= J + 2 dt, |J - V| <= U - L"),
+    })
+
+    def regs(rs):
+        return ", ".join(f"{n}: {sum(r['region'] == n for r in rs)}" for n in CORRECTED_FAMILIES.values())
+    short = lo["below"]
+    out.method("lower-bound-lines", st_lo,
+               f"{len(rows)} states of Regions I and II of P({v:g}) ({regs(rows)}): the evader's best committed straight "
+               f"line forces more than J(Pi_P(Ve), Gamma_P(Ve)) at {len(lo['above'])}"
+               + (f" (worst L - J = {max(r['lower'] - r['J'] for r in lo['above']):.3g})" if lo["above"] else "")
+               + f"; it reaches J (|L - J| <= {LINE_TOL:g} (1 + J)) at {len(lo['agree'])} ({regs(lo['agree'])})"
+               + (f" and falls short at {len(short)} ({regs(short)}; by up to {max(r['J'] - r['lower'] for r in short):.3g}, "
+                  f"at {', '.join(r['kind'] for r in short[:4])}): a lower bound below J is consistent with J = V and no "
+                  "confirmation of it" if short else "")
+               + (f"; {len(uncaught)} closed-loop play(s) not captured ({[r['J_ended_by'] for r in uncaught][:3]}): undecided"
+                  if uncaught else ""))
+    worst_up = max((r["upper"] - r["J"] for r in up_ok), default=float("nan"))
+    out.method("upper-bound-feedback", st_up,
+               f"against {info['straight_line_headings']} straight lines, the HJI evader, Gamma_P(Ve) and the lower bound's "
+               f"line, the best of three sampled-data pursuers (dt = {info['dt']:g}: Pi_P({v:g}) with a US band, the "
+               f"HJI-gradient pursuer, pursuit) captures by J + {tol_u:g} at {len(up_ok)} of {len(rows) - len(uncaught)} "
+               f"states (largest U - J {worst_up:+.3g})"
+               + (f"; later or never at {[(round(r['x'], 3), round(r['y'], 3), r['upper']) for r in up_bad[:4]]}: undecided "
+                  "(U is an upper estimate, not a bound against every evader)" if up_bad else "")
+               + ". This bounds V from above only as far as the evader search goes: a guarantee of Pi_P(Ve) against "
+                 "every evader is not computed")
+    out.method("hji-within-bars", st_h,
+               f"J against the HJI value (h = {[f.spec.h for f in fields]} l): within one error bar at {len(hw)}, between "
+               f"one and three at {len(hm)}, beyond three at {len(hb)}, outside the HJI box at {len(ho)}"
+               + (f"; median bar {float(np.median([r['hji_error'] for r in hw + hm + hb])):.2g}" if hw + hm + hb else ""))
+    n_dec = len(d["decided_equal"])
+    out.evidence["summary"] = (f"J = V decided to within U - L <= {max(d['widths'], default=float('nan')):.3g} at {n_dec} of "
+                               f"{len(rows)} states (where L reaches J and U <= J + {tol_u:g}); elsewhere the HJI value "
+                               "alone speaks for it")
+    return out

@@ -100,13 +100,17 @@ def straight_evader(heading) -> StraightLines:
 @dataclass(frozen=True)
 class SampledPlay:
     """Per game: ``capture_time`` (``inf`` if not captured by ``t_max``), the mean forward speed of the pursuer
-    ``mean_nu`` and the fraction of holds in which it rotated in place, ``rotating``."""
+    ``mean_nu`` and the fraction of holds in which it rotated in place, ``rotating``; ``min_distance``, the smallest
+    pursuer-evader distance at the start and the ends of the holds played, and ``min_monitor``, the smallest value of
+    the ``monitor(x, y)`` of :func:`play_sampled_matches` at the same instants (``None`` without a monitor)."""
 
     capture_time: np.ndarray
     mean_nu: np.ndarray
     rotating: np.ndarray
     dt: float
     t_max: float
+    min_distance: np.ndarray | None = None
+    min_monitor: np.ndarray | None = None
 
 
 def rotation_limited_hold(params: GameParameters, dt: float, max_turn: float = 0.1) -> float:
@@ -133,13 +137,15 @@ def play_sampled(params: GameParameters, pursuer: Pursuer | Callable, evader: Ev
 
 
 def play_sampled_matches(params: GameParameters, matches, speed: float, dt: float = 0.01,
-                         t_max: float = 30.0) -> list[SampledPlay]:
+                         t_max: float = 30.0, monitor: Callable | None = None) -> list[SampledPlay]:
     """Play several :class:`~verify.game.simulate.Match` es in one lockstep loop: one :class:`SampledPlay` per match,
     as :func:`play_sampled` gives for each alone (the arithmetic is per game; each distinct pursuer or evader object
     is called once per hold on all its live games, and an evader's ``games`` are indices within its match).
 
     A match's ``pursuer`` may be a plain function ``(x, y) -> (u1, u2)``; its ``schedule``, ``t_max`` and
-    ``max_events`` are not used (every evader runs at ``speed`` until ``t_max``).
+    ``max_events`` are not used (every evader runs at ``speed`` until ``t_max``). ``monitor``: a function
+    ``(x, y) -> values`` of reduced states whose smallest value along each run is kept (``SampledPlay.min_monitor``;
+    a captured game's minimum stops at its last hold).
     """
     matches = list(matches)
     if not matches:
@@ -172,6 +178,8 @@ def play_sampled_matches(params: GameParameters, matches, speed: float, dt: floa
     steps = np.zeros(n)
     t = 0.0
     d_prev = np.hypot(x0, y0)
+    d_min = d_prev.copy()
+    mon_min = np.asarray(monitor(x0, y0), float).copy() if monitor is not None else None
     while live.size and t < t_max - 1e-12:
         x, y = _reduced(Px[live], Py[live], th[live], Ex[live], Ey[live])
         tt, vv = np.full(live.size, t), np.full(live.size, float(speed))
@@ -187,6 +195,9 @@ def play_sampled_matches(params: GameParameters, matches, speed: float, dt: floa
         rot[live] += (np.abs(nu) < 1e-12) & (np.abs(om) > 0)
         steps[live] += 1
         d = np.hypot(Ex[live] - Px[live], Ey[live] - Py[live])
+        d_min[live] = np.minimum(d_min[live], d)
+        if mon_min is not None:
+            mon_min[live] = np.minimum(mon_min[live], monitor(*_reduced(Px[live], Py[live], th[live], Ex[live], Ey[live])))
         hit = d <= l
         if hit.any():
             a, c = d_prev[live][hit], d[hit]
@@ -197,4 +208,5 @@ def play_sampled_matches(params: GameParameters, matches, speed: float, dt: floa
     with np.errstate(invalid="ignore", divide="ignore"):
         mean_nu, rotating = nu_sum / steps, rot / steps
     cut = np.cumsum([0] + sizes)
-    return [SampledPlay(T[i:j], mean_nu[i:j], rotating[i:j], dt, t_max) for i, j in zip(cut[:-1], cut[1:])]
+    return [SampledPlay(T[i:j], mean_nu[i:j], rotating[i:j], dt, t_max, d_min[i:j],
+                        None if mon_min is None else mon_min[i:j]) for i, j in zip(cut[:-1], cut[1:])]

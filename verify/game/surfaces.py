@@ -19,7 +19,7 @@ from derivations.paths import barrier, transition_surface
 from derivations.symbols import Ve, Vp, b, l, phi, rho_v, s
 from ..params import GameParameters, barrier_closes, switch_limit_angle, usable_part_angle
 
-__all__ = ["SingularSurfaces", "quartic_coefficients", "quartic_value", "quartic_positive_roots"]
+__all__ = ["SingularSurfaces", "quartic_coefficients", "quartic_value", "quartic_positive_roots", "smallest_positive_root"]
 
 FloatArray = np.ndarray
 
@@ -243,3 +243,23 @@ def quartic_positive_roots(surfaces: SingularSurfaces, phi_: float, precise: boo
     d = np.polyder(c)
     real = real - np.polyval(c, real) / np.polyval(d, real)
     return np.sort(real)
+
+
+def smallest_positive_root(surfaces: SingularSurfaces, phi_: FloatArray) -> FloatArray:
+    """``r_phi = min R_phi`` (Lemma 4): the smallest positive root of ``F_phi`` (Eq. (A.2)) at each angle.
+
+    Computed from the quartic alone (it does not consult the TS). Per distinct angle:
+    :func:`quartic_positive_roots`, redone with 60-digit mpmath where two roots nearly coincide
+    (relative gap below ``1e-3``: ``phi -> 0``, where the TS root and the next tend to ``y_c``) or
+    where the float64 search finds none. ``nan`` where ``R_phi`` is empty.
+    """
+    phi_ = np.asarray(phi_, dtype=float)
+    uniq, inv = np.unique(phi_.ravel(), return_inverse=True)
+    out = np.full(uniq.shape, np.nan)
+    for i, p in enumerate(uniq):
+        R = quartic_positive_roots(surfaces, p)
+        if len(R) == 0 or (len(R) > 1 and np.min(np.diff(R) / R[1:]) < 1e-3):
+            R = quartic_positive_roots(surfaces, p, precise=True)
+        if len(R):
+            out[i] = R[0]
+    return out[inv].reshape(phi_.shape)

@@ -14,9 +14,10 @@ import re
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
-from ..registry import ERRATUM_KINDS, deviates
+from ..registry import ERRATUM_KINDS, ERRATUM_RULE, STATUS_RULE, deviates
 from .equations import display_math
 from .escape import claim_label, safe_math
+from .findings import findings
 from .graph import dependency_graph_tikz
 from .records import STATUSES, UNKNOWN, status_key
 
@@ -249,6 +250,8 @@ def template_context(results: Mapping[str, Any], figure_dir: Path, tex_dir: Path
         "sections": [{"title": _section_title(s), "claims": sections[s]}
                      for s in sorted(sections, key=_section_key)],
         "verdict": _verdict(claims, errata),
+        "findings": findings(claims, top_errata),
+        "rules": {"status": STATUS_RULE, "erratum": ERRATUM_RULE},
         "errata": errata,
         "graph": dependency_graph_tikz(claims) if claims else "",
         "parameters": [(k, v, _PARAMETER_NOTES.get(k, "")) for k, v in params.items()],

@@ -12,7 +12,8 @@ import re
 import unicodedata
 from typing import Any
 
-__all__ = ["latex_escape", "plain_text", "heading", "claim_label", "format_number", "safe_math", "verbatim"]
+__all__ = ["latex_escape", "plain_text", "heading", "claim_label", "format_number", "safe_math", "verbatim",
+           "math_text", "derivation_label", "caption_text"]
 
 _VERBATIM_WIDTH = 96    # columns of a verbatim block (tracebacks, multi-line strings)
 
@@ -278,3 +279,150 @@ def verbatim(text: str) -> str:
         lines.append(line)
     body = "\n".join(lines).replace(r"\end{Verbatim}", r"\end {Verbatim}")
     return "\\begin{Verbatim}[fontsize=\\footnotesize,frame=leftline]\n" + body + "\n\\end{Verbatim}"
+
+
+# ----- text with math: derivation labels and figure captions ---------------------------------------
+def _balanced(math: str) -> bool:
+    """Whether math-mode text has balanced braces (outside ``\\{``/``\\}``) and no paragraph break or ``$``."""
+    depth, i = 0, 0
+    while i < len(math):
+        ch = math[i]
+        if ch == "\\":
+            i += 2
+            continue
+        depth += {"{": 1, "}": -1}.get(ch, 0)
+        if depth < 0 or ch == "$":
+            return False
+        i += 1
+    return depth == 0 and not re.search(r"\n\s*\n", math)
+
+
+def _math_segments(text: str) -> list[tuple[bool, str]] | None:
+    """``text`` split at unescaped ``$`` into (is_math, piece); None when the dollars do not pair up."""
+    pieces = re.split(r"(?<!\\)\$", text)
+    if len(pieces) % 2 == 0:
+        return None
+    return [(i % 2 == 1, piece) for i, piece in enumerate(pieces)]
+
+
+def math_text(text: Any) -> str:
+    """Free text in which ``$...$`` segments are math: the math is kept, everything else escaped.
+
+    Parameters
+    ----------
+    text : Any
+        The text (``str`` of it); ``None`` gives "".
+
+    Returns
+    -------
+    str
+        Each ``$...$`` segment as ``\\ensuremath{...}`` (made safe with :func:`safe_math`), the
+        rest through :func:`latex_escape`. Unpaired dollars, or a segment whose braces do not
+        balance, are escaped as text, so that a malformed label can never break the build.
+    """
+    if text is None:
+        return ""
+    segments = _math_segments(str(text))
+    if segments is None:
+        return latex_escape(text)
+    return "".join((r"\ensuremath{" + safe_math(piece) + "}" if _balanced(piece) else latex_escape("$" + piece + "$"))
+                   if is_math else latex_escape(piece) for is_math, piece in segments)
+
+
+_LATEX_MATH = re.compile(r"\\[A-Za-z]+|[\^_{}]")
+
+
+def derivation_label(label: Any) -> str:
+    """A derivation step's label: math where it is written as math, else escaped text.
+
+    Parameters
+    ----------
+    label : Any
+        The label a check gave :meth:`verify.registry.Outcome.derive`: plain text, text with
+        ``$...$`` math, or (as most checks write it) math-mode LaTeX without dollars, such as
+        ``\\dot x \\;(\\omega,\\nu)``.
+
+    Returns
+    -------
+    str
+        With dollars, :func:`math_text`; without, a label holding control words, ``^``, ``_`` or
+        braces is typeset as math (when its braces balance), anything else escaped.
+    """
+    s = "" if label is None else str(label)
+    if "$" in s:
+        return math_text(s)
+    if _LATEX_MATH.search(s) and _balanced(s):
+        return r"\ensuremath{" + safe_math(s) + "}"
+    return latex_escape(s)
+
+
+# Plain-text names of the paper's symbols, as checks write them in captions, and their math.
+_SYMBOLS = [(re.compile(r"(?<![A-Za-z0-9_\\])" + pattern + r"(?![A-Za-z0-9_])"), tex) for pattern, tex in (
+    (r"Pi_P\(Ve_max\)", r"\Pi_{P(V_e^{\max})}"), (r"Pi_P\(Ve\)", r"\Pi_{P(V_e)}"),
+    (r"Gamma_P\(Ve_max\)", r"\Gamma_{P(V_e^{\max})}"), (r"Gamma_P\(Ve\)", r"\Gamma_{P(V_e)}"),
+    (r"P\(Ve_max\)", r"P(V_e^{\max})"), (r"P\(Ve\)", r"P(V_e)"),
+    (r"R_S'", r"R_S'"), (r"R_R'", r"R_R'"), (r"R_S", r"R_S"), (r"R_R", r"R_R"),
+    (r"Ve_max", r"V_e^{\max}"), (r"Vp_max", r"V_p^{\max}"), (r"Ve", r"V_e"), (r"Vp", r"V_p"),
+    (r"rho_v", r"\rho_v"), (r"rho_d", r"\rho_d"), (r"y_c", r"y_c"), (r"s_c", r"s_c"),
+    (r"q1", r"q_1"), (r"q2", r"q_2"), (r"phi_TS", r"\phi_{TS}"), (r"T_HJI", r"T_{\mathrm{HJI}}"),
+)]
+
+
+def _symbol_pieces(text: str) -> list[tuple[bool, str]]:
+    """Plain text cut into (is_math, piece) at the known symbol names (their math as the piece)."""
+    out: list[tuple[bool, str]] = []
+    i = 0
+    while i < len(text):
+        best = None
+        for pattern, tex in _SYMBOLS:
+            m = pattern.search(text, i)
+            if m and (best is None or m.start() < best[0].start()):
+                best = (m, tex)
+        if best is None:
+            out.append((False, text[i:]))
+            break
+        m, tex = best
+        if m.start() > i:
+            out.append((False, text[i:m.start()]))
+        out.append((True, tex))
+        i = m.end()
+    return out
+
+
+def caption_text(text: Any) -> str:
+    """A figure caption: ``$...$`` math kept, the paper's symbols written in plain text typeset as math.
+
+    Parameters
+    ----------
+    text : Any
+        The caption a check gave :meth:`verify.registry.Context.save_figure`.
+
+    Returns
+    -------
+    str
+        As :func:`math_text`, and outside the math the names ``R_S``, ``R_S'``, ``Pi_P(Ve)``,
+        ``Pi_P(Ve_max)``, ``Gamma_P(Ve)``, ``P(Ve_max)``, ``Ve_max``, ``Ve``, ``rho_v``, ``y_c``,
+        ``q1``... (whole words only) become their symbols; ``A - B`` between two symbols is one
+        formula with a minus sign. Everything else is escaped.
+    """
+    if text is None:
+        return ""
+    segments = _math_segments(str(text)) or [(False, str(text))]
+    pieces: list[tuple[bool, str]] = []
+    for is_math, piece in segments:
+        if is_math:
+            pieces.append((True, piece) if _balanced(piece) else (False, "$" + piece + "$"))
+        else:
+            pieces.extend(_symbol_pieces(piece))
+    merged: list[tuple[bool, str]] = []
+    for is_math, piece in pieces:
+        if (is_math and len(merged) >= 2 and merged[-2][0] and not merged[-1][0]
+                and merged[-1][1].strip() in ("-", "+", "=", "<", ">", "<=", ">=")):
+            op = {"<=": r"\le", ">=": r"\ge"}.get(merged[-1][1].strip(), merged[-1][1].strip())
+            merged[-2:] = [(True, f"{merged[-2][1]} {op} {piece}")]
+        elif is_math and merged and merged[-1][0]:
+            merged[-1] = (True, merged[-1][1] + " " + piece)
+        else:
+            merged.append((is_math, piece))
+    return "".join(r"\ensuremath{" + safe_math(piece) + "}" if is_math else latex_escape(piece)
+                   for is_math, piece in merged)

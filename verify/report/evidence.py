@@ -1,185 +1,405 @@
-"""Evidence to LaTeX: any JSON value a check records, typeset readably and within bounds.
+"""Evidence to LaTeX: any JSON value a check records, typeset readably in about a page.
 
-A check may record anything JSON can hold. :func:`render_evidence` chooses a form
-by shape (a description list, a number list with its range, a table of records,
-a verbatim block) and caps the amount shown, so that a page stays readable
-however much a check records; ``results.json`` keeps everything.
+A check may record anything JSON can hold. :func:`render_evidence` chooses a form by shape: a
+description list of a dict's entries, a table of a list of records (or of a dict of records), a
+number list with its count and range, a verbatim block for multi-line text. What does not fit is
+summarised, never dropped silently: a long list shows its first rows, the count and the JSON path
+where ``results.json`` keeps it whole (``claims.<id>.evidence.<key>...``); a structure nested too
+deep is named by its shape and path. Nothing is ever printed as a cut JSON text.
+
+The amount shown is chosen per claim: the renderer tries a few levels of detail, from generous to
+terse, and keeps the first whose estimated height fits about one page (:data:`PAGE_LINES`).
 """
 from __future__ import annotations
 
-import json
 import math
+import re
+from dataclasses import dataclass
 from typing import Any
 
 from .escape import format_number, latex_escape, verbatim
 
-__all__ = ["render_evidence", "compact", "format_value"]
+__all__ = ["render_evidence", "compact", "format_value", "json_path", "PAGE_LINES"]
 
-# Evidence rendering limits, to keep a page readable however much a check records.
-_MAX_DEPTH = 4          # LaTeX allows 6 nested lists; keep room for the surrounding ones
-_HEAD_NUMBERS = 6       # numbers shown of a long numeric list
+#: About how many lines of text a claim's evidence may take (a page of the report holds about 60).
+PAGE_LINES = 52
+
 _INLINE_NUMBERS = 8     # a numeric list this short is shown whole
-_MAX_ITEMS = 20         # items shown of a long list of non-numbers
-_MAX_STRING = 1500      # characters shown of a long string
+_HEAD_NUMBERS = 6       # numbers shown of a longer one
+_MAX_STRING = 600       # characters shown of a long string (its path names the whole text)
+_VERBATIM_LINES = 14    # lines shown of a multi-line string
+_INLINE_CHARS = 48      # a nested value this short (as text) is shown inline in a table cell
+_TABLE_COLUMNS = 6      # columns of one table; more keys are split over several tables
+_LONG_KEY = 40          # characters; longer evidence keys are typeset as body text, not as a label
+_CHARS_PER_LINE = 100   # of body text, to estimate heights
 
 
+@dataclass(frozen=True)
+class _Limits:
+    """One level of detail: rows of a table or items of a list, entries of a dict, levels of nesting shown."""
+
+    rows: int
+    keys: int
+    depth: int
+
+
+_LEVELS = (_Limits(8, 24, 4), _Limits(6, 16, 3), _Limits(4, 12, 3), _Limits(3, 8, 2), _Limits(2, 6, 2),
+           _Limits(2, 4, 1))
+
+
+@dataclass(frozen=True)
+class _Block:
+    """Rendered LaTeX and an estimate of its height in lines."""
+
+    tex: str
+    lines: float
+
+
+# ----- paths into results.json -------------------------------------------------------------------
+_PLAIN_KEY = re.compile(r"^[A-Za-z0-9_\-]+$")
+
+
+def json_path(base: str, key: Any) -> str:
+    """The path of ``key`` below ``base``: ``base.key``, ``base["odd key"]`` or ``base[3]``.
+
+    Parameters
+    ----------
+    base : str
+        The path so far (for example ``claims.lemma-1.evidence``); may be empty.
+    key : str or int
+        A dict key or a list index.
+
+    Returns
+    -------
+    str
+        The joined path, in the dotted form a reader types into ``jq`` (keys that are not plain
+        identifiers are quoted).
+    """
+    if isinstance(key, int):
+        return f"{base}[{key}]"
+    key = str(key)
+    if _PLAIN_KEY.match(key):
+        return f"{base}.{key}" if base else key
+    quoted = key.replace("\\", "\\\\").replace('"', '\\"')
+    return f'{base}["{quoted}"]'
+
+
+def _where(path: str) -> str:
+    """``results.json, <path>`` typeset (the path breakable)."""
+    if not path:
+        return r"results.json"
+    return r"results.json, \texttt{" + latex_escape(path, breakable=True) + "}"
+
+
+def _note(text: str, path: str) -> str:
+    """A small italic remark that names where the whole value is kept."""
+    return rf"{{\footnotesize\emph{{({text}; full: }}{_where(path)}\emph{{)}}}}"
+
+
+# ----- shapes ------------------------------------------------------------------------------------
 def _is_number(v: Any) -> bool:
     """A JSON number (booleans are not numbers here)."""
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
-def _scalar(v: Any) -> str:
+def _is_scalar(v: Any) -> bool:
+    return not isinstance(v, (dict, list, tuple))
+
+
+def _describe(v: Any) -> str:
+    """A few words for a nested value's shape: ``dict of 5 keys (a, b, ...)``, ``list of 12 items``."""
+    if isinstance(v, dict):
+        names = ", ".join(str(k) for k in list(v)[:4]) + (", ..." if len(v) > 4 else "")
+        return f"dict of {len(v)} {'key' if len(v) == 1 else 'keys'} ({names})" if v else "empty dict"
+    if isinstance(v, (list, tuple)):
+        return f"list of {len(v)} {'item' if len(v) == 1 else 'items'}" if v else "empty list"
+    return type(v).__name__
+
+
+def _plain(v: Any) -> str:
+    """A scalar or a small nested value as plain text (for measuring and for inline cells)."""
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, dict):
+        return ", ".join(f"{k}: {_plain(x)}" for k, x in v.items())
+    if isinstance(v, (list, tuple)):
+        return "(" + ", ".join(_plain(x) for x in v) + ")"
+    return str(v)
+
+
+def _inline_ok(v: Any) -> bool:
+    """Whether a nested value is small enough to be shown inline (a pair, a short flat dict or list)."""
+    if _is_scalar(v):
+        return True
+    items = v.values() if isinstance(v, dict) else v
+    return (len(v) <= 6 and all(_is_scalar(x) for x in items) and len(_plain(v)) <= _INLINE_CHARS)
+
+
+# ----- scalars and inline values -----------------------------------------------------------------
+def _scalar(v: Any, path: str = "") -> str:
     """One JSON scalar; the strings the runner uses for non-finite floats print as math."""
     if isinstance(v, str):
         special = {"inf": r"\ensuremath{\infty}", "-inf": r"\ensuremath{-\infty}", "nan": r"\texttt{nan}"}
         if v in special:
             return special[v]
         if len(v) > _MAX_STRING:
-            return latex_escape(v[:_MAX_STRING], breakable=True) + rf"\ldots{{}} \emph{{({len(v)} characters in all)}}"
+            cut = v.rfind(" ", 0, _MAX_STRING)
+            cut = cut if cut > _MAX_STRING // 2 else _MAX_STRING
+            return latex_escape(v[:cut], breakable=True) + r"\ldots{} " + _note(f"{len(v)} characters", path)
         return latex_escape(v, breakable=True)
     return format_number(v)
 
 
-def _number_list(values: list[Any]) -> str:
-    """A numeric list: whole if short, else the first few plus count and range."""
-    shown = values if len(values) <= _INLINE_NUMBERS else values[:_HEAD_NUMBERS]
-    body = ", ".join(format_number(v) for v in shown)
+def _inline(v: Any) -> str:
+    """A small value inline: scalars as themselves, lists as ``(a, b)``, dicts as ``k: v, k: v``."""
+    if _is_scalar(v):
+        return _scalar(v)
+    if isinstance(v, dict):
+        return ", ".join(rf"{latex_escape(k, breakable=True)}: {_scalar(x)}" for k, x in v.items())
+    return "(" + ", ".join(_scalar(x) for x in v) + ")"
+
+
+def _cell(v: Any) -> tuple[str, bool]:
+    """A table cell and whether it was summarised (too big to show inline)."""
+    if _inline_ok(v):
+        return _inline(v), False
+    return rf"\emph{{[{_describe(v).split(' (')[0]}]}}", True
+
+
+def _number_list(values: list[Any], path: str) -> _Block:
+    """A numeric list: whole if short, else the first few plus count, range and path."""
+    if len(values) <= _INLINE_NUMBERS:
+        return _Block("[" + ", ".join(format_number(v) for v in values) + "]", 1 + len(values) / 12)
+    finite = [v for v in values if not (isinstance(v, float) and not math.isfinite(v))]
+    rng = (f", min {format_number(min(finite))}, max {format_number(max(finite))}" if finite else "")
+    head = ", ".join(format_number(v) for v in values[:_HEAD_NUMBERS])
+    return _Block(rf"[{head}, \ldots] " + _note(f"{len(values)} values{rng}", path), 2)
+
+
+def _tuple_list(values: list[list[Any]], rows: int, path: str) -> _Block:
+    """A list of short scalar tuples (points, intervals, events): the first few plus the count and path."""
+    shown = values[:max(rows, _HEAD_NUMBERS)]
+    body = "; ".join(_inline(t) for t in shown)
+    lines = 1 + len(_plain(shown)) / _CHARS_PER_LINE
     if len(shown) == len(values):
-        return f"[{body}]"
-    lo, hi = min(values), max(values)
-    return (rf"[{body}, \ldots] \emph{{({len(values)} values, "
-            rf"min {format_number(lo)}, max {format_number(hi)})}}")
+        return _Block(f"[{body}]", lines)
+    return _Block(rf"[{body}; \ldots] " + _note(f"{len(values)} entries", path), lines + 1)
 
 
-def _tuple_list(values: list[list[Any]]) -> str:
-    """A list of short numeric tuples (points, intervals): the first few plus the count."""
-    shown = values[:_HEAD_NUMBERS]
-    body = ", ".join("(" + ", ".join(format_number(x) for x in t) + ")" for t in shown)
-    if len(shown) == len(values):
-        return f"[{body}]"
-    return rf"[{body}, \ldots] \emph{{({len(values)} entries)}}"
+# ----- tables ------------------------------------------------------------------------------------
+def _column_groups(keys: list[str]) -> list[list[str]]:
+    """The keys split into groups of at most :data:`_TABLE_COLUMNS` (one table each)."""
+    return [keys[i:i + _TABLE_COLUMNS] for i in range(0, len(keys), _TABLE_COLUMNS)] or [[]]
 
 
-
-def _records_table(rows: list[dict[str, Any]]) -> str | None:
-    """A list of flat records (dicts of scalars, at most 6 keys in all) as a table; None otherwise."""
-    keys = list(dict.fromkeys(k for row in rows for k in row))
-    if len(keys) > 6 or any(isinstance(v, (dict, list)) for row in rows for v in row.values()):
-        return None
-    shown = rows[:_MAX_ITEMS]
-    widest = [max([len(str(k))] + [len(str(row.get(k, ""))) for row in shown]) for k in keys]
-    if sum(widest) <= 80:
-        spec = "l" * len(keys)
-    else:  # share the line width so long cells wrap instead of running off the page
-        cell = rf">{{\raggedright\arraybackslash}}p{{\dimexpr{0.95 / len(keys):.3f}\linewidth-2\tabcolsep\relax}}"
-        spec = cell * len(keys)
-    # \mbox{} puts an item's label on a line of its own, above the table.
-    lines = [rf"\mbox{{}}\par\smallskip{{\footnotesize\begin{{tabular}}{{@{{}}{spec}@{{}}}}", r"\toprule",
-             " & ".join(rf"\texttt{{{latex_escape(k, breakable=True)}}}" for k in keys) + r" \\", r"\midrule"]
-    for row in shown:
-        lines.append(" & ".join(_scalar(row[k]) if k in row else "" for k in keys) + r" \\")
-    if len(rows) > len(shown):
-        lines.append(rf"\multicolumn{{{len(keys)}}}{{@{{}}l}}{{\ldots{{}} \emph{{and {len(rows) - len(shown)} more "
-                     rf"({len(rows)} in all)}}}} \\")
-    lines += [r"\bottomrule", r"\end{tabular}}\par"]
+def _table(header: list[str], rows: list[list[str]], widths: list[int]) -> str:
+    """A small table: natural width when narrow, else ``tabularx`` over the line width with wrapping cells."""
+    n = len(header)
+    if sum(widths) + 2 * n <= 70:
+        spec = "l" * n
+        begin, end = rf"\begin{{tabular}}{{@{{}}{spec}@{{}}}}", r"\end{tabular}"
+    else:
+        # the first column (the row's name) wraps less; \hspace{0pt} lets a cell's first word hyphenate
+        col = r">{\raggedright\arraybackslash\hspace{0pt}}X"
+        spec = col * n
+        begin, end = rf"\begin{{tabularx}}{{\linewidth}}{{@{{}}{spec}@{{}}}}", r"\end{tabularx}"
+    lines = [r"\mbox{}\par\smallskip{\footnotesize\setlength{\tabcolsep}{4pt}" + begin, r"\toprule",
+             " & ".join(header) + r" \\", r"\midrule"]
+    lines += [" & ".join(r) + r" \\" for r in rows]
+    lines += [r"\bottomrule", end + r"}\par"]
     return "\n".join(lines)
 
 
-def _short_floats(value: Any) -> Any:
-    """Floats to 6 significant digits, recursively (for display only: results.json keeps every digit)."""
-    if isinstance(value, float):
-        return float(f"{value:.6g}") if math.isfinite(value) else value
+def _head(key: Any) -> str:
+    """A column header: the JSON key in small sans serif (which hyphenates, unlike typewriter type)."""
+    return r"\textsf{" + latex_escape(key, breakable=True) + "}"
+
+
+def _records(rows: list[dict[str, Any]], names: list[str] | None, lim: _Limits, path: str,
+             corner: str = "") -> _Block:
+    """Records (dicts) as tables: one row each, the first ``lim.rows`` rows, columns in groups of six.
+
+    ``names`` are row names for a dict of records (its keys), shown in a first column; for a list the
+    rows are numbered only when the table is split or cut.
+    """
+    keys = list(dict.fromkeys(k for row in rows for k in row))
+    shown = rows[:lim.rows]
+    summarised = False
+    cells = []
+    for row in shown:
+        out = []
+        for k in keys:
+            if k in row:
+                text, cut = _cell(row[k])
+                summarised |= cut
+            else:
+                text = "--"
+            out.append(text)
+        cells.append(out)
+    groups = _column_groups(keys)
+    label_col = names is not None or len(groups) > 1 or len(shown) < len(rows)
+    labels = ([latex_escape(n, breakable=True) for n in names[:len(shown)]] if names is not None
+              else [format_number(i) for i in range(len(shown))])
+    tex, height = [], 0.0
+    for group in groups:
+        idx = [keys.index(k) for k in group]
+        header = ([_head(corner or ("key" if names is not None else "#"))] if label_col else []) + [_head(k) for k in group]
+        body = [([labels[r]] if label_col else []) + [cells[r][i] for i in idx] for r in range(len(shown))]
+        widths = ([max(len(str(n)) for n in (names or ["#"]))] if label_col else []) + [
+            max([len(str(k))] + [len(_plain(row.get(k, ""))) for row in shown]) for k in group]
+        tex.append(_table(header, body, widths))
+        wrap = max(1.0, sum(widths) / 90)
+        height += 3 + len(shown) * 0.9 * wrap
+    notes = []
+    if len(shown) < len(rows):
+        notes.append(f"first {len(shown)} of {len(rows)} {'rows' if names is None else 'entries'}")
+    if summarised:
+        notes.append("nested values in brackets")
+    if notes:
+        tex.append(_note("; ".join(notes), path))
+        height += 1
+    return _Block("\n".join(tex), height)
+
+
+def _records_like(value: dict[str, Any]) -> bool:
+    """A dict whose values are records sharing their keys (per stratum, per mirror): shown as one table."""
+    if len(value) < 2 or not all(isinstance(v, dict) and v for v in value.values()):
+        return False
+    keys = list(dict.fromkeys(k for v in value.values() for k in v))
+    if len(keys) > 3 * _TABLE_COLUMNS or any(len(str(k)) > _LONG_KEY for k in value):
+        return False
+    cells = [x for v in value.values() for x in v.values()]
+    # mostly small cells: a dict of large nested structures reads better as a list of its parts
+    return sum(not _inline_ok(x) for x in cells) <= 0.25 * len(cells)
+
+
+# ----- the renderer ------------------------------------------------------------------------------
+def _render(value: Any, path: str, depth: int, lim: _Limits) -> _Block:
+    """One value at one level of detail (see :func:`render_evidence`)."""
     if isinstance(value, dict):
-        return {k: _short_floats(v) for k, v in value.items()}
+        return _dict(value, path, depth, lim)
     if isinstance(value, (list, tuple)):
-        return [_short_floats(v) for v in value]
-    return value
+        return _list(list(value), path, depth, lim)
+    if isinstance(value, str) and "\n" in value.strip("\n"):
+        text = value.strip("\n").split("\n")
+        shown = "\n".join(text[:_VERBATIM_LINES])
+        # \mbox{} puts an item's label on a line of its own, above the block.
+        tex = "\\mbox{}\n" + verbatim(shown) + "\n"
+        if len(text) > _VERBATIM_LINES:
+            tex += _note(f"first {_VERBATIM_LINES} of {len(text)} lines", path) + "\n"
+        return _Block(tex, 2 + min(len(text), _VERBATIM_LINES) * 1.2)
+    tex = _scalar(value, path)
+    return _Block(tex, max(1.0, len(_plain(value)[:_MAX_STRING]) / _CHARS_PER_LINE))
+
+
+def _summary(value: Any, path: str) -> _Block:
+    """A nested value beyond the depth shown: its shape and where it is."""
+    return _Block(rf"\emph{{{latex_escape(_describe(value), breakable=True)}}} " + _note("not expanded", path), 1.2)
+
+
+def _dict(value: dict[str, Any], path: str, depth: int, lim: _Limits) -> _Block:
+    if not value:
+        return _Block(r"\emph{(empty)}", 1)
+    if depth >= lim.depth:
+        return _summary(value, path)
+    if _records_like(value):
+        return _records(list(value.values()), [str(k) for k in value], lim, path)
+    items, height = [], 0.0
+    entries = list(value.items())
+    for k, v in entries[:lim.keys]:
+        child = _render(v, json_path(path, k), depth + 1, lim)
+        key = latex_escape(k, breakable=True)
+        # a long key (a proved statement, say) cannot wrap inside a label: put it in the item's body
+        items.append(rf"\item[{{{key}}}] {child.tex}" if len(str(k)) <= _LONG_KEY
+                     else rf"\item[] \emph{{{key}}}: {child.tex}")
+        height += max(1.0, child.lines + (len(str(k)) / _CHARS_PER_LINE if len(str(k)) > _LONG_KEY else 0))
+    if len(entries) > lim.keys:
+        rest = [str(k) for k, _ in entries[lim.keys:]]
+        names = ", ".join(rest[:6]) + (", ..." if len(rest) > 6 else "")
+        items.append(r"\item[] \emph{and " + f"{len(rest)} more: " + latex_escape(names, breakable=True) + "} "
+                     + _note(f"{len(entries)} entries in all", path))
+        height += 1.5
+    return _Block("\\begin{evidence}\n" + "\n".join(items) + "\n\\end{evidence}", height + 0.5)
+
+
+def _list(value: list[Any], path: str, depth: int, lim: _Limits) -> _Block:
+    if not value:
+        return _Block(r"\emph{(empty list)}", 1)
+    if all(_is_number(v) for v in value):
+        return _number_list(value, path)
+    if all(isinstance(t, (list, tuple)) and 0 < len(t) <= 6 and all(_is_scalar(x) for x in t) for t in value):
+        return _tuple_list(value, lim.rows, path)
+    if all(_is_scalar(v) for v in value) and len(value) <= _INLINE_NUMBERS and len(_plain(value)) < 120:
+        return _Block("[" + ", ".join(_scalar(v) for v in value) + "]", 1 + len(_plain(value)) / _CHARS_PER_LINE)
+    if all(isinstance(v, dict) and v for v in value):
+        return _records(value, None, lim, path)
+    if depth >= lim.depth:
+        return _summary(value, path)
+    shown = value[:lim.rows]
+    children = [_render(v, json_path(path, i), depth + 1, lim) for i, v in enumerate(shown)]
+    items = [rf"\item {c.tex}" for c in children]
+    height = sum(max(1.0, c.lines) for c in children) + 0.5
+    if len(value) > len(shown):
+        items.append(r"\item " + _note(f"first {len(shown)} of {len(value)} items", path))
+        height += 1
+    return _Block("\\begin{itemize}\n" + "\n".join(items) + "\n\\end{itemize}", height)
+
+
+def render_evidence(value: Any, path: str = "evidence", budget: float = PAGE_LINES) -> str:
+    """Typeset an arbitrary JSON value readably, in at most about ``budget`` lines.
+
+    Parameters
+    ----------
+    value : Any
+        Parsed JSON: dicts, lists, strings, numbers, booleans, null.
+    path : str, optional
+        Where ``value`` is in ``results.json`` (``claims.<id>.evidence``): every summary names the
+        path of the whole value it shortens.
+    budget : float, optional
+        About how many lines the evidence may take (default :data:`PAGE_LINES`, a page).
+
+    Returns
+    -------
+    str
+        LaTeX for text mode. A dict becomes an ``evidence`` list (a compact ``description`` defined
+        by the template) of escaped keys; a list of records, or a dict of records that share their
+        keys (per stratum, per mirror...), a table (``tabularx`` when wide, at most six columns per
+        table, small nested values inline and larger ones named by their shape); a numeric list its
+        first few entries with the count, minimum and maximum; a list of short tuples its first few
+        tuples; a multi-line string a verbatim block; scalars via :func:`format_number` or
+        :func:`latex_escape`. The most detailed of a few levels (rows per table, entries per dict,
+        depth) whose estimated height fits ``budget`` is used; whatever is shortened says what was
+        left out and names its path.
+    """
+    block = None
+    for lim in _LEVELS:
+        block = _render(value, path, 0, lim)
+        if block.lines <= budget:
+            break
+    assert block is not None
+    return block.tex
 
 
 def compact(value: Any, limit: int = 300) -> str:
-    """Deeply nested evidence as one escaped JSON line (beyond the LaTeX list depth), floats to 6 digits.
+    """A nested value as one line of ``key: value`` text, floats to 6 digits; never a cut JSON text.
 
     Parameters
     ----------
     value : Any
         Parsed JSON.
     limit : int, optional
-        Characters of JSON shown; a longer text is cut and ends in `` ...``.
+        Characters of text shown; a longer value is named by its shape instead (the JSON file keeps
+        every digit).
 
     Returns
     -------
     str
-        The JSON text, escaped and breakable, in a small typewriter font.
-        Floats show 6 significant digits (the JSON file keeps every digit).
+        The text, escaped and breakable, in a small typewriter font.
     """
-    s = json.dumps(_short_floats(value), ensure_ascii=False, separators=(", ", ": "))
-    if len(s) > limit:
-        s = s[:limit] + " ..."
-    return r"\texttt{\small " + latex_escape(s, breakable=True) + "}"
-
-
-_LONG_KEY = 40  # characters; longer evidence keys are typeset as body text
-
-
-def render_evidence(value: Any, depth: int = 0) -> str:
-    """Typeset an arbitrary JSON value readably.
-
-    Parameters
-    ----------
-    value : Any
-        Parsed JSON: dicts, lists, strings, numbers, booleans, null.
-    depth : int, optional
-        Current list nesting depth; below ``_MAX_DEPTH`` levels the value is
-        shown as one line of JSON.
-
-    Returns
-    -------
-    str
-        LaTeX for text mode: a dict becomes an ``evidence`` list (a compact
-        ``description`` defined by the template) of escaped keys; a numeric
-        list its first few entries with the count, minimum and maximum; a list
-        of short numeric tuples its first few tuples and the count; a list of
-        flat records (at most six keys) a table of its first rows; other lists
-        an ``itemize`` of at most ``_MAX_ITEMS`` items; multi-line strings a
-        verbatim block; scalars via :func:`format_number` or
-        :func:`latex_escape`.
-    """
-    if isinstance(value, dict):
-        if not value:
-            return r"\emph{(empty)}"
-        if depth >= _MAX_DEPTH:
-            return compact(value)
-        # a long key (a proved statement, say) cannot wrap inside a label: put it in the item's body
-        items = [rf"\item[{{{latex_escape(k, breakable=True)}}}] {render_evidence(v, depth + 1)}"
-                 if len(str(k)) <= _LONG_KEY else
-                 rf"\item[] \emph{{{latex_escape(k, breakable=True)}}}: {render_evidence(v, depth + 1)}"
-                 for k, v in value.items()]
-        return "\\begin{evidence}\n" + "\n".join(items) + "\n\\end{evidence}"
-    if isinstance(value, list):
-        if not value:
-            return r"\emph{(empty list)}"
-        if all(_is_number(v) for v in value):
-            return _number_list(value)
-        if all(isinstance(t, list) and 0 < len(t) <= 4 and all(_is_number(x) for x in t) for t in value):
-            return _tuple_list(value)
-        if all(not isinstance(v, (dict, list)) for v in value) and len(value) <= _INLINE_NUMBERS \
-                and sum(len(str(v)) for v in value) < 120:
-            return "[" + ", ".join(_scalar(v) for v in value) + "]"
-        if len(value) > 1 and all(isinstance(v, dict) and v for v in value):
-            table = _records_table(value)
-            if table:
-                return table
-        if depth >= _MAX_DEPTH:
-            return compact(value)
-        shown = value[:_MAX_ITEMS]
-        items = [rf"\item {render_evidence(v, depth + 1)}" for v in shown]
-        if len(value) > len(shown):
-            items.append(rf"\item \ldots{{}} \emph{{and {len(value) - len(shown)} more ({len(value)} in all)}}")
-        return "\\begin{itemize}\n" + "\n".join(items) + "\n\\end{itemize}"
-    if isinstance(value, str) and "\n" in value.strip("\n"):
-        # \mbox{} puts an item's label on a line of its own, above the block.
-        return "\\mbox{}\n" + verbatim(value) + "\n"
-    return _scalar(value)
+    text = _plain(value)
+    if len(text) > limit:
+        text = _describe(value)
+    return r"\texttt{\small " + latex_escape(text, breakable=True) + "}"
 
 
 def format_value(v: Any) -> str:
@@ -193,12 +413,16 @@ def format_value(v: Any) -> str:
     Returns
     -------
     str
-        A numeric list as a tuple ``(a, b)``; other lists and dicts as one line
-        of JSON (:func:`compact`); numbers via
-        :func:`~verify.report.escape.format_number`; strings escaped (breakable).
+        A numeric list as a tuple ``(a, b)``; a list of other scalars comma-separated; a dict as
+        ``key: value`` pairs separated by semicolons (nested values the same way, in parentheses);
+        numbers via :func:`~verify.report.escape.format_number`; strings escaped (breakable).
     """
     if isinstance(v, list) and all(_is_number(x) for x in v):
         return "(" + ", ".join(format_number(x) for x in v) + ")"
-    if isinstance(v, (dict, list)):
-        return compact(v)
+    if isinstance(v, list):
+        return ", ".join(format_value(x) if _is_scalar(x) else "(" + format_value(x) + ")" for x in v) or r"\emph{none}"
+    if isinstance(v, dict):
+        return "; ".join(rf"{latex_escape(k, breakable=True)}: "
+                         + (format_value(x) if _is_scalar(x) or isinstance(x, list) else "(" + format_value(x) + ")")
+                         for k, x in v.items()) or r"\emph{none}"
     return format_number(v) if not isinstance(v, str) else latex_escape(v, breakable=True)

@@ -22,6 +22,7 @@ from typing import Any, Hashable, Mapping
 
 from ..registry import deviates
 from .escape import claim_label, latex_escape
+from .findings import rests_on_refuted
 from .records import status_key
 
 __all__ = ["GraphLayout", "layout_graph", "dependency_graph_tikz"]
@@ -91,6 +92,9 @@ def _edges(claims: Mapping[str, Mapping[str, Any]]) -> list[tuple[str, str]]:
     """
     edges = []
     for cid, rec in claims.items():
+        fixes = rec.get("corrects")
+        if fixes in claims and fixes not in (rec.get("depends") or ()):
+            edges.append((fixes, cid))   # drawn dotted: a corrected statement sits below the claim it corrects
         for dep in dict.fromkeys(rec.get("depends") or ()):
             if dep == cid:
                 raise ValueError(f"dependency cycle: claim {cid!r} depends on itself")
@@ -301,8 +305,10 @@ def dependency_graph_tikz(claims: Mapping[str, Mapping[str, Any]]) -> str:
         and lettered in ``sttext<status>`` (both defined by the report
         template; unknown statuses use ``stunknown``), linked to the label
         ``claim:<id>``; a claim whose status deviates from its expectation
-        gets a thick red dashed border. Arrows run from a dependency to its
-        dependent. Needs ``\\usetikzlibrary{arrows.meta}`` and hyperref.
+        gets a thick red dashed border; a claim that rests (transitively) on a
+        refuted claim gets a red double border. Arrows run from a dependency to its
+        dependent (red from a refuted claim); a dotted arrow runs from a claim to its
+        corrected statement. Needs ``\\usetikzlibrary{arrows.meta}`` and hyperref.
 
     Raises
     ------
@@ -316,18 +322,25 @@ def dependency_graph_tikz(claims: Mapping[str, Mapping[str, Any]]) -> str:
         r"  claim/.style={draw=black!70, rounded corners=2pt, inner sep=2.5pt, minimum height=4.5mm,",
         r"                font=\scriptsize\sffamily, line width=0.4pt},",
         r"  deviates/.style={draw=red!80!black, line width=1.2pt, dash pattern=on 2pt off 1pt},",
+        r"  rests/.style={double=strefuted, double distance=0.9pt, draw=white, line width=0.5pt},",
+        r"  fromrefuted/.style={draw=strefuted!85!black, line width=0.7pt},",
+        r"  corrects/.style={densely dotted, draw=black!80, line width=0.8pt},",
         r"  dep/.style={-{Stealth[length=1.6mm, width=1.2mm]}, draw=black!55, line width=0.45pt,",
         r"              rounded corners=4pt},",
         r"]",
     ]
+    rests = rests_on_refuted(claims)
     for cid, rec in claims.items():
         key = status_key(rec.get("status"))
-        style = f"claim, fill=st{key}, text=sttext{key}" + (", deviates" if deviates(rec) else "")
+        style = (f"claim, fill=st{key}, text=sttext{key}" + (", rests" if rests[cid] else "")
+                 + (", deviates" if deviates(rec) else ""))
         # An explicit colour inside the link: hyperref's link colour would be unreadable on dark fills.
         text = rf"\hyperref[{claim_label(cid)}]{{\textcolor{{sttext{key}}}{{{latex_escape(cid)}}}}}"
         lines.append(rf"\node[{style}] ({name[cid]}) at ({layout.x[cid]:.3f},{layout.y(cid):.3f}) {{{text}}};")
     for u, v in layout.edges:
         via = "".join(f" -- ({px:.3f},{py:.3f})" for px, py in layout.routes[(u, v)])
-        lines.append(rf"\draw[dep] ({name[u]}){via} -- ({name[v]});")
+        style = ("dep, corrects" if claims[v].get("corrects") == u
+                 else "dep, fromrefuted" if claims[u].get("status") == "refuted" else "dep")
+        lines.append(rf"\draw[{style}] ({name[u]}){via} -- ({name[v]});")
     lines.append(r"\end{tikzpicture}")
     return "\n".join(lines) + "\n"

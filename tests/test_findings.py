@@ -1,0 +1,74 @@
+"""The executive summary and the consequence map (verify/report/findings.py), and the corrected statements the
+catalogue owes every refuted claim."""
+import verify.claims  # noqa: F401  (declares the catalogue)
+from verify.registry import REGISTRY, Status
+from verify.report.findings import claim_kind, findings, rests_on_refuted
+from verify.report.render import render_tex
+
+
+def _rec(status, depends=(), section="5 Something", **extra):
+    return {"status": status, "expected": status, "title": f"T {status}", "location": "L", "statement": "S.",
+            "section": section, "depends": list(depends), "methods": [{"name": "m", "status": status, "detail": "d"}],
+            "errata": [], "figures": [], "derivation": [], "evidence": {}, "seconds": 0.1, **extra}
+
+
+def _claims():
+    return {
+        "base": _rec("certified"),
+        "wrong": _rec("refuted", ["base"]),
+        "uses-wrong": _rec("verified", ["wrong"]),
+        "uses-uses": _rec("failed", ["uses-wrong"]),
+        "apart": _rec("verified", ["base"]),
+        "wrong-corrected": _rec("verified", section="C Corrected statements", corrects="wrong"),
+        "value": _rec("failed", section="B Beyond the paper"),
+    }
+
+
+def _errata():
+    return [{"claim": "wrong", "kind": "false", "printed": "p", "derived": "what holds instead", "detail": "w"},
+            {"claim": "base", "kind": "typo", "printed": "p", "derived": "d", "detail": "w"}]
+
+
+def test_claims_are_told_apart():
+    c = _claims()
+    assert [claim_kind(c[k]) for k in ("base", "wrong-corrected", "value")] == ["paper", "corrected", "beyond"]
+
+
+def test_resting_on_a_refuted_claim_is_transitive_and_does_not_follow_corrects():
+    rests = rests_on_refuted(_claims())
+    assert rests["uses-wrong"] == ["wrong"] and rests["uses-uses"] == ["wrong"]
+    assert rests["base"] == [] and rests["apart"] == [] and rests["wrong"] == []
+    assert rests["wrong-corrected"] == []     # it corrects `wrong`, it does not use it
+
+
+def test_the_summary_names_what_is_wrong_what_survives_and_the_consequences():
+    f = findings(_claims(), _errata())
+    assert f["headline"] == "1 of 5 claims of the paper refuted, 2 errata"
+    (w,) = f["wrong"]
+    assert w["id"] == "wrong" and w["kind"] == "false" and w["reason"] == "what holds instead"
+    assert w["corrected"] == {"id": "wrong-corrected", "status": "verified", "statement": "S."}
+    assert [s["id"] for s in f["survives"]] == ["base", "uses-wrong", "apart"]
+    assert {c["id"]: c["confirmed"] for c in f["consequences"]} == {"uses-wrong": True, "uses-uses": False}
+    assert {u["id"] for u in f["undecided"]} == {"uses-uses", "value"}
+
+
+def test_the_rendered_summary_names_every_refuted_claim(tmp_path):
+    results = {"schema": 1, "paper": "P", "parameters": {}, "run": {}, "claims": _claims(), "errata": _errata(),
+               "environment": {}, "timing": {}}
+    tex = render_tex(results, tmp_path, tmp_path / "r.tex").read_text()
+    summary = tex[tex.index(r"\section{Executive summary}"):tex.index(r"\section{Summary of every claim}")]
+    for cid, rec in results["claims"].items():
+        if rec["status"] == "refuted":
+            assert rf"\texttt{{{cid}}}" in summary
+    assert "1 of 5 claims of the paper refuted, 2 errata" in tex[:tex.index(r"\section{Executive summary}")]  # cover
+    assert r"\section{Consequence map}" in tex
+
+
+def test_every_refuted_claim_has_a_decided_corrected_claim():
+    """CLAIMS.md, Corrected statements: each claim the toolkit refutes at the paper's parameters has `<id>-corrected`,
+    expected to be decided there (certified or verified)."""
+    declared = {c.corrects: c for c in REGISTRY if c.corrects is not None}
+    for claim in REGISTRY:
+        if claim.corrects is None and claim.expected is Status.REFUTED:
+            assert claim.id in declared, f"{claim.id} is refuted but has no {claim.id}-corrected"
+            assert declared[claim.id].expected in (Status.CERTIFIED, Status.VERIFIED), declared[claim.id].id
