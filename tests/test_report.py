@@ -416,7 +416,7 @@ def test_verdict_when_everything_is_as_expected(synthetic, figure_dir, tmp_path)
         doc["claims"][cid]["expected"] = doc["claims"][cid]["status"]
     doc["errata"] = doc["errata"][:1]
     tex = render_tex(doc, figure_dir, tmp_path / "p.tex").read_text()
-    assert "All 3 decided claims as expected" in tex
+    assert "Every status matched the catalogue's expectation (3 claims decided)" in tex
     assert ("2 not yet implemented; 1 skipped because their hypotheses fail; 1 undecided; 1 crashed; "
             "1 erratum") in tex
     assert "DEVIATIONS" not in tex

@@ -1,8 +1,10 @@
 """Appendix A checks: ``lemma-5`` ... ``lemma-11`` (Theorem 4 and 5 come with the partition, issue 3)."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
+import numpy as np
 import sympy as sp
 
 from derivations import printed
@@ -12,7 +14,7 @@ from derivations.quartic import eliminate_s, polar
 from derivations.symbols import factor_radicands, RHO_V_OF_W, SQRT_1_MINUS_RHO_V2_OF_W, Ve, Vp, b, l, phi, r, rho_d, rho_v, s, tau
 from ..registry import Context, Outcome, Status, check
 from .geometry import barrier_phase_diagram
-from .partition import sign_property_outcome, theorem5_outcome
+from .partition import _dense_samples, quartic_sign_is_reliable, sign_property_outcome, theorem5_law, theorem5_outcome
 from ._common import add_comparisons, facts_method, identity_method, is_zero, tex
 
 from derivations.paths import _Cn, _Sn  # noqa: E402  (|sin s|, |cos s| of the quadrant case split)
@@ -248,6 +250,8 @@ def lemma_10(ctx: Context) -> Outcome:
         out.method("sign-property", Status.SKIPPED, "the barrier closes: there is no TS to be above")
     else:
         sign_property_outcome(out, ctx)
+        out.errata = [_with_uses_analysis(e) if e.kind == "hypothesis" and e.location == "Lemma 10" else e
+                      for e in out.errata]
     out.derive(r"\mathrm{Res}", tex(sp.factor(E.resultant)))
     out.derive(r"F(x,y)", tex(E.closed_form))
     out.derive(r"F(r,\phi)", tex(sp.collect(sp.expand(sp.trigsimp(F_derived)), r)))
@@ -259,4 +263,214 @@ def theorem_5(ctx: Context) -> Outcome:
     """Theorem 5's state-feedback controls against the geometric partition, on a dense grid."""
     out = Outcome()
     theorem5_outcome(out, ctx)
+    out.errata = [dataclasses.replace(e, detail=e.detail + " " + _THEOREM5_KIND) if e.kind == "false" and
+                  (e.claim or "theorem-5") == "theorem-5" else e for e in out.errata]
+    return out
+
+
+# ----- the analysis behind the errata kinds of lemma-10 and theorem-5 (the erratum rule, registry.ERRATUM_RULE) -------
+_LEMMA10_USES = (
+    "Kind 'hypothesis' by the erratum rule: Lemma 10 is printed without an interval, but every use of it in the paper "
+    "lies on phi in (0, phi_TS), where the corrected statement holds (lemma-10-corrected: certified by Arb at the given "
+    "parameters, F(t X(s)) < 0 on every segment from the origin to a TS point X(s), s in [s_c, S]). The uses: "
+    "Observation 6.2 (1)-(2) takes the equation (A.2) for phi in (0, phi_TS) only and uses its zero set, not the sign; "
+    "Lemma 4 (phi in (0, phi_TS)) uses the construction of F = 0, not the sign; Theorem 5 (1a)/(2a) applies the sign "
+    "test only for phi in (0, phi_TS) ((1b), (2b) use r_B on [phi_TS, phi_B], (1c) r >= l); Theorem 3's proof uses "
+    "Lemma 4's r_phi, not the sign of F. Theorem 5's own failure (theorem-5) is not a use of Lemma 10 outside this "
+    "hypothesis: it lies at phi < phi* < phi_TS, inside the corrected hypothesis, where Lemma 10 (F > 0 => R_R, so "
+    "R_S => F <= 0) is true; what fails there is (2a) 'F < 0 => R_S', the converse, which Lemma 10 does not state.")
+
+_THEOREM5_KIND = (
+    "Kind 'false' by the erratum rule: Theorem 5 is the control law for every state of quadrant I and the paper uses it "
+    "so (Theorem 3 and Sec. 6.4 call the image law congruent with it; Sec. 4 plays it), and the wedge phi < phi* where it "
+    "fails lies inside that domain, so no corrected hypothesis that every use satisfies rescues it. The failure is "
+    "Theorem 5's own: (1a) 'F >= 0 => rotate' is Lemma 10 on (0, phi_TS) (true there, lemma-10-corrected) plus F = 0 only "
+    "at r_TS and above it; (2a) 'F < 0 => straight' is the converse of Lemma 10, which Lemma 10 does not state and which "
+    "is false exactly for phi in (0, phi*) (theorem-5-corrected: tan phi* is a root of the discriminant of F_phi). "
+    "Theorem 3's test r >= r_phi = min R_phi (Lemma 4) is the correct one, so Theorem 3 is not congruent with the printed "
+    "Theorem 5 on that wedge.")
+
+
+def _with_uses_analysis(e):
+    """Lemma 10's erratum with the analysis of where the paper uses it (why its kind is ``hypothesis``)."""
+    return dataclasses.replace(e, detail=e.detail + " " + _LEMMA10_USES)
+
+
+# ----- corrected statements (CLAIMS.md, Corrected statements) --------------------------------------------------------
+def _ts_certificate_method(out: Outcome, ctx: Context, name: str) -> dict:
+    """Run :func:`verify.certify.lemma10.ts_segment_certificate` and record it as the method ``name``."""
+    from ..certify.lemma10 import ts_segment_certificate
+    cert = ts_segment_certificate(ctx.params)
+    out.evidence["ts_segment_certificate"] = cert
+    pe = cert.get("params_exact", {})
+    if cert["proven"]:
+        out.method(name, Status.CERTIFIED,
+                   f"Arb branch-and-bound, parameters exactly (l, b, rho_v) = ({pe.get('l')}, {pe.get('b')}, {pe.get('rho_v')}): "
+                   f"with X(s) the TS of Eq. (9), F(t X(s)) = (t - 1) K(s, t) exactly (F(X(s)) = 0 identically, proven by "
+                   f"half-angle substitution; Cartesian F identical to the printed (A.2)), K > 0 proven on s in "
+                   f"[{cert['s_lo']}, {cert['s_hi']}] (contains [s_c, S] = [{cert['s_c']}, {cert['S']}]), t in [0, 1], except "
+                   f"the corner (s_c, 1), where K(s_c, t) = b^2 l^2 (1 - t) exactly and dK/ds > 0 on [s_lo, s_lo + {cert['delta']}] "
+                   f"x [1/2, 1]; y(s) > 0 on the arc ({cert['boxes']} boxes, {cert['seconds']:.2f} s). So for every phi in "
+                   "[0, phi_TS] the ray meets the TS once, at r_TS(phi), and F_phi < 0 on [0, r_TS(phi)): F > 0 implies "
+                   "r > r_TS(phi), and min R_phi = r_TS(phi)")
+    elif cert.get("witness"):
+        # K <= 0 at a rigorous point: F >= 0 on a segment below the TS (or a tangency at the TS when t = 1)
+        out.method(name, Status.FAILED, f"the certificate does not close: {cert['reason']}; the sampled method decides")
+    else:
+        out.method(name, Status.FAILED, f"not proven: {cert['reason']}")
+    return cert
+
+
+@check("lemma-10-corrected")
+def lemma_10_corrected(ctx: Context) -> Outcome:
+    """Lemma 10 with ``phi`` restricted to ``(0, phi_TS)``: the quartic identity and its sign property there."""
+    out = Outcome()
+    E = eliminate_s()
+    cmps = add_comparisons(out, [compare("(A.2)", printed.quartic_A2(), polar(E.generator), location="Eq. (A.2)",
+                                         kind_if_different="false", detail="the TS quartic of Lemma 10")])
+    identity_method(out, "resultant-elimination", cmps, "(A.2) against the generator of the elimination ideal, in polar form")
+    # the sampled sign property: the same function as lemma-10's, on the same grid; only its (0, phi_TS) part is this claim
+    scratch = Outcome()
+    sign_property_outcome(scratch, ctx)
+    band = next(m for m in scratch.methods if m.name == "sign-property-on-(0,phi_TS)")
+    out.method(band.name, band.status, band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)")
+    sp_ev = scratch.evidence["sign_property"]
+    out.evidence["sign_property"] = {k: v for k, v in sp_ev.items() if k != "counterexamples"}
+    cert = _ts_certificate_method(out, ctx, "ts-segment-arb-certificate")
+    if band.status is Status.REFUTED:
+        out.erratum(kind="false", location="Lemma 10 (phi in (0, phi_TS))", printed="F > 0, 0 < phi < phi_TS => R_R",
+                    derived="sampled states with F > 0 and 0 < phi < phi_TS lie in R_S", detail=band.detail,
+                    witness=sp_ev.get("counterexamples", [None])[0])
+    out.evidence["statement_changed"] = ("Lemma 10 as printed: F > 0 => R_R on all of quadrant I (refuted: lemma-10). "
+                                         "Corrected: the hypothesis 0 < phi < phi_TS is added; nothing else changes.")
+    out.evidence["reach"] = ("certificate: every phi in [0, phi_TS] and every radius up to the TS (no margin); sampling: "
+                             f"{sp_ev['samples']} quadrant-I states (r <= 8 l, angles to 1e-9 of the axes and of phi_TS, "
+                             f"radii to 1e-9 of the TS and the BS), {sp_ev['excluded_near_boundary_or_rounding']} within "
+                             "rounding of a boundary or of a root of F excluded")
+    if cert["proven"]:
+        out.derive(r"F(tX(s)) = (t-1)K(s,t),\ K(s_c,t)", r"b^2 l^2 (1-t)")
+    return out
+
+
+def _theorem5_corrected_law(surfaces, x, y, radius=None):
+    """Theorem 5 with (1a)/(2a) decided by the root test ``r >= r_phi = min R_phi`` (Lemma 4), as Theorem 3 does.
+
+    ``radius(surfaces, phi)`` gives the test radius on ``(0, phi_TS)`` (default
+    :func:`verify.game.surfaces.smallest_positive_root`); (1b), (1c), (2b) are as printed.
+    Returns ``(rotate, straight)`` boolean arrays.
+    """
+    from ..game.surfaces import smallest_positive_root
+    radius = smallest_positive_root if radius is None else radius
+    r, ph = np.hypot(x, y), np.arctan2(x, y)
+    pts, B = surfaces.phi_TS, surfaces.usable_part_angle
+    wedge = (0 < ph) & (ph < pts)
+    r_phi = np.full(r.shape, np.nan)
+    r_phi[wedge] = radius(surfaces, ph[wedge])
+    rB = surfaces.barrier_radius(ph)
+    rotate = ((wedge & (r >= r_phi)) | ((pts <= ph) & (ph <= B) & (r > rB)) | ((B < ph) & (ph <= math.pi / 2) & (r >= surfaces.l)))
+    straight = (wedge & (r < r_phi)) | ((pts <= ph) & (ph <= B) & (r < rB))
+    return rotate, straight
+
+
+def _law_against_partition(ctx: Context, law) -> dict:
+    """A control law ``law(surfaces, x, y) -> (rotate, straight)`` against the geometric partition on theorem-5's grid.
+
+    The grid and the exclusions are theorem-5's (``_dense_samples``; states the partition flags as within rounding of a
+    boundary, states within rounding of a root of F, states within 1e-12 r of r_B), plus states within 1e-12 r of
+    ``r_phi = min R_phi``, where the root's own rounding (about 1e-14 relative, 60 digits where roots cluster) could flip
+    the root test.
+    """
+    from ..game.surfaces import smallest_positive_root
+    S, x, y, c, r, ph = _dense_samples(ctx)
+    rotate, straight = law(S, x, y)
+    wedge = (0 < ph) & (ph < S.phi_TS)
+    r_phi = np.full(r.shape, np.nan)
+    r_phi[wedge] = smallest_positive_root(S, ph[wedge])
+    ok = (~c.near_boundary & quartic_sign_is_reliable(S, r, ph) & (np.abs(r - S.barrier_radius(ph)) > 1e-12 * r)
+          & ~(wedge & (np.abs(r - r_phi) <= 1e-12 * r)))
+    wrong = ok & ((rotate & c.straight) | (straight & ~c.straight))
+    unassigned = ok & ~rotate & ~straight
+    idx = np.flatnonzero(wrong)
+    return {"S": S, "x": x, "y": y, "r": r, "phi": ph, "ok": ok, "wrong": wrong, "unassigned": unassigned, "partition": c,
+            "rotate": rotate, "straight": straight, "wedge": wedge,
+            "examples": [{"x": float(x[i]), "y": float(y[i]), "r": float(r[i]), "phi": float(ph[i]),
+                          "law": "rotate" if rotate[i] else ("straight" if straight[i] else "none"),
+                          "partition": "straight" if c.straight[i] else "rotate"} for i in idx[:8]]}
+
+
+def _decide_corrected_law(out: Outcome, ctx: Context, law=None) -> dict:
+    """Record the method ``dense-grid-vs-partition`` of theorem-5-corrected for ``law`` (default: the corrected law)."""
+    law = _theorem5_corrected_law if law is None else law
+    cmp = _law_against_partition(ctx, law)
+    n, nw, nu = int(cmp["ok"].sum()), int(cmp["wrong"].sum()), int(cmp["unassigned"].sum())
+    out.evidence["dense_grid"] = {"samples_compared": n, "excluded_near_boundary_or_rounding": int(len(cmp["x"]) - n),
+                                  "disagreements": nw, "unassigned": nu, "counterexamples": cmp["examples"],
+                                  "domain": ("theorem-5's grid: quadrant I, l < r <= 8 l, phi in (0, pi/2), radii within 1e-9 "
+                                             "of the TS and BS, angles within 1e-9 of the axes and of phi_TS")}
+    if nw or nu:
+        out.method("dense-grid-vs-partition", Status.REFUTED,
+                   f"{nw} of {n} states get the wrong control and {nu} none; first: {cmp['examples'][:1]}")
+    else:
+        out.method("dense-grid-vs-partition", Status.VERIFIED,
+                   f"all {n} states agree with the geometric partition (the same grid and exclusions as theorem-5, plus "
+                   f"{int((cmp['wedge'] & ~cmp['ok']).sum())} wedge states excluded in all; root test r >= min R_phi on "
+                   "(0, phi_TS), r_B and r >= l elsewhere as printed)")
+    return cmp
+
+
+@check("theorem-5-corrected")
+def theorem_5_corrected(ctx: Context) -> Outcome:
+    """Theorem 5 with the root test on ``(0, phi_TS)``, and exactly where the printed sign test is right."""
+    from ..certify.lemma10 import sign_test_wedge
+    from ..game.surfaces import quartic_value
+    out = Outcome()
+    cmp = _decide_corrected_law(out, ctx)
+    # the exact wedge where F_phi has more than one positive root, hence where (2a)'s sign test can differ
+    w = sign_test_wedge(ctx.params)
+    out.evidence["sign_test_wedge"] = w
+    star = w["phi_star"]
+    S = cmp["S"]
+    counts = [iv[2] for iv in w["intervals"]]
+    # the stated shape: 3 positive roots on a (possibly empty) first stretch, 1 after it, nothing else
+    counts_ok = bool(counts) and set(counts) <= {1, 3} and counts == sorted(counts, reverse=True)
+    where = ("F_phi has 3 positive roots on all of (0, phi_TS): phi* = phi_TS" if star is not None and counts[-1] == 3 else
+             f"F_phi has 3 positive roots for phi in (0, phi*) and 1 for phi in (phi*, phi_TS), phi* = {star!r}"
+             if star is not None else "F_phi has 1 positive root on all of (0, phi_TS): no wedge")
+    out.method("phi-star-exact", Status.CERTIFIED if counts_ok else Status.FAILED,
+               (f"along x = m y (m = tan phi) F(m y, y) has leading coefficient m^2 (1 + m^2) > 0 and constant term -l^2 b^2, so "
+                f"its number of positive roots changes only at real roots of its discriminant in m; on (0, tan phi_TS = "
+                f"{float(sp.N(sp.sympify(w['tan_phi_TS']))):.12g}) the counts (exact Sturm at a rational point of each piece) "
+                f"are {[(iv[0][:12], iv[1][:12], iv[2]) for iv in w['intervals']]}: {where}"
+                + (f"; tan phi* = {w['tan_phi_star_value'][:20]} = {w['tan_phi_star']}" if star is not None else "")
+                + "; discriminant roots compared with tan phi_TS at 50 digits")
+               if counts_ok else f"root counts {w['intervals']} are not of the stated shape (3 then 1): undecided")
+    # where the printed sign test is right, on the same samples: (1a) everywhere on (0, phi_TS), (2a) exactly for phi >= phi*
+    rot_p, str_p = theorem5_law(S, cmp["x"], cmp["y"])
+    ok, c, ph, r = cmp["ok"], cmp["partition"], cmp["phi"], cmp["r"]
+    wedge = cmp["wedge"]
+    F = quartic_value(S, r, ph)
+    bad_1a = ok & wedge & (F >= 0) & c.straight
+    bad_2a = ok & wedge & (F < 0) & ~c.straight
+    below = ph < (star if star is not None else -1.0)
+    miss = bad_2a & ~below                            # a sign-test failure the exact wedge does not explain
+    none_below = ok & wedge & below & (F < 0) & ~c.straight
+    n_above = int((ok & wedge & ~below).sum())
+    agree_above = int((ok & wedge & ~below & ((rot_p == cmp["rotate"]) & (str_p == cmp["straight"]))).sum())
+    out.evidence["printed_sign_test"] = {"1a_failures": int(bad_1a.sum()), "2a_failures": int(bad_2a.sum()),
+                                         "2a_failures_at_phi_>=_phi*": int(miss.sum()),
+                                         "2a_failures_at_phi_<_phi*": int(none_below.sum()),
+                                         "wedge_samples_at_phi_>=_phi*": n_above, "of_which_sign_test_equals_root_test": agree_above}
+    st = Status.VERIFIED if not bad_1a.any() and not miss.any() and agree_above == n_above else Status.REFUTED
+    out.method("sign-test-where-valid", st,
+               f"on the same samples, phi in (0, phi_TS): (1a) F >= 0 => rotate fails at {int(bad_1a.sum())}; (2a) F < 0 => "
+               f"straight fails at {int(bad_2a.sum())}, {int(miss.sum())} of them at phi >= phi*; at all {n_above} states with "
+               f"phi* <= phi < phi_TS the printed sign test gives the root test's control in {agree_above}")
+    cert = _ts_certificate_method(out, ctx, "min-root-is-TS-certificate")
+    out.evidence["statement_changed"] = (
+        "Theorem 5 (1a)/(2a) as printed: rotate iff F >= 0 on (0, phi_TS) (refuted: theorem-5). Corrected: rotate iff "
+        "r >= r_phi = min R_phi (Lemma 4, Theorem 3's test), straight iff r < r_phi; (1b), (1c), (2b) unchanged. The sign "
+        "test is kept where it is right: (1a) on all of (0, phi_TS), (2a) exactly for phi in [phi*, phi_TS)"
+        + (f", phi* = {star:.9g}" if star is not None else ", which is all of (0, phi_TS) here"))
+    if cert["proven"]:
+        out.evidence["root_test_is_TS_test"] = "min R_phi = r_TS(phi) for every phi in [0, phi_TS] (the Arb certificate)"
     return out

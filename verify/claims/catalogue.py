@@ -160,7 +160,7 @@ _claim("theorem-2", "Instantaneous speed alone does not help", "Theorem 2",
        "The strategies agree on R_S and R_R', differ on R_S' - R_S, and Lemma 2 witnesses start in R_S' - R_S.",
        _SEC5, depends=("lemma-1", "lemma-2", "theorem-1"), requires_capture=True,
        methods=("dense-grid-controls", "witness-sampling", "conclusion"), expected=V,
-       expected_reason=("the region-by-region comparison on a dense grid and Lemma 2 witnesses from R_S' - R_S; the "
+       expected_reason=("the region-by-region comparison on a dense grid, Lemma 2 witnesses from R_S' - R_S, and the witness re-played: Pi_P(Ve(t)) uncaptured over 200 periods while Pi_P(Ve_max) captures; the "
                         "theorem's argument about non-anticipative strategies is not itself computed"))
 
 # --- Section 6 -------------------------------------------------------------------------------
@@ -307,3 +307,22 @@ _claim("proposition-1-corrected", "Proposition 1 where it holds: Regions I and I
        cost=10)
 # corrected: camera (mirror-table)
 # corrected: appendix (lemma-10, theorem-5)
+_claim("lemma-10-corrected", "The transition-surface quartic, sign property on (0, phi_TS)", "Lemma 10, Eq. (A.2)",
+       "Eliminating s from Eq. (9) gives the quartic (A.2); changed against the paper: the hypothesis 0 < phi < phi_TS is "
+       "added, so: if F(r, phi) > 0 and 0 < phi < phi_TS, then r > r_TS(phi), the state is above the TS (in R_R).",
+       _CORR, depends=("eq-9",), corrects="lemma-10",
+       methods=("resultant-elimination", "sign-property-on-(0,phi_TS)", "ts-segment-arb-certificate"),
+       certifying=("resultant-elimination", "ts-segment-arb-certificate"), expected=C, requires_capture=True,
+       expected_reason=("the quartic identity is exact (SymPy); F(t X(s)) < 0 on every segment from the origin to a TS point "
+                        "X(s), s in [s_c, S], by Arb at the given parameters (so F > 0 => r > r_TS(phi) for every phi in "
+                        "[0, phi_TS]); the sampled states with F > 0 in the wedge all lie in the partition's R_R"))
+_claim("theorem-5-corrected", "State-feedback controls of [17] with the root test", "Theorem 5",
+       "Theorem 5 with (1a)/(2a) changed: for phi in (0, phi_TS), rotate iff r >= r_phi = min R_phi (Lemma 4, the test of "
+       "Theorem 3), straight iff r < r_phi; (1b), (1c), (2b) as printed. The printed sign test stays right where stated: "
+       "(1a) 'F >= 0 => rotate' on all of (0, phi_TS), (2a) 'F < 0 => straight' exactly for phi in [phi*, phi_TS), where "
+       "tan phi* is the root of the discriminant of F_phi below which F_phi has three positive roots.",
+       _CORR, depends=("lemma-10-corrected", "lemma-11", "lemma-4"), corrects="theorem-5", requires_capture=True,
+       methods=("dense-grid-vs-partition", "sign-test-where-valid", "phi-star-exact", "min-root-is-TS-certificate"),
+       expected=V, expected_reason=("the corrected law agrees with the geometric partition at every state of theorem-5's "
+                                    "dense grid (numerical); phi* is exact (discriminant and Sturm counts) and min R_phi = "
+                                    "r_TS is certified by Arb, so the root test is the TS test"))

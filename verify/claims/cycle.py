@@ -287,7 +287,7 @@ def _fig6_check(out: Outcome, p: GameParameters, info: dict, orbit: Cycle | None
                  f"pursuer rotates {arc:.3g} longer before going straight (a third arc of about {arc * p.Vp_max / p.b:.2g} "
                  "rad of the pursuer's heading)")
         if near is not None:
-            shape += (f"; the start ({near[0]:.5f}, {near[1]:.5f}), within the printed rounding of q1 (+-{Q1_ROUNDING:g} l; "
+            shape += (f"; the start ({near[0]:.6f}, {near[1]:.6f}), within the printed rounding of q1 (+-{Q1_ROUNDING:g} l; "
                       f"{tried} starts tried nearest first), starts a checked two-arc cycle: Fig. 6 is the paper's q1 as "
                       "far as it is printed, no erratum")
     out.method("fig6-q1", Status.VERIFIED, what + "; the orbit has " + shape)

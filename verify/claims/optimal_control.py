@@ -454,6 +454,85 @@ def partition_ocp(ctx: Context) -> Outcome:
     return out
 
 
+#: strata of partition-ocp-corrected's three parts: agreement, the evader forcing later capture, neither
+AGREEMENT_STRATA = ("I", "II", "below TS", "above TS", "inside BS", "outside BS")
+LATER_STRATA = ("III", "beside US")
+NEITHER_STRATA = ("beside DS",)
+
+
+def decide_corrected(rows: list[dict], confirm: list[dict]) -> list[tuple[str, Status, str]]:
+    """The verdicts of ``partition-ocp-corrected`` from classified rows (:func:`classify_rows`) and the outer
+    maximization's confirmation states: ``[(method, status, detail), ...]``.
+
+    * ``agreement``: in :data:`AGREEMENT_STRATA` the evader's best line forces the synthesis' V (``within``) at every
+      state where the pursuer's two rotation senses do not tie against it; at a tie (the line at the crossing of the
+      two turns) it may lie below V; and no state of these strata or of :data:`NEITHER_STRATA` lies above V.
+    * ``later-capture``: in :data:`LATER_STRATA` the line forces a later capture than V (``above``) at every state.
+    * ``first-action``: no first-action class ``disagree`` in any stratum.
+
+    A part that its evidence does not support is ``failed``, with the states that break it; an outer maximization
+    that found a worse line than IPOPT's makes ``agreement`` undecided (a missed heading lowers L).
+    """
+    _, short = _outer_check(confirm)
+    out = []
+    agree = [r for r in rows if r["stratum"] in AGREEMENT_STRATA]
+    side = [r for r in rows if r["stratum"] in NEITHER_STRATA]
+    later = [r for r in rows if r["stratum"] in LATER_STRATA]
+    table = stratum_table(rows)
+    untied_off = [r for r in agree if not r.get("turn_tie") and r["bound"] != "within"]
+    tied = [r for r in agree if r.get("turn_tie")]
+    tied_below = [r for r in tied if r["bound"] == "below"]
+    over = [r for r in agree + side if r["bound"] == "above"]
+    ok = bool(agree) and not untied_off and not over and not short
+    w = lambda rs: ", ".join(f"({r['x']:.4g}, {r['y']:.4g}) set {r['params']} {r['stratum']}: L - V = {r['gap']:+.3g}"
+                             for r in rs[:4])
+    detail = (f"{len(agree) - len(tied)} states of {', '.join(AGREEMENT_STRATA)} without a turn tie: the line forces V "
+              f"(within {BOUND_RTOL:g} (1 + V)) at {len(agree) - len(tied) - len(untied_off)}; {len(tied)} at a tie of the "
+              f"two turns ({len(tied_below)} of them below V: consistent, not confirmed); no state of these strata or "
+              f"beside the DS above V: {not over}; by stratum {_fmt_table(table, AGREEMENT_STRATA + NEITHER_STRATA)}")
+    if untied_off:
+        detail += f"; not within V without a tie: {w(untied_off)}"
+    if over:
+        detail += f"; above V: {w(over)}"
+    if short:
+        detail += f"; undecided: the scan found a worse line than IPOPT at {len(short)} confirmation state(s)"
+    out.append(("agreement", Status.VERIFIED if ok else Status.FAILED, detail))
+    not_above = [r for r in later if r["bound"] != "above"]
+    gaps = [r["gap"] for r in later if r["bound"] == "above"]
+    detail = (f"{len(later) - len(not_above)} of {len(later)} states of {', '.join(LATER_STRATA)}: the evader's best line "
+              f"forces a later capture than V (so the value exceeds V there by at least L - V"
+              + (f", from {min(gaps):.3g} to {max(gaps):.3g}" if gaps else "") + f"); {_fmt_table(table, LATER_STRATA)}")
+    if not_above:
+        detail += f"; not above V: {w(not_above)}"
+    out.append(("later-capture", Status.VERIFIED if later and not not_above else Status.FAILED, detail))
+    bad = [r for r in rows if r["action_class"] == "disagree"]
+    neutral = sum(r["action_class"] in NEUTRAL_ACTIONS for r in rows)
+    detail = (f"{sum(r['action_class'] == 'agree' for r in rows)} of {len(rows) - neutral} decided states in every stratum: "
+              f"the OCP's first action against the evader's best line equals the partition's; {neutral} neither (tied "
+              "turns, or the other turn against a line below V)" + (f"; disagree: {w(bad)}" if bad else ""))
+    out.append(("first-action", Status.VERIFIED if rows and not bad else Status.FAILED, detail))
+    return out
+
+
+@check("partition-ocp-corrected")
+def partition_ocp_corrected(ctx: Context) -> Outcome:
+    """What the minimum-time OCP supports of the partition's play and the synthesis' V, stratum by stratum: the same
+    solves as ``partition-ocp`` (:func:`partition_solves`, read from its file cache when that claim ran first)."""
+    out = Outcome()
+    data = partition_solves(ctx)
+    rows = classify_rows(data["rows"])
+    outer, _ = _outer_check(data["confirm"])
+    for name, status, detail in decide_corrected(rows, data["confirm"]):
+        out.method(name, status, detail)
+    out.evidence.update({
+        "states": len(rows), "parameter_sets": data["parameter_sets"], "by_stratum": stratum_table(rows),
+        "strata": {"agreement": AGREEMENT_STRATA, "later_capture": LATER_STRATA, "neither": NEITHER_STRATA},
+        "bound_classes": BOUND_MEANING, "tolerance": TOLERANCE_NOTE, "outer_maximization": outer,
+        "solves_from_cache": data.get("from_cache", False),
+        "gap_sign": "gap = L - V, L the evader's line bound (a lower bound on the value), V the synthesis"})
+    return out
+
+
 def _trajectories_figure(ctx: Context) -> str:
     """A few general (unstructured) OCP solutions against the evader's best line, mapped to the reduced space."""
     from ..figures import OcpTrajectories, ocp_trajectories_figure

@@ -89,8 +89,8 @@ def _verdict(claims: Mapping[str, Mapping[str, Any]], errata: list) -> dict[str,
     if deviations:
         headline = f"DEVIATIONS: {len(deviations)} of {_plural(len(claims), 'claim')} not as expected"
     elif decided:
-        headline = ("The decided claim is as expected" if len(decided) == 1
-                    else f"All {len(decided)} decided claims as expected")
+        headline = (f"Every status matched the catalogue's expectation ({len(decided)} "
+                    f"{'claim' if len(decided) == 1 else 'claims'} decided)")
     else:
         headline = "No claim decided yet"
     return {

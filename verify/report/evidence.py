@@ -28,7 +28,8 @@ _INLINE_NUMBERS = 8     # a numeric list this short is shown whole
 _HEAD_NUMBERS = 6       # numbers shown of a longer one
 _MAX_STRING = 600       # characters shown of a long string (its path names the whole text)
 _VERBATIM_LINES = 14    # lines shown of a multi-line string
-_INLINE_CHARS = 48      # a nested value this short (as text) is shown inline in a table cell
+_INLINE_CHARS = 90      # a nested value this short (as text) is shown inline in a table cell
+_TOP_KEYS = 40          # entries of the evidence dict itself shown at every level of detail
 _TABLE_COLUMNS = 6      # columns of one table; more keys are split over several tables
 _LONG_KEY = 40          # characters; longer evidence keys are typeset as body text, not as a label
 _CHARS_PER_LINE = 100   # of body text, to estimate heights
@@ -43,8 +44,10 @@ class _Limits:
     depth: int
 
 
-_LEVELS = (_Limits(8, 24, 4), _Limits(6, 16, 3), _Limits(4, 12, 3), _Limits(3, 8, 2), _Limits(2, 6, 2),
-           _Limits(2, 4, 1))
+# From generous to terse; the first that fits the budget is used. The evidence's own entries are always all shown
+# (up to _TOP_KEYS): only what is nested in them is shortened.
+_LEVELS = (_Limits(10, 30, 4), _Limits(8, 20, 3), _Limits(6, 14, 3), _Limits(5, 10, 3), _Limits(4, 8, 2),
+           _Limits(3, 6, 2), _Limits(2, 5, 2), _Limits(2, 4, 1))
 
 
 @dataclass(frozen=True)
@@ -192,16 +195,20 @@ def _column_groups(keys: list[str]) -> list[list[str]]:
     return [keys[i:i + _TABLE_COLUMNS] for i in range(0, len(keys), _TABLE_COLUMNS)] or [[]]
 
 
-def _table(header: list[str], rows: list[list[str]], widths: list[int]) -> str:
-    """A small table: natural width when narrow, else ``tabularx`` over the line width with wrapping cells."""
+def _table(header: list[str], rows: list[list[str]], widths: list[int], label_col: bool = False) -> str:
+    """A small table: natural width when narrow, else ``tabularx`` over the line width with wrapping cells.
+
+    With ``label_col`` the first column holds row names: as narrow as they are when short.
+    """
     n = len(header)
     if sum(widths) + 2 * n <= 70:
         spec = "l" * n
         begin, end = rf"\begin{{tabular}}{{@{{}}{spec}@{{}}}}", r"\end{tabular}"
     else:
-        # the first column (the row's name) wraps less; \hspace{0pt} lets a cell's first word hyphenate
+        # \hspace{0pt} lets a cell's first word hyphenate
         col = r">{\raggedright\arraybackslash\hspace{0pt}}X"
-        spec = col * n
+        first = ("l" if widths[0] <= 16 else r">{\raggedright\arraybackslash\hspace{0pt}}p{0.2\linewidth}") if label_col else col
+        spec = first + col * (n - 1)
         begin, end = rf"\begin{{tabularx}}{{\linewidth}}{{@{{}}{spec}@{{}}}}", r"\end{tabularx}"
     lines = [r"\mbox{}\par\smallskip{\footnotesize\setlength{\tabcolsep}{4pt}" + begin, r"\toprule",
              " & ".join(header) + r" \\", r"\midrule"]
@@ -247,7 +254,7 @@ def _records(rows: list[dict[str, Any]], names: list[str] | None, lim: _Limits, 
         body = [([labels[r]] if label_col else []) + [cells[r][i] for i in idx] for r in range(len(shown))]
         widths = ([max(len(str(n)) for n in (names or ["#"]))] if label_col else []) + [
             max([len(str(k))] + [len(_plain(row.get(k, ""))) for row in shown]) for k in group]
-        tex.append(_table(header, body, widths))
+        tex.append(_table(header, body, widths, label_col))
         wrap = max(1.0, sum(widths) / 90)
         height += 3 + len(shown) * 0.9 * wrap
     notes = []
@@ -306,15 +313,16 @@ def _dict(value: dict[str, Any], path: str, depth: int, lim: _Limits) -> _Block:
         return _records(list(value.values()), [str(k) for k in value], lim, path)
     items, height = [], 0.0
     entries = list(value.items())
-    for k, v in entries[:lim.keys]:
+    keep = _TOP_KEYS if depth == 0 else lim.keys
+    for k, v in entries[:keep]:
         child = _render(v, json_path(path, k), depth + 1, lim)
         key = latex_escape(k, breakable=True)
         # a long key (a proved statement, say) cannot wrap inside a label: put it in the item's body
         items.append(rf"\item[{{{key}}}] {child.tex}" if len(str(k)) <= _LONG_KEY
                      else rf"\item[] \emph{{{key}}}: {child.tex}")
         height += max(1.0, child.lines + (len(str(k)) / _CHARS_PER_LINE if len(str(k)) > _LONG_KEY else 0))
-    if len(entries) > lim.keys:
-        rest = [str(k) for k, _ in entries[lim.keys:]]
+    if len(entries) > keep:
+        rest = [str(k) for k, _ in entries[keep:]]
         names = ", ".join(rest[:6]) + (", ..." if len(rest) > 6 else "")
         items.append(r"\item[] \emph{and " + f"{len(rest)} more: " + latex_escape(names, breakable=True) + "} "
                      + _note(f"{len(entries)} entries in all", path))

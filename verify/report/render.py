@@ -23,7 +23,8 @@ from pathlib import Path
 import jinja2
 
 from .context import template_context
-from .escape import claim_label, format_number, heading, latex_escape, safe_math, verbatim
+from .escape import (caption_text, claim_label, derivation_label, format_number, heading, latex_escape, safe_math,
+                     verbatim)
 from .evidence import format_value, render_evidence
 
 __all__ = ["TEMPLATE_DIR", "TEMPLATE_NAME", "render_tex"]
@@ -52,6 +53,8 @@ def _environment() -> jinja2.Environment:
         num=format_number,
         value=format_value,
         evidence=render_evidence,
+        dlabel=derivation_label,
+        caption=caption_text,
         label=claim_label,
         verbatim=verbatim,
         math=safe_math,
