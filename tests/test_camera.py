@@ -159,3 +159,39 @@ def test_image_law_catches_a_wrong_camera():
     assert np.all((u1[live] == ref.u1[live]) & (u2[live] == ref.u2[live]))
     _, u1, u2 = _image_controls(wrong, surf, xb, yb, DEFAULTS.Vp_max)
     assert np.sum((u1[live] != ref.u1[live]) | (u2[live] != ref.u2[live])) > 20
+
+
+# ----- mirror-table-corrected -------------------------------------------------------------------------------
+def test_corrected_table_is_proved_and_traced():
+    from verify.claims.camera import corrected_table, table_facts, table_traces
+    tab = corrected_table()
+    facts = table_facts(tab)
+    assert all(v is True for v in facts.values()), facts
+    rows, ok = table_traces(tab, np.random.default_rng(1), 120)
+    assert ok and all(abs(r["scale"] - 1) < 1e-9 for r in rows)
+
+
+def test_corrected_check_fails_on_the_printed_hyperbolic_entry():
+    """Fed the printed hyperbolic entry, the machinery of mirror-table-corrected disproves it and the traces fail."""
+    from derivations.printed import mirror_table as printed_table
+    from verify.claims.camera import corrected_table, table_facts, table_traces
+    broken = dict(corrected_table(), hyperbolic=printed_table()["hyperbolic"])
+    facts = table_facts(broken)
+    assert facts["hyperbolic: xi + psi = K at focal length f_c = d"] is False
+    _, ok = table_traces(broken, np.random.default_rng(1), 120)
+    assert not ok
+    # a wrong parabolic entry is disproved too
+    d_fv = sp.Symbol("d_fv", positive=True)
+    wrong_par = dict(corrected_table(), parabolic=(sp.Integer(1), 2 * d_fv))
+    assert table_facts(wrong_par)["parabolic: the orthographic image rho sin a equals (xi+psi) sin a/(xi - cos a)"] is False
+
+
+def test_mirror_table_refutation_carries_a_false_erratum(tmp_path):
+    from verify.params import DEFAULTS
+    from verify.registry import REGISTRY, Context
+    import verify.claims  # noqa: F401
+    out = REGISTRY["mirror-table"].check(Context(DEFAULTS, quick=True, figure_dir=tmp_path))
+    kinds = {e.kind for e in out.errata}
+    assert any(m.status == "refuted" for m in out.methods) and "false" in kinds and {"notation", "typo"} <= kinds
+    c = REGISTRY["mirror-table-corrected"]
+    assert c.corrects == "mirror-table" and c.certifying == ("sympy-closed-form",)

@@ -149,3 +149,18 @@ def test_witness_search_refines_then_falls_back_to_the_paper_example():
     assert "AT THE PAPER'S EXAMPLE" in _witness_origin(report, p03)
     cyc, report, at = witness_search(DEFAULTS)
     assert cyc is not None and at is DEFAULTS and report["parameters"] == "run" and _witness_origin(report, DEFAULTS) == ""
+
+
+def test_fig6_from_the_papers_q1_is_reproducible():
+    """Fig. 6 from q1 = (0.8363, 0.6261): no two-arc cycle from q1 itself (q2 lies just beyond the TS of P(Ve)), a
+    stable closed orbit with a third rotation arc of ~1.7e-5, and a two-arc start within q1's printed rounding."""
+    from verify.claims.cycle import Q1_ROUNDING, _nearest_two_arc_start
+    with pytest.raises(CycleError) as exc:
+        find_cycle(DEFAULTS, DEFAULTS.q1)
+    assert exc.value.kind == "no-crossing"
+    c = find_cycle(DEFAULTS, DEFAULTS.q1, strict=False)
+    assert not c.checks["two_arc_cycle"] and c.stable and c.residual <= 1e-12 and c.min_distance_over_l > 1.0
+    near, tried = _nearest_two_arc_start(DEFAULTS)
+    assert near is not None and tried == 2
+    assert max(abs(near[0] - DEFAULTS.q1[0]), abs(near[1] - DEFAULTS.q1[1])) <= Q1_ROUNDING * DEFAULTS.l
+    assert near == _nearest_two_arc_start(DEFAULTS)[0]

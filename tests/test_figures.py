@@ -139,3 +139,62 @@ def test_a_file_name_is_not_a_caption(tmp_path, caption):
     with pytest.raises(ValueError, match="caption"):
         ctx.save_figure(fig, "demo", caption)
     plt.close(fig)
+
+
+# ----- legibility at the report's size --------------------------------------------------------------
+# The report includes figures at the text width (6.69 in) and at most 0.6 of the text height (6.07 in).
+TEXT_WIDTH, MAX_HEIGHT, MIN_FONT = 6.69, 6.07, 8.0
+# figures not yet drawn at the report's size (expected to fail until they are); none at present
+NOT_YET_LEGIBLE: set[str] = set()
+
+
+def _legibility_problems(fig) -> list[str]:
+    """What makes a figure illegible in the report: too small fonts once scaled, missing labels, legends, colour-bar labels."""
+    from matplotlib.text import Text
+    fig.canvas.draw()
+    box = fig.get_tightbbox(fig.canvas.get_renderer())
+    scale = min(1.0, TEXT_WIDTH / box.width, MAX_HEIGHT / box.height)
+    problems = []
+    small = sorted({round(t.get_fontsize() * scale, 1) for t in fig.findobj(Text)
+                    if t.get_visible() and t.get_text().strip() and t.get_fontsize() * scale < MIN_FONT - 1e-6})
+    if small:
+        problems.append(f"fonts {small} pt at the printed scale {scale:.2f} ({box.width:.1f} x {box.height:.1f} in)")
+    has_fig_legend = bool(fig.legends)
+    for ax in fig.axes:
+        if getattr(ax, "_colorbar", None) is not None:
+            if not (ax.get_xlabel() or ax.get_ylabel()):
+                problems.append("a colour bar without a label")
+            continue
+        if not ax.axison:
+            continue
+        if not (ax.get_xlabel() and ax.get_ylabel()) and not (ax.get_xlabel() and ax.get_shared_y_axes().get_siblings(ax)[1:]):
+            problems.append(f"axes {ax.get_title()!r} without both axis labels")
+        labelled = [h for h in ax.get_legend_handles_labels()[1] if not h.startswith("_")]
+        if len(labelled) > 1 and ax.get_legend() is None and not has_fig_legend \
+                and not any(a.get_legend() is not None for a in fig.axes if not a.axison):
+            problems.append(f"axes {ax.get_title()!r}: {len(labelled)} series and no legend")
+    return problems
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.xfail(reason="not yet drawn at the report's size"))
+                                  if n in NOT_YET_LEGIBLE else n for n in sorted(CASES)])
+def test_figure_is_legible_at_the_text_width(name):
+    """Every figure: fonts >= 8 pt at the size the report prints it, labelled axes, a legend for several series,
+    labelled colour bars."""
+    fig = CASES[name](DEFAULTS)
+    try:
+        assert _legibility_problems(fig) == []
+    finally:
+        plt.close(fig)
+
+
+def test_legibility_check_catches_an_illegible_figure():
+    fig, ax = plt.subplots(figsize=(14, 5))
+    ax.plot([0, 1], [0, 1], label="a")
+    ax.plot([0, 1], [1, 0], label="b")
+    im = ax.imshow(np.eye(3), aspect="auto", extent=(0, 1, 0, 1))
+    fig.colorbar(im, ax=ax)
+    problems = _legibility_problems(fig)
+    plt.close(fig)
+    assert any("fonts" in p for p in problems) and any("axis labels" in p for p in problems)
+    assert any("no legend" in p for p in problems) and any("colour bar" in p for p in problems)

@@ -293,3 +293,119 @@ def test_bounded_boundary_query_gives_the_exact_distances(strategies):
     found = np.isfinite(part)
     assert found.any() and not found.all()
     assert np.array_equal(part[found], full[found]) and np.all(full[~found] >= bound)
+
+
+# ----- missed detections (occlusion), the closed-loop verdict, the corrected claim -------------------------------
+def _starts(n=6, seed=3):
+    rng = np.random.default_rng(seed)
+    r0, a0 = rng.uniform(1.3, 3.0, n), rng.uniform(-math.pi, math.pi, n)
+    return r0 * np.sin(a0), r0 * np.cos(a0)
+
+
+def test_detection_schedule_rates_and_bursts():
+    from verify.image.occlusion import detection_schedule, seven_point_frame_probability
+    rng = np.random.default_rng(0)
+    assert detection_schedule(rng, 3, 50, 1.0).all() and not detection_schedule(rng, 3, 50, 0.0).any()
+    ind = detection_schedule(rng, 200, 400, 0.7)
+    bur = detection_schedule(rng, 200, 400, 0.7, mean_burst=5.0)
+    assert abs(ind.mean() - 0.7) < 0.01 and abs(bur.mean() - 0.7) < 0.02
+
+    def mean_run(a):                         # mean length of a run of misses
+        runs = [len(r) for row in a for r in "".join("m" if not v else "h" for v in row).split("h") if r]
+        return np.mean(runs)
+    assert mean_run(ind) == pytest.approx(1 / 0.7, rel=0.05) and mean_run(bur) == pytest.approx(5.0, rel=0.1)
+    assert seven_point_frame_probability(0.9) == pytest.approx(0.9 ** 7)
+    with pytest.raises(ValueError):
+        detection_schedule(rng, 1, 5, 0.1, mean_burst=2.0)   # no chain: 1 - p > p * mean_burst
+
+
+def test_every_frame_detected_reproduces_the_no_miss_loop(strategies):
+    st = strategies["hyperbolic"]
+    pix = CAMS["hyperbolic"].image_radius_bound / 500
+    gam = EvaderStrategy(P, P.Ve_max)
+    X, Y = _starts()
+    qs = [HysteresisImagePursuer(NoisyImagePursuer(st, 2 * pix, fps=10, seed=1), 8 * pix, us_layer=True),
+          NoisyImagePursuer(st, 0.0, fps=10, seed=1)]
+    T0, c0, s0 = fixed_step_play_many(P, qs, gam, X, Y, 0.025, t_max=12.0, memory=True)
+    T1, c1, s1 = fixed_step_play_many(P, qs, gam, X, Y, 0.025, t_max=12.0, memory=True,
+                                      detected=np.ones((X.size, 200), bool), fps=10.0)
+    assert np.array_equal(T0, T1, equal_nan=True) and np.array_equal(c0, c1) and np.array_equal(s0, s1)
+
+
+def test_no_detection_with_hold_never_captures(strategies):
+    """p -> 0: if the first frame misses there is nothing to hold, the pursuer stands still and the evader runs away."""
+    st = strategies["hyperbolic"]
+    pix = CAMS["hyperbolic"].image_radius_bound / 500
+    gam = EvaderStrategy(P, P.Ve_max)
+    X, Y = _starts()
+    q = HysteresisImagePursuer(NoisyImagePursuer(st, 0.0, fps=10, seed=1), 8 * pix, us_layer=True)
+    _, c, sw = fixed_step_play_many(P, [q], gam, X, Y, 0.025, t_max=10.0, memory=True,
+                                    detected=np.zeros((X.size, 101), bool), fps=10.0)
+    assert not c.any() and not sw.any()
+    # one detected frame then nothing: the held action is kept (no switch afterwards)
+    det = np.zeros((X.size, 101), bool)
+    det[:, 0] = True
+    _, _, sw = fixed_step_play_many(P, [q], gam, X, Y, 0.025, t_max=10.0, memory=True, detected=det, fps=10.0)
+    assert np.all(sw <= 3)                    # only within the detected first frame (4 steps)
+
+
+def test_misses_cost_capture_time_with_the_band_law(strategies):
+    from verify.image.occlusion import detection_schedule
+    st = strategies["hyperbolic"]
+    pix = CAMS["hyperbolic"].image_radius_bound / 500
+    gam = EvaderStrategy(P, P.Ve_max)
+    X, Y = _starts()
+    q = HysteresisImagePursuer(NoisyImagePursuer(st, 0.0, fps=10, seed=1), 8 * pix, us_layer=True)
+    det = detection_schedule(np.random.default_rng(5), X.size, 301, 0.7)
+    T, c, _ = fixed_step_play_many(P, [q, q], gam, X, Y, 0.025, t_max=30.0, memory=True,
+                                   detected=np.stack([np.ones_like(det), det]), fps=10.0)
+    assert c.all() and np.all(T[1] >= T[0] - 0.05) and np.mean(T[1] - T[0]) > 0
+
+
+def test_closed_loop_verdict_follows_the_evidence():
+    from verify.claims.image_strategy import closed_loop_verdict
+    from verify.registry import Status
+    ok = [{"sigma_px": 0.0, "captured": 8, "games": 8}, {"sigma_px": 2.0, "captured": 8, "games": 8}]
+    assert closed_loop_verdict(ok) is Status.VERIFIED
+    lost = ok + [{"sigma_px": 8.0, "captured": 7, "games": 8}]
+    assert closed_loop_verdict(lost) is Status.REFUTED
+    no_base = [{"sigma_px": 0.0, "captured": 7, "games": 8}, {"sigma_px": 2.0, "captured": 8, "games": 8}]
+    assert closed_loop_verdict(no_base) is Status.FAILED
+    # per game: only games the noise-free run captures count
+    per = [{"sigma_px": 0.0, "captured": 1, "games": 2, "captured_games": [True, False]},
+           {"sigma_px": 2.0, "captured": 1, "games": 2, "captured_games": [True, False]}]
+    assert closed_loop_verdict(per) is Status.VERIFIED
+    per[1]["captured_games"] = [False, True]
+    assert closed_loop_verdict(per) is Status.REFUTED
+    per[0]["captured_games"] = [False, False]
+    assert closed_loop_verdict(per) is Status.FAILED
+
+
+def test_sliding_on_the_us_does_not_translate(strategies):
+    """At a point beside the US both sides rotate in place (nu = 0): the Filippov motion cannot approach."""
+    from verify.claims.image_strategy import _sliding_motion
+    st = strategies["hyperbolic"]
+    m = _sliding_motion(st, EvaderStrategy(P, P.Ve_max), 0.003, 3.0)
+    assert m["nu_both_sides"] == [0.0, 0.0] and m["drdt_with_nu_0"] > 0 and m["escapes"]
+    m = _sliding_motion(st, EvaderStrategy(P, P.Ve_max), 0.003, 1.2)   # below y_c: Region I, straight on both sides
+    assert not m["escapes"]
+
+
+def test_corrected_robustness_claim_is_declared():
+    from verify.claims import catalogue  # noqa: F401
+    from verify.registry import REGISTRY, Status
+    c = REGISTRY["image-robustness-corrected"]
+    assert c.corrects == "image-robustness" and c.section.startswith("C ")
+    assert c.check is not None and {"band-law-noise", "band-law-occlusion"} <= set(c.methods)
+    assert REGISTRY["image-robustness"].expected is Status.REFUTED and not REGISTRY["image-robustness"].pending
+
+
+def test_band_law_criterion_fails_without_the_band(strategies):
+    """The corrected claim's loop can fail: with a zero band (the law as printed) a start that reaches the US is lost."""
+    st = strategies["hyperbolic"]
+    pix = CAMS["hyperbolic"].image_radius_bound / 500
+    gam = EvaderStrategy(P, P.Ve_max)
+    X, Y = np.array([0.4]), np.array([3.0])
+    qs = [HysteresisImagePursuer(NoisyImagePursuer(st, 2 * pix, fps=10, seed=1), w * pix, us_layer=True) for w in (8.0, 0.0)]
+    _, c, _ = fixed_step_play_many(P, qs, gam, X, Y, 0.025, t_max=15.0, memory=True)
+    assert c[0].all() and not c[1].any()

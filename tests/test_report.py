@@ -227,17 +227,86 @@ def test_format_number():
 
 def test_evidence_is_shortened_and_escaped():
     out = revidence.render_evidence({"grid_points": list(range(1000, 2000)), "x%": "a&b", "tuples": [[1, 2]] * 40,
-                                  "items": [{"k": i} for i in range(50)]})
+                                  "items": [{"k": i} for i in range(50)]}, path="claims.c.evidence")
     assert r"\item[{grid\_\allowbreak{}points}]" in out
-    assert r"(1000 values, min \ensuremath{1000}, max \ensuremath{1999})" in out
+    assert r"1000 values, min \ensuremath{1000}, max \ensuremath{1999}" in out
     assert r"\ensuremath{1005}" in out and "1006" not in out  # only the first few numbers are listed
-    assert r"(40 entries)" in out
-    assert "and 30 more (50 in all)" in out
+    assert "40 entries" in out
+    assert re.search(r"first \d+ of 50 rows", out)
     assert r"x\%" in out and r"a\&b" in out
-    deep = revidence.render_evidence({"a": {"b": {"c": {"d": {"e": {"f": 1}}}}}})
-    assert deep.count(r"\begin{evidence}") == 4  # deeper levels become one line of JSON
+    deep = revidence.render_evidence({"a": {"b": {"c": {"d": {"e": {"f": 1}}}}}}, path="e")
+    assert deep.count(r"\begin{evidence}") == 4  # deeper levels are named by their shape and path
+    assert "dict of 1 key (e)" in _unescape_path(deep) and "e.a.b.c.d" in _json_paths(deep)
     records = revidence.render_evidence([{"case": i, "ok": True} for i in range(25)])
-    assert r"\begin{tabular}{@{}ll@{}}" in records and "and 5 more (25 in all)" in records
+    assert r"\begin{tabular}{@{}lll@{}}" in records and re.search(r"first \d+ of 25 rows", records)
+
+
+def _unescape_path(tex: str) -> str:
+    """A breakable-escaped JSON path back to text."""
+    return tex.replace(r"\allowbreak{}", "").replace(r"\_", "_").replace("-{}", "-")
+
+
+def _json_paths(tex: str) -> set[str]:
+    """The results.json paths a rendering names."""
+    return {_unescape_path(p) for p in re.findall(r"results\.json, \\texttt\{((?:[^{}]|\{\})*)\}", tex)}
+
+
+def test_long_list_is_summarised_with_its_count_and_json_path():
+    """A long list shows its first rows, says how many there are and where results.json keeps them all."""
+    states = [{"stratum": "I" if i % 2 else "II", "x": i * 0.1, "y": -i * 0.2, "agree": i % 3 == 0} for i in range(309)]
+    out = revidence.render_evidence({"states": states, "n": 309}, path="claims.partition-ocp.evidence")
+    assert re.search(r"first \d+ of 309 rows", out)
+    assert "claims.partition-ocp.evidence.states" in _json_paths(out)
+    assert out.count(r"\\") < 20   # a few rows, not 309
+    # a list of numbers and a long verbatim text too
+    out = revidence.render_evidence({"grid": list(range(5000)), "log": "\n".join(f"line {i}" for i in range(200))},
+                                    path="claims.x.evidence")
+    assert "5000 values" in out and "first 14 of 200 lines" in out
+    assert {"claims.x.evidence.grid", "claims.x.evidence.log"} <= _json_paths(out)
+    # keys that are not identifiers are quoted in the path
+    assert revidence.json_path("claims.v.evidence", "V=0.3") == 'claims.v.evidence["V=0.3"]'
+
+
+def test_evidence_is_at_most_about_a_page():
+    """However much a check records, its evidence is cut to about a page; every entry is still named."""
+    big = {f"block_{k}": {"rows": [{"a": i, "b": i * 0.5, "c": "text " * 3, "d": [i, i + 1]} for i in range(400)],
+                          "by": {f"s{j}": {"n": j, "ok": j} for j in range(20)}} for k in range(12)}
+    out = revidence.render_evidence(big, path="claims.big.evidence")
+    assert out.count(r"\\") + out.count(r"\item") < 120
+    for k in range(12):
+        assert f"block\\_\\allowbreak{{}}{k}" in out
+
+
+def test_no_truncated_json_in_evidence():
+    """Nested evidence is shown as tables or key: value lines, or named by its shape: never as a cut JSON text."""
+    cert = {"verdict": True, "domain": {"r": ["0", "10"], "xi": ["1", "1"], "z0": ["-5/2", "-11/100"]}, "boxes": 19,
+            "options": {"derivative": True, "monotone": True, "split": "influence"}, "witness": None,
+            "reason": "f > 0 on every box of the tiling"}
+    ev = {"arb": {"certificates": {f"case {i}": {"lemma": {"deep": cert}} for i in range(6)}}}
+    out = revidence.render_evidence(ev, path="claims.lemma-3.evidence")
+    assert '": ' not in out and '{"' not in out and '", "' not in out  # no JSON text at all
+    assert " ..." not in out
+    assert 'claims.lemma-3.evidence.arb.certificates["case 0"].lemma' in _json_paths(out)
+    s = revidence.compact({"a": list(range(1000))}, limit=50)
+    assert "..." not in s and "dict of 1 key" in s
+    assert revidence.format_value({"x": [1, 2], "y": {"z": "w"}}) == (r"x: (\ensuremath{1}, \ensuremath{2}); "
+                                                                       r"y: (z: w)")
+
+
+def test_derivation_label_typesets_math():
+    assert rescape.derivation_label("area $x^2$ of a_b") == r"area \ensuremath{x^2} of a\_b"
+    assert rescape.derivation_label(r"\dot x \;(\omega,\nu)") == r"\ensuremath{\dot x \;(\omega,\nu)}"
+    assert rescape.derivation_label("Short identity") == "Short identity"
+    assert rescape.derivation_label("unpaired $ dollar") == r"unpaired \$ dollar"
+    assert rescape.derivation_label("bad $x^{2$ brace") == r"bad \$x\textasciicircum{}\{2\$ brace"
+
+
+def test_caption_typesets_the_papers_symbols():
+    tex = rescape.caption_text("Time Pi_P(Ve) saves over Pi_P(Ve_max) on R_S' - R_S; rho_v = 0.6; $x^2$; file_name")
+    assert r"\ensuremath{\Pi_{P(V_e)}}" in tex and r"\ensuremath{\Pi_{P(V_e^{\max})}}" in tex
+    assert r"\ensuremath{R_S' - R_S}" in tex and r"\ensuremath{\rho_v}" in tex and r"\ensuremath{x^2}" in tex
+    assert r"file\_name" in tex
+    assert rescape.caption_text("Vendor's Venn diagram") == "Vendor's Venn diagram"  # whole words only
 
 
 def test_split_math_cuts_only_at_top_level():
@@ -254,7 +323,7 @@ def _parse_tikz(tikz: str) -> tuple[dict[str, str], set[tuple[str, str]]]:
     """Node names -> labels, and the set of (from label, to label) edges of a drawn graph."""
     nodes = dict(re.findall(r"\\node\[[^\]]*\] \((n\d+)\) at \([^)]*\) \{\\hyperref\[([^\]]+)\]", tikz))
     edges = set()
-    for src, dst in re.findall(r"\\draw\[dep(?:, fromrefuted)?\] \((n\d+)\)(?: -- \([^)]*\))*? -- \((n\d+)\);", tikz):
+    for src, dst in re.findall(r"\\draw\[dep(?:, fromrefuted|, corrects)?\] \((n\d+)\)(?: -- \([^)]*\))*? -- \((n\d+)\);", tikz):
         edges.add((nodes[src], nodes[dst]))
     return nodes, edges
 
@@ -268,7 +337,8 @@ def test_graph_nodes_edges_and_layers(doc, request):
     labels = {rescape.claim_label(c): c for c in claims}
     assert sorted(nodes.values()) == sorted(labels)  # every claim exactly once
     expected_edges = {(rescape.claim_label(d), rescape.claim_label(c))
-                      for c, r in claims.items() for d in r["depends"] if d in claims}
+                      for c, r in claims.items() for d in [*r["depends"], *([r["corrects"]] if r.get("corrects") else [])]
+                      if d in claims}   # a corrected statement hangs below the claim it corrects
     assert edges == expected_edges
     layout = rgraph.layout_graph(claims)
     for c, r in claims.items():
@@ -382,15 +452,16 @@ def test_render_synthetic(synthetic, figure_dir, tmp_path):
         assert rf"\kindbox{{{kind}}}{{{kind}}}" in tex
     assert r"\fiteq{b \le l}" in tex  # printed/derived LaTeX in math mode
     rel = Path(os.path.relpath(figure_dir / "fig_ok.pdf", out.parent)).as_posix()
-    assert rf"\includegraphics[width=\linewidth,height=0.42\textheight,keepaspectratio]{{{rel}}}" in tex
+    assert rf"\includegraphics[width=\linewidth,height=0.6\textheight,keepaspectratio]{{{rel}}}" in tex
     assert "What fig ok shows." in tex   # the caption, not the file name
+    assert r"A very long expression (\ensuremath{\rho}\_v \ensuremath{\le} 1):" in tex  # a text label stays text
     assert r"\texttt{missing\_\allowbreak{}fig.\allowbreak{}pdf} is missing from the figure directory" in tex
     assert r"\texttt{odd\#name.\allowbreak{}png} has a path that LaTeX cannot include" in tex
     # The long sum is broken into lines; the matrix cannot be, and is shrunk to fit instead.
     assert "\\begin{align*}\n" + r"&\fiteq[0.95\linewidth]{\frac{x_{0}^{2}}" in tex
     assert r"&\quad\fiteq[0.9\linewidth]{+ \frac{x_{" in tex
     assert r"\fiteq{\left[\begin{matrix}\sin{\left(\theta_{0} + \psi \right)}" in tex
-    assert r"\[" + "\n" + r"\omega = \frac{u_{2} - u_{1}}{2 b}" + "\n" + r"\]" in tex
+    assert r"Short identity:\quad\fiteq[0.8\linewidth]{\omega = \frac{u_{2} - u_{1}}{2 b}}" in tex  # label and math, one line
     assert r"\begin{Verbatim}" in tex and r"\end {Verbatim} sneaky" in tex
     assert "DEVIATIONS: 3 of 8 claims not as expected" in tex  # delta, epsilon, eta; not zeta
     assert "Quick run" in tex
@@ -528,6 +599,65 @@ def test_build_pdf_synthetic_end_to_end(synthetic, figure_dir, tmp_path):
     assert (tmp_path / "out" / "build" / "proof-check.log").exists()
 
 
+def _overfull_boxes(log: str) -> list[float]:
+    """The widths (pt) by which the boxes of a LaTeX log are overfull."""
+    return [float(w) for w in re.findall(r"^Overfull \\[hv]box \(([\d.]+)pt too \w+\)", log, flags=re.M)]
+
+
+@pytest.fixture()
+def stress(synthetic) -> dict:
+    """The synthetic document plus a claim with long lists, long tokens, wide tables and math in labels and captions."""
+    doc = copy.deepcopy(synthetic)
+    token = "verify/claims/" + "very_long_identifier_without_spaces_" * 6 + ".py"
+    wide = [{f"column_number_{j}_with_a_long_name": (i * 1.234567891234 if j % 3 else f"{token[:40]}-{i}")
+             for j in range(13)} for i in range(400)]
+    doc["claims"]["stress"] = _claim(
+        "verified", "verified", "4 Motion strategies", ["alpha-1"],
+        title="Long lists, long tokens and wide tables",
+        statement="A statement with an unbreakable token " + token + " and a number 1.2345678912345678e-300.",
+        methods=[{"name": "a_method_with_a_very_long_name_" * 3, "status": "verified", "detail": "detail " + token}],
+        evidence={
+            "states": wide, "path": token, "numbers": [i / 7 for i in range(3000)],
+            "by_stratum": {f"stratum number {k} with a long name": {"n": k, "agree": k, "worst_gap": 1e-9 * k,
+                                                                   "note": token} for k in range(30)},
+            "certificate": {"verdict": True, "domain": {"r": ["0", "10"], "xi": ["1", "1"], "z0": ["-5/2", "-11/100"]},
+                            "nested": {"a": {"b": {"c": {"d": {"e": list(range(50))}}}}}},
+            "mixed": [[0.191, "captured", 0.887, 0.461], [0.429, "switch", 0.428, 1.091]] * 30,
+            "reason_" * 8: "a key longer than a label " + token,
+        },
+        derivation=[{"label": "area $x^2$ of the disc", "latex": r"\pi r^2"},
+                    {"label": r"\dot x \;(\omega,\nu)", "latex": r"\dot x = v"}],
+        figures=[{"file": "fig_ok.png", "caption": "Time Pi_P(Ve) saves over Pi_P(Ve_max) on R_S' - R_S (rho_v = 0.6)."}],
+    )
+    return doc
+
+
+@needs_tex
+@pytest.mark.slow
+def test_stress_report_has_no_wide_overfull_box(stress, figure_dir, tmp_path):
+    """Long lists, tokens and tables stay on the page: no box in the log is overfull by more than 10 pt."""
+    tex = render_tex(stress, figure_dir, tmp_path / "out" / "proof-check.tex")
+    res = build_pdf(tex, timeout=180)
+    assert res.ok, res.message
+    log = (tmp_path / "out" / "build" / "proof-check.log").read_text(encoding="latin-1")
+    boxes = _overfull_boxes(log)
+    assert not [w for w in boxes if w > 10.0], sorted(boxes)[-5:]
+    source = tex.read_text()
+    assert r"area \ensuremath{x^2} of the disc:" in source
+    assert r"\ensuremath{R_S' - R_S}" in source
+    assert re.search(r"400 (rows|items)", source) and "3000 values" in source
+
+
+def test_every_figure_has_a_caption_that_is_not_its_file_name(stress, figure_dir, tmp_path):
+    tex = render_tex(stress, figure_dir, tmp_path / "p.tex").read_text()
+    captions = re.findall(r"\\caption\{(.*)\}\n", tex)
+    included = re.findall(r"\\includegraphics\[[^]]*\]\{([^}]*)\}", tex)
+    assert included and len(captions) == len(included)
+    for caption, path in zip(captions, included):
+        text = caption.split(r"{\footnotesize")[0].strip()
+        assert text and Path(path).stem not in _unescape_path(text) and not text.startswith(r"\emph{No caption")
+
+
 @needs_tex
 def test_build_report_catalogue_end_to_end(catalogue, tmp_path):
     results = tmp_path / "results.json"
@@ -612,3 +742,19 @@ def test_statuses_are_declared_only_by_status():
     assert not any(s.meaning in template for s in Status)
     # the only status colours the template spells out are those of an unknown status
     assert set(re.findall(r"\\(?:definecolor|colorlet)\{st(?:text)?(\w+)\}", template)) == {"unknown"}
+
+
+def test_each_method_is_listed_once_in_its_claims_section(synthetic, figure_dir, tmp_path):
+    """A pending method that the check also reports (as skipped) is one row, marked pending, not a second list."""
+    doc = copy.deepcopy(synthetic)
+    doc["claims"]["beta_2"].update(
+        planned_methods=["dense-sampling", "occlusion", "never-reported"], pending=["occlusion", "interval-arithmetic"],
+        methods=[{"name": "dense-sampling", "status": "verified", "detail": "n = 4096"},
+                 {"name": "occlusion", "status": "skipped", "detail": "not implemented"}])
+    tex = render_tex(doc, figure_dir, tmp_path / "p.tex").read_text()
+    start = tex.index(rf"\label{{{rescape.claim_label('beta_2')}}}")
+    section = tex[start:tex.index(r"\subsection", start)]
+    assert section.count("{occlusion}") == 1 and "pending: not implemented" in section
+    assert section.count("interval-\\allowbreak{}arithmetic") == 1   # pending, not reported: named once
+    assert section.count("never-\\allowbreak{}reported") == 1         # declared, not reported: named once
+    assert section.count("dense-\\allowbreak{}sampling") == 1

@@ -1,5 +1,5 @@
 """Proposition 1's lower-bound rule, its corrected claim's decisions, and Theorem 2's conclusion (synthetic rows)."""
-from verify.claims.catalogue import REGISTRY  # noqa: F401  (registers the claims)
+import verify.claims  # noqa: F401  (registers the claims and their checks)
 from verify.claims.cycle import conclusion_verdict
 from verify.claims.section5 import LINE_TOL, bracket_verdicts, line_bound_verdict
 from verify.registry import REGISTRY as R
@@ -50,7 +50,7 @@ def test_hji_beyond_three_bars_refutes():
 
 
 def test_corrected_claim_is_declared():
-    c = R.claims["proposition-1-corrected"] if hasattr(R, "claims") else R["proposition-1-corrected"]
+    c = R["proposition-1-corrected"]
     assert c.corrects == "proposition-1"
     assert set(c.methods) == {"lower-bound-lines", "upper-bound-feedback", "hji-within-bars"}
 

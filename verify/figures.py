@@ -164,7 +164,7 @@ class CycleDrawing:
 
 @dataclass(frozen=True)
 class RobustnessCurves:
-    """The image law under pixel noise, for :func:`image_robustness_figure`.
+    """The image law under pixel noise and missed detections, for :func:`image_robustness_figure`.
 
     Parameters
     ----------
@@ -172,15 +172,20 @@ class RobustnessCurves:
         Per camera (at most two), ``{"rows": [...]}`` with one row per noise level: ``sigma_px``,
         ``misclassification_rate`` and ``fraction_within_2_sigma_of_a_boundary`` (rows with ``sigma_px == 0`` are skipped).
     exact_rows : sequence of mapping
-        The exact simulator per noise level: ``sigma_px``, ``sliding`` (games ended sliding) and ``endings``
-        (a mapping of how games ended to counts).
+        The exact simulator per noise level: ``sigma_px``, ``captured``, ``games`` (may be empty).
     fixed_rows : sequence of mapping
         The fixed-step closed loop per pursuer and noise level: ``pursuer`` (a label), ``sigma_px``, ``captured``, ``games``.
+    count : sequence of mapping, optional
+        The frame count of the seven-point comparison: ``p``, ``one_point_frame``, ``seven_point_frame``.
+    miss_rows : sequence of mapping, optional
+        Missed detections: ``detection_p``, ``mean_burst`` (``None``: independent), ``captured``, ``games``.
     """
 
     curves: Mapping[str, Mapping[str, Any]]
     exact_rows: Sequence[Mapping[str, Any]]
     fixed_rows: Sequence[Mapping[str, Any]]
+    count: Sequence[Mapping[str, Any]] = ()
+    miss_rows: Sequence[Mapping[str, Any]] = ()
 
 
 @dataclass(frozen=True)
@@ -230,7 +235,7 @@ def _time(p: GameParameters, what: str = "capture time $T$") -> str:
     return f"{what} ($l/V_p^{{\\max}}$)" if p.l == 1 and p.Vp_max == 1 else f"{what} (time units)"
 
 
-def _square(height: float = 4.4):
+def _square(height: float = 3.9):
     """One equal-aspect panel at the text width; the room right of it holds a legend (``fig.legend`` 'outside')."""
     return plt.subplots(figsize=(WIDTH, height), layout="constrained")
 
@@ -738,32 +743,62 @@ def image_partition_figure(p: GameParameters, cameras: Mapping[str, UnifiedCamer
 
 
 def image_robustness_figure(data: RobustnessCurves) -> Figure:
-    """Misclassification rate against pixel noise (with the fraction of states near a boundary) and the closed-loop cost."""
+    """Misclassification against pixel noise; closed-loop capture against noise; capture and usable frames against
+    the detection probability (the one-point and seven-point counts, and the measured capture where given).
+
+    Drawn at the report's text width (2 x 2: three panels and one legend for all of them, fonts of 8 pt).
+    """
     curves, exact_rows, fixed_rows = data.curves, data.exact_rows, data.fixed_rows
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    ax = axes[0]
-    for (cname, c), col in zip(curves.items(), ("tab:blue", "tab:red")):
-        rows = [r for r in c["rows"] if r["sigma_px"] > 0]
-        s = [r["sigma_px"] for r in rows]
-        ax.loglog(s, [max(r["misclassification_rate"], 1e-7) for r in rows], "o-", color=col, label=f"{cname}: misclassified")
-        ax.loglog(s, [max(r["fraction_within_2_sigma_of_a_boundary"], 1e-7) for r in rows], "--", color=col,
-                  label=f"{cname}: within 2 sigma of a boundary")
-    ax.set_xlabel("pixel noise sigma (px)")
-    ax.set_ylabel("fraction of states")
-    ax.set_title("decision-level robustness")
-    ax.legend(fontsize=7)
-    ax = axes[1]
-    labels = sorted({r["pursuer"] for r in fixed_rows})
-    for lab in labels:
-        rows = [r for r in fixed_rows if r["pursuer"] == lab]
-        ax.plot([r["sigma_px"] for r in rows], [r["captured"] / r["games"] for r in rows], "o-", label=f"fixed-step: {lab}")
-    ax.plot([r["sigma_px"] for r in exact_rows], [1 - r["sliding"] / max(sum(r["endings"].values()), 1) for r in exact_rows],
-            "ks--", label="exact simulator: not sliding")
-    ax.set_xlabel("pixel noise sigma (px)")
-    ax.set_ylabel("fraction of games")
-    ax.set_title("closed loop vs Gamma_P(Ve_max)")
-    ax.legend(fontsize=6)
-    fig.tight_layout()
+    with plt.rc_context({"font.size": 8, "legend.fontsize": 8, "axes.titlesize": 8.5, "axes.labelsize": 8,
+                         "xtick.labelsize": 8, "ytick.labelsize": 8}):
+        fig, axes = plt.subplots(2, 2, figsize=(6.6, 6.0))
+        (ax, ax2), (ax3, lax) = axes
+        for (cname, c), col in zip(curves.items(), ("tab:blue", "tab:red")):
+            rows = [r for r in c["rows"] if r["sigma_px"] > 0]
+            s = [r["sigma_px"] for r in rows]
+            ax.loglog(s, [max(r["misclassification_rate"], 1e-7) for r in rows], "o-", ms=3, color=col,
+                      label=f"(a) {cname}: misclassified")
+            ax.loglog(s, [max(r["fraction_within_2_sigma_of_a_boundary"], 1e-7) for r in rows], "--", color=col,
+                      label=f"(a) {cname}: within 2 sigma of a boundary")
+        ax.set_xlabel("pixel noise sigma (px)")
+        ax.set_ylabel("fraction of states")
+        ax.set_title("(a) single decisions")
+        for lab in dict.fromkeys(row["pursuer"] for row in fixed_rows):
+            rows = [r for r in fixed_rows if r["pursuer"] == lab]
+            ax2.plot([r["sigma_px"] for r in rows], [r["captured"] / r["games"] for r in rows], "o-", ms=3,
+                     label=f"(b) fixed-step loop: {lab}")
+        if exact_rows:
+            cap = [r.get("captured", r.get("endings", {}).get("captured", 0)) for r in exact_rows]
+            games = [r.get("games", sum(r.get("endings", {}).values())) for r in exact_rows]
+            ax2.plot([r["sigma_px"] for r in exact_rows], [c_ / max(g, 1) for c_, g in zip(cap, games)], "ks--", ms=3,
+                     label="(b) exact simulator: law")
+        ax2.set_xlabel("pixel noise sigma (px)")
+        ax2.set_ylabel("fraction of games captured")
+        ax2.set_ylim(-0.05, 1.05)
+        ax2.set_title("(b) closed loop vs Gamma_P(Ve_max)")
+        if data.count:
+            q = np.linspace(0, 1, 101)
+            ax3.plot(q, q, color="0.4", lw=1, label="(c) usable frame, one point: p")
+            ax3.plot(q, q ** 7, color="0.4", lw=1, ls=":", label="(c) usable frame, seven points: p^7")
+        for indep, mk in ((True, "o-"), (False, "s--")):
+            rows = [r for r in data.miss_rows if (r["mean_burst"] is None) == indep]
+            if rows:
+                what = "independent misses" if indep else f"bursts of mean {rows[0]['mean_burst']:g} frames"
+                ax3.plot([r["detection_p"] for r in rows], [r["captured"] / r["games"] for r in rows], mk, ms=3,
+                         label=f"(c) captured, hold on a miss ({what})")
+        ax3.set_xlabel("detection probability p of a frame")
+        ax3.set_ylabel("probability or fraction of games")
+        ax3.set_xlim(0, 1.02)
+        ax3.set_ylim(-0.05, 1.05)
+        ax3.set_title("(c) missed detections (occlusion)")
+        handles, labels = [], []
+        for a in (ax, ax2, ax3):
+            h, lab = a.get_legend_handles_labels()
+            handles += h
+            labels += lab
+        lax.axis("off")
+        lax.legend(handles, labels, loc="center", frameon=False, fontsize=8)
+        fig.tight_layout()
     return fig
 
 

@@ -377,6 +377,12 @@ class Claim:
     cost: float = 1.0   # rough seconds at the default depth: a scheduling hint only (longest work first)
     corrects: str | None = None
 
+    @property
+    def run_after(self) -> tuple[str, ...]:
+        """The claims whose runs come first: the dependencies, and the claim this one corrects (a corrected statement
+        may reuse its solves; it does not rest on it, so it is not a dependency of the consequence map)."""
+        return self.depends + ((self.corrects,) if self.corrects and self.corrects not in self.depends else ())
+
     def undeclared(self, names: Iterable[str]) -> list[str]:
         """The names among ``names`` that are not declared :attr:`methods` of this claim (each once, in order)."""
         return [n for n in dict.fromkeys(names) if n not in self.methods]
@@ -504,7 +510,7 @@ class Registry:
         remaining = list(chosen)
         while remaining:
             ready = [c for c in remaining
-                     if all(d in placed or d not in chosen_set for d in self[c].depends)]
+                     if all(d in placed or d not in chosen_set for d in self[c].run_after)]
             if not ready:
                 raise ValueError(f"dependency cycle among claims: {', '.join(remaining)}")
             for c in ready:

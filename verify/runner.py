@@ -290,7 +290,7 @@ def _upward_rank(registry: Registry, ids: list[str], seconds: dict[str, float]) 
     chosen = set(ids)
     users: dict[str, list[str]] = {c: [] for c in ids}
     for c in ids:
-        for d in registry[c].depends:
+        for d in registry[c].run_after:
             if d in chosen:
                 users[d].append(c)
     rank: dict[str, float] = {}
@@ -334,7 +334,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
             todo.append(cid)
 
     chosen = set(order)
-    deps = {cid: [d for d in registry[cid].depends if d in chosen] for cid in todo}
+    deps = {cid: [d for d in registry[cid].run_after if d in chosen] for cid in todo}
     fig = str(cfg.figure_dir)
     if cfg.jobs <= 1 or len(todo) <= 1:
         for cid in todo:

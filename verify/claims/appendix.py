@@ -340,7 +340,7 @@ def lemma_10_corrected(ctx: Context) -> Outcome:
     if band.status is Status.REFUTED:
         out.erratum(kind="false", location="Lemma 10 (phi in (0, phi_TS))", printed="F > 0, 0 < phi < phi_TS => R_R",
                     derived="sampled states with F > 0 and 0 < phi < phi_TS lie in R_S", detail=band.detail,
-                    witness=sp_ev.get("counterexamples", [None])[0])
+                    witness=next((w for w in sp_ev.get("counterexamples", []) if 0 < w["phi"] < sp_ev["phi_TS"]), None))
     out.evidence["statement_changed"] = ("Lemma 10 as printed: F > 0 => R_R on all of quadrant I (refuted: lemma-10). "
                                          "Corrected: the hypothesis 0 < phi < phi_TS is added; nothing else changes.")
     out.evidence["reach"] = ("certificate: every phi in [0, phi_TS] and every radius up to the TS (no margin); sampling: "

@@ -276,7 +276,25 @@ def mirror_table(ctx: Context) -> Outcome:
                f"relative residual up to {wl['literal_focus_vertex_reading']['rel_residual']:.2%} (d = {wl['d']}, d_fv = {wl['d_fv']}); "
                f"with d_fv = p the shape is right up to the scale p/(1-p) (1 for the corrected psi), which fails to be a positive scale in "
                f"{len(bad)} of {len(hyp_cases)} cases (d_fv = 1: xi + psi = 0, no image; d_fv > 1: reflected)" if wl else "no literal-reading case")
-    # errata
+    w1 = next((c for c in hyp_cases if c["d_fv"] == 1.0), None)
+    w2 = next((c for c in hyp_cases if c["d_fv"] > 1.0), None)
+    # errata: the printed hyperbolic entry is false as printed (its witness); the notation and the sign are the two parts of the fix
+    if not (hyp_printed_ok and hyp_literal_ok):
+        L = wl["literal_focus_vertex_reading"] if wl is not None else None
+        lit_txt = (f"d = {wl['d']}, d_fv = {wl['d_fv']}: best one-scale fit residual {L['rel_residual']:.3%} (max pointwise "
+                   f"{L['max_rel_error']:.3%})" if L else "no mirror of the sweep has d_fv < d/2 (no literal-reading witness)")
+        out.erratum(
+            kind="false", location="Sec. 6.1, table (hyperbolic entry) and the sentence below it",
+            printed="hyperbolic: xi = d/sqrt(d^2 + 4 d_fv^2), psi = d(1 - 2 d_fv)/sqrt(d^2 + 4 d_fv^2), d_fv the focus-to-vertex distance",
+            derived="xi = d/sqrt(d^2 + 4p^2), psi = d(2p - 1)/sqrt(d^2 + 4p^2), p = b^2/(2a) a quarter of the latus rectum (mirror-table-corrected)",
+            detail=(f"read as printed (d_fv = focus-to-vertex distance) the entry does not reproduce the ray-traced mirror: {lit_txt}; "
+                    "under no reading of d_fv is it right without the sign flip of psi: with d_fv = p the image has the scale "
+                    "p/(1-p), which vanishes at p = 1 and reflects the image for p > 1"
+                    + (f" (d = {w2['d']}, d_fv = {w2['d_fv']}: fitted scale {w2['scale_printed']:.4g})" if w2 else "")
+                    + ". The fix has two parts, recorded as the notation and typo entries: read d_fv as p, flip the sign of 2 d_fv - 1"),
+            witness={"literal_reading": ({"d": wl["d"], "d_fv": wl["d_fv"], "xi_printed": wl["xi_printed"], "xi_needed": L["xi_needed"],
+                                          "rel_residual": L["rel_residual"]} if L else None),
+                     "sign": ({"d": w2["d"], "d_fv": w2["d_fv"], "scale_printed": w2["scale_printed"]} if w2 else None)})
     if wl is not None:
         L = wl["literal_focus_vertex_reading"]
         out.erratum(
@@ -288,8 +306,6 @@ def mirror_table(ctx: Context) -> Outcome:
                     f"relative residual {L['rel_residual']:.3%} (max pointwise {L['max_rel_error']:.3%}). Reading d_fv as p the printed "
                     "xi reproduces the ray trace exactly (residual < 1e-9)."),
         )
-    w1 = next((c for c in hyp_cases if c["d_fv"] == 1.0), None)
-    w2 = next((c for c in hyp_cases if c["d_fv"] > 1.0), None)
     out.erratum(
         kind="typo", location="Sec. 6.1, table (hyperbolic psi)",
         printed="psi = d(1 - 2 d_fv)/sqrt(d^2 + 4 d_fv^2)", derived="psi = d(2 d_fv - 1)/sqrt(d^2 + 4 d_fv^2)",
@@ -443,4 +459,88 @@ def commutative_diagram(ctx: Context) -> Outcome:
     frac = float(np.mean((u1[live] != c.u1[live]) | (u2[live] != c.u2[live])))
     out.evidence["printed_hyperbolic_d1_dfv2"] = {"xi_plus_psi": cr.k, "fraction_of_states_with_wrong_controls": frac,
                                                   "note": ("the image is reflected through the centre: the region class is right (point symmetry) and the controls are those of (-x, -y), i.e. (-u2, -u1): the same rotation in R_R, straight backwards instead of forwards in R_S")}
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+def corrected_table() -> dict[str, tuple]:
+    """The corrected Sec. 6.1 table in the symbols ``d``, ``d_fv``: the parabolic entry as printed, the hyperbolic
+    entry ``(d/sqrt(d^2+4p^2), d(2p-1)/sqrt(d^2+4p^2))`` with ``p = d_fv`` a quarter of the latus rectum."""
+    q = sp.sqrt(d_sym**2 + 4 * d_fv_sym**2)
+    return {"parabolic": printed_entry("parabolic"), "hyperbolic": (d_sym / q, d_sym * (2 * d_fv_sym - 1) / q)}
+
+
+def _exact_zero(expr, point: dict) -> bool | None:
+    """``True`` if SymPy proves ``expr`` zero; ``False`` if it is nonzero at the rational ``point``; else ``None``."""
+    if is_zero(expr):
+        return True
+    v = complex(sp.N(expr.subs(point), 30))
+    return False if abs(v) > 1e-12 else None
+
+
+def table_facts(table: dict[str, tuple]) -> dict[str, bool | None]:
+    """Exact facts that ``table`` is the table of the ray-traced mirrors (the conventions of :func:`mirror_table`).
+
+    Hyperbolic (pinhole at the second focus, focal length ``d``): ``xi`` equals the closed form ``xi_dp`` of
+    :func:`verify.image.mirrors.hyperbolic_closed_form` and ``xi + psi`` its ``K_dp`` at ``f_c = d``. Parabolic
+    (orthographic, unit magnification): the mirror point ``rho (sin a, cos a)``, ``rho = 2f/(1 - cos a)``, lies on
+    ``z = R^2/(4f) - f`` and its image radius ``rho sin a`` equals the unified image ``(xi+psi) sin a/(xi - cos a)``.
+    """
+    CF = hyperbolic_closed_form()
+    al, _, _, fc, p_, d_ = CF["symbols"]
+    ren = {d_sym: d_, d_fv_sym: p_}
+    xh, ph = (sp.sympify(e).subs(ren) for e in table["hyperbolic"])
+    pt = {d_: sp.Rational(3, 10), p_: sp.Rational(1, 10), al: sp.Rational(7, 10), fc: sp.Rational(3, 10)}
+    f = sp.Symbol("f", positive=True)
+    xp, pp = (sp.sympify(e).subs({d_fv_sym: f, d_sym: sp.Rational(3, 10)}) for e in table["parabolic"])
+    rho = 2 * f / (1 - sp.cos(al))
+    on_parabola = rho * sp.cos(al) - (rho * sp.sin(al)) ** 2 / (4 * f) + f
+    image = rho * sp.sin(al) - (xp + pp) * sp.sin(al) / (xp - sp.cos(al))
+    ppt = {f: sp.Rational(1, 10), al: sp.Rational(7, 10)}
+    return {
+        "the pinhole image of the hyperbolic mirror is K sin(a)/(xi - cos(a)) (closed form, exact)": is_zero(CF["identity_residual"]),
+        "hyperbolic: xi = d/sqrt(d^2+4p^2) of the closed form": _exact_zero(sp.simplify(xh - CF["xi_dp"]), pt),
+        "hyperbolic: xi + psi = K at focal length f_c = d": _exact_zero(sp.simplify(xh + ph - CF["K_dp"].subs(fc, d_)), pt),
+        "parabolic: rho = 2f/(1 - cos a) lies on z = R^2/(4f) - f": _exact_zero(sp.simplify(on_parabola), ppt),
+        "parabolic: the orthographic image rho sin a equals (xi+psi) sin a/(xi - cos a)": _exact_zero(sp.simplify(image), ppt),
+    }
+
+
+def table_traces(table: dict[str, tuple], rng: np.random.Generator, n: int) -> tuple[list[dict], bool]:
+    """Ray-trace every mirror of :data:`PARABOLIC` and :data:`HYPERBOLIC` (``d_fv = p``) and fit the unified model with
+    ``table``'s ``(xi, psi)``: rows and whether every fit reproduces the trace with scale 1 (:data:`RESIDUAL_TOL`)."""
+    ent = {k: sp.lambdify((d_sym, d_fv_sym), list(v), "math") for k, v in table.items()}
+    rows, ok_all = [], True
+    cases = [("parabolic", ParabolicMirror(f), 0.3, f) for f in PARABOLIC]
+    cases += [("hyperbolic", HyperbolicMirror.from_table(d, p), d, p) for d, p in HYPERBOLIC]
+    for kind, m, d, p in cases:
+        P = world_points(rng, m, [-(a + d) for a in HEIGHTS], n)
+        xi_, psi_ = ent[kind](d, p)
+        tr, ok, s, rel, mx = _trace_compare(m, P, xi_, psi_)
+        good = bool(ok.all()) and rel < RESIDUAL_TOL and abs(s - 1) < 1e-9
+        ok_all &= good
+        rows.append({"mirror": kind, "d": d, "d_fv": p, "xi": xi_, "psi": psi_, "points": int(ok.sum()), "scale": s,
+                     "rel_residual": rel, "max_rel_error": mx, "reproduced": good})
+    return rows, ok_all
+
+
+@check("mirror-table-corrected")
+def mirror_table_corrected(ctx: Context) -> Outcome:
+    """The corrected table: SymPy proves both entries from the mirrors' closed forms; ray traces cross-check them."""
+    out = Outcome()
+    table = corrected_table()
+    out.evidence["table"] = {k: [str(e) for e in v] for k, v in table.items()}
+    out.evidence["conventions"] = ("d_fv = p = b^2/(2a) (a quarter of the latus rectum) for the hyperbolic mirror, the "
+                                   "focus-to-vertex distance f for the parabolic one; hyperbolic: pinhole at the second focus, "
+                                   "focal length d; parabolic: orthographic, unit magnification (as mirror-table)")
+    facts_method(out, "sympy-closed-form", table_facts(table),
+                 "the corrected hyperbolic entry and the printed parabolic entry are the mirrors' unified-model parameters")
+    rows, ok = table_traces(table, np.random.default_rng(ctx.seed), ctx.samples(600, 150))
+    out.evidence["cases"] = rows
+    worst = max(r["rel_residual"] for r in rows)
+    out.method("ray-trace", Status.VERIFIED if ok else Status.REFUTED,
+               f"{len(PARABOLIC)} parabolic and {len(HYPERBOLIC)} hyperbolic mirrors (d_fv up to 2, past the printed entry's "
+               f"zero at d_fv = 1) x {len(HEIGHTS)} heights + 3-D points: the table reproduces the ray trace with scale 1, worst "
+               f"relative residual {worst:.1e} (tolerance {RESIDUAL_TOL:g}; the trace itself is exact to about 1e-12)"
+               + ("" if ok else ": NOT reproduced for " + str([(r["mirror"], r["d"], r["d_fv"]) for r in rows if not r["reproduced"]])))
     return out

@@ -102,17 +102,21 @@ _claim("universal-surface", "The universal surface", "Sec. 4.2, Table 1",
        requires_capture=True)
 _claim("dispersal-surface", "The dispersal surface", "Sec. 4.2",
        "On the DS an optimal strategy is not unique and the alternatives give the same value.",
-       _SEC4, depends=("table-1", "value-hji"), methods=("mirror-tie", "hji-corner"), expected=V,
+       _SEC4, depends=("table-1", "universal-surface", "value-hji"), methods=("mirror-tie", "hji-corner"), expected=V,
        expected_reason=("turning to the front and to the back tie against the evader's best line (CasADi); the HJI value "
                         "has a ridge with a corner there and its pursuer takes the two tied rotations on the two sides"),
        requires_capture=True)
 _claim("partition-ocp", "Partition against minimum-time optimal control", "Sec. 4.2-4.3",
        "At sampled states in every region, minimum-time solutions give the same first pursuer "
        "action and the same capture time as the analytic synthesis.",
-       _SEC4, depends=("table-1", "theorem-5"), methods=("first-action", "capture-time", "general-confirms-structure"),
-       expected=Status.REFUTED, expected_reason=("Regions I, II and the surfaces around them agree; in Region III and "
-                                                 "beside the US the evader can force a later capture than the synthesis of "
-                                                 "the paper's Region III play (rotate until aligned, then straight)"),
+       _SEC4, depends=("table-1", "universal-surface", "theorem-5"),
+       methods=("first-action", "capture-time", "general-confirms-structure"),
+       expected=Status.REFUTED, expected_reason=("the OCP value is the evader's best committed line, a lower bound on the "
+                                                 "value, so it counts against V only where it lies above: in Region III and "
+                                                 "beside the US it does (the evader forces a later capture than the synthesis "
+                                                 "of the paper's play, rotate until aligned then straight); in Regions I, II "
+                                                 "and around the TS and BS it forces V; beside the DS it lies below V "
+                                                 "(consistent, not confirmed)"),
        requires_capture=True)
 
 # --- Section 5 -------------------------------------------------------------------------------
@@ -141,7 +145,7 @@ _claim("corollary-1", "Innumerably many such scenarios", "Corollary 1",
        expected_reason="cell counting on a grid of R_S' - R_S at three speeds, every cell simulated")
 _claim("proposition-1", "Pi_P(Ve) attains the value at constant speed", "Proposition 1",
        "Against an evader at constant Ve, Pi_P(Ve)'s closed-loop capture time equals the game value.",
-       _SEC5, depends=("table-1", "isaacs-hamiltonian", "value-hji"), requires_capture=True,
+       _SEC5, depends=("table-1", "universal-surface", "isaacs-hamiltonian", "value-hji"), requires_capture=True,
        methods=("closed-loop-vs-synthesis", "closed-loop-vs-ocp", "closed-loop-vs-hji"), expected=Status.REFUTED,
        expected_reason=("Regions I and II agree with the CasADi value; in Region III the evader can force a later capture "
                         "on a straight line than J(Pi_P(Ve), Gamma_P(Ve)), so that J is not the value there"))
@@ -160,8 +164,9 @@ _claim("theorem-2", "Instantaneous speed alone does not help", "Theorem 2",
        "The strategies agree on R_S and R_R', differ on R_S' - R_S, and Lemma 2 witnesses start in R_S' - R_S.",
        _SEC5, depends=("lemma-1", "lemma-2", "theorem-1"), requires_capture=True,
        methods=("dense-grid-controls", "witness-sampling", "conclusion"), expected=V,
-       expected_reason=("the region-by-region comparison on a dense grid, Lemma 2 witnesses from R_S' - R_S, and the witness re-played: Pi_P(Ve(t)) uncaptured over 200 periods while Pi_P(Ve_max) captures; the "
-                        "theorem's argument about non-anticipative strategies is not itself computed"))
+       expected_reason=("the region-by-region comparison on a dense grid, Lemma 2 witnesses from R_S' - R_S, and the "
+                        "witness re-played: Pi_P(Ve(t)) uncaptured over 200 periods while Pi_P(Ve_max) captures; the "
+                        "theorem's quantifier over every strategy using Ve(t) alone is not computed"))
 
 # --- Section 6 -------------------------------------------------------------------------------
 _claim("observation-6-1", "The unified projection and its restriction", "Observation 6.1",
@@ -174,9 +179,10 @@ _claim("mirror-table", "Mirror parameters (xi, psi)", "Sec. 6.1, table",
        _SEC6, depends=("observation-6-1",),
        methods=("ray-trace-reflection", "ray-trace-parabolic", "sympy-closed-form", "ray-trace-hyperbolic-corrected",
                 "ray-trace-hyperbolic-printed"), expected=Status.REFUTED,
-       expected_reason=("the parabolic entry reproduces the orthographic ray trace exactly; the hyperbolic entry does not: d_fv must be "
-                        "a quarter of the latus rectum (not the focus-to-vertex distance) and the printed psi has the sign of "
-                        "2 d_fv - 1 flipped (xi + psi = 0 at d_fv = 1)"))
+       expected_reason=("the parabolic entry reproduces the orthographic ray trace exactly; the hyperbolic entry as printed "
+                        "does not (erratum, kind false): read with d_fv the focus-to-vertex distance its images are up to 7.9% "
+                        "off, and under no reading is it right without flipping the sign of 2 d_fv - 1 (xi + psi = 0 at "
+                        "d_fv = 1); the fix: d_fv a quarter of the latus rectum (notation) and the sign (typo)"))
 _claim("proposition-3", "Polar coordinates of a projected point", "Proposition 3",
        "r_bar = r(xi+psi)/(xi sqrt(r^2+z0^2) - z0), phi_bar = phi.",
        _SEC6, depends=("observation-6-1",), methods=("sympy-derivation", "polar-angle", "ray-traced-mirrors"),
@@ -215,22 +221,28 @@ _claim("commutative-diagram", "Congruent strategies", "Sec. 6.4",
        "pi_Im o pi = pi_RS.", _SEC6, depends=("theorem-3",), requires_capture=True,
        methods=("boundary-images", "image-law-vs-partition"), expected=V,
        expected_reason="numerical: region boundaries map to r_bar = g(r_b(phi)) and the image law equals the partition on dense states")
-_claim("image-robustness", "Cost and robustness of the image law", "Sec. 6.3, Sec. 7",
+_claim("image-robustness", "Cost and robustness of the image law", "Abstract; Sec. 6.3, Sec. 7",
        "The image law is computationally cheap and robust to noise and occlusion.",
        _SEC6, depends=("theorem-3",), requires_capture=True,
-       methods=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion"), expected=V,
-       expected_reason=("a measurement: decision-level robustness (misclassification confined to states within 2 sigma "
-                        "of a boundary image); in closed loop any noise (and sampling) makes the law chatter at the US, "
-                        "recorded in the evidence; occlusion is not modelled"),
-       pending=("occlusion",), pending_detail="occlusion (missed detections) is not modelled")
+       methods=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion"), expected=Status.REFUTED,
+       expected_reason=("cheap (below the 7 x 8 linear solve of the seven-point estimate it avoids) and robust per decision "
+                        "(misclassification confined to states within 2 sigma of a boundary image); but in closed loop pixel "
+                        "noise of any size makes the law chatter on the US (both sides rotate in place) and lose capture, so "
+                        "'robust to noise' is false for the law as printed (erratum, kind false); occlusion is undecided for "
+                        "it (sampled, it does not capture even without misses); see image-robustness-corrected"))
 
 # --- Appendix A ------------------------------------------------------------------------------
 _claim("theorem-4", "Capture from everywhere", "Theorem 4",
        "Capture from everywhere iff rho_v < |tan S| / rho_d.",
-       _APPA, depends=("lemma-7",), methods=("phase-diagram", "capture-by-simulation", "hji-capture-basin"), expected=V,
-       expected_reason=("the boundary against the barrier geometry; capture from every sampled state on the open side; "
-                        "the HJI tube of the capture disc stops growing where the barrier closes (escape) and grows "
-                        "where it is open"))
+       _APPA, depends=("lemma-7",), methods=("phase-diagram", "capture-by-simulation", "capture-open-side",
+                                            "escape-viability", "escape-closed-side", "capture-closed-side",
+                                            "hji-capture-basin"), expected=Status.FAILED,
+       expected_reason=("undecided on the open side next to the boundary: at (rho_v, rho_d) = (0.8, 0.9) (open; it closes at "
+                        "rho_d = 0.9375) no non-stalling pursuer tried captures Gamma_P or the support-line evader within "
+                        "t_max in sampled data (the exact Pi_P captures Gamma_P there but chatters against other evaders); "
+                        "decided elsewhere: the boundary, capture of every evader class from every sampled start at three "
+                        "open pairs, escape of the support-line evader behind a closed barrier (with its margin bound), "
+                        "capture from the region contiguous to the UP, and the HJI basin"))
 _claim("lemma-5", "The US starts at y_c", "Lemma 5, Eq. (A.1)",
        "Trajectories of Eq. (A.1) reaching the y-axis reach it at y = l / rho_v.",
        _APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation", "y-axis-crossing"), expected=C)
@@ -267,7 +279,7 @@ _BEYOND = "B Beyond the paper: the game's true value"
 _claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 (Eq. (1), (8)), beyond the paper",
        "The value built by the paper's synthesis equals the viscosity solution of the Hamilton-Jacobi-Isaacs equation "
        "of Eq. (1) (minimum capture time), family by family, at both speeds.",
-       _BEYOND, depends=("table-1",), requires_capture=True,
+       _BEYOND, depends=("table-1", "universal-surface"), requires_capture=True,
        methods=("hji-convergence", "synthesis-vs-hji", "optimal-play"), expected=Status.FAILED,
        expected_at=(("thorough", Status.REFUTED),),
        expected_reason=("undecided at the default grids (h = 0.1, 0.05, 0.025 l at Ve_max): Regions I and II agree within "
@@ -287,6 +299,45 @@ _claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
 # --- Corrected statements (CLAIMS.md): `<id>-corrected`, corrects=<id>, decided by the same machinery ----------------
 _CORR = "C Corrected statements"
 # corrected: optimal_control (universal-surface, partition-ocp)
+# partition-ocp-corrected reads partition-ocp's solves from their file cache (optimal_control.partition_solves): the
+# runner runs a corrected claim after the claim it corrects (Claim.run_after); run alone it solves them itself
+_claim("partition-ocp-corrected", "Partition against minimum-time optimal control, region by region",
+       "Sec. 4.2-4.3 (corrected)",
+       "Changed against the paper: agreement holds in Regions I and II and around the TS and BS, not in every region, and "
+       "the capture-time comparison is one-sided (the OCP value is the evader's best committed straight line against the "
+       "pursuer's best reply: a lower bound L on the value). At sampled states of three parameter sets with the barrier "
+       "open: (a) in Regions I and II and on both sides of the TS and the BS, L equals the synthesis's V to 1e-5 (1 + V) "
+       "wherever the pursuer's two rotation senses do not tie against the line (so the value is at least V there: V is "
+       "attained from below; that the pursuer can hold the evader to V is not shown by this method), at a tie (near the "
+       "DS) L may lie below V, and no L exceeds V in these strata nor beside the DS; (b) in Region III and beside the US "
+       "the synthesis's V (the paper's play: rotate until aligned, then straight, the evader fleeing along the axis) is "
+       "not the value: L > V at every sampled state, so the evader forces a later capture by at least L - V; (c) in every "
+       "stratum the OCP's first pursuer action against the evader's best line equals the partition's, except where the "
+       "OCP's two rotation senses tie (beside the DS), which neither confirms nor refutes.",
+       _CORR, depends=("table-1",), requires_capture=True, corrects="partition-ocp",
+       methods=("agreement", "later-capture", "first-action"), expected=V,
+       expected_reason=("numerical, the same CasADi solves as partition-ocp (309 states by default): L within 1e-5 (1 + V) "
+                        "of V at every untied state of Regions I, II, TS and BS; above V at every state of Region III and "
+                        "beside the US (by 0.031 to 0.097); first actions agree or tie"),
+       cost=2)
+_claim("universal-surface-corrected", "The y-axis beyond y_c: straight pursuit against radial flight, which is not optimal",
+       "Sec. 4.2, Table 1 (corrected)",
+       "Changed against the paper: radial flight is not the evader's optimal play on the y-axis beyond y_c and "
+       "(|y| - l)/(Vp - Ve) is not the value there. Against radial flight the pursuer's best reply is straight pursuit with "
+       "that time; but at every sampled |y| in [1.05, 5] y_c an evader committed to a straight line off the axis forces a "
+       "later capture against the pursuer's best reply, so the value exceeds (|y| - l)/(Vp - Ve) by at least that line's "
+       "excess; where the HJI state box reaches, the HJI evader's heading at x = 0+ is oblique beyond three error bars, "
+       "and the value lies between that lower bound and the guarantee of the best sampled-data pursuer feedback found "
+       "(a bound only as far as the evader search goes), with the HJI value in that bracket within its error bar. The "
+       "pursuer's optimal first action on the axis is not decided (against a committed oblique line its best reply first "
+       "turns toward the line's side).",
+       _CORR, depends=("lemma-5", "value-hji"), requires_capture=True, corrects="universal-surface",
+       methods=("radial-reply", "line-beats-radial", "oblique-heading", "bracket"), expected=V,
+       expected_reason=("numerical: at 9 axis states (|y| = 1.05 to 5 y_c) the best committed line (23.5 to 5.2 deg off the "
+                        "axis) beats radial flight by 0.029 to 0.097 (CasADi lower bounds); the HJI heading at x = 0+ is "
+                        "22.8 to 14.7 deg, beyond 3 error bars; value-bounds' bracket is consistent at the 4 states inside "
+                        "the HJI box"),
+       cost=10)
 # corrected: section5 (proposition-1)
 _claim("proposition-1-corrected", "Proposition 1 where it holds: Regions I and II", "Proposition 1 (corrected)",
        "Changed against the paper: Regions I and II of P(Ve) only (not Region III nor the US, where a straight-line evader "
@@ -298,14 +349,36 @@ _claim("proposition-1-corrected", "Proposition 1 where it holds: Regions I and I
        "Where L reaches J, V lies in [L, U] with J, so |J - V| <= U - L; beside the DS the committed line stays below J "
        "and only the HJI value speaks for J = V. Not shown: that Pi_P(Ve) guarantees J against every evader.",
        _CORR, depends=("table-1", "value-hji"), requires_capture=True, corrects="proposition-1",
-       methods=("lower-bound-lines", "upper-bound-feedback", "hji-within-bars"), expected=Status.FAILED,
-       expected_reason=("undecided at the default depth: on value-bounds' 17 states of Regions I and II of P(0.3) no straight "
-                        "line forces more than J (it reaches J at 14, falls short beside the DS at 3) and the HJI value "
-                        "agrees within one bar at all 17, but at (0.375, 3.125) l next to the US the best sampled pursuer "
-                        "(dt = 0.01) concedes J + 0.021 to an evader searched, beyond the 2 dt = 0.02 resolution: the upper "
-                        "side is undecided there; |J - V| <= U - L <= 6.3e-4 where both sides are decided (13 states)"),
+       methods=("lower-bound-lines", "upper-bound-feedback", "hji-within-bars"), expected=V,
+       expected_reason=("on value-bounds' 17 states of Regions I and II of P(0.3) no straight line forces more than J (it "
+                        "reaches J at 14, falls short beside the DS at 3), the best sampled pursuer captures by J + 2 dt "
+                        "(at (0.375, 3.125) l next to the axis only with the hold halved: U - J = 0.021 at dt = 0.01, "
+                        "0.002 at dt = 0.005, a sampling effect) and the HJI value agrees within one bar at all 17"),
        cost=10)
 # corrected: camera (mirror-table)
+_claim("mirror-table-corrected", "Mirror parameters (xi, psi), corrected", "Sec. 6.1, table",
+       "With d_fv read as p = b^2/(2a) (a quarter of the latus rectum) for the hyperbolic mirror, the hyperbolic entry "
+       "(xi, psi) = (d/sqrt(d^2+4p^2), d(2p-1)/sqrt(d^2+4p^2)) (the printed psi with the sign of 2 d_fv - 1 flipped) and "
+       "the parabolic entry (1, 2 d_fv - 1) as printed are the unified-model parameters of the mirrors (pinhole at the "
+       "second focus with focal length d; orthographic camera), for every d > 0, d_fv > 0.",
+       _CORR, depends=("observation-6-1",), methods=("sympy-closed-form", "ray-trace"), expected=C,
+       certifying=("sympy-closed-form",), corrects="mirror-table",
+       expected_reason=("SymPy proves both entries from the mirrors' closed forms (exact); ray traces of 6 + 6 mirrors "
+                        "reproduce them with scale 1 as a cross-check"))
+_claim("image-robustness-corrected", "Cost and robustness of the image law, corrected", "Abstract; Sec. 6.3, Sec. 7",
+       "The image law decides in well under a microsecond per decision (vectorized), less than the 7 x 8 linear solve "
+       "alone of the seven-point estimate it avoids; each decision is robust to pixel noise (misclassification only "
+       "within 2 sigma of a boundary image, none beyond 6 sigma, sigma <= 16 px). Changed against the paper: closed-loop "
+       "robustness holds not for the law as printed (it chatters on the US under any pixel noise and loses capture, "
+       "decided in image-robustness) but for the law modified by an 8 px hysteresis band and straight driving within "
+       "8 px of the US image: it captures from every sampled start (fixed-step loop, 10 fps, against "
+       "Gamma_P(Ve_max)) under pixel noise sigma <= 8 px, and under missed detections with hold-the-last-action for "
+       "detection probability p >= 0.5 (independent) and p >= 0.7 (bursts of mean 5 frames).",
+       _CORR, depends=("theorem-3",), requires_capture=True,
+       methods=("decision-cost", "misclassification-vs-noise", "band-law-noise", "band-law-occlusion"), expected=V,
+       corrects="image-robustness", cost=30,
+       expected_reason=("measured and sampled: the cost against a lower bound of the avoided method, the decision-level "
+                        "criterion, and 24 starts per noise level and per miss probability in the fixed-step loop"))
 # corrected: appendix (lemma-10, theorem-5)
 _claim("lemma-10-corrected", "The transition-surface quartic, sign property on (0, phi_TS)", "Lemma 10, Eq. (A.2)",
        "Eliminating s from Eq. (9) gives the quartic (A.2); changed against the paper: the hypothesis 0 < phi < phi_TS is "
@@ -315,7 +388,7 @@ _claim("lemma-10-corrected", "The transition-surface quartic, sign property on (
        certifying=("resultant-elimination", "ts-segment-arb-certificate"), expected=C, requires_capture=True,
        expected_reason=("the quartic identity is exact (SymPy); F(t X(s)) < 0 on every segment from the origin to a TS point "
                         "X(s), s in [s_c, S], by Arb at the given parameters (so F > 0 => r > r_TS(phi) for every phi in "
-                        "[0, phi_TS]); the sampled states with F > 0 in the wedge all lie in the partition's R_R"))
+                        "[0, phi_TS]); the sampled states with F > 0 in the wedge all lie in the partition's R_R"), cost=8)
 _claim("theorem-5-corrected", "State-feedback controls of [17] with the root test", "Theorem 5",
        "Theorem 5 with (1a)/(2a) changed: for phi in (0, phi_TS), rotate iff r >= r_phi = min R_phi (Lemma 4, the test of "
        "Theorem 3), straight iff r < r_phi; (1b), (1c), (2b) as printed. The printed sign test stays right where stated: "
@@ -325,4 +398,4 @@ _claim("theorem-5-corrected", "State-feedback controls of [17] with the root tes
        methods=("dense-grid-vs-partition", "sign-test-where-valid", "phi-star-exact", "min-root-is-TS-certificate"),
        expected=V, expected_reason=("the corrected law agrees with the geometric partition at every state of theorem-5's "
                                     "dense grid (numerical); phi* is exact (discriminant and Sturm counts) and min R_phi = "
-                                    "r_TS is certified by Arb, so the root test is the TS test"))
+                                    "r_TS is certified by Arb, so the root test is the TS test"), cost=8)

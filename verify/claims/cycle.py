@@ -495,7 +495,8 @@ def _conclusion(out: Outcome, ctx: Context, ok_a: bool, witness: Cycle | None, p
     n = 0
     if witness is not None:
         n = min(followable_periods(witness), ctx.samples(CONCLUSION_PERIODS, 50))
-        a, b = play_cycles(pw, [(witness, n + 0.5, False), (witness, n + 0.5, True)], record=True, samples=8)
+        # Pi_P(Ve_max) over lemma-2's horizon (its play stops at capture, tens of periods in): the capture is what counts
+        a, b = play_cycles(pw, [(witness, n + 0.5, False), (witness, PERIODS + 0.5, True)], record=True, samples=8)
         tr = a.trajectories[0].arrays()
         inst = {"captured": bool(a.captured[0]), "ended_by": str(a.ended_by[0]), "periods": n,
                 "t_end": float(a.t_end[0]), "min_distance_over_l": float(np.min(np.hypot(tr["x"], tr["y"])) / pw.l)}

@@ -282,6 +282,20 @@ def theorem_3(ctx: Context) -> Outcome:
 
 
 # ----- image-robustness -------------------------------------------------------------------------------
+#: the camera's frame rate in the closed loops (the noise is drawn once per frame, a miss lasts a frame)
+FPS = 10.0
+#: the frame rate of the cost reference: a decision is "cheap" when it takes under a thousandth of a frame period
+COST_REFERENCE_FPS = 30.0
+#: the drive-straight band around the US image and the hysteresis band of the modified law (pixels)
+BAND_PX = 8.0
+#: detection probabilities of the occlusion runs (independent misses; in bursts of mean BURST frames), and the
+#: smallest ones the corrected statement claims capture for
+MISS_LEVELS, BURST_LEVELS, BURST = (0.9, 0.7, 0.5, 0.3), (0.9, 0.7, 0.5), 5.0
+CLAIMED_P_INDEPENDENT, CLAIMED_P_BURST = 0.5, 0.7
+#: the noise levels (px) the corrected statement claims capture for with the band (16 px is reported beyond it)
+BAND_NOISE_LEVELS, CLAIMED_SIGMA_PX = (0.0, 0.5, 2.0, 8.0, 16.0), 8.0
+
+
 def _timeit(fn, min_seconds: float = 0.05, repeat: int = 3) -> float:
     """Best seconds per call of ``fn`` over ``repeat`` rounds of at least ``min_seconds`` (:func:`verify._timing.measure`).
 
@@ -310,20 +324,20 @@ def _boundary_tree(st: ImageStrategy, n: int = 4000, extent: float | None = None
     return cKDTree(np.concatenate(pts))
 
 
-@check("image-robustness")
-def image_robustness(ctx: Context) -> Outcome:
-    """Cost per decision; misclassification under pixel noise; closed-loop cost of noise, hysteresis (fixed-step)."""
-    from ..figures import RobustnessCurves, image_robustness_figure
-    out = Outcome()
+def decision_cost(ctx: Context, part: Partition, cams, rng) -> tuple[dict, Status, str]:
+    """The cost of one decision (vectorized) against a stated reference: ``(evidence, status, detail)``.
+
+    The reference is the linear solve alone of the seven-point estimate of [17]: the 1-D trifocal tensor has
+    2 x 2 x 2 = 8 entries, seven correspondences give a 7 x 8 homogeneous system, solved by an SVD (per frame,
+    batched). That is a LOWER bound on the estimate's cost (its pose extraction and the state reconstruction
+    come on top), so it counts one way: an image law cheaper than it is cheaper than the estimate (``verified``
+    with the frame budget below); an image law dearer than it decides nothing (``failed``). The second
+    criterion: a decision takes under a thousandth of a frame period at :data:`COST_REFERENCE_FPS`.
+    """
     p = ctx.params
-    part = Partition.from_params(p)
     S = part.surfaces
-    rng = np.random.default_rng(ctx.seed + 7)
-    cams = _cameras()
-    r_max = 4 * S.y_c
-    # (a) cost per decision
     n = ctx.samples(10 ** 5, 2 * 10 ** 4)
-    x, y = _random_states(rng, n, r_max)
+    x, y = _random_states(rng, n, 4 * S.y_c)
     cost = {}
     for name, (_, cam) in cams.items():
         st = ImageStrategy(p, cam)
@@ -337,20 +351,39 @@ def image_robustness(ctx: Context) -> Outcome:
                       "state_classify_us": 1e6 * t_state / n, "reconstruct_then_classify_us": 1e6 * t_rec / n,
                       "projection_us": 1e6 * t_proj / n,
                       "agree_reconstruction": int(np.sum(st.reconstruct_and_classify(xb, yb).region == st.decide(xb, yb).region))}
-    out.evidence["cost_per_decision"] = cost
+    m = max(n // 10, 1000)
+    A = rng.standard_normal((m, 7, 8))
+    t_svd = _timeit(lambda: np.linalg.svd(A))
+    ref_us = 1e6 * t_svd / m
+    budget_us = 1e3 / COST_REFERENCE_FPS            # a thousandth of a frame period, in us
+    worst = max(c["image_decision_us"] for c in cost.values())
+    cost["reference"] = {"seven_point_linear_solve_us": ref_us, "frames": m, "frame_budget_us": budget_us,
+                         "what": "SVD of a 7 x 8 matrix per frame (numpy, batched): the linear solve alone of the "
+                                 "seven-point 1-D trifocal tensor estimate of [17], a lower bound on its cost"}
+    ok = worst < ref_us and worst < budget_us
     c0 = cost["hyperbolic"]
-    out.method("decision-cost", Status.VERIFIED,
-               f"vectorized, {n} decisions (hyperbolic camera): image law {c0['image_decision_us']:.3g} us/decision (table of "
-               f"g(r_TS) with exact fallback; {c0['image_decision_exact_ts_us']:.3g} us with r_TS by bisection per call), "
-               f"state classifier {c0['state_classify_us']:.3g} us, reconstruction (invert g) then classify "
-               f"{c0['reconstruct_then_classify_us']:.3g} us. Measured, not a pass/fail test: the image law is cheap "
-               "(microseconds), but in this implementation not cheaper than classifying the state, because the state "
-               "classifier inverts the straight paths algebraically while the image law must evaluate boundary radii "
-               "per ray; what the image law saves is the reconstruction (and, per the paper, the 1-D trifocal tensor)")
-    # (b) misclassification under pixel noise
-    levels = [0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0]
+    detail = (f"vectorized, {n} decisions per camera: image law {worst:.3g} us/decision at worst over both cameras (table of "
+              f"g(r_TS) with exact fallback; {c0['image_decision_exact_ts_us']:.3g} us with r_TS by bisection per call), "
+              f"against the reference {ref_us:.3g} us per frame for the 7 x 8 SVD alone of the seven-point estimate (a lower "
+              f"bound on that method's cost) and a budget of {budget_us:.3g} us (1/1000 of a {COST_REFERENCE_FPS:g} fps frame): "
+              + ("cheaper than both" if ok else "NOT below both, so undecided (the reference is a lower bound)")
+              + f". For comparison: state classifier {c0['state_classify_us']:.3g} us, reconstruction (invert g) then classify "
+              f"{c0['reconstruct_then_classify_us']:.3g} us: the image law is not cheaper than inverting g, which is closed-form "
+              "here; what it avoids is the seven-point estimate")
+    return cost, (Status.VERIFIED if ok else Status.FAILED), detail
+
+
+def misclassification(ctx: Context, part: Partition, cams, rng, levels=(0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)):
+    """Decision-level robustness: ``(curves, robust)`` per camera and Gaussian pixel-noise level.
+
+    Criterion (falsifiable): at every level the misclassification rate is at most the fraction of states whose
+    image lies within 2 sigma of a boundary image, and no state farther than 6 sigma from every boundary image is
+    misclassified.
+    """
+    p = ctx.params
+    S = part.surfaces
     nm = ctx.samples(2 * 10 ** 5, 3 * 10 ** 4)
-    x, y = _random_states(rng, nm, r_max)
+    x, y = _random_states(rng, nm, 4 * S.y_c)
     x, y = x[np.hypot(x, y) > p.l], y[np.hypot(x, y) > p.l]
     truth = part.classify(x, y)
     curves, robust = {}, True
@@ -360,8 +393,7 @@ def image_robustness(ctx: Context) -> Outcome:
         xb, yb = cam.project_state(x, y)
         tree, pts = _boundary_tree(st), np.stack([xb, yb], axis=1)
         # the distance to the nearest boundary-image point, exact below a bound above the largest 2 sigma (inf beyond,
-        # where every "within 2 sigma" test is false anyway); the misclassified states get it exactly (the 6 sigma
-        # test). The same numbers as one unbounded query, which costs about ten times more (far points visit many leaves)
+        # where every "within 2 sigma" test is false anyway); the misclassified states get it exactly (the 6 sigma test)
         bound = 2 * max(levels) * pix * (1 + 1e-9)
         dist, _ = tree.query(pts, distance_upper_bound=bound)
         rows = []
@@ -383,18 +415,72 @@ def image_robustness(ctx: Context) -> Outcome:
                          "fraction_within_2_sigma_of_a_boundary": near2, "misclassified_beyond_6_sigma": far,
                          "within_criterion": ok})
         curves[name] = {"pixel_size_image_units": pix, "states": int(xb.size), "rows": rows}
-    out.evidence["misclassification"] = curves
-    out.evidence["robust_means"] = ("decision-level robustness: at every noise level the misclassification rate is at most "
-                                    "the fraction of states whose image lies within 2 sigma of the image of a control "
-                                    "boundary, and no state farther than 6 sigma from every boundary image is misclassified")
+    return curves, robust
+
+
+def _misclassification_method(out: Outcome, curves, robust: bool) -> None:
+    levels = [r["sigma_px"] for r in curves["hyperbolic"]["rows"]]
     out.method("misclassification-vs-noise", Status.VERIFIED if robust else Status.REFUTED,
                f"Gaussian noise of {levels[1:]} px on the image point (pixel = horizon image radius / {PIXELS_ACROSS}), "
                f"{curves['hyperbolic']['states']} states per mirror: the misclassification rate "
                + ("stays within the fraction of states within 2 sigma of a boundary image, with no errors beyond 6 sigma"
                   if robust else "breaks the criterion at " + str([(k, r["sigma_px"]) for k, c in curves.items()
                                                                     for r in c["rows"] if not r["within_criterion"]])))
-    # (c) closed loop under noise: the exact simulator, noise drawn once per camera frame
-    cam = cams["hyperbolic"][1]
+
+
+def closed_loop_verdict(rows) -> Status:
+    """The closed loop's verdict on robustness to noise, from rows ``{"sigma_px", "captured", "games"}``.
+
+    With per-game outcomes (``"captured_games"``, booleans in one order of starts) only the games the noise-free
+    run captures count: ``refuted`` if a noisy level loses one of them, ``verified`` if none is lost, ``failed``
+    if the noise-free run captures nothing. With counts only: ``failed`` unless the noise-free run captures every
+    game (else noise cannot be blamed), ``refuted`` if a noisy level captures fewer, else ``verified``.
+    """
+    base = [r for r in rows if r["sigma_px"] == 0]
+    noisy = [r for r in rows if r["sigma_px"] > 0]
+    if base and all("captured_games" in r for r in rows):
+        ok0 = np.asarray(base[0]["captured_games"], bool)
+        if not ok0.any():
+            return Status.FAILED
+        lost = any(np.any(ok0 & ~np.asarray(r["captured_games"], bool)) for r in noisy)
+        return Status.REFUTED if lost else Status.VERIFIED
+    if not base or any(r["captured"] < r["games"] for r in base):
+        return Status.FAILED
+    return Status.REFUTED if any(r["captured"] < r["games"] for r in noisy) else Status.VERIFIED
+
+
+def _sliding_motion(st: ImageStrategy, gam: EvaderStrategy, x: float, y: float) -> dict:
+    """At a point where a noisy run slid: the image law's controls on both sides of the (shifted) axis and dr/dt.
+
+    Both sides rotating in place (``nu = 0``) means every Filippov combination has ``nu = 0``: the pursuer does
+    not translate, and ``dr/dt = Ve (x sin v2 + y cos v2) / r`` is then the evader's radial speed.
+    """
+    p = st.params
+    _, yb = st.camera.project_state(np.array([x]), np.array([y]))
+    eps = 1e-9 * st.camera.image_radius_bound
+    d = st.decide(np.array([eps, -eps]), np.array([yb[0], yb[0]]))
+    nu = 0.5 * (d.u1 + d.u2)
+    sx, cy = gam.direction(np.array([x]), np.array([y]))
+    rdot = float(p.Ve_max * (x * sx[0] + y * cy[0]) / math.hypot(x, y))
+    return {"x": x, "y": y, "controls_right": [float(d.u1[0]), float(d.u2[0])], "controls_left": [float(d.u1[1]), float(d.u2[1])],
+            "nu_both_sides": [float(nu[0]), float(nu[1])], "drdt_with_nu_0": rdot,
+            "escapes": bool(np.all(nu == 0) and rdot > 0)}
+
+
+def _fixed_step_rows(runs, Ts, cs, sws, ref, n_g: int) -> list[dict]:
+    rows = []
+    for (lv, label, extra, _), T, c, sw in zip(runs, Ts, cs, sws):
+        both = c & ref.captured
+        rows.append({"sigma_px": lv, "pursuer": label, **extra, "captured": int(c.sum()), "games": n_g,
+                     "mean_capture_time_cost_vs_exact": float(np.mean(T[both] - ref.capture_time[both])) if both.any() else None,
+                     "max_capture_time_cost_vs_exact": float(np.max(T[both] - ref.capture_time[both])) if both.any() else None,
+                     "lost_starts": [int(i) for i in np.flatnonzero(~c)][:8], "mean_switches": float(sw.mean())})
+    return rows
+
+
+def _loop_setup(ctx: Context, rng):
+    p = ctx.params
+    cam = _cameras()["hyperbolic"][1]
     st = ImageStrategy(p, cam)
     pix = cam.image_radius_bound / PIXELS_ACROSS
     gam = EvaderStrategy(p, p.Ve_max)
@@ -402,50 +488,234 @@ def image_robustness(ctx: Context) -> Outcome:
     r0 = rng.uniform(1.1, 4.0, n_g) * p.l
     a0 = rng.uniform(-math.pi, math.pi, n_g)
     X, Y = r0 * np.sin(a0), r0 * np.cos(a0)
-    fps = 10.0
+    ref = simulate_matches(p, [Match(PartitionStrategy(p, p.Ve_max), gam, X, Y)])[0]
+    return st, pix, gam, X, Y, ref
+
+
+def _seven_point_count(levels) -> list[dict]:
+    from ..image.occlusion import seven_point_frame_probability
+    return [{"p": float(q), "one_point_frame": float(q), "seven_point_frame": float(seven_point_frame_probability(q))}
+            for q in levels]
+
+
+def _claimed_p(r: dict) -> bool:
+    return r["detection_p"] >= (CLAIMED_P_INDEPENDENT if r["mean_burst"] is None else CLAIMED_P_BURST)
+
+
+def _miss_label(r: dict) -> str:
+    return f"p={r['detection_p']:g}" + ("" if r["mean_burst"] is None else f" bursts of {r['mean_burst']:g}")
+
+
+def occlusion_rows(ctx: Context, st: ImageStrategy, gam, X, Y, ref, rng, make, label: str) -> list[dict]:
+    """Missed detections with hold in the FIXED-STEP loop: one row per detection probability (independent, bursts).
+
+    ``make()`` builds the pursuer (noise-free); the schedules are :func:`verify.image.occlusion.detection_schedule`.
+    """
+    from ..image.occlusion import detection_schedule
+    p = ctx.params
+    dt, t_fixed = 1.0 / (4 * FPS), ctx.pick(30.0, quick=20.0)
+    n_frames = int(math.ceil(t_fixed * FPS)) + 1
+    specs = [(q, None) for q in MISS_LEVELS] + [(q, BURST) for q in BURST_LEVELS]
+    dets = [detection_schedule(rng, X.size, n_frames, q, b) for q, b in specs]
+    runs = [(0.0, label, {"detection_p": q, "mean_burst": b}, make()) for q, b in specs]
+    Ts, cs, sws = fixed_step_play_many(p, [r[3] for r in runs], gam, X, Y, dt, t_max=t_fixed, memory=True,
+                                       detected=np.stack(dets), fps=FPS)
+    rows = _fixed_step_rows(runs, Ts, cs, sws, ref, X.size)
+    for r, det in zip(rows, dets):
+        r["missed_fraction"] = float(1 - det.mean())
+    return rows
+
+
+@check("image-robustness")
+def image_robustness(ctx: Context) -> Outcome:
+    """Cost per decision; misclassification under pixel noise; the closed loop under noise; missed detections."""
+    from ..figures import RobustnessCurves, image_robustness_figure
+    out = Outcome()
+    p = ctx.params
+    part = Partition.from_params(p)
+    rng = np.random.default_rng(ctx.seed + 7)
+    cams = _cameras()
+    cost, st_cost, detail = decision_cost(ctx, part, cams, rng)
+    out.evidence["cost_per_decision"] = cost
+    out.method("decision-cost", st_cost, detail)
+    curves, robust = misclassification(ctx, part, cams, rng)
+    out.evidence["misclassification"] = curves
+    out.evidence["robust_means"] = ("decision-level robustness: at every noise level the misclassification rate is at most "
+                                    "the fraction of states whose image lies within 2 sigma of the image of a control "
+                                    "boundary, and no state farther than 6 sigma from every boundary image is misclassified")
+    _misclassification_method(out, curves, robust)
+    # the closed loop under noise: the exact simulator, noise drawn once per camera frame
+    st, pix, gam, X, Y, ref = _loop_setup(ctx, rng)
+    n_g = X.size
     loop_levels = ctx.pick([0.0, 0.5, 2.0, 8.0], quick=[0.0, 2.0])
-    # the state law and every noise level in one batch (each game as simulated alone)
-    ref, *noisy = simulate_matches(p, [Match(PartitionStrategy(p, p.Ve_max), gam, X, Y)]
-                                   + [Match(NoisyImagePursuer(st, lv * pix, fps=fps, seed=11), gam, X, Y)
-                                      for lv in loop_levels])
+    noisy = simulate_matches(p, [Match(NoisyImagePursuer(st, lv * pix, fps=FPS, seed=11), gam, X, Y) for lv in loop_levels])
     exact_rows = []
     for lv, got in zip(loop_levels, noisy):
         ends = {str(k): int(v) for k, v in zip(*np.unique(got.ended_by, return_counts=True))}
         cap = got.captured & ref.captured
-        exact_rows.append({"sigma_px": lv, "endings": ends, "sliding": ends.get("sliding", 0),
+        slid = np.flatnonzero(got.ended_by == "sliding")
+        exact_rows.append({"sigma_px": lv, "endings": ends, "captured": ends.get("captured", 0), "games": n_g,
+                           "captured_games": [bool(v) for v in got.captured],
+                           "sliding": ends.get("sliding", 0),
                            "mean_capture_time_cost": float(np.mean(got.capture_time[cap] - ref.capture_time[cap])) if cap.any() else None,
-                           "where_sliding": [[float(a), float(b)] for a, b, e in zip(got.x_end, got.y_end, got.ended_by)
-                                             if e == "sliding"][:8]})
-    out.evidence["closed_loop_exact"] = {"games": n_g, "evader": "Gamma_P(Ve_max)", "fps": fps, "camera": "hyperbolic",
+                           "sliding_motion": [dict(game=int(i), start=[float(X[i]), float(Y[i])],
+                                                   **_sliding_motion(st, gam, float(got.x_end[i]), float(got.y_end[i])))
+                                              for i in slid[:8]]})
+    out.evidence["closed_loop_exact"] = {"games": n_g, "evader": "Gamma_P(Ve_max)", "fps": FPS, "camera": "hyperbolic",
+                                         "state_law_captured": int(ref.captured.sum()),
                                          "noise": "one Gaussian draw per camera frame, a seeded hash of the frame index "
                                                   "(shared by the games of one level); within a frame the detection moves "
                                                   "with the state", "rows": exact_rows}
-    # (d) pursuers with memory: FIXED-STEP loop (sampled at 4 steps per frame)
-    dt = 1.0 / (4 * fps)
-    t_fixed = ctx.pick(30.0, quick=15.0)
-    kinds = (("law", lambda s: NoisyImagePursuer(st, s, fps=fps, seed=11)),
-             ("hysteresis band 8 px", lambda s: HysteresisImagePursuer(NoisyImagePursuer(st, s, fps=fps, seed=11), 8 * pix)),
-             ("hysteresis + straight in the 8 px US band (modified law)",
-              lambda s: HysteresisImagePursuer(NoisyImagePursuer(st, s, fps=fps, seed=11), 8 * pix, us_layer=True)))
-    runs = [(lv, label, mk(lv * pix)) for lv in loop_levels for label, mk in kinds]
-    # all levels and pursuers in one lockstep loop (each game stepped as by fixed_step_play on its own)
-    Ts, cs, sws = fixed_step_play_many(p, [q for _, _, q in runs], gam, X, Y, dt, t_max=t_fixed, memory=True)
-    fixed_rows = []
-    for (lv, label, _), T, c, sw in zip(runs, Ts, cs, sws):
-        both = c & ref.captured
-        fixed_rows.append({"sigma_px": lv, "pursuer": label, "captured": int(c.sum()), "games": n_g,
-                           "mean_capture_time_cost_vs_exact": float(np.mean(T[both] - ref.capture_time[both])) if both.any() else None,
-                           "mean_switches": float(sw.mean())})
+    # the law as printed and Sec. 7's hysteresis remedy in the FIXED-STEP loop (sampled at 4 steps per frame)
+    dt = 1.0 / (4 * FPS)
+    t_fixed = ctx.pick(20.0, quick=12.0)
+    kinds = (("law", lambda s: NoisyImagePursuer(st, s, fps=FPS, seed=11), loop_levels),
+             (f"hysteresis band {BAND_PX:g} px (Sec. 7)", lambda s: HysteresisImagePursuer(
+                 NoisyImagePursuer(st, s, fps=FPS, seed=11), BAND_PX * pix), loop_levels[:1] + loop_levels[-2:-1]))
+    runs = [(lv, label, {}, mk(lv * pix)) for label, mk, lvs in kinds for lv in lvs]
+    Ts, cs, sws = fixed_step_play_many(p, [q for *_, q in runs], gam, X, Y, dt, t_max=t_fixed, memory=True)
+    fixed_rows = _fixed_step_rows(runs, Ts, cs, sws, ref, n_g)
     out.evidence["closed_loop_fixed_step"] = {"dt": dt, "t_max": t_fixed, "note": "FIXED-STEP RK4 loop, not the exact simulator",
                                               "rows": fixed_rows}
-    sl = {r["sigma_px"]: r["sliding"] for r in exact_rows}
-    out.method("closed-loop-noise", Status.VERIFIED,
-               f"measured (exact simulator, {n_g} games vs Gamma_P(Ve_max)): sliding runs per noise level (px) {sl}. Any "
-               "noise makes the law chatter at the universal surface: off the y-axis both sides rotate (in opposite "
-               "directions), only the exact axis drives straight, so with a noisy x_bar the state slides on a shifted axis "
-               "(Sec. 7's chattering). The fixed-step rows show the consequence: the law and the hysteresis band rotate back "
-               "and forth and lose capture wherever play reaches the US; driving straight inside the band (a modification of "
-               "the law) restores capture. Not a pass/fail test of the paper's claim, which is about a single decision")
-    out.figures.append(ctx.save_figure(image_robustness_figure(RobustnessCurves(curves, exact_rows, fixed_rows)), "image_robustness",
-                                            caption="Robustness of the image law: the misclassification rate against pixel noise, with the fraction of states near a boundary image, and the closed-loop capture time under noise."))
+    verdict = closed_loop_verdict(exact_rows)
+    cap0 = exact_rows[0]["captured_games"] if exact_rows[0]["sigma_px"] == 0 else [True] * n_g
+    wit = next((s for r in exact_rows if r["sigma_px"] > 0 for s in r["sliding_motion"] if cap0[s["game"]]), None)
+    escapes = all(s["escapes"] for r in exact_rows for s in r["sliding_motion"])
+    if verdict is Status.REFUTED and (wit is None or not escapes):
+        verdict = Status.FAILED                 # the simulator stopped sliding, but the sliding motion may still approach
+    sl = {r["sigma_px"]: f"{r['captured']}/{r['games']}" for r in exact_rows}
+    law_fixed = {r["sigma_px"]: f"{r['captured']}/{r['games']}" for r in fixed_rows if r["pursuer"] == "law"}
+    hyst = {r["sigma_px"]: f"{r['captured']}/{r['games']}" for r in fixed_rows if r["pursuer"] != "law"}
+    out.method("closed-loop-noise", verdict,
+               f"exact simulator, {n_g} games vs Gamma_P(Ve_max), hyperbolic camera, noise per frame at {FPS:g} fps: captured per "
+               f"noise level (px) {sl}. "
+               + ("With any noise the law chatters on the universal surface: off the y-axis both sides rotate in place (in "
+                  "opposite directions), only the exact axis drives straight, so the state slides on a shifted axis; at every "
+                  "sliding point both sides' controls have nu = 0, so the Filippov motion does not translate and the evader "
+                  f"runs away (dr/dt = {wit['drdt_with_nu_0']:.3g} > 0 at the first witness): capture is lost. "
+                  if verdict is Status.REFUTED and wit else "")
+               + f"Fixed-step loop (dt = {dt:g}, t_max = {t_fixed:g}): the law captures {law_fixed}, Sec. 7's hysteresis "
+               f"remedy {hyst}. Reading: the paper says the method is 'robust to occlusions and noise in the image' (abstract, "
+               "Sec. 6.3) about the control law a pursuer runs, so the closed loop decides it, not single decisions "
+               "(misclassification-vs-noise)")
+    if verdict is Status.REFUTED and wit is not None:
+        lv = next(r["sigma_px"] for r in exact_rows if r["sigma_px"] > 0 and any(m is wit for m in r["sliding_motion"]))
+        out.erratum(
+            kind="false", location="Abstract; Sec. 1; Sec. 6.3 (after Theorem 3)",
+            printed="This approach is computationally efficient, and robust to occlusions and noise in the image",
+            derived=("the decisions are robust to pixel noise (errors only near boundary images), but in closed loop the law "
+                     "as printed loses capture under pixel noise of any size: it chatters on the US, where both sides rotate "
+                     "in place; a drive-straight band around the US image restores capture (image-robustness-corrected)"),
+            detail=(f"default parameters, printed hyperbolic camera {REALISTIC_MIRRORS['hyperbolic']}, evader Gamma_P(Ve_max), "
+                    f"noise {lv:g} px per frame at {FPS:g} fps: {sl[lv]} games captured against {sl[0.0]} without noise; "
+                    f"witness start {wit['start']}, sliding at ({wit['x']:.6g}, {wit['y']:.6g}) with controls "
+                    f"{wit['controls_right']} / {wit['controls_left']} on the two sides (nu = 0), dr/dt = {wit['drdt_with_nu_0']:.3g}. "
+                    "Sec. 7 foresees chattering and proposes hysteresis as future work; the hysteresis band does not restore "
+                    f"capture either ({hyst} in the fixed-step loop)."),
+            witness={"start": wit["start"], "sigma_px": lv, "fps": FPS, "sliding_point": [wit["x"], wit["y"]],
+                     "nu_both_sides": wit["nu_both_sides"], "drdt": wit["drdt_with_nu_0"]})
+    # occlusion: the count of the paper's comparison, and the printed law under missed detections
+    count = _seven_point_count(MISS_LEVELS)
+    out.evidence["occlusion"] = {"seven_point_count": count, "model": (
+        "each frame the evader's image point is detected with probability p (independently, or in bursts); on a miss the "
+        "pursuer holds its last action (verify.image.occlusion; the fixed-step loop with detected=)")}
+    base = next(r for r in fixed_rows if r["pursuer"] == "law" and r["sigma_px"] == 0)
+    counted = ("The paper's comparison is a count: one point per frame is detected with probability p, seven with p^7 ("
+               + ", ".join(f"p = {c['p']:g}: {c['seven_point_frame']:.3g}" for c in count) + "), true but about frames, not capture")
+    if base["captured"] < base["games"]:
+        out.method("occlusion", Status.FAILED,
+                   "undecided for the law as printed: the closed loop with missed detections is a sampled loop, and sampled the "
+                   f"law captures only {base['captured']}/{base['games']} games even with every frame detected and no noise (it "
+                   "chatters at the US, closed-loop-noise), so the effect of misses on the law itself cannot be isolated. "
+                   + counted + ". With a drive-straight band around the US the loop captures and misses are measured: "
+                   "image-robustness-corrected")
+    else:
+        miss_rows = occlusion_rows(ctx, st, gam, X, Y, ref, rng, lambda: NoisyImagePursuer(st, 0.0, fps=FPS, seed=11), "law")
+        out.evidence["occlusion"]["law_rows"] = miss_rows
+        ok = all(r["captured"] == r["games"] for r in miss_rows if _claimed_p(r))
+        fm = {_miss_label(r): f"{r['captured']}/{r['games']}" for r in miss_rows}
+        out.method("occlusion", Status.VERIFIED if ok else Status.FAILED,
+                   f"the law as printed, missed detections with hold (fixed-step loop, no noise; it captures every start with "
+                   f"every frame detected): captured {fm}; "
+                   + (f"capture kept for p >= {CLAIMED_P_INDEPENDENT:g} (independent) and p >= {CLAIMED_P_BURST:g} (bursts)"
+                      if ok else "capture lost at a tested level; the paper names no miss rate, so this does not decide "
+                                 "'robust to occlusions' either way")
+                   + ". " + counted)
+    out.figures.append(ctx.save_figure(image_robustness_figure(RobustnessCurves(curves, exact_rows, fixed_rows, count=count)),
+                                       "image_robustness",
+                                       caption="Robustness of the image law as printed: the misclassification rate against pixel "
+                                               "noise with the fraction of states near a boundary image; the fraction of games "
+                                               "captured in closed loop against pixel noise (exact simulator and fixed-step loop); "
+                                               "the probability that a frame is usable with one observed point (p) and with seven (p^7)."))
+    return out
+
+
+@check("image-robustness-corrected")
+def image_robustness_corrected(ctx: Context) -> Outcome:
+    """The corrected statement: cheap, robust decisions; the law with a drive-straight US band under noise and misses."""
+    from ..figures import RobustnessCurves, image_robustness_figure
+    out = Outcome()
+    p = ctx.params
+    part = Partition.from_params(p)
+    rng = np.random.default_rng(ctx.seed + 7)
+    cams = _cameras()
+    cost, st_cost, detail = decision_cost(ctx, part, cams, rng)
+    out.evidence["cost_per_decision"] = cost
+    out.method("decision-cost", st_cost, detail)
+    curves, robust = misclassification(ctx, part, cams, rng)
+    out.evidence["misclassification"] = curves
+    _misclassification_method(out, curves, robust)
+    st, pix, gam, X, Y, ref = _loop_setup(ctx, rng)
+    n_g = X.size
+    dt = 1.0 / (4 * FPS)
+    t_fixed = ctx.pick(30.0, quick=20.0)
+
+    def band(s):
+        return HysteresisImagePursuer(NoisyImagePursuer(st, s, fps=FPS, seed=11), BAND_PX * pix, us_layer=True)
+
+    runs = [(lv, "band law", {"detection_p": 1.0}, band(lv * pix)) for lv in BAND_NOISE_LEVELS]
+    Ts, cs, sws = fixed_step_play_many(p, [r[3] for r in runs], gam, X, Y, dt, t_max=t_fixed, memory=True)
+    noise_rows = _fixed_step_rows(runs, Ts, cs, sws, ref, n_g)
+    miss_rows = occlusion_rows(ctx, st, gam, X, Y, ref, rng, lambda: band(0.0), "band law")
+    out.evidence["band_law"] = {"band_px": BAND_PX, "dt": dt, "t_max": t_fixed, "fps": FPS, "games": n_g,
+                                "note": ("FIXED-STEP RK4 loop; the law with an 8 px hysteresis band and straight driving within "
+                                         "8 px of the US image (HYSTERESIS_US); misses: hold the last action"),
+                                "noise_rows": noise_rows, "miss_rows": miss_rows, "seven_point_count": _seven_point_count(MISS_LEVELS)}
+    claimed_noise = [r for r in noise_rows if r["sigma_px"] <= CLAIMED_SIGMA_PX]
+    ok_noise = all(r["captured"] == r["games"] for r in claimed_noise)
+    fmt = {r["sigma_px"]: f"{r['captured']}/{r['games']}" for r in noise_rows}
+    out.method("band-law-noise", Status.VERIFIED if ok_noise else Status.REFUTED,
+               f"fixed-step loop (dt = {dt:g}, t_max = {t_fixed:g}, {FPS:g} fps), {n_g} starts vs Gamma_P(Ve_max), hyperbolic "
+               f"camera: with the {BAND_PX:g} px bands the law captures {fmt} per noise level (px); claimed: every start for "
+               f"sigma <= {CLAIMED_SIGMA_PX:g} px" + ("" if ok_noise else ": a start is lost within the claim") + "; mean capture-time "
+               "cost vs the exact state law " + str({r["sigma_px"]: round(r["mean_capture_time_cost_vs_exact"], 3)
+                                                     for r in noise_rows if r["mean_capture_time_cost_vs_exact"] is not None}))
+
+    ok_miss = all(r["captured"] == r["games"] for r in miss_rows if _claimed_p(r))
+    fm = {_miss_label(r): f"{r['captured']}/{r['games']}" for r in miss_rows}
+    out.method("band-law-occlusion", Status.VERIFIED if ok_miss else Status.REFUTED,
+               f"missed detections, hold the last action (before the first detection: stand still), no noise: captured {fm}; "
+               f"claimed: every start for p >= {CLAIMED_P_INDEPENDENT:g} (independent misses) and p >= {CLAIMED_P_BURST:g} "
+               f"(bursts of mean {BURST:g} frames)" + ("" if ok_miss else ": a start is lost within the claim")
+               + ". The seven-point comparison is a count: a frame with all seven points has probability p^7 ("
+               + ", ".join(f"{c['p']:g} -> {c['seven_point_frame']:.3g}" for c in _seven_point_count(MISS_LEVELS)) + ")")
+    lost = [(r, "noise") for r in noise_rows if r["sigma_px"] <= CLAIMED_SIGMA_PX and r["captured"] < r["games"]]
+    lost += [(r, "misses") for r in miss_rows if _claimed_p(r) and r["captured"] < r["games"]]
+    if lost:
+        r, what = lost[0]
+        i = r["lost_starts"][0]
+        out.erratum(
+            kind="false", claim="image-robustness-corrected", location="the corrected statement (this toolkit), at these parameters",
+            printed=(f"with the {BAND_PX:g} px bands the law captures from every sampled start under sigma <= {CLAIMED_SIGMA_PX:g} px "
+                     f"and for p >= {CLAIMED_P_INDEPENDENT:g} (independent) / {CLAIMED_P_BURST:g} (bursts)"),
+            derived=f"a start is lost ({what}: {r['captured']}/{r['games']} captured)",
+            detail=f"parameters {ctx.params}; row {r}",
+            witness={"start": [float(X[i]), float(Y[i])], "row": r})
+    out.figures.append(ctx.save_figure(
+        image_robustness_figure(RobustnessCurves(curves, [], noise_rows, count=_seven_point_count(MISS_LEVELS),
+                                                 miss_rows=miss_rows)), "image_robustness_corrected",
+        caption=("The corrected statement: the misclassification rate against pixel noise; the fraction of games the law with "
+                 f"a {BAND_PX:g} px drive-straight band around the US image captures against pixel noise; and against the "
+                 "detection probability p of a frame (independent misses and bursts, hold the last action), with the "
+                 "probability that a frame is usable with one point (p) and with seven (p^7).")))
     return out

@@ -1,10 +1,13 @@
-"""Checks by CasADi minimum-time optimal control (issue 4): ``partition-ocp``, ``universal-surface``, ``dispersal-surface``.
+"""Checks by CasADi minimum-time optimal control (issue 4): ``partition-ocp``, ``universal-surface``, ``dispersal-surface``,
+and the corrected statements ``partition-ocp-corrected`` and ``universal-surface-corrected``.
 
 The OCP side never uses the partition or the synthesis: for each state the evader's best
 straight line is found by an outer maximization of the pursuer's minimum time, which is
 a lower bound on the game value (the evader can commit to that line, and the pursuer's best
 response to it is what the inner problem computes); the general multiple-shooting solve
-confirms the structure of the pursuer's response.
+confirms the structure of the pursuer's response. A lower bound counts one way
+(:func:`classify_bound`): above the synthesis' V it refutes V, within tolerance it shows the
+evader can force V, below it says nothing either way.
 """
 from __future__ import annotations
 
@@ -17,7 +20,8 @@ from ..ocp import is_turn_tie, solve_batch, structured_min_time
 from ..params import GameParameters
 from ..registry import Context, Outcome, Status, check
 
-__all__ = ["variant_parameters", "partition_label"]
+__all__ = ["variant_parameters", "partition_label", "lower_bound", "classify_bound", "classify_first_action",
+           "classify_rows", "stratum_table", "decide_corrected", "partition_solves", "BOUND_RTOL", "BOUND_MEANING"]
 
 
 def variant_parameters(p: GameParameters, more: bool = False) -> list[GameParameters]:
@@ -80,7 +84,8 @@ def _stratified_states(Sy: Synthesis, per: int, rng) -> list[tuple[str, float, f
         tx, ty = (float(v) for v in S.transition_surface(sv))
         for f, name in ((0.98, "below TS"), (1.02, "above TS")):
             a, c = sgn()
-            out.append((name, a * tx * f, c * ty * f))
+            if math.hypot(tx * f, ty * f) > 1.01 * l:   # a TS hugging the disc (a slow evader): 0.98 of it may be inside
+                out.append((name, a * tx * f, c * ty * f))
     for t in rng.uniform(0.2, 0.8, k):
         bx, by = S.bup[0] + t * (S.barrier_end[0] - S.bup[0]), S.bup[1] + t * (S.barrier_end[1] - S.bup[1])
         for f, name in ((0.98, "inside BS"), (1.02, "outside BS")):
@@ -150,8 +155,8 @@ def classify_first_action(partition_action: str, ocp_action: str, turn_tie: bool
     the evader's optimal play there, turns toward the side that line goes, which the game's pursuer cannot know);
     ``"disagree"`` otherwise. The two middle classes neither confirm nor refute (:data:`NEUTRAL_ACTIONS`).
     """
-    if partition_action == ocp_action:
-        return "agree"
+    if partition_action == ocp_action or (ocp_action == "captured" and partition_action == "none"):
+        return "agree"   # (both see the state inside the capture disc)
     if str(partition_action).startswith("rotate") and str(ocp_action).startswith("rotate"):
         if turn_tie:
             return "turn tie"
@@ -279,14 +284,32 @@ def _solves_cache_dir():
     return Path(os.environ.get("VERIFY_OCP_CACHE", ROOT / ".cache" / "ocp"))
 
 
+def _solves_code_hash() -> str:
+    """SHA-256 over the code the solves run (the modules :func:`_compute_solves` imports, directly or not): this module,
+    ``verify/ocp.py``, ``verify/params.py``, ``verify/_procs.py``, the synthesis and the partition with what they import
+    (``verify/game/{synthesis,partition,surfaces,characteristics}.py``) and ``derivations/``. Not the whole toolkit: a
+    change elsewhere (another claim's module) leaves these numbers as they are."""
+    import hashlib
+    from .._io import ROOT
+    v = ROOT / "verify"
+    files = [v / "claims" / "optimal_control.py", v / "ocp.py", v / "params.py", v / "_procs.py"]
+    files += [v / "game" / f"{m}.py" for m in ("synthesis", "partition", "surfaces", "characteristics")]
+    files += sorted((ROOT / "derivations").rglob("*.py"))
+    h = hashlib.sha256()
+    for f in files:
+        h.update(str(f.relative_to(ROOT)).encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
 def partition_solves(ctx: Context) -> dict:
     """:func:`_compute_solves` at the run's parameters, depth and seed, shared by ``partition-ocp`` and
     ``partition-ocp-corrected`` through a file cache.
 
     The two claims run in different worker processes (``verify.runner``), so an in-process cache would not reach
     the second; the solves (about 40 s) are written once under ``.cache/ocp/`` (``VERIFY_OCP_CACHE``) keyed by the
-    parameters, the depth's sample counts, the seed, the toolkit's code hash and the package versions, so a change
-    of any of them solves afresh; a lock file keeps two processes from solving the same set twice. The answers do not
+    parameters, the depth's sample counts, the seed, the hash of the code they run (:func:`_solves_code_hash`) and
+    the package versions, so a change of any of them solves afresh; a lock file keeps two processes from solving the same set twice. The answers do not
     depend on ``jobs`` (:func:`~verify.ocp.solve_batch` cuts its warm-start chains the same way for any).
     """
     import fcntl
@@ -295,10 +318,9 @@ def partition_solves(ctx: Context) -> dict:
     import os
     import tempfile
     from .._io import versions
-    from ..runner import code_hash
     per = ctx.samples(18, 2, 36)  # >= 300 states over three parameter sets by default (issue 4), ~1000 over five when thorough
     more = ctx.pick(False, thorough=True)
-    key_data = {"params": ctx.params.to_dict(), "per": per, "more": more, "seed": ctx.seed, "code": code_hash(),
+    key_data = {"params": ctx.params.to_dict(), "per": per, "more": more, "seed": ctx.seed, "code": _solves_code_hash(),
                 "versions": versions(("numpy", "scipy", "casadi"))}
     key = hashlib.sha256(json.dumps(key_data, sort_keys=True, default=str).encode()).hexdigest()[:32]
     d = _solves_cache_dir()
@@ -349,13 +371,15 @@ TOLERANCE_NOTE = (
 
 def _bound_erratum(out: Outcome, rows: list[dict], parameter_sets: list[dict], claim: str | None = None) -> dict:
     """The ``false`` erratum of ``partition-ocp``'s capture time: the state where the evader's line exceeds V most."""
-    w = max((r for r in rows if r["bound"] == "above"), key=lambda r: r["gap"])
+    above = [r for r in rows if r["bound"] == "above"]
+    paper = [r for r in above if r["params"] == 0]   # the paper's own parameters first: where it uses the claim
+    w = max(paper or above, key=lambda r: r["gap"])
     q = parameter_sets[w["params"]]
     witness = {"parameters": {k: q[k] for k in ("l", "b", "Vp_max", "Ve_max", "Ve")}, "stratum": w["stratum"],
                "x": w["x"], "y": w["y"], "evader_heading_alpha_rad": w.get("alpha"), "lower_bound_L": w["lower_bound"],
                "synthesis_V": w["synthesis_value"], "L_minus_V": w["gap"], "pursuer_reply": w["ocp_action"],
                "structured_reply_T": w["ocp_value"], "general_reply_T": w.get("general_T")}
-    strata = sorted({r["stratum"] for r in rows if r["bound"] == "above"})
+    strata = sorted({r["stratum"] for r in above})
     out.erratum(
         kind="false", location="Sec. 4.2-4.3, Table 1 (Region III, US)",
         printed=("the time-optimal play of the partition (in Region III rotate in place until aligned, then straight, with "
@@ -404,6 +428,17 @@ def partition_ocp(ctx: Context) -> Outcome:
     out.evidence["first_action_neutral_examples"] = [r for c in NEUTRAL_ACTIONS for r in acts[c][:3]]
     neutral = "; ".join(f"{len(acts[c])} {c} (in {sorted({r['stratum'] for r in acts[c]})})" for c in NEUTRAL_ACTIONS if acts[c])
     decided = n - sum(len(acts[c]) for c in NEUTRAL_ACTIONS)
+    if bad:
+        w = bad[0]
+        out.erratum(kind="false", location="Table 1",
+                    printed="the partition's first pursuer action is the minimum-time one",
+                    derived=(f"at ({w['x']:.6g}, {w['y']:.6g}) (parameter set {w['params']}) the OCP's best reply to the "
+                             f"evader's best line starts with {w['ocp_action']}, the partition with {w['partition_action']}, "
+                             "and the OCP's two turns do not tie"),
+                    detail="CasADi rotate-then-straight and unstructured replies to the evader's best committed line",
+                    witness={**{k: w.get(k) for k in ("x", "y", "stratum", "partition_action", "ocp_action",
+                                                      "general_action", "turn_times", "lower_bound", "synthesis_value")},
+                             "parameters": data["parameter_sets"][w["params"]]})
     out.method("first-action", Status.VERIFIED if not bad and acts["agree"] else Status.REFUTED if bad else Status.FAILED,
                f"{len(acts['agree'])} of {decided} decided states: the OCP's first pursuer action (its best reply to the "
                f"evader's best line) equals the partition's" + (f"; {len(bad)} disagree, in {sorted({r['stratum'] for r in bad})}"
@@ -568,7 +603,10 @@ def universal_surface(ctx: Context) -> Outcome:
     for (a, c), r in zip(states, res):
         formula = (abs(c) - p.l) / (p.Vp_max - p.Ve_max)
         radial = structured_min_time(p, a, c, 0.0 if c > 0 else math.pi, p.Ve_max)
-        rows.append({"x": a, "y": c, "US_value": formula, "ocp_value": r["value"], "gain": r["value"] - formula,
+        L = lower_bound({"ocp_value": r["value"], "general_T": r.get("general_T"),
+                         "general_converged": r.get("general_converged")})   # the better of the two pursuer replies
+        rows.append({"x": a, "y": c, "US_value": formula, "ocp_value": L, "gain": L - formula,
+                     "bound": classify_bound(L, formula), "structured_reply_T": r["value"], "general_reply_T": r.get("general_T"),
                      "evader_best_alpha_deg": math.degrees(r["alpha"]), "pursuer_reply": r["action"],
                      "against_radial_flight": {"T": radial.T, "first_action": radial.first_action}})
     consistent = all(abs(row["against_radial_flight"]["T"] - row["US_value"]) <= 1e-6 * (1 + row["US_value"]) for row in rows)
@@ -576,7 +614,7 @@ def universal_surface(ctx: Context) -> Outcome:
     out.method("radial-flight-consistency", Status.VERIFIED if consistent else Status.REFUTED,
                "against an evader running directly away the pursuer's best reply is straight pursuit with T = (|y| - l)/(Vp - Ve)"
                if consistent else "the radial-flight time differs from the US formula")
-    bad = [row for row in rows if row["gain"] > 1e-6 * (1 + row["US_value"])]
+    bad = [row for row in rows if row["bound"] == "above"]   # a lower bound counts one way: only above the US value
     if bad:
         w = max(bad, key=lambda r: r["gain"])
         out.method("evader-optimality-ocp", Status.REFUTED,
@@ -591,10 +629,131 @@ def universal_surface(ctx: Context) -> Outcome:
                     "evader running on a straight line off the axis; since the evader can commit to that line, the value on the US "
                     "is at least that, above the printed one. Radial flight is the evader's worst straight line near the axis "
                     "(the pursuer then needs no turn)."),
-            witness=w,
+            witness={**w, "parameters": {k: getattr(p, k) for k in ("l", "b", "Vp_max", "Ve_max", "Ve")},
+                     "tolerance": f"L - V > {BOUND_RTOL:g} (1 + V)"},
         )
     else:
-        out.method("evader-optimality-ocp", Status.VERIFIED, "no straight line beats radial flight on the sampled US states")
+        # no line beats radial flight: consistent with the printed play, not a proof of it (lower bounds only)
+        out.method("evader-optimality-ocp", Status.FAILED,
+                   "undecided: no straight line beats radial flight on the sampled US states (a lower bound at or below "
+                   "the printed value neither confirms nor refutes it)")
+    return out
+
+
+#: the y-axis states of universal-surface-corrected, in units of y_c (the US starts at y_c, Lemma 5)
+US_FRACTIONS = (1.05, 1.3, 1.5, 1.7, 2.0, 3.0, 5.0)
+
+
+def _radial_time(p: GameParameters, y: float) -> float:
+    """The printed value on the US: ``(|y| - l)/(Vp - Ve)`` (Sec. 4.2, Lemma 5)."""
+    return (abs(y) - p.l) / (p.Vp_max - p.Ve_max)
+
+
+@check("universal-surface-corrected")
+def universal_surface_corrected(ctx: Context) -> Outcome:
+    """The y-axis beyond y_c as the OCP, the HJI field and the two-sided bounds of ``value-bounds`` show it.
+
+    ``radial-reply``: against radial flight the pursuer's best reply is straight pursuit with the printed time.
+    ``line-beats-radial``: the evader's best committed line (the smaller of the rotate-then-straight and the
+    unstructured reply) forces more than that time beyond :data:`BOUND_RTOL`, at every sampled ``|y|``: a lower
+    bound, so the value exceeds the printed one by at least the excess. ``oblique-heading``: the HJI evader's
+    heading at ``x = 0+`` is oblique beyond three error bars (``value.axis_structure``). ``bracket``: inside the
+    HJI state box, ``value-bounds``' lower bound, pursuer-feedback upper bound and HJI value are consistent.
+    """
+    from ..game import hji
+    from ..game.reference import RESOLUTION, hji_states
+    from .value import _bounds_for_speed, _lattice_step, axis_structure
+    out = Outcome()
+    p = ctx.params
+    speed = p.Ve_max
+    S = Synthesis.from_params(p).partition.surfaces
+    fr = ctx.pick(US_FRACTIONS, quick=(1.05, 1.5, 3.0))
+    ys = [f * S.y_c for f in fr] + [-fr[0] * S.y_c, -fr[1] * S.y_c]   # two mirrored states: the symmetry y -> -y
+    res = solve_batch(p, [(0.0, y) for y in ys], speed, jobs=ctx.jobs)
+    rows, radial_ok = [], True
+    for y, r in zip(ys, res):
+        T_rad = _radial_time(p, y)
+        radial = structured_min_time(p, 0.0, y, 0.0 if y > 0 else math.pi, speed)
+        L = lower_bound({"ocp_value": r["value"], "general_T": r.get("general_T"),
+                         "general_converged": r.get("general_converged")})
+        # straight pursuit: forwards for y > 0, backwards for y < 0 (the evader behind; the symmetry y -> -y)
+        ok_r = (radial.first_action == ("straight" if y > 0 else "backward")
+                and abs(radial.T - T_rad) <= BOUND_RTOL * (1 + T_rad))
+        radial_ok &= ok_r
+        rows.append({"x": 0.0, "y": y, "y_over_y_c": y / S.y_c, "radial_time": T_rad, "radial_reply_T": radial.T,
+                     "radial_reply_ok": ok_r,
+                     "radial_reply_first_action": radial.first_action, "lower_bound": L, "excess": L - T_rad,
+                     "bound": classify_bound(L, T_rad), "line_heading_deg": math.degrees(r["alpha"]),
+                     "reply_to_line": r["action"], "general_T": r.get("general_T"),
+                     "general_converged": r.get("general_converged")})
+    out.evidence["axis_states"] = rows
+    out.method("radial-reply", Status.VERIFIED if radial_ok else Status.FAILED,
+               f"at {sum(r['radial_reply_ok'] for r in rows)} of {len(rows)} states on the y-axis "
+               f"at |y| / y_c in {sorted({round(abs(r['y_over_y_c']), 3) for r in rows})}: against radial flight the pursuer's "
+               f"best reply is straight pursuit (backwards for y < 0) with T = (|y| - l)/(Vp - Ve) to {BOUND_RTOL:g} (1 + T)")
+    above = [r for r in rows if r["bound"] == "above"]
+    lo = min(rows, key=lambda r: r["excess"])
+    heads = ", ".join(f"{abs(r['line_heading_deg']):.1f}" for r in rows if r["y"] > 0)
+    at = ", ".join(f"{r['y_over_y_c']:g}" for r in rows if r["y"] > 0)
+    out.method("line-beats-radial", Status.VERIFIED if len(above) == len(rows) else Status.FAILED,
+               f"at {len(above)} of {len(rows)} states an evader committed to a straight line off the axis forces a later "
+               f"capture than radial flight against the pursuer's best reply (the smaller of rotate-then-straight and the "
+               f"unstructured 60-interval solve): the value exceeds (|y| - l)/(Vp - Ve) by at least "
+               f"{min(r['excess'] for r in rows):.3g} (at |y| = {abs(lo['y']):.4g}) to {max(r['excess'] for r in rows):.3g}; "
+               f"the line's heading off the axis is {heads} deg at y / y_c = "
+               f"{at}; the pursuer's best reply to it "
+               f"first {sorted({r['reply_to_line'] for r in rows})} (it knows the line's side)")
+    if not above:
+        return out
+    # inside the HJI state box: value-bounds' machinery (same functions, same fields) at the y > 0 states
+    _, _, _, y_s, _ = hji.reference_domain(p, speed)
+    box = [r for r in rows if 1.05 * p.l < r["y"] <= y_s]
+    if not box:
+        for name in ("oblique-heading", "bracket"):
+            out.method(name, Status.SKIPPED, f"no US state inside the HJI state box (y <= {y_s:g}; y_c = {S.y_c:.4g})")
+        return out
+    fields = hji.solve_sequence(p, speed, hji.reference_depth(p, speed, ctx.depth))
+    st = axis_structure(p, speed, fields, fractions=tuple(r["y_over_y_c"] for r in box))
+    out.evidence["hji_heading"] = st
+    dec = [r for r in st["rows"] if np.isfinite(r["hji_heading_deg"]) and np.isfinite(r["hji_heading_error_deg"])]
+    if not dec:
+        out.method("oblique-heading", Status.FAILED, "no axis state where the HJI grids resolve the heading")
+    else:
+        out.method("oblique-heading", Status.VERIFIED if st["oblique"] else Status.FAILED,
+                   "the HJI evader's heading at x = 0+ (finest grid, extrapolated from x = d, 2d, 3d, d = "
+                   f"{st['offset']:.3g}) is " + ", ".join(f"{r['hji_heading_deg']:.1f} +- {r['hji_heading_error_deg']:.1f} deg "
+                                                         f"at y = {r['y']:.4g}" for r in dec)
+                   + f": oblique beyond three error bars at every one: {st['oblique']}")
+    lx, ly = hji_states(p, speed, _lattice_step(ctx))   # value-bounds' lattice: its family orders
+    fam = Synthesis.from_params(p, speed=speed).value(lx, ly).family
+    _, _, orders = hji.group_extrapolation(hji.extrapolate(fields, lx, ly), fam)
+    states = [("axis above y_c", 0.0, r["y"]) for r in box]
+    brows, info = _bounds_for_speed(p, speed, fields, states, orders, ctx, general=True)
+    tol = 2 * info["dt"]   # the sampled loop's capture time is accurate to O(dt), value-bounds' rule
+    bad = []
+    for b, r in zip(brows, box):
+        T_rad = r["radial_time"]
+        b["radial_time"] = T_rad
+        b["hji_resolved"] = b["hji"] is not None and b["hji_error"] <= RESOLUTION * b["hji"]
+        b["hji_minus_radial_in_error_bars"] = ((b["hji"] - T_rad) / b["hji_error"]) if b["hji"] is not None else None
+        if b["upper"] is None or b["lower"] > b["upper"] + tol or b["hji"] is None or \
+                b["hji"] + b["hji_error"] < b["lower"] - 1e-6 or b["hji"] - b["hji_error"] > b["upper"] + tol:
+            bad.append(b)
+    out.evidence["bracket"] = {"states": brows, "runs": info, "tolerance": tol,
+                               "caveat": ("lower is a bound up to the optimality of the pursuer's reply; upper bounds the "
+                                          "value only as far as the evader search found the worst evader against the "
+                                          "feedbacks (value-bounds)")}
+    vals = "; ".join(f"y = {b['y']:.4g}: [{b['lower']:.4g}, {b['upper']:.4g}]" if b["upper"] is not None else
+                     f"y = {b['y']:.4g}: [{b['lower']:.4g}, none]" for b in brows)
+    hj = "; ".join(f"HJI {b['hji']:.4g} +- {b['hji_error']:.2g} ({'resolved' if b['hji_resolved'] else 'not resolved'} to "
+                   f"{RESOLUTION:.0%}; {b['hji_minus_radial_in_error_bars']:.2g} error bars above the radial time "
+                   f"{b['radial_time']:.4g})" for b in brows if b["hji"] is not None)
+    out.method("bracket", Status.VERIFIED if not bad else Status.FAILED,
+               f"inside the HJI box at {len(brows)} states the value lies in [evader's best line, best pursuer feedback's "
+               f"guarantee against the evaders searched] = {vals}, and the HJI value lies in that bracket within its error "
+               f"bar: {hj or 'no HJI value (a grid did not reach these states within its horizon)'}"
+               + (f"; undecided (no upper bound, no HJI value, or inconsistent) at {[(b['x'], b['y']) for b in bad]}"
+                  if bad else ""))
     return out
 
 

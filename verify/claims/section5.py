@@ -525,7 +525,8 @@ def bracket_verdicts(rows, tol_lower: float = LINE_TOL, tol_upper: float = 0.02)
     escaped), ``hji`` and ``hji_error`` (``None`` outside the HJI box). A lower bound counts one way: ``L > J + tol``
     refutes ``J = V``, ``L < J - tol`` is consistent and decides nothing. ``U`` bounds ``V`` only as far as the
     evader search goes, so ``U < J`` refutes nothing and ``U > J + tol_upper`` leaves the upper side undecided.
-    ``tol_lower`` is relative (``tol (1 + J)``); ``tol_upper`` absolute (the sampled loop's ``2 dt``).
+    ``tol_lower`` is relative (``tol (1 + J)``); ``tol_upper`` absolute (the sampled loop's ``2 dt``; a row's own
+    ``upper_tol`` replaces it where that row's ``U`` was computed with a finer hold).
 
     Returns ``{"lower": (status, counts), "upper": ..., "hji": ..., "decided_equal": [...], "widths": [...]}``.
     """
@@ -538,7 +539,7 @@ def bracket_verdicts(rows, tol_lower: float = LINE_TOL, tol_upper: float = 0.02)
         v = line_bound_verdict(J, r["lower"], tol_lower)
         lo[v].append(r)
         u = r["upper"]
-        upper_ok = u is not None and math.isfinite(u) and u <= J + tol_upper
+        upper_ok = u is not None and math.isfinite(u) and u <= J + r.get("upper_tol", tol_upper)
         (up_ok if upper_ok else up_bad).append(r)
         if v == "agree" and upper_ok:
             decided.append(r)
@@ -573,6 +574,32 @@ def corrected_states(p, v: float, ctx: Context):
     return [s for s, k in zip(states, keep) if k], fields, orders
 
 
+def _refine_upper(p, v: float, fields, orders, ctx: Context, rows: list, dt: float, halvings: int = 2) -> list:
+    """Replay the upper bound, with the hold halved up to ``halvings`` times, at the captured rows whose ``U`` exceeds
+    ``J + 2 dt``; a row keeps the finest replay and its tolerance ``2 dt'`` (``upper_tol``). A sampled pursuer's
+    lateness shrinks with its hold where it is a sampling effect, and stays where ``J`` is not what the evaders allow.
+    Returns one line per replayed state (``(x, y): U - J at each hold``)."""
+    from .value import _bounds_for_speed
+    late = [r for r in rows if math.isfinite(r["J"]) and not (r["upper"] is not None and r["upper"] <= r["J"] + 2 * dt)]
+    notes = {id(r): [] for r in late}
+    hold = dt
+    for _ in range(halvings):
+        if not late:
+            break
+        hold /= 2
+        states = [(r["kind"], r["x"], r["y"]) for r in late]
+        again, info = _bounds_for_speed(p, v, fields, states, orders, ctx, general=False, hold=hold)
+        still = []
+        for r, b in zip(late, again):
+            r["upper"], r["upper_tol"], r["upper_hold"] = b["upper"], 2 * info["dt"], info["dt"]
+            notes[id(r)].append(f"dt = {info['dt']:g}: U - J = " + (f"{b['upper'] - r['J']:+.3g}" if b["upper"] is not None
+                                                                   else "no capture"))
+            if not (b["upper"] is not None and b["upper"] <= r["J"] + 2 * info["dt"]):
+                still.append(r)
+        late = still
+    return [f"({r['x']:.3f}, {r['y']:.3f}): " + ", ".join(notes[id(r)]) for r in rows if id(r) in notes]
+
+
 @check("proposition-1-corrected")
 def proposition_1_corrected(ctx: Context) -> Outcome:
     """Proposition 1 where it holds: Regions I and II of ``P(Ve)``, bracketed by a lower and an upper bound and the HJI value.
@@ -598,6 +625,7 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
         rows.append({**b, "region": b["family"], "J": float(J) if cap else math.inf, "J_ended_by": str(end)})
     uncaught = [r for r in rows if not math.isfinite(r["J"])]
     tol_u = 2 * info["dt"]
+    refined = _refine_upper(p, v, fields, orders, ctx, rows, info["dt"])
     d = bracket_verdicts([r for r in rows if math.isfinite(r["J"])], LINE_TOL, tol_u)
     st_lo, lo = d["lower"]
     st_up, (up_ok, up_bad) = d["upper"]
@@ -633,8 +661,10 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
     out.method("upper-bound-feedback", st_up,
                f"against {info['straight_line_headings']} straight lines, the HJI evader, Gamma_P(Ve) and the lower bound's "
                f"line, the best of three sampled-data pursuers (dt = {info['dt']:g}: Pi_P({v:g}) with a US band, the "
-               f"HJI-gradient pursuer, pursuit) captures by J + {tol_u:g} at {len(up_ok)} of {len(rows) - len(uncaught)} "
+               f"HJI-gradient pursuer, pursuit) captures by J + 2 dt at {len(up_ok)} of {len(rows) - len(uncaught)} "
                f"states (largest U - J {worst_up:+.3g})"
+               + (f"; {len(refined)} state(s) where U > J + {tol_u:g} at dt = {info['dt']:g} were replayed with the hold "
+                  f"halved: {refined}" if refined else "")
                + (f"; later or never at {[(round(r['x'], 3), round(r['y'], 3), r['upper']) for r in up_bad[:4]]}: undecided "
                   "(U is an upper estimate, not a bound against every evader)" if up_bad else "")
                + ". This bounds V from above only as far as the evader search goes: a guarantee of Pi_P(Ve) against "

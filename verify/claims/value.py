@@ -274,9 +274,11 @@ def bounds_states(p: GameParameters, speed: float, lattice: tuple[np.ndarray, np
     return out
 
 
-def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: dict, ctx: Context, general: bool):
+def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: dict, ctx: Context, general: bool,
+                      hold: float | None = None):
     """Lower (best straight line), HJI (extrapolated with the lattice's family ``orders``) and upper (three pursuer
-    feedbacks, each against the strongest evader found; the best guarantee)."""
+    feedbacks, each against the strongest evader found; the best guarantee). ``hold`` overrides the run depth's
+    sampled-data hold (a refinement where the depth's hold cannot resolve the upper bound)."""
     from ..game import BandedPartitionStrategy, EvaderStrategy, PursuitStrategy
     from ..game.sampled import play_sampled_matches, reduced_evader, rotation_limited_hold, straight_evader
     from ..game.simulate import Match
@@ -304,7 +306,7 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: d
     banded = BandedPartitionStrategy(p, speed, band=0.05 * p.l)
     pursuers = [hji.HJIPursuer(fine, banded), banded, PursuitStrategy(p)]
     # the run depth's hold, short enough that a rotating pursuer turns at most 0.1 rad per hold (b = 0.05 l needs 0.005)
-    dt = rotation_limited_hold(p, ctx.pick(0.01, quick=0.02, thorough=0.005))
+    dt = rotation_limited_hold(p, hold if hold is not None else ctx.pick(0.01, quick=0.02, thorough=0.005))
     t_max = 1.5 * fine.spec.horizon
     headings = np.linspace(0, 2 * np.pi, ctx.samples(12, 8, 32), endpoint=False)
     evaders = {"HJI evader": reduced_evader(fine.evader_direction),

@@ -356,7 +356,7 @@ def fixed_step_play(params: GameParameters, pursuer, evader, x0, y0, dt: float, 
 
 
 def fixed_step_play_many(params: GameParameters, pursuers, evader, x0, y0, dt: float, t_max: float = 30.0,
-                         memory: bool = False):
+                         memory: bool = False, detected=None, fps: float | None = None):
     """:func:`fixed_step_play` of every pursuer of ``pursuers`` from the same starts, all games in one lockstep loop.
 
     Each game is stepped exactly as by :func:`fixed_step_play` (the arithmetic is per game), but the
@@ -381,6 +381,15 @@ def fixed_step_play_many(params: GameParameters, pursuers, evader, x0, y0, dt: f
         The step and the time bound.
     memory : bool
         Give each pursuer its games' previous controls (see :func:`fixed_step_play`).
+    detected : array_like or None
+        Missed detections (occlusion): ``(n, n_frames)`` booleans, row ``j`` for start ``j`` (shared by
+        every pursuer; :func:`verify.image.occlusion.detection_schedule`), or ``(len(pursuers), n, n_frames)``
+        (one schedule per pursuer), frame ``floor(t fps)``; frames
+        beyond the last column count as detected. At a step in a missed frame the pursuer is not called
+        and HOLDS the previous step's controls (before any control: stands still, ``u1 = u2 = 0``).
+        ``None``: every frame detected (the loop is then unchanged).
+    fps : float or None
+        The frame rate of ``detected`` (needed with it).
 
     Returns
     -------
@@ -410,12 +419,22 @@ def fixed_step_play_many(params: GameParameters, pursuers, evader, x0, y0, dt: f
                         q.memory_array = last[s]
                     u1[s], u2[s] = q.controls(x[s], y[s], t[s])
             return u1, u2
-    T, cap, sw = _lockstep(params, controls, evader, np.tile(X0, k), np.tile(Y0, k), dt, t_max, memory)
+    seen = None
+    if detected is not None:
+        if fps is None or fps <= 0:
+            raise ValueError("detected: needs the frame rate fps > 0")
+        det = np.asarray(detected, bool)
+        seen = det.reshape(k * n, -1) if det.ndim == 3 else np.tile(det.reshape(n, -1), (k, 1))
+    T, cap, sw = _lockstep(params, controls, evader, np.tile(X0, k), np.tile(Y0, k), dt, t_max, memory, seen, fps)
     return T.reshape(k, n), cap.reshape(k, n), sw.reshape(k, n)
 
 
-def _lockstep(params: GameParameters, controls, evader, X, Y, dt: float, t_max: float, memory: bool):
-    """The loop of :func:`fixed_step_play_many`: ``controls(idx, x, y, t, last)`` decides for the live games ``idx``."""
+def _lockstep(params: GameParameters, controls, evader, X, Y, dt: float, t_max: float, memory: bool,
+              seen=None, fps: float | None = None):
+    """The loop of :func:`fixed_step_play_many`: ``controls(idx, x, y, t, last)`` decides for the live games ``idx``.
+
+    ``seen`` (``(n, n_frames)`` booleans or ``None``): where a game's frame ``floor(t fps)`` is missed it holds ``last``.
+    """
     X, Y = X.copy(), Y.copy()
     n = X.size
     l, b, V = params.l, params.b, params.Ve_max
@@ -440,11 +459,24 @@ def _lockstep(params: GameParameters, controls, evader, X, Y, dt: float, t_max: 
         x, y = X[idx], Y[idx]
         tt = np.full(idx.size, t)
         prev = last[idx]
-        u1, u2 = controls(idx, x, y, tt, prev if memory else None)
+        if seen is None:
+            u1, u2 = controls(idx, x, y, tt, prev if memory else None)
+        else:
+            f = int(math.floor(t * fps))
+            see = seen[idx, f] if f < seen.shape[1] else np.ones(idx.size, bool)
+            u1, u2 = np.where(np.isfinite(prev[:, 0]), prev[:, 0], 0.0), np.where(np.isfinite(prev[:, 1]), prev[:, 1], 0.0)
+            js = np.flatnonzero(see)
+            if js.size:
+                d1, d2 = controls(idx[js], x[js], y[js], tt[js], prev[js] if memory else None)
+                u1[js], u2[js] = d1, d2
         u1 = np.where(np.isfinite(u1), u1, 0.0)
         u2 = np.where(np.isfinite(u2), u2, 0.0)
         switches[idx] += (np.isfinite(prev[:, 0]) & ((prev[:, 0] != u1) | (prev[:, 1] != u2))).astype(np.int64)
-        last[idx, 0], last[idx, 1] = u1, u2
+        if seen is None:
+            last[idx, 0], last[idx, 1] = u1, u2
+        else:                                   # standing still before the first detection is no action to hold
+            keep = see | np.isfinite(prev[:, 0])
+            last[idx[keep], 0], last[idx[keep], 1] = u1[keep], u2[keep]
         nu, om = 0.5 * (u1 + u2), (u2 - u1) / (2 * b)
         k1 = rhs(x, y, nu, om, tt)
         k2 = rhs(x + 0.5 * dt * k1[0], y + 0.5 * dt * k1[1], nu, om, tt + 0.5 * dt)

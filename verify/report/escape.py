@@ -345,13 +345,17 @@ def derivation_label(label: Any) -> str:
     Returns
     -------
     str
-        With dollars, :func:`math_text`; without, a label holding control words, ``^``, ``_`` or
-        braces is typeset as math (when its braces balance), anything else escaped.
+        With dollars, :func:`math_text`; without, a label holding a control word, or ``^``, ``_``
+        or braces and no word of text, is typeset as math (when its braces balance); anything else
+        is escaped.
     """
     s = "" if label is None else str(label)
     if "$" in s:
         return math_text(s)
-    if _LATEX_MATH.search(s) and _balanced(s):
+    # math-mode LaTeX: a control word, or ^ _ { in a label without a word of text (a_b, x^2, F_{phi})
+    words = re.sub(r"\\[A-Za-z]+", " ", s)
+    if (re.search(r"\\[A-Za-z]+", s) or (_LATEX_MATH.search(s) and not re.search(r"[A-Za-z]{4}", words))) \
+            and _balanced(s):
         return r"\ensuremath{" + safe_math(s) + "}"
     return latex_escape(s)
 
@@ -365,6 +369,7 @@ _SYMBOLS = [(re.compile(r"(?<![A-Za-z0-9_\\])" + pattern + r"(?![A-Za-z0-9_])"),
     (r"Ve_max", r"V_e^{\max}"), (r"Vp_max", r"V_p^{\max}"), (r"Ve", r"V_e"), (r"Vp", r"V_p"),
     (r"rho_v", r"\rho_v"), (r"rho_d", r"\rho_d"), (r"y_c", r"y_c"), (r"s_c", r"s_c"),
     (r"q1", r"q_1"), (r"q2", r"q_2"), (r"phi_TS", r"\phi_{TS}"), (r"T_HJI", r"T_{\mathrm{HJI}}"),
+    (r"xi", r"\xi"), (r"psi", r"\psi"), (r"z0", r"z_0"), (r"d_fv", r"d_{fv}"),
 )]
 
 

@@ -22,7 +22,7 @@ from .escape import format_number, latex_escape, verbatim
 __all__ = ["render_evidence", "compact", "format_value", "json_path", "PAGE_LINES"]
 
 #: About how many lines of text a claim's evidence may take (a page of the report holds about 60).
-PAGE_LINES = 52
+PAGE_LINES = 26
 
 _INLINE_NUMBERS = 8     # a numeric list this short is shown whole
 _HEAD_NUMBERS = 6       # numbers shown of a longer one
@@ -37,17 +37,19 @@ _CHARS_PER_LINE = 100   # of body text, to estimate heights
 
 @dataclass(frozen=True)
 class _Limits:
-    """One level of detail: rows of a table or items of a list, entries of a dict, levels of nesting shown."""
+    """One level of detail: rows of a table or items of a list, entries of a dict, levels of nesting shown, and
+    tables of six columns shown of a wide list of records."""
 
     rows: int
     keys: int
     depth: int
+    groups: int = 3
 
 
 # From generous to terse; the first that fits the budget is used. The evidence's own entries are always all shown
 # (up to _TOP_KEYS): only what is nested in them is shortened.
-_LEVELS = (_Limits(10, 30, 4), _Limits(8, 20, 3), _Limits(6, 14, 3), _Limits(5, 10, 3), _Limits(4, 8, 2),
-           _Limits(3, 6, 2), _Limits(2, 5, 2), _Limits(2, 4, 1))
+_LEVELS = (_Limits(10, 30, 4), _Limits(8, 20, 3), _Limits(6, 14, 3), _Limits(5, 10, 3), _Limits(4, 8, 2, 2),
+           _Limits(3, 6, 2, 1), _Limits(2, 5, 2, 1), _Limits(2, 4, 1, 1))
 
 
 @dataclass(frozen=True)
@@ -95,7 +97,7 @@ def _where(path: str) -> str:
 
 
 def _note(text: str, path: str) -> str:
-    """A small italic remark that names where the whole value is kept."""
+    """A small italic remark (``text`` is LaTeX, escaped by the caller) that names where the whole value is kept."""
     return rf"{{\footnotesize\emph{{({text}; full: }}{_where(path)}\emph{{)}}}}"
 
 
@@ -112,7 +114,8 @@ def _is_scalar(v: Any) -> bool:
 def _describe(v: Any) -> str:
     """A few words for a nested value's shape: ``dict of 5 keys (a, b, ...)``, ``list of 12 items``."""
     if isinstance(v, dict):
-        names = ", ".join(str(k) for k in list(v)[:4]) + (", ..." if len(v) > 4 else "")
+        short = [str(k) if len(str(k)) <= 24 else str(k)[:20].rstrip() + "..." for k in list(v)[:4]]
+        names = ", ".join(short) + (", ..." if len(v) > 4 else "")
         return f"dict of {len(v)} {'key' if len(v) == 1 else 'keys'} ({names})" if v else "empty dict"
     if isinstance(v, (list, tuple)):
         return f"list of {len(v)} {'item' if len(v) == 1 else 'items'}" if v else "empty list"
@@ -160,6 +163,11 @@ def _inline(v: Any) -> str:
     if isinstance(v, dict):
         return ", ".join(rf"{latex_escape(k, breakable=True)}: {_scalar(x)}" for k, x in v.items())
     return "(" + ", ".join(_scalar(x) for x in v) + ")"
+
+
+def _width(v: Any) -> int:
+    """About how many characters a table cell shows."""
+    return len(_plain(v)) if _inline_ok(v) else len(_describe(v).split(" (")[0]) + 2
 
 
 def _cell(v: Any) -> tuple[str, bool]:
@@ -230,7 +238,7 @@ def _records(rows: list[dict[str, Any]], names: list[str] | None, lim: _Limits, 
     rows are numbered only when the table is split or cut.
     """
     keys = list(dict.fromkeys(k for row in rows for k in row))
-    shown = rows[:lim.rows]
+    shown = rows[:_cut(len(rows), lim.rows)]
     summarised = False
     cells = []
     for row in shown:
@@ -244,6 +252,8 @@ def _records(rows: list[dict[str, Any]], names: list[str] | None, lim: _Limits, 
             out.append(text)
         cells.append(out)
     groups = _column_groups(keys)
+    hidden = [k for g in groups[lim.groups:] for k in g]
+    groups = groups[:lim.groups]
     label_col = names is not None or len(groups) > 1 or len(shown) < len(rows)
     labels = ([latex_escape(n, breakable=True) for n in names[:len(shown)]] if names is not None
               else [format_number(i) for i in range(len(shown))])
@@ -253,13 +263,16 @@ def _records(rows: list[dict[str, Any]], names: list[str] | None, lim: _Limits, 
         header = ([_head(corner or ("key" if names is not None else "#"))] if label_col else []) + [_head(k) for k in group]
         body = [([labels[r]] if label_col else []) + [cells[r][i] for i in idx] for r in range(len(shown))]
         widths = ([max(len(str(n)) for n in (names or ["#"]))] if label_col else []) + [
-            max([len(str(k))] + [len(_plain(row.get(k, ""))) for row in shown]) for k in group]
+            max([len(str(k))] + [_width(row.get(k, "")) for row in shown]) for k in group]
         tex.append(_table(header, body, widths, label_col))
-        wrap = max(1.0, sum(widths) / 90)
-        height += 3 + len(shown) * 0.9 * wrap
+        wrap = max(1.0, sum(widths) / 110)  # footnotesize: about 110 characters a line
+        height += 2.2 + len(shown) * 0.85 * wrap
     notes = []
     if len(shown) < len(rows):
         notes.append(f"first {len(shown)} of {len(rows)} {'rows' if names is None else 'entries'}")
+    if hidden:
+        names = ", ".join(str(k) for k in hidden[:4]) + (", ..." if len(hidden) > 4 else "")
+        notes.append(f"{len(hidden)} more columns: " + latex_escape(names, breakable=True))
     if summarised:
         notes.append("nested values in brackets")
     if notes:
@@ -281,6 +294,11 @@ def _records_like(value: dict[str, Any]) -> bool:
 
 
 # ----- the renderer ------------------------------------------------------------------------------
+def _cut(n: int, limit: int) -> int:
+    """How many of ``n`` items to show under ``limit``: all of them when only one or two would be left out."""
+    return n if n <= limit + 2 else limit
+
+
 def _render(value: Any, path: str, depth: int, lim: _Limits) -> _Block:
     """One value at one level of detail (see :func:`render_evidence`)."""
     if isinstance(value, dict):
@@ -311,16 +329,30 @@ def _dict(value: dict[str, Any], path: str, depth: int, lim: _Limits) -> _Block:
         return _summary(value, path)
     if _records_like(value):
         return _records(list(value.values()), [str(k) for k in value], lim, path)
-    items, height = [], 0.0
     entries = list(value.items())
-    keep = _TOP_KEYS if depth == 0 else lim.keys
-    for k, v in entries[:keep]:
-        child = _render(v, json_path(path, k), depth + 1, lim)
-        key = latex_escape(k, breakable=True)
-        # a long key (a proved statement, say) cannot wrap inside a label: put it in the item's body
-        items.append(rf"\item[{{{key}}}] {child.tex}" if len(str(k)) <= _LONG_KEY
-                     else rf"\item[] \emph{{{key}}}: {child.tex}")
-        height += max(1.0, child.lines + (len(str(k)) / _CHARS_PER_LINE if len(str(k)) > _LONG_KEY else 0))
+    keep = _TOP_KEYS if depth == 0 else _cut(len(entries), lim.keys)
+    children = [_render(v, json_path(path, k), depth + 1, lim) for k, v in entries[:keep]]
+    return _items(entries, children, path)
+
+
+def _item(key: Any, child: _Block) -> _Block:
+    """One entry of an ``evidence`` list."""
+    k = latex_escape(key, breakable=True)
+    # a nested list starts on the line below its key (\mbox{} gives the label a line of its own)
+    body = ("\\mbox{}\n" + child.tex, child.lines + 1) if child.tex.startswith("\\begin{evidence}") else (child.tex, child.lines)
+    child = _Block(*body)
+    # a long key (a proved statement, say) cannot wrap inside a label: put it in the item's body
+    if len(str(key)) <= _LONG_KEY:
+        return _Block(rf"\item[{{{k}}}] {child.tex}", max(1.0, child.lines))
+    return _Block(rf"\item[] \emph{{{k}}}: {child.tex}", max(1.0, child.lines + len(str(key)) / _CHARS_PER_LINE))
+
+
+def _items(entries: list[tuple[Any, Any]], children: list[_Block], path: str) -> _Block:
+    """The ``evidence`` list of a dict's first ``len(children)`` entries, and a line naming the rest."""
+    shown = [_item(k, c) for (k, _), c in zip(entries, children)]
+    items = [b.tex for b in shown]
+    height = sum(b.lines for b in shown)
+    keep = len(children)
     if len(entries) > keep:
         rest = [str(k) for k, _ in entries[keep:]]
         names = ", ".join(rest[:6]) + (", ..." if len(rest) > 6 else "")
@@ -339,11 +371,11 @@ def _list(value: list[Any], path: str, depth: int, lim: _Limits) -> _Block:
         return _tuple_list(value, lim.rows, path)
     if all(_is_scalar(v) for v in value) and len(value) <= _INLINE_NUMBERS and len(_plain(value)) < 120:
         return _Block("[" + ", ".join(_scalar(v) for v in value) + "]", 1 + len(_plain(value)) / _CHARS_PER_LINE)
-    if all(isinstance(v, dict) and v for v in value):
-        return _records(value, None, lim, path)
     if depth >= lim.depth:
         return _summary(value, path)
-    shown = value[:lim.rows]
+    if all(isinstance(v, dict) and v for v in value):
+        return _records(value, None, lim, path)
+    shown = value[:_cut(len(value), lim.rows)]
     children = [_render(v, json_path(path, i), depth + 1, lim) for i, v in enumerate(shown)]
     items = [rf"\item {c.tex}" for c in children]
     height = sum(max(1.0, c.lines) for c in children) + 0.5
@@ -351,6 +383,32 @@ def _list(value: list[Any], path: str, depth: int, lim: _Limits) -> _Block:
         items.append(r"\item " + _note(f"first {len(shown)} of {len(value)} items", path))
         height += 1
     return _Block("\\begin{itemize}\n" + "\n".join(items) + "\n\\end{itemize}", height)
+
+
+def _fit_entries(value: dict[str, Any], path: str, budget: float) -> _Block:
+    """The evidence dict with a level of detail per entry: small entries in full, large ones shortened.
+
+    Every entry starts at the tersest level; then, as long as the total fits ``budget``, the entry whose
+    next level costs the fewest extra lines is shown in more detail.
+    """
+    entries = list(value.items())[:_TOP_KEYS]
+    options = [[_render(v, json_path(path, k), 1, lim) for lim in reversed(_LEVELS)] for k, v in entries]
+    level = [0] * len(entries)
+
+    def cost(i: int, j: int) -> float:
+        return _item(entries[i][0], options[i][j]).lines
+
+    total = sum(cost(i, 0) for i in range(len(entries)))
+    while True:
+        steps = [(cost(i, level[i] + 1) - cost(i, level[i]), i) for i in range(len(entries))
+                 if level[i] + 1 < len(_LEVELS)]
+        steps = [(d, i) for d, i in steps if total + d <= budget]
+        if not steps:
+            break
+        d, i = min(steps)
+        level[i] += 1
+        total += d
+    return _items(list(value.items()), [options[i][level[i]] for i in range(len(entries))], path)
 
 
 def render_evidence(value: Any, path: str = "evidence", budget: float = PAGE_LINES) -> str:
@@ -379,6 +437,8 @@ def render_evidence(value: Any, path: str = "evidence", budget: float = PAGE_LIN
         depth) whose estimated height fits ``budget`` is used; whatever is shortened says what was
         left out and names its path.
     """
+    if isinstance(value, dict) and value:
+        return _fit_entries(value, path, budget).tex
     block = None
     for lim in _LEVELS:
         block = _render(value, path, 0, lim)

@@ -12,7 +12,11 @@ delimiters so that it stays readable as LaTeX::
 Every piece of free text from the JSON goes through
 :func:`~verify.report.escape.latex_escape` (the ``e`` and ``eb`` filters); the
 derivation strings are ``sympy.latex`` output and are inserted untouched, as
-math-mode content. The template's variables come from
+math-mode content. Derivation labels (``dlabel``) and figure captions
+(``caption``) keep their ``$...$`` math (:func:`~verify.report.escape.derivation_label`,
+:func:`~verify.report.escape.caption_text`); the evidence (``evidence(path)``) is
+summarised to about a page by :func:`~verify.report.evidence.render_evidence`,
+every shortened value naming its path in ``results.json``. The template's variables come from
 :func:`verify.report.context.template_context`.
 """
 from __future__ import annotations
@@ -32,6 +36,28 @@ __all__ = ["TEMPLATE_DIR", "TEMPLATE_NAME", "render_tex"]
 #: The template directory (in the repository, beside the reports it renders).
 TEMPLATE_DIR = Path(__file__).resolve().parents[2] / "reports" / "templates"
 TEMPLATE_NAME = "proof-check.tex.j2"
+
+
+def derivation_step(step: dict) -> str:
+    """One derivation step: its label and its display equation, on one line when the equation is short.
+
+    Parameters
+    ----------
+    step : dict
+        ``{"label", "display"}`` from the template context (``display`` from
+        :func:`verify.report.equations.display_math`).
+
+    Returns
+    -------
+    str
+        For a one-line display, one paragraph ``label:  math`` (display-style math, shrunk to the room
+        left by the label only if it would not fit); else the label on a line of its own above the display.
+    """
+    label, display = derivation_label(step.get("label", "")), str(step.get("display", ""))
+    if display.startswith("\\[\n") and display.endswith("\n\\]") and "\\fiteq" not in display and label:
+        body = display[3:-3]
+        return "\\par\\smallskip\\noindent " + label + r":\quad\fiteq[0.8\linewidth]{" + body + "}\\par\\smallskip"
+    return (label + ":\n" if label else "") + display
 
 
 def _environment() -> jinja2.Environment:
@@ -54,6 +80,7 @@ def _environment() -> jinja2.Environment:
         value=format_value,
         evidence=render_evidence,
         dlabel=derivation_label,
+        step=derivation_step,
         caption=caption_text,
         label=claim_label,
         verbatim=verbatim,
