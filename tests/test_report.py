@@ -283,7 +283,7 @@ def test_no_truncated_json_in_evidence():
             "options": {"derivative": True, "monotone": True, "split": "influence"}, "witness": None,
             "reason": "f > 0 on every box of the tiling"}
     ev = {"arb": {"certificates": {f"case {i}": {"lemma": {"deep": cert}} for i in range(6)}}}
-    out = revidence.render_evidence(ev, path="claims.lemma-3.evidence")
+    out = revidence.render_evidence(ev, path="claims.lemma-3.evidence", budget=26)
     assert '": ' not in out and '{"' not in out and '", "' not in out  # no JSON text at all
     assert " ..." not in out
     assert 'claims.lemma-3.evidence.arb.certificates["case 0"].lemma' in _json_paths(out)
@@ -452,7 +452,7 @@ def test_render_synthetic(synthetic, figure_dir, tmp_path):
         assert rf"\kindbox{{{kind}}}{{{kind}}}" in tex
     assert r"\fiteq{b \le l}" in tex  # printed/derived LaTeX in math mode
     rel = Path(os.path.relpath(figure_dir / "fig_ok.pdf", out.parent)).as_posix()
-    assert rf"\includegraphics[width=\linewidth,height=0.6\textheight,keepaspectratio]{{{rel}}}" in tex
+    assert rf"\includegraphics[width=\linewidth,height=0.36\textheight,keepaspectratio]{{{rel}}}" in tex
     assert "What fig ok shows." in tex   # the caption, not the file name
     assert r"A very long expression (\ensuremath{\rho}\_v \ensuremath{\le} 1):" in tex  # a text label stays text
     assert r"\texttt{missing\_\allowbreak{}fig.\allowbreak{}pdf} is missing from the figure directory" in tex

@@ -279,7 +279,7 @@ _BEYOND = "B Beyond the paper: the game's true value"
 _claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 (Eq. (1), (8)), beyond the paper",
        "The value built by the paper's synthesis equals the viscosity solution of the Hamilton-Jacobi-Isaacs equation "
        "of Eq. (1) (minimum capture time), family by family, at both speeds.",
-       _BEYOND, depends=("table-1", "universal-surface"), requires_capture=True,
+       _BEYOND, depends=("table-1",), requires_capture=True,
        methods=("hji-convergence", "synthesis-vs-hji", "optimal-play"), expected=Status.FAILED,
        expected_at=(("thorough", Status.REFUTED),),
        expected_reason=("undecided at the default grids (h = 0.1, 0.05, 0.025 l at Ve_max): Regions I and II agree within "

@@ -57,8 +57,10 @@ def _section_title(section: str) -> str:
     if m:
         return f"Paper Section {m.group(1)}: {m.group(2)}"
     m = re.match(r"\s*([A-Z])\s+(.*)$", section)
-    if m:
+    if m and m.group(1) == "A":   # the paper has one appendix; B and C are the toolkit's own (beyond, corrected)
         return f"Paper Appendix {m.group(1)}: {m.group(2)}"
+    if m:
+        return m.group(2)
     return section or "Unsectioned claims"
 
 
