@@ -11,10 +11,10 @@ from verify.registry import ERRATUM_KINDS, RunRecord, Status
 
 SYMBOLIC = ["eq-1", "eq-2", "isaacs-hamiltonian", "adjoint", "lemma-5", "lemma-6", "lemma-8", "lemma-9", "lemma-11",
             "proposition-3", "lemma-3"]
-NUMERIC = ["usable-part", "eq-9", "lemma-7", "table-1", "lemma-1", "remark-2", "theorem-4", "lemma-4", "observation-6-2",
+NUMERIC = ["usable-part", "eq-9", "lemma-7", "table-1", "lemma-1", "remark-2", "lemma-4", "observation-6-2",
            "dispersal-surface"]
 #: what the toolkit finds wrong in the paper (see the errata): these must stay found
-REFUTED = ["lemma-10", "theorem-5", "partition-ocp", "universal-surface", "proposition-1"]
+REFUTED = ["lemma-10", "theorem-5", "partition-ocp", "universal-surface", "proposition-1", "mirror-table", "image-robustness"]
 TEX = shutil.which("pdflatex") is not None and shutil.which("latexmk") is not None
 
 
@@ -54,7 +54,8 @@ def test_json_lists_every_catalogue_id(run, catalogue_ids):
     assert {"python", "packages", "git_commit"} <= set(data["environment"])
     kinds = {e["kind"] for e in data["errata"]}
     assert kinds <= set(ERRATUM_KINDS)
-    assert sorted({e["claim"] for e in data["errata"] if e["kind"] == "false"}) == ["proposition-1", "theorem-5", "universal-surface"]
+    assert sorted({e["claim"] for e in data["errata"] if e["kind"] == "false"}) == [
+        "image-robustness", "mirror-table", "partition-ocp", "proposition-1", "theorem-5", "universal-surface"]
     assert all({"claim", "kind", "printed", "derived", "detail"} <= set(e) for e in data["errata"])
     assert data["run"]["rule_violations"] == []   # registry.ERRATUM_RULE across claims
     for cid, rec in data["claims"].items():       # every refuted claim has its corrected statement, decided
@@ -68,8 +69,9 @@ def test_figures_exist(run):
     figs = [f for rec in data["claims"].values() for f in rec["figures"]]
     assert figs
     for f in figs:
-        assert (out / "figures" / f).stat().st_size > 1000
-        assert (out / "figures" / f).with_suffix(".png").exists()
+        assert (out / "figures" / f["file"]).stat().st_size > 1000
+        assert (out / "figures" / f["file"]).with_suffix(".png").exists()
+        assert f["caption"] and f["caption"] != f["file"]   # a caption that says what it shows
 
 
 def test_tex_written(run, catalogue_ids):

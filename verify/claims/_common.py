@@ -6,6 +6,7 @@ from typing import Iterable
 import sympy as sp
 
 from derivations.compare import Comparison, zero
+from ..params import GameParameters
 from ..registry import Erratum, Outcome, Status
 
 
@@ -81,3 +82,18 @@ def nonnegative_sum(expr, terms, hypotheses=()) -> bool | None:
             continue
         return None
     return True
+
+
+def variant_parameters(p: GameParameters, more: bool = False) -> list[GameParameters]:
+    """The paper's parameters and two others with the barrier open (a narrow and a wide robot).
+
+    ``more`` (the thorough run) adds two more: a slow evader and a wide robot against a fast one.
+    """
+    out = [p]
+    fracs = ((0.4, 0.75), (1.0, 0.5)) + (((0.6, 0.3), (0.9, 0.7)) if more else ())
+    for b_frac, v_frac in fracs:
+        q = GameParameters(l=p.l, b=b_frac * p.l, Vp_max=p.Vp_max, Ve_max=v_frac * p.Vp_max,
+                           Ve=0.5 * v_frac * p.Vp_max, q1=p.q1)
+        if not q.barrier_closes:
+            out.append(q)
+    return out

@@ -297,14 +297,15 @@ def _with_uses_analysis(e):
 
 
 # ----- corrected statements (CLAIMS.md, Corrected statements) --------------------------------------------------------
-def _ts_certificate_method(out: Outcome, ctx: Context, name: str) -> dict:
-    """Run :func:`verify.certify.lemma10.ts_segment_certificate` and record it as the method ``name``."""
+def _ts_certificate_method(out: Outcome, ctx: Context) -> tuple[dict, Status, str]:
+    """Run :func:`verify.certify.lemma10.ts_segment_certificate`; return it with the status and detail of the method
+    that records it (the caller names the method, so that method names stay literal)."""
     from ..certify.lemma10 import ts_segment_certificate
     cert = ts_segment_certificate(ctx.params)
     out.evidence["ts_segment_certificate"] = cert
     pe = cert.get("params_exact", {})
     if cert["proven"]:
-        out.method(name, Status.CERTIFIED,
+        verdict = (Status.CERTIFIED,
                    f"Arb branch-and-bound, parameters exactly (l, b, rho_v) = ({pe.get('l')}, {pe.get('b')}, {pe.get('rho_v')}): "
                    f"with X(s) the TS of Eq. (9), F(t X(s)) = (t - 1) K(s, t) exactly (F(X(s)) = 0 identically, proven by "
                    f"half-angle substitution; Cartesian F identical to the printed (A.2)), K > 0 proven on s in "
@@ -315,10 +316,10 @@ def _ts_certificate_method(out: Outcome, ctx: Context, name: str) -> dict:
                    "r > r_TS(phi), and min R_phi = r_TS(phi)")
     elif cert.get("witness"):
         # K <= 0 at a rigorous point: F >= 0 on a segment below the TS (or a tangency at the TS when t = 1)
-        out.method(name, Status.FAILED, f"the certificate does not close: {cert['reason']}; the sampled method decides")
+        verdict = (Status.FAILED, f"the certificate does not close: {cert['reason']}; the sampled method decides")
     else:
-        out.method(name, Status.FAILED, f"not proven: {cert['reason']}")
-    return cert
+        verdict = (Status.FAILED, f"not proven: {cert['reason']}")
+    return (cert, *verdict)
 
 
 @check("lemma-10-corrected")
@@ -333,10 +334,12 @@ def lemma_10_corrected(ctx: Context) -> Outcome:
     scratch = Outcome()
     sign_property_outcome(scratch, ctx)
     band = next(m for m in scratch.methods if m.name == "sign-property-on-(0,phi_TS)")
-    out.method(band.name, band.status, band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)")
+    out.method("sign-property-on-(0,phi_TS)", band.status,
+               band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)")
     sp_ev = scratch.evidence["sign_property"]
     out.evidence["sign_property"] = {k: v for k, v in sp_ev.items() if k != "counterexamples"}
-    cert = _ts_certificate_method(out, ctx, "ts-segment-arb-certificate")
+    cert, st, detail = _ts_certificate_method(out, ctx)
+    out.method("ts-segment-arb-certificate", st, detail)
     if band.status is Status.REFUTED:
         out.erratum(kind="false", location="Lemma 10 (phi in (0, phi_TS))", printed="F > 0, 0 < phi < phi_TS => R_R",
                     derived="sampled states with F > 0 and 0 < phi < phi_TS lie in R_S", detail=band.detail,
@@ -465,7 +468,8 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
                f"on the same samples, phi in (0, phi_TS): (1a) F >= 0 => rotate fails at {int(bad_1a.sum())}; (2a) F < 0 => "
                f"straight fails at {int(bad_2a.sum())}, {int(miss.sum())} of them at phi >= phi*; at all {n_above} states with "
                f"phi* <= phi < phi_TS the printed sign test gives the root test's control in {agree_above}")
-    cert = _ts_certificate_method(out, ctx, "min-root-is-TS-certificate")
+    cert, st, detail = _ts_certificate_method(out, ctx)
+    out.method("min-root-is-TS-certificate", st, detail)
     out.evidence["statement_changed"] = (
         "Theorem 5 (1a)/(2a) as printed: rotate iff F >= 0 on (0, phi_TS) (refuted: theorem-5). Corrected: rotate iff "
         "r >= r_phi = min R_phi (Lemma 4, Theorem 3's test), straight iff r < r_phi; (1b), (1c), (2b) unchanged. The sign "

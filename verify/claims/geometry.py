@@ -390,7 +390,7 @@ def _open_pairs(ctx: Context) -> list[tuple[float, float]]:
     """The user's ratios first, then pairs across the open side (one just inside the boundary: rho_v = 0.8 closes at
     rho_d = 0.9375)."""
     p0 = ctx.params
-    return [(p0.rho_v, p0.rho_d)] + ctx.pick([(0.3, 0.4), (0.8, 0.9), (0.5, 0.2)], quick=[])
+    return [(p0.rho_v, p0.rho_d)] + ctx.pick([(0.3, 0.4), (0.8, 0.9), (0.5, 0.2)], quick=[(0.8, 0.9)])   # quick keeps the pair the verdict hangs on
 
 
 #: closed pairs of the escape runs (the HJI basin's (0.85, 1) and a fast evader with the paper's rho_d)

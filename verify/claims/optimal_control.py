@@ -19,24 +19,10 @@ from ..game import Synthesis
 from ..ocp import is_turn_tie, solve_batch, structured_min_time
 from ..params import GameParameters
 from ..registry import Context, Outcome, Status, check
+from ._common import variant_parameters
 
 __all__ = ["variant_parameters", "partition_label", "lower_bound", "classify_bound", "classify_first_action",
            "classify_rows", "stratum_table", "decide_corrected", "partition_solves", "BOUND_RTOL", "BOUND_MEANING"]
-
-
-def variant_parameters(p: GameParameters, more: bool = False) -> list[GameParameters]:
-    """The paper's parameters and two others with the barrier open (a narrow and a wide robot).
-
-    ``more`` (the thorough run) adds two more: a slow evader and a wide robot against a fast one.
-    """
-    out = [p]
-    fracs = ((0.4, 0.75), (1.0, 0.5)) + (((0.6, 0.3), (0.9, 0.7)) if more else ())
-    for b_frac, v_frac in fracs:
-        q = GameParameters(l=p.l, b=b_frac * p.l, Vp_max=p.Vp_max, Ve_max=v_frac * p.Vp_max,
-                           Ve=0.5 * v_frac * p.Vp_max, q1=p.q1)
-        if not q.barrier_closes:
-            out.append(q)
-    return out
 
 
 def partition_label(u1: float, u2: float) -> str:
@@ -557,8 +543,10 @@ def partition_ocp_corrected(ctx: Context) -> Outcome:
     data = partition_solves(ctx)
     rows = classify_rows(data["rows"])
     outer, _ = _outer_check(data["confirm"])
-    for name, status, detail in decide_corrected(rows, data["confirm"]):
-        out.method(name, status, detail)
+    decided = {name: (status, detail) for name, status, detail in decide_corrected(rows, data["confirm"])}
+    out.method("agreement", *decided["agreement"])
+    out.method("later-capture", *decided["later-capture"])
+    out.method("first-action", *decided["first-action"])
     out.evidence.update({
         "states": len(rows), "parameter_sets": data["parameter_sets"], "by_stratum": stratum_table(rows),
         "strata": {"agreement": AGREEMENT_STRATA, "later_capture": LATER_STRATA, "neither": NEITHER_STRATA},
@@ -709,8 +697,9 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
     _, _, _, y_s, _ = hji.reference_domain(p, speed)
     box = [r for r in rows if 1.05 * p.l < r["y"] <= y_s]
     if not box:
-        for name in ("oblique-heading", "bracket"):
-            out.method(name, Status.SKIPPED, f"no US state inside the HJI state box (y <= {y_s:g}; y_c = {S.y_c:.4g})")
+        outside = f"no US state inside the HJI state box (y <= {y_s:g}; y_c = {S.y_c:.4g})"
+        out.method("oblique-heading", Status.SKIPPED, outside)
+        out.method("bracket", Status.SKIPPED, outside)
         return out
     fields = hji.solve_sequence(p, speed, hji.reference_depth(p, speed, ctx.depth))
     st = axis_structure(p, speed, fields, fractions=tuple(r["y_over_y_c"] for r in box))

@@ -17,7 +17,7 @@ from ..game import hji
 from ..game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
 from ..params import GameParameters
 from ..registry import Context, Outcome, Status, check
-from .optimal_control import variant_parameters
+from ._common import variant_parameters
 
 __all__ = ["bounds_states", "filippov_stall", "axis_structure", "line_candidate"]
 
