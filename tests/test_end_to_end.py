@@ -88,3 +88,15 @@ def test_pdf_built(run):
     assert pdf.exists(), proc.stdout + proc.stderr
     assert pdf.read_bytes()[:5] == b"%PDF-"
     assert pdf.stat().st_size > 20_000
+
+
+@pytest.mark.skipif(not TEX, reason="pdflatex/latexmk not installed (.ci/run installs them)")
+def test_report_stays_on_the_page(run):
+    """The real report of the run (not a synthetic one): no box overfull by more than 10 pt, under 60 pages."""
+    import re
+    out, _ = run
+    log = (out / "build" / "proof-check.log").read_text(errors="replace")
+    wide = [float(w) for w in re.findall(r"^Overfull \\[hv]box \(([\d.]+)pt too \w+\)", log, flags=re.M) if float(w) > 10]
+    assert not wide, wide
+    pages = int(re.search(r"Output written on \S+ \((\d+) pages?", log).group(1))
+    assert pages < 60, pages

@@ -227,7 +227,7 @@ def test_format_number():
 
 def test_evidence_is_shortened_and_escaped():
     out = revidence.render_evidence({"grid_points": list(range(1000, 2000)), "x%": "a&b", "tuples": [[1, 2]] * 40,
-                                  "items": [{"k": i} for i in range(50)]}, path="claims.c.evidence")
+                                  "items": [{"k": i} for i in range(50)]}, path="claims.c.evidence", budget=26)
     assert r"\item[{grid\_\allowbreak{}points}]" in out
     assert r"1000 values, min \ensuremath{1000}, max \ensuremath{1999}" in out
     assert r"\ensuremath{1005}" in out and "1006" not in out  # only the first few numbers are listed

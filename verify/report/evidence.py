@@ -22,7 +22,7 @@ from .escape import format_number, latex_escape, verbatim
 __all__ = ["render_evidence", "compact", "format_value", "json_path", "PAGE_LINES"]
 
 #: About how many lines of text a claim's evidence may take (a page of the report holds about 60).
-PAGE_LINES = 12
+PAGE_LINES = 10
 
 _INLINE_NUMBERS = 8     # a numeric list this short is shown whole
 _HEAD_NUMBERS = 6       # numbers shown of a longer one
