@@ -72,3 +72,10 @@ def test_every_refuted_claim_has_a_decided_corrected_claim():
         if claim.corrects is None and claim.expected is Status.REFUTED:
             assert claim.id in declared, f"{claim.id} is refuted but has no {claim.id}-corrected"
             assert declared[claim.id].expected in (Status.CERTIFIED, Status.VERIFIED), declared[claim.id].id
+
+
+def test_a_rule_violation_across_claims_is_shown(tmp_path):
+    results = {"schema": 1, "paper": "P", "parameters": {}, "run": {"rule_violations": ["'x' records an erratum"]},
+               "claims": _claims(), "errata": _errata(), "environment": {}, "timing": {}}
+    tex = render_tex(results, tmp_path, tmp_path / "r.tex").read_text()
+    assert "The erratum rule is broken across claims" in tex and "records an erratum" in tex

@@ -601,6 +601,12 @@ def test_the_erratum_rule_within_one_record(status, kinds, broken):
     assert bool(problems) is broken
 
 
+def test_a_refuted_corrected_statement_needs_no_paper_erratum():
+    from verify.registry import erratum_rule_problems
+    assert erratum_rule_problems("x-corrected", "refuted", [], corrected=True) == []
+    assert erratum_rule_problems("x", "refuted", []) != []
+
+
 def test_an_erratum_about_another_claim_is_judged_across_the_run():
     from verify.registry import erratum_rule_problems, rule_violations
     about_y = _erratum("false", claim="y")

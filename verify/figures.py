@@ -471,17 +471,23 @@ def regions_figure(p: GameParameters, extent: float = 3.5) -> Figure:
 
 
 def value_function_figure(p: GameParameters, extent: float = 4.0) -> Figure:
-    """Contours of the capture time ``V`` with the evader's optimal directions (Eq. (8)), whole plane."""
+    """Contours of the capture time ``V`` with the evader's optimal directions (Eq. (8)), whole plane.
+
+    ``extent`` is in units of ``l`` (the drawing scales with the game)."""
     from .game import Synthesis
     Sy = Synthesis.from_params(p)
+    extent = extent * p.l
     g = np.linspace(-extent, extent, 241)
     X, Y = np.meshgrid(g, g)
     F = Sy.value(X, Y)
     fig, ax = _square()
-    cs = ax.contour(X, Y, F.V, levels=np.arange(0.5, np.nanmax(F.V), 0.5), cmap="viridis", linewidths=0.8)
-    ax.clabel(cs, fontsize=8, fmt="%.1f")
-    cb = fig.colorbar(cs, ax=ax, shrink=0.7, location="bottom")
-    cb.set_label(_time(p, "capture time $V$"))
+    vmax = float(np.nanmax(F.V)) if np.isfinite(F.V).any() else 0.0
+    levels = np.linspace(0.0, vmax, 9)[1:]   # eight levels whatever the time scale (l / Vp_max)
+    if vmax > 0:
+        cs = ax.contour(X, Y, F.V, levels=levels, cmap="viridis", linewidths=0.8)
+        ax.clabel(cs, fontsize=8, fmt="%.3g")
+        cb = fig.colorbar(cs, ax=ax, shrink=0.7, location="bottom")
+        cb.set_label(_time(p, "capture time $V$"))
     q = np.linspace(-extent, extent, 17)
     QX, QY = np.meshgrid(q, q)
     Fq = Sy.value(QX, QY)

@@ -551,7 +551,8 @@ ERRATUM_RULE = (
     "affected), or of kind hypothesis, when every counterexample lies outside the uses (adding the missing hypothesis "
     "restores the claim and changes no use). A claim that is not refuted may carry hypothesis errata (its proof needs "
     "an assumption the paper leaves implicit but every admissible instance satisfies), and any claim typo and "
-    "notation errata (they change nothing once corrected); an erratum of kind false names a refuted claim. A breach "
+    "notation errata (they change nothing once corrected); an erratum of kind false names a refuted claim. A corrected "
+    "statement (<id>-corrected) is the toolkit's own: refuted, it carries its counterexample and no erratum. A breach "
     "within one claim's record makes that claim error; one across claims is listed in results.json under "
     "run.rule_violations.")
 
@@ -587,16 +588,18 @@ def summarize(methods: Iterable[MethodResult], certifying: Iterable[str] = (), p
     return Status.VERIFIED
 
 
-def erratum_rule_problems(claim_id: str, status: Status | str, errata: Iterable["Erratum"]) -> list[str]:
+def erratum_rule_problems(claim_id: str, status: Status | str, errata: Iterable["Erratum"],
+                          corrected: bool = False) -> list[str]:
     """What in one claim's record breaks :data:`ERRATUM_RULE` (empty when nothing does).
 
     Only the errata about ``claim_id`` itself count here; an erratum a check records about another
-    claim is checked across the run by :func:`rule_violations`.
+    claim is checked across the run by :func:`rule_violations`. A ``corrected`` statement is the
+    toolkit's, not the paper's: refuted, it carries its counterexample in its methods, and no erratum.
     """
     status = Status(status)
     own = [e for e in errata if (e.claim or claim_id) == claim_id]
     problems = []
-    if status is Status.REFUTED and not any(e.kind in REFUTING_KINDS for e in own):
+    if status is Status.REFUTED and not corrected and not any(e.kind in REFUTING_KINDS for e in own):
         kinds = ", ".join(sorted({e.kind for e in own})) or "none"
         problems.append(f"{claim_id!r} is refuted but records no erratum of kind false or hypothesis (kinds: {kinds})")
     if status is not Status.REFUTED and any(e.kind == "false" for e in own):

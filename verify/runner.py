@@ -110,7 +110,7 @@ def _from_outcome(registry: Registry, claim: Claim, expected: Status, outcome: O
         problems.append(f"erratum for unknown claim id(s) {', '.join(map(repr, strays))}")
     if problems:
         return _crash(expected, "catalogue mismatch: " + "; ".join(problems), **kept)
-    problems = erratum_rule_problems(claim.id, status, errata)
+    problems = erratum_rule_problems(claim.id, status, errata, corrected=claim.corrects is not None)
     if problems:
         return _crash(expected, "the erratum rule is broken: " + "; ".join(problems), **kept)
     return RunRecord(status, expected, **kept,
@@ -205,7 +205,7 @@ def _trusted(record: Any, claim: Claim, expected: Status, registry: Registry) ->
         return None
     if summarize(rec.methods, claim.certifying, claim.pending) is not rec.status:
         return None
-    if erratum_rule_problems(claim.id, rec.status, rec.errata):
+    if erratum_rule_problems(claim.id, rec.status, rec.errata, corrected=claim.corrects is not None):
         return None
     return rec
 

@@ -250,15 +250,17 @@ def smallest_positive_root(surfaces: SingularSurfaces, phi_: FloatArray) -> Floa
 
     Computed from the quartic alone (it does not consult the TS). Per distinct angle:
     :func:`quartic_positive_roots`, redone with 60-digit mpmath where two roots nearly coincide
-    (relative gap below ``1e-3``: ``phi -> 0``, where the TS root and the next tend to ``y_c``) or
-    where the float64 search finds none. ``nan`` where ``R_phi`` is empty.
+    (relative gap below ``1e-3``: ``phi -> 0``, where the TS root and the next tend to ``y_c``), where
+    the float64 search finds fewer than three below ``phi = 1e-3`` (it may lose that pair) or none.
+    ``nan`` where ``R_phi`` is empty.
     """
     phi_ = np.asarray(phi_, dtype=float)
     uniq, inv = np.unique(phi_.ravel(), return_inverse=True)
     out = np.full(uniq.shape, np.nan)
     for i, p in enumerate(uniq):
         R = quartic_positive_roots(surfaces, p)
-        if len(R) == 0 or (len(R) > 1 and np.min(np.diff(R) / R[1:]) < 1e-3):
+        # near phi = 0 the TS root and the next nearly coincide: float64 may lose the pair (finding one root, not three)
+        if len(R) == 0 or (len(R) < 3 and p < 1e-3) or (len(R) > 1 and np.min(np.diff(R) / R[1:]) < 1e-3):
             R = quartic_positive_roots(surfaces, p, precise=True)
         if len(R):
             out[i] = R[0]
