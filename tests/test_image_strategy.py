@@ -332,13 +332,16 @@ def test_every_frame_detected_reproduces_the_no_miss_loop(strategies):
     assert np.array_equal(T0, T1, equal_nan=True) and np.array_equal(c0, c1) and np.array_equal(s0, s1)
 
 
+def _band_law(strategies):
+    """Gamma_P(Ve_max), the starts, and the image law with 8 px bands (noise-free): the miss model's test bed."""
+    pix = CAMS["hyperbolic"].image_radius_bound / 500
+    q = HysteresisImagePursuer(NoisyImagePursuer(strategies["hyperbolic"], 0.0, fps=10, seed=1), 8 * pix, us_layer=True)
+    return (EvaderStrategy(P, P.Ve_max), *_starts(), q)
+
+
 def test_no_detection_with_hold_never_captures(strategies):
     """p -> 0: if the first frame misses there is nothing to hold, the pursuer stands still and the evader runs away."""
-    st = strategies["hyperbolic"]
-    pix = CAMS["hyperbolic"].image_radius_bound / 500
-    gam = EvaderStrategy(P, P.Ve_max)
-    X, Y = _starts()
-    q = HysteresisImagePursuer(NoisyImagePursuer(st, 0.0, fps=10, seed=1), 8 * pix, us_layer=True)
+    gam, X, Y, q = _band_law(strategies)
     _, c, sw = fixed_step_play_many(P, [q], gam, X, Y, 0.025, t_max=10.0, memory=True,
                                     detected=np.zeros((X.size, 101), bool), fps=10.0)
     assert not c.any() and not sw.any()
@@ -351,11 +354,7 @@ def test_no_detection_with_hold_never_captures(strategies):
 
 def test_misses_cost_capture_time_with_the_band_law(strategies):
     from verify.image.occlusion import detection_schedule
-    st = strategies["hyperbolic"]
-    pix = CAMS["hyperbolic"].image_radius_bound / 500
-    gam = EvaderStrategy(P, P.Ve_max)
-    X, Y = _starts()
-    q = HysteresisImagePursuer(NoisyImagePursuer(st, 0.0, fps=10, seed=1), 8 * pix, us_layer=True)
+    gam, X, Y, q = _band_law(strategies)
     det = detection_schedule(np.random.default_rng(5), X.size, 301, 0.7)
     T, c, _ = fixed_step_play_many(P, [q, q], gam, X, Y, 0.025, t_max=30.0, memory=True,
                                    detected=np.stack([np.ones_like(det), det]), fps=10.0)

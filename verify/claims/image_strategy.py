@@ -428,6 +428,22 @@ def _misclassification_method(out: Outcome, curves, robust: bool) -> None:
                                                                     for r in c["rows"] if not r["within_criterion"]])))
 
 
+def _decision_methods(out: Outcome, ctx: Context):
+    """The decision-level part shared by ``image-robustness`` and its corrected statement: ``decision-cost`` and
+    ``misclassification-vs-noise`` recorded in ``out``. Returns the random generator (its state after these draws
+    seeds the closed-loop starts) and the misclassification curves."""
+    part = Partition.from_params(ctx.params)
+    rng = np.random.default_rng(ctx.seed + 7)
+    cams = _cameras()
+    cost, st_cost, detail = decision_cost(ctx, part, cams, rng)
+    out.evidence["cost_per_decision"] = cost
+    out.method("decision-cost", st_cost, detail)
+    curves, robust = misclassification(ctx, part, cams, rng)
+    out.evidence["misclassification"] = curves
+    _misclassification_method(out, curves, robust)
+    return rng, curves
+
+
 def closed_loop_verdict(rows) -> Status:
     """The closed loop's verdict on robustness to noise, from rows ``{"sigma_px", "captured", "games"}``.
 
@@ -532,18 +548,10 @@ def image_robustness(ctx: Context) -> Outcome:
     from ..figures import RobustnessCurves, image_robustness_figure
     out = Outcome()
     p = ctx.params
-    part = Partition.from_params(p)
-    rng = np.random.default_rng(ctx.seed + 7)
-    cams = _cameras()
-    cost, st_cost, detail = decision_cost(ctx, part, cams, rng)
-    out.evidence["cost_per_decision"] = cost
-    out.method("decision-cost", st_cost, detail)
-    curves, robust = misclassification(ctx, part, cams, rng)
-    out.evidence["misclassification"] = curves
+    rng, curves = _decision_methods(out, ctx)
     out.evidence["robust_means"] = ("decision-level robustness: at every noise level the misclassification rate is at most "
                                     "the fraction of states whose image lies within 2 sigma of the image of a control "
                                     "boundary, and no state farther than 6 sigma from every boundary image is misclassified")
-    _misclassification_method(out, curves, robust)
     # the closed loop under noise: the exact simulator, noise drawn once per camera frame
     st, pix, gam, X, Y, ref = _loop_setup(ctx, rng)
     n_g = X.size
@@ -656,15 +664,7 @@ def image_robustness_corrected(ctx: Context) -> Outcome:
     from ..figures import RobustnessCurves, image_robustness_figure
     out = Outcome()
     p = ctx.params
-    part = Partition.from_params(p)
-    rng = np.random.default_rng(ctx.seed + 7)
-    cams = _cameras()
-    cost, st_cost, detail = decision_cost(ctx, part, cams, rng)
-    out.evidence["cost_per_decision"] = cost
-    out.method("decision-cost", st_cost, detail)
-    curves, robust = misclassification(ctx, part, cams, rng)
-    out.evidence["misclassification"] = curves
-    _misclassification_method(out, curves, robust)
+    rng, curves = _decision_methods(out, ctx)
     st, pix, gam, X, Y, ref = _loop_setup(ctx, rng)
     n_g = X.size
     dt = 1.0 / (4 * FPS)

@@ -301,9 +301,7 @@ def partition_solves(ctx: Context) -> dict:
     import fcntl
     import hashlib
     import json
-    import os
-    import tempfile
-    from .._io import versions
+    from .._io import versions, write_json_atomic
     per = ctx.samples(18, 2, 36)  # >= 300 states over three parameter sets by default (issue 4), ~1000 over five when thorough
     more = ctx.pick(False, thorough=True)
     key_data = {"params": ctx.params.to_dict(), "per": per, "more": more, "seed": ctx.seed, "code": _solves_code_hash(),
@@ -322,10 +320,7 @@ def partition_solves(ctx: Context) -> dict:
             except (OSError, ValueError):
                 pass   # a damaged file: solve again
         data = _compute_solves(ctx.params, per, more, ctx.seed, ctx.jobs)
-        fd, tmp = tempfile.mkstemp(prefix="partition-", suffix=".json", dir=d)
-        with os.fdopen(fd, "w") as fh:
-            json.dump(data, fh)   # inf and nan as JSON's Infinity/NaN: read back exactly
-        os.replace(tmp, path)
+        write_json_atomic(path, data)   # inf and nan as JSON's Infinity/NaN: read back exactly
         data["from_cache"] = False
         return data
 

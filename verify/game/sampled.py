@@ -113,7 +113,6 @@ class USPursuitPursuer:
         from .strategies import PartitionStrategy, PursuitStrategy
         self._paper = PartitionStrategy(self.params, self.speed, self.seed)
         self._pursuit = PursuitStrategy(self.params, self.phi0)
-        self.y_c = self._paper.partition.surfaces.y_c
 
     def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
         """``(u1, u2)`` at states ``(x, y)``."""
