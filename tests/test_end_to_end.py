@@ -9,10 +9,11 @@ import pytest
 from verify.registry import ERRATUM_KINDS, RunRecord, Status
 
 
+#: proven (symbolically or by a rigorous certificate) at the paper's parameters
 SYMBOLIC = ["eq-1", "eq-2", "isaacs-hamiltonian", "adjoint", "lemma-5", "lemma-6", "lemma-8", "lemma-9", "lemma-11",
-            "proposition-3", "lemma-3"]
-NUMERIC = ["usable-part", "eq-9", "lemma-7", "table-1", "lemma-1", "remark-2", "lemma-4", "observation-6-2",
-           "dispersal-surface"]
+            "proposition-3", "lemma-3", "usable-part", "eq-9", "lemma-7", "lemma-1", "remark-2", "lemma-4",
+            "observation-6-2", "theorem-3", "commutative-diagram"]
+NUMERIC = ["table-1", "dispersal-surface"]
 #: what the toolkit finds wrong in the paper (see the errata): these must stay found
 REFUTED = ["lemma-10", "theorem-5", "partition-ocp", "universal-surface", "proposition-1", "mirror-table", "image-robustness"]
 TEX = shutil.which("pdflatex") is not None and shutil.which("latexmk") is not None
@@ -49,8 +50,15 @@ def test_json_lists_every_catalogue_id(run, catalogue_ids):
         assert data["claims"][cid]["status"] == "certified", cid
     for cid in REFUTED:
         assert data["claims"][cid]["status"] == "refuted", cid
+        # issue 13: each refutation also rests on a counterexample enclosed in ball arithmetic
+        assert any("witness" in m["name"] and m["status"] == "refuted" for m in data["claims"][cid]["methods"]), cid
     for cid in NUMERIC:
         assert data["claims"][cid]["status"] == "verified", cid
+    assert sum(r["status"] == "certified" for r in data["claims"].values()) >= 22   # issue 13
+    from verify.certify.record import KINDS, VERDICTS
+    for cid, rec in data["claims"].items():     # every certificate in the one record shape, with its cost
+        for c in rec["evidence"].get("certificates", ()):
+            assert c["kind"] in KINDS and c["verdict"] in VERDICTS and c["boxes"] >= 0 and c["seconds"] >= 0, cid
     assert {"python", "packages", "git_commit"} <= set(data["environment"])
     kinds = {e["kind"] for e in data["errata"]}
     assert kinds <= set(ERRATUM_KINDS)
@@ -92,11 +100,13 @@ def test_pdf_built(run):
 
 @pytest.mark.skipif(not TEX, reason="pdflatex/latexmk not installed (.ci/run installs them)")
 def test_report_stays_on_the_page(run):
-    """The real report of the run (not a synthetic one): no box overfull by more than 10 pt, under 60 pages."""
+    """The real report of the run (not a synthetic one): no box overfull by more than 10 pt, under 66 pages."""
     import re
     out, _ = run
     log = (out / "build" / "proof-check.log").read_text(errors="replace")
     wide = [float(w) for w in re.findall(r"^Overfull \\[hv]box \(([\d.]+)pt too \w+\)", log, flags=re.M) if float(w) > 10]
     assert not wide, wide
     pages = int(re.search(r"Output written on \S+ \((\d+) pages?", log).group(1))
-    assert pages < 60, pages
+    # a budget against bloat (issue 12 cut 102 pages to 58); issue 13 added the certificates table (about two
+    # pages) and some 20 methods: 61 pages for the quick run, 62 for the default one
+    assert pages < 66, pages

@@ -115,7 +115,8 @@ def test_corrected_claims_are_declared():
     for cid, of in (("partition-ocp-corrected", "partition-ocp"), ("universal-surface-corrected", "universal-surface")):
         c = REGISTRY[cid]
         assert c.corrects == of and c.check is not None and c.expected is Status.VERIFIED
-    assert set(REGISTRY["partition-ocp-corrected"].methods) == {"agreement", "later-capture", "first-action"}
+    assert set(REGISTRY["partition-ocp-corrected"].methods) == {"agreement", "later-capture", "first-action",
+                                                                 "later-capture-certificate"}
 
 
 def test_partition_corrected_decides_and_fails_on_a_perturbed_synthesis():

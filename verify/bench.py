@@ -210,6 +210,24 @@ def bench_lemma3_certificate() -> Benchmark:
                      f"derivative refinement vs {base.boxes} boxes (depth {base.max_depth}) plain interval bisection")
 
 
+def bench_observation_6_2_certificate() -> Benchmark:
+    """Observation 6.2 (2d), F < 0 on [0, phi_TS] x [0, l] at the defaults: Arb branch-and-bound against plain bisection.
+
+    The fast path uses the gradient enclosure (monotonicity and the mean-value form); the baseline the
+    natural interval extension of the same quartic, bisecting the widest coordinate. Both must prove it.
+    """
+    from .certify import observation_6_2_certificate
+    from .params import DEFAULTS as p
+    fast = observation_6_2_certificate(p)
+    base = observation_6_2_certificate(p, derivative=False)
+    if not (fast["proven"] and base["proven"]):
+        raise RuntimeError(f"a certificate failed: fast {fast['proven']}, baseline {base['proven']}")
+    f, b = fast["certificate"], base["certificate"]
+    return Benchmark("observation_6_2_arb_certificate", f["seconds"], "s", b["seconds"], b["seconds"] / f["seconds"],
+                     f"-F > 0 on phi in [0, {fast['phi_hi']}], r in [0, l]: {f['boxes']} boxes with derivative refinement vs "
+                     f"{b['boxes']} boxes plain interval bisection")
+
+
 def bench_image_decisions() -> Benchmark:
     """Theorem 3's image law (vectorized, table of g(r_TS) with exact fallback) against the state classifier, same states."""
     from .game.partition import Partition
@@ -235,7 +253,7 @@ def bench_image_decisions() -> Benchmark:
 
 BENCHMARKS: list[Callable[[], Benchmark]] = [bench_transition_surface, bench_classifier, bench_value_field, bench_ocp,
                                              bench_ocp_warm_start, bench_simulator, bench_lemma3_certificate,
-                                             bench_image_decisions]
+                                             bench_observation_6_2_certificate, bench_image_decisions]
 
 
 def bench_hji() -> list[Benchmark]:
@@ -264,6 +282,34 @@ def bench_hji() -> list[Benchmark]:
 
 
 BENCHMARKS.append(bench_hji)
+
+
+def bench_reply_bound() -> Benchmark:
+    """The reply-bound certificate at universal-surface's witness: Arb branch-and-bound against plain bisection.
+
+    Paper parameters, the evader at ``(0, 2.5)`` on the OCP's line (17.1 deg off the axis, rounded to an exact
+    one): every pursuer control captures after ``T_lb = L - SLACK (1 + L)``, ``L`` the OCP's bound (what
+    ``line-beats-radial-certificate`` proves there). The fast path uses the gradient enclosure (monotonicity and
+    the mean-value form) and splits the most influential coordinate; the baseline the same potential bound by
+    its natural interval extension only, bisecting the widest coordinate. Both must prove it.
+    """
+    from flint import fmpq
+    from .certify.reply import SLACK, dyadic_floor, exact_direction, line_capture_lower_bound
+    from .params import DEFAULTS as p
+    alpha, L = math.radians(-17.111532598378197), 3.8462293077678766   # universal-surface's OCP line and bound
+    t_max = dyadic_floor(L - float(SLACK) * (1 + L), 40)
+    kw = dict(params_exact=p.exact(), E0=(0, fmpq(5, 2)), direction=exact_direction(alpha), speed=p.exact()["Ve_max"],
+              t_max=t_max, max_boxes=400_000)
+    fast = line_capture_lower_bound(**kw)
+    base = line_capture_lower_bound(**kw, derivative=False, monotone=False, split="width")
+    if fast.verdict != "proven" or base.verdict != "proven":
+        raise RuntimeError(f"a certificate failed: fast {fast.verdict}, baseline {base.verdict}")
+    return Benchmark("reply_bound_arb_certificate", fast.seconds, "s", base.seconds, base.seconds / fast.seconds,
+                     f"G > 0 on t in [0, {float(t_max):.10g}] x w in [0, 63/10] at (0, 2.5), the OCP's line: {fast.boxes} "
+                     f"boxes with derivative refinement vs {base.boxes} boxes plain interval bisection")
+
+
+BENCHMARKS.append(bench_reply_bound)
 
 
 def bench_ocp_expand() -> Benchmark:

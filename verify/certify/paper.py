@@ -8,6 +8,7 @@
   ``phi_hi >= phi_TS`` rigorous, so no root of ``F_phi`` lies in ``(0, l]``.
 * :func:`observation_6_2_sos`: the same on the closed sector by an exactly validated Putinar
   certificate (:func:`verify.certify.prover.sos_certificate`).
+* :func:`observation_6_2_box_certificate`: Observation 6.2 (2d) for every ``(rho_v, rho_d)`` in a box.
 
 All square roots of the functions used here have arguments bounded below by a positive
 constant on the boxes, as :func:`~verify.certify.prover.prove_positive` requires.
@@ -17,6 +18,7 @@ from __future__ import annotations
 import itertools
 import time
 from fractions import Fraction
+from functools import lru_cache
 from typing import Mapping
 
 import sympy as sp
@@ -25,7 +27,7 @@ from flint import fmpq
 from .prover import ArbFunction, CertificateError, Number, dyadic_above, enclosure, prove_positive, sos_certificate, to_fmpq
 
 __all__ = ["MIRROR_RANGES", "R_RANGE", "mirror_domain", "lemma3_functions", "lemma3_certificate",
-           "observation_6_2_certificate", "observation_6_2_sos"]
+           "observation_6_2_certificate", "observation_6_2_sos", "observation_6_2_box_certificate"]
 
 
 # ----- Lemma 3 ------------------------------------------------------------------------------------------
@@ -304,4 +306,99 @@ def observation_6_2_sos(params, denominator: int = 2**24) -> dict:
                gram_multiplier_min_pivots=sos["gram_multiplier_min_pivots"], seconds=time.perf_counter() - t0,
                statement=(f"-F = s0 + sum s_i g_i exactly, all Gram matrices positive definite (exact LDL^T): F < 0 on {out['sector']}"
                           if ok else "validation failed"))
+    return out
+
+
+# ----- Observation 6.2 (2d) over a box of (rho_v, rho_d) --------------------------------------------------------
+@lru_cache(maxsize=None)
+def _observation_6_2_box_setup() -> dict:
+    """The exact identities and the compiled ``-F`` of :func:`observation_6_2_box_certificate`, once per process."""
+    from derivations.paths import barrier
+    from derivations.printed import quartic_A2
+    from derivations.symbols import Ve, Vp, b, l, phi, r, rho_d, rho_v
+    v, rr = sp.symbols("v r", real=True)
+    A2 = quartic_A2()
+    F1 = A2.subs({l: 1, b: rho_d})
+    xe, ye = (sp.sympify(e) for e in barrier().end)
+    sub = {Ve: rho_v * Vp, b: rho_d * l}
+    xe1, ye1 = (sp.simplify(e.subs(sub).subs({l: 1, Vp: 1})) for e in (xe, ye))
+    facts = {
+        "F(l r, phi; l, b = rho_d l, rho_v) = l^4 F(r, phi; 1, rho_d, rho_v) (Eq. (A.2) is homogeneous)":
+            sp.expand(A2.subs({b: rho_d * l}).subs(r, l * r) - l**4 * F1) == 0,
+        "the TS/BS junction scales with l and involves the speeds only through rho_v: (x, y)(S) = l (x1, y1)(rho_v, rho_d)":
+            all(sp.simplify(e.subs(sub) - l * e1) == 0 for e, e1 in ((xe, xe1), (ye, ye1))),
+    }
+    phi_ts = sp.atan(xe1 / ye1)
+    negF = -F1.subs({phi: v * phi_ts, r: rr}, simultaneous=True)
+    return {"facts": facts, "junction": (str(xe1), str(ye1)),
+            "-F": ArbFunction.from_sympy(negF, [v, rr, rho_v, rho_d]),
+            "x_end": ArbFunction.from_sympy(xe1, [rho_v, rho_d]), "y_end": ArbFunction.from_sympy(ye1, [rho_v, rho_d])}
+
+
+def observation_6_2_box_certificate(rho_v: tuple[Number, Number], rho_d: tuple[Number, Number],
+                                    max_boxes: int = 50_000) -> dict:
+    """Certify Observation 6.2 (2d) for every ``(rho_v, rho_d)`` in a box: ``F < 0`` on ``[0, phi_TS] x [0, l]``.
+
+    ``l = 1`` without loss of generality: (A.2) is homogeneous of degree 4 in ``(r, l, b)`` with ``b = rho_d l``,
+    and the TS/BS junction ``(x(S), y(S))`` (``derivations.paths.barrier().end``) scales with ``l`` and involves
+    ``Ve, Vp`` only through ``rho_v``, so ``phi_TS`` depends on ``(rho_v, rho_d)`` only (both checked exactly).
+    With ``phi = v phi_TS(rho_v, rho_d)``, ``v`` in ``[0, 1]``, the box is fixed: the proofs are
+    ``x(S) > 0`` and ``y(S) > 0`` on the parameter box (the junction is in the open first quadrant, so
+    ``phi_TS = atan(x(S)/y(S))`` is in ``(0, pi/2)``; ``x(S) > 0`` fails exactly where the barrier closes,
+    Lemma 7) and ``-F(r, v phi_TS) > 0`` on ``[0, 1] x [0, 1] x box`` (Arb branch-and-bound over
+    ``(v, r, rho_v, rho_d)``). Then for every parameter in the box and every ``phi`` in ``[0, phi_TS]`` the
+    quartic ``F_phi`` has no root in ``[0, l]``: every positive root exceeds ``l``.
+
+    Parameters
+    ----------
+    rho_v, rho_d : (lo, hi)
+        The parameter box (exact rationals or decimals), ``0 < rho_v < 1``, ``rho_d > 0``.
+    max_boxes : int
+        Budget of each branch-and-bound.
+
+    Returns
+    -------
+    dict
+        ``proven``, ``refuted`` (a rigorous point with ``F >= 0``: ``witness``), ``reason``, ``box``,
+        ``statement``, the identities, the certificates, ``boxes``, ``seconds``.
+    """
+    t0 = time.perf_counter()
+    out = {"box": {}, "proven": False, "refuted": False, "witness": None, "boxes": 0}
+    rv_b, rd_b = (tuple(to_fmpq(a) for a in v) for v in (rho_v, rho_d))
+    if rv_b[0] > rv_b[1] or rd_b[0] > rd_b[1]:
+        out.update(reason="not a box: lo > hi", seconds=time.perf_counter() - t0)
+        return out
+    out["box"] = {"rho_v": [str(rv_b[0]), str(rv_b[1])], "rho_d": [str(rd_b[0]), str(rd_b[1])], "l": "any (scaling)"}
+    if not (0 < rv_b[0] and rv_b[1] < 1 and 0 < rd_b[0]):
+        out.update(reason="outside the game's parameters: needs 0 < rho_v < 1 and rho_d > 0", seconds=time.perf_counter() - t0)
+        return out
+    setup = _observation_6_2_box_setup()
+    out["identities"] = {k: bool(v) for k, v in setup["facts"].items()}
+    out["junction_at_l_1"] = list(setup["junction"])
+    if not all(setup["facts"].values()):
+        out.update(reason="exact identities not proven", seconds=time.perf_counter() - t0)
+        return out
+    pbox = {"rho_v": rv_b, "rho_d": rd_b}
+    proofs = {"x(S) > 0 on the box (the barrier is open, Lemma 7)": prove_positive(setup["x_end"], pbox, max_boxes=max_boxes),
+              "y(S) > 0 on the box": prove_positive(setup["y_end"], pbox, max_boxes=max_boxes)}
+    if all(c.verdict is True for c in proofs.values()):
+        proofs["-F(r, v phi_TS) > 0 on v in [0, 1], r in [0, 1]"] = prove_positive(
+            setup["-F"], {"v": (0, 1), "r": (0, 1), **pbox}, max_boxes=max_boxes)
+    bad = [k for k, c in proofs.items() if c.verdict is not True]
+    ok = not bad and len(proofs) == 3
+    fkey = "-F(r, v phi_TS) > 0 on v in [0, 1], r in [0, 1]"
+    refuted = fkey in bad and proofs[fkey].verdict is False
+    if ok:
+        reason = "all sub-proofs hold"
+    elif bad[0].startswith("x(S)") and proofs[bad[0]].verdict is False:
+        reason = f"the barrier closes inside the box (x(S) <= 0 at {proofs[bad[0]].witness}): no TS there"
+    else:
+        reason = "; ".join(f"{k}: {proofs[k].reason}" + (f" (witness {proofs[k].witness}, value {proofs[k].witness_value})"
+                                                          if proofs[k].witness else "") for k in bad)
+    box_txt = f"rho_v in [{rv_b[0]}, {rv_b[1]}], rho_d in [{rd_b[0]}, {rd_b[1]}], every l > 0"
+    out.update(proven=bool(ok), refuted=bool(refuted), reason=reason,
+               witness=proofs[fkey].witness if refuted else None,
+               proofs={k: c.to_evidence() for k, c in proofs.items()}, boxes=sum(c.boxes for c in proofs.values()),
+               statement=f"for every {box_txt}: F(r, phi) < 0 for phi in [0, phi_TS], r in [0, l] (Observation 6.2 (2d))",
+               seconds=time.perf_counter() - t0)
     return out

@@ -49,7 +49,7 @@ def to_fmpq(v: Number) -> fmpq:
     if isinstance(v, fmpq):
         return v
     if isinstance(v, float):
-        v = Fraction(repr(v))
+        v = Fraction(repr(float(v)))   # float() first: a NumPy float's repr is "np.float64(...)"
     elif isinstance(v, (str, sp.Basic)):
         v = Fraction(str(sp.Rational(str(v))))
     v = Fraction(v)

@@ -248,10 +248,14 @@ def lemma_10(ctx: Context) -> Outcome:
                                 "x sqrt((b+x)^2+y^2) = l(b+x) - b rho_v y): the TS is only its arc s in (s_c, S]")
     if ctx.params.barrier_closes:
         out.method("sign-property", Status.SKIPPED, "the barrier closes: there is no TS to be above")
+        out.method("arb-witness", Status.SKIPPED, "the barrier closes: no sampled counterexample to re-evaluate")
     else:
         sign_property_outcome(out, ctx)
         out.errata = [_with_uses_analysis(e) if e.kind == "hypothesis" and e.location == "Lemma 10" else e
                       for e in out.errata]
+        from ..certify.lemma10 import lemma10_witness
+        _witness_method(out, ctx, out.evidence["sign_property"].get("counterexamples", []), lemma10_witness,
+                        "Lemma 10 as printed (F > 0 => R_R)")
     out.derive(r"\mathrm{Res}", tex(sp.factor(E.resultant)))
     out.derive(r"F(x,y)", tex(E.closed_form))
     out.derive(r"F(r,\phi)", tex(sp.collect(sp.expand(sp.trigsimp(F_derived)), r)))
@@ -261,11 +265,54 @@ def lemma_10(ctx: Context) -> Outcome:
 @check("theorem-5")
 def theorem_5(ctx: Context) -> Outcome:
     """Theorem 5's state-feedback controls against the geometric partition, on a dense grid."""
+    from ..certify.lemma10 import theorem5_witness
     out = Outcome()
     theorem5_outcome(out, ctx)
+    _witness_method(out, ctx, [w for w in out.evidence.get("counterexamples", [])
+                               if w.get("theorem5") == "straight" and w.get("partition") == "rotate"],
+                    theorem5_witness, "Theorem 5 (2a) (0 < phi < phi_TS, F < 0 => straight)")
     out.errata = [dataclasses.replace(e, detail=e.detail + " " + _THEOREM5_KIND) if e.kind == "false" and
                   (e.claim or "theorem-5") == "theorem-5" else e for e in out.errata]
     return out
+
+
+def _witness_method(out: Outcome, ctx: Context, candidates: list, evaluate, what: str, tries: int = 4) -> None:
+    """The method ``arb-witness``: the sampled counterexamples re-evaluated in Arb at exact rational states.
+
+    ``evaluate(params, x, y)`` is :func:`verify.certify.lemma10.lemma10_witness` or ``theorem5_witness``. The first
+    candidates (their float coordinates read as exact shortest decimals) are evaluated in turn until one is decided:
+    refuted (a rigorous counterexample) when every enclosure excludes its threshold, failed (undecided) when each
+    tried has an enclosure that straddles or a condition that does not hold; skipped when there is no candidate.
+    """
+    from ..certify.record import add_certificate, certificate_record
+    if not candidates:
+        out.method("arb-witness", Status.SKIPPED, f"no sampled counterexample of {what} to re-evaluate")
+        return
+    results = []
+    for c in candidates[:tries]:
+        w = evaluate(ctx.params, c["x"], c["y"])
+        results.append(w)
+        if w["verdict"] == "proven":
+            break
+    w = results[-1]
+    out.evidence["arb_witness"] = w
+    if len(results) > 1:
+        out.evidence["arb_witness_tried"] = [{"state": r["state"], "reason": r["reason"]} for r in results[:-1]]
+    add_certificate(out.evidence, certificate_record(
+        "arb-witness", "witness", w["statement"], {"x": w["state"]["x"], "y": w["state"]["y"]}, w["verdict"],
+        seconds=sum(r["seconds"] for r in results), witness=w["state"],
+        conditions={k: {"holds": v["holds"], "enclosure": v["enclosure"]} for k, v in w["conditions"].items()},
+        precision_bits=w["precision_bits"], reason=w["reason"]))
+    conds = "; ".join(f"{k}: {v['enclosure']}" for k, v in w["conditions"].items())
+    if w["verdict"] == "proven":
+        out.method("arb-witness", Status.REFUTED,
+                   f"rigorous: {what} fails at the exact rational state (x, y) = ({w['state']['x']}, {w['state']['y']}) "
+                   f"(the sampled counterexample's shortest decimals), every enclosure deciding at {w['precision_bits']} bits: "
+                   f"{w['statement']}. Enclosures: {conds}")
+    else:
+        out.method("arb-witness", Status.FAILED,
+                   f"undecided: {len(results)} sampled counterexample(s) re-evaluated in Arb, none rigorous ({w['reason']}); "
+                   f"last: (x, y) = ({w['state']['x']}, {w['state']['y']}): {conds}")
 
 
 # ----- the analysis behind the errata kinds of lemma-10 and theorem-5 (the erratum rule, registry.ERRATUM_RULE) -------
@@ -297,13 +344,27 @@ def _with_uses_analysis(e):
 
 
 # ----- corrected statements (CLAIMS.md, Corrected statements) --------------------------------------------------------
-def _ts_certificate_method(out: Outcome, ctx: Context) -> tuple[dict, Status, str]:
+def _ts_certificate_method(out: Outcome, ctx: Context, method: str | None = None) -> tuple[dict, Status, str]:
     """Run :func:`verify.certify.lemma10.ts_segment_certificate`; return it with the status and detail of the method
-    that records it (the caller names the method, so that method names stay literal)."""
+    that records it (the caller names the method, so that method names stay literal).
+
+    The certificate is memoized per exact parameters within the process (lemma-4, observation-6-2, lemma-10-corrected,
+    theorem-5-corrected and the witnesses use it). With ``method`` its certificate record (kind ``point``) is added
+    to the evidence under that method's name.
+    """
     from ..certify.lemma10 import ts_segment_certificate
+    from ..certify.record import add_certificate, certificate_record
     cert = ts_segment_certificate(ctx.params)
     out.evidence["ts_segment_certificate"] = cert
     pe = cert.get("params_exact", {})
+    if method is not None:
+        add_certificate(out.evidence, certificate_record(
+            method, "point", cert.get("statement") or "not proven",
+            {"s": f"[s_c, S] = [{cert.get('s_c')}, {cert.get('S')}] (proof on [{cert.get('s_lo')}, {cert.get('s_hi')}])",
+             "t": ["0", "1"], **{k: v for k, v in pe.items()}},
+            "proven" if cert["proven"] else ("refuted" if cert.get("refuted") else "undecided"),
+            boxes=cert.get("boxes", 0), seconds=cert.get("seconds", 0.0), witness=cert.get("witness"),
+            reason=cert.get("reason", ""), **({"memoized": cert["memoized"]} if "memoized" in cert else {})))
     if cert["proven"]:
         verdict = (Status.CERTIFIED,
                    f"Arb branch-and-bound, parameters exactly (l, b, rho_v) = ({pe.get('l')}, {pe.get('b')}, {pe.get('rho_v')}): "
@@ -338,7 +399,7 @@ def lemma_10_corrected(ctx: Context) -> Outcome:
                band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)")
     sp_ev = scratch.evidence["sign_property"]
     out.evidence["sign_property"] = {k: v for k, v in sp_ev.items() if k != "counterexamples"}
-    cert, st, detail = _ts_certificate_method(out, ctx)
+    cert, st, detail = _ts_certificate_method(out, ctx, method="ts-segment-arb-certificate")
     out.method("ts-segment-arb-certificate", st, detail)
     if band.status is Status.REFUTED:
         out.erratum(kind="false", location="Lemma 10 (phi in (0, phi_TS))", printed="F > 0, 0 < phi < phi_TS => R_R",
@@ -445,7 +506,7 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
                 f"{float(sp.N(sp.sympify(w['tan_phi_TS']))):.12g}) the counts (exact Sturm at a rational point of each piece) "
                 f"are {[(iv[0][:12], iv[1][:12], iv[2]) for iv in w['intervals']]}: {where}"
                 + (f"; tan phi* = {w['tan_phi_star_value'][:20]} = {w['tan_phi_star']}" if star is not None else "")
-                + "; discriminant roots compared with tan phi_TS at 50 digits")
+                + "; the discriminant's roots isolated exactly (python-flint, Sturm) and separated from tan phi_TS")
                if counts_ok else f"root counts {w['intervals']} are not of the stated shape (3 then 1): undecided")
     # where the printed sign test is right, on the same samples: (1a) everywhere on (0, phi_TS), (2a) exactly for phi >= phi*
     rot_p, str_p = theorem5_law(S, cmp["x"], cmp["y"])
@@ -468,8 +529,16 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
                f"on the same samples, phi in (0, phi_TS): (1a) F >= 0 => rotate fails at {int(bad_1a.sum())}; (2a) F < 0 => "
                f"straight fails at {int(bad_2a.sum())}, {int(miss.sum())} of them at phi >= phi*; at all {n_above} states with "
                f"phi* <= phi < phi_TS the printed sign test gives the root test's control in {agree_above}")
-    cert, st, detail = _ts_certificate_method(out, ctx)
+    cert, st, detail = _ts_certificate_method(out, ctx, method="min-root-is-TS-certificate")
     out.method("min-root-is-TS-certificate", st, detail)
+    from ..certify.partition import as_record, polar_description_certificate
+    from ..certify.record import add_certificate
+    pc = polar_description_certificate(ctx.params, root_test=False)   # r_phi = r_TS is min-root-is-TS-certificate's
+    add_certificate(out.evidence, as_record(pc, "polar-description-certificate"))
+    out.method("polar-description-certificate",
+               Status.CERTIFIED if pc["proven"] else Status.REFUTED if pc["verdict"] == "refuted" else Status.FAILED,
+               pc["detail"] + ("; with min-root-is-TS-certificate the corrected law is the partition wherever it assigns a "
+                               "control (r = r_B on [phi_TS, S] and phi = 0 are left unassigned)" if pc["proven"] else ""))
     out.evidence["statement_changed"] = (
         "Theorem 5 (1a)/(2a) as printed: rotate iff F >= 0 on (0, phi_TS) (refuted: theorem-5). Corrected: rotate iff "
         "r >= r_phi = min R_phi (Lemma 4, Theorem 3's test), straight iff r < r_phi; (1b), (1c), (2b) unchanged. The sign "

@@ -276,6 +276,7 @@ def mirror_table(ctx: Context) -> Outcome:
                f"relative residual up to {wl['literal_focus_vertex_reading']['rel_residual']:.2%} (d = {wl['d']}, d_fv = {wl['d_fv']}); "
                f"with d_fv = p the shape is right up to the scale p/(1-p) (1 for the corrected psi), which fails to be a positive scale in "
                f"{len(bad)} of {len(hyp_cases)} cases (d_fv = 1: xi + psi = 0, no image; d_fv > 1: reflected)" if wl else "no literal-reading case")
+    _ray_trace_witness(out)
     w1 = next((c for c in hyp_cases if c["d_fv"] == 1.0), None)
     w2 = next((c for c in hyp_cases if c["d_fv"] > 1.0), None)
     # errata: the printed hyperbolic entry is false as printed (its witness); the notation and the sign are the two parts of the fix
@@ -319,6 +320,28 @@ def mirror_table(ctx: Context) -> Outcome:
     )
     out.figures.append(_fig8(ctx))
     return out
+
+
+def _ray_trace_witness(out: Outcome) -> None:
+    """Method ``ray-trace-witness``: the printed hyperbolic entry's counterexample in Arb (:mod:`verify.certify.mirror`)."""
+    from ..certify.mirror import hyperbolic_witness
+    from ..certify.record import add_certificate
+    w = hyperbolic_witness()
+    add_certificate(out.evidence, w.pop("record"))
+    out.evidence["ray_trace_witness"] = w
+    lit, sg = w["literal_reading"], w["sign_reading"]
+    out.method("ray-trace-witness", Status.REFUTED if w["decided"] else Status.FAILED,
+               ("rigorous (Arb, exact rational inputs; the law-of-reflection root bracketed by enclosed signs): read "
+                f"literally (d = {lit['mirror']['d']}, focus-to-vertex {lit['mirror']['focus_vertex']}), the traced image "
+                f"radii of two points on z0 = {lit['z0']} have the ratio {lit['ratio_traced']}, the printed model's "
+                f"{lit['ratio_model']} (disjoint enclosures, {lit['relative_ratio_gap']:.1%} apart), so no common scale maps "
+                f"one onto the other; read with d_fv = p (d = {sg['mirror']['d']}, p = {sg['mirror']['d_fv_as_p']}), "
+                f"xi + psi = {sg['printed_xi_plus_psi']} < 0 and the printed model images the point "
+                f"{sg['world_point']} at x_bar = {sg['model_x_bar']}, the mirror at {sg['traced_x_bar']}: opposite signs, "
+                f"so no positive scale either ({w['seconds']:.2f} s)")
+               if w["decided"] else
+               f"undecided: an enclosure did not clear its threshold (literal reading decided: {lit['decided']}, sign "
+               f"reading decided: {sg['decided']})")
 
 
 def _fig8(ctx: Context) -> str:
@@ -382,10 +405,10 @@ def _image_controls(cam: UnifiedCamera, surf: SingularSurfaces, xb, yb, vp: floa
     gl = float(np.abs(cam.g(surf.l)))
     g = lambda rad: np.abs(cam.g(rad))  # noqa: E731
     straight = np.zeros(rb.shape, bool)
-    ts = ph1 < surf.phi_TS
+    ts = ph1 <= surf.phi_TS                     # the TS/BS junction X(S) is on the TS: it rotates, as in classify
     if ts.any():
         straight[ts] = rb[ts] < g(surf.ts_radius(ph1[ts]))
-    bs = (ph1 >= surf.phi_TS) & (ph1 <= surf.usable_part_angle)
+    bs = (ph1 > surf.phi_TS) & (ph1 <= surf.usable_part_angle)
     if bs.any():
         straight[bs] = rb[bs] <= g(surf.barrier_radius(ph1[bs]))
     axis_y = xb == 0
@@ -459,7 +482,58 @@ def commutative_diagram(ctx: Context) -> Outcome:
     frac = float(np.mean((u1[live] != c.u1[live]) | (u2[live] != c.u2[live])))
     out.evidence["printed_hyperbolic_d1_dfv2"] = {"xi_plus_psi": cr.k, "fraction_of_states_with_wrong_controls": frac,
                                                   "note": ("the image is reflected through the centre: the region class is right (point symmetry) and the controls are those of (-x, -y), i.e. (-u2, -u1): the same rotation in R_R, straight backwards instead of forwards in R_S")}
+    _reduction_certificate(out, ctx)
     return out
+
+
+def _camera_ks() -> dict[str, sp.Expr]:
+    """The exact ``xi + psi`` of every camera of :func:`cameras` used by commutative-diagram (the table at the rational
+    ``d``, ``d_fv``; the height ``a`` does not enter): printed parabolic and hyperbolic (``d_fv < 1``), corrected hyperbolic."""
+    q = sp.nsimplify
+    out = {}
+    for f in PARABOLIC:
+        xi_e, psi_e = printed_entry("parabolic")
+        out[f"parabolic d_fv={f} d=0.3"] = sp.simplify((xi_e + psi_e).subs({d_sym: q("0.3"), d_fv_sym: q(str(f))}))
+    for d, p in HYPERBOLIC:
+        if p < 1:
+            for lab, (xi_e, psi_e) in (("", printed_entry("hyperbolic")), (" (corrected psi)", corrected_table()["hyperbolic"])):
+                out[f"hyperbolic d={d} d_fv={p}{lab}"] = sp.simplify((xi_e + psi_e).subs({d_sym: q(str(d)), d_fv_sym: q(str(p))}))
+    return out
+
+
+def _reduction_certificate(out: Outcome, ctx: Context) -> None:
+    """commutative-diagram's reduction-certificate: pi_Im o pi = pi_RS through Theorem 3's reduction and the polar certificate.
+
+    The image law of this check (:func:`_image_controls`) compares ``r_bar`` with ``g(r_TS(phi_bar))`` (strict, on
+    ``[0, phi_TS]``), ``g(r_B(phi_bar))`` (non-strict, on ``(phi_TS, S]``) and ``g(l)``, and reads the quadrant from the
+    image signs: with Lemma 3 and Proposition 3 (``g`` strictly increasing, ``phi_bar = phi``, signs kept) for every
+    camera with ``xi + psi > 0`` it is the polar description composed with the projection, and the polar description
+    is ``Partition.classify`` (:func:`verify.certify.partition.polar_description_certificate`).
+    """
+    from ..certify.partition import as_record, image_law_reduction, polar_description_certificate
+    from ..certify.record import add_certificate
+    ks = _camera_ks()
+    facts = image_law_reduction(ks)
+    pc = polar_description_certificate(ctx.params)
+    bad = [k for k, v in facts.items() if not v]
+    rec = as_record(pc, "reduction-certificate")
+    rec["statement"] = (f"pi_Im o pi = pi_RS for the {len(ks)} camera tables of this check (Lemma 3, Proposition 3, xi + psi > 0: "
+                        "exact), through the polar description: " + pc["statement"])
+    if bad:
+        rec["verdict"], rec["reason"] = "undecided", f"not proved: {'; '.join(bad)}"
+    add_certificate(out.evidence, rec)
+    out.evidence["reduction_facts"] = {k: ("proved" if v else "not proved") for k, v in facts.items()}
+    if bad or not pc["proven"]:
+        st = Status.REFUTED if pc["verdict"] == "refuted" else Status.FAILED
+        out.method("reduction-certificate", st, "not proven: " + "; ".join(
+            ([f"not proved: {'; '.join(bad)}"] if bad else []) + ([pc["detail"]] if not pc["proven"] else [])))
+        return
+    out.method("reduction-certificate", Status.CERTIFIED,
+               f"exact: for the {len(ks)} camera tables of this check (xi + psi > 0 exactly at their rational d, d_fv; "
+               "z0 = -(a + d) < 0, 0 <= xi <= 1) Lemma 3 and Proposition 3 make the image law the polar description composed "
+               "with the projection (r < r_TS iff g(r) < g(r_TS), r <= r_B iff g(r) <= g(r_B), r <= l iff g(r) <= g(l); "
+               "phi_bar = phi; quadrant from the image signs), and the polar description is Partition.classify: "
+               + pc["detail"] + ". So pi_Im o pi = pi_RS at every state (exact arithmetic)")
 
 
 # ---------------------------------------------------------------------------------------------

@@ -86,7 +86,9 @@ _claim("adjoint", "Adjoint equations", "Sec. 4.4",
 _claim("usable-part", "The usable part", "Sec. 4.2",
        "The usable part is the arc |s| < S = arccos(rho_v) of the terminal circle.",
        _SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "S-printed-vs-derived", "BS-tangent-at-BUP", "geometric-partition"),
-       expected=V, expected_reason="certified symbolically; the geometric part is checked on dense angles")
+       certifying=("sympy-derivation", "S-printed-vs-derived"), expected=C,
+       expected_reason=("proved by SymPy: max_v min_u n.f < 0 on the terminal circle iff |cos s| > rho_v, and S = acos(rho_v) "
+                        "equals the printed angle; the geometric partition on dense angles is a numerical cross-check"))
 _claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
        "US and I: straight; II and III: rotate in place toward the evader; DS: randomized; merged "
        "regions R_S, R_R, for all four quadrants by symmetry.",
@@ -96,7 +98,7 @@ _claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
 _claim("universal-surface", "The universal surface", "Sec. 4.2, Table 1",
        "On the US (the y-axis beyond y_c) the time-optimal pursuer motion is a straight line, with "
        "the evader running directly away.",
-       _SEC4, depends=("lemma-5", "table-1"), methods=("radial-flight-consistency", "evader-optimality-ocp"),
+       _SEC4, depends=("lemma-5", "table-1"), methods=("radial-flight-consistency", "evader-optimality-ocp", "reply-bound-witness"),
        expected=Status.REFUTED, expected_reason=("an evader running on a straight line off the axis forces a later "
                                                  "capture than radial flight (CasADi lower bound on the value)"),
        requires_capture=True)
@@ -110,7 +112,7 @@ _claim("partition-ocp", "Partition against minimum-time optimal control", "Sec. 
        "At sampled states in every region, minimum-time solutions give the same first pursuer "
        "action and the same capture time as the analytic synthesis.",
        _SEC4, depends=("table-1", "universal-surface", "theorem-5"),
-       methods=("first-action", "capture-time", "general-confirms-structure"),
+       methods=("first-action", "capture-time", "general-confirms-structure", "reply-bound-witness"),
        expected=Status.REFUTED, expected_reason=("the OCP value is the evader's best committed line, a lower bound on the "
                                                  "value, so it counts against V only where it lies above: in Region III and "
                                                  "beside the US it does (the evader forces a later capture than the synthesis "
@@ -123,16 +125,23 @@ _claim("partition-ocp", "Partition against minimum-time optimal control", "Sec. 
 _claim("lemma-1", "Straight-line region grows as the evader slows", "Lemma 1",
        "For Ve' < Ve, R_S(Ve) is contained in R_S(Ve').",
        _SEC5, depends=("usable-part", "lemma-5", "eq-9", "lemma-7", "lemma-8"), requires_capture=True,
-       methods=("proof-steps", "dense-sampling", "ocp"), expected=V,
-       expected_reason="proof steps a), b), c-iii) certified; the inclusion itself by dense sampling over speed pairs")
+       methods=("proof-steps", "dense-sampling", "ocp", "inclusion-arb-certificate", "inclusion-parameter-box"),
+       certifying=("inclusion-arb-certificate",), expected=C,
+       expected_reason=("proved for every speed pair 0.15 Ve_max <= Ve' < Ve <= Ve_max: the certified polar description at "
+                        "every speed and, on every ray, the boundary radius of R_S strictly decreasing in the speed (exact "
+                        "SymPy identities, two Arb inequalities over (s, Ve)); dense sampling and CasADi are cross-checks"))
 _claim("eq-9", "The transition surface", "Eqs. (9)-(10), Lemma 6",
        "The transition surface is the retro-time trajectory of Eq. (11) at the switching time of Lemma 6.",
        _SEC5, depends=("lemma-6", "lemma-9"), methods=("sympy-derivation", "end-points", "characteristics"),
-       expected=V, expected_reason="certified symbolically and confirmed against numerically integrated characteristics")
+       certifying=("sympy-derivation", "end-points"), expected=C,
+       expected_reason=("proved by SymPy: Eqs. (9)-(10) are the retro-time path (A.1) at Lemma 6's switching time and join "
+                        "the US and the barrier; numerically integrated characteristics are a cross-check"))
 _claim("remark-2", "Three regions of the first quadrant", "Remark 2, Fig. 4",
        "The first quadrant splits into R_S, R_S' - R_S, R_R', and the strategies differ exactly on R_S' - R_S.",
-       _SEC5, depends=("lemma-1",), requires_capture=True, methods=("dense-sampling",), expected=V,
-       expected_reason="dense sampling of quadrant I")
+       _SEC5, depends=("lemma-1",), requires_capture=True, methods=("dense-sampling", "from-lemma-1-certificate"),
+       certifying=("from-lemma-1-certificate",), expected=C,
+       expected_reason=("exact consequence of lemma-1's certified inclusion for the pair (Ve, Ve_max) and Table 1's control "
+                        "map (the same for both speeds); dense sampling of quadrant I is a cross-check"))
 _claim("theorem-1", "Pi_P(Ve) can capture strictly earlier", "Theorem 1, Fig. 5",
        "From q1 with the evader at constant Ve = 0.3, Pi_P(Ve) captures strictly earlier than Pi_P(Ve_max).",
        _SEC5, depends=("remark-2", "table-1"), requires_capture=True,
@@ -146,7 +155,8 @@ _claim("corollary-1", "Innumerably many such scenarios", "Corollary 1",
 _claim("proposition-1", "Pi_P(Ve) attains the value at constant speed", "Proposition 1",
        "Against an evader at constant Ve, Pi_P(Ve)'s closed-loop capture time equals the game value.",
        _SEC5, depends=("table-1", "universal-surface", "isaacs-hamiltonian", "value-hji"), requires_capture=True,
-       methods=("closed-loop-vs-synthesis", "closed-loop-vs-ocp", "closed-loop-vs-hji"), expected=Status.REFUTED,
+       methods=("closed-loop-vs-synthesis", "closed-loop-vs-ocp", "closed-loop-vs-hji", "reply-bound-witness"),
+       expected=Status.REFUTED,
        expected_reason=("Regions I and II agree with the CasADi value; in Region III the evader can force a later capture "
                         "on a straight line than J(Pi_P(Ve), Gamma_P(Ve)), so that J is not the value there"))
 _claim("proposition-2", "Pi_P(Ve) never worse at constant speed", "Proposition 2",
@@ -178,7 +188,7 @@ _claim("mirror-table", "Mirror parameters (xi, psi)", "Sec. 6.1, table",
        "The (xi, psi) of the parabolic and hyperbolic mirrors reproduce ray-traced mirror images.",
        _SEC6, depends=("observation-6-1",),
        methods=("ray-trace-reflection", "ray-trace-parabolic", "sympy-closed-form", "ray-trace-hyperbolic-corrected",
-                "ray-trace-hyperbolic-printed"), expected=Status.REFUTED,
+                "ray-trace-hyperbolic-printed", "ray-trace-witness"), expected=Status.REFUTED,
        expected_reason=("the parabolic entry reproduces the orthographic ray trace exactly; the hyperbolic entry as printed "
                         "does not (erratum, kind false): read with d_fv the focus-to-vertex distance its images are up to 7.9% "
                         "off, and under no reading is it right without flipping the sign of 2 d_fv - 1 (xi + psi = 0 at "
@@ -201,30 +211,43 @@ _claim("observation-6-2", "The roots of F_phi", "Observation 6.2",
        "F_phi has degree four; R_phi is non-empty, has at most four elements, exactly one on the TS, all exceed l.",
        _SEC6, depends=("lemma-10", "eq-9"),
        methods=("sympy-degree", "2a-nonempty", "2b-at-most-four", "2c-exactly-one-on-TS", "2d-all-above-l-sampled",
-                "2d-arb-certificate", "2d-sos-certificate"),
-       expected=V, expected_reason=("parts 1, 2b and 2d are certified (2d: Arb branch-and-bound and an exactly validated SOS "
-                                    "certificate, F < 0 on the closed sector phi in [0, phi_TS], r <= l, at the given parameters); "
-                                    "parts 2a and 2c are confirmed numerically on dense phi"),
+                "2d-arb-certificate", "2d-sos-certificate", "2a-2c-ts-certificate", "2a-2b-root-counts",
+                "2d-parameter-box"),
+       certifying=("sympy-degree", "2a-2c-ts-certificate", "2a-2b-root-counts", "2d-arb-certificate"), expected=C,
+       expected_reason=("certified at the given parameters: (1) degree four exactly; (2a), (2c) from the Arb TS certificate "
+                        "(F vanishes on Eq. (9), each ray of [0, phi_TS] meets the TS once); (2a), (2b) from exact root "
+                        "counts along x = m y (the discriminant's roots isolated exactly, Sturm counts on each piece, at "
+                        "least one and at most four positive roots at every m); (2d) by Arb branch-and-bound and exact SOS; "
+                        "(2d) also over a box of (rho_v, rho_d); the dense-phi samples are cross-checks"),
        requires_capture=True)
 _claim("lemma-4", "The smallest root lies on the TS", "Lemma 4, Fig. 10",
        "For phi in (0, phi_TS), r_phi = min R_phi lies on the TS.",
-       _SEC6, depends=("observation-6-2", "eq-9"), methods=("min-root-vs-TS",), expected=V,
-       expected_reason="numerical over dense phi (a certificate is not attempted)", requires_capture=True)
+       _SEC6, depends=("observation-6-2", "eq-9"), methods=("min-root-vs-TS", "ts-segment-arb-certificate", "ts-segment-parameter-box"),
+       certifying=("ts-segment-arb-certificate",), expected=C,
+       expected_reason=("Arb: F(t X(s)) < 0 for s in [s_c, S], t in [0, 1) at the given parameters, so for every phi in "
+                        "[0, phi_TS] min R_phi = r_TS(phi); also over a +-5 % box of (rho_v, rho_d) (+-15 % thorough); "
+                        "dense phi is a cross-check"), requires_capture=True)
 _claim("theorem-3", "The image-based control law", "Theorem 3",
        "The image-space controls equal the state-space controls at every state.",
        _SEC6, depends=("proposition-4", "lemma-4", "lemma-11", "theorem-5"), requires_capture=True,
-       methods=("dense-sampling", "polar-description", "reduction", "detects-wrong-camera", "closed-loop"), expected=V,
-       expected_reason=("10^6 random states per mirror and states 1e-9 beside every boundary agree; the reduction to "
-                        "Lemma 3 and Proposition 3 is exact, but the polar description of the partition it reduces to is "
-                        "verified numerically, not proved"))
+       methods=("dense-sampling", "polar-description", "reduction", "detects-wrong-camera", "closed-loop",
+                "polar-description-certificate", "polar-description-parameter-box"),
+       certifying=("reduction", "polar-description-certificate"), expected=C,
+       expected_reason=("the image law is the polar description composed with g (exact: Lemma 3, Proposition 3, xi + psi > 0), "
+                        "and the polar description is Partition.classify in exact arithmetic (exact identities, one Arb "
+                        "inequality; min R_phi = r_TS by the TS segment certificate); dense, boundary and closed-loop sampling "
+                        "cross-check it"))
 _claim("commutative-diagram", "Congruent strategies", "Sec. 6.4",
        "pi_Im o pi = pi_RS.", _SEC6, depends=("theorem-3",), requires_capture=True,
-       methods=("boundary-images", "image-law-vs-partition"), expected=V,
-       expected_reason="numerical: region boundaries map to r_bar = g(r_b(phi)) and the image law equals the partition on dense states")
+       methods=("boundary-images", "image-law-vs-partition", "reduction-certificate"),
+       certifying=("reduction-certificate",), expected=C,
+       expected_reason=("Theorem 3's reduction for each of the check's 14 camera tables (xi + psi > 0 exactly) and the certified "
+                        "polar description; boundary images and the image law on dense states are cross-checks"))
 _claim("image-robustness", "Cost and robustness of the image law", "Abstract; Sec. 6.3, Sec. 7",
        "The image law is computationally cheap and robust to noise and occlusion.",
        _SEC6, depends=("theorem-3",), requires_capture=True,
-       methods=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion"), expected=Status.REFUTED,
+       methods=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion", "stall-witness"),
+       expected=Status.REFUTED,
        expected_reason=("cheap (below the 7 x 8 linear solve of the seven-point estimate it avoids) and robust per decision "
                         "(misclassification confined to states within 2 sigma of a boundary image); but in closed loop pixel "
                         "noise of any size makes the law chatter on the US (both sides rotate in place) and lose capture, so "
@@ -252,7 +275,10 @@ _claim("lemma-6", "The switching time", "Lemma 6",
 _claim("lemma-7", "The barrier", "Lemma 7",
        "The barrier is a straight segment and meets the y-axis iff rho_v >= |tan S| / rho_d.",
        _APPA, depends=("usable-part", "lemma-6"), methods=("sympy-derivation", "condition-printed-vs-derived", "phase-diagram"),
-       expected=V, expected_reason="certified symbolically; the phase diagram is a numerical grid")
+       certifying=("sympy-derivation", "condition-printed-vs-derived"), expected=C,
+       expected_reason=("proved by SymPy: the barrier is straight, ends at Eq. (9) at s = S, and tau_s(S) - tau_c = "
+                        "l/(Ve tan S)(rho_v rho_d - tan S), which is the printed condition; the phase diagram is a "
+                        "numerical cross-check"))
 _claim("lemma-8", "UP angles reaching the y-axis", "Lemma 8",
        "Retro-time trajectories reaching the y-axis have s in [0, arctan(rho_v rho_d)].",
        _APPA, depends=("lemma-5", "lemma-6"), methods=("sympy-derivation", "s_c-printed-vs-derived"), expected=C)
@@ -262,7 +288,7 @@ _claim("lemma-9", "UP angles ending at the switch", "Lemma 9",
 _claim("lemma-10", "The transition-surface quartic", "Lemma 10, Eq. (A.2)",
        "Eliminating s from Eq. (9) gives the quartic (A.2); if its right side is > 0 the state is above the TS.",
        _APPA, depends=("eq-9",), methods=("resultant-elimination", "elimination-facts", "sign-property-as-stated",
-                                            "sign-property-on-(0,phi_TS)", "sign-property"),
+                                            "sign-property-on-(0,phi_TS)", "sign-property", "arb-witness"),
        expected=Status.REFUTED, expected_reason=("the quartic is certified, but F > 0 also holds inside Region I next to "
                                                  "the barrier (phi in [phi_TS, S]); on (0, phi_TS) the property holds"))
 _claim("lemma-11", "The barrier radius", "Lemma 11, Eq. (A.3)",
@@ -270,7 +296,7 @@ _claim("lemma-11", "The barrier radius", "Lemma 11, Eq. (A.3)",
        _APPA, depends=("lemma-7",), methods=("sympy-derivation", "end-points"), expected=C)
 _claim("theorem-5", "State-feedback controls of [17]", "Theorem 5",
        "The controls as stated (the sign test of Lemma 10 and the barrier test) match the geometric partition.",
-       _APPA, depends=("lemma-10", "lemma-11", "lemma-4"), methods=("dense-grid-vs-partition",),
+       _APPA, depends=("lemma-10", "lemma-11", "lemma-4"), methods=("dense-grid-vs-partition", "arb-witness"),
        expected=Status.REFUTED, expected_reason=("the sign test gives 'straight' on a wedge above the TS next to the US, "
                                                  "where F_phi has three positive roots"), requires_capture=True)
 
@@ -315,7 +341,7 @@ _claim("partition-ocp-corrected", "Partition against minimum-time optimal contro
        "stratum the OCP's first pursuer action against the evader's best line equals the partition's, except where the "
        "OCP's two rotation senses tie (beside the DS), which neither confirms nor refutes.",
        _CORR, depends=("table-1",), requires_capture=True, corrects="partition-ocp",
-       methods=("agreement", "later-capture", "first-action"), expected=V,
+       methods=("agreement", "later-capture", "first-action", "later-capture-certificate"), expected=V,
        expected_reason=("numerical, the same CasADi solves as partition-ocp (309 states by default): L within 1e-5 (1 + V) "
                         "of V at every untied state of Regions I, II, TS and BS; above V at every state of Region III and "
                         "beside the US (by 0.031 to 0.097); first actions agree or tie"),
@@ -332,7 +358,8 @@ _claim("universal-surface-corrected", "The y-axis beyond y_c: straight pursuit a
        "pursuer's optimal first action on the axis is not decided (against a committed oblique line its best reply first "
        "turns toward the line's side).",
        _CORR, depends=("lemma-5", "value-hji"), requires_capture=True, corrects="universal-surface",
-       methods=("radial-reply", "line-beats-radial", "oblique-heading", "bracket"), expected=V,
+       methods=("radial-reply", "line-beats-radial", "oblique-heading", "bracket", "line-beats-radial-certificate"),
+       expected=V,
        expected_reason=("numerical: at 9 axis states (|y| = 1.05 to 5 y_c) the best committed line (23.5 to 5.2 deg off the "
                         "axis) beats radial flight by 0.029 to 0.097 (CasADi lower bounds); the HJI heading at x = 0+ is "
                         "22.8 to 14.7 deg, beyond 3 error bars; value-bounds' bracket is consistent at the 4 states inside "
@@ -395,7 +422,8 @@ _claim("theorem-5-corrected", "State-feedback controls of [17] with the root tes
        "(1a) 'F >= 0 => rotate' on all of (0, phi_TS), (2a) 'F < 0 => straight' exactly for phi in [phi*, phi_TS), where "
        "tan phi* is the root of the discriminant of F_phi below which F_phi has three positive roots.",
        _CORR, depends=("lemma-10-corrected", "lemma-11", "lemma-4"), corrects="theorem-5", requires_capture=True,
-       methods=("dense-grid-vs-partition", "sign-test-where-valid", "phi-star-exact", "min-root-is-TS-certificate"),
+       methods=("dense-grid-vs-partition", "sign-test-where-valid", "phi-star-exact", "min-root-is-TS-certificate",
+                "polar-description-certificate"),
        expected=V, expected_reason=("the corrected law agrees with the geometric partition at every state of theorem-5's "
                                     "dense grid (numerical); phi* is exact (discriminant and Sturm counts) and min R_phi = "
                                     "r_TS is certified by Arb, so the root test is the TS test"), cost=8)

@@ -237,11 +237,15 @@ def lemma_1(ctx: Context) -> Outcome:
     facts_method(out, "proof-steps", facts, "steps a), b), c-iii) of the proof")
     out.evidence["proof_gap"] = ("step c-iii) infers 'TS below TS'' from x(s) < x'(s) and y(s) < y'(s) at equal s; "
                                  "componentwise order at equal s does not by itself place a point of TS inside R_S'. "
-                                 "Steps c-i), c-ii) and d) are checked through the conclusion, by sampling.")
+                                 "inclusion-arb-certificate closes the gap: it compares the boundaries at equal polar angle "
+                                 "(the TS point's velocity -tau_s (sin s, cos s) in Ve has a negative radial component at "
+                                 "fixed angle), not at equal s; the sampling checks the conclusion too.")
     p = ctx.params
     # fractions of Ve_max: 15 speed pairs by default, 3 in a quick run, 55 in a thorough one
-    pairs = _speed_pairs(p, ctx.pick([0.15, 0.35, 0.55, 0.75, 0.95], quick=[0.25, 0.75],
-                                     thorough=[0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.95]))
+    fr = ctx.pick([0.15, 0.35, 0.55, 0.75, 0.95], quick=[0.25, 0.75],
+                  thorough=[0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.95])
+    pairs = _speed_pairs(p, fr)
+    _lemma_1_certificates(out, ctx, min(fr))
     rng = np.random.default_rng(ctx.seed)
     n = ctx.samples(200_000, 20_000)
     x, y = rng.uniform(-1, 1, (2, n)) * 5 * p.l
@@ -274,6 +278,30 @@ def lemma_1(ctx: Context) -> Outcome:
     return out
 
 
+def _lemma_1_certificates(out: Outcome, ctx: Context, f_lo: float) -> None:
+    """lemma-1's inclusion-arb-certificate (every pair of speeds of the sampled range) and inclusion-parameter-box."""
+    from fractions import Fraction
+    from ..certify.partition import BOX_WIDTH, as_record, inclusion_box_certificate, inclusion_range_certificate, parameter_box
+    from ..certify.record import add_certificate
+    p = ctx.params
+    f = Fraction(repr(f_lo))
+    v_lo = f * Fraction(p.exact()["Ve_max"])
+    c = inclusion_range_certificate(p, v_lo)
+    out.evidence["inclusion_certificate"] = {k: v for k, v in c.items() if k != "detail"}
+    add_certificate(out.evidence, as_record(c, "inclusion-arb-certificate"))
+    st = {"proven": Status.CERTIFIED, "refuted": Status.REFUTED}.get(c["verdict"], Status.FAILED)
+    out.method("inclusion-arb-certificate", st,
+               c["detail"] + (f" (covers every speed pair the sampling uses: fractions >= {f_lo} of Ve_max)" if c["proven"] else ""))
+    rv, rd = parameter_box(p, ctx.pick(BOX_WIDTH["default"], quick=BOX_WIDTH["quick"], thorough=BOX_WIDTH["thorough"]))
+    bc = inclusion_box_certificate(rv, rd, f)
+    out.evidence["inclusion_parameter_box"] = {k: v for k, v in bc.items() if k != "detail"}
+    add_certificate(out.evidence, as_record(bc, "inclusion-parameter-box"))
+    if bc["proven"]:
+        out.method("inclusion-parameter-box", Status.CERTIFIED, bc["detail"])
+    else:
+        out.method("inclusion-parameter-box", Status.SKIPPED, f"not proven over the box: {bc['detail']}")
+
+
 def _lemma_1_ocp(out: Outcome, ctx: Context, pairs) -> None:
     """States of R_S(V) confirmed to be straight-line states under V' < V by CasADi minimum-time play."""
     from ..ocp import solve_batch
@@ -296,6 +324,33 @@ def _lemma_1_ocp(out: Outcome, ctx: Context, pairs) -> None:
     out.method("ocp", Status.VERIFIED if not bad and rows else Status.REFUTED if bad else Status.FAILED,
                f"{len(rows) - len(bad)} of {len(rows)} states of R_S(V) (over {len(chosen)} speed pairs): the pursuer's "
                "minimum-time reply to the evader's best straight line at the slower speed V' starts straight")
+
+
+def _remark_2_certificate(out: Outcome, ctx: Context) -> None:
+    """remark-2 from lemma-1's certified inclusion for the pair (Ve, Ve_max) and Table 1's control map (exact)."""
+    from fractions import Fraction
+    from ..certify.partition import as_record, inclusion_range_certificate
+    from ..certify.record import add_certificate
+    from ..game.partition import table1_controls
+    p = ctx.params
+    ex = p.exact()
+    c = inclusion_range_certificate(p, Fraction(str(ex["Ve"])))
+    add_certificate(out.evidence, as_record(c, "from-lemma-1-certificate"))
+    # Table 1 in the open quadrant I: the same map for every speed, (Vp, Vp) straight and (Vp, -Vp) rotating
+    straight = table1_controls(np.array([Region.REGION_I, Region.US]), np.ones(2), np.ones(2), p.Vp_max)
+    rotate = table1_controls(np.array([Region.ROTATE]), np.ones(1), np.ones(1), p.Vp_max)
+    map_ok = bool(np.all(straight[0] == p.Vp_max) and np.all(straight[1] == p.Vp_max)
+                  and rotate[0][0] == p.Vp_max and rotate[1][0] == -p.Vp_max)
+    ok = bool(c["proven"] and map_ok)
+    out.evidence["from_lemma_1"] = {"inclusion": {k: v for k, v in c.items() if k != "detail"},
+                                    "table_1_map_independent_of_speed": map_ok}
+    out.method("from-lemma-1-certificate", Status.CERTIFIED if ok else Status.FAILED,
+               ("exact consequence of lemma-1's certificate for the pair (Ve, Ve_max): R_S(Ve_max) is contained in "
+                "R_S(Ve) = R_S', so the open quadrant I (outside the disc) is the disjoint union of R_S, R_S' - R_S and R_R' "
+                "(the complement of R_S'); Table 1's controls there depend only on straight (Vp, Vp) or rotating (Vp, -Vp), "
+                "the same map for both speeds (table1_controls), so the two strategies agree on R_S and on R_R' and differ "
+                "exactly on R_S' - R_S, where Pi_P(Ve) goes straight and Pi_P(Ve_max) rotates. Inclusion: " + c["detail"])
+               if ok else f"not proven: inclusion {c['verdict']} ({c.get('reason')}), Table 1 map {map_ok}")
 
 
 @check("remark-2")
@@ -323,6 +378,7 @@ def remark_2(ctx: Context) -> Outcome:
                          "area_fraction_of_band_in_[0,5l]^2": float(band.sum() / keep.sum())})
     out.method("dense-sampling", Status.VERIFIED if all(facts_ok.values()) else Status.REFUTED,
                f"{int(keep.sum())} states of quadrant I (0 < x, y < 5l): " + "; ".join(f"{k}: {v}" for k, v in facts_ok.items()))
+    _remark_2_certificate(out, ctx)
     from ..figures import two_partitions_figure
     out.figures.append(ctx.save_figure(two_partitions_figure(p), "fig3_fig4_two_partitions",
                                             caption="Figs. 3 and 4 reproduced: the partitions P(Ve_max) and P(Ve) of quadrant I, with R_S' - R_S (where the two strategies differ) shaded."))

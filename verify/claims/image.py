@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import sympy as sp
 
@@ -175,11 +176,49 @@ def lemma_3(ctx: Context) -> Outcome:
                f"{'' if lc['r_full'] == lc['r'] else ' (shorter r range outside a thorough run; route 1 covers the whole range rigorously)'}: "
                + ", ".join(f"{fam} {n} boxes in {t:.1f} s" for fam, (n, t) in full_boxes.items())
                + f"; {lc['boxes']} boxes, {lc['seconds']:.1f} s in all. Outside xi + psi > 0 the lemma is false (exact-condition).")
+    _lemma3_records(out, lc, R)
     out.figures.append(ctx.save_figure(radial_map_figure(), "radial_map",
                                             caption="Lemma 3: the radial map g(r) for several (xi, psi) at z0 = -1; it increases exactly when xi + psi > 0."))
     out.derive("g(r)", tex(R.g))
     out.derive("g'(r)", tex(R.dg_factored))
     return out
+
+
+def _lemma3_records(out: Outcome, lc: dict, R) -> None:
+    """The certificate records of lemma-3: one ``point`` record per mirror box, one ``parameter-box`` for the game parameters.
+
+    ``g`` and ``dg/dr`` are functions of ``(r, xi, psi, z0)`` only (their free symbols, checked here): no game
+    parameter enters, so each mirror-box certificate holds for every ``(rho_v, rho_d)``.
+    """
+    from ..certify.record import add_certificate, certificate_record
+    from derivations.symbols import Ve, Vp, b, l, rho_d, rho_v
+    verdict = "proven" if lc["proven"] else ("refuted" if lc["refuted"] else "undecided")
+    dom = lc["domain"]
+    for fam in ("parabolic", "hyperbolic"):
+        fac = lc["factor"].get(fam, {})
+        full = lc["full"].get(fam)
+        fam_ok = all(c["verdict"] is True for c in fac.values()) and (full is None or full["verdict"] is True)
+        fam_bad = any(c["verdict"] is False for c in fac.values()) or (full is not None and full["verdict"] is False)
+        add_certificate(out.evidence, certificate_record(
+            "arb-branch-and-bound", "point",
+            f"dg/dr > 0 on the {fam} mirror box (route 1: each factor of the exact factorization > 0"
+            + (f"; route 2: the full derivative for r in [{lc['r_full'][0]}, {lc['r_full'][1]}]" if full else "") + ")",
+            {"r": list(lc["r"]), **{k: list(v) for k, v in dom[fam].items()}},
+            "proven" if fam_ok and dom["proven"] and lc["factorization_exact"] else ("refuted" if fam_bad else "undecided"),
+            boxes=sum(c["boxes"] for c in fac.values()) + (full["boxes"] if full else 0),
+            seconds=sum(c["seconds"] for c in fac.values()) + (full["seconds"] if full else 0.0),
+            mirror_ranges_m=dom["ranges_m"]))
+    free = sorted(map(str, (R.g.free_symbols | R.dg.free_symbols)))
+    no_game = not ((R.g.free_symbols | R.dg.free_symbols) & {l, b, Vp, Ve, rho_v, rho_d})
+    fmt = lambda bx: ", ".join(f"{k} in [{a}, {b_}]" for k, (a, b_) in bx.items())  # noqa: E731
+    add_certificate(out.evidence, certificate_record(
+        "arb-branch-and-bound", "parameter-box",
+        f"dg/dr > 0 on both mirror boxes for every game parameter: g and dg/dr involve only {', '.join(free)} "
+        "(their free symbols), no game parameter, so the mirror-box certificates hold for any (rho_v, rho_d)",
+        {"mirror box": f"parabolic: {fmt(dom['parabolic'])}; hyperbolic: {fmt(dom['hyperbolic'])}; r in [{lc['r'][0]}, {lc['r'][1]}]",
+         "rho_v": "any", "rho_d": "any"},
+        verdict if no_game else "undecided", boxes=lc["boxes"], seconds=lc["seconds"],
+        free_symbols_of_g=free))
 
 
 @check("observation-6-2")
@@ -190,18 +229,22 @@ def observation_6_2(ctx: Context) -> Outcome:
     poly = sp.Poly(sp.expand(F), r)
     lead = sp.simplify(poly.LC())
     p = ctx.params
-    end = [float(e.subs({Ve: p.Ve_max, Vp: p.Vp_max, l: p.l, b: p.b})) for e in barrier().end]
-    phi_ts = math.atan2(end[0], end[1])  # the TS/BS junction (x(S), y(S))
+    ex = p.exact()
+    num = {Ve: sp.Rational(str(ex["Ve_max"])), Vp: sp.Rational(str(ex["Vp_max"])), l: sp.Rational(str(ex["l"])),
+           b: sp.Rational(str(ex["b"]))}
+    end_exact = [sp.sympify(e).subs(num) for e in barrier().end]      # the TS/BS junction (x(S), y(S)), exactly
+    end = [float(e) for e in end_exact]
+    phi_ts = math.atan2(end[0], end[1])
+    # 0 < phi_TS < pi/2 iff the junction is in the open first quadrant: decided by the exact algebraic signs
+    quadrant = all(e.is_positive for e in end_exact) or (False if any(e.is_nonpositive for e in end_exact) else None)
     facts = {
         "F_phi is a polynomial in r of degree 4": True if poly.degree() == 4 else False,
         "its leading coefficient is sin^2 phi": is_zero(lead - sp.sin(phi) ** 2),
-        f"sin^2 phi > 0 on (0, phi_TS): 0 < phi_TS = {math.degrees(phi_ts):.6g} deg < 90 deg at these parameters":
-            True if 0 < phi_ts < math.pi / 2 else False,
+        f"sin^2 phi > 0 on (0, phi_TS): x(S) > 0 and y(S) > 0 exactly, so 0 < phi_TS = {math.degrees(phi_ts):.6g} deg < 90 deg":
+            quadrant,
     }
     facts_method(out, "sympy-degree", facts, "part (1): degree four")
     roots_outcome(out, ctx, lemma4=False)
-    from fractions import Fraction
-
     from ..certify import observation_6_2_certificate
     from ..registry import Status
     oc = observation_6_2_certificate(p)
@@ -228,17 +271,93 @@ def observation_6_2(ctx: Context) -> Outcome:
                 f"(s0's smallest pivot {float(Fraction(so['gram_s0_min_pivot'])):.3g}); Cartesian F identical to (A.2) in polar form "
                 f"({so['cartesian_form_equals_A2']}); {so['seconds']:.2f} s")
                if so["proven"] else f"no exactly validated SOS certificate: {so.get('reason', so.get('statement'))}")
+    _observation_6_2_certified_parts(out, ctx)
     out.evidence["phi_TS_deg"] = math.degrees(phi_ts)
     out.evidence["coefficients"] = [str(sp.factor(sp.trigsimp(c))) for c in poly.all_coeffs()]
     out.derive(r"F_\phi(r)", tex(sum(sp.factor(sp.trigsimp(c)) * r**k for k, c in zip(range(4, -1, -1), poly.all_coeffs()))))
     return out
 
 
+def _parameter_box(ctx: Context) -> tuple[tuple, tuple]:
+    """The ``(rho_v, rho_d)`` box around the run's parameters, exactly: +-5 % (quick +-2 %, thorough +-15 %)."""
+    ex = ctx.params.exact()
+    rv, rd = ex["Ve_max"] / ex["Vp_max"], ex["b"] / ex["l"]
+    w = ctx.pick(Fraction(1, 20), quick=Fraction(1, 50), thorough=Fraction(3, 20))
+    return (rv * (1 - w), rv * (1 + w)), (rd * (1 - w), rd * (1 + w))
+
+
+def _box_method(out: Outcome, name: str, cert: dict):
+    """Record a parameter-box certificate's record; return ``(status, detail)`` of its method (certified, or skipped
+    "not proven over the box: ...") for the caller to report under the literal ``name``."""
+    from ..certify.record import add_certificate, certificate_record
+    from ..registry import Status
+    verdict = "proven" if cert["proven"] else ("refuted" if cert.get("refuted") else "undecided")
+    box = cert.get("box") or {}
+    add_certificate(out.evidence, certificate_record(name, "parameter-box", cert.get("statement") or "not set up", box, verdict,
+                                                     boxes=cert.get("boxes", 0), seconds=cert.get("seconds", 0.0),
+                                                     witness=cert.get("witness"), reason=cert.get("reason", "")))
+    where = ", ".join(f"{k} in [{v[0]}, {v[1]}]" if isinstance(v, list) else f"{k}: {v}" for k, v in box.items())
+    cost = f"{cert.get('boxes', 0)} boxes, {cert.get('seconds', 0.0):.2f} s"
+    if cert["proven"]:
+        return (Status.CERTIFIED, f"proven by Arb over the box {where}: {cert['statement']}; exact identities "
+                f"(scaling with l, only rho_v = Ve/Vp enters): {', '.join(cert.get('identities', {}))} ({cost})")
+    return (Status.SKIPPED, f"not proven over the box: {cert.get('reason')} (box {where or 'none'}; {cost}); "
+            + ("a rigorous counterexample at other parameters: a finding about them, " if cert.get("refuted") else "")
+            + "it does not decide the claim at the run's parameters")
+
+
+def _observation_6_2_certified_parts(out: Outcome, ctx: Context) -> None:
+    """Observation 6.2 (2a)-(2c) by the TS certificate and by exact root counts, and (2d) over a parameter box."""
+    from ..certify.lemma10 import sign_test_wedge
+    from ..certify.paper import observation_6_2_box_certificate
+    from ..registry import Status
+    from .appendix import _ts_certificate_method
+    cert, st, detail = _ts_certificate_method(out, ctx, method="2a-2c-ts-certificate")
+    out.method("2a-2c-ts-certificate", st,
+               ("(2a) F vanishes identically on Eq. (9), so for every phi in (0, phi_TS) the TS point r_TS(phi) of the ray "
+                "is a positive root of F_phi: R_phi is non-empty; (2c) every TS point on the ray is a root, and the ray "
+                "meets the TS only once, so exactly one root of F_phi lies on the TS. The certificate: " + detail)
+               if cert["proven"] else detail)
+    w = sign_test_wedge(ctx.params)
+    out.evidence["root_counts"] = w
+    counts = [iv[2] for iv in w["intervals"]]
+    pieces = [(iv[0][:10], iv[1][:10], iv[2]) for iv in w["intervals"]]
+    if w["rigorous"] and counts and all(1 <= n <= 4 for n in counts):
+        st = Status.CERTIFIED
+    elif w["rigorous"] and counts:
+        st = Status.REFUTED
+    else:
+        st = Status.FAILED
+    out.method("2a-2b-root-counts", st,
+               (f"on the ray x = m y (m = tan phi in (0, tan phi_TS = {w['tan_phi_TS']}), y = r cos phi > 0) Q_m(y) = F(m y, y) "
+                "has degree 4, leading coefficient m^2 (1 + m^2) > 0 and Q_m(0) = -l^2 b^2 < 0 (exact; Cartesian F = printed "
+                "(A.2) exactly), so at every m > 0, the discriminant's roots included, Q_m has at least one positive root "
+                "(intermediate values) and at most four (degree): (2a) and (2b) for every phi in (0, phi_TS). The counts "
+                f"themselves: the real roots of the discriminant in (0, tan phi_TS) isolated exactly ({len(w.get('cuts', []))}: "
+                f"{[c['isolating_interval'] for c in w.get('cuts', [])]}); on each piece between them the roots are simple and "
+                "cannot cross y = 0 nor escape, so the number of positive roots is constant, counted by an exact Sturm sequence "
+                f"at a rational point: {pieces} (all in [1, 4]; {w['seconds']:.2f} s)")
+               if st is Status.CERTIFIED else f"root counts not rigorous or out of [1, 4]: {w.get('reason')}; {pieces}")
+    rv_b, rd_b = _parameter_box(ctx)
+    out.method("2d-parameter-box", *_box_method(out, "2d-parameter-box", observation_6_2_box_certificate(
+        rv_b, rd_b, max_boxes=ctx.pick(8_000, quick=3_000, thorough=100_000))))
+
+
 @check("lemma-4")
 def lemma_4(ctx: Context) -> Outcome:
-    """``r_phi = min R_phi`` lies on the TS, for dense ``phi`` in ``(0, phi_TS)``."""
+    """``r_phi = min R_phi`` lies on the TS: dense ``phi`` in ``(0, phi_TS)``, the TS certificate, and over a parameter box."""
+    from ..certify.lemma10 import ts_segment_box_certificate
+    from .appendix import _ts_certificate_method
     out = Outcome()
     roots_outcome(out, ctx, lemma4=True)
+    cert, st, detail = _ts_certificate_method(out, ctx, method="ts-segment-arb-certificate")
+    out.method("ts-segment-arb-certificate", st,
+               ("Lemma 4 for every phi in [0, phi_TS] (so on (0, phi_TS)): F_phi < 0 on [0, r_TS(phi)) and F_phi(r_TS(phi)) = 0, "
+                "so r_phi = min R_phi = r_TS(phi), the ray's TS point. " + detail) if cert["proven"] else detail)
+    rv_b, rd_b = _parameter_box(ctx)
+    out.method("ts-segment-parameter-box", *_box_method(
+        out, "ts-segment-parameter-box",
+        ts_segment_box_certificate(rv_b, rd_b, max_boxes=ctx.pick(8_000, quick=3_000, thorough=100_000))))
     from ..figures import fig10_roots_figure
     out.figures.append(ctx.save_figure(fig10_roots_figure(ctx.params), "fig10_roots",
                                             caption="Fig. 10 and Observation 6.2: the TS, the zero set of the quartic (A.2), and the positive roots of F_phi on two rays."))

@@ -15,7 +15,6 @@ import numpy as np
 import sympy as sp
 
 from derivations import printed
-from derivations.camera import projection, radial_map, xi_unit
 from derivations.symbols import d as d_sym, d_fv as dfv_sym
 from ..game.partition import Partition
 from ..game.simulate import Match, simulate_matches
@@ -122,6 +121,29 @@ def _image_endings(play, l: float) -> tuple[np.ndarray, np.ndarray, int]:
 
 
 # ----- Theorem 3 --------------------------------------------------------------------------------------
+def _polar_certificate_methods(out: Outcome, ctx: Context) -> None:
+    """theorem-3's polar-description-certificate (at the run's parameters) and polar-description-parameter-box."""
+    from ..certify.partition import (BOX_WIDTH, as_record, parameter_box, polar_description_box_certificate,
+                                     polar_description_certificate)
+    from ..certify.record import add_certificate
+    pc = polar_description_certificate(ctx.params)
+    out.evidence["polar_description_certificate"] = {k: v for k, v in pc.items() if k != "detail"}
+    add_certificate(out.evidence, as_record(pc, "polar-description-certificate"))
+    st = {"proven": Status.CERTIFIED, "refuted": Status.REFUTED}.get(pc["verdict"], Status.FAILED)
+    out.method("polar-description-certificate", st,
+               pc["detail"] + (". With reduction: image law = polar description = partition, so Theorem 3 holds at "
+                               "every state (exact arithmetic)" if pc["proven"] else ""))
+    rv, rd = parameter_box(ctx.params, ctx.pick(BOX_WIDTH["default"], quick=BOX_WIDTH["quick"], thorough=BOX_WIDTH["thorough"]))
+    bc = polar_description_box_certificate(rv, rd)
+    out.evidence["polar_description_parameter_box"] = {k: v for k, v in bc.items() if k != "detail"}
+    add_certificate(out.evidence, as_record(bc, "polar-description-parameter-box"))
+    if bc["proven"]:
+        out.method("polar-description-parameter-box", Status.CERTIFIED,
+                   bc["detail"] + " (with the reduction, which holds for any parameters: Theorem 3 over the box)")
+    else:
+        out.method("polar-description-parameter-box", Status.SKIPPED, f"not proven over the box: {bc['detail']}")
+
+
 @check("theorem-3")
 def theorem_3(ctx: Context) -> Outcome:
     """Image law = state law: dense and boundary sampling for both mirrors, the reduction, the closed loop."""
@@ -194,33 +216,27 @@ def theorem_3(ctx: Context) -> Outcome:
                "disagreements. This replaces Lemma 4 / Theorem 5's printed sign test (theorem-5 is refuted here: the "
                "printed test is wrong on a wedge above the TS), so the reduction rests on the geometric partition")
     # the reduction certificate
-    R, P = radial_map(), projection()
-    lam = P.scale.subs(sp.Symbol("xi", real=True), xi_unit)
+    from ..certify.partition import image_law_reduction
     ks = {n: _k_exact(m) for n, (m, _) in cams.items()}
-    facts = {
-        "g'(r) = (xi+psi)(xi z0^2 - z0 sqrt(r^2+z0^2)) / (sqrt(r^2+z0^2)(xi sqrt(r^2+z0^2) - z0)^2) (exact)":
-            sp.simplify(R.dg_factored_residual) == 0,
-        "xi z0^2 - z0 sqrt(r^2+z0^2) > 0 and xi sqrt(r^2+z0^2) - z0 > 0 (xi >= 0, z0 < 0): g strictly increasing iff xi+psi > 0":
-            bool(R.core_positive and R.denominator_positive),
-        "(x_bar, y_bar) = lambda (x, y) with lambda > 0 for xi + psi > 0: phi_bar = phi and sign(x_bar) = sign(x), sign(y_bar) = sign(y)":
-            bool(lam.is_positive),
-        **{f"xi + psi = {v} > 0 for the {n} camera (exact, printed table)": bool(v.is_positive) for n, v in ks.items()},
-    }
+    facts = image_law_reduction(ks)
     out.evidence["reduction_facts"] = {k: ("proved" if v else "not proved") for k, v in facts.items()}
     out.evidence["reduction_argument"] = (
         "The law compares r_bar = g(r) with g(r_TS(phi_bar)) (strict), g(r_B(phi_bar)) (non-strict), g(l) and g(y_c), and "
         "reads the quadrant from the signs of x_bar, y_bar. With phi_bar = phi, equal signs (lambda > 0) and g strictly "
         "increasing, r < r_TS(phi) iff g(r) < g(r_TS(phi)), r <= r_B(phi) iff g(r) <= g(r_B(phi)), r <= l iff g(r) <= g(l), "
         "y >= y_c iff g(y) >= g(y_c), x = 0 iff x_bar = 0: so the law is the polar description of the partition, in exact "
-        "arithmetic, for every state. Theorem 3 is thereby reduced to the polar description (method polar-description, "
-        "numerical). Ingredients: lemma-3 and proposition-3 (certified symbolically in this toolkit; re-proved above).")
+        "arithmetic, for every state. Theorem 3 is thereby reduced to the polar description, which "
+        "polar-description-certificate proves equal to Partition.classify (exact arithmetic; polar-description is its "
+        "floating-point cross-check). Ingredients: lemma-3 and proposition-3 (certified symbolically in this toolkit; "
+        "re-proved above).")
     ok = all(facts.values())
     out.method("reduction", Status.CERTIFIED if ok else Status.FAILED,
                "exact: Lemma 3 (g' has the sign of xi + psi), Proposition 3 (lambda > 0, so phi_bar = phi and the quadrant "
                "is kept) and xi + psi > 0 for both cameras imply that the image law is the polar description of the partition "
-               "(boundaries compared through the strictly increasing g). Certified for the reduction step only: the polar "
-               "description itself is verified numerically (polar-description), not proved, so the claim is verified"
+               "(boundaries compared through the strictly increasing g); the polar description is the partition by "
+               "polar-description-certificate"
                if ok else f"an ingredient is not proved: {[k for k, v in facts.items() if not v]}")
+    _polar_certificate_methods(out, ctx)
     # sensitivity: a reflected camera (xi + psi < 0) and a mismatched one must be detected
     bad_cam = mirror_camera("hyperbolic", 1.0, 2.0, 1.2)
     x, y = _random_states(rng, ctx.samples(10 ** 5, 2 * 10 ** 4), r_max)
@@ -483,6 +499,46 @@ def _sliding_motion(st: ImageStrategy, gam: EvaderStrategy, x: float, y: float) 
             "escapes": bool(np.all(nu == 0) and rdot > 0)}
 
 
+def _stall_witness(out: Outcome, ctx: Context, wit: dict | None, verdict: Status) -> None:
+    """Method ``stall-witness``: the closed loop's stall at the US made rigorous where it can be (:mod:`verify.certify.stall`).
+
+    The band of Region III around the US beyond ``y_c`` and the rotation's dominance are proven in Arb; the image law
+    equals the partition there by Theorem 3's certified reduction (exact ``xi + psi > 0`` of the camera and the
+    certified polar description); only the evader's radial speed at the sliding point is a float.
+    """
+    from ..certify.partition import image_law_reduction, polar_description_certificate
+    from ..certify.record import add_certificate
+    from ..certify.stall import us_band_certificate
+    if verdict is not Status.REFUTED or wit is None:
+        out.method("stall-witness", Status.SKIPPED, "no closed-loop stall to make rigorous: closed-loop-noise did not refute")
+        return
+    band = us_band_certificate(ctx.params, (wit["x"], wit["y"]))
+    rec = band.pop("record", None)
+    if rec is not None:
+        add_certificate(out.evidence, rec)
+    cam = REALISTIC_MIRRORS["hyperbolic"]
+    red = image_law_reduction({"hyperbolic": _k_exact(cam)})
+    pol = polar_description_certificate(ctx.params)
+    rdot = float(wit["drdt_with_nu_0"])
+    out.evidence["stall_witness"] = {"band": band, "reduction": red, "polar_description_proven": bool(pol.get("proven")),
+                                     "drdt_float": rdot}
+    ok = bool(band.get("proven") and band.get("witness_in_band") and all(red.values()) and pol.get("proven") and rdot > 0)
+    out.method("stall-witness", Status.REFUTED if ok else Status.FAILED,
+               (f"rigorous except one float: every state with 0 < |phi| <= {band['phi0_deg']:.4g} deg and r >= R1 = "
+                f"{band['R1_float']:.9g} (y_c = {float(sp.Rational(band['y_c'])):.9g}) lies above the TS (Arb: |X(s)| < R1 on "
+                "the TS arc reaching that angle, and each ray meets the TS once), so the partition (certified polar "
+                "description) and hence the image law of the printed hyperbolic camera (Theorem 3's exact reduction, "
+                "xi + psi > 0) rotate in place there, nu = 0, toward the axis on either side; Vp/b > Ve/R1 exactly, so the "
+                "pursuer's rotation holds the bearing in the band and every Filippov combination keeps nu = 0. The "
+                f"sliding point ({wit['x']:.6g}, {wit['y']:.6g}) lies in the band; Gamma_P(Ve_max) moves away there at "
+                f"dr/dt = {rdot:.6g} (float, against rounding of order 1e-15): the distance grows, capture is lost "
+                f"({band['seconds']:.2f} s)")
+               if ok else
+               f"undecided: band proven {band.get('proven')} ({band.get('reason')}), sliding point in the band "
+               f"{band.get('witness_in_band')}, reduction {all(red.values())}, polar description {pol.get('proven')}, "
+               f"dr/dt = {rdot:.3g}")
+
+
 def _fixed_step_rows(runs, Ts, cs, sws, ref, n_g: int) -> list[dict]:
     rows = []
     for (lv, label, extra, _), T, c, sw in zip(runs, Ts, cs, sws):
@@ -606,6 +662,7 @@ def image_robustness(ctx: Context) -> Outcome:
                f"remedy {hyst}. Reading: the paper says the method is 'robust to occlusions and noise in the image' (abstract, "
                "Sec. 6.3) about the control law a pursuer runs, so the closed loop decides it, not single decisions "
                "(misclassification-vs-noise)")
+    _stall_witness(out, ctx, wit, verdict)
     if verdict is Status.REFUTED and wit is not None:
         lv = next(r["sigma_px"] for r in exact_rows if r["sigma_px"] > 0 and any(m is wit for m in r["sliding_motion"]))
         out.erratum(

@@ -383,7 +383,8 @@ def partition_ocp(ctx: Context) -> Outcome:
 
     The OCP value at a state is the evader's best committed straight line against the pursuer's best reply: a LOWER
     bound on the game value. It counts against the synthesis only where it exceeds V (:func:`classify_bound`); a bound
-    below V is consistent with it and confirms nothing.
+    below V is consistent with it and confirms nothing. ``reply-bound-witness`` re-proves the largest excesses in Arb
+    (:func:`_partition_reply_bound`).
     """
     out = Outcome()
     data = partition_solves(ctx)
@@ -449,6 +450,7 @@ def partition_ocp(ctx: Context) -> Outcome:
                    + (" (the scan found a worse line than IPOPT)" if scan_short else ""))
     else:
         out.method("capture-time", Status.VERIFIED, f"the evader's best line forces V at every state: {summary}")
+    _partition_reply_bound(out, rows, data["parameter_sets"], ctx)
     out.figures.append(_trajectories_figure(ctx))
     gen_ok = [r for r in rows if r["general_converged"]]
     unconf = [r for r in gen_ok if not _structure_confirmed(r)]
@@ -468,6 +470,41 @@ def partition_ocp(ctx: Context) -> Outcome:
                + (f"; not at {len(unconf)} (listed under general_not_confirming), of which {len(better)} with a shorter "
                   "time than the structured reply" if unconf else ""))
     return out
+
+
+def _parameter_set(ctx: Context, parameter_sets: list[dict], k: int) -> GameParameters:
+    """The ``k``-th parameter set of the solves (:func:`variant_parameters`, stored by ``to_dict``): the run's own for
+    ``k = 0``, else rebuilt with its ``q1`` (a default ``q1`` may lie inside a scaled capture disc)."""
+    if k == 0:
+        return ctx.params
+    q = parameter_sets[k]
+    return GameParameters(**{f: q[f] for f in ("l", "b", "Vp_max", "Ve_max", "Ve")}, q1=tuple(q["q1"]))
+
+
+def _partition_reply_bound(out: Outcome, rows: list[dict], parameter_sets: list[dict], ctx: Context) -> None:
+    """``reply-bound-witness`` of ``partition-ocp``: the states where the OCP's line bound exceeds the synthesis' V,
+    re-proven in Arb (:mod:`verify.certify.reply`), the erratum's witness first (the largest gap at the first
+    parameter set with one). V is enclosed from its closed form (:func:`~verify.certify.reply.synthesis_value_enclosure`:
+    exact on the US, Krawczyk in Region III); a state of another family is undecided, and the next is tried."""
+    import time
+    from ..certify.reply import record_witness_method, synthesis_value_enclosure, witness_method
+    t0 = time.perf_counter()
+    above = [r for r in rows if r["bound"] == "above"]
+    if not above:
+        out.method("reply-bound-witness", *record_witness_method(out, witness_method(ctx.params, [])))
+        return
+    k = 0 if any(r["params"] == 0 for r in above) else min(r["params"] for r in above)
+    p = _parameter_set(ctx, parameter_sets, k)
+    ex = p.exact()
+    Sy = Synthesis.from_params(p)   # built by the solves already unless they came from the file cache
+    cands = []
+    for r in sorted((r for r in above if r["params"] == k), key=lambda r: -r["gap"])[: ctx.samples(4, 2, 12)]:
+        enc = synthesis_value_enclosure(Sy, ex, r["x"], r["y"])
+        cands.append({"state": (r["x"], r["y"]), "alpha": r["alpha"], "speed": p.Ve_max, "ocp_bound": r["lower_bound"],
+                      "claimed": enc["value"], "claimed_label": enc["how"], "reason": enc["reason"]})
+    w = witness_method(p, cands, max_boxes=ctx.samples(20_000, 5_000, 100_000))
+    out.method("reply-bound-witness", *record_witness_method(
+        out, w, {"parameter_set": k, "seconds_in_all": round(time.perf_counter() - t0, 4)}))
 
 
 #: strata of partition-ocp-corrected's three parts: agreement, the evader forcing later capture, neither
@@ -533,7 +570,8 @@ def decide_corrected(rows: list[dict], confirm: list[dict]) -> list[tuple[str, S
 @check("partition-ocp-corrected")
 def partition_ocp_corrected(ctx: Context) -> Outcome:
     """What the minimum-time OCP supports of the partition's play and the synthesis' V, stratum by stratum: the same
-    solves as ``partition-ocp`` (:func:`partition_solves`, read from its file cache when that claim ran first)."""
+    solves as ``partition-ocp`` (:func:`partition_solves`, read from its file cache when that claim ran first).
+    ``later-capture-certificate`` proves part (b) in Arb (:func:`_later_capture_certificate`)."""
     out = Outcome()
     data = partition_solves(ctx)
     rows = classify_rows(data["rows"])
@@ -542,6 +580,7 @@ def partition_ocp_corrected(ctx: Context) -> Outcome:
     out.method("agreement", *decided["agreement"])
     out.method("later-capture", *decided["later-capture"])
     out.method("first-action", *decided["first-action"])
+    _later_capture_certificate(out, rows, data["parameter_sets"], ctx)
     out.evidence.update({
         "states": len(rows), "parameter_sets": data["parameter_sets"], "by_stratum": stratum_table(rows),
         "strata": {"agreement": AGREEMENT_STRATA, "later_capture": LATER_STRATA, "neither": NEITHER_STRATA},
@@ -549,6 +588,60 @@ def partition_ocp_corrected(ctx: Context) -> Outcome:
         "solves_from_cache": data.get("from_cache", False),
         "gap_sign": "gap = L - V, L the evader's line bound (a lower bound on the value), V the synthesis"})
     return out
+
+
+def _later_capture_certificate(out: Outcome, rows: list[dict], parameter_sets: list[dict], ctx: Context) -> None:
+    """``later-capture-certificate``: part (b) of ``partition-ocp-corrected`` in Arb. At every sampled state of
+    :data:`LATER_STRATA` (of every parameter set) the synthesis' V is enclosed from its Region III closed form
+    (:func:`~verify.certify.reply.value_enclosure_from_float`: Krawczyk, identified with the synthesis by its float
+    value, read from the solves' file cache without building the synthesis' tables) and every pursuer control is
+    proven to capture the evader on the OCP's line (rounded to an exact one) strictly after a rational above that
+    enclosure, so ``V < value``; and after ``T_lb = L - SLACK (1 + L)`` (1e-5, :data:`BOUND_RTOL`) where the bound
+    is tight. A state whose V
+    cannot be enclosed is undecided, named, and the method fails."""
+    import time
+    from ..certify.prover import dyadic_above
+    from ..certify.reply import SLACK, lower_bound_method, record_lower_bound_method, value_enclosure_from_float
+    t0 = time.perf_counter()
+    later = [r for r in rows if r["stratum"] in LATER_STRATA]
+    params = {k: _parameter_set(ctx, parameter_sets, k) for k in range(len(parameter_sets))}
+    cands, enclosures = [], {"enclosed": 0, "not_enclosed": []}
+    for r in later:
+        p = params[r["params"]]
+        ex = p.exact()
+        lab = f"set {r['params']} {r['stratum']} ({r['x']:.4g}, {r['y']:.4g})"
+        try:
+            enc = value_enclosure_from_float(ex, ex["Ve_max"], r["x"], r["y"], r["synthesis_value"], family="III")
+        except (ArithmeticError, ValueError, NotImplementedError) as exc:   # not set up here: undecided, said so
+            enc = {"value": None, "reason": f"{type(exc).__name__}: {exc}"}
+        thr = None
+        if enc["value"] is not None:
+            try:
+                thr = dyadic_above(enc["value"], 40)
+            except ArithmeticError as exc:
+                enc["reason"] = f"{type(exc).__name__}: {exc}"
+        if thr is None:
+            enclosures["not_enclosed"].append({"label": lab, "reason": enc["reason"]})
+        else:
+            enclosures["enclosed"] += 1
+        alpha = r.get("alpha")
+        ok_line = alpha is not None and math.isfinite(alpha) and math.isfinite(r["lower_bound"])
+        cands.append({"state": (r["x"], r["y"]), "alpha": alpha if ok_line else 0.0, "speed": p.Ve_max,
+                      "threshold": thr if ok_line else None,
+                      "reason": enc["reason"] if thr is None else "no finite OCP line at this state",
+                      "threshold_label": "V (a rational above its Arb enclosure)", "line_bound": r["lower_bound"],
+                      "params": r["params"], "label": lab})
+    w = lower_bound_method(lambda c: params[c["params"]], cands, what="the synthesis' V", slack=SLACK,
+                           max_boxes=ctx.samples(50_000, 20_000, 200_000), method="later-capture-certificate",
+                           skip_reason=f"no sampled state in {', '.join(LATER_STRATA)}: nothing to certify")
+    if cands:
+        ne = enclosures["not_enclosed"]
+        w["detail"] += (f"; V enclosed at {enclosures['enclosed']} of {len(cands)} states of {', '.join(LATER_STRATA)} "
+                        f"over {len(parameter_sets)} parameter set(s)"
+                        + (f", not at {len(ne)} (" + "; ".join(f"{e['label']}: {e['reason']}" for e in ne[:4])
+                           + (" ..." if len(ne) > 4 else "") + ")" if ne else ""))
+    out.method("later-capture-certificate", *record_lower_bound_method(
+        out, w, "later_capture_certificate", {"seconds_in_all": round(time.perf_counter() - t0, 4), "enclosures": enclosures}))
 
 
 def _trajectories_figure(ctx: Context) -> str:
@@ -574,7 +667,11 @@ def _trajectories_figure(ctx: Context) -> str:
 
 @check("universal-surface")
 def universal_surface(ctx: Context) -> Outcome:
-    """On the US: is straight-on pursuit with the evader running directly away optimal? The value against the OCP bound."""
+    """On the US: is straight-on pursuit with the evader running directly away optimal? The value against the OCP bound.
+
+    ``reply-bound-witness`` re-proves each refuting state in Arb (:mod:`verify.certify.reply`): against the OCP's
+    line, rounded to an exact one, every pursuer control captures after the exact printed value.
+    """
     out = Outcome()
     p = ctx.params
     Sy = Synthesis.from_params(p)
@@ -620,7 +717,25 @@ def universal_surface(ctx: Context) -> Outcome:
         out.method("evader-optimality-ocp", Status.FAILED,
                    "undecided: no straight line beats radial flight on the sampled US states (a lower bound at or below "
                    "the printed value neither confirms nor refutes it)")
+    _us_reply_bound(out, p, rows, res, ctx)
     return out
+
+
+def _us_reply_bound(out: Outcome, p: GameParameters, rows: list[dict], res: list[dict], ctx: Context) -> None:
+    """``reply-bound-witness``: each US state where the OCP's line beats radial flight, re-proven in Arb
+    (:mod:`verify.certify.reply`): every pursuer control captures after the exact printed value
+    ``(|y| - l)/(Vp - Ve)``, the largest gain (the erratum's witness) first."""
+    import time
+    from flint import arb
+    from ..certify.reply import record_witness_method, us_value, witness_method
+    t0 = time.perf_counter()
+    ex = p.exact()
+    above = sorted(((row, r) for row, r in zip(rows, res) if row["bound"] == "above"), key=lambda t: -t[0]["gain"])
+    cands = [{"state": (row["x"], row["y"]), "alpha": r["alpha"], "speed": p.Ve_max, "ocp_bound": row["ocp_value"],
+              "claimed": arb(us_value(ex, ex["Ve_max"], row["y"])), "claimed_label": "(|y| - l)/(Vp - Ve), exact"}
+             for row, r in above]
+    w = witness_method(p, cands, max_boxes=ctx.samples(20_000, 5_000, 100_000))
+    out.method("reply-bound-witness", *record_witness_method(out, w, {"seconds_in_all": round(time.perf_counter() - t0, 4)}))
 
 
 #: the y-axis states of universal-surface-corrected, in units of y_c (the US starts at y_c, Lemma 5)
@@ -639,7 +754,9 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
     ``radial-reply``: against radial flight the pursuer's best reply is straight pursuit with the printed time.
     ``line-beats-radial``: the evader's best committed line (the smaller of the rotate-then-straight and the
     unstructured reply) forces more than that time beyond :data:`BOUND_RTOL`, at every sampled ``|y|``: a lower
-    bound, so the value exceeds the printed one by at least the excess. ``oblique-heading``: the HJI evader's
+    bound, so the value exceeds the printed one by at least the excess. ``line-beats-radial-certificate``: the same in
+    Arb (:func:`_line_beats_radial_certificate`): every pursuer control captures after the printed time against the
+    line, and after the line's bound less 1e-5 (1 + L) where the potential bound is tight. ``oblique-heading``: the HJI evader's
     heading at ``x = 0+`` is oblique beyond three error bars (``value.axis_structure``). ``bracket``: inside the
     HJI state box, ``value-bounds``' lower bound, pursuer-feedback upper bound and HJI value are consistent.
     """
@@ -686,6 +803,7 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
                f"the line's heading off the axis is {heads} deg at y / y_c = "
                f"{at}; the pursuer's best reply to it "
                f"first {sorted({r['reply_to_line'] for r in rows})} (it knows the line's side)")
+    _line_beats_radial_certificate(out, p, rows, res, ctx)
     if not above:
         return out
     # inside the HJI state box: value-bounds' machinery (same functions, same fields) at the y > 0 states
@@ -739,6 +857,28 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
                + (f"; undecided (no upper bound, no HJI value, or inconsistent) at {[(b['x'], b['y']) for b in bad]}"
                   if bad else ""))
     return out
+
+
+def _line_beats_radial_certificate(out: Outcome, p: GameParameters, rows: list[dict], res: list[dict], ctx: Context) -> None:
+    """``line-beats-radial-certificate``: at each axis state where ``line-beats-radial`` finds the evader's committed
+    line beating radial flight, every pursuer control captures strictly after ``(|y| - l)/(Vp - Ve)`` against that line
+    (rounded to an exact one), proven in Arb (:func:`~verify.certify.reply.lower_bound_method`), so the value exceeds
+    the printed one there; and the stated lower bound itself, ``T_lb = L - SLACK (1 + L)`` (1e-5, :data:`BOUND_RTOL`;
+    ``L`` the line's bound), where the potential bound is tight. The exact printed value at ``y``'s shortest decimal
+    is the threshold."""
+    import time
+    from ..certify.reply import SLACK, lower_bound_method, record_lower_bound_method, us_value
+    t0 = time.perf_counter()
+    ex = p.exact()
+    cands = [{"state": (0.0, row["y"]), "alpha": r["alpha"], "speed": p.Ve_max, "line_bound": row["lower_bound"],
+              "threshold": us_value(ex, ex["Ve_max"], row["y"]), "threshold_label": "(|y| - l)/(Vp - Ve)",
+              "label": f"y = {row['y']:.4g} ({row['y_over_y_c']:.3g} y_c)"}
+             for row, r in zip(rows, res) if row["bound"] == "above" and math.isfinite(r["alpha"])]
+    w = lower_bound_method(p, cands, what="(|y| - l)/(Vp - Ve)", slack=SLACK, max_boxes=ctx.samples(50_000, 20_000, 200_000),
+                           skip_reason=("no sampled axis state where line-beats-radial finds a committed line beating "
+                                        "radial flight: nothing to certify"))
+    out.method("line-beats-radial-certificate", *record_lower_bound_method(
+        out, w, "line_beats_radial_certificate", {"seconds_in_all": round(time.perf_counter() - t0, 4), "of_states": len(rows)}))
 
 
 @check("dispersal-surface")

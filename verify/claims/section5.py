@@ -407,7 +407,7 @@ def proposition_1(ctx: Context) -> Outcome:
         ok = verdict == "agree"
         agree += ok
         row = {"region": name, "x": a, "y": c, "J_closed_loop": float(J), "synthesis_V": float(Vs), "ocp_value": r["value"],
-               "J_pi_ve_vs_best_line": J_line, "agree": bool(ok), "line_bound": verdict}
+               "J_pi_ve_vs_best_line": J_line, "agree": bool(ok), "line_bound": verdict, "ocp_alpha": r["alpha"]}
         rows.append(row)
         if verdict == "above":
             # before calling it a counterexample, confirm the pursuer's best reply to that line without IPOPT
@@ -455,8 +455,38 @@ def proposition_1(ctx: Context) -> Outcome:
         detail = (f"closed loop against the OCP value: {summary}"
                   + ("" if agree == len(rows) else "; undecided where the line does not reach J or is not confirmed"))
     out.method("closed-loop-vs-ocp", st, detail)
+    _proposition_1_reply_bound(out, p, v, Sy, below, ctx)
     _closed_loop_vs_hji(out, p, v, X, Y, play.capture_time, [s[0] for s in states], ctx)
     return out
+
+
+def _proposition_1_reply_bound(out: Outcome, p, v: float, Sy: Synthesis, confirmed: list, ctx: Context) -> None:
+    """``reply-bound-witness``: the confirmed states where a straight line forces more than ``J``, re-proven in Arb
+    (:mod:`verify.certify.reply`), the erratum's witness (the largest excess) first.
+
+    ``J(Pi_P(Ve), Gamma_P(Ve))`` is enclosed from its closed form, the synthesis' Region III value (rotate in place
+    until aligned, then straight along the US, against the evader's strategy;
+    :func:`~verify.certify.reply.synthesis_value_enclosure`), which the exact closed loop reproduces
+    (``closed-loop-vs-synthesis``); the simulated ``J`` must lie within 1e-8 (1 + J) of the enclosure, else the
+    state is undecided. The margin is small here (about 0.01), so the bound must be, and is, tight.
+    """
+    import time
+    from ..certify.reply import record_witness_method, synthesis_value_enclosure, witness_method
+    t0 = time.perf_counter()
+    ex = p.exact()
+    cands = []
+    for r in sorted(confirmed, key=lambda r: -(r["ocp_value"] - r["J_closed_loop"]))[: ctx.samples(4, 2, 12)]:
+        enc = synthesis_value_enclosure(Sy, ex, r["x"], r["y"])
+        c = {"state": (r["x"], r["y"]), "alpha": r["ocp_alpha"], "speed": v, "ocp_bound": r["ocp_value"],
+             "claimed": enc["value"], "reason": enc["reason"],
+             "claimed_label": f"J = {enc['how']}; the simulated J = {r['J_closed_loop']!r}" if enc["how"] else None}
+        J = r["J_closed_loop"]
+        if c["claimed"] is not None and abs(float(c["claimed"].mid()) - J) > 1e-8 * (1 + abs(J)):
+            c.update(claimed=None, reason=f"the simulated J = {J!r} differs from the closed form "
+                                          f"{c['claimed'].str(12, radius=True)} by more than 1e-8 (1 + J)")
+        cands.append(c)
+    w = witness_method(p, cands, max_boxes=ctx.samples(20_000, 5_000, 100_000))
+    out.method("reply-bound-witness", *record_witness_method(out, w, {"speed": v, "seconds_in_all": round(time.perf_counter() - t0, 4)}))
 
 
 def _closed_loop_vs_hji(out: Outcome, p, v: float, X, Y, J, regions, ctx: Context) -> None:

@@ -187,7 +187,8 @@ def _claim_context(cid: str, rec: Mapping[str, Any], claims: Mapping[str, Any], 
                      "detail": m.get("detail", "")} for m in rec.get("methods") or ()],
         "planned_methods": list(rec.get("planned_methods") or ()),
         "pending": list(rec.get("pending") or ()),
-        "evidence": rec.get("evidence") or {},
+        # the certificate records are tabulated once, in the executive summary (findings.certificates)
+        "evidence": {k: v for k, v in (rec.get("evidence") or {}).items() if k != "certificates"},
         "errata": [_erratum(e, set(claims), top_errata) for e in rec.get("errata") or ()],
         "figures": _figures(rec.get("figures") or (), figure_dir, tex_dir),
         "derivation": [{"label": d.get("label", ""), "display": display_math(d.get("latex", ""))}

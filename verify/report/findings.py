@@ -55,6 +55,14 @@ def _first_sentence(text: str) -> str:
     return text[: m.start()] if m else text.rstrip(".")
 
 
+def _clip(text: str, n: int) -> str:
+    """``text`` cut at a word boundary before ``n`` characters, with an ellipsis when cut."""
+    if len(text) <= n:
+        return text
+    cut = text[:n].rsplit(" ", 1)[0]
+    return cut.rstrip(",;:") + " ..."
+
+
 def _decided_by(rec: Mapping[str, Any]) -> list[str]:
     """The methods that certified or verified the claim, grouped by status (``certified: a, b``, ``verified: c``)."""
     out = []
@@ -139,4 +147,67 @@ def findings(claims: Mapping[str, Mapping[str, Any]], errata: list[Mapping[str, 
         "n_beyond": sum(1 for c in claims if kind[c] == "beyond"),
         "n_errata": n_errata,
         "corrected_of": corrected_of,
+        "certificates": certificates(claims),
     }
+
+
+def _witness_method(rec: Mapping[str, Any]) -> Mapping[str, Any] | None:
+    """The claim's rigorous-witness method (a name with ``witness``) that decided, if any."""
+    return next((m for m in rec.get("methods") or () if "witness" in (m.get("name") or "")
+                 and m.get("status") == str(Status.REFUTED)), None)
+
+
+def certificates(claims: Mapping[str, Mapping[str, Any]]) -> dict[str, Any]:
+    """Every certificate and rigorous witness of a run (``evidence["certificates"]``, :mod:`verify.certify.record`).
+
+    Parameters
+    ----------
+    claims : Mapping[str, Mapping[str, Any]]
+        ``results["claims"]``.
+
+    Returns
+    -------
+    dict
+        ``rows`` (one per claim, method and kind: the first record's statement and domain, ``records`` (how many),
+        ``verdicts`` (``"81 proven"``), ``boxes`` and ``seconds`` summed), ``records`` (how many in all), ``counts``
+        (records per kind and verdict), ``boxes`` and ``seconds`` in all, ``certified`` (the claims whose status is
+        certified), ``refuted_without_witness`` (refuted claims with no decided witness method) and
+        ``parameter_box_findings`` (parameter-box records that did not prove their statement, one row each).
+    """
+    groups: dict[tuple, dict] = {}
+    findings_ = []
+    counts: dict[str, dict[str, int]] = {}
+    n = boxes = 0
+    seconds = 0.0
+    for cid, rec in claims.items():
+        for c in (rec.get("evidence") or {}).get("certificates") or ():
+            kind, verdict = c.get("kind") or "", c.get("verdict") or ""
+            dom = "; ".join(f"{k} in [{', '.join(v)}]" if isinstance(v, list) else f"{k} = {v}"
+                            for k, v in (c.get("domain") or {}).items())
+            b, t = int(c.get("boxes") or 0), float(c.get("seconds") or 0.0)
+            n, boxes, seconds = n + 1, boxes + b, seconds + t
+            counts.setdefault(kind, {}).setdefault(verdict, 0)
+            counts[kind][verdict] += 1
+            g = groups.setdefault((cid, c.get("method") or "", kind), {
+                "id": cid, "method": c.get("method") or "", "kind": kind, "statement": c.get("statement") or "",
+                "domain": dom, "records": 0, "by_verdict": {}, "boxes": 0, "seconds": 0.0})
+            g["records"] += 1
+            g["by_verdict"][verdict] = g["by_verdict"].get(verdict, 0) + 1
+            g["boxes"] += b
+            g["seconds"] += t
+            if kind == "parameter-box" and verdict != "proven":
+                findings_.append({"id": cid, "method": c.get("method") or "", "domain": dom, "verdict": verdict,
+                                  "reason": c.get("reason") or "", "witness": c.get("witness")})
+    rows = list(groups.values())
+    for g in rows:   # the table's text: the claim's section keeps every record whole
+        g["statement"] = _clip(g["statement"], 170)
+        g["verdicts"] = ", ".join(f"{k} {v}" if g["records"] > 1 else k for k, v in sorted(g["by_verdict"].items()))
+        if g["records"] > 1:
+            g["domain"] = f"{g['records']} records; the first: " + _clip(g["domain"], 100)
+        else:
+            g["domain"] = _clip(g["domain"], 120)
+    return {"rows": rows, "records": n, "counts": counts, "boxes": boxes, "seconds": seconds,
+            "certified": [c for c, r in claims.items() if r.get("status") == str(Status.CERTIFIED)],
+            "refuted_without_witness": [c for c, r in claims.items()
+                                        if r.get("status") == str(Status.REFUTED) and _witness_method(r) is None],
+            "parameter_box_findings": findings_}

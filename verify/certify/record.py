@@ -1,0 +1,74 @@
+"""One record shape for every rigorous certificate and witness a check runs (issue 13).
+
+A check that runs a certificate appends :func:`certificate_record` to its evidence under
+``"certificates"`` (see :func:`add_certificate`); the report's table of certificates and the
+closing counts read that list from every claim, so the domain, the verdict, the boxes and
+the seconds of each proof are stated once, in the same words, everywhere.
+
+``kind`` says what was proven:
+
+* ``"point"``: the claim at the run's parameters (exact rationals);
+* ``"parameter-box"``: the claim for every parameter in a box of ``(rho_v, rho_d)`` (or of
+  another stated parameter set); a failure there is a finding about those parameters, not
+  about the run's;
+* ``"witness"``: a counterexample, re-evaluated in ball arithmetic.
+
+``verdict`` is ``"proven"`` (the statement holds on the whole domain; for a witness: the
+counterexample is rigorous), ``"refuted"`` (a rigorous point where the statement fails:
+``witness``) or ``"undecided"`` (budget exhausted, or an enclosure straddles the threshold).
+"""
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+__all__ = ["VERDICTS", "KINDS", "certificate_record", "add_certificate"]
+
+VERDICTS = ("proven", "refuted", "undecided")
+KINDS = ("point", "parameter-box", "witness")
+
+
+def certificate_record(method: str, kind: str, statement: str, domain: Mapping[str, Any], verdict: str, *,
+                       boxes: int = 0, seconds: float = 0.0, witness: Mapping[str, Any] | None = None,
+                       **extra: Any) -> dict:
+    """The JSON record of one certificate or witness.
+
+    Parameters
+    ----------
+    method : str
+        The claim's method that reports it (a name the catalogue declares).
+    kind : {"point", "parameter-box", "witness"}
+        What the certificate is about (module docstring).
+    statement : str
+        What is proven, in words, with its domain.
+    domain : mapping
+        ``name -> [lo, hi]`` (strings of exact rationals or decimal bounds) or ``name -> value``.
+    verdict : {"proven", "refuted", "undecided"}
+        The outcome.
+    boxes : int
+        Boxes examined by the branch-and-bound (0 for a closed-form enclosure).
+    seconds : float
+        Wall time.
+    witness : mapping, optional
+        The rigorous point where the statement fails (``refuted``), or the counterexample (``witness`` kind).
+    **extra
+        Anything else worth keeping (enclosures, margins).
+
+    Returns
+    -------
+    dict
+        ``{"method", "kind", "statement", "domain", "verdict", "boxes", "seconds", "witness", ...}``.
+    """
+    if kind not in KINDS:
+        raise ValueError(f"certificate kind must be one of {KINDS}, not {kind!r}")
+    if verdict not in VERDICTS:
+        raise ValueError(f"certificate verdict must be one of {VERDICTS}, not {verdict!r}")
+    dom = {str(k): ([str(x) for x in v] if isinstance(v, (list, tuple)) else str(v)) for k, v in domain.items()}
+    return {"method": method, "kind": kind, "statement": statement, "domain": dom, "verdict": verdict,
+            "boxes": int(boxes), "seconds": round(float(seconds), 4),
+            "witness": None if witness is None else {str(k): str(v) for k, v in witness.items()}, **extra}
+
+
+def add_certificate(evidence: dict, record: Mapping[str, Any]) -> dict:
+    """Append ``record`` to ``evidence["certificates"]`` and return it."""
+    evidence.setdefault("certificates", []).append(dict(record))
+    return dict(record)
