@@ -312,6 +312,31 @@ def bench_reply_bound() -> Benchmark:
 BENCHMARKS.append(bench_reply_bound)
 
 
+def bench_ts_segment_box() -> Benchmark:
+    """The TS-segment certificate over a +-2% box of (rho_v, rho_d) around the defaults: refined against plain bisection.
+
+    The statement of lemma-4's ``ts-segment-parameter-box`` (four sub-proofs over ``(u, t, rho_v, rho_d)``). The
+    baseline runs the same sub-proofs by natural interval extension only, bisecting the widest coordinate, with the
+    same budget per sub-proof; it must prove the statement too (or the comparison is reported as not made).
+    """
+    from .certify.lemma10 import ts_segment_box_certificate
+    from .params import DEFAULTS as p
+    rv, rd = p.rho_v, p.rho_d
+    box = dict(rho_v=(rv * 0.98, rv * 1.02), rho_d=(rd * 0.98, rd * 1.02))
+    ts_segment_box_certificate(**box, max_boxes=1)          # warm-up: the SymPy setup is compiled once per process
+    fast = ts_segment_box_certificate(**box, max_boxes=200_000)
+    base = ts_segment_box_certificate(**box, max_boxes=200_000, refine=False)
+    if not (fast["proven"] and base["proven"]):
+        raise RuntimeError(f"a certificate failed: fast {fast['proven']} ({fast['reason']}), baseline {base['proven']} "
+                           f"({base['reason']})")
+    return Benchmark("ts_segment_box_certificate", fast["seconds"], "s", base["seconds"], base["seconds"] / fast["seconds"],
+                     f"F(t X(s)) < 0 over (rho_v, rho_d) in {fast['box']['rho_v']} x {fast['box']['rho_d']}: "
+                     f"{fast['boxes']} boxes with derivative refinement vs {base['boxes']} boxes plain interval bisection")
+
+
+BENCHMARKS.append(bench_ts_segment_box)
+
+
 def bench_ocp_expand() -> Benchmark:
     """A general multiple-shooting solve (N = 40) on the expanded SX graph against the MX graph as built."""
     from .ocp import best_straight_line, general_min_time

@@ -326,7 +326,7 @@ def _interval_pair(v, name: str) -> tuple[fmpq, fmpq]:
 
 
 def ts_segment_box_certificate(rho_v: tuple[Number, Number], rho_d: tuple[Number, Number], max_boxes: int = 20_000,
-                               s_range: tuple[Number, Number] | None = None) -> dict:
+                               s_range: tuple[Number, Number] | None = None, refine: bool = True) -> dict:
     """Certify the TS segment statement of :func:`ts_segment_certificate` for every ``(rho_v, rho_d)`` in a box.
 
     Statement: for every ``rho_v`` in ``[rho_v_lo, rho_v_hi]``, ``rho_d`` in ``[rho_d_lo, rho_d_hi]`` and every
@@ -357,6 +357,9 @@ def ts_segment_box_certificate(rho_v: tuple[Number, Number], rho_d: tuple[Number
     s_range : (lo, hi), optional
         Prove ``K > 0`` on the fixed arc ``s`` in ``[lo, hi]``, ``t`` in ``[0, 1]`` over the box instead (no corner
         argument; for tests: the arc near ``s = -pi`` carries the extra roots of ``F_phi`` and must fail).
+    refine : bool
+        Use the gradient (monotonicity, mean-value form, influence splitting) in every branch-and-bound; ``False``
+        is plain interval bisection (the baseline of ``make bench``).
 
     Returns
     -------
@@ -366,6 +369,7 @@ def ts_segment_box_certificate(rho_v: tuple[Number, Number], rho_d: tuple[Number
         sub-proofs, total ``boxes`` and ``seconds``.
     """
     t0 = time.perf_counter()
+    opts = {} if refine else {"derivative": False, "monotone": False, "split": "width"}
     out = {"box": {}, "proven": False, "refuted": False, "witness": None, "boxes": 0}
     try:
         rv_b, rd_b = _interval_pair(rho_v, "rho_v"), _interval_pair(rho_d, "rho_d")
@@ -389,21 +393,21 @@ def ts_segment_box_certificate(rho_v: tuple[Number, Number], rho_d: tuple[Number
     if s_range is not None:
         u, t, rv, rd, s = setup["symbols"]
         Kf = ArbFunction.from_sympy(setup["K_s"], [s, t, rv, rd])
-        c = prove_positive(Kf, {"s": tuple(s_range), "t": (0, 1), **pbox}, max_boxes=max_boxes)
+        c = prove_positive(Kf, {"s": tuple(s_range), "t": (0, 1), **pbox}, max_boxes=max_boxes, **opts)
         proofs[f"K > 0 on s in [{s_range[0]}, {s_range[1]}] x t in [0, 1] x box"] = c
     else:
-        gap = prove_positive(setup["S - s_c"], pbox, max_boxes=max_boxes)
+        gap = prove_positive(setup["S - s_c"], pbox, max_boxes=max_boxes, **opts)
         proofs["S - s_c > 0 on the box (the barrier is open, the TS arc non-empty; Lemma 7)"] = gap
         if gap.verdict is True:
             half, delta = fmpq(1, 2), fmpq(1, 8)
             proofs["y(s) > 0 on the arc (the TS in the open upper half plane)"] = prove_positive(
-                setup["y"], {"u": (0, 1), **pbox}, max_boxes=max_boxes)
+                setup["y"], {"u": (0, 1), **pbox}, max_boxes=max_boxes, **opts)
             proofs["A1: K > 0 on u in [0, 1], t in [0, 1/2]"] = prove_positive(
-                setup["K"], {"u": (0, 1), "t": (0, half), **pbox}, max_boxes=max_boxes)
+                setup["K"], {"u": (0, 1), "t": (0, half), **pbox}, max_boxes=max_boxes, **opts)
             proofs["A2: K > 0 on u in [1/8, 1], t in [1/2, 1]"] = prove_positive(
-                setup["K"], {"u": (delta, 1), "t": (half, 1), **pbox}, max_boxes=max_boxes)
+                setup["K"], {"u": (delta, 1), "t": (half, 1), **pbox}, max_boxes=max_boxes, **opts)
             proofs["B: dK/du > 0 on u in [0, 1/8], t in [1/2, 1]"] = prove_positive(
-                setup["dK/du"], {"u": (0, delta), "t": (half, 1), **pbox}, max_boxes=max_boxes)
+                setup["dK/du"], {"u": (0, delta), "t": (half, 1), **pbox}, max_boxes=max_boxes, **opts)
     bad = [k for k, c in proofs.items() if c.verdict is not True]
     ok = not bad and len(proofs) >= (1 if s_range is not None else 5)
     refuting = [k for k in bad if ("K > 0" in k) and proofs[k].witness and fmpq_of(proofs[k].witness["t"]) < 1]

@@ -100,7 +100,9 @@ _claim("universal-surface", "The universal surface", "Sec. 4.2, Table 1",
        "the evader running directly away.",
        _SEC4, depends=("lemma-5", "table-1"), methods=("radial-flight-consistency", "evader-optimality-ocp", "reply-bound-witness"),
        expected=Status.REFUTED, expected_reason=("an evader running on a straight line off the axis forces a later "
-                                                 "capture than radial flight (CasADi lower bound on the value)"),
+                                                 "capture than radial flight (CasADi lower bound on the value, re-proven "
+                                                 "in Arb by reply-bound-witness: every pursuer control captures after "
+                                                 "the exact printed value)"),
        requires_capture=True)
 _claim("dispersal-surface", "The dispersal surface", "Sec. 4.2",
        "On the DS an optimal strategy is not unique and the alternatives give the same value.",
@@ -118,7 +120,9 @@ _claim("partition-ocp", "Partition against minimum-time optimal control", "Sec. 
                                                  "beside the US it does (the evader forces a later capture than the synthesis "
                                                  "of the paper's play, rotate until aligned then straight); in Regions I, II "
                                                  "and around the TS and BS it forces V; beside the DS it lies below V "
-                                                 "(consistent, not confirmed)"),
+                                                 "(consistent, not confirmed); reply-bound-witness re-proves the "
+                                                 "largest excesses in Arb (V exact on the US, Krawczyk-enclosed in "
+                                                 "Region III)"),
        requires_capture=True)
 
 # --- Section 5 -------------------------------------------------------------------------------
@@ -158,7 +162,8 @@ _claim("proposition-1", "Pi_P(Ve) attains the value at constant speed", "Proposi
        methods=("closed-loop-vs-synthesis", "closed-loop-vs-ocp", "closed-loop-vs-hji", "reply-bound-witness"),
        expected=Status.REFUTED,
        expected_reason=("Regions I and II agree with the CasADi value; in Region III the evader can force a later capture "
-                        "on a straight line than J(Pi_P(Ve), Gamma_P(Ve)), so that J is not the value there"))
+                        "on a straight line than J(Pi_P(Ve), Gamma_P(Ve)), so that J is not the value there; "
+                        "reply-bound-witness makes it rigorous (Arb potential bound against the Krawczyk-enclosed J)"))
 _claim("proposition-2", "Pi_P(Ve) never worse at constant speed", "Proposition 2",
        "For constant Ve, J(Pi_P(Ve)) <= J(Pi_P(Ve_max)) against Gamma_P(Ve).",
        _SEC5, depends=("proposition-1",), requires_capture=True, methods=("exact-simulation-grid",), expected=V,

@@ -279,11 +279,9 @@ def observation_6_2(ctx: Context) -> Outcome:
 
 
 def _parameter_box(ctx: Context) -> tuple[tuple, tuple]:
-    """The ``(rho_v, rho_d)`` box around the run's parameters, exactly: +-5 % (quick +-2 %, thorough +-15 %)."""
-    ex = ctx.params.exact()
-    rv, rd = ex["Ve_max"] / ex["Vp_max"], ex["b"] / ex["l"]
-    w = ctx.pick(Fraction(1, 20), quick=Fraction(1, 50), thorough=Fraction(3, 20))
-    return (rv * (1 - w), rv * (1 + w)), (rd * (1 - w), rd * (1 + w))
+    """The ``(rho_v, rho_d)`` box around the run's parameters, exactly (one home: ``verify.certify.partition``)."""
+    from ..certify.partition import BOX_WIDTH, parameter_box
+    return parameter_box(ctx.params, ctx.pick(BOX_WIDTH["default"], quick=BOX_WIDTH["quick"], thorough=BOX_WIDTH["thorough"]))
 
 
 def _box_method(out: Outcome, name: str, cert: dict):

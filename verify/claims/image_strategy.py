@@ -524,9 +524,10 @@ def _stall_witness(out: Outcome, ctx: Context, wit: dict | None, verdict: Status
                                      "drdt_float": rdot}
     ok = bool(band.get("proven") and band.get("witness_in_band") and all(red.values()) and pol.get("proven") and rdot > 0)
     out.method("stall-witness", Status.REFUTED if ok else Status.FAILED,
-               (f"rigorous except one float: every state with 0 < |phi| <= {band['phi0_deg']:.4g} deg and r >= R1 = "
-                f"{band['R1_float']:.9g} (y_c = {float(sp.Rational(band['y_c'])):.9g}) lies above the TS (Arb: |X(s)| < R1 on "
-                "the TS arc reaching that angle, and each ray meets the TS once), so the partition (certified polar "
+               (f"rigorous except one float: every state at an angle 0 < |phi| <= {band['phi0_deg']:.4g} deg from the nearer half "
+                f"of the y-axis with r >= R1 = {band['R1_float']:.9g} (y_c = {float(sp.Rational(band['y_c'])):.9g}) lies above "
+                "the TS or its mirror image under x -> -x, y -> -y (Arb: |X(s)| < R1 on the TS arc reaching that angle, and "
+                "each ray meets the TS once), so the partition (certified polar "
                 "description) and hence the image law of the printed hyperbolic camera (Theorem 3's exact reduction, "
                 "xi + psi > 0) rotate in place there, nu = 0, toward the axis on either side; Vp/b > Ve/R1 exactly, so the "
                 "pursuer's rotation holds the bearing in the band and every Filippov combination keeps nu = 0. The "
