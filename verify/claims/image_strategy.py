@@ -579,6 +579,13 @@ def _miss_label(r: dict) -> str:
     return f"p={r['detection_p']:g}" + ("" if r["mean_burst"] is None else f" bursts of {r['mean_burst']:g}")
 
 
+def _horizon(ctx: Context, units: float, quick_units: float) -> float:
+    """The fixed-step loop's ``t_max``: ``units`` capture-time units ``l / (Vp_max - Ve_max)`` (2.5 at the paper's
+    parameters, so 12 units = 30), so that a game scaled in length or speed gets the same horizon in its own units."""
+    p = ctx.params
+    return round(ctx.pick(units, quick=quick_units) * p.l / (p.Vp_max - p.Ve_max), 9)   # 30, not 29.999999999999996
+
+
 def occlusion_rows(ctx: Context, st: ImageStrategy, gam, X, Y, ref, rng, make, label: str) -> list[dict]:
     """Missed detections with hold in the FIXED-STEP loop: one row per detection probability (independent, bursts).
 
@@ -586,7 +593,7 @@ def occlusion_rows(ctx: Context, st: ImageStrategy, gam, X, Y, ref, rng, make, l
     """
     from ..image.occlusion import detection_schedule
     p = ctx.params
-    dt, t_fixed = 1.0 / (4 * FPS), ctx.pick(30.0, quick=20.0)
+    dt, t_fixed = 1.0 / (4 * FPS), _horizon(ctx, 12.0, 8.0)
     n_frames = int(math.ceil(t_fixed * FPS)) + 1
     specs = [(q, None) for q in MISS_LEVELS] + [(q, BURST) for q in BURST_LEVELS]
     dets = [detection_schedule(rng, X.size, n_frames, q, b) for q, b in specs]
@@ -633,7 +640,7 @@ def image_robustness(ctx: Context) -> Outcome:
                                                   "with the state", "rows": exact_rows}
     # the law as printed and Sec. 7's hysteresis remedy in the FIXED-STEP loop (sampled at 4 steps per frame)
     dt = 1.0 / (4 * FPS)
-    t_fixed = ctx.pick(20.0, quick=12.0)
+    t_fixed = _horizon(ctx, 8.0, 4.8)
     kinds = (("law", lambda s: NoisyImagePursuer(st, s, fps=FPS, seed=11), loop_levels),
              (f"hysteresis band {BAND_PX:g} px (Sec. 7)", lambda s: HysteresisImagePursuer(
                  NoisyImagePursuer(st, s, fps=FPS, seed=11), BAND_PX * pix), loop_levels[:1] + loop_levels[-2:-1]))
@@ -726,7 +733,7 @@ def image_robustness_corrected(ctx: Context) -> Outcome:
     st, pix, gam, X, Y, ref = _loop_setup(ctx, rng)
     n_g = X.size
     dt = 1.0 / (4 * FPS)
-    t_fixed = ctx.pick(30.0, quick=20.0)
+    t_fixed = _horizon(ctx, 12.0, 8.0)
 
     def band(s):
         return HysteresisImagePursuer(NoisyImagePursuer(st, s, fps=FPS, seed=11), BAND_PX * pix, us_layer=True)
