@@ -34,7 +34,7 @@ def test_declared_with_corrects():
         assert c.corrects == orig and c.check is not None and "capture" in c.requires
         assert orig not in c.depends   # the refuted claim's result is not used
     assert REGISTRY["lemma-10-corrected"].expected is Status.CERTIFIED
-    assert REGISTRY["theorem-5-corrected"].expected is Status.VERIFIED
+    assert REGISTRY["theorem-5-corrected"].expected is Status.CERTIFIED
 
 
 def test_lemma_10_corrected_decided_at_the_paper_parameters():
@@ -56,7 +56,7 @@ def test_theorem_5_corrected_decided_at_the_paper_parameters():
     assert st["sign-test-where-valid"] is Status.VERIFIED
     ev = out.evidence["printed_sign_test"]
     assert ev["2a_failures_at_phi_<_phi*"] > 0 and ev["2a_failures_at_phi_>=_phi*"] == 0 and ev["1a_failures"] == 0
-    assert _status("theorem-5-corrected", out) is Status.VERIFIED
+    assert _status("theorem-5-corrected", out) is Status.CERTIFIED   # its certifying set proves it (issue 13)
     assert out.evidence["dense_grid"]["samples_compared"] > 5000
 
 

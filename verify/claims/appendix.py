@@ -496,7 +496,8 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
     S = cmp["S"]
     counts = [iv[2] for iv in w["intervals"]]
     # the stated shape: 3 positive roots on a (possibly empty) first stretch, 1 after it, nothing else
-    counts_ok = bool(counts) and set(counts) <= {1, 3} and counts == sorted(counts, reverse=True)
+    counts_ok = (bool(counts) and set(counts) <= {1, 3} and counts == sorted(counts, reverse=True)
+                 and w.get("rigorous") is True)   # exact isolation and separation from tan phi_TS
     where = ("F_phi has 3 positive roots on all of (0, phi_TS): phi* = phi_TS" if star is not None and counts[-1] == 3 else
              f"F_phi has 3 positive roots for phi in (0, phi*) and 1 for phi in (phi*, phi_TS), phi* = {star!r}"
              if star is not None else "F_phi has 1 positive root on all of (0, phi_TS): no wedge")
@@ -506,8 +507,14 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
                 f"{float(sp.N(sp.sympify(w['tan_phi_TS']))):.12g}) the counts (exact Sturm at a rational point of each piece) "
                 f"are {[(iv[0][:12], iv[1][:12], iv[2]) for iv in w['intervals']]}: {where}"
                 + (f"; tan phi* = {w['tan_phi_star_value'][:20]} = {w['tan_phi_star']}" if star is not None else "")
-                + "; the discriminant's roots isolated exactly (python-flint, Sturm) and separated from tan phi_TS")
-               if counts_ok else f"root counts {w['intervals']} are not of the stated shape (3 then 1): undecided")
+                + "; the discriminant's roots isolated exactly (python-flint, Sturm) and separated from tan phi_TS. "
+                "Hence, with min R_phi = r_TS(phi) (min-root-is-TS-certificate): where F_phi has 1 positive root it is "
+                "r_TS, so F < 0 iff r < r_TS and the printed (2a) is right; at phi* itself by continuity (F >= 0 beyond "
+                "r_TS for every larger phi); where it has 3 they are simple (F(0) < 0 < F(+inf) makes the positive "
+                "multiplicity odd), F < 0 between the second and the third, above the TS, so (2a) fails there; and "
+                "(1a) holds everywhere, F >= 0 implying r >= r_TS")
+               if counts_ok else f"root counts {w['intervals']} are not of the stated shape (3 then 1), or not rigorous: "
+               "undecided")
     # where the printed sign test is right, on the same samples: (1a) everywhere on (0, phi_TS), (2a) exactly for phi >= phi*
     rot_p, str_p = theorem5_law(S, cmp["x"], cmp["y"])
     ok, c, ph, r = cmp["ok"], cmp["partition"], cmp["phi"], cmp["r"]

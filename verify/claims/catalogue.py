@@ -429,6 +429,9 @@ _claim("theorem-5-corrected", "State-feedback controls of [17] with the root tes
        _CORR, depends=("lemma-10-corrected", "lemma-11", "lemma-4"), corrects="theorem-5", requires_capture=True,
        methods=("dense-grid-vs-partition", "sign-test-where-valid", "phi-star-exact", "min-root-is-TS-certificate",
                 "polar-description-certificate"),
-       expected=V, expected_reason=("the corrected law agrees with the geometric partition at every state of theorem-5's "
-                                    "dense grid (numerical); phi* is exact (discriminant and Sturm counts) and min R_phi = "
-                                    "r_TS is certified by Arb, so the root test is the TS test"), cost=8)
+       certifying=("phi-star-exact", "min-root-is-TS-certificate", "polar-description-certificate"), expected=C,
+       expected_reason=("proved at the given parameters: min R_phi = r_TS (Arb TS certificate) and the polar description "
+                        "of the partition (certified) make the root test the partition wherever Theorem 5 assigns a control "
+                        "((1b), (1c), (2b) are the polar description's barrier clauses); the exact root counts along "
+                        "x = m y (1 positive root above phi*, 3 simple ones below) decide where the printed sign test is "
+                        "right; the dense grid and the sampled sign test are cross-checks"), cost=8)
