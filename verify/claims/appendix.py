@@ -258,8 +258,20 @@ def lemma_10(ctx: Context) -> Outcome:
                         "Lemma 10 as printed (F > 0 => R_R)")
     out.derive(r"\mathrm{Res}", tex(sp.factor(E.resultant)))
     out.derive(r"F(x,y)", tex(E.closed_form))
-    out.derive(r"F(r,\phi)", tex(sp.collect(sp.expand(sp.trigsimp(F_derived)), r)))
+    out.derive(r"F(r,\phi)", tex(_reduced_trig(F_derived)))
     return out
+
+
+def _reduced_trig(F: sp.Expr) -> sp.Expr:
+    """``F(r, phi)`` tidied for display: reduced modulo ``sin^2 + cos^2 = 1`` (cosine to at most the first power), in powers of r.
+
+    Polynomial division, deterministic and fast; ``sp.trigsimp`` on the whole quartic can run for many minutes under
+    some hash seeds (its factorization order depends on them), which once stalled a CI run.
+    """
+    sn, cs = sp.symbols("sn cs")
+    P = sp.expand(F).subs({sp.sin(phi): sn, sp.cos(phi): cs})
+    _, rem = sp.reduced(P, [sn**2 + cs**2 - 1], cs, sn)
+    return sp.collect(sp.expand(rem.subs({sn: sp.sin(phi), cs: sp.cos(phi)})), r)
 
 
 @check("theorem-5")
