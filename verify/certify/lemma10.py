@@ -166,7 +166,10 @@ def ts_segment_certificate(params, max_boxes: int = 100_000, s_range: tuple | No
         time. The default call (no ``s_range``, no ``quartic``) is memoized per exact parameters in the process.
     """
     if s_range is None and quartic is None:
-        return _memoized(f"ts_segment_certificate/{max_boxes}", params,
+        from derivations.printed import quartic_A2
+        # the key carries the printed (A.2) the certificate compares against: a test that alters the printed
+        # formula must not leave its result for the next caller
+        return _memoized(f"ts_segment_certificate/{max_boxes}/{sp.srepr(quartic_A2())}", params,
                          lambda: _ts_segment_certificate(params, max_boxes, None, None))
     return _ts_segment_certificate(params, max_boxes, s_range, quartic)
 
