@@ -5,7 +5,7 @@ PY     := $(VENV)/bin/python
 # reinstall whenever pyproject.toml changes
 STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml 2>/dev/null | cksum | cut -d' ' -f1)
 
-.PHONY: verify test test-fast bench install clean
+.PHONY: verify test test-fast bench atlas install clean
 
 install: $(STAMP)
 
@@ -28,9 +28,14 @@ test: $(STAMP)
 test-fast: $(STAMP)
 	$(MAKE) test PYTEST_ARGS="-m 'not slow'"
 
+## make atlas: the claim atlas (every general claim over a 10x10 (rho_v, rho_d) grid, dask.distributed) -> reports/atlas.json,
+## its maps in reports/figures; the next report shows it. ARGS passes options (for example ARGS="--scheduler tcp://host:8786")
+atlas: $(STAMP)
+	$(PY) -m verify atlas $(ARGS)
+
 ## make bench: reports/bench.json (each fast path against a plain baseline, measured in one run)
 bench: $(STAMP)
 	$(PY) -m verify.bench
 
 clean:
-	rm -rf .cache reports/build reports/figures reports/results.json reports/bench.json reports/proof-check.tex reports/proof-check.pdf reports/*.lock
+	rm -rf .cache reports/build reports/figures reports/results.json reports/atlas.json reports/bench.json reports/proof-check.tex reports/proof-check.pdf reports/*.lock

@@ -14,7 +14,7 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from verify import figures as F  # noqa: E402
 from verify.params import DEFAULTS  # noqa: E402
-from verify.registry import Context  # noqa: E402
+from verify.registry import Context, Status  # noqa: E402
 
 
 def _trajectory(x0: float, y0: float, n: int = 20):
@@ -77,6 +77,15 @@ def _image_partition(p):
     return F.image_partition_figure(p, {"parabolic": UnifiedCamera.parabolic(0.1, 0.3, 0.5)}, detections=200)
 
 
+def _atlas_map(p):
+    rv, rd = (0.1, 0.5, 0.9), (0.2, 0.6, 1.0)
+    status = np.array([["certified", "refuted", "skipped"], ["verified", "failed", "skipped"],
+                       ["error", "refuted", ""]], dtype=object)
+    value = np.array([[0.1, 0.2, np.nan], [0.3, 0.5, np.nan], [np.nan, 0.9, np.nan]])
+    return F.atlas_map_figure(F.AtlasMap("theorem-5", "State-feedback controls", rv, rd, status, value, "phi*", "deg",
+                                         (p.rho_v, p.rho_d), 0.5, {str(s): s.colour for s in Status}))
+
+
 CASES = {
     "singular_surfaces_figure": lambda p: F.singular_surfaces_figure(p),
     "radial_map_figure": lambda p: F.radial_map_figure(),
@@ -97,6 +106,7 @@ CASES = {
     "image_robustness_figure": _robustness,
     "hji_controls_figure": _hji_controls,
     "value_bounds_axis_figure": _axis_bounds,
+    "atlas_map_figure": _atlas_map,
 }
 # drawn only from real HJI solves (three grids, Richardson extrapolation): covered by the pipeline's run
 HEAVY = {"hji_gap_figure"}

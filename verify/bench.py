@@ -450,8 +450,59 @@ def bench_cold_claims() -> Benchmark:
                      f"slowest: {top}")
 
 
+def _atlas_pass(grid, ids, workers: int) -> tuple[dict, float]:
+    """One uncached atlas on a fresh local cluster of ``workers``: the document and the cluster's start-up seconds."""
+    import tempfile
+
+    from .atlas import run_atlas
+    from .engine import DaskEngine
+    t0 = time.perf_counter()
+    with DaskEngine.local(workers) as eng:
+        eng.client.run(lambda: __import__("verify.claims"))   # the workers' imports are start-up, not cells
+        start = time.perf_counter() - t0
+        with tempfile.TemporaryDirectory(prefix="bench-atlas-") as tmp:
+            atlas = run_atlas(grid, ids, eng, cache_dir=None, work_dir=Path(tmp), progress=False)
+    return atlas, start
+
+
+def bench_atlas() -> list[Benchmark]:
+    """The claim atlas on dask.distributed: cells per second with 2 workers against 1 (same grid, no cache), the
+    scheduler's overhead per task against a real task, and the 100 x 100 atlas's projected cost on N workers."""
+    from .atlas import AtlasGrid
+    from .engine import DaskEngine
+    grid, ids = AtlasGrid.regular(3, 3, (0.2, 0.8), (0.3, 1.0)), ("usable-part", "lemma-8", "lemma-11", "theorem-5")
+    one, start1 = _atlas_pass(grid, ids, 1)
+    two, start2 = _atlas_pass(grid, ids, 2)
+    rate1, rate2 = one["timing"]["cells_per_second"], two["timing"]["cells_per_second"]
+    task_s = one["timing"]["task_seconds"] / one["timing"]["tasks"]
+    with DaskEngine.local(2) as eng:
+        n = 400
+        list(eng.map_unordered(_noop, [(f"noop-{k}", (k,)) for k in range(20)]))   # warm the workers
+        t0 = time.perf_counter()
+        list(eng.map_unordered(_noop, [(f"noop-{k}", (k,)) for k in range(20, 20 + n)]))
+        overhead = (time.perf_counter() - t0) / n
+    cell_s = one["timing"]["wall_seconds"] / one["timing"]["cells"]      # one worker: a cell's cost, overhead included
+    efficiency = rate2 / (2 * rate1)
+    proj = {w: 10_000 * cell_s / (w * (efficiency if w > 1 else 1.0)) for w in (1, 2, 8, 32, 128)}
+    text = ", ".join(f"{w} workers {s / 3600:.2f} h" for w, s in proj.items())
+    return [
+        Benchmark("atlas_cells_per_second_2_workers", rate2, "cells/s", rate1, rate2 / rate1,
+                  f"{grid.shape[0]}x{grid.shape[1]} cells x {len(ids)} claims ({', '.join(ids)}), quick, no cache; "
+                  f"baseline = 1 worker; cluster start-up {start1:.1f} s (1) and {start2:.1f} s (2), not counted"),
+        Benchmark("atlas_scheduler_overhead_per_task", overhead, "s", task_s, task_s / overhead,
+                  f"{n} no-op tasks through the scheduler on 2 workers; baseline = the mean atlas task ({task_s:.2f} s)"),
+        Benchmark("atlas_100x100_projection_2_workers", proj[2], "s", proj[1], proj[1] / proj[2],
+                  f"10,000 cells x these claims at {cell_s:.2f} s a cell (1 worker, measured), parallel efficiency "
+                  f"{efficiency:.2f} (measured at 2, assumed beyond): {text}; the default atlas's claims cost more a cell"),
+    ]
+
+
+def _noop(k: int) -> int:
+    return k
+
+
 BENCHMARKS += [bench_ocp_expand, bench_outer_scan, bench_batched_matches, bench_classify_without_margins,
-               bench_cold_claims]
+               bench_cold_claims, bench_atlas]
 
 
 def main(argv: list[str] | None = None) -> int:

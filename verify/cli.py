@@ -1,5 +1,8 @@
 """The command line: ``python -m verify [--only ID ...] [--quick | --thorough] [--params FILE] ...``.
 
+``python -m verify atlas [--grid 10x10] [--only ID ...] [--scheduler ADDRESS] ...`` maps the claims stated for
+general parameters over ``(rho_v, rho_d)`` (:mod:`verify.atlas`; ``python -m verify atlas --help``).
+
 Exit codes
 ----------
 0  every claim ended as the registry expects (a claim skipped because its hypotheses
@@ -23,7 +26,7 @@ from .params import DEFAULTS, GameParameters, ParameterError
 from .registry import REGISTRY, UnknownClaimError, deviates
 from .runner import RunConfig, run_claims, unexpected
 
-__all__ = ["main", "build_parser", "EXIT_OK", "EXIT_DEVIATION", "EXIT_USAGE", "EXIT_ERROR", "EXIT_REPORT"]
+__all__ = ["main", "atlas_main", "build_parser", "build_atlas_parser", "EXIT_OK", "EXIT_DEVIATION", "EXIT_USAGE", "EXIT_ERROR", "EXIT_REPORT"]
 
 EXIT_OK, EXIT_DEVIATION, EXIT_USAGE, EXIT_ERROR, EXIT_REPORT = 0, 1, 2, 3, 4
 _MARK = {"certified": "OK", "verified": "ok", "refuted": "XX", "failed": "??", "error": "!!", "skipped": "--"}
@@ -86,8 +89,89 @@ def _json_lock(path: Path):
     return fh
 
 
+def build_atlas_parser() -> argparse.ArgumentParser:
+    """The parser of ``python -m verify atlas`` (documented in ``README.md``)."""
+    p = argparse.ArgumentParser(prog="python -m verify atlas",
+                                description="Map each claim stated for general parameters over a (rho_v, rho_d) grid, "
+                                "on dask.distributed; writes reports/atlas.json and one status map per claim. Exit 0 "
+                                "when no cell ends in error, 3 otherwise, 2 on bad options.")
+    p.add_argument("--grid", default="10x10", metavar="NVxND", help="cells along rho_v and rho_d (default 10x10)")
+    p.add_argument("--rho-v", nargs=2, type=float, default=(0.1, 0.9), metavar=("LO", "HI"),
+                   help="the rho_v = Ve_max/Vp_max range, 0 < LO <= HI < 1 (default 0.1 0.9)")
+    p.add_argument("--rho-d", nargs=2, type=float, default=(0.1, 1.0), metavar=("LO", "HI"),
+                   help="the rho_d = b/l range, 0 < LO <= HI <= 1 (default 0.1 1.0)")
+    p.add_argument("--ve-fraction", type=float, default=0.5, metavar="F", help="Ve = F Ve_max, 0 < F < 1 (default 0.5)")
+    p.add_argument("--only", nargs="+", metavar="ID", help="map only these general claims (default: all but the heavy "
+                   "value-hji, theorem-4, lemma-2, theorem-2)")
+    p.add_argument("--depth", choices=("quick", "default", "thorough"), default="quick",
+                   help="run depth of every task (default quick)")
+    p.add_argument("--coarse", action="store_true", help="the coarse atlas of `make verify`: 5x5 cells of the cheap "
+                   "claims (overrides --grid and --only)")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="workers of the embedded LocalCluster (default: one per core)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on an existing Dask cluster (tcp://host:port)")
+    p.add_argument("--json", type=Path, metavar="PATH", help="where to write atlas.json (default reports/atlas.json)")
+    p.add_argument("--figures", type=Path, metavar="DIR", help="where the maps go (default reports/figures)")
+    p.add_argument("--no-cache", action="store_true", help="ignore and do not write the result cache")
+    return p
+
+
+def _grid_shape(text: str) -> tuple[int, int]:
+    try:
+        nv, nd = (int(t) for t in text.lower().split("x"))
+    except ValueError:
+        raise ValueError(f"--grid: expected NVxND with two positive integers (for example 10x10), got {text!r}") from None
+    return nv, nd
+
+
+def atlas_main(argv: list[str] | None = None) -> int:
+    """``python -m verify atlas``: run the claim atlas; returns the exit code."""
+    from .atlas import COARSE, AtlasError, AtlasGrid, atlas_claims, default_workers, draw_maps, run_atlas, write_atlas
+    from .engine import DaskEngine, EngineError
+    args = build_atlas_parser().parse_args(argv)
+    try:
+        nv, nd = (5, 5) if args.coarse else _grid_shape(args.grid)
+        grid = AtlasGrid.regular(nv, nd, tuple(args.rho_v), tuple(args.rho_d), args.ve_fraction)
+        ids = atlas_claims(COARSE if args.coarse else args.only)
+        if args.workers is not None and args.scheduler:
+            raise AtlasError("--workers: sets the embedded cluster's size; an existing cluster (--scheduler) has its own")
+        max_workers = max(2, 4 * (os.cpu_count() or 1))
+        if args.workers is not None and not 1 <= args.workers <= max_workers:
+            raise AtlasError(f"--workers: must satisfy 1 <= N <= {max_workers} (4 x the cores), got {args.workers}")
+    except (AtlasError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    json_path = args.json or ROOT / "reports" / "atlas.json"
+    if not _writable(Path(json_path)):
+        print(f"error: --json: cannot write {json_path} (the directory is missing or not writable)", file=sys.stderr)
+        return EXIT_USAGE
+    figure_dir = args.figures or ROOT / "reports" / "figures"
+    try:
+        engine = (DaskEngine.connect(args.scheduler) if args.scheduler
+                  else DaskEngine.local(default_workers() if args.workers is None else args.workers))
+    except EngineError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    with engine:
+        atlas = run_atlas(grid, ids, engine, depth=args.depth,
+                          cache_dir=None if args.no_cache else ROOT / ".cache" / "claims", progress=sys.stderr.isatty())
+    atlas["figures"] = draw_maps(atlas, figure_dir)
+    write_atlas(atlas, json_path)
+    t = atlas["timing"]
+    print(f"atlas: {t['cells']} cells x {len(ids)} claims = {t['tasks']} tasks on {atlas['engine']['workers']} "
+          f"worker(s), {t['wall_seconds']:.1f}s ({t['cache_hits']} cached): "
+          + ", ".join(f"{n} {k}" for k, n in atlas["counts"].items()))
+    for cid, info in atlas["claims"].items():
+        print(f"  {cid:28s} " + ", ".join(f"{n} {k}" for k, n in info["counts"].items()))
+    print(f"atlas: {json_path}")
+    return EXIT_ERROR if atlas["counts"].get("error") else EXIT_OK
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the toolkit; returns the exit code (see the module docstring)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["atlas"]:
+        return atlas_main(argv[1:])
     args = build_parser().parse_args(argv)
     from . import claims  # noqa: F401  (registers the checks)
     if args.list:

@@ -27,7 +27,7 @@ __all__ = [
     "Status", "MethodResult", "Outcome", "Claim", "Context", "HypothesisNotMet",
     "UnknownClaimError", "REGISTRY", "Registry", "check", "summarize",
     "ERRATUM_KINDS", "Erratum", "RecordError", "RunRecord", "deviates", "STATUS_RULE", "ERRATUM_RULE",
-    "REFUTING_KINDS", "erratum_rule_problems", "rule_violations",
+    "REFUTING_KINDS", "erratum_rule_problems", "rule_violations", "KeyFigure", "key_figure",
 ]
 
 
@@ -342,6 +342,36 @@ class Context:
 Check = Callable[[Context], Outcome]
 
 
+@dataclass(frozen=True)
+class KeyFigure:
+    """The one number that sums up a claim's run at one parameter point, for the claim atlas.
+
+    Attributes
+    ----------
+    name : str
+        What the number is, in the paper's terms (``"phi*"``, ``"Omega's area"``).
+    unit : str
+        Its unit (``"deg"``, ``"l^2"``, ``"l/Vp"``), ``""`` for a pure number.
+    read : callable
+        ``read(evidence, params) -> float | None``: the number from the claim's evidence (``None`` where the
+        run does not give one, for example a skipped run).
+    """
+
+    name: str
+    unit: str
+    read: Callable[[Mapping[str, Any], GameParameters], "float | None"]
+
+    def value(self, evidence: Mapping[str, Any], params: GameParameters) -> float | None:
+        """The number for one run, ``None`` if the evidence has none (a reader that fails says so by raising)."""
+        if not evidence:
+            return None
+        v = self.read(evidence, params)
+        if v is None:
+            return None
+        v = float(v)
+        return v if math.isfinite(v) else None
+
+
 @dataclass
 class Claim:
     """A catalogue entry: id, title, the paper's location and statement, dependencies, expectation.
@@ -357,6 +387,8 @@ class Claim:
     default grids cannot decide what its finest ones do (see :meth:`expected_for`).
     ``corrects`` names the claim this one corrects (``CLAIMS.md``, Corrected statements): a claim ``<id>-corrected``
     states the strongest corrected form of the refuted claim ``<id>`` that the evidence supports.
+    ``general`` marks a claim the paper states for general parameters (the claim atlas maps it); ``key_figure``
+    is the number that sums up one of its runs (attached with :func:`key_figure`, beside the check).
     """
 
     id: str
@@ -376,6 +408,8 @@ class Claim:
     pending_detail: str = ""
     cost: float = 1.0   # rough seconds at the default depth: a scheduling hint only (longest work first)
     corrects: str | None = None
+    general: bool = False   # stated for general parameters: the claim atlas maps it over (rho_v, rho_d)
+    key_figure: KeyFigure | None = None
 
     @property
     def run_after(self) -> tuple[str, ...]:
@@ -521,6 +555,17 @@ class Registry:
 
 
 REGISTRY = Registry()
+
+
+def key_figure(claim_id: str, name: str, unit: str = "") -> Callable[[Callable], Callable]:
+    """Decorator: ``fn(evidence, params) -> float | None`` reads the key figure of ``claim_id`` (:class:`KeyFigure`)."""
+    def deco(fn: Callable) -> Callable:
+        claim = REGISTRY[claim_id]
+        if claim.key_figure is not None:
+            raise ValueError(f"claim {claim_id!r} already has a key figure ({claim.key_figure.name})")
+        claim.key_figure = KeyFigure(name, unit, fn)
+        return fn
+    return deco
 
 
 def check(claim_id: str) -> Callable[[Check], Check]:

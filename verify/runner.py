@@ -31,7 +31,7 @@ from .params import GameParameters
 from .registry import (REGISTRY, Claim, Context, Erratum, HypothesisNotMet, MethodResult, Outcome, RecordError, Registry,
                        RunRecord, Status, deviates, erratum_rule_problems, rule_violations, summarize)
 
-__all__ = ["RunConfig", "run_claims", "run_one", "unexpected", "write_json_atomic", "environment", "code_hash",
+__all__ = ["RunConfig", "run_claims", "run_one", "run_cached", "unexpected", "write_json_atomic", "environment", "code_hash",
            "SCHEMA", "ROOT"]
 
 SCHEMA = 1
@@ -238,6 +238,24 @@ def _cache_put(cfg: RunConfig, key: str, record: dict[str, Any]) -> None:
     stored = json.loads(json.dumps(record))   # the digest is of what is read back (int keys become strings)
     RunRecord.from_dict(stored)               # the schema on write, as on read (raises on a malformed record)
     write_json_atomic(Path(cfg.cache_dir) / f"{key}.json", {"record": stored, "digest": _record_digest(stored)})
+
+
+def run_cached(claim_id: str, cfg: RunConfig, code: str, installed: dict[str, str]) -> dict[str, Any]:
+    """One claim's record for ``cfg``: a trusted cached record if there is one, else run here and cached.
+
+    The same cache, key and trust rules as :func:`run_claims` (``code`` is :func:`code_hash`, ``installed`` the
+    package versions, both computed once by the caller). The record's ``cached`` says which it was.
+    """
+    registry = _load_checks()
+    key = _cache_key(claim_id, cfg, code, installed)
+    hit = _cache_get(cfg, key, registry[claim_id], registry)
+    if hit is not None:
+        hit["cached"] = True
+        return hit
+    record = run_one(claim_id, cfg.params, cfg.quick, str(cfg.figure_dir), thorough=cfg.thorough, jobs=cfg.jobs)
+    record["cached"] = False
+    _cache_put(cfg, key, record)
+    return record
 
 
 # ----- the run ------------------------------------------------------------------------------

@@ -12,7 +12,7 @@ from derivations.compare import compare
 from derivations.paths import QUADRANTS, barrier, retro_path, switching, transition_surface
 from derivations.quartic import eliminate_s, polar
 from derivations.symbols import factor_radicands, RHO_V_OF_W, SQRT_1_MINUS_RHO_V2_OF_W, Ve, Vp, b, l, phi, r, rho_d, rho_v, s, tau
-from ..registry import Context, Outcome, Status, check
+from ..registry import Context, Outcome, Status, check, key_figure
 from .geometry import barrier_phase_diagram
 from .partition import _dense_samples, quartic_sign_is_reliable, sign_property_outcome, theorem5_law, theorem5_outcome
 from ._common import add_comparisons, facts_method, identity_method, is_zero, tex
@@ -566,3 +566,25 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
     if cert["proven"]:
         out.evidence["root_test_is_TS_test"] = "min R_phi = r_TS(phi) for every phi in [0, phi_TS] (the Arb certificate)"
     return out
+
+
+# ----- key figures for the claim atlas (verify.atlas) ---------------------------------------------------------------
+@key_figure("theorem-5", "phi*", "deg")
+def _phi_star(evidence, params):
+    """The wedge angle phi* below which F_phi has extra roots (Theorem 5's sign test fails there)."""
+    phi = (evidence.get("extra_roots") or {}).get("phi_star")
+    return None if phi is None else math.degrees(phi)
+
+
+@key_figure("lemma-7", "tan(S)/rho_d - rho_v")
+def _barrier_margin(evidence, params):
+    """How far the barrier is from closing (Lemma 7): positive where it stays open."""
+    at = evidence.get("at_parameters") or {}
+    return None if "tan_S_over_rho_d" not in at else at["tan_S_over_rho_d"] - at["rho_v"]
+
+
+@key_figure("lemma-11", "r_B(phi_TS)", "l")
+def _barrier_radius_at_ts(evidence, params):
+    """The barrier radius where the TS ends (Eq. (A.3))."""
+    at = evidence.get("at_parameters") or {}
+    return None if "r_B(phi_TS)" not in at else at["r_B(phi_TS)"] / params.l

@@ -51,8 +51,18 @@ def _claim(id, title, location, statement, section, depends=(), methods=(), expe
                        expected_reason=expected_reason, requires=("capture",) if requires_capture else (),
                        pending=tuple(pending), certifying=tuple(certifying), expected_at=tuple(expected_at),
                        pending_detail=pending_detail, cost=float(cost if cost is not None else _COSTS.get(id, 1.0)),
-                       corrects=corrects))
+                       corrects=corrects, general=id in GENERAL))
 
+
+#: the claims the paper states for general parameters (Sections 4, 5 and 6.2-6.3's partition-based results, the
+#: Appendix), and the toolkit's own statements about the game's value and corrections: the claim atlas maps these over
+#: (rho_v, rho_d). Left out: the symbolic model (no parameter), and the camera's claims, which depend on the mirror, not
+#: on the speed and length ratios.
+GENERAL = ("usable-part", "table-1", "universal-surface", "dispersal-surface", "partition-ocp", "lemma-1", "eq-9",
+           "remark-2", "theorem-1", "corollary-1", "proposition-1", "proposition-2", "lemma-2", "theorem-2",
+           "observation-6-2", "lemma-4", "theorem-3", "theorem-4", "lemma-5", "lemma-6", "lemma-7", "lemma-8", "lemma-9",
+           "lemma-10", "lemma-11", "theorem-5", "value-hji", "value-bounds", "partition-ocp-corrected",
+           "universal-surface-corrected", "proposition-1-corrected", "lemma-10-corrected", "theorem-5-corrected")
 
 #: rough seconds of the heavy checks at the default depth on 2 cores (measured; see the README's timing table): the
 #: runner starts the longest chains first. A hint for scheduling only; a run's own timings (the cache) take over.

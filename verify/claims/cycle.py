@@ -15,7 +15,7 @@ from ..game import Partition, Region
 from ..game.cycle import Cycle, CycleError, cycle_starts, find_cycle, period_states, play_cycles, search_cycle_cached
 from ..game.strategies import InstantaneousPartitionStrategy, PartitionStrategy
 from ..params import DEFAULTS, GameParameters
-from ..registry import Context, Outcome, Status, check
+from ..registry import Context, Outcome, Status, check, key_figure
 
 __all__ = ["lemma_2", "theorem_2", "controls_by_region", "witness_search"]
 
@@ -540,3 +540,11 @@ def _crossing_map(p: GameParameters, step: float) -> dict:
             "admitting_box": ([float(X[ok].min()), float(X[ok].max()), float(Y[ok].min()), float(Y[ok].max())]
                               if ok.any() else None),
             "simulator_failures": sum("simulator failed" in r.reason for r in res)}
+
+
+# ----- key figures for the claim atlas (verify.atlas) ---------------------------------------------------------------
+@key_figure("lemma-2", "period of the cycle", "l/Vp")
+def _cycle_period(evidence, params):
+    """The period of the two-arc cycle found (the start of largest margin)."""
+    t = evidence.get("period")
+    return None if t is None else t * params.Vp_max / params.l

@@ -13,7 +13,7 @@ from derivations.paths import barrier
 from derivations.quartic import eliminate_s, polar
 from derivations.symbols import Ve, Vp, b, d, d_fv, l, phi, psi, r, xi, z0
 from ..figures import radial_map_figure
-from ..registry import Context, Outcome, check
+from ..registry import Context, Outcome, check, key_figure
 from .partition import roots_outcome
 from ._common import add_comparisons, facts_method, identity_method, is_zero, tex
 
@@ -360,3 +360,29 @@ def lemma_4(ctx: Context) -> Outcome:
     out.figures.append(ctx.save_figure(fig10_roots_figure(ctx.params), "fig10_roots",
                                             caption="Fig. 10 and Observation 6.2: the TS, the zero set of the quartic (A.2), and the positive roots of F_phi on two rays."))
     return out
+
+
+# ----- key figures for the claim atlas (verify.atlas) ---------------------------------------------------------------
+def _margins(node):
+    """Every ``min_lower_bound`` of a proven branch-and-bound certificate inside ``node``."""
+    if isinstance(node, dict):
+        if node.get("verdict") is True and isinstance(node.get("min_lower_bound"), (int, float)):
+            yield node["min_lower_bound"]
+        for v in node.values():
+            yield from _margins(v)
+    elif isinstance(node, list):
+        for v in node:
+            yield from _margins(v)
+
+
+@key_figure("observation-6-2", "smallest certified margin")
+def _smallest_margin(evidence, params):
+    """The smallest lower bound a proven box of the 2d and TS-segment certificates reached."""
+    found = list(_margins({k: evidence.get(k) for k in ("arb_certificate_2d", "ts_segment_certificate")}))
+    return min(found) if found else None
+
+
+@key_figure("lemma-4", "worst |min root - r_TS| / r_TS")
+def _min_root_gap(evidence, params):
+    """The largest relative distance between the smallest root of F_phi and the TS radius (sampled)."""
+    return evidence.get("worst_relative_gap_min_root_vs_r_TS")

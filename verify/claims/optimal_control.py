@@ -18,7 +18,7 @@ import numpy as np
 from ..game import Synthesis
 from ..ocp import is_turn_tie, solve_batch, structured_min_time
 from ..params import GameParameters
-from ..registry import Context, Outcome, Status, check
+from ..registry import Context, Outcome, Status, check, key_figure
 from ._common import variant_parameters
 
 __all__ = ["variant_parameters", "partition_label", "lower_bound", "classify_bound", "classify_first_action",
@@ -1016,3 +1016,18 @@ def costate_outcome(out: Outcome, ctx: Context) -> None:
                f"error {max(errs) if errs else float('nan'):.2e} (tolerance {tol:g}, the grid resolution of the switch)"
                + (f"; {len(excluded)} sampled state(s) excluded (line bound off the synthesis, or a tie of the two turns)"
                   if excluded else ""))
+
+
+# ----- key figures for the claim atlas (verify.atlas) ---------------------------------------------------------------
+@key_figure("universal-surface", "evader's gain on the y-axis", "l/Vp")
+def _axis_gain(evidence, params):
+    """The largest excess of the evader's best straight line over the US value on the y-axis beyond y_c."""
+    gains = [s["gain"] for s in evidence.get("states", []) if s.get("gain") is not None]
+    return max(gains) * params.Vp_max / params.l if gains else None
+
+
+@key_figure("partition-ocp", "worst Region III gap L - V", "l/Vp")
+def _region_iii_gap(evidence, params):
+    """The largest excess of the evader's line bound over the synthesized value in Region III."""
+    iii = (evidence.get("by_stratum") or {}).get("III") or {}
+    return None if iii.get("max_gap") is None else iii["max_gap"] * params.Vp_max / params.l

@@ -14,7 +14,7 @@ from ..game import Partition, Synthesis
 from ..game.simulate import Match, simulate, simulate_matches, simulate_one, simulate_reference
 from ..game.strategies import EvaderStrategy, PartitionStrategy, StraightLineEvader
 from ..ocp import best_reply_scan, general_min_time, solve_batch
-from ..registry import Context, HypothesisNotMet, Outcome, Status, check
+from ..registry import Context, HypothesisNotMet, Outcome, Status, check, key_figure
 
 __all__ = ["polar_grid", "region_margins", "section5_speeds", "between_partitions"]
 
@@ -708,3 +708,18 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
                                f"{len(rows)} states (where L reaches J and U <= J + {tol_u:g}); elsewhere the HJI value "
                                "alone speaks for it")
     return out
+
+
+# ----- key figures for the claim atlas (verify.atlas) ---------------------------------------------------------------
+@key_figure("corollary-1", "Omega's area at Ve", "l^2")
+def _omega_area(evidence, params):
+    """The area of Omega (states where Pi_P(Ve) captures strictly earlier) at the game's Ve, all quadrants."""
+    rows = [r for r in evidence.get("speeds", []) if math.isclose(r.get("Ve", math.nan), params.Ve, rel_tol=1e-12)]
+    return rows[0]["area_omega_x4"] / params.l ** 2 if rows and rows[0].get("area_omega_x4") is not None else None
+
+
+@key_figure("theorem-1", "time saved by Pi_P(Ve)", "l/Vp")
+def _time_saved(evidence, params):
+    """How much earlier Pi_P(Ve) captures than Pi_P(Ve_max) in Theorem 1's scenario."""
+    t = evidence.get("time_saved")
+    return None if t is None else t * params.Vp_max / params.l

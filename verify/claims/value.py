@@ -16,7 +16,7 @@ from ..game import SingularSurfaces, Synthesis
 from ..game import hji
 from ..game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
 from ..params import GameParameters
-from ..registry import Context, Outcome, Status, check
+from ..registry import Context, Outcome, Status, check, key_figure
 from ._common import variant_parameters
 
 __all__ = ["bounds_states", "filippov_stall", "axis_structure", "line_candidate"]
@@ -463,3 +463,12 @@ def value_bounds(ctx: Context) -> Outcome:
     else:
         out.evidence["axis_figure"] = "no states on the y-axis inside the box (y_c beyond it at both speeds)"
     return out
+
+
+# ----- key figures for the claim atlas (verify.atlas) ---------------------------------------------------------------
+@key_figure("value-bounds", "worst gap lower - synthesis", "l/Vp")
+def _worst_lower_gap(evidence, params):
+    """The largest excess of the rigorous-up-to-reply lower bound on the value over the synthesis."""
+    gaps = [s["lower"] - s["synthesis"] for s in evidence.get("states", [])
+            if s.get("lower") is not None and s.get("synthesis") is not None]
+    return max(gaps) * params.Vp_max / params.l if gaps else None

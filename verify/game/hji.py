@@ -280,7 +280,9 @@ def _run_worker(jobs: list[tuple[GridSpec, Path]], progress: bool) -> None:
 
 def solve_fields(specs: Sequence[GridSpec], progress: bool = True, cache: bool = True) -> list[CaptureTimeField]:
     """The fields of ``specs``, from the cache or solved together in one fresh interpreter (JAX never enters this
-    process). A lock per field keeps two processes from solving the same one."""
+    process). A lock per field keeps two processes from solving the same one. ``VERIFY_PROGRESS=0`` in the
+    environment turns the solver's progress bars off (the atlas's workers set it: their bars would interleave)."""
+    progress = progress and os.environ.get("VERIFY_PROGRESS", "1") != "0"
     CACHE_DIR.mkdir(parents=True, exist_ok=True)
     keys = [s.key() for s in specs]
     paths = [CACHE_DIR / f"{k}.npz" for k in keys]

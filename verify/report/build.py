@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import tex as _tex
+from .atlas import load_atlas
 from .render import render_tex
 
 __all__ = ["BuildResult", "build_pdf", "build_report"]
@@ -160,7 +161,7 @@ def build_pdf(tex_path: Path, timeout: float = 300) -> BuildResult:
 
 
 def build_report(results_path: Path, figure_dir: Path, out_tex: Path, pdf: bool = True,
-                 auto_install_tex: bool = False) -> BuildResult:
+                 auto_install_tex: bool = False, atlas_path: Path | None = None) -> BuildResult:
     """Read results.json, render the .tex and, if asked, build the PDF.
 
     Parameters
@@ -176,6 +177,8 @@ def build_report(results_path: Path, figure_dir: Path, out_tex: Path, pdf: bool 
     auto_install_tex : bool, optional
         Install TeX with apt-get when it is missing and we are root (see
         :func:`verify.report.tex.ensure_tex`).
+    atlas_path : Path, optional
+        The claim atlas to show (default ``atlas.json`` beside ``results_path``, if there is one).
 
     Returns
     -------
@@ -195,7 +198,8 @@ def build_report(results_path: Path, figure_dir: Path, out_tex: Path, pdf: bool 
     results = json.loads(Path(results_path).read_text(encoding="utf-8"))
     if results.get("schema") != 1:
         raise ValueError(f"{results_path}: results schema {results.get('schema')!r} is not supported (expected 1)")
-    tex_path = render_tex(results, Path(figure_dir), Path(out_tex))
+    atlas = load_atlas(Path(atlas_path) if atlas_path else Path(results_path).with_name("atlas.json"))
+    tex_path = render_tex(results, Path(figure_dir), Path(out_tex), atlas=atlas)
     if not pdf:
         return BuildResult(None, True, f"wrote {tex_path}", [])
     available, message = _tex.ensure_tex(auto_install_tex)

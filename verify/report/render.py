@@ -27,6 +27,7 @@ from pathlib import Path
 import jinja2
 
 from .context import template_context
+from .atlas import atlas_context
 from .escape import (caption_text, claim_label, derivation_label, format_number, heading, latex_escape, safe_math,
                      verbatim)
 from .evidence import format_value, render_evidence
@@ -90,7 +91,7 @@ def _environment() -> jinja2.Environment:
     return env
 
 
-def render_tex(results: dict, figure_dir: Path, out_tex: Path) -> Path:
+def render_tex(results: dict, figure_dir: Path, out_tex: Path, atlas: dict | None = None) -> Path:
     """Render results (the parsed results.json dict) to a .tex file.
 
     Figures are referenced relative to out_tex's directory.
@@ -107,6 +108,9 @@ def render_tex(results: dict, figure_dir: Path, out_tex: Path) -> Path:
         name (``% # { } \\ & $ ~ ^``), is replaced by a note.
     out_tex : Path
         Where to write the LaTeX source; its directory is created.
+    atlas : dict, optional
+        The parsed ``atlas.json`` (:mod:`verify.atlas`): its section and the executive summary's parameter ranges;
+        ``None`` says in the report that no atlas was computed.
 
     Returns
     -------
@@ -116,6 +120,7 @@ def render_tex(results: dict, figure_dir: Path, out_tex: Path) -> Path:
     out_tex = Path(out_tex)
     out_tex.parent.mkdir(parents=True, exist_ok=True)
     ctx = template_context(results, Path(figure_dir), out_tex.parent)
+    ctx["atlas"] = atlas_context(atlas, Path(figure_dir), out_tex.parent)
     text = _environment().get_template(TEMPLATE_NAME).render(**ctx).lstrip("\n")
     tmp = out_tex.with_name(out_tex.name + ".tmp")
     tmp.write_text(text, encoding="ascii", errors="replace")

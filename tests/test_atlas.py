@@ -1,0 +1,153 @@
+"""The claim atlas on dask.distributed: equal to serial runs, robust to a killed worker, cached, and strict on options."""
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+from verify.atlas import (AtlasError, AtlasGrid, _primary, atlas_claims, map_data, run_atlas, run_cell, status_counts)
+from verify.cli import atlas_main
+from verify.registry import REGISTRY
+from verify.runner import code_hash
+
+#: cheap general claims with a key figure or a parameter-dependent verdict (one skips where the barrier closes)
+CLAIMS = ("lemma-8", "theorem-5")
+GRID = AtlasGrid.regular(3, 3, (0.2, 0.9), (0.3, 1.0))
+
+
+def _verdicts(atlas):
+    """What must not depend on the engine, the workers or the cache: per cell and claim, status, reason, methods and
+    key figure."""
+    return {(c["rho_v"], c["rho_d"], cid): (r["status"], r["reason"], r["methods"], r["key_figure"])
+            for c in atlas["cells"] for cid, r in c["results"].items()}
+
+
+@pytest.fixture(scope="module")
+def engine():
+    from verify.engine import DaskEngine
+    with DaskEngine.local(2) as eng:
+        yield eng
+
+
+@pytest.fixture(scope="module")
+def reference(engine, tmp_path_factory):
+    cache = tmp_path_factory.mktemp("atlas-cache")
+    atlas = run_atlas(GRID, CLAIMS, engine, cache_dir=cache, progress=False)
+    return atlas, cache
+
+
+def test_the_grid_and_its_parameters():
+    g = AtlasGrid.regular(10, 10)
+    assert g.shape == (10, 10) and g.rho_v[0] == 0.1 and g.rho_v[-1] == 0.9 and g.rho_d[-1] == 1.0
+    p = g.params(0.5, 0.75)
+    assert (p.l, p.Vp_max, p.b, p.Ve_max, p.Ve) == (1.0, 1.0, 0.75, 0.5, 0.25)
+    assert len(g.cells()) == 100
+
+
+@pytest.mark.parametrize("kwargs, option", [
+    (dict(n_v=0), "--grid"), (dict(n_d=2.5), "--grid"), (dict(rho_v=(0.0, 0.5)), "--rho-v"),
+    (dict(rho_v=(0.5, 1.0)), "--rho-v"), (dict(rho_d=(0.5, 1.1)), "--rho-d"), (dict(rho_d=(0.8, 0.4)), "--rho-d"),
+    (dict(ve_fraction=1.0), "--ve-fraction"), (dict(ve_fraction=-0.1), "--ve-fraction")])
+def test_bad_grid_options_are_rejected_naming_the_option(kwargs, option):
+    with pytest.raises(AtlasError, match=option):
+        AtlasGrid.regular(**kwargs)
+
+
+@pytest.mark.parametrize("argv, option", [
+    (["--grid", "ten"], "--grid"), (["--grid", "0x3"], "--grid"), (["--rho-v", "0.5", "1.5"], "--rho-v"),
+    (["--only", "eq-1"], "--only"), (["--only", "no-such-claim"], "--only"), (["--ve-fraction", "2"], "--ve-fraction"),
+    (["--workers", "0"], "--workers")])
+def test_the_command_rejects_bad_options_without_a_traceback(argv, option, capsys, tmp_path):
+    assert atlas_main(argv + ["--json", str(tmp_path / "a.json")]) == 2
+    err = capsys.readouterr().err
+    assert option in err and "Traceback" not in err
+    assert not (tmp_path / "a.json").exists()
+
+
+def test_an_unreachable_scheduler_fails_fast_with_a_clear_message(capsys, tmp_path):
+    t0 = time.perf_counter()
+    code = atlas_main(["--scheduler", "tcp://127.0.0.1:9", "--grid", "2x2", "--only", "lemma-7",
+                       "--json", str(tmp_path / "a.json")])
+    took = time.perf_counter() - t0
+    err = capsys.readouterr().err
+    assert code == 2 and "--scheduler" in err and "127.0.0.1:9" in err and "Traceback" not in err
+    assert took < 30, f"took {took:.1f} s to give up"
+
+
+def test_the_default_claims_are_general_and_the_heavy_ones_are_opt_in():
+    ids = atlas_claims()
+    assert ids and all(REGISTRY[c].general for c in ids)
+    assert not {"value-hji", "theorem-4"} & set(ids)
+    assert "eq-1" not in [c.id for c in REGISTRY if c.general]   # no parameter: nothing to map
+
+
+def test_an_atlas_equals_the_per_cell_serial_runs(reference):
+    atlas, _ = reference
+    from verify._io import versions
+    code, installed = code_hash(), versions()
+    serial = {}
+    for _i, _j, v, d in GRID.cells():
+        p = GRID.params(v, d)
+        for cid in CLAIMS:
+            r = run_cell(cid, _primary(p), "quick", str(p.b), None, code, installed)
+            serial[(v, d, cid)] = (r["status"], r["reason"], r["methods"], r["key_figure"])
+    assert _verdicts(atlas) == serial
+    assert len(atlas["cells"]) == 9 and atlas["timing"]["tasks"] == 18
+    assert atlas["counts"] == status_counts(r[0] for r in serial.values())
+    assert "error" not in atlas["counts"]
+    # the barrier closes at (0.9, 1.0): theorem-5 assumes capture from everywhere and is skipped with the reason
+    top = next(c for c in atlas["cells"] if c["rho_v"] == 0.9 and c["rho_d"] == 1.0)
+    assert top["barrier_closes"] and top["results"]["theorem-5"]["status"] == "skipped"
+    assert "barrier closes" in top["results"]["theorem-5"]["reason"]
+    # the key figure is phi* in degrees, where theorem-5 ran
+    ran = [c["results"]["theorem-5"]["key_figure"] for c in atlas["cells"] if not c["barrier_closes"]]
+    assert all(k is not None and 0 < k < 90 for k in ran)
+    m = map_data(atlas, "theorem-5")
+    assert m.status.shape == (3, 3) and m.value_name == "phi*"
+
+
+def test_a_second_run_is_served_from_the_cache(engine, reference):
+    atlas, cache = reference
+    again = run_atlas(GRID, CLAIMS, engine, cache_dir=cache, progress=False)
+    assert again["timing"]["cache_hits"] == again["timing"]["tasks"] == 18
+    assert _verdicts(again) == _verdicts(atlas)
+
+
+def test_a_killed_worker_loses_no_result(engine, reference, tmp_path):
+    atlas, _ = reference
+    killed = []
+
+    def kill_one_busy_worker():
+        deadline = time.time() + 60
+        while time.time() < deadline and not killed:
+            busy = [w for w, tasks in engine.client.processing().items() if tasks]
+            if busy:
+                pid = engine.worker_pids()[busy[0]]
+                os.kill(pid, signal.SIGKILL)
+                killed.append(pid)
+                return
+            time.sleep(0.05)
+
+    killer = threading.Thread(target=kill_one_busy_worker, daemon=True)
+    killer.start()
+    again = run_atlas(GRID, CLAIMS, engine, cache_dir=tmp_path / "cache", progress=False)
+    killer.join(5)
+    assert killed, "no worker was busy to be killed"
+    assert _verdicts(again) == _verdicts(atlas)
+    assert "error" not in again["counts"]
+
+
+def test_the_atlas_command_on_an_existing_cluster_writes_the_document_and_its_maps(engine, tmp_path):
+    out, figs = tmp_path / "atlas.json", tmp_path / "figs"
+    address = engine.cluster.scheduler_address
+    assert atlas_main(["--grid", "2x2", "--only", "lemma-7", "--scheduler", address, "--json", str(out),
+                       "--figures", str(figs), "--no-cache"]) == 0
+    import json
+    atlas = json.loads(out.read_text())
+    assert atlas["kind"] == "claim-atlas" and atlas["schema"] == 1
+    assert atlas["engine"]["scheduler"] == address and atlas["engine"]["workers"] == 2
+    assert atlas["figures"] == {"lemma-7": "atlas-lemma-7.pdf"} and (figs / "atlas-lemma-7.pdf").is_file()
+    assert atlas["claims"]["lemma-7"]["counts"] == {"certified": 4}
