@@ -127,9 +127,9 @@ def test_partition_corrected_decides_and_fails_on_a_perturbed_synthesis():
     broken = [dict(r, synthesis_value=r["synthesis_value"] + 1e-3) if r["stratum"] == "I" else r for r in _agreeing_rows()]
     verdicts = {n: s for n, s, _ in oc.decide_corrected(oc.classify_rows(broken), _CONFIRM)}
     assert verdicts["agreement"] is Status.FAILED
-    # V perturbed downward beside the DS (a bound now above V where the statement says none is)
+    # V perturbed downward beside the DS (a bound now above V where the statement says none is): a counterexample
     broken = [dict(r, synthesis_value=3.0) if r["stratum"] == "beside DS" else r for r in _agreeing_rows()]
-    assert {n: s for n, s, _ in oc.decide_corrected(oc.classify_rows(broken), _CONFIRM)}["agreement"] is Status.FAILED
+    assert {n: s for n, s, _ in oc.decide_corrected(oc.classify_rows(broken), _CONFIRM)}["agreement"] is Status.REFUTED
     # Region III with a line that only ties V: later capture no longer shown
     broken = [dict(r, ocp_value=5.0, general_T=5.0) if r["stratum"] == "III" else r for r in _agreeing_rows()]
     assert {n: s for n, s, _ in oc.decide_corrected(oc.classify_rows(broken), _CONFIRM)}["later-capture"] is Status.FAILED

@@ -36,9 +36,9 @@ DEPTHS = ("quick", "default", "thorough")
 #: (the cycle search), whose cost dominates.
 HEAVY = ("value-hji", "theorem-4", "lemma-2", "theorem-2")
 
-#: the coarse atlas of `make verify` (5 x 5 cells): cheap claims with a key figure or a parameter-dependent verdict
-COARSE = ("usable-part", "universal-surface", "lemma-7", "lemma-8", "lemma-9", "lemma-11", "theorem-5",
-          "lemma-10-corrected", "theorem-5-corrected")
+#: the coarse atlas of `make verify` (5 x 5 cells, about 40 s on 2 cores): the cheapest general claims, among them
+#: one refuted (theorem-5, with its key figure phi*) and one skipped where the barrier closes
+COARSE = ("usable-part", "lemma-7", "lemma-8", "lemma-9", "lemma-11", "theorem-5", "lemma-10-corrected")
 
 
 class AtlasError(ValueError):

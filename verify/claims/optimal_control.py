@@ -524,7 +524,8 @@ def decide_corrected(rows: list[dict], confirm: list[dict]) -> list[tuple[str, S
     * ``first-action``: no first-action class ``disagree`` in any stratum.
 
     A part that its evidence does not support is ``failed``, with the states that break it; an outer maximization
-    that found a worse line than IPOPT's makes ``agreement`` undecided (a missed heading lowers L).
+    that found a worse line than IPOPT's makes ``agreement`` undecided (a missed heading lowers L). A line bound above
+    V in the agreement strata or beside the DS refutes ``agreement``: the value exceeds V where (a) says it does not.
     """
     _, short = _outer_check(confirm)
     out = []
@@ -549,7 +550,9 @@ def decide_corrected(rows: list[dict], confirm: list[dict]) -> list[tuple[str, S
         detail += f"; above V: {w(over)}"
     if short:
         detail += f"; undecided: the scan found a worse line than IPOPT at {len(short)} confirmation state(s)"
-    out.append(("agreement", Status.VERIFIED if ok else Status.FAILED, detail))
+    # a line bound above V where the statement says none is, is a counterexample (a lower bound counts that way);
+    # one below V only leaves the agreement unconfirmed
+    out.append(("agreement", Status.REFUTED if over else Status.VERIFIED if ok else Status.FAILED, detail))
     not_above = [r for r in later if r["bound"] != "above"]
     gaps = [r["gap"] for r in later if r["bound"] == "above"]
     detail = (f"{len(later) - len(not_above)} of {len(later)} states of {', '.join(LATER_STRATA)}: the evader's best line "
