@@ -15,8 +15,10 @@ $(STAMP): pyproject.toml
 	rm -f $(VENV)/.installed-*
 	touch $@
 
-## make verify: run every claim, write reports/results.json, the figures and reports/proof-check.pdf
+## make verify: the coarse claim atlas (5x5 cells of the cheapest general claims, reports/atlas-coarse.json; its failure
+## does not stop the run), then every claim: reports/results.json, the figures and reports/proof-check.pdf
 verify: $(STAMP)
+	-$(PY) -m verify atlas --coarse --json reports/atlas-coarse.json
 	$(PY) -m verify --install-tex $(ARGS)
 
 ## make test: ruff (pyproject's [tool.ruff]), then the test suite, including a quick end-to-end pipeline (pytest's "no tests" exit 5 fails)
@@ -38,4 +40,4 @@ bench: $(STAMP)
 	$(PY) -m verify.bench
 
 clean:
-	rm -rf .cache reports/build reports/figures reports/results.json reports/atlas.json reports/bench.json reports/proof-check.tex reports/proof-check.pdf reports/*.lock
+	rm -rf .cache reports/build reports/figures reports/results.json reports/atlas.json reports/atlas-coarse.json reports/bench.json reports/proof-check.tex reports/proof-check.pdf reports/*.lock

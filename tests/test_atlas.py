@@ -151,3 +151,26 @@ def test_the_atlas_command_on_an_existing_cluster_writes_the_document_and_its_ma
     assert atlas["engine"]["scheduler"] == address and atlas["engine"]["workers"] == 2
     assert atlas["figures"] == {"lemma-7": "atlas-lemma-7.pdf"} and (figs / "atlas-lemma-7.pdf").is_file()
     assert atlas["claims"]["lemma-7"]["counts"] == {"certified": 4}
+
+
+def test_the_report_shows_the_latest_atlas_and_says_when_there_is_none(reference, tmp_path):
+    import json
+
+    from verify.atlas import draw_maps
+    from verify.report.atlas import latest_atlas
+    from verify.report.render import render_tex
+    atlas, _ = reference
+    figs = tmp_path / "figs"
+    doc = dict(atlas, figures=draw_maps(atlas, figs))
+    none = render_tex({"schema": 1, "claims": {}}, figs, tmp_path / "none.tex").read_text()
+    assert "No claim atlas was found" in none and "\\section{The claim atlas}" not in none
+    tex = render_tex({"schema": 1, "claims": {}}, figs, tmp_path / "a.tex", atlas=doc).read_text()
+    assert "\\section{The claim atlas}" in tex and "atlas-theorem-5.pdf" in tex and "atlas-lemma-8.pdf" in tex
+    assert "3\\,$\\times$\\,3" in tex and "certified in 9 of 9 cells" in tex   # lemma-8 holds at every cell
+    # the latest finished atlas wins, whichever file holds it
+    old = dict(doc, finished="2000-01-01T00:00:00+00:00", depth="thorough")
+    (tmp_path / "atlas.json").write_text(json.dumps(old))
+    (tmp_path / "atlas-coarse.json").write_text(json.dumps(doc))
+    assert latest_atlas([tmp_path / "atlas.json", tmp_path / "atlas-coarse.json"])["depth"] == "quick"
+    (tmp_path / "atlas-coarse.json").write_text("[]")   # not an atlas: passed over
+    assert latest_atlas([tmp_path / "atlas.json", tmp_path / "atlas-coarse.json"])["depth"] == "thorough"

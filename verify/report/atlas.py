@@ -13,7 +13,10 @@ from typing import Any, Mapping
 
 from .context import _figures
 
-__all__ = ["atlas_context", "load_atlas"]
+__all__ = ["atlas_context", "load_atlas", "latest_atlas", "ATLAS_FILES"]
+
+#: the atlas documents a report looks for beside ``results.json``: ``make atlas``'s and ``make verify``'s coarse one
+ATLAS_FILES = ("atlas.json", "atlas-coarse.json")
 
 _ORDER = ("certified", "verified", "refuted", "failed", "error", "skipped")
 
@@ -27,6 +30,12 @@ def load_atlas(path: Path) -> dict[str, Any] | None:
     if not (isinstance(data, dict) and data.get("kind") == "claim-atlas" and data.get("schema") == 1):
         return None
     return data
+
+
+def latest_atlas(paths) -> dict[str, Any] | None:
+    """The most recently finished of the atlas documents at ``paths`` (those missing or invalid are passed over)."""
+    found = [a for a in (load_atlas(p) for p in paths) if a is not None]
+    return max(found, key=lambda a: str(a.get("finished") or ""), default=None)
 
 
 def _span(lo: float, hi: float) -> str:

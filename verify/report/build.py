@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import tex as _tex
-from .atlas import load_atlas
+from .atlas import ATLAS_FILES, latest_atlas, load_atlas
 from .render import render_tex
 
 __all__ = ["BuildResult", "build_pdf", "build_report"]
@@ -178,7 +178,8 @@ def build_report(results_path: Path, figure_dir: Path, out_tex: Path, pdf: bool 
         Install TeX with apt-get when it is missing and we are root (see
         :func:`verify.report.tex.ensure_tex`).
     atlas_path : Path, optional
-        The claim atlas to show (default ``atlas.json`` beside ``results_path``, if there is one).
+        The claim atlas to show (default: the latest finished of ``atlas.json`` and ``atlas-coarse.json`` beside
+        ``results_path``, if there is one).
 
     Returns
     -------
@@ -198,7 +199,8 @@ def build_report(results_path: Path, figure_dir: Path, out_tex: Path, pdf: bool 
     results = json.loads(Path(results_path).read_text(encoding="utf-8"))
     if results.get("schema") != 1:
         raise ValueError(f"{results_path}: results schema {results.get('schema')!r} is not supported (expected 1)")
-    atlas = load_atlas(Path(atlas_path) if atlas_path else Path(results_path).with_name("atlas.json"))
+    atlas = (load_atlas(Path(atlas_path)) if atlas_path else
+             latest_atlas(Path(results_path).with_name(n) for n in ATLAS_FILES))
     tex_path = render_tex(results, Path(figure_dir), Path(out_tex), atlas=atlas)
     if not pdf:
         return BuildResult(None, True, f"wrote {tex_path}", [])
