@@ -174,3 +174,12 @@ def test_the_report_shows_the_latest_atlas_and_says_when_there_is_none(reference
     assert latest_atlas([tmp_path / "atlas.json", tmp_path / "atlas-coarse.json"])["depth"] == "quick"
     (tmp_path / "atlas-coarse.json").write_text("[]")   # not an atlas: passed over
     assert latest_atlas([tmp_path / "atlas.json", tmp_path / "atlas-coarse.json"])["depth"] == "thorough"
+
+
+def test_a_corrected_statement_runs_after_its_claim_in_the_same_cell(engine, tmp_path):
+    """Tasks of one cell keep the claims' run_after order (the engine's dependencies); at the paper's point the
+    statuses are the pipeline's: lemma-10 refuted, its corrected statement certified."""
+    grid = AtlasGrid.regular(1, 1, (0.6, 0.6), (0.75, 0.75))
+    atlas = run_atlas(grid, ("lemma-10-corrected", "lemma-10"), engine, cache_dir=tmp_path / "c", progress=False)
+    res = atlas["cells"][0]["results"]
+    assert res["lemma-10"]["status"] == "refuted" and res["lemma-10-corrected"]["status"] == "certified"

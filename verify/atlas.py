@@ -31,10 +31,12 @@ __all__ = ["AtlasGrid", "AtlasError", "HEAVY", "COARSE", "atlas_claims", "map_da
 SCHEMA = 1
 DEPTHS = ("quick", "default", "thorough")
 
-#: the claims `make atlas` maps unless --only says otherwise: the general ones whose quick run costs seconds. Left
-#: out by default (run them with --only): value-hji and theorem-4 (an HJI solve per cell), lemma-2 and theorem-2
-#: (the cycle search), whose cost dominates.
-HEAVY = ("value-hji", "theorem-4", "lemma-2", "theorem-2")
+#: the general claims `make atlas` leaves out unless --only names them: each solves a level-set HJI field or a batch of
+#: CasADi minimum-time problems at every cell (measured at quick depth on 2 workers: value-bounds ~70 s a cell,
+#: partition-ocp ~30 s, dispersal-surface ~30 s, proposition-1-corrected ~25 s, theorem-3 ~15 s), or searches for a
+#: cycle (lemma-2, theorem-2). The default atlas of the others costs about 40 s a cell on one worker.
+HEAVY = ("value-hji", "theorem-4", "value-bounds", "dispersal-surface", "partition-ocp", "partition-ocp-corrected",
+         "proposition-1", "proposition-1-corrected", "universal-surface-corrected", "theorem-3", "lemma-2", "theorem-2")
 
 #: the coarse atlas of `make verify` (5 x 5 cells, about 40 s on 2 cores): the cheapest general claims, among them
 #: one refuted (theorem-5, with its key figure phi*) and one skipped where the barrier closes
@@ -143,8 +145,11 @@ def _reason(record: dict[str, Any]) -> str | None:
 
 
 def run_cell(claim_id: str, params: dict[str, Any], depth: str, figure_dir: str, cache_dir: str | None,
-             code: str, installed: dict[str, str]) -> dict[str, Any]:
+             code: str, installed: dict[str, str], *after: Any) -> dict[str, Any]:
     """One (cell, claim) task, on a worker: the claim's record through the runner's cache, reduced for the atlas.
+
+    ``after`` are the results of the same cell's tasks this one runs after (the claim's ``run_after``: a corrected
+    statement reuses its claim's solves from the file caches); they are not read.
 
     A worker whose toolkit differs from the caller's (``code``, the content hash) refuses the task with an
     ``error`` rather than report another version's verdicts.
@@ -256,11 +261,12 @@ def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str
         cell = {"i": i, "j": j, "rho_v": v, "rho_d": d, "params": p.to_dict(), "barrier_closes": p.barrier_closes,
                 "results": {}}
         cells.append(cell)
-        for cid in claim_ids:
-            key = _task_key(cid, p, depth, code)
-            where[key] = (cell, cid)
-            tasks.append((key, (cid, _primary(p), depth, str(_cell_dir(work, p)),
-                                None if cache_dir is None else str(cache_dir), code, installed)))
+        keys = {cid: _task_key(cid, p, depth, code) for cid in claim_ids}
+        for cid in REGISTRY.order(claim_ids):   # a claim's run_after first: its task waits for theirs
+            where[keys[cid]] = (cell, cid)
+            after = tuple(keys[d] for d in REGISTRY[cid].run_after if d in keys)
+            tasks.append((keys[cid], (cid, _primary(p), depth, str(_cell_dir(work, p)),
+                                      None if cache_dir is None else str(cache_dir), code, installed), after))
     bar = _progress(len(tasks), progress)
     for key, result in engine.map_unordered(run_cell, tasks):
         cell, cid = where[key]

@@ -15,8 +15,9 @@ from typing import Any, Callable, Iterator, Sequence
 
 __all__ = ["DaskEngine", "EngineError", "Task"]
 
-#: one task: its unique key and the positional arguments of the task function
-Task = tuple[str, tuple[Any, ...]]
+#: one task: its unique key, the positional arguments of the task function and, optionally, the keys of the tasks
+#: it runs after (their results are appended to its arguments)
+Task = tuple  # (str, tuple) or (str, tuple, tuple[str, ...])
 
 
 class EngineError(RuntimeError):
@@ -81,17 +82,24 @@ class DaskEngine:
                       ) -> Iterator[tuple[str, Any]]:
         """Run ``fn(*args)`` for every task on the workers; yield ``(key, result)`` as each finishes.
 
-        A task that raised, or whose workers kept dying, yields the exception as its result.
+        A task with keys to run after (earlier in ``tasks``) starts once they have finished, with their results
+        appended to its arguments. A task that raised, or whose workers kept dying, yields the exception as its result
+        (and so does a task after it).
         """
         from distributed import as_completed
-        futures = {self.client.submit(fn, *args, key=key, pure=False, retries=retries): key for key, args in tasks}
+        by_key: dict[str, Any] = {}
+        futures = {}
+        for task in tasks:
+            key, args, after = task[0], task[1], (task[2] if len(task) > 2 else ())
+            fut = self.client.submit(fn, *args, *(by_key[k] for k in after), key=key, pure=False, retries=retries)
+            by_key[key] = fut
+            futures[fut] = key
         for fut in as_completed(list(futures)):
             key = futures[fut]
             try:
                 yield key, fut.result()
             except Exception as exc:  # the task raised, or KilledWorker after its retries
                 yield key, exc
-            fut.release()
 
     def close(self) -> None:
         """Close the client and, for a local engine, shut its cluster down."""
