@@ -3,7 +3,8 @@
 The claim atlas (:mod:`verify.atlas`) hands the engine a list of independent tasks and takes their results as
 they finish. A task whose worker dies is run again elsewhere (the scheduler's ``allowed-failures``); a task that
 still fails comes back as the exception, which the caller turns into an ``error`` result, so no other result is
-lost. The local cluster's workers are separate processes (Dask starts them by ``spawn``, so JAX, which is not
+lost. The local cluster logs only critical messages (a worker's heartbeat to a scheduler that is shutting down is
+logged as an error with a traceback otherwise). The local cluster's workers are separate processes (Dask starts them by ``spawn``, so JAX, which is not
 fork-safe, is safe in them), one thread each, and may start processes of their own (``daemon = False``).
 """
 from __future__ import annotations
@@ -45,7 +46,7 @@ class DaskEngine:
         # worker processes may fork their own (the OCP batches, the HJI solver's subprocess)
         dask.config.set({"distributed.worker.daemon": False, "distributed.scheduler.allowed-failures": 3})
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0", host="127.0.0.1",
-                               silence_logs=logging.ERROR, env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+                               silence_logs=logging.CRITICAL, env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
                                                                 "VERIFY_PROGRESS": "0"})
         return cls(Client(cluster), cluster, "local")
 
