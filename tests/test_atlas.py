@@ -183,3 +183,28 @@ def test_a_corrected_statement_runs_after_its_claim_in_the_same_cell(engine, tmp
     atlas = run_atlas(grid, ("lemma-10-corrected", "lemma-10"), engine, cache_dir=tmp_path / "c", progress=False)
     res = atlas["cells"][0]["results"]
     assert res["lemma-10"]["status"] == "refuted" and res["lemma-10-corrected"]["status"] == "certified"
+
+
+# ----- defects the 10 x 10 atlas found, each reproduced at its cell ----------------------------------------------
+def _method(claim_id, rho_v, rho_d, name):
+    from verify.runner import run_one
+    rec = run_one(claim_id, AtlasGrid.regular(10, 10).params(rho_v, rho_d), True, "/tmp/atlas-regression", jobs=1)
+    return rec, {m["name"]: m for m in rec["methods"]}[name]
+
+
+def test_corollary_1_is_not_undecided_by_an_uncaptured_start_beside_faster_games():
+    """(0.3667, 1.0): 13 of 14 degrading-evader games showed a faster capture and one ended 'undefined'; the existence
+    statement stands on the 13 (it was failed)."""
+    rec, m = _method("corollary-1", 0.3667, 1.0, "degrading-evader")
+    assert m["status"] == "verified" and "not captured (ended by" in m["detail"], m["detail"]
+    assert rec["status"] == "verified"
+
+
+def test_table_1_compares_the_finite_difference_residual_relative_to_the_gradient():
+    """(0.2778, 0.9): next to the usable part |grad V| ~ 65 and the central difference's residual 1.2e-4 (the costate's
+    is 4e-15); relative to 1 + |grad V| Vp it is 2e-6 (the method was failed on the absolute 1e-4)."""
+    rec, m = _method("table-1", 0.2778, 0.9, "synthesis")
+    assert m["status"] == "verified" and "relative to 1 + |grad V| Vp" in m["detail"], m["detail"]
+    res = rec["evidence"]["synthesis"]
+    assert res["main_equation_residual_with_finite_difference_gradient_max"] > 1e-4   # the absolute figure is unchanged
+    assert res["main_equation_residual_with_finite_difference_gradient_relative_to_1_plus_grad_V_Vp_max"] < 1e-5

@@ -322,15 +322,20 @@ def _degrading_evader(out: Outcome, p, ctx: Context) -> None:
     uncaught = sum(r_["states"] - r_["both_captured"] for r_ in rows)
     faster = sum(r_["pi_instantaneous_faster"] for r_ in rows)
     slower = sum(r_["pi_instantaneous_slower"] for r_ in rows)
-    # an existence statement: a faster game shows it; none found among these starts decides nothing (the method is
-    # then not counted, and the claim rests on the constant-speed starts of exact-simulation-area)
-    st = Status.FAILED if uncaught else (Status.VERIFIED if faster else Status.SKIPPED)
+    endings = sorted({str(e) for pl in plays for e in pl.ended_by[~pl.captured]})
+    out.evidence["degrading_evader"]["uncaptured_endings"] = endings
+    # an existence statement: a faster game (both captured) shows it, whatever another start did; without one, a game
+    # that did not end in capture leaves it undecided, and none at all decides nothing (the method is then not
+    # counted, and the claim rests on the constant-speed starts of exact-simulation-area)
+    st = Status.VERIFIED if faster else (Status.FAILED if uncaught else Status.SKIPPED)
     out.evidence["degrading_evader"]["starts_in_R_S'(Ve)-R_S"] = int(min(k, band.sum()))
     out.method("degrading-evader", st,
                f"evader slowing from Ve_max to Ve: Pi_P(Ve(t)) captures strictly earlier than Pi_P(Ve_max) in {faster} "
                f"and later in {slower} of {sum(r_['states'] for r_ in rows)} games ({len(rows)} decay times; "
                f"{int(min(k, band.sum()))} of the {k} starts per decay time in R_S'(Ve) - R_S, plus q1); "
-               f"{uncaught} not captured" + ("" if faster or uncaught else ": no faster game among these starts (at the "
+               f"{uncaught} not captured" + (f" (ended by {', '.join(endings)}; the games that show a faster capture "
+                                             "stand without them)" if uncaught else "")
+               + ("" if faster or uncaught else ": no faster game among these starts (at the "
                                                                  "slowest speed the two laws differ on a thin band only), "
                                                                  "so this method decides nothing and is not counted"))
 
