@@ -718,8 +718,8 @@ def test_report_modules_are_layered():
     below = {  # module -> the report modules it may import
         "escape": set(), "tex": set(), "records": set(), "equations": {"escape"}, "evidence": {"escape"},
         "findings": set(), "graph": {"escape", "records", "findings"},
-        "context": {"escape", "equations", "records", "graph", "findings"},
-        "render": {"context", "escape", "evidence"}, "build": {"render", "tex"},
+        "context": {"escape", "equations", "records", "graph", "findings"}, "atlas": {"context"},
+        "render": {"atlas", "context", "escape", "evidence"}, "build": {"atlas", "render", "tex"},
         "__init__": {"build", "graph", "render", "tex"},
     }
     assert set(graph) == set(below)  # in particular no latex.py: it was split by job
