@@ -208,3 +208,20 @@ def test_table_1_compares_the_finite_difference_residual_relative_to_the_gradien
     res = rec["evidence"]["synthesis"]
     assert res["main_equation_residual_with_finite_difference_gradient_max"] > 1e-4   # the absolute figure is unchanged
     assert res["main_equation_residual_with_finite_difference_gradient_relative_to_1_plus_grad_V_Vp_max"] < 1e-5
+
+
+def test_an_atlas_cell_is_about_its_own_parameters_only():
+    """partition-ocp and value-hji add two parameter sets of their own; in the atlas (variants off) they do not, and
+    the cache keeps the two kinds of run apart."""
+    from verify.claims._common import variant_parameters
+    from verify.params import DEFAULTS
+    from verify.registry import Context
+    from verify.runner import RunConfig, _cache_key
+    assert Context(params=DEFAULTS).variants and len(variant_parameters(DEFAULTS)) == 3
+    a = _cache_key("partition-ocp", RunConfig(params=DEFAULTS, quick=True), "code", {})
+    b = _cache_key("partition-ocp", RunConfig(params=DEFAULTS, quick=True, variants=False), "code", {})
+    assert a != b
+    # the key figure reads the run's own set (0), not the others' rows
+    rows = [{"params": 0, "stratum": "III", "gap": 0.01}, {"params": 1, "stratum": "III", "gap": 0.5},
+            {"params": 0, "stratum": "II", "gap": 0.9}]
+    assert REGISTRY["partition-ocp"].key_figure.value({"rows_by_state": rows}, DEFAULTS) == 0.01

@@ -1,7 +1,8 @@
 """The claim atlas: each claim stated for general parameters, run over a grid of ``(rho_v, rho_d)``.
 
 A cell is one parameter point ``l = Vp_max = 1``, ``b = rho_d``, ``Ve_max = rho_v``, ``Ve = f Ve_max`` (``f`` the
-grid's ``ve_fraction``) and the paper's ``q1``; a task is one (cell, claim) pair, run by the runner's own
+grid's ``ve_fraction``) and the paper's ``q1``, and a cell's verdicts are about it alone (the checks run with
+``Context.variants`` off: none adds parameter sets of its own); a task is one (cell, claim) pair, run by the runner's own
 :func:`~verify.runner.run_cached` (same checks, same content-hashed cache) on a :class:`~verify.engine.DaskEngine`.
 Every task's record is reduced to its status, the reason when it is not a pass, the methods' statuses and the
 claim's key figure (:class:`~verify.registry.KeyFigure`). The result is ``reports/atlas.json`` (:data:`SCHEMA`,
@@ -163,7 +164,7 @@ def run_cell(claim_id: str, params: dict[str, Any], depth: str, figure_dir: str,
                 f"{code[:12]}): install the same checkout on every worker", "seconds": 0.0, "cached": False,
                 "methods": {}, "key_figure": None}
     p = GameParameters.from_mapping(params, source="atlas cell")
-    cfg = RunConfig(params=p, quick=depth == "quick", thorough=depth == "thorough", jobs=1,
+    cfg = RunConfig(params=p, quick=depth == "quick", thorough=depth == "thorough", jobs=1, variants=False,
                     cache_dir=Path(cache_dir) if cache_dir else None, figure_dir=Path(figure_dir), progress=False)
     record = run_cached(claim_id, cfg, code, installed)
     claim = REGISTRY[claim_id]

@@ -281,7 +281,9 @@ class Context:
     The depth is ``quick`` (small samples), the default, or ``thorough`` (larger samples);
     at most one of the two flags is set. Checks choose by depth only through :meth:`samples`
     (counts) and :meth:`pick` (any value), never by testing the flags themselves, so every
-    choice has its three values in one place.
+    choice has its three values in one place. ``variants`` lets a check add parameter sets of its own to the given
+    one (``partition-ocp`` and ``value-hji`` check two more by default); the claim atlas turns it off, so that a
+    cell's verdict is about the cell's parameters alone.
     """
 
     params: GameParameters
@@ -290,6 +292,7 @@ class Context:
     seed: int = 20261212
     jobs: int = 2          # worker processes a check may use inside itself (the run's --jobs)
     thorough: bool = False
+    variants: bool = True  # checks may add parameter sets of their own (False: the given point only, as in the atlas)
 
     def __post_init__(self) -> None:
         if self.quick and self.thorough:

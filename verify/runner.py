@@ -52,6 +52,7 @@ class RunConfig:
     figure_dir: Path = ROOT / "reports" / "figures"
     progress: bool = True
     thorough: bool = False
+    variants: bool = True   # see Context.variants (the atlas runs each cell's parameters alone)
 
     def __post_init__(self) -> None:
         if self.quick and self.thorough:
@@ -138,7 +139,7 @@ def _run(registry: Registry, claim: Claim, expected: Status, ctx: Context) -> Ru
 
 
 def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str, thorough: bool = False,
-            jobs: int = 2) -> dict[str, Any]:
+            jobs: int = 2, variants: bool = True) -> dict[str, Any]:
     """Run one claim's check, isolated: any exception becomes an ``error`` record.
 
     Parameters
@@ -153,6 +154,8 @@ def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str,
         Where the check writes its figures.
     jobs : int
         Worker processes the check may use inside itself.
+    variants : bool
+        Whether a check may add parameter sets of its own (:attr:`~verify.registry.Context.variants`).
 
     Returns
     -------
@@ -163,7 +166,7 @@ def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str,
     claim = registry[claim_id]
     t0 = time.perf_counter()
     expected = claim.expected_for(_depth(quick, thorough))
-    ctx = Context(params=params, quick=quick, figure_dir=Path(figure_dir), thorough=thorough, jobs=jobs)
+    ctx = Context(params=params, quick=quick, figure_dir=Path(figure_dir), thorough=thorough, jobs=jobs, variants=variants)
     record = _run(registry, claim, expected, ctx)
     record.seconds = round(time.perf_counter() - t0, 4)
     try:
@@ -179,8 +182,8 @@ def run_one(claim_id: str, params: GameParameters, quick: bool, figure_dir: str,
 # ----- the cache ----------------------------------------------------------------------------
 def _cache_key(claim_id: str, cfg: RunConfig, code: str, versions: dict[str, str]) -> str:
     blob = json.dumps({"claim": claim_id, "code": code, "params": cfg.params.to_dict(), "quick": cfg.quick,
-                       "thorough": cfg.thorough, "versions": versions, "python": platform.python_version(), "schema": SCHEMA},
-                      sort_keys=True)
+                       "thorough": cfg.thorough, "versions": versions, "python": platform.python_version(), "schema": SCHEMA,
+                       **({} if cfg.variants else {"variants": False})}, sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:32]
 
 
@@ -252,7 +255,8 @@ def run_cached(claim_id: str, cfg: RunConfig, code: str, installed: dict[str, st
     if hit is not None:
         hit["cached"] = True
         return hit
-    record = run_one(claim_id, cfg.params, cfg.quick, str(cfg.figure_dir), thorough=cfg.thorough, jobs=cfg.jobs)
+    record = run_one(claim_id, cfg.params, cfg.quick, str(cfg.figure_dir), thorough=cfg.thorough, jobs=cfg.jobs,
+                     variants=cfg.variants)
     record["cached"] = False
     _cache_put(cfg, key, record)
     return record

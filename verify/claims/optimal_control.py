@@ -222,7 +222,7 @@ def _structure_confirmed(r: dict) -> bool:
         and abs(r["general_T"] - r["ocp_value"]) <= GENERAL_RTOL * (1 + r["ocp_value"]))
 
 
-def _compute_solves(params: GameParameters, per: int, more: bool, seed: int, jobs: int) -> dict:
+def _compute_solves(params: GameParameters, per: int, more: bool, seed: int, jobs: int, variants: bool = True) -> dict:
     """The OCP solves of ``partition-ocp``: stratified states of :func:`variant_parameters`, each solved by
     :func:`~verify.ocp.solve_batch` (the evader's best line, the structured and the general reply), IPOPT's own outer
     maximization at the first state of every stratum, and the partition's action and the synthesis' V at each.
@@ -230,7 +230,7 @@ def _compute_solves(params: GameParameters, per: int, more: bool, seed: int, job
     Returns plain data: ``{"parameter_sets", "rows", "confirm"}`` (rows unclassified: see :func:`classify_rows`).
     """
     rng = np.random.default_rng(seed + 4)
-    params_sets = variant_parameters(params, more=more)
+    params_sets = variant_parameters(params, more=more) if variants else [params]
     rows, confirm = [], []
     for k, p in enumerate(params_sets):
         Sy = Synthesis.from_params(p)   # built once per parameter set: its tables take seconds
@@ -305,6 +305,7 @@ def partition_solves(ctx: Context) -> dict:
     per = ctx.samples(18, 2, 36)  # >= 300 states over three parameter sets by default (issue 4), ~1000 over five when thorough
     more = ctx.pick(False, thorough=True)
     key_data = {"params": ctx.params.to_dict(), "per": per, "more": more, "seed": ctx.seed, "code": _solves_code_hash(),
+                **({} if ctx.variants else {"variants": False}),
                 "versions": versions(("numpy", "scipy", "casadi"))}
     key = hashlib.sha256(json.dumps(key_data, sort_keys=True, default=str).encode()).hexdigest()[:32]
     d = _solves_cache_dir()
@@ -319,7 +320,7 @@ def partition_solves(ctx: Context) -> dict:
                 return data
             except (OSError, ValueError):
                 pass   # a damaged file: solve again
-        data = _compute_solves(ctx.params, per, more, ctx.seed, ctx.jobs)
+        data = _compute_solves(ctx.params, per, more, ctx.seed, ctx.jobs, ctx.variants)
         write_json_atomic(path, data)   # inf and nan as JSON's Infinity/NaN: read back exactly
         data["from_cache"] = False
         return data
@@ -1031,6 +1032,8 @@ def _axis_gain(evidence, params):
 
 @key_figure("partition-ocp", "worst Region III gap L - V", "l/Vp")
 def _region_iii_gap(evidence, params):
-    """The largest excess of the evader's line bound over the synthesized value in Region III."""
-    iii = (evidence.get("by_stratum") or {}).get("III") or {}
-    return None if iii.get("max_gap") is None else iii["max_gap"] * params.Vp_max / params.l
+    """The largest excess of the evader's line bound over the synthesized value in Region III, at the run's own
+    parameters (set 0; the check adds two parameter sets of its own unless ``Context.variants`` is off)."""
+    gaps = [r["gap"] for r in evidence.get("rows_by_state", []) if r.get("params") == 0 and r.get("stratum") == "III"
+            and r.get("gap") is not None]
+    return max(gaps) * params.Vp_max / params.l if gaps else None

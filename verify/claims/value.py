@@ -105,7 +105,7 @@ def value_hji(ctx: Context) -> Outcome:
     # Ve_max at the run's depth, Ve one level coarser (hji.reference_depth); the other parameter sets of partition-ocp
     # one level coarser too (the budget of issue 10)
     cases = [(p, speed, hji.reference_depth(p, speed, depth)) for speed in (p.Ve_max, p.Ve)]
-    if ctx.pick(True, quick=False):
+    if ctx.pick(True, quick=False) and ctx.variants:
         cases += [(q, q.Ve_max, hji.COARSER[depth]) for q in variant_parameters(p)[1:]]
     specs = [hji.grid_sequence(q, speed, dep) for q, speed, dep in cases]
     mirror_spec = specs[0][0].full_plane()
