@@ -39,9 +39,11 @@ DEPTHS = ("quick", "default", "thorough")
 HEAVY = ("value-hji", "theorem-4", "value-bounds", "dispersal-surface", "partition-ocp", "partition-ocp-corrected",
          "proposition-1", "proposition-1-corrected", "universal-surface-corrected", "theorem-3", "lemma-2", "theorem-2")
 
-#: the coarse atlas of `make verify` (5 x 5 cells, about 40 s on 2 cores): the cheapest general claims, among them
-#: one refuted (theorem-5, with its key figure phi*) and one skipped where the barrier closes
-COARSE = ("usable-part", "lemma-7", "lemma-8", "lemma-9", "lemma-11", "theorem-5", "lemma-10-corrected")
+#: the coarse atlas of `make verify` (5 x 5 cells, about 45 s cold on 2 cores, cluster start-up and maps included;
+#: with usable-part and lemma-11 as well it took 67 s, over the 60 s budget): cheap general claims, among them one
+#: refuted (theorem-5, with its key figure phi*), one with the barrier's margin (lemma-7) and one skipped where the
+#: barrier closes
+COARSE = ("lemma-7", "lemma-8", "lemma-9", "theorem-5", "lemma-10-corrected")
 
 
 class AtlasError(ValueError):
