@@ -144,7 +144,7 @@ def _reason(record: dict[str, Any]) -> str | None:
         return None
     text = record.get("skip_reason") or record.get("error") or "; ".join(
         f"{m['name']}: {m['detail']}" for m in record.get("methods", []) if m["status"] in ("failed", "error"))
-    return (text or "no reason recorded")[:400]
+    return (text or "no reason recorded")[:600]
 
 
 def run_cell(claim_id: str, params: dict[str, Any], depth: str, figure_dir: str, cache_dir: str | None,

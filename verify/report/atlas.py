@@ -79,7 +79,7 @@ def atlas_context(atlas: Mapping[str, Any] | None, figure_dir: Path, tex_dir: Pa
         for c in cells:
             r = c.get("results", {}).get(cid) or {}
             if r.get("status") in ("failed", "error") and r.get("reason"):
-                reasons[r["reason"][:160]] = reasons.get(r["reason"][:160], 0) + 1
+                reasons[r["reason"][:300]] = reasons.get(r["reason"][:300], 0) + 1
         kf = info.get("key_figure")
         fig = (atlas.get("figures") or {}).get(cid)
         claims.append({
