@@ -12,7 +12,13 @@ import threading
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-__all__ = ["die_with_parent", "fork_pool"]
+__all__ = ["die_with_parent", "fork_pool", "max_workers"]
+
+
+def max_workers() -> int:
+    """The most worker processes a run may ask for (``--jobs``, ``--workers``): 4 x the cores (at least 2); beyond
+    that, workers only compete for the cores."""
+    return max(2, 4 * (os.cpu_count() or 1))
 
 
 def die_with_parent(poll: float = 0.5) -> None:

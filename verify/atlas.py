@@ -14,7 +14,6 @@ import hashlib
 import json
 import math
 import os
-import sys
 import tempfile
 import time
 from dataclasses import dataclass
@@ -217,11 +216,6 @@ def _ranges(cells: list[dict[str, Any]], cid: str) -> dict[str, dict[str, Any]]:
     return out
 
 
-def _progress(total: int, enabled: bool):
-    from tqdm import tqdm
-    return tqdm(total=total, desc="atlas", unit="task", disable=not enabled, file=sys.stderr, dynamic_ncols=True)
-
-
 def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str = "quick",
               cache_dir: Path | None = ROOT / ".cache" / "claims", work_dir: Path | None = None,
               progress: bool = True) -> dict[str, Any]:
@@ -249,7 +243,7 @@ def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str
         The atlas document (:data:`SCHEMA`); its figures are drawn by :func:`draw_maps`.
     """
     from . import claims  # noqa: F401
-    from .runner import code_hash
+    from .runner import code_hash, progress_bar
     if depth not in DEPTHS:
         raise AtlasError(f"--depth: one of {', '.join(DEPTHS)}, got {depth!r}")
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
@@ -270,7 +264,7 @@ def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str
             after = tuple(keys[d] for d in REGISTRY[cid].run_after if d in keys)
             tasks.append((keys[cid], (cid, _primary(p), depth, str(_cell_dir(work, p)),
                                       None if cache_dir is None else str(cache_dir), code, installed), after))
-    bar = _progress(len(tasks), progress)
+    bar = progress_bar(len(tasks), progress, desc="atlas", unit="task")
     for key, result in engine.map_unordered(run_cell, tasks):
         cell, cid = where[key]
         if isinstance(result, BaseException):

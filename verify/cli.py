@@ -16,12 +16,12 @@ Exit codes
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import tempfile
 from pathlib import Path
 
 from ._io import ROOT, write_json_atomic
+from ._procs import max_workers
 from .params import DEFAULTS, GameParameters, ParameterError
 from .registry import REGISTRY, UnknownClaimError, deviates
 from .runner import RunConfig, run_claims, unexpected
@@ -135,9 +135,8 @@ def atlas_main(argv: list[str] | None = None) -> int:
         ids = atlas_claims(COARSE if args.coarse else args.only)
         if args.workers is not None and args.scheduler:
             raise AtlasError("--workers: sets the embedded cluster's size; an existing cluster (--scheduler) has its own")
-        max_workers = max(2, 4 * (os.cpu_count() or 1))
-        if args.workers is not None and not 1 <= args.workers <= max_workers:
-            raise AtlasError(f"--workers: must satisfy 1 <= N <= {max_workers} (4 x the cores), got {args.workers}")
+        if args.workers is not None and not 1 <= args.workers <= max_workers():
+            raise AtlasError(f"--workers: must satisfy 1 <= N <= {max_workers()} (4 x the cores), got {args.workers}")
     except (AtlasError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_USAGE
@@ -183,7 +182,7 @@ def main(argv: list[str] | None = None) -> int:
     except ParameterError as exc:
         print(f"error: invalid parameters: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    max_jobs = max(2, 4 * (os.cpu_count() or 1))   # beyond that, workers only compete for the cores
+    max_jobs = max_workers()
     if not 1 <= args.jobs <= max_jobs:
         print(f"error: --jobs must satisfy 1 <= N <= {max_jobs} (4 x the cores), got {args.jobs}", file=sys.stderr)
         return EXIT_USAGE

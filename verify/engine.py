@@ -39,8 +39,9 @@ class DaskEngine:
     @classmethod
     def local(cls, workers: int = 2) -> "DaskEngine":
         """An embedded ``LocalCluster`` with ``workers`` single-threaded worker processes (one per core)."""
-        if not 1 <= workers <= max(2, 4 * (os.cpu_count() or 1)):
-            raise EngineError(f"--workers must satisfy 1 <= N <= {max(2, 4 * (os.cpu_count() or 1))}, got {workers}")
+        from ._procs import max_workers
+        if not 1 <= workers <= max_workers():
+            raise EngineError(f"--workers must satisfy 1 <= N <= {max_workers()}, got {workers}")
         import dask
         from distributed import Client, LocalCluster
         # worker processes may fork their own (the OCP batches, the HJI solver's subprocess)

@@ -31,7 +31,7 @@ from .params import GameParameters
 from .registry import (REGISTRY, Claim, Context, Erratum, HypothesisNotMet, MethodResult, Outcome, RecordError, Registry,
                        RunRecord, Status, deviates, erratum_rule_problems, rule_violations, summarize)
 
-__all__ = ["RunConfig", "run_claims", "run_one", "run_cached", "unexpected", "write_json_atomic", "environment", "code_hash",
+__all__ = ["RunConfig", "run_claims", "run_one", "run_cached", "progress_bar", "unexpected", "write_json_atomic", "environment", "code_hash",
            "SCHEMA", "ROOT"]
 
 SCHEMA = 1
@@ -263,11 +263,11 @@ def run_cached(claim_id: str, cfg: RunConfig, code: str, installed: dict[str, st
 
 
 # ----- the run ------------------------------------------------------------------------------
-def _progress(total: int, enabled: bool):
+def progress_bar(total: int, enabled: bool, desc: str = "claims", unit: str = "claim"):
+    """A progress bar on stderr (tqdm; a stand-in that does nothing without it): the runner's and the atlas's."""
     try:
         from tqdm import tqdm
-        return tqdm(total=total, desc="claims", unit="claim", disable=not enabled, file=sys.stderr,
-                    dynamic_ncols=True)
+        return tqdm(total=total, desc=desc, unit=unit, disable=not enabled, file=sys.stderr, dynamic_ncols=True)
     except ImportError:  # pragma: no cover
         class _Null:
             def update(self, n=1): pass
@@ -332,7 +332,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     depth = _depth(cfg.quick, cfg.thorough)
     records: dict[str, dict[str, Any]] = {}
     keys = {cid: _cache_key(cid, cfg, code, installed) for cid in order}
-    bar = _progress(len(order), cfg.progress)
+    bar = progress_bar(len(order), cfg.progress)
     hits = 0
 
     def finish(cid: str, record: dict[str, Any], cached: bool) -> None:
