@@ -14,7 +14,7 @@ from typing import Any, Mapping
 
 import sympy as sp
 
-__all__ = ["Comparison", "identical", "compare", "zero"]
+__all__ = ["Comparison", "identical", "compare", "zero", "zero_control", "ZeroControlError"]
 
 _DIGITS = 50
 _NONZERO = sp.Float("1e-30")
@@ -28,8 +28,7 @@ def _simplifiers():
     yield lambda e: sp.simplify(sp.radsimp(sp.expand(e)))
 
 
-def zero(expr: sp.Expr) -> bool:
-    """True if SymPy proves ``expr == 0`` identically (under the symbols' assumptions)."""
+def _zero(expr: sp.Expr) -> bool:
     expr = sp.sympify(expr)
     if expr == 0:
         return True
@@ -40,6 +39,54 @@ def zero(expr: sp.Expr) -> bool:
         except Exception:  # a simplifier that fails proves nothing
             continue
     return False
+
+
+class ZeroControlError(RuntimeError):
+    """The negative control of :func:`zero` failed: it proved a non-identity zero (the decision rule is broken)."""
+
+
+_x = sp.Symbol("x", real=True)
+_p = sp.Symbol("p", positive=True)
+#: non-identities one term away from identities: a correct :func:`zero` proves none of them
+_CONTROLS = (
+    ("sin(x)^2 + cos(x)^2 - 1 + 2^-30", sp.sin(_x) ** 2 + sp.cos(_x) ** 2 - 1 + sp.Rational(1, 2 ** 30)),
+    ("(x + 1)^2 - x^2 - 2x - 1 + 2^-30 x", (_x + 1) ** 2 - _x ** 2 - 2 * _x - 1 + _x / 2 ** 30),
+    ("sqrt(x^2) - x, x real (false for x < 0)", sp.sqrt(_x ** 2) - _x),
+    ("acos(p/(p+1)) - atan(sqrt(2p+1)/p) + 2^-30", sp.acos(_p / (_p + 1)) - sp.atan(sp.sqrt(2 * _p + 1) / _p)
+     + sp.Rational(1, 2 ** 30)),
+)
+_CONTROL_RESULT: dict | None = None
+
+
+def zero_control() -> dict:
+    """The negative control of every identity proof: :func:`zero` must prove none of :data:`_CONTROLS`.
+
+    Run once per process (memoized); returns ``{"controls": [...], "passed": True}`` with the rule's positive
+    control (``sin^2 + cos^2 - 1`` proved zero) beside them; raises :class:`ZeroControlError` when a control is
+    proved zero or the positive control is not.
+    """
+    global _CONTROL_RESULT
+    if _CONTROL_RESULT is None:
+        proved = [name for name, e in _CONTROLS if _zero(e)]
+        positive = _zero(sp.sin(_x) ** 2 + sp.cos(_x) ** 2 - 1)
+        if proved or not positive:
+            raise ZeroControlError("the identity prover's negative control failed: "
+                                   + (f"it proved {'; '.join(proved)} zero" if proved else
+                                      "it did not prove sin(x)^2 + cos(x)^2 - 1 zero"))
+        _CONTROL_RESULT = {"controls": [name for name, _ in _CONTROLS], "proved": [], "positive_control": True,
+                           "passed": True}
+    return dict(_CONTROL_RESULT)
+
+
+def zero(expr: sp.Expr) -> bool:
+    """True if SymPy proves ``expr == 0`` identically (under the symbols' assumptions).
+
+    The first proof in a process runs :func:`zero_control` (a broken rule raises :class:`ZeroControlError`).
+    """
+    if not _zero(expr):
+        return False
+    zero_control()
+    return True
 
 
 def _sample_point(symbols, domain: Mapping[sp.Symbol, tuple[float, float]], rng: random.Random):

@@ -641,3 +641,73 @@ def test_the_runner_applies_both_rules(monkeypatch, tmp_path):
     assert res["claims"]["p"]["status"] == "failed"
     assert [m["status"] for m in res["claims"]["p"]["methods"]] == ["certified", "skipped"]
     assert res["run"]["rule_violations"] == []
+
+
+# --- method-level expectations (issue 15) ---------------------------------------------------------------------------
+def test_a_method_deviation_deviates_even_when_the_claim_does_not(capsys):
+    from verify import cli
+    from verify.registry import method_deviations
+    rec = {"status": "refuted", "expected": "refuted", "seconds": 1.0,
+           "expected_methods": {"region-II": "verified", "region-III": "refuted", "closed-only": "skipped"},
+           "methods": [{"name": "region-II", "status": "failed", "detail": "0/6 agree"},
+                       {"name": "region-III", "status": "refuted", "detail": "witness"}]}
+    assert method_deviations(rec) == [("region-II", "failed", "verified")]   # a method not reported counts as skipped
+    assert deviates(rec)
+    assert unexpected({"claims": {"p": rec}}) == [("p/region-II", "failed", "verified")]
+    cli._print_table({"claims": {"p": rec}}, __import__("sys").stdout)
+    assert "region-II failed (expected verified)" in capsys.readouterr().out
+    rec["methods"][0]["status"] = "verified"
+    assert not deviates(rec) and method_deviations(rec) == []
+    rec["methods"].pop()           # a pinned method that stops being reported deviates
+    assert method_deviations(rec) == [("region-III", "skipped", "refuted")]
+    assert not deviates({**rec, "status": "skipped", "hypothesis_failed": True})
+
+
+def test_every_declared_method_of_every_claim_is_pinned():
+    for claim in REGISTRY:
+        pinned = dict(claim.expected_methods)
+        assert set(pinned) == set(claim.methods), claim.id
+        for depth in ("quick", "default", "thorough"):
+            assert set(claim.expected_methods_for(depth)) == set(claim.methods)
+        # a claim expected certified or verified has no method expected refuted or error
+        if claim.expected in (Status.CERTIFIED, Status.VERIFIED):
+            assert not {Status.REFUTED, Status.ERROR} & set(pinned.values()), claim.id
+        # a refuted claim's expectation rests on at least one method pinned refuted
+        if claim.expected is Status.REFUTED:
+            assert Status.REFUTED in pinned.values(), claim.id
+        for c in claim.certifying:
+            if claim.expected is Status.CERTIFIED:
+                assert pinned[c] is Status.CERTIFIED, (claim.id, c)
+
+
+def test_pinning_rejects_undeclared_unpinned_and_unknown_depths():
+    reg = Registry()
+    reg.add(Claim(id="a", title="A", location="L", statement="s", section="S", methods=("m", "n")))
+    with pytest.raises(ValueError, match="unpinned 'n'"):
+        reg.pin_methods("a", [("m", Status.VERIFIED)])
+    with pytest.raises(ValueError, match="undeclared method"):
+        reg.pin_methods("a", [("m", Status.VERIFIED), ("n", Status.VERIFIED), ("o", Status.VERIFIED)])
+    with pytest.raises(ValueError, match="unknown depth"):
+        reg.pin_methods("a", [("m", Status.VERIFIED), ("n", Status.VERIFIED)], [("deep", "m", Status.FAILED)])
+    reg.pin_methods("a", [("m", Status.VERIFIED), ("n", Status.CERTIFIED)], [("quick", "n", Status.FAILED)])
+    assert reg["a"].expected_methods_for("quick") == {"m": Status.VERIFIED, "n": Status.FAILED}
+    assert reg["a"].expected_methods_for("default")["n"] is Status.CERTIFIED
+
+
+def test_results_carry_the_method_expectations_of_the_run_depth(tmp_path, monkeypatch):
+    reg = Registry()
+
+    def chk(ctx):
+        out = Outcome()
+        out.method("m", Status.VERIFIED, "fine")
+        out.method("n", Status.FAILED if ctx.quick else Status.VERIFIED, "depth-dependent")
+        return out
+    reg.add(Claim(id="a", title="A", location="L", statement="s", section="S", methods=("m", "n"),
+                  expected=Status.VERIFIED, expected_at=(("quick", Status.FAILED),)))
+    reg.pin_methods("a", [("m", Status.VERIFIED), ("n", Status.VERIFIED)], [("quick", "n", Status.FAILED)])
+    reg.attach("a", chk)
+    monkeypatch.setattr(runner, "_load_checks", lambda: reg)
+    for quick in (True, False):
+        res = run_claims(RunConfig(params=DEFAULTS, quick=quick, jobs=1, cache_dir=None, figure_dir=tmp_path))
+        assert res["claims"]["a"]["expected_methods"]["n"] == ("failed" if quick else "verified")
+        assert unexpected(res) == []

@@ -5,10 +5,11 @@ general parameters over ``(rho_v, rho_d)`` (:mod:`verify.atlas`; ``python -m ver
 
 Exit codes
 ----------
-0  every claim ended as the registry expects (a claim skipped because its hypotheses
-   fail for the given parameters counts as expected)
-1  at least one claim deviates from its expected status (for example ``refuted`` or
-   ``failed`` where ``certified`` was expected)
+0  every claim and every method ended as the registry expects (a claim skipped because its
+   hypotheses fail for the given parameters counts as expected)
+1  at least one claim or one of its methods deviates from its expected status (for example
+   ``refuted`` or ``failed`` where ``certified`` was expected; a refuted claim whose confirming
+   method stops confirming deviates too)
 2  bad usage or invalid parameters (the message names the field and the allowed range)
 3  at least one check crashed (status ``error``)
 4  the claims are as expected but the PDF report failed to build
@@ -23,7 +24,7 @@ from pathlib import Path
 from ._io import ROOT, write_json_atomic
 from ._procs import max_workers
 from .params import DEFAULTS, GameParameters, ParameterError
-from .registry import REGISTRY, UnknownClaimError, deviates
+from .registry import REGISTRY, UnknownClaimError, deviates, method_deviations
 from .runner import RunConfig, run_claims, unexpected
 
 __all__ = ["main", "atlas_main", "build_parser", "build_atlas_parser", "EXIT_OK", "EXIT_DEVIATION", "EXIT_USAGE", "EXIT_ERROR", "EXIT_REPORT"]
@@ -57,7 +58,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _print_table(results: dict, stream) -> None:
     for cid, rec in results["claims"].items():
-        flag = f"   <-- expected {rec['expected']}" if deviates(rec) else ""
+        flag = ""
+        if deviates(rec):
+            parts = [f"expected {rec['expected']}"] if rec["status"] != rec["expected"] else []
+            parts += [f"{n} {st} (expected {e})" for n, st, e in method_deviations(rec)]
+            flag = "   <-- " + "; ".join(parts)
         cached = " (cached)" if rec.get("cached") else ""
         print(f"  [{_MARK.get(rec['status'], '  ')}] {cid:22s} {rec['status']:10s} {rec.get('seconds', 0):7.2f}s{cached}{flag}",
               file=stream)

@@ -26,7 +26,7 @@ from .params import GameParameters
 __all__ = [
     "Status", "MethodResult", "Outcome", "Claim", "Context", "HypothesisNotMet",
     "UnknownClaimError", "REGISTRY", "Registry", "check", "summarize",
-    "ERRATUM_KINDS", "Erratum", "RecordError", "RunRecord", "deviates", "STATUS_RULE", "ERRATUM_RULE",
+    "ERRATUM_KINDS", "Erratum", "RecordError", "RunRecord", "deviates", "method_deviations", "STATUS_RULE", "ERRATUM_RULE",
     "REFUTING_KINDS", "erratum_rule_problems", "rule_violations", "KeyFigure", "key_figure",
 ]
 
@@ -392,6 +392,9 @@ class Claim:
     states the strongest corrected form of the refuted claim ``<id>`` that the evidence supports.
     ``general`` marks a claim the paper states for general parameters (the claim atlas maps it); ``key_figure``
     is the number that sums up one of its runs (attached with :func:`key_figure`, beside the check).
+    ``expected_methods`` pins each method's expected status for the default parameters (``(name, status)`` pairs) and
+    ``expected_methods_at`` overrides one at a depth (``(depth, name, status)``): a run deviates when a method does, not
+    only when the claim does (:func:`deviates`), so a refuted claim's confirming parts stay pinned as such.
     """
 
     id: str
@@ -413,6 +416,8 @@ class Claim:
     corrects: str | None = None
     general: bool = False   # stated for general parameters: the claim atlas maps it over (rho_v, rho_d)
     key_figure: KeyFigure | None = None
+    expected_methods: tuple[tuple[str, Status], ...] = ()
+    expected_methods_at: tuple[tuple[str, str, Status], ...] = ()
 
     @property
     def run_after(self) -> tuple[str, ...]:
@@ -427,6 +432,12 @@ class Claim:
     def expected_for(self, depth: str = "default") -> Status:
         """The expected status in a run of ``depth`` (``quick``, ``default``, ``thorough``)."""
         return dict(self.expected_at).get(depth, self.expected)
+
+    def expected_methods_for(self, depth: str = "default") -> dict[str, Status]:
+        """Each pinned method's expected status in a run of ``depth`` (``quick``, ``default``, ``thorough``)."""
+        out = dict(self.expected_methods)
+        out.update({name: st for d, name, st in self.expected_methods_at if d == depth})
+        return out
 
     def metadata(self) -> dict[str, Any]:
         """The parts of the claim that go into ``results.json`` beside its result."""
@@ -464,8 +475,10 @@ class Registry:
             raise ValueError(f"claim {claim.id!r} declared twice")
         if len(set(claim.methods)) != len(claim.methods):
             raise ValueError(f"claim {claim.id!r} declares a method twice: {', '.join(claim.methods)}")
-        for role in ("certifying", "pending"):
-            stray = claim.undeclared(getattr(claim, role))
+        pinned = [n for n, _ in claim.expected_methods] + [n for _, n, _ in claim.expected_methods_at]
+        for role, names in (("certifying", claim.certifying), ("pending", claim.pending),
+                            ("expected_methods", pinned)):
+            stray = claim.undeclared(names)
             if stray:
                 raise ValueError(f"claim {claim.id!r}: {role} names undeclared method(s) {', '.join(map(repr, stray))} "
                                  f"(declared: {', '.join(claim.methods) or 'none'})")
@@ -476,6 +489,27 @@ class Registry:
                 raise ValueError(f"claim {claim.id!r} corrects {claim.corrects!r}, which is not declared before it")
         self._claims[claim.id] = claim
         return claim
+
+    def pin_methods(self, claim_id: str, expected: Iterable[tuple[str, Status]],
+                    at: Iterable[tuple[str, str, Status]] = ()) -> None:
+        """Pin every declared method's expected status (:attr:`Claim.expected_methods`, per depth ``at``).
+
+        Each declared method is pinned exactly once, and only declared methods; depths are ``quick``, ``default``
+        or ``thorough``.
+        """
+        claim = self[claim_id]
+        expected, at = tuple((n, Status(s)) for n, s in expected), tuple((d, n, Status(s)) for d, n, s in at)
+        names = [n for n, _ in expected]
+        stray = claim.undeclared(names + [n for _, n, _ in at])
+        unpinned = [m for m in claim.methods if m not in names]
+        twice = sorted({n for n in names if names.count(n) > 1})
+        depths = sorted({d for d, _, _ in at} - {"quick", "default", "thorough"})
+        for what, bad in (("names undeclared method(s)", stray), ("leaves method(s) unpinned", unpinned),
+                          ("pins method(s) twice", twice), ("names unknown depth(s)", depths)):
+            if bad:
+                raise ValueError(f"claim {claim_id!r}: the method expectations {what} {', '.join(map(repr, bad))} "
+                                 f"(declared: {', '.join(claim.methods) or 'none'})")
+        claim.expected_methods, claim.expected_methods_at = expected, at
 
     def hypothesis(self, name: str, test: Hypothesis) -> Hypothesis:
         """Register the hypothesis ``name``: ``test(params)`` returns ``None`` if it holds, else the reason it fails."""
@@ -774,11 +808,27 @@ class RunRecord:
         return cls(**fields)
 
 
+def method_deviations(record: Mapping[str, Any]) -> list[tuple[str, str, str]]:
+    """The methods of a claim's record (``results.json``) that ended otherwise than pinned in ``expected_methods``.
+
+    ``(name, status, expected)`` triples, in the pinned order; a pinned method the record does not report counts as
+    ``skipped``. None for a claim skipped because a hypothesis fails for the parameters (no method ran, correctly).
+    """
+    if record.get("hypothesis_failed"):
+        return []
+    ran = {m.get("name"): m.get("status") for m in record.get("methods") or () if isinstance(m, Mapping)}
+    return [(name, ran.get(name, "skipped"), exp) for name, exp in (record.get("expected_methods") or {}).items()
+            if ran.get(name, "skipped") != exp]
+
+
 def deviates(record: Mapping[str, Any]) -> bool:
     """Whether a claim's record (``results.json``) ended otherwise than the catalogue expects.
 
     The one rule, for the runner's exit code, the command line's table and the report: the
-    status differs from ``expected``, and the claim was not skipped because one of its
-    hypotheses fails for the parameters (that is a correct answer, not a deviation).
+    status differs from ``expected``, or a method's status differs from its pinned
+    ``expected_methods`` entry (:func:`method_deviations`), and the claim was not skipped because
+    one of its hypotheses fails for the parameters (that is a correct answer, not a deviation).
     """
-    return record.get("status") != record.get("expected") and not record.get("hypothesis_failed")
+    if record.get("hypothesis_failed"):
+        return False
+    return record.get("status") != record.get("expected") or bool(method_deviations(record))

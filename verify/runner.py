@@ -29,7 +29,7 @@ from ._jsonable import jsonable
 from ._procs import fork_pool
 from .params import GameParameters
 from .registry import (REGISTRY, Claim, Context, Erratum, HypothesisNotMet, MethodResult, Outcome, RecordError, Registry,
-                       RunRecord, Status, deviates, erratum_rule_problems, rule_violations, summarize)
+                       RunRecord, Status, deviates, erratum_rule_problems, method_deviations, rule_violations, summarize)
 
 __all__ = ["RunConfig", "run_claims", "run_one", "run_cached", "progress_bar", "unexpected", "write_json_atomic", "environment", "code_hash",
            "SCHEMA", "ROOT"]
@@ -391,7 +391,9 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     claims_out = {}
     for cid in [c for c in registry.ids() if c in chosen]:  # catalogue order; `depends` gives the graph
         rec = records[cid]
-        claims_out[cid] = {"status": rec["status"], "expected": rec["expected"], **registry[cid].metadata(),
+        claims_out[cid] = {"status": rec["status"], "expected": rec["expected"],
+                           "expected_methods": {n: str(st) for n, st in registry[cid].expected_methods_for(depth).items()},
+                           **registry[cid].metadata(),
                            **{k: v for k, v in rec.items() if k not in ("status", "expected")}}
     errata = [e for cid in claims_out for e in records[cid].get("errata", [])]
     total = time.perf_counter() - t_start
@@ -412,9 +414,17 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
 
 
 def unexpected(results: dict[str, Any]) -> list[tuple[str, str, str]]:
-    """Claims whose status differs from the registry's expectation (:func:`verify.registry.deviates`).
+    """Claims and methods whose status differs from the registry's expectation (:func:`verify.registry.deviates`).
 
     A claim skipped because its hypotheses fail for the given parameters is not a
-    deviation. Returns ``(id, status, expected)`` triples.
+    deviation. Returns ``(id, status, expected)`` triples: a claim's own, then one ``(id/method, ...)`` per
+    deviating method (:func:`verify.registry.method_deviations`).
     """
-    return [(cid, rec["status"], rec["expected"]) for cid, rec in results["claims"].items() if deviates(rec)]
+    out = []
+    for cid, rec in results["claims"].items():
+        if not deviates(rec):
+            continue
+        if rec["status"] != rec["expected"]:
+            out.append((cid, rec["status"], rec["expected"]))
+        out.extend((f"{cid}/{name}", st, exp) for name, st, exp in method_deviations(rec))
+    return out

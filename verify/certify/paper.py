@@ -304,6 +304,7 @@ def observation_6_2_sos(params, denominator: int = 2**24) -> dict:
     ok = same and sos["validated"]
     out.update(proven=bool(ok), identity_residual=sos["identity_residual"], gram_s0_min_pivot=sos["gram_s0_min_pivot"],
                gram_multiplier_min_pivots=sos["gram_multiplier_min_pivots"], seconds=time.perf_counter() - t0,
+               **({"negative_control": sos["negative_control"]} if "negative_control" in sos else {}),
                statement=(f"-F = s0 + sum s_i g_i exactly, all Gram matrices positive definite (exact LDL^T): F < 0 on {out['sector']}"
                           if ok else "validation failed"))
     return out

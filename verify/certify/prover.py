@@ -34,7 +34,7 @@ from typing import Callable, Mapping, Sequence
 import sympy as sp
 from flint import arb, fmpq
 
-__all__ = ["ArbFunction", "Certificate", "CertificateError", "Number", "prove_positive", "interval", "to_fmpq",
+__all__ = ["ArbFunction", "Certificate", "CertificateError", "NegativeControlError", "Number", "prove_positive", "interval", "to_fmpq",
            "enclosure", "dyadic_above", "sos_certificate"]
 
 Number = int | float | Fraction | fmpq | str | sp.Rational
@@ -220,8 +220,8 @@ class Certificate:
     ``verdict`` is ``True`` (``f > 0`` proven on the whole box), ``False`` (a point was
     found where the rigorous enclosure of ``f`` is ``<= 0``: ``witness`` and
     ``witness_value``) or ``None`` (budget exhausted; ``reason``). ``min_lower`` is the
-    smallest lower bound over the accepted boxes, so ``f >= min_lower`` on the box when
-    the verdict is ``True``.
+    smallest lower bound over the accepted boxes (the certified margin), so ``f >= min_lower`` on the
+    box when the verdict is ``True``; ``control`` then holds the negative controls that did not certify.
     """
 
     verdict: bool | None
@@ -234,6 +234,7 @@ class Certificate:
     witness_value: str | None = None
     reason: str = ""
     options: dict = field(default_factory=dict)
+    control: dict | None = None
 
     def to_evidence(self) -> dict:
         """JSON-serializable summary (for ``Outcome.evidence``)."""
@@ -241,7 +242,7 @@ class Certificate:
                 "max_depth": self.max_depth, "seconds": round(self.seconds, 4),
                 "min_lower_bound": None if self.min_lower == float("inf") else self.min_lower,
                 "witness": self.witness, "witness_value": self.witness_value, "reason": self.reason,
-                "options": self.options}
+                "options": self.options, **({"negative_control": self.control} if self.control else {})}
 
 
 def _lower(x: arb) -> arb | None:
@@ -280,7 +281,7 @@ def _split_coordinate(lo, hi, red_lo, red_hi, w0, G) -> int | None:
 
 def prove_positive(f: ArbFunction, box: Mapping[str, tuple[Number, Number]], *, max_boxes: int = 200_000,
                    max_depth: int = 200, derivative: bool = True, monotone: bool = True,
-                   split: str = "influence") -> Certificate:
+                   split: str = "influence", control: bool = True) -> Certificate:
     """Prove ``f > 0`` on a box by Arb branch-and-bound.
 
     Parameters
@@ -299,11 +300,14 @@ def prove_positive(f: ArbFunction, box: Mapping[str, tuple[Number, Number]], *, 
     split : {"influence", "width"}
         Bisect the coordinate with the largest ``|grad_i| * width_i`` or the largest
         width relative to the initial box.
+    control : bool
+        After a proof, run the negative controls (:func:`_negative_controls`): the same inequality shifted by its
+        own margin, and a function touching zero; both must not certify (else :class:`NegativeControlError`).
 
     Returns
     -------
     Certificate
-        ``verdict`` True / False (with a rigorous witness) / None (budget).
+        ``verdict`` True / False (with a rigorous witness) / None (budget); ``control`` the negative controls.
     """
     names = f.variables
     if set(box) != set(names):
@@ -322,6 +326,7 @@ def prove_positive(f: ArbFunction, box: Mapping[str, tuple[Number, Number]], *, 
     tie = itertools.count()
     heap = [(float("-inf"), next(tie), lo0, hi0, 0)]
     min_lower = None
+    tightest = None   # the point a negative control tests: the midpoint of the accepted box with the smallest bound
     while heap:
         _, _, lo, hi, depth = heapq.heappop(heap)
         cert.boxes += 1
@@ -359,7 +364,8 @@ def prove_positive(f: ArbFunction, box: Mapping[str, tuple[Number, Number]], *, 
                 if lm is not None and (lb is None or lm > lb):
                     lb = lm
         if lb is not None and lb > 0:
-            min_lower = lb if min_lower is None or lb < min_lower else min_lower
+            if min_lower is None or lb < min_lower:
+                min_lower, tightest = lb, [(a + b) / 2 for a, b in zip(red_lo, red_hi)]
             continue
         # a candidate counterexample: the midpoint of the (reduced) box, evaluated rigorously
         c = [(a + b) / 2 for a, b in zip(red_lo, red_hi)]
@@ -392,7 +398,74 @@ def prove_positive(f: ArbFunction, box: Mapping[str, tuple[Number, Number]], *, 
     cert.seconds = time.perf_counter() - t0
     if min_lower is not None:
         cert.min_lower = float(min_lower)
+    if cert.verdict and control:
+        cert.control = _negative_controls(f, box, cert, tightest, max_depth=max_depth, derivative=derivative,
+                                          monotone=monotone, split=split)
     return cert
+
+
+class NegativeControlError(RuntimeError):
+    """A negative control certified: the prover accepted a statement that is false (or touches zero).
+
+    Not a :class:`CertificateError` on purpose: no check may turn it into an undecided method. It propagates, and
+    the runner records the claim as ``error``.
+    """
+
+
+_TOUCHING: dict = {}
+
+
+def _touching_control(n: int, *, max_depth: int, derivative: bool, monotone: bool, split: str) -> dict:
+    """The prover on functions that touch zero or are negative somewhere on ``[0, 1]^n``: no correct prover
+    certifies them ``> 0``. ``sum_i (x_i - 1/3)^2`` is zero at a point no bisection reaches exactly (the boxes around
+    it have lower bounds just below 0, which a prover accepting slightly negative bounds or an unsound mean-value form
+    takes), ``sum_i x_i^2`` at a corner; ``sum_i x_i - 1/3`` and ``sum_i (1 - x_i) - 1/3`` are monotone and negative at
+    one corner (a monotonicity reduction to the wrong end point takes them). Memoized per dimension and options."""
+    key = (n, max_depth, derivative, monotone, split)
+    if key not in _TOUCHING:
+        xs = sp.symbols(f"u0:{n}", real=True)   # not _c*: the compiled constants are named so
+        runs = []
+        for name, expr in ((f"sum (x_i - 1/3)^2 on [0, 1]^{n} (zero inside, at no bisection point)",
+                            sum((x - sp.Rational(1, 3)) ** 2 for x in xs)),
+                           (f"sum x_i^2 on [0, 1]^{n} (zero at a corner)", sum(x ** 2 for x in xs)),
+                           (f"sum x_i - 1/3 on [0, 1]^{n} (increasing, negative at 0)", sum(xs) - sp.Rational(1, 3)),
+                           (f"sum (1 - x_i) - 1/3 on [0, 1]^{n} (decreasing, negative at 1)",
+                            sum(1 - x for x in xs) - sp.Rational(1, 3))):
+            c = prove_positive(ArbFunction.from_sympy(expr, xs), {x.name: (0, 1) for x in xs}, max_boxes=2000,
+                               max_depth=max_depth, derivative=derivative, monotone=monotone, split=split,
+                               control=False)
+            runs.append({"function": name, "verdict": c.verdict, "boxes": c.boxes, "reason": c.reason})
+        _TOUCHING[key] = {"runs": runs, "verdict": True if any(r["verdict"] is True for r in runs) else None}
+    return dict(_TOUCHING[key])
+
+
+def _negative_controls(f: ArbFunction, box, cert: Certificate, point, **opts) -> dict:
+    """Two runs that must not certify, after ``f > 0`` was proven (:func:`prove_positive` ``control``).
+
+    *shifted*: ``f - (F + delta)``, with ``F`` the rigorous upper bound of ``f`` at the midpoint of the accepted box
+    with the smallest lower bound (the certificate's tightest point) and ``delta = 2^-40 (1 + |F|)`` (above the
+    rounding of the subtraction): the same inequality shifted by its own margin, false at that point. Same splits and
+    order as the proof, budget twice its boxes. *touching*: :func:`_touching_control`. Raises
+    :class:`NegativeControlError` if either certifies.
+    """
+    fc = f.value(*[arb(ci) for ci in point])
+    if fc.is_nan() or not fc.is_finite():
+        raise CertificateError("the negative control's point has no finite enclosure")
+    F = fc.upper()
+    shift = F + abs(F) * arb(2) ** -40 + arb(2) ** -40
+    g = ArbFunction(f.variables, lambda *X: f.value(*X) - shift, f.gradient, f"({f.expr}) - {F.mid()}")
+    c = prove_positive(g, box, max_boxes=2 * cert.boxes + 50, control=False, **opts)
+    shifted = {"function": "f - (f(x_t) + delta), x_t the tightest box's midpoint (false at x_t)",
+               "at": {n: str(v) for n, v in zip(f.variables, point)}, "shift": float(shift.mid()),
+               "verdict": c.verdict, "boxes": c.boxes, "reason": c.reason}
+    touching = _touching_control(len(f.variables), **opts)
+    out = {"shifted": shifted, "touching": touching, "margin": cert.min_lower,
+           "passed": shifted["verdict"] is not True and touching["verdict"] is not True}
+    if not out["passed"]:
+        which = ", ".join(k for k in ("shifted", "touching") if out[k]["verdict"] is True)
+        raise NegativeControlError(f"the prover's negative control ({which}) certified a false statement: "
+                                   f"{shifted if shifted['verdict'] else touching}")
+    return out
 
 
 # ----- constants: enclosures and rational bounds -----------------------------------------------------
@@ -590,4 +663,33 @@ def sos_certificate(target: sp.Expr, constraints: Sequence[sp.Expr], variables: 
     if not ok:
         out["reason"] = ("the rounded identity is not exact" if resid != 0 else
                          "a Gram matrix is not symmetric" if not sym else "a Gram matrix is not positive definite")
+    else:
+        out["negative_control"] = _sos_controls(Q0r, sp.expand(total - target - sp.Rational(1, denominator)))
+    return out
+
+
+def _sos_controls(Q0: list[list[Fraction]], shifted_residual: sp.Expr) -> dict:
+    """The negative controls of a validated SOS certificate (:func:`sos_certificate`); each must be rejected.
+
+    *touching*: ``L D' L^T`` with ``Q0 = L D L^T`` (SymPy's exact LDL, independent of :func:`_ldl_pivots`) and the
+    smallest ``D`` entry set to 0: positive semidefinite and singular, so not positive definite. *negative*: that entry
+    set to ``-min D / 2``. *identity*: the target shifted by ``1/denominator`` leaves a non-zero exact residual. Raises
+    :class:`NegativeControlError` if a control is accepted.
+    """
+    M = sp.Matrix([[sp.Rational(v.numerator, v.denominator) for v in row] for row in Q0])
+    L, D = M.LDLdecomposition(hermitian=False)
+    k = min(range(D.rows), key=lambda i: D[i, i])
+    verdicts = {}
+    for name, value in (("touching", sp.Integer(0)), ("negative", -D[k, k] / 2)):
+        Dc = D.copy()
+        Dc[k, k] = value
+        C = L * Dc * L.T
+        Cf = [[Fraction(int(sp.numer(C[i, j])), int(sp.denom(C[i, j]))) for j in range(C.cols)] for i in range(C.rows)]
+        verdicts[name] = all(p > 0 for p in _ldl_pivots(Cf))   # True would be a wrong acceptance
+    verdicts["identity"] = shifted_residual == 0
+    out = {"touching": "L D L^T with its smallest pivot set to 0 (singular)", "negative": "that pivot set to -D_min/2",
+           "identity": "the target shifted by 1/denominator", "accepted": sorted(k for k, v in verdicts.items() if v),
+           "margin": str(D[k, k]), "passed": not any(verdicts.values())}
+    if not out["passed"]:
+        raise NegativeControlError(f"the SOS validation's negative control(s) {out['accepted']} were accepted")
     return out

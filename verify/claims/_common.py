@@ -5,7 +5,7 @@ from typing import Iterable
 
 import sympy as sp
 
-from derivations.compare import Comparison, zero
+from derivations.compare import Comparison, zero, zero_control
 from ..params import GameParameters
 from ..registry import Erratum, Outcome, Status
 
@@ -35,8 +35,15 @@ def identity_method(out: Outcome, name: str, comparisons: Iterable[Comparison], 
         st, detail = Status.FAILED, f"{what}: SymPy could not decide {', '.join(open_)}"
     else:
         st, detail = Status.CERTIFIED, f"{what}: {len(comparisons)} printed formula(s) identical to the derived ones (SymPy, exact)"
+        record_zero_control(out)
     out.method(name, st, detail)
     return st
+
+
+def record_zero_control(out: Outcome) -> None:
+    """Put the identity prover's negative control in the evidence (:func:`derivations.compare.zero_control`: it
+    raises, making the claim ``error``, if the rule proves a non-identity zero)."""
+    out.evidence.setdefault("negative_controls", {})["identity-prover"] = zero_control()
 
 
 def facts_method(out: Outcome, name: str, facts: dict[str, bool | None], what: str) -> Status:
@@ -51,6 +58,7 @@ def facts_method(out: Outcome, name: str, facts: dict[str, bool | None], what: s
         st, detail = Status.FAILED, f"{what}: undecided: {'; '.join(open_)}"
     else:
         st, detail = Status.CERTIFIED, f"{what}: {len(facts)} exact fact(s) proved"
+        record_zero_control(out)
     out.method(name, st, detail)
     return st
 

@@ -445,3 +445,93 @@ _claim("theorem-5-corrected", "State-feedback controls of [17] with the root tes
                         "((1b), (1c), (2b) are the polar description's barrier clauses); the exact root counts along "
                         "x = m y (1 positive root above phi*, 3 simple ones below) decide where the printed sign test is "
                         "right; the dense grid and the sampled sign test are cross-checks"), cost=8)
+#: the expected status of every method of every claim at the default parameters (ISSUE 15): "name=status", with
+#: "|quick=status" where the quick run differs. Pinned from the runs at the paper's parameters and reviewed; a change
+#: is a catalogue decision, like a claim's expectation. A method a check does not report counts as skipped.
+METHOD_EXPECTATIONS = {
+    "eq-1": "sympy-derivation=certified",
+    "eq-2": "sympy-derivation=certified exact-polytope-image=certified",
+    "isaacs-hamiltonian": "sympy-derivation=certified eq-8-printed-vs-derived=certified",
+    "adjoint": "sympy-derivation=certified ocp-multipliers=verified",
+    "usable-part": ("sympy-derivation=certified S-printed-vs-derived=certified BS-tangent-at-BUP=certified "
+                    "geometric-partition=verified"),
+    "table-1": "symmetry=certified synthesis=verified characteristics-vs-partition=verified",
+    "universal-surface": ("radial-flight-consistency=verified evader-optimality-ocp=refuted "
+                          "reply-bound-witness=refuted"),
+    "dispersal-surface": "mirror-tie=verified hji-corner=verified|quick=skipped",
+    "partition-ocp": ("first-action=verified capture-time=refuted general-confirms-structure=verified "
+                      "reply-bound-witness=refuted"),
+    "lemma-1": ("proof-steps=certified dense-sampling=verified ocp=verified inclusion-arb-certificate=certified "
+                "inclusion-parameter-box=certified"),
+    "eq-9": "sympy-derivation=certified end-points=certified characteristics=verified",
+    "remark-2": "dense-sampling=verified from-lemma-1-certificate=certified",
+    "theorem-1": "exact-simulation=verified independent-integration=verified",
+    "corollary-1": "exact-simulation-area=verified degrading-evader=verified",
+    "proposition-1": ("closed-loop-vs-synthesis=verified closed-loop-vs-ocp=refuted "
+                      "closed-loop-vs-hji=failed|quick=verified reply-bound-witness=refuted"),
+    "proposition-2": "exact-simulation-grid=verified",
+    "lemma-2": "return-map-root=verified long-run=verified pi-vmax-captures=verified fig6-q1=verified",
+    "theorem-2": "dense-grid-controls=verified witness-sampling=verified conclusion=verified",
+    "observation-6-1": "sympy-non-injective=certified sympy-injectivity=certified round-trip=verified",
+    "mirror-table": ("ray-trace-reflection=verified ray-trace-parabolic=verified sympy-closed-form=certified "
+                     "ray-trace-hyperbolic-corrected=verified ray-trace-hyperbolic-printed=refuted "
+                     "ray-trace-witness=refuted"),
+    "proposition-3": "sympy-derivation=certified polar-angle=certified ray-traced-mirrors=verified",
+    "lemma-3": "sympy-derivation=certified exact-condition=certified arb-branch-and-bound=certified",
+    "proposition-4": "sympy-sign=certified dense-rays=verified",
+    "observation-6-2": ("sympy-degree=certified 2a-nonempty=verified 2b-at-most-four=certified "
+                        "2c-exactly-one-on-TS=verified 2d-all-above-l-sampled=verified 2d-arb-certificate=certified "
+                        "2d-sos-certificate=certified 2a-2c-ts-certificate=certified 2a-2b-root-counts=certified "
+                        "2d-parameter-box=certified"),
+    "lemma-4": "min-root-vs-TS=verified ts-segment-arb-certificate=certified ts-segment-parameter-box=certified",
+    "theorem-3": ("dense-sampling=verified polar-description=verified reduction=certified "
+                  "detects-wrong-camera=verified closed-loop=verified polar-description-certificate=certified "
+                  "polar-description-parameter-box=certified"),
+    "commutative-diagram": "boundary-images=verified image-law-vs-partition=verified reduction-certificate=certified",
+    "image-robustness": ("decision-cost=verified misclassification-vs-noise=verified closed-loop-noise=refuted "
+                         "occlusion=failed stall-witness=refuted"),
+    "theorem-4": ("phase-diagram=verified capture-by-simulation=verified capture-open-side=failed "
+                  "escape-viability=verified escape-closed-side=verified capture-closed-side=verified "
+                  "hji-capture-basin=verified"),
+    "lemma-5": "sympy-derivation=certified y-axis-crossing=certified",
+    "lemma-6": "sympy-derivation=certified tau_s-quadrant-I=certified",
+    "lemma-7": "sympy-derivation=certified condition-printed-vs-derived=certified phase-diagram=verified",
+    "lemma-8": "sympy-derivation=certified s_c-printed-vs-derived=certified",
+    "lemma-9": "sympy-derivation=certified",
+    "lemma-10": ("resultant-elimination=certified elimination-facts=certified sign-property-as-stated=refuted "
+                 "sign-property-on-(0,phi_TS)=verified sign-property=skipped arb-witness=refuted"),
+    "lemma-11": "sympy-derivation=certified end-points=certified",
+    "theorem-5": "dense-grid-vs-partition=refuted arb-witness=refuted",
+    "value-hji": "hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified",
+    "value-bounds": ("lower-straight-line=verified upper-feedback=verified consistency=verified "
+                     "filippov-stall=verified"),
+    "partition-ocp-corrected": ("agreement=verified later-capture=verified first-action=verified "
+                                "later-capture-certificate=certified"),
+    "universal-surface-corrected": ("radial-reply=verified line-beats-radial=verified oblique-heading=verified "
+                                    "bracket=verified line-beats-radial-certificate=certified"),
+    "proposition-1-corrected": "lower-bound-lines=verified upper-bound-feedback=verified hji-within-bars=verified",
+    "mirror-table-corrected": "sympy-closed-form=certified ray-trace=verified",
+    "image-robustness-corrected": ("decision-cost=verified misclassification-vs-noise=verified "
+                                   "band-law-noise=verified band-law-occlusion=verified"),
+    "lemma-10-corrected": ("resultant-elimination=certified sign-property-on-(0,phi_TS)=verified "
+                           "ts-segment-arb-certificate=certified"),
+    "theorem-5-corrected": ("dense-grid-vs-partition=verified sign-test-where-valid=verified phi-star-exact=certified "
+                            "min-root-is-TS-certificate=certified polar-description-certificate=certified"),
+}
+
+
+def _pin_methods(table: dict[str, str]) -> None:
+    """Attach :data:`METHOD_EXPECTATIONS` to the claims (``Claim.expected_methods``; names must be declared)."""
+    for cid, spec in table.items():
+        base, at = [], []
+        for token in spec.split():
+            name, _, rest = token.partition("=")
+            default, *overrides = rest.split("|")
+            base.append((name, Status(default)))
+            for o in overrides:
+                depth, _, st = o.partition("=")
+                at.append((depth, name, Status(st)))
+        REGISTRY.pin_methods(cid, base, at)
+
+
+_pin_methods(METHOD_EXPECTATIONS)
