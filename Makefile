@@ -5,7 +5,7 @@ PY     := $(VENV)/bin/python
 # reinstall whenever pyproject.toml changes
 STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml 2>/dev/null | cksum | cut -d' ' -f1)
 
-.PHONY: verify test test-fast bench atlas install clean
+.PHONY: verify test test-fast bench atlas faults install clean
 
 install: $(STAMP)
 
@@ -35,9 +35,15 @@ test-fast: $(STAMP)
 atlas: $(STAMP)
 	$(PY) -m verify atlas $(ARGS)
 
+## make faults: the fault-injection harness (verify/faults.py): every fault of verify/_fault_catalogue.py applied to a
+## copy of the tree, the quick pipeline run on it -> reports/faults.json (detection rate per module, the survivors and
+## why). ARGS passes options (for example ARGS="--only prover-accepts-negative" or ARGS="--full")
+faults: $(STAMP)
+	$(PY) -m verify.faults $(ARGS)
+
 ## make bench: reports/bench.json (each fast path against a plain baseline, measured in one run)
 bench: $(STAMP)
 	$(PY) -m verify.bench
 
 clean:
-	rm -rf .cache reports/build reports/figures reports/results.json reports/atlas.json reports/atlas-coarse.json reports/bench.json reports/proof-check.tex reports/proof-check.pdf reports/*.lock
+	rm -rf .cache reports/build reports/figures reports/results.json reports/atlas.json reports/atlas-coarse.json reports/bench.json reports/faults.json reports/proof-check.tex reports/proof-check.pdf reports/*.lock

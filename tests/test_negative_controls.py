@@ -85,3 +85,28 @@ def test_identity_prover_control(monkeypatch):
         {s: sp.Rational(3, 7) for s in sp.sympify(e).free_symbols}).evalf())) < 1e-6)
     with pytest.raises(compare.ZeroControlError):
         compare.zero(sp.Integer(0))
+
+
+def test_a_proven_certificate_must_carry_its_control():
+    from verify.certify.record import certificate_record, collect_controls
+    cert = prove_positive(ArbFunction.from_sympy(TRUE_F, [x, y]), BOX)
+    rec = certificate_record("m", "point", "f > 0", BOX, "proven", proof={"proofs": [cert.to_evidence()]})
+    assert rec["negative_control"]["count"] == 1 and rec["negative_control"]["passed"]
+    assert rec["negative_control"]["margin"] == pytest.approx(cert.min_lower)
+    with pytest.raises(ValueError, match="must carry its negative control"):
+        certificate_record("m", "point", "f > 0", BOX, "proven")
+    # an undecided certificate or a witness needs none
+    assert certificate_record("m", "point", "f > 0", BOX, "undecided")["negative_control"]["count"] == 0
+    assert certificate_record("m", "witness", "fails", {}, "proven")["verdict"] == "proven"
+    failed = {"negative_control": {"passed": False}}
+    assert collect_controls([failed])["passed"] is False
+
+
+def test_root_count_control(monkeypatch):
+    from verify.certify import roots
+    assert roots.root_count_control()["passed"]
+    monkeypatch.setattr(roots, "_CONTROL", None)
+    real = roots.sturm_sequence
+    monkeypatch.setattr(roots, "sturm_sequence", lambda p: real(p)[:2])   # a truncated chain miscounts
+    with pytest.raises(NegativeControlError, match="root count"):
+        roots.root_count_control()

@@ -711,3 +711,17 @@ def test_results_carry_the_method_expectations_of_the_run_depth(tmp_path, monkey
         res = run_claims(RunConfig(params=DEFAULTS, quick=quick, jobs=1, cache_dir=None, figure_dir=tmp_path))
         assert res["claims"]["a"]["expected_methods"]["n"] == ("failed" if quick else "verified")
         assert unexpected(res) == []
+
+
+def test_the_rule_self_test_catches_a_broken_rule(monkeypatch):
+    import verify.registry as registry
+    registry.rule_self_test()   # the real rules pass
+    real = registry.summarize
+    monkeypatch.setattr(registry, "summarize", lambda ms, certifying=(), pending=(): (
+        Status.CERTIFIED if any(m.status is Status.CERTIFIED for m in ms) else real(ms, certifying, pending)))
+    with pytest.raises(registry.RuleSelfTestError, match="case 0"):
+        registry.rule_self_test()
+    monkeypatch.setattr(registry, "summarize", real)
+    monkeypatch.setattr(registry, "method_deviations", lambda rec: [])
+    with pytest.raises(registry.RuleSelfTestError, match="deviation case"):
+        registry.rule_self_test()

@@ -26,7 +26,8 @@ from .params import GameParameters
 __all__ = [
     "Status", "MethodResult", "Outcome", "Claim", "Context", "HypothesisNotMet",
     "UnknownClaimError", "REGISTRY", "Registry", "check", "summarize",
-    "ERRATUM_KINDS", "Erratum", "RecordError", "RunRecord", "deviates", "method_deviations", "STATUS_RULE", "ERRATUM_RULE",
+    "ERRATUM_KINDS", "Erratum", "RecordError", "RunRecord", "deviates", "method_deviations", "rule_self_test",
+    "RuleSelfTestError", "STATUS_RULE", "ERRATUM_RULE",
     "REFUTING_KINDS", "erratum_rule_problems", "rule_violations", "KeyFigure", "key_figure",
 ]
 
@@ -832,3 +833,34 @@ def deviates(record: Mapping[str, Any]) -> bool:
     if record.get("hypothesis_failed"):
         return False
     return record.get("status") != record.get("expected") or bool(method_deviations(record))
+
+
+class RuleSelfTestError(AssertionError):
+    """:func:`rule_self_test` found the status or deviation rule giving a wrong answer on a known case."""
+
+
+def rule_self_test() -> None:
+    """The negative and positive controls of the registry's own rules: :func:`summarize`, :func:`deviates` and
+    :func:`method_deviations` on known cases (each a line of :data:`STATUS_RULE`). The runner calls it before a run;
+    a broken rule would otherwise judge every claim, including itself. Raises :class:`RuleSelfTestError`."""
+    def m(*pairs):
+        return [MethodResult(n, st, "control") for n, st in pairs]
+    C, V, R, F, E, S = Status.CERTIFIED, Status.VERIFIED, Status.REFUTED, Status.FAILED, Status.ERROR, Status.SKIPPED
+    cases = [
+        (summarize(m(("a", C), ("b", V))), V), (summarize(m(("a", C), ("b", V)), certifying=("a",)), C),
+        (summarize(m(("a", C), ("b", C))), C), (summarize(m(("a", C), ("b", R))), R),
+        (summarize(m(("a", E), ("b", R))), R), (summarize(m(("a", E), ("b", F))), E),
+        (summarize(m(("a", V), ("b", F))), F), (summarize(m(("a", S))), S),
+        (summarize(m(("a", V), ("b", S)), pending=("b",)), F), (summarize(m(("a", V), ("b", F)), certifying=("a",)), F),
+    ]
+    wrong = [f"case {i}: {got} (expected {want})" for i, (got, want) in enumerate(cases) if got is not want]
+    rec = {"status": "refuted", "expected": "refuted", "expected_methods": {"a": "verified", "b": "refuted"},
+           "methods": [{"name": "a", "status": "verified"}, {"name": "b", "status": "refuted"}]}
+    bad = {**rec, "methods": [{"name": "a", "status": "failed"}, {"name": "b", "status": "refuted"}]}
+    checks = [(deviates(rec), False), (deviates(bad), True), (method_deviations(bad), [("a", "failed", "verified")]),
+              (deviates({"status": "failed", "expected": "certified"}), True),
+              (deviates({"status": "skipped", "expected": "certified", "hypothesis_failed": True}), False)]
+    wrong += [f"deviation case {i}: {got!r} (expected {want!r})" for i, (got, want) in enumerate(checks) if got != want]
+    if wrong:
+        raise RuleSelfTestError("the registry's status or deviation rule is broken: " + "; ".join(wrong))
+

@@ -29,7 +29,8 @@ from ._jsonable import jsonable
 from ._procs import fork_pool
 from .params import GameParameters
 from .registry import (REGISTRY, Claim, Context, Erratum, HypothesisNotMet, MethodResult, Outcome, RecordError, Registry,
-                       RunRecord, Status, deviates, erratum_rule_problems, method_deviations, rule_violations, summarize)
+                       RunRecord, Status, deviates, erratum_rule_problems, method_deviations, rule_self_test, rule_violations,
+                       summarize)
 
 __all__ = ["RunConfig", "run_claims", "run_one", "run_cached", "progress_bar", "unexpected", "write_json_atomic", "environment", "code_hash",
            "SCHEMA", "ROOT"]
@@ -323,7 +324,12 @@ def _upward_rank(registry: Registry, ids: list[str], seconds: dict[str, float]) 
 
 
 def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = None) -> dict[str, Any]:
-    """Run the selected claims and return the ``results.json`` document (not yet written)."""
+    """Run the selected claims and return the ``results.json`` document (not yet written).
+
+    First the registry's rules are tested on known cases (:func:`verify.registry.rule_self_test`): a broken status or
+    deviation rule stops the run instead of judging it.
+    """
+    rule_self_test()
     registry = _load_checks()
     t_start = time.perf_counter()
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")

@@ -486,7 +486,7 @@ def _sign_test_wedge(params) -> dict:
     from derivations.printed import quartic_A2
     from derivations.quartic import polar
     from derivations.symbols import b, l, phi as phi_sym, x as xs, y as ys
-    from .roots import as_fmpq_poly, count_real_roots, isolate_real_roots, refine_root
+    from .roots import as_fmpq_poly, count_real_roots, isolate_real_roots, refine_root, root_count_control
     t0 = time.perf_counter()
     num = _exact(params)
     L, B_ = num[l], num[b]
@@ -508,6 +508,8 @@ def _sign_test_wedge(params) -> dict:
            "intervals": [], "pieces": [], "tan_phi_star": None, "tan_phi_star_value": None, "phi_star": None}
 
     def done(rigorous: bool, reason: str) -> dict:
+        if rigorous:
+            out.setdefault("negative_controls", {})["root-counts"] = root_count_control()
         out.update(rigorous=bool(rigorous and all(facts.values())), seconds=time.perf_counter() - t0,
                    reason=reason if all(facts.values()) else
                    "exact facts not proven: " + "; ".join(k for k, v in facts.items() if not v) + "; " + reason)

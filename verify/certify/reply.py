@@ -265,12 +265,14 @@ class LineBound:
     witness: dict | None = None
     reason: str = ""
     line: dict = field(default_factory=dict)
+    control: dict | None = None
 
     def to_evidence(self) -> dict:
         """JSON-ready summary."""
         return {"verdict": self.verdict, "t_max": self.t_max, "domain": self.domain, "boxes": self.boxes,
                 "seconds": round(self.seconds, 4), "min_G_lower_bound": self.min_G, "witness": self.witness,
-                "reason": self.reason, "line": self.line}
+                "reason": self.reason, "line": self.line,
+                **({"negative_control": self.control} if self.control else {})}
 
 
 def line_capture_lower_bound(params_exact: Mapping[str, Number], E0: tuple[Number, Number], direction: tuple[Number, Number],
@@ -324,7 +326,7 @@ def line_capture_lower_bound(params_exact: Mapping[str, Number], E0: tuple[Numbe
     verdict = {True: "proven", False: "not reached", None: "undecided"}[cert.verdict]
     return LineBound(verdict, str(tm), dom, cert.boxes, cert.seconds,
                      None if cert.min_lower == float("inf") else cert.min_lower,
-                     cert.witness and {**cert.witness, "G": cert.witness_value}, cert.reason, line)
+                     cert.witness and {**cert.witness, "G": cert.witness_value}, cert.reason, line, cert.control)
 
 
 def float_line_bound(l: float, b: float, Vp: float, speed: float, E0, u, n_w: int = 720, t_hi: float | None = None) -> float:
@@ -1074,7 +1076,8 @@ def value_lower_bound(params, state: tuple[float, float], alpha: float, speed: f
             continue
         res = line_capture_lower_bound(ex, E0, u, sp_, tm, max_boxes=max_boxes)
         tries.append({"t_max": str(tm), "level": level, "verdict": res.verdict, "boxes": res.boxes,
-                      "seconds": round(res.seconds, 4), "min_G_lower_bound": res.min_G, "reason": res.reason})
+                      "seconds": round(res.seconds, 4), "min_G_lower_bound": res.min_G, "reason": res.reason,
+                      **({"negative_control": res.control} if res.control else {})})
         if res.verdict == "proven":
             t_ok = tm
             break
@@ -1099,7 +1102,7 @@ def value_lower_bound(params, state: tuple[float, float], alpha: float, speed: f
         line={"E0": [str(E0[0]), str(E0[1])], "u": [str(u[0]), str(u[1])], "speed": str(sp_)},
         threshold=str(thr), threshold_label=threshold_label, T_lb=None if T_lb is None else str(T_lb),
         t_proven=None if not ok else str(t_ok), strong=strong, tight=tight, line_bound=line_bound,
-        potential_bound_float=fb, slack=str(slack), attempts=tries)
+        potential_bound_float=fb, slack=str(slack), attempts=tries, proof=tries)
     return {"proven": ok, "strong": strong, "tight": tight, "t_proven": None if not ok else str(t_ok), "t_ok": t_ok,
             "T_lb": T_lb, "record": rec, "summary": summary, "seconds": secs, "boxes": boxes,
             "potential_bound": fb}

@@ -25,7 +25,7 @@ from flint import fmpq, fmpq_poly, fmpz_poly
 
 from .prover import Number, to_fmpq
 
-__all__ = ["as_fmpq_poly", "squarefree_part", "sturm_sequence", "sign_changes", "count_real_roots",
+__all__ = ["as_fmpq_poly", "squarefree_part", "sturm_sequence", "sign_changes", "count_real_roots", "root_count_control",
            "isolate_real_roots", "refine_root", "cauchy_bound"]
 
 Coeffs = fmpq_poly | fmpz_poly | Sequence[Number]
@@ -294,3 +294,37 @@ def refine_root(coeffs: Coeffs, interval: tuple[Number, Number], width: Number |
         else:
             b = m
     return a, b
+
+
+_CONTROL: dict | None = None
+
+
+def root_count_control() -> dict:
+    """The negative and positive controls of the exact root counts (issue 15), once per process (memoized).
+
+    Polynomials whose counts are known exactly: roots on the end points of closed and open intervals, a double root
+    counted once and with its multiplicity, a pair of roots ``2^-30`` apart, a polynomial with no real root, and
+    ``x^2 - 2`` (an irrational root). A count that differs raises
+    :class:`~verify.certify.prover.NegativeControlError`. Returns ``{"cases", "passed": True}``.
+    """
+    global _CONTROL
+    if _CONTROL is None:
+        from .prover import NegativeControlError
+        e = fmpq(1, 2 ** 30)
+        cubic = [-6, 11, -6, 1]                       # (x - 1)(x - 2)(x - 3)
+        cases = [
+            ("(x-1)(x-2)(x-3) on [1, 3]", count_real_roots(cubic, 1, 3), 3),
+            ("(x-1)(x-2)(x-3) on (1, 3)", count_real_roots(cubic, 1, 3, closed=(False, False)), 1),
+            ("(x-1)(x-2)(x-3) on (0, oo)", count_real_roots(cubic, 0, None, closed=(False, False)), 3),
+            ("x^2 + 1 on R", count_real_roots([1, 0, 1]), 0),
+            ("(x-1)^2 (x+1) on R, distinct", count_real_roots([1, -1, -1, 1]), 2),
+            ("(x-1)^2 (x+1) on R, with multiplicity", count_real_roots([1, -1, -1, 1], multiplicity=True), 3),
+            ("x^2 - 2 on (0, 2)", count_real_roots([-2, 0, 1], 0, 2, closed=(False, False)), 1),
+            ("(x-1)(x-1-2^-30) on (0, 2)", count_real_roots(fmpq_poly([1, -1]) * fmpq_poly([-1 - e, 1]), 0, 2), 2),
+        ]
+        wrong = [f"{name}: {got} (expected {want})" for name, got, want in cases if got != want]
+        if wrong:
+            raise NegativeControlError("the exact root count's control failed: " + "; ".join(wrong))
+        _CONTROL = {"cases": [name for name, _, _ in cases], "passed": True}
+    return dict(_CONTROL)
+

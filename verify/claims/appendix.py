@@ -376,7 +376,8 @@ def _ts_certificate_method(out: Outcome, ctx: Context, method: str | None = None
              "t": ["0", "1"], **{k: v for k, v in pe.items()}},
             "proven" if cert["proven"] else ("refuted" if cert.get("refuted") else "undecided"),
             boxes=cert.get("boxes", 0), seconds=cert.get("seconds", 0.0), witness=cert.get("witness"),
-            reason=cert.get("reason", ""), **({"memoized": cert["memoized"]} if "memoized" in cert else {})))
+            reason=cert.get("reason", ""), proof=cert,
+            **({"memoized": cert["memoized"]} if "memoized" in cert else {})))
     if cert["proven"]:
         verdict = (Status.CERTIFIED,
                    f"Arb branch-and-bound, parameters exactly (l, b, rho_v) = ({pe.get('l')}, {pe.get('b')}, {pe.get('rho_v')}): "

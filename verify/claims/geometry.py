@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import sympy as sp
@@ -14,10 +15,12 @@ from derivations.model import reduced_kinematics
 from derivations.symbols import b as b_sym, rho_v as rv_sym, s as s_sym, u1, u2, v2, x as x_sym, y as y_sym
 from derivations.paths import transition_surface
 from ..game import Partition, Region, SingularSurfaces
+from ..game.partition import Perturbation
 from ..game.characteristics import retro_characteristic, up_costate, us_tributary_costate
 from ..params import GameParameters, barrier_closes
 from ..registry import Context, Outcome, Status, check
 from ._common import facts_method, is_zero
+from ._power import record_power, smallest_detected
 
 __all__ = ["characteristics_vs_eq9", "usable_part_geometric", "barrier_phase_diagram", "symmetry_facts"]
 
@@ -33,7 +36,7 @@ def characteristics_vs_eq9(out: Outcome, ctx: Context) -> None:
                    f"empty for these parameters (the barrier closes: {ctx.params.barrier_closes})")
         return
     ss = np.linspace(S.s_c, S.usable_part_angle, ctx.samples(60, 12) + 2)[1:-1]
-    worst, misses = 0.0, []
+    misses, hits = [], []
     for sv in ss:
         c = retro_characteristic(S, [S.l * math.sin(sv), S.l * math.cos(sv)], up_costate(S, sv), t_max=4 * S.l / S.speed)
         ev = c.events[0] if c.events else None
@@ -41,10 +44,30 @@ def characteristics_vs_eq9(out: Outcome, ctx: Context) -> None:
             misses.append({"s": float(sv), "first_event": ev})
             continue
         tx, ty = (float(v) for v in S.transition_surface(sv))
-        worst = max(worst, math.hypot(ev[2] - tx, ev[3] - ty) / math.hypot(tx, ty), abs(ev[1] - S.tau_s(sv)) / S.tau_s(sv))
-    out.evidence["characteristics"] = {"angles": int(len(ss)), "worst_relative_error": worst, "tolerance": 1e-8,
+        hits.append((ev[2], ev[3], ev[1], tx, ty, float(S.tau_s(sv))))
+    H = np.array(hits, dtype=float).reshape(-1, 6)
+
+    def worst_error(k_ts: float = 1.0, k_tau: float = 1.0) -> float:
+        """The worst relative error against Eq. (9) with its points scaled by ``k_ts`` and ``tau_s`` by ``k_tau``."""
+        if not H.size:
+            return 0.0
+        tx, ty, tau = k_ts * H[:, 3], k_ts * H[:, 4], k_tau * H[:, 5]
+        return float(max(np.max(np.hypot(H[:, 0] - tx, H[:, 1] - ty) / np.hypot(tx, ty)),
+                         np.max(np.abs(H[:, 2] - tau) / tau)))
+    worst = worst_error()
+    tol = 1e-8
+    out.evidence["characteristics"] = {"angles": int(len(ss)), "worst_relative_error": worst, "tolerance": tol,
                                        "misses": misses[:5], "integrator": "solve_ivp RK45, rtol 1e-11, event location"}
-    ok = not misses and worst <= 1e-8
+    record_power(out, "characteristics", {
+        **{f"Eq. (9) TS scaled radially {w}": smallest_detected(lambda e, sg=sg: worst_error(k_ts=1 + sg * e) > tol, lo=1e-12)
+           for w, sg in (("outward", 1.0), ("inward", -1.0))},
+        **{f"tau_s (Lemma 6) scaled {w}": smallest_detected(lambda e, sg=sg: worst_error(k_tau=1 + sg * e) > tol, lo=1e-12)
+           for w, sg in (("up", 1.0), ("down", -1.0))},
+        "samples": int(len(ss)), "meaning": "the smallest relative displacement of Eq. (9)'s points (or of tau_s) that "
+                                            "fails the tolerance 1e-8 on these characteristics: the tolerance itself, "
+                                            "as they agree with Eq. (9) far below it"},
+        ladder_lo=1e-12)
+    ok = not misses and worst <= tol
     out.method("characteristics", Status.VERIFIED if ok else Status.REFUTED,
                f"first switch (u2) of {len(ss)} numerically integrated characteristics from s in (s_c, S) against Eq. (9): "
                f"worst relative error {worst:.1e} (tolerance 1e-8)" + (f"; {len(misses)} did not switch first" if misses else ""))
@@ -54,29 +77,51 @@ def usable_part_geometric(out: Outcome, ctx: Context) -> None:
     """Just outside the circle, the partition goes straight exactly on the two usable arcs (all four quadrants)."""
     P = Partition.from_params(ctx.params)
     S = P.surfaces
-    s_ = np.linspace(-math.pi, math.pi, ctx.samples(20001, 2001))
-    eps = 1e-7
-    rr = S.l * (1 + eps)
-    # the BS is tangent to the circle at the BUP (r_B'(S) = 0), so Region I's width at angle S - d is O(d^2):
-    # stay 100 sqrt(eps) away from the BUP angles
-    far = np.min(np.abs(np.angle(np.exp(1j * s_[:, None]) / np.exp(1j * np.array([S.usable_part_angle, -S.usable_part_angle,
-                 math.pi - S.usable_part_angle, S.usable_part_angle - math.pi])[None, :]))), axis=1) > 100 * math.sqrt(eps)
-    s_ = s_[far]
-    c = P.classify(rr * np.sin(s_), rr * np.cos(s_))
-    want = np.abs(np.cos(s_)) > S.rho_v
-    bad = (c.straight != want) & ~c.near_boundary & (c.region != Region.DS)
+    SS = S.usable_part_angle
+    bups = np.array([SS, -SS, math.pi - SS, SS - math.pi])
+    grid = np.linspace(-math.pi, math.pi, ctx.samples(20001, 2001))
+    # two rings: r = l(1 + 1e-7) over the uniform angles and r = l(1 + 1e-10) over them and dense angles on both sides
+    # of each BUP. The BS is tangent to the circle at the BUP (r_B'(S) = 0), so Region I's width at angle S - d is
+    # O(d^2): on each ring stay 100 sqrt(eps) away from the BUP angles (3.2e-2 and 1e-3 rad)
+    near_bup = (bups[:, None, None] + np.array([-1.0, 1.0])[None, :, None] * np.geomspace(1.5e-3, 5e-2, 12)[None, None, :]).ravel()
+    rings = []
+    for eps, angles in ((1e-7, grid), (1e-10, np.concatenate([grid, np.angle(np.exp(1j * near_bup))]))):
+        far = np.min(np.abs(np.angle(np.exp(1j * angles[:, None]) / np.exp(1j * bups[None, :]))), axis=1) > 100 * math.sqrt(eps)
+        rings.append((S.l * (1 + eps), angles[far]))
+    xs = np.concatenate([r * np.sin(a) for r, a in rings])
+    ys = np.concatenate([r * np.cos(a) for r, a in rings])
+    want = np.abs(np.concatenate([np.cos(a) for _, a in rings])) > S.rho_v
+
+    def disagree(Q: Partition) -> np.ndarray:
+        c = Q.classify(xs, ys)
+        return (c.straight != want) & ~c.near_boundary & (c.region != Region.DS)
+    bad = disagree(P)
+    s_ = np.concatenate([a for _, a in rings])
+    power = {label: smallest_detected(lambda e, k=Perturbation.DISPLACEMENTS[label]: bool(
+                 (disagree(P.perturbed(**{k[0]: k[1] * e})) & ~bad).any()))
+             for label in ("BS rotated inward (the usable part's bound cos S scaled up)", "BS scaled radially inward")}
+    record_power(out, "geometric-partition", {
+        **power, "samples": int(xs.size),
+        "meaning": ("the smallest displacement of the UP's end (the BS rotated: the usable part shrinks) or of the BS "
+                    "(scaled radially inward) for which a state just outside the circle changes side; the TS and y_c are "
+                    "not this method's object (far from the circle). A BS rotated outward changes no state (the straight "
+                    "paths from beyond S head into the disc)")})
     from derivations.paths import barrier
     from derivations.symbols import phi as phi_sym, Ve as Ve_sym, Vp as Vp_sym
     rb = barrier().radius
     tangent = is_zero(sp.simplify(sp.diff(rb, phi_sym).subs(phi_sym, sp.acos(Ve_sym / Vp_sym))))
     facts_method(out, "BS-tangent-at-BUP", {"r_B'(S) = 0: the barrier leaves the BUP tangentially to the circle": tangent},
                  "the geometry at the BUP")
-    out.evidence["geometric"] = {"angles": int(len(s_)), "radius": rr, "disagreements": int(bad.sum()),
-                                 "excluded_near_BUP": "angles within 100 sqrt(1e-7) rad of +-S, pi +- S",
+    out.evidence["geometric"] = {"angles": int(len(s_)), "radii": [r for r, _ in rings],
+                                 "angles_per_radius": [int(a.size) for _, a in rings], "disagreements": int(bad.sum()),
+                                 "excluded_near_BUP": "angles within 100 sqrt(eps) rad of +-S, pi +- S at r = l(1 + eps)",
                                  "straight_angles_deg": "|s| < S or |s - 180| < S", "S_deg": math.degrees(S.usable_part_angle)}
+    worst = max((v for v in power.values() if v is not None), default=None)
     out.method("geometric-partition", Status.VERIFIED if not bad.any() else Status.REFUTED,
-               f"at r = l(1 + 1e-7) the partition goes straight exactly where |cos s| > rho_v, at {len(s_)} angles"
-               + (f"; {int(bad.sum())} disagree" if bad.any() else ""))
+               f"at r = l(1 + 1e-7) and l(1 + 1e-10) the partition goes straight exactly where |cos s| > rho_v, at "
+               f"{len(s_)} angles" + (f"; {int(bad.sum())} disagree" if bad.any() else "")
+               + "; power: the UP's end (cos S) or the BS displaced by "
+               + (f"{worst:.1e}" if worst is not None else "-") + " (relative) or more is detected")
 
 
 def symmetry_facts() -> dict:
@@ -93,67 +138,198 @@ def symmetry_facts() -> dict:
     }
 
 
-@check("table-1")
-def table_1(ctx: Context) -> Outcome:
-    """Table 1's controls per region against numerical characteristics, and the quadrant symmetries."""
-    out = Outcome()
-    P = Partition.from_params(ctx.params)
-    S = P.surfaces
-    facts_method(out, "symmetry", symmetry_facts(), "the other quadrants and the DS tie follow by symmetry")
-    n_s = ctx.samples(40, 10)
-    tally = {"I": [0, 0], "II": [0, 0], "III": [0, 0]}
-    bad = []
-    ends = {"II": {}, "III": {}}
+#: relative offsets of the states table-1 samples on both sides of each surface: in retro-time from the switch where a
+#: characteristic crosses the TS and from where a Region II characteristic crosses the BS, and from y_c on the y-axis
+#: (from 1e-6, far above the integrator's tolerance 1e-11, to 1e-2: a displaced surface lies between two of them)
+SURFACE_OFFSETS = tuple(float(d) for d in np.geomspace(1e-6, 1e-2, 9))
 
-    dominated = {"II": 0, "III": 0}
+#: the families of table-1's states: the characteristics' (I from the UP before its switch, II after it, III from the
+#: US) and the y-axis' (the US beyond y_c and the segment Y below it)
+_T1_FAMILIES = ("I", "II", "III", "US", "Y")
 
-    def record(label, X, u, want_u, want_region, value=None):
-        c = P.classify(X[0], X[1])
-        keep = ~c.near_boundary & (np.hypot(X[0], X[1]) > S.l * (1 + 1e-9)) & (X[1] > 1e-9) & (X[0] > 1e-9)
-        ok = (c.region == want_region) & np.all(u == np.array(want_u)[:, None], axis=0)
-        if value is not None:
-            # a rotating characteristic that crosses the BS into Region I is beaten there by the straight path
-            dom = keep & ~ok & (c.region == Region.REGION_I) & (c.tau_straight < value - 1e-9)
-            dominated[label] += int(dom.sum())
-            keep &= ~dom
-        tally[label][0] += int(keep.sum())
-        tally[label][1] += int((keep & ~ok).sum())
-        for i in np.flatnonzero(keep & ~ok)[:2]:
-            bad.append({"family": label, "x": float(X[0, i]), "y": float(X[1, i]), "u": u[:, i].tolist(),
-                        "region": Region(int(c.region[i])).name})
 
+def _straight_path_valid(S: SingularSurfaces, X, tau) -> np.ndarray:
+    """Whether the straight retro-time path reaching ``X`` at retro-time ``tau`` (Eq. (11)) is one of the game's: it
+    starts on the usable part (``cos s >= rho_v``, Sec. 4.2) and has not switched yet (``tau <= tau_s(s)``, Lemma 6).
+    Only such a path can beat a rotating characteristic at a state (table-1's dominated samples)."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        reach = S.l - S.speed * tau
+        sin_s, cos_s = X[0] / reach, (X[1] - S.Vp * tau) / reach
+        return (reach > 0) & (cos_s >= S.rho_v - 1e-12) & (S.b * cos_s - S.Vp * tau * sin_s >= -1e-12 * (1 + S.b))
+
+
+def _bs_crossings(ch, S: SingularSurfaces, t_lo: float, t_hi: float) -> list[float]:
+    """Retro-times in ``(t_lo, t_hi)`` where the characteristic ``ch`` crosses the BS: the straight path of the BUP
+    (``s = S``, Eq. (11)) from the BUP to its switch, located on the dense output by bisection."""
+    SS = S.usable_part_angle
+    bup = np.array(S.bup)
+    d = np.array([-S.speed * math.sin(SS), S.Vp - S.speed * math.cos(SS)])     # d/dtau of the path (retro-time)
+    length = S.tau_s(SS)
+
+    def side(X):
+        return d[0] * (X[1] - bup[1]) - d[1] * (X[0] - bup[0])
+    m = (ch.t > t_lo) & (ch.t < t_hi)
+    t, f = ch.t[m], side(ch.X[:, m])
+    out = []
+    for k in np.flatnonzero(np.sign(f[:-1]) * np.sign(f[1:]) < 0):
+        a, b_ = float(t[k]), float(t[k + 1])
+        fa = f[k]
+        for _ in range(48):
+            mid = 0.5 * (a + b_)
+            fm = side(ch.at(mid)[0])[0]
+            if np.sign(fm) == np.sign(fa):
+                a, fa = mid, fm
+            else:
+                b_ = mid
+        Xc = ch.at(0.5 * (a + b_))[0][:, 0]
+        along = float(np.dot(Xc - bup, d) / np.dot(d, d))
+        if 0.0 <= along <= length:
+            out.append(0.5 * (a + b_))
+    return out
+
+
+def _table_1_sample(S: SingularSurfaces, n_s: int, y_ref: float, ts_fracs=()) -> dict:
+    """The states table-1 compares, as flat arrays: the characteristics' samples (from ``n_s`` UP angles in
+    ``(0, S)``, from the UP angles ``s_c + f (S - s_c)`` for ``f`` in ``ts_fracs``, which switch on the TS, and from
+    ``n_s`` points of the US), states on both sides of the TS and the BS where characteristics cross them
+    (:data:`SURFACE_OFFSETS`), and states of the y-axis on both sides of ``y_ref`` (Lemma 5's ``y_c``, from the
+    parameters). Per state: its family, the characteristic's controls ``u``, the wanted controls and region, its value
+    (rotating states; ``nan`` otherwise)."""
     Vp = S.Vp
-    for sv in np.linspace(0.02, S.usable_part_angle - 1e-4, n_s):
+    D = np.array(SURFACE_OFFSETS)
+    parts = []
+    ends = {"II": {}, "III": {}}
+    near = {"TS": 0, "BS": 0, "y_c": 0}
+
+    def add(label, X, u, want_u, want_region, value=None):
+        n = X.shape[1]
+        parts.append((np.full(n, _T1_FAMILIES.index(label), np.int8), X, np.asarray(u, float),
+                      np.repeat(np.array(want_u, float)[:, None], n, axis=1), np.full(n, int(want_region), np.int8),
+                      np.full(n, np.nan) if value is None else np.broadcast_to(np.asarray(value, float), (n,))))
+
+    s_up = np.linspace(0.02, S.usable_part_angle - 1e-4, n_s)
+    if S.s_c < S.usable_part_angle:
+        # the TS's own angles: near its two ends the uniform angles may miss it (a barrier just open: (s_c, S) is thin),
+        # and the Region II characteristics from near s = S are the ones that cross the BS
+        s_up = np.concatenate([s_up, S.s_c + np.asarray(ts_fracs, float) * (S.usable_part_angle - S.s_c)])
+    for sv in s_up:
         ch = retro_characteristic(S, [S.l * math.sin(sv), S.l * math.cos(sv)], up_costate(S, sv), t_max=6 * S.l / S.speed)
         first = ch.events[0][1] if ch.events else ch.t[-1]
         pre = (ch.t > 0) & (ch.t < first * (1 - 1e-6))
-        record("I", ch.X[:, pre], ch.u[:, pre], (Vp, Vp), Region.REGION_I)
+        add("I", ch.X[:, pre], ch.u[:, pre], (Vp, Vp), Region.REGION_I)
         if ch.events and ch.events[0][0] == "switch2":
             end = ch.events[1] if len(ch.events) > 1 else ("t_max", ch.t[-1])
             post = (ch.t > first * (1 + 1e-6)) & (ch.t < end[1] * (1 - 1e-6))
-            record("II", ch.X[:, post], ch.u[:, post], (Vp, -Vp), Region.ROTATE, value=ch.t[post])
+            add("II", ch.X[:, post], ch.u[:, post], (Vp, -Vp), Region.ROTATE, value=ch.t[post])
             ends["II"][end[0]] = ends["II"].get(end[0], 0) + 1
+            # both sides of the TS, where this characteristic switches
+            tb, ta = first * (1 - D), first * (1 + D)
+            ta = ta[ta < end[1] * (1 - 1e-6)]
+            X, u = ch.at(tb)
+            add("I", X, u, (Vp, Vp), Region.REGION_I)
+            X, u = ch.at(ta)
+            add("II", X, u, (Vp, -Vp), Region.ROTATE, value=ta)
+            near["TS"] += tb.size + ta.size
+            # both sides of the BS, where it crosses it (near the BUP; beyond it the straight path is sooner)
+            for tc in _bs_crossings(ch, S, first * (1 + 1e-6), end[1] * (1 - 1e-6)):
+                tt = np.concatenate([tc * (1 - D), tc * (1 + D)])
+                tt = tt[(tt > first * (1 + 1e-6)) & (tt < end[1] * (1 - 1e-6))]
+                X, u = ch.at(tt)
+                add("II", X, u, (Vp, -Vp), Region.ROTATE, value=tt)
+                near["BS"] += tt.size
     for y0 in S.y_c * np.geomspace(1.0 + 1e-3, 20.0, n_s):
         ch = retro_characteristic(S, [0.0, y0], us_tributary_costate(S, y0), initial_u=(Vp, -Vp), t_max=10 * S.l / S.speed)
         end = ch.events[0] if ch.events else ("t_max", ch.t[-1])
         post = (ch.t > 0) & (ch.t < end[1] * (1 - 1e-6))
         # its value: the US's (y0 - l)/(Vp - V) plus the retro-time; where it dips into Region I near (0, y_c) (a barrier
         # just open, p07) the straight path is shorter there, as for Region II across the BS
-        record("III", ch.X[:, post], ch.u[:, post], (Vp, -Vp), Region.ROTATE,
-               value=(y0 - S.l) / (Vp - S.speed) + ch.t[post])
+        add("III", ch.X[:, post], ch.u[:, post], (Vp, -Vp), Region.ROTATE, value=(y0 - S.l) / (Vp - S.speed) + ch.t[post])
         ends["III"][end[0]] = ends["III"].get(end[0], 0) + 1
-    us = P.classify(np.zeros(5), S.y_c * np.array([1.0, 1.5, 3.0, 10.0, 100.0]))
+    # the y-axis: the US (straight) from y_c on, the segment Y (Region I, straight) below it
+    y_us = np.concatenate([y_ref * np.array([1.0, 1.5, 3.0, 10.0, 100.0]), y_ref * (1 + D)])
+    y_y = y_ref * (1 - D)
+    y_y = y_y[y_y > S.l * (1 + 1e-9)]
+    add("US", np.stack([np.zeros_like(y_us), y_us]), np.full((2, y_us.size), Vp), (Vp, Vp), Region.US)
+    add("Y", np.stack([np.zeros_like(y_y), y_y]), np.full((2, y_y.size), Vp), (Vp, Vp), Region.REGION_I)
+    near["y_c"] = 2 * len(D)
+    fam, X, u, want_u, want_region, value = (np.concatenate(k, axis=-1) for k in zip(*parts))
+    return {"family": fam, "X": X, "u": u, "want_u": want_u, "want_region": want_region, "value": value,
+            "ends": ends, "near_surfaces": near, "characteristics": int(s_up.size) + n_s}
+
+
+def _table_1_compare(P: Partition, smp: dict):
+    """Each state of ``smp`` against the partition ``P``: ``(classification, kept, agrees, dominated)``.
+
+    A state agrees when ``P``'s region and Table 1's controls there are the characteristic's. Kept: off the axes and the
+    circle and not within rounding of a boundary of ``P`` (the y-axis states all); dropped as dominated: a rotating
+    state that ``P`` puts in Region I where a straight path of the game (:func:`_straight_path_valid`) reaches it sooner
+    (Region II characteristics continued across the BS, Region III ones dipping into Region I near ``(0, y_c)``)."""
+    S = P.surfaces
+    X = smp["X"]
+    c = P.classify(X[0], X[1])
+    axis = smp["family"] >= _T1_FAMILIES.index("US")
+    keep = axis | (~c.near_boundary & (np.hypot(X[0], X[1]) > S.l * (1 + 1e-9)) & (X[1] > 1e-9) & (X[0] > 1e-9))
+    ok = (c.region == smp["want_region"]) & np.all(smp["u"] == smp["want_u"], axis=0)
+    with np.errstate(invalid="ignore"):
+        dom = (keep & ~ok & np.isfinite(smp["value"]) & (c.region == Region.REGION_I)
+               & (c.tau_straight < smp["value"] - 1e-9) & _straight_path_valid(S, X, c.tau_straight))
+    return c, keep & ~dom, ok, dom
+
+
+def _table_1_power(P: Partition, smp: dict) -> dict:
+    """The smallest displacement of each boundary of ``P`` (:class:`~verify.game.partition.Perturbation`, each kind
+    both ways) that makes a state of ``smp`` that the real ``P`` gets right disagree (:func:`smallest_detected`)."""
+    _, keep0, ok0, _ = _table_1_compare(P, smp)
+    right = keep0 & ok0
+
+    def detects(**kw) -> bool:
+        _, keep, ok, _ = _table_1_compare(P.perturbed(**kw), smp)
+        return bool((keep & ~ok & right).any())
+    return {label: smallest_detected(lambda e, k=k, sign=sign: detects(**{k: sign * e}))
+            for label, (k, sign) in Perturbation.DISPLACEMENTS.items()}
+
+
+@check("table-1")
+def table_1(ctx: Context) -> Outcome:
+    """Table 1's controls per region against numerical characteristics, and the quadrant symmetries."""
+    out = Outcome()
+    P = Partition.from_params(ctx.params)
+    S = P.surfaces
+    p = ctx.params
+    facts_method(out, "symmetry", symmetry_facts(), "the other quadrants and the DS tie follow by symmetry")
+    n_s = ctx.samples(40, 10)
+    smp = _table_1_sample(S, n_s, p.l * p.Vp_max / p.Ve_max,
+                          ctx.pick((1e-3, 0.01, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99, 0.999), quick=(0.01, 0.1, 0.5, 0.9, 0.99, 0.999)))
+    c, keep, ok, dom = _table_1_compare(P, smp)
+    fam = smp["family"]
+    tally = {k: {"states": int((keep & (fam == i)).sum()), "disagree": int((keep & ~ok & (fam == i)).sum())}
+             for i, k in enumerate(_T1_FAMILIES)}
+    bad = [{"family": _T1_FAMILIES[int(fam[i])], "x": float(smp["X"][0, i]), "y": float(smp["X"][1, i]),
+            "u": smp["u"][:, i].tolist(), "region": Region(int(c.region[i])).name}
+           for i in np.flatnonzero(keep & ~ok)[:8]]
+    dominated = {k: int((dom & (fam == _T1_FAMILIES.index(k))).sum()) for k in ("II", "III")}
+    us = fam == _T1_FAMILIES.index("US")
+    t0 = time.perf_counter()
+    power = _table_1_power(P, smp)
+    n_all = sum(v["states"] for v in tally.values())
+    record_power(out, "characteristics-vs-partition", {
+        **power, "samples": n_all, "states_on_both_sides_of_the_surfaces": smp["near_surfaces"],
+        "surface_offsets": list(SURFACE_OFFSETS), "seconds": round(time.perf_counter() - t0, 3),
+        "meaning": ("the smallest relative displacement of each boundary of the partition (the others unchanged) for which "
+                    "some state that the partition gets right disagrees; None: not detected up to the ladder's top")})
     from ..figures import partition_figure
     out.figures.append(ctx.save_figure(partition_figure(ctx.params), "fig2b_partition",
                                             caption="Fig. 2(b) reproduced: R_S (drive straight) and R_R (rotate in place) of P(Ve_max) over the four quadrants, from the toolkit's classifier."))
     out.evidence.update({
-        "samples_and_disagreements": {k: {"states": v[0], "disagree": v[1]} for k, v in tally.items()},
-        "disagreements": bad[:8], "where_characteristics_end": ends,
+        "samples_and_disagreements": tally,
+        "disagreements": bad, "where_characteristics_end": smp["ends"],
         "rotating_samples_inside_Region_I_beaten_by_the_straight_path": dominated,
-        "US_straight": bool(np.all(us.region == Region.US) and np.all(us.u1 == Vp) and np.all(us.u2 == Vp)),
+        "US_straight": bool(np.all(ok[us])),
         "method": ("retro-time characteristics integrated numerically with Isaacs' controls chosen from the switching "
                    "functions (no assumed structure): from the UP (Region I, then Region II after the u2 switch) and from "
-                   "the US with the rotation-branch costate (Region III); each sample's control and the partition's region compared"),
+                   "the US with the rotation-branch costate (Region III); each sample's control and the partition's region "
+                   "compared, with states on both sides of the TS and the BS where characteristics cross them (dense output "
+                   "at relative retro-time offsets 1e-6..1e-2) and of the y-axis on both sides of y_c = l Vp / Ve_max"),
         "note": ("Region II characteristics, continued in retro-time, cross the BS into Region I near the BUP, where the "
                  "straight path reaches the state sooner (they are not optimal beyond the BS), and end on the non-usable "
                  "part of the capture circle; Region III ones end on the DS (x-axis). Between the last Region II "
@@ -163,13 +339,73 @@ def table_1(ctx: Context) -> Outcome:
                  "CasADi in partition-ocp, where it falls below the evader's straight-line bound."),
     })
     synthesis_outcome(out, ctx)
-    n_bad = sum(v[1] for v in tally.values())
-    n_all = sum(v[0] for v in tally.values())
-    ok = n_bad == 0 and out.evidence["US_straight"]
-    out.method("characteristics-vs-partition", Status.VERIFIED if ok else Status.REFUTED,
-               f"{n_all} states on {2 * n_s} characteristics: controls (Vp, Vp) in Region I and on the US, (Vp, -Vp) in "
-               f"Regions II and III; {n_bad} disagree")
+    n_bad = sum(v["disagree"] for v in tally.values())
+    worst = max((v for v in power.values() if v is not None), default=None)
+    blind = [k for k, v in power.items() if v is None]
+    ok_all = n_bad == 0 and out.evidence["US_straight"]
+    out.method("characteristics-vs-partition", Status.VERIFIED if ok_all else Status.REFUTED,
+               f"{n_all} states on {smp['characteristics']} characteristics and the y-axis: controls (Vp, Vp) in Region I "
+               f"and on the US, (Vp, -Vp) in Regions II and III; {n_bad} disagree; power: each of {len(power)} "
+               "displacements of the partition's TS, BS and y_c (evidence['power']) is detected from a relative size of "
+               + (f"{worst:.1e}" if worst is not None else "-") + " on"
+               + (f"; not detected up to 0.1: {', '.join(blind)}" if blind else ""))
     return out
+
+
+#: the synthesis method's tolerances: the main-equation residual with a finite-difference gradient (relative to
+#: 1 + |grad V| Vp) and that gradient against the costate (relative), and how much the jump of V across the TS (and
+#: across the US) must shrink, at every point, as the offset shrinks 100-fold (1e-5 -> 1e-7; a continuous V: ~1/100, a
+#: discontinuous one not at all; the largest ratio seen over open cells of the atlas's range is 0.08)
+SYNTHESIS_TOL = {"residual": 1e-4, "gradient": 1e-4, "jump_ratio": 0.25, "jump_floor": 1e-9}
+
+#: the synthesis method's families whose value its power displaces (code of :class:`~verify.game.ValueField`)
+_SYNTHESIS_FAMILIES = {"Region I": 1, "Region II": 3, "Region III": 5}
+
+
+def _synthesis_verdict(Sy, x, y, h, F, Fs, a, b_, Vp: float) -> dict:
+    """The synthesis method's figures and verdict from sampled fields: ``F`` at the states, ``Fs`` at their four
+    neighbours ``+-h``, ``a``/``b_`` on the two sides of the surfaces V must be continuous across (the TS, the US), at
+    the offsets 1e-5 and 1e-7 (lists of two fields, the surfaces' points concatenated)."""
+    same = (F.family > 0) & (F.family != 6) & np.all([G.family == F.family for G in Fs], axis=0)
+    gx, gy = (Fs[0].V - Fs[1].V) / (2 * h), (Fs[2].V - Fs[3].V) / (2 * h)
+    res_fd = np.abs(Sy.main_equation_residual(x, y, gx, gy))[same]
+    # the residual is linear in the gradient, and a central difference's error is relative to |grad V| (h^2 |d3V| / |dV|):
+    # it is compared relative to 1 + |grad V| Vp (steep and curved next to the capture circle's usable part)
+    res_rel = res_fd / (1 + np.hypot(F.Vx, F.Vy)[same] * Vp)
+    grad_err = (np.hypot(gx - F.Vx, gy - F.Vy) / np.hypot(F.Vx, F.Vy))[same]
+    J = [np.abs(ai.V - bi.V) for ai, bi in zip(a, b_)]
+    t = SYNTHESIS_TOL
+    with np.errstate(invalid="ignore"):
+        shrinks = bool(np.all(J[1] <= t["jump_ratio"] * J[0] + t["jump_floor"]))   # a nan (unresolved) does not shrink
+    ok = bool(np.all(F.family != -1) and res_rel.max() < t["residual"] and grad_err.max() < t["gradient"] and shrinks)
+    return {"same": same, "res_fd": res_fd, "res_rel": res_rel, "grad_err": grad_err, "gx": gx, "gy": gy,
+            "jumps": [float(np.max(j)) for j in J], "jump_ratio_max": float(np.nanmax(J[1] / np.maximum(J[0], 1e-300))),
+            "shrinks": shrinks, "ok": ok}
+
+
+def _displaced_field(G, code: int, scale: float = 1.0, shift: float = 0.0):
+    """The field ``G`` with ``V`` replaced by ``scale V + shift`` on the family ``code`` (its costate unchanged)."""
+    from ..game import ValueField
+    m = G.family == code
+    return ValueField(np.where(m, scale * G.V + shift, G.V), G.Vx, G.Vy, G.family)
+
+
+def _synthesis_power(Sy, x, y, h, F, Fs, a, b_, Vp: float) -> dict:
+    """The smallest displacement of V on each family (scaled by ``1 + eps``; shifted by ``eps`` times its median value,
+    a jump across the family's boundary) that the synthesis method's verdict detects, on the same samples."""
+    rows = {}
+    for name, code in _SYNTHESIS_FAMILIES.items():
+        if not np.any(F.family == code):
+            continue
+        med = float(np.median(F.V[F.family == code]))
+        for kind, disp in (("scaled by 1 + eps", lambda e: {"scale": 1.0 + e}), ("shifted by eps times its median",
+                                                                                   lambda e: {"shift": e * med})):
+            def detects(e, code=code, disp=disp):
+                d = disp(e)
+                Gs = [_displaced_field(G, code, **d) for G in (F, *Fs, *a, *b_)]
+                return not _synthesis_verdict(Sy, x, y, h, Gs[0], Gs[1:5], Gs[5:7], Gs[7:9], Vp)["ok"]
+            rows[f"V on {name} {kind}"] = smallest_detected(detects)
+    return rows
 
 
 def synthesis_outcome(out: Outcome, ctx: Context) -> None:
@@ -178,26 +414,22 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
     from ..figures import regions_figure, value_function_figure
     Sy = Synthesis.from_params(ctx.params)
     S = Sy.partition.surfaces
+    Vp = ctx.params.Vp_max
     rng = np.random.default_rng(ctx.seed + 2)
     n = ctx.samples(20000, 3000)
     x, y = rng.uniform(-4, 4, (2, n)) * S.l
     F = Sy.value(x, y)
     h = 1e-6 * S.l
     Fs = [Sy.value(x + h, y), Sy.value(x - h, y), Sy.value(x, y + h), Sy.value(x, y - h)]
-    same = (F.family > 0) & (F.family != 6) & np.all([G.family == F.family for G in Fs], axis=0)
-    gx, gy = (Fs[0].V - Fs[1].V) / (2 * h), (Fs[2].V - Fs[3].V) / (2 * h)
-    res_fd = np.abs(Sy.main_equation_residual(x, y, gx, gy))[same]
-    # the residual is linear in the gradient, and a central difference's error is relative to |grad V| (h^2 |d3V| / |dV|):
-    # it is compared relative to 1 + |grad V| Vp (steep and curved next to the capture circle's usable part)
-    res_rel = res_fd / (1 + np.hypot(F.Vx, F.Vy)[same] * ctx.params.Vp_max)
-    res_cost = np.abs(Sy.main_equation_residual(x, y, F.Vx, F.Vy))[same]
-    grad_err = (np.hypot(gx - F.Vx, gy - F.Vy) / np.hypot(F.Vx, F.Vy))[same]
     ss = np.linspace(S.s_c, S.usable_part_angle, 202)[1:-1]
     tx, ty = S.transition_surface(ss)
-    jumps = []
-    for d in (1e-5, 1e-7):
-        a, b_ = Sy.value(tx * (1 - d), ty * (1 - d)), Sy.value(tx * (1 + d), ty * (1 + d))
-        jumps.append(float(np.max(np.abs(a.V - b_.V))))
+    # the US (value (y - l)/(Vp - V)) against Region III beside it, from y_c to the sampled box's 4 l (at least 2 y_c)
+    yu = S.y_c * np.geomspace(1 + 1e-3, max(2.0, 4 * S.l / S.y_c), 50)
+    a = [Sy.value(np.concatenate([tx * (1 - d), np.zeros_like(yu)]), np.concatenate([ty * (1 - d), yu])) for d in (1e-5, 1e-7)]
+    b_ = [Sy.value(np.concatenate([tx * (1 + d), d * yu]), np.concatenate([ty * (1 + d), yu])) for d in (1e-5, 1e-7)]
+    v = _synthesis_verdict(Sy, x, y, h, F, Fs, a, b_, Vp)
+    same, res_fd, res_rel, grad_err, jumps = v["same"], v["res_fd"], v["res_rel"], v["grad_err"], v["jumps"]
+    res_cost = np.abs(Sy.main_equation_residual(x, y, F.Vx, F.Vy))[same]
     counts = {name: int((F.family == code).sum()) for name, code in
               [("captured", 0), ("I", 1), ("US", 2), ("II", 3), ("fan", 4), ("III", 5), ("DS", 6), ("unresolved", -1)]}
     out.evidence["synthesis"] = {
@@ -206,17 +438,90 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
         "main_equation_residual_with_finite_difference_gradient_relative_to_1_plus_grad_V_Vp_max": float(res_rel.max()),
         "main_equation_residual_with_costate_max": float(res_cost.max()),
         "finite_difference_vs_costate_gradient_relative_max": float(grad_err.max()),
-        "jump_across_TS_at_relative_offsets_1e-5_1e-7": jumps, "finite_difference_step": h}
-    ok = counts["unresolved"] == 0 and res_rel.max() < 1e-4 and grad_err.max() < 1e-4 and jumps[1] < 10 * jumps[0] + 1e-9
+        "jump_across_TS_and_US_at_relative_offsets_1e-5_1e-7": jumps, "jump_ratio_1e-7_over_1e-5_max_over_points":
+            v["jump_ratio_max"], "jump_points": {"TS": int(ss.size), "US": int(yu.size)},
+        "tolerances": dict(SYNTHESIS_TOL), "finite_difference_step": h}
+    t0 = time.perf_counter()
+    power = _synthesis_power(Sy, x, y, h, F, Fs, a, b_, Vp)
+    record_power(out, "synthesis", {
+        **power, "samples": n, "TS_and_US_points": int(ss.size + yu.size), "seconds": round(time.perf_counter() - t0, 3),
+        "meaning": ("the smallest relative displacement of V on one family (its costate unchanged) for which the method's "
+                    "verdict fails on the same samples; the partition's boundaries are characteristics-vs-partition's "
+                    "object (the value beyond a displaced boundary is a smooth solution of the main equation too)")})
+    worst = max((e for e in power.values() if e is not None), default=None)
+    ok = v["ok"]
     out.method("synthesis", Status.VERIFIED if ok else Status.FAILED,
                f"V from the characteristics on {n} states of [-4l, 4l]^2: main-equation residual with finite-difference "
                f"grad V <= {res_fd.max():.1e} ({res_rel.max():.1e} relative to 1 + |grad V| Vp, at most 1e-4); finite-difference vs costate gradient <= {grad_err.max():.1e}; "
-               f"jump across the TS {jumps[0]:.1e} -> {jumps[1]:.1e} as the offset shrinks 1e-5 -> 1e-7; "
-               f"{counts['unresolved']} unresolved")
+               f"jump across the TS and the US {jumps[0]:.1e} -> {jumps[1]:.1e} as the offset shrinks 1e-5 -> 1e-7 (at "
+               f"every one of {ss.size} TS and {yu.size} US points by at least 4x: {v['shrinks']}); "
+               f"{counts['unresolved']} unresolved; power: V scaled or shifted on Region I, II or III by "
+               + (f"{worst:.1e}" if worst is not None else "-") + " (relative) or more is detected"
+               + ("" if all(e is not None for e in power.values()) else
+                  f", not up to 0.1: {', '.join(k for k, e in power.items() if e is None)}"))
     out.figures.append(ctx.save_figure(regions_figure(ctx.params), "fig2a_regions",
                                             caption="Fig. 2(a) reproduced: Regions I, II and III of quadrant I (and the fan of paths at (0, y_c)) from the synthesis, with the singular surfaces."))
     out.figures.append(ctx.save_figure(value_function_figure(ctx.params), "value_function",
                                             caption="The synthesised capture time V (contours) and the evader's optimal heading of Eq. (8) (arrows) over the whole plane."))
+
+
+#: the top of the ladder of an inclusion check's power (the slack between R_S(V) and R_S(V') can exceed it: then
+#: not detected, reported as None)
+INCLUSION_POWER_HI = 0.25
+
+#: the displacements that enlarge R_S(V), the object of an inclusion check R_S(V) in R_S(V')
+_ENLARGING = ("TS scaled radially outward", "TS moved outward along the straight paths (tau_s scaled up)",
+              "BS scaled radially outward")
+
+
+def _boundary_probes(S: SingularSurfaces, k: float, S2: SingularSurfaces | None = None, k2: float = 1.0,
+                     n_ts: int = 400, n_bs: int = 200):
+    """States on the TS and the BS of ``S`` scaled by ``k`` (and of ``S2`` by ``k2``), quadrant I: ``(x, y)``."""
+    xs, ys = [], []
+    for T, f in ((S, k), (S2, k2)):
+        if T is None:
+            continue
+        if T.s_c < T.usable_part_angle:
+            tx, ty = T.transition_surface(np.linspace(T.s_c, T.usable_part_angle, n_ts))
+            xs.append(tx * f)
+            ys.append(ty * f)
+        xs.append(np.linspace(T.bup[0], T.barrier_end[0], n_bs) * f)
+        ys.append(np.linspace(T.bup[1], T.barrier_end[1], n_bs) * f)
+    return np.concatenate(xs), np.concatenate(ys)
+
+
+def _inclusion_power(A: Partition, xs, ys, outside_B) -> dict:
+    """An inclusion check ``R_S(A)`` in ``R_S(B)`` on the states ``(xs, ys)``: per displacement that enlarges ``R_S(A)``
+    (:data:`_ENLARGING`), the smallest for which a state outside ``R_S(B)`` (``outside_B``, off its boundary) falls in
+    the displaced ``R_S(A)`` (off its boundary): the check would then fail. At least the slack between the regions.
+
+    Only states that a displacement up to :data:`INCLUSION_POWER_HI` can reach are tried: within ``(1 + hi) r_max``
+    of the origin (``r_max`` the largest radius of ``R_S(A)``'s TS and BS) plus ``hi (Vp + V) tau_s(s_c)`` (how far
+    the switch moves along a path), off the y-axis (no displacement of the TS or BS changes it)."""
+    S = A.surfaces
+    hi = INCLUSION_POWER_HI
+    bx, by = _boundary_probes(S, 1.0)
+    r_max = float(np.max(np.hypot(bx, by)))
+    reach = (1 + hi) * r_max + hi * (S.Vp + S.speed) * S.tau_s(max(S.s_c, 1e-9))
+    m = outside_B & (np.hypot(xs, ys) <= reach) & (xs != 0)
+    xo, yo = xs[m], ys[m]
+    rows = {}
+    for label in _ENLARGING:
+        k, sign = Perturbation.DISPLACEMENTS[label]
+
+        def inside(e, X, Y, k=k, sign=sign):
+            c = A.perturbed(**{k: sign * e}).classify(X, Y)
+            return c.straight & ~c.near_boundary
+        cand = inside(hi, xo, yo)   # the displaced region grows with e: only these can be detected
+        xc, yc = xo[cand], yo[cand]
+        rows[label] = smallest_detected(lambda e: bool(inside(e, xc, yc).any()), hi=hi) if xc.size else None
+    return rows
+
+
+def _inclusion_power_text(power: dict) -> str:
+    """The power of an inclusion check, in words."""
+    return "; ".join(f"{k}: " + (f"{v:.2g}" if v is not None else f"not up to {INCLUSION_POWER_HI:g}")
+                     for k, v in power.items())
 
 
 def _speed_pairs(p: GameParameters, fr: list[float]):
@@ -254,17 +559,20 @@ def lemma_1(ctx: Context) -> Outcome:
     n = ctx.samples(200_000, 20_000)
     x, y = rng.uniform(-1, 1, (2, n)) * 5 * p.l
     checked, viol, skipped = 0, [], 0
+    power, least, t_power = {}, {}, 0.0
+    parts = {}   # one partition per speed: its surfaces cache their curves
+
+    def part(V):
+        return parts.setdefault(V, Partition.from_params(p, V))
     for V, V2 in pairs:
-        A, B = Partition.from_params(p, V), Partition.from_params(p, V2)
+        A, B = part(V), part(V2)
         if A.surfaces.barrier_closes:
             skipped += 1
             continue
-        # add states just inside R_S(V): on its TS and BS, shrunk by 1e-9
-        S = A.surfaces
-        ss = np.linspace(S.s_c, S.usable_part_angle, 400)
-        tx, ty = S.transition_surface(ss)
-        xs = np.concatenate([x, tx * (1 - 1e-9), np.linspace(S.bup[0], S.barrier_end[0], 200) * (1 - 1e-9)])
-        ys = np.concatenate([y, ty * (1 - 1e-9), np.linspace(S.bup[1], S.barrier_end[1], 200) * (1 - 1e-9)])
+        # add states just inside R_S(V) (on its TS and BS, shrunk by 1e-9) and just outside R_S(V') (its TS and BS
+        # stretched by 1e-9): where the two regions come closest
+        xs, ys = _boundary_probes(A.surfaces, 1 - 1e-9, B.surfaces if not B.surfaces.barrier_closes else None, 1 + 1e-9)
+        xs, ys = np.concatenate([x, xs]), np.concatenate([y, ys])
         a, c = A.classify(xs, ys), B.classify(xs, ys)
         sel = a.straight & ~a.near_boundary & ~c.near_boundary
         checked += int(sel.sum())
@@ -272,12 +580,25 @@ def lemma_1(ctx: Context) -> Outcome:
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             viol.append({"V": V, "V_prime": V2, "x": float(xs[i]), "y": float(ys[i]), "count": int(bad.sum())})
+        t0 = time.perf_counter()
+        for label, e in _inclusion_power(A, xs, ys, ~c.straight & ~c.near_boundary).items():
+            if e is not None and (power.get(label) is None or e < power[label]):
+                power[label], least[label] = e, [V, V2]
+            power.setdefault(label, None)
+        t_power += time.perf_counter() - t0
+    record_power(out, "dense-sampling", {
+        **power, "attained_at_speed_pair": least, "states_per_pair": int(xs.size), "seconds": round(t_power, 3),
+        "meaning": ("the smallest outward displacement of R_S(V)'s boundary, over the speed pairs, for which a sampled state "
+                    "outside R_S(V') falls in the displaced R_S(V) (the inclusion then fails): at least the slack between "
+                    "the two regions, which the states just outside R_S(V') probe; None: not detected up to 0.25")},
+        ladder_hi=INCLUSION_POWER_HI)
     out.evidence["sampling"] = {"speed_pairs": len(pairs), "pairs_with_closed_barrier_skipped": skipped,
                                 "states_of_R_S_checked": checked, "violations": viol[:5],
-                                "domain": "[-5l, 5l]^2 uniform plus states within 1e-9 of the TS and BS of R_S(V)"}
+                                "domain": "[-5l, 5l]^2 uniform plus states within 1e-9 of the TS and BS of R_S(V) (inside) "
+                                          "and of R_S(V') (outside)"}
     out.method("dense-sampling", Status.VERIFIED if not viol else Status.REFUTED,
                f"{checked} states of R_S(V) over {len(pairs) - skipped} speed pairs all lie in R_S(V')"
-               + (f"; {len(viol)} pairs violate it" if viol else ""))
+               + (f"; {len(viol)} pairs violate it" if viol else "") + "; power: " + _inclusion_power_text(power))
     _lemma_1_ocp(out, ctx, pairs)
     return out
 
@@ -366,6 +687,9 @@ def remark_2(ctx: Context) -> Outcome:
     rng = np.random.default_rng(ctx.seed + 1)
     n = ctx.samples(400_000, 40_000)
     x, y = rng.uniform(1e-6, 5 * p.l, (2, n))
+    # and states just inside R_S (its TS and BS shrunk by 1e-9) and just outside R_S' (stretched by 1e-9)
+    xp, yp = _boundary_probes(A.surfaces, 1 - 1e-9, B.surfaces, 1 + 1e-9)
+    x, y = np.concatenate([x, xp]), np.concatenate([y, yp])
     a, c = A.classify(x, y), B.classify(x, y)
     keep = ~a.near_boundary & ~c.near_boundary & (a.region != Region.CAPTURED)
     rs, rs2 = a.straight & keep, c.straight & keep
@@ -378,10 +702,21 @@ def remark_2(ctx: Context) -> Outcome:
         "the controls differ exactly on R_S' - R_S": bool(np.array_equal(differ, band)),
         "on R_S' - R_S, Pi_P(Ve) goes straight and Pi_P(Ve_max) rotates": bool(np.all(c.u2[band] == p.Vp_max) and np.all(a.u2[band] == -p.Vp_max)),
     }
+    t0 = time.perf_counter()
+    power = _inclusion_power(A, x, y, keep & ~c.straight)
+    record_power(out, "dense-sampling", {
+        **power, "samples": int(x.size), "seconds": round(time.perf_counter() - t0, 3),
+        "meaning": ("the smallest outward displacement of R_S = R_S(Ve_max)'s boundary for which a sampled state of R_R' "
+                    "falls in the displaced R_S (the split then fails): at least the slack between R_S and R_S', which the "
+                    "states just outside R_S' probe; None: not detected up to 0.25")}, ladder_hi=INCLUSION_POWER_HI)
+    uni = np.arange(x.size) < n
     out.evidence.update({"samples": int(keep.sum()), "counts": parts, "facts": {k: bool(v) for k, v in facts_ok.items()},
-                         "area_fraction_of_band_in_[0,5l]^2": float(band.sum() / keep.sum())})
+                         "boundary_probes": int(xp.size),
+                         "area_fraction_of_band_in_[0,5l]^2": float((band & uni).sum() / (keep & uni).sum())})
     out.method("dense-sampling", Status.VERIFIED if all(facts_ok.values()) else Status.REFUTED,
-               f"{int(keep.sum())} states of quadrant I (0 < x, y < 5l): " + "; ".join(f"{k}: {v}" for k, v in facts_ok.items()))
+               f"{int(keep.sum())} states of quadrant I (0 < x, y < 5l, and {xp.size} within 1e-9 of the boundaries of R_S "
+               "and R_S'): " + "; ".join(f"{k}: {v}" for k, v in facts_ok.items())
+               + "; power: " + _inclusion_power_text(power))
     _remark_2_certificate(out, ctx)
     from ..figures import two_partitions_figure
     out.figures.append(ctx.save_figure(two_partitions_figure(p), "fig3_fig4_two_partitions",
@@ -412,9 +747,18 @@ def barrier_phase_diagram(ctx: Context, n: int) -> dict:
     margin = np.abs(RV - np.tan(S) / RD)
     decided = margin > 1e-12
     agree = analytic_closes == geometric_closes
+
+    def detects(k: float) -> bool:
+        """The analytic boundary moved to rho_v = k tan(S)/rho_d: does a decided grid point disagree that agreed?"""
+        return bool((((RV >= k * np.tan(S) / RD) != geometric_closes) & decided & agree).any())
+    power = {f"boundary rho_v = tan(S)/rho_d scaled {w}": smallest_detected(lambda e, sg=sg: detects(1 + sg * e))
+             for w, sg in (("up", 1.0), ("down", -1.0))}
+    power.update({"grid_points": n * n, "meaning": (
+        "the smallest relative displacement of Theorem 4's boundary for which a grid point changes side against the "
+        "barrier's geometry: about the grid's spacing next to the boundary")})
     return {"grid": [n, n], "agree": int((agree & decided).sum()), "disagree": int((~agree & decided).sum()),
             "on_boundary_within_1e-12": int((~decided).sum()), "closing_fraction": float(analytic_closes.mean()),
-            "arrays": (RV, RD, analytic_closes)}
+            "power": power, "arrays": (RV, RD, analytic_closes)}
 
 
 @check("theorem-4")
@@ -430,9 +774,12 @@ def theorem_4(ctx: Context) -> Outcome:
     out.figures.append(ctx.save_figure(phase_diagram_figure(ctx.params, PhaseDiagram(RV, RD, closes)), "phase_diagram",
                                             caption="Theorem 4 / Lemma 7: where the barrier closes over (rho_v, rho_d) (red: the evader can escape), the boundary rho_v = tan(S)/rho_d, and the paper's example."))
     out.evidence["phase_diagram"] = pd
+    power = record_power(out, "phase-diagram", pd.pop("power"))
     out.method("phase-diagram", Status.VERIFIED if pd["disagree"] == 0 else Status.REFUTED,
                f"{pd['agree']} grid points: rho_v >= tan(S)/rho_d exactly where the barrier segment reaches the y-axis "
-               f"(the TS vanishes); {pd['disagree']} disagree")
+               f"(the TS vanishes); {pd['disagree']} disagree; power: the boundary displaced by "
+               + " / ".join(f"{v:.1e}" if v is not None else "-" for k, v in power.items() if k.startswith("boundary"))
+               + " (up / down, relative) is detected")
     _capture_by_simulation(out, ctx)
     _capture_open_side(out, ctx)
     _escape_viability(out, ctx)

@@ -207,7 +207,7 @@ def _lemma3_records(out: Outcome, lc: dict, R) -> None:
             "proven" if fam_ok and dom["proven"] and lc["factorization_exact"] else ("refuted" if fam_bad else "undecided"),
             boxes=sum(c["boxes"] for c in fac.values()) + (full["boxes"] if full else 0),
             seconds=sum(c["seconds"] for c in fac.values()) + (full["seconds"] if full else 0.0),
-            mirror_ranges_m=dom["ranges_m"]))
+            proof=(fac, full), mirror_ranges_m=dom["ranges_m"]))
     free = sorted(map(str, (R.g.free_symbols | R.dg.free_symbols)))
     no_game = not ((R.g.free_symbols | R.dg.free_symbols) & {l, b, Vp, Ve, rho_v, rho_d})
     fmt = lambda bx: ", ".join(f"{k} in [{a}, {b_}]" for k, (a, b_) in bx.items())  # noqa: E731
@@ -218,7 +218,7 @@ def _lemma3_records(out: Outcome, lc: dict, R) -> None:
         {"mirror box": f"parabolic: {fmt(dom['parabolic'])}; hyperbolic: {fmt(dom['hyperbolic'])}; r in [{lc['r'][0]}, {lc['r'][1]}]",
          "rho_v": "any", "rho_d": "any"},
         verdict if no_game else "undecided", boxes=lc["boxes"], seconds=lc["seconds"],
-        free_symbols_of_g=free))
+        proof=(lc["factor"], lc["full"]), free_symbols_of_g=free))
 
 
 @check("observation-6-2")
@@ -293,7 +293,8 @@ def _box_method(out: Outcome, name: str, cert: dict):
     box = cert.get("box") or {}
     add_certificate(out.evidence, certificate_record(name, "parameter-box", cert.get("statement") or "not set up", box, verdict,
                                                      boxes=cert.get("boxes", 0), seconds=cert.get("seconds", 0.0),
-                                                     witness=cert.get("witness"), reason=cert.get("reason", "")))
+                                                     witness=cert.get("witness"), reason=cert.get("reason", ""),
+                                                     proof=cert))
     where = ", ".join(f"{k} in [{v[0]}, {v[1]}]" if isinstance(v, list) else f"{k}: {v}" for k, v in box.items())
     cost = f"{cert.get('boxes', 0)} boxes, {cert.get('seconds', 0.0):.2f} s"
     if cert["proven"]:

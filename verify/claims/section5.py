@@ -2,6 +2,9 @@
 
 Every capture time here is a closed-loop run of :func:`verify.game.simulate.simulate` (closed-form
 motions, events bisected to ulps; feedback that turns within a segment is integrated and counted).
+Each method's verdict also stands on games replayed by an independent integrator
+(:mod:`verify.game.crosscheck`: solve_ivp on Eq. (1), the sliding along the US as Filippov's motion), one per
+simulator path the method uses; a disagreement beyond the recorded tolerance leaves the method ``failed``.
 ``J(Pi, Gamma)`` is the capture time of pursuer strategy ``Pi`` against evader strategy ``Gamma``.
 """
 from __future__ import annotations
@@ -11,7 +14,8 @@ import math
 import numpy as np
 
 from ..game import Partition, Synthesis
-from ..game.simulate import Match, simulate, simulate_matches, simulate_one, simulate_reference
+from ..game.crosscheck import CrossCheck, cross_check, games_of
+from ..game.simulate import Match, simulate, simulate_matches, simulate_one
 from ..game.strategies import EvaderStrategy, PartitionStrategy, StraightLineEvader
 from ..ocp import best_reply_scan, general_min_time, solve_batch
 from ..registry import Context, HypothesisNotMet, Outcome, Status, check, key_figure
@@ -102,6 +106,17 @@ def _first_action(part, q) -> str:
     return "goes straight" if bool(part.classify(*q).straight) else "rotates first"
 
 
+def _pair_status(cc: CrossCheck, confirmed: bool, contradicted: bool) -> Status:
+    """A cross-check's verdict on what the claim needs from its games: ``verified`` where every replayed game agrees
+    with the exact simulation and the replay shows what the claim needs (``confirmed``); ``refuted`` where the replay
+    contradicts the claim (``contradicted``: both integrators agree on the contradiction, or the reference alone shows
+    it where they differ); ``failed`` otherwise (a disagreement, a replay stopped short, or a margin within the
+    integrators' tolerance): an exact result the independent integration does not reproduce is not a pass."""
+    if contradicted:
+        return Status.REFUTED
+    return Status.VERIFIED if cc.all_agree and confirmed else Status.FAILED
+
+
 @check("theorem-1")
 def theorem_1(ctx: Context) -> Outcome:
     """From ``q1`` with the evader at constant ``Ve`` playing ``Gamma_P(Ve)``: ``J(Pi_P(Ve)) < J(Pi_P(Ve_max))``.
@@ -116,8 +131,11 @@ def theorem_1(ctx: Context) -> Outcome:
         raise HypothesisNotMet(how)
     gam = EvaderStrategy(p, p.Ve)
     pi_ve, pi_vm = PartitionStrategy(p, p.Ve), PartitionStrategy(p, p.Ve_max)
-    T_ve, end_ve, tr_ve = simulate_one(p, pi_ve, gam, *q)
-    T_vm, end_vm, tr_vm = simulate_one(p, pi_vm, gam, *q)
+    pair = [Match(pi_ve, gam, [q[0]], [q[1]]), Match(pi_vm, gam, [q[0]], [q[1]])]
+    play_ve, play_vm = simulate_matches(p, pair, record=True)
+    (T_ve, T_vm), (end_ve, end_vm) = ((float(a.capture_time[0]) for a in (play_ve, play_vm)),
+                                      (str(a.ended_by[0]) for a in (play_ve, play_vm)))
+    tr_ve, tr_vm = play_ve.trajectories[0], play_vm.trajectories[0]
     out.evidence.update({
         "parameters": {"l": p.l, "b": p.b, "Vp_max": p.Vp_max, "Ve_max": p.Ve_max, "Ve": p.Ve, "q1": list(p.q1)},
         "scenario_start": list(q), "scenario": how,
@@ -135,27 +153,27 @@ def theorem_1(ctx: Context) -> Outcome:
                f"J(Pi_P(Ve_max)) = {T_vm:.10g} against Gamma_P(Ve) at Ve = {p.Ve}; at the start Pi_P(Ve) "
                f"{_first_action(Partition.from_params(p, p.Ve), q)}, Pi_P(Ve_max) "
                f"{_first_action(Partition.from_params(p), q)}")
-    # an independent integrator on the same two games; its steps are bounded (max_step = 0.05 min(l, b)/Vp, each
-    # evaluating the synthesis), so a game too long for it is not integrated rather than run for minutes
+    # the one scenario the theorem asks for, played again by an independent integrator (verify.game.crosscheck); its
+    # steps are bounded (max_step = 0.05 min(l, b)/Vp, each evaluating the synthesis), so a game too long for it is
+    # not integrated rather than run for minutes, and the single scenario then stands uncross-checked: undecided
     steps = max(T_ve, T_vm) * p.Vp_max / (0.05 * min(p.l, p.b))
     budget = ctx.samples(4000, 1500, 20000)
     if steps > budget:
-        out.method("independent-integration", Status.SKIPPED,
+        out.method("independent-integration", Status.FAILED,
                    f"not run: the games last {max(T_ve, T_vm):.4g}, about {steps:.0f} solve_ivp steps of the "
-                   f"synthesis feedback, beyond this depth's budget of {budget}")
+                   f"synthesis feedback, beyond this depth's budget of {budget}; the single scenario of exact-simulation "
+                   "is then not cross-checked, which leaves the theorem undecided")
     else:
-        t_max = 1.5 * max(T_ve, T_vm) + 1.0
-        r_ve, r_vm = (simulate_reference(p, pi, gam, *q, t_max=t_max) for pi in (pi_ve, pi_vm))
-        out.evidence["solve_ivp_reference"] = {"pi_ve": r_ve, "pi_vmax": r_vm}
-        if not (math.isfinite(r_ve) and math.isfinite(r_vm)):
-            out.method("independent-integration", Status.FAILED,
-                       f"scipy solve_ivp did not reach capture within t = {t_max:.4g} (Pi_P(Ve): {r_ve}, Pi_P(Ve_max): "
-                       f"{r_vm}): undecided, not a disagreement")
-        else:
-            gap = max(abs(r_ve - T_ve), abs(r_vm - T_vm))
-            out.evidence["solve_ivp_reference"]["max_difference"] = gap
-            out.method("independent-integration", Status.VERIFIED if gap <= 1e-8 else Status.REFUTED,
-                       f"scipy solve_ivp (DOP853, rtol 1e-12) with event location gives both capture times to {gap:.2g}")
+        cc = cross_check(p, games_of("Pi_P(Ve) vs Gamma_P(Ve)", pair[0], play_ve, [0])
+                         + games_of("Pi_P(Ve_max) vs Gamma_P(Ve)", pair[1], play_vm, [0]))
+        r_ve, r_vm = cc.reference_time(0), cc.reference_time(1)
+        out.evidence["solve_ivp_reference"] = {"pi_ve": r_ve, "pi_vmax": r_vm, "max_difference": cc.max_difference,
+                                               **cc.evidence()}
+        ref_holds = r_ve < r_vm * (1 - J_TOL)        # nan (not captured) compares False
+        out.method("independent-integration", _pair_status(cc, ref_holds, contradicted=math.isfinite(r_ve) and
+                                                           math.isfinite(r_vm) and not ref_holds),
+                   f"{cc.summary()}: J(Pi_P(Ve)) = {r_ve:.10g} {'<' if ref_holds else 'not <'} J(Pi_P(Ve_max)) = "
+                   f"{r_vm:.10g}" + ("" if cc.all_agree else "; the two integrators do not agree on the scenario"))
     # robustness: perturbations of the start
     rows, radii = [], (1e-3, 1e-2, 3e-2)
     a = np.linspace(0, 2 * math.pi, 16, endpoint=False)
@@ -183,12 +201,48 @@ def _pair_runs(p, speed, X, Y):
 def _pair_runs_many(p, cases):
     """``J(Pi_P(v), Gamma_P(v))`` and ``J(Pi_P(Ve_max), Gamma_P(v))`` from states ``(X, Y)`` for every ``(v, X, Y)`` of
     ``cases``, all in one simulator batch (the two runs of a speed share the evader): a list of ``(a, b)`` Plays."""
+    return [(a, b) for (_, a), (_, b) in _pair_plays(p, cases)]
+
+
+def _pair_plays(p, cases):
+    """:func:`_pair_runs_many` with the matches: a list of ``((match_a, a), (match_b, b))``."""
     matches = []
     for v, X, Y in cases:
         gam = EvaderStrategy(p, v)
         matches += [Match(PartitionStrategy(p, v), gam, X, Y), Match(PartitionStrategy(p, p.Ve_max), gam, X, Y)]
     plays = simulate_matches(p, matches)
-    return [(plays[2 * k], plays[2 * k + 1]) for k in range(len(cases))]
+    return [((matches[2 * k], plays[2 * k]), (matches[2 * k + 1], plays[2 * k + 1])) for k in range(len(cases))]
+
+
+def _name(obj) -> str:
+    """A strategy's name for the evidence."""
+    return obj.name() if hasattr(obj, "name") else type(obj).__name__
+
+
+def _pick_faster(saved, Ta, Tb, counted, k: int) -> list[int]:
+    """Up to ``k`` of the ``counted`` games, the clearest margin per unit of integration first (largest
+    ``saved / (Ta + Tb)``): the games a cross-check replays."""
+    idx = np.flatnonzero(counted)
+    if not idx.size:
+        return []
+    order = np.argsort(-(saved[idx] / (Ta[idx] + Tb[idx])))
+    return [int(i) for i in idx[order[:k]]]
+
+
+def _cross_check_pairs(p, label: str, ma, a, mb, b, idx) -> tuple[CrossCheck, list[bool]]:
+    """Replay the pairs ``idx`` (game ``i`` of ``(ma, a)`` and of ``(mb, b)``) independently; also, per pair, whether
+    the replay confirms the first strictly faster (both games agree and the reference's saving exceeds ``J_TOL``)."""
+    games = []
+    for i in idx:
+        games += (games_of(f"{label}: {_name(ma.pursuer)}", ma, a, [i])
+                  + games_of(f"{label}: {_name(mb.pursuer)}", mb, b, [i]))
+    cc = cross_check(p, games)
+    confirmed = []
+    for k in range(len(idx)):
+        ra, rb = cc.reference_time(2 * k), cc.reference_time(2 * k + 1)
+        agree = cc.rows[2 * k]["verdict"] == cc.rows[2 * k + 1]["verdict"] == "agrees"
+        confirmed.append(bool(agree and rb - ra > J_TOL * (1 + rb)))
+    return cc, confirmed
 
 
 @check("proposition-2")
@@ -199,8 +253,9 @@ def proposition_2(ctx: Context) -> Outcome:
     n_r, n_phi = ctx.samples(40, 12), ctx.samples(72, 16)
     X, Y = polar_grid(p.l, n_r, n_phi)
     speeds = section5_speeds(p, ctx.samples(5, 3))
-    rows, violations, worst = [], [], None
-    for v, (a, b) in zip(speeds, _pair_runs_many(p, [(v, X, Y) for v in speeds])):
+    rows, violations, worst, worst_bad = [], [], None, None
+    pairs = _pair_plays(p, [(v, X, Y) for v in speeds])
+    for k, (v, ((_, a), (_, b))) in enumerate(zip(speeds, pairs)):
         ok = a.captured & b.captured
         d = a.capture_time - b.capture_time
         bad = ok & (d > J_TOL * (1 + b.capture_time))
@@ -210,30 +265,87 @@ def proposition_2(ctx: Context) -> Outcome:
         i = int(np.nanargmax(np.where(ok, d, -np.inf)))
         if worst is None or d[i] > worst["J_pi_ve_minus_J_pi_vmax"]:
             worst = {"Ve": v, "x": float(X[i]), "y": float(Y[i]), "J_pi_ve_minus_J_pi_vmax": float(d[i])}
+            worst_bad = (k, i) if bad[i] else None
         rows.append({"Ve": v, "states": int(X.size), "both_captured": int(ok.sum()), "violations": int(bad.sum()),
                      "strictly_faster": int((ok & (d < -J_TOL * (1 + b.capture_time))).sum()),
                      "max_time_saved": float(np.nanmax(-d)), "integrated_runs": int((b.integrated > 0).sum()),
-                     "not_captured": {k: int(v_) for k, v_ in zip(*np.unique(np.concatenate([a.ended_by[~a.captured],
-                                                                                              b.ended_by[~b.captured]]),
-                                                                                return_counts=True))}})
+                     "sliding_runs": int((a.slide_time > 0).sum() + (b.slide_time > 0).sum()),
+                     "not_captured": {k_: int(v_) for k_, v_ in zip(*np.unique(np.concatenate([a.ended_by[~a.captured],
+                                                                                                b.ended_by[~b.captured]]),
+                                                                                 return_counts=True))},
+                     "undecided_states": undecided_states(a.ended_by, b.ended_by)})
     out.evidence.update({"grid": f"{n_r} radii in (1.02 l, 4 l] x {n_phi} angles, all quadrants", "speeds": rows,
                          "worst_case": worst, "violations": violations, "tolerance": f"{J_TOL} relative"})
     total = sum(r["violations"] for r in rows)
-    uncaptured = sum(r["states"] - r["both_captured"] for r in rows)
     # a run ends "undefined" only where the synthesis has no characteristic (Gamma_P(Ve) undefined): that state is
-    # outside the domain of the check and is listed; any other ending (time, events, sliding) makes the check fail
-    other = sum(n for r in rows for k, n in r["not_captured"].items() if k != "undefined")
-    if total:
-        st = Status.REFUTED
-    elif other:
+    # outside the domain of the check and is listed; any other ending (time, events, sliding) makes the check fail.
+    # Counted per state (not_captured counts runs: a state whose two runs both end otherwise is one state)
+    uncaptured = sum(r["undecided_states"]["undecided"] for r in rows)
+    undefined = sum(r["undecided_states"]["undefined"] for r in rows)
+    other = sum(r["undecided_states"]["other"] for r in rows)
+    # the grid's verdict rests on the simulator's paths (closed-form arcs, integrated segments, the sliding along the
+    # y-axis): games of each path are played again by solve_ivp, and the verdict stands only where they agree
+    cc, ref_holds, contradicted = _proposition_2_cross_check(out, p, speeds, pairs, worst_bad)
+    if total:   # a violation is a counterexample only where the independent integration reproduces it
+        st = Status.REFUTED if contradicted else Status.FAILED
+    elif other or not (cc.all_agree and ref_holds):
         st = Status.FAILED
     else:
         st = Status.VERIFIED
     out.method("exact-simulation-grid", st,
                f"{len(speeds)} speeds x {X.size} states: {total} violations; worst J(Pi_P(Ve)) - J(Pi_P(Ve_max)) = "
                f"{worst['J_pi_ve_minus_J_pi_vmax']:.3g}; {uncaptured} state(s) undecided "
-               f"({uncaptured - other} where the synthesis leaves Gamma_P(Ve) undefined, {other} ended otherwise)")
+               f"({undefined} where the synthesis leaves Gamma_P(Ve) undefined, {other} ended otherwise). Cross-check: "
+               f"{cc.summary()}: " + "; ".join(r["game"] for r in cc.rows)
+               + ("; the reference confirms the violation" if contradicted else
+                  "; the reference does not reproduce the violation: undecided" if total else "")
+               + ("" if cc.all_agree else "; the exact simulation is not reproduced on these games: undecided"))
     return out
+
+
+def undecided_states(ended_a, ended_b) -> dict:
+    """Per state of a pair of runs (their ``ended_by`` arrays): ``undecided`` (not both captured), of which ``undefined``
+    (every uncaptured run of the state ended ``undefined``) and ``other`` (some run ended otherwise); the two add up."""
+    ea, eb = np.asarray(ended_a).astype(str), np.asarray(ended_b).astype(str)
+    undecided = (ea != "captured") | (eb != "captured")
+    other = np.isin(ea, ("captured", "undefined"), invert=True) | np.isin(eb, ("captured", "undefined"), invert=True)
+    return {"undecided": int(undecided.sum()), "undefined": int((undecided & ~other).sum()), "other": int(other.sum())}
+
+
+def _proposition_2_cross_check(out: Outcome, p, speeds, pairs, worst_bad) -> tuple[CrossCheck, bool, bool]:
+    """Games of the grid played again by solve_ivp (:mod:`verify.game.crosscheck`), covering the simulator's paths the
+    grid uses: at ``Ve``, the pair where Pi_P(Ve) saves the most (Pi_P(Ve_max)'s play is integrated where the evader's
+    feedback turns) and the shortest play of each pursuer that slides along the y-axis (the US path); and the worst
+    violation, if any (a counterexample must not be the simulator's). Returns the comparison, whether the reference
+    shows ``J(Pi_P(Ve)) <= J(Pi_P(Ve_max))`` on every replayed pair, and whether it shows a violation."""
+    k = int(np.argmin([abs(v - p.Ve) for v in speeds]))
+    (ma, a), (mb, b) = pairs[k]
+    ok = a.captured & b.captured
+    saved = np.where(ok, b.capture_time - a.capture_time, -np.inf)
+    picks = [("largest saving", k, int(np.argmax(saved)))] if ok.any() else []
+    if worst_bad is not None:
+        picks.append(("worst violation", *worst_bad))
+    games = []
+    for what, kk, i in picks:
+        (mA, A), (mB, B) = pairs[kk]
+        games += games_of(f"{what}, Ve = {speeds[kk]:g}: {_name(mA.pursuer)}", mA, A, [i])
+        games += games_of(f"{what}, Ve = {speeds[kk]:g}: {_name(mB.pursuer)}", mB, B, [i])
+    slides = 0
+    for m, pl in ((ma, a), (mb, b)):
+        sl = np.flatnonzero(pl.captured & (pl.slide_time > 0))
+        if sl.size:
+            slides += 1
+            games += games_of(f"sliding on the y-axis, Ve = {speeds[k]:g}: {_name(m.pursuer)}", m, pl,
+                              [int(sl[np.argmin(pl.capture_time[sl])])])
+    cc = cross_check(p, games)
+    out.evidence["independent_integration"] = {**cc.evidence(), "sliding_pursuers_replayed": slides}
+    holds, contradicted = True, False
+    for n_ in range(len(picks)):
+        ra, rb = cc.reference_time(2 * n_), cc.reference_time(2 * n_ + 1)
+        both = math.isfinite(ra) and math.isfinite(rb)
+        holds = holds and both and ra - rb <= J_TOL * (1 + rb)
+        contradicted = contradicted or (both and ra - rb > J_TOL * (1 + rb))
+    return cc, bool(holds), bool(contradicted)
 
 
 # ----- Corollary 1 -----------------------------------------------------------------------------------
@@ -252,8 +364,9 @@ def corollary_1(ctx: Context) -> Outcome:
     speeds = section5_speeds(p, ctx.samples(3, 2))
     outside_R_S = ~Partition.from_params(p).classify(GX, GY).straight
     between = [Partition.from_params(p, v).classify(GX, GY).straight & outside_R_S for v in speeds]
-    runs = _pair_runs_many(p, [(v, GX[m], GY[m]) for v, m in zip(speeds, between)])   # all speeds in one batch
-    for v, in_between, (a, b) in zip(speeds, between, runs):
+    runs = _pair_plays(p, [(v, GX[m], GY[m]) for v, m in zip(speeds, between)])   # all speeds in one batch
+    checks, k_check = [], ctx.samples(1, 1, 3)
+    for v, in_between, ((ma, a), (mb, b)) in zip(speeds, between, runs):
         X, Y = GX[in_between], GY[in_between]
         saved = b.capture_time - a.capture_time
         faster = a.captured & b.captured & (saved > J_TOL * (1 + b.capture_time))
@@ -264,22 +377,36 @@ def corollary_1(ctx: Context) -> Outcome:
         full = np.full(GX.shape, np.nan)
         full[in_between] = np.where(faster, saved, 0.0)
         maps.append((v, full))
+        # the faster cells are counted from the exact simulation: some of them are played again independently
+        cc, confirmed = _cross_check_pairs(p, f"Ve = {v:g}", ma, a, mb, b,
+                                           _pick_faster(saved, a.capture_time, b.capture_time, faster, k_check))
+        checks.append((v, cc, confirmed))
         rows.append({"Ve": v, "states_in_between": int(in_between.sum()), "faster": int(faster.sum()),
                      "omega": int(omega.sum()), "area_between_q1_x4": 4 * cell * float(in_between.sum()),
                      "area_omega_x4": 4 * cell * float(omega.sum()),
-                     "area_faster_x4": 4 * cell * float(faster.sum()), "max_time_saved": float(np.nanmax(saved))})
+                     "area_faster_x4": 4 * cell * float(faster.sum()), "max_time_saved": float(np.nanmax(saved)),
+                     "cross_checked": len(confirmed), "cross_check_confirms_faster": int(sum(confirmed))})
     out.evidence.update({"grid": f"{n} x {n} cells on [0, {ext:g}]^2 (quadrant I, areas x4 by symmetry)", "speeds": rows})
+    out.evidence["independent_integration"] = {"area": {f"Ve={v:g}": cc.evidence() for v, cc, _ in checks}}
     # the statement: innumerably many scenarios where Pi_P(Ve) is strictly faster (positive area of such starts); the
-    # proof's Omega (the play also stays in R_S' - R_S until capture) is one way to build them, reported beside
+    # proof's Omega (the play also stays in R_S' - R_S until capture) is one way to build them, reported beside. A
+    # positive area is a count of faster cells: it stands only where the independent integration reproduces them
     positive = all(r["area_faster_x4"] > 0 for r in rows)
+    crossed = all(cc.all_agree and any(conf) for _, cc, conf in checks)
     proof_set_empty = [r["Ve"] for r in rows if r["area_faster_x4"] > 0 and not r["area_omega_x4"] > 0]
-    out.method("exact-simulation-area", Status.VERIFIED if positive else Status.REFUTED,
+    out.method("exact-simulation-area", Status.REFUTED if not positive else Status.VERIFIED if crossed else Status.FAILED,
                "; ".join(f"Ve = {r['Ve']:g}: Pi_P(Ve) strictly faster from an area {r['area_faster_x4']:.4g} of the "
                          f"{r['area_between_q1_x4']:.4g} of R_S' - R_S, of which the proof's Omega (the play stays in "
                          f"R_S' - R_S until capture) {r['area_omega_x4']:.4g}" for r in rows)
                + (f". At Ve = {', '.join(f'{v:g}' for v in proof_set_empty)} the proof's Omega is empty (every faster play "
                   "leaves R_S' - R_S before capture): the corollary holds, its proof's construction does not witness it here"
-                  if proof_set_empty else ""))
+                  if proof_set_empty else "")
+               + ". Cross-check of the faster cells: " + "; ".join(
+                   f"Ve = {v:g}: {cc.summary()}, {sum(conf)} of {len(conf)} pair(s) confirmed strictly faster"
+                   for v, cc, conf in checks)
+               + ("" if crossed or not positive else
+                  ": the independent integration does not reproduce a counted faster cell at every speed, so the "
+                  "area is undecided"))
     out.figures.append(ctx.save_figure(omega_map_figure(p, OmegaMaps(maps, ext)), "corollary1_omega",
                                             caption="Corollary 1: the time Pi_P(Ve) saves over Pi_P(Ve_max) on R_S' - R_S (quadrant I), one panel per evader speed; Omega is where it is positive."))
     _degrading_evader(out, p, ctx)
@@ -306,14 +433,19 @@ def _degrading_evader(out: Outcome, p, ctx: Context) -> None:
     rows = []
     taus = ctx.pick((0.3, 1.0, 3.0), quick=(0.5, 2.0))
     ev = EvaderStrategy(p, p.Ve_max)       # one evader object for every schedule: evaluated once per round
-    plays = simulate_matches(p, [Match(pi, ev, X, Y, schedule=DegradingSpeed(p.Ve_max, p.Ve, tau)) for tau in taus
-                                 for pi in (InstantaneousPartitionStrategy(p), PartitionStrategy(p, p.Ve_max))])
+    matches = [Match(pi, ev, X, Y, schedule=DegradingSpeed(p.Ve_max, p.Ve, tau)) for tau in taus
+               for pi in (InstantaneousPartitionStrategy(p), PartitionStrategy(p, p.Ve_max))]
+    plays = simulate_matches(p, matches)
+    candidates = []                        # (index of tau, game, margin per unit of integration) of the counted games
     for i, tau in enumerate(taus):
         a, b = plays[2 * i], plays[2 * i + 1]
         ok = a.captured & b.captured
         d = b.capture_time - a.capture_time
+        counted = ok & (d > J_TOL * (1 + b.capture_time))
+        for j in _pick_faster(d, a.capture_time, b.capture_time, counted, 1):
+            candidates.append((i, j, d[j] / (a.capture_time[j] + b.capture_time[j])))
         rows.append({"tau": tau, "states": int(X.size), "both_captured": int(ok.sum()),
-                     "pi_instantaneous_faster": int((ok & (d > J_TOL * (1 + b.capture_time))).sum()),
+                     "pi_instantaneous_faster": int(counted.sum()),
                      "pi_instantaneous_slower": int((ok & (d < -J_TOL * (1 + b.capture_time))).sum()),
                      "max_time_saved": float(np.nanmax(d)), "max_time_lost": float(np.nanmax(-d)),
                      "q1": {"pi_ve_t": float(a.capture_time[-1]), "pi_vmax": float(b.capture_time[-1])}})
@@ -324,20 +456,65 @@ def _degrading_evader(out: Outcome, p, ctx: Context) -> None:
     slower = sum(r_["pi_instantaneous_slower"] for r_ in rows)
     endings = sorted({str(e) for pl in plays for e in pl.ended_by[~pl.captured]})
     out.evidence["degrading_evader"]["uncaptured_endings"] = endings
-    # an existence statement: a faster game (both captured) shows it, whatever another start did; without one, a game
-    # that did not end in capture leaves it undecided, and none at all decides nothing (the method is then not
-    # counted, and the claim rests on the constant-speed starts of exact-simulation-area)
-    st = Status.VERIFIED if faster else (Status.FAILED if uncaught else Status.SKIPPED)
+    # the counted games rest on the simulator's decaying-speed path (the evader's run as the schedule's closed-form
+    # integral, segments integrated where the feedback turns): the clearest counted game (largest saving per unit of
+    # play; under --thorough, that of every decay time) is played again by solve_ivp with the speed read pointwise
+    # from the schedule (about a second a pair: the synthesis is evaluated at every stage)
+    candidates.sort(key=lambda c: -c[2])
+    picked = candidates[: ctx.samples(1, 1, len(taus))]
+    checks = [(taus[i], *_cross_check_pairs(p, f"tau = {taus[i]:g}", matches[2 * i], plays[2 * i], matches[2 * i + 1],
+                                            plays[2 * i + 1], [j])) for i, j, _ in picked]
+    # the counted games are integrated almost throughout (the feedback turns): the closed-form path is taken where a
+    # play runs on its characteristic, mostly in games both laws play alike. The game leaning most on it (entirely in
+    # closed form if one is, the shortest such) is replayed as well, whatever its outcome: a wrong path fails the method
+    path = _closed_form_game(plays)
+    if path is not None:
+        g, j = path
+        cc_path = cross_check(p, games_of(f"tau = {taus[g // 2]:g}, closed-form path: {_name(matches[g].pursuer)}",
+                                          matches[g], plays[g], [j]))
+        checks.append((taus[g // 2], cc_path, []))
+    confirmed = sum(sum(conf) for _, _, conf in checks)
+    agree = all(cc.all_agree for _, cc, _ in checks)
+    out.evidence["degrading_evader"]["independent_integration"] = {
+        f"tau={t:g}" + ("" if conf else ", closed-form path"): cc.evidence() for t, cc, conf in checks}
+    # an existence statement: a faster game (both captured) that the independent integration reproduces shows it,
+    # whatever another start did; a counted game it does not reproduce leaves the method undecided (the simulator's
+    # path is in doubt); without a faster game, a game that did not end in capture leaves it undecided, and none at all
+    # decides nothing (the method is then not counted, and the claim rests on the constant-speed starts of
+    # exact-simulation-area)
+    if faster:
+        st = Status.VERIFIED if agree and confirmed else Status.FAILED
+    else:
+        st = Status.FAILED if uncaught else Status.SKIPPED
     out.evidence["degrading_evader"]["starts_in_R_S'(Ve)-R_S"] = int(min(k, band.sum()))
+    cross = "; ".join(f"tau = {t:g}" + ("" if conf else " (the closed-form path)") + f": {cc.summary()}"
+                      for t, cc, conf in checks)
     out.method("degrading-evader", st,
                f"evader slowing from Ve_max to Ve: Pi_P(Ve(t)) captures strictly earlier than Pi_P(Ve_max) in {faster} "
                f"and later in {slower} of {sum(r_['states'] for r_ in rows)} games ({len(rows)} decay times; "
                f"{int(min(k, band.sum()))} of the {k} starts per decay time in R_S'(Ve) - R_S, plus q1); "
                f"{uncaught} not captured" + (f" (ended by {', '.join(endings)}; the games that show a faster capture "
                                              "stand without them)" if uncaught else "")
+               + (f". Independent integration of the clearest counted game and of the closed-form path: {cross}; "
+                  f"{confirmed} of {len(picked)} counted pair(s) confirmed strictly faster" if checks else "")
+               + ("" if not faster or (agree and confirmed) else
+                  ": the counted games are not reproduced by the independent integration, so they show nothing")
                + ("" if faster or uncaught else ": no faster game among these starts (at the "
                                                                  "slowest speed the two laws differ on a thin band only), "
                                                                  "so this method decides nothing and is not counted"))
+
+
+def _closed_form_game(plays) -> tuple[int, int] | None:
+    """``(play, game)`` of the captured game that leans most on the simulator's closed-form segments (not integrated):
+    one entirely in closed form if any (the shortest), else the one with the most such segments; ``None`` if none."""
+    best, key = None, None
+    for g, pl in enumerate(plays):
+        cf = pl.events - pl.integrated
+        for j in np.flatnonzero(pl.captured & (cf > 0)):
+            k = (pl.integrated[j] > 0, -int(cf[j]) if pl.integrated[j] > 0 else 0, float(pl.capture_time[j]))
+            if key is None or k < key:
+                best, key = (g, int(j)), k
+    return best
 
 
 def _straight_play_stays_between(p, v, X, Y, Xc, Yc, k: int = 64) -> np.ndarray:
@@ -655,6 +832,16 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
     xs, ys = np.array([s[1] for s in states]), np.array([s[2] for s in states])
     play = simulate(p, PartitionStrategy(p, v), EvaderStrategy(p, v), xs, ys)
     bounds, info = _bounds_for_speed(p, v, fields, states, orders, ctx, general=False)
+    # the upper bound's pursuit law drives general arcs in the sampled loop (forward speed and turn rate both non-zero):
+    # some of its games, against Gamma_P(Ve), are played again hold by hold by solve_ivp (verify.game.crosscheck)
+    from ..game import PursuitStrategy
+    from ..game.crosscheck import cross_check_sampled
+    from ..game.sampled import reduced_evader
+    off = np.flatnonzero(np.abs(xs) > 1e-6 * p.l)     # off the axis, where the law turns and drives at once
+    off = off if off.size else np.arange(xs.size)
+    pick = off[np.unique(np.linspace(0, off.size - 1, min(off.size, ctx.samples(1, 1, 3))).round().astype(int))]
+    arcs = cross_check_sampled(p, PursuitStrategy(p).controls, reduced_evader(EvaderStrategy(p, v).direction), xs[pick],
+                               ys[pick], v, info["dt"], info["t_max"])
     rows = []
     for b, J, cap, end in zip(bounds, play.capture_time, play.captured, play.ended_by):
         rows.append({**b, "region": b["family"], "J": float(J) if cap else math.inf, "J_ended_by": str(end)})
@@ -667,8 +854,10 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
     st_h, (hw, hm, hb, ho) = d["hji"]
     if uncaught:
         st_lo = st_lo if st_lo is Status.REFUTED else Status.FAILED
+    if not arcs["agree"] and st_up is Status.VERIFIED:   # the sampled loop's arcs are not reproduced: U is in doubt
+        st_up = Status.FAILED
     out.evidence.update({
-        "speed": v, "states": rows, "runs": info, "grids": [f.spec.h for f in fields],
+        "speed": v, "states": rows, "runs": info, "grids": [f.spec.h for f in fields], "sampled_arc_integration": arcs,
         "tolerances": {"lower": f"|L - J| <= {LINE_TOL:g} (1 + J): the line's best reply is converged to ~1e-7",
                        "upper": f"U <= J + {tol_u:g} (2 dt, the sampled loop's resolution)",
                        "hji": "|J - HJI| <= one error bar agrees; beyond three refutes; between: undecided"},
@@ -703,7 +892,13 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
                + (f"; later or never at {[(round(r['x'], 3), round(r['y'], 3), r['upper']) for r in up_bad[:4]]}: undecided "
                   "(U is an upper estimate, not a bound against every evader)" if up_bad else "")
                + ". This bounds V from above only as far as the evader search goes: a guarantee of Pi_P(Ve) against "
-                 "every evader is not computed")
+                 "every evader is not computed"
+               + f". The sampled loop's arcs, cross-checked: the pursuit law against Gamma_P(Ve) from {arcs['games']} "
+                 f"state(s), {arcs['general_arcs']} of {arcs['holds']} holds general arcs (nu and omega non-zero), each "
+                 f"hold integrated by solve_ivp: capture times "
+               + (f"agree to {arcs['max_difference']:.2g} ({arcs['tolerance']})" if arcs["agree"] else
+                  f"differ (largest {arcs['max_difference']}; {arcs['tolerance']}): the sampled loop is not reproduced, "
+                  "so U is undecided"))
     out.method("hji-within-bars", st_h,
                f"J against the HJI value (h = {[f.spec.h for f in fields]} l): within one error bar at {len(hw)}, between "
                f"one and three at {len(hm)}, beyond three at {len(hb)}, outside the HJI box at {len(ho)}"

@@ -26,7 +26,8 @@ class Characteristic:
 
     ``t`` are retro-times (``t = 0`` at the start, which has value ``value0``); ``X``,
     ``lam`` have shape ``(2, n)``; ``u`` holds the wheel speeds used on each sample
-    (shape ``(2, n)``); ``events`` lists ``(kind, tau, x, y)`` in order.
+    (shape ``(2, n)``); ``events`` lists ``(kind, tau, x, y)`` in order; ``segments`` holds, per stretch of
+    constant controls, ``(t_start, t_end, u, interpolant)`` (the integrator's dense output, for :meth:`at`).
     """
 
     t: np.ndarray
@@ -35,6 +36,20 @@ class Characteristic:
     u: np.ndarray
     value0: float
     events: list = field(default_factory=list)
+    segments: list = field(default_factory=list)
+
+    def at(self, t) -> tuple[np.ndarray, np.ndarray]:
+        """The state ``X`` (shape ``(2, n)``) and the wheel speeds ``u`` (``(2, n)``) at retro-times ``t`` (array, within
+        ``[0, t[-1]]``), from the dense output of the stretch each ``t`` falls in (a time on an event belongs to the
+        stretch that ends there)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        X, u = np.full((2, t.size), np.nan), np.full((2, t.size), np.nan)
+        for t0, t1, uk, sol in self.segments:
+            m = (t >= t0) & (t <= t1) & np.isnan(X[0])
+            if m.any():
+                X[:, m] = sol(t[m])[:2]
+                u[:, m] = np.asarray(uk, float)[:, None]
+        return X, u
 
     def first(self, kind: str):
         """The first event of ``kind`` (``'switch1'``, ``'switch2'``, ``'y_axis'``, ``'x_axis'``, ``'disc'``), or ``None``."""
@@ -112,7 +127,7 @@ def retro_characteristic(S: SingularSurfaces, X0, lam0, value0: float = 0.0, t_m
     X, lam = np.array(X0, float), np.array(lam0, float)
     u = tuple(initial_u) if initial_u is not None else _controls(S, X, lam, (S.Vp, S.Vp))
     t0 = 0.0
-    ts, Xs, Ls, Us, events = [np.array([0.0])], [X[:, None]], [lam[:, None]], [np.array(u)[:, None]], []
+    ts, Xs, Ls, Us, events, segs = [np.array([0.0])], [X[:, None]], [lam[:, None]], [np.array(u)[:, None]], [], []
     for _ in range(max_events):
         u1, u2 = u
         om, nu = (u2 - u1) / (2 * S.b), (u1 + u2) / 2
@@ -147,6 +162,7 @@ def retro_characteristic(S: SingularSurfaces, X0, lam0, value0: float = 0.0, t_m
         Xs.append(sol.y[:2, 1:])
         Ls.append(sol.y[2:, 1:])
         Us.append(np.repeat(np.array(u)[:, None], len(sol.t) - 1, axis=1))
+        segs.append((float(sol.t[0]), float(sol.t[-1]), u, sol.sol))
         if sol.status != 1:
             break
         hit = [(k, te[0], ye[0]) for k, te, ye in zip(("switch1", "switch2", "y_axis", "x_axis", "disc"), sol.t_events, sol.y_events)
@@ -158,4 +174,4 @@ def retro_characteristic(S: SingularSurfaces, X0, lam0, value0: float = 0.0, t_m
             break
         u = (-u[0], u[1]) if kind == "switch1" else (u[0], -u[1])
     return Characteristic(np.concatenate(ts), np.concatenate(Xs, axis=1), np.concatenate(Ls, axis=1),
-                          np.concatenate(Us, axis=1), value0, events)
+                          np.concatenate(Us, axis=1), value0, events, segs)

@@ -12,12 +12,15 @@ straight — Theorem 5 leaves it unassigned). All three tests are polynomial in
 The other quadrants follow by the symmetries of Eq. (1): ``x -> -x`` swaps ``u1`` and
 ``u2``; ``y -> -y`` (driving backwards) negates both. The x-axis beyond ``l`` is the
 dispersal surface (rotating towards the front or towards the back tie there).
+
+:meth:`Partition.perturbed` returns the partition with displaced boundaries (:class:`Perturbation`), against which
+a sampled check measures its power (issue 15); without one the classifier is unchanged.
 """
 from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -25,7 +28,7 @@ import numpy as np
 from ..params import GameParameters
 from .surfaces import SingularSurfaces
 
-__all__ = ["Region", "Classification", "Partition", "regions_of_quadrant_one", "table1_controls"]
+__all__ = ["Region", "Classification", "Partition", "Perturbation", "regions_of_quadrant_one", "table1_controls"]
 
 
 class Region(enum.IntEnum):
@@ -102,16 +105,123 @@ def table1_controls(region, x, y, Vp: float) -> tuple[np.ndarray, np.ndarray]:
     return a, c
 
 
+def _region_one(X, Y, l: float, b: float, Vp: float, V, margins: bool, b_sw: float | None = None,
+                rv_up: float | None = None):
+    """Region I of quadrant I at ``(X, Y)`` by the straight retro-time path through it (module docstring).
+
+    Returns ``(inside, C, tau, m)``: the straight path from the UP reaches the state before the y-axis, before its
+    switch and from the usable part; ``C = r^2 - l^2`` (``<= 0`` captured); its retro-time ``tau``; the smallest
+    relative margin ``m`` of the four tests (``None`` unless ``margins``; ``nan`` where there is no straight path).
+    ``b_sw`` (default ``b``) replaces ``b`` in the switch test (``tau_s`` scaled by ``b_sw / b``) and ``rv_up``
+    (default ``V / Vp``) the bound ``cos S`` of the usable-part test: the displacements of :class:`Perturbation`.
+    """
+    rv = V / Vp if rv_up is None else rv_up
+    if b_sw is None:
+        b_sw = b
+    r2 = X * X + Y * Y
+    B = Y * Vp - l * V
+    C = r2 - l * l
+    disc = B * B - (Vp * Vp - V * V) * C
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tau = C / (B + np.sqrt(disc))                    # the smaller root, no cancellation (nan if disc < 0)
+        reach = l - V * tau                              # >= 0: not past the y-axis (Lemma 5)
+        g_sw = b_sw * (Y - Vp * tau) - Vp * tau * X      # > 0: before the switch (the TS is 0)
+        g_up = (Y - Vp * tau) - rv * reach               # >= 0: s <= S (the BS is 0)
+        inside = (B > 0) & (reach >= 0) & (g_sw > 0) & (g_up >= 0)   # nan compares False
+    if not margins:
+        return inside, C, tau, None
+    with np.errstate(invalid="ignore", divide="ignore"):
+        s1 = 1.0 + X + Y
+        m = np.abs(g_sw) / (s1 * s1 * max(l, b, 1.0))
+        np.fmin(m, np.abs(g_up) / s1, out=m)              # fmin: a nan margin (no real root) must not hide the others
+        np.fmin(m, np.abs(reach) / max(l, 1.0), out=m)
+        np.fmin(m, np.abs(disc) / (s1 ** 4 * max(l, b, 1.0) ** 2) * max(l, 1.0) ** 2, out=m)
+    return inside, C, tau, m
+
+
+@dataclass(frozen=True)
+class Perturbation:
+    """Deliberately displaced boundaries of the partition, to measure the power of a sampled check (issue 15).
+
+    In the polar description of Region I (``l < r < r_TS(phi)`` for ``phi`` below ``phi_TS``, ``l < r <= r_B(phi)`` up
+    to ``S``), ``ts`` scales the TS radially by ``1 + ts`` and ``bs`` the BS by ``1 + bs``: on the angles of each
+    surface a state is in Region I iff the state scaled by ``1/(1 + k)`` is, or lies in the capture disc. ``tau_s``
+    moves the TS along the straight paths instead (the switching retro-time ``tau_s(s)`` of Lemma 6 scaled by
+    ``1 + tau_s``); ``up`` rotates the BS (the usable-part bound ``cos S = rho_v`` scaled by ``1 + up``: the UP ends
+    sooner); ``y_c`` moves the start of the US on the y-axis to ``y_c (1 + y_c)``. Negative values move a boundary the
+    other way. The straight path (``tau_straight``, ``nan`` where none reaches a state) and the controls of each region
+    are the partition's own.
+    """
+
+    ts: float = 0.0
+    bs: float = 0.0
+    y_c: float = 0.0
+    tau_s: float = 0.0
+    up: float = 0.0
+
+    #: the displacements, for callers that try each in turn (the field names)
+    KINDS = ("ts", "tau_s", "bs", "up", "y_c")
+    #: each displacement that changes the partition, in words, with its field and sign (a check's power tries each;
+    #: a negative ``up`` changes nothing: the straight paths from beyond ``S`` head into the capture disc)
+    DISPLACEMENTS = {"TS scaled radially outward": ("ts", 1.0), "TS scaled radially inward": ("ts", -1.0),
+                     "TS moved outward along the straight paths (tau_s scaled up)": ("tau_s", 1.0),
+                     "TS moved inward along the straight paths (tau_s scaled down)": ("tau_s", -1.0),
+                     "BS scaled radially outward": ("bs", 1.0), "BS scaled radially inward": ("bs", -1.0),
+                     "BS rotated inward (the usable part's bound cos S scaled up)": ("up", 1.0),
+                     "US start y_c moved up": ("y_c", 1.0), "US start y_c moved down": ("y_c", -1.0)}
+
+    def __post_init__(self) -> None:
+        for k in self.KINDS:
+            v = getattr(self, k)
+            if not (math.isfinite(v) and v > -1.0):
+                raise ValueError(f"{k}: a relative shift must be finite and > -1, got {v}")
+
+    def displace(self, surfaces: SingularSurfaces, X, Y, inside, m) -> None:
+        """Region I (``inside``) and its margins ``m`` (or ``None``) at quadrant-I states, displaced in place."""
+        S = surfaces
+        b_sw = S.b * (1.0 + self.tau_s) if self.tau_s else None
+        rv_up = S.rho_v * (1.0 + self.up) if self.up else None
+        if b_sw is not None or rv_up is not None:
+            ins, _, _, mk = _region_one(X, Y, S.l, S.b, S.Vp, S.speed, m is not None, b_sw, rv_up)
+            inside[...] = ins
+            if m is not None:
+                m[...] = mk
+        if not (self.ts or self.bs):
+            return
+        phi = np.arctan2(X, Y)
+        for k, w in ((self.ts, phi < S.phi_TS), (self.bs, (phi >= S.phi_TS) & (phi <= S.usable_part_angle))):
+            if not k or not w.any():
+                continue
+            ins, C, _, mk = _region_one(X[w] / (1.0 + k), Y[w] / (1.0 + k), S.l, S.b, S.Vp, S.speed, m is not None,
+                                        b_sw, rv_up)
+            inside[w] = ins | (C <= 0)
+            if m is not None:
+                m[w] = mk
+
+
 @dataclass(frozen=True)
 class Partition:
-    """``P(V)``: the partition for the robot of ``params`` against an evader of maximum speed ``V``."""
+    """``P(V)``: the partition for the robot of ``params`` against an evader of maximum speed ``V``.
+
+    ``perturbation`` (default ``None``: the partition itself) displaces its boundaries (:meth:`perturbed`).
+    """
 
     surfaces: SingularSurfaces
+    perturbation: Perturbation | None = None
 
     @classmethod
     def from_params(cls, params: GameParameters, speed: float | None = None) -> "Partition":
         """``P(speed)``; ``speed`` defaults to ``Ve_max``."""
         return cls(SingularSurfaces.from_params(params, speed))
+
+    def perturbed(self, **shifts: float) -> "Partition":
+        """A copy with displaced boundaries: the keywords of :class:`Perturbation` (``ts``, ``bs``: the TS, the BS
+        scaled radially by ``1 + ts``, ``1 + bs``; ``tau_s``: the TS moved along the straight paths; ``up``: the BS
+        rotated; ``y_c``: the US starting at ``y_c (1 + y_c)``). All zero classifies as this partition, bit for bit.
+        A perturbed partition classifies at its own speed only (``classify(..., speed=None)``).
+
+        For a sampled check's power: the smallest displacement of a boundary its sample detects."""
+        return replace(self, perturbation=Perturbation(**{k: float(v) for k, v in shifts.items()}))
 
     @property
     def speed(self) -> float:
@@ -135,19 +245,13 @@ class Partition:
             V = V0
         else:
             y_c = l * Vp / V
-        rv = V / Vp
         tol = BOUNDARY_RTOL
         X, Y = np.abs(x), np.abs(y)
-        r2 = X * X + Y * Y
-        B = Y * Vp - l * V
-        C = r2 - l * l
-        disc = B * B - (Vp * Vp - V * V) * C
-        with np.errstate(invalid="ignore", divide="ignore"):
-            tau = C / (B + np.sqrt(disc))                    # the smaller root, no cancellation (nan if disc < 0)
-            reach = l - V * tau                              # >= 0: not past the y-axis (Lemma 5)
-            g_sw = b * (Y - Vp * tau) - Vp * tau * X         # > 0: before the switch (the TS is 0)
-            g_up = (Y - Vp * tau) - rv * reach               # >= 0: s <= S (the BS is 0)
-            inside = (B > 0) & (reach >= 0) & (g_sw > 0) & (g_up >= 0)   # nan compares False
+        inside, C, tau, m = _region_one(X, Y, l, b, Vp, V, near is not None)
+        pt = self.perturbation
+        if pt is not None:
+            pt.displace(self.surfaces, X, Y, inside, m)
+            y_c = y_c * (1.0 + pt.y_c)
         captured = C <= 0
         reg = regions_of_quadrant_one(inside, X, Y, captured, y_c)
         region[...] = reg
@@ -156,18 +260,12 @@ class Partition:
         tau_out[...] = tau
         if near is None:
             return
-        with np.errstate(invalid="ignore", divide="ignore"):
-            s1 = 1.0 + X + Y
-            m = np.abs(g_sw) / (s1 * s1 * max(l, b, 1.0))
-            np.fmin(m, np.abs(g_up) / s1, out=m)              # fmin: a nan margin (no real root) must not hide the others
-            np.fmin(m, np.abs(reach) / max(l, 1.0), out=m)
-            np.fmin(m, np.abs(disc) / (s1 ** 4 * max(l, b, 1.0) ** 2) * max(l, 1.0) ** 2, out=m)
         on_y = (X == 0) & ~captured
         on_x = (Y == 0) & ~captured
         nb = (m <= tol) & ~on_y & ~on_x                      # nan margins (no straight path) compare False
         nb |= (X <= tol * (1 + Y)) & ~on_y
         nb |= (Y <= tol * (1 + X)) & ~on_x
-        nb |= np.abs(np.sqrt(r2) - l) <= tol * (1 + l)
+        nb |= np.abs(np.sqrt(X * X + Y * Y) - l) <= tol * (1 + l)
         y_c_axis = y_c[on_y] if np.ndim(y_c) else y_c
         nb[on_y] |= np.abs(Y[on_y] - y_c_axis) <= tol * (1 + y_c_axis)
         near[...] = nb
@@ -184,6 +282,8 @@ class Partition:
         region and the controls, and the simulator asks for them at millions of trial states.
         """
         if speed is not None:
+            if self.perturbation is not None:
+                raise ValueError("speed: a perturbed partition classifies at its own speed only")
             x, y, sp = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float),
                                            np.asarray(speed, dtype=float))
             if not np.all((sp > 0) & (sp < self.surfaces.Vp)):
@@ -240,6 +340,8 @@ class Partition:
         benchmark baseline.
         """
         from scipy.optimize import brentq
+        if self.perturbation is not None:
+            raise ValueError("classify_baseline: the baseline is the unperturbed partition's (it has no perturbation)")
         S = self.surfaces
         l, _, _, _, y_c = self._c
         X, Y = abs(float(x)), abs(float(y))

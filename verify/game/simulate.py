@@ -110,7 +110,8 @@ class Play:
     :data:`ENDINGS`; ``x_end, y_end`` the final reduced state; ``events`` the number of segments;
     ``integrated`` how many of them were integrated (feedback turning within the segment);
     ``max_drift`` the largest turn of the evader's feedback (radians) over the accepted closed-form
-    segments; ``trajectories`` one :class:`Trajectory` per game when recorded.
+    segments; ``trajectories`` one :class:`Trajectory` per game when recorded; ``slide_time`` the time each game
+    spent sliding along the y-axis (the US) on the simulator's on-axis path.
     """
 
     capture_time: np.ndarray
@@ -122,6 +123,7 @@ class Play:
     integrated: np.ndarray
     max_drift: np.ndarray
     trajectories: list | None = None
+    slide_time: np.ndarray | None = None
 
     @property
     def captured(self) -> np.ndarray:
@@ -277,6 +279,7 @@ class _Batch:
         self.tiny_run = np.zeros(n, np.int64)
         self.axis = np.zeros(n, bool)          # sliding along the y-axis (the US) with the on-axis controls
         self.max_snap = np.zeros(n)
+        self.slid = np.zeros(n)                # time spent sliding on the axis
         self._kept, self._kept_ok = None, None
 
     def reduced(self, idx=slice(None)):
@@ -530,6 +533,7 @@ def _simulate(params: GameParameters, matches: list, *, roles=None, t0: float = 
         st.t[idx] = t + tau_end
         st.events[idx] += 1
         st.integrated[idx] += seg.rk.astype(np.int64)
+        st.slid[idx] += np.where(seg.axis, tau_end, 0.0)
         xr, yr = _reduced(Px, Py, th, Ex, Ey)
         r = np.hypot(xr, yr)
         lost = ~np.isfinite(r)                                   # the feedback was undefined on the way
@@ -576,7 +580,7 @@ def _simulate(params: GameParameters, matches: list, *, roles=None, t0: float = 
         sl = slice(lo, lo + n)
         out.append(Play(st.capture[sl].copy(), ended[sl].copy(), st.t[sl].copy(), xe[sl].copy(), ye[sl].copy(),
                         st.events[sl].copy(), st.integrated[sl].copy(), st.max_drift[sl].copy(),
-                        trajs[sl] if record else None))
+                        trajs[sl] if record else None, st.slid[sl].copy()))
         lo += n
     return out
 
@@ -978,60 +982,11 @@ def simulate_one(params: GameParameters, pursuer: Pursuer, evader: Evader, x0: f
 def simulate_reference(params: GameParameters, pursuer: Pursuer, evader: Evader, x0: float, y0: float,
                        t_max: float = 60.0, rtol: float = 1e-12, atol: float = 1e-13, max_events: int = 400,
                        schedule: SpeedSchedule | None = None) -> float:
-    """The plain baseline: ``scipy.integrate.solve_ivp`` (DOP853) on Eq. (1) with events; the capture time.
-
-    The reduced state and the heading are integrated (the heading turns the evader's world direction into the
-    reduced frame); each pursuer control is held until an event, located by SciPy's event search on an
-    indicator of "the control changed" and on ``|x| - l``. Independent of :func:`simulate`'s closed forms.
-    """
-    from scipy.integrate import solve_ivp
-    require(pursuer, Pursuer, "pursuer")
-    require(evader, Evader, "evader")
-    sched = require(evader.schedule if schedule is None else schedule, SpeedSchedule, "schedule")
-    b, l = params.b, params.l
-    z = np.array([x0, y0, math.pi / 2], float)
-    t = 0.0
-    for _ in range(max_events):
-        if math.hypot(z[0], z[1]) <= l:
-            return t
-        v = float(sched(np.array(t)))
-        a1, a2 = pursuer.controls(np.array([z[0]]), np.array([z[1]]), np.array([t]), np.array([v]))
-        c = (float(a1[0]), float(a2[0]))
-        nu, om = 0.5 * (c[0] + c[1]), (c[1] - c[0]) / (2 * b)
-        t_next = min(t_max, float(sched.next_change(np.array(t))))
-
-        def rhs(tt, zz, nu=nu, om=om):
-            vv = float(sched(np.array(tt)))
-            if math.hypot(zz[0], zz[1]) <= l:
-                sx, cy = 0.0, 0.0
-            else:
-                w = evader.heading(np.array([zz[0]]), np.array([zz[1]]), np.array([zz[2]]), np.array([tt]),
-                                   np.array([vv]))
-                wx, wy = float(w[0][0]), float(w[1][0])
-                sx, cy = wx * math.sin(zz[2]) - wy * math.cos(zz[2]), wx * math.cos(zz[2]) + wy * math.sin(zz[2])
-            return [om * zz[1] + vv * sx, -nu - om * zz[0] + vv * cy, om]
-
-        def changed(tt, zz, c=c):
-            u = pursuer.controls(np.array([zz[0]]), np.array([zz[1]]), np.array([tt]),
-                                 np.array([float(sched(np.array(tt)))]))
-            return 1.0 if (float(u[0][0]), float(u[1][0])) == c else -1.0
-
-        def captured(tt, zz):
-            return math.hypot(zz[0], zz[1]) - l
-
-        changed.terminal = captured.terminal = True
-        sol = solve_ivp(rhs, (t, t_next), z, method="DOP853", rtol=rtol, atol=atol, events=[changed, captured],
-                        max_step=0.05 * min(l, b) / params.Vp_max)
-        if sol.t_events[1].size:
-            return float(sol.t_events[1][0])
-        if sol.t_events[0].size:
-            t, z = float(sol.t_events[0][0]), sol.y_events[0][0]
-            z = z + 1e-13 * np.asarray(rhs(t, z))           # step off the boundary
-        else:
-            t, z = float(sol.t[-1]), sol.y[:, -1]
-        if t >= t_max:
-            break
-    return math.nan
+    """The plain baseline's capture time (``nan`` if not captured): :func:`verify.game.crosscheck.reference_play`,
+    ``scipy.integrate.solve_ivp`` (DOP853) on Eq. (1) with events, independent of :func:`simulate`'s closed forms."""
+    from .crosscheck import reference_play
+    return reference_play(params, pursuer, evader, x0, y0, schedule=schedule, t_max=t_max, rtol=rtol, atol=atol,
+                          max_events=max_events).capture_time
 
 
 _POOL_GAME: tuple | None = None   # (params, pursuer, evader, kwargs), inherited by forked workers
@@ -1061,4 +1016,4 @@ def simulate_batch(params: GameParameters, pursuer, evader, x0, y0, jobs: int = 
         _POOL_GAME = None
     cat = lambda name: np.concatenate([getattr(q, name) for q in parts])
     return Play(cat("capture_time"), cat("ended_by"), cat("t_end"), cat("x_end"), cat("y_end"), cat("events"),
-                cat("integrated"), cat("max_drift"), None)
+                cat("integrated"), cat("max_drift"), None, cat("slide_time"))

@@ -1,0 +1,57 @@
+"""The fault-injection harness (``make faults``): its catalogue applies to this tree, and a small sample runs.
+
+The full catalogue takes tens of minutes (``make faults``); ``make test`` runs three pipeline runs: the baseline and
+two faults, each restricted to the claims that decide them.
+"""
+import json
+import subprocess
+import sys
+
+import pytest
+
+from verify import faults
+from verify._io import ROOT
+
+#: the module families the issue asks to cover
+FAMILIES = {"derivations", "partition", "surfaces", "synthesis", "simulator", "strategies", "ocp", "camera", "certify",
+            "registry"}
+
+
+def test_the_catalogue_is_large_and_covers_every_deciding_module():
+    assert len(faults.FAULTS) >= 40
+    assert FAMILIES <= {f.module for f in faults.FAULTS}
+    assert len({f.id for f in faults.FAULTS}) == len(faults.FAULTS)
+
+
+@pytest.mark.parametrize("fault", faults.FAULTS, ids=lambda f: f.id)
+def test_every_fault_applies_exactly_once_and_compiles(fault):
+    text = (ROOT / fault.path).read_text(encoding="utf-8")
+    changed = fault.apply_to(text)
+    assert changed != text
+    compile(changed, fault.path, "exec")
+    assert fault.kind and fault.note
+
+
+def test_a_stale_snippet_is_refused():
+    f = faults.Fault("stale", "certify", "verify/certify/prover.py", "this text is not in the prover", "x", "logic", "n")
+    with pytest.raises(faults.FaultError, match="occurs 0 times"):
+        f.apply_to((ROOT / f.path).read_text())
+
+
+def test_the_sample_is_detected_and_the_baseline_is_clean(tmp_path):
+    # a prover accepting slightly negative lower bounds (caught by its negative control: lemma-3 becomes error) and a
+    # status rule that calls a claim certified when any method certified (table-1, verified, turns certified)
+    sample = [f for f in faults.FAULTS if f.id in ("prover-accepts-negative-bounds", "summarize-any-certified")]
+    assert len(sample) == 2
+    doc = faults.run_faults(sample, jobs=1, progress=False, only_claims=("lemma-3", "table-1"))
+    assert doc["valid"] and doc["baseline"]["outcome"] == "survived", doc.get("reason")
+    assert doc["total"] == 2 and doc["detected"] == 2, json.dumps(doc["faults"], indent=1)[:3000]
+    caught = {r["id"]: r["caught_by"] for r in doc["faults"]}
+    assert any("negative control" in c for c in caught["prover-accepts-negative-bounds"])
+    assert doc["by_module"]["certify"]["rate"] == 1.0
+
+
+def test_the_command_line_rejects_an_unknown_fault():
+    proc = subprocess.run([sys.executable, "-m", "verify.faults", "--only", "no-such-fault"], capture_output=True,
+                          text=True, cwd=ROOT, timeout=120)
+    assert proc.returncode != 0 and "unknown fault id" in proc.stderr
