@@ -67,6 +67,8 @@ def zero_control() -> dict:
     """
     global _CONTROL_RESULT
     if _CONTROL_RESULT is None:
+        import time
+        t0 = time.perf_counter()
         proved = [name for name, e in _CONTROLS if _zero(e)]
         positive = _zero(sp.sin(_x) ** 2 + sp.cos(_x) ** 2 - 1)
         if proved or not positive:
@@ -74,7 +76,7 @@ def zero_control() -> dict:
                                    + (f"it proved {'; '.join(proved)} zero" if proved else
                                       "it did not prove sin(x)^2 + cos(x)^2 - 1 zero"))
         _CONTROL_RESULT = {"controls": [name for name, _ in _CONTROLS], "proved": [], "positive_control": True,
-                           "passed": True}
+                           "passed": True, "seconds_once": round(time.perf_counter() - t0, 4)}
     return dict(_CONTROL_RESULT)
 
 

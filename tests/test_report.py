@@ -718,8 +718,9 @@ def test_report_modules_are_layered():
     below = {  # module -> the report modules it may import
         "escape": set(), "tex": set(), "records": set(), "equations": {"escape"}, "evidence": {"escape"},
         "findings": set(), "graph": {"escape", "records", "findings"},
-        "context": {"escape", "equations", "records", "graph", "findings"}, "atlas": {"context"},
-        "render": {"atlas", "context", "escape", "evidence"}, "build": {"atlas", "render", "tex"},
+        "context": {"escape", "equations", "records", "graph", "findings"}, "atlas": {"context"}, "robustness": set(),
+        "render": {"atlas", "context", "escape", "evidence", "robustness"},
+        "build": {"atlas", "render", "robustness", "tex"},
         "__init__": {"build", "graph", "render", "tex"},
     }
     assert set(graph) == set(below)  # in particular no latex.py: it was split by job
@@ -758,3 +759,28 @@ def test_each_method_is_listed_once_in_its_claims_section(synthetic, figure_dir,
     assert section.count("interval-\\allowbreak{}arithmetic") == 1   # pending, not reported: named once
     assert section.count("never-\\allowbreak{}reported") == 1         # declared, not reported: named once
     assert section.count("dense-\\allowbreak{}sampling") == 1
+
+
+# ----- checks that can fail (issue 15) -----------------------------------------------------------------------------
+def test_the_robustness_section_shows_controls_power_and_faults(tmp_path):
+    from verify.report.robustness import load_faults, robustness_context
+    ctl = {"shifted": {}, "touching": {}, "margin": 0.25, "passed": True}
+    doc = {"schema": 1, "claims": {
+        "a": {"status": "certified", "expected": "certified", "methods": [], "evidence": {
+            "proof": {"steps": [{"verdict": True, "min_lower_bound": 0.25, "negative_control": ctl}]},
+            "power": {"dense": {"TS scaled radially outward": 1e-4, "BS moved": None, "samples": 400,
+                                "meaning": "m", "ladder": {"hi": 0.1}}}}}}}
+    faults = {"schema": 1, "kind": "fault-injection", "valid": True, "total": 2, "detected": 1, "rate": 0.5,
+              "by_module": {"certify": {"faults": 2, "detected": 1, "rate": 0.5}}, "code_hash": "abc", "seconds": 9.0,
+              "survivors": [{"id": "eqfault", "module": "certify", "note": "n", "reason": "equivalent: never reached"}]}
+    ctx = robustness_context(doc, faults)
+    assert ctx["controls"][0]["count"] == 1 and ctx["controls"][0]["margin"] == 0.25 and ctx["all_passed"]
+    assert {o["what"]: o["eps"] for o in ctx["power"][0]["objects"]} == {"TS scaled radially outward": 1e-4,
+                                                                         "BS moved": None}
+    (tmp_path / "faults.json").write_text(json.dumps(faults))
+    assert load_faults(tmp_path / "faults.json")["total"] == 2
+    (tmp_path / "bad.json").write_text("{}")
+    assert load_faults(tmp_path / "bad.json") is None and load_faults(tmp_path / "none.json") is None
+    tex = render_tex(doc, tmp_path, tmp_path / "r.tex", faults=faults).read_text()
+    assert "Checks that can fail" in tex and "eqfault" in tex and "never reached" in tex
+    assert "No fault-injection run" in render_tex(doc, tmp_path, tmp_path / "n.tex").read_text()

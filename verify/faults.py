@@ -228,6 +228,9 @@ def run_faults(faults: Sequence[Fault], *, jobs: int = 2, full: bool = False, pr
         rows.append({**asdict(fault), **res})
         bar.update(1)
         bar.set_postfix_str(f"{fault.id}: {res['outcome']}")
+        if not progress:   # a log line per fault where there is no bar (a pipe, CI)
+            print(f"fault {len(rows)}/{len(faults)} {fault.id}: {res['outcome']} ({res['seconds']:.0f}s)"
+                  + (f" by {res['caught_by'][0][:160]}" if res["caught_by"] else ""), file=sys.stderr, flush=True)
     bar.close()
     by_module: dict[str, dict[str, int]] = {}
     for r in rows:

@@ -434,8 +434,10 @@ def _touching_control(n: int, *, max_depth: int, derivative: bool, monotone: boo
             c = prove_positive(ArbFunction.from_sympy(expr, xs), {x.name: (0, 1) for x in xs}, max_boxes=2000,
                                max_depth=max_depth, derivative=derivative, monotone=monotone, split=split,
                                control=False)
-            runs.append({"function": name, "verdict": c.verdict, "boxes": c.boxes, "reason": c.reason})
-        _TOUCHING[key] = {"runs": runs, "verdict": True if any(r["verdict"] is True for r in runs) else None}
+            runs.append({"function": name, "verdict": c.verdict, "boxes": c.boxes, "reason": c.reason,
+                         "seconds": c.seconds})
+        _TOUCHING[key] = {"runs": runs, "verdict": True if any(r["verdict"] is True for r in runs) else None,
+                          "seconds_once": round(sum(r["seconds"] for r in runs), 4)}
     return dict(_TOUCHING[key])
 
 
@@ -448,6 +450,7 @@ def _negative_controls(f: ArbFunction, box, cert: Certificate, point, **opts) ->
     order as the proof, budget twice its boxes. *touching*: :func:`_touching_control`. Raises
     :class:`NegativeControlError` if either certifies.
     """
+    t0 = time.perf_counter()
     fc = f.value(*[arb(ci) for ci in point])
     if fc.is_nan() or not fc.is_finite():
         raise CertificateError("the negative control's point has no finite enclosure")
@@ -460,7 +463,8 @@ def _negative_controls(f: ArbFunction, box, cert: Certificate, point, **opts) ->
                "verdict": c.verdict, "boxes": c.boxes, "reason": c.reason}
     touching = _touching_control(len(f.variables), **opts)
     out = {"shifted": shifted, "touching": touching, "margin": cert.min_lower,
-           "passed": shifted["verdict"] is not True and touching["verdict"] is not True}
+           "passed": shifted["verdict"] is not True and touching["verdict"] is not True,
+           "seconds": round(time.perf_counter() - t0, 4)}
     if not out["passed"]:
         which = ", ".join(k for k in ("shifted", "touching") if out[k]["verdict"] is True)
         raise NegativeControlError(f"the prover's negative control ({which}) certified a false statement: "
@@ -676,6 +680,7 @@ def _sos_controls(Q0: list[list[Fraction]], shifted_residual: sp.Expr) -> dict:
     set to ``-min D / 2``. *identity*: the target shifted by ``1/denominator`` leaves a non-zero exact residual. Raises
     :class:`NegativeControlError` if a control is accepted.
     """
+    t0 = time.perf_counter()
     M = sp.Matrix([[sp.Rational(v.numerator, v.denominator) for v in row] for row in Q0])
     L, D = M.LDLdecomposition(hermitian=False)
     k = min(range(D.rows), key=lambda i: D[i, i])
@@ -689,7 +694,7 @@ def _sos_controls(Q0: list[list[Fraction]], shifted_residual: sp.Expr) -> dict:
     verdicts["identity"] = shifted_residual == 0
     out = {"touching": "L D L^T with its smallest pivot set to 0 (singular)", "negative": "that pivot set to -D_min/2",
            "identity": "the target shifted by 1/denominator", "accepted": sorted(k for k, v in verdicts.items() if v),
-           "margin": str(D[k, k]), "passed": not any(verdicts.values())}
+           "margin": str(D[k, k]), "passed": not any(verdicts.values()), "seconds": round(time.perf_counter() - t0, 4)}
     if not out["passed"]:
         raise NegativeControlError(f"the SOS validation's negative control(s) {out['accepted']} were accepted")
     return out

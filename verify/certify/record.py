@@ -51,10 +51,10 @@ def collect_controls(proof: Any) -> dict:
                         pass
             ncs = o.get("negative_controls")
             if isinstance(ncs, Mapping):
-                for v in ncs.values():
+                for name, v in ncs.items():
                     if isinstance(v, Mapping) and "passed" in v:
                         found.append(bool(v["passed"]))
-                        kinds.add("identity")
+                        kinds.add(str(name))
             if o.get("verdict") in (True, "proven"):
                 for key in ("min_lower_bound", "min_G_lower_bound"):
                     v = o.get(key)

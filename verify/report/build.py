@@ -18,6 +18,7 @@ from pathlib import Path
 
 from . import tex as _tex
 from .atlas import ATLAS_FILES, latest_atlas, load_atlas
+from .robustness import FAULTS_FILE, load_faults
 from .render import render_tex
 
 __all__ = ["BuildResult", "build_pdf", "build_report"]
@@ -201,7 +202,8 @@ def build_report(results_path: Path, figure_dir: Path, out_tex: Path, pdf: bool 
         raise ValueError(f"{results_path}: results schema {results.get('schema')!r} is not supported (expected 1)")
     atlas = (load_atlas(Path(atlas_path)) if atlas_path else
              latest_atlas(Path(results_path).with_name(n) for n in ATLAS_FILES))
-    tex_path = render_tex(results, Path(figure_dir), Path(out_tex), atlas=atlas)
+    tex_path = render_tex(results, Path(figure_dir), Path(out_tex), atlas=atlas,
+                          faults=load_faults(Path(results_path).with_name(FAULTS_FILE)))
     if not pdf:
         return BuildResult(None, True, f"wrote {tex_path}", [])
     available, message = _tex.ensure_tex(auto_install_tex)

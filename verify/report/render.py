@@ -28,6 +28,7 @@ import jinja2
 
 from .context import template_context
 from .atlas import atlas_context
+from .robustness import robustness_context
 from .escape import (caption_text, claim_label, derivation_label, format_number, heading, latex_escape, safe_math,
                      verbatim)
 from .evidence import format_value, render_evidence
@@ -91,7 +92,8 @@ def _environment() -> jinja2.Environment:
     return env
 
 
-def render_tex(results: dict, figure_dir: Path, out_tex: Path, atlas: dict | None = None) -> Path:
+def render_tex(results: dict, figure_dir: Path, out_tex: Path, atlas: dict | None = None,
+               faults: dict | None = None) -> Path:
     """Render results (the parsed results.json dict) to a .tex file.
 
     Figures are referenced relative to out_tex's directory.
@@ -111,6 +113,9 @@ def render_tex(results: dict, figure_dir: Path, out_tex: Path, atlas: dict | Non
     atlas : dict, optional
         The parsed ``atlas.json`` (:mod:`verify.atlas`): its section and the executive summary's parameter ranges;
         ``None`` says in the report that no atlas was computed.
+    faults : dict, optional
+        The parsed ``faults.json`` (:mod:`verify.faults`) for the section *Checks that can fail*; ``None`` says that
+        no fault-injection run was found.
 
     Returns
     -------
@@ -121,6 +126,7 @@ def render_tex(results: dict, figure_dir: Path, out_tex: Path, atlas: dict | Non
     out_tex.parent.mkdir(parents=True, exist_ok=True)
     ctx = template_context(results, Path(figure_dir), out_tex.parent)
     ctx["atlas"] = atlas_context(atlas, Path(figure_dir), out_tex.parent)
+    ctx["robustness"] = robustness_context(results, faults)
     text = _environment().get_template(TEMPLATE_NAME).render(**ctx).lstrip("\n")
     tmp = out_tex.with_name(out_tex.name + ".tmp")
     tmp.write_text(text, encoding="ascii", errors="replace")
