@@ -14,7 +14,7 @@ from typing import Any, Mapping
 
 import sympy as sp
 
-__all__ = ["Comparison", "identical", "compare", "zero", "zero_control", "ZeroControlError"]
+__all__ = ["Comparison", "identical", "compare", "zero", "zero_control", "comparison_control", "ZeroControlError"]
 
 _DIGITS = 50
 _NONZERO = sp.Float("1e-30")
@@ -99,14 +99,42 @@ def _sample_point(symbols, domain: Mapping[sp.Symbol, tuple[float, float]], rng:
     return point
 
 
+_COMPARISON_CONTROL: dict | None = None
+
+
+def comparison_control() -> dict:
+    """The negative and positive controls of :func:`identical` (once per process, memoized): a misprint one term
+    away (``x^2 + x / 1000`` against ``x^2``) must get a witness where the two differ, an identity
+    (``sin^2 + cos^2`` against 1) must be proved, and a difference below the witness threshold
+    (``x^2 + 10^-40 x`` against ``x^2``) must get no witness. Raises :class:`ZeroControlError` otherwise."""
+    global _COMPARISON_CONTROL
+    if _COMPARISON_CONTROL is None:
+        _COMPARISON_CONTROL = {}   # set before the runs: they call identical() themselves
+        x = sp.Symbol("x", real=True)
+        checks = []
+        v, w = identical(x ** 2 + x / 1000, x ** 2)
+        checks.append(("a misprint gets a witness where the sides differ",
+                       v is False and w is not None and abs(sp.Float(w["difference"])) > _NONZERO))
+        checks.append(("an identity is proved", identical(sp.sin(x) ** 2 + sp.cos(x) ** 2, 1)[0] is True))
+        checks.append(("no witness below the threshold", identical(x ** 2 + x / sp.Integer(10) ** 40, x ** 2)[1] is None))
+        bad = [name for name, ok in checks if not ok]
+        if bad:
+            _COMPARISON_CONTROL = None
+            raise ZeroControlError("the printed-versus-derived rule's control failed: " + "; ".join(bad))
+        _COMPARISON_CONTROL = {"controls": [name for name, _ in checks], "passed": True}
+    return dict(_COMPARISON_CONTROL)
+
+
 def identical(a, b, domain: Mapping[sp.Symbol, tuple[float, float]] | None = None, trials: int = 12,
               seed: int = 7) -> tuple[bool | None, dict[str, Any] | None]:
     """Decide ``a == b`` identically; returns ``(verdict, witness)``.
 
     ``domain`` maps symbols to the intervals where the identity is meant to hold
     (defaults: by the symbol's sign assumption). The witness, when ``a != b``, records
-    the rational point and both sides' values.
+    the rational point and both sides' values. The first call in a process runs :func:`comparison_control`.
     """
+    if _COMPARISON_CONTROL is None:
+        comparison_control()
     a, b = sp.sympify(a), sp.sympify(b)
     diff = a - b
     if zero(diff):

@@ -195,3 +195,23 @@ def test_the_tolerance_is_recorded_with_its_reason():
     ev = cross_check(P, games_of("I", m, play, [0])).evidence()
     assert ev["agree"] == 1 and ev["tolerance"].startswith(f"|dT| <= {REL_TOL:g}") and "brentq" in ev["tolerance_reason"]
     assert math.isfinite(ev["max_time_difference"]) and ev["max_time_difference"] < 1e-10
+
+
+def test_lemma_2_cycle_replayed_independently(monkeypatch):
+    """One period of the Lemma 2 witness by solve_ivp returns to q (the exact return map's cycle); a replay that
+    ends elsewhere disagrees."""
+    from verify.claims.cycle import witness_search
+    from verify.game import crosscheck
+    from verify.game.cycle import reference_period
+    from verify.params import DEFAULTS
+    cyc, _, p = witness_search(DEFAULTS)
+    ref = reference_period(p, cyc)
+    assert ref["agrees"] and ref["ended_by"] == "t_max" and ref["distance_from_q"] < 1e-10
+    real = crosscheck.reference_play
+
+    def off(*a, **k):
+        r = real(*a, **k)
+        return crosscheck.ReferencePlay(r.capture_time, r.ended_by, r.t_end, r.x_end + 1e-6, r.y_end, r.events,
+                                        r.slide_time, r.evaluations)
+    monkeypatch.setattr(crosscheck, "reference_play", off)
+    assert not reference_period(p, cyc)["agrees"]

@@ -49,6 +49,7 @@ def test_no_control_no_cost():
 
 @pytest.mark.parametrize("old, new", [
     ("        if lb is not None and lb > 0:\n", "        if lb is not None and lb > -1e-9:\n"),   # slightly negative
+    ("                h = (red_hi[i] - red_lo[i]) / 2\n", "                h = (red_hi[i] - red_lo[i]) / 4\n"),  # MV radius
     ("                    if g > 0:\n                        red_hi[i] = lo[i]",                    # wrong end point
      "                    if g > 0:\n                        red_lo[i] = hi[i]"),
 ])
@@ -110,3 +111,11 @@ def test_root_count_control(monkeypatch):
     monkeypatch.setattr(roots, "sturm_sequence", lambda p: real(p)[:2])   # a truncated chain miscounts
     with pytest.raises(NegativeControlError, match="root count"):
         roots.root_count_control()
+
+
+def test_comparison_control(monkeypatch):
+    assert compare.comparison_control()["passed"]
+    monkeypatch.setattr(compare, "_COMPARISON_CONTROL", None)
+    monkeypatch.setattr(compare, "_NONZERO", sp.Float(10))   # a threshold no misprint clears: no witness
+    with pytest.raises(compare.ZeroControlError, match="misprint"):
+        compare.comparison_control()

@@ -140,7 +140,7 @@ def test_table_1_records_its_power_at_the_paper_parameters():
     assert set(Perturbation.DISPLACEMENTS) <= set(cvp) and cvp["samples"] > 1500
     assert all(cvp[k] is not None and cvp[k] <= 1e-2 for k in Perturbation.DISPLACEMENTS), cvp
     syn = {k: v for k, v in power["synthesis"].items() if k.startswith("V on")}
-    assert len(syn) == 6 and all(v is not None and v <= 1e-2 for v in syn.values()), syn
+    assert len(syn) == 8 and all(v is not None and v <= 1e-2 for v in syn.values()), syn   # I, II, the fan, III
     assert all(v["disagree"] == 0 for v in out.evidence["samples_and_disagreements"].values())
 
 

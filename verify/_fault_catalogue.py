@@ -63,7 +63,8 @@ FAULTS = (
      "new": "lambda q: np.full_like(q, 1.01 * l / V))",
      "kind": "constant",
      "note": "The characteristics of the fan at (0, y_c) start from a value 1% above the capture time l/Ve of the "
-             "corner, shifting V in that part of the rotation region."},
+             "corner, shifting V in that part of the rotation region.",
+     "survives": ("blind spot: a constant offset of V on the fan's characteristics keeps the main equation and the costates (the synthesis method's residuals) and the fan is a thin family next to (0, y_c) that no family-level power test displaces; a continuity test of V across the fan's boundaries with Region III and the US would catch it")},
     {"id": "synthesis-rotation-start-swap", "module": "synthesis", "path": "verify/game/synthesis.py",
      "old": "r0, r1 = P0[0] - Vs * np.sin(th), P0[1] - Vs * np.cos(th)",
      "new": "r0, r1 = P0[0] - Vs * np.cos(th), P0[1] - Vs * np.sin(th)",
@@ -89,13 +90,15 @@ FAULTS = (
      "new": "om = ahead * np.clip(bearing / self.phi0, -1.0, 1.0) * Vp / b",
      "kind": "sign-flip",
      "note": "The continuous pursuit law turns away from the evader's bearing instead of toward it, so the guaranteed "
-             "capture time of value-bounds is no longer a guarantee."},
+             "capture time of value-bounds is no longer a guarantee.",
+     "survives": ("blind spot: value-bounds' upper bound is the best of three pursuer feedbacks (each guarantee is an upper bound), so a broken pursuit law is masked while another feedback captures. Requiring each independent feedback to capture everywhere is not sound either: at the default depth the HJI-gradient pursuer misses one Region II state (0.625, 0.875). The evidence records each feedback's guarantee (guarantee_by_pursuer); a check of the pursuit law on its own (its guarantee against the lower bound) should catch it")},
     {"id": "switching-speed-edge-side", "module": "strategies", "path": "verify/game/strategies.py",
      "old": "return np.asarray(self.speeds, float)[np.searchsorted(self.times, u, side=\"right\")]",
      "new": "return np.asarray(self.speeds, float)[np.searchsorted(self.times, u, side=\"left\")]",
      "kind": "boundary",
      "note": "A switching schedule reports the old speed at the switching instant itself (the left limit instead of the "
-             "right one), so the segment that starts at a speed change runs at the wrong speed."},
+             "right one), so the segment that starts at a speed change runs at the wrong speed.",
+     "survives": ("equivalent: nothing reads the speed exactly at an edge for a motion. Measured: Lemma 2's cycle played with the fault returns to q to 3e-15 over three periods (1e-16 without it) and the independent one-period replay to 8e-13 (1e-12 without it); the segments ending at an edge take the speed inside them")},
 
     # ----- OCP (verify/ocp.py) ---------------------------------------------------------------------------------
     {"id": "ocp-straight-heading-swap", "module": "ocp", "path": "verify/ocp.py",
@@ -115,7 +118,8 @@ FAULTS = (
      "new": "return abs(cw - ccw) <= tol or max(cw, ccw) < none - tol",
      "kind": "logic",
      "note": "A first action counts as a tie between the two rotation senses whenever rotating beats driving straight, "
-             "even when one sense is strictly better, which hides first-action disagreements off the dispersal surface."},
+             "even when one sense is strictly better, which hides first-action disagreements off the dispersal surface.",
+     "survives": ("blind spot at the paper's parameters: no state has a first-action disagreement for the rule to hide; it only moves agreeing states into the neutral 'tie' class (first-action stays verified). It would be exposed at parameters with a first-action disagreement, or by pinning the count of decided states")},
     {"id": "ocp-structured-speed-one-percent", "module": "ocp", "path": "verify/ocp.py",
      "old": "P = p[5] * Vp * t2 * ca.vertcat(ca.cos(th), ca.sin(th))",
      "new": "P = p[5] * 1.01 * Vp * t2 * ca.vertcat(ca.cos(th), ca.sin(th))",
@@ -280,7 +284,8 @@ FAULTS += (
      "old": "    real = real[real > 0]\n",
      "new": "    real = real[real > -1]\n",
      "kind": "boundary",
-     "note": "R_phi of Observation 6.2 keeps negative roots above -1: min R_phi can be a negative number."},
+     "note": "R_phi of Observation 6.2 keeps negative roots above -1: min R_phi can be a negative number.",
+     "survives": ("equivalent where R_phi is read: Observation 6.2's and Lemma 4's dense checks re-solve in 60-digit mpmath (its own positivity filter) whenever min R_phi is off r_TS, and the root test (smallest_positive_root) runs at Ve_max, where F_phi has no root in (-1, 0) below phi_TS (measured: roots in (-1, 0) only for phi > 0.66 > phi_TS = 0.504; at Ve = 0.3 for phi > 0.52, below phi_TS = 1.04, which the dense checks now cover at both speeds)")},
     # ----- certify (more) -------------------------------------------------------------------------------------------
     {"id": "prover-accepts-negative-bounds", "module": "certify", "path": "verify/certify/prover.py",
      "old": "        if lb is not None and lb > 0:\n",
@@ -345,7 +350,8 @@ FAULTS += (
      "old": "            root = (2 * C) / (-B + np.sqrt(disc))              # the smaller root, without cancellation",
      "new": "            root = (2 * C) / (-B + np.sqrt(disc)) * 1.01       # the smaller root, without cancellation",
      "kind": "constant",
-     "note": "The closed-form capture time of a straight or rotating segment 1% late."},
+     "note": "The closed-form capture time of a straight or rotating segment 1% late.",
+     "survives": ("equivalent: the closed-form root only shortens the event search's horizon; the search's own disc test (|q| > l in _Segment._ok) locates the capture to ulps inside it, so a later root changes a play only by a grazing pass that enters and leaves the disc between two samples (none at the sampled starts)")},
     {"id": "capture-radius-strict", "module": "simulator", "path": "verify/game/simulate.py",
      "old": "        captured = ((hit & (r <= l)) | cap_hit) & ~lost",
      "new": "        captured = ((hit & (r < l)) | cap_hit) & ~lost",

@@ -420,7 +420,10 @@ def _touching_control(n: int, *, max_depth: int, derivative: bool, monotone: boo
     certifies them ``> 0``. ``sum_i (x_i - 1/3)^2`` is zero at a point no bisection reaches exactly (the boxes around
     it have lower bounds just below 0, which a prover accepting slightly negative bounds or an unsound mean-value form
     takes), ``sum_i x_i^2`` at a corner; ``sum_i x_i - 1/3`` and ``sum_i (1 - x_i) - 1/3`` are monotone and negative at
-    one corner (a monotonicity reduction to the wrong end point takes them). Memoized per dimension and options."""
+    one corner (a monotonicity reduction to the wrong end point takes them); ``13/10 + z - 3/5 z^2`` (``z = 2 x_1 - 1``)
+    is ``-3/10`` at ``z = -1`` and its gradient enclosure straddles zero on the whole box, where the mean-value form is
+    ``13/10 - 11/5 < 0`` but with half the radius ``13/10 - 11/10 > 0`` (an unsound form takes it). Memoized per
+    dimension and options."""
     key = (n, max_depth, derivative, monotone, split)
     if key not in _TOUCHING:
         xs = sp.symbols(f"u0:{n}", real=True)   # not _c*: the compiled constants are named so
@@ -430,7 +433,9 @@ def _touching_control(n: int, *, max_depth: int, derivative: bool, monotone: boo
                            (f"sum x_i^2 on [0, 1]^{n} (zero at a corner)", sum(x ** 2 for x in xs)),
                            (f"sum x_i - 1/3 on [0, 1]^{n} (increasing, negative at 0)", sum(xs) - sp.Rational(1, 3)),
                            (f"sum (1 - x_i) - 1/3 on [0, 1]^{n} (decreasing, negative at 1)",
-                            sum(1 - x for x in xs) - sp.Rational(1, 3))):
+                            sum(1 - x for x in xs) - sp.Rational(1, 3)),
+                           (f"13/10 + z - 3/5 z^2, z = 2 x_1 - 1, on [0, 1]^{n} (negative at z = -1)",
+                            sp.Rational(13, 10) + (2 * xs[0] - 1) - sp.Rational(3, 5) * (2 * xs[0] - 1) ** 2)):
             c = prove_positive(ArbFunction.from_sympy(expr, xs), {x.name: (0, 1) for x in xs}, max_boxes=2000,
                                max_depth=max_depth, derivative=derivative, monotone=monotone, split=split,
                                control=False)

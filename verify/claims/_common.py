@@ -5,7 +5,7 @@ from typing import Iterable
 
 import sympy as sp
 
-from derivations.compare import Comparison, zero, zero_control
+from derivations.compare import Comparison, comparison_control, zero, zero_control
 from ..params import GameParameters
 from ..registry import Erratum, Outcome, Status
 
@@ -14,6 +14,7 @@ def add_comparisons(out: Outcome, comparisons: Iterable[Comparison], key: str = 
     """Record comparisons in the evidence and their errata in the outcome; return them."""
     comparisons = list(comparisons)
     out.evidence.setdefault(key, []).extend(c.evidence() for c in comparisons)
+    out.evidence.setdefault("negative_controls", {})["printed-vs-derived"] = comparison_control()
     for c in comparisons:
         if c.erratum is not None:
             out.errata.append(Erratum.from_dict(c.erratum))

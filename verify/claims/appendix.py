@@ -511,6 +511,18 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
     # the stated shape: 3 positive roots on a (possibly empty) first stretch, 1 after it, nothing else
     counts_ok = (bool(counts) and set(counts) <= {1, 3} and counts == sorted(counts, reverse=True)
                  and w.get("rigorous") is True)   # exact isolation and separation from tan phi_TS
+    # phi* must end the last piece with 3 roots (phi_TS when every piece has 3; none when none has): the wedge and the
+    # counts are read from the same exact isolation, so they must agree exactly
+    if counts_ok:
+        last3 = max((i for i, n in enumerate(counts) if n == 3), default=None)
+        end = None if last3 is None else w["intervals"][last3][1]
+        tan_star = w.get("tan_phi_star_value")
+        consistent = (star is None) if last3 is None else (
+            star is not None and tan_star is not None
+            and abs(float(sp.N(sp.sympify(tan_star), 30)) - float(sp.N(sp.sympify(end), 30))) <= 1e-12 * (1 + abs(float(sp.N(sp.sympify(end), 30)))))
+        out.evidence["sign_test_wedge_consistent"] = {"last_piece_with_3_roots_ends_at": end, "tan_phi_star": tan_star,
+                                                      "consistent": bool(consistent)}
+        counts_ok = bool(consistent)
     where = ("F_phi has 3 positive roots on all of (0, phi_TS): phi* = phi_TS" if star is not None and counts[-1] == 3 else
              f"F_phi has 3 positive roots for phi in (0, phi*) and 1 for phi in (phi*, phi_TS), phi* = {star!r}"
              if star is not None else "F_phi has 1 positive root on all of (0, phi_TS): no wedge")

@@ -12,7 +12,8 @@ import math
 import numpy as np
 
 from ..game import Partition, Region
-from ..game.cycle import Cycle, CycleError, cycle_starts, find_cycle, period_states, play_cycles, search_cycle_cached
+from ..game.cycle import (Cycle, CycleError, cycle_starts, find_cycle, period_states, play_cycles, reference_period,
+                          search_cycle_cached)
 from ..game.strategies import InstantaneousPartitionStrategy, PartitionStrategy
 from ..params import DEFAULTS, GameParameters
 from ..registry import Context, Outcome, Status, check, key_figure
@@ -142,13 +143,17 @@ def lemma_2(ctx: Context) -> Outcome:
     out.evidence.update({k: ev[k] for k in ("q", "q2", "t_A", "t_B", "period", "closure_residual", "floquet_multipliers",
                                             "floquet_moduli", "stable", "return_map_jacobian", "margin_time", "checks")})
     lam = max(abs(m) for m in cyc.multipliers)
-    out.method("return-map-root", Status.VERIFIED, _witness_origin(report, ctx.params) +
+    ref = reference_period(p, cyc)   # the exact return map's cycle, replayed by an independent integrator
+    out.evidence["independent_period"] = ref
+    out.method("return-map-root", Status.VERIFIED if ref["agrees"] else Status.FAILED, _witness_origin(report, ctx.params) +
                f"from q = ({cyc.q[0]:.6g}, {cyc.q[1]:.6g}) in R_S' - R_S ({report['chosen']}): t_A = {cyc.t_A:.9g} at Ve_max "
                f"(rotating, C2), t_B = {cyc.t_B:.9g} at Ve (straight, C1), period {cyc.period:.9g}; closure residual "
                f"{cyc.residual:.2g} (scipy root on the exact return map); the recorded period rotates in P(Ve_max) and goes "
                f"straight in P(Ve) throughout, min |x|/l = {cyc.min_distance_over_l:.6g}; Floquet multipliers "
                f"{', '.join(f'{m.real:.6g}' + (f'{m.imag:+.3g}i' if abs(m.imag) > 1e-12 else '') for m in cyc.multipliers)} "
-               f"({'stable' if cyc.stable else f'unstable: the largest has modulus {lam:.6g} > 1'})")
+               f"({'stable' if cyc.stable else f'unstable: the largest has modulus {lam:.6g} > 1'}); one period replayed "
+               f"by solve_ivp returns to within {ref['distance_from_q']:.2g} of q (tolerance {ref['tolerance']:.2g}"
+               + ("" if ref["agrees"] else f", DISAGREES: ended by {ref['ended_by']}") + ")")
     # the long run
     play, fixed = plays
     traj = play.trajectories[0]

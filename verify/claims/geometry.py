@@ -359,7 +359,7 @@ def table_1(ctx: Context) -> Outcome:
 SYNTHESIS_TOL = {"residual": 1e-4, "gradient": 1e-4, "jump_ratio": 0.25, "jump_floor": 1e-9}
 
 #: the synthesis method's families whose value its power displaces (code of :class:`~verify.game.ValueField`)
-_SYNTHESIS_FAMILIES = {"Region I": 1, "Region II": 3, "Region III": 5}
+_SYNTHESIS_FAMILIES = {"Region I": 1, "Region II": 3, "the fan at (0, y_c)": 4, "Region III": 5}
 
 
 def _synthesis_verdict(Sy, x, y, h, F, Fs, a, b_, Vp: float) -> dict:
@@ -408,6 +408,31 @@ def _synthesis_power(Sy, x, y, h, F, Fs, a, b_, Vp: float) -> dict:
     return rows
 
 
+def _family_boundaries_near_corner(Sy, S, radii=(0.1, 0.2, 0.4, 0.8), n: int = 4001, steps: int = 48):
+    """Points just on both sides of every boundary between two families of the synthesis on circles around the US's
+    start ``(0, y_c)`` (radii in ``l``), where the thin fan of characteristics from the corner meets Region III and
+    Region II: ``(rho, theta_lo, theta_hi)`` arrays, the angle from ``+y`` bracketing each boundary to ``pi 2^-steps``
+    (vectorized bisection). The y-axis itself (the US) is left to the US test."""
+    rs, los, his = [], [], []
+    th = np.linspace(0.0, np.pi, n)
+    for rho in radii:
+        r = rho * S.l
+        fam = Sy.value(r * np.sin(th), S.y_c + r * np.cos(th)).family
+        i = np.flatnonzero((fam[:-1] != fam[1:]) & (th[:-1] > 1e-3))
+        rs.append(np.full(i.size, r))
+        los.append(th[i])
+        his.append(th[i + 1])
+    r, lo, hi = (np.concatenate(v) for v in (rs, los, his))
+    if r.size == 0:
+        return r, lo, hi
+    f_lo = Sy.value(r * np.sin(lo), S.y_c + r * np.cos(lo)).family
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        same = Sy.value(r * np.sin(mid), S.y_c + r * np.cos(mid)).family == f_lo
+        lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
+    return r, lo, hi
+
+
 def synthesis_outcome(out: Outcome, ctx: Context) -> None:
     """The value function of the synthesis: the main equation with finite-difference gradients, continuity across the TS."""
     from ..game import Synthesis
@@ -425,8 +450,12 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
     tx, ty = S.transition_surface(ss)
     # the US (value (y - l)/(Vp - V)) against Region III beside it, from y_c to the sampled box's 4 l (at least 2 y_c)
     yu = S.y_c * np.geomspace(1 + 1e-3, max(2.0, 4 * S.l / S.y_c), 50)
-    a = [Sy.value(np.concatenate([tx * (1 - d), np.zeros_like(yu)]), np.concatenate([ty * (1 - d), yu])) for d in (1e-5, 1e-7)]
-    b_ = [Sy.value(np.concatenate([tx * (1 + d), d * yu]), np.concatenate([ty * (1 + d), yu])) for d in (1e-5, 1e-7)]
+    # and every family boundary near the corner (0, y_c): the fan against Region III and II, II against I
+    fr, flo, fhi = _family_boundaries_near_corner(Sy, S)
+    a = [Sy.value(np.concatenate([tx * (1 - d), np.zeros_like(yu), fr * np.sin(flo - d * S.l / fr)]),
+                  np.concatenate([ty * (1 - d), yu, S.y_c + fr * np.cos(flo - d * S.l / fr)])) for d in (1e-5, 1e-7)]
+    b_ = [Sy.value(np.concatenate([tx * (1 + d), d * yu, fr * np.sin(fhi + d * S.l / fr)]),
+                   np.concatenate([ty * (1 + d), yu, S.y_c + fr * np.cos(fhi + d * S.l / fr)])) for d in (1e-5, 1e-7)]
     v = _synthesis_verdict(Sy, x, y, h, F, Fs, a, b_, Vp)
     same, res_fd, res_rel, grad_err, jumps = v["same"], v["res_fd"], v["res_rel"], v["grad_err"], v["jumps"]
     res_cost = np.abs(Sy.main_equation_residual(x, y, F.Vx, F.Vy))[same]

@@ -182,16 +182,20 @@ def curve_parameter(surfaces, x, y) -> tuple[float, bool]:
 
 
 def roots_outcome(out: Outcome, ctx: Context, lemma4: bool) -> None:
-    """Observation 6.2 (2a)-(2d) numerically, or Lemma 4 (``min R_phi`` is on the TS), over dense ``phi``."""
-    S = Partition.from_params(ctx.params).surfaces
+    """Observation 6.2 (2a)-(2d) numerically, or Lemma 4 (``min R_phi`` is on the TS), over dense ``phi`` in
+    ``(0, phi_TS)``, in the partitions of both speeds the paper plays (``Ve_max`` and ``Ve``: the statements are for the
+    game at any evader speed, and at ``Ve`` the TS reaches angles where ``F_phi`` has roots in ``(-l, 0)``)."""
     n = ctx.samples(4000, 600)
-    phis = np.concatenate([np.linspace(0, S.phi_TS, n + 2)[1:-1], S.phi_TS * 10.0 ** -np.arange(2, 10),
-                           S.phi_TS * (1 - 10.0 ** -np.arange(2, 10))])
-    r_ts = S.ts_radius(phis)
+    grid = []
+    for speed in dict.fromkeys((ctx.params.Ve_max, ctx.params.Ve)):
+        S = Partition.from_params(ctx.params, speed).surfaces
+        phis = np.concatenate([np.linspace(0, S.phi_TS, n + 2)[1:-1], S.phi_TS * 10.0 ** -np.arange(2, 10),
+                               S.phi_TS * (1 - 10.0 ** -np.arange(2, 10))])
+        grid += [(S, float(ph), float(rt)) for ph, rt in zip(phis, S.ts_radius(phis))]
     empty, over4, not_one, below_l, min_off = [], [], [], [], []
     worst_min = 0.0
     others = []
-    for ph, rt in zip(phis, r_ts):
+    for S, ph, rt in grid:
         R = quartic_positive_roots(S, ph)
         if len(R) == 0 or (len(R) > 1 and np.min(np.diff(R) / R[1:]) < 1e-3) or abs(R[0] - rt) > 1e-12 * rt:
             R = quartic_positive_roots(S, ph, precise=True)  # clustered or doubtful: 60 digits
@@ -213,8 +217,9 @@ def roots_outcome(out: Outcome, ctx: Context, lemma4: bool) -> None:
         if len(R) > 1 and len(others) < 5:
             others.append({"phi": float(ph), "roots": [float(v) for v in R],
                            "s_of_roots_deg": [math.degrees(q) for q, _ in on]})
-    common = {"phi_samples": int(len(phis)), "domain": f"phi in (0, phi_TS = {S.phi_TS:.6g}), dense plus 1e-9 of both ends",
-              "roots_and_their_s": others}
+    phis = [ph for _, ph, _ in grid]
+    common = {"phi_samples": int(len(phis)), "speeds": sorted({float(S.speed) for S, _, _ in grid}),
+              "domain": "phi in (0, phi_TS) at each speed, dense plus 1e-9 of both ends", "roots_and_their_s": others}
     if lemma4:
         out.evidence.update(common, worst_relative_gap_min_root_vs_r_TS=worst_min, off=min_off[:5])
         st = Status.VERIFIED if not min_off and not empty else Status.REFUTED

@@ -340,8 +340,12 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: d
                      "hji_error": float(he[i]) if np.isfinite(he[i]) else None,
                      "synthesis": float(F.V[i]), "family": FAMILY_NAMES[int(F.family[i])],
                      "lower_alpha": alphas[i], "lower_structured": float(structured[i]), "lower_general_ocp": gen[i],
-                     "upper_worst_evader": worst[i]})
-    return rows, {"dt": dt, "t_max": t_max, "straight_line_headings": int(headings.size)}
+                     "upper_worst_evader": worst[i],
+                     "guarantee_by_pursuer": {pu.name(): float(G[k, i]) if np.isfinite(G[k, i]) else None
+                                              for k, pu in enumerate(pursuers)}})
+    return rows, {"dt": dt, "t_max": t_max, "straight_line_headings": int(headings.size),
+                  "pursuers_capturing_from_every_state": [pu.name() for k, pu in enumerate(pursuers)
+                                                          if np.all(np.isfinite(G[k]))]}
 
 
 def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_max: float = 30.0) -> dict:
@@ -426,8 +430,14 @@ def value_bounds(ctx: Context) -> Outcome:
                f"(by up to {max((r['lower'] - r['synthesis'] for r in above_syn), default=0.0):.3g}); the general OCP "
                f"reply beat the rotate-then-straight one at {len(beaten)} of {checked} states checked"
                + (f"; no finite bound at {len(infinite)}" if infinite else ""))
+    # the bound is the best of the feedbacks (each guarantee is an upper bound); which of them captured from every
+    # state is recorded (guarantee_by_pursuer, runs.*.pursuers_capturing_from_every_state) but not required: at the
+    # default depth the HJI-gradient pursuer misses one Region II state, a finding about that feedback, not a fault
+    kind = lambda nm: nm.split(" (")[0]   # noqa: E731  (the feedback, without its speed and grid)
+    lacking = sorted({kind(nm) for r in rows for nm, v in r["guarantee_by_pursuer"].items() if v is None})
     out.method("upper-feedback", Status.VERIFIED if not no_upper else Status.FAILED,
                f"a pursuer feedback captured every evader searched from {n - len(no_upper)} of {n} states"
+               + (f" (not from every state: {', '.join(lacking)})" if lacking else "")
                + (f"; not within t_max from {[(r['x'], r['y'], r['speed']) for r in no_upper[:5]]}" if no_upper else ""))
     if lo_bad or hji_bad:
         out.method("consistency", Status.REFUTED,
@@ -439,7 +449,9 @@ def value_bounds(ctx: Context) -> Outcome:
                    f"[lower, upper] at all {n} states")
     paper_runs = stall["runs"]
     stalled = all(t is None for run in paper_runs for t in run["capture_time"])
-    out.method("filippov-stall", Status.VERIFIED if stalled else Status.FAILED,
+    # the finding is the contrast: the paper's law stalls where a pursuer of the true value captures the same evader
+    hji_captures = all(t is not None for t in stall["hji_pursuer_capture_time"])
+    out.method("filippov-stall", Status.VERIFIED if stalled and hji_captures else Status.FAILED,
                f"Pi_P({p.Ve_max:g}) in sampled data from the US (y = 1.2 y_c, 1.4 y_c) against an evader 20 deg off the axis: "
                + "; ".join(f"dt = {run['dt']:g}: captures {run['capture_time']}, mean forward speed "
                            f"{np.round(run['mean_forward_speed'], 3).tolist()}" for run in paper_runs)

@@ -518,6 +518,27 @@ def play_cycles(params: GameParameters, runs, *, record: bool = True, samples: i
     return simulate_matches(params, matches, record=record, samples=samples)
 
 
+def reference_period(params: GameParameters, cycle: "Cycle", rel_tol: float = 1e-8) -> dict:
+    """One period of the cycle replayed independently (:func:`verify.game.crosscheck.reference_play`: ``solve_ivp`` on
+    Eq. (1), the speed schedule read pointwise), from ``q``: it must return to ``q`` as the exact return map does.
+
+    Returns the reference's end state, its distance from ``q``, the tolerance ``rel_tol (l + Vp period) max(1, lam)``
+    (``lam`` the largest Floquet modulus: one period amplifies a start error by at most that) and ``agrees``.
+    """
+    from .crosscheck import TOLERANCE_REASON, reference_play
+    L = _loop(params)
+    r = reference_play(params, L.pursuer, L.evader, float(cycle.q[0]), float(cycle.q[1]), schedule=cycle.schedule(),
+                       t_max=cycle.period, max_events=400)
+    lam = max(1.0, max(abs(m) for m in cycle.multipliers))
+    tol = rel_tol * (params.l + params.Vp_max * cycle.period) * lam
+    gap = float(np.hypot(r.x_end - cycle.q[0], r.y_end - cycle.q[1])) if r.ended_by == "t_max" else float("nan")
+    return {"method": "one period from q by scipy.integrate.solve_ivp (DOP853, rtol 1e-12, atol 1e-13) on Eq. (1) with "
+                      "the schedule read pointwise (verify.game.crosscheck.reference_play)",
+            "ended_by": r.ended_by, "t_end": r.t_end, "end": [r.x_end, r.y_end], "distance_from_q": gap,
+            "tolerance": tol, "tolerance_reason": TOLERANCE_REASON + f"; times the largest Floquet modulus {lam:.6g}",
+            "agrees": bool(r.ended_by == "t_max" and gap <= tol)}
+
+
 def period_states(cycle: Cycle, traj: Trajectory) -> tuple[np.ndarray, np.ndarray]:
     """The recorded states at ``t = k * period`` (``k = 1, 2, ...``) and their distances from ``q``.
 
