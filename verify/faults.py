@@ -119,7 +119,8 @@ def run_fault(fault: Fault | None, *, jobs: int = 2, full: bool = False, timeout
               only: Sequence[str] | None = None, root: Path = ROOT) -> dict[str, Any]:
     """Run the pipeline on a copy of the tree with ``fault`` applied (``None``: the baseline).
 
-    Returns ``{"outcome": "detected" | "survived" | "timeout", "exit", "seconds", "caught_by", "stderr_tail"}``.
+    Returns ``{"outcome": "detected" | "survived" | "timeout", "exit", "seconds", "caught_by", "stderr_tail"}``
+    (``timeout``: the run neither finished nor deviated within ``timeout``; a hang is not a catch).
     ``caught_by`` lists the deviating claims and methods the probe saw (the first one unless ``full``). ``only``
     restricts the run to these claims (the tests' small sample).
     """
@@ -147,9 +148,11 @@ def run_fault(fault: Fault | None, *, jobs: int = 2, full: bool = False, timeout
                 pass
             proc.wait()
         seen = json.loads(report.read_text()) if report.is_file() else {}
+    caught = seen.get("deviations", [])
     if outcome is None:
         outcome = "survived" if proc.returncode == CLEAN else "detected"
-    caught = seen.get("deviations", [])
+    elif caught:   # the run deviated before it hung: the checks caught it
+        outcome = "detected"
     if outcome == "detected" and not caught:
         tail = (err or "").strip().splitlines()[-1:] or ["no output"]
         caught = [f"the run did not complete (exit {proc.returncode}): {tail[0][:300]}"]
@@ -236,15 +239,18 @@ def run_faults(faults: Sequence[Fault], *, jobs: int = 2, full: bool = False, pr
     for r in rows:
         m = by_module.setdefault(r["module"], {"faults": 0, "detected": 0})
         m["faults"] += 1
-        m["detected"] += r["outcome"] != "survived"
+        m["detected"] += r["outcome"] == "detected"
     for m in by_module.values():
         m["rate"] = round(m["detected"] / m["faults"], 3)
-    detected = sum(r["outcome"] != "survived" for r in rows)
-    doc.update(valid=True, faults=rows, total=len(rows), detected=detected,
+    # a hang is noticed, but by no check: it counts as a survivor
+    detected = sum(r["outcome"] == "detected" for r in rows)
+    hang = f"the run did not finish within {timeout:.0f} s (3 x the baseline) and no check had deviated: a hang, not a catch"
+    doc.update(valid=True, faults=rows, total=len(rows), detected=detected, timeouts=sum(r["outcome"] == "timeout" for r in rows),
                rate=round(detected / len(rows), 3) if rows else None, by_module=by_module,
                survivors=[{"id": r["id"], "module": r["module"], "note": r["note"],
-                           "reason": r["survives"] or "undocumented: no reason recorded in the fault catalogue"}
-                          for r in rows if r["outcome"] == "survived"],
+                           "reason": (hang if r["outcome"] == "timeout" else
+                                      r["survives"] or "undocumented: no reason recorded in the fault catalogue")}
+                          for r in rows if r["outcome"] != "detected"],
                seconds=round(time.perf_counter() - t0, 1))
     return doc
 

@@ -148,6 +148,8 @@ def count_real_roots(coeffs: Coeffs, lo: Number | None = None, hi: Number | None
     int
         ``0`` when the interval is empty.
     """
+    if _CONTROL is None and not _IN_CONTROL:
+        root_count_control()
     p = as_fmpq_poly(coeffs)
     if p.is_zero():
         raise ValueError("the zero polynomial has infinitely many roots")
@@ -200,6 +202,8 @@ def isolate_real_roots(coeffs: Coeffs, lo: Number | None = None, hi: Number | No
     list of (fmpq, fmpq)
         Sorted increasingly, one interval per distinct root.
     """
+    if _CONTROL is None and not _IN_CONTROL:   # the counts' control first: a broken Sturm chain can loop here
+        root_count_control()
     p = as_fmpq_poly(coeffs)
     if p.is_zero():
         raise ValueError("the zero polynomial has infinitely many roots")
@@ -297,6 +301,7 @@ def refine_root(coeffs: Coeffs, interval: tuple[Number, Number], width: Number |
 
 
 _CONTROL: dict | None = None
+_IN_CONTROL = False
 
 
 def root_count_control() -> dict:
@@ -307,24 +312,32 @@ def root_count_control() -> dict:
     ``x^2 - 2`` (an irrational root). A count that differs raises
     :class:`~verify.certify.prover.NegativeControlError`. Returns ``{"cases", "passed": True}``.
     """
-    global _CONTROL
+    global _CONTROL, _IN_CONTROL
     if _CONTROL is None:
         from .prover import NegativeControlError
+        _IN_CONTROL = True
         e = fmpq(1, 2 ** 30)
         cubic = [-6, 11, -6, 1]                       # (x - 1)(x - 2)(x - 3)
-        cases = [
-            ("(x-1)(x-2)(x-3) on [1, 3]", count_real_roots(cubic, 1, 3), 3),
-            ("(x-1)(x-2)(x-3) on (1, 3)", count_real_roots(cubic, 1, 3, closed=(False, False)), 1),
-            ("(x-1)(x-2)(x-3) on (0, oo)", count_real_roots(cubic, 0, None, closed=(False, False)), 3),
-            ("x^2 + 1 on R", count_real_roots([1, 0, 1]), 0),
-            ("(x-1)^2 (x+1) on R, distinct", count_real_roots([1, -1, -1, 1]), 2),
-            ("(x-1)^2 (x+1) on R, with multiplicity", count_real_roots([1, -1, -1, 1], multiplicity=True), 3),
-            ("x^2 - 2 on (0, 2)", count_real_roots([-2, 0, 1], 0, 2, closed=(False, False)), 1),
-            ("(x-1)(x-1-2^-30) on (0, 2)", count_real_roots(fmpq_poly([1, -1]) * fmpq_poly([-1 - e, 1]), 0, 2), 2),
-        ]
+        try:
+            cases = _control_cases(cubic, e)
+        finally:
+            _IN_CONTROL = False
         wrong = [f"{name}: {got} (expected {want})" for name, got, want in cases if got != want]
         if wrong:
             raise NegativeControlError("the exact root count's control failed: " + "; ".join(wrong))
         _CONTROL = {"cases": [name for name, _, _ in cases], "passed": True}
     return dict(_CONTROL)
 
+
+def _control_cases(cubic, e) -> list:
+    """The cases of :func:`root_count_control`: ``(name, count, the known count)``."""
+    return [
+        ("(x-1)(x-2)(x-3) on [1, 3]", count_real_roots(cubic, 1, 3), 3),
+        ("(x-1)(x-2)(x-3) on (1, 3)", count_real_roots(cubic, 1, 3, closed=(False, False)), 1),
+        ("(x-1)(x-2)(x-3) on (0, oo)", count_real_roots(cubic, 0, None, closed=(False, False)), 3),
+        ("x^2 + 1 on R", count_real_roots([1, 0, 1]), 0),
+        ("(x-1)^2 (x+1) on R, distinct", count_real_roots([1, -1, -1, 1]), 2),
+        ("(x-1)^2 (x+1) on R, with multiplicity", count_real_roots([1, -1, -1, 1], multiplicity=True), 3),
+        ("x^2 - 2 on (0, 2)", count_real_roots([-2, 0, 1], 0, 2, closed=(False, False)), 1),
+        ("(x-1)(x-1-2^-30) on (0, 2)", count_real_roots(fmpq_poly([1, -1]) * fmpq_poly([-1 - e, 1]), 0, 2), 2),
+    ]
