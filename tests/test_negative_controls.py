@@ -119,3 +119,11 @@ def test_comparison_control(monkeypatch):
     monkeypatch.setattr(compare, "_NONZERO", sp.Float(10))   # a threshold no misprint clears: no witness
     with pytest.raises(compare.ZeroControlError, match="misprint"):
         compare.comparison_control()
+
+
+def test_first_action_rule_control(monkeypatch):
+    from verify.claims import optimal_control as oc
+    assert oc.first_action_rule_control()["passed"]
+    monkeypatch.setattr(oc, "is_turn_tie", lambda times, rtol=1e-6: max(times[:2]) < times[2])   # 'or' for 'and'
+    with pytest.raises(NegativeControlError, match="one sense strictly better"):
+        oc.first_action_rule_control()

@@ -90,8 +90,7 @@ FAULTS = (
      "new": "om = ahead * np.clip(bearing / self.phi0, -1.0, 1.0) * Vp / b",
      "kind": "sign-flip",
      "note": "The continuous pursuit law turns away from the evader's bearing instead of toward it, so the guaranteed "
-             "capture time of value-bounds is no longer a guarantee.",
-     "survives": ("blind spot: value-bounds' upper bound is the best of three pursuer feedbacks (each guarantee is an upper bound), so a broken pursuit law is masked while another feedback captures. Requiring each independent feedback to capture everywhere is not sound either: at the default depth the HJI-gradient pursuer misses one Region II state (0.625, 0.875). The evidence records each feedback's guarantee (guarantee_by_pursuer); a check of the pursuit law on its own (its guarantee against the lower bound) should catch it")},
+             "capture time of value-bounds is no longer a guarantee."},
     {"id": "switching-speed-edge-side", "module": "strategies", "path": "verify/game/strategies.py",
      "old": "return np.asarray(self.speeds, float)[np.searchsorted(self.times, u, side=\"right\")]",
      "new": "return np.asarray(self.speeds, float)[np.searchsorted(self.times, u, side=\"left\")]",
@@ -118,8 +117,7 @@ FAULTS = (
      "new": "return abs(cw - ccw) <= tol or max(cw, ccw) < none - tol",
      "kind": "logic",
      "note": "A first action counts as a tie between the two rotation senses whenever rotating beats driving straight, "
-             "even when one sense is strictly better, which hides first-action disagreements off the dispersal surface.",
-     "survives": ("blind spot at the paper's parameters: no state has a first-action disagreement for the rule to hide; it only moves agreeing states into the neutral 'tie' class (first-action stays verified). It would be exposed at parameters with a first-action disagreement, or by pinning the count of decided states")},
+             "even when one sense is strictly better, which hides first-action disagreements off the dispersal surface."},
     {"id": "ocp-structured-speed-one-percent", "module": "ocp", "path": "verify/ocp.py",
      "old": "P = p[5] * Vp * t2 * ca.vertcat(ca.cos(th), ca.sin(th))",
      "new": "P = p[5] * 1.01 * Vp * t2 * ca.vertcat(ca.cos(th), ca.sin(th))",

@@ -132,6 +132,26 @@ def classify_bound(L: float, V: float, rtol: float = BOUND_RTOL) -> str:
     return "above" if L > V + tol else "below" if L < V - tol else "within"
 
 
+def first_action_rule_control() -> dict:
+    """The negative and positive controls of the first-action rules (issue 15): :func:`verify.ocp.is_turn_tie` and
+    :func:`classify_first_action` on known cases, before partition-ocp judges its states by them (a rule that called
+    every rotation a tie would hide every disagreement). Raises :class:`~verify.certify.NegativeControlError`."""
+    from ..certify.prover import NegativeControlError
+    cases = [("equal senses, both beat straight: a tie", is_turn_tie((2.0, 2.0, 3.0), TURN_TIE_TOL), True),
+             ("one sense strictly better: no tie", is_turn_tie((2.0, 2.5, 3.0), TURN_TIE_TOL), False),
+             ("equal senses, neither beats straight: no tie", is_turn_tie((2.0, 2.0, 2.0), TURN_TIE_TOL), False),
+             ("opposite rotations, no tie, line within V: disagree",
+              classify_first_action("rotate cw", "rotate ccw", False, "within"), "disagree"),
+             ("opposite rotations at a tie: turn tie", classify_first_action("rotate cw", "rotate ccw", True, "within"),
+              "turn tie"),
+             ("straight against a rotation: disagree", classify_first_action("straight", "rotate cw", True, "below"),
+              "disagree")]
+    wrong = [f"{name}: {got!r}" for name, got, want in cases if got != want]
+    if wrong:
+        raise NegativeControlError("the first-action rules' control failed: " + "; ".join(wrong))
+    return {"cases": [name for name, _, _ in cases], "passed": True}
+
+
 def classify_first_action(partition_action: str, ocp_action: str, turn_tie: bool, bound_class: str) -> str:
     """The OCP's first pursuer action (its best reply to the evader's committed line) against the partition's (Table 1).
 
@@ -388,6 +408,7 @@ def partition_ocp(ctx: Context) -> Outcome:
     (:func:`_partition_reply_bound`).
     """
     out = Outcome()
+    out.evidence.setdefault("negative_controls", {})["first-action-rules"] = first_action_rule_control()
     data = partition_solves(ctx)
     rows = classify_rows(data["rows"])
     table = stratum_table(rows)

@@ -348,6 +348,24 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: d
                                                           if np.all(np.isfinite(G[k]))]}
 
 
+def pursuit_law_control(p: GameParameters, dt: float = 0.02, t_max: float = 20.0) -> dict:
+    """The positive control of the pursuit law (one of value-bounds' three feedbacks; issue 15): it must capture a
+    motionless evader (speed 1e-9) from four starts around the pursuer within ``t_max``. The upper bound takes the best
+    of the feedbacks, so a broken one would otherwise hide behind the others. Raises
+    :class:`~verify.certify.NegativeControlError` when a start is not captured."""
+    from ..certify.prover import NegativeControlError
+    from ..game import PursuitStrategy
+    from ..game.sampled import play_sampled, straight_evader
+    x0 = np.array([1.5, -2.0, 0.3, 3.0]) * p.l
+    y0 = np.array([2.0, 1.0, -2.5, -0.5]) * p.l
+    r = play_sampled(p, PursuitStrategy(p).controls, straight_evader(np.zeros(x0.size)), x0, y0, 1e-9, dt=dt, t_max=t_max)
+    times = [float(t) for t in r.capture_time]
+    if not all(np.isfinite(times)):
+        raise NegativeControlError(f"the pursuit law's control failed: it does not capture a motionless evader from "
+                                   f"every start ({list(zip(x0.tolist(), y0.tolist()))}: {times})")
+    return {"starts": [[float(a), float(b)] for a, b in zip(x0, y0)], "capture_times": times, "passed": True}
+
+
 def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_max: float = 30.0) -> dict:
     """The paper's feedback ``Pi_P(V)`` on the US against an evader that leaves the axis, in sampled data.
 
@@ -381,6 +399,7 @@ def value_bounds(ctx: Context) -> Outcome:
     from ..figures import AxisBounds, value_bounds_axis_figure
     out = Outcome()
     p = ctx.params
+    out.evidence.setdefault("negative_controls", {})["pursuit-law"] = pursuit_law_control(p)
     rng = np.random.default_rng(ctx.seed + 10)
     per = ctx.samples(7, 3, 12)
     rows, runs, stall = [], {}, None
