@@ -63,8 +63,7 @@ FAULTS = (
      "new": "lambda q: np.full_like(q, 1.01 * l / V))",
      "kind": "constant",
      "note": "The characteristics of the fan at (0, y_c) start from a value 1% above the capture time l/Ve of the "
-             "corner, shifting V in that part of the rotation region.",
-     "survives": ("blind spot: a constant offset of V on the fan's characteristics keeps the main equation and the costates (the synthesis method's residuals) and the fan is a thin family next to (0, y_c) that no family-level power test displaces; a continuity test of V across the fan's boundaries with Region III and the US would catch it")},
+             "corner, shifting V in that part of the rotation region."},
     {"id": "synthesis-rotation-start-swap", "module": "synthesis", "path": "verify/game/synthesis.py",
      "old": "r0, r1 = P0[0] - Vs * np.sin(th), P0[1] - Vs * np.cos(th)",
      "new": "r0, r1 = P0[0] - Vs * np.cos(th), P0[1] - Vs * np.sin(th)",
