@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from verify.game import Partition
-from verify.game.simulate import _pose, simulate, simulate_batch, simulate_one, simulate_reference
+from verify.game.crosscheck import simulate_reference
+from verify.game.simulate import _pose, simulate, simulate_batch, simulate_one
 from verify.game.strategies import (ConstantSpeed, EvaderStrategy, PartitionStrategy, StraightLineEvader,
                                     SwitchingSpeed)
 from verify.params import DEFAULTS, ParameterError

@@ -160,7 +160,8 @@ def bench_ocp_warm_start() -> Benchmark:
 def bench_simulator() -> list[Benchmark]:
     """Closed-loop games (Pi_P(Ve) vs Gamma_P(Ve), random starts): batch on two cores vs one, and vs solve_ivp."""
     from .game.partition import Partition
-    from .game.simulate import simulate, simulate_batch, simulate_reference
+    from .game.crosscheck import simulate_reference
+    from .game.simulate import simulate, simulate_batch
     from .game.strategies import EvaderStrategy, PartitionStrategy
     from .params import DEFAULTS as p
     pi, gam = PartitionStrategy(p, p.Ve), EvaderStrategy(p, p.Ve)

@@ -29,7 +29,7 @@ import numpy as np
 from ..params import GameParameters
 from .protocols import Evader, Pursuer, SpeedSchedule, require
 
-__all__ = ["ReferencePlay", "reference_play", "SampledReference", "reference_sampled", "cross_check_sampled",
+__all__ = ["ReferencePlay", "reference_play", "simulate_reference", "SampledReference", "reference_sampled", "cross_check_sampled",
            "Game", "CrossCheck", "cross_check",
            "games_of", "REL_TOL", "TOLERANCE_REASON", "SAMPLED_TOLERANCE_REASON"]
 
@@ -171,6 +171,15 @@ def _slides_here(controls, reduced_heading, speed, z, t) -> bool:
     v = speed(t)
     a1, a2 = controls(0.0, z[1], t, v)
     return math.isfinite(a1) and a1 == a2 and abs(reduced_heading(0.0, z[1], z[2], t, v)[0]) <= 1e-12
+
+
+def simulate_reference(params: GameParameters, pursuer: Pursuer, evader: Evader, x0: float, y0: float,
+                       t_max: float = 60.0, rtol: float = 1e-12, atol: float = 1e-13, max_events: int = 400,
+                       schedule: SpeedSchedule | None = None) -> float:
+    """The plain baseline's capture time (``nan`` if not captured): :func:`reference_play`,
+    ``scipy.integrate.solve_ivp`` (DOP853) on Eq. (1) with events, independent of the simulator's closed forms."""
+    return reference_play(params, pursuer, evader, x0, y0, schedule=schedule, t_max=t_max, rtol=rtol, atol=atol,
+                          max_events=max_events).capture_time
 
 
 @dataclass(frozen=True)

@@ -53,7 +53,7 @@ from ..params import GameParameters, ParameterError
 from .protocols import Evader, Pursuer, SpeedSchedule, require
 
 __all__ = ["Play", "Trajectory", "Match", "simulate", "simulate_matches", "simulate_one", "simulate_batch",
-           "simulate_reference", "ENDINGS"]
+           "ENDINGS"]
 
 #: why a run ended
 ENDINGS = ("captured", "t_max", "max_events", "sliding", "escaped", "undefined")
@@ -977,16 +977,6 @@ def simulate_one(params: GameParameters, pursuer: Pursuer, evader: Evader, x0: f
     """One recorded game: ``(capture_time, ended_by, trajectory)`` (see :func:`simulate`)."""
     play = simulate(params, pursuer, evader, [x0], [y0], record=True, **kw)
     return float(play.capture_time[0]), str(play.ended_by[0]), play.trajectories[0]
-
-
-def simulate_reference(params: GameParameters, pursuer: Pursuer, evader: Evader, x0: float, y0: float,
-                       t_max: float = 60.0, rtol: float = 1e-12, atol: float = 1e-13, max_events: int = 400,
-                       schedule: SpeedSchedule | None = None) -> float:
-    """The plain baseline's capture time (``nan`` if not captured): :func:`verify.game.crosscheck.reference_play`,
-    ``scipy.integrate.solve_ivp`` (DOP853) on Eq. (1) with events, independent of :func:`simulate`'s closed forms."""
-    from .crosscheck import reference_play
-    return reference_play(params, pursuer, evader, x0, y0, schedule=schedule, t_max=t_max, rtol=rtol, atol=atol,
-                          max_events=max_events).capture_time
 
 
 _POOL_GAME: tuple | None = None   # (params, pursuer, evader, kwargs), inherited by forked workers
