@@ -7,6 +7,11 @@ applies each fault to a temporary copy of the tree (``verify/``, ``derivations/`
 the run deviates: a claim or one of its methods ends otherwise than the catalogue expects, or a check crashes
 (``error``), or the package no longer imports. The unit tests are not counted: this measures the checks.
 
+The catalogue (:mod:`verify._fault_catalogue`) is written by hand; mutmut is not used. Its operators mutate every
+token and judge each mutant by the test suite, where this harness judges by the pipeline (about a minute a fault):
+the faults that matter here (a surface moved by 1%, a boundary test made non-strict, a derived term's sign) would be
+a few among thousands of mutants, most of them in printing and plumbing code.
+
 By default a run stops at the first deviation (the probe, :func:`probe`, calls the runner's own ``run_claims`` and
 applies the runner's own :func:`~verify.registry.deviates` to each record as it finishes, then ends the whole process
 group); ``--full`` runs every claim and records every deviation. The unmodified copy is run first (the *baseline*):
