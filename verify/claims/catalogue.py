@@ -337,6 +337,17 @@ _claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
        expected_reason=("numerical bounds: straight-line evaders against the best reply (lower), three sampled-data pursuer "
                         "feedbacks against the strongest evaders found (upper), the HJI value between them"))
 
+_claim("value-solution", "The corrected synthesis near the y-axis", "beyond the paper",
+       "Where the paper's synthesis is not the value (on and beside the y-axis beyond y_c, in Region III), the corrected "
+       "synthesis: its singular surfaces, which player is indifferent where, both players' controls, its value V* "
+       "against the HJI value and inside the bracket of value-bounds, and its strategies realizing V* in closed loop.",
+       _BEYOND, depends=("value-bounds",), requires_capture=True,
+       methods=("structure", "value-vs-hji", "inside-bracket", "closed-loop"),
+       pending=("structure", "value-vs-hji", "inside-bracket", "closed-loop"), expected=Status.FAILED,
+       pending_detail="the corrected synthesis is built in issue 29",
+       expected_reason="registered before it is built (issue 29): every method is pending, and a pending method is "
+                       "undecided, so the claim is failed")
+
 # --- Corrected statements (CLAIMS.md): `<id>-corrected`, corrects=<id>, decided by the same machinery ----------------
 _CORR = "C Corrected statements"
 # corrected: optimal_control (universal-surface, partition-ocp)
@@ -505,6 +516,7 @@ METHOD_EXPECTATIONS = {
     "value-hji": "hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified",
     "value-bounds": ("lower-straight-line=verified upper-feedback=verified consistency=verified "
                      "filippov-stall=verified"),
+    "value-solution": "structure=skipped value-vs-hji=skipped inside-bracket=skipped closed-loop=skipped",
     "partition-ocp-corrected": ("agreement=verified later-capture=verified first-action=verified "
                                 "later-capture-certificate=certified"),
     "universal-surface-corrected": ("radial-reply=verified line-beats-radial=verified oblique-heading=verified "

@@ -503,3 +503,9 @@ def _worst_lower_gap(evidence, params):
     gaps = [s["lower"] - s["synthesis"] for s in evidence.get("states", [])
             if s.get("lower") is not None and s.get("synthesis") is not None]
     return max(gaps) * params.Vp_max / params.l if gaps else None
+
+
+@check("value-solution")
+def value_solution(ctx: Context) -> Outcome:
+    """Registered ahead of its construction (issue 29): every declared method is pending, so nothing is decided."""
+    return Outcome()
