@@ -37,15 +37,15 @@ test-fast: $(STAMP)
 atlas: $(STAMP)
 	$(PY) -m verify atlas $(ARGS)
 
-## make faults: the fault-injection harness (verify/faults.py): every fault of verify/_fault_catalogue.py applied to a
+## make faults: the fault-injection harness (verify/core/faults.py, the paper's front verify/paper/faults.py): every fault of verify/paper/fault_catalogue.py applied to a
 ## copy of the tree, the quick pipeline run on it -> reports/faults.json (detection rate per module, the survivors and
 ## why). ARGS passes options (for example ARGS="--only prover-accepts-negative" or ARGS="--full")
 faults: $(STAMP)
-	$(PY) -m verify.faults $(ARGS)
+	$(PY) -m verify.paper.faults $(ARGS)
 
 ## make bench: reports/bench.json (each fast path against a plain baseline, measured in one run)
 bench: $(STAMP)
-	$(PY) -m verify.bench
+	$(PY) -m verify.paper.bench
 
 clean:
 	rm -rf .cache reports/build reports/figures reports/results.json reports/atlas.json reports/atlas-coarse.json reports/bench.json reports/faults.json reports/proof-check.tex reports/proof-check.pdf reports/*.lock

@@ -12,7 +12,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .symbols import psi, r, x, xi, y, z0
+from derivations.symbols import psi, r, x, xi, y, z0
 
 __all__ = ["Projection", "projection", "RadialMap", "radial_map", "k_pos", "k_neg", "xi_unit"]
 

@@ -11,8 +11,8 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .model import reduced_kinematics
-from .symbols import Ve, Vp, Vx, Vy, omega, t, u1, u2, v1, v2, x, y
+from derivations.model import reduced_kinematics
+from derivations.symbols import Ve, Vp, Vx, Vy, omega, t, u1, u2, v1, v2, x, y
 
 __all__ = ["Isaacs", "isaacs", "Adjoint", "adjoint"]
 

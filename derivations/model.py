@@ -12,7 +12,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .symbols import Vp, b, nu, omega, t, u1, u2, v1, v2, x, y
+from derivations.symbols import Vp, b, nu, omega, t, u1, u2, v1, v2, x, y
 
 __all__ = ["Kinematics", "reduced_kinematics", "WheelMap", "wheel_map", "AffineForm", "affine_form"]
 

@@ -14,9 +14,9 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .hamiltonian import isaacs
-from .model import reduced_kinematics
-from .symbols import Ve, Vp, Vx, Vy, b, l, omega, phi, rho, rho_d, rho_v, s, tau, u1, u2, v1, v2, x, y
+from derivations.hamiltonian import isaacs
+from derivations.model import reduced_kinematics
+from derivations.symbols import Ve, Vp, Vx, Vy, b, l, omega, phi, rho, rho_d, rho_v, s, tau, u1, u2, v1, v2, x, y
 
 __all__ = ["UsablePart", "usable_part", "RetroPath", "retro_path", "Switching", "switching",
            "TransitionSurface", "transition_surface", "Barrier", "barrier", "QUADRANTS"]

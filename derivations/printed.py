@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .symbols import Ve, Vp, Vx, Vy, b, d, d_fv, l, phi, psi, r, rho_d, rho_v, s, tau, u1, u2, v1, v2, x, xi, y, z0
+from derivations.symbols import Ve, Vp, Vx, Vy, b, d, d_fv, l, phi, psi, r, rho_d, rho_v, s, tau, u1, u2, v1, v2, x, xi, y, z0
 
 __all__ = [
     "eq1", "eq2", "eq3_eq4", "eq8", "eq9", "eq10", "eq11", "eqA1", "y_c_lemma5", "y_c_lemma1",

@@ -13,7 +13,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .symbols import b, l, phi, r, rho_v, x, y
+from derivations.symbols import b, l, phi, r, rho_v, x, y
 
 __all__ = ["Elimination", "eliminate_s", "polar"]
 
@@ -64,7 +64,7 @@ def eliminate_s() -> Elimination:
     closed = x**2 * ((b + x) ** 2 + y**2) - (l * (b + x) - b * rho_v * y) ** 2
     ratio = sp.cancel(sp.expand(gen) / sp.expand(closed))
     # check on the curve itself (Eq. (9))
-    from .paths import transition_surface
+    from derivations.paths import transition_surface
     T = transition_surface()
     on = sp.simplify(sp.expand_trig(gen.subs({x: T.x, y: T.y}, simultaneous=True)))
     return Elimination((P1, P2, P3), R, content, tuple((f, m) for f, m in factors), gen, closed, ratio, on)

@@ -23,16 +23,16 @@ def claims_md_ids(path: Path = CLAIMS_MD) -> list[str] | None:
 
 
 def _registry_ids() -> list[str]:
-    import verify.claims  # noqa: F401  (declares the catalogue)
-    from verify.registry import REGISTRY
+    import verify.paper.claims  # noqa: F401  (declares the catalogue)
+    from verify.core import REGISTRY
     return REGISTRY.ids()
 
 
 def corrected_ids(listed: list[str]) -> list[str]:
     """The registry's ``<id>-corrected`` claims whose ``<id>`` is in ``listed``: CLAIMS.md states the convention
     (Corrected statements) instead of listing each one."""
-    import verify.claims  # noqa: F401
-    from verify.registry import REGISTRY
+    import verify.paper.claims  # noqa: F401
+    from verify.core import REGISTRY
     return [c.id for c in REGISTRY if c.corrects is not None and c.corrects in listed]
 
 

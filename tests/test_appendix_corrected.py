@@ -10,15 +10,15 @@ import numpy as np
 import pytest
 import sympy as sp
 
-import verify.claims  # noqa: F401  (declares the catalogue and attaches the checks)
-from verify.certify.lemma10 import sign_test_wedge, ts_segment_certificate
-from verify.claims.appendix import (_decide_corrected_law, _theorem5_corrected_law, lemma_10, lemma_10_corrected,
+import verify.paper.claims  # noqa: F401  (declares the catalogue and attaches the checks)
+from verify.paper.certify.lemma10 import sign_test_wedge, ts_segment_certificate
+from verify.paper.claims.appendix import (_decide_corrected_law, _theorem5_corrected_law, lemma_10, lemma_10_corrected,
                                     theorem_5, theorem_5_corrected)
-from verify.claims.partition import extra_root_wedge, theorem5_law
-from verify.game import Partition
-from verify.game.surfaces import quartic_positive_roots, smallest_positive_root
-from verify.params import DEFAULTS
-from verify.registry import REGISTRY, Context, Outcome, Status, erratum_rule_problems, summarize
+from verify.paper.claims.partition import extra_root_wedge, theorem5_law
+from verify.paper.game import Partition
+from verify.paper.game.surfaces import quartic_positive_roots, smallest_positive_root
+from verify.paper.params import DEFAULTS
+from verify.core import REGISTRY, Context, Outcome, Status, erratum_rule_problems, summarize
 
 QUICK = Context(params=DEFAULTS, quick=True)
 

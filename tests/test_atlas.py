@@ -8,10 +8,10 @@ import time
 
 import pytest
 
-from verify.atlas import (AtlasError, AtlasGrid, _primary, atlas_claims, map_data, run_atlas, run_cell, status_counts)
+from verify.paper.atlas import (AtlasError, AtlasGrid, _primary, atlas_claims, map_data, run_atlas, run_cell, status_counts)
 from verify.cli import atlas_main
-from verify.registry import REGISTRY
-from verify.runner import code_hash
+from verify.core import REGISTRY
+from verify.core.runner import code_hash
 
 #: cheap general claims with a key figure or a parameter-dependent verdict (one skips where the barrier closes)
 CLAIMS = ("lemma-8", "theorem-5")
@@ -27,7 +27,7 @@ def _verdicts(atlas):
 
 @pytest.fixture(scope="module")
 def engine():
-    from verify.engine import DaskEngine
+    from verify.core.engine import DaskEngine
     with DaskEngine.local(2) as eng:
         yield eng
 
@@ -86,13 +86,12 @@ def test_the_default_claims_are_general_and_the_heavy_ones_are_opt_in():
 
 def test_an_atlas_equals_the_per_cell_serial_runs(reference):
     atlas, _ = reference
-    from verify._io import versions
-    code, installed = code_hash(), versions()
+    code = code_hash()
     serial = {}
     for _i, _j, v, d in GRID.cells():
         p = GRID.params(v, d)
         for cid in CLAIMS:
-            r = run_cell(cid, _primary(p), "quick", str(p.b), None, code, installed)
+            r = run_cell(cid, _primary(p), "quick", str(p.b), None, code)
             serial[(v, d, cid)] = (r["status"], r["reason"], r["methods"], r["key_figure"])
     assert _verdicts(atlas) == serial
     assert len(atlas["cells"]) == 9 and atlas["timing"]["tasks"] == 18
@@ -156,7 +155,7 @@ def test_the_atlas_command_on_an_existing_cluster_writes_the_document_and_its_ma
 def test_the_report_shows_the_latest_atlas_and_says_when_there_is_none(reference, tmp_path):
     import json
 
-    from verify.atlas import draw_maps
+    from verify.paper.atlas import draw_maps
     from verify.report.atlas import latest_atlas
     from verify.report.render import render_tex
     atlas, _ = reference
@@ -187,7 +186,7 @@ def test_a_corrected_statement_runs_after_its_claim_in_the_same_cell(engine, tmp
 
 # ----- defects the 10 x 10 atlas found, each reproduced at its cell ----------------------------------------------
 def _method(claim_id, rho_v, rho_d, name):
-    from verify.runner import run_one
+    from verify.core.runner import run_one
     rec = run_one(claim_id, AtlasGrid.regular(10, 10).params(rho_v, rho_d), True, "/tmp/atlas-regression", jobs=1)
     return rec, {m["name"]: m for m in rec["methods"]}[name]
 
@@ -213,13 +212,13 @@ def test_table_1_compares_the_finite_difference_residual_relative_to_the_gradien
 def test_an_atlas_cell_is_about_its_own_parameters_only():
     """partition-ocp and value-hji add two parameter sets of their own; in the atlas (variants off) they do not, and
     the cache keeps the two kinds of run apart."""
-    from verify.claims._common import variant_parameters
-    from verify.params import DEFAULTS
-    from verify.registry import Context
-    from verify.runner import RunConfig, _cache_key
+    from verify.paper.claims._common import variant_parameters
+    from verify.paper.params import DEFAULTS
+    from verify.core import Context
+    from verify.core.runner import RunConfig, _cache_key
     assert Context(params=DEFAULTS).variants and len(variant_parameters(DEFAULTS)) == 3
-    a = _cache_key("partition-ocp", RunConfig(params=DEFAULTS, quick=True), "code", {})
-    b = _cache_key("partition-ocp", RunConfig(params=DEFAULTS, quick=True, variants=False), "code", {})
+    a = _cache_key(REGISTRY["partition-ocp"], RunConfig(params=DEFAULTS, quick=True))
+    b = _cache_key(REGISTRY["partition-ocp"], RunConfig(params=DEFAULTS, quick=True, variants=False))
     assert a != b
     # the key figure reads the run's own set (0), not the others' rows
     rows = [{"params": 0, "stratum": "III", "gap": 0.01}, {"params": 1, "stratum": "III", "gap": 0.5},

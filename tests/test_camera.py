@@ -7,10 +7,10 @@ import sympy as sp
 
 from derivations.camera import projection
 from derivations.symbols import psi, xi
-from verify.image.mirrors import (HyperbolicMirror, ParabolicMirror, fit_scale, fit_xi, hyperbolic_closed_form,
+from verify.paper.image.mirrors import (HyperbolicMirror, ParabolicMirror, fit_scale, fit_xi, hyperbolic_closed_form,
                                   reflection_defects)
-from verify.image.projection import (UnifiedCamera, corrected_hyperbolic_parameters, project_points, table_parameters)
-from verify.params import ParameterError
+from verify.paper.image.projection import (UnifiedCamera, corrected_hyperbolic_parameters, project_points, table_parameters)
+from verify.paper.params import ParameterError
 
 RNG = np.random.default_rng(6)
 
@@ -135,8 +135,8 @@ def test_broken_table_values_are_caught():
 
 
 def test_camera_claims_quick(tmp_path):
-    from verify.params import DEFAULTS
-    from verify.runner import run_one
+    from verify.paper.params import DEFAULTS
+    from verify.core.runner import run_one
     want = {"observation-6-1": "certified", "proposition-4": "certified"}
     for cid, st in want.items():
         assert run_one(cid, DEFAULTS, True, str(tmp_path))["status"] == st, cid
@@ -144,10 +144,10 @@ def test_camera_claims_quick(tmp_path):
 
 def test_image_law_catches_a_wrong_camera():
     """The image-space classifier of commutative-diagram is not vacuous: boundary radii of the wrong camera misclassify."""
-    from verify.claims.camera import _image_controls
-    from verify.game.partition import Partition
-    from verify.game.surfaces import SingularSurfaces
-    from verify.params import DEFAULTS
+    from verify.paper.claims.camera import _image_controls
+    from verify.paper.game.partition import Partition
+    from verify.paper.game.surfaces import SingularSurfaces
+    from verify.paper.params import DEFAULTS
     surf, part = SingularSurfaces.from_params(DEFAULTS), Partition.from_params(DEFAULTS)
     x, y = RNG.uniform(-3, 3, 20000), RNG.uniform(-3, 3, 20000)
     ref = part.classify(x, y)
@@ -163,7 +163,7 @@ def test_image_law_catches_a_wrong_camera():
 
 # ----- mirror-table-corrected -------------------------------------------------------------------------------
 def test_corrected_table_is_proved_and_traced():
-    from verify.claims.camera import corrected_table, table_facts, table_traces
+    from verify.paper.claims.camera import corrected_table, table_facts, table_traces
     tab = corrected_table()
     facts = table_facts(tab)
     assert all(v is True for v in facts.values()), facts
@@ -174,7 +174,7 @@ def test_corrected_table_is_proved_and_traced():
 def test_corrected_check_fails_on_the_printed_hyperbolic_entry():
     """Fed the printed hyperbolic entry, the machinery of mirror-table-corrected disproves it and the traces fail."""
     from derivations.printed import mirror_table as printed_table
-    from verify.claims.camera import corrected_table, table_facts, table_traces
+    from verify.paper.claims.camera import corrected_table, table_facts, table_traces
     broken = dict(corrected_table(), hyperbolic=printed_table()["hyperbolic"])
     facts = table_facts(broken)
     assert facts["hyperbolic: xi + psi = K at focal length f_c = d"] is False
@@ -187,9 +187,9 @@ def test_corrected_check_fails_on_the_printed_hyperbolic_entry():
 
 
 def test_mirror_table_refutation_carries_a_false_erratum(tmp_path):
-    from verify.params import DEFAULTS
-    from verify.registry import REGISTRY, Context
-    import verify.claims  # noqa: F401
+    from verify.paper.params import DEFAULTS
+    from verify.core import REGISTRY, Context
+    import verify.paper.claims  # noqa: F401
     out = REGISTRY["mirror-table"].check(Context(DEFAULTS, quick=True, figure_dir=tmp_path))
     kinds = {e.kind for e in out.errata}
     assert any(m.status == "refuted" for m in out.methods) and "false" in kinds and {"notation", "typo"} <= kinds

@@ -1,4 +1,4 @@
-"""The Arb branch-and-bound of ``verify.certify``: it proves true inequalities and cannot be fooled by false ones."""
+"""The Arb branch-and-bound of ``verify.paper.certify``: it proves true inequalities and cannot be fooled by false ones."""
 import ast
 from fractions import Fraction
 from pathlib import Path
@@ -8,10 +8,10 @@ import pytest
 import sympy as sp
 from flint import arb
 
-from verify.certify import (ArbFunction, CertificateError, _ipow, _isqrt, _ldl_pivots, dyadic_above, interval,
-                            lemma3_functions, mirror_domain, observation_6_2_certificate, observation_6_2_sos,
-                            prove_positive, sos_certificate)
-from verify.params import DEFAULTS, GameParameters
+from verify.paper.certify import lemma3_functions, mirror_domain, observation_6_2_certificate, observation_6_2_sos
+from verify.prover import (ArbFunction, CertificateError, _ipow, _isqrt, _ldl_pivots, dyadic_above, interval,
+                           prove_positive, sos_certificate)
+from verify.paper.params import DEFAULTS, GameParameters
 
 x, y = sp.symbols("x y", real=True)
 
@@ -123,25 +123,27 @@ def test_ldl_detects_indefinite():
 
 
 # ----- the package's structure and its guards --------------------------------------------------------
-CERTIFY = Path(__file__).resolve().parents[1] / "verify" / "certify"
+ROOT = Path(__file__).resolve().parents[1]
+#: every module that holds proof steps: the general prover and the paper's certificates
+CERTIFY_DIRS = (ROOT / "verify" / "prover", ROOT / "verify" / "paper" / "certify")
 
 
 def test_general_prover_imports_nothing_paper_specific():
-    tree = ast.parse((CERTIFY / "prover.py").read_text())
-    mods = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.ImportFrom):
-            assert node.level == 0, f"relative import in prover.py: from {'.' * node.level}{node.module or ''}"
-            mods.add(node.module.split(".")[0])
-        elif isinstance(node, ast.Import):
-            mods.update(a.name.split(".")[0] for a in node.names)
-    assert mods <= {"__future__", "heapq", "itertools", "time", "dataclasses", "fractions", "typing", "sympy", "flint",
-                    "cvxpy", "numpy"}, mods
+    """The prover's modules import the standard library, SymPy, python-flint, cvxpy, NumPy and the two neutral floors
+    only (``tests/test_imports.py`` imports them with the paper unimportable)."""
+    allowed = {"__future__", "heapq", "itertools", "time", "dataclasses", "fractions", "typing", "sympy", "flint",
+               "cvxpy", "numpy", "verify.core", "verify.prover"}
+    for path in sorted((ROOT / "verify" / "prover").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [node.module or ""] if isinstance(node, ast.ImportFrom) else \
+                [a.name for a in node.names] if isinstance(node, ast.Import) else []
+            for n in names:
+                assert n.split(".")[0] in allowed or ".".join(n.split(".")[:2]) in allowed, (path.name, n)
 
 
 def test_no_assert_guards_a_proof_step():
     """``python -O`` strips asserts: a proof step must be guarded by an explicit check."""
-    for f in sorted(CERTIFY.glob("*.py")):
+    for f in sorted(p for d in CERTIFY_DIRS for p in d.glob("*.py")):
         found = [n.lineno for n in ast.walk(ast.parse(f.read_text())) if isinstance(n, ast.Assert)]
         assert not found, f"{f.name}: assert on lines {found}"
 
@@ -169,14 +171,14 @@ def test_dyadic_above_rejects_a_non_finite_enclosure(x):
 
 def test_observation_6_2_fails_honestly_without_a_bound_above_phi_ts(monkeypatch):
     """The guarded step (a rational bound above phi_TS) under a non-finite enclosure: not proven, with the reason."""
-    import verify.certify.paper as paper
+    import verify.paper.certify.paper as paper
     monkeypatch.setattr(paper, "enclosure", lambda *e: tuple(arb("inf") for _ in e))   # atan(inf / inf) is nan
     oc = observation_6_2_certificate(DEFAULTS)
     assert oc["proven"] is False and "no rigorous bound above phi_TS" in oc["reason"] and "certificate" not in oc
 
 
 def test_observation_6_2_sos_fails_honestly_without_a_bound_above_tan_phi_ts(monkeypatch):
-    import verify.certify.paper as paper
+    import verify.paper.certify.paper as paper
     monkeypatch.setattr(paper, "enclosure", lambda *e: tuple(arb.nan() for _ in e))
     p = GameParameters(l=1.0, b=0.5, Vp_max=1.0, Ve_max=0.4, Ve=0.2, q1=(2.0, 2.0))   # tan(phi_TS) irrational
     so = observation_6_2_sos(p)

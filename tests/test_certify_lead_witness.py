@@ -1,9 +1,9 @@
 """The rigorous witnesses of mirror-table (ray trace in Arb) and image-robustness (the band of Region III at the US)."""
 import sympy as sp
 
-from verify.certify.mirror import hyperbolic_witness
-from verify.certify.stall import us_band_certificate
-from verify.params import DEFAULTS, GameParameters
+from verify.paper.certify.mirror import hyperbolic_witness
+from verify.paper.certify.stall import us_band_certificate
+from verify.paper.params import DEFAULTS, GameParameters
 
 
 def test_printed_hyperbolic_entry_has_a_rigorous_witness():
@@ -45,6 +45,6 @@ def test_to_fmpq_takes_numpy_floats_at_their_shortest_decimal():
     import numpy as np
     from flint import fmpq
 
-    from verify.certify import to_fmpq
+    from verify.prover import to_fmpq
     assert to_fmpq(np.float64(0.1)) == fmpq(1, 10)
     assert to_fmpq(0.1) == fmpq(1, 10)

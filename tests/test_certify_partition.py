@@ -1,4 +1,4 @@
-"""The partition's certificates (verify.certify.partition): the polar description of Theorem 3 and Lemma 1's inclusion."""
+"""The partition's certificates (verify.paper.certify.partition): the polar description of Theorem 3 and Lemma 1's inclusion."""
 from fractions import Fraction
 
 import numpy as np
@@ -6,9 +6,9 @@ import pytest
 import sympy as sp
 
 from derivations.paths import barrier
-from verify.certify import partition as P
-from verify.game.partition import Partition, Region
-from verify.params import DEFAULTS, GameParameters
+from verify.paper.certify import partition as P
+from verify.paper.game.partition import Partition, Region
+from verify.paper.params import DEFAULTS, GameParameters
 
 
 def _classify(params, x, y, speed=None):

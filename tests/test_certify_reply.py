@@ -1,15 +1,15 @@
-"""The rigorous best-reply bound of ``verify.certify.reply``: its key inequality is machine-checked, it is a true lower
+"""The rigorous best-reply bound of ``verify.paper.certify.reply``: its key inequality is machine-checked, it is a true lower
 bound (never above a pursuer's actual reply), it is tight, and it cannot certify a time beyond the true capture."""
 import math
 
 import numpy as np
 from flint import arb, fmpq
 
-from verify.certify.reply import (_Potential, exact_direction, float_line_bound, line_capture_lower_bound,
+from verify.paper.certify.reply import (_Potential, exact_direction, float_line_bound, line_capture_lower_bound,
                                   potential_inequality_certificate, potential_rate_identity, region3_value_enclosure,
                                   reply_bound_witness, synthesis_value_enclosure, us_value, witness_method)
-from verify.certify.prover import to_fmpq
-from verify.params import GameParameters
+from verify.prover.arb import to_fmpq
+from verify.paper.params import GameParameters
 
 P = GameParameters()          # l = 1, b = 0.75, Vp = 1, Ve_max = 0.6, Ve = 0.3
 EX = P.exact()
@@ -153,7 +153,7 @@ def test_witness_method_statuses():
 def test_bound_never_exceeds_casadi_replies_and_is_tight():
     """A pursuer's actual reply (CasADi rotate-then-straight, and the unstructured OCP) is an upper bound on the best
     reply: the certificate must never prove capture after it; it does prove it slightly before (the bound is tight)."""
-    from verify.ocp import general_min_time, structured_min_time
+    from verify.paper.ocp import general_min_time, structured_min_time
     rng = np.random.default_rng(11)
     done = tight = 0
     while done < 5:
@@ -182,7 +182,7 @@ def test_bound_never_exceeds_casadi_replies_and_is_tight():
 
 
 def test_region3_value_is_enclosed_and_a_too_small_box_does_not_decide():
-    from verify.game import Synthesis
+    from verify.paper.game import Synthesis
     Sy = Synthesis.from_params(P, P.Ve)
     x, y = 3.4672985779417793, 2.8199044178329835       # proposition-1's witness at Ve = 0.3
     enc = synthesis_value_enclosure(Sy, EX, x, y)
@@ -200,8 +200,8 @@ def test_region3_value_is_enclosed_and_a_too_small_box_does_not_decide():
 def test_a_broken_solver_claiming_a_later_capture_is_not_certified(monkeypatch):
     """universal-surface with a solver that reports radial flight as forcing V + 0.05: the float method refutes, the
     rigorous witness does not (against radial flight the true bound is V), so the refutation is not called rigorous."""
-    import verify.claims.optimal_control as oc
-    from verify.registry import REGISTRY, Context, Status
+    import verify.paper.claims.optimal_control as oc
+    from verify.core import REGISTRY, Context, Status
 
     def inflated(params, states, speed, jobs=2, **kw):
         return [{"x": x, "y": y, "value": (abs(y) - P.l) / (P.Vp_max - P.Ve_max) + 0.05, "alpha": 0.0 if y > 0 else math.pi,
@@ -224,7 +224,7 @@ R3 = {"x": 0.6574298691268377, "y": -3.9816230513508453, "alpha": 2.791887763221
 
 
 def test_value_lower_bound_certifies_the_stated_bound_where_tight():
-    from verify.certify.reply import SLACK, value_lower_bound
+    from verify.paper.certify.reply import SLACK, value_lower_bound
     r = value_lower_bound(P, (0.0, 2.5), US_ALPHA, 0.6, fmpq(15, 4), line_bound=US_L, threshold_label="V")
     assert r["proven"] and r["strong"] and r["tight"]
     T_lb = r["T_lb"]
@@ -239,7 +239,7 @@ def test_value_lower_bound_certifies_the_stated_bound_where_tight():
 
 def test_a_false_later_capture_is_not_certified_and_an_exhausted_budget_is_undecided():
     """Radial flight forces exactly V = 15/4 (G = 0 at t = V): an OCP claiming 3.8 is neither tight nor certified."""
-    from verify.certify.reply import lower_bound_method, value_lower_bound
+    from verify.paper.certify.reply import lower_bound_method, value_lower_bound
     r = value_lower_bound(P, (0.0, 2.5), 0.0, 0.6, fmpq(15, 4), line_bound=3.8)
     assert not r["proven"] and not r["strong"] and not r["tight"] and r["record"]["verdict"] == "undecided"
     cand = {"state": (0.0, 2.5), "speed": 0.6, "threshold": fmpq(15, 4), "threshold_label": "V"}
@@ -258,7 +258,7 @@ def test_a_false_later_capture_is_not_certified_and_an_exhausted_budget_is_undec
 def test_a_tight_bound_whose_T_lb_is_unprovable_fails_the_method(monkeypatch):
     """If the float potential bound claimed 1e-3 more (a broken float side), T_lb would lie above the true bound: the
     certificate then proves only the threshold, and a tight state without T_lb proven is undecided."""
-    import verify.certify.reply as R
+    import verify.paper.certify.reply as R
     real = R.float_line_bound
     monkeypatch.setattr(R, "float_line_bound", lambda *a, **k: real(*a, **k) + 1e-3)
     cand = {"state": (0.0, 2.5), "alpha": US_ALPHA, "speed": 0.6, "threshold": fmpq(15, 4), "line_bound": US_L + 1e-3}
@@ -275,8 +275,8 @@ def test_a_tight_bound_whose_T_lb_is_unprovable_fails_the_method(monkeypatch):
 def test_value_enclosure_from_float_agrees_with_the_synthesis_inversion():
     """Independent starts (a scan on the line of value V_float vs the synthesis' own inversion): the same enclosure;
     a float V off the synthesis' is not enclosed."""
-    from verify.certify.reply import value_enclosure_from_float
-    from verify.game import Synthesis
+    from verify.paper.certify.reply import value_enclosure_from_float
+    from verify.paper.game import Synthesis
     Sy = Synthesis.from_params(P, P.Ve)
     x, y = 3.4672985779417793, 2.8199044178329835       # proposition-1's witness at Ve = 0.3
     ref = synthesis_value_enclosure(Sy, EX, x, y)
@@ -293,8 +293,8 @@ def test_later_capture_certificate_of_partition_ocp_corrected():
     """The claim's helper on one Region III row: certified; a row whose V is off the synthesis' (not enclosable) is
     undecided, named, and fails the method. The proof does not rest on the OCP's float bound: a row reporting a
     bound below V is still proven from the potential bound of its line."""
-    import verify.claims.optimal_control as oc
-    from verify.registry import Context, Outcome, Status
+    import verify.paper.claims.optimal_control as oc
+    from verify.core import Context, Outcome, Status
     row = {"params": 0, "stratum": "III", **R3}
     ctx = Context(params=P, quick=True, jobs=1)
     out = Outcome()
@@ -315,8 +315,8 @@ def test_later_capture_certificate_of_partition_ocp_corrected():
 
 
 def test_line_beats_radial_certificate_of_universal_surface_corrected():
-    import verify.claims.optimal_control as oc
-    from verify.registry import Context, Outcome, Status
+    import verify.paper.claims.optimal_control as oc
+    from verify.core import Context, Outcome, Status
     ctx = Context(params=P, quick=True, jobs=1)
     rows = [{"y": 2.5, "y_over_y_c": 1.5, "lower_bound": US_L, "bound": "above"},
             {"y": 5.0, "y_over_y_c": 3.0, "lower_bound": 8.4, "bound": "below"}]

@@ -1,4 +1,4 @@
-"""Exact real-root counting and isolation (verify.certify.roots) against SymPy's exact ``real_roots``."""
+"""Exact real-root counting and isolation (verify.prover.roots) against SymPy's exact ``real_roots``."""
 from __future__ import annotations
 
 import random
@@ -7,7 +7,7 @@ import pytest
 import sympy as sp
 from flint import fmpq, fmpq_poly
 
-from verify.certify.roots import count_real_roots, isolate_real_roots, refine_root, sturm_sequence
+from verify.prover.roots import count_real_roots, isolate_real_roots, refine_root, sturm_sequence
 
 X = sp.Symbol("x")
 

@@ -1,4 +1,4 @@
-"""The TS certificates over parameter boxes, the exact root counts and the Arb witnesses (verify.certify.lemma10, paper)."""
+"""The TS certificates over parameter boxes, the exact root counts and the Arb witnesses (verify.paper.certify.lemma10, paper)."""
 from __future__ import annotations
 
 import math
@@ -8,14 +8,14 @@ import pytest
 import sympy as sp
 from flint import fmpq
 
-import verify.claims  # noqa: F401  (declares the catalogue and attaches the checks)
-from verify.certify.lemma10 import (_cartesian_F, _exact, fmpq_of, lemma10_witness, sign_test_wedge, theorem5_witness,
+import verify.paper.claims  # noqa: F401  (declares the catalogue and attaches the checks)
+from verify.paper.certify.lemma10 import (_cartesian_F, _exact, fmpq_of, lemma10_witness, sign_test_wedge, theorem5_witness,
                                     ts_segment_box_certificate, ts_segment_certificate)
-from verify.certify.paper import observation_6_2_box_certificate
-from verify.game import Partition
-from verify.game.surfaces import quartic_positive_roots, quartic_value
-from verify.params import DEFAULTS
-from verify.registry import REGISTRY, Context, Status, summarize
+from verify.paper.certify.paper import observation_6_2_box_certificate
+from verify.paper.game import Partition
+from verify.paper.game.surfaces import quartic_positive_roots, quartic_value
+from verify.paper.params import DEFAULTS
+from verify.core import REGISTRY, Context, Status, summarize
 
 RV, RD = fmpq(3, 5), fmpq(3, 4)          # the defaults' rho_v = Ve/Vp, rho_d = b/l
 
@@ -178,7 +178,7 @@ def _status(cid, out):
 
 
 def test_lemma_4_and_observation_6_2_methods_certify(tmp_path):
-    from verify.claims.image import lemma_4, observation_6_2
+    from verify.paper.claims.image import lemma_4, observation_6_2
     ctx = Context(params=DEFAULTS, quick=True, figure_dir=tmp_path)
     out = lemma_4(ctx)
     st = {m.name: m.status for m in out.methods}
@@ -193,7 +193,7 @@ def test_lemma_4_and_observation_6_2_methods_certify(tmp_path):
 
 
 def test_witness_methods_refute_rigorously():
-    from verify.claims.appendix import lemma_10, theorem_5
+    from verify.paper.claims.appendix import lemma_10, theorem_5
     ctx = Context(params=DEFAULTS, quick=True)
     for check in (lemma_10, theorem_5):
         out = check(ctx)

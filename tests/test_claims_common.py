@@ -1,7 +1,7 @@
 """The proof helpers used by the checks prove what they say and nothing else."""
 import sympy as sp
 
-from verify.claims._common import nonnegative_sum, is_zero
+from verify.paper.claims._common import nonnegative_sum, is_zero
 
 a, b = sp.symbols("a b", positive=True)
 x = sp.Symbol("x", real=True)

@@ -12,7 +12,7 @@ def test_list_names_every_claim(capsys, catalogue_ids):
     assert main(["--list"]) == EXIT_OK
     out = capsys.readouterr().out
     assert "lemma-10" in out and "theorem-3" in out
-    from verify.registry import REGISTRY
+    from verify.core import REGISTRY
     listed = [line.split()[0] for line in out.splitlines()]
     assert listed == REGISTRY.ids() and sorted(listed) == sorted(catalogue_ids)   # every id, in catalogue order
 

@@ -6,8 +6,8 @@ import pytest
 from derivations import printed
 from derivations.compare import compare, identical
 from derivations.symbols import b, l, phi, r, rho_v, s, x
-from verify.params import DEFAULTS
-from verify.runner import run_one
+from verify.paper.params import DEFAULTS
+from verify.core.runner import run_one
 
 
 def test_identical_proves_trig_identity():

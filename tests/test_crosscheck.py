@@ -1,20 +1,20 @@
-"""The independent integration of closed-loop plays (verify.game.crosscheck, issue 15 item 3) and the section 5 methods
+"""The independent integration of closed-loop plays (verify.paper.game.crosscheck, issue 15 item 3) and the section 5 methods
 that now stand on it: each simulator path agrees with solve_ivp, and a broken path makes the method fail."""
 import math
 
 import numpy as np
 import pytest
 
-from verify.game import simulate as _sim
-from verify.game import strategies as _strategies
-from verify.game.crosscheck import (REL_TOL, CrossCheck, cross_check, cross_check_sampled, games_of, reference_play,
+from verify.paper.game import simulate as _sim
+from verify.paper.game import strategies as _strategies
+from verify.paper.game.crosscheck import (REL_TOL, CrossCheck, cross_check, cross_check_sampled, games_of, reference_play,
                                     reference_sampled)
-from verify.game.sampled import reduced_evader
-from verify.game.simulate import Match, simulate_matches
-from verify.game.strategies import (ConstantSpeed, DegradingSpeed, EvaderStrategy, PartitionStrategy, PursuitStrategy,
+from verify.paper.game.sampled import reduced_evader
+from verify.paper.game.simulate import Match, simulate_matches
+from verify.paper.game.strategies import (ConstantSpeed, DegradingSpeed, EvaderStrategy, PartitionStrategy, PursuitStrategy,
                                     StraightLineEvader)
-from verify.params import DEFAULTS as P
-from verify.registry import Context, Outcome, Status
+from verify.paper.params import DEFAULTS as P
+from verify.core import Context, Outcome, Status
 
 
 class _Arc:
@@ -69,7 +69,7 @@ def test_the_sliding_along_the_us_agrees_with_solve_ivp():
 
 def test_the_sampled_loop_arcs_agree_and_a_fault_is_seen(monkeypatch):
     """The pursuit law's holds are general arcs; each hold integrated by solve_ivp reproduces the sampled loop."""
-    from verify.game import sampled as _sampled
+    from verify.paper.game import sampled as _sampled
     pu, ev = PursuitStrategy(P).controls, reduced_evader(EvaderStrategy(P, P.Ve).direction)
     x, y = np.array([0.75, -1.5]), np.array([0.75, 2.0])
     res = cross_check_sampled(P, pu, ev, x, y, P.Ve, 0.02, 20.0)
@@ -85,7 +85,7 @@ def test_reference_play_on_closed_forms():
     straight = PartitionStrategy(P, P.Ve)       # Region I on the positive y-axis: straight
     r = reference_play(P, straight, StraightLineEvader(math.pi / 2, ConstantSpeed(0.0)), 0.0, 2.5)
     assert r.ended_by == "captured" and r.capture_time == pytest.approx(1.5, abs=1e-11)
-    from verify.game.strategies import SwitchingSpeed
+    from verify.paper.game.strategies import SwitchingSpeed
     r = reference_play(P, straight, StraightLineEvader(math.pi / 2, SwitchingSpeed((1.0,), (0.2, 0.1))), 0.0, 2.5)
     assert r.capture_time == pytest.approx(1.0 + (2.5 - 0.8 - 1.0) / 0.9, abs=1e-11) and r.events >= 2
 
@@ -97,7 +97,7 @@ def test_reference_sampled_reads_a_plain_function_pursuer():
 
 
 def _degrading(ctx=None) -> Outcome:
-    from verify.claims.section5 import _degrading_evader
+    from verify.paper.claims.section5 import _degrading_evader
     out = Outcome()
     _degrading_evader(out, P, ctx or Context(params=P, quick=True, jobs=1))
     return out
@@ -147,7 +147,7 @@ def test_a_sign_flip_in_the_degrading_distance_is_seen_by_the_reference(monkeypa
 def test_undecided_states_are_counted_per_state():
     """A state whose two runs both end otherwise is one undecided state, not two: the old count (runs ending otherwise
     subtracted from states not both captured) printed -1 states where the synthesis is undefined."""
-    from verify.claims.section5 import undecided_states
+    from verify.paper.claims.section5 import undecided_states
     a = np.array(["captured", "t_max", "undefined", "captured", "undefined", "sliding"])
     b = np.array(["captured", "t_max", "undefined", "max_events", "t_max", "captured"])
     c = undecided_states(a, b)
@@ -166,7 +166,7 @@ def _fake_play(ended, T):
 def test_proposition_2_never_reports_a_negative_count(monkeypatch):
     """Both runs of one state ended by t_max: the detail said '(-1 where the synthesis leaves Gamma_P(Ve) undefined,
     2 ended otherwise)'. Reproduced through the check with the plays replaced."""
-    from verify.claims import section5
+    from verify.paper.claims import section5
     ctx = Context(params=P, quick=True, jobs=1)
     n = section5.polar_grid(P.l, 12, 16)[0].size
 
@@ -200,10 +200,10 @@ def test_the_tolerance_is_recorded_with_its_reason():
 def test_lemma_2_cycle_replayed_independently(monkeypatch):
     """One period of the Lemma 2 witness by solve_ivp returns to q (the exact return map's cycle); a replay that
     ends elsewhere disagrees."""
-    from verify.claims.cycle import witness_search
-    from verify.game import crosscheck
-    from verify.game.cycle import reference_period
-    from verify.params import DEFAULTS
+    from verify.paper.claims.cycle import witness_search
+    from verify.paper.game import crosscheck
+    from verify.paper.game.cycle import reference_period
+    from verify.paper.params import DEFAULTS
     cyc, _, p = witness_search(DEFAULTS)
     ref = reference_period(p, cyc)
     assert ref["agrees"] and ref["ended_by"] == "t_max" and ref["distance_from_q"] < 1e-10

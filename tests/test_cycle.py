@@ -1,14 +1,14 @@
-"""Lemma 2's cycle (verify.game.cycle) and the Theorem 2 comparison (verify.claims.cycle)."""
+"""Lemma 2's cycle (verify.paper.game.cycle) and the Theorem 2 comparison (verify.paper.claims.cycle)."""
 import math
 
 import numpy as np
 import pytest
 
-from verify.game.cycle import (CycleError, CycleSchedule, check_start, cycle_guess, find_cycle, period_states, play_cycle,
+from verify.paper.game.cycle import (CycleError, CycleSchedule, check_start, cycle_guess, find_cycle, period_states, play_cycle,
                                play_cycles, return_map)
-from verify.game.simulate import simulate
-from verify.game.strategies import EvaderStrategy, InstantaneousPartitionStrategy, SwitchingSpeed
-from verify.params import DEFAULTS, GameParameters
+from verify.paper.game.simulate import simulate
+from verify.paper.game.strategies import EvaderStrategy, InstantaneousPartitionStrategy, SwitchingSpeed
+from verify.paper.params import DEFAULTS, GameParameters
 
 #: a start of R_S' - R_S next to the BS of P(Ve_max) that admits a two-arc cycle for the defaults
 START = (0.8, 0.69)
@@ -97,15 +97,15 @@ def test_return_map_batch_matches_single(cycle):
 
 
 def test_theorem_2_grid_has_no_counterexample():
-    from verify.claims.cycle import controls_by_region
+    from verify.paper.claims.cycle import controls_by_region
     g = controls_by_region(DEFAULTS, 120)
     assert g["n_counterexamples"] == 0 and g["pi_ve_t_at_Ve_max_equals_pi_vmax"]
     assert g["counts"]["R_S' - R_S"] > 0 and len(set(g["quadrants_of_band"].values())) == 1
 
 
 def test_catalogue_expects_verified():
-    from verify.claims import catalogue  # noqa: F401
-    from verify.registry import REGISTRY, Status
+    from verify.paper.claims import catalogue  # noqa: F401
+    from verify.core import REGISTRY, Status
     for cid in ("lemma-2", "theorem-2"):
         c = REGISTRY[cid]
         assert c.expected is Status.VERIFIED and c.check is not None and c.methods
@@ -129,7 +129,7 @@ def test_an_unstable_cycle_is_followed_only_as_long_as_rounding_allows():
     ~700 periods and the 1000-period run "failed"; the run is judged over the periods a fixed-time schedule can follow."""
     from types import SimpleNamespace
 
-    from verify.claims.cycle import PERIODS, followable_periods
+    from verify.paper.claims.cycle import PERIODS, followable_periods
     assert followable_periods(SimpleNamespace(multipliers=[0.99, 0.5])) == PERIODS
     n = followable_periods(SimpleNamespace(multipliers=[1.03128, 0.993]))
     assert 500 < n < PERIODS and 1e-15 * 1.03128 ** n <= 1e-8
@@ -140,8 +140,8 @@ def test_witness_search_refines_then_falls_back_to_the_paper_example():
     """Edge files p08 and p03: at rho_v = 0.2 the 0.02 l grid misses the thin crossing region and the 0.005 l grid finds
     a witness at the run's parameters; at b = 0.05 l no grid state admits a two-arc cycle at all, and the existence
     statement is decided by the paper's example, which the report names."""
-    from verify.claims.cycle import _witness_origin, witness_search
-    from verify.params import GameParameters
+    from verify.paper.claims.cycle import _witness_origin, witness_search
+    from verify.paper.params import GameParameters
     p03 = GameParameters(l=1.0, b=0.05, Vp_max=1.0, Ve_max=0.6, Ve=0.3, q1=(0.8363, 0.6261))
     cyc, report, at = witness_search(p03)
     assert cyc is not None and at == DEFAULTS and report["parameters"] == "paper example"
@@ -154,7 +154,7 @@ def test_witness_search_refines_then_falls_back_to_the_paper_example():
 def test_fig6_from_the_papers_q1_is_reproducible():
     """Fig. 6 from q1 = (0.8363, 0.6261): no two-arc cycle from q1 itself (q2 lies just beyond the TS of P(Ve)), a
     stable closed orbit with a third rotation arc of ~1.7e-5, and a two-arc start within q1's printed rounding."""
-    from verify.claims.cycle import Q1_ROUNDING, _nearest_two_arc_start
+    from verify.paper.claims.cycle import Q1_ROUNDING, _nearest_two_arc_start
     with pytest.raises(CycleError) as exc:
         find_cycle(DEFAULTS, DEFAULTS.q1)
     assert exc.value.kind == "no-crossing"

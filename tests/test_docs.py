@@ -28,8 +28,8 @@ def test_public_api_is_documented(name):
 
 
 def test_the_readme_status_table_is_the_registry_s():
-    """The statuses and their meanings are declared once (verify.registry.Status); the README shows the same words."""
-    from verify.registry import Status
+    """The statuses and their meanings are declared once (verify.core.Status); the README shows the same words."""
+    from verify.core import Status
     readme = (Path(__file__).resolve().parent.parent / "README.md").read_text(encoding="utf-8")
     for st in Status:
         assert f"| `{st}` | {st.meaning} |" in readme, st

@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-from verify.registry import ERRATUM_KINDS, RunRecord, Status
+from verify.core import ERRATUM_KINDS, RunRecord, Status
 
 
 #: proven (symbolically or by a rigorous certificate) at the paper's parameters
@@ -55,7 +55,7 @@ def test_json_lists_every_catalogue_id(run, catalogue_ids):
     for cid in NUMERIC:
         assert data["claims"][cid]["status"] == "verified", cid
     assert sum(r["status"] == "certified" for r in data["claims"].values()) >= 22   # issue 13
-    from verify.certify.record import KINDS, VERDICTS
+    from verify.prover.record import KINDS, VERDICTS
     for cid, rec in data["claims"].items():     # every certificate in the one record shape, with its cost
         for c in rec["evidence"].get("certificates", ()):
             assert c["kind"] in KINDS and c["verdict"] in VERDICTS and c["boxes"] >= 0 and c["seconds"] >= 0, cid

@@ -9,8 +9,8 @@ import sys
 
 import pytest
 
-from verify import faults
-from verify._io import ROOT
+from verify.paper import faults
+from verify.core.io import ROOT
 
 #: the module families the issue asks to cover
 FAMILIES = {"derivations", "partition", "surfaces", "synthesis", "simulator", "strategies", "ocp", "camera", "certify",
@@ -33,7 +33,7 @@ def test_every_fault_applies_exactly_once_and_compiles(fault):
 
 
 def test_a_stale_snippet_is_refused():
-    f = faults.Fault("stale", "certify", "verify/certify/prover.py", "this text is not in the prover", "x", "logic", "n")
+    f = faults.Fault("stale", "certify", "verify/prover/arb.py", "this text is not in the prover", "x", "logic", "n")
     with pytest.raises(faults.FaultError, match="occurs 0 times"):
         f.apply_to((ROOT / f.path).read_text())
 
@@ -52,6 +52,6 @@ def test_the_sample_is_detected_and_the_baseline_is_clean(tmp_path):
 
 
 def test_the_command_line_rejects_an_unknown_fault():
-    proc = subprocess.run([sys.executable, "-m", "verify.faults", "--only", "no-such-fault"], capture_output=True,
+    proc = subprocess.run([sys.executable, "-m", "verify.paper.faults", "--only", "no-such-fault"], capture_output=True,
                           text=True, cwd=ROOT, timeout=120)
     assert proc.returncode != 0 and "unknown fault id" in proc.stderr

@@ -12,13 +12,13 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from verify import figures as F  # noqa: E402
-from verify.params import DEFAULTS  # noqa: E402
-from verify.registry import Context, Status  # noqa: E402
+from verify.paper import figures as F  # noqa: E402
+from verify.paper.params import DEFAULTS  # noqa: E402
+from verify.core import Context, Status  # noqa: E402
 
 
 def _trajectory(x0: float, y0: float, n: int = 20):
-    from verify.game.simulate import Trajectory
+    from verify.paper.game.simulate import Trajectory
     t = np.linspace(0.0, 1.0, n)
     x, y = x0 * (1 - 0.3 * t), y0 * (1 - 0.3 * t)
     return Trajectory(t=list(t), x=list(x), y=list(y), Px=list(t), Py=list(0.5 * t), theta=list(0 * t),
@@ -73,7 +73,7 @@ def _hji_controls(p):
 
 
 def _image_partition(p):
-    from verify.image.projection import UnifiedCamera
+    from verify.paper.image.projection import UnifiedCamera
     return F.image_partition_figure(p, {"parabolic": UnifiedCamera.parabolic(0.1, 0.3, 0.5)}, detections=200)
 
 

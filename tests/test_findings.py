@@ -1,7 +1,7 @@
 """The executive summary and the consequence map (verify/report/findings.py), and the corrected statements the
 catalogue owes every refuted claim."""
-import verify.claims  # noqa: F401  (declares the catalogue)
-from verify.registry import REGISTRY, Status
+import verify.paper.claims  # noqa: F401  (declares the catalogue)
+from verify.core import REGISTRY, Status
 from verify.report.findings import claim_kind, findings, rests_on_refuted
 from verify.report.render import render_tex
 

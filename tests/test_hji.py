@@ -1,4 +1,4 @@
-"""The HJI level-set value (verify.game.hji), the sampled-data loop and the checks built on them (issue 10).
+"""The HJI level-set value (verify.paper.game.hji), the sampled-data loop and the checks built on them (issue 10).
 
 The fields are the quick sequence (h = 0.2, 0.1, 0.05), solved once and cached under .cache/hji/.
 """
@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from verify import GameParameters
-from verify.game.reference import compare_families, hji_states
-from verify.game import PartitionStrategy, Synthesis, hji
-from verify.game.sampled import play_sampled, straight_evader
-from verify.ocp import best_straight_line, evader_optimum
+from verify.paper.game.reference import compare_families, hji_states
+from verify.paper.game import PartitionStrategy, Synthesis, hji
+from verify.paper.game.sampled import play_sampled, straight_evader
+from verify.paper.ocp import best_straight_line, evader_optimum
 
 P = GameParameters()
 
@@ -97,7 +97,7 @@ def test_bounds_bracket_region_i():
 
 
 def test_the_us_band_regularises_the_paper_law():
-    from verify.game import BandedPartitionStrategy
+    from verify.paper.game import BandedPartitionStrategy
     band = BandedPartitionStrategy(P, P.Ve_max, band=0.05)
     y0 = 1.3 * P.y_c
     r = play_sampled(P, band.controls, straight_evader(np.pi / 2 - np.deg2rad(20)), [0.0], [y0], P.Ve_max, dt=0.01,
@@ -158,7 +158,7 @@ def test_the_box_stays_bounded_for_a_slow_evader():
 
 
 def test_the_pursuit_law_drives_at_the_speed_its_turn_leaves():
-    from verify.game import PursuitStrategy
+    from verify.paper.game import PursuitStrategy
     law = PursuitStrategy(P)
     x = np.array([0.0, 0.5, -0.5, 3.0, 0.0])
     y = np.array([2.0, 2.0, 2.0, 0.1, -2.0])
@@ -174,7 +174,7 @@ def test_the_pursuit_law_drives_at_the_speed_its_turn_leaves():
 def test_value_bounds_with_the_us_beyond_the_box(tmp_path):
     # edge parameters p08 (rho_v = 0.1): y_c = 10 l lies beyond the state box, so no axis state exists; the axis
     # figure once crashed on the empty list
-    import verify.runner as runner
+    import verify.core.runner as runner
     p = GameParameters(Ve_max=0.1, Ve=0.05)
     rec = runner.run_one("value-bounds", p, True, str(tmp_path))
     assert rec["status"] != "error", rec.get("error")

@@ -1,16 +1,16 @@
-"""The image-based law of Theorem 3 (verify.image.strategy) against the state-space classifier."""
+"""The image-based law of Theorem 3 (verify.paper.image.strategy) against the state-space classifier."""
 import math
 
 import numpy as np
 import pytest
 
-from verify.claims.image_strategy import boundary_states, compare_laws
-from verify.game.partition import Partition, Region
-from verify.game.simulate import simulate
-from verify.game.strategies import EvaderStrategy, PartitionStrategy
-from verify.image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisImagePursuer, ImageStrategy, NoisyImagePursuer,
+from verify.paper.claims.image_strategy import boundary_states, compare_laws
+from verify.paper.game.partition import Partition, Region
+from verify.paper.game.simulate import simulate
+from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy
+from verify.paper.image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisImagePursuer, ImageStrategy, NoisyImagePursuer,
                                    fixed_step_play, fixed_step_play_many, frame_noise, mirror_camera)
-from verify.params import DEFAULTS as P
+from verify.paper.params import DEFAULTS as P
 
 CAMS = {k: mirror_camera(**m) for k, m in REALISTIC_MIRRORS.items()}
 
@@ -282,7 +282,7 @@ def test_fixed_step_play_many_equals_one_game_at_a_time(strategies):
 
 
 def test_bounded_boundary_query_gives_the_exact_distances(strategies):
-    from verify.claims.image_strategy import _boundary_tree
+    from verify.paper.claims.image_strategy import _boundary_tree
     st = strategies["hyperbolic"]
     x, y = _random(4000, seed=10, r_max=7)
     pts = np.stack(CAMS["hyperbolic"].project_state(x, y), axis=1)
@@ -303,7 +303,7 @@ def _starts(n=6, seed=3):
 
 
 def test_detection_schedule_rates_and_bursts():
-    from verify.image.occlusion import detection_schedule, seven_point_frame_probability
+    from verify.paper.image.occlusion import detection_schedule, seven_point_frame_probability
     rng = np.random.default_rng(0)
     assert detection_schedule(rng, 3, 50, 1.0).all() and not detection_schedule(rng, 3, 50, 0.0).any()
     ind = detection_schedule(rng, 200, 400, 0.7)
@@ -353,7 +353,7 @@ def test_no_detection_with_hold_never_captures(strategies):
 
 
 def test_misses_cost_capture_time_with_the_band_law(strategies):
-    from verify.image.occlusion import detection_schedule
+    from verify.paper.image.occlusion import detection_schedule
     gam, X, Y, q = _band_law(strategies)
     det = detection_schedule(np.random.default_rng(5), X.size, 301, 0.7)
     T, c, _ = fixed_step_play_many(P, [q, q], gam, X, Y, 0.025, t_max=30.0, memory=True,
@@ -362,8 +362,8 @@ def test_misses_cost_capture_time_with_the_band_law(strategies):
 
 
 def test_closed_loop_verdict_follows_the_evidence():
-    from verify.claims.image_strategy import closed_loop_verdict
-    from verify.registry import Status
+    from verify.paper.claims.image_strategy import closed_loop_verdict
+    from verify.core import Status
     ok = [{"sigma_px": 0.0, "captured": 8, "games": 8}, {"sigma_px": 2.0, "captured": 8, "games": 8}]
     assert closed_loop_verdict(ok) is Status.VERIFIED
     lost = ok + [{"sigma_px": 8.0, "captured": 7, "games": 8}]
@@ -382,7 +382,7 @@ def test_closed_loop_verdict_follows_the_evidence():
 
 def test_sliding_on_the_us_does_not_translate(strategies):
     """At a point beside the US both sides rotate in place (nu = 0): the Filippov motion cannot approach."""
-    from verify.claims.image_strategy import _sliding_motion
+    from verify.paper.claims.image_strategy import _sliding_motion
     st = strategies["hyperbolic"]
     m = _sliding_motion(st, EvaderStrategy(P, P.Ve_max), 0.003, 3.0)
     assert m["nu_both_sides"] == [0.0, 0.0] and m["drdt_with_nu_0"] > 0 and m["escapes"]
@@ -391,8 +391,8 @@ def test_sliding_on_the_us_does_not_translate(strategies):
 
 
 def test_corrected_robustness_claim_is_declared():
-    from verify.claims import catalogue  # noqa: F401
-    from verify.registry import REGISTRY, Status
+    from verify.paper.claims import catalogue  # noqa: F401
+    from verify.core import REGISTRY, Status
     c = REGISTRY["image-robustness-corrected"]
     assert c.corrects == "image-robustness" and c.section.startswith("C ")
     assert c.check is not None and {"band-law-noise", "band-law-occlusion"} <= set(c.methods)

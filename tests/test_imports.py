@@ -46,7 +46,7 @@ def _import_nodes(tree: ast.AST):
 
 
 def _resolve(node: ast.ImportFrom, module: str, is_package: bool) -> str:
-    """The absolute module a ``from`` import names (``from ..x import y`` inside ``verify.claims.a`` -> ``verify.x``)."""
+    """The absolute module a ``from`` import names (``from ..x import y`` inside ``verify.paper.claims.a`` -> ``verify.x``)."""
     if not node.level:
         return node.module or ""
     base = module.split(".") if is_package else module.split(".")[:-1]
@@ -71,13 +71,13 @@ def import_graph() -> dict[str, set[str]]:
                     sub = f"{base}.{a.name}"
                     targets.append(sub if sub in mods else base)
             for t in targets:
-                # `import verify.game.hji` imports verify.game.hji; keep the longest name that is a module
+                # `import verify.paper.game.hji` imports verify.paper.game.hji; keep the longest name that is a module
                 while t and t not in mods:
                     t = t.rpartition(".")[0]
                 if t and t != mod and (t == PACKAGE or t.startswith(PACKAGE + ".")):
                     graph[mod].add(t)
         if is_package and "iter_modules(__path__)" in path.read_text(encoding="utf-8"):
-            # a package that imports its public submodules by discovery (verify.claims) imports each of them
+            # a package that imports its public submodules by discovery (verify.paper.claims) imports each of them
             graph[mod] |= {m for m in mods if m.rpartition(".")[0] == mod and not m.rpartition(".")[2].startswith("_")}
     return graph
 
@@ -141,14 +141,60 @@ def _path(graph: dict[str, set[str]], comp: list[str]) -> str:
     return ", ".join(comp)
 
 
-def test_the_graph_sees_function_level_and_relative_imports():
+def test_the_graph_sees_function_level_and_package_imports():
     g = import_graph()
-    assert "verify.registry" in g["verify.runner"]          # top-level, relative
-    assert "verify.claims" in g["verify.runner"]            # `from . import claims` inside a function
-    assert "verify.claims.catalogue" in g["verify.claims"]  # a package's `from . import submodule`
-    assert "verify.registry" in g["verify.claims.catalogue"]  # two dots
-    assert "verify.claims.section5" in g["verify.claims"]    # imported by discovery (pkgutil)
-    assert "verify.claims._common" not in g["verify.claims"]
+    assert "verify.core.records" in g["verify.core.runner"]          # top-level
+    assert "verify.paper.claims.catalogue" in g["verify.paper.claims"]  # a package's `from pkg import submodule`
+    assert "verify.core" in g["verify.paper.claims.catalogue"]
+    assert "verify.paper.claims.section5" in g["verify.paper.claims"]    # imported by discovery (pkgutil)
+    assert "verify.paper.claims._common" not in g["verify.paper.claims"]
+    assert "verify.core.io" in g["verify.paper.atlas"]                  # inside a function
+
+
+#: the floors: a module of the first may import only modules of the packages named beside it
+_LAYERS = {"verify.core": ("verify.core",), "verify.prover": ("verify.core", "verify.prover"),
+           "verify.report": ("verify.core", "verify.prover", "verify.report")}
+
+
+def test_the_floors_import_nothing_above_them():
+    g = import_graph()
+    for mod, deps in g.items():
+        for floor, allowed in _LAYERS.items():
+            if mod == floor or mod.startswith(floor + "."):
+                above = sorted(d for d in deps if not any(d == a or d.startswith(a + ".") for a in allowed))
+                assert not above, f"{mod} imports {above} (it may import only {allowed})"
+    for path in sorted((PKG_DIR / "core").rglob("*.py")) + sorted((PKG_DIR / "prover").rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in _import_nodes(tree):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module or ""]
+            assert not any(n == "derivations" or n.startswith("derivations.") for n in names), (path, names)
+
+
+def test_the_neutral_floors_import_with_the_paper_unimportable():
+    """The core and the prover import (and the core's registry, runner and rules work on a toy claim) with
+    ``verify.paper``, ``derivations`` and ``verify.report`` made unimportable."""
+    import subprocess
+    import sys
+    code = """
+import sys
+for name in ("verify.paper", "derivations", "verify.report", "verify.cli"):
+    sys.modules[name] = None   # an import of any of them raises ImportError
+import importlib, pkgutil
+import verify.core, verify.prover
+for pkg in (verify.core, verify.prover):
+    for m in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + "."):
+        importlib.import_module(m.name)
+from verify.core import Claim, Outcome, Registry, Status, summarize, rule_self_test
+rule_self_test()
+reg = Registry("toy")
+reg.add(Claim(id="toy", title="t", location="l", statement="s", section="S", methods=("m",), expected=Status.VERIFIED))
+out = Outcome(); out.method("m", "verified", "d")
+assert summarize(out.methods) is Status.VERIFIED
+assert not [k for k in sys.modules if k.startswith(("verify.paper", "derivations", "verify.report")) and sys.modules[k]]
+print("neutral")
+"""
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert proc.returncode == 0 and proc.stdout.strip() == "neutral", proc.stderr[-2000:]
 
 
 def test_cycle_finder_finds_a_planted_circle():
@@ -161,13 +207,13 @@ def test_cycle_finder_finds_a_planted_circle():
 def test_claims_import_neither_runner_nor_bench():
     g = import_graph()
     for mod, deps in g.items():
-        if mod.startswith("verify.claims"):
-            assert not deps & {"verify.runner", "verify.bench", "verify.cli"}, (mod, deps)
+        if mod.startswith("verify.paper.claims"):
+            assert not deps & {"verify.core.runner", "verify.paper.bench", "verify.cli"}, (mod, deps)
 
 
 def test_low_level_modules_import_nothing_above_them():
     g = import_graph()
-    for mod in ("verify._io", "verify._timing", "verify._jsonable", "verify._procs"):
+    for mod in ("verify.core.io", "verify.core.timing", "verify.core.jsonable", "verify.core.procs"):
         assert g[mod] == set(), (mod, g[mod])
 
 

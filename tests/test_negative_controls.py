@@ -12,8 +12,8 @@ import pytest
 import sympy as sp
 
 import derivations.compare as compare
-from verify.certify import prover
-from verify.certify.prover import ArbFunction, NegativeControlError, prove_positive
+from verify.prover import arb as prover
+from verify.prover.arb import ArbFunction, NegativeControlError, prove_positive
 
 x, y = sp.symbols("x y", real=True)
 TRUE_F = sp.cos(x) + y ** 2 + sp.Rational(1, 10)          # >= cos(1) + 1/10 > 0 on the box below
@@ -23,7 +23,7 @@ BOX = {"x": (0, 1), "y": (-1, 1)}
 def _faulty_prover(old: str, new: str, monkeypatch) -> types.ModuleType:
     src = Path(prover.__file__).read_text()
     assert src.count(old) == 1, old
-    mod = types.ModuleType("verify.certify._faulty_prover")
+    mod = types.ModuleType("verify.paper.certify._faulty_prover")
     monkeypatch.setitem(sys.modules, mod.__name__, mod)   # dataclasses look their module up there
     exec(compile(src.replace(old, new), "faulty_prover.py", "exec"), mod.__dict__)  # noqa: S102
     return mod
@@ -89,7 +89,7 @@ def test_identity_prover_control(monkeypatch):
 
 
 def test_a_proven_certificate_must_carry_its_control():
-    from verify.certify.record import certificate_record, collect_controls
+    from verify.prover.record import certificate_record, collect_controls
     cert = prove_positive(ArbFunction.from_sympy(TRUE_F, [x, y]), BOX)
     rec = certificate_record("m", "point", "f > 0", BOX, "proven", proof={"proofs": [cert.to_evidence()]})
     assert rec["negative_control"]["count"] == 1 and rec["negative_control"]["passed"]
@@ -104,7 +104,7 @@ def test_a_proven_certificate_must_carry_its_control():
 
 
 def test_root_count_control(monkeypatch):
-    from verify.certify import roots
+    from verify.prover import roots
     assert roots.root_count_control()["passed"]
     monkeypatch.setattr(roots, "_CONTROL", None)
     real = roots.sturm_sequence
@@ -122,7 +122,7 @@ def test_comparison_control(monkeypatch):
 
 
 def test_first_action_rule_control(monkeypatch):
-    from verify.claims import optimal_control as oc
+    from verify.paper.claims import optimal_control as oc
     assert oc.first_action_rule_control()["passed"]
     monkeypatch.setattr(oc, "is_turn_tie", lambda times, rtol=1e-6: max(times[:2]) < times[2])   # 'or' for 'and'
     with pytest.raises(NegativeControlError, match="one sense strictly better"):

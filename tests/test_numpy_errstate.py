@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from verify.game import Synthesis
-from verify.params import DEFAULTS
+from verify.paper.game import Synthesis
+from verify.paper.params import DEFAULTS
 
 ROOT = Path(__file__).resolve().parents[1]
 

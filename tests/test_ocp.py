@@ -4,10 +4,10 @@ import math
 import numpy as np
 import pytest
 
-from verify.claims.optimal_control import partition_label
-from verify.game import Partition, Synthesis
-from verify.ocp import evader_optimum, general_min_time, solve_batch, structured_min_time
-from verify.params import DEFAULTS
+from verify.paper.claims.optimal_control import partition_label
+from verify.paper.game import Partition, Synthesis
+from verify.paper.ocp import evader_optimum, general_min_time, solve_batch, structured_min_time
+from verify.paper.params import DEFAULTS
 
 
 def test_region_I_state_matches_the_closed_form():
@@ -107,7 +107,7 @@ def test_solver_free_outer_maximization_agrees_with_ipopt():
 def test_beside_the_dispersal_surface_the_two_turns_tie():
     """Against the evader's best line beside the DS the pursuer's two rotation senses give the same time (the max-min
     lies where they cross); away from it one sense is strictly better."""
-    from verify.ocp import best_straight_line, is_turn_tie, reply_by_turn_sense
+    from verify.paper.ocp import best_straight_line, is_turn_tie, reply_by_turn_sense
     _, a = best_straight_line(DEFAULTS, 2.0, 0.03, DEFAULTS.Ve_max)
     cw, ccw, none = reply_by_turn_sense(DEFAULTS, 2.0, 0.03, a, DEFAULTS.Ve_max)
     assert abs(cw - ccw) < 1e-6 * cw and is_turn_tie((cw, ccw, none))

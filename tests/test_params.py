@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from verify.params import DEFAULTS, GameParameters, ParameterError
+from verify.paper.params import DEFAULTS, GameParameters, ParameterError
 
 
 def test_defaults_are_the_papers_example():

@@ -5,8 +5,8 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from verify.game import Partition, Region, SingularSurfaces
-from verify.params import DEFAULTS, GameParameters
+from verify.paper.game import Partition, Region, SingularSurfaces
+from verify.paper.params import DEFAULTS, GameParameters
 
 PARAMS = [DEFAULTS, GameParameters(l=2.0, b=0.4, Vp_max=1.5, Ve_max=0.5, Ve=0.2, q1=(3.0, 1.0)),
           GameParameters(l=1.0, b=1.0, Vp_max=1.0, Ve_max=0.7, Ve=0.4, q1=(2.0, 1.0))]

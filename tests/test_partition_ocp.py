@@ -4,10 +4,10 @@ import math
 
 import pytest
 
-import verify.claims  # noqa: F401  (registers the checks)
-from verify.claims import optimal_control as oc
-from verify.params import DEFAULTS
-from verify.registry import REGISTRY, Context, Status
+import verify.paper.claims  # noqa: F401  (registers the checks)
+from verify.paper.claims import optimal_control as oc
+from verify.paper.params import DEFAULTS
+from verify.core import REGISTRY, Context, Status
 
 TOL = oc.BOUND_RTOL
 
@@ -144,8 +144,8 @@ def test_partition_corrected_decides_and_fails_on_a_perturbed_synthesis():
 
 def test_partition_corrected_on_real_solves_with_a_perturbed_value():
     """Two Region I states solved by CasADi: the line forces the synthesis' V; V raised by 1e-3 breaks the agreement."""
-    from verify.game import Synthesis
-    from verify.ocp import solve_batch
+    from verify.paper.game import Synthesis
+    from verify.paper.ocp import solve_batch
     syn = Synthesis.from_params(DEFAULTS)
     states = [(0.27, 1.12), (-0.076, 1.37)]   # 0.9 TS(0.7) and mirrored 0.9 TS(0.5): Region I
     res = solve_batch(DEFAULTS, states, DEFAULTS.Ve_max, jobs=1)
@@ -162,8 +162,8 @@ def test_partition_corrected_on_real_solves_with_a_perturbed_value():
 
 def test_the_witness_of_the_refutation_reproduces():
     """Beside the US at the paper's parameters the evader's best line forces more than the synthesis' V."""
-    from verify.game import Synthesis
-    from verify.ocp import best_straight_line
+    from verify.paper.game import Synthesis
+    from verify.paper.ocp import best_straight_line
     x, y = -0.03, 2.698
     L, _ = best_straight_line(DEFAULTS, x, y, DEFAULTS.Ve_max)
     V = float(Synthesis.from_params(DEFAULTS).value(x, y).V)

@@ -11,14 +11,14 @@ import math
 import numpy as np
 import pytest
 
-import verify.claims  # noqa: F401  (declares the catalogue and attaches the checks)
-from verify.claims import geometry as G
-from verify.claims._power import smallest_detected
-from verify.game import Partition
-from verify.game.characteristics import retro_characteristic, up_costate
-from verify.game.partition import Perturbation
-from verify.params import DEFAULTS, GameParameters
-from verify.registry import Context, Outcome
+import verify.paper.claims  # noqa: F401  (declares the catalogue and attaches the checks)
+from verify.paper.claims import geometry as G
+from verify.paper.claims._power import smallest_detected
+from verify.paper.game import Partition
+from verify.paper.game.characteristics import retro_characteristic, up_costate
+from verify.paper.game.partition import Perturbation
+from verify.paper.params import DEFAULTS, GameParameters
+from verify.core import Context, Outcome
 
 QUICK = Context(params=DEFAULTS, quick=True)
 PARAMS = [DEFAULTS, GameParameters(l=2.0, b=0.4, Vp_max=1.5, Ve_max=0.5, Ve=0.2, q1=(3.0, 1.0)),

@@ -1,13 +1,13 @@
-"""The value reference of issue 10 (``verify.game.reference``): the synthesis where the HJI confirms it, the HJI
+"""The value reference of issue 10 (``verify.paper.game.reference``): the synthesis where the HJI confirms it, the HJI
 value elsewhere; the DS corner test; the optimal play beside the US; depth-dependent expectations."""
 import numpy as np
 import pytest
 
-from verify.claims.value import axis_structure
-from verify.game import Synthesis, hji
-from verify.game.reference import ValueReference, ridge_has_corner, ridge_slopes
-from verify.params import DEFAULTS
-from verify.registry import REGISTRY, Claim, Status
+from verify.paper.claims.value import axis_structure
+from verify.paper.game import Synthesis, hji
+from verify.paper.game.reference import ValueReference, ridge_has_corner, ridge_slopes
+from verify.paper.params import DEFAULTS
+from verify.core import REGISTRY, Claim, Status
 
 
 @pytest.fixture(scope="module")
@@ -119,8 +119,8 @@ def test_the_ds_is_a_corner_of_the_hji_value():
 def test_hji_capture_basin_tells_the_two_sides_of_theorem_4():
     """Theorem 4 by the level-set tube: stationary (escape outside it) where the barrier closes, still growing where
     it is open."""
-    from verify.claims.geometry import BASIN_PAIRS, capture_basin
-    from verify.params import GameParameters
+    from verify.paper.claims.geometry import BASIN_PAIRS, capture_basin
+    from verify.paper.params import GameParameters
     found = {}
     for rv, rd in BASIN_PAIRS:
         q = GameParameters(l=1.0, b=rd, Vp_max=1.0, Ve_max=rv, Ve=rv / 2, q1=DEFAULTS.q1)

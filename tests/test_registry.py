@@ -4,11 +4,12 @@ import json
 
 import pytest
 
-import verify.claims  # noqa: F401  (declares the catalogue and attaches the checks)
-import verify.runner as runner
-from verify.params import DEFAULTS
-from verify.registry import REGISTRY, Claim, Context, MethodResult, Outcome, Registry, Status, UnknownClaimError, summarize
-from verify.runner import RunConfig, run_claims, unexpected
+import verify.paper.claims  # noqa: F401  (declares the catalogue and attaches the checks)
+import verify.core.runner as runner
+from verify.core.cache import Cache
+from verify.paper.params import DEFAULTS
+from verify.core import REGISTRY, Claim, Context, MethodResult, Outcome, Registry, Status, UnknownClaimError, summarize
+from verify.core.runner import RunConfig, run_claims, unexpected
 
 
 def _ok(ctx):
@@ -23,7 +24,7 @@ def _boom(ctx):
 
 
 def _registry():
-    from verify.claims.catalogue import capture_from_everywhere
+    from verify.paper.claims.catalogue import capture_from_everywhere
     reg = Registry(paper="A paper")
     reg.hypothesis("capture", capture_from_everywhere)
     ex = ("exact",)
@@ -120,7 +121,7 @@ def test_failing_check_is_isolated(fake, tmp_path, jobs):
 
 
 def test_hypothesis_failure_skips(fake, tmp_path):
-    from verify.params import GameParameters
+    from verify.paper.params import GameParameters
     closed = GameParameters(l=1.0, b=1.0, Vp_max=1.0, Ve_max=0.9, Ve=0.3, q1=(2.0, 2.0))
     res = run_claims(RunConfig(params=closed, ids=("d",), jobs=1, cache_dir=None, figure_dir=tmp_path, progress=False))
     d = res["claims"]["d"]
@@ -144,8 +145,8 @@ def test_thorough_depth_is_its_own_cache_key(fake, tmp_path):
     cfg = RunConfig(params=DEFAULTS, ids=("a",), jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path, progress=False)
     deep = RunConfig(params=DEFAULTS, ids=("a",), thorough=True, jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path,
                      progress=False)
-    code, versions = runner.code_hash(), runner.versions()
-    assert runner._cache_key("a", cfg, code, versions) != runner._cache_key("a", deep, code, versions)
+    claim = runner._load_checks()["a"]
+    assert runner._cache_key(claim, cfg) != runner._cache_key(claim, deep)
     first = run_claims(cfg)
     assert first["run"]["thorough"] is False and first["run"]["quick"] is False
     assert run_claims(cfg)["claims"]["a"]["cached"] is True
@@ -219,7 +220,7 @@ def test_every_claim_has_metadata():
 ])
 def test_theorem_4_takes_the_users_ratios_once(game, tmp_path):
     # the simulated (rho_v, rho_d) pairs were once scaled twice (Ve_max * Vp_max), giving a ParameterError
-    from verify.params import GameParameters
+    from verify.paper.params import GameParameters
     rec = runner.run_one("theorem-4", GameParameters(**game), True, str(tmp_path))
     assert rec["status"] != "error", rec.get("error")
     rows = rec["evidence"]["capture_by_simulation"]["rows"]
@@ -236,13 +237,14 @@ def _method_literals():
     import ast
     from pathlib import Path
     emitters = {"identity_method": 1, "facts_method": 1}
-    folder = Path(verify.claims.__file__).parent
+    folder = Path(verify.paper.claims.__file__).parent
     funcs, checks = {}, {}
     for path in sorted(folder.glob("*.py")):
         mod = path.stem
         tree = ast.parse(path.read_text(encoding="utf-8"))
-        imported = {a.asname or a.name: (node.module, a.name) for node in tree.body
-                    if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module for a in node.names}
+        prefix = "verify.paper.claims."
+        imported = {a.asname or a.name: (node.module[len(prefix):], a.name) for node in tree.body
+                    if isinstance(node, ast.ImportFrom) and (node.module or "").startswith(prefix) for a in node.names}
         for node in tree.body:
             if not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
                 continue
@@ -303,7 +305,7 @@ def test_catalogue_and_check_agree_on_the_methods(claim):
     """Statically: every declared method (not pending) can be reported by the check, and every method name the check
     can report is declared, for this claim or (a helper shared by two checks) for another claim reaching the same
     function. A run enforces the exact rule (an undeclared method is an ``error``); this catches typos without one."""
-    assert claim.id in _CHECKS, f"{claim.id}: no @check in verify/claims"
+    assert claim.id in _CHECKS, f"{claim.id}: no @check in verify/paper/claims"
     reach = _reach(claim.id)
     reported = set().union(*(_FUNCS[k][0] for k in reach))
     dynamic = [d for k in reach for d in _FUNCS[k][2]]
@@ -372,7 +374,7 @@ def test_pending_methods_are_listed_skipped_with_their_reason(monkeypatch, tmp_p
 
 
 # ----- typed records with one schema ---------------------------------------------------------------------------------
-from verify.registry import ERRATUM_KINDS, Erratum, RecordError, RunRecord, deviates  # noqa: E402
+from verify.core import ERRATUM_KINDS, Erratum, RecordError, RunRecord, deviates  # noqa: E402
 
 
 def test_erratum_kinds_are_those_of_claims_md():
@@ -496,12 +498,13 @@ def test_a_forged_status_with_a_recomputed_digest_is_not_trusted(fake, tmp_path)
     """The digest is no secret: a record whose status is not the summary of its methods is recomputed."""
     cfg = RunConfig(params=DEFAULTS, ids=("a",), jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path, progress=False)
     assert run_claims(cfg)["claims"]["a"]["status"] == "certified"
-    (path,) = (tmp_path / "cache").glob("*.json")
+    (path,) = (tmp_path / "cache" / "claims").glob("*.json")
     blob = json.loads(path.read_text())
+    key = path.stem
     for forged in ({"status": "refuted"}, {"expected": "refuted"},
                    {"methods": [{"name": "exakt", "status": "certified", "detail": "fine"}]}):
-        record = {**blob["record"], **forged}
-        path.write_text(json.dumps({"record": record, "digest": runner._record_digest(record)}))
+        record = {**blob["payload"], **forged}
+        Cache(tmp_path / "cache").put_json("claims", key, record)   # the digest recomputed, as a forger would
         res = run_claims(cfg)
         assert res["claims"]["a"]["cached"] is False and res["claims"]["a"]["status"] == "certified", forged
     assert run_claims(cfg)["claims"]["a"]["cached"] is True
@@ -543,7 +546,7 @@ def test_results_name_the_registry_paper(fake, tmp_path):
 
 def test_the_runner_starts_the_longest_chain_first():
     """List scheduling by upward rank: a claim's rank is its seconds plus its longest chain of dependents."""
-    from verify.runner import _upward_rank
+    from verify.core.runner import _upward_rank
     reg = REGISTRY
     ids = ["table-1", "value-hji", "proposition-1", "lemma-5"]
     seconds = {"table-1": 4.0, "value-hji": 70.0, "proposition-1": 10.0, "lemma-5": 0.1}
@@ -582,7 +585,7 @@ def test_the_status_rule_on_synthetic_method_sets(methods, certifying, pending, 
 
 
 def _erratum(kind, claim=None):
-    from verify.registry import Erratum
+    from verify.core import Erratum
     return Erratum(kind=kind, printed="p", derived="d", detail="witness", claim=claim)
 
 
@@ -596,19 +599,19 @@ def _erratum(kind, claim=None):
     ("verified", ["false"], True),               # something false printed, yet the claim passed?
 ])
 def test_the_erratum_rule_within_one_record(status, kinds, broken):
-    from verify.registry import erratum_rule_problems
+    from verify.core import erratum_rule_problems
     problems = erratum_rule_problems("x", status, [_erratum(k) for k in kinds])
     assert bool(problems) is broken
 
 
 def test_a_refuted_corrected_statement_needs_no_paper_erratum():
-    from verify.registry import erratum_rule_problems
+    from verify.core import erratum_rule_problems
     assert erratum_rule_problems("x-corrected", "refuted", [], corrected=True) == []
     assert erratum_rule_problems("x", "refuted", []) != []
 
 
 def test_an_erratum_about_another_claim_is_judged_across_the_run():
-    from verify.registry import erratum_rule_problems, rule_violations
+    from verify.core import erratum_rule_problems, rule_violations
     about_y = _erratum("false", claim="y")
     assert erratum_rule_problems("x", "verified", [about_y]) == []     # not x's own
     records = {"x": {"status": "verified", "errata": [about_y.to_dict()]}, "y": {"status": "verified", "errata": []}}
@@ -646,7 +649,7 @@ def test_the_runner_applies_both_rules(monkeypatch, tmp_path):
 # --- method-level expectations (issue 15) ---------------------------------------------------------------------------
 def test_a_method_deviation_deviates_even_when_the_claim_does_not(capsys):
     from verify import cli
-    from verify.registry import method_deviations
+    from verify.core import method_deviations
     rec = {"status": "refuted", "expected": "refuted", "seconds": 1.0,
            "expected_methods": {"region-II": "verified", "region-III": "refuted", "closed-only": "skipped"},
            "methods": [{"name": "region-II", "status": "failed", "detail": "0/6 agree"},
@@ -714,7 +717,7 @@ def test_results_carry_the_method_expectations_of_the_run_depth(tmp_path, monkey
 
 
 def test_the_rule_self_test_catches_a_broken_rule(monkeypatch):
-    import verify.registry as registry
+    import verify.core.rules as registry
     registry.rule_self_test()   # the real rules pass
     real = registry.summarize
     monkeypatch.setattr(registry, "summarize", lambda ms, certifying=(), pending=(): (

@@ -11,7 +11,7 @@ import pytest
 
 from verify.report import (TEX_PACKAGES, BuildResult, build_pdf, build_report, dependency_graph_tikz,
                            ensure_tex, render_tex, tex_available)
-from verify.registry import Status
+from verify.core import Status
 from verify.report import build as rbuild
 from verify.report import equations as requations
 from verify.report import escape as rescape
@@ -121,7 +121,7 @@ def synthetic() -> dict:
         "epsilon": _claim(
             "error", "certified", "4 Motion strategies", ["alpha-1"],
             error="ZeroDivisionError: division by zero in ρ_v ≤ 1 & 100%",
-            traceback=("Traceback (most recent call last):\n  File \"verify/claims/x.py\", line 3, in check\n"
+            traceback=("Traceback (most recent call last):\n  File \"verify/paper/claims/x.py\", line 3, in check\n"
                        "    return 1 / 0  # ρ ≤ 0 " + "y" * 200 + "\n\\end{Verbatim} sneaky\n"
                        "ZeroDivisionError: division by zero\n"),
             methods=[{"name": "check", "status": "error", "detail": "ZeroDivisionError: division by zero"}],
@@ -153,8 +153,8 @@ def synthetic() -> dict:
 @pytest.fixture(scope="module")
 def catalogue() -> dict:
     """A results document for the real claim catalogue, every claim skipped (like a fresh run)."""
-    import verify.claims  # noqa: F401  (declares the catalogue)
-    from verify.registry import REGISTRY
+    import verify.paper.claims  # noqa: F401  (declares the catalogue)
+    from verify.core import REGISTRY
 
     claims = {}
     for cid in REGISTRY.order():
@@ -608,7 +608,7 @@ def _overfull_boxes(log: str) -> list[float]:
 def stress(synthetic) -> dict:
     """The synthetic document plus a claim with long lists, long tokens, wide tables and math in labels and captions."""
     doc = copy.deepcopy(synthetic)
-    token = "verify/claims/" + "very_long_identifier_without_spaces_" * 6 + ".py"
+    token = "verify/paper/claims/" + "very_long_identifier_without_spaces_" * 6 + ".py"
     wide = [{f"column_number_{j}_with_a_long_name": (i * 1.234567891234 if j % 3 else f"{token[:40]}-{i}")
              for j in range(13)} for i in range(400)]
     doc["claims"]["stress"] = _claim(

@@ -4,8 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from verify.params import DEFAULTS
-from verify.registry import Context
+from verify.paper.params import DEFAULTS
+from verify.core import Context
 
 CLAIMS = Path(__file__).resolve().parents[1] / "verify" / "claims"
 DIRECT = re.compile(r"\bctx\s*\.\s*(quick|thorough)\b")

@@ -1,9 +1,9 @@
 """Proposition 1's lower-bound rule, its corrected claim's decisions, and Theorem 2's conclusion (synthetic rows)."""
-import verify.claims  # noqa: F401  (registers the claims and their checks)
-from verify.claims.cycle import conclusion_verdict
-from verify.claims.section5 import LINE_TOL, bracket_verdicts, line_bound_verdict
-from verify.registry import REGISTRY as R
-from verify.registry import Status
+import verify.paper.claims  # noqa: F401  (registers the claims and their checks)
+from verify.paper.claims.cycle import conclusion_verdict
+from verify.paper.claims.section5 import LINE_TOL, bracket_verdicts, line_bound_verdict
+from verify.core import REGISTRY as R
+from verify.core import Status
 
 
 def test_lower_bound_counts_one_way():

@@ -4,12 +4,12 @@ import math
 import numpy as np
 import pytest
 
-from verify.game import Partition
-from verify.game.crosscheck import simulate_reference
-from verify.game.simulate import _pose, simulate, simulate_batch, simulate_one
-from verify.game.strategies import (ConstantSpeed, EvaderStrategy, PartitionStrategy, StraightLineEvader,
+from verify.paper.game import Partition
+from verify.paper.game.crosscheck import simulate_reference
+from verify.paper.game.simulate import _pose, simulate, simulate_batch, simulate_one
+from verify.paper.game.strategies import (ConstantSpeed, EvaderStrategy, PartitionStrategy, StraightLineEvader,
                                     SwitchingSpeed)
-from verify.params import DEFAULTS, ParameterError
+from verify.paper.params import DEFAULTS, ParameterError
 
 P = DEFAULTS
 
@@ -144,10 +144,10 @@ def test_games_with_undefined_controls_end_alone(matched):
 
 
 # ----- the protocols, the batched matches and the speculative bisection (issue 11) -------------------------------
-from verify.game import simulate as _sim  # noqa: E402
-from verify.game.protocols import Evader, FeedbackEvader, OpenLoopEvader, Pursuer, SpeedSchedule  # noqa: E402
-from verify.game.simulate import Match, simulate_matches  # noqa: E402
-from verify.game.strategies import DegradingSpeed, InstantaneousPartitionStrategy  # noqa: E402
+from verify.paper.game import simulate as _sim  # noqa: E402
+from verify.paper.game.protocols import Evader, FeedbackEvader, OpenLoopEvader, Pursuer, SpeedSchedule  # noqa: E402
+from verify.paper.game.simulate import Match, simulate_matches  # noqa: E402
+from verify.paper.game.strategies import DegradingSpeed, InstantaneousPartitionStrategy  # noqa: E402
 
 
 def _same(a, b):
@@ -265,7 +265,7 @@ def test_a_new_feedback_evader_needs_only_the_protocol():
 
 def test_sampled_loop_takes_the_same_protocols():
     """play_sampled calls the same Pursuer/Evader protocols (a plain function is wrapped), per-game lines included."""
-    from verify.game.sampled import FunctionPursuer, play_sampled, reduced_evader, straight_evader
+    from verify.paper.game.sampled import FunctionPursuer, play_sampled, reduced_evader, straight_evader
     pi = PartitionStrategy(P, P.Ve)
     X, Y = _starts(6, seed=2)
     heads = np.linspace(0, 2 * np.pi, 6, endpoint=False)
@@ -282,8 +282,8 @@ def test_sampled_loop_takes_the_same_protocols():
 def test_sampled_matches_equal_each_match_played_alone():
     """play_sampled_matches: several pursuers and evaders in one lockstep loop give, game for game, the numbers of
     play_sampled run on each match alone (a per-game straight line keeps its match-local game index)."""
-    from verify.game.sampled import play_sampled, play_sampled_matches, reduced_evader, straight_evader
-    from verify.game.simulate import Match
+    from verify.paper.game.sampled import play_sampled, play_sampled_matches, reduced_evader, straight_evader
+    from verify.paper.game.simulate import Match
     pi, pi_slow = PartitionStrategy(P, P.Ve_max), PartitionStrategy(P, P.Ve)
     gam = reduced_evader(EvaderStrategy(P, P.Ve_max).direction)
     X, Y = _starts(5, seed=4)

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from verify.cli import main
-from verify.game import Partition, Synthesis
-from verify.params import DEFAULTS, GameParameters, ParameterError
-from verify.registry import Context
-from verify.runner import RunConfig, run_claims, run_one
+from verify.paper.game import Partition, Synthesis
+from verify.paper.params import DEFAULTS, GameParameters, ParameterError
+from verify.core import Context
+from verify.core.runner import RunConfig, run_claims, run_one
 
 from test_registry import fake  # noqa: F401  (the fake registry fixture)
 
@@ -40,12 +40,12 @@ def test_theorem_5_at_a_slow_evader(tmp_path):
         assert len(ex["roots_of_F_phi"]) == 3
 
 
-@pytest.mark.parametrize("blob", ["[]", "{}", '{"record": {}, "digest": "x"}', "null"])
+@pytest.mark.parametrize("blob", ["[]", "{}", '{"payload": {}, "digest": "x"}', "null"])
 def test_a_damaged_cache_file_is_recomputed(fake, tmp_path, blob):  # noqa: F811
     """Defect 6: a cache file that is JSON but not a record broke every later run."""
     cfg = RunConfig(params=DEFAULTS, ids=("a",), jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path, progress=False)
     first_status = run_claims(cfg)["claims"]["a"]["status"]
-    (path,) = (tmp_path / "cache").glob("*.json")
+    (path,) = (tmp_path / "cache" / "claims").glob("*.json")
     path.write_text(blob)
     res = run_claims(cfg)
     assert res["claims"]["a"]["cached"] is False and res["claims"]["a"]["status"] == first_status
@@ -54,9 +54,9 @@ def test_a_damaged_cache_file_is_recomputed(fake, tmp_path, blob):  # noqa: F811
 def test_a_forged_cached_status_is_not_reported(fake, tmp_path):  # noqa: F811
     cfg = RunConfig(params=DEFAULTS, ids=("a",), jobs=1, cache_dir=tmp_path / "cache", figure_dir=tmp_path, progress=False)
     first_status = run_claims(cfg)["claims"]["a"]["status"]
-    (path,) = (tmp_path / "cache").glob("*.json")
+    (path,) = (tmp_path / "cache" / "claims").glob("*.json")
     blob = json.loads(path.read_text())
-    blob["record"]["status"] = "refuted" if first_status != "refuted" else "certified"   # hand-edited, old digest
+    blob["payload"]["status"] = "refuted" if first_status != "refuted" else "certified"   # hand-edited, old digest
     path.write_text(json.dumps(blob))
     res = run_claims(cfg)
     assert res["claims"]["a"]["cached"] is False and res["claims"]["a"]["status"] == first_status
@@ -91,7 +91,7 @@ def test_jobs_is_bounded(jobs, capsys):
 def test_jobs_reaches_the_checks(monkeypatch, tmp_path):
     """Defect 9: --jobs 1 still forked 2 workers inside checks (solve_batch(..., jobs=2))."""
     seen = {}
-    import verify.claims.section5 as s5
+    import verify.paper.claims.section5 as s5
 
     def spy(p, states, speed, jobs=2, **kw):
         seen["jobs"] = jobs
@@ -176,7 +176,7 @@ def test_sigterm_leaves_no_workers_behind(tmp_path):
 
 
 def test_theorem_1_uses_q1_where_it_fits():
-    from verify.claims.section5 import theorem_1_scenario
+    from verify.paper.claims.section5 import theorem_1_scenario
     q, how = theorem_1_scenario(DEFAULTS)
     assert q == tuple(DEFAULTS.q1) and "given q1" in how
 
@@ -202,8 +202,8 @@ def test_theorem_1_searches_a_scenario_and_never_counts_nan_as_refuted(tmp_path)
 def test_ocp_multipliers_skip_ties_and_states_off_the_synthesis():
     """Edge file p01 (b = 0.999): a Region II state where the pursuer's two turns tie against the evader's best line
     (its multiplier is one branch's, not grad V) refuted the adjoint claim; such states are excluded with the reason."""
-    from verify.claims.optimal_control import costate_outcome
-    from verify.registry import Outcome, Status
+    from verify.paper.claims.optimal_control import costate_outcome
+    from verify.core import Outcome, Status
     out = Outcome()
     costate_outcome(out, Context(params=_params(b=0.999, Ve_max=0.5, Ve=0.25, q1=(0.9, 0.9)), quick=True, jobs=1))
     (m,) = out.methods
@@ -238,8 +238,8 @@ def test_sampled_holds_are_short_enough_for_a_narrow_robot():
     """Edge file p03 (b = 0.05 l): value-bounds' upper bound failed at 9 of 40 states because a 0.02 hold turns the
     pursuer 0.4 rad, the held rotation overshoots and the loop chatters. With the rotation-limited hold pure pursuit
     captures from all five of those states; with the 0.02 hold it captured from one."""
-    from verify.game import EvaderStrategy, PursuitStrategy
-    from verify.game.sampled import play_sampled, reduced_evader, rotation_limited_hold
+    from verify.paper.game import EvaderStrategy, PursuitStrategy
+    from verify.paper.game.sampled import play_sampled, reduced_evader, rotation_limited_hold
     p = _params(b=0.05, q1=(0.8363, 0.6261))
     assert rotation_limited_hold(DEFAULTS, 0.01) == 0.01 and rotation_limited_hold(p, 0.02) == pytest.approx(0.005)
     ev = reduced_evader(EvaderStrategy(p, p.Ve_max).direction)
@@ -264,10 +264,10 @@ def test_table_1_region_iii_characteristics_beaten_by_the_straight_path(tmp_path
 def test_an_image_law_calling_capture_one_ulp_outside_the_circle_is_capture():
     """Edge file p08 (Ve_max = 0.1): through the parabolic mirror the image law says captured at |q| = l (1 + 2e-16),
     the simulator ended those games as undefined and theorem-3's closed loop was refuted; the capture times agree."""
-    from verify.claims.image_strategy import _cameras, _image_endings
-    from verify.game.simulate import Match, simulate_matches
-    from verify.game.strategies import EvaderStrategy, PartitionStrategy
-    from verify.image.strategy import ImageStrategy
+    from verify.paper.claims.image_strategy import _cameras, _image_endings
+    from verify.paper.game.simulate import Match, simulate_matches
+    from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy
+    from verify.paper.image.strategy import ImageStrategy
     p = _params(Ve_max=0.1, Ve=0.05, q1=(0.8363, 0.6261))
     X, Y = np.array([-0.13009180248653507, -0.2354394480016943]), np.array([2.841751205097122, 2.312065413389156])
     gam = EvaderStrategy(p, p.Ve_max)
@@ -300,7 +300,7 @@ def test_the_mirror_check_stops_where_the_tube_reaches_a_far_edge():
     """Edge files p08, p12 (slow evaders, long horizons): the quarter and the whole plane differed by 1.1 in T after the
     tube reached the outer edges, whose extrapolation differs between the two domains, and hji-convergence failed;
     before that time they agree to 1.4e-5. The cut-off is the earliest first-reach time on an outer edge."""
-    from verify.game.hji import CaptureTimeField, GridSpec
+    from verify.paper.game.hji import CaptureTimeField, GridSpec
 
     def field(T, domain):
         spec = GridSpec(l=1.0, b=0.75, Vp=1.0, speed=0.6, h=0.5, x_max=2.0, y_max=2.5, horizon=3.0, snapshot=0.5,

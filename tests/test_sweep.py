@@ -6,8 +6,8 @@ import tempfile
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from verify.params import GameParameters
-from verify.runner import RunConfig, run_claims
+from verify.paper.params import GameParameters
+from verify.core.runner import RunConfig, run_claims
 
 #: checks that take a few seconds at --quick
 CHEAP = ("usable-part", "eq-9", "remark-2", "table-1", "theorem-1", "lemma-4", "lemma-5", "lemma-6", "lemma-7",

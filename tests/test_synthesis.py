@@ -4,9 +4,9 @@ import math
 import numpy as np
 import pytest
 
-from verify.game import (ConstantSpeed, DegradingSpeed, EvaderStrategy, PartitionStrategy, Synthesis,
+from verify.paper.game import (ConstantSpeed, DegradingSpeed, EvaderStrategy, PartitionStrategy, Synthesis,
                          SwitchingSpeed)
-from verify.params import DEFAULTS, GameParameters
+from verify.paper.params import DEFAULTS, GameParameters
 
 PARAMS = [DEFAULTS, GameParameters(l=2.0, b=0.4, Vp_max=1.5, Ve_max=0.5, Ve=0.2, q1=(3.0, 1.0))]
 

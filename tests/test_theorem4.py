@@ -6,11 +6,11 @@ import math
 import numpy as np
 import pytest
 
-from verify.game.escape import SupportLineEvader, escape_margin, margin_rate_lower_bound, support_margin
-from verify.game.sampled import play_sampled_matches, rotation_limited_hold, straight_evader
-from verify.game.simulate import Match, simulate
-from verify.game.strategies import PartitionStrategy
-from verify.params import GameParameters
+from verify.paper.game.escape import SupportLineEvader, escape_margin, margin_rate_lower_bound, support_margin
+from verify.paper.game.sampled import play_sampled_matches, rotation_limited_hold, straight_evader
+from verify.paper.game.simulate import Match, simulate
+from verify.paper.game.strategies import PartitionStrategy
+from verify.paper.params import GameParameters
 
 CLOSED = GameParameters(l=1.0, b=1.0, Vp_max=1.0, Ve_max=0.85, Ve=0.4, q1=(2.0, 2.0))   # rho_v >= tan S / rho_d
 OPEN = GameParameters(l=1.0, b=0.75, Vp_max=1.0, Ve_max=0.6, Ve=0.3, q1=(0.8363, 0.6261))  # the paper's: open
@@ -28,7 +28,7 @@ def test_parameter_sets_are_on_the_sides_claimed():
 
 
 def test_escape_evader_escapes_pi_p_when_the_barrier_is_closed():
-    from verify.claims.geometry import _closed_pursuers, escape_games
+    from verify.paper.claims.geometry import _closed_pursuers, escape_games
     X, Y = _starts(CLOSED)
     assert np.all(support_margin(CLOSED, X, Y) > 0)
     res = escape_games(CLOSED, X, Y, SupportLineEvader(CLOSED).direction, CLOSED.Ve_max, _closed_pursuers(CLOSED),
@@ -39,7 +39,7 @@ def test_escape_evader_escapes_pi_p_when_the_barrier_is_closed():
 
 
 def test_escape_evader_is_captured_when_the_barrier_is_open():
-    from verify.game.sampled import USPursuitPursuer
+    from verify.paper.game.sampled import USPursuitPursuer
     X, Y = _starts(OPEN)
     pl, = play_sampled_matches(OPEN, [Match(USPursuitPursuer(OPEN, OPEN.Ve_max).controls,
                                             SupportLineEvader(OPEN), X, Y)], OPEN.Ve_max, dt=0.01, t_max=20.0)
@@ -57,7 +57,7 @@ def test_margin_rate_is_nonnegative_only_where_the_barrier_closes():
 
 def test_standing_evader_inside_the_up_region_is_captured_so_no_escape_is_claimed():
     # the broken input: starts inside C (contiguous to the UP) with an evader that does not move
-    from verify.claims.geometry import _closed_pursuers, escape_games
+    from verify.paper.claims.geometry import _closed_pursuers, escape_games
     S = CLOSED.S
     R, B = np.meshgrid(np.linspace(1.01, 1.1, 3), np.linspace(-0.5 * S, 0.5 * S, 5))
     X, Y = (R * np.sin(B)).ravel(), (R * np.cos(B)).ravel()
@@ -76,9 +76,9 @@ def test_standing_evader_inside_the_up_region_is_captured_so_no_escape_is_claime
 
 def test_a_sliding_run_is_never_counted_as_capture(monkeypatch):
     # a straight-line evader from beside the US makes the exact Pi_P chatter: the run ends "sliding", not captured
-    import verify.claims.geometry as g
-    import verify.game.simulate as sim_mod
-    from verify.game.strategies import ConstantSpeed, StraightLineEvader
+    import verify.paper.claims.geometry as g
+    import verify.paper.game.simulate as sim_mod
+    from verify.paper.game.strategies import ConstantSpeed, StraightLineEvader
     p = OPEN
     play = simulate(p, PartitionStrategy(p, p.Ve_max), StraightLineEvader(math.radians(70.0), ConstantSpeed(p.Ve_max)),
                     [0.0], [2.5], t_max=50.0, max_events=300)
@@ -95,7 +95,7 @@ def test_a_sliding_run_is_never_counted_as_capture(monkeypatch):
         ended[0] = "sliding"
         return [type(pl)(pl.capture_time, ended, pl.t_end, pl.x_end, pl.y_end, pl.events, pl.integrated, pl.max_drift)]
     monkeypatch.setattr(sim_mod, "simulate_matches", sliding)
-    from verify.registry import Context, Outcome
+    from verify.core import Context, Outcome
     out = Outcome()
     g._capture_by_simulation(out, Context(params=p, quick=True))
     m = [m for m in out.methods if m.name == "capture-by-simulation"][0]
@@ -103,8 +103,8 @@ def test_a_sliding_run_is_never_counted_as_capture(monkeypatch):
 
 
 def test_the_check_reports_both_sides():
-    import verify.claims  # noqa: F401  (the catalogue declares the methods)
-    from verify.registry import REGISTRY
+    import verify.paper.claims  # noqa: F401  (the catalogue declares the methods)
+    from verify.core import REGISTRY
     methods = set(REGISTRY["theorem-4"].methods)
     assert {"capture-by-simulation", "capture-open-side", "escape-viability", "escape-closed-side",
             "capture-closed-side", "hji-capture-basin", "phase-diagram"} <= methods

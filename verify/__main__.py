@@ -1,6 +1,6 @@
 """``python -m verify``: run the claims, write results.json and the report."""
 import sys
 
-from .cli import main
+from verify.cli import main
 
 sys.exit(main())

@@ -1,7 +1,7 @@
 """The command line: ``python -m verify [--only ID ...] [--quick | --thorough] [--params FILE] ...``.
 
 ``python -m verify atlas [--grid 10x10] [--only ID ...] [--scheduler ADDRESS] ...`` maps the claims stated for
-general parameters over ``(rho_v, rho_d)`` (:mod:`verify.atlas`; ``python -m verify atlas --help``).
+general parameters over ``(rho_v, rho_d)`` (:mod:`verify.paper.atlas`; ``python -m verify atlas --help``).
 
 Exit codes
 ----------
@@ -21,16 +21,19 @@ import sys
 import tempfile
 from pathlib import Path
 
-from ._io import ROOT, write_json_atomic
-from ._procs import max_workers
-from .params import DEFAULTS, GameParameters, ParameterError
-from .registry import REGISTRY, UnknownClaimError, deviates, method_deviations
-from .runner import RunConfig, run_claims, unexpected
+from verify.core.cache import DEFAULT_ROOT
+from verify.core.io import ROOT, write_json_atomic
+from verify.core.procs import max_workers
+from verify.paper.params import DEFAULTS, GameParameters, ParameterError
+from verify.core import REGISTRY, Status, UnknownClaimError, deviates, method_deviations
+from verify.core.runner import RunConfig, run_claims, unexpected
 
 __all__ = ["main", "atlas_main", "build_parser", "build_atlas_parser", "EXIT_OK", "EXIT_DEVIATION", "EXIT_USAGE", "EXIT_ERROR", "EXIT_REPORT"]
 
 EXIT_OK, EXIT_DEVIATION, EXIT_USAGE, EXIT_ERROR, EXIT_REPORT = 0, 1, 2, 3, 4
-_MARK = {"certified": "OK", "verified": "ok", "refuted": "XX", "failed": "??", "error": "!!", "skipped": "--"}
+def _mark(status: str) -> str:
+    """The table's mark of a status word (blank for a word that is not a status)."""
+    return Status(status).mark if status in {str(s) for s in Status} else "  "
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -64,7 +67,7 @@ def _print_table(results: dict, stream) -> None:
             parts += [f"{n} {st} (expected {e})" for n, st, e in method_deviations(rec)]
             flag = "   <-- " + "; ".join(parts)
         cached = " (cached)" if rec.get("cached") else ""
-        print(f"  [{_MARK.get(rec['status'], '  ')}] {cid:22s} {rec['status']:10s} {rec.get('seconds', 0):7.2f}s{cached}{flag}",
+        print(f"  [{_mark(rec['status'])}] {cid:22s} {rec['status']:10s} {rec.get('seconds', 0):7.2f}s{cached}{flag}",
               file=stream)
 
 
@@ -131,8 +134,8 @@ def _grid_shape(text: str) -> tuple[int, int]:
 
 def atlas_main(argv: list[str] | None = None) -> int:
     """``python -m verify atlas``: run the claim atlas; returns the exit code."""
-    from .atlas import COARSE, AtlasError, AtlasGrid, atlas_claims, default_workers, draw_maps, run_atlas, write_atlas
-    from .engine import DaskEngine, EngineError
+    from verify.paper.atlas import COARSE, AtlasError, AtlasGrid, atlas_claims, default_workers, draw_maps, run_atlas, write_atlas
+    from verify.core.engine import DaskEngine, EngineError
     args = build_atlas_parser().parse_args(argv)
     try:
         nv, nd = (5, 5) if args.coarse else _grid_shape(args.grid)
@@ -158,7 +161,7 @@ def atlas_main(argv: list[str] | None = None) -> int:
         return EXIT_USAGE
     with engine:
         atlas = run_atlas(grid, ids, engine, depth=args.depth,
-                          cache_dir=None if args.no_cache else ROOT / ".cache" / "claims", progress=sys.stderr.isatty())
+                          cache_dir=None if args.no_cache else DEFAULT_ROOT, progress=sys.stderr.isatty())
     atlas["figures"] = draw_maps(atlas, figure_dir)
     write_atlas(atlas, json_path)
     t = atlas["timing"]
@@ -177,7 +180,7 @@ def main(argv: list[str] | None = None) -> int:
     if argv[:1] == ["atlas"]:
         return atlas_main(argv[1:])
     args = build_parser().parse_args(argv)
-    from . import claims  # noqa: F401  (registers the checks)
+    from verify.paper import claims  # noqa: F401  (registers the checks)
     if args.list:
         for claim in REGISTRY:
             print(f"{claim.id:22s} {claim.location:28s} {claim.title}")
@@ -202,7 +205,7 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_USAGE
     figure_dir = args.figures or ROOT / "reports" / "figures"
     cfg = RunConfig(params=params, ids=ids, quick=args.quick, thorough=args.thorough, jobs=args.jobs,
-                    cache_dir=None if args.no_cache else ROOT / ".cache" / "claims", figure_dir=figure_dir,
+                    cache_dir=None if args.no_cache else DEFAULT_ROOT, figure_dir=figure_dir,
                     progress=sys.stderr.isatty())
     lock = _json_lock(Path(json_path)) if json_path else None
     if lock is False:
@@ -229,7 +232,7 @@ def main(argv: list[str] | None = None) -> int:
             print("deviations from the expected statuses: " + ", ".join(f"{c} ({s}, expected {e})" for c, s, e in deviations),
                   file=sys.stderr)
         if ids is None and json_path:
-            from .report import build_report
+            from verify.report import build_report
             tex = Path(json_path).parent / "proof-check.tex"
             res = build_report(Path(json_path), figure_dir, tex, pdf=not args.no_pdf, auto_install_tex=args.install_tex)
             print(res.message)

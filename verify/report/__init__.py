@@ -19,14 +19,14 @@ The modules, each with one job, depend on each other in one direction only:
 - :mod:`~verify.report.build` -- latexmk, and the whole stage (:func:`build_report`);
 - :mod:`~verify.report.tex` -- finding (or installing) pdflatex and latexmk.
 
-The statuses, their meaning and colours come from :class:`verify.registry.Status`, the rule
-for a deviation from :func:`verify.registry.deviates` and the errata kinds from
-:data:`verify.registry.ERRATUM_KINDS`; nothing here declares them again.
+The statuses, their meaning and colours come from :class:`verify.core.Status`, the rule
+for a deviation from :func:`verify.core.deviates` and the errata kinds from
+:data:`verify.core.ERRATUM_KINDS`; nothing here declares them again.
 """
-from .build import BuildResult, build_pdf, build_report
-from .graph import dependency_graph_tikz
-from .render import render_tex
-from .tex import TEX_PACKAGES, ensure_tex, tex_available
+from verify.report.build import BuildResult, build_pdf, build_report
+from verify.report.graph import dependency_graph_tikz
+from verify.report.render import render_tex
+from verify.report.tex import TEX_PACKAGES, ensure_tex, tex_available
 
 __all__ = ["BuildResult", "render_tex", "build_pdf", "build_report", "tex_available", "ensure_tex",
            "TEX_PACKAGES", "dependency_graph_tikz"]

@@ -1,4 +1,4 @@
-"""The claim atlas in the report: the template's variables, from ``atlas.json`` (:mod:`verify.atlas`).
+"""The claim atlas in the report: the template's variables, from ``atlas.json`` (:mod:`verify.paper.atlas`).
 
 The report reads the latest ``atlas.json`` and the maps it names; it never runs the atlas. Each claim gets its
 status counts, the parameter range of each status (the smallest box of ``(rho_v, rho_d)`` holding its cells, which
@@ -11,14 +11,15 @@ import math
 from pathlib import Path
 from typing import Any, Mapping
 
-from .context import _figures
+from verify.core import Status
+from verify.report.context import _figures
 
 __all__ = ["atlas_context", "load_atlas", "latest_atlas", "ATLAS_FILES"]
 
 #: the atlas documents a report looks for beside ``results.json``: ``make atlas``'s and ``make verify``'s coarse one
 ATLAS_FILES = ("atlas.json", "atlas-coarse.json")
 
-_ORDER = ("certified", "verified", "refuted", "failed", "error", "skipped")
+_ORDER = tuple(str(s) for s in Status)
 
 
 def load_atlas(path: Path) -> dict[str, Any] | None:

@@ -16,10 +16,10 @@ import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import tex as _tex
-from .atlas import ATLAS_FILES, latest_atlas, load_atlas
-from .robustness import FAULTS_FILE, load_faults
-from .render import render_tex
+from verify.report import tex as _tex
+from verify.report.atlas import ATLAS_FILES, latest_atlas, load_atlas
+from verify.report.robustness import FAULTS_FILE, load_faults
+from verify.report.render import render_tex
 
 __all__ = ["BuildResult", "build_pdf", "build_report"]
 

@@ -14,16 +14,16 @@ import re
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
-from ..registry import ERRATUM_KINDS, ERRATUM_RULE, STATUS_RULE, deviates
-from .equations import display_math
-from .escape import claim_label, safe_math
-from .findings import findings
-from .graph import dependency_graph_tikz
-from .records import STATUSES, UNKNOWN, status_key
+from verify.core import ERRATUM_KINDS, ERRATUM_RULE, STATUS_RULE, Status, deviates
+from verify.report.equations import display_math
+from verify.report.escape import claim_label, safe_math
+from verify.report.findings import findings
+from verify.report.graph import dependency_graph_tikz
+from verify.report.records import STATUSES, UNKNOWN, status_key
 
 __all__ = ["template_context"]
 
-# What the primary and derived parameters mean (from verify/params.py), for the appendix.
+# What the primary and derived parameters mean (from verify/paper/params.py), for the appendix.
 _PARAMETER_NOTES = {
     "l": "capture distance (robot radius)",
     "b": "distance from the robot centre to each wheel",
@@ -74,7 +74,7 @@ def _verdict(claims: Mapping[str, Mapping[str, Any]], errata: list) -> dict[str,
     words = [s.value for s in STATUSES]
     by_status = {s: [c for c, r in claims.items() if r.get("status") == s] for s in words}
     others = [c for c, r in claims.items() if r.get("status") not in words]
-    decided = by_status["certified"] + by_status["verified"] + by_status["refuted"]
+    decided = [c for st in Status if st.decided for c in by_status[str(st)]]
     hyp = [c for c in by_status["skipped"] if claims[c].get("hypothesis_failed")]
     not_impl = [c for c in by_status["skipped"] if c not in hyp]
     deviations = [c for c, r in claims.items() if deviates(r)]
@@ -221,7 +221,7 @@ def template_context(results: Mapping[str, Any], figure_dir: Path, tex_dir: Path
         paper's order, the ``errata``, the dependency ``graph`` as TikZ, the
         ``parameters``, ``derived`` quantities, ``environment``, ``packages``
         and ``timing`` of the run, and the ``statuses``
-        (:class:`~verify.registry.Status` members, which carry their meaning and
+        (:class:`~verify.core.Status` members, which carry their meaning and
         colours) and ``errata_kinds`` the legends explain.
     """
     claims: Mapping[str, Mapping[str, Any]] = results.get("claims") or {}

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import re
 
-from .escape import safe_math
+from verify.report.escape import safe_math
 
 __all__ = ["display_math", "split_math"]
 

@@ -338,7 +338,7 @@ def derivation_label(label: Any) -> str:
     Parameters
     ----------
     label : Any
-        The label a check gave :meth:`verify.registry.Outcome.derive`: plain text, text with
+        The label a check gave :meth:`verify.core.Outcome.derive`: plain text, text with
         ``$...$`` math, or (as most checks write it) math-mode LaTeX without dollars, such as
         ``\\dot x \\;(\\omega,\\nu)``.
 
@@ -400,7 +400,7 @@ def caption_text(text: Any) -> str:
     Parameters
     ----------
     text : Any
-        The caption a check gave :meth:`verify.registry.Context.save_figure`.
+        The caption a check gave :meth:`verify.core.Context.save_figure`.
 
     Returns
     -------

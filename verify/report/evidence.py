@@ -17,7 +17,7 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
-from .escape import format_number, latex_escape, verbatim
+from verify.report.escape import format_number, latex_escape, verbatim
 
 __all__ = ["render_evidence", "compact", "format_value", "json_path", "PAGE_LINES"]
 

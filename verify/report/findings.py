@@ -13,7 +13,7 @@ from __future__ import annotations
 import re
 from typing import Any, Mapping
 
-from ..registry import REFUTING_KINDS, Status
+from verify.core import REFUTING_KINDS, Status
 
 __all__ = ["claim_kind", "rests_on_refuted", "findings"]
 
@@ -158,7 +158,7 @@ def _witness_method(rec: Mapping[str, Any]) -> Mapping[str, Any] | None:
 
 
 def certificates(claims: Mapping[str, Mapping[str, Any]]) -> dict[str, Any]:
-    """Every certificate and rigorous witness of a run (``evidence["certificates"]``, :mod:`verify.certify.record`).
+    """Every certificate and rigorous witness of a run (``evidence["certificates"]``, :mod:`verify.prover.record`).
 
     Parameters
     ----------

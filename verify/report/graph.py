@@ -20,10 +20,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Hashable, Mapping
 
-from ..registry import deviates
-from .escape import claim_label, latex_escape
-from .findings import rests_on_refuted
-from .records import status_key
+from verify.core import deviates
+from verify.report.escape import claim_label, latex_escape
+from verify.report.findings import rests_on_refuted
+from verify.report.records import status_key
 
 __all__ = ["GraphLayout", "layout_graph", "dependency_graph_tikz"]
 

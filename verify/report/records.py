@@ -1,15 +1,15 @@
 """What the report reads off a claim record: the colour key of its status.
 
 The statuses themselves, with their meaning and colours, are declared once, by
-:class:`verify.registry.Status`, and the rule for a deviation once, by
-:func:`verify.registry.deviates`; this module only maps the words found in a
+:class:`verify.core.Status`, and the rule for a deviation once, by
+:func:`verify.core.deviates`; this module only maps the words found in a
 ``results.json`` onto the statuses, with a fallback for words it does not know.
 """
 from __future__ import annotations
 
 from typing import Any
 
-from ..registry import Status
+from verify.core import Status
 
 __all__ = ["STATUSES", "UNKNOWN", "status_key"]
 
@@ -28,12 +28,12 @@ def status_key(status: Any) -> str:
     Parameters
     ----------
     status : Any
-        A status word from ``results.json`` (or a :class:`~verify.registry.Status`).
+        A status word from ``results.json`` (or a :class:`~verify.core.Status`).
 
     Returns
     -------
     str
-        The status word if it names a :class:`~verify.registry.Status`, else
+        The status word if it names a :class:`~verify.core.Status`, else
         :data:`UNKNOWN` (also for values that are not strings).
     """
     return str(status) if isinstance(status, str) and status in _WORDS else UNKNOWN

@@ -26,12 +26,12 @@ from pathlib import Path
 
 import jinja2
 
-from .context import template_context
-from .atlas import atlas_context
-from .robustness import robustness_context
-from .escape import (caption_text, claim_label, derivation_label, format_number, heading, latex_escape, safe_math,
+from verify.report.context import template_context
+from verify.report.atlas import atlas_context
+from verify.report.robustness import robustness_context
+from verify.report.escape import (caption_text, claim_label, derivation_label, format_number, heading, latex_escape, safe_math,
                      verbatim)
-from .evidence import format_value, render_evidence
+from verify.report.evidence import format_value, render_evidence
 
 __all__ = ["TEMPLATE_DIR", "TEMPLATE_NAME", "render_tex"]
 
@@ -111,10 +111,10 @@ def render_tex(results: dict, figure_dir: Path, out_tex: Path, atlas: dict | Non
     out_tex : Path
         Where to write the LaTeX source; its directory is created.
     atlas : dict, optional
-        The parsed ``atlas.json`` (:mod:`verify.atlas`): its section and the executive summary's parameter ranges;
+        The parsed ``atlas.json`` (:mod:`verify.paper.atlas`): its section and the executive summary's parameter ranges;
         ``None`` says in the report that no atlas was computed.
     faults : dict, optional
-        The parsed ``faults.json`` (:mod:`verify.faults`) for the section *Checks that can fail*; ``None`` says that
+        The parsed ``faults.json`` (:mod:`verify.core.faults`) for the section *Checks that can fail*; ``None`` says that
         no fault-injection run was found.
 
     Returns

@@ -1,7 +1,7 @@
 """Checks that can fail, in the report (issue 15): negative controls, the power of sampled methods, fault injection.
 
 The report reads what the run recorded (each claim's ``negative_control`` / ``negative_controls`` entries and its
-``evidence["power"]``) and, when there is one, ``faults.json`` beside ``results.json`` (:mod:`verify.faults`); it
+``evidence["power"]``) and, when there is one, ``faults.json`` beside ``results.json`` (:mod:`verify.core.faults`); it
 never runs them.
 """
 from __future__ import annotations
@@ -10,7 +10,7 @@ import json
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..certify.record import collect_controls
+from verify.prover.record import collect_controls
 
 __all__ = ["robustness_context", "load_faults", "FAULTS_FILE"]
 

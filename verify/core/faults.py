@@ -1,0 +1,308 @@
+"""Fault injection: does the pipeline catch small code faults? (``make faults``; issue 15, "Checks that can fail").
+
+A :class:`Fault` is one small, plausible code change (a sign flip, a constant off by 1%, a strict test made
+non-strict, swapped arguments) given as an exact text replacement in one file of the toolkit. :func:`run_faults`
+applies each fault to a temporary copy of the tree (``verify/``, ``derivations/``, the report templates and
+``pyproject.toml``) and runs the pipeline there at ``--quick`` depth without the cache. A fault is *detected* when
+the run deviates: a claim or one of its methods ends otherwise than the catalogue expects, or a check crashes
+(``error``), or the package no longer imports. The unit tests are not counted: this measures the checks.
+
+A paper's catalogue (this one's: :mod:`verify.paper.fault_catalogue`, run by ``python -m verify.paper.faults``) is written by hand; mutmut is not used. Its operators mutate every
+token and judge each mutant by the test suite, where this harness judges by the pipeline (about a minute a fault):
+the faults that matter here (a surface moved by 1%, a boundary test made non-strict, a derived term's sign) would be
+a few among thousands of mutants, most of them in printing and plumbing code.
+
+By default a run stops at the first deviation (the probe, :func:`probe`, calls the runner's own ``run_claims`` and
+applies the runner's own :func:`~verify.core.deviates` to each record as it finishes, then ends the whole process
+group); ``--full`` runs every claim and records every deviation. The unmodified copy is run first (the *baseline*):
+it must not deviate, or every fault would look detected.
+
+The report (``reports/faults.json``) gives the detection rate overall and per module, each fault's outcome and the
+claims that caught it, and every survivor with its documented reason (``Fault.survives``: an equivalent fault, or a
+blind spot naming the check that should catch it) or, when none is documented, says so.
+
+``python -m verify.paper.faults [--only ID ...] [--sample K] [--full] [--json PATH] [--jobs N]``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+from verify.core.io import ROOT, write_json_atomic
+from verify.core.registry import load_claims
+from verify.core.rules import deviates, method_deviations
+from verify.core.runner import RunConfig, code_hash, progress_bar, run_claims
+
+__all__ = ["Fault", "FaultSpec", "FaultError", "catalogue", "apply_fault", "copy_tree", "run_fault", "run_faults", "probe",
+           "main"]
+
+SCHEMA = 1
+#: the parts of the tree a pipeline run reads
+TREE = ("verify", "derivations", "reports/templates", "pyproject.toml")
+#: the exit code of a probe that saw a deviation, and of one whose run matched every expectation
+DETECTED, CLEAN = 1, 0
+
+
+class FaultError(ValueError):
+    """A fault does not apply: its snippet is not found exactly once in its file."""
+
+
+@dataclass(frozen=True)
+class Fault:
+    """One small code fault: replace ``old`` (exactly once in ``path``) by ``new``.
+
+    ``module`` is the deciding module family (``derivations``, ``partition``, ``surfaces``, ``synthesis``, ``simulator``,
+    ``strategies``, ``ocp``, ``camera``, ``certify``, ``registry``, ...), ``kind`` the kind of fault, ``note`` what it
+    breaks. ``survives`` documents why the pipeline is known not to catch it (an equivalent fault, or a blind spot
+    and the check that should catch it); empty when it is expected to be caught.
+    """
+
+    id: str
+    module: str
+    path: str
+    old: str
+    new: str
+    kind: str
+    note: str
+    survives: str = ""
+
+    def apply_to(self, text: str) -> str:
+        """``text`` with the fault applied; :class:`FaultError` unless ``old`` occurs exactly once."""
+        n = text.count(self.old)
+        if n != 1:
+            raise FaultError(f"fault {self.id!r}: its snippet occurs {n} times in {self.path} (must be once)")
+        return text.replace(self.old, self.new)
+
+
+def catalogue(raw: Iterable[dict[str, str]]) -> tuple[Fault, ...]:
+    """The faults of a hand-written catalogue (one ``dict`` of :class:`Fault`'s fields each); ids are unique."""
+    faults = tuple(Fault(**entry) for entry in raw)
+    ids = [f.id for f in faults]
+    twice = sorted({i for i in ids if ids.count(i) > 1})
+    if twice:
+        raise ValueError(f"fault ids declared twice: {', '.join(twice)}")
+    return faults
+
+
+@dataclass(frozen=True)
+class FaultSpec:
+    """What a paper gives the harness: its fault catalogue, the parameters its pipeline runs at, and the module
+    whose ``python -m`` entry runs the probe inside a copy of the tree (it calls :func:`main` with this spec)."""
+
+    module: str
+    faults: tuple[Fault, ...]
+    params: Any
+
+
+def copy_tree(dest: Path, root: Path = ROOT) -> Path:
+    """Copy the parts of the tree a run reads (:data:`TREE`, without caches) to ``dest``; returns ``dest``."""
+    ignore = shutil.ignore_patterns("__pycache__", "*.pyc", ".cache")
+    for part in TREE:
+        src = root / part
+        if src.is_dir():
+            shutil.copytree(src, dest / part, ignore=ignore)
+        elif src.exists():
+            (dest / part).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dest / part)
+    return dest
+
+
+def apply_fault(fault: Fault, tree: Path) -> None:
+    """Apply ``fault`` to the copy ``tree`` (:meth:`Fault.apply_to` on its file)."""
+    path = tree / fault.path
+    if not path.is_file():
+        raise FaultError(f"fault {fault.id!r}: no file {fault.path}")
+    path.write_text(fault.apply_to(path.read_text(encoding="utf-8")), encoding="utf-8")
+
+
+def _env(tree: Path) -> dict[str, str]:
+    env = dict(os.environ)
+    env.update(PYTHONPATH=str(tree), VERIFY_PROGRESS="0", PYTHONDONTWRITEBYTECODE="1", MPLBACKEND="Agg")
+    return env
+
+
+def run_fault(fault: Fault | None, spec: FaultSpec, *, jobs: int = 2, full: bool = False, timeout: float = 900.0,
+              only: Sequence[str] | None = None, root: Path = ROOT) -> dict[str, Any]:
+    """Run the pipeline on a copy of the tree with ``fault`` applied (``None``: the baseline).
+
+    Returns ``{"outcome": "detected" | "survived" | "timeout", "exit", "seconds", "caught_by", "stderr_tail"}``
+    (``timeout``: the run neither finished nor deviated within ``timeout``; a hang is not a catch).
+    ``caught_by`` lists the deviating claims and methods the probe saw (the first one unless ``full``). ``only``
+    restricts the run to these claims (the tests' small sample).
+    """
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="verify-fault-") as tmp:
+        tree = copy_tree(Path(tmp) / "tree", root)
+        if fault is not None:
+            apply_fault(fault, tree)
+        report = Path(tmp) / "probe.json"
+        cmd = [sys.executable, "-m", spec.module, "--probe", "--jobs", str(jobs), "--json", str(report),
+               "--figures", str(Path(tmp) / "figures")] + (["--full"] if full else []) + \
+              (["--claims", *only] if only else [])
+        proc = subprocess.Popen(cmd, cwd=tree, env=_env(tree), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                text=True, start_new_session=True)
+        try:
+            _, err = proc.communicate(timeout=timeout)
+            outcome = None
+        except subprocess.TimeoutExpired:
+            outcome = "timeout"
+            err = ""
+        finally:
+            try:   # the probe's pool workers are in its process group
+                os.killpg(proc.pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
+            proc.wait()
+        seen = json.loads(report.read_text()) if report.is_file() else {}
+    caught = seen.get("deviations", [])
+    if outcome is None:
+        outcome = "survived" if proc.returncode == CLEAN else "detected"
+    elif caught:   # the run deviated before it hung: the checks caught it
+        outcome = "detected"
+    if outcome == "detected" and not caught:
+        tail = (err or "").strip().splitlines()[-1:] or ["no output"]
+        caught = [f"the run did not complete (exit {proc.returncode}): {tail[0][:300]}"]
+    return {"outcome": outcome, "exit": proc.returncode, "seconds": round(time.perf_counter() - t0, 1),
+            "caught_by": caught, "claims_finished": seen.get("finished", 0),
+            "stderr_tail": "\n".join((err or "").strip().splitlines()[-3:])[:600] if outcome != "survived" else ""}
+
+
+def probe(spec: FaultSpec, jobs: int, json_path: Path, figure_dir: Path, full: bool, only: Sequence[str] | None) -> int:
+    """Inside a (faulty) copy: run every claim at ``--quick`` without the cache and stop at the first deviation.
+
+    The same ``run_claims`` and :func:`~verify.core.deviates` as ``python -m verify`` (the record is given its
+    claim's expected method statuses, as ``results.json`` does). Writes ``{"deviations", "finished"}`` to
+    ``json_path`` after each record; returns :data:`DETECTED` or :data:`CLEAN`.
+    """
+    seen: dict[str, Any] = {"deviations": [], "finished": 0}
+
+    def on_result(cid: str, record: dict) -> None:
+        rec = {**record, "expected_methods": {n: str(s) for n, s in REGISTRY[cid].expected_methods_for("quick").items()}}
+        seen["finished"] += 1
+        if rec["status"] == "error" or deviates(rec):
+            what = [f"{cid}: {rec['status']} (expected {rec['expected']})"] if rec["status"] != rec["expected"] else []
+            what += [f"{cid}/{n}: {st} (expected {e})" for n, st, e in method_deviations(rec)]
+            if rec.get("error"):
+                what.append(f"{cid}: {rec['error'][:300]}")
+            seen["deviations"].extend(what)
+        write_json_atomic(json_path, seen)
+        if seen["deviations"] and not full:
+            os._exit(DETECTED)   # the harness ends the process group (the pool's workers)
+
+    REGISTRY = load_claims()
+    cfg = RunConfig(params=spec.params, ids=tuple(only) if only else None, quick=True, jobs=jobs, cache_dir=None,
+                    figure_dir=figure_dir, progress=False)
+    results = run_claims(cfg, on_result=on_result)
+    if results["run"]["rule_violations"]:
+        seen["deviations"].extend(f"rule violation: {v}" for v in results["run"]["rule_violations"])
+    write_json_atomic(json_path, seen)
+    return DETECTED if seen["deviations"] else CLEAN
+
+
+def _select(spec: FaultSpec, only: Iterable[str] | None, sample: int | None) -> list[Fault]:
+    faults = list(spec.faults)
+    if only:
+        known = {f.id: f for f in faults}
+        missing = [i for i in only if i not in known]
+        if missing:
+            raise SystemExit(f"error: --only: unknown fault id(s) {', '.join(missing)} (see --list)")
+        faults = [known[i] for i in only]
+    if sample:
+        step = max(1, len(faults) // sample)
+        faults = faults[::step][:sample]
+    return faults
+
+
+def run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int = 2, full: bool = False, progress: bool = True,
+               only_claims: Sequence[str] | None = None, root: Path = ROOT) -> dict[str, Any]:
+    """The baseline, then every fault (:func:`run_fault`); returns the ``faults.json`` document."""
+    t0 = time.perf_counter()
+    base = run_fault(None, spec, jobs=jobs, full=True, timeout=3600, only=only_claims, root=root)
+    doc: dict[str, Any] = {"schema": SCHEMA, "kind": "fault-injection", "code_hash": code_hash()[:12],
+                           "depth": "quick", "stop_at_first_deviation": not full, "jobs": jobs,
+                           "only_claims": list(only_claims) if only_claims else None, "baseline": base}
+    if base["outcome"] != "survived":
+        doc.update(valid=False, reason="the unmodified tree deviates: every fault would look detected "
+                                       f"({'; '.join(base['caught_by'][:5])})")
+        return doc
+    timeout = max(120.0, 3 * base["seconds"])
+    rows = []
+    bar = progress_bar(len(faults), progress, desc="faults", unit="fault")
+    for fault in faults:
+        res = run_fault(fault, spec, jobs=jobs, full=full, timeout=timeout, only=only_claims, root=root)
+        rows.append({**asdict(fault), **res})
+        bar.update(1)
+        bar.set_postfix_str(f"{fault.id}: {res['outcome']}")
+        if not progress:   # a log line per fault where there is no bar (a pipe, CI)
+            print(f"fault {len(rows)}/{len(faults)} {fault.id}: {res['outcome']} ({res['seconds']:.0f}s)"
+                  + (f" by {res['caught_by'][0][:160]}" if res["caught_by"] else ""), file=sys.stderr, flush=True)
+    bar.close()
+    by_module: dict[str, dict[str, int]] = {}
+    for r in rows:
+        m = by_module.setdefault(r["module"], {"faults": 0, "detected": 0})
+        m["faults"] += 1
+        m["detected"] += r["outcome"] == "detected"
+    for m in by_module.values():
+        m["rate"] = round(m["detected"] / m["faults"], 3)
+    # a hang is noticed, but by no check: it counts as a survivor
+    detected = sum(r["outcome"] == "detected" for r in rows)
+    hang = f"the run did not finish within {timeout:.0f} s (3 x the baseline) and no check had deviated: a hang, not a catch"
+    doc.update(valid=True, faults=rows, total=len(rows), detected=detected, timeouts=sum(r["outcome"] == "timeout" for r in rows),
+               rate=round(detected / len(rows), 3) if rows else None, by_module=by_module,
+               survivors=[{"id": r["id"], "module": r["module"], "note": r["note"],
+                           "reason": (hang if r["outcome"] == "timeout" else
+                                      r["survives"] or "undocumented: no reason recorded in the fault catalogue")}
+                          for r in rows if r["outcome"] != "detected"],
+               seconds=round(time.perf_counter() - t0, 1))
+    return doc
+
+
+def main(argv: list[str] | None, spec: FaultSpec) -> int:
+    """A paper's ``python -m <spec.module>``: run its fault catalogue (or the probe inside a copy); returns the exit
+    code."""
+    p = argparse.ArgumentParser(prog=f"python -m {spec.module}", description=__doc__.splitlines()[0])
+    p.add_argument("--only", nargs="+", metavar="ID", help="run only these faults")
+    p.add_argument("--sample", type=int, metavar="K", help="run K faults spread over the catalogue")
+    p.add_argument("--claims", nargs="+", metavar="ID", help="run only these claims in each fault's pipeline run")
+    p.add_argument("--full", action="store_true", help="run every claim per fault (default: stop at the first deviation)")
+    p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes per pipeline run (default 2)")
+    p.add_argument("--json", type=Path, metavar="PATH", help="where to write faults.json (default reports/faults.json)")
+    p.add_argument("--list", action="store_true", help="list the faults and exit")
+    p.add_argument("--probe", action="store_true", help=argparse.SUPPRESS)
+    p.add_argument("--figures", type=Path, help=argparse.SUPPRESS)
+    args = p.parse_args(argv)
+    if args.probe:
+        return probe(spec, args.jobs, args.json, args.figures, args.full, args.claims)
+    if args.list:
+        for f in spec.faults:
+            print(f"{f.id:34s} {f.module:12s} {f.kind:10s} {f.path}")
+        return 0
+    if args.jobs < 1:
+        print(f"error: --jobs must be >= 1, got {args.jobs}", file=sys.stderr)
+        return 2
+    faults = _select(spec, args.only, args.sample)
+    for f in faults:   # a stale snippet is the catalogue's error, found before any run
+        f.apply_to((ROOT / f.path).read_text(encoding="utf-8"))
+    doc = run_faults(faults, spec, jobs=args.jobs, full=args.full, progress=sys.stderr.isatty(), only_claims=args.claims)
+    path = args.json or ROOT / "reports" / "faults.json"
+    write_json_atomic(path, doc)
+    if not doc["valid"]:
+        print(f"faults: {doc['reason']}", file=sys.stderr)
+        return 3
+    print(f"faults: {doc['detected']} of {doc['total']} detected ({100 * (doc['rate'] or 0):.0f}%) in {doc['seconds']:.0f}s")
+    for mod, m in sorted(doc["by_module"].items()):
+        print(f"  {mod:12s} {m['detected']}/{m['faults']}")
+    for s in doc["survivors"]:
+        print(f"  survived: {s['id']} ({s['module']}): {s['reason']}")
+    print(f"faults: {path}")
+    return 0

@@ -1,0 +1,120 @@
+"""Low-level helpers shared by the runner, the command line and the benchmarks: the repository root, the
+reproducibility record of the environment, and an atomic JSON writer.
+
+This module imports nothing from the package (``tests/test_imports.py`` checks it), so any module may use it
+without an import circle.
+"""
+from __future__ import annotations
+
+import json
+import os
+import platform
+import subprocess
+import tempfile
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+__all__ = ["ROOT", "PACKAGES", "versions", "git_commit", "environment", "write_json_atomic", "save_figure"]
+
+#: the repository root (the directory holding ``verify/`` and ``derivations/``)
+ROOT = Path(__file__).resolve().parents[2]
+
+#: the packages whose versions are recorded (and enter the result cache's key)
+PACKAGES = ("sympy", "numpy", "scipy", "matplotlib", "jinja2", "tqdm", "python-flint", "casadi",
+            "jax", "hj_reachability",
+            "cvxpy", "clarabel")
+
+
+def versions(packages: tuple[str, ...] = PACKAGES) -> dict[str, str]:
+    """The installed version of each of ``packages`` (those not installed are left out).
+
+    Parameters
+    ----------
+    packages : tuple of str
+        Distribution names.
+
+    Returns
+    -------
+    dict
+        Name -> version string.
+    """
+    out = {}
+    for name in packages:
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            pass
+    return out
+
+
+def git_commit(root: Path = ROOT) -> str | None:
+    """The checked-out commit of ``root`` (``-dirty`` appended when tracked files changed), or ``None``.
+
+    Parameters
+    ----------
+    root : Path
+        A directory inside the git work tree.
+
+    Returns
+    -------
+    str or None
+        The commit hash, or ``None`` without git or outside a repository.
+    """
+    try:
+        r = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=10)
+        commit = r.stdout.strip() if r.returncode == 0 else None
+        if commit:
+            dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
+                                   capture_output=True, text=True, timeout=10).stdout.strip()
+            return commit + ("-dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return None
+
+
+def environment() -> dict[str, Any]:
+    """Python, platform, package versions and git commit, for the reproducibility appendix.
+
+    Returns
+    -------
+    dict
+        ``python``, ``platform``, ``packages``, ``git_commit`` and ``cpu_count``.
+    """
+    return {"python": platform.python_version(), "platform": platform.platform(),
+            "packages": versions(), "git_commit": git_commit(), "cpu_count": os.cpu_count()}
+
+
+def write_json_atomic(path: Path, data: Any) -> None:
+    """Write JSON to ``path`` through a temporary file and an atomic rename.
+
+    Parameters
+    ----------
+    path : Path
+        The target; its directory is created if missing.
+    data : object
+        A JSON-serializable document.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(data, fh, indent=1, sort_keys=False)
+            fh.write("\n")
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def save_figure(fig: Any, figure_dir: Path, name: str) -> str:
+    """Write the matplotlib figure ``fig`` as ``name.pdf`` and ``name.png`` into ``figure_dir`` (created if missing),
+    close it, and return ``name.pdf`` (the file name a record's figure entry holds)."""
+    import matplotlib.pyplot as plt  # lazily: only checks that draw load matplotlib
+    figure_dir = Path(figure_dir)
+    figure_dir.mkdir(parents=True, exist_ok=True)
+    fig.savefig(figure_dir / f"{name}.pdf", bbox_inches="tight", dpi=200)   # dpi: of the rasterized meshes only
+    fig.savefig(figure_dir / f"{name}.png", dpi=150, bbox_inches="tight")
+    plt.close(fig)
+    return f"{name}.pdf"

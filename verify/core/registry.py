@@ -1,0 +1,311 @@
+"""Claims and the registry that maps each catalogue id to its check.
+
+A *claim* is one statement of a paper, keyed by its catalogue id. A *check* is a small function registered
+under that id: it receives a :class:`~verify.core.context.Context` and returns an
+:class:`~verify.core.records.Outcome` holding one method result per method that decided it, the evidence, the
+errata it found and the figures it drew. The registry knows the claims' declared dependencies and orders them,
+the hypotheses claims may require (registered by the paper's catalogue) and the paper's title.
+Paper-neutral (``verify.core``): the paper's claims are registered by the modules an installed distribution
+names under the entry-point group :data:`CLAIM_PLUGINS` (:func:`load_claims`).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from importlib import import_module, metadata
+from typing import Any, Callable, Iterable, Mapping
+
+from verify.core.context import Check
+from verify.core.status import Status
+
+__all__ = ["UnknownClaimError", "HypothesisNotMet", "KeyFigure", "Claim", "Registry", "REGISTRY", "key_figure",
+           "check", "Hypothesis", "CLAIM_PLUGINS", "load_claims"]
+
+#: the entry-point group whose modules register claims and checks when imported
+CLAIM_PLUGINS = "verify.claims"
+
+
+class UnknownClaimError(KeyError):
+    """An id that is not in the claim catalogue."""
+
+    def __str__(self) -> str:
+        return str(self.args[0])
+
+
+class HypothesisNotMet(Exception):
+    """Raised by a check whose hypotheses fail for the given parameters; the claim is ``skipped``."""
+
+
+@dataclass(frozen=True)
+class KeyFigure:
+    """The one number that sums up a claim's run at one parameter point, for the claim atlas.
+
+    Attributes
+    ----------
+    name : str
+        What the number is, in the paper's terms (``"phi*"``, ``"Omega's area"``).
+    unit : str
+        Its unit (``"deg"``, ``"l^2"``, ``"l/Vp"``), ``""`` for a pure number.
+    read : callable
+        ``read(evidence, params) -> float | None``: the number from the claim's evidence (``None`` where the
+        run does not give one, for example a skipped run).
+    """
+
+    name: str
+    unit: str
+    read: Callable[[Mapping[str, Any], Any], "float | None"]
+
+    def value(self, evidence: Mapping[str, Any], params: Any) -> float | None:
+        """The number for one run, ``None`` if the evidence has none (a reader that fails says so by raising)."""
+        if not evidence:
+            return None
+        v = self.read(evidence, params)
+        if v is None:
+            return None
+        v = float(v)
+        return v if math.isfinite(v) else None
+
+
+@dataclass
+class Claim:
+    """A catalogue entry: id, title, the paper's location and statement, dependencies, expectation.
+
+    ``expected`` is the status the toolkit is expected to end with for the default
+    parameters; ``expected_reason`` says why when it is not ``certified``/``verified``.
+    ``methods`` declares every method name the check may report (a check reporting another is an ``error``).
+    ``requires`` names hypotheses registered with :meth:`Registry.hypothesis` (for example ``"capture"``):
+    where one fails for the parameters, the claim is ``skipped`` with the hypothesis's reason.
+    ``pending`` names declared methods that no check implements yet, ``pending_detail`` says why.
+    ``certifying`` names the declared methods that prove the whole claim on their own (see :func:`summarize`).
+    ``expected_at`` overrides ``expected`` at a run depth (``(("thorough", Status.REFUTED),)``): for a check whose
+    default grids cannot decide what its finest ones do (see :meth:`expected_for`).
+    ``corrects`` names the claim this one corrects (``CLAIMS.md``, Corrected statements): a claim ``<id>-corrected``
+    states the strongest corrected form of the refuted claim ``<id>`` that the evidence supports.
+    ``general`` marks a claim the paper states for general parameters (the claim atlas maps it); ``key_figure``
+    is the number that sums up one of its runs (attached with :func:`key_figure`, beside the check).
+    ``expected_methods`` pins each method's expected status for the default parameters (``(name, status)`` pairs) and
+    ``expected_methods_at`` overrides one at a depth (``(depth, name, status)``): a run deviates when a method does, not
+    only when the claim does (:func:`deviates`), so a refuted claim's confirming parts stay pinned as such.
+    """
+
+    id: str
+    title: str
+    location: str
+    statement: str
+    section: str
+    depends: tuple[str, ...] = ()
+    methods: tuple[str, ...] = ()
+    expected: Status = Status.SKIPPED
+    expected_reason: str = ""
+    requires: tuple[str, ...] = ()
+    pending: tuple[str, ...] = ()
+    certifying: tuple[str, ...] = ()
+    expected_at: tuple[tuple[str, Status], ...] = ()
+    check: Check | None = None
+    pending_detail: str = ""
+    cost: float = 1.0   # rough seconds at the default depth: a scheduling hint only (longest work first)
+    corrects: str | None = None
+    general: bool = False   # stated for general parameters: the claim atlas maps it over (rho_v, rho_d)
+    key_figure: KeyFigure | None = None
+    expected_methods: tuple[tuple[str, Status], ...] = ()
+    expected_methods_at: tuple[tuple[str, str, Status], ...] = ()
+
+    @property
+    def run_after(self) -> tuple[str, ...]:
+        """The claims whose runs come first: the dependencies, and the claim this one corrects (a corrected statement
+        may reuse its solves; it does not rest on it, so it is not a dependency of the consequence map)."""
+        return self.depends + ((self.corrects,) if self.corrects and self.corrects not in self.depends else ())
+
+    def undeclared(self, names: Iterable[str]) -> list[str]:
+        """The names among ``names`` that are not declared :attr:`methods` of this claim (each once, in order)."""
+        return [n for n in dict.fromkeys(names) if n not in self.methods]
+
+    def expected_for(self, depth: str = "default") -> Status:
+        """The expected status in a run of ``depth`` (``quick``, ``default``, ``thorough``)."""
+        return dict(self.expected_at).get(depth, self.expected)
+
+    def expected_methods_for(self, depth: str = "default") -> dict[str, Status]:
+        """Each pinned method's expected status in a run of ``depth`` (``quick``, ``default``, ``thorough``)."""
+        out = dict(self.expected_methods)
+        out.update({name: st for d, name, st in self.expected_methods_at if d == depth})
+        return out
+
+    def metadata(self) -> dict[str, Any]:
+        """The parts of the claim that go into ``results.json`` beside its result."""
+        return {"title": self.title, "location": self.location, "statement": self.statement,
+                "section": self.section, "depends": list(self.depends),
+                "planned_methods": list(self.methods), "pending": list(self.pending),
+                "expected_reason": self.expected_reason,
+                **({"expected_at": {d: str(st) for d, st in self.expected_at}} if self.expected_at else {}),
+                **({"corrects": self.corrects} if self.corrects else {})}
+
+
+Hypothesis = Callable[[Any], "str | None"]
+
+
+class Registry:
+    """The ordered set of claims; ids are the public contract.
+
+    Parameters
+    ----------
+    paper : str
+        The title of the paper the claims come from (written into ``results.json``).
+
+    The registry also holds the named hypotheses claims may require (:meth:`hypothesis`):
+    the catalogue registers them, so the runner needs no knowledge of the paper.
+    """
+
+    def __init__(self, paper: str = "") -> None:
+        self._claims: dict[str, Claim] = {}
+        self._hypotheses: dict[str, Hypothesis] = {}
+        self.paper = paper
+
+    def add(self, claim: Claim) -> Claim:
+        """Declare a claim; ids are unique, ``certifying`` and ``pending`` name declared methods."""
+        if claim.id in self._claims:
+            raise ValueError(f"claim {claim.id!r} declared twice")
+        if len(set(claim.methods)) != len(claim.methods):
+            raise ValueError(f"claim {claim.id!r} declares a method twice: {', '.join(claim.methods)}")
+        pinned = [n for n, _ in claim.expected_methods] + [n for _, n, _ in claim.expected_methods_at]
+        for role, names in (("certifying", claim.certifying), ("pending", claim.pending),
+                            ("expected_methods", pinned)):
+            stray = claim.undeclared(names)
+            if stray:
+                raise ValueError(f"claim {claim.id!r}: {role} names undeclared method(s) {', '.join(map(repr, stray))} "
+                                 f"(declared: {', '.join(claim.methods) or 'none'})")
+        if claim.corrects is not None:
+            if claim.id != f"{claim.corrects}-corrected":
+                raise ValueError(f"claim {claim.id!r} corrects {claim.corrects!r}: its id must be {claim.corrects}-corrected")
+            if claim.corrects not in self._claims:
+                raise ValueError(f"claim {claim.id!r} corrects {claim.corrects!r}, which is not declared before it")
+        self._claims[claim.id] = claim
+        return claim
+
+    def pin_methods(self, claim_id: str, expected: Iterable[tuple[str, Status]],
+                    at: Iterable[tuple[str, str, Status]] = ()) -> None:
+        """Pin every declared method's expected status (:attr:`Claim.expected_methods`, per depth ``at``).
+
+        Each declared method is pinned exactly once, and only declared methods; depths are ``quick``, ``default``
+        or ``thorough``.
+        """
+        claim = self[claim_id]
+        expected, at = tuple((n, Status(s)) for n, s in expected), tuple((d, n, Status(s)) for d, n, s in at)
+        names = [n for n, _ in expected]
+        stray = claim.undeclared(names + [n for _, n, _ in at])
+        unpinned = [m for m in claim.methods if m not in names]
+        twice = sorted({n for n in names if names.count(n) > 1})
+        depths = sorted({d for d, _, _ in at} - {"quick", "default", "thorough"})
+        for what, bad in (("names undeclared method(s)", stray), ("leaves method(s) unpinned", unpinned),
+                          ("pins method(s) twice", twice), ("names unknown depth(s)", depths)):
+            if bad:
+                raise ValueError(f"claim {claim_id!r}: the method expectations {what} {', '.join(map(repr, bad))} "
+                                 f"(declared: {', '.join(claim.methods) or 'none'})")
+        claim.expected_methods, claim.expected_methods_at = expected, at
+
+    def hypothesis(self, name: str, test: Hypothesis) -> Hypothesis:
+        """Register the hypothesis ``name``: ``test(params)`` returns ``None`` if it holds, else the reason it fails."""
+        if name in self._hypotheses:
+            raise ValueError(f"hypothesis {name!r} registered twice")
+        self._hypotheses[name] = test
+        return test
+
+    def hypotheses(self) -> list[str]:
+        """The names of the registered hypotheses."""
+        return list(self._hypotheses)
+
+    def unmet(self, claim: Claim, params: Any) -> str | None:
+        """The reason the first of ``claim.requires`` that fails for ``params`` does, or ``None`` if all hold.
+
+        Raises ``KeyError`` for a hypothesis nobody registered (a catalogue error).
+        """
+        for name in claim.requires:
+            try:
+                test = self._hypotheses[name]
+            except KeyError:
+                raise KeyError(f"claim {claim.id!r} requires the hypothesis {name!r}, which is not registered "
+                               f"(registered: {', '.join(self._hypotheses) or 'none'})") from None
+            reason = test(params)
+            if reason:
+                return reason
+        return None
+
+    def __getitem__(self, claim_id: str) -> Claim:
+        try:
+            return self._claims[claim_id]
+        except KeyError:
+            raise UnknownClaimError(
+                f"unknown claim id {claim_id!r}; known ids: {', '.join(self._claims)}") from None
+
+    def __contains__(self, claim_id: object) -> bool:
+        return claim_id in self._claims
+
+    def __iter__(self):
+        return iter(self._claims.values())
+
+    def __len__(self) -> int:
+        return len(self._claims)
+
+    def ids(self) -> list[str]:
+        """All ids in catalogue order."""
+        return list(self._claims)
+
+    def attach(self, claim_id: str, fn: Check) -> Check:
+        """Register ``fn`` as the check of ``claim_id``."""
+        claim = self[claim_id]
+        if claim.check is not None:
+            raise ValueError(f"claim {claim_id!r} already has a check ({claim.check.__qualname__})")
+        claim.check = fn
+        return fn
+
+    def order(self, ids: Iterable[str] | None = None) -> list[str]:
+        """Topological order of ``ids`` (all by default) by declared dependencies, catalogue order within a level.
+
+        Dependencies outside ``ids`` are ignored for ordering. Raises ``ValueError`` on a cycle.
+        """
+        chosen = self.ids() if ids is None else [self[i].id for i in dict.fromkeys(ids)]
+        chosen_set = set(chosen)
+        for cid in chosen:
+            for dep in self[cid].depends:
+                self[dep]  # unknown dependency ids are a catalogue error
+        done: list[str] = []
+        placed: set[str] = set()
+        remaining = list(chosen)
+        while remaining:
+            ready = [c for c in remaining
+                     if all(d in placed or d not in chosen_set for d in self[c].run_after)]
+            if not ready:
+                raise ValueError(f"dependency cycle among claims: {', '.join(remaining)}")
+            for c in ready:
+                done.append(c)
+                placed.add(c)
+            remaining = [c for c in remaining if c not in placed]
+        return done
+
+
+REGISTRY = Registry()
+
+
+def key_figure(claim_id: str, name: str, unit: str = "") -> Callable[[Callable], Callable]:
+    """Decorator: ``fn(evidence, params) -> float | None`` reads the key figure of ``claim_id`` (:class:`KeyFigure`)."""
+    def deco(fn: Callable) -> Callable:
+        claim = REGISTRY[claim_id]
+        if claim.key_figure is not None:
+            raise ValueError(f"claim {claim_id!r} already has a key figure ({claim.key_figure.name})")
+        claim.key_figure = KeyFigure(name, unit, fn)
+        return fn
+    return deco
+
+
+def check(claim_id: str) -> Callable[[Check], Check]:
+    """Decorator: register the function as the check of ``claim_id`` in :data:`REGISTRY`."""
+    def deco(fn: Check) -> Check:
+        return REGISTRY.attach(claim_id, fn)
+    return deco
+
+
+def load_claims(registry: "Registry | None" = None) -> "Registry":
+    """Import every module named under the entry-point group :data:`CLAIM_PLUGINS` (each registers its claims and
+    checks in :data:`REGISTRY` when imported) and return the registry; importing twice is a no-op."""
+    for ep in metadata.entry_points(group=CLAIM_PLUGINS):
+        import_module(ep.value)
+    return REGISTRY if registry is None else registry

@@ -1,0 +1,166 @@
+"""The rules that judge a run: the status rule, the erratum rule and the deviation rule, with their self-test.
+
+Paper-neutral (``verify.core``). :func:`summarize` applies :data:`STATUS_RULE` to a claim's methods;
+:func:`erratum_rule_problems` and :func:`rule_violations` apply :data:`ERRATUM_RULE`; :func:`deviates` and
+:func:`method_deviations` compare a record with its expectations; :func:`rule_self_test` runs all of them on
+known cases before a run.
+"""
+from __future__ import annotations
+
+from typing import Any, Iterable, Mapping
+
+from verify.core.records import Erratum, MethodResult
+from verify.core.status import Status
+
+__all__ = ["STATUS_RULE", "ERRATUM_RULE", "REFUTING_KINDS", "summarize", "erratum_rule_problems", "rule_violations",
+           "method_deviations", "deviates", "RuleSelfTestError", "rule_self_test"]
+
+
+_SEVERITY = [Status.REFUTED, Status.ERROR, Status.FAILED]
+
+#: the status rule, as the report and the README state it (one rule for every claim; :func:`summarize` applies it)
+STATUS_RULE = (
+    "A claim's status is computed from its methods' statuses, the strongest first: (1) one refuting method makes "
+    "the claim refuted; (2) else a crashed method makes it error; (3) else an undecided (failed) method, or a "
+    "declared method that is not implemented (pending), makes it failed: an undecided part is not a pass; "
+    "(4) else certified when every method that ran certified, or when the claim's certifying methods (each proves "
+    "the whole claim on its own) certified and the others, numerical cross-checks, agreed; (5) else verified; "
+    "(6) skipped when no method ran. A method's own status says what it decided: a lower bound on the value "
+    "refutes a claimed value only where it exceeds it beyond tolerance, and where it lies below it is no evidence "
+    "either way.")
+
+#: the erratum rule (``CLAIMS.md``, Printed versus derived): how an erratum's kind relates to its claim's status
+ERRATUM_RULE = (
+    "A claim is refuted when a counterexample lies within the hypotheses the paper states for it (in its statement or "
+    "the standing assumptions of its section), at parameters the paper admits. A refuted claim carries at least one "
+    "erratum of kind false, when a counterexample lies where the paper uses the claim (a result that rests on it is "
+    "affected), or of kind hypothesis, when every counterexample lies outside the uses (adding the missing hypothesis "
+    "restores the claim and changes no use). A claim that is not refuted may carry hypothesis errata (its proof needs "
+    "an assumption the paper leaves implicit but every admissible instance satisfies), and any claim typo and "
+    "notation errata (they change nothing once corrected); an erratum of kind false names a refuted claim. A corrected "
+    "statement (<id>-corrected) is the toolkit's own: refuted, it carries its counterexample and no erratum. A breach "
+    "within one claim's record makes that claim error; one across claims is listed in results.json under "
+    "run.rule_violations.")
+
+#: the erratum kinds that can carry a refutation
+REFUTING_KINDS = ("false", "hypothesis")
+
+
+def summarize(methods: Iterable[MethodResult], certifying: Iterable[str] = (), pending: Iterable[str] = ()) -> Status:
+    """The strongest honest summary of a claim's methods (``CLAIMS.md``, Statuses; :data:`STATUS_RULE`).
+
+    One refuting method makes the claim ``refuted``; then ``error``, then ``failed`` (an undecided
+    method, or a ``pending`` one: declared but not implemented, listed as ``skipped``). Otherwise
+    ``certified`` if every method that ran certified, or if the claim names ``certifying`` methods (those
+    that prove the whole claim on their own) and all of them certified, the other methods being numerical
+    cross-checks that agreed; ``verified`` if the methods that ran certified or verified; ``skipped`` if no
+    method ran.
+    """
+    methods = list(methods)
+    waiting = set(pending)
+    ran = [m.status for m in methods if m.status is not Status.SKIPPED]
+    for bad in _SEVERITY:
+        if bad in ran:
+            return bad
+    if any(m.name in waiting and m.status is Status.SKIPPED for m in methods):
+        return Status.FAILED
+    if not ran:
+        return Status.SKIPPED
+    if all(s is Status.CERTIFIED for s in ran):
+        return Status.CERTIFIED
+    cert = set(certifying)
+    if cert and all(any(m.name == c and m.status is Status.CERTIFIED for m in methods) for c in cert):
+        return Status.CERTIFIED
+    return Status.VERIFIED
+
+
+def erratum_rule_problems(claim_id: str, status: Status | str, errata: Iterable["Erratum"],
+                          corrected: bool = False) -> list[str]:
+    """What in one claim's record breaks :data:`ERRATUM_RULE` (empty when nothing does).
+
+    Only the errata about ``claim_id`` itself count here; an erratum a check records about another
+    claim is checked across the run by :func:`rule_violations`. A ``corrected`` statement is the
+    toolkit's, not the paper's: refuted, it carries its counterexample in its methods, and no erratum.
+    """
+    status = Status(status)
+    own = [e for e in errata if (e.claim or claim_id) == claim_id]
+    problems = []
+    if status is Status.REFUTED and not corrected and not any(e.kind in REFUTING_KINDS for e in own):
+        kinds = ", ".join(sorted({e.kind for e in own})) or "none"
+        problems.append(f"{claim_id!r} is refuted but records no erratum of kind false or hypothesis (kinds: {kinds})")
+    if status is not Status.REFUTED and any(e.kind == "false" for e in own):
+        problems.append(f"{claim_id!r} records an erratum of kind false but its status is {status}")
+    return problems
+
+
+def rule_violations(records: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """The breaches of :data:`ERRATUM_RULE` across a run's claim records (``results.json`` ``claims``).
+
+    An erratum of kind ``false`` that one claim's check records about another claim must name a claim
+    that ended ``refuted`` in the run (claims not in the run are not judged).
+    """
+    out = []
+    for cid, rec in records.items():
+        for e in rec.get("errata") or ():
+            about = e.get("claim") or cid
+            if about != cid and e.get("kind") == "false" and about in records \
+                    and records[about].get("status") != str(Status.REFUTED):
+                out.append(f"{cid!r} records an erratum of kind false about {about!r}, which ended "
+                           f"{records[about].get('status')}")
+    return out
+
+
+def method_deviations(record: Mapping[str, Any]) -> list[tuple[str, str, str]]:
+    """The methods of a claim's record (``results.json``) that ended otherwise than pinned in ``expected_methods``.
+
+    ``(name, status, expected)`` triples, in the pinned order; a pinned method the record does not report counts as
+    ``skipped``. None for a claim skipped because a hypothesis fails for the parameters (no method ran, correctly).
+    """
+    if record.get("hypothesis_failed"):
+        return []
+    ran = {m.get("name"): m.get("status") for m in record.get("methods") or () if isinstance(m, Mapping)}
+    return [(name, ran.get(name, "skipped"), exp) for name, exp in (record.get("expected_methods") or {}).items()
+            if ran.get(name, "skipped") != exp]
+
+
+def deviates(record: Mapping[str, Any]) -> bool:
+    """Whether a claim's record (``results.json``) ended otherwise than the catalogue expects.
+
+    The one rule, for the runner's exit code, the command line's table and the report: the
+    status differs from ``expected``, or a method's status differs from its pinned
+    ``expected_methods`` entry (:func:`method_deviations`), and the claim was not skipped because
+    one of its hypotheses fails for the parameters (that is a correct answer, not a deviation).
+    """
+    if record.get("hypothesis_failed"):
+        return False
+    return record.get("status") != record.get("expected") or bool(method_deviations(record))
+
+
+class RuleSelfTestError(AssertionError):
+    """:func:`rule_self_test` found the status or deviation rule giving a wrong answer on a known case."""
+
+
+def rule_self_test() -> None:
+    """The negative and positive controls of the registry's own rules: :func:`summarize`, :func:`deviates` and
+    :func:`method_deviations` on known cases (each a line of :data:`STATUS_RULE`). The runner calls it before a run;
+    a broken rule would otherwise judge every claim, including itself. Raises :class:`RuleSelfTestError`."""
+    def m(*pairs):
+        return [MethodResult(n, st, "control") for n, st in pairs]
+    C, V, R, F, E, S = Status.CERTIFIED, Status.VERIFIED, Status.REFUTED, Status.FAILED, Status.ERROR, Status.SKIPPED
+    cases = [
+        (summarize(m(("a", C), ("b", V))), V), (summarize(m(("a", C), ("b", V)), certifying=("a",)), C),
+        (summarize(m(("a", C), ("b", C))), C), (summarize(m(("a", C), ("b", R))), R),
+        (summarize(m(("a", E), ("b", R))), R), (summarize(m(("a", E), ("b", F))), E),
+        (summarize(m(("a", V), ("b", F))), F), (summarize(m(("a", S))), S),
+        (summarize(m(("a", V), ("b", S)), pending=("b",)), F), (summarize(m(("a", V), ("b", F)), certifying=("a",)), F),
+    ]
+    wrong = [f"case {i}: {got} (expected {want})" for i, (got, want) in enumerate(cases) if got is not want]
+    rec = {"status": "refuted", "expected": "refuted", "expected_methods": {"a": "verified", "b": "refuted"},
+           "methods": [{"name": "a", "status": "verified"}, {"name": "b", "status": "refuted"}]}
+    bad = {**rec, "methods": [{"name": "a", "status": "failed"}, {"name": "b", "status": "refuted"}]}
+    checks = [(deviates(rec), False), (deviates(bad), True), (method_deviations(bad), [("a", "failed", "verified")]),
+              (deviates({"status": "failed", "expected": "certified"}), True),
+              (deviates({"status": "skipped", "expected": "certified", "hypothesis_failed": True}), False)]
+    wrong += [f"deviation case {i}: {got!r} (expected {want!r})" for i, (got, want) in enumerate(checks) if got != want]
+    if wrong:
+        raise RuleSelfTestError("the registry's status or deviation rule is broken: " + "; ".join(wrong))

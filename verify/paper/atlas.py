@@ -1,0 +1,343 @@
+"""The claim atlas: each claim stated for general parameters, run over a grid of ``(rho_v, rho_d)``.
+
+A cell is one parameter point ``l = Vp_max = 1``, ``b = rho_d``, ``Ve_max = rho_v``, ``Ve = f Ve_max`` (``f`` the
+grid's ``ve_fraction``) and the paper's ``q1``, and a cell's verdicts are about it alone (the checks run with
+``Context.variants`` off: none adds parameter sets of its own); a task is one (cell, claim) pair, run by the runner's own
+:func:`~verify.core.runner.run_cached` (same checks, same content-hashed cache) on a :class:`~verify.core.engine.DaskEngine`.
+Every task's record is reduced to its status, the reason when it is not a pass, the methods' statuses and the
+claim's key figure (:class:`~verify.core.KeyFigure`). The result is ``reports/atlas.json`` (:data:`SCHEMA`,
+described in the README) and one status map per claim.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import tempfile
+import time
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+from verify.core.cache import DEFAULT_ROOT
+from verify.core.io import environment, write_json_atomic
+from verify.paper.params import DEFAULTS, GameParameters
+from verify.core import REGISTRY, Status
+
+__all__ = ["AtlasGrid", "AtlasError", "HEAVY", "COARSE", "atlas_claims", "map_data", "draw_maps", "write_atlas",
+           "default_workers", "run_atlas", "run_cell", "status_counts", "SCHEMA", "DEPTHS"]
+
+SCHEMA = 1
+DEPTHS = ("quick", "default", "thorough")
+
+#: the general claims `make atlas` leaves out unless --only names them: each solves a level-set HJI field or a batch of
+#: CasADi minimum-time problems at every cell (measured at quick depth on 2 workers: value-bounds ~70 s a cell,
+#: partition-ocp ~30 s, dispersal-surface ~30 s, proposition-1-corrected ~25 s, theorem-3 ~15 s), or searches for a
+#: cycle (lemma-2, theorem-2). The default atlas of the others costs about 40 s a cell on one worker.
+HEAVY = ("value-hji", "theorem-4", "value-bounds", "dispersal-surface", "partition-ocp", "partition-ocp-corrected",
+         "proposition-1", "proposition-1-corrected", "universal-surface-corrected", "theorem-3", "lemma-2", "theorem-2")
+
+#: the coarse atlas of `make verify` (5 x 5 cells, about 45 s cold on 2 cores, cluster start-up and maps included;
+#: with usable-part and lemma-11 as well it took 67 s, over the 60 s budget): cheap general claims, among them one
+#: refuted (theorem-5, with its key figure phi*), one with the barrier's margin (lemma-7) and one skipped where the
+#: barrier closes
+COARSE = ("lemma-7", "lemma-8", "lemma-9", "theorem-5", "lemma-10-corrected")
+
+
+class AtlasError(ValueError):
+    """A bad atlas option; the message names the option and the allowed range."""
+
+
+@dataclass(frozen=True)
+class AtlasGrid:
+    """The grid of cells: every ``(rho_v, rho_d)`` pair of the two axes, at one ``Ve / Ve_max``.
+
+    Attributes
+    ----------
+    rho_v : tuple of float
+        ``Ve_max / Vp_max`` values, each in ``(0, 1)``, increasing.
+    rho_d : tuple of float
+        ``b / l`` values, each in ``(0, 1]``, increasing.
+    ve_fraction : float
+        ``Ve / Ve_max`` in ``(0, 1)`` (the slower evader of Section 5).
+    """
+
+    rho_v: tuple[float, ...]
+    rho_d: tuple[float, ...]
+    ve_fraction: float = 0.5
+
+    def __post_init__(self) -> None:
+        for name, axis, lo_ok in (("rho_v", self.rho_v, lambda v: 0 < v < 1), ("rho_d", self.rho_d, lambda v: 0 < v <= 1)):
+            if not axis:
+                raise AtlasError(f"--grid: the {name} axis has no value")
+            bad = [v for v in axis if not (isinstance(v, (int, float)) and math.isfinite(v) and lo_ok(v))]
+            if bad:
+                allowed = "0 < rho_v < 1" if name == "rho_v" else "0 < rho_d <= 1"
+                raise AtlasError(f"--{name.replace('_', '-')}: every value must satisfy {allowed}, got {bad[0]!r}")
+            if list(axis) != sorted(set(axis)):
+                raise AtlasError(f"--{name.replace('_', '-')}: the values must increase strictly")
+        if not (isinstance(self.ve_fraction, (int, float)) and 0 < self.ve_fraction < 1):
+            raise AtlasError(f"--ve-fraction: must satisfy 0 < Ve/Ve_max < 1, got {self.ve_fraction!r}")
+
+    @classmethod
+    def regular(cls, n_v: int = 10, n_d: int = 10, rho_v: tuple[float, float] = (0.1, 0.9),
+                rho_d: tuple[float, float] = (0.1, 1.0), ve_fraction: float = 0.5) -> "AtlasGrid":
+        """``n_v`` x ``n_d`` evenly spaced values over the closed ranges, rounded to 4 decimals (exact rationals
+        with small denominators for the exact checks)."""
+        for opt, n in (("--grid", n_v), ("--grid", n_d)):
+            if not (isinstance(n, int) and 1 <= n <= 1000):
+                raise AtlasError(f"{opt}: each side must be an integer in [1, 1000], got {n!r}")
+        for opt, (lo, hi), ok in (("--rho-v", rho_v, lambda v: 0 < v < 1), ("--rho-d", rho_d, lambda v: 0 < v <= 1)):
+            if not (ok(lo) and ok(hi) and lo <= hi):
+                allowed = "0 < LO <= HI < 1" if opt == "--rho-v" else "0 < LO <= HI <= 1"
+                raise AtlasError(f"{opt}: the range must satisfy {allowed}, got [{lo!r}, {hi!r}]")
+
+        def axis(lo: float, hi: float, n: int) -> tuple[float, ...]:
+            return (round(lo, 4),) if n == 1 else tuple(round(lo + (hi - lo) * k / (n - 1), 4) for k in range(n))
+        return cls(axis(*rho_v, n_v), axis(*rho_d, n_d), ve_fraction)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(len(rho_v), len(rho_d))``."""
+        return len(self.rho_v), len(self.rho_d)
+
+    def params(self, rho_v: float, rho_d: float) -> GameParameters:
+        """The game of one cell (``l = Vp_max = 1``, the paper's ``q1``)."""
+        return GameParameters(l=1.0, b=rho_d, Vp_max=1.0, Ve_max=rho_v, Ve=round(self.ve_fraction * rho_v, 6),
+                              q1=DEFAULTS.q1)
+
+    def cells(self) -> list[tuple[int, int, float, float]]:
+        """Every ``(i, j, rho_v[i], rho_d[j])``, ``i`` the rho_v index."""
+        return [(i, j, v, d) for i, v in enumerate(self.rho_v) for j, d in enumerate(self.rho_d)]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The grid as ``atlas.json`` records it (axes, ``ve_fraction``, the fixed ``l``, ``Vp_max``, ``q1``)."""
+        return {"rho_v": list(self.rho_v), "rho_d": list(self.rho_d), "ve_fraction": self.ve_fraction,
+                "l": 1.0, "Vp_max": 1.0, "q1": list(DEFAULTS.q1), "shape": list(self.shape)}
+
+
+def atlas_claims(only: Sequence[str] | None = None) -> list[str]:
+    """The claims to map: ``only`` (each must be general), else the general claims not in :data:`HEAVY`."""
+    from verify.paper import claims  # noqa: F401  (registers the checks and key figures)
+    general = [c.id for c in REGISTRY if c.general]
+    if not only:
+        return [c for c in general if c not in HEAVY]
+    chosen = []
+    for cid in only:
+        if cid not in REGISTRY:
+            raise AtlasError(f"--only: unknown claim id {cid!r}; the atlas maps: {', '.join(general)}")
+        if not REGISTRY[cid].general:
+            raise AtlasError(f"--only: {cid!r} is not stated for general parameters (the atlas maps: {', '.join(general)})")
+        chosen.append(REGISTRY[cid].id)
+    return list(dict.fromkeys(chosen))
+
+
+# ----- one task ------------------------------------------------------------------------------
+_WORKER_CODE: str | None = None
+
+
+def _reason(record: dict[str, Any]) -> str | None:
+    """Why a record is not a pass, in one line (``None`` for certified/verified/refuted)."""
+    if Status(record["status"]).decided:
+        return None
+    text = record.get("skip_reason") or record.get("error") or "; ".join(
+        f"{m['name']}: {m['detail']}" for m in record.get("methods", []) if m["status"] in ("failed", "error"))
+    return (text or "no reason recorded")[:600]
+
+
+def run_cell(claim_id: str, params: dict[str, Any], depth: str, figure_dir: str, cache_dir: str | None,
+             code: str, *after: Any) -> dict[str, Any]:
+    """One (cell, claim) task, on a worker: the claim's record through the runner's cache, reduced for the atlas.
+
+    ``after`` are the results of the same cell's tasks this one runs after (the claim's ``run_after``: a corrected
+    statement reuses its claim's solves from the file caches); they are not read.
+
+    A worker whose toolkit differs from the caller's (``code``, the content hash) refuses the task with an
+    ``error`` rather than report another version's verdicts.
+    """
+    global _WORKER_CODE
+    from verify.core.runner import RunConfig, code_hash, run_cached
+    if _WORKER_CODE is None:
+        _WORKER_CODE = code_hash()
+    if _WORKER_CODE != code:
+        return {"status": "error", "reason": f"the worker runs other code (hash {_WORKER_CODE[:12]}, the atlas "
+                f"{code[:12]}): install the same checkout on every worker", "seconds": 0.0, "cached": False,
+                "methods": {}, "key_figure": None}
+    p = GameParameters.from_mapping(params, source="atlas cell")
+    cfg = RunConfig(params=p, quick=depth == "quick", thorough=depth == "thorough", jobs=1, variants=False,
+                    cache_dir=Path(cache_dir) if cache_dir else None, figure_dir=Path(figure_dir), progress=False)
+    record = run_cached(claim_id, cfg)
+    claim = REGISTRY[claim_id]
+    value, note = None, None
+    if claim.key_figure is not None and record["status"] != "error":
+        try:
+            value = claim.key_figure.value(record.get("evidence") or {}, p)
+        except Exception as exc:  # a reader that breaks on unusual evidence: say so, keep the verdict
+            note = f"key figure unreadable: {type(exc).__name__}: {exc}"
+    out = {"status": record["status"], "reason": _reason(record), "seconds": record.get("seconds", 0.0),
+           "cached": bool(record.get("cached")), "methods": {m["name"]: m["status"] for m in record.get("methods", [])},
+           "key_figure": value}
+    if note:
+        out["key_figure_note"] = note
+    return out
+
+
+def _primary(p: GameParameters) -> dict[str, Any]:
+    """The parameters' primary fields (what :meth:`GameParameters.from_mapping` takes)."""
+    return {k: v for k, v in p.to_dict().items() if k != "derived"}
+
+
+def _task_key(claim_id: str, params: GameParameters, depth: str, code: str) -> str:
+    blob = json.dumps({"c": claim_id, "p": params.to_dict(), "d": depth, "code": code}, sort_keys=True)
+    return f"atlas-{claim_id}-{hashlib.sha256(blob.encode()).hexdigest()[:16]}"
+
+
+def _cell_dir(root: Path, params: GameParameters) -> Path:
+    blob = json.dumps(params.to_dict(), sort_keys=True)
+    return root / hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+# ----- the atlas ------------------------------------------------------------------------------
+def status_counts(results: Iterable[str]) -> dict[str, int]:
+    """How many of each status, in the order of :class:`~verify.core.Status`."""
+    results = list(results)
+    return {str(s): results.count(str(s)) for s in Status if results.count(str(s))}
+
+
+def _ranges(cells: list[dict[str, Any]], cid: str) -> dict[str, dict[str, Any]]:
+    """Per status: the cells' count and the smallest box of (rho_v, rho_d) holding them."""
+    out: dict[str, dict[str, Any]] = {}
+    for s in Status:
+        pts = [(c["rho_v"], c["rho_d"]) for c in cells if c["results"].get(cid, {}).get("status") == str(s)]
+        if pts:
+            out[str(s)] = {"cells": len(pts), "rho_v": [min(p[0] for p in pts), max(p[0] for p in pts)],
+                           "rho_d": [min(p[1] for p in pts), max(p[1] for p in pts)]}
+    return out
+
+
+def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str = "quick",
+              cache_dir: Path | None = DEFAULT_ROOT, work_dir: Path | None = None,
+              progress: bool = True) -> dict[str, Any]:
+    """Run every (cell, claim) task of ``grid`` on ``engine`` and return the ``atlas.json`` document.
+
+    Parameters
+    ----------
+    grid : AtlasGrid
+        The cells.
+    claim_ids : sequence of str
+        General claims (:func:`atlas_claims`).
+    engine : DaskEngine
+        Where the tasks run.
+    depth : {"quick", "default", "thorough"}
+        The run depth of every task.
+    cache_dir : Path or None
+        The root of the one cache (:mod:`verify.core.cache`; ``None``: no cache).
+    work_dir : Path or None
+        Where the checks' own figures go, one folder per cell (default ``.cache/atlas`` beside the cache, or a
+        temporary folder without a cache).
+
+    Returns
+    -------
+    dict
+        The atlas document (:data:`SCHEMA`); its figures are drawn by :func:`draw_maps`.
+    """
+    from verify.paper import claims  # noqa: F401
+    from verify.core.runner import code_hash, progress_bar
+    if depth not in DEPTHS:
+        raise AtlasError(f"--depth: one of {', '.join(DEPTHS)}, got {depth!r}")
+    started = datetime.now(timezone.utc).isoformat(timespec="seconds")
+    t0 = time.perf_counter()
+    code = code_hash()
+    work = Path(work_dir) if work_dir else (Path(cache_dir) / "atlas" if cache_dir else
+                                            Path(tempfile.mkdtemp(prefix="atlas-")))
+    cells = []
+    tasks, where = [], {}
+    for i, j, v, d in grid.cells():
+        p = grid.params(v, d)
+        cell = {"i": i, "j": j, "rho_v": v, "rho_d": d, "params": p.to_dict(), "barrier_closes": p.barrier_closes,
+                "results": {}}
+        cells.append(cell)
+        keys = {cid: _task_key(cid, p, depth, code) for cid in claim_ids}
+        for cid in REGISTRY.order(claim_ids):   # a claim's run_after first: its task waits for theirs
+            where[keys[cid]] = (cell, cid)
+            after = tuple(keys[d] for d in REGISTRY[cid].run_after if d in keys)
+            tasks.append((keys[cid], (cid, _primary(p), depth, str(_cell_dir(work, p)),
+                                      None if cache_dir is None else str(cache_dir), code), after))
+    bar = progress_bar(len(tasks), progress, desc="atlas", unit="task")
+    for key, result in engine.map_unordered(run_cell, tasks):
+        cell, cid = where[key]
+        if isinstance(result, BaseException):
+            result = {"status": "error", "reason": f"the task failed on the engine: {type(result).__name__}: {result}"[:400],
+                      "seconds": 0.0, "cached": False, "methods": {}, "key_figure": None}
+        cell["results"][cid] = result
+        bar.set_postfix_str(f"{cid} @ ({cell['rho_v']:g}, {cell['rho_d']:g}): {result['status']}")
+        bar.update(1)
+    bar.close()
+    wall = time.perf_counter() - t0
+    per_claim = {}
+    for cid in claim_ids:
+        claim = REGISTRY[cid]
+        sts = [c["results"][cid]["status"] for c in cells]
+        kf = claim.key_figure
+        per_claim[cid] = {"title": claim.title, "location": claim.location,
+                          "key_figure": None if kf is None else {"name": kf.name, "unit": kf.unit},
+                          "expected_at_paper": str(claim.expected_for(depth)), "counts": status_counts(sts),
+                          "ranges": _ranges(cells, cid),
+                          "seconds": round(sum(c["results"][cid]["seconds"] for c in cells), 3)}
+    everything = [r["status"] for c in cells for r in c["results"].values()]
+    run_s = sum(r["seconds"] for c in cells for r in c["results"].values() if not r["cached"])
+    return {
+        "schema": SCHEMA, "kind": "claim-atlas", "paper": REGISTRY.paper,
+        "grid": grid.to_dict(), "depth": depth, "claims": per_claim, "cells": cells,
+        "counts": status_counts(everything),
+        "engine": engine.info(),
+        "timing": {"wall_seconds": round(wall, 3), "task_seconds": round(run_s, 3), "tasks": len(tasks),
+                   "cache_hits": sum(r["cached"] for c in cells for r in c["results"].values()),
+                   "cells": len(cells), "cells_per_second": round(len(cells) / wall, 4) if wall > 0 else None},
+        "started": started, "finished": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+        "code": code, "environment": environment(), "figures": {},
+    }
+
+
+def map_data(atlas: dict[str, Any], claim_id: str):
+    """The :class:`~verify.paper.figures.AtlasMap` of one claim of an atlas document."""
+    import numpy as np
+    from verify.paper.figures import AtlasMap
+    nv, nd = atlas["grid"]["shape"]
+    status = np.full((nv, nd), "", dtype=object)
+    value = np.full((nv, nd), np.nan)
+    for c in atlas["cells"]:
+        r = c["results"].get(claim_id)
+        if r is not None:
+            status[c["i"], c["j"]] = r["status"]
+            if r.get("key_figure") is not None:
+                value[c["i"], c["j"]] = r["key_figure"]
+    info = atlas["claims"][claim_id]
+    kf = info.get("key_figure") or {}
+    return AtlasMap(claim=claim_id, title=info["title"], rho_v=tuple(atlas["grid"]["rho_v"]),
+                    rho_d=tuple(atlas["grid"]["rho_d"]), status=status, value=value,
+                    value_name=kf.get("name"), value_unit=kf.get("unit", ""),
+                    paper_point=(DEFAULTS.rho_v, DEFAULTS.rho_d), ve_fraction=atlas["grid"]["ve_fraction"],
+                    colours={str(s): s.colour for s in Status})
+
+
+def draw_maps(atlas: dict[str, Any], figure_dir: Path) -> dict[str, str]:
+    """Draw and save one status map per claim (``atlas-<id>.pdf``); returns claim id -> file name."""
+    from verify.core.io import save_figure as save
+    from verify.paper.figures import atlas_map_figure
+    out = {}
+    for cid in atlas["claims"]:
+        out[cid] = save(atlas_map_figure(map_data(atlas, cid)), Path(figure_dir), f"atlas-{cid}")
+    return out
+
+
+def write_atlas(atlas: dict[str, Any], path: Path) -> None:
+    """Write ``atlas.json`` atomically."""
+    write_json_atomic(Path(path), atlas)
+
+
+def default_workers() -> int:
+    """One worker per core."""
+    return max(1, os.cpu_count() or 1)

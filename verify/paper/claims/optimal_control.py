@@ -1,0 +1,1024 @@
+"""Checks by CasADi minimum-time optimal control (issue 4): ``partition-ocp``, ``universal-surface``, ``dispersal-surface``,
+and the corrected statements ``partition-ocp-corrected`` and ``universal-surface-corrected``.
+
+The OCP side never uses the partition or the synthesis: for each state the evader's best
+straight line is found by an outer maximization of the pursuer's minimum time, which is
+a lower bound on the game value (the evader can commit to that line, and the pursuer's best
+response to it is what the inner problem computes); the general multiple-shooting solve
+confirms the structure of the pursuer's response. A lower bound counts one way
+(:func:`classify_bound`): above the synthesis' V it refutes V, within tolerance it shows the
+evader can force V, below it says nothing either way.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from verify.paper.game import Synthesis
+from verify.paper.ocp import is_turn_tie, solve_batch, structured_min_time
+from verify.paper.params import GameParameters
+from verify.core import Context, Outcome, Status, check, key_figure
+from verify.core.cache import Cache
+from verify.paper.claims._common import variant_parameters
+
+__all__ = ["variant_parameters", "partition_label", "lower_bound", "classify_bound", "classify_first_action",
+           "classify_rows", "stratum_table", "decide_corrected", "partition_solves", "BOUND_RTOL", "BOUND_MEANING"]
+
+
+def partition_label(u1: float, u2: float) -> str:
+    """The first action named as the OCP names it."""
+    if not (math.isfinite(u1) and math.isfinite(u2)):
+        return "none"
+    if u1 == u2:
+        return "straight" if u1 > 0 else "backward"
+    return "rotate_cw" if u1 > u2 else "rotate_ccw"
+
+
+#: two rotation senses whose replies differ by at most this (relative) are tied (the solves are accurate to ~1e-8)
+#: the one cache (namespace ``ocp``): the solves partition-ocp and partition-ocp-corrected share
+_CACHE = Cache()
+TURN_TIE_TOL = 1e-6
+#: an OCP line bound and the synthesis' value agree to this (relative, ``(1 + V)``) at the states ocp-multipliers
+#: compares at (a looser screen than partition-ocp's :data:`BOUND_RTOL`: the multipliers are compared to 2e-2)
+VALUE_RTOL = 1e-4
+
+
+def _turn_tie(r: dict, partition_action: str) -> bool:
+    """Whether the OCP's first action is a tie between the two rotation senses (and the partition rotates too)."""
+    tt = r.get("turn_times")
+    if not tt or not (str(r.get("action")).startswith("rotate") and partition_action.startswith("rotate")):
+        return False
+    return is_turn_tie(tt, TURN_TIE_TOL)
+
+
+def _stratified_states(Sy: Synthesis, per: int, rng) -> list[tuple[str, float, float]]:
+    S = Sy.partition.surfaces
+    l = S.l
+    ext = max(4 * l, 2 * S.y_c)        # 4 l, or farther when the US starts beyond it (a small disc, a fast evader)
+    x, y = rng.uniform(-1, 1, (2, 40000)) * ext
+    keep = np.hypot(x, y) > 1.03 * l   # strata near the BS below are kept outside the disc the same way
+    x, y = x[keep], y[keep]
+    fam = Sy.value(x, y).family
+    out = []
+    for code, name in ((1, "I"), (3, "II"), (5, "III")):
+        idx = np.flatnonzero(fam == code)
+        for i in rng.choice(idx, size=min(per, idx.size), replace=False):
+            out.append((name, float(x[i]), float(y[i])))
+    k = max(1, per // 2)
+    sgn = lambda: (rng.choice([-1.0, 1.0]), rng.choice([-1.0, 1.0]))
+    margin = min(0.02, 0.1 * (S.usable_part_angle - S.s_c))   # the TS may be a short arc (barrier just open)
+    ts_angles = rng.uniform(S.s_c + margin, S.usable_part_angle - margin, k) if margin > 0 else []
+    for sv in ts_angles:
+        tx, ty = (float(v) for v in S.transition_surface(sv))
+        for f, name in ((0.98, "below TS"), (1.02, "above TS")):
+            a, c = sgn()
+            if math.hypot(tx * f, ty * f) > 1.01 * l:   # a TS hugging the disc (a slow evader): 0.98 of it may be inside
+                out.append((name, a * tx * f, c * ty * f))
+    for t in rng.uniform(0.2, 0.8, k):
+        bx, by = S.bup[0] + t * (S.barrier_end[0] - S.bup[0]), S.bup[1] + t * (S.barrier_end[1] - S.bup[1])
+        for f, name in ((0.98, "inside BS"), (1.02, "outside BS")):
+            a, c = sgn()
+            if math.hypot(bx * f, by * f) > 1.01 * l:
+                out.append((name, a * bx * f, c * by * f))
+    for yy in rng.uniform(S.y_c * 1.1, ext, k):
+        a, c = sgn()
+        out.append(("beside US", a * 0.03 * l, c * yy))
+    for xx in rng.uniform(1.2 * l, ext, k):
+        a, c = sgn()
+        out.append(("beside DS", a * xx, c * 0.03 * l))
+    return out
+
+
+#: a line bound ``L`` and the synthesis' ``V`` are told apart beyond ``BOUND_RTOL (1 + V)`` (see :func:`classify_bound`)
+BOUND_RTOL = 1e-5
+#: the unstructured (60-interval) reply and the rotate-then-straight one agree to this (relative): the multiple
+#: shooting grid places the switch only to one interval
+GENERAL_RTOL = 2e-3
+
+#: what each class of :func:`classify_bound` says about the synthesis' V, the paper's value
+BOUND_MEANING = {
+    "above": ("the evader's committed line forces a capture later than V against the pursuer's best reply: the value is "
+              "at least L > V, so V is not the value (counts against the synthesis)"),
+    "within": ("the evader's best line forces V (to the tolerance): the value is at least V, so V is attained from below "
+               "(a lower-bound match; that the pursuer can also hold the evader to V is not tested by this method)"),
+    "below": ("consistent, not confirmed: the evader's best committed line forces less than V, so the line is not the "
+              "evader's optimal play there and this method bounds the value neither at V nor above it"),
+    "undecided": "no finite bound (no reply found) or no synthesis value: neither confirms nor refutes",
+}
+
+#: the classes of :func:`classify_first_action` that neither confirm nor refute the partition's first action
+NEUTRAL_ACTIONS = ("turn tie", "other turn against a sub-optimal line")
+
+
+def lower_bound(row: dict) -> float:
+    """The evader's line bound at one solved state: the smaller of the rotate-then-straight reply and the converged
+    unstructured reply (both are pursuer plays against the same committed line; the value is at least the best reply)."""
+    L = float(row["ocp_value"])
+    g = row.get("general_T")
+    if row.get("general_converged") and g is not None and math.isfinite(g):
+        L = min(L, float(g))
+    return L
+
+
+def classify_bound(L: float, V: float, rtol: float = BOUND_RTOL) -> str:
+    """Compare a lower bound ``L`` on the game value (the evader's best committed straight line against the pursuer's
+    best reply, Sec. 4.4's adjoint: the evader's optimal motion is a straight line) with the synthesis' ``V``.
+
+    Returns ``"above"`` (``L > V + tol``: V is not the value), ``"within"`` (``|L - V| <= tol``: the line forces V),
+    ``"below"`` (``L < V - tol``: consistent with V, not a confirmation) or ``"undecided"`` (a side not finite), with
+    ``tol = rtol (1 + |V|)`` (:data:`BOUND_MEANING`). A bound below the synthesis never counts against it.
+    """
+    if not (math.isfinite(L) and math.isfinite(V)):
+        return "undecided"
+    tol = rtol * (1 + abs(V))
+    return "above" if L > V + tol else "below" if L < V - tol else "within"
+
+
+def first_action_rule_control() -> dict:
+    """The negative and positive controls of the first-action rules (issue 15): :func:`verify.paper.ocp.is_turn_tie` and
+    :func:`classify_first_action` on known cases, before partition-ocp judges its states by them (a rule that called
+    every rotation a tie would hide every disagreement). Raises :class:`~verify.paper.certify.NegativeControlError`."""
+    from verify.prover.arb import NegativeControlError
+    cases = [("equal senses, both beat straight: a tie", is_turn_tie((2.0, 2.0, 3.0), TURN_TIE_TOL), True),
+             ("one sense strictly better: no tie", is_turn_tie((2.0, 2.5, 3.0), TURN_TIE_TOL), False),
+             ("equal senses, neither beats straight: no tie", is_turn_tie((2.0, 2.0, 2.0), TURN_TIE_TOL), False),
+             ("opposite rotations, no tie, line within V: disagree",
+              classify_first_action("rotate cw", "rotate ccw", False, "within"), "disagree"),
+             ("opposite rotations at a tie: turn tie", classify_first_action("rotate cw", "rotate ccw", True, "within"),
+              "turn tie"),
+             ("straight against a rotation: disagree", classify_first_action("straight", "rotate cw", True, "below"),
+              "disagree")]
+    wrong = [f"{name}: {got!r}" for name, got, want in cases if got != want]
+    if wrong:
+        raise NegativeControlError("the first-action rules' control failed: " + "; ".join(wrong))
+    return {"cases": [name for name, _, _ in cases], "passed": True}
+
+
+def classify_first_action(partition_action: str, ocp_action: str, turn_tie: bool, bound_class: str) -> str:
+    """The OCP's first pursuer action (its best reply to the evader's committed line) against the partition's (Table 1).
+
+    ``"agree"``; ``"turn tie"`` (both rotate, opposite senses, and the OCP's two senses give the same time to
+    :data:`TURN_TIE_TOL`: the OCP prefers neither); ``"other turn against a sub-optimal line"`` (both rotate, opposite
+    senses, at a state whose line bound lies below V: a pursuer that knows the evader's committed line, which is not
+    the evader's optimal play there, turns toward the side that line goes, which the game's pursuer cannot know);
+    ``"disagree"`` otherwise. The two middle classes neither confirm nor refute (:data:`NEUTRAL_ACTIONS`).
+    """
+    if partition_action == ocp_action or (ocp_action == "captured" and partition_action == "none"):
+        return "agree"   # (both see the state inside the capture disc)
+    if str(partition_action).startswith("rotate") and str(ocp_action).startswith("rotate"):
+        if turn_tie:
+            return "turn tie"
+        if bound_class == "below":
+            return "other turn against a sub-optimal line"
+    return "disagree"
+
+
+def classify_rows(rows: list[dict], rtol: float = BOUND_RTOL) -> list[dict]:
+    """Each solved row with its signed gap ``gap = L - V`` (:func:`lower_bound`), its :func:`classify_bound` class and
+    its :func:`classify_first_action` class (new dicts; the inputs are not changed)."""
+    out = []
+    for r in rows:
+        L, V = lower_bound(r), float(r["synthesis_value"])
+        cls = classify_bound(L, V, rtol)
+        out.append({**r, "lower_bound": L, "gap": L - V if math.isfinite(L) and math.isfinite(V) else None,
+                    "bound": cls,
+                    "action_class": classify_first_action(r["partition_action"], r["ocp_action"], bool(r.get("turn_tie")), cls)})
+    return out
+
+
+def stratum_table(rows: list[dict]) -> dict[str, dict]:
+    """Per stratum of classified rows (:func:`classify_rows`): counts of the bound classes, the signed gaps
+    ``L - V`` (min, max), and the first-action classes."""
+    out: dict[str, dict] = {}
+    for r in rows:
+        s = out.setdefault(r["stratum"], {"n": 0, "above": 0, "within": 0, "below": 0, "undecided": 0,
+                                          "min_gap": math.inf, "max_gap": -math.inf, "first_action": {}})
+        s["n"] += 1
+        s[r["bound"]] += 1
+        if r["gap"] is not None:
+            s["min_gap"], s["max_gap"] = min(s["min_gap"], r["gap"]), max(s["max_gap"], r["gap"])
+        s["first_action"][r["action_class"]] = s["first_action"].get(r["action_class"], 0) + 1
+    for s in out.values():
+        if not math.isfinite(s["min_gap"]):
+            s["min_gap"] = s["max_gap"] = None
+    return out
+
+
+def _fmt_table(table: dict[str, dict], strata=None) -> str:
+    """One line per stratum: ``name: above/within/below of n, L - V in [min, max]``."""
+    parts = []
+    for k, s in table.items():
+        if strata is not None and k not in strata:
+            continue
+        rng = (f"L - V in [{s['min_gap']:+.2g}, {s['max_gap']:+.2g}]" if s["min_gap"] is not None else "no finite gap")
+        parts.append(f"{k}: {s['above']} above / {s['within']} within / {s['below']} below of {s['n']}, {rng}")
+    return "; ".join(parts)
+
+
+#: intervals of the unstructured solve (:func:`~verify.paper.ocp.solve_batch` uses 60)
+GENERAL_N = 60
+
+
+def _short_rotation_sense(r: dict) -> bool:
+    """Where the structured reply rotates for less than one interval of the unstructured grid (``t1 < T/N``), that
+    grid can only blend the rotation into its first interval's drive, so its first action reads as straight; the
+    first interval's turning sense (the sign of ``u1 - u2``, clockwise if positive) is what it resolves. True if that
+    sense is the OCP's rotation."""
+    ph, u0 = r.get("phases"), r.get("general_u0")
+    if not (ph and u0 and str(r["ocp_action"]).startswith("rotate") and r["general_action"] in ("straight", "backward")):
+        return False
+    if not (0 < ph[0] < r["ocp_value"] / GENERAL_N):
+        return False
+    turn = u0[0] - u0[1]
+    return turn > 0 if r["ocp_action"] == "rotate_cw" else turn < 0
+
+
+def _structure_confirmed(r: dict) -> bool:
+    """The unstructured reply confirms rotate-then-straight at a row: at most one switch, the same first action (either
+    rotation where the OCP's senses tie; the same turning sense of the first interval where the rotation is shorter
+    than one interval, :func:`_short_rotation_sense`) and the same time to :data:`GENERAL_RTOL`."""
+    return bool(r.get("general_converged")) and (
+        (r["general_action"] == r["ocp_action"] or (r.get("turn_tie") and str(r["general_action"]).startswith("rotate"))
+         or _short_rotation_sense(r))
+        and (r.get("general_switches") or 0) <= 1
+        and abs(r["general_T"] - r["ocp_value"]) <= GENERAL_RTOL * (1 + r["ocp_value"]))
+
+
+def _compute_solves(params: GameParameters, per: int, more: bool, seed: int, jobs: int, variants: bool = True) -> dict:
+    """The OCP solves of ``partition-ocp``: stratified states of :func:`variant_parameters`, each solved by
+    :func:`~verify.paper.ocp.solve_batch` (the evader's best line, the structured and the general reply), IPOPT's own outer
+    maximization at the first state of every stratum, and the partition's action and the synthesis' V at each.
+
+    Returns plain data: ``{"parameter_sets", "rows", "confirm"}`` (rows unclassified: see :func:`classify_rows`).
+    """
+    rng = np.random.default_rng(seed + 4)
+    params_sets = variant_parameters(params, more=more) if variants else [params]
+    rows, confirm = [], []
+    for k, p in enumerate(params_sets):
+        Sy = Synthesis.from_params(p)   # built once per parameter set: its tables take seconds
+        states = _stratified_states(Sy, per, rng)
+        res = solve_batch(p, [(a, c) for _, a, c in states], p.Ve_max, jobs=jobs)
+        # the outer maximization ran solver-free (closed-form scan); IPOPT's own outer maximization confirms it
+        # at the first state of every stratum
+        first_of: dict[str, int] = {}
+        for i, (name, _, _) in enumerate(states):
+            first_of.setdefault(name, i)
+        first = list(first_of.values())
+        conf = solve_batch(p, [states[i][1:] for i in first], p.Ve_max, jobs=jobs, general=False, outer="ipopt")
+        for i, r in zip(first, conf):
+            confirm.append({"params": k, "stratum": states[i][0], "x": states[i][1], "y": states[i][2],
+                            "scan_value": res[i]["value"], "ipopt_value": r["value"],
+                            "scan_minus_ipopt": res[i]["value"] - r["value"]})
+        part = Sy.partition
+        xs = np.array([a for _, a, _ in states])
+        ys = np.array([c for _, _, c in states])
+        cl, F = part.classify(xs, ys), Sy.value(xs, ys)
+        for (stratum, a, c), r, u1, u2, V in zip(states, res, cl.u1, cl.u2, F.V):
+            act = partition_label(float(u1), float(u2))
+            rows.append({"params": k, "stratum": stratum, "x": a, "y": c, "alpha": r["alpha"], "partition_action": act,
+                         "ocp_action": r["action"], "ocp_value": r["value"], "synthesis_value": float(V),
+                         "general_action": r.get("general_action"), "general_T": r.get("general_T"),
+                         "general_switches": r.get("general_switches"), "general_converged": r.get("general_converged"),
+                         "general_status": r.get("general_status"), "general_u0": r.get("general_u0"),
+                         "phases": r.get("phases"),
+                         "turn_times": r.get("turn_times"), "turn_tie": _turn_tie(r, act)})
+    return {"parameter_sets": [q.to_dict() for q in params_sets], "rows": rows, "confirm": confirm}
+
+
+def partition_solves(ctx: Context) -> dict:
+    """:func:`_compute_solves` at the run's parameters, depth and seed, shared by ``partition-ocp`` and
+    ``partition-ocp-corrected`` through the one cache (:class:`verify.core.cache.Cache`, namespace ``ocp``).
+
+    The two claims run in different worker processes (``verify.core.runner``), so an in-process cache would not reach
+    the second; the solves (about 40 s) are written once, keyed by the parameters, the depth's sample counts, the
+    seed, the code they run (this module and everything it imports) and the package versions, so a change of any of
+    them solves afresh; a lock keeps two processes from solving the same set twice. The answers do not depend on
+    ``jobs`` (:func:`~verify.paper.ocp.solve_batch` cuts its warm-start chains the same way for any).
+    """
+    per = ctx.samples(18, 2, 36)  # >= 300 states over three parameter sets by default (issue 4), ~1000 over five when thorough
+    more = ctx.pick(False, thorough=True)
+    key = _CACHE.key("ocp", {"params": ctx.params.to_dict(), "per": per, "more": more, "seed": ctx.seed,
+                             **({} if ctx.variants else {"variants": False})},
+                     code=(__name__,), packages=("numpy", "scipy", "casadi"))
+    with _CACHE.lock("ocp", [key]):
+        data = _CACHE.get_json("ocp", key, valid=lambda d: isinstance(d, dict) and {"rows", "confirm"} <= set(d))
+        if data is not None:
+            return {**data, "from_cache": True}
+        data = _compute_solves(ctx.params, per, more, ctx.seed, ctx.jobs, ctx.variants)
+        _CACHE.put_json("ocp", key, data)   # inf and nan as JSON's Infinity/NaN: read back exactly
+        return {**data, "from_cache": False}
+
+
+def _outer_check(confirm: list[dict]) -> tuple[dict, list[dict]]:
+    """The scan's outer maximization against IPOPT's at the confirmation states: evidence and the states where the
+    scan found a worse line (beyond 1e-6 (1 + V): the two refinements' tolerances, the maximum being flat)."""
+    short = [c for c in confirm if c["scan_minus_ipopt"] < -1e-6 * (1 + c["ipopt_value"])]
+    return {"method": ("solver-free closed-form scan over 144 headings and 2001 rotation times with bounded refinements "
+                       "(ocp.best_straight_line), IPOPT solving the pursuer's reply to the line found; value = the smaller "
+                       "reply. Confirmed by IPOPT's own outer maximization (72 headings, each an IPOPT solve) at the first "
+                       "state of every stratum"),
+            "confirmed_states": len(confirm), "scan_below_ipopt": len(short),
+            "largest_abs_difference": max((abs(c["scan_minus_ipopt"]) for c in confirm), default=None),
+            "states": confirm}, short
+
+
+#: what the capture-time tolerance covers, stated in the evidence of both partition claims
+TOLERANCE_NOTE = (
+    f"L and V are told apart beyond {BOUND_RTOL:g} (1 + V). The pursuer's replies are solved to ~1e-9 (IPOPT tol 1e-10; "
+    "the closed-form reply refined to 1e-12 in the rotation time); the synthesis inverts its characteristics to a "
+    "residual of 1e-9 (1 + |X|); the evader's heading is located by a bounded search to about sqrt(eps)|alpha| + 1e-10 "
+    "(~5e-8 rad), which at a kinked maximum (the line where two pursuer replies cross) costs up to |dT/dalpha| x 5e-8, "
+    "below 1e-6 here; the scan and IPOPT's own outer maximization agree to the largest difference reported. A missed "
+    "heading only lowers L (any committed line is a lower bound), so the tolerance matters for 'within', never for "
+    "'above': L is a lower bound up to the optimality of the pursuer's reply, which the unstructured multiple-shooting "
+    "solve checks (L is the smaller of the two replies).")
+
+
+def _bound_erratum(out: Outcome, rows: list[dict], parameter_sets: list[dict], claim: str | None = None) -> dict:
+    """The ``false`` erratum of ``partition-ocp``'s capture time: the state where the evader's line exceeds V most."""
+    above = [r for r in rows if r["bound"] == "above"]
+    paper = [r for r in above if r["params"] == 0]   # the paper's own parameters first: where it uses the claim
+    w = max(paper or above, key=lambda r: r["gap"])
+    q = parameter_sets[w["params"]]
+    witness = {"parameters": {k: q[k] for k in ("l", "b", "Vp_max", "Ve_max", "Ve")}, "stratum": w["stratum"],
+               "x": w["x"], "y": w["y"], "evader_heading_alpha_rad": w.get("alpha"), "lower_bound_L": w["lower_bound"],
+               "synthesis_V": w["synthesis_value"], "L_minus_V": w["gap"], "pursuer_reply": w["ocp_action"],
+               "structured_reply_T": w["ocp_value"], "general_reply_T": w.get("general_T")}
+    strata = sorted({r["stratum"] for r in above})
+    out.erratum(
+        kind="false", location="Sec. 4.2-4.3, Table 1 (Region III, US)",
+        printed=("the time-optimal play of the partition (in Region III rotate in place until aligned, then straight, with "
+                 "the evader fleeing along the axis) gives the capture time, the same as minimum-time optimal control"),
+        derived=(f"in {', '.join(strata)} an evader committed to one straight line forces a later capture than the "
+                 f"synthesis of that play: at ({w['x']:.6g}, {w['y']:.6g}) with b = {q['b']:g}, Ve_max = {q['Ve_max']:g} "
+                 f"(l = {q['l']:g}, Vp = {q['Vp_max']:g}) the line bound is {w['lower_bound']:.6g} > V = "
+                 f"{w['synthesis_value']:.6g} (by {w['gap']:.3g})"),
+        detail=("CasADi/IPOPT minimum-time replies of the pursuer (rotate-then-straight, and an unstructured 60-interval "
+                "multiple-shooting solve that found no better reply) to an evader committed to its best straight line "
+                "(heading alpha, clockwise from the pursuer's initial heading); since the evader can commit to that "
+                "line, the value is at least the smaller reply, above the synthesis's V"),
+        witness=witness, **({"claim": claim} if claim else {}))
+    return witness
+
+
+@check("partition-ocp")
+def partition_ocp(ctx: Context) -> Outcome:
+    """First pursuer action and capture time: CasADi minimum-time play against the partition and the synthesis.
+
+    The OCP value at a state is the evader's best committed straight line against the pursuer's best reply: a LOWER
+    bound on the game value. It counts against the synthesis only where it exceeds V (:func:`classify_bound`); a bound
+    below V is consistent with it and confirms nothing. ``reply-bound-witness`` re-proves the largest excesses in Arb
+    (:func:`_partition_reply_bound`).
+    """
+    out = Outcome()
+    out.evidence.setdefault("negative_controls", {})["first-action-rules"] = first_action_rule_control()
+    data = partition_solves(ctx)
+    rows = classify_rows(data["rows"])
+    table = stratum_table(rows)
+    n = len(rows)
+    outer, scan_short = _outer_check(data["confirm"])
+    out.evidence.update({
+        "states": n, "parameter_sets": data["parameter_sets"], "by_stratum": table,
+        "bound_classes": BOUND_MEANING, "tolerance": TOLERANCE_NOTE, "outer_maximization": outer,
+        "solves_from_cache": data.get("from_cache", False),
+        "gap_sign": "gap = L - V, L the evader's line bound (a lower bound on the value), V the synthesis",
+        "tie_rule": (f"the OCP's two rotation senses give the same time to {TURN_TIE_TOL:g} (1 + T) against the evader's "
+                     "line (ocp.reply_by_turn_sense; the solves are accurate to ~1e-8): the OCP prefers neither, so a "
+                     "partition action of the other rotation is a tie, and so is a general solve's"),
+        "rows_by_state": [{k: r[k] for k in ("params", "stratum", "x", "y", "partition_action", "ocp_action", "general_action",
+                                             "lower_bound", "synthesis_value", "gap", "bound", "action_class")} for r in rows],
+    })
+    # first action
+    acts = {c: [r for r in rows if r["action_class"] == c] for c in ("agree", "disagree") + NEUTRAL_ACTIONS}
+    bad = acts["disagree"]
+    out.evidence["first_action_disagreements"] = bad[:10]
+    out.evidence["first_action_neutral_examples"] = [r for c in NEUTRAL_ACTIONS for r in acts[c][:3]]
+    neutral = "; ".join(f"{len(acts[c])} {c} (in {sorted({r['stratum'] for r in acts[c]})})" for c in NEUTRAL_ACTIONS if acts[c])
+    decided = n - sum(len(acts[c]) for c in NEUTRAL_ACTIONS)
+    if bad:
+        w = bad[0]
+        out.erratum(kind="false", location="Table 1",
+                    printed="the partition's first pursuer action is the minimum-time one",
+                    derived=(f"at ({w['x']:.6g}, {w['y']:.6g}) (parameter set {w['params']}) the OCP's best reply to the "
+                             f"evader's best line starts with {w['ocp_action']}, the partition with {w['partition_action']}, "
+                             "and the OCP's two turns do not tie"),
+                    detail="CasADi rotate-then-straight and unstructured replies to the evader's best committed line",
+                    witness={**{k: w.get(k) for k in ("x", "y", "stratum", "partition_action", "ocp_action",
+                                                      "general_action", "turn_times", "lower_bound", "synthesis_value")},
+                             "parameters": data["parameter_sets"][w["params"]]})
+    out.method("first-action", Status.VERIFIED if not bad and acts["agree"] else Status.REFUTED if bad else Status.FAILED,
+               f"{len(acts['agree'])} of {decided} decided states: the OCP's first pursuer action (its best reply to the "
+               f"evader's best line) equals the partition's" + (f"; {len(bad)} disagree, in {sorted({r['stratum'] for r in bad})}"
+                                                                 if bad else "")
+               + (f"; neither confirming nor refuting: {neutral} (a tie of the OCP's two rotation senses to "
+                  f"{TURN_TIE_TOL:g} (1 + T), or the other turn of a pursuer that knows a committed line that forces less "
+                  "than V)" if neutral else ""))
+    # capture time: a lower bound counts one way
+    above = [r for r in rows if r["bound"] == "above"]
+    within = [r for r in rows if r["bound"] == "within"]
+    below = [r for r in rows if r["bound"] == "below"]
+    out.evidence["capture_time_above"] = sorted(above, key=lambda r: -r["gap"])[:10]
+    out.evidence["capture_time_below_examples"] = sorted(below, key=lambda r: r["gap"])[:5]
+    summary = (f"{len(above)} above V, {len(within)} within, {len(below)} below (consistent, not confirmed) of {n} states "
+               f"(tolerance {BOUND_RTOL:g} (1 + V)); signed gaps L - V by stratum: {_fmt_table(table)}; the solver-free "
+               f"outer maximization agrees with IPOPT's at {len(data['confirm']) - len(scan_short)} of "
+               f"{len(data['confirm'])} sampled states")
+    if above:
+        w = _bound_erratum(out, rows, data["parameter_sets"])
+        out.method("capture-time", Status.REFUTED,
+                   f"the synthesis' V is not the value where the evader's committed line forces later capture: {summary}; "
+                   f"worst at ({w['x']:.4g}, {w['y']:.4g}) in {w['stratum']}: L = {w['lower_bound_L']:.6g} > V = "
+                   f"{w['synthesis_V']:.6g}")
+    elif scan_short or below or any(r["bound"] == "undecided" for r in rows):
+        out.method("capture-time", Status.FAILED,
+                   f"undecided: no bound above V, but V is not attained at every state: {summary}"
+                   + (" (the scan found a worse line than IPOPT)" if scan_short else ""))
+    else:
+        out.method("capture-time", Status.VERIFIED, f"the evader's best line forces V at every state: {summary}")
+    _partition_reply_bound(out, rows, data["parameter_sets"], ctx)
+    out.figures.append(_trajectories_figure(ctx))
+    gen_ok = [r for r in rows if r["general_converged"]]
+    unconf = [r for r in gen_ok if not _structure_confirmed(r)]
+    better = [r for r in unconf if r["general_T"] < r["ocp_value"] - GENERAL_RTOL * (1 + r["ocp_value"])]
+    out.evidence["general_not_confirming"] = [
+        {k: r.get(k) for k in ("params", "stratum", "x", "y", "ocp_action", "general_action", "general_switches",
+                               "ocp_value", "general_T", "general_status", "turn_tie", "turn_times")} for r in unconf]
+    short = [r for r in gen_ok if _structure_confirmed(r) and _short_rotation_sense(r)]
+    out.method("general-confirms-structure",
+               Status.VERIFIED if gen_ok and len(gen_ok) == n and not unconf else Status.FAILED,
+               f"the multiple-shooting solve (60 intervals, no assumed structure) converged at {len(gen_ok)} of {n} states and "
+               f"confirmed rotate-then-straight (at most one switch, same first action or either rotation where the OCP "
+               f"ties, same time to {GENERAL_RTOL:g}) at {len(gen_ok) - len(unconf)}"
+               + (f" ({len(short)} of them where the structured rotation lasts less than one of the {GENERAL_N} intervals "
+                  f"(t1 < T/{GENERAL_N}): there the grid blends it into the first interval, read as straight, whose turning "
+                  f"sense u1 - u2 is the OCP's)" if short else "")
+               + (f"; not at {len(unconf)} (listed under general_not_confirming), of which {len(better)} with a shorter "
+                  "time than the structured reply" if unconf else ""))
+    return out
+
+
+def _parameter_set(ctx: Context, parameter_sets: list[dict], k: int) -> GameParameters:
+    """The ``k``-th parameter set of the solves (:func:`variant_parameters`, stored by ``to_dict``): the run's own for
+    ``k = 0``, else rebuilt with its ``q1`` (a default ``q1`` may lie inside a scaled capture disc)."""
+    if k == 0:
+        return ctx.params
+    q = parameter_sets[k]
+    return GameParameters(**{f: q[f] for f in ("l", "b", "Vp_max", "Ve_max", "Ve")}, q1=tuple(q["q1"]))
+
+
+def _partition_reply_bound(out: Outcome, rows: list[dict], parameter_sets: list[dict], ctx: Context) -> None:
+    """``reply-bound-witness`` of ``partition-ocp``: the states where the OCP's line bound exceeds the synthesis' V,
+    re-proven in Arb (:mod:`verify.paper.certify.reply`), the erratum's witness first (the largest gap at the first
+    parameter set with one). V is enclosed from its closed form (:func:`~verify.paper.certify.reply.synthesis_value_enclosure`:
+    exact on the US, Krawczyk in Region III); a state of another family is undecided, and the next is tried."""
+    import time
+    from verify.paper.certify.reply import record_witness_method, synthesis_value_enclosure, witness_method
+    t0 = time.perf_counter()
+    above = [r for r in rows if r["bound"] == "above"]
+    if not above:
+        out.method("reply-bound-witness", *record_witness_method(out, witness_method(ctx.params, [])))
+        return
+    k = 0 if any(r["params"] == 0 for r in above) else min(r["params"] for r in above)
+    p = _parameter_set(ctx, parameter_sets, k)
+    ex = p.exact()
+    Sy = Synthesis.from_params(p)   # built by the solves already unless they came from the file cache
+    cands = []
+    for r in sorted((r for r in above if r["params"] == k), key=lambda r: -r["gap"])[: ctx.samples(4, 2, 12)]:
+        enc = synthesis_value_enclosure(Sy, ex, r["x"], r["y"])
+        cands.append({"state": (r["x"], r["y"]), "alpha": r["alpha"], "speed": p.Ve_max, "ocp_bound": r["lower_bound"],
+                      "claimed": enc["value"], "claimed_label": enc["how"], "reason": enc["reason"]})
+    w = witness_method(p, cands, max_boxes=ctx.samples(20_000, 5_000, 100_000))
+    out.method("reply-bound-witness", *record_witness_method(
+        out, w, {"parameter_set": k, "seconds_in_all": round(time.perf_counter() - t0, 4)}))
+
+
+#: strata of partition-ocp-corrected's three parts: agreement, the evader forcing later capture, neither
+AGREEMENT_STRATA = ("I", "II", "below TS", "above TS", "inside BS", "outside BS")
+LATER_STRATA = ("III", "beside US")
+NEITHER_STRATA = ("beside DS",)
+
+
+def decide_corrected(rows: list[dict], confirm: list[dict]) -> list[tuple[str, Status, str]]:
+    """The verdicts of ``partition-ocp-corrected`` from classified rows (:func:`classify_rows`) and the outer
+    maximization's confirmation states: ``[(method, status, detail), ...]``.
+
+    * ``agreement``: in :data:`AGREEMENT_STRATA` the evader's best line forces the synthesis' V (``within``) at every
+      state where the pursuer's two rotation senses do not tie against it; at a tie (the line at the crossing of the
+      two turns) it may lie below V; and no state of these strata or of :data:`NEITHER_STRATA` lies above V.
+    * ``later-capture``: in :data:`LATER_STRATA` the line forces a later capture than V (``above``) at every state.
+    * ``first-action``: no first-action class ``disagree`` in any stratum.
+
+    A part that its evidence does not support is ``failed``, with the states that break it; an outer maximization
+    that found a worse line than IPOPT's makes ``agreement`` undecided (a missed heading lowers L). A line bound above
+    V in the agreement strata or beside the DS refutes ``agreement``: the value exceeds V where (a) says it does not.
+    """
+    _, short = _outer_check(confirm)
+    out = []
+    agree = [r for r in rows if r["stratum"] in AGREEMENT_STRATA]
+    side = [r for r in rows if r["stratum"] in NEITHER_STRATA]
+    later = [r for r in rows if r["stratum"] in LATER_STRATA]
+    table = stratum_table(rows)
+    untied_off = [r for r in agree if not r.get("turn_tie") and r["bound"] != "within"]
+    tied = [r for r in agree if r.get("turn_tie")]
+    tied_below = [r for r in tied if r["bound"] == "below"]
+    over = [r for r in agree + side if r["bound"] == "above"]
+    ok = bool(agree) and not untied_off and not over and not short
+    w = lambda rs: ", ".join(f"({r['x']:.4g}, {r['y']:.4g}) set {r['params']} {r['stratum']}: L - V = {r['gap']:+.3g}"
+                             for r in rs[:4])
+    detail = (f"{len(agree) - len(tied)} states of {', '.join(AGREEMENT_STRATA)} without a turn tie: the line forces V "
+              f"(within {BOUND_RTOL:g} (1 + V)) at {len(agree) - len(tied) - len(untied_off)}; {len(tied)} at a tie of the "
+              f"two turns ({len(tied_below)} of them below V: consistent, not confirmed); no state of these strata or "
+              f"beside the DS above V: {not over}; by stratum {_fmt_table(table, AGREEMENT_STRATA + NEITHER_STRATA)}")
+    if untied_off:
+        detail += f"; not within V without a tie: {w(untied_off)}"
+    if over:
+        detail += f"; above V: {w(over)}"
+    if short:
+        detail += f"; undecided: the scan found a worse line than IPOPT at {len(short)} confirmation state(s)"
+    # a line bound above V where the statement says none is, is a counterexample (a lower bound counts that way);
+    # one below V only leaves the agreement unconfirmed
+    out.append(("agreement", Status.REFUTED if over else Status.VERIFIED if ok else Status.FAILED, detail))
+    not_above = [r for r in later if r["bound"] != "above"]
+    gaps = [r["gap"] for r in later if r["bound"] == "above"]
+    detail = (f"{len(later) - len(not_above)} of {len(later)} states of {', '.join(LATER_STRATA)}: the evader's best line "
+              f"forces a later capture than V (so the value exceeds V there by at least L - V"
+              + (f", from {min(gaps):.3g} to {max(gaps):.3g}" if gaps else "") + f"); {_fmt_table(table, LATER_STRATA)}")
+    if not_above:
+        detail += f"; not above V: {w(not_above)}"
+    out.append(("later-capture", Status.VERIFIED if later and not not_above else Status.FAILED, detail))
+    bad = [r for r in rows if r["action_class"] == "disagree"]
+    neutral = sum(r["action_class"] in NEUTRAL_ACTIONS for r in rows)
+    detail = (f"{sum(r['action_class'] == 'agree' for r in rows)} of {len(rows) - neutral} decided states in every stratum: "
+              f"the OCP's first action against the evader's best line equals the partition's; {neutral} neither (tied "
+              "turns, or the other turn against a line below V)" + (f"; disagree: {w(bad)}" if bad else ""))
+    out.append(("first-action", Status.VERIFIED if rows and not bad else Status.FAILED, detail))
+    return out
+
+
+@check("partition-ocp-corrected")
+def partition_ocp_corrected(ctx: Context) -> Outcome:
+    """What the minimum-time OCP supports of the partition's play and the synthesis' V, stratum by stratum: the same
+    solves as ``partition-ocp`` (:func:`partition_solves`, read from its file cache when that claim ran first).
+    ``later-capture-certificate`` proves part (b) in Arb (:func:`_later_capture_certificate`)."""
+    out = Outcome()
+    data = partition_solves(ctx)
+    rows = classify_rows(data["rows"])
+    outer, _ = _outer_check(data["confirm"])
+    decided = {name: (status, detail) for name, status, detail in decide_corrected(rows, data["confirm"])}
+    out.method("agreement", *decided["agreement"])
+    out.method("later-capture", *decided["later-capture"])
+    out.method("first-action", *decided["first-action"])
+    _later_capture_certificate(out, rows, data["parameter_sets"], ctx)
+    out.evidence.update({
+        "states": len(rows), "parameter_sets": data["parameter_sets"], "by_stratum": stratum_table(rows),
+        "strata": {"agreement": AGREEMENT_STRATA, "later_capture": LATER_STRATA, "neither": NEITHER_STRATA},
+        "bound_classes": BOUND_MEANING, "tolerance": TOLERANCE_NOTE, "outer_maximization": outer,
+        "solves_from_cache": data.get("from_cache", False),
+        "gap_sign": "gap = L - V, L the evader's line bound (a lower bound on the value), V the synthesis"})
+    return out
+
+
+def _later_capture_certificate(out: Outcome, rows: list[dict], parameter_sets: list[dict], ctx: Context) -> None:
+    """``later-capture-certificate``: part (b) of ``partition-ocp-corrected`` in Arb. At every sampled state of
+    :data:`LATER_STRATA` (of every parameter set) the synthesis' V is enclosed from its Region III closed form
+    (:func:`~verify.paper.certify.reply.value_enclosure_from_float`: Krawczyk, identified with the synthesis by its float
+    value, read from the solves' file cache without building the synthesis' tables) and every pursuer control is
+    proven to capture the evader on the OCP's line (rounded to an exact one) strictly after a rational above that
+    enclosure, so ``V < value``; and after ``T_lb = L - SLACK (1 + L)`` (1e-5, :data:`BOUND_RTOL`) where the bound
+    is tight. A state whose V
+    cannot be enclosed is undecided, named, and the method fails."""
+    import time
+    from verify.prover.arb import dyadic_above
+    from verify.paper.certify.reply import SLACK, lower_bound_method, record_lower_bound_method, value_enclosure_from_float
+    t0 = time.perf_counter()
+    later = [r for r in rows if r["stratum"] in LATER_STRATA]
+    params = {k: _parameter_set(ctx, parameter_sets, k) for k in range(len(parameter_sets))}
+    cands, enclosures = [], {"enclosed": 0, "not_enclosed": []}
+    for r in later:
+        p = params[r["params"]]
+        ex = p.exact()
+        lab = f"set {r['params']} {r['stratum']} ({r['x']:.4g}, {r['y']:.4g})"
+        try:
+            enc = value_enclosure_from_float(ex, ex["Ve_max"], r["x"], r["y"], r["synthesis_value"], family="III")
+        except (ArithmeticError, ValueError, NotImplementedError) as exc:   # not set up here: undecided, said so
+            enc = {"value": None, "reason": f"{type(exc).__name__}: {exc}"}
+        thr = None
+        if enc["value"] is not None:
+            try:
+                thr = dyadic_above(enc["value"], 40)
+            except ArithmeticError as exc:
+                enc["reason"] = f"{type(exc).__name__}: {exc}"
+        if thr is None:
+            enclosures["not_enclosed"].append({"label": lab, "reason": enc["reason"]})
+        else:
+            enclosures["enclosed"] += 1
+        alpha = r.get("alpha")
+        ok_line = alpha is not None and math.isfinite(alpha) and math.isfinite(r["lower_bound"])
+        cands.append({"state": (r["x"], r["y"]), "alpha": alpha if ok_line else 0.0, "speed": p.Ve_max,
+                      "threshold": thr if ok_line else None,
+                      "reason": enc["reason"] if thr is None else "no finite OCP line at this state",
+                      "threshold_label": "V (a rational above its Arb enclosure)", "line_bound": r["lower_bound"],
+                      "params": r["params"], "label": lab})
+    w = lower_bound_method(lambda c: params[c["params"]], cands, what="the synthesis' V", slack=SLACK,
+                           max_boxes=ctx.samples(50_000, 20_000, 200_000), method="later-capture-certificate",
+                           skip_reason=f"no sampled state in {', '.join(LATER_STRATA)}: nothing to certify")
+    if cands:
+        ne = enclosures["not_enclosed"]
+        w["detail"] += (f"; V enclosed at {enclosures['enclosed']} of {len(cands)} states of {', '.join(LATER_STRATA)} "
+                        f"over {len(parameter_sets)} parameter set(s)"
+                        + (f", not at {len(ne)} (" + "; ".join(f"{e['label']}: {e['reason']}" for e in ne[:4])
+                           + (" ..." if len(ne) > 4 else "") + ")" if ne else ""))
+    out.method("later-capture-certificate", *record_lower_bound_method(
+        out, w, "later_capture_certificate", {"seconds_in_all": round(time.perf_counter() - t0, 4), "enclosures": enclosures}))
+
+
+def _trajectories_figure(ctx: Context) -> str:
+    """A few general (unstructured) OCP solutions against the evader's best line, mapped to the reduced space."""
+    from verify.paper.figures import OcpTrajectories, ocp_trajectories_figure
+    from verify.paper.ocp import best_straight_line, general_min_time
+    p = ctx.params
+    trajs = []
+    for x0, y0 in [(0.4, 1.4), (2.5, 1.0), (1.5, -2.0), (-3.0, 0.5), (0.3, 3.2), (-1.2, -1.4)][: ctx.samples(6, 2)]:
+        x0, y0 = x0 * p.l, y0 * p.l          # in units of l: outside the disc at every scale
+        _, alpha = best_straight_line(p, x0, y0, p.Ve_max)
+        g = general_min_time(p, x0, y0, alpha, p.Ve_max, N=60)
+        if not g.converged or g.times is None:
+            continue
+        t = g.times
+        E = np.array([x0, y0])[:, None] + p.Ve_max * t[None, :] * np.array([[math.sin(alpha)], [math.cos(alpha)]])
+        rel = E - g.states[:2]
+        th = g.states[2]
+        trajs.append((rel[0] * np.sin(th) - rel[1] * np.cos(th), rel[0] * np.cos(th) + rel[1] * np.sin(th), ""))
+    return ctx.save_figure(ocp_trajectories_figure(p, OcpTrajectories(tuple(trajs))), "ocp_trajectories",
+                           caption="CasADi minimum-time trajectories in the reduced space, one per sampled region, over the partition P(Ve_max).")
+
+
+@check("universal-surface")
+def universal_surface(ctx: Context) -> Outcome:
+    """On the US: is straight-on pursuit with the evader running directly away optimal? The value against the OCP bound.
+
+    ``reply-bound-witness`` re-proves each refuting state in Arb (:mod:`verify.paper.certify.reply`): against the OCP's
+    line, rounded to an exact one, every pursuer control captures after the exact printed value.
+    """
+    out = Outcome()
+    p = ctx.params
+    Sy = Synthesis.from_params(p)
+    S = Sy.partition.surfaces
+    ys = S.y_c * np.array(ctx.pick([1.05, 1.5, 2.0, 3.0, 5.0], quick=[1.5, 3.0]))
+    states = [(0.0, float(v)) for v in ys] + [(0.0, -float(v)) for v in ys[:2]]
+    res = solve_batch(p, states, p.Ve_max, jobs=ctx.jobs)
+    rows = []
+    for (a, c), r in zip(states, res):
+        formula = (abs(c) - p.l) / (p.Vp_max - p.Ve_max)
+        radial = structured_min_time(p, a, c, 0.0 if c > 0 else math.pi, p.Ve_max)
+        L = lower_bound({"ocp_value": r["value"], "general_T": r.get("general_T"),
+                         "general_converged": r.get("general_converged")})   # the better of the two pursuer replies
+        rows.append({"x": a, "y": c, "US_value": formula, "ocp_value": L, "gain": L - formula,
+                     "bound": classify_bound(L, formula), "structured_reply_T": r["value"], "general_reply_T": r.get("general_T"),
+                     "evader_best_alpha_deg": math.degrees(r["alpha"]), "pursuer_reply": r["action"],
+                     "against_radial_flight": {"T": radial.T, "first_action": radial.first_action}})
+    consistent = all(abs(row["against_radial_flight"]["T"] - row["US_value"]) <= 1e-6 * (1 + row["US_value"]) for row in rows)
+    out.evidence.update({"states": rows, "domain": f"the y-axis at |y| in {list(np.round(ys, 4))}"})
+    out.method("radial-flight-consistency", Status.VERIFIED if consistent else Status.REFUTED,
+               "against an evader running directly away the pursuer's best reply is straight pursuit with T = (|y| - l)/(Vp - Ve)"
+               if consistent else "the radial-flight time differs from the US formula")
+    bad = [row for row in rows if row["bound"] == "above"]   # a lower bound counts one way: only above the US value
+    if bad:
+        w = max(bad, key=lambda r: r["gain"])
+        out.method("evader-optimality-ocp", Status.REFUTED,
+                   f"at {len(bad)} of {len(rows)} US states a straight line off the axis forces a later capture: at (0, {w['y']:.4g}) "
+                   f"running {w['evader_best_alpha_deg']:.3g} deg off the heading gives {w['ocp_value']:.6g} > {w['US_value']:.6g} "
+                   "against the pursuer's best reply (a lower bound on the value)")
+        out.erratum(
+            kind="false", location="Sec. 4.2, Table 1 (US), Lemma 5",
+            printed="on the US the pursuer goes straight and the evader runs directly away (V = (y - l)/(Vp - Ve))",
+            derived=f"the evader does better by running obliquely: at (0, {w['y']:.4g}) it forces {w['ocp_value']:.6g} > {w['US_value']:.6g}",
+            detail=("CasADi minimum-time replies (rotate-then-straight, confirmed by an unstructured multiple-shooting solve) to an "
+                    "evader running on a straight line off the axis; since the evader can commit to that line, the value on the US "
+                    "is at least that, above the printed one. Radial flight is the evader's worst straight line near the axis "
+                    "(the pursuer then needs no turn)."),
+            witness={**w, "parameters": {k: getattr(p, k) for k in ("l", "b", "Vp_max", "Ve_max", "Ve")},
+                     "tolerance": f"L - V > {BOUND_RTOL:g} (1 + V)"},
+        )
+    else:
+        # no line beats radial flight: consistent with the printed play, not a proof of it (lower bounds only)
+        out.method("evader-optimality-ocp", Status.FAILED,
+                   "undecided: no straight line beats radial flight on the sampled US states (a lower bound at or below "
+                   "the printed value neither confirms nor refutes it)")
+    _us_reply_bound(out, p, rows, res, ctx)
+    return out
+
+
+def _us_reply_bound(out: Outcome, p: GameParameters, rows: list[dict], res: list[dict], ctx: Context) -> None:
+    """``reply-bound-witness``: each US state where the OCP's line beats radial flight, re-proven in Arb
+    (:mod:`verify.paper.certify.reply`): every pursuer control captures after the exact printed value
+    ``(|y| - l)/(Vp - Ve)``, the largest gain (the erratum's witness) first."""
+    import time
+    from flint import arb
+    from verify.paper.certify.reply import record_witness_method, us_value, witness_method
+    t0 = time.perf_counter()
+    ex = p.exact()
+    above = sorted(((row, r) for row, r in zip(rows, res) if row["bound"] == "above"), key=lambda t: -t[0]["gain"])
+    cands = [{"state": (row["x"], row["y"]), "alpha": r["alpha"], "speed": p.Ve_max, "ocp_bound": row["ocp_value"],
+              "claimed": arb(us_value(ex, ex["Ve_max"], row["y"])), "claimed_label": "(|y| - l)/(Vp - Ve), exact"}
+             for row, r in above]
+    w = witness_method(p, cands, max_boxes=ctx.samples(20_000, 5_000, 100_000))
+    out.method("reply-bound-witness", *record_witness_method(out, w, {"seconds_in_all": round(time.perf_counter() - t0, 4)}))
+
+
+#: the y-axis states of universal-surface-corrected, in units of y_c (the US starts at y_c, Lemma 5)
+US_FRACTIONS = (1.05, 1.3, 1.5, 1.7, 2.0, 3.0, 5.0)
+
+
+def _radial_time(p: GameParameters, y: float) -> float:
+    """The printed value on the US: ``(|y| - l)/(Vp - Ve)`` (Sec. 4.2, Lemma 5)."""
+    return (abs(y) - p.l) / (p.Vp_max - p.Ve_max)
+
+
+@check("universal-surface-corrected")
+def universal_surface_corrected(ctx: Context) -> Outcome:
+    """The y-axis beyond y_c as the OCP, the HJI field and the two-sided bounds of ``value-bounds`` show it.
+
+    ``radial-reply``: against radial flight the pursuer's best reply is straight pursuit with the printed time.
+    ``line-beats-radial``: the evader's best committed line (the smaller of the rotate-then-straight and the
+    unstructured reply) forces more than that time beyond :data:`BOUND_RTOL`, at every sampled ``|y|``: a lower
+    bound, so the value exceeds the printed one by at least the excess. ``line-beats-radial-certificate``: the same in
+    Arb (:func:`_line_beats_radial_certificate`): every pursuer control captures after the printed time against the
+    line, and after the line's bound less 1e-5 (1 + L) where the potential bound is tight. ``oblique-heading``: the HJI evader's
+    heading at ``x = 0+`` is oblique beyond three error bars (``value.axis_structure``). ``bracket``: inside the
+    HJI state box, ``value-bounds``' lower bound, pursuer-feedback upper bound and HJI value are consistent.
+    """
+    from verify.paper.game import hji
+    from verify.paper.game.reference import RESOLUTION, hji_states
+    from verify.paper.claims.value import _bounds_for_speed, _lattice_step, axis_structure
+    out = Outcome()
+    p = ctx.params
+    speed = p.Ve_max
+    S = Synthesis.from_params(p).partition.surfaces
+    fr = ctx.pick(US_FRACTIONS, quick=(1.05, 1.5, 3.0))
+    ys = [f * S.y_c for f in fr] + [-fr[0] * S.y_c, -fr[1] * S.y_c]   # two mirrored states: the symmetry y -> -y
+    res = solve_batch(p, [(0.0, y) for y in ys], speed, jobs=ctx.jobs)
+    rows, radial_ok = [], True
+    for y, r in zip(ys, res):
+        T_rad = _radial_time(p, y)
+        radial = structured_min_time(p, 0.0, y, 0.0 if y > 0 else math.pi, speed)
+        L = lower_bound({"ocp_value": r["value"], "general_T": r.get("general_T"),
+                         "general_converged": r.get("general_converged")})
+        # straight pursuit: forwards for y > 0, backwards for y < 0 (the evader behind; the symmetry y -> -y)
+        ok_r = (radial.first_action == ("straight" if y > 0 else "backward")
+                and abs(radial.T - T_rad) <= BOUND_RTOL * (1 + T_rad))
+        radial_ok &= ok_r
+        rows.append({"x": 0.0, "y": y, "y_over_y_c": y / S.y_c, "radial_time": T_rad, "radial_reply_T": radial.T,
+                     "radial_reply_ok": ok_r,
+                     "radial_reply_first_action": radial.first_action, "lower_bound": L, "excess": L - T_rad,
+                     "bound": classify_bound(L, T_rad), "line_heading_deg": math.degrees(r["alpha"]),
+                     "reply_to_line": r["action"], "general_T": r.get("general_T"),
+                     "general_converged": r.get("general_converged")})
+    out.evidence["axis_states"] = rows
+    out.method("radial-reply", Status.VERIFIED if radial_ok else Status.FAILED,
+               f"at {sum(r['radial_reply_ok'] for r in rows)} of {len(rows)} states on the y-axis "
+               f"at |y| / y_c in {sorted({round(abs(r['y_over_y_c']), 3) for r in rows})}: against radial flight the pursuer's "
+               f"best reply is straight pursuit (backwards for y < 0) with T = (|y| - l)/(Vp - Ve) to {BOUND_RTOL:g} (1 + T)")
+    above = [r for r in rows if r["bound"] == "above"]
+    lo = min(rows, key=lambda r: r["excess"])
+    heads = ", ".join(f"{abs(r['line_heading_deg']):.1f}" for r in rows if r["y"] > 0)
+    at = ", ".join(f"{r['y_over_y_c']:g}" for r in rows if r["y"] > 0)
+    out.method("line-beats-radial", Status.VERIFIED if len(above) == len(rows) else Status.FAILED,
+               f"at {len(above)} of {len(rows)} states an evader committed to a straight line off the axis forces a later "
+               f"capture than radial flight against the pursuer's best reply (the smaller of rotate-then-straight and the "
+               f"unstructured 60-interval solve): the value exceeds (|y| - l)/(Vp - Ve) by at least "
+               f"{min(r['excess'] for r in rows):.3g} (at |y| = {abs(lo['y']):.4g}) to {max(r['excess'] for r in rows):.3g}; "
+               f"the line's heading off the axis is {heads} deg at y / y_c = "
+               f"{at}; the pursuer's best reply to it "
+               f"first {sorted({r['reply_to_line'] for r in rows})} (it knows the line's side)")
+    _line_beats_radial_certificate(out, p, rows, res, ctx)
+    if not above:
+        return out
+    # inside the HJI state box: value-bounds' machinery (same functions, same fields) at the y > 0 states
+    _, _, _, y_s, _ = hji.reference_domain(p, speed)
+    box = [r for r in rows if 1.05 * p.l < r["y"] <= y_s]
+    if not box:
+        outside = f"no US state inside the HJI state box (y <= {y_s:g}; y_c = {S.y_c:.4g})"
+        out.method("oblique-heading", Status.SKIPPED, outside)
+        out.method("bracket", Status.SKIPPED, outside)
+        return out
+    fields = hji.solve_sequence(p, speed, hji.reference_depth(p, speed, ctx.depth))
+    st = axis_structure(p, speed, fields, fractions=tuple(r["y_over_y_c"] for r in box))
+    out.evidence["hji_heading"] = st
+    dec = [r for r in st["rows"] if np.isfinite(r["hji_heading_deg"]) and np.isfinite(r["hji_heading_error_deg"])]
+    if not dec:
+        out.method("oblique-heading", Status.FAILED, "no axis state where the HJI grids resolve the heading")
+    else:
+        out.method("oblique-heading", Status.VERIFIED if st["oblique"] else Status.FAILED,
+                   "the HJI evader's heading at x = 0+ (finest grid, extrapolated from x = d, 2d, 3d, d = "
+                   f"{st['offset']:.3g}) is " + ", ".join(f"{r['hji_heading_deg']:.1f} +- {r['hji_heading_error_deg']:.1f} deg "
+                                                         f"at y = {r['y']:.4g}" for r in dec)
+                   + f": oblique beyond three error bars at every one: {st['oblique']}")
+    lx, ly = hji_states(p, speed, _lattice_step(ctx))   # value-bounds' lattice: its family orders
+    fam = Synthesis.from_params(p, speed=speed).value(lx, ly).family
+    _, _, orders = hji.group_extrapolation(hji.extrapolate(fields, lx, ly), fam)
+    states = [("axis above y_c", 0.0, r["y"]) for r in box]
+    brows, info = _bounds_for_speed(p, speed, fields, states, orders, ctx, general=True)
+    tol = 2 * info["dt"]   # the sampled loop's capture time is accurate to O(dt), value-bounds' rule
+    bad = []
+    for b, r in zip(brows, box):
+        T_rad = r["radial_time"]
+        b["radial_time"] = T_rad
+        b["hji_resolved"] = b["hji"] is not None and b["hji_error"] <= RESOLUTION * b["hji"]
+        b["hji_minus_radial_in_error_bars"] = ((b["hji"] - T_rad) / b["hji_error"]) if b["hji"] is not None else None
+        if b["upper"] is None or b["lower"] > b["upper"] + tol or b["hji"] is None or \
+                b["hji"] + b["hji_error"] < b["lower"] - 1e-6 or b["hji"] - b["hji_error"] > b["upper"] + tol:
+            bad.append(b)
+    out.evidence["bracket"] = {"states": brows, "runs": info, "tolerance": tol,
+                               "caveat": ("lower is a bound up to the optimality of the pursuer's reply; upper bounds the "
+                                          "value only as far as the evader search found the worst evader against the "
+                                          "feedbacks (value-bounds)")}
+    vals = "; ".join(f"y = {b['y']:.4g}: [{b['lower']:.4g}, {b['upper']:.4g}]" if b["upper"] is not None else
+                     f"y = {b['y']:.4g}: [{b['lower']:.4g}, none]" for b in brows)
+    hj = "; ".join(f"HJI {b['hji']:.4g} +- {b['hji_error']:.2g} ({'resolved' if b['hji_resolved'] else 'not resolved'} to "
+                   f"{RESOLUTION:.0%}; {b['hji_minus_radial_in_error_bars']:.2g} error bars above the radial time "
+                   f"{b['radial_time']:.4g})" for b in brows if b["hji"] is not None)
+    out.method("bracket", Status.VERIFIED if not bad else Status.FAILED,
+               f"inside the HJI box at {len(brows)} states the value lies in [evader's best line, best pursuer feedback's "
+               f"guarantee against the evaders searched] = {vals}, and the HJI value lies in that bracket within its error "
+               f"bar: {hj or 'no HJI value (a grid did not reach these states within its horizon)'}"
+               + (f"; undecided (no upper bound, no HJI value, or inconsistent) at {[(b['x'], b['y']) for b in bad]}"
+                  if bad else ""))
+    return out
+
+
+def _line_beats_radial_certificate(out: Outcome, p: GameParameters, rows: list[dict], res: list[dict], ctx: Context) -> None:
+    """``line-beats-radial-certificate``: at each axis state where ``line-beats-radial`` finds the evader's committed
+    line beating radial flight, every pursuer control captures strictly after ``(|y| - l)/(Vp - Ve)`` against that line
+    (rounded to an exact one), proven in Arb (:func:`~verify.paper.certify.reply.lower_bound_method`), so the value exceeds
+    the printed one there; and the stated lower bound itself, ``T_lb = L - SLACK (1 + L)`` (1e-5, :data:`BOUND_RTOL`;
+    ``L`` the line's bound), where the potential bound is tight. The exact printed value at ``y``'s shortest decimal
+    is the threshold."""
+    import time
+    from verify.paper.certify.reply import SLACK, lower_bound_method, record_lower_bound_method, us_value
+    t0 = time.perf_counter()
+    ex = p.exact()
+    cands = [{"state": (0.0, row["y"]), "alpha": r["alpha"], "speed": p.Ve_max, "line_bound": row["lower_bound"],
+              "threshold": us_value(ex, ex["Ve_max"], row["y"]), "threshold_label": "(|y| - l)/(Vp - Ve)",
+              "label": f"y = {row['y']:.4g} ({row['y_over_y_c']:.3g} y_c)"}
+             for row, r in zip(rows, res) if row["bound"] == "above" and math.isfinite(r["alpha"])]
+    w = lower_bound_method(p, cands, what="(|y| - l)/(Vp - Ve)", slack=SLACK, max_boxes=ctx.samples(50_000, 20_000, 200_000),
+                           skip_reason=("no sampled axis state where line-beats-radial finds a committed line beating "
+                                        "radial flight: nothing to certify"))
+    out.method("line-beats-radial-certificate", *record_lower_bound_method(
+        out, w, "line_beats_radial_certificate", {"seconds_in_all": round(time.perf_counter() - t0, 4), "of_states": len(rows)}))
+
+
+@check("dispersal-surface")
+def dispersal_surface(ctx: Context) -> Outcome:
+    """On the DS (the x-axis): the two tied pursuer actions (turn to the front or to the back) give the same value."""
+    out = Outcome()
+    p = ctx.params
+    Sy = Synthesis.from_params(p)
+    xs = p.l * np.array(ctx.pick([1.3, 2.0, 3.0, 5.0], quick=[2.0, 3.5]))
+    states = [(float(v), 0.0) for v in xs] + [(-float(xs[0]), 0.0)]
+    res = solve_batch(p, states, p.Ve_max, jobs=ctx.jobs)
+    rows, ties = [], 0
+    for (a, c), r in zip(states, res):
+        # the two plays the DS ties: turn clockwise and drive forwards, or counter-clockwise and drive backwards
+        # (mirrored for x < 0), each the pursuer's best of its kind against the evader's best line
+        cw = (1, 1) if a > 0 else (-1, 1)
+        ccw = (-1, -1) if a > 0 else (1, -1)
+        front = structured_min_time(p, a, c, r["alpha"], p.Ve_max, combos=(cw,))
+        back = structured_min_time(p, a, c, r["alpha"], p.Ve_max, combos=(ccw,))
+        tied = abs(front.T - back.T) <= 1e-7 * (1 + front.T) and front.first_action != back.first_action
+        ties += tied
+        rows.append({"x": a, "y": c, "ocp_value": r["value"], "alpha_deg": math.degrees(r["alpha"]),
+                     "front": {"T": front.T, "first_action": front.first_action},
+                     "back": {"T": back.T, "first_action": back.first_action}, "tied": tied,
+                     "synthesis_value": float(Sy.value(a, c).V)})
+    out.evidence.update({"states": rows})
+    out.method("mirror-tie", Status.VERIFIED if ties == len(rows) else Status.REFUTED,
+               f"{ties} of {len(rows)} DS states: turning to face the evader (then forwards) and turning to put it behind "
+               "(then backwards) give the same minimum time against the evader's best line: the optimal play is not unique")
+    gap = max(rows, key=lambda r: abs(r["synthesis_value"] - r["ocp_value"]))
+    out.evidence["synthesis_value_gap"] = (
+        f"synthesis - OCP bound up to {gap['synthesis_value'] - gap['ocp_value']:+.3g} (at x = {gap['x']:g}): the evader's "
+        "best committed line is a weak lower bound on the DS (hji-corner: the HJI value lies above both); the paper "
+        "states no value here")
+    _ds_against_hji(out, p, rows, ctx)
+    return out
+
+
+def _ds_against_hji(out: Outcome, p: GameParameters, rows: list, ctx: Context) -> None:
+    """``hji-corner``: on the DS the HJI value has a ridge with a corner (non-zero one-sided slope across the x-axis), and
+    the HJI pursuer's controls just above and below it are the two tied rotations; the DS value against the reference.
+
+    The one-sided slope ``(T(x, 0) - T(x, d)) / d`` is Richardson-extrapolated over the three grids at ``d = 0.05 l``
+    and ``0.1 l``: a corner keeps the slope as ``d`` halves, a smooth ridge (``T_y = 0``) halves it.
+    """
+    from verify.paper.game.reference import ValueReference, ridge_has_corner, ridge_slopes
+    R = ValueReference.solve(p, p.Ve_max, ctx.depth)
+    fields = R.fields
+    ds_rows = []
+    for r in rows:
+        x0 = abs(r["x"])
+        ds = np.array([0.05, 0.1]) * p.l
+        res = ridge_slopes(fields, x0, ds)
+        if res is None:
+            ds_rows.append({"x": r["x"], "inside_hji_box": False})
+            continue
+        slopes, errs = (a.tolist() for a in res)
+        up = fields[-1].pursuer_controls(np.array([x0]), np.array([2 * fields[-1].spec.h]))
+        dn = fields[-1].pursuer_controls(np.array([x0]), np.array([-2 * fields[-1].spec.h]))
+        omega_up, omega_dn = float(up[1][0] - up[0][0]), float(dn[1][0] - dn[0][0])   # sign of (u2 - u1)/(2b)
+        ref = R.value(np.array([r["x"]]), np.array([0.0]))
+        corner = ridge_has_corner(res[0], res[1])
+        ds_rows.append({"x": r["x"], "inside_hji_box": True, "one_sided_slope": slopes, "slope_error": errs,
+                        "d": ds.tolist(), "corner": corner,
+                        "hji_rotation_sense_above_below": [float(np.sign(omega_up)), float(np.sign(omega_dn))],
+                        "hji_value": float(ref.hji[0]), "hji_error": float(ref.hji_error[0]),
+                        "synthesis_value": r["synthesis_value"], "ocp_lower_bound": r["ocp_value"]})
+    inside = [d for d in ds_rows if d["inside_hji_box"]]
+    out.evidence["hji_on_ds"] = {"states": ds_rows, "grids": [f.spec.h for f in fields]}
+    if not inside:
+        out.method("hji-corner", Status.SKIPPED, "no DS state inside the HJI state box within its horizon")
+        return
+    ok = all(d["corner"] and abs(d["hji_rotation_sense_above_below"][0]) == 1   # nan or 0: not a rotation
+             and d["hji_rotation_sense_above_below"][0] == -d["hji_rotation_sense_above_below"][1]
+             and d["ocp_lower_bound"] <= d["hji_value"] + d["hji_error"] for d in inside)
+    vals = "; ".join(f"x = {d['x']:g}: HJI {d['hji_value']:.4g} +- {d['hji_error']:.2g}, synthesis {d['synthesis_value']:.4g}, "
+                     f"line bound {d['ocp_lower_bound']:.4g}, one-sided slope {d['one_sided_slope'][0]:.3g} +- "
+                     f"{d['slope_error'][0]:.2g} (at d = 0.05 l) vs {d['one_sided_slope'][1]:.3g} (0.1 l)" for d in inside)
+    out.method("hji-corner", Status.VERIFIED if ok else Status.FAILED,
+               f"the HJI value has a ridge with a corner on the DS at {len(inside)} of {len(ds_rows)} states (the others "
+               f"lie beyond the HJI box or its horizon), the HJI pursuer rotates one way just above the axis and the other "
+               f"way just below (the two tied actions), and the line bound lies below the HJI value: {vals}")
+
+
+def costate_outcome(out: Outcome, ctx: Context) -> None:
+    """The OCP's multipliers of the initial-state constraint against ``grad V`` of the synthesis (Regions I and II).
+
+    ``dT*/dE0 = grad V`` holds where the evader's best committed line is its optimal play, with a unique pursuer
+    reply: states where the line's bound differs from the synthesis' value (beyond partition-ocp's 1e-4 (1 + V)) or
+    where the pursuer's two rotation senses tie against it (the max-min sits on a crossing, whose multiplier is one
+    branch's) are excluded with the reason, and the next sampled state of the family is taken.
+    """
+    from verify.paper.ocp import best_straight_line, general_min_time, reply_by_turn_sense
+    p = ctx.params
+    Sy = Synthesis.from_params(p)
+    rng = np.random.default_rng(ctx.seed + 6)
+    x, y = rng.uniform(-2.0, 2.0, (2, 20000)) * p.l
+    F = Sy.value(x, y)
+    want = ctx.samples(4, 1)
+    N = 120
+    rows, excluded = [], []
+    for code in (1, 3):
+        taken = 0
+        for i in np.flatnonzero((F.family == code) & (np.hypot(x, y) > 1.05 * p.l))[: 10 * want]:
+            if taken == want:
+                break
+            xi, yi, Vi = float(x[i]), float(y[i]), float(F.V[i])
+            bound, alpha = best_straight_line(p, xi, yi, p.Ve_max)
+            turns = reply_by_turn_sense(p, xi, yi, alpha, p.Ve_max)
+            if abs(bound - Vi) > VALUE_RTOL * (1 + Vi):
+                excluded.append({"x": xi, "y": yi, "family": code, "reason": "line bound differs from the synthesis",
+                                 "line_bound": bound, "synthesis_value": Vi})
+                continue
+            if is_turn_tie(turns, TURN_TIE_TOL):
+                excluded.append({"x": xi, "y": yi, "family": code, "reason": "the two rotation senses tie",
+                                 "turn_times": list(turns)})
+                continue
+            taken += 1
+            g = general_min_time(p, xi, yi, alpha, p.Ve_max, N=N)
+            if not g.converged:
+                rows.append({"x": xi, "y": yi, "converged": False})
+                continue
+            lam = np.array(g.extra["costate0"][:2])
+            grad = np.array([float(F.Vx[i]), float(F.Vy[i])])
+            rows.append({"x": xi, "y": yi, "family": int(F.family[i]), "ocp_costate": lam.tolist(),
+                         "grad_V": grad.tolist(), "relative_error": float(np.linalg.norm(lam - grad) / np.linalg.norm(grad)),
+                         "converged": True})
+    errs = [r["relative_error"] for r in rows if r["converged"]]
+    tol = 2e-2  # the switch is located only to one interval of the N = 120 grid (<= 2% of the capture time here)
+    out.evidence["ocp_multipliers"] = {"states": rows, "excluded": excluded, "N": N, "tolerance": tol,
+                                       "meaning": "multiplier of the initial-state constraint = dT*/dE0 = grad V at the evader's optimum"}
+    ok = bool(errs) and max(errs) <= tol and len(errs) == len(rows)
+    out.method("ocp-multipliers", Status.VERIFIED if ok else Status.FAILED if not errs or len(errs) < len(rows) else Status.REFUTED,
+               f"CasADi/IPOPT multipliers at t = 0 against grad V at {len(errs)} states of Regions I and II: worst relative "
+               f"error {max(errs) if errs else float('nan'):.2e} (tolerance {tol:g}, the grid resolution of the switch)"
+               + (f"; {len(excluded)} sampled state(s) excluded (line bound off the synthesis, or a tie of the two turns)"
+                  if excluded else ""))
+
+
+# ----- key figures for the claim atlas (verify.paper.atlas) ---------------------------------------------------------------
+@key_figure("universal-surface", "evader's gain on the y-axis", "l/Vp")
+def _axis_gain(evidence, params):
+    """The largest excess of the evader's best straight line over the US value on the y-axis beyond y_c."""
+    gains = [s["gain"] for s in evidence.get("states", []) if s.get("gain") is not None]
+    return max(gains) * params.Vp_max / params.l if gains else None
+
+
+@key_figure("partition-ocp", "worst Region III gap L - V", "l/Vp")
+def _region_iii_gap(evidence, params):
+    """The largest excess of the evader's line bound over the synthesized value in Region III, at the run's own
+    parameters (set 0; the check adds two parameter sets of its own unless ``Context.variants`` is off)."""
+    gaps = [r["gap"] for r in evidence.get("rows_by_state", []) if r.get("params") == 0 and r.get("stratum") == "III"
+            and r.get("gap") is not None]
+    return max(gaps) * params.Vp_max / params.l if gaps else None

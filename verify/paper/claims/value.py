@@ -1,0 +1,511 @@
+"""Beyond the paper: the game's true value (issue 10): ``value-hji`` and ``value-bounds``.
+
+``value-hji`` holds the paper's synthesis (:class:`~verify.paper.game.Synthesis`) against the level-set
+solution of the HJI equation (:mod:`verify.paper.game.hji`), which shares nothing with it but Eq. (1).
+A family of the synthesis *agrees* where the extrapolated gap lies inside the HJI error bar, and
+*disagrees* only beyond three error bars, at states where the three grids converge monotonically
+(the asymptotic range); everything in between is undecided and counted as such.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from verify.paper.game import SingularSurfaces, Synthesis
+from verify.paper.game import hji
+from verify.paper.game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
+from verify.paper.params import GameParameters
+from verify.core import Context, Outcome, Status, check, key_figure
+from verify.paper.claims._common import variant_parameters
+
+__all__ = ["bounds_states", "filippov_stall", "axis_structure", "line_candidate"]
+
+
+def _study(p: GameParameters, speed: float, fields, step: float):
+    """States, synthesis and extrapolation for one parameter set and speed on its three ``fields``."""
+    x, y = hji_states(p, speed, step)
+    F = Synthesis.from_params(p, speed=speed).value(x, y)
+    E = hji.extrapolate(fields, x, y)
+    fams = compare_families(E, F.V, F.family, x, y)
+    for fam in fams.values():
+        for row, f in zip(fam["per_grid"], fields):
+            row["h"] = f.spec.h
+    grids = [{"h": f.spec.h, "shape": list(f.spec.shape), "seconds": round(f.seconds, 2), "horizon": f.spec.horizon,
+              "domain": [f.spec.x_max, f.spec.y_max]} for f in fields]
+    unreached = int((~E.reached).sum())
+    return fields, (x, y), F, E, fams, grids, unreached
+
+
+def axis_structure(p: GameParameters, speed: float, fields, fractions=(1.1, 1.3, 1.5, 1.7)) -> dict:
+    """Optimal play beside the US (issue 10, item 4): the HJI evader's heading at the y-axis against the heading of the
+    evader's best straight line from the axis, and the width of the band where the HJI pursuer drives straight.
+
+    The HJI heading ``atan2(T_x, T_y)`` is read on the finest grid at ``x = d, 2d, 3d`` (``d = max(0.1 l, 4 h)``, beyond
+    the grid's straight band around the axis) and extrapolated linearly to ``x = 0+``; its error is the quadratic
+    correction plus the change from the next coarser grid. Radial flight is refuted where that heading exceeds three
+    of its error bars; independently, the best straight line from the axis must beat the radial line. The two
+    headings' difference is reported, not judged (the line's value is flat at its maximum, so its heading is
+    ill-conditioned).
+    """
+    from verify.paper.ocp import best_reply_scan, best_straight_line
+    l = p.l
+    y_c = SingularSurfaces.from_params(p, speed).y_c
+    _, _, _, y_s, _ = hji.reference_domain(p, speed)
+    fine, mid = fields[-1], fields[-2]
+    d = max(0.1 * l, 4 * fine.spec.h)
+    rows = []
+    for f in fractions:
+        y0 = f * y_c
+        if not (1.05 * l < y0 <= y_s):
+            continue
+        xs = np.array([d, 2 * d, 3 * d])
+        heads = []
+        for fld in (fine, mid):
+            ex, ey = fld.evader_direction(xs, np.full(3, y0))
+            heads.append(np.degrees(np.arctan2(ex, ey)))
+        h1, h2, h3 = heads[0]
+        lin, quad = 2 * h1 - h2, 3 * h1 - 3 * h2 + h3
+        err = abs(lin - quad) + float(np.max(np.abs(heads[0] - heads[1])))
+        v_line, a_line = best_straight_line(p, 0.0, y0, speed)
+        v_radial = best_reply_scan(p, 0.0, y0, 0.0, speed, t_hi=v_line + 1.0, n=1001)
+        u1, u2 = fine.pursuer_controls(np.linspace(0, 4 * d, 161), np.full(161, y0))
+        straight = (u1 > 0) & (u2 > 0)
+        band = float(np.linspace(0, 4 * d, 161)[np.argmin(straight)]) if not straight.all() else None
+        rows.append({"y": y0, "y_over_y_c": f, "hji_heading_deg": float(lin), "hji_heading_error_deg": float(err),
+                     "line_heading_deg": abs(math.degrees(a_line)), "line_value": v_line, "radial_line_value": v_radial,
+                     "straight_band_half_width": band, "h": fine.spec.h})
+    # radial flight (the paper's US) is refuted by the HJI heading beyond three of its error bars, the rule of value-hji
+    # rows where a grid did not reach the offsets (nan) are reported, not counted
+    decided = [r for r in rows if np.isfinite(r["hji_heading_deg"]) and np.isfinite(r["hji_heading_error_deg"])]
+    return {"rows": rows, "offset": d, "decided_rows": len(decided),
+            "oblique": bool(decided) and all(r["hji_heading_deg"] > 3 * r["hji_heading_error_deg"] for r in decided),
+            "line_oblique": bool(rows) and all(r["line_value"] > r["radial_line_value"] + 1e-9 for r in rows),
+            "max_heading_difference_deg": max((abs(r["hji_heading_deg"] - r["line_heading_deg"]) for r in decided),
+                                              default=float("nan"))}
+
+
+def _lattice_step(ctx: Context) -> float:
+    """The step (in ``l``) of the lattice of states ``value-hji`` compares on, and ``value-bounds`` reads orders on.
+
+    The thorough depth keeps the default lattice: it refines the HJI grids instead (``hji.DEPTHS``), and the
+    catalogue's thorough expectation of ``value-hji`` was measured on this lattice.
+    """
+    return ctx.pick(0.25, quick=0.5)
+
+
+@check("value-hji")
+def value_hji(ctx: Context) -> Outcome:
+    """The synthesis's V against the HJI capture time, per family, with observed orders and extrapolated gaps."""
+    from verify.paper.figures import HjiFields, hji_gap_figure, hji_controls_figure
+    out = Outcome()
+    p = ctx.params
+    depth = ctx.depth
+    step = _lattice_step(ctx)
+    # Ve_max at the run's depth, Ve one level coarser (hji.reference_depth); the other parameter sets of partition-ocp
+    # one level coarser too (the budget of issue 10)
+    cases = [(p, speed, hji.reference_depth(p, speed, depth)) for speed in (p.Ve_max, p.Ve)]
+    if ctx.pick(True, quick=False) and ctx.variants:
+        cases += [(q, q.Ve_max, hji.COARSER[depth]) for q in variant_parameters(p)[1:]]
+    specs = [hji.grid_sequence(q, speed, dep) for q, speed, dep in cases]
+    mirror_spec = specs[0][0].full_plane()
+    solved = hji.solve_fields([s for seq in specs for s in seq] + [mirror_spec])  # one JAX start-up for all
+    studies, rows, all_verdicts = {}, [], {}
+    region_i_ok, region_i_bars = [], []
+    paper_fast = None
+    for k, (q, speed, dep) in enumerate(cases):
+        fields, (x, y), F, E, fams, grids, unreached = _study(q, speed, solved[3 * k:3 * k + 3], step)
+        if k == 0:   # the paper's parameters at Ve_max: the lattice the structure below is read on
+            paper_fast = (fields, x, y, F, E)
+        label = f"set{k}: b/l={q.rho_d:.3g}, V={speed:.3g}" + (" (paper)" if q is p else "")
+        studies[label] = {"parameters": {"l": q.l, "b": q.b, "Vp_max": q.Vp_max, "speed": speed}, "depth": dep,
+                          "grids": grids, "states": int(x.size), "unreached_within_horizon": unreached, "families": fams}
+        for name, fam in fams.items():
+            all_verdicts[f"{label} / {name}"] = fam["verdict"]
+            rows.append((label, name, fam))
+        if "I" in fams:  # honest error bars: Region I's closed form inside them (their width is reported, not judged)
+            region_i_ok.append(fams["I"]["disagree"] == 0 and fams["I"]["agree"] >= 2 * fams["I"]["n"] / 3)
+            region_i_bars.append(fams["I"]["median_error"])
+        if q is p:
+            study = HjiFields(speed, tuple(fields))
+            out.figures.append(ctx.save_figure(hji_gap_figure(q, study), f"hji_gap_V{speed:g}".replace(".", "_"),
+                caption=f"The extrapolated HJI capture time minus the synthesis's V at evader speed {speed:g}, with the contours where the gap is one and three HJI error bars, over the partition."))
+            if speed == p.Ve_max:
+                out.figures.append(ctx.save_figure(hji_controls_figure(q, study), "hji_controls",
+                caption="The pursuer's controls read from the HJI gradient (finest grid) over the partition of Table 1."))
+    # the mirror boundary conditions against the whole plane, on the coarsest grid of the paper's case, at the nodes
+    # reached before the tube first touches an outer edge of either domain: from then on the edges' extrapolation
+    # feeds in and the two solves differ by their far boundaries, not by the mirror (a slow evader's long horizon)
+    quarter, full = solved[0], solved[-1]
+    xs, ys = np.meshgrid(quarter.x, quarter.y, indexing="ij")
+    a, c = quarter.value(xs, ys), full.value(xs, ys)
+    t_edge = min(quarter.far_edge_first_reach(), full.far_edge_first_reach())
+    both = np.isfinite(a) & np.isfinite(c) & (np.maximum(a, c) < t_edge)
+    mirror_diff = float(np.max(np.abs(a[both] - c[both]))) if both.any() else float("nan")
+    out.evidence.update({
+        "cases": studies, "verdicts": all_verdicts,
+        "mirror_check": {"h": quarter.spec.h, "nodes": int(both.sum()), "max_abs_difference": mirror_diff,
+                         "outer_edge_first_reached_at": t_edge if math.isfinite(t_edge) else None,
+                         "seconds_quarter": round(quarter.seconds, 2), "seconds_full": round(full.seconds, 2)},
+        "method": ("hj_reachability 0.7: WENO5 + TVD-RK3, Lax-Friedrichs dissipation, CFL 0.75, float32; the minimum "
+                   "capture time is the first time the backward reachable tube of the capture disc covers a state "
+                   "(linear interpolation between snapshots one grid spacing apart in time); the quarter plane with "
+                   "mirror boundaries; three grids halving h; per state the observed order p = log2(d1/d2) and the "
+                   "Richardson value with the grid convergence index 1.25|d2|/(2^p - 1) as its error (outside the "
+                   "asymptotic range: the finest value with 3 max|d|)"),
+        "gap_sign": "gap = HJI - synthesis: positive means the synthesis is below the value (the evader can force more)",
+    })
+    tol_mirror = 1e-4 * float(np.nanmax(a[both])) if both.any() else 0.0
+    conv_ok = all(region_i_ok) and bool(region_i_ok) and mirror_diff <= tol_mirror
+    out.method("hji-convergence", Status.VERIFIED if conv_ok else Status.FAILED,
+               f"the solver reproduces Region I's closed-form time within its own error bars in "
+               f"{sum(region_i_ok)}/{len(region_i_ok)} cases (median bars {', '.join(f'{e:.2g}' for e in region_i_bars)}); "
+               f"quarter plane vs whole plane: max |dT| = {mirror_diff:.2e} "
+               f"(tolerance {tol_mirror:.1e}, float32 rounding over the horizon) on {int(both.sum())} nodes"
+               + (f" reached before the tube touches an outer edge (t = {t_edge:.3g}; later the far boundaries differ)"
+                  if math.isfinite(t_edge) else ""))
+    _structure_method(out, p, *paper_fast)
+    bad = sorted(k for k, v in all_verdicts.items() if v == "disagrees")
+    open_ = sorted(k for k, v in all_verdicts.items() if v == "undecided")
+    good = sorted(k for k, v in all_verdicts.items() if v == "agrees")
+    summary = "; ".join(f"{lab.split(':')[0]} {name}: {fam['extrapolated_median_gap']:+.3g} (median, error "
+                        f"{fam['median_error']:.2g}, {fam['disagree']}/{fam['n']} beyond 3 error bars)"
+                        for lab, name, fam in rows if fam["verdict"] == "disagrees")
+    if bad:
+        st = Status.REFUTED
+        detail = (f"the synthesis is not the value: {len(bad)} family/case pairs disagree beyond 3 HJI error bars "
+                  f"({summary}); agree: {', '.join(good) or 'none'}; undecided: {', '.join(open_) or 'none'}")
+    elif open_:
+        st, detail = Status.FAILED, (f"undecided (gaps between 1 and 3 error bars, or error bars wider than "
+                                     f"{RESOLUTION:.0%} of V): {', '.join(open_)}; agree: {', '.join(good)}")
+    else:
+        st, detail = Status.VERIFIED, (f"every family agrees with the HJI value within its error bar, resolved to "
+                                       f"{RESOLUTION:.0%}: {', '.join(good)}")
+    out.method("synthesis-vs-hji", st, detail)
+    return out
+
+
+def line_candidate(p: GameParameters, speed: float, x, y, F, E: hji.Extrapolated, per_family: int = 12,
+                   seed: int = 0) -> dict:
+    """A candidate corrected synthesis on the US, in Region III and on the DS, held against the HJI value: the evader
+    commits to its best straight line (the adjoint equations make its optimal motion straight) and the pursuer replies
+    with its best rotate-then-straight play (``ocp.best_straight_line``). Per family: the HJI value minus the
+    candidate (median, range), the median error bar and the states beyond three bars. Positive gaps beyond the bars
+    mean the evader does better than any committed line: its optimal play there reacts to the pursuer's. ``x, y`` is
+    value-hji's lattice with its synthesis ``F`` and extrapolation ``E``."""
+    from verify.paper.ocp import best_straight_line
+    hv, he, _ = hji.group_extrapolation(E, F.family)
+    rng = np.random.default_rng(seed)
+    out = {}
+    for code in (2, 5, 6):
+        idx = np.flatnonzero((F.family == code) & np.isfinite(hv))
+        if idx.size == 0:
+            continue
+        idx = np.sort(rng.choice(idx, size=min(per_family, idx.size), replace=False))
+        L = np.array([best_straight_line(p, float(x[i]), float(y[i]), speed)[0] for i in idx])
+        gap, bar = hv[idx] - L, he[idx]
+        out[FAMILY_NAMES[code]] = {"n": int(idx.size), "median_gap": float(np.median(gap)), "min_gap": float(gap.min()),
+                                   "max_gap": float(gap.max()), "median_error": float(np.median(bar)),
+                                   "beyond_3_bars": int((np.abs(gap) > 3 * bar).sum()),
+                                   "within_1_bar": int((np.abs(gap) <= bar).sum()),
+                                   "synthesis_median_gap": float(np.median(hv[idx] - F.V[idx]))}
+    return out
+
+
+def _structure_method(out: Outcome, p: GameParameters, fields, x, y, F, E: hji.Extrapolated) -> None:
+    """``optimal-play``: the structure of the true solution beside the US at ``Ve_max`` (item 4 of issue 10), on
+    value-hji's lattice ``x, y`` (synthesis ``F``, extrapolation ``E``) of the paper's parameters."""
+    speed = p.Ve_max
+    st = axis_structure(p, speed, fields)
+    fam = F.family
+    st["pursuer_controls_by_family"] = {FAMILY_NAMES[c]: control_structure(fields[-1], x[fam == c], y[fam == c])
+                                        for c in sorted(set(int(c) for c in fam)) if c > 0}
+    out.evidence["optimal_play_beside_US"] = st
+    cand = line_candidate(p, speed, x, y, F, E)
+    out.evidence["corrected_synthesis_candidate"] = {
+        "construction": "evader on its best committed straight line, pursuer's best rotate-then-straight reply",
+        "families": cand, "grids": [f.spec.h for f in fields],
+        "reading": ("HJI minus candidate: within the error bars the candidate is the value; beyond them (positive) the "
+                    "evader's optimal play reacts to the pursuer and no committed-line construction gives the value; "
+                    "the reference there stays the HJI field")}
+    rows = st["rows"]
+    if not rows:
+        out.method("optimal-play", Status.SKIPPED, "the US starts beyond the HJI state box")
+        return
+    heads = ", ".join(f"{r['y_over_y_c']:g} y_c: {r['hji_heading_deg']:.1f} +- {r['hji_heading_error_deg']:.1f} deg (line "
+                      f"{r['line_heading_deg']:.1f})" for r in rows if np.isfinite(r["hji_heading_error_deg"]))
+    if st["decided_rows"] < len(rows):
+        heads += f" ({len(rows) - st['decided_rows']} higher y not reached by a grid within the horizon)"
+    bands = ", ".join(f"{r['straight_band_half_width']:.3g}" for r in rows if r["straight_band_half_width"] is not None)
+    ok = st["oblique"] and st["line_oblique"]
+    out.method("optimal-play", Status.VERIFIED if ok else Status.FAILED,
+               (f"beside the US at Ve_max the evader's optimal heading is oblique, not radial (Table 1), by two independent "
+                f"methods: the HJI gradient at x = 0+ gives {heads} (beyond 3 error bars from radial: {st['oblique']}), "
+                f"and the best straight line from the axis beats radial flight at every y ({st['line_oblique']}); the two "
+                f"headings differ by at most {st['max_heading_difference_deg']:.2g} deg. So the value has a corner on the "
+                f"axis (the evader picks a side) and the US is not universal. The pursuer's controls of Table 1 survive: "
+                f"straight on the axis, rotating beside it (wheel patterns by family in the evidence); the HJI straight "
+                f"band around the axis has half-width {bands} l at h = {rows[0]['h']:g} l (about 4 h: the grid's smearing "
+                f"of the corner)"))
+
+
+# ----- value-bounds ---------------------------------------------------------------------------------------------
+def bounds_states(p: GameParameters, speed: float, lattice: tuple[np.ndarray, np.ndarray], family: np.ndarray,
+                  reached: np.ndarray, rng, per_region: int) -> list[tuple[str, float, float]]:
+    """States for ``value-bounds`` at one speed: on the y-axis below and above ``y_c``, beside it, in Regions I, II
+    and III (drawn from the HJI lattice where all three grids reached them), and beside the DS."""
+    l = p.l
+    y_c = SingularSurfaces.from_params(p, speed).y_c
+    _, _, _, y_s, _ = hji.reference_domain(p, speed)
+    out = []
+    for f in (0.7, 0.8, 0.9, 1.1, 1.2, 1.3, 1.4, 1.5):
+        if 1.05 * l < f * y_c <= y_s:
+            out.append(("axis below y_c" if f < 1 else "axis above y_c", 0.0, f * y_c))
+    for f in (1.1, 1.3, 1.5):
+        if f * y_c <= y_s:
+            out.append(("beside axis", 0.1 * l, f * y_c))
+    x, y = lattice
+    for code, name in ((1, "I"), (3, "II"), (5, "III")):
+        idx = np.flatnonzero((family == code) & reached & (x > 0.2 * l))
+        for i in rng.choice(idx, size=min(per_region, idx.size), replace=False):
+            out.append((name, float(x[i]), float(y[i])))
+    for xx in (1.5, 1.75, 2.0):
+        out.append(("beside DS", xx * l, 0.05 * l))
+    return out
+
+
+def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: dict, ctx: Context, general: bool,
+                      hold: float | None = None):
+    """Lower (best straight line), HJI (extrapolated with the lattice's family ``orders``) and upper (three pursuer
+    feedbacks, each against the strongest evader found; the best guarantee). ``hold`` overrides the run depth's
+    sampled-data hold (a refinement where the depth's hold cannot resolve the upper bound)."""
+    from verify.paper.game import BandedPartitionStrategy, EvaderStrategy, PursuitStrategy
+    from verify.paper.game.sampled import play_sampled_matches, reduced_evader, rotation_limited_hold, straight_evader
+    from verify.paper.game.simulate import Match
+    from verify.paper.ocp import best_straight_line, general_min_time
+    xs = np.array([s[1] for s in states])
+    ys = np.array([s[2] for s in states])
+    F = Synthesis.from_params(p, speed=speed).value(xs, ys)
+    hv, he, _ = hji.group_extrapolation(hji.extrapolate(fields, xs, ys), F.family, orders)
+    # lower: the evader's best committed line against the pursuer's best rotate-then-straight reply; on and beside
+    # the axis the general multiple-shooting reply (no assumed structure) must not beat it
+    lower, alphas, gen = [], [], []
+    for (kind, x0, y0) in states:
+        v, a = best_straight_line(p, x0, y0, speed)
+        g = None
+        if general and kind.startswith(("axis", "beside axis")):
+            sol = general_min_time(p, x0, y0, a, speed, N=40)
+            g = sol.T if sol.converged and np.isfinite(sol.T) else None
+        lower.append(min(v, g) if g is not None else v)
+        alphas.append((v, a))
+        gen.append(g)
+    structured = np.array([v for v, _ in alphas])
+    alphas = [a for _, a in alphas]
+    lower = np.array(lower)
+    fine = fields[-1]
+    banded = BandedPartitionStrategy(p, speed, band=0.05 * p.l)
+    pursuers = [hji.HJIPursuer(fine, banded), banded, PursuitStrategy(p)]
+    # the run depth's hold, short enough that a rotating pursuer turns at most 0.1 rad per hold (b = 0.05 l needs 0.005)
+    dt = rotation_limited_hold(p, hold if hold is not None else ctx.pick(0.01, quick=0.02, thorough=0.005))
+    t_max = 1.5 * fine.spec.horizon
+    headings = np.linspace(0, 2 * np.pi, ctx.samples(12, 8, 32), endpoint=False)
+    evaders = {"HJI evader": reduced_evader(fine.evader_direction),
+               "synthesis evader Gamma_P": reduced_evader(EvaderStrategy(p, speed).direction),
+               "best straight line": straight_evader(np.pi / 2 - np.array(alphas))}
+    n = xs.size
+    rep_x, rep_y = np.repeat(xs, headings.size), np.repeat(ys, headings.size)
+    lines = straight_evader(np.tile(headings, n))
+    # every pursuer against every evader in one lockstep loop (each player called once per hold on all its games)
+    matches = []
+    for pursuer in pursuers:
+        controls = pursuer.controls   # one bound method per pursuer: its games are evaluated together
+        matches += [Match(controls, ev, xs, ys) for ev in evaders.values()] + [Match(controls, lines, rep_x, rep_y)]
+    plays = iter(play_sampled_matches(p, matches, speed, dt=dt, t_max=t_max))
+    guarantees, worst_of = [], []
+    for pursuer in pursuers:
+        times = {name: next(plays).capture_time for name in evaders}
+        times[f"{headings.size} straight lines"] = next(plays).capture_time.reshape(n, headings.size).max(axis=1)
+        stack = np.stack(list(times.values()))
+        guarantees.append(stack.max(axis=0))
+        worst_of.append([f"{pursuer.name()} vs {list(times)[k]}" for k in np.argmax(stack, axis=0)])
+    G = np.stack(guarantees)
+    best_p = np.argmin(G, axis=0)
+    upper = G[best_p, np.arange(n)]
+    worst = [worst_of[k][i] for i, k in enumerate(best_p)]
+    rows = []
+    for i, (kind, x0, y0) in enumerate(states):
+        rows.append({"x": x0, "y": y0, "speed": speed, "kind": kind, "lower": float(lower[i]),
+                     "upper": float(upper[i]) if np.isfinite(upper[i]) else None,
+                     "hji": float(hv[i]) if np.isfinite(hv[i]) else None,
+                     "hji_error": float(he[i]) if np.isfinite(he[i]) else None,
+                     "synthesis": float(F.V[i]), "family": FAMILY_NAMES[int(F.family[i])],
+                     "lower_alpha": alphas[i], "lower_structured": float(structured[i]), "lower_general_ocp": gen[i],
+                     "upper_worst_evader": worst[i],
+                     "guarantee_by_pursuer": {pu.name(): float(G[k, i]) if np.isfinite(G[k, i]) else None
+                                              for k, pu in enumerate(pursuers)}})
+    return rows, {"dt": dt, "t_max": t_max, "straight_line_headings": int(headings.size),
+                  "pursuers_capturing_from_every_state": [pu.name() for k, pu in enumerate(pursuers)
+                                                          if np.all(np.isfinite(G[k]))]}
+
+
+def pursuit_law_control(p: GameParameters, dt: float = 0.02, t_max: float = 20.0) -> dict:
+    """The positive control of the pursuit law (one of value-bounds' three feedbacks; issue 15): it must capture a
+    motionless evader (speed 1e-9) from four starts around the pursuer within ``t_max``. The upper bound takes the best
+    of the feedbacks, so a broken one would otherwise hide behind the others. Raises
+    :class:`~verify.paper.certify.NegativeControlError` when a start is not captured."""
+    from verify.prover.arb import NegativeControlError
+    from verify.paper.game import PursuitStrategy
+    from verify.paper.game.sampled import play_sampled, straight_evader
+    x0 = np.array([1.5, -2.0, 0.3, 3.0]) * p.l
+    y0 = np.array([2.0, 1.0, -2.5, -0.5]) * p.l
+    r = play_sampled(p, PursuitStrategy(p).controls, straight_evader(np.zeros(x0.size)), x0, y0, 1e-9, dt=dt, t_max=t_max)
+    times = [float(t) for t in r.capture_time]
+    if not all(np.isfinite(times)):
+        raise NegativeControlError(f"the pursuit law's control failed: it does not capture a motionless evader from "
+                                   f"every start ({list(zip(x0.tolist(), y0.tolist()))}: {times})")
+    return {"starts": [[float(a), float(b)] for a, b in zip(x0, y0)], "capture_times": times, "passed": True}
+
+
+def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_max: float = 30.0) -> dict:
+    """The paper's feedback ``Pi_P(V)`` on the US against an evader that leaves the axis, in sampled data.
+
+    Off the axis above ``y_c`` both sides rotate toward it (Table 1, Region III), so the closed loop slides on
+    the axis; Filippov's solution there is the convex combination of the two in-place rotations that keeps
+    ``xdot = 0``: ``nu = 0``, ``omega = w_x / y``. The sampled loop shows the same: the pursuer turns to keep the
+    evader ahead and does not advance. Against the same evader the HJI pursuer captures.
+    """
+    from verify.paper.game import PartitionStrategy
+    from verify.paper.game.sampled import play_sampled, straight_evader
+    y_c = SingularSurfaces.from_params(p, speed).y_c
+    y0 = np.array([1.2, 1.4]) * y_c
+    x0 = np.zeros_like(y0)
+    off = np.deg2rad(20.0)   # the evader runs 20 degrees off the pursuer's heading
+    ev = straight_evader(np.pi / 2 - off)
+    paper = PartitionStrategy(p, speed)
+    out = {"evader": "straight line 20 deg off the initial heading, at speed V", "y0": y0.tolist(), "runs": []}
+    hjip = play_sampled(p, field.pursuer_controls, ev, x0, y0, speed, dt=dts[0], t_max=t_max)
+    for dt in dts:
+        r = play_sampled(p, paper.controls, ev, x0, y0, speed, dt=dt, t_max=t_max)
+        out["runs"].append({"dt": dt, "capture_time": [None if not np.isfinite(t) else float(t) for t in r.capture_time],
+                            "mean_forward_speed": r.mean_nu.tolist(), "fraction_rotating": r.rotating.tolist()})
+    out["hji_pursuer_capture_time"] = [None if not np.isfinite(t) else float(t) for t in hjip.capture_time]
+    out["t_max"] = t_max
+    return out
+
+
+@check("value-bounds")
+def value_bounds(ctx: Context) -> Outcome:
+    """Two-sided bounds on the value at 60+ states, both speeds, with the HJI value between them."""
+    from verify.paper.figures import AxisBounds, value_bounds_axis_figure
+    out = Outcome()
+    p = ctx.params
+    out.evidence.setdefault("negative_controls", {})["pursuit-law"] = pursuit_law_control(p)
+    rng = np.random.default_rng(ctx.seed + 10)
+    per = ctx.samples(7, 3, 12)
+    rows, runs, stall = [], {}, None
+    for speed in (p.Ve_max, p.Ve):
+        fields = hji.solve_sequence(p, speed, hji.reference_depth(p, speed, ctx.depth))
+        lx, ly = hji_states(p, speed, _lattice_step(ctx))   # value-hji's lattice: its family orders
+        fam = Synthesis.from_params(p, speed=speed).value(lx, ly).family
+        E = hji.extrapolate(fields, lx, ly)
+        _, _, orders = hji.group_extrapolation(E, fam)
+        states = bounds_states(p, speed, (lx, ly), fam, E.reached, rng, per)
+        r, info = _bounds_for_speed(p, speed, fields, states, orders, ctx, general=ctx.pick(True, quick=False))
+        rows += r
+        runs[f"V={speed:g}"] = {**info, "grids": [f.spec.h for f in fields]}
+        if speed == p.Ve_max:
+            stall = filippov_stall(p, speed, fields[-1])
+    n = len(rows)
+    tol = 2 * max(i["dt"] for i in runs.values())  # the sampled loop's capture time is accurate to O(dt)
+    lo_bad = [r for r in rows if r["upper"] is not None and r["lower"] > r["upper"] + tol]
+    hji_bad = [r for r in rows if r["hji"] is not None and (r["hji"] + r["hji_error"] < r["lower"] - 1e-6 or
+                                                           (r["upper"] is not None and r["hji"] - r["hji_error"] > r["upper"] + tol))]
+    no_upper = [r for r in rows if r["upper"] is None]
+    above_syn = [r for r in rows if r["lower"] > r["synthesis"] + 1e-6 * (1 + r["synthesis"])]
+    out.evidence.update({
+        "states": rows, "runs": runs, "filippov_stall": stall,
+        "evader_classes": {"lower": "committed straight lines in the realistic space (scan of 144 headings, then a "
+                                    "bounded search) against the pursuer's best rotate-then-straight reply (closed form, "
+                                    "scanned and refined in t1); on and beside the axis the smaller of that and the general "
+                                    "multiple-shooting reply (IPOPT, 40 intervals) at the same line",
+                           "upper": ("three pursuer feedbacks sampled every dt (zero-order hold, exact motions over each "
+                                     "hold): the wheels read from the HJI gradient (finest grid), Pi_P(V) with a band "
+                                     "|x| < 0.05 l on the US where it goes straight, and a continuous pursuit law; evaders "
+                                     "searched against each: the HJI-gradient evader, the synthesis's Gamma_P(V), the lower "
+                                     "bound's line and a fan of straight lines; upper = the smallest of the pursuers' latest "
+                                     "captures found")},
+        "caveat": ("lower is a bound on the value up to the optimality of the pursuer's reply; upper bounds the value only "
+                   "as far as the evader search found the worst evader against that feedback"),
+        "lower_above_synthesis": len(above_syn),
+    })
+    # the bound holds only if the rotate-then-straight reply is the pursuer's best: the unstructured OCP must not beat it
+    # (2e-3 (1 + T): the 40-interval discretization, as in partition-ocp)
+    beaten = [r for r in rows if r["lower_general_ocp"] is not None
+              and r["lower_general_ocp"] < r["lower_structured"] - 2e-3 * (1 + r["lower_structured"])]
+    infinite = [r for r in rows if not np.isfinite(r["lower"])]
+    checked = sum(r["lower_general_ocp"] is not None for r in rows)
+    out.method("lower-straight-line", Status.VERIFIED if not (beaten or infinite) else Status.FAILED,
+               f"{n} states; the evader's best straight line forces more than the synthesis's V at {len(above_syn)} "
+               f"(by up to {max((r['lower'] - r['synthesis'] for r in above_syn), default=0.0):.3g}); the general OCP "
+               f"reply beat the rotate-then-straight one at {len(beaten)} of {checked} states checked"
+               + (f"; no finite bound at {len(infinite)}" if infinite else ""))
+    # the bound is the best of the feedbacks (each guarantee is an upper bound); which of them captured from every
+    # state is recorded (guarantee_by_pursuer, runs.*.pursuers_capturing_from_every_state) but not required: at the
+    # default depth the HJI-gradient pursuer misses one Region II state, a finding about that feedback, not a fault
+    kind = lambda nm: nm.split(" (")[0]   # noqa: E731  (the feedback, without its speed and grid)
+    lacking = sorted({kind(nm) for r in rows for nm, v in r["guarantee_by_pursuer"].items() if v is None})
+    out.method("upper-feedback", Status.VERIFIED if not no_upper else Status.FAILED,
+               f"a pursuer feedback captured every evader searched from {n - len(no_upper)} of {n} states"
+               + (f" (not from every state: {', '.join(lacking)})" if lacking else "")
+               + (f"; not within t_max from {[(r['x'], r['y'], r['speed']) for r in no_upper[:5]]}" if no_upper else ""))
+    if lo_bad or hji_bad:
+        out.method("consistency", Status.REFUTED,
+                   f"lower > upper at {len(lo_bad)} states, HJI outside [lower, upper] by more than its error bar at "
+                   f"{len(hji_bad)}: {[(r['x'], r['y'], r['speed']) for r in (lo_bad + hji_bad)[:6]]}")
+    else:
+        out.method("consistency", Status.VERIFIED,
+                   f"lower <= upper (+{tol:g}, the sampled loop's resolution) and the HJI value within its error bar of "
+                   f"[lower, upper] at all {n} states")
+    paper_runs = stall["runs"]
+    stalled = all(t is None for run in paper_runs for t in run["capture_time"])
+    # the finding is the contrast: the paper's law stalls where a pursuer of the true value captures the same evader
+    hji_captures = all(t is not None for t in stall["hji_pursuer_capture_time"])
+    out.method("filippov-stall", Status.VERIFIED if stalled and hji_captures else Status.FAILED,
+               f"Pi_P({p.Ve_max:g}) in sampled data from the US (y = 1.2 y_c, 1.4 y_c) against an evader 20 deg off the axis: "
+               + "; ".join(f"dt = {run['dt']:g}: captures {run['capture_time']}, mean forward speed "
+                           f"{np.round(run['mean_forward_speed'], 3).tolist()}" for run in paper_runs)
+               + f"; the HJI pursuer captures at {np.round(np.array(stall['hji_pursuer_capture_time'], float), 3).tolist()}")
+    if stalled:
+        out.erratum(
+            claim="universal-surface", kind="false",
+            printed="Table 1: on the US the pursuer moves straight; off it (Region III) it rotates in place toward the evader",
+            derived=("as a state feedback the law is ill-posed on the US: both sides rotate toward the axis, so the closed "
+                     "loop slides on it, and Filippov's solution is the average of the two rotations, nu = 0, omega = w_x/y: "
+                     "the pursuer turns to keep the evader ahead and never advances"),
+            detail=(f"an evader leaving the axis at 20 deg is never captured by Pi_P({p.Ve_max:g}) sampled at dt = "
+                    f"{', '.join(str(r['dt']) for r in paper_runs)} within {stall['t_max']:g} (mean forward speed "
+                    f"{paper_runs[-1]['mean_forward_speed']}), while the HJI-gradient pursuer captures it at "
+                    f"{stall['hji_pursuer_capture_time']}; a band or sliding rule on the axis is needed"),
+        )
+    axis = [r for r in rows if r["x"] == 0.0]
+    if axis:  # a slow evader's US starts beyond the state box (y_c > 4 l): no axis states to draw
+        out.figures.append(ctx.save_figure(value_bounds_axis_figure(p, AxisBounds(tuple(axis))), "value_bounds_axis",
+                caption="Along the y-axis at both speeds: the lower bound, the HJI value with its error bar, the upper bound and the synthesis's V against y."))
+    else:
+        out.evidence["axis_figure"] = "no states on the y-axis inside the box (y_c beyond it at both speeds)"
+    return out
+
+
+# ----- key figures for the claim atlas (verify.paper.atlas) ---------------------------------------------------------------
+@key_figure("value-bounds", "worst gap lower - synthesis", "l/Vp")
+def _worst_lower_gap(evidence, params):
+    """The largest excess of the rigorous-up-to-reply lower bound on the value over the synthesis."""
+    gaps = [s["lower"] - s["synthesis"] for s in evidence.get("states", [])
+            if s.get("lower") is not None and s.get("synthesis") is not None]
+    return max(gaps) * params.Vp_max / params.l if gaps else None
+
+
+@check("value-solution")
+def value_solution(ctx: Context) -> Outcome:
+    """Registered ahead of its construction (issue 29): every declared method is pending, so nothing is decided."""
+    return Outcome()

@@ -1,0 +1,44 @@
+"""Dense state samples of quadrant I that reach close to every surface and to the axes.
+
+Used by the claims that compare a printed control law with the geometric partition:
+a polar grid (geometric spacing toward the axes) plus, on every ray, radii just
+either side of the TS (``r_TS(phi) (1 +- 10^-k)``) and of the BS (``r_B(phi)``).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from verify.paper.game.surfaces import SingularSurfaces
+
+__all__ = ["polar_samples"]
+
+
+def polar_samples(surfaces: SingularSurfaces, n_phi: int = 400, n_r: int = 200, r_max_over_l: float = 8.0,
+                  closest: int = 9) -> tuple[np.ndarray, np.ndarray]:
+    """States ``(x, y)`` of quadrant I outside the capture disc; shapes ``(N,)``.
+
+    ``phi`` runs over ``(0, pi/2)`` uniformly plus geometric steps down to ``1e-closest`` of
+    each axis; radii run from ``l (1 + 1e-closest)`` to ``r_max_over_l * l`` and, on the
+    rays that cross the TS or the BS, to within ``10^-k`` (``k = 2 .. closest``) of them.
+    """
+    S = surfaces
+    l = S.l
+    eps = 10.0 ** -np.arange(1, closest + 1)
+    phis = np.concatenate([np.linspace(0, np.pi / 2, n_phi + 2)[1:-1], eps, np.pi / 2 - eps,
+                           [S.phi_TS * (1 - 1e-9), S.phi_TS * (1 + 1e-9), S.usable_part_angle * (1 - 1e-9)]])
+    phis = np.unique(phis[(phis > 0) & (phis < np.pi / 2)])
+    radii = np.concatenate([l * (1 + eps), np.geomspace(l * 1.001, r_max_over_l * l, n_r)])
+    P, R = np.meshgrid(phis, radii, indexing="ij")
+    pts = [P.ravel(), R.ravel()]
+    # close to the TS and the BS on every ray that meets them
+    near = np.concatenate([-(10.0 ** -np.arange(2, closest + 1)), 10.0 ** -np.arange(2, closest + 1)])
+    ts_phi = phis[phis < S.phi_TS]
+    bs_phi = phis[(phis >= S.phi_TS) & (phis <= S.usable_part_angle)]
+    for ph, rr in ((ts_phi, S.ts_radius(ts_phi)), (bs_phi, S.barrier_radius(bs_phi))):
+        Pn, Dn = np.meshgrid(ph, near, indexing="ij")
+        Rn = np.repeat(rr[:, None], len(near), axis=1) * (1 + Dn)
+        pts[0] = np.concatenate([pts[0], Pn.ravel()])
+        pts[1] = np.concatenate([pts[1], Rn.ravel()])
+    phi_all, r_all = pts
+    keep = r_all > l
+    return r_all[keep] * np.sin(phi_all[keep]), r_all[keep] * np.cos(phi_all[keep])
