@@ -9,13 +9,14 @@ import pytest
 from verify.core import ERRATUM_KINDS, RunRecord, Status
 
 
-#: proven (symbolically or by a rigorous certificate) at the paper's parameters
-SYMBOLIC = ["eq-1", "eq-2", "isaacs-hamiltonian", "adjoint", "lemma-5", "lemma-6", "lemma-8", "lemma-9", "lemma-11",
-            "proposition-3", "lemma-3", "usable-part", "eq-9", "lemma-7", "lemma-1", "remark-2", "lemma-4",
-            "observation-6-2", "theorem-3", "commutative-diagram"]
-NUMERIC = ["table-1", "dispersal-surface"]
-#: what the toolkit finds wrong in the paper (see the errata): these must stay found
-REFUTED = ["lemma-10", "theorem-5", "partition-ocp", "universal-surface", "proposition-1", "mirror-table", "image-robustness"]
+#: the claims the catalogue expects proven, verified and refuted at the paper's parameters (quick depth), from the
+#: registry: the run must find each as expected, every refutation with a rigorous witness
+import verify.paper.claims  # noqa: E402,F401  (declares the claims)
+from verify.core import REGISTRY  # noqa: E402
+
+SYMBOLIC = [c.id for c in REGISTRY if c.expected_for("quick") is Status.CERTIFIED]
+NUMERIC = [c.id for c in REGISTRY if c.expected_for("quick") is Status.VERIFIED]
+REFUTED = [c.id for c in REGISTRY if c.expected_for("quick") is Status.REFUTED]
 TEX = shutil.which("pdflatex") is not None and shutil.which("latexmk") is not None
 
 
@@ -62,8 +63,10 @@ def test_json_lists_every_catalogue_id(run, catalogue_ids):
     assert {"python", "packages", "git_commit"} <= set(data["environment"])
     kinds = {e["kind"] for e in data["errata"]}
     assert kinds <= set(ERRATUM_KINDS)
-    assert sorted({e["claim"] for e in data["errata"] if e["kind"] == "false"}) == [
-        "image-robustness", "mirror-table", "partition-ocp", "proposition-1", "theorem-5", "universal-surface"]
+    false = {e["claim"] for e in data["errata"] if e["kind"] == "false"}
+    assert false and false <= set(REFUTED)   # a false erratum names a refuted claim; each refuted one carries one:
+    assert all(any(e["claim"] == cid and e["kind"] in ("false", "hypothesis") for e in data["errata"])
+               for cid in REFUTED if data["claims"][cid].get("corrects") is None)
     assert all({"claim", "kind", "printed", "derived", "detail"} <= set(e) for e in data["errata"])
     assert data["run"]["rule_violations"] == []   # registry.ERRATUM_RULE across claims
     for cid, rec in data["claims"].items():       # every refuted claim has its corrected statement, decided

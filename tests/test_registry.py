@@ -66,9 +66,19 @@ def test_a_corrected_claim_must_name_a_declared_claim():
     reg.add(Claim("x", "X", "", "", "S"))
     with pytest.raises(ValueError, match="must be x-corrected"):
         reg.add(Claim("y-corrected", "Y", "", "", "S", corrects="x"))
-    with pytest.raises(ValueError, match="not declared"):
-        reg.add(Claim("z-corrected", "Z", "", "", "S", corrects="z"))
     assert reg.add(Claim("x-corrected", "X'", "", "", "S", corrects="x")).metadata()["corrects"] == "x"
+    reg.add(Claim("z-corrected", "Z", "", "", "S", corrects="z"))   # declared in any module order, then ordered:
+    with pytest.raises(ValueError, match="not declared before"):
+        reg.reorder(["x", "x-corrected", "z-corrected"])            # z is declared nowhere
+    reg.add(Claim("z", "Z", "", "", "S"))
+    with pytest.raises(ValueError, match="not declared before"):
+        reg.reorder(["x", "x-corrected", "z-corrected", "z"])       # the corrected statement before its claim
+    with pytest.raises(ValueError, match="leaves out"):
+        reg.reorder(["x", "x-corrected", "z"])
+    with pytest.raises(ValueError, match="undeclared"):
+        reg.reorder(["x", "x-corrected", "z", "z-corrected", "w"])
+    reg.reorder(["z", "z-corrected", "x", "x-corrected"])
+    assert reg.ids() == ["z", "z-corrected", "x", "x-corrected"]
 
 
 def test_catalogue_order_respects_dependencies(catalogue_ids):

@@ -9,9 +9,11 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from verify.paper.params import GameParameters
 from verify.core.runner import RunConfig, run_claims
 
-#: checks that take a few seconds at --quick
-CHEAP = ("usable-part", "eq-9", "remark-2", "table-1", "theorem-1", "lemma-4", "lemma-5", "lemma-6", "lemma-7",
-         "lemma-8", "lemma-9", "lemma-11", "theorem-5")
+import verify.paper.claims  # noqa: E402,F401  (declares the claims)
+from verify.core import REGISTRY  # noqa: E402
+
+#: the general claims of the least declared cost (a few seconds at --quick), from the registry
+CHEAP = tuple(c.id for c in REGISTRY if c.general and c.cost <= 1.0)
 
 
 @st.composite

@@ -173,13 +173,30 @@ class Registry:
             if stray:
                 raise ValueError(f"claim {claim.id!r}: {role} names undeclared method(s) {', '.join(map(repr, stray))} "
                                  f"(declared: {', '.join(claim.methods) or 'none'})")
-        if claim.corrects is not None:
-            if claim.id != f"{claim.corrects}-corrected":
-                raise ValueError(f"claim {claim.id!r} corrects {claim.corrects!r}: its id must be {claim.corrects}-corrected")
-            if claim.corrects not in self._claims:
-                raise ValueError(f"claim {claim.id!r} corrects {claim.corrects!r}, which is not declared before it")
+        if claim.corrects is not None and claim.id != f"{claim.corrects}-corrected":
+            raise ValueError(f"claim {claim.id!r} corrects {claim.corrects!r}: its id must be {claim.corrects}-corrected")
         self._claims[claim.id] = claim
         return claim
+
+    def reorder(self, order: Iterable[str]) -> None:
+        """Put the claims in ``order`` (a paper's catalogue order, once its modules have declared them).
+
+        ``order`` must name every declared claim exactly once and nothing else; a corrected statement must come
+        after the claim it corrects. Raises ``ValueError`` otherwise.
+        """
+        order = list(order)
+        twice = sorted({c for c in order if order.count(c) > 1})
+        undeclared = [c for c in order if c not in self._claims]
+        unordered = [c for c in self._claims if c not in order]
+        for what, bad in (("names twice", twice), ("names undeclared claim(s)", undeclared),
+                          ("leaves out declared claim(s)", unordered)):
+            if bad:
+                raise ValueError(f"the catalogue order {what} {', '.join(map(repr, bad))}")
+        for i, cid in enumerate(order):
+            corrects = self._claims[cid].corrects
+            if corrects is not None and (corrects not in self._claims or order.index(corrects) > i):
+                raise ValueError(f"claim {cid!r} corrects {corrects!r}, which is not declared before it")
+        self._claims = {c: self._claims[c] for c in order}
 
     def pin_methods(self, claim_id: str, expected: Iterable[tuple[str, Status]],
                     at: Iterable[tuple[str, str, Status]] = ()) -> None:

@@ -26,18 +26,25 @@ from verify.core.io import environment, write_json_atomic
 from verify.paper.params import DEFAULTS, GameParameters
 from verify.core import REGISTRY, Status
 
-__all__ = ["AtlasGrid", "AtlasError", "HEAVY", "COARSE", "atlas_claims", "map_data", "draw_maps", "write_atlas",
+__all__ = ["AtlasGrid", "AtlasError", "HEAVY_SECONDS", "heavy_claims", "COARSE", "atlas_claims", "map_data", "draw_maps", "write_atlas",
            "default_workers", "run_atlas", "run_cell", "status_counts", "SCHEMA", "DEPTHS"]
 
 SCHEMA = 1
 DEPTHS = ("quick", "default", "thorough")
 
-#: the general claims `make atlas` leaves out unless --only names them: each solves a level-set HJI field or a batch of
-#: CasADi minimum-time problems at every cell (measured at quick depth on 2 workers: value-bounds ~70 s a cell,
-#: partition-ocp ~30 s, dispersal-surface ~30 s, proposition-1-corrected ~25 s, theorem-3 ~15 s), or searches for a
-#: cycle (lemma-2, theorem-2). The default atlas of the others costs about 40 s a cell on one worker.
-HEAVY = ("value-hji", "theorem-4", "value-bounds", "dispersal-surface", "partition-ocp", "partition-ocp-corrected",
-         "proposition-1", "proposition-1-corrected", "universal-surface-corrected", "theorem-3", "lemma-2", "theorem-2")
+#: the cost (rough seconds at the default depth, :attr:`verify.core.Claim.cost`, declared beside each check) from which
+#: a general claim is *heavy*: `make atlas` leaves it out unless --only names it. The heavy ones solve a level-set HJI
+#: field or a batch of CasADi minimum-time problems at every cell (measured at quick depth on 2 workers: value-bounds
+#: ~70 s a cell, partition-ocp ~30 s, dispersal-surface ~30 s, proposition-1-corrected ~25 s, theorem-3 ~15 s), or
+#: search for a cycle (lemma-2, theorem-2). The default atlas of the others costs about 40 s a cell on one worker.
+HEAVY_SECONDS = 10.0
+
+
+def heavy_claims() -> list[str]:
+    """The general claims whose declared cost is at least :data:`HEAVY_SECONDS`, in catalogue order."""
+    from verify.paper import claims  # noqa: F401  (declares the claims)
+    return [c.id for c in REGISTRY if c.general and c.cost >= HEAVY_SECONDS]
+
 
 #: the coarse atlas of `make verify` (5 x 5 cells, about 45 s cold on 2 cores, cluster start-up and maps included;
 #: with usable-part and lemma-11 as well it took 67 s, over the 60 s budget): cheap general claims, among them one
@@ -119,11 +126,13 @@ class AtlasGrid:
 
 
 def atlas_claims(only: Sequence[str] | None = None) -> list[str]:
-    """The claims to map: ``only`` (each must be general), else the general claims not in :data:`HEAVY`."""
+    """The claims to map: ``only`` (each must be general), else the general claims that are not heavy
+    (:func:`heavy_claims`)."""
     from verify.paper import claims  # noqa: F401  (registers the checks and key figures)
     general = [c.id for c in REGISTRY if c.general]
     if not only:
-        return [c for c in general if c not in HEAVY]
+        heavy = set(heavy_claims())
+        return [c for c in general if c not in heavy]
     chosen = []
     for cid in only:
         if cid not in REGISTRY:

@@ -18,6 +18,7 @@ from verify.paper.claims.partition import _dense_samples, quartic_sign_is_reliab
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
 
 from derivations.paths import _Cn, _Sn  # noqa: E402  (|sin s|, |cos s| of the quadrant case split)
+from verify.paper.claims._spec import APPA, CORRECTED, claim
 _Q1 = {s: (0.05, 1.5)}  # sample s inside quadrant I for numeric witnesses
 
 
@@ -26,6 +27,12 @@ def _ratios(expr):
     rv, rd = printed.eq3_eq4()
     sub = {Ve: sp.solve(sp.Eq(rho_v, rv), Ve)[0], b: sp.solve(sp.Eq(rho_d, rd), b)[0]}
     return sp.simplify(sp.sympify(expr).subs(sub))
+
+
+claim("lemma-5", "The US starts at y_c", "Lemma 5, Eq. (A.1)",
+      "Trajectories of Eq. (A.1) reaching the y-axis reach it at y = l / rho_v.",
+      APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation", "y-axis-crossing"), expected=Status.CERTIFIED,
+      general=True, expect="sympy-derivation=certified y-axis-crossing=certified")
 
 
 @check("lemma-5")
@@ -56,6 +63,12 @@ def lemma_5(ctx: Context) -> Outcome:
     out.derive(r"\tau_c", tex(P.tau_c))
     out.derive(r"y(\tau_c)", tex(P.y_axis_hit_forward))
     return out
+
+
+claim("lemma-6", "The switching time", "Lemma 6",
+      "tau_s = |b cos s / (Vp_max sin s)|; u2* switches first for s in [0, pi], otherwise u1*.",
+      APPA, depends=("adjoint", "usable-part"), methods=("sympy-derivation", "tau_s-quadrant-I"), expected=Status.CERTIFIED,
+      general=True, expect="sympy-derivation=certified tau_s-quadrant-I=certified")
 
 
 @check("lemma-6")
@@ -99,6 +112,12 @@ def lemma_6(ctx: Context) -> Outcome:
     return out
 
 
+claim("lemma-8", "UP angles reaching the y-axis", "Lemma 8",
+      "Retro-time trajectories reaching the y-axis have s in [0, arctan(rho_v rho_d)].",
+      APPA, depends=("lemma-5", "lemma-6"), methods=("sympy-derivation", "s_c-printed-vs-derived"), expected=Status.CERTIFIED,
+      general=True, expect="sympy-derivation=certified s_c-printed-vs-derived=certified")
+
+
 @check("lemma-8")
 def lemma_8(ctx: Context) -> Outcome:
     """Prove tau_c <= tau_s iff s <= atan(rho_v rho_d) on (0, pi/2)."""
@@ -133,6 +152,12 @@ def lemma_8(ctx: Context) -> Outcome:
     return out
 
 
+claim("lemma-9", "UP angles ending at the switch", "Lemma 9",
+      "Straight trajectories with s in (arctan(rho_v rho_d), arccos(rho_v)] terminate when the DDR switches.",
+      APPA, depends=("lemma-6", "lemma-8"), methods=("sympy-derivation",), expected=Status.CERTIFIED,
+      general=True, expect="sympy-derivation=certified")
+
+
 @check("lemma-9")
 def lemma_9(ctx: Context) -> Outcome:
     """Prove that paths with s in (s_c, S] switch before reaching the y-axis, inside quadrant I."""
@@ -155,6 +180,16 @@ def lemma_9(ctx: Context) -> Outcome:
     out.evidence["note"] = "(s_c, S] is non-empty exactly when the barrier does not close (Lemma 7)"
     out.derive(r"x(\tau_s)", tex(x_at_switch))
     return out
+
+
+claim("lemma-7", "The barrier", "Lemma 7",
+      "The barrier is a straight segment and meets the y-axis iff rho_v >= |tan S| / rho_d.",
+      APPA, depends=("usable-part", "lemma-6"), methods=("sympy-derivation", "condition-printed-vs-derived", "phase-diagram"),
+      certifying=("sympy-derivation", "condition-printed-vs-derived"), expected=Status.CERTIFIED,
+      expected_reason=("proved by SymPy: the barrier is straight, ends at Eq. (9) at s = S, and tau_s(S) - tau_c = "
+                       "l/(Ve tan S)(rho_v rho_d - tan S), which is the printed condition; the phase diagram is a "
+                       "numerical cross-check"),
+      general=True, expect="sympy-derivation=certified condition-printed-vs-derived=certified phase-diagram=verified")
 
 
 @check("lemma-7")
@@ -197,6 +232,12 @@ def lemma_7(ctx: Context) -> Outcome:
     return out
 
 
+claim("lemma-11", "The barrier radius", "Lemma 11, Eq. (A.3)",
+      "On the BS, r = r_B = Vp_max l sin S / (Vp_max sin phi - Ve_max sin(phi - S)).",
+      APPA, depends=("lemma-7",), methods=("sympy-derivation", "end-points"), expected=Status.CERTIFIED,
+      general=True, expect="sympy-derivation=certified end-points=certified")
+
+
 @check("lemma-11")
 def lemma_11(ctx: Context) -> Outcome:
     """Derive the polar radius of the barrier line and compare with Eq. (A.3)."""
@@ -222,6 +263,16 @@ def lemma_11(ctx: Context) -> Outcome:
     facts_method(out, "end-points", facts, "the barrier radius at both ends")
     out.derive("r_B", tex(B.radius))
     return out
+
+
+claim("lemma-10", "The transition-surface quartic", "Lemma 10, Eq. (A.2)",
+      "Eliminating s from Eq. (9) gives the quartic (A.2); if its right side is > 0 the state is above the TS.",
+      APPA, depends=("eq-9",), methods=("resultant-elimination", "elimination-facts", "sign-property-as-stated",
+                                           "sign-property-on-(0,phi_TS)", "sign-property", "arb-witness"),
+      expected=Status.REFUTED, expected_reason=("the quartic is certified, but F > 0 also holds inside Region I next to "
+                                                "the barrier (phi in [phi_TS, S]); on (0, phi_TS) the property holds"),
+      general=True, expect="resultant-elimination=certified elimination-facts=certified sign-property-as-stated=refuted "
+             "sign-property-on-(0,phi_TS)=verified sign-property=skipped arb-witness=refuted")
 
 
 @check("lemma-10")
@@ -272,6 +323,14 @@ def _reduced_trig(F: sp.Expr) -> sp.Expr:
     P = sp.expand(F).subs({sp.sin(phi): sn, sp.cos(phi): cs})
     _, rem = sp.reduced(P, [sn**2 + cs**2 - 1], cs, sn)
     return sp.collect(sp.expand(rem.subs({sn: sp.sin(phi), cs: sp.cos(phi)})), r)
+
+
+claim("theorem-5", "State-feedback controls of [17]", "Theorem 5",
+      "The controls as stated (the sign test of Lemma 10 and the barrier test) match the geometric partition.",
+      APPA, depends=("lemma-10", "lemma-11", "lemma-4"), methods=("dense-grid-vs-partition", "arb-witness"),
+      expected=Status.REFUTED, expected_reason=("the sign test gives 'straight' on a wedge above the TS next to the US, "
+                                                "where F_phi has three positive roots"), requires_capture=True,
+      general=True, expect="dense-grid-vs-partition=refuted arb-witness=refuted")
 
 
 @check("theorem-5")
@@ -396,6 +455,19 @@ def _ts_certificate_method(out: Outcome, ctx: Context, method: str | None = None
     return (cert, *verdict)
 
 
+claim("lemma-10-corrected", "The transition-surface quartic, sign property on (0, phi_TS)", "Lemma 10, Eq. (A.2)",
+      "Eliminating s from Eq. (9) gives the quartic (A.2); changed against the paper: the hypothesis 0 < phi < phi_TS is "
+      "added, so: if F(r, phi) > 0 and 0 < phi < phi_TS, then r > r_TS(phi), the state is above the TS (in R_R).",
+      CORRECTED, depends=("eq-9",), corrects="lemma-10",
+      methods=("resultant-elimination", "sign-property-on-(0,phi_TS)", "ts-segment-arb-certificate"),
+      certifying=("resultant-elimination", "ts-segment-arb-certificate"), expected=Status.CERTIFIED, requires_capture=True,
+      expected_reason=("the quartic identity is exact (SymPy); F(t X(s)) < 0 on every segment from the origin to a TS point "
+                       "X(s), s in [s_c, S], by Arb at the given parameters (so F > 0 => r > r_TS(phi) for every phi in "
+                       "[0, phi_TS]); the sampled states with F > 0 in the wedge all lie in the partition's R_R"), cost=8,
+      general=True, expect="resultant-elimination=certified sign-property-on-(0,phi_TS)=verified "
+                       "ts-segment-arb-certificate=certified")
+
+
 @check("lemma-10-corrected")
 def lemma_10_corrected(ctx: Context) -> Outcome:
     """Lemma 10 with ``phi`` restricted to ``(0, phi_TS)``: the quartic identity and its sign property there."""
@@ -493,6 +565,24 @@ def _decide_corrected_law(out: Outcome, ctx: Context, law=None) -> dict:
                    f"{int((cmp['wedge'] & ~cmp['ok']).sum())} wedge states excluded in all; root test r >= min R_phi on "
                    "(0, phi_TS), r_B and r >= l elsewhere as printed)")
     return cmp
+
+
+claim("theorem-5-corrected", "State-feedback controls of [17] with the root test", "Theorem 5",
+      "Theorem 5 with (1a)/(2a) changed: for phi in (0, phi_TS), rotate iff r >= r_phi = min R_phi (Lemma 4, the test of "
+      "Theorem 3), straight iff r < r_phi; (1b), (1c), (2b) as printed. The printed sign test stays right where stated: "
+      "(1a) 'F >= 0 => rotate' on all of (0, phi_TS), (2a) 'F < 0 => straight' exactly for phi in [phi*, phi_TS), where "
+      "tan phi* is the root of the discriminant of F_phi below which F_phi has three positive roots.",
+      CORRECTED, depends=("lemma-10-corrected", "lemma-11", "lemma-4"), corrects="theorem-5", requires_capture=True,
+      methods=("dense-grid-vs-partition", "sign-test-where-valid", "phi-star-exact", "min-root-is-TS-certificate",
+               "polar-description-certificate"),
+      certifying=("phi-star-exact", "min-root-is-TS-certificate", "polar-description-certificate"), expected=Status.CERTIFIED,
+      expected_reason=("proved at the given parameters: min R_phi = r_TS (Arb TS certificate) and the polar description "
+                       "of the partition (certified) make the root test the partition wherever Theorem 5 assigns a control "
+                       "((1b), (1c), (2b) are the polar description's barrier clauses); the exact root counts along "
+                       "x = m y (1 positive root above phi*, 3 simple ones below) decide where the printed sign test is "
+                       "right; the dense grid and the sampled sign test are cross-checks"), cost=8,
+      general=True, expect="dense-grid-vs-partition=verified sign-test-where-valid=verified phi-star-exact=certified "
+                        "min-root-is-TS-certificate=certified polar-description-certificate=certified")
 
 
 @check("theorem-5-corrected")

@@ -23,6 +23,7 @@ from verify.paper.image.projection import (UnifiedCamera, corrected_hyperbolic_p
                                 project_points, table_parameters)
 from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._common import facts_method, is_zero, tex
+from verify.paper.claims._spec import CORRECTED, SEC6, claim
 
 __all__ = ["PARABOLIC", "HYPERBOLIC", "HEIGHTS", "RESIDUAL_TOL", "world_points", "cameras",
            "printed_entry", "observation_6_1", "mirror_table", "proposition_4", "commutative_diagram"]
@@ -68,6 +69,14 @@ def cameras(corrected: bool = True):
                 out.append((f"hyperbolic d={d} d_fv={p} a={a}" + (" (corrected psi)" if corrected else ""),
                             UnifiedCamera.hyperbolic(p, d, a, corrected=corrected)))
     return out
+
+
+claim("observation-6-1", "The unified projection and its restriction", "Observation 6.1",
+      "pi_{xi,psi} is not bijective on R^3; its restriction to the plane z = z0 is a bijection onto its image.",
+      SEC6, methods=("sympy-non-injective", "sympy-injectivity", "round-trip"), expected=Status.CERTIFIED,
+      certifying=("sympy-non-injective", "sympy-injectivity"),
+      expected_reason="proved with SymPy (explicit inverse) for z0 < 0 and xi + psi != 0; numerical round trip as a cross-check",
+      expect="sympy-non-injective=certified sympy-injectivity=certified round-trip=verified")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -185,6 +194,20 @@ def _trace_compare(mirror, P, xi_, psi_):
     ok = tr.ok
     s, rel, mx = fit_scale(project_points(P[ok], xi_, psi_), tr.image[ok])
     return tr, ok, s, rel, mx
+
+
+claim("mirror-table", "Mirror parameters (xi, psi)", "Sec. 6.1, table",
+      "The (xi, psi) of the parabolic and hyperbolic mirrors reproduce ray-traced mirror images.",
+      SEC6, depends=("observation-6-1",),
+      methods=("ray-trace-reflection", "ray-trace-parabolic", "sympy-closed-form", "ray-trace-hyperbolic-corrected",
+               "ray-trace-hyperbolic-printed", "ray-trace-witness"), expected=Status.REFUTED,
+      expected_reason=("the parabolic entry reproduces the orthographic ray trace exactly; the hyperbolic entry as printed "
+                       "does not (erratum, kind false): read with d_fv the focus-to-vertex distance its images are up to 7.9% "
+                       "off, and under no reading is it right without flipping the sign of 2 d_fv - 1 (xi + psi = 0 at "
+                       "d_fv = 1); the fix: d_fv a quarter of the latus rectum (notation) and the sign (typo)"),
+      expect="ray-trace-reflection=verified ray-trace-parabolic=verified sympy-closed-form=certified "
+                 "ray-trace-hyperbolic-corrected=verified ray-trace-hyperbolic-printed=refuted "
+                 "ray-trace-witness=refuted")
 
 
 @check("mirror-table")
@@ -350,6 +373,13 @@ def _fig8(ctx: Context) -> str:
                            caption="Fig. 8 reproduced: the critical curves of the reduced space (UP, TS, BS, US, DS) as seen by the parabolic and the hyperbolic mirror of the printed table, projected by the unified model.")
 
 
+claim("proposition-4", "Order along rays is preserved", "Proposition 4",
+      "For points on one ray, r_bar_1 < r_bar_2 iff r_1 < r_2.",
+      SEC6, depends=("lemma-3",), methods=("sympy-sign", "dense-rays"), expected=Status.CERTIFIED, certifying=("sympy-sign",),
+      expected_reason="proved for xi + psi > 0 (sign of dg/dr); dense rays for both mirror families as a cross-check",
+      expect="sympy-sign=certified dense-rays=verified")
+
+
 # ---------------------------------------------------------------------------------------------
 @check("proposition-4")
 def proposition_4(ctx: Context) -> Outcome:
@@ -422,6 +452,15 @@ def _image_controls(cam: UnifiedCamera, surf: SingularSurfaces, xb, yb, vp: floa
     u1, u2 = np.where(sw, u2, u1), np.where(sw, u1, u2)
     ng = yb < 0
     return cls, np.where(ng, -u1, u1), np.where(ng, -u2, u2)
+
+
+claim("commutative-diagram", "Congruent strategies", "Sec. 6.4",
+      "pi_Im o pi = pi_RS.", SEC6, depends=("theorem-3",), requires_capture=True,
+      methods=("boundary-images", "image-law-vs-partition", "reduction-certificate"),
+      certifying=("reduction-certificate",), expected=Status.CERTIFIED,
+      expected_reason=("Theorem 3's reduction for each of the check's 14 camera tables (xi + psi > 0 exactly) and the certified "
+                       "polar description; boundary images and the image law on dense states are cross-checks"),
+      cost=13, expect="boundary-images=verified image-law-vs-partition=verified reduction-certificate=certified")
 
 
 @check("commutative-diagram")
@@ -596,6 +635,18 @@ def table_traces(table: dict[str, tuple], rng: np.random.Generator, n: int) -> t
         rows.append({"mirror": kind, "d": d, "d_fv": p, "xi": xi_, "psi": psi_, "points": int(ok.sum()), "scale": s,
                      "rel_residual": rel, "max_rel_error": mx, "reproduced": good})
     return rows, ok_all
+
+
+claim("mirror-table-corrected", "Mirror parameters (xi, psi), corrected", "Sec. 6.1, table",
+      "With d_fv read as p = b^2/(2a) (a quarter of the latus rectum) for the hyperbolic mirror, the hyperbolic entry "
+      "(xi, psi) = (d/sqrt(d^2+4p^2), d(2p-1)/sqrt(d^2+4p^2)) (the printed psi with the sign of 2 d_fv - 1 flipped) and "
+      "the parabolic entry (1, 2 d_fv - 1) as printed are the unified-model parameters of the mirrors (pinhole at the "
+      "second focus with focal length d; orthographic camera), for every d > 0, d_fv > 0.",
+      CORRECTED, depends=("observation-6-1",), methods=("sympy-closed-form", "ray-trace"), expected=Status.CERTIFIED,
+      certifying=("sympy-closed-form",), corrects="mirror-table",
+      expected_reason=("SymPy proves both entries from the mirrors' closed forms (exact); ray traces of 6 + 6 mirrors "
+                       "reproduce them with scale 1 as a cross-check"),
+      expect="sympy-closed-form=certified ray-trace=verified")
 
 
 @check("mirror-table-corrected")

@@ -17,6 +17,7 @@ from verify.paper.game.cycle import (Cycle, CycleError, cycle_starts, find_cycle
 from verify.paper.game.strategies import InstantaneousPartitionStrategy, PartitionStrategy
 from verify.paper.params import DEFAULTS, GameParameters
 from verify.core import Context, Outcome, Status, check, key_figure
+from verify.paper.claims._spec import SEC5, claim
 
 __all__ = ["lemma_2", "theorem_2", "controls_by_region", "witness_search"]
 
@@ -104,6 +105,16 @@ def _q1_orbit(p: GameParameters) -> tuple[dict, Cycle | None]:
 def _q1_long_run(out: dict, c: Cycle, periods: int, play) -> None:
     """``periods`` periods of the orbit from ``q1`` (``play``, simulated for ``periods + 0.5``)."""
     out["long_run"] = {"periods": periods, "ended_by": str(play.ended_by[0]), "drift": _drift_summary(c, play.trajectories[0])}
+
+
+claim("lemma-2", "A cycle without capture", "Lemma 2, Fig. 6",
+      "There is an evader behaviour switching between Ve_max and Ve for which Pi_P(Ve(t)) cycles "
+      "forever without capture, while Pi_P(Ve_max) captures.",
+      SEC5, depends=("remark-2", "theorem-4"), requires_capture=True,
+      methods=("return-map-root", "long-run", "pi-vmax-captures", "fig6-q1"), expected=Status.VERIFIED,
+      expected_reason=("an explicit two-arc cycle (scipy root on the exact return map) simulated for 1000 periods without "
+                       "capture; the cycle is unstable (a Floquet multiplier above one), reported with its drift"),
+      general=True, cost=25, expect="return-map-root=verified long-run=verified pi-vmax-captures=verified fig6-q1=verified")
 
 
 @check("lemma-2")
@@ -400,6 +411,16 @@ def _mirror_witnesses(p: GameParameters, cyc: Cycle) -> list[dict]:
         except CycleError as exc:
             rows.append({"quadrant": name, "q": list(q), "witness": False, "kind": exc.kind, "reason": str(exc)})
     return rows
+
+
+claim("theorem-2", "Instantaneous speed alone does not help", "Theorem 2",
+      "The strategies agree on R_S and R_R', differ on R_S' - R_S, and Lemma 2 witnesses start in R_S' - R_S.",
+      SEC5, depends=("lemma-1", "lemma-2", "theorem-1"), requires_capture=True,
+      methods=("dense-grid-controls", "witness-sampling", "conclusion"), expected=Status.VERIFIED,
+      expected_reason=("the region-by-region comparison on a dense grid, Lemma 2 witnesses from R_S' - R_S, and the "
+                       "witness re-played: Pi_P(Ve(t)) uncaptured over 200 periods while Pi_P(Ve_max) captures; the "
+                       "theorem's quantifier over every strategy using Ve(t) alone is not computed"),
+      general=True, cost=10, expect="dense-grid-controls=verified witness-sampling=verified conclusion=verified")
 
 
 @check("theorem-2")

@@ -21,6 +21,7 @@ from verify.paper.params import GameParameters, barrier_closes
 from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._common import facts_method, is_zero
 from verify.paper.claims._power import record_power, smallest_detected
+from verify.paper.claims._spec import APPA, SEC4, SEC5, claim
 
 __all__ = ["characteristics_vs_eq9", "usable_part_geometric", "barrier_phase_diagram", "symmetry_facts"]
 
@@ -287,6 +288,15 @@ def _table_1_power(P: Partition, smp: dict) -> dict:
         return bool((keep & ~ok & right).any())
     return {label: smallest_detected(lambda e, k=k, sign=sign: detects(**{k: sign * e}))
             for label, (k, sign) in Perturbation.DISPLACEMENTS.items()}
+
+
+claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
+      "US and I: straight; II and III: rotate in place toward the evader; DS: randomized; merged "
+      "regions R_S, R_R, for all four quadrants by symmetry.",
+      SEC4, depends=("isaacs-hamiltonian", "eq-9", "lemma-7", "lemma-5"), requires_capture=True,
+      methods=("symmetry", "synthesis", "characteristics-vs-partition"), expected=Status.VERIFIED,
+      expected_reason="numerical characteristics and the synthesis of V against the partition",
+      general=True, expect="symmetry=certified synthesis=verified characteristics-vs-partition=verified")
 
 
 @check("table-1")
@@ -558,6 +568,18 @@ def _speed_pairs(p: GameParameters, fr: list[float]):
     return [(a * p.Ve_max, b_ * p.Ve_max) for a in fr + [1.0] for b_ in fr if b_ < a]
 
 
+claim("lemma-1", "Straight-line region grows as the evader slows", "Lemma 1",
+      "For Ve' < Ve, R_S(Ve) is contained in R_S(Ve').",
+      SEC5, depends=("usable-part", "lemma-5", "eq-9", "lemma-7", "lemma-8"), requires_capture=True,
+      methods=("proof-steps", "dense-sampling", "ocp", "inclusion-arb-certificate", "inclusion-parameter-box"),
+      certifying=("inclusion-arb-certificate",), expected=Status.CERTIFIED,
+      expected_reason=("proved for every speed pair 0.15 Ve_max <= Ve' < Ve <= Ve_max: the certified polar description at "
+                       "every speed and, on every ray, the boundary radius of R_S strictly decreasing in the speed (exact "
+                       "SymPy identities, two Arb inequalities over (s, Ve)); dense sampling and CasADi are cross-checks"),
+      general=True, cost=11, expect="proof-steps=certified dense-sampling=verified ocp=verified inclusion-arb-certificate=certified "
+            "inclusion-parameter-box=certified")
+
+
 @check("lemma-1")
 def lemma_1(ctx: Context) -> Outcome:
     """R_S(V) in R_S(V') for V' < V: the proof's steps symbolically, and dense sampling over speed pairs."""
@@ -707,6 +729,15 @@ def _remark_2_certificate(out: Outcome, ctx: Context) -> None:
                if ok else f"not proven: inclusion {c['verdict']} ({c.get('reason')}), Table 1 map {map_ok}")
 
 
+claim("remark-2", "Three regions of the first quadrant", "Remark 2, Fig. 4",
+      "The first quadrant splits into R_S, R_S' - R_S, R_R', and the strategies differ exactly on R_S' - R_S.",
+      SEC5, depends=("lemma-1",), requires_capture=True, methods=("dense-sampling", "from-lemma-1-certificate"),
+      certifying=("from-lemma-1-certificate",), expected=Status.CERTIFIED,
+      expected_reason=("exact consequence of lemma-1's certified inclusion for the pair (Ve, Ve_max) and Table 1's control "
+                       "map (the same for both speeds); dense sampling of quadrant I is a cross-check"),
+      general=True, expect="dense-sampling=verified from-lemma-1-certificate=certified")
+
+
 @check("remark-2")
 def remark_2(ctx: Context) -> Outcome:
     """Quadrant I splits into R_S, R_S' - R_S and R_R'; the strategies differ exactly on R_S' - R_S."""
@@ -788,6 +819,22 @@ def barrier_phase_diagram(ctx: Context, n: int) -> dict:
     return {"grid": [n, n], "agree": int((agree & decided).sum()), "disagree": int((~agree & decided).sum()),
             "on_boundary_within_1e-12": int((~decided).sum()), "closing_fraction": float(analytic_closes.mean()),
             "power": power, "arrays": (RV, RD, analytic_closes)}
+
+
+claim("theorem-4", "Capture from everywhere", "Theorem 4",
+      "Capture from everywhere iff rho_v < |tan S| / rho_d.",
+      APPA, depends=("lemma-7",), methods=("phase-diagram", "capture-by-simulation", "capture-open-side",
+                                           "escape-viability", "escape-closed-side", "capture-closed-side",
+                                           "hji-capture-basin"), expected=Status.FAILED,
+      expected_reason=("undecided on the open side next to the boundary: at (rho_v, rho_d) = (0.8, 0.9) (open; it closes at "
+                       "rho_d = 0.9375) no non-stalling pursuer tried captures Gamma_P or the support-line evader within "
+                       "t_max in sampled data (the exact Pi_P captures Gamma_P there but chatters against other evaders); "
+                       "decided elsewhere: the boundary, capture of every evader class from every sampled start at three "
+                       "open pairs, escape of the support-line evader behind a closed barrier (with its margin bound), "
+                       "capture from the region contiguous to the UP, and the HJI basin"),
+      general=True, cost=40, expect="phase-diagram=verified capture-by-simulation=verified capture-open-side=failed "
+              "escape-viability=verified escape-closed-side=verified capture-closed-side=verified "
+              "hji-capture-basin=verified")
 
 
 @check("theorem-4")

@@ -13,9 +13,10 @@ from derivations.paths import barrier
 from derivations.quartic import eliminate_s, polar
 from derivations.symbols import Ve, Vp, b, d, d_fv, l, phi, psi, r, xi, z0
 from verify.paper.figures import radial_map_figure
-from verify.core import Context, Outcome, check, key_figure
+from verify.core import Context, Outcome, Status, check, key_figure
 from verify.paper.claims.partition import roots_outcome
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
+from verify.paper.claims._spec import SEC6, claim
 
 _CAM = {xi: (0.05, 0.95), psi: (0.1, 1.9), z0: (-1.9, -0.3)}
 
@@ -28,6 +29,13 @@ def _hyperbolic_counterexample():
     g = printed.lemma3_g().subs({xi: xv, psi: pv, z0: -1})
     return {"mirror": "hyperbolic, d = 1, d_fv = 2 (printed table)", "xi": str(xv), "psi": str(pv),
             "xi_plus_psi": str(sp.nsimplify(xv + pv)), "g(1)": float(g.subs(r, 1)), "g(2)": float(g.subs(r, 2))}
+
+
+claim("proposition-3", "Polar coordinates of a projected point", "Proposition 3",
+      "r_bar = r(xi+psi)/(xi sqrt(r^2+z0^2) - z0), phi_bar = phi.",
+      SEC6, depends=("observation-6-1",), methods=("sympy-derivation", "polar-angle", "ray-traced-mirrors"),
+      expected=Status.CERTIFIED, certifying=("sympy-derivation", "polar-angle"),
+      expect="sympy-derivation=certified polar-angle=certified ray-traced-mirrors=verified")
 
 
 @check("proposition-3")
@@ -120,6 +128,15 @@ def proposition_3(ctx: Context) -> Outcome:
     out.derive(r"(\bar x, \bar y)\big|_{z=z_0}", tex(sp.Matrix(P.on_plane).T))
     out.derive(r"\bar r\ (k = \xi+\psi > 0)", tex(R.rbar_from_norm))
     return out
+
+
+claim("lemma-3", "g is strictly increasing", "Lemma 3",
+      "g(r) = r(xi+psi)/(xi sqrt(r^2+z0^2) - z0) is strictly increasing on r >= 0.",
+      SEC6, depends=("proposition-3",), methods=("sympy-derivation", "exact-condition", "arb-branch-and-bound"),
+      expected=Status.CERTIFIED, expected_reason=("exactly (SymPy): sign g' = sign(xi + psi) for xi >= 0, z0 < 0, r >= 0, so the lemma needs xi + psi > 0; "
+                                   "Arb: dg/dr > 0 on r in [0, 10] over boxes containing the printed table's (xi, psi, z0) for "
+                                   "realistic mirrors (d_fv in [0.005, 0.1] m, d in [0.01, 0.5] m, a in [0.1, 2] m)"),
+      cost=11, expect="sympy-derivation=certified exact-condition=certified arb-branch-and-bound=certified")
 
 
 @check("lemma-3")
@@ -219,6 +236,25 @@ def _lemma3_records(out: Outcome, lc: dict, R) -> None:
          "rho_v": "any", "rho_d": "any"},
         verdict if no_game else "undecided", boxes=lc["boxes"], seconds=lc["seconds"],
         proof=(lc["factor"], lc["full"]), free_symbols_of_g=free))
+
+
+claim("observation-6-2", "The roots of F_phi", "Observation 6.2",
+      "F_phi has degree four; R_phi is non-empty, has at most four elements, exactly one on the TS, all exceed l.",
+      SEC6, depends=("lemma-10", "eq-9"),
+      methods=("sympy-degree", "2a-nonempty", "2b-at-most-four", "2c-exactly-one-on-TS", "2d-all-above-l-sampled",
+               "2d-arb-certificate", "2d-sos-certificate", "2a-2c-ts-certificate", "2a-2b-root-counts",
+               "2d-parameter-box"),
+      certifying=("sympy-degree", "2a-2c-ts-certificate", "2a-2b-root-counts", "2d-arb-certificate"), expected=Status.CERTIFIED,
+      expected_reason=("certified at the given parameters: (1) degree four exactly; (2a), (2c) from the Arb TS certificate "
+                       "(F vanishes on Eq. (9), each ray of [0, phi_TS] meets the TS once); (2a), (2b) from exact root "
+                       "counts along x = m y (the discriminant's roots isolated exactly, Sturm counts on each piece, at "
+                       "least one and at most four positive roots at every m); (2d) by Arb branch-and-bound and exact SOS; "
+                       "(2d) also over a box of (rho_v, rho_d); the dense-phi samples are cross-checks"),
+      requires_capture=True,
+      general=True, expect="sympy-degree=certified 2a-nonempty=verified 2b-at-most-four=certified "
+                    "2c-exactly-one-on-TS=verified 2d-all-above-l-sampled=verified 2d-arb-certificate=certified "
+                    "2d-sos-certificate=certified 2a-2c-ts-certificate=certified 2a-2b-root-counts=certified "
+                    "2d-parameter-box=certified")
 
 
 @check("observation-6-2")
@@ -340,6 +376,16 @@ def _observation_6_2_certified_parts(out: Outcome, ctx: Context) -> None:
     rv_b, rd_b = _parameter_box(ctx)
     out.method("2d-parameter-box", *_box_method(out, "2d-parameter-box", observation_6_2_box_certificate(
         rv_b, rd_b, max_boxes=ctx.pick(8_000, quick=3_000, thorough=100_000))))
+
+
+claim("lemma-4", "The smallest root lies on the TS", "Lemma 4, Fig. 10",
+      "For phi in (0, phi_TS), r_phi = min R_phi lies on the TS.",
+      SEC6, depends=("observation-6-2", "eq-9"), methods=("min-root-vs-TS", "ts-segment-arb-certificate", "ts-segment-parameter-box"),
+      certifying=("ts-segment-arb-certificate",), expected=Status.CERTIFIED,
+      expected_reason=("Arb: F(t X(s)) < 0 for s in [s_c, S], t in [0, 1) at the given parameters, so for every phi in "
+                       "[0, phi_TS] min R_phi = r_TS(phi); also over a +-5 % box of (rho_v, rho_d) (+-15 % thorough); "
+                       "dense phi is a cross-check"), requires_capture=True,
+      general=True, expect="min-root-vs-TS=verified ts-segment-arb-certificate=certified ts-segment-parameter-box=certified")
 
 
 @check("lemma-4")

@@ -22,6 +22,7 @@ from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy
 from verify.paper.image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisImagePursuer, ImageStrategy, NoisyImagePursuer,
                               fixed_step_play_many, mirror_camera)
 from verify.core import Context, Outcome, Status, check
+from verify.paper.claims._spec import CORRECTED, SEC6, claim
 
 __all__ = ["PIXELS_ACROSS", "boundary_states", "compare_laws"]
 
@@ -142,6 +143,21 @@ def _polar_certificate_methods(out: Outcome, ctx: Context) -> None:
                    bc["detail"] + " (with the reduction, which holds for any parameters: Theorem 3 over the box)")
     else:
         out.method("polar-description-parameter-box", Status.SKIPPED, f"not proven over the box: {bc['detail']}")
+
+
+claim("theorem-3", "The image-based control law", "Theorem 3",
+      "The image-space controls equal the state-space controls at every state.",
+      SEC6, depends=("proposition-4", "lemma-4", "lemma-11", "theorem-5"), requires_capture=True,
+      methods=("dense-sampling", "polar-description", "reduction", "detects-wrong-camera", "closed-loop",
+               "polar-description-certificate", "polar-description-parameter-box"),
+      certifying=("reduction", "polar-description-certificate"), expected=Status.CERTIFIED,
+      expected_reason=("the image law is the polar description composed with g (exact: Lemma 3, Proposition 3, xi + psi > 0), "
+                       "and the polar description is Partition.classify in exact arithmetic (exact identities, one Arb "
+                       "inequality; min R_phi = r_TS by the TS segment certificate); dense, boundary and closed-loop sampling "
+                       "cross-check it"),
+      general=True, cost=15, expect="dense-sampling=verified polar-description=verified reduction=certified "
+              "detects-wrong-camera=verified closed-loop=verified polar-description-certificate=certified "
+              "polar-description-parameter-box=certified")
 
 
 @check("theorem-3")
@@ -606,6 +622,20 @@ def occlusion_rows(ctx: Context, st: ImageStrategy, gam, X, Y, ref, rng, make, l
     return rows
 
 
+claim("image-robustness", "Cost and robustness of the image law", "Abstract; Sec. 6.3, Sec. 7",
+      "The image law is computationally cheap and robust to noise and occlusion.",
+      SEC6, depends=("theorem-3",), requires_capture=True,
+      methods=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion", "stall-witness"),
+      expected=Status.REFUTED,
+      expected_reason=("cheap (below the 7 x 8 linear solve of the seven-point estimate it avoids) and robust per decision "
+                       "(misclassification confined to states within 2 sigma of a boundary image); but in closed loop pixel "
+                       "noise of any size makes the law chatter on the US (both sides rotate in place) and lose capture, so "
+                       "'robust to noise' is false for the law as printed (erratum, kind false); occlusion is undecided for "
+                       "it (sampled, it does not capture even without misses); see image-robustness-corrected"),
+      cost=25, expect="decision-cost=verified misclassification-vs-noise=verified closed-loop-noise=refuted "
+                     "occlusion=failed stall-witness=refuted")
+
+
 @check("image-robustness")
 def image_robustness(ctx: Context) -> Outcome:
     """Cost per decision; misclassification under pixel noise; the closed loop under noise; missed detections."""
@@ -721,6 +751,24 @@ def image_robustness(ctx: Context) -> Outcome:
                                                "captured in closed loop against pixel noise (exact simulator and fixed-step loop); "
                                                "the probability that a frame is usable with one observed point (p) and with seven (p^7)."))
     return out
+
+
+claim("image-robustness-corrected", "Cost and robustness of the image law, corrected", "Abstract; Sec. 6.3, Sec. 7",
+      "The image law decides in well under a microsecond per decision (vectorized), less than the 7 x 8 linear solve "
+      "alone of the seven-point estimate it avoids; each decision is robust to pixel noise (misclassification only "
+      "within 2 sigma of a boundary image, none beyond 6 sigma, sigma <= 16 px). Changed against the paper: closed-loop "
+      "robustness holds not for the law as printed (it chatters on the US under any pixel noise and loses capture, "
+      "decided in image-robustness) but for the law modified by an 8 px hysteresis band and straight driving within "
+      "8 px of the US image: it captures from every sampled start (fixed-step loop, 10 fps, against "
+      "Gamma_P(Ve_max)) under pixel noise sigma <= 8 px, and under missed detections with hold-the-last-action for "
+      "detection probability p >= 0.5 (independent) and p >= 0.7 (bursts of mean 5 frames).",
+      CORRECTED, depends=("theorem-3",), requires_capture=True,
+      methods=("decision-cost", "misclassification-vs-noise", "band-law-noise", "band-law-occlusion"), expected=Status.VERIFIED,
+      corrects="image-robustness", cost=30,
+      expected_reason=("measured and sampled: the cost against a lower bound of the avoided method, the decision-level "
+                       "criterion, and 24 starts per noise level and per miss probability in the fixed-step loop"),
+      expect="decision-cost=verified misclassification-vs-noise=verified "
+                               "band-law-noise=verified band-law-occlusion=verified")
 
 
 @check("image-robustness-corrected")

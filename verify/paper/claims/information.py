@@ -9,10 +9,20 @@ from derivations.paths import barrier, transition_surface
 from derivations.symbols import Ve, Vp, l, rho_d, rho_v, s
 from verify.paper.figures import singular_surfaces_figure
 from verify.paper.claims.geometry import characteristics_vs_eq9
-from verify.core import Context, Outcome, check
+from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
+from verify.paper.claims._spec import SEC5, claim
 
 _Q1 = {s: (0.05, 1.5)}
+
+
+claim("eq-9", "The transition surface", "Eqs. (9)-(10), Lemma 6",
+      "The transition surface is the retro-time trajectory of Eq. (11) at the switching time of Lemma 6.",
+      SEC5, depends=("lemma-6", "lemma-9"), methods=("sympy-derivation", "end-points", "characteristics"),
+      certifying=("sympy-derivation", "end-points"), expected=Status.CERTIFIED,
+      expected_reason=("proved by SymPy: Eqs. (9)-(10) are the retro-time path (A.1) at Lemma 6's switching time and join "
+                       "the US and the barrier; numerically integrated characteristics are a cross-check"),
+      general=True, expect="sympy-derivation=certified end-points=certified characteristics=verified")
 
 
 @check("eq-9")

@@ -7,8 +7,16 @@ from derivations import printed
 from derivations.compare import compare
 from derivations.model import reduced_kinematics, wheel_map
 from derivations.symbols import Vp, b, nu, omega
-from verify.core import Context, Outcome, check
+from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
+from verify.paper.claims._spec import SEC3, claim
+
+
+claim("eq-1", "Reduced-space kinematics", "Eq. (1)",
+      "The reduced-space kinematics follow from the DDR's unicycle kinematics and an evader "
+      "moving at speed v1 in direction v2, written in the robot's frame.",
+      SEC3, methods=("sympy-derivation",), expected=Status.CERTIFIED,
+      expect="sympy-derivation=certified")
 
 
 @check("eq-1")
@@ -31,6 +39,13 @@ def eq_1(ctx: Context) -> Outcome:
     out.derive(r"\dot x", tex(k.xdot))
     out.derive(r"\dot y", tex(k.ydot))
     return out
+
+
+claim("eq-2", "Wheel speeds to (nu, omega) and the turn-rate bound", "Eq. (2)",
+      "omega = (u2-u1)/(2b), nu = (u1+u2)/2, and |omega| <= (Vp_max - |nu|)/b for u1, u2 in "
+      "[-Vp_max, Vp_max]; the bound is tight.",
+      SEC3, methods=("sympy-derivation", "exact-polytope-image"), expected=Status.CERTIFIED,
+      expect="sympy-derivation=certified exact-polytope-image=certified")
 
 
 @check("eq-2")

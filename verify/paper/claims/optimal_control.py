@@ -21,6 +21,7 @@ from verify.paper.params import GameParameters
 from verify.core import Context, Outcome, Status, check, key_figure
 from verify.core.cache import Cache
 from verify.paper.claims._common import variant_parameters
+from verify.paper.claims._spec import CORRECTED, SEC4, claim
 
 __all__ = ["variant_parameters", "partition_label", "lower_bound", "classify_bound", "classify_first_action",
            "classify_rows", "stratum_table", "decide_corrected", "partition_solves", "BOUND_RTOL", "BOUND_MEANING"]
@@ -362,6 +363,24 @@ def _bound_erratum(out: Outcome, rows: list[dict], parameter_sets: list[dict], c
     return witness
 
 
+claim("partition-ocp", "Partition against minimum-time optimal control", "Sec. 4.2-4.3",
+      "At sampled states in every region, minimum-time solutions give the same first pursuer "
+      "action and the same capture time as the analytic synthesis.",
+      SEC4, depends=("table-1", "universal-surface", "theorem-5"),
+      methods=("first-action", "capture-time", "general-confirms-structure", "reply-bound-witness"),
+      expected=Status.REFUTED, expected_reason=("the OCP value is the evader's best committed line, a lower bound on the "
+                                                "value, so it counts against V only where it lies above: in Region III and "
+                                                "beside the US it does (the evader forces a later capture than the synthesis "
+                                                "of the paper's play, rotate until aligned then straight); in Regions I, II "
+                                                "and around the TS and BS it forces V; beside the DS it lies below V "
+                                                "(consistent, not confirmed); reply-bound-witness re-proves the "
+                                                "largest excesses in Arb (V exact on the US, Krawczyk-enclosed in "
+                                                "Region III)"),
+      requires_capture=True,
+      general=True, cost=45, expect="first-action=verified capture-time=refuted general-confirms-structure=verified "
+                  "reply-bound-witness=refuted")
+
+
 @check("partition-ocp")
 def partition_ocp(ctx: Context) -> Outcome:
     """First pursuer action and capture time: CasADi minimum-time play against the partition and the synthesis.
@@ -556,6 +575,29 @@ def decide_corrected(rows: list[dict], confirm: list[dict]) -> list[tuple[str, S
     return out
 
 
+claim("partition-ocp-corrected", "Partition against minimum-time optimal control, region by region",
+      "Sec. 4.2-4.3 (corrected)",
+      "Changed against the paper: agreement holds in Regions I and II and around the TS and BS, not in every region, and "
+      "the capture-time comparison is one-sided (the OCP value is the evader's best committed straight line against the "
+      "pursuer's best reply: a lower bound L on the value). At sampled states of three parameter sets with the barrier "
+      "open: (a) in Regions I and II and on both sides of the TS and the BS, L equals the synthesis's V to 1e-5 (1 + V) "
+      "wherever the pursuer's two rotation senses do not tie against the line (so the value is at least V there: V is "
+      "attained from below; that the pursuer can hold the evader to V is not shown by this method), at a tie (near the "
+      "DS) L may lie below V, and no L exceeds V in these strata nor beside the DS; (b) in Region III and beside the US "
+      "the synthesis's V (the paper's play: rotate until aligned, then straight, the evader fleeing along the axis) is "
+      "not the value: L > V at every sampled state, so the evader forces a later capture by at least L - V; (c) in every "
+      "stratum the OCP's first pursuer action against the evader's best line equals the partition's, except where the "
+      "OCP's two rotation senses tie (beside the DS), which neither confirms nor refutes.",
+      CORRECTED, depends=("table-1",), requires_capture=True, corrects="partition-ocp",
+      methods=("agreement", "later-capture", "first-action", "later-capture-certificate"), expected=Status.VERIFIED,
+      expected_reason=("numerical, the same CasADi solves as partition-ocp (309 states by default): L within 1e-5 (1 + V) "
+                       "of V at every untied state of Regions I, II, TS and BS; above V at every state of Region III and "
+                       "beside the US (by 0.031 to 0.097); first actions agree or tie"),
+      cost=10,
+      general=True, expect="agreement=verified later-capture=verified first-action=verified "
+                            "later-capture-certificate=certified")
+
+
 @check("partition-ocp-corrected")
 def partition_ocp_corrected(ctx: Context) -> Outcome:
     """What the minimum-time OCP supports of the partition's play and the synthesis' V, stratum by stratum: the same
@@ -654,6 +696,19 @@ def _trajectories_figure(ctx: Context) -> str:
                            caption="CasADi minimum-time trajectories in the reduced space, one per sampled region, over the partition P(Ve_max).")
 
 
+claim("universal-surface", "The universal surface", "Sec. 4.2, Table 1",
+      "On the US (the y-axis beyond y_c) the time-optimal pursuer motion is a straight line, with "
+      "the evader running directly away.",
+      SEC4, depends=("lemma-5", "table-1"), methods=("radial-flight-consistency", "evader-optimality-ocp", "reply-bound-witness"),
+      expected=Status.REFUTED, expected_reason=("an evader running on a straight line off the axis forces a later "
+                                                "capture than radial flight (CasADi lower bound on the value, re-proven "
+                                                "in Arb by reply-bound-witness: every pursuer control captures after "
+                                                "the exact printed value)"),
+      requires_capture=True,
+      general=True, expect="radial-flight-consistency=verified evader-optimality-ocp=refuted "
+                      "reply-bound-witness=refuted")
+
+
 @check("universal-surface")
 def universal_surface(ctx: Context) -> Outcome:
     """On the US: is straight-on pursuit with the evader running directly away optimal? The value against the OCP bound.
@@ -734,6 +789,29 @@ US_FRACTIONS = (1.05, 1.3, 1.5, 1.7, 2.0, 3.0, 5.0)
 def _radial_time(p: GameParameters, y: float) -> float:
     """The printed value on the US: ``(|y| - l)/(Vp - Ve)`` (Sec. 4.2, Lemma 5)."""
     return (abs(y) - p.l) / (p.Vp_max - p.Ve_max)
+
+
+claim("universal-surface-corrected", "The y-axis beyond y_c: straight pursuit against radial flight, which is not optimal",
+      "Sec. 4.2, Table 1 (corrected)",
+      "Changed against the paper: radial flight is not the evader's optimal play on the y-axis beyond y_c and "
+      "(|y| - l)/(Vp - Ve) is not the value there. Against radial flight the pursuer's best reply is straight pursuit with "
+      "that time; but at every sampled |y| in [1.05, 5] y_c an evader committed to a straight line off the axis forces a "
+      "later capture against the pursuer's best reply, so the value exceeds (|y| - l)/(Vp - Ve) by at least that line's "
+      "excess; where the HJI state box reaches, the HJI evader's heading at x = 0+ is oblique beyond three error bars, "
+      "and the value lies between that lower bound and the guarantee of the best sampled-data pursuer feedback found "
+      "(a bound only as far as the evader search goes), with the HJI value in that bracket within its error bar. The "
+      "pursuer's optimal first action on the axis is not decided (against a committed oblique line its best reply first "
+      "turns toward the line's side).",
+      CORRECTED, depends=("lemma-5", "value-hji"), requires_capture=True, corrects="universal-surface",
+      methods=("radial-reply", "line-beats-radial", "oblique-heading", "bracket", "line-beats-radial-certificate"),
+      expected=Status.VERIFIED,
+      expected_reason=("numerical: at 9 axis states (|y| = 1.05 to 5 y_c) the best committed line (23.5 to 5.2 deg off the "
+                       "axis) beats radial flight by 0.029 to 0.097 (CasADi lower bounds); the HJI heading at x = 0+ is "
+                       "22.8 to 14.7 deg, beyond 3 error bars; value-bounds' bracket is consistent at the 4 states inside "
+                       "the HJI box"),
+      cost=10,
+      general=True, expect="radial-reply=verified line-beats-radial=verified oblique-heading=verified "
+                                "bracket=verified line-beats-radial-certificate=certified")
 
 
 @check("universal-surface-corrected")
@@ -868,6 +946,15 @@ def _line_beats_radial_certificate(out: Outcome, p: GameParameters, rows: list[d
                                         "radial flight: nothing to certify"))
     out.method("line-beats-radial-certificate", *record_lower_bound_method(
         out, w, "line_beats_radial_certificate", {"seconds_in_all": round(time.perf_counter() - t0, 4), "of_states": len(rows)}))
+
+
+claim("dispersal-surface", "The dispersal surface", "Sec. 4.2",
+      "On the DS an optimal strategy is not unique and the alternatives give the same value.",
+      SEC4, depends=("table-1", "universal-surface", "value-hji"), methods=("mirror-tie", "hji-corner"), expected=Status.VERIFIED,
+      expected_reason=("turning to the front and to the back tie against the evader's best line (CasADi); the HJI value "
+                       "has a ridge with a corner there and its pursuer takes the two tied rotations on the two sides"),
+      requires_capture=True,
+      general=True, cost=30, expect="mirror-tie=verified hji-corner=verified|quick=skipped")
 
 
 @check("dispersal-surface")

@@ -19,6 +19,7 @@ from verify.paper.game.simulate import Match, simulate, simulate_matches, simula
 from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy, StraightLineEvader
 from verify.paper.ocp import best_reply_scan, general_min_time, solve_batch
 from verify.core import Context, HypothesisNotMet, Outcome, Status, check, key_figure
+from verify.paper.claims._spec import CORRECTED, SEC5, claim
 
 __all__ = ["polar_grid", "region_margins", "section5_speeds", "between_partitions"]
 
@@ -115,6 +116,14 @@ def _pair_status(cc: CrossCheck, confirmed: bool, contradicted: bool) -> Status:
     if contradicted:
         return Status.REFUTED
     return Status.VERIFIED if cc.all_agree and confirmed else Status.FAILED
+
+
+claim("theorem-1", "Pi_P(Ve) can capture strictly earlier", "Theorem 1, Fig. 5",
+      "From q1 with the evader at constant Ve = 0.3, Pi_P(Ve) captures strictly earlier than Pi_P(Ve_max).",
+      SEC5, depends=("remark-2", "table-1"), requires_capture=True,
+      methods=("exact-simulation", "independent-integration"), expected=Status.VERIFIED,
+      expected_reason="the paper's scenario simulated exactly (closed-form motions, events to ulps) and by solve_ivp",
+      general=True, expect="exact-simulation=verified independent-integration=verified")
 
 
 @check("theorem-1")
@@ -245,6 +254,13 @@ def _cross_check_pairs(p, label: str, ma, a, mb, b, idx) -> tuple[CrossCheck, li
     return cc, confirmed
 
 
+claim("proposition-2", "Pi_P(Ve) never worse at constant speed", "Proposition 2",
+      "For constant Ve, J(Pi_P(Ve)) <= J(Pi_P(Ve_max)) against Gamma_P(Ve).",
+      SEC5, depends=("proposition-1",), requires_capture=True, methods=("exact-simulation-grid",), expected=Status.VERIFIED,
+      expected_reason="a dense polar grid at five speeds, both strategies simulated against Gamma_P(Ve)",
+      general=True, cost=15, expect="exact-simulation-grid=verified")
+
+
 @check("proposition-2")
 def proposition_2(ctx: Context) -> Outcome:
     """For constant ``Ve``: ``J(Pi_P(Ve), Gamma_P(Ve)) <= J(Pi_P(Ve_max), Gamma_P(Ve))`` on a dense grid at several speeds."""
@@ -346,6 +362,14 @@ def _proposition_2_cross_check(out: Outcome, p, speeds, pairs, worst_bad) -> tup
         holds = holds and both and ra - rb <= J_TOL * (1 + rb)
         contradicted = contradicted or (both and ra - rb > J_TOL * (1 + rb))
     return cc, bool(holds), bool(contradicted)
+
+
+claim("corollary-1", "Innumerably many such scenarios", "Corollary 1",
+      "The set Omega of initial states where Pi_P(Ve) is strictly faster has positive area.",
+      SEC5, depends=("theorem-1",), requires_capture=True, methods=("exact-simulation-area", "degrading-evader"),
+      expected=Status.VERIFIED,
+      expected_reason="cell counting on a grid of R_S' - R_S at three speeds, every cell simulated",
+      general=True, cost=20, expect="exact-simulation-area=verified degrading-evader=verified")
 
 
 # ----- Corollary 1 -----------------------------------------------------------------------------------
@@ -555,6 +579,18 @@ def _line_bound_counts(rows) -> str:
                                           if c["below"] else "")
             + (f", {c['above']} line forces more than J ({conf} confirmed by the closed-form scan and the general OCP)"
                if c["above"] else ""))
+
+
+claim("proposition-1", "Pi_P(Ve) attains the value at constant speed", "Proposition 1",
+      "Against an evader at constant Ve, Pi_P(Ve)'s closed-loop capture time equals the game value.",
+      SEC5, depends=("table-1", "universal-surface", "isaacs-hamiltonian", "value-hji"), requires_capture=True,
+      methods=("closed-loop-vs-synthesis", "closed-loop-vs-ocp", "closed-loop-vs-hji", "reply-bound-witness"),
+      expected=Status.REFUTED,
+      expected_reason=("Regions I and II agree with the CasADi value; in Region III the evader can force a later capture "
+                       "on a straight line than J(Pi_P(Ve), Gamma_P(Ve)), so that J is not the value there; "
+                       "reply-bound-witness makes it rigorous (Arb potential bound against the Krawczyk-enclosed J)"),
+      general=True, cost=12, expect="closed-loop-vs-synthesis=verified closed-loop-vs-ocp=refuted "
+                  "closed-loop-vs-hji=failed|quick=verified reply-bound-witness=refuted")
 
 
 @check("proposition-1")
@@ -810,6 +846,25 @@ def _refine_upper(p, v: float, fields, orders, ctx: Context, rows: list, dt: flo
                 still.append(r)
         late = still
     return [f"({r['x']:.3f}, {r['y']:.3f}): " + ", ".join(notes[id(r)]) for r in rows if id(r) in notes]
+
+
+claim("proposition-1-corrected", "Proposition 1 where it holds: Regions I and II", "Proposition 1 (corrected)",
+      "Changed against the paper: Regions I and II of P(Ve) only (not Region III nor the US, where a straight-line evader "
+      "forces a later capture), and the value equality as a numerical two-sided bracket. Against an evader at constant "
+      "Ve, at sampled states of Regions I and II: no evader committed to a straight line forces a later capture than "
+      "J = J(Pi_P(Ve), Gamma_P(Ve)) against the pursuer's best reply (lower bound L <= J + 1e-5 (1 + J)); the strongest "
+      "evaders searched force no later capture than J + 2 dt against the best sampled-data pursuer feedback (upper "
+      "estimate U, a bound on V only as far as the search goes); and J agrees with the HJI value within one error bar. "
+      "Where L reaches J, V lies in [L, U] with J, so |J - V| <= U - L; beside the DS the committed line stays below J "
+      "and only the HJI value speaks for J = V. Not shown: that Pi_P(Ve) guarantees J against every evader.",
+      CORRECTED, depends=("table-1", "value-hji"), requires_capture=True, corrects="proposition-1",
+      methods=("lower-bound-lines", "upper-bound-feedback", "hji-within-bars"), expected=Status.VERIFIED,
+      expected_reason=("on value-bounds' 17 states of Regions I and II of P(0.3) no straight line forces more than J (it "
+                       "reaches J at 14, falls short beside the DS at 3), the best sampled pursuer captures by J + 2 dt "
+                       "(at (0.375, 3.125) l next to the axis only with the hold halved: U - J = 0.021 at dt = 0.01, "
+                       "0.002 at dt = 0.005, a sampling effect) and the HJI value agrees within one bar at all 17"),
+      cost=10,
+      general=True, expect="lower-bound-lines=verified upper-bound-feedback=verified hji-within-bars=verified")
 
 
 @check("proposition-1-corrected")

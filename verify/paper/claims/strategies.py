@@ -10,12 +10,22 @@ from derivations.compare import compare
 from derivations.hamiltonian import adjoint, isaacs
 from derivations.paths import usable_part
 from derivations.symbols import Ve, Vp, nu, s, u1, u2, v1, v2
-from verify.core import Context, Outcome, check
+from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, nonnegative_sum, tex
 from verify.paper.claims.geometry import usable_part_geometric
 from verify.paper.claims.optimal_control import costate_outcome
+from verify.paper.claims._spec import SEC4, claim
 
 _C = sp.Symbol("C", positive=True)  # |cos s| off the axis
+
+
+claim("isaacs-hamiltonian", "Isaacs Hamiltonian, main equation and optimal controls", "Sec. 4.4, Eq. (8)",
+      "The Hamiltonian of Eq. (1) with payoff = capture time, the main equation, the pursuer's "
+      "bang-bang controls as signs of two switching functions, and the evader's optimal controls "
+      "v1* = Ve_max, (sin v2*, cos v2*) = grad V/|grad V|.",
+      SEC4, depends=("eq-1", "eq-2"), methods=("sympy-derivation", "eq-8-printed-vs-derived"),
+      expected=Status.CERTIFIED,
+      expect="sympy-derivation=certified eq-8-printed-vs-derived=certified")
 
 
 @check("isaacs-hamiltonian")
@@ -51,6 +61,14 @@ def isaacs_hamiltonian(ctx: Context) -> Outcome:
     return out
 
 
+claim("adjoint", "Adjoint equations", "Sec. 4.4",
+      "|grad V| is constant along optimal paths and the evader's optimal motion is a straight "
+      "line in the realistic space, under both pursuer controls.",
+      SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "ocp-multipliers"),
+      expected=Status.CERTIFIED, certifying=("sympy-derivation",),
+      cost=10, expect="sympy-derivation=certified ocp-multipliers=verified")
+
+
 @check("adjoint")
 def adjoint_equations(ctx: Context) -> Outcome:
     """Derive the adjoint equations; prove |grad V| constant and the evader's world path straight."""
@@ -76,6 +94,16 @@ def adjoint_equations(ctx: Context) -> Outcome:
     out.derive(r"\tfrac{d}{dt}(V_x^2+V_y^2)", tex(A.norm_rate))
     out.derive(r"\tfrac{d}{dt}\,\frac{V_x e_x + V_y e_y}{|\nabla V|}", tex(sp.Matrix(A.world_direction_rate).T))
     return out
+
+
+claim("usable-part", "The usable part", "Sec. 4.2",
+      "The usable part is the arc |s| < S = arccos(rho_v) of the terminal circle.",
+      SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "S-printed-vs-derived", "BS-tangent-at-BUP", "geometric-partition"),
+      certifying=("sympy-derivation", "S-printed-vs-derived"), expected=Status.CERTIFIED,
+      expected_reason=("proved by SymPy: max_v min_u n.f < 0 on the terminal circle iff |cos s| > rho_v, and S = acos(rho_v) "
+                       "equals the printed angle; the geometric partition on dense angles is a numerical cross-check"),
+      general=True, expect="sympy-derivation=certified S-printed-vs-derived=certified BS-tangent-at-BUP=certified "
+                "geometric-partition=verified")
 
 
 @check("usable-part")

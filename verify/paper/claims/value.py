@@ -18,6 +18,7 @@ from verify.paper.game.reference import FAMILY_NAMES, RESOLUTION, compare_famili
 from verify.paper.params import GameParameters
 from verify.core import Context, Outcome, Status, check, key_figure
 from verify.paper.claims._common import variant_parameters
+from verify.paper.claims._spec import BEYOND, claim
 
 __all__ = ["bounds_states", "filippov_stall", "axis_structure", "line_candidate"]
 
@@ -92,6 +93,21 @@ def _lattice_step(ctx: Context) -> float:
     catalogue's thorough expectation of ``value-hji`` was measured on this lattice.
     """
     return ctx.pick(0.25, quick=0.5)
+
+
+claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 (Eq. (1), (8)), beyond the paper",
+      "The value built by the paper's synthesis equals the viscosity solution of the Hamilton-Jacobi-Isaacs equation "
+      "of Eq. (1) (minimum capture time), family by family, at both speeds.",
+      BEYOND, depends=("table-1",), requires_capture=True,
+      methods=("hji-convergence", "synthesis-vs-hji", "optimal-play"), expected=Status.FAILED,
+      expected_at=(("thorough", Status.REFUTED),),
+      expected_reason=("undecided at the default grids (h = 0.1, 0.05, 0.025 l at Ve_max): Regions I and II agree within "
+                       "the HJI error bars (resolved to 2% of V); on the US and in Region III at Ve_max the HJI value lies "
+                       "above the synthesis by about 0.21 (median) against an error bar of about 0.12, short of the three "
+                       "error bars a disagreement needs. Refuted under --thorough (h down to 0.0125 l): US +0.21 +- 0.066, "
+                       "Region III +0.23 +- 0.057. The evader's optimal heading from the US is oblique (HJI and the best "
+                       "straight line agree), so the value has a corner on the axis"),
+      general=True, cost=75, expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified")
 
 
 @check("value-hji")
@@ -393,6 +409,17 @@ def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_
     return out
 
 
+claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
+      "At sampled states on and beside the y-axis, in Regions I-III and beside the DS, the value lies between what "
+      "the evader can force and what a pursuer feedback guarantees, and the HJI value lies between the two.",
+      BEYOND, depends=("value-hji",), requires_capture=True,
+      methods=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall"), expected=Status.VERIFIED,
+      expected_reason=("numerical bounds: straight-line evaders against the best reply (lower), three sampled-data pursuer "
+                       "feedbacks against the strongest evaders found (upper), the HJI value between them"),
+      general=True, cost=35, expect="lower-straight-line=verified upper-feedback=verified consistency=verified "
+                 "filippov-stall=verified")
+
+
 @check("value-bounds")
 def value_bounds(ctx: Context) -> Outcome:
     """Two-sided bounds on the value at 60+ states, both speeds, with the HJI value between them."""
@@ -503,6 +530,19 @@ def _worst_lower_gap(evidence, params):
     gaps = [s["lower"] - s["synthesis"] for s in evidence.get("states", [])
             if s.get("lower") is not None and s.get("synthesis") is not None]
     return max(gaps) * params.Vp_max / params.l if gaps else None
+
+
+claim("value-solution", "The corrected synthesis near the y-axis", "beyond the paper",
+      "Where the paper's synthesis is not the value (on and beside the y-axis beyond y_c, in Region III), the corrected "
+      "synthesis: its singular surfaces, which player is indifferent where, both players' controls, its value V* "
+      "against the HJI value and inside the bracket of value-bounds, and its strategies realizing V* in closed loop.",
+      BEYOND, depends=("value-bounds",), requires_capture=True,
+      methods=("structure", "value-vs-hji", "inside-bracket", "closed-loop"),
+      pending=("structure", "value-vs-hji", "inside-bracket", "closed-loop"), expected=Status.FAILED,
+      pending_detail="the corrected synthesis is built in issue 29",
+      expected_reason="registered before it is built (issue 29): every method is pending, and a pending method is "
+                      "undecided, so the claim is failed",
+      expect="structure=skipped value-vs-hji=skipped inside-bracket=skipped closed-loop=skipped")
 
 
 @check("value-solution")
