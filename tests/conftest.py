@@ -44,7 +44,7 @@ def _catalogue_ids() -> list[str]:
 
 
 #: the public contract: the claim ids of CLAIMS.md when it is present, with the ``<id>-corrected`` claims of its
-#: Corrected statements convention (compared to the registry by tests/test_registry.py), else the registry's own
+#: Corrected statements convention (compared to the registry by tests/core/test_registry.py), else the registry's own
 #: (derived, never typed: adding a claim touches the catalogue and the module of its check only)
 CATALOGUE_IDS = _catalogue_ids()
 

@@ -1,6 +1,5 @@
 """Every public module, class and function of the toolkit has a docstring."""
 import importlib
-from pathlib import Path
 import inspect
 import pkgutil
 
@@ -8,6 +7,7 @@ import pytest
 
 import derivations
 import verify
+from verify.core.io import ROOT
 
 MODULES = sorted({m.name for pkg in (verify, derivations)
                   for m in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + ".") if not m.name.endswith("__main__")})
@@ -30,6 +30,6 @@ def test_public_api_is_documented(name):
 def test_the_readme_status_table_is_the_registry_s():
     """The statuses and their meanings are declared once (verify.core.Status); the README shows the same words."""
     from verify.core import Status
-    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text(encoding="utf-8")
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
     for st in Status:
         assert f"| `{st}` | {st.meaning} |" in readme, st

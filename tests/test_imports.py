@@ -10,9 +10,10 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
+from verify.core.io import ROOT
+
 
 PACKAGE = "verify"
-ROOT = Path(__file__).resolve().parent.parent
 PKG_DIR = ROOT / PACKAGE
 
 

@@ -1,7 +1,7 @@
 """The paper-neutral core: statuses, records, rules, the registry, the run context, the runner, the cache, the
 Dask engine, the fault harness and the I/O helpers.
 
-Nothing here imports the paper (``tests/core/test_neutrality.py`` imports this package with ``verify.paper`` and
+Nothing here imports the paper (``tests/test_imports.py`` imports this package with ``verify.paper`` and
 ``derivations`` made unimportable): a second paper could be audited on it unchanged. A paper registers its claims
 by naming a module under the entry-point group :data:`~verify.core.registry.CLAIM_PLUGINS`.
 """

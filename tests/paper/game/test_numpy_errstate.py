@@ -1,14 +1,13 @@
 """The library leaves numpy's global floating-point error state as it found it (``np.errstate``, never ``np.seterr``)."""
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from verify.paper.game import Synthesis
 from verify.paper.params import DEFAULTS
+from verify.core.io import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_no_module_sets_numpy_error_state_globally():

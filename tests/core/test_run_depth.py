@@ -1,13 +1,13 @@
 """One run-depth mechanism: checks choose by depth through ``Context.samples`` and ``Context.pick`` only."""
 import re
-from pathlib import Path
 
 import pytest
 
 from verify.paper.params import DEFAULTS
 from verify.core import Context
+from verify.core.io import ROOT
 
-CLAIMS = Path(__file__).resolve().parents[1] / "verify" / "claims"
+CLAIMS = ROOT / "verify" / "paper" / "claims"
 DIRECT = re.compile(r"\bctx\s*\.\s*(quick|thorough)\b")
 
 
@@ -37,6 +37,7 @@ def test_samples_is_pick_for_counts():
 
 def test_no_check_tests_the_depth_flags_directly():
     """A check that tests ``ctx.quick`` ignores ``--thorough`` (and vice versa): use ``ctx.samples``/``ctx.pick``."""
+    assert len(list(CLAIMS.glob("*.py"))) >= 10, CLAIMS   # the claim modules are where this test looks
     hits = [f"{f.name}:{i}: {line.strip()}" for f in sorted(CLAIMS.glob("*.py"))
             for i, line in enumerate(f.read_text().splitlines(), 1) if DIRECT.search(line)]
     assert not hits, "depth flags tested directly:\n" + "\n".join(hits)

@@ -12,6 +12,7 @@ from verify.core import Context
 from verify.core.runner import RunConfig, run_claims, run_one
 
 from test_registry import fake  # noqa: F401  (the fake registry fixture)
+from verify.core.io import ROOT
 
 
 def _params(**kw):
@@ -159,7 +160,7 @@ def test_sigterm_leaves_no_workers_behind(tmp_path):
     import sys
     import time
     proc = subprocess.Popen([sys.executable, "-m", "verify", "--only", "partition-ocp", "lemma-2", "--no-cache",
-                             "--jobs", "2", "--json", str(tmp_path / "r.json")], cwd=Path(__file__).resolve().parents[1],
+                             "--jobs", "2", "--json", str(tmp_path / "r.json")], cwd=ROOT,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     kids: set[int] = set()
     deadline = time.time() + 60

@@ -1,7 +1,6 @@
 """The Arb branch-and-bound of ``verify.paper.certify``: it proves true inequalities and cannot be fooled by false ones."""
 import ast
 from fractions import Fraction
-from pathlib import Path
 
 import pytest
 
@@ -12,6 +11,7 @@ from verify.paper.certify import lemma3_functions, mirror_domain, observation_6_
 from verify.prover import (ArbFunction, CertificateError, _ipow, _isqrt, _ldl_pivots, dyadic_above, interval,
                            prove_positive, sos_certificate)
 from verify.paper.params import DEFAULTS, GameParameters
+from verify.core.io import ROOT
 
 x, y = sp.symbols("x y", real=True)
 
@@ -123,7 +123,6 @@ def test_ldl_detects_indefinite():
 
 
 # ----- the package's structure and its guards --------------------------------------------------------
-ROOT = Path(__file__).resolve().parents[1]
 #: every module that holds proof steps: the general prover and the paper's certificates
 CERTIFY_DIRS = (ROOT / "verify" / "prover", ROOT / "verify" / "paper" / "certify")
 
