@@ -2,7 +2,8 @@
 
 ``python -m verify.core.compare BEFORE.json AFTER.json [--ignore ID ...] [--rtol 1e-9]`` prints every difference
 in claim statuses, method statuses and details, errata and evidence, and exits 1 when there is one. Timings are
-left out: keys that name a duration (:data:`TIMING_KEYS`, and any key ending in ``seconds`` or ``_s``), and
+left out: keys that name a duration or a cache hit (:data:`TIMING_KEYS`, and any key that starts with ``seconds`` or
+ends in ``seconds``, ``_s``, ``_ms``, ``_us``, ``from_cache``), and
 durations written into text (``12.3 s``, ``0.4 ms``). Floats are equal when ``|a - b| <= rtol * max(1, |a|, |b|)``.
 Everything else must be equal exactly: a key present on one side only is a difference.
 """
@@ -20,7 +21,8 @@ __all__ = ["compare_results", "main", "TIMING_KEYS"]
 
 #: evidence keys that hold wall-clock durations or machine facts, not results
 TIMING_KEYS = frozenset({"seconds", "elapsed", "wall", "wall_time", "cpu_seconds", "timing", "timings", "cached",
-                         "time_per_decision", "per_decision", "environment", "figure_dir"})
+                         "time_per_decision", "per_decision", "environment", "figure_dir",
+                         "memoized", "from_cache"})   # whether an in-process or disk cache served it: scheduling
 #: claim-record keys compared (the metadata is the catalogue's and compared through it)
 _RECORD_KEYS = ("status", "expected", "expected_methods", "methods", "evidence", "errata", "figures", "skip_reason",
                 "error")
@@ -29,7 +31,7 @@ _DURATION = re.compile(r"(?<![\w.])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?\s*(?:s|ms|us
 
 def _is_timing_key(key: str) -> bool:
     k = str(key).lower()
-    return k in TIMING_KEYS or k.endswith("seconds") or k.endswith("_s") or k.endswith("_ms")
+    return k in TIMING_KEYS or k.startswith("seconds") or k.endswith(("seconds", "_s", "_ms", "_us", "from_cache"))
 
 
 def _text(s: str) -> str:
