@@ -5,7 +5,9 @@ in claim statuses, method statuses and details, errata and evidence, and exits 1
 left out: keys that name a duration or a cache hit (:data:`TIMING_KEYS`, and any key that starts with ``seconds`` or
 ends in ``seconds``, ``_s``, ``_ms``, ``_us``, ``from_cache``), and
 durations written into text (``12.3 s``, ``0.4 ms``). Floats are equal when ``|a - b| <= rtol * max(1, |a|, |b|)``.
-Everything else must be equal exactly: a key present on one side only is a difference.
+Everything else must be equal exactly: a key present on one side only is a difference. A refactor that moves
+modules changes the module paths evidence texts quote: ``--renames FILE`` (lines ``OLD NEW``) rewrites them in the
+*before* run's texts first (longest first, at name boundaries; as dotted names and as file paths).
 """
 from __future__ import annotations
 
@@ -36,6 +38,22 @@ def _is_timing_key(key: str) -> bool:
 
 def _text(s: str) -> str:
     return _DURATION.sub("<duration>", s)
+
+
+def _renamed(value: Any, renames: tuple[tuple[str, str], ...]) -> Any:
+    """``value`` with each ``OLD`` dotted name in its strings replaced by ``NEW`` (longest first)."""
+    if not renames:
+        return value
+    if isinstance(value, str):
+        for old, new in renames:   # the dotted module name, and its file path
+            value = re.sub(r"(?<![\w.])" + re.escape(old) + r"(?![\w])", new, value)
+            value = re.sub(r"(?<![\w/])" + re.escape(old.replace(".", "/")) + r"(?![\w])", new.replace(".", "/"), value)
+        return value
+    if isinstance(value, dict):
+        return {k: _renamed(v, renames) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_renamed(v, renames) for v in value]
+    return value
 
 
 def _diff(a: Any, b: Any, path: str, rtol: float) -> Iterator[str]:
@@ -74,7 +92,8 @@ def _diff(a: Any, b: Any, path: str, rtol: float) -> Iterator[str]:
         yield f"{path}: {type(a).__name__} {a!r:.80} != {type(b).__name__} {b!r:.80}"
 
 
-def compare_results(before: dict, after: dict, ignore: tuple[str, ...] = (), rtol: float = 1e-9) -> list[str]:
+def compare_results(before: dict, after: dict, ignore: tuple[str, ...] = (), rtol: float = 1e-9,
+                    renames: tuple[tuple[str, str], ...] = ()) -> list[str]:
     """Every difference between two runs' records, as ``path: before != after`` lines (empty: the same verdicts).
 
     Parameters
@@ -85,8 +104,11 @@ def compare_results(before: dict, after: dict, ignore: tuple[str, ...] = (), rto
         Claim ids left out (for example a claim registered between the two runs).
     rtol : float
         The relative tolerance of float comparisons (against ``max(1, |a|, |b|)``).
+    renames : tuple of (str, str)
+        Module paths moved between the runs: ``OLD`` in the before run's texts reads as ``NEW``.
     """
     out: list[str] = []
+    before = _renamed(before, tuple(sorted(renames, key=lambda r: -len(r[0]))))
     ca = {k: v for k, v in before.get("claims", {}).items() if k not in ignore}
     cb = {k: v for k, v in after.get("claims", {}).items() if k not in ignore}
     for cid in sorted(set(ca) ^ set(cb)):
@@ -108,9 +130,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("after", type=Path)
     ap.add_argument("--ignore", nargs="*", default=[], metavar="ID", help="claim ids to leave out")
     ap.add_argument("--rtol", type=float, default=1e-9)
+    ap.add_argument("--renames", type=Path, metavar="FILE", help="lines 'OLD NEW': module paths moved between the runs")
     args = ap.parse_args(argv)
+    renames = tuple(tuple(line.split()[:2]) for line in args.renames.read_text().splitlines()
+                    if line.strip() and not line.startswith("#")) if args.renames else ()
     diffs = compare_results(json.loads(args.before.read_text()), json.loads(args.after.read_text()),
-                            tuple(args.ignore), args.rtol)
+                            tuple(args.ignore), args.rtol, renames)
     for d in diffs:
         print(d)
     print(f"{len(diffs)} difference(s) between {args.before} and {args.after}")
