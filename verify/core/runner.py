@@ -29,16 +29,16 @@ from verify.core.io import PACKAGES, ROOT, environment, write_json_atomic
 from verify.core.jsonable import jsonable
 from verify.core.procs import fork_pool
 from verify.core.context import Context
+from verify.core.evidence import certificates_of, power_of
 from verify.core.records import Erratum, MethodResult, Outcome, RecordError, RunRecord
 from verify.core.registry import Claim, HypothesisNotMet, Registry, load_claims
+from verify.core.results import SCHEMA, ClaimResult, Results
 from verify.core.rules import (deviates, erratum_rule_problems, method_deviations, rule_self_test, rule_violations,
                                summarize)
 from verify.core.status import Status
 
 __all__ = ["RunConfig", "run_claims", "run_one", "run_cached", "progress_bar", "unexpected", "write_json_atomic", "environment", "code_hash",
            "SCHEMA", "ROOT"]
-
-SCHEMA = 1
 
 
 @dataclass(frozen=True)
@@ -174,6 +174,7 @@ def run_one(claim_id: str, params: Any, quick: bool, figure_dir: str, thorough: 
     record.seconds = round(time.perf_counter() - t0, 4)
     try:
         record.validate()
+        certificates_of(record.evidence), power_of(record.evidence)   # the evidence's reserved parts
         out = record.to_dict()
         json.dumps(out)   # the record must be writable as it is
     except (RecordError, TypeError, ValueError) as exc:  # a check produced something outside the schema
@@ -206,6 +207,7 @@ def _trusted(record: Any, claim: Claim, expected: Status, registry: Registry) ->
     """
     try:
         rec = RunRecord.from_dict(record)
+        certificates_of(rec.evidence), power_of(rec.evidence)
     except (RecordError, TypeError, ValueError):
         return None
     if rec.status is Status.ERROR or rec.expected is not expected:
@@ -386,29 +388,29 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     bar.close()
     _remember_durations(cfg, depth, records)
 
-    claims_out = {}
+    claims_out: dict[str, ClaimResult] = {}
     for cid in [c for c in registry.ids() if c in chosen]:  # catalogue order; `depends` gives the graph
         rec = records[cid]
-        claims_out[cid] = {"status": rec["status"], "expected": rec["expected"],
-                           "expected_methods": {n: str(st) for n, st in registry[cid].expected_methods_for(depth).items()},
-                           **registry[cid].metadata(),
-                           **{k: v for k, v in rec.items() if k not in ("status", "expected")}}
-    errata = [e for cid in claims_out for e in records[cid].get("errata", [])]
+        claims_out[cid] = ClaimResult.from_dict(cid, {   # the schema on write, as on read (load_results)
+            "status": rec["status"], "expected": rec["expected"],
+            "expected_methods": {n: str(st) for n, st in registry[cid].expected_methods_for(depth).items()},
+            **registry[cid].metadata(), **{k: v for k, v in rec.items() if k not in ("status", "expected")}})
+    claims_json = {cid: c.to_dict() for cid, c in claims_out.items()}
     total = time.perf_counter() - t_start
-    return {
-        "schema": SCHEMA,
-        "paper": registry.paper,
-        "parameters": cfg.params.to_dict(),
-        "run": {"quick": cfg.quick, "thorough": cfg.thorough, "jobs": cfg.jobs, "only": list(cfg.ids) if cfg.ids else None,
-                "started": started, "finished": datetime.now(timezone.utc).isoformat(timespec="seconds"),
-                "rule_violations": rule_violations(claims_out)},
-        "claims": claims_out,
-        "errata": errata,
-        "environment": environment(),
-        "timing": {"total_seconds": round(total, 3),
-                   "claim_seconds": round(sum(r.get("seconds", 0.0) for r in records.values() if not r.get("cached")), 3),
-                   "cache_hits": hits, "claims_run": len(order) - hits},
-    }
+    return Results(
+        schema=SCHEMA,
+        paper=registry.paper,
+        parameters=cfg.params.to_dict(),
+        run={"quick": cfg.quick, "thorough": cfg.thorough, "jobs": cfg.jobs, "only": list(cfg.ids) if cfg.ids else None,
+             "started": started, "finished": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+             "rule_violations": rule_violations(claims_json)},
+        claims=claims_out,
+        errata=tuple(e for c in claims_out.values() for e in c.errata),
+        environment=environment(),
+        timing={"total_seconds": round(total, 3),
+                "claim_seconds": round(sum(r.get("seconds", 0.0) for r in records.values() if not r.get("cached")), 3),
+                "cache_hits": hits, "claims_run": len(order) - hits},
+    ).to_dict()
 
 
 def unexpected(results: dict[str, Any]) -> list[tuple[str, str, str]]:

@@ -1,5 +1,8 @@
 """One record shape for every rigorous certificate and witness a check runs (issue 13).
 
+The type is :class:`~verify.core.evidence.CertificateRecord` (in the core, since ``results.json``'s loader validates
+it); this module is its producer.
+
 A check that runs a certificate appends :func:`certificate_record` to its evidence under
 ``"certificates"`` (see :func:`add_certificate`); the report's table of certificates and the
 closing counts read that list from every claim, so the domain, the verdict, the boxes and
@@ -21,62 +24,33 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from verify.core.status import Verdict
+from verify.core.evidence import KINDS, VERDICTS, CertificateRecord, NegativeControls
 
-__all__ = ["VERDICTS", "KINDS", "certificate_record", "add_certificate", "collect_controls"]
+__all__ = ["VERDICTS", "KINDS", "CertificateRecord", "NegativeControls", "certificate_record", "add_certificate",
+           "collect_controls", "controls_of"]
 
-#: the certificate verdicts, from the one status vocabulary (:class:`verify.core.status.Verdict`)
-VERDICTS = tuple(str(v) for v in Verdict)
-KINDS = ("point", "parameter-box", "witness")
+
+def controls_of(proof: Any) -> NegativeControls:
+    """The negative controls found in a proof's evidence, typed (:meth:`NegativeControls.collect`): every
+    ``negative_control`` entry (the prover's :func:`~verify.prover.arb.prove_positive`, the SOS validation) and
+    ``negative_controls`` entry (the identity prover's), nested anywhere in ``proof``, with the smallest certified
+    margin (``min_lower_bound`` or ``min_G_lower_bound`` of an accepted branch-and-bound, ``margin`` of a control)."""
+    return NegativeControls.collect(proof)
 
 
 def collect_controls(proof: Any) -> dict:
-    """The negative controls found in a proof's evidence (issue 15): every ``negative_control`` entry (the prover's
-    :func:`~verify.prover.arb.prove_positive`, the SOS validation) and ``negative_controls`` entry (the identity
-    prover's), nested anywhere in ``proof``; with the smallest certified margin (``min_lower_bound`` or
-    ``min_G_lower_bound`` of an accepted branch-and-bound, ``margin`` of an SOS control).
+    """The JSON form of :func:`controls_of` (issue 15).
 
     Returns ``{"count", "passed", "kinds", "margin"}``: ``count`` controls, ``passed`` whether all of them passed
     (none certified), ``margin`` ``None`` when the proof has no branch-and-bound or SOS part.
     """
-    found, margins, kinds = [], [], set()
-
-    def walk(o: Any) -> None:
-        if isinstance(o, Mapping):
-            nc = o.get("negative_control")
-            if isinstance(nc, Mapping):
-                found.append(bool(nc.get("passed")))
-                kinds.add("sos" if "touching" in nc and isinstance(nc.get("touching"), str) else "branch-and-bound")
-                for key in ("margin",):
-                    try:
-                        margins.append(float(nc[key]))
-                    except (KeyError, TypeError, ValueError):
-                        pass
-            ncs = o.get("negative_controls")
-            if isinstance(ncs, Mapping):
-                for name, v in ncs.items():
-                    if isinstance(v, Mapping) and "passed" in v:
-                        found.append(bool(v["passed"]))
-                        kinds.add(str(name))
-            if o.get("verdict") in (True, "proven"):
-                for key in ("min_lower_bound", "min_G_lower_bound"):
-                    v = o.get(key)
-                    if isinstance(v, (int, float)) and not isinstance(v, bool):
-                        margins.append(float(v))
-            for v in o.values():
-                walk(v)
-        elif isinstance(o, (list, tuple)):
-            for v in o:
-                walk(v)
-    walk(proof)
-    return {"count": len(found), "passed": all(found), "kinds": sorted(kinds),
-            "margin": min(margins) if margins else None}
+    return controls_of(proof).to_dict()
 
 
 def certificate_record(method: str, kind: str, statement: str, domain: Mapping[str, Any], verdict: str, *,
                        boxes: int = 0, seconds: float = 0.0, witness: Mapping[str, Any] | None = None,
                        proof: Any = None, **extra: Any) -> dict:
-    """The JSON record of one certificate or witness.
+    """The JSON record of one certificate or witness, built and validated as a :class:`CertificateRecord`.
 
     Parameters
     ----------
@@ -98,33 +72,27 @@ def certificate_record(method: str, kind: str, statement: str, domain: Mapping[s
         The rigorous point where the statement fails (``refuted``), or the counterexample (``witness`` kind).
     proof : object, optional
         The proof's own evidence (the prover's certificates, nested anywhere): its negative controls and margin are
-        recorded (:func:`collect_controls`). A ``proven`` point or parameter-box certificate must carry at least one
-        control, all passed (``ValueError`` otherwise: a certificate without its control is not accepted).
+        recorded (:func:`controls_of`). A ``proven`` point or parameter-box certificate must carry at least one
+        control, all passed (:class:`~verify.core.records.RecordError`, a ``ValueError``, otherwise: a certificate
+        without its control is not accepted).
     **extra
         Anything else worth keeping (enclosures, margins).
 
     Returns
     -------
     dict
-        ``{"method", "kind", "statement", "domain", "verdict", "boxes", "seconds", "witness", "negative_control",
-        ...}``.
+        :meth:`CertificateRecord.to_dict`: ``{"method", "kind", "statement", "domain", "verdict", "boxes",
+        "seconds", "witness", "negative_control", ...}``.
     """
-    if kind not in KINDS:
-        raise ValueError(f"certificate kind must be one of {KINDS}, not {kind!r}")
-    if verdict not in VERDICTS:
-        raise ValueError(f"certificate verdict must be one of {VERDICTS}, not {verdict!r}")
-    controls = collect_controls(proof)
-    if verdict == "proven" and kind != "witness" and not (controls["count"] and controls["passed"]):
-        raise ValueError(f"certificate {statement[:80]!r} of {method!r}: a proven {kind} certificate must carry its "
-                         f"negative control (found {controls['count']}, passed: {controls['passed']})")
     dom = {str(k): ([str(x) for x in v] if isinstance(v, (list, tuple)) else str(v)) for k, v in domain.items()}
-    return {"method": method, "kind": kind, "statement": statement, "domain": dom, "verdict": verdict,
-            "boxes": int(boxes), "seconds": round(float(seconds), 4),
-            "witness": None if witness is None else {str(k): str(v) for k, v in witness.items()},
-            "negative_control": controls, **extra}
+    return CertificateRecord(method, kind, statement, dom, verdict, boxes=int(boxes), seconds=round(float(seconds), 4),
+                             witness=None if witness is None else {str(k): str(v) for k, v in witness.items()},
+                             negative_control=controls_of(proof), extra=extra).to_dict()
 
 
 def add_certificate(evidence: dict, record: Mapping[str, Any]) -> dict:
-    """Append ``record`` to ``evidence["certificates"]`` and return it."""
+    """Append ``record`` (validated: :meth:`CertificateRecord.from_dict`) to ``evidence["certificates"]`` and return
+    it."""
+    CertificateRecord.from_dict(record)
     evidence.setdefault("certificates", []).append(dict(record))
     return dict(record)

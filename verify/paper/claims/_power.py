@@ -12,6 +12,7 @@ import math
 from typing import Callable
 
 from verify.core import Outcome
+from verify.core.evidence import PowerFigure
 
 __all__ = ["LADDER", "smallest_detected", "record_power"]
 
@@ -54,8 +55,9 @@ def smallest_detected(detects: Callable[[float], bool], lo: float | None = None,
 def record_power(out: Outcome, method: str, entry: dict, ladder_lo: float | None = None,
                  ladder_hi: float | None = None) -> dict:
     """Put a method's power in ``evidence["power"][method]`` (with the ladder used: :data:`LADDER`, its ends
-    ``ladder_lo``, ``ladder_hi`` where given) and return the entry."""
+    ``ladder_lo``, ``ladder_hi`` where given) and return the entry: the JSON form of a
+    :class:`~verify.core.evidence.PowerFigure`, validated (a :class:`~verify.core.RecordError` names a bad field)."""
     ends = {k: v for k, v in (("lo", ladder_lo), ("hi", ladder_hi)) if v is not None}
-    entry = {**entry, "ladder": {**LADDER, **ends}}
+    entry = PowerFigure.from_dict(method, {**entry, "ladder": {**LADDER, **ends}}).to_dict()
     out.evidence.setdefault("power", {})[method] = entry
     return entry
