@@ -25,7 +25,8 @@ from verify.core.cache import DEFAULT_ROOT
 from verify.core.io import ROOT, write_json_atomic
 from verify.core.procs import max_workers
 from verify.paper.params import DEFAULTS, GameParameters, ParameterError
-from verify.core import REGISTRY, Status, UnknownClaimError, deviates, method_deviations
+from verify.core import REGISTRY, Status, UnknownClaimError
+from verify.core.results import Results, load_results
 from verify.core.runner import RunConfig, run_claims, unexpected
 
 __all__ = ["main", "atlas_main", "build_parser", "build_atlas_parser", "EXIT_OK", "EXIT_DEVIATION", "EXIT_USAGE", "EXIT_ERROR", "EXIT_REPORT"]
@@ -59,16 +60,17 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _print_table(results: dict, stream) -> None:
-    for cid, rec in results["claims"].items():
+def _print_table(results: Results, stream) -> None:
+    for cid, rec in results.claims.items():
         flag = ""
-        if deviates(rec):
-            parts = [f"expected {rec['expected']}"] if rec["status"] != rec["expected"] else []
-            parts += [f"{n} {st} (expected {e})" for n, st, e in method_deviations(rec)]
+        status = str(rec.status)
+        if rec.deviates():
+            parts = [f"expected {rec.expected}"] if status != str(rec.expected) else []
+            parts += [f"{n} {st} (expected {e})" for n, st, e in rec.method_deviations()]
             flag = "   <-- " + "; ".join(parts)
-        cached = " (cached)" if rec.get("cached") else ""
-        print(f"  [{_mark(rec['status'])}] {cid:22s} {rec['status']:10s} {rec.get('seconds', 0):7.2f}s{cached}{flag}",
-              file=stream)
+        cached = " (cached)" if rec.cached else ""
+        seconds = 0 if rec.seconds is None else rec.seconds
+        print(f"  [{_mark(status)}] {cid:22s} {status:10s} {seconds:7.2f}s{cached}{flag}", file=stream)
 
 
 def _writable(path: Path) -> bool:
@@ -212,20 +214,22 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: --json: another run is writing {json_path}; wait for it or choose another path", file=sys.stderr)
         return EXIT_USAGE
     try:
-        results = run_claims(cfg)
         if json_path:
-            write_json_atomic(json_path, results)
+            write_json_atomic(json_path, run_claims(cfg))
+            results = load_results(json_path)   # read back through the schema, as the report and the atlas read it
+        else:
+            results = Results.from_dict(run_claims(cfg))
         counts: dict[str, int] = {}
-        for rec in results["claims"].values():
-            counts[rec["status"]] = counts.get(rec["status"], 0) + 1
-        print(f"{len(results['claims'])} claims: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items()))
-              + f"; {len(results['errata'])} errata; {results['timing']['total_seconds']:.1f}s "
-              f"({results['timing']['cache_hits']} cached)")
+        for rec in results.claims.values():
+            counts[str(rec.status)] = counts.get(str(rec.status), 0) + 1
+        print(f"{len(results.claims)} claims: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items()))
+              + f"; {len(results.errata)} errata; {results.timing['total_seconds']:.1f}s "
+              f"({results.timing['cache_hits']} cached)")
         _print_table(results, sys.stdout)
         if json_path:
             print(f"results: {json_path}")
         code = EXIT_OK
-        if any(r["status"] == "error" for r in results["claims"].values()):
+        if any(r.status == Status.ERROR for r in results.claims.values()):
             code = EXIT_ERROR
         elif deviations := unexpected(results):
             code = EXIT_DEVIATION

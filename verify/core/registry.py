@@ -16,6 +16,7 @@ from importlib import import_module, metadata
 from typing import Any, Callable, Iterable, Mapping
 
 from verify.core.context import Check
+from verify.core.evidence import KeyFigureValue
 from verify.core.status import Status
 
 __all__ = ["UnknownClaimError", "HypothesisNotMet", "KeyFigure", "Claim", "Registry", "REGISTRY", "key_figure",
@@ -64,6 +65,11 @@ class KeyFigure:
             return None
         v = float(v)
         return v if math.isfinite(v) else None
+
+    def figure(self, evidence: Mapping[str, Any], params: Any) -> KeyFigureValue:
+        """The typed key figure of one run (:class:`~verify.core.evidence.KeyFigureValue`): name, unit and
+        :meth:`value`."""
+        return KeyFigureValue(self.name, self.unit, self.value(evidence, params))
 
 
 @dataclass

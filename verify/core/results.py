@@ -23,7 +23,8 @@ from verify.core.records import Erratum, MethodResult, RecordError, RunRecord, i
 from verify.core.rules import deviates, method_deviations
 from verify.core.status import Status
 
-__all__ = ["SCHEMA", "ClaimResult", "Results", "load_results", "json_schema", "SCHEMA_FILE"]
+__all__ = ["SCHEMA", "ClaimResult", "Results", "load_results", "as_results", "typed_claims", "typed_errata",
+           "json_schema", "SCHEMA_FILE"]
 
 #: the version of the document (``results.json`` ``schema``)
 SCHEMA = 1
@@ -49,7 +50,7 @@ def _word(value: Any, what: str, partial: bool) -> Status | str:
     if isinstance(value, Status) or (isinstance(value, str) and value in _WORDS):
         return Status(value)
     _need(partial, f"{what}: unknown status {value!r} (one of {', '.join(sorted(_WORDS))})")
-    return value
+    return value if isinstance(value, str) else ""
 
 
 @dataclass(frozen=True)
@@ -345,6 +346,56 @@ def load_results(path: Path | str, partial: bool = False) -> Results:
         return Results.from_dict(data, partial=partial)
     except RecordError as exc:
         raise RecordError(f"{path}: {exc}") from None
+
+
+def as_results(doc: Results | Mapping[str, Any]) -> Results:
+    """``doc`` as a :class:`Results`: itself, or a parsed document read partially (:meth:`Results.from_dict`).
+
+    Parameters
+    ----------
+    doc : Results or mapping
+        The typed document, or a parsed ``results.json`` (possibly partial: hand-made, or older).
+
+    Returns
+    -------
+    Results
+        The typed document.
+    """
+    return doc if isinstance(doc, Results) else Results.from_dict(doc, partial=True)
+
+
+def typed_claims(claims: Mapping[str, Any]) -> dict[str, ClaimResult]:
+    """``results["claims"]`` as :class:`ClaimResult` records (those given as mappings read partially).
+
+    Parameters
+    ----------
+    claims : mapping
+        ``id -> ClaimResult`` or ``id -> the claim's JSON form``.
+
+    Returns
+    -------
+    dict
+        ``id -> ClaimResult``, in the given order.
+    """
+    return {cid: c if isinstance(c, ClaimResult) else ClaimResult.from_dict(cid, c, partial=True)
+            for cid, c in claims.items()}
+
+
+def typed_errata(errata: Any) -> list[Erratum]:
+    """``results["errata"]`` as :class:`~verify.core.records.Erratum` records (mappings read by
+    :meth:`Erratum.from_dict`).
+
+    Parameters
+    ----------
+    errata : iterable
+        Errata, typed or as their JSON form.
+
+    Returns
+    -------
+    list of Erratum
+        In the given order.
+    """
+    return [e if isinstance(e, Erratum) else Erratum.from_dict(e) for e in errata or ()]
 
 
 def _status_schema() -> dict[str, Any]:

@@ -32,9 +32,8 @@ from verify.core.context import Context
 from verify.core.evidence import certificates_of, power_of
 from verify.core.records import Erratum, MethodResult, Outcome, RecordError, RunRecord
 from verify.core.registry import Claim, HypothesisNotMet, Registry, load_claims
-from verify.core.results import SCHEMA, ClaimResult, Results
-from verify.core.rules import (deviates, erratum_rule_problems, method_deviations, rule_self_test, rule_violations,
-                               summarize)
+from verify.core.results import SCHEMA, ClaimResult, Results, typed_claims
+from verify.core.rules import erratum_rule_problems, rule_self_test, rule_violations, summarize
 from verify.core.status import Status
 
 __all__ = ["RunConfig", "run_claims", "run_one", "run_cached", "progress_bar", "unexpected", "write_json_atomic", "environment", "code_hash",
@@ -413,18 +412,20 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     ).to_dict()
 
 
-def unexpected(results: dict[str, Any]) -> list[tuple[str, str, str]]:
+def unexpected(results: Results | Mapping[str, Any]) -> list[tuple[str, str, str]]:
     """Claims and methods whose status differs from the registry's expectation (:func:`verify.core.deviates`).
 
-    A claim skipped because its hypotheses fail for the given parameters is not a
+    ``results`` is the typed document (:func:`verify.core.results.load_results`) or its JSON form (its claims read
+    through :func:`verify.core.results.typed_claims`). A claim skipped because its hypotheses fail for the given parameters is not a
     deviation. Returns ``(id, status, expected)`` triples: a claim's own, then one ``(id/method, ...)`` per
     deviating method (:func:`verify.core.method_deviations`).
     """
+    claims = results.claims if isinstance(results, Results) else typed_claims(results["claims"])
     out = []
-    for cid, rec in results["claims"].items():
-        if not deviates(rec):
+    for cid, rec in claims.items():
+        if not rec.deviates():
             continue
-        if rec["status"] != rec["expected"]:
-            out.append((cid, rec["status"], rec["expected"]))
-        out.extend((f"{cid}/{name}", st, exp) for name, st, exp in method_deviations(rec))
+        if str(rec.status) != str(rec.expected):
+            out.append((cid, str(rec.status), str(rec.expected)))
+        out.extend((f"{cid}/{name}", st, exp) for name, st, exp in rec.method_deviations())
     return out

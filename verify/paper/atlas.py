@@ -24,7 +24,7 @@ from typing import Any, Iterable, Sequence
 from verify.core.cache import DEFAULT_ROOT
 from verify.core.io import environment, write_json_atomic
 from verify.paper.params import DEFAULTS, GameParameters
-from verify.core import REGISTRY, Status
+from verify.core import REGISTRY, RunRecord, Status
 
 __all__ = ["AtlasGrid", "AtlasError", "HEAVY_SECONDS", "heavy_claims", "COARSE", "atlas_claims", "map_data", "draw_maps", "write_atlas",
            "default_workers", "run_atlas", "run_cell", "status_counts", "SCHEMA", "DEPTHS"]
@@ -147,12 +147,12 @@ def atlas_claims(only: Sequence[str] | None = None) -> list[str]:
 _WORKER_CODE: str | None = None
 
 
-def _reason(record: dict[str, Any]) -> str | None:
+def _reason(record: RunRecord) -> str | None:
     """Why a record is not a pass, in one line (``None`` for certified/verified/refuted)."""
-    if Status(record["status"]).decided:
+    if record.status.decided:
         return None
-    text = record.get("skip_reason") or record.get("error") or "; ".join(
-        f"{m['name']}: {m['detail']}" for m in record.get("methods", []) if m["status"] in ("failed", "error"))
+    text = record.skip_reason or record.error or "; ".join(
+        f"{m.name}: {m.detail}" for m in record.methods if m.status in (Status.FAILED, Status.ERROR))
     return (text or "no reason recorded")[:600]
 
 
@@ -177,16 +177,16 @@ def run_cell(claim_id: str, params: dict[str, Any], depth: str, figure_dir: str,
     p = GameParameters.from_mapping(params, source="atlas cell")
     cfg = RunConfig(params=p, quick=depth == "quick", thorough=depth == "thorough", jobs=1, variants=False,
                     cache_dir=Path(cache_dir) if cache_dir else None, figure_dir=Path(figure_dir), progress=False)
-    record = run_cached(claim_id, cfg)
+    record = RunRecord.from_dict(run_cached(claim_id, cfg))   # through the record's schema
     claim = REGISTRY[claim_id]
     value, note = None, None
-    if claim.key_figure is not None and record["status"] != "error":
+    if claim.key_figure is not None and record.status is not Status.ERROR:
         try:
-            value = claim.key_figure.value(record.get("evidence") or {}, p)
+            value = claim.key_figure.figure(record.evidence, p).value
         except Exception as exc:  # a reader that breaks on unusual evidence: say so, keep the verdict
             note = f"key figure unreadable: {type(exc).__name__}: {exc}"
-    out = {"status": record["status"], "reason": _reason(record), "seconds": record.get("seconds", 0.0),
-           "cached": bool(record.get("cached")), "methods": {m["name"]: m["status"] for m in record.get("methods", [])},
+    out = {"status": str(record.status), "reason": _reason(record), "seconds": record.seconds,
+           "cached": bool(record.cached), "methods": {m.name: str(m.status) for m in record.methods},
            "key_figure": value}
     if note:
         out["key_figure_note"] = note

@@ -7,7 +7,6 @@ pdflatex together on a timeout.
 """
 from __future__ import annotations
 
-import json
 import os
 import re
 import shutil
@@ -16,6 +15,7 @@ import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from verify.core.results import load_results
 from verify.report import tex as _tex
 from verify.report.atlas import ATLAS_FILES, latest_atlas, load_atlas
 from verify.report.robustness import FAULTS_FILE, load_faults
@@ -193,13 +193,12 @@ def build_report(results_path: Path, figure_dir: Path, out_tex: Path, pdf: bool 
     Raises
     ------
     ValueError
-        If the document's ``schema`` is not 1.
+        If the document's ``schema`` is not 1, or it does not follow the schema
+        (:class:`~verify.core.RecordError`, naming the field; missing fields are filled in).
     OSError
         If ``results_path`` cannot be read.
     """
-    results = json.loads(Path(results_path).read_text(encoding="utf-8"))
-    if results.get("schema") != 1:
-        raise ValueError(f"{results_path}: results schema {results.get('schema')!r} is not supported (expected 1)")
+    results = load_results(results_path, partial=True)
     atlas = (load_atlas(Path(atlas_path)) if atlas_path else
              latest_atlas(Path(results_path).with_name(n) for n in ATLAS_FILES))
     tex_path = render_tex(results, Path(figure_dir), Path(out_tex), atlas=atlas,

@@ -1,7 +1,7 @@
 """The report template's data: every variable of ``proof-check.tex.j2``, from ``results.json``.
 
-:func:`template_context` reads the runner's JSON, fills in defaults for missing
-keys (so partial documents still render), orders the claims by the paper's
+:func:`template_context` reads the runner's document through its schema
+(:class:`verify.core.results.Results`; a parsed JSON is read partially, so partial documents still render), orders the claims by the paper's
 sections, numbers the errata, resolves figures to files LaTeX can include and
 draws the dependency graph. Free text is left unescaped: the template escapes
 it with its filters (see :mod:`verify.report.render`).
@@ -14,7 +14,8 @@ import re
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
-from verify.core import ERRATUM_KINDS, ERRATUM_RULE, STATUS_RULE, Status, deviates
+from verify.core import ERRATUM_KINDS, ERRATUM_RULE, STATUS_RULE, Erratum, Status
+from verify.core.results import ClaimResult, Results, as_results
 from verify.report.equations import display_math
 from verify.report.escape import claim_label, safe_math
 from verify.report.findings import findings
@@ -69,15 +70,15 @@ def _plural(n: int, one: str, many: str | None = None) -> str:
     return f"{n} {one if n == 1 else (many or one + 's')}"
 
 
-def _verdict(claims: Mapping[str, Mapping[str, Any]], errata: list) -> dict[str, Any]:
+def _verdict(claims: Mapping[str, ClaimResult], errata: list) -> dict[str, Any]:
     """The counts and lists the title page states."""
     words = [s.value for s in STATUSES]
-    by_status = {s: [c for c, r in claims.items() if r.get("status") == s] for s in words}
-    others = [c for c, r in claims.items() if r.get("status") not in words]
+    by_status = {s: [c for c, r in claims.items() if r.status == s] for s in words}
+    others = [c for c, r in claims.items() if r.status not in words]
     decided = [c for st in Status if st.decided for c in by_status[str(st)]]
-    hyp = [c for c in by_status["skipped"] if claims[c].get("hypothesis_failed")]
+    hyp = [c for c in by_status["skipped"] if claims[c].hypothesis_failed]
     not_impl = [c for c in by_status["skipped"] if c not in hyp]
-    deviations = [c for c, r in claims.items() if deviates(r)]
+    deviations = [c for c, r in claims.items() if r.deviates()]
     parts = [_plural(len(not_impl), "not yet implemented", "not yet implemented")]
     if hyp:
         parts.append(f"{len(hyp)} skipped because their hypotheses fail")
@@ -139,75 +140,75 @@ def _figures(entries: Iterable[Mapping[str, str]], figure_dir: Path, tex_dir: Pa
     return out
 
 
-def _erratum(e: Mapping[str, Any], known: set[str], numbers: list[Mapping[str, Any]]) -> dict[str, Any]:
+def _erratum(e: Erratum, known: set[str], numbers: list[Erratum]) -> dict[str, Any]:
     """One erratum with every field the template shows (absent ones empty).
 
     ``numbers`` is the top-level errata list: an erratum's number is its place there.
     """
-    kind = str(e.get("kind") or "")
+    kind = e.kind or ""
     number = next((str(i) for i, other in enumerate(numbers, 1) if other == e), "")
     return {
         "number": number,
-        "claim": str(e.get("claim") or ""),
-        "linked": e.get("claim") in known,
+        "claim": e.claim or "",
+        "linked": e.claim in known,
         "kind": kind or "unspecified",
         "kind_key": kind if kind in ERRATUM_KINDS else UNKNOWN,
-        "location": e.get("location") or "",
-        "printed": e.get("printed") or "",
-        "derived": e.get("derived") or "",
-        "printed_latex": safe_math(e["printed_latex"]) if e.get("printed_latex") else "",
-        "derived_latex": safe_math(e["derived_latex"]) if e.get("derived_latex") else "",
-        "detail": e.get("detail") or "",
+        "location": e.location or "",
+        "printed": e.printed or "",
+        "derived": e.derived or "",
+        "printed_latex": safe_math(e.printed_latex) if e.printed_latex else "",
+        "derived_latex": safe_math(e.derived_latex) if e.derived_latex else "",
+        "detail": e.detail or "",
     }
 
 
-def _claim_context(cid: str, rec: Mapping[str, Any], claims: Mapping[str, Any], used_by: dict[str, list[str]],
-                   top_errata: list[Mapping[str, Any]], figure_dir: Path, tex_dir: Path) -> dict[str, Any]:
-    """Everything the template shows of one claim, with defaults for missing keys."""
-    status = rec.get("status") or UNKNOWN
-    expected = rec.get("expected") or UNKNOWN
+def _claim_context(cid: str, rec: ClaimResult, claims: Mapping[str, Any], used_by: dict[str, list[str]],
+                   top_errata: list[Erratum], figure_dir: Path, tex_dir: Path) -> dict[str, Any]:
+    """Everything the template shows of one claim (absent text empty)."""
+    status = str(rec.status) or UNKNOWN
+    expected = str(rec.expected) or UNKNOWN
     return {
         "id": cid,
         "label": claim_label(cid),
-        "title": rec.get("title") or cid,
-        "location": rec.get("location") or "",
-        "statement": rec.get("statement") or "",
-        "section": rec.get("section") or "",
+        "title": rec.title or cid,
+        "location": rec.location,
+        "statement": rec.statement,
+        "section": rec.section,
         "status": status,
         "status_key": status_key(status),
         "expected": expected,
         "expected_key": status_key(expected),
-        "expected_reason": rec.get("expected_reason") or "",
-        "deviates": deviates(rec),
-        "hypothesis_failed": bool(rec.get("hypothesis_failed")),
-        "depends": [d for d in rec.get("depends") or ()],
+        "expected_reason": rec.expected_reason,
+        "deviates": rec.deviates(),
+        "hypothesis_failed": rec.hypothesis_failed,
+        "depends": list(rec.depends),
         "used_by": used_by.get(cid, []),
-        "methods": [{"name": m.get("name", ""), "status": m.get("status", UNKNOWN),
-                     "status_key": status_key(m.get("status")),
-                     "detail": m.get("detail", "")} for m in rec.get("methods") or ()],
-        "planned_methods": list(rec.get("planned_methods") or ()),
-        "pending": list(rec.get("pending") or ()),
+        "methods": [{"name": m.name, "status": str(m.status), "status_key": status_key(str(m.status)),
+                     "detail": m.detail} for m in rec.methods],
+        "planned_methods": list(rec.planned_methods),
+        "pending": list(rec.pending),
         # the certificate records are tabulated once, in the executive summary (findings.certificates)
-        "evidence": {k: v for k, v in (rec.get("evidence") or {}).items() if k != "certificates"},
-        "errata": [_erratum(e, set(claims), top_errata) for e in rec.get("errata") or ()],
-        "figures": _figures(rec.get("figures") or (), figure_dir, tex_dir),
+        "evidence": rec.free_evidence,
+        "errata": [_erratum(e, set(claims), top_errata) for e in rec.errata],
+        "figures": _figures(rec.figures, figure_dir, tex_dir),
         "derivation": [{"label": d.get("label", ""), "display": display_math(d.get("latex", ""))}
-                       for d in rec.get("derivation") or ()],
-        "skip_reason": rec.get("skip_reason") or "",
-        "error": rec.get("error") or "",
-        "traceback": rec.get("traceback") or "",
-        "seconds": rec.get("seconds"),
-        "cached": bool(rec.get("cached")),
+                       for d in rec.derivation],
+        "skip_reason": rec.skip_reason or "",
+        "error": rec.error or "",
+        "traceback": rec.traceback or "",
+        "seconds": rec.seconds,
+        "cached": bool(rec.cached),
     }
 
 
-def template_context(results: Mapping[str, Any], figure_dir: Path, tex_dir: Path) -> dict[str, Any]:
-    """The template's variables, computed from the parsed ``results.json``.
+def template_context(results: Results | Mapping[str, Any], figure_dir: Path, tex_dir: Path) -> dict[str, Any]:
+    """The template's variables, computed from the ``results.json`` document.
 
     Parameters
     ----------
-    results : Mapping[str, Any]
-        The parsed ``results.json`` (schema 1); missing optional keys get defaults.
+    results : Results or Mapping[str, Any]
+        The typed document (:func:`verify.core.results.load_results`), or the parsed ``results.json`` (schema 1),
+        read partially (:func:`verify.core.results.as_results`: missing keys get defaults).
     figure_dir : Path
         The directory the claims' ``figures`` paths are relative to.
     tex_dir : Path
@@ -224,29 +225,30 @@ def template_context(results: Mapping[str, Any], figure_dir: Path, tex_dir: Path
         (:class:`~verify.core.Status` members, which carry their meaning and
         colours) and ``errata_kinds`` the legends explain.
     """
-    claims: Mapping[str, Mapping[str, Any]] = results.get("claims") or {}
+    results = as_results(results)
+    claims = results.claims
     used_by: dict[str, list[str]] = {c: [] for c in claims}
     for cid, rec in claims.items():
-        for dep in rec.get("depends") or ():
+        for dep in rec.depends:
             if dep in used_by:
                 used_by[dep].append(cid)
-    top_errata = list(results.get("errata") or ())
+    top_errata = list(results.errata)
     items = [_claim_context(c, r, claims, used_by, top_errata, figure_dir, tex_dir) for c, r in claims.items()]
     sections: dict[str, list[dict[str, Any]]] = {}
     for item in items:
         sections.setdefault(item["section"], []).append(item)
     errata = [_erratum(e, set(claims), top_errata) for e in top_errata]
-    params = dict(results.get("parameters") or {})
+    params = dict(results.parameters)
     derived = params.pop("derived", {}) or {}
-    env = dict(results.get("environment") or {})
+    env = dict(results.environment)
     packages = env.pop("packages", {}) or {}
     return {
-        "paper": results.get("paper") or "(untitled paper)",
-        "schema": results.get("schema"),
+        "paper": results.paper or "(untitled paper)",
+        "schema": results.schema,
         # the run's own time when the JSON records it, else the day of rendering
-        "date": (results.get("run") or {}).get("finished") or _dt.date.today().isoformat(),
+        "date": results.run.get("finished") or _dt.date.today().isoformat(),
         "commit": env.get("git_commit"),
-        "run": results.get("run") or {},
+        "run": dict(results.run),
         "claims": items,
         "claims_by_id": {item["id"]: item for item in items},
         "known": set(claims),
@@ -261,7 +263,7 @@ def template_context(results: Mapping[str, Any], figure_dir: Path, tex_dir: Path
         "derived": [(k, v, _PARAMETER_NOTES.get(k, "")) for k, v in derived.items()],
         "environment": env,
         "packages": packages,
-        "timing": results.get("timing") or {},
+        "timing": dict(results.timing),
         "statuses": STATUSES,
         "errata_kinds": ERRATUM_KINDS,
     }

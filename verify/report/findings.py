@@ -13,34 +13,37 @@ from __future__ import annotations
 import re
 from typing import Any, Mapping
 
-from verify.core import REFUTING_KINDS, Status
+from verify.core import REFUTING_KINDS, MethodResult, Status
+from verify.core.results import ClaimResult, typed_claims, typed_errata
 
 __all__ = ["claim_kind", "rests_on_refuted", "findings"]
 
 _PASSED = (str(Status.CERTIFIED), str(Status.VERIFIED))
 
 
-def claim_kind(rec: Mapping[str, Any]) -> str:
+def claim_kind(rec: ClaimResult | Mapping[str, Any]) -> str:
     """``"corrected"`` (it corrects a claim), ``"beyond"`` (beyond the paper: section ``B``) or ``"paper"``."""
-    if rec.get("corrects"):
+    rec = rec if isinstance(rec, ClaimResult) else ClaimResult.from_dict("", rec, partial=True)
+    if rec.corrects:
         return "corrected"
-    if re.match(r"\s*B\b", str(rec.get("section") or "")):
+    if re.match(r"\s*B\b", rec.section or ""):
         return "beyond"
     return "paper"
 
 
-def rests_on_refuted(claims: Mapping[str, Mapping[str, Any]]) -> dict[str, list[str]]:
+def rests_on_refuted(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> dict[str, list[str]]:
     """For each claim, the refuted claims it rests on through its declared dependencies (transitively), in
     catalogue order; a claim's own status does not count, and a corrected claim does not rest on what it corrects
     unless it declares it."""
-    refuted = [c for c, r in claims.items() if r.get("status") == str(Status.REFUTED)]
+    claims = typed_claims(claims)
+    refuted = [c for c, r in claims.items() if r.status == str(Status.REFUTED)]
     memo: dict[str, set[str]] = {}
 
     def ancestors(cid: str, seen: frozenset = frozenset()) -> set[str]:
         if cid in memo:
             return memo[cid]
         out: set[str] = set()
-        for dep in (claims.get(cid) or {}).get("depends") or ():
+        for dep in claims[cid].depends if cid in claims else ():
             if dep in claims and dep not in seen:
                 out |= {dep} | ancestors(dep, seen | {cid})
         memo[cid] = out
@@ -63,25 +66,25 @@ def _clip(text: str, n: int) -> str:
     return cut.rstrip(",;:") + " ..."
 
 
-def _decided_by(rec: Mapping[str, Any]) -> list[str]:
+def _decided_by(rec: ClaimResult) -> list[str]:
     """The methods that certified or verified the claim, grouped by status (``certified: a, b``, ``verified: c``)."""
     out = []
     for st in _PASSED:
-        names = [str(m.get("name")) for m in rec.get("methods") or () if m.get("status") == st]
+        names = [m.name for m in rec.methods if m.status == st]
         if names:
             out.append(f"{st}: {', '.join(names)}")
     return out
 
 
-def findings(claims: Mapping[str, Mapping[str, Any]], errata: list[Mapping[str, Any]]) -> dict[str, Any]:
+def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list) -> dict[str, Any]:
     """The executive summary and the consequence map of a run.
 
     Parameters
     ----------
-    claims : Mapping[str, Mapping[str, Any]]
-        ``results["claims"]``.
-    errata : list of Mapping
-        ``results["errata"]``.
+    claims : Mapping[str, ClaimResult]
+        ``results.claims`` (:class:`~verify.core.results.Results`; JSON forms are read partially).
+    errata : list of Erratum
+        ``results.errata`` (JSON forms are read by :meth:`~verify.core.Erratum.from_dict`).
 
     Returns
     -------
@@ -93,52 +96,53 @@ def findings(claims: Mapping[str, Mapping[str, Any]], errata: list[Mapping[str, 
         reason), ``consequences`` (every claim resting on a refuted one, with its status and whether its own
         methods confirmed it) and the counts.
     """
+    claims, errata = typed_claims(claims), typed_errata(errata)
     kind = {c: claim_kind(r) for c, r in claims.items()}
     paper = [c for c in claims if kind[c] == "paper"]
-    corrected_of = {r["corrects"]: c for c, r in claims.items() if kind[c] == "corrected"}
+    corrected_of = {r.corrects: c for c, r in claims.items() if kind[c] == "corrected"}
     rests = rests_on_refuted(claims)
     wrong = []
     for cid in paper:
         rec = claims[cid]
-        if rec.get("status") != str(Status.REFUTED):
+        if rec.status != str(Status.REFUTED):
             continue
-        carrier = next((e for e in errata if e.get("claim") == cid and e.get("kind") in REFUTING_KINDS), None)
-        refuting = next((m for m in rec.get("methods") or () if m.get("status") == str(Status.REFUTED)), {})
+        carrier = next((e for e in errata if e.claim == cid and e.kind in REFUTING_KINDS), None)
+        refuting = next((m for m in rec.methods if m.status == str(Status.REFUTED)), None)
         fix = corrected_of.get(cid)
         wrong.append({
-            "id": cid, "title": rec.get("title") or cid, "location": rec.get("location") or "",
-            "kind": (carrier or {}).get("kind") or "",
-            "reason": (carrier or {}).get("derived") or _first_sentence(refuting.get("detail") or ""),
-            "method": refuting.get("name") or "",
-            "corrected": ({"id": fix, "status": claims[fix].get("status") or "", "statement": claims[fix].get("statement")
-                           or ""} if fix else None),
+            "id": cid, "title": rec.title or cid, "location": rec.location or "",
+            "kind": carrier.kind if carrier else "",
+            "reason": (carrier.derived if carrier else "") or _first_sentence(refuting.detail if refuting else ""),
+            "method": refuting.name if refuting else "",
+            "corrected": ({"id": fix, "status": str(claims[fix].status), "statement": claims[fix].statement}
+                          if fix else None),
         })
-    survives = [{"id": c, "title": claims[c].get("title") or c, "status": claims[c].get("status"),
+    survives = [{"id": c, "title": claims[c].title or c, "status": str(claims[c].status),
                  "how": _decided_by(claims[c]), "rests_on": rests[c]}
-                for c in paper if claims[c].get("status") in _PASSED]
+                for c in paper if claims[c].status in _PASSED]
     undecided = []
+    bad = (str(Status.FAILED), str(Status.ERROR))
     for cid, rec in claims.items():
-        if rec.get("status") in (str(Status.FAILED), str(Status.ERROR)):
-            m = next((m for m in rec.get("methods") or () if m.get("status") in (str(Status.FAILED), str(Status.ERROR))),
-                     {})
-            why = _first_sentence(rec.get("error") or m.get("detail") or "")
+        if rec.status in bad:
+            m = next((m for m in rec.methods if m.status in bad), None)
+            why = _first_sentence(rec.error or (m.detail if m else ""))
             head, colon, _ = why.partition(": ")   # the reason, before the list of cases it applies to
             if colon and len(head) >= 30:
                 why = head + " (the cases: in the claim's section)"
-            undecided.append({"id": cid, "title": rec.get("title") or cid, "status": rec.get("status"),
-                              "kind": kind[cid], "method": m.get("name") or "", "why": why})
-    consequences = [{"id": c, "status": claims[c].get("status"), "kind": kind[c], "rests_on": rests[c],
-                     "confirmed": claims[c].get("status") in _PASSED}
+            undecided.append({"id": cid, "title": rec.title or cid, "status": str(rec.status),
+                              "kind": kind[cid], "method": m.name if m else "", "why": why})
+    consequences = [{"id": c, "status": str(claims[c].status), "kind": kind[c], "rests_on": rests[c],
+                     "confirmed": claims[c].status in _PASSED}
                     for c in claims if rests[c]]
     n_errata = len(errata)
-    paper_errata = sum(1 for e in errata if kind.get(e.get("claim"), "paper") == "paper")
+    paper_errata = sum(1 for e in errata if kind.get(e.claim, "paper") == "paper")
     headline = (f"{len(wrong)} of {len(paper)} claims of the paper refuted, {paper_errata} "
                 f"{'erratum' if paper_errata == 1 else 'errata'}")
     return {
         "headline": headline,
         "wrong": wrong,
         "survives": survives,
-        "beyond": [{"id": c, "status": claims[c].get("status"), "statement": claims[c].get("statement") or ""}
+        "beyond": [{"id": c, "status": str(claims[c].status), "statement": claims[c].statement}
                    for c in claims if kind[c] == "beyond"],
         "undecided": undecided,
         "consequences": consequences,
@@ -151,19 +155,18 @@ def findings(claims: Mapping[str, Mapping[str, Any]], errata: list[Mapping[str, 
     }
 
 
-def _witness_method(rec: Mapping[str, Any]) -> Mapping[str, Any] | None:
+def _witness_method(rec: ClaimResult) -> MethodResult | None:
     """The claim's rigorous-witness method (a name with ``witness``) that decided, if any."""
-    return next((m for m in rec.get("methods") or () if "witness" in (m.get("name") or "")
-                 and m.get("status") == str(Status.REFUTED)), None)
+    return next((m for m in rec.methods if "witness" in m.name and m.status == str(Status.REFUTED)), None)
 
 
-def certificates(claims: Mapping[str, Mapping[str, Any]]) -> dict[str, Any]:
+def certificates(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> dict[str, Any]:
     """Every certificate and rigorous witness of a run (``evidence["certificates"]``, :mod:`verify.prover.record`).
 
     Parameters
     ----------
-    claims : Mapping[str, Mapping[str, Any]]
-        ``results["claims"]``.
+    claims : Mapping[str, ClaimResult]
+        ``results.claims``: each claim's typed certificate records (:attr:`~verify.core.results.ClaimResult.certificates`).
 
     Returns
     -------
@@ -179,25 +182,25 @@ def certificates(claims: Mapping[str, Mapping[str, Any]]) -> dict[str, Any]:
     counts: dict[str, dict[str, int]] = {}
     n = boxes = 0
     seconds = 0.0
+    claims = typed_claims(claims)
     for cid, rec in claims.items():
-        for c in (rec.get("evidence") or {}).get("certificates") or ():
-            kind, verdict = c.get("kind") or "", c.get("verdict") or ""
-            dom = "; ".join(f"{k} in [{', '.join(v)}]" if isinstance(v, list) else f"{k} = {v}"
-                            for k, v in (c.get("domain") or {}).items())
-            b, t = int(c.get("boxes") or 0), float(c.get("seconds") or 0.0)
+        for c in rec.certificates:
+            kind, verdict = c.kind, c.verdict
+            dom = c.domain_text
+            b, t = c.boxes, float(c.seconds)
             n, boxes, seconds = n + 1, boxes + b, seconds + t
             counts.setdefault(kind, {}).setdefault(verdict, 0)
             counts[kind][verdict] += 1
-            g = groups.setdefault((cid, c.get("method") or "", kind), {
-                "id": cid, "method": c.get("method") or "", "kind": kind, "statement": c.get("statement") or "",
+            g = groups.setdefault((cid, c.method, kind), {
+                "id": cid, "method": c.method, "kind": kind, "statement": c.statement,
                 "domain": dom, "records": 0, "by_verdict": {}, "boxes": 0, "seconds": 0.0})
             g["records"] += 1
             g["by_verdict"][verdict] = g["by_verdict"].get(verdict, 0) + 1
             g["boxes"] += b
             g["seconds"] += t
             if kind == "parameter-box" and verdict != "proven":
-                findings_.append({"id": cid, "method": c.get("method") or "", "domain": dom, "verdict": verdict,
-                                  "reason": c.get("reason") or "", "witness": c.get("witness")})
+                findings_.append({"id": cid, "method": c.method, "domain": dom, "verdict": verdict,
+                                  "reason": c.extra.get("reason") or "", "witness": c.witness})
     rows = list(groups.values())
     for g in rows:   # the table's text: the claim's section keeps every record whole
         g["statement"] = _clip(g["statement"], 170)
@@ -207,7 +210,7 @@ def certificates(claims: Mapping[str, Mapping[str, Any]]) -> dict[str, Any]:
         else:
             g["domain"] = _clip(g["domain"], 120)
     return {"rows": rows, "records": n, "counts": counts, "boxes": boxes, "seconds": seconds,
-            "certified": [c for c, r in claims.items() if r.get("status") == str(Status.CERTIFIED)],
+            "certified": [c for c, r in claims.items() if r.status == str(Status.CERTIFIED)],
             "refuted_without_witness": [c for c, r in claims.items()
-                                        if r.get("status") == str(Status.REFUTED) and _witness_method(r) is None],
+                                        if r.status == str(Status.REFUTED) and _witness_method(r) is None],
             "parameter_box_findings": findings_}

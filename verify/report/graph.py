@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Hashable, Mapping
 
-from verify.core import deviates
+from verify.core.results import ClaimResult, typed_claims
 from verify.report.escape import claim_label, latex_escape
 from verify.report.findings import rests_on_refuted
 from verify.report.records import status_key
@@ -84,7 +84,7 @@ class GraphLayout:
         return -self.layer_of[claim_id] * _LAYER_GAP
 
 
-def _edges(claims: Mapping[str, Mapping[str, Any]]) -> list[tuple[str, str]]:
+def _edges(claims: Mapping[str, ClaimResult]) -> list[tuple[str, str]]:
     """The ``(dependency, dependent)`` pairs among the given claims.
 
     Dependencies on ids outside ``claims`` (a run restricted with ``--only``)
@@ -92,10 +92,10 @@ def _edges(claims: Mapping[str, Mapping[str, Any]]) -> list[tuple[str, str]]:
     """
     edges = []
     for cid, rec in claims.items():
-        fixes = rec.get("corrects")
-        if fixes in claims and fixes not in (rec.get("depends") or ()):
+        fixes = rec.corrects
+        if fixes in claims and fixes not in rec.depends:
             edges.append((fixes, cid))   # drawn dotted: a corrected statement sits below the claim it corrects
-        for dep in dict.fromkeys(rec.get("depends") or ()):
+        for dep in dict.fromkeys(rec.depends):
             if dep == cid:
                 raise ValueError(f"dependency cycle: claim {cid!r} depends on itself")
             if dep in claims:
@@ -160,13 +160,13 @@ def _place(desired: list[float], gaps: list[float]) -> list[float]:
     return [(a + b) / 2 for a, b in zip(left, right)]
 
 
-def layout_graph(claims: Mapping[str, Mapping[str, Any]]) -> GraphLayout:
+def layout_graph(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> GraphLayout:
     """Lay the claim dependency graph out in layers.
 
     Parameters
     ----------
-    claims : Mapping[str, Mapping[str, Any]]
-        ``results["claims"]``: each record's ``depends`` list names the claims
+    claims : Mapping[str, ClaimResult]
+        ``results.claims`` (JSON forms are read partially): each record's ``depends`` names the claims
         it uses. Dependencies on ids that are not keys are ignored.
 
     Returns
@@ -180,6 +180,7 @@ def layout_graph(claims: Mapping[str, Mapping[str, Any]]) -> GraphLayout:
     ValueError
         If the dependencies contain a cycle.
     """
+    claims = typed_claims(claims)
     ids = list(claims)
     edges = _edges(claims)
     layer_of = _longest_path_layers(ids, edges)
@@ -288,14 +289,14 @@ def layout_graph(claims: Mapping[str, Mapping[str, Any]]) -> GraphLayout:
     )
 
 
-def dependency_graph_tikz(claims: Mapping[str, Mapping[str, Any]]) -> str:
+def dependency_graph_tikz(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> str:
     """Draw the claim dependency graph as a ``tikzpicture``.
 
     Parameters
     ----------
-    claims : Mapping[str, Mapping[str, Any]]
-        ``results["claims"]`` (id -> record with ``status``, ``expected`` and
-        ``depends``), in any order.
+    claims : Mapping[str, ClaimResult]
+        ``results.claims`` (id -> record with ``status``, ``expected`` and
+        ``depends``; JSON forms are read partially), in any order.
 
     Returns
     -------
@@ -315,6 +316,7 @@ def dependency_graph_tikz(claims: Mapping[str, Mapping[str, Any]]) -> str:
     ValueError
         If the dependencies contain a cycle.
     """
+    claims = typed_claims(claims)
     layout = layout_graph(claims)
     name = {cid: f"n{i}" for i, cid in enumerate(claims)}
     lines = [
@@ -331,16 +333,16 @@ def dependency_graph_tikz(claims: Mapping[str, Mapping[str, Any]]) -> str:
     ]
     rests = rests_on_refuted(claims)
     for cid, rec in claims.items():
-        key = status_key(rec.get("status"))
+        key = status_key(str(rec.status))
         style = (f"claim, fill=st{key}, text=sttext{key}" + (", rests" if rests[cid] else "")
-                 + (", deviates" if deviates(rec) else ""))
+                 + (", deviates" if rec.deviates() else ""))
         # An explicit colour inside the link: hyperref's link colour would be unreadable on dark fills.
         text = rf"\hyperref[{claim_label(cid)}]{{\textcolor{{sttext{key}}}{{{latex_escape(cid)}}}}}"
         lines.append(rf"\node[{style}] ({name[cid]}) at ({layout.x[cid]:.3f},{layout.y(cid):.3f}) {{{text}}};")
     for u, v in layout.edges:
         via = "".join(f" -- ({px:.3f},{py:.3f})" for px, py in layout.routes[(u, v)])
-        style = ("dep, corrects" if claims[v].get("corrects") == u
-                 else "dep, fromrefuted" if claims[u].get("status") == "refuted" else "dep")
+        style = ("dep, corrects" if claims[v].corrects == u
+                 else "dep, fromrefuted" if claims[u].status == "refuted" else "dep")
         lines.append(rf"\draw[{style}] ({name[u]}){via} -- ({name[v]});")
     lines.append(r"\end{tikzpicture}")
     return "\n".join(lines) + "\n"

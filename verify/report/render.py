@@ -26,6 +26,7 @@ from pathlib import Path
 
 import jinja2
 
+from verify.core.results import Results, as_results
 from verify.report.context import template_context
 from verify.report.atlas import atlas_context
 from verify.report.robustness import robustness_context
@@ -92,7 +93,7 @@ def _environment() -> jinja2.Environment:
     return env
 
 
-def render_tex(results: dict, figure_dir: Path, out_tex: Path, atlas: dict | None = None,
+def render_tex(results: Results | dict, figure_dir: Path, out_tex: Path, atlas: dict | None = None,
                faults: dict | None = None) -> Path:
     """Render results (the parsed results.json dict) to a .tex file.
 
@@ -100,9 +101,10 @@ def render_tex(results: dict, figure_dir: Path, out_tex: Path, atlas: dict | Non
 
     Parameters
     ----------
-    results : dict
-        The parsed ``results.json`` (schema 1). Missing optional keys get
-        defaults, so partial documents still render.
+    results : Results or dict
+        The typed document (:func:`verify.core.results.load_results`), or the parsed ``results.json`` (schema 1),
+        read partially (:func:`verify.core.results.as_results`): missing keys get defaults, so partial documents
+        still render; what is there must follow the schema (:class:`~verify.core.RecordError` otherwise).
     figure_dir : Path
         The directory the claims' ``figures`` paths are relative to. A figure
         is included as PDF when ``name.pdf`` exists, else as PNG; a missing
@@ -124,6 +126,7 @@ def render_tex(results: dict, figure_dir: Path, out_tex: Path, atlas: dict | Non
     """
     out_tex = Path(out_tex)
     out_tex.parent.mkdir(parents=True, exist_ok=True)
+    results = as_results(results)
     ctx = template_context(results, Path(figure_dir), out_tex.parent)
     ctx["atlas"] = atlas_context(atlas, Path(figure_dir), out_tex.parent)
     ctx["robustness"] = robustness_context(results, faults)
