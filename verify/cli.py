@@ -26,7 +26,7 @@ from verify.core.io import ROOT, write_json_atomic
 from verify.core.procs import max_workers
 from verify.paper.params import DEFAULTS, GameParameters, ParameterError
 from verify.core import REGISTRY, Status, UnknownClaimError
-from verify.core.results import Results, load_results
+from verify.core.results import Results, load_results, typed_claims
 from verify.core.runner import RunConfig, run_claims, unexpected
 
 __all__ = ["main", "atlas_main", "build_parser", "build_atlas_parser", "EXIT_OK", "EXIT_DEVIATION", "EXIT_USAGE", "EXIT_ERROR", "EXIT_REPORT"]
@@ -60,8 +60,9 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _print_table(results: Results, stream) -> None:
-    for cid, rec in results.claims.items():
+def _print_table(results: Results | dict, stream) -> None:
+    claims = results.claims if isinstance(results, Results) else typed_claims(results["claims"])
+    for cid, rec in claims.items():
         flag = ""
         status = str(rec.status)
         if rec.deviates():
