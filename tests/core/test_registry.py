@@ -455,8 +455,8 @@ def test_errata_are_attributed_and_validated(monkeypatch, tmp_path):
     assert all({"claim", "kind", "printed", "derived", "detail"} <= set(e) for e in res["errata"])
 
 
-def test_run_record_round_trip_of_a_real_record(tmp_path):
-    rec = runner.run_one("lemma-6", DEFAULTS, True, str(tmp_path))
+def test_run_record_round_trip_of_a_real_record(quick_records):
+    rec = {k: v for k, v in quick_records["lemma-6"].items() if k in RunRecord.FIELDS}   # the session's quick run
     assert rec["status"] == "certified" and rec["errata"]
     assert RunRecord.from_dict(rec).to_dict() == rec
     assert RunRecord.from_dict(json.loads(json.dumps(rec))).to_dict() == rec

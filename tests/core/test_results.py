@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import json
 
+import jsonschema
 import pytest
 
 from verify.core import RecordError
@@ -134,8 +135,8 @@ def test_a_claim_record_breaking_the_run_record_rules_is_refused():
 
 def test_the_schema_file_is_current():
     assert json.loads(SCHEMA_FILE.read_text(encoding="utf-8")) == json_schema()
-    try:
-        import jsonschema
-    except ImportError:
-        return
     jsonschema.validate(_doc(), json_schema())
+    bad = _doc()
+    bad["schema"] = "one"
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(bad, json_schema())

@@ -214,14 +214,14 @@ def test_ocp_multipliers_skip_ties_and_states_off_the_synthesis():
     assert {r["family"] for r in ev["states"]} == {1, 3}
 
 
-def test_eq_9_characteristics_are_skipped_where_the_ts_is_empty(tmp_path):
+def test_eq_9_characteristics_are_skipped_where_the_ts_is_empty(tmp_path, quick_records):
     """Edge files p04/p06 (the barrier closes, s_c > S): the characteristics method sampled s outside (s_c, S), none
     switched on the TS, and a true formula was refuted."""
     rec = run_one("eq-9", _params(Ve_max=0.95, Ve=0.5), True, str(tmp_path))
     methods = {m["name"]: m for m in rec["methods"]}
     assert methods["characteristics"]["status"] == "skipped" and "empty" in methods["characteristics"]["detail"]
     assert rec["status"] == "certified", rec["methods"]
-    rec = run_one("eq-9", DEFAULTS, True, str(tmp_path))
+    rec = quick_records["eq-9"]   # at the paper's parameters: the session's quick run
     assert {m["name"]: m["status"] for m in rec["methods"]}["characteristics"] == "verified"
 
 

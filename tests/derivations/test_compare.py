@@ -54,15 +54,15 @@ def test_altered_printed_formula_is_refuted_with_an_erratum(monkeypatch, tmp_pat
     assert false and false[0]["witness"]["difference"] != "0"
 
 
-def test_untouched_printed_formula_certifies(tmp_path):
-    rec = run_one("lemma-10", DEFAULTS, True, str(tmp_path))
+def test_untouched_printed_formula_certifies(quick_records):
+    rec = quick_records["lemma-10"]   # the session's quick run: the printed formula as it is
     elimination = [m for m in rec["methods"] if m["name"] == "resultant-elimination"]
     assert elimination[0]["status"] == "certified" and not [e for e in rec["errata"] if e["kind"] == "false"]
 
 
-def test_typo_erratum_comes_from_the_comparison(monkeypatch, tmp_path):
+def test_typo_erratum_comes_from_the_comparison(monkeypatch, tmp_path, quick_records):
     """Theorem 3's misprinted g is an erratum only because it differs from Lemma 3's; print it right and it goes."""
-    rec = run_one("lemma-3", DEFAULTS, True, str(tmp_path))
+    rec = quick_records["lemma-3"]
     assert any(e["claim"] == "theorem-3" and e["kind"] == "typo" for e in rec["errata"])
     monkeypatch.setattr(printed, "theorem3_g", printed.lemma3_g)
     rec = run_one("lemma-3", DEFAULTS, True, str(tmp_path))

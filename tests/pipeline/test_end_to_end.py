@@ -1,12 +1,13 @@
-"""The whole pipeline, quick: `python -m verify --quick` writes a JSON that parses and a PDF."""
+"""The whole pipeline, quick: `python -m verify --quick` (the session's one run, ``conftest.quick_run``) writes a JSON
+that parses and a PDF."""
 import json
 import shutil
-import subprocess
-import sys
 
+import jsonschema
 import pytest
 
 from verify.core import ERRATUM_KINDS, RunRecord, Status
+from verify.core.results import json_schema, load_results
 
 
 #: the claims the catalogue expects proven, verified and refuted at the paper's parameters (quick depth), from the
@@ -21,23 +22,24 @@ TEX = shutil.which("pdflatex") is not None and shutil.which("latexmk") is not No
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("e2e")
-    proc = subprocess.run([sys.executable, "-m", "verify", "--quick", "--no-cache", "--json", str(out / "results.json"),
-                           "--figures", str(out / "figures")], capture_output=True, text=True, timeout=900)
+def run(quick_run):
+    """The session's one quick pipeline (``conftest.quick_run``): ``(out, proc)``."""
+    out, proc, _ = quick_run
     return out, proc
 
 
 def test_exit_code_and_summary(run, catalogue_ids):
     out, proc = run
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert f"{len(catalogue_ids)} claims" in proc.stdout
+    assert proc["returncode"] == 0, proc["stdout"] + proc["stderr"]
+    assert f"{len(catalogue_ids)} claims" in proc["stdout"]
 
 
 def test_json_lists_every_catalogue_id(run, catalogue_ids):
     out, _ = run
     data = json.loads((out / "results.json").read_text())
     assert data["schema"] == 1
+    jsonschema.validate(data, json_schema())       # the one schema of results.json (verify/core/results.schema.json)
+    assert load_results(out / "results.json").claims.keys() == data["claims"].keys()   # and its typed loader
     assert sorted(data["claims"]) == sorted(catalogue_ids)
     record_fields = set(RunRecord.FIELDS)
     for cid, rec in data["claims"].items():
@@ -96,7 +98,7 @@ def test_tex_written(run, catalogue_ids):
 def test_pdf_built(run):
     out, proc = run
     pdf = out / "proof-check.pdf"
-    assert pdf.exists(), proc.stdout + proc.stderr
+    assert pdf.exists(), proc["stdout"] + proc["stderr"]
     assert pdf.read_bytes()[:5] == b"%PDF-"
     assert pdf.stat().st_size > 20_000
 

@@ -134,12 +134,10 @@ def test_broken_table_values_are_caught():
     assert rel > 1e-3
 
 
-def test_camera_claims_quick(tmp_path):
-    from verify.paper.params import DEFAULTS
-    from verify.core.runner import run_one
+def test_camera_claims_quick(quick_records):
     want = {"observation-6-1": "certified", "proposition-4": "certified"}
     for cid, st in want.items():
-        assert run_one(cid, DEFAULTS, True, str(tmp_path))["status"] == st, cid
+        assert quick_records[cid]["status"] == st, cid
 
 
 def test_image_law_catches_a_wrong_camera():
