@@ -203,7 +203,7 @@ def test_theorem_1_searches_a_scenario_and_never_counts_nan_as_refuted(tmp_path)
 def test_ocp_multipliers_skip_ties_and_states_off_the_synthesis():
     """Edge file p01 (b = 0.999): a Region II state where the pursuer's two turns tie against the evader's best line
     (its multiplier is one branch's, not grad V) refuted the adjoint claim; such states are excluded with the reason."""
-    from verify.paper.claims.optimal_control import costate_outcome
+    from verify.paper.claims.strategies import costate_outcome
     from verify.core import Outcome, Status
     out = Outcome()
     costate_outcome(out, Context(params=_params(b=0.999, Ve_max=0.5, Ve=0.25, q1=(0.9, 0.9)), quick=True, jobs=1))

@@ -377,7 +377,7 @@ def bench_outer_scan() -> Benchmark:
 def bench_batched_matches() -> list[Benchmark]:
     """Several pursuer/evader groups in one lockstep batch against one call per group: the exact simulator
     (Gamma_P and two straight lines, as in ``theorem-4``) and the sampled loop (as in ``value-bounds``)."""
-    from verify.paper.claims.section5 import polar_grid
+    from verify.paper.game.sampling import polar_grid
     from verify.paper.game.sampled import play_sampled, play_sampled_matches, reduced_evader, straight_evader
     from verify.paper.game.simulate import Match, simulate, simulate_matches
     from verify.paper.game.strategies import BandedPartitionStrategy, ConstantSpeed, EvaderStrategy, PartitionStrategy, StraightLineEvader

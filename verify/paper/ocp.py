@@ -29,7 +29,10 @@ from verify.paper.params import GameParameters
 
 __all__ = ["PursuerSolution", "structured_min_time", "general_min_time", "EvaderOptimum", "evader_optimum",
            "capture_time_closed_form", "straight_times", "solve_state", "solve_batch", "best_reply_scan",
-           "best_straight_line", "reply_by_turn_sense", "is_turn_tie"]
+           "best_straight_line", "reply_by_turn_sense", "is_turn_tie", "TURN_TIE_TOL"]
+
+#: two rotation senses whose replies differ by at most this (relative) are tied (the solves are accurate to ~1e-8)
+TURN_TIE_TOL = 1e-6
 
 #: "expand": the MX graph as SX, whose derivatives evaluate ~10x faster (a general solve 110 -> 50 ms; same optima)
 _IPOPT = {"expand": True, "ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-10,

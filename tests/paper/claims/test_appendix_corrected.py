@@ -14,7 +14,7 @@ import verify.paper.claims  # noqa: F401  (declares the catalogue and attaches t
 from verify.paper.certify.lemma10 import sign_test_wedge, ts_segment_certificate
 from verify.paper.claims.appendix import (_decide_corrected_law, _theorem5_corrected_law, lemma_10, lemma_10_corrected,
                                     theorem_5, theorem_5_corrected)
-from verify.paper.claims.partition import extra_root_wedge, theorem5_law
+from verify.paper.game.theorem5 import extra_root_wedge, theorem5_law
 from verify.paper.game import Partition
 from verify.paper.game.surfaces import quartic_positive_roots, smallest_positive_root
 from verify.paper.params import DEFAULTS

@@ -13,10 +13,12 @@ import pytest
 
 import verify.paper.claims  # noqa: F401  (declares the catalogue and attaches the checks)
 from verify.paper.claims import geometry as G
+from verify.paper.claims import information, strategies
 from verify.paper.claims._power import smallest_detected
 from verify.paper.game import Partition
 from verify.paper.game.characteristics import retro_characteristic, up_costate
 from verify.paper.game.partition import Perturbation
+from verify.paper.game.phase import barrier_phase_diagram
 from verify.paper.params import DEFAULTS, GameParameters
 from verify.core import Context, Outcome
 
@@ -168,15 +170,15 @@ def test_inclusion_power_is_the_slack_between_the_regions():
 
 def test_usable_part_and_phase_diagram_record_their_power():
     out = Outcome()
-    G.usable_part_geometric(out, QUICK)
+    strategies.usable_part_geometric(out, QUICK)
     assert out.methods[-1].status.value == "verified"
     pw = out.evidence["power"]["geometric-partition"]
     assert pw["BS rotated inward (the usable part's bound cos S scaled up)"] <= 1e-2
     assert pw["BS scaled radially inward"] <= 1e-2
-    pd = G.barrier_phase_diagram(QUICK, 81)
+    pd = barrier_phase_diagram(81, smallest_detected)
     assert pd["disagree"] == 0 and all(v is not None and v <= 1e-2 for k, v in pd["power"].items() if k.startswith("boundary"))
     out = Outcome()
-    G.characteristics_vs_eq9(out, QUICK)
+    information.characteristics_vs_eq9(out, QUICK)
     pw = out.evidence["power"]["characteristics"]
     assert all(1e-9 < v <= 2e-8 for k, v in pw.items() if k.startswith(("Eq.", "tau_s")))
 

@@ -3,7 +3,7 @@ value elsewhere; the DS corner test; the optimal play beside the US; depth-depen
 import numpy as np
 import pytest
 
-from verify.paper.claims.value import axis_structure
+from verify.paper.game.bounds import axis_structure
 from verify.paper.game import Synthesis, hji
 from verify.paper.game.reference import ValueReference, ridge_has_corner, ridge_slopes
 from verify.paper.params import DEFAULTS

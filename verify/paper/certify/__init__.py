@@ -3,7 +3,7 @@
 * :mod:`verify.paper.certify.paper`: Lemma 3 and Observation 6.2 (2d), at a point and over a parameter box.
 * :mod:`verify.paper.certify.lemma10`: the TS-segment certificate (Lemma 4, Observation 6.2 (2a, 2c), Lemma 10 on
   ``(0, phi_TS)``), over a parameter box too, the exact sign-test wedge of Theorem 5 and the witnesses of
-  lemma-10 and theorem-5.
+  lemma-10 and theorem-5; :mod:`verify.paper.certify.ts_method` records the TS-segment certificate as a claim method.
 * :mod:`verify.paper.certify.partition`: the polar description of the partition (Theorem 3's reduction) and Lemma 1's
   inclusion for every speed pair.
 * :mod:`verify.paper.certify.reply`: a rigorous lower bound on the pursuer's best reply to an evader committed to a
@@ -16,12 +16,13 @@
 Everything public is re-exported here; the general prover's names come from :mod:`verify.prover`.
 """
 
-from verify.paper.certify import lemma10, mirror, paper, partition, reply, stall
+from verify.paper.certify import lemma10, mirror, paper, partition, reply, stall, ts_method
 from verify.paper.certify.lemma10 import *  # noqa: F401,F403
 from verify.paper.certify.mirror import *  # noqa: F401,F403
 from verify.paper.certify.paper import *  # noqa: F401,F403
 from verify.paper.certify.partition import *  # noqa: F401,F403
 from verify.paper.certify.reply import *  # noqa: F401,F403
 from verify.paper.certify.stall import *  # noqa: F401,F403
+from verify.paper.certify.ts_method import *  # noqa: F401,F403
 
-__all__ = [n for m in (paper, lemma10, partition, reply, mirror, stall) for n in m.__all__]
+__all__ = [n for m in (paper, lemma10, ts_method, partition, reply, mirror, stall) for n in m.__all__]

@@ -13,8 +13,13 @@ from derivations.paths import QUADRANTS, barrier, retro_path, switching, transit
 from derivations.quartic import eliminate_s, polar
 from derivations.symbols import factor_radicands, RHO_V_OF_W, SQRT_1_MINUS_RHO_V2_OF_W, Ve, Vp, b, l, phi, r, rho_d, rho_v, s, tau
 from verify.core import Context, Outcome, Status, check, key_figure
-from verify.paper.claims.geometry import barrier_phase_diagram
-from verify.paper.claims.partition import _dense_samples, quartic_sign_is_reliable, sign_property_outcome, theorem5_law, theorem5_outcome
+from verify.paper.certify.ts_method import ts_certificate_method
+from verify.paper.game import Partition
+from verify.paper.game.sampling import polar_samples
+from verify.paper.game.surfaces import quartic_positive_roots, quartic_value
+from verify.paper.game.phase import barrier_phase_diagram
+from verify.paper.game.theorem5 import extra_root_wedge, quartic_sign_is_reliable, theorem5_law
+from verify.paper.claims._power import smallest_detected
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
 
 from derivations.paths import _Cn, _Sn  # noqa: E402  (|sin s|, |cos s| of the quadrant case split)
@@ -216,7 +221,7 @@ def lemma_7(ctx: Context) -> Outcome:
     facts2 = {"printed 'rho_v >= |tan S|/rho_d' equals 'rho_v rho_d - tan S >= 0' (times rho_d > 0), for every rho_v in (0,1)":
               is_zero(same), "tan S > 0 for rho_v in (0, 1)": True if tanS_w.is_positive else None}
     facts_method(out, "condition-printed-vs-derived", facts2, "Lemma 7's condition")
-    pd = barrier_phase_diagram(ctx, ctx.samples(401, 81))
+    pd = barrier_phase_diagram(ctx.samples(401, 81), smallest_detected)
     pd.pop("arrays")
     out.evidence["phase_diagram"] = pd
     out.method("phase-diagram", Status.VERIFIED if pd["disagree"] == 0 else Status.REFUTED,
@@ -263,6 +268,118 @@ def lemma_11(ctx: Context) -> Outcome:
     facts_method(out, "end-points", facts, "the barrier radius at both ends")
     out.derive("r_B", tex(B.radius))
     return out
+
+
+# ----- Lemma 10's sign property and Theorem 5's law against the geometric partition (issue 3) ------------------
+def _point(x, y, **extra) -> dict:
+    return {"x": float(x), "y": float(y), "r": float(math.hypot(x, y)), "phi": float(math.atan2(x, y)), **extra}
+
+
+def _dense_samples(ctx: Context):
+    """The partition's surfaces, dense quadrant-I samples, their classification and polar coordinates."""
+    P = Partition.from_params(ctx.params)
+    S = P.surfaces
+    x, y = polar_samples(S, n_phi=ctx.samples(400, 120), n_r=ctx.samples(200, 60))
+    return S, x, y, P.classify(x, y), np.hypot(x, y), np.arctan2(x, y)
+
+
+def sign_property_outcome(out: Outcome, ctx: Context) -> None:
+    """Lemma 10's sign property, as stated (all of quadrant I) and on ``phi`` in ``(0, phi_TS)``."""
+    S, x, y, c, r, ph = _dense_samples(ctx)
+    F = quartic_value(S, r, ph)
+    ok = ~c.near_boundary & quartic_sign_is_reliable(S, r, ph)
+    positive = ok & (F > 0)
+    bad = positive & c.straight
+    band = (ph > 0) & (ph < S.phi_TS)
+    bad_band = bad & band
+    n_pos, n_band = int(positive.sum()), int((positive & band).sum())
+    out.evidence["sign_property"] = {
+        "samples": int(len(x)), "excluded_near_boundary_or_rounding": int((~ok).sum()),
+        "states_with_F_positive": n_pos, "of_which_in_R_S": int(bad.sum()),
+        "states_with_F_positive_and_phi_in_(0,phi_TS)": n_band, "of_which_in_R_S_in_band": int(bad_band.sum()),
+        "counterexamples": [_point(a, b_, F=float(f), region="Region I (straight)")
+                            for a, b_, f in zip(x[bad][:8], y[bad][:8], F[bad][:8])],
+        "phi_TS": S.phi_TS, "S": S.usable_part_angle}
+    if bad.any():
+        out.method("sign-property-as-stated", Status.REFUTED,
+                   f"{int(bad.sum())} of {n_pos} sampled states with F > 0 lie in R_S (Region I), all with phi in "
+                   f"[{ph[bad].min():.4f}, {ph[bad].max():.4f}] outside (0, phi_TS = {S.phi_TS:.4f}); first one in the evidence")
+    else:
+        out.method("sign-property-as-stated", Status.VERIFIED, f"all {n_pos} sampled states with F > 0 lie in R_R")
+    if bad_band.any():
+        out.method("sign-property-on-(0,phi_TS)", Status.REFUTED, f"{int(bad_band.sum())} counterexamples with phi in (0, phi_TS)")
+    else:
+        out.method("sign-property-on-(0,phi_TS)", Status.VERIFIED,
+                   f"all {n_band} sampled states with F > 0 and 0 < phi < phi_TS lie in R_R (rounding-safe samples; "
+                   f"grid reaching 1e-9 of the TS, the BS and the axes)")
+    if bad.any():
+        k = int(np.argmax(bad))
+        out.erratum(
+            kind="hypothesis", location="Lemma 10",
+            printed="if the right term of (A.2) is > 0, the state is above the TS (in R_R)",
+            derived="true for phi in (0, phi_TS) only; near the barrier F > 0 inside Region I",
+            printed_latex=r"F(r,\phi) > 0 \Rightarrow (r,\phi) \in R_R",
+            derived_latex=r"F(r,\phi) > 0,\ 0<\phi<\phi_{TS} \Rightarrow (r,\phi) \in R_R",
+            detail=(f"counterexample: (x, y) = ({x[k]:.6g}, {y[k]:.6g}), phi = {ph[k]:.6g} in [phi_TS, S] = "
+                    f"[{S.phi_TS:.6g}, {S.usable_part_angle:.6g}], F = {F[k]:.3g} > 0, but the state is in Region I "
+                    "(its straight path from the UP reaches it before the switch). Theorem 5 applies the test only "
+                    "on (0, phi_TS), where it holds."),
+        )
+
+
+def theorem5_outcome(out: Outcome, ctx: Context) -> None:
+    """Theorem 5's controls against the geometric partition on dense quadrant-I samples."""
+    S, x, y, c, r, ph = _dense_samples(ctx)
+    rotate, straight = theorem5_law(S, x, y)
+    ok = ~c.near_boundary & quartic_sign_is_reliable(S, r, ph) & (np.abs(r - S.barrier_radius(ph)) > 1e-12 * r)
+    geo_straight = c.straight
+    wrong = ok & ((rotate & geo_straight) | (straight & ~geo_straight))
+    unassigned = ok & ~rotate & ~straight
+    n = int(ok.sum())
+    wedge = extra_root_wedge(S, n=ctx.samples(2000, 400))
+    ex = []
+    idx = np.flatnonzero(wrong)
+    idx = idx[np.argsort(-ph[idx])]                   # the widest angles first: the least degenerate examples
+    _, first = np.unique(np.round(ph[idx], 12), return_index=True)
+    for i in idx[np.sort(first)][:8]:
+        roots = quartic_positive_roots(S, ph[i])
+        ex.append(_point(x[i], y[i], F=float(quartic_value(S, r[i], ph[i])), theorem5="straight" if straight[i] else "rotate",
+                         partition="straight" if geo_straight[i] else "rotate", r_TS=float(S.ts_radius(ph[i])),
+                         roots_of_F_phi=[float(v) for v in roots]))
+    out.evidence.update({
+        "samples_compared": n, "excluded_near_boundary_or_rounding": int(len(x) - n),
+        "disagreements": int(wrong.sum()), "unassigned_by_theorem5": int(unassigned.sum()),
+        "counterexamples": ex, "extra_roots": wedge,
+        "domain": "quadrant I, l < r <= 8 l, phi in (0, pi/2), radii within 1e-9 of the TS and BS and angles within 1e-9 of the axes"})
+    if wrong.any() and wedge["phi_star"] is None:
+        # no angle with extra roots was sampled: the wedge explanation does not apply, so the states are listed as found
+        out.method("dense-grid-vs-partition", Status.REFUTED,
+                   f"{int(wrong.sum())} of {n} states get the wrong control (phi up to {ph[wrong].max():.4g}); the search "
+                   f"for angles where F_phi has extra positive roots found none (at most {wedge['max_roots']}), so the cause "
+                   "is not located: see the counterexamples and their roots")
+    elif wrong.any():
+        out.method("dense-grid-vs-partition", Status.REFUTED,
+                   f"{int(wrong.sum())} of {n} states get the wrong control; all have phi < {ph[wrong].max():.4g}, where F_phi "
+                   f"has three positive roots (phi < phi* = {wedge['phi_star']:.6g}): F < 0 between the 2nd and 3rd root "
+                   "although the state is above the TS (rotation)")
+    if wrong.any() and wedge["phi_star"] is not None:
+        i = int(idx[0])
+        out.erratum(
+            kind="false", location="Theorem 5 (1a), (2a)",
+            printed="phi in (0, phi_TS): rotate iff the Lemma 10 equation >= 0, straight iff < 0",
+            derived="rotate iff r >= r_phi = min R_phi (as Theorem 3 does); the sign test fails where F_phi has three positive roots",
+            printed_latex=r"\phi\in(0,\phi_{TS}):\ F(r,\phi) \ge 0 \iff (r,\phi)\in R_R",
+            derived_latex=r"\phi\in(0,\phi_{TS}):\ r \ge r_\phi = \min R_\phi \iff (r,\phi)\in R_R",
+            detail=(f"for phi < phi* = {wedge['phi_star']:.6g} rad, F_phi has positive roots r_TS < r_2 < r_3 (the extra two lie on "
+                    "the continuation of Eq. (9) to s near -pi, not on the TS); between r_2 and r_3, F < 0 but the state is above "
+                    f"the TS, in R_R. Example: (x, y) = ({x[i]:.6g}, {y[i]:.6g}), F = {quartic_value(S, r[i], ph[i]):.3g}: "
+                    "Theorem 5 says straight, the partition rotates."),
+            witness=ex[0] if ex else None,
+        )
+    if not wrong.any():
+        out.method("dense-grid-vs-partition", Status.VERIFIED, f"all {n} states agree")
+    if unassigned.any():
+        out.evidence["note_unassigned"] = "Theorem 5 assigns no control on the BS (r = r_B) nor on the y-axis (phi = 0)"
 
 
 claim("lemma-10", "The transition-surface quartic", "Lemma 10, Eq. (A.2)",
@@ -415,46 +532,6 @@ def _with_uses_analysis(e):
 
 
 # ----- corrected statements (CLAIMS.md, Corrected statements) --------------------------------------------------------
-def _ts_certificate_method(out: Outcome, ctx: Context, method: str | None = None) -> tuple[dict, Status, str]:
-    """Run :func:`verify.paper.certify.lemma10.ts_segment_certificate`; return it with the status and detail of the method
-    that records it (the caller names the method, so that method names stay literal).
-
-    The certificate is memoized per exact parameters within the process (lemma-4, observation-6-2, lemma-10-corrected,
-    theorem-5-corrected and the witnesses use it). With ``method`` its certificate record (kind ``point``) is added
-    to the evidence under that method's name.
-    """
-    from verify.paper.certify.lemma10 import ts_segment_certificate
-    from verify.prover.record import add_certificate, certificate_record
-    cert = ts_segment_certificate(ctx.params)
-    out.evidence["ts_segment_certificate"] = cert
-    pe = cert.get("params_exact", {})
-    if method is not None:
-        add_certificate(out.evidence, certificate_record(
-            method, "point", cert.get("statement") or "not proven",
-            {"s": f"[s_c, S] = [{cert.get('s_c')}, {cert.get('S')}] (proof on [{cert.get('s_lo')}, {cert.get('s_hi')}])",
-             "t": ["0", "1"], **{k: v for k, v in pe.items()}},
-            "proven" if cert["proven"] else ("refuted" if cert.get("refuted") else "undecided"),
-            boxes=cert.get("boxes", 0), seconds=cert.get("seconds", 0.0), witness=cert.get("witness"),
-            reason=cert.get("reason", ""), proof=cert,
-            **({"memoized": cert["memoized"]} if "memoized" in cert else {})))
-    if cert["proven"]:
-        verdict = (Status.CERTIFIED,
-                   f"Arb branch-and-bound, parameters exactly (l, b, rho_v) = ({pe.get('l')}, {pe.get('b')}, {pe.get('rho_v')}): "
-                   f"with X(s) the TS of Eq. (9), F(t X(s)) = (t - 1) K(s, t) exactly (F(X(s)) = 0 identically, proven by "
-                   f"half-angle substitution; Cartesian F identical to the printed (A.2)), K > 0 proven on s in "
-                   f"[{cert['s_lo']}, {cert['s_hi']}] (contains [s_c, S] = [{cert['s_c']}, {cert['S']}]), t in [0, 1], except "
-                   f"the corner (s_c, 1), where K(s_c, t) = b^2 l^2 (1 - t) exactly and dK/ds > 0 on [s_lo, s_lo + {cert['delta']}] "
-                   f"x [1/2, 1]; y(s) > 0 on the arc ({cert['boxes']} boxes, {cert['seconds']:.2f} s). So for every phi in "
-                   "[0, phi_TS] the ray meets the TS once, at r_TS(phi), and F_phi < 0 on [0, r_TS(phi)): F > 0 implies "
-                   "r > r_TS(phi), and min R_phi = r_TS(phi)")
-    elif cert.get("witness"):
-        # K <= 0 at a rigorous point: F >= 0 on a segment below the TS (or a tangency at the TS when t = 1)
-        verdict = (Status.FAILED, f"the certificate does not close: {cert['reason']}; the sampled method decides")
-    else:
-        verdict = (Status.FAILED, f"not proven: {cert['reason']}")
-    return (cert, *verdict)
-
-
 claim("lemma-10-corrected", "The transition-surface quartic, sign property on (0, phi_TS)", "Lemma 10, Eq. (A.2)",
       "Eliminating s from Eq. (9) gives the quartic (A.2); changed against the paper: the hypothesis 0 < phi < phi_TS is "
       "added, so: if F(r, phi) > 0 and 0 < phi < phi_TS, then r > r_TS(phi), the state is above the TS (in R_R).",
@@ -484,7 +561,7 @@ def lemma_10_corrected(ctx: Context) -> Outcome:
                band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)")
     sp_ev = scratch.evidence["sign_property"]
     out.evidence["sign_property"] = {k: v for k, v in sp_ev.items() if k != "counterexamples"}
-    cert, st, detail = _ts_certificate_method(out, ctx, method="ts-segment-arb-certificate")
+    cert, st, detail = ts_certificate_method(out, ctx.params, method="ts-segment-arb-certificate")
     out.method("ts-segment-arb-certificate", st, detail)
     if band.status is Status.REFUTED:
         out.erratum(kind="false", location="Lemma 10 (phi in (0, phi_TS))", printed="F > 0, 0 < phi < phi_TS => R_R",
@@ -651,7 +728,7 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
                f"on the same samples, phi in (0, phi_TS): (1a) F >= 0 => rotate fails at {int(bad_1a.sum())}; (2a) F < 0 => "
                f"straight fails at {int(bad_2a.sum())}, {int(miss.sum())} of them at phi >= phi*; at all {n_above} states with "
                f"phi* <= phi < phi_TS the printed sign test gives the root test's control in {agree_above}")
-    cert, st, detail = _ts_certificate_method(out, ctx, method="min-root-is-TS-certificate")
+    cert, st, detail = ts_certificate_method(out, ctx.params, method="min-root-is-TS-certificate")
     out.method("min-root-is-TS-certificate", st, detail)
     from verify.paper.certify.partition import as_record, polar_description_certificate
     from verify.prover.record import add_certificate

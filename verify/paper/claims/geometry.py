@@ -1,7 +1,6 @@
 """Checks that need the partition or the numerical characteristics (issue 3).
 
-``table-1``, ``lemma-1``, ``remark-2``, ``theorem-4`` are registered here; ``eq-9``,
-``usable-part`` and ``lemma-7`` get extra methods from the helpers below.
+``table-1``, ``lemma-1``, ``remark-2``, ``theorem-4`` are registered here.
 """
 from __future__ import annotations
 
@@ -16,6 +15,8 @@ from derivations.symbols import b as b_sym, rho_v as rv_sym, s as s_sym, u1, u2,
 from derivations.paths import transition_surface
 from verify.paper.game import Partition, Region, SingularSurfaces
 from verify.paper.game.partition import Perturbation
+from verify.paper.game.phase import barrier_phase_diagram
+from verify.paper.game.sampling import polar_grid
 from verify.paper.game.characteristics import retro_characteristic, up_costate, us_tributary_costate
 from verify.paper.params import GameParameters, barrier_closes
 from verify.core import Context, Outcome, Status, check
@@ -23,106 +24,7 @@ from verify.paper.claims._common import facts_method, is_zero
 from verify.paper.claims._power import record_power, smallest_detected
 from verify.paper.claims._spec import APPA, SEC4, SEC5, claim
 
-__all__ = ["characteristics_vs_eq9", "usable_part_geometric", "barrier_phase_diagram", "symmetry_facts"]
-
-
-def characteristics_vs_eq9(out: Outcome, ctx: Context) -> None:
-    """Eq. (9) against the first switch of numerically integrated characteristics (state + costate)."""
-    S = SingularSurfaces.from_params(ctx.params)
-    if not S.s_c < S.usable_part_angle:
-        # (s_c, S) is empty: the TS has no point (the barrier closes, Theorem 4) and Eq. (9) describes nothing
-        out.evidence["characteristics"] = {"s_c": S.s_c, "S": S.usable_part_angle}
-        out.method("characteristics", Status.SKIPPED,
-                   f"hypothesis fails: s_c = {S.s_c:.6g} >= S = {S.usable_part_angle:.6g}, so the TS (s in (s_c, S)) is "
-                   f"empty for these parameters (the barrier closes: {ctx.params.barrier_closes})")
-        return
-    ss = np.linspace(S.s_c, S.usable_part_angle, ctx.samples(60, 12) + 2)[1:-1]
-    misses, hits = [], []
-    for sv in ss:
-        c = retro_characteristic(S, [S.l * math.sin(sv), S.l * math.cos(sv)], up_costate(S, sv), t_max=4 * S.l / S.speed)
-        ev = c.events[0] if c.events else None
-        if ev is None or ev[0] != "switch2":
-            misses.append({"s": float(sv), "first_event": ev})
-            continue
-        tx, ty = (float(v) for v in S.transition_surface(sv))
-        hits.append((ev[2], ev[3], ev[1], tx, ty, float(S.tau_s(sv))))
-    H = np.array(hits, dtype=float).reshape(-1, 6)
-
-    def worst_error(k_ts: float = 1.0, k_tau: float = 1.0) -> float:
-        """The worst relative error against Eq. (9) with its points scaled by ``k_ts`` and ``tau_s`` by ``k_tau``."""
-        if not H.size:
-            return 0.0
-        tx, ty, tau = k_ts * H[:, 3], k_ts * H[:, 4], k_tau * H[:, 5]
-        return float(max(np.max(np.hypot(H[:, 0] - tx, H[:, 1] - ty) / np.hypot(tx, ty)),
-                         np.max(np.abs(H[:, 2] - tau) / tau)))
-    worst = worst_error()
-    tol = 1e-8
-    out.evidence["characteristics"] = {"angles": int(len(ss)), "worst_relative_error": worst, "tolerance": tol,
-                                       "misses": misses[:5], "integrator": "solve_ivp RK45, rtol 1e-11, event location"}
-    record_power(out, "characteristics", {
-        **{f"Eq. (9) TS scaled radially {w}": smallest_detected(lambda e, sg=sg: worst_error(k_ts=1 + sg * e) > tol, lo=1e-12)
-           for w, sg in (("outward", 1.0), ("inward", -1.0))},
-        **{f"tau_s (Lemma 6) scaled {w}": smallest_detected(lambda e, sg=sg: worst_error(k_tau=1 + sg * e) > tol, lo=1e-12)
-           for w, sg in (("up", 1.0), ("down", -1.0))},
-        "samples": int(len(ss)), "meaning": "the smallest relative displacement of Eq. (9)'s points (or of tau_s) that "
-                                            "fails the tolerance 1e-8 on these characteristics: the tolerance itself, "
-                                            "as they agree with Eq. (9) far below it"},
-        ladder_lo=1e-12)
-    ok = not misses and worst <= tol
-    out.method("characteristics", Status.VERIFIED if ok else Status.REFUTED,
-               f"first switch (u2) of {len(ss)} numerically integrated characteristics from s in (s_c, S) against Eq. (9): "
-               f"worst relative error {worst:.1e} (tolerance 1e-8)" + (f"; {len(misses)} did not switch first" if misses else ""))
-
-
-def usable_part_geometric(out: Outcome, ctx: Context) -> None:
-    """Just outside the circle, the partition goes straight exactly on the two usable arcs (all four quadrants)."""
-    P = Partition.from_params(ctx.params)
-    S = P.surfaces
-    SS = S.usable_part_angle
-    bups = np.array([SS, -SS, math.pi - SS, SS - math.pi])
-    grid = np.linspace(-math.pi, math.pi, ctx.samples(20001, 2001))
-    # two rings: r = l(1 + 1e-7) over the uniform angles and r = l(1 + 1e-10) over them and dense angles on both sides
-    # of each BUP. The BS is tangent to the circle at the BUP (r_B'(S) = 0), so Region I's width at angle S - d is
-    # O(d^2): on each ring stay 100 sqrt(eps) away from the BUP angles (3.2e-2 and 1e-3 rad)
-    near_bup = (bups[:, None, None] + np.array([-1.0, 1.0])[None, :, None] * np.geomspace(1.5e-3, 5e-2, 12)[None, None, :]).ravel()
-    rings = []
-    for eps, angles in ((1e-7, grid), (1e-10, np.concatenate([grid, np.angle(np.exp(1j * near_bup))]))):
-        far = np.min(np.abs(np.angle(np.exp(1j * angles[:, None]) / np.exp(1j * bups[None, :]))), axis=1) > 100 * math.sqrt(eps)
-        rings.append((S.l * (1 + eps), angles[far]))
-    xs = np.concatenate([r * np.sin(a) for r, a in rings])
-    ys = np.concatenate([r * np.cos(a) for r, a in rings])
-    want = np.abs(np.concatenate([np.cos(a) for _, a in rings])) > S.rho_v
-
-    def disagree(Q: Partition) -> np.ndarray:
-        c = Q.classify(xs, ys)
-        return (c.straight != want) & ~c.near_boundary & (c.region != Region.DS)
-    bad = disagree(P)
-    s_ = np.concatenate([a for _, a in rings])
-    power = {label: smallest_detected(lambda e, k=Perturbation.DISPLACEMENTS[label]: bool(
-                 (disagree(P.perturbed(**{k[0]: k[1] * e})) & ~bad).any()))
-             for label in ("BS rotated inward (the usable part's bound cos S scaled up)", "BS scaled radially inward")}
-    record_power(out, "geometric-partition", {
-        **power, "samples": int(xs.size),
-        "meaning": ("the smallest displacement of the UP's end (the BS rotated: the usable part shrinks) or of the BS "
-                    "(scaled radially inward) for which a state just outside the circle changes side; the TS and y_c are "
-                    "not this method's object (far from the circle). A BS rotated outward changes no state (the straight "
-                    "paths from beyond S head into the disc)")})
-    from derivations.paths import barrier
-    from derivations.symbols import phi as phi_sym, Ve as Ve_sym, Vp as Vp_sym
-    rb = barrier().radius
-    tangent = is_zero(sp.simplify(sp.diff(rb, phi_sym).subs(phi_sym, sp.acos(Ve_sym / Vp_sym))))
-    facts_method(out, "BS-tangent-at-BUP", {"r_B'(S) = 0: the barrier leaves the BUP tangentially to the circle": tangent},
-                 "the geometry at the BUP")
-    out.evidence["geometric"] = {"angles": int(len(s_)), "radii": [r for r, _ in rings],
-                                 "angles_per_radius": [int(a.size) for _, a in rings], "disagreements": int(bad.sum()),
-                                 "excluded_near_BUP": "angles within 100 sqrt(eps) rad of +-S, pi +- S at r = l(1 + eps)",
-                                 "straight_angles_deg": "|s| < S or |s - 180| < S", "S_deg": math.degrees(S.usable_part_angle)}
-    worst = max((v for v in power.values() if v is not None), default=None)
-    out.method("geometric-partition", Status.VERIFIED if not bad.any() else Status.REFUTED,
-               f"at r = l(1 + 1e-7) and l(1 + 1e-10) the partition goes straight exactly where |cos s| > rho_v, at "
-               f"{len(s_)} angles" + (f"; {int(bad.sum())} disagree" if bad.any() else "")
-               + "; power: the UP's end (cos S) or the BS displaced by "
-               + (f"{worst:.1e}" if worst is not None else "-") + " (relative) or more is detected")
+__all__ = ["symmetry_facts"]
 
 
 def symmetry_facts() -> dict:
@@ -791,36 +693,6 @@ def remark_2(ctx: Context) -> Outcome:
     return out
 
 
-def barrier_phase_diagram(ctx: Context, n: int) -> dict:
-    """Over ``(rho_v, rho_d)`` in ``(0, 1) x (0, 1]``: the analytic boundary against the barrier's geometry."""
-    rv = np.linspace(0.02, 0.98, n)
-    rd = np.linspace(0.02, 1.0, n)
-    RV, RD = np.meshgrid(rv, rd, indexing="ij")
-    S = np.arccos(RV)
-    analytic_closes = RV >= np.tan(S) / RD
-    # geometry: the barrier segment from the BUP to its end (Lemma 7, derived); does it reach x <= 0? (l = Vp = 1)
-    from derivations.paths import barrier
-    from derivations.symbols import Ve, Vp, b, l
-    fx = sp.lambdify((Ve, b), barrier().end[0].subs({Vp: 1, l: 1}), "numpy")
-    x_end = fx(RV, RD)
-    geometric_closes = x_end <= 0
-    margin = np.abs(RV - np.tan(S) / RD)
-    decided = margin > 1e-12
-    agree = analytic_closes == geometric_closes
-
-    def detects(k: float) -> bool:
-        """The analytic boundary moved to rho_v = k tan(S)/rho_d: does a decided grid point disagree that agreed?"""
-        return bool((((RV >= k * np.tan(S) / RD) != geometric_closes) & decided & agree).any())
-    power = {f"boundary rho_v = tan(S)/rho_d scaled {w}": smallest_detected(lambda e, sg=sg: detects(1 + sg * e))
-             for w, sg in (("up", 1.0), ("down", -1.0))}
-    power.update({"grid_points": n * n, "meaning": (
-        "the smallest relative displacement of Theorem 4's boundary for which a grid point changes side against the "
-        "barrier's geometry: about the grid's spacing next to the boundary")})
-    return {"grid": [n, n], "agree": int((agree & decided).sum()), "disagree": int((~agree & decided).sum()),
-            "on_boundary_within_1e-12": int((~decided).sum()), "closing_fraction": float(analytic_closes.mean()),
-            "power": power, "arrays": (RV, RD, analytic_closes)}
-
-
 claim("theorem-4", "Capture from everywhere", "Theorem 4",
       "Capture from everywhere iff rho_v < |tan S| / rho_d.",
       APPA, depends=("lemma-7",), methods=("phase-diagram", "capture-by-simulation", "capture-open-side",
@@ -844,7 +716,7 @@ def theorem_4(ctx: Context) -> Outcome:
     barrier (the support-line evader, its viability inequality and its runs) and capture from the region contiguous
     to the UP, and the HJI capture basin."""
     out = Outcome()
-    pd = barrier_phase_diagram(ctx, ctx.samples(401, 81))
+    pd = barrier_phase_diagram(ctx.samples(401, 81), smallest_detected)
     RV, RD, closes = pd.pop("arrays")
     from verify.paper.figures import PhaseDiagram, phase_diagram_figure
     out.figures.append(ctx.save_figure(phase_diagram_figure(ctx.params, PhaseDiagram(RV, RD, closes)), "phase_diagram",
@@ -897,7 +769,6 @@ def _capture_by_simulation(out: Outcome, ctx: Context) -> None:
     other than captured (``sliding``, ``t_max``, ``max_events``, ``undefined``) is undecided, never capture."""
     from verify.paper.game.simulate import Match, simulate_matches
     from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy
-    from verify.paper.claims.section5 import polar_grid
     p0 = ctx.params
     rows, missed = [], []
     n_r, n_phi = ctx.pick((14, 36), quick=(6, 12), thorough=(20, 48))
@@ -948,7 +819,6 @@ def _capture_open_side(out: Outcome, ctx: Context) -> None:
     (zero-order hold, exact motions per hold). A game not captured by ``t_max`` is undecided."""
     from verify.paper.game.sampled import USPursuitPursuer, play_sampled_matches, rotation_limited_hold
     from verify.paper.game.simulate import Match
-    from verify.paper.claims.section5 import polar_grid
     p0 = ctx.params
     n_r, n_phi = ctx.pick((5, 12), quick=(4, 8), thorough=(10, 24))
     rows, pursuer_name = [], None
@@ -1151,7 +1021,6 @@ def _closed_side(out: Outcome, ctx: Context) -> None:
     from verify.paper.game.escape import RadialEvader, SupportLineEvader, support_margin
     from verify.paper.game.sampled import play_sampled_matches, rotation_limited_hold, straight_evader
     from verify.paper.game.simulate import Match
-    from verify.paper.claims.section5 import polar_grid
     p0 = ctx.params
     n_r, n_phi = ctx.pick((4, 16), quick=(3, 8), thorough=(8, 32))
     esc_rows, cap_rows = [], []

@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
+import numpy as np
 import sympy as sp
 
 from derivations import printed
@@ -14,7 +15,10 @@ from derivations.quartic import eliminate_s, polar
 from derivations.symbols import Ve, Vp, b, d, d_fv, l, phi, psi, r, xi, z0
 from verify.paper.figures import radial_map_figure
 from verify.core import Context, Outcome, Status, check, key_figure
-from verify.paper.claims.partition import roots_outcome
+from verify.paper.certify.ts_method import ts_certificate_method
+from verify.paper.game import Partition
+from verify.paper.game.surfaces import quartic_positive_roots
+from verify.paper.game.theorem5 import curve_parameter
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
 from verify.paper.claims._spec import SEC6, claim
 
@@ -346,8 +350,7 @@ def _observation_6_2_certified_parts(out: Outcome, ctx: Context) -> None:
     from verify.paper.certify.lemma10 import sign_test_wedge
     from verify.paper.certify.paper import observation_6_2_box_certificate
     from verify.core import Status
-    from verify.paper.claims.appendix import _ts_certificate_method
-    cert, st, detail = _ts_certificate_method(out, ctx, method="2a-2c-ts-certificate")
+    cert, st, detail = ts_certificate_method(out, ctx.params, method="2a-2c-ts-certificate")
     out.method("2a-2c-ts-certificate", st,
                ("(2a) F vanishes identically on Eq. (9), so for every phi in (0, phi_TS) the TS point r_TS(phi) of the ray "
                 "is a positive root of F_phi: R_phi is non-empty; (2c) every TS point on the ray is a root, and the ray "
@@ -378,6 +381,65 @@ def _observation_6_2_certified_parts(out: Outcome, ctx: Context) -> None:
         rv_b, rd_b, max_boxes=ctx.pick(8_000, quick=3_000, thorough=100_000))))
 
 
+def roots_outcome(out: Outcome, ctx: Context, lemma4: bool) -> None:
+    """Observation 6.2 (2a)-(2d) numerically, or Lemma 4 (``min R_phi`` is on the TS), over dense ``phi`` in
+    ``(0, phi_TS)``, in the partitions of both speeds the paper plays (``Ve_max`` and ``Ve``: the statements are for the
+    game at any evader speed, and at ``Ve`` the TS reaches angles where ``F_phi`` has roots in ``(-l, 0)``)."""
+    n = ctx.samples(4000, 600)
+    grid = []
+    for speed in dict.fromkeys((ctx.params.Ve_max, ctx.params.Ve)):
+        S = Partition.from_params(ctx.params, speed).surfaces
+        phis = np.concatenate([np.linspace(0, S.phi_TS, n + 2)[1:-1], S.phi_TS * 10.0 ** -np.arange(2, 10),
+                               S.phi_TS * (1 - 10.0 ** -np.arange(2, 10))])
+        grid += [(S, float(ph), float(rt)) for ph, rt in zip(phis, S.ts_radius(phis))]
+    empty, over4, not_one, below_l, min_off = [], [], [], [], []
+    worst_min = 0.0
+    others = []
+    for S, ph, rt in grid:
+        R = quartic_positive_roots(S, ph)
+        if len(R) == 0 or (len(R) > 1 and np.min(np.diff(R) / R[1:]) < 1e-3) or abs(R[0] - rt) > 1e-12 * rt:
+            R = quartic_positive_roots(S, ph, precise=True)  # clustered or doubtful: 60 digits
+        if len(R) == 0:
+            empty.append(float(ph))
+            continue
+        if len(R) > 4:
+            over4.append(float(ph))
+        on = [curve_parameter(S, r * math.sin(ph), r * math.cos(ph)) for r in R]
+        n_on = sum(1 for _, o in on if o)
+        if n_on != 1:
+            not_one.append({"phi": float(ph), "roots": [float(v) for v in R], "s": [float(q) for q, _ in on]})
+        if (R <= S.l).any():
+            below_l.append({"phi": float(ph), "roots": [float(v) for v in R]})
+        rel = abs(R[0] - rt) / rt
+        worst_min = max(worst_min, rel)
+        if rel > 1e-9:
+            min_off.append({"phi": float(ph), "min_root": float(R[0]), "r_TS": float(rt)})
+        if len(R) > 1 and len(others) < 5:
+            others.append({"phi": float(ph), "roots": [float(v) for v in R],
+                           "s_of_roots_deg": [math.degrees(q) for q, _ in on]})
+    phis = [ph for _, ph, _ in grid]
+    common = {"phi_samples": int(len(phis)), "speeds": sorted({float(S.speed) for S, _, _ in grid}),
+              "domain": "phi in (0, phi_TS) at each speed, dense plus 1e-9 of both ends", "roots_and_their_s": others}
+    if lemma4:
+        out.evidence.update(common, worst_relative_gap_min_root_vs_r_TS=worst_min, off=min_off[:5])
+        st = Status.VERIFIED if not min_off and not empty else Status.REFUTED
+        out.method("min-root-vs-TS", st, f"min R_phi against r_TS(phi) from the inverted Eq. (9) at {len(phis)} angles: "
+                   f"worst relative gap {worst_min:.2e} (tolerance 1e-9)")
+        return
+    out.evidence.update(common, empty=empty[:5], more_than_four=over4[:5], not_exactly_one_on_TS=not_one[:5],
+                        roots_not_above_l=below_l[:5])
+    out.method("2a-nonempty", Status.VERIFIED if not empty else Status.REFUTED,
+               f"R_phi non-empty at all {len(phis)} angles" if not empty else f"R_phi empty at {len(empty)} angles")
+    out.method("2b-at-most-four", Status.CERTIFIED if not over4 else Status.REFUTED,
+               "degree four (part 1), so at most four roots" if not over4 else "more than four roots found")
+    out.method("2c-exactly-one-on-TS", Status.VERIFIED if not not_one else Status.REFUTED,
+               "exactly one root on the TS arc s in (s_c, S] at every angle; the others lie on Eq. (9) at other s "
+               "(examples in the evidence)" if not not_one else f"{len(not_one)} angles violate it")
+    out.method("2d-all-above-l-sampled", Status.VERIFIED if not below_l else Status.REFUTED,
+               "every root exceeds l at every sampled angle (the certificate over the whole interval is the 2d-arb-certificate method)"
+               if not below_l else f"{len(below_l)} angles have a root <= l")
+
+
 claim("lemma-4", "The smallest root lies on the TS", "Lemma 4, Fig. 10",
       "For phi in (0, phi_TS), r_phi = min R_phi lies on the TS.",
       SEC6, depends=("observation-6-2", "eq-9"), methods=("min-root-vs-TS", "ts-segment-arb-certificate", "ts-segment-parameter-box"),
@@ -392,10 +454,9 @@ claim("lemma-4", "The smallest root lies on the TS", "Lemma 4, Fig. 10",
 def lemma_4(ctx: Context) -> Outcome:
     """``r_phi = min R_phi`` lies on the TS: dense ``phi`` in ``(0, phi_TS)``, the TS certificate, and over a parameter box."""
     from verify.paper.certify.lemma10 import ts_segment_box_certificate
-    from verify.paper.claims.appendix import _ts_certificate_method
     out = Outcome()
     roots_outcome(out, ctx, lemma4=True)
-    cert, st, detail = _ts_certificate_method(out, ctx, method="ts-segment-arb-certificate")
+    cert, st, detail = ts_certificate_method(out, ctx.params, method="ts-segment-arb-certificate")
     out.method("ts-segment-arb-certificate", st,
                ("Lemma 4 for every phi in [0, phi_TS] (so on (0, phi_TS)): F_phi < 0 on [0, r_TS(phi)) and F_phi(r_TS(phi)) = 0, "
                 "so r_phi = min R_phi = r_TS(phi), the ray's TS point. " + detail) if cert["proven"] else detail)

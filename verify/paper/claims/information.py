@@ -1,6 +1,12 @@
-"""Section 5 checks: ``eq-9`` (the rest of Section 5 needs the partition and the simulator, issues 3 and 5)."""
+"""Section 5 checks: ``eq-9`` (the rest of Section 5 needs the partition and the simulator, issues 3 and 5).
+
+Eq. (9) is held symbolically against the retro-time path and numerically against the first switch of integrated
+characteristics (:func:`characteristics_vs_eq9`)."""
 from __future__ import annotations
 
+import math
+
+import numpy as np
 import sympy as sp
 
 from derivations import printed
@@ -8,12 +14,62 @@ from derivations.compare import compare
 from derivations.paths import barrier, transition_surface
 from derivations.symbols import Ve, Vp, l, rho_d, rho_v, s
 from verify.paper.figures import singular_surfaces_figure
-from verify.paper.claims.geometry import characteristics_vs_eq9
 from verify.core import Context, Outcome, Status, check
+from verify.paper.game import SingularSurfaces
+from verify.paper.game.characteristics import retro_characteristic, up_costate
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
+from verify.paper.claims._power import record_power, smallest_detected
 from verify.paper.claims._spec import SEC5, claim
 
 _Q1 = {s: (0.05, 1.5)}
+
+
+def characteristics_vs_eq9(out: Outcome, ctx: Context) -> None:
+    """Eq. (9) against the first switch of numerically integrated characteristics (state + costate)."""
+    S = SingularSurfaces.from_params(ctx.params)
+    if not S.s_c < S.usable_part_angle:
+        # (s_c, S) is empty: the TS has no point (the barrier closes, Theorem 4) and Eq. (9) describes nothing
+        out.evidence["characteristics"] = {"s_c": S.s_c, "S": S.usable_part_angle}
+        out.method("characteristics", Status.SKIPPED,
+                   f"hypothesis fails: s_c = {S.s_c:.6g} >= S = {S.usable_part_angle:.6g}, so the TS (s in (s_c, S)) is "
+                   f"empty for these parameters (the barrier closes: {ctx.params.barrier_closes})")
+        return
+    ss = np.linspace(S.s_c, S.usable_part_angle, ctx.samples(60, 12) + 2)[1:-1]
+    misses, hits = [], []
+    for sv in ss:
+        c = retro_characteristic(S, [S.l * math.sin(sv), S.l * math.cos(sv)], up_costate(S, sv), t_max=4 * S.l / S.speed)
+        ev = c.events[0] if c.events else None
+        if ev is None or ev[0] != "switch2":
+            misses.append({"s": float(sv), "first_event": ev})
+            continue
+        tx, ty = (float(v) for v in S.transition_surface(sv))
+        hits.append((ev[2], ev[3], ev[1], tx, ty, float(S.tau_s(sv))))
+    H = np.array(hits, dtype=float).reshape(-1, 6)
+
+    def worst_error(k_ts: float = 1.0, k_tau: float = 1.0) -> float:
+        """The worst relative error against Eq. (9) with its points scaled by ``k_ts`` and ``tau_s`` by ``k_tau``."""
+        if not H.size:
+            return 0.0
+        tx, ty, tau = k_ts * H[:, 3], k_ts * H[:, 4], k_tau * H[:, 5]
+        return float(max(np.max(np.hypot(H[:, 0] - tx, H[:, 1] - ty) / np.hypot(tx, ty)),
+                         np.max(np.abs(H[:, 2] - tau) / tau)))
+    worst = worst_error()
+    tol = 1e-8
+    out.evidence["characteristics"] = {"angles": int(len(ss)), "worst_relative_error": worst, "tolerance": tol,
+                                       "misses": misses[:5], "integrator": "solve_ivp RK45, rtol 1e-11, event location"}
+    record_power(out, "characteristics", {
+        **{f"Eq. (9) TS scaled radially {w}": smallest_detected(lambda e, sg=sg: worst_error(k_ts=1 + sg * e) > tol, lo=1e-12)
+           for w, sg in (("outward", 1.0), ("inward", -1.0))},
+        **{f"tau_s (Lemma 6) scaled {w}": smallest_detected(lambda e, sg=sg: worst_error(k_tau=1 + sg * e) > tol, lo=1e-12)
+           for w, sg in (("up", 1.0), ("down", -1.0))},
+        "samples": int(len(ss)), "meaning": "the smallest relative displacement of Eq. (9)'s points (or of tau_s) that "
+                                            "fails the tolerance 1e-8 on these characteristics: the tolerance itself, "
+                                            "as they agree with Eq. (9) far below it"},
+        ladder_lo=1e-12)
+    ok = not misses and worst <= tol
+    out.method("characteristics", Status.VERIFIED if ok else Status.REFUTED,
+               f"first switch (u2) of {len(ss)} numerically integrated characteristics from s in (s_c, S) against Eq. (9): "
+               f"worst relative error {worst:.1e} (tolerance 1e-8)" + (f"; {len(misses)} did not switch first" if misses else ""))
 
 
 claim("eq-9", "The transition surface", "Eqs. (9)-(10), Lemma 6",

@@ -16,7 +16,8 @@ import math
 import numpy as np
 
 from verify.paper.game import Synthesis
-from verify.paper.ocp import is_turn_tie, solve_batch, structured_min_time
+from verify.paper.game.bounds import axis_structure, lattice_step, value_bracket
+from verify.paper.ocp import TURN_TIE_TOL, is_turn_tie, solve_batch, structured_min_time
 from verify.paper.params import GameParameters
 from verify.core import Context, Outcome, Status, check, key_figure
 from verify.core.cache import Cache
@@ -36,13 +37,8 @@ def partition_label(u1: float, u2: float) -> str:
     return "rotate_cw" if u1 > u2 else "rotate_ccw"
 
 
-#: two rotation senses whose replies differ by at most this (relative) are tied (the solves are accurate to ~1e-8)
 #: the one cache (namespace ``ocp``): the solves partition-ocp and partition-ocp-corrected share
 _CACHE = Cache()
-TURN_TIE_TOL = 1e-6
-#: an OCP line bound and the synthesis' value agree to this (relative, ``(1 + V)``) at the states ocp-multipliers
-#: compares at (a looser screen than partition-ocp's :data:`BOUND_RTOL`: the multipliers are compared to 2e-2)
-VALUE_RTOL = 1e-4
 
 
 def _turn_tie(r: dict, partition_action: str) -> bool:
@@ -824,12 +820,11 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
     bound, so the value exceeds the printed one by at least the excess. ``line-beats-radial-certificate``: the same in
     Arb (:func:`_line_beats_radial_certificate`): every pursuer control captures after the printed time against the
     line, and after the line's bound less 1e-5 (1 + L) where the potential bound is tight. ``oblique-heading``: the HJI evader's
-    heading at ``x = 0+`` is oblique beyond three error bars (``value.axis_structure``). ``bracket``: inside the
+    heading at ``x = 0+`` is oblique beyond three error bars (:func:`~verify.paper.game.bounds.axis_structure`). ``bracket``: inside the
     HJI state box, ``value-bounds``' lower bound, pursuer-feedback upper bound and HJI value are consistent.
     """
     from verify.paper.game import hji
     from verify.paper.game.reference import RESOLUTION, hji_states
-    from verify.paper.claims.value import _bounds_for_speed, _lattice_step, axis_structure
     out = Outcome()
     p = ctx.params
     speed = p.Ve_max
@@ -893,11 +888,11 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
                    f"{st['offset']:.3g}) is " + ", ".join(f"{r['hji_heading_deg']:.1f} +- {r['hji_heading_error_deg']:.1f} deg "
                                                          f"at y = {r['y']:.4g}" for r in dec)
                    + f": oblique beyond three error bars at every one: {st['oblique']}")
-    lx, ly = hji_states(p, speed, _lattice_step(ctx))   # value-bounds' lattice: its family orders
+    lx, ly = hji_states(p, speed, lattice_step(ctx.depth))   # value-bounds' lattice: its family orders
     fam = Synthesis.from_params(p, speed=speed).value(lx, ly).family
     _, _, orders = hji.group_extrapolation(hji.extrapolate(fields, lx, ly), fam)
     states = [("axis above y_c", 0.0, r["y"]) for r in box]
-    brows, info = _bounds_for_speed(p, speed, fields, states, orders, ctx, general=True)
+    brows, info = value_bracket(p, speed, fields, states, orders, ctx.depth, general=True)
     tol = 2 * info["dt"]   # the sampled loop's capture time is accurate to O(dt), value-bounds' rule
     bad = []
     for b, r in zip(brows, box):
@@ -1037,61 +1032,6 @@ def _ds_against_hji(out: Outcome, p: GameParameters, rows: list, ctx: Context) -
                f"the HJI value has a ridge with a corner on the DS at {len(inside)} of {len(ds_rows)} states (the others "
                f"lie beyond the HJI box or its horizon), the HJI pursuer rotates one way just above the axis and the other "
                f"way just below (the two tied actions), and the line bound lies below the HJI value: {vals}")
-
-
-def costate_outcome(out: Outcome, ctx: Context) -> None:
-    """The OCP's multipliers of the initial-state constraint against ``grad V`` of the synthesis (Regions I and II).
-
-    ``dT*/dE0 = grad V`` holds where the evader's best committed line is its optimal play, with a unique pursuer
-    reply: states where the line's bound differs from the synthesis' value (beyond partition-ocp's 1e-4 (1 + V)) or
-    where the pursuer's two rotation senses tie against it (the max-min sits on a crossing, whose multiplier is one
-    branch's) are excluded with the reason, and the next sampled state of the family is taken.
-    """
-    from verify.paper.ocp import best_straight_line, general_min_time, reply_by_turn_sense
-    p = ctx.params
-    Sy = Synthesis.from_params(p)
-    rng = np.random.default_rng(ctx.seed + 6)
-    x, y = rng.uniform(-2.0, 2.0, (2, 20000)) * p.l
-    F = Sy.value(x, y)
-    want = ctx.samples(4, 1)
-    N = 120
-    rows, excluded = [], []
-    for code in (1, 3):
-        taken = 0
-        for i in np.flatnonzero((F.family == code) & (np.hypot(x, y) > 1.05 * p.l))[: 10 * want]:
-            if taken == want:
-                break
-            xi, yi, Vi = float(x[i]), float(y[i]), float(F.V[i])
-            bound, alpha = best_straight_line(p, xi, yi, p.Ve_max)
-            turns = reply_by_turn_sense(p, xi, yi, alpha, p.Ve_max)
-            if abs(bound - Vi) > VALUE_RTOL * (1 + Vi):
-                excluded.append({"x": xi, "y": yi, "family": code, "reason": "line bound differs from the synthesis",
-                                 "line_bound": bound, "synthesis_value": Vi})
-                continue
-            if is_turn_tie(turns, TURN_TIE_TOL):
-                excluded.append({"x": xi, "y": yi, "family": code, "reason": "the two rotation senses tie",
-                                 "turn_times": list(turns)})
-                continue
-            taken += 1
-            g = general_min_time(p, xi, yi, alpha, p.Ve_max, N=N)
-            if not g.converged:
-                rows.append({"x": xi, "y": yi, "converged": False})
-                continue
-            lam = np.array(g.extra["costate0"][:2])
-            grad = np.array([float(F.Vx[i]), float(F.Vy[i])])
-            rows.append({"x": xi, "y": yi, "family": int(F.family[i]), "ocp_costate": lam.tolist(),
-                         "grad_V": grad.tolist(), "relative_error": float(np.linalg.norm(lam - grad) / np.linalg.norm(grad)),
-                         "converged": True})
-    errs = [r["relative_error"] for r in rows if r["converged"]]
-    tol = 2e-2  # the switch is located only to one interval of the N = 120 grid (<= 2% of the capture time here)
-    out.evidence["ocp_multipliers"] = {"states": rows, "excluded": excluded, "N": N, "tolerance": tol,
-                                       "meaning": "multiplier of the initial-state constraint = dT*/dE0 = grad V at the evader's optimum"}
-    ok = bool(errs) and max(errs) <= tol and len(errs) == len(rows)
-    out.method("ocp-multipliers", Status.VERIFIED if ok else Status.FAILED if not errs or len(errs) < len(rows) else Status.REFUTED,
-               f"CasADi/IPOPT multipliers at t = 0 against grad V at {len(errs)} states of Regions I and II: worst relative "
-               f"error {max(errs) if errs else float('nan'):.2e} (tolerance {tol:g}, the grid resolution of the switch)"
-               + (f"; {len(excluded)} sampled state(s) excluded (line bound off the synthesis, or a tie of the two turns)"
-                  if excluded else ""))
 
 
 # ----- key figures for the claim atlas (verify.paper.atlas) ---------------------------------------------------------------

@@ -14,25 +14,19 @@ import math
 import numpy as np
 
 from verify.paper.game import Partition, Synthesis
+from verify.paper.game.bounds import bounds_states, lattice_step, value_bracket
 from verify.paper.game.crosscheck import CrossCheck, cross_check, games_of
+from verify.paper.game.sampling import polar_grid
 from verify.paper.game.simulate import Match, simulate, simulate_matches, simulate_one
 from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy, StraightLineEvader
 from verify.paper.ocp import best_reply_scan, general_min_time, solve_batch
 from verify.core import Context, HypothesisNotMet, Outcome, Status, check, key_figure
 from verify.paper.claims._spec import CORRECTED, SEC5, claim
 
-__all__ = ["polar_grid", "region_margins", "section5_speeds", "between_partitions"]
+__all__ = ["region_margins", "section5_speeds", "between_partitions"]
 
 #: capture times closer than this (relative) count as equal: the simulator's accuracy with integrated segments
 J_TOL = 1e-9
-
-
-def polar_grid(l: float, n_r: int, n_phi: int, r_max: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
-    """States on ``l < r <= r_max l`` (all quadrants), offset so no state lies on an axis: ``(x, y)`` of shape ``(n_r n_phi,)``."""
-    r = l * np.linspace(1.02, r_max, n_r)
-    ph = np.linspace(-math.pi, math.pi, n_phi, endpoint=False) + math.pi / n_phi / 2
-    R, PH = np.meshgrid(r, ph)
-    return (R * np.sin(PH)).ravel(), (R * np.cos(PH)).ravel()
 
 
 def section5_speeds(p, n: int) -> list[float]:
@@ -806,13 +800,12 @@ def bracket_verdicts(rows, tol_lower: float = LINE_TOL, tol_upper: float = 0.02)
 
 def corrected_states(p, v: float, ctx: Context):
     """States of Regions I and II of ``P(v)`` for ``proposition-1-corrected``: value-bounds' states
-    (:func:`~verify.paper.claims.value.bounds_states`: on the y-axis below ``y_c``, in Regions I and II from the HJI lattice,
+    (:func:`~verify.paper.game.bounds.bounds_states`: on the y-axis below ``y_c``, in Regions I and II from the HJI lattice,
     beside the DS) restricted to the two families, with the HJI fields and orders they are read on."""
     from verify.paper.game import hji
     from verify.paper.game.reference import hji_states
-    from verify.paper.claims.value import _lattice_step, bounds_states
     fields = hji.solve_sequence(p, v, hji.reference_depth(p, v, ctx.depth))
-    lx, ly = hji_states(p, v, _lattice_step(ctx))
+    lx, ly = hji_states(p, v, lattice_step(ctx.depth))
     fam = Synthesis.from_params(p, speed=v).value(lx, ly).family
     _, _, orders = hji.group_extrapolation(hji.extrapolate(fields, lx, ly), fam, None)
     rng = np.random.default_rng(ctx.seed + 41)
@@ -827,7 +820,6 @@ def _refine_upper(p, v: float, fields, orders, ctx: Context, rows: list, dt: flo
     ``J + 2 dt``; a row keeps the finest replay and its tolerance ``2 dt'`` (``upper_tol``). A sampled pursuer's
     lateness shrinks with its hold where it is a sampling effect, and stays where ``J`` is not what the evaders allow.
     Returns one line per replayed state (``(x, y): U - J at each hold``)."""
-    from verify.paper.claims.value import _bounds_for_speed
     late = [r for r in rows if math.isfinite(r["J"]) and not (r["upper"] is not None and r["upper"] <= r["J"] + 2 * dt)]
     notes = {id(r): [] for r in late}
     hold = dt
@@ -836,7 +828,7 @@ def _refine_upper(p, v: float, fields, orders, ctx: Context, rows: list, dt: flo
             break
         hold /= 2
         states = [(r["kind"], r["x"], r["y"]) for r in late]
-        again, info = _bounds_for_speed(p, v, fields, states, orders, ctx, general=False, hold=hold)
+        again, info = value_bracket(p, v, fields, states, orders, ctx.depth, general=False, hold=hold)
         still = []
         for r, b in zip(late, again):
             r["upper"], r["upper_tol"], r["upper_hold"] = b["upper"], 2 * info["dt"], info["dt"]
@@ -872,11 +864,10 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
     """Proposition 1 where it holds: Regions I and II of ``P(Ve)``, bracketed by a lower and an upper bound and the HJI value.
 
     The same machinery as ``proposition-1`` and ``value-bounds``: ``J`` by the exact closed loop
-    (:func:`~verify.paper.game.simulate.simulate`), ``L`` and ``U`` by value-bounds' ``_bounds_for_speed`` (best
+    (:func:`~verify.paper.game.simulate.simulate`), ``L`` and ``U`` by value-bounds' :func:`~verify.paper.game.bounds.value_bracket` (best
     committed straight line against the best reply; three sampled-data pursuer feedbacks against the strongest
     evaders searched), the HJI value extrapolated over three grids with its error bar.
     """
-    from verify.paper.claims.value import _bounds_for_speed
     out = Outcome()
     p = ctx.params
     v = p.Ve
@@ -886,7 +877,7 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
         return out
     xs, ys = np.array([s[1] for s in states]), np.array([s[2] for s in states])
     play = simulate(p, PartitionStrategy(p, v), EvaderStrategy(p, v), xs, ys)
-    bounds, info = _bounds_for_speed(p, v, fields, states, orders, ctx, general=False)
+    bounds, info = value_bracket(p, v, fields, states, orders, ctx.depth, general=False)
     # the upper bound's pursuit law drives general arcs in the sampled loop (forward speed and turn rate both non-zero):
     # some of its games, against Gamma_P(Ve), are played again hold by hold by solve_ivp (verify.paper.game.crosscheck)
     from verify.paper.game import PursuitStrategy

@@ -3,20 +3,27 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import sympy as sp
 
 from derivations import printed
 from derivations.compare import compare
 from derivations.hamiltonian import adjoint, isaacs
-from derivations.paths import usable_part
-from derivations.symbols import Ve, Vp, nu, s, u1, u2, v1, v2
+from derivations.paths import barrier, usable_part
+from derivations.symbols import Ve, Vp, nu, phi as phi_sym, s, u1, u2, v1, v2
 from verify.core import Context, Outcome, Status, check
+from verify.paper.game import Partition, Region, Synthesis
+from verify.paper.game.partition import Perturbation
+from verify.paper.ocp import TURN_TIE_TOL, best_straight_line, general_min_time, is_turn_tie, reply_by_turn_sense
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, nonnegative_sum, tex
-from verify.paper.claims.geometry import usable_part_geometric
-from verify.paper.claims.optimal_control import costate_outcome
+from verify.paper.claims._power import record_power, smallest_detected
 from verify.paper.claims._spec import SEC4, claim
 
 _C = sp.Symbol("C", positive=True)  # |cos s| off the axis
+
+#: an OCP line bound and the synthesis' value agree to this (relative, ``(1 + V)``) at the states ocp-multipliers
+#: compares at (a looser screen than partition-ocp's ``BOUND_RTOL``: the multipliers are compared to 2e-2)
+VALUE_RTOL = 1e-4
 
 
 claim("isaacs-hamiltonian", "Isaacs Hamiltonian, main equation and optimal controls", "Sec. 4.4, Eq. (8)",
@@ -94,6 +101,109 @@ def adjoint_equations(ctx: Context) -> Outcome:
     out.derive(r"\tfrac{d}{dt}(V_x^2+V_y^2)", tex(A.norm_rate))
     out.derive(r"\tfrac{d}{dt}\,\frac{V_x e_x + V_y e_y}{|\nabla V|}", tex(sp.Matrix(A.world_direction_rate).T))
     return out
+
+
+def costate_outcome(out: Outcome, ctx: Context) -> None:
+    """The OCP's multipliers of the initial-state constraint against ``grad V`` of the synthesis (Regions I and II).
+
+    ``dT*/dE0 = grad V`` holds where the evader's best committed line is its optimal play, with a unique pursuer
+    reply: states where the line's bound differs from the synthesis' value (beyond partition-ocp's 1e-4 (1 + V)) or
+    where the pursuer's two rotation senses tie against it (the max-min sits on a crossing, whose multiplier is one
+    branch's) are excluded with the reason, and the next sampled state of the family is taken.
+    """
+    p = ctx.params
+    Sy = Synthesis.from_params(p)
+    rng = np.random.default_rng(ctx.seed + 6)
+    x, y = rng.uniform(-2.0, 2.0, (2, 20000)) * p.l
+    F = Sy.value(x, y)
+    want = ctx.samples(4, 1)
+    N = 120
+    rows, excluded = [], []
+    for code in (1, 3):
+        taken = 0
+        for i in np.flatnonzero((F.family == code) & (np.hypot(x, y) > 1.05 * p.l))[: 10 * want]:
+            if taken == want:
+                break
+            xi, yi, Vi = float(x[i]), float(y[i]), float(F.V[i])
+            bound, alpha = best_straight_line(p, xi, yi, p.Ve_max)
+            turns = reply_by_turn_sense(p, xi, yi, alpha, p.Ve_max)
+            if abs(bound - Vi) > VALUE_RTOL * (1 + Vi):
+                excluded.append({"x": xi, "y": yi, "family": code, "reason": "line bound differs from the synthesis",
+                                 "line_bound": bound, "synthesis_value": Vi})
+                continue
+            if is_turn_tie(turns, TURN_TIE_TOL):
+                excluded.append({"x": xi, "y": yi, "family": code, "reason": "the two rotation senses tie",
+                                 "turn_times": list(turns)})
+                continue
+            taken += 1
+            g = general_min_time(p, xi, yi, alpha, p.Ve_max, N=N)
+            if not g.converged:
+                rows.append({"x": xi, "y": yi, "converged": False})
+                continue
+            lam = np.array(g.extra["costate0"][:2])
+            grad = np.array([float(F.Vx[i]), float(F.Vy[i])])
+            rows.append({"x": xi, "y": yi, "family": int(F.family[i]), "ocp_costate": lam.tolist(),
+                         "grad_V": grad.tolist(), "relative_error": float(np.linalg.norm(lam - grad) / np.linalg.norm(grad)),
+                         "converged": True})
+    errs = [r["relative_error"] for r in rows if r["converged"]]
+    tol = 2e-2  # the switch is located only to one interval of the N = 120 grid (<= 2% of the capture time here)
+    out.evidence["ocp_multipliers"] = {"states": rows, "excluded": excluded, "N": N, "tolerance": tol,
+                                       "meaning": "multiplier of the initial-state constraint = dT*/dE0 = grad V at the evader's optimum"}
+    ok = bool(errs) and max(errs) <= tol and len(errs) == len(rows)
+    out.method("ocp-multipliers", Status.VERIFIED if ok else Status.FAILED if not errs or len(errs) < len(rows) else Status.REFUTED,
+               f"CasADi/IPOPT multipliers at t = 0 against grad V at {len(errs)} states of Regions I and II: worst relative "
+               f"error {max(errs) if errs else float('nan'):.2e} (tolerance {tol:g}, the grid resolution of the switch)"
+               + (f"; {len(excluded)} sampled state(s) excluded (line bound off the synthesis, or a tie of the two turns)"
+                  if excluded else ""))
+
+
+def usable_part_geometric(out: Outcome, ctx: Context) -> None:
+    """Just outside the circle, the partition goes straight exactly on the two usable arcs (all four quadrants)."""
+    P = Partition.from_params(ctx.params)
+    S = P.surfaces
+    SS = S.usable_part_angle
+    bups = np.array([SS, -SS, math.pi - SS, SS - math.pi])
+    grid = np.linspace(-math.pi, math.pi, ctx.samples(20001, 2001))
+    # two rings: r = l(1 + 1e-7) over the uniform angles and r = l(1 + 1e-10) over them and dense angles on both sides
+    # of each BUP. The BS is tangent to the circle at the BUP (r_B'(S) = 0), so Region I's width at angle S - d is
+    # O(d^2): on each ring stay 100 sqrt(eps) away from the BUP angles (3.2e-2 and 1e-3 rad)
+    near_bup = (bups[:, None, None] + np.array([-1.0, 1.0])[None, :, None] * np.geomspace(1.5e-3, 5e-2, 12)[None, None, :]).ravel()
+    rings = []
+    for eps, angles in ((1e-7, grid), (1e-10, np.concatenate([grid, np.angle(np.exp(1j * near_bup))]))):
+        far = np.min(np.abs(np.angle(np.exp(1j * angles[:, None]) / np.exp(1j * bups[None, :]))), axis=1) > 100 * math.sqrt(eps)
+        rings.append((S.l * (1 + eps), angles[far]))
+    xs = np.concatenate([r * np.sin(a) for r, a in rings])
+    ys = np.concatenate([r * np.cos(a) for r, a in rings])
+    want = np.abs(np.concatenate([np.cos(a) for _, a in rings])) > S.rho_v
+
+    def disagree(Q: Partition) -> np.ndarray:
+        c = Q.classify(xs, ys)
+        return (c.straight != want) & ~c.near_boundary & (c.region != Region.DS)
+    bad = disagree(P)
+    s_ = np.concatenate([a for _, a in rings])
+    power = {label: smallest_detected(lambda e, k=Perturbation.DISPLACEMENTS[label]: bool(
+                 (disagree(P.perturbed(**{k[0]: k[1] * e})) & ~bad).any()))
+             for label in ("BS rotated inward (the usable part's bound cos S scaled up)", "BS scaled radially inward")}
+    record_power(out, "geometric-partition", {
+        **power, "samples": int(xs.size),
+        "meaning": ("the smallest displacement of the UP's end (the BS rotated: the usable part shrinks) or of the BS "
+                    "(scaled radially inward) for which a state just outside the circle changes side; the TS and y_c are "
+                    "not this method's object (far from the circle). A BS rotated outward changes no state (the straight "
+                    "paths from beyond S head into the disc)")})
+    rb = barrier().radius
+    tangent = is_zero(sp.simplify(sp.diff(rb, phi_sym).subs(phi_sym, sp.acos(Ve / Vp))))
+    facts_method(out, "BS-tangent-at-BUP", {"r_B'(S) = 0: the barrier leaves the BUP tangentially to the circle": tangent},
+                 "the geometry at the BUP")
+    out.evidence["geometric"] = {"angles": int(len(s_)), "radii": [r for r, _ in rings],
+                                 "angles_per_radius": [int(a.size) for _, a in rings], "disagreements": int(bad.sum()),
+                                 "excluded_near_BUP": "angles within 100 sqrt(eps) rad of +-S, pi +- S at r = l(1 + eps)",
+                                 "straight_angles_deg": "|s| < S or |s - 180| < S", "S_deg": math.degrees(S.usable_part_angle)}
+    worst = max((v for v in power.values() if v is not None), default=None)
+    out.method("geometric-partition", Status.VERIFIED if not bad.any() else Status.REFUTED,
+               f"at r = l(1 + 1e-7) and l(1 + 1e-10) the partition goes straight exactly where |cos s| > rho_v, at "
+               f"{len(s_)} angles" + (f"; {int(bad.sum())} disagree" if bad.any() else "")
+               + "; power: the UP's end (cos S) or the BS displaced by "
+               + (f"{worst:.1e}" if worst is not None else "-") + " (relative) or more is detected")
 
 
 claim("usable-part", "The usable part", "Sec. 4.2",

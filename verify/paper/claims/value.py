@@ -12,15 +12,19 @@ import math
 
 import numpy as np
 
-from verify.paper.game import SingularSurfaces, Synthesis
+from verify.paper.game import PartitionStrategy, PursuitStrategy, SingularSurfaces, Synthesis
 from verify.paper.game import hji
+from verify.paper.game.bounds import axis_structure, bounds_states, lattice_step, value_bracket
 from verify.paper.game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
+from verify.paper.game.sampled import play_sampled, straight_evader
+from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
+from verify.prover.arb import NegativeControlError
 from verify.core import Context, Outcome, Status, check, key_figure
 from verify.paper.claims._common import variant_parameters
 from verify.paper.claims._spec import BEYOND, claim
 
-__all__ = ["bounds_states", "filippov_stall", "axis_structure", "line_candidate"]
+__all__ = ["filippov_stall", "line_candidate", "pursuit_law_control"]
 
 
 def _study(p: GameParameters, speed: float, fields, step: float):
@@ -36,63 +40,6 @@ def _study(p: GameParameters, speed: float, fields, step: float):
               "domain": [f.spec.x_max, f.spec.y_max]} for f in fields]
     unreached = int((~E.reached).sum())
     return fields, (x, y), F, E, fams, grids, unreached
-
-
-def axis_structure(p: GameParameters, speed: float, fields, fractions=(1.1, 1.3, 1.5, 1.7)) -> dict:
-    """Optimal play beside the US (issue 10, item 4): the HJI evader's heading at the y-axis against the heading of the
-    evader's best straight line from the axis, and the width of the band where the HJI pursuer drives straight.
-
-    The HJI heading ``atan2(T_x, T_y)`` is read on the finest grid at ``x = d, 2d, 3d`` (``d = max(0.1 l, 4 h)``, beyond
-    the grid's straight band around the axis) and extrapolated linearly to ``x = 0+``; its error is the quadratic
-    correction plus the change from the next coarser grid. Radial flight is refuted where that heading exceeds three
-    of its error bars; independently, the best straight line from the axis must beat the radial line. The two
-    headings' difference is reported, not judged (the line's value is flat at its maximum, so its heading is
-    ill-conditioned).
-    """
-    from verify.paper.ocp import best_reply_scan, best_straight_line
-    l = p.l
-    y_c = SingularSurfaces.from_params(p, speed).y_c
-    _, _, _, y_s, _ = hji.reference_domain(p, speed)
-    fine, mid = fields[-1], fields[-2]
-    d = max(0.1 * l, 4 * fine.spec.h)
-    rows = []
-    for f in fractions:
-        y0 = f * y_c
-        if not (1.05 * l < y0 <= y_s):
-            continue
-        xs = np.array([d, 2 * d, 3 * d])
-        heads = []
-        for fld in (fine, mid):
-            ex, ey = fld.evader_direction(xs, np.full(3, y0))
-            heads.append(np.degrees(np.arctan2(ex, ey)))
-        h1, h2, h3 = heads[0]
-        lin, quad = 2 * h1 - h2, 3 * h1 - 3 * h2 + h3
-        err = abs(lin - quad) + float(np.max(np.abs(heads[0] - heads[1])))
-        v_line, a_line = best_straight_line(p, 0.0, y0, speed)
-        v_radial = best_reply_scan(p, 0.0, y0, 0.0, speed, t_hi=v_line + 1.0, n=1001)
-        u1, u2 = fine.pursuer_controls(np.linspace(0, 4 * d, 161), np.full(161, y0))
-        straight = (u1 > 0) & (u2 > 0)
-        band = float(np.linspace(0, 4 * d, 161)[np.argmin(straight)]) if not straight.all() else None
-        rows.append({"y": y0, "y_over_y_c": f, "hji_heading_deg": float(lin), "hji_heading_error_deg": float(err),
-                     "line_heading_deg": abs(math.degrees(a_line)), "line_value": v_line, "radial_line_value": v_radial,
-                     "straight_band_half_width": band, "h": fine.spec.h})
-    # radial flight (the paper's US) is refuted by the HJI heading beyond three of its error bars, the rule of value-hji
-    # rows where a grid did not reach the offsets (nan) are reported, not counted
-    decided = [r for r in rows if np.isfinite(r["hji_heading_deg"]) and np.isfinite(r["hji_heading_error_deg"])]
-    return {"rows": rows, "offset": d, "decided_rows": len(decided),
-            "oblique": bool(decided) and all(r["hji_heading_deg"] > 3 * r["hji_heading_error_deg"] for r in decided),
-            "line_oblique": bool(rows) and all(r["line_value"] > r["radial_line_value"] + 1e-9 for r in rows),
-            "max_heading_difference_deg": max((abs(r["hji_heading_deg"] - r["line_heading_deg"]) for r in decided),
-                                              default=float("nan"))}
-
-
-def _lattice_step(ctx: Context) -> float:
-    """The step (in ``l``) of the lattice of states ``value-hji`` compares on, and ``value-bounds`` reads orders on.
-
-    The thorough depth keeps the default lattice: it refines the HJI grids instead (``hji.DEPTHS``), and the
-    catalogue's thorough expectation of ``value-hji`` was measured on this lattice.
-    """
-    return ctx.pick(0.25, quick=0.5)
 
 
 claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 (Eq. (1), (8)), beyond the paper",
@@ -113,11 +60,11 @@ claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 
 @check("value-hji")
 def value_hji(ctx: Context) -> Outcome:
     """The synthesis's V against the HJI capture time, per family, with observed orders and extrapolated gaps."""
-    from verify.paper.figures import HjiFields, hji_gap_figure, hji_controls_figure
+    from verify.paper.figures import HjiFields, hji_gap_figure, hji_controls_figure  # lazy: the figures load matplotlib
     out = Outcome()
     p = ctx.params
     depth = ctx.depth
-    step = _lattice_step(ctx)
+    step = lattice_step(ctx.depth)
     # Ve_max at the run's depth, Ve one level coarser (hji.reference_depth); the other parameter sets of partition-ocp
     # one level coarser too (the budget of issue 10)
     cases = [(p, speed, hji.reference_depth(p, speed, depth)) for speed in (p.Ve_max, p.Ve)]
@@ -209,7 +156,6 @@ def line_candidate(p: GameParameters, speed: float, x, y, F, E: hji.Extrapolated
     candidate (median, range), the median error bar and the states beyond three bars. Positive gaps beyond the bars
     mean the evader does better than any committed line: its optimal play there reacts to the pursuer's. ``x, y`` is
     value-hji's lattice with its synthesis ``F`` and extrapolation ``E``."""
-    from verify.paper.ocp import best_straight_line
     hv, he, _ = hji.group_extrapolation(E, F.family)
     rng = np.random.default_rng(seed)
     out = {}
@@ -266,112 +212,11 @@ def _structure_method(out: Outcome, p: GameParameters, fields, x, y, F, E: hji.E
 
 
 # ----- value-bounds ---------------------------------------------------------------------------------------------
-def bounds_states(p: GameParameters, speed: float, lattice: tuple[np.ndarray, np.ndarray], family: np.ndarray,
-                  reached: np.ndarray, rng, per_region: int) -> list[tuple[str, float, float]]:
-    """States for ``value-bounds`` at one speed: on the y-axis below and above ``y_c``, beside it, in Regions I, II
-    and III (drawn from the HJI lattice where all three grids reached them), and beside the DS."""
-    l = p.l
-    y_c = SingularSurfaces.from_params(p, speed).y_c
-    _, _, _, y_s, _ = hji.reference_domain(p, speed)
-    out = []
-    for f in (0.7, 0.8, 0.9, 1.1, 1.2, 1.3, 1.4, 1.5):
-        if 1.05 * l < f * y_c <= y_s:
-            out.append(("axis below y_c" if f < 1 else "axis above y_c", 0.0, f * y_c))
-    for f in (1.1, 1.3, 1.5):
-        if f * y_c <= y_s:
-            out.append(("beside axis", 0.1 * l, f * y_c))
-    x, y = lattice
-    for code, name in ((1, "I"), (3, "II"), (5, "III")):
-        idx = np.flatnonzero((family == code) & reached & (x > 0.2 * l))
-        for i in rng.choice(idx, size=min(per_region, idx.size), replace=False):
-            out.append((name, float(x[i]), float(y[i])))
-    for xx in (1.5, 1.75, 2.0):
-        out.append(("beside DS", xx * l, 0.05 * l))
-    return out
-
-
-def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: dict, ctx: Context, general: bool,
-                      hold: float | None = None):
-    """Lower (best straight line), HJI (extrapolated with the lattice's family ``orders``) and upper (three pursuer
-    feedbacks, each against the strongest evader found; the best guarantee). ``hold`` overrides the run depth's
-    sampled-data hold (a refinement where the depth's hold cannot resolve the upper bound)."""
-    from verify.paper.game import BandedPartitionStrategy, EvaderStrategy, PursuitStrategy
-    from verify.paper.game.sampled import play_sampled_matches, reduced_evader, rotation_limited_hold, straight_evader
-    from verify.paper.game.simulate import Match
-    from verify.paper.ocp import best_straight_line, general_min_time
-    xs = np.array([s[1] for s in states])
-    ys = np.array([s[2] for s in states])
-    F = Synthesis.from_params(p, speed=speed).value(xs, ys)
-    hv, he, _ = hji.group_extrapolation(hji.extrapolate(fields, xs, ys), F.family, orders)
-    # lower: the evader's best committed line against the pursuer's best rotate-then-straight reply; on and beside
-    # the axis the general multiple-shooting reply (no assumed structure) must not beat it
-    lower, alphas, gen = [], [], []
-    for (kind, x0, y0) in states:
-        v, a = best_straight_line(p, x0, y0, speed)
-        g = None
-        if general and kind.startswith(("axis", "beside axis")):
-            sol = general_min_time(p, x0, y0, a, speed, N=40)
-            g = sol.T if sol.converged and np.isfinite(sol.T) else None
-        lower.append(min(v, g) if g is not None else v)
-        alphas.append((v, a))
-        gen.append(g)
-    structured = np.array([v for v, _ in alphas])
-    alphas = [a for _, a in alphas]
-    lower = np.array(lower)
-    fine = fields[-1]
-    banded = BandedPartitionStrategy(p, speed, band=0.05 * p.l)
-    pursuers = [hji.HJIPursuer(fine, banded), banded, PursuitStrategy(p)]
-    # the run depth's hold, short enough that a rotating pursuer turns at most 0.1 rad per hold (b = 0.05 l needs 0.005)
-    dt = rotation_limited_hold(p, hold if hold is not None else ctx.pick(0.01, quick=0.02, thorough=0.005))
-    t_max = 1.5 * fine.spec.horizon
-    headings = np.linspace(0, 2 * np.pi, ctx.samples(12, 8, 32), endpoint=False)
-    evaders = {"HJI evader": reduced_evader(fine.evader_direction),
-               "synthesis evader Gamma_P": reduced_evader(EvaderStrategy(p, speed).direction),
-               "best straight line": straight_evader(np.pi / 2 - np.array(alphas))}
-    n = xs.size
-    rep_x, rep_y = np.repeat(xs, headings.size), np.repeat(ys, headings.size)
-    lines = straight_evader(np.tile(headings, n))
-    # every pursuer against every evader in one lockstep loop (each player called once per hold on all its games)
-    matches = []
-    for pursuer in pursuers:
-        controls = pursuer.controls   # one bound method per pursuer: its games are evaluated together
-        matches += [Match(controls, ev, xs, ys) for ev in evaders.values()] + [Match(controls, lines, rep_x, rep_y)]
-    plays = iter(play_sampled_matches(p, matches, speed, dt=dt, t_max=t_max))
-    guarantees, worst_of = [], []
-    for pursuer in pursuers:
-        times = {name: next(plays).capture_time for name in evaders}
-        times[f"{headings.size} straight lines"] = next(plays).capture_time.reshape(n, headings.size).max(axis=1)
-        stack = np.stack(list(times.values()))
-        guarantees.append(stack.max(axis=0))
-        worst_of.append([f"{pursuer.name()} vs {list(times)[k]}" for k in np.argmax(stack, axis=0)])
-    G = np.stack(guarantees)
-    best_p = np.argmin(G, axis=0)
-    upper = G[best_p, np.arange(n)]
-    worst = [worst_of[k][i] for i, k in enumerate(best_p)]
-    rows = []
-    for i, (kind, x0, y0) in enumerate(states):
-        rows.append({"x": x0, "y": y0, "speed": speed, "kind": kind, "lower": float(lower[i]),
-                     "upper": float(upper[i]) if np.isfinite(upper[i]) else None,
-                     "hji": float(hv[i]) if np.isfinite(hv[i]) else None,
-                     "hji_error": float(he[i]) if np.isfinite(he[i]) else None,
-                     "synthesis": float(F.V[i]), "family": FAMILY_NAMES[int(F.family[i])],
-                     "lower_alpha": alphas[i], "lower_structured": float(structured[i]), "lower_general_ocp": gen[i],
-                     "upper_worst_evader": worst[i],
-                     "guarantee_by_pursuer": {pu.name(): float(G[k, i]) if np.isfinite(G[k, i]) else None
-                                              for k, pu in enumerate(pursuers)}})
-    return rows, {"dt": dt, "t_max": t_max, "straight_line_headings": int(headings.size),
-                  "pursuers_capturing_from_every_state": [pu.name() for k, pu in enumerate(pursuers)
-                                                          if np.all(np.isfinite(G[k]))]}
-
-
 def pursuit_law_control(p: GameParameters, dt: float = 0.02, t_max: float = 20.0) -> dict:
     """The positive control of the pursuit law (one of value-bounds' three feedbacks; issue 15): it must capture a
     motionless evader (speed 1e-9) from four starts around the pursuer within ``t_max``. The upper bound takes the best
     of the feedbacks, so a broken one would otherwise hide behind the others. Raises
     :class:`~verify.paper.certify.NegativeControlError` when a start is not captured."""
-    from verify.prover.arb import NegativeControlError
-    from verify.paper.game import PursuitStrategy
-    from verify.paper.game.sampled import play_sampled, straight_evader
     x0 = np.array([1.5, -2.0, 0.3, 3.0]) * p.l
     y0 = np.array([2.0, 1.0, -2.5, -0.5]) * p.l
     r = play_sampled(p, PursuitStrategy(p).controls, straight_evader(np.zeros(x0.size)), x0, y0, 1e-9, dt=dt, t_max=t_max)
@@ -390,8 +235,6 @@ def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_
     ``xdot = 0``: ``nu = 0``, ``omega = w_x / y``. The sampled loop shows the same: the pursuer turns to keep the
     evader ahead and does not advance. Against the same evader the HJI pursuer captures.
     """
-    from verify.paper.game import PartitionStrategy
-    from verify.paper.game.sampled import play_sampled, straight_evader
     y_c = SingularSurfaces.from_params(p, speed).y_c
     y0 = np.array([1.2, 1.4]) * y_c
     x0 = np.zeros_like(y0)
@@ -423,7 +266,7 @@ claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
 @check("value-bounds")
 def value_bounds(ctx: Context) -> Outcome:
     """Two-sided bounds on the value at 60+ states, both speeds, with the HJI value between them."""
-    from verify.paper.figures import AxisBounds, value_bounds_axis_figure
+    from verify.paper.figures import AxisBounds, value_bounds_axis_figure  # lazy: the figures load matplotlib
     out = Outcome()
     p = ctx.params
     out.evidence.setdefault("negative_controls", {})["pursuit-law"] = pursuit_law_control(p)
@@ -432,12 +275,12 @@ def value_bounds(ctx: Context) -> Outcome:
     rows, runs, stall = [], {}, None
     for speed in (p.Ve_max, p.Ve):
         fields = hji.solve_sequence(p, speed, hji.reference_depth(p, speed, ctx.depth))
-        lx, ly = hji_states(p, speed, _lattice_step(ctx))   # value-hji's lattice: its family orders
+        lx, ly = hji_states(p, speed, lattice_step(ctx.depth))   # value-hji's lattice: its family orders
         fam = Synthesis.from_params(p, speed=speed).value(lx, ly).family
         E = hji.extrapolate(fields, lx, ly)
         _, _, orders = hji.group_extrapolation(E, fam)
         states = bounds_states(p, speed, (lx, ly), fam, E.reached, rng, per)
-        r, info = _bounds_for_speed(p, speed, fields, states, orders, ctx, general=ctx.pick(True, quick=False))
+        r, info = value_bracket(p, speed, fields, states, orders, ctx.depth, general=ctx.pick(True, quick=False))
         rows += r
         runs[f"V={speed:g}"] = {**info, "grids": [f.spec.h for f in fields]}
         if speed == p.Ve_max:

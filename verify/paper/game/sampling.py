@@ -1,16 +1,20 @@
-"""Dense state samples of quadrant I that reach close to every surface and to the axes.
+"""State samples of the reduced plane of Eq. (1).
 
-Used by the claims that compare a printed control law with the geometric partition:
-a polar grid (geometric spacing toward the axes) plus, on every ray, radii just
-either side of the TS (``r_TS(phi) (1 +- 10^-k)``) and of the BS (``r_B(phi)``).
+* :func:`polar_samples`: dense samples of quadrant I that reach close to every surface and to the axes, for the
+  claims that compare a printed control law with the geometric partition: a polar grid (geometric spacing toward the
+  axes) plus, on every ray, radii just either side of the TS (``r_TS(phi) (1 +- 10^-k)``) and of the BS (``r_B(phi)``).
+* :func:`polar_grid`: a plain polar grid of all four quadrants outside the capture disc, off the axes, the starts of
+  Section 5's closed-loop games (Proposition 2) and of Theorem 4's capture and escape runs.
 """
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
 from verify.paper.game.surfaces import SingularSurfaces
 
-__all__ = ["polar_samples"]
+__all__ = ["polar_samples", "polar_grid"]
 
 
 def polar_samples(surfaces: SingularSurfaces, n_phi: int = 400, n_r: int = 200, r_max_over_l: float = 8.0,
@@ -42,3 +46,11 @@ def polar_samples(surfaces: SingularSurfaces, n_phi: int = 400, n_r: int = 200, 
     phi_all, r_all = pts
     keep = r_all > l
     return r_all[keep] * np.sin(phi_all[keep]), r_all[keep] * np.cos(phi_all[keep])
+
+
+def polar_grid(l: float, n_r: int, n_phi: int, r_max: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
+    """States on ``l < r <= r_max l`` (all quadrants), offset so no state lies on an axis: ``(x, y)`` of shape ``(n_r n_phi,)``."""
+    r = l * np.linspace(1.02, r_max, n_r)
+    ph = np.linspace(-math.pi, math.pi, n_phi, endpoint=False) + math.pi / n_phi / 2
+    R, PH = np.meshgrid(r, ph)
+    return (R * np.sin(PH)).ravel(), (R * np.cos(PH)).ravel()
