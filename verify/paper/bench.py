@@ -296,7 +296,8 @@ def bench_reply_bound() -> Benchmark:
     its natural interval extension only, bisecting the widest coordinate. Both must prove it.
     """
     from flint import fmpq
-    from verify.paper.certify.reply import SLACK, dyadic_floor, exact_direction, line_capture_lower_bound
+    from verify.paper.certify.reply import exact_direction, line_capture_lower_bound
+    from verify.paper.certify.reply_methods import SLACK, dyadic_floor
     from verify.paper.params import DEFAULTS as p
     alpha, L = math.radians(-17.111532598378197), 3.8462293077678766   # universal-surface's OCP line and bound
     t_max = dyadic_floor(L - float(SLACK) * (1 + L), 40)

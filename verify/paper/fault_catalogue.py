@@ -187,7 +187,7 @@ FAULTS = (
      "kind": "boundary",
      "note": "The exact sign-test wedge counts a piece with one positive root of F_phi as having several, so phi* (the "
              "end of the wedge where the printed sign test of Theorem 5 fails) moves to phi_TS."},
-    {"id": "us-value-enclosure-sign", "module": "certify", "path": "verify/paper/certify/reply.py",
+    {"id": "us-value-enclosure-sign", "module": "certify", "path": "verify/paper/certify/reply_values.py",
      "old": "return (abs(yy) - l) / (Vp - v)",
      "new": "return (abs(yy) + l) / (Vp - v)",
      "kind": "sign-flip",

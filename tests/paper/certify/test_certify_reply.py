@@ -5,9 +5,10 @@ import math
 import numpy as np
 from flint import arb, fmpq
 
-from verify.paper.certify.reply import (_Potential, exact_direction, float_line_bound, line_capture_lower_bound,
-                                  potential_inequality_certificate, potential_rate_identity, region3_value_enclosure,
-                                  reply_bound_witness, synthesis_value_enclosure, us_value, witness_method)
+from verify.paper.certify.reply import _Potential, exact_direction, float_line_bound, line_capture_lower_bound
+from verify.paper.certify.reply_inequality import potential_inequality_certificate, potential_rate_identity
+from verify.paper.certify.reply_methods import reply_bound_witness, witness_method
+from verify.paper.certify.reply_values import region3_value_enclosure, synthesis_value_enclosure, us_value
 from verify.prover.arb import to_fmpq
 from verify.paper.params import GameParameters
 
@@ -224,7 +225,7 @@ R3 = {"x": 0.6574298691268377, "y": -3.9816230513508453, "alpha": 2.791887763221
 
 
 def test_value_lower_bound_certifies_the_stated_bound_where_tight():
-    from verify.paper.certify.reply import SLACK, value_lower_bound
+    from verify.paper.certify.reply_methods import SLACK, value_lower_bound
     r = value_lower_bound(P, (0.0, 2.5), US_ALPHA, 0.6, fmpq(15, 4), line_bound=US_L, threshold_label="V")
     assert r["proven"] and r["strong"] and r["tight"]
     T_lb = r["T_lb"]
@@ -239,7 +240,7 @@ def test_value_lower_bound_certifies_the_stated_bound_where_tight():
 
 def test_a_false_later_capture_is_not_certified_and_an_exhausted_budget_is_undecided():
     """Radial flight forces exactly V = 15/4 (G = 0 at t = V): an OCP claiming 3.8 is neither tight nor certified."""
-    from verify.paper.certify.reply import lower_bound_method, value_lower_bound
+    from verify.paper.certify.reply_methods import lower_bound_method, value_lower_bound
     r = value_lower_bound(P, (0.0, 2.5), 0.0, 0.6, fmpq(15, 4), line_bound=3.8)
     assert not r["proven"] and not r["strong"] and not r["tight"] and r["record"]["verdict"] == "undecided"
     cand = {"state": (0.0, 2.5), "speed": 0.6, "threshold": fmpq(15, 4), "threshold_label": "V"}
@@ -258,7 +259,7 @@ def test_a_false_later_capture_is_not_certified_and_an_exhausted_budget_is_undec
 def test_a_tight_bound_whose_T_lb_is_unprovable_fails_the_method(monkeypatch):
     """If the float potential bound claimed 1e-3 more (a broken float side), T_lb would lie above the true bound: the
     certificate then proves only the threshold, and a tight state without T_lb proven is undecided."""
-    import verify.paper.certify.reply as R
+    import verify.paper.certify.reply_methods as R
     real = R.float_line_bound
     monkeypatch.setattr(R, "float_line_bound", lambda *a, **k: real(*a, **k) + 1e-3)
     cand = {"state": (0.0, 2.5), "alpha": US_ALPHA, "speed": 0.6, "threshold": fmpq(15, 4), "line_bound": US_L + 1e-3}
@@ -275,7 +276,7 @@ def test_a_tight_bound_whose_T_lb_is_unprovable_fails_the_method(monkeypatch):
 def test_value_enclosure_from_float_agrees_with_the_synthesis_inversion():
     """Independent starts (a scan on the line of value V_float vs the synthesis' own inversion): the same enclosure;
     a float V off the synthesis' is not enclosed."""
-    from verify.paper.certify.reply import value_enclosure_from_float
+    from verify.paper.certify.reply_values import value_enclosure_from_float
     from verify.paper.game import Synthesis
     Sy = Synthesis.from_params(P, P.Ve)
     x, y = 3.4672985779417793, 2.8199044178329835       # proposition-1's witness at Ve = 0.3

@@ -7,22 +7,27 @@
 * :mod:`verify.paper.certify.partition`: the polar description of the partition (Theorem 3's reduction) and Lemma 1's
   inclusion for every speed pair.
 * :mod:`verify.paper.certify.reply`: a rigorous lower bound on the pursuer's best reply to an evader committed to a
-  straight line (the potential bound), the claimed values it is compared with (the US exactly, Region III by a
-  Krawczyk test), the reply-bound witnesses of the refutations and the certified lower bounds of the corrected
-  statements.
+  straight line (the potential bound); :mod:`~verify.paper.certify.reply_values` the claimed values it is compared
+  with (the US exactly, Region III by a Krawczyk test); :mod:`~verify.paper.certify.reply_inequality` the machine
+  check of its key inequality; :mod:`~verify.paper.certify.reply_methods` the reply-bound witnesses of the
+  refutations and the certified lower bounds of the corrected statements, as a check's methods.
 * :mod:`verify.paper.certify.mirror` (the printed hyperbolic mirror entry against an Arb ray trace) and
   :mod:`verify.paper.certify.stall` (the band of Region III around the US where the image law stalls).
 
 Everything public is re-exported here; the general prover's names come from :mod:`verify.prover`.
 """
 
-from verify.paper.certify import lemma10, mirror, paper, partition, reply, stall, ts_method
+from verify.paper.certify import (lemma10, mirror, paper, partition, reply, reply_inequality, reply_methods, reply_values,
+                                  stall, ts_method)
 from verify.paper.certify.lemma10 import *  # noqa: F401,F403
 from verify.paper.certify.mirror import *  # noqa: F401,F403
 from verify.paper.certify.paper import *  # noqa: F401,F403
 from verify.paper.certify.partition import *  # noqa: F401,F403
 from verify.paper.certify.reply import *  # noqa: F401,F403
+from verify.paper.certify.reply_inequality import *  # noqa: F401,F403
+from verify.paper.certify.reply_methods import *  # noqa: F401,F403
+from verify.paper.certify.reply_values import *  # noqa: F401,F403
 from verify.paper.certify.stall import *  # noqa: F401,F403
 from verify.paper.certify.ts_method import *  # noqa: F401,F403
 
-__all__ = [n for m in (paper, lemma10, ts_method, partition, reply, mirror, stall) for n in m.__all__]
+__all__ = [n for m in (paper, lemma10, ts_method, partition, reply, reply_values, reply_inequality, reply_methods, mirror, stall) for n in m.__all__]

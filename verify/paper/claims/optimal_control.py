@@ -485,10 +485,11 @@ def _parameter_set(ctx: Context, parameter_sets: list[dict], k: int) -> GamePara
 def _partition_reply_bound(out: Outcome, rows: list[dict], parameter_sets: list[dict], ctx: Context) -> None:
     """``reply-bound-witness`` of ``partition-ocp``: the states where the OCP's line bound exceeds the synthesis' V,
     re-proven in Arb (:mod:`verify.paper.certify.reply`), the erratum's witness first (the largest gap at the first
-    parameter set with one). V is enclosed from its closed form (:func:`~verify.paper.certify.reply.synthesis_value_enclosure`:
+    parameter set with one). V is enclosed from its closed form (:func:`~verify.paper.certify.reply_values.synthesis_value_enclosure`:
     exact on the US, Krawczyk in Region III); a state of another family is undecided, and the next is tried."""
     import time
-    from verify.paper.certify.reply import record_witness_method, synthesis_value_enclosure, witness_method
+    from verify.paper.certify.reply_methods import record_witness_method, witness_method
+    from verify.paper.certify.reply_values import synthesis_value_enclosure
     t0 = time.perf_counter()
     above = [r for r in rows if r["bound"] == "above"]
     if not above:
@@ -620,7 +621,7 @@ def partition_ocp_corrected(ctx: Context) -> Outcome:
 def _later_capture_certificate(out: Outcome, rows: list[dict], parameter_sets: list[dict], ctx: Context) -> None:
     """``later-capture-certificate``: part (b) of ``partition-ocp-corrected`` in Arb. At every sampled state of
     :data:`LATER_STRATA` (of every parameter set) the synthesis' V is enclosed from its Region III closed form
-    (:func:`~verify.paper.certify.reply.value_enclosure_from_float`: Krawczyk, identified with the synthesis by its float
+    (:func:`~verify.paper.certify.reply_values.value_enclosure_from_float`: Krawczyk, identified with the synthesis by its float
     value, read from the solves' file cache without building the synthesis' tables) and every pursuer control is
     proven to capture the evader on the OCP's line (rounded to an exact one) strictly after a rational above that
     enclosure, so ``V < value``; and after ``T_lb = L - SLACK (1 + L)`` (1e-5, :data:`BOUND_RTOL`) where the bound
@@ -628,7 +629,8 @@ def _later_capture_certificate(out: Outcome, rows: list[dict], parameter_sets: l
     cannot be enclosed is undecided, named, and the method fails."""
     import time
     from verify.prover.arb import dyadic_above
-    from verify.paper.certify.reply import SLACK, lower_bound_method, record_lower_bound_method, value_enclosure_from_float
+    from verify.paper.certify.reply_methods import SLACK, lower_bound_method, record_lower_bound_method
+    from verify.paper.certify.reply_values import value_enclosure_from_float
     t0 = time.perf_counter()
     later = [r for r in rows if r["stratum"] in LATER_STRATA]
     params = {k: _parameter_set(ctx, parameter_sets, k) for k in range(len(parameter_sets))}
@@ -767,7 +769,8 @@ def _us_reply_bound(out: Outcome, p: GameParameters, rows: list[dict], res: list
     ``(|y| - l)/(Vp - Ve)``, the largest gain (the erratum's witness) first."""
     import time
     from flint import arb
-    from verify.paper.certify.reply import record_witness_method, us_value, witness_method
+    from verify.paper.certify.reply_methods import record_witness_method, witness_method
+    from verify.paper.certify.reply_values import us_value
     t0 = time.perf_counter()
     ex = p.exact()
     above = sorted(((row, r) for row, r in zip(rows, res) if row["bound"] == "above"), key=lambda t: -t[0]["gain"])
@@ -924,12 +927,13 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
 def _line_beats_radial_certificate(out: Outcome, p: GameParameters, rows: list[dict], res: list[dict], ctx: Context) -> None:
     """``line-beats-radial-certificate``: at each axis state where ``line-beats-radial`` finds the evader's committed
     line beating radial flight, every pursuer control captures strictly after ``(|y| - l)/(Vp - Ve)`` against that line
-    (rounded to an exact one), proven in Arb (:func:`~verify.paper.certify.reply.lower_bound_method`), so the value exceeds
+    (rounded to an exact one), proven in Arb (:func:`~verify.paper.certify.reply_methods.lower_bound_method`), so the value exceeds
     the printed one there; and the stated lower bound itself, ``T_lb = L - SLACK (1 + L)`` (1e-5, :data:`BOUND_RTOL`;
     ``L`` the line's bound), where the potential bound is tight. The exact printed value at ``y``'s shortest decimal
     is the threshold."""
     import time
-    from verify.paper.certify.reply import SLACK, lower_bound_method, record_lower_bound_method, us_value
+    from verify.paper.certify.reply_methods import SLACK, lower_bound_method, record_lower_bound_method
+    from verify.paper.certify.reply_values import us_value
     t0 = time.perf_counter()
     ex = p.exact()
     cands = [{"state": (0.0, row["y"]), "alpha": r["alpha"], "speed": p.Ve_max, "line_bound": row["lower_bound"],

@@ -678,12 +678,13 @@ def _proposition_1_reply_bound(out: Outcome, p, v: float, Sy: Synthesis, confirm
 
     ``J(Pi_P(Ve), Gamma_P(Ve))`` is enclosed from its closed form, the synthesis' Region III value (rotate in place
     until aligned, then straight along the US, against the evader's strategy;
-    :func:`~verify.paper.certify.reply.synthesis_value_enclosure`), which the exact closed loop reproduces
+    :func:`~verify.paper.certify.reply_values.synthesis_value_enclosure`), which the exact closed loop reproduces
     (``closed-loop-vs-synthesis``); the simulated ``J`` must lie within 1e-8 (1 + J) of the enclosure, else the
     state is undecided. The margin is small here (about 0.01), so the bound must be, and is, tight.
     """
     import time
-    from verify.paper.certify.reply import record_witness_method, synthesis_value_enclosure, witness_method
+    from verify.paper.certify.reply_methods import record_witness_method, witness_method
+    from verify.paper.certify.reply_values import synthesis_value_enclosure
     t0 = time.perf_counter()
     ex = p.exact()
     cands = []
