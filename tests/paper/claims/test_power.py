@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import verify.paper.claims  # noqa: F401  (declares the catalogue and attaches the checks)
-from verify.paper.claims import geometry as G
+from verify.paper.claims import lemma1, table1, theorem4
 from verify.paper.claims import information, strategies
 from verify.paper.claims._power import smallest_detected
 from verify.paper.game import Partition
@@ -32,7 +32,7 @@ FIELDS = ("region", "u1", "u2", "near_boundary", "tau_straight")
 def table_1_sample():
     P = Partition.from_params(DEFAULTS)
     p = DEFAULTS
-    return P, G._table_1_sample(P.surfaces, 10, p.l * p.Vp_max / p.Ve_max, (0.01, 0.1, 0.5, 0.9, 0.99, 0.999))
+    return P, table1._table_1_sample(P.surfaces, 10, p.l * p.Vp_max / p.Ve_max, (0.01, 0.1, 0.5, 0.9, 0.99, 0.999))
 
 
 @pytest.mark.parametrize("p", PARAMS, ids=["paper", "narrow", "wide"])
@@ -125,16 +125,16 @@ def test_dense_output_of_a_characteristic():
 
 def test_table_1_sees_a_1_percent_shift_of_the_ts(table_1_sample):
     P, smp = table_1_sample
-    _, keep, ok, _ = G._table_1_compare(P, smp)
+    _, keep, ok, _ = table1._table_1_compare(P, smp)
     assert keep.sum() > 1500 and not np.any(keep & ~ok)                 # the real partition: no disagreement
     for kw in ({"ts": 0.01}, {"ts": -0.01}, {"tau_s": 0.01}, {"tau_s": -0.01}, {"bs": 0.01}, {"bs": -0.01},
                {"up": 0.01}, {"y_c": 0.01}, {"y_c": -0.01}):
-        _, keep, ok, _ = G._table_1_compare(P.perturbed(**kw), smp)
+        _, keep, ok, _ = table1._table_1_compare(P.perturbed(**kw), smp)
         assert np.sum(keep & ~ok) > 0, kw
 
 
 def test_table_1_records_its_power_at_the_paper_parameters():
-    out = G.table_1(QUICK)
+    out = table1.table_1(QUICK)
     methods = {m.name: m.status.value for m in out.methods}
     assert methods["characteristics-vs-partition"] == "verified" and methods["synthesis"] == "verified"
     power = out.evidence["power"]
@@ -153,15 +153,15 @@ def test_inclusion_power_is_the_slack_between_the_regions():
     A, B = Partition.from_params(p), Partition.from_params(p, p.Ve)
     rng = np.random.default_rng(5)
     x, y = rng.uniform(1e-6, 5 * p.l, (2, 20_000))
-    xp, yp = G._boundary_probes(A.surfaces, 1 - 1e-9, B.surfaces, 1 + 1e-9)
+    xp, yp = lemma1._boundary_probes(A.surfaces, 1 - 1e-9, B.surfaces, 1 + 1e-9)
     x, y = np.concatenate([x, xp]), np.concatenate([y, yp])
     c = B.classify(x, y)
     outside = ~c.straight & ~c.near_boundary
-    power = G._inclusion_power(A, x, y, outside)
-    assert set(power) == set(G._ENLARGING)
+    power = lemma1._inclusion_power(A, x, y, outside)
+    assert set(power) == set(lemma1._ENLARGING)
     for label in ("TS scaled radially outward", "BS scaled radially outward"):
         e = power[label]
-        assert e is not None and 1e-3 < e < G.INCLUSION_POWER_HI, (label, e)
+        assert e is not None and 1e-3 < e < lemma1.INCLUSION_POWER_HI, (label, e)
         k, sign = Perturbation.DISPLACEMENTS[label]
         for f, leaves in ((1.0, True), (0.9, False)):
             a = A.perturbed(**{k: sign * e * f}).classify(x, y)
@@ -185,8 +185,8 @@ def test_usable_part_and_phase_diagram_record_their_power():
 
 def test_theorem_4_records_the_phase_diagram_power(monkeypatch):
     for name in ("_capture_by_simulation", "_capture_open_side", "_escape_viability", "_closed_side", "_capture_basin_by_hji"):
-        monkeypatch.setattr(G, name, lambda out, ctx: None)   # the games: not this test's subject
-    out = G.theorem_4(QUICK)
+        monkeypatch.setattr(theorem4, name, lambda out, ctx: None)   # the games: not this test's subject
+    out = theorem4.theorem_4(QUICK)
     pw = out.evidence["power"]["phase-diagram"]
     assert "power" not in out.evidence["phase_diagram"]
     assert all(v is not None and v <= 1e-2 for k, v in pw.items() if k.startswith("boundary")) and pw["grid_points"] == 81 ** 2

@@ -28,7 +28,7 @@ def test_parameter_sets_are_on_the_sides_claimed():
 
 
 def test_escape_evader_escapes_pi_p_when_the_barrier_is_closed():
-    from verify.paper.claims.geometry import _closed_pursuers, escape_games
+    from verify.paper.claims.theorem4 import _closed_pursuers, escape_games
     X, Y = _starts(CLOSED)
     assert np.all(support_margin(CLOSED, X, Y) > 0)
     res = escape_games(CLOSED, X, Y, SupportLineEvader(CLOSED).direction, CLOSED.Ve_max, _closed_pursuers(CLOSED),
@@ -57,7 +57,7 @@ def test_margin_rate_is_nonnegative_only_where_the_barrier_closes():
 
 def test_standing_evader_inside_the_up_region_is_captured_so_no_escape_is_claimed():
     # the broken input: starts inside C (contiguous to the UP) with an evader that does not move
-    from verify.paper.claims.geometry import _closed_pursuers, escape_games
+    from verify.paper.claims.theorem4 import _closed_pursuers, escape_games
     S = CLOSED.S
     R, B = np.meshgrid(np.linspace(1.01, 1.1, 3), np.linspace(-0.5 * S, 0.5 * S, 5))
     X, Y = (R * np.sin(B)).ravel(), (R * np.cos(B)).ravel()
@@ -76,7 +76,7 @@ def test_standing_evader_inside_the_up_region_is_captured_so_no_escape_is_claime
 
 def test_a_sliding_run_is_never_counted_as_capture(monkeypatch):
     # a straight-line evader from beside the US makes the exact Pi_P chatter: the run ends "sliding", not captured
-    import verify.paper.claims.geometry as g
+    import verify.paper.claims.theorem4 as g
     import verify.paper.game.simulate as sim_mod
     from verify.paper.game.strategies import ConstantSpeed, StraightLineEvader
     p = OPEN
@@ -94,7 +94,7 @@ def test_a_sliding_run_is_never_counted_as_capture(monkeypatch):
         ended = pl.ended_by.copy()
         ended[0] = "sliding"
         return [type(pl)(pl.capture_time, ended, pl.t_end, pl.x_end, pl.y_end, pl.events, pl.integrated, pl.max_drift)]
-    monkeypatch.setattr(sim_mod, "simulate_matches", sliding)
+    monkeypatch.setattr(g, "simulate_matches", sliding)   # the name the check calls
     from verify.core import Context, Outcome
     out = Outcome()
     g._capture_by_simulation(out, Context(params=p, quick=True))

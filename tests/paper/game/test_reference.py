@@ -119,7 +119,7 @@ def test_the_ds_is_a_corner_of_the_hji_value():
 def test_hji_capture_basin_tells_the_two_sides_of_theorem_4():
     """Theorem 4 by the level-set tube: stationary (escape outside it) where the barrier closes, still growing where
     it is open."""
-    from verify.paper.claims.geometry import BASIN_PAIRS, capture_basin
+    from verify.paper.claims.theorem4 import BASIN_PAIRS, capture_basin
     from verify.paper.params import GameParameters
     found = {}
     for rv, rd in BASIN_PAIRS:
