@@ -1,0 +1,145 @@
+"""Figures beyond the paper: the HJI value against the synthesis (issue 10), the HJI pursuer's controls, and the
+value's two-sided bounds along the y-axis.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.colors import ListedColormap
+from matplotlib.patches import Patch
+
+from verify.paper.game import Synthesis, hji
+from verify.paper.params import GameParameters
+from verify.paper.figures.section4 import _draw_partition
+from verify.paper.figures.style import WIDTH, _legend_below, _legend_right, _length, _square, _time
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from verify.paper.game.hji import CaptureTimeField
+
+__all__ = ["HjiFields", "AxisBounds", "hji_gap_figure", "hji_controls_figure", "value_bounds_axis_figure"]
+
+
+@dataclass(frozen=True)
+class HjiFields:
+    """One HJI study at one evader speed, for :func:`hji_gap_figure` and :func:`hji_controls_figure`.
+
+    Parameters
+    ----------
+    speed : float
+        The evader's speed the fields were solved for (the partition drawn is ``P(speed)``).
+    fields : sequence of verify.paper.game.hji.CaptureTimeField
+        The first-reach times on the study's grid sequence, coarsest first (three grids for Richardson extrapolation);
+        the controls are read from the last, finest one.
+    """
+    speed: float
+    fields: Sequence[CaptureTimeField]
+
+
+@dataclass(frozen=True)
+class AxisBounds:
+    """The value bounds on the y-axis, for :func:`value_bounds_axis_figure`.
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        The evidence records of ``value-bounds`` with ``x == 0``, one per state and speed: ``speed``, ``y``,
+        ``synthesis``, ``lower``, ``upper``, ``hji``, ``hji_error`` (``None`` where undecided, drawn as a gap).
+    """
+    rows: Sequence[Mapping[str, Any]]
+
+
+def _hji_box(p: GameParameters, speed: float, n: int = 161):
+    _, _, x_s, y_s, _ = hji.reference_domain(p, speed)
+    X, Y = np.meshgrid(np.linspace(0, x_s, n), np.linspace(0, y_s, int(n * y_s / x_s)), indexing="xy")
+    return X, Y, x_s, y_s
+
+
+def hji_gap_figure(p: GameParameters, study: HjiFields) -> Figure:
+    """Quadrant I: the extrapolated HJI capture time minus the synthesis's ``V``, with the contours where the gap is
+    one and three HJI error bars, over the partition ``P(speed)``."""
+    speed, fields = study.speed, study.fields
+    X, Y, x_s, y_s = _hji_box(p, speed)
+    F = Synthesis.from_params(p, speed=speed).value(X, Y)
+    value, error, _ = hji.group_extrapolation(hji.extrapolate(fields, X, Y), F.family)  # as value-hji: family orders
+    gap = np.where(np.hypot(X, Y) > p.l, value - F.V, np.nan)
+    fig, ax = _square(height=min(1.4 + 3.4 * y_s / x_s, 6.0))
+    lim = float(np.nanpercentile(np.abs(gap), 99)) or 1e-3
+    # rasterized: as vector PDF the 161 x 161 mesh is 26k paths and took seconds to write
+    pc = ax.pcolormesh(X, Y, gap, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto", rasterized=True)
+    cb = fig.colorbar(pc, ax=ax, shrink=0.8, location="bottom")
+    cb.set_label(_time(p, r"gap $T_{\mathrm{HJI}} - V_{\mathrm{synthesis}}$ (extrapolated)"))
+    z = np.abs(gap) / error
+    ax.contour(X, Y, z, levels=[1.0], colors="0.35", linewidths=0.8, linestyles="--")
+    ax.contour(X, Y, z, levels=[3.0], colors="k", linewidths=1.0)
+    _draw_partition(ax, p, speed, "tab:green", f"P({speed:g})", y_s)
+    ax.plot([], [], color="0.35", ls="--", lw=0.8, label="gap = 1 error bar")
+    ax.plot([], [], color="k", lw=1.0, label="gap = 3 error bars")
+    th = np.linspace(0, np.pi / 2, 100)
+    ax.fill(np.r_[0, p.l * np.sin(th)], np.r_[0, p.l * np.cos(th)], color="0.85")
+    ax.fill([], [], color="0.85", label="capture disc")
+    ax.plot([], [], color="tab:green", lw=3, label="UP, US (thick)")
+    ax.plot([], [], color="tab:green", lw=1.8, ls="--", label="BS (dashed)")
+    ax.set_xlim(0, x_s)
+    ax.set_ylim(0, y_s)
+    ax.set_aspect("equal")
+    ax.set_xlabel(_length("x", p))
+    ax.set_ylabel(_length("y", p, "(heading)"))
+    _legend_right(fig, ax)
+    ax.set_title(f"HJI value minus the paper's synthesis, $V_e = {speed:g}$")
+    return fig
+
+
+def hji_controls_figure(p: GameParameters, study: HjiFields) -> Figure:
+    """Quadrant I: the pursuer's controls read from the HJI gradient (finest grid of ``study``) over the partition of Table 1."""
+    speed, field = study.speed, study.fields[-1]
+    X, Y, x_s, y_s = _hji_box(p, speed, n=241)
+    u1, u2 = field.pursuer_controls(X, Y)
+    code = np.full(X.shape, np.nan)
+    code[(u1 > 0) & (u2 > 0)] = 0
+    code[u1 > u2] = 1
+    code[u1 < u2] = 2
+    code[(u1 < 0) & (u2 < 0)] = 3
+    code[np.hypot(X, Y) <= p.l] = np.nan
+    colors = ["#9ecae1", "#fdae6b", "#a1d99b", "#bcbddc"]
+    names = ["straight", "rotate cw (toward +x)", "rotate ccw", "backward"]
+    fig, ax = _square(height=min(0.8 + 3.6 * y_s / x_s, 6.0))
+    ax.pcolormesh(X, Y, code, cmap=ListedColormap(colors), vmin=-0.5, vmax=3.5, shading="auto", rasterized=True)
+    _draw_partition(ax, p, speed, "k", "Table 1", y_s)
+    fig.legend(handles=[Patch(color=c, label=n) for c, n in zip(colors, names)] +
+               [plt.Line2D([], [], color="k", label="Table 1: UP, TS, BS (dashed), US")], loc="outside right upper")
+    ax.set_xlim(0, x_s)
+    ax.set_ylim(0, y_s)
+    ax.set_aspect("equal")
+    ax.set_xlabel(_length("x", p))
+    ax.set_ylabel(_length("y", p, "(heading)"))
+    ax.set_title(f"Pursuer controls from the HJI gradient, $h = {field.spec.h:g}$, $V_e = {speed:g}$")
+    return fig
+
+
+def value_bounds_axis_figure(p: GameParameters, data: AxisBounds) -> Figure:
+    """Along the y-axis, both speeds: the lower bound, the HJI value with its error bar, the upper bound and the
+    synthesis against ``y`` (``data.rows``: the evidence records of ``value-bounds`` with ``x == 0``)."""
+    rows = data.rows
+    speeds = sorted({r["speed"] for r in rows}, reverse=True)
+    fig, axes = plt.subplots(1, len(speeds), figsize=(WIDTH, 3.9), squeeze=False, layout="constrained")
+    for ax, sp_ in zip(axes[0], speeds):
+        rr = sorted((r for r in rows if r["speed"] == sp_), key=lambda r: r["y"])
+        yv = np.array([r["y"] for r in rr])
+        get = lambda k: np.array([np.nan if r[k] is None else r[k] for r in rr], float)
+        ax.plot(yv, get("synthesis"), "k-", lw=1.2, label="synthesis (paper)")
+        ax.plot(yv, get("lower"), "v-", color="tab:blue", ms=4, label="lower: best straight line")
+        ax.plot(yv, get("upper"), "^-", color="tab:red", ms=4, label="upper: HJI pursuer vs worst evader found")
+        ax.errorbar(yv, get("hji"), yerr=get("hji_error"), fmt="o", color="tab:green", ms=3, capsize=2,
+                    label="HJI (extrapolated)")
+        ax.axvline(p.l * p.Vp_max / sp_, color="0.5", ls=":", lw=1)
+        ax.text(p.l * p.Vp_max / sp_, ax.get_ylim()[1], " $y_c$", va="top", fontsize=8, color="0.4")
+        ax.set_xlabel(_length("y", p, "on the axis ($x = 0$)"))
+        ax.set_ylabel(_time(p))
+        ax.set_title(f"$V_e = {sp_:g}$")
+    _legend_below(fig, axes[0][0], ncols=2)
+    return fig
