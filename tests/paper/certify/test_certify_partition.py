@@ -6,6 +6,7 @@ import pytest
 import sympy as sp
 
 from derivations.paths import barrier
+from verify.paper.certify import inclusion as I
 from verify.paper.certify import partition as P
 from verify.paper.game.partition import Partition, Region
 from verify.paper.params import DEFAULTS, GameParameters
@@ -27,7 +28,7 @@ def test_polar_description_is_proven_at_the_defaults():
 
 
 def test_every_identity_is_proven_symbolically():
-    assert all(P.polar_identities().values()) and all(P.inclusion_identities().values())
+    assert all(P.polar_identities().values()) and all(I.inclusion_identities().values())
 
 
 def test_arb_region_is_classify_in_exact_arithmetic():
@@ -70,7 +71,7 @@ def test_a_moved_barrier_end_is_never_proven():
 def test_an_exhausted_budget_is_undecided():
     c = P.polar_description_certificate(DEFAULTS, root_test=False, max_boxes=0)
     assert not c["proven"] and c["verdict"] == "undecided" and "budget" in c["reason"]
-    c = P.inclusion_range_certificate(DEFAULTS, "0.09", max_boxes=0)
+    c = I.inclusion_range_certificate(DEFAULTS, "0.09", max_boxes=0)
     assert not c["proven"] and c["verdict"] == "undecided" and "budget" in c["reason"]
 
 
@@ -90,15 +91,15 @@ def test_polar_description_over_a_box_and_a_box_past_the_closing_boundary():
 
 # ----- Lemma 1 -------------------------------------------------------------------------------------------------
 def test_lemma_1_is_proven_for_every_pair_of_the_range():
-    c = P.inclusion_range_certificate(DEFAULTS, "0.09")
+    c = I.inclusion_range_certificate(DEFAULTS, "0.09")
     assert c["proven"] and c["verdict"] == "proven" and c["domain"]["Ve"] == ["9/100", "3/5"]
     assert all(v["verdict"] is True for v in c["certificates"].values())
-    assert P.inclusion_certificate(DEFAULTS, 0.5, 0.3)["proven"]
+    assert I.inclusion_certificate(DEFAULTS, 0.5, 0.3)["proven"]
 
 
 def test_a_reversed_pair_and_a_shrunken_region_are_refuted():
     for V, V2, k in ((0.3, 0.5, 1), (0.5, 0.45, Fraction(9, 10))):
-        c = P.inclusion_certificate(DEFAULTS, V, V2, shrink=k)
+        c = I.inclusion_certificate(DEFAULTS, V, V2, shrink=k)
         assert not c["proven"] and c["verdict"] == "refuted"
         x, y = Fraction(c["witness"]["x"]), Fraction(c["witness"]["y"])
         assert _classify(DEFAULTS, x, y, V) == Region.REGION_I
@@ -107,9 +108,9 @@ def test_a_reversed_pair_and_a_shrunken_region_are_refuted():
 
 def test_lemma_1_over_a_parameter_box():
     rv, rd = P.parameter_box(DEFAULTS, Fraction(1, 20))
-    c = P.inclusion_box_certificate(rv, rd, "0.15")
+    c = I.inclusion_box_certificate(rv, rd, "0.15")
     assert c["proven"] and c["kind"] == "parameter-box"
-    c = P.inclusion_box_certificate(("0.75", "0.8"), ("0.9", "1.0"), "0.15")
+    c = I.inclusion_box_certificate(("0.75", "0.8"), ("0.9", "1.0"), "0.15")
     assert not c["proven"] and "closes" in c["reason"]
 
 

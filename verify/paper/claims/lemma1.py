@@ -2,7 +2,7 @@
 (Fig. 4) (issue 3).
 
 ``lemma-1``: ``R_S(V) in R_S(V')`` for ``V' < V``, sampled at speed pairs with the power of the inclusion, certified
-in Arb for every speed pair (:mod:`verify.paper.certify.partition`) and held against the OCP. ``remark-2``: the
+in Arb for every speed pair (:mod:`verify.paper.certify.inclusion`) and held against the OCP. ``remark-2``: the
 regions of ``P(Ve_max)`` and ``P(Ve)`` and the strategies the text names for them.
 """
 from __future__ import annotations
@@ -15,8 +15,8 @@ import sympy as sp
 
 from derivations.symbols import b as b_sym, rho_v as rv_sym, s as s_sym
 from derivations.paths import transition_surface
-from verify.paper.certify.partition import (BOX_WIDTH, as_record, inclusion_box_certificate, inclusion_range_certificate,
-                                            parameter_box)
+from verify.paper.certify.inclusion import inclusion_box_certificate, inclusion_range_certificate
+from verify.paper.certify.partition import BOX_WIDTH, as_record, parameter_box
 from verify.paper.game import (Partition, Region, SingularSurfaces)
 from verify.paper.game.partition import Perturbation, table1_controls
 from verify.paper.ocp import solve_batch
