@@ -29,10 +29,25 @@ from verify.paper.params import GameParameters
 
 __all__ = ["PursuerSolution", "structured_min_time", "general_min_time", "EvaderOptimum", "evader_optimum",
            "capture_time_closed_form", "straight_times", "solve_state", "solve_batch", "best_reply_scan",
-           "best_straight_line", "reply_by_turn_sense", "is_turn_tie", "TURN_TIE_TOL"]
+           "best_straight_line", "reply_by_turn_sense", "is_turn_tie", "TURN_TIE_TOL", "lower_bound",
+           "classify_bound", "BOUND_RTOL", "BOUND_MEANING"]
 
 #: two rotation senses whose replies differ by at most this (relative) are tied (the solves are accurate to ~1e-8)
 TURN_TIE_TOL = 1e-6
+
+#: a line bound ``L`` and the synthesis' ``V`` are told apart beyond ``BOUND_RTOL (1 + V)`` (see :func:`classify_bound`)
+BOUND_RTOL = 1e-5
+
+#: what each class of :func:`classify_bound` says about the synthesis' V, the paper's value
+BOUND_MEANING = {
+    "above": ("the evader's committed line forces a capture later than V against the pursuer's best reply: the value is "
+              "at least L > V, so V is not the value (counts against the synthesis)"),
+    "within": ("the evader's best line forces V (to the tolerance): the value is at least V, so V is attained from below "
+               "(a lower-bound match; that the pursuer can also hold the evader to V is not tested by this method)"),
+    "below": ("consistent, not confirmed: the evader's best committed line forces less than V, so the line is not the "
+              "evader's optimal play there and this method bounds the value neither at V nor above it"),
+    "undecided": "no finite bound (no reply found) or no synthesis value: neither confirms nor refutes",
+}
 
 #: "expand": the MX graph as SX, whose derivatives evaluate ~10x faster (a general solve 110 -> 50 ms; same optima)
 _IPOPT = {"expand": True, "ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
@@ -518,3 +533,28 @@ def best_straight_line(params: GameParameters, x0: float, y0: float, speed: floa
     a_best = float(res.x)
     v_best, v_grid = reply(a_best), reply(float(grid[k]))
     return (v_best, a_best) if v_best >= v_grid else (v_grid, float(grid[k]))
+
+
+# ----- an OCP row read as a bound on the value -------------------------------------------------------------------
+def lower_bound(row: dict) -> float:
+    """The evader's line bound at one solved state: the smaller of the rotate-then-straight reply and the converged
+    unstructured reply (both are pursuer plays against the same committed line; the value is at least the best reply)."""
+    L = float(row["ocp_value"])
+    g = row.get("general_T")
+    if row.get("general_converged") and g is not None and math.isfinite(g):
+        L = min(L, float(g))
+    return L
+
+
+def classify_bound(L: float, V: float, rtol: float = BOUND_RTOL) -> str:
+    """Compare a lower bound ``L`` on the game value (the evader's best committed straight line against the pursuer's
+    best reply, Sec. 4.4's adjoint: the evader's optimal motion is a straight line) with the synthesis' ``V``.
+
+    Returns ``"above"`` (``L > V + tol``: V is not the value), ``"within"`` (``|L - V| <= tol``: the line forces V),
+    ``"below"`` (``L < V - tol``: consistent with V, not a confirmation) or ``"undecided"`` (a side not finite), with
+    ``tol = rtol (1 + |V|)`` (:data:`BOUND_MEANING`). A bound below the synthesis never counts against it.
+    """
+    if not (math.isfinite(L) and math.isfinite(V)):
+        return "undecided"
+    tol = rtol * (1 + abs(V))
+    return "above" if L > V + tol else "below" if L < V - tol else "within"

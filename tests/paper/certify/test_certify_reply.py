@@ -201,7 +201,7 @@ def test_region3_value_is_enclosed_and_a_too_small_box_does_not_decide():
 def test_a_broken_solver_claiming_a_later_capture_is_not_certified(monkeypatch):
     """universal-surface with a solver that reports radial flight as forcing V + 0.05: the float method refutes, the
     rigorous witness does not (against radial flight the true bound is V), so the refutation is not called rigorous."""
-    import verify.paper.claims.optimal_control as oc
+    import verify.paper.claims.singular_surfaces as oc
     from verify.core import REGISTRY, Context, Status
 
     def inflated(params, states, speed, jobs=2, **kw):
@@ -316,7 +316,7 @@ def test_later_capture_certificate_of_partition_ocp_corrected():
 
 
 def test_line_beats_radial_certificate_of_universal_surface_corrected():
-    import verify.paper.claims.optimal_control as oc
+    import verify.paper.claims.singular_surfaces as oc
     from verify.core import Context, Outcome, Status
     ctx = Context(params=P, quick=True, jobs=1)
     rows = [{"y": 2.5, "y_over_y_c": 1.5, "lower_bound": US_L, "bound": "above"},

@@ -6,6 +6,7 @@ import pytest
 
 import verify.paper.claims  # noqa: F401  (registers the checks)
 from verify.paper.claims import optimal_control as oc
+from verify.paper.claims import singular_surfaces
 from verify.paper.params import DEFAULTS
 from verify.core import REGISTRY, Context, Status
 
@@ -177,7 +178,7 @@ def test_universal_surface_corrected_fails_when_no_line_beats_radial_flight(monk
     def radial_only(params, states, speed, jobs=2, **kw):
         return [{"x": x, "y": y, "value": (abs(y) - p.l) / (p.Vp_max - p.Ve_max), "alpha": 0.0, "action": "straight",
                  "general_T": math.inf, "general_converged": False} for x, y in states]
-    monkeypatch.setattr(oc, "solve_batch", radial_only)
+    monkeypatch.setattr(singular_surfaces, "solve_batch", radial_only)
     out = REGISTRY["universal-surface-corrected"].check(Context(params=p, quick=True, jobs=1))
     m = _methods(out)
     assert m["radial-reply"].status is Status.VERIFIED
@@ -191,7 +192,7 @@ def test_universal_surface_below_the_printed_value_is_undecided(monkeypatch):
     def radial_only(params, states, speed, jobs=2, **kw):
         return [{"x": x, "y": y, "value": (abs(y) - p.l) / (p.Vp_max - p.Ve_max) - 0.01, "alpha": 0.0,
                  "action": "straight", "general_converged": False} for x, y in states]
-    monkeypatch.setattr(oc, "solve_batch", radial_only)
+    monkeypatch.setattr(singular_surfaces, "solve_batch", radial_only)
     out = REGISTRY["universal-surface"].check(Context(params=p, quick=True, jobs=1))
     assert _methods(out)["evader-optimality-ocp"].status is Status.FAILED and not out.errata
 
