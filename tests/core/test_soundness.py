@@ -92,7 +92,7 @@ def test_jobs_is_bounded(jobs, capsys):
 def test_jobs_reaches_the_checks(monkeypatch, tmp_path):
     """Defect 9: --jobs 1 still forked 2 workers inside checks (solve_batch(..., jobs=2))."""
     seen = {}
-    import verify.paper.claims.section5 as s5
+    import verify.paper.claims.proposition1 as s5
 
     def spy(p, states, speed, jobs=2, **kw):
         seen["jobs"] = jobs

@@ -1,7 +1,7 @@
 """Proposition 1's lower-bound rule, its corrected claim's decisions, and Theorem 2's conclusion (synthetic rows)."""
 import verify.paper.claims  # noqa: F401  (registers the claims and their checks)
 from verify.paper.claims.cycle import conclusion_verdict
-from verify.paper.claims.section5 import LINE_TOL, bracket_verdicts, line_bound_verdict
+from verify.paper.claims.proposition1 import LINE_TOL, bracket_verdicts, line_bound_verdict
 from verify.core import REGISTRY as R
 from verify.core import Status
 
