@@ -18,6 +18,9 @@ import numpy as np
 from verify.core.io import ROOT, environment, write_json_atomic
 from verify.core.timing import measure
 
+# Each benchmark imports what it measures inside its own function (lazy on purpose: ``--only WORD`` loads only the
+# subjects it runs, CasADi, JAX and the Arb prover among them).
+
 __all__ = ["Benchmark", "measure", "BENCHMARKS", "main"]
 
 

@@ -24,7 +24,9 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
+from verify.core.procs import fork_pool
 from verify.paper.params import GameParameters
 
 __all__ = ["PursuerSolution", "structured_min_time", "general_min_time", "EvaderOptimum", "evader_optimum",
@@ -109,7 +111,7 @@ def capture_time_closed_form(params: GameParameters, x0, y0, alpha, speed, t1: f
 
 @lru_cache(maxsize=8)
 def _structured_solver(l: float, b: float, Vp: float):
-    import casadi as ca
+    import casadi as ca   # lazy: CasADi loads in seconds, and only the solves need it
     opti = ca.Opti()
     t1, t2 = opti.variable(), opti.variable()
     p = opti.parameter(6)  # x0, y0, ex, ey (evader velocity), rot, drive
@@ -126,7 +128,6 @@ def _structured_solver(l: float, b: float, Vp: float):
 
 def _refine_closed_form(params, x0, y0, alpha, speed, grid, k, rot, drive, ipopt_status):
     """Bounded 1-D minimization of ``t1 + straight time(t1)`` around grid point ``k``: ``(t1, t2, ok, status)``."""
-    from scipy.optimize import minimize_scalar
     f = lambda t: t + capture_time_closed_form(params, x0, y0, alpha, speed, t, rot, drive)
     lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
     res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
@@ -181,7 +182,7 @@ def structured_min_time(params: GameParameters, x0: float, y0: float, alpha: flo
 def _general_solver(l: float, b: float, Vp: float, N: int, expand: bool = True):
     """The multiple-shooting NLP, built once per ``(l, b, Vp, N)``; ``expand=False`` keeps the MX graph (the
     baseline of ``make bench``)."""
-    import casadi as ca
+    import casadi as ca   # lazy: CasADi loads in seconds, and only the solves need it
     opti = ca.Opti()
     Xs = opti.variable(3, N + 1)   # px, py, theta
     U = opti.variable(2, N)
@@ -324,7 +325,6 @@ class EvaderOptimum:
 
 def evader_optimum(params: GameParameters, x0: float, y0: float, speed: float, n_scan: int = 72) -> EvaderOptimum:
     """Maximize the structured minimum time over ``alpha``: a scan, then a bounded refinement around the best."""
-    from scipy.optimize import minimize_scalar
     if math.hypot(x0, y0) <= params.l:
         return EvaderOptimum(0.0, 0.0, structured_min_time(params, x0, y0, 0.0, speed), 0)
     f = lambda a: structured_min_time(params, x0, y0, a, speed).T
@@ -423,7 +423,6 @@ def solve_batch(params: GameParameters, states, speed: float, jobs: int = 2, n_s
     """
     if outer not in ("scan", "ipopt"):
         raise ValueError(f"outer must be 'scan' or 'ipopt', not {outer!r}")
-    from verify.core.procs import fork_pool
     pd = {"l": params.l, "b": params.b, "Vp_max": params.Vp_max, "Ve_max": params.Ve_max, "Ve": params.Ve,
           "q1": tuple(params.q1)}
     work = [(pd, float(x), float(y), float(speed), n_scan, general, outer) for x, y in states]
@@ -464,7 +463,6 @@ def _best_reply(params: GameParameters, x0: float, y0: float, alpha: float, spee
                 combos=_COMBOS) -> float:
     """``min`` over the grid ``t1`` and the (turn, drive) pairs ``combos`` of ``t1 + straight time``, each pair refined
     by a bounded search around its best grid point."""
-    from scipy.optimize import minimize_scalar
     best = math.inf
     for rot, drive in combos:
         vals = t1 + straight_times(params, x0, y0, alpha, speed, t1, rot, drive)
@@ -515,7 +513,6 @@ def best_straight_line(params: GameParameters, x0: float, y0: float, speed: floa
     (``n_t1`` points), then a bounded search in ``alpha`` around the best heading with the reply refined in
     ``t1`` on the closed form. Returns ``(value, alpha)``; ``alpha`` clockwise from the initial heading.
     """
-    from scipy.optimize import minimize_scalar
     if math.hypot(x0, y0) <= params.l:
         return 0.0, 0.0
     t_hi = math.pi * params.b / params.Vp_max

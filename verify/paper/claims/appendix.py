@@ -12,18 +12,21 @@ from derivations.compare import compare
 from derivations.paths import QUADRANTS, barrier, retro_path, switching, transition_surface
 from derivations.quartic import eliminate_s, polar
 from derivations.symbols import factor_radicands, RHO_V_OF_W, SQRT_1_MINUS_RHO_V2_OF_W, Ve, Vp, b, l, phi, r, rho_d, rho_v, s, tau
-from verify.core import Context, Outcome, Status, check, key_figure
+from derivations.paths import _Cn, _Sn  # (|sin s|, |cos s| of the quadrant case split)
+from verify.paper.certify.lemma10 import lemma10_witness, sign_test_wedge, theorem5_witness
+from verify.paper.certify.partition import as_record, polar_description_certificate
 from verify.paper.certify.ts_method import ts_certificate_method
 from verify.paper.game import Partition
-from verify.paper.game.sampling import polar_samples
-from verify.paper.game.surfaces import quartic_positive_roots, quartic_value
 from verify.paper.game.phase import barrier_phase_diagram
+from verify.paper.game.sampling import polar_samples
+from verify.paper.game.surfaces import quartic_positive_roots, quartic_value, smallest_positive_root
 from verify.paper.game.theorem5 import extra_root_wedge, quartic_sign_is_reliable, theorem5_law
-from verify.paper.claims._power import smallest_detected
+from verify.prover.record import add_certificate, certificate_record
+from verify.core import Context, Outcome, Status, check, key_figure
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
-
-from derivations.paths import _Cn, _Sn  # noqa: E402  (|sin s|, |cos s| of the quadrant case split)
+from verify.paper.claims._power import smallest_detected
 from verify.paper.claims._spec import APPA, CORRECTED, claim
+
 _Q1 = {s: (0.05, 1.5)}  # sample s inside quadrant I for numeric witnesses
 
 
@@ -421,7 +424,6 @@ def lemma_10(ctx: Context) -> Outcome:
         sign_property_outcome(out, ctx)
         out.errata = [_with_uses_analysis(e) if e.kind == "hypothesis" and e.location == "Lemma 10" else e
                       for e in out.errata]
-        from verify.paper.certify.lemma10 import lemma10_witness
         _witness_method(out, ctx, out.evidence["sign_property"].get("counterexamples", []), lemma10_witness,
                         "Lemma 10 as printed (F > 0 => R_R)")
     out.derive(r"\mathrm{Res}", tex(sp.factor(E.resultant)))
@@ -453,7 +455,6 @@ claim("theorem-5", "State-feedback controls of [17]", "Theorem 5",
 @check("theorem-5")
 def theorem_5(ctx: Context) -> Outcome:
     """Theorem 5's state-feedback controls against the geometric partition, on a dense grid."""
-    from verify.paper.certify.lemma10 import theorem5_witness
     out = Outcome()
     theorem5_outcome(out, ctx)
     _witness_method(out, ctx, [w for w in out.evidence.get("counterexamples", [])
@@ -472,7 +473,6 @@ def _witness_method(out: Outcome, ctx: Context, candidates: list, evaluate, what
     refuted (a rigorous counterexample) when every enclosure excludes its threshold, failed (undecided) when each
     tried has an enclosure that straddles or a condition that does not hold; skipped when there is no candidate.
     """
-    from verify.prover.record import add_certificate, certificate_record
     if not candidates:
         out.method("arb-witness", Status.SKIPPED, f"no sampled counterexample of {what} to re-evaluate")
         return
@@ -585,7 +585,6 @@ def _theorem5_corrected_law(surfaces, x, y, radius=None):
     :func:`verify.paper.game.surfaces.smallest_positive_root`); (1b), (1c), (2b) are as printed.
     Returns ``(rotate, straight)`` boolean arrays.
     """
-    from verify.paper.game.surfaces import smallest_positive_root
     radius = smallest_positive_root if radius is None else radius
     r, ph = np.hypot(x, y), np.arctan2(x, y)
     pts, B = surfaces.phi_TS, surfaces.usable_part_angle
@@ -606,7 +605,6 @@ def _law_against_partition(ctx: Context, law) -> dict:
     ``r_phi = min R_phi``, where the root's own rounding (about 1e-14 relative, 60 digits where roots cluster) could flip
     the root test.
     """
-    from verify.paper.game.surfaces import smallest_positive_root
     S, x, y, c, r, ph = _dense_samples(ctx)
     rotate, straight = law(S, x, y)
     wedge = (0 < ph) & (ph < S.phi_TS)
@@ -665,8 +663,6 @@ claim("theorem-5-corrected", "State-feedback controls of [17] with the root test
 @check("theorem-5-corrected")
 def theorem_5_corrected(ctx: Context) -> Outcome:
     """Theorem 5 with the root test on ``(0, phi_TS)``, and exactly where the printed sign test is right."""
-    from verify.paper.certify.lemma10 import sign_test_wedge
-    from verify.paper.game.surfaces import quartic_value
     out = Outcome()
     cmp = _decide_corrected_law(out, ctx)
     # the exact wedge where F_phi has more than one positive root, hence where (2a)'s sign test can differ
@@ -730,8 +726,6 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
                f"phi* <= phi < phi_TS the printed sign test gives the root test's control in {agree_above}")
     cert, st, detail = ts_certificate_method(out, ctx.params, method="min-root-is-TS-certificate")
     out.method("min-root-is-TS-certificate", st, detail)
-    from verify.paper.certify.partition import as_record, polar_description_certificate
-    from verify.prover.record import add_certificate
     pc = polar_description_certificate(ctx.params, root_test=False)   # r_phi = r_TS is min-root-is-TS-certificate's
     add_certificate(out.evidence, as_record(pc, "polar-description-certificate"))
     out.method("polar-description-certificate",

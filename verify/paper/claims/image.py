@@ -12,13 +12,20 @@ from derivations.camera import k_neg, k_pos, projection, radial_map, xi_unit
 from derivations.compare import compare
 from derivations.paths import barrier
 from derivations.quartic import eliminate_s, polar
-from derivations.symbols import Ve, Vp, b, d, d_fv, l, phi, psi, r, xi, z0
-from verify.paper.figures import radial_map_figure
-from verify.core import Context, Outcome, Status, check, key_figure
+from derivations.symbols import Ve, Vp, b, d, d_fv, l, phi, psi, r, rho_d, rho_v, xi, z0
+from verify.paper.certify import R_RANGE, lemma3_certificate, observation_6_2_certificate, observation_6_2_sos
+from verify.paper.certify.lemma10 import sign_test_wedge, ts_segment_box_certificate
+from verify.paper.certify.paper import observation_6_2_box_certificate
+from verify.paper.certify.partition import BOX_WIDTH, parameter_box
 from verify.paper.certify.ts_method import ts_certificate_method
+from verify.paper.figures import fig10_roots_figure, radial_map_figure
 from verify.paper.game import Partition
 from verify.paper.game.surfaces import quartic_positive_roots
 from verify.paper.game.theorem5 import curve_parameter
+from verify.paper.image.mirrors import HyperbolicMirror, ParabolicMirror
+from verify.paper.image.projection import UnifiedCamera
+from verify.prover.record import add_certificate, certificate_record
+from verify.core import Context, Outcome, Status, check, key_figure
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
 from verify.paper.claims._spec import SEC6, claim
 
@@ -73,11 +80,7 @@ def proposition_3(ctx: Context) -> Outcome:
 
     def _ray_traced_method(out: Outcome, ctx: Context) -> None:
         """Numerical method of Proposition 3: the formula r_bar = g(r), phi_bar = phi against ray-traced mirrors (one fitted scale each)."""
-        import numpy as np
 
-        from verify.paper.image.mirrors import HyperbolicMirror, ParabolicMirror
-        from verify.paper.image.projection import UnifiedCamera
-        from verify.core import Status
         rng = np.random.default_rng(ctx.seed)
         n = ctx.samples(3000, 400)
         cases, worst_r, worst_phi = [], 0.0, 0.0
@@ -178,8 +181,6 @@ def lemma_3(ctx: Context) -> Outcome:
                                   kind_if_different="typo", claim="theorem-3", domain=_CAM,
                                   detail="Theorem 3 restates 'the function in Lemma 3' with the radicand swallowing -z0: "
                                          "sqrt(r^2 + z0^2 - z0) for sqrt(r^2 + z0^2) - z0")], key="misprints")
-    from verify.paper.certify import R_RANGE, lemma3_certificate
-    from verify.core import Status
     full_r = ctx.pick(("0", "4"), quick=("0", "1"), thorough=R_RANGE)   # route 1 always covers R_RANGE
     lc = lemma3_certificate(R_RANGE, full_r_range=full_r)
     out.evidence["arb_certificate"] = lc
@@ -211,8 +212,6 @@ def _lemma3_records(out: Outcome, lc: dict, R) -> None:
     ``g`` and ``dg/dr`` are functions of ``(r, xi, psi, z0)`` only (their free symbols, checked here): no game
     parameter enters, so each mirror-box certificate holds for every ``(rho_v, rho_d)``.
     """
-    from verify.prover.record import add_certificate, certificate_record
-    from derivations.symbols import Ve, Vp, b, l, rho_d, rho_v
     verdict = "proven" if lc["proven"] else ("refuted" if lc["refuted"] else "undecided")
     dom = lc["domain"]
     for fam in ("parabolic", "hyperbolic"):
@@ -285,8 +284,6 @@ def observation_6_2(ctx: Context) -> Outcome:
     }
     facts_method(out, "sympy-degree", facts, "part (1): degree four")
     roots_outcome(out, ctx, lemma4=False)
-    from verify.paper.certify import observation_6_2_certificate
-    from verify.core import Status
     oc = observation_6_2_certificate(p)
     out.evidence["arb_certificate_2d"] = oc
     oce = oc.get("certificate", {})
@@ -299,7 +296,6 @@ def observation_6_2(ctx: Context) -> Outcome:
                 "So for every phi in [0, phi_TS] (both ends included) F_phi has no root in [0, l]: every positive root exceeds l. "
                 "The endpoints need no separate argument: F(0, phi) = -l^2 b^2 and F(r, 0) = -b^2 (l - rho_v r)^2 < 0 for r <= l.")
                if "certificate" in oc else f"not attempted: {oc.get('reason')}")
-    from verify.paper.certify import observation_6_2_sos
     so = observation_6_2_sos(p)
     out.evidence["sos_certificate_2d"] = so
     # an optional second route: without a certificate at this degree it is inconclusive, not a failure of the claim
@@ -320,15 +316,12 @@ def observation_6_2(ctx: Context) -> Outcome:
 
 def _parameter_box(ctx: Context) -> tuple[tuple, tuple]:
     """The ``(rho_v, rho_d)`` box around the run's parameters, exactly (one home: ``verify.paper.certify.partition``)."""
-    from verify.paper.certify.partition import BOX_WIDTH, parameter_box
     return parameter_box(ctx.params, ctx.pick(BOX_WIDTH["default"], quick=BOX_WIDTH["quick"], thorough=BOX_WIDTH["thorough"]))
 
 
 def _box_method(out: Outcome, name: str, cert: dict):
     """Record a parameter-box certificate's record; return ``(status, detail)`` of its method (certified, or skipped
     "not proven over the box: ...") for the caller to report under the literal ``name``."""
-    from verify.prover.record import add_certificate, certificate_record
-    from verify.core import Status
     verdict = "proven" if cert["proven"] else ("refuted" if cert.get("refuted") else "undecided")
     box = cert.get("box") or {}
     add_certificate(out.evidence, certificate_record(name, "parameter-box", cert.get("statement") or "not set up", box, verdict,
@@ -347,9 +340,6 @@ def _box_method(out: Outcome, name: str, cert: dict):
 
 def _observation_6_2_certified_parts(out: Outcome, ctx: Context) -> None:
     """Observation 6.2 (2a)-(2c) by the TS certificate and by exact root counts, and (2d) over a parameter box."""
-    from verify.paper.certify.lemma10 import sign_test_wedge
-    from verify.paper.certify.paper import observation_6_2_box_certificate
-    from verify.core import Status
     cert, st, detail = ts_certificate_method(out, ctx.params, method="2a-2c-ts-certificate")
     out.method("2a-2c-ts-certificate", st,
                ("(2a) F vanishes identically on Eq. (9), so for every phi in (0, phi_TS) the TS point r_TS(phi) of the ray "
@@ -453,7 +443,6 @@ claim("lemma-4", "The smallest root lies on the TS", "Lemma 4, Fig. 10",
 @check("lemma-4")
 def lemma_4(ctx: Context) -> Outcome:
     """``r_phi = min R_phi`` lies on the TS: dense ``phi`` in ``(0, phi_TS)``, the TS certificate, and over a parameter box."""
-    from verify.paper.certify.lemma10 import ts_segment_box_certificate
     out = Outcome()
     roots_outcome(out, ctx, lemma4=True)
     cert, st, detail = ts_certificate_method(out, ctx.params, method="ts-segment-arb-certificate")
@@ -464,7 +453,6 @@ def lemma_4(ctx: Context) -> Outcome:
     out.method("ts-segment-parameter-box", *_box_method(
         out, "ts-segment-parameter-box",
         ts_segment_box_certificate(rv_b, rd_b, max_boxes=ctx.pick(8_000, quick=3_000, thorough=100_000))))
-    from verify.paper.figures import fig10_roots_figure
     out.figures.append(ctx.save_figure(fig10_roots_figure(ctx.params), "fig10_roots",
                                             caption="Fig. 10 and Observation 6.2: the TS, the zero set of the quartic (A.2), and the positive roots of F_phi on two rays."))
     return out
