@@ -18,6 +18,9 @@ import numpy as np
 from verify.core.io import ROOT, environment, write_json_atomic
 from verify.core.timing import measure
 
+# Each benchmark imports what it measures inside its own function (lazy on purpose: ``--only WORD`` loads only the
+# subjects it runs, CasADi, JAX and the Arb prover among them).
+
 __all__ = ["Benchmark", "measure", "BENCHMARKS", "main"]
 
 
@@ -296,7 +299,8 @@ def bench_reply_bound() -> Benchmark:
     its natural interval extension only, bisecting the widest coordinate. Both must prove it.
     """
     from flint import fmpq
-    from verify.paper.certify.reply import SLACK, dyadic_floor, exact_direction, line_capture_lower_bound
+    from verify.paper.certify.reply import exact_direction, line_capture_lower_bound
+    from verify.paper.certify.reply_methods import SLACK, dyadic_floor
     from verify.paper.params import DEFAULTS as p
     alpha, L = math.radians(-17.111532598378197), 3.8462293077678766   # universal-surface's OCP line and bound
     t_max = dyadic_floor(L - float(SLACK) * (1 + L), 40)
@@ -377,7 +381,7 @@ def bench_outer_scan() -> Benchmark:
 def bench_batched_matches() -> list[Benchmark]:
     """Several pursuer/evader groups in one lockstep batch against one call per group: the exact simulator
     (Gamma_P and two straight lines, as in ``theorem-4``) and the sampled loop (as in ``value-bounds``)."""
-    from verify.paper.claims.section5 import polar_grid
+    from verify.paper.game.sampling import polar_grid
     from verify.paper.game.sampled import play_sampled, play_sampled_matches, reduced_evader, straight_evader
     from verify.paper.game.simulate import Match, simulate, simulate_matches
     from verify.paper.game.strategies import BandedPartitionStrategy, ConstantSpeed, EvaderStrategy, PartitionStrategy, StraightLineEvader

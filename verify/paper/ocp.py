@@ -24,12 +24,32 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
+from verify.core.procs import fork_pool
 from verify.paper.params import GameParameters
 
 __all__ = ["PursuerSolution", "structured_min_time", "general_min_time", "EvaderOptimum", "evader_optimum",
            "capture_time_closed_form", "straight_times", "solve_state", "solve_batch", "best_reply_scan",
-           "best_straight_line", "reply_by_turn_sense", "is_turn_tie"]
+           "best_straight_line", "reply_by_turn_sense", "is_turn_tie", "TURN_TIE_TOL", "lower_bound",
+           "classify_bound", "BOUND_RTOL", "BOUND_MEANING"]
+
+#: two rotation senses whose replies differ by at most this (relative) are tied (the solves are accurate to ~1e-8)
+TURN_TIE_TOL = 1e-6
+
+#: a line bound ``L`` and the synthesis' ``V`` are told apart beyond ``BOUND_RTOL (1 + V)`` (see :func:`classify_bound`)
+BOUND_RTOL = 1e-5
+
+#: what each class of :func:`classify_bound` says about the synthesis' V, the paper's value
+BOUND_MEANING = {
+    "above": ("the evader's committed line forces a capture later than V against the pursuer's best reply: the value is "
+              "at least L > V, so V is not the value (counts against the synthesis)"),
+    "within": ("the evader's best line forces V (to the tolerance): the value is at least V, so V is attained from below "
+               "(a lower-bound match; that the pursuer can also hold the evader to V is not tested by this method)"),
+    "below": ("consistent, not confirmed: the evader's best committed line forces less than V, so the line is not the "
+              "evader's optimal play there and this method bounds the value neither at V nor above it"),
+    "undecided": "no finite bound (no reply found) or no synthesis value: neither confirms nor refutes",
+}
 
 #: "expand": the MX graph as SX, whose derivatives evaluate ~10x faster (a general solve 110 -> 50 ms; same optima)
 _IPOPT = {"expand": True, "ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
@@ -91,7 +111,7 @@ def capture_time_closed_form(params: GameParameters, x0, y0, alpha, speed, t1: f
 
 @lru_cache(maxsize=8)
 def _structured_solver(l: float, b: float, Vp: float):
-    import casadi as ca
+    import casadi as ca   # lazy: CasADi loads in seconds, and only the solves need it
     opti = ca.Opti()
     t1, t2 = opti.variable(), opti.variable()
     p = opti.parameter(6)  # x0, y0, ex, ey (evader velocity), rot, drive
@@ -108,7 +128,6 @@ def _structured_solver(l: float, b: float, Vp: float):
 
 def _refine_closed_form(params, x0, y0, alpha, speed, grid, k, rot, drive, ipopt_status):
     """Bounded 1-D minimization of ``t1 + straight time(t1)`` around grid point ``k``: ``(t1, t2, ok, status)``."""
-    from scipy.optimize import minimize_scalar
     f = lambda t: t + capture_time_closed_form(params, x0, y0, alpha, speed, t, rot, drive)
     lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
     res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
@@ -163,7 +182,7 @@ def structured_min_time(params: GameParameters, x0: float, y0: float, alpha: flo
 def _general_solver(l: float, b: float, Vp: float, N: int, expand: bool = True):
     """The multiple-shooting NLP, built once per ``(l, b, Vp, N)``; ``expand=False`` keeps the MX graph (the
     baseline of ``make bench``)."""
-    import casadi as ca
+    import casadi as ca   # lazy: CasADi loads in seconds, and only the solves need it
     opti = ca.Opti()
     Xs = opti.variable(3, N + 1)   # px, py, theta
     U = opti.variable(2, N)
@@ -306,7 +325,6 @@ class EvaderOptimum:
 
 def evader_optimum(params: GameParameters, x0: float, y0: float, speed: float, n_scan: int = 72) -> EvaderOptimum:
     """Maximize the structured minimum time over ``alpha``: a scan, then a bounded refinement around the best."""
-    from scipy.optimize import minimize_scalar
     if math.hypot(x0, y0) <= params.l:
         return EvaderOptimum(0.0, 0.0, structured_min_time(params, x0, y0, 0.0, speed), 0)
     f = lambda a: structured_min_time(params, x0, y0, a, speed).T
@@ -405,7 +423,6 @@ def solve_batch(params: GameParameters, states, speed: float, jobs: int = 2, n_s
     """
     if outer not in ("scan", "ipopt"):
         raise ValueError(f"outer must be 'scan' or 'ipopt', not {outer!r}")
-    from verify.core.procs import fork_pool
     pd = {"l": params.l, "b": params.b, "Vp_max": params.Vp_max, "Ve_max": params.Ve_max, "Ve": params.Ve,
           "q1": tuple(params.q1)}
     work = [(pd, float(x), float(y), float(speed), n_scan, general, outer) for x, y in states]
@@ -446,7 +463,6 @@ def _best_reply(params: GameParameters, x0: float, y0: float, alpha: float, spee
                 combos=_COMBOS) -> float:
     """``min`` over the grid ``t1`` and the (turn, drive) pairs ``combos`` of ``t1 + straight time``, each pair refined
     by a bounded search around its best grid point."""
-    from scipy.optimize import minimize_scalar
     best = math.inf
     for rot, drive in combos:
         vals = t1 + straight_times(params, x0, y0, alpha, speed, t1, rot, drive)
@@ -497,7 +513,6 @@ def best_straight_line(params: GameParameters, x0: float, y0: float, speed: floa
     (``n_t1`` points), then a bounded search in ``alpha`` around the best heading with the reply refined in
     ``t1`` on the closed form. Returns ``(value, alpha)``; ``alpha`` clockwise from the initial heading.
     """
-    from scipy.optimize import minimize_scalar
     if math.hypot(x0, y0) <= params.l:
         return 0.0, 0.0
     t_hi = math.pi * params.b / params.Vp_max
@@ -515,3 +530,28 @@ def best_straight_line(params: GameParameters, x0: float, y0: float, speed: floa
     a_best = float(res.x)
     v_best, v_grid = reply(a_best), reply(float(grid[k]))
     return (v_best, a_best) if v_best >= v_grid else (v_grid, float(grid[k]))
+
+
+# ----- an OCP row read as a bound on the value -------------------------------------------------------------------
+def lower_bound(row: dict) -> float:
+    """The evader's line bound at one solved state: the smaller of the rotate-then-straight reply and the converged
+    unstructured reply (both are pursuer plays against the same committed line; the value is at least the best reply)."""
+    L = float(row["ocp_value"])
+    g = row.get("general_T")
+    if row.get("general_converged") and g is not None and math.isfinite(g):
+        L = min(L, float(g))
+    return L
+
+
+def classify_bound(L: float, V: float, rtol: float = BOUND_RTOL) -> str:
+    """Compare a lower bound ``L`` on the game value (the evader's best committed straight line against the pursuer's
+    best reply, Sec. 4.4's adjoint: the evader's optimal motion is a straight line) with the synthesis' ``V``.
+
+    Returns ``"above"`` (``L > V + tol``: V is not the value), ``"within"`` (``|L - V| <= tol``: the line forces V),
+    ``"below"`` (``L < V - tol``: consistent with V, not a confirmation) or ``"undecided"`` (a side not finite), with
+    ``tol = rtol (1 + |V|)`` (:data:`BOUND_MEANING`). A bound below the synthesis never counts against it.
+    """
+    if not (math.isfinite(L) and math.isfinite(V)):
+        return "undecided"
+    tol = rtol * (1 + abs(V))
+    return "above" if L > V + tol else "below" if L < V - tol else "within"

@@ -3,7 +3,7 @@ value elsewhere; the DS corner test; the optimal play beside the US; depth-depen
 import numpy as np
 import pytest
 
-from verify.paper.claims.value import axis_structure
+from verify.paper.game.bounds import axis_structure
 from verify.paper.game import Synthesis, hji
 from verify.paper.game.reference import ValueReference, ridge_has_corner, ridge_slopes
 from verify.paper.params import DEFAULTS
@@ -119,7 +119,7 @@ def test_the_ds_is_a_corner_of_the_hji_value():
 def test_hji_capture_basin_tells_the_two_sides_of_theorem_4():
     """Theorem 4 by the level-set tube: stationary (escape outside it) where the barrier closes, still growing where
     it is open."""
-    from verify.paper.claims.geometry import BASIN_PAIRS, capture_basin
+    from verify.paper.claims.theorem4 import BASIN_PAIRS, capture_basin
     from verify.paper.params import GameParameters
     found = {}
     for rv, rd in BASIN_PAIRS:
