@@ -240,7 +240,7 @@ def test_sampled_holds_are_short_enough_for_a_narrow_robot():
     pursuer 0.4 rad, the held rotation overshoots and the loop chatters. With the rotation-limited hold pure pursuit
     captures from all five of those states; with the 0.02 hold it captured from one."""
     from verify.paper.game import EvaderStrategy, PursuitStrategy
-    from verify.paper.game.sampled import play_sampled, reduced_evader, rotation_limited_hold
+    from verify.paper.game.play import play_sampled, reduced_evader, rotation_limited_hold
     p = _params(b=0.05, q1=(0.8363, 0.6261))
     assert rotation_limited_hold(DEFAULTS, 0.01) == 0.01 and rotation_limited_hold(p, 0.02) == pytest.approx(0.005)
     ev = reduced_evader(EvaderStrategy(p, p.Ve_max).direction)
@@ -266,7 +266,7 @@ def test_an_image_law_calling_capture_one_ulp_outside_the_circle_is_capture():
     """Edge file p08 (Ve_max = 0.1): through the parabolic mirror the image law says captured at |q| = l (1 + 2e-16),
     the simulator ended those games as undefined and theorem-3's closed loop was refuted; the capture times agree."""
     from verify.paper.claims.image_strategy import _cameras, _image_endings
-    from verify.paper.game.simulate import Match, simulate_matches
+    from verify.paper.game.play import Match, simulate_matches
     from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy
     from verify.paper.image.strategy import ImageStrategy
     p = _params(Ve_max=0.1, Ve=0.05, q1=(0.8363, 0.6261))

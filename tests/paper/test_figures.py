@@ -18,7 +18,7 @@ from verify.core import Context, Status  # noqa: E402
 
 
 def _trajectory(x0: float, y0: float, n: int = 20):
-    from verify.paper.game.simulate import Trajectory
+    from verify.paper.game.play import Trajectory
     t = np.linspace(0.0, 1.0, n)
     x, y = x0 * (1 - 0.3 * t), y0 * (1 - 0.3 * t)
     return Trajectory(t=list(t), x=list(x), y=list(y), Px=list(t), Py=list(0.5 * t), theta=list(0 * t),

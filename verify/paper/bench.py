@@ -161,7 +161,7 @@ def bench_simulator() -> list[Benchmark]:
     """Closed-loop games (Pi_P(Ve) vs Gamma_P(Ve), random starts): batch on two cores vs one, and vs solve_ivp."""
     from verify.paper.game.partition import Partition
     from verify.paper.game.crosscheck import simulate_reference
-    from verify.paper.game.simulate import simulate, simulate_batch
+    from verify.paper.game.play import simulate, simulate_batch
     from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy
     from verify.paper.params import DEFAULTS as p
     pi, gam = PartitionStrategy(p, p.Ve), EvaderStrategy(p, p.Ve)
@@ -378,8 +378,8 @@ def bench_batched_matches() -> list[Benchmark]:
     """Several pursuer/evader groups in one lockstep batch against one call per group: the exact simulator
     (Gamma_P and two straight lines, as in ``theorem-4``) and the sampled loop (as in ``value-bounds``)."""
     from verify.paper.claims.section5 import polar_grid
-    from verify.paper.game.sampled import play_sampled, play_sampled_matches, reduced_evader, straight_evader
-    from verify.paper.game.simulate import Match, simulate, simulate_matches
+    from verify.paper.game.play import play_sampled, play_sampled_matches, reduced_evader, straight_evader
+    from verify.paper.game.play import Match, simulate, simulate_matches
     from verify.paper.game.strategies import BandedPartitionStrategy, ConstantSpeed, EvaderStrategy, PartitionStrategy, StraightLineEvader
     from verify.paper.params import GameParameters
     q = GameParameters(l=1.0, b=0.4, Vp_max=1.0, Ve_max=0.3, Ve=0.15, q1=(2.0, 2.0))

@@ -41,7 +41,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from verify.paper.game.hji import CaptureTimeField
-    from verify.paper.game.simulate import Trajectory
+    from verify.paper.game.play import Trajectory
     from verify.paper.image.projection import UnifiedCamera
 
 __all__ = ["PhaseDiagram", "OcpTrajectories", "Theorem1Plays", "OmegaMaps", "CycleDrawing", "RobustnessCurves",
@@ -94,7 +94,7 @@ class Theorem1Plays:
 
     Parameters
     ----------
-    pi_ve, pi_vmax : verify.paper.game.simulate.Trajectory
+    pi_ve, pi_vmax : verify.paper.game.play.Trajectory
         The plays of ``Pi_P(Ve)`` and of ``Pi_P(Ve_max)``; each ``arrays()`` gives 1-D arrays of one length
         (``t``, the reduced ``x, y``, the realistic ``Px, Py, Ex, Ey``), the last entry at capture.
     """

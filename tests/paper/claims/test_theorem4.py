@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from verify.paper.game.escape import SupportLineEvader, escape_margin, margin_rate_lower_bound, support_margin
-from verify.paper.game.sampled import play_sampled_matches, rotation_limited_hold, straight_evader
-from verify.paper.game.simulate import Match, simulate
+from verify.paper.game.play import play_sampled_matches, rotation_limited_hold, straight_evader
+from verify.paper.game.play import Match, simulate
 from verify.paper.game.strategies import PartitionStrategy
 from verify.paper.params import GameParameters
 
@@ -39,7 +39,7 @@ def test_escape_evader_escapes_pi_p_when_the_barrier_is_closed():
 
 
 def test_escape_evader_is_captured_when_the_barrier_is_open():
-    from verify.paper.game.sampled import USPursuitPursuer
+    from verify.paper.game.strategies import USPursuitPursuer
     X, Y = _starts(OPEN)
     pl, = play_sampled_matches(OPEN, [Match(USPursuitPursuer(OPEN, OPEN.Ve_max).controls,
                                             SupportLineEvader(OPEN), X, Y)], OPEN.Ve_max, dt=0.01, t_max=20.0)
@@ -77,7 +77,7 @@ def test_standing_evader_inside_the_up_region_is_captured_so_no_escape_is_claime
 def test_a_sliding_run_is_never_counted_as_capture(monkeypatch):
     # a straight-line evader from beside the US makes the exact Pi_P chatter: the run ends "sliding", not captured
     import verify.paper.claims.geometry as g
-    import verify.paper.game.simulate as sim_mod
+    import verify.paper.game.play as sim_mod
     from verify.paper.game.strategies import ConstantSpeed, StraightLineEvader
     p = OPEN
     play = simulate(p, PartitionStrategy(p, p.Ve_max), StraightLineEvader(math.radians(70.0), ConstantSpeed(p.Ve_max)),

@@ -5,12 +5,14 @@ import math
 import numpy as np
 import pytest
 
-from verify.paper.game import simulate as _sim
+from verify.paper.game import play as _play
+from verify.paper.game.play import sampled as _sampled
+from verify.paper.game.play import segment as _seg
 from verify.paper.game import strategies as _strategies
 from verify.paper.game.crosscheck import (REL_TOL, CrossCheck, cross_check, cross_check_sampled, games_of, reference_play,
                                     reference_sampled)
-from verify.paper.game.sampled import reduced_evader
-from verify.paper.game.simulate import Match, simulate_matches
+from verify.paper.game.play import reduced_evader
+from verify.paper.game.play import Match, simulate_matches
 from verify.paper.game.strategies import (ConstantSpeed, DegradingSpeed, EvaderStrategy, PartitionStrategy, PursuitStrategy,
                                     StraightLineEvader)
 from verify.paper.params import DEFAULTS as P
@@ -46,8 +48,8 @@ def test_a_general_arc_agrees_with_solve_ivp():
 
 def test_a_one_percent_fault_in_the_arc_is_seen(monkeypatch):
     """A turn rate 1% off in the simulator's closed-form pose: the reference (which never uses it) disagrees."""
-    good = _sim._pose
-    monkeypatch.setattr(_sim, "_pose", lambda px, py, th, nu, om, tau: good(px, py, th, nu, 1.01 * om, tau))
+    good = _seg.pose
+    monkeypatch.setattr(_seg, "pose", lambda px, py, th, nu, om, tau: good(px, py, th, nu, 1.01 * om, tau))
     ms = _arc_matches()[:1]
     play, = simulate_matches(P, ms, t_max=30.0)
     cc = cross_check(P, games_of("arc", ms[0], play, [0, 1]))
@@ -69,13 +71,12 @@ def test_the_sliding_along_the_us_agrees_with_solve_ivp():
 
 def test_the_sampled_loop_arcs_agree_and_a_fault_is_seen(monkeypatch):
     """The pursuit law's holds are general arcs; each hold integrated by solve_ivp reproduces the sampled loop."""
-    from verify.paper.game import sampled as _sampled
     pu, ev = PursuitStrategy(P).controls, reduced_evader(EvaderStrategy(P, P.Ve).direction)
     x, y = np.array([0.75, -1.5]), np.array([0.75, 2.0])
     res = cross_check_sampled(P, pu, ev, x, y, P.Ve, 0.02, 20.0)
     assert res["agree"] and res["general_arcs"] > 10 and res["max_difference"] < 1e-10, res["rows"]
-    good = _sampled._pose
-    monkeypatch.setattr(_sampled, "_pose", lambda px, py, th, nu, om, tau: good(px, py, th, 1.01 * nu, om, tau))
+    good = _sampled.pose
+    monkeypatch.setattr(_sampled, "pose", lambda px, py, th, nu, om, tau: good(px, py, th, 1.01 * nu, om, tau))
     assert not cross_check_sampled(P, pu, ev, x, y, P.Ve, 0.02, 20.0)["agree"]
 
 
@@ -160,7 +161,7 @@ def _fake_play(ended, T):
     ended = np.asarray(ended)
     cap = np.where(ended == "captured", np.asarray(T, float), np.nan)
     z = np.zeros(n)
-    return _sim.Play(cap, ended, np.nan_to_num(cap, nan=60.0), z, z, z.astype(np.int64), z.astype(np.int64), z, None, z)
+    return _play.Play(cap, ended, np.nan_to_num(cap, nan=60.0), z, z, z.astype(np.int64), z.astype(np.int64), z, None, z)
 
 
 def test_proposition_2_never_reports_a_negative_count(monkeypatch):

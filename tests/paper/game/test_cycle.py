@@ -6,7 +6,7 @@ import pytest
 
 from verify.paper.game.cycle import (CycleError, CycleSchedule, check_start, cycle_guess, find_cycle, period_states, play_cycle,
                                play_cycles, return_map)
-from verify.paper.game.simulate import simulate
+from verify.paper.game.play import simulate
 from verify.paper.game.strategies import EvaderStrategy, InstantaneousPartitionStrategy, SwitchingSpeed
 from verify.paper.params import DEFAULTS, GameParameters
 

@@ -8,7 +8,7 @@ import pytest
 from verify import GameParameters
 from verify.paper.game.reference import compare_families, hji_states
 from verify.paper.game import PartitionStrategy, Synthesis, hji
-from verify.paper.game.sampled import play_sampled, straight_evader
+from verify.paper.game.play import play_sampled, straight_evader
 from verify.paper.ocp import best_straight_line, evader_optimum
 
 P = GameParameters()

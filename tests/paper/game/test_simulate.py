@@ -6,7 +6,8 @@ import pytest
 
 from verify.paper.game import Partition
 from verify.paper.game.crosscheck import simulate_reference
-from verify.paper.game.simulate import _pose, simulate, simulate_batch, simulate_one
+from verify.paper.game.play import simulate, simulate_batch, simulate_one
+from verify.paper.game.play.motion import pose
 from verify.paper.game.strategies import (ConstantSpeed, EvaderStrategy, PartitionStrategy, StraightLineEvader,
                                     SwitchingSpeed)
 from verify.paper.params import DEFAULTS, ParameterError
@@ -78,8 +79,8 @@ def test_rotation_only_start_follows_the_circle():
 def test_closed_form_pose_is_reversible():
     rng = np.random.default_rng(0)
     px, py, th, nu, om, tau = rng.normal(size=(6, 50))
-    x1, y1, th1 = _pose(px, py, th, nu, om, tau)
-    x0, y0, th0 = _pose(x1, y1, th1, -nu, -om, tau)  # drive back with the opposite controls
+    x1, y1, th1 = pose(px, py, th, nu, om, tau)
+    x0, y0, th0 = pose(x1, y1, th1, -nu, -om, tau)  # drive back with the opposite controls
     assert np.allclose([x0, y0, th0], [px, py, th], atol=1e-12)
 
 
@@ -144,9 +145,9 @@ def test_games_with_undefined_controls_end_alone(matched):
 
 
 # ----- the protocols, the batched matches and the speculative bisection (issue 11) -------------------------------
-from verify.paper.game import simulate as _sim  # noqa: E402
+from verify.paper.game.play import segment as _seg  # noqa: E402
 from verify.paper.game.protocols import Evader, FeedbackEvader, OpenLoopEvader, Pursuer, SpeedSchedule  # noqa: E402
-from verify.paper.game.simulate import Match, simulate_matches  # noqa: E402
+from verify.paper.game.play import Match, simulate_matches  # noqa: E402
 from verify.paper.game.strategies import DegradingSpeed, InstantaneousPartitionStrategy  # noqa: E402
 
 
@@ -186,9 +187,9 @@ def test_speculative_bisection_equals_one_halving_per_call(monkeypatch):
     same runs."""
     ms = _mixed_matches()
     fast = simulate_matches(P, ms)
-    monkeypatch.setattr(_sim, "_SPECULATE", 1)
-    monkeypatch.setattr(_sim, "_SPECULATE_WATCHED", 1)
-    monkeypatch.setattr(_sim, "_CHAIN", 0)
+    monkeypatch.setattr(_seg, "_SPECULATE", 1)
+    monkeypatch.setattr(_seg, "_SPECULATE_WATCHED", 1)
+    monkeypatch.setattr(_seg, "_CHAIN", 0)
     for a, b in zip(fast, simulate_matches(P, ms)):
         _same(a, b)
 
@@ -265,7 +266,7 @@ def test_a_new_feedback_evader_needs_only_the_protocol():
 
 def test_sampled_loop_takes_the_same_protocols():
     """play_sampled calls the same Pursuer/Evader protocols (a plain function is wrapped), per-game lines included."""
-    from verify.paper.game.sampled import FunctionPursuer, play_sampled, reduced_evader, straight_evader
+    from verify.paper.game.play import FunctionPursuer, play_sampled, reduced_evader, straight_evader
     pi = PartitionStrategy(P, P.Ve)
     X, Y = _starts(6, seed=2)
     heads = np.linspace(0, 2 * np.pi, 6, endpoint=False)
@@ -282,8 +283,8 @@ def test_sampled_loop_takes_the_same_protocols():
 def test_sampled_matches_equal_each_match_played_alone():
     """play_sampled_matches: several pursuers and evaders in one lockstep loop give, game for game, the numbers of
     play_sampled run on each match alone (a per-game straight line keeps its match-local game index)."""
-    from verify.paper.game.sampled import play_sampled, play_sampled_matches, reduced_evader, straight_evader
-    from verify.paper.game.simulate import Match
+    from verify.paper.game.play import play_sampled, play_sampled_matches, reduced_evader, straight_evader
+    from verify.paper.game.play import Match
     pi, pi_slow = PartitionStrategy(P, P.Ve_max), PartitionStrategy(P, P.Ve)
     gam = reduced_evader(EvaderStrategy(P, P.Ve_max).direction)
     X, Y = _starts(5, seed=4)

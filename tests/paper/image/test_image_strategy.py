@@ -6,7 +6,7 @@ import pytest
 
 from verify.paper.claims.image_strategy import boundary_states, compare_laws
 from verify.paper.game.partition import Partition, Region
-from verify.paper.game.simulate import simulate
+from verify.paper.game.play import simulate
 from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy
 from verify.paper.image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisImagePursuer, ImageStrategy, NoisyImagePursuer,
                                    fixed_step_play, fixed_step_play_many, frame_noise, mirror_camera)
@@ -153,7 +153,7 @@ class _RefNoisy:
         n1, n2 = frame_noise(self.seed, np.floor(np.asarray(t, float) * self.fps))
         return xb + self.sigma * n1, yb + self.sigma * n2
 
-    def controls(self, x, y, t):
+    def controls(self, x, y, t, speed=None):
         xb, yb = self.detect(x, y, t)
         u1, u2 = self.st._ds(xb, self.st.decide(xb, yb))
         bad = ~np.isfinite(u1)
@@ -168,6 +168,10 @@ class _RefHysteresis:
 
     def __init__(self, noisy, band, us_layer=False):
         self.noisy, self.band, self.us_layer, self.memory_array = noisy, band, us_layer, None
+
+    def hold_controls(self, x, y, t, speed, last, games):
+        self.memory_array = last
+        return self.controls(x, y, t)
 
     def controls(self, x, y, t):
         st = self.noisy.st
@@ -192,36 +196,9 @@ class _RefHysteresis:
 
 
 def _ref_one_game(params, pursuer, evader, x0, y0, dt, t_max):
-    """The fixed-step RK4 loop for ONE game (scalar bookkeeping; the controls' memory is the previous step's)."""
-    l, b, V = params.l, params.b, params.Ve_max
-    x, y, last, switches = float(x0), float(y0), None, 0
-    if math.hypot(x, y) <= l:
-        return 0.0, 0
-
-    def rhs(x, y, nu, om, t):
-        sx, cy = evader.direction(np.array([x]), np.array([y]), np.array([t]))
-        sx, cy = float(np.nan_to_num(sx)[0]), float(np.nan_to_num(cy)[0])
-        return om * y + V * sx, -nu - om * x + V * cy
-
-    for k in range(math.ceil(t_max / dt)):
-        t = k * dt
-        pursuer.memory_array = np.array([[np.nan, np.nan] if last is None else last])
-        u = pursuer.controls(np.array([x]), np.array([y]), np.array([t]))
-        u1, u2 = (float(v[0]) if np.isfinite(v[0]) else 0.0 for v in u)
-        switches += last is not None and (last[0] != u1 or last[1] != u2)
-        last = (u1, u2)
-        nu, om = 0.5 * (u1 + u2), (u2 - u1) / (2 * b)
-        k1 = rhs(x, y, nu, om, t)
-        k2 = rhs(x + 0.5 * dt * k1[0], y + 0.5 * dt * k1[1], nu, om, t + 0.5 * dt)
-        k3 = rhs(x + 0.5 * dt * k2[0], y + 0.5 * dt * k2[1], nu, om, t + 0.5 * dt)
-        k4 = rhs(x + dt * k3[0], y + dt * k3[1], nu, om, t + dt)
-        xn = x + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        yn = y + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-        r0, r1 = np.hypot(x, y), np.hypot(xn, yn)
-        if r1 <= l:
-            return t + float(np.clip((r0 - l) / max(r0 - r1, 1e-300), 0.0, 1.0)) * dt, switches
-        x, y = xn, yn
-    return math.nan, switches
+    """ONE game of the engine's fixed-step (RK4) sampled mode, the reference pursuer on its own."""
+    T, cap, sw = fixed_step_play(params, pursuer, evader, [x0], [y0], dt, t_max=t_max, memory=True)
+    return float(T[0]), int(sw[0])
 
 
 def _pursuer_pairs(st, pix):

@@ -895,7 +895,7 @@ def _capture_by_simulation(out: Outcome, ctx: Context) -> None:
     """``capture-by-simulation``: the open side with the paper's own pair, ``Pi_P(Ve_max)`` against ``Gamma_P(Ve_max)``,
     in the exact event-driven closed loop, for several ``(rho_v, rho_d)`` with the barrier open. A run that ends
     other than captured (``sliding``, ``t_max``, ``max_events``, ``undefined``) is undecided, never capture."""
-    from verify.paper.game.simulate import Match, simulate_matches
+    from verify.paper.game.play import Match, simulate_matches
     from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy
     from verify.paper.claims.section5 import polar_grid
     p0 = ctx.params
@@ -932,7 +932,7 @@ def _open_evaders(q: GameParameters) -> dict:
     """The evader classes of the open side (sampled loop): Gamma_P, the distance-greedy radial evader, the support-line
     escape evader and straight lines in four headings (the other four follow by the grid's mirror symmetry)."""
     from verify.paper.game.escape import RadialEvader, SupportLineEvader
-    from verify.paper.game.sampled import reduced_evader, straight_evader
+    from verify.paper.game.play import reduced_evader, straight_evader
     from verify.paper.game.strategies import EvaderStrategy
     ev = {"Gamma_P(Ve_max)": reduced_evader(EvaderStrategy(q, q.Ve_max).direction),
           "radial (distance-greedy)": reduced_evader(RadialEvader(q).direction),
@@ -946,8 +946,9 @@ def _capture_open_side(out: Outcome, ctx: Context) -> None:
     """``capture-open-side``: with the barrier open, a pursuer that does not stall (:class:`USPursuitPursuer`: Pi_P
     with the pursuit law beside the axis where Pi_P rotates) captures every evader class tried, in sampled data
     (zero-order hold, exact motions per hold). A game not captured by ``t_max`` is undecided."""
-    from verify.paper.game.sampled import USPursuitPursuer, play_sampled_matches, rotation_limited_hold
-    from verify.paper.game.simulate import Match
+    from verify.paper.game.play import play_sampled_matches, rotation_limited_hold
+    from verify.paper.game.strategies import USPursuitPursuer
+    from verify.paper.game.play import Match
     from verify.paper.claims.section5 import polar_grid
     p0 = ctx.params
     n_r, n_phi = ctx.pick((5, 12), quick=(4, 8), thorough=(10, 24))
@@ -1109,8 +1110,8 @@ def escape_games(q: GameParameters, X, Y, evader, speed: float, pursuers: dict, 
     ``escaped`` holds only if no game was captured within ``t_max`` and the margin never fell below the bound by more
     than ``tol = 1e-3 l``."""
     from verify.paper.game.escape import escape_margin, support_margin
-    from verify.paper.game.sampled import play_sampled_matches, reduced_evader
-    from verify.paper.game.simulate import Match
+    from verify.paper.game.play import play_sampled_matches, reduced_evader
+    from verify.paper.game.play import Match
     ev = reduced_evader(evader) if callable(evader) and not hasattr(evader, "heading") else evader
     m0 = support_margin(q, X, Y)
     bound = np.minimum(m0, escape_margin(q))
@@ -1132,7 +1133,7 @@ def escape_games(q: GameParameters, X, Y, evader, speed: float, pursuers: dict, 
 def _closed_pursuers(q: GameParameters) -> dict:
     """The pursuers tried behind a closed barrier (sampled data): the paper's Pi_P, Pi_P with the pursuit law beside the
     axis, the pursuit law alone, and driving straight at the evader's half-plane (forward or backward)."""
-    from verify.paper.game.sampled import USPursuitPursuer
+    from verify.paper.game.strategies import USPursuitPursuer
     from verify.paper.game.strategies import PartitionStrategy, PursuitStrategy
     Vp = q.Vp_max
 
@@ -1149,8 +1150,8 @@ def _closed_side(out: Outcome, ctx: Context) -> None:
     captured by any pursuer tried and keeps its margin; from the region ``C`` contiguous to the UP (strictly inside)
     Pi_P captures every evader class tried."""
     from verify.paper.game.escape import RadialEvader, SupportLineEvader, support_margin
-    from verify.paper.game.sampled import play_sampled_matches, rotation_limited_hold, straight_evader
-    from verify.paper.game.simulate import Match
+    from verify.paper.game.play import play_sampled_matches, rotation_limited_hold, straight_evader
+    from verify.paper.game.play import Match
     from verify.paper.claims.section5 import polar_grid
     p0 = ctx.params
     n_r, n_phi = ctx.pick((4, 16), quick=(3, 8), thorough=(8, 32))

@@ -17,7 +17,7 @@ import sympy as sp
 from derivations import printed
 from derivations.symbols import d as d_sym, d_fv as dfv_sym
 from verify.paper.game.partition import Partition
-from verify.paper.game.simulate import Match, simulate_matches
+from verify.paper.game.play import Match, simulate_matches
 from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy
 from verify.paper.image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisImagePursuer, ImageStrategy, NoisyImagePursuer,
                               fixed_step_play_many, mirror_camera)

@@ -1,6 +1,6 @@
 """Checks of Section 5 by exact closed-loop simulation (issue 5): Theorem 1, Corollary 1, Propositions 1-2.
 
-Every capture time here is a closed-loop run of :func:`verify.paper.game.simulate.simulate` (closed-form
+Every capture time here is a closed-loop run of :func:`verify.paper.game.play.simulate` (closed-form
 motions, events bisected to ulps; feedback that turns within a segment is integrated and counted).
 Each method's verdict also stands on games replayed by an independent integrator
 (:mod:`verify.paper.game.crosscheck`: solve_ivp on Eq. (1), the sliding along the US as Filippov's motion), one per
@@ -15,7 +15,7 @@ import numpy as np
 
 from verify.paper.game import Partition, Synthesis
 from verify.paper.game.crosscheck import CrossCheck, cross_check, games_of
-from verify.paper.game.simulate import Match, simulate, simulate_matches, simulate_one
+from verify.paper.game.play import Match, simulate, simulate_matches, simulate_one
 from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy, StraightLineEvader
 from verify.paper.ocp import best_reply_scan, general_min_time, solve_batch
 from verify.core import Context, HypothesisNotMet, Outcome, Status, check, key_figure
@@ -872,7 +872,7 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
     """Proposition 1 where it holds: Regions I and II of ``P(Ve)``, bracketed by a lower and an upper bound and the HJI value.
 
     The same machinery as ``proposition-1`` and ``value-bounds``: ``J`` by the exact closed loop
-    (:func:`~verify.paper.game.simulate.simulate`), ``L`` and ``U`` by value-bounds' ``_bounds_for_speed`` (best
+    (:func:`~verify.paper.game.play.simulate`), ``L`` and ``U`` by value-bounds' ``_bounds_for_speed`` (best
     committed straight line against the best reply; three sampled-data pursuer feedbacks against the strongest
     evaders searched), the HJI value extrapolated over three grids with its error bar.
     """
@@ -891,7 +891,7 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
     # some of its games, against Gamma_P(Ve), are played again hold by hold by solve_ivp (verify.paper.game.crosscheck)
     from verify.paper.game import PursuitStrategy
     from verify.paper.game.crosscheck import cross_check_sampled
-    from verify.paper.game.sampled import reduced_evader
+    from verify.paper.game.play import reduced_evader
     off = np.flatnonzero(np.abs(xs) > 1e-6 * p.l)     # off the axis, where the law turns and drives at once
     off = off if off.size else np.arange(xs.size)
     pick = off[np.unique(np.linspace(0, off.size - 1, min(off.size, ctx.samples(1, 1, 3))).round().astype(int))]

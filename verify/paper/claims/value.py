@@ -296,8 +296,8 @@ def _bounds_for_speed(p: GameParameters, speed: float, fields, states, orders: d
     feedbacks, each against the strongest evader found; the best guarantee). ``hold`` overrides the run depth's
     sampled-data hold (a refinement where the depth's hold cannot resolve the upper bound)."""
     from verify.paper.game import BandedPartitionStrategy, EvaderStrategy, PursuitStrategy
-    from verify.paper.game.sampled import play_sampled_matches, reduced_evader, rotation_limited_hold, straight_evader
-    from verify.paper.game.simulate import Match
+    from verify.paper.game.play import play_sampled_matches, reduced_evader, rotation_limited_hold, straight_evader
+    from verify.paper.game.play import Match
     from verify.paper.ocp import best_straight_line, general_min_time
     xs = np.array([s[1] for s in states])
     ys = np.array([s[2] for s in states])
@@ -371,7 +371,7 @@ def pursuit_law_control(p: GameParameters, dt: float = 0.02, t_max: float = 20.0
     :class:`~verify.paper.certify.NegativeControlError` when a start is not captured."""
     from verify.prover.arb import NegativeControlError
     from verify.paper.game import PursuitStrategy
-    from verify.paper.game.sampled import play_sampled, straight_evader
+    from verify.paper.game.play import play_sampled, straight_evader
     x0 = np.array([1.5, -2.0, 0.3, 3.0]) * p.l
     y0 = np.array([2.0, 1.0, -2.5, -0.5]) * p.l
     r = play_sampled(p, PursuitStrategy(p).controls, straight_evader(np.zeros(x0.size)), x0, y0, 1e-9, dt=dt, t_max=t_max)
@@ -391,7 +391,7 @@ def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_
     evader ahead and does not advance. Against the same evader the HJI pursuer captures.
     """
     from verify.paper.game import PartitionStrategy
-    from verify.paper.game.sampled import play_sampled, straight_evader
+    from verify.paper.game.play import play_sampled, straight_evader
     y_c = SingularSurfaces.from_params(p, speed).y_c
     y0 = np.array([1.2, 1.4]) * y_c
     x0 = np.zeros_like(y0)

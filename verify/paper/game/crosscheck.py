@@ -1,6 +1,6 @@
 """The independent integration of a closed-loop play, and the comparison a claim records (issue 15, item 3).
 
-:func:`verify.paper.game.simulate.simulate` integrates each segment in closed form (arcs, the evader's run as the
+:func:`verify.paper.game.play.simulate` integrates each segment in closed form (arcs, the evader's run as the
 schedule's integral, a special path for the sliding along the y-axis). :func:`reference_play` plays the same game
 with nothing of that: ``scipy.integrate.solve_ivp`` (DOP853) on Eq. (1) in the reduced frame, the pursuer's heading
 integrated beside it (it turns the evader's world direction into that frame), the evader's speed read pointwise from
@@ -14,7 +14,7 @@ and the evader's reduced-frame ``x``-velocity there vanishes, the state slides (
 ``x = 0`` and ``y' = -nu + Ve(t) cos v2(0, y)`` until the controls read on the axis change or capture.
 
 :func:`cross_check` replays games a claim counts and compares capture times and capture points with the exact
-simulation; :func:`reference_sampled` does the same for the sampled-data loop of :mod:`verify.paper.game.sampled`, whose
+simulation; :func:`reference_sampled` does the same for the sampled-data loop of :mod:`verify.paper.game.play.sampled`, whose
 holds are general arcs (forward speed and turn rate both non-zero for the pursuit laws), each hold integrated here.
 """
 from __future__ import annotations
@@ -194,7 +194,7 @@ class SampledReference:
 
 def reference_sampled(params: GameParameters, pursuer, evader: Evader, x0: float, y0: float, speed: float, dt: float,
                       t_max: float = 30.0, rtol: float = 1e-12, atol: float = 1e-13, game: int = 0) -> SampledReference:
-    """One game of :func:`verify.paper.game.sampled.play_sampled`, each hold integrated by ``solve_ivp``.
+    """One game of :func:`verify.paper.game.play.play_sampled`, each hold integrated by ``solve_ivp``.
 
     The holds are those of the sampled loop (both players decide at ``k dt``, from the state reached here); over a
     hold the pursuer's ``(nu, omega)`` and the evader's world direction are constant and Eq. (1) is integrated with
@@ -243,7 +243,7 @@ def cross_check_sampled(params: GameParameters, pursuer, evader: Evader, x0, y0,
     """Games of the sampled-data loop from ``(x0, y0)`` against :func:`reference_sampled`: per game both capture
     times and the general arcs among its holds, the largest difference, the tolerance and ``agree`` (every game:
     both captured within ``rel_tol (l/Vp + T)``, or neither by ``t_max``)."""
-    from verify.paper.game.sampled import play_sampled
+    from verify.paper.game.play import play_sampled
     t0 = time.perf_counter()
     x0, y0 = np.atleast_1d(np.asarray(x0, float)), np.atleast_1d(np.asarray(y0, float))
     play = play_sampled(params, pursuer, evader, x0, y0, speed, dt=dt, t_max=t_max)
@@ -289,8 +289,8 @@ class Game:
 
 
 def games_of(label: str, match, play, which) -> list[Game]:
-    """The games ``which`` (indices into ``match``'s starts) of a :class:`~verify.paper.game.simulate.Match` and its
-    :class:`~verify.paper.game.simulate.Play`, as :class:`Game` s."""
+    """The games ``which`` (indices into ``match``'s starts) of a :class:`~verify.paper.game.play.Match` and its
+    :class:`~verify.paper.game.play.Play`, as :class:`Game` s."""
     X, Y = np.broadcast_arrays(np.atleast_1d(np.asarray(match.x0, float)), np.atleast_1d(np.asarray(match.y0, float)))
     X, Y = X.ravel(), Y.ravel()
     slid = play.slide_time if play.slide_time is not None else np.zeros(X.size)

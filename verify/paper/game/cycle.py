@@ -14,7 +14,7 @@ characteristic), so a two-arc cycle from ``q`` exists exactly when the rotating 
 re-crosses the characteristic of ``P(Ve)`` through ``q`` while still rotating and at a point of ``R_S'``
 (:func:`cycle_guess`). The crossing gives the initial ``(t_A, t_B)``; :func:`find_cycle` then solves
 ``return_map(q; t_A, t_B) = q`` (two equations, two unknowns) on the exact event-driven simulator
-(:mod:`verify.paper.game.simulate`) and checks the recorded period against both partitions.
+(:mod:`verify.paper.game.play`) and checks the recorded period against both partitions.
 
 Method: ``scipy.optimize.root`` (MINPACK ``hybr``) with the simulator as the map. A CasADi
 boundary-value problem was not used: the closed loop is a switched feedback of two partitions and
@@ -46,7 +46,7 @@ from scipy.optimize import root
 
 from verify.paper.params import GameParameters
 from verify.paper.game.partition import Partition, Region
-from verify.paper.game.simulate import Match, Trajectory, simulate, simulate_matches
+from verify.paper.game.play import Match, Trajectory, simulate, simulate_matches
 from verify.paper.game.strategies import ConstantSpeed, EvaderStrategy, InstantaneousPartitionStrategy, PartitionStrategy, SwitchingSpeed
 
 __all__ = ["CycleError", "CycleSchedule", "CycleStart", "Cycle", "check_start", "return_map", "cycle_guess",
@@ -159,7 +159,7 @@ def return_map(params: GameParameters, q, t_A: float, t_B: float, starts=None, *
     """States after one period ``t_A + t_B`` of Lemma 2's play, from ``starts`` (default ``[q]``), shape ``(2, n)``.
 
     The pursuer plays ``Pi_P(Ve(t))`` and the evader ``Gamma_P(Ve(t))`` with :class:`CycleSchedule`;
-    ``kw`` goes to :func:`~verify.paper.game.simulate.simulate`. Also returns the :class:`~verify.paper.game.simulate.Play`.
+    ``kw`` goes to :func:`~verify.paper.game.play.simulate`. Also returns the :class:`~verify.paper.game.play.Play`.
     """
     L = _loop(params)
     starts = np.reshape(np.asarray(q if starts is None else starts, float), (2, -1))

@@ -1,6 +1,6 @@
 """What the closed-loop simulator calls: the pursuer, the evader and the evader's speed schedule, as protocols.
 
-:func:`verify.paper.game.simulate.simulate` (and :func:`verify.paper.game.sampled.play_sampled`) know a player
+:func:`verify.paper.game.play.simulate` (and :func:`verify.paper.game.play.play_sampled`) know a player
 only through the small interfaces below; any object with these methods plays (structural typing,
 nothing to inherit). Every call is made on a batch of states: ``x, y`` are arrays of one shape
 (``(m,)`` in general, ``(m, K)`` for a segment's samples in the schedule's calls), and everything

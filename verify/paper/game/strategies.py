@@ -4,6 +4,8 @@ Pursuers (``controls(x, y, t, speed) -> (u1, u2)``, ``speed`` the evader's curre
 
 * :class:`PartitionStrategy` ``(speed=V)``: ``Pi_P(V)``, the feedback of the fixed partition ``P(V)``
   (Table 1, all quadrants; on the DS a seeded random choice between the two tied rotations).
+* :class:`USPursuitPursuer`: ``Pi_P(V)`` with the pursuit law where it rotates beside the y-axis (for
+  sampled-data play).
 * :class:`InstantaneousPartitionStrategy`: ``Pi_P(Ve(t))``, the partition of the evader's
   *instantaneous* speed (the strategy Theorem 2 is about).
 
@@ -34,8 +36,8 @@ from verify.paper.game.partition import Partition
 from verify.paper.game.protocols import FeedbackEvader, OpenLoopEvader
 from verify.paper.game.synthesis import Synthesis
 
-__all__ = ["PartitionStrategy", "BandedPartitionStrategy", "PursuitStrategy", "InstantaneousPartitionStrategy",
-           "EvaderStrategy",
+__all__ = ["PartitionStrategy", "BandedPartitionStrategy", "PursuitStrategy", "USPursuitPursuer",
+           "InstantaneousPartitionStrategy", "EvaderStrategy",
            "StraightLineEvader", "ConstantSpeed", "SwitchingSpeed", "DegradingSpeed"]
 
 
@@ -279,6 +281,49 @@ class PursuitStrategy:
     def name(self) -> str:
         """``pursuit`` with its gain angle."""
         return f"pursuit law (phi0 = {self.phi0:g})"
+
+
+@dataclass
+class USPursuitPursuer:
+    """``Pi_P(V)`` (Table 1) regularised beside the y-axis: where Pi_P rotates in place and the evader's bearing off
+    the axis of travel (front or back) is below ``phi0``, the continuous pursuit law of
+    :class:`PursuitStrategy` (turn toward the bearing, proportionally inside ``phi0``, at the
+    largest forward speed the turn leaves); the paper's feedback everywhere else (so straight in Region I and on the
+    US). For sampled-data play.
+
+    Why: as printed, Pi_P stalls in sampled data where both sides of the US rotate toward it (``value-bounds``'
+    filippov-stall), and a drive-straight band on the US
+    (:class:`BandedPartitionStrategy`) still stalls against ``Gamma_P`` at the corner
+    ``(0, y_c)``, where Region III meets the segment Y of Region I (the state chatters across the axis with no net
+    progress). Against the evader's best play a pure pursuit closes the distance only down to ``r* = b / tan S``
+    (``Vp = Ve sqrt(1 + b^2 / r^2)``), which lies below ``y_c = l / rho_v`` exactly where the barrier is open
+    (``rho_v rho_d < tan S``); near the boundary the margin is thin and the closing slow.
+    """
+
+    params: GameParameters
+    speed: float
+    phi0: float = 0.2
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        self._paper = PartitionStrategy(self.params, self.speed, self.seed)
+        self._pursuit = PursuitStrategy(self.params, self.phi0)
+
+    def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
+        """``(u1, u2)`` at states ``(x, y)``."""
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        u1, u2 = self._paper.controls(x, y)
+        near = (np.abs(np.arctan2(x, np.abs(y))) < self.phi0) & (u1 != u2)
+        if near.any():
+            p1, p2 = self._pursuit.controls(x[near], y[near])
+            u1, u2 = np.array(u1, float), np.array(u2, float)
+            u1[near], u2[near] = p1, p2
+        return u1, u2
+
+    def name(self) -> str:
+        """What it is."""
+        return (f"Pi_P({self.speed:g}) with the pursuit law (phi0 = {self.phi0:g}) where Pi_P rotates within "
+                f"{self.phi0:g} rad of the axis")
 
 
 @dataclass

@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from verify.paper.game.partition import Partition, Region, regions_of_quadrant_one, table1_controls
+from verify.paper.game.play import Match, play_sampled_matches
 from verify.paper.params import GameParameters
 from verify.paper.image.projection import UnifiedCamera
 
@@ -317,8 +318,10 @@ class HysteresisImagePursuer:
 
     Within ``band`` (image units) of the radial boundary image on the detection's ray (``|margin| < band``),
     or within ``band`` of an axis (``|x_bar| < band`` or ``|y_bar| < band``, the US/DS side changes), the
-    control is the previous one (``memory_array``, one row ``(u1, u2)`` per state, set by the caller:
-    :func:`fixed_step_play`); elsewhere it is the law's. ``nan`` memory (no previous control) means the law.
+    control is the previous one; elsewhere it is the law's. In the engine's sampled-data mode the memory is the
+    previous hold's controls (:meth:`hold_controls`, a :class:`~verify.paper.game.play.HoldPursuer`); a direct
+    :meth:`controls` call reads ``memory_array`` (one row ``(u1, u2)`` per state). ``nan`` memory (no previous
+    control) means the law.
     ``us_layer=True`` (a modification, not the paper's law) drives straight within ``band`` of the US instead.
     """
 
@@ -337,22 +340,65 @@ class HysteresisImagePursuer:
         st, fps, seed, sigma, band, kind = self.law_parameters()
         return image_law_controls(st, x, y, t, sigma, fps, seed, band, kind, self.memory_array)
 
+    def hold_controls(self, x, y, t, speed, last, games=None) -> tuple[np.ndarray, np.ndarray]:
+        """``(u1, u2)`` for one hold of the sampled-data mode, ``last`` the previous hold's controls (or ``None``)."""
+        st, fps, seed, sigma, band, kind = self.law_parameters()
+        return image_law_controls(st, x, y, t, sigma, fps, seed, band, kind, last)
+
 
 def fixed_step_play(params: GameParameters, pursuer, evader, x0, y0, dt: float, t_max: float = 30.0,
                     memory: bool = False):
-    """FIXED-STEP loop (not the exact simulator): games in lockstep, RK4 on Eq. (1) with the pursuer's control held per step.
+    """FIXED-STEP loop (not the exact simulator): the engine's sampled-data mode with its RK4 integration.
 
-    At every step ``k dt`` the pursuer decides once (``pursuer.controls``; with ``memory=True`` its
-    ``memory`` is set to the previous step's controls of each game first, which is how a
-    :class:`HysteresisImagePursuer` keeps state); the evader's feedback ``direction`` is evaluated at each
-    RK4 stage at speed ``Ve_max``. Capture is detected at step ends (capture time interpolated linearly in
-    ``|x|``). This is the loop used for pursuers with memory, because the exact simulator evaluates the
-    law on trial states during its event search and a restart per segment (one simulator call per
-    segment) is exact but far too slow (about 0.1 s per segment). Returns
-    ``(capture_time, captured, switches)`` arrays; ``switches`` counts control changes per game.
+    At every step ``k dt`` the pursuer decides once (a :class:`HysteresisImagePursuer` with ``memory=True``
+    receives the previous step's controls of each game); Eq. (1) is integrated by one RK4 step with the
+    evader's feedback ``direction_at`` evaluated at each stage at speed ``Ve_max``
+    (:func:`verify.paper.game.play.play_sampled_matches`, ``integrator="rk4"``). Capture is detected at step
+    ends (capture time interpolated linearly in ``|x|``). This is the loop used for pursuers with memory,
+    because the exact simulator evaluates the law on trial states during its event search and a restart per
+    segment (one simulator call per segment) is exact but far too slow (about 0.1 s per segment).
+
+    Parameters
+    ----------
+    params : GameParameters
+        The game.
+    pursuer : object
+        A pursuer (``controls``, or ``hold_controls`` for memory).
+    evader : FeedbackEvader
+        The evader (``direction_at``).
+    x0, y0 : array_like
+        Initial reduced states, shape ``(n,)``.
+    dt, t_max : float
+        The step and the time bound.
+    memory : bool
+        Give the pursuer its games' previous controls.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(capture_time, captured, switches)``; ``capture_time`` is ``nan`` where not captured, ``switches``
+        counts control changes per game.
     """
     T, c, sw = fixed_step_play_many(params, [pursuer], evader, x0, y0, dt, t_max=t_max, memory=memory)
     return T[0], c[0], sw[0]
+
+
+@dataclass(eq=False)
+class _FusedLaw:
+    """The image law of several pursuers on one strategy, frame rate and seed, as one hold pursuer of the engine:
+    per-game noise, band and kind (indexed by the games of its match)."""
+
+    strategy: ImageStrategy
+    fps: float
+    seed: int
+    sigma: np.ndarray
+    band: np.ndarray
+    kind: np.ndarray
+
+    def hold_controls(self, x, y, t, speed, last, games) -> tuple[np.ndarray, np.ndarray]:
+        """:func:`image_law_controls` of the games' pursuers, ``last`` their memory."""
+        return image_law_controls(self.strategy, x, y, t, self.sigma[games], self.fps, self.seed, self.band[games],
+                                  self.kind[games], last)
 
 
 def fixed_step_play_many(params: GameParameters, pursuers, evader, x0, y0, dt: float, t_max: float = 30.0,
@@ -372,9 +418,9 @@ def fixed_step_play_many(params: GameParameters, pursuers, evader, x0, y0, dt: f
     params : GameParameters
         The game.
     pursuers : sequence
-        Pursuers with ``controls(x, y, t)`` (and ``memory_array`` when ``memory``).
-    evader : object
-        An evader with a feedback ``direction(x, y, t)``.
+        Pursuers with ``controls(x, y, t, speed)`` (or ``hold_controls``, for memory).
+    evader : FeedbackEvader
+        An evader with a feedback ``direction_at(x, y, t, speed)``.
     x0, y0 : array_like
         Initial reduced states, shape ``(n,)``, played by every pursuer.
     dt, t_max : float
@@ -400,94 +446,22 @@ def fixed_step_play_many(params: GameParameters, pursuers, evader, x0, y0, dt: f
     X0 = np.atleast_1d(np.asarray(x0, float)).ravel()
     Y0 = np.atleast_1d(np.asarray(y0, float)).ravel()
     n, k = X0.size, len(pursuers)
-    block = np.repeat(np.arange(k), n)                           # the pursuer of every game
     specs = [q.law_parameters() if hasattr(q, "law_parameters") else None for q in pursuers]
     fused = all(s is not None for s in specs) and all(s[0] is specs[0][0] and s[1:3] == specs[0][1:3] for s in specs)
     if fused:
-        st, fps, seed = specs[0][:3]
+        block = np.repeat(np.arange(k), n)                       # the pursuer of every game
+        st, fps_law, seed = specs[0][:3]
         sigma, band, kind = (np.array([s[j] for s in specs])[block] for j in (3, 4, 5))
-
-        def controls(idx, x, y, t, last):
-            return image_law_controls(st, x, y, t, sigma[idx], fps, seed, band[idx], kind[idx], last)
+        matches = [Match(_FusedLaw(st, fps_law, seed, sigma, band, kind), evader, np.tile(X0, k), np.tile(Y0, k))]
     else:
-        def controls(idx, x, y, t, last):
-            u1, u2 = np.empty(idx.size), np.empty(idx.size)
-            for i, q in enumerate(pursuers):
-                s = np.flatnonzero(block[idx] == i)
-                if s.size:
-                    if last is not None:
-                        q.memory_array = last[s]
-                    u1[s], u2[s] = q.controls(x[s], y[s], t[s])
-            return u1, u2
+        matches = [Match(q, evader, X0, Y0) for q in pursuers]
     seen = None
     if detected is not None:
-        if fps is None or fps <= 0:
-            raise ValueError("detected: needs the frame rate fps > 0")
         det = np.asarray(detected, bool)
         seen = det.reshape(k * n, -1) if det.ndim == 3 else np.tile(det.reshape(n, -1), (k, 1))
-    T, cap, sw = _lockstep(params, controls, evader, np.tile(X0, k), np.tile(Y0, k), dt, t_max, memory, seen, fps)
-    return T.reshape(k, n), cap.reshape(k, n), sw.reshape(k, n)
-
-
-def _lockstep(params: GameParameters, controls, evader, X, Y, dt: float, t_max: float, memory: bool,
-              seen=None, fps: float | None = None):
-    """The loop of :func:`fixed_step_play_many`: ``controls(idx, x, y, t, last)`` decides for the live games ``idx``.
-
-    ``seen`` (``(n, n_frames)`` booleans or ``None``): where a game's frame ``floor(t fps)`` is missed it holds ``last``.
-    """
-    X, Y = X.copy(), Y.copy()
-    n = X.size
-    l, b, V = params.l, params.b, params.Ve_max
-    T = np.full(n, np.nan)
-    alive = np.hypot(X, Y) > l
-    T[~alive] = 0.0
-    last = np.full((n, 2), np.nan)
-    switches = np.zeros(n, np.int64)
-    steps = math.ceil(t_max / dt)
-
-    def rhs(x, y, nu, om, t):
-        sx, cy = evader.direction(x, y, t)
-        sx = np.nan_to_num(sx)
-        cy = np.nan_to_num(cy)
-        return om * y + V * sx, -nu - om * x + V * cy
-
-    for k in range(steps):
-        idx = np.flatnonzero(alive)
-        if idx.size == 0:
-            break
-        t = k * dt
-        x, y = X[idx], Y[idx]
-        tt = np.full(idx.size, t)
-        prev = last[idx]
-        if seen is None:
-            u1, u2 = controls(idx, x, y, tt, prev if memory else None)
-        else:
-            f = int(math.floor(t * fps))
-            see = seen[idx, f] if f < seen.shape[1] else np.ones(idx.size, bool)
-            u1, u2 = np.where(np.isfinite(prev[:, 0]), prev[:, 0], 0.0), np.where(np.isfinite(prev[:, 1]), prev[:, 1], 0.0)
-            js = np.flatnonzero(see)
-            if js.size:
-                d1, d2 = controls(idx[js], x[js], y[js], tt[js], prev[js] if memory else None)
-                u1[js], u2[js] = d1, d2
-        u1 = np.where(np.isfinite(u1), u1, 0.0)
-        u2 = np.where(np.isfinite(u2), u2, 0.0)
-        switches[idx] += (np.isfinite(prev[:, 0]) & ((prev[:, 0] != u1) | (prev[:, 1] != u2))).astype(np.int64)
-        if seen is None:
-            last[idx, 0], last[idx, 1] = u1, u2
-        else:                                   # standing still before the first detection is no action to hold
-            keep = see | np.isfinite(prev[:, 0])
-            last[idx[keep], 0], last[idx[keep], 1] = u1[keep], u2[keep]
-        nu, om = 0.5 * (u1 + u2), (u2 - u1) / (2 * b)
-        k1 = rhs(x, y, nu, om, tt)
-        k2 = rhs(x + 0.5 * dt * k1[0], y + 0.5 * dt * k1[1], nu, om, tt + 0.5 * dt)
-        k3 = rhs(x + 0.5 * dt * k2[0], y + 0.5 * dt * k2[1], nu, om, tt + 0.5 * dt)
-        k4 = rhs(x + dt * k3[0], y + dt * k3[1], nu, om, tt + dt)
-        xn = x + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        yn = y + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-        r0, r1 = np.hypot(x, y), np.hypot(xn, yn)
-        cap = r1 <= l
-        frac = np.clip((r0[cap] - l) / np.maximum(r0[cap] - r1[cap], 1e-300), 0.0, 1.0)
-        T[idx[cap]] = t + frac * dt
-        alive[idx[cap]] = False
-        X[idx], Y[idx] = xn, yn
-    return T, np.isfinite(T), switches
+    plays = play_sampled_matches(params, matches, params.Ve_max, dt, t_max, integrator="rk4", memory=memory,
+                                 detected=seen, fps=fps)
+    T = np.concatenate([pl.capture_time for pl in plays])
+    sw = np.concatenate([pl.switches for pl in plays])
+    T = np.where(np.isfinite(T), T, np.nan)
+    return T.reshape(k, n), np.isfinite(T).reshape(k, n), sw.reshape(k, n)
