@@ -243,7 +243,7 @@ def cross_check_sampled(params: GameParameters, pursuer, evader: Evader, x0, y0,
     """Games of the sampled-data loop from ``(x0, y0)`` against :func:`reference_sampled`: per game both capture
     times and the general arcs among its holds, the largest difference, the tolerance and ``agree`` (every game:
     both captured within ``rel_tol (l/Vp + T)``, or neither by ``t_max``)."""
-    from verify.paper.game.play import play_sampled
+    from verify.paper.game.play import play_sampled   # the loop under test, here only: the references never use the engine
     t0 = time.perf_counter()
     x0, y0 = np.atleast_1d(np.asarray(x0, float)), np.atleast_1d(np.asarray(y0, float))
     play = play_sampled(params, pursuer, evader, x0, y0, speed, dt=dt, t_max=t_max)

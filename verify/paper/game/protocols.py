@@ -19,7 +19,8 @@ returned has that shape. Reduced states are Eq. (1)'s frame: ``x`` along the pur
 Every method must be a function of its arguments only (no memory): the simulator evaluates the
 players at trial states during its event search, evaluates several trial states in one call, and
 reuses a heading it evaluated ahead where the inputs are the same to the bit. (A law with memory,
-such as the hysteresis image pursuer, runs in a fixed-step loop instead.)
+such as the hysteresis image pursuer, runs in the engine's sampled-data mode instead, as a
+:class:`verify.paper.game.play.HoldPursuer` that receives its previous controls.)
 
 The two kinds of evader differ by how they realize ``heading``, not by a flag:
 :class:`FeedbackEvader` (a base class) rotates a reduced-frame feedback ``direction_at(x, y, t,
