@@ -299,3 +299,21 @@ def test_sampled_matches_equal_each_match_played_alone():
             assert np.array_equal(getattr(got, field), getattr(alone, field), equal_nan=True)
     with pytest.raises(ValueError, match="at least one match"):
         play_sampled_matches(P, [], P.Ve_max)
+
+
+def test_the_sampled_mode_s_two_integrations():
+    """The sampled-data mode integrates a hold exactly (arc and straight segment) or by one RK4 step of Eq. (1) with the
+    evader's feedback per stage (the image claims' fixed-step loop): close, not equal; RK4 needs a feedback evader."""
+    from verify.paper.game.play import INTEGRATORS, play_sampled, straight_evader
+    pi, gam = PartitionStrategy(P, P.Ve), EvaderStrategy(P, P.Ve)
+    X, Y = _starts(8, seed=5)
+    a = play_sampled(P, pi, gam, X, Y, P.Ve, dt=0.01, t_max=6.0)
+    b = play_sampled(P, pi, gam, X, Y, P.Ve, dt=0.01, t_max=6.0, integrator="rk4")
+    assert INTEGRATORS == ("exact", "rk4") and np.array_equal(a.captured, b.captured) and a.captured.sum() >= 4
+    c = a.captured
+    assert 0 < np.max(np.abs(a.capture_time[c] - b.capture_time[c])) < 0.01
+    assert b.switches is not None and b.switches.shape == X.shape
+    with pytest.raises(TypeError, match="feedback evader"):
+        play_sampled(P, pi, straight_evader(1.0), X, Y, P.Ve, integrator="rk4")
+    with pytest.raises(ValueError, match="integrator"):
+        play_sampled(P, pi, gam, X, Y, P.Ve, integrator="euler")
