@@ -1,7 +1,7 @@
 """Proposition 1 and its correction by exact closed-loop simulation (issue 5): ``proposition-1`` (``Pi_P(Ve)`` attains
 the value at constant speed) and ``proposition-1-corrected`` (where it holds: Regions I and II, bracketed).
 
-``J = J(Pi_P(Ve), Gamma_P(Ve))`` is the exact closed loop (:func:`verify.paper.game.simulate.simulate`), held against
+``J = J(Pi_P(Ve), Gamma_P(Ve))`` is the exact closed loop (:func:`verify.paper.game.play.simulate`), held against
 the evader's best committed straight line against the pursuer's best reply (a lower bound on the value, re-proven in
 Arb where it refutes: :mod:`verify.paper.certify.reply`), the HJI value (:mod:`verify.paper.game.hji`) and, for the
 correction, the value's bracket (:func:`verify.paper.game.bounds.value_bracket`). Each method's verdict also stands on
@@ -20,8 +20,7 @@ from verify.paper.game import PursuitStrategy, Synthesis, hji
 from verify.paper.game.bounds import bounds_states, lattice_step, value_bracket
 from verify.paper.game.crosscheck import cross_check_sampled
 from verify.paper.game.reference import FAMILY_NAMES, ValueReference, hji_states
-from verify.paper.game.sampled import reduced_evader
-from verify.paper.game.simulate import Match, simulate, simulate_matches
+from verify.paper.game.play import Match, reduced_evader, simulate, simulate_matches
 from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy, StraightLineEvader
 from verify.paper.ocp import best_reply_scan, general_min_time, solve_batch
 from verify.core import Context, Outcome, Status, check
@@ -345,7 +344,7 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
     """Proposition 1 where it holds: Regions I and II of ``P(Ve)``, bracketed by a lower and an upper bound and the HJI value.
 
     The same machinery as ``proposition-1`` and ``value-bounds``: ``J`` by the exact closed loop
-    (:func:`~verify.paper.game.simulate.simulate`), ``L`` and ``U`` by value-bounds' :func:`~verify.paper.game.bounds.value_bracket` (best
+    (:func:`~verify.paper.game.play.simulate`), ``L`` and ``U`` by value-bounds' :func:`~verify.paper.game.bounds.value_bracket` (best
     committed straight line against the best reply; three sampled-data pursuer feedbacks against the strongest
     evaders searched), the HJI value extrapolated over three grids with its error bar.
     """

@@ -1,7 +1,7 @@
 """Checks of Section 5 by exact closed-loop simulation (issue 5): Theorem 1, Proposition 2, Corollary 1 (Proposition 1:
 :mod:`.proposition1`).
 
-Every capture time here is a closed-loop run of :func:`verify.paper.game.simulate.simulate` (closed-form
+Every capture time here is a closed-loop run of :func:`verify.paper.game.play.simulate` (closed-form
 motions, events bisected to ulps; feedback that turns within a segment is integrated and counted).
 Each method's verdict also stands on games replayed by an independent integrator
 (:mod:`verify.paper.game.crosscheck`: solve_ivp on Eq. (1), the sliding along the US as Filippov's motion), one per
@@ -17,7 +17,7 @@ import numpy as np
 from verify.paper.game import Partition
 from verify.paper.game.crosscheck import CrossCheck, cross_check, games_of
 from verify.paper.game.sampling import polar_grid
-from verify.paper.game.simulate import Match, simulate_matches, simulate_one
+from verify.paper.game.play import Match, simulate_matches, simulate_one
 from verify.paper.game.strategies import (DegradingSpeed, EvaderStrategy, InstantaneousPartitionStrategy, PartitionStrategy)
 from verify.core import Context, HypothesisNotMet, Outcome, Status, check, key_figure
 from verify.paper.claims._spec import SEC5, claim

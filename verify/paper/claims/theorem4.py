@@ -16,10 +16,10 @@ from verify.paper.game import (EvaderStrategy, PartitionStrategy, PursuitStrateg
 from verify.paper.game.escape import (RadialEvader, SupportLineEvader, escape_margin, margin_rate_lower_bound,
                                       support_margin)
 from verify.paper.game.phase import barrier_phase_diagram
-from verify.paper.game.sampled import (USPursuitPursuer, play_sampled_matches, reduced_evader, rotation_limited_hold,
-                                       straight_evader)
+from verify.paper.game.play import (Match, play_sampled_matches, reduced_evader, rotation_limited_hold, simulate_matches,
+                                    straight_evader)
 from verify.paper.game.sampling import polar_grid
-from verify.paper.game.simulate import Match, simulate_matches
+from verify.paper.game.strategies import USPursuitPursuer
 from verify.paper.params import GameParameters, barrier_closes
 from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._power import record_power, smallest_detected

@@ -16,7 +16,7 @@ from verify.paper.game import PartitionStrategy, PursuitStrategy, SingularSurfac
 from verify.paper.game import hji
 from verify.paper.game.bounds import axis_structure, bounds_states, lattice_step, value_bracket
 from verify.paper.game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
-from verify.paper.game.sampled import play_sampled, straight_evader
+from verify.paper.game.play import play_sampled, straight_evader
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 from verify.prover.arb import NegativeControlError

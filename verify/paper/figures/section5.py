@@ -18,7 +18,7 @@ from verify.paper.game import Partition
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from verify.paper.game.simulate import Trajectory
+    from verify.paper.game.play import Trajectory
 
 __all__ = ["Theorem1Plays", "OmegaMaps", "CycleDrawing", "theorem1_figure", "omega_map_figure", "lemma2_cycle_figure"]
 
@@ -29,7 +29,7 @@ class Theorem1Plays:
 
     Parameters
     ----------
-    pi_ve, pi_vmax : verify.paper.game.simulate.Trajectory
+    pi_ve, pi_vmax : verify.paper.game.play.Trajectory
         The plays of ``Pi_P(Ve)`` and of ``Pi_P(Ve_max)``; each ``arrays()`` gives 1-D arrays of one length
         (``t``, the reduced ``x, y``, the realistic ``Px, Py, Ex, Ey``), the last entry at capture.
     """

@@ -19,8 +19,7 @@ import numpy as np
 
 from verify.paper.game import hji
 from verify.paper.game.reference import FAMILY_NAMES
-from verify.paper.game.sampled import play_sampled_matches, reduced_evader, rotation_limited_hold, straight_evader
-from verify.paper.game.simulate import Match
+from verify.paper.game.play import Match, play_sampled_matches, reduced_evader, rotation_limited_hold, straight_evader
 from verify.paper.game.strategies import BandedPartitionStrategy, EvaderStrategy, PursuitStrategy
 from verify.paper.game.surfaces import SingularSurfaces
 from verify.paper.game.synthesis import Synthesis
@@ -131,7 +130,7 @@ def value_bracket(p: GameParameters, speed: float, fields, states, orders: dict,
     found (the HJI evader, ``Gamma_P(V)``, the lower bound's line, a fan of straight lines); the best guarantee.
 
     ``depth`` picks the sampled-data hold (:data:`HOLD`, cut by
-    :func:`~verify.paper.game.sampled.rotation_limited_hold`) and the fan (:data:`HEADINGS`); ``hold`` overrides the
+    :func:`~verify.paper.game.play.rotation_limited_hold`) and the fan (:data:`HEADINGS`); ``hold`` overrides the
     depth's hold (a refinement where it cannot resolve the upper bound). Returns the rows (one per state) and the run's
     settings (``dt``, ``t_max``, the fan's size, the pursuers that captured from every state).
     """

@@ -1,6 +1,6 @@
 """What the closed-loop simulator calls: the pursuer, the evader and the evader's speed schedule, as protocols.
 
-:func:`verify.paper.game.simulate.simulate` (and :func:`verify.paper.game.sampled.play_sampled`) know a player
+:func:`verify.paper.game.play.simulate` (and :func:`verify.paper.game.play.play_sampled`) know a player
 only through the small interfaces below; any object with these methods plays (structural typing,
 nothing to inherit). Every call is made on a batch of states: ``x, y`` are arrays of one shape
 (``(m,)`` in general, ``(m, K)`` for a segment's samples in the schedule's calls), and everything
@@ -19,7 +19,8 @@ returned has that shape. Reduced states are Eq. (1)'s frame: ``x`` along the pur
 Every method must be a function of its arguments only (no memory): the simulator evaluates the
 players at trial states during its event search, evaluates several trial states in one call, and
 reuses a heading it evaluated ahead where the inputs are the same to the bit. (A law with memory,
-such as the hysteresis image pursuer, runs in a fixed-step loop instead.)
+such as the hysteresis image pursuer, runs in the engine's sampled-data mode instead, as a
+:class:`verify.paper.game.play.HoldPursuer` that receives its previous controls.)
 
 The two kinds of evader differ by how they realize ``heading``, not by a flag:
 :class:`FeedbackEvader` (a base class) rotates a reduced-frame feedback ``direction_at(x, y, t,
