@@ -69,7 +69,7 @@ def test_printed_sign_test_is_caught_by_the_corrected_classifier():
 
 def test_largest_root_is_caught():
     def largest(S, ph):
-        return np.array([quartic_positive_roots(S, p, precise=True).max() for p in np.atleast_1d(ph)])
+        return np.array([quartic_positive_roots(S, p).max() for p in np.atleast_1d(ph)])   # float roots: a fault, not a proof
     out = Outcome()
     _decide_corrected_law(out, QUICK, law=lambda S, x, y: _theorem5_corrected_law(S, x, y, radius=largest))
     assert out.methods[-1].status is Status.REFUTED
