@@ -55,3 +55,15 @@ def test_the_command_line_rejects_an_unknown_fault():
     proc = subprocess.run([sys.executable, "-m", "verify.paper.faults", "--only", "no-such-fault"], capture_output=True,
                           text=True, cwd=ROOT, timeout=120)
     assert proc.returncode != 0 and "unknown fault id" in proc.stderr
+
+
+def test_the_command_line_runs_the_baseline_and_a_fault(tmp_path):
+    """``python -m verify.paper.faults``: the probe is started by the module's real name (not ``__main__``), so the
+    unmodified tree's baseline completes and is clean."""
+    out = tmp_path / "faults.json"
+    proc = subprocess.run([sys.executable, "-m", "verify.paper.faults", "--only", "summarize-any-certified",
+                           "--claims", "lemma-6", "--jobs", "1", "--json", str(out)], capture_output=True, text=True,
+                          cwd=ROOT, timeout=300)
+    doc = json.loads(out.read_text())
+    assert doc["valid"] and doc["baseline"]["outcome"] == "survived", (proc.stderr[-2000:], doc)
+    assert doc["total"] == 1 and doc["faults"][0]["id"] == "summarize-any-certified"

@@ -18,7 +18,8 @@ from verify.paper.params import DEFAULTS
 __all__ = ["SPEC", "FAULTS", "Fault", "FaultError", "apply_fault", "copy_tree", "run_fault", "run_faults", "main"]
 
 #: the paper's faults, run at its example's parameters; this module runs the probe inside each copy
-SPEC = _harness.FaultSpec(module=__name__, faults=_harness.catalogue(_RAW), params=DEFAULTS)
+SPEC = _harness.FaultSpec(module=__spec__.name if __spec__ else __name__,   # "__main__" under python -m: its real name
+                          faults=_harness.catalogue(_RAW), params=DEFAULTS)
 FAULTS = SPEC.faults
 
 
