@@ -17,17 +17,22 @@ Exit codes
 from __future__ import annotations
 
 import argparse
+import fcntl
 import sys
 import tempfile
 from pathlib import Path
 
 from verify.core.cache import DEFAULT_ROOT
+from verify.core.engine import DaskEngine, EngineError
 from verify.core.io import ROOT, write_json_atomic
 from verify.core.procs import max_workers
+from verify.paper import claims  # noqa: F401  (registers the checks)
+from verify.paper.atlas import COARSE, AtlasError, AtlasGrid, atlas_claims, default_workers, draw_maps, run_atlas, write_atlas
 from verify.paper.params import DEFAULTS, GameParameters, ParameterError
 from verify.core import REGISTRY, Status, UnknownClaimError
 from verify.core.results import Results, load_results, typed_claims
 from verify.core.runner import RunConfig, run_claims, unexpected
+from verify.report import build_report
 
 __all__ = ["main", "atlas_main", "build_parser", "build_atlas_parser", "EXIT_OK", "EXIT_DEVIATION", "EXIT_USAGE", "EXIT_ERROR", "EXIT_REPORT"]
 
@@ -90,7 +95,6 @@ def _writable(path: Path) -> bool:
 def _json_lock(path: Path):
     """An exclusive lock on ``path``'s lock file for the whole run (two runs to one ``results.json`` would silently
     lose one run's results): the open file holding it, or ``False`` if another run holds it."""
-    import fcntl
     fh = open(path.with_name(path.name + ".lock"), "w")
     try:
         fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -137,8 +141,6 @@ def _grid_shape(text: str) -> tuple[int, int]:
 
 def atlas_main(argv: list[str] | None = None) -> int:
     """``python -m verify atlas``: run the claim atlas; returns the exit code."""
-    from verify.paper.atlas import COARSE, AtlasError, AtlasGrid, atlas_claims, default_workers, draw_maps, run_atlas, write_atlas
-    from verify.core.engine import DaskEngine, EngineError
     args = build_atlas_parser().parse_args(argv)
     try:
         nv, nd = (5, 5) if args.coarse else _grid_shape(args.grid)
@@ -183,7 +185,6 @@ def main(argv: list[str] | None = None) -> int:
     if argv[:1] == ["atlas"]:
         return atlas_main(argv[1:])
     args = build_parser().parse_args(argv)
-    from verify.paper import claims  # noqa: F401  (registers the checks)
     if args.list:
         for claim in REGISTRY:
             print(f"{claim.id:22s} {claim.location:28s} {claim.title}")
@@ -237,7 +238,6 @@ def main(argv: list[str] | None = None) -> int:
             print("deviations from the expected statuses: " + ", ".join(f"{c} ({s}, expected {e})" for c, s, e in deviations),
                   file=sys.stderr)
         if ids is None and json_path:
-            from verify.report import build_report
             tex = Path(json_path).parent / "proof-check.tex"
             res = build_report(Path(json_path), figure_dir, tex, pdf=not args.no_pdf, auto_install_tex=args.install_tex)
             print(res.message)

@@ -246,7 +246,7 @@ class Cache:
 
     def put_npz(self, namespace: str, key: str, **arrays: Any) -> None:
         """Write a NumPy archive entry."""
-        import numpy as np
+        import numpy as np   # lazily: the core needs NumPy only for array entries
         buf = io.BytesIO()
         np.savez(buf, **arrays)
         self.put_bytes(namespace, key, buf.getvalue(), ".npz")

@@ -14,6 +14,8 @@ import os
 from dataclasses import dataclass
 from typing import Any, Callable, Iterator, Sequence
 
+from verify.core.procs import max_workers
+
 __all__ = ["DaskEngine", "EngineError", "Task"]
 
 #: one task: its unique key, the positional arguments of the task function and, optionally, the keys of the tasks
@@ -39,9 +41,9 @@ class DaskEngine:
     @classmethod
     def local(cls, workers: int = 2) -> "DaskEngine":
         """An embedded ``LocalCluster`` with ``workers`` single-threaded worker processes (one per core)."""
-        from verify.core.procs import max_workers
         if not 1 <= workers <= max_workers():
             raise EngineError(f"--workers must satisfy 1 <= N <= {max_workers()}, got {workers}")
+        # lazily: Dask and distributed load in about a second and only the atlas's cluster needs them
         import dask
         from distributed import Client, LocalCluster
         # worker processes may fork their own (the OCP batches, the HJI solver's subprocess)
@@ -54,7 +56,7 @@ class DaskEngine:
     @classmethod
     def connect(cls, address: str, timeout: float = 5.0) -> "DaskEngine":
         """A client of the running scheduler at ``address`` (``tcp://host:port``); fails within ``timeout`` seconds."""
-        from distributed import Client
+        from distributed import Client   # lazily: only the atlas's cluster loads distributed
         try:
             client = Client(address, timeout=f"{timeout}s")
         except (OSError, TimeoutError, ValueError) as exc:
@@ -71,7 +73,7 @@ class DaskEngine:
 
     def info(self) -> dict[str, Any]:
         """What ``atlas.json`` records of the engine: name, version, scheduler, workers."""
-        import distributed
+        import distributed   # lazily: only the atlas's cluster loads distributed
         return {"name": "dask.distributed", "version": distributed.__version__,
                 "scheduler": "embedded LocalCluster" if self.cluster is not None else self.address,
                 "workers": self.workers, "threads_per_worker": 1 if self.cluster is not None else None}
@@ -88,7 +90,7 @@ class DaskEngine:
         appended to its arguments. A task that raised, or whose workers kept dying, yields the exception as its result
         (and so does a task after it).
         """
-        from distributed import as_completed
+        from distributed import as_completed   # lazily: only the atlas's cluster loads distributed
         by_key: dict[str, Any] = {}
         futures = {}
         for task in tasks:

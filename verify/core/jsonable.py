@@ -28,7 +28,7 @@ def jsonable(obj: Any) -> Any:
         return [jsonable(v) for v in obj]
     mod = type(obj).__module__
     if mod.startswith("numpy"):
-        import numpy as np
+        import numpy as np   # lazily: the value is NumPy's, so NumPy is loaded; the core does not need it otherwise
         if isinstance(obj, np.ndarray):
             return jsonable(obj.tolist())
         if isinstance(obj, np.bool_):
@@ -38,7 +38,7 @@ def jsonable(obj: Any) -> Any:
         if isinstance(obj, np.floating):
             return jsonable(float(obj))
     if mod.startswith("sympy"):
-        import sympy
+        import sympy   # lazily: the value is SymPy's, so SymPy is loaded; the core does not need it otherwise
         if isinstance(obj, sympy.Integer):
             return int(obj)
         if isinstance(obj, sympy.Rational):

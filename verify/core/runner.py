@@ -261,7 +261,7 @@ def run_cached(claim_id: str, cfg: RunConfig) -> dict[str, Any]:
 def progress_bar(total: int, enabled: bool, desc: str = "claims", unit: str = "claim"):
     """A progress bar on stderr (tqdm; a stand-in that does nothing without it): the runner's and the atlas's."""
     try:
-        from tqdm import tqdm
+        from tqdm import tqdm   # lazily: optional (the stand-in below without it)
         return tqdm(total=total, desc=desc, unit=unit, disable=not enabled, file=sys.stderr, dynamic_ncols=True)
     except ImportError:  # pragma: no cover
         class _Null:

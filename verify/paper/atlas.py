@@ -21,8 +21,12 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
+import numpy as np
+
 from verify.core.cache import DEFAULT_ROOT
-from verify.core.io import environment, write_json_atomic
+from verify.core.io import environment, save_figure, write_json_atomic
+from verify.core.runner import RunConfig, code_hash, progress_bar, run_cached
+from verify.paper import claims  # noqa: F401  (registers the checks and key figures)
 from verify.paper.params import DEFAULTS, GameParameters
 from verify.core import REGISTRY, RunRecord, Status
 
@@ -42,7 +46,6 @@ HEAVY_SECONDS = 10.0
 
 def heavy_claims() -> list[str]:
     """The general claims whose declared cost is at least :data:`HEAVY_SECONDS`, in catalogue order."""
-    from verify.paper import claims  # noqa: F401  (declares the claims)
     return [c.id for c in REGISTRY if c.general and c.cost >= HEAVY_SECONDS]
 
 
@@ -128,7 +131,6 @@ class AtlasGrid:
 def atlas_claims(only: Sequence[str] | None = None) -> list[str]:
     """The claims to map: ``only`` (each must be general), else the general claims that are not heavy
     (:func:`heavy_claims`)."""
-    from verify.paper import claims  # noqa: F401  (registers the checks and key figures)
     general = [c.id for c in REGISTRY if c.general]
     if not only:
         heavy = set(heavy_claims())
@@ -167,7 +169,6 @@ def run_cell(claim_id: str, params: dict[str, Any], depth: str, figure_dir: str,
     ``error`` rather than report another version's verdicts.
     """
     global _WORKER_CODE
-    from verify.core.runner import RunConfig, code_hash, run_cached
     if _WORKER_CODE is None:
         _WORKER_CODE = code_hash()
     if _WORKER_CODE != code:
@@ -252,8 +253,6 @@ def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str
     dict
         The atlas document (:data:`SCHEMA`); its figures are drawn by :func:`draw_maps`.
     """
-    from verify.paper import claims  # noqa: F401
-    from verify.core.runner import code_hash, progress_bar
     if depth not in DEPTHS:
         raise AtlasError(f"--depth: one of {', '.join(DEPTHS)}, got {depth!r}")
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
@@ -312,8 +311,7 @@ def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str
 
 def map_data(atlas: dict[str, Any], claim_id: str):
     """The :class:`~verify.paper.figures.AtlasMap` of one claim of an atlas document."""
-    import numpy as np
-    from verify.paper.figures import AtlasMap
+    from verify.paper.figures import AtlasMap   # lazily: the figures load matplotlib
     nv, nd = atlas["grid"]["shape"]
     status = np.full((nv, nd), "", dtype=object)
     value = np.full((nv, nd), np.nan)
@@ -334,11 +332,10 @@ def map_data(atlas: dict[str, Any], claim_id: str):
 
 def draw_maps(atlas: dict[str, Any], figure_dir: Path) -> dict[str, str]:
     """Draw and save one status map per claim (``atlas-<id>.pdf``); returns claim id -> file name."""
-    from verify.core.io import save_figure as save
-    from verify.paper.figures import atlas_map_figure
+    from verify.paper.figures import atlas_map_figure   # lazily: the figures load matplotlib
     out = {}
     for cid in atlas["claims"]:
-        out[cid] = save(atlas_map_figure(map_data(atlas, cid)), Path(figure_dir), f"atlas-{cid}")
+        out[cid] = save_figure(atlas_map_figure(map_data(atlas, cid)), Path(figure_dir), f"atlas-{cid}")
     return out
 
 

@@ -590,6 +590,7 @@ def sos_certificate(target: sp.Expr, constraints: Sequence[sp.Expr], variables: 
         ``validated`` (bool), ``solver_status``; after a solved SDP ``identity_residual`` (``"0"`` when exact),
         ``gram_s0_min_pivot``, ``gram_multiplier_min_pivots``; ``reason`` when not validated.
     """
+    # lazily: CVXPY loads in seconds, and it and NumPy serve only this SDP (the prover needs neither otherwise)
     import cvxpy as cp
     import numpy as np
     xs = tuple(variables)

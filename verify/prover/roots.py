@@ -23,7 +23,7 @@ from typing import Iterable, Sequence
 
 from flint import fmpq, fmpq_poly, fmpz_poly
 
-from verify.prover.arb import Number, to_fmpq
+from verify.prover.arb import NegativeControlError, Number, to_fmpq
 
 __all__ = ["as_fmpq_poly", "squarefree_part", "sturm_sequence", "sign_changes", "count_real_roots", "root_count_control",
            "isolate_real_roots", "refine_root", "cauchy_bound"]
@@ -314,8 +314,7 @@ def root_count_control() -> dict:
     """
     global _CONTROL, _IN_CONTROL
     if _CONTROL is None:
-        from verify.prover.arb import NegativeControlError
-        _IN_CONTROL = True
+            _IN_CONTROL = True
         e = fmpq(1, 2 ** 30)
         cubic = [-6, 11, -6, 1]                       # (x - 1)(x - 2)(x - 3)
         try:
