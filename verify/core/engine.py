@@ -43,9 +43,8 @@ class DaskEngine:
         """An embedded ``LocalCluster`` with ``workers`` single-threaded worker processes (one per core)."""
         if not 1 <= workers <= max_workers():
             raise EngineError(f"--workers must satisfy 1 <= N <= {max_workers()}, got {workers}")
-        # lazily: Dask and distributed load in about a second and only the atlas's cluster needs them
-        import dask
-        from distributed import Client, LocalCluster
+        import dask   # lazily: only the atlas's cluster loads Dask (about a second)
+        from distributed import Client, LocalCluster   # lazily: likewise distributed
         # worker processes may fork their own (the OCP batches, the HJI solver's subprocess)
         dask.config.set({"distributed.worker.daemon": False, "distributed.scheduler.allowed-failures": 3})
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0", host="127.0.0.1",

@@ -590,9 +590,8 @@ def sos_certificate(target: sp.Expr, constraints: Sequence[sp.Expr], variables: 
         ``validated`` (bool), ``solver_status``; after a solved SDP ``identity_residual`` (``"0"`` when exact),
         ``gram_s0_min_pivot``, ``gram_multiplier_min_pivots``; ``reason`` when not validated.
     """
-    # lazily: CVXPY loads in seconds, and it and NumPy serve only this SDP (the prover needs neither otherwise)
-    import cvxpy as cp
-    import numpy as np
+    import cvxpy as cp   # lazily: CVXPY loads in seconds and only this SDP needs it
+    import numpy as np   # lazily: only the SDP needs NumPy (the prover does not load it otherwise)
     xs = tuple(variables)
     B0, B1 = list(basis0), list(basis)
     n0, n1 = len(B0), len(B1)
