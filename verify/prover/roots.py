@@ -314,7 +314,7 @@ def root_count_control() -> dict:
     """
     global _CONTROL, _IN_CONTROL
     if _CONTROL is None:
-            _IN_CONTROL = True
+        _IN_CONTROL = True
         e = fmpq(1, 2 ** 30)
         cubic = [-6, 11, -6, 1]                       # (x - 1)(x - 2)(x - 3)
         try:
