@@ -26,7 +26,7 @@ from verify.core.cache import DEFAULT_ROOT
 from verify.core.engine import DaskEngine, EngineError
 from verify.core.io import ROOT, write_json_atomic
 from verify.core.procs import max_workers
-from verify.paper import claims  # noqa: F401  (registers the checks)
+import verify.paper.claims  # noqa: F401  (registers the checks)
 from verify.paper.atlas import COARSE, AtlasError, AtlasGrid, atlas_claims, default_workers, draw_maps, run_atlas, write_atlas
 from verify.paper.params import DEFAULTS, GameParameters, ParameterError
 from verify.core import REGISTRY, Status, UnknownClaimError

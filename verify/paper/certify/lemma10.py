@@ -27,6 +27,11 @@ import sympy as sp
 from flint import arb, ctx as flint_ctx, fmpq, fmpq_poly
 
 from verify.prover.arb import ArbFunction, CertificateError, Number, dyadic_above, enclosure, prove_positive, to_fmpq
+from derivations.paths import barrier, switching, transition_surface, usable_part
+from derivations.printed import barrier_radius_A3, quartic_A2
+from derivations.quartic import polar
+from derivations.symbols import Ve, Vp, b, l, phi, phi as phi_sym, r, rho_d, rho_v, s, s as s_sym, x as xs, y as ys
+from verify.prover.roots import as_fmpq_poly, count_real_roots, isolate_real_roots, refine_root, root_count_control
 
 __all__ = ["ts_segment_certificate", "ts_segment_box_certificate", "sign_test_wedge", "lemma10_witness",
            "theorem5_witness", "clear_memo"]
@@ -68,7 +73,6 @@ def _precision(bits: int):
 
 
 def _exact(params) -> dict:
-    from derivations.symbols import Ve, Vp, b, l, rho_v
     ex = params.exact()
     num = {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
            Ve: sp.Rational(str(ex["Ve_max"]))}
@@ -82,7 +86,6 @@ def _cartesian_F(num: dict, x: sp.Symbol, y: sp.Symbol) -> sp.Expr:
     (The ``lemma-10`` elimination derives it; :func:`ts_segment_certificate` re-checks it against the
     printed polar (A.2) exactly at the given parameters.)
     """
-    from derivations.symbols import b, l, rho_v
     return _F_xy(num[l], num[b], num[rho_v], x, y)
 
 
@@ -166,7 +169,6 @@ def ts_segment_certificate(params, max_boxes: int = 100_000, s_range: tuple | No
         time. The default call (no ``s_range``, no ``quartic``) is memoized per exact parameters in the process.
     """
     if s_range is None and quartic is None:
-        from derivations.printed import quartic_A2
         # the key carries the printed (A.2) the certificate compares against: a test that alters the printed
         # formula must not leave its result for the next caller
         return _memoized(f"ts_segment_certificate/{max_boxes}/{sp.srepr(quartic_A2())}", params,
@@ -175,19 +177,13 @@ def ts_segment_certificate(params, max_boxes: int = 100_000, s_range: tuple | No
 
 
 def _ts_segment_certificate(params, max_boxes: int, s_range, quartic) -> dict:
-    from derivations.paths import transition_surface
-    from derivations.printed import quartic_A2
-    from derivations.quartic import polar
-    from derivations.symbols import b, l, rho_v, x as xs, y as ys
     t0 = time.perf_counter()
     num = _exact(params)
     L, B_, RV = num[l], num[b], num[rho_v]
     s, t, x, y = sp.symbols("s t x y", real=True)
     F = (quartic or _cartesian_F)(num, x, y)
-    from derivations.symbols import phi as phi_sym
     same_as_A2 = _trig_zero(polar(F.subs({x: xs, y: ys}, simultaneous=True)) - quartic_A2().subs(num), phi_sym)
     TS = transition_surface()
-    from derivations.symbols import s as s_sym
     X, Y = (sp.sympify(e).subs(num).subs(s_sym, s) for e in (TS.x, TS.y))
     K = _segment_quotient(F, x, y, t).subs({x: X, y: Y}, simultaneous=True)   # (t - 1) K = F(t X) - F(X)
     on_curve = _trig_zero(F.subs({x: X, y: Y}, simultaneous=True), s)   # F(X(s)) = 0
@@ -283,10 +279,6 @@ def _box_setup() -> dict:
     With ``l = 1`` and ``b = rho_d``: ``F`` (Cartesian (A.2)), the TS ``X(s)`` (Eq. (9)), the quotient ``K`` of
     ``F(t X(s)) = (t - 1) K`` and ``s = s_c + u (S - s_c)``, ``s_c = atan(rho_v rho_d)``, ``S = acos(rho_v)``.
     """
-    from derivations.paths import switching, transition_surface, usable_part
-    from derivations.printed import quartic_A2
-    from derivations.quartic import polar
-    from derivations.symbols import Ve, Vp, b, l, phi, rho_d, rho_v, s, x as xs, y as ys
     u, t, x, y = sp.symbols("u t x y", real=True)
     rv, rd = rho_v, rho_d
     F1 = _F_xy(1, rd, rv, x, y)
@@ -482,11 +474,6 @@ def _q_str(q: fmpq, digits: int = 30) -> str:
 
 
 def _sign_test_wedge(params) -> dict:
-    from derivations.paths import barrier
-    from derivations.printed import quartic_A2
-    from derivations.quartic import polar
-    from derivations.symbols import b, l, phi as phi_sym, x as xs, y as ys
-    from verify.prover.roots import as_fmpq_poly, count_real_roots, isolate_real_roots, refine_root, root_count_control
     t0 = time.perf_counter()
     num = _exact(params)
     L, B_ = num[l], num[b]
@@ -596,9 +583,6 @@ def _witness_functions(key: tuple, prec: int) -> dict:
 
     Constants are rounded when compiled, so the precision is part of the key.
     """
-    from derivations.paths import barrier, transition_surface
-    from derivations.printed import barrier_radius_A3, quartic_A2
-    from derivations.symbols import Ve, Vp, b, l, phi, r, rho_v, s
     ex = dict(key)
     num = {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
            Ve: sp.Rational(str(ex["Ve_max"]))}
@@ -685,7 +669,6 @@ def lemma10_witness(params, x: Number, y: Number, precisions: tuple[int, ...] = 
         True / False / None with its enclosure), ``state``, ``F_cartesian_exact``, ``precision_bits``,
         ``reason``, ``statement``, ``seconds``.
     """
-    from derivations.symbols import b, l, rho_v
 
     def conditions(fns, xq, yq):
         num = fns["num"]
@@ -742,7 +725,6 @@ def theorem5_witness(params, x: Number, y: Number, precisions: tuple[int, ...] =
 
     def conditions(fns, xq, yq):
         num = fns["num"]
-        from derivations.symbols import l
         if not yq > 0:
             return {"y > 0": (False, "y <= 0")}
         r2 = xq * xq + yq * yq

@@ -31,8 +31,12 @@ from functools import lru_cache
 import sympy as sp
 from flint import arb
 
-from verify.prover.arb import ArbFunction, to_fmpq
+from verify.prover.arb import ArbFunction, enclosure, to_fmpq
 from verify.prover.record import certificate_record
+from derivations.camera import projection
+from derivations.printed import mirror_table
+from derivations.symbols import d as d_sym, d_fv as d_fv_sym, psi, xi
+from verify.paper.image.mirrors import HyperbolicMirror
 
 __all__ = ["hyperbolic_witness"]
 
@@ -62,8 +66,6 @@ def _meridian() -> dict:
 
 @lru_cache(maxsize=None)
 def _model():
-    from derivations.camera import projection
-    from derivations.symbols import psi, xi
     P = projection()
     px, py, pz = P.point
     return ArbFunction.from_sympy(P.composed[0], [px, py, pz, xi, psi], gradient=False)
@@ -98,9 +100,6 @@ def _mirror_exact(kind: str, d, v) -> dict:
 
 
 def _printed(d, d_fv, entry=None) -> tuple[arb, arb]:
-    from derivations.printed import mirror_table
-    from derivations.symbols import d as d_sym, d_fv as d_fv_sym
-    from verify.prover.arb import enclosure
     xi_e, psi_e = mirror_table()["hyperbolic"] if entry is None else entry(d_sym, d_fv_sym)
     vals = {d_sym: sp.Rational(str(to_fmpq(d))), d_fv_sym: sp.Rational(str(to_fmpq(d_fv)))}
     return enclosure(sp.sympify(xi_e).subs(vals), sp.sympify(psi_e).subs(vals))
@@ -129,7 +128,6 @@ def hyperbolic_witness(literal: tuple = ("3/10", "1/10"), sign: tuple = ("1", "2
     dict
         ``decided`` (both witnesses rigorous), per witness the enclosures, and a certificate record.
     """
-    from verify.paper.image.mirrors import HyperbolicMirror
     t0 = time.perf_counter()
     model = _model()
     out = {}

@@ -16,6 +16,7 @@ constant on the boxes, as :func:`~verify.prover.arb.prove_positive` requires.
 from __future__ import annotations
 
 import itertools
+import math
 import time
 from fractions import Fraction
 from functools import lru_cache
@@ -25,6 +26,11 @@ import sympy as sp
 from flint import fmpq
 
 from verify.prover.arb import ArbFunction, CertificateError, Number, dyadic_above, enclosure, prove_positive, sos_certificate, to_fmpq
+from derivations.camera import radial_map, xi_unit
+from derivations.paths import barrier
+from derivations.printed import quartic_A2
+from derivations.quartic import polar
+from derivations.symbols import Ve, Vp, b, l, phi, psi, r, rho_d, rho_v, rho_v as rho_s, x as x_s, xi, y as y_s, z0
 
 __all__ = ["MIRROR_RANGES", "R_RANGE", "mirror_domain", "lemma3_functions", "lemma3_certificate",
            "observation_6_2_certificate", "observation_6_2_sos", "observation_6_2_box_certificate"]
@@ -58,7 +64,6 @@ def mirror_domain(ranges: Mapping[str, tuple[Number, Number]] = MIRROR_RANGES, m
         ``{"parabolic": {xi, psi, z0}, "hyperbolic": {...}, "proofs": [...], "proven": bool}`` with
         interval end points as strings.
     """
-    import math
     dfv, dd, aa = (tuple(to_fmpq(v) for v in ranges[k]) for k in ("d_fv", "d", "a"))
     z0 = (-(aa[1] + dd[1]), -(aa[0] + dd[0]))
     para = {"xi": (fmpq(1), fmpq(1)), "psi": (2 * dfv[0] - 1, 2 * dfv[1] - 1), "z0": z0}
@@ -101,8 +106,6 @@ def lemma3_functions() -> dict[str, ArbFunction | sp.Expr]:
         ``xi sqrt(r^2+z0^2) - z0``; ``k``: ``xi + psi``; ``residual``: the SymPy residual of
         ``dg/dr = (xi+psi) core / (q den^2)`` (zero when the factorization is exact).
     """
-    from derivations.camera import radial_map, xi_unit
-    from derivations.symbols import psi, r, xi, z0
     R = radial_map()
     rr, xx, pp, zz, kk = sp.symbols("r xi psi z0 k", real=True)
     sub = {r: rr, xi_unit: xx, xi: xx, psi: pp, z0: zz}
@@ -208,9 +211,6 @@ def observation_6_2_certificate(params, max_boxes: int = 200_000, derivative: bo
     dict
         ``proven``, ``phi_TS`` (enclosure), ``phi_hi``, the certificate and the exact parameters.
     """
-    from derivations.paths import barrier
-    from derivations.printed import quartic_A2
-    from derivations.symbols import Ve, Vp, b, l, phi, r, rho_v
     ex = params.exact()
     num = {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
            Ve: sp.Rational(str(ex["Ve_max"]))}
@@ -262,11 +262,6 @@ def observation_6_2_sos(params, denominator: int = 2**24) -> dict:
         ``proven``, the sector, the solver status, the smallest exact LDL pivot of each Gram matrix,
         the residual of the identity (``"0"`` when exact) and the time.
     """
-    from derivations.paths import barrier
-    from derivations.printed import quartic_A2
-    from derivations.quartic import polar
-    from derivations.symbols import Ve, Vp, b, l
-    from derivations.symbols import rho_v as rho_s, x as x_s, y as y_s
     t0 = time.perf_counter()
     ex = params.exact()
     L, B_, VP, VE = (sp.Rational(str(ex[k])) for k in ("l", "b", "Vp_max", "Ve_max"))
@@ -314,9 +309,6 @@ def observation_6_2_sos(params, denominator: int = 2**24) -> dict:
 @lru_cache(maxsize=None)
 def _observation_6_2_box_setup() -> dict:
     """The exact identities and the compiled ``-F`` of :func:`observation_6_2_box_certificate`, once per process."""
-    from derivations.paths import barrier
-    from derivations.printed import quartic_A2
-    from derivations.symbols import Ve, Vp, b, l, phi, r, rho_d, rho_v
     v, rr = sp.symbols("v r", real=True)
     A2 = quartic_A2()
     F1 = A2.subs({l: 1, b: rho_d})

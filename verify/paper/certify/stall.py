@@ -27,11 +27,15 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
 import sympy as sp
 from flint import arb
 
 from verify.prover.arb import ArbFunction, CertificateError, dyadic_above, enclosure, prove_positive, to_fmpq
 from verify.prover.record import certificate_record
+from derivations.paths import transition_surface
+from derivations.symbols import Ve, Vp, b, l, rho_v, s as s_sym
+from verify.paper.certify.lemma10 import ts_segment_certificate
 
 __all__ = ["us_band_certificate"]
 
@@ -54,9 +58,6 @@ def us_band_certificate(params, witness_xy: tuple[float, float] | None = None, m
         ``proven`` (steps 1-2), ``phi0``, ``R1`` (exact strings), ``witness_in_band``, the TS certificate's verdict,
         the time and a certificate record (kind ``witness``).
     """
-    from derivations.paths import transition_surface
-    from derivations.symbols import Ve, Vp, b, l, rho_v, s as s_sym
-    from verify.paper.certify.lemma10 import ts_segment_certificate
     t0 = time.perf_counter()
     ex = params.exact()
     num = {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
@@ -99,7 +100,6 @@ def us_band_certificate(params, witness_xy: tuple[float, float] | None = None, m
     phi1 = (x1 / y1).atan()
     phi0 = -dyadic_above(-phi1, 30)                      # a dyadic angle below the enclosure of angle(X(s1))
     # R1: a little above the float maximum of |X(s)| on [s_lo, s1], then proven by Arb
-    import numpy as np
     xs = np.linspace(float(s_lo), float(s1), 2001)
     fx, fy = sp.lambdify(s, X, "numpy"), sp.lambdify(s, Y, "numpy")
     rmax = float(np.max(np.hypot(fx(xs), fy(xs))))
