@@ -203,6 +203,7 @@ def test_lemma_2_cycle_replayed_independently(monkeypatch):
     ends elsewhere disagrees."""
     from verify.paper.claims.cycle import witness_search
     from verify.paper.game import crosscheck
+    from verify.paper.game import cycle as game_cycle
     from verify.paper.game.cycle import reference_period
     from verify.paper.params import DEFAULTS
     cyc, _, p = witness_search(DEFAULTS)
@@ -214,5 +215,5 @@ def test_lemma_2_cycle_replayed_independently(monkeypatch):
         r = real(*a, **k)
         return crosscheck.ReferencePlay(r.capture_time, r.ended_by, r.t_end, r.x_end + 1e-6, r.y_end, r.events,
                                         r.slide_time, r.evaluations)
-    monkeypatch.setattr(crosscheck, "reference_play", off)
+    monkeypatch.setattr(game_cycle, "reference_play", off)   # the name reference_period calls
     assert not reference_period(p, cyc)["agrees"]

@@ -24,6 +24,9 @@ from verify.paper.image.projection import (UnifiedCamera, corrected_hyperbolic_p
 from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._common import facts_method, is_zero, tex
 from verify.paper.claims._spec import CORRECTED, SEC6, claim
+from verify.paper.certify.mirror import hyperbolic_witness
+from verify.paper.certify.partition import as_record, image_law_reduction, polar_description_certificate
+from verify.prover.record import add_certificate
 
 __all__ = ["PARABOLIC", "HYPERBOLIC", "HEIGHTS", "RESIDUAL_TOL", "world_points", "cameras",
            "printed_entry", "observation_6_1", "mirror_table", "proposition_4", "commutative_diagram"]
@@ -347,8 +350,6 @@ def mirror_table(ctx: Context) -> Outcome:
 
 def _ray_trace_witness(out: Outcome) -> None:
     """Method ``ray-trace-witness``: the printed hyperbolic entry's counterexample in Arb (:mod:`verify.paper.certify.mirror`)."""
-    from verify.paper.certify.mirror import hyperbolic_witness
-    from verify.prover.record import add_certificate
     w = hyperbolic_witness()
     add_certificate(out.evidence, w.pop("record"))
     out.evidence["ray_trace_witness"] = w
@@ -368,7 +369,7 @@ def _ray_trace_witness(out: Outcome) -> None:
 
 
 def _fig8(ctx: Context) -> str:
-    from verify.paper.figures import fig8_mirror_projection_figure
+    from verify.paper.figures import fig8_mirror_projection_figure  # lazy: the figures load matplotlib
     return ctx.save_figure(fig8_mirror_projection_figure(ctx.params), "fig8_mirror_projection",
                            caption="Fig. 8 reproduced: the critical curves of the reduced space (UP, TS, BS, US, DS) as seen by the parabolic and the hyperbolic mirror of the printed table, projected by the unified model.")
 
@@ -549,8 +550,6 @@ def _reduction_certificate(out: Outcome, ctx: Context) -> None:
     camera with ``xi + psi > 0`` it is the polar description composed with the projection, and the polar description
     is ``Partition.classify`` (:func:`verify.paper.certify.partition.polar_description_certificate`).
     """
-    from verify.paper.certify.partition import as_record, image_law_reduction, polar_description_certificate
-    from verify.prover.record import add_certificate
     ks = _camera_ks()
     facts = image_law_reduction(ks)
     pc = polar_description_certificate(ctx.params)

@@ -316,7 +316,7 @@ def _fig6_check(out: Outcome, p: GameParameters, info: dict, orbit: Cycle | None
 
 
 def _figure(ctx: Context, p: GameParameters, cyc: Cycle, capture_traj, long_traj, q1_orbit: Cycle | None) -> str:
-    from verify.paper.figures import CycleDrawing, lemma2_cycle_figure
+    from verify.paper.figures import CycleDrawing, lemma2_cycle_figure  # lazy: the figures load matplotlib
     a = cyc.trajectory.arrays()
     A = a["t"] <= cyc.t_A
     B = a["t"] >= cyc.t_A

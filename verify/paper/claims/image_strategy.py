@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 import sympy as sp
+from scipy.spatial import cKDTree
 
 from derivations import printed
 from derivations.symbols import d as d_sym, d_fv as dfv_sym
@@ -23,6 +24,11 @@ from verify.paper.image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisIm
                               fixed_step_play_many, mirror_camera)
 from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._spec import CORRECTED, SEC6, claim
+from verify.core.timing import measure   # the one timing helper (shared with verify.paper.bench)
+from verify.paper.certify.partition import BOX_WIDTH, as_record, image_law_reduction, parameter_box, polar_description_box_certificate, polar_description_certificate
+from verify.paper.certify.stall import us_band_certificate
+from verify.paper.image.occlusion import detection_schedule, seven_point_frame_probability
+from verify.prover.record import add_certificate
 
 __all__ = ["PIXELS_ACROSS", "boundary_states", "compare_laws"]
 
@@ -124,9 +130,6 @@ def _image_endings(play, l: float) -> tuple[np.ndarray, np.ndarray, int]:
 # ----- Theorem 3 --------------------------------------------------------------------------------------
 def _polar_certificate_methods(out: Outcome, ctx: Context) -> None:
     """theorem-3's polar-description-certificate (at the run's parameters) and polar-description-parameter-box."""
-    from verify.paper.certify.partition import (BOX_WIDTH, as_record, parameter_box, polar_description_box_certificate,
-                                     polar_description_certificate)
-    from verify.prover.record import add_certificate
     pc = polar_description_certificate(ctx.params)
     out.evidence["polar_description_certificate"] = {k: v for k, v in pc.items() if k != "detail"}
     add_certificate(out.evidence, as_record(pc, "polar-description-certificate"))
@@ -163,7 +166,7 @@ claim("theorem-3", "The image-based control law", "Theorem 3",
 @check("theorem-3")
 def theorem_3(ctx: Context) -> Outcome:
     """Image law = state law: dense and boundary sampling for both mirrors, the reduction, the closed loop."""
-    from verify.paper.figures import image_partition_figure
+    from verify.paper.figures import image_partition_figure  # lazy: the figures load matplotlib
     out = Outcome()
     p = ctx.params
     part = Partition.from_params(p)
@@ -232,7 +235,6 @@ def theorem_3(ctx: Context) -> Outcome:
                "disagreements. This replaces Lemma 4 / Theorem 5's printed sign test (theorem-5 is refuted here: the "
                "printed test is wrong on a wedge above the TS), so the reduction rests on the geometric partition")
     # the reduction certificate
-    from verify.paper.certify.partition import image_law_reduction
     ks = {n: _k_exact(m) for n, (m, _) in cams.items()}
     facts = image_law_reduction(ks)
     out.evidence["reduction_facts"] = {k: ("proved" if v else "not proved") for k, v in facts.items()}
@@ -335,13 +337,11 @@ def _timeit(fn, min_seconds: float = 0.05, repeat: int = 3) -> float:
     classification) to about 0.25 s (the exact-TS decision), so a round of 50 ms holds one to about ten calls;
     the best of three rounds is reported (one round for the exact-TS decision, whose single call is long).
     """
-    from verify.core.timing import measure      # the one timing helper (shared with verify.paper.bench)
     return measure(fn, min_seconds=min_seconds, repeat=repeat)
 
 
 def _boundary_tree(st: ImageStrategy, n: int = 4000, extent: float | None = None):
     """A KD-tree of the image of every control boundary (TS, BS, capture circle, US, DS; all quadrants)."""
-    from scipy.spatial import cKDTree
     S = st.surfaces
     extent = 8 * S.y_c if extent is None else extent
     cam = st.camera
@@ -522,9 +522,6 @@ def _stall_witness(out: Outcome, ctx: Context, wit: dict | None, verdict: Status
     equals the partition there by Theorem 3's certified reduction (exact ``xi + psi > 0`` of the camera and the
     certified polar description); only the evader's radial speed at the sliding point is a float.
     """
-    from verify.paper.certify.partition import image_law_reduction, polar_description_certificate
-    from verify.prover.record import add_certificate
-    from verify.paper.certify.stall import us_band_certificate
     if verdict is not Status.REFUTED or wit is None:
         out.method("stall-witness", Status.SKIPPED, "no closed-loop stall to make rigorous: closed-loop-noise did not refute")
         return
@@ -582,7 +579,6 @@ def _loop_setup(ctx: Context, rng):
 
 
 def _seven_point_count(levels) -> list[dict]:
-    from verify.paper.image.occlusion import seven_point_frame_probability
     return [{"p": float(q), "one_point_frame": float(q), "seven_point_frame": float(seven_point_frame_probability(q))}
             for q in levels]
 
@@ -607,7 +603,6 @@ def occlusion_rows(ctx: Context, st: ImageStrategy, gam, X, Y, ref, rng, make, l
 
     ``make()`` builds the pursuer (noise-free); the schedules are :func:`verify.paper.image.occlusion.detection_schedule`.
     """
-    from verify.paper.image.occlusion import detection_schedule
     p = ctx.params
     dt, t_fixed = 1.0 / (4 * FPS), _horizon(ctx, 12.0, 8.0)
     n_frames = int(math.ceil(t_fixed * FPS)) + 1
@@ -639,7 +634,7 @@ claim("image-robustness", "Cost and robustness of the image law", "Abstract; Sec
 @check("image-robustness")
 def image_robustness(ctx: Context) -> Outcome:
     """Cost per decision; misclassification under pixel noise; the closed loop under noise; missed detections."""
-    from verify.paper.figures import RobustnessCurves, image_robustness_figure
+    from verify.paper.figures import RobustnessCurves, image_robustness_figure  # lazy: the figures load matplotlib
     out = Outcome()
     p = ctx.params
     rng, curves = _decision_methods(out, ctx)
@@ -774,7 +769,7 @@ claim("image-robustness-corrected", "Cost and robustness of the image law, corre
 @check("image-robustness-corrected")
 def image_robustness_corrected(ctx: Context) -> Outcome:
     """The corrected statement: cheap, robust decisions; the law with a drive-straight US band under noise and misses."""
-    from verify.paper.figures import RobustnessCurves, image_robustness_figure
+    from verify.paper.figures import RobustnessCurves, image_robustness_figure  # lazy: the figures load matplotlib
     out = Outcome()
     p = ctx.params
     rng, curves = _decision_methods(out, ctx)

@@ -12,8 +12,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import sympy as sp
 from scipy.integrate import solve_ivp
 
+from derivations.paths import usable_part
+from derivations.symbols import Ve, Vp, s as s_sym
 from verify.paper.game.surfaces import SingularSurfaces
 
 __all__ = ["Characteristic", "retro_characteristic", "up_costate", "up_costate_magnitude", "rotation_costate_magnitude",
@@ -59,9 +62,6 @@ class Characteristic:
 def up_costate_magnitude(S: SingularSurfaces, s):
     """``rho(s)`` with ``grad V = rho n`` on the UP: the main equation's root, lambdified from
     :func:`derivations.paths.usable_part` (``1/(Vp cos s - V)``, infinite at the BUP); vectorized."""
-    import sympy as sp
-    from derivations.paths import usable_part
-    from derivations.symbols import Ve, Vp, s as s_sym
     key = (S.Vp, S.speed)
     f = _RHO_CACHE.get(key)
     if f is None:

@@ -25,9 +25,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from scipy.integrate import solve_ivp
 
 from verify.paper.params import GameParameters
 from verify.paper.game.protocols import Evader, Pursuer, SpeedSchedule, require
+from verify.paper.game.play import play_sampled   # the loop under test, by cross_check_sampled only: the references never use it
 
 __all__ = ["ReferencePlay", "reference_play", "simulate_reference", "SampledReference", "reference_sampled", "cross_check_sampled",
            "Game", "CrossCheck", "cross_check",
@@ -79,7 +81,6 @@ def reference_play(params: GameParameters, pursuer: Pursuer, evader: Evader, x0:
                    schedule: SpeedSchedule | None = None, t_max: float = 60.0, rtol: float = 1e-12, atol: float = 1e-13,
                    max_events: int = 400, axis_tol: float = 1e-9, game: int = 0) -> ReferencePlay:
     """Play one game with ``solve_ivp`` (module docstring); ``game`` is its index for an evader with per-game data."""
-    from scipy.integrate import solve_ivp
     require(pursuer, Pursuer, "pursuer")
     require(evader, Evader, "evader")
     sched = require(evader.schedule if schedule is None else schedule, SpeedSchedule, "schedule")
@@ -202,7 +203,6 @@ def reference_sampled(params: GameParameters, pursuer, evader: Evader, x0: float
     located as the sampled loop defines it: at the end of the first hold inside the disc, interpolated linearly in the
     distance. ``pursuer``: a :class:`~verify.paper.game.protocols.Pursuer` or a function ``(x, y) -> (u1, u2)``.
     """
-    from scipy.integrate import solve_ivp
     b, l = params.b, params.l
     g = np.array([game])
     z = np.array([x0, y0, math.pi / 2], float)
@@ -243,7 +243,6 @@ def cross_check_sampled(params: GameParameters, pursuer, evader: Evader, x0, y0,
     """Games of the sampled-data loop from ``(x0, y0)`` against :func:`reference_sampled`: per game both capture
     times and the general arcs among its holds, the largest difference, the tolerance and ``agree`` (every game:
     both captured within ``rel_tol (l/Vp + T)``, or neither by ``t_max``)."""
-    from verify.paper.game.play import play_sampled   # the loop under test, here only: the references never use the engine
     t0 = time.perf_counter()
     x0, y0 = np.atleast_1d(np.asarray(x0, float)), np.atleast_1d(np.asarray(y0, float))
     play = play_sampled(params, pursuer, evader, x0, y0, speed, dt=dt, t_max=t_max)

@@ -48,6 +48,7 @@ from verify.paper.params import GameParameters
 from verify.paper.game.partition import Partition, Region
 from verify.paper.game.play import Match, Trajectory, simulate, simulate_matches
 from verify.paper.game.strategies import ConstantSpeed, EvaderStrategy, InstantaneousPartitionStrategy, PartitionStrategy, SwitchingSpeed
+from verify.paper.game.crosscheck import TOLERANCE_REASON, reference_play
 
 __all__ = ["CycleError", "CycleSchedule", "CycleStart", "Cycle", "check_start", "return_map", "cycle_guess",
            "cycle_starts", "find_cycle", "search_cycle", "search_cycle_cached", "play_cycle", "play_cycles", "period_states"]
@@ -525,7 +526,6 @@ def reference_period(params: GameParameters, cycle: "Cycle", rel_tol: float = 1e
     Returns the reference's end state, its distance from ``q``, the tolerance ``rel_tol (l + Vp period) max(1, lam)``
     (``lam`` the largest Floquet modulus: one period amplifies a start error by at most that) and ``agrees``.
     """
-    from verify.paper.game.crosscheck import TOLERANCE_REASON, reference_play
     L = _loop(params)
     r = reference_play(params, L.pursuer, L.evader, float(cycle.q[0]), float(cycle.q[1]), schedule=cycle.schedule(),
                        t_max=cycle.period, max_events=400)

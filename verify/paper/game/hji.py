@@ -37,9 +37,13 @@ from pathlib import Path
 from typing import Sequence
 
 import numpy as np
+import sympy as sp
 
 from verify.core.cache import Cache
 from verify.paper.params import GameParameters
+from derivations.hamiltonian import isaacs
+from derivations.symbols import Vx, Vy, b, x, y
+from verify.paper.game.surfaces import SingularSurfaces
 
 __all__ = ["GridSpec", "CaptureTimeField", "HJIPursuer", "Extrapolated", "grid_sequence", "solve_field", "solve_fields",
            "solve_sequence", "extrapolate", "group_extrapolation", "richardson", "reference_domain", "reference_depth",
@@ -74,7 +78,6 @@ def reference_domain(params: GameParameters, speed: float) -> tuple[float, float
     outward while the pursuer turns); the horizon is 25% beyond the US value at the top of
     the state box, ``(y_s - l)/(Vp - V)``. A state not reached within the horizon gets no value.
     """
-    from verify.paper.game.surfaces import SingularSurfaces
     l, Vp = params.l, params.Vp_max
     y_c = SingularSurfaces.from_params(params, speed).y_c   # Lemma 5 at this speed: sizes the box, nothing else
     # the US is covered up to 1.5 y_c, but the box stays below 6 l (a slow evader puts y_c far out: Ve = 0.01 Vp gives
@@ -137,10 +140,7 @@ class GridSpec:
 @lru_cache(maxsize=None)
 def _switching_functions():
     """``sigma1, sigma2`` of ``derivations.hamiltonian`` as NumPy functions of ``(x, y, Vx, Vy, b)``."""
-    import sympy as sp
 
-    from derivations.hamiltonian import isaacs
-    from derivations.symbols import Vx, Vy, b, x, y
     I = isaacs()
     return sp.lambdify((x, y, Vx, Vy, b), I.sigma1, "numpy"), sp.lambdify((x, y, Vx, Vy, b), I.sigma2, "numpy")
 

@@ -24,6 +24,7 @@ from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
+from scipy.optimize import brentq
 
 from verify.paper.params import GameParameters
 from verify.paper.game.surfaces import SingularSurfaces
@@ -339,7 +340,6 @@ class Partition:
         Independent of :meth:`classify`'s inversion; used to cross-check it and as the
         benchmark baseline.
         """
-        from scipy.optimize import brentq
         if self.perturbation is not None:
             raise ValueError("classify_baseline: the baseline is the unperturbed partition's (it has no perturbation)")
         S = self.surfaces

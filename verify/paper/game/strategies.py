@@ -30,11 +30,14 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import sympy as sp
 
 from verify.paper.params import GameParameters, ParameterError
 from verify.paper.game.partition import Partition
 from verify.paper.game.protocols import FeedbackEvader, OpenLoopEvader
 from verify.paper.game.synthesis import Synthesis
+from derivations.model import wheel_map
+from derivations.symbols import b, nu, omega
 
 __all__ = ["PartitionStrategy", "BandedPartitionStrategy", "PursuitStrategy", "USPursuitPursuer",
            "InstantaneousPartitionStrategy", "EvaderStrategy",
@@ -259,10 +262,7 @@ class PursuitStrategy:
     def __post_init__(self) -> None:
         if not 0 < self.phi0 <= math.pi / 2:
             raise ParameterError(f"phi0: must satisfy 0 < phi0 <= pi/2, got {self.phi0}")
-        import sympy as sp
 
-        from derivations.model import wheel_map
-        from derivations.symbols import b, nu, omega
         W = wheel_map()
         inv = W.matrix.inv() * sp.Matrix([nu, omega])   # (u1, u2) from (nu, omega): Eq. (2) inverted
         self._wheels = sp.lambdify((nu, omega, b), list(inv), "numpy")

@@ -12,11 +12,13 @@ import math
 from dataclasses import dataclass
 from functools import cached_property
 
+import mpmath
 import numpy as np
 import sympy as sp
 
 from derivations.paths import barrier, transition_surface
-from derivations.symbols import Ve, Vp, b, l, phi, rho_v, s
+from derivations.printed import quartic_A2
+from derivations.symbols import Ve, Vp, b, l, phi, r as r_sym, rho_v, s
 from verify.paper.params import GameParameters, barrier_closes, switch_limit_angle, usable_part_angle
 
 __all__ = ["SingularSurfaces", "quartic_coefficients", "quartic_value", "quartic_positive_roots", "smallest_positive_root"]
@@ -175,8 +177,6 @@ def quartic_coefficients(surfaces: SingularSurfaces, phi_: FloatArray) -> FloatA
     Taken from the printed (A.2), which the ``lemma-10`` check proves identical to the
     elimination of ``s`` from Eq. (9).
     """
-    from derivations.printed import quartic_A2
-    from derivations.symbols import r as r_sym
     key = (surfaces.l, surfaces.b, surfaces.rho_v)
     fns = _QUARTIC_CACHE.get(key)
     if fns is None:
@@ -201,8 +201,6 @@ def quartic_value(surfaces: SingularSurfaces, r_: FloatArray, phi_: FloatArray) 
 
 
 def _mp_quartic(surfaces: SingularSurfaces):
-    from derivations.printed import quartic_A2
-    from derivations.symbols import r as r_sym
     key = ("mp", surfaces.l, surfaces.b, surfaces.rho_v)
     fns = _QUARTIC_CACHE.get(key)
     if fns is None:
@@ -222,7 +220,6 @@ def quartic_positive_roots(surfaces: SingularSurfaces, phi_: float, precise: boo
     coefficients alone move the roots by ``~sqrt(eps)``.
     """
     if precise:
-        import mpmath
         with mpmath.workdps(60):
             cs = [f(mpmath.mpf(float(phi_))) for f in _mp_quartic(surfaces)]
             roots = mpmath.polyroots(cs, maxsteps=600, extraprec=600)
@@ -231,7 +228,6 @@ def quartic_positive_roots(surfaces: SingularSurfaces, phi_: float, precise: boo
     c = quartic_coefficients(surfaces, np.array(float(phi_)))
     if abs(c[0]) < 1e-6 * np.max(np.abs(c)):
         # tiny leading coefficient (phi near 0): the companion matrix loses the small roots; use mpmath
-        import mpmath
         with mpmath.workdps(60):
             roots = np.array([complex(z) for z in mpmath.polyroots([mpmath.mpf(float(v)) for v in c],
                                                                      maxsteps=400, extraprec=400)])

@@ -33,8 +33,10 @@ from functools import lru_cache
 
 import numpy as np
 import sympy as sp
+from scipy.optimize import minimize_scalar
 
 from verify.paper.params import ParameterError
+from verify.paper.image.projection import project_points
 
 __all__ = ["Mirror", "ParabolicMirror", "HyperbolicMirror", "TraceResult", "fit_scale", "fit_xi",
            "reflection_defects", "hyperbolic_closed_form"]
@@ -368,9 +370,7 @@ def fit_scale(model, traced) -> tuple[float, float, float]:
 
 def fit_xi(points, traced) -> tuple[float, float]:
     """The ``xi`` in ``[0, 1]`` whose unified image best fits ``traced`` up to one scale; returns ``(xi, relative residual)``."""
-    from scipy.optimize import minimize_scalar
 
-    from verify.paper.image.projection import project_points
 
     def cost(x):
         return fit_scale(project_points(points, x, 1.0 - x), traced)[1]   # psi = 1 - xi: scale 1, any value would do

@@ -20,9 +20,9 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
-from derivations.camera import projection
+from derivations.camera import projection, radial_map, xi_unit
 from derivations.printed import mirror_table
-from derivations.symbols import d as d_sym, d_fv as d_fv_sym, psi as psi_sym, xi as xi_sym
+from derivations.symbols import d as d_sym, d_fv as d_fv_sym, psi as psi_sym, r, xi as xi_sym, z0
 from verify.paper.params import ParameterError
 
 __all__ = ["UnifiedCamera", "project_points", "inverse_radius_expr", "inverse_symbols", "table_parameters", "corrected_hyperbolic_parameters"]
@@ -34,9 +34,6 @@ _xi, _z0 = sp.Symbol("xi", nonnegative=True), sp.Symbol("z_0", negative=True)
 
 @lru_cache(maxsize=None)
 def _radial():
-    from derivations.camera import radial_map
-    from derivations.symbols import r, z0
-    from derivations.camera import xi_unit
     return sp.lambdify((r, xi_unit, psi_sym, z0), radial_map().g, "numpy")
 
 
