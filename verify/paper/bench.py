@@ -6,8 +6,13 @@ times faster the fast path is. Timing assertions belong here, never in the tests
 """
 from __future__ import annotations
 
+import argparse
+import json
 import math
+import os
+import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -18,8 +23,8 @@ import numpy as np
 from verify.core.io import ROOT, environment, write_json_atomic
 from verify.core.timing import measure
 
-# Each benchmark imports what it measures inside its own function (lazy on purpose: ``--only WORD`` loads only the
-# subjects it runs, CasADi, JAX and the Arb prover among them).
+# lazy imports: each benchmark imports what it measures inside its own function, so that ``--only WORD`` loads only
+# the subjects it runs (CasADi, JAX and the Arb prover among them).
 
 __all__ = ["Benchmark", "measure", "BENCHMARKS", "main"]
 
@@ -437,10 +442,6 @@ def bench_classify_without_margins() -> Benchmark:
 def bench_cold_claims() -> Benchmark:
     """The whole claim set cold (no claim or HJI cache, default depth, 2 jobs) in a fresh process: the claims' wall
     time against the sum of the claims' own times (ratio: how well the two workers are packed)."""
-    import json
-    import os
-    import subprocess
-    import tempfile
     with tempfile.TemporaryDirectory(prefix="bench-cold-") as tmp:
         env = {**os.environ, "VERIFY_CACHE": str(Path(tmp) / "cache")}   # the one cache, cold
         out = Path(tmp) / "results.json"
@@ -458,8 +459,6 @@ def bench_cold_claims() -> Benchmark:
 
 def _atlas_pass(grid, ids, workers: int) -> tuple[dict, float]:
     """One uncached atlas on a fresh local cluster of ``workers``: the document and the cluster's start-up seconds."""
-    import tempfile
-
     from verify.paper.atlas import run_atlas
     from verify.core.engine import DaskEngine
     t0 = time.perf_counter()
@@ -514,7 +513,6 @@ BENCHMARKS += [bench_ocp_expand, bench_outer_scan, bench_batched_matches, bench_
 def main(argv: list[str] | None = None) -> int:
     """Run every benchmark and write ``reports/bench.json``; ``--only WORD`` runs the benchmarks whose function name
     contains ``WORD`` (repeatable) and writes nothing."""
-    import argparse
     ap = argparse.ArgumentParser(prog="python -m verify.paper.bench", description="fast paths against plain baselines")
     ap.add_argument("--only", action="append", default=[], metavar="WORD",
                     help="run only the benchmarks whose function name contains WORD (results are printed, not written)")

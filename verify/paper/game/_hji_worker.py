@@ -6,23 +6,28 @@ specs (:class:`verify.paper.game.hji.GridSpec` as a dict) and output paths; outp
 """
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import sys
+import tempfile
 import time
 
 import numpy as np
+import sympy as sp
+
+from derivations.model import affine_form
+from derivations.symbols import b as b_sym, x as x_sym, y as y_sym
+from verify.core.procs import die_with_parent
+
+# lazy imports: JAX (and hj_reachability, which loads it) is imported inside the functions that use it, after
+# ``_one_core`` has pinned the process (JAX starts its thread pool on import); tqdm only when a bar is shown.
 
 
 def _dynamics(spec: dict):
     """Eq. (1) from ``derivations.model.affine_form`` lambdified to JAX: pursuer in the square, evader in the disc."""
     import jax.numpy as jnp
     import hj_reachability as hj
-    import sympy as sp
-
-    from derivations.model import affine_form
-    from derivations.symbols import b as b_sym, x as x_sym, y as y_sym
-
     form = affine_form()
     if any(sp.simplify(e) != 0 for e in form.residual):
         raise RuntimeError("Eq. (1) is not control-affine as derived: the level-set form does not apply")
@@ -123,8 +128,6 @@ def _one_core() -> None:
     """
     if not hasattr(os, "sched_getaffinity") or os.environ.get("VERIFY_HJI_PIN") == "0":
         return
-    import fcntl
-    import tempfile
     cpus = sorted(os.sched_getaffinity(0))
     if len(cpus) < 2:
         return
@@ -146,7 +149,6 @@ _HELD: list = []
 
 def main(argv: list[str]) -> int:
     """``argv[0]``: a JSON list of ``{"spec": ..., "out": path}``; each field is written to its ``.npz`` in turn."""
-    from verify.core.procs import die_with_parent
     die_with_parent()   # a run stopped by SIGTERM must not leave the solver computing
     _one_core()         # before JAX starts its thread pool
     jobs = json.loads(open(argv[0], encoding="utf-8").read())
