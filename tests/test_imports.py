@@ -222,3 +222,10 @@ def test_no_import_circles():
     g = import_graph()
     found = cycles(g)
     assert not found, "import circles: " + "; ".join(_path(g, c) for c in found)
+
+
+def test_test_files_have_unique_basenames():
+    """pytest imports test modules by basename (rootdir conftest, no packages): two test files of one name in two
+    folders of the mirrored tree would fail collection."""
+    names = [p.name for p in (ROOT / "tests").rglob("test_*.py")]
+    assert len(names) == len(set(names)), sorted(n for n in names if names.count(n) > 1)
