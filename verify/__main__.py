@@ -1,6 +1,5 @@
 """``python -m verify``: run the claims, write results.json and the report."""
-import sys
-
 from verify.cli import main
+from verify.core.io import run_entry_point
 
-sys.exit(main())
+run_entry_point(main)

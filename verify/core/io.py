@@ -10,12 +10,14 @@ import json
 import os
 import platform
 import subprocess
+import sys
 import tempfile
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-__all__ = ["ROOT", "PACKAGES", "versions", "git_commit", "environment", "write_json_atomic", "save_figure"]
+__all__ = ["ROOT", "PACKAGES", "versions", "git_commit", "environment", "write_json_atomic", "save_figure",
+           "run_entry_point"]
 
 #: the repository root (the directory holding ``verify/`` and ``derivations/``)
 ROOT = Path(__file__).resolve().parents[2]
@@ -118,3 +120,16 @@ def save_figure(fig: Any, figure_dir: Path, name: str) -> str:
     fig.savefig(figure_dir / f"{name}.png", dpi=150, bbox_inches="tight")
     plt.close(fig)
     return f"{name}.pdf"
+
+
+def run_entry_point(main: Any) -> None:
+    """``sys.exit(main())`` for a ``python -m`` entry point, quiet when the reader of its output goes away
+    (``... | head``): a closed pipe is the reader's choice, not an error with a traceback."""
+    try:
+        code = main()
+        sys.stdout.flush()
+    except BrokenPipeError:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())   # no second error at interpreter exit
+        code = 1
+    sys.exit(code)
+

@@ -5,13 +5,12 @@
 """
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 from typing import Any, Sequence
 
 from verify.core import faults as _harness
 from verify.core.faults import Fault, FaultError, apply_fault, copy_tree  # noqa: F401  (the harness's public names)
-from verify.core.io import ROOT
+from verify.core.io import ROOT, run_entry_point
 from verify.paper.fault_catalogue import FAULTS as _RAW
 from verify.paper.params import DEFAULTS
 
@@ -39,4 +38,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run_entry_point(main)
