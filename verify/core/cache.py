@@ -27,11 +27,10 @@ import os
 import sys
 import warnings
 from functools import lru_cache
-from importlib import metadata
 from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator, Mapping
 
-from verify.core.io import ROOT, write_json_atomic
+from verify.core.io import ROOT, versions, write_json_atomic
 
 __all__ = ["Cache", "code_digest", "module_closure", "DEFAULT_ROOT"]
 
@@ -121,16 +120,6 @@ def code_digest(*modules: str, root: Path = ROOT) -> str:
     return _closure_digest(tuple(sorted(modules)), str(root), _tree_stamp(root))
 
 
-def _versions(packages: Iterable[str]) -> dict[str, str]:
-    out = {}
-    for pkg in packages:
-        try:
-            out[pkg] = metadata.version(pkg)
-        except metadata.PackageNotFoundError:
-            out[pkg] = "missing"
-    return out
-
-
 class Cache:
     """The cache under ``root`` (default :data:`DEFAULT_ROOT`); ``Cache(None)`` is off (every read misses, nothing is
     written).
@@ -154,8 +143,9 @@ class Cache:
             packages: Iterable[str] = ()) -> str:
         """The key of an entry: ``namespace``, the caller's ``data`` (JSON-serializable), the digest of the ``code``
         modules (:func:`code_digest`) and the versions of ``packages`` (with Python's)."""
+        installed = versions(tuple(packages))
         blob = {"namespace": namespace, "data": data, "code": code_digest(*code) if code else "",
-                "versions": _versions(packages), "python": sys.version.split()[0]}
+                "versions": {pkg: installed.get(pkg, "missing") for pkg in packages}, "python": sys.version.split()[0]}
         return hashlib.sha256(json.dumps(blob, sort_keys=True, default=str).encode()).hexdigest()[:32]
 
     def _path(self, namespace: str, key: str, suffix: str) -> Path:

@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-from verify.core.records import RecordError
+from verify.core.records import require
 from verify.core.status import Verdict
 
 __all__ = ["VERDICTS", "KINDS", "NegativeControls", "CertificateRecord", "PowerFigure", "KeyFigureValue",
@@ -31,19 +31,14 @@ KINDS = ("point", "parameter-box", "witness")
 RESERVED_EVIDENCE = ("certificates", "power")
 
 
-def _need(ok: bool, what: str) -> None:
-    if not ok:
-        raise RecordError(what)
-
-
 def _number(v: Any) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
 def _object(data: Any, what: str, required: tuple[str, ...] = ()) -> None:
-    _need(isinstance(data, Mapping), f"{what}: expected an object, got {type(data).__name__}")
+    require(isinstance(data, Mapping), f"{what}: expected an object, got {type(data).__name__}")
     missing = [k for k in required if k not in data]
-    _need(not missing, f"{what}: missing {', '.join(missing)}")
+    require(not missing, f"{what}: missing {', '.join(missing)}")
 
 
 @dataclass(frozen=True)
@@ -70,13 +65,13 @@ class NegativeControls:
     FIELDS = ("count", "passed", "kinds", "margin")
 
     def __post_init__(self) -> None:
-        _need(isinstance(self.count, int) and not isinstance(self.count, bool) and self.count >= 0,
+        require(isinstance(self.count, int) and not isinstance(self.count, bool) and self.count >= 0,
               f"negative_control: count must be an integer >= 0, got {self.count!r}")
-        _need(isinstance(self.passed, bool), f"negative_control: passed must be a boolean, got {self.passed!r}")
-        _need(isinstance(self.kinds, (list, tuple)) and all(isinstance(k, str) for k in self.kinds),
+        require(isinstance(self.passed, bool), f"negative_control: passed must be a boolean, got {self.passed!r}")
+        require(isinstance(self.kinds, (list, tuple)) and all(isinstance(k, str) for k in self.kinds),
               "negative_control: kinds must be a list of strings")
         object.__setattr__(self, "kinds", tuple(self.kinds))
-        _need(self.margin is None or _number(self.margin),
+        require(self.margin is None or _number(self.margin),
               f"negative_control: margin must be a number or null, got {self.margin!r}")
 
     def to_dict(self) -> dict[str, Any]:
@@ -88,7 +83,7 @@ class NegativeControls:
         """Read and validate the JSON form; raises :class:`~verify.core.records.RecordError`."""
         _object(data, "negative_control", cls.FIELDS)
         unknown = sorted(set(data) - set(cls.FIELDS))
-        _need(not unknown, f"negative_control: unknown field(s) {', '.join(map(str, unknown))}")
+        require(not unknown, f"negative_control: unknown field(s) {', '.join(map(str, unknown))}")
         return cls(data["count"], data["passed"], data["kinds"], data["margin"])
 
     @classmethod
@@ -171,29 +166,29 @@ class CertificateRecord:
 
     def __post_init__(self) -> None:
         what = f"certificate of {self.method!r}"
-        _need(isinstance(self.method, str) and bool(self.method), f"certificate: method must be a non-empty string, "
+        require(isinstance(self.method, str) and bool(self.method), f"certificate: method must be a non-empty string, "
               f"got {self.method!r}")
-        _need(self.kind in KINDS, f"{what}: kind must be one of {KINDS}, not {self.kind!r}")
-        _need(self.verdict in VERDICTS, f"{what}: verdict must be one of {VERDICTS}, not {self.verdict!r}")
-        _need(isinstance(self.statement, str), f"{what}: statement must be a string")
-        _need(isinstance(self.domain, Mapping) and all(
+        require(self.kind in KINDS, f"{what}: kind must be one of {KINDS}, not {self.kind!r}")
+        require(self.verdict in VERDICTS, f"{what}: verdict must be one of {VERDICTS}, not {self.verdict!r}")
+        require(isinstance(self.statement, str), f"{what}: statement must be a string")
+        require(isinstance(self.domain, Mapping) and all(
             isinstance(k, str) and (isinstance(v, str) or (isinstance(v, (list, tuple))
                                                            and all(isinstance(x, str) for x in v)))
             for k, v in self.domain.items()), f"{what}: domain must map names to a string or a list of strings")
-        _need(isinstance(self.boxes, int) and not isinstance(self.boxes, bool) and self.boxes >= 0,
+        require(isinstance(self.boxes, int) and not isinstance(self.boxes, bool) and self.boxes >= 0,
               f"{what}: boxes must be an integer >= 0, got {self.boxes!r}")
-        _need(_number(self.seconds) and math.isfinite(self.seconds) and self.seconds >= 0,
+        require(_number(self.seconds) and math.isfinite(self.seconds) and self.seconds >= 0,
               f"{what}: seconds must be a finite number >= 0, got {self.seconds!r}")
-        _need(self.witness is None or (isinstance(self.witness, Mapping) and all(
+        require(self.witness is None or (isinstance(self.witness, Mapping) and all(
             isinstance(k, str) and isinstance(v, str) for k, v in self.witness.items())),
               f"{what}: witness must map names to strings, or be null")
-        _need(isinstance(self.negative_control, NegativeControls), f"{what}: negative_control must be NegativeControls")
-        _need(isinstance(self.extra, Mapping) and all(isinstance(k, str) for k in self.extra),
+        require(isinstance(self.negative_control, NegativeControls), f"{what}: negative_control must be NegativeControls")
+        require(isinstance(self.extra, Mapping) and all(isinstance(k, str) for k in self.extra),
               f"{what}: extra must map names to values")
         clash = sorted(set(self.extra) & set(self.FIELDS))
-        _need(not clash, f"{what}: extra repeats the field(s) {', '.join(clash)}")
+        require(not clash, f"{what}: extra repeats the field(s) {', '.join(clash)}")
         nc = self.negative_control
-        _need(self.verdict != "proven" or self.kind == "witness" or (nc.count and nc.passed),
+        require(self.verdict != "proven" or self.kind == "witness" or (nc.count and nc.passed),
               f"certificate {self.statement[:80]!r} of {self.method!r}: a proven {self.kind} certificate must carry "
               f"its negative control (found {nc.count}, passed: {nc.passed})")
 
@@ -262,21 +257,21 @@ class PowerFigure:
 
     def __post_init__(self) -> None:
         what = f"power of {self.method!r}"
-        _need(isinstance(self.method, str) and bool(self.method), "power: method must be a non-empty string")
-        _need(isinstance(self.displacements, Mapping) and all(
+        require(isinstance(self.method, str) and bool(self.method), "power: method must be a non-empty string")
+        require(isinstance(self.displacements, Mapping) and all(
             isinstance(k, str) and (v is None or _number(v)) for k, v in self.displacements.items()),
               f"{what}: displacements must map names to a number or null")
-        _need(isinstance(self.ladder, Mapping), f"{what}: ladder must be an object")
-        _need(_number(self.ladder.get("hi")), f"{what}: ladder: hi must be a number")
-        _need(self.seconds is None or _number(self.seconds), f"{what}: seconds must be a number")
-        _need(self.meaning is None or isinstance(self.meaning, str), f"{what}: meaning must be a string")
-        _need(isinstance(self.extra, Mapping) and not any(
+        require(isinstance(self.ladder, Mapping), f"{what}: ladder must be an object")
+        require(_number(self.ladder.get("hi")), f"{what}: ladder: hi must be a number")
+        require(self.seconds is None or _number(self.seconds), f"{what}: seconds must be a number")
+        require(self.meaning is None or isinstance(self.meaning, str), f"{what}: meaning must be a string")
+        require(isinstance(self.extra, Mapping) and not any(
             k in _POWER_META or v is None or _number(v) for k, v in self.extra.items()),
               f"{what}: extra holds only the non-numeric fields")
         clash = sorted(set(self.displacements) & set(_POWER_META))
-        _need(not clash, f"{what}: displacements repeat the field(s) {', '.join(clash)}")
+        require(not clash, f"{what}: displacements repeat the field(s) {', '.join(clash)}")
         known = {*self.displacements, *_POWER_META, *self.extra}
-        _need(not self.order or (len(set(self.order)) == len(self.order) and set(self._keys()) <= set(self.order)
+        require(not self.order or (len(set(self.order)) == len(self.order) and set(self._keys()) <= set(self.order)
                                  <= known), f"{what}: order must name every key once")
 
     def _keys(self) -> list[str]:
@@ -320,9 +315,9 @@ class KeyFigureValue:
     value: float | None
 
     def __post_init__(self) -> None:
-        _need(isinstance(self.name, str) and bool(self.name), "key figure: name must be a non-empty string")
-        _need(isinstance(self.unit, str), f"key figure {self.name!r}: unit must be a string")
-        _need(self.value is None or (_number(self.value) and math.isfinite(self.value)),
+        require(isinstance(self.name, str) and bool(self.name), "key figure: name must be a non-empty string")
+        require(isinstance(self.unit, str), f"key figure {self.name!r}: unit must be a string")
+        require(self.value is None or (_number(self.value) and math.isfinite(self.value)),
               f"key figure {self.name!r}: value must be a finite number or null, got {self.value!r}")
 
     def to_dict(self) -> dict[str, Any]:
@@ -344,7 +339,7 @@ def certificates_of(evidence: Mapping[str, Any]) -> tuple[CertificateRecord, ...
     raw = evidence.get("certificates")
     if raw is None:
         return ()
-    _need(isinstance(raw, list), f"evidence: certificates must be a list, got {type(raw).__name__}")
+    require(isinstance(raw, list), f"evidence: certificates must be a list, got {type(raw).__name__}")
     return tuple(CertificateRecord.from_dict(c) for c in raw)
 
 
@@ -356,5 +351,5 @@ def power_of(evidence: Mapping[str, Any]) -> tuple[PowerFigure, ...]:
     raw = evidence.get("power")
     if raw is None:
         return ()
-    _need(isinstance(raw, Mapping), f"evidence: power must be an object, got {type(raw).__name__}")
+    require(isinstance(raw, Mapping), f"evidence: power must be an object, got {type(raw).__name__}")
     return tuple(PowerFigure.from_dict(m, e) for m, e in raw.items())

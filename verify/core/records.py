@@ -14,26 +14,27 @@ from typing import Any, Iterable, Mapping
 from verify.core.jsonable import jsonable
 from verify.core.status import Status
 
-__all__ = ["RecordError", "MethodResult", "ERRATUM_KINDS", "Erratum", "Outcome", "RunRecord", "is_figure_entry"]
+__all__ = ["RecordError", "require", "MethodResult", "ERRATUM_KINDS", "Erratum", "Outcome", "RunRecord", "is_figure_entry"]
 
 
 class RecordError(ValueError):
     """A record (method result, erratum, run record) that does not follow its schema."""
 
 
-def _need(ok: bool, what: str) -> None:
+def require(ok: bool, what: str) -> None:
+    """Raise :class:`RecordError` with ``what`` unless ``ok``: the one guard of every record's validation."""
     if not ok:
         raise RecordError(what)
 
 
 def _keys(data: Any, what: str, required: Iterable[str], optional: Iterable[str] = (), extra: bool = False) -> None:
     """``data`` is a mapping with every ``required`` key and (unless ``extra``) no key beyond ``optional``."""
-    _need(isinstance(data, Mapping), f"{what}: expected an object, got {type(data).__name__}")
+    require(isinstance(data, Mapping), f"{what}: expected an object, got {type(data).__name__}")
     missing = [k for k in required if k not in data]
-    _need(not missing, f"{what}: missing {', '.join(missing)}")
+    require(not missing, f"{what}: missing {', '.join(missing)}")
     if not extra:
         unknown = sorted(set(data) - set(required) - set(optional))
-        _need(not unknown, f"{what}: unknown field(s) {', '.join(map(str, unknown))}")
+        require(not unknown, f"{what}: unknown field(s) {', '.join(map(str, unknown))}")
 
 
 def _status(value: Any, what: str) -> Status:
@@ -44,7 +45,7 @@ def _status(value: Any, what: str) -> Status:
 
 
 def _text(value: Any, what: str, optional: bool = False) -> None:
-    _need(isinstance(value, str) or (optional and value is None),
+    require(isinstance(value, str) or (optional and value is None),
           f"{what}: expected a string{' or null' if optional else ''}, got {type(value).__name__}")
 
 
@@ -126,16 +127,16 @@ class Erratum:
               "witness")
 
     def __post_init__(self) -> None:
-        _need(isinstance(self.kind, str) and self.kind in ERRATUM_KINDS,
+        require(isinstance(self.kind, str) and self.kind in ERRATUM_KINDS,
               f"erratum: kind {self.kind!r} is not one of {', '.join(ERRATUM_KINDS)} (CLAIMS.md)")
         for name in ("printed", "derived", "detail"):
             _text(getattr(self, name), f"erratum: {name}")
         for name in ("location", "claim", "printed_latex", "derived_latex"):
             _text(getattr(self, name), f"erratum: {name}", optional=True)
-        _need(isinstance(self.extra, Mapping) and all(isinstance(k, str) for k in self.extra),
+        require(isinstance(self.extra, Mapping) and all(isinstance(k, str) for k in self.extra),
               "erratum: extra must map names to values")
         clash = set(self.extra) & set(self.FIELDS)
-        _need(not clash, f"erratum: extra repeats the field(s) {', '.join(sorted(clash))}")
+        require(not clash, f"erratum: extra repeats the field(s) {', '.join(sorted(clash))}")
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form: the fields in the order of ``CLAIMS.md``, those left ``None`` omitted, then ``extra``."""
@@ -240,29 +241,29 @@ class RunRecord:
 
     def validate(self) -> None:
         """Check every field's type and the fields' consistency; raises :class:`RecordError`."""
-        _need(isinstance(self.methods, list) and all(isinstance(m, MethodResult) for m in self.methods),
+        require(isinstance(self.methods, list) and all(isinstance(m, MethodResult) for m in self.methods),
               "record: methods must be a list of MethodResult")
-        _need(isinstance(self.evidence, dict) and all(isinstance(k, str) for k in self.evidence),
+        require(isinstance(self.evidence, dict) and all(isinstance(k, str) for k in self.evidence),
               "record: evidence must be an object with string keys")
-        _need(isinstance(self.errata, list) and all(isinstance(e, Erratum) and e.claim is not None for e in self.errata),
+        require(isinstance(self.errata, list) and all(isinstance(e, Erratum) and e.claim is not None for e in self.errata),
               "record: errata must be a list of Erratum naming their claim")
-        _need(isinstance(self.figures, list) and all(is_figure_entry(f) for f in self.figures),
+        require(isinstance(self.figures, list) and all(is_figure_entry(f) for f in self.figures),
               "record: figures must be {file, caption} objects: a relative path inside the figure directory and a "
               "caption that says what the figure shows (not its file name)")
-        _need(isinstance(self.derivation, list) and all(
+        require(isinstance(self.derivation, list) and all(
             isinstance(d, dict) and set(d) == {"label", "latex"} and all(isinstance(v, str) for v in d.values())
             for d in self.derivation), "record: derivation must be a list of {label, latex} strings")
-        _need(isinstance(self.seconds, (int, float)) and not isinstance(self.seconds, bool)
+        require(isinstance(self.seconds, (int, float)) and not isinstance(self.seconds, bool)
               and math.isfinite(self.seconds) and self.seconds >= 0, "record: seconds must be a finite number >= 0")
         for name in ("skip_reason", "error", "traceback"):
             _text(getattr(self, name), f"record: {name}", optional=True)
-        _need(isinstance(self.hypothesis_failed, bool), "record: hypothesis_failed must be a boolean")
-        _need(self.cached is None or isinstance(self.cached, bool), "record: cached must be a boolean")
+        require(isinstance(self.hypothesis_failed, bool), "record: hypothesis_failed must be a boolean")
+        require(self.cached is None or isinstance(self.cached, bool), "record: cached must be a boolean")
         skipped, crashed = self.status is Status.SKIPPED, self.status is Status.ERROR
-        _need(skipped == (self.skip_reason is not None), "record: a skip_reason is given exactly when the status is skipped")
-        _need(crashed == (self.error is not None), "record: an error is given exactly when the status is error")
-        _need(not self.hypothesis_failed or skipped, "record: hypothesis_failed needs the status skipped")
-        _need(self.traceback is None or crashed, "record: a traceback needs the status error")
+        require(skipped == (self.skip_reason is not None), "record: a skip_reason is given exactly when the status is skipped")
+        require(crashed == (self.error is not None), "record: an error is given exactly when the status is error")
+        require(not self.hypothesis_failed or skipped, "record: hypothesis_failed needs the status skipped")
+        require(self.traceback is None or crashed, "record: a traceback needs the status error")
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form (the field order of the class; ``None`` and a false ``hypothesis_failed`` omitted)."""
@@ -285,9 +286,9 @@ class RunRecord:
         """Read and validate the JSON form; raises :class:`RecordError` on anything outside the schema."""
         required = ("status", "expected", "methods", "evidence", "errata", "figures", "derivation", "seconds")
         _keys(data, "record", required, cls.FIELDS)
-        _need(isinstance(data["methods"], list), "record: methods must be a list")
-        _need(isinstance(data["errata"], list), "record: errata must be a list")
-        _need("hypothesis_failed" not in data or data["hypothesis_failed"] is True,
+        require(isinstance(data["methods"], list), "record: methods must be a list")
+        require(isinstance(data["errata"], list), "record: errata must be a list")
+        require("hypothesis_failed" not in data or data["hypothesis_failed"] is True,
               "record: hypothesis_failed is written only when true")
         fields = {k: data[k] for k in cls.FIELDS if k in data}
         fields["methods"] = [MethodResult.from_dict(m) for m in data["methods"]]

@@ -19,7 +19,7 @@ from typing import Any, Mapping
 
 from verify.core.evidence import (KINDS, VERDICTS, CertificateRecord, NegativeControls, PowerFigure,
                                   certificates_of, power_of)
-from verify.core.records import Erratum, MethodResult, RecordError, RunRecord, is_figure_entry
+from verify.core.records import Erratum, MethodResult, RecordError, RunRecord, is_figure_entry, require
 from verify.core.rules import deviates, method_deviations
 from verify.core.status import Status
 
@@ -34,13 +34,8 @@ SCHEMA_FILE = Path(__file__).with_name("results.schema.json")
 _WORDS = frozenset(str(s) for s in Status)
 
 
-def _need(ok: bool, what: str) -> None:
-    if not ok:
-        raise RecordError(what)
-
-
 def _str_list(value: Any, what: str) -> tuple[str, ...]:
-    _need(isinstance(value, (list, tuple)) and all(isinstance(v, str) for v in value),
+    require(isinstance(value, (list, tuple)) and all(isinstance(v, str) for v in value),
           f"{what}: expected a list of strings")
     return tuple(value)
 
@@ -49,7 +44,7 @@ def _word(value: Any, what: str, partial: bool) -> Status | str:
     """A status word: a :class:`Status`, or (partial read) the word kept as it is."""
     if isinstance(value, Status) or (isinstance(value, str) and value in _WORDS):
         return Status(value)
-    _need(partial, f"{what}: unknown status {value!r} (one of {', '.join(sorted(_WORDS))})")
+    require(partial, f"{what}: unknown status {value!r} (one of {', '.join(sorted(_WORDS))})")
     return value if isinstance(value, str) else ""
 
 
@@ -163,32 +158,32 @@ class ClaimResult:
         kept; what is there is still checked.
         """
         what = f"claim {cid!r}"
-        _need(isinstance(data, Mapping), f"{what}: expected an object, got {type(data).__name__}")
+        require(isinstance(data, Mapping), f"{what}: expected an object, got {type(data).__name__}")
         known = ("status", "expected", "expected_methods", *cls.METADATA, *cls.RECORD)
         unknown = sorted(set(data) - set(known))
-        _need(not unknown, f"{what}: unknown field(s) {', '.join(map(str, unknown))}")
+        require(not unknown, f"{what}: unknown field(s) {', '.join(map(str, unknown))}")
         if not partial:
             required = ("status", "expected", "expected_methods", *cls.METADATA[:8])
             missing = [k for k in required if k not in data]
-            _need(not missing, f"{what}: missing {', '.join(missing)}")
+            require(not missing, f"{what}: missing {', '.join(missing)}")
             try:   # the run record's schema and consistency rules
                 RunRecord.from_dict({k: data[k] for k in RunRecord.FIELDS if k in data})
             except RecordError as exc:
                 raise RecordError(f"{what}: {exc}") from None
         get = data.get
         for name in ("title", "location", "statement", "section", "expected_reason"):
-            _need(isinstance(get(name, ""), str), f"{what}: {name} must be a string")
+            require(isinstance(get(name, ""), str), f"{what}: {name} must be a string")
         for name in ("skip_reason", "error", "traceback", "corrects"):
-            _need(get(name) is None or isinstance(get(name), str), f"{what}: {name} must be a string or null")
+            require(get(name) is None or isinstance(get(name), str), f"{what}: {name} must be a string or null")
         for name in ("expected_methods", "expected_at", "evidence"):
-            _need(get(name) is None or isinstance(get(name), Mapping), f"{what}: {name} must be an object")
+            require(get(name) is None or isinstance(get(name), Mapping), f"{what}: {name} must be an object")
         for name in ("methods", "errata", "figures", "derivation"):
-            _need(isinstance(get(name, []), list), f"{what}: {name} must be a list")
-        _need(get("seconds") is None or (isinstance(get("seconds"), (int, float))
+            require(isinstance(get(name, []), list), f"{what}: {name} must be a list")
+        require(get("seconds") is None or (isinstance(get("seconds"), (int, float))
                                           and not isinstance(get("seconds"), bool)), f"{what}: seconds must be a number")
-        _need(isinstance(get("hypothesis_failed", False), bool), f"{what}: hypothesis_failed must be a boolean")
-        _need(get("cached") is None or isinstance(get("cached"), bool), f"{what}: cached must be a boolean")
-        _need(all(is_figure_entry(f) for f in get("figures") or ()) or partial,
+        require(isinstance(get("hypothesis_failed", False), bool), f"{what}: hypothesis_failed must be a boolean")
+        require(get("cached") is None or isinstance(get("cached"), bool), f"{what}: cached must be a boolean")
+        require(all(is_figure_entry(f) for f in get("figures") or ()) or partial,
               f"{what}: figures must be {{file, caption}} objects")
         evidence = dict(get("evidence") or {})
         try:
@@ -290,22 +285,22 @@ class Results:
     def from_dict(cls, data: Any, partial: bool = False) -> "Results":
         """Read and validate the document; raises :class:`~verify.core.records.RecordError` naming the field
         (``partial``: see the module docstring)."""
-        _need(isinstance(data, Mapping), f"results: expected an object, got {type(data).__name__}")
-        _need(data.get("schema") == SCHEMA, f"results: schema {data.get('schema')!r} is not supported "
+        require(isinstance(data, Mapping), f"results: expected an object, got {type(data).__name__}")
+        require(data.get("schema") == SCHEMA, f"results: schema {data.get('schema')!r} is not supported "
               f"(expected {SCHEMA})")
         unknown = sorted(set(data) - set(cls.FIELDS))
-        _need(not unknown, f"results: unknown field(s) {', '.join(map(str, unknown))}")
+        require(not unknown, f"results: unknown field(s) {', '.join(map(str, unknown))}")
         if not partial:
             missing = [k for k in cls.FIELDS if k not in data]
-            _need(not missing, f"results: missing {', '.join(missing)}")
+            require(not missing, f"results: missing {', '.join(missing)}")
             for name, keys in (("run", cls.RUN), ("timing", cls.TIMING)):
-                _need(isinstance(data[name], Mapping), f"results: {name} must be an object")
+                require(isinstance(data[name], Mapping), f"results: {name} must be an object")
                 lost = [k for k in keys if k not in data[name]]
-                _need(not lost, f"results: {name}: missing {', '.join(lost)}")
-        _need(isinstance(data.get("paper", ""), str), "results: paper must be a string")
+                require(not lost, f"results: {name}: missing {', '.join(lost)}")
+        require(isinstance(data.get("paper", ""), str), "results: paper must be a string")
         for name in ("parameters", "run", "claims", "environment", "timing"):
-            _need(isinstance(data.get(name) or {}, Mapping), f"results: {name} must be an object")
-        _need(isinstance(data.get("errata") or [], list), "results: errata must be a list")
+            require(isinstance(data.get(name) or {}, Mapping), f"results: {name} must be an object")
+        require(isinstance(data.get("errata") or [], list), "results: errata must be a list")
         claims = {cid: ClaimResult.from_dict(cid, c, partial) for cid, c in (data.get("claims") or {}).items()}
         try:
             errata = tuple(Erratum.from_dict(e) for e in data.get("errata") or ())
