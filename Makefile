@@ -2,7 +2,8 @@
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
-# pytest-xdist workers for `make test` (one file per worker, so a module's fixture is built once); 0 runs serially
+# pytest-xdist workers for `make test` (one file per worker, so a module's fixture is built once, in conftest.py's
+# order: the long files first); 0 runs serially
 TEST_WORKERS ?= 2
 # reinstall whenever pyproject.toml changes
 STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml 2>/dev/null | cksum | cut -d' ' -f1)
@@ -26,7 +27,7 @@ verify: $(STAMP)
 ## make test: ruff (pyproject's [tool.ruff]), then the test suite, including a quick end-to-end pipeline (pytest's "no tests" exit 5 fails)
 test: $(STAMP)
 	$(PY) -m ruff check verify derivations tests
-	@$(PY) -m pytest -n $(TEST_WORKERS) --dist loadfile $(PYTEST_ARGS); rc=$$?; \
+	@$(PY) -m pytest -n $(TEST_WORKERS) --dist loadfile --no-loadscope-reorder $(PYTEST_ARGS); rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests -- failing"; exit 1; fi; exit $$rc
 
 test-fast: $(STAMP)

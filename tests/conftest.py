@@ -1,11 +1,12 @@
 """Shared fixtures; :func:`quick_run`, the quick pipeline run once per test session, which every pipeline-level
 assertion reads."""
-import fcntl
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -65,32 +66,87 @@ def catalogue_ids() -> list[str]:
     return list(CATALOGUE_IDS)
 
 
-def _session_dir(tmp_path_factory) -> Path:
-    """A directory shared by every xdist worker of this test session (the session's own under plain pytest)."""
-    uid = os.environ.get("PYTEST_XDIST_TESTRUNUID")
-    base = tmp_path_factory.getbasetemp()
-    return (base.parent / f"session-{uid}") if uid else (base / "session")
+QUICK_FIXTURES = ("quick_run", "quick_records")
+QUICK_TIMEOUT = 1200.0
+
+
+def _session_dir(base: Path) -> Path:
+    """A directory shared by every process of this test session: the xdist controller's basetemp (each worker's is a
+    folder of it), or the plain session's own."""
+    return (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "session"
+
+
+def _quick_dir(config) -> Path:
+    return _session_dir(config._tmp_path_factory.getbasetemp()) / "quick-run"
+
+
+def _uses_quick_run(item) -> bool:
+    return any(f in getattr(item, "fixturenames", ()) for f in QUICK_FIXTURES)
+
+
+def _start_quick_run(out: Path) -> None:
+    """Start the quick pipeline in the background, once per session (the first process to create ``out`` starts it):
+    it runs beside the tests that do not read it, and :func:`quick_run` waits for its ``proc.json``."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir()
+    except FileExistsError:
+        return
+    cmd = [sys.executable, str(Path(__file__).with_name("quick_pipeline.py")), str(out)]
+    proc = subprocess.Popen(cmd, cwd=ROOT, env={**os.environ, "VERIFY_PROGRESS": "0"}, start_new_session=True,
+                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    (out / "pid").write_text(str(proc.pid))
+
+
+def pytest_collection_modifyitems(config, items):
+    """Scheduling only (no test depends on another's order): files with ``slow`` tests first, so that ``--dist loadfile
+    (with ``--no-loadscope-reorder``) hands out the long ones before the short ones, and the files that read the
+    session's quick run last, so that they find it done instead of waiting for it; the order inside a file is kept."""
+    files: dict[str, list] = {}
+    for item in items:
+        files.setdefault(item.nodeid.split("::")[0], []).append(item)
+
+    def key(name):
+        its = files[name]
+        return (any(_uses_quick_run(i) for i in its), -sum(1 for i in its if i.get_closest_marker("slow")))
+
+    items[:] = [i for name in sorted(files, key=key) for i in files[name]]
+
+
+def pytest_collection_finish(session):
+    if any(_uses_quick_run(i) for i in session.items):
+        _start_quick_run(_quick_dir(session.config))
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """The controller (or the plain session) stops a quick run nobody waited for (``-x``, Ctrl-C, a selection)."""
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        return
+    out = _quick_dir(session.config)
+    if (out / "pid").exists() and not (out / "proc.json").exists():
+        try:
+            os.killpg(int((out / "pid").read_text()), signal.SIGTERM)
+        except (ProcessLookupError, PermissionError, ValueError):
+            pass
 
 
 @pytest.fixture(scope="session")
-def quick_run(tmp_path_factory):
+def quick_run(request):
     """The quick pipeline at the paper's parameters, as a user runs it (``python -m verify --quick``: the runner, the
-    one cache, ``results.json``, the figures, the report and its PDF when TeX is there), once per test session: the
-    first xdist worker to ask runs it under a lock, the others read what it wrote.
+    one cache, ``results.json``, the figures, the report and its PDF when TeX is there), once per test session: it
+    starts in the background when the collection holds a test that reads it (:func:`pytest_collection_finish`), and
+    this waits for it.
 
     Returns ``(out, proc, data)``: the output directory (``results.json``, ``figures/``, ``proof-check.tex``,
     ``build/``), the command's ``{"returncode", "stdout", "stderr"}`` and the parsed ``results.json``.
     """
-    out = _session_dir(tmp_path_factory) / "quick-run"
-    out.mkdir(parents=True, exist_ok=True)
-    with open(out.parent / "quick-run.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        done = out / "proc.json"
-        if not done.exists():
-            proc = subprocess.run([sys.executable, "-m", "verify", "--quick", "--json", str(out / "results.json"),
-                                   "--figures", str(out / "figures")], capture_output=True, text=True, timeout=1200,
-                                  cwd=ROOT, env={**os.environ, "VERIFY_PROGRESS": "0"})
-            done.write_text(json.dumps({"returncode": proc.returncode, "stdout": proc.stdout, "stderr": proc.stderr}))
+    out = _quick_dir(request.config)
+    _start_quick_run(out)
+    done, t0 = out / "proc.json", time.monotonic()
+    while not done.exists():
+        if time.monotonic() - t0 > QUICK_TIMEOUT:
+            pytest.fail(f"the session's quick pipeline did not finish within {QUICK_TIMEOUT:.0f} s ({out})")
+        time.sleep(0.2)
     proc = json.loads(done.read_text())
     data = json.loads((out / "results.json").read_text()) if (out / "results.json").exists() else {}
     return out, proc, data

@@ -38,6 +38,7 @@ def test_a_stale_snippet_is_refused():
         f.apply_to((ROOT / f.path).read_text())
 
 
+@pytest.mark.slow
 def test_the_sample_is_detected_and_the_baseline_is_clean(tmp_path):
     # a prover accepting slightly negative lower bounds (caught by its negative control: lemma-3 becomes error) and a
     # status rule that calls a claim certified when any method certified (table-1, verified, turns certified)

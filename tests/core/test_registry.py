@@ -224,21 +224,6 @@ def test_every_claim_has_metadata():
             assert claim.expected_reason
 
 
-@pytest.mark.parametrize("game", [
-    {"l": 5.0, "b": 3.75, "Vp_max": 10.0, "Ve_max": 6.0, "Ve": 3.0, "q1": (4.1815, 3.1305)},   # the paper's, scaled
-    {"l": 1.1979, "b": 0.612, "Vp_max": 1.6852, "Ve_max": 1.0705, "Ve": 0.5691, "q1": (1.351, 3.1329)},  # edge p11
-])
-def test_theorem_4_takes_the_users_ratios_once(game, tmp_path):
-    # the simulated (rho_v, rho_d) pairs were once scaled twice (Ve_max * Vp_max), giving a ParameterError
-    from verify.paper.params import GameParameters
-    rec = runner.run_one("theorem-4", GameParameters(**game), True, str(tmp_path))
-    assert rec["status"] != "error", rec.get("error")
-    rows = rec["evidence"]["capture_by_simulation"]["rows"]
-    p = GameParameters(**game)
-    if rows:
-        assert abs(rows[0]["rho_v"] - p.rho_v) < 1e-12 and abs(rows[0]["rho_d"] - p.rho_d) < 1e-12
-
-
 # ----- the catalogue declares every method a check reports (parametrized over the registry) -------------------------
 def _method_literals():
     """Statically, per claims module function: the method names it reports (``out.method("...")``,
@@ -453,13 +438,6 @@ def test_errata_are_attributed_and_validated(monkeypatch, tmp_path):
     assert c["c"]["status"] == "error" and "unknown claim id(s) 'zz'" in c["c"]["error"]
     assert c["d"]["status"] == "error" and "kind 'bad'" in c["d"]["error"]
     assert all({"claim", "kind", "printed", "derived", "detail"} <= set(e) for e in res["errata"])
-
-
-def test_run_record_round_trip_of_a_real_record(quick_records):
-    rec = {k: v for k, v in quick_records["lemma-6"].items() if k in RunRecord.FIELDS}   # the session's quick run
-    assert rec["status"] == "certified" and rec["errata"]
-    assert RunRecord.from_dict(rec).to_dict() == rec
-    assert RunRecord.from_dict(json.loads(json.dumps(rec))).to_dict() == rec
 
 
 def _good():

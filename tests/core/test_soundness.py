@@ -214,15 +214,14 @@ def test_ocp_multipliers_skip_ties_and_states_off_the_synthesis():
     assert {r["family"] for r in ev["states"]} == {1, 3}
 
 
-def test_eq_9_characteristics_are_skipped_where_the_ts_is_empty(tmp_path, quick_records):
+def test_eq_9_characteristics_are_skipped_where_the_ts_is_empty(tmp_path):
     """Edge files p04/p06 (the barrier closes, s_c > S): the characteristics method sampled s outside (s_c, S), none
-    switched on the TS, and a true formula was refuted."""
+    switched on the TS, and a true formula was refuted (at the paper's parameters it is verified:
+    tests/pipeline/test_quick_records.py)."""
     rec = run_one("eq-9", _params(Ve_max=0.95, Ve=0.5), True, str(tmp_path))
     methods = {m["name"]: m for m in rec["methods"]}
     assert methods["characteristics"]["status"] == "skipped" and "empty" in methods["characteristics"]["detail"]
     assert rec["status"] == "certified", rec["methods"]
-    rec = quick_records["eq-9"]   # at the paper's parameters: the session's quick run
-    assert {m["name"]: m["status"] for m in rec["methods"]}["characteristics"] == "verified"
 
 
 @pytest.mark.slow
@@ -230,8 +229,9 @@ def test_eq_9_characteristics_are_skipped_where_the_ts_is_empty(tmp_path, quick_
                                 dict(l=5.0, b=3.75, Vp_max=10.0, Ve_max=6.0, Ve=3.0, q1=(4.1815, 3.1305))])  # p09: scaled
 def test_partition_ocp_at_a_short_ts_and_at_scaled_units(kw, tmp_path):
     """Edge files p07/p08 (a TS shorter than the strata's margins) and p09 (l = 5: the figure's states were inside the
-    disc) ended partition-ocp in error."""
-    rec = run_one("partition-ocp", _params(**kw), True, str(tmp_path))
+    disc) ended partition-ocp in error. At the given parameters only (``variants=False``, as in the atlas): the defects
+    were theirs, not those of the parameter sets the check adds."""
+    rec = run_one("partition-ocp", _params(**kw), True, str(tmp_path), variants=False)
     assert rec["status"] in ("verified", "refuted", "failed"), rec.get("error")
 
 

@@ -116,3 +116,17 @@ def test_support_margin_is_positive_exactly_outside_the_lens(x, y):
     m = float(support_margin(CLOSED, x, y))
     inside = (abs(x) <= 1e-12 and abs(y) <= 1 / CLOSED.rho_v) or math.hypot(x, y) <= 1
     assert (m <= 0) is inside
+
+
+@pytest.mark.parametrize("game", [
+    GameParameters(l=5.0, b=3.75, Vp_max=10.0, Ve_max=6.0, Ve=3.0, q1=(4.1815, 3.1305)),                # the paper's, scaled
+    GameParameters(l=1.1979, b=0.612, Vp_max=1.6852, Ve_max=1.0705, Ve=0.5691, q1=(1.351, 3.1329)),      # edge p11
+])
+def test_the_simulated_pairs_take_the_users_ratios_once(game):
+    """The simulated (rho_v, rho_d) pairs were once scaled twice (Ve_max * Vp_max), a ParameterError in other units
+    (the whole claim in other units: tests/pipeline/test_quick_records.py)."""
+    from verify.paper.claims.theorem4 import _ratio_params
+    q = _ratio_params(game, game.rho_v, game.rho_d)
+    assert (q.l, q.Vp_max, q.q1) == (game.l, game.Vp_max, game.q1)
+    assert abs(q.rho_v - game.rho_v) < 1e-12 and abs(q.rho_d - game.rho_d) < 1e-12
+    assert q.barrier_closes == game.barrier_closes

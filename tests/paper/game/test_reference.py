@@ -102,12 +102,12 @@ def test_expectation_can_depend_on_the_depth():
     assert REGISTRY["value-hji"].expected_for("default") is Status.FAILED
 
 
-@pytest.mark.slow
 def test_the_ds_is_a_corner_of_the_hji_value():
-    """On the DS at Ve_max the default grids show a ridge with a corner (slope 1.5 kept as d halves), and the HJI
-    pursuer takes the opposite rotations just above and below the axis."""
-    fields = hji.solve_sequence(DEFAULTS, DEFAULTS.Ve_max, "default", progress=False)
-    s, e = ridge_slopes(fields, 1.3 * DEFAULTS.l, [0.05, 0.1])
+    """On the DS at Ve_max the HJI value has a ridge with a corner (slope about 1.5 kept as d halves: 1.49 and 1.37 at
+    d = 0.1, 0.2 on the quick grids, offsets of at least twice the finest step; the default grids give 1.5 at d = 0.05,
+    0.1), and the HJI pursuer takes the opposite rotations just above and below the axis."""
+    fields = hji.solve_sequence(DEFAULTS, DEFAULTS.Ve_max, "quick", progress=False)   # the session's, cached
+    s, e = ridge_slopes(fields, 1.3 * DEFAULTS.l, [0.1, 0.2])
     assert ridge_has_corner(s, e)
     h = fields[-1].spec.h
     up = fields[-1].pursuer_controls(np.array([1.3]), np.array([2 * h]))
@@ -115,7 +115,6 @@ def test_the_ds_is_a_corner_of_the_hji_value():
     assert np.sign(up[1] - up[0]) == -np.sign(dn[1] - dn[0]) != 0
 
 
-@pytest.mark.slow
 def test_hji_capture_basin_tells_the_two_sides_of_theorem_4():
     """Theorem 4 by the level-set tube: stationary (escape outside it) where the barrier closes, still growing where
     it is open."""
