@@ -125,6 +125,8 @@ def build_atlas_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=None, metavar="N",
                    help="workers of the embedded LocalCluster (default: one per core)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on an existing Dask cluster (tcp://host:port)")
+    p.add_argument("--connect-timeout", type=float, default=5.0, metavar="SECONDS",
+                   help="how long to try reaching --scheduler before giving up (default 5)")
     p.add_argument("--json", type=Path, metavar="PATH", help="where to write atlas.json (default reports/atlas.json)")
     p.add_argument("--figures", type=Path, metavar="DIR", help="where the maps go (default reports/figures)")
     p.add_argument("--no-cache", action="store_true", help="ignore and do not write the result cache")
@@ -148,6 +150,8 @@ def atlas_main(argv: list[str] | None = None) -> int:
         ids = atlas_claims(COARSE if args.coarse else args.only)
         if args.workers is not None and args.scheduler:
             raise AtlasError("--workers: sets the embedded cluster's size; an existing cluster (--scheduler) has its own")
+        if not 0 < args.connect_timeout <= 600:
+            raise AtlasError(f"--connect-timeout: must satisfy 0 < SECONDS <= 600, got {args.connect_timeout:g}")
         if args.workers is not None and not 1 <= args.workers <= max_workers():
             raise AtlasError(f"--workers: must satisfy 1 <= N <= {max_workers()} (4 x the cores), got {args.workers}")
     except (AtlasError, ValueError) as exc:
@@ -159,7 +163,7 @@ def atlas_main(argv: list[str] | None = None) -> int:
         return EXIT_USAGE
     figure_dir = args.figures or ROOT / "reports" / "figures"
     try:
-        engine = (DaskEngine.connect(args.scheduler) if args.scheduler
+        engine = (DaskEngine.connect(args.scheduler, args.connect_timeout) if args.scheduler
                   else DaskEngine.local(default_workers() if args.workers is None else args.workers))
     except EngineError as exc:
         print(f"error: {exc}", file=sys.stderr)

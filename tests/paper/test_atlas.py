@@ -60,7 +60,8 @@ def test_bad_grid_options_are_rejected_naming_the_option(kwargs, option):
 @pytest.mark.parametrize("argv, option", [
     (["--grid", "ten"], "--grid"), (["--grid", "0x3"], "--grid"), (["--rho-v", "0.5", "1.5"], "--rho-v"),
     (["--only", "eq-1"], "--only"), (["--only", "no-such-claim"], "--only"), (["--ve-fraction", "2"], "--ve-fraction"),
-    (["--workers", "0"], "--workers")])
+    (["--workers", "0"], "--workers"), (["--connect-timeout", "0"], "--connect-timeout"),
+    (["--connect-timeout", "nan"], "--connect-timeout")])
 def test_the_command_rejects_bad_options_without_a_traceback(argv, option, capsys, tmp_path):
     assert atlas_main(argv + ["--json", str(tmp_path / "a.json")]) == 2
     err = capsys.readouterr().err
@@ -70,11 +71,11 @@ def test_the_command_rejects_bad_options_without_a_traceback(argv, option, capsy
 
 def test_an_unreachable_scheduler_fails_fast_with_a_clear_message(capsys, tmp_path):
     t0 = time.perf_counter()
-    code = atlas_main(["--scheduler", "tcp://127.0.0.1:9", "--grid", "2x2", "--only", "lemma-7",
-                       "--json", str(tmp_path / "a.json")])
+    code = atlas_main(["--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "1", "--grid", "2x2", "--only",
+                       "lemma-7", "--json", str(tmp_path / "a.json")])
     took = time.perf_counter() - t0
     err = capsys.readouterr().err
-    assert code == 2 and "--scheduler" in err and "127.0.0.1:9" in err and "Traceback" not in err
+    assert code == 2 and "--scheduler" in err and "127.0.0.1:9" in err and "within 1 s" in err and "Traceback" not in err
     assert took < 30, f"took {took:.1f} s to give up"
 
 
