@@ -22,6 +22,9 @@ def game_parameters(draw):
     Vp = draw(st.floats(0.5, 5.0))
     Ve_max = draw(st.floats(0.05, 0.97)) * Vp
     r, a = draw(st.floats(1.05, 3.0)), draw(st.floats(0.0, 2 * math.pi))
+    # in units anywhere from 1e-200 to 1e200 (issue 26: the verdicts once depended on them)
+    length, speed = 10.0 ** draw(st.floats(-200.0, 200.0)), 10.0 ** draw(st.floats(-200.0, 200.0))
+    l, Vp, Ve_max = l * length, Vp * speed, Ve_max * speed
     return GameParameters(l=l, b=draw(st.floats(0.05, 1.0)) * l, Vp_max=Vp, Ve_max=Ve_max,
                           Ve=draw(st.floats(0.05, 0.95)) * Ve_max, q1=(r * l * math.sin(a), r * l * math.cos(a)))
 

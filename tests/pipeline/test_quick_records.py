@@ -2,9 +2,11 @@
 instead of running their checks again."""
 import json
 
+import pytest
+
 from verify.core import RunRecord
-from verify.core.runner import run_one
-from verify.paper.params import GameParameters
+from verify.core.runner import RunConfig, run_claims
+from verify.paper.params import DEFAULTS, GameParameters
 
 
 def test_run_record_round_trip_of_a_real_record(quick_records):
@@ -21,14 +23,16 @@ def test_eq_9_characteristics_are_verified_where_the_ts_is_not_empty(quick_recor
     assert methods["characteristics"] == "verified"
 
 
-def test_theorem_4_in_other_units_gives_the_same_verdicts(quick_records, tmp_path):
-    """Theorem 4 at the paper's game in units five (lengths) and ten (speeds) times larger: the same ratios, so the
-    same claim and method statuses as the session's quick run (the pairs were once scaled twice, a ParameterError)."""
-    p = GameParameters(l=5.0, b=3.75, Vp_max=10.0, Ve_max=6.0, Ve=3.0, q1=(4.1815, 3.1305))
-    rec = run_one("theorem-4", p, True, str(tmp_path))
-    assert rec["status"] != "error", rec.get("error")
-    paper = quick_records["theorem-4"]
-    assert rec["status"] == paper["status"]
-    assert {m["name"]: m["status"] for m in rec["methods"]} == {m["name"]: m["status"] for m in paper["methods"]}
-    rows = rec["evidence"]["capture_by_simulation"]["rows"]
-    assert abs(rows[0]["rho_v"] - p.rho_v) < 1e-12 and abs(rows[0]["rho_d"] - p.rho_d) < 1e-12
+@pytest.mark.parametrize("length, speed", [(1e5, 1.0), (1e-150, 1e150), (1.0, 1e300)])
+def test_the_verdicts_do_not_depend_on_the_units(quick_records, tmp_path, length, speed):
+    """Issue 26: theorem-5 was verified at l = 1e5 (refuted at l = 1) and usable-part an error at Vp_max = 1e300. The
+    same game in other units, run afresh (no cache), gives the session's quick verdicts, method by method."""
+    p = DEFAULTS
+    q = GameParameters(l=p.l * length, b=p.b * length, Vp_max=p.Vp_max * speed, Ve_max=p.Ve_max * speed,
+                       Ve=p.Ve * speed, q1=(p.q1[0] * length, p.q1[1] * length))
+    ids = ("usable-part", "theorem-5", "lemma-8")
+    res = run_claims(RunConfig(params=q, ids=ids, quick=True, jobs=1, cache_dir=None, figure_dir=tmp_path, progress=False))
+    for cid in ids:
+        rec, paper = res["claims"][cid], quick_records[cid]
+        assert rec["status"] == paper["status"], (cid, rec["status"], rec.get("error"))
+        assert [(m["name"], m["status"]) for m in rec["methods"]] == [(m["name"], m["status"]) for m in paper["methods"]]

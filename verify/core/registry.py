@@ -165,6 +165,19 @@ class Registry:
         self._claims: dict[str, Claim] = {}
         self._hypotheses: dict[str, Hypothesis] = {}
         self.paper = paper
+        self._canonical: Callable[[Any], Any] | None = None
+        self.units = ""
+
+    def set_canonical(self, canonical: Callable[[Any], Any], units: str) -> None:
+        """Declare the canonical form of the parameters: ``canonical(params)`` is the same problem in the units the
+        checks work in (a paper's dimensionless form), and ``units`` says what they are. The runner hands every
+        check and hypothesis this form and keys the cache by it, so a verdict cannot depend on the units the user
+        chose; ``results.json`` keeps the given parameters and records the canonical ones beside them."""
+        self._canonical, self.units = canonical, units
+
+    def canonical(self, params: Any) -> Any:
+        """``params`` in the canonical form declared by :meth:`set_canonical` (unchanged if none is declared)."""
+        return params if self._canonical is None else self._canonical(params)
 
     def add(self, claim: Claim) -> Claim:
         """Declare a claim; ids are unique, ``certifying`` and ``pending`` name declared methods."""

@@ -19,7 +19,7 @@ import sys
 import time
 import traceback
 from concurrent.futures import FIRST_COMPLETED, wait
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping
@@ -149,7 +149,7 @@ def run_one(claim_id: str, params: Any, quick: bool, figure_dir: str, thorough: 
     claim_id : str
         A catalogue id.
     params : Any
-        The game.
+        The game (the check sees its canonical form, :meth:`~verify.core.Registry.canonical`).
     quick, thorough : bool
         The run depth (at most one set).
     figure_dir : str
@@ -168,6 +168,7 @@ def run_one(claim_id: str, params: Any, quick: bool, figure_dir: str, thorough: 
     claim = registry[claim_id]
     t0 = time.perf_counter()
     expected = claim.expected_for(_depth(quick, thorough))
+    params = registry.canonical(params)   # the checks see the canonical form only: no verdict depends on the units
     ctx = Context(params=params, quick=quick, figure_dir=Path(figure_dir), thorough=thorough, jobs=jobs, variants=variants)
     record = _run(registry, claim, expected, ctx)
     record.seconds = round(time.perf_counter() - t0, 4)
@@ -245,6 +246,7 @@ def run_cached(claim_id: str, cfg: RunConfig) -> dict[str, Any]:
     The same cache, key and trust rules as :func:`run_claims`. The record's ``cached`` says which it was.
     """
     registry = _load_checks()
+    cfg = replace(cfg, params=registry.canonical(cfg.params))   # one game in any units is one cache entry
     key = _cache_key(registry[claim_id], cfg)
     hit = _cache_get(cfg, key, registry[claim_id], registry)
     if hit is not None:
@@ -325,6 +327,8 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     """
     rule_self_test()
     registry = _load_checks()
+    given = cfg.params
+    cfg = replace(cfg, params=registry.canonical(given))   # what the checks see and the cache keys (any units: one entry)
     t_start = time.perf_counter()
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
     order = registry.order(cfg.ids)
@@ -399,10 +403,11 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     return Results(
         schema=SCHEMA,
         paper=registry.paper,
-        parameters=cfg.params.to_dict(),
+        parameters=given.to_dict(),
         run={"quick": cfg.quick, "thorough": cfg.thorough, "jobs": cfg.jobs, "only": list(cfg.ids) if cfg.ids else None,
              "started": started, "finished": datetime.now(timezone.utc).isoformat(timespec="seconds"),
-             "rule_violations": rule_violations(claims_json)},
+             "rule_violations": rule_violations(claims_json),
+             "canonical_parameters": cfg.params.to_dict(), "units": registry.units},
         claims=claims_out,
         errata=tuple(e for c in claims_out.values() for e in c.errata),
         environment=environment(),

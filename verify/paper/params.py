@@ -14,7 +14,23 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any, Mapping
 
-__all__ = ["GameParameters", "ParameterError", "DEFAULTS", "usable_part_angle", "switch_limit_angle", "barrier_closes"]
+__all__ = ["GameParameters", "ParameterError", "DEFAULTS", "usable_part_angle", "switch_limit_angle", "barrier_closes",
+           "CANONICAL_DIGITS", "DECIDABLE_GAP", "UNITS"]
+
+#: significant digits of the dimensionless parameters the checks see (:meth:`GameParameters.canonical`): a relative
+#: change below 5e-13, far inside every tolerance of the checks, that makes the same game in other units the same
+#: input, bit for bit
+CANONICAL_DIGITS = 12
+
+#: the narrowest dimensionless gap the checks can decide: ``rho_v``, ``rho_d`` and ``Ve/Ve_max`` at least this, the
+#: evader at least this much slower than the pursuer (``1 - rho_v``) and than ``Ve_max`` (``1 - Ve/Ve_max``), and the
+#: start at least this far outside the disc and at most its inverse away (``|q1|/l - 1``, ``|q1|/l``). Closer to the
+#: edges the checks' sampled grids (steps of 1e-3 l and up), integrator tolerances (1e-9 relative) and root
+#: separations no longer resolve the game's scales, and a verdict there would be noise
+DECIDABLE_GAP = 1e-6
+
+#: the units of the canonical game (what the evidence, the figures and the times of a record are in)
+UNITS = "lengths in units of l, speeds in units of Vp_max, times in units of l / Vp_max"
 
 
 def usable_part_angle(rho_v: float) -> float:
@@ -99,6 +115,50 @@ class GameParameters:
             raise ParameterError(f"Ve: the lower evader speed must satisfy 0 < Ve < Ve_max = {self.Ve_max}, got {self.Ve}")
         if math.hypot(*q1) <= self.l:
             raise ParameterError(f"q1: the initial state must lie outside the capture disc |q1| > l = {self.l}, got {q1}")
+        self._check_decidable()
+
+    def _check_decidable(self) -> None:
+        """Refuse ratios outside the range the checks decide (:data:`DECIDABLE_GAP`), naming the ratio and the range:
+        in double precision any magnitude of ``l`` and ``Vp_max`` is fine (the checks see the ratios only,
+        :meth:`canonical`), the ratios' distances to the edges of the game are not."""
+        gap = DECIDABLE_GAP
+        with_ratio = (("rho_d = b / l", self.b / self.l, gap, 1.0),
+                      ("rho_v = Ve_max / Vp_max", self.Ve_max / self.Vp_max, gap, 1.0 - gap),
+                      ("Ve / Ve_max", self.Ve / self.Ve_max, gap, 1.0 - gap),
+                      ("|q1| / l", math.hypot(self.q1[0] / self.l, self.q1[1] / self.l), 1.0 + gap, 1.0 / gap))
+        for name, value, lo, hi in with_ratio:
+            if not lo <= value <= hi:
+                short = name.split(" =")[0]
+                raise ParameterError(f"{name} = {value:.6g}: the checks decide only {lo:.7g} <= {short} <= {hi:.7g} (closer "
+                                     f"to the edge their grids and tolerances no longer resolve the game)")
+
+    # ----- the dimensionless game ---------------------------------------------------------
+    def canonical(self) -> "GameParameters":
+        """The same game in units of ``l`` (lengths) and ``Vp_max`` (speeds): ``l = Vp_max = 1``, ``b = rho_d``,
+        ``Ve_max = rho_v``, ``Ve = Ve / Vp_max`` and ``q1 / l``, each to :data:`CANONICAL_DIGITS` significant digits.
+
+        Eqs. (1)-(4) are invariant under scaling lengths and speeds, so this is what every check sees (the runner
+        hands the checks this form, :meth:`verify.core.Registry.set_canonical`): a verdict cannot depend on the
+        units, and one game in any units is one input. The paper's own parameters are their own canonical form.
+
+        Raises :class:`ParameterError` only where the rounding closes one of the strict inequalities (the
+        constructor has already refused ratios outside the range the checks decide, :data:`DECIDABLE_GAP`).
+        """
+        def ratio(num: float, den: float) -> float:
+            return float(f"{num / den:.{CANONICAL_DIGITS}g}")
+
+        l, vp = self.l, self.Vp_max
+        q1 = (ratio(self.q1[0], l), ratio(self.q1[1], l))
+        rho_d, rho_v, ve = ratio(self.b, l), ratio(self.Ve_max, vp), ratio(self.Ve, vp)
+        try:
+            return GameParameters(l=1.0, b=rho_d, Vp_max=1.0, Ve_max=rho_v, Ve=ve, q1=q1)
+        except ParameterError as exc:   # a strict inequality lost to the rounding
+            raise ParameterError(f"in units of l and Vp_max ({CANONICAL_DIGITS} significant digits): {exc}") from None
+
+    @property
+    def is_canonical(self) -> bool:
+        """Whether these are their own canonical form (:meth:`canonical`)."""
+        return self.canonical() == self
 
     # ----- derived quantities -------------------------------------------------------------
     @property

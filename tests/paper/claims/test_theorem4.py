@@ -124,7 +124,7 @@ def test_support_margin_is_positive_exactly_outside_the_lens(x, y):
 ])
 def test_the_simulated_pairs_take_the_users_ratios_once(game):
     """The simulated (rho_v, rho_d) pairs were once scaled twice (Ve_max * Vp_max), a ParameterError in other units
-    (the whole claim in other units: tests/pipeline/test_quick_records.py)."""
+    (the runner now hands every check the game in units of l and Vp_max: tests/paper/test_scale.py)."""
     from verify.paper.claims.theorem4 import _ratio_params
     q = _ratio_params(game, game.rho_v, game.rho_d)
     assert (q.l, q.Vp_max, q.q1) == (game.l, game.Vp_max, game.q1)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 
 from verify.core import REGISTRY
-from verify.paper.params import GameParameters
+from verify.paper.params import UNITS, GameParameters
 
 __all__ = ["ORDER", "capture_from_everywhere", "finalize"]
 
@@ -29,6 +29,8 @@ def capture_from_everywhere(params: GameParameters) -> str | None:
 
 
 REGISTRY.hypothesis("capture", capture_from_everywhere)
+#: Eqs. (1)-(4) are invariant under scaling lengths and speeds: every check sees the game in units of l and Vp_max
+REGISTRY.set_canonical(GameParameters.canonical, UNITS)
 
 #: every claim id, in the paper's order (then the toolkit's own claims and the corrected statements)
 ORDER = (
