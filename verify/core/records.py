@@ -53,28 +53,38 @@ def _text(value: Any, what: str, optional: bool = False) -> None:
 class MethodResult:
     """One method's verdict on a claim (for example ``sympy-identity`` or ``dense-sampling``).
 
-    The JSON form is ``{"name", "status", "detail"}``; the name must be one the catalogue
-    declares for the claim (the runner checks it).
+    The JSON form is ``{"name", "status", "detail"}`` and, for a method that decides on a finite sample (states,
+    games, grid points), ``"samples"``: how many it judged. The name must be one the catalogue declares for the
+    claim (the runner checks it); a ``verified`` or ``certified`` verdict over zero samples is none
+    (:func:`verify.core.rules.empty_sample_problem`).
     """
 
     name: str
     status: Status
     detail: str
+    samples: int | None = None
 
     def __post_init__(self) -> None:
         _text(self.name, "method name")
         object.__setattr__(self, "status", _status(self.status, f"method {self.name!r}"))
         _text(self.detail, f"method {self.name!r}: detail")
+        require(self.samples is None or (isinstance(self.samples, int) and not isinstance(self.samples, bool)
+                                         and self.samples >= 0),
+                f"method {self.name!r}: samples must be a count >= 0 or absent, got {self.samples!r}")
 
-    def to_dict(self) -> dict[str, str]:
+    def to_dict(self) -> dict[str, Any]:
         """JSON form."""
-        return {"name": self.name, "status": str(self.status), "detail": self.detail}
+        out: dict[str, Any] = {"name": self.name, "status": str(self.status), "detail": self.detail}
+        if self.samples is not None:
+            out["samples"] = self.samples
+        return out
 
     @classmethod
     def from_dict(cls, data: Any) -> "MethodResult":
         """Read and validate the JSON form; raises :class:`RecordError`."""
-        _keys(data, "method", ("name", "status", "detail"))
-        return cls(data["name"], _status(data["status"], f"method {data['name']!r}"), data["detail"])
+        _keys(data, "method", ("name", "status", "detail"), optional=("samples",))
+        return cls(data["name"], _status(data["status"], f"method {data['name']!r}"), data["detail"],
+                   data.get("samples"))
 
 
 #: the kinds of erratum (``CLAIMS.md``, Printed versus derived) and what each means
@@ -176,9 +186,10 @@ class Outcome:
     figures: list[dict[str, str]] = field(default_factory=list)
     derivation: list[dict[str, str]] = field(default_factory=list)
 
-    def method(self, name: str, status: Status | str, detail: str) -> MethodResult:
-        """Record one method's verdict and return it."""
-        result = MethodResult(name, Status(status), detail)
+    def method(self, name: str, status: Status | str, detail: str, samples: int | None = None) -> MethodResult:
+        """Record one method's verdict and return it; ``samples``: how many states, games or points a sampled method
+        judged (a verdict over none is refused, :func:`verify.core.rules.empty_sample_problem`)."""
+        result = MethodResult(name, Status(status), detail, None if samples is None else int(samples))
         self.methods.append(result)
         return result
 

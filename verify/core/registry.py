@@ -92,6 +92,8 @@ class Claim:
     ``expected_methods`` pins each method's expected status for the default parameters (``(name, status)`` pairs) and
     ``expected_methods_at`` overrides one at a depth (``(depth, name, status)``): a run deviates when a method does, not
     only when the claim does (:func:`deviates`), so a refuted claim's confirming parts stay pinned as such.
+    ``sampled`` names the declared methods that judge a finite sample (states, games, grid points): each must report
+    how many it judged, and a pass over none is undecided (:data:`verify.core.rules.EMPTY_SAMPLE_RULE`).
     """
 
     id: str
@@ -115,6 +117,7 @@ class Claim:
     key_figure: KeyFigure | None = None
     expected_methods: tuple[tuple[str, Status], ...] = ()
     expected_methods_at: tuple[tuple[str, str, Status], ...] = ()
+    sampled: tuple[str, ...] = ()   # methods that judge a finite sample: each must report its count (EMPTY_SAMPLE_RULE)
 
     @property
     def run_after(self) -> tuple[str, ...]:
@@ -187,7 +190,7 @@ class Registry:
             raise ValueError(f"claim {claim.id!r} declares a method twice: {', '.join(claim.methods)}")
         pinned = [n for n, _ in claim.expected_methods] + [n for _, n, _ in claim.expected_methods_at]
         for role, names in (("certifying", claim.certifying), ("pending", claim.pending),
-                            ("expected_methods", pinned)):
+                            ("expected_methods", pinned), ("sampled", claim.sampled)):
             stray = claim.undeclared(names)
             if stray:
                 raise ValueError(f"claim {claim.id!r}: {role} names undeclared method(s) {', '.join(map(repr, stray))} "

@@ -408,7 +408,8 @@ def json_schema() -> dict[str, Any]:
     strings = {"type": "array", "items": {"type": "string"}}
     text_or_null = {"type": ["string", "null"]}
     method = {"type": "object", "required": ["name", "status", "detail"], "additionalProperties": False,
-              "properties": {"name": {"type": "string"}, "status": _status_schema(), "detail": {"type": "string"}}}
+              "properties": {"name": {"type": "string"}, "status": _status_schema(), "detail": {"type": "string"},
+                             "samples": {"type": "integer", "minimum": 0}}}
     erratum = {"type": "object", "required": ["kind", "printed", "derived", "detail"],
                "properties": {"kind": {"enum": ["typo", "notation", "hypothesis", "false"]},
                               **{k: {"type": "string"} for k in ("claim", "location", "printed", "derived",

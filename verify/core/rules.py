@@ -12,8 +12,9 @@ from typing import Any, Iterable, Mapping
 from verify.core.records import Erratum, MethodResult
 from verify.core.status import Status
 
-__all__ = ["STATUS_RULE", "ERRATUM_RULE", "REFUTING_KINDS", "summarize", "erratum_rule_problems", "rule_violations",
-           "method_deviations", "deviates", "RuleSelfTestError", "rule_self_test"]
+__all__ = ["STATUS_RULE", "ERRATUM_RULE", "EMPTY_SAMPLE_RULE", "REFUTING_KINDS", "summarize", "erratum_rule_problems",
+           "rule_violations", "empty_sample_problem", "apply_empty_sample_rule", "method_deviations", "deviates",
+           "RuleSelfTestError", "rule_self_test"]
 
 
 _SEVERITY = [Status.REFUTED, Status.ERROR, Status.FAILED]
@@ -44,6 +45,35 @@ ERRATUM_RULE = (
 
 #: the erratum kinds that can carry a refutation
 REFUTING_KINDS = ("false", "hypothesis")
+
+
+#: the empty-sample rule: no pass over nothing
+EMPTY_SAMPLE_RULE = (
+    "A sampled method (one that judges a finite set of states, games or grid points; the catalogue names them, and a "
+    "method that reports a count is one) decides nothing when it judged none or did not say how many: its verified or "
+    "certified becomes failed (undecided), with the reason. A refutation needs only its witness.")
+
+
+def empty_sample_problem(method: MethodResult, sampled: Iterable[str] = ()) -> str | None:
+    """Why ``method``'s pass is no verdict under :data:`EMPTY_SAMPLE_RULE` (``None`` if it stands): a ``verified`` or
+    ``certified`` from zero samples, or from a method named in ``sampled`` that reported no count."""
+    if method.status not in (Status.VERIFIED, Status.CERTIFIED):
+        return None
+    if method.samples == 0:
+        return f"it judged 0 samples: a {method.status} over nothing is no verdict"
+    if method.samples is None and method.name in set(sampled):
+        return f"a sampled method that did not report how many samples it judged: a {method.status} of unknown extent"
+    return None
+
+
+def apply_empty_sample_rule(methods: Iterable[MethodResult], sampled: Iterable[str] = ()) -> list[MethodResult]:
+    """``methods`` with every pass that :func:`empty_sample_problem` refuses turned ``failed``, the reason appended."""
+    sampled = tuple(sampled)
+    out = []
+    for m in methods:
+        why = empty_sample_problem(m, sampled)
+        out.append(m if why is None else MethodResult(m.name, Status.FAILED, f"{m.detail} [undecided: {why}]", m.samples))
+    return out
 
 
 def summarize(methods: Iterable[MethodResult], certifying: Iterable[str] = (), pending: Iterable[str] = ()) -> Status:
@@ -141,8 +171,8 @@ class RuleSelfTestError(AssertionError):
 
 
 def rule_self_test() -> None:
-    """The negative and positive controls of the registry's own rules: :func:`summarize`, :func:`deviates` and
-    :func:`method_deviations` on known cases (each a line of :data:`STATUS_RULE`). The runner calls it before a run;
+    """The negative and positive controls of the registry's own rules: :func:`summarize`,
+    :func:`apply_empty_sample_rule`, :func:`deviates` and :func:`method_deviations` on known cases (each a line of :data:`STATUS_RULE`). The runner calls it before a run;
     a broken rule would otherwise judge every claim, including itself. Raises :class:`RuleSelfTestError`."""
     def m(*pairs):
         return [MethodResult(n, st, "control") for n, st in pairs]
@@ -154,6 +184,10 @@ def rule_self_test() -> None:
         (summarize(m(("a", V), ("b", F))), F), (summarize(m(("a", S))), S),
         (summarize(m(("a", V), ("b", S)), pending=("b",)), F), (summarize(m(("a", V), ("b", F)), certifying=("a",)), F),
     ]
+    empty = [MethodResult("a", V, "control", 0), MethodResult("b", C, "control", 0), MethodResult("c", V, "control"),
+             MethodResult("d", V, "control", 3), MethodResult("e", R, "control", 0)]
+    cases += [(m.status, want) for m, want in zip(apply_empty_sample_rule(empty, sampled=("c",)), (F, F, F, V, R))]
+    cases += [(summarize(apply_empty_sample_rule(m(("a", C)) + [MethodResult("b", V, "control", 0)])), F)]
     wrong = [f"case {i}: {got} (expected {want})" for i, (got, want) in enumerate(cases) if got is not want]
     rec = {"status": "refuted", "expected": "refuted", "expected_methods": {"a": "verified", "b": "refuted"},
            "methods": [{"name": "a", "status": "verified"}, {"name": "b", "status": "refuted"}]}

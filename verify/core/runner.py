@@ -33,7 +33,8 @@ from verify.core.evidence import certificates_of, power_of
 from verify.core.records import Erratum, MethodResult, Outcome, RecordError, RunRecord
 from verify.core.registry import Claim, HypothesisNotMet, Registry, load_claims
 from verify.core.results import SCHEMA, ClaimResult, Results, typed_claims
-from verify.core.rules import erratum_rule_problems, rule_self_test, rule_violations, summarize
+from verify.core.rules import (apply_empty_sample_rule, empty_sample_problem, erratum_rule_problems, rule_self_test,
+                               rule_violations, summarize)
 from verify.core.status import Status
 
 __all__ = ["RunConfig", "run_claims", "run_one", "run_cached", "progress_bar", "unexpected", "write_json_atomic", "environment", "code_hash",
@@ -95,7 +96,7 @@ def _from_outcome(registry: Registry, claim: Claim, expected: Status, outcome: O
     """The record of a check that returned: its methods summarized, or ``error`` if it broke the catalogue's contract."""
     if not isinstance(outcome, Outcome):
         return _crash(expected, f"the check returned {type(outcome).__name__}, not an Outcome")
-    methods = list(outcome.methods)
+    methods = apply_empty_sample_rule(outcome.methods, claim.sampled)   # no pass over nothing
     errata = [_as_erratum(e).for_claim(claim.id) for e in outcome.errata]
     detail = f"not implemented yet: {claim.pending_detail}" if claim.pending_detail else "not implemented yet"
     listed = methods + [MethodResult(p, Status.SKIPPED, detail) for p in claim.pending
@@ -213,6 +214,8 @@ def _trusted(record: Any, claim: Claim, expected: Status, registry: Registry) ->
     if rec.status is Status.ERROR or rec.expected is not expected:
         return None
     if claim.undeclared(m.name for m in rec.methods) or any(e.claim not in registry for e in rec.errata):
+        return None
+    if any(empty_sample_problem(m, claim.sampled) for m in rec.methods):
         return None
     if summarize(rec.methods, claim.certifying, claim.pending) is not rec.status:
         return None

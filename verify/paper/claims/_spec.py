@@ -39,7 +39,7 @@ def parse_expectations(spec: str) -> tuple[list[tuple[str, Status]], list[tuple[
 
 def claim(id, title, location, statement, section, *, depends=(), methods=(), expect="", expected=Status.SKIPPED,
           expected_reason="", requires_capture=False, pending=(), issue=None, certifying=(), expected_at=(),
-          pending_detail="", cost=1.0, corrects=None, general=False) -> Claim:
+          pending_detail="", cost=1.0, corrects=None, general=False, sampled=()) -> Claim:
     """Declare one claim in :data:`verify.core.REGISTRY` with its whole spec (the fields of :class:`verify.core.Claim`).
 
     ``expect`` pins every declared method's expected status at the default parameters, ``"name=status"`` with
@@ -47,7 +47,8 @@ def claim(id, title, location, statement, section, *, depends=(), methods=(), ex
     method does. ``requires_capture`` requires the catalogue's hypothesis ``capture``; ``cost`` is rough seconds at
     the default depth on 2 cores (a scheduling hint; the atlas leaves the heavy ones out by default); ``general``
     marks a claim the paper states for general parameters (the claim atlas maps it); ``issue`` names the issue that
-    will implement a claim expected ``skipped``.
+    will implement a claim expected ``skipped``; ``sampled`` names the methods that judge a finite sample (each
+    reports its count, ``Outcome.method(..., samples=n)``, and a pass over none is undecided).
     """
     if expected is Status.SKIPPED and not expected_reason:
         expected_reason = f"not implemented (issue {issue})" if issue else "not implemented"
@@ -55,7 +56,8 @@ def claim(id, title, location, statement, section, *, depends=(), methods=(), ex
                            depends=tuple(depends), methods=tuple(methods), expected=expected,
                            expected_reason=expected_reason, requires=("capture",) if requires_capture else (),
                            pending=tuple(pending), certifying=tuple(certifying), expected_at=tuple(expected_at),
-                           pending_detail=pending_detail, cost=float(cost), corrects=corrects, general=general))
+                           pending_detail=pending_detail, cost=float(cost), corrects=corrects, general=general,
+                           sampled=tuple(sampled)))
     base, at = parse_expectations(expect)
     REGISTRY.pin_methods(id, base, at)
     return c
