@@ -225,13 +225,12 @@ def test_eq_9_characteristics_are_skipped_where_the_ts_is_empty(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("kw", [dict(b=1.0, Ve_max=0.78, Ve=0.4, q1=(0.9, 0.7)),             # p07: the TS a 0.8 deg arc
-                                dict(l=5.0, b=3.75, Vp_max=10.0, Ve_max=6.0, Ve=3.0, q1=(4.1815, 3.1305))])  # p09: scaled
-def test_partition_ocp_at_a_short_ts_and_at_scaled_units(kw, tmp_path):
-    """Edge files p07/p08 (a TS shorter than the strata's margins) and p09 (l = 5: the figure's states were inside the
-    disc) ended partition-ocp in error. At the given parameters only (``variants=False``, as in the atlas): the defects
-    were theirs, not those of the parameter sets the check adds."""
-    rec = run_one("partition-ocp", _params(**kw), True, str(tmp_path), variants=False)
+def test_partition_ocp_at_a_short_ts(tmp_path):
+    """Edge files p07/p08 (a TS shorter than the strata's margins) ended partition-ocp in error; p09 (l = 5: the
+    figure's states were inside the disc) did too, and is now the paper's game itself (the checks see the game in units
+    of l and Vp_max: tests/paper/test_scale.py). At the given parameters only (``variants=False``, as in the atlas):
+    the defects were theirs, not those of the parameter sets the check adds."""
+    rec = run_one("partition-ocp", _params(b=1.0, Ve_max=0.78, Ve=0.4, q1=(0.9, 0.7)), True, str(tmp_path), variants=False)
     assert rec["status"] in ("verified", "refuted", "failed"), rec.get("error")
 
 

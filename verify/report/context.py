@@ -248,7 +248,10 @@ def template_context(results: Results | Mapping[str, Any], figure_dir: Path, tex
         # the run's own time when the JSON records it, else the day of rendering
         "date": results.run.get("finished") or _dt.date.today().isoformat(),
         "commit": env.get("git_commit"),
-        "run": dict(results.run),
+        "run": {k: v for k, v in results.run.items() if k not in ("canonical_parameters", "units")},
+        # what the checks saw (the registry's canonical form) when it differs from what was given
+        "canonical": _canonical_rows(results),
+        "units": results.run.get("units") or "",
         "claims": items,
         "claims_by_id": {item["id"]: item for item in items},
         "known": set(claims),
@@ -267,3 +270,12 @@ def template_context(results: Results | Mapping[str, Any], figure_dir: Path, tex
         "statuses": STATUSES,
         "errata_kinds": ERRATUM_KINDS,
     }
+
+
+def _canonical_rows(results: Any) -> list[tuple[str, Any]]:
+    """The canonical parameters the checks saw (``run.canonical_parameters``), as ``(name, value)`` rows, or ``[]``
+    when none are recorded or they are the given ones."""
+    canon = dict(results.run.get("canonical_parameters") or {})
+    canon.pop("derived", None)
+    given = {k: v for k, v in dict(results.parameters).items() if k != "derived"}
+    return [] if not canon or canon == given else list(canon.items())
