@@ -55,7 +55,8 @@ def test_the_sample_is_detected_and_the_baseline_is_clean(tmp_path):
 def test_the_command_line_rejects_an_unknown_fault():
     proc = subprocess.run([sys.executable, "-m", "verify.paper.faults", "--only", "no-such-fault"], capture_output=True,
                           text=True, cwd=ROOT, timeout=120)
-    assert proc.returncode != 0 and "unknown fault id" in proc.stderr
+    assert proc.returncode == 2, proc.stderr   # usage, as every other refused option
+    assert "--only" in proc.stderr and "'no-such-fault'" in proc.stderr and "Traceback" not in proc.stderr
 
 
 def test_the_command_line_runs_the_baseline_and_a_fault(tmp_path):

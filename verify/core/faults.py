@@ -21,7 +21,8 @@ The report (``reports/faults.json``) gives the detection rate overall and per mo
 claims that caught it, and every survivor with its documented reason (``Fault.survives``: an equivalent fault, or a
 blind spot naming the check that should catch it) or, when none is documented, says so.
 
-``python -m verify.paper.faults [--only ID ...] [--sample K] [--full] [--json PATH] [--jobs N]``.
+``python -m verify.paper.faults [--only ID ...] [--sample K] [--full] [--json PATH] [--jobs N]``. Every option is
+checked before any work (exit 2, naming the option and what it allows).
 """
 from __future__ import annotations
 
@@ -39,7 +40,8 @@ from pathlib import Path
 from typing import Any, Iterable, Sequence
 
 from verify.core.io import ROOT, write_json_atomic
-from verify.core.registry import load_claims
+from verify.core.procs import max_workers
+from verify.core.registry import UnknownClaimError, load_claims
 from verify.core.rules import deviates, method_deviations
 from verify.core.runner import RunConfig, code_hash, progress_bar, run_claims
 
@@ -51,6 +53,8 @@ SCHEMA = 1
 TREE = ("verify", "derivations", "reports/templates", "pyproject.toml")
 #: the exit code of a probe that saw a deviation, and of one whose run matched every expectation
 DETECTED, CLEAN = 1, 0
+#: the exit code of a refused option
+USAGE = 2
 
 
 class FaultError(ValueError):
@@ -209,18 +213,61 @@ def probe(spec: FaultSpec, jobs: int, json_path: Path, figure_dir: Path, full: b
     return DETECTED if seen["deviations"] else CLEAN
 
 
-def _select(spec: FaultSpec, only: Iterable[str] | None, sample: int | None) -> list[Fault]:
+class _Usage(ValueError):
+    """A refused option: the message names it and what it allows (exit :data:`USAGE`)."""
+
+
+def _select(spec: FaultSpec, only: Sequence[str] | None, sample: int | None) -> list[Fault]:
+    """The faults ``--only`` and ``--sample`` choose; :class:`_Usage` for an unknown or repeated id or a sample
+    outside ``1 <= K <= `` the faults to choose from."""
     faults = list(spec.faults)
-    if only:
+    if only is not None:
         known = {f.id: f for f in faults}
         missing = [i for i in only if i not in known]
         if missing:
-            raise SystemExit(f"error: --only: unknown fault id(s) {', '.join(missing)} (see --list)")
+            raise _Usage(f"--only: unknown fault id(s) {', '.join(map(repr, missing))} (see --list)")
+        twice = [i for i in dict.fromkeys(only) if only.count(i) > 1]
+        if twice:   # it would run twice and count twice in the detection rate
+            raise _Usage(f"--only: fault id(s) given twice: {', '.join(twice)}")
         faults = [known[i] for i in only]
-    if sample:
+    if sample is not None:
+        pool = "the faults given to --only" if only is not None else "the faults in the catalogue"
+        if not 1 <= sample <= len(faults):   # 0 and negatives slid through to the whole catalogue, or most of it
+            raise _Usage(f"--sample: must satisfy 1 <= K <= {len(faults)} ({pool}), got {sample}")
         step = max(1, len(faults) // sample)
         faults = faults[::step][:sample]
     return faults
+
+
+def _json_path(text: str | None) -> Path:
+    """The report's path (``--json``, default ``reports/faults.json``), checked before the run so the report is not
+    lost at its end: a file whose directory exists and is writable. Nothing is created here."""
+    if text is None:
+        path = ROOT / "reports" / "faults.json"
+    elif not text or text.endswith(os.sep) or (os.altsep and text.endswith(os.altsep)):
+        raise _Usage(f"--json: expected a file path (for example DIR/faults.json), got the directory {text!r}")
+    else:
+        path = Path(text)
+    if path.is_dir():
+        raise _Usage(f"--json: {str(path)!r} is a directory; give a file path (for example {path / 'faults.json'})")
+    parent = path.parent
+    if not parent.is_dir():
+        raise _Usage(f"--json: the directory of {str(path)!r} does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise _Usage(f"--json: the directory of {str(path)!r} is not writable")
+    return path
+
+
+def _claims(ids: Sequence[str] | None) -> list[str] | None:
+    """``--claims``, each id known to the registry: an unknown one crashed the baseline's probe, which then read as
+    "the unmodified tree deviates" (exit 3) after seconds of work."""
+    if ids is None:
+        return None
+    registry = load_claims()
+    try:
+        return [registry[i].id for i in ids]
+    except UnknownClaimError as exc:
+        raise _Usage(f"--claims: {exc}") from None
 
 
 def run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int = 2, full: bool = False, progress: bool = True,
@@ -272,29 +319,40 @@ def main(argv: list[str] | None, spec: FaultSpec) -> int:
     code."""
     p = argparse.ArgumentParser(prog=f"python -m {spec.module}", description=__doc__.splitlines()[0])
     p.add_argument("--only", nargs="+", metavar="ID", help="run only these faults")
-    p.add_argument("--sample", type=int, metavar="K", help="run K faults spread over the catalogue")
+    p.add_argument("--sample", type=int, metavar="K", help="run K faults spread over the catalogue (or over --only's), "
+                   "1 <= K <= their number")
     p.add_argument("--claims", nargs="+", metavar="ID", help="run only these claims in each fault's pipeline run")
     p.add_argument("--full", action="store_true", help="run every claim per fault (default: stop at the first deviation)")
-    p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes per pipeline run (default 2)")
-    p.add_argument("--json", type=Path, metavar="PATH", help="where to write faults.json (default reports/faults.json)")
+    p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes per pipeline run, 1 <= N <= 4 x "
+                   "the cores (default 2)")
+    p.add_argument("--json", metavar="PATH", help="where to write faults.json (default reports/faults.json; its directory "
+                   "must exist)")
     p.add_argument("--list", action="store_true", help="list the faults and exit")
     p.add_argument("--probe", action="store_true", help=argparse.SUPPRESS)
     p.add_argument("--figures", type=Path, help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     if args.probe:
-        return probe(spec, args.jobs, args.json, args.figures, args.full, args.claims)
+        if args.json is None or args.figures is None:   # the harness always gives both
+            print("error: --probe: needs --json PATH and --figures DIR (it is started by the harness, in a copy)",
+                  file=sys.stderr)
+            return USAGE
+        return probe(spec, args.jobs, Path(args.json), args.figures, args.full, args.claims)
     if args.list:
         for f in spec.faults:
             print(f"{f.id:34s} {f.module:12s} {f.kind:10s} {f.path}")
         return 0
-    if args.jobs < 1:
-        print(f"error: --jobs must be >= 1, got {args.jobs}", file=sys.stderr)
-        return 2
-    faults = _select(spec, args.only, args.sample)
+    try:   # every option before any work: a bad one must not cost a baseline run, or an hour
+        if not 1 <= args.jobs <= max_workers():
+            raise _Usage(f"--jobs: must satisfy 1 <= N <= {max_workers()} (4 x the cores), got {args.jobs}")
+        faults = _select(spec, args.only, args.sample)
+        path = _json_path(args.json)
+        claims = _claims(args.claims)
+    except _Usage as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return USAGE
     for f in faults:   # a stale snippet is the catalogue's error, found before any run
         f.apply_to((ROOT / f.path).read_text(encoding="utf-8"))
-    doc = run_faults(faults, spec, jobs=args.jobs, full=args.full, progress=sys.stderr.isatty(), only_claims=args.claims)
-    path = args.json or ROOT / "reports" / "faults.json"
+    doc = run_faults(faults, spec, jobs=args.jobs, full=args.full, progress=sys.stderr.isatty(), only_claims=claims)
     write_json_atomic(path, doc)
     if not doc["valid"]:
         print(f"faults: {doc['reason']}", file=sys.stderr)

@@ -1,0 +1,129 @@
+"""Hostile input to ``python -m verify.paper.faults`` (issue 26): every option is checked before any work.
+
+A bad option is a usage error (exit 2) whose one-line message names the option and what it allows, with no traceback
+and nothing written.
+
+The options are checked by calling the command line's ``main`` in-process with the harness's work replaced by a
+stand-in that records what it was asked to run (a real fault run takes seconds; a wrong ``--sample`` an hour).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from verify.core import faults as harness
+from verify.core.io import ROOT
+from verify.core.procs import max_workers
+from verify.paper import faults
+
+N = len(faults.FAULTS)
+DEFAULT_REPORT = ROOT / "reports" / "faults.json"
+
+
+def _state(path: Path):
+    """What is at ``path`` (``None`` when nothing): a report the test must not write or replace."""
+    return (path.stat().st_mtime_ns, path.stat().st_size) if path.exists() else None
+
+
+@pytest.fixture
+def work(monkeypatch):
+    """The harness's work (:func:`verify.core.faults.run_faults`) replaced by a stand-in: the list of its calls (the
+    faults and options it was given), empty when the command line refused before starting."""
+    calls: list[dict] = []
+    before = _state(DEFAULT_REPORT)
+
+    def stand_in(selected, spec, **kw):
+        calls.append({"ids": [f.id for f in selected], **kw})
+        return {"valid": True, "detected": 0, "total": len(selected), "rate": 0.0, "seconds": 0.0, "by_module": {},
+                "survivors": []}
+
+    monkeypatch.setattr(harness, "run_faults", stand_in)
+    yield calls
+    assert _state(DEFAULT_REPORT) == before, f"{DEFAULT_REPORT} was written"
+
+
+def _run(argv: list[str], capsys) -> tuple[int, str, str]:
+    """``python -m verify.paper.faults ARGV`` in-process: (exit code, stdout, stderr); argparse's own refusals too."""
+    try:
+        code = faults.main(argv)
+    except SystemExit as exc:
+        code = exc.code if isinstance(exc.code, int) else 1
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def _refused(argv, capsys, work, option: str, *words: str) -> str:
+    """Assert ``argv`` is a usage error naming ``option`` (and ``words``), before any work; returns stderr."""
+    code, out, err = _run(argv, capsys)
+    assert code == 2, (code, out, err)
+    assert option in err and all(w in err for w in words), err
+    assert "Traceback" not in err and not work, (err, work)
+    return err
+
+
+@pytest.mark.parametrize("k", [0, -3, N + 1])
+def test_a_sample_outside_one_to_the_catalogue_size_is_refused(k, tmp_path, capsys, work):
+    # 0 ran the whole catalogue (about an hour) and -3 ran 52 faults
+    _refused(["--sample", str(k), "--json", str(tmp_path / "f.json")], capsys, work, "--sample", f"1 <= K <= {N}",
+             f"got {k}")
+    assert not list(tmp_path.iterdir())
+
+
+def test_a_sample_is_bounded_by_the_faults_given_to_only(tmp_path, capsys, work):
+    two = [f.id for f in faults.FAULTS[:2]]
+    _refused(["--only", *two, "--sample", "3", "--json", str(tmp_path / "f.json")], capsys, work, "--sample",
+             "1 <= K <= 2")
+
+
+@pytest.mark.parametrize("where", ["a directory", "a path ending in /", "a missing directory"])
+def test_a_json_path_that_cannot_take_the_report_is_refused_before_the_run(where, tmp_path, capsys, work):
+    # the report was lost at the end, with a traceback (a directory) or written somewhere else (a trailing /)
+    target = {"a directory": str(tmp_path), "a path ending in /": f"{tmp_path}/report/",
+              "a missing directory": str(tmp_path / "no" / "such" / "faults.json")}[where]
+    _refused(["--only", faults.FAULTS[0].id, "--json", target], capsys, work, "--json")
+    assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("ids", [["no-such-fault"], [""], [faults.FAULTS[0].id, "no-such-fault"]],
+                         ids=["unknown", "empty", "one-of-two"])
+def test_an_unknown_fault_id_is_a_usage_error(ids, tmp_path, capsys, work):
+    err = _refused(["--only", *ids, "--json", str(tmp_path / "f.json")], capsys, work, "--only", "unknown fault id")
+    assert repr("no-such-fault" if ids != [""] else "") in err
+
+
+def test_a_fault_given_twice_is_refused(tmp_path, capsys, work):
+    # it ran twice and counted twice in the detection rate
+    fid = faults.FAULTS[0].id
+    _refused(["--only", fid, fid, "--json", str(tmp_path / "f.json")], capsys, work, "--only", "twice", fid)
+
+
+@pytest.mark.parametrize("option", ["--only", "--claims"])
+def test_an_empty_list_is_refused(option, capsys, work):
+    _refused([option], capsys, work, option)
+
+
+@pytest.mark.parametrize("n", [0, -1, max_workers() + 1])
+def test_jobs_outside_one_to_the_workers_bound_is_refused(n, tmp_path, capsys, work):
+    _refused(["--jobs", str(n), "--json", str(tmp_path / "f.json")], capsys, work, "--jobs",
+             f"1 <= N <= {max_workers()}", f"got {n}")
+
+
+def test_an_unknown_claim_id_is_refused_before_the_baseline(tmp_path, capsys, work):
+    # it reached the baseline, whose probe crashed: "the unmodified tree deviates" (exit 3) after seconds of work
+    _refused(["--only", faults.FAULTS[0].id, "--claims", "lemma-6", "no-such-claim", "--json", str(tmp_path / "f.json")],
+             capsys, work, "--claims", "'no-such-claim'")
+
+
+def test_the_probe_needs_its_paths(capsys, work):
+    _refused(["--probe"], capsys, work, "--probe", "--json", "--figures")
+
+
+def test_valid_options_reach_the_run(tmp_path, capsys, work):
+    """The stand-in is reached when the options are good (so the refusals above are the checks', not its)."""
+    out = tmp_path / "f.json"
+    code, stdout, err = _run(["--only", faults.FAULTS[0].id, "--claims", "lemma-6", "--jobs", "1", "--json", str(out)],
+                             capsys)
+    assert code == 0 and out.is_file(), err
+    assert work == [{"ids": [faults.FAULTS[0].id], "jobs": 1, "full": False, "progress": False,
+                     "only_claims": ["lemma-6"]}]
