@@ -76,6 +76,16 @@ def test_a_sample_is_bounded_by_the_faults_given_to_only(tmp_path, capsys, work)
              "1 <= K <= 2")
 
 
+def test_a_sample_is_spread_over_the_whole_catalogue(tmp_path, capsys, work):
+    # with K > N/2 the old stride (N // K = 1) took the first K faults: the last modules were never sampled
+    k = N // 2 + 3
+    code, _, err = _run(["--sample", str(k), "--json", str(tmp_path / "f.json")], capsys)
+    assert code == 0, err
+    ids = work[0]["ids"]
+    assert len(ids) == len(set(ids)) == k
+    assert faults.FAULTS[-1].id in ids or faults.FAULTS[-2].id in ids
+
+
 @pytest.mark.parametrize("where", ["a directory", "a path ending in /", "a missing directory"])
 def test_a_json_path_that_cannot_take_the_report_is_refused_before_the_run(where, tmp_path, capsys, work):
     # the report was lost at the end, with a traceback (a directory) or written somewhere else (a trailing /)

@@ -234,8 +234,8 @@ def _select(spec: FaultSpec, only: Sequence[str] | None, sample: int | None) -> 
         pool = "the faults given to --only" if only is not None else "the faults in the catalogue"
         if not 1 <= sample <= len(faults):   # 0 and negatives slid through to the whole catalogue, or most of it
             raise _Usage(f"--sample: must satisfy 1 <= K <= {len(faults)} ({pool}), got {sample}")
-        step = max(1, len(faults) // sample)
-        faults = faults[::step][:sample]
+        # evenly spread, first fault included: a stride of len // K took the first K faults whenever K > len / 2
+        faults = [faults[i * len(faults) // sample] for i in range(sample)]
     return faults
 
 
