@@ -1,13 +1,20 @@
 """Hostile input to ``python -m verify.paper.faults`` (issue 26): every option is checked before any work.
 
 A bad option is a usage error (exit 2) whose one-line message names the option and what it allows, with no traceback
-and nothing written.
+and nothing written. A SIGTERM or a Ctrl-C ends the probe (it runs in its own session, so no signal reaches it by
+itself) and removes the temporary trees, then exits with 128 + the signal.
 
 The options are checked by calling the command line's ``main`` in-process with the harness's work replaced by a
-stand-in that records what it was asked to run (a real fault run takes seconds; a wrong ``--sample`` an hour).
+stand-in that records what it was asked to run (a real fault run takes seconds; a wrong ``--sample`` an hour); only the
+signal test starts the real harness, and stops it as soon as its probe exists.
 """
 from __future__ import annotations
 
+import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -49,6 +56,8 @@ def _run(argv: list[str], capsys) -> tuple[int, str, str]:
         code = faults.main(argv)
     except SystemExit as exc:
         code = exc.code if isinstance(exc.code, int) else 1
+    except KeyboardInterrupt:   # escaped the command line: a failure here, not pytest's own Ctrl-C
+        code = -signal.SIGINT
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -137,3 +146,75 @@ def test_valid_options_reach_the_run(tmp_path, capsys, work):
     assert code == 0 and out.is_file(), err
     assert work == [{"ids": [faults.FAULTS[0].id], "jobs": 1, "full": False, "progress": False,
                      "only_claims": ["lemma-6"]}]
+
+
+def test_ctrl_c_prints_one_line_and_writes_nothing(tmp_path, capsys, monkeypatch):
+    def interrupted(*a, **kw):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(harness, "run_faults", interrupted)
+    code, out, err = _run(["--only", faults.FAULTS[0].id, "--json", str(tmp_path / "f.json")], capsys)
+    assert code == 128 + signal.SIGINT, err
+    assert len(err.strip().splitlines()) == 1 and "SIGINT" in err and "Traceback" not in err, err
+    assert not list(tmp_path.iterdir())
+
+
+# ----- a signal to the real harness -------------------------------------------------------------------------------
+def _procs() -> dict[int, tuple[int, int, str, str]]:
+    """Every process: pid -> (parent pid, process group, state, command line); zombies are dead."""
+    found = {}
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            fields = (d / "stat").read_text().rsplit(")", 1)[1].split()
+            cmd = (d / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:   # it ended while we looked
+            continue
+        found[int(d.name)] = (int(fields[1]), int(fields[2]), fields[0], cmd)
+    return found
+
+
+def _alive_in_group(pgid: int) -> list[int]:
+    return [pid for pid, (_, g, state, _) in _procs().items() if (g == pgid or pid == pgid) and state != "Z"]
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads the process table from /proc")
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=lambda s: s.name)
+def test_a_signal_ends_the_probe_and_removes_the_temporary_trees(sig, tmp_path):
+    # the probe (its own session) was left running under pid 1 and the verify-fault-* trees stayed in the temp dir
+    scratch = tmp_path / "tmp"   # the harness's private temp dir: what is left in it is exactly what it left
+    scratch.mkdir()
+    out = tmp_path / "faults.json"
+    env = {**os.environ, "TMPDIR": str(scratch)}
+    # a slow claim (partition-ocp, seconds even at --quick): a harness that waited for its probe instead of ending it
+    # would exit late, and still leave nothing behind
+    proc = subprocess.Popen([sys.executable, "-m", "verify.paper.faults", "--only", faults.FAULTS[0].id, "--claims",
+                             "partition-ocp", "--jobs", "1", "--json", str(out)], cwd=ROOT, env=env, text=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            # a Ctrl-C reaches it even where this test runs with SIGINT ignored (a background job)
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    probe = None
+    try:
+        deadline = time.monotonic() + 30
+        while probe is None and time.monotonic() < deadline and proc.poll() is None:
+            probe = next((pid for pid, (ppid, _, _, cmd) in _procs().items() if ppid == proc.pid and "--probe" in cmd),
+                         None)
+            time.sleep(0.05)
+        assert probe is not None, "the harness started no probe"
+        assert list(scratch.glob("verify-fault-*"))
+        proc.send_signal(sig)
+        sent = time.monotonic()
+        _, err = proc.communicate(timeout=10)
+        assert time.monotonic() - sent < 3, "the harness waited for its probe instead of ending it"
+        assert proc.returncode == 128 + sig, err
+        assert "Traceback" not in err and sig.name in err and len(err.strip().splitlines()) == 1, err
+        deadline = time.monotonic() + 5
+        while _alive_in_group(probe) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not _alive_in_group(probe), "the probe or its workers outlived the harness"
+        assert not list(scratch.iterdir()) and not out.exists()
+    finally:
+        proc.kill()
+        proc.wait()
+        if probe is not None and _alive_in_group(probe):   # a failing run's orphans
+            os.killpg(probe, signal.SIGKILL)

@@ -22,7 +22,8 @@ claims that caught it, and every survivor with its documented reason (``Fault.su
 blind spot naming the check that should catch it) or, when none is documented, says so.
 
 ``python -m verify.paper.faults [--only ID ...] [--sample K] [--full] [--json PATH] [--jobs N]``. Every option is
-checked before any work (exit 2, naming the option and what it allows).
+checked before any work (exit 2, naming the option and what it allows). A SIGTERM or a Ctrl-C (SIGINT) ends the
+running probe's process group and removes the temporary trees, then exits with 128 + the signal.
 """
 from __future__ import annotations
 
@@ -34,10 +35,12 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any, Iterable, Iterator, Sequence
 
 from verify.core.io import ROOT, write_json_atomic
 from verify.core.procs import max_workers
@@ -45,8 +48,8 @@ from verify.core.registry import UnknownClaimError, load_claims
 from verify.core.rules import deviates, method_deviations
 from verify.core.runner import RunConfig, code_hash, progress_bar, run_claims
 
-__all__ = ["Fault", "FaultSpec", "FaultError", "catalogue", "apply_fault", "copy_tree", "run_fault", "run_faults", "probe",
-           "main"]
+__all__ = ["Fault", "FaultSpec", "FaultError", "Interrupted", "catalogue", "apply_fault", "copy_tree", "run_fault",
+           "run_faults", "probe", "main"]
 
 SCHEMA = 1
 #: the parts of the tree a pipeline run reads
@@ -59,6 +62,111 @@ USAGE = 2
 
 class FaultError(ValueError):
     """A fault does not apply: its snippet is not found exactly once in its file."""
+
+
+class Interrupted(BaseException):
+    """A SIGTERM or SIGINT stopped the harness; the probes and temporary trees are already gone.
+
+    A ``BaseException``, as ``KeyboardInterrupt``: no ``except Exception`` on the way up may take it for a fault's
+    failure.
+
+    Parameters
+    ----------
+    signum : int
+        The signal's number (the exit code is ``128 + signum``).
+    """
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+class _Scratch:
+    """What a run has started and must not leave behind: the probes' process groups and the temporary trees.
+
+    The probe runs in its own session, so that ending its process group (its pool workers) spares the harness; so
+    no signal to the harness, not even a Ctrl-C at the terminal, reaches it: :meth:`on_signal` kills its group and
+    removes the trees, then raises :class:`Interrupted`. :meth:`hold` delays a signal while something is started
+    and registered.
+    """
+
+    def __init__(self) -> None:
+        self.groups: set[int] = set()
+        self.trees: set[str] = set()
+        self.holding = 0
+        self.pending: int | None = None
+        self.stopping = False
+
+    def reset(self) -> None:
+        """Forget an earlier run's signal (a command line called twice in one process)."""
+        self.holding, self.pending, self.stopping = 0, None, False
+
+    @contextmanager
+    def hold(self) -> Iterator[None]:
+        """Delay a signal to the end of the block: between ``fork`` and registering the probe's pid, or
+        ``mkdtemp`` and registering the tree, the cleanup would not know them."""
+        self.holding += 1
+        try:
+            yield
+        finally:
+            self.holding -= 1
+            if self.pending is not None and not self.holding and not self.stopping:
+                self.stop(self.pending)
+
+    def on_signal(self, signum: int, frame: Any) -> None:
+        """The handler of SIGTERM and SIGINT while the harness runs."""
+        if self.stopping:   # a second Ctrl-C must not interrupt the first one's cleanup
+            return
+        if self.holding:
+            self.pending = signum
+            return
+        self.stop(signum)
+
+    def stop(self, signum: int) -> None:
+        """End everything started (:meth:`clean`) and raise :class:`Interrupted`; later signals are ignored."""
+        self.stopping = True
+        self.clean()
+        raise Interrupted(signum)
+
+    def clean(self) -> None:
+        """Kill every registered process group and remove every registered tree (idempotent)."""
+        for pgid in list(self.groups):
+            _kill_group(pgid)
+        for tree in list(self.trees):
+            shutil.rmtree(tree, ignore_errors=True)
+        self.groups.clear()
+        self.trees.clear()
+
+
+_SCRATCH = _Scratch()
+
+
+def _kill_group(pgid: int) -> None:
+    try:   # the probe's pool workers are in its process group
+        os.killpg(pgid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+@contextmanager
+def _stop_on_signals() -> Iterator[None]:
+    """SIGTERM and SIGINT clean up (:class:`_Scratch`) and raise :class:`Interrupted` inside the block; a signal
+    ignored when the harness started (``make faults &`` ignores SIGINT) stays ignored. After a stop both stay
+    ignored: the process is exiting with 128 + the signal, and a second Ctrl-C during the interpreter's shutdown
+    would turn that into a kill."""
+    _SCRATCH.reset()
+    if threading.current_thread() is not threading.main_thread():   # signal.signal works in the main thread only
+        yield
+        return
+    old = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGINT)}
+    for s, handler in old.items():
+        if handler is not signal.SIG_IGN:
+            signal.signal(s, _SCRATCH.on_signal)
+    try:
+        yield
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, signal.SIG_IGN if _SCRATCH.stopping else handler)
 
 
 @dataclass(frozen=True)
@@ -129,9 +237,10 @@ def apply_fault(fault: Fault, tree: Path) -> None:
     path.write_text(fault.apply_to(path.read_text(encoding="utf-8")), encoding="utf-8")
 
 
-def _env(tree: Path) -> dict[str, str]:
+def _env(tree: Path, tmp: Path) -> dict[str, str]:
     env = dict(os.environ)
-    env.update(PYTHONPATH=str(tree), VERIFY_PROGRESS="0", PYTHONDONTWRITEBYTECODE="1", MPLBACKEND="Agg")
+    # TMPDIR inside the fault's own tree: what the probe leaves in it (a killed probe cleans nothing) goes with it
+    env.update(PYTHONPATH=str(tree), VERIFY_PROGRESS="0", PYTHONDONTWRITEBYTECODE="1", MPLBACKEND="Agg", TMPDIR=str(tmp))
     return env
 
 
@@ -145,29 +254,38 @@ def run_fault(fault: Fault | None, spec: FaultSpec, *, jobs: int = 2, full: bool
     restricts the run to these claims (the tests' small sample).
     """
     t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="verify-fault-") as tmp:
-        tree = copy_tree(Path(tmp) / "tree", root)
+    with _SCRATCH.hold():
+        tmp = Path(tempfile.mkdtemp(prefix="verify-fault-"))
+        _SCRATCH.trees.add(str(tmp))
+    try:
+        tree = copy_tree(tmp / "tree", root)
         if fault is not None:
             apply_fault(fault, tree)
-        report = Path(tmp) / "probe.json"
+        (tmp / "tmp").mkdir()
+        report = tmp / "probe.json"
         cmd = [sys.executable, "-m", spec.module, "--probe", "--jobs", str(jobs), "--json", str(report),
-               "--figures", str(Path(tmp) / "figures")] + (["--full"] if full else []) + \
+               "--figures", str(tmp / "figures")] + (["--full"] if full else []) + \
               (["--claims", *only] if only else [])
-        proc = subprocess.Popen(cmd, cwd=tree, env=_env(tree), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                text=True, start_new_session=True)
+        proc = None
         try:
+            with _SCRATCH.hold():
+                proc = subprocess.Popen(cmd, cwd=tree, env=_env(tree, tmp / "tmp"), stdout=subprocess.DEVNULL,
+                                        stderr=subprocess.PIPE, text=True, start_new_session=True)
+                _SCRATCH.groups.add(proc.pid)
             _, err = proc.communicate(timeout=timeout)
             outcome = None
         except subprocess.TimeoutExpired:
             outcome = "timeout"
             err = ""
         finally:
-            try:   # the probe's pool workers are in its process group
-                os.killpg(proc.pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                pass
-            proc.wait()
+            if proc is not None:
+                _kill_group(proc.pid)
+                _SCRATCH.groups.discard(proc.pid)
+                proc.wait()
         seen = json.loads(report.read_text()) if report.is_file() else {}
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+        _SCRATCH.trees.discard(str(tmp))
     caught = seen.get("deviations", [])
     if outcome is None:
         outcome = "survived" if proc.returncode == CLEAN else "detected"
@@ -341,19 +459,28 @@ def main(argv: list[str] | None, spec: FaultSpec) -> int:
         for f in spec.faults:
             print(f"{f.id:34s} {f.module:12s} {f.kind:10s} {f.path}")
         return 0
-    try:   # every option before any work: a bad one must not cost a baseline run, or an hour
-        if not 1 <= args.jobs <= max_workers():
-            raise _Usage(f"--jobs: must satisfy 1 <= N <= {max_workers()} (4 x the cores), got {args.jobs}")
-        faults = _select(spec, args.only, args.sample)
-        path = _json_path(args.json)
-        claims = _claims(args.claims)
-    except _Usage as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return USAGE
-    for f in faults:   # a stale snippet is the catalogue's error, found before any run
-        f.apply_to((ROOT / f.path).read_text(encoding="utf-8"))
-    doc = run_faults(faults, spec, jobs=args.jobs, full=args.full, progress=sys.stderr.isatty(), only_claims=claims)
-    write_json_atomic(path, doc)
+    with _stop_on_signals():   # from here on: the claims' import in _claims takes a second or two, then the work
+        try:
+            try:   # every option before any work: a bad one must not cost a baseline run, or an hour
+                if not 1 <= args.jobs <= max_workers():
+                    raise _Usage(f"--jobs: must satisfy 1 <= N <= {max_workers()} (4 x the cores), got {args.jobs}")
+                faults = _select(spec, args.only, args.sample)
+                path = _json_path(args.json)
+                claims = _claims(args.claims)
+            except _Usage as exc:
+                print(f"error: {exc}", file=sys.stderr)
+                return USAGE
+            for f in faults:   # a stale snippet is the catalogue's error, found before any run
+                f.apply_to((ROOT / f.path).read_text(encoding="utf-8"))
+            doc = run_faults(faults, spec, jobs=args.jobs, full=args.full, progress=sys.stderr.isatty(),
+                             only_claims=claims)
+            write_json_atomic(path, doc)
+        except (Interrupted, KeyboardInterrupt) as exc:   # still inside: a second signal here is ignored, not fatal
+            _SCRATCH.clean()   # KeyboardInterrupt: where SIGINT is not ours (not the main thread)
+            signum = exc.signum if isinstance(exc, Interrupted) else signal.SIGINT
+            print(f"faults: stopped by {signal.Signals(signum).name}: every probe it started is ended and the "
+                  "temporary trees are removed; no report written", file=sys.stderr)
+            return 128 + signum
     if not doc["valid"]:
         print(f"faults: {doc['reason']}", file=sys.stderr)
         return 3
