@@ -21,7 +21,9 @@ The report (``reports/faults.json``) gives the detection rate overall and per mo
 claims that caught it, and every survivor with its documented reason (``Fault.survives``: an equivalent fault, or a
 blind spot naming the check that should catch it) or, when none is documented, says so.
 
-``python -m verify.paper.faults [--only ID ...] [--sample K] [--full] [--json PATH] [--jobs N]``.
+``python -m verify.paper.faults [--only ID ...] [--sample K] [--full] [--json PATH] [--jobs N]``. Every option is
+checked before any work (exit 2, naming the option and what it allows). A SIGTERM or a Ctrl-C (SIGINT) ends the
+running probe's process group and removes the temporary trees, then exits with 128 + the signal.
 """
 from __future__ import annotations
 
@@ -33,28 +35,138 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any, Iterable, Iterator, Sequence
 
 from verify.core.io import ROOT, write_json_atomic
-from verify.core.registry import load_claims
+from verify.core.procs import max_workers
+from verify.core.registry import UnknownClaimError, load_claims
 from verify.core.rules import deviates, method_deviations
 from verify.core.runner import RunConfig, code_hash, progress_bar, run_claims
 
-__all__ = ["Fault", "FaultSpec", "FaultError", "catalogue", "apply_fault", "copy_tree", "run_fault", "run_faults", "probe",
-           "main"]
+__all__ = ["Fault", "FaultSpec", "FaultError", "Interrupted", "catalogue", "apply_fault", "copy_tree", "run_fault",
+           "run_faults", "probe", "main"]
 
 SCHEMA = 1
 #: the parts of the tree a pipeline run reads
 TREE = ("verify", "derivations", "reports/templates", "pyproject.toml")
 #: the exit code of a probe that saw a deviation, and of one whose run matched every expectation
 DETECTED, CLEAN = 1, 0
+#: the exit code of a refused option
+USAGE = 2
 
 
 class FaultError(ValueError):
     """A fault does not apply: its snippet is not found exactly once in its file."""
+
+
+class Interrupted(BaseException):
+    """A SIGTERM or SIGINT stopped the harness; the probes and temporary trees are already gone.
+
+    A ``BaseException``, as ``KeyboardInterrupt``: no ``except Exception`` on the way up may take it for a fault's
+    failure.
+
+    Parameters
+    ----------
+    signum : int
+        The signal's number (the exit code is ``128 + signum``).
+    """
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+class _Scratch:
+    """What a run has started and must not leave behind: the probes' process groups and the temporary trees.
+
+    The probe runs in its own session, so that ending its process group (its pool workers) spares the harness; so
+    no signal to the harness, not even a Ctrl-C at the terminal, reaches it: :meth:`on_signal` kills its group and
+    removes the trees, then raises :class:`Interrupted`. :meth:`hold` delays a signal while something is started
+    and registered.
+    """
+
+    def __init__(self) -> None:
+        self.groups: set[int] = set()
+        self.trees: set[str] = set()
+        self.holding = 0
+        self.pending: int | None = None
+        self.stopping = False
+
+    def reset(self) -> None:
+        """Forget an earlier run's signal (a command line called twice in one process)."""
+        self.holding, self.pending, self.stopping = 0, None, False
+
+    @contextmanager
+    def hold(self) -> Iterator[None]:
+        """Delay a signal to the end of the block: between ``fork`` and registering the probe's pid, or
+        ``mkdtemp`` and registering the tree, the cleanup would not know them."""
+        self.holding += 1
+        try:
+            yield
+        finally:
+            self.holding -= 1
+            if self.pending is not None and not self.holding and not self.stopping:
+                self.stop(self.pending)
+
+    def on_signal(self, signum: int, frame: Any) -> None:
+        """The handler of SIGTERM and SIGINT while the harness runs."""
+        if self.stopping:   # a second Ctrl-C must not interrupt the first one's cleanup
+            return
+        if self.holding:
+            self.pending = signum
+            return
+        self.stop(signum)
+
+    def stop(self, signum: int) -> None:
+        """End everything started (:meth:`clean`) and raise :class:`Interrupted`; later signals are ignored."""
+        self.stopping = True
+        self.clean()
+        raise Interrupted(signum)
+
+    def clean(self) -> None:
+        """Kill every registered process group and remove every registered tree (idempotent)."""
+        for pgid in list(self.groups):
+            _kill_group(pgid)
+        for tree in list(self.trees):
+            shutil.rmtree(tree, ignore_errors=True)
+        self.groups.clear()
+        self.trees.clear()
+
+
+_SCRATCH = _Scratch()
+
+
+def _kill_group(pgid: int) -> None:
+    try:   # the probe's pool workers are in its process group
+        os.killpg(pgid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+@contextmanager
+def _stop_on_signals() -> Iterator[None]:
+    """SIGTERM and SIGINT clean up (:class:`_Scratch`) and raise :class:`Interrupted` inside the block; a signal
+    ignored when the harness started (``make faults &`` ignores SIGINT) stays ignored. After a stop both stay
+    ignored: the process is exiting with 128 + the signal, and a second Ctrl-C during the interpreter's shutdown
+    would turn that into a kill."""
+    _SCRATCH.reset()
+    if threading.current_thread() is not threading.main_thread():   # signal.signal works in the main thread only
+        yield
+        return
+    old = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGINT)}
+    for s, handler in old.items():
+        if handler is not signal.SIG_IGN:
+            signal.signal(s, _SCRATCH.on_signal)
+    try:
+        yield
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, signal.SIG_IGN if _SCRATCH.stopping else handler)
 
 
 @dataclass(frozen=True)
@@ -125,9 +237,10 @@ def apply_fault(fault: Fault, tree: Path) -> None:
     path.write_text(fault.apply_to(path.read_text(encoding="utf-8")), encoding="utf-8")
 
 
-def _env(tree: Path) -> dict[str, str]:
+def _env(tree: Path, tmp: Path) -> dict[str, str]:
     env = dict(os.environ)
-    env.update(PYTHONPATH=str(tree), VERIFY_PROGRESS="0", PYTHONDONTWRITEBYTECODE="1", MPLBACKEND="Agg")
+    # TMPDIR inside the fault's own tree: what the probe leaves in it (a killed probe cleans nothing) goes with it
+    env.update(PYTHONPATH=str(tree), VERIFY_PROGRESS="0", PYTHONDONTWRITEBYTECODE="1", MPLBACKEND="Agg", TMPDIR=str(tmp))
     return env
 
 
@@ -141,29 +254,38 @@ def run_fault(fault: Fault | None, spec: FaultSpec, *, jobs: int = 2, full: bool
     restricts the run to these claims (the tests' small sample).
     """
     t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="verify-fault-") as tmp:
-        tree = copy_tree(Path(tmp) / "tree", root)
+    with _SCRATCH.hold():
+        tmp = Path(tempfile.mkdtemp(prefix="verify-fault-"))
+        _SCRATCH.trees.add(str(tmp))
+    try:
+        tree = copy_tree(tmp / "tree", root)
         if fault is not None:
             apply_fault(fault, tree)
-        report = Path(tmp) / "probe.json"
+        (tmp / "tmp").mkdir()
+        report = tmp / "probe.json"
         cmd = [sys.executable, "-m", spec.module, "--probe", "--jobs", str(jobs), "--json", str(report),
-               "--figures", str(Path(tmp) / "figures")] + (["--full"] if full else []) + \
+               "--figures", str(tmp / "figures")] + (["--full"] if full else []) + \
               (["--claims", *only] if only else [])
-        proc = subprocess.Popen(cmd, cwd=tree, env=_env(tree), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                text=True, start_new_session=True)
+        proc = None
         try:
+            with _SCRATCH.hold():
+                proc = subprocess.Popen(cmd, cwd=tree, env=_env(tree, tmp / "tmp"), stdout=subprocess.DEVNULL,
+                                        stderr=subprocess.PIPE, text=True, start_new_session=True)
+                _SCRATCH.groups.add(proc.pid)
             _, err = proc.communicate(timeout=timeout)
             outcome = None
         except subprocess.TimeoutExpired:
             outcome = "timeout"
             err = ""
         finally:
-            try:   # the probe's pool workers are in its process group
-                os.killpg(proc.pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                pass
-            proc.wait()
+            if proc is not None:
+                _kill_group(proc.pid)
+                _SCRATCH.groups.discard(proc.pid)
+                proc.wait()
         seen = json.loads(report.read_text()) if report.is_file() else {}
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+        _SCRATCH.trees.discard(str(tmp))
     caught = seen.get("deviations", [])
     if outcome is None:
         outcome = "survived" if proc.returncode == CLEAN else "detected"
@@ -209,18 +331,61 @@ def probe(spec: FaultSpec, jobs: int, json_path: Path, figure_dir: Path, full: b
     return DETECTED if seen["deviations"] else CLEAN
 
 
-def _select(spec: FaultSpec, only: Iterable[str] | None, sample: int | None) -> list[Fault]:
+class _Usage(ValueError):
+    """A refused option: the message names it and what it allows (exit :data:`USAGE`)."""
+
+
+def _select(spec: FaultSpec, only: Sequence[str] | None, sample: int | None) -> list[Fault]:
+    """The faults ``--only`` and ``--sample`` choose; :class:`_Usage` for an unknown or repeated id or a sample
+    outside ``1 <= K <= `` the faults to choose from."""
     faults = list(spec.faults)
-    if only:
+    if only is not None:
         known = {f.id: f for f in faults}
         missing = [i for i in only if i not in known]
         if missing:
-            raise SystemExit(f"error: --only: unknown fault id(s) {', '.join(missing)} (see --list)")
+            raise _Usage(f"--only: unknown fault id(s) {', '.join(map(repr, missing))} (see --list)")
+        twice = [i for i in dict.fromkeys(only) if only.count(i) > 1]
+        if twice:   # it would run twice and count twice in the detection rate
+            raise _Usage(f"--only: fault id(s) given twice: {', '.join(twice)}")
         faults = [known[i] for i in only]
-    if sample:
-        step = max(1, len(faults) // sample)
-        faults = faults[::step][:sample]
+    if sample is not None:
+        pool = "the faults given to --only" if only is not None else "the faults in the catalogue"
+        if not 1 <= sample <= len(faults):   # 0 and negatives slid through to the whole catalogue, or most of it
+            raise _Usage(f"--sample: must satisfy 1 <= K <= {len(faults)} ({pool}), got {sample}")
+        # evenly spread, first fault included: a stride of len // K took the first K faults whenever K > len / 2
+        faults = [faults[i * len(faults) // sample] for i in range(sample)]
     return faults
+
+
+def _json_path(text: str | None) -> Path:
+    """The report's path (``--json``, default ``reports/faults.json``), checked before the run so the report is not
+    lost at its end: a file whose directory exists and is writable. Nothing is created here."""
+    if text is None:
+        path = ROOT / "reports" / "faults.json"
+    elif not text or text.endswith(os.sep) or (os.altsep and text.endswith(os.altsep)):
+        raise _Usage(f"--json: expected a file path (for example DIR/faults.json), got the directory {text!r}")
+    else:
+        path = Path(text)
+    if path.is_dir():
+        raise _Usage(f"--json: {str(path)!r} is a directory; give a file path (for example {path / 'faults.json'})")
+    parent = path.parent
+    if not parent.is_dir():
+        raise _Usage(f"--json: the directory of {str(path)!r} does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise _Usage(f"--json: the directory of {str(path)!r} is not writable")
+    return path
+
+
+def _claims(ids: Sequence[str] | None) -> list[str] | None:
+    """``--claims``, each id known to the registry: an unknown one crashed the baseline's probe, which then read as
+    "the unmodified tree deviates" (exit 3) after seconds of work."""
+    if ids is None:
+        return None
+    registry = load_claims()
+    try:
+        return [registry[i].id for i in ids]
+    except UnknownClaimError as exc:
+        raise _Usage(f"--claims: {exc}") from None
 
 
 def run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int = 2, full: bool = False, progress: bool = True,
@@ -272,30 +437,50 @@ def main(argv: list[str] | None, spec: FaultSpec) -> int:
     code."""
     p = argparse.ArgumentParser(prog=f"python -m {spec.module}", description=__doc__.splitlines()[0])
     p.add_argument("--only", nargs="+", metavar="ID", help="run only these faults")
-    p.add_argument("--sample", type=int, metavar="K", help="run K faults spread over the catalogue")
+    p.add_argument("--sample", type=int, metavar="K", help="run K faults spread over the catalogue (or over --only's), "
+                   "1 <= K <= their number")
     p.add_argument("--claims", nargs="+", metavar="ID", help="run only these claims in each fault's pipeline run")
     p.add_argument("--full", action="store_true", help="run every claim per fault (default: stop at the first deviation)")
-    p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes per pipeline run (default 2)")
-    p.add_argument("--json", type=Path, metavar="PATH", help="where to write faults.json (default reports/faults.json)")
+    p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes per pipeline run, 1 <= N <= 4 x "
+                   "the cores (default 2)")
+    p.add_argument("--json", metavar="PATH", help="where to write faults.json (default reports/faults.json; its directory "
+                   "must exist)")
     p.add_argument("--list", action="store_true", help="list the faults and exit")
     p.add_argument("--probe", action="store_true", help=argparse.SUPPRESS)
     p.add_argument("--figures", type=Path, help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     if args.probe:
-        return probe(spec, args.jobs, args.json, args.figures, args.full, args.claims)
+        if args.json is None or args.figures is None:   # the harness always gives both
+            print("error: --probe: needs --json PATH and --figures DIR (it is started by the harness, in a copy)",
+                  file=sys.stderr)
+            return USAGE
+        return probe(spec, args.jobs, Path(args.json), args.figures, args.full, args.claims)
     if args.list:
         for f in spec.faults:
             print(f"{f.id:34s} {f.module:12s} {f.kind:10s} {f.path}")
         return 0
-    if args.jobs < 1:
-        print(f"error: --jobs must be >= 1, got {args.jobs}", file=sys.stderr)
-        return 2
-    faults = _select(spec, args.only, args.sample)
-    for f in faults:   # a stale snippet is the catalogue's error, found before any run
-        f.apply_to((ROOT / f.path).read_text(encoding="utf-8"))
-    doc = run_faults(faults, spec, jobs=args.jobs, full=args.full, progress=sys.stderr.isatty(), only_claims=args.claims)
-    path = args.json or ROOT / "reports" / "faults.json"
-    write_json_atomic(path, doc)
+    with _stop_on_signals():   # from here on: the claims' import in _claims takes a second or two, then the work
+        try:
+            try:   # every option before any work: a bad one must not cost a baseline run, or an hour
+                if not 1 <= args.jobs <= max_workers():
+                    raise _Usage(f"--jobs: must satisfy 1 <= N <= {max_workers()} (4 x the cores), got {args.jobs}")
+                faults = _select(spec, args.only, args.sample)
+                path = _json_path(args.json)
+                claims = _claims(args.claims)
+            except _Usage as exc:
+                print(f"error: {exc}", file=sys.stderr)
+                return USAGE
+            for f in faults:   # a stale snippet is the catalogue's error, found before any run
+                f.apply_to((ROOT / f.path).read_text(encoding="utf-8"))
+            doc = run_faults(faults, spec, jobs=args.jobs, full=args.full, progress=sys.stderr.isatty(),
+                             only_claims=claims)
+            write_json_atomic(path, doc)
+        except (Interrupted, KeyboardInterrupt) as exc:   # still inside: a second signal here is ignored, not fatal
+            _SCRATCH.clean()   # KeyboardInterrupt: where SIGINT is not ours (not the main thread)
+            signum = exc.signum if isinstance(exc, Interrupted) else signal.SIGINT
+            print(f"faults: stopped by {signal.Signals(signum).name}: every probe it started is ended and the "
+                  "temporary trees are removed; no report written", file=sys.stderr)
+            return 128 + signum
     if not doc["valid"]:
         print(f"faults: {doc['reason']}", file=sys.stderr)
         return 3
