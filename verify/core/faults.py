@@ -43,7 +43,7 @@ from pathlib import Path
 from typing import Any, Iterable, Iterator, Sequence
 
 from verify.core.io import ROOT, write_json_atomic
-from verify.core.procs import max_workers
+from verify.core.procs import die_with_parent, max_workers
 from verify.core.registry import UnknownClaimError, load_claims
 from verify.core.rules import deviates, method_deviations
 from verify.core.runner import RunConfig, code_hash, progress_bar, run_claims
@@ -306,6 +306,7 @@ def probe(spec: FaultSpec, jobs: int, json_path: Path, figure_dir: Path, full: b
     claim's expected method statuses, as ``results.json`` does). Writes ``{"deviations", "finished"}`` to
     ``json_path`` after each record; returns :data:`DETECTED` or :data:`CLEAN`.
     """
+    die_with_parent()   # a SIGKILLed harness cannot clean up: its probe (own session) must not run on under pid 1
     seen: dict[str, Any] = {"deviations": [], "finished": 0}
 
     def on_result(cid: str, record: dict) -> None:
