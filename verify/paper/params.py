@@ -37,12 +37,22 @@ class ParameterError(ValueError):
 
 
 def _check_number(name: str, value: Any) -> float:
+    """``value`` as a finite float, else a :class:`ParameterError` naming ``name``."""
     if isinstance(value, bool) or not isinstance(value, (int, float, Fraction)):
         raise ParameterError(f"{name}: expected a number, got {value!r} ({type(value).__name__})")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ParameterError(f"{name}: must be finite, got {value!r}")
-    return value
+    try:
+        as_float = float(value)
+    except OverflowError:   # an int (or a Fraction) beyond the largest double: not inf, an exception
+        as_float = math.inf
+    if not math.isfinite(as_float):
+        if isinstance(value, float):
+            shown = repr(value)
+        else:   # its order of magnitude, not its hundreds of digits (str() of a huge int even raises)
+            v = Fraction(value)
+            shown = f"about {'-' if v < 0 else ''}1e{math.floor(math.log10(abs(v.numerator)) - math.log10(v.denominator))}"
+        raise ParameterError(f"{name}: must be finite, a number within double range (|{name}| <= 1.797e308), "
+                             f"got {shown}")
+    return as_float
 
 
 @dataclass(frozen=True)
