@@ -3,10 +3,13 @@ cache, an interrupted run. Each test reproduces a defect first; each asserts the
 named in the message, no traceback, and what was written."""
 from __future__ import annotations
 
+import os
+import threading
 
 import pytest
 
 from verify.cli import EXIT_USAGE, main
+from verify.paper.params import GameParameters, ParameterError
 
 CHEAP = "lemma-6"   # a claim whose check runs in milliseconds
 
@@ -30,3 +33,65 @@ def test_an_integer_beyond_double_range_is_a_parameter_error(tmp_path, capsys, t
     assert code == EXIT_USAGE and "Traceback" not in err
     assert f"{field}: must be finite" in err and "double range" in err
     assert len(err) < 400   # the 401 digits are not echoed back
+
+
+def test_too_many_digits_and_too_deep_nesting_are_parameter_errors(tmp_path):
+    digits = tmp_path / "digits.toml"
+    digits.write_text("[game]\nl = 1" + "0" * 5000 + "\n")     # beyond Python's int string limit: a ValueError
+    with pytest.raises(ParameterError, match="digits.toml: malformed TOML"):
+        GameParameters.from_toml(digits)
+    deep = tmp_path / "deep.toml"
+    deep.write_text("[game]\nl = " + "[" * 100_000 + "]" * 100_000 + "\n")   # tomllib recurses: a RecursionError
+    with pytest.raises(ParameterError, match="deep.toml: malformed TOML.*nested"):
+        GameParameters.from_toml(deep)
+
+
+def _unblock_after(path, seconds: float = 5.0) -> threading.Timer:
+    """Open the FIFO ``path`` for writing after ``seconds``: a reader blocked on it gets end-of-file, so a regression
+    fails the test instead of hanging it."""
+    def poke():
+        try:
+            fd = os.open(path, os.O_WRONLY | os.O_NONBLOCK)
+            os.close(fd)
+        except OSError:
+            pass
+    t = threading.Timer(seconds, poke)
+    t.daemon = True
+    t.start()
+    return t
+
+
+@pytest.mark.parametrize("kind", ["fifo", "directory", "device"])
+def test_a_parameter_file_must_be_a_regular_file(tmp_path, capsys, kind):
+    if kind == "fifo":
+        path = tmp_path / "f.toml"
+        os.mkfifo(path)
+        guard = _unblock_after(path)
+    elif kind == "directory":
+        path, guard = tmp_path, None
+    else:
+        path, guard = "/dev/null", None   # an empty read: the defaults, silently
+    try:
+        code, out, err = _run(capsys, "--params", str(path), "--only", CHEAP, "--no-cache")
+    finally:
+        if guard:
+            guard.cancel()
+    assert code == EXIT_USAGE and "Traceback" not in err
+    assert str(path) in err and "not a regular file" in err and not out
+
+
+def test_a_parameter_file_over_one_mib_is_refused(tmp_path):
+    big = tmp_path / "big.toml"
+    big.write_text("[game]\nl = 1.0\n" + "# padding\n" * 120_000)   # valid TOML, 1.2 MB
+    with pytest.raises(ParameterError, match=r"big.toml: .*larger than 1 MiB"):
+        GameParameters.from_toml(big)
+
+
+def test_a_byte_order_mark_is_accepted_and_nul_bytes_are_named(tmp_path):
+    bom = tmp_path / "bom.toml"
+    bom.write_bytes(b"\xef\xbb\xbf[game]\nl = 2.0\nb = 1.0\nq1 = [3.0, 3.0]\n")   # what some editors write first
+    assert GameParameters.from_toml(bom).l == 2.0
+    nul = tmp_path / "nul.toml"
+    nul.write_bytes(b"[game]\nl = 1.0\x00\n")
+    with pytest.raises(ParameterError, match=r"nul.toml: .*NUL byte at offset 14"):
+        GameParameters.from_toml(nul)

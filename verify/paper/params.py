@@ -8,6 +8,8 @@ of step with the primary values.
 from __future__ import annotations
 
 import math
+import os
+import stat
 import tomllib
 from dataclasses import asdict, dataclass, field, fields
 from fractions import Fraction
@@ -181,18 +183,48 @@ class GameParameters:
 
     @classmethod
     def from_toml(cls, path: str | Path) -> "GameParameters":
-        """Load from a TOML file (see ``README.md`` for the format)."""
+        """Load from a TOML file (see ``README.md`` for the format).
+
+        The file must be a regular file of at most 1 MiB (a FIFO would block the run forever, a device could be
+        endless) holding UTF-8 text without NUL bytes; a leading byte-order mark is ignored.
+        """
+        limit = 1 << 20   # a parameter file is a few lines
         path = Path(path)
         try:
-            text = path.read_text(encoding="utf-8")
+            # O_NONBLOCK: opening a FIFO must not wait for a writer; the type is checked on the open file, not the name
+            fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
         except OSError as exc:
             raise ParameterError(f"{path}: cannot read parameter file ({exc.strerror})") from None
+        try:
+            mode = os.fstat(fd).st_mode
+            if not stat.S_ISREG(mode):
+                kind = ("a directory" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode)
+                        else "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "a socket or other special file")
+                raise ParameterError(f"{path}: not a regular file ({kind}); a parameter file is a regular TOML file")
+            with os.fdopen(fd, "rb") as fh:
+                fd = -1   # the file object closes it
+                raw = fh.read(limit + 1)
+        except OSError as exc:
+            raise ParameterError(f"{path}: cannot read parameter file ({exc.strerror})") from None
+        finally:
+            if fd >= 0:
+                os.close(fd)
+        if len(raw) > limit:
+            raise ParameterError(f"{path}: larger than 1 MiB; a parameter file is a few lines of TOML")
+        nul = raw.find(b"\0")
+        if nul >= 0:   # tomllib would name it an odd character somewhere: say what it is
+            raise ParameterError(f"{path}: NUL byte at offset {nul}; a parameter file is UTF-8 text")
+        try:
+            text = raw.decode("utf-8")
         except UnicodeDecodeError as exc:
             raise ParameterError(f"{path}: not UTF-8 text (byte {exc.start}: {exc.reason}); TOML files are UTF-8") from None
+        text = text.removeprefix("\ufeff")   # a byte-order mark, as some editors write: not part of the TOML
         try:
             data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
+        except ValueError as exc:   # a TOMLDecodeError, or an integer of more digits than Python converts
             raise ParameterError(f"{path}: malformed TOML ({exc})") from None
+        except RecursionError:
+            raise ParameterError(f"{path}: malformed TOML (arrays or tables nested too deeply)") from None
         return cls.from_mapping(data, source=str(path))
 
 
