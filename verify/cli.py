@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import fcntl
+import os
 import sys
 import tempfile
 from pathlib import Path
@@ -53,15 +54,17 @@ def build_parser() -> argparse.ArgumentParser:
     depth.add_argument("--quick", action="store_true", help="small sample counts (for tests and a first look)")
     depth.add_argument("--thorough", action="store_true",
                        help="larger sample counts (for example about 1000 states in partition-ocp); slower")
-    p.add_argument("--params", type=Path, metavar="FILE", help="TOML parameter file (see README)")
-    p.add_argument("--json", type=Path, metavar="PATH", help="where to write results.json (default reports/results.json)")
+    # --params, --json and --figures stay text: Path("") is ".", and Path() drops a trailing "/"
+    p.add_argument("--params", metavar="FILE", help="TOML parameter file (see README)")
+    p.add_argument("--json", metavar="PATH", help="where to write results.json (default reports/results.json; a symlink "
+                   "is followed: its target is written)")
     p.add_argument("--no-pdf", action="store_true", help="write the JSON and the .tex, skip the PDF")
     p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes (default 2)")
     p.add_argument("--no-cache", action="store_true", help="ignore and do not write the result cache")
     p.add_argument("--install-tex", action="store_true",
                    help="if pdflatex is missing and we are root with apt-get, install TeX Live")
     p.add_argument("--list", action="store_true", help="list the claim ids and exit")
-    p.add_argument("--figures", type=Path, metavar="DIR", help="figure directory (default reports/figures)")
+    p.add_argument("--figures", metavar="DIR", help="figure directory (default reports/figures)")
     return p
 
 
@@ -102,6 +105,58 @@ def _json_lock(path: Path):
         fh.close()
         return False
     return fh
+
+
+class _UsageError(Exception):
+    """A bad option found before the run; the message names the option."""
+
+
+def _output_file(option: str, text: str | Path) -> Path:
+    """The regular file ``text`` names for ``option``, checked before the run: not a directory (nor a name ending in
+    ``/``), not a FIFO or a device, in a directory that takes a new file. A symlink is followed: the file returned
+    (written and locked) is its target, so a link to another run's file meets that run's lock.
+
+    Raises
+    ------
+    _UsageError
+        With the reason, naming ``option``.
+    """
+    text = os.fspath(text)
+    if not text:
+        raise _UsageError(f"{option}: an empty path; give a file, for example reports/results.json")
+    if text.endswith(("/", os.sep)):
+        raise _UsageError(f"{option}: {text} names a directory (it ends in '/'); give a file, for example "
+                          f"{os.path.join(text, 'results.json')}")
+    path = Path(os.path.realpath(text))
+    if path.is_dir():
+        raise _UsageError(f"{option}: {text} is a directory; give a file, for example {os.path.join(text, 'results.json')}")
+    if path.exists() and not path.is_file():
+        raise _UsageError(f"{option}: {text} is not a regular file (a FIFO, a device or a socket)")
+    if not _writable(path):
+        raise _UsageError(f"{option}: cannot write {text} (the directory is missing or not writable)")
+    return path
+
+
+def _output_dir(option: str, path: str | Path) -> Path:
+    """The directory ``path`` for ``option``, created if missing and probed with a file, before the run.
+
+    Raises
+    ------
+    _UsageError
+        With the reason, naming ``option``.
+    """
+    if not os.fspath(path):
+        raise _UsageError(f"{option}: an empty path; give a directory, for example reports/figures")
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise _UsageError(f"{option}: {path} exists and is not a directory")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path, prefix=".probe-", delete=True):
+            pass
+    except OSError as exc:
+        raise _UsageError(f"{option}: cannot write into {path} ({exc.strerror or exc})") from None
+    return path
 
 
 def build_atlas_parser() -> argparse.ArgumentParser:
@@ -194,31 +249,36 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{claim.id:22s} {claim.location:28s} {claim.title}")
         return EXIT_OK
     try:
-        params = GameParameters.from_toml(args.params) if args.params else DEFAULTS
+        params = GameParameters.from_toml(args.params) if args.params is not None else DEFAULTS
     except ParameterError as exc:
-        print(f"error: invalid parameters: {exc}", file=sys.stderr)
+        print(f"error: --params: invalid parameters: {exc}", file=sys.stderr)
         return EXIT_USAGE
     max_jobs = max_workers()
     if not 1 <= args.jobs <= max_jobs:
         print(f"error: --jobs must satisfy 1 <= N <= {max_jobs} (4 x the cores), got {args.jobs}", file=sys.stderr)
         return EXIT_USAGE
     try:
-        ids = tuple(REGISTRY[i].id for i in args.only) if args.only else None
+        ids = tuple(dict.fromkeys(REGISTRY[i].id for i in args.only)) if args.only else None   # each id once
     except UnknownClaimError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    json_path = args.json or (None if ids else ROOT / "reports" / "results.json")
-    if json_path and not _writable(Path(json_path)):   # before the run, not after it
-        print(f"error: --json: cannot write {json_path} (the directory is missing or not writable)", file=sys.stderr)
+    try:   # the outputs before the run, not after it
+        shown = args.json if args.json is not None else None if ids else ROOT / "reports" / "results.json"
+        json_path = _output_file("--json", shown) if shown is not None else None
+        figure_dir = _output_dir("--figures", args.figures if args.figures is not None else ROOT / "reports" / "figures")
+        try:
+            lock = _json_lock(json_path) if json_path else None
+        except OSError as exc:
+            raise _UsageError(f"--json: cannot take the lock {json_path}.lock ({exc.strerror or exc})") from None
+    except _UsageError as exc:
+        print(f"error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    figure_dir = args.figures or ROOT / "reports" / "figures"
-    cfg = RunConfig(params=params, ids=ids, quick=args.quick, thorough=args.thorough, jobs=args.jobs,
-                    cache_dir=None if args.no_cache else DEFAULT_ROOT, figure_dir=figure_dir,
-                    progress=sys.stderr.isatty())
-    lock = _json_lock(Path(json_path)) if json_path else None
     if lock is False:
         print(f"error: --json: another run is writing {json_path}; wait for it or choose another path", file=sys.stderr)
         return EXIT_USAGE
+    cfg = RunConfig(params=params, ids=ids, quick=args.quick, thorough=args.thorough, jobs=args.jobs,
+                    cache_dir=None if args.no_cache else DEFAULT_ROOT, figure_dir=figure_dir,
+                    progress=sys.stderr.isatty())
     try:
         if json_path:
             write_json_atomic(json_path, run_claims(cfg))
@@ -233,7 +293,7 @@ def main(argv: list[str] | None = None) -> int:
               f"({results.timing['cache_hits']} cached)")
         _print_table(results, sys.stdout)
         if json_path:
-            print(f"results: {json_path}")
+            print(f"results: {shown}" + (f" -> {json_path}" if Path(shown).is_symlink() else ""))
         code = EXIT_OK
         if any(r.status == Status.ERROR for r in results.claims.values()):
             code = EXIT_ERROR

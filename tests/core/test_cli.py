@@ -1,11 +1,13 @@
 """The command line: exit codes, clear errors for bad input, --only, --list."""
 import json
+import os
+import stat
 import subprocess
 import sys
 
 import pytest
 
-from verify.cli import EXIT_OK, EXIT_USAGE, main
+from verify.cli import EXIT_OK, EXIT_USAGE, _json_lock, main
 
 
 def test_list_names_every_claim(capsys, catalogue_ids):
@@ -63,3 +65,82 @@ def test_thorough_is_documented_and_parsed(capsys):
     with pytest.raises(SystemExit):
         main(["--help"])
     assert "--thorough" in capsys.readouterr().out
+
+
+# ----- hostile output paths (issue 26) ---------------------------------------------------------------------------
+CHEAP = "lemma-6"   # a claim whose check runs in milliseconds
+
+
+def _run(capsys, *argv):
+    """``main(argv)`` in-process: ``(exit code, stdout, stderr)``."""
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_json_ending_in_a_slash_is_a_directory_not_a_file(tmp_path, capsys):
+    """``--json out/run/`` wrote a file named ``run``."""
+    code, out, err = _run(capsys, "--only", CHEAP, "--no-cache", "--json", f"{tmp_path / 'run'}/",
+                          "--figures", str(tmp_path / "fig"))
+    assert code == EXIT_USAGE and "--json" in err and "directory" in err and "Traceback" not in err
+    assert not (tmp_path / "run").exists() and not out
+
+
+@pytest.mark.parametrize("kind", ["directory", "fifo"])
+def test_json_naming_a_directory_or_a_special_file_is_refused(tmp_path, capsys, kind):
+    target = tmp_path / "results.json"
+    target.mkdir() if kind == "directory" else os.mkfifo(target)
+    code, out, err = _run(capsys, "--only", CHEAP, "--no-cache", "--json", str(target), "--figures", str(tmp_path / "fig"))
+    assert code == EXIT_USAGE and "--json" in err and "Traceback" not in err
+    assert ("is a directory" if kind == "directory" else "not a regular file") in err
+    assert (target.is_dir() and not any(target.iterdir())) if kind == "directory" else stat.S_ISFIFO(target.stat().st_mode)
+
+
+def test_json_through_a_symlink_locks_and_writes_its_target(tmp_path, capsys):
+    """A symlink to another run's results.json got past that run's lock and was replaced by a file: the link is
+    followed, and the lock taken is the target's (the file actually written)."""
+    other = tmp_path / "other" / "results.json"
+    other.parent.mkdir()
+    other.write_text("{}")
+    link = tmp_path / "link.json"
+    link.symlink_to(other)
+    held = _json_lock(other)   # the other run, still writing
+    try:
+        argv = ["--only", CHEAP, "--no-cache", "--json", str(link), "--figures", str(tmp_path / "fig")]
+        code, out, err = _run(capsys, *argv)
+        assert code == EXIT_USAGE and "--json" in err and "another run" in err
+        assert link.is_symlink() and other.read_text() == "{}"
+    finally:
+        held.close()
+    code, out, err = _run(capsys, *argv)
+    assert code == EXIT_OK, err
+    assert link.is_symlink() and list(json.loads(other.read_text())["claims"]) == [CHEAP]
+
+
+@pytest.mark.parametrize("kind", ["a regular file", "under a regular file"])
+def test_figures_must_be_a_writable_directory_before_any_work(tmp_path, capsys, kind):
+    """``--figures`` naming a file gave every claim an ``error`` record, the reason only in the JSON."""
+    blocker = tmp_path / "figures"
+    blocker.write_text("not a directory")
+    figures = blocker if kind == "a regular file" else blocker / "sub"
+    code, out, err = _run(capsys, "--only", CHEAP, "--no-cache", "--json", str(tmp_path / "r.json"), "--figures", str(figures))
+    assert code == EXIT_USAGE and "--figures" in err and "Traceback" not in err
+    assert not (tmp_path / "r.json").exists() and not out
+
+
+def test_the_same_id_twice_runs_once(tmp_path, capsys):
+    code, out, err = _run(capsys, "--only", CHEAP, CHEAP, "--no-cache", "--json", str(tmp_path / "r.json"),
+                          "--figures", str(tmp_path / "fig"))
+    assert code == EXIT_OK and out.count(f"] {CHEAP}") == 1
+    assert json.loads((tmp_path / "r.json").read_text())["run"]["only"] == [CHEAP]
+
+
+@pytest.mark.parametrize("option", ["--json", "--figures", "--params"])
+def test_an_empty_path_is_refused(tmp_path, capsys, option, monkeypatch):
+    """``--figures ""`` wrote the figures into the current directory (``Path("")`` is ``.``), ``--json ""`` was
+    ignored."""
+    monkeypatch.chdir(tmp_path)
+    argv = {"--json": str(tmp_path / "r.json"), "--figures": str(tmp_path / "fig"), option: ""}
+    code, out, err = _run(capsys, "--only", CHEAP, "--no-cache", *[x for kv in argv.items() for x in kv])
+    assert code == EXIT_USAGE and option in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())
