@@ -12,15 +12,22 @@ Exit codes
    method stops confirming deviates too)
 2  bad usage or invalid parameters (the message names the field and the allowed range)
 3  at least one check crashed (status ``error``)
-4  the claims are as expected but the PDF report failed to build
+4  the claims are as expected but the report (its ``.tex`` or its PDF) failed to build
+5  the results could not be written (the message names the file and the error; the table is still printed). It
+   wins over 1, 3 and 4: the ``results.json`` on disk, if any, is not this run's, and no report is built from it
+130  interrupted (Ctrl-C): the workers are ended and the previous ``results.json`` is left as it was
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
 import fcntl
+import multiprocessing
 import os
+import signal
 import sys
 import tempfile
+import threading
 from pathlib import Path
 
 from verify.core.cache import DEFAULT_ROOT
@@ -35,9 +42,10 @@ from verify.core.results import Results, load_results, typed_claims
 from verify.core.runner import RunConfig, run_claims, unexpected
 from verify.report import build_report
 
-__all__ = ["main", "atlas_main", "build_parser", "build_atlas_parser", "EXIT_OK", "EXIT_DEVIATION", "EXIT_USAGE", "EXIT_ERROR", "EXIT_REPORT"]
+__all__ = ["main", "atlas_main", "build_parser", "build_atlas_parser", "EXIT_OK", "EXIT_DEVIATION", "EXIT_USAGE", "EXIT_ERROR",
+           "EXIT_REPORT", "EXIT_WRITE", "EXIT_INTERRUPTED"]
 
-EXIT_OK, EXIT_DEVIATION, EXIT_USAGE, EXIT_ERROR, EXIT_REPORT = 0, 1, 2, 3, 4
+EXIT_OK, EXIT_DEVIATION, EXIT_USAGE, EXIT_ERROR, EXIT_REPORT, EXIT_WRITE, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 5, 130
 def _mark(status: str) -> str:
     """The table's mark of a status word (blank for a word that is not a status)."""
     return Status(status).mark if status in {str(s) for s in Status} else "  "
@@ -107,6 +115,11 @@ def _json_lock(path: Path):
     return fh
 
 
+def _why(exc: OSError) -> str:
+    """An OS error in a few words: its reason and the file it is about (``File exists: reports``)."""
+    return f"{exc.strerror}: {exc.filename}" if exc.strerror and exc.filename else exc.strerror or str(exc)
+
+
 class _UsageError(Exception):
     """A bad option found before the run; the message names the option."""
 
@@ -155,8 +168,32 @@ def _output_dir(option: str, path: str | Path) -> Path:
         with tempfile.NamedTemporaryFile(dir=path, prefix=".probe-", delete=True):
             pass
     except OSError as exc:
-        raise _UsageError(f"{option}: cannot write into {path} ({exc.strerror or exc})") from None
+        raise _UsageError(f"{option}: cannot write into {path} ({_why(exc)})") from None
     return path
+
+
+@contextlib.contextmanager
+def _interrupt_ends_the_workers():
+    """While the run lasts, Ctrl-C (SIGINT) ends this process's worker processes before it raises
+    :class:`KeyboardInterrupt` here: left alone, a busy worker would finish its claim first (the pool waits for it)
+    and an idle one would print a traceback. A forked worker inherits the handler and ignores the signal: its parent
+    ends it. Outside the main thread (where no handler can be set) nothing changes."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    owner = os.getpid()
+
+    def on_sigint(signum, frame):
+        if os.getpid() != owner:
+            return
+        for child in multiprocessing.active_children():
+            child.terminate()
+        raise KeyboardInterrupt
+    previous = signal.signal(signal.SIGINT, on_sigint)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def build_atlas_parser() -> argparse.ArgumentParser:
@@ -269,7 +306,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             lock = _json_lock(json_path) if json_path else None
         except OSError as exc:
-            raise _UsageError(f"--json: cannot take the lock {json_path}.lock ({exc.strerror or exc})") from None
+            raise _UsageError(f"--json: cannot take the lock {json_path}.lock ({_why(exc)})") from None
     except _UsageError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_USAGE
@@ -280,37 +317,60 @@ def main(argv: list[str] | None = None) -> int:
                     cache_dir=None if args.no_cache else DEFAULT_ROOT, figure_dir=figure_dir,
                     progress=sys.stderr.isatty())
     try:
-        if json_path:
-            write_json_atomic(json_path, run_claims(cfg))
-            results = load_results(json_path)   # read back through the schema, as the report and the atlas read it
-        else:
-            results = Results.from_dict(run_claims(cfg))
-        counts: dict[str, int] = {}
-        for rec in results.claims.values():
-            counts[str(rec.status)] = counts.get(str(rec.status), 0) + 1
-        print(f"{len(results.claims)} claims: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items()))
-              + f"; {len(results.errata)} errata; {results.timing['total_seconds']:.1f}s "
-              f"({results.timing['cache_hits']} cached)")
-        _print_table(results, sys.stdout)
-        if json_path:
-            print(f"results: {shown}" + (f" -> {json_path}" if Path(shown).is_symlink() else ""))
-        code = EXIT_OK
-        if any(r.status == Status.ERROR for r in results.claims.values()):
-            code = EXIT_ERROR
-        elif deviations := unexpected(results):
-            code = EXIT_DEVIATION
-            print("deviations from the expected statuses: " + ", ".join(f"{c} ({s}, expected {e})" for c, s, e in deviations),
-                  file=sys.stderr)
-        if ids is None and json_path:
-            tex = Path(json_path).parent / "proof-check.tex"
-            res = build_report(Path(json_path), figure_dir, tex, pdf=not args.no_pdf, auto_install_tex=args.install_tex)
-            print(res.message)
-            if not res.ok and code == EXIT_OK:
-                code = EXIT_REPORT
-        return code
+        with _interrupt_ends_the_workers():
+            return _run_and_report(cfg, args, ids, json_path, shown, figure_dir)
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     finally:
         if lock:
             lock.close()
+
+
+def _run_and_report(cfg: RunConfig, args: argparse.Namespace, ids: tuple[str, ...] | None, json_path: Path | None,
+                    shown: str | Path | None, figure_dir: Path) -> int:
+    """Run, write ``json_path`` (the resolved ``shown``), print the summary and the table, build the report of a full
+    run; the exit code. A failure to write says so in one line and still prints the table."""
+    doc = run_claims(cfg)
+    written = False
+    if json_path:
+        try:
+            write_json_atomic(json_path, doc)
+            written = True
+        except OSError as exc:
+            print(f"error: --json: cannot write the results to {json_path} ({_why(exc)}); "
+                  "the table below is all there is of this run", file=sys.stderr)
+    # read back through the schema, as the report and the atlas read it
+    results = load_results(json_path) if written else Results.from_dict(doc)
+    counts: dict[str, int] = {}
+    for rec in results.claims.values():
+        counts[str(rec.status)] = counts.get(str(rec.status), 0) + 1
+    print(f"{len(results.claims)} claims: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items()))
+          + f"; {len(results.errata)} errata; {results.timing['total_seconds']:.1f}s "
+          f"({results.timing['cache_hits']} cached)")
+    _print_table(results, sys.stdout)
+    if written:
+        print(f"results: {shown}" + (f" -> {json_path}" if Path(shown).is_symlink() else ""))
+    code = EXIT_OK
+    if any(r.status == Status.ERROR for r in results.claims.values()):
+        code = EXIT_ERROR
+    elif deviations := unexpected(results):
+        code = EXIT_DEVIATION
+        print("deviations from the expected statuses: " + ", ".join(f"{c} ({s}, expected {e})" for c, s, e in deviations),
+              file=sys.stderr)
+    if json_path and not written:
+        return EXIT_WRITE
+    if ids is None and json_path:
+        tex = json_path.parent / "proof-check.tex"
+        try:
+            res = build_report(json_path, figure_dir, tex, pdf=not args.no_pdf, auto_install_tex=args.install_tex)
+        except OSError as exc:
+            print(f"error: cannot write the report {tex} ({_why(exc)})", file=sys.stderr)
+            return EXIT_REPORT if code == EXIT_OK else code
+        print(res.message)
+        if not res.ok and code == EXIT_OK:
+            code = EXIT_REPORT
+    return code
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,13 +1,14 @@
 """The command line: exit codes, clear errors for bad input, --only, --list."""
 import json
 import os
+import shutil
 import stat
 import subprocess
 import sys
 
 import pytest
 
-from verify.cli import EXIT_OK, EXIT_USAGE, _json_lock, main
+from verify.cli import EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, EXIT_WRITE, _json_lock, main
 
 
 def test_list_names_every_claim(capsys, catalogue_ids):
@@ -144,3 +145,39 @@ def test_an_empty_path_is_refused(tmp_path, capsys, option, monkeypatch):
     code, out, err = _run(capsys, "--only", CHEAP, "--no-cache", *[x for kv in argv.items() for x in kv])
     assert code == EXIT_USAGE and option in err and "Traceback" not in err
     assert not list(tmp_path.iterdir())
+
+
+def test_results_that_cannot_be_written_are_reported_after_the_table(tmp_path, capsys, monkeypatch):
+    """The reports directory became unwritable during the run: a traceback, no table, no results.json."""
+    import verify.cli as cli
+    reports = tmp_path / "reports"
+    target = reports / "results.json"
+    real = cli.run_claims
+
+    def run_then_lose_the_directory(cfg, *args, **kwargs):
+        doc = real(cfg, *args, **kwargs)
+        shutil.rmtree(reports)
+        reports.write_text("a file where the directory was")   # unwritable for root too
+        return doc
+    monkeypatch.setattr(cli, "run_claims", run_then_lose_the_directory)
+    code, out, err = _run(capsys, "--only", CHEAP, "--no-cache", "--json", str(target), "--figures", str(tmp_path / "fig"))
+    assert code == EXIT_WRITE and "Traceback" not in err
+    lines = [line for line in err.splitlines() if str(target) in line]
+    assert len(lines) == 1 and "--json" in lines[0] and f"(File exists: {reports})" in lines[0]
+    assert f"] {CHEAP}" in out and "results:" not in out   # the table, and no claim that the file was written
+
+
+def test_an_interrupted_run_exits_130_and_keeps_the_previous_results(tmp_path, capsys, monkeypatch):
+    import verify.cli as cli
+    target = tmp_path / "results.json"
+    target.write_text('{"previous": true}')
+
+    def interrupted(cfg, *args, **kwargs):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(cli, "run_claims", interrupted)
+    code, out, err = _run(capsys, "--only", CHEAP, "--no-cache", "--json", str(target), "--figures", str(tmp_path / "fig"))
+    assert code == EXIT_INTERRUPTED == 130 and err == "interrupted\n" and not out
+    assert target.read_text() == '{"previous": true}'
+    held = _json_lock(target)   # and the lock was released
+    assert held
+    held.close()

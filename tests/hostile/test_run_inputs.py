@@ -9,6 +9,7 @@ import threading
 import pytest
 
 from verify.cli import EXIT_USAGE, main
+from verify.core.io import ROOT
 from verify.paper.params import GameParameters, ParameterError
 
 CHEAP = "lemma-6"   # a claim whose check runs in milliseconds
@@ -95,3 +96,65 @@ def test_a_byte_order_mark_is_accepted_and_nul_bytes_are_named(tmp_path):
     nul.write_bytes(b"[game]\nl = 1.0\x00\n")
     with pytest.raises(ParameterError, match=r"nul.toml: .*NUL byte at offset 14"):
         GameParameters.from_toml(nul)
+
+
+# ----- Ctrl-C --------------------------------------------------------------------------------------------------
+def _group(pgid: int) -> list[int]:
+    """The live processes of process group ``pgid`` (from /proc)."""
+    out = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                stat = open(f"/proc/{d}/stat").read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(stat[2]) == pgid and stat[0] != "Z":
+                out.append(int(d))
+    return out
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/stat"), reason="needs /proc")
+@pytest.mark.parametrize("to", ["the process group", "the main process"])
+def test_ctrl_c_ends_the_run_and_its_workers_quietly(tmp_path, to):
+    """Ctrl-C printed a KeyboardInterrupt traceback; a SIGINT to the main process alone waited for the busy workers
+    to finish their claims (30 s here) first."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    target = tmp_path / "results.json"
+    target.write_text('{"previous": true}')
+    # two claims of a few seconds each, on two workers
+    proc = subprocess.Popen([sys.executable, "-m", "verify", "--only", "proposition-2", "corollary-1", "--quick",
+                             "--no-cache", "--jobs", "2", "--json", str(target), "--figures", str(tmp_path / "fig")],
+                            cwd=ROOT, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while len(_group(proc.pid)) < 3 and time.monotonic() < deadline:   # the run and its two workers
+            time.sleep(0.05)
+        assert len(_group(proc.pid)) >= 3, "the run never started its workers"
+        time.sleep(0.3)
+        t0 = time.monotonic()
+        (os.killpg if to == "the process group" else os.kill)(proc.pid, signal.SIGINT)
+        out, err = proc.communicate(timeout=30)
+        assert time.monotonic() - t0 < 10
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130 and err.strip().endswith("interrupted") and "Traceback" not in err
+    assert target.read_text() == '{"previous": true}'
+    deadline = time.monotonic() + 5
+    while _group(proc.pid) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _group(proc.pid), "workers left behind"
+
+
+def test_ctrl_c_outside_the_run_is_one_line_too(capsys):
+    """Before the run starts (parsing, the parameter file) the entry point turns Ctrl-C into the same line and code."""
+    from verify.core.io import run_entry_point
+
+    def interrupted_main():
+        raise KeyboardInterrupt
+    with pytest.raises(SystemExit) as exc:
+        run_entry_point(interrupted_main)
+    assert exc.value.code == 130 and capsys.readouterr().err == "interrupted\n"

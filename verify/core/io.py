@@ -124,12 +124,16 @@ def save_figure(fig: Any, figure_dir: Path, name: str) -> str:
 
 def run_entry_point(main: Any) -> None:
     """``sys.exit(main())`` for a ``python -m`` entry point, quiet when the reader of its output goes away
-    (``... | head``): a closed pipe is the reader's choice, not an error with a traceback."""
+    (``... | head``): a closed pipe is the reader's choice, not an error with a traceback. Ctrl-C is the user's
+    choice too: one line, ``interrupted``, and exit code 130 (128 + SIGINT, as a shell reports it)."""
     try:
         code = main()
         sys.stdout.flush()
     except BrokenPipeError:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())   # no second error at interpreter exit
         code = 1
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        code = 130
     sys.exit(code)
 
