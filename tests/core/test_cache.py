@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import os
+import stat
 
 import pytest
 
@@ -88,3 +89,17 @@ def test_binary_entries_and_an_unwritable_cache(tmp_path):
     with bad.lock("n", ["k"]):
         pass
     assert Cache(None).get_json("n", "k") is None and not Cache(None).enabled
+
+
+def test_entries_have_the_usual_mode(tmp_path):
+    """Cache entries were 0600 whatever the umask (mkstemp's mode)."""
+    old = os.umask(0o022)
+    try:
+        c = Cache(tmp_path)
+        c.put_json("n", "k", {"a": 1})
+        c.put_npz("h", "k", x=[1.0])
+    finally:
+        os.umask(old)
+    for path in [tmp_path / "n" / "k.json", tmp_path / "h" / "k.npz"]:
+        assert stat.S_IMODE(path.stat().st_mode) == 0o644, path
+    assert not list(tmp_path.rglob("*.tmp"))

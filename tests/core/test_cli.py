@@ -181,3 +181,15 @@ def test_an_interrupted_run_exits_130_and_keeps_the_previous_results(tmp_path, c
     held = _json_lock(target)   # and the lock was released
     assert held
     held.close()
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o077])
+def test_results_json_has_the_usual_mode(tmp_path, capsys, umask):
+    """results.json was 0600 whatever the umask (mkstemp's mode)."""
+    old = os.umask(umask)
+    try:
+        code, out, err = _run(capsys, "--only", CHEAP, "--no-cache", "--json", str(tmp_path / "r.json"),
+                              "--figures", str(tmp_path / "fig"))
+    finally:
+        os.umask(old)
+    assert code == EXIT_OK and stat.S_IMODE((tmp_path / "r.json").stat().st_mode) == 0o666 & ~umask

@@ -30,7 +30,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator, Mapping
 
-from verify.core.io import ROOT, versions, write_json_atomic
+from verify.core.io import ROOT, versions, write_bytes_atomic, write_json_atomic
 
 __all__ = ["Cache", "code_digest", "module_closure", "DEFAULT_ROOT"]
 
@@ -216,9 +216,7 @@ class Cache:
             path.parent.mkdir(parents=True, exist_ok=True)
             for target, content in ((path, data), (path.with_name(path.name + ".sha256"),
                                                    self._digest(namespace, key, data).encode())):
-                tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
-                tmp.write_bytes(content)
-                os.replace(tmp, target)
+                write_bytes_atomic(target, content)
         except OSError as exc:
             self._warn(exc)
 

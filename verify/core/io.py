@@ -1,5 +1,5 @@
 """Low-level helpers shared by the runner, the command line and the benchmarks: the repository root, the
-reproducibility record of the environment, and an atomic JSON writer.
+reproducibility record of the environment, and atomic writers.
 
 This module imports nothing from the package (``tests/test_imports.py`` checks it), so any module may use it
 without an import circle.
@@ -9,15 +9,15 @@ from __future__ import annotations
 import json
 import os
 import platform
+import secrets
 import subprocess
 import sys
-import tempfile
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-__all__ = ["ROOT", "PACKAGES", "versions", "git_commit", "environment", "write_json_atomic", "save_figure",
-           "run_entry_point"]
+__all__ = ["ROOT", "PACKAGES", "versions", "git_commit", "environment", "write_bytes_atomic", "write_json_atomic",
+           "save_figure", "run_entry_point"]
 
 #: the repository root (the directory holding ``verify/`` and ``derivations/``)
 ROOT = Path(__file__).resolve().parents[2]
@@ -87,8 +87,43 @@ def environment() -> dict[str, Any]:
             "packages": versions(), "git_commit": git_commit(), "cpu_count": os.cpu_count()}
 
 
+def write_bytes_atomic(path: Path, data: bytes, mode: int = 0o666) -> None:
+    """Write ``data`` to ``path`` through a new temporary file beside it and an atomic rename: a reader sees the old
+    file or the new one, never half of it.
+
+    Parameters
+    ----------
+    path : Path
+        The target; its directory is created if missing.
+    data : bytes
+        The content.
+    mode : int, optional
+        The permission bits of the new file before the umask: the default 0o666 gives the usual 0644 under umask
+        022 (``tempfile.mkstemp`` would give 0600 whatever the umask); 0o600 for a secret.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NOFOLLOW", 0)
+    for _ in range(100):   # O_EXCL: a fresh file, never another writer's (a name taken is drawn again)
+        tmp = path.with_name(f".{path.name}.{secrets.token_hex(6)}.tmp")
+        try:
+            fd = os.open(tmp, flags, mode)
+            break
+        except FileExistsError:
+            continue
+    else:  # pragma: no cover
+        raise FileExistsError(f"no free temporary name beside {path}")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
 def write_json_atomic(path: Path, data: Any) -> None:
-    """Write JSON to ``path`` through a temporary file and an atomic rename.
+    """Write JSON to ``path`` atomically (:func:`write_bytes_atomic`, so mode 0644 under the usual umask).
 
     Parameters
     ----------
@@ -97,17 +132,7 @@ def write_json_atomic(path: Path, data: Any) -> None:
     data : object
         A JSON-serializable document.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            json.dump(data, fh, indent=1, sort_keys=False)
-            fh.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_bytes_atomic(path, (json.dumps(data, indent=1, sort_keys=False) + "\n").encode("utf-8"))
 
 
 def save_figure(fig: Any, figure_dir: Path, name: str) -> str:
