@@ -1,13 +1,15 @@
 """The one cache (``verify.core.cache``): keys follow the code that computes an entry, and nothing untrusted is read."""
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import stat
+import warnings
 
 import pytest
 
-from verify.core.cache import Cache, code_digest, module_closure
+from verify.core.cache import SECRET, Cache, code_digest, module_closure
 from verify.core.io import ROOT
 
 
@@ -103,3 +105,83 @@ def test_entries_have_the_usual_mode(tmp_path):
     for path in [tmp_path / "n" / "k.json", tmp_path / "h" / "k.npz"]:
         assert stat.S_IMODE(path.stat().st_mode) == 0o644, path
     assert not list(tmp_path.rglob("*.tmp"))
+
+
+# ----- the keyed digest (issue 26) ------------------------------------------------------------------------------
+def _forge(path, namespace: str, edit) -> None:
+    """Edit the entry at ``path`` by hand and recompute its digest as a plain SHA-256, the way it used to be made."""
+    blob = json.loads(path.read_text())
+    edit(blob["payload"])
+    canonical = json.dumps(blob["payload"], sort_keys=True, default=str).encode()
+    (field,) = set(blob) - {"payload"}
+    blob[field] = hashlib.sha256(namespace.encode() + b"\0" + path.stem.encode() + b"\0" + canonical).hexdigest()
+    path.write_text(json.dumps(blob))
+
+
+def test_an_entry_forged_with_a_recomputed_sha256_is_not_trusted(tmp_path):
+    c = Cache(tmp_path)
+    c.put_json("n", "k", {"value": 1})
+    assert c.get_json("n", "k") == {"value": 1}
+    _forge(tmp_path / "n" / "k.json", "n", lambda p: p.update(value=2))
+    assert c.get_json("n", "k") is None
+
+
+def test_the_secret_is_private_made_once_and_binds_entries_to_their_cache(tmp_path):
+    old = os.umask(0o022)
+    try:
+        a = Cache(tmp_path / "a")
+        a.put_json("n", "k", {"value": 1})
+    finally:
+        os.umask(old)
+    secret = tmp_path / "a" / SECRET
+    assert stat.S_IMODE(secret.stat().st_mode) == 0o600 and len(secret.read_bytes()) == 32
+    assert Cache(tmp_path / "a").get_json("n", "k") == {"value": 1}   # another instance (a later run): the same secret
+    assert secret.read_bytes() == (tmp_path / "a" / SECRET).read_bytes()
+    b = Cache(tmp_path / "b")
+    b.put_json("n", "other", {"value": 0})
+    (tmp_path / "b" / "n" / "k.json").write_text((tmp_path / "a" / "n" / "k.json").read_text())
+    assert b.get_json("n", "k") is None            # an entry copied from another cache: another secret
+    secret.unlink()                                 # a missing secret: every old entry is untrusted
+    assert a.get_json("n", "k") is None and len(secret.read_bytes()) == 32
+    assert not [p for p in (tmp_path / "a").iterdir() if p.name.endswith(".tmp")]
+
+
+@pytest.mark.parametrize("damage", ["a directory", "short"])
+def test_an_unreadable_secret_turns_the_cache_off_with_one_warning(tmp_path, damage):
+    c = Cache(tmp_path)
+    c.put_json("n", "k", {"value": 1})
+    secret = tmp_path / SECRET
+    secret.unlink()
+    secret.mkdir() if damage == "a directory" else secret.write_bytes(b"short")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert Cache(tmp_path).get_json("n", "k") is None
+        Cache(tmp_path).put_json("n", "k2", {"value": 2})
+        assert Cache(tmp_path).get_json("n", "k2") is None
+    assert len([w for w in caught if "not usable" in str(w.message)]) == 1
+    assert not (tmp_path / "n" / "k2.json").exists()
+
+
+@pytest.mark.parametrize("how", ["root under a file", "namespace is a file", "entry is a directory"])
+def test_an_unusable_cache_warns_once_per_process(tmp_path, how):
+    """Each failing entry warned again (one warning per claim); now the first failure turns the cache off."""
+    root = tmp_path / "cache"
+    if how == "root under a file":
+        tmp_path.joinpath("file").write_text("x")
+        root = tmp_path / "file" / "cache"
+    elif how == "namespace is a file":
+        root.mkdir()
+        (root / "n").write_text("x")
+    else:
+        for k in "abc":
+            (root / "n" / f"{k}.json").mkdir(parents=True)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        for k in "abc":
+            c = Cache(root)
+            assert c.get_json("n", k) is None
+            c.put_json("n", k, {"value": k})
+            with c.lock("n", [k]):
+                pass
+            c.put_npz("h", k, x=[1.0])
+    assert len([w for w in caught if "not usable" in str(w.message)]) == 1, [str(w.message) for w in caught]

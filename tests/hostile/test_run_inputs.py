@@ -3,8 +3,11 @@ cache, an interrupted run. Each test reproduces a defect first; each asserts the
 named in the message, no traceback, and what was written."""
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import threading
+import warnings
 
 import pytest
 
@@ -158,3 +161,58 @@ def test_ctrl_c_outside_the_run_is_one_line_too(capsys):
     with pytest.raises(SystemExit) as exc:
         run_entry_point(interrupted_main)
     assert exc.value.code == 130 and capsys.readouterr().err == "interrupted\n"
+
+
+# ----- the cache -----------------------------------------------------------------------------------------------
+CHEAP_SET = (CHEAP, "lemma-5", "lemma-10-corrected", "proposition-4")   # four claims of milliseconds each
+
+
+def test_a_cached_record_edited_by_hand_with_its_sha256_recomputed_is_recomputed(tmp_path, capsys, monkeypatch):
+    """The entry digest had no key: whoever edited a record could recompute it, and the run reported the edit."""
+    import verify.cli as cli
+    monkeypatch.setattr(cli, "DEFAULT_ROOT", tmp_path / "cache")
+    argv = ["--only", CHEAP, "--quick", "--json", str(tmp_path / "r.json"), "--figures", str(tmp_path / "fig")]
+    assert main(argv) == 0
+    (path,) = (tmp_path / "cache" / "claims").glob("*.json")
+    blob = json.loads(path.read_text())
+    blob["payload"]["methods"][0]["detail"] = "FORGED"
+    canonical = json.dumps(blob["payload"], sort_keys=True, default=str).encode()
+    (field,) = set(blob) - {"payload"}
+    blob[field] = hashlib.sha256(b"claims\0" + path.stem.encode() + b"\0" + canonical).hexdigest()   # the old digest
+    path.write_text(json.dumps(blob))
+    capsys.readouterr()
+    assert main(argv) == 0
+    rec = json.loads((tmp_path / "r.json").read_text())["claims"][CHEAP]
+    assert rec["cached"] is False and "FORGED" not in json.dumps(rec)
+    assert main(argv) == 0 and json.loads((tmp_path / "r.json").read_text())["claims"][CHEAP]["cached"] is True
+
+
+@pytest.mark.parametrize("how", ["root under a file", "claims is a file", "records are directories"])
+def test_an_unusable_cache_is_one_warning_and_the_run_completes(tmp_path, capsys, monkeypatch, how):
+    """A cache that cannot be read or written (a file where a directory should be: meaningful as root too) warned
+    once per claim; the run must complete, write its results and warn once."""
+    import verify.cli as cli
+    root = tmp_path / "cache"
+    argv = ["--only", *CHEAP_SET, "--quick", "--jobs", "1", "--json", str(tmp_path / "r.json"),
+            "--figures", str(tmp_path / "fig")]
+    if how == "root under a file":
+        (tmp_path / "file").write_text("x")
+        root = tmp_path / "file" / "cache"
+    elif how == "claims is a file":
+        root.mkdir()
+        (root / "claims").write_text("x")
+    monkeypatch.setattr(cli, "DEFAULT_ROOT", root)
+    if how == "records are directories":
+        assert main(argv) == 0
+        for path in (root / "claims").glob("*.json"):
+            path.unlink()
+            path.mkdir()
+    (tmp_path / "r.json").unlink(missing_ok=True)
+    capsys.readouterr()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        code, out, err = _run(capsys, *argv)
+    assert code == 0 and "Traceback" not in err
+    assert len([w for w in caught if "cache" in str(w.message)]) == 1, [str(w.message) for w in caught]
+    data = json.loads((tmp_path / "r.json").read_text())
+    assert sorted(data["claims"]) == sorted(CHEAP_SET) and not any(r["cached"] for r in data["claims"].values())

@@ -9,11 +9,16 @@ namespace under one root (``.cache/`` of the repository, or ``VERIFY_CACHE``). I
   change to any module on its path drops it; no list of files is kept by hand,
 * the versions of the packages the caller names.
 
-An entry is written atomically with a digest over its namespace, its key and its payload; a read checks the
-digest (a file edited by hand, moved to another key or truncated is not trusted) and the caller's own
-validation, and returns ``None`` when either fails: the entry is then recomputed, never reported. A lock per key
-keeps two processes from computing the same entry twice. An unwritable cache is skipped with a warning, never a
-crash. Paper-neutral (``verify.core``).
+An entry is written atomically with a keyed digest (HMAC-SHA256) over its namespace, its key and its payload; a
+read checks it (a file edited by hand, moved to another key, copied from another cache or truncated is not trusted)
+and the caller's own validation, and returns ``None`` when either fails: the entry is then recomputed, never
+reported. The digest's key is the cache's own secret, :data:`SECRET` in the root (32 random bytes, mode 0600,
+created atomically on first use): without it a hand-edited entry with its digest recomputed would pass. A missing
+secret is made anew, so every older entry is untrusted and recomputed; an unreadable one turns the cache off. A
+lock per key keeps two processes from computing the same entry twice. A cache that cannot be read or written (a
+file where a directory should be, no permission, a full disk) is turned off for the rest of the process with one
+warning, never a crash; a run checks it before it forks its workers (:meth:`Cache.usable`), so they inherit the
+verdict instead of each warning again. Paper-neutral (``verify.core``).
 """
 from __future__ import annotations
 
@@ -21,10 +26,14 @@ import ast
 import contextlib
 import fcntl
 import hashlib
+import hmac
 import io
 import json
 import os
+import secrets
+import stat
 import sys
+import tempfile
 import warnings
 from functools import lru_cache
 from pathlib import Path
@@ -32,10 +41,15 @@ from typing import Any, Callable, Iterable, Iterator, Mapping
 
 from verify.core.io import ROOT, versions, write_bytes_atomic, write_json_atomic
 
-__all__ = ["Cache", "code_digest", "module_closure", "DEFAULT_ROOT"]
+__all__ = ["Cache", "code_digest", "module_closure", "DEFAULT_ROOT", "SECRET"]
 
-#: the cache's root directory (``VERIFY_CACHE`` overrides it)
-DEFAULT_ROOT = Path(os.environ.get("VERIFY_CACHE", ROOT / ".cache"))
+#: the cache's root directory (``VERIFY_CACHE`` overrides it; an empty one is unset, not the current directory)
+DEFAULT_ROOT = Path(os.environ.get("VERIFY_CACHE") or ROOT / ".cache")
+#: the file of the root holding the cache's secret, the key of every entry's digest
+SECRET = "secret.key"
+_SECRET_BYTES = 32
+#: the roots this process found unusable (each warned about once; a forked worker inherits them), with the reason
+_UNUSABLE: dict[str, str] = {}
 #: the top-level packages of the repository whose modules a code digest follows
 _PACKAGES = ("verify", "derivations")
 
@@ -120,6 +134,32 @@ def code_digest(*modules: str, root: Path = ROOT) -> str:
     return _closure_digest(tuple(sorted(modules)), str(root), _tree_stamp(root))
 
 
+def _read_secret(path: Path) -> bytes:
+    """The secret in ``path``: a regular file of exactly :data:`_SECRET_BYTES` bytes (``FileNotFoundError`` if there is
+    none, another ``OSError`` if it is something else)."""
+    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))   # NONBLOCK: a FIFO does not hang
+    try:
+        st = os.fstat(fd)
+        data = os.read(fd, _SECRET_BYTES + 1) if stat.S_ISREG(st.st_mode) else b""
+    finally:
+        os.close(fd)
+    if len(data) != _SECRET_BYTES:
+        raise OSError(f"not a regular file of {_SECRET_BYTES} bytes (delete it to start the cache afresh): {path}")
+    return data
+
+
+def _secret_of(root: Path) -> bytes:
+    """The secret of the cache at ``root``, created (random, mode 0600, atomically: of two first runs one secret wins
+    and both use it) when missing."""
+    path = root / SECRET
+    try:
+        return _read_secret(path)
+    except FileNotFoundError:
+        pass
+    write_bytes_atomic(path, secrets.token_bytes(_SECRET_BYTES), mode=0o600, replace=False)
+    return _read_secret(path)
+
+
 class Cache:
     """The cache under ``root`` (default :data:`DEFAULT_ROOT`); ``Cache(None)`` is off (every read misses, nothing is
     written).
@@ -127,17 +167,31 @@ class Cache:
     Parameters
     ----------
     root : pathlib.Path or None
-        The directory holding one sub-directory per namespace.
+        The directory holding one sub-directory per namespace (and :data:`SECRET`).
     """
 
     def __init__(self, root: Path | None = DEFAULT_ROOT) -> None:
         self.root = None if root is None else Path(root)
-        self._warned = False
 
     @property
     def enabled(self) -> bool:
-        """Whether the cache reads and writes at all."""
-        return self.root is not None
+        """Whether the cache reads and writes at all (not when off, nor once found unusable in this process)."""
+        return self.root is not None and os.path.abspath(self.root) not in _UNUSABLE
+
+    def usable(self, namespace: str) -> bool:
+        """Whether the cache works for ``namespace``: its secret read (or made) and a file written into the namespace's
+        directory. A failure turns the cache off for this process with one warning; a run asks before it forks its
+        workers, so that they inherit the answer."""
+        if not self.enabled or self._secret() is None:
+            return False
+        try:
+            (self.root / namespace).mkdir(parents=True, exist_ok=True)
+            with tempfile.NamedTemporaryFile(dir=self.root / namespace, prefix=".probe-", delete=True):
+                pass
+        except OSError as exc:
+            self._fail(exc)
+            return False
+        return True
 
     def key(self, namespace: str, data: Mapping[str, Any], code: Iterable[str] = (),
             packages: Iterable[str] = ()) -> str:
@@ -152,30 +206,63 @@ class Cache:
         assert self.root is not None
         return self.root / namespace / f"{key}{suffix}"
 
-    @staticmethod
-    def _digest(namespace: str, key: str, payload: bytes) -> str:
-        return hashlib.sha256(namespace.encode() + b"\0" + key.encode() + b"\0" + payload).hexdigest()
-
-    def _warn(self, exc: Exception) -> None:
-        if not self._warned:
-            warnings.warn(f"the cache under {self.root} is not usable ({type(exc).__name__}: {exc}); going on without it",
+    def _fail(self, exc: Exception) -> None:
+        """Turn the cache off for the rest of this process, with one warning (the first failure's)."""
+        where = os.path.abspath(self.root)
+        if where not in _UNUSABLE:
+            _UNUSABLE[where] = f"{type(exc).__name__}: {exc}"
+            warnings.warn(f"the cache under {self.root} is not usable ({_UNUSABLE[where]}); going on without it",
                           RuntimeWarning, stacklevel=3)
-            self._warned = True
+
+    def _secret(self) -> bytes | None:
+        """The secret (read afresh: another process may have just made it), or ``None`` with the cache turned off."""
+        try:
+            return _secret_of(self.root)
+        except OSError as exc:
+            self._fail(exc)
+            return None
+
+    def _digest(self, namespace: str, key: str, payload: bytes) -> str | None:
+        """HMAC-SHA256 with the cache's secret over the namespace, the key and the payload (``None``: no secret)."""
+        secret = self._secret()
+        if secret is None:
+            return None
+        return hmac.new(secret, namespace.encode() + b"\0" + key.encode() + b"\0" + payload, hashlib.sha256).hexdigest()
+
+    def _read(self, path: Path, text: bool = False) -> bytes | str | None:
+        """The content of the entry file ``path``; ``None`` for a miss (no such file) or a failure (which turns the
+        cache off, :meth:`_fail`)."""
+        try:
+            return path.read_text(encoding="utf-8") if text else path.read_bytes()
+        except FileNotFoundError:
+            return None
+        except UnicodeDecodeError:   # a damaged entry, not an unusable cache
+            return None
+        except OSError as exc:
+            self._fail(exc)
+            return None
+
+    @staticmethod
+    def _matches(found: Any, expected: str | None) -> bool:
+        return expected is not None and isinstance(found, str) and hmac.compare_digest(found, expected)
 
     # ----- JSON entries -----------------------------------------------------------------------------------------
     def get_json(self, namespace: str, key: str, valid: Callable[[Any], bool] = lambda _: True) -> Any | None:
         """The payload of a JSON entry, or ``None`` when there is none, its digest fails (it does not belong to this
-        namespace and key, or it was edited) or ``valid(payload)`` is false."""
+        namespace, key and cache, or it was edited) or ``valid(payload)`` is false."""
         if not self.enabled:
             return None
-        try:
-            blob = json.loads(self._path(namespace, key, ".json").read_text(encoding="utf-8"))
-        except (OSError, ValueError):
+        text = self._read(self._path(namespace, key, ".json"), text=True)
+        if text is None:
             return None
-        if not (isinstance(blob, dict) and set(blob) == {"payload", "digest"}):
+        try:
+            blob = json.loads(text)
+        except ValueError:
+            return None
+        if not (isinstance(blob, dict) and set(blob) == {"payload", "hmac"}):
             return None
         canonical = json.dumps(blob["payload"], sort_keys=True, default=str).encode()
-        if blob["digest"] != self._digest(namespace, key, canonical):
+        if not self._matches(blob["hmac"], self._digest(namespace, key, canonical)):
             return None
         try:
             return blob["payload"] if valid(blob["payload"]) else None
@@ -184,15 +271,17 @@ class Cache:
 
     def put_json(self, namespace: str, key: str, payload: Any) -> Any:
         """Write a JSON entry atomically (the payload as read back: JSON turns int keys into strings) and return that
-        read-back form; an unwritable cache is warned about once and skipped."""
+        read-back form; an unusable cache is warned about once and skipped."""
         stored = json.loads(json.dumps(payload, default=str))
         if self.enabled:
             canonical = json.dumps(stored, sort_keys=True, default=str).encode()
+            digest = self._digest(namespace, key, canonical)
+            if digest is None:
+                return stored
             try:
-                write_json_atomic(self._path(namespace, key, ".json"),
-                                  {"payload": stored, "digest": self._digest(namespace, key, canonical)})
+                write_json_atomic(self._path(namespace, key, ".json"), {"payload": stored, "hmac": digest})
             except OSError as exc:
-                self._warn(exc)
+                self._fail(exc)
         return stored
 
     # ----- binary entries (NumPy archives) ----------------------------------------------------------------------
@@ -200,25 +289,26 @@ class Cache:
         """The bytes of a binary entry, or ``None`` when there is none or its digest (a sidecar file) fails."""
         if not self.enabled:
             return None
-        try:
-            data = self._path(namespace, key, suffix).read_bytes()
-            digest = self._path(namespace, key, suffix + ".sha256").read_text().strip()
-        except OSError:
+        path = self._path(namespace, key, suffix)
+        data = self._read(path)
+        digest = self._read(path.with_name(path.name + ".hmac"), text=True) if data is not None else None
+        if data is None or digest is None:
             return None
-        return data if digest == self._digest(namespace, key, data) else None
+        return data if self._matches(digest.strip(), self._digest(namespace, key, data)) else None
 
     def put_bytes(self, namespace: str, key: str, data: bytes, suffix: str = ".bin") -> None:
         """Write a binary entry and its digest atomically (the digest last, so a reader never trusts half a file)."""
         if not self.enabled:
             return
+        digest = self._digest(namespace, key, data)
+        if digest is None:
+            return
         path = self._path(namespace, key, suffix)
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            for target, content in ((path, data), (path.with_name(path.name + ".sha256"),
-                                                   self._digest(namespace, key, data).encode())):
-                write_bytes_atomic(target, content)
+            write_bytes_atomic(path, data)
+            write_bytes_atomic(path.with_name(path.name + ".hmac"), digest.encode())
         except OSError as exc:
-            self._warn(exc)
+            self._fail(exc)
 
     def get_npz(self, namespace: str, key: str) -> Any | None:
         """A NumPy archive entry (:func:`numpy.load` of its validated bytes), or ``None``."""
@@ -243,7 +333,7 @@ class Cache:
     @contextlib.contextmanager
     def lock(self, namespace: str, keys: Iterable[str]) -> Iterator[None]:
         """Hold an exclusive lock per key (taken in sorted order: two processes never deadlock), so that an entry is
-        computed once; a cache that cannot hold locks is warned about and the body runs unlocked."""
+        computed once; a cache that cannot hold locks is turned off (one warning) and the body runs unlocked."""
         handles = []
         try:
             if self.enabled:
@@ -254,7 +344,7 @@ class Cache:
                         handles.append(fh)
                         fcntl.flock(fh, fcntl.LOCK_EX)
                 except OSError as exc:
-                    self._warn(exc)
+                    self._fail(exc)
             yield
         finally:
             for fh in handles:

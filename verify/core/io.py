@@ -87,7 +87,7 @@ def environment() -> dict[str, Any]:
             "packages": versions(), "git_commit": git_commit(), "cpu_count": os.cpu_count()}
 
 
-def write_bytes_atomic(path: Path, data: bytes, mode: int = 0o666) -> None:
+def write_bytes_atomic(path: Path, data: bytes, mode: int = 0o666, replace: bool = True) -> bool:
     """Write ``data`` to ``path`` through a new temporary file beside it and an atomic rename: a reader sees the old
     file or the new one, never half of it.
 
@@ -100,10 +100,18 @@ def write_bytes_atomic(path: Path, data: bytes, mode: int = 0o666) -> None:
     mode : int, optional
         The permission bits of the new file before the umask: the default 0o666 gives the usual 0644 under umask
         022 (``tempfile.mkstemp`` would give 0600 whatever the umask); 0o600 for a secret.
+    replace : bool, optional
+        Replace an existing ``path`` (default). If False, ``path`` is created only if it does not exist, atomically
+        (a hard link of the complete temporary file): of two writers, one wins and neither sees half a file.
+
+    Returns
+    -------
+    bool
+        Whether ``path`` now holds ``data`` (False: ``replace`` is False and ``path`` existed).
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NOFOLLOW", 0)
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
     for _ in range(100):   # O_EXCL: a fresh file, never another writer's (a name taken is drawn again)
         tmp = path.with_name(f".{path.name}.{secrets.token_hex(6)}.tmp")
         try:
@@ -116,7 +124,16 @@ def write_bytes_atomic(path: Path, data: bytes, mode: int = 0o666) -> None:
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
-        os.replace(tmp, path)
+        if replace:
+            os.replace(tmp, path)
+            return True
+        try:
+            os.link(tmp, path)   # never replaces: the first writer's file stays
+        except FileExistsError:
+            return False
+        finally:
+            tmp.unlink(missing_ok=True)
+        return True
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise

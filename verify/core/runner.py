@@ -325,6 +325,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     """
     rule_self_test()
     registry = _load_checks()
+    _cache(cfg).usable("claims")   # before the workers fork: an unusable cache is found, and warned about, once
     t_start = time.perf_counter()
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
     order = registry.order(cfg.ids)
