@@ -185,3 +185,21 @@ def test_an_unusable_cache_warns_once_per_process(tmp_path, how):
                 pass
             c.put_npz("h", k, x=[1.0])
     assert len([w for w in caught if "not usable" in str(w.message)]) == 1, [str(w.message) for w in caught]
+
+
+def test_an_empty_verify_cache_is_unset_not_the_current_directory(tmp_path):
+    import subprocess
+    import sys
+    env = {**os.environ, "VERIFY_CACHE": ""}
+    out = subprocess.run([sys.executable, "-c", "from verify.core.cache import DEFAULT_ROOT; print(DEFAULT_ROOT)"],
+                         cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60, check=True).stdout.strip()
+    assert out == str(ROOT / ".cache")
+
+
+def test_an_exclusive_write_never_replaces(tmp_path):
+    """How the secret is made: of two first writers one wins, and neither sees half a file."""
+    from verify.core.io import write_bytes_atomic
+    target = tmp_path / "s"
+    assert write_bytes_atomic(target, b"first", mode=0o600, replace=False) is True
+    assert write_bytes_atomic(target, b"second", mode=0o600, replace=False) is False
+    assert target.read_bytes() == b"first" and [p.name for p in tmp_path.iterdir()] == ["s"]

@@ -87,14 +87,23 @@ def test_json_ending_in_a_slash_is_a_directory_not_a_file(tmp_path, capsys):
     assert not (tmp_path / "run").exists() and not out
 
 
-@pytest.mark.parametrize("kind", ["directory", "fifo"])
+@pytest.mark.parametrize("kind", ["directory", "fifo", "lock is a directory"])
 def test_json_naming_a_directory_or_a_special_file_is_refused(tmp_path, capsys, kind):
+    """A FIFO (or, as root, ``/dev/null``) passed the writability check and was replaced by a regular file."""
     target = tmp_path / "results.json"
-    target.mkdir() if kind == "directory" else os.mkfifo(target)
+    if kind == "lock is a directory":
+        (tmp_path / "results.json.lock").mkdir()
+    else:
+        target.mkdir() if kind == "directory" else os.mkfifo(target)
     code, out, err = _run(capsys, "--only", CHEAP, "--no-cache", "--json", str(target), "--figures", str(tmp_path / "fig"))
     assert code == EXIT_USAGE and "--json" in err and "Traceback" not in err
-    assert ("is a directory" if kind == "directory" else "not a regular file") in err
-    assert (target.is_dir() and not any(target.iterdir())) if kind == "directory" else stat.S_ISFIFO(target.stat().st_mode)
+    assert {"directory": "is a directory", "fifo": "not a regular file", "lock is a directory": "cannot take the lock"}[kind] in err
+    if kind == "directory":
+        assert target.is_dir() and not any(target.iterdir())
+    elif kind == "fifo":
+        assert stat.S_ISFIFO(target.stat().st_mode)
+    else:
+        assert not target.exists()
 
 
 def test_json_through_a_symlink_locks_and_writes_its_target(tmp_path, capsys):
