@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from verify.cli import EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, EXIT_WRITE, _json_lock, main
+from verify.cli import EXIT_INTERRUPTED, EXIT_OK, EXIT_REPORT, EXIT_USAGE, EXIT_WRITE, _json_lock, main
 
 
 def test_list_names_every_claim(capsys, catalogue_ids):
@@ -202,3 +202,18 @@ def test_results_json_has_the_usual_mode(tmp_path, capsys, umask):
     finally:
         os.umask(old)
     assert code == EXIT_OK and stat.S_IMODE((tmp_path / "r.json").stat().st_mode) == 0o666 & ~umask
+
+
+def test_a_report_that_cannot_be_written_is_one_line_and_exit_4(tmp_path, capsys, monkeypatch):
+    """A full run whose .tex cannot be written (a directory in its place) ended in a traceback after the table."""
+    import dataclasses
+
+    import verify.cli as cli
+    real = cli.run_claims
+    monkeypatch.setattr(cli, "run_claims", lambda cfg, *a, **k: real(dataclasses.replace(cfg, ids=(CHEAP,)), *a, **k))
+    (tmp_path / "proof-check.tex").mkdir()
+    code, out, err = _run(capsys, "--quick", "--no-pdf", "--no-cache", "--json", str(tmp_path / "results.json"),
+                          "--figures", str(tmp_path / "fig"))
+    assert code == EXIT_REPORT and "Traceback" not in err
+    assert f"cannot write the report {tmp_path / 'proof-check.tex'}" in err and f"] {CHEAP}" in out
+    assert json.loads((tmp_path / "results.json").read_text())["claims"][CHEAP]["status"] == "certified"
