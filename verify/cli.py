@@ -285,6 +285,9 @@ def main(argv: list[str] | None = None) -> int:
         for claim in REGISTRY:
             print(f"{claim.id:22s} {claim.location:28s} {claim.title}")
         return EXIT_OK
+    if args.params == "":
+        print("error: --params: an empty path; give a TOML file, for example my_robot.toml", file=sys.stderr)
+        return EXIT_USAGE
     try:
         params = GameParameters.from_toml(args.params) if args.params is not None else DEFAULTS
     except ParameterError as exc:

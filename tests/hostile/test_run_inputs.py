@@ -42,7 +42,7 @@ def test_an_integer_beyond_double_range_is_a_parameter_error(tmp_path, capsys, t
 def test_too_many_digits_and_too_deep_nesting_are_parameter_errors(tmp_path):
     digits = tmp_path / "digits.toml"
     digits.write_text("[game]\nl = 1" + "0" * 5000 + "\n")     # beyond Python's int string limit: a ValueError
-    with pytest.raises(ParameterError, match="digits.toml: malformed TOML"):
+    with pytest.raises(ParameterError, match=r"digits.toml: malformed TOML \(Exceeds the limit .*digits\)$"):
         GameParameters.from_toml(digits)
     deep = tmp_path / "deep.toml"
     deep.write_text("[game]\nl = " + "[" * 100_000 + "]" * 100_000 + "\n")   # tomllib recurses: a RecursionError
@@ -99,6 +99,10 @@ def test_a_byte_order_mark_is_accepted_and_nul_bytes_are_named(tmp_path):
     nul.write_bytes(b"[game]\nl = 1.0\x00\n")
     with pytest.raises(ParameterError, match=r"nul.toml: .*NUL byte at offset 14"):
         GameParameters.from_toml(nul)
+    utf16 = tmp_path / "utf16.toml"
+    utf16.write_bytes("[game]\nl = 1.0\n".encode("utf-16"))   # NUL bytes too, but the encoding is the news
+    with pytest.raises(ParameterError, match=r"utf16.toml: not UTF-8 text"):
+        GameParameters.from_toml(utf16)
 
 
 # ----- Ctrl-C --------------------------------------------------------------------------------------------------

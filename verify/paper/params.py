@@ -211,18 +211,20 @@ class GameParameters:
                 os.close(fd)
         if len(raw) > limit:
             raise ParameterError(f"{path}: larger than 1 MiB; a parameter file is a few lines of TOML")
-        nul = raw.find(b"\0")
-        if nul >= 0:   # tomllib would name it an odd character somewhere: say what it is
-            raise ParameterError(f"{path}: NUL byte at offset {nul}; a parameter file is UTF-8 text")
         try:
             text = raw.decode("utf-8")
         except UnicodeDecodeError as exc:
             raise ParameterError(f"{path}: not UTF-8 text (byte {exc.start}: {exc.reason}); TOML files are UTF-8") from None
+        nul = raw.find(b"\0")   # valid UTF-8, but tomllib would name it an odd character somewhere: say what it is
+        if nul >= 0:
+            raise ParameterError(f"{path}: NUL byte at offset {nul}; a parameter file is UTF-8 text")
         text = text.removeprefix("\ufeff")   # a byte-order mark, as some editors write: not part of the TOML
         try:
             data = tomllib.loads(text)
-        except ValueError as exc:   # a TOMLDecodeError, or an integer of more digits than Python converts
+        except tomllib.TOMLDecodeError as exc:
             raise ParameterError(f"{path}: malformed TOML ({exc})") from None
+        except ValueError as exc:   # an integer of more digits than Python converts (its advice is not for a user)
+            raise ParameterError(f"{path}: malformed TOML ({str(exc).split(';')[0]})") from None
         except RecursionError:
             raise ParameterError(f"{path}: malformed TOML (arrays or tables nested too deeply)") from None
         return cls.from_mapping(data, source=str(path))
