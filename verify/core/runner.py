@@ -332,6 +332,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     registry = _load_checks()
     given = cfg.params
     cfg = replace(cfg, params=registry.canonical(given))   # what the checks see and the cache keys (any units: one entry)
+    _cache(cfg).usable("claims")   # before the workers fork: an unusable cache is found, and warned about, once
     t_start = time.perf_counter()
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
     order = registry.order(cfg.ids)
