@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import enum
 import math
+import operator
 from dataclasses import dataclass, replace
 from functools import cached_property
 
@@ -29,7 +30,8 @@ from scipy.optimize import brentq
 from verify.paper.params import GameParameters
 from verify.paper.game.surfaces import SingularSurfaces
 
-__all__ = ["Region", "Classification", "Partition", "Perturbation", "regions_of_quadrant_one", "table1_controls"]
+__all__ = ["Region", "Classification", "Partition", "Perturbation", "regions_of_quadrant_one", "table1_controls",
+           "as_states", "real_array"]
 
 
 class Region(enum.IntEnum):
@@ -47,6 +49,42 @@ _CAPTURED, _I, _US, _ROTATE, _DS = (np.int8(r) for r in Region)
 
 #: how close (relative) to a boundary a state must be for the classifier to say so
 BOUNDARY_RTOL = 1e-12
+
+
+def real_array(name: str, value) -> np.ndarray:
+    """``value`` as a float array (its own shape; 0-d for a scalar), refusing what is not a real number.
+
+    Ints, floats, numpy scalars and (nested) lists of them are accepted. Complex, bool, string and object arrays raise
+    ``TypeError`` naming ``name``: converting them to float would drop an imaginary part with only a ComplexWarning,
+    read a mask as coordinates, or parse text.
+    """
+    try:
+        a = np.asarray(value)
+    except ValueError as e:   # a ragged list
+        raise ValueError(f"{name}: not an array of numbers ({e})") from None
+    if a.dtype.kind not in "iuf":
+        raise TypeError(f"{name}: must be real numbers (ints or floats), got an array of dtype {a.dtype}")
+    return a.astype(float, copy=False)
+
+
+def as_states(x, y) -> tuple[np.ndarray, np.ndarray]:
+    """States ``(x, y)`` as float arrays broadcast to one shape (the answer's), each finite.
+
+    Raises ``TypeError`` for a coordinate that is not real (:func:`real_array`), ``ValueError`` naming ``x, y`` for
+    shapes that do not broadcast or a nan or infinite coordinate (which would otherwise fall through every test of
+    the classifier into Region III, with controls).
+    """
+    x, y = real_array("x", x), real_array("y", y)
+    try:
+        x, y = np.broadcast_arrays(x, y)
+    except ValueError:
+        raise ValueError(f"x, y: shapes {x.shape} and {y.shape} do not broadcast") from None
+    bad = ~(np.isfinite(x) & np.isfinite(y))
+    if bad.any():
+        i = np.unravel_index(int(np.argmax(bad)), bad.shape)
+        raise ValueError(f"x, y: every state must be finite; {int(bad.sum())} of {bad.size} are not "
+                         f"(the first at index {tuple(int(k) for k in i)}: ({x[i]}, {y[i]}))")
+    return x, y
 
 
 @dataclass(frozen=True)
@@ -119,11 +157,12 @@ def _region_one(X, Y, l: float, b: float, Vp: float, V, margins: bool, b_sw: flo
     rv = V / Vp if rv_up is None else rv_up
     if b_sw is None:
         b_sw = b
-    r2 = X * X + Y * Y
-    B = Y * Vp - l * V
-    C = r2 - l * l
-    disc = B * B - (Vp * Vp - V * V) * C
-    with np.errstate(invalid="ignore", divide="ignore"):
+    # beyond about 1e154 the squares overflow to inf: C = inf (not captured) and disc = nan (no straight path) are right
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        r2 = X * X + Y * Y
+        B = Y * Vp - l * V
+        C = r2 - l * l
+        disc = B * B - (Vp * Vp - V * V) * C
         tau = C / (B + np.sqrt(disc))                    # the smaller root, no cancellation (nan if disc < 0)
         reach = l - V * tau                              # >= 0: not past the y-axis (Lemma 5)
         g_sw = b_sw * (Y - Vp * tau) - Vp * tau * X      # > 0: before the switch (the TS is 0)
@@ -131,12 +170,17 @@ def _region_one(X, Y, l: float, b: float, Vp: float, V, margins: bool, b_sw: flo
         inside = (B > 0) & (reach >= 0) & (g_sw > 0) & (g_up >= 0)   # nan compares False
     if not margins:
         return inside, C, tau, None
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         s1 = 1.0 + X + Y
         m = np.abs(g_sw) / (s1 * s1 * max(l, b, 1.0))
         np.fmin(m, np.abs(g_up) / s1, out=m)              # fmin: a nan margin (no real root) must not hide the others
         np.fmin(m, np.abs(reach) / max(l, 1.0), out=m)
-        np.fmin(m, np.abs(disc) / (s1 ** 4 * max(l, b, 1.0) ** 2) * max(l, 1.0) ** 2, out=m)
+        m_disc = np.abs(disc) / (s1 ** 4 * max(l, b, 1.0) ** 2) * max(l, 1.0) ** 2
+        # reach >= 0 confines Region I to r <= y_c = l Vp / V: beyond, the sign of disc cannot change the answer (its
+        # margin, falling like 1 / r^2, flagged every state beyond r ~ 1e5 as near a boundary)
+        y_c = l * Vp / V
+        m_disc = np.where(r2 <= y_c * y_c * (1.0 + 1e-6), m_disc, np.nan)
+        np.fmin(m, m_disc, out=m)
     return inside, C, tau, m
 
 
@@ -266,40 +310,63 @@ class Partition:
         nb = (m <= tol) & ~on_y & ~on_x                      # nan margins (no straight path) compare False
         nb |= (X <= tol * (1 + Y)) & ~on_y
         nb |= (Y <= tol * (1 + X)) & ~on_x
-        nb |= np.abs(np.sqrt(X * X + Y * Y) - l) <= tol * (1 + l)
+        with np.errstate(over="ignore"):                     # inf beyond about 1e154: not near the circle
+            nb |= np.abs(np.sqrt(X * X + Y * Y) - l) <= tol * (1 + l)
         y_c_axis = y_c[on_y] if np.ndim(y_c) else y_c
         nb[on_y] |= np.abs(Y[on_y] - y_c_axis) <= tol * (1 + y_c_axis)
         near[...] = nb
 
     def classify(self, x, y, block: int = 1 << 16, speed=None, margins: bool = True) -> Classification:
-        """Classify states ``(x, y)`` (arrays of any broadcastable shape) in the whole plane.
+        """Classify states ``(x, y)`` in the whole plane.
 
-        Conventions on the boundaries: the capture circle ``|x| = l`` is captured; the TS
-        rotates (Theorem 5 (1a)); the BS and the segment Y of the y-axis go straight; the
-        US goes straight; the x-axis beyond ``l`` is the DS. Work is done in cache-sized blocks.
-        ``speed`` (broadcastable with ``x``, each in ``(0, Vp_max)``) classifies every state in the
-        partition of its own evader speed instead (``Pi_P(Ve(t))`` with a continuously varying speed).
-        ``margins=False`` skips the boundary-margin test (``near`` is then ``None``): the strategies need only the
-        region and the controls, and the simulator asks for them at millions of trial states.
+        Parameters
+        ----------
+        x, y : array_like of real numbers, broadcastable to one shape ``shape`` (0-d for scalars)
+            The states; every one finite. Ints, floats, numpy scalars and lists are read as floats; complex, bool,
+            string and object arrays raise ``TypeError`` naming the argument; nan or infinite states, and shapes that
+            do not broadcast, raise ``ValueError`` (:func:`as_states`). ``-0.0`` is ``0.0``: the axes' conventions
+            hold on both sides of zero. Any finite magnitude is classified (far states are in Regions II/III,
+            the US or the DS; Region I lies within ``r <= y_c``).
+        block : int, >= 1
+            States per cache-sized block of work.
+        speed : array_like of real numbers, broadcastable with ``x``, each in ``(0, Vp_max)``, optional
+            Classify every state in the partition of its own evader speed instead (``Pi_P(Ve(t))`` with a continuously
+            varying speed).
+        margins : bool
+            ``False`` skips the boundary-margin test (``near`` is then ``None``): the strategies need only the region
+            and the controls, and the simulator asks for them at millions of trial states.
+
+        Returns
+        -------
+        Classification
+            Every array of shape ``shape`` (``near_boundary`` ``None`` without margins).
+
+        Conventions on the boundaries: the capture circle ``|x| = l`` is captured (and so is its inside, where the
+        controls are ``nan``: the game is over); the TS rotates (Theorem 5 (1a)); the BS and the segment Y of the y-axis
+        go straight; the US goes straight; the x-axis beyond ``l`` is the DS.
         """
+        try:
+            block = operator.index(block)
+        except TypeError:
+            raise TypeError(f"block: must be an integer, got {block!r}") from None
+        if block < 1:
+            raise ValueError(f"block: must be >= 1, got {block}")   # 0 failed in range(), < 0 returned np.empty
+        x, y = as_states(x, y)
         if speed is not None:
             if self.perturbation is not None:
                 raise ValueError("speed: a perturbed partition classifies at its own speed only")
-            x, y, sp = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float),
-                                           np.asarray(speed, dtype=float))
+            sp = real_array("speed", speed)
+            try:
+                x, y, sp = np.broadcast_arrays(x, y, sp)
+            except ValueError:
+                raise ValueError(f"speed: shape {sp.shape} does not broadcast with the states' {x.shape}") from None
             if not np.all((sp > 0) & (sp < self.surfaces.Vp)):
                 raise ValueError(f"speed: every speed must lie in (0, Vp_max = {self.surfaces.Vp})")
             spf = np.ascontiguousarray(sp).ravel()
         else:
             spf = None
-        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         shape = x.shape
         xf, yf = np.ascontiguousarray(x).ravel(), np.ascontiguousarray(y).ravel()
-        bad = ~(np.isfinite(xf) & np.isfinite(yf))
-        if bad.any():   # a nan or inf would otherwise fall through every test into Region III, with controls
-            i = int(np.argmax(bad))
-            raise ValueError(f"x, y: every state must be finite; {int(bad.sum())} of {xf.size} are not "
-                             f"(the first at flat index {i}: ({xf[i]}, {yf[i]}))")
         n = xf.size
         region = np.empty(n, np.int8)
         u1, u2, tau = np.empty(n), np.empty(n), np.empty(n)
@@ -338,13 +405,18 @@ class Partition:
         """Classify one state by polar angle against ``r_TS(phi)`` (a scalar root solve) and ``r_B(phi)``.
 
         Independent of :meth:`classify`'s inversion; used to cross-check it and as the
-        benchmark baseline.
+        benchmark baseline. ``x``, ``y``: one real, finite state (``TypeError`` / ``ValueError`` as in :meth:`classify`).
         """
         if self.perturbation is not None:
             raise ValueError("classify_baseline: the baseline is the unperturbed partition's (it has no perturbation)")
         S = self.surfaces
         l, _, _, _, y_c = self._c
-        X, Y = abs(float(x)), abs(float(y))
+        xa, ya = real_array("x", x), real_array("y", y)   # float() of a numpy complex drops its imaginary part
+        if xa.ndim or ya.ndim:
+            raise ValueError(f"x, y: one state (two scalars), got shapes {xa.shape} and {ya.shape}")
+        X, Y = abs(float(xa)), abs(float(ya))
+        if not (math.isfinite(X) and math.isfinite(Y)):   # nan compared False with every bound and came out ROTATE
+            raise ValueError(f"x, y: the state must be finite, got ({x}, {y})")
         r = math.hypot(X, Y)
         if r <= l:
             return Region.CAPTURED
