@@ -19,7 +19,10 @@ follow by the symmetries of Eq. (1)):
 
 The inverse (state -> characteristic) is a nearest-sample start from a table of each
 family, refined by vectorized Newton steps; where several families reach a state, the
-smallest value is taken (the others are not optimal there).
+smallest value is taken (the others are not optimal there). Region III reaches to infinity but
+its table ends with the US starts at ``y0 = 40``: beyond, its characteristics are inverted by
+Newton from the rotation's own start (``y0 = r``, ``sigma = phi b / Vp``), in units of the state's
+magnitude so that no square overflows.
 
 Caveat, found by the CasADi check (``partition-ocp``, ``universal-surface``): in Region III and on
 the US the value built here — the paper's description of that play, rotate until aligned and
@@ -29,6 +32,7 @@ value there; Regions I and II agree with the optimal control to 1e-7.
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
@@ -37,9 +41,23 @@ from scipy.spatial import cKDTree
 
 from verify.paper.params import GameParameters
 from verify.paper.game.characteristics import rotation_costate_magnitude, up_costate_magnitude, us_tributary_costate
-from verify.paper.game.partition import Partition, Region
+from verify.paper.game.partition import Partition, Region, as_states
 
-__all__ = ["Synthesis", "ValueField", "Family"]
+__all__ = ["Synthesis", "ValueField", "Family", "UnresolvedStateWarning"]
+
+
+class UnresolvedStateWarning(RuntimeWarning):
+    """:meth:`Synthesis.value` found no characteristic through some states (family ``-1``: ``V`` and ``grad V`` ``nan``).
+
+    Issued once per call; ``count`` of ``total`` states (attributes, not in the message, so that the default filter
+    shows it once per calling line and not once per call). Known where: on the edges between the rotating families
+    beside the corner ``(0, y_c)``, a curve the matched play runs along (the simulator ends such a run "undefined").
+    """
+
+    def __init__(self, count: int, total: int):
+        super().__init__("Synthesis.value: states without a characteristic of the synthesis through them "
+                         "(family -1): V and grad V are nan there")
+        self.count, self.total = count, total
 
 
 @dataclass(frozen=True)
@@ -48,7 +66,8 @@ class ValueField:
 
     ``family`` codes: 0 captured, 1 Region I, 2 US, 3 Region II, 4 fan at (0, y_c), 5 Region III,
     6 DS (value from the quadrant's own families, both tie), -1 unresolved (no characteristic found:
-    reported, never guessed).
+    reported with an :class:`UnresolvedStateWarning`, never guessed). In the capture disc (family 0)
+    ``V = 0`` and ``grad V`` is ``nan``: the game is over and the evader has no direction.
     """
 
     V: np.ndarray
@@ -159,7 +178,11 @@ class Synthesis:
         sig_disc = np.where(sig_disc >= 0, sig_disc, np.inf)
         return np.minimum(D_switch / om, sig_disc)
 
-    def _table(self, fam: Family, nq: int = 600, ns: int = 400, r_max: float = 40.0):
+    #: Region III's table starts on the US up to ``y0 = 40``; beyond half that radius an unresolved state may be past
+    #: the table's end and is inverted from the rotation's own start (:meth:`_invert_far`)
+    TABLE_RADIUS = 40.0
+
+    def _table(self, fam: Family, nq: int = 600, ns: int = 400, r_max: float = TABLE_RADIUS):
         if fam.name == "III":
             q = fam.q_lo * np.geomspace(1 + 1e-9, r_max / fam.q_lo, nq)
         else:
@@ -237,10 +260,110 @@ class Synthesis:
         q[act], sig[act], ok[act] = qa, sa, oka
         return q, sig, ok
 
+    # ----- Region III beyond its table -------------------------------------------------------------
+    def _us_tributary(self, q):
+        """``(theta, rho, q sin theta)`` of Region III's characteristic from the US at ``(0, q)``, for any ``q`` up to ``inf``.
+
+        :func:`us_tributary_costate` rewritten so that nothing overflows: its ``(Vp q / b)^2`` is ``inf`` beyond
+        ``q ~ 1e154``, while ``V_x`` falls like ``1/q`` and ``q V_x`` has a finite limit.
+        """
+        _, b, Vp, V, _, _ = self._k
+        Vy = 1.0 / (Vp - V)
+        k1 = (V * Vy) ** 2                                   # 1 - k of the quadratic's discriminant
+        with np.errstate(over="ignore"):
+            e = V / (Vp * q / b)                             # V / a; 0 at q = inf
+        qVx = (b / Vp) * (1.0 + np.sqrt(k1 + (1.0 - k1) * e * e)) / (1.0 - e * e)
+        Vx = qVx / q
+        rho = np.hypot(Vx, Vy)
+        return np.arctan2(Vx, Vy), rho, qVx / rho
+
+    def _far_state(self, u, sig, s):
+        """Region III's forward map :meth:`_state` in units of ``s``: ``X(q = u s, sigma) / s`` and the rotated direction."""
+        _, _, _, V, _, om = self._k
+        with np.errstate(over="ignore"):
+            th = self._us_tributary(u * s)[0]
+        Vs = V * sig / s
+        r0, r1 = -Vs * np.sin(th), u - Vs * np.cos(th)
+        D = om * sig
+        c, sn = np.cos(D), np.sin(D)
+        return np.stack([c * r0 + sn * r1, -sn * r0 + c * r1]), th + D
+
+    def _far_sigma_end(self, q):
+        """:meth:`_sigma_end` of Region III for any ``q`` up to ``inf`` (with ``P0 = (0, q)``, in terms of ``q sin theta``)."""
+        l, b, _, V, _, om = self._k
+        th, _, qs = self._us_tributary(q)
+        D_switch = np.arccos(np.clip(-qs / b, -1, 1)) - th
+        D_switch = np.where(D_switch > 0, D_switch, np.inf)
+        disc = l * l - qs * qs                               # pd^2 - (|P0|^2 - l^2), without the cancellation
+        with np.errstate(over="ignore", invalid="ignore"):
+            sig_disc = np.where(disc >= 0, (q * np.cos(th) - np.sqrt(np.maximum(disc, 0))) / V, np.inf)
+        sig_disc = np.where(sig_disc >= 0, sig_disc, np.inf)
+        return np.minimum(D_switch / om, sig_disc)
+
+    def _invert_far(self, X, Y, iters: int = 40):
+        """Region III's ``(q, sigma, direction, ok)`` at quadrant-I targets ``(X, Y)`` (shape ``(n,)``) without its table.
+
+        Newton from the rotation's own start (the US point at the state's radius, ``sigma = phi / omega`` with ``phi`` the
+        angle from the y-axis: far out the evader's run is negligible), in units of a power of two ``s`` near the state's
+        magnitude (exact scaling; ``q = u s`` may be ``inf``, where the capture time exceeds the largest float).
+        """
+        fam = self.families[2]
+        _, _, _, V, _, om = self._k
+        s = np.ldexp(1.0, np.frexp(np.maximum(X, Y))[1] - 1)   # <= max(X, Y) < 2 s
+        t = np.stack([X / s, Y / s])
+        u, sig = np.hypot(*t), np.arctan2(t[0], t[1]) / om
+        with np.errstate(invalid="ignore", divide="ignore"):
+            live = np.arange(u.size)
+            for _ in range(iters):
+                uu, ss, ssc, tt = u[live], sig[live], s[live], t[:, live]
+                hu = 1e-7 * uu
+                m = uu.size
+                both, ang2 = self._far_state(np.concatenate([uu, uu + hu]), np.concatenate([ss, ss]),
+                                             np.concatenate([ssc, ssc]))
+                G, ang = both[:, :m], ang2[:m]
+                F = G - tt
+                conv = np.hypot(*F) <= 1e-15 * np.hypot(*tt)
+                if conv.all():
+                    break
+                Fu = (both[:, m:] - G) / hu
+                Fs = np.stack([om * G[1] - V / ssc * np.sin(ang), -om * G[0] - V / ssc * np.cos(ang)])
+                det = Fu[0] * Fs[1] - Fu[1] * Fs[0]
+                du = np.clip((F[0] * Fs[1] - F[1] * Fs[0]) / det, -0.1, 0.1)
+                ds = np.clip((Fu[0] * F[1] - Fu[1] * F[0]) / det, -0.5, 0.5)
+                du[conv | np.isnan(du)] = 0.0
+                ds[conv | np.isnan(ds)] = 0.0
+                u[live], sig[live] = uu - du, ss - ds
+                live = live[~conv]
+            G, ang = self._far_state(u, sig, s)
+            with np.errstate(over="ignore"):
+                q = u * s
+            ok = (np.hypot(*(G - t)) <= 1e-12 * np.hypot(*t)) & (q >= fam.q_lo * (1 - 1e-12)) & (sig >= -1e-12)
+            ok &= sig <= self._far_sigma_end(q) * (1 + 1e-9) + 1e-12
+        return q, sig, ang, ok
+
     # ----- the field ------------------------------------------------------------------------------
     def value(self, x, y) -> ValueField:
-        """``V``, ``grad V`` and the family at states ``(x, y)`` of any shape (whole plane, by symmetry)."""
-        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        """``V``, ``grad V`` and the family at states ``(x, y)`` in the whole plane (by the symmetries of Eq. (1)).
+
+        Parameters
+        ----------
+        x, y : array_like of real numbers, broadcastable to one shape ``shape`` (0-d for scalars)
+            The states, each finite, of any magnitude. Ints, floats, numpy scalars and lists are read as floats;
+            complex, bool, string and object arrays raise ``TypeError`` naming the argument; nan or infinite states,
+            and shapes that do not broadcast, raise ``ValueError`` (:func:`~verify.paper.game.partition.as_states`).
+            ``-0.0`` is ``0.0`` (the positive side of an axis).
+
+        Returns
+        -------
+        ValueField
+            ``V``, ``Vx``, ``Vy``, ``family``, each of shape ``shape``. The synthesis covers the whole plane (the
+            barrier does not close): in the capture disc ``x^2 + y^2 <= l^2`` ``V = 0`` with ``grad V`` ``nan`` (family
+            0); outside it ``V`` is finite and ``> 0`` (far out Region III: ``V ~ r / (Vp - V)``), except the capture
+            times beyond the largest float, which are ``inf`` (states beyond about ``(Vp - V) 1.8e308``), and the
+            states no characteristic is found through (the edges of the families beside the corner ``(0, y_c)``):
+            family ``-1``, ``nan``, and one :class:`UnresolvedStateWarning` per call.
+        """
+        x, y = as_states(x, y)
         shape = x.shape
         xf, yf = x.ravel(), y.ravel()
         X, Y = np.abs(xf), np.abs(yf)
@@ -262,7 +385,8 @@ class Synthesis:
         on_axis = (reg == Region.REGION_I) & (X == 0)
         Gx[on_axis] = 0.0
         m = reg == Region.US
-        Vv[m], Gx[m], Gy[m], fam_code[m] = (Y[m] - l) / (Vp - V), 0.0, 1.0 / (Vp - V), 2
+        with np.errstate(over="ignore"):                  # inf beyond about (Vp - V) 1.8e308 on the axis
+            Vv[m], Gx[m], Gy[m], fam_code[m] = (Y[m] - l) / (Vp - V), 0.0, 1.0 / (Vp - V), 2
         rot = np.flatnonzero((reg == Region.ROTATE) | (reg == Region.DS))
         if rot.size:
             T = np.stack([X[rot], Y[rot]])
@@ -280,6 +404,23 @@ class Synthesis:
                     Vv[idx], Gx[idx], Gy[idx] = val[better], rr * np.sin(ang), rr * np.cos(ang)
                     fam_code[idx] = np.where(reg[idx] == Region.DS, 6, fam.code)
                     best = np.minimum(best, val)
+            # no table reached these far states: Region III beyond its table's last start; nearer in, an unresolved
+            # state is the tables' own answer (the edges of the families beside the corner (0, y_c)) and stays one
+            with np.errstate(over="ignore"):              # inf beyond 1.8e308: far
+                miss = np.flatnonzero(~np.isfinite(best) & (np.hypot(X[rot], Y[rot]) > 0.5 * self.TABLE_RADIUS))
+            if miss.size:
+                idx = rot[miss]
+                q, sig, ang, ok = self._invert_far(X[idx], Y[idx])
+                idx, q, sig, ang = idx[ok], q[ok], sig[ok], ang[ok]
+                fam = self.families[2]
+                with np.errstate(over="ignore"):          # a capture time beyond the largest float is inf
+                    Vv[idx] = fam.V0(q) + sig
+                rr = self._us_tributary(q)[1]
+                Gx[idx], Gy[idx] = rr * np.sin(ang), rr * np.cos(ang)
+                fam_code[idx] = np.where(reg[idx] == Region.DS, 6, fam.code)
+        unresolved = int((fam_code == -1).sum())
+        if unresolved:
+            warnings.warn(UnresolvedStateWarning(unresolved, fam_code.size), stacklevel=2)
         # the symmetries: x -> -x flips V_x, y -> -y flips V_y
         Gx = np.where(xf < 0, -Gx, Gx)
         Gy = np.where(yf < 0, -Gy, Gy)
@@ -293,9 +434,10 @@ class Synthesis:
 
         The codes are :attr:`REGION_NAMES`; the controls are the partition's (Table 1), ``nan``
         inside the disc and on the DS (where :class:`~verify.paper.game.strategies.PartitionStrategy` draws one).
+        States as in :meth:`value`; the three arrays have their broadcast shape.
         """
         F = self.value(x, y)
-        c = self.partition.classify(x, y)
+        c = self.partition.classify(x, y, margins=False)   # the controls only (the margins overflowed far out)
         return F.family, c.u1, c.u2
 
     def tributaries(self, n: int = 200) -> dict[str, tuple[np.ndarray, np.ndarray]]:
