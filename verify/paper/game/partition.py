@@ -82,8 +82,9 @@ def as_states(x, y) -> tuple[np.ndarray, np.ndarray]:
     bad = ~(np.isfinite(x) & np.isfinite(y))
     if bad.any():
         i = np.unravel_index(int(np.argmax(bad)), bad.shape)
+        at = f" at index {tuple(int(k) for k in i)}" if bad.ndim else ""
         raise ValueError(f"x, y: every state must be finite; {int(bad.sum())} of {bad.size} are not "
-                         f"(the first at index {tuple(int(k) for k in i)}: ({x[i]}, {y[i]}))")
+                         f"(the first{at}: ({x[i]}, {y[i]}))")
     return x, y
 
 
