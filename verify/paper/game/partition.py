@@ -177,10 +177,11 @@ def _region_one(X, Y, l: float, b: float, Vp: float, V, margins: bool, b_sw: flo
         np.fmin(m, np.abs(g_up) / s1, out=m)              # fmin: a nan margin (no real root) must not hide the others
         np.fmin(m, np.abs(reach) / max(l, 1.0), out=m)
         m_disc = np.abs(disc) / (s1 ** 4 * max(l, b, 1.0) ** 2) * max(l, 1.0) ** 2
-        # reach >= 0 confines Region I to r <= y_c = l Vp / V: beyond, the sign of disc cannot change the answer (its
-        # margin, falling like 1 / r^2, flagged every state beyond r ~ 1e5 as near a boundary)
+        # reach >= 0 confines Region I to r <= y_c = l Vp / V, so far out the sign of disc cannot change the answer, and
+        # this margin, falling like 1 / r^2, flagged every state beyond r ~ 1e5 as near a boundary: it is dropped beyond
+        # 1e4 y_c (kept unchanged nearer in, where it flags the corner (0, y_c), disc's double root, as the checks expect)
         y_c = l * Vp / V
-        m_disc = np.where(r2 <= y_c * y_c * (1.0 + 1e-6), m_disc, np.nan)
+        m_disc = np.where(r2 <= 1e8 * y_c * y_c, m_disc, np.nan)
         np.fmin(m, m_disc, out=m)
     return inside, C, tau, m
 
