@@ -27,7 +27,7 @@ from verify.core.cache import DEFAULT_ROOT
 from verify.core.io import environment, save_figure, write_json_atomic
 from verify.core.runner import RunConfig, code_hash, progress_bar, run_cached
 from verify.paper import claims  # noqa: F401  (registers the checks and key figures)
-from verify.paper.params import DEFAULTS, GameParameters
+from verify.paper.params import DEFAULTS, GameParameters, ParameterError
 from verify.core import REGISTRY, RunRecord, Status
 
 __all__ = ["AtlasGrid", "AtlasError", "HEAVY_SECONDS", "heavy_claims", "COARSE", "atlas_claims", "map_data", "draw_maps", "write_atlas",
@@ -54,6 +54,9 @@ def heavy_claims() -> list[str]:
 #: refuted (theorem-5, with its key figure phi*), one with the barrier's margin (lemma-7) and one skipped where the
 #: barrier closes
 COARSE = ("lemma-7", "lemma-8", "lemma-9", "theorem-5", "lemma-10-corrected")
+
+#: the decimals ``Ve = ve_fraction * rho_v`` is rounded to (:meth:`AtlasGrid.params`)
+_VE_ROUND = 6
 
 
 class AtlasError(ValueError):
@@ -90,6 +93,37 @@ class AtlasGrid:
                 raise AtlasError(f"--{name.replace('_', '-')}: the values must increase strictly")
         if not (isinstance(self.ve_fraction, (int, float)) and 0 < self.ve_fraction < 1):
             raise AtlasError(f"--ve-fraction: must satisfy 0 < Ve/Ve_max < 1, got {self.ve_fraction!r}")
+        self.cell_params()   # every cell's game now, so that a bad one is a usage error before any work
+
+    def _invalid(self, rho_v: float, rho_d: float, exc: ParameterError) -> AtlasError:
+        """The usage error of a cell whose game is invalid: the options that make it and their allowed range."""
+        where = f"the cell rho_v = {rho_v:g}, rho_d = {rho_d:g} is not a valid game ({exc})"
+        if str(exc).startswith("Ve:"):
+            # Ve = round(F rho_v, 6) must lie in (0, rho_v): F rho_v in [1e-6, rho_v - 1e-6] is enough, tightest at the
+            # smallest rho_v; shown rounded inwards so that the stated bounds themselves pass
+            v, step = min(self.rho_v), 10.0 ** -_VE_ROUND
+            lo = math.ceil(round(step / v * 1e8, 6)) / 1e8
+            hi = math.floor(round((1 - step / v) * 1e8, 6)) / 1e8
+            return AtlasError(f"--ve-fraction: F = {self.ve_fraction!r} with --rho-v down to {v:g}: {where}. Ve = F "
+                              f"rho_v is rounded to {_VE_ROUND} decimals and must satisfy 0 < Ve < Ve_max = rho_v at "
+                              f"every cell: need {lo:.8g} <= F <= {hi:.8g}")
+        return AtlasError(f"--rho-v/--rho-d/--ve-fraction: {where}")
+
+    def cell_params(self) -> list[GameParameters]:
+        """Every cell's game, in :meth:`cells` order.
+
+        Raises
+        ------
+        AtlasError
+            For the first cell whose game is invalid, naming the options and the allowed range.
+        """
+        out = []
+        for _i, _j, v, d in self.cells():
+            try:
+                out.append(self.params(v, d))
+            except ParameterError as exc:
+                raise self._invalid(v, d, exc) from None
+        return out
 
     @classmethod
     def regular(cls, n_v: int = 10, n_d: int = 10, rho_v: tuple[float, float] = (0.1, 0.9),
@@ -115,7 +149,7 @@ class AtlasGrid:
 
     def params(self, rho_v: float, rho_d: float) -> GameParameters:
         """The game of one cell (``l = Vp_max = 1``, the paper's ``q1``)."""
-        return GameParameters(l=1.0, b=rho_d, Vp_max=1.0, Ve_max=rho_v, Ve=round(self.ve_fraction * rho_v, 6),
+        return GameParameters(l=1.0, b=rho_d, Vp_max=1.0, Ve_max=rho_v, Ve=round(self.ve_fraction * rho_v, _VE_ROUND),
                               q1=DEFAULTS.q1)
 
     def cells(self) -> list[tuple[int, int, float, float]]:
@@ -262,8 +296,7 @@ def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str
                                             Path(tempfile.mkdtemp(prefix="atlas-")))
     cells = []
     tasks, where = [], {}
-    for i, j, v, d in grid.cells():
-        p = grid.params(v, d)
+    for (i, j, v, d), p in zip(grid.cells(), grid.cell_params()):
         cell = {"i": i, "j": j, "rho_v": v, "rho_d": d, "params": p.to_dict(), "barrier_closes": p.barrier_closes,
                 "results": {}}
         cells.append(cell)
