@@ -23,7 +23,7 @@ import tempfile
 from pathlib import Path
 
 from verify.core.cache import DEFAULT_ROOT
-from verify.core.engine import DaskEngine, EngineError
+from verify.core.engine import DaskEngine, EngineError, check_address
 from verify.core.io import ROOT, write_json_atomic
 from verify.core.procs import max_workers
 import verify.paper.claims  # noqa: F401  (registers the checks)
@@ -124,7 +124,7 @@ def build_atlas_parser() -> argparse.ArgumentParser:
                    "claims (overrides --grid and --only)")
     p.add_argument("--workers", type=int, default=None, metavar="N",
                    help="workers of the embedded LocalCluster (default: one per core)")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="run on an existing Dask cluster (tcp://host:port)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on an existing Dask cluster (tcp://HOST:PORT)")
     p.add_argument("--connect-timeout", type=float, default=5.0, metavar="SECONDS",
                    help="how long to try reaching --scheduler before giving up (default 5)")
     p.add_argument("--json", type=Path, metavar="PATH", help="where to write atlas.json (default reports/atlas.json)")
@@ -148,13 +148,14 @@ def atlas_main(argv: list[str] | None = None) -> int:
         nv, nd = (5, 5) if args.coarse else _grid_shape(args.grid)
         grid = AtlasGrid.regular(nv, nd, tuple(args.rho_v), tuple(args.rho_d), args.ve_fraction)
         ids = atlas_claims(COARSE if args.coarse else args.only)
-        if args.workers is not None and args.scheduler:
+        if args.workers is not None and args.scheduler is not None:
             raise AtlasError("--workers: sets the embedded cluster's size; an existing cluster (--scheduler) has its own")
         if not 0 < args.connect_timeout <= 600:
             raise AtlasError(f"--connect-timeout: must satisfy 0 < SECONDS <= 600, got {args.connect_timeout:g}")
         if args.workers is not None and not 1 <= args.workers <= max_workers():
             raise AtlasError(f"--workers: must satisfy 1 <= N <= {max_workers()} (4 x the cores), got {args.workers}")
-    except (AtlasError, ValueError) as exc:
+        scheduler = None if args.scheduler is None else check_address(args.scheduler)   # "" is an error, not "local"
+    except (AtlasError, EngineError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     json_path = args.json or ROOT / "reports" / "atlas.json"
@@ -163,7 +164,7 @@ def atlas_main(argv: list[str] | None = None) -> int:
         return EXIT_USAGE
     figure_dir = args.figures or ROOT / "reports" / "figures"
     try:
-        engine = (DaskEngine.connect(args.scheduler, args.connect_timeout) if args.scheduler
+        engine = (DaskEngine.connect(scheduler, args.connect_timeout) if scheduler is not None
                   else DaskEngine.local(default_workers() if args.workers is None else args.workers))
     except EngineError as exc:
         print(f"error: {exc}", file=sys.stderr)

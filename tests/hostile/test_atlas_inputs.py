@@ -8,6 +8,9 @@ from __future__ import annotations
 
 import os
 import re
+import socket
+import threading
+import time
 
 import pytest
 
@@ -62,3 +65,66 @@ def test_every_cell_s_game_is_built_with_the_grid():
     assert len(params) == 6 and [p.Ve_max for p in params[::2]] == [0.2, 0.5, 0.8]
     with pytest.raises(AtlasError, match="--ve-fraction"):
         AtlasGrid((0.1, 0.5), (1.0,), ve_fraction=1e-9)
+
+
+# ----- a server that is not a Dask scheduler ------------------------------------------------------------------------
+@pytest.fixture
+def banner_server():
+    """A TCP server on a free local port that greets each client with ``banner`` and then waits (as sshd does)."""
+    servers = []
+
+    def start(banner: bytes) -> str:
+        srv = socket.socket()
+        srv.bind(("127.0.0.1", 0))
+        srv.listen()
+        conns = []
+
+        def serve():
+            while True:
+                try:
+                    conn, _ = srv.accept()
+                except OSError:
+                    return
+                conns.append(conn)
+                if banner:
+                    conn.sendall(banner)
+        threading.Thread(target=serve, daemon=True).start()
+        servers.append((srv, conns))
+        return f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+    yield start
+    for srv, conns in servers:
+        srv.close()
+        for c in conns:
+            c.close()
+
+
+@pytest.mark.parametrize("banner", [b"SSH-2.0-OpenSSH\r\n", b"HTTP/1.1 400 Bad Request\r\n\r\n",
+                                    (16).to_bytes(8, "little") + b"\xff" * 16, b""],
+                         ids=["ssh", "http", "short-frame-of-junk", "silent"])
+def test_a_server_that_is_not_a_dask_scheduler_is_a_usage_error(banner, banner_server, capsys, tmp_path, monkeypatch):
+    monkeypatch.setattr("verify.cli.DaskEngine.local", lambda *a, **k: pytest.fail("ran locally instead"))
+    address = banner_server(banner)
+    out = tmp_path / "a.json"
+    t0 = time.perf_counter()
+    err = _refused(["--scheduler", address, "--connect-timeout", "1", "--grid", "1x1"] + CHEAP + ["--json", str(out)],
+                   "--scheduler", capsys, out)
+    took = time.perf_counter() - t0
+    assert address in err and ("not a Dask scheduler" in err or "within 1 s" in err), err
+    assert took < 15, f"took {took:.1f} s"
+
+
+# ----- addresses that are not addresses -----------------------------------------------------------------------------
+@pytest.mark.parametrize("address", ["", "   ", "not an address", "tcp://127.0.0.1", "tcp://127.0.0.1:99999",
+                                     "tcp://127.0.0.1:0", "tcp://:8786", "http://127.0.0.1:8786", "inproc://x",
+                                     "tcp://127.0.0.1:8786/path", "tcp://bad host:8786", "TCP://127.0.0.1:8786"])
+def test_an_empty_or_malformed_scheduler_address_is_refused(address, capsys, tmp_path, no_engine):
+    out = tmp_path / "a.json"
+    err = _refused(["--scheduler", address, "--grid", "1x1"] + CHEAP + ["--json", str(out)], "--scheduler", capsys, out)
+    assert "tcp://HOST:PORT" in err, err
+
+
+@pytest.mark.parametrize("address", ["tcp://127.0.0.1:8786", "tls://scheduler.example.org:8786", "127.0.0.1:8786",
+                                     "tcp://[::1]:8786", "ws://node-3:8786", "tcp://Node_1.local:1"])
+def test_well_formed_scheduler_addresses_pass_the_check(address):
+    from verify.core.engine import check_address
+    assert check_address(address) == address.strip()

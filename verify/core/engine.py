@@ -9,14 +9,16 @@ fork-safe, is safe in them), one thread each, and may start processes of their o
 """
 from __future__ import annotations
 
+import asyncio
 import logging
 import os
+import re
 from dataclasses import dataclass
 from typing import Any, Callable, Iterator, Sequence
 
 from verify.core.procs import max_workers
 
-__all__ = ["DaskEngine", "EngineError", "Task"]
+__all__ = ["DaskEngine", "EngineError", "Task", "SCHEMES", "check_address"]
 
 #: one task: its unique key, the positional arguments of the task function and, optionally, the keys of the tasks
 #: it runs after (their results are appended to its arguments)
@@ -25,6 +27,51 @@ Task = tuple  # (str, tuple) or (str, tuple, tuple[str, ...])
 
 class EngineError(RuntimeError):
     """The engine cannot start or reach its scheduler; the message says which and what to do."""
+
+
+#: the address schemes of distributed's network comms (``inproc://`` reaches only a scheduler in the same process)
+SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+_ADDRESS = re.compile(r"(?:(?P<scheme>[a-z]+)://)?(?P<host>\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+):(?P<port>[0-9]{1,5})")
+_FORM = f"tcp://HOST:PORT (or HOST:PORT; schemes {', '.join(SCHEMES)})"
+
+
+def check_address(address: str) -> str:
+    """The scheduler address ``address`` without surrounding blanks, if it has the form ``SCHEME://HOST:PORT`` (or
+    ``HOST:PORT``, which Dask reads as ``tcp``) with a scheme of :data:`SCHEMES` and a port in ``[1, 65535]``.
+
+    Raises
+    ------
+    EngineError
+        Naming ``--scheduler``, the address and the expected form (an empty address would otherwise fall back to a
+        local cluster without a word).
+    """
+    text = address.strip() if isinstance(address, str) else ""
+    if not text:
+        raise EngineError(f"--scheduler: expected a Dask scheduler's address, {_FORM}, got {address!r}; leave "
+                          "--scheduler out to run on an embedded local cluster")
+    m = _ADDRESS.fullmatch(text)
+    if m is None or (m["scheme"] or "tcp") not in SCHEMES or not 1 <= int(m["port"]) <= 65535:
+        raise EngineError(f"--scheduler: {address!r} is not a scheduler address; expected {_FORM}, the port in "
+                          "[1, 65535] (for example tcp://10.0.0.5:8786)")
+    return text
+
+
+async def _handshake(address: str, timeout: float) -> None:
+    """Open one comm to ``address`` (distributed's handshake included) and close it."""
+    from distributed.comm import connect   # lazily: only the atlas's cluster loads distributed
+    comm = await connect(address, timeout=timeout)
+    await comm.close()
+
+
+def _listening(address: str) -> bool:
+    """Whether a plain TCP connection to ``address``'s host and port opens within a second (something listens)."""
+    import socket   # lazily: only a failed handshake asks
+    m = _ADDRESS.fullmatch(address)
+    try:
+        with socket.create_connection((m["host"].strip("[]"), int(m["port"])), timeout=1.0):
+            return True
+    except OSError:
+        return False
 
 
 @dataclass
@@ -54,15 +101,49 @@ class DaskEngine:
 
     @classmethod
     def connect(cls, address: str, timeout: float = 5.0) -> "DaskEngine":
-        """A client of the running scheduler at ``address`` (``tcp://host:port``); fails within ``timeout`` seconds."""
+        """A client of the running scheduler at ``address`` (:func:`check_address`); fails within about ``timeout``
+        seconds.
+
+        A handshake with a deadline comes first: distributed bounds the TCP connect by ``timeout`` but not the
+        handshake's reply, so a server that accepts and stays silent would hang the client, and one that greets with
+        its own banner (sshd, a web server) is read as a Dask frame header (an exabyte allocation, a struct error).
+
+        Raises
+        ------
+        EngineError
+            A malformed address, nothing reachable there, or a server that is not a Dask scheduler: the message names
+            ``--scheduler`` and the address.
+        """
         from distributed import Client   # lazily: only the atlas's cluster loads distributed
+        address = check_address(address)
+        unreachable = (f"--scheduler: cannot reach a Dask scheduler at {address!r} within {timeout:g} s ({{}}); start "
+                       "one (`dask scheduler`, `dask worker ADDRESS`) or leave --scheduler out to run on an embedded "
+                       "local cluster")
+        not_dask = (f"--scheduler: the server at {address!r} is not a Dask scheduler: it did not answer Dask's "
+                    f"handshake ({{}}); check the host and port (a scheduler listens on 8786 by default)")
+
+        def why(exc: BaseException) -> str:
+            if isinstance(exc, MemoryError):   # a greeting's first 8 bytes taken for a message length
+                return "its first bytes, read as the length of a Dask message, ask for more memory than there is"
+            text = str(exc).splitlines()[0] if str(exc) else "no reply"
+            return f"{type(exc).__name__}: {text}"[:200]
+        try:
+            asyncio.run(asyncio.wait_for(_handshake(address, timeout), timeout))
+        except asyncio.TimeoutError:   # connected, or still trying, and no handshake by the deadline
+            if not _listening(address):
+                raise EngineError(unreachable.format("no reply")) from None
+            raise EngineError(f"--scheduler: the server at {address!r} accepted the connection but gave no Dask "
+                              f"handshake within {timeout:g} s: not a Dask scheduler, or one too busy to answer (a "
+                              "longer --connect-timeout); check the host and port (a scheduler listens on 8786 by "
+                              "default)") from None
+        except OSError as exc:   # refused, unresolvable, closed: distributed's own timeout and retries
+            raise EngineError(unreachable.format(why(exc))) from None
+        except Exception as exc:  # its reply is not Dask's protocol (read as a frame header: MemoryError, struct.error, ...)
+            raise EngineError(not_dask.format(why(exc))) from None
         try:
             client = Client(address, timeout=f"{timeout}s")
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise EngineError(f"--scheduler: cannot reach a Dask scheduler at {address!r} within {timeout:g} s "
-                              f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else 'no reply'}); "
-                              "start one (`dask scheduler`, `dask worker ADDRESS`) or leave --scheduler out to run "
-                              "on an embedded local cluster") from None
+        except Exception as exc:  # the handshake passed but the client did not start (a scheduler that went away, TLS)
+            raise EngineError(unreachable.format(why(exc))) from None
         return cls(client, None, address)
 
     @property
