@@ -27,7 +27,8 @@ from verify.core.engine import DaskEngine, EngineError, check_address
 from verify.core.io import ROOT, write_json_atomic
 from verify.core.procs import max_workers
 import verify.paper.claims  # noqa: F401  (registers the checks)
-from verify.paper.atlas import COARSE, AtlasError, AtlasGrid, atlas_claims, default_workers, draw_maps, run_atlas, write_atlas
+from verify.paper.atlas import (COARSE, MAX_CELLS, AtlasError, AtlasGrid, atlas_claims, check_grid_size, default_workers,
+                                draw_maps, run_atlas, write_atlas)
 from verify.paper.params import DEFAULTS, GameParameters, ParameterError
 from verify.core import REGISTRY, Status, UnknownClaimError
 from verify.core.results import Results, load_results, typed_claims
@@ -110,7 +111,8 @@ def build_atlas_parser() -> argparse.ArgumentParser:
                                 description="Map each claim stated for general parameters over a (rho_v, rho_d) grid, "
                                 "on dask.distributed; writes reports/atlas.json and one status map per claim. Exit 0 "
                                 "when no cell ends in error, 3 otherwise, 2 on bad options.")
-    p.add_argument("--grid", default="10x10", metavar="NVxND", help="cells along rho_v and rho_d (default 10x10)")
+    p.add_argument("--grid", default="10x10", metavar="NVxND", help=f"cells along rho_v and rho_d (default 10x10, at "
+                   f"most {MAX_CELLS} cells)")
     p.add_argument("--rho-v", nargs=2, type=float, default=(0.1, 0.9), metavar=("LO", "HI"),
                    help="the rho_v = Ve_max/Vp_max range, 0 < LO <= HI < 1 (default 0.1 0.9)")
     p.add_argument("--rho-d", nargs=2, type=float, default=(0.1, 1.0), metavar=("LO", "HI"),
@@ -146,8 +148,9 @@ def atlas_main(argv: list[str] | None = None) -> int:
     args = build_atlas_parser().parse_args(argv)
     try:
         nv, nd = (5, 5) if args.coarse else _grid_shape(args.grid)
-        grid = AtlasGrid.regular(nv, nd, tuple(args.rho_v), tuple(args.rho_d), args.ve_fraction)
         ids = atlas_claims(COARSE if args.coarse else args.only)
+        check_grid_size(nv, nd, ids)   # with the estimate of these claims' cost
+        grid = AtlasGrid.regular(nv, nd, tuple(args.rho_v), tuple(args.rho_d), args.ve_fraction)
         if args.workers is not None and args.scheduler is not None:
             raise AtlasError("--workers: sets the embedded cluster's size; an existing cluster (--scheduler) has its own")
         if not 0 < args.connect_timeout <= 600:

@@ -6,6 +6,7 @@ a refusal must come before a cluster starts or a scheduler is contacted.
 """
 from __future__ import annotations
 
+import math
 import os
 import re
 import socket
@@ -15,7 +16,9 @@ import time
 import pytest
 
 from verify.cli import atlas_main
-from verify.paper.atlas import AtlasError, AtlasGrid
+from verify.core import REGISTRY
+from verify.paper import atlas as atlas_mod
+from verify.paper.atlas import MAX_CELLS, AtlasError, AtlasGrid, atlas_claims, cost_estimate
 
 CHEAP = ["--only", "lemma-7", "--no-cache"]
 
@@ -128,3 +131,32 @@ def test_an_empty_or_malformed_scheduler_address_is_refused(address, capsys, tmp
 def test_well_formed_scheduler_addresses_pass_the_check(address):
     from verify.core.engine import check_address
     assert check_address(address) == address.strip()
+
+
+# ----- grids too large to run ---------------------------------------------------------------------------------------
+@pytest.mark.parametrize("grid", ["1000x1000", "21x20", "1x401"])
+def test_a_grid_beyond_the_limit_is_refused_with_an_estimate(grid, capsys, tmp_path, no_engine):
+    out = tmp_path / "a.json"
+    t0 = time.perf_counter()
+    err = _refused(["--grid", grid, "--json", str(out)], "--grid", capsys, out)
+    assert time.perf_counter() - t0 < 5
+    nv, nd = (int(t) for t in grid.split("x"))
+    assert f"limit of {MAX_CELLS} cells" in err and f"{nv * nd} cells" in err
+    # the estimate is the registry's declared cost of the default claims, cells x sum of Claim.cost
+    per_cell = sum(REGISTRY[c].cost for c in atlas_claims())
+    assert cost_estimate(nv * nd, atlas_claims()) == nv * nd * per_cell
+    assert f"{per_cell:g} s a cell" in err and atlas_mod.format_duration(nv * nd * per_cell) in err
+
+
+def test_the_limit_itself_is_accepted_and_the_estimate_follows_the_claims():
+    assert AtlasGrid.regular(20, 20).shape == (20, 20) and MAX_CELLS == 400
+    with pytest.raises(AtlasError, match="--grid"):
+        AtlasGrid.regular(20, 21)
+    assert cost_estimate(10, ["lemma-7", "theorem-5-corrected"]) == 10 * (REGISTRY["lemma-7"].cost
+                                                                        + REGISTRY["theorem-5-corrected"].cost)
+    assert atlas_mod.format_duration(59) == "59 s" and atlas_mod.format_duration(3 * 3600) == "3.0 h"
+
+
+def test_the_cost_estimate_is_finite_for_every_selection():
+    for ids in (atlas_claims(), [c.id for c in REGISTRY if c.general]):
+        assert math.isfinite(cost_estimate(MAX_CELLS, ids)) and cost_estimate(1, ids) > 0

@@ -31,7 +31,8 @@ from verify.paper.params import DEFAULTS, GameParameters, ParameterError
 from verify.core import REGISTRY, RunRecord, Status
 
 __all__ = ["AtlasGrid", "AtlasError", "HEAVY_SECONDS", "heavy_claims", "COARSE", "atlas_claims", "map_data", "draw_maps", "write_atlas",
-           "default_workers", "run_atlas", "run_cell", "status_counts", "SCHEMA", "DEPTHS"]
+           "default_workers", "run_atlas", "run_cell", "status_counts", "SCHEMA", "DEPTHS", "MAX_CELLS",
+           "cost_estimate", "format_duration", "check_grid_size"]
 
 SCHEMA = 1
 DEPTHS = ("quick", "default", "thorough")
@@ -55,12 +56,58 @@ def heavy_claims() -> list[str]:
 #: barrier closes
 COARSE = ("lemma-7", "lemma-8", "lemma-9", "theorem-5", "lemma-10-corrected")
 
+#: the most cells an atlas runs (20 x 20). The default claims declare 32 s a cell (:func:`cost_estimate`; the 10 x 10
+#: `make atlas` took 28 min on two workers, as the declared costs predict), so 400 cells are about 3.6 h of worker time,
+#: twice `make atlas`'s grid along each axis; beyond it a run is days (1000 x 1000: a year) while every task and every
+#: cell's record is held in memory by the scheduler and the document, and a map's cells shrink below its markers.
+#: A finer study runs several atlases over sub-ranges (--rho-v, --rho-d).
+MAX_CELLS = 400
+
 #: the decimals ``Ve = ve_fraction * rho_v`` is rounded to (:meth:`AtlasGrid.params`)
 _VE_ROUND = 6
 
 
 class AtlasError(ValueError):
     """A bad atlas option; the message names the option and the allowed range."""
+
+
+def cost_estimate(cells: int, claim_ids: Sequence[str]) -> float:
+    """The declared cost of an atlas, in worker-seconds: ``cells`` x the sum of the claims' :attr:`~verify.core.Claim.cost`
+    (rough seconds a claim at the default depth; quick runs are cheaper, thorough ones dearer)."""
+    return cells * sum(REGISTRY[c].cost for c in claim_ids)
+
+
+def format_duration(seconds: float) -> str:
+    """``seconds`` in the largest unit that keeps it readable: ``59 s``, ``12 min``, ``3.0 h``, ``41 days``."""
+    if seconds < 60:
+        return f"{seconds:.0f} s"
+    if seconds < 3600:
+        return f"{seconds / 60:.0f} min"
+    if seconds < 48 * 3600:
+        return f"{seconds / 3600:.1f} h"
+    return f"{seconds / 86400:.0f} days"
+
+
+def check_grid_size(n_v: int, n_d: int, claim_ids: Sequence[str] | None = None) -> None:
+    """Refuse a grid of more than :data:`MAX_CELLS` cells, with the run's declared cost (:func:`cost_estimate`) for
+    ``claim_ids`` (default: :func:`atlas_claims`'s).
+
+    Raises
+    ------
+    AtlasError
+        Naming ``--grid``, the limit and the estimate.
+    """
+    cells = n_v * n_d
+    if cells <= MAX_CELLS:
+        return
+    ids = list(claim_ids) if claim_ids else atlas_claims()
+    per_cell = cost_estimate(1, ids)
+    total = cost_estimate(cells, ids)
+    raise AtlasError(f"--grid: {n_v}x{n_d} is {cells} cells, over the limit of {MAX_CELLS} cells (20x20): the "
+                     f"{len(ids)} claim(s) declare {per_cell:g} s a cell at the default depth (Claim.cost), about "
+                     f"{format_duration(total)} of worker time for this grid ({format_duration(total / default_workers())} "
+                     f"on {default_workers()} local worker(s)); choose at most {MAX_CELLS} cells, or several atlases "
+                     "over narrower --rho-v/--rho-d ranges")
 
 
 @dataclass(frozen=True)
@@ -93,6 +140,7 @@ class AtlasGrid:
                 raise AtlasError(f"--{name.replace('_', '-')}: the values must increase strictly")
         if not (isinstance(self.ve_fraction, (int, float)) and 0 < self.ve_fraction < 1):
             raise AtlasError(f"--ve-fraction: must satisfy 0 < Ve/Ve_max < 1, got {self.ve_fraction!r}")
+        check_grid_size(*self.shape)
         self.cell_params()   # every cell's game now, so that a bad one is a usage error before any work
 
     def _invalid(self, rho_v: float, rho_d: float, exc: ParameterError) -> AtlasError:
@@ -130,9 +178,10 @@ class AtlasGrid:
                 rho_d: tuple[float, float] = (0.1, 1.0), ve_fraction: float = 0.5) -> "AtlasGrid":
         """``n_v`` x ``n_d`` evenly spaced values over the closed ranges, rounded to 4 decimals (exact rationals
         with small denominators for the exact checks)."""
-        for opt, n in (("--grid", n_v), ("--grid", n_d)):
-            if not (isinstance(n, int) and 1 <= n <= 1000):
-                raise AtlasError(f"{opt}: each side must be an integer in [1, 1000], got {n!r}")
+        for n in (n_v, n_d):
+            if not (isinstance(n, int) and not isinstance(n, bool) and n >= 1):
+                raise AtlasError(f"--grid: each side must be a positive integer, got {n!r}")
+        check_grid_size(n_v, n_d)   # before the axes are built: a million cells is refused, not computed
         for opt, (lo, hi), ok in (("--rho-v", rho_v, lambda v: 0 < v < 1), ("--rho-d", rho_d, lambda v: 0 < v <= 1)):
             if not (ok(lo) and ok(hi) and lo <= hi):
                 allowed = "0 < LO <= HI < 1" if opt == "--rho-v" else "0 < LO <= HI <= 1"
