@@ -27,8 +27,8 @@ from verify.core.engine import DaskEngine, EngineError, check_address
 from verify.core.io import ROOT, write_json_atomic
 from verify.core.procs import max_workers
 import verify.paper.claims  # noqa: F401  (registers the checks)
-from verify.paper.atlas import (COARSE, MAX_CELLS, AtlasError, AtlasGrid, atlas_claims, check_grid_size, default_workers,
-                                draw_maps, run_atlas, write_atlas)
+from verify.paper.atlas import (COARSE, MAX_CELLS, AtlasError, AtlasGrid, atlas_claims, check_figure_dir, check_grid_size,
+                                check_output_file, default_workers, draw_maps, run_atlas, write_atlas)
 from verify.paper.params import DEFAULTS, GameParameters, ParameterError
 from verify.core import REGISTRY, Status, UnknownClaimError
 from verify.core.results import Results, load_results, typed_claims
@@ -129,8 +129,9 @@ def build_atlas_parser() -> argparse.ArgumentParser:
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on an existing Dask cluster (tcp://HOST:PORT)")
     p.add_argument("--connect-timeout", type=float, default=5.0, metavar="SECONDS",
                    help="how long to try reaching --scheduler before giving up (default 5)")
-    p.add_argument("--json", type=Path, metavar="PATH", help="where to write atlas.json (default reports/atlas.json)")
-    p.add_argument("--figures", type=Path, metavar="DIR", help="where the maps go (default reports/figures)")
+    # text, not Path: Path("out/") drops the slash, and Path("") is the current directory
+    p.add_argument("--json", metavar="PATH", help="where to write atlas.json (default reports/atlas.json)")
+    p.add_argument("--figures", metavar="DIR", help="where the maps go (default reports/figures)")
     p.add_argument("--no-cache", action="store_true", help="ignore and do not write the result cache")
     return p
 
@@ -146,6 +147,7 @@ def _grid_shape(text: str) -> tuple[int, int]:
 def atlas_main(argv: list[str] | None = None) -> int:
     """``python -m verify atlas``: run the claim atlas; returns the exit code."""
     args = build_atlas_parser().parse_args(argv)
+    # every option, every cell's game and both outputs are checked before a cluster starts: a refusal costs nothing
     try:
         nv, nd = (5, 5) if args.coarse else _grid_shape(args.grid)
         ids = atlas_claims(COARSE if args.coarse else args.only)
@@ -158,14 +160,13 @@ def atlas_main(argv: list[str] | None = None) -> int:
         if args.workers is not None and not 1 <= args.workers <= max_workers():
             raise AtlasError(f"--workers: must satisfy 1 <= N <= {max_workers()} (4 x the cores), got {args.workers}")
         scheduler = None if args.scheduler is None else check_address(args.scheduler)   # "" is an error, not "local"
+        json_path = check_output_file(ROOT / "reports" / "atlas.json" if args.json is None else args.json, "--json")
+        figure_dir = check_figure_dir(ROOT / "reports" / "figures" if args.figures is None else args.figures)
+        if json_path.resolve() == figure_dir.resolve() or json_path.resolve() in figure_dir.resolve().parents:
+            raise AtlasError(f"--figures: {figure_dir} is --json's file {json_path} or under it; give them apart")
     except (AtlasError, EngineError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    json_path = args.json or ROOT / "reports" / "atlas.json"
-    if not _writable(Path(json_path)):
-        print(f"error: --json: cannot write {json_path} (the directory is missing or not writable)", file=sys.stderr)
-        return EXIT_USAGE
-    figure_dir = args.figures or ROOT / "reports" / "figures"
     try:
         engine = (DaskEngine.connect(scheduler, args.connect_timeout) if scheduler is not None
                   else DaskEngine.local(default_workers() if args.workers is None else args.workers))
@@ -175,6 +176,7 @@ def atlas_main(argv: list[str] | None = None) -> int:
     with engine:
         atlas = run_atlas(grid, ids, engine, depth=args.depth,
                           cache_dir=None if args.no_cache else DEFAULT_ROOT, progress=sys.stderr.isatty())
+    write_atlas(atlas, json_path)   # the results first: a map that fails to draw does not lose them
     atlas["figures"] = draw_maps(atlas, figure_dir)
     write_atlas(atlas, json_path)
     t = atlas["timing"]

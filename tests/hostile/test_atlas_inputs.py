@@ -157,6 +157,57 @@ def test_the_limit_itself_is_accepted_and_the_estimate_follows_the_claims():
     assert atlas_mod.format_duration(59) == "59 s" and atlas_mod.format_duration(3 * 3600) == "3.0 h"
 
 
+# ----- where the output goes ----------------------------------------------------------------------------------------
+def test_figures_that_is_a_file_is_refused_up_front(capsys, tmp_path, no_engine):
+    (tmp_path / "afile").write_text("")
+    out = tmp_path / "a.json"
+    for figs in (tmp_path / "afile", tmp_path / "afile" / "sub"):
+        err = _refused(["--grid", "1x1", "--figures", str(figs)] + CHEAP + ["--json", str(out)], "--figures", capsys, out)
+        assert str(figs) in err and "directory" in err
+
+
+@pytest.mark.parametrize("where", ["chmod", "proc"])
+def test_figures_in_a_read_only_place_is_refused_up_front(where, capsys, tmp_path, no_engine):
+    if where == "chmod":
+        figs = tmp_path / "ro"
+        figs.mkdir()
+        figs.chmod(0o555)
+        if os.access(figs, os.W_OK):
+            pytest.skip("the permission bits do not bind this user (root); the 'proc' case covers it")
+    else:
+        if not os.path.isdir("/proc/self"):
+            pytest.skip("no /proc")
+        figs = "/proc/atlas-figures"   # not creatable, for root too
+    out = tmp_path / "a.json"
+    try:
+        _refused(["--grid", "1x1", "--figures", str(figs)] + CHEAP + ["--json", str(out)], "--figures", capsys, out)
+    finally:
+        if where == "chmod":
+            figs.chmod(0o755)
+
+
+def test_an_empty_figures_path_is_refused(capsys, tmp_path, no_engine):
+    out = tmp_path / "a.json"
+    _refused(["--grid", "1x1", "--figures", ""] + CHEAP + ["--json", str(out)], "--figures", capsys, out)
+
+
+@pytest.mark.parametrize("kind", ["directory", "trailing-slash", "empty", "under-a-file"])
+def test_json_that_is_not_a_file_path_is_refused(kind, capsys, tmp_path, no_engine):
+    (tmp_path / "jdir").mkdir()
+    (tmp_path / "afile").write_text("")
+    path = {"directory": str(tmp_path / "jdir"), "trailing-slash": str(tmp_path / "new") + "/", "empty": "",
+            "under-a-file": str(tmp_path / "afile" / "a.json")}[kind]
+    _refused(["--grid", "1x1"] + CHEAP + ["--json", path], "--json", capsys, path or "atlas.json")
+    assert not (tmp_path / "new").exists() and (tmp_path / "afile").read_text() == ""
+
+
+@pytest.mark.parametrize("figs", ["same", "under"])
+def test_figures_at_or_under_the_json_file_is_refused(figs, capsys, tmp_path, no_engine):
+    out = tmp_path / "a.json"
+    where = out if figs == "same" else out / "figs"
+    _refused(["--grid", "1x1"] + CHEAP + ["--json", str(out), "--figures", str(where)], "--figures", capsys, out)
+
+
 def test_the_cost_estimate_is_finite_for_every_selection():
     for ids in (atlas_claims(), [c.id for c in REGISTRY if c.general]):
         assert math.isfinite(cost_estimate(MAX_CELLS, ids)) and cost_estimate(1, ids) > 0

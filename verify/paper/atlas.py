@@ -32,7 +32,7 @@ from verify.core import REGISTRY, RunRecord, Status
 
 __all__ = ["AtlasGrid", "AtlasError", "HEAVY_SECONDS", "heavy_claims", "COARSE", "atlas_claims", "map_data", "draw_maps", "write_atlas",
            "default_workers", "run_atlas", "run_cell", "status_counts", "SCHEMA", "DEPTHS", "MAX_CELLS",
-           "cost_estimate", "format_duration", "check_grid_size"]
+           "cost_estimate", "format_duration", "check_grid_size", "check_figure_dir", "check_output_file"]
 
 SCHEMA = 1
 DEPTHS = ("quick", "default", "thorough")
@@ -108,6 +108,71 @@ def check_grid_size(n_v: int, n_d: int, claim_ids: Sequence[str] | None = None) 
                      f"{format_duration(total)} of worker time for this grid ({format_duration(total / default_workers())} "
                      f"on {default_workers()} local worker(s)); choose at most {MAX_CELLS} cells, or several atlases "
                      "over narrower --rho-v/--rho-d ranges")
+
+
+def _writable_dir(path: Path) -> bool:
+    """Whether a new file can be made in the existing directory ``path`` (tried, not read off the permission bits:
+    root, read-only mounts)."""
+    try:
+        with tempfile.NamedTemporaryFile(dir=path, prefix=".probe-"):
+            return True
+    except OSError:
+        return False
+
+
+def _nearest_existing(path: Path) -> Path:
+    """``path`` or its nearest ancestor that exists (``.`` for a relative path none of whose parts exist)."""
+    for p in (path, *path.parents):
+        if os.path.lexists(p):
+            return p
+    return Path(".")
+
+
+def check_figure_dir(text: str | os.PathLike, option: str = "--figures") -> Path:
+    """The figure directory ``text``, checked before any work: an existing writable directory, or one that can be made
+    (its nearest existing ancestor is a writable directory). Nothing is created.
+
+    Raises
+    ------
+    AtlasError
+        Naming ``option`` and why (empty, a file, under a file, not writable).
+    """
+    if not str(text).strip():
+        raise AtlasError(f"{option}: expected a directory, got an empty path")
+    path = Path(text)
+    base = _nearest_existing(path)
+    if not base.is_dir():
+        what = "is a file" if base == path else f"is under {base}, which is not a directory"
+        raise AtlasError(f"{option}: {path} {what}; the maps need a directory")
+    if not _writable_dir(base):
+        where = "" if base == path else f" (it would be made in {base})"
+        raise AtlasError(f"{option}: cannot write into the directory {path}{where}: permission denied or read-only")
+    return path
+
+
+def check_output_file(text: str | os.PathLike, option: str = "--json") -> Path:
+    """The output file ``text``, checked before any work: a file path (not empty, not ending in ``/``, not a
+    directory) whose directory exists or can be made and takes a new file. Nothing is created.
+
+    Raises
+    ------
+    AtlasError
+        Naming ``option`` and why.
+    """
+    raw = os.fspath(text)
+    if not raw.strip():
+        raise AtlasError(f"{option}: expected a file path (for example reports/atlas.json), got an empty path")
+    if raw.endswith(("/", os.sep)):   # Path() would drop the slash and write a file where a directory was meant
+        raise AtlasError(f"{option}: {raw!r} ends with '/': give the file's path, for example {raw}atlas.json")
+    path = Path(raw)
+    if path.is_dir():
+        raise AtlasError(f"{option}: {path} is a directory; give the file's path, for example {path / 'atlas.json'}")
+    base = _nearest_existing(path.parent)
+    if not base.is_dir():
+        raise AtlasError(f"{option}: {path} is under {base}, which is not a directory")
+    if not _writable_dir(base):
+        raise AtlasError(f"{option}: cannot write {path}: its directory {base} is not writable")
+    return path
 
 
 @dataclass(frozen=True)
