@@ -208,6 +208,19 @@ def test_figures_at_or_under_the_json_file_is_refused(figs, capsys, tmp_path, no
     _refused(["--grid", "1x1"] + CHEAP + ["--json", str(out), "--figures", str(where)], "--figures", capsys, out)
 
 
+# ----- ranges that collapse under the rounding ---------------------------------------------------------------------
+@pytest.mark.parametrize("argv, option, collapsed", [
+    (["--grid", "2x1", "--rho-v", "0.12341", "0.12344"], "--rho-v", "0.1234"),
+    (["--grid", "1x3", "--rho-d", "0.5", "0.50001"], "--rho-d", "0.5"),
+    (["--grid", "1x1", "--rho-v", "0.00001", "0.00001"], "--rho-v", "0.0"),
+    (["--grid", "2x1", "--rho-v", "0.5", "0.99999"], "--rho-v", "1.0"),
+])
+def test_a_range_that_collapses_under_the_rounding_says_so(argv, option, collapsed, capsys, tmp_path, no_engine):
+    out = tmp_path / "a.json"
+    err = _refused(argv + CHEAP + ["--json", str(out)], option, capsys, out)
+    assert "rounded to 4 decimals" in err and collapsed in err, err
+
+
 def test_the_cost_estimate_is_finite_for_every_selection():
     for ids in (atlas_claims(), [c.id for c in REGISTRY if c.general]):
         assert math.isfinite(cost_estimate(MAX_CELLS, ids)) and cost_estimate(1, ids) > 0

@@ -31,7 +31,7 @@ from verify.paper.params import DEFAULTS, GameParameters, ParameterError
 from verify.core import REGISTRY, RunRecord, Status
 
 __all__ = ["AtlasGrid", "AtlasError", "HEAVY_SECONDS", "heavy_claims", "COARSE", "atlas_claims", "map_data", "draw_maps", "write_atlas",
-           "default_workers", "run_atlas", "run_cell", "status_counts", "SCHEMA", "DEPTHS", "MAX_CELLS",
+           "default_workers", "run_atlas", "run_cell", "status_counts", "SCHEMA", "DEPTHS", "MAX_CELLS", "ROUND",
            "cost_estimate", "format_duration", "check_grid_size", "check_figure_dir", "check_output_file"]
 
 SCHEMA = 1
@@ -62,6 +62,9 @@ COARSE = ("lemma-7", "lemma-8", "lemma-9", "theorem-5", "lemma-10-corrected")
 #: cell's record is held in memory by the scheduler and the document, and a map's cells shrink below its markers.
 #: A finer study runs several atlases over sub-ranges (--rho-v, --rho-d).
 MAX_CELLS = 400
+
+#: the decimals the grid's axes are rounded to (short exact rationals for the exact checks)
+ROUND = 4
 
 #: the decimals ``Ve = ve_fraction * rho_v`` is rounded to (:meth:`AtlasGrid.params`)
 _VE_ROUND = 6
@@ -241,20 +244,38 @@ class AtlasGrid:
     @classmethod
     def regular(cls, n_v: int = 10, n_d: int = 10, rho_v: tuple[float, float] = (0.1, 0.9),
                 rho_d: tuple[float, float] = (0.1, 1.0), ve_fraction: float = 0.5) -> "AtlasGrid":
-        """``n_v`` x ``n_d`` evenly spaced values over the closed ranges, rounded to 4 decimals (exact rationals
-        with small denominators for the exact checks)."""
+        """``n_v`` x ``n_d`` evenly spaced values over the closed ranges, rounded to :data:`ROUND` (4) decimals (exact
+        rationals with small denominators for the exact checks); at most :data:`MAX_CELLS` cells.
+
+        Raises
+        ------
+        AtlasError
+            A side that is not a positive integer, too many cells (with the run's declared cost), a range outside its
+            bounds or one whose values collapse under the rounding (naming the rounding and what they became), or a
+            cell whose game is invalid.
+        """
         for n in (n_v, n_d):
             if not (isinstance(n, int) and not isinstance(n, bool) and n >= 1):
                 raise AtlasError(f"--grid: each side must be a positive integer, got {n!r}")
         check_grid_size(n_v, n_d)   # before the axes are built: a million cells is refused, not computed
-        for opt, (lo, hi), ok in (("--rho-v", rho_v, lambda v: 0 < v < 1), ("--rho-d", rho_d, lambda v: 0 < v <= 1)):
+        axes = []
+        for opt, (lo, hi), n, ok in (("--rho-v", rho_v, n_v, lambda v: 0 < v < 1),
+                                     ("--rho-d", rho_d, n_d, lambda v: 0 < v <= 1)):
+            allowed = "0 < LO <= HI < 1" if opt == "--rho-v" else "0 < LO <= HI <= 1"
             if not (ok(lo) and ok(hi) and lo <= hi):
-                allowed = "0 < LO <= HI < 1" if opt == "--rho-v" else "0 < LO <= HI <= 1"
                 raise AtlasError(f"{opt}: the range must satisfy {allowed}, got [{lo!r}, {hi!r}]")
-
-        def axis(lo: float, hi: float, n: int) -> tuple[float, ...]:
-            return (round(lo, 4),) if n == 1 else tuple(round(lo + (hi - lo) * k / (n - 1), 4) for k in range(n))
-        return cls(axis(*rho_v, n_v), axis(*rho_d, n_d), ve_fraction)
+            values = ((round(lo, ROUND),) if n == 1 else
+                      tuple(round(lo + (hi - lo) * k / (n - 1), ROUND) for k in range(n)))
+            shown = ", ".join(repr(v) for v in dict.fromkeys(values))
+            if not all(ok(v) for v in values):
+                raise AtlasError(f"{opt}: the values are rounded to {ROUND} decimals and [{lo!r}, {hi!r}] rounds to "
+                                 f"[{shown}], outside {allowed}; move the range off the bound")
+            if len(set(values)) < n:
+                raise AtlasError(f"{opt}: the values are rounded to {ROUND} decimals and the {n} values over "
+                                 f"[{lo!r}, {hi!r}] collapse to {len(set(values))} distinct ({shown}); widen the range "
+                                 f"(at least {10 ** -ROUND:g} x {n - 1} wide) or take fewer cells along it")
+            axes.append(values)
+        return cls(axes[0], axes[1], ve_fraction)
 
     @property
     def shape(self) -> tuple[int, int]:
