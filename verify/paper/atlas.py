@@ -27,11 +27,12 @@ from verify.core.cache import DEFAULT_ROOT
 from verify.core.io import environment, save_figure, write_json_atomic
 from verify.core.runner import RunConfig, code_hash, progress_bar, run_cached
 from verify.paper import claims  # noqa: F401  (registers the checks and key figures)
-from verify.paper.params import DEFAULTS, GameParameters
+from verify.paper.params import DEFAULTS, GameParameters, ParameterError
 from verify.core import REGISTRY, RunRecord, Status
 
 __all__ = ["AtlasGrid", "AtlasError", "HEAVY_SECONDS", "heavy_claims", "COARSE", "atlas_claims", "map_data", "draw_maps", "write_atlas",
-           "default_workers", "run_atlas", "run_cell", "status_counts", "SCHEMA", "DEPTHS"]
+           "default_workers", "run_atlas", "run_cell", "status_counts", "SCHEMA", "DEPTHS", "MAX_CELLS", "ROUND",
+           "cost_estimate", "format_duration", "check_grid_size", "check_figure_dir", "check_output_file"]
 
 SCHEMA = 1
 DEPTHS = ("quick", "default", "thorough")
@@ -55,9 +56,126 @@ def heavy_claims() -> list[str]:
 #: barrier closes
 COARSE = ("lemma-7", "lemma-8", "lemma-9", "theorem-5", "lemma-10-corrected")
 
+#: the most cells an atlas runs (20 x 20). The default claims declare 32 s a cell (:func:`cost_estimate`; the 10 x 10
+#: `make atlas` took 28 min on two workers, as the declared costs predict), so 400 cells are about 3.6 h of worker time,
+#: twice `make atlas`'s grid along each axis; beyond it a run is days (1000 x 1000: a year) while every task and every
+#: cell's record is held in memory by the scheduler and the document, and a map's cells shrink below its markers.
+#: A finer study runs several atlases over sub-ranges (--rho-v, --rho-d).
+MAX_CELLS = 400
+
+#: the decimals the grid's axes are rounded to (short exact rationals for the exact checks)
+ROUND = 4
+
+#: the decimals ``Ve = ve_fraction * rho_v`` is rounded to (:meth:`AtlasGrid.params`)
+_VE_ROUND = 6
+
 
 class AtlasError(ValueError):
     """A bad atlas option; the message names the option and the allowed range."""
+
+
+def cost_estimate(cells: int, claim_ids: Sequence[str]) -> float:
+    """The declared cost of an atlas, in worker-seconds: ``cells`` x the sum of the claims' :attr:`~verify.core.Claim.cost`
+    (rough seconds a claim at the default depth; quick runs are cheaper, thorough ones dearer)."""
+    return cells * sum(REGISTRY[c].cost for c in claim_ids)
+
+
+def format_duration(seconds: float) -> str:
+    """``seconds`` in the largest unit that keeps it readable: ``59 s``, ``12 min``, ``3.0 h``, ``41 days``."""
+    if seconds < 60:
+        return f"{seconds:.0f} s"
+    if seconds < 3600:
+        return f"{seconds / 60:.0f} min"
+    if seconds < 48 * 3600:
+        return f"{seconds / 3600:.1f} h"
+    return f"{seconds / 86400:.0f} days"
+
+
+def check_grid_size(n_v: int, n_d: int, claim_ids: Sequence[str] | None = None) -> None:
+    """Refuse a grid of more than :data:`MAX_CELLS` cells, with the run's declared cost (:func:`cost_estimate`) for
+    ``claim_ids`` (default: :func:`atlas_claims`'s).
+
+    Raises
+    ------
+    AtlasError
+        Naming ``--grid``, the limit and the estimate.
+    """
+    cells = n_v * n_d
+    if cells <= MAX_CELLS:
+        return
+    ids = list(claim_ids) if claim_ids else atlas_claims()
+    per_cell = cost_estimate(1, ids)
+    total = cost_estimate(cells, ids)
+    raise AtlasError(f"--grid: {n_v}x{n_d} is {cells} cells, over the limit of {MAX_CELLS} cells (20x20): the "
+                     f"{len(ids)} claim(s) declare {per_cell:g} s a cell at the default depth (Claim.cost), about "
+                     f"{format_duration(total)} of worker time for this grid ({format_duration(total / default_workers())} "
+                     f"on {default_workers()} local worker(s)); choose at most {MAX_CELLS} cells, or several atlases "
+                     "over narrower --rho-v/--rho-d ranges")
+
+
+def _writable_dir(path: Path) -> bool:
+    """Whether a new file can be made in the existing directory ``path`` (tried, not read off the permission bits:
+    root, read-only mounts)."""
+    try:
+        with tempfile.NamedTemporaryFile(dir=path, prefix=".probe-"):
+            return True
+    except OSError:
+        return False
+
+
+def _nearest_existing(path: Path) -> Path:
+    """``path`` or its nearest ancestor that exists (``.`` for a relative path none of whose parts exist)."""
+    for p in (path, *path.parents):
+        if os.path.lexists(p):
+            return p
+    return Path(".")
+
+
+def check_figure_dir(text: str | os.PathLike, option: str = "--figures") -> Path:
+    """The figure directory ``text``, checked before any work: an existing writable directory, or one that can be made
+    (its nearest existing ancestor is a writable directory). Nothing is created.
+
+    Raises
+    ------
+    AtlasError
+        Naming ``option`` and why (empty, a file, under a file, not writable).
+    """
+    if not str(text).strip():
+        raise AtlasError(f"{option}: expected a directory, got an empty path")
+    path = Path(text)
+    base = _nearest_existing(path)
+    if not base.is_dir():
+        what = "is a file" if base == path else f"is under {base}, which is not a directory"
+        raise AtlasError(f"{option}: {path} {what}; the maps need a directory")
+    if not _writable_dir(base):
+        where = "" if base == path else f" (it would be made in {base})"
+        raise AtlasError(f"{option}: cannot write into the directory {path}{where}: permission denied or read-only")
+    return path
+
+
+def check_output_file(text: str | os.PathLike, option: str = "--json") -> Path:
+    """The output file ``text``, checked before any work: a file path (not empty, not ending in ``/``, not a
+    directory) whose directory exists or can be made and takes a new file. Nothing is created.
+
+    Raises
+    ------
+    AtlasError
+        Naming ``option`` and why.
+    """
+    raw = os.fspath(text)
+    if not raw.strip():
+        raise AtlasError(f"{option}: expected a file path (for example reports/atlas.json), got an empty path")
+    if raw.endswith(("/", os.sep)):   # Path() would drop the slash and write a file where a directory was meant
+        raise AtlasError(f"{option}: {raw!r} ends with '/': give the file's path, for example {raw}atlas.json")
+    path = Path(raw)
+    if path.is_dir():
+        raise AtlasError(f"{option}: {path} is a directory; give the file's path, for example {path / 'atlas.json'}")
+    base = _nearest_existing(path.parent)
+    if not base.is_dir():
+        raise AtlasError(f"{option}: {path} is under {base}, which is not a directory")
+    if not _writable_dir(base):
+        raise AtlasError(f"{option}: cannot write {path}: its directory {base} is not writable")
+    return path
 
 
 @dataclass(frozen=True)
@@ -90,23 +208,74 @@ class AtlasGrid:
                 raise AtlasError(f"--{name.replace('_', '-')}: the values must increase strictly")
         if not (isinstance(self.ve_fraction, (int, float)) and 0 < self.ve_fraction < 1):
             raise AtlasError(f"--ve-fraction: must satisfy 0 < Ve/Ve_max < 1, got {self.ve_fraction!r}")
+        check_grid_size(*self.shape)
+        self.cell_params()   # every cell's game now, so that a bad one is a usage error before any work
+
+    def _invalid(self, rho_v: float, rho_d: float, exc: ParameterError) -> AtlasError:
+        """The usage error of a cell whose game is invalid: the options that make it and their allowed range."""
+        where = f"the cell rho_v = {rho_v:g}, rho_d = {rho_d:g} is not a valid game ({exc})"
+        if str(exc).startswith("Ve:"):
+            # Ve = round(F rho_v, 6) must lie in (0, rho_v): F rho_v in [1e-6, rho_v - 1e-6] is enough, tightest at the
+            # smallest rho_v; shown rounded inwards so that the stated bounds themselves pass
+            v, step = min(self.rho_v), 10.0 ** -_VE_ROUND
+            lo = math.ceil(round(step / v * 1e8, 6)) / 1e8
+            hi = math.floor(round((1 - step / v) * 1e8, 6)) / 1e8
+            return AtlasError(f"--ve-fraction: F = {self.ve_fraction!r} with --rho-v down to {v:g}: {where}. Ve = F "
+                              f"rho_v is rounded to {_VE_ROUND} decimals and must satisfy 0 < Ve < Ve_max = rho_v at "
+                              f"every cell: need {lo:.8g} <= F <= {hi:.8g}")
+        return AtlasError(f"--rho-v/--rho-d/--ve-fraction: {where}")
+
+    def cell_params(self) -> list[GameParameters]:
+        """Every cell's game, in :meth:`cells` order.
+
+        Raises
+        ------
+        AtlasError
+            For the first cell whose game is invalid, naming the options and the allowed range.
+        """
+        out = []
+        for _i, _j, v, d in self.cells():
+            try:
+                out.append(self.params(v, d))
+            except ParameterError as exc:
+                raise self._invalid(v, d, exc) from None
+        return out
 
     @classmethod
     def regular(cls, n_v: int = 10, n_d: int = 10, rho_v: tuple[float, float] = (0.1, 0.9),
                 rho_d: tuple[float, float] = (0.1, 1.0), ve_fraction: float = 0.5) -> "AtlasGrid":
-        """``n_v`` x ``n_d`` evenly spaced values over the closed ranges, rounded to 4 decimals (exact rationals
-        with small denominators for the exact checks)."""
-        for opt, n in (("--grid", n_v), ("--grid", n_d)):
-            if not (isinstance(n, int) and 1 <= n <= 1000):
-                raise AtlasError(f"{opt}: each side must be an integer in [1, 1000], got {n!r}")
-        for opt, (lo, hi), ok in (("--rho-v", rho_v, lambda v: 0 < v < 1), ("--rho-d", rho_d, lambda v: 0 < v <= 1)):
-            if not (ok(lo) and ok(hi) and lo <= hi):
-                allowed = "0 < LO <= HI < 1" if opt == "--rho-v" else "0 < LO <= HI <= 1"
-                raise AtlasError(f"{opt}: the range must satisfy {allowed}, got [{lo!r}, {hi!r}]")
+        """``n_v`` x ``n_d`` evenly spaced values over the closed ranges, rounded to :data:`ROUND` (4) decimals (exact
+        rationals with small denominators for the exact checks); at most :data:`MAX_CELLS` cells.
 
-        def axis(lo: float, hi: float, n: int) -> tuple[float, ...]:
-            return (round(lo, 4),) if n == 1 else tuple(round(lo + (hi - lo) * k / (n - 1), 4) for k in range(n))
-        return cls(axis(*rho_v, n_v), axis(*rho_d, n_d), ve_fraction)
+        Raises
+        ------
+        AtlasError
+            A side that is not a positive integer, too many cells (with the run's declared cost), a range outside its
+            bounds or one whose values collapse under the rounding (naming the rounding and what they became), or a
+            cell whose game is invalid.
+        """
+        for n in (n_v, n_d):
+            if not (isinstance(n, int) and not isinstance(n, bool) and n >= 1):
+                raise AtlasError(f"--grid: each side must be a positive integer, got {n!r}")
+        check_grid_size(n_v, n_d)   # before the axes are built: a million cells is refused, not computed
+        axes = []
+        for opt, (lo, hi), n, ok in (("--rho-v", rho_v, n_v, lambda v: 0 < v < 1),
+                                     ("--rho-d", rho_d, n_d, lambda v: 0 < v <= 1)):
+            allowed = "0 < LO <= HI < 1" if opt == "--rho-v" else "0 < LO <= HI <= 1"
+            if not (ok(lo) and ok(hi) and lo <= hi):
+                raise AtlasError(f"{opt}: the range must satisfy {allowed}, got [{lo!r}, {hi!r}]")
+            values = ((round(lo, ROUND),) if n == 1 else
+                      tuple(round(lo + (hi - lo) * k / (n - 1), ROUND) for k in range(n)))
+            shown = ", ".join(repr(v) for v in dict.fromkeys(values))
+            if not all(ok(v) for v in values):
+                raise AtlasError(f"{opt}: the values are rounded to {ROUND} decimals and [{lo!r}, {hi!r}] rounds to "
+                                 f"[{shown}], outside {allowed}; move the range off the bound")
+            if len(set(values)) < n:
+                raise AtlasError(f"{opt}: the values are rounded to {ROUND} decimals and the {n} values over "
+                                 f"[{lo!r}, {hi!r}] collapse to {len(set(values))} distinct ({shown}); widen the range "
+                                 f"(at least {10 ** -ROUND:g} x {n - 1} wide) or take fewer cells along it")
+            axes.append(values)
+        return cls(axes[0], axes[1], ve_fraction)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -115,7 +284,7 @@ class AtlasGrid:
 
     def params(self, rho_v: float, rho_d: float) -> GameParameters:
         """The game of one cell (``l = Vp_max = 1``, the paper's ``q1``)."""
-        return GameParameters(l=1.0, b=rho_d, Vp_max=1.0, Ve_max=rho_v, Ve=round(self.ve_fraction * rho_v, 6),
+        return GameParameters(l=1.0, b=rho_d, Vp_max=1.0, Ve_max=rho_v, Ve=round(self.ve_fraction * rho_v, _VE_ROUND),
                               q1=DEFAULTS.q1)
 
     def cells(self) -> list[tuple[int, int, float, float]]:
@@ -262,8 +431,7 @@ def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str
                                             Path(tempfile.mkdtemp(prefix="atlas-")))
     cells = []
     tasks, where = [], {}
-    for i, j, v, d in grid.cells():
-        p = grid.params(v, d)
+    for (i, j, v, d), p in zip(grid.cells(), grid.cell_params()):
         cell = {"i": i, "j": j, "rho_v": v, "rho_d": d, "params": p.to_dict(), "barrier_closes": p.barrier_closes,
                 "results": {}}
         cells.append(cell)
