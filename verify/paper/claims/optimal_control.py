@@ -30,7 +30,8 @@ from verify.paper.claims._common import variant_parameters
 from verify.paper.claims._spec import CORRECTED, SEC4, claim
 
 __all__ = ["variant_parameters", "partition_label", "lower_bound", "classify_bound", "classify_first_action",
-           "classify_rows", "stratum_table", "decide_corrected", "partition_solves", "BOUND_RTOL", "BOUND_MEANING"]
+           "classify_rows", "stratum_table", "decide_corrected", "corrected_samples", "partition_solves", "BOUND_RTOL",
+           "BOUND_MEANING"]
 
 
 def partition_label(u1: float, u2: float) -> str:
@@ -340,8 +341,8 @@ claim("partition-ocp", "Partition against minimum-time optimal control", "Sec. 4
                                                 "largest excesses in Arb (V exact on the US, Krawczyk-enclosed in "
                                                 "Region III)"),
       requires_capture=True,
-      general=True, cost=45, expect="first-action=verified capture-time=refuted general-confirms-structure=verified "
-                  "reply-bound-witness=refuted")
+      general=True, cost=45, sampled=("first-action", "capture-time", "general-confirms-structure"),
+      expect="first-action=verified capture-time=refuted general-confirms-structure=verified reply-bound-witness=refuted")
 
 
 @check("partition-ocp")
@@ -395,7 +396,7 @@ def partition_ocp(ctx: Context) -> Outcome:
                                                                  if bad else "")
                + (f"; neither confirming nor refuting: {neutral} (a tie of the OCP's two rotation senses to "
                   f"{TURN_TIE_TOL:g} (1 + T), or the other turn of a pursuer that knows a committed line that forces less "
-                  "than V)" if neutral else ""))
+                  "than V)" if neutral else ""), samples=decided)
     # capture time: a lower bound counts one way
     above = [r for r in rows if r["bound"] == "above"]
     within = [r for r in rows if r["bound"] == "within"]
@@ -411,13 +412,13 @@ def partition_ocp(ctx: Context) -> Outcome:
         out.method("capture-time", Status.REFUTED,
                    f"the synthesis' V is not the value where the evader's committed line forces later capture: {summary}; "
                    f"worst at ({w['x']:.4g}, {w['y']:.4g}) in {w['stratum']}: L = {w['lower_bound_L']:.6g} > V = "
-                   f"{w['synthesis_V']:.6g}")
+                   f"{w['synthesis_V']:.6g}", samples=n)
     elif scan_short or below or any(r["bound"] == "undecided" for r in rows):
         out.method("capture-time", Status.FAILED,
                    f"undecided: no bound above V, but V is not attained at every state: {summary}"
-                   + (" (the scan found a worse line than IPOPT)" if scan_short else ""))
+                   + (" (the scan found a worse line than IPOPT)" if scan_short else ""), samples=n)
     else:
-        out.method("capture-time", Status.VERIFIED, f"the evader's best line forces V at every state: {summary}")
+        out.method("capture-time", Status.VERIFIED, f"the evader's best line forces V at every state: {summary}", samples=n)
     _partition_reply_bound(out, rows, data["parameter_sets"], ctx)
     out.figures.append(_trajectories_figure(ctx))
     gen_ok = [r for r in rows if r["general_converged"]]
@@ -436,7 +437,7 @@ def partition_ocp(ctx: Context) -> Outcome:
                   f"(t1 < T/{GENERAL_N}): there the grid blends it into the first interval, read as straight, whose turning "
                   f"sense u1 - u2 is the OCP's)" if short else "")
                + (f"; not at {len(unconf)} (listed under general_not_confirming), of which {len(better)} with a shorter "
-                  "time than the structured reply" if unconf else ""))
+                  "time than the structured reply" if unconf else ""), samples=n)
     return out
 
 
@@ -495,9 +496,7 @@ def decide_corrected(rows: list[dict], confirm: list[dict]) -> list[tuple[str, S
     """
     _, short = _outer_check(confirm)
     out = []
-    agree = [r for r in rows if r["stratum"] in AGREEMENT_STRATA]
-    side = [r for r in rows if r["stratum"] in NEITHER_STRATA]
-    later = [r for r in rows if r["stratum"] in LATER_STRATA]
+    agree, side, later = _corrected_parts(rows)
     table = stratum_table(rows)
     untied_off = [r for r in agree if not r.get("turn_tie") and r["bound"] != "within"]
     tied = [r for r in agree if r.get("turn_tie")]
@@ -536,6 +535,20 @@ def decide_corrected(rows: list[dict], confirm: list[dict]) -> list[tuple[str, S
     return out
 
 
+def _corrected_parts(rows: list[dict]) -> tuple[list[dict], list[dict], list[dict]]:
+    """The rows of :data:`AGREEMENT_STRATA`, :data:`NEITHER_STRATA` and :data:`LATER_STRATA`, in that order."""
+    return tuple([r for r in rows if r["stratum"] in strata] for strata in (AGREEMENT_STRATA, NEITHER_STRATA, LATER_STRATA))
+
+
+def corrected_samples(rows: list[dict]) -> dict[str, int]:
+    """How many of the classified ``rows`` each verdict of :func:`decide_corrected` is over: ``agreement`` the states of
+    :data:`AGREEMENT_STRATA` and :data:`NEITHER_STRATA` (no bound above V in either), ``later-capture`` those of
+    :data:`LATER_STRATA`, ``first-action`` the states whose first-action class decides (not :data:`NEUTRAL_ACTIONS`)."""
+    agree, side, later = _corrected_parts(rows)
+    return {"agreement": len(agree) + len(side), "later-capture": len(later),
+            "first-action": sum(r["action_class"] not in NEUTRAL_ACTIONS for r in rows)}
+
+
 claim("partition-ocp-corrected", "Partition against minimum-time optimal control, region by region",
       "Sec. 4.2-4.3 (corrected)",
       "Changed against the paper: agreement holds in Regions I and II and around the TS and BS, not in every region, and "
@@ -555,8 +568,8 @@ claim("partition-ocp-corrected", "Partition against minimum-time optimal control
                        "of V at every untied state of Regions I, II, TS and BS; above V at every state of Region III and "
                        "beside the US (by 0.031 to 0.097); first actions agree or tie"),
       cost=10,
-      general=True, expect="agreement=verified later-capture=verified first-action=verified "
-                            "later-capture-certificate=certified")
+      general=True, sampled=("agreement", "later-capture", "first-action", "later-capture-certificate"),
+      expect="agreement=verified later-capture=verified first-action=verified later-capture-certificate=certified")
 
 
 @check("partition-ocp-corrected")
@@ -569,9 +582,9 @@ def partition_ocp_corrected(ctx: Context) -> Outcome:
     rows = classify_rows(data["rows"])
     outer, _ = _outer_check(data["confirm"])
     decided = {name: (status, detail) for name, status, detail in decide_corrected(rows, data["confirm"])}
-    out.method("agreement", *decided["agreement"])
-    out.method("later-capture", *decided["later-capture"])
-    out.method("first-action", *decided["first-action"])
+    counts = corrected_samples(rows)
+    for name in ("agreement", "later-capture", "first-action"):
+        out.method(name, *decided[name], samples=counts[name])
     _later_capture_certificate(out, rows, data["parameter_sets"], ctx)
     out.evidence.update({
         "states": len(rows), "parameter_sets": data["parameter_sets"], "by_stratum": stratum_table(rows),
@@ -630,7 +643,8 @@ def _later_capture_certificate(out: Outcome, rows: list[dict], parameter_sets: l
                         + (f", not at {len(ne)} (" + "; ".join(f"{e['label']}: {e['reason']}" for e in ne[:4])
                            + (" ..." if len(ne) > 4 else "") + ")" if ne else ""))
     out.method("later-capture-certificate", *record_lower_bound_method(
-        out, w, "later_capture_certificate", {"seconds_in_all": round(time.perf_counter() - t0, 4), "enclosures": enclosures}))
+        out, w, "later_capture_certificate", {"seconds_in_all": round(time.perf_counter() - t0, 4), "enclosures": enclosures}),
+        samples=len(cands))   # each sampled state certified on its own: a finite sample, not a box
 
 
 def _trajectories_figure(ctx: Context) -> str:

@@ -35,8 +35,8 @@ claim("universal-surface", "The universal surface", "Sec. 4.2, Table 1",
                                                 "in Arb by reply-bound-witness: every pursuer control captures after "
                                                 "the exact printed value)"),
       requires_capture=True,
-      general=True, expect="radial-flight-consistency=verified evader-optimality-ocp=refuted "
-                      "reply-bound-witness=refuted")
+      general=True, sampled=("radial-flight-consistency", "evader-optimality-ocp"),
+      expect="radial-flight-consistency=verified evader-optimality-ocp=refuted reply-bound-witness=refuted")
 
 
 @check("universal-surface")
@@ -67,14 +67,14 @@ def universal_surface(ctx: Context) -> Outcome:
     out.evidence.update({"states": rows, "domain": f"the y-axis at |y| in {list(np.round(ys, 4))}"})
     out.method("radial-flight-consistency", Status.VERIFIED if consistent else Status.REFUTED,
                "against an evader running directly away the pursuer's best reply is straight pursuit with T = (|y| - l)/(Vp - Ve)"
-               if consistent else "the radial-flight time differs from the US formula")
+               if consistent else "the radial-flight time differs from the US formula", samples=len(rows))
     bad = [row for row in rows if row["bound"] == "above"]   # a lower bound counts one way: only above the US value
     if bad:
         w = max(bad, key=lambda r: r["gain"])
         out.method("evader-optimality-ocp", Status.REFUTED,
                    f"at {len(bad)} of {len(rows)} US states a straight line off the axis forces a later capture: at (0, {w['y']:.4g}) "
                    f"running {w['evader_best_alpha_deg']:.3g} deg off the heading gives {w['ocp_value']:.6g} > {w['US_value']:.6g} "
-                   "against the pursuer's best reply (a lower bound on the value)")
+                   "against the pursuer's best reply (a lower bound on the value)", samples=len(rows))
         out.erratum(
             kind="false", location="Sec. 4.2, Table 1 (US), Lemma 5",
             printed="on the US the pursuer goes straight and the evader runs directly away (V = (y - l)/(Vp - Ve))",
@@ -90,7 +90,7 @@ def universal_surface(ctx: Context) -> Outcome:
         # no line beats radial flight: consistent with the printed play, not a proof of it (lower bounds only)
         out.method("evader-optimality-ocp", Status.FAILED,
                    "undecided: no straight line beats radial flight on the sampled US states (a lower bound at or below "
-                   "the printed value neither confirms nor refutes it)")
+                   "the printed value neither confirms nor refutes it)", samples=len(rows))
     _us_reply_bound(out, p, rows, res, ctx)
     return out
 
@@ -137,8 +137,10 @@ claim("universal-surface-corrected", "The y-axis beyond y_c: straight pursuit ag
                        "22.8 to 14.7 deg, beyond 3 error bars; value-bounds' bracket is consistent at the 4 states inside "
                        "the HJI box"),
       cost=10,
-      general=True, expect="radial-reply=verified line-beats-radial=verified oblique-heading=verified "
-                                "bracket=verified line-beats-radial-certificate=certified")
+      general=True, sampled=("radial-reply", "line-beats-radial", "oblique-heading", "bracket",
+                             "line-beats-radial-certificate"),
+      expect="radial-reply=verified line-beats-radial=verified oblique-heading=verified "
+             "bracket=verified line-beats-radial-certificate=certified")
 
 
 @check("universal-surface-corrected")
@@ -181,7 +183,8 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
     out.method("radial-reply", Status.VERIFIED if radial_ok else Status.FAILED,
                f"at {sum(r['radial_reply_ok'] for r in rows)} of {len(rows)} states on the y-axis "
                f"at |y| / y_c in {sorted({round(abs(r['y_over_y_c']), 3) for r in rows})}: against radial flight the pursuer's "
-               f"best reply is straight pursuit (backwards for y < 0) with T = (|y| - l)/(Vp - Ve) to {BOUND_RTOL:g} (1 + T)")
+               f"best reply is straight pursuit (backwards for y < 0) with T = (|y| - l)/(Vp - Ve) to {BOUND_RTOL:g} (1 + T)",
+               samples=len(rows))
     above = [r for r in rows if r["bound"] == "above"]
     lo = min(rows, key=lambda r: r["excess"])
     heads = ", ".join(f"{abs(r['line_heading_deg']):.1f}" for r in rows if r["y"] > 0)
@@ -193,7 +196,7 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
                f"{min(r['excess'] for r in rows):.3g} (at |y| = {abs(lo['y']):.4g}) to {max(r['excess'] for r in rows):.3g}; "
                f"the line's heading off the axis is {heads} deg at y / y_c = "
                f"{at}; the pursuer's best reply to it "
-               f"first {sorted({r['reply_to_line'] for r in rows})} (it knows the line's side)")
+               f"first {sorted({r['reply_to_line'] for r in rows})} (it knows the line's side)", samples=len(rows))
     _line_beats_radial_certificate(out, p, rows, res, ctx)
     if not above:
         return out
@@ -210,13 +213,13 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
     out.evidence["hji_heading"] = st
     dec = [r for r in st["rows"] if np.isfinite(r["hji_heading_deg"]) and np.isfinite(r["hji_heading_error_deg"])]
     if not dec:
-        out.method("oblique-heading", Status.FAILED, "no axis state where the HJI grids resolve the heading")
+        out.method("oblique-heading", Status.FAILED, "no axis state where the HJI grids resolve the heading", samples=0)
     else:
         out.method("oblique-heading", Status.VERIFIED if st["oblique"] else Status.FAILED,
                    "the HJI evader's heading at x = 0+ (finest grid, extrapolated from x = d, 2d, 3d, d = "
                    f"{st['offset']:.3g}) is " + ", ".join(f"{r['hji_heading_deg']:.1f} +- {r['hji_heading_error_deg']:.1f} deg "
                                                          f"at y = {r['y']:.4g}" for r in dec)
-                   + f": oblique beyond three error bars at every one: {st['oblique']}")
+                   + f": oblique beyond three error bars at every one: {st['oblique']}", samples=len(dec))
     lx, ly = hji_states(p, speed, lattice_step(ctx.depth))   # value-bounds' lattice: its family orders
     fam = Synthesis.from_params(p, speed=speed).value(lx, ly).family
     _, _, orders = hji.group_extrapolation(hji.extrapolate(fields, lx, ly), fam)
@@ -246,7 +249,7 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
                f"guarantee against the evaders searched] = {vals}, and the HJI value lies in that bracket within its error "
                f"bar: {hj or 'no HJI value (a grid did not reach these states within its horizon)'}"
                + (f"; undecided (no upper bound, no HJI value, or inconsistent) at {[(b['x'], b['y']) for b in bad]}"
-                  if bad else ""))
+                  if bad else ""), samples=len(brows))
     return out
 
 
@@ -267,7 +270,8 @@ def _line_beats_radial_certificate(out: Outcome, p: GameParameters, rows: list[d
                            skip_reason=("no sampled axis state where line-beats-radial finds a committed line beating "
                                         "radial flight: nothing to certify"))
     out.method("line-beats-radial-certificate", *record_lower_bound_method(
-        out, w, "line_beats_radial_certificate", {"seconds_in_all": round(time.perf_counter() - t0, 4), "of_states": len(rows)}))
+        out, w, "line_beats_radial_certificate", {"seconds_in_all": round(time.perf_counter() - t0, 4), "of_states": len(rows)}),
+        samples=len(cands))   # each state certified on its own: a finite sample, not a box
 
 
 claim("dispersal-surface", "The dispersal surface", "Sec. 4.2",
@@ -276,7 +280,7 @@ claim("dispersal-surface", "The dispersal surface", "Sec. 4.2",
       expected_reason=("turning to the front and to the back tie against the evader's best line (CasADi); the HJI value "
                        "has a ridge with a corner there and its pursuer takes the two tied rotations on the two sides"),
       requires_capture=True,
-      general=True, cost=30, expect="mirror-tie=verified hji-corner=verified|quick=skipped")
+      general=True, cost=30, sampled=("mirror-tie", "hji-corner"), expect="mirror-tie=verified hji-corner=verified|quick=skipped")
 
 
 @check("dispersal-surface")
@@ -305,7 +309,8 @@ def dispersal_surface(ctx: Context) -> Outcome:
     out.evidence.update({"states": rows})
     out.method("mirror-tie", Status.VERIFIED if ties == len(rows) else Status.REFUTED,
                f"{ties} of {len(rows)} DS states: turning to face the evader (then forwards) and turning to put it behind "
-               "(then backwards) give the same minimum time against the evader's best line: the optimal play is not unique")
+               "(then backwards) give the same minimum time against the evader's best line: the optimal play is not unique",
+               samples=len(rows))
     gap = max(rows, key=lambda r: abs(r["synthesis_value"] - r["ocp_value"]))
     out.evidence["synthesis_value_gap"] = (
         f"synthesis - OCP bound up to {gap['synthesis_value'] - gap['ocp_value']:+.3g} (at x = {gap['x']:g}): the evader's "
@@ -357,7 +362,7 @@ def _ds_against_hji(out: Outcome, p: GameParameters, rows: list, ctx: Context) -
     out.method("hji-corner", Status.VERIFIED if ok else Status.FAILED,
                f"the HJI value has a ridge with a corner on the DS at {len(inside)} of {len(ds_rows)} states (the others "
                f"lie beyond the HJI box or its horizon), the HJI pursuer rotates one way just above the axis and the other "
-               f"way just below (the two tied actions), and the line bound lies below the HJI value: {vals}")
+               f"way just below (the two tied actions), and the line bound lies below the HJI value: {vals}", samples=len(inside))
 
 
 # ----- key figures for the claim atlas (verify.paper.atlas) ---------------------------------------------------------------

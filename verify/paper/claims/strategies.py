@@ -73,7 +73,7 @@ claim("adjoint", "Adjoint equations", "Sec. 4.4",
       "line in the realistic space, under both pursuer controls.",
       SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "ocp-multipliers"),
       expected=Status.CERTIFIED, certifying=("sympy-derivation",),
-      cost=10, expect="sympy-derivation=certified ocp-multipliers=verified")
+      cost=10, sampled=("ocp-multipliers",), expect="sympy-derivation=certified ocp-multipliers=verified")
 
 
 @check("adjoint")
@@ -154,7 +154,7 @@ def costate_outcome(out: Outcome, ctx: Context) -> None:
                f"CasADi/IPOPT multipliers at t = 0 against grad V at {len(errs)} states of Regions I and II: worst relative "
                f"error {max(errs) if errs else float('nan'):.2e} (tolerance {tol:g}, the grid resolution of the switch)"
                + (f"; {len(excluded)} sampled state(s) excluded (line bound off the synthesis, or a tie of the two turns)"
-                  if excluded else ""))
+                  if excluded else ""), samples=len(errs))
 
 
 def usable_part_geometric(out: Outcome, ctx: Context) -> None:
@@ -180,6 +180,8 @@ def usable_part_geometric(out: Outcome, ctx: Context) -> None:
         c = Q.classify(xs, ys)
         return (c.straight != want) & ~c.near_boundary & (c.region != Region.DS)
     bad = disagree(P)
+    c0 = P.classify(xs, ys)
+    judged = int((~c0.near_boundary & (c0.region != Region.DS)).sum())   # the states disagree() can count
     s_ = np.concatenate([a for _, a in rings])
     power = {label: smallest_detected(lambda e, k=Perturbation.DISPLACEMENTS[label]: bool(
                  (disagree(P.perturbed(**{k[0]: k[1] * e})) & ~bad).any()))
@@ -203,7 +205,7 @@ def usable_part_geometric(out: Outcome, ctx: Context) -> None:
                f"at r = l(1 + 1e-7) and l(1 + 1e-10) the partition goes straight exactly where |cos s| > rho_v, at "
                f"{len(s_)} angles" + (f"; {int(bad.sum())} disagree" if bad.any() else "")
                + "; power: the UP's end (cos S) or the BS displaced by "
-               + (f"{worst:.1e}" if worst is not None else "-") + " (relative) or more is detected")
+               + (f"{worst:.1e}" if worst is not None else "-") + " (relative) or more is detected", samples=judged)
 
 
 claim("usable-part", "The usable part", "Sec. 4.2",
@@ -212,8 +214,9 @@ claim("usable-part", "The usable part", "Sec. 4.2",
       certifying=("sympy-derivation", "S-printed-vs-derived"), expected=Status.CERTIFIED,
       expected_reason=("proved by SymPy: max_v min_u n.f < 0 on the terminal circle iff |cos s| > rho_v, and S = acos(rho_v) "
                        "equals the printed angle; the geometric partition on dense angles is a numerical cross-check"),
-      general=True, expect="sympy-derivation=certified S-printed-vs-derived=certified BS-tangent-at-BUP=certified "
-                "geometric-partition=verified")
+      general=True, sampled=("geometric-partition",),
+      expect="sympy-derivation=certified S-printed-vs-derived=certified BS-tangent-at-BUP=certified "
+             "geometric-partition=verified")
 
 
 @check("usable-part")

@@ -198,7 +198,8 @@ claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
       SEC4, depends=("isaacs-hamiltonian", "eq-9", "lemma-7", "lemma-5"), requires_capture=True,
       methods=("symmetry", "synthesis", "characteristics-vs-partition"), expected=Status.VERIFIED,
       expected_reason="numerical characteristics and the synthesis of V against the partition",
-      general=True, expect="symmetry=certified synthesis=verified characteristics-vs-partition=verified")
+      general=True, sampled=("synthesis", "characteristics-vs-partition"),
+      expect="symmetry=certified synthesis=verified characteristics-vs-partition=verified")
 
 
 @check("table-1")
@@ -260,7 +261,7 @@ def table_1(ctx: Context) -> Outcome:
                f"and on the US, (Vp, -Vp) in Regions II and III; {n_bad} disagree; power: each of {len(power)} "
                "displacements of the partition's TS, BS and y_c (evidence['power']) is detected from a relative size of "
                + (f"{worst:.1e}" if worst is not None else "-") + " on"
-               + (f"; not detected up to 0.1: {', '.join(blind)}" if blind else ""))
+               + (f"; not detected up to 0.1: {', '.join(blind)}" if blind else ""), samples=n_all)
     return out
 
 
@@ -397,7 +398,8 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
                f"{counts['unresolved']} unresolved; power: V scaled or shifted on Region I, II or III by "
                + (f"{worst:.1e}" if worst is not None else "-") + " (relative) or more is detected"
                + ("" if all(e is not None for e in power.values()) else
-                  f", not up to 0.1: {', '.join(k for k, e in power.items() if e is None)}"))
+                  f", not up to 0.1: {', '.join(k for k, e in power.items() if e is None)}"),
+               samples=int(same.sum()) + int(np.size(a[0].V)))   # the main equation's states and the jump points
     out.figures.append(ctx.save_figure(regions_figure(ctx.params), "fig2a_regions",
                                             caption="Fig. 2(a) reproduced: Regions I, II and III of quadrant I (and the fan of paths at (0, y_c)) from the synthesis, with the singular surfaces."))
     out.figures.append(ctx.save_figure(value_function_figure(ctx.params), "value_function",
