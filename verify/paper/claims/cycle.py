@@ -114,6 +114,7 @@ claim("lemma-2", "A cycle without capture", "Lemma 2, Fig. 6",
       methods=("return-map-root", "long-run", "pi-vmax-captures", "fig6-q1"), expected=Status.VERIFIED,
       expected_reason=("an explicit two-arc cycle (scipy root on the exact return map) simulated for 1000 periods without "
                        "capture; the cycle is unstable (a Floquet multiplier above one), reported with its drift"),
+      # nothing sampled: each method rests on one witness (the cycle, its long run, the capturing game, Fig. 6's start)
       general=True, cost=25, expect="return-map-root=verified long-run=verified pi-vmax-captures=verified fig6-q1=verified")
 
 
@@ -420,7 +421,8 @@ claim("theorem-2", "Instantaneous speed alone does not help", "Theorem 2",
       expected_reason=("the region-by-region comparison on a dense grid, Lemma 2 witnesses from R_S' - R_S, and the "
                        "witness re-played: Pi_P(Ve(t)) uncaptured over 200 periods while Pi_P(Ve_max) captures; the "
                        "theorem's quantifier over every strategy using Ve(t) alone is not computed"),
-      general=True, cost=10, expect="dense-grid-controls=verified witness-sampling=verified conclusion=verified")
+      general=True, cost=10, sampled=("dense-grid-controls", "witness-sampling"),   # conclusion: the witness re-played
+      expect="dense-grid-controls=verified witness-sampling=verified conclusion=verified")
 
 
 @check("theorem-2")
@@ -439,7 +441,8 @@ def theorem_2(ctx: Context) -> Outcome:
                f"disc, on the DS or within rounding of a boundary left out): Pi_P(Ve_max) and Pi_P(Ve(t)) at Ve(t) = Ve agree on "
                f"all {n_rs} states of R_S and all {n_rr} of R_R', differ on all {n_band} of R_S' - R_S; "
                f"{grid['n_counterexamples']} counterexamples; R_S - R_S' has {n_l1} states (Lemma 1); at "
-               f"Ve(t) = Ve_max the two coincide everywhere: {grid['pi_ve_t_at_Ve_max_equals_pi_vmax']}")
+               f"Ve(t) = Ve_max the two coincide everywhere: {grid['pi_ve_t_at_Ve_max_equals_pi_vmax']}",
+               samples=grid["compared"])
     # (b) witnesses from sampled states of R_S' - R_S
     rng = np.random.default_rng(ctx.seed + 25)
     samples = _band_samples(p, rng, ctx.samples(12, 3), ctx.samples(8, 3))
@@ -484,7 +487,8 @@ def theorem_2(ctx: Context) -> Outcome:
                + (f", all within {map_['max_distance_to_BS_over_l']:.3g} l of the BS of P(Ve_max): the witnesses start in a "
                   "small part of R_S' - R_S next to it, elsewhere the rotating orbit never comes back to the characteristic "
                   "through the start" if map_["admit"] else
-                  " (the crossing region, if any, is narrower than this grid)"))
+                  " (the crossing region, if any, is narrower than this grid)"),
+               samples=len(rows) + (witness is not None) + len(mirrored))   # the starts tried: sampled, searched, mirrored
     _conclusion(out, ctx, ok_a, witness, pw, origin if found == 0 else "")
     return out
 

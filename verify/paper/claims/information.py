@@ -69,7 +69,8 @@ def characteristics_vs_eq9(out: Outcome, ctx: Context) -> None:
     ok = not misses and worst <= tol
     out.method("characteristics", Status.VERIFIED if ok else Status.REFUTED,
                f"first switch (u2) of {len(ss)} numerically integrated characteristics from s in (s_c, S) against Eq. (9): "
-               f"worst relative error {worst:.1e} (tolerance 1e-8)" + (f"; {len(misses)} did not switch first" if misses else ""))
+               f"worst relative error {worst:.1e} (tolerance 1e-8)" + (f"; {len(misses)} did not switch first" if misses else ""),
+               samples=len(ss))
 
 
 claim("eq-9", "The transition surface", "Eqs. (9)-(10), Lemma 6",
@@ -78,7 +79,8 @@ claim("eq-9", "The transition surface", "Eqs. (9)-(10), Lemma 6",
       certifying=("sympy-derivation", "end-points"), expected=Status.CERTIFIED,
       expected_reason=("proved by SymPy: Eqs. (9)-(10) are the retro-time path (A.1) at Lemma 6's switching time and join "
                        "the US and the barrier; numerically integrated characteristics are a cross-check"),
-      general=True, expect="sympy-derivation=certified end-points=certified characteristics=verified")
+      general=True, sampled=("characteristics",),
+      expect="sympy-derivation=certified end-points=certified characteristics=verified")
 
 
 @check("eq-9")

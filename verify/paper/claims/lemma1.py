@@ -100,8 +100,9 @@ claim("lemma-1", "Straight-line region grows as the evader slows", "Lemma 1",
       expected_reason=("proved for every speed pair 0.15 Ve_max <= Ve' < Ve <= Ve_max: the certified polar description at "
                        "every speed and, on every ray, the boundary radius of R_S strictly decreasing in the speed (exact "
                        "SymPy identities, two Arb inequalities over (s, Ve)); dense sampling and CasADi are cross-checks"),
-      general=True, cost=11, expect="proof-steps=certified dense-sampling=verified ocp=verified inclusion-arb-certificate=certified "
-            "inclusion-parameter-box=certified")
+      general=True, cost=11, sampled=("dense-sampling", "ocp"),
+      expect="proof-steps=certified dense-sampling=verified ocp=verified inclusion-arb-certificate=certified "
+             "inclusion-parameter-box=certified")
 
 
 @check("lemma-1")
@@ -173,7 +174,8 @@ def lemma_1(ctx: Context) -> Outcome:
                                           "and of R_S(V') (outside)"}
     out.method("dense-sampling", Status.VERIFIED if not viol else Status.REFUTED,
                f"{checked} states of R_S(V) over {len(pairs) - skipped} speed pairs all lie in R_S(V')"
-               + (f"; {len(viol)} pairs violate it" if viol else "") + "; power: " + _inclusion_power_text(power))
+               + (f"; {len(viol)} pairs violate it" if viol else "") + "; power: " + _inclusion_power_text(power),
+               samples=checked)
     _lemma_1_ocp(out, ctx, pairs)
     return out
 
@@ -219,7 +221,8 @@ def _lemma_1_ocp(out: Outcome, ctx: Context, pairs) -> None:
     out.evidence["ocp"] = {"states": rows[:20], "count": len(rows), "not_straight": bad[:5]}
     out.method("ocp", Status.VERIFIED if not bad and rows else Status.REFUTED if bad else Status.FAILED,
                f"{len(rows) - len(bad)} of {len(rows)} states of R_S(V) (over {len(chosen)} speed pairs): the pursuer's "
-               "minimum-time reply to the evader's best straight line at the slower speed V' starts straight")
+               "minimum-time reply to the evader's best straight line at the slower speed V' starts straight",
+               samples=len(rows))
 
 
 def _remark_2_certificate(out: Outcome, ctx: Context) -> None:
@@ -251,7 +254,7 @@ claim("remark-2", "Three regions of the first quadrant", "Remark 2, Fig. 4",
       certifying=("from-lemma-1-certificate",), expected=Status.CERTIFIED,
       expected_reason=("exact consequence of lemma-1's certified inclusion for the pair (Ve, Ve_max) and Table 1's control "
                        "map (the same for both speeds); dense sampling of quadrant I is a cross-check"),
-      general=True, expect="dense-sampling=verified from-lemma-1-certificate=certified")
+      general=True, sampled=("dense-sampling",), expect="dense-sampling=verified from-lemma-1-certificate=certified")
 
 
 @check("remark-2")
@@ -292,7 +295,7 @@ def remark_2(ctx: Context) -> Outcome:
     out.method("dense-sampling", Status.VERIFIED if all(facts_ok.values()) else Status.REFUTED,
                f"{int(keep.sum())} states of quadrant I (0 < x, y < 5l, and {xp.size} within 1e-9 of the boundaries of R_S "
                "and R_S'): " + "; ".join(f"{k}: {v}" for k, v in facts_ok.items())
-               + "; power: " + _inclusion_power_text(power))
+               + "; power: " + _inclusion_power_text(power), samples=int(keep.sum()))
     _remark_2_certificate(out, ctx)
     from verify.paper.figures import two_partitions_figure  # lazy: the figures load matplotlib
     out.figures.append(ctx.save_figure(two_partitions_figure(p), "fig3_fig4_two_partitions",

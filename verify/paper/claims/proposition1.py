@@ -68,8 +68,9 @@ claim("proposition-1", "Pi_P(Ve) attains the value at constant speed", "Proposit
       expected_reason=("Regions I and II agree with the CasADi value; in Region III the evader can force a later capture "
                        "on a straight line than J(Pi_P(Ve), Gamma_P(Ve)), so that J is not the value there; "
                        "reply-bound-witness makes it rigorous (Arb potential bound against the Krawczyk-enclosed J)"),
-      general=True, cost=12, expect="closed-loop-vs-synthesis=verified closed-loop-vs-ocp=refuted "
-                  "closed-loop-vs-hji=failed|quick=verified reply-bound-witness=refuted")
+      general=True, cost=12, sampled=("closed-loop-vs-synthesis", "closed-loop-vs-ocp", "closed-loop-vs-hji"),
+      expect="closed-loop-vs-synthesis=verified closed-loop-vs-ocp=refuted closed-loop-vs-hji=failed|quick=verified "
+             "reply-bound-witness=refuted")
 
 
 @check("proposition-1")
@@ -117,10 +118,12 @@ def proposition_1(ctx: Context) -> Outcome:
             if confirmed:
                 below.append(row)
     gap_syn = float(np.nanmax(np.abs(play.capture_time - V_syn)))
+    n_syn = int(np.isfinite(play.capture_time - V_syn).sum())   # the states the largest gap is taken over
     out.evidence.update({"speed": v, "states": rows, "closed_loop_vs_synthesis_max_gap": gap_syn,
                          "evader_forces_more": below[:10]})
     out.method("closed-loop-vs-synthesis", Status.VERIFIED if gap_syn <= 1e-8 else Status.REFUTED,
-               f"the simulated J(Pi_P(Ve), Gamma_P(Ve)) equals the synthesised V at {len(rows)} states to {gap_syn:.2g}")
+               f"the simulated J(Pi_P(Ve), Gamma_P(Ve)) equals the synthesised V at {len(rows)} states to {gap_syn:.2g}",
+               samples=n_syn)
     by = {n: [r for r in rows if r["region"] == n] for n in ("I", "II", "III")}
     summary = "; ".join(f"Region {n}: " + _line_bound_counts(rs) for n, rs in by.items())
     short = [r for r in rows if r["line_bound"] == "below"]
@@ -151,7 +154,7 @@ def proposition_1(ctx: Context) -> Outcome:
         st = Status.VERIFIED if agree == len(rows) else Status.FAILED
         detail = (f"closed loop against the OCP value: {summary}"
                   + ("" if agree == len(rows) else "; undecided where the line does not reach J or is not confirmed"))
-    out.method("closed-loop-vs-ocp", st, detail)
+    out.method("closed-loop-vs-ocp", st, detail, samples=len(rows))
     _proposition_1_reply_bound(out, p, v, Sy, below, ctx)
     _closed_loop_vs_hji(out, p, v, X, Y, play.capture_time, [s[0] for s in states], ctx)
     return out
@@ -231,7 +234,7 @@ def _closed_loop_vs_hji(out: Outcome, p, v: float, X, Y, J, regions, ctx: Contex
             if max_line > 0 else "")
     out.method("closed-loop-vs-hji", st, "J(Pi_P(V), Gamma_P(V)) against the HJI value: " + "; ".join(parts) + note
                + ("; J lies below the value beyond three error bars: Gamma_P(V) is not the evader's best reply there"
-                  if beyond else ""))
+                  if beyond else ""), samples=sum(d["n"] for c in cases.values() for d in c["by_region"].values()))
 
 
 # ----- Proposition 1, corrected ------------------------------------------------------------------------
@@ -336,7 +339,8 @@ claim("proposition-1-corrected", "Proposition 1 where it holds: Regions I and II
                        "(at (0.375, 3.125) l next to the axis only with the hold halved: U - J = 0.021 at dt = 0.01, "
                        "0.002 at dt = 0.005, a sampling effect) and the HJI value agrees within one bar at all 17"),
       cost=10,
-      general=True, expect="lower-bound-lines=verified upper-bound-feedback=verified hji-within-bars=verified")
+      general=True, sampled=("lower-bound-lines", "upper-bound-feedback", "hji-within-bars"),
+      expect="lower-bound-lines=verified upper-bound-feedback=verified hji-within-bars=verified")
 
 
 @check("proposition-1-corrected")
@@ -353,7 +357,8 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
     v = p.Ve
     states, fields, orders = corrected_states(p, v, ctx)
     if not states:
-        out.method("lower-bound-lines", Status.FAILED, f"no sampled state of Regions I or II of P({v:g}) inside the HJI box")
+        out.method("lower-bound-lines", Status.FAILED, f"no sampled state of Regions I or II of P({v:g}) inside the HJI box",
+                   samples=0)
         return out
     xs, ys = np.array([s[1] for s in states]), np.array([s[2] for s in states])
     play = simulate(p, PartitionStrategy(p, v), EvaderStrategy(p, v), xs, ys)
@@ -371,7 +376,8 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
     uncaught = [r for r in rows if not math.isfinite(r["J"])]
     tol_u = 2 * info["dt"]
     refined = _refine_upper(p, v, fields, orders, ctx, rows, info["dt"])
-    d = bracket_verdicts([r for r in rows if math.isfinite(r["J"])], LINE_TOL, tol_u)
+    captured = [r for r in rows if math.isfinite(r["J"])]   # the states the three verdicts are over
+    d = bracket_verdicts(captured, LINE_TOL, tol_u)
     st_lo, lo = d["lower"]
     st_up, (up_ok, up_bad) = d["upper"]
     st_h, (hw, hm, hb, ho) = d["hji"]
@@ -403,7 +409,7 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
                   f"at {', '.join(r['kind'] for r in short[:4])}): a lower bound below J is consistent with J = V and no "
                   "confirmation of it" if short else "")
                + (f"; {len(uncaught)} closed-loop play(s) not captured ({[r['J_ended_by'] for r in uncaught][:3]}): undecided"
-                  if uncaught else ""))
+                  if uncaught else ""), samples=len(captured))
     worst_up = max((r["upper"] - r["J"] for r in up_ok), default=float("nan"))
     out.method("upper-bound-feedback", st_up,
                f"against {info['straight_line_headings']} straight lines, the HJI evader, Gamma_P(Ve) and the lower bound's "
@@ -421,11 +427,12 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
                  f"hold integrated by solve_ivp: capture times "
                + (f"agree to {arcs['max_difference']:.2g} ({arcs['tolerance']})" if arcs["agree"] else
                   f"differ (largest {arcs['max_difference']}; {arcs['tolerance']}): the sampled loop is not reproduced, "
-                  "so U is undecided"))
+                  "so U is undecided"), samples=len(captured))
     out.method("hji-within-bars", st_h,
                f"J against the HJI value (h = {[f.spec.h for f in fields]} l): within one error bar at {len(hw)}, between "
                f"one and three at {len(hm)}, beyond three at {len(hb)}, outside the HJI box at {len(ho)}"
-               + (f"; median bar {float(np.median([r['hji_error'] for r in hw + hm + hb])):.2g}" if hw + hm + hb else ""))
+               + (f"; median bar {float(np.median([r['hji_error'] for r in hw + hm + hb])):.2g}" if hw + hm + hb else ""),
+               samples=len(hw) + len(hm) + len(hb))   # the states inside the HJI box
     n_dec = len(d["decided_equal"])
     out.evidence["summary"] = (f"J = V decided to within U - L <= {max(d['widths'], default=float('nan')):.3g} at {n_dec} of "
                                f"{len(rows)} states (where L reaches J and U <= J + {tol_u:g}); elsewhere the HJI value "

@@ -116,7 +116,8 @@ claim("theorem-1", "Pi_P(Ve) can capture strictly earlier", "Theorem 1, Fig. 5",
       SEC5, depends=("remark-2", "table-1"), requires_capture=True,
       methods=("exact-simulation", "independent-integration"), expected=Status.VERIFIED,
       expected_reason="the paper's scenario simulated exactly (closed-form motions, events to ulps) and by solve_ivp",
-      general=True, expect="exact-simulation=verified independent-integration=verified")
+      general=True, sampled=("independent-integration",),   # exact-simulation: the one scenario, a witness
+      expect="exact-simulation=verified independent-integration=verified")
 
 
 @check("theorem-1")
@@ -164,7 +165,7 @@ def theorem_1(ctx: Context) -> Outcome:
         out.method("independent-integration", Status.FAILED,
                    f"not run: the games last {max(T_ve, T_vm):.4g}, about {steps:.0f} solve_ivp steps of the "
                    f"synthesis feedback, beyond this depth's budget of {budget}; the single scenario of exact-simulation "
-                   "is then not cross-checked, which leaves the theorem undecided")
+                   "is then not cross-checked, which leaves the theorem undecided", samples=0)
     else:
         cc = cross_check(p, games_of("Pi_P(Ve) vs Gamma_P(Ve)", pair[0], play_ve, [0])
                          + games_of("Pi_P(Ve_max) vs Gamma_P(Ve)", pair[1], play_vm, [0]))
@@ -175,7 +176,8 @@ def theorem_1(ctx: Context) -> Outcome:
         out.method("independent-integration", _pair_status(cc, ref_holds, contradicted=math.isfinite(r_ve) and
                                                            math.isfinite(r_vm) and not ref_holds),
                    f"{cc.summary()}: J(Pi_P(Ve)) = {r_ve:.10g} {'<' if ref_holds else 'not <'} J(Pi_P(Ve_max)) = "
-                   f"{r_vm:.10g}" + ("" if cc.all_agree else "; the two integrators do not agree on the scenario"))
+                   f"{r_vm:.10g}" + ("" if cc.all_agree else "; the two integrators do not agree on the scenario"),
+                   samples=len(cc.rows))
     # robustness: perturbations of the start
     rows, radii = [], (1e-3, 1e-2, 3e-2)
     a = np.linspace(0, 2 * math.pi, 16, endpoint=False)
@@ -251,7 +253,7 @@ claim("proposition-2", "Pi_P(Ve) never worse at constant speed", "Proposition 2"
       "For constant Ve, J(Pi_P(Ve)) <= J(Pi_P(Ve_max)) against Gamma_P(Ve).",
       SEC5, depends=("proposition-1",), requires_capture=True, methods=("exact-simulation-grid",), expected=Status.VERIFIED,
       expected_reason="a dense polar grid at five speeds, both strategies simulated against Gamma_P(Ve)",
-      general=True, cost=15, expect="exact-simulation-grid=verified")
+      general=True, cost=15, sampled=("exact-simulation-grid",), expect="exact-simulation-grid=verified")
 
 
 @check("proposition-2")
@@ -308,7 +310,8 @@ def proposition_2(ctx: Context) -> Outcome:
                f"{cc.summary()}: " + "; ".join(r["game"] for r in cc.rows)
                + ("; the reference confirms the violation" if contradicted else
                   "; the reference does not reproduce the violation: undecided" if total else "")
-               + ("" if cc.all_agree else "; the exact simulation is not reproduced on these games: undecided"))
+               + ("" if cc.all_agree else "; the exact simulation is not reproduced on these games: undecided"),
+               samples=sum(r["both_captured"] for r in rows))   # the pairs compared: both runs captured
     return out
 
 
@@ -362,7 +365,8 @@ claim("corollary-1", "Innumerably many such scenarios", "Corollary 1",
       SEC5, depends=("theorem-1",), requires_capture=True, methods=("exact-simulation-area", "degrading-evader"),
       expected=Status.VERIFIED,
       expected_reason="cell counting on a grid of R_S' - R_S at three speeds, every cell simulated",
-      general=True, cost=20, expect="exact-simulation-area=verified degrading-evader=verified")
+      general=True, cost=20, sampled=("exact-simulation-area", "degrading-evader"),
+      expect="exact-simulation-area=verified degrading-evader=verified")
 
 
 # ----- Corollary 1 -----------------------------------------------------------------------------------
@@ -423,7 +427,7 @@ def corollary_1(ctx: Context) -> Outcome:
                    for v, cc, conf in checks)
                + ("" if crossed or not positive else
                   ": the independent integration does not reproduce a counted faster cell at every speed, so the "
-                  "area is undecided"))
+                  "area is undecided"), samples=sum(r["states_in_between"] for r in rows))   # the cells simulated
     out.figures.append(ctx.save_figure(omega_map_figure(p, OmegaMaps(maps, ext)), "corollary1_omega",
                                             caption="Corollary 1: the time Pi_P(Ve) saves over Pi_P(Ve_max) on R_S' - R_S (quadrant I), one panel per evader speed; Omega is where it is positive."))
     _degrading_evader(out, p, ctx)
@@ -517,7 +521,8 @@ def _degrading_evader(out: Outcome, p, ctx: Context) -> None:
                   ": the counted games are not reproduced by the independent integration, so they show nothing")
                + ("" if faster or uncaught else ": no faster game among these starts (at the "
                                                                  "slowest speed the two laws differ on a thin band only), "
-                                                                 "so this method decides nothing and is not counted"))
+                                                                 "so this method decides nothing and is not counted"),
+               samples=sum(r_["states"] for r_ in rows))
 
 
 def _closed_form_game(plays) -> tuple[int, int] | None:
