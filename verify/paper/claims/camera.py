@@ -77,7 +77,7 @@ def cameras(corrected: bool = True):
 claim("observation-6-1", "The unified projection and its restriction", "Observation 6.1",
       "pi_{xi,psi} is not bijective on R^3; its restriction to the plane z = z0 is a bijection onto its image.",
       SEC6, methods=("sympy-non-injective", "sympy-injectivity", "round-trip"), expected=Status.CERTIFIED,
-      certifying=("sympy-non-injective", "sympy-injectivity"),
+      certifying=("sympy-non-injective", "sympy-injectivity"), sampled=("round-trip",),
       expected_reason="proved with SymPy (explicit inverse) for z0 < 0 and xi + psi != 0; numerical round trip as a cross-check",
       expect="sympy-non-injective=certified sympy-injectivity=certified round-trip=verified")
 
@@ -132,7 +132,7 @@ def observation_6_1(ctx: Context) -> Outcome:
     # numeric round trip, both families, including a printed entry with xi + psi < 0
     rng = np.random.default_rng(ctx.seed)
     n = ctx.samples(20000, 2000)
-    worst, worst_img = 0.0, 0.0
+    worst, worst_img, trips = 0.0, 0.0, 0
     cams = cameras(corrected=False) + [("printed hyperbolic d=1 d_fv=2 a=0.5", UnifiedCamera.hyperbolic(2.0, 1.0, 0.5))]
     for _, c in cams:
         rr_ = np.concatenate([rng.uniform(0, 30, n), np.geomspace(1e-6, 1e3, 200)])
@@ -148,10 +148,11 @@ def observation_6_1(ctx: Context) -> Outcome:
         X2, Y2 = c.state_from_image(xb2, yb2)
         xb3, yb3 = c.project_state(X2, Y2)
         worst_img = max(worst_img, float(np.max(np.hypot(xb3 - xb2, yb3 - yb2)) / c.image_radius_bound if c.xi > 0 else 1.0))
+        trips += rr_.size + rb_.size   # the states and the image points sent round
     ok = worst < 1e-8 and worst_img < 1e-8
     out.method("round-trip", Status.VERIFIED if ok else Status.FAILED,
                f"{len(cams)} cameras, {n} + 200 states each: max |f^-1(f(p)) - p|/max(1, r) = {worst:.1e}, "
-               f"max |f(f^-1(q)) - q|/sup r_bar = {worst_img:.1e}")
+               f"max |f(f^-1(q)) - q|/sup r_bar = {worst_img:.1e}", samples=trips)
     out.evidence["round_trip"] = {"cameras": len(cams), "max_state_error": worst, "max_image_error": worst_img}
 
     # surjectivity: the composite reaches every image point (preimage on the sphere along the line from (0,0,xi))
@@ -208,9 +209,10 @@ claim("mirror-table", "Mirror parameters (xi, psi)", "Sec. 6.1, table",
                        "does not (erratum, kind false): read with d_fv the focus-to-vertex distance its images are up to 7.9% "
                        "off, and under no reading is it right without flipping the sign of 2 d_fv - 1 (xi + psi = 0 at "
                        "d_fv = 1); the fix: d_fv a quarter of the latus rectum (notation) and the sign (typo)"),
+      sampled=("ray-trace-reflection", "ray-trace-parabolic", "ray-trace-hyperbolic-corrected",
+               "ray-trace-hyperbolic-printed"),
       expect="ray-trace-reflection=verified ray-trace-parabolic=verified sympy-closed-form=certified "
-                 "ray-trace-hyperbolic-corrected=verified ray-trace-hyperbolic-printed=refuted "
-                 "ray-trace-witness=refuted")
+             "ray-trace-hyperbolic-corrected=verified ray-trace-hyperbolic-printed=refuted ray-trace-witness=refuted")
 
 
 @check("mirror-table")
@@ -234,7 +236,7 @@ def mirror_table(ctx: Context) -> Outcome:
         worst["parabolic"] = max(worst["parabolic"], rel)
         rows.append({"mirror": "parabolic", "d_fv": f, "points": int(ok.sum()), "traced_all": bool(ok.all()), "xi": xi_, "psi": psi_,
                      "scale": s, "rel_residual": rel, "max_rel_error": mx, "reproduced": good})
-    hyp_cases = []
+    hyp_cases, n_literal = [], 0
     for d, p in HYPERBOLIC:
         m = HyperbolicMirror.from_table(d, p)
         P = world_points(rng, m, [-(a + d) for a in HEIGHTS], n)
@@ -259,6 +261,7 @@ def mirror_table(ctx: Context) -> Outcome:
             Pl = world_points(rng, ml, [-(a + d) for a in HEIGHTS], n)
             _, okl, s_l, rel_l, mx_l = _trace_compare(ml, Pl, xi_p, psi_p)
             lit = {"scale": s_l, "rel_residual": rel_l, "max_rel_error": mx_l, "xi_needed": ml.xi_exact()}
+            n_literal += int(okl.sum())
             hyp_literal_ok &= rel_l < RESIDUAL_TOL
         row = {"mirror": "hyperbolic", "d": d, "d_fv": p, "points": int(ok.sum()), "traced_all": bool(ok.all()),
                "semi_axes": [m.a_h, m.b_h], "focus_vertex": m.focus_vertex, "xi_printed": xi_p, "psi_printed": psi_p,
@@ -270,6 +273,7 @@ def mirror_table(ctx: Context) -> Outcome:
         hyp_cases.append(row)
     out.evidence["cases"] = rows
     out.evidence["ray_trace_defects_max"] = defects
+    points = {k: sum(r["points"] for r in rows if r["mirror"] == k) for k in ("parabolic", "hyperbolic")}   # traced
     out.evidence["conventions"] = (
         "mirror focus at the origin (the effective viewpoint), world below; projection centre (0,0,xi), image plane z = -psi, "
         "image coordinates NOT inverted (a virtual image plane in front of the pinhole). Parabolic: orthographic camera looking "
@@ -280,10 +284,12 @@ def mirror_table(ctx: Context) -> Outcome:
         "(negative for p > 1: image reflected through the centre; undefined for p = 1: the model image collapses to a point).")
     trace_ok = defects < 1e-10
     out.method("ray-trace-reflection", Status.VERIFIED if trace_ok else Status.FAILED,
-               f"law of reflection, aim at the camera centre and the focal property at every traced point: max defect {defects:.1e}")
+               f"law of reflection, aim at the camera centre and the focal property at every traced point: max defect {defects:.1e}",
+               samples=points["parabolic"] + points["hyperbolic"])
     out.method("ray-trace-parabolic", Status.VERIFIED if par_ok else Status.REFUTED,
                f"{len(PARABOLIC)} parabolic mirrors x {len(HEIGHTS)} heights + 3-D points: printed (1, 2 d_fv - 1) reproduces the "
-               f"orthographic ray trace with scale 1, worst relative residual {worst['parabolic']:.1e}")
+               f"orthographic ray trace with scale 1, worst relative residual {worst['parabolic']:.1e}",
+               samples=points["parabolic"])
     CF = hyperbolic_closed_form()
     cf_ok = is_zero(CF["identity_residual"]) and sp.simplify(CF["xi_dp"] - CF["symbols"][5] / sp.sqrt(CF["symbols"][5]**2 + 4 * CF["symbols"][4]**2)) == 0
     out.method("sympy-closed-form", Status.CERTIFIED if cf_ok else Status.FAILED,
@@ -293,7 +299,8 @@ def mirror_table(ctx: Context) -> Outcome:
     out.derive(r"\xi+\psi\ (\text{focal } f_c)", tex(CF["K_dp"]))
     out.method("ray-trace-hyperbolic-corrected", Status.VERIFIED if hyp_corr_ok else Status.FAILED,
                f"{len(HYPERBOLIC)} hyperbolic mirrors: (d/sqrt(d^2+4p^2), d(2p-1)/sqrt(d^2+4p^2)) with p = d_fv reproduces the pinhole "
-               f"ray trace (focal length d) with scale 1, worst relative residual {worst['corrected']:.1e}; fitted xi = closed form")
+               f"ray trace (focal length d) with scale 1, worst relative residual {worst['corrected']:.1e}; fitted xi = closed form",
+               samples=points["hyperbolic"])
     bad = [c for c in hyp_cases if not c["printed_reproduces_up_to_positive_scale"]]
     lit = [c for c in hyp_cases if c["literal_focus_vertex_reading"] is not None]
     wl = max(lit, key=lambda c: c["literal_focus_vertex_reading"]["rel_residual"]) if lit else None
@@ -301,7 +308,8 @@ def mirror_table(ctx: Context) -> Outcome:
                "the printed hyperbolic entry: with d_fv the focus-to-vertex distance (as the paper says) the best one-scale fit leaves a "
                f"relative residual up to {wl['literal_focus_vertex_reading']['rel_residual']:.2%} (d = {wl['d']}, d_fv = {wl['d_fv']}); "
                f"with d_fv = p the shape is right up to the scale p/(1-p) (1 for the corrected psi), which fails to be a positive scale in "
-               f"{len(bad)} of {len(hyp_cases)} cases (d_fv = 1: xi + psi = 0, no image; d_fv > 1: reflected)" if wl else "no literal-reading case")
+               f"{len(bad)} of {len(hyp_cases)} cases (d_fv = 1: xi + psi = 0, no image; d_fv > 1: reflected)" if wl else "no literal-reading case",
+               samples=points["hyperbolic"] + n_literal)   # both readings' traced points
     _ray_trace_witness(out)
     w1 = next((c for c in hyp_cases if c["d_fv"] == 1.0), None)
     w2 = next((c for c in hyp_cases if c["d_fv"] > 1.0), None)
@@ -377,6 +385,7 @@ def _fig8(ctx: Context) -> str:
 claim("proposition-4", "Order along rays is preserved", "Proposition 4",
       "For points on one ray, r_bar_1 < r_bar_2 iff r_1 < r_2.",
       SEC6, depends=("lemma-3",), methods=("sympy-sign", "dense-rays"), expected=Status.CERTIFIED, certifying=("sympy-sign",),
+      sampled=("dense-rays",),
       expected_reason="proved for xi + psi > 0 (sign of dg/dr); dense rays for both mirror families as a cross-check",
       expect="sympy-sign=certified dense-rays=verified")
 
@@ -413,7 +422,8 @@ def proposition_4(ctx: Context) -> Outcome:
     ok = min_step > 0 and worst_angle < 1e-9
     out.method("dense-rays", Status.VERIFIED if ok else Status.FAILED,
                f"{ncam} cameras (both families, printed and corrected psi, xi+psi > 0) x {nphi} rays x {nr} radii in [1e-6, 1e4]: "
-               f"image radius strictly increasing along each ray (min step {min_step:.2e}), max |phi_bar - phi| = {worst_angle:.1e}")
+               f"image radius strictly increasing along each ray (min step {min_step:.2e}), max |phi_bar - phi| = {worst_angle:.1e}",
+               samples=ncam * nphi * rr.size)   # the points along the rays
     cr = UnifiedCamera.hyperbolic(2.0, 1.0, 0.5)
     g1, g2 = float(cr.g(1.0)), float(cr.g(2.0))
     rb, pb = cr.image_polar(np.array([0.0, 0.0]), np.array([1.0, 2.0]))
@@ -458,7 +468,7 @@ def _image_controls(cam: UnifiedCamera, surf: SingularSurfaces, xb, yb, vp: floa
 claim("commutative-diagram", "Congruent strategies", "Sec. 6.4",
       "pi_Im o pi = pi_RS.", SEC6, depends=("theorem-3",), requires_capture=True,
       methods=("boundary-images", "image-law-vs-partition", "reduction-certificate"),
-      certifying=("reduction-certificate",), expected=Status.CERTIFIED,
+      certifying=("reduction-certificate",), expected=Status.CERTIFIED, sampled=("boundary-images", "image-law-vs-partition"),
       expected_reason=("Theorem 3's reduction for each of the check's 14 camera tables (xi + psi > 0 exactly) and the certified "
                        "polar description; boundary images and the image law on dense states are cross-checks"),
       cost=13, expect="boundary-images=verified image-law-vs-partition=verified reduction-certificate=certified")
@@ -475,7 +485,7 @@ def commutative_diagram(ctx: Context) -> Outcome:
     rng = np.random.default_rng(ctx.seed)
     n = ctx.samples(200000, 20000)
     ext = 4 * surf.y_c
-    worst_curve, mism, near_total, total = 0.0, 0, 0, 0
+    worst_curve, mism, near_total, total, curve_points = 0.0, 0, 0, 0, 0
     per_cam = []
     cams = cameras(corrected=False) + [lab_c for lab_c in cameras(corrected=True) if "hyperbolic" in lab_c[0]]
     for lab, cam in cams:
@@ -486,6 +496,7 @@ def commutative_diagram(ctx: Context) -> Outcome:
                 e_r = np.abs(rb - cam.g(rr)) / max(1.0, float(np.max(np.abs(cam.g(rr)))))
                 e_p = np.abs(np.angle(np.exp(1j * (pb - np.arctan2(cx, cy)))))
                 worst_curve = max(worst_curve, float(np.max(e_r)), float(np.max(e_p)))
+                curve_points += int(np.size(cx))
         x = rng.uniform(-ext, ext, n)
         y = rng.uniform(-ext, ext, n)
         x[: n // 50] = 0.0
@@ -506,11 +517,13 @@ def commutative_diagram(ctx: Context) -> Outcome:
     out.evidence["per_camera"] = per_cam
     out.evidence["boundary_image_max_error"] = worst_curve
     out.method("boundary-images", Status.VERIFIED if worst_curve < 1e-12 else Status.FAILED,
-               f"{len(cams)} cameras: every point of UP, TS, BS, US, DS (4 quadrants) maps to r_bar = g(r), phi_bar = phi; max error {worst_curve:.1e}")
+               f"{len(cams)} cameras: every point of UP, TS, BS, US, DS (4 quadrants) maps to r_bar = g(r), phi_bar = phi; max error {worst_curve:.1e}",
+               samples=curve_points)
     out.method("image-law-vs-partition", Status.VERIFIED if mism == 0 else Status.REFUTED,
                f"{total} states over {len(cams)} cameras: region class and (u1, u2) from the image (r_bar vs g(r_TS(phi_bar)), "
                f"g(r_B(phi_bar)), g(l); quadrant from the image signs) equal Partition.classify at every state away from the "
-               f"boundaries ({mism} disagreements; {near_total} on floating-point boundaries)")
+               f"boundaries ({mism} disagreements; {near_total} on floating-point boundaries)",
+               samples=total - near_total)   # the disagreements on floating-point boundaries are not counted, nor their states
     # the reflected case: the printed hyperbolic entry with xi + psi < 0 gives the wrong controls in image quadrants
     cr = UnifiedCamera.hyperbolic(2.0, 1.0, 0.5)
     x = rng.uniform(-ext, ext, 20000)
@@ -642,7 +655,7 @@ claim("mirror-table-corrected", "Mirror parameters (xi, psi), corrected", "Sec. 
       "the parabolic entry (1, 2 d_fv - 1) as printed are the unified-model parameters of the mirrors (pinhole at the "
       "second focus with focal length d; orthographic camera), for every d > 0, d_fv > 0.",
       CORRECTED, depends=("observation-6-1",), methods=("sympy-closed-form", "ray-trace"), expected=Status.CERTIFIED,
-      certifying=("sympy-closed-form",), corrects="mirror-table",
+      certifying=("sympy-closed-form",), corrects="mirror-table", sampled=("ray-trace",),
       expected_reason=("SymPy proves both entries from the mirrors' closed forms (exact); ray traces of 6 + 6 mirrors "
                        "reproduce them with scale 1 as a cross-check"),
       expect="sympy-closed-form=certified ray-trace=verified")
@@ -666,5 +679,6 @@ def mirror_table_corrected(ctx: Context) -> Outcome:
                f"{len(PARABOLIC)} parabolic and {len(HYPERBOLIC)} hyperbolic mirrors (d_fv up to 2, past the printed entry's "
                f"zero at d_fv = 1) x {len(HEIGHTS)} heights + 3-D points: the table reproduces the ray trace with scale 1, worst "
                f"relative residual {worst:.1e} (tolerance {RESIDUAL_TOL:g}; the trace itself is exact to about 1e-12)"
-               + ("" if ok else ": NOT reproduced for " + str([(r["mirror"], r["d"], r["d_fv"]) for r in rows if not r["reproduced"]])))
+               + ("" if ok else ": NOT reproduced for " + str([(r["mirror"], r["d"], r["d_fv"]) for r in rows if not r["reproduced"]])),
+               samples=sum(r["points"] for r in rows))
     return out

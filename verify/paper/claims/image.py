@@ -46,7 +46,7 @@ claim("proposition-3", "Polar coordinates of a projected point", "Proposition 3"
       "r_bar = r(xi+psi)/(xi sqrt(r^2+z0^2) - z0), phi_bar = phi.",
       SEC6, depends=("observation-6-1",), methods=("sympy-derivation", "polar-angle", "ray-traced-mirrors"),
       expected=Status.CERTIFIED, certifying=("sympy-derivation", "polar-angle"),
-      expect="sympy-derivation=certified polar-angle=certified ray-traced-mirrors=verified")
+      sampled=("ray-traced-mirrors",), expect="sympy-derivation=certified polar-angle=certified ray-traced-mirrors=verified")
 
 
 @check("proposition-3")
@@ -108,7 +108,8 @@ def proposition_3(ctx: Context) -> Outcome:
         out.method("ray-traced-mirrors", Status.VERIFIED if good else Status.FAILED,
                    f"{len(cases)} ray-traced cameras (parabolic + orthographic, hyperbolic + pinhole at the second focus; the table's (xi, psi) "
                    f"with d_fv read as p for the hyperbola, see mirror-table), {n} states each on z = z0: r_bar = g(r) up to one fitted scale "
-                   f"(worst relative residual {worst_r:.1e}), max |phi_bar - phi| = {worst_phi:.1e}")
+                   f"(worst relative residual {worst_r:.1e}), max |phi_bar - phi| = {worst_phi:.1e}",
+                   samples=sum(c["traced"] for c in cases))
 
     _ray_traced_method(out, ctx)
     add_comparisons(out, [compare("y_bar in the proof", printed.prop3_proof_ybar(), P.on_plane[1], location="proof of Proposition 3",
@@ -254,10 +255,12 @@ claim("observation-6-2", "The roots of F_phi", "Observation 6.2",
                        "least one and at most four positive roots at every m); (2d) by Arb branch-and-bound and exact SOS; "
                        "(2d) also over a box of (rho_v, rho_d); the dense-phi samples are cross-checks"),
       requires_capture=True,
-      general=True, expect="sympy-degree=certified 2a-nonempty=verified 2b-at-most-four=certified "
-                    "2c-exactly-one-on-TS=verified 2d-all-above-l-sampled=verified 2d-arb-certificate=certified "
-                    "2d-sos-certificate=certified 2a-2c-ts-certificate=certified 2a-2b-root-counts=certified "
-                    "2d-parameter-box=certified")
+      # 2b-at-most-four is not sampled: it rests on the degree (part 1); the sampled angles only look for a fifth root
+      general=True, sampled=("2a-nonempty", "2c-exactly-one-on-TS", "2d-all-above-l-sampled"),
+      expect="sympy-degree=certified 2a-nonempty=verified 2b-at-most-four=certified "
+             "2c-exactly-one-on-TS=verified 2d-all-above-l-sampled=verified 2d-arb-certificate=certified "
+             "2d-sos-certificate=certified 2a-2c-ts-certificate=certified 2a-2b-root-counts=certified "
+             "2d-parameter-box=certified")
 
 
 @check("observation-6-2")
@@ -408,26 +411,28 @@ def roots_outcome(out: Outcome, ctx: Context, lemma4: bool) -> None:
             others.append({"phi": float(ph), "roots": [float(v) for v in R],
                            "s_of_roots_deg": [math.degrees(q) for q, _ in on]})
     phis = [ph for _, ph, _ in grid]
+    rooted = len(phis) - len(empty)   # the angles whose roots were compared (an empty R_phi refutes 2a and Lemma 4)
     common = {"phi_samples": int(len(phis)), "speeds": sorted({float(S.speed) for S, _, _ in grid}),
               "domain": "phi in (0, phi_TS) at each speed, dense plus 1e-9 of both ends", "roots_and_their_s": others}
     if lemma4:
         out.evidence.update(common, worst_relative_gap_min_root_vs_r_TS=worst_min, off=min_off[:5])
         st = Status.VERIFIED if not min_off and not empty else Status.REFUTED
         out.method("min-root-vs-TS", st, f"min R_phi against r_TS(phi) from the inverted Eq. (9) at {len(phis)} angles: "
-                   f"worst relative gap {worst_min:.2e} (tolerance 1e-9)")
+                   f"worst relative gap {worst_min:.2e} (tolerance 1e-9)", samples=rooted)
         return
     out.evidence.update(common, empty=empty[:5], more_than_four=over4[:5], not_exactly_one_on_TS=not_one[:5],
                         roots_not_above_l=below_l[:5])
     out.method("2a-nonempty", Status.VERIFIED if not empty else Status.REFUTED,
-               f"R_phi non-empty at all {len(phis)} angles" if not empty else f"R_phi empty at {len(empty)} angles")
+               f"R_phi non-empty at all {len(phis)} angles" if not empty else f"R_phi empty at {len(empty)} angles",
+               samples=len(phis))
     out.method("2b-at-most-four", Status.CERTIFIED if not over4 else Status.REFUTED,
                "degree four (part 1), so at most four roots" if not over4 else "more than four roots found")
     out.method("2c-exactly-one-on-TS", Status.VERIFIED if not not_one else Status.REFUTED,
                "exactly one root on the TS arc s in (s_c, S] at every angle; the others lie on Eq. (9) at other s "
-               "(examples in the evidence)" if not not_one else f"{len(not_one)} angles violate it")
+               "(examples in the evidence)" if not not_one else f"{len(not_one)} angles violate it", samples=rooted)
     out.method("2d-all-above-l-sampled", Status.VERIFIED if not below_l else Status.REFUTED,
                "every root exceeds l at every sampled angle (the certificate over the whole interval is the 2d-arb-certificate method)"
-               if not below_l else f"{len(below_l)} angles have a root <= l")
+               if not below_l else f"{len(below_l)} angles have a root <= l", samples=rooted)
 
 
 claim("lemma-4", "The smallest root lies on the TS", "Lemma 4, Fig. 10",
@@ -437,7 +442,8 @@ claim("lemma-4", "The smallest root lies on the TS", "Lemma 4, Fig. 10",
       expected_reason=("Arb: F(t X(s)) < 0 for s in [s_c, S], t in [0, 1) at the given parameters, so for every phi in "
                        "[0, phi_TS] min R_phi = r_TS(phi); also over a +-5 % box of (rho_v, rho_d) (+-15 % thorough); "
                        "dense phi is a cross-check"), requires_capture=True,
-      general=True, expect="min-root-vs-TS=verified ts-segment-arb-certificate=certified ts-segment-parameter-box=certified")
+      general=True, sampled=("min-root-vs-TS",),
+      expect="min-root-vs-TS=verified ts-segment-arb-certificate=certified ts-segment-parameter-box=certified")
 
 
 @check("lemma-4")

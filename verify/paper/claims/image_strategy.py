@@ -158,9 +158,9 @@ claim("theorem-3", "The image-based control law", "Theorem 3",
                        "and the polar description is Partition.classify in exact arithmetic (exact identities, one Arb "
                        "inequality; min R_phi = r_TS by the TS segment certificate); dense, boundary and closed-loop sampling "
                        "cross-check it"),
-      general=True, cost=15, expect="dense-sampling=verified polar-description=verified reduction=certified "
-              "detects-wrong-camera=verified closed-loop=verified polar-description-certificate=certified "
-              "polar-description-parameter-box=certified")
+      general=True, cost=15, sampled=("dense-sampling", "polar-description", "detects-wrong-camera", "closed-loop"),
+      expect="dense-sampling=verified polar-description=verified reduction=certified detects-wrong-camera=verified "
+             "closed-loop=verified polar-description-certificate=certified polar-description-parameter-box=certified")
 
 
 @check("theorem-3")
@@ -216,7 +216,8 @@ def theorem_3(ctx: Context) -> Outcome:
                f"{counter} disagreements in region or (u1, u2) ({flagged} more on states placed exactly on the capture "
                "circle or an axis, each flagged near_boundary by the classifier: rounding decides their side, not counted); "
                "equality also holds at every boundary offset down to "
-               f"{closest:g}; offsets with disagreements (floating-point ambiguous, not counted): {amb}")
+               f"{closest:g}; offsets with disagreements (floating-point ambiguous, not counted): {amb}",
+               samples=tot - flagged)   # the flagged states' disagreements are not counted, so neither are they
     # the polar description of the partition against classify: the identity camera (xi = 0, psi = 1, z0 = -1: g(r) = r)
     ident = Camera(0.0, 1.0, -1.0)
     st_id = ImageStrategy(p, ident)
@@ -233,7 +234,8 @@ def theorem_3(ctx: Context) -> Outcome:
                f"the polar description (with r_TS by bisection of Eq. (9), r_B of (A.3)) equals Partition.classify on "
                f"{sum(v['states'] for v in pol.values())} states (random and {OFFSET:g} beside every boundary): {pbad} "
                "disagreements. This replaces Lemma 4 / Theorem 5's printed sign test (theorem-5 is refuted here: the "
-               "printed test is wrong on a wedge above the TS), so the reduction rests on the geometric partition")
+               "printed test is wrong on a wedge above the TS), so the reduction rests on the geometric partition",
+               samples=sum(v["states"] for v in pol.values()))
     # the reduction certificate
     ks = {n: _k_exact(m) for n, (m, _) in cams.items()}
     facts = image_law_reduction(ks)
@@ -271,7 +273,7 @@ def theorem_3(ctx: Context) -> Outcome:
                f"the same comparison with a reflected camera (printed hyperbolic, d = 1, d_fv = 2, xi + psi = {bad_cam.k:.3g} "
                f"< 0: outside the hypothesis, the recorded Lemma 3 erratum) disagrees on {neg['disagreements']}/{neg['states']} "
                f"states, with a law built for the parabolic camera but fed hyperbolic images on {mis['disagreements']}/"
-               f"{mis['states']}: the check can fail")
+               f"{mis['states']}: the check can fail", samples=neg["states"] + mis["states"])
     # closed loop: the image law as a pursuer in the exact simulator
     gam = EvaderStrategy(p, p.Ve_max)
     n_g = ctx.samples(16, 6)
@@ -298,7 +300,7 @@ def theorem_3(ctx: Context) -> Outcome:
                + (f" (the image law ended {sum(v['captured_on_the_circle_by_the_image'] for v in loop.values())} games "
                   f"by calling capture within {CIRCLE_RTOL:g} l of the circle, where the projection rounds |q| onto g(l): "
                   "counted as captured there)" if any(v["captured_on_the_circle_by_the_image"] for v in loop.values()) else "")
-               + ("" if worst <= 1e-12 else ": the laws differ"))
+               + ("" if worst <= 1e-12 else ": the laws differ"), samples=sum(v["games"] for v in loop.values()))
     out.erratum(
         claim="theorem-3", kind="typo", location="proof of Theorem 3, case (2)",
         printed="there exists r_B such that (r_B, phi) in TS", derived="(r_B, phi) in BS (the barrier, Lemma 11)",
@@ -457,7 +459,8 @@ def _misclassification_method(out: Outcome, curves, robust: bool) -> None:
                f"{curves['hyperbolic']['states']} states per mirror: the misclassification rate "
                + ("stays within the fraction of states within 2 sigma of a boundary image, with no errors beyond 6 sigma"
                   if robust else "breaks the criterion at " + str([(k, r["sigma_px"]) for k, c in curves.items()
-                                                                    for r in c["rows"] if not r["within_criterion"]])))
+                                                                    for r in c["rows"] if not r["within_criterion"]])),
+               samples=sum(c["states"] * len(c["rows"]) for c in curves.values()))   # a decision per state and level
 
 
 def _decision_methods(out: Outcome, ctx: Context):
@@ -469,7 +472,8 @@ def _decision_methods(out: Outcome, ctx: Context):
     cams = _cameras()
     cost, st_cost, detail = decision_cost(ctx, part, cams, rng)
     out.evidence["cost_per_decision"] = cost
-    out.method("decision-cost", st_cost, detail)
+    out.method("decision-cost", st_cost, detail,
+               samples=sum(c["states"] for k, c in cost.items() if k != "reference"))   # the decisions timed
     curves, robust = misclassification(ctx, part, cams, rng)
     out.evidence["misclassification"] = curves
     _misclassification_method(out, curves, robust)
@@ -627,8 +631,9 @@ claim("image-robustness", "Cost and robustness of the image law", "Abstract; Sec
                        "noise of any size makes the law chatter on the US (both sides rotate in place) and lose capture, so "
                        "'robust to noise' is false for the law as printed (erratum, kind false); occlusion is undecided for "
                        "it (sampled, it does not capture even without misses); see image-robustness-corrected"),
-      cost=25, expect="decision-cost=verified misclassification-vs-noise=verified closed-loop-noise=refuted "
-                     "occlusion=failed stall-witness=refuted")
+      cost=25, sampled=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion"),
+      expect="decision-cost=verified misclassification-vs-noise=verified closed-loop-noise=refuted occlusion=failed "
+             "stall-witness=refuted")
 
 
 @check("image-robustness")
@@ -694,7 +699,9 @@ def image_robustness(ctx: Context) -> Outcome:
                + f"Fixed-step loop (dt = {dt:g}, t_max = {t_fixed:g}): the law captures {law_fixed}, Sec. 7's hysteresis "
                f"remedy {hyst}. Reading: the paper says the method is 'robust to occlusions and noise in the image' (abstract, "
                "Sec. 6.3) about the control law a pursuer runs, so the closed loop decides it, not single decisions "
-               "(misclassification-vs-noise)")
+               "(misclassification-vs-noise)",
+               # the noisy games of the starts the noise-free law captures: only those can lose capture to noise
+               samples=int(np.sum(cap0)) * sum(r["sigma_px"] > 0 for r in exact_rows))
     _stall_witness(out, ctx, wit, verdict)
     if verdict is Status.REFUTED and wit is not None:
         lv = next(r["sigma_px"] for r in exact_rows if r["sigma_px"] > 0 and any(m is wit for m in r["sliding_motion"]))
@@ -738,7 +745,7 @@ def image_robustness(ctx: Context) -> Outcome:
                    + (f"capture kept for p >= {CLAIMED_P_INDEPENDENT:g} (independent) and p >= {CLAIMED_P_BURST:g} (bursts)"
                       if ok else "capture lost at a tested level; the paper names no miss rate, so this does not decide "
                                  "'robust to occlusions' either way")
-                   + ". " + counted)
+                   + ". " + counted, samples=sum(r["games"] for r in miss_rows if _claimed_p(r)))
     out.figures.append(ctx.save_figure(image_robustness_figure(RobustnessCurves(curves, exact_rows, fixed_rows, count=count)),
                                        "image_robustness",
                                        caption="Robustness of the image law as printed: the misclassification rate against pixel "
@@ -762,8 +769,9 @@ claim("image-robustness-corrected", "Cost and robustness of the image law, corre
       corrects="image-robustness", cost=30,
       expected_reason=("measured and sampled: the cost against a lower bound of the avoided method, the decision-level "
                        "criterion, and 24 starts per noise level and per miss probability in the fixed-step loop"),
-      expect="decision-cost=verified misclassification-vs-noise=verified "
-                               "band-law-noise=verified band-law-occlusion=verified")
+      sampled=("decision-cost", "misclassification-vs-noise", "band-law-noise", "band-law-occlusion"),
+      expect="decision-cost=verified misclassification-vs-noise=verified band-law-noise=verified "
+             "band-law-occlusion=verified")
 
 
 @check("image-robustness-corrected")
@@ -797,7 +805,8 @@ def image_robustness_corrected(ctx: Context) -> Outcome:
                f"camera: with the {BAND_PX:g} px bands the law captures {fmt} per noise level (px); claimed: every start for "
                f"sigma <= {CLAIMED_SIGMA_PX:g} px" + ("" if ok_noise else ": a start is lost within the claim") + "; mean capture-time "
                "cost vs the exact state law " + str({r["sigma_px"]: round(r["mean_capture_time_cost_vs_exact"], 3)
-                                                     for r in noise_rows if r["mean_capture_time_cost_vs_exact"] is not None}))
+                                                     for r in noise_rows if r["mean_capture_time_cost_vs_exact"] is not None}),
+               samples=sum(r["games"] for r in claimed_noise))
 
     ok_miss = all(r["captured"] == r["games"] for r in miss_rows if _claimed_p(r))
     fm = {_miss_label(r): f"{r['captured']}/{r['games']}" for r in miss_rows}
@@ -806,7 +815,8 @@ def image_robustness_corrected(ctx: Context) -> Outcome:
                f"claimed: every start for p >= {CLAIMED_P_INDEPENDENT:g} (independent misses) and p >= {CLAIMED_P_BURST:g} "
                f"(bursts of mean {BURST:g} frames)" + ("" if ok_miss else ": a start is lost within the claim")
                + ". The seven-point comparison is a count: a frame with all seven points has probability p^7 ("
-               + ", ".join(f"{c['p']:g} -> {c['seven_point_frame']:.3g}" for c in _seven_point_count(MISS_LEVELS)) + ")")
+               + ", ".join(f"{c['p']:g} -> {c['seven_point_frame']:.3g}" for c in _seven_point_count(MISS_LEVELS)) + ")",
+               samples=sum(r["games"] for r in miss_rows if _claimed_p(r)))
     lost = [(r, "noise") for r in noise_rows if r["sigma_px"] <= CLAIMED_SIGMA_PX and r["captured"] < r["games"]]
     lost += [(r, "misses") for r in miss_rows if _claimed_p(r) and r["captured"] < r["games"]]
     if lost:
