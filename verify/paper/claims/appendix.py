@@ -197,7 +197,8 @@ claim("lemma-7", "The barrier", "Lemma 7",
       expected_reason=("proved by SymPy: the barrier is straight, ends at Eq. (9) at s = S, and tau_s(S) - tau_c = "
                        "l/(Ve tan S)(rho_v rho_d - tan S), which is the printed condition; the phase diagram is a "
                        "numerical cross-check"),
-      general=True, expect="sympy-derivation=certified condition-printed-vs-derived=certified phase-diagram=verified")
+      general=True, sampled=("phase-diagram",),
+      expect="sympy-derivation=certified condition-printed-vs-derived=certified phase-diagram=verified")
 
 
 @check("lemma-7")
@@ -229,7 +230,8 @@ def lemma_7(ctx: Context) -> Outcome:
     out.evidence["phase_diagram"] = pd
     out.method("phase-diagram", Status.VERIFIED if pd["disagree"] == 0 else Status.REFUTED,
                f"over a {pd['grid'][0]}x{pd['grid'][1]} grid of (rho_v, rho_d): the barrier (derived end point) reaches "
-               f"the y-axis exactly where rho_v >= tan(S)/rho_d; {pd['disagree']} disagree")
+               f"the y-axis exactly where rho_v >= tan(S)/rho_d; {pd['disagree']} disagree",
+               samples=pd["agree"] + pd["disagree"])   # the grid points off the boundary (within 1e-12 of it: undecided)
     p = ctx.params
     out.evidence["at_parameters"] = {"rho_v": p.rho_v, "tan_S_over_rho_d": math.tan(p.S) / p.rho_d,
                                      "barrier_meets_y_axis": p.barrier_closes}
@@ -303,18 +305,22 @@ def sign_property_outcome(out: Outcome, ctx: Context) -> None:
         "counterexamples": [_point(a, b_, F=float(f), region="Region I (straight)")
                             for a, b_, f in zip(x[bad][:8], y[bad][:8], F[bad][:8])],
         "phi_TS": S.phi_TS, "S": S.usable_part_angle}
+    # the property is about the states with F > 0: they are its sample (n_pos, n_band), not the whole grid
     if bad.any():
         out.method("sign-property-as-stated", Status.REFUTED,
                    f"{int(bad.sum())} of {n_pos} sampled states with F > 0 lie in R_S (Region I), all with phi in "
-                   f"[{ph[bad].min():.4f}, {ph[bad].max():.4f}] outside (0, phi_TS = {S.phi_TS:.4f}); first one in the evidence")
+                   f"[{ph[bad].min():.4f}, {ph[bad].max():.4f}] outside (0, phi_TS = {S.phi_TS:.4f}); first one in the evidence",
+                   samples=n_pos)
     else:
-        out.method("sign-property-as-stated", Status.VERIFIED, f"all {n_pos} sampled states with F > 0 lie in R_R")
+        out.method("sign-property-as-stated", Status.VERIFIED, f"all {n_pos} sampled states with F > 0 lie in R_R",
+                   samples=n_pos)
     if bad_band.any():
-        out.method("sign-property-on-(0,phi_TS)", Status.REFUTED, f"{int(bad_band.sum())} counterexamples with phi in (0, phi_TS)")
+        out.method("sign-property-on-(0,phi_TS)", Status.REFUTED, f"{int(bad_band.sum())} counterexamples with phi in (0, phi_TS)",
+                   samples=n_band)
     else:
         out.method("sign-property-on-(0,phi_TS)", Status.VERIFIED,
                    f"all {n_band} sampled states with F > 0 and 0 < phi < phi_TS lie in R_R (rounding-safe samples; "
-                   f"grid reaching 1e-9 of the TS, the BS and the axes)")
+                   f"grid reaching 1e-9 of the TS, the BS and the axes)", samples=n_band)
     if bad.any():
         k = int(np.argmax(bad))
         out.erratum(
@@ -359,12 +365,12 @@ def theorem5_outcome(out: Outcome, ctx: Context) -> None:
         out.method("dense-grid-vs-partition", Status.REFUTED,
                    f"{int(wrong.sum())} of {n} states get the wrong control (phi up to {ph[wrong].max():.4g}); the search "
                    f"for angles where F_phi has extra positive roots found none (at most {wedge['max_roots']}), so the cause "
-                   "is not located: see the counterexamples and their roots")
+                   "is not located: see the counterexamples and their roots", samples=n)
     elif wrong.any():
         out.method("dense-grid-vs-partition", Status.REFUTED,
                    f"{int(wrong.sum())} of {n} states get the wrong control; all have phi < {ph[wrong].max():.4g}, where F_phi "
                    f"has three positive roots (phi < phi* = {wedge['phi_star']:.6g}): F < 0 between the 2nd and 3rd root "
-                   "although the state is above the TS (rotation)")
+                   "although the state is above the TS (rotation)", samples=n)
     if wrong.any() and wedge["phi_star"] is not None:
         i = int(idx[0])
         out.erratum(
@@ -380,7 +386,7 @@ def theorem5_outcome(out: Outcome, ctx: Context) -> None:
             witness=ex[0] if ex else None,
         )
     if not wrong.any():
-        out.method("dense-grid-vs-partition", Status.VERIFIED, f"all {n} states agree")
+        out.method("dense-grid-vs-partition", Status.VERIFIED, f"all {n} states agree", samples=n)
     if unassigned.any():
         out.evidence["note_unassigned"] = "Theorem 5 assigns no control on the BS (r = r_B) nor on the y-axis (phi = 0)"
 
@@ -391,7 +397,8 @@ claim("lemma-10", "The transition-surface quartic", "Lemma 10, Eq. (A.2)",
                                            "sign-property-on-(0,phi_TS)", "sign-property", "arb-witness"),
       expected=Status.REFUTED, expected_reason=("the quartic is certified, but F > 0 also holds inside Region I next to "
                                                 "the barrier (phi in [phi_TS, S]); on (0, phi_TS) the property holds"),
-      general=True, expect="resultant-elimination=certified elimination-facts=certified sign-property-as-stated=refuted "
+      general=True, sampled=("sign-property-as-stated", "sign-property-on-(0,phi_TS)"),
+      expect="resultant-elimination=certified elimination-facts=certified sign-property-as-stated=refuted "
              "sign-property-on-(0,phi_TS)=verified sign-property=skipped arb-witness=refuted")
 
 
@@ -449,7 +456,7 @@ claim("theorem-5", "State-feedback controls of [17]", "Theorem 5",
       APPA, depends=("lemma-10", "lemma-11", "lemma-4"), methods=("dense-grid-vs-partition", "arb-witness"),
       expected=Status.REFUTED, expected_reason=("the sign test gives 'straight' on a wedge above the TS next to the US, "
                                                 "where F_phi has three positive roots"), requires_capture=True,
-      general=True, expect="dense-grid-vs-partition=refuted arb-witness=refuted")
+      general=True, sampled=("dense-grid-vs-partition",), expect="dense-grid-vs-partition=refuted arb-witness=refuted")
 
 
 @check("theorem-5")
@@ -541,8 +548,8 @@ claim("lemma-10-corrected", "The transition-surface quartic, sign property on (0
       expected_reason=("the quartic identity is exact (SymPy); F(t X(s)) < 0 on every segment from the origin to a TS point "
                        "X(s), s in [s_c, S], by Arb at the given parameters (so F > 0 => r > r_TS(phi) for every phi in "
                        "[0, phi_TS]); the sampled states with F > 0 in the wedge all lie in the partition's R_R"), cost=8,
-      general=True, expect="resultant-elimination=certified sign-property-on-(0,phi_TS)=verified "
-                       "ts-segment-arb-certificate=certified")
+      general=True, sampled=("sign-property-on-(0,phi_TS)",),
+      expect="resultant-elimination=certified sign-property-on-(0,phi_TS)=verified ts-segment-arb-certificate=certified")
 
 
 @check("lemma-10-corrected")
@@ -558,7 +565,7 @@ def lemma_10_corrected(ctx: Context) -> Outcome:
     sign_property_outcome(scratch, ctx)
     band = next(m for m in scratch.methods if m.name == "sign-property-on-(0,phi_TS)")
     out.method("sign-property-on-(0,phi_TS)", band.status,
-               band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)")
+               band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)", samples=band.samples)
     sp_ev = scratch.evidence["sign_property"]
     out.evidence["sign_property"] = {k: v for k, v in sp_ev.items() if k != "counterexamples"}
     cert, st, detail = ts_certificate_method(out, ctx.params, method="ts-segment-arb-certificate")
@@ -633,12 +640,12 @@ def _decide_corrected_law(out: Outcome, ctx: Context, law=None) -> dict:
                                              "of the TS and BS, angles within 1e-9 of the axes and of phi_TS")}
     if nw or nu:
         out.method("dense-grid-vs-partition", Status.REFUTED,
-                   f"{nw} of {n} states get the wrong control and {nu} none; first: {cmp['examples'][:1]}")
+                   f"{nw} of {n} states get the wrong control and {nu} none; first: {cmp['examples'][:1]}", samples=n)
     else:
         out.method("dense-grid-vs-partition", Status.VERIFIED,
                    f"all {n} states agree with the geometric partition (the same grid and exclusions as theorem-5, plus "
                    f"{int((cmp['wedge'] & ~cmp['ok']).sum())} wedge states excluded in all; root test r >= min R_phi on "
-                   "(0, phi_TS), r_B and r >= l elsewhere as printed)")
+                   "(0, phi_TS), r_B and r >= l elsewhere as printed)", samples=n)
     return cmp
 
 
@@ -656,8 +663,9 @@ claim("theorem-5-corrected", "State-feedback controls of [17] with the root test
                        "((1b), (1c), (2b) are the polar description's barrier clauses); the exact root counts along "
                        "x = m y (1 positive root above phi*, 3 simple ones below) decide where the printed sign test is "
                        "right; the dense grid and the sampled sign test are cross-checks"), cost=8,
-      general=True, expect="dense-grid-vs-partition=verified sign-test-where-valid=verified phi-star-exact=certified "
-                        "min-root-is-TS-certificate=certified polar-description-certificate=certified")
+      general=True, sampled=("dense-grid-vs-partition", "sign-test-where-valid"),
+      expect="dense-grid-vs-partition=verified sign-test-where-valid=verified phi-star-exact=certified "
+             "min-root-is-TS-certificate=certified polar-description-certificate=certified")
 
 
 @check("theorem-5-corrected")
@@ -723,7 +731,8 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
     out.method("sign-test-where-valid", st,
                f"on the same samples, phi in (0, phi_TS): (1a) F >= 0 => rotate fails at {int(bad_1a.sum())}; (2a) F < 0 => "
                f"straight fails at {int(bad_2a.sum())}, {int(miss.sum())} of them at phi >= phi*; at all {n_above} states with "
-               f"phi* <= phi < phi_TS the printed sign test gives the root test's control in {agree_above}")
+               f"phi* <= phi < phi_TS the printed sign test gives the root test's control in {agree_above}",
+               samples=int((ok & wedge).sum()))   # (1a) is judged on every wedge state, (2a) on those at phi >= phi*
     cert, st, detail = ts_certificate_method(out, ctx.params, method="min-root-is-TS-certificate")
     out.method("min-root-is-TS-certificate", st, detail)
     pc = polar_description_certificate(ctx.params, root_test=False)   # r_phi = r_TS is min-root-is-TS-certificate's

@@ -39,9 +39,11 @@ claim("theorem-4", "Capture from everywhere", "Theorem 4",
                        "decided elsewhere: the boundary, capture of every evader class from every sampled start at three "
                        "open pairs, escape of the support-line evader behind a closed barrier (with its margin bound), "
                        "capture from the region contiguous to the UP, and the HJI basin"),
-      general=True, cost=40, expect="phase-diagram=verified capture-by-simulation=verified capture-open-side=failed "
-              "escape-viability=verified escape-closed-side=verified capture-closed-side=verified "
-              "hji-capture-basin=verified")
+      general=True, cost=40, sampled=("phase-diagram", "capture-by-simulation", "capture-open-side", "escape-viability",
+                                      "escape-closed-side", "capture-closed-side", "hji-capture-basin"),
+      expect="phase-diagram=verified capture-by-simulation=verified capture-open-side=failed "
+             "escape-viability=verified escape-closed-side=verified capture-closed-side=verified "
+             "hji-capture-basin=verified")
 
 
 @check("theorem-4")
@@ -62,7 +64,7 @@ def theorem_4(ctx: Context) -> Outcome:
                f"{pd['agree']} grid points: rho_v >= tan(S)/rho_d exactly where the barrier segment reaches the y-axis "
                f"(the TS vanishes); {pd['disagree']} disagree; power: the boundary displaced by "
                + " / ".join(f"{v:.1e}" if v is not None else "-" for k, v in power.items() if k.startswith("boundary"))
-               + " (up / down, relative) is detected")
+               + " (up / down, relative) is detected", samples=pd["agree"] + pd["disagree"])
     _capture_by_simulation(out, ctx)
     _capture_open_side(out, ctx)
     _escape_viability(out, ctx)
@@ -129,7 +131,8 @@ def _capture_by_simulation(out: Outcome, ctx: Context) -> None:
     out.method("capture-by-simulation", Status.VERIFIED if caught == games else Status.FAILED,
                f"barrier open, {len(rows)} (rho_v, rho_d) pairs, exact closed loop: Pi_P(Ve_max) captured Gamma_P(Ve_max) "
                f"from {caught} of {games} starts (polar grid {n_r} x {n_phi}, l < r <= 4 l) within t = 200"
-               + ("" if caught == games else f"; the rest ended {[m['ended_by'] for m in missed]} (undecided)"))
+               + ("" if caught == games else f"; the rest ended {[m['ended_by'] for m in missed]} (undecided)"),
+               samples=games)
 
 
 def _open_evaders(q: GameParameters) -> dict:
@@ -185,7 +188,7 @@ def _capture_open_side(out: Outcome, ctx: Context) -> None:
                f"{caught} of {games} starts (polar grid {n_r} x {n_phi} on l < r <= 4 l per pair and evader; evaders "
                f"{', '.join(_open_evaders(_ratio_params(p0, 0.5, 0.5)))}) within t_max = 2 (3 l/(Vp - Ve) + pi b/Vp)"
                + ("" if not short else "; undecided (not captured within t_max), as (rho_v, rho_d, evader, games): "
-                  + "; ".join(f"({a:g}, {b_:g}, {k}, {n})" for a, b_, k, n in short[:6])))
+                  + "; ".join(f"({a:g}, {b_:g}, {k}, {n})" for a, b_, k, n in short[:6])), samples=games)
 #: (rho_v, rho_d) pairs on both sides of Theorem 4's boundary (at rho_v = 0.85 the barrier closes for rho_d >= 0.729)
 BASIN_PAIRS = ((0.85, 1.0), (0.85, 0.4))
 
@@ -244,7 +247,8 @@ def _capture_basin_by_hji(out: Outcome, ctx: Context) -> None:
                         + " nodes first reached in its second half)" if r["growing"] else "neither stationary nor growing")
                      for r in rows)
     out.method("hji-capture-basin", Status.VERIFIED if agree == len(rows) else Status.FAILED,
-               f"level-set tube of the capture disc on grids h = {list(hs)} l: {desc}")
+               f"level-set tube of the capture disc on grids h = {list(hs)} l: {desc}",
+               samples=sum(g["nodes"] for r in rows for g in r["grids"]))   # the grid nodes judged, every pair and grid
 
 
 def _escape_viability(out: Outcome, ctx: Context) -> None:
@@ -294,7 +298,8 @@ def _escape_viability(out: Outcome, ctx: Context) -> None:
                                             f"{r['negative_rates']} of {r['band_states']} negative on 0 < m <= 0.05 l"
                                             for r in rows if not r["barrier_closes"])
                + f"; eps* >= 0 iff Lemma 7's barrier closes on a 201 x 201 grid: {same}; the BS is the BUP tangent "
-               f"through (0, y_c): {all(r['BS_is_the_BUP_tangent'] for r in rows)}")
+               f"through (0, y_c): {all(r['BS_is_the_BUP_tangent'] for r in rows)}",
+               samples=sum(r["band_states"] for r in rows) + int(dec.sum()))   # the band states and the decided grid points
 
 
 def escape_games(q: GameParameters, X, Y, evader, speed: float, pursuers: dict, dt: float, t_max: float) -> dict:
@@ -390,7 +395,8 @@ def _closed_side(out: Outcome, ctx: Context) -> None:
                            f"smallest distance {min(v['min_distance'] for v in r['pursuers'].values()):.4g} l, margin "
                            f"below min(m(0), eps*) by at most "
                            f"{max(v['largest_margin_deficit'] for v in r['pursuers'].values()):.1e} (tolerance 1e-3 l)"
-                           for r in esc_rows))
+                           for r in esc_rows),
+               samples=sum(v["of"] for r in esc_rows for v in r["pursuers"].values()))   # no start behind it: no game
     cap_games = sum(v["of"] for r in cap_rows for v in r["evaders"].values())
     cap_n = sum(v["captured"] for r in cap_rows for v in r["evaders"].values())
     out.method("capture-closed-side", Status.VERIFIED if cap_n == cap_games and cap_games > 0 else Status.FAILED,
@@ -398,4 +404,4 @@ def _closed_side(out: Outcome, ctx: Context) -> None:
                f"{cap_n} of {cap_games} games (support-line, radial and 4 straight-line evaders; "
                + "; ".join(f"({r['rho_v']:g}, {r['rho_d']:g}): {r['starts']} starts, latest capture "
                            f"{max((v['latest_capture'] or 0.0) for v in r['evaders'].values()):.3g}" for r in cap_rows)
-               + ")")
+               + ")", samples=cap_games)

@@ -54,7 +54,8 @@ claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 
                        "error bars a disagreement needs. Refuted under --thorough (h down to 0.0125 l): US +0.21 +- 0.066, "
                        "Region III +0.23 +- 0.057. The evader's optimal heading from the US is oblique (HJI and the best "
                        "straight line agree), so the value has a corner on the axis"),
-      general=True, cost=75, expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified")
+      general=True, cost=75, sampled=("hji-convergence", "synthesis-vs-hji", "optimal-play"),
+      expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified")
 
 
 @check("value-hji")
@@ -74,7 +75,7 @@ def value_hji(ctx: Context) -> Outcome:
     mirror_spec = specs[0][0].full_plane()
     solved = hji.solve_fields([s for seq in specs for s in seq] + [mirror_spec])  # one JAX start-up for all
     studies, rows, all_verdicts = {}, [], {}
-    region_i_ok, region_i_bars = [], []
+    region_i_ok, region_i_bars, region_i_n = [], [], []
     paper_fast = None
     for k, (q, speed, dep) in enumerate(cases):
         fields, (x, y), F, E, fams, grids, unreached = _study(q, speed, solved[3 * k:3 * k + 3], step)
@@ -89,6 +90,7 @@ def value_hji(ctx: Context) -> Outcome:
         if "I" in fams:  # honest error bars: Region I's closed form inside them (their width is reported, not judged)
             region_i_ok.append(fams["I"]["disagree"] == 0 and fams["I"]["agree"] >= 2 * fams["I"]["n"] / 3)
             region_i_bars.append(fams["I"]["median_error"])
+            region_i_n.append(fams["I"]["n"])
         if q is p:
             study = HjiFields(speed, tuple(fields))
             out.figures.append(ctx.save_figure(hji_gap_figure(q, study), f"hji_gap_V{speed:g}".replace(".", "_"),
@@ -126,7 +128,8 @@ def value_hji(ctx: Context) -> Outcome:
                f"quarter plane vs whole plane: max |dT| = {mirror_diff:.2e} "
                f"(tolerance {tol_mirror:.1e}, float32 rounding over the horizon) on {int(both.sum())} nodes"
                + (f" reached before the tube touches an outer edge (t = {t_edge:.3g}; later the far boundaries differ)"
-                  if math.isfinite(t_edge) else ""))
+                  if math.isfinite(t_edge) else ""),
+               samples=sum(region_i_n) + int(both.sum()))   # Region I's states in every case and the mirror's nodes
     _structure_method(out, p, *paper_fast)
     bad = sorted(k for k, v in all_verdicts.items() if v == "disagrees")
     open_ = sorted(k for k, v in all_verdicts.items() if v == "undecided")
@@ -144,7 +147,7 @@ def value_hji(ctx: Context) -> Outcome:
     else:
         st, detail = Status.VERIFIED, (f"every family agrees with the HJI value within its error bar, resolved to "
                                        f"{RESOLUTION:.0%}: {', '.join(good)}")
-    out.method("synthesis-vs-hji", st, detail)
+    out.method("synthesis-vs-hji", st, detail, samples=sum(fam["n"] for _, _, fam in rows))
     return out
 
 
@@ -208,7 +211,7 @@ def _structure_method(out: Outcome, p: GameParameters, fields, x, y, F, E: hji.E
                 f"axis (the evader picks a side) and the US is not universal. The pursuer's controls of Table 1 survive: "
                 f"straight on the axis, rotating beside it (wheel patterns by family in the evidence); the HJI straight "
                 f"band around the axis has half-width {bands} l at h = {rows[0]['h']:g} l (about 4 h: the grid's smearing "
-                f"of the corner)"))
+                f"of the corner)"), samples=len(rows))
 
 
 # ----- value-bounds ---------------------------------------------------------------------------------------------
@@ -259,8 +262,8 @@ claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
       methods=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall"), expected=Status.VERIFIED,
       expected_reason=("numerical bounds: straight-line evaders against the best reply (lower), three sampled-data pursuer "
                        "feedbacks against the strongest evaders found (upper), the HJI value between them"),
-      general=True, cost=35, expect="lower-straight-line=verified upper-feedback=verified consistency=verified "
-                 "filippov-stall=verified")
+      general=True, cost=35, sampled=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall"),
+      expect="lower-straight-line=verified upper-feedback=verified consistency=verified filippov-stall=verified")
 
 
 @check("value-bounds")
@@ -318,7 +321,7 @@ def value_bounds(ctx: Context) -> Outcome:
                f"{n} states; the evader's best straight line forces more than the synthesis's V at {len(above_syn)} "
                f"(by up to {max((r['lower'] - r['synthesis'] for r in above_syn), default=0.0):.3g}); the general OCP "
                f"reply beat the rotate-then-straight one at {len(beaten)} of {checked} states checked"
-               + (f"; no finite bound at {len(infinite)}" if infinite else ""))
+               + (f"; no finite bound at {len(infinite)}" if infinite else ""), samples=n)
     # the bound is the best of the feedbacks (each guarantee is an upper bound); which of them captured from every
     # state is recorded (guarantee_by_pursuer, runs.*.pursuers_capturing_from_every_state) but not required: at the
     # default depth the HJI-gradient pursuer misses one Region II state, a finding about that feedback, not a fault
@@ -327,15 +330,16 @@ def value_bounds(ctx: Context) -> Outcome:
     out.method("upper-feedback", Status.VERIFIED if not no_upper else Status.FAILED,
                f"a pursuer feedback captured every evader searched from {n - len(no_upper)} of {n} states"
                + (f" (not from every state: {', '.join(lacking)})" if lacking else "")
-               + (f"; not within t_max from {[(r['x'], r['y'], r['speed']) for r in no_upper[:5]]}" if no_upper else ""))
+               + (f"; not within t_max from {[(r['x'], r['y'], r['speed']) for r in no_upper[:5]]}" if no_upper else ""),
+               samples=n)
     if lo_bad or hji_bad:
         out.method("consistency", Status.REFUTED,
                    f"lower > upper at {len(lo_bad)} states, HJI outside [lower, upper] by more than its error bar at "
-                   f"{len(hji_bad)}: {[(r['x'], r['y'], r['speed']) for r in (lo_bad + hji_bad)[:6]]}")
+                   f"{len(hji_bad)}: {[(r['x'], r['y'], r['speed']) for r in (lo_bad + hji_bad)[:6]]}", samples=n)
     else:
         out.method("consistency", Status.VERIFIED,
                    f"lower <= upper (+{tol:g}, the sampled loop's resolution) and the HJI value within its error bar of "
-                   f"[lower, upper] at all {n} states")
+                   f"[lower, upper] at all {n} states", samples=n)
     paper_runs = stall["runs"]
     stalled = all(t is None for run in paper_runs for t in run["capture_time"])
     # the finding is the contrast: the paper's law stalls where a pursuer of the true value captures the same evader
@@ -344,7 +348,8 @@ def value_bounds(ctx: Context) -> Outcome:
                f"Pi_P({p.Ve_max:g}) in sampled data from the US (y = 1.2 y_c, 1.4 y_c) against an evader 20 deg off the axis: "
                + "; ".join(f"dt = {run['dt']:g}: captures {run['capture_time']}, mean forward speed "
                            f"{np.round(run['mean_forward_speed'], 3).tolist()}" for run in paper_runs)
-               + f"; the HJI pursuer captures at {np.round(np.array(stall['hji_pursuer_capture_time'], float), 3).tolist()}")
+               + f"; the HJI pursuer captures at {np.round(np.array(stall['hji_pursuer_capture_time'], float), 3).tolist()}",
+               samples=sum(len(run["capture_time"]) for run in paper_runs) + len(stall["hji_pursuer_capture_time"]))
     if stalled:
         out.erratum(
             claim="universal-surface", kind="false",
