@@ -583,8 +583,9 @@ def partition_ocp_corrected(ctx: Context) -> Outcome:
     outer, _ = _outer_check(data["confirm"])
     decided = {name: (status, detail) for name, status, detail in decide_corrected(rows, data["confirm"])}
     counts = corrected_samples(rows)
-    for name in ("agreement", "later-capture", "first-action"):
-        out.method(name, *decided[name], samples=counts[name])
+    out.method("agreement", *decided["agreement"], samples=counts["agreement"])
+    out.method("later-capture", *decided["later-capture"], samples=counts["later-capture"])
+    out.method("first-action", *decided["first-action"], samples=counts["first-action"])
     _later_capture_certificate(out, rows, data["parameter_sets"], ctx)
     out.evidence.update({
         "states": len(rows), "parameter_sets": data["parameter_sets"], "by_stratum": stratum_table(rows),
