@@ -203,3 +203,34 @@ def test_an_exclusive_write_never_replaces(tmp_path):
     assert write_bytes_atomic(target, b"first", mode=0o600, replace=False) is True
     assert write_bytes_atomic(target, b"second", mode=0o600, replace=False) is False
     assert target.read_bytes() == b"first" and [p.name for p in tmp_path.iterdir()] == ["s"]
+
+
+def test_a_runs_cache_reaches_every_cache_made_without_a_root(monkeypatch, tmp_path):
+    """``--no-cache`` (``cache_dir=None``) and a run's own cache directory once reached only the claim records: the
+    OCP batches and the HJI fields kept reading and writing ``.cache/``. Every ``Cache()`` now follows the run's."""
+    import verify.core.runner as runner
+    from verify.core import Claim, Outcome, Registry, Status
+    from verify.core.cache import DEFAULT_ROOT, current_run_root, run_root
+    from verify.core.runner import RunConfig, run_claims
+    from verify.paper.params import DEFAULTS
+    seen = []
+
+    def check(ctx):
+        c = Cache()   # as the OCP and HJI modules make theirs, once, at import
+        seen.append(c.root)
+        c.put_json("solves", c.key("solves", {"n": 1}), {"x": 1})
+        out = Outcome()
+        out.method("m", Status.CERTIFIED, "fine")
+        return out
+    reg = Registry()
+    reg.add(Claim("a", "A", "Eq. (1)", "a", "S", methods=("m",), expected=Status.CERTIFIED, check=check))
+    monkeypatch.setattr(runner, "_load_checks", lambda: reg)
+    for cache_dir in (None, tmp_path / "run-cache"):
+        run_claims(RunConfig(params=DEFAULTS, jobs=1, cache_dir=cache_dir, figure_dir=tmp_path, progress=False))
+    assert seen == [None, tmp_path / "run-cache"]
+    assert list((tmp_path / "run-cache" / "solves").glob("*.json"))
+    assert current_run_root() == DEFAULT_ROOT   # the run's root ends with the run
+    with run_root(None):
+        import verify.paper.game.hji as hji
+        import verify.paper.claims.optimal_control as oc
+        assert not hji.CACHE.enabled and not oc._CACHE.enabled

@@ -41,7 +41,7 @@ from typing import Any, Callable, Iterable, Iterator, Mapping
 
 from verify.core.io import ROOT, versions, write_bytes_atomic, write_json_atomic
 
-__all__ = ["Cache", "code_digest", "module_closure", "DEFAULT_ROOT", "SECRET"]
+__all__ = ["Cache", "code_digest", "module_closure", "DEFAULT_ROOT", "run_root", "current_run_root", "SECRET"]
 
 #: the cache's root directory (``VERIFY_CACHE`` overrides it; an empty one is unset, not the current directory)
 DEFAULT_ROOT = Path(os.environ.get("VERIFY_CACHE") or ROOT / ".cache")
@@ -160,9 +160,32 @@ def _secret_of(root: Path) -> bytes:
     return _read_secret(path)
 
 
+#: the root of the current run's cache (``None``: off), which ``Cache()`` follows; :func:`run_root` sets it
+_RUN_ROOT: list[Path | None] = [DEFAULT_ROOT]
+_FOLLOW_RUN = object()
+
+
+def current_run_root() -> Path | None:
+    """The cache root of the run in progress (:func:`run_root`), else :data:`DEFAULT_ROOT`."""
+    return _RUN_ROOT[0]
+
+
+@contextlib.contextmanager
+def run_root(root: Path | None) -> Iterator[None]:
+    """Within the block, every ``Cache()`` made without a root (the OCP batches', the HJI fields') uses ``root``
+    (``None``: off), so that a run's ``--no-cache`` or its own cache directory reaches every entry, not only the
+    claim records; forked workers inherit it. The previous root comes back after the block."""
+    before = _RUN_ROOT[0]
+    _RUN_ROOT[0] = None if root is None else Path(root)
+    try:
+        yield
+    finally:
+        _RUN_ROOT[0] = before
+
+
 class Cache:
-    """The cache under ``root`` (default :data:`DEFAULT_ROOT`); ``Cache(None)`` is off (every read misses, nothing is
-    written).
+    """The cache under ``root`` (default: the run's, :func:`run_root`, else :data:`DEFAULT_ROOT`); ``Cache(None)`` is
+    off (every read misses, nothing is written).
 
     Parameters
     ----------
@@ -170,8 +193,13 @@ class Cache:
         The directory holding one sub-directory per namespace (and :data:`SECRET`).
     """
 
-    def __init__(self, root: Path | None = DEFAULT_ROOT) -> None:
-        self.root = None if root is None else Path(root)
+    def __init__(self, root: Path | None | object = _FOLLOW_RUN) -> None:
+        self._root = root if root is _FOLLOW_RUN or root is None else Path(root)
+
+    @property
+    def root(self) -> Path | None:
+        """The directory (``None``: off); a cache made without one follows the run's (:func:`run_root`)."""
+        return _RUN_ROOT[0] if self._root is _FOLLOW_RUN else self._root
 
     @property
     def enabled(self) -> bool:

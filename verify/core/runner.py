@@ -24,7 +24,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping
 
-from verify.core.cache import DEFAULT_ROOT, Cache
+from verify.core.cache import DEFAULT_ROOT, Cache, run_root
 from verify.core.io import PACKAGES, ROOT, environment, write_json_atomic
 from verify.core.jsonable import jsonable
 from verify.core.procs import fork_pool
@@ -248,6 +248,11 @@ def run_cached(claim_id: str, cfg: RunConfig) -> dict[str, Any]:
 
     The same cache, key and trust rules as :func:`run_claims`. The record's ``cached`` says which it was.
     """
+    with run_root(cfg.cache_dir):   # the OCP and HJI entries follow the run's cache (and its --no-cache) too
+        return _run_cached(claim_id, cfg)
+
+
+def _run_cached(claim_id: str, cfg: RunConfig) -> dict[str, Any]:
     registry = _load_checks()
     cfg = replace(cfg, params=registry.canonical(cfg.params))   # one game in any units is one cache entry
     key = _cache_key(registry[claim_id], cfg)
@@ -328,6 +333,11 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
     First the registry's rules are tested on known cases (:func:`verify.core.rule_self_test`): a broken status or
     deviation rule stops the run instead of judging it.
     """
+    with run_root(cfg.cache_dir):   # the OCP and HJI entries follow the run's cache (and its --no-cache) too
+        return _run_claims(cfg, on_result)
+
+
+def _run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = None) -> dict[str, Any]:
     rule_self_test()
     registry = _load_checks()
     given = cfg.params
