@@ -220,8 +220,12 @@ class RunRecord:
 
     The one schema of a run record, used when the runner writes one and when it reads one back
     from the cache (:meth:`from_dict`). ``skip_reason`` is set exactly when the claim is
-    ``skipped``; ``hypothesis_failed`` marks a skip because a required hypothesis fails for the
-    parameters (not a deviation, see :func:`deviates`); ``error`` and ``traceback`` describe a
+    ``skipped``; ``hypothesis_failed`` marks a skip because a required hypothesis's test says it fails for
+    the parameters; ``hypothesis_recheck`` is the independent judgment of that hypothesis (``"holds"`` or
+    ``"fails"``: its re-check, or at the reference parameters the catalogue's expectation; absent where there is
+    none), and a skip it does not confirm is a deviation (see :func:`deviates`): ``"holds"`` beside
+    ``hypothesis_failed`` (the test is wrong, or the catalogue), or ``"fails"`` without it (the test said it holds,
+    the re-check that it fails: the claim is skipped, not run outside its hypothesis); ``error`` and ``traceback`` describe a
     crash (``error`` is set exactly when the status is ``error``); ``cached`` says whether the
     record was read from the cache. Fields left ``None`` (or ``hypothesis_failed`` left false)
     are omitted from the JSON form.
@@ -237,13 +241,17 @@ class RunRecord:
     seconds: float = 0.0
     skip_reason: str | None = None
     hypothesis_failed: bool = False
+    hypothesis_recheck: str | None = None
     error: str | None = None
     traceback: str | None = None
     cached: bool | None = None
 
     #: the fields of the JSON form, in their order
     FIELDS = ("status", "expected", "methods", "evidence", "errata", "figures", "derivation", "skip_reason",
-              "hypothesis_failed", "error", "traceback", "seconds", "cached")
+              "hypothesis_failed", "hypothesis_recheck", "error", "traceback", "seconds", "cached")
+
+    #: the independent judgments of a hypothesis (:attr:`hypothesis_recheck`)
+    RECHECKS = ("holds", "fails")
 
     def __post_init__(self) -> None:
         self.status = _status(self.status, "record")
@@ -274,6 +282,12 @@ class RunRecord:
         require(skipped == (self.skip_reason is not None), "record: a skip_reason is given exactly when the status is skipped")
         require(crashed == (self.error is not None), "record: an error is given exactly when the status is error")
         require(not self.hypothesis_failed or skipped, "record: hypothesis_failed needs the status skipped")
+        require(self.hypothesis_recheck is None or self.hypothesis_recheck in self.RECHECKS,
+                f"record: hypothesis_recheck must be one of {', '.join(self.RECHECKS)} or absent, "
+                f"got {self.hypothesis_recheck!r}")
+        require(self.hypothesis_recheck is None or skipped, "record: hypothesis_recheck needs the status skipped")
+        require(self.hypothesis_recheck != "holds" or self.hypothesis_failed,
+                "record: hypothesis_recheck holds only beside hypothesis_failed (a skip the re-check contradicts)")
         require(self.traceback is None or crashed, "record: a traceback needs the status error")
 
     def to_dict(self) -> dict[str, Any]:

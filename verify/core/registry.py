@@ -20,7 +20,7 @@ from verify.core.evidence import KeyFigureValue
 from verify.core.status import Status
 
 __all__ = ["UnknownClaimError", "HypothesisNotMet", "KeyFigure", "Claim", "Registry", "REGISTRY", "key_figure",
-           "check", "Hypothesis", "CLAIM_PLUGINS", "load_claims"]
+           "check", "Hypothesis", "Recheck", "HypothesisVerdict", "CLAIM_PLUGINS", "load_claims"]
 
 #: the entry-point group whose modules register claims and checks when imported
 CLAIM_PLUGINS = "verify.claims"
@@ -150,6 +150,35 @@ class Claim:
 
 
 Hypothesis = Callable[[Any], "str | None"]
+#: an independent re-check of a hypothesis: ``recheck(params) -> (holds, how)``, decided by another computation than
+#: the hypothesis test (exact arithmetic, interval balls), ``how`` one sentence saying how it decided
+Recheck = Callable[[Any], "tuple[bool, str]"]
+
+
+@dataclass(frozen=True)
+class HypothesisVerdict:
+    """One required hypothesis judged for one parameter set (:meth:`Registry.judge`).
+
+    ``reason`` is the hypothesis test's reason it fails (``None``: the test says it holds); ``recheck`` the
+    independent judgment, ``"holds"``, ``"fails"`` or ``None`` where there is none: the registered re-check's answer,
+    except at the reference parameters (:meth:`Registry.set_reference`), where the catalogue's expectation that every
+    claim applies decides (``"holds"``); ``how`` says what decided it (the re-check's sentence, or the expectation).
+    """
+
+    name: str
+    reason: str | None
+    recheck: str | None = None
+    how: str = ""
+
+    @property
+    def test_fails(self) -> bool:
+        """Whether the hypothesis test says the hypothesis fails."""
+        return bool(self.reason)
+
+    @property
+    def disagrees(self) -> bool:
+        """Whether the independent judgment contradicts the test (a wrong hypothesis test, or a wrong catalogue)."""
+        return self.recheck is not None and (self.recheck == "fails") != self.test_fails
 
 
 class Registry:
@@ -167,6 +196,8 @@ class Registry:
     def __init__(self, paper: str = "") -> None:
         self._claims: dict[str, Claim] = {}
         self._hypotheses: dict[str, Hypothesis] = {}
+        self._rechecks: dict[str, Recheck] = {}
+        self._reference: Any = None
         self.paper = paper
         self._canonical: Callable[[Any], Any] | None = None
         self.units = ""
@@ -241,29 +272,86 @@ class Registry:
                                  f"(declared: {', '.join(claim.methods) or 'none'})")
         claim.expected_methods, claim.expected_methods_at = expected, at
 
-    def hypothesis(self, name: str, test: Hypothesis) -> Hypothesis:
-        """Register the hypothesis ``name``: ``test(params)`` returns ``None`` if it holds, else the reason it fails."""
+    def set_reference(self, params: Any) -> None:
+        """Declare the reference parameters (a paper's own): where the catalogue's expectations are pinned, so every
+        claim applies there. A hypothesis skip at these parameters (in canonical form) is a deviation whatever the
+        hypothesis test says (:meth:`judge`)."""
+        self._reference = params
+
+    def is_reference(self, params: Any) -> bool:
+        """Whether ``params`` are the reference parameters (compared in canonical form; ``False`` if none are set)."""
+        return self._reference is not None and self.canonical(params) == self.canonical(self._reference)
+
+    def hypothesis(self, name: str, test: Hypothesis, recheck: Recheck | None = None) -> Hypothesis:
+        """Register the hypothesis ``name``: ``test(params)`` returns ``None`` if it holds, else the reason it fails.
+
+        ``recheck(params) -> (holds, how)`` decides the same hypothesis by an independent computation (exact or
+        rigorous where the test is floating point): the runner compares the two (:meth:`judge`), and a skip the
+        re-check contradicts is a deviation, not a correct answer (:func:`verify.core.deviates`).
+        """
         if name in self._hypotheses:
             raise ValueError(f"hypothesis {name!r} registered twice")
         self._hypotheses[name] = test
+        if recheck is not None:
+            self._rechecks[name] = recheck
         return test
 
     def hypotheses(self) -> list[str]:
         """The names of the registered hypotheses."""
         return list(self._hypotheses)
 
+    def recheck(self, name: str, params: Any) -> tuple[bool, str] | None:
+        """The independent re-check of hypothesis ``name`` at ``params``: ``(holds, how)``, ``None`` if it has none."""
+        fn = self._rechecks.get(name)
+        if fn is None:
+            return None
+        holds, how = fn(params)
+        if not isinstance(holds, bool) or not isinstance(how, str):
+            raise TypeError(f"the re-check of hypothesis {name!r} returned {(holds, how)!r}, not (bool, str)")
+        return holds, how
+
+    def _test(self, claim: Claim, name: str) -> Hypothesis:
+        try:
+            return self._hypotheses[name]
+        except KeyError:
+            raise KeyError(f"claim {claim.id!r} requires the hypothesis {name!r}, which is not registered "
+                           f"(registered: {', '.join(self._hypotheses) or 'none'})") from None
+
+    def reference_verdict(self, params: Any) -> tuple[str, str] | None:
+        """``("holds", why)`` at the reference parameters (every claim applies there), else ``None``."""
+        if not self.is_reference(params):
+            return None
+        return "holds", "the catalogue expects every claim to apply at its reference parameters (the paper's own)"
+
+    def judge(self, claim: Claim, params: Any) -> HypothesisVerdict | None:
+        """The first of ``claim.requires`` whose test fails or whose independent judgment contradicts the test, or
+        ``None`` if every one holds by both.
+
+        Each hypothesis is decided twice: by its test and by its re-check (where one is registered); at the
+        reference parameters the catalogue's expectation (it holds) replaces the re-check. Raises ``KeyError`` for a
+        hypothesis nobody registered (a catalogue error).
+        """
+        reference = self.reference_verdict(params)
+        for name in claim.requires:
+            reason = self._test(claim, name)(params) or None
+            if reference is not None:
+                verdict = HypothesisVerdict(name, reason, *reference)
+            else:
+                again = self.recheck(name, params)
+                verdict = HypothesisVerdict(name, reason, *(("holds" if again[0] else "fails", again[1])
+                                                            if again is not None else (None, "")))
+            if verdict.test_fails or verdict.disagrees:
+                return verdict
+        return None
+
     def unmet(self, claim: Claim, params: Any) -> str | None:
-        """The reason the first of ``claim.requires`` that fails for ``params`` does, or ``None`` if all hold.
+        """The reason the first of ``claim.requires`` that fails for ``params`` does, or ``None`` if all hold (by
+        their tests alone; :meth:`judge` also re-checks them).
 
         Raises ``KeyError`` for a hypothesis nobody registered (a catalogue error).
         """
         for name in claim.requires:
-            try:
-                test = self._hypotheses[name]
-            except KeyError:
-                raise KeyError(f"claim {claim.id!r} requires the hypothesis {name!r}, which is not registered "
-                               f"(registered: {', '.join(self._hypotheses) or 'none'})") from None
-            reason = test(params)
+            reason = self._test(claim, name)(params)
             if reason:
                 return reason
         return None

@@ -83,7 +83,10 @@ class ClaimResult:
     skip_reason, error, traceback : str or None
         Why skipped; the crash.
     hypothesis_failed : bool
-        Skipped because a hypothesis fails for the parameters.
+        Skipped because a hypothesis's test says it fails for the parameters.
+    hypothesis_recheck : str or None
+        The independent judgment of that hypothesis, ``"holds"`` or ``"fails"`` (its re-check, or at the reference
+        parameters the catalogue's expectation); a skip it does not confirm deviates (:func:`verify.core.deviates`).
     cached : bool or None
         Read from the cache.
     """
@@ -109,6 +112,7 @@ class ClaimResult:
     derivation: tuple[Mapping[str, str], ...] = ()
     skip_reason: str | None = None
     hypothesis_failed: bool = False
+    hypothesis_recheck: str | None = None
     error: str | None = None
     traceback: str | None = None
     seconds: float | None = None
@@ -173,7 +177,7 @@ class ClaimResult:
         get = data.get
         for name in ("title", "location", "statement", "section", "expected_reason"):
             require(isinstance(get(name, ""), str), f"{what}: {name} must be a string")
-        for name in ("skip_reason", "error", "traceback", "corrects"):
+        for name in ("skip_reason", "error", "traceback", "corrects", "hypothesis_recheck"):
             require(get(name) is None or isinstance(get(name), str), f"{what}: {name} must be a string or null")
         for name in ("expected_methods", "expected_at", "evidence"):
             require(get(name) is None or isinstance(get(name), Mapping), f"{what}: {name} must be an object")
@@ -209,7 +213,8 @@ class ClaimResult:
             corrects=get("corrects"), methods=methods, evidence=evidence, errata=errata,
             figures=tuple(dict(f) for f in get("figures") or ()),
             derivation=tuple(dict(d) for d in get("derivation") or ()),
-            skip_reason=get("skip_reason"), hypothesis_failed=get("hypothesis_failed", False), error=get("error"),
+            skip_reason=get("skip_reason"), hypothesis_failed=get("hypothesis_failed", False),
+            hypothesis_recheck=get("hypothesis_recheck"), error=get("error"),
             traceback=get("traceback"), seconds=get("seconds"), cached=get("cached"),
             certificates=certificates, power=power)
 
@@ -233,6 +238,7 @@ class ClaimResult:
 
     def _rule_view(self) -> dict[str, Any]:
         return {"status": str(self.status), "expected": str(self.expected), "hypothesis_failed": self.hypothesis_failed,
+                "hypothesis_recheck": self.hypothesis_recheck,
                 "expected_methods": {k: str(v) for k, v in self.expected_methods.items()},
                 "methods": [m.to_dict() for m in self.methods]}
 
@@ -446,7 +452,8 @@ def json_schema() -> dict[str, Any]:
                             "expected_at": statuses, "methods": {"type": "array", "items": method},
                             "evidence": evidence, "errata": {"type": "array", "items": erratum},
                             "figures": {"type": "array", "items": figure}, "derivation": {"type": "array", "items": line},
-                            "skip_reason": text_or_null, "hypothesis_failed": {"const": True}, "error": text_or_null,
+                            "skip_reason": text_or_null, "hypothesis_failed": {"const": True},
+                            "hypothesis_recheck": {"enum": list(RunRecord.RECHECKS)}, "error": text_or_null,
                             "traceback": text_or_null, "seconds": {"type": "number", "minimum": 0},
                             "cached": {"type": "boolean"}}}
     return {"$schema": "https://json-schema.org/draft/2020-12/schema", "title": "results.json",

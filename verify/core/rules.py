@@ -158,10 +158,14 @@ def deviates(record: Mapping[str, Any]) -> bool:
 
     The one rule, for the runner's exit code, the command line's table and the report: the
     status differs from ``expected``, or a method's status differs from its pinned
-    ``expected_methods`` entry (:func:`method_deviations`), and the claim was not skipped because
-    one of its hypotheses fails for the parameters (that is a correct answer, not a deviation).
+    ``expected_methods`` entry (:func:`method_deviations`). A claim skipped because one of its hypotheses fails for
+    the parameters is a correct answer, not a deviation, unless the independent judgment of that hypothesis
+    (``hypothesis_recheck``: its re-check, or at the paper's own parameters the catalogue's expectation that every
+    claim applies) says it holds: then the hypothesis test is wrong and the skip is a deviation like any other. A
+    skip the re-check alone asked for (``hypothesis_recheck`` ``fails`` without ``hypothesis_failed``: the test said
+    the hypothesis holds) deviates as a skip.
     """
-    if record.get("hypothesis_failed"):
+    if record.get("hypothesis_failed") and record.get("hypothesis_recheck") != "holds":
         return False
     return record.get("status") != record.get("expected") or bool(method_deviations(record))
 
@@ -172,7 +176,8 @@ class RuleSelfTestError(AssertionError):
 
 def rule_self_test() -> None:
     """The negative and positive controls of the registry's own rules: :func:`summarize`,
-    :func:`apply_empty_sample_rule`, :func:`deviates` and :func:`method_deviations` on known cases (each a line of :data:`STATUS_RULE`). The runner calls it before a run;
+    :func:`apply_empty_sample_rule`, :func:`deviates` and :func:`method_deviations` on known cases (each a line of
+    :data:`STATUS_RULE`; a hypothesis skip that the independent re-check contradicts deviates). The runner calls it before a run;
     a broken rule would otherwise judge every claim, including itself. Raises :class:`RuleSelfTestError`."""
     def m(*pairs):
         return [MethodResult(n, st, "control") for n, st in pairs]
@@ -194,7 +199,14 @@ def rule_self_test() -> None:
     bad = {**rec, "methods": [{"name": "a", "status": "failed"}, {"name": "b", "status": "refuted"}]}
     checks = [(deviates(rec), False), (deviates(bad), True), (method_deviations(bad), [("a", "failed", "verified")]),
               (deviates({"status": "failed", "expected": "certified"}), True),
-              (deviates({"status": "skipped", "expected": "certified", "hypothesis_failed": True}), False)]
+              (deviates({"status": "skipped", "expected": "certified", "hypothesis_failed": True}), False),
+              (deviates({"status": "skipped", "expected": "certified", "hypothesis_failed": True,
+                         "hypothesis_recheck": "fails"}), False),
+              # a skip the independent re-check (or the catalogue's expectation) contradicts is no correct answer
+              (deviates({"status": "skipped", "expected": "certified", "hypothesis_failed": True,
+                         "hypothesis_recheck": "holds"}), True),
+              (deviates({"status": "skipped", "expected": "verified", "hypothesis_recheck": "fails"}), True),
+              (deviates({"status": "skipped", "expected": "certified"}), True)]
     wrong += [f"deviation case {i}: {got!r} (expected {want!r})" for i, (got, want) in enumerate(checks) if got != want]
     if wrong:
         raise RuleSelfTestError("the registry's status or deviation rule is broken: " + "; ".join(wrong))

@@ -31,7 +31,7 @@ from verify.core.procs import fork_pool
 from verify.core.context import Context
 from verify.core.evidence import certificates_of, power_of
 from verify.core.records import Erratum, MethodResult, Outcome, RecordError, RunRecord
-from verify.core.registry import Claim, HypothesisNotMet, Registry, load_claims
+from verify.core.registry import Claim, HypothesisNotMet, HypothesisVerdict, Registry, load_claims
 from verify.core.results import SCHEMA, ClaimResult, Results, typed_claims
 from verify.core.rules import (apply_empty_sample_rule, empty_sample_problem, erratum_rule_problems, rule_self_test,
                                rule_violations, summarize)
@@ -121,22 +121,45 @@ def _from_outcome(registry: Registry, claim: Claim, expected: Status, outcome: O
                      skip_reason=("; ".join(m.detail for m in listed) or "no method ran") if status is Status.SKIPPED else None)
 
 
+def _hypothesis_skip(expected: Status, v: HypothesisVerdict) -> RunRecord:
+    """The ``skipped`` record of a claim whose hypothesis ``v`` fails by its test or by its independent judgment.
+
+    The skip names the hypothesis and both answers; where they disagree it says the test (or the catalogue) is wrong,
+    and the record deviates (:func:`verify.core.deviates`): a wrong hypothesis test never passes as a skip.
+    """
+    name = f"hypothesis {v.name!r}" if v.name != "the check's own" else "the check's own hypothesis"
+    if not v.test_fails:   # the test says it holds, the re-check that it fails: not run outside its hypothesis
+        return RunRecord(Status.SKIPPED, expected, hypothesis_recheck="fails", skip_reason=(
+            f"{name}: its test says it holds, but the independent re-check says it fails ({v.how}): the hypothesis "
+            f"test is wrong, and the claim is not run outside its hypothesis"))
+    reason = f"hypothesis fails: {v.reason} [{name}"
+    if v.recheck == "fails":
+        reason += f"; the independent re-check agrees: {v.how}]"
+    elif v.recheck == "holds":
+        reason += (f"; but it holds by the independent judgment: {v.how}: the hypothesis test is wrong (or the "
+                   f"catalogue), and the claim that assumes it did not run]")
+    else:
+        reason += "; no independent re-check]"
+    return RunRecord(Status.SKIPPED, expected, skip_reason=reason, hypothesis_failed=True, hypothesis_recheck=v.recheck)
+
+
 def _run(registry: Registry, claim: Claim, expected: Status, ctx: Context) -> RunRecord:
     """The record of one claim's check (no timing), every failure inside it turned into a record."""
     if claim.check is None:
         return RunRecord(Status.SKIPPED, expected, skip_reason=claim.expected_reason or "not implemented",
                          methods=[MethodResult(m, Status.SKIPPED, "not implemented") for m in claim.methods])
     try:
-        reason = registry.unmet(claim, ctx.params)
-    except Exception as exc:  # an unregistered or crashing hypothesis test
+        verdict = registry.judge(claim, ctx.params)
+    except Exception as exc:  # an unregistered or crashing hypothesis test or re-check
         return _crash(expected, f"{type(exc).__name__}: {exc}", traceback.format_exc(limit=8))
-    if reason:
-        return RunRecord(Status.SKIPPED, expected, skip_reason=f"hypothesis fails: {reason}", hypothesis_failed=True)
+    if verdict is not None:
+        return _hypothesis_skip(expected, verdict)
     try:
         Path(ctx.figure_dir).mkdir(parents=True, exist_ok=True)
         return _from_outcome(registry, claim, expected, claim.check(ctx))
-    except HypothesisNotMet as exc:
-        return RunRecord(Status.SKIPPED, expected, skip_reason=f"hypothesis fails: {exc}", hypothesis_failed=True)
+    except HypothesisNotMet as exc:   # a hypothesis the check decides itself: no re-check, but the reference pins it
+        reference = registry.reference_verdict(ctx.params)
+        return _hypothesis_skip(expected, HypothesisVerdict("the check's own", str(exc), *(reference or (None, ""))))
     except Exception as exc:  # isolate the failure; the rest of the run goes on
         return _crash(expected, f"{type(exc).__name__}: {exc}", traceback.format_exc(limit=8))
 
