@@ -10,11 +10,12 @@ module declares. Adding a claim touches its module and :data:`ORDER` (and ``CLAI
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 from verify.core import REGISTRY
-from verify.paper.params import UNITS, GameParameters
+from verify.paper.params import DEFAULTS, UNITS, GameParameters
 
-__all__ = ["ORDER", "capture_from_everywhere", "finalize"]
+__all__ = ["ORDER", "capture_from_everywhere", "capture_exact", "finalize"]
 
 REGISTRY.paper = "Image Feedback based Optimal Control and the Value of Information in a Differential Game"
 
@@ -28,7 +29,27 @@ def capture_from_everywhere(params: GameParameters) -> str | None:
             f"Lemma 7 / Theorem 4), and this claim assumes capture from everywhere")
 
 
-REGISTRY.hypothesis("capture", capture_from_everywhere)
+def capture_exact(params: GameParameters) -> tuple[bool, str]:
+    """The independent re-check of ``capture``, in exact rational arithmetic on the parameters as written
+    (:meth:`GameParameters.exact`): ``(holds, how)``.
+
+    With ``S = arccos(rho_v)``, ``tan(S) = sqrt(1 - rho_v^2) / rho_v``, so for ``0 < rho_v < 1`` and ``rho_d > 0`` the
+    barrier closes (``rho_v >= tan(S) / rho_d``, Lemma 7) iff ``rho_v^2 rho_d >= sqrt(1 - rho_v^2)``, iff (both
+    sides positive) ``rho_v^4 rho_d^2 >= 1 - rho_v^2``: a comparison of rationals, no arccos, tangent or rounding.
+    """
+    x = params.exact()
+    rho_v, rho_d = Fraction(x["Ve_max"]) / x["Vp_max"], Fraction(x["b"]) / x["l"]
+    lhs, rhs = rho_v ** 4 * rho_d ** 2, 1 - rho_v ** 2
+    closes = lhs >= rhs
+    gap = float(lhs - rhs)
+    return not closes, (f"exactly, rho_v^4 rho_d^2 {'>=' if closes else '<'} 1 - rho_v^2 (difference {gap:.3e}, "
+                        f"rho_v = {float(rho_v):.17g}, rho_d = {float(rho_d):.17g}): the barrier {'closes' if closes else 'is open'}")
+
+
+REGISTRY.hypothesis("capture", capture_from_everywhere, recheck=capture_exact)
+#: the paper's own parameters: every claim's expectation is pinned there, so every claim applies (a hypothesis skip
+#: there is a deviation, whatever the hypothesis test says)
+REGISTRY.set_reference(DEFAULTS)
 #: Eqs. (1)-(4) are invariant under scaling lengths and speeds: every check sees the game in units of l and Vp_max
 REGISTRY.set_canonical(GameParameters.canonical, UNITS)
 
