@@ -334,10 +334,11 @@ class Registry:
         reference = self.reference_verdict(params)
         for name in claim.requires:
             reason = self._test(claim, name)(params) or None
-            if reference is not None:
-                verdict = HypothesisVerdict(name, reason, *reference)
+            again = self.recheck(name, params)
+            if reference is not None:   # the pin decides; the re-check's own answer is said beside it
+                said = f"; its re-check says it {'holds' if again[0] else 'fails'}: {again[1]}" if again else ""
+                verdict = HypothesisVerdict(name, reason, reference[0], reference[1] + said)
             else:
-                again = self.recheck(name, params)
                 verdict = HypothesisVerdict(name, reason, *(("holds" if again[0] else "fails", again[1])
                                                             if again is not None else (None, "")))
             if verdict.test_fails or verdict.disagrees:

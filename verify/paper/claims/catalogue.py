@@ -43,7 +43,7 @@ def capture_exact(params: GameParameters) -> tuple[bool, str]:
     closes = lhs >= rhs
     gap = float(lhs - rhs)
     return not closes, (f"exactly, rho_v^4 rho_d^2 {'>=' if closes else '<'} 1 - rho_v^2 (difference {gap:.3e}, "
-                        f"rho_v = {float(rho_v):.17g}, rho_d = {float(rho_d):.17g}): the barrier {'closes' if closes else 'is open'}")
+                        f"rho_v = {float(rho_v)!r}, rho_d = {float(rho_d)!r}): the barrier {'closes' if closes else 'is open'}")
 
 
 REGISTRY.hypothesis("capture", capture_from_everywhere, recheck=capture_exact)
