@@ -76,7 +76,7 @@ def _verdict(claims: Mapping[str, ClaimResult], errata: list) -> dict[str, Any]:
     by_status = {s: [c for c, r in claims.items() if r.status == s] for s in words}
     others = [c for c, r in claims.items() if r.status not in words]
     decided = [c for st in Status if st.decided for c in by_status[str(st)]]
-    hyp = [c for c in by_status["skipped"] if claims[c].hypothesis_failed]
+    hyp = [c for c in by_status["skipped"] if claims[c].hypothesis_failed or claims[c].hypothesis_recheck]
     not_impl = [c for c in by_status["skipped"] if c not in hyp]
     deviations = [c for c, r in claims.items() if r.deviates()]
     parts = [_plural(len(not_impl), "not yet implemented", "not yet implemented")]
