@@ -189,3 +189,16 @@ def test_a_recheck_must_answer_a_bool_and_a_sentence():
                   check=lambda ctx: Outcome()))
     with pytest.raises(TypeError, match="not \\(bool, str\\)"):
         reg.judge(reg["x"], DEFAULTS)
+
+
+def test_the_hypotheses_code_keys_the_cached_record():
+    """A cached record was keyed by its check's module and the runner only: a changed hypothesis test or re-check
+    (they decide whether the claim runs at all) kept serving the old record."""
+    import verify.paper.claims  # noqa: F401
+    from verify.core import REGISTRY
+    needs = [c for c in REGISTRY if "capture" in c.requires]
+    assert needs
+    for c in needs:
+        assert "verify.paper.claims.catalogue" in REGISTRY.hook_modules(c)
+    free = next(c for c in REGISTRY if not c.requires)
+    assert "verify.paper.claims.catalogue" not in REGISTRY.hook_modules(free) or free.check.__module__.endswith("catalogue")

@@ -300,6 +300,12 @@ class Registry:
         """The names of the registered hypotheses."""
         return list(self._hypotheses)
 
+    def hook_modules(self, claim: Claim) -> tuple[str, ...]:
+        """The modules of the functions besides ``claim``'s check that decide its record: the hypothesis tests and
+        re-checks it requires and the canonical form (a change to any of them must invalidate its cached record)."""
+        fns = [self._canonical] + [f for n in claim.requires for f in (self._hypotheses.get(n), self._rechecks.get(n))]
+        return tuple(dict.fromkeys(m for m in (getattr(f, "__module__", None) for f in fns if f is not None) if m))
+
     def recheck(self, name: str, params: Any) -> tuple[bool, str] | None:
         """The independent re-check of hypothesis ``name`` at ``params``: ``(holds, how)``, ``None`` if it has none."""
         fn = self._rechecks.get(name)

@@ -212,14 +212,16 @@ def _cache(cfg: RunConfig) -> Cache:
     return Cache(cfg.cache_dir)
 
 
-def _cache_key(claim: Claim, cfg: RunConfig) -> str:
+def _cache_key(claim: Claim, cfg: RunConfig, registry: Registry | None = None) -> str:
     """The claim record's key in the one cache (namespace ``claims``): the claim, the parameters, the depth and the
-    code of its check (its module and everything that imports, the runner's rules included)."""
+    code that decides the record: its check's module, the modules of its hypotheses, their re-checks and the
+    canonical form (:meth:`~verify.core.Registry.hook_modules`), everything those import, and the runner's rules."""
     module = getattr(claim.check, "__module__", None)
+    hooks = (registry or _load_checks()).hook_modules(claim)
     return _cache(cfg).key("claims", {"claim": claim.id, "params": cfg.params.to_dict(), "quick": cfg.quick,
                                       "thorough": cfg.thorough, "schema": SCHEMA,
                                       **({} if cfg.variants else {"variants": False})},
-                           code=tuple(m for m in (module, __name__) if m), packages=PACKAGES)
+                           code=tuple(m for m in (module, *hooks, __name__) if m), packages=PACKAGES)
 
 
 def _trusted(record: Any, claim: Claim, expected: Status, registry: Registry) -> RunRecord | None:
@@ -278,7 +280,7 @@ def run_cached(claim_id: str, cfg: RunConfig) -> dict[str, Any]:
 def _run_cached(claim_id: str, cfg: RunConfig) -> dict[str, Any]:
     registry = _load_checks()
     cfg = replace(cfg, params=registry.canonical(cfg.params))   # one game in any units is one cache entry
-    key = _cache_key(registry[claim_id], cfg)
+    key = _cache_key(registry[claim_id], cfg, registry)
     hit = _cache_get(cfg, key, registry[claim_id], registry)
     if hit is not None:
         hit["cached"] = True
@@ -371,7 +373,7 @@ def _run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = 
     order = registry.order(cfg.ids)
     depth = _depth(cfg.quick, cfg.thorough)
     records: dict[str, dict[str, Any]] = {}
-    keys = {cid: _cache_key(registry[cid], cfg) for cid in order}
+    keys = {cid: _cache_key(registry[cid], cfg, registry) for cid in order}
     bar = progress_bar(len(order), cfg.progress)
     hits = 0
 
