@@ -5,7 +5,9 @@
 parabolic and a hyperbolic camera of the printed table with ``xi + psi > 0``; the reduction of the
 theorem to Lemma 3, Proposition 3 and the polar description of the partition; the closed loop.
 ``image-robustness``: the cost of one decision, misclassification under pixel noise, and the
-closed-loop cost of pixel noise (exact simulator; a FIXED-STEP loop for the pursuers with memory).
+closed-loop cost of pixel noise (exact simulator; a FIXED-STEP loop for the pursuers with memory). Both claims that
+run the fixed-step loop compare it with the exact simulator on the same players where both apply
+(``fixed-step-vs-exact``, :func:`fixed_step_vs_exact`).
 """
 from __future__ import annotations
 
@@ -30,7 +32,7 @@ from verify.paper.certify.stall import us_band_certificate
 from verify.paper.image.occlusion import detection_schedule, seven_point_frame_probability
 from verify.prover.record import add_certificate
 
-__all__ = ["PIXELS_ACROSS", "boundary_states", "compare_laws"]
+__all__ = ["PIXELS_ACROSS", "boundary_states", "compare_laws", "fixed_step_vs_exact"]
 
 #: the image of the horizon (radius (xi+psi)/xi) spans this many pixels: a 1000 px wide omnidirectional image
 PIXELS_ACROSS = 500
@@ -602,6 +604,110 @@ def _horizon(ctx: Context, units: float, quick_units: float) -> float:
     return round(ctx.pick(units, quick=quick_units) * p.l / (p.Vp_max - p.Ve_max), 9)   # 30, not 29.999999999999996
 
 
+#: fixed-step-vs-exact: the halvings of the claims' step 1 / (4 FPS) (one at --quick), the seed offset of its own
+#: starts (the claims' generator is left as it was), the smallest observed order of the mean error over the halvings,
+#: and the exact play's horizon in capture-time units l / (Vp_max - Ve_max) (the games compared are shorter)
+VS_EXACT_HALVINGS, VS_EXACT_SEED, VS_EXACT_MIN_ORDER, VS_EXACT_HORIZON = 2, 27, 0.5, 1.6
+
+
+def fixed_step_vs_exact(ctx: Context, st: ImageStrategy, gam, n_starts: int | None = None) -> dict:
+    """The FIXED-STEP loop against the exact simulator on the same players, where both apply (issue 27, item 5).
+
+    The players are the image law without noise (``NoisyImagePursuer`` at ``sigma = 0``, the same object in both
+    loops) and ``gam``; the loop runs as the claims run it (:func:`fixed_step_play_many`, ``memory=True``), once
+    with ``detected=None`` and once with every frame detected (the occlusion runs' path). Both apply on the starts
+    whose exact play is captured without sliding on the US: there the law is a piecewise-constant feedback whose
+    switches the state crosses, so the zero-order hold of step ``dt`` converges to it; where the exact play slides,
+    the sampled law chatters (off the axis both sides rotate in place) and loses the game, which closed-loop-noise
+    and occlusion record. The starts are drawn as the claims' (``r`` in ``[1.1, 4] l``) from a generator of their own.
+
+    Order: each switch of the exact play reaches the loop at the next step, less than ``dt`` late, which moves the
+    state and the capture time by ``O(dt)``; the RK4 step (``O(dt^4)``, the evader's feedback read at every stage)
+    and the interpolated capture (``O(dt^2)``) are of higher order. So the tolerance of a game is ``dt`` per
+    segment of its exact play (its switches and the capture step), at every step, and the mean error must shrink
+    with ``dt``: observed order ``log2(E(dt) / E(dt / 2))`` at least :data:`VS_EXACT_MIN_ORDER` over the halvings.
+    A loop that runs a player at a wrong speed converges to another game: its error does not shrink.
+
+    Returns
+    -------
+    dict
+        ``status``, ``detail``, ``samples`` (games compared, each at every step) and the evidence (per step: the
+        errors, tolerances and the mean error; the observed orders).
+    """
+    p = ctx.params
+    rng = np.random.default_rng(ctx.seed + VS_EXACT_SEED)
+    n = ctx.samples(64, 24) if n_starts is None else n_starts
+    r0 = rng.uniform(1.1, 4.0, n) * p.l
+    a0 = rng.uniform(-math.pi, math.pi, n)
+    X, Y = r0 * np.sin(a0), r0 * np.cos(a0)
+    q = NoisyImagePursuer(st, 0.0, fps=FPS, seed=11)
+    t_exact = _horizon(ctx, VS_EXACT_HORIZON, VS_EXACT_HORIZON)   # longer games are not compared (the cost)
+    ex = simulate_matches(p, [Match(q, gam, X, Y)], t_max=t_exact)[0]
+    slid = ex.slide_time if ex.slide_time is not None else np.zeros(n)
+    keep = np.flatnonzero(ex.captured & (slid == 0))
+    ev = {"pursuer": "the image law, no noise (NoisyImagePursuer sigma = 0), hyperbolic camera", "evader": "Gamma_P(Ve_max)",
+          "candidates": n, "sliding_in_exact": int(np.sum(slid > 0)), "compared": int(keep.size),
+          "starts": [[float(X[i]), float(Y[i])] for i in keep], "exact_capture_time": ex.capture_time[keep].tolist(),
+          "exact_segments": ex.events[keep].tolist(), "steps": []}
+    if not keep.size:
+        return {"status": Status.FAILED, "samples": 0, "evidence": ev,
+                "detail": f"undecided: none of {n} starts is captured by the exact simulator without sliding on the US"}
+    Xk, Yk, Tk, seg = X[keep], Y[keep], ex.capture_time[keep], ex.events[keep].astype(float)
+    t_max = round(2.0 * float(np.max(Tk)) + 1.0, 9)
+    dt0 = 1.0 / (4 * FPS)
+    n_frames = int(math.ceil(t_max * FPS)) + 1
+    bad, means = None, []
+    halvings = ctx.pick(VS_EXACT_HALVINGS, quick=1)
+    for k in range(halvings + 1):
+        dt = dt0 / 2 ** k
+        T, c, _ = fixed_step_play_many(p, [q], gam, Xk, Yk, dt, t_max=t_max, memory=True)
+        if k == 0:      # the occlusion runs' path, every frame detected, at their step
+            Td, cd, _ = fixed_step_play_many(p, [q], gam, Xk, Yk, dt, t_max=t_max, memory=True,
+                                             detected=np.ones((keep.size, n_frames), bool), fps=FPS)
+        else:
+            Td, cd = T, c
+        err = np.where(c[0], np.abs(T[0] - Tk), np.inf)
+        err_d = np.where(cd[0], np.abs(Td[0] - Tk), np.inf)
+        tol = dt * seg
+        worst = np.maximum(err, err_d)
+        means.append(float(np.mean(err)))
+        ev["steps"].append({"dt": dt, "captured": int(c[0].sum()), "captured_every_frame_detected": int(cd[0].sum()),
+                            "abs_error": err.tolist(), "abs_error_every_frame_detected": err_d.tolist(),
+                            "tolerance": tol.tolist(), "mean_abs_error": means[-1],
+                            "max_error_over_dt": float(np.max(worst) / dt)})
+        over = np.flatnonzero(~(worst <= tol))
+        if bad is None and over.size:
+            i = int(over[0])
+            bad = (dt, i, float(worst[i]), float(tol[i]))
+    orders = [math.log2(a / b) if a > 0 and b > 0 else math.inf for a, b in zip(means[:-1], means[1:])]
+    order = (math.log2(means[0] / means[-1]) / halvings if means[-1] > 0 else math.inf) if means[0] > 0 else math.inf
+    ev.update({"observed_orders": orders, "observed_order": order, "min_order": VS_EXACT_MIN_ORDER,
+               "tolerance_reason": "dt per segment of the exact play: each switch reaches the fixed-step loop less than "
+                                   "one step late (zero-order hold, O(dt) in the state and the capture time); RK4 is "
+                                   "O(dt^4) and the interpolated capture O(dt^2)"})
+    ok = bad is None and order >= VS_EXACT_MIN_ORDER
+    steps = ", ".join(f"dt = {s['dt']:g}: mean {s['mean_abs_error']:.2g}, max/dt {s['max_error_over_dt']:.2g}"
+                      for s in ev["steps"])
+    detail = (f"the fixed-step loop (as the claims run it, and with every frame detected) against the exact simulator, "
+              f"the same players (the image law without noise, Gamma_P(Ve_max)), on the {keep.size} of {n} starts the exact "
+              f"play captures without sliding on the US (where both apply): capture-time errors {steps}; observed order "
+              f"{order:.2f} (a zero-order hold: 1; per halving {[round(o, 2) for o in orders]}); tolerance dt per segment "
+              "of the exact play at every step")
+    if ok:
+        return {"status": Status.VERIFIED, "samples": int(keep.size), "evidence": ev, "detail": detail}
+    why = (f"at dt = {bad[0]:g} start {ev['starts'][bad[1]]} misses by {bad[2]:.3g} > {bad[3]:.3g}" if bad is not None
+           else f"the error does not shrink with dt (order {order:.2f} < {VS_EXACT_MIN_ORDER:g})")
+    return {"status": Status.REFUTED, "samples": int(keep.size), "evidence": ev,
+            "detail": detail + f": the loop is not the game the exact simulator plays ({why})"}
+
+
+def _fixed_step_vs_exact_method(out: Outcome, ctx: Context, st: ImageStrategy, gam) -> None:
+    """Method ``fixed-step-vs-exact``: the claim's fixed-step loop against the exact simulator (:func:`fixed_step_vs_exact`)."""
+    r = fixed_step_vs_exact(ctx, st, gam)
+    out.evidence["fixed_step_vs_exact"] = r["evidence"]
+    out.method("fixed-step-vs-exact", r["status"], r["detail"], samples=r["samples"])
+
+
 def occlusion_rows(ctx: Context, st: ImageStrategy, gam, X, Y, ref, rng, make, label: str) -> list[dict]:
     """Missed detections with hold in the FIXED-STEP loop: one row per detection probability (independent, bursts).
 
@@ -624,16 +730,17 @@ def occlusion_rows(ctx: Context, st: ImageStrategy, gam, X, Y, ref, rng, make, l
 claim("image-robustness", "Cost and robustness of the image law", "Abstract; Sec. 6.3, Sec. 7",
       "The image law is computationally cheap and robust to noise and occlusion.",
       SEC6, depends=("theorem-3",), requires_capture=True,
-      methods=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion", "stall-witness"),
+      methods=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion", "stall-witness",
+               "fixed-step-vs-exact"),
       expected=Status.REFUTED,
       expected_reason=("cheap (below the 7 x 8 linear solve of the seven-point estimate it avoids) and robust per decision "
                        "(misclassification confined to states within 2 sigma of a boundary image); but in closed loop pixel "
                        "noise of any size makes the law chatter on the US (both sides rotate in place) and lose capture, so "
                        "'robust to noise' is false for the law as printed (erratum, kind false); occlusion is undecided for "
                        "it (sampled, it does not capture even without misses); see image-robustness-corrected"),
-      cost=25, sampled=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion"),
+      cost=25, sampled=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion", "fixed-step-vs-exact"),
       expect="decision-cost=verified misclassification-vs-noise=verified closed-loop-noise=refuted occlusion=failed "
-             "stall-witness=refuted")
+             "stall-witness=refuted fixed-step-vs-exact=verified")
 
 
 @check("image-robustness")
@@ -648,6 +755,7 @@ def image_robustness(ctx: Context) -> Outcome:
                                     "boundary, and no state farther than 6 sigma from every boundary image is misclassified")
     # the closed loop under noise: the exact simulator, noise drawn once per camera frame
     st, pix, gam, X, Y, ref = _loop_setup(ctx, rng)
+    _fixed_step_vs_exact_method(out, ctx, st, gam)     # the fixed-step loop below, against the exact simulator
     n_g = X.size
     loop_levels = ctx.pick([0.0, 0.5, 2.0, 8.0], quick=[0.0, 2.0])
     noisy = simulate_matches(p, [Match(NoisyImagePursuer(st, lv * pix, fps=FPS, seed=11), gam, X, Y) for lv in loop_levels])
@@ -765,13 +873,14 @@ claim("image-robustness-corrected", "Cost and robustness of the image law, corre
       "Gamma_P(Ve_max)) under pixel noise sigma <= 8 px, and under missed detections with hold-the-last-action for "
       "detection probability p >= 0.5 (independent) and p >= 0.7 (bursts of mean 5 frames).",
       CORRECTED, depends=("theorem-3",), requires_capture=True,
-      methods=("decision-cost", "misclassification-vs-noise", "band-law-noise", "band-law-occlusion"), expected=Status.VERIFIED,
+      methods=("decision-cost", "misclassification-vs-noise", "band-law-noise", "band-law-occlusion", "fixed-step-vs-exact"),
+      expected=Status.VERIFIED,
       corrects="image-robustness", cost=30,
       expected_reason=("measured and sampled: the cost against a lower bound of the avoided method, the decision-level "
                        "criterion, and 24 starts per noise level and per miss probability in the fixed-step loop"),
-      sampled=("decision-cost", "misclassification-vs-noise", "band-law-noise", "band-law-occlusion"),
+      sampled=("decision-cost", "misclassification-vs-noise", "band-law-noise", "band-law-occlusion", "fixed-step-vs-exact"),
       expect="decision-cost=verified misclassification-vs-noise=verified band-law-noise=verified "
-             "band-law-occlusion=verified")
+             "band-law-occlusion=verified fixed-step-vs-exact=verified")
 
 
 @check("image-robustness-corrected")
@@ -782,6 +891,7 @@ def image_robustness_corrected(ctx: Context) -> Outcome:
     p = ctx.params
     rng, curves = _decision_methods(out, ctx)
     st, pix, gam, X, Y, ref = _loop_setup(ctx, rng)
+    _fixed_step_vs_exact_method(out, ctx, st, gam)     # the fixed-step loop below, against the exact simulator
     n_g = X.size
     dt = 1.0 / (4 * FPS)
     t_fixed = _horizon(ctx, 12.0, 8.0)
