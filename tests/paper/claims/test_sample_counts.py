@@ -93,6 +93,8 @@ FROM_EVIDENCE = {
     ("value-bounds", "consistency"): lambda ev: len(ev["states"]),
     ("mirror-table", "ray-trace-parabolic"): lambda ev: sum(c["points"] for c in ev["cases"] if c["mirror"] == "parabolic"),
     ("mirror-table-corrected", "ray-trace"): lambda ev: sum(c["points"] for c in ev["cases"]),
+    ("image-robustness", "fixed-step-vs-exact"): lambda ev: ev["fixed_step_vs_exact"]["compared"],
+    ("image-robustness-corrected", "fixed-step-vs-exact"): lambda ev: ev["fixed_step_vs_exact"]["compared"],
 }
 
 
