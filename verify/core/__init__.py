@@ -9,12 +9,14 @@ from verify.core.context import Check, Context
 from verify.core.records import ERRATUM_KINDS, Erratum, MethodResult, Outcome, RecordError, RunRecord
 from verify.core.registry import (CLAIM_PLUGINS, REGISTRY, Claim, HypothesisNotMet, KeyFigure, Registry,
                                   UnknownClaimError, check, key_figure, load_claims)
-from verify.core.rules import (ERRATUM_RULE, REFUTING_KINDS, STATUS_RULE, RuleSelfTestError, deviates,
-                               erratum_rule_problems, method_deviations, rule_self_test, rule_violations, summarize)
+from verify.core.rules import (ERRATUM_RULE, REFUTING_KINDS, STATUS_RULE, STRENGTH_RULE, RuleSelfTestError, deviates,
+                               erratum_rule_problems, method_deviations, rule_self_test, rule_violations,
+                               strength_deviations, summarize)
 from verify.core.status import Status
 
 __all__ = ["Check", "Context", "ERRATUM_KINDS", "Erratum", "MethodResult", "Outcome", "RecordError", "RunRecord",
            "CLAIM_PLUGINS", "REGISTRY", "Claim", "HypothesisNotMet", "KeyFigure", "Registry", "UnknownClaimError",
-           "check", "key_figure", "load_claims", "ERRATUM_RULE", "REFUTING_KINDS", "STATUS_RULE", "RuleSelfTestError",
+           "check", "key_figure", "load_claims", "ERRATUM_RULE", "REFUTING_KINDS", "STATUS_RULE", "STRENGTH_RULE",
+           "RuleSelfTestError", "strength_deviations",
            "deviates", "erratum_rule_problems", "method_deviations", "rule_self_test", "rule_violations", "summarize",
            "Status"]

@@ -310,7 +310,8 @@ def probe(spec: FaultSpec, jobs: int, json_path: Path, figure_dir: Path, full: b
     seen: dict[str, Any] = {"deviations": [], "finished": 0}
 
     def on_result(cid: str, record: dict) -> None:
-        rec = {**record, "expected_methods": {n: str(s) for n, s in REGISTRY[cid].expected_methods_for("quick").items()}}
+        rec = {**record, "expected_methods": {n: str(s) for n, s in REGISTRY[cid].expected_methods_for("quick").items()},
+               **REGISTRY[cid].strength_pins("quick")}   # a weaker check is detected too (STRENGTH_RULE)
         seen["finished"] += 1
         if rec["status"] == "error" or deviates(rec):
             what = [f"{cid}: {rec['status']} (expected {rec['expected']})"] if rec["status"] != rec["expected"] else []

@@ -94,6 +94,11 @@ class Claim:
     only when the claim does (:func:`deviates`), so a refuted claim's confirming parts stay pinned as such.
     ``sampled`` names the declared methods that judge a finite sample (states, games, grid points): each must report
     how many it judged, and a pass over none is undecided (:data:`verify.core.rules.EMPTY_SAMPLE_RULE`).
+    ``sample_floors`` pins a sampled method's smallest admissible sample count at the default depth (``(name, n)``)
+    and ``sample_floors_at`` at another (``(depth, name, n)``); ``power_floors`` pins the largest admissible smallest
+    detected displacement of each object a method's power figure tests (``(method, object, eps)``, ``eps`` ``None``:
+    not pinned, the figure detects nothing on its ladder) and ``power_floors_at`` per depth: a check weaker than
+    pinned deviates whatever its status (:data:`verify.core.rules.STRENGTH_RULE`; thorough falls back to default).
     """
 
     id: str
@@ -118,6 +123,10 @@ class Claim:
     expected_methods: tuple[tuple[str, Status], ...] = ()
     expected_methods_at: tuple[tuple[str, str, Status], ...] = ()
     sampled: tuple[str, ...] = ()   # methods that judge a finite sample: each must report its count (EMPTY_SAMPLE_RULE)
+    sample_floors: tuple[tuple[str, int], ...] = ()
+    sample_floors_at: tuple[tuple[str, str, int], ...] = ()
+    power_floors: tuple[tuple[str, str, float | None], ...] = ()
+    power_floors_at: tuple[tuple[str, str, str, float | None], ...] = ()
 
     @property
     def run_after(self) -> tuple[str, ...]:
@@ -138,6 +147,31 @@ class Claim:
         out = dict(self.expected_methods)
         out.update({name: st for d, name, st in self.expected_methods_at if d == depth})
         return out
+
+    def sample_floors_for(self, depth: str = "default") -> dict[str, int]:
+        """Each pinned sampled method's smallest admissible sample count in a run of ``depth``
+        (:data:`verify.core.rules.STRENGTH_RULE`; ``thorough`` falls back to the default floor)."""
+        out = dict(self.sample_floors)
+        out.update({name: n for d, name, n in self.sample_floors_at if d == depth})
+        return out
+
+    def power_floors_for(self, depth: str = "default") -> dict[str, dict[str, float | None]]:
+        """``method -> object -> eps``: the largest admissible smallest detected displacement of each object a
+        method's power figure tests, in a run of ``depth`` (``thorough`` falls back to the default floor)."""
+        out: dict[str, dict[str, float | None]] = {}
+        for method, obj, eps in self.power_floors:
+            out.setdefault(method, {})[obj] = eps
+        for d, method, obj, eps in self.power_floors_at:
+            if d == depth:
+                out.setdefault(method, {})[obj] = eps
+        return out
+
+    def strength_pins(self, depth: str = "default") -> dict[str, Any]:
+        """The strength pins at ``depth`` as the claim's ``results.json`` entry carries them (``expected_samples``,
+        ``expected_power``; each left out when nothing is pinned): what :func:`verify.core.rules.strength_deviations`
+        compares a run with."""
+        samples, power = self.sample_floors_for(depth), self.power_floors_for(depth)
+        return {**({"expected_samples": samples} if samples else {}), **({"expected_power": power} if power else {})}
 
     def metadata(self) -> dict[str, Any]:
         """The parts of the claim that go into ``results.json`` beside its result."""
@@ -240,6 +274,39 @@ class Registry:
                 raise ValueError(f"claim {claim_id!r}: the method expectations {what} {', '.join(map(repr, bad))} "
                                  f"(declared: {', '.join(claim.methods) or 'none'})")
         claim.expected_methods, claim.expected_methods_at = expected, at
+
+    def pin_strength(self, claim_id: str, samples: Iterable[tuple[str, int]] = (),
+                     samples_at: Iterable[tuple[str, str, int]] = (),
+                     power: Iterable[tuple[str, str, float | None]] = (),
+                     power_at: Iterable[tuple[str, str, str, float | None]] = ()) -> None:
+        """Pin the strength of a claim's checks (:attr:`Claim.sample_floors`, :attr:`Claim.power_floors`, per depth).
+
+        Sample floors name ``sampled`` methods, each once per depth, counts ``>= 0``; power floors name declared
+        methods, each object once per depth, ``eps > 0`` or ``None``; depths are ``quick``, ``default``, ``thorough``.
+        """
+        claim = self[claim_id]
+        samples, samples_at = tuple((n, int(k)) for n, k in samples), tuple((d, n, int(k)) for d, n, k in samples_at)
+        power = tuple((m, o, None if e is None else float(e)) for m, o, e in power)
+        power_at = tuple((d, m, o, None if e is None else float(e)) for d, m, o, e in power_at)
+        floors = [("default", n, k) for n, k in samples] + list(samples_at)
+        unsampled = [n for _, n, _ in floors if n not in claim.sampled]
+        keys = [(d, n) for d, n, _ in floors]
+        twice = sorted({f"{n}@{d}" for d, n in keys if keys.count((d, n)) > 1})
+        negative = [f"{n}@{d}={k}" for d, n, k in floors if k < 0]
+        pw = [("default", m, o, e) for m, o, e in power] + list(power_at)
+        stray = claim.undeclared(m for _, m, _, _ in pw)
+        pkeys = [(d, m, o) for d, m, o, _ in pw]
+        ptwice = sorted({f"{m}/{o}@{d}" for d, m, o in pkeys if pkeys.count((d, m, o)) > 1})
+        bad_eps = [f"{m}/{o}@{d}={e}" for d, m, o, e in pw if e is not None and not (e > 0 and e < float("inf"))]
+        depths = sorted(({d for d, *_ in samples_at} | {d for d, *_ in power_at}) - {"quick", "default", "thorough"})
+        for what, bad in (("sample floors name method(s) not declared sampled", unsampled),
+                          ("sample floors pin twice", twice), ("sample floors are negative", negative),
+                          ("power floors name undeclared method(s)", stray), ("power floors pin twice", ptwice),
+                          ("power floors are not positive numbers", bad_eps), ("strength names unknown depth(s)", depths)):
+            if bad:
+                raise ValueError(f"claim {claim_id!r}: the {what} {', '.join(map(repr, bad))}")
+        claim.sample_floors, claim.sample_floors_at = samples, samples_at
+        claim.power_floors, claim.power_floors_at = power, power_at
 
     def hypothesis(self, name: str, test: Hypothesis) -> Hypothesis:
         """Register the hypothesis ``name``: ``test(params)`` returns ``None`` if it holds, else the reason it fails."""

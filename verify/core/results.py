@@ -61,6 +61,10 @@ class ClaimResult:
         word as a string).
     expected_methods : mapping
         Each pinned method's expected status.
+    expected_samples : mapping
+        Each pinned sampled method's sample floor at the run's depth (:data:`verify.core.rules.STRENGTH_RULE`).
+    expected_power : mapping
+        ``method -> object -> eps``: the largest admissible smallest detected displacement at the run's depth.
     title, location, statement, section, expected_reason : str
         The catalogue's text.
     depends, planned_methods, pending : tuple of str
@@ -92,6 +96,8 @@ class ClaimResult:
     status: Status | str
     expected: Status | str
     expected_methods: Mapping[str, Status | str] = field(default_factory=dict)
+    expected_samples: Mapping[str, int] = field(default_factory=dict)
+    expected_power: Mapping[str, Mapping[str, float | None]] = field(default_factory=dict)
     title: str = ""
     location: str = ""
     statement: str = ""
@@ -116,6 +122,8 @@ class ClaimResult:
     certificates: tuple[CertificateRecord, ...] = field(default=(), compare=False, repr=False)
     power: tuple[PowerFigure, ...] = field(default=(), compare=False, repr=False)
 
+    #: the strength pins, written after ``expected_methods`` when there are any
+    STRENGTH = ("expected_samples", "expected_power")
     #: the catalogue's fields, in the order of the JSON form (after ``status``, ``expected``, ``expected_methods``)
     METADATA = ("title", "location", "statement", "section", "depends", "planned_methods", "pending",
                 "expected_reason", "expected_at", "corrects")
@@ -128,6 +136,9 @@ class ClaimResult:
         ``None``)."""
         out: dict[str, Any] = {"status": str(self.status), "expected": str(self.expected),
                                "expected_methods": {k: str(v) for k, v in self.expected_methods.items()},
+                               **({"expected_samples": dict(self.expected_samples)} if self.expected_samples else {}),
+                               **({"expected_power": {k: dict(v) for k, v in self.expected_power.items()}}
+                                  if self.expected_power else {}),
                                "title": self.title, "location": self.location, "statement": self.statement,
                                "section": self.section, "depends": list(self.depends),
                                "planned_methods": list(self.planned_methods), "pending": list(self.pending),
@@ -159,7 +170,7 @@ class ClaimResult:
         """
         what = f"claim {cid!r}"
         require(isinstance(data, Mapping), f"{what}: expected an object, got {type(data).__name__}")
-        known = ("status", "expected", "expected_methods", *cls.METADATA, *cls.RECORD)
+        known = ("status", "expected", "expected_methods", *cls.STRENGTH, *cls.METADATA, *cls.RECORD)
         unknown = sorted(set(data) - set(known))
         require(not unknown, f"{what}: unknown field(s) {', '.join(map(str, unknown))}")
         if not partial:
@@ -175,8 +186,15 @@ class ClaimResult:
             require(isinstance(get(name, ""), str), f"{what}: {name} must be a string")
         for name in ("skip_reason", "error", "traceback", "corrects"):
             require(get(name) is None or isinstance(get(name), str), f"{what}: {name} must be a string or null")
-        for name in ("expected_methods", "expected_at", "evidence"):
+        for name in ("expected_methods", "expected_at", "evidence", *cls.STRENGTH):
             require(get(name) is None or isinstance(get(name), Mapping), f"{what}: {name} must be an object")
+        require(all(isinstance(k, int) and not isinstance(k, bool) and k >= 0
+                    for k in (get("expected_samples") or {}).values()),
+                f"{what}: expected_samples must map methods to counts >= 0")
+        require(all(isinstance(v, Mapping) and all(e is None or (isinstance(e, (int, float)) and not isinstance(e, bool))
+                                                   for e in v.values())
+                    for v in (get("expected_power") or {}).values()),
+                f"{what}: expected_power must map methods to objects to a number or null")
         for name in ("methods", "errata", "figures", "derivation"):
             require(isinstance(get(name, []), list), f"{what}: {name} must be a list")
         require(get("seconds") is None or (isinstance(get("seconds"), (int, float))
@@ -200,6 +218,8 @@ class ClaimResult:
             expected=_word(get("expected"), f"{what}: expected", partial),
             expected_methods={k: _word(v, f"{what}: expected_methods[{k!r}]", partial)
                               for k, v in (get("expected_methods") or {}).items()},
+            expected_samples=dict(get("expected_samples") or {}),
+            expected_power={k: dict(v) for k, v in (get("expected_power") or {}).items()},
             title=get("title", ""), location=get("location", ""), statement=get("statement", ""),
             section=get("section", ""), depends=_str_list(get("depends") or [], f"{what}: depends"),
             planned_methods=_str_list(get("planned_methods") or [], f"{what}: planned_methods"),
@@ -234,7 +254,9 @@ class ClaimResult:
     def _rule_view(self) -> dict[str, Any]:
         return {"status": str(self.status), "expected": str(self.expected), "hypothesis_failed": self.hypothesis_failed,
                 "expected_methods": {k: str(v) for k, v in self.expected_methods.items()},
-                "methods": [m.to_dict() for m in self.methods]}
+                "expected_samples": dict(self.expected_samples),
+                "expected_power": {k: dict(v) for k, v in self.expected_power.items()},
+                "methods": [m.to_dict() for m in self.methods], "evidence": dict(self.evidence)}
 
 
 @dataclass(frozen=True)
@@ -436,10 +458,14 @@ def json_schema() -> dict[str, Any]:
     line = {"type": "object", "required": ["label", "latex"], "additionalProperties": False,
             "properties": {"label": {"type": "string"}, "latex": {"type": "string"}}}
     statuses = {"type": "object", "additionalProperties": _status_schema()}
+    floors = {"type": "object", "additionalProperties": {"type": "integer", "minimum": 0}}
+    power_floors = {"type": "object", "additionalProperties": {
+        "type": "object", "additionalProperties": {"type": ["number", "null"]}}}
     claim = {"type": "object", "additionalProperties": False,
              "required": ["status", "expected", "expected_methods", *ClaimResult.METADATA[:8], "methods", "evidence",
                           "errata", "figures", "derivation", "seconds"],
              "properties": {"status": _status_schema(), "expected": _status_schema(), "expected_methods": statuses,
+                            "expected_samples": floors, "expected_power": power_floors,
                             **{k: {"type": "string"} for k in ("title", "location", "statement", "section",
                                                                 "expected_reason", "corrects")},
                             "depends": strings, "planned_methods": strings, "pending": strings,

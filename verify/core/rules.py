@@ -14,6 +14,7 @@ from verify.core.status import Status
 
 __all__ = ["STATUS_RULE", "ERRATUM_RULE", "EMPTY_SAMPLE_RULE", "REFUTING_KINDS", "summarize", "erratum_rule_problems",
            "rule_violations", "empty_sample_problem", "apply_empty_sample_rule", "method_deviations", "deviates",
+           "STRENGTH_RULE", "strength_deviations", "power_slack",
            "RuleSelfTestError", "rule_self_test"]
 
 
@@ -52,6 +53,16 @@ EMPTY_SAMPLE_RULE = (
     "A sampled method (one that judges a finite set of states, games or grid points; the catalogue names them, and a "
     "method that reports a count is one) decides nothing when it judged none or did not say how many: its verified or "
     "certified becomes failed (undecided), with the reason. A refutation needs only its witness.")
+
+
+#: the strength rule: a weaker check deviates, whatever its status
+STRENGTH_RULE = (
+    "The catalogue pins the strength of every sampled method per run depth: its sample floor (the count the seeded "
+    "check judges; fewer is a dropped case or a shrunk set) and, where the evidence records the method's power, the "
+    "smallest displacement of each tested object that its sample detects (larger, beyond one step of the power "
+    "ladder, is a check gone blind to errors it used to show). A method that ran with fewer samples than its floor, "
+    "without a count, without its power figure, or detecting an object only from a larger displacement than pinned "
+    "deviates, whatever its status.")
 
 
 def empty_sample_problem(method: MethodResult, sampled: Iterable[str] = ()) -> str | None:
@@ -144,13 +155,67 @@ def method_deviations(record: Mapping[str, Any]) -> list[tuple[str, str, str]]:
     """The methods of a claim's record (``results.json``) that ended otherwise than pinned in ``expected_methods``.
 
     ``(name, status, expected)`` triples, in the pinned order; a pinned method the record does not report counts as
-    ``skipped``. None for a claim skipped because a hypothesis fails for the parameters (no method ran, correctly).
+    ``skipped``. Then the methods weaker than pinned (:func:`strength_deviations`, ``(name, what, floor)``): a weaker
+    check is a deviation whatever its status. None for a claim skipped because a hypothesis fails for the parameters
+    (no method ran, correctly).
     """
     if record.get("hypothesis_failed"):
         return []
     ran = {m.get("name"): m.get("status") for m in record.get("methods") or () if isinstance(m, Mapping)}
     return [(name, ran.get(name, "skipped"), exp) for name, exp in (record.get("expected_methods") or {}).items()
-            if ran.get(name, "skipped") != exp]
+            if ran.get(name, "skipped") != exp] + strength_deviations(record)
+
+
+def power_slack(entry: Mapping[str, Any]) -> float:
+    """How much larger than its pinned floor a power figure may come out: one step of its ladder's refinement,
+    ``10 ** (1 / (per_decade 2^refine))`` (a rounding change can move the search by a rung; a weaker check moves it by
+    many). 1 when the entry names no ladder."""
+    ladder = entry.get("ladder") if isinstance(entry, Mapping) else None
+    try:
+        return 10 ** (1 / (float(ladder["per_decade"]) * 2 ** float(ladder["refine"]))) * (1 + 1e-9)
+    except (TypeError, KeyError, ValueError, ZeroDivisionError):
+        return 1.0 + 1e-9
+
+
+def strength_deviations(record: Mapping[str, Any]) -> list[tuple[str, str, str]]:
+    """The methods of a claim's record (``results.json``) that ran weaker than pinned (:data:`STRENGTH_RULE`).
+
+    ``(name, what, pinned)`` triples: a method that ran (not ``skipped``) with fewer ``samples`` than its
+    ``expected_samples`` floor or with no count, or whose ``evidence["power"]`` entry is missing or detects an object of
+    ``expected_power`` only from a larger displacement than pinned (beyond :func:`power_slack`), or not at all. A floor
+    of 0 or a pinned ``None`` displacement asks nothing. None for a claim skipped because a hypothesis fails.
+    """
+    if record.get("hypothesis_failed"):
+        return []
+    ran = {m.get("name"): m for m in record.get("methods") or () if isinstance(m, Mapping)
+           and m.get("status") != "skipped"}
+    out = []
+    for name, floor in (record.get("expected_samples") or {}).items():
+        if name not in ran or not floor:
+            continue
+        got = ran[name].get("samples")
+        if got is None:
+            out.append((name, "weaker than pinned: no sample count", f"floor {floor}"))
+        elif got < floor:
+            out.append((name, f"weaker than pinned: {got} samples", f"floor {floor}"))
+    power = (record.get("evidence") or {}).get("power") or {}
+    for name, objects in (record.get("expected_power") or {}).items():
+        if name not in ran or not any(eps is not None for eps in objects.values()):
+            continue
+        entry = power.get(name)
+        if not isinstance(entry, Mapping):
+            out.append((name, "weaker than pinned: no power figure", f"{len(objects)} power floor(s)"))
+            continue
+        slack = power_slack(entry)
+        for obj, eps in objects.items():
+            if eps is None:
+                continue
+            got = entry.get(obj)
+            if not isinstance(got, (int, float)) or isinstance(got, bool):
+                out.append((name, f"weaker than pinned: {obj} not detected", f"floor {eps:.4g}"))
+            elif got > eps * slack:
+                out.append((name, f"weaker than pinned: {obj} detected only from {got:.4g}", f"floor {eps:.4g}"))
+    return out
 
 
 def deviates(record: Mapping[str, Any]) -> bool:
@@ -172,7 +237,8 @@ class RuleSelfTestError(AssertionError):
 
 def rule_self_test() -> None:
     """The negative and positive controls of the registry's own rules: :func:`summarize`,
-    :func:`apply_empty_sample_rule`, :func:`deviates` and :func:`method_deviations` on known cases (each a line of :data:`STATUS_RULE`). The runner calls it before a run;
+    :func:`apply_empty_sample_rule`, :func:`deviates`, :func:`method_deviations` and :func:`strength_deviations` on
+    known cases (each a line of :data:`STATUS_RULE`). The runner calls it before a run;
     a broken rule would otherwise judge every claim, including itself. Raises :class:`RuleSelfTestError`."""
     def m(*pairs):
         return [MethodResult(n, st, "control") for n, st in pairs]
@@ -196,5 +262,22 @@ def rule_self_test() -> None:
               (deviates({"status": "failed", "expected": "certified"}), True),
               (deviates({"status": "skipped", "expected": "certified", "hypothesis_failed": True}), False)]
     wrong += [f"deviation case {i}: {got!r} (expected {want!r})" for i, (got, want) in enumerate(checks) if got != want]
+    ladder = {"lo": 1e-6, "hi": 1e-1, "per_decade": 2, "refine": 4}
+    strong = {"status": "verified", "expected": "verified", "expected_methods": {"a": "verified"},
+              "expected_samples": {"a": 40}, "expected_power": {"a": {"x": 0.02, "y": None}},
+              "methods": [{"name": "a", "status": "verified", "samples": 40}],
+              "evidence": {"power": {"a": {"x": 0.02, "y": None, "ladder": ladder}}}}
+
+    def weak(samples=40, x=0.02):
+        return {**strong, "methods": [{"name": "a", "status": "verified", "samples": samples}],
+                "evidence": {"power": {"a": {"x": x, "y": None, "ladder": ladder}}}}
+    strength = [(deviates(strong), False), (deviates(weak(samples=10)), True),
+                (method_deviations(weak(samples=10)), [("a", "weaker than pinned: 10 samples", "floor 40")]),
+                (deviates(weak(samples=None)), True), (deviates(weak(samples=400)), False),
+                (deviates(weak(x=0.1)), True), (deviates(weak(x=None)), True), (deviates(weak(x=0.021)), False),
+                (deviates({**strong, "evidence": {}}), True),
+                (deviates({**weak(samples=10, x=0.1), "hypothesis_failed": True, "status": "skipped",
+                           "expected": "skipped"}), False)]
+    wrong += [f"strength case {i}: {got!r} (expected {want!r})" for i, (got, want) in enumerate(strength) if got != want]
     if wrong:
         raise RuleSelfTestError("the registry's status or deviation rule is broken: " + "; ".join(wrong))

@@ -401,7 +401,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
         claims_out[cid] = ClaimResult.from_dict(cid, {   # the schema on write, as on read (load_results)
             "status": rec["status"], "expected": rec["expected"],
             "expected_methods": {n: str(st) for n, st in registry[cid].expected_methods_for(depth).items()},
-            **registry[cid].metadata(), **{k: v for k, v in rec.items() if k not in ("status", "expected")}})
+            **registry[cid].strength_pins(depth), **registry[cid].metadata(), **{k: v for k, v in rec.items() if k not in ("status", "expected")}})
     claims_json = {cid: c.to_dict() for cid, c in claims_out.items()}
     total = time.perf_counter() - t_start
     return Results(

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from verify.core import REGISTRY, Claim, Status
 
-__all__ = ["claim", "parse_expectations", "SEC3", "SEC4", "SEC5", "SEC6", "APPA", "BEYOND", "CORRECTED"]
+__all__ = ["claim", "parse_expectations", "parse_sample_floors", "parse_power_floors", "SEC3", "SEC4", "SEC5", "SEC6", "APPA", "BEYOND", "CORRECTED"]
 
 #: the paper's parts, as the report's sections name them
 SEC3 = "3 System model"
@@ -37,9 +37,43 @@ def parse_expectations(spec: str) -> tuple[list[tuple[str, Status]], list[tuple[
     return base, at
 
 
+def parse_sample_floors(spec: str) -> tuple[list[tuple[str, int]], list[tuple[str, str, int]]]:
+    """``"name=120|quick=40 name2=9"`` as the pinned sample floors ``(name, n)`` at the default depth and the per-depth
+    overrides ``(depth, name, n)`` (:meth:`verify.core.Registry.pin_strength`)."""
+    base, at = [], []
+    for token in spec.split():
+        name, _, rest = token.partition("=")
+        default, *overrides = rest.split("|")
+        base.append((name, int(default)))
+        for o in overrides:
+            depth, _, n = o.partition("=")
+            at.append((depth, name, int(n)))
+    return base, at
+
+
+def _eps(word: str | float | None) -> float | None:
+    return None if word is None or str(word).strip().lower() == "none" else float(word)
+
+
+def parse_power_floors(spec) -> tuple[list[tuple[str, str, float | None]], list[tuple[str, str, str, float | None]]]:
+    """``{method: {object: "2.4e-04|quick=4.1e-04"}}`` (a number: the same at every depth; ``"none"``: not pinned,
+    nothing on the ladder detected) as the pinned power floors ``(method, object, eps)`` at the default depth and the
+    per-depth overrides ``(depth, method, object, eps)`` (:meth:`verify.core.Registry.pin_strength`)."""
+    base, at = [], []
+    for method, objects in (spec or {}).items():
+        for obj, value in objects.items():
+            default, *overrides = str(value).split("|") if isinstance(value, str) else [value]
+            base.append((method, obj, _eps(default)))
+            for o in overrides:
+                depth, _, eps = o.partition("=")
+                at.append((depth, method, obj, _eps(eps)))
+    return base, at
+
+
 def claim(id, title, location, statement, section, *, depends=(), methods=(), expect="", expected=Status.SKIPPED,
           expected_reason="", requires_capture=False, pending=(), issue=None, certifying=(), expected_at=(),
-          pending_detail="", cost=1.0, corrects=None, general=False, sampled=()) -> Claim:
+          pending_detail="", cost=1.0, corrects=None, general=False, sampled=(), samples="",
+          power=None) -> Claim:
     """Declare one claim in :data:`verify.core.REGISTRY` with its whole spec (the fields of :class:`verify.core.Claim`).
 
     ``expect`` pins every declared method's expected status at the default parameters, ``"name=status"`` with
@@ -48,7 +82,11 @@ def claim(id, title, location, statement, section, *, depends=(), methods=(), ex
     the default depth on 2 cores (a scheduling hint; the atlas leaves the heavy ones out by default); ``general``
     marks a claim the paper states for general parameters (the claim atlas maps it); ``issue`` names the issue that
     will implement a claim expected ``skipped``; ``sampled`` names the methods that judge a finite sample (each
-    reports its count, ``Outcome.method(..., samples=n)``, and a pass over none is undecided).
+    reports its count, ``Outcome.method(..., samples=n)``, and a pass over none is undecided). ``samples`` pins each
+    sampled method's sample floor per depth (``"name=120|quick=40"``, :func:`parse_sample_floors`) and ``power`` the
+    largest admissible smallest detected displacement of each object its power figure tests
+    (:func:`parse_power_floors`): a weaker check deviates, whatever its status (:data:`verify.core.STRENGTH_RULE`). Both
+    are the observed values of the seeded runs, printed by ``tests/golden/strength.py``, not typed by hand.
     """
     if expected is Status.SKIPPED and not expected_reason:
         expected_reason = f"not implemented (issue {issue})" if issue else "not implemented"
@@ -60,4 +98,6 @@ def claim(id, title, location, statement, section, *, depends=(), methods=(), ex
                            sampled=tuple(sampled)))
     base, at = parse_expectations(expect)
     REGISTRY.pin_methods(id, base, at)
+    (floors, floors_at), (pw, pw_at) = parse_sample_floors(samples), parse_power_floors(power)
+    REGISTRY.pin_strength(id, floors, floors_at, pw, pw_at)
     return c
