@@ -198,7 +198,8 @@ claim("lemma-7", "The barrier", "Lemma 7",
                        "l/(Ve tan S)(rho_v rho_d - tan S), which is the printed condition; the phase diagram is a "
                        "numerical cross-check"),
       general=True, sampled=("phase-diagram",),
-      expect="sympy-derivation=certified condition-printed-vs-derived=certified phase-diagram=verified")
+      expect="sympy-derivation=certified condition-printed-vs-derived=certified phase-diagram=verified",
+      samples="phase-diagram=160801|quick=6561")
 
 
 @check("lemma-7")
@@ -399,7 +400,8 @@ claim("lemma-10", "The transition-surface quartic", "Lemma 10, Eq. (A.2)",
                                                 "the barrier (phi in [phi_TS, S]); on (0, phi_TS) the property holds"),
       general=True, sampled=("sign-property-as-stated", "sign-property-on-(0,phi_TS)"),
       expect="resultant-elimination=certified elimination-facts=certified sign-property-as-stated=refuted "
-             "sign-property-on-(0,phi_TS)=verified sign-property=skipped arb-witness=refuted")
+             "sign-property-on-(0,phi_TS)=verified sign-property=skipped arb-witness=refuted",
+      samples="sign-property-as-stated=82244|quick=9034 sign-property-on-(0,phi_TS)=22335|quick=2327")
 
 
 @check("lemma-10")
@@ -456,7 +458,8 @@ claim("theorem-5", "State-feedback controls of [17]", "Theorem 5",
       APPA, depends=("lemma-10", "lemma-11", "lemma-4"), methods=("dense-grid-vs-partition", "arb-witness"),
       expected=Status.REFUTED, expected_reason=("the sign test gives 'straight' on a wedge above the TS next to the US, "
                                                 "where F_phi has three positive roots"), requires_capture=True,
-      general=True, sampled=("dense-grid-vs-partition",), expect="dense-grid-vs-partition=refuted arb-witness=refuted")
+      general=True, sampled=("dense-grid-vs-partition",), expect="dense-grid-vs-partition=refuted arb-witness=refuted",
+      samples="dense-grid-vs-partition=91866|quick=11001")
 
 
 @check("theorem-5")
@@ -549,7 +552,8 @@ claim("lemma-10-corrected", "The transition-surface quartic, sign property on (0
                        "X(s), s in [s_c, S], by Arb at the given parameters (so F > 0 => r > r_TS(phi) for every phi in "
                        "[0, phi_TS]); the sampled states with F > 0 in the wedge all lie in the partition's R_R"), cost=8,
       general=True, sampled=("sign-property-on-(0,phi_TS)",),
-      expect="resultant-elimination=certified sign-property-on-(0,phi_TS)=verified ts-segment-arb-certificate=certified")
+      expect="resultant-elimination=certified sign-property-on-(0,phi_TS)=verified ts-segment-arb-certificate=certified",
+      samples="sign-property-on-(0,phi_TS)=22335|quick=2327")
 
 
 @check("lemma-10-corrected")
@@ -665,7 +669,8 @@ claim("theorem-5-corrected", "State-feedback controls of [17] with the root test
                        "right; the dense grid and the sampled sign test are cross-checks"), cost=8,
       general=True, sampled=("dense-grid-vs-partition", "sign-test-where-valid"),
       expect="dense-grid-vs-partition=verified sign-test-where-valid=verified phi-star-exact=certified "
-             "min-root-is-TS-certificate=certified polar-description-certificate=certified")
+             "min-root-is-TS-certificate=certified polar-description-certificate=certified",
+      samples="dense-grid-vs-partition=91866|quick=11001 sign-test-where-valid=31018|quick=4048")
 
 
 @check("theorem-5-corrected")

@@ -79,7 +79,8 @@ claim("observation-6-1", "The unified projection and its restriction", "Observat
       SEC6, methods=("sympy-non-injective", "sympy-injectivity", "round-trip"), expected=Status.CERTIFIED,
       certifying=("sympy-non-injective", "sympy-injectivity"), sampled=("round-trip",),
       expected_reason="proved with SymPy (explicit inverse) for z0 < 0 and xi + psi != 0; numerical round trip as a cross-check",
-      expect="sympy-non-injective=certified sympy-injectivity=certified round-trip=verified")
+      expect="sympy-non-injective=certified sympy-injectivity=certified round-trip=verified",
+      samples="round-trip=1246200|quick=130200")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -212,7 +213,8 @@ claim("mirror-table", "Mirror parameters (xi, psi)", "Sec. 6.1, table",
       sampled=("ray-trace-reflection", "ray-trace-parabolic", "ray-trace-hyperbolic-corrected",
                "ray-trace-hyperbolic-printed"),
       expect="ray-trace-reflection=verified ray-trace-parabolic=verified sympy-closed-form=certified "
-             "ray-trace-hyperbolic-corrected=verified ray-trace-hyperbolic-printed=refuted ray-trace-witness=refuted")
+             "ray-trace-hyperbolic-corrected=verified ray-trace-hyperbolic-printed=refuted ray-trace-witness=refuted",
+      samples="ray-trace-reflection=25358|quick=6324 ray-trace-parabolic=12367|quick=3083 ray-trace-hyperbolic-corrected=12991|quick=3241 ray-trace-hyperbolic-printed=19570|quick=4877")
 
 
 @check("mirror-table")
@@ -387,7 +389,8 @@ claim("proposition-4", "Order along rays is preserved", "Proposition 4",
       SEC6, depends=("lemma-3",), methods=("sympy-sign", "dense-rays"), expected=Status.CERTIFIED, certifying=("sympy-sign",),
       sampled=("dense-rays",),
       expected_reason="proved for xi + psi > 0 (sign of dg/dr); dense rays for both mirror families as a cross-check",
-      expect="sympy-sign=certified dense-rays=verified")
+      expect="sympy-sign=certified dense-rays=verified",
+      samples="dense-rays=15363840|quick=360720")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -471,7 +474,8 @@ claim("commutative-diagram", "Congruent strategies", "Sec. 6.4",
       certifying=("reduction-certificate",), expected=Status.CERTIFIED, sampled=("boundary-images", "image-law-vs-partition"),
       expected_reason=("Theorem 3's reduction for each of the check's 14 camera tables (xi + psi > 0 exactly) and the certified "
                        "polar description; boundary images and the image law on dense states are cross-checks"),
-      cost=13, expect="boundary-images=verified image-law-vs-partition=verified reduction-certificate=certified")
+      cost=13, expect="boundary-images=verified image-law-vs-partition=verified reduction-certificate=certified",
+      samples="boundary-images=268800|quick=67200 image-law-vs-partition=8400000|quick=840000")
 
 
 @check("commutative-diagram")
@@ -658,7 +662,8 @@ claim("mirror-table-corrected", "Mirror parameters (xi, psi), corrected", "Sec. 
       certifying=("sympy-closed-form",), corrects="mirror-table", sampled=("ray-trace",),
       expected_reason=("SymPy proves both entries from the mirrors' closed forms (exact); ray traces of 6 + 6 mirrors "
                        "reproduce them with scale 1 as a cross-check"),
-      expect="sympy-closed-form=certified ray-trace=verified")
+      expect="sympy-closed-form=certified ray-trace=verified",
+      samples="ray-trace=25406|quick=6322")
 
 
 @check("mirror-table-corrected")

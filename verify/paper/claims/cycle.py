@@ -422,7 +422,8 @@ claim("theorem-2", "Instantaneous speed alone does not help", "Theorem 2",
                        "witness re-played: Pi_P(Ve(t)) uncaptured over 200 periods while Pi_P(Ve_max) captures; the "
                        "theorem's quantifier over every strategy using Ve(t) alone is not computed"),
       general=True, cost=10, sampled=("dense-grid-controls", "witness-sampling"),   # conclusion: the witness re-played
-      expect="dense-grid-controls=verified witness-sampling=verified conclusion=verified")
+      expect="dense-grid-controls=verified witness-sampling=verified conclusion=verified",
+      samples="dense-grid-controls=152180|quick=38048 witness-sampling=24|quick=10")
 
 
 @check("theorem-2")

@@ -46,7 +46,8 @@ claim("proposition-3", "Polar coordinates of a projected point", "Proposition 3"
       "r_bar = r(xi+psi)/(xi sqrt(r^2+z0^2) - z0), phi_bar = phi.",
       SEC6, depends=("observation-6-1",), methods=("sympy-derivation", "polar-angle", "ray-traced-mirrors"),
       expected=Status.CERTIFIED, certifying=("sympy-derivation", "polar-angle"),
-      sampled=("ray-traced-mirrors",), expect="sympy-derivation=certified polar-angle=certified ray-traced-mirrors=verified")
+      sampled=("ray-traced-mirrors",), expect="sympy-derivation=certified polar-angle=certified ray-traced-mirrors=verified",
+      samples="ray-traced-mirrors=36000|quick=4800")
 
 
 @check("proposition-3")
@@ -260,7 +261,8 @@ claim("observation-6-2", "The roots of F_phi", "Observation 6.2",
       expect="sympy-degree=certified 2a-nonempty=verified 2b-at-most-four=certified "
              "2c-exactly-one-on-TS=verified 2d-all-above-l-sampled=verified 2d-arb-certificate=certified "
              "2d-sos-certificate=certified 2a-2c-ts-certificate=certified 2a-2b-root-counts=certified "
-             "2d-parameter-box=certified")
+             "2d-parameter-box=certified",
+      samples="2a-nonempty=8032|quick=1232 2c-exactly-one-on-TS=8032|quick=1232 2d-all-above-l-sampled=8032|quick=1232")
 
 
 @check("observation-6-2")
@@ -443,7 +445,8 @@ claim("lemma-4", "The smallest root lies on the TS", "Lemma 4, Fig. 10",
                        "[0, phi_TS] min R_phi = r_TS(phi); also over a +-5 % box of (rho_v, rho_d) (+-15 % thorough); "
                        "dense phi is a cross-check"), requires_capture=True,
       general=True, sampled=("min-root-vs-TS",),
-      expect="min-root-vs-TS=verified ts-segment-arb-certificate=certified ts-segment-parameter-box=certified")
+      expect="min-root-vs-TS=verified ts-segment-arb-certificate=certified ts-segment-parameter-box=certified",
+      samples="min-root-vs-TS=8032|quick=1232")
 
 
 @check("lemma-4")

@@ -160,7 +160,8 @@ claim("theorem-3", "The image-based control law", "Theorem 3",
                        "cross-check it"),
       general=True, cost=15, sampled=("dense-sampling", "polar-description", "detects-wrong-camera", "closed-loop"),
       expect="dense-sampling=verified polar-description=verified reduction=certified detects-wrong-camera=verified "
-             "closed-loop=verified polar-description-certificate=certified polar-description-parameter-box=certified")
+             "closed-loop=verified polar-description-certificate=certified polar-description-parameter-box=certified",
+      samples="dense-sampling=4240218|quick=424218 polar-description=2119960|quick=211960 detects-wrong-camera=200000|quick=40000 closed-loop=32|quick=12")
 
 
 @check("theorem-3")
@@ -633,7 +634,8 @@ claim("image-robustness", "Cost and robustness of the image law", "Abstract; Sec
                        "it (sampled, it does not capture even without misses); see image-robustness-corrected"),
       cost=25, sampled=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion"),
       expect="decision-cost=verified misclassification-vs-noise=verified closed-loop-noise=refuted occlusion=failed "
-             "stall-witness=refuted")
+             "stall-witness=refuted",
+      samples="decision-cost=200000|quick=40000 misclassification-vs-noise=3127584|quick=469552 closed-loop-noise=72|quick=8 occlusion=0")
 
 
 @check("image-robustness")
@@ -771,7 +773,8 @@ claim("image-robustness-corrected", "Cost and robustness of the image law, corre
                        "criterion, and 24 starts per noise level and per miss probability in the fixed-step loop"),
       sampled=("decision-cost", "misclassification-vs-noise", "band-law-noise", "band-law-occlusion"),
       expect="decision-cost=verified misclassification-vs-noise=verified band-law-noise=verified "
-             "band-law-occlusion=verified")
+             "band-law-occlusion=verified",
+      samples="decision-cost=200000|quick=40000 misclassification-vs-noise=3127584|quick=469552 band-law-noise=96|quick=32 band-law-occlusion=120|quick=40")
 
 
 @check("image-robustness-corrected")

@@ -80,7 +80,16 @@ claim("eq-9", "The transition surface", "Eqs. (9)-(10), Lemma 6",
       expected_reason=("proved by SymPy: Eqs. (9)-(10) are the retro-time path (A.1) at Lemma 6's switching time and join "
                        "the US and the barrier; numerically integrated characteristics are a cross-check"),
       general=True, sampled=("characteristics",),
-      expect="sympy-derivation=certified end-points=certified characteristics=verified")
+      expect="sympy-derivation=certified end-points=certified characteristics=verified",
+      samples="characteristics=60|quick=12",
+      power={
+          "characteristics": {
+              "Eq. (9) TS scaled radially outward": "1e-08",
+              "Eq. (9) TS scaled radially inward": "1e-08",
+              "tau_s (Lemma 6) scaled up": "1e-08",
+              "tau_s (Lemma 6) scaled down": "1e-08",
+          },
+      })
 
 
 @check("eq-9")

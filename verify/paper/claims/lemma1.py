@@ -102,7 +102,15 @@ claim("lemma-1", "Straight-line region grows as the evader slows", "Lemma 1",
                        "SymPy identities, two Arb inequalities over (s, Ve)); dense sampling and CasADi are cross-checks"),
       general=True, cost=11, sampled=("dense-sampling", "ocp"),
       expect="proof-steps=certified dense-sampling=verified ocp=verified inclusion-arb-certificate=certified "
-             "inclusion-parameter-box=certified")
+             "inclusion-parameter-box=certified",
+      samples="dense-sampling=50959|quick=2405 ocp=20|quick=4",
+      power={
+          "dense-sampling": {
+              "TS scaled radially outward": "0.01708|quick=0.09302",
+              "TS moved outward along the straight paths (tau_s scaled up)": "none",
+              "BS scaled radially outward": "0.0007638|quick=0.01708",
+          },
+      })
 
 
 @check("lemma-1")
@@ -254,7 +262,15 @@ claim("remark-2", "Three regions of the first quadrant", "Remark 2, Fig. 4",
       certifying=("from-lemma-1-certificate",), expected=Status.CERTIFIED,
       expected_reason=("exact consequence of lemma-1's certified inclusion for the pair (Ve, Ve_max) and Table 1's control "
                        "map (the same for both speeds); dense sampling of quadrant I is a cross-check"),
-      general=True, sampled=("dense-sampling",), expect="dense-sampling=verified from-lemma-1-certificate=certified")
+      general=True, sampled=("dense-sampling",), expect="dense-sampling=verified from-lemma-1-certificate=certified",
+      samples="dense-sampling=388680|quick=40040",
+      power={
+          "dense-sampling": {
+              "TS scaled radially outward": "0.1885",
+              "TS moved outward along the straight paths (tau_s scaled up)": "none",
+              "BS scaled radially outward": "0.06089",
+          },
+      })
 
 
 @check("remark-2")

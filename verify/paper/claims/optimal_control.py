@@ -342,7 +342,8 @@ claim("partition-ocp", "Partition against minimum-time optimal control", "Sec. 4
                                                 "Region III)"),
       requires_capture=True,
       general=True, cost=45, sampled=("first-action", "capture-time", "general-confirms-structure"),
-      expect="first-action=verified capture-time=refuted general-confirms-structure=verified reply-bound-witness=refuted")
+      expect="first-action=verified capture-time=refuted general-confirms-structure=verified reply-bound-witness=refuted",
+      samples="first-action=303|quick=33 capture-time=309|quick=35 general-confirms-structure=309|quick=35")
 
 
 @check("partition-ocp")
@@ -569,7 +570,8 @@ claim("partition-ocp-corrected", "Partition against minimum-time optimal control
                        "beside the US (by 0.031 to 0.097); first actions agree or tie"),
       cost=10,
       general=True, sampled=("agreement", "later-capture", "first-action", "later-capture-certificate"),
-      expect="agreement=verified later-capture=verified first-action=verified later-capture-certificate=certified")
+      expect="agreement=verified later-capture=verified first-action=verified later-capture-certificate=certified",
+      samples="agreement=228|quick=26 later-capture=81|quick=9 first-action=303|quick=33 later-capture-certificate=81|quick=9")
 
 
 @check("partition-ocp-corrected")

@@ -70,7 +70,8 @@ claim("proposition-1", "Pi_P(Ve) attains the value at constant speed", "Proposit
                        "reply-bound-witness makes it rigorous (Arb potential bound against the Krawczyk-enclosed J)"),
       general=True, cost=12, sampled=("closed-loop-vs-synthesis", "closed-loop-vs-ocp", "closed-loop-vs-hji"),
       expect="closed-loop-vs-synthesis=verified closed-loop-vs-ocp=refuted closed-loop-vs-hji=failed|quick=verified "
-             "reply-bound-witness=refuted")
+             "reply-bound-witness=refuted",
+      samples="closed-loop-vs-synthesis=18|quick=6 closed-loop-vs-ocp=18|quick=6 closed-loop-vs-hji=26|quick=9")
 
 
 @check("proposition-1")
@@ -340,7 +341,8 @@ claim("proposition-1-corrected", "Proposition 1 where it holds: Regions I and II
                        "0.002 at dt = 0.005, a sampling effect) and the HJI value agrees within one bar at all 17"),
       cost=10,
       general=True, sampled=("lower-bound-lines", "upper-bound-feedback", "hji-within-bars"),
-      expect="lower-bound-lines=verified upper-bound-feedback=verified hji-within-bars=verified")
+      expect="lower-bound-lines=verified upper-bound-feedback=verified hji-within-bars=verified",
+      samples="lower-bound-lines=17|quick=12 upper-bound-feedback=17|quick=12 hji-within-bars=17|quick=12")
 
 
 @check("proposition-1-corrected")

@@ -117,7 +117,8 @@ claim("theorem-1", "Pi_P(Ve) can capture strictly earlier", "Theorem 1, Fig. 5",
       methods=("exact-simulation", "independent-integration"), expected=Status.VERIFIED,
       expected_reason="the paper's scenario simulated exactly (closed-form motions, events to ulps) and by solve_ivp",
       general=True, sampled=("independent-integration",),   # exact-simulation: the one scenario, a witness
-      expect="exact-simulation=verified independent-integration=verified")
+      expect="exact-simulation=verified independent-integration=verified",
+      samples="independent-integration=2")
 
 
 @check("theorem-1")
@@ -253,7 +254,8 @@ claim("proposition-2", "Pi_P(Ve) never worse at constant speed", "Proposition 2"
       "For constant Ve, J(Pi_P(Ve)) <= J(Pi_P(Ve_max)) against Gamma_P(Ve).",
       SEC5, depends=("proposition-1",), requires_capture=True, methods=("exact-simulation-grid",), expected=Status.VERIFIED,
       expected_reason="a dense polar grid at five speeds, both strategies simulated against Gamma_P(Ve)",
-      general=True, cost=15, sampled=("exact-simulation-grid",), expect="exact-simulation-grid=verified")
+      general=True, cost=15, sampled=("exact-simulation-grid",), expect="exact-simulation-grid=verified",
+      samples="exact-simulation-grid=14398|quick=576")
 
 
 @check("proposition-2")
@@ -366,7 +368,8 @@ claim("corollary-1", "Innumerably many such scenarios", "Corollary 1",
       expected=Status.VERIFIED,
       expected_reason="cell counting on a grid of R_S' - R_S at three speeds, every cell simulated",
       general=True, cost=20, sampled=("exact-simulation-area", "degrading-evader"),
-      expect="exact-simulation-area=verified degrading-evader=verified")
+      expect="exact-simulation-area=verified degrading-evader=verified",
+      samples="exact-simulation-area=6506|quick=471 degrading-evader=51|quick=14")
 
 
 # ----- Corollary 1 -----------------------------------------------------------------------------------

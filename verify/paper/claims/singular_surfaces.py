@@ -36,7 +36,8 @@ claim("universal-surface", "The universal surface", "Sec. 4.2, Table 1",
                                                 "the exact printed value)"),
       requires_capture=True,
       general=True, sampled=("radial-flight-consistency", "evader-optimality-ocp"),
-      expect="radial-flight-consistency=verified evader-optimality-ocp=refuted reply-bound-witness=refuted")
+      expect="radial-flight-consistency=verified evader-optimality-ocp=refuted reply-bound-witness=refuted",
+      samples="radial-flight-consistency=7|quick=4 evader-optimality-ocp=7|quick=4")
 
 
 @check("universal-surface")
@@ -140,7 +141,8 @@ claim("universal-surface-corrected", "The y-axis beyond y_c: straight pursuit ag
       general=True, sampled=("radial-reply", "line-beats-radial", "oblique-heading", "bracket",
                              "line-beats-radial-certificate"),
       expect="radial-reply=verified line-beats-radial=verified oblique-heading=verified "
-             "bracket=verified line-beats-radial-certificate=certified")
+             "bracket=verified line-beats-radial-certificate=certified",
+      samples="radial-reply=9|quick=5 line-beats-radial=9|quick=5 oblique-heading=4|quick=2 bracket=4|quick=2 line-beats-radial-certificate=9|quick=5")
 
 
 @check("universal-surface-corrected")
@@ -280,7 +282,8 @@ claim("dispersal-surface", "The dispersal surface", "Sec. 4.2",
       expected_reason=("turning to the front and to the back tie against the evader's best line (CasADi); the HJI value "
                        "has a ridge with a corner there and its pursuer takes the two tied rotations on the two sides"),
       requires_capture=True,
-      general=True, cost=30, sampled=("mirror-tie", "hji-corner"), expect="mirror-tie=verified hji-corner=verified|quick=skipped")
+      general=True, cost=30, sampled=("mirror-tie", "hji-corner"), expect="mirror-tie=verified hji-corner=verified|quick=skipped",
+      samples="mirror-tie=5|quick=3 hji-corner=3|quick=0")
 
 
 @check("dispersal-surface")

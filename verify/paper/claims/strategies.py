@@ -73,7 +73,8 @@ claim("adjoint", "Adjoint equations", "Sec. 4.4",
       "line in the realistic space, under both pursuer controls.",
       SEC4, depends=("isaacs-hamiltonian",), methods=("sympy-derivation", "ocp-multipliers"),
       expected=Status.CERTIFIED, certifying=("sympy-derivation",),
-      cost=10, sampled=("ocp-multipliers",), expect="sympy-derivation=certified ocp-multipliers=verified")
+      cost=10, sampled=("ocp-multipliers",), expect="sympy-derivation=certified ocp-multipliers=verified",
+      samples="ocp-multipliers=8|quick=2")
 
 
 @check("adjoint")
@@ -216,7 +217,14 @@ claim("usable-part", "The usable part", "Sec. 4.2",
                        "equals the printed angle; the geometric partition on dense angles is a numerical cross-check"),
       general=True, sampled=("geometric-partition",),
       expect="sympy-derivation=certified S-printed-vs-derived=certified BS-tangent-at-BUP=certified "
-             "geometric-partition=verified")
+             "geometric-partition=verified",
+      samples="geometric-partition=39262|quick=4006",
+      power={
+          "geometric-partition": {
+              "BS rotated inward (the usable part's bound cos S scaled up)": "0.00154|quick=0.002054",
+              "BS scaled radially inward": "1e-06|quick=1.155e-06",
+          },
+      })
 
 
 @check("usable-part")

@@ -199,7 +199,31 @@ claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
       methods=("symmetry", "synthesis", "characteristics-vs-partition"), expected=Status.VERIFIED,
       expected_reason="numerical characteristics and the synthesis of V against the partition",
       general=True, sampled=("synthesis", "characteristics-vs-partition"),
-      expect="symmetry=certified synthesis=verified characteristics-vs-partition=verified")
+      expect="symmetry=certified synthesis=verified characteristics-vs-partition=verified",
+      samples="synthesis=19278|quick=3117 characteristics-vs-partition=6547|quick=1947",
+      power={
+          "characteristics-vs-partition": {
+              "TS scaled radially outward": "1e-06",
+              "TS scaled radially inward": "1e-06",
+              "TS moved outward along the straight paths (tau_s scaled up)": "4.87e-06",
+              "TS moved inward along the straight paths (tau_s scaled down)": "1.075e-06",
+              "BS scaled radially outward": "1e-06",
+              "BS scaled radially inward": "1e-06",
+              "BS rotated inward (the usable part's bound cos S scaled up)": "0.0001334",
+              "US start y_c moved up": "1e-06",
+              "US start y_c moved down": "1e-06",
+          },
+          "synthesis": {
+              "V on Region I scaled by 1 + eps": "8.66e-06",
+              "V on Region I shifted by eps times its median": "1.54e-05|quick=1.334e-05",
+              "V on Region II scaled by 1 + eps": "6.043e-06",
+              "V on Region II shifted by eps times its median": "7.499e-06|quick=6.978e-06",
+              "V on the fan at (0, y_c) scaled by 1 + eps": "4.87e-06",
+              "V on the fan at (0, y_c) shifted by eps times its median": "3.652e-06|quick=3.924e-06",
+              "V on Region III scaled by 1 + eps": "1e-06",
+              "V on Region III shifted by eps times its median": "1e-06",
+          },
+      })
 
 
 @check("table-1")

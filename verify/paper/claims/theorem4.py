@@ -43,7 +43,14 @@ claim("theorem-4", "Capture from everywhere", "Theorem 4",
                                       "escape-closed-side", "capture-closed-side", "hji-capture-basin"),
       expect="phase-diagram=verified capture-by-simulation=verified capture-open-side=failed "
              "escape-viability=verified escape-closed-side=verified capture-closed-side=verified "
-             "hji-capture-basin=verified")
+             "hji-capture-basin=verified",
+      samples="phase-diagram=160801|quick=6561 capture-by-simulation=2016|quick=144 capture-open-side=1680|quick=448 escape-viability=91821|quick=42664 escape-closed-side=488|quick=88 capture-closed-side=348|quick=60 hji-capture-basin=3394|quick=702",
+      power={
+          "phase-diagram": {
+              "boundary rho_v = tan(S)/rho_d scaled up": "0.0001241|quick=0.001334",
+              "boundary rho_v = tan(S)/rho_d scaled down": "4.532e-05|quick=0.003924",
+          },
+      })
 
 
 @check("theorem-4")

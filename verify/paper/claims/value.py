@@ -55,7 +55,8 @@ claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 
                        "Region III +0.23 +- 0.057. The evader's optimal heading from the US is oblique (HJI and the best "
                        "straight line agree), so the value has a corner on the axis"),
       general=True, cost=75, sampled=("hji-convergence", "synthesis-vs-hji", "optimal-play"),
-      expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified")
+      expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified",
+      samples="hji-convergence=620|quick=137 synthesis-vs-hji=563|quick=117 optimal-play=4")
 
 
 @check("value-hji")
@@ -263,7 +264,8 @@ claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
       expected_reason=("numerical bounds: straight-line evaders against the best reply (lower), three sampled-data pursuer "
                        "feedbacks against the strongest evaders found (upper), the HJI value between them"),
       general=True, cost=35, sampled=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall"),
-      expect="lower-straight-line=verified upper-feedback=verified consistency=verified filippov-stall=verified")
+      expect="lower-straight-line=verified upper-feedback=verified consistency=verified filippov-stall=verified",
+      samples="lower-straight-line=60|quick=42 upper-feedback=60|quick=42 consistency=60|quick=42 filippov-stall=6")
 
 
 @check("value-bounds")
