@@ -196,11 +196,11 @@ claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
       "US and I: straight; II and III: rotate in place toward the evader; DS: randomized; merged "
       "regions R_S, R_R, for all four quadrants by symmetry.",
       SEC4, depends=("isaacs-hamiltonian", "eq-9", "lemma-7", "lemma-5"), requires_capture=True,
-      methods=("symmetry", "synthesis", "characteristics-vs-partition"), expected=Status.VERIFIED,
+      methods=("symmetry", "synthesis", "characteristics-vs-partition", "mirror-relations"), expected=Status.VERIFIED,
       expected_reason="numerical characteristics and the synthesis of V against the partition",
-      general=True, sampled=("synthesis", "characteristics-vs-partition"),
-      expect="symmetry=certified synthesis=verified characteristics-vs-partition=verified",
-      samples="synthesis=19278|quick=3117 characteristics-vs-partition=6547|quick=1947",
+      general=True, sampled=("synthesis", "characteristics-vs-partition", "mirror-relations"),
+      expect="symmetry=certified synthesis=verified characteristics-vs-partition=verified mirror-relations=verified",
+      samples="synthesis=19278|quick=3117 characteristics-vs-partition=6547|quick=1947 mirror-relations=600",
       power={
           "characteristics-vs-partition": {
               "TS scaled radially outward": "1e-06",
@@ -276,6 +276,7 @@ def table_1(ctx: Context) -> Outcome:
                  "CasADi in partition-ocp, where it falls below the evader's straight-line bound."),
     })
     synthesis_outcome(out, ctx)
+    mirror_outcome(out, Synthesis.from_params(ctx.params), ctx.seed)
     n_bad = sum(v["disagree"] for v in tally.values())
     worst = max((v for v in power.values() if v is not None), default=None)
     blind = [k for k, v in power.items() if v is None]
@@ -367,6 +368,61 @@ def _family_boundaries_near_corner(Sy, S, radii=(0.1, 0.2, 0.4, 0.8), n: int = 4
         same = Sy.value(r * np.sin(mid), S.y_c + r * np.cos(mid)).family == f_lo
         lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
     return r, lo, hi
+
+
+#: the mirror method's states: this many in the quarter ``[0, 4 l] x [0, 6 l]``, a third of them within ``0.05 l`` of the
+#: y-axis (where the costate's x-component changes sign) and a third within ``0.05 l`` of the x-axis (the DS)
+MIRROR_STATES = 300
+
+#: the mirror method's tolerance on each relation, relative to ``1 + |Q|``: the synthesis and the partition work on
+#: ``(|x|, |y|)`` and restore the signs (``abs`` and a sign flip are exact in floating point), so the relations hold
+#: exactly and any violation is a fault, not round-off
+MIRROR_TOL = 1e-12
+
+
+def mirror_states(l: float, seed: int, n: int = MIRROR_STATES) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` seeded states in the first quadrant's ``[0, 4 l] x [0, 6 l]`` (none on the axes), a third near each axis."""
+    rng = np.random.default_rng(seed + 27)
+    k = n // 3
+    x = np.concatenate([rng.uniform(1e-6, 4, n - 2 * k), rng.uniform(1e-6, 0.05, k), rng.uniform(1e-6, 4, k)]) * l
+    y = np.concatenate([rng.uniform(1e-6, 6, n - 2 * k), rng.uniform(1e-6, 6, k), rng.uniform(1e-6, 0.05, k)]) * l
+    return x, y
+
+
+def mirror_outcome(out: Outcome, Sy: Synthesis, seed: int) -> dict:
+    """``mirror-relations``: the synthesis' ``V``, ``grad V`` and evader heading, and the partition's wheels ``u1, u2``,
+    at :func:`mirror_states` and their images under ``x -> -x`` and ``y -> -y``, against the relations of Eq. (1)
+    (:mod:`verify.paper.game.symmetry`): ``V`` even in both; ``V_x`` odd in ``x``, even in ``y``; ``V_y`` the converse;
+    ``u1 <-> u2`` under ``x -> -x``, ``u -> -u`` under ``y -> -y``; ``sin v2`` odd in ``x``, ``cos v2`` odd in ``y``."""
+    import warnings
+    from verify.paper.game.symmetry import mirror_violations
+    from verify.paper.game.synthesis import UnresolvedStateWarning
+    x, y = mirror_states(Sy.partition.surfaces.l, seed)
+
+    def evaluate(x, y):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UnresolvedStateWarning)   # unresolved: nan on both sides, left out
+            F = Sy.value(x, y)
+        s, c = F.evader_direction
+        C = Sy.partition.classify(x, y, margins=False)
+        return {"V": F.V, "Vx": F.Vx, "Vy": F.Vy, "sin_v2": s, "cos_v2": c, "u1": C.u1, "u2": C.u2}
+
+    res = mirror_violations(evaluate, x, y)
+    # relative to 1 + |Q|: the relation's scale at the worst state
+    here = evaluate(x, y)
+    scale = 1.0 + max(float(np.nanmax(np.abs(np.where(np.isfinite(v), v, np.nan)))) for v in here.values())
+    bad = {f"{m}: {rel}": r for m, rels in res.items() for rel, r in rels.items() if not r["max"] <= MIRROR_TOL * scale}
+    worst_v = max(r["max"] for rels in res.values() for r in rels.values())
+    n = 2 * x.size
+    out.evidence["mirror_relations"] = {"states": int(x.size), "tolerance": MIRROR_TOL * scale, "relations": res,
+                                        "violated": sorted(bad)}
+    out.method("mirror-relations", Status.VERIFIED if not bad else Status.REFUTED,
+               f"{x.size} states (a third within 0.05 l of each axis) and their images under x -> -x and y -> -y: V "
+               "even; V_x odd in x, V_y odd in y; the partition's wheels swap (u1 <-> u2) under x -> -x and change sign "
+               "under y -> -y; the evader's sin v2 odd in x, cos v2 odd in y (Eq. (1)); largest violation "
+               f"{worst_v:.2g} (tolerance {MIRROR_TOL * scale:.1e}: exact folding)"
+               + (f"; violated: {', '.join(sorted(bad))}" if bad else ""), samples=n)
+    return res
 
 
 def synthesis_outcome(out: Outcome, ctx: Context) -> None:

@@ -46,7 +46,7 @@ claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 
       "The value built by the paper's synthesis equals the viscosity solution of the Hamilton-Jacobi-Isaacs equation "
       "of Eq. (1) (minimum capture time), family by family, at both speeds.",
       BEYOND, depends=("table-1",), requires_capture=True,
-      methods=("hji-convergence", "synthesis-vs-hji", "optimal-play"), expected=Status.FAILED,
+      methods=("hji-convergence", "synthesis-vs-hji", "optimal-play", "mirror-relations"), expected=Status.FAILED,
       expected_at=(("thorough", Status.REFUTED),),
       expected_reason=("undecided at the default grids (h = 0.1, 0.05, 0.025 l at Ve_max): Regions I and II agree within "
                        "the HJI error bars (resolved to 2% of V); on the US and in Region III at Ve_max the HJI value lies "
@@ -54,9 +54,10 @@ claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 
                        "error bars a disagreement needs. Refuted under --thorough (h down to 0.0125 l): US +0.21 +- 0.066, "
                        "Region III +0.23 +- 0.057. The evader's optimal heading from the US is oblique (HJI and the best "
                        "straight line agree), so the value has a corner on the axis"),
-      general=True, cost=75, sampled=("hji-convergence", "synthesis-vs-hji", "optimal-play"),
-      expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified",
-      samples="hji-convergence=620|quick=137 synthesis-vs-hji=563|quick=117 optimal-play=4")
+      general=True, cost=75, sampled=("hji-convergence", "synthesis-vs-hji", "optimal-play", "mirror-relations"),
+      expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified "
+             "mirror-relations=verified",
+      samples="hji-convergence=620|quick=137 synthesis-vs-hji=563|quick=117 optimal-play=4 mirror-relations=415")
 
 
 @check("value-hji")
@@ -132,6 +133,7 @@ def value_hji(ctx: Context) -> Outcome:
                   if math.isfinite(t_edge) else ""),
                samples=sum(region_i_n) + int(both.sum()))   # Region I's states in every case and the mirror's nodes
     _structure_method(out, p, *paper_fast)
+    mirror_method(out, p, solved[2], quarter, full, t_edge, tol_mirror, ctx.seed)
     bad = sorted(k for k, v in all_verdicts.items() if v == "disagrees")
     open_ = sorted(k for k, v in all_verdicts.items() if v == "undecided")
     good = sorted(k for k, v in all_verdicts.items() if v == "agrees")
@@ -150,6 +152,122 @@ def value_hji(ctx: Context) -> Outcome:
                                        f"{RESOLUTION:.0%}: {', '.join(good)}")
     out.method("synthesis-vs-hji", st, detail, samples=sum(fam["n"] for _, _, fam in rows))
     return out
+
+
+#: the mirror method's states: this many in the quarter field's state box (a third within two grid spacings of the
+#: y-axis, where the central differences straddle it, a third of the x-axis), and at most this many of the whole-plane
+#: field's nodes (seeded subset)
+MIRROR_STATES = 150
+
+#: tolerance of the relations read through the quarter-plane field, relative to ``1 + |Q|``: it folds the state to
+#: ``(|x|, |y|)`` and restores the signs, which is exact in floating point
+MIRROR_EXACT = 1e-12
+
+
+def _grad_floor(p: GameParameters, speed: float, x, y) -> np.ndarray:
+    """Half the least ``|grad T|`` the HJI equation allows at ``(x, y)``: ``min_u max_w grad T . f = -1`` with
+    ``|f| <= Vp (1 + r / b) + V`` gives ``|grad T| >= 1 / (Vp (1 + r / b) + V)``; a smaller finite-difference gradient
+    (a kink's symmetric difference) has no heading to compare."""
+    return 0.5 / (p.Vp_max * (1 + np.hypot(x, y) / p.b) + speed)
+
+
+def _field_quantities(f: hji.CaptureTimeField, grad_tol: float = 0.0, p: GameParameters | None = None):
+    """``evaluate`` of :func:`~verify.paper.game.symmetry.mirror_violations` for a field: ``V``, ``grad V``, the
+    pursuer's wheels and the evader's heading; the wheels are ``nan`` (left out) where a switching function's sign is
+    not decided within ``grad_tol`` on each gradient component (the four corners of the box: ``sigma`` is linear), the
+    heading where ``|grad T|`` is below :func:`_grad_floor` (with ``p``)."""
+    from verify.paper.game.hji import _switching_functions
+
+    def evaluate(x, y):
+        V = f.value(x, y)
+        gx, gy = f.gradient(x, y)
+        u1, u2 = f.pursuer_controls(x, y)
+        s, c = f.evader_direction(x, y)
+        if grad_tol > 0:
+            s1f, s2f = _switching_functions()
+            for u, sf in ((u1, s1f), (u2, s2f)):
+                signs = [np.sign(sf(x, y, gx + a * grad_tol, gy + d * grad_tol, f.spec.b)) for a in (-1, 1) for d in (-1, 1)]
+                u[~np.all([sg == signs[0] for sg in signs], axis=0)] = np.nan
+        if p is not None:
+            low = ~(np.hypot(gx, gy) >= _grad_floor(p, f.spec.speed, x, y))
+            s, c = np.where(low, np.nan, s), np.where(low, np.nan, c)
+        return {"V": V, "Vx": gx, "Vy": gy, "u1": u1, "u2": u2, "sin_v2": s, "cos_v2": c}
+    return evaluate
+
+
+def mirror_method(out: Outcome, p: GameParameters, fine: hji.CaptureTimeField, quarter: hji.CaptureTimeField,
+                  full: hji.CaptureTimeField, t_edge: float, tol_value: float, seed: int) -> dict:
+    """``mirror-relations``: the HJI value, its gradient, the pursuer's wheels and the evader's heading against the
+    mirror relations of Eq. (1) (:mod:`verify.paper.game.symmetry`), three ways:
+
+    * ``quarter``: the finest quarter-plane field ``fine`` read at seeded states and their images (exact: the field
+      folds the state and restores the signs, tolerance :data:`MIRROR_EXACT`);
+    * ``whole plane``: the whole-plane solve ``full`` (no mirror built in) at its interior nodes (three nodes, the WENO5
+      stencil's half-width, from every edge) reached before the tube touches an outer edge: the discrete scheme on a
+      grid symmetric about both axes is symmetric up to its float32 rounding, which ``hji-convergence`` bounds by
+      ``tol_value`` on ``T``; a central difference of two values each within ``tol_value`` is within
+      ``tol_value / h`` (the gradient's tolerance); the heading's within ``tol_value / (h |grad T|)``; a wheel is
+      compared where its switching function's sign is decided within the gradient's tolerance;
+    * ``across the axes``: the coarsest quarter-plane field ``quarter`` (its central differences straddle the axes
+      through the mirrored ghost nodes) against the whole-plane solve on the same grid, at the whole plane's nodes
+      within two spacings of an axis, tolerances as for the whole plane.
+    """
+    from verify.paper.game.symmetry import difference, mirror_violations
+    rng = np.random.default_rng(seed + 27)
+    _, _, xs_, ys_, _ = hji.reference_domain(p, fine.spec.speed)
+    n, k, h = MIRROR_STATES, MIRROR_STATES // 3, fine.spec.h
+    x = np.concatenate([rng.uniform(0, xs_, n - 2 * k), rng.uniform(0, 2 * h, k), rng.uniform(0, xs_, k)])
+    y = np.concatenate([rng.uniform(0, ys_, n - 2 * k), rng.uniform(0, ys_, k), rng.uniform(0, 2 * h, k)])
+    keep = np.isfinite(fine.value(x, y))
+    x, y = x[keep], y[keep]
+    res_q = mirror_violations(_field_quantities(fine), x, y)
+    fq = _field_quantities(fine)(x, y)
+    scale = 1.0 + max(float(np.nanmax(np.abs(np.where(np.isfinite(v), v, np.nan)))) for v in fq.values())
+    # the whole plane's interior nodes reached before an outer edge feeds in
+    X, Y = np.meshgrid(full.x, full.y, indexing="ij")
+    inner = np.zeros(X.shape, bool)
+    inner[3:-3, 3:-3] = True
+    ok = inner & np.isfinite(full.T) & (full.T < t_edge)
+    H = full.spec.h
+    tol_g = tol_value / H
+    first = ok & (X > 0) & (Y > 0)
+    idx = np.flatnonzero(first)
+    idx = np.sort(rng.choice(idx, min(n, idx.size), replace=False)) if idx.size else idx
+    xf, yf = X.ravel()[idx], Y.ravel()[idx]
+    res_f = mirror_violations(_field_quantities(full, tol_g, p), xf, yf)
+    # the heading: grad T / |grad T| moves by at most 2 |d grad T| / |grad T|, bounded below by _grad_floor
+    tol_h = 2 * tol_g / float(np.min(_grad_floor(p, full.spec.speed, xf, yf))) if xf.size else 0.0
+    near = ok & ((np.abs(X) <= 2 * H) | (np.abs(Y) <= 2 * H))
+    xa, ya = X[near], Y[near]
+    fa, qa = _field_quantities(full, tol_g)(xa, ya), _field_quantities(quarter, tol_g)(xa, ya)
+    across = {}
+    for name in ("V", "Vx", "Vy", "u1", "u2"):
+        d, both = difference(fa[name], qa[name])
+        d = d[~both]
+        across[name] = {"max": float(d.max()) if d.size else 0.0, "n": int(d.size)}
+    tols = {"V": tol_value, "Vx": tol_g, "Vy": tol_g, "u1": 0.0, "u2": 0.0, "sin_v2": tol_h, "cos_v2": tol_h}
+    bad = [f"quarter {m}: {rel}" for m, rels in res_q.items() for rel, r in rels.items()
+           if not r["max"] <= MIRROR_EXACT * scale]
+    bad += [f"whole plane {m}: {rel}" for m, rels in res_f.items() for rel, r in rels.items()
+            if not r["max"] <= tols[rel.split("(")[0]]]
+    bad += [f"across the axes: {q}" for q, r in across.items() if not r["max"] <= tols[q]]
+    wq = max(r["max"] for rels in res_q.values() for r in rels.values())
+    wf = {q: max(r["max"] for rels in res_f.values() for rel, r in rels.items() if rel.startswith(q + "("))
+          for q in ("V", "Vx", "Vy", "u1")}
+    out.evidence["mirror_relations"] = {
+        "quarter": {"h": h, "states": int(x.size), "tolerance": MIRROR_EXACT * scale, "relations": res_q},
+        "whole_plane": {"h": H, "nodes": int(xf.size), "tolerances": tols, "relations": res_f},
+        "across_the_axes": {"h": H, "nodes": int(xa.size), "quantities": across}, "violated": bad}
+    out.method("mirror-relations", Status.VERIFIED if not bad else Status.REFUTED,
+               f"V even, V_x odd in x, V_y odd in y, wheels u1 <-> u2 under x -> -x and u -> -u under y -> -y, sin v2 odd "
+               f"in x and cos v2 in y (Eq. (1)): the quarter field (h = {h:g}) at {x.size} states, a third within 2h of "
+               f"each axis, largest violation {wq:.2g} (exact folding); the whole-plane solve (h = {H:g}) at {xf.size} "
+               f"interior nodes, largest |dT| {wf['V']:.2g}, |d grad T| {max(wf['Vx'], wf['Vy']):.2g} (tolerances "
+               f"{tol_value:.1e}, {tol_g:.1e} = tol_T / h), wheels {wf['u1']:.2g} where decided; the quarter field's "
+               f"central differences across the axes against the whole plane's at {xa.size} nodes: |d grad T| "
+               f"{max(across['Vx']['max'], across['Vy']['max']):.2g}" + (f"; violated: {', '.join(bad)}" if bad else ""),
+               samples=int(x.size + xf.size + xa.size))
+    return out.evidence["mirror_relations"]
 
 
 def line_candidate(p: GameParameters, speed: float, x, y, F, E: hji.Extrapolated, per_family: int = 12,
