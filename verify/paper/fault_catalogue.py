@@ -281,8 +281,10 @@ FAULTS += (
      "old": "    real = real[real > 0]\n",
      "new": "    real = real[real > -1]\n",
      "kind": "boundary",
-     "note": "R_phi of Observation 6.2 keeps negative roots above -1: min R_phi can be a negative number.",
-     "survives": ("equivalent where R_phi is read: Observation 6.2's and Lemma 4's dense checks re-solve in 60-digit mpmath (its own positivity filter) whenever min R_phi is off r_TS, and the root test (smallest_positive_root) runs at Ve_max, where F_phi has no root in (-1, 0) below phi_TS (measured: roots in (-1, 0) only for phi > 0.66 > phi_TS = 0.504; at Ve = 0.3 for phi > 0.52, below phi_TS = 1.04, which the dense checks now cover at both speeds)")},
+     "note": ("R_phi of Observation 6.2 keeps negative roots above -1: min R_phi can be a negative number. The dense "
+              "checks re-solve in 60-digit mpmath whenever min R_phi is off r_TS (so their verdicts hold), and "
+              "fast-vs-precise-roots counts that fallback: at Ve = 0.3 it fires for phi in (0.52, 1.04), above its "
+              "pinned rate (tests/paper/claims/test_fast_vs_precise.py)")},
     # ----- certify (more) -------------------------------------------------------------------------------------------
     {"id": "prover-accepts-negative-bounds", "module": "certify", "path": "verify/prover/arb.py",
      "old": "        if lb is not None and lb > 0:\n",

@@ -20,7 +20,7 @@ from verify.paper.certify.partition import BOX_WIDTH, parameter_box
 from verify.paper.certify.ts_method import ts_certificate_method
 from verify.paper.figures import fig10_roots_figure, radial_map_figure
 from verify.paper.game import Partition
-from verify.paper.game.surfaces import quartic_positive_roots
+from verify.paper.game.surfaces import quartic_coefficients, quartic_positive_roots
 from verify.paper.game.theorem5 import curve_parameter
 from verify.paper.image.mirrors import HyperbolicMirror, ParabolicMirror
 from verify.paper.image.projection import UnifiedCamera
@@ -248,7 +248,7 @@ claim("observation-6-2", "The roots of F_phi", "Observation 6.2",
       SEC6, depends=("lemma-10", "eq-9"),
       methods=("sympy-degree", "2a-nonempty", "2b-at-most-four", "2c-exactly-one-on-TS", "2d-all-above-l-sampled",
                "2d-arb-certificate", "2d-sos-certificate", "2a-2c-ts-certificate", "2a-2b-root-counts",
-               "2d-parameter-box"),
+               "2d-parameter-box", "fast-vs-precise-roots"),
       certifying=("sympy-degree", "2a-2c-ts-certificate", "2a-2b-root-counts", "2d-arb-certificate"), expected=Status.CERTIFIED,
       expected_reason=("certified at the given parameters: (1) degree four exactly; (2a), (2c) from the Arb TS certificate "
                        "(F vanishes on Eq. (9), each ray of [0, phi_TS] meets the TS once); (2a), (2b) from exact root "
@@ -257,12 +257,13 @@ claim("observation-6-2", "The roots of F_phi", "Observation 6.2",
                        "(2d) also over a box of (rho_v, rho_d); the dense-phi samples are cross-checks"),
       requires_capture=True,
       # 2b-at-most-four is not sampled: it rests on the degree (part 1); the sampled angles only look for a fifth root
-      general=True, sampled=("2a-nonempty", "2c-exactly-one-on-TS", "2d-all-above-l-sampled"),
+      general=True, sampled=("2a-nonempty", "2c-exactly-one-on-TS", "2d-all-above-l-sampled", "fast-vs-precise-roots"),
       expect="sympy-degree=certified 2a-nonempty=verified 2b-at-most-four=certified "
              "2c-exactly-one-on-TS=verified 2d-all-above-l-sampled=verified 2d-arb-certificate=certified "
              "2d-sos-certificate=certified 2a-2c-ts-certificate=certified 2a-2b-root-counts=certified "
-             "2d-parameter-box=certified",
-      samples="2a-nonempty=8032|quick=1232 2c-exactly-one-on-TS=8032|quick=1232 2d-all-above-l-sampled=8032|quick=1232")
+             "2d-parameter-box=certified fast-vs-precise-roots=verified",
+      samples="2a-nonempty=8032|quick=1232 2c-exactly-one-on-TS=8032|quick=1232 2d-all-above-l-sampled=8032|quick=1232 "
+              "fast-vs-precise-roots=128|quick=47")
 
 
 @check("observation-6-2")
@@ -376,6 +377,60 @@ def _observation_6_2_certified_parts(out: Outcome, ctx: Context) -> None:
         rv_b, rd_b, max_boxes=ctx.pick(8_000, quick=3_000, thorough=100_000))))
 
 
+#: the fast roots against the 60-digit ones, in units of ``eps * cond`` with ``cond = sum |c_i| r^i / (r |F_phi'(r)|)``
+#: the root's relative condition number for float64 coefficients (rounding each coefficient moves a simple root by
+#: about ``eps * cond`` relative; the Newton polish adds an ulp or two): measured at most 1.44 at the paper's parameters
+#: (both depths), so 64 is loose for a correct float path and tight for one off by ``1e-13`` relative (about 450 units)
+FAST_ROOT_TOL = 64.0
+#: the largest fraction of angles at which the fast min root may be off ``r_TS`` (the disagreement fallback to the
+#: 60-digit solve): measured 0 at the paper's parameters; a float path that is off fires it at every angle
+MAX_OFF_TS_FALLBACK = 0.01
+
+
+def root_fallback(R: np.ndarray, rt: float) -> str | None:
+    """Why the dense checks replace the fast roots ``R`` at an angle with TS radius ``rt`` by the 60-digit solve:
+    ``"empty"``, ``"clustered"`` (relative gap below ``1e-3``, ill-conditioned) or ``"off-TS"`` (``min R`` disagrees
+    with ``r_TS`` beyond ``1e-12``, the fallback that would hide a wrong fast path); ``None`` where ``R`` is kept."""
+    if len(R) == 0:
+        return "empty"
+    if len(R) > 1 and np.min(np.diff(R) / R[1:]) < 1e-3:
+        return "clustered"
+    if abs(R[0] - rt) > 1e-12 * rt:
+        return "off-TS"
+    return None
+
+
+def fast_vs_precise_roots(S, ph: float, R: np.ndarray) -> tuple[float, np.ndarray]:
+    """The fast roots ``R`` of ``F_phi`` at ``ph`` against the 60-digit ones ``P``: ``(max |R - P| / (P eps cond), P)``
+    (:data:`FAST_ROOT_TOL`), ``inf`` when the counts differ."""
+    P = quartic_positive_roots(S, ph, precise=True)
+    if len(P) != len(R):
+        return math.inf, P
+    if not len(P):
+        return 0.0, P
+    c = quartic_coefficients(S, np.array(float(ph)))
+    cond = np.polyval(np.abs(c), P) / np.abs(P * np.polyval(np.polyder(c), P))
+    return float(np.max(np.abs(R - P) / (P * np.finfo(float).eps * cond))), P
+
+
+def fast_vs_precise_method(out: Outcome, fb: dict) -> None:
+    """``fast-vs-precise-roots``: the float path against the 60-digit solve at the sampled angles where it is not
+    ill-conditioned (not empty or clustered, whether or not the disagreement fallback replaced it), and the disagreement fallback's rate against :data:`MAX_OFF_TS_FALLBACK` (both pinned; ``failed`` when the
+    fast path is off, as the verdict would then rest on the fallback alone)."""
+    rate = fb["fallbacks"]["off-TS"] / max(fb["angles"], 1)
+    ok_cmp = bool(fb["compared"]) and fb["worst_ratio"] <= FAST_ROOT_TOL
+    ok_rate = rate <= MAX_OFF_TS_FALLBACK
+    st = Status.VERIFIED if ok_cmp and ok_rate else Status.FAILED
+    out.method("fast-vs-precise-roots", st,
+               f"float roots (companion matrix, one Newton step) against 60-digit mpmath at {fb['compared']} sampled angles "
+               f"(not empty or clustered): worst {fb['worst_ratio']:.3g} eps*cond (tolerance {FAST_ROOT_TOL:g}); "
+               f"the 60-digit fallback fired at {sum(fb['fallbacks'].values())} of {fb['angles']} angles "
+               f"({fb['fallbacks']['clustered']} clustered, {fb['fallbacks']['empty']} empty, {fb['fallbacks']['off-TS']} "
+               f"off r_TS: {rate:.2%}, at most {MAX_OFF_TS_FALLBACK:.0%})"
+               + ("" if ok_cmp else ": the fast path disagrees with the precise solve")
+               + ("" if ok_rate else ": the fallback hides a fast path off r_TS"), samples=fb["compared"])
+
+
 def roots_outcome(out: Outcome, ctx: Context, lemma4: bool) -> None:
     """Observation 6.2 (2a)-(2d) numerically, or Lemma 4 (``min R_phi`` is on the TS), over dense ``phi`` in
     ``(0, phi_TS)``, in the partitions of both speeds the paper plays (``Ve_max`` and ``Ve``: the statements are for the
@@ -390,10 +445,21 @@ def roots_outcome(out: Outcome, ctx: Context, lemma4: bool) -> None:
     empty, over4, not_one, below_l, min_off = [], [], [], [], []
     worst_min = 0.0
     others = []
-    for S, ph, rt in grid:
+    picks = set(np.unique(np.linspace(0, len(grid) - 1, ctx.samples(128, 48)).round().astype(int)).tolist())
+    fb = {"angles": len(grid), "fallbacks": {"empty": 0, "clustered": 0, "off-TS": 0}, "compared": 0, "worst_ratio": 0.0,
+          "worst": None, "tolerance_eps_cond": FAST_ROOT_TOL, "max_off_TS_fraction": MAX_OFF_TS_FALLBACK}
+    for i, (S, ph, rt) in enumerate(grid):
         R = quartic_positive_roots(S, ph)
-        if len(R) == 0 or (len(R) > 1 and np.min(np.diff(R) / R[1:]) < 1e-3) or abs(R[0] - rt) > 1e-12 * rt:
-            R = quartic_positive_roots(S, ph, precise=True)  # clustered or doubtful: 60 digits
+        why = root_fallback(R, rt)
+        if why in (None, "off-TS") and i in picks:   # the fast answer (not ill-conditioned) against the precise one
+            ratio, P = fast_vs_precise_roots(S, ph, R)
+            fb["compared"] += 1
+            if fb["worst"] is None or ratio > fb["worst_ratio"]:
+                fb["worst_ratio"] = ratio
+                fb["worst"] = {"phi": ph, "speed": float(S.speed), "fast": [float(v) for v in R], "precise": [float(v) for v in P]}
+        if why is not None:
+            fb["fallbacks"][why] += 1
+            R = quartic_positive_roots(S, ph, precise=True)  # empty, clustered or doubtful: 60 digits
         if len(R) == 0:
             empty.append(float(ph))
             continue
@@ -416,6 +482,8 @@ def roots_outcome(out: Outcome, ctx: Context, lemma4: bool) -> None:
     rooted = len(phis) - len(empty)   # the angles whose roots were compared (an empty R_phi refutes 2a and Lemma 4)
     common = {"phi_samples": int(len(phis)), "speeds": sorted({float(S.speed) for S, _, _ in grid}),
               "domain": "phi in (0, phi_TS) at each speed, dense plus 1e-9 of both ends", "roots_and_their_s": others}
+    out.evidence["fast_vs_precise_roots"] = fb
+    fast_vs_precise_method(out, fb)
     if lemma4:
         out.evidence.update(common, worst_relative_gap_min_root_vs_r_TS=worst_min, off=min_off[:5])
         st = Status.VERIFIED if not min_off and not empty else Status.REFUTED
@@ -439,14 +507,16 @@ def roots_outcome(out: Outcome, ctx: Context, lemma4: bool) -> None:
 
 claim("lemma-4", "The smallest root lies on the TS", "Lemma 4, Fig. 10",
       "For phi in (0, phi_TS), r_phi = min R_phi lies on the TS.",
-      SEC6, depends=("observation-6-2", "eq-9"), methods=("min-root-vs-TS", "ts-segment-arb-certificate", "ts-segment-parameter-box"),
+      SEC6, depends=("observation-6-2", "eq-9"), methods=("min-root-vs-TS", "ts-segment-arb-certificate", "ts-segment-parameter-box",
+                                                        "fast-vs-precise-roots"),
       certifying=("ts-segment-arb-certificate",), expected=Status.CERTIFIED,
       expected_reason=("Arb: F(t X(s)) < 0 for s in [s_c, S], t in [0, 1) at the given parameters, so for every phi in "
                        "[0, phi_TS] min R_phi = r_TS(phi); also over a +-5 % box of (rho_v, rho_d) (+-15 % thorough); "
                        "dense phi is a cross-check"), requires_capture=True,
-      general=True, sampled=("min-root-vs-TS",),
-      expect="min-root-vs-TS=verified ts-segment-arb-certificate=certified ts-segment-parameter-box=certified",
-      samples="min-root-vs-TS=8032|quick=1232")
+      general=True, sampled=("min-root-vs-TS", "fast-vs-precise-roots"),
+      expect="min-root-vs-TS=verified ts-segment-arb-certificate=certified ts-segment-parameter-box=certified "
+             "fast-vs-precise-roots=verified",
+      samples="min-root-vs-TS=8032|quick=1232 fast-vs-precise-roots=128|quick=47")
 
 
 @check("lemma-4")

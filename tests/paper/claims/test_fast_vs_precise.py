@@ -1,0 +1,128 @@
+"""Fast paths checked against their fallbacks (issue 27, item 3): a precise fallback must not hide a broken fast path.
+
+Inventory of the fast paths in ``verify/`` with a precise (or other) fallback, what fires the fallback, and who uses it:
+
+1. The roots ``R_phi`` of ``F_phi`` in the dense checks of observation-6-2 (2a, 2c, 2d-all-above-l-sampled) and
+   lemma-4 (min-root-vs-TS), :func:`verify.paper.claims.image.roots_outcome`. Fast: NumPy's companion matrix and one
+   Newton step (:func:`verify.paper.game.surfaces.quartic_positive_roots`). Fallback: the 60-digit mpmath solve, fired
+   where ``R`` is empty, clustered (relative gap ``< 1e-3``, ``phi -> 0``) or where ``min R`` DISAGREES with ``r_TS``
+   beyond ``1e-12`` (:func:`~verify.paper.claims.image.root_fallback`). The last one hid any fast path wrong by more than
+   ``1e-12``: every verdict then rested on mpmath, and the fault catalogue's ``quartic-root-keeps-negative`` survived it.
+   NOW CHECKED: the method ``fast-vs-precise-roots`` (both claims) counts each fallback, fails when the disagreement
+   fallback fires at more than :data:`~verify.paper.claims.image.MAX_OFF_TS_FALLBACK` of the angles (measured 0 of
+   1232 at --quick, 0 of 8032 at default; 11 clustered at both), and compares the fast roots (not empty or clustered) with mpmath at 47
+   (quick) / 128 (default) sampled angles in units of ``eps * cond`` (measured worst 1.41 / 1.44; tolerance 64).
+2. Inside that fast path: a tiny leading coefficient (``|c_0| < 1e-6 max |c|``) sends ``quartic_positive_roots`` to
+   mpmath. Not a disagreement fallback (it fires on the coefficients alone); at the dense angles it is inside 1.
+3. :func:`verify.paper.game.surfaces.smallest_positive_root` (lemma-10's root test through
+   :mod:`verify.paper.claims.appendix`): the same float roots, redone in mpmath where clustered, empty, or fewer than three
+   below ``phi = 1e-3``. It fires on conditioning, not on a disagreement with another answer; left alone here.
+4. The image law's decision (:meth:`verify.paper.image.strategy.ImageStrategy.decide`, theorem-3, image-robustness,
+   image-robustness-corrected): fast table ``g(r_TS(phi))`` by interpolation, the exact bisection where ``r_bar`` is
+   within ``table_band`` of the tabulated boundary. The count is already reported (``exact_fallbacks`` in theorem-3's
+   dense-sampling evidence); the table against the exact boundary is measured at the midpoints (``table_error``, which
+   sets the band); dense-sampling compares the decisions with the state classifier. Not changed here.
+5. The structured pursuer OCP (:func:`verify.paper.ocp.solve_structured`, partition-ocp and its corrected form): IPOPT,
+   with a bounded 1-D refinement of the closed form where IPOPT raises (``_refine_closed_form``). A fallback on a solver
+   failure, not on a disagreement; the solutions are compared with the closed-form scan and the direct OCP in the
+   claims. Left alone. The direct OCP (``solve_direct``) drops a failed attempt (``ok = False``) and tries the next guess.
+6. The HJI-gradient pursuer (:class:`verify.paper.game.hji.HJIPursuer`, value-hji): the field's controls, another
+   strategy where the field is undefined. A domain fallback (not a precise solve); the other helper's branch owns it.
+7. The synthesis' Newton inversion (:mod:`verify.paper.game.synthesis`): an unconverged state is ``ok = False`` and gets
+   no value from that family (``inf``), not a precise re-solve; the Arb certificates of
+   :mod:`verify.paper.certify.reply_values` start from it and say ``no float root`` when the Newton polish fails.
+8. Lemma 2's return map (:mod:`verify.paper.game.cycle`): a batch that raises is replayed game by game: the same
+   computation, not a fallback to another. The event bisection's scalar path (``Segment._bisect_few``) repeats the
+   vectorized IEEE operations.
+
+The tests: at the paper's parameters the method is verified with the counts above; a fast path off by ``1e-10``
+relative (which the disagreement fallback used to hide: min-root-vs-TS stays verified) and one off by ``1e-13`` (below
+the fallback's threshold, so only the comparison sees it) are caught, as is the catalogue's
+``quartic-root-keeps-negative``; and the claim deviates.
+"""
+from __future__ import annotations
+
+import sys
+import types
+from pathlib import Path
+
+import pytest
+
+import verify.paper.claims  # noqa: F401  (declares the catalogue)
+import verify.paper.claims.image as image_claims
+from verify.core import REGISTRY, Context, Outcome, Status
+from verify.core.rules import deviates, method_deviations
+from verify.core.runner import run_one
+from verify.paper.fault_catalogue import FAULTS
+from verify.paper.game import surfaces
+from verify.paper.params import DEFAULTS as P
+
+REAL = image_claims.quartic_positive_roots
+
+
+def _run(lemma4: bool = True):
+    out = Outcome()
+    image_claims.roots_outcome(out, Context(P, quick=True), lemma4=lemma4)
+    return {m.name: m for m in out.methods}, out.evidence["fast_vs_precise_roots"]
+
+
+def _off_by(monkeypatch, rel: float) -> None:
+    """A fast path whose roots are off by ``rel`` relative (the precise path untouched)."""
+    monkeypatch.setattr(image_claims, "quartic_positive_roots",
+                        lambda S, ph, precise=False: REAL(S, ph, precise) if precise else REAL(S, ph) * (1 + rel))
+
+
+def test_at_the_paper_s_parameters_the_fast_path_agrees_and_the_fallback_is_counted():
+    for lemma4 in (True, False):
+        m, fb = _run(lemma4)
+        f = m["fast-vs-precise-roots"]
+        assert f.status is Status.VERIFIED and f.samples == fb["compared"] == 47, f
+        assert fb["angles"] == 1232 and fb["fallbacks"] == {"empty": 0, "clustered": 11, "off-TS": 0}, fb
+        assert 0 < fb["worst_ratio"] <= 2.0 < image_claims.FAST_ROOT_TOL, fb
+
+
+def test_a_fast_path_off_by_1e_10_was_hidden_by_the_fallback_and_is_now_caught(monkeypatch):
+    _off_by(monkeypatch, 1e-10)
+    m, fb = _run()
+    assert m["min-root-vs-TS"].status is Status.VERIFIED        # what the fallback alone left: the verdict unchanged
+    assert fb["fallbacks"]["off-TS"] == fb["angles"] - fb["fallbacks"]["clustered"], fb   # it fired everywhere else
+    f = m["fast-vs-precise-roots"]
+    assert f.status is Status.FAILED and "hides" in f.detail and "disagrees" in f.detail and f.samples == 47, f
+    assert fb["worst_ratio"] > 1e5, fb
+
+
+def test_a_fast_path_off_below_the_fallback_threshold_is_caught_by_the_comparison(monkeypatch):
+    _off_by(monkeypatch, 1e-13)          # below the 1e-12 disagreement test: the fallback does not fire
+    m, fb = _run()
+    assert fb["fallbacks"]["off-TS"] == 0 and fb["worst_ratio"] > image_claims.FAST_ROOT_TOL, fb
+    f = m["fast-vs-precise-roots"]
+    assert f.status is Status.FAILED and "disagrees" in f.detail, f
+
+
+def test_the_catalogue_s_negative_root_fault_no_longer_survives(monkeypatch):
+    """``quartic-root-keeps-negative`` (roots in (-1, 0) kept), applied to the real source: at ``Ve`` such a root is
+    ``min R_phi``, off ``r_TS``, so the disagreement fallback re-solved it and the dense checks passed; now counted."""
+    fault = next(f for f in FAULTS if f["id"] == "quartic-root-keeps-negative")
+    src = Path(surfaces.__file__).read_text()
+    assert fault["old"] in src
+    mod = types.ModuleType("faulty_surfaces")
+    monkeypatch.setitem(sys.modules, mod.__name__, mod)
+    exec(compile(src.replace(fault["old"], fault["new"]), "faulty_surfaces.py", "exec"), mod.__dict__)
+    monkeypatch.setattr(image_claims, "quartic_positive_roots", mod.quartic_positive_roots)
+    m, fb = _run(lemma4=False)
+    assert fb["fallbacks"]["off-TS"] > image_claims.MAX_OFF_TS_FALLBACK * fb["angles"], fb
+    assert m["fast-vs-precise-roots"].status is Status.FAILED
+    assert m["2a-nonempty"].status is Status.VERIFIED            # the dense checks themselves still pass (mpmath)
+    assert not fault.get("survives")                             # so the catalogue no longer says it survives
+
+
+@pytest.mark.parametrize("rel", [1e-10])
+def test_the_claim_deviates_with_a_wrong_fast_path(monkeypatch, tmp_path, rel):
+    _off_by(monkeypatch, rel)
+    rec = run_one("lemma-4", P, True, str(tmp_path))
+    m = {x["name"]: x for x in rec["methods"]}["fast-vs-precise-roots"]
+    assert m["status"] == "failed" and m["samples"] == 47, m
+    pinned = {n: str(st) for n, st in REGISTRY["lemma-4"].expected_methods_for("quick").items()}
+    rec = {**rec, "expected_methods": pinned}
+    assert deviates(rec)
+    assert ("fast-vs-precise-roots", "failed", "verified") in method_deviations(rec)
