@@ -19,9 +19,14 @@ Inventory of the fast paths in ``verify/`` with a precise (or other) fallback, w
    below ``phi = 1e-3``. It fires on conditioning, not on a disagreement with another answer; left alone here.
 4. The image law's decision (:meth:`verify.paper.image.strategy.ImageStrategy.decide`, theorem-3, image-robustness,
    image-robustness-corrected): fast table ``g(r_TS(phi))`` by interpolation, the exact bisection where ``r_bar`` is
-   within ``table_band`` of the tabulated boundary. The count is already reported (``exact_fallbacks`` in theorem-3's
-   dense-sampling evidence); the table against the exact boundary is measured at the midpoints (``table_error``, which
-   sets the band); dense-sampling compares the decisions with the state classifier. Not changed here.
+   within ``table_band`` (4 midpoint table errors) of the tabulated boundary. The fallback is right only if the table
+   is within the band everywhere; theorem-3's dense-sampling rows beside the TS all fall back (measured at --quick: 15984 of
+   15984 per mirror; 0 of 100192 random states), so a table off by less than the band (wrong, every decision still
+   right) reached no status; beyond the band (from about 1.05 bands) dense-sampling sees it. NOW CHECKED: theorem-3's
+   ``table-vs-exact-boundary`` compares the table with the exact boundary at 1024 (quick) / 4096 (default) random
+   angles per mirror (measured worst 0.94 / 0.98 table errors, both mirrors; failed beyond 2 table errors, half the
+   band), reports every row's fallback count and fails when more than
+   :data:`~verify.paper.claims.image_strategy.MAX_RANDOM_FALLBACK` of the random states fall back.
 5. The structured pursuer OCP (:func:`verify.paper.ocp.solve_structured`, partition-ocp and its corrected form): IPOPT,
    with a bounded 1-D refinement of the closed form where IPOPT raises (``_refine_closed_form``). A fallback on a solver
    failure, not on a disagreement; the solutions are compared with the closed-form scan and the direct OCP in the
@@ -38,7 +43,7 @@ Inventory of the fast paths in ``verify/`` with a precise (or other) fallback, w
 The tests: at the paper's parameters the method is verified with the counts above; a fast path off by ``1e-10``
 relative (which the disagreement fallback used to hide: min-root-vs-TS stays verified) and one off by ``1e-13`` (below
 the fallback's threshold, so only the comparison sees it) are caught, as is the catalogue's
-``quartic-root-keeps-negative``; and the claim deviates.
+``quartic-root-keeps-negative``; and the claim deviates. The same for the image table off by 0.75 bands (theorem-3).
 """
 from __future__ import annotations
 
@@ -53,7 +58,10 @@ import verify.paper.claims.image as image_claims
 from verify.core import REGISTRY, Context, Outcome, Status
 from verify.core.rules import deviates, method_deviations
 from verify.core.runner import run_one
+from verify.paper.claims.image_strategy import table_vs_exact
 from verify.paper.fault_catalogue import FAULTS
+from verify.paper.game.partition import Partition
+from verify.paper.image.strategy import ImageStrategy
 from verify.paper.game import surfaces
 from verify.paper.params import DEFAULTS as P
 
@@ -126,3 +134,52 @@ def test_the_claim_deviates_with_a_wrong_fast_path(monkeypatch, tmp_path, rel):
     rec = {**rec, "expected_methods": pinned}
     assert deviates(rec)
     assert ("fast-vs-precise-roots", "failed", "verified") in method_deviations(rec)
+
+
+# ----- inventory item 4: the image law's g(r_TS) table and its exact fallback (theorem-3) -----------------------------
+
+def _strategy(kind: str = "parabolic"):
+    from verify.paper.claims.image_strategy import _cameras
+    return ImageStrategy(P, _cameras()[kind][1])
+
+
+def _table_off(monkeypatch, bands: float) -> None:
+    """A table off by ``bands`` times its band (the exact boundary untouched)."""
+    real = ImageStrategy.ts_image_radius
+
+    def off(self, phi_, exact=True):
+        return real(self, phi_, exact) + (0.0 if exact else bands * self.table_band)
+    monkeypatch.setattr(ImageStrategy, "ts_image_radius", off)
+
+
+def test_the_image_table_is_within_its_band_at_the_paper_s_parameters():
+    for kind in ("parabolic", "hyperbolic"):
+        t = table_vs_exact(_strategy(kind), 1024, 0)
+        assert t["within_tolerance"] and t["worst_over_table_error"] <= 1.0, t
+
+
+@pytest.mark.parametrize("bands", [0.75])
+def test_a_table_off_within_its_band_was_hidden_and_is_now_caught(monkeypatch, bands):
+    """Off by 0.75 bands (3 table errors): the fallback covers every decision near the TS, so every decision is still
+    right and no row sees the wrong table; the comparison does. (Beyond the band, from about 1.05 bands measured,
+    dense-sampling's rows 1e-9 beside the TS already disagree.)"""
+    from verify.paper.claims.image_strategy import OFFSET, boundary_states, compare_laws
+    _table_off(monkeypatch, bands)
+    st = _strategy()
+    part = Partition.from_params(P)
+    bx, by = boundary_states(part, 2000, OFFSET)["TS"]
+    c = compare_laws(st, st.camera, bx, by, part)
+    assert c["disagreements"] == 0 and c["exact_fallbacks"] > 0.9 * c["states"], c   # the fallback decided nearly all
+    t = table_vs_exact(st, 1024, 0)
+    assert not t["within_tolerance"] and t["within_band"], t
+
+
+def test_theorem_3_deviates_with_a_wrong_table(monkeypatch, tmp_path):
+    _table_off(monkeypatch, 0.75)
+    rec = run_one("theorem-3", P, True, str(tmp_path))
+    m = {x["name"]: x for x in rec["methods"]}
+    assert m["dense-sampling"]["status"] == "verified"                       # what the fallback alone left
+    assert m["table-vs-exact-boundary"]["status"] == "failed" and m["table-vs-exact-boundary"]["samples"] == 2048
+    pinned = {n: str(st) for n, st in REGISTRY["theorem-3"].expected_methods_for("quick").items()}
+    rec = {**rec, "expected_methods": pinned}
+    assert deviates(rec) and ("table-vs-exact-boundary", "failed", "verified") in method_deviations(rec)

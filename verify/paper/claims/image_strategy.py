@@ -150,20 +150,45 @@ def _polar_certificate_methods(out: Outcome, ctx: Context) -> None:
         out.method("polar-description-parameter-box", Status.SKIPPED, f"not proven over the box: {bc['detail']}")
 
 
+#: the largest fraction of the random states whose image-law decision falls back from the table to the exact
+#: bisection (measured 0 of 100192 per mirror at --quick): a table band grown wide would make every decision exact
+MAX_RANDOM_FALLBACK = 0.01
+#: the table against the exact boundary, in table errors: linear interpolation's error peaks at the cell midpoints,
+#: where ``table_error`` is measured (it varies from cell to cell with g''; measured worst 0.98), and the decision's
+#: band is 4 of them; a table off by more than this is not the table the band was sized for
+TABLE_TOL = 2.0
+
+
+def table_vs_exact(st: ImageStrategy, n: int, seed: int) -> dict:
+    """The image law's fast boundary (the ``g(r_TS(phi))`` table) against the exact one (bisection of Eq. (9)) at ``n``
+    random angles in ``[0, phi_TS]``: the decision's exact fallback is right only where the table is within
+    ``table_band`` of the exact boundary (a wider error is a decision the fallback does not see). ``worst`` is
+    ``max |table - exact|``, also in units of ``table_error`` (the midpoint error linear interpolation peaks at);
+    ``within_tolerance``: at most :data:`TABLE_TOL` of them."""
+    ph = np.random.default_rng([seed, 27, 3]).uniform(0.0, st.phi_TS, n)
+    worst = float(np.max(np.abs(st.ts_image_radius(ph, exact=False) - st.ts_image_radius(ph, exact=True))))
+    return {"angles": int(n), "worst": worst, "worst_over_table_error": worst / st.table_error if st.table_error else None,
+            "table_error": st.table_error, "table_band": st.table_band, "within_band": bool(worst <= st.table_band),
+            "within_tolerance": bool(worst <= TABLE_TOL * st.table_error)}
+
+
 claim("theorem-3", "The image-based control law", "Theorem 3",
       "The image-space controls equal the state-space controls at every state.",
       SEC6, depends=("proposition-4", "lemma-4", "lemma-11", "theorem-5"), requires_capture=True,
       methods=("dense-sampling", "polar-description", "reduction", "detects-wrong-camera", "closed-loop",
-               "polar-description-certificate", "polar-description-parameter-box"),
+               "polar-description-certificate", "polar-description-parameter-box", "table-vs-exact-boundary"),
       certifying=("reduction", "polar-description-certificate"), expected=Status.CERTIFIED,
       expected_reason=("the image law is the polar description composed with g (exact: Lemma 3, Proposition 3, xi + psi > 0), "
                        "and the polar description is Partition.classify in exact arithmetic (exact identities, one Arb "
                        "inequality; min R_phi = r_TS by the TS segment certificate); dense, boundary and closed-loop sampling "
                        "cross-check it"),
-      general=True, cost=15, sampled=("dense-sampling", "polar-description", "detects-wrong-camera", "closed-loop"),
+      general=True, cost=15, sampled=("dense-sampling", "polar-description", "detects-wrong-camera", "closed-loop",
+                                      "table-vs-exact-boundary"),
       expect="dense-sampling=verified polar-description=verified reduction=certified detects-wrong-camera=verified "
-             "closed-loop=verified polar-description-certificate=certified polar-description-parameter-box=certified",
-      samples="dense-sampling=4240218|quick=424218 polar-description=2119960|quick=211960 detects-wrong-camera=200000|quick=40000 closed-loop=32|quick=12")
+             "closed-loop=verified polar-description-certificate=certified polar-description-parameter-box=certified "
+             "table-vs-exact-boundary=verified",
+      samples="dense-sampling=4240218|quick=424218 polar-description=2119960|quick=211960 detects-wrong-camera=200000|quick=40000 closed-loop=32|quick=12 "
+              "table-vs-exact-boundary=8192|quick=2048")
 
 
 @check("theorem-3")
@@ -179,9 +204,10 @@ def theorem_3(ctx: Context) -> Outcome:
     rng = np.random.default_rng(ctx.seed)
     r_max = 4 * S.y_c
     cams = _cameras()
-    per_mirror, counter, diag, flagged = {}, 0, {}, 0
+    per_mirror, counter, diag, flagged, tables = {}, 0, {}, 0, {}
     for name, (m, cam) in cams.items():
         st = ImageStrategy(p, cam)
+        tables[name] = table_vs_exact(st, ctx.samples(4096, 1024), ctx.seed)
         x, y = _random_states(rng, n_rand, r_max)
         # exact axis and circle states too
         x = np.concatenate([x, np.zeros(64), np.linspace(-r_max, r_max, 64), S.l * np.sin(np.linspace(0, 6.28, 64))])
@@ -221,6 +247,24 @@ def theorem_3(ctx: Context) -> Outcome:
                "equality also holds at every boundary offset down to "
                f"{closest:g}; offsets with disagreements (floating-point ambiguous, not counted): {amb}",
                samples=tot - flagged)   # the flagged states' disagreements are not counted, so neither are they
+    # the fast path (the table) against its fallback (the exact boundary), and how often the fallback fired
+    fired = {n: {k: [v["exact_fallbacks"], v["states"]] for k, v in pm["rows"].items()} for n, pm in per_mirror.items()}
+    rand = max(f["random"][0] / max(f["random"][1], 1) for f in fired.values())
+    ts_row = f"TS+-{OFFSET:g}"
+    beside = min(f[ts_row][0] / max(f[ts_row][1], 1) for f in fired.values() if ts_row in f) if fired else 0.0
+    out.evidence["table_vs_exact"] = {"per_mirror": tables, "exact_fallbacks_per_row": fired,
+                                      "max_random_fallback_fraction": MAX_RANDOM_FALLBACK}
+    ok_tab, ok_rate = all(t["within_tolerance"] for t in tables.values()), rand <= MAX_RANDOM_FALLBACK
+    out.method("table-vs-exact-boundary", Status.VERIFIED if ok_tab and ok_rate else Status.FAILED,
+               "the image law's g(r_TS) table against the exact boundary at "
+               + ", ".join(f"{t['angles']} random angles ({n}: worst {t['worst']:.2g} = {t['worst_over_table_error']:.3g} "
+                           f"table errors, tolerance {TABLE_TOL:g}, band {t['table_band']:.2g})" for n, t in tables.items())
+               + f"; the exact fallback fired on {rand:.2%} of the random states at most (at most {MAX_RANDOM_FALLBACK:.0%}) and "
+               f"on {beside:.1%} at least of the states {OFFSET:g} beside the TS (those decisions rest on the exact boundary)"
+               + ("" if ok_tab else ": the table disagrees with the exact boundary (beyond the band, decisions "
+                                    "outside it are wrong where no sampled state lies)")
+               + ("" if ok_rate else ": the fallback fires on too many random states"),
+               samples=sum(t["angles"] for t in tables.values()))
     # the polar description of the partition against classify: the identity camera (xi = 0, psi = 1, z0 = -1: g(r) = r)
     ident = Camera(0.0, 1.0, -1.0)
     st_id = ImageStrategy(p, ident)
