@@ -57,7 +57,7 @@ claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 
       general=True, cost=75, sampled=("hji-convergence", "synthesis-vs-hji", "optimal-play", "mirror-relations"),
       expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified "
              "mirror-relations=verified",
-      samples="hji-convergence=620|quick=137 synthesis-vs-hji=563|quick=117 optimal-play=4 mirror-relations=415")
+      samples="hji-convergence=620|quick=137 synthesis-vs-hji=563|quick=117 optimal-play=4 mirror-relations=663|quick=415")
 
 
 @check("value-hji")
