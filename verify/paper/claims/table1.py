@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 
 import numpy as np
 import sympy as sp
@@ -19,6 +20,8 @@ from verify.paper.game import (Partition, Region, SingularSurfaces,
                                Synthesis, ValueField)
 from verify.paper.game.characteristics import retro_characteristic, up_costate, us_tributary_costate
 from verify.paper.game.partition import Perturbation
+from verify.paper.game.symmetry import mirror_violations
+from verify.paper.game.synthesis import UnresolvedStateWarning
 from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._common import facts_method, is_zero
 from verify.paper.claims._power import record_power, smallest_detected
@@ -394,9 +397,6 @@ def mirror_outcome(out: Outcome, Sy: Synthesis, seed: int) -> dict:
     at :func:`mirror_states` and their images under ``x -> -x`` and ``y -> -y``, against the relations of Eq. (1)
     (:mod:`verify.paper.game.symmetry`): ``V`` even in both; ``V_x`` odd in ``x``, even in ``y``; ``V_y`` the converse;
     ``u1 <-> u2`` under ``x -> -x``, ``u -> -u`` under ``y -> -y``; ``sin v2`` odd in ``x``, ``cos v2`` odd in ``y``."""
-    import warnings
-    from verify.paper.game.symmetry import mirror_violations
-    from verify.paper.game.synthesis import UnresolvedStateWarning
     x, y = mirror_states(Sy.partition.surfaces.l, seed)
 
     def evaluate(x, y):

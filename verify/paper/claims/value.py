@@ -14,6 +14,8 @@ import numpy as np
 
 from verify.paper.game import PartitionStrategy, PursuitStrategy, SingularSurfaces, Synthesis
 from verify.paper.game import hji
+from verify.paper.game.hji import _switching_functions
+from verify.paper.game.symmetry import difference, mirror_violations
 from verify.paper.game.bounds import axis_structure, bounds_states, lattice_step, value_bracket
 from verify.paper.game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
 from verify.paper.game.play import play_sampled, straight_evader
@@ -176,7 +178,6 @@ def _field_quantities(f: hji.CaptureTimeField, grad_tol: float = 0.0, p: GamePar
     pursuer's wheels and the evader's heading; the wheels are ``nan`` (left out) where a switching function's sign is
     not decided within ``grad_tol`` on each gradient component (the four corners of the box: ``sigma`` is linear), the
     heading where ``|grad T|`` is below :func:`_grad_floor` (with ``p``)."""
-    from verify.paper.game.hji import _switching_functions
 
     def evaluate(x, y):
         V = f.value(x, y)
@@ -212,7 +213,6 @@ def mirror_method(out: Outcome, p: GameParameters, fine: hji.CaptureTimeField, q
       through the mirrored ghost nodes) against the whole-plane solve on the same grid, at the whole plane's nodes
       within two spacings of an axis, tolerances as for the whole plane.
     """
-    from verify.paper.game.symmetry import difference, mirror_violations
     rng = np.random.default_rng(seed + 27)
     _, _, xs_, ys_, _ = hji.reference_domain(p, fine.spec.speed)
     n, k, h = MIRROR_STATES, MIRROR_STATES // 3, fine.spec.h
