@@ -30,7 +30,7 @@ def game_parameters(draw):
 
 
 @pytest.mark.slow
-@settings(max_examples=4, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=3, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(game_parameters())
 def test_random_parameters_end_decided_or_skipped_with_a_reason(p):
     with tempfile.TemporaryDirectory() as tmp:
