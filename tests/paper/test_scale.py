@@ -72,17 +72,19 @@ def test_every_check_sees_the_canonical_game(monkeypatch, tmp_path):
     assert "units of l" in first["run"]["units"]
 
 
-@pytest.mark.parametrize("kw, field", [
-    (dict(Ve=1e-9), "Ve / Ve_max"), (dict(Ve_max=0.9999999, Ve=0.5), "rho_v"), (dict(b=1e-7), "rho_d"),
-    (dict(q1=(1e7, 0.0)), "|q1| / l"), (dict(q1=(1.0000001, 0.0)), "|q1| / l"),
-    (dict(q1=(1e-300, 1e300)), "|q1| / l"),
+_G = DECIDABLE_GAP
+
+
+@pytest.mark.parametrize("kw, field, lo, hi", [
+    (dict(Ve=1e-9), "Ve / Ve_max", _G, 1 - _G), (dict(Ve_max=0.9999999, Ve=0.5), "rho_v", _G, 1 - _G),
+    (dict(b=1e-7), "rho_d", _G, 1.0), (dict(q1=(1e7, 0.0)), "|q1| / l", 1 + _G, 1 / _G),
+    (dict(q1=(1.0000001, 0.0)), "|q1| / l", 1 + _G, 1 / _G), (dict(q1=(1e-300, 1e300)), "|q1| / l", 1 + _G, 1 / _G),
 ])
-def test_ratios_the_checks_cannot_decide_are_refused_naming_the_range(kw, field):
+def test_ratios_the_checks_cannot_decide_are_refused_naming_the_range(kw, field, lo, hi):
     with pytest.raises(ParameterError, match="the checks decide only") as exc:
         GameParameters(**kw)
     msg = str(exc.value)
-    assert field in msg and ("1e-06" in msg or "0.999999" in msg or "1.000001" in msg or "1000000" in msg), msg
-    assert DECIDABLE_GAP == 1e-6   # the message's bounds are this gap's
+    assert field in msg and f"{lo:.7g} <= " in msg and f" <= {hi:.7g}" in msg, msg
 
 
 def test_any_magnitude_of_the_units_is_accepted():

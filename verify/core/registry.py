@@ -418,18 +418,6 @@ class Registry:
                 return verdict
         return None
 
-    def unmet(self, claim: Claim, params: Any) -> str | None:
-        """The reason the first of ``claim.requires`` that fails for ``params`` does, or ``None`` if all hold (by
-        their tests alone; :meth:`judge` also re-checks them).
-
-        Raises ``KeyError`` for a hypothesis nobody registered (a catalogue error).
-        """
-        for name in claim.requires:
-            reason = self._test(claim, name)(params)
-            if reason:
-                return reason
-        return None
-
     def __getitem__(self, claim_id: str) -> Claim:
         try:
             return self._claims[claim_id]

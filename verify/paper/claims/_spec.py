@@ -23,32 +23,30 @@ BEYOND = "B Beyond the paper: the game's true value"
 CORRECTED = "C Corrected statements"
 
 
-def parse_expectations(spec: str) -> tuple[list[tuple[str, Status]], list[tuple[str, str, Status]]]:
-    """``"name=status name2=status|quick=status ..."`` as the pinned ``(name, status)`` pairs and the per-depth
-    overrides ``(depth, name, status)`` (:meth:`verify.core.Registry.pin_methods`)."""
+def _parse_pins(spec: str, value):
+    """``"name=v name2=v|quick=w ..."`` as ``(name, value(v))`` pairs at the default depth and ``(depth, name,
+    value(w))`` overrides: the one format of :func:`parse_expectations` and :func:`parse_sample_floors`."""
     base, at = [], []
     for token in spec.split():
         name, _, rest = token.partition("=")
         default, *overrides = rest.split("|")
-        base.append((name, Status(default)))
+        base.append((name, value(default)))
         for o in overrides:
-            depth, _, st = o.partition("=")
-            at.append((depth, name, Status(st)))
+            depth, _, v = o.partition("=")
+            at.append((depth, name, value(v)))
     return base, at
+
+
+def parse_expectations(spec: str) -> tuple[list[tuple[str, Status]], list[tuple[str, str, Status]]]:
+    """``"name=status name2=status|quick=status ..."`` as the pinned ``(name, status)`` pairs and the per-depth
+    overrides ``(depth, name, status)`` (:meth:`verify.core.Registry.pin_methods`)."""
+    return _parse_pins(spec, Status)
 
 
 def parse_sample_floors(spec: str) -> tuple[list[tuple[str, int]], list[tuple[str, str, int]]]:
     """``"name=120|quick=40 name2=9"`` as the pinned sample floors ``(name, n)`` at the default depth and the per-depth
     overrides ``(depth, name, n)`` (:meth:`verify.core.Registry.pin_strength`)."""
-    base, at = [], []
-    for token in spec.split():
-        name, _, rest = token.partition("=")
-        default, *overrides = rest.split("|")
-        base.append((name, int(default)))
-        for o in overrides:
-            depth, _, n = o.partition("=")
-            at.append((depth, name, int(n)))
-    return base, at
+    return _parse_pins(spec, int)
 
 
 def _eps(word: str | float | None) -> float | None:
