@@ -8,10 +8,10 @@ symbol of its own so that its sign — the hypothesis the proofs need — stays 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import sympy as sp
 
+from derivations._persist import derivation
 from derivations.symbols import psi, r, x, xi, y, z0
 
 __all__ = ["Projection", "projection", "RadialMap", "radial_map", "k_pos", "k_neg", "xi_unit"]
@@ -40,7 +40,7 @@ class Projection:
     point: tuple[sp.Symbol, sp.Symbol, sp.Symbol]
 
 
-@lru_cache(maxsize=None)
+@derivation
 def projection() -> Projection:
     """Derive ``pi_Omega`` (the ray from ``(0,0,xi)``) and the composition ``pi_{xi,psi}``."""
     xs, ys, zs = sp.symbols("x_s y_s z_s", real=True)
@@ -79,7 +79,7 @@ class RadialMap:
     denominator_positive: bool | None
 
 
-@lru_cache(maxsize=None)
+@derivation
 def radial_map() -> RadialMap:
     """Derive ``r_bar = g(r)`` from the projection and differentiate it."""
     P = projection()

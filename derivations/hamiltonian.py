@@ -7,10 +7,10 @@ maximizes, and the main equation is ``min_u max_v H = 0``.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import sympy as sp
 
+from derivations._persist import derivation
 from derivations.model import reduced_kinematics
 from derivations.symbols import Ve, Vp, Vx, Vy, omega, t, u1, u2, v1, v2, x, y
 
@@ -43,7 +43,7 @@ class Isaacs:
     main_equation: sp.Expr
 
 
-@lru_cache(maxsize=None)
+@derivation
 def isaacs() -> Isaacs:
     """Derive the Hamiltonian of Eq. (1), the switching functions, Eq. (8) and the main equation."""
     k = reduced_kinematics()
@@ -81,7 +81,7 @@ class Adjoint:
     world_direction_rate: tuple[sp.Expr, sp.Expr]
 
 
-@lru_cache(maxsize=None)
+@derivation
 def adjoint() -> Adjoint:
     """Derive the adjoint equations and the two invariants of the ``adjoint`` claim."""
     k = reduced_kinematics()

@@ -8,10 +8,10 @@ and ``u2`` the right wheel (wheel radius 1), ``omega`` is counter-clockwise posi
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import sympy as sp
 
+from derivations._persist import derivation
 from derivations.symbols import Vp, b, nu, omega, t, u1, u2, v1, v2, x, y
 
 __all__ = ["Kinematics", "reduced_kinematics", "WheelMap", "wheel_map", "AffineForm", "affine_form"]
@@ -27,7 +27,7 @@ class Kinematics:
     ydot: sp.Expr
 
 
-@lru_cache(maxsize=None)
+@derivation
 def reduced_kinematics() -> Kinematics:
     """Derive Eq. (1) by differentiating the evader's coordinates in the robot's rotating frame.
 
@@ -65,7 +65,7 @@ class WheelMap:
     bound: sp.Expr                    # (Vp - |nu|)/b, the largest |omega| at speed nu
 
 
-@lru_cache(maxsize=None)
+@derivation
 def wheel_map() -> WheelMap:
     """Derive Eq. (2) from the wheel velocities (Section 3, wheel radius 1, ``u1`` left, ``u2`` right).
 
@@ -97,7 +97,7 @@ class AffineForm:
     residual: sp.Matrix
 
 
-@lru_cache(maxsize=None)
+@derivation
 def affine_form() -> AffineForm:
     """Split Eq. (1) into drift, pursuer and evader parts (the form a level-set solver takes)."""
     k = reduced_kinematics()

@@ -10,10 +10,10 @@ changes sign (Lemma 6). Angles ``s`` are measured clockwise from the positive y-
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import sympy as sp
 
+from derivations._persist import derivation
 from derivations.hamiltonian import isaacs
 from derivations.model import reduced_kinematics
 from derivations.symbols import Ve, Vp, Vx, Vy, b, l, omega, phi, rho, rho_d, rho_v, s, tau, u1, u2, v1, v2, x, y
@@ -46,7 +46,7 @@ class UsablePart:
     terminal_controls: tuple[sp.Expr, sp.Expr]  # (sigma1, sigma2) at the terminal point, quadrant I
 
 
-@lru_cache(maxsize=None)
+@derivation
 def usable_part() -> UsablePart:
     """Derive the usable part from the kinematics and the main equation."""
     k = reduced_kinematics()
@@ -85,7 +85,7 @@ class RetroPath:
     y_axis_hit_backward: sp.Expr
 
 
-@lru_cache(maxsize=None)
+@derivation
 def retro_path() -> RetroPath:
     """Integrate the retro-time dynamics ``dX/dtau = -f`` with constant controls from the circle."""
     k = reduced_kinematics()
@@ -129,7 +129,7 @@ def _sign(expr):
     return None
 
 
-@lru_cache(maxsize=None)
+@derivation
 def switching() -> Switching:
     """Derive Lemma 6 (and the comparison ``tau_c`` vs ``tau_s`` behind Lemmas 8 and 9)."""
     I, P = isaacs(), retro_path()
@@ -167,7 +167,7 @@ class TransitionSurface:
     at_s_c: tuple[sp.Expr, sp.Expr]   # should be (0, y_c): the TS starts on the y-axis at the US end
 
 
-@lru_cache(maxsize=None)
+@derivation
 def transition_surface() -> TransitionSurface:
     """Evaluate the retro-time path of Eq. (A.1) at the switching time of Lemma 6."""
     P, W = retro_path(), switching()
@@ -195,7 +195,7 @@ class Barrier:
     radius: sp.Expr                # r_B(phi)
 
 
-@lru_cache(maxsize=None)
+@derivation
 def barrier() -> Barrier:
     """Derive the barrier segment and Eq. (A.3)."""
     P, W, U = retro_path(), switching(), usable_part()

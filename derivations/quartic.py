@@ -9,10 +9,10 @@ coordinates to compare with the printed (A.2).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import sympy as sp
 
+from derivations._persist import derivation
 from derivations.symbols import b, l, phi, r, rho_v, x, y
 
 __all__ = ["Elimination", "eliminate_s", "polar"]
@@ -45,7 +45,7 @@ class Elimination:
     on_curve_residual: sp.Expr          # generator evaluated on Eq. (9): identically zero
 
 
-@lru_cache(maxsize=None)
+@derivation
 def eliminate_s() -> Elimination:
     """Eliminate ``s`` from Eq. (9) (by resultants and by a Gröbner basis) and simplify the result."""
     P1 = x - l * sn_ + b * rho_v * c_
