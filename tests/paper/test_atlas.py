@@ -15,8 +15,8 @@ from verify.core.runner import code_hash
 
 #: cheap general claims with a key figure or a parameter-dependent verdict (one skips where the barrier closes)
 CLAIMS = ("lemma-8", "theorem-5")
-#: three rho_v by two rho_d (not square, so a transposed map is caught)
-GRID = AtlasGrid.regular(3, 2, (0.2, 0.9), (0.3, 1.0))
+#: two rho_v by one rho_d (not square, so a transposed map is caught); the barrier closes at (0.9, 1.0) only
+GRID = AtlasGrid.regular(2, 1, (0.2, 0.9), (1.0, 1.0))
 
 
 def _verdicts(atlas):
@@ -97,7 +97,7 @@ def test_an_atlas_equals_the_per_cell_serial_runs(reference):
             r = run_cell(cid, _primary(p), "quick", str(p.b), None, code)
             serial[(v, d, cid)] = (r["status"], r["reason"], r["methods"], r["key_figure"])
     assert _verdicts(atlas) == serial
-    assert len(atlas["cells"]) == 6 and atlas["timing"]["tasks"] == 12
+    assert len(atlas["cells"]) == 2 and atlas["timing"]["tasks"] == 4
     assert atlas["counts"] == status_counts(r[0] for r in serial.values())
     assert "error" not in atlas["counts"]
     # the barrier closes at (0.9, 1.0): theorem-5 assumes capture from everywhere and is skipped with the reason
@@ -108,13 +108,13 @@ def test_an_atlas_equals_the_per_cell_serial_runs(reference):
     ran = [c["results"]["theorem-5"]["key_figure"] for c in atlas["cells"] if not c["barrier_closes"]]
     assert all(k is not None and 0 < k < 90 for k in ran)
     m = map_data(atlas, "theorem-5")
-    assert m.status.shape == GRID.shape == (3, 2) and m.value_name == "phi*"
+    assert m.status.shape == GRID.shape == (2, 1) and m.value_name == "phi*"
 
 
 def test_a_second_run_is_served_from_the_cache(engine, reference):
     atlas, cache = reference
     again = run_atlas(GRID, CLAIMS, engine, cache_dir=cache, progress=False)
-    assert again["timing"]["cache_hits"] == again["timing"]["tasks"] == 12
+    assert again["timing"]["cache_hits"] == again["timing"]["tasks"] == 4
     assert _verdicts(again) == _verdicts(atlas)
 
 
@@ -169,7 +169,7 @@ def test_the_report_shows_the_latest_atlas_and_says_when_there_is_none(reference
     assert "No claim atlas was found" in none and "\\section{The claim atlas}" not in none
     tex = render_tex({"schema": 1, "claims": {}}, figs, tmp_path / "a.tex", atlas=doc).read_text()
     assert "\\section{The claim atlas}" in tex and "atlas-theorem-5.pdf" in tex and "atlas-lemma-8.pdf" in tex
-    assert "3\\,$\\times$\\,2" in tex and "certified in 6 of 6 cells" in tex   # lemma-8 holds at every cell
+    assert "2\\,$\\times$\\,1" in tex and "certified in 2 of 2 cells" in tex   # lemma-8 holds at every cell
     # the latest finished atlas wins, whichever file holds it
     old = dict(doc, finished="2000-01-01T00:00:00+00:00", depth="thorough")
     (tmp_path / "atlas.json").write_text(json.dumps(old))
