@@ -1,5 +1,6 @@
 """Regression tests for the defects of issue 11 ("sound at every parameter"): each reproduces the defect first."""
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -213,6 +214,16 @@ def test_ocp_multipliers_skip_ties_and_states_off_the_synthesis():
     assert ev["excluded"] and all(e["reason"] for e in ev["excluded"])
     assert {r["family"] for r in ev["states"]} == {1, 3}
 
+
+def test_the_pursuit_law_control_holds_as_briefly_as_the_plays_it_guards():
+    """Edge file p03 (b = 0.05 l): value-bounds ended in error because its positive control of the pursuit law held
+    each control for 0.02 (0.4 rad of turn): from (3, -0.5) l the motionless evader was never captured. With the plays'
+    rotation-limited hold every start is captured, each within the time a straight chase from 3.1 l needs plus a half
+    turn (test_sampled_holds_are_short_enough_for_a_narrow_robot shows the 0.02 hold missing such games)."""
+    from verify.paper.claims.value import pursuit_law_control
+    p = _params(b=0.05, q1=(0.8363, 0.6261))
+    rec = pursuit_law_control(p)
+    assert rec["passed"] and max(rec["capture_times"]) < 3.1 * p.l / p.Vp_max + math.pi * p.b / p.Vp_max
 
 def test_eq_9_characteristics_are_skipped_where_the_ts_is_empty(tmp_path):
     """Edge files p04/p06 (the barrier closes, s_c > S): the characteristics method sampled s outside (s_c, S), none

@@ -18,7 +18,7 @@ from verify.paper.game.hji import _switching_functions
 from verify.paper.game.symmetry import difference, mirror_violations
 from verify.paper.game.bounds import axis_structure, bounds_states, lattice_step, value_bracket
 from verify.paper.game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
-from verify.paper.game.play import play_sampled, straight_evader
+from verify.paper.game.play import play_sampled, rotation_limited_hold, straight_evader
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 from verify.prover.arb import NegativeControlError
@@ -336,11 +336,14 @@ def _structure_method(out: Outcome, p: GameParameters, fields, x, y, F, E: hji.E
 # ----- value-bounds ---------------------------------------------------------------------------------------------
 def pursuit_law_control(p: GameParameters, dt: float = 0.02, t_max: float = 20.0) -> dict:
     """The positive control of the pursuit law (one of value-bounds' three feedbacks; issue 15): it must capture a
-    motionless evader (speed 1e-9) from four starts around the pursuer within ``t_max``. The upper bound takes the best
-    of the feedbacks, so a broken one would otherwise hide behind the others. Raises
-    :class:`~verify.paper.certify.NegativeControlError` when a start is not captured."""
+    motionless evader (speed 1e-9) from four starts around the pursuer within ``t_max``, with the hold the upper bound's
+    plays use (:func:`~verify.paper.game.play.rotation_limited_hold`: a narrow robot, ``b = 0.05 l``, overshoots its
+    held rotation at ``dt = 0.02`` and never captures from behind). The upper bound takes the best of the feedbacks, so
+    a broken one would otherwise hide behind the others. Raises :class:`~verify.paper.certify.NegativeControlError`
+    when a start is not captured."""
     x0 = np.array([1.5, -2.0, 0.3, 3.0]) * p.l
     y0 = np.array([2.0, 1.0, -2.5, -0.5]) * p.l
+    dt = rotation_limited_hold(p, dt)
     r = play_sampled(p, PursuitStrategy(p).controls, straight_evader(np.zeros(x0.size)), x0, y0, 1e-9, dt=dt, t_max=t_max)
     times = [float(t) for t in r.capture_time]
     if not all(np.isfinite(times)):
