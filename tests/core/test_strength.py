@@ -111,10 +111,10 @@ def test_the_record_carries_its_pins_and_the_table_shows_a_weaker_check():
         ClaimResult.from_dict("c", {**rec, "expected_samples": {"a": -1}})
 
 
-def test_a_shrunk_sample_deviates_although_the_status_stays(monkeypatch, tmp_path):
+def test_a_shrunk_sample_deviates_although_the_status_stays(monkeypatch, tmp_path, quick_records):
     """theorem-5's polar grid drawn on half the angles and half the radii (a quarter of the states): the check still
-    refutes, as at the paper's parameters, and the run deviates all the same."""
-    full = _pinned("theorem-5", run_one("theorem-5", DEFAULTS, True, str(tmp_path)))
+    refutes, as at the paper's parameters (the session's quick run), and the run deviates all the same."""
+    full = quick_records["theorem-5"]
     assert not deviates(full), method_deviations(full)
     real = appendix.polar_samples
     monkeypatch.setattr(appendix, "polar_samples", lambda S, n_phi=400, n_r=200, **kw: real(
@@ -128,10 +128,10 @@ def test_a_shrunk_sample_deviates_although_the_status_stays(monkeypatch, tmp_pat
         f"floor {REGISTRY['theorem-5'].sample_floors_for('quick')[name]}")
 
 
-def test_a_blunted_power_figure_deviates_although_the_status_stays(monkeypatch, tmp_path):
+def test_a_blunted_power_figure_deviates_although_the_status_stays(monkeypatch, tmp_path, quick_records):
     """eq-9's characteristics: its power is the tolerance itself (1e-8); a check that detects only ten times larger
-    displacements (a tolerance loosened tenfold) still verifies, and deviates."""
-    full = _pinned("eq-9", run_one("eq-9", DEFAULTS, True, str(tmp_path)))
+    displacements (a tolerance loosened tenfold) still verifies, and deviates (against the session's quick run)."""
+    full = quick_records["eq-9"]
     assert not deviates(full), method_deviations(full)
     real = information.smallest_detected
     monkeypatch.setattr(information, "smallest_detected", lambda detects, **kw: (

@@ -15,7 +15,6 @@ from verify.paper.certify.paper import observation_6_2_box_certificate
 from verify.paper.game import Partition
 from verify.paper.game.surfaces import quartic_positive_roots, quartic_value
 from verify.paper.params import DEFAULTS
-from verify.core import REGISTRY, Context, Status, summarize
 
 RV, RD = fmpq(3, 5), fmpq(3, 4)          # the defaults' rho_v = Ve/Vp, rho_d = b/l
 
@@ -172,35 +171,27 @@ def test_lemma10_witness_refutes_beside_the_barrier_and_not_on_the_ts():
 
 
 # ----- the claims -----------------------------------------------------------------------------------------------
-def _status(cid, out):
-    c = REGISTRY[cid]
-    return summarize(out.methods, certifying=c.certifying, pending=c.pending)
-
-
-def test_lemma_4_and_observation_6_2_methods_certify(tmp_path):
-    from verify.paper.claims.image import lemma_4, observation_6_2
-    ctx = Context(params=DEFAULTS, quick=True, figure_dir=tmp_path)
-    out = lemma_4(ctx)
-    st = {m.name: m.status for m in out.methods}
-    assert st["ts-segment-arb-certificate"] is Status.CERTIFIED and st["ts-segment-parameter-box"] is Status.CERTIFIED
-    kinds = {(r["method"], r["kind"], r["verdict"]) for r in out.evidence["certificates"]}
+def test_lemma_4_and_observation_6_2_methods_certify(quick_records):
+    """At the paper's parameters (the session's quick run)."""
+    rec = quick_records["lemma-4"]
+    st = {m["name"]: m["status"] for m in rec["methods"]}
+    assert st["ts-segment-arb-certificate"] == "certified" and st["ts-segment-parameter-box"] == "certified"
+    kinds = {(r["method"], r["kind"], r["verdict"]) for r in rec["evidence"]["certificates"]}
     assert ("ts-segment-parameter-box", "parameter-box", "proven") in kinds
-    out = observation_6_2(ctx)
-    st = {m.name: m.status for m in out.methods}
+    rec = quick_records["observation-6-2"]
+    st = {m["name"]: m["status"] for m in rec["methods"]}
     for name in ("2a-2c-ts-certificate", "2a-2b-root-counts", "2d-parameter-box", "2d-arb-certificate", "sympy-degree"):
-        assert st[name] is Status.CERTIFIED, name
-    assert _status("observation-6-2", out) in (Status.CERTIFIED, Status.VERIFIED)
+        assert st[name] == "certified", name
+    assert rec["status"] in ("certified", "verified")
 
 
-def test_witness_methods_refute_rigorously():
-    from verify.paper.claims.appendix import lemma_10, theorem_5
-    ctx = Context(params=DEFAULTS, quick=True)
-    for check in (lemma_10, theorem_5):
-        out = check(ctx)
-        m = next(m for m in out.methods if m.name == "arb-witness")
-        assert m.status is Status.REFUTED and "rigorous" in m.detail
-        rec = [r for r in out.evidence["certificates"] if r["method"] == "arb-witness"]
-        assert rec and rec[0]["kind"] == "witness" and rec[0]["verdict"] == "proven"
+def test_witness_methods_refute_rigorously(quick_records):
+    for cid in ("lemma-10", "theorem-5"):
+        rec = quick_records[cid]
+        m = next(m for m in rec["methods"] if m["name"] == "arb-witness")
+        assert m["status"] == "refuted" and "rigorous" in m["detail"]
+        cert = [r for r in rec["evidence"]["certificates"] if r["method"] == "arb-witness"]
+        assert cert and cert[0]["kind"] == "witness" and cert[0]["verdict"] == "proven"
 
 
 @pytest.mark.slow
