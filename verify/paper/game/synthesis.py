@@ -153,9 +153,12 @@ class Synthesis:
 
     # ----- one family: forward map and its end ---------------------------------------------------
     def _state(self, fam: Family, q, sig):
+        return self._rotate(fam.P0(q), fam.d_angle(q), sig)
+
+    def _rotate(self, P0, th, sig):
+        """The forward map from a characteristic's start ``P0`` (shape ``(2, ...)``) and direction ``th`` after
+        retro-time ``sig`` (all broadcast): the state and the rotated direction."""
         _, _, _, V, _, om = self._k
-        P0 = fam.P0(q)
-        th = fam.d_angle(q)
         Vs = V * sig
         r0, r1 = P0[0] - Vs * np.sin(th), P0[1] - Vs * np.cos(th)
         D = om * sig
@@ -192,7 +195,10 @@ class Synthesis:
         frac = np.linspace(0, 1, ns)
         Q = np.repeat(q[:, None], ns, axis=1)
         SIG = se[:, None] * frac[None, :]
-        X, _ = self._state(fam, Q.ravel(), SIG.ravel())
+        # the start and direction once per characteristic (the TS point is costly), broadcast over its retro-times
+        P0, th = fam.P0(q), fam.d_angle(q)
+        X, _ = self._rotate(P0[:, :, None], th[:, None], SIG)
+        X = X.reshape(2, -1)
         keep = (X[1] >= -1e-12) & np.isfinite(X[0]) & np.isfinite(X[1])
         Qk, Sk, Xk = Q.ravel()[keep], SIG.ravel()[keep], X[:, keep]
         # the fan's characteristics share their start: repeated points would degrade the KD-tree
