@@ -20,7 +20,7 @@ from derivations.symbols import Ve, Vp, s as s_sym
 from verify.paper.game.surfaces import SingularSurfaces
 
 __all__ = ["Characteristic", "retro_characteristic", "up_costate", "up_costate_magnitude", "rotation_costate_magnitude",
-           "us_tributary_costate"]
+           "us_tributary_costate", "us_tributary_vx"]
 
 
 @dataclass
@@ -94,13 +94,19 @@ def us_tributary_costate(S: SingularSurfaces, y0):
     root of the rotation-branch main equation ``-Vp y0 V_x / b + V |grad V| + 1 = 0`` with
     ``Vp y0 V_x / b - 1 = V |grad V| >= 0`` (squared: a quadratic in ``V_x``).
     """
+    Vx = us_tributary_vx(S, y0)
+    return np.stack([Vx, np.full_like(Vx, 1.0 / (S.Vp - S.speed))])
+
+
+def us_tributary_vx(S: SingularSurfaces, y0):
+    """``V_x`` of :func:`us_tributary_costate` alone (its ``V_y`` is the constant ``1/(Vp - V)``); vectorized."""
     y0 = np.asarray(y0, dtype=float)
     Vy = 1.0 / (S.Vp - S.speed)
     a = S.Vp * y0 / S.b
-    A = a * a - S.speed ** 2
+    a2 = a * a
+    A = a2 - S.speed ** 2
     with np.errstate(invalid="ignore"):
-        Vx = (a + np.sqrt(a * a - A * (1 - S.speed ** 2 * Vy * Vy))) / A
-    return np.stack([Vx, np.full_like(Vx, Vy)])
+        return (a + np.sqrt(a2 - A * (1 - S.speed ** 2 * Vy * Vy))) / A
 
 
 def _sigmas(S, X, lam):

@@ -75,12 +75,13 @@ def as_states(x, y) -> tuple[np.ndarray, np.ndarray]:
     the classifier into Region III, with controls).
     """
     x, y = real_array("x", x), real_array("y", y)
-    try:
-        x, y = np.broadcast_arrays(x, y)
-    except ValueError:
-        raise ValueError(f"x, y: shapes {x.shape} and {y.shape} do not broadcast") from None
+    if x.shape != y.shape:   # (broadcast_arrays returns arrays of one shape as they are)
+        try:
+            x, y = np.broadcast_arrays(x, y)
+        except ValueError:
+            raise ValueError(f"x, y: shapes {x.shape} and {y.shape} do not broadcast") from None
     bad = ~(np.isfinite(x) & np.isfinite(y))
-    if bad.any():
+    if np.count_nonzero(bad):
         i = np.unravel_index(int(np.argmax(bad)), bad.shape)
         at = f" at index {tuple(int(k) for k in i)}" if bad.ndim else ""
         raise ValueError(f"x, y: every state must be finite; {int(bad.sum())} of {bad.size} are not "
@@ -121,8 +122,9 @@ def regions_of_quadrant_one(straight, X, Y, captured, y_c) -> np.ndarray:
     on_y = (X == 0) & ~captured
     on_x = (Y == 0) & ~captured
     reg = np.where(straight, _I, _ROTATE)
-    y_c_axis = y_c[on_y] if np.ndim(y_c) else y_c
-    reg[on_y] = np.where(Y[on_y] >= y_c_axis, _US, _I)
+    if np.count_nonzero(on_y):
+        y_c_axis = y_c[on_y] if np.ndim(y_c) else y_c
+        reg[on_y] = np.where(Y[on_y] >= y_c_axis, _US, _I)
     reg[on_x] = _DS
     reg[captured] = _CAPTURED
     return reg
@@ -281,26 +283,34 @@ class Partition:
         return S.l, S.b, S.Vp, S.speed, S.y_c
 
     # ----- quadrant I, fast path ---------------------------------------------------------------
+    def _quadrant_one(self, X: np.ndarray, Y: np.ndarray, V=None, margins: bool = False):
+        """The regions at quadrant-I states ``(X, Y) = (|x|, |y|)`` (float arrays, finite; not checked):
+        ``(region, tau, captured, y_c, m)``, with ``tau`` the straight path's retro-time (meaningful in Region I only),
+        ``y_c`` the US's start used and ``m`` the margins (``None`` unless ``margins``). ``V`` as in
+        :meth:`_classify_block`. :meth:`classify` without its checks and controls, for the synthesis's hot path."""
+        l, b, Vp, V0, y_c = self._c
+        if V is None:
+            V = V0
+        else:
+            y_c = l * Vp / V
+        inside, C, tau, m = _region_one(X, Y, l, b, Vp, V, margins)
+        pt = self.perturbation
+        if pt is not None:
+            pt.displace(self.surfaces, X, Y, inside, m)
+            y_c = y_c * (1.0 + pt.y_c)
+        captured = C <= 0
+        return regions_of_quadrant_one(inside, X, Y, captured, y_c), tau, captured, y_c, m
+
     def _classify_block(self, x: np.ndarray, y: np.ndarray, region, u1, u2, near, tau_out, V=None) -> None:
         """Classify one contiguous block into the output slices (in place; one pass of temporaries).
 
         ``V`` (an array like ``x``) classifies each state in the partition of its own evader speed;
         ``near`` ``None`` skips the boundary margins (half the work, for callers that need only the controls).
         """
-        l, b, Vp, V0, y_c = self._c
-        if V is None:
-            V = V0
-        else:
-            y_c = l * Vp / V
         tol = BOUNDARY_RTOL
         X, Y = np.abs(x), np.abs(y)
-        inside, C, tau, m = _region_one(X, Y, l, b, Vp, V, near is not None)
-        pt = self.perturbation
-        if pt is not None:
-            pt.displace(self.surfaces, X, Y, inside, m)
-            y_c = y_c * (1.0 + pt.y_c)
-        captured = C <= 0
-        reg = regions_of_quadrant_one(inside, X, Y, captured, y_c)
+        reg, tau, captured, y_c, m = self._quadrant_one(X, Y, V, near is not None)
+        l, Vp = self._c[0], self._c[2]
         region[...] = reg
         u1[...], u2[...] = table1_controls(reg, x, y, Vp)
         tau[reg != _I] = np.nan

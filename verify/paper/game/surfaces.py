@@ -91,7 +91,16 @@ class SingularSurfaces:
         """Eq. (9) at UP angles ``s`` (array), quadrant I: ``(x, y)`` of the TS points."""
         fx, fy = self._ts
         s_ = np.asarray(s_, dtype=float)
-        return np.broadcast_to(fx(s_), s_.shape).astype(float), np.broadcast_to(fy(s_), s_.shape).astype(float)
+        return self._as_shape(fx(s_), s_), self._as_shape(fy(s_), s_)
+
+    @staticmethod
+    def _as_shape(v, s_: np.ndarray) -> np.ndarray:
+        """A lambdified curve's value at ``s_`` as a new float array of its shape (a constant expression returns a
+        number); a new array of that shape, as it usually returns, as it is (the synthesis evaluates the TS on one or
+        two points at a time, where the copy cost as much as the curve)."""
+        if type(v) is np.ndarray and v.dtype == np.float64 and v.shape == s_.shape and v is not s_:
+            return v
+        return np.broadcast_to(v, s_.shape).astype(float)
 
     def ts_angle(self, s_: FloatArray) -> FloatArray:
         """Polar angle of the TS point of parameter ``s``."""
