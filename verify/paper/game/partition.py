@@ -168,8 +168,10 @@ def _region_one(X, Y, l: float, b: float, Vp: float, V, margins: bool, b_sw: flo
         disc = B * B - (Vp * Vp - V * V) * C
         tau = C / (B + np.sqrt(disc))                    # the smaller root, no cancellation (nan if disc < 0)
         reach = l - V * tau                              # >= 0: not past the y-axis (Lemma 5)
-        g_sw = b_sw * (Y - Vp * tau) - Vp * tau * X      # > 0: before the switch (the TS is 0)
-        g_up = (Y - Vp * tau) - rv * reach               # >= 0: s <= S (the BS is 0)
+        Vp_tau = Vp * tau
+        dy = Y - Vp_tau
+        g_sw = b_sw * dy - Vp_tau * X                    # > 0: before the switch (the TS is 0)
+        g_up = dy - rv * reach                           # >= 0: s <= S (the BS is 0)
         inside = (B > 0) & (reach >= 0) & (g_sw > 0) & (g_up >= 0)   # nan compares False
     if not margins:
         return inside, C, tau, None

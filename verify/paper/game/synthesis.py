@@ -40,10 +40,24 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from verify.paper.params import GameParameters
-from verify.paper.game.characteristics import rotation_costate_magnitude, up_costate_magnitude, us_tributary_costate
-from verify.paper.game.partition import Partition, Region, as_states
+from verify.paper.game.characteristics import (rotation_costate_magnitude, up_costate_magnitude, us_tributary_costate,
+                                                us_tributary_vx)
+from verify.paper.game.partition import _CAPTURED, _DS, _I, _ROTATE, _US, Partition, as_states
 
 __all__ = ["Synthesis", "ValueField", "Family", "UnresolvedStateWarning"]
+
+
+def _num(v: float) -> np.ndarray:
+    """``v`` as a read-only 0-d float64 array. On the tiny arrays of the Newton loops a ufunc takes it faster than a
+    Python number (which it converts at every call: about a third of the cost of an operation on a few elements), and
+    computes the same: the operand is the same double."""
+    a = np.array(v, dtype=np.float64)
+    a.flags.writeable = False
+    return a
+
+
+# the numbers of the Newton loops (named by their values)
+_0, _1, _M1, _1e_7, _0_1, _M0_1, _0_5, _M0_5 = (_num(v) for v in (0.0, 1.0, -1.0, 1e-7, 0.1, -0.1, 0.5, -0.5))
 
 
 class UnresolvedStateWarning(RuntimeWarning):
@@ -84,11 +98,18 @@ class ValueField:
 
 
 class Family:
-    """One rotating family: start point, evader direction, costate magnitude, start value, as functions of ``q``."""
+    """One rotating family: start point, evader direction, costate magnitude, start value, as functions of ``q``.
 
-    def __init__(self, name: str, code: int, q_lo: float, q_hi: float, P0, d_angle, rho0, V0):
+    ``start(q)`` gives the start point as a pair of arrays ``(x, y)`` of ``q``'s shape; :meth:`P0` stacks them.
+    """
+
+    def __init__(self, name: str, code: int, q_lo: float, q_hi: float, start, d_angle, rho0, V0):
         self.name, self.code, self.q_lo, self.q_hi = name, code, q_lo, q_hi
-        self.P0, self.d_angle, self.rho0, self.V0 = P0, d_angle, rho0, V0
+        self.start, self.d_angle, self.rho0, self.V0 = start, d_angle, rho0, V0
+
+    def P0(self, q) -> np.ndarray:
+        """The start point, shape ``(2,) + q.shape``."""
+        return np.stack(self.start(q))
 
 
 @lru_cache(maxsize=16)
@@ -120,6 +141,11 @@ class Synthesis:
         S = self.partition.surfaces
         return S.l, S.b, S.Vp, S.speed, S.y_c, S.Vp / S.b
 
+    @cached_property
+    def _k0(self):
+        """:attr:`_k` as 0-d arrays (:func:`_num`), and ``-omega``: for the Newton loops."""
+        return tuple(_num(v) for v in self._k) + (_num(-self._k[5]),)
+
     def us_costate(self, y0):
         """``(V_x, V_y)`` of the rotating characteristic leaving the US at ``(0, y0)`` (see :func:`us_tributary_costate`)."""
         return tuple(us_tributary_costate(self.partition.surfaces, y0))
@@ -131,55 +157,61 @@ class Synthesis:
         l, b, Vp, V, y_c, _ = self._k
         sc, SS = S.s_c, S.usable_part_angle
 
-        def ts_point(q):
-            x, y = S.transition_surface(q)
-            return np.stack([x, y])
-
         th3 = float(np.arctan2(*self.us_costate(y_c * (1 + 1e-12))))
-        fam_II = Family("II", 3, sc, SS, ts_point, lambda q: q, lambda q: up_costate_magnitude(S, q), lambda q: S.tau_s(q))
-        fam_fan = Family("fan", 4, sc, th3, lambda q: np.stack([np.zeros_like(q), np.full_like(q, y_c)]), lambda q: q,
+        fam_II = Family("II", 3, sc, SS, S.transition_surface, lambda q: q, lambda q: up_costate_magnitude(S, q),
+                        lambda q: S.tau_s(q))
+        y_c0 = _num(y_c)
+        fam_fan = Family("fan", 4, sc, th3, lambda q: (z := np.zeros(np.shape(q)), z + y_c0), lambda q: q,
                          lambda q: rotation_costate_magnitude(S, y_c, q), lambda q: np.full_like(q, l / V))
-
-        def d3(q):
-            vx, vy = self.us_costate(q)
-            return np.arctan2(vx, vy)
-
-        def r3(q):
-            vx, vy = self.us_costate(q)
-            return np.hypot(vx, vy)
-        fam_III = Family("III", 5, y_c, 1e6 * y_c, lambda q: np.stack([np.zeros_like(q), q]), d3, r3,
+        # the costate leaving the US (us_costate), from its V_x alone: V_y is the constant 1/(Vp - V)
+        Vy3 = 1.0 / (Vp - V)
+        fam_III = Family("III", 5, y_c, 1e6 * y_c, lambda q: (np.zeros(np.shape(q)), q),
+                         lambda q: np.arctan2(us_tributary_vx(S, q), Vy3), lambda q: np.hypot(us_tributary_vx(S, q), Vy3),
                          lambda q: (q - l) / (Vp - V))
         return [fam_II, fam_fan, fam_III]
 
     # ----- one family: forward map and its end ---------------------------------------------------
     def _state(self, fam: Family, q, sig):
-        return self._rotate(fam.P0(q), fam.d_angle(q), sig)
+        """The forward map of ``fam``: the state ``(x, y)`` (a pair of arrays) and the rotated direction."""
+        x0, y0 = fam.start(q)
+        x, y, ang = self._rotate_xy(x0, y0, fam.d_angle(q), sig)
+        return (x, y), ang
 
     def _rotate(self, P0, th, sig):
         """The forward map from a characteristic's start ``P0`` (shape ``(2, ...)``) and direction ``th`` after
-        retro-time ``sig`` (all broadcast): the state and the rotated direction."""
-        _, _, _, V, _, om = self._k
+        retro-time ``sig`` (all broadcast): the state (stacked) and the rotated direction."""
+        x, y, ang = self._rotate_xy(P0[0], P0[1], th, sig)
+        return np.stack([x, y]), ang
+
+    def _rotate_xy(self, x0, y0, th, sig):
+        """:meth:`_rotate` from the start's coordinates ``x0, y0``: ``(x, y, direction)``, nothing stacked."""
+        _, _, _, V, _, om, _ = self._k0
         Vs = V * sig
-        r0, r1 = P0[0] - Vs * np.sin(th), P0[1] - Vs * np.cos(th)
+        r0, r1 = x0 - Vs * np.sin(th), y0 - Vs * np.cos(th)
         D = om * sig
         c, s = np.cos(D), np.sin(D)
-        return np.stack([c * r0 + s * r1, -s * r0 + c * r1]), th + D
+        return c * r0 + s * r1, -s * r0 + c * r1, th + D
 
     def _sigma_end(self, fam: Family, q):
         """Retro-time where the characteristic leaves the rotation's validity (switch, disc, x-axis)."""
-        l, b, _, V, _, om = self._k
-        P0, th = fam.P0(q), fam.d_angle(q)
+        _, b, _, V, _, om, _ = self._k0
+        (x0, y0), th = fam.start(q), fam.d_angle(q)
+        cth, sth = np.cos(th), np.sin(th)
         # x lam_y - y lam_x is constant along the rotation; sigma1 < 0 needs cos(th + D) > c0 / (b rho)
-        c0_over_rho = P0[0] * np.cos(th) - P0[1] * np.sin(th)
-        arg = np.clip(c0_over_rho / b, -1, 1)
+        c0_over_rho = x0 * cth - y0 * sth
+        arg = np.minimum(np.maximum(c0_over_rho / b, _M1), _1)   # np.clip(., -1, 1)
         D_switch = np.arccos(arg) - th
-        D_switch = np.where(D_switch > 0, D_switch, np.inf)
+        D_switch = np.where(D_switch > _0, D_switch, np.inf)
         # capture disc: |P0 - V sig d| = l, smaller root
-        pd = P0[0] * np.sin(th) + P0[1] * np.cos(th)
-        disc = pd * pd - (P0[0] ** 2 + P0[1] ** 2 - l * l)
-        sig_disc = np.where(disc >= 0, (pd - np.sqrt(np.maximum(disc, 0))) / V, np.inf)
-        sig_disc = np.where(sig_disc >= 0, sig_disc, np.inf)
+        pd = x0 * sth + y0 * cth
+        disc = pd * pd - (x0 ** 2 + y0 ** 2 - self._k[0] * self._k[0])
+        sig_disc = np.where(disc >= _0, (pd - np.sqrt(np.maximum(disc, _0))) / V, np.inf)
+        sig_disc = np.where(sig_disc >= _0, sig_disc, np.inf)
         return np.minimum(D_switch / om, sig_disc)
+
+    #: converged Newton iterates leave the arrays once this many converge in one step (fewer stay, frozen: on a few
+    #: elements copying the arrays costs more than computing with them); the same numbers either way
+    _LEAVE = 8
 
     #: Region III's table starts on the US up to ``y0 = 40``; beyond half that radius an unresolved state may be past
     #: the table's end and is inverted from the rotation's own start (:meth:`_invert_far`)
@@ -226,45 +258,111 @@ class Synthesis:
         n = X.shape[1]
         q, sig = np.zeros(n), np.zeros(n)
         ok = np.zeros(n, bool)
-        dist, idx = tree.query(np.ascontiguousarray(X.T), distance_upper_bound=reach)
-        act = np.flatnonzero(np.isfinite(dist))   # farther than the table's spacing: this family does not reach the state
-        if not act.size:
+        # the nearest sample within the table's spacing; a target beyond twice that from the table's bounding box in x
+        # or y is farther than it from every sample, and is not queried (the tree would answer "none" for it)
+        x_lo, x_hi, y_lo, y_hi = self._table_box(tree, reach)
+        tx, ty = X[0], X[1]
+        near = (tx >= x_lo) & (tx <= x_hi) & (ty >= y_lo) & (ty <= y_hi)
+        k = np.count_nonzero(near)
+        if not k:
             return q, sig, ok
-        qa, sa, Xa = q_tab[idx[act]].copy(), s_tab[idx[act]].copy(), X[:, act]
+        cand = None if k == n else np.flatnonzero(near)
+        dist, idx = tree.query(np.ascontiguousarray((X if cand is None else X[:, cand]).T), distance_upper_bound=reach)
+        hit = np.isfinite(dist)   # farther than the table's spacing: this family does not reach the state
+        if cand is None and np.count_nonzero(hit) == n:
+            act = None            # every target (no copies of the targets)
+        else:
+            act = np.flatnonzero(hit) if cand is None else cand[hit]
+            if not act.size:
+                return q, sig, ok
+            idx, tx, ty = idx[hit], tx[act], ty[act]
+        qa, sa = q_tab[idx], s_tab[idx]
         scale = (abs(fam.q_hi - fam.q_lo) if fam.name != "III" else None)
-        _, _, _, V, _, om = self._k
+        if scale:
+            lim, m_lim = self._q_step(scale)
+        _, _, _, V, _, om, m_om = self._k0
+        hyp1 = 1 + np.hypot(tx, ty)
+        # the live iterates: all targets until enough have converged to leave (out: the final iterates and states,
+        # the live ones at positions pos of the targets); converged iterates that stay are frozen (below)
+        qq, ss, TX, TY, tol, out, pos, res = qa, sa, tx, ty, 1e-14 * hyp1, None, None, None
         with np.errstate(invalid="ignore", divide="ignore"):
-            live = np.arange(act.size)
             for _ in range(iters):
-                qq, ss, TT = qa[live], sa[live], Xa[:, live]
-                hq = 1e-7 * (np.abs(qq) + 1.0)
+                hq = _1e_7 * (np.abs(qq) + _1)
                 # the iterate and its q-shifted twin in one call (elementwise: the same numbers, half the overhead)
                 m = qq.size
-                both, ang2 = self._state(fam, np.concatenate([qq, qq + hq]), np.concatenate([ss, ss]))
-                Fv, ang = both[:, :m], ang2[:m]
-                F = Fv - TT
-                conv = np.hypot(*F) <= 1e-14 * (1 + np.hypot(*TT))
-                if conv.all():
+                (bx, by), ang2 = self._state(fam, np.concatenate([qq, qq + hq]), np.concatenate([ss, ss]))
+                Fvx, Fvy = bx[:m], by[:m]
+                Fx, Fy = Fvx - TX, Fvy - TY
+                res = np.hypot(Fx, Fy)
+                conv = res <= tol
+                nconv = np.count_nonzero(conv)
+                if nconv == m:
                     break
-                Fq = (both[:, m:] - Fv) / hq
+                ang = ang2[:m]
+                Fqx, Fqy = (bx[m:] - Fvx) / hq, (by[m:] - Fvy) / hq
                 # dX/dsigma = om J X - V R d, with R d = (sin, cos) of the rotated direction
-                Fs = np.stack([om * Fv[1] - V * np.sin(ang), -om * Fv[0] - V * np.cos(ang)])
-                det = Fq[0] * Fs[1] - Fq[1] * Fs[0]
-                lim = 0.1 * (scale if scale else np.abs(qq) + 1.0)
-                # clipped Newton steps; a singular Jacobian (nan) does not move the iterate, an infinite step is clipped
-                dq = np.clip((F[0] * Fs[1] - F[1] * Fs[0]) / det, -lim, lim)
-                ds = np.clip((Fq[0] * F[1] - Fq[1] * F[0]) / det, -1.0, 1.0)
-                dq[conv | np.isnan(dq)] = 0.0
-                ds[conv | np.isnan(ds)] = 0.0
-                qa[live] = qq - dq
-                sa[live] = ss - ds
-                live = live[~conv]
-            F, _ = self._state(fam, qa, sa)
-        res = np.hypot(*(F - Xa))
-        oka = (res <= 1e-9 * (1 + np.hypot(*Xa))) & (qa >= fam.q_lo - 1e-12) & (qa <= fam.q_hi + 1e-12) & (sa >= -1e-12)
-        oka &= sa <= self._sigma_end(fam, np.clip(qa, fam.q_lo, fam.q_hi)) * (1 + 1e-9) + 1e-12
-        q[act], sig[act], ok[act] = qa, sa, oka
+                Fsx, Fsy = om * Fvy - V * np.sin(ang), m_om * Fvx - V * np.cos(ang)
+                det = Fqx * Fsy - Fqy * Fsx
+                if not scale:
+                    lim = _0_1 * (np.abs(qq) + _1)
+                    m_lim = -lim
+                # clipped Newton steps (the step in q to 0.1 of the family's range, or of |q| + 1 in Region III); a
+                # singular Jacobian (nan) does not move the iterate, an infinite step is clipped
+                # (np.minimum(np.maximum(.)) is np.clip, nan through, without its Python-level overhead)
+                dq = np.minimum(np.maximum((Fx * Fsy - Fy * Fsx) / det, m_lim), lim)
+                ds = np.minimum(np.maximum((Fqx * Fy - Fqy * Fx) / det, _M1), _1)
+                if nconv >= self._LEAVE:   # the converged iterates and their states are final: they leave the arrays
+                    if out is None:
+                        out = np.empty((4, qa.size))
+                    at = conv if pos is None else pos[conv]
+                    out[0, at], out[1, at], out[2, at], out[3, at] = qq[conv], ss[conv], Fvx[conv], Fvy[conv]
+                    keep = ~conv
+                    pos = np.flatnonzero(keep) if pos is None else pos[keep]
+                    qq, ss, dq, ds, TX, TY, tol = qq[keep], ss[keep], dq[keep], ds[keep], TX[keep], TY[keep], tol[keep]
+                elif nconv:   # a converged iterate stays where it is: the same state, converged again, each iteration
+                    dq[conv] = 0.0
+                    ds[conv] = 0.0
+                dq[np.isnan(dq)] = 0.0
+                ds[np.isnan(ds)] = 0.0
+                qq, ss = qq - dq, ss - ds
+            else:   # out of iterations: the state of the last iterates
+                (Fvx, Fvy), _ = self._state(fam, qq, ss)
+                res = None
+        if out is None:
+            qf, sf, Xf, Yf = qq, ss, Fvx, Fvy
+        else:
+            out[0, pos], out[1, pos], out[2, pos], out[3, pos] = qq, ss, Fvx, Fvy
+            qf, sf, Xf, Yf = out
+            res = None
+        if res is None:
+            res = np.hypot(Xf - tx, Yf - ty)
+        oka = (res <= 1e-9 * hyp1) & (qf >= fam.q_lo - 1e-12) & (qf <= fam.q_hi + 1e-12) & (sf >= -1e-12)
+        w = np.flatnonzero(oka)   # the end of the characteristic only where the rest holds
+        if w.size:
+            oka[w] = sf[w] <= self._sigma_end(fam, np.clip(qf[w], fam.q_lo, fam.q_hi)) * (1 + 1e-9) + 1e-12
+        if act is None:
+            return qf, sf, oka
+        q[act], sig[act], ok[act] = qf, sf, oka
         return q, sig, ok
+
+    @staticmethod
+    @lru_cache(maxsize=64)
+    def _q_step(scale: float) -> tuple[np.ndarray, np.ndarray]:
+        """``(0.1 scale, -(0.1 scale))`` as 0-d arrays (:func:`_num`): the bounds of a Newton step in ``q``."""
+        return _num(0.1 * scale), _num(-(0.1 * scale))
+
+    def _table_box(self, tree, reach):
+        """``(x_lo, x_hi, y_lo, y_hi)``: a table's bounding box widened by twice its reach (cached per tree)."""
+        boxes = self._boxes
+        box = boxes.get(id(tree))
+        if box is None or box[0] is not tree:
+            lo, hi = tree.mins - 2.0 * reach, tree.maxes + 2.0 * reach
+            box = boxes[id(tree)] = (tree, (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1])))
+        return box[1]
+
+    @cached_property
+    def _boxes(self) -> dict:
+        return {}
 
     # ----- Region III beyond its table -------------------------------------------------------------
     def _us_tributary(self, q):
@@ -273,26 +371,35 @@ class Synthesis:
         :func:`us_tributary_costate` rewritten so that nothing overflows: its ``(Vp q / b)^2`` is ``inf`` beyond
         ``q ~ 1e154``, while ``V_x`` falls like ``1/q`` and ``q V_x`` has a finite limit.
         """
+        _, _, Vp, V, _, _ = self._k
+        Vy = 1.0 / (Vp - V)
+        qVx = self._us_tributary_qvx(q)
+        Vx = qVx / q
+        rho = np.hypot(Vx, Vy)
+        return np.arctan2(Vx, Vy), rho, qVx / rho
+
+    def _us_tributary_qvx(self, q):
+        """``q V_x`` of :meth:`_us_tributary` (finite up to ``q = inf``)."""
         _, b, Vp, V, _, _ = self._k
         Vy = 1.0 / (Vp - V)
         k1 = (V * Vy) ** 2                                   # 1 - k of the quadratic's discriminant
         with np.errstate(over="ignore"):
             e = V / (Vp * q / b)                             # V / a; 0 at q = inf
-        qVx = (b / Vp) * (1.0 + np.sqrt(k1 + (1.0 - k1) * e * e)) / (1.0 - e * e)
-        Vx = qVx / q
-        rho = np.hypot(Vx, Vy)
-        return np.arctan2(Vx, Vy), rho, qVx / rho
+        return (b / Vp) * (1.0 + np.sqrt(k1 + (1.0 - k1) * e * e)) / (1.0 - e * e)
 
     def _far_state(self, u, sig, s):
-        """Region III's forward map :meth:`_state` in units of ``s``: ``X(q = u s, sigma) / s`` and the rotated direction."""
-        _, _, _, V, _, om = self._k
+        """Region III's forward map :meth:`_state` in units of ``s``: ``X(q = u s, sigma) / s`` and the rotated direction,
+        as ``(x, y, direction)``."""
+        _, _, _, V, _, om, _ = self._k0
+        Vy = 1.0 / (self._k[2] - self._k[3])
         with np.errstate(over="ignore"):
-            th = self._us_tributary(u * s)[0]
+            q = u * s
+            th = np.arctan2(self._us_tributary_qvx(q) / q, Vy)   # theta of _us_tributary
         Vs = V * sig / s
         r0, r1 = -Vs * np.sin(th), u - Vs * np.cos(th)
         D = om * sig
         c, sn = np.cos(D), np.sin(D)
-        return np.stack([c * r0 + sn * r1, -sn * r0 + c * r1]), th + D
+        return c * r0 + sn * r1, -sn * r0 + c * r1, th + D
 
     def _far_sigma_end(self, q):
         """:meth:`_sigma_end` of Region III for any ``q`` up to ``inf`` (with ``P0 = (0, q)``, in terms of ``q sin theta``)."""
@@ -314,38 +421,58 @@ class Synthesis:
         magnitude (exact scaling; ``q = u s`` may be ``inf``, where the capture time exceeds the largest float).
         """
         fam = self.families[2]
-        _, _, _, V, _, om = self._k
+        _, _, _, V, _, om, m_om = self._k0
         s = np.ldexp(1.0, np.frexp(np.maximum(X, Y))[1] - 1)   # <= max(X, Y) < 2 s
-        t = np.stack([X / s, Y / s])
-        u, sig = np.hypot(*t), np.arctan2(t[0], t[1]) / om
+        tx, ty = X / s, Y / s
+        ht = np.hypot(tx, ty)
+        # the live iterates, as in _invert (out: the final iterates, states and directions once some have left)
+        uu, ss, ssc, TX, TY, tol, out, pos = ht, np.arctan2(tx, ty) / om, s, tx, ty, 1e-15 * ht, None, None
         with np.errstate(invalid="ignore", divide="ignore"):
-            live = np.arange(u.size)
             for _ in range(iters):
-                uu, ss, ssc, tt = u[live], sig[live], s[live], t[:, live]
-                hu = 1e-7 * uu
+                hu = _1e_7 * uu
                 m = uu.size
-                both, ang2 = self._far_state(np.concatenate([uu, uu + hu]), np.concatenate([ss, ss]),
-                                             np.concatenate([ssc, ssc]))
-                G, ang = both[:, :m], ang2[:m]
-                F = G - tt
-                conv = np.hypot(*F) <= 1e-15 * np.hypot(*tt)
-                if conv.all():
+                bx, by, ang2 = self._far_state(np.concatenate([uu, uu + hu]), np.concatenate([ss, ss]),
+                                               np.concatenate([ssc, ssc]))
+                Gx, Gy, ang = bx[:m], by[:m], ang2[:m]
+                Fx, Fy = Gx - TX, Gy - TY
+                conv = np.hypot(Fx, Fy) <= tol
+                nconv = np.count_nonzero(conv)
+                if nconv == m:
                     break
-                Fu = (both[:, m:] - G) / hu
-                Fs = np.stack([om * G[1] - V / ssc * np.sin(ang), -om * G[0] - V / ssc * np.cos(ang)])
-                det = Fu[0] * Fs[1] - Fu[1] * Fs[0]
-                du = np.clip((F[0] * Fs[1] - F[1] * Fs[0]) / det, -0.1, 0.1)
-                ds = np.clip((Fu[0] * F[1] - Fu[1] * F[0]) / det, -0.5, 0.5)
-                du[conv | np.isnan(du)] = 0.0
-                ds[conv | np.isnan(ds)] = 0.0
-                u[live], sig[live] = uu - du, ss - ds
-                live = live[~conv]
-            G, ang = self._far_state(u, sig, s)
+                Fux, Fuy = (bx[m:] - Gx) / hu, (by[m:] - Gy) / hu
+                Fsx, Fsy = om * Gy - V / ssc * np.sin(ang), m_om * Gx - V / ssc * np.cos(ang)
+                det = Fux * Fsy - Fuy * Fsx
+                # np.clip, as in _invert
+                du = np.minimum(np.maximum((Fx * Fsy - Fy * Fsx) / det, _M0_1), _0_1)
+                ds = np.minimum(np.maximum((Fux * Fy - Fuy * Fx) / det, _M0_5), _0_5)
+                if nconv >= self._LEAVE:
+                    if out is None:
+                        out = np.empty((5, ht.size))
+                    at = conv if pos is None else pos[conv]
+                    out[0, at], out[1, at], out[2, at], out[3, at], out[4, at] = (uu[conv], ss[conv], Gx[conv],
+                                                                                  Gy[conv], ang[conv])
+                    keep = ~conv
+                    pos = np.flatnonzero(keep) if pos is None else pos[keep]
+                    uu, ss, ssc, du, ds = uu[keep], ss[keep], ssc[keep], du[keep], ds[keep]
+                    TX, TY, tol = TX[keep], TY[keep], tol[keep]
+                elif nconv:
+                    du[conv] = 0.0
+                    ds[conv] = 0.0
+                du[np.isnan(du)] = 0.0
+                ds[np.isnan(ds)] = 0.0
+                uu, ss = uu - du, ss - ds
+            else:   # out of iterations: the state of the last iterates
+                Gx, Gy, ang = self._far_state(uu, ss, ssc)
+            if out is None:
+                uf, sf, Gxf, Gyf, af = uu, ss, Gx, Gy, ang
+            else:
+                out[0, pos], out[1, pos], out[2, pos], out[3, pos], out[4, pos] = uu, ss, Gx, Gy, ang
+                uf, sf, Gxf, Gyf, af = out
             with np.errstate(over="ignore"):
-                q = u * s
-            ok = (np.hypot(*(G - t)) <= 1e-12 * np.hypot(*t)) & (q >= fam.q_lo * (1 - 1e-12)) & (sig >= -1e-12)
-            ok &= sig <= self._far_sigma_end(q) * (1 + 1e-9) + 1e-12
-        return q, sig, ang, ok
+                q = uf * s
+            ok = (np.hypot(Gxf - tx, Gyf - ty) <= 1e-12 * ht) & (q >= fam.q_lo * (1 - 1e-12)) & (sf >= -1e-12)
+            ok &= sf <= self._far_sigma_end(q) * (1 + 1e-9) + 1e-12
+        return q, sf, af, ok
 
     # ----- the field ------------------------------------------------------------------------------
     def value(self, x, y) -> ValueField:
@@ -373,63 +500,78 @@ class Synthesis:
         shape = x.shape
         xf, yf = x.ravel(), y.ravel()
         X, Y = np.abs(xf), np.abs(yf)
-        l, b, Vp, V, y_c, _ = self._k
-        c = self.partition.classify(X, Y, margins=False)
-        Vv = np.full(X.shape, np.nan)
-        Gx, Gy = np.full(X.shape, np.nan), np.full(X.shape, np.nan)
-        fam_code = np.full(X.shape, -1, np.int8)
-        reg = c.region
-        cap = reg == Region.CAPTURED
-        Vv[cap], fam_code[cap] = 0.0, 0
-        m = reg == Region.REGION_I
-        tau = c.tau_straight[m]
-        nx, ny = X[m], Y[m] - Vp * tau
-        nrm = np.hypot(nx, ny)
-        nx, ny = np.where(nrm > 0, nx / np.where(nrm > 0, nrm, 1), 0.0), np.where(nrm > 0, ny / np.where(nrm > 0, nrm, 1), 1.0)
-        rho = 1.0 / (Vp * ny - V)
-        Vv[m], Gx[m], Gy[m], fam_code[m] = tau, rho * nx, rho * ny, 1
-        on_axis = (reg == Region.REGION_I) & (X == 0)
-        Gx[on_axis] = 0.0
-        m = reg == Region.US
-        with np.errstate(over="ignore"):                  # inf beyond about (Vp - V) 1.8e308 on the axis
-            Vv[m], Gx[m], Gy[m], fam_code[m] = (Y[m] - l) / (Vp - V), 0.0, 1.0 / (Vp - V), 2
-        rot = np.flatnonzero((reg == Region.ROTATE) | (reg == Region.DS))
-        if rot.size:
-            T = np.stack([X[rot], Y[rot]])
+        n = X.size
+        l, b, Vp, V, y_c, om = self._k
+        reg, tau_straight = self.partition._quadrant_one(X, Y)[:2]
+        Vv, Gx, Gy = np.full((3, n), np.nan)
+        fam_code = np.full(n, -1, np.int8)
+        # each region's work only where it has states (the simulators ask for one state at a time)
+        n_cap, n_I, n_US, n_rot, n_DS = np.bincount(reg, minlength=5).tolist()
+        if n_cap:
+            m = slice(None) if n_cap == n else reg == _CAPTURED
+            Vv[m], fam_code[m] = 0.0, 0
+        if n_I:
+            m = slice(None) if n_I == n else reg == _I
+            tau, Xm = tau_straight[m], X[m]
+            nx, ny = Xm, Y[m] - Vp * tau
+            nrm = np.hypot(nx, ny)
+            pos = nrm > 0
+            den = np.where(pos, nrm, 1)
+            nx, ny = np.where(pos, nx / den, 0.0), np.where(pos, ny / den, 1.0)
+            rho = 1.0 / (Vp * ny - V)
+            gx = rho * nx
+            gx[Xm == 0] = 0.0                              # on the axis
+            Vv[m], Gx[m], Gy[m], fam_code[m] = tau, gx, rho * ny, 1
+        if n_US:
+            m = slice(None) if n_US == n else reg == _US
+            with np.errstate(over="ignore"):              # inf beyond about (Vp - V) 1.8e308 on the axis
+                Vv[m], Gx[m], Gy[m], fam_code[m] = (Y[m] - l) / (Vp - V), 0.0, 1.0 / (Vp - V), 2
+        if n_rot or n_DS:
+            rot = np.arange(n) if n_rot + n_DS == n else np.flatnonzero((reg == _ROTATE) | (reg == _DS))
+            Xr, Yr = X[rot], Y[rot]
+            T = np.stack([Xr, Yr])
             best = np.full(rot.size, np.inf)
             for data in self._tables:
                 fam = data[0]
                 q, sig, ok = self._invert(fam, data, T)
+                if not np.count_nonzero(ok):
+                    continue
                 val = np.where(ok, fam.V0(np.clip(q, fam.q_lo, fam.q_hi)) + sig, np.inf)
                 better = val < best
-                if better.any():
+                if np.count_nonzero(better):
                     qq, ss = np.clip(q[better], fam.q_lo, fam.q_hi), sig[better]
-                    _, ang = self._state(fam, qq, ss)
+                    ang = fam.d_angle(qq) + om * ss        # the rotated direction of _state (its point is not needed)
                     rr = fam.rho0(qq)
                     idx = rot[better]
                     Vv[idx], Gx[idx], Gy[idx] = val[better], rr * np.sin(ang), rr * np.cos(ang)
-                    fam_code[idx] = np.where(reg[idx] == Region.DS, 6, fam.code)
+                    fam_code[idx] = np.where(reg[idx] == _DS, 6, fam.code)
                     best = np.minimum(best, val)
             # no table reached these far states: Region III beyond its table's last start; nearer in, an unresolved
             # state is the tables' own answer (the edges of the families beside the corner (0, y_c)) and stays one
-            with np.errstate(over="ignore"):              # inf beyond 1.8e308: far
-                miss = np.flatnonzero(~np.isfinite(best) & (np.hypot(X[rot], Y[rot]) > 0.5 * self.TABLE_RADIUS))
-            if miss.size:
-                idx = rot[miss]
-                q, sig, ang, ok = self._invert_far(X[idx], Y[idx])
-                idx, q, sig, ang = idx[ok], q[ok], sig[ok], ang[ok]
-                fam = self.families[2]
-                with np.errstate(over="ignore"):          # a capture time beyond the largest float is inf
-                    Vv[idx] = fam.V0(q) + sig
-                rr = self._us_tributary(q)[1]
-                Gx[idx], Gy[idx] = rr * np.sin(ang), rr * np.cos(ang)
-                fam_code[idx] = np.where(reg[idx] == Region.DS, 6, fam.code)
-        unresolved = int((fam_code == -1).sum())
+            unreached = ~np.isfinite(best)
+            if np.count_nonzero(unreached):
+                with np.errstate(over="ignore"):          # inf beyond 1.8e308: far
+                    miss = np.flatnonzero(unreached & (np.hypot(Xr, Yr) > 0.5 * self.TABLE_RADIUS))
+                if miss.size:
+                    idx = rot[miss]
+                    q, sig, ang, ok = self._invert_far(X[idx], Y[idx])
+                    idx, q, sig, ang = idx[ok], q[ok], sig[ok], ang[ok]
+                    fam = self.families[2]
+                    with np.errstate(over="ignore"):      # a capture time beyond the largest float is inf
+                        Vv[idx] = fam.V0(q) + sig
+                    rr = self._us_tributary(q)[1]
+                    Gx[idx], Gy[idx] = rr * np.sin(ang), rr * np.cos(ang)
+                    fam_code[idx] = np.where(reg[idx] == _DS, 6, fam.code)
+        unresolved = np.count_nonzero(fam_code == -1)
         if unresolved:
-            warnings.warn(UnresolvedStateWarning(unresolved, fam_code.size), stacklevel=2)
+            warnings.warn(UnresolvedStateWarning(int(unresolved), fam_code.size), stacklevel=2)
         # the symmetries: x -> -x flips V_x, y -> -y flips V_y
-        Gx = np.where(xf < 0, -Gx, Gx)
-        Gy = np.where(yf < 0, -Gy, Gy)
+        neg = xf < 0
+        if np.count_nonzero(neg):
+            Gx = np.where(neg, -Gx, Gx)
+        neg = yf < 0
+        if np.count_nonzero(neg):
+            Gy = np.where(neg, -Gy, Gy)
         return ValueField(Vv.reshape(shape), Gx.reshape(shape), Gy.reshape(shape), fam_code.reshape(shape))
 
     #: region names of :meth:`classify` (the family codes of :class:`ValueField`)
