@@ -100,16 +100,20 @@ class ValueField:
 class Family:
     """One rotating family: start point, evader direction, costate magnitude, start value, as functions of ``q``.
 
-    ``start(q)`` gives the start point as a pair of arrays ``(x, y)`` of ``q``'s shape; :meth:`P0` stacks them.
+    ``start(q)`` gives the start point as a pair ``(x, y)``, each an array of ``q``'s shape or, where the coordinate is
+    the same for the whole family, a 0-d array; :meth:`P0` stacks them. ``costate(q)`` is ``(d_angle(q), rho0(q))``
+    (a family may compute the two at once).
     """
 
-    def __init__(self, name: str, code: int, q_lo: float, q_hi: float, start, d_angle, rho0, V0):
+    def __init__(self, name: str, code: int, q_lo: float, q_hi: float, start, d_angle, rho0, V0, costate=None):
         self.name, self.code, self.q_lo, self.q_hi = name, code, q_lo, q_hi
         self.start, self.d_angle, self.rho0, self.V0 = start, d_angle, rho0, V0
+        self.costate = costate if costate is not None else (lambda q: (d_angle(q), rho0(q)))
 
     def P0(self, q) -> np.ndarray:
         """The start point, shape ``(2,) + q.shape``."""
-        return np.stack(self.start(q))
+        shape = np.shape(q)
+        return np.stack([np.broadcast_to(c, shape) for c in self.start(q)])
 
 
 @lru_cache(maxsize=16)
@@ -161,13 +165,23 @@ class Synthesis:
         fam_II = Family("II", 3, sc, SS, S.transition_surface, lambda q: q, lambda q: up_costate_magnitude(S, q),
                         lambda q: S.tau_s(q))
         y_c0 = _num(y_c)
-        fam_fan = Family("fan", 4, sc, th3, lambda q: (z := np.zeros(np.shape(q)), z + y_c0), lambda q: q,
+        fam_fan = Family("fan", 4, sc, th3, lambda q: (_0, y_c0), lambda q: q,
                          lambda q: rotation_costate_magnitude(S, y_c, q), lambda q: np.full_like(q, l / V))
         # the costate leaving the US (us_costate), from its V_x alone: V_y is the constant 1/(Vp - V)
         Vy3 = 1.0 / (Vp - V)
-        fam_III = Family("III", 5, y_c, 1e6 * y_c, lambda q: (np.zeros(np.shape(q)), q),
-                         lambda q: np.arctan2(us_tributary_vx(S, q), Vy3), lambda q: np.hypot(us_tributary_vx(S, q), Vy3),
-                         lambda q: (q - l) / (Vp - V))
+
+        def angle3(vx):
+            return np.arctan2(vx, Vy3)
+
+        def rho3(vx):
+            return np.hypot(vx, Vy3)
+
+        def costate3(q):
+            vx = us_tributary_vx(S, q)
+            return angle3(vx), rho3(vx)
+        fam_III = Family("III", 5, y_c, 1e6 * y_c, lambda q: (_0, q),
+                         lambda q: angle3(us_tributary_vx(S, q)), lambda q: rho3(us_tributary_vx(S, q)),
+                         lambda q: (q - l) / (Vp - V), costate3)
         return [fam_II, fam_fan, fam_III]
 
     # ----- one family: forward map and its end ---------------------------------------------------
@@ -190,7 +204,8 @@ class Synthesis:
         r0, r1 = x0 - Vs * np.sin(th), y0 - Vs * np.cos(th)
         D = om * sig
         c, s = np.cos(D), np.sin(D)
-        return c * r0 + s * r1, -s * r0 + c * r1, th + D
+        # c r1 - s r0 is -s r0 + c r1 bit for bit (negation is exact, the sum commutes; at most a nan's sign differs)
+        return c * r0 + s * r1, c * r1 - s * r0, th + D
 
     def _sigma_end(self, fam: Family, q):
         """Retro-time where the characteristic leaves the rotation's validity (switch, disc, x-axis)."""
@@ -339,7 +354,8 @@ class Synthesis:
         oka = (res <= 1e-9 * hyp1) & (qf >= fam.q_lo - 1e-12) & (qf <= fam.q_hi + 1e-12) & (sf >= -1e-12)
         w = np.flatnonzero(oka)   # the end of the characteristic only where the rest holds
         if w.size:
-            oka[w] = sf[w] <= self._sigma_end(fam, np.clip(qf[w], fam.q_lo, fam.q_hi)) * (1 + 1e-9) + 1e-12
+            qc = np.minimum(np.maximum(qf[w], fam.q_lo), fam.q_hi)   # np.clip
+            oka[w] = sf[w] <= self._sigma_end(fam, qc) * (1 + 1e-9) + 1e-12
         if act is None:
             return qf, sf, oka
         q[act], sig[act], ok[act] = qf, sf, oka
@@ -380,12 +396,19 @@ class Synthesis:
 
     def _us_tributary_qvx(self, q):
         """``q V_x`` of :meth:`_us_tributary` (finite up to ``q = inf``)."""
-        _, b, Vp, V, _, _ = self._k
-        Vy = 1.0 / (Vp - V)
-        k1 = (V * Vy) ** 2                                   # 1 - k of the quadratic's discriminant
+        V, Vp, b, k1, k1c, b_Vp = self._qvx_k
         with np.errstate(over="ignore"):
             e = V / (Vp * q / b)                             # V / a; 0 at q = inf
-        return (b / Vp) * (1.0 + np.sqrt(k1 + (1.0 - k1) * e * e)) / (1.0 - e * e)
+        return b_Vp * (_1 + np.sqrt(k1 + k1c * e * e)) / (_1 - e * e)
+
+    @cached_property
+    def _qvx_k(self):
+        """The numbers of :meth:`_us_tributary_qvx` as 0-d arrays (:func:`_num`): ``V, Vp, b``, ``k1 = (V V_y)^2`` (1 - k
+        of the quadratic's discriminant), ``1 - k1`` and ``b / Vp``."""
+        _, b, Vp, V, _, _ = self._k
+        Vy = 1.0 / (Vp - V)
+        k1 = (V * Vy) ** 2
+        return tuple(_num(v) for v in (V, Vp, b, k1, 1.0 - k1, b / Vp))
 
     def _far_state(self, u, sig, s):
         """Region III's forward map :meth:`_state` in units of ``s``: ``X(q = u s, sigma) / s`` and the rotated direction,
@@ -399,7 +422,7 @@ class Synthesis:
         r0, r1 = -Vs * np.sin(th), u - Vs * np.cos(th)
         D = om * sig
         c, sn = np.cos(D), np.sin(D)
-        return c * r0 + sn * r1, -sn * r0 + c * r1, th + D
+        return c * r0 + sn * r1, c * r1 - sn * r0, th + D          # as in _rotate_xy
 
     def _far_sigma_end(self, q):
         """:meth:`_sigma_end` of Region III for any ``q`` up to ``inf`` (with ``P0 = (0, q)``, in terms of ``q sin theta``)."""
@@ -440,7 +463,8 @@ class Synthesis:
                 if nconv == m:
                     break
                 Fux, Fuy = (bx[m:] - Gx) / hu, (by[m:] - Gy) / hu
-                Fsx, Fsy = om * Gy - V / ssc * np.sin(ang), m_om * Gx - V / ssc * np.cos(ang)
+                Vsc = V / ssc
+                Fsx, Fsy = om * Gy - Vsc * np.sin(ang), m_om * Gx - Vsc * np.cos(ang)
                 det = Fux * Fsy - Fuy * Fsx
                 # np.clip, as in _invert
                 du = np.minimum(np.maximum((Fx * Fsy - Fy * Fsx) / det, _M0_1), _0_1)
@@ -529,19 +553,21 @@ class Synthesis:
         if n_rot or n_DS:
             rot = np.arange(n) if n_rot + n_DS == n else np.flatnonzero((reg == _ROTATE) | (reg == _DS))
             Xr, Yr = X[rot], Y[rot]
-            T = np.stack([Xr, Yr])
+            T = np.empty((2, rot.size))                    # np.stack([Xr, Yr])
+            T[0], T[1] = Xr, Yr
             best = np.full(rot.size, np.inf)
             for data in self._tables:
                 fam = data[0]
                 q, sig, ok = self._invert(fam, data, T)
                 if not np.count_nonzero(ok):
                     continue
-                val = np.where(ok, fam.V0(np.clip(q, fam.q_lo, fam.q_hi)) + sig, np.inf)
+                qc = np.minimum(np.maximum(q, fam.q_lo), fam.q_hi)   # np.clip
+                val = np.where(ok, fam.V0(qc) + sig, np.inf)
                 better = val < best
                 if np.count_nonzero(better):
-                    qq, ss = np.clip(q[better], fam.q_lo, fam.q_hi), sig[better]
-                    ang = fam.d_angle(qq) + om * ss        # the rotated direction of _state (its point is not needed)
-                    rr = fam.rho0(qq)
+                    qq, ss = qc[better], sig[better]
+                    th, rr = fam.costate(qq)
+                    ang = th + om * ss                     # the rotated direction of _state (its point is not needed)
                     idx = rot[better]
                     Vv[idx], Gx[idx], Gy[idx] = val[better], rr * np.sin(ang), rr * np.cos(ang)
                     fam_code[idx] = np.where(reg[idx] == _DS, 6, fam.code)
