@@ -108,7 +108,7 @@ class Family:
     def __init__(self, name: str, code: int, q_lo: float, q_hi: float, start, d_angle, rho0, V0, costate=None):
         self.name, self.code, self.q_lo, self.q_hi = name, code, q_lo, q_hi
         self.start, self.d_angle, self.rho0, self.V0 = start, d_angle, rho0, V0
-        self.costate = costate if costate is not None else (lambda q: (d_angle(q), rho0(q)))
+        self.costate = costate if costate is not None else (lambda q: (self.d_angle(q), self.rho0(q)))
 
     def P0(self, q) -> np.ndarray:
         """The start point, shape ``(2,) + q.shape``."""
@@ -268,6 +268,7 @@ class Synthesis:
 
         Only the targets within the table's sample spacing are iterated (the family cannot reach
         the others); ``dX/dsigma`` is analytic, ``dX/dq`` a forward difference; converged targets stop.
+        ``q`` and ``sigma`` are the final iterates (0 where the family does not reach the target), meaningful where ``ok``.
         """
         _, q_tab, s_tab, tree, reach = tree_data
         n = X.shape[1]
