@@ -65,8 +65,8 @@ FAULTS = (
      "note": "The characteristics of the fan at (0, y_c) start from a value 1% above the capture time l/Ve of the "
              "corner, shifting V in that part of the rotation region."},
     {"id": "synthesis-rotation-start-swap", "module": "synthesis", "path": "verify/paper/game/synthesis.py",
-     "old": "r0, r1 = P0[0] - Vs * np.sin(th), P0[1] - Vs * np.cos(th)",
-     "new": "r0, r1 = P0[0] - Vs * np.cos(th), P0[1] - Vs * np.sin(th)",
+     "old": "r0, r1 = x0 - Vs * np.sin(th), y0 - Vs * np.cos(th)",
+     "new": "r0, r1 = x0 - Vs * np.cos(th), y0 - Vs * np.sin(th)",
      "kind": "swap",
      "note": "In the rotating families the evader's straight retro-time run uses (cos, sin) of its direction instead "
              "of (sin v2, cos v2), so the characteristics of Regions II and III go the wrong way."},
@@ -246,9 +246,8 @@ FAULTS = (
 FAULTS += (
     # ----- surfaces (verify/paper/game/surfaces.py: the singular surfaces the partition and the checks share) -----------
     {"id": "ts-one-percent-out", "module": "surfaces", "path": "verify/paper/game/surfaces.py",
-     "old": "        return np.broadcast_to(fx(s_), s_.shape).astype(float), np.broadcast_to(fy(s_), s_.shape).astype(float)",
-     "new": "        return (1.01 * np.broadcast_to(fx(s_), s_.shape).astype(float),\n"
-            "                1.01 * np.broadcast_to(fy(s_), s_.shape).astype(float))",
+     "old": "        return self._as_shape(fx(s_), s_), self._as_shape(fy(s_), s_)",
+     "new": "        return 1.01 * self._as_shape(fx(s_), s_), 1.01 * self._as_shape(fy(s_), s_)",
      "kind": "constant",
      "note": "The transition surface of Eq. (9) evaluated 1% too far out (the issue's motivating fault): Region I "
              "grows into R_R."},
@@ -301,8 +300,8 @@ FAULTS += (
 FAULTS += (
     # ----- partition (verify/paper/game/partition.py: the analytic partition, Table 1's controls) -------------------------
     {"id": "switch-test-sign", "module": "partition", "path": "verify/paper/game/partition.py",
-     "old": "        g_sw = b_sw * (Y - Vp * tau) - Vp * tau * X      # > 0: before the switch (the TS is 0)",
-     "new": "        g_sw = b_sw * (Y - Vp * tau) + Vp * tau * X      # > 0: before the switch (the TS is 0)",
+     "old": "        g_sw = b_sw * dy - Vp_tau * X                    # > 0: before the switch (the TS is 0)",
+     "new": "        g_sw = b_sw * dy + Vp_tau * X                    # > 0: before the switch (the TS is 0)",
      "kind": "sign-flip",
      "note": "Lemma 6's switch test with the x term's sign flipped: the TS moves and Region I swallows part of R_R."},
     {"id": "reach-test-sign", "module": "partition", "path": "verify/paper/game/partition.py",
