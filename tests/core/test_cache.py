@@ -234,3 +234,19 @@ def test_a_runs_cache_reaches_every_cache_made_without_a_root(monkeypatch, tmp_p
         import verify.paper.game.hji as hji
         import verify.paper.claims.optimal_control as oc
         assert not hji.CACHE.enabled and not oc._CACHE.enabled
+
+
+def test_a_child_interpreter_follows_the_run_s_cache(tmp_path):
+    """The level-set solver runs in a fresh interpreter: under --no-cache it must not read derivations from the default
+    cache, and with a run's own cache directory it uses that one."""
+    import os
+    import subprocess
+    import sys
+    from verify.core.cache import child_env, run_root
+    probe = [sys.executable, "-c", "from verify.core.cache import Cache; c = Cache(); print(c.enabled, c.root)"]
+    with run_root(None):
+        off = subprocess.run(probe, env=child_env(os.environ), capture_output=True, text=True, check=True).stdout.split()
+    with run_root(tmp_path):
+        on = subprocess.run(probe, env=child_env(os.environ), capture_output=True, text=True, check=True).stdout.split()
+    assert off == ["False", "None"]
+    assert on == ["True", str(tmp_path)]

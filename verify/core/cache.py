@@ -41,7 +41,8 @@ from typing import Any, Callable, Iterable, Iterator, Mapping
 
 from verify.core.io import ROOT, versions, write_bytes_atomic, write_json_atomic
 
-__all__ = ["Cache", "code_digest", "module_closure", "DEFAULT_ROOT", "run_root", "current_run_root", "SECRET"]
+__all__ = ["Cache", "code_digest", "module_closure", "DEFAULT_ROOT", "run_root", "current_run_root", "child_env", "SECRET",
+           "NO_CACHE_ENV"]
 
 #: the cache's root directory (``VERIFY_CACHE`` overrides it; an empty one is unset, not the current directory)
 DEFAULT_ROOT = Path(os.environ.get("VERIFY_CACHE") or ROOT / ".cache")
@@ -160,14 +161,29 @@ def _secret_of(root: Path) -> bytes:
     return _read_secret(path)
 
 
+#: set to ``1`` in a child process's environment, the run that started it had the cache off (:func:`child_env`)
+NO_CACHE_ENV = "VERIFY_NO_CACHE"
 #: the root of the current run's cache (``None``: off), which ``Cache()`` follows; :func:`run_root` sets it
-_RUN_ROOT: list[Path | None] = [DEFAULT_ROOT]
+_RUN_ROOT: list[Path | None] = [None if os.environ.get(NO_CACHE_ENV) == "1" else DEFAULT_ROOT]
 _FOLLOW_RUN = object()
 
 
 def current_run_root() -> Path | None:
     """The cache root of the run in progress (:func:`run_root`), else :data:`DEFAULT_ROOT`."""
     return _RUN_ROOT[0]
+
+
+def child_env(env: Mapping[str, str]) -> dict[str, str]:
+    """``env`` for a child interpreter that follows this run's cache: its root as ``VERIFY_CACHE``, or, with the cache
+    off (``--no-cache``), ``VERIFY_NO_CACHE=1`` (a fresh interpreter does not inherit :func:`run_root`)."""
+    out = dict(env)
+    root = _RUN_ROOT[0]
+    if root is None:
+        out[NO_CACHE_ENV] = "1"
+    else:
+        out.pop(NO_CACHE_ENV, None)
+        out["VERIFY_CACHE"] = str(root)
+    return out
 
 
 @contextlib.contextmanager

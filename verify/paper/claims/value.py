@@ -399,8 +399,8 @@ def value_bounds(ctx: Context) -> Outcome:
     rng = np.random.default_rng(ctx.seed + 10)
     per = ctx.samples(7, 3, 12)
     rows, runs, stall = [], {}, None
-    for speed in (p.Ve_max, p.Ve):
-        fields = hji.solve_sequence(p, speed, hji.reference_depth(p, speed, ctx.depth))
+    speeds = (p.Ve_max, p.Ve)
+    for speed, fields in zip(speeds, hji.solve_sequences(p, speeds, ctx.depth)):
         lx, ly = hji_states(p, speed, lattice_step(ctx.depth))   # value-hji's lattice: its family orders
         fam = Synthesis.from_params(p, speed=speed).value(lx, ly).family
         E = hji.extrapolate(fields, lx, ly)

@@ -39,14 +39,14 @@ from typing import Sequence
 import numpy as np
 import sympy as sp
 
-from verify.core.cache import Cache
+from verify.core.cache import Cache, child_env
 from verify.paper.params import GameParameters
 from derivations.hamiltonian import isaacs
 from derivations.symbols import Vx, Vy, b, x, y
 from verify.paper.game.surfaces import SingularSurfaces
 
 __all__ = ["GridSpec", "CaptureTimeField", "HJIPursuer", "Extrapolated", "grid_sequence", "solve_field", "solve_fields",
-           "solve_sequence", "extrapolate", "group_extrapolation", "richardson", "reference_domain", "reference_depth",
+           "solve_sequence", "solve_sequences", "extrapolate", "group_extrapolation", "richardson", "reference_domain", "reference_depth",
            "DEPTHS", "COARSER",
            "MAX_TRUSTED_ORDER"]
 
@@ -262,7 +262,7 @@ def _run_worker(jobs: list[tuple[GridSpec, Path]], progress: bool) -> None:
     with tempfile.TemporaryDirectory(prefix="hji-") as tmp:
         spec_path = Path(tmp) / "jobs.json"
         spec_path.write_text(json.dumps([{"spec": {**asdict(s), "progress": progress}, "out": str(o)} for s, o in jobs]))
-        env = dict(os.environ)
+        env = child_env(os.environ)   # the solver's derivations follow the run's cache (off under --no-cache)
         env["PYTHONPATH"] = os.pathsep.join([str(_ROOT)] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
         env.setdefault("JAX_PLATFORMS", "cpu")
         proc = subprocess.run([sys.executable, "-m", "verify.paper.game._hji_worker", str(spec_path)],
@@ -310,6 +310,19 @@ def solve_sequence(params: GameParameters, speed: float, depth: str = "default",
                    progress: bool = True) -> list[CaptureTimeField]:
     """Solve (or load) the grid sequence of ``depth``, coarsest first."""
     return solve_fields(grid_sequence(params, speed, depth), progress=progress)
+
+
+def solve_sequences(params: GameParameters, speeds: Sequence[float], depth: str = "default",
+                    progress: bool = True) -> list[list[CaptureTimeField]]:
+    """:func:`solve_sequence` at each of ``speeds``, each at its :func:`reference_depth` for a run of ``depth``, solved
+    together (one JAX start-up for all): one list of fields per speed, coarsest first."""
+    seqs = [grid_sequence(params, v, reference_depth(params, v, depth)) for v in speeds]
+    solved = solve_fields([s for seq in seqs for s in seq], progress=progress)
+    out, k = [], 0
+    for seq in seqs:
+        out.append(solved[k:k + len(seq)])
+        k += len(seq)
+    return out
 
 
 @dataclass(frozen=True)
