@@ -22,7 +22,8 @@ def game_parameters(draw):
     Vp = draw(st.floats(0.5, 5.0))
     Ve_max = draw(st.floats(0.05, 0.97)) * Vp
     r, a = draw(st.floats(1.05, 3.0)), draw(st.floats(0.0, 2 * math.pi))
-    # in units anywhere from 1e-200 to 1e200 (issue 26: the verdicts once depended on them)
+    # in units anywhere from 1e-200 to 1e200 (issue 26: the verdicts once depended on them; tests/paper/test_scale.py
+    # draws 300 games in random units, so two examples here suffice for the claims' own edges)
     length, speed = 10.0 ** draw(st.floats(-200.0, 200.0)), 10.0 ** draw(st.floats(-200.0, 200.0))
     l, Vp, Ve_max = l * length, Vp * speed, Ve_max * speed
     return GameParameters(l=l, b=draw(st.floats(0.05, 1.0)) * l, Vp_max=Vp, Ve_max=Ve_max,
@@ -30,7 +31,7 @@ def game_parameters(draw):
 
 
 @pytest.mark.slow
-@settings(max_examples=3, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=2, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(game_parameters())
 def test_random_parameters_end_decided_or_skipped_with_a_reason(p):
     with tempfile.TemporaryDirectory() as tmp:
