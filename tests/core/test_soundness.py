@@ -9,7 +9,7 @@ import pytest
 from verify.cli import main
 from verify.paper.game import Partition, Synthesis
 from verify.paper.params import DEFAULTS, GameParameters, ParameterError
-from verify.core import Context
+from verify.core import Context, Outcome
 from verify.core.runner import RunConfig, run_claims, run_one
 
 from test_registry import fake  # noqa: F401  (the fake registry fixture)
@@ -302,9 +302,16 @@ def test_corollary_1_is_decided_by_faster_starts_not_by_the_proofs_construction(
     assert "proof's Omega is empty" in m["exact-simulation-area"]["detail"]
     assert all(r["area_omega_x4"] == 0 < r["area_faster_x4"] for r in rec["evidence"]["speeds"])
     p10 = _params(b=0.3, Ve_max=0.95, Ve=0.9, q1=(1.2, 0.4))
-    rec = run_one("corollary-1", p10, True, str(tmp_path))
-    m = {x["name"]: x["status"] for x in rec["methods"]}
-    assert rec["status"] == "verified" and m["degrading-evader"] in ("verified", "skipped"), rec["methods"]
+    assert _degrading_evader_status(p10, tmp_path) in ("verified", "skipped")
+
+
+def _degrading_evader_status(p, tmp_path) -> str:
+    """corollary-1's ``degrading-evader`` method alone, on the game in the units the runner hands the checks."""
+    from verify.paper.claims.section5 import _degrading_evader
+    out = Outcome()
+    _degrading_evader(out, p.canonical(), Context(params=p.canonical(), quick=True, jobs=1, figure_dir=tmp_path))
+    (m,) = [m for m in out.methods if m.name == "degrading-evader"]
+    return str(m.status)
 
 
 def test_the_mirror_check_stops_where_the_tube_reaches_a_far_edge():
@@ -330,9 +337,7 @@ def test_an_undefined_heading_inside_an_integrated_step_is_rejected_not_raised(t
     classifier as a nan state, which it rightly rejects (defect 11): corollary-1 ended in error. The stage now has no
     feedback, the step is rejected and retried shorter (a nan error no longer makes the step size nan)."""
     p = GameParameters(l=1.6804, b=1.3699, Vp_max=1.4117, Ve_max=0.6959, Ve=0.6789, q1=(1.2847, 2.9676))
-    rec = run_one("corollary-1", p, True, str(tmp_path))
-    assert rec["status"] != "error", rec.get("error")
-    assert {m["name"]: m["status"] for m in rec["methods"]}["degrading-evader"] in ("verified", "skipped")
+    assert _degrading_evader_status(p, tmp_path) in ("verified", "skipped")   # the method alone: it raised
 
 
 

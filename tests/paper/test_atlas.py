@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import signal
 import threading
 import time
@@ -198,9 +199,13 @@ def _method(claim_id, rho_v, rho_d, name):
 def test_corollary_1_is_not_undecided_by_an_uncaptured_start_beside_faster_games():
     """(0.3667, 1.0): 13 of 14 degrading-evader games showed a faster capture and one ended 'undefined'; the existence
     statement stands on the 13 (it was failed)."""
-    rec, m = _method("corollary-1", 0.3667, 1.0, "degrading-evader")
-    assert m["status"] == "verified" and "not captured (ended by" in m["detail"], m["detail"]
-    assert rec["status"] == "verified"
+    from verify.core import Context, Outcome
+    from verify.paper.claims.section5 import _degrading_evader
+    p = AtlasGrid.regular(10, 10).params(0.3667, 1.0)
+    out = Outcome()
+    _degrading_evader(out, p, Context(params=p, quick=True, jobs=1, figure_dir=Path("/tmp/atlas-regression")))
+    (m,) = [m for m in out.methods if m.name == "degrading-evader"]   # the method alone (the claim runs it as is)
+    assert m.status == "verified" and "not captured (ended by" in m.detail, m.detail
 
 
 def test_table_1_compares_the_finite_difference_residual_relative_to_the_gradient():

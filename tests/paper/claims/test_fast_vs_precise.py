@@ -89,16 +89,6 @@ def test_at_the_paper_s_parameters_the_fast_path_agrees_and_the_fallback_is_coun
         assert 0 < fb["worst_ratio"] <= 2.0 < image_claims.FAST_ROOT_TOL, fb
 
 
-def test_a_fast_path_off_by_1e_10_was_hidden_by_the_fallback_and_is_now_caught(monkeypatch):
-    _off_by(monkeypatch, 1e-10)
-    m, fb = _run()
-    assert m["min-root-vs-TS"].status is Status.VERIFIED        # what the fallback alone left: the verdict unchanged
-    assert fb["fallbacks"]["off-TS"] == fb["angles"] - fb["fallbacks"]["clustered"], fb   # it fired everywhere else
-    f = m["fast-vs-precise-roots"]
-    assert f.status is Status.FAILED and "hides" in f.detail and "disagrees" in f.detail and f.samples == 47, f
-    assert fb["worst_ratio"] > 1e5, fb
-
-
 def test_a_fast_path_off_below_the_fallback_threshold_is_caught_by_the_comparison(monkeypatch):
     _off_by(monkeypatch, 1e-13)          # below the 1e-12 disagreement test: the fallback does not fire
     m, fb = _run()
@@ -124,12 +114,18 @@ def test_the_catalogue_s_negative_root_fault_no_longer_survives(monkeypatch):
     assert not fault.get("survives")                             # so the catalogue no longer says it survives
 
 
-@pytest.mark.parametrize("rel", [1e-10])
-def test_the_claim_deviates_with_a_wrong_fast_path(monkeypatch, tmp_path, rel):
-    _off_by(monkeypatch, rel)
+def test_a_fast_path_off_by_1e_10_was_hidden_by_the_fallback_and_now_the_claim_deviates(monkeypatch, tmp_path):
+    """The fallback alone left the verdict unchanged (it fired at every angle but the clustered ones); the comparison
+    fails, and make verify sees it: lemma-4 deviates from its pinned methods."""
+    _off_by(monkeypatch, 1e-10)
     rec = run_one("lemma-4", P, True, str(tmp_path))
-    m = {x["name"]: x for x in rec["methods"]}["fast-vs-precise-roots"]
-    assert m["status"] == "failed" and m["samples"] == 47, m
+    methods = {x["name"]: x for x in rec["methods"]}
+    assert methods["min-root-vs-TS"]["status"] == "verified"      # what the fallback alone left: the verdict unchanged
+    fb = rec["evidence"]["fast_vs_precise_roots"]
+    assert fb["fallbacks"]["off-TS"] == fb["angles"] - fb["fallbacks"]["clustered"], fb   # it fired everywhere else
+    assert fb["worst_ratio"] > 1e5, fb
+    m = methods["fast-vs-precise-roots"]
+    assert m["status"] == "failed" and "hides" in m["detail"] and "disagrees" in m["detail"] and m["samples"] == 47, m
     pinned = {n: str(st) for n, st in REGISTRY["lemma-4"].expected_methods_for("quick").items()}
     rec = {**rec, "expected_methods": pinned}
     assert deviates(rec)
