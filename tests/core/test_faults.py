@@ -41,14 +41,16 @@ def test_a_stale_snippet_is_refused():
 @pytest.mark.slow
 def test_the_sample_is_detected_and_the_baseline_is_clean(tmp_path):
     # a prover accepting slightly negative lower bounds (caught by its negative control: lemma-3 becomes error) and a
-    # status rule that calls a claim certified when any method certified (table-1, verified, turns certified)
+    # status rule that calls a claim certified when any method certified (caught by the rules' self-test before any
+    # claim runs; lemma-6 is the cheapest claim to run)
     sample = [f for f in faults.FAULTS if f.id in ("prover-accepts-negative-bounds", "summarize-any-certified")]
     assert len(sample) == 2
-    doc = faults.run_faults(sample, jobs=1, progress=False, only_claims=("lemma-3", "table-1"))
+    doc = faults.run_faults(sample, jobs=1, progress=False, only_claims=("lemma-3", "lemma-6"))
     assert doc["valid"] and doc["baseline"]["outcome"] == "survived", doc.get("reason")
     assert doc["total"] == 2 and doc["detected"] == 2, json.dumps(doc["faults"], indent=1)[:3000]
     caught = {r["id"]: r["caught_by"] for r in doc["faults"]}
     assert any("negative control" in c for c in caught["prover-accepts-negative-bounds"])
+    assert any("rule is broken" in c for c in caught["summarize-any-certified"])
     assert doc["by_module"]["certify"]["rate"] == 1.0
 
 
