@@ -13,14 +13,13 @@ import pytest
 
 import verify.paper.claims  # noqa: F401  (declares the catalogue and attaches the checks)
 from verify.paper.claims import lemma1, table1, theorem4
-from verify.paper.claims import information, strategies
 from verify.paper.claims._power import smallest_detected
 from verify.paper.game import Partition
 from verify.paper.game.characteristics import retro_characteristic, up_costate
 from verify.paper.game.partition import Perturbation
 from verify.paper.game.phase import barrier_phase_diagram
 from verify.paper.params import DEFAULTS, GameParameters
-from verify.core import Context, Outcome
+from verify.core import Context
 
 QUICK = Context(params=DEFAULTS, quick=True)
 PARAMS = [DEFAULTS, GameParameters(l=2.0, b=0.4, Vp_max=1.5, Ve_max=0.5, Ve=0.2, q1=(3.0, 1.0)),
@@ -133,17 +132,17 @@ def test_table_1_sees_a_1_percent_shift_of_the_ts(table_1_sample):
         assert np.sum(keep & ~ok) > 0, kw
 
 
-def test_table_1_records_its_power_at_the_paper_parameters():
-    out = table1.table_1(QUICK)
-    methods = {m.name: m.status.value for m in out.methods}
+def test_table_1_records_its_power_at_the_paper_parameters(quick_records):
+    rec = quick_records["table-1"]   # the session's quick run at the paper's parameters
+    methods = {m["name"]: m["status"] for m in rec["methods"]}
     assert methods["characteristics-vs-partition"] == "verified" and methods["synthesis"] == "verified"
-    power = out.evidence["power"]
+    power = rec["evidence"]["power"]
     cvp = power["characteristics-vs-partition"]
     assert set(Perturbation.DISPLACEMENTS) <= set(cvp) and cvp["samples"] > 1500
     assert all(cvp[k] is not None and cvp[k] <= 1e-2 for k in Perturbation.DISPLACEMENTS), cvp
     syn = {k: v for k, v in power["synthesis"].items() if k.startswith("V on")}
     assert len(syn) == 8 and all(v is not None and v <= 1e-2 for v in syn.values()), syn   # I, II, the fan, III
-    assert all(v["disagree"] == 0 for v in out.evidence["samples_and_disagreements"].values())
+    assert all(v["disagree"] == 0 for v in rec["evidence"]["samples_and_disagreements"].values())
 
 
 def test_inclusion_power_is_the_slack_between_the_regions():
@@ -168,18 +167,15 @@ def test_inclusion_power_is_the_slack_between_the_regions():
             assert bool(np.any(a.straight & ~a.near_boundary & outside)) is leaves, (label, f)
 
 
-def test_usable_part_and_phase_diagram_record_their_power():
-    out = Outcome()
-    strategies.usable_part_geometric(out, QUICK)
-    assert out.methods[-1].status.value == "verified"
-    pw = out.evidence["power"]["geometric-partition"]
+def test_usable_part_and_phase_diagram_record_their_power(quick_records):
+    rec = quick_records["usable-part"]   # the session's quick run at the paper's parameters
+    assert {m["name"]: m["status"] for m in rec["methods"]}["geometric-partition"] == "verified"
+    pw = rec["evidence"]["power"]["geometric-partition"]
     assert pw["BS rotated inward (the usable part's bound cos S scaled up)"] <= 1e-2
     assert pw["BS scaled radially inward"] <= 1e-2
     pd = barrier_phase_diagram(81, smallest_detected)
     assert pd["disagree"] == 0 and all(v is not None and v <= 1e-2 for k, v in pd["power"].items() if k.startswith("boundary"))
-    out = Outcome()
-    information.characteristics_vs_eq9(out, QUICK)
-    pw = out.evidence["power"]["characteristics"]
+    pw = quick_records["eq-9"]["evidence"]["power"]["characteristics"]
     assert all(1e-9 < v <= 2e-8 for k, v in pw.items() if k.startswith(("Eq.", "tau_s")))
 
 
