@@ -5,7 +5,8 @@ level-set solver, atlas worker and test process).
 The key is the derivation's name, the digest of its module and everything that module imports
 (:func:`verify.core.cache.code_digest`: an edit to a derivation is a new entry) and SymPy's and Python's versions;
 the entry is the pickled result, read back only when its HMAC matches the cache's secret. A run with ``--no-cache``
-derives afresh (the cache follows the run's root). Within a process the result is kept as ``functools.lru_cache``
+derives afresh (the cache follows the run's root), except in the fault harness's probes, which share one cache of
+derivations per harness run (:func:`verify.core.cache.pure_cache`). Within a process the result is kept as ``functools.lru_cache``
 kept it.
 """
 from __future__ import annotations
@@ -14,13 +15,13 @@ import functools
 import pickle
 from typing import Callable, TypeVar
 
-from verify.core.cache import Cache
+from verify.core.cache import pure_cache
 
 __all__ = ["derivation", "entry_key"]
 
 T = TypeVar("T")
 NAMESPACE = "derivations"
-_CACHE = Cache()
+_CACHE = pure_cache()
 
 
 def entry_key(fn: Callable) -> str:

@@ -71,3 +71,21 @@ def test_the_command_line_runs_the_baseline_and_a_fault(tmp_path):
     doc = json.loads(out.read_text())
     assert doc["valid"] and doc["baseline"]["outcome"] == "survived", (proc.stderr[-2000:], doc)
     assert doc["total"] == 1 and doc["faults"][0]["id"] == "summarize-any-certified"
+
+
+def test_the_probes_share_derivations_only_where_a_fault_leaves_their_code_alone(tmp_path):
+    """The probes run without the cache but share one cache of derivations per harness run (``VERIFY_PURE_CACHE``),
+    keyed by the derivation's code in the probe's own tree: a fault in a derivation (or anything it imports) changes
+    the key, so that probe derives afresh; a fault elsewhere leaves it, and the baseline's derivation is loaded."""
+    from verify.core.cache import PURE_CACHE_ENV, code_digest
+    from verify.core.faults import _env, apply_fault, copy_tree
+    by_id = {f.id: f for f in faults.FAULTS}
+    digests = {}
+    for name in (None, "main-equation-evader-sign", "synthesis-rotation-start-swap"):
+        tree = copy_tree(tmp_path / (name or "baseline"), ROOT)
+        if name:
+            apply_fault(by_id[name], tree)
+        digests[name] = code_digest("derivations.paths", root=tree)
+    assert digests["main-equation-evader-sign"] != digests[None] == digests["synthesis-rotation-start-swap"]
+    assert _env(tmp_path, tmp_path, tmp_path / "pure")[PURE_CACHE_ENV] == str(tmp_path / "pure")
+    assert PURE_CACHE_ENV not in _env(tmp_path, tmp_path)

@@ -42,7 +42,7 @@ from typing import Any, Callable, Iterable, Iterator, Mapping
 from verify.core.io import ROOT, versions, write_bytes_atomic, write_json_atomic
 
 __all__ = ["Cache", "code_digest", "module_closure", "DEFAULT_ROOT", "run_root", "current_run_root", "child_env", "SECRET",
-           "NO_CACHE_ENV"]
+           "NO_CACHE_ENV", "PURE_CACHE_ENV", "pure_cache"]
 
 #: the cache's root directory (``VERIFY_CACHE`` overrides it; an empty one is unset, not the current directory)
 DEFAULT_ROOT = Path(os.environ.get("VERIFY_CACHE") or ROOT / ".cache")
@@ -171,6 +171,20 @@ _FOLLOW_RUN = object()
 def current_run_root() -> Path | None:
     """The cache root of the run in progress (:func:`run_root`), else :data:`DEFAULT_ROOT`."""
     return _RUN_ROOT[0]
+
+
+#: a cache root for entries that are pure functions of their code (no parameters, no depth: derivations), shared by
+#: runs that otherwise go without the cache (the fault harness's probes: :func:`pure_cache`)
+PURE_CACHE_ENV = "VERIFY_PURE_CACHE"
+
+
+def pure_cache() -> Cache:
+    """The cache of entries that depend on their code alone: under ``VERIFY_PURE_CACHE`` when that is set (the fault
+    harness gives its probes, which run without the cache, one such root per harness run, so that a fault outside a
+    derivation's code does not re-derive it; a fault inside changes the entry's key), else the run's (:class:`Cache`
+    following :func:`run_root`, so off under ``--no-cache``)."""
+    where = os.environ.get(PURE_CACHE_ENV)
+    return Cache(Path(where)) if where else Cache()
 
 
 def child_env(env: Mapping[str, str]) -> dict[str, str]:

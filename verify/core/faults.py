@@ -42,6 +42,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Iterable, Iterator, Sequence
 
+from verify.core.cache import PURE_CACHE_ENV
 from verify.core.io import ROOT, write_json_atomic
 from verify.core.procs import die_with_parent, max_workers
 from verify.core.registry import UnknownClaimError, load_claims
@@ -237,21 +238,25 @@ def apply_fault(fault: Fault, tree: Path) -> None:
     path.write_text(fault.apply_to(path.read_text(encoding="utf-8")), encoding="utf-8")
 
 
-def _env(tree: Path, tmp: Path) -> dict[str, str]:
+def _env(tree: Path, tmp: Path, pure: Path | None = None) -> dict[str, str]:
     env = dict(os.environ)
     # TMPDIR inside the fault's own tree: what the probe leaves in it (a killed probe cleans nothing) goes with it
     env.update(PYTHONPATH=str(tree), VERIFY_PROGRESS="0", PYTHONDONTWRITEBYTECODE="1", MPLBACKEND="Agg", TMPDIR=str(tmp))
+    env.pop(PURE_CACHE_ENV, None)
+    if pure is not None:   # the harness run's cache of code-only entries (derivations), keyed by the probe's own code
+        env[PURE_CACHE_ENV] = str(pure)
     return env
 
 
 def run_fault(fault: Fault | None, spec: FaultSpec, *, jobs: int = 2, full: bool = False, timeout: float = 900.0,
-              only: Sequence[str] | None = None, root: Path = ROOT) -> dict[str, Any]:
+              only: Sequence[str] | None = None, root: Path = ROOT, pure: Path | None = None) -> dict[str, Any]:
     """Run the pipeline on a copy of the tree with ``fault`` applied (``None``: the baseline).
 
     Returns ``{"outcome": "detected" | "survived" | "timeout", "exit", "seconds", "caught_by", "stderr_tail"}``
     (``timeout``: the run neither finished nor deviated within ``timeout``; a hang is not a catch).
     ``caught_by`` lists the deviating claims and methods the probe saw (the first one unless ``full``). ``only``
-    restricts the run to these claims (the tests' small sample).
+    restricts the run to these claims (the tests' small sample). ``pure``: a cache root for the code-only entries
+    the probes share (:func:`verify.core.cache.pure_cache`; ``None``: none, the probe derives everything).
     """
     t0 = time.perf_counter()
     with _SCRATCH.hold():
@@ -269,7 +274,7 @@ def run_fault(fault: Fault | None, spec: FaultSpec, *, jobs: int = 2, full: bool
         proc = None
         try:
             with _SCRATCH.hold():
-                proc = subprocess.Popen(cmd, cwd=tree, env=_env(tree, tmp / "tmp"), stdout=subprocess.DEVNULL,
+                proc = subprocess.Popen(cmd, cwd=tree, env=_env(tree, tmp / "tmp", pure), stdout=subprocess.DEVNULL,
                                         stderr=subprocess.PIPE, text=True, start_new_session=True)
                 _SCRATCH.groups.add(proc.pid)
             _, err = proc.communicate(timeout=timeout)
@@ -392,9 +397,23 @@ def _claims(ids: Sequence[str] | None) -> list[str] | None:
 
 def run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int = 2, full: bool = False, progress: bool = True,
                only_claims: Sequence[str] | None = None, root: Path = ROOT) -> dict[str, Any]:
-    """The baseline, then every fault (:func:`run_fault`); returns the ``faults.json`` document."""
+    """The baseline, then every fault (:func:`run_fault`); returns the ``faults.json`` document. The probes share one
+    cache of code-only entries (the derivations, keyed by each probe's own code), removed at the end."""
+    with _SCRATCH.hold():
+        pure = Path(tempfile.mkdtemp(prefix="verify-fault-pure-"))
+        _SCRATCH.trees.add(str(pure))
+    try:
+        return _run_faults(faults, spec, jobs=jobs, full=full, progress=progress, only_claims=only_claims, root=root,
+                           pure=pure)
+    finally:
+        shutil.rmtree(pure, ignore_errors=True)
+        _SCRATCH.trees.discard(str(pure))
+
+
+def _run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int, full: bool, progress: bool,
+                only_claims: Sequence[str] | None, root: Path, pure: Path) -> dict[str, Any]:
     t0 = time.perf_counter()
-    base = run_fault(None, spec, jobs=jobs, full=True, timeout=3600, only=only_claims, root=root)
+    base = run_fault(None, spec, jobs=jobs, full=True, timeout=3600, only=only_claims, root=root, pure=pure)
     doc: dict[str, Any] = {"schema": SCHEMA, "kind": "fault-injection", "code_hash": code_hash()[:12],
                            "depth": "quick", "stop_at_first_deviation": not full, "jobs": jobs,
                            "only_claims": list(only_claims) if only_claims else None, "baseline": base}
@@ -406,7 +425,7 @@ def run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int = 2, full:
     rows = []
     bar = progress_bar(len(faults), progress, desc="faults", unit="fault")
     for fault in faults:
-        res = run_fault(fault, spec, jobs=jobs, full=full, timeout=timeout, only=only_claims, root=root)
+        res = run_fault(fault, spec, jobs=jobs, full=full, timeout=timeout, only=only_claims, root=root, pure=pure)
         rows.append({**asdict(fault), **res})
         bar.update(1)
         bar.set_postfix_str(f"{fault.id}: {res['outcome']}")
