@@ -47,7 +47,7 @@ from verify.paper.claims.image_strategy import FPS, fixed_step_vs_exact, mirror_
 from verify.paper.game.play import Match, play_sampled, simulate, simulate_matches
 from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy
 from verify.paper.image.strategy import REALISTIC_MIRRORS, ImageStrategy, NoisyImagePursuer, fixed_step_play_many
-from verify.paper.params import DEFAULTS as P
+from verify.paper.params import DEFAULTS as P, GameParameters
 
 #: starts the exact play of the noise-free image law against Gamma_P(Ve_max) captures without sliding on the US
 STARTS = np.array([[0.02136547, -1.21863594], [0.13789434, -1.13961782], [-1.02951706, 0.4094256],
@@ -118,7 +118,7 @@ def test_a_wrong_evader_speed_in_the_loop_is_caught(players, exact, monkeypatch)
     errs = [_errors(q, gam, exact, DT / 2 ** k) for k in range(3)]
     assert np.mean(errs[2]) > 0.5 * np.mean(errs[0])                           # converges to another game
     r = fixed_step_vs_exact(Context(P, quick=True), st, gam)
-    assert r["status"] is Status.REFUTED and "not the game" in r["detail"], r["detail"]
+    assert r["status"] is Status.FAILED and "not the game" in r["detail"], r["detail"]   # the toolkit's loop: undecided
 
 
 def test_wrong_wheel_speeds_in_the_loop_are_caught(players, monkeypatch):
@@ -126,7 +126,7 @@ def test_wrong_wheel_speeds_in_the_loop_are_caught(players, monkeypatch):
     real = sampled_mode.wheel_motion
     monkeypatch.setattr(sampled_mode, "wheel_motion", lambda u1, u2, b: real(0.9 * u1, 0.9 * u2, b))
     r = fixed_step_vs_exact(Context(P, quick=True), st, gam)
-    assert r["status"] is Status.REFUTED, r["detail"]
+    assert r["status"] is Status.FAILED, r["detail"]
 
 
 def test_the_claim_deviates_with_a_wrong_loop(monkeypatch, tmp_path):
@@ -134,11 +134,20 @@ def test_the_claim_deviates_with_a_wrong_loop(monkeypatch, tmp_path):
     _slow_evader(monkeypatch)
     rec = run_one("image-robustness-corrected", P, True, str(tmp_path))
     m = {x["name"]: x for x in rec["methods"]}["fixed-step-vs-exact"]
-    assert m["status"] == "refuted" and m["samples"] >= 3, m
+    assert m["status"] == "failed" and m["samples"] >= 3, m
     pinned = {n: str(st) for n, st in REGISTRY["image-robustness-corrected"].expected_methods_for("quick").items()}
     rec = {**rec, "expected_methods": pinned}          # as the runner records it
-    assert rec["status"] == "refuted" and deviates(rec)
-    assert ("fixed-step-vs-exact", "refuted", "verified") in method_deviations(rec)
+    assert rec["status"] == "failed" and deviates(rec)   # undecided: the verdicts rest on a loop that is not the game
+    assert ("fixed-step-vs-exact", "failed", "verified") in method_deviations(rec)
+
+
+def test_the_loop_step_is_rotation_limited():
+    """Edge file p03 (b = 0.05 l): at the claims' 0.025 step a pursuer rotating in place turns 0.5 rad per step, the
+    fixed-step loop chattered where the exact play captured, and fixed-step-vs-exact refuted image-robustness without
+    an erratum (the run ended in error). The step is now rotation-limited; at the paper's parameters it is unchanged."""
+    from verify.paper.claims.image_strategy import FPS, loop_step
+    assert loop_step(P) == 1.0 / (4 * FPS) == 0.025
+    assert loop_step(GameParameters(b=0.05)) == pytest.approx(0.005)
 
 
 def test_the_exact_hold_sampled_loop_converges_to_the_exact_simulator():

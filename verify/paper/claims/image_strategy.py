@@ -20,7 +20,7 @@ from scipy.spatial import cKDTree
 from derivations import printed
 from derivations.symbols import d as d_sym, d_fv as dfv_sym
 from verify.paper.game.partition import Partition
-from verify.paper.game.play import Match, simulate_matches
+from verify.paper.game.play import Match, rotation_limited_hold, simulate_matches
 from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy
 from verify.paper.image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisImagePursuer, ImageStrategy, NoisyImagePursuer,
                               fixed_step_play_many, mirror_camera)
@@ -649,6 +649,13 @@ def _horizon(ctx: Context, units: float, quick_units: float) -> float:
     return round(ctx.pick(units, quick=quick_units) * p.l / (p.Vp_max - p.Ve_max), 9)   # 30, not 29.999999999999996
 
 
+def loop_step(p) -> float:
+    """The fixed-step loop's step: four per camera frame (``1 / (4 FPS)``), rotation-limited
+    (:func:`~verify.paper.game.play.rotation_limited_hold`: at ``b = 0.05 l`` a 0.025 step turns a pursuer rotating in
+    place by 0.5 rad, and the loop chatters where the law it samples captures)."""
+    return rotation_limited_hold(p, 1.0 / (4 * FPS))
+
+
 #: fixed-step-vs-exact: the halvings of the claims' step 1 / (4 FPS) (one at --quick), the seed offset of its own
 #: starts (the claims' generator is left as it was), the smallest observed order of the mean error over the halvings,
 #: and the exact play's horizon in capture-time units l / (Vp_max - Ve_max) (the games compared are shorter)
@@ -699,7 +706,7 @@ def fixed_step_vs_exact(ctx: Context, st: ImageStrategy, gam, n_starts: int | No
                 "detail": f"undecided: none of {n} starts is captured by the exact simulator without sliding on the US"}
     Xk, Yk, Tk, seg = X[keep], Y[keep], ex.capture_time[keep], ex.events[keep].astype(float)
     t_max = round(2.0 * float(np.max(Tk)) + 1.0, 9)
-    dt0 = 1.0 / (4 * FPS)
+    dt0 = loop_step(p)
     n_frames = int(math.ceil(t_max * FPS)) + 1
     bad, means = None, []
     halvings = ctx.pick(VS_EXACT_HALVINGS, quick=1)
@@ -742,8 +749,10 @@ def fixed_step_vs_exact(ctx: Context, st: ImageStrategy, gam, n_starts: int | No
         return {"status": Status.VERIFIED, "samples": int(keep.size), "evidence": ev, "detail": detail}
     why = (f"at dt = {bad[0]:g} start {ev['starts'][bad[1]]} misses by {bad[2]:.3g} > {bad[3]:.3g}" if bad is not None
            else f"the error does not shrink with dt (order {order:.2f} < {VS_EXACT_MIN_ORDER:g})")
-    return {"status": Status.REFUTED, "samples": int(keep.size), "evidence": ev,
-            "detail": detail + f": the loop is not the game the exact simulator plays ({why})"}
+    # the loop is the toolkit's, not the paper's: where it is not the game, the verdicts resting on it are undecided
+    return {"status": Status.FAILED, "samples": int(keep.size), "evidence": ev,
+            "detail": detail + f": the loop is not the game the exact simulator plays ({why}), so the verdicts that "
+                               "rest on it are undecided"}
 
 
 def _fixed_step_vs_exact_method(out: Outcome, ctx: Context, st: ImageStrategy, gam) -> None:
@@ -759,7 +768,7 @@ def occlusion_rows(ctx: Context, st: ImageStrategy, gam, X, Y, ref, rng, make, l
     ``make()`` builds the pursuer (noise-free); the schedules are :func:`verify.paper.image.occlusion.detection_schedule`.
     """
     p = ctx.params
-    dt, t_fixed = 1.0 / (4 * FPS), _horizon(ctx, 12.0, 8.0)
+    dt, t_fixed = loop_step(ctx.params), _horizon(ctx, 12.0, 8.0)
     n_frames = int(math.ceil(t_fixed * FPS)) + 1
     specs = [(q, None) for q in MISS_LEVELS] + [(q, BURST) for q in BURST_LEVELS]
     dets = [detection_schedule(rng, X.size, n_frames, q, b) for q, b in specs]
@@ -823,7 +832,7 @@ def image_robustness(ctx: Context) -> Outcome:
                                                   "(shared by the games of one level); within a frame the detection moves "
                                                   "with the state", "rows": exact_rows}
     # the law as printed and Sec. 7's hysteresis remedy in the FIXED-STEP loop (sampled at 4 steps per frame)
-    dt = 1.0 / (4 * FPS)
+    dt = loop_step(p)
     t_fixed = _horizon(ctx, 8.0, 4.8)
     kinds = (("law", lambda s: NoisyImagePursuer(st, s, fps=FPS, seed=11), loop_levels),
              (f"hysteresis band {BAND_PX:g} px (Sec. 7)", lambda s: HysteresisImagePursuer(
@@ -940,7 +949,7 @@ def image_robustness_corrected(ctx: Context) -> Outcome:
     st, pix, gam, X, Y, ref = _loop_setup(ctx, rng)
     _fixed_step_vs_exact_method(out, ctx, st, gam)     # the fixed-step loop below, against the exact simulator
     n_g = X.size
-    dt = 1.0 / (4 * FPS)
+    dt = loop_step(p)
     t_fixed = _horizon(ctx, 12.0, 8.0)
 
     def band(s):
