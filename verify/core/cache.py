@@ -67,10 +67,16 @@ def _module_file(name: str, root: Path) -> Path | None:
     return None
 
 
-def _imports(path: Path, name: str) -> set[str]:
-    """The repository modules ``path`` (module ``name``) imports anywhere in its body, statically."""
-    tree = ast.parse(path.read_text(encoding="utf-8"))
-    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+def _imports(path: Path, name: str) -> frozenset[str]:
+    """The repository modules ``path`` (module ``name``) imports anywhere in its body, statically (parsed once per
+    content of the file in a process: every claim's key walks the same modules)."""
+    return _parsed_imports(path.read_bytes(), name, path.name == "__init__.py")
+
+
+@lru_cache(maxsize=1024)
+def _parsed_imports(source: bytes, name: str, is_package: bool) -> frozenset[str]:
+    tree = ast.parse(source.decode("utf-8"))
+    package = name if is_package else name.rpartition(".")[0]
     out: set[str] = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
@@ -84,7 +90,7 @@ def _imports(path: Path, name: str) -> set[str]:
                 mod = node.module or ""
             out.add(mod)
             out.update(f"{mod}.{a.name}" for a in node.names)   # `from pkg import submodule`
-    return out
+    return frozenset(out)
 
 
 def module_closure(modules: Iterable[str], root: Path = ROOT) -> list[Path]:

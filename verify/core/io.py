@@ -13,6 +13,7 @@ import secrets
 import subprocess
 import sys
 from importlib import metadata
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -41,13 +42,19 @@ def versions(packages: tuple[str, ...] = PACKAGES) -> dict[str, str]:
     dict
         Name -> version string.
     """
-    out = {}
+    return dict(_versions(tuple(packages)))
+
+
+@lru_cache(maxsize=64)
+def _versions(packages: tuple[str, ...]) -> tuple[tuple[str, str], ...]:
+    # once per process: reading the distributions' metadata costs ~1 ms a package, and every cache key asks
+    out = []
     for name in packages:
         try:
-            out[name] = metadata.version(name)
+            out.append((name, metadata.version(name)))
         except metadata.PackageNotFoundError:
             pass
-    return out
+    return tuple(out)
 
 
 def git_commit(root: Path = ROOT) -> str | None:
