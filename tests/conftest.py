@@ -5,7 +5,9 @@ import os
 import re
 import signal
 import subprocess
+import shutil
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -14,6 +16,16 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 SHARED = ROOT.parent / "shared"
 CLAIMS_MD = SHARED / "CLAIMS.md"
+
+#: one cache of the code-only entries (the SymPy derivations: ``verify.core.cache.pure_cache``) for every process of
+#: the session: the xdist workers, the atlas's workers, the command lines the tests start. Set here, before anything
+#: imports ``derivations``, by the first process (the xdist controller; its workers inherit it). Without it each
+#: process with a fresh or no claim cache derived them again: 60 derivations, about 60 s of a cold session.
+#: The quick pipeline runs without it, as a user's run does.
+PURE_ENV = "VERIFY_PURE_CACHE"
+_OWN_PURE = PURE_ENV not in os.environ
+if _OWN_PURE:
+    os.environ[PURE_ENV] = tempfile.mkdtemp(prefix="verify-test-derivations-")
 
 
 def claims_md_ids(path: Path = CLAIMS_MD) -> list[str] | None:
@@ -93,7 +105,8 @@ def _start_quick_run(out: Path) -> None:
     except FileExistsError:
         return
     cmd = [sys.executable, str(Path(__file__).with_name("quick_pipeline.py")), str(out)]
-    proc = subprocess.Popen(cmd, cwd=ROOT, env={**os.environ, "VERIFY_PROGRESS": "0"}, start_new_session=True,
+    env = {k: v for k, v in os.environ.items() if k != PURE_ENV}
+    proc = subprocess.Popen(cmd, cwd=ROOT, env={**env, "VERIFY_PROGRESS": "0"}, start_new_session=True,
                             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     (out / "pid").write_text(str(proc.pid))
 
@@ -122,6 +135,8 @@ def pytest_sessionfinish(session, exitstatus):
     """The controller (or the plain session) stops a quick run nobody waited for (``-x``, Ctrl-C, a selection)."""
     if os.environ.get("PYTEST_XDIST_WORKER"):
         return
+    if _OWN_PURE:
+        shutil.rmtree(os.environ[PURE_ENV], ignore_errors=True)
     out = _quick_dir(session.config)
     if (out / "pid").exists() and not (out / "proc.json").exists():
         try:

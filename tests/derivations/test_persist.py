@@ -1,7 +1,16 @@
 """The derivations in the repository's one cache (``derivations/_persist.py``): what is loaded equals what is derived,
 an entry that does not load is derived again, and a run without the cache derives afresh."""
+import pytest
+
 from derivations import _persist, paths
 from verify.core.cache import Cache, run_root
+
+
+@pytest.fixture(autouse=True)
+def run_following_cache(monkeypatch):
+    """The derivations' cache as a run without ``VERIFY_PURE_CACHE`` has it: the run's own (the test session shares
+    one of its own between its processes, tests/conftest.py)."""
+    monkeypatch.setattr(_persist, "_CACHE", Cache())
 
 
 def _entry(root, fn):

@@ -88,14 +88,14 @@ def test_the_default_claims_are_general_and_the_heavy_ones_are_opt_in():
 
 
 @pytest.mark.slow
-def test_an_atlas_equals_the_per_cell_serial_runs(reference):
+def test_an_atlas_equals_the_per_cell_serial_runs(reference, tmp_path):
     atlas, _ = reference
     code = code_hash()
     serial = {}
     for _i, _j, v, d in GRID.cells():
         p = GRID.params(v, d)
         for cid in CLAIMS:
-            r = run_cell(cid, _primary(p), "quick", str(p.b), None, code)
+            r = run_cell(cid, _primary(p), "quick", str(tmp_path / f"{v}-{d}"), None, code)
             serial[(v, d, cid)] = (r["status"], r["reason"], r["methods"], r["key_figure"])
     assert _verdicts(atlas) == serial
     assert len(atlas["cells"]) == 2 and atlas["timing"]["tasks"] == 4
