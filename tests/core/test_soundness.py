@@ -20,22 +20,22 @@ def _params(**kw):
     return GameParameters(**{**dict(l=1.0, b=0.75, Vp_max=1.0, Ve_max=0.6, Ve=0.3, q1=DEFAULTS.q1), **kw})
 
 
-def test_lemma_11_is_exact_at_float_parameters(tmp_path):
+def test_lemma_11_is_exact_at_float_parameters():
     """Defect 2: a 50-digit comparison of float-substituted expressions refuted a true identity (b = 0.999)."""
-    rec = run_one("lemma-11", _params(b=0.999, Ve_max=0.5, Ve=0.25, q1=(0.9, 0.9)), True, str(tmp_path))
+    rec = run_one("lemma-11", _params(b=0.999, Ve_max=0.5, Ve=0.25, q1=(0.9, 0.9)), True, None)   # no figures: the defect was in the verdict
     assert rec["status"] == "certified", rec["methods"]
 
 
-def test_table_1_is_skipped_with_a_closed_barrier(tmp_path):
+def test_table_1_is_skipped_with_a_closed_barrier():
     """Defect 3: Ve_max = 0.95 closes the barrier; table-1 crashed in the synthesis instead of skipping."""
-    rec = run_one("table-1", _params(Ve_max=0.95, Ve=0.5), True, str(tmp_path))
+    rec = run_one("table-1", _params(Ve_max=0.95, Ve=0.5), True, None)   # no figures: the defect was in the verdict
     assert rec["status"] == "skipped" and "barrier closes" in rec["skip_reason"]
 
 
-def test_theorem_5_at_a_slow_evader(tmp_path):
+def test_theorem_5_at_a_slow_evader():
     """Defect 4: at Ve_max = 0.1 the extra-root wedge is thinner than the uniform angle grid (phi* ~ 2e-3): the
     check crashed formatting phi* = None. The log-spaced angles find it."""
-    rec = run_one("theorem-5", _params(Ve_max=0.1, Ve=0.05), True, str(tmp_path))
+    rec = run_one("theorem-5", _params(Ve_max=0.1, Ve=0.05), True, None)   # no figures: the defect was in the verdict
     assert rec["status"] == "refuted", rec.get("error")
     assert rec["evidence"]["extra_roots"]["phi_star"] is not None
     for ex in rec["evidence"]["counterexamples"]:
@@ -184,11 +184,11 @@ def test_theorem_1_uses_q1_where_it_fits():
 
 
 @pytest.mark.slow
-def test_theorem_1_searches_a_scenario_and_never_counts_nan_as_refuted(tmp_path):
+def test_theorem_1_searches_a_scenario_and_never_counts_nan_as_refuted():
     """Defect 5: at b = 0.3, Ve_max = 0.95, Ve = 0.9 the paper's q1 is not in R_S' - R_S (the statement said nothing
     there), the solve_ivp cross-check returned nan and was counted as refuted, and the check ran for minutes."""
     p = _params(b=0.3, Ve_max=0.95, Ve=0.9)
-    rec = run_one("theorem-1", p, True, str(tmp_path))
+    rec = run_one("theorem-1", p, True, None)   # no figures: the defect was in the verdict
     ev = rec["evidence"]
     assert ev["scenario_start"] != list(p.q1) and "not in R_S' - R_S" in ev["scenario"]
     q = ev["scenario_start"]
@@ -225,11 +225,11 @@ def test_the_pursuit_law_control_holds_as_briefly_as_the_plays_it_guards():
     rec = pursuit_law_control(p)
     assert rec["passed"] and max(rec["capture_times"]) < 3.1 * p.l / p.Vp_max + math.pi * p.b / p.Vp_max
 
-def test_eq_9_characteristics_are_skipped_where_the_ts_is_empty(tmp_path):
+def test_eq_9_characteristics_are_skipped_where_the_ts_is_empty():
     """Edge files p04/p06 (the barrier closes, s_c > S): the characteristics method sampled s outside (s_c, S), none
     switched on the TS, and a true formula was refuted (at the paper's parameters it is verified:
     tests/pipeline/test_quick_records.py)."""
-    rec = run_one("eq-9", _params(Ve_max=0.95, Ve=0.5), True, str(tmp_path))
+    rec = run_one("eq-9", _params(Ve_max=0.95, Ve=0.5), True, None)   # no figures: the defect was in the verdict
     methods = {m["name"]: m for m in rec["methods"]}
     assert methods["characteristics"]["status"] == "skipped" and "empty" in methods["characteristics"]["detail"]
     assert rec["status"] == "certified", rec["methods"]
@@ -260,11 +260,11 @@ def test_sampled_holds_are_short_enough_for_a_narrow_robot():
     assert np.isfinite(fine.capture_time).all() and np.isfinite(coarse.capture_time).sum() <= 1
 
 
-def test_table_1_region_iii_characteristics_beaten_by_the_straight_path(tmp_path):
+def test_table_1_region_iii_characteristics_beaten_by_the_straight_path():
     """Edge file p07 (barrier just open, rho_v = 0.78, rho_d = 1): Region III characteristics from the US just above y_c
     dip into Region I near (0, y_c), where the straight path is shorter; 26 such samples were counted as disagreements
     and table-1 was refuted. They are dominated, as Region II's beyond the BS, and counted as such."""
-    rec = run_one("table-1", _params(b=1.0, Ve_max=0.78, Ve=0.4, q1=(0.9, 0.7)), True, str(tmp_path))
+    rec = run_one("table-1", _params(b=1.0, Ve_max=0.78, Ve=0.4, q1=(0.9, 0.7)), True, None)   # no figures: the defect was in the verdict
     methods = {m["name"]: m["status"] for m in rec["methods"]}
     assert methods["characteristics-vs-partition"] == "verified", rec["methods"]
     ev = rec["evidence"]
@@ -296,7 +296,7 @@ def test_corollary_1_is_decided_by_faster_starts_not_by_the_proofs_construction(
     is empty there although Pi_P(Ve) is strictly faster from every start of the band, and at p10 because 14 uniform
     starts of the degrading-evader runs missed the thin band (an existence statement is not refuted by missing it)."""
     p08 = _params(Ve_max=0.1, Ve=0.05, q1=(0.8363, 0.6261))
-    rec = run_one("corollary-1", p08, True, str(tmp_path))
+    rec = run_one("corollary-1", p08, True, None)   # no figures: the defect was in the verdict
     assert rec["status"] == "verified", rec["methods"]
     m = {x["name"]: x for x in rec["methods"]}
     assert "proof's Omega is empty" in m["exact-simulation-area"]["detail"]
@@ -341,11 +341,11 @@ def test_an_undefined_heading_inside_an_integrated_step_is_rejected_not_raised(t
 
 
 
-def test_theorem_1_scenario_avoids_plays_that_slide_on_the_us(tmp_path):
+def test_theorem_1_scenario_avoids_plays_that_slide_on_the_us():
     """Edge file p07: the searched scenario of most time saved had Pi_P(Ve_max) land on the US and slide along it,
     which solve_ivp (no sliding mode) chatters through: independent-integration ended undecided. Among the best
     starts the search now takes one whose plays stay off the US, and the two integrators agree."""
-    rec = run_one("theorem-1", _params(b=1.0, Ve_max=0.78, Ve=0.4, q1=(0.9, 0.7)), True, str(tmp_path))
+    rec = run_one("theorem-1", _params(b=1.0, Ve_max=0.78, Ve=0.4, q1=(0.9, 0.7)), True, None)   # no figures: the defect was in the verdict
     m = {x["name"]: x for x in rec["methods"]}
     assert m["independent-integration"]["status"] == "verified", m["independent-integration"]["detail"]
     assert "do not slide along a US" in rec["evidence"]["scenario"]

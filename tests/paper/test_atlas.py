@@ -192,7 +192,7 @@ def test_a_corrected_statement_runs_after_its_claim_in_the_same_cell(engine, tmp
 # ----- defects the 10 x 10 atlas found, each reproduced at its cell ----------------------------------------------
 def _method(claim_id, rho_v, rho_d, name):
     from verify.core.runner import run_one
-    rec = run_one(claim_id, AtlasGrid.regular(10, 10).params(rho_v, rho_d), True, "/tmp/atlas-regression", jobs=1)
+    rec = run_one(claim_id, AtlasGrid.regular(10, 10).params(rho_v, rho_d), True, None, jobs=1)   # no figures
     return rec, {m["name"]: m for m in rec["methods"]}[name]
 
 

@@ -1,7 +1,6 @@
 """Issue 11, item 2: random valid parameters through the cheap checks at ``--quick``: no ``error``, no traceback, and
 ``skipped`` only with the failed hypothesis as the reason."""
 import math
-import tempfile
 
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
@@ -34,9 +33,8 @@ def game_parameters(draw):
 @settings(max_examples=2, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(game_parameters())
 def test_random_parameters_end_decided_or_skipped_with_a_reason(p):
-    with tempfile.TemporaryDirectory() as tmp:
-        res = run_claims(RunConfig(params=p, ids=CHEAP, quick=True, jobs=1, cache_dir=None, figure_dir=tmp,
-                                   progress=False))
+    # no figures: the verdicts are the subject (the figures are drawn at the paper's parameters by the session's run)
+    res = run_claims(RunConfig(params=p, ids=CHEAP, quick=True, jobs=1, cache_dir=None, figure_dir=None, progress=False))
     for cid, rec in res["claims"].items():
         assert rec["status"] != "error", (cid, p, rec.get("error"), rec.get("traceback", "")[-2000:])
         if rec["status"] == "skipped":

@@ -29,7 +29,7 @@ class Context:
 
     params: Any
     quick: bool = False
-    figure_dir: Path = Path("reports/figures")
+    figure_dir: Path | None = Path("reports/figures")   # None: the run draws no figures (a sweep, a test's edge run)
     seed: int = 20261212
     jobs: int = 2          # worker processes a check may use inside itself (the run's --jobs)
     thorough: bool = False
@@ -44,14 +44,20 @@ class Context:
         """``"quick"``, ``"default"`` or ``"thorough"``."""
         return "quick" if self.quick else "thorough" if self.thorough else "default"
 
-    def save_figure(self, fig: Any, name: str, caption: str) -> dict[str, str]:
+    def save_figure(self, fig: Any, name: str, caption: str) -> dict[str, str] | None:
         """Write ``fig`` as ``name.pdf`` and ``name.png`` into :attr:`figure_dir`, close it, and return the
         record's figure entry ``{"file": "name.pdf", "caption": caption}`` (for ``Outcome.figures``).
 
         A paper's figure functions only draw; a check saves what they return here,
         under the name the report refers to. ``caption`` says what the figure shows, in plain text (the
-        report typesets ``$...$`` as math); a file name is not a caption.
+        report typesets ``$...$`` as math); a file name is not a caption. In a run without figures
+        (``figure_dir`` is ``None``) the figure is closed unwritten and the entry is ``None``, which the
+        runner leaves out of the record.
         """
+        if self.figure_dir is None:   # a run without figures: the verdict never depends on one
+            import matplotlib.pyplot as plt   # lazily, as in verify.core.io.save_figure
+            plt.close(fig)
+            return None
         entry = {"file": save_figure(fig, self.figure_dir, name), "caption": caption}
         if not is_figure_entry(entry):
             raise RecordError(f"figure {name!r}: the caption must say what the figure shows (got {caption!r})")

@@ -398,7 +398,12 @@ def _claims(ids: Sequence[str] | None) -> list[str] | None:
 def run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int = 2, full: bool = False, progress: bool = True,
                only_claims: Sequence[str] | None = None, root: Path = ROOT) -> dict[str, Any]:
     """The baseline, then every fault (:func:`run_fault`); returns the ``faults.json`` document. The probes share one
-    cache of code-only entries (the derivations, keyed by each probe's own code), removed at the end."""
+    cache of code-only entries (the derivations, keyed by each probe's own code): ``VERIFY_PURE_CACHE`` when the
+    caller has one (a test session's), else one of this harness run's, removed at the end."""
+    given = os.environ.get(PURE_CACHE_ENV)
+    if given:
+        return _run_faults(faults, spec, jobs=jobs, full=full, progress=progress, only_claims=only_claims, root=root,
+                           pure=Path(given))
     with _SCRATCH.hold():
         pure = Path(tempfile.mkdtemp(prefix="verify-fault-pure-"))
         _SCRATCH.trees.add(str(pure))

@@ -53,7 +53,7 @@ class RunConfig:
     quick: bool = False
     jobs: int = 2
     cache_dir: Path | None = DEFAULT_ROOT   # the one cache's root (records under its ``claims`` namespace); None: off
-    figure_dir: Path = ROOT / "reports" / "figures"
+    figure_dir: Path | None = ROOT / "reports" / "figures"   # None: no figures (a record without any, keyed apart)
     progress: bool = True
     thorough: bool = False
     variants: bool = True   # see Context.variants (the atlas runs each cell's parameters alone)
@@ -103,7 +103,8 @@ def _from_outcome(registry: Registry, claim: Claim, expected: Status, outcome: O
                         if not any(m.name == p for m in methods)]
     status = summarize(listed, claim.certifying, claim.pending)  # a pending method keeps the claim from passing
     kept = dict(methods=listed, evidence=jsonable(outcome.evidence), errata=errata,
-                figures=jsonable(list(outcome.figures)), derivation=jsonable(outcome.derivation))
+                figures=jsonable([f for f in outcome.figures if f is not None]),   # None: not drawn (no figure_dir)
+                derivation=jsonable(outcome.derivation))
     problems = []
     undeclared = claim.undeclared(m.name for m in methods)
     if undeclared:
@@ -155,7 +156,8 @@ def _run(registry: Registry, claim: Claim, expected: Status, ctx: Context) -> Ru
     if verdict is not None:
         return _hypothesis_skip(expected, verdict)
     try:
-        Path(ctx.figure_dir).mkdir(parents=True, exist_ok=True)
+        if ctx.figure_dir is not None:
+            Path(ctx.figure_dir).mkdir(parents=True, exist_ok=True)
         return _from_outcome(registry, claim, expected, claim.check(ctx))
     except HypothesisNotMet as exc:   # a hypothesis the check decides itself: no re-check, but the reference pins it
         reference = registry.reference_verdict(ctx.params)
@@ -164,7 +166,7 @@ def _run(registry: Registry, claim: Claim, expected: Status, ctx: Context) -> Ru
         return _crash(expected, f"{type(exc).__name__}: {exc}", traceback.format_exc(limit=8))
 
 
-def run_one(claim_id: str, params: Any, quick: bool, figure_dir: str, thorough: bool = False,
+def run_one(claim_id: str, params: Any, quick: bool, figure_dir: str | None, thorough: bool = False,
             jobs: int = 2, variants: bool = True) -> dict[str, Any]:
     """Run one claim's check, isolated: any exception becomes an ``error`` record.
 
@@ -176,8 +178,8 @@ def run_one(claim_id: str, params: Any, quick: bool, figure_dir: str, thorough: 
         The game (the check sees its canonical form, :meth:`~verify.core.Registry.canonical`).
     quick, thorough : bool
         The run depth (at most one set).
-    figure_dir : str
-        Where the check writes its figures.
+    figure_dir : str or None
+        Where the check writes its figures (``None``: it draws none; the verdict is the same).
     jobs : int
         Worker processes the check may use inside itself.
     variants : bool
@@ -193,7 +195,8 @@ def run_one(claim_id: str, params: Any, quick: bool, figure_dir: str, thorough: 
     t0 = time.perf_counter()
     expected = claim.expected_for(_depth(quick, thorough))
     params = registry.canonical(params)   # the checks see the canonical form only: no verdict depends on the units
-    ctx = Context(params=params, quick=quick, figure_dir=Path(figure_dir), thorough=thorough, jobs=jobs, variants=variants)
+    ctx = Context(params=params, quick=quick, figure_dir=None if figure_dir is None else Path(figure_dir),
+                  thorough=thorough, jobs=jobs, variants=variants)
     record = _run(registry, claim, expected, ctx)
     record.seconds = round(time.perf_counter() - t0, 4)
     try:
@@ -220,7 +223,8 @@ def _cache_key(claim: Claim, cfg: RunConfig, registry: Registry | None = None) -
     hooks = (registry or _load_checks()).hook_modules(claim)
     return _cache(cfg).key("claims", {"claim": claim.id, "params": cfg.params.to_dict(), "quick": cfg.quick,
                                       "thorough": cfg.thorough, "schema": SCHEMA,
-                                      **({} if cfg.variants else {"variants": False})},
+                                      **({} if cfg.variants else {"variants": False}),
+                                      **({} if cfg.figure_dir is not None else {"figures": False})},
                            code=tuple(m for m in (module, *hooks, __name__) if m), packages=PACKAGES)
 
 
@@ -256,7 +260,8 @@ def _cache_get(cfg: RunConfig, key: str, claim: Claim, registry: Registry) -> di
     record = _cache(cfg).get_json("claims", key, valid=lambda r: _trusted(r, claim, expected, registry) is not None)
     if record is None:
         return None
-    if not all((Path(cfg.figure_dir) / f["file"]).exists() for f in record.get("figures", ())):
+    if cfg.figure_dir is not None and not all((Path(cfg.figure_dir) / f["file"]).exists()
+                                              for f in record.get("figures", ())):
         return None  # a figure was deleted: recompute
     return record
 
@@ -285,7 +290,8 @@ def _run_cached(claim_id: str, cfg: RunConfig) -> dict[str, Any]:
     if hit is not None:
         hit["cached"] = True
         return hit
-    record = run_one(claim_id, cfg.params, cfg.quick, str(cfg.figure_dir), thorough=cfg.thorough, jobs=cfg.jobs,
+    record = run_one(claim_id, cfg.params, cfg.quick, None if cfg.figure_dir is None else str(cfg.figure_dir),
+                     thorough=cfg.thorough, jobs=cfg.jobs,
                      variants=cfg.variants)
     record["cached"] = False
     _cache_put(cfg, key, record)
@@ -399,7 +405,7 @@ def _run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = 
 
     chosen = set(order)
     deps = {cid: [d for d in registry[cid].run_after if d in chosen] for cid in todo}
-    fig = str(cfg.figure_dir)
+    fig = None if cfg.figure_dir is None else str(cfg.figure_dir)
     if cfg.jobs <= 1 or len(todo) <= 1:
         for cid in todo:
             finish(cid, run_one(cid, cfg.params, cfg.quick, fig, thorough=cfg.thorough, jobs=cfg.jobs), False)
