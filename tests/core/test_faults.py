@@ -45,7 +45,8 @@ def test_the_sample_is_detected_and_the_baseline_is_clean(tmp_path):
     # claim runs; lemma-6 is the cheapest claim to run)
     sample = [f for f in faults.FAULTS if f.id in ("prover-accepts-negative-bounds", "summarize-any-certified")]
     assert len(sample) == 2
-    doc = faults.run_faults(sample, jobs=1, progress=False, only_claims=("lemma-3", "lemma-6"))
+    # every claim of the two for each fault (the selection by coverage is the command line's test, below)
+    doc = faults.run_faults(sample, jobs=1, progress=False, only_claims=("lemma-3", "lemma-6"), select=False)
     assert doc["valid"] and doc["baseline"]["outcome"] == "survived", doc.get("reason")
     assert doc["total"] == 2 and doc["detected"] == 2, json.dumps(doc["faults"], indent=1)[:3000]
     caught = {r["id"]: r["caught_by"] for r in doc["faults"]}
@@ -71,6 +72,9 @@ def test_the_command_line_runs_the_baseline_and_a_fault(tmp_path):
     doc = json.loads(out.read_text())
     assert doc["valid"] and doc["baseline"]["outcome"] == "survived", (proc.stderr[-2000:], doc)
     assert doc["total"] == 1 and doc["faults"][0]["id"] == "summarize-any-certified"
+    # the claims it ran were chosen by the coverage map (lemma-6's run executes the status rule) and it was caught
+    assert doc["selection"]["claims"] == 1 and doc["faults"][0]["claims_run"] == ["lemma-6"], doc["selection"]
+    assert doc["faults"][0]["outcome"] == "detected" and doc["by_batch"]["catalogue"]["detected"] == 1
 
 
 def test_the_probes_share_derivations_only_where_a_fault_leaves_their_code_alone(tmp_path):

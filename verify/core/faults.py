@@ -40,9 +40,10 @@ import time
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Iterable, Iterator, Sequence
+from typing import Any, Iterable, Iterator, Mapping, Sequence
 
 from verify.core.cache import PURE_CACHE_ENV
+from verify.core.fault_coverage import claims_reaching, coverage_map
 from verify.core.io import ROOT, write_json_atomic
 from verify.core.procs import die_with_parent, max_workers
 from verify.core.registry import UnknownClaimError, load_claims
@@ -188,6 +189,7 @@ class Fault:
     kind: str
     note: str
     survives: str = ""
+    batch: str = ""   # which set it came from (issue 27: the faults written blind are reported apart)
 
     def apply_to(self, text: str) -> str:
         """``text`` with the fault applied; :class:`FaultError` unless ``old`` occurs exactly once."""
@@ -364,6 +366,31 @@ def _select(spec: FaultSpec, only: Sequence[str] | None, sample: int | None) -> 
     return faults
 
 
+def _against(text: str | None) -> dict[str, Any] | None:
+    """``--against``: a readable faults.json of a valid run."""
+    if text is None:
+        return None
+    try:
+        doc = json.loads(Path(text).read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise _Usage(f"--against: cannot read {text!r} as a faults.json: {exc}") from None
+    if not isinstance(doc, dict) or doc.get("kind") != "fault-injection" or not isinstance(doc.get("faults"), list):
+        raise _Usage(f"--against: {text!r} is not a faults.json of a completed run")
+    return doc
+
+
+def compare_runs(doc: Mapping[str, Any], other: Mapping[str, Any], name: str = "") -> dict[str, Any]:
+    """The faults of both runs, and those ``other`` detected that ``doc`` did not (``lost``) or the reverse
+    (``gained``): with ``other`` a run of every claim, ``lost`` empty shows that the selection loses no detection."""
+    mine = {r["id"]: r["outcome"] == "detected" for r in doc.get("faults", ())}
+    theirs = {r["id"]: r["outcome"] == "detected" for r in other.get("faults", ())}
+    both = [i for i in mine if i in theirs]
+    return {"against": name, "against_code_hash": other.get("code_hash"),
+            "against_selection": other.get("selection"), "compared": len(both),
+            "lost": [i for i in both if theirs[i] and not mine[i]],
+            "gained": [i for i in both if mine[i] and not theirs[i]]}
+
+
 def _json_path(text: str | None) -> Path:
     """The report's path (``--json``, default ``reports/faults.json``), checked before the run so the report is not
     lost at its end: a file whose directory exists and is writable. Nothing is created here."""
@@ -396,27 +423,52 @@ def _claims(ids: Sequence[str] | None) -> list[str] | None:
 
 
 def run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int = 2, full: bool = False, progress: bool = True,
-               only_claims: Sequence[str] | None = None, root: Path = ROOT) -> dict[str, Any]:
+               only_claims: Sequence[str] | None = None, root: Path = ROOT, select: bool = True) -> dict[str, Any]:
     """The baseline, then every fault (:func:`run_fault`); returns the ``faults.json`` document. The probes share one
     cache of code-only entries (the derivations, keyed by each probe's own code): ``VERIFY_PURE_CACHE`` when the
-    caller has one (a test session's), else one of this harness run's, removed at the end."""
+    caller has one (a test session's), else one of this harness run's, removed at the end.
+
+    ``select``: each fault's probe runs only the claims whose code it touches (:mod:`verify.core.fault_coverage`; the
+    map is built once per tree and kept in the cache); ``False`` runs every claim (or ``only_claims``) for every fault.
+    """
+    kw = dict(jobs=jobs, full=full, progress=progress, only_claims=only_claims, root=root, select=select)
     given = os.environ.get(PURE_CACHE_ENV)
     if given:
-        return _run_faults(faults, spec, jobs=jobs, full=full, progress=progress, only_claims=only_claims, root=root,
-                           pure=Path(given))
+        return _run_faults(faults, spec, pure=Path(given), **kw)
     with _SCRATCH.hold():
         pure = Path(tempfile.mkdtemp(prefix="verify-fault-pure-"))
         _SCRATCH.trees.add(str(pure))
     try:
-        return _run_faults(faults, spec, jobs=jobs, full=full, progress=progress, only_claims=only_claims, root=root,
-                           pure=pure)
+        return _run_faults(faults, spec, pure=pure, **kw)
     finally:
         shutil.rmtree(pure, ignore_errors=True)
         _SCRATCH.trees.discard(str(pure))
 
 
+def _selection(faults: Sequence[Fault], spec: FaultSpec, jobs: int, only_claims: Sequence[str] | None, root: Path,
+               progress: bool) -> tuple[dict[str, list[str] | None], dict[str, Any]]:
+    """Per fault, the claims its probe runs (``None``: all, or ``only_claims``), and the selection's record."""
+    registry = load_claims()
+    pool = list(only_claims) if only_claims else registry.ids()
+    if progress:
+        print(f"faults: the coverage map of {len(pool)} claims (built once per tree, then cached)", file=sys.stderr)
+    report = (lambda cid, k, n: print(f"  coverage {k}/{n} {cid}", file=sys.stderr, flush=True)) if progress else None
+    cmap = coverage_map(spec.module, pool, jobs=jobs, root=root, progress=report)
+    ties = {cid: registry[cid].run_after for cid in pool}
+    cheapest = min(pool, key=lambda c: (registry[c].cost, c))
+    out: dict[str, list[str] | None] = {}
+    for f in faults:
+        reach = claims_reaching(f.path, (root / f.path).read_text(encoding="utf-8"), f.old, cmap["claims"], ties)
+        # no claim reaches it: the probe still imports the tree and runs the rules' self-test (with one claim)
+        out[f.id] = None if reach is None else (reach or [cheapest])
+    sizes = [len(pool) if v is None else len(v) for v in out.values()]
+    return out, {"by": "coverage map (verify.core.fault_coverage)", "claims": len(pool),
+                 "map_seconds": cmap["seconds"], "map_built_for": len(cmap["built"]),
+                 "claims_per_fault_mean": round(sum(sizes) / len(sizes), 2) if sizes else None}
+
+
 def _run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int, full: bool, progress: bool,
-                only_claims: Sequence[str] | None, root: Path, pure: Path) -> dict[str, Any]:
+                only_claims: Sequence[str] | None, root: Path, pure: Path, select: bool) -> dict[str, Any]:
     t0 = time.perf_counter()
     base = run_fault(None, spec, jobs=jobs, full=True, timeout=3600, only=only_claims, root=root, pure=pure)
     doc: dict[str, Any] = {"schema": SCHEMA, "kind": "fault-injection", "code_hash": code_hash()[:12],
@@ -426,12 +478,18 @@ def _run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int, full: bo
         doc.update(valid=False, reason="the unmodified tree deviates: every fault would look detected "
                                        f"({'; '.join(base['caught_by'][:5])})")
         return doc
+    chosen: dict[str, list[str] | None] = {}
+    if select:
+        chosen, doc["selection"] = _selection(faults, spec, jobs, only_claims, root, progress)
+    else:
+        doc["selection"] = None
     timeout = max(120.0, 3 * base["seconds"])
     rows = []
     bar = progress_bar(len(faults), progress, desc="faults", unit="fault")
     for fault in faults:
-        res = run_fault(fault, spec, jobs=jobs, full=full, timeout=timeout, only=only_claims, root=root, pure=pure)
-        rows.append({**asdict(fault), **res})
+        claims = chosen.get(fault.id) or only_claims
+        res = run_fault(fault, spec, jobs=jobs, full=full, timeout=timeout, only=claims, root=root, pure=pure)
+        rows.append({**asdict(fault), **res, "claims_run": list(claims) if claims else "all"})
         bar.update(1)
         bar.set_postfix_str(f"{fault.id}: {res['outcome']}")
         if not progress:   # a log line per fault where there is no bar (a pipe, CI)
@@ -445,12 +503,19 @@ def _run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int, full: bo
         m["detected"] += r["outcome"] == "detected"
     for m in by_module.values():
         m["rate"] = round(m["detected"] / m["faults"], 3)
+    by_batch: dict[str, dict[str, Any]] = {}
+    for r in rows:
+        m = by_batch.setdefault(r.get("batch") or "catalogue", {"faults": 0, "detected": 0})
+        m["faults"] += 1
+        m["detected"] += r["outcome"] == "detected"
+    for m in by_batch.values():
+        m["rate"] = round(m["detected"] / m["faults"], 3)
     # a hang is noticed, but by no check: it counts as a survivor
     detected = sum(r["outcome"] == "detected" for r in rows)
     hang = f"the run did not finish within {timeout:.0f} s (3 x the baseline) and no check had deviated: a hang, not a catch"
     doc.update(valid=True, faults=rows, total=len(rows), detected=detected, timeouts=sum(r["outcome"] == "timeout" for r in rows),
-               rate=round(detected / len(rows), 3) if rows else None, by_module=by_module,
-               survivors=[{"id": r["id"], "module": r["module"], "note": r["note"],
+               rate=round(detected / len(rows), 3) if rows else None, by_module=by_module, by_batch=by_batch,
+               survivors=[{"id": r["id"], "module": r["module"], "note": r["note"], "claims_run": r["claims_run"],
                            "reason": (hang if r["outcome"] == "timeout" else
                                       r["survives"] or "undocumented: no reason recorded in the fault catalogue")}
                           for r in rows if r["outcome"] != "detected"],
@@ -467,6 +532,10 @@ def main(argv: list[str] | None, spec: FaultSpec) -> int:
                    "1 <= K <= their number")
     p.add_argument("--claims", nargs="+", metavar="ID", help="run only these claims in each fault's pipeline run")
     p.add_argument("--full", action="store_true", help="run every claim per fault (default: stop at the first deviation)")
+    p.add_argument("--all-claims", action="store_true", help="run every claim (or --claims') for every fault (default: "
+                   "only the claims whose code the fault touches, from a coverage map built once per tree)")
+    p.add_argument("--against", metavar="PATH", help="a faults.json of another run (say --all-claims) to compare with: "
+                   "the faults it detected that this run did not are listed as lost")
     p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes per pipeline run, 1 <= N <= 4 x "
                    "the cores (default 2)")
     p.add_argument("--json", metavar="PATH", help="where to write faults.json (default reports/faults.json; its directory "
@@ -493,13 +562,16 @@ def main(argv: list[str] | None, spec: FaultSpec) -> int:
                 faults = _select(spec, args.only, args.sample)
                 path = _json_path(args.json)
                 claims = _claims(args.claims)
+                against = _against(args.against)
             except _Usage as exc:
                 print(f"error: {exc}", file=sys.stderr)
                 return USAGE
             for f in faults:   # a stale snippet is the catalogue's error, found before any run
                 f.apply_to((ROOT / f.path).read_text(encoding="utf-8"))
             doc = run_faults(faults, spec, jobs=args.jobs, full=args.full, progress=sys.stderr.isatty(),
-                             only_claims=claims)
+                             only_claims=claims, select=not args.all_claims)
+            if against is not None and doc.get("valid"):
+                doc["selection_check"] = compare_runs(doc, against, args.against)
             write_json_atomic(path, doc)
         except (Interrupted, KeyboardInterrupt) as exc:   # still inside: a second signal here is ignored, not fatal
             _SCRATCH.clean()   # KeyboardInterrupt: where SIGINT is not ours (not the main thread)
@@ -511,6 +583,11 @@ def main(argv: list[str] | None, spec: FaultSpec) -> int:
         print(f"faults: {doc['reason']}", file=sys.stderr)
         return 3
     print(f"faults: {doc['detected']} of {doc['total']} detected ({100 * (doc['rate'] or 0):.0f}%) in {doc['seconds']:.0f}s")
+    for batch, m in sorted(doc["by_batch"].items()):
+        print(f"  {batch:12s} {m['detected']}/{m['faults']} ({100 * m['rate']:.0f}%)")
+    check = doc.get("selection_check")
+    if check is not None:
+        print(f"  against {check['against']}: {check['compared']} faults compared, lost {check['lost'] or 'none'}")
     for mod, m in sorted(doc["by_module"].items()):
         print(f"  {mod:12s} {m['detected']}/{m['faults']}")
     for s in doc["survivors"]:
