@@ -46,3 +46,14 @@ def test_a_fault_reaches_the_claims_that_ran_its_statement():
     tied = {"a": (), "b": (), "c": (), "d": ("b",)}
     assert claims_reaching(path, SOURCE, "100.0)", cmap, tied) == ["b", "d"]
     assert claims_reaching("verify/other.py", "y = 1\n", "y = 1", cmap, tied) == ["b", "d"]
+
+
+def test_a_run_is_compared_with_another_fault_by_fault():
+    from verify.core.faults import compare_runs
+    full = {"code_hash": "abc", "faults": [{"id": "f1", "outcome": "detected"}, {"id": "f2", "outcome": "detected"},
+                                           {"id": "f3", "outcome": "survived"}, {"id": "f4", "outcome": "timeout"}]}
+    sel = {"faults": [{"id": "f1", "outcome": "detected"}, {"id": "f2", "outcome": "survived"},
+                      {"id": "f3", "outcome": "detected"}, {"id": "f5", "outcome": "detected"}]}
+    check = compare_runs(sel, full, "full.json")
+    assert check["compared"] == 3 and check["lost"] == ["f2"] and check["gained"] == ["f3"]
+    assert check["against"] == "full.json" and check["against_code_hash"] == "abc"

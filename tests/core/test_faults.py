@@ -23,6 +23,15 @@ def test_the_catalogue_is_large_and_covers_every_deciding_module():
     assert len({f.id for f in faults.FAULTS}) == len(faults.FAULTS)
 
 
+def test_the_fresh_faults_are_thirty_of_the_six_blind_spot_kinds_and_rated_apart():
+    # issue 27, item 7: written without reading the checks; their rate is reported apart (faults.json by_batch)
+    fresh = [f for f in faults.FAULTS if f.batch == "fresh-27"]
+    kinds = {"wrong-hypothesis", "smaller-domain", "fast-path", "symmetry", "loop", "weakening"}
+    assert len(fresh) == 30 and {f.kind for f in fresh} == kinds
+    assert all(sum(f.kind == k for f in fresh) == 5 for k in kinds)
+    assert all(not f.batch for f in faults.FAULTS if f not in fresh)
+
+
 @pytest.mark.parametrize("fault", faults.FAULTS, ids=lambda f: f.id)
 def test_every_fault_applies_exactly_once_and_compiles(fault):
     text = (ROOT / fault.path).read_text(encoding="utf-8")

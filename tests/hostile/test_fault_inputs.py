@@ -43,7 +43,7 @@ def work(monkeypatch):
     def stand_in(selected, spec, **kw):
         calls.append({"ids": [f.id for f in selected], **kw})
         return {"valid": True, "detected": 0, "total": len(selected), "rate": 0.0, "seconds": 0.0, "by_module": {},
-                "survivors": []}
+                "by_batch": {}, "survivors": []}
 
     monkeypatch.setattr(harness, "run_faults", stand_in)
     yield calls
@@ -145,7 +145,19 @@ def test_valid_options_reach_the_run(tmp_path, capsys, work):
                              capsys)
     assert code == 0 and out.is_file(), err
     assert work == [{"ids": [faults.FAULTS[0].id], "jobs": 1, "full": False, "progress": False,
-                     "only_claims": ["lemma-6"]}]
+                     "only_claims": ["lemma-6"], "select": True}]
+    work.clear()
+    assert _run(["--only", faults.FAULTS[0].id, "--all-claims", "--json", str(out)], capsys)[0] == 0
+    assert work[0]["select"] is False and work[0]["only_claims"] is None
+
+
+def test_against_must_be_a_faults_json(tmp_path, capsys, work):
+    bad = tmp_path / "other.json"
+    bad.write_text('{"kind": "claim-atlas"}')
+    _refused(["--only", faults.FAULTS[0].id, "--against", str(bad), "--json", str(tmp_path / "f.json")], capsys, work,
+             "--against")
+    _refused(["--only", faults.FAULTS[0].id, "--against", str(tmp_path / "none.json"), "--json",
+              str(tmp_path / "f.json")], capsys, work, "--against")
 
 
 def test_ctrl_c_prints_one_line_and_writes_nothing(tmp_path, capsys, monkeypatch):

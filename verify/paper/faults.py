@@ -1,4 +1,5 @@
-"""``make faults``: this paper's fault catalogue (:mod:`verify.paper.fault_catalogue`) through the core harness.
+"""``make faults``: this paper's fault catalogue (:mod:`verify.paper.fault_catalogue`, and the faults written blind for
+issue 27 in :mod:`verify.paper.fault_catalogue_fresh`, whose rate is reported apart) through the core harness.
 
 ``python -m verify.paper.faults [--only ID ...] [--sample K] [--full] [--json PATH] [--jobs N]``; see
 :mod:`verify.core.faults` for what a fault, a detection and the report are.
@@ -12,13 +13,14 @@ from verify.core import faults as _harness
 from verify.core.faults import Fault, FaultError, apply_fault, copy_tree  # noqa: F401  (the harness's public names)
 from verify.core.io import ROOT, run_entry_point
 from verify.paper.fault_catalogue import FAULTS as _RAW
+from verify.paper.fault_catalogue_fresh import FRESH_FAULTS as _FRESH
 from verify.paper.params import DEFAULTS
 
 __all__ = ["SPEC", "FAULTS", "Fault", "FaultError", "apply_fault", "copy_tree", "run_fault", "run_faults", "main"]
 
 #: the paper's faults, run at its example's parameters; this module runs the probe inside each copy
 SPEC = _harness.FaultSpec(module=__spec__.name if __spec__ else __name__,   # "__main__" under python -m: its real name
-                          faults=_harness.catalogue(_RAW), params=DEFAULTS)
+                          faults=_harness.catalogue(_RAW + _FRESH), params=DEFAULTS)   # the fresh set: rated apart
 FAULTS = SPEC.faults
 
 
