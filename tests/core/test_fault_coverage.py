@@ -57,3 +57,12 @@ def test_a_run_is_compared_with_another_fault_by_fault():
     check = compare_runs(sel, full, "full.json")
     assert check["compared"] == 3 and check["lost"] == ["f2"] and check["gained"] == ["f3"]
     assert check["against"] == "full.json" and check["against_code_hash"] == "abc"
+
+
+def test_a_line_only_a_run_of_several_claims_takes_reaches_every_claim():
+    from verify.core.fault_coverage import RUN
+    path = "verify/core/pool.py"
+    source = "def submit(x):\n    return x\n\n\ndef run(xs):\n    return [submit(x) for x in xs]\n"
+    cmap = {"a": {path: [1, 2, 5]}, "b": {path: [1, 5]}, RUN: {path: [1, 2, 5, 6]}}
+    assert claims_reaching(path, source, "return [submit(x) for x in xs]", cmap, {}) is None   # the pool's own line
+    assert claims_reaching(path, source, "    return x", cmap, {}) == ["a"]                     # a claim's line

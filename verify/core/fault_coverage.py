@@ -30,9 +30,11 @@ from typing import Any, Callable, Mapping, Sequence
 from verify.core.cache import NO_CACHE_ENV, PURE_CACHE_ENV, Cache
 from verify.core.io import ROOT
 
-__all__ = ["coverage_map", "claims_reaching", "snippet_statements", "NAMESPACE", "PACKAGES"]
+__all__ = ["coverage_map", "claims_reaching", "snippet_statements", "NAMESPACE", "PACKAGES", "RUN"]
 
 NAMESPACE = "fault-coverage"
+#: the map's entry of a run of several claims together (not a claim id: ids are lowercase words and dashes)
+RUN = "*run*"
 #: the packages whose lines the map records
 PACKAGES = ("verify", "derivations")
 
@@ -55,8 +57,9 @@ def _rcfile(where: Path, root: Path) -> Path:
     return rc
 
 
-def _claim_lines(module: str, claim_id: str, root: Path, timeout: float) -> dict[str, list[int]]:
-    """The lines (per file relative to ``root``) that the probe's run of ``claim_id`` alone executes."""
+def _claim_lines(module: str, claim_ids: Sequence[str], root: Path, timeout: float, jobs: int) -> dict[str, list[int]]:
+    """The lines (per file relative to ``root``) that the probe's run of ``claim_ids`` executes, with ``jobs`` workers
+    as the probes have (a check's batches in parallel take other lines than in series)."""
     import coverage
     with tempfile.TemporaryDirectory(prefix="verify-fault-cov-") as tmp:
         where = Path(tmp)
@@ -65,7 +68,7 @@ def _claim_lines(module: str, claim_id: str, root: Path, timeout: float) -> dict
         env.update(PYTHONPATH=str(root), VERIFY_PROGRESS="0", MPLBACKEND="Agg", COVERAGE_RCFILE=str(rc),
                    PYTHONDONTWRITEBYTECODE="1", **{NO_CACHE_ENV: "1"})
         cmd = [sys.executable, "-m", "coverage", "run", f"--rcfile={rc}", "-m", module, "--probe", "--full",
-               "--claims", claim_id, "--jobs", "1", "--json", str(where / "probe.json"),
+               "--claims", *claim_ids, "--jobs", str(jobs), "--json", str(where / "probe.json"),
                "--figures", str(where / "figures")]
         subprocess.run(cmd, cwd=root, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                        timeout=timeout, check=False)
@@ -83,20 +86,24 @@ def _claim_lines(module: str, claim_id: str, root: Path, timeout: float) -> dict
 
 
 def coverage_map(module: str, claim_ids: Sequence[str], *, jobs: int = 2, root: Path = ROOT, timeout: float = 1800.0,
-                 progress: Callable[[str, int, int], None] | None = None) -> dict[str, Any]:
+                 progress: Callable[[str, int, int], None] | None = None,
+                 run_claims: Sequence[str] = ()) -> dict[str, Any]:
     """The coverage map of ``claim_ids``: ``{"claims": {id: {file: [lines]}}, "seconds", "key", "built"}``, the claims
     this tree's map in the cache lacks built (``built``) and added to it. ``module`` is the paper's fault entry point
-    (its ``--probe`` runs one claim)."""
+    (its ``--probe`` runs one claim). ``run_claims`` (two or more) are run together once more, as :data:`RUN`: the
+    lines only a run of several claims takes (the runner's pool, its scheduling), which a fault can reach in every
+    claim."""
     import time
     cache = Cache()
     key = _map_key(root)
     known = (cache.get_json(NAMESPACE, key) or {}).get("claims", {})
-    todo = [cid for cid in claim_ids if cid not in known]
+    wanted = list(claim_ids) + ([RUN] if len(run_claims) > 1 else [])
+    todo = [cid for cid in wanted if cid not in known]
     t0 = time.perf_counter()
     done: dict[str, dict[str, list[int]]] = dict(known)
 
     def one(cid: str) -> None:
-        done[cid] = _claim_lines(module, cid, root, timeout)
+        done[cid] = _claim_lines(module, list(run_claims) if cid == RUN else [cid], root, timeout, jobs)
         if progress:
             progress(cid, len(done) - len(known), len(todo))
 
@@ -104,7 +111,7 @@ def coverage_map(module: str, claim_ids: Sequence[str], *, jobs: int = 2, root: 
         list(pool.map(one, todo))
     if todo:
         cache.put_json(NAMESPACE, key, {"claims": done})
-    return {"claims": {cid: done[cid] for cid in claim_ids}, "seconds": round(time.perf_counter() - t0, 1),
+    return {"claims": {cid: done[cid] for cid in wanted}, "seconds": round(time.perf_counter() - t0, 1),
             "key": key, "built": todo}
 
 
@@ -145,12 +152,15 @@ def claims_reaching(path: str, source: str, old: str, cmap: Mapping[str, Mapping
     lines = snippet_statements(source, old)
     if lines is None:
         return None
-    chosen = {cid for cid, files in cmap.items() if lines & set(files.get(path, ()))}
+    chosen = {cid for cid, files in cmap.items() if cid != RUN and lines & set(files.get(path, ()))}
+    alone = set().union(*(set(f.get(path, ())) for c, f in cmap.items() if c != RUN)) if cmap else set()
+    if lines & set(cmap.get(RUN, {}).get(path, ())) - alone:
+        return None   # a line only a run of several claims takes: it can reach any claim
     grow = True
     while grow:
         tied = {d for c in chosen for d in run_after.get(c, ())} | {c for c, ds in run_after.items()
                                                                    if set(ds) & chosen}
         grow = not tied <= chosen
         chosen |= tied
-    return [cid for cid in cmap if cid in chosen]
+    return [cid for cid in cmap if cid in chosen and cid != RUN]
 

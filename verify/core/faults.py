@@ -450,12 +450,18 @@ def _selection(faults: Sequence[Fault], spec: FaultSpec, jobs: int, only_claims:
     """Per fault, the claims its probe runs (``None``: all, or ``only_claims``), and the selection's record."""
     registry = load_claims()
     pool = list(only_claims) if only_claims else registry.ids()
-    if progress:
-        print(f"faults: the coverage map of {len(pool)} claims (built once per tree, then cached)", file=sys.stderr)
-    report = (lambda cid, k, n: print(f"  coverage {k}/{n} {cid}", file=sys.stderr, flush=True)) if progress else None
-    cmap = coverage_map(spec.module, pool, jobs=jobs, root=root, progress=report)
+    bar = progress_bar(len(pool) + 1, progress, desc="coverage map", unit="run")
+
+    def report(cid: str, k: int, n: int) -> None:   # a bar on a terminal, a log line elsewhere (a pipe, CI)
+        bar.update(1)
+        if not progress:
+            print(f"coverage map {k}/{n}: {cid}", file=sys.stderr, flush=True)
+
+    two = sorted(pool, key=lambda c: (registry[c].cost, c))[:2]   # the run-level lines (the pool), once
+    cmap = coverage_map(spec.module, pool, jobs=jobs, root=root, progress=report, run_claims=two)
+    bar.close()
     ties = {cid: registry[cid].run_after for cid in pool}
-    cheapest = min(pool, key=lambda c: (registry[c].cost, c))
+    cheapest = two[0]
     out: dict[str, list[str] | None] = {}
     for f in faults:
         reach = claims_reaching(f.path, (root / f.path).read_text(encoding="utf-8"), f.old, cmap["claims"], ties)
