@@ -10,10 +10,11 @@ builds it anew.
 :func:`claims_reaching` gives a fault's claims: those whose run executed one of the statements the fault's snippet
 overlaps (a compound statement counts by its header only, so that a fault inside a function body does not reach
 every claim that merely imports the module). The selection is conservative where the map cannot say: a fault in a
-file that is not Python (a template, ``pyproject.toml``) reaches every claim. A run is deterministic, so a claim that
-never executes the faulted statements ends as in the baseline: its record cannot reveal the fault. Claims tied by
-``run_after`` (a corrected statement and its claim) are selected together, so that the run-level erratum rule still
-sees both. Paper-neutral (``verify.core``).
+file that is not Python (a template, ``pyproject.toml``) reaches every claim, and so does a line that only a run of
+several claims takes (:data:`RUN`). A run is deterministic and a probe runs without the cache, so a claim that never
+executes the faulted statements ends as in the baseline: its record cannot reveal the fault. Claims the caller ties
+(a corrected statement and its claim) are selected together, so that the run-level erratum rule still sees both.
+Paper-neutral (``verify.core``).
 """
 from __future__ import annotations
 
@@ -146,7 +147,8 @@ def snippet_statements(source: str, old: str) -> set[int] | None:
 def claims_reaching(path: str, source: str, old: str, cmap: Mapping[str, Mapping[str, Sequence[int]]],
                     run_after: Mapping[str, Sequence[str]]) -> list[str] | None:
     """The claims of ``cmap`` a fault replacing ``old`` in ``path`` (text ``source``) can reach, with the claims tied
-    to them by ``run_after`` (both ways); ``None`` (every claim) when the map cannot tell (not a Python file)."""
+    to them by ``run_after`` (both ways, transitively: give only the ties that must run together); ``None`` (every
+    claim) when the map cannot tell (not a Python file, or a line only a run of several claims takes)."""
     if not path.endswith(".py"):
         return None
     lines = snippet_statements(source, old)

@@ -460,7 +460,9 @@ def _selection(faults: Sequence[Fault], spec: FaultSpec, jobs: int, only_claims:
     two = sorted(pool, key=lambda c: (registry[c].cost, c))[:2]   # the run-level lines (the pool), once
     cmap = coverage_map(spec.module, pool, jobs=jobs, root=root, progress=report, run_claims=two)
     bar.close()
-    ties = {cid: registry[cid].run_after for cid in pool}
+    # a corrected statement and its claim run together (the erratum rule judges the pair); dependencies need not:
+    # with the cache off no claim reads another's record, and their closure would join almost every claim
+    ties = {cid: (registry[cid].corrects,) if registry[cid].corrects else () for cid in pool}
     cheapest = two[0]
     out: dict[str, list[str] | None] = {}
     for f in faults:
