@@ -332,7 +332,7 @@ def probe(spec: FaultSpec, jobs: int, json_path: Path, figure_dir: Path, full: b
 
     REGISTRY = load_claims()
     cfg = RunConfig(params=spec.params, ids=tuple(only) if only else None, quick=True, jobs=jobs, cache_dir=None,
-                    figure_dir=figure_dir, progress=False)
+                    figure_dir=figure_dir, progress=False, cheapest_first=not full)
     results = run_claims(cfg, on_result=on_result)
     if results["run"]["rule_violations"]:
         seen["deviations"].extend(f"rule violation: {v}" for v in results["run"]["rule_violations"])

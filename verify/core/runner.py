@@ -57,6 +57,7 @@ class RunConfig:
     progress: bool = True
     thorough: bool = False
     variants: bool = True   # see Context.variants (the atlas runs each cell's parameters alone)
+    cheapest_first: bool = False   # the fault probe: the cheapest ready claim first (its first deviation soonest)
 
     def __post_init__(self) -> None:
         if self.quick and self.thorough:
@@ -412,7 +413,10 @@ def _run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = 
     else:
         pending = list(todo)
         running: dict[Any, str] = {}
-        rank = _upward_rank(registry, todo, _durations(cfg, depth))
+        seconds = _durations(cfg, depth)
+        rank = _upward_rank(registry, todo, seconds)
+        if cfg.cheapest_first:   # a probe stops at its first deviation: a fault a cheap check catches ends in seconds
+            rank = {c: -seconds.get(c, registry[c].cost) for c in todo}
         with fork_pool(cfg.jobs) as pool:
             while pending or running:
                 # one claim per free worker, the longest remaining chain first (a FIFO queue would run them in

@@ -1,6 +1,7 @@
 """Fresh faults for issue 27, item 7: written without reading the checks, the tests or the old catalogue. Data only:
 one dict per fault with the fields of verify.core.faults.Fault (id, module, path, old, new, kind, note) and
-``batch`` = "fresh-27"; ``kind`` is the blind-spot kind."""
+``batch`` = "fresh-27"; ``kind`` is the blind-spot kind. ``survives`` was added after the first run (2026-12-24:
+13 of 30 caught), naming the open item of issue 27 that should catch each survivor, or why it is equivalent."""
 
 FRESH_FAULTS = (
     # ----- wrong-hypothesis: a predicate deciding whether a hypothesis holds, wrong at the paper's parameters -----
@@ -51,6 +52,8 @@ FRESH_FAULTS = (
      "note": "The potential bound G(t, w) > 0 of the straight-line reply is proven for w in [0, 6.2] only, short of a full "
              "turn 2 pi, so the capture points X = E(t) + l (sin w, cos w) on an arc of about 5 degrees of the capture "
              "circle are never checked and the lower bound on the pursuer's best reply is not established.",
+     "survives": "blind spot (issue 27 item 2, open): the certificate proves its bound over less of the circle than "
+                  "the claim needs, and no check compares the recorded domain with the needed one",
      "batch": "fresh-27"},
     {"id": "fresh-ts-segment-arc-stops-below-S", "module": "certify", "path": "verify/paper/certify/lemma10.py",
      "old": "        s_lo, s_hi = _below(sca, 40), dyadic_above(Sa, 40)",
@@ -58,6 +61,8 @@ FRESH_FAULTS = (
      "kind": "smaller-domain",
      "note": "The TS-segment certificate (Lemma 10 / Lemma 4 on [0, phi_TS]) proves K > 0 on s up to a dyadic just below "
              "S instead of above it, so the segment to the TS end X(S) at the TS/BS junction is left out of the proof.",
+     "survives": "blind spot (issue 27 item 2, open): the TS segment certificate stops short of S; the domain string "
+                  "changes in the evidence but nothing compares it with the statement's",
      "batch": "fresh-27"},
     {"id": "fresh-ts-box-certificate-gap-in-u", "module": "certify", "path": "verify/paper/certify/lemma10.py",
      "old": "                setup[\"K\"], {\"u\": (delta, 1), \"t\": (half, 1), **pbox}, max_boxes=max_boxes, **opts)",
@@ -65,6 +70,8 @@ FRESH_FAULTS = (
      "kind": "smaller-domain",
      "note": "In the parameter-box TS-segment certificate the box A2 starts at u = 1/4 while the derivative box B ends at "
              "u = 1/8, so K > 0 (F(t X(s)) < 0 below the TS, Lemma 4) is never proven on u in [1/8, 1/4], t in [1/2, 1].",
+     "survives": "blind spot (issue 27 item 2, open): a gap in the box certificate's u range is not noticed; the "
+                  "proven part still certifies",
      "batch": "fresh-27"},
     {"id": "fresh-observation-6-2-angle-below-phi-ts", "module": "certify", "path": "verify/paper/certify/paper.py",
      "old": "        phi_hi = dyadic_above(phi_ts, 20)",
@@ -72,6 +79,8 @@ FRESH_FAULTS = (
      "kind": "smaller-domain",
      "note": "Observation 6.2 (2d) (F < 0 on [0, phi_TS] x [0, l], Eq. (A.2)) is proven up to a dyadic angle just below "
              "the enclosure of phi_TS rather than above it, so the rays next to the TS/BS junction are not covered.",
+     "survives": "blind spot (issue 27 item 2, open): Observation 6.2's certificate covers angles below phi_TS only, "
+                  "where the claim needs [0, phi_TS]",
      "batch": "fresh-27"},
     {"id": "fresh-inclusion-ts-extension-stops-at-S", "module": "certify", "path": "verify/paper/certify/inclusion.py",
      "old": "    ss = sc + u * (sp.pi / 2 - sc)",
@@ -80,6 +89,8 @@ FRESH_FAULTS = (
      "note": "Lemma 1's inequalities (identity (7) > 0 and x + b > 0) are proven on the TS arc [s_c, S] of each speed only, "
              "not on the extension to pi/2 that the radius-derivative argument needs where the TS of a slower speed lies "
              "beyond the faster speed's S.",
+     "survives": "blind spot (issue 27 item 2, open): the inclusion certificate's TS extension stops at S; a smaller "
+                  "domain still counts",
      "batch": "fresh-27"},
 
     # ----- fast-path: a fast float path with a precise fallback, slightly wrong or with a wrong trigger -----
@@ -98,6 +109,8 @@ FRESH_FAULTS = (
      "note": "r_phi = min R_phi (Lemma 4, Eq. (A.2)) is re-solved in 60-digit mpmath only when two positive roots are "
              "within 1e-6 relative instead of 1e-3, so near phi -> 0, where the TS root and the next one both tend to "
              "y_c, the float64 companion-matrix roots (off by ~sqrt(eps)) are kept.",
+     "survives": "blind spot (issue 27 item 3, open): the threshold at which the quartic's roots are redone in 60 "
+                  "digits is not pinned; at the sampled angles the float roots still agree",
      "batch": "fresh-27"},
     {"id": "fresh-quartic-small-leading-coefficient-threshold", "module": "surfaces",
      "path": "verify/paper/game/surfaces.py",
@@ -107,6 +120,8 @@ FRESH_FAULTS = (
      "note": "The mpmath fallback of the roots of F_phi (Eq. (A.2)) for a tiny leading coefficient sin^2 phi fires only "
              "below 1e-10 of the largest coefficient instead of 1e-6, so for small phi the companion matrix, which loses "
              "the small roots there, decides R_phi.",
+     "survives": "blind spot (issue 27 item 3, open): the threshold of the mpmath fallback for a tiny leading "
+                  "coefficient is not pinned; at the sampled angles the roots are the same either way",
      "batch": "fresh-27"},
     {"id": "fresh-synthesis-kdtree-reach-one-spacing", "module": "synthesis", "path": "verify/paper/game/synthesis.py",
      "old": "            out.append((fam, q, sig, tree, 4.0 * spacing))",
@@ -123,6 +138,8 @@ FRESH_FAULTS = (
      "note": "Region III's inversion from the rotation's own start, the fallback beyond the table's last US start "
              "y0 = 40, fires only beyond radius 80 instead of 20, so Region III states between the table's end and 80 l "
              "are left without a characteristic (V and grad V nan).",
+     "survives": "equivalent at the paper's parameters: no claim's run executes the changed statement (the coverage "
+                  "map; the far inversion serves Region III states at 20-80 l, which no check samples)",
      "batch": "fresh-27"},
 
     # ----- symmetry: a localized break of x -> -x, y -> -y or time reversal -----
@@ -133,6 +150,8 @@ FRESH_FAULTS = (
      "note": "The regularised Pi_P uses the pursuit law beside the y-axis by the signed bearing, so for x < 0 it replaces "
              "every rotation of Table 1 by the pursuit law: the x -> -x mirror (wheels swapped) of the pursuer's feedback "
              "breaks on the left half-plane only.",
+     "survives": "blind spot (issue 27 item 4, open): the pursuer's US law is played by theorem-4 alone and only on "
+                  "one side of the axis; the mirror symmetry of the strategies is not checked",
      "batch": "fresh-27"},
     {"id": "fresh-image-law-signed-bearing", "module": "image", "path": "verify/paper/image/strategy.py",
      "old": "        ph = np.arctan2(X, Y)                                  # phi_bar in [0, pi/2]",
@@ -149,6 +168,8 @@ FRESH_FAULTS = (
      "note": "The continuous pursuit law turns with the sense of the forward case also when the evader is behind "
              "(y < 0), so driving backward it turns away from the bearing: the y -> -y symmetry of Eq. (1) "
              "(u_i(x, -y) = -u_i(x, y)) breaks on the back half-plane only.",
+     "survives": "blind spot (issue 27 item 4, open): the pursuit law's turn for an evader behind is used by plays "
+                  "whose minimum over several pursuers is taken; the law's mirror symmetry is not checked",
      "batch": "fresh-27"},
     {"id": "fresh-synthesis-y-mirror-flips-vx", "module": "synthesis", "path": "verify/paper/game/synthesis.py",
      "old": "            Gy = np.where(neg, -Gy, Gy)",
@@ -192,6 +213,8 @@ FRESH_FAULTS = (
      "kind": "loop",
      "note": "The third Runge-Kutta stage of the fixed-step loop of Eq. (1) (the image claims' loop) is taken from the "
              "first stage's slope, so the step is no longer fourth order and the capture times drift by O(dt^3) per step.",
+     "survives": "blind spot (issue 27 item 5, open): the image loop's RK4 with a wrong stage stays within the claims'"
+                  " tolerances at the loop's step; no reference compares the loop's motion itself",
      "batch": "fresh-27"},
     {"id": "fresh-rotation-limited-hold-max", "module": "simulator", "path": "verify/paper/game/play/sampled.py",
      "old": "    return min(float(dt), max_turn * params.b / params.Vp_max)",
@@ -208,6 +231,8 @@ FRESH_FAULTS = (
      "note": "A piecewise-constant speed schedule reports the speed before a jump at the jump time itself, and the "
              "simulator starts every segment at a jump, so the segment after a speed change of Ve(t) runs at the old "
              "speed (Lemma 2's phase B at Ve_max, with Pi_P(Ve(t)) on P(Ve_max)).",
+     "survives": "blind spot (issue 27 item 5, open), as the catalogue's switching-speed-edge-side: the speed at a "
+                  "jump instant is read by no motion",
      "batch": "fresh-27"},
 
     # ----- weakening: a change that can only make a check weaker -----
@@ -217,6 +242,8 @@ FRESH_FAULTS = (
      "kind": "weakening",
      "note": "The independent solve_ivp replay of the closed-loop play accepts capture times and capture points ten "
              "times farther from the exact simulator's (1e-7 (l/Vp + J) instead of 1e-8).",
+     "survives": "blind spot (issue 27 item 6, open): a loosened cross-check tolerance cannot change a status with "
+                  "correct code; the tolerance is not pinned",
      "batch": "fresh-27"},
     {"id": "fresh-mirror-relations-stop-at-first-missing", "module": "synthesis",
      "path": "verify/paper/game/symmetry.py",
@@ -226,6 +253,8 @@ FRESH_FAULTS = (
      "note": "The mirror relations of Eq. (1) stop at the first quantity the evaluated function does not return, so a "
              "function giving only the controls (u1, u2) or only the evader's direction has none of its x -> -x and "
              "y -> -y relations checked.",
+     "survives": "blind spot (issue 27 item 6, open): fewer mirror relations checked change no status with correct "
+                  "code; their count is not pinned",
      "batch": "fresh-27"},
     {"id": "fresh-upper-bound-fan-quarter-turn", "module": "hji", "path": "verify/paper/game/bounds.py",
      "old": "    headings = np.linspace(0, 2 * np.pi, HEADINGS[depth], endpoint=False)",
@@ -234,6 +263,8 @@ FRESH_FAULTS = (
      "note": "The fan of straight-line evaders searched against each pursuer feedback of the value's upper bound covers "
              "a quarter turn of world headings instead of the full circle, so the strongest evader is searched in one "
              "quadrant of directions only.",
+     "survives": "blind spot (issue 27 item 6, open): a quarter of the upper bound's fan of headings still gives an "
+                  "upper bound; the fan's coverage is not pinned",
      "batch": "fresh-27"},
     {"id": "fresh-polar-grid-quadrant-one-only", "module": "partition", "path": "verify/paper/game/sampling.py",
      "old": "    ph = np.linspace(-math.pi, math.pi, n_phi, endpoint=False) + math.pi / n_phi / 2",
@@ -241,6 +272,8 @@ FRESH_FAULTS = (
      "kind": "weakening",
      "note": "The polar grid of starts of Section 5's closed-loop games (Proposition 2) and of Theorem 4's capture runs "
              "covers quadrant I only instead of all four quadrants (a quarter of its angular range).",
+     "survives": "blind spot (issue 27 item 6, open): a polar grid of one quadrant changes no status with correct "
+                  "code; the sample's coverage of angles is not pinned",
      "batch": "fresh-27"},
     {"id": "fresh-best-line-fewer-headings", "module": "ocp", "path": "verify/paper/ocp.py",
      "old": "def best_straight_line(params: GameParameters, x0: float, y0: float, speed: float, n_alpha: int = 144,",
@@ -249,5 +282,7 @@ FRESH_FAULTS = (
      "note": "The evader's best committed straight line (the lower bound on the value against the pursuer's best "
              "rotate-then-straight reply) is scanned over 36 headings instead of 144 before its bounded refinement, so the "
              "refinement may start near a worse local maximum and the lower bound can only get lower.",
+     "survives": "blind spot (issue 27 item 6, open): fewer headings for the evader's best straight line give a lower "
+                  "bound still below the value; the heading count is not pinned",
      "batch": "fresh-27"},
 )
