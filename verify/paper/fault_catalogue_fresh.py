@@ -150,8 +150,6 @@ FRESH_FAULTS = (
      "note": "The regularised Pi_P uses the pursuit law beside the y-axis by the signed bearing, so for x < 0 it replaces "
              "every rotation of Table 1 by the pursuit law: the x -> -x mirror (wheels swapped) of the pursuer's feedback "
              "breaks on the left half-plane only.",
-     "survives": "blind spot (issue 27 item 4, open): the pursuer's US law is played by theorem-4 alone and only on "
-                  "one side of the axis; the mirror symmetry of the strategies is not checked",
      "batch": "fresh-27"},
     {"id": "fresh-image-law-signed-bearing", "module": "image", "path": "verify/paper/image/strategy.py",
      "old": "        ph = np.arctan2(X, Y)                                  # phi_bar in [0, pi/2]",
@@ -168,8 +166,6 @@ FRESH_FAULTS = (
      "note": "The continuous pursuit law turns with the sense of the forward case also when the evader is behind "
              "(y < 0), so driving backward it turns away from the bearing: the y -> -y symmetry of Eq. (1) "
              "(u_i(x, -y) = -u_i(x, y)) breaks on the back half-plane only.",
-     "survives": "blind spot (issue 27 item 4, open): the pursuit law's turn for an evader behind is used by plays "
-                  "whose minimum over several pursuers is taken; the law's mirror symmetry is not checked",
      "batch": "fresh-27"},
     {"id": "fresh-synthesis-y-mirror-flips-vx", "module": "synthesis", "path": "verify/paper/game/synthesis.py",
      "old": "            Gy = np.where(neg, -Gy, Gy)",

@@ -145,3 +145,25 @@ def test_a_partition_that_does_not_swap_the_wheels_is_caught(monkeypatch, tmp_pa
     rec = _pinned("table-1", run_one("table-1", P, True, str(tmp_path)))
     assert deviates(rec) and "mirror-relations" in [d[0] for d in method_deviations(rec)]
     assert math.isfinite(res["y -> -y"]["u1(mirror) = -u1"]["max"])
+
+
+def test_the_pursuers_theorem_4_plays_fold_exactly_and_a_one_sided_law_is_caught(quick_records, monkeypatch):
+    """``theorem-4``/``strategy-mirror``: the session's run found the pursuers' wheels folding exactly; a pursuit law
+    whose turn keeps its forward sense behind the pursuer (y < 0 only) breaks y -> -y and the method refutes."""
+    from verify.core import Context
+    from verify.paper.claims import theorem4
+    from verify.paper.game.strategies import PursuitStrategy
+    rec = {m["name"]: m for m in quick_records["theorem-4"]["methods"]}["strategy-mirror"]
+    assert rec["status"] == "verified" and "largest violation 0 " in rec["detail"], rec
+    real = PursuitStrategy.controls
+
+    def behind_turns_forward(self, x, y, t=None, speed=None):
+        u1, u2 = real(self, x, y)
+        back = np.asarray(y) < 0
+        return np.where(back, -u2, u1), np.where(back, -u1, u2)   # the back half-plane's turn reversed
+
+    monkeypatch.setattr(PursuitStrategy, "controls", behind_turns_forward)
+    out = Outcome()
+    theorem4._strategy_mirror(out, Context(params=P, quick=True, figure_dir=None))
+    (m,) = out.methods
+    assert m.status == "refuted" and "pursuit law, y -> -y" in m.detail, m.detail

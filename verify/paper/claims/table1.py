@@ -20,7 +20,7 @@ from verify.paper.game import (Partition, Region, SingularSurfaces,
                                Synthesis, ValueField)
 from verify.paper.game.characteristics import retro_characteristic, up_costate, us_tributary_costate
 from verify.paper.game.partition import Perturbation
-from verify.paper.game.symmetry import mirror_violations
+from verify.paper.game.symmetry import MIRROR_TOL, mirror_states, mirror_violations
 from verify.paper.game.synthesis import UnresolvedStateWarning
 from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._common import facts_method, is_zero
@@ -371,25 +371,6 @@ def _family_boundaries_near_corner(Sy, S, radii=(0.1, 0.2, 0.4, 0.8), n: int = 4
         same = Sy.value(r * np.sin(mid), S.y_c + r * np.cos(mid)).family == f_lo
         lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
     return r, lo, hi
-
-
-#: the mirror method's states: this many in the quarter ``[0, 4 l] x [0, 6 l]``, a third of them within ``0.05 l`` of the
-#: y-axis (where the costate's x-component changes sign) and a third within ``0.05 l`` of the x-axis (the DS)
-MIRROR_STATES = 300
-
-#: the mirror method's tolerance on each relation, relative to ``1 + |Q|``: the synthesis and the partition work on
-#: ``(|x|, |y|)`` and restore the signs (``abs`` and a sign flip are exact in floating point), so the relations hold
-#: exactly and any violation is a fault, not round-off
-MIRROR_TOL = 1e-12
-
-
-def mirror_states(l: float, seed: int, n: int = MIRROR_STATES) -> tuple[np.ndarray, np.ndarray]:
-    """``n`` seeded states in the first quadrant's ``[0, 4 l] x [0, 6 l]`` (none on the axes), a third near each axis."""
-    rng = np.random.default_rng(seed + 27)
-    k = n // 3
-    x = np.concatenate([rng.uniform(1e-6, 4, n - 2 * k), rng.uniform(1e-6, 0.05, k), rng.uniform(1e-6, 4, k)]) * l
-    y = np.concatenate([rng.uniform(1e-6, 6, n - 2 * k), rng.uniform(1e-6, 6, k), rng.uniform(1e-6, 0.05, k)]) * l
-    return x, y
 
 
 def mirror_outcome(out: Outcome, Sy: Synthesis, seed: int) -> dict:

@@ -20,6 +20,7 @@ from verify.paper.game.play import (Match, play_sampled_matches, reduced_evader,
                                     straight_evader)
 from verify.paper.game.sampling import polar_grid
 from verify.paper.game.strategies import USPursuitPursuer
+from verify.paper.game.symmetry import MIRROR_TOL, controls_mirror, mirror_states
 from verify.paper.params import GameParameters, barrier_closes
 from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._power import record_power, smallest_detected
@@ -32,7 +33,7 @@ claim("theorem-4", "Capture from everywhere", "Theorem 4",
       "Capture from everywhere iff rho_v < |tan S| / rho_d.",
       APPA, depends=("lemma-7",), methods=("phase-diagram", "capture-by-simulation", "capture-open-side",
                                            "escape-viability", "escape-closed-side", "capture-closed-side",
-                                           "hji-capture-basin"), expected=Status.FAILED,
+                                           "hji-capture-basin", "strategy-mirror"), expected=Status.FAILED,
       expected_reason=("undecided on the open side next to the boundary: at (rho_v, rho_d) = (0.8, 0.9) (open; it closes at "
                        "rho_d = 0.9375) no non-stalling pursuer tried captures Gamma_P or the support-line evader within "
                        "t_max in sampled data (the exact Pi_P captures Gamma_P there but chatters against other evaders); "
@@ -40,11 +41,11 @@ claim("theorem-4", "Capture from everywhere", "Theorem 4",
                        "open pairs, escape of the support-line evader behind a closed barrier (with its margin bound), "
                        "capture from the region contiguous to the UP, and the HJI basin"),
       general=True, cost=40, sampled=("phase-diagram", "capture-by-simulation", "capture-open-side", "escape-viability",
-                                      "escape-closed-side", "capture-closed-side", "hji-capture-basin"),
+                                      "escape-closed-side", "capture-closed-side", "hji-capture-basin", "strategy-mirror"),
       expect="phase-diagram=verified capture-by-simulation=verified capture-open-side=failed "
              "escape-viability=verified escape-closed-side=verified capture-closed-side=verified "
-             "hji-capture-basin=verified",
-      samples="phase-diagram=160801|quick=6561 capture-by-simulation=2016|quick=144 capture-open-side=1680|quick=448 escape-viability=91821|quick=42664 escape-closed-side=488|quick=88 capture-closed-side=348|quick=60 hji-capture-basin=3394|quick=702",
+             "hji-capture-basin=verified strategy-mirror=verified",
+      samples="strategy-mirror=3280 phase-diagram=160801|quick=6561 capture-by-simulation=2016|quick=144 capture-open-side=1680|quick=448 escape-viability=91821|quick=42664 escape-closed-side=488|quick=88 capture-closed-side=348|quick=60 hji-capture-basin=3394|quick=702",
       power={
           "phase-diagram": {
               "boundary rho_v = tan(S)/rho_d scaled up": "0.0001241|quick=0.001334",
@@ -77,7 +78,36 @@ def theorem_4(ctx: Context) -> Outcome:
     _escape_viability(out, ctx)
     _closed_side(out, ctx)
     _capture_basin_by_hji(out, ctx)
+    _strategy_mirror(out, ctx)
     return out
+
+
+def _strategy_mirror(out: Outcome, ctx: Context) -> None:
+    """``strategy-mirror``: the pursuers this check plays, at the run's parameters, obey the mirror symmetries of
+    Eq. (1) (:func:`verify.paper.game.symmetry.controls_mirror`): the wheels swap under ``x -> -x`` and change sign
+    under ``y -> -y``. A law that breaks them on one side only (a sign, an ``abs`` dropped) is otherwise hidden: each
+    game takes the fastest capture over several pursuers, and most starts lie on one side of the axis."""
+    p = ctx.params
+    x, y = mirror_states(p.l, ctx.seed)
+    players = {"Pi_P(Ve_max)": PartitionStrategy(p, p.Ve_max), "pursuit law": PursuitStrategy(p),
+               "Pi_P + pursuit beside the axis": USPursuitPursuer(p, p.Ve_max)}
+    rows, bad, n = {}, [], 0
+    for name, player in players.items():
+        res = controls_mirror(player.controls, x, y)
+        rows[name] = res
+        for mirror, rels in res.items():
+            for rel, r in rels.items():
+                n += r["n"]
+                if not r["max"] <= MIRROR_TOL * (1 + p.Vp_max):
+                    bad.append(f"{name}, {mirror}: {rel} (off by {r['max']:.3g} at ({r['x']:.4g}, {r['y']:.4g}))")
+    worst_v = max(r["max"] for res in rows.values() for rels in res.values() for r in rels.values())
+    out.evidence["strategy_mirror"] = {"states": int(x.size), "tolerance": MIRROR_TOL * (1 + p.Vp_max),
+                                       "players": rows, "violated": bad}
+    out.method("strategy-mirror", Status.VERIFIED if not bad else Status.REFUTED,
+               f"{', '.join(players)} at {x.size} states (a third within 0.05 l of each axis) and their images under "
+               "x -> -x (u1 <-> u2) and y -> -y (u -> -u), Eq. (1); largest violation "
+               f"{worst_v:.2g} (tolerance {MIRROR_TOL * (1 + p.Vp_max):.1e}: the laws fold exactly)"
+               + (f"; violated: {'; '.join(bad[:4])}" if bad else ""), samples=n)
 
 
 def _ratio_params(p0: GameParameters, rv: float, rd: float) -> GameParameters:

@@ -25,7 +25,8 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-__all__ = ["RELATIONS", "difference", "mirror_violations", "worst"]
+__all__ = ["RELATIONS", "MIRROR_STATES", "MIRROR_TOL", "difference", "mirror_states", "mirror_violations",
+           "controls_mirror", "worst"]
 
 #: per mirror: the state map and, per quantity, ``(the quantity at the mirror image, the factor)``: the relation is
 #: ``Q'(mirror(q)) = factor * Q(q)`` with ``Q'`` the named quantity
@@ -93,3 +94,32 @@ def worst(result: Mapping[str, Mapping[str, Mapping]], names=None) -> tuple[floa
             if where is None or r["max"] > best:
                 best, where = r["max"], f"{mirror}: {rel}"
     return best, where
+
+
+#: the mirror method's states: this many in the quarter ``[0, 4 l] x [0, 6 l]``, a third of them within ``0.05 l`` of the
+#: y-axis (where the costate's x-component changes sign) and a third within ``0.05 l`` of the x-axis (the DS)
+MIRROR_STATES = 300
+
+#: the mirror method's tolerance on each relation, relative to ``1 + |Q|``: the synthesis and the partition work on
+#: ``(|x|, |y|)`` and restore the signs (``abs`` and a sign flip are exact in floating point), so the relations hold
+#: exactly and any violation is a fault, not round-off
+MIRROR_TOL = 1e-12
+
+
+def mirror_states(l: float, seed: int, n: int = MIRROR_STATES) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` seeded states in the first quadrant's ``[0, 4 l] x [0, 6 l]`` (none on the axes), a third near each axis."""
+    rng = np.random.default_rng(seed + 27)
+    k = n // 3
+    x = np.concatenate([rng.uniform(1e-6, 4, n - 2 * k), rng.uniform(1e-6, 0.05, k), rng.uniform(1e-6, 4, k)]) * l
+    y = np.concatenate([rng.uniform(1e-6, 6, n - 2 * k), rng.uniform(1e-6, 6, k), rng.uniform(1e-6, 0.05, k)]) * l
+    return x, y
+
+
+def controls_mirror(controls: Callable, x, y) -> dict[str, dict[str, dict]]:
+    """:func:`mirror_violations` of a pursuer's feedback ``controls(x, y) -> (u1, u2)``: its wheels swap under
+    ``x -> -x`` and change sign under ``y -> -y`` (Eq. (1)); ``nan`` on both sides (inside the capture disc) is left
+    out."""
+    def evaluate(x, y):
+        u1, u2 = controls(x, y)
+        return {"u1": u1, "u2": u2}
+    return mirror_violations(evaluate, x, y)
