@@ -24,6 +24,7 @@ import platform
 import subprocess
 import sys
 import tempfile
+import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
@@ -61,7 +62,7 @@ def _rcfile(where: Path, root: Path) -> Path:
 def _claim_lines(module: str, claim_ids: Sequence[str], root: Path, timeout: float, jobs: int) -> dict[str, list[int]]:
     """The lines (per file relative to ``root``) that the probe's run of ``claim_ids`` executes, with ``jobs`` workers
     as the probes have (a check's batches in parallel take other lines than in series)."""
-    import coverage
+    import coverage   # lazily: only the fault harness needs it
     with tempfile.TemporaryDirectory(prefix="verify-fault-cov-") as tmp:
         where = Path(tmp)
         rc = _rcfile(where, root)
@@ -94,7 +95,6 @@ def coverage_map(module: str, claim_ids: Sequence[str], *, jobs: int = 2, root: 
     (its ``--probe`` runs one claim). ``run_claims`` (two or more) are run together once more, as :data:`RUN`: the
     lines only a run of several claims takes (the runner's pool, its scheduling), which a fault can reach in every
     claim."""
-    import time
     cache = Cache()
     key = _map_key(root)
     known = (cache.get_json(NAMESPACE, key) or {}).get("claims", {})

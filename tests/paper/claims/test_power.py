@@ -180,10 +180,12 @@ def test_usable_part_and_phase_diagram_record_their_power(quick_records):
 
 
 def test_theorem_4_records_the_phase_diagram_power(monkeypatch):
-    for name in ("_capture_by_simulation", "_capture_open_side", "_escape_viability", "_closed_side", "_capture_basin_by_hji"):
+    for name in ("_capture_by_simulation", "_capture_open_side", "_escape_viability", "_closed_side", "_capture_basin_by_hji",
+                 "_strategy_mirror"):
         monkeypatch.setattr(theorem4, name, lambda out, ctx: None)   # the games: not this test's subject
     out = theorem4.theorem_4(QUICK)
     pw = out.evidence["power"]["phase-diagram"]
     assert "power" not in out.evidence["phase_diagram"]
     assert all(v is not None and v <= 1e-2 for k, v in pw.items() if k.startswith("boundary")) and pw["grid_points"] == 81 ** 2
-    assert "power: the boundary displaced by" in out.methods[-1].detail
+    (pd,) = [m for m in out.methods if m.name == "phase-diagram"]
+    assert "power: the boundary displaced by" in pd.detail
