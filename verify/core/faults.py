@@ -475,6 +475,18 @@ def _selection(faults: Sequence[Fault], spec: FaultSpec, jobs: int, only_claims:
                  "claims_per_fault_mean": round(sum(sizes) / len(sizes), 2) if sizes else None}
 
 
+def _rates(rows: Sequence[Mapping[str, Any]], group) -> dict[str, dict[str, Any]]:
+    """``{group: {"faults", "detected", "rate"}}`` over the fault rows, grouped by ``group(row)``."""
+    out: dict[str, dict[str, Any]] = {}
+    for r in rows:
+        m = out.setdefault(group(r), {"faults": 0, "detected": 0})
+        m["faults"] += 1
+        m["detected"] += r["outcome"] == "detected"
+    for m in out.values():
+        m["rate"] = round(m["detected"] / m["faults"], 3)
+    return out
+
+
 def _run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int, full: bool, progress: bool,
                 only_claims: Sequence[str] | None, root: Path, pure: Path, select: bool) -> dict[str, Any]:
     t0 = time.perf_counter()
@@ -504,20 +516,8 @@ def _run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int, full: bo
             print(f"fault {len(rows)}/{len(faults)} {fault.id}: {res['outcome']} ({res['seconds']:.0f}s)"
                   + (f" by {res['caught_by'][0][:160]}" if res["caught_by"] else ""), file=sys.stderr, flush=True)
     bar.close()
-    by_module: dict[str, dict[str, int]] = {}
-    for r in rows:
-        m = by_module.setdefault(r["module"], {"faults": 0, "detected": 0})
-        m["faults"] += 1
-        m["detected"] += r["outcome"] == "detected"
-    for m in by_module.values():
-        m["rate"] = round(m["detected"] / m["faults"], 3)
-    by_batch: dict[str, dict[str, Any]] = {}
-    for r in rows:
-        m = by_batch.setdefault(r.get("batch") or "catalogue", {"faults": 0, "detected": 0})
-        m["faults"] += 1
-        m["detected"] += r["outcome"] == "detected"
-    for m in by_batch.values():
-        m["rate"] = round(m["detected"] / m["faults"], 3)
+    by_module = _rates(rows, lambda r: r["module"])
+    by_batch = _rates(rows, lambda r: r.get("batch") or "catalogue")
     # a hang is noticed, but by no check: it counts as a survivor
     detected = sum(r["outcome"] == "detected" for r in rows)
     hang = f"the run did not finish within {timeout:.0f} s (3 x the baseline) and no check had deviated: a hang, not a catch"
