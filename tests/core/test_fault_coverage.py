@@ -66,3 +66,12 @@ def test_a_line_only_a_run_of_several_claims_takes_reaches_every_claim():
     cmap = {"a": {path: [1, 2, 5]}, "b": {path: [1, 5]}, RUN: {path: [1, 2, 5, 6]}}
     assert claims_reaching(path, source, "return [submit(x) for x in xs]", cmap, {}) is None   # the pool's own line
     assert claims_reaching(path, source, "    return x", cmap, {}) == ["a"]                     # a claim's line
+
+
+def test_a_coverage_run_that_does_not_finish_keeps_no_map(tmp_path, monkeypatch):
+    """A probe that crashes measures part of a run: its lines would hide faults, so the map refuses it."""
+    import pytest
+    from verify.core import fault_coverage
+    monkeypatch.setenv("VERIFY_CACHE", str(tmp_path))
+    with pytest.raises(RuntimeError, match="finished 0 of 1 claims"):
+        fault_coverage._claim_lines("verify.paper.faults", ["no-such-claim"], fault_coverage.ROOT, 120.0, 1)

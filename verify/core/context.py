@@ -54,14 +54,13 @@ class Context:
         (``figure_dir`` is ``None``) the figure is closed unwritten and the entry is ``None``, which the
         runner leaves out of the record.
         """
+        if not is_figure_entry({"file": f"{name}.pdf", "caption": caption}):   # with figures or without
+            raise RecordError(f"figure {name!r}: the caption must say what the figure shows (got {caption!r})")
         if self.figure_dir is None:   # a run without figures: the verdict never depends on one
             import matplotlib.pyplot as plt   # lazily, as in verify.core.io.save_figure
             plt.close(fig)
             return None
-        entry = {"file": save_figure(fig, self.figure_dir, name), "caption": caption}
-        if not is_figure_entry(entry):
-            raise RecordError(f"figure {name!r}: the caption must say what the figure shows (got {caption!r})")
-        return entry
+        return {"file": save_figure(fig, self.figure_dir, name), "caption": caption}
 
     def samples(self, full: int, quick: int, thorough: int | None = None) -> int:
         """The sample count for this run depth; ``thorough`` defaults to ``full``."""

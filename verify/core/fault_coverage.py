@@ -19,6 +19,7 @@ Paper-neutral (``verify.core``).
 from __future__ import annotations
 
 import ast
+import json
 import os
 import platform
 import subprocess
@@ -41,10 +42,11 @@ RUN = "*run*"
 PACKAGES = ("verify", "derivations")
 
 
-def _map_key(root: Path) -> str:
+def _map_key(root: Path, jobs: int) -> str:
+    # the probes' --jobs belongs to the key: a check's batches take other lines in parallel than in series
     import coverage   # lazily: only the fault harness needs it
     from verify.core.runner import code_hash
-    return Cache().key(NAMESPACE, {"tree": code_hash((root / "verify", root / "derivations")),
+    return Cache().key(NAMESPACE, {"tree": code_hash(tuple(root / p for p in PACKAGES)), "jobs": jobs,
                                    "coverage": coverage.__version__, "python": platform.python_version()})
 
 
@@ -72,8 +74,15 @@ def _claim_lines(module: str, claim_ids: Sequence[str], root: Path, timeout: flo
         cmd = [sys.executable, "-m", "coverage", "run", f"--rcfile={rc}", "-m", module, "--probe", "--full",
                "--claims", *claim_ids, "--jobs", str(jobs), "--json", str(where / "probe.json"),
                "--figures", str(where / "figures")]
-        subprocess.run(cmd, cwd=root, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                       timeout=timeout, check=False)
+        proc = subprocess.run(cmd, cwd=root, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                              timeout=timeout, check=False)
+        report = where / "probe.json"   # the probe counts the records it finished: a crash finishes fewer
+        finished = json.loads(report.read_text(encoding="utf-8")).get("finished", 0) if report.is_file() else 0
+        if finished != len(claim_ids):
+            tail = (proc.stderr or "").strip().splitlines()[-1:] or ["no output"]
+            raise RuntimeError(f"the coverage run of {', '.join(claim_ids)} finished {finished} of {len(claim_ids)} "
+                               f"claims (exit {proc.returncode}): {tail[0][:300]}; a partial map would hide faults, "
+                               "so none is kept")
         cov = coverage.Coverage(data_file=str(where / "data" / ".coverage"), config_file=str(rc))
         cov.combine(data_paths=[str(where / "data")], keep=False, strict=False)
         data = cov.get_data()
@@ -96,7 +105,7 @@ def coverage_map(module: str, claim_ids: Sequence[str], *, jobs: int = 2, root: 
     lines only a run of several claims takes (the runner's pool, its scheduling), which a fault can reach in every
     claim."""
     cache = Cache()
-    key = _map_key(root)
+    key = _map_key(root, jobs)
     known = (cache.get_json(NAMESPACE, key) or {}).get("claims", {})
     wanted = list(claim_ids) + ([RUN] if len(run_claims) > 1 else [])
     todo = [cid for cid in wanted if cid not in known]
@@ -155,7 +164,7 @@ def claims_reaching(path: str, source: str, old: str, cmap: Mapping[str, Mapping
     if lines is None:
         return None
     chosen = {cid for cid, files in cmap.items() if cid != RUN and lines & set(files.get(path, ()))}
-    alone = set().union(*(set(f.get(path, ())) for c, f in cmap.items() if c != RUN)) if cmap else set()
+    alone = set().union(*(set(f.get(path, ())) for c, f in cmap.items() if c != RUN))
     if lines & set(cmap.get(RUN, {}).get(path, ())) - alone:
         return None   # a line only a run of several claims takes: it can reach any claim
     grow = True

@@ -450,16 +450,19 @@ def _selection(faults: Sequence[Fault], spec: FaultSpec, jobs: int, only_claims:
     """Per fault, the claims its probe runs (``None``: all, or ``only_claims``), and the selection's record."""
     registry = load_claims()
     pool = list(only_claims) if only_claims else registry.ids()
-    bar = progress_bar(len(pool) + 1, progress, desc="coverage map", unit="run")
+    bars: list = []   # made at the first report: only the runs the cached map lacks are counted
 
     def report(cid: str, k: int, n: int) -> None:   # a bar on a terminal, a log line elsewhere (a pipe, CI)
-        bar.update(1)
+        if not bars:
+            bars.append(progress_bar(n, progress, desc="coverage map", unit="run"))
+        bars[0].update(1)
         if not progress:
             print(f"coverage map {k}/{n}: {cid}", file=sys.stderr, flush=True)
 
     two = sorted(pool, key=lambda c: (registry[c].cost, c))[:2]   # the run-level lines (the pool), once
     cmap = coverage_map(spec.module, pool, jobs=jobs, root=root, progress=report, run_claims=two)
-    bar.close()
+    for bar in bars:
+        bar.close()
     # a corrected statement and its claim run together (the erratum rule judges the pair); dependencies need not:
     # with the cache off no claim reads another's record, and their closure would join almost every claim
     ties = {cid: (registry[cid].corrects,) if registry[cid].corrects else () for cid in pool}

@@ -414,9 +414,9 @@ def _run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = 
         pending = list(todo)
         running: dict[Any, str] = {}
         seconds = _durations(cfg, depth)
-        rank = _upward_rank(registry, todo, seconds)
-        if cfg.cheapest_first:   # a probe stops at its first deviation: a fault a cheap check catches ends in seconds
-            rank = {c: -seconds.get(c, registry[c].cost) for c in todo}
+        # a probe stops at its first deviation: the cheapest first, so a fault a cheap check catches ends in seconds
+        rank = ({c: -seconds.get(c, registry[c].cost) for c in todo} if cfg.cheapest_first
+                else _upward_rank(registry, todo, seconds))
         with fork_pool(cfg.jobs) as pool:
             while pending or running:
                 # one claim per free worker, the longest remaining chain first (a FIFO queue would run them in
