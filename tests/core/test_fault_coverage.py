@@ -75,3 +75,76 @@ def test_a_coverage_run_that_does_not_finish_keeps_no_map(tmp_path, monkeypatch)
     monkeypatch.setenv("VERIFY_CACHE", str(tmp_path))
     with pytest.raises(RuntimeError, match="finished 0 of 1 claims"):
         fault_coverage._claim_lines("verify.paper.faults", ["no-such-claim"], fault_coverage.ROOT, 120.0, 1)
+
+
+def _tree(tmp_path, files):
+    for rel, text in files.items():
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text(text)
+    return tmp_path
+
+
+MOD = '''"""Constants: LIMIT is read by area and, through DOUBLE, by twice."""
+LIMIT = 3
+DOUBLE = 2 * LIMIT
+UNREAD = 7
+
+
+def area(r, scale=1.0):
+    a = 3.14159 * r * r * scale
+    if a > LIMIT:
+        a = LIMIT
+    return a
+
+
+def twice():
+    return DOUBLE
+
+
+@decorate("x")
+def decorated():
+    return 1
+'''
+USER = '''from verify.m import LIMIT
+import verify.m as m
+
+
+def bound():
+    return LIMIT + 1
+
+
+def by_name():
+    return getattr(m, "UNREAD")
+'''
+
+
+def test_a_statement_run_at_import_reaches_the_claims_that_read_what_it_binds(tmp_path):
+    """A module constant or a function's header runs in every claim that imports the module; it acts only where the
+    constant is read (here, in another module too, and through another constant) or the function is called."""
+    root = _tree(tmp_path, {"verify/m.py": MOD, "verify/user.py": USER})
+    m, u = "verify/m.py", "verify/user.py"
+    imported = [2, 3, 4, 7, 14, 18, 19]
+    cmap = {"area": {m: imported + [8, 9, 10, 11]}, "twice": {m: imported + [15]},
+            "bound": {m: imported, u: [1, 2, 5, 9, 6]}, "none": {m: imported},
+            "name": {m: imported, u: [1, 2, 5, 9, 10]}}
+    ties = {c: () for c in cmap}
+
+    def reach(old, path=m):
+        return claims_reaching(path, (root / path).read_text(), old, cmap, ties, root=root)
+    assert claims_reaching(m, MOD, "LIMIT = 3", cmap, ties) == list(cmap)       # without the tree: every importer
+    assert reach("LIMIT = 3") == ["area", "twice", "bound"]     # read in area, via DOUBLE in twice, imported by user
+    assert reach("DOUBLE = 2 * LIMIT") == ["twice"]
+    assert reach("def area(r, scale=1.0):") == ["area"]        # a default acts when the function is called
+    assert reach("UNREAD = 7") == ["name"]                     # a name in a string (getattr) is a read
+    assert reach('@decorate("x")') == list(cmap)               # a decorator rebinds at import: not followed
+    renamed = USER.replace("from verify.m import LIMIT", "from verify.m import LIMIT as L")
+    root2 = _tree(tmp_path / "r2", {"verify/m.py": MOD, "verify/user.py": renamed})
+    assert claims_reaching(m, MOD, "LIMIT = 3", cmap, ties, root=root2) == list(cmap)   # read as L: not followed
+    unread = MOD.replace("UNREAD = 7", "UNREAD = 7\nNOBODY = 1")
+    root3 = _tree(tmp_path / "r3", {"verify/m.py": unread, "verify/user.py": USER})
+    cmap3 = {c: {f: ([x + (x > 4) for x in ls] if f == m else ls) for f, ls in v.items()} for c, v in cmap.items()}
+    cmap3 = {c: {f: (ls + [5] if f == m else ls) for f, ls in v.items()} for c, v in cmap3.items()}
+    assert claims_reaching(m, unread, "NOBODY = 1", cmap3, ties, root=root3) == list(cmap)   # read by none: its runners
+    deco = MOD.replace('@decorate("x")', "@decorate(LIMIT)")
+    root4 = _tree(tmp_path / "r4", {"verify/m.py": deco, "verify/user.py": USER})
+    assert claims_reaching(m, deco, "LIMIT = 3", cmap, ties, root=root4) == list(cmap)   # read by a decorator: all

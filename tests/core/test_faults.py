@@ -102,3 +102,54 @@ def test_the_probes_share_derivations_only_where_a_fault_leaves_their_code_alone
     assert digests["main-equation-evader-sign"] != digests[None] == digests["synthesis-rotation-start-swap"]
     assert _env(tmp_path, tmp_path, tmp_path / "pure")[PURE_CACHE_ENV] == str(tmp_path / "pure")
     assert PURE_CACHE_ENV not in _env(tmp_path, tmp_path)
+
+
+FAKE_PROBE = '''"""A stand-in probe: the fault (its file's text) says what to do; it counts the probes alive beside it."""
+import json, os, sys, time
+from pathlib import Path
+
+args = sys.argv[1:]
+out = Path(args[args.index("--json") + 1])
+live = Path(os.environ["FAKE_LIVE"])
+act = (Path(__file__).parent / "act.txt").read_text().strip()
+me = live / str(os.getpid())
+me.write_text("")
+seen = 0
+for _ in range(40):   # up to 2 s: long enough to meet the other probe started with it
+    seen = max(seen, len(list(live.iterdir())))
+    time.sleep(0.05)
+(live.parent / f"seen-{os.getpid()}").write_text(str(seen))
+me.unlink()
+if act == "hang":
+    time.sleep(600)
+dev = ["x: refuted (expected certified)"] if act == "bad" else []
+out.write_text(json.dumps({"deviations": dev, "finished": 1}))
+sys.exit(1 if dev else 0)
+'''
+
+
+def test_probes_run_side_by_side_in_the_faults_order_and_a_hang_is_a_timeout(tmp_path, monkeypatch):
+    """run_probes keeps `parallel` probes alive at once (each stand-in probe counts the others beside it), gives the
+    results in the faults' order whatever order they end in, and ends a probe that outlives its timeout."""
+    from verify.core import faults as harness
+    root = tmp_path / "root"
+    (root / "verify").mkdir(parents=True)
+    (root / "verify" / "__init__.py").write_text("")
+    (root / "verify" / "fakeprobe.py").write_text(FAKE_PROBE)
+    (root / "verify" / "act.txt").write_text("good\n")
+    live = tmp_path / "live"
+    live.mkdir()
+    monkeypatch.setenv("FAKE_LIVE", str(live))
+    spec = harness.FaultSpec(module="verify.fakeprobe", faults=(), params=None)
+    acts = ["good", "bad", "hang", "good"]
+    cat = tuple(harness.Fault(id=f"f{i}", module="m", path="verify/act.txt", old="good\n", new=a + "\n", kind="k",
+                             note="n") for i, a in enumerate(acts))
+    ended = []
+    res = harness.run_probes(cat, lambda f: None, spec, parallel=2, timeout=8.0, root=root,
+                            on_result=lambda i, f, r: ended.append(i))
+    assert [r["outcome"] for r in res] == ["survived", "detected", "timeout", "survived"]
+    assert res[1]["caught_by"] == ["x: refuted (expected certified)"]
+    assert sorted(ended) == [0, 1, 2, 3]
+    seen = sorted(int(p.read_text()) for p in tmp_path.glob("seen-*"))
+    assert len(seen) == 4 and max(seen) == 2   # two at a time, never three
+    assert not harness._SCRATCH.trees and not harness._SCRATCH.groups   # every tree removed, every group ended

@@ -22,13 +22,14 @@ import ast
 import json
 import os
 import platform
+import re
 import subprocess
 import sys
 import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Iterator, Mapping, Sequence
 
 from verify.core.cache import NO_CACHE_ENV, PURE_CACHE_ENV, Cache
 from verify.core.io import ROOT
@@ -98,12 +99,12 @@ def _claim_lines(module: str, claim_ids: Sequence[str], root: Path, timeout: flo
 
 def coverage_map(module: str, claim_ids: Sequence[str], *, jobs: int = 2, root: Path = ROOT, timeout: float = 1800.0,
                  progress: Callable[[str, int, int], None] | None = None,
-                 run_claims: Sequence[str] = ()) -> dict[str, Any]:
+                 run_claims: Sequence[str] = (), parallel: int | None = None) -> dict[str, Any]:
     """The coverage map of ``claim_ids``: ``{"claims": {id: {file: [lines]}}, "seconds", "key", "built"}``, the claims
     this tree's map in the cache lacks built (``built``) and added to it. ``module`` is the paper's fault entry point
     (its ``--probe`` runs one claim). ``run_claims`` (two or more) are run together once more, as :data:`RUN`: the
     lines only a run of several claims takes (the runner's pool, its scheduling), which a fault can reach in every
-    claim."""
+    claim. ``jobs``: the probes' workers (part of the key); ``parallel``: the runs at a time (default ``jobs``)."""
     cache = Cache()
     key = _map_key(root, jobs)
     known = (cache.get_json(NAMESPACE, key) or {}).get("claims", {})
@@ -117,7 +118,7 @@ def coverage_map(module: str, claim_ids: Sequence[str], *, jobs: int = 2, root: 
         if progress:
             progress(cid, len(done) - len(known), len(todo))
 
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+    with ThreadPoolExecutor(max_workers=max(1, parallel or jobs)) as pool:
         list(pool.map(one, todo))
     if todo:
         cache.put_json(NAMESPACE, key, {"claims": done})
@@ -125,48 +126,214 @@ def coverage_map(module: str, claim_ids: Sequence[str], *, jobs: int = 2, root: 
             "key": key, "built": todo}
 
 
+_FUNC = (ast.FunctionDef, ast.AsyncFunctionDef)
+
+
+def _header(node: ast.stmt) -> tuple[int, int]:
+    """The lines of ``node`` that run when it is reached: all of a simple statement, the header (decorators included)
+    of a compound one, up to its first inner statement."""
+    lo, hi = node.lineno, node.end_lineno or node.lineno
+    body = [b for f in ("body", "orelse", "finalbody", "handlers") for b in (getattr(node, f, None) or ())
+            if isinstance(b, ast.AST) and hasattr(b, "lineno")]
+    if body:
+        lo = min([lo] + [d.lineno for d in getattr(node, "decorator_list", ())])
+        hi = max(lo, min(b.lineno for b in body) - 1)
+    return lo, hi
+
+
+def _statements(tree: ast.AST) -> list[tuple[ast.stmt, bool]]:
+    """Every statement of ``tree`` with whether it runs at import (no enclosing function: module and class level)."""
+    out: list[tuple[ast.stmt, bool]] = []
+
+    def visit(node: ast.AST, at_import: bool) -> None:
+        inner = at_import and not isinstance(node, (*_FUNC, ast.Lambda))   # a function's body runs when called
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, ast.stmt):
+                out.append((child, inner))
+            visit(child, inner)
+    visit(tree, True)
+    return out
+
+
+def _overlapped(tree: ast.AST, first: int, last: int) -> list[tuple[ast.stmt, bool]]:
+    out = []
+    for node, at_import in _statements(tree):
+        lo, hi = _header(node)
+        if lo <= last and first <= hi:
+            out.append((node, at_import))
+    return out
+
+
+def _span(source: str, old: str) -> tuple[int, int]:
+    start = source.index(old)
+    first = source.count("\n", 0, start) + 1
+    return first, first + old.count("\n") - (1 if old.endswith("\n") else 0)
+
+
 def snippet_statements(source: str, old: str) -> set[int] | None:
     """The lines of the statements that the (single) occurrence of ``old`` in ``source`` overlaps: every line of a
     simple statement, the header lines of a compound one (``def``, ``if``, ``for``, ...; not its body). ``None`` when
     ``source`` is not Python."""
-    start = source.index(old)
-    first = source.count("\n", 0, start) + 1
-    last = first + old.count("\n") - (1 if old.endswith("\n") else 0)
+    first, last = _span(source, old)
     try:
         tree = ast.parse(source)
     except SyntaxError:
         return None
     out: set[int] = set()
-    for node in ast.walk(tree):
-        if not isinstance(node, ast.stmt):
-            continue
-        lo, hi = node.lineno, node.end_lineno or node.lineno
-        body = [b for f in ("body", "orelse", "finalbody", "handlers") for b in (getattr(node, f, None) or ())
-                if isinstance(b, ast.AST) and hasattr(b, "lineno")]
-        if body:   # a compound statement: its header (decorators included) up to its first inner statement
-            lo = min([lo] + [d.lineno for d in getattr(node, "decorator_list", ())])
-            hi = min(b.lineno for b in body) - 1
-            if hi < lo:
-                hi = lo
-        if lo <= last and first <= hi:
-            out.update(range(lo, hi + 1))
+    for node, _ in _overlapped(tree, first, last):
+        lo, hi = _header(node)
+        out.update(range(lo, hi + 1))
     return out
 
 
+class _Tree:
+    """The Python files of the packages under ``root``, parsed once: where each name is mentioned."""
+
+    def __init__(self, root: Path, override: Mapping[str, str]):
+        self.root, self.files = root, {}
+        for pkg in PACKAGES:
+            for f in sorted((root / pkg).rglob("*.py")):
+                rel = str(f.relative_to(root))
+                text = override.get(rel)
+                try:
+                    self.files[rel] = ast.parse(text if text is not None else f.read_text(encoding="utf-8"))
+                except (SyntaxError, UnicodeDecodeError):
+                    continue
+
+    def mentions(self, names: set[str]) -> Iterator[tuple[str, ast.stmt, bool, ast.AST]]:
+        """``(file, innermost statement, at import, node)`` of every mention of ``names``: a name read or bound, an
+        attribute, an imported alias, a keyword or parameter, a word in a string (``getattr(m, "NAME")``)."""
+        words = re.compile(r"\b(" + "|".join(map(re.escape, sorted(names))) + r")\b")
+        for rel, tree in self.files.items():
+            for stmt, at_import in _statements(tree):
+                for node in _own_nodes(stmt):
+                    hit = ((isinstance(node, ast.Name) and node.id in names)
+                           or (isinstance(node, ast.Attribute) and node.attr in names)
+                           or (isinstance(node, ast.alias) and (node.name.split(".")[-1] in names
+                                                                or node.asname in names))
+                           or (isinstance(node, (ast.arg, ast.keyword)) and node.arg in names)
+                           or (isinstance(node, ast.Constant) and isinstance(node.value, str)
+                               and words.search(node.value) is not None))
+                    if hit:
+                        yield rel, stmt, at_import, node
+
+
+def _own_nodes(stmt: ast.stmt) -> Iterator[ast.AST]:
+    """The expression nodes of ``stmt`` itself, not of the statements nested in it."""
+    todo = [c for c in ast.iter_child_nodes(stmt) if not isinstance(c, ast.stmt)]
+    while todo:
+        node = todo.pop()
+        yield node
+        todo.extend(c for c in ast.iter_child_nodes(node) if not isinstance(c, ast.stmt))
+
+
+def _is_docstring(stmt: ast.stmt) -> bool:
+    return isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Constant) and isinstance(stmt.value.value, str)
+
+
+def _bound_names(stmt: ast.stmt) -> set[str] | None:
+    """The plain names an assignment binds (``None``: it binds something else too, an attribute or a subscript)."""
+    targets = (stmt.targets if isinstance(stmt, ast.Assign) else [stmt.target]
+               if isinstance(stmt, (ast.AnnAssign, ast.AugAssign)) else None)
+    if targets is None:
+        return None
+    out: set[str] = set()
+    for t in targets:
+        for node in ast.walk(t):
+            if isinstance(node, ast.Name):
+                out.add(node.id)
+            elif not isinstance(node, (ast.Tuple, ast.List, ast.Starred, ast.Load, ast.Store)):
+                return None
+    return out or None
+
+
+def _effect_lines(tree: _Tree, rel: str, stmt: ast.stmt, changed: tuple[int, int] | None,
+                  seen: set[tuple[str, int]]) -> dict[str, set[int]] | None:
+    """The lines (per file) at which a change of the import-time statement ``stmt`` of ``rel`` (on lines ``changed``,
+    ``None``: anywhere in it) can first make a run differ, beyond the import itself; ``None`` when this cannot be said.
+
+    A function's header (its parameters, defaults, annotations) acts when the function is called: the lines of its
+    body. An assignment of plain names acts where the names are read: the statements that mention them, followed
+    through other import-time statements. Anything else (a decorator, a class header, an import, a call at import)
+    cannot be followed."""
+    if (rel, stmt.lineno) in seen:
+        return {}
+    seen.add((rel, stmt.lineno))
+    if isinstance(stmt, _FUNC):
+        first_body = stmt.body[0].lineno
+        if changed is not None and (changed[0] < stmt.lineno or changed[1] >= first_body):
+            return None   # a decorator (it rebinds the name), or the body: not a header-only change
+        return {rel: set(range(first_body, (stmt.end_lineno or first_body) + 1))}
+    names = _bound_names(stmt)
+    if not names or names & {"__all__"}:
+        return None
+    out: dict[str, set[int]] = {}
+    for f, use, at_import, node in tree.mentions(names):
+        if f == rel and use.lineno == stmt.lineno:
+            continue
+        if isinstance(node, ast.alias):
+            if node.asname not in (None, node.name.split(".")[-1]):
+                return None   # imported under another name: its reads are not found by this one
+            continue   # an import binds the same object: the reads of the name are mentions too
+        if _is_docstring(use) or isinstance(use, (ast.Import, ast.ImportFrom)):
+            continue
+        if isinstance(use, ast.Assign) and _bound_names(use) == {"__all__"}:
+            continue   # the names a star import takes: its reads are found by name
+        if at_import and isinstance(use, _FUNC) and getattr(node, "lineno", use.lineno) < use.lineno:
+            return None   # a decorator's argument: what it does at import cannot be followed
+        if at_import and not (isinstance(use, _FUNC) and _in_body(use, node)):
+            more = _effect_lines(tree, f, use, None, seen)
+            if more is None:
+                return None
+            for g, lines in more.items():
+                out.setdefault(g, set()).update(lines)
+            continue
+        lo, hi = _header(use)
+        out.setdefault(f, set()).update(range(lo, hi + 1))
+    return out
+
+
+def _in_body(fn: ast.stmt, node: ast.AST) -> bool:
+    """Whether ``node`` lies in the body of the function ``fn`` (not in its header: defaults, annotations)."""
+    return getattr(node, "lineno", 0) >= fn.body[0].lineno
+
+
 def claims_reaching(path: str, source: str, old: str, cmap: Mapping[str, Mapping[str, Sequence[int]]],
-                    run_after: Mapping[str, Sequence[str]]) -> list[str] | None:
+                    run_after: Mapping[str, Sequence[str]], root: Path | None = None) -> list[str] | None:
     """The claims of ``cmap`` a fault replacing ``old`` in ``path`` (text ``source``) can reach, with the claims tied
     to them by ``run_after`` (both ways, transitively: give only the ties that must run together); ``None`` (every
-    claim) when the map cannot tell (not a Python file, or a line only a run of several claims takes)."""
+    claim) when the map cannot tell (not a Python file, or a line only a run of several claims takes).
+
+    A statement that runs at import (a module constant, a function's header) is run by every claim that imports its
+    module, yet acts only where its names are read or its function is called: with ``root`` (the tree, whose Python
+    files are searched for the mentions), such a fault reaches the claims that ran those lines
+    (:func:`_effect_lines`); where they cannot be found (a decorator, a call at import, a renaming import), or no claim
+    ran them, it reaches the claims that ran the statement."""
     if not path.endswith(".py"):
         return None
     lines = snippet_statements(source, old)
     if lines is None:
         return None
-    chosen = {cid for cid, files in cmap.items() if cid != RUN and lines & set(files.get(path, ()))}
     alone = set().union(*(set(f.get(path, ())) for c, f in cmap.items() if c != RUN))
     if lines & set(cmap.get(RUN, {}).get(path, ())) - alone:
         return None   # a line only a run of several claims takes: it can reach any claim
+    chosen = _ran(cmap, {path: lines})
+    if root is not None and chosen:
+        first, last = _span(source, old)
+        nodes = _overlapped(ast.parse(source), first, last)
+        if nodes and all(at_import for _, at_import in nodes):
+            tree = _Tree(root, {path: source})
+            effect: dict[str, set[int]] | None = {}
+            for node, _ in nodes:
+                more = _effect_lines(tree, path, node, (first, last), set())
+                if more is None:
+                    effect = None
+                    break
+                for g, ls in more.items():
+                    effect.setdefault(g, set()).update(ls)
+            narrowed = _ran(cmap, effect) if effect else set()
+            if narrowed:
+                chosen = narrowed
     grow = True
     while grow:
         tied = {d for c in chosen for d in run_after.get(c, ())} | {c for c, ds in run_after.items()
@@ -175,3 +342,8 @@ def claims_reaching(path: str, source: str, old: str, cmap: Mapping[str, Mapping
         chosen |= tied
     return [cid for cid in cmap if cid in chosen and cid != RUN]
 
+
+def _ran(cmap: Mapping[str, Mapping[str, Sequence[int]]], lines: Mapping[str, set[int]]) -> set[str]:
+    """The claims of ``cmap`` whose run executed one of ``lines`` (per file)."""
+    return {cid for cid, files in cmap.items() if cid != RUN
+            and any(ls & set(files.get(f, ())) for f, ls in lines.items())}

@@ -22,8 +22,9 @@ claims that caught it, and every survivor with its documented reason (``Fault.su
 blind spot naming the check that should catch it) or, when none is documented, says so.
 
 ``python -m verify.paper.faults [--only ID ...] [--sample K] [--full] [--json PATH] [--jobs N]``. Every option is
-checked before any work (exit 2, naming the option and what it allows). A SIGTERM or a Ctrl-C (SIGINT) ends the
-running probe's process group and removes the temporary trees, then exits with 128 + the signal.
+checked before any work (exit 2, naming the option and what it allows). ``--jobs N`` probes run at once
+(:func:`run_probes`), each running its claims in series. A SIGTERM or a Ctrl-C (SIGINT) ends the
+running probes' process groups and removes the temporary trees, then exits with 128 + the signal.
 """
 from __future__ import annotations
 
@@ -40,7 +41,7 @@ import time
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Iterable, Iterator, Mapping, Sequence
+from typing import Any, Callable, Iterable, Iterator, Mapping, Sequence
 
 from verify.core.cache import PURE_CACHE_ENV
 from verify.core.fault_coverage import claims_reaching, coverage_map
@@ -81,6 +82,11 @@ class Interrupted(BaseException):
     def __init__(self, signum: int):
         super().__init__(signum)
         self.signum = signum
+
+
+#: worker processes per fault probe: probes run their claims in series (no pool to start), ``--jobs`` of them at a
+#: time, which keeps both cores busy also while a probe runs one claim
+PROBE_JOBS = 1
 
 
 class _Scratch:
@@ -250,6 +256,67 @@ def _env(tree: Path, tmp: Path, pure: Path | None = None) -> dict[str, str]:
     return env
 
 
+@dataclass
+class _Probe:
+    """A probe started on a faulted copy (:func:`_start_probe`), ended by :func:`_end_probe`."""
+    tmp: Path
+    proc: subprocess.Popen | None
+    t0: float
+    timeout: float
+
+
+def _start_probe(fault: Fault | None, spec: FaultSpec, *, jobs: int, full: bool, timeout: float,
+                 only: Sequence[str] | None, root: Path, pure: Path | None) -> _Probe:
+    t0 = time.perf_counter()
+    with _SCRATCH.hold():
+        tmp = Path(tempfile.mkdtemp(prefix="verify-fault-"))
+        _SCRATCH.trees.add(str(tmp))
+    try:
+        tree = copy_tree(tmp / "tree", root)
+        if fault is not None:
+            apply_fault(fault, tree)
+        (tmp / "tmp").mkdir()
+        cmd = [sys.executable, "-m", spec.module, "--probe", "--jobs", str(jobs), "--json", str(tmp / "probe.json"),
+               "--figures", str(tmp / "figures")] + (["--full"] if full else []) + \
+              (["--claims", *only] if only else [])
+        with _SCRATCH.hold(), open(tmp / "stderr", "w", encoding="utf-8") as err:   # a file: no pipe to drain
+            proc = subprocess.Popen(cmd, cwd=tree, env=_env(tree, tmp / "tmp", pure), stdout=subprocess.DEVNULL,
+                                    stderr=err, text=True, start_new_session=True)
+            _SCRATCH.groups.add(proc.pid)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        _SCRATCH.trees.discard(str(tmp))
+        raise
+    return _Probe(tmp, proc, t0, timeout)
+
+
+def _end_probe(p: _Probe, timed_out: bool) -> dict[str, Any]:
+    """End ``p``'s process group, read its report, remove its tree; the result of :func:`run_fault`."""
+    proc = p.proc
+    try:
+        _kill_group(proc.pid)
+        _SCRATCH.groups.discard(proc.pid)
+        proc.wait()
+        report = p.tmp / "probe.json"
+        seen = json.loads(report.read_text()) if report.is_file() else {}
+        err = (p.tmp / "stderr").read_text(encoding="utf-8", errors="replace") if (p.tmp / "stderr").is_file() else ""
+    finally:
+        shutil.rmtree(p.tmp, ignore_errors=True)
+        _SCRATCH.trees.discard(str(p.tmp))
+    caught = seen.get("deviations", [])
+    outcome = "timeout" if timed_out else None
+    if outcome is None:
+        outcome = "survived" if proc.returncode == CLEAN else "detected"
+    elif caught:   # the run deviated before it hung: the checks caught it
+        outcome = "detected"
+    if outcome == "detected" and not caught:
+        tail = err.strip().splitlines()[-1:] or ["no output"]
+        caught = [f"the run did not complete (exit {proc.returncode}): {tail[0][:300]}"]
+    return {"outcome": outcome, "exit": proc.returncode, "seconds": round(time.perf_counter() - p.t0, 1),
+            "caught_by": caught, "claims_finished": seen.get("finished", 0),
+            "stderr_tail": "\n".join(err.strip().splitlines()[-3:])[:600] if outcome != "survived" else ""}
+
+
 def run_fault(fault: Fault | None, spec: FaultSpec, *, jobs: int = 2, full: bool = False, timeout: float = 900.0,
               only: Sequence[str] | None = None, root: Path = ROOT, pure: Path | None = None) -> dict[str, Any]:
     """Run the pipeline on a copy of the tree with ``fault`` applied (``None``: the baseline).
@@ -260,50 +327,41 @@ def run_fault(fault: Fault | None, spec: FaultSpec, *, jobs: int = 2, full: bool
     restricts the run to these claims (the tests' small sample). ``pure``: a cache root for the code-only entries
     the probes share (:func:`verify.core.cache.pure_cache`; ``None``: none, the probe derives everything).
     """
-    t0 = time.perf_counter()
-    with _SCRATCH.hold():
-        tmp = Path(tempfile.mkdtemp(prefix="verify-fault-"))
-        _SCRATCH.trees.add(str(tmp))
+    p = _start_probe(fault, spec, jobs=jobs, full=full, timeout=timeout, only=only, root=root, pure=pure)
     try:
-        tree = copy_tree(tmp / "tree", root)
-        if fault is not None:
-            apply_fault(fault, tree)
-        (tmp / "tmp").mkdir()
-        report = tmp / "probe.json"
-        cmd = [sys.executable, "-m", spec.module, "--probe", "--jobs", str(jobs), "--json", str(report),
-               "--figures", str(tmp / "figures")] + (["--full"] if full else []) + \
-              (["--claims", *only] if only else [])
-        proc = None
-        try:
-            with _SCRATCH.hold():
-                proc = subprocess.Popen(cmd, cwd=tree, env=_env(tree, tmp / "tmp", pure), stdout=subprocess.DEVNULL,
-                                        stderr=subprocess.PIPE, text=True, start_new_session=True)
-                _SCRATCH.groups.add(proc.pid)
-            _, err = proc.communicate(timeout=timeout)
-            outcome = None
-        except subprocess.TimeoutExpired:
-            outcome = "timeout"
-            err = ""
-        finally:
-            if proc is not None:
-                _kill_group(proc.pid)
-                _SCRATCH.groups.discard(proc.pid)
-                proc.wait()
-        seen = json.loads(report.read_text()) if report.is_file() else {}
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-        _SCRATCH.trees.discard(str(tmp))
-    caught = seen.get("deviations", [])
-    if outcome is None:
-        outcome = "survived" if proc.returncode == CLEAN else "detected"
-    elif caught:   # the run deviated before it hung: the checks caught it
-        outcome = "detected"
-    if outcome == "detected" and not caught:
-        tail = (err or "").strip().splitlines()[-1:] or ["no output"]
-        caught = [f"the run did not complete (exit {proc.returncode}): {tail[0][:300]}"]
-    return {"outcome": outcome, "exit": proc.returncode, "seconds": round(time.perf_counter() - t0, 1),
-            "caught_by": caught, "claims_finished": seen.get("finished", 0),
-            "stderr_tail": "\n".join((err or "").strip().splitlines()[-3:])[:600] if outcome != "survived" else ""}
+        p.proc.wait(timeout=timeout)
+        timed_out = False
+    except subprocess.TimeoutExpired:
+        timed_out = True
+    return _end_probe(p, timed_out)
+
+
+def run_probes(faults: Sequence[Fault], claims: Callable[[Fault], Sequence[str] | None], spec: FaultSpec, *,
+               parallel: int, jobs: int = 1, full: bool = False, timeout: float = 900.0, root: Path = ROOT,
+               pure: Path | None = None,
+               on_result: Callable[[int, Fault, dict[str, Any]], None] | None = None) -> list[dict[str, Any]]:
+    """:func:`run_fault` for every fault, ``parallel`` probes at a time (each with ``jobs`` workers), from this one
+    thread (the signal handling of :class:`_Scratch` stays in the main thread): the results in the faults' order.
+    ``claims(fault)`` is the probe's ``only``; ``on_result(index, fault, result)`` is called as each one ends."""
+    out: list[dict[str, Any] | None] = [None] * len(faults)
+    todo = list(enumerate(faults))[::-1]
+    running: list[tuple[int, _Probe]] = []
+    while todo or running:
+        while todo and len(running) < max(1, parallel):
+            i, f = todo.pop()
+            running.append((i, _start_probe(f, spec, jobs=jobs, full=full, timeout=timeout, only=claims(f),
+                                            root=root, pure=pure)))
+        time.sleep(0.05)
+        for item in list(running):
+            i, p = item
+            late = time.perf_counter() - p.t0 > p.timeout
+            if p.proc.poll() is None and not late:
+                continue
+            running.remove(item)
+            out[i] = _end_probe(p, timed_out=p.proc.poll() is None)
+            if on_result is not None:
+                on_result(i, faults[i], out[i])
+    return out   # type: ignore[return-value]
 
 
 def probe(spec: FaultSpec, jobs: int, json_path: Path, figure_dir: Path, full: bool, only: Sequence[str] | None) -> int:
@@ -460,7 +518,8 @@ def _selection(faults: Sequence[Fault], spec: FaultSpec, jobs: int, only_claims:
             print(f"coverage map {k}/{n}: {cid}", file=sys.stderr, flush=True)
 
     two = sorted(pool, key=lambda c: (registry[c].cost, c))[:2]   # the run-level lines (the pool), once
-    cmap = coverage_map(spec.module, pool, jobs=jobs, root=root, progress=report, run_claims=two)
+    cmap = coverage_map(spec.module, pool, jobs=PROBE_JOBS, parallel=jobs, root=root, progress=report,
+                        run_claims=two)
     for bar in bars:
         bar.close()
     # a corrected statement and its claim run together (the erratum rule judges the pair); dependencies need not:
@@ -469,7 +528,8 @@ def _selection(faults: Sequence[Fault], spec: FaultSpec, jobs: int, only_claims:
     cheapest = two[0]
     out: dict[str, list[str] | None] = {}
     for f in faults:
-        reach = claims_reaching(f.path, (root / f.path).read_text(encoding="utf-8"), f.old, cmap["claims"], ties)
+        reach = claims_reaching(f.path, (root / f.path).read_text(encoding="utf-8"), f.old, cmap["claims"], ties,
+                                root=root)
         # no claim reaches it: the probe still imports the tree and runs the rules' self-test (with one claim)
         out[f.id] = None if reach is None else (reach or [cheapest])
     sizes = [len(pool) if v is None else len(v) for v in out.values()]
@@ -496,6 +556,7 @@ def _run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int, full: bo
     base = run_fault(None, spec, jobs=jobs, full=True, timeout=3600, only=only_claims, root=root, pure=pure)
     doc: dict[str, Any] = {"schema": SCHEMA, "kind": "fault-injection", "code_hash": code_hash()[:12],
                            "depth": "quick", "stop_at_first_deviation": not full, "jobs": jobs,
+                           "probes_at_once": jobs, "workers_per_probe": PROBE_JOBS,
                            "only_claims": list(only_claims) if only_claims else None, "baseline": base}
     if base["outcome"] != "survived":
         doc.update(valid=False, reason="the unmodified tree deviates: every fault would look detected "
@@ -506,18 +567,25 @@ def _run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int, full: bo
         chosen, doc["selection"] = _selection(faults, spec, jobs, only_claims, root, progress)
     else:
         doc["selection"] = None
-    timeout = max(120.0, 3 * base["seconds"])
-    rows = []
+    # each probe runs its claims in series, `jobs` probes at a time: the baseline ran alone with `jobs` workers
+    timeout = max(120.0, 3 * jobs * base["seconds"])
     bar = progress_bar(len(faults), progress, desc="faults", unit="fault")
-    for fault in faults:
-        claims = chosen.get(fault.id) or only_claims
-        res = run_fault(fault, spec, jobs=jobs, full=full, timeout=timeout, only=claims, root=root, pure=pure)
-        rows.append({**asdict(fault), **res, "claims_run": list(claims) if claims else "all"})
+    done = [0]
+
+    def on_result(i: int, fault: Fault, res: dict[str, Any]) -> None:
+        done[0] += 1
         bar.update(1)
         bar.set_postfix_str(f"{fault.id}: {res['outcome']}")
         if not progress:   # a log line per fault where there is no bar (a pipe, CI)
-            print(f"fault {len(rows)}/{len(faults)} {fault.id}: {res['outcome']} ({res['seconds']:.0f}s)"
+            print(f"fault {done[0]}/{len(faults)} {fault.id}: {res['outcome']} ({res['seconds']:.0f}s)"
                   + (f" by {res['caught_by'][0][:160]}" if res["caught_by"] else ""), file=sys.stderr, flush=True)
+
+    def claims_of(fault: Fault) -> Sequence[str] | None:
+        return chosen.get(fault.id) or only_claims
+
+    results = run_probes(faults, claims_of, spec, parallel=jobs, jobs=PROBE_JOBS, full=full, timeout=timeout,
+                         root=root, pure=pure, on_result=on_result)
+    rows = [{**asdict(f), **res, "claims_run": list(claims_of(f) or []) or "all"} for f, res in zip(faults, results)]
     bar.close()
     by_module = _rates(rows, lambda r: r["module"])
     by_batch = _rates(rows, lambda r: r.get("batch") or "catalogue")
@@ -547,8 +615,9 @@ def main(argv: list[str] | None, spec: FaultSpec) -> int:
                    "only the claims whose code the fault touches, from a coverage map built once per tree)")
     p.add_argument("--against", metavar="PATH", help="a faults.json of another run (say --all-claims) to compare with: "
                    "the faults it detected that this run did not are listed as lost")
-    p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes per pipeline run, 1 <= N <= 4 x "
-                   "the cores (default 2)")
+    p.add_argument("--jobs", type=int, default=2, metavar="N", help="processes at a time, 1 <= N <= 4 x the cores "
+                   "(default 2): the baseline runs with N workers, then N fault probes run at once, each running its "
+                   "claims in series")
     p.add_argument("--json", metavar="PATH", help="where to write faults.json (default reports/faults.json; its directory "
                    "must exist)")
     p.add_argument("--list", action="store_true", help="list the faults and exit")
