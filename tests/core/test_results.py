@@ -39,7 +39,12 @@ def _doc():
     return {"schema": 1, "paper": "P", "parameters": {"l": 1.0},
             "run": {"quick": True, "thorough": False, "jobs": 2, "only": None, "started": "s", "finished": "f",
                     "rule_violations": []}, "claims": claims,
-            "errata": list(claims["a"]["errata"]), "environment": {"python": "3"},
+            "errata": list(claims["a"]["errata"]),
+            "findings": [{"id": "f", "cause": "c.", "severity": "typo", "severity_text": "typo",
+                          "provenance": "this paper", "citation": "", "location": "", "claims": ["a"], "errata": [],
+                          "change": "x.", "evidence": "sampled", "proof": [], "active": False, "claims_refuted": [],
+                          "errata_shown": [], "evidence_shown": None, "statuses": {"a": "certified"}}],
+            "environment": {"python": "3"},
             "timing": {"total_seconds": 1.0, "claim_seconds": 0.5, "cache_hits": 0, "claims_run": 2}}
 
 

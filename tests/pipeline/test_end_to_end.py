@@ -115,3 +115,17 @@ def test_report_stays_on_the_page(run):
     # a budget against bloat (issue 12 cut 102 pages to 58); issue 13 added the certificates table (about two
     # pages) and some 20 methods: 61 pages for the quick run, 62 for the default one
     assert pages < 66, pages
+
+
+def test_the_findings_explain_every_refutation_once_and_show_their_evidence(quick_run):
+    """At the paper's parameters every declared finding shows (issue 28): each refuted claim of the paper belongs to
+    exactly one, and the run shows the evidence each declares (FINDING_RULE; the run's rule_violations are empty)."""
+    from verify.core.findings import EVIDENCE
+    from verify.core.registry import load_claims
+    _, proc, data = quick_run
+    states = {f["id"]: f for f in data["findings"]}
+    assert list(states) == [f.id for f in load_claims().findings]
+    refuted = [c for c, r in data["claims"].items() if r["status"] == "refuted" and not r.get("corrects")]
+    assert refuted and all(sum(c in f["claims"] for f in states.values()) == 1 for c in refuted)
+    assert all(f["active"] for f in states.values()), [i for i, f in states.items() if not f["active"]]
+    assert all(EVIDENCE.index(f["evidence_shown"]) <= EVIDENCE.index(f["evidence"]) for f in states.values())

@@ -78,4 +78,27 @@ def test_a_rule_violation_across_claims_is_shown(tmp_path):
     results = {"schema": 1, "paper": "P", "parameters": {}, "run": {"rule_violations": ["'x' records an erratum"]},
                "claims": _claims(), "errata": _errata(), "environment": {}, "timing": {}}
     tex = render_tex(results, tmp_path, tmp_path / "r.tex").read_text()
-    assert "The erratum rule is broken across claims" in tex and "records an erratum" in tex
+    assert "A rule is broken across claims" in tex and "records an erratum" in tex
+
+
+def test_the_cover_counts_findings_and_the_triage_lists_them_gravest_first(tmp_path):
+    """With findings in the results (issue 28), the headline counts root causes, not refuted claims, and the
+    executive summary opens with their triage: one row and one paragraph per active finding."""
+    from verify.core.findings import Finding, finding_states
+    claims = _claims()
+    claims["wrong"]["errata"] = [_errata()[0]]
+    fs = [Finding("typo-in-b", "A typo.", "typo", "this paper", errata=(), claims=("wrong",), change="Fix it."),
+          Finding("wrong-lemma", "The lemma is false.", "false-where-used", "cited", citation="[3]",
+                  errata=("wrong:false",), change="Restrict it.")]
+    states = finding_states(fs, claims)
+    f = findings(claims, _errata(), states)
+    assert f["headline"] == ("2 findings about the paper (1 false where the paper uses it), shown by 1 refuted "
+                             "claims of 5 and 2 errata")
+    assert [t["id"] for t in f["triage"]] == ["wrong-lemma", "typo-in-b"]
+    assert f["triage"][0]["source"] == "cited: [3]" and f["triage"][0]["affected"] == ["wrong"]
+    results = {"schema": 1, "paper": "P", "parameters": {}, "run": {}, "claims": claims, "errata": _errata(),
+               "findings": states, "environment": {}, "timing": {}}
+    tex = render_tex(results, tmp_path, tmp_path / "r.tex").read_text()
+    assert f["headline"] in tex[:tex.index(r"\section{Executive summary}")]
+    summary = tex[tex.index(r"\section{Executive summary}"):tex.index(r"\section{Summary of every claim}")]
+    assert summary.index("wrong-") < summary.index("typo-") < summary.index(r"\subsection{The refuted claims}")

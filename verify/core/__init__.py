@@ -6,6 +6,7 @@ Nothing here imports the paper (``tests/test_imports.py`` imports this package w
 by naming a module under the entry-point group :data:`~verify.core.registry.CLAIM_PLUGINS`.
 """
 from verify.core.context import Check, Context
+from verify.core.findings import FINDING_RULE, Finding
 from verify.core.records import ERRATUM_KINDS, Erratum, MethodResult, Outcome, RecordError, RunRecord
 from verify.core.registry import (CLAIM_PLUGINS, REGISTRY, Claim, HypothesisNotMet, KeyFigure, Registry,
                                   UnknownClaimError, check, key_figure, load_claims)
@@ -19,4 +20,4 @@ __all__ = ["Check", "Context", "ERRATUM_KINDS", "Erratum", "MethodResult", "Outc
            "check", "key_figure", "load_claims", "ERRATUM_RULE", "REFUTING_KINDS", "STATUS_RULE", "STRENGTH_RULE",
            "RuleSelfTestError", "strength_deviations",
            "deviates", "erratum_rule_problems", "method_deviations", "rule_self_test", "rule_violations", "summarize",
-           "Status"]
+           "Status", "FINDING_RULE", "Finding"]

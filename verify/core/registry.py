@@ -17,6 +17,7 @@ from typing import Any, Callable, Iterable, Mapping
 
 from verify.core.context import Check
 from verify.core.evidence import KeyFigureValue
+from verify.core.findings import Finding
 from verify.core.status import Status
 
 __all__ = ["UnknownClaimError", "HypothesisNotMet", "KeyFigure", "Claim", "Registry", "REGISTRY", "key_figure",
@@ -232,6 +233,7 @@ class Registry:
         self._hypotheses: dict[str, Hypothesis] = {}
         self._rechecks: dict[str, Recheck] = {}
         self._reference: Any = None
+        self._findings: dict[str, Finding] = {}
         self.paper = paper
         self._canonical: Callable[[Any], Any] | None = None
         self.units = ""
@@ -433,6 +435,29 @@ class Registry:
 
     def __len__(self) -> int:
         return len(self._claims)
+
+    def add_finding(self, finding: Finding) -> Finding:
+        """Declare a finding (:class:`~verify.core.findings.Finding`): one root cause, with the claims and errata it
+        explains; ids are unique. Whether each refutation and refuting erratum of a run belongs to exactly one is
+        judged at the end of the run (:data:`~verify.core.findings.FINDING_RULE`)."""
+        if finding.id in self._findings:
+            raise ValueError(f"finding {finding.id!r} declared twice")
+        self._findings[finding.id] = finding
+        return finding
+
+    @property
+    def findings(self) -> tuple[Finding, ...]:
+        """The declared findings, in declaration order."""
+        return tuple(self._findings.values())
+
+    def check_findings(self) -> None:
+        """Refuse (``ValueError``) a finding that names an undeclared claim, in its claims, its errata or its proof."""
+        for f in self._findings.values():
+            stray = [c for c in (*f.explains, *f.proof[:1]) if c not in self._claims]
+            if stray:
+                raise ValueError(f"finding {f.id!r} names undeclared claim(s): {', '.join(stray)}")
+            if f.proof and f.proof[1] not in self._claims[f.proof[0]].methods:
+                raise ValueError(f"finding {f.id!r}: claim {f.proof[0]!r} declares no method {f.proof[1]!r}")
 
     def ids(self) -> list[str]:
         """All ids in catalogue order."""

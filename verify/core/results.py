@@ -20,6 +20,7 @@ from typing import Any, Mapping
 from verify.core.evidence import (KINDS, VERDICTS, CertificateRecord, NegativeControls, PowerFigure,
                                   certificates_of, power_of)
 from verify.core.records import Erratum, MethodResult, RecordError, RunRecord, is_figure_entry, require
+from verify.core.findings import EVIDENCE, PROVENANCES, SEVERITIES
 from verify.core.rules import deviates, method_deviations
 from verify.core.status import Status
 
@@ -283,6 +284,9 @@ class Results:
         ``id -> ClaimResult``, in catalogue order.
     errata : tuple of Erratum
         Every claim's errata, in claim order.
+    findings : tuple of dict
+        The root causes (:func:`verify.core.findings.finding_states`): each finding's declared fields and what the
+        run shows of it (``active``, ``claims_refuted``, ``errata_shown``, ``evidence_shown``, ``statuses``).
     environment : dict
         Python, platform, packages, commit.
     timing : dict
@@ -295,10 +299,12 @@ class Results:
     run: Mapping[str, Any] = field(default_factory=dict)
     claims: Mapping[str, ClaimResult] = field(default_factory=dict)
     errata: tuple[Erratum, ...] = ()
+    findings: tuple[Mapping[str, Any], ...] = ()
     environment: Mapping[str, Any] = field(default_factory=dict)
     timing: Mapping[str, Any] = field(default_factory=dict)
 
-    FIELDS = ("schema", "paper", "parameters", "run", "claims", "errata", "environment", "timing")
+    FIELDS = ("schema", "paper", "parameters", "run", "claims", "errata", "findings", "environment", "timing")
+    OPTIONAL = ("findings",)   # a document written before findings existed still reads
     RUN = ("quick", "thorough", "jobs", "only", "started", "finished", "rule_violations")
     TIMING = ("total_seconds", "claim_seconds", "cache_hits", "claims_run")
 
@@ -306,7 +312,8 @@ class Results:
         """JSON form (:attr:`FIELDS` in order)."""
         return {"schema": self.schema, "paper": self.paper, "parameters": dict(self.parameters), "run": dict(self.run),
                 "claims": {cid: c.to_dict() for cid, c in self.claims.items()},
-                "errata": [e.to_dict() for e in self.errata], "environment": dict(self.environment),
+                "errata": [e.to_dict() for e in self.errata], "findings": [dict(f) for f in self.findings],
+                "environment": dict(self.environment),
                 "timing": dict(self.timing)}
 
     @classmethod
@@ -319,7 +326,7 @@ class Results:
         unknown = sorted(set(data) - set(cls.FIELDS))
         require(not unknown, f"results: unknown field(s) {', '.join(map(str, unknown))}")
         if not partial:
-            missing = [k for k in cls.FIELDS if k not in data]
+            missing = [k for k in cls.FIELDS if k not in data and k not in cls.OPTIONAL]
             require(not missing, f"results: missing {', '.join(missing)}")
             for name, keys in (("run", cls.RUN), ("timing", cls.TIMING)):
                 require(isinstance(data[name], Mapping), f"results: {name} must be an object")
@@ -329,6 +336,10 @@ class Results:
         for name in ("parameters", "run", "claims", "environment", "timing"):
             require(isinstance(data.get(name) or {}, Mapping), f"results: {name} must be an object")
         require(isinstance(data.get("errata") or [], list), "results: errata must be a list")
+        findings = data.get("findings") or []
+        require(isinstance(findings, list) and all(isinstance(f, Mapping) and isinstance(f.get("id"), str)
+                                                   for f in findings),
+                "results: findings must be a list of objects with an id")
         claims = {cid: ClaimResult.from_dict(cid, c, partial) for cid, c in (data.get("claims") or {}).items()}
         try:
             errata = tuple(Erratum.from_dict(e) for e in data.get("errata") or ())
@@ -336,6 +347,7 @@ class Results:
             raise RecordError(f"results: errata: {exc}") from None
         return cls(schema=data["schema"], paper=data.get("paper") or "", parameters=dict(data.get("parameters") or {}),
                    run=dict(data.get("run") or {}), claims=claims, errata=errata,
+                   findings=tuple(dict(f) for f in findings),
                    environment=dict(data.get("environment") or {}), timing=dict(data.get("timing") or {}))
 
 
@@ -482,10 +494,21 @@ def json_schema() -> dict[str, Any]:
                             "hypothesis_recheck": {"enum": list(RunRecord.RECHECKS)}, "error": text_or_null,
                             "traceback": text_or_null, "seconds": {"type": "number", "minimum": 0},
                             "cached": {"type": "boolean"}}}
+    evidence_kind = {"enum": list(EVIDENCE)}
+    finding = {"type": "object", "required": ["id", "cause", "severity", "provenance", "claims", "errata", "change",
+                                              "evidence", "active", "evidence_shown"],
+               "properties": {**{k: {"type": "string"} for k in ("id", "cause", "severity_text", "citation",
+                                                                  "location", "change")},
+                              "severity": {"enum": list(SEVERITIES)}, "provenance": {"enum": list(PROVENANCES)},
+                              "claims": strings, "errata": strings, "proof": strings, "evidence": evidence_kind,
+                              "active": {"type": "boolean"}, "claims_refuted": strings, "errata_shown": strings,
+                              "evidence_shown": {"enum": [*EVIDENCE, None]}, "statuses": statuses}}
     return {"$schema": "https://json-schema.org/draft/2020-12/schema", "title": "results.json",
-            "type": "object", "required": list(Results.FIELDS), "additionalProperties": False,
+            "type": "object", "required": [k for k in Results.FIELDS if k not in Results.OPTIONAL],
+            "additionalProperties": False,
             "properties": {"schema": {"const": SCHEMA}, "paper": {"type": "string"}, "parameters": {"type": "object"},
                            "run": {"type": "object", "required": list(Results.RUN)},
                            "claims": {"type": "object", "additionalProperties": claim},
-                           "errata": {"type": "array", "items": erratum}, "environment": {"type": "object"},
+                           "errata": {"type": "array", "items": erratum},
+                           "findings": {"type": "array", "items": finding}, "environment": {"type": "object"},
                            "timing": {"type": "object", "required": list(Results.TIMING)}}}

@@ -14,7 +14,7 @@ import re
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
-from verify.core import ERRATUM_KINDS, ERRATUM_RULE, STATUS_RULE, Erratum, Status
+from verify.core import ERRATUM_KINDS, ERRATUM_RULE, FINDING_RULE, STATUS_RULE, Erratum, Status
 from verify.core.results import ClaimResult, Results, as_results
 from verify.report.equations import display_math
 from verify.report.escape import claim_label, safe_math
@@ -258,8 +258,8 @@ def template_context(results: Results | Mapping[str, Any], figure_dir: Path, tex
         "sections": [{"title": _section_title(s), "claims": sections[s]}
                      for s in sorted(sections, key=_section_key)],
         "verdict": _verdict(claims, errata),
-        "findings": findings(claims, top_errata),
-        "rules": {"status": STATUS_RULE, "erratum": ERRATUM_RULE},
+        "findings": findings(claims, top_errata, results.findings),
+        "rules": {"status": STATUS_RULE, "erratum": ERRATUM_RULE, "finding": FINDING_RULE},
         "errata": errata,
         "graph": dependency_graph_tikz(claims) if claims else "",
         "parameters": [(k, v, _PARAMETER_NOTES.get(k, "")) for k, v in params.items()],

@@ -11,9 +11,10 @@ whether its own methods confirmed it anyway.
 from __future__ import annotations
 
 import re
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 from verify.core import REFUTING_KINDS, MethodResult, Status
+from verify.core.findings import SEVERITIES
 from verify.core.results import ClaimResult, typed_claims, typed_errata
 
 __all__ = ["claim_kind", "rests_on_refuted", "findings"]
@@ -76,7 +77,23 @@ def _decided_by(rec: ClaimResult) -> list[str]:
     return out
 
 
-def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list) -> dict[str, Any]:
+def _triage(root_causes: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The active findings (``results.json`` ``findings``, :func:`verify.core.findings.finding_states`), gravest
+    first (by severity, then as declared), with the claims each affects in this run."""
+    order = list(SEVERITIES)
+    rows = []
+    for f in root_causes:
+        if not f.get("active"):
+            continue
+        affected = list(dict.fromkeys([*f.get("claims_refuted", []),
+                                       *(k.partition("@")[0].rpartition(":")[0] for k in f.get("errata_shown", []))]))
+        rows.append({**f, "affected": affected, "severity_text": SEVERITIES.get(f["severity"], f["severity"]),
+                     "source": f["provenance"] if f["provenance"] != "cited" else f"cited: {f.get('citation', '')}"})
+    return sorted(rows, key=lambda r: order.index(r["severity"]) if r["severity"] in order else len(order))
+
+
+def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list,
+             root_causes: Sequence[Mapping[str, Any]] = ()) -> dict[str, Any]:
     """The executive summary and the consequence map of a run.
 
     Parameters
@@ -85,11 +102,14 @@ def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list
         ``results.claims`` (:class:`~verify.core.results.Results`; JSON forms are read partially).
     errata : list of Erratum
         ``results.errata`` (JSON forms are read by :meth:`~verify.core.Erratum.from_dict`).
+    root_causes : sequence of dict, optional
+        ``results.findings``: the findings and what the run shows of them; the headline counts the active ones.
 
     Returns
     -------
     dict
-        ``headline`` (the finding, for the cover), ``beyond`` (the claims beyond the paper), ``wrong`` (one row per refuted paper claim: id, title, location,
+        ``headline`` (for the cover: the findings, when the run has them), ``triage`` (the active findings,
+        gravest first, :func:`_triage`), ``beyond`` (the claims beyond the paper), ``wrong`` (one row per refuted paper claim: id, title, location,
         kind and reason from the erratum that carries the refutation, and the corrected claim's id, status and
         statement), ``survives`` (the paper claims certified or verified, with the methods that decided them and
         the refuted claims they rest on), ``undecided`` (failed/error claims with the first undecided method's
@@ -138,8 +158,15 @@ def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list
     paper_errata = sum(1 for e in errata if kind.get(e.claim, "paper") == "paper")
     headline = (f"{len(wrong)} of {len(paper)} claims of the paper refuted, {paper_errata} "
                 f"{'erratum' if paper_errata == 1 else 'errata'}")
+    triage = _triage(root_causes)
+    if triage:   # the findings are what is wrong; the refuted claims are their evidence
+        grave = sum(1 for t in triage if t["severity"] == "false-where-used")
+        headline = (f"{len(triage)} {'finding' if len(triage) == 1 else 'findings'} about the paper ({grave} false "
+                    f"where the paper uses {'it' if grave == 1 else 'them'}), shown by {len(wrong)} refuted claims of "
+                    f"{len(paper)} and {paper_errata} {'erratum' if paper_errata == 1 else 'errata'}")
     return {
         "headline": headline,
+        "triage": triage,
         "wrong": wrong,
         "survives": survives,
         "beyond": [{"id": c, "status": str(claims[c].status), "statement": claims[c].statement}

@@ -79,3 +79,4 @@ def finalize() -> None:
     """Put :data:`verify.core.REGISTRY` in :data:`ORDER` once every claim module is imported (ValueError when the
     order and the declared claims differ, or a corrected statement comes before the claim it corrects)."""
     REGISTRY.reorder(ORDER)
+    REGISTRY.check_findings()

@@ -1,0 +1,56 @@
+"""Findings (issue 28, item 1): one root cause each; every refutation and every refuting erratum of a run belongs to
+exactly one; a finding's declared evidence must be shown by the run; the rule is self-tested before every run."""
+import pytest
+
+from verify.core import findings as F
+from verify.core.findings import Finding, FindingError, finding_problems, finding_states
+
+
+def _f(**kw):
+    base = dict(id="f", cause="A cause.", severity="proof-gap", provenance="this paper", claims=("a",),
+                change="Say so.")
+    return Finding(**{**base, **kw})
+
+
+@pytest.mark.parametrize("field, value, words", [
+    ("severity", "bad", "severity 'bad': one of false-where-used"),
+    ("provenance", "elsewhere", "provenance 'elsewhere'"),
+    ("citation", "[3]", "citation: required exactly when the provenance is 'cited'"),
+    ("evidence", "hunch", "evidence 'hunch'"),
+    ("claims", (), "it must explain at least one"),
+    ("change", " ", "change: say what to change"),
+    ("id", "Has Space", "id: lowercase"),
+])
+def test_a_finding_outside_its_fields_is_refused_naming_the_field(field, value, words):
+    with pytest.raises(FindingError, match=words.replace("(", r"\(").replace(")", r"\)")):
+        _f(**{field: value})
+
+
+def test_errata_keys_and_proofs_are_checked():
+    with pytest.raises(FindingError, match="errata: 'a:typo'"):
+        _f(errata=("a:typo",))
+    with pytest.raises(FindingError, match="proof: \\(claim, method\\) is required"):
+        _f(evidence="symbolic proof")
+    assert _f(errata=("b:false@c",)).explains == ("a", "b")
+    assert F.erratum_key("a", "false", "a") == "a:false" and F.erratum_key("a", "false", "c") == "a:false@c"
+
+
+def test_the_self_test_catches_a_rule_that_finds_nothing(monkeypatch):
+    F.finding_rule_self_test()
+    monkeypatch.setattr(F, "finding_problems", lambda *a, **k: [])
+    with pytest.raises(F.FindingRuleSelfTestError, match="the finding rule is broken"):
+        F.finding_rule_self_test()
+
+
+def test_a_refutation_no_finding_explains_is_a_violation_and_an_inactive_finding_is_none():
+    records = {"a": {"status": "refuted", "methods": [{"name": "m", "status": "refuted"}],
+                     "errata": [{"claim": "a", "kind": "false"}]},
+               "b": {"status": "certified", "methods": [], "errata": []}}
+    one = _f(errata=("a:false",))
+    assert finding_problems([one], records) == []
+    assert any("'a' belongs to 0 findings" in p for p in finding_problems([], records))
+    idle = _f(id="g", claims=("b",))
+    assert finding_problems([one, idle], records) == []        # b is not refuted here: g is inactive, no breach
+    states = {s["id"]: s for s in finding_states([one, idle], records)}
+    assert states["f"]["active"] and not states["g"]["active"] and states["g"]["evidence_shown"] is None
+    assert states["f"]["statuses"] == {"a": "refuted"}
