@@ -22,7 +22,6 @@ import ast
 import json
 import os
 import platform
-import re
 import subprocess
 import sys
 import tempfile
@@ -186,24 +185,40 @@ def snippet_statements(source: str, old: str) -> set[int] | None:
     return out
 
 
+_PARSED: dict[tuple[str, str], ast.AST | None] = {}   # (file, text) -> its tree: a catalogue's faults share them
+
+
+def _parse(rel: str, text: str) -> ast.AST | None:
+    key = (rel, text)
+    if key not in _PARSED:
+        try:
+            _PARSED[key] = ast.parse(text)
+        except SyntaxError:
+            _PARSED[key] = None
+    return _PARSED[key]
+
+
 class _Tree:
-    """The Python files of the packages under ``root``, parsed once: where each name is mentioned."""
+    """The Python files of the packages under ``root`` (``override``: file -> text instead of the file's), parsed:
+    where each name is mentioned."""
 
     def __init__(self, root: Path, override: Mapping[str, str]):
         self.root, self.files = root, {}
         for pkg in PACKAGES:
             for f in sorted((root / pkg).rglob("*.py")):
                 rel = str(f.relative_to(root))
-                text = override.get(rel)
                 try:
-                    self.files[rel] = ast.parse(text if text is not None else f.read_text(encoding="utf-8"))
-                except (SyntaxError, UnicodeDecodeError):
+                    text = override.get(rel) or f.read_text(encoding="utf-8")
+                except UnicodeDecodeError:
                     continue
+                tree = _parse(rel, text)
+                if tree is not None:
+                    self.files[rel] = tree
 
     def mentions(self, names: set[str]) -> Iterator[tuple[str, ast.stmt, bool, ast.AST]]:
         """``(file, innermost statement, at import, node)`` of every mention of ``names``: a name read or bound, an
-        attribute, an imported alias, a keyword or parameter, a word in a string (``getattr(m, "NAME")``)."""
-        words = re.compile(r"\b(" + "|".join(map(re.escape, sorted(names))) + r")\b")
+        attribute, an imported alias, a keyword or parameter, a string that is the name (``getattr(m, "NAME")``; a
+        name within prose, a message or a fault's snippet, is no access)."""
         for rel, tree in self.files.items():
             for stmt, at_import in _statements(tree):
                 for node in _own_nodes(stmt):
@@ -213,7 +228,7 @@ class _Tree:
                                                                 or node.asname in names))
                            or (isinstance(node, (ast.arg, ast.keyword)) and node.arg in names)
                            or (isinstance(node, ast.Constant) and isinstance(node.value, str)
-                               and words.search(node.value) is not None))
+                               and node.value.strip() in names))
                     if hit:
                         yield rel, stmt, at_import, node
 
