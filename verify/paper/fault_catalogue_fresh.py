@@ -109,8 +109,6 @@ FRESH_FAULTS = (
      "note": "r_phi = min R_phi (Lemma 4, Eq. (A.2)) is re-solved in 60-digit mpmath only when two positive roots are "
              "within 1e-6 relative instead of 1e-3, so near phi -> 0, where the TS root and the next one both tend to "
              "y_c, the float64 companion-matrix roots (off by ~sqrt(eps)) are kept.",
-     "survives": "blind spot (issue 27 item 3, open): the threshold at which the quartic's roots are redone in 60 "
-                  "digits is not pinned; at the sampled angles the float roots still agree",
      "batch": "fresh-27"},
     {"id": "fresh-quartic-small-leading-coefficient-threshold", "module": "surfaces",
      "path": "verify/paper/game/surfaces.py",

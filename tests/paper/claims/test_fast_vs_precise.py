@@ -51,6 +51,7 @@ import sys
 import types
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import verify.paper.claims  # noqa: F401  (declares the catalogue)
@@ -179,3 +180,73 @@ def test_theorem_3_deviates_with_a_wrong_table(monkeypatch, tmp_path):
     pinned = {n: str(st) for n, st in REGISTRY["theorem-3"].expected_methods_for("quick").items()}
     rec = {**rec, "expected_methods": pinned}
     assert deviates(rec) and ("table-vs-exact-boundary", "failed", "verified") in method_deviations(rec)
+
+
+# ----- inventory item 3: smallest_positive_root's 60-digit re-solve (theorem-5-corrected's root test) ------------------
+
+from verify.paper.claims import appendix as appendix_claims  # noqa: E402
+from verify.paper.fault_catalogue_fresh import FRESH_FAULTS  # noqa: E402
+
+QUICK = Context(P, quick=True)
+
+
+def _faulted_surfaces(monkeypatch, fault_id: str):
+    """The real ``surfaces.py`` with the fresh catalogue's fault ``fault_id`` applied, as a module."""
+    fault = next(f for f in FRESH_FAULTS if f["id"] == fault_id)
+    src = Path(surfaces.__file__).read_text()
+    assert src.count(fault["old"]) == 1
+    mod = types.ModuleType("faulty_surfaces_" + fault_id.replace("-", "_"))
+    monkeypatch.setitem(sys.modules, mod.__name__, mod)
+    exec(compile(src.replace(fault["old"], fault["new"]), mod.__name__ + ".py", "exec"), mod.__dict__)
+    return fault, mod
+
+
+def _min_root_method():
+    out = Outcome()
+    cmp = appendix_claims._decide_corrected_law(out, QUICK)
+    appendix_claims._min_root_vs_arb_method(out, cmp)
+    return {m.name: m for m in out.methods}, out.evidence["min_root_vs_arb"]
+
+
+def test_the_min_root_is_right_to_the_tolerance_and_the_re_solve_fires_where_the_float_path_is_off():
+    m, ev = _min_root_method()
+    f = m["min-root-vs-arb"]
+    assert f.status is Status.VERIFIED and f.samples == ev["angles"] == 134, f
+    # the floor, measured independently of the trigger: the float path alone is off Arb beyond 1e-13 at 13 angles
+    assert ev["ill_conditioned"] == 13 and ev["fallbacks"] == {"empty": 0, "few": 0, "clustered": 13}, ev
+    assert ev["worst_relative_error"] <= 1e-14 < appendix_claims.MIN_ROOT_TOL, ev     # measured 9.5e-15 (43 eps)
+
+
+def test_arb_reference_agrees_with_the_60_digit_solve():
+    S = Partition.from_params(P).surfaces
+    for ph in (1e-9, 1e-6, 1e-4, 0.3 * S.phi_TS, 0.9 * S.phi_TS):
+        a, b = appendix_claims.arb_positive_roots(S, ph), surfaces.quartic_positive_roots(S, ph, precise=True)
+        assert len(a) == len(b) and np.all(np.abs(a - b) <= 4 * np.finfo(float).eps * b), (ph, a, b)
+
+
+def test_the_pair_gap_threshold_fault_is_caught(monkeypatch):
+    """fresh-quartic-root-pair-gap-threshold: the re-solve only below a 1e-6 gap keeps the float roots at phi = 1e-6,
+    1e-5, 1e-4 (off Arb by 2.9e-11, 4.0e-13, 4.5e-13): no status of the dense grid changes (its states are 1e-9 from
+    the TS), the root test's r_phi is off beyond its tolerance and the re-solve misses ill-conditioned angles."""
+    fault, mod = _faulted_surfaces(monkeypatch, "fresh-quartic-root-pair-gap-threshold")
+    monkeypatch.setattr(appendix_claims, "smallest_positive_root", mod.smallest_positive_root)
+    m, ev = _min_root_method()
+    assert m["dense-grid-vs-partition"].status is Status.VERIFIED          # what the claim saw without the method
+    f = m["min-root-vs-arb"]
+    assert f.status is Status.FAILED and "over the tolerance" in f.detail, f
+    assert ev["worst_relative_error"] > 1e-11 and len(ev["ill_without_fallback"]) >= 3, ev
+    assert "survives" not in fault
+
+
+def test_a_float_path_never_re_solved_is_caught(monkeypatch):
+    """A broken trigger (never re-solve): the ill-conditioned angles are kept."""
+    real = appendix_claims.smallest_positive_root
+
+    def never(S, phi_, fallbacks=None):
+        phi_ = np.asarray(phi_, float)
+        return np.array([surfaces.quartic_positive_roots(S, p)[0] for p in phi_.ravel()]).reshape(phi_.shape)
+    monkeypatch.setattr(appendix_claims, "smallest_positive_root", never)
+    S = Partition.from_params(P).surfaces
+    ev = appendix_claims.min_root_vs_arb(S, S.phi_TS * 10.0 ** -np.arange(3, 10))
+    assert not ev["ok"] and ev["fallbacks"] == {"empty": 0, "few": 0, "clustered": 0} and ev["ill_without_fallback"], ev
+    assert real is surfaces.smallest_positive_root

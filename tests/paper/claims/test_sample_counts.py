@@ -70,6 +70,7 @@ def _strata(ev: dict, strata) -> int:
 FROM_EVIDENCE = {
     ("theorem-5", "dense-grid-vs-partition"): lambda ev: ev["samples_compared"],
     ("theorem-5-corrected", "dense-grid-vs-partition"): lambda ev: ev["dense_grid"]["samples_compared"],
+    ("theorem-5-corrected", "min-root-vs-arb"): lambda ev: ev["min_root_vs_arb"]["angles"],
     ("partition-ocp", "capture-time"): lambda ev: len(ev["rows_by_state"]),
     ("partition-ocp", "general-confirms-structure"): lambda ev: ev["states"],
     ("partition-ocp", "first-action"): _first_action_decided,

@@ -4,6 +4,8 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import flint
+import mpmath
 import numpy as np
 import sympy as sp
 
@@ -19,7 +21,8 @@ from verify.paper.certify.ts_method import ts_certificate_method
 from verify.paper.game import Partition
 from verify.paper.game.phase import barrier_phase_diagram
 from verify.paper.game.sampling import polar_samples
-from verify.paper.game.surfaces import quartic_positive_roots, quartic_value, smallest_positive_root
+from verify.paper.game.surfaces import (_mp_quartic, quartic_coefficients, quartic_positive_roots, quartic_value,
+                                        smallest_positive_root)
 from verify.paper.game.theorem5 import extra_root_wedge, quartic_sign_is_reliable, theorem5_law
 from verify.prover.record import add_certificate, certificate_record
 from verify.core import Context, Outcome, Status, check, key_figure
@@ -653,6 +656,118 @@ def _decide_corrected_law(out: Outcome, ctx: Context, law=None) -> dict:
     return cmp
 
 
+#: min-root-vs-arb: the largest relative error of ``r_phi`` (the float path and its 60-digit re-solve, as the claim
+#: calls them) against Arb. The claim leaves out states within ``1e-12 r`` of ``r_phi`` as within its rounding, so
+#: ``r_phi`` must be right well inside that band: a tenth of it. Achievable: the re-solve is exact to the final rounding
+#: (measured 0 ulp), and the float path, off by about ``eps cond`` (``cond`` the root's condition number for float64
+#: coefficients), is measured within it wherever the re-solve does not fire
+MIN_ROOT_TOL = 1e-13
+
+
+def arb_positive_roots(surfaces, phi_: float, prec: int = 400) -> np.ndarray:
+    """The positive real roots of ``F_phi`` (Eq. (A.2)) at the float ``phi_``, by Arb (python-flint), sorted.
+
+    The coefficients are evaluated in 120-digit mpmath at ``phi_`` exactly and every complex root is isolated by
+    ``acb_poly.roots`` to ``1e-40``: an independent root finder (the toolkit's precise path is mpmath's ``polyroots``).
+
+    Parameters
+    ----------
+    surfaces : SingularSurfaces
+        The game's surfaces.
+    phi_ : float
+        The angle.
+    prec : int
+        Arb's working precision in bits.
+
+    Returns
+    -------
+    numpy.ndarray
+        The midpoints of the real positive enclosures (a root whose imaginary enclosure contains 0 is real: the
+        isolating discs are disjoint and the polynomial is real); raises where Arb cannot isolate the roots.
+    """
+    with mpmath.workdps(120):
+        cs = [mpmath.nstr(f(mpmath.mpf(float(phi_))), 110) for f in _mp_quartic(surfaces)]
+    old = flint.ctx.prec
+    flint.ctx.prec = prec
+    try:
+        roots = flint.acb_poly([flint.acb(c) for c in reversed(cs)]).roots(tol=1e-40)
+        real = [float(z.real.mid()) for z in roots if z.imag.contains(0) and z.real > 0]
+    finally:
+        flint.ctx.prec = old
+    return np.sort(np.array(real))
+
+
+def min_root_vs_arb(surfaces, phis) -> dict:
+    """``r_phi`` as theorem-5-corrected computes it (:func:`~verify.paper.game.surfaces.smallest_positive_root`: the
+    float path, re-solved in 60 digits where its roots cluster) against Arb at the angles ``phis`` (issue 27, item 3).
+
+    At each angle: the returned ``r_phi`` against Arb's smallest positive root (relative, :data:`MIN_ROOT_TOL`); the
+    float path alone (:func:`~verify.paper.game.surfaces.quartic_positive_roots`) against it too: an angle where the
+    float path is off by more than the tolerance or misses a root is ill-conditioned for it, measured independently
+    of the re-solve's trigger, and the re-solve must have fired there (its count's floor).
+
+    Returns
+    -------
+    dict
+        ``ok`` and the evidence: the angles, the re-solves per reason, the ill-conditioned angles, the worst errors.
+    """
+    eps = float(np.finfo(float).eps)
+    ev = {"angles": 0, "fallbacks": {"empty": 0, "few": 0, "clustered": 0}, "ill_conditioned": 0,
+          "ill_without_fallback": [], "over_tolerance": [], "worst_relative_error": 0.0, "worst_phi": None,
+          "worst_float_path_error_where_kept": 0.0, "max_float_cond_where_kept": 0.0, "tolerance": MIN_ROOT_TOL}
+    for p in np.unique(np.asarray(phis, float)):
+        ref = arb_positive_roots(surfaces, float(p))
+        fb: dict = {}
+        got = float(smallest_positive_root(surfaces, np.array([p]), fb)[0])
+        raw = quartic_positive_roots(surfaces, float(p))
+        ev["angles"] += 1
+        for k, v in fb.items():
+            ev["fallbacks"][k] += v
+        if not len(ref):
+            ev["over_tolerance"].append({"phi": float(p), "r_phi": got, "arb": "no positive root"})
+            continue
+        r0 = float(ref[0])
+        err = abs(got - r0) / r0 if math.isfinite(got) else math.inf
+        raw_err = abs(float(raw[0]) - r0) / r0 if len(raw) == len(ref) else math.inf
+        if err > ev["worst_relative_error"] or ev["worst_phi"] is None:
+            ev["worst_relative_error"], ev["worst_phi"] = err, float(p)
+        if not err <= MIN_ROOT_TOL:
+            ev["over_tolerance"].append({"phi": float(p), "r_phi": got, "arb": r0, "relative_error": err,
+                                         "fallback": sorted(fb)})
+        if not raw_err <= MIN_ROOT_TOL:
+            ev["ill_conditioned"] += 1
+            if not fb:
+                ev["ill_without_fallback"].append({"phi": float(p), "float_path_error": raw_err, "returned_error": err})
+        elif not fb:
+            c = quartic_coefficients(surfaces, np.array(float(p)))
+            cond = float(np.polyval(np.abs(c), r0) / abs(r0 * np.polyval(np.polyder(c), r0)))
+            ev["worst_float_path_error_where_kept"] = max(ev["worst_float_path_error_where_kept"], raw_err)
+            ev["max_float_cond_where_kept"] = max(ev["max_float_cond_where_kept"], cond)
+    ev["worst_ulps"] = ev["worst_relative_error"] / eps
+    ev["ok"] = bool(ev["angles"]) and not ev["over_tolerance"] and not ev["ill_without_fallback"]
+    return ev
+
+
+def _min_root_vs_arb_method(out: Outcome, cmp: dict) -> None:
+    """Method ``min-root-vs-arb`` of theorem-5-corrected on the angles of its own wedge states."""
+    ev = min_root_vs_arb(cmp["S"], cmp["phi"][cmp["wedge"]])
+    out.evidence["min_root_vs_arb"] = ev
+    fb = ev["fallbacks"]
+    detail = (f"r_phi = min R_phi as the root test computes it (float companion matrix, re-solved in 60 digits where "
+              f"clustered, few or empty) against Arb's isolated roots at all {ev['angles']} angles of the claim's wedge "
+              f"states: worst relative error {ev['worst_relative_error']:.3g} ({ev['worst_ulps']:.3g} eps; tolerance "
+              f"{MIN_ROOT_TOL:g}, a tenth of the 1e-12 r band the comparison leaves out); the re-solve fired at "
+              f"{sum(fb.values())} angles ({fb['clustered']} clustered, {fb['few']} few, {fb['empty']} empty), at least "
+              f"at the {ev['ill_conditioned']} where the float path alone is measured off Arb by more than the tolerance "
+              f"(where kept it is off by at most {ev['worst_float_path_error_where_kept']:.3g}, float-coefficient condition "
+              f"number up to {ev['max_float_cond_where_kept']:.3g})")
+    if not ev["ok"]:
+        detail += (f": {len(ev['over_tolerance'])} angles over the tolerance (first {ev['over_tolerance'][:1]}), "
+                   f"{len(ev['ill_without_fallback'])} ill-conditioned angles kept without the re-solve (first "
+                   f"{ev['ill_without_fallback'][:1]})")
+    out.method("min-root-vs-arb", Status.VERIFIED if ev["ok"] else Status.FAILED, detail, samples=ev["angles"])
+
+
 claim("theorem-5-corrected", "State-feedback controls of [17] with the root test", "Theorem 5",
       "Theorem 5 with (1a)/(2a) changed: for phi in (0, phi_TS), rotate iff r >= r_phi = min R_phi (Lemma 4, the test of "
       "Theorem 3), straight iff r < r_phi; (1b), (1c), (2b) as printed. The printed sign test stays right where stated: "
@@ -660,17 +775,18 @@ claim("theorem-5-corrected", "State-feedback controls of [17] with the root test
       "tan phi* is the root of the discriminant of F_phi below which F_phi has three positive roots.",
       CORRECTED, depends=("lemma-10-corrected", "lemma-11", "lemma-4"), corrects="theorem-5", requires_capture=True,
       methods=("dense-grid-vs-partition", "sign-test-where-valid", "phi-star-exact", "min-root-is-TS-certificate",
-               "polar-description-certificate"),
+               "polar-description-certificate", "min-root-vs-arb"),
       certifying=("phi-star-exact", "min-root-is-TS-certificate", "polar-description-certificate"), expected=Status.CERTIFIED,
       expected_reason=("proved at the given parameters: min R_phi = r_TS (Arb TS certificate) and the polar description "
                        "of the partition (certified) make the root test the partition wherever Theorem 5 assigns a control "
                        "((1b), (1c), (2b) are the polar description's barrier clauses); the exact root counts along "
                        "x = m y (1 positive root above phi*, 3 simple ones below) decide where the printed sign test is "
                        "right; the dense grid and the sampled sign test are cross-checks"), cost=8,
-      general=True, sampled=("dense-grid-vs-partition", "sign-test-where-valid"),
+      general=True, sampled=("dense-grid-vs-partition", "sign-test-where-valid", "min-root-vs-arb"),
       expect="dense-grid-vs-partition=verified sign-test-where-valid=verified phi-star-exact=certified "
-             "min-root-is-TS-certificate=certified polar-description-certificate=certified",
-      samples="dense-grid-vs-partition=91866|quick=11001 sign-test-where-valid=31018|quick=4048")
+             "min-root-is-TS-certificate=certified polar-description-certificate=certified min-root-vs-arb=verified",
+      samples="dense-grid-vs-partition=91866|quick=11001 sign-test-where-valid=31018|quick=4048 "
+              "min-root-vs-arb=412|quick=134")
 
 
 @check("theorem-5-corrected")
@@ -678,6 +794,7 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
     """Theorem 5 with the root test on ``(0, phi_TS)``, and exactly where the printed sign test is right."""
     out = Outcome()
     cmp = _decide_corrected_law(out, ctx)
+    _min_root_vs_arb_method(out, cmp)
     # the exact wedge where F_phi has more than one positive root, hence where (2a)'s sign test can differ
     w = sign_test_wedge(ctx.params)
     out.evidence["sign_test_wedge"] = w

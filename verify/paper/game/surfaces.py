@@ -250,7 +250,7 @@ def quartic_positive_roots(surfaces: SingularSurfaces, phi_: float, precise: boo
     return np.sort(real)
 
 
-def smallest_positive_root(surfaces: SingularSurfaces, phi_: FloatArray) -> FloatArray:
+def smallest_positive_root(surfaces: SingularSurfaces, phi_: FloatArray, fallbacks: dict | None = None) -> FloatArray:
     """``r_phi = min R_phi`` (Lemma 4): the smallest positive root of ``F_phi`` (Eq. (A.2)) at each angle.
 
     Computed from the quartic alone (it does not consult the TS). Per distinct angle:
@@ -258,6 +258,21 @@ def smallest_positive_root(surfaces: SingularSurfaces, phi_: FloatArray) -> Floa
     (relative gap below ``1e-3``: ``phi -> 0``, where the TS root and the next tend to ``y_c``), where
     the float64 search finds fewer than three below ``phi = 1e-3`` (it may lose that pair) or none.
     ``nan`` where ``R_phi`` is empty.
+
+    Parameters
+    ----------
+    surfaces : SingularSurfaces
+        The game's surfaces (``l``, ``b``, ``rho_v``).
+    phi_ : array_like
+        The angles.
+    fallbacks : dict, optional
+        Where given, the 60-digit re-solves are counted in it per distinct angle and reason: ``"empty"``, ``"few"``
+        (fewer than three roots below ``phi = 1e-3``) or ``"clustered"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``r_phi``, the shape of ``phi_``.
     """
     phi_ = np.asarray(phi_, dtype=float)
     uniq, inv = np.unique(phi_.ravel(), return_inverse=True)
@@ -266,6 +281,9 @@ def smallest_positive_root(surfaces: SingularSurfaces, phi_: FloatArray) -> Floa
         R = quartic_positive_roots(surfaces, p)
         # near phi = 0 the TS root and the next nearly coincide: float64 may lose the pair (finding one root, not three)
         if len(R) == 0 or (len(R) < 3 and p < 1e-3) or (len(R) > 1 and np.min(np.diff(R) / R[1:]) < 1e-3):
+            if fallbacks is not None:     # the reason from the condition's own clauses (no second threshold)
+                why = "empty" if len(R) == 0 else ("few" if len(R) < 3 and p < 1e-3 else "clustered")
+                fallbacks[why] = fallbacks.get(why, 0) + 1
             R = quartic_positive_roots(surfaces, p, precise=True)
         if len(R):
             out[i] = R[0]
