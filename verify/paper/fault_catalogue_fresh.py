@@ -118,8 +118,14 @@ FRESH_FAULTS = (
      "note": "The mpmath fallback of the roots of F_phi (Eq. (A.2)) for a tiny leading coefficient sin^2 phi fires only "
              "below 1e-10 of the largest coefficient instead of 1e-6, so for small phi the companion matrix, which loses "
              "the small roots there, decides R_phi.",
-     "survives": "blind spot (issue 27 item 3, open): the threshold of the mpmath fallback for a tiny leading "
-                  "coefficient is not pinned; at the sampled angles the roots are the same either way",
+     "survives": "equivalent: measured against Arb, the companion matrix (one Newton step) is as accurate as the "
+                  "float64 coefficients allow wherever the 1e-10 threshold hands it angles the 1e-6 one sent to mpmath "
+                  "(worst 1.27 eps*cond over 1e-10 <= |c0|/max|c| < 1e-6; mpmath on the same float coefficients is no "
+                  "better), and it loses roots only below |c0|/max|c| = 1.7e-15 (400 log-spaced angles per speed), "
+                  "inside both thresholds. At the claims' angles: the roots differ at 4 (quick) / 12 (default) of "
+                  "observation-6-2's and lemma-4's, worst 0.918 eps*cond with the fault and without it (tolerance 64); "
+                  "theorem-5's phi* and root counts unchanged; theorem-5-corrected's r_phi identical at every wedge "
+                  "angle (its re-solve decides there; min-root-vs-arb)",
      "batch": "fresh-27"},
     {"id": "fresh-synthesis-kdtree-reach-one-spacing", "module": "synthesis", "path": "verify/paper/game/synthesis.py",
      "old": "            out.append((fam, q, sig, tree, 4.0 * spacing))",
