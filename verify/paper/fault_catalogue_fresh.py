@@ -213,8 +213,6 @@ FRESH_FAULTS = (
      "kind": "loop",
      "note": "The third Runge-Kutta stage of the fixed-step loop of Eq. (1) (the image claims' loop) is taken from the "
              "first stage's slope, so the step is no longer fourth order and the capture times drift by O(dt^3) per step.",
-     "survives": "blind spot (issue 27 item 5, open): the image loop's RK4 with a wrong stage stays within the claims'"
-                  " tolerances at the loop's step; no reference compares the loop's motion itself",
      "batch": "fresh-27"},
     {"id": "fresh-rotation-limited-hold-max", "module": "simulator", "path": "verify/paper/game/play/sampled.py",
      "old": "    return min(float(dt), max_turn * params.b / params.Vp_max)",

@@ -96,6 +96,8 @@ FROM_EVIDENCE = {
     ("mirror-table-corrected", "ray-trace"): lambda ev: sum(c["points"] for c in ev["cases"]),
     ("image-robustness", "fixed-step-vs-exact"): lambda ev: ev["fixed_step_vs_exact"]["compared"],
     ("image-robustness-corrected", "fixed-step-vs-exact"): lambda ev: ev["fixed_step_vs_exact"]["compared"],
+    ("image-robustness", "rk4-vs-closed-form"): lambda ev: ev["rk4_vs_closed_form"]["holds"],
+    ("image-robustness-corrected", "rk4-vs-closed-form"): lambda ev: ev["rk4_vs_closed_form"]["holds"],
 }
 
 

@@ -164,3 +164,59 @@ def test_the_exact_hold_sampled_loop_converges_to_the_exact_simulator():
         errs.append(np.abs(got.capture_time - ex.capture_time))
         assert np.all(errs[-1] <= dt * ex.events), (k, errs[-1] / dt)
     assert np.mean(errs[0]) / np.mean(errs[2]) >= 2.0, [float(np.mean(e)) for e in errs]
+
+
+# ----- the loop's integrator against the closed-form motion (rk4-vs-closed-form) ---------------------------------------
+
+def _rk4_faulted(monkeypatch):
+    """The fresh catalogue's fresh-rk4-third-stage-from-first applied to the real motion.py, as the loop's step."""
+    import sys
+    import types
+    from pathlib import Path
+
+    import verify.paper.game.play.motion as motion
+    from verify.paper.fault_catalogue_fresh import FRESH_FAULTS
+    fault = next(f for f in FRESH_FAULTS if f["id"] == "fresh-rk4-third-stage-from-first")
+    src = Path(motion.__file__).read_text()
+    assert src.count(fault["old"]) == 1
+    mod = types.ModuleType("faulty_motion")
+    monkeypatch.setitem(sys.modules, mod.__name__, mod)
+    exec(compile(src.replace(fault["old"], fault["new"]), "faulty_motion.py", "exec"), mod.__dict__)
+    monkeypatch.setattr(sampled_mode, "rk4_reduced_step", mod.rk4_reduced_step)
+    return fault
+
+
+def test_the_rk4_hold_is_fourth_order_and_within_its_exact_bound():
+    from verify.paper.claims.image_strategy import RK4_MIN_ORDER, rk4_vs_closed_form
+    for quick, n in ((True, 64), (False, 256)):
+        r = rk4_vs_closed_form(Context(P, quick=quick))
+        ev = r["evidence"]
+        assert r["status"] is Status.VERIFIED and r["samples"] == n, r["detail"]
+        assert ev["dt"] == DT and ev["max_error_over_bound"] <= 1.0, ev         # measured 0.983 / 0.978: the leading term
+        assert abs(ev["observed_order_median"] - 4) < 0.05 and RK4_MIN_ORDER < 4, ev
+        assert ev["order_holds"] >= 16, ev
+
+
+def test_the_rk4_third_stage_fault_is_caught(monkeypatch):
+    """fresh-rk4-third-stage-from-first: the third stage from k1 makes the step second order (k3 = k2 for this motion):
+    the one-step error is 5 orders over its bound and the observed order 2; fixed-step-vs-exact, dominated by the
+    zero-order hold's O(dt), did not see it."""
+    from verify.paper.claims.image_strategy import rk4_vs_closed_form
+    fault = _rk4_faulted(monkeypatch)
+    r = rk4_vs_closed_form(Context(P, quick=True))
+    ev = r["evidence"]
+    assert r["status"] is Status.FAILED and "over the bound" in r["detail"], r["detail"]
+    assert ev["max_error_over_bound"] > 1e3 and abs(ev["observed_order_median"] - 2) < 0.1, ev
+    assert "survives" not in fault
+
+
+def test_an_euler_step_in_the_loop_is_caught(monkeypatch):
+    """A broken step (one Euler stage instead of four): first order."""
+    from verify.paper.claims.image_strategy import rk4_vs_closed_form
+
+    def euler_like(rhs, x, y, nu, om, t, dt):
+        k1 = rhs(x, y, nu, om, t)
+        return x + dt * k1[0], y + dt * k1[1]
+    monkeypatch.setattr(sampled_mode, "rk4_reduced_step", euler_like)
+    r = rk4_vs_closed_form(Context(P, quick=True))
+    assert r["status"] is Status.FAILED and r["evidence"]["observed_order_median"] < 1.5, r["detail"]

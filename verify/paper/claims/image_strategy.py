@@ -755,6 +755,103 @@ def fixed_step_vs_exact(ctx: Context, st: ImageStrategy, gam, n_starts: int | No
                                "rest on it are undecided"}
 
 
+#: rk4-vs-closed-form: the seed offset of its draws, the smallest median observed order of accuracy (RK4: 4; a stage
+#: off gives 2 or 3), and the smallest turn per step ``|omega| dt`` of the games the order is read from (below it the
+#: one-step error nears the rounding)
+RK4_SEED, RK4_MIN_ORDER, RK4_ORDER_MIN_TURN = 28, 3.5, 0.02
+
+
+class _HeldDirection:
+    """An evader whose reduced-frame direction ``(sx, cy)`` is held per game (it turns with the pursuer): with the
+    pursuer's ``(nu, omega)`` held too, both players drive circular arcs at the rate ``omega``, in closed form."""
+
+    def __init__(self, sx, cy):
+        self.sx, self.cy = sx, cy
+
+    def direction(self, games, x, y, t, speed):
+        """The held direction of ``games`` (the other arguments are those of the loop's feedback evaders)."""
+        return self.sx[games], self.cy[games]
+
+
+def rk4_vs_closed_form(ctx: Context, n: int | None = None) -> dict:
+    """The fixed-step loop's RK4 hold against the closed-form motion, at the loop's own step (issue 27, item 5).
+
+    One hold of the loop's integration (:class:`~verify.paper.game.play.sampled._RK4Holds`, its right-hand side of
+    Eq. (1) and :func:`~verify.paper.game.play.motion.rk4_reduced_step`) from random states at ``r`` in ``[1.1, 4] l``,
+    the pursuer's wheel speeds held (half at the extremes the laws use: rotation in place, straight; half uniform),
+    the evader at ``Ve_max`` in a held reduced-frame direction; exactly, both drive arcs at the rate ``omega``
+    (:func:`~verify.paper.game.play.motion.pose`). In ``z = x + i y`` the motion is ``z' = -i omega z + f0``, so RK4
+    (affine-invariant, stability function ``R(w) = sum_{k<=4} w^k / k!``) errs by exactly
+    ``(e^w - R(w)) (z0 + f0 / (-i omega))`` with ``w = -i omega dt``: at most
+    ``e^{|omega| dt} dt^5 (|omega|^5 |z0| + |omega|^4 |f0|) / 120``, plus the rounding (``32 eps`` of the magnitudes).
+    Every hold must be within that bound, and the median observed order ``log2(e(dt) / e(dt / 2)) - 1`` over the
+    holds turning by at least :data:`RK4_ORDER_MIN_TURN` must be at least :data:`RK4_MIN_ORDER`.
+
+    Returns
+    -------
+    dict
+        ``status``, ``detail``, ``samples`` (holds compared) and the evidence.
+    """
+    from verify.paper.game.play.motion import pose, reduced, wheel_motion
+    from verify.paper.game.play.sampled import _RK4Holds
+    p = ctx.params
+    rng = np.random.default_rng(ctx.seed + RK4_SEED)
+    n = ctx.samples(256, 64) if n is None else n
+    r0, a0 = rng.uniform(1.1, 4.0, n) * p.l, rng.uniform(-math.pi, math.pi, n)
+    x0, y0 = r0 * np.sin(a0), r0 * np.cos(a0)
+    V, Vp = p.Ve_max, p.Vp_max
+    ext = np.array([[Vp, -Vp], [-Vp, Vp], [Vp, Vp]])[rng.integers(0, 3, n)]
+    u = np.where((np.arange(n) % 2 == 0)[:, None], ext, rng.uniform(-Vp, Vp, (n, 2)))
+    nu, om = wheel_motion(u[:, 0], u[:, 1], p.b)
+    psi = rng.uniform(-math.pi, math.pi, n)
+    sx, cy = np.cos(psi), np.sin(psi)          # at the start (theta = pi/2) the frames agree: world = reduced
+    dt0 = loop_step(p)
+    eps = float(np.finfo(float).eps)
+    errs, bounds = [], []
+    for dt in (dt0, dt0 / 2):
+        holds = _RK4Holds(p, _HeldDirection(sx, cy), x0, y0, V)
+        live = np.arange(n)
+        holds.advance(live, x0.copy(), y0.copy(), nu, om, np.zeros(n), np.full(n, V), dt)
+        Px, Py, th = pose(0.0, 0.0, math.pi / 2, nu, om, dt)
+        Ex, Ey, _ = pose(x0, y0, np.arctan2(cy, sx), V, om, dt)
+        xe, ye = reduced(Px, Py, th, Ex, Ey)
+        errs.append(np.hypot(holds.X - xe, holds.Y - ye))
+        w, f0 = np.abs(om) * dt, np.hypot(V * sx, V * cy - nu)
+        bounds.append(np.exp(w) * dt ** 5 * (np.abs(om) ** 5 * r0 + np.abs(om) ** 4 * f0) / 120
+                      + 32 * eps * (r0 + dt * f0 + np.hypot(xe, ye)))
+    over = np.flatnonzero(~(errs[0] <= bounds[0]) | ~(errs[1] <= bounds[1]))
+    turn = np.abs(om) * dt0 >= RK4_ORDER_MIN_TURN
+    with np.errstate(divide="ignore", invalid="ignore"):
+        orders = np.log2(errs[0][turn] / errs[1][turn]) - 1
+    order = float(np.median(orders)) if orders.size else math.nan
+    ratio = float(np.max(errs[0] / bounds[0]))
+    ev = {"holds": int(n), "dt": dt0, "speed": V, "max_turn_per_step": float(np.max(np.abs(om) * dt0)),
+          "max_error": float(np.max(errs[0])), "max_error_over_bound": ratio,
+          "max_error_over_bound_half_step": float(np.max(errs[1] / bounds[1])), "order_holds": int(orders.size),
+          "observed_order_median": order, "observed_order_range": [float(np.min(orders)), float(np.max(orders))]
+          if orders.size else None, "min_order": RK4_MIN_ORDER,
+          "over_bound": [{"x0": float(x0[i]), "y0": float(y0[i]), "u": u[i].tolist(), "error": float(errs[0][i]),
+                          "bound": float(bounds[0][i])} for i in over[:5]]}
+    ok = not over.size and orders.size > 0 and order >= RK4_MIN_ORDER
+    detail = (f"one RK4 hold of the fixed-step loop (its right-hand side of Eq. (1)) against the closed-form arcs at "
+              f"the loop's step dt = {dt0:g} from {n} states (held wheel speeds, the evader at Ve_max in a held "
+              f"direction; turns up to {ev['max_turn_per_step']:.3g} rad per step): the error is at most "
+              f"{ratio:.3g} of the exact bound e^(|w| dt) dt^5 (|w|^5 |z0| + |w|^4 |f0|) / 120 + rounding (largest "
+              f"{ev['max_error']:.3g} l); observed order log2(e(dt) / e(dt/2)) - 1, median {order:.3f} over the "
+              f"{orders.size} holds turning at least {RK4_ORDER_MIN_TURN:g} rad (RK4: 4; at least {RK4_MIN_ORDER:g})")
+    if not ok:
+        detail += (f": {over.size} holds over the bound (first {ev['over_bound'][:1]})" if over.size else
+                   f": the observed order is below {RK4_MIN_ORDER:g}") + "; the loop does not integrate Eq. (1) as RK4"
+    return {"status": Status.VERIFIED if ok else Status.FAILED, "samples": int(n), "evidence": ev, "detail": detail}
+
+
+def _rk4_vs_closed_form_method(out: Outcome, ctx: Context) -> None:
+    """Method ``rk4-vs-closed-form``: the fixed-step loop's integrator against the closed-form motion."""
+    r = rk4_vs_closed_form(ctx)
+    out.evidence["rk4_vs_closed_form"] = r["evidence"]
+    out.method("rk4-vs-closed-form", r["status"], r["detail"], samples=r["samples"])
+
+
 def _fixed_step_vs_exact_method(out: Outcome, ctx: Context, st: ImageStrategy, gam) -> None:
     """Method ``fixed-step-vs-exact``: the claim's fixed-step loop against the exact simulator (:func:`fixed_step_vs_exact`)."""
     r = fixed_step_vs_exact(ctx, st, gam)
@@ -785,17 +882,19 @@ claim("image-robustness", "Cost and robustness of the image law", "Abstract; Sec
       "The image law is computationally cheap and robust to noise and occlusion.",
       SEC6, depends=("theorem-3",), requires_capture=True,
       methods=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion", "stall-witness",
-               "fixed-step-vs-exact"),
+               "fixed-step-vs-exact", "rk4-vs-closed-form"),
       expected=Status.REFUTED,
       expected_reason=("cheap (below the 7 x 8 linear solve of the seven-point estimate it avoids) and robust per decision "
                        "(misclassification confined to states within 2 sigma of a boundary image); but in closed loop pixel "
                        "noise of any size makes the law chatter on the US (both sides rotate in place) and lose capture, so "
                        "'robust to noise' is false for the law as printed (erratum, kind false); occlusion is undecided for "
                        "it (sampled, it does not capture even without misses); see image-robustness-corrected"),
-      cost=25, sampled=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion", "fixed-step-vs-exact"),
+      cost=25, sampled=("decision-cost", "misclassification-vs-noise", "closed-loop-noise", "occlusion", "fixed-step-vs-exact",
+                        "rk4-vs-closed-form"),
       expect="decision-cost=verified misclassification-vs-noise=verified closed-loop-noise=refuted occlusion=failed "
-             "stall-witness=refuted fixed-step-vs-exact=verified",
-      samples="decision-cost=200000|quick=40000 misclassification-vs-noise=3127584|quick=469552 closed-loop-noise=72|quick=8 occlusion=0 fixed-step-vs-exact=8|quick=4")
+             "stall-witness=refuted fixed-step-vs-exact=verified rk4-vs-closed-form=verified",
+      samples="decision-cost=200000|quick=40000 misclassification-vs-noise=3127584|quick=469552 closed-loop-noise=72|quick=8 occlusion=0 fixed-step-vs-exact=8|quick=4 "
+              "rk4-vs-closed-form=256|quick=64")
 
 
 @check("image-robustness")
@@ -811,6 +910,7 @@ def image_robustness(ctx: Context) -> Outcome:
     # the closed loop under noise: the exact simulator, noise drawn once per camera frame
     st, pix, gam, X, Y, ref = _loop_setup(ctx, rng)
     _fixed_step_vs_exact_method(out, ctx, st, gam)     # the fixed-step loop below, against the exact simulator
+    _rk4_vs_closed_form_method(out, ctx)               # and its integrator against the closed-form motion
     n_g = X.size
     loop_levels = ctx.pick([0.0, 0.5, 2.0, 8.0], quick=[0.0, 2.0])
     noisy = simulate_matches(p, [Match(NoisyImagePursuer(st, lv * pix, fps=FPS, seed=11), gam, X, Y) for lv in loop_levels])
@@ -928,15 +1028,18 @@ claim("image-robustness-corrected", "Cost and robustness of the image law, corre
       "Gamma_P(Ve_max)) under pixel noise sigma <= 8 px, and under missed detections with hold-the-last-action for "
       "detection probability p >= 0.5 (independent) and p >= 0.7 (bursts of mean 5 frames).",
       CORRECTED, depends=("theorem-3",), requires_capture=True,
-      methods=("decision-cost", "misclassification-vs-noise", "band-law-noise", "band-law-occlusion", "fixed-step-vs-exact"),
+      methods=("decision-cost", "misclassification-vs-noise", "band-law-noise", "band-law-occlusion", "fixed-step-vs-exact",
+               "rk4-vs-closed-form"),
       expected=Status.VERIFIED,
       corrects="image-robustness", cost=30,
       expected_reason=("measured and sampled: the cost against a lower bound of the avoided method, the decision-level "
                        "criterion, and 24 starts per noise level and per miss probability in the fixed-step loop"),
-      sampled=("decision-cost", "misclassification-vs-noise", "band-law-noise", "band-law-occlusion", "fixed-step-vs-exact"),
+      sampled=("decision-cost", "misclassification-vs-noise", "band-law-noise", "band-law-occlusion", "fixed-step-vs-exact",
+               "rk4-vs-closed-form"),
       expect="decision-cost=verified misclassification-vs-noise=verified band-law-noise=verified "
-             "band-law-occlusion=verified fixed-step-vs-exact=verified",
-      samples="decision-cost=200000|quick=40000 misclassification-vs-noise=3127584|quick=469552 band-law-noise=96|quick=32 band-law-occlusion=120|quick=40 fixed-step-vs-exact=8|quick=4")
+             "band-law-occlusion=verified fixed-step-vs-exact=verified rk4-vs-closed-form=verified",
+      samples="decision-cost=200000|quick=40000 misclassification-vs-noise=3127584|quick=469552 band-law-noise=96|quick=32 band-law-occlusion=120|quick=40 fixed-step-vs-exact=8|quick=4 "
+              "rk4-vs-closed-form=256|quick=64")
 
 
 @check("image-robustness-corrected")
@@ -948,6 +1051,7 @@ def image_robustness_corrected(ctx: Context) -> Outcome:
     rng, curves = _decision_methods(out, ctx)
     st, pix, gam, X, Y, ref = _loop_setup(ctx, rng)
     _fixed_step_vs_exact_method(out, ctx, st, gam)     # the fixed-step loop below, against the exact simulator
+    _rk4_vs_closed_form_method(out, ctx)               # and its integrator against the closed-form motion
     n_g = X.size
     dt = loop_step(p)
     t_fixed = _horizon(ctx, 12.0, 8.0)
