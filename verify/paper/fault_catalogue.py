@@ -95,8 +95,7 @@ FAULTS = (
      "new": "return np.asarray(self.speeds, float)[np.searchsorted(self.times, u, side=\"left\")]",
      "kind": "boundary",
      "note": "A switching schedule reports the old speed at the switching instant itself (the left limit instead of the "
-             "right one), so the segment that starts at a speed change runs at the wrong speed.",
-     "survives": ("equivalent: nothing reads the speed exactly at an edge for a motion. Measured: Lemma 2's cycle played with the fault returns to q to 3e-15 over three periods (1e-16 without it) and the independent one-period replay to 8e-13 (1e-12 without it); the segments ending at an edge take the speed inside them")},
+             "right one), so the segment that starts at a speed change runs at the wrong speed."},
 
     # ----- OCP (verify/paper/ocp.py) ---------------------------------------------------------------------------------
     {"id": "ocp-straight-heading-swap", "module": "ocp", "path": "verify/paper/ocp.py",

@@ -229,8 +229,6 @@ FRESH_FAULTS = (
      "note": "A piecewise-constant speed schedule reports the speed before a jump at the jump time itself, and the "
              "simulator starts every segment at a jump, so the segment after a speed change of Ve(t) runs at the old "
              "speed (Lemma 2's phase B at Ve_max, with Pi_P(Ve(t)) on P(Ve_max)).",
-     "survives": "blind spot (issue 27 item 5, open), as the catalogue's switching-speed-edge-side: the speed at a "
-                  "jump instant is read by no motion",
      "batch": "fresh-27"},
 
     # ----- weakening: a change that can only make a check weaker -----

@@ -13,10 +13,19 @@ Inventory of the fast paths in ``verify/`` with a precise (or other) fallback, w
    1232 at --quick, 0 of 8032 at default; 11 clustered at both), and compares the fast roots (not empty or clustered) with mpmath at 47
    (quick) / 128 (default) sampled angles in units of ``eps * cond`` (measured worst 1.41 / 1.44; tolerance 64).
 2. Inside that fast path: a tiny leading coefficient (``|c_0| < 1e-6 max |c|``) sends ``quartic_positive_roots`` to
-   mpmath. Not a disagreement fallback (it fires on the coefficients alone); at the dense angles it is inside 1.
-3. :func:`verify.paper.game.surfaces.smallest_positive_root` (lemma-10's root test through
+   mpmath. Not a disagreement fallback (it fires on the coefficients alone); at the dense angles it is inside 1. Its
+   threshold is not load-bearing (the fresh catalogue's ``fresh-quartic-small-leading-coefficient-threshold`` is
+   equivalent, measured against Arb): the companion matrix is as accurate as the float coefficients allow down to
+   ``|c_0| / max |c| = 1e-10`` (worst 1.27 eps*cond) and loses roots only below 1.7e-15, inside either threshold.
+3. :func:`verify.paper.game.surfaces.smallest_positive_root` (theorem-5-corrected's root test through
    :mod:`verify.paper.claims.appendix`): the same float roots, redone in mpmath where clustered, empty, or fewer than three
-   below ``phi = 1e-3``. It fires on conditioning, not on a disagreement with another answer; left alone here.
+   below ``phi = 1e-3``. It fires on conditioning, not on a disagreement with another answer. NOW CHECKED: the method
+   ``min-root-vs-arb`` (theorem-5-corrected) compares the returned ``r_phi`` with Arb's isolated roots at every angle
+   of the claim's wedge states (134 quick / 412 default; worst 9.5e-15, tolerance 1e-13, a tenth of the 1e-12 band the
+   comparison leaves out) and counts the re-solves per reason (13 / 15, all clustered) against a floor measured without
+   the trigger: the angles where the float path alone is off Arb beyond the tolerance (13 / 15), each of which must
+   have been re-solved. It catches ``fresh-quartic-root-pair-gap-threshold`` (a 1e-6 gap: r_phi off by 2.9e-11 at
+   ``phi = 1e-6``, which no status of the dense grid saw).
 4. The image law's decision (:meth:`verify.paper.image.strategy.ImageStrategy.decide`, theorem-3, image-robustness,
    image-robustness-corrected): fast table ``g(r_TS(phi))`` by interpolation, the exact bisection where ``r_bar`` is
    within ``table_band`` (4 midpoint table errors) of the tabulated boundary. The fallback is right only if the table

@@ -28,6 +28,7 @@ NOT_SAMPLED = {
     ("lemma-2", "long-run"): "the witness cycle's one long game (its horizon in periods is in the evidence)",
     ("lemma-2", "pi-vmax-captures"): "one game: Pi_P(Ve_max) against the witness's switching evader",
     ("lemma-2", "fig6-q1"): "the paper's own example from q1 (skipped, not failed, when it does not cycle)",
+    ("lemma-2", "schedule-vs-closed-form"): "the witness's own schedule, played once per heading against its closed form",
     ("theorem-2", "conclusion"): "the Lemma 2 witness re-played under both strategies",
 }
 

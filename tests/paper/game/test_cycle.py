@@ -164,3 +164,54 @@ def test_fig6_from_the_papers_q1_is_reproducible():
     assert near is not None and tried == 2
     assert max(abs(near[0] - DEFAULTS.q1[0]), abs(near[1] - DEFAULTS.q1[1])) <= Q1_ROUNDING * DEFAULTS.l
     assert near == _nearest_two_arc_start(DEFAULTS)[0]
+
+
+# ----- the switching speed as the exact simulator plays it (lemma-2's schedule-vs-closed-form) -------------------------
+
+def _left_side_fault(monkeypatch):
+    """The fresh catalogue's fresh-switching-speed-left-at-jump, applied to the real strategies.py: its
+    ``SwitchingSpeed.__call__`` put on the real class (so CycleSchedule inherits it, as in the faulted tree)."""
+    import sys
+    import types
+    from pathlib import Path
+
+    import verify.paper.game.strategies as strategies
+    from verify.paper.fault_catalogue_fresh import FRESH_FAULTS
+    fault = next(f for f in FRESH_FAULTS if f["id"] == "fresh-switching-speed-left-at-jump")
+    src = Path(strategies.__file__).read_text()
+    assert src.count(fault["old"]) == 1
+    mod = types.ModuleType("faulty_strategies")
+    monkeypatch.setitem(sys.modules, mod.__name__, mod)
+    exec(compile(src.replace(fault["old"], fault["new"]), "faulty_strategies.py", "exec"), mod.__dict__)
+    monkeypatch.setattr(SwitchingSpeed, "__call__", mod.SwitchingSpeed.__call__)
+    return fault
+
+
+def test_a_switching_speed_is_right_continuous():
+    """The schedule's convention, which the simulator relies on (it starts a segment at each jump and runs it at the
+    speed reported there): the speed after a jump at the jump, the one before just before it."""
+    s = SwitchingSpeed((1.0, 2.5), (0.6, 0.3, 0.5))
+    assert s(np.array([1.0, 2.5])).tolist() == [0.3, 0.5]
+    assert s(np.array([1.0 - 1e-12, 2.5 - 1e-12])).tolist() == [0.6, 0.3]
+    c = CycleSchedule.of(DEFAULTS, 0.25, 0.5)
+    assert c(np.array([0.25, 0.75, 1.0, 1.5])).tolist() == [DEFAULTS.Ve, DEFAULTS.Ve_max, DEFAULTS.Ve, DEFAULTS.Ve_max]
+
+
+def test_the_schedule_is_played_as_its_closed_form(cycle):
+    from verify.paper.claims.cycle import schedule_vs_closed_form
+    ev = schedule_vs_closed_form(DEFAULTS, cycle)
+    assert ev["ok"] and ev["right_continuous"] and ev["left_limits"] and ev["jumps_checked"] == 8, ev
+    assert all(g["segments"] == 8 and g["error"] <= g["tolerance"] for g in ev["games"]), ev   # measured <= 4.1e-16
+
+
+def test_the_left_side_at_a_jump_fault_is_caught(cycle, monkeypatch):
+    """fresh-switching-speed-left-at-jump: the simulator reads the speed at each jump (every segment after the first
+    starts at one), so the evader runs each phase B at Ve_max: 0.0267 l too far over 3.5 periods. In Lemma 2's own plays
+    the feedback players change controls at the jump and the event search cuts that segment at once (measured: the
+    cycle still closes to 1e-15; the Pi_P(Ve_max) run ends 3.6e-11 away after 3.5 periods)."""
+    from verify.paper.claims.cycle import schedule_vs_closed_form
+    fault = _left_side_fault(monkeypatch)
+    ev = schedule_vs_closed_form(DEFAULTS, cycle)
+    assert not ev["ok"] and not ev["right_continuous"] and ev["left_limits"], ev
+    assert all(g["error"] > 0.02 for g in ev["games"]), ev
+    assert "survives" not in fault

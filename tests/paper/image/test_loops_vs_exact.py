@@ -27,6 +27,12 @@ Inventory of the closed loops the claims use, and what compares each with the ex
    law chatters and loses the game: that is the claims' finding, not a fault of the loop). The zero-order hold of step
    ``dt`` delays each switch by less than ``dt``: the capture time is off by ``O(dt)``, and halving ``dt`` halves it.
    The tests below show the agreement, the order, and that a loop running a player at a wrong speed is caught.
+   That comparison is dominated by the hold's ``O(dt)``, so a wrong RK4 stage (second order) stayed inside it: the
+   claims' method ``rk4-vs-closed-form`` (:func:`verify.paper.claims.image_strategy.rk4_vs_closed_form`) checks the
+   loop's integrator itself, one hold at the loop's step against the closed-form arcs of held controls, within
+   RK4's exact ``dt^5`` bound for Eq. (1) there and at observed order 4.
+5. The exact simulator's reading of a switching speed (Lemma 2's schedule): lemma-2's ``schedule-vs-closed-form``
+   plays the witness's schedule against its closed-form integral (``tests/paper/game/test_cycle.py``).
 
 Other integrations in the claims are not closed loops of the game: the characteristics (``solve_ivp`` of the
 adjoint system, :mod:`verify.paper.game.characteristics`) and Lemma 2's return map (:mod:`verify.paper.game.cycle`, on

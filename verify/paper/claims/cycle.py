@@ -14,7 +14,8 @@ import numpy as np
 from verify.paper.game import Partition, Region
 from verify.paper.game.cycle import (Cycle, CycleError, cycle_starts, find_cycle, period_states, play_cycles, reference_period,
                           search_cycle_cached)
-from verify.paper.game.strategies import InstantaneousPartitionStrategy, PartitionStrategy
+from verify.paper.game.strategies import InstantaneousPartitionStrategy, PartitionStrategy, StraightLineEvader
+from verify.paper.game.play import simulate
 from verify.paper.params import DEFAULTS, GameParameters
 from verify.core import Context, Outcome, Status, check, key_figure
 from verify.paper.claims._spec import SEC5, claim
@@ -107,15 +108,95 @@ def _q1_long_run(out: dict, c: Cycle, periods: int, play) -> None:
     out["long_run"] = {"periods": periods, "ended_by": str(play.ended_by[0]), "drift": _drift_summary(c, play.trajectories[0])}
 
 
+#: schedule-vs-closed-form: the periods the witness's schedule is played over (plus half a period) and the headings
+SCHEDULE_PERIODS, SCHEDULE_HEADINGS = 3, 4
+
+
+class _StandingPursuer:
+    """A pursuer that stands still (both wheels at 0): the evader's distance travelled is the schedule's integral."""
+
+    def controls(self, x, y, t, speed):
+        """``(0, 0)`` everywhere."""
+        z = np.zeros(np.shape(x))
+        return z, z
+
+    def name(self) -> str:
+        """``standing still``."""
+        return "standing still"
+
+
+def schedule_vs_closed_form(params: GameParameters, cyc: Cycle) -> dict:
+    """The witness's switching speed as the exact simulator plays it, against its closed-form integral (issue 27, item 5).
+
+    The schedule ``Ve_max`` on ``[0, t_A)``, ``Ve`` on ``[t_A, t_A + t_B)``, repeated, run by a straight-line evader
+    against a pursuer standing still (no event but the schedule's jumps, so every segment but the first starts at a
+    jump and runs at the speed the schedule reports there) for :data:`SCHEDULE_PERIODS` periods and a half, in
+    :data:`SCHEDULE_HEADINGS` headings from ``(0, 2 l)``: the distance travelled must be
+    ``k (t_A Ve_max + t_B Ve) + min(rem, t_A) Ve_max + max(rem - t_A, 0) Ve`` (``k`` periods and ``rem``), from the
+    cycle's numbers, not the schedule's code, to ``8 eps (segments + 1) (|E0| + D)`` (each segment rounds its length
+    and the summed position). And the schedule's convention, right-continuity: at each jump it reports the speed
+    after it, ``1e-6`` period before it the speed before it. Lemma 2's own plays read the speed at a jump too, but
+    their feedback players change controls there, so the event search cuts the segment at once.
+
+    Returns
+    -------
+    dict
+        ``ok`` and the evidence (the distances, the errors, the tolerance, the jumps checked).
+    """
+    sched, P, tA, tB = cyc.schedule(), cyc.period, cyc.t_A, cyc.t_B
+    T = (SCHEDULE_PERIODS + 0.5) * P
+    k = math.floor(T / P)
+    rem = T - k * P
+    D = k * (tA * params.Ve_max + tB * params.Ve) + min(rem, tA) * params.Ve_max + max(rem - tA, 0.0) * params.Ve
+    x0, y0 = np.zeros(1), np.full(1, 2.0 * params.l)
+    rows = []
+    for a in np.linspace(0.0, 2 * math.pi, SCHEDULE_HEADINGS, endpoint=False) + 0.3:
+        play = simulate(params, _StandingPursuer(), StraightLineEvader(float(a), sched), x0, y0, t_max=T,
+                        max_events=20 * (SCHEDULE_PERIODS + 1))
+        d = float(np.hypot(play.x_end[0] - x0[0], play.y_end[0] - y0[0]))
+        tol = 8 * float(np.finfo(float).eps) * (int(play.events[0]) + 1) * (2.0 * params.l + D)
+        rows.append({"heading": float(a), "distance": d, "error": abs(d - D), "tolerance": tol,
+                     "segments": int(play.events[0]), "ended_by": str(play.ended_by[0])})
+    jumps = [(j * P + e, before, after) for j in range(k + 1)
+             for e, before, after in ((tA, params.Ve_max, params.Ve), (P, params.Ve, params.Ve_max))]
+    at = [float(np.asarray(sched(np.array(t)))) for t, _, _ in jumps]
+    just_before = [float(np.asarray(sched(np.array(t - 1e-6 * P)))) for t, _, _ in jumps]
+    right = all(v == after for v, (_, _, after) in zip(at, jumps))
+    left = all(v == before for v, (_, before, _) in zip(just_before, jumps))
+    wrong = [{"t": t, "reported": v, "after": after} for v, (t, _, after) in zip(at, jumps) if v != after]
+    ok = (all(r["error"] <= r["tolerance"] and r["ended_by"] == "t_max" for r in rows) and right and left)
+    return {"ok": ok, "closed_form_distance": D, "t_max": T, "games": rows, "jumps_checked": len(jumps),
+            "right_continuous": right, "left_limits": left, "wrong_side": wrong[:4]}
+
+
+def _schedule_method(out: Outcome, params: GameParameters, cyc: Cycle) -> None:
+    """Method ``schedule-vs-closed-form`` of lemma-2 (:func:`schedule_vs_closed_form`)."""
+    ev = schedule_vs_closed_form(params, cyc)
+    out.evidence["schedule_vs_closed_form"] = ev
+    worst = max(ev["games"], key=lambda r: r["error"] / r["tolerance"])
+    detail = (f"the witness's switching speed (Ve_max for t_A, Ve for t_B, repeated) played by the exact simulator, a "
+              f"straight-line evader against a standing pursuer over {ev['t_max'] / cyc.period:g} periods in "
+              f"{len(ev['games'])} headings ({worst['segments']} segments, each but the first starting at a jump): "
+              f"distance travelled against the closed form {ev['closed_form_distance']:.12g}, worst error "
+              f"{worst['error']:.3g} (tolerance {worst['tolerance']:.3g}, rounding per segment); right-continuous at all "
+              f"{ev['jumps_checked']} jumps: {ev['right_continuous']}, the old speed just before them: {ev['left_limits']}")
+    if not ev["ok"]:
+        detail += (f": the simulator does not play the stated schedule (wrong side at {ev['wrong_side'][:2]}), so "
+                   "the plays resting on it are undecided")
+    out.method("schedule-vs-closed-form", Status.VERIFIED if ev["ok"] else Status.FAILED, detail)
+
+
 claim("lemma-2", "A cycle without capture", "Lemma 2, Fig. 6",
       "There is an evader behaviour switching between Ve_max and Ve for which Pi_P(Ve(t)) cycles "
       "forever without capture, while Pi_P(Ve_max) captures.",
       SEC5, depends=("remark-2", "theorem-4"), requires_capture=True,
-      methods=("return-map-root", "long-run", "pi-vmax-captures", "fig6-q1"), expected=Status.VERIFIED,
+      methods=("return-map-root", "long-run", "pi-vmax-captures", "fig6-q1", "schedule-vs-closed-form"),
+      expected=Status.VERIFIED,
       expected_reason=("an explicit two-arc cycle (scipy root on the exact return map) simulated for 1000 periods without "
                        "capture; the cycle is unstable (a Floquet multiplier above one), reported with its drift"),
       # nothing sampled: each method rests on one witness (the cycle, its long run, the capturing game, Fig. 6's start)
-      general=True, cost=25, expect="return-map-root=verified long-run=verified pi-vmax-captures=verified fig6-q1=verified")
+      general=True, cost=25, expect="return-map-root=verified long-run=verified pi-vmax-captures=verified fig6-q1=verified "
+                                  "schedule-vs-closed-form=verified")
 
 
 @check("lemma-2")
@@ -151,6 +232,7 @@ def lemma_2(ctx: Context) -> Outcome:
                    f"grid states of R_S' - R_S around the BS of P(Ve_max) ({grid.get('admit_two_arc_cycle', 0)} "
                    f"passed the crossing test; failures: {[f['kind'] for f in fails]})")
         return out
+    _schedule_method(out, p, cyc)          # the switching speed as the simulator plays it
     ev = cyc.evidence()
     out.evidence.update({k: ev[k] for k in ("q", "q2", "t_A", "t_B", "period", "closure_residual", "floquet_multipliers",
                                             "floquet_moduli", "stable", "return_map_jacobian", "margin_time", "checks")})
