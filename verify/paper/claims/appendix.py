@@ -757,8 +757,9 @@ def _min_root_vs_arb_method(out: Outcome, cmp: dict) -> None:
               f"clustered, few or empty) against Arb's isolated roots at all {ev['angles']} angles of the claim's wedge "
               f"states: worst relative error {ev['worst_relative_error']:.3g} ({ev['worst_ulps']:.3g} eps; tolerance "
               f"{MIN_ROOT_TOL:g}, a tenth of the 1e-12 r band the comparison leaves out); the re-solve fired at "
-              f"{sum(fb.values())} angles ({fb['clustered']} clustered, {fb['few']} few, {fb['empty']} empty), at least "
-              f"at the {ev['ill_conditioned']} where the float path alone is measured off Arb by more than the tolerance "
+              f"{sum(fb.values())} angles ({fb['clustered']} clustered, {fb['few']} few, {fb['empty']} empty); it must "
+              f"fire at each of the {ev['ill_conditioned']} where the float path alone is measured off Arb by more than "
+              "the tolerance "
               f"(where kept it is off by at most {ev['worst_float_path_error_where_kept']:.3g}, float-coefficient condition "
               f"number up to {ev['max_float_cond_where_kept']:.3g})")
     if not ev["ok"]:
