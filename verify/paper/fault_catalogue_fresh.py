@@ -109,8 +109,6 @@ FRESH_FAULTS = (
      "note": "r_phi = min R_phi (Lemma 4, Eq. (A.2)) is re-solved in 60-digit mpmath only when two positive roots are "
              "within 1e-6 relative instead of 1e-3, so near phi -> 0, where the TS root and the next one both tend to "
              "y_c, the float64 companion-matrix roots (off by ~sqrt(eps)) are kept.",
-     "survives": "blind spot (issue 27 item 3, open): the threshold at which the quartic's roots are redone in 60 "
-                  "digits is not pinned; at the sampled angles the float roots still agree",
      "batch": "fresh-27"},
     {"id": "fresh-quartic-small-leading-coefficient-threshold", "module": "surfaces",
      "path": "verify/paper/game/surfaces.py",
@@ -120,8 +118,14 @@ FRESH_FAULTS = (
      "note": "The mpmath fallback of the roots of F_phi (Eq. (A.2)) for a tiny leading coefficient sin^2 phi fires only "
              "below 1e-10 of the largest coefficient instead of 1e-6, so for small phi the companion matrix, which loses "
              "the small roots there, decides R_phi.",
-     "survives": "blind spot (issue 27 item 3, open): the threshold of the mpmath fallback for a tiny leading "
-                  "coefficient is not pinned; at the sampled angles the roots are the same either way",
+     "survives": "equivalent: measured against Arb, the companion matrix (one Newton step) is as accurate as the "
+                  "float64 coefficients allow wherever the 1e-10 threshold hands it angles the 1e-6 one sent to mpmath "
+                  "(worst 1.27 eps*cond over 1e-10 <= |c0|/max|c| < 1e-6; mpmath on the same float coefficients is no "
+                  "better), and it loses roots only below |c0|/max|c| = 1.7e-15 (400 log-spaced angles per speed), "
+                  "inside both thresholds. At the claims' angles: the roots differ at 4 (quick) / 12 (default) of "
+                  "observation-6-2's and lemma-4's, worst 0.918 eps*cond with the fault and without it (tolerance 64); "
+                  "theorem-5's phi* and root counts unchanged; theorem-5-corrected's r_phi identical at every wedge "
+                  "angle (its re-solve decides there; min-root-vs-arb)",
      "batch": "fresh-27"},
     {"id": "fresh-synthesis-kdtree-reach-one-spacing", "module": "synthesis", "path": "verify/paper/game/synthesis.py",
      "old": "            out.append((fam, q, sig, tree, 4.0 * spacing))",
@@ -209,8 +213,6 @@ FRESH_FAULTS = (
      "kind": "loop",
      "note": "The third Runge-Kutta stage of the fixed-step loop of Eq. (1) (the image claims' loop) is taken from the "
              "first stage's slope, so the step is no longer fourth order and the capture times drift by O(dt^3) per step.",
-     "survives": "blind spot (issue 27 item 5, open): the image loop's RK4 with a wrong stage stays within the claims'"
-                  " tolerances at the loop's step; no reference compares the loop's motion itself",
      "batch": "fresh-27"},
     {"id": "fresh-rotation-limited-hold-max", "module": "simulator", "path": "verify/paper/game/play/sampled.py",
      "old": "    return min(float(dt), max_turn * params.b / params.Vp_max)",
@@ -227,8 +229,6 @@ FRESH_FAULTS = (
      "note": "A piecewise-constant speed schedule reports the speed before a jump at the jump time itself, and the "
              "simulator starts every segment at a jump, so the segment after a speed change of Ve(t) runs at the old "
              "speed (Lemma 2's phase B at Ve_max, with Pi_P(Ve(t)) on P(Ve_max)).",
-     "survives": "blind spot (issue 27 item 5, open), as the catalogue's switching-speed-edge-side: the speed at a "
-                  "jump instant is read by no motion",
      "batch": "fresh-27"},
 
     # ----- weakening: a change that can only make a check weaker -----

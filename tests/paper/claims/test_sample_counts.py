@@ -28,6 +28,7 @@ NOT_SAMPLED = {
     ("lemma-2", "long-run"): "the witness cycle's one long game (its horizon in periods is in the evidence)",
     ("lemma-2", "pi-vmax-captures"): "one game: Pi_P(Ve_max) against the witness's switching evader",
     ("lemma-2", "fig6-q1"): "the paper's own example from q1 (skipped, not failed, when it does not cycle)",
+    ("lemma-2", "schedule-vs-closed-form"): "the witness's own schedule, played once per heading against its closed form",
     ("theorem-2", "conclusion"): "the Lemma 2 witness re-played under both strategies",
 }
 
@@ -70,6 +71,7 @@ def _strata(ev: dict, strata) -> int:
 FROM_EVIDENCE = {
     ("theorem-5", "dense-grid-vs-partition"): lambda ev: ev["samples_compared"],
     ("theorem-5-corrected", "dense-grid-vs-partition"): lambda ev: ev["dense_grid"]["samples_compared"],
+    ("theorem-5-corrected", "min-root-vs-arb"): lambda ev: ev["min_root_vs_arb"]["angles"],
     ("partition-ocp", "capture-time"): lambda ev: len(ev["rows_by_state"]),
     ("partition-ocp", "general-confirms-structure"): lambda ev: ev["states"],
     ("partition-ocp", "first-action"): _first_action_decided,
@@ -95,6 +97,8 @@ FROM_EVIDENCE = {
     ("mirror-table-corrected", "ray-trace"): lambda ev: sum(c["points"] for c in ev["cases"]),
     ("image-robustness", "fixed-step-vs-exact"): lambda ev: ev["fixed_step_vs_exact"]["compared"],
     ("image-robustness-corrected", "fixed-step-vs-exact"): lambda ev: ev["fixed_step_vs_exact"]["compared"],
+    ("image-robustness", "rk4-vs-closed-form"): lambda ev: ev["rk4_vs_closed_form"]["holds"],
+    ("image-robustness-corrected", "rk4-vs-closed-form"): lambda ev: ev["rk4_vs_closed_form"]["holds"],
 }
 
 
