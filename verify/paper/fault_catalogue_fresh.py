@@ -142,8 +142,6 @@ FRESH_FAULTS = (
      "note": "Region III's inversion from the rotation's own start, the fallback beyond the table's last US start "
              "y0 = 40, fires only beyond radius 80 instead of 20, so Region III states between the table's end and 80 l "
              "are left without a characteristic (V and grad V nan).",
-     "survives": "equivalent at the paper's parameters: no claim's run executes the changed statement (the coverage "
-                  "map; the far inversion serves Region III states at 20-80 l, which no check samples)",
      "batch": "fresh-27"},
 
     # ----- symmetry: a localized break of x -> -x, y -> -y or time reversal -----

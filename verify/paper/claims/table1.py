@@ -203,7 +203,7 @@ claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
       expected_reason="numerical characteristics and the synthesis of V against the partition",
       general=True, sampled=("synthesis", "characteristics-vs-partition", "mirror-relations"),
       expect="symmetry=certified synthesis=verified characteristics-vs-partition=verified mirror-relations=verified",
-      samples="synthesis=19278|quick=3117 characteristics-vs-partition=6547|quick=1947 mirror-relations=600",
+      samples="synthesis=19278|quick=3217 characteristics-vs-partition=6547|quick=1947 mirror-relations=600",
       power={
           "characteristics-vs-partition": {
               "TS scaled radially outward": "1e-06",
@@ -303,16 +303,24 @@ SYNTHESIS_TOL = {"residual": 1e-4, "gradient": 1e-4, "jump_ratio": 0.25, "jump_f
 _SYNTHESIS_FAMILIES = {"Region I": 1, "Region II": 3, "the fan at (0, y_c)": 4, "Region III": 5}
 
 
-def _synthesis_verdict(Sy, x, y, h, F, Fs, a, b_, Vp: float) -> dict:
+def _synthesis_verdict(Sy, x, y, h, F, Fs, a, b_, Vp: float, far=None) -> dict:
     """The synthesis method's figures and verdict from sampled fields: ``F`` at the states, ``Fs`` at their four
     neighbours ``+-h``, ``a``/``b_`` on the two sides of the surfaces V must be continuous across (the TS, the US), at
-    the offsets 1e-5 and 1e-7 (lists of two fields, the surfaces' points concatenated)."""
+    the offsets 1e-5 and 1e-7 (lists of two fields, the surfaces' points concatenated). ``far`` marks the far-field
+    states (boolean, the shape of ``x``): the main equation is judged there with the costate gradient, which the
+    finite-difference gradient is compared with as everywhere."""
     same = (F.family > 0) & (F.family != 6) & np.all([G.family == F.family for G in Fs], axis=0)
+    far = np.zeros(np.shape(x), bool) if far is None else far
     gx, gy = (Fs[0].V - Fs[1].V) / (2 * h), (Fs[2].V - Fs[3].V) / (2 * h)
-    res_fd = np.abs(Sy.main_equation_residual(x, y, gx, gy))[same]
+    near = same & ~far
+    res_fd = np.abs(Sy.main_equation_residual(x, y, gx, gy))[near]
     # the residual is linear in the gradient, and a central difference's error is relative to |grad V| (h^2 |d3V| / |dV|):
-    # it is compared relative to 1 + |grad V| Vp (steep and curved next to the capture circle's usable part)
-    res_rel = res_fd / (1 + np.hypot(F.Vx, F.Vy)[same] * Vp)
+    # it is compared relative to 1 + |grad V| Vp (steep and curved next to the capture circle's usable part). Far out
+    # the residual's rotation term multiplies that error by r Vp / b, and rounding (eps V / h) grows with V: there the
+    # costate gradient is put into the main equation, and the finite difference only checks it
+    res_rel = res_fd / (1 + np.hypot(F.Vx, F.Vy)[near] * Vp)
+    res_far = (np.abs(Sy.main_equation_residual(x, y, F.Vx, F.Vy)) / (1 + np.hypot(F.Vx, F.Vy) * Vp))[same & far]
+    res_rel = np.concatenate([res_rel, res_far])
     grad_err = (np.hypot(gx - F.Vx, gy - F.Vy) / np.hypot(F.Vx, F.Vy))[same]
     J = [np.abs(ai.V - bi.V) for ai, bi in zip(a, b_)]
     t = SYNTHESIS_TOL
@@ -330,7 +338,7 @@ def _displaced_field(G, code: int, scale: float = 1.0, shift: float = 0.0):
     return ValueField(np.where(m, scale * G.V + shift, G.V), G.Vx, G.Vy, G.family)
 
 
-def _synthesis_power(Sy, x, y, h, F, Fs, a, b_, Vp: float) -> dict:
+def _synthesis_power(Sy, x, y, h, F, Fs, a, b_, Vp: float, far=None) -> dict:
     """The smallest displacement of V on each family (scaled by ``1 + eps``; shifted by ``eps`` times its median value,
     a jump across the family's boundary) that the synthesis method's verdict detects, on the same samples."""
     rows = {}
@@ -343,7 +351,7 @@ def _synthesis_power(Sy, x, y, h, F, Fs, a, b_, Vp: float) -> dict:
             def detects(e, code=code, disp=disp):
                 d = disp(e)
                 Gs = [_displaced_field(G, code, **d) for G in (F, *Fs, *a, *b_)]
-                return not _synthesis_verdict(Sy, x, y, h, Gs[0], Gs[1:5], Gs[5:7], Gs[7:9], Vp)["ok"]
+                return not _synthesis_verdict(Sy, x, y, h, Gs[0], Gs[1:5], Gs[5:7], Gs[7:9], Vp, far)["ok"]
             rows[f"V on {name} {kind}"] = smallest_detected(detects)
     return rows
 
@@ -413,8 +421,13 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
     S = Sy.partition.surfaces
     Vp = ctx.params.Vp_max
     rng = np.random.default_rng(ctx.seed + 2)
-    n = ctx.samples(20000, 3000)
-    x, y = rng.uniform(-4, 4, (2, n)) * S.l
+    n_box, n_far = ctx.samples(20000, 3000), ctx.samples(400, 100)
+    xb, yb = rng.uniform(-4, 4, (2, n_box)) * S.l
+    # and the far field, log-uniform in radius out to 500 l: Region III beyond its table, whose characteristics
+    # are inverted from the rotation's own start (Synthesis._invert_far), is on the synthesis's domain too
+    r_far, th_far = np.exp(rng.uniform(np.log(4.0), np.log(500.0), n_far)) * S.l, rng.uniform(-np.pi, np.pi, n_far)
+    x, y = np.concatenate([xb, r_far * np.sin(th_far)]), np.concatenate([yb, r_far * np.cos(th_far)])
+    n = n_box + n_far
     F = Sy.value(x, y)
     h = 1e-6 * S.l
     Fs = [Sy.value(x + h, y), Sy.value(x - h, y), Sy.value(x, y + h), Sy.value(x, y - h)]
@@ -428,22 +441,26 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
                   np.concatenate([ty * (1 - d), yu, S.y_c + fr * np.cos(flo - d * S.l / fr)])) for d in (1e-5, 1e-7)]
     b_ = [Sy.value(np.concatenate([tx * (1 + d), d * yu, fr * np.sin(fhi + d * S.l / fr)]),
                    np.concatenate([ty * (1 + d), yu, S.y_c + fr * np.cos(fhi + d * S.l / fr)])) for d in (1e-5, 1e-7)]
-    v = _synthesis_verdict(Sy, x, y, h, F, Fs, a, b_, Vp)
+    far = np.arange(n) >= n_box
+    v = _synthesis_verdict(Sy, x, y, h, F, Fs, a, b_, Vp, far)
     same, res_fd, res_rel, grad_err, jumps = v["same"], v["res_fd"], v["res_rel"], v["grad_err"], v["jumps"]
     res_cost = np.abs(Sy.main_equation_residual(x, y, F.Vx, F.Vy))[same]
     counts = {name: int((F.family == code).sum()) for name, code in
               [("captured", 0), ("I", 1), ("US", 2), ("II", 3), ("fan", 4), ("III", 5), ("DS", 6), ("unresolved", -1)]}
     out.evidence["synthesis"] = {
-        "samples": n, "families": counts, "compared_off_the_surfaces": int(same.sum()),
+        "samples": n, "box_samples": n_box, "far_field_samples": n_far, "far_field_radii": [4.0 * S.l, 500.0 * S.l],
+        "families": counts, "compared_off_the_surfaces": int(same.sum()),
         "main_equation_residual_with_finite_difference_gradient_max": float(res_fd.max()),
         "main_equation_residual_with_finite_difference_gradient_relative_to_1_plus_grad_V_Vp_max": float(res_rel.max()),
+        "far_field_residual": "the main equation with the costate's grad V (the finite difference's error is "
+                              "amplified by r Vp / b there), in the relative figure above",
         "main_equation_residual_with_costate_max": float(res_cost.max()),
         "finite_difference_vs_costate_gradient_relative_max": float(grad_err.max()),
         "jump_across_TS_and_US_at_relative_offsets_1e-5_1e-7": jumps, "jump_ratio_1e-7_over_1e-5_max_over_points":
             v["jump_ratio_max"], "jump_points": {"TS": int(ss.size), "US": int(yu.size)},
         "tolerances": dict(SYNTHESIS_TOL), "finite_difference_step": h}
     t0 = time.perf_counter()
-    power = _synthesis_power(Sy, x, y, h, F, Fs, a, b_, Vp)
+    power = _synthesis_power(Sy, x, y, h, F, Fs, a, b_, Vp, far)
     record_power(out, "synthesis", {
         **power, "samples": n, "TS_and_US_points": int(ss.size + yu.size), "seconds": round(time.perf_counter() - t0, 3),
         "meaning": ("the smallest relative displacement of V on one family (its costate unchanged) for which the method's "
@@ -452,8 +469,11 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
     worst = max((e for e in power.values() if e is not None), default=None)
     ok = v["ok"]
     out.method("synthesis", Status.VERIFIED if ok else Status.FAILED,
-               f"V from the characteristics on {n} states of [-4l, 4l]^2: main-equation residual with finite-difference "
-               f"grad V <= {res_fd.max():.1e} ({res_rel.max():.1e} relative to 1 + |grad V| Vp, at most 1e-4); finite-difference vs costate gradient <= {grad_err.max():.1e}; "
+               f"V from the characteristics on {n_box} states of [-4l, 4l]^2 and {n_far} of the far field (radius 4l to "
+               f"500l, log-uniform): main-equation residual with finite-difference "
+               f"grad V <= {res_fd.max():.1e} in the box ({res_rel.max():.1e} relative to 1 + |grad V| Vp, with the "
+               "costate's grad V in the far field, at most 1e-4); finite-difference vs costate gradient <= "
+               f"{grad_err.max():.1e}; "
                f"jump across the TS and the US {jumps[0]:.1e} -> {jumps[1]:.1e} as the offset shrinks 1e-5 -> 1e-7 (at "
                f"every one of {ss.size} TS and {yu.size} US points by at least 4x: {v['shrinks']}); "
                f"{counts['unresolved']} unresolved; power: V scaled or shifted on Region I, II or III by "
