@@ -56,13 +56,17 @@ class MethodResult:
     The JSON form is ``{"name", "status", "detail"}`` and, for a method that decides on a finite sample (states,
     games, grid points), ``"samples"``: how many it judged. The name must be one the catalogue declares for the
     claim (the runner checks it); a ``verified`` or ``certified`` verdict over zero samples is none
-    (:func:`verify.core.rules.empty_sample_problem`).
+    (:func:`verify.core.rules.empty_sample_problem`). Beside the count, ``"tolerance"`` (name -> the tolerance it
+    judged with) and ``"coverage"`` (name -> what its sample spans, measured from the samples:
+    :mod:`verify.core.coverage`), the figures the catalogue pins (:func:`verify.core.rules.bound_deviations`).
     """
 
     name: str
     status: Status
     detail: str
     samples: int | None = None
+    tolerance: Mapping[str, float] | None = None
+    coverage: Mapping[str, Any] | None = None
 
     def __post_init__(self) -> None:
         _text(self.name, "method name")
@@ -71,20 +75,41 @@ class MethodResult:
         require(self.samples is None or (isinstance(self.samples, int) and not isinstance(self.samples, bool)
                                          and self.samples >= 0),
                 f"method {self.name!r}: samples must be a count >= 0 or absent, got {self.samples!r}")
+        if self.tolerance is not None:
+            require(isinstance(self.tolerance, Mapping) and all(
+                isinstance(k, str) and isinstance(v, (int, float)) and not isinstance(v, bool) and v >= 0
+                for k, v in self.tolerance.items()),
+                f"method {self.name!r}: tolerance must map names to numbers >= 0, got {self.tolerance!r}")
+            object.__setattr__(self, "tolerance", {k: float(v) for k, v in self.tolerance.items()})
+        if self.coverage is not None:
+            from verify.core.coverage import coverage_problem
+            require(isinstance(self.coverage, Mapping) and all(isinstance(k, str) for k in self.coverage),
+                    f"method {self.name!r}: coverage must map names to figures, got {self.coverage!r}")
+            bad = {k: coverage_problem(v) for k, v in self.coverage.items() if coverage_problem(v)}
+            require(not bad, f"method {self.name!r}: coverage {bad}")
+            object.__setattr__(self, "coverage", {k: (list(v) if isinstance(v, tuple) else v)
+                                                  for k, v in self.coverage.items()})
+
+    def __hash__(self) -> int:
+        return hash((self.name, self.status, self.detail, self.samples))
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form."""
         out: dict[str, Any] = {"name": self.name, "status": str(self.status), "detail": self.detail}
         if self.samples is not None:
             out["samples"] = self.samples
+        if self.tolerance is not None:
+            out["tolerance"] = dict(self.tolerance)
+        if self.coverage is not None:
+            out["coverage"] = jsonable(dict(self.coverage))
         return out
 
     @classmethod
     def from_dict(cls, data: Any) -> "MethodResult":
         """Read and validate the JSON form; raises :class:`RecordError`."""
-        _keys(data, "method", ("name", "status", "detail"), optional=("samples",))
+        _keys(data, "method", ("name", "status", "detail"), optional=("samples", "tolerance", "coverage"))
         return cls(data["name"], _status(data["status"], f"method {data['name']!r}"), data["detail"],
-                   data.get("samples"))
+                   data.get("samples"), data.get("tolerance"), data.get("coverage"))
 
 
 #: the kinds of erratum (``CLAIMS.md``, Printed versus derived) and what each means
@@ -186,10 +211,13 @@ class Outcome:
     figures: list[dict[str, str]] = field(default_factory=list)
     derivation: list[dict[str, str]] = field(default_factory=list)
 
-    def method(self, name: str, status: Status | str, detail: str, samples: int | None = None) -> MethodResult:
+    def method(self, name: str, status: Status | str, detail: str, samples: int | None = None,
+               tolerance: Mapping[str, float] | None = None, coverage: Mapping[str, Any] | None = None) -> MethodResult:
         """Record one method's verdict and return it; ``samples``: how many states, games or points a sampled method
-        judged (a verdict over none is refused, :func:`verify.core.rules.empty_sample_problem`)."""
-        result = MethodResult(name, Status(status), detail, None if samples is None else int(samples))
+        judged (a verdict over none is refused, :func:`verify.core.rules.empty_sample_problem`); ``tolerance`` and
+        ``coverage``: the tolerances it judged with and what its sample spans, measured (:class:`MethodResult`)."""
+        result = MethodResult(name, Status(status), detail, None if samples is None else int(samples),
+                              None if tolerance is None else dict(tolerance), None if coverage is None else dict(coverage))
         self.methods.append(result)
         return result
 

@@ -99,6 +99,9 @@ class Claim:
     detected displacement of each object a method's power figure tests (``(method, object, eps)``, ``eps`` ``None``:
     not pinned, the figure detects nothing on its ladder) and ``power_floors_at`` per depth: a check weaker than
     pinned deviates whatever its status (:data:`verify.core.rules.STRENGTH_RULE`; thorough falls back to default).
+    ``tolerance_pins`` pins the largest admissible tolerance a sampled method judges with (``(method, name, tol)``)
+    and ``coverage_pins`` the least it must cover (``(method, name, figure)``: a number, a span ``{"min", "max"}`` or
+    a list, :mod:`verify.core.coverage`), each with a per-depth ``_at`` variant (:func:`verify.core.rules.bound_deviations`).
     """
 
     id: str
@@ -127,6 +130,10 @@ class Claim:
     sample_floors_at: tuple[tuple[str, str, int], ...] = ()
     power_floors: tuple[tuple[str, str, float | None], ...] = ()
     power_floors_at: tuple[tuple[str, str, str, float | None], ...] = ()
+    tolerance_pins: tuple[tuple[str, str, float], ...] = ()
+    tolerance_pins_at: tuple[tuple[str, str, str, float], ...] = ()
+    coverage_pins: tuple[tuple[str, str, Any], ...] = ()
+    coverage_pins_at: tuple[tuple[str, str, str, Any], ...] = ()
 
     @property
     def run_after(self) -> tuple[str, ...]:
@@ -166,12 +173,34 @@ class Claim:
                 out.setdefault(method, {})[obj] = eps
         return out
 
+    @staticmethod
+    def _nested(base, at, depth: str) -> dict[str, dict[str, Any]]:
+        out: dict[str, dict[str, Any]] = {}
+        for method, name, v in base:
+            out.setdefault(method, {})[name] = v
+        for d, method, name, v in at:
+            if d == depth:
+                out.setdefault(method, {})[name] = v
+        return out
+
+    def tolerance_pins_for(self, depth: str = "default") -> dict[str, dict[str, float]]:
+        """``method -> name -> tol``: the largest admissible tolerance of each pinned method in a run of ``depth``
+        (``thorough`` falls back to the default pin)."""
+        return self._nested(self.tolerance_pins, self.tolerance_pins_at, depth)
+
+    def coverage_pins_for(self, depth: str = "default") -> dict[str, dict[str, Any]]:
+        """``method -> name -> figure``: the least coverage of each pinned method in a run of ``depth``
+        (``thorough`` falls back to the default pin)."""
+        return self._nested(self.coverage_pins, self.coverage_pins_at, depth)
+
     def strength_pins(self, depth: str = "default") -> dict[str, Any]:
         """The strength pins at ``depth`` as the claim's ``results.json`` entry carries them (``expected_samples``,
-        ``expected_power``; each left out when nothing is pinned): what :func:`verify.core.rules.strength_deviations`
-        compares a run with."""
+        ``expected_power``, ``expected_tolerance``, ``expected_coverage``; each left out when nothing is pinned): what
+        :func:`verify.core.rules.strength_deviations` compares a run with."""
         samples, power = self.sample_floors_for(depth), self.power_floors_for(depth)
-        return {**({"expected_samples": samples} if samples else {}), **({"expected_power": power} if power else {})}
+        tol, cov = self.tolerance_pins_for(depth), self.coverage_pins_for(depth)
+        return {**({"expected_samples": samples} if samples else {}), **({"expected_power": power} if power else {}),
+                **({"expected_tolerance": tol} if tol else {}), **({"expected_coverage": cov} if cov else {})}
 
     def metadata(self) -> dict[str, Any]:
         """The parts of the claim that go into ``results.json`` beside its result."""
@@ -338,6 +367,38 @@ class Registry:
                 raise ValueError(f"claim {claim_id!r}: the {what} {', '.join(map(repr, bad))}")
         claim.sample_floors, claim.sample_floors_at = samples, samples_at
         claim.power_floors, claim.power_floors_at = power, power_at
+
+    def pin_bounds(self, claim_id: str, tolerance: Iterable[tuple[str, str, float]] = (),
+                   tolerance_at: Iterable[tuple[str, str, str, float]] = (),
+                   coverage: Iterable[tuple[str, str, Any]] = (),
+                   coverage_at: Iterable[tuple[str, str, str, Any]] = ()) -> None:
+        """Pin the tolerances and coverage of a claim's sampled checks (:attr:`Claim.tolerance_pins`,
+        :attr:`Claim.coverage_pins`, per depth).
+
+        Each names a ``sampled`` method, each name once per depth; a tolerance is a number ``>= 0``, a coverage
+        figure one of :func:`verify.core.coverage.coverage_kind`'s; depths are ``quick``, ``default``, ``thorough``.
+        """
+        from verify.core.coverage import coverage_problem
+        claim = self[claim_id]
+        tolerance, tolerance_at, coverage, coverage_at = map(list, (tolerance, tolerance_at, coverage, coverage_at))
+        tol = [("default", m, n, v) for m, n, v in tolerance] + [tuple(t) for t in tolerance_at]
+        cov = [("default", m, n, v) for m, n, v in coverage] + [tuple(t) for t in coverage_at]
+        problems = []
+        for what, pins in (("tolerance", tol), ("coverage", cov)):
+            keys = [(d, m, n) for d, m, n, _ in pins]
+            problems += [f"{what} {m}/{n}@{d}: not a sampled method" for d, m, n in keys if m not in claim.sampled]
+            problems += sorted({f"{what} {m}/{n}@{d}: pinned twice" for d, m, n in keys if keys.count((d, m, n)) > 1})
+            problems += [f"{what} {m}/{n}@{d}: unknown depth" for d, m, n in keys
+                         if d not in ("quick", "default", "thorough")]
+        problems += [f"tolerance {m}/{n}@{d}={v!r}: not a number >= 0" for d, m, n, v in tol
+                     if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 <= v < float("inf")]
+        problems += [f"coverage {m}/{n}@{d}: {coverage_problem(v)}" for d, m, n, v in cov if coverage_problem(v)]
+        if problems:
+            raise ValueError(f"claim {claim_id!r}: the bound pins are wrong: {'; '.join(problems)}")
+        claim.tolerance_pins = tuple((m, n, float(v)) for m, n, v in tolerance)
+        claim.tolerance_pins_at = tuple((d, m, n, float(v)) for d, m, n, v in tolerance_at)
+        claim.coverage_pins = tuple((m, n, v) for m, n, v in coverage)
+        claim.coverage_pins_at = tuple((d, m, n, v) for d, m, n, v in coverage_at)
 
     def set_reference(self, params: Any) -> None:
         """Declare the reference parameters (a paper's own): where the catalogue's expectations are pinned, so every

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
+from verify.core.coverage import coverage_kind
 from verify.core.evidence import (KINDS, VERDICTS, CertificateRecord, NegativeControls, PowerFigure,
                                   certificates_of, power_of)
 from verify.core.records import Erratum, MethodResult, RecordError, RunRecord, is_figure_entry, require
@@ -65,6 +66,9 @@ class ClaimResult:
         Each pinned sampled method's sample floor at the run's depth (:data:`verify.core.rules.STRENGTH_RULE`).
     expected_power : mapping
         ``method -> object -> eps``: the largest admissible smallest detected displacement at the run's depth.
+    expected_tolerance, expected_coverage : mapping
+        ``method -> name -> pin``: the largest admissible tolerance and the least coverage (a number, a span
+        ``{min, max}`` or a set) at the run's depth (:func:`verify.core.rules.bound_deviations`).
     title, location, statement, section, expected_reason : str
         The catalogue's text.
     depends, planned_methods, pending : tuple of str
@@ -101,6 +105,8 @@ class ClaimResult:
     expected_methods: Mapping[str, Status | str] = field(default_factory=dict)
     expected_samples: Mapping[str, int] = field(default_factory=dict)
     expected_power: Mapping[str, Mapping[str, float | None]] = field(default_factory=dict)
+    expected_tolerance: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
+    expected_coverage: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     title: str = ""
     location: str = ""
     statement: str = ""
@@ -127,7 +133,7 @@ class ClaimResult:
     power: tuple[PowerFigure, ...] = field(default=(), compare=False, repr=False)
 
     #: the strength pins, written after ``expected_methods`` when there are any
-    STRENGTH = ("expected_samples", "expected_power")
+    STRENGTH = ("expected_samples", "expected_power", "expected_tolerance", "expected_coverage")
     #: the catalogue's fields, in the order of the JSON form (after ``status``, ``expected``, ``expected_methods``)
     METADATA = ("title", "location", "statement", "section", "depends", "planned_methods", "pending",
                 "expected_reason", "expected_at", "corrects")
@@ -143,6 +149,8 @@ class ClaimResult:
                                **({"expected_samples": dict(self.expected_samples)} if self.expected_samples else {}),
                                **({"expected_power": {k: dict(v) for k, v in self.expected_power.items()}}
                                   if self.expected_power else {}),
+                               **{name: {k: dict(v) for k, v in getattr(self, name).items()}
+                                  for name in ("expected_tolerance", "expected_coverage") if getattr(self, name)},
                                "title": self.title, "location": self.location, "statement": self.statement,
                                "section": self.section, "depends": list(self.depends),
                                "planned_methods": list(self.planned_methods), "pending": list(self.pending),
@@ -199,6 +207,13 @@ class ClaimResult:
                                                    for e in v.values())
                     for v in (get("expected_power") or {}).values()),
                 f"{what}: expected_power must map methods to objects to a number or null")
+        require(all(isinstance(v, Mapping) and all(isinstance(t, (int, float)) and not isinstance(t, bool) and t >= 0
+                                                   for t in v.values())
+                    for v in (get("expected_tolerance") or {}).values()),
+                f"{what}: expected_tolerance must map methods to names to numbers >= 0")
+        require(all(isinstance(v, Mapping) and all(coverage_kind(c) for c in v.values())
+                    for v in (get("expected_coverage") or {}).values()),
+                f"{what}: expected_coverage must map methods to names to a number, a span {{min, max}} or a list")
         for name in ("methods", "errata", "figures", "derivation"):
             require(isinstance(get(name, []), list), f"{what}: {name} must be a list")
         require(get("seconds") is None or (isinstance(get("seconds"), (int, float))
@@ -224,6 +239,8 @@ class ClaimResult:
                               for k, v in (get("expected_methods") or {}).items()},
             expected_samples=dict(get("expected_samples") or {}),
             expected_power={k: dict(v) for k, v in (get("expected_power") or {}).items()},
+            expected_tolerance={k: dict(v) for k, v in (get("expected_tolerance") or {}).items()},
+            expected_coverage={k: dict(v) for k, v in (get("expected_coverage") or {}).items()},
             title=get("title", ""), location=get("location", ""), statement=get("statement", ""),
             section=get("section", ""), depends=_str_list(get("depends") or [], f"{what}: depends"),
             planned_methods=_str_list(get("planned_methods") or [], f"{what}: planned_methods"),
@@ -262,6 +279,8 @@ class ClaimResult:
                 "expected_methods": {k: str(v) for k, v in self.expected_methods.items()},
                 "expected_samples": dict(self.expected_samples),
                 "expected_power": {k: dict(v) for k, v in self.expected_power.items()},
+                "expected_tolerance": {k: dict(v) for k, v in self.expected_tolerance.items()},
+                "expected_coverage": {k: dict(v) for k, v in self.expected_coverage.items()},
                 "methods": [m.to_dict() for m in self.methods], "evidence": dict(self.evidence)}
 
 
@@ -434,10 +453,17 @@ def json_schema() -> dict[str, Any]:
         The schema; :data:`SCHEMA_FILE` holds it as written.
     """
     strings = {"type": "array", "items": {"type": "string"}}
+    # a coverage figure (verify.core.coverage): a number, a span {min, max} (null: spans nothing) or a set
+    figure_schema = {"anyOf": [{"type": "number"},
+                               {"type": "object", "required": ["min", "max"], "additionalProperties": False,
+                                "properties": {"min": {"type": ["number", "null"]}, "max": {"type": ["number", "null"]}}},
+                               {"type": "array", "items": {"type": ["number", "string"]}}]}
     text_or_null = {"type": ["string", "null"]}
     method = {"type": "object", "required": ["name", "status", "detail"], "additionalProperties": False,
               "properties": {"name": {"type": "string"}, "status": _status_schema(), "detail": {"type": "string"},
-                             "samples": {"type": "integer", "minimum": 0}}}
+                             "samples": {"type": "integer", "minimum": 0},
+                             "tolerance": {"type": "object", "additionalProperties": {"type": "number", "minimum": 0}},
+                             "coverage": {"type": "object", "additionalProperties": figure_schema}}}
     erratum = {"type": "object", "required": ["kind", "printed", "derived", "detail"],
                "properties": {"kind": {"enum": ["typo", "notation", "hypothesis", "false"]},
                               **{k: {"type": "string"} for k in ("claim", "location", "printed", "derived",
@@ -472,6 +498,10 @@ def json_schema() -> dict[str, Any]:
                           "errata", "figures", "derivation", "seconds"],
              "properties": {"status": _status_schema(), "expected": _status_schema(), "expected_methods": statuses,
                             "expected_samples": floors, "expected_power": power_floors,
+                            "expected_tolerance": {"type": "object", "additionalProperties": {
+                                "type": "object", "additionalProperties": {"type": "number", "minimum": 0}}},
+                            "expected_coverage": {"type": "object", "additionalProperties": {
+                                "type": "object", "additionalProperties": figure_schema}},
                             **{k: {"type": "string"} for k in ("title", "location", "statement", "section",
                                                                 "expected_reason", "corrects")},
                             "depends": strings, "planned_methods": strings, "pending": strings,

@@ -7,6 +7,7 @@ known cases before a run.
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any, Iterable, Mapping
 
 from verify.core.records import Erratum, MethodResult
@@ -14,7 +15,7 @@ from verify.core.status import Status
 
 __all__ = ["STATUS_RULE", "ERRATUM_RULE", "EMPTY_SAMPLE_RULE", "REFUTING_KINDS", "summarize", "erratum_rule_problems",
            "rule_violations", "empty_sample_problem", "apply_empty_sample_rule", "method_deviations", "deviates",
-           "STRENGTH_RULE", "strength_deviations", "power_slack",
+           "STRENGTH_RULE", "strength_deviations", "power_slack", "bound_deviations",
            "RuleSelfTestError", "rule_self_test"]
 
 
@@ -62,7 +63,9 @@ STRENGTH_RULE = (
     "smallest displacement of each tested object that its sample detects (larger, beyond one step of the power "
     "ladder, is a check gone blind to errors it used to show). A method that ran with fewer samples than its floor, "
     "without a count, without its power figure, or detecting an object only from a larger displacement than pinned "
-    "deviates, whatever its status.")
+    "deviates, whatever its status. So does one that judged with a looser tolerance than pinned, or whose sample, "
+    "measured, covers less than pinned: a smaller count of cases (relations, headings), a narrower span of a range "
+    "(angles, radii), a set of played values (speeds) missing a pinned member, or a figure it did not report.")
 
 
 def empty_sample_problem(method: MethodResult, sampled: Iterable[str] = ()) -> str | None:
@@ -83,7 +86,7 @@ def apply_empty_sample_rule(methods: Iterable[MethodResult], sampled: Iterable[s
     out = []
     for m in methods:
         why = empty_sample_problem(m, sampled)
-        out.append(m if why is None else MethodResult(m.name, Status.FAILED, f"{m.detail} [undecided: {why}]", m.samples))
+        out.append(m if why is None else replace(m, status=Status.FAILED, detail=f"{m.detail} [undecided: {why}]"))
     return out
 
 
@@ -189,7 +192,7 @@ def strength_deviations(record: Mapping[str, Any]) -> list[tuple[str, str, str]]
         return []
     ran = {m.get("name"): m for m in record.get("methods") or () if isinstance(m, Mapping)
            and m.get("status") != "skipped"}
-    out = []
+    out = bound_deviations(record, ran)
     for name, floor in (record.get("expected_samples") or {}).items():
         if name not in ran or not floor:
             continue
@@ -218,6 +221,82 @@ def strength_deviations(record: Mapping[str, Any]) -> list[tuple[str, str, str]]
     return out
 
 
+#: the relative slack of a pinned tolerance or coverage figure: the pins are printed to 10 significant digits
+_BOUND_SLACK = 1e-9
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, Mapping):
+        return "[" + ", ".join("?" if v.get(k) is None else f"{v[k]:.6g}" for k in ("min", "max")) + "]"
+    if isinstance(v, (list, tuple)):
+        return "{" + ", ".join(f"{x:.6g}" if isinstance(x, float) else str(x) for x in v) + "}"
+    return f"{v:.6g}" if isinstance(v, float) else str(v)
+
+
+def _num(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _covers(got: Any, pin: Any) -> str | None:
+    """Why the measured coverage figure ``got`` covers less than ``pin`` (``None`` if it covers as much)."""
+    if _num(pin):
+        if not _num(got):
+            return "not measured"
+        return None if got >= pin - _BOUND_SLACK * max(1.0, abs(pin)) else f"only {_fmt(got)}"
+    if isinstance(pin, Mapping):
+        if not (isinstance(got, Mapping) and all(_num(got.get(k)) for k in ("min", "max"))):
+            return "not measured" if not isinstance(got, Mapping) else "spans nothing"
+        lo, hi = pin["min"], pin["max"]
+        s = _BOUND_SLACK * max(1.0, abs(lo), abs(hi))
+        return None if got["min"] <= lo + s and got["max"] >= hi - s else f"spans only {_fmt(got)}"
+    if not isinstance(got, (list, tuple)):
+        return "not measured"
+
+    def has(v):
+        return any(g == v if isinstance(v, str) or isinstance(g, str)
+                   else abs(g - v) <= _BOUND_SLACK * max(1.0, abs(v)) for g in got)
+    missing = [v for v in pin if not has(v)]
+    return f"lacks {_fmt(missing)}" if missing else None
+
+
+def bound_deviations(record: Mapping[str, Any], ran: Mapping[str, Mapping[str, Any]] | None = None
+                     ) -> list[tuple[str, str, str]]:
+    """The methods of a claim's record that judged with a looser tolerance or covered less than pinned
+    (:data:`STRENGTH_RULE`), as ``(name, what, pinned)`` triples.
+
+    ``expected_tolerance`` (method -> name -> largest admissible tolerance) against the method's reported
+    ``tolerance``; ``expected_coverage`` (method -> name -> least figure: a number, a span ``{min, max}`` or a set,
+    :mod:`verify.core.coverage`) against its measured ``coverage``. A figure not reported deviates; a method that did
+    not run (``skipped``) has nothing to lose. ``ran``: the record's methods that ran, by name (computed if omitted).
+    None for a claim skipped because a hypothesis fails.
+    """
+    if record.get("hypothesis_failed"):
+        return []
+    if ran is None:
+        ran = {m.get("name"): m for m in record.get("methods") or () if isinstance(m, Mapping)
+               and m.get("status") != "skipped"}
+    out = []
+    for name, pins in (record.get("expected_tolerance") or {}).items():
+        if name not in ran:
+            continue
+        got = ran[name].get("tolerance") or {}
+        for key, tol in pins.items():
+            g = got.get(key)
+            if not _num(g):
+                out.append((name, f"weaker than pinned: tolerance {key} not reported", f"at most {_fmt(tol)}"))
+            elif g > tol + _BOUND_SLACK * max(abs(tol), 1e-300):
+                out.append((name, f"weaker than pinned: tolerance {key} {_fmt(g)}", f"at most {_fmt(tol)}"))
+    for name, pins in (record.get("expected_coverage") or {}).items():
+        if name not in ran:
+            continue
+        got = ran[name].get("coverage") or {}
+        for key, pin in pins.items():
+            why = _covers(got.get(key), pin)
+            if why:
+                out.append((name, f"weaker than pinned: {key} {why}", f"at least {_fmt(pin)}"))
+    return out
+
+
 def deviates(record: Mapping[str, Any]) -> bool:
     """Whether a claim's record (``results.json``) ended otherwise than the catalogue expects.
 
@@ -241,7 +320,8 @@ class RuleSelfTestError(AssertionError):
 
 def rule_self_test() -> None:
     """The negative and positive controls of the registry's own rules: :func:`summarize`,
-    :func:`apply_empty_sample_rule`, :func:`deviates`, :func:`method_deviations` and :func:`strength_deviations` on
+    :func:`apply_empty_sample_rule`, :func:`deviates`, :func:`method_deviations`, :func:`strength_deviations` and
+    :func:`bound_deviations` on
     known cases (each a line of :data:`STATUS_RULE`; a hypothesis skip that the independent re-check contradicts
     deviates). The runner calls it before a run;
     a broken rule would otherwise judge every claim, including itself. Raises :class:`RuleSelfTestError`."""
@@ -291,5 +371,20 @@ def rule_self_test() -> None:
                 (deviates({**weak(samples=10, x=0.1), "hypothesis_failed": True, "status": "skipped",
                            "expected": "skipped"}), False)]
     wrong += [f"strength case {i}: {got!r} (expected {want!r})" for i, (got, want) in enumerate(strength) if got != want]
+    # tolerance and coverage at an equal count: a looser tolerance, a shrunk span, a thinner set, fewer cases
+    pins = {"expected_tolerance": {"a": {"rel": 1e-8}},
+            "expected_coverage": {"a": {"angle": {"min": -3.0, "max": 3.0}, "speeds": [0.3, 0.6], "cases": 14}}}
+
+    def bound(rel=1e-8, angle=(-3.0, 3.0), speeds=(0.3, 0.6), cases=14):
+        cov = {"angle": {"min": angle[0], "max": angle[1]}, "speeds": list(speeds), "cases": cases}
+        return {**strong, **pins, "methods": [{"name": "a", "status": "verified", "samples": 40,
+                                               "tolerance": {"rel": rel}, "coverage": cov}]}
+    bounds = [(deviates(bound()), False), (deviates(bound(rel=1e-9, angle=(-3.1, 3.1), cases=20)), False),
+              (deviates(bound(rel=1e-7)), True), (deviates(bound(angle=(0.0, 1.5))), True),
+              (deviates(bound(angle=(-3.0, 2.9))), True), (deviates(bound(speeds=(0.6,))), True),
+              (deviates(bound(cases=0)), True), (deviates({**bound(), "methods": [{"name": "a", "status": "verified",
+                                                                              "samples": 40}]}), True),
+              (bound_deviations(bound(rel=1e-7)), [("a", "weaker than pinned: tolerance rel 1e-07", "at most 1e-08")])]
+    wrong += [f"bound case {i}: {got!r} (expected {want!r})" for i, (got, want) in enumerate(bounds) if got != want]
     if wrong:
         raise RuleSelfTestError("the registry's status or deviation rule is broken: " + "; ".join(wrong))

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 from verify.core import REGISTRY, Claim, Status
 
-__all__ = ["claim", "parse_expectations", "parse_sample_floors", "parse_power_floors", "SEC3", "SEC4", "SEC5", "SEC6", "APPA", "BEYOND", "CORRECTED"]
+__all__ = ["claim", "parse_expectations", "parse_sample_floors", "parse_power_floors", "parse_bound_pins",
+           "coverage_word", "SEC3", "SEC4", "SEC5", "SEC6", "APPA", "BEYOND", "CORRECTED"]
 
 #: the paper's parts, as the report's sections name them
 SEC3 = "3 System model"
@@ -68,10 +69,54 @@ def parse_power_floors(spec) -> tuple[list[tuple[str, str, float | None]], list[
     return base, at
 
 
+def _number(word: str):
+    word = word.strip()
+    try:
+        return int(word)
+    except ValueError:
+        return float(word)
+
+
+def _figure(word: str):
+    """One pinned figure: ``"a:b"`` a span, ``"a,b,c"`` (or ``"a,"``) a set, else a number."""
+    word = str(word).strip()
+    if ":" in word:
+        lo, _, hi = word.partition(":")
+        return {"min": float(lo), "max": float(hi)}
+    if "," in word:
+        return [_number(w) for w in word.split(",") if w.strip()]
+    return _number(word)
+
+
+def coverage_word(value) -> str:
+    """A measured tolerance or coverage figure as :func:`parse_bound_pins` reads it back (10 significant digits)."""
+    if isinstance(value, dict):
+        return f"{value['min']:.10g}:{value['max']:.10g}"
+    if isinstance(value, (list, tuple)):
+        return ",".join(f"{v:.10g}" if isinstance(v, float) else str(v) for v in value) + ("," if len(value) == 1 else "")
+    return str(value) if isinstance(value, int) else f"{value:.10g}"
+
+
+def parse_bound_pins(spec) -> tuple[list[tuple[str, str, object]], list[tuple[str, str, str, object]]]:
+    """``{method: {name: "1e-08|quick=2e-08"}}`` as the pinned tolerances or coverage figures ``(method, name, value)``
+    at the default depth and the per-depth overrides ``(depth, method, name, value)``
+    (:meth:`verify.core.Registry.pin_bounds`). A figure is a number, a span ``"a:b"`` (``{"min": a, "max": b}``) or
+    a set ``"a,b"`` (a list; one member: ``"a,"``)."""
+    base, at = [], []
+    for method, names in (spec or {}).items():
+        for name, value in names.items():
+            default, *overrides = str(value).split("|") if isinstance(value, str) else [value]
+            base.append((method, name, _figure(default) if isinstance(default, str) else default))
+            for o in overrides:
+                depth, _, v = o.partition("=")
+                at.append((depth, method, name, _figure(v)))
+    return base, at
+
+
 def claim(id, title, location, statement, section, *, depends=(), methods=(), expect="", expected=Status.SKIPPED,
           expected_reason="", requires_capture=False, pending=(), issue=None, certifying=(), expected_at=(),
           pending_detail="", cost=1.0, corrects=None, general=False, sampled=(), samples="",
-          power=None) -> Claim:
+          power=None, tolerance=None, coverage=None) -> Claim:
     """Declare one claim in :data:`verify.core.REGISTRY` with its whole spec (the fields of :class:`verify.core.Claim`).
 
     ``expect`` pins every declared method's expected status at the default parameters, ``"name=status"`` with
@@ -85,6 +130,8 @@ def claim(id, title, location, statement, section, *, depends=(), methods=(), ex
     largest admissible smallest detected displacement of each object its power figure tests
     (:func:`parse_power_floors`): a weaker check deviates, whatever its status (:data:`verify.core.STRENGTH_RULE`). Both
     are the observed values of the seeded runs, printed by ``tests/golden/strength.py``, not typed by hand.
+    ``tolerance`` and ``coverage`` pin, per sampled method, the largest tolerance it may judge with and the least its
+    sample must span (``{method: {name: "value|quick=value"}}``, :func:`parse_bound_pins`), measured in the same runs.
     """
     if expected is Status.SKIPPED and not expected_reason:
         expected_reason = f"not implemented (issue {issue})" if issue else "not implemented"
@@ -98,4 +145,6 @@ def claim(id, title, location, statement, section, *, depends=(), methods=(), ex
     REGISTRY.pin_methods(id, base, at)
     (floors, floors_at), (pw, pw_at) = parse_sample_floors(samples), parse_power_floors(power)
     REGISTRY.pin_strength(id, floors, floors_at, pw, pw_at)
+    (tol, tol_at), (cov, cov_at) = parse_bound_pins(tolerance), parse_bound_pins(coverage)
+    REGISTRY.pin_bounds(id, tol, tol_at, cov, cov_at)
     return c
