@@ -4,13 +4,17 @@ Every check is seeded, so a run's sample counts and power figures are what the c
 (:data:`verify.core.STRENGTH_RULE`): a shrunk sample, a dropped case or a loosened tolerance falls below them::
 
     python -m verify --quick --no-pdf --json Q.json ; python -m verify --no-pdf --json D.json
-    python tests/golden/strength.py Q.json D.json            # print each claim's samples= and power= arguments
+    python tests/golden/strength.py Q.json D.json            # print each claim's samples=, power=, tolerance=, coverage=
     python tests/golden/strength.py Q.json D.json --check    # exit 1 where the catalogue's pins differ from the runs
     python tests/golden/strength.py Q.json D.json --apply    # write them into the claim(...) calls
 
 The sample floor of a method is its count in the run (0 where it did not run at that depth: nothing to pin); the
 power floor of an object is its smallest detected displacement (``none``: not detected on the ladder, not pinned;
 the integer counts some power entries record beside the displacements are no displacement and are left out).
+A method's tolerance and coverage pins are the ``tolerance`` and ``coverage`` it reported in the run, measured
+(``verify.core.coverage``): a span pinned as ``"min:max"``, a set as ``"a,b"``, a number as it is, 10 significant
+digits (the rule's slack is 1e-9 relative). A claim's runs can be partial (``--only``): only the claims in both are
+derived, checked or written.
 A depth's value is written as an override (``|quick=``) only where it differs from the default run's.
 """
 from __future__ import annotations
@@ -67,33 +71,65 @@ def observed(quick: Mapping[str, Any], default: Mapping[str, Any], sampled: Mapp
                 v = {d: _eps(entries[d].get(obj)) for d in runs}
                 power.setdefault(method, {})[obj] = v["default"] + (f"|quick={v['quick']}" if v["quick"] != v["default"]
                                                                      else "")
-        out[cid] = (" ".join(tokens), power)
+        out[cid] = (" ".join(tokens), power, *(_bounds(runs, key) for key in ("tolerance", "coverage")))
     return out
 
 
-def pinned(claim) -> tuple[str, dict[str, dict[str, str]]]:
+def _bounds(runs: Mapping[str, Mapping[str, Any]], key: str) -> dict[str, dict[str, str]]:
+    """``{method: {name: "default word|quick=word"}}`` of the ``key`` (``tolerance``, ``coverage``) figures the methods
+    reported in the runs (a figure missing at one depth: that method did not run or measure there, not pinned there)."""
+    from verify.paper.claims._spec import coverage_word
+    ran = {d: _ran(rec) for d, rec in runs.items()}
+    out: dict[str, dict[str, str]] = {}
+    for method in dict.fromkeys([*ran["default"], *ran["quick"]]):
+        figs = {d: (ran[d].get(method) or {}).get(key) or {} for d in runs}
+        for name in dict.fromkeys([*figs["default"], *figs["quick"]]):
+            w = {d: coverage_word(figs[d][name]) if name in figs[d] else None for d in runs}
+            if w["default"] is None:   # measured at quick only: pinned at quick only
+                out.setdefault(method, {})[name] = f"|quick={w['quick']}"
+            else:
+                out.setdefault(method, {})[name] = w["default"] + (
+                    f"|quick={w['quick']}" if w["quick"] is not None and w["quick"] != w["default"] else "")
+    return out
+
+
+def pinned(claim) -> tuple[str, dict[str, dict[str, str]], dict[str, dict[str, str]], dict[str, dict[str, str]]]:
     """A registered claim's pins in the same form as :func:`observed` (to compare them)."""
+    from verify.paper.claims._spec import coverage_word
     quick_s = claim.sample_floors_for("quick")
     tokens = [f"{n}={k}" + (f"|quick={quick_s[n]}" if quick_s.get(n, k) != k else "") for n, k in claim.sample_floors]
     d, q = claim.power_floors_for("default"), claim.power_floors_for("quick")
     power = {m: {o: _eps(e) + (f"|quick={_eps(q[m][o])}" if _eps(q[m][o]) != _eps(e) else "") for o, e in objs.items()}
              for m, objs in d.items()}
-    return " ".join(tokens), power
+    bounds = []
+    for base, at in ((claim.tolerance_pins, claim.tolerance_pins_at), (claim.coverage_pins, claim.coverage_pins_at)):
+        words: dict[str, dict[str, str]] = {}
+        for m, n, v in base:
+            words.setdefault(m, {})[n] = coverage_word(v)
+        for d, m, n, v in at:
+            if d == "quick":
+                words.setdefault(m, {})[n] = words.get(m, {}).get(n, "") + f"|quick={coverage_word(v)}"
+        bounds.append(words)
+    return (" ".join(tokens), power, *bounds)
 
 
-def _source(samples: str, power: Mapping[str, Mapping[str, str]], indent: str) -> str:
-    """The ``samples=`` and ``power=`` arguments as source, one power object a line."""
+def _source(samples: str, power: Mapping[str, Mapping[str, str]], indent: str,
+            tolerance: Mapping[str, Mapping[str, str]] | None = None,
+            coverage: Mapping[str, Mapping[str, str]] | None = None) -> str:
+    """The ``samples=``, ``power=``, ``tolerance=`` and ``coverage=`` arguments as source, one object a line."""
     out = f"samples={json.dumps(samples)}"
-    if power:
-        body = "".join(f"\n{indent}    {json.dumps(m)}: {{"
-                       + "".join(f"\n{indent}        {json.dumps(o)}: {json.dumps(v)}," for o, v in objs.items())
-                       + f"\n{indent}    }}," for m, objs in power.items())
-        out += f",\n{indent}power={{{body}\n{indent}}}"
+    for kw, spec in (("power", power), ("tolerance", tolerance), ("coverage", coverage)):
+        if spec:
+            body = "".join(f"\n{indent}    {json.dumps(m)}: {{"
+                           + "".join(f"\n{indent}        {json.dumps(o)}: {json.dumps(v)}," for o, v in objs.items())
+                           + f"\n{indent}    }}," for m, objs in spec.items())
+            out += f",\n{indent}{kw}={{{body}\n{indent}}}"
     return out
 
 
-def apply(specs: Mapping[str, tuple[str, Mapping[str, Mapping[str, str]]]]) -> list[str]:
-    """Write ``samples=`` and ``power=`` into each claim's ``claim(...)`` call (replacing those there); the files changed."""
+def apply(specs: Mapping[str, tuple]) -> list[str]:
+    """Write ``samples=``, ``power=``, ``tolerance=`` and ``coverage=`` into each claim's ``claim(...)`` call
+    (replacing those there); the files changed."""
     changed = []
     for path in sorted((ROOT / "verify" / "paper" / "claims").glob("*.py")):
         text = path.read_text()
@@ -109,10 +145,9 @@ def apply(specs: Mapping[str, tuple[str, Mapping[str, Mapping[str, str]]]]) -> l
             if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "claim"
                     and node.args and isinstance(node.args[0], ast.Constant) and node.args[0].value in specs):
                 continue
-            samples, power = specs[node.args[0].value]
             indent = " " * (node.col_offset + 6)
-            new = _source(samples, power, indent)
-            old = [k for k in node.keywords if k.arg in ("samples", "power")]
+            new = _source(*specs[node.args[0].value][:2], indent, *specs[node.args[0].value][2:])
+            old = [k for k in node.keywords if k.arg in ("samples", "power", "tolerance", "coverage")]
             if old:
                 first, last = min(old, key=lambda k: (k.lineno, k.col_offset)), max(
                     old, key=lambda k: (k.end_lineno, k.end_col_offset))
@@ -143,13 +178,13 @@ def main(argv: list[str] | None = None) -> int:
         print("\n".join(apply(specs)))
         return 0
     bad = 0
-    for cid, (samples, power) in specs.items():
+    for cid, spec in specs.items():
         if args.check:
-            if pinned(REGISTRY[cid]) != (samples, power):
+            if pinned(REGISTRY[cid]) != spec:
                 bad += 1
-                print(f"{cid}: pinned {pinned(REGISTRY[cid])}\n{' ' * len(cid)}  observed {(samples, power)}")
+                print(f"{cid}: pinned {pinned(REGISTRY[cid])}\n{' ' * len(cid)}  observed {spec}")
         else:
-            print(f"{cid}: {_source(samples, power, '')}")
+            print(f"{cid}: {_source(*spec[:2], '', *spec[2:])}")
     return 1 if bad else 0
 
 

@@ -375,7 +375,7 @@ class Registry:
         """Pin the tolerances and coverage of a claim's sampled checks (:attr:`Claim.tolerance_pins`,
         :attr:`Claim.coverage_pins`, per depth).
 
-        Each names a ``sampled`` method, each name once per depth; a tolerance is a number ``>= 0``, a coverage
+        Each names a declared method, each name once per depth; a tolerance is a number ``>= 0``, a coverage
         figure one of :func:`verify.core.coverage.coverage_kind`'s; depths are ``quick``, ``default``, ``thorough``.
         """
         from verify.core.coverage import coverage_problem
@@ -386,7 +386,7 @@ class Registry:
         problems = []
         for what, pins in (("tolerance", tol), ("coverage", cov)):
             keys = [(d, m, n) for d, m, n, _ in pins]
-            problems += [f"{what} {m}/{n}@{d}: not a sampled method" for d, m, n in keys if m not in claim.sampled]
+            problems += [f"{what} {m}/{n}@{d}: not a declared method" for d, m, n in keys if m not in claim.methods]
             problems += sorted({f"{what} {m}/{n}@{d}: pinned twice" for d, m, n in keys if keys.count((d, m, n)) > 1})
             problems += [f"{what} {m}/{n}@{d}: unknown depth" for d, m, n in keys
                          if d not in ("quick", "default", "thorough")]

@@ -505,13 +505,15 @@ def is_turn_tie(times, rtol: float = 1e-6) -> bool:
 
 
 def best_straight_line(params: GameParameters, x0: float, y0: float, speed: float, n_alpha: int = 144,
-                       n_t1: int = 2001) -> tuple[float, float]:
+                       n_t1: int = 2001, scan: dict | None = None) -> tuple[float, float]:
     """The evader's best committed straight line against the pursuer's best rotate-then-straight reply, solver-free.
 
     ``max over alpha`` of ``min over t1 in [0, pi b/Vp]`` and the four (turn, drive) pairs of the closed-form
     capture time (:func:`straight_times`): a scan over ``alpha`` (``n_alpha`` headings) and ``t1``
     (``n_t1`` points), then a bounded search in ``alpha`` around the best heading with the reply refined in
-    ``t1`` on the closed form. Returns ``(value, alpha)``; ``alpha`` clockwise from the initial heading.
+    ``t1`` on the closed form. Returns ``(value, alpha)``; ``alpha`` clockwise from the initial heading. A ``scan``
+    dict receives what the heading scan covered, measured from its grid: ``headings`` (how many) and ``arc`` (the
+    shortest arc of the circle holding them, :func:`verify.core.coverage.circle_arc`); nothing inside the disc.
     """
     if math.hypot(x0, y0) <= params.l:
         return 0.0, 0.0
@@ -519,6 +521,9 @@ def best_straight_line(params: GameParameters, x0: float, y0: float, speed: floa
     t1 = np.linspace(0.0, t_hi, n_t1)
     reply = lambda a: _best_reply(params, x0, y0, a, speed, t1)
     grid = np.linspace(-math.pi, math.pi, n_alpha, endpoint=False)
+    if scan is not None:
+        from verify.core.coverage import circle_arc
+        scan.update(headings=int(np.unique(grid).size), arc=circle_arc(grid))
     tc = np.linspace(0.0, t_hi, 241)[None, :]
     coarse = np.min([(tc + straight_times(params, x0, y0, grid[:, None], speed, tc, rot, drive)).min(axis=1)
                      for rot, drive in _COMBOS], axis=0)

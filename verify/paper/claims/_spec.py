@@ -101,12 +101,13 @@ def parse_bound_pins(spec) -> tuple[list[tuple[str, str, object]], list[tuple[st
     """``{method: {name: "1e-08|quick=2e-08"}}`` as the pinned tolerances or coverage figures ``(method, name, value)``
     at the default depth and the per-depth overrides ``(depth, method, name, value)``
     (:meth:`verify.core.Registry.pin_bounds`). A figure is a number, a span ``"a:b"`` (``{"min": a, "max": b}``) or
-    a set ``"a,b"`` (a list; one member: ``"a,"``)."""
+    a set ``"a,b"`` (a list; one member: ``"a,"``); an empty default (``"|quick=v"``) pins that depth only."""
     base, at = [], []
     for method, names in (spec or {}).items():
         for name, value in names.items():
             default, *overrides = str(value).split("|") if isinstance(value, str) else [value]
-            base.append((method, name, _figure(default) if isinstance(default, str) else default))
+            if not (isinstance(default, str) and not default.strip()):   # "|quick=v": pinned at that depth only
+                base.append((method, name, _figure(default) if isinstance(default, str) else default))
             for o in overrides:
                 depth, _, v = o.partition("=")
                 at.append((depth, method, name, _figure(v)))

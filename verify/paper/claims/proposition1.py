@@ -17,7 +17,7 @@ import numpy as np
 from verify.paper.certify.reply_methods import record_witness_method, witness_method
 from verify.paper.certify.reply_values import synthesis_value_enclosure
 from verify.paper.game import PursuitStrategy, Synthesis, hji
-from verify.paper.game.bounds import bounds_states, lattice_step, value_bracket
+from verify.paper.game.bounds import bounds_states, lattice_step, search_coverage, value_bracket
 from verify.paper.game.crosscheck import cross_check_sampled
 from verify.paper.game.reference import FAMILY_NAMES, ValueReference, hji_states
 from verify.paper.game.play import Match, reduced_evader, simulate, simulate_matches
@@ -411,7 +411,8 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
                   f"at {', '.join(r['kind'] for r in short[:4])}): a lower bound below J is consistent with J = V and no "
                   "confirmation of it" if short else "")
                + (f"; {len(uncaught)} closed-loop play(s) not captured ({[r['J_ended_by'] for r in uncaught][:3]}): undecided"
-                  if uncaught else ""), samples=len(captured))
+                  if uncaught else ""), samples=len(captured), tolerance={"line": LINE_TOL},
+               coverage=search_coverage([info], "line"))
     worst_up = max((r["upper"] - r["J"] for r in up_ok), default=float("nan"))
     out.method("upper-bound-feedback", st_up,
                f"against {info['straight_line_headings']} straight lines, the HJI evader, Gamma_P(Ve) and the lower bound's "
@@ -429,7 +430,8 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
                  f"hold integrated by solve_ivp: capture times "
                + (f"agree to {arcs['max_difference']:.2g} ({arcs['tolerance']})" if arcs["agree"] else
                   f"differ (largest {arcs['max_difference']}; {arcs['tolerance']}): the sampled loop is not reproduced, "
-                  "so U is undecided"), samples=len(captured))
+                  "so U is undecided"), samples=len(captured),
+               tolerance={"upper": tol_u, "replay": arcs["rel_tol"]}, coverage=search_coverage([info], "fan"))
     out.method("hji-within-bars", st_h,
                f"J against the HJI value (h = {[f.spec.h for f in fields]} l): within one error bar at {len(hw)}, between "
                f"one and three at {len(hm)}, beyond three at {len(hb)}, outside the HJI box at {len(ho)}"

@@ -16,7 +16,7 @@ import numpy as np
 
 from verify.paper.game import Partition
 from verify.paper.game.crosscheck import CrossCheck, cross_check, games_of
-from verify.paper.game.sampling import polar_grid
+from verify.paper.game.sampling import polar_coverage, polar_grid
 from verify.paper.game.play import Match, simulate_matches, simulate_one
 from verify.paper.game.strategies import (DegradingSpeed, EvaderStrategy, InstantaneousPartitionStrategy, PartitionStrategy)
 from verify.core import Context, HypothesisNotMet, Outcome, Status, check, key_figure
@@ -178,7 +178,7 @@ def theorem_1(ctx: Context) -> Outcome:
                                                            math.isfinite(r_vm) and not ref_holds),
                    f"{cc.summary()}: J(Pi_P(Ve)) = {r_ve:.10g} {'<' if ref_holds else 'not <'} J(Pi_P(Ve_max)) = "
                    f"{r_vm:.10g}" + ("" if cc.all_agree else "; the two integrators do not agree on the scenario"),
-                   samples=len(cc.rows))
+                   samples=len(cc.rows), tolerance={"replay": cc.rel_tol})
     # robustness: perturbations of the start
     rows, radii = [], (1e-3, 1e-2, 3e-2)
     a = np.linspace(0, 2 * math.pi, 16, endpoint=False)
@@ -313,7 +313,8 @@ def proposition_2(ctx: Context) -> Outcome:
                + ("; the reference confirms the violation" if contradicted else
                   "; the reference does not reproduce the violation: undecided" if total else "")
                + ("" if cc.all_agree else "; the exact simulation is not reproduced on these games: undecided"),
-               samples=sum(r["both_captured"] for r in rows))   # the pairs compared: both runs captured
+               samples=sum(r["both_captured"] for r in rows),   # the pairs compared: both runs captured
+               tolerance={"J": J_TOL, "replay": cc.rel_tol}, coverage=polar_coverage(p.l, X, Y, speeds))
     return out
 
 
@@ -496,6 +497,7 @@ def _degrading_evader(out: Outcome, p, ctx: Context) -> None:
         cc_path = cross_check(p, games_of(f"tau = {taus[g // 2]:g}, closed-form path: {_name(matches[g].pursuer)}",
                                           matches[g], plays[g], [j]))
         checks.append((taus[g // 2], cc_path, []))
+    replay_tol = max((cc.rel_tol for _, cc, _ in checks), default=None)
     confirmed = sum(sum(conf) for _, _, conf in checks)
     agree = all(cc.all_agree for _, cc, _ in checks)
     out.evidence["degrading_evader"]["independent_integration"] = {
@@ -525,7 +527,8 @@ def _degrading_evader(out: Outcome, p, ctx: Context) -> None:
                + ("" if faster or uncaught else ": no faster game among these starts (at the "
                                                                  "slowest speed the two laws differ on a thin band only), "
                                                                  "so this method decides nothing and is not counted"),
-               samples=sum(r_["states"] for r_ in rows))
+               samples=sum(r_["states"] for r_ in rows),
+               tolerance=None if replay_tol is None else {"replay": replay_tol})
 
 
 def _closed_form_game(plays) -> tuple[int, int] | None:

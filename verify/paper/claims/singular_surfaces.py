@@ -17,7 +17,7 @@ from flint import arb
 from verify.paper.certify.reply_methods import SLACK, lower_bound_method, record_lower_bound_method, record_witness_method, witness_method
 from verify.paper.certify.reply_values import us_value
 from verify.paper.game import Synthesis, hji
-from verify.paper.game.bounds import axis_structure, lattice_step, value_bracket
+from verify.paper.game.bounds import axis_structure, lattice_step, search_coverage, value_bracket
 from verify.paper.game.reference import RESOLUTION, ValueReference, hji_states, ridge_has_corner, ridge_slopes
 from verify.paper.ocp import (BOUND_RTOL, classify_bound, lower_bound, solve_batch,
                               structured_min_time)
@@ -251,7 +251,8 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
                f"guarantee against the evaders searched] = {vals}, and the HJI value lies in that bracket within its error "
                f"bar: {hj or 'no HJI value (a grid did not reach these states within its horizon)'}"
                + (f"; undecided (no upper bound, no HJI value, or inconsistent) at {[(b['x'], b['y']) for b in bad]}"
-                  if bad else ""), samples=len(brows))
+                  if bad else ""), samples=len(brows), tolerance={"upper": tol},
+               coverage={**search_coverage([info], "line"), **search_coverage([info], "fan")})
     return out
 
 

@@ -402,7 +402,9 @@ def mirror_outcome(out: Outcome, Sy: Synthesis, seed: int) -> dict:
                "even; V_x odd in x, V_y odd in y; the partition's wheels swap (u1 <-> u2) under x -> -x and change sign "
                "under y -> -y; the evader's sin v2 odd in x, cos v2 odd in y (Eq. (1)); largest violation "
                f"{worst_v:.2g} (tolerance {MIRROR_TOL * scale:.1e}: exact folding)"
-               + (f"; violated: {', '.join(sorted(bad))}" if bad else ""), samples=n)
+               + (f"; violated: {', '.join(sorted(bad))}" if bad else ""), samples=n,
+               tolerance={"mirror": MIRROR_TOL * scale},
+               coverage={"relations": sum(len(rels) for rels in res.values())})   # the relations actually compared
     return res
 
 

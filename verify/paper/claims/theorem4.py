@@ -18,7 +18,7 @@ from verify.paper.game.escape import (RadialEvader, SupportLineEvader, escape_ma
 from verify.paper.game.phase import barrier_phase_diagram
 from verify.paper.game.play import (Match, play_sampled_matches, reduced_evader, rotation_limited_hold, simulate_matches,
                                     straight_evader)
-from verify.paper.game.sampling import polar_grid
+from verify.paper.game.sampling import polar_coverage, polar_grid
 from verify.paper.game.strategies import USPursuitPursuer
 from verify.paper.game.symmetry import MIRROR_TOL, controls_mirror, mirror_states
 from verify.paper.params import GameParameters, barrier_closes
@@ -91,13 +91,14 @@ def _strategy_mirror(out: Outcome, ctx: Context) -> None:
     x, y = mirror_states(p.l, ctx.seed)
     players = {"Pi_P(Ve_max)": PartitionStrategy(p, p.Ve_max), "pursuit law": PursuitStrategy(p),
                "Pi_P + pursuit beside the axis": USPursuitPursuer(p, p.Ve_max)}
-    rows, bad, n = {}, [], 0
+    rows, bad, n, relations = {}, [], 0, 0
     for name, player in players.items():
         res = controls_mirror(player.controls, x, y)
         rows[name] = res
         for mirror, rels in res.items():
             for rel, r in rels.items():
                 n += r["n"]
+                relations += 1
                 if not r["max"] <= MIRROR_TOL * (1 + p.Vp_max):
                     bad.append(f"{name}, {mirror}: {rel} (off by {r['max']:.3g} at ({r['x']:.4g}, {r['y']:.4g}))")
     worst_v = max(r["max"] for res in rows.values() for rels in res.values() for r in rels.values())
@@ -107,7 +108,8 @@ def _strategy_mirror(out: Outcome, ctx: Context) -> None:
                f"{', '.join(players)} at {x.size} states (a third within 0.05 l of each axis) and their images under "
                "x -> -x (u1 <-> u2) and y -> -y (u -> -u), Eq. (1); largest violation "
                f"{worst_v:.2g} (tolerance {MIRROR_TOL * (1 + p.Vp_max):.1e}: the laws fold exactly)"
-               + (f"; violated: {'; '.join(bad[:4])}" if bad else ""), samples=n)
+               + (f"; violated: {'; '.join(bad[:4])}" if bad else ""), samples=n,
+               tolerance={"mirror": MIRROR_TOL * (1 + p.Vp_max)}, coverage={"relations": relations})
 
 
 def _ratio_params(p0: GameParameters, rv: float, rd: float) -> GameParameters:
@@ -142,13 +144,14 @@ def _capture_by_simulation(out: Outcome, ctx: Context) -> None:
     in the exact event-driven closed loop, for several ``(rho_v, rho_d)`` with the barrier open. A run that ends
     other than captured (``sliding``, ``t_max``, ``max_events``, ``undefined``) is undecided, never capture."""
     p0 = ctx.params
-    rows, missed = [], []
+    rows, missed, starts = [], [], []
     n_r, n_phi = ctx.pick((14, 36), quick=(6, 12), thorough=(20, 48))
     for ve, rd in _open_pairs(ctx):
         q = _ratio_params(p0, ve, rd)
         if q.barrier_closes:
             continue
         X, Y = polar_grid(q.l, n_r, n_phi, r_max=4.0)
+        starts.append((X, Y))
         play, = simulate_matches(q, [Match(PartitionStrategy(q, q.Ve_max), EvaderStrategy(q, q.Ve_max), X, Y, t_max=200.0,
                                            max_events=1000)])
         for i in np.flatnonzero(~play.captured)[:5]:
@@ -169,7 +172,12 @@ def _capture_by_simulation(out: Outcome, ctx: Context) -> None:
                f"barrier open, {len(rows)} (rho_v, rho_d) pairs, exact closed loop: Pi_P(Ve_max) captured Gamma_P(Ve_max) "
                f"from {caught} of {games} starts (polar grid {n_r} x {n_phi}, l < r <= 4 l) within t = 200"
                + ("" if caught == games else f"; the rest ended {[m['ended_by'] for m in missed]} (undecided)"),
-               samples=games)
+               samples=games, coverage=_starts_coverage(p0.l, starts))
+
+
+def _starts_coverage(l: float, starts) -> dict:
+    """:func:`~verify.paper.game.sampling.polar_coverage` of the starts ``[(X, Y), ...]`` played over the pairs."""
+    return polar_coverage(l, np.concatenate([X for X, _ in starts]), np.concatenate([Y for _, Y in starts]))
 
 
 def _open_evaders(q: GameParameters) -> dict:
@@ -189,12 +197,13 @@ def _capture_open_side(out: Outcome, ctx: Context) -> None:
     (zero-order hold, exact motions per hold). A game not captured by ``t_max`` is undecided."""
     p0 = ctx.params
     n_r, n_phi = ctx.pick((5, 12), quick=(4, 8), thorough=(10, 24))
-    rows, pursuer_name = [], None
+    rows, pursuer_name, starts = [], None, []
     for ve, rd in _open_pairs(ctx):
         q = _ratio_params(p0, ve, rd)
         if q.barrier_closes:
             continue
         X, Y = polar_grid(q.l, n_r, n_phi, r_max=4.0)
+        starts.append((X, Y))
         pu = USPursuitPursuer(q, q.Ve_max)
         pursuer_name = pu.name()
         evaders = _open_evaders(q)
@@ -225,7 +234,8 @@ def _capture_open_side(out: Outcome, ctx: Context) -> None:
                f"{caught} of {games} starts (polar grid {n_r} x {n_phi} on l < r <= 4 l per pair and evader; evaders "
                f"{', '.join(_open_evaders(_ratio_params(p0, 0.5, 0.5)))}) within t_max = 2 (3 l/(Vp - Ve) + pi b/Vp)"
                + ("" if not short else "; undecided (not captured within t_max), as (rho_v, rho_d, evader, games): "
-                  + "; ".join(f"({a:g}, {b_:g}, {k}, {n})" for a, b_, k, n in short[:6])), samples=games)
+                  + "; ".join(f"({a:g}, {b_:g}, {k}, {n})" for a, b_, k, n in short[:6])), samples=games,
+               coverage=_starts_coverage(p0.l, starts))
 #: (rho_v, rho_d) pairs on both sides of Theorem 4's boundary (at rho_v = 0.85 the barrier closes for rho_d >= 0.729)
 BASIN_PAIRS = ((0.85, 1.0), (0.85, 0.4))
 
@@ -383,13 +393,14 @@ def _closed_side(out: Outcome, ctx: Context) -> None:
     Pi_P captures every evader class tried."""
     p0 = ctx.params
     n_r, n_phi = ctx.pick((4, 16), quick=(3, 8), thorough=(8, 32))
-    esc_rows, cap_rows = [], []
+    esc_rows, cap_rows, starts = [], [], []
     for rv, rd in _closed_pairs(ctx):
         q = _ratio_params(p0, rv, rd)
         l = q.l
         dt = rotation_limited_hold(q, 0.01)
         X, Y = polar_grid(l, n_r, n_phi, r_max=4.0)
         keep = support_margin(q, X, Y) > 1e-3 * l            # strictly behind the barrier
+        starts.append((X[keep], Y[keep]))
         t_long = 30.0 * l / (q.Vp_max - q.Ve_max) if q.Vp_max > q.Ve_max else 30.0
         t_long = min(t_long, ctx.pick(30.0, quick=20.0, thorough=60.0) * l / q.Vp_max)
         res = escape_games(q, X[keep], Y[keep], SupportLineEvader(q).direction, q.Ve_max, _closed_pursuers(q), dt, t_long)
@@ -433,7 +444,8 @@ def _closed_side(out: Outcome, ctx: Context) -> None:
                            f"below min(m(0), eps*) by at most "
                            f"{max(v['largest_margin_deficit'] for v in r['pursuers'].values()):.1e} (tolerance 1e-3 l)"
                            for r in esc_rows),
-               samples=sum(v["of"] for r in esc_rows for v in r["pursuers"].values()))   # no start behind it: no game
+               samples=sum(v["of"] for r in esc_rows for v in r["pursuers"].values()),   # no start behind it: no game
+               coverage=_starts_coverage(p0.l, starts))
     cap_games = sum(v["of"] for r in cap_rows for v in r["evaders"].values())
     cap_n = sum(v["captured"] for r in cap_rows for v in r["evaders"].values())
     out.method("capture-closed-side", Status.VERIFIED if cap_n == cap_games and cap_games > 0 else Status.FAILED,

@@ -16,7 +16,8 @@ from verify.paper.game import PartitionStrategy, PursuitStrategy, SingularSurfac
 from verify.paper.game import hji
 from verify.paper.game.hji import _switching_functions
 from verify.paper.game.symmetry import difference, mirror_violations
-from verify.paper.game.bounds import axis_structure, bounds_states, lattice_step, value_bracket
+from verify.core.coverage import value_set
+from verify.paper.game.bounds import axis_structure, bounds_states, lattice_step, search_coverage, value_bracket
 from verify.paper.game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
 from verify.paper.game.play import play_sampled, rotation_limited_hold, straight_evader
 from verify.paper.ocp import best_straight_line
@@ -266,7 +267,10 @@ def mirror_method(out: Outcome, p: GameParameters, fine: hji.CaptureTimeField, q
                f"{tol_value:.1e}, {tol_g:.1e} = tol_T / h), wheels {wf['u1']:.2g} where decided; the quarter field's "
                f"central differences across the axes against the whole plane's at {xa.size} nodes: |d grad T| "
                f"{max(across['Vx']['max'], across['Vy']['max']):.2g}" + (f"; violated: {', '.join(bad)}" if bad else ""),
-               samples=int(x.size + xf.size + xa.size))
+               samples=int(x.size + xf.size + xa.size), tolerance={"quarter": MIRROR_EXACT * scale, **tols},
+               coverage={"quarter relations": sum(len(r) for r in res_q.values()),
+                         "whole-plane relations": sum(len(r) for r in res_f.values()),
+                         "across-the-axes quantities": len(across)})
     return out.evidence["mirror_relations"]
 
 
@@ -444,7 +448,8 @@ def value_bounds(ctx: Context) -> Outcome:
                f"{n} states; the evader's best straight line forces more than the synthesis's V at {len(above_syn)} "
                f"(by up to {max((r['lower'] - r['synthesis'] for r in above_syn), default=0.0):.3g}); the general OCP "
                f"reply beat the rotate-then-straight one at {len(beaten)} of {checked} states checked"
-               + (f"; no finite bound at {len(infinite)}" if infinite else ""), samples=n)
+               + (f"; no finite bound at {len(infinite)}" if infinite else ""), samples=n,
+               coverage={**search_coverage(runs.values(), "line"), "speeds": value_set(r["speed"] for r in rows)})
     # the bound is the best of the feedbacks (each guarantee is an upper bound); which of them captured from every
     # state is recorded (guarantee_by_pursuer, runs.*.pursuers_capturing_from_every_state) but not required: at the
     # default depth the HJI-gradient pursuer misses one Region II state, a finding about that feedback, not a fault
@@ -454,7 +459,8 @@ def value_bounds(ctx: Context) -> Outcome:
                f"a pursuer feedback captured every evader searched from {n - len(no_upper)} of {n} states"
                + (f" (not from every state: {', '.join(lacking)})" if lacking else "")
                + (f"; not within t_max from {[(r['x'], r['y'], r['speed']) for r in no_upper[:5]]}" if no_upper else ""),
-               samples=n)
+               samples=n, coverage={**search_coverage(runs.values(), "fan"),
+                                    "speeds": value_set(r["speed"] for r in rows)})
     if lo_bad or hji_bad:
         out.method("consistency", Status.REFUTED,
                    f"lower > upper at {len(lo_bad)} states, HJI outside [lower, upper] by more than its error bar at "
@@ -462,7 +468,7 @@ def value_bounds(ctx: Context) -> Outcome:
     else:
         out.method("consistency", Status.VERIFIED,
                    f"lower <= upper (+{tol:g}, the sampled loop's resolution) and the HJI value within its error bar of "
-                   f"[lower, upper] at all {n} states", samples=n)
+                   f"[lower, upper] at all {n} states", samples=n, tolerance={"upper": tol})
     paper_runs = stall["runs"]
     stalled = all(t is None for run in paper_runs for t in run["capture_time"])
     # the finding is the contrast: the paper's law stalls where a pursuer of the true value captures the same evader

@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from verify.core.coverage import circle_arc
 from verify.paper.game import hji
 from verify.paper.game.reference import FAMILY_NAMES
 from verify.paper.game.play import Match, play_sampled_matches, reduced_evader, rotation_limited_hold, straight_evader
@@ -26,7 +27,7 @@ from verify.paper.game.synthesis import Synthesis
 from verify.paper.ocp import best_reply_scan, best_straight_line, general_min_time
 from verify.paper.params import GameParameters
 
-__all__ = ["value_bracket", "bounds_states", "axis_structure", "lattice_step", "HOLD", "HEADINGS", "LATTICE_STEP"]
+__all__ = ["value_bracket", "search_coverage", "bounds_states", "axis_structure", "lattice_step", "HOLD", "HEADINGS", "LATTICE_STEP"]
 
 #: per run depth: the sampled-data hold of the upper bound's feedbacks before the rotation limit (a rotating pursuer
 #: turns at most 0.1 rad per hold)
@@ -118,6 +119,16 @@ def bounds_states(p: GameParameters, speed: float, lattice: tuple[np.ndarray, np
     return out
 
 
+def search_coverage(infos, which: str) -> dict:
+    """What the searches of :func:`value_bracket` runs (their ``info`` dicts) covered, the narrowest over them:
+    ``which`` ``"fan"``: the upper bound's fan of straight-line evaders (``fan headings``, ``fan arc``); ``"line"``:
+    the lower bound's heading scan (``line headings``, ``line arc``), each measured from the headings searched."""
+    infos = list(infos)
+    if which == "fan":
+        return {"fan headings": min(i["straight_line_headings"] for i in infos), "fan arc": min(i["fan_arc"] for i in infos)}
+    return {"line headings": min(i["line_headings"] for i in infos), "line arc": min(i["line_arc"] for i in infos)}
+
+
 def value_bracket(p: GameParameters, speed: float, fields, states, orders: dict, depth: str, general: bool,
                   hold: float | None = None) -> tuple[list[dict], dict]:
     """The value bracketed at ``states`` (``(kind, x, y)``, as from :func:`bounds_states`) at one evader ``speed``.
@@ -140,9 +151,10 @@ def value_bracket(p: GameParameters, speed: float, fields, states, orders: dict,
     hv, he, _ = hji.group_extrapolation(hji.extrapolate(fields, xs, ys), F.family, orders)
     # lower: the evader's best committed line against the pursuer's best rotate-then-straight reply; on and beside
     # the axis the general multiple-shooting reply (no assumed structure) must not beat it
-    lower, alphas, gen = [], [], []
+    lower, alphas, gen, scans = [], [], [], []
     for (kind, x0, y0) in states:
-        v, a = best_straight_line(p, x0, y0, speed)
+        scans.append({})
+        v, a = best_straight_line(p, x0, y0, speed, scan=scans[-1])
         g = None
         if general and kind.startswith(("axis", "beside axis")):
             sol = general_min_time(p, x0, y0, a, speed, N=40)
@@ -194,7 +206,11 @@ def value_bracket(p: GameParameters, speed: float, fields, states, orders: dict,
                      "upper_worst_evader": worst[i],
                      "guarantee_by_pursuer": {pu.name(): float(G[k, i]) if np.isfinite(G[k, i]) else None
                                               for k, pu in enumerate(pursuers)}})
+    scans = [sc for sc in scans if sc]   # the states outside the capture disc: their line scans
     return rows, {"dt": dt, "t_max": t_max, "straight_line_headings": int(headings.size),
+                  # what the searches covered, measured: the fan's arc, the narrowest heading scan of the lower bound
+                  "fan_arc": circle_arc(headings), "line_headings": min((sc["headings"] for sc in scans), default=0),
+                  "line_arc": min((sc["arc"] for sc in scans), default=0.0),
                   "pursuers_capturing_from_every_state": [pu.name() for k, pu in enumerate(pursuers)
                                                           if np.all(np.isfinite(G[k]))]}
 

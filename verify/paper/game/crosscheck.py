@@ -264,7 +264,7 @@ def cross_check_sampled(params: GameParameters, pursuer, evader: Evader, x0, y0,
                       "interpolated as the loop does", "dt": dt, "games": len(rows), "agree": bool(agree and rows),
             "general_arcs": sum(r["general_arcs"] for r in rows), "holds": sum(r["holds"] for r in rows),
             "max_difference": worst if rows else None,
-            "tolerance": f"|dT| <= {rel_tol:g} (l/Vp + T)", "tolerance_reason": SAMPLED_TOLERANCE_REASON,
+            "tolerance": f"|dT| <= {rel_tol:g} (l/Vp + T)", "rel_tol": rel_tol, "tolerance_reason": SAMPLED_TOLERANCE_REASON,
             "seconds": round(time.perf_counter() - t0, 3), "rows": rows}
 
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from verify.paper.game.surfaces import SingularSurfaces
 
-__all__ = ["polar_samples", "polar_grid"]
+__all__ = ["polar_samples", "polar_grid", "polar_coverage"]
 
 
 def polar_samples(surfaces: SingularSurfaces, n_phi: int = 400, n_r: int = 200, r_max_over_l: float = 8.0,
@@ -54,3 +54,16 @@ def polar_grid(l: float, n_r: int, n_phi: int, r_max: float = 4.0) -> tuple[np.n
     ph = np.linspace(-math.pi, math.pi, n_phi, endpoint=False) + math.pi / n_phi / 2
     R, PH = np.meshgrid(r, ph)
     return (R * np.sin(PH)).ravel(), (R * np.cos(PH)).ravel()
+
+
+def polar_coverage(l: float, x, y, speeds=None) -> dict:
+    """What a sample of states ``(x, y)`` (played at ``speeds``, if given) spans, measured from the states themselves
+    (:mod:`verify.core.coverage`): its bearings ``atan2(x, y)`` (a span, and the shortest arc of the circle that holds
+    them), its radii in units of ``l`` (a span) and the set of speeds."""
+    from verify.core.coverage import circle_arc, span, value_set
+    x, y = np.asarray(x, float).ravel(), np.asarray(y, float).ravel()
+    bearing = np.arctan2(x, y)
+    out = {"bearings": span(bearing), "bearing_arc": circle_arc(bearing), "radii": span(np.hypot(x, y) / l)}
+    if speeds is not None:
+        out["speeds"] = value_set(speeds)
+    return out
