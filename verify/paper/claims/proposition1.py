@@ -342,7 +342,26 @@ claim("proposition-1-corrected", "Proposition 1 where it holds: Regions I and II
       cost=10,
       general=True, sampled=("lower-bound-lines", "upper-bound-feedback", "hji-within-bars"),
       expect="lower-bound-lines=verified upper-bound-feedback=verified hji-within-bars=verified",
-      samples="lower-bound-lines=17|quick=12 upper-bound-feedback=17|quick=12 hji-within-bars=17|quick=12")
+      samples="lower-bound-lines=17|quick=12 upper-bound-feedback=17|quick=12 hji-within-bars=17|quick=12",
+      tolerance={
+          "lower-bound-lines": {
+              "line": "1e-05",
+          },
+          "upper-bound-feedback": {
+              "upper": "0.02|quick=0.04",
+              "replay": "1e-08",
+          },
+      },
+      coverage={
+          "lower-bound-lines": {
+              "line headings": "144",
+              "line arc": "6.239552076",
+          },
+          "upper-bound-feedback": {
+              "fan headings": "12|quick=8",
+              "fan arc": "5.759586532|quick=5.497787144",
+          },
+      })
 
 
 @check("proposition-1-corrected")

@@ -118,7 +118,12 @@ claim("theorem-1", "Pi_P(Ve) can capture strictly earlier", "Theorem 1, Fig. 5",
       expected_reason="the paper's scenario simulated exactly (closed-form motions, events to ulps) and by solve_ivp",
       general=True, sampled=("independent-integration",),   # exact-simulation: the one scenario, a witness
       expect="exact-simulation=verified independent-integration=verified",
-      samples="independent-integration=2")
+      samples="independent-integration=2",
+      tolerance={
+          "independent-integration": {
+              "replay": "1e-08",
+          },
+      })
 
 
 @check("theorem-1")
@@ -255,7 +260,21 @@ claim("proposition-2", "Pi_P(Ve) never worse at constant speed", "Proposition 2"
       SEC5, depends=("proposition-1",), requires_capture=True, methods=("exact-simulation-grid",), expected=Status.VERIFIED,
       expected_reason="a dense polar grid at five speeds, both strategies simulated against Gamma_P(Ve)",
       general=True, cost=15, sampled=("exact-simulation-grid",), expect="exact-simulation-grid=verified",
-      samples="exact-simulation-grid=14398|quick=576")
+      samples="exact-simulation-grid=14398|quick=576",
+      tolerance={
+          "exact-simulation-grid": {
+              "J": "1e-09",
+              "replay": "1e-08",
+          },
+      },
+      coverage={
+          "exact-simulation-grid": {
+              "bearings": "-3.119776038:3.076142807|quick=-3.043417883:2.847068342",
+              "bearing_arc": "6.195918845|quick=5.890486225",
+              "radii": "1.02:4",
+              "speeds": "0.1,0.2,0.3,0.4,0.5|quick=0.15,0.3,0.45",
+          },
+      })
 
 
 @check("proposition-2")
@@ -370,7 +389,12 @@ claim("corollary-1", "Innumerably many such scenarios", "Corollary 1",
       expected_reason="cell counting on a grid of R_S' - R_S at three speeds, every cell simulated",
       general=True, cost=20, sampled=("exact-simulation-area", "degrading-evader"),
       expect="exact-simulation-area=verified degrading-evader=verified",
-      samples="exact-simulation-area=6506|quick=471 degrading-evader=51|quick=14")
+      samples="exact-simulation-area=6506|quick=471 degrading-evader=51|quick=14",
+      tolerance={
+          "degrading-evader": {
+              "replay": "1e-08",
+          },
+      })
 
 
 # ----- Corollary 1 -----------------------------------------------------------------------------------

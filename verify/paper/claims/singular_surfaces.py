@@ -142,7 +142,20 @@ claim("universal-surface-corrected", "The y-axis beyond y_c: straight pursuit ag
                              "line-beats-radial-certificate"),
       expect="radial-reply=verified line-beats-radial=verified oblique-heading=verified "
              "bracket=verified line-beats-radial-certificate=certified",
-      samples="radial-reply=9|quick=5 line-beats-radial=9|quick=5 oblique-heading=4|quick=2 bracket=4|quick=2 line-beats-radial-certificate=9|quick=5")
+      samples="radial-reply=9|quick=5 line-beats-radial=9|quick=5 oblique-heading=4|quick=2 bracket=4|quick=2 line-beats-radial-certificate=9|quick=5",
+      tolerance={
+          "bracket": {
+              "upper": "0.02|quick=0.04",
+          },
+      },
+      coverage={
+          "bracket": {
+              "line headings": "144",
+              "line arc": "6.239552076",
+              "fan headings": "12|quick=8",
+              "fan arc": "5.759586532|quick=5.497787144",
+          },
+      })
 
 
 @check("universal-surface-corrected")

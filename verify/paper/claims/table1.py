@@ -226,6 +226,16 @@ claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
               "V on Region III scaled by 1 + eps": "1e-06",
               "V on Region III shifted by eps times its median": "1e-06",
           },
+      },
+      tolerance={
+          "mirror-relations": {
+              "mirror": "1.731825667e-11",
+          },
+      },
+      coverage={
+          "mirror-relations": {
+              "relations": "14",
+          },
       })
 
 

@@ -45,11 +45,36 @@ claim("theorem-4", "Capture from everywhere", "Theorem 4",
       expect="phase-diagram=verified capture-by-simulation=verified capture-open-side=failed "
              "escape-viability=verified escape-closed-side=verified capture-closed-side=verified "
              "hji-capture-basin=verified strategy-mirror=verified",
-      samples="strategy-mirror=3280 phase-diagram=160801|quick=6561 capture-by-simulation=2016|quick=144 capture-open-side=1680|quick=448 escape-viability=91821|quick=42664 escape-closed-side=488|quick=88 capture-closed-side=348|quick=60 hji-capture-basin=3394|quick=702",
+      samples="phase-diagram=160801|quick=6561 capture-by-simulation=2016|quick=144 capture-open-side=1680|quick=448 escape-viability=91821|quick=42664 escape-closed-side=488|quick=88 capture-closed-side=348|quick=60 hji-capture-basin=3394|quick=702 strategy-mirror=3280",
       power={
           "phase-diagram": {
               "boundary rho_v = tan(S)/rho_d scaled up": "0.0001241|quick=0.001334",
               "boundary rho_v = tan(S)/rho_d scaled down": "4.532e-05|quick=0.003924",
+          },
+      },
+      tolerance={
+          "strategy-mirror": {
+              "mirror": "2e-12",
+          },
+      },
+      coverage={
+          "capture-by-simulation": {
+              "bearings": "-3.097959422:3.01069296|quick=-3.01069296:2.748893572",
+              "bearing_arc": "6.108652382|quick=5.759586532",
+              "radii": "1.02:4",
+          },
+          "capture-open-side": {
+              "bearings": "-3.01069296:2.748893572|quick=-2.945243113:2.552544031",
+              "bearing_arc": "5.759586532|quick=5.497787144",
+              "radii": "1.02:4",
+          },
+          "escape-closed-side": {
+              "bearings": "-3.043417883:2.847068342|quick=-2.945243113:2.552544031",
+              "bearing_arc": "5.890486225|quick=5.497787144",
+              "radii": "1.02:4",
+          },
+          "strategy-mirror": {
+              "relations": "12",
           },
       })
 
@@ -101,7 +126,8 @@ def _strategy_mirror(out: Outcome, ctx: Context) -> None:
                 relations += 1
                 if not r["max"] <= MIRROR_TOL * (1 + p.Vp_max):
                     bad.append(f"{name}, {mirror}: {rel} (off by {r['max']:.3g} at ({r['x']:.4g}, {r['y']:.4g}))")
-    worst_v = max(r["max"] for res in rows.values() for rels in res.values() for r in rels.values())
+    # no relation compared (a pursuer without wheels, a mirror dropped): 0.0, and the count of relations says so
+    worst_v = max((r["max"] for res in rows.values() for rels in res.values() for r in rels.values()), default=0.0)
     out.evidence["strategy_mirror"] = {"states": int(x.size), "tolerance": MIRROR_TOL * (1 + p.Vp_max),
                                        "players": rows, "violated": bad}
     out.method("strategy-mirror", Status.VERIFIED if not bad else Status.REFUTED,

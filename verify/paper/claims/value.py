@@ -60,7 +60,26 @@ claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 
       general=True, cost=75, sampled=("hji-convergence", "synthesis-vs-hji", "optimal-play", "mirror-relations"),
       expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified "
              "mirror-relations=verified",
-      samples="hji-convergence=620|quick=137 synthesis-vs-hji=563|quick=117 optimal-play=4 mirror-relations=663|quick=415")
+      samples="hji-convergence=620|quick=137 synthesis-vs-hji=563|quick=117 optimal-play=4 mirror-relations=663|quick=415",
+      tolerance={
+          "mirror-relations": {
+              "quarter": "6.429122724e-11|quick=3.445981162e-11",
+              "V": "0.000623323452|quick=0.00059914276",
+              "Vx": "0.00623323452|quick=0.0029957138",
+              "Vy": "0.00623323452|quick=0.0029957138",
+              "u1": "0",
+              "u2": "0",
+              "sin_v2": "0.140121872|quick=0.06436274846",
+              "cos_v2": "0.140121872|quick=0.06436274846",
+          },
+      },
+      coverage={
+          "mirror-relations": {
+              "quarter relations": "14",
+              "whole-plane relations": "14",
+              "across-the-axes quantities": "5",
+          },
+      })
 
 
 @check("value-hji")
@@ -390,7 +409,24 @@ claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
                        "feedbacks against the strongest evaders found (upper), the HJI value between them"),
       general=True, cost=35, sampled=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall"),
       expect="lower-straight-line=verified upper-feedback=verified consistency=verified filippov-stall=verified",
-      samples="lower-straight-line=60|quick=42 upper-feedback=60|quick=42 consistency=60|quick=42 filippov-stall=6")
+      samples="lower-straight-line=60|quick=42 upper-feedback=60|quick=42 consistency=60|quick=42 filippov-stall=6",
+      tolerance={
+          "consistency": {
+              "upper": "0.02|quick=0.04",
+          },
+      },
+      coverage={
+          "lower-straight-line": {
+              "line headings": "144",
+              "line arc": "6.239552076",
+              "speeds": "0.3,0.6",
+          },
+          "upper-feedback": {
+              "fan headings": "12|quick=8",
+              "fan arc": "5.759586532|quick=5.497787144",
+              "speeds": "0.3,0.6",
+          },
+      })
 
 
 @check("value-bounds")
