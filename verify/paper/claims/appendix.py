@@ -18,7 +18,7 @@ from verify.paper.certify.partition import as_record, polar_description_certific
 from verify.paper.certify.ts_method import ts_certificate_method
 from verify.paper.game import Partition
 from verify.paper.game.phase import barrier_phase_diagram
-from verify.paper.game.sampling import polar_samples
+from verify.paper.game.sampling import polar_coverage, polar_samples
 from verify.paper.game.surfaces import quartic_positive_roots, quartic_value, smallest_positive_root
 from verify.paper.game.theorem5 import extra_root_wedge, quartic_sign_is_reliable, theorem5_law
 from verify.prover.record import add_certificate, certificate_record
@@ -289,6 +289,11 @@ def _dense_samples(ctx: Context):
     return S, x, y, P.classify(x, y), np.hypot(x, y), np.arctan2(x, y)
 
 
+def _grid_coverage(S, x, y, mask) -> dict:
+    """The bearings and radii the compared states (``mask`` of the dense samples) span, measured."""
+    return polar_coverage(S.l, x[mask], y[mask])
+
+
 def sign_property_outcome(out: Outcome, ctx: Context) -> None:
     """Lemma 10's sign property, as stated (all of quadrant I) and on ``phi`` in ``(0, phi_TS)``."""
     S, x, y, c, r, ph = _dense_samples(ctx)
@@ -311,17 +316,18 @@ def sign_property_outcome(out: Outcome, ctx: Context) -> None:
         out.method("sign-property-as-stated", Status.REFUTED,
                    f"{int(bad.sum())} of {n_pos} sampled states with F > 0 lie in R_S (Region I), all with phi in "
                    f"[{ph[bad].min():.4f}, {ph[bad].max():.4f}] outside (0, phi_TS = {S.phi_TS:.4f}); first one in the evidence",
-                   samples=n_pos)
+                   samples=n_pos, coverage=_grid_coverage(S, x, y, positive))
     else:
         out.method("sign-property-as-stated", Status.VERIFIED, f"all {n_pos} sampled states with F > 0 lie in R_R",
-                   samples=n_pos)
+                   samples=n_pos, coverage=_grid_coverage(S, x, y, positive))
     if bad_band.any():
         out.method("sign-property-on-(0,phi_TS)", Status.REFUTED, f"{int(bad_band.sum())} counterexamples with phi in (0, phi_TS)",
-                   samples=n_band)
+                   samples=n_band, coverage=_grid_coverage(S, x, y, positive & band))
     else:
         out.method("sign-property-on-(0,phi_TS)", Status.VERIFIED,
                    f"all {n_band} sampled states with F > 0 and 0 < phi < phi_TS lie in R_R (rounding-safe samples; "
-                   f"grid reaching 1e-9 of the TS, the BS and the axes)", samples=n_band)
+                   f"grid reaching 1e-9 of the TS, the BS and the axes)", samples=n_band,
+                   coverage=_grid_coverage(S, x, y, positive & band))
     if bad.any():
         k = int(np.argmax(bad))
         out.erratum(
@@ -366,12 +372,12 @@ def theorem5_outcome(out: Outcome, ctx: Context) -> None:
         out.method("dense-grid-vs-partition", Status.REFUTED,
                    f"{int(wrong.sum())} of {n} states get the wrong control (phi up to {ph[wrong].max():.4g}); the search "
                    f"for angles where F_phi has extra positive roots found none (at most {wedge['max_roots']}), so the cause "
-                   "is not located: see the counterexamples and their roots", samples=n)
+                   "is not located: see the counterexamples and their roots", samples=n, coverage=_grid_coverage(S, x, y, ok))
     elif wrong.any():
         out.method("dense-grid-vs-partition", Status.REFUTED,
                    f"{int(wrong.sum())} of {n} states get the wrong control; all have phi < {ph[wrong].max():.4g}, where F_phi "
                    f"has three positive roots (phi < phi* = {wedge['phi_star']:.6g}): F < 0 between the 2nd and 3rd root "
-                   "although the state is above the TS (rotation)", samples=n)
+                   "although the state is above the TS (rotation)", samples=n, coverage=_grid_coverage(S, x, y, ok))
     if wrong.any() and wedge["phi_star"] is not None:
         i = int(idx[0])
         out.erratum(
@@ -387,7 +393,8 @@ def theorem5_outcome(out: Outcome, ctx: Context) -> None:
             witness=ex[0] if ex else None,
         )
     if not wrong.any():
-        out.method("dense-grid-vs-partition", Status.VERIFIED, f"all {n} states agree", samples=n)
+        out.method("dense-grid-vs-partition", Status.VERIFIED, f"all {n} states agree", samples=n,
+                   coverage=_grid_coverage(S, x, y, ok))
     if unassigned.any():
         out.evidence["note_unassigned"] = "Theorem 5 assigns no control on the BS (r = r_B) nor on the y-axis (phi = 0)"
 
@@ -401,7 +408,19 @@ claim("lemma-10", "The transition-surface quartic", "Lemma 10, Eq. (A.2)",
       general=True, sampled=("sign-property-as-stated", "sign-property-on-(0,phi_TS)"),
       expect="resultant-elimination=certified elimination-facts=certified sign-property-as-stated=refuted "
              "sign-property-on-(0,phi_TS)=verified sign-property=skipped arb-witness=refuted",
-      samples="sign-property-as-stated=82244|quick=9034 sign-property-on-(0,phi_TS)=22335|quick=2327")
+      samples="sign-property-as-stated=82244|quick=9034 sign-property-on-(0,phi_TS)=22335|quick=2327",
+      coverage={
+          "sign-property-as-stated": {
+              "bearings": "1e-05:1.570796326",
+              "bearing_arc": "1.570786326",
+              "radii": "1.000000001:8",
+          },
+          "sign-property-on-(0,phi_TS)": {
+              "bearings": "1e-05:0.5044412914",
+              "bearing_arc": "0.5044312914",
+              "radii": "1.096585611:8",
+          },
+      })
 
 
 @check("lemma-10")
@@ -459,7 +478,14 @@ claim("theorem-5", "State-feedback controls of [17]", "Theorem 5",
       expected=Status.REFUTED, expected_reason=("the sign test gives 'straight' on a wedge above the TS next to the US, "
                                                 "where F_phi has three positive roots"), requires_capture=True,
       general=True, sampled=("dense-grid-vs-partition",), expect="dense-grid-vs-partition=refuted arb-witness=refuted",
-      samples="dense-grid-vs-partition=91866|quick=11001")
+      samples="dense-grid-vs-partition=91866|quick=11001",
+      coverage={
+          "dense-grid-vs-partition": {
+              "bearings": "1e-09:1.570796326",
+              "bearing_arc": "1.570796325",
+              "radii": "1.000000001:8",
+          },
+      })
 
 
 @check("theorem-5")
@@ -644,12 +670,14 @@ def _decide_corrected_law(out: Outcome, ctx: Context, law=None) -> dict:
                                              "of the TS and BS, angles within 1e-9 of the axes and of phi_TS")}
     if nw or nu:
         out.method("dense-grid-vs-partition", Status.REFUTED,
-                   f"{nw} of {n} states get the wrong control and {nu} none; first: {cmp['examples'][:1]}", samples=n)
+                   f"{nw} of {n} states get the wrong control and {nu} none; first: {cmp['examples'][:1]}", samples=n,
+                   coverage=_grid_coverage(cmp["S"], cmp["x"], cmp["y"], cmp["ok"]))
     else:
         out.method("dense-grid-vs-partition", Status.VERIFIED,
                    f"all {n} states agree with the geometric partition (the same grid and exclusions as theorem-5, plus "
                    f"{int((cmp['wedge'] & ~cmp['ok']).sum())} wedge states excluded in all; root test r >= min R_phi on "
-                   "(0, phi_TS), r_B and r >= l elsewhere as printed)", samples=n)
+                   "(0, phi_TS), r_B and r >= l elsewhere as printed)", samples=n,
+                   coverage=_grid_coverage(cmp["S"], cmp["x"], cmp["y"], cmp["ok"]))
     return cmp
 
 
@@ -670,7 +698,14 @@ claim("theorem-5-corrected", "State-feedback controls of [17] with the root test
       general=True, sampled=("dense-grid-vs-partition", "sign-test-where-valid"),
       expect="dense-grid-vs-partition=verified sign-test-where-valid=verified phi-star-exact=certified "
              "min-root-is-TS-certificate=certified polar-description-certificate=certified",
-      samples="dense-grid-vs-partition=91866|quick=11001 sign-test-where-valid=31018|quick=4048")
+      samples="dense-grid-vs-partition=91866|quick=11001 sign-test-where-valid=31018|quick=4048",
+      coverage={
+          "dense-grid-vs-partition": {
+              "bearings": "1e-09:1.570796326",
+              "bearing_arc": "1.570796325",
+              "radii": "1.000000001:8",
+          },
+      })
 
 
 @check("theorem-5-corrected")

@@ -23,6 +23,7 @@ from verify.paper.game.partition import Perturbation
 from verify.paper.game.symmetry import MIRROR_TOL, mirror_states, mirror_violations
 from verify.paper.game.synthesis import UnresolvedStateWarning
 from verify.core import Context, Outcome, Status, check
+from verify.core.coverage import circle_arc, span
 from verify.paper.claims._common import facts_method, is_zero
 from verify.paper.claims._power import record_power, smallest_detected
 from verify.paper.claims._spec import SEC4, claim
@@ -228,11 +229,22 @@ claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
           },
       },
       tolerance={
+          "synthesis": {
+              "residual": "0.0001",
+              "gradient": "0.0001",
+              "jump_ratio": "0.25",
+              "jump_floor": "1e-09",
+          },
           "mirror-relations": {
               "mirror": "1.731825667e-11",
           },
       },
       coverage={
+          "synthesis": {
+              "x": "-3.999736815:3.999600835|quick=-3.992941484:3.997199866",
+              "y": "-3.999986581:3.999635527|quick=-3.999736815:3.995082604",
+              "bearing_arc": "6.27920413|quick=6.260924634",
+          },
           "mirror-relations": {
               "relations": "14",
           },
@@ -331,7 +343,7 @@ def _synthesis_verdict(Sy, x, y, h, F, Fs, a, b_, Vp: float) -> dict:
     ok = bool(np.all(F.family != -1) and res_rel.max() < t["residual"] and grad_err.max() < t["gradient"] and shrinks)
     return {"same": same, "res_fd": res_fd, "res_rel": res_rel, "grad_err": grad_err, "gx": gx, "gy": gy,
             "jumps": [float(np.max(j)) for j in J], "jump_ratio_max": float(np.nanmax(J[1] / np.maximum(J[0], 1e-300))),
-            "shrinks": shrinks, "ok": ok}
+            "shrinks": shrinks, "ok": ok, "tolerance": dict(t)}
 
 
 def _displaced_field(G, code: int, scale: float = 1.0, shift: float = 0.0):
@@ -472,7 +484,9 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
                + (f"{worst:.1e}" if worst is not None else "-") + " (relative) or more is detected"
                + ("" if all(e is not None for e in power.values()) else
                   f", not up to 0.1: {', '.join(k for k, e in power.items() if e is None)}"),
-               samples=int(same.sum()) + int(np.size(a[0].V)))   # the main equation's states and the jump points
+               samples=int(same.sum()) + int(np.size(a[0].V)),   # the main equation's states and the jump points
+               tolerance=v["tolerance"],
+               coverage={"x": span(x / S.l), "y": span(y / S.l), "bearing_arc": circle_arc(np.arctan2(x, y))})
     out.figures.append(ctx.save_figure(regions_figure(ctx.params), "fig2a_regions",
                                             caption="Fig. 2(a) reproduced: Regions I, II and III of quadrant I (and the fan of paths at (0, y_c)) from the synthesis, with the singular surfaces."))
     out.figures.append(ctx.save_figure(value_function_figure(ctx.params), "value_function",
