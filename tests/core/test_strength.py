@@ -305,3 +305,9 @@ def test_the_fewer_line_headings_fault_is_caught(monkeypatch, tmp_path):
     weak = run_one("proposition-1-corrected", DEFAULTS, True, str(tmp_path))
     assert ("lower-bound-lines", "weaker than pinned: line headings only 36", "at least 144") in _weaker(
         "proposition-1-corrected", weak)
+
+
+def test_the_five_weakening_faults_no_longer_say_they_survive():
+    from verify.paper.fault_catalogue_fresh import FRESH_FAULTS
+    weakening = {f["id"]: f for f in FRESH_FAULTS if f["kind"] == "weakening"}
+    assert len(weakening) == 5 and not [i for i, f in weakening.items() if f.get("survives")]

@@ -238,8 +238,6 @@ FRESH_FAULTS = (
      "kind": "weakening",
      "note": "The independent solve_ivp replay of the closed-loop play accepts capture times and capture points ten "
              "times farther from the exact simulator's (1e-7 (l/Vp + J) instead of 1e-8).",
-     "survives": "blind spot (issue 27 item 6, open): a loosened cross-check tolerance cannot change a status with "
-                  "correct code; the tolerance is not pinned",
      "batch": "fresh-27"},
     {"id": "fresh-mirror-relations-stop-at-first-missing", "module": "synthesis",
      "path": "verify/paper/game/symmetry.py",
@@ -249,8 +247,6 @@ FRESH_FAULTS = (
      "note": "The mirror relations of Eq. (1) stop at the first quantity the evaluated function does not return, so a "
              "function giving only the controls (u1, u2) or only the evader's direction has none of its x -> -x and "
              "y -> -y relations checked.",
-     "survives": "blind spot (issue 27 item 6, open): fewer mirror relations checked change no status with correct "
-                  "code; their count is not pinned",
      "batch": "fresh-27"},
     {"id": "fresh-upper-bound-fan-quarter-turn", "module": "hji", "path": "verify/paper/game/bounds.py",
      "old": "    headings = np.linspace(0, 2 * np.pi, HEADINGS[depth], endpoint=False)",
@@ -259,8 +255,6 @@ FRESH_FAULTS = (
      "note": "The fan of straight-line evaders searched against each pursuer feedback of the value's upper bound covers "
              "a quarter turn of world headings instead of the full circle, so the strongest evader is searched in one "
              "quadrant of directions only.",
-     "survives": "blind spot (issue 27 item 6, open): a quarter of the upper bound's fan of headings still gives an "
-                  "upper bound; the fan's coverage is not pinned",
      "batch": "fresh-27"},
     {"id": "fresh-polar-grid-quadrant-one-only", "module": "partition", "path": "verify/paper/game/sampling.py",
      "old": "    ph = np.linspace(-math.pi, math.pi, n_phi, endpoint=False) + math.pi / n_phi / 2",
@@ -268,8 +262,6 @@ FRESH_FAULTS = (
      "kind": "weakening",
      "note": "The polar grid of starts of Section 5's closed-loop games (Proposition 2) and of Theorem 4's capture runs "
              "covers quadrant I only instead of all four quadrants (a quarter of its angular range).",
-     "survives": "blind spot (issue 27 item 6, open): a polar grid of one quadrant changes no status with correct "
-                  "code; the sample's coverage of angles is not pinned",
      "batch": "fresh-27"},
     {"id": "fresh-best-line-fewer-headings", "module": "ocp", "path": "verify/paper/ocp.py",
      "old": "def best_straight_line(params: GameParameters, x0: float, y0: float, speed: float, n_alpha: int = 144,",
@@ -278,7 +270,5 @@ FRESH_FAULTS = (
      "note": "The evader's best committed straight line (the lower bound on the value against the pursuer's best "
              "rotate-then-straight reply) is scanned over 36 headings instead of 144 before its bounded refinement, so the "
              "refinement may start near a worse local maximum and the lower bound can only get lower.",
-     "survives": "blind spot (issue 27 item 6, open): fewer headings for the evader's best straight line give a lower "
-                  "bound still below the value; the heading count is not pinned",
      "batch": "fresh-27"},
 )
