@@ -23,6 +23,7 @@ from verify.paper.game.surfaces import quartic_positive_roots, quartic_value, sm
 from verify.paper.game.theorem5 import extra_root_wedge, quartic_sign_is_reliable, theorem5_law
 from verify.prover.record import add_certificate, certificate_record
 from verify.core import Context, Outcome, Status, check, key_figure
+from verify.core.coverage import span
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
 from verify.paper.claims._power import smallest_detected
 from verify.paper.claims._spec import APPA, CORRECTED, claim
@@ -199,7 +200,13 @@ claim("lemma-7", "The barrier", "Lemma 7",
                        "numerical cross-check"),
       general=True, sampled=("phase-diagram",),
       expect="sympy-derivation=certified condition-printed-vs-derived=certified phase-diagram=verified",
-      samples="phase-diagram=160801|quick=6561")
+      samples="phase-diagram=160801|quick=6561",
+      coverage={
+          "phase-diagram": {
+              "rho_v": "0.02:0.98",
+              "rho_d": "0.02:1",
+          },
+      })
 
 
 @check("lemma-7")
@@ -227,12 +234,13 @@ def lemma_7(ctx: Context) -> Outcome:
               is_zero(same), "tan S > 0 for rho_v in (0, 1)": True if tanS_w.is_positive else None}
     facts_method(out, "condition-printed-vs-derived", facts2, "Lemma 7's condition")
     pd = barrier_phase_diagram(ctx.samples(401, 81), smallest_detected)
-    pd.pop("arrays")
+    RV, RD, _ = pd.pop("arrays")
     out.evidence["phase_diagram"] = pd
     out.method("phase-diagram", Status.VERIFIED if pd["disagree"] == 0 else Status.REFUTED,
                f"over a {pd['grid'][0]}x{pd['grid'][1]} grid of (rho_v, rho_d): the barrier (derived end point) reaches "
                f"the y-axis exactly where rho_v >= tan(S)/rho_d; {pd['disagree']} disagree",
-               samples=pd["agree"] + pd["disagree"])   # the grid points off the boundary (within 1e-12 of it: undecided)
+               samples=pd["agree"] + pd["disagree"],   # the grid points off the boundary (within 1e-12 of it: undecided)
+               coverage={"rho_v": span(RV), "rho_d": span(RD)})
     p = ctx.params
     out.evidence["at_parameters"] = {"rho_v": p.rho_v, "tan_S_over_rho_d": math.tan(p.S) / p.rho_d,
                                      "barrier_meets_y_axis": p.barrier_closes}
@@ -579,7 +587,14 @@ claim("lemma-10-corrected", "The transition-surface quartic, sign property on (0
                        "[0, phi_TS]); the sampled states with F > 0 in the wedge all lie in the partition's R_R"), cost=8,
       general=True, sampled=("sign-property-on-(0,phi_TS)",),
       expect="resultant-elimination=certified sign-property-on-(0,phi_TS)=verified ts-segment-arb-certificate=certified",
-      samples="sign-property-on-(0,phi_TS)=22335|quick=2327")
+      samples="sign-property-on-(0,phi_TS)=22335|quick=2327",
+      coverage={
+          "sign-property-on-(0,phi_TS)": {
+              "bearings": "1e-05:0.5044412914",
+              "bearing_arc": "0.5044312914",
+              "radii": "1.096585611:8",
+          },
+      })
 
 
 @check("lemma-10-corrected")
@@ -595,7 +610,8 @@ def lemma_10_corrected(ctx: Context) -> Outcome:
     sign_property_outcome(scratch, ctx)
     band = next(m for m in scratch.methods if m.name == "sign-property-on-(0,phi_TS)")
     out.method("sign-property-on-(0,phi_TS)", band.status,
-               band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)", samples=band.samples)
+               band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)", samples=band.samples,
+               tolerance=band.tolerance, coverage=band.coverage)
     sp_ev = scratch.evidence["sign_property"]
     out.evidence["sign_property"] = {k: v for k, v in sp_ev.items() if k != "counterexamples"}
     cert, st, detail = ts_certificate_method(out, ctx.params, method="ts-segment-arb-certificate")

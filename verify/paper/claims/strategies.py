@@ -12,6 +12,7 @@ from derivations.hamiltonian import adjoint, isaacs
 from derivations.paths import barrier, usable_part
 from derivations.symbols import Ve, Vp, nu, phi as phi_sym, s, u1, u2, v1, v2
 from verify.core import Context, Outcome, Status, check
+from verify.core.coverage import circle_arc, span
 from verify.paper.game import Partition, Region, Synthesis
 from verify.paper.game.partition import Perturbation
 from verify.paper.ocp import TURN_TIE_TOL, best_straight_line, general_min_time, is_turn_tie, reply_by_turn_sense
@@ -206,7 +207,8 @@ def usable_part_geometric(out: Outcome, ctx: Context) -> None:
                f"at r = l(1 + 1e-7) and l(1 + 1e-10) the partition goes straight exactly where |cos s| > rho_v, at "
                f"{len(s_)} angles" + (f"; {int(bad.sum())} disagree" if bad.any() else "")
                + "; power: the UP's end (cos S) or the BS displaced by "
-               + (f"{worst:.1e}" if worst is not None else "-") + " (relative) or more is detected", samples=judged)
+               + (f"{worst:.1e}" if worst is not None else "-") + " (relative) or more is detected", samples=judged,
+               coverage={"bearings": span(np.arctan2(xs, ys)), "bearing_arc": circle_arc(np.arctan2(xs, ys))})
 
 
 claim("usable-part", "The usable part", "Sec. 4.2",
@@ -223,6 +225,12 @@ claim("usable-part", "The usable part", "Sec. 4.2",
           "geometric-partition": {
               "BS rotated inward (the usable part's bound cos S scaled up)": "0.00154|quick=0.002054",
               "BS scaled radially inward": "1e-06|quick=1.155e-06",
+          },
+      },
+      coverage={
+          "geometric-partition": {
+              "bearings": "-3.141592654:3.141592654",
+              "bearing_arc": "6.280986192|quick=6.280043715",
           },
       })
 

@@ -15,6 +15,7 @@ from verify.paper.game import (EvaderStrategy, PartitionStrategy, PursuitStrateg
                                hji)
 from verify.paper.game.escape import (RadialEvader, SupportLineEvader, escape_margin, margin_rate_lower_bound,
                                       support_margin)
+from verify.core.coverage import span
 from verify.paper.game.phase import barrier_phase_diagram
 from verify.paper.game.play import (Match, play_sampled_matches, reduced_evader, rotation_limited_hold, simulate_matches,
                                     straight_evader)
@@ -58,6 +59,10 @@ claim("theorem-4", "Capture from everywhere", "Theorem 4",
           },
       },
       coverage={
+          "phase-diagram": {
+              "rho_v": "0.02:0.98",
+              "rho_d": "0.02:1",
+          },
           "capture-by-simulation": {
               "bearings": "-3.097959422:3.01069296|quick=-3.01069296:2.748893572",
               "bearing_arc": "6.108652382|quick=5.759586532",
@@ -72,6 +77,11 @@ claim("theorem-4", "Capture from everywhere", "Theorem 4",
               "bearings": "-3.043417883:2.847068342|quick=-2.945243113:2.552544031",
               "bearing_arc": "5.890486225|quick=5.497787144",
               "radii": "1.02:4",
+          },
+          "capture-closed-side": {
+              "bearings": "-3.062202546:3.141592654|quick=-2.864187137:3.141592654",
+              "bearing_arc": "3.696403687",
+              "radii": "1.005:1.15197479|quick=1.005:1.119313725",
           },
           "strategy-mirror": {
               "relations": "12",
@@ -97,7 +107,8 @@ def theorem_4(ctx: Context) -> Outcome:
                f"{pd['agree']} grid points: rho_v >= tan(S)/rho_d exactly where the barrier segment reaches the y-axis "
                f"(the TS vanishes); {pd['disagree']} disagree; power: the boundary displaced by "
                + " / ".join(f"{v:.1e}" if v is not None else "-" for k, v in power.items() if k.startswith("boundary"))
-               + " (up / down, relative) is detected", samples=pd["agree"] + pd["disagree"])
+               + " (up / down, relative) is detected", samples=pd["agree"] + pd["disagree"],
+               coverage={"rho_v": span(RV), "rho_d": span(RD)})
     _capture_by_simulation(out, ctx)
     _capture_open_side(out, ctx)
     _escape_viability(out, ctx)
@@ -419,7 +430,7 @@ def _closed_side(out: Outcome, ctx: Context) -> None:
     Pi_P captures every evader class tried."""
     p0 = ctx.params
     n_r, n_phi = ctx.pick((4, 16), quick=(3, 8), thorough=(8, 32))
-    esc_rows, cap_rows, starts = [], [], []
+    esc_rows, cap_rows, starts, starts_in = [], [], [], []
     for rv, rd in _closed_pairs(ctx):
         q = _ratio_params(p0, rv, rd)
         l = q.l
@@ -439,6 +450,7 @@ def _closed_side(out: Outcome, ctx: Context) -> None:
         Xi, Yi = (R * np.sin(B)).ravel(), (R * np.cos(B)).ravel()
         inside = (support_margin(q, Xi, Yi) < -0.01 * l) & (np.hypot(Xi, Yi) > l * 1.001)
         Xi, Yi = Xi[inside], Yi[inside]
+        starts_in.append((Xi, Yi))
         evaders = {"support-line escape evader": SupportLineEvader(q), "radial (distance-greedy)": RadialEvader(q)}
         for k in range(4):
             evaders[f"straight line {45 * k} deg"] = straight_evader(math.radians(45 * k))
@@ -479,4 +491,4 @@ def _closed_side(out: Outcome, ctx: Context) -> None:
                f"{cap_n} of {cap_games} games (support-line, radial and 4 straight-line evaders; "
                + "; ".join(f"({r['rho_v']:g}, {r['rho_d']:g}): {r['starts']} starts, latest capture "
                            f"{max((v['latest_capture'] or 0.0) for v in r['evaders'].values()):.3g}" for r in cap_rows)
-               + ")", samples=cap_games)
+               + ")", samples=cap_games, coverage=_starts_coverage(p0.l, starts_in))
