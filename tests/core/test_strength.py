@@ -311,3 +311,17 @@ def test_the_five_weakening_faults_no_longer_say_they_survive():
     from verify.paper.fault_catalogue_fresh import FRESH_FAULTS
     weakening = {f["id"]: f for f in FRESH_FAULTS if f["kind"] == "weakening"}
     assert len(weakening) == 5 and not [i for i, f in weakening.items() if f.get("survives")]
+
+
+def test_every_reported_tolerance_and_coverage_figure_is_pinned(quick_records):
+    """A figure a method reports but the catalogue does not pin guards nothing: each is pinned at quick depth (the
+    session's quick run; ``tests/golden/strength.py`` writes the pins)."""
+    loose = []
+    for cid, rec in quick_records.items():
+        if cid not in REGISTRY:
+            continue
+        pins = {"tolerance": REGISTRY[cid].tolerance_pins_for("quick"), "coverage": REGISTRY[cid].coverage_pins_for("quick")}
+        for m in rec.get("methods") or ():
+            for key in ("tolerance", "coverage"):
+                loose += [(cid, m["name"], key, n) for n in m.get(key) or {} if n not in pins[key].get(m["name"], {})]
+    assert not loose, loose
