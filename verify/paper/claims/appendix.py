@@ -20,12 +20,13 @@ from verify.paper.certify.partition import as_record, polar_description_certific
 from verify.paper.certify.ts_method import ts_certificate_method
 from verify.paper.game import Partition
 from verify.paper.game.phase import barrier_phase_diagram
-from verify.paper.game.sampling import polar_samples
+from verify.paper.game.sampling import polar_coverage, polar_samples
 from verify.paper.game.surfaces import (_mp_quartic, quartic_coefficients, quartic_positive_roots, quartic_value,
                                         smallest_positive_root)
 from verify.paper.game.theorem5 import extra_root_wedge, quartic_sign_is_reliable, theorem5_law
 from verify.prover.record import add_certificate, certificate_record
 from verify.core import Context, Outcome, Status, check, key_figure
+from verify.core.coverage import span
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
 from verify.paper.claims._power import smallest_detected
 from verify.paper.claims._spec import APPA, CORRECTED, claim
@@ -202,7 +203,13 @@ claim("lemma-7", "The barrier", "Lemma 7",
                        "numerical cross-check"),
       general=True, sampled=("phase-diagram",),
       expect="sympy-derivation=certified condition-printed-vs-derived=certified phase-diagram=verified",
-      samples="phase-diagram=160801|quick=6561")
+      samples="phase-diagram=160801|quick=6561",
+      coverage={
+          "phase-diagram": {
+              "rho_v": "0.02:0.98",
+              "rho_d": "0.02:1",
+          },
+      })
 
 
 @check("lemma-7")
@@ -230,12 +237,13 @@ def lemma_7(ctx: Context) -> Outcome:
               is_zero(same), "tan S > 0 for rho_v in (0, 1)": True if tanS_w.is_positive else None}
     facts_method(out, "condition-printed-vs-derived", facts2, "Lemma 7's condition")
     pd = barrier_phase_diagram(ctx.samples(401, 81), smallest_detected)
-    pd.pop("arrays")
+    RV, RD, _ = pd.pop("arrays")
     out.evidence["phase_diagram"] = pd
     out.method("phase-diagram", Status.VERIFIED if pd["disagree"] == 0 else Status.REFUTED,
                f"over a {pd['grid'][0]}x{pd['grid'][1]} grid of (rho_v, rho_d): the barrier (derived end point) reaches "
                f"the y-axis exactly where rho_v >= tan(S)/rho_d; {pd['disagree']} disagree",
-               samples=pd["agree"] + pd["disagree"])   # the grid points off the boundary (within 1e-12 of it: undecided)
+               samples=pd["agree"] + pd["disagree"],   # the grid points off the boundary (within 1e-12 of it: undecided)
+               coverage={"rho_v": span(RV), "rho_d": span(RD)})
     p = ctx.params
     out.evidence["at_parameters"] = {"rho_v": p.rho_v, "tan_S_over_rho_d": math.tan(p.S) / p.rho_d,
                                      "barrier_meets_y_axis": p.barrier_closes}
@@ -292,6 +300,11 @@ def _dense_samples(ctx: Context):
     return S, x, y, P.classify(x, y), np.hypot(x, y), np.arctan2(x, y)
 
 
+def _grid_coverage(S, x, y, mask) -> dict:
+    """The bearings and radii the compared states (``mask`` of the dense samples) span, measured."""
+    return polar_coverage(S.l, x[mask], y[mask])
+
+
 def sign_property_outcome(out: Outcome, ctx: Context) -> None:
     """Lemma 10's sign property, as stated (all of quadrant I) and on ``phi`` in ``(0, phi_TS)``."""
     S, x, y, c, r, ph = _dense_samples(ctx)
@@ -314,17 +327,18 @@ def sign_property_outcome(out: Outcome, ctx: Context) -> None:
         out.method("sign-property-as-stated", Status.REFUTED,
                    f"{int(bad.sum())} of {n_pos} sampled states with F > 0 lie in R_S (Region I), all with phi in "
                    f"[{ph[bad].min():.4f}, {ph[bad].max():.4f}] outside (0, phi_TS = {S.phi_TS:.4f}); first one in the evidence",
-                   samples=n_pos)
+                   samples=n_pos, coverage=_grid_coverage(S, x, y, positive))
     else:
         out.method("sign-property-as-stated", Status.VERIFIED, f"all {n_pos} sampled states with F > 0 lie in R_R",
-                   samples=n_pos)
+                   samples=n_pos, coverage=_grid_coverage(S, x, y, positive))
     if bad_band.any():
         out.method("sign-property-on-(0,phi_TS)", Status.REFUTED, f"{int(bad_band.sum())} counterexamples with phi in (0, phi_TS)",
-                   samples=n_band)
+                   samples=n_band, coverage=_grid_coverage(S, x, y, positive & band))
     else:
         out.method("sign-property-on-(0,phi_TS)", Status.VERIFIED,
                    f"all {n_band} sampled states with F > 0 and 0 < phi < phi_TS lie in R_R (rounding-safe samples; "
-                   f"grid reaching 1e-9 of the TS, the BS and the axes)", samples=n_band)
+                   f"grid reaching 1e-9 of the TS, the BS and the axes)", samples=n_band,
+                   coverage=_grid_coverage(S, x, y, positive & band))
     if bad.any():
         k = int(np.argmax(bad))
         out.erratum(
@@ -369,12 +383,12 @@ def theorem5_outcome(out: Outcome, ctx: Context) -> None:
         out.method("dense-grid-vs-partition", Status.REFUTED,
                    f"{int(wrong.sum())} of {n} states get the wrong control (phi up to {ph[wrong].max():.4g}); the search "
                    f"for angles where F_phi has extra positive roots found none (at most {wedge['max_roots']}), so the cause "
-                   "is not located: see the counterexamples and their roots", samples=n)
+                   "is not located: see the counterexamples and their roots", samples=n, coverage=_grid_coverage(S, x, y, ok))
     elif wrong.any():
         out.method("dense-grid-vs-partition", Status.REFUTED,
                    f"{int(wrong.sum())} of {n} states get the wrong control; all have phi < {ph[wrong].max():.4g}, where F_phi "
                    f"has three positive roots (phi < phi* = {wedge['phi_star']:.6g}): F < 0 between the 2nd and 3rd root "
-                   "although the state is above the TS (rotation)", samples=n)
+                   "although the state is above the TS (rotation)", samples=n, coverage=_grid_coverage(S, x, y, ok))
     if wrong.any() and wedge["phi_star"] is not None:
         i = int(idx[0])
         out.erratum(
@@ -390,7 +404,8 @@ def theorem5_outcome(out: Outcome, ctx: Context) -> None:
             witness=ex[0] if ex else None,
         )
     if not wrong.any():
-        out.method("dense-grid-vs-partition", Status.VERIFIED, f"all {n} states agree", samples=n)
+        out.method("dense-grid-vs-partition", Status.VERIFIED, f"all {n} states agree", samples=n,
+                   coverage=_grid_coverage(S, x, y, ok))
     if unassigned.any():
         out.evidence["note_unassigned"] = "Theorem 5 assigns no control on the BS (r = r_B) nor on the y-axis (phi = 0)"
 
@@ -404,7 +419,19 @@ claim("lemma-10", "The transition-surface quartic", "Lemma 10, Eq. (A.2)",
       general=True, sampled=("sign-property-as-stated", "sign-property-on-(0,phi_TS)"),
       expect="resultant-elimination=certified elimination-facts=certified sign-property-as-stated=refuted "
              "sign-property-on-(0,phi_TS)=verified sign-property=skipped arb-witness=refuted",
-      samples="sign-property-as-stated=82244|quick=9034 sign-property-on-(0,phi_TS)=22335|quick=2327")
+      samples="sign-property-as-stated=82244|quick=9034 sign-property-on-(0,phi_TS)=22335|quick=2327",
+      coverage={
+          "sign-property-as-stated": {
+              "bearings": "1e-05:1.570796326",
+              "bearing_arc": "1.570786326",
+              "radii": "1.000000001:8",
+          },
+          "sign-property-on-(0,phi_TS)": {
+              "bearings": "1e-05:0.5044412914",
+              "bearing_arc": "0.5044312914",
+              "radii": "1.096585611:8",
+          },
+      })
 
 
 @check("lemma-10")
@@ -462,7 +489,14 @@ claim("theorem-5", "State-feedback controls of [17]", "Theorem 5",
       expected=Status.REFUTED, expected_reason=("the sign test gives 'straight' on a wedge above the TS next to the US, "
                                                 "where F_phi has three positive roots"), requires_capture=True,
       general=True, sampled=("dense-grid-vs-partition",), expect="dense-grid-vs-partition=refuted arb-witness=refuted",
-      samples="dense-grid-vs-partition=91866|quick=11001")
+      samples="dense-grid-vs-partition=91866|quick=11001",
+      coverage={
+          "dense-grid-vs-partition": {
+              "bearings": "1e-09:1.570796326",
+              "bearing_arc": "1.570796325",
+              "radii": "1.000000001:8",
+          },
+      })
 
 
 @check("theorem-5")
@@ -556,7 +590,14 @@ claim("lemma-10-corrected", "The transition-surface quartic, sign property on (0
                        "[0, phi_TS]); the sampled states with F > 0 in the wedge all lie in the partition's R_R"), cost=8,
       general=True, sampled=("sign-property-on-(0,phi_TS)",),
       expect="resultant-elimination=certified sign-property-on-(0,phi_TS)=verified ts-segment-arb-certificate=certified",
-      samples="sign-property-on-(0,phi_TS)=22335|quick=2327")
+      samples="sign-property-on-(0,phi_TS)=22335|quick=2327",
+      coverage={
+          "sign-property-on-(0,phi_TS)": {
+              "bearings": "1e-05:0.5044412914",
+              "bearing_arc": "0.5044312914",
+              "radii": "1.096585611:8",
+          },
+      })
 
 
 @check("lemma-10-corrected")
@@ -572,7 +613,8 @@ def lemma_10_corrected(ctx: Context) -> Outcome:
     sign_property_outcome(scratch, ctx)
     band = next(m for m in scratch.methods if m.name == "sign-property-on-(0,phi_TS)")
     out.method("sign-property-on-(0,phi_TS)", band.status,
-               band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)", samples=band.samples)
+               band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)", samples=band.samples,
+               tolerance=band.tolerance, coverage=band.coverage)
     sp_ev = scratch.evidence["sign_property"]
     out.evidence["sign_property"] = {k: v for k, v in sp_ev.items() if k != "counterexamples"}
     cert, st, detail = ts_certificate_method(out, ctx.params, method="ts-segment-arb-certificate")
@@ -647,12 +689,14 @@ def _decide_corrected_law(out: Outcome, ctx: Context, law=None) -> dict:
                                              "of the TS and BS, angles within 1e-9 of the axes and of phi_TS")}
     if nw or nu:
         out.method("dense-grid-vs-partition", Status.REFUTED,
-                   f"{nw} of {n} states get the wrong control and {nu} none; first: {cmp['examples'][:1]}", samples=n)
+                   f"{nw} of {n} states get the wrong control and {nu} none; first: {cmp['examples'][:1]}", samples=n,
+                   coverage=_grid_coverage(cmp["S"], cmp["x"], cmp["y"], cmp["ok"]))
     else:
         out.method("dense-grid-vs-partition", Status.VERIFIED,
                    f"all {n} states agree with the geometric partition (the same grid and exclusions as theorem-5, plus "
                    f"{int((cmp['wedge'] & ~cmp['ok']).sum())} wedge states excluded in all; root test r >= min R_phi on "
-                   "(0, phi_TS), r_B and r >= l elsewhere as printed)", samples=n)
+                   "(0, phi_TS), r_B and r >= l elsewhere as printed)", samples=n,
+                   coverage=_grid_coverage(cmp["S"], cmp["x"], cmp["y"], cmp["ok"]))
     return cmp
 
 
@@ -787,7 +831,14 @@ claim("theorem-5-corrected", "State-feedback controls of [17] with the root test
       expect="dense-grid-vs-partition=verified sign-test-where-valid=verified phi-star-exact=certified "
              "min-root-is-TS-certificate=certified polar-description-certificate=certified min-root-vs-arb=verified",
       samples="dense-grid-vs-partition=91866|quick=11001 sign-test-where-valid=31018|quick=4048 "
-              "min-root-vs-arb=412|quick=134")
+              "min-root-vs-arb=412|quick=134",
+      coverage={
+          "dense-grid-vs-partition": {
+              "bearings": "1e-09:1.570796326",
+              "bearing_arc": "1.570796325",
+              "radii": "1.000000001:8",
+          },
+      })
 
 
 @check("theorem-5-corrected")

@@ -16,7 +16,7 @@ import numpy as np
 
 from verify.paper.game import Partition
 from verify.paper.game.crosscheck import CrossCheck, cross_check, games_of
-from verify.paper.game.sampling import polar_grid
+from verify.paper.game.sampling import polar_coverage, polar_grid
 from verify.paper.game.play import Match, simulate_matches, simulate_one
 from verify.paper.game.strategies import (DegradingSpeed, EvaderStrategy, InstantaneousPartitionStrategy, PartitionStrategy)
 from verify.core import Context, HypothesisNotMet, Outcome, Status, check, key_figure
@@ -118,7 +118,12 @@ claim("theorem-1", "Pi_P(Ve) can capture strictly earlier", "Theorem 1, Fig. 5",
       expected_reason="the paper's scenario simulated exactly (closed-form motions, events to ulps) and by solve_ivp",
       general=True, sampled=("independent-integration",),   # exact-simulation: the one scenario, a witness
       expect="exact-simulation=verified independent-integration=verified",
-      samples="independent-integration=2")
+      samples="independent-integration=2",
+      tolerance={
+          "independent-integration": {
+              "replay": "1e-08",
+          },
+      })
 
 
 @check("theorem-1")
@@ -178,7 +183,7 @@ def theorem_1(ctx: Context) -> Outcome:
                                                            math.isfinite(r_vm) and not ref_holds),
                    f"{cc.summary()}: J(Pi_P(Ve)) = {r_ve:.10g} {'<' if ref_holds else 'not <'} J(Pi_P(Ve_max)) = "
                    f"{r_vm:.10g}" + ("" if cc.all_agree else "; the two integrators do not agree on the scenario"),
-                   samples=len(cc.rows))
+                   samples=len(cc.rows), tolerance={"replay": cc.rel_tol})
     # robustness: perturbations of the start
     rows, radii = [], (1e-3, 1e-2, 3e-2)
     a = np.linspace(0, 2 * math.pi, 16, endpoint=False)
@@ -255,7 +260,21 @@ claim("proposition-2", "Pi_P(Ve) never worse at constant speed", "Proposition 2"
       SEC5, depends=("proposition-1",), requires_capture=True, methods=("exact-simulation-grid",), expected=Status.VERIFIED,
       expected_reason="a dense polar grid at five speeds, both strategies simulated against Gamma_P(Ve)",
       general=True, cost=15, sampled=("exact-simulation-grid",), expect="exact-simulation-grid=verified",
-      samples="exact-simulation-grid=14398|quick=576")
+      samples="exact-simulation-grid=14398|quick=576",
+      tolerance={
+          "exact-simulation-grid": {
+              "J": "1e-09",
+              "replay": "1e-08",
+          },
+      },
+      coverage={
+          "exact-simulation-grid": {
+              "bearings": "-3.119776038:3.076142807|quick=-3.043417883:2.847068342",
+              "bearing_arc": "6.195918845|quick=5.890486225",
+              "radii": "1.02:4",
+              "speeds": "0.1,0.2,0.3,0.4,0.5|quick=0.15,0.3,0.45",
+          },
+      })
 
 
 @check("proposition-2")
@@ -313,7 +332,8 @@ def proposition_2(ctx: Context) -> Outcome:
                + ("; the reference confirms the violation" if contradicted else
                   "; the reference does not reproduce the violation: undecided" if total else "")
                + ("" if cc.all_agree else "; the exact simulation is not reproduced on these games: undecided"),
-               samples=sum(r["both_captured"] for r in rows))   # the pairs compared: both runs captured
+               samples=sum(r["both_captured"] for r in rows),   # the pairs compared: both runs captured
+               tolerance={"J": J_TOL, "replay": cc.rel_tol}, coverage=polar_coverage(p.l, X, Y, speeds))
     return out
 
 
@@ -369,7 +389,12 @@ claim("corollary-1", "Innumerably many such scenarios", "Corollary 1",
       expected_reason="cell counting on a grid of R_S' - R_S at three speeds, every cell simulated",
       general=True, cost=20, sampled=("exact-simulation-area", "degrading-evader"),
       expect="exact-simulation-area=verified degrading-evader=verified",
-      samples="exact-simulation-area=6506|quick=471 degrading-evader=51|quick=14")
+      samples="exact-simulation-area=6506|quick=471 degrading-evader=51|quick=14",
+      tolerance={
+          "degrading-evader": {
+              "replay": "1e-08",
+          },
+      })
 
 
 # ----- Corollary 1 -----------------------------------------------------------------------------------
@@ -496,6 +521,7 @@ def _degrading_evader(out: Outcome, p, ctx: Context) -> None:
         cc_path = cross_check(p, games_of(f"tau = {taus[g // 2]:g}, closed-form path: {_name(matches[g].pursuer)}",
                                           matches[g], plays[g], [j]))
         checks.append((taus[g // 2], cc_path, []))
+    replay_tol = max((cc.rel_tol for _, cc, _ in checks), default=None)
     confirmed = sum(sum(conf) for _, _, conf in checks)
     agree = all(cc.all_agree for _, cc, _ in checks)
     out.evidence["degrading_evader"]["independent_integration"] = {
@@ -525,7 +551,8 @@ def _degrading_evader(out: Outcome, p, ctx: Context) -> None:
                + ("" if faster or uncaught else ": no faster game among these starts (at the "
                                                                  "slowest speed the two laws differ on a thin band only), "
                                                                  "so this method decides nothing and is not counted"),
-               samples=sum(r_["states"] for r_ in rows))
+               samples=sum(r_["states"] for r_ in rows),
+               tolerance=None if replay_tol is None else {"replay": replay_tol})
 
 
 def _closed_form_game(plays) -> tuple[int, int] | None:
