@@ -204,7 +204,7 @@ claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
       expected_reason="numerical characteristics and the synthesis of V against the partition",
       general=True, sampled=("synthesis", "characteristics-vs-partition", "mirror-relations"),
       expect="symmetry=certified synthesis=verified characteristics-vs-partition=verified mirror-relations=verified",
-      samples="synthesis=19278|quick=3217 characteristics-vs-partition=6547|quick=1947 mirror-relations=600",
+      samples="synthesis=19678|quick=3217 characteristics-vs-partition=6547|quick=1947 mirror-relations=600",
       power={
           "characteristics-vs-partition": {
               "TS scaled radially outward": "1e-06",
@@ -244,6 +244,8 @@ claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
               "x": "-3.999736815:3.999600835|quick=-3.992941484:3.997199866",
               "y": "-3.999986581:3.999635527|quick=-3.999736815:3.995082604",
               "bearing_arc": "6.27920413|quick=6.260924634",
+              "far_radius": "4.021382415:490.0662285|quick=4.480746586:397.9890824",
+              "far_bearing_arc": "6.158118512|quick=5.928855181",
           },
           "mirror-relations": {
               "relations": "14",
