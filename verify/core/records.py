@@ -82,7 +82,7 @@ class MethodResult:
                 f"method {self.name!r}: tolerance must map names to numbers >= 0, got {self.tolerance!r}")
             object.__setattr__(self, "tolerance", {k: float(v) for k, v in self.tolerance.items()})
         if self.coverage is not None:
-            from verify.core.coverage import coverage_problem
+            from verify.core.coverage import coverage_problem   # lazily: it loads NumPy, which the core does not need otherwise
             require(isinstance(self.coverage, Mapping) and all(isinstance(k, str) for k in self.coverage),
                     f"method {self.name!r}: coverage must map names to figures, got {self.coverage!r}")
             bad = {k: coverage_problem(v) for k, v in self.coverage.items() if coverage_problem(v)}

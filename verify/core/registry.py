@@ -380,7 +380,7 @@ class Registry:
         Each names a declared method, each name once per depth; a tolerance is a number ``>= 0``, a coverage
         figure one of :func:`verify.core.coverage.coverage_kind`'s; depths are ``quick``, ``default``, ``thorough``.
         """
-        from verify.core.coverage import coverage_problem
+        from verify.core.coverage import coverage_problem   # lazily: it loads NumPy, which the core does not need otherwise
         claim = self[claim_id]
         tolerance, tolerance_at, coverage, coverage_at = map(list, (tolerance, tolerance_at, coverage, coverage_at))
         tol = [("default", m, n, v) for m, n, v in tolerance] + [tuple(t) for t in tolerance_at]

@@ -28,6 +28,7 @@ from scipy.optimize import minimize_scalar
 
 from verify.core.procs import fork_pool
 from verify.paper.params import GameParameters
+from verify.core.coverage import circle_arc
 
 __all__ = ["PursuerSolution", "structured_min_time", "general_min_time", "EvaderOptimum", "evader_optimum",
            "capture_time_closed_form", "straight_times", "solve_state", "solve_batch", "best_reply_scan",
@@ -522,7 +523,6 @@ def best_straight_line(params: GameParameters, x0: float, y0: float, speed: floa
     reply = lambda a: _best_reply(params, x0, y0, a, speed, t1)
     grid = np.linspace(-math.pi, math.pi, n_alpha, endpoint=False)
     if scan is not None:
-        from verify.core.coverage import circle_arc
         scan.update(headings=int(np.unique(grid).size), arc=circle_arc(grid))
     tc = np.linspace(0.0, t_hi, 241)[None, :]
     coarse = np.min([(tc + straight_times(params, x0, y0, grid[:, None], speed, tc, rot, drive)).min(axis=1)

@@ -21,6 +21,8 @@ from derivations import printed
 from derivations.symbols import d as d_sym, d_fv as dfv_sym
 from verify.paper.game.partition import Partition
 from verify.paper.game.play import Match, rotation_limited_hold, simulate_matches
+from verify.paper.game.play.motion import pose, reduced, wheel_motion
+from verify.paper.game.play.sampled import _RK4Holds
 from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy
 from verify.paper.image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisImagePursuer, ImageStrategy, NoisyImagePursuer,
                               fixed_step_play_many, mirror_camera)
@@ -792,8 +794,6 @@ def rk4_vs_closed_form(ctx: Context, n: int | None = None) -> dict:
     dict
         ``status``, ``detail``, ``samples`` (holds compared) and the evidence.
     """
-    from verify.paper.game.play.motion import pose, reduced, wheel_motion
-    from verify.paper.game.play.sampled import _RK4Holds
     p = ctx.params
     rng = np.random.default_rng(ctx.seed + RK4_SEED)
     n = ctx.samples(256, 64) if n is None else n

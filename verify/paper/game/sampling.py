@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from verify.paper.game.surfaces import SingularSurfaces
+from verify.core.coverage import circle_arc, span, value_set
 
 __all__ = ["polar_samples", "polar_grid", "polar_coverage"]
 
@@ -60,7 +61,6 @@ def polar_coverage(l: float, x, y, speeds=None) -> dict:
     """What a sample of states ``(x, y)`` (played at ``speeds``, if given) spans, measured from the states themselves
     (:mod:`verify.core.coverage`): its bearings ``atan2(x, y)`` (a span, and the shortest arc of the circle that holds
     them), its radii in units of ``l`` (a span) and the set of speeds."""
-    from verify.core.coverage import circle_arc, span, value_set
     x, y = np.asarray(x, float).ravel(), np.asarray(y, float).ravel()
     bearing = np.arctan2(x, y)
     out = {"bearings": span(bearing), "bearing_arc": circle_arc(bearing), "radii": span(np.hypot(x, y) / l)}
