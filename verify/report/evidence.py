@@ -54,10 +54,12 @@ _LEVELS = (_Limits(10, 30, 4), _Limits(8, 20, 3), _Limits(6, 14, 3), _Limits(5, 
 
 @dataclass(frozen=True)
 class _Block:
-    """Rendered LaTeX and an estimate of its height in lines."""
+    """Rendered LaTeX and an estimate of its height in lines; ``nested``: the shape of a value beyond the depth shown
+    (:func:`_summary`), which its parent lists with its siblings' on one line instead of a line each."""
 
     tex: str
     lines: float
+    nested: str | None = None
 
 
 # ----- paths into results.json -------------------------------------------------------------------
@@ -318,8 +320,20 @@ def _render(value: Any, path: str, depth: int, lim: _Limits) -> _Block:
 
 
 def _summary(value: Any, path: str) -> _Block:
-    """A nested value beyond the depth shown: its shape and where it is."""
-    return _Block(rf"\emph{{{latex_escape(_describe(value), breakable=True)}}} " + _note("not expanded", path), 1.2)
+    """A nested value beyond the depth shown: its shape and where it is (alone), or its size (:attr:`_Block.nested`)
+    for its parent's one line of the entries kept in ``results.json`` only (:func:`_nested_line`)."""
+    size = (f"{len(value)} {'key' if len(value) == 1 else 'keys'}" if isinstance(value, dict) else
+            f"{len(value)} {'item' if len(value) == 1 else 'items'}" if isinstance(value, (list, tuple)) else "")
+    return _Block(rf"\emph{{{latex_escape(_describe(value), breakable=True)}}} " + _note("in results.json", path), 1.2,
+                  nested=size)
+
+
+def _nested_line(nested: list[tuple[Any, str]], path: str) -> _Block:
+    """One line naming the entries of ``path`` that are kept in ``results.json`` only, with their sizes."""
+    text = ", ".join(f"{k} ({size})" if size else str(k) for k, size in nested)
+    return _Block(r"\item[] \emph{" + f"in results.json only: {latex_escape(text, breakable=True)}" + "} "
+                  + _note(f"{len(nested)} nested {'entry' if len(nested) == 1 else 'entries'}", path),
+                  1.0 + len(text) / _CHARS_PER_LINE)
 
 
 def _dict(value: dict[str, Any], path: str, depth: int, lim: _Limits) -> _Block:
@@ -349,7 +363,13 @@ def _item(key: Any, child: _Block) -> _Block:
 
 def _items(entries: list[tuple[Any, Any]], children: list[_Block], path: str) -> _Block:
     """The ``evidence`` list of a dict's first ``len(children)`` entries, and a line naming the rest."""
-    shown = [_item(k, c) for (k, _), c in zip(entries, children)]
+    pairs = list(zip(entries, children))
+    nested = [(k, c.nested) for (k, _), c in pairs if c.nested is not None]
+    if len(nested) < 2:   # a single one reads as well in place
+        nested = []
+    shown = [_item(k, c) for (k, _), c in pairs if not (nested and c.nested is not None)]
+    if nested:
+        shown.append(_nested_line(nested, path))
     items = [b.tex for b in shown]
     height = sum(b.lines for b in shown)
     keep = len(children)
