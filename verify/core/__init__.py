@@ -9,7 +9,8 @@ from verify.core.context import Check, Context
 from verify.core.records import ERRATUM_KINDS, Erratum, MethodResult, Outcome, RecordError, RunRecord
 from verify.core.registry import (CLAIM_PLUGINS, REGISTRY, Claim, HypothesisNotMet, KeyFigure, Registry,
                                   UnknownClaimError, check, key_figure, load_claims)
-from verify.core.rules import (ERRATUM_RULE, REFUTING_KINDS, STATUS_RULE, STRENGTH_RULE, RuleSelfTestError, deviates,
+from verify.core.rules import (DOMAIN_RULE, ERRATUM_RULE, REFUTING_KINDS, STATUS_RULE, STRENGTH_RULE, RuleSelfTestError,
+                               deviates, domain_deviations,
                                erratum_rule_problems, method_deviations, rule_self_test, rule_violations,
                                strength_deviations, summarize)
 from verify.core.status import Status
@@ -17,6 +18,6 @@ from verify.core.status import Status
 __all__ = ["Check", "Context", "ERRATUM_KINDS", "Erratum", "MethodResult", "Outcome", "RecordError", "RunRecord",
            "CLAIM_PLUGINS", "REGISTRY", "Claim", "HypothesisNotMet", "KeyFigure", "Registry", "UnknownClaimError",
            "check", "key_figure", "load_claims", "ERRATUM_RULE", "REFUTING_KINDS", "STATUS_RULE", "STRENGTH_RULE",
-           "RuleSelfTestError", "strength_deviations",
+           "RuleSelfTestError", "strength_deviations", "DOMAIN_RULE", "domain_deviations",
            "deviates", "erratum_rule_problems", "method_deviations", "rule_self_test", "rule_violations", "summarize",
            "Status"]

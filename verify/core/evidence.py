@@ -35,6 +35,10 @@ def _number(v: Any) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
+def _pair(v: Any) -> bool:
+    return isinstance(v, (list, tuple)) and len(v) == 2 and all(isinstance(x, str) for x in v)
+
+
 def _object(data: Any, what: str, required: tuple[str, ...] = ()) -> None:
     require(isinstance(data, Mapping), f"{what}: expected an object, got {type(data).__name__}")
     missing = [k for k in required if k not in data]
@@ -149,6 +153,13 @@ class CertificateRecord:
         The proof's controls: a ``proven`` point or parameter-box certificate carries at least one, all passed.
     extra : mapping
         Anything else the check kept (enclosures, margins, a ``reason``): written after the named fields.
+    needs : mapping or None
+        The domain the statement needs, ``name -> [lo, hi]`` (exact rationals or Arb balls ``"[m +/- r]"``), computed
+        by the producer independently of the certificate's set-up; a ``proven`` record whose proven domain does not
+        contain it deviates (:data:`verify.core.rules.DOMAIN_RULE`). ``None``: not stated.
+    covers : tuple of mapping or None
+        The boxes the branch-and-bound proved, each ``name -> [lo, hi]`` (a union where the proof is piecewise);
+        ``None``: the proven domain is ``domain``.
     """
 
     method: str
@@ -161,8 +172,12 @@ class CertificateRecord:
     witness: Mapping[str, str] | None = None
     negative_control: NegativeControls = field(default_factory=lambda: NegativeControls(0, True))
     extra: Mapping[str, Any] = field(default_factory=dict)
+    needs: Mapping[str, Any] | None = None
+    covers: tuple[Mapping[str, Any], ...] | None = None
 
     FIELDS = ("method", "kind", "statement", "domain", "verdict", "boxes", "seconds", "witness", "negative_control")
+    #: the optional named fields (written after :attr:`FIELDS` when stated)
+    OPTIONAL = ("needs", "covers")
 
     def __post_init__(self) -> None:
         what = f"certificate of {self.method!r}"
@@ -185,7 +200,16 @@ class CertificateRecord:
         require(isinstance(self.negative_control, NegativeControls), f"{what}: negative_control must be NegativeControls")
         require(isinstance(self.extra, Mapping) and all(isinstance(k, str) for k in self.extra),
               f"{what}: extra must map names to values")
-        clash = sorted(set(self.extra) & set(self.FIELDS))
+        require(self.needs is None or (isinstance(self.needs, Mapping) and all(
+            isinstance(k, str) and _pair(v) for k, v in self.needs.items())),
+              f"{what}: needs must map names to [lo, hi] string pairs, or be null")
+        require(self.covers is None or (isinstance(self.covers, (list, tuple)) and all(
+            isinstance(bx, Mapping) and all(isinstance(k, str) and (isinstance(v, str) or _pair(v))
+                                            for k, v in bx.items()) for bx in self.covers)),
+              f"{what}: covers must be a list of boxes mapping names to [lo, hi] string pairs, or be null")
+        if self.covers is not None:
+            object.__setattr__(self, "covers", tuple(self.covers))
+        clash = sorted(set(self.extra) & set(self.FIELDS + self.OPTIONAL))
         require(not clash, f"{what}: extra repeats the field(s) {', '.join(clash)}")
         nc = self.negative_control
         require(self.verdict != "proven" or self.kind == "witness" or (nc.count and nc.passed),
@@ -204,16 +228,21 @@ class CertificateRecord:
                 "domain": {k: (list(v) if isinstance(v, (list, tuple)) else v) for k, v in self.domain.items()},
                 "verdict": self.verdict, "boxes": self.boxes, "seconds": self.seconds,
                 "witness": None if self.witness is None else dict(self.witness),
-                "negative_control": self.negative_control.to_dict(), **self.extra}
+                "negative_control": self.negative_control.to_dict(),
+                **({} if self.needs is None else {"needs": {k: list(v) for k, v in self.needs.items()}}),
+                **({} if self.covers is None else {"covers": [{k: (v if isinstance(v, str) else list(v))
+                                                               for k, v in bx.items()} for bx in self.covers]}),
+                **self.extra}
 
     @classmethod
     def from_dict(cls, data: Any) -> "CertificateRecord":
-        """Read and validate the JSON form (fields beyond :attr:`FIELDS` go to ``extra``); raises
+        """Read and validate the JSON form (fields beyond :attr:`FIELDS` and :attr:`OPTIONAL` go to ``extra``); raises
         :class:`~verify.core.records.RecordError`."""
         _object(data, "certificate", cls.FIELDS)
         fields = {k: data[k] for k in cls.FIELDS}
         fields["negative_control"] = NegativeControls.from_dict(data["negative_control"])
-        return cls(**fields, extra={k: v for k, v in data.items() if k not in cls.FIELDS})
+        return cls(**fields, needs=data.get("needs"), covers=data.get("covers"),
+                   extra={k: v for k, v in data.items() if k not in cls.FIELDS + cls.OPTIONAL})
 
 
 #: the keys of a power entry that are not a displacement

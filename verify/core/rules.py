@@ -9,12 +9,13 @@ from __future__ import annotations
 
 from typing import Any, Iterable, Mapping
 
+from verify.core.domains import domain_problems
 from verify.core.records import Erratum, MethodResult
 from verify.core.status import Status
 
 __all__ = ["STATUS_RULE", "ERRATUM_RULE", "EMPTY_SAMPLE_RULE", "REFUTING_KINDS", "summarize", "erratum_rule_problems",
            "rule_violations", "empty_sample_problem", "apply_empty_sample_rule", "method_deviations", "deviates",
-           "STRENGTH_RULE", "strength_deviations", "power_slack",
+           "STRENGTH_RULE", "strength_deviations", "power_slack", "DOMAIN_RULE", "domain_deviations",
            "RuleSelfTestError", "rule_self_test"]
 
 
@@ -63,6 +64,28 @@ STRENGTH_RULE = (
     "ladder, is a check gone blind to errors it used to show). A method that ran with fewer samples than its floor, "
     "without a count, without its power figure, or detecting an object only from a larger displacement than pinned "
     "deviates, whatever its status.")
+
+
+#: the domain rule: a certificate proves what its statement needs, or it deviates (issue 27)
+DOMAIN_RULE = (
+    "A proven certificate record that states the domain its statement needs (needs, computed independently of the "
+    "certificate's set-up) must prove all of it: the union of the boxes it proved (covers, else its domain) must "
+    "contain the needed box, decided exactly (endpoints as exact rationals; an Arb ball's need widened, its proof "
+    "narrowed by the radius). A proof over less deviates, whatever its verdict.")
+
+
+def domain_deviations(record: Mapping[str, Any]) -> list[tuple[str, str, str]]:
+    """The certificates of a claim's record (``results.json``) that prove less than their statements need
+    (:data:`DOMAIN_RULE`, :func:`verify.core.domains.domain_problems`).
+
+    ``(method, what, "domain rule")`` triples, one per shortfall of a ``proven`` record of
+    ``evidence["certificates"]``. None for a claim skipped because a hypothesis fails.
+    """
+    if record.get("hypothesis_failed"):
+        return []
+    certs = (record.get("evidence") or {}).get("certificates") or ()
+    return [(str(c.get("method")), why, "domain rule") for c in certs if isinstance(c, Mapping)
+            for why in domain_problems(c)]
 
 
 def empty_sample_problem(method: MethodResult, sampled: Iterable[str] = ()) -> str | None:
@@ -163,7 +186,7 @@ def method_deviations(record: Mapping[str, Any]) -> list[tuple[str, str, str]]:
         return []
     ran = {m.get("name"): m.get("status") for m in record.get("methods") or () if isinstance(m, Mapping)}
     return [(name, ran.get(name, "skipped"), exp) for name, exp in (record.get("expected_methods") or {}).items()
-            if ran.get(name, "skipped") != exp] + strength_deviations(record)
+            if ran.get(name, "skipped") != exp] + strength_deviations(record) + domain_deviations(record)
 
 
 def power_slack(entry: Mapping[str, Any]) -> float:
@@ -235,13 +258,33 @@ def deviates(record: Mapping[str, Any]) -> bool:
     return record.get("status") != record.get("expected") or bool(method_deviations(record))
 
 
+def _domain_self_test(ok: Mapping[str, Any]) -> list[str]:
+    """The controls of :data:`DOMAIN_RULE` on a record that otherwise matches: equal ends and touching boxes pass; a
+    ball straddling the needed end, a gap between boxes, a shorter box fail; an undecided certificate is not judged."""
+    def rec(needs, covers, verdict="proven"):
+        c = {"method": "a", "kind": "point", "verdict": verdict, "domain": {}, "needs": needs, "covers": covers}
+        return {**ok, "evidence": {**ok["evidence"], "certificates": [c]}}
+    pi = "[3.141592653589793 +/- 3.39e-16]"
+    cases = [(rec({"w": ["0", "1"]}, [{"w": ["0", "1"]}]), False),
+             (rec({"w": ["0", "1"]}, [{"w": ["0", "1/2"]}, {"w": ["1/2", "1"]}]), False),
+             (rec({"w": ["0", "1"]}, [{"w": ["0", "1/2"]}, {"w": ["5/8", "1"]}]), True),
+             (rec({"w": ["0", pi]}, [{"w": ["0", "3.141592653589793"]}]), True),
+             (rec({"w": ["0", pi]}, [{"w": ["0", "22/7"]}]), False),
+             (rec({"w": ["0", "1"], "t": ["0", "1"]}, [{"w": ["0", "1"], "t": ["0", "1/2"]},
+                                                      {"w": ["1/4", "1"], "t": ["1/2", "1"]}]), True),
+             (rec({"w": ["0", "1"]}, [{"w": ["0", "1/2"]}], verdict="undecided"), False)]
+    return [f"domain case {i}: deviates {deviates(r)!r} (expected {want!r})" for i, (r, want) in enumerate(cases)
+            if deviates(r) is not want]
+
+
 class RuleSelfTestError(AssertionError):
     """:func:`rule_self_test` found the status or deviation rule giving a wrong answer on a known case."""
 
 
 def rule_self_test() -> None:
     """The negative and positive controls of the registry's own rules: :func:`summarize`,
-    :func:`apply_empty_sample_rule`, :func:`deviates`, :func:`method_deviations` and :func:`strength_deviations` on
+    :func:`apply_empty_sample_rule`, :func:`deviates`, :func:`method_deviations`, :func:`strength_deviations` and
+    :func:`domain_deviations` on
     known cases (each a line of :data:`STATUS_RULE`; a hypothesis skip that the independent re-check contradicts
     deviates). The runner calls it before a run;
     a broken rule would otherwise judge every claim, including itself. Raises :class:`RuleSelfTestError`."""
@@ -291,5 +334,6 @@ def rule_self_test() -> None:
                 (deviates({**weak(samples=10, x=0.1), "hypothesis_failed": True, "status": "skipped",
                            "expected": "skipped"}), False)]
     wrong += [f"strength case {i}: {got!r} (expected {want!r})" for i, (got, want) in enumerate(strength) if got != want]
+    wrong += _domain_self_test(strong)
     if wrong:
         raise RuleSelfTestError("the registry's status or deviation rule is broken: " + "; ".join(wrong))

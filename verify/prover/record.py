@@ -22,7 +22,7 @@ counterexample is rigorous), ``"refuted"`` (a rigorous point where the statement
 """
 from __future__ import annotations
 
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 from verify.core.evidence import KINDS, VERDICTS, CertificateRecord, NegativeControls
 
@@ -49,7 +49,8 @@ def collect_controls(proof: Any) -> dict:
 
 def certificate_record(method: str, kind: str, statement: str, domain: Mapping[str, Any], verdict: str, *,
                        boxes: int = 0, seconds: float = 0.0, witness: Mapping[str, Any] | None = None,
-                       proof: Any = None, **extra: Any) -> dict:
+                       proof: Any = None, needs: Mapping[str, Any] | None = None,
+                       covers: Sequence[Mapping[str, Any]] | None = None, **extra: Any) -> dict:
     """The JSON record of one certificate or witness, built and validated as a :class:`CertificateRecord`.
 
     Parameters
@@ -75,6 +76,14 @@ def certificate_record(method: str, kind: str, statement: str, domain: Mapping[s
         recorded (:func:`controls_of`). A ``proven`` point or parameter-box certificate must carry at least one
         control, all passed (:class:`~verify.core.records.RecordError`, a ``ValueError``, otherwise: a certificate
         without its control is not accepted).
+    needs : mapping, optional
+        The domain the statement needs, ``name -> [lo, hi]`` (exact rationals, or Arb balls ``"[m +/- r]"`` for
+        irrational ends), computed from the parameters and the statement independently of the certificate's own
+        set-up. A ``proven`` record whose proven domain does not contain it deviates
+        (:data:`verify.core.rules.DOMAIN_RULE`).
+    covers : sequence of mapping, optional
+        The boxes the branch-and-bound actually proved (each ``name -> [lo, hi]``; a union where the proof is
+        piecewise, so a gap between boxes shows); without it the proven domain is ``domain``.
     **extra
         Anything else worth keeping (enclosures, margins).
 
@@ -84,10 +93,14 @@ def certificate_record(method: str, kind: str, statement: str, domain: Mapping[s
         :meth:`CertificateRecord.to_dict`: ``{"method", "kind", "statement", "domain", "verdict", "boxes",
         "seconds", "witness", "negative_control", ...}``.
     """
-    dom = {str(k): ([str(x) for x in v] if isinstance(v, (list, tuple)) else str(v)) for k, v in domain.items()}
-    return CertificateRecord(method, kind, statement, dom, verdict, boxes=int(boxes), seconds=round(float(seconds), 4),
+    def strs(box):
+        return {str(k): ([str(x) for x in v] if isinstance(v, (list, tuple)) else str(v)) for k, v in box.items()}
+    return CertificateRecord(method, kind, statement, strs(domain), verdict, boxes=int(boxes),
+                             seconds=round(float(seconds), 4),
                              witness=None if witness is None else {str(k): str(v) for k, v in witness.items()},
-                             negative_control=controls_of(proof), extra=extra).to_dict()
+                             negative_control=controls_of(proof), extra=extra,
+                             needs=None if needs is None else strs(needs),
+                             covers=None if covers is None else tuple(strs(bx) for bx in covers)).to_dict()
 
 
 def add_certificate(evidence: dict, record: Mapping[str, Any]) -> dict:

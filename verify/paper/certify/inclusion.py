@@ -30,6 +30,8 @@ import sympy as sp
 
 from derivations.paths import retro_path, transition_surface
 from derivations.symbols import Ve, Vp, b, l, phi, rho_v, s, tau
+from flint import arb, fmpq
+
 from verify.prover.arb import ArbFunction, Number, prove_positive
 from verify.paper.certify.partition import (ROTATE, STRAIGHT, _R, _barrier_identities, _boundary_radius, _box_frac, _frac,
                                             _identity_7_rhs, _key, _memo, _num, _state, _surfaces, _trig_zero, arb_region,
@@ -87,8 +89,27 @@ def _extended_ts_certificates(L, B_, v_box: tuple, max_boxes: int, d_box: tuple 
     xb = (transition_surface().x + b).subs(sub).subs(s, ss)
     vars_ = [u, v] + ([d] if d_box is not None else [])
     box = {"u": (0, 1), "v": v_box, **({"d": d_box} if d_box is not None else {})}
-    return {"(7) > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(R, vars_), box, max_boxes=max_boxes),
-            "x + b > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(xb, vars_), box, max_boxes=max_boxes)}
+    certs = {"(7) > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(R, vars_), box, max_boxes=max_boxes),
+             "x + b > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(xb, vars_), box, max_boxes=max_boxes)}
+    # what the (u, v) boxes cover of the statement's arc, in its own coordinate w = (s - s_c(v)) / (pi/2 - s_c(v))
+    sc_need = sp.atan(v * bb / ll)
+    ends = [_arc_end((ss.subs(u, k) - sc_need) / (sp.pi / 2 - sc_need), vars_, box) for k in (0, 1)]
+    covers = [{"w": ends, **{n: list(c.domain[n]) for n in c.domain if n != "u"}} for c in certs.values()
+              if c.verdict is True]
+    return certs, covers
+
+
+def _arc_end(expr: sp.Expr, vars_: list, box: dict) -> str:
+    """An end of the covered arc: exact when ``expr`` is a rational number, else its Arb enclosure over ``box`` (a
+    ball; the domain rule reads a proven end inward)."""
+    if expr.is_Rational:
+        return str(expr)
+    def q(v):
+        v = _frac(v)
+        return arb(fmpq(v.numerator, v.denominator))
+    balls = [q(box[str(x)][0]).union(q(box[str(x)][1])) for x in vars_]
+    val = ArbFunction.from_sympy(expr, vars_, gradient=False).value(*balls)
+    return val.str(20, radius=True) if val.is_finite() else "unbounded"   # unreadable: covers nothing
 
 
 def inclusion_range_certificate(params, v_lo: Number, v_hi: Number | None = None, *, max_boxes: int = 20_000) -> dict:
@@ -140,7 +161,11 @@ def _inclusion(num, lo, hi, max_boxes, d_box, statement: str | None = None) -> d
         out["detail"] = out["reason"]
         return out
     ids = {**polar_identities(), **_barrier_identities(), **inclusion_identities()}
-    certs = _extended_ts_certificates(num["l"], num["b"], (lo / Vp_, hi / Vp_), max_boxes, d_box)
+    certs, covers = _extended_ts_certificates(num["l"], num["b"], (lo / Vp_, hi / Vp_), max_boxes, d_box)
+    # the statement's domain: the arc [s_c(v), pi/2] (w in [0, 1]) for every speed ratio of the range (and rho_d box)
+    out["needs"] = {"w": ["0", "1"], "v": [str(lo / Vp_), str(hi / Vp_)],
+                    **({"d": [str(d_box[0]), str(d_box[1])]} if d_box is not None else {})}
+    out["covers"] = covers
     out["identities"] = {k: ("proved" if v else "not proved") for k, v in ids.items()}
     out["certificates"] = {k: c.to_evidence() for k, c in certs.items()}
     out["boxes"] = sum(c.boxes for c in certs.values())

@@ -418,6 +418,12 @@ def ts_segment_box_certificate(rho_v: tuple[Number, Number], rho_d: tuple[Number
                                                           if proofs[k].witness else "") for k in bad)
     w = next((proofs[k].witness for k in (refuting or bad) if proofs[k].witness), None)
     box_txt = f"rho_v in [{rv_b[0]}, {rv_b[1]}], rho_d in [{rd_b[0]}, {rd_b[1]}], every l > 0"
+    if s_range is None:
+        # the statement's domain: the whole arc (u in [0, 1]), t in [0, 1], the asked box; the boxes of K > 0 as proven
+        out["needs"] = {"u": ["0", "1"], "t": ["0", "1"], "rho_v": [str(to_fmpq(a)) for a in rho_v],
+                        "rho_d": [str(to_fmpq(a)) for a in rho_d]}
+        out["covers"] = [{n: list(v) for n, v in c.domain.items()} for k, c in proofs.items()
+                         if k.startswith(("A1:", "A2:", "B:")) and c.verdict is True]
     out.update(proven=bool(ok), refuted=bool(refuting), reason=reason, witness=w,
                proofs={k: c.to_evidence() for k, c in proofs.items()}, boxes=sum(c.boxes for c in proofs.values()),
                statement=(f"for every {box_txt}: F(t X(s)) < 0 for s in [s_c, S], t in [0, 1), so every ray of angle phi in "

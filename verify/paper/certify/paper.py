@@ -25,6 +25,7 @@ from typing import Mapping
 import sympy as sp
 from flint import fmpq
 
+from verify.paper.certify.needs import interval, phi_ts as needed_phi_ts, rho_of
 from verify.prover.arb import ArbFunction, CertificateError, Number, dyadic_above, enclosure, prove_positive, sos_certificate, to_fmpq
 from derivations.camera import radial_map, xi_unit
 from derivations.paths import barrier
@@ -229,7 +230,13 @@ def observation_6_2_certificate(params, max_boxes: int = 200_000, derivative: bo
     fn = ArbFunction.from_sympy(-F, [pp, rr])
     c = prove_positive(fn, {"phi": (0, phi_hi), "r": (0, num[l])}, max_boxes=max_boxes, derivative=derivative,
                        monotone=derivative)
+    rv_, rd_ = rho_of(ex)
+    try:   # the statement's [0, phi_TS] x [0, l], phi_TS enclosed from Eq. (9) at S, independently of the set-up above
+        needs = {"phi": interval(0, needed_phi_ts(rv_, rd_)), "r": ["0", str(ex["l"])]}
+    except ValueError:
+        needs = None
     return {"proven": c.verdict is True, "phi_TS": phi_ts.str(12, radius=True), "phi_TS_deg": float(phi_ts) * 180 / 3.141592653589793,
+            "needs": needs, "covers": [{k: list(v) for k, v in c.domain.items()}],
             "phi_hi": str(phi_hi), "junction": [str(xe), str(ye)],
             "params_exact": {str(k): str(v) for k, v in num.items()}, "certificate": c.to_evidence(),
             "statement": f"-F(r, phi) > 0 for phi in [0, {phi_hi}] (contains [0, phi_TS]) and r in [0, {num[l]}]"}
@@ -389,6 +396,10 @@ def observation_6_2_box_certificate(rho_v: tuple[Number, Number], rho_d: tuple[N
         reason = "; ".join(f"{k}: {proofs[k].reason}" + (f" (witness {proofs[k].witness}, value {proofs[k].witness_value})"
                                                           if proofs[k].witness else "") for k in bad)
     box_txt = f"rho_v in [{rv_b[0]}, {rv_b[1]}], rho_d in [{rd_b[0]}, {rd_b[1]}], every l > 0"
+    # the statement's domain: phi = v phi_TS over v in [0, 1], r in [0, l = 1], the asked box; what -F > 0 proved
+    out["needs"] = {"v": ["0", "1"], "r": ["0", "1"], "rho_v": [str(to_fmpq(a)) for a in rho_v],
+                    "rho_d": [str(to_fmpq(a)) for a in rho_d]}
+    out["covers"] = [{k: list(v) for k, v in proofs[fkey].domain.items()}] if ok else []
     out.update(proven=bool(ok), refuted=bool(refuted), reason=reason,
                witness=proofs[fkey].witness if refuted else None,
                proofs={k: c.to_evidence() for k, c in proofs.items()}, boxes=sum(c.boxes for c in proofs.values()),

@@ -692,4 +692,4 @@ def as_record(cert: Mapping, method: str) -> dict:
         extra["box"] = cert["box"]
     return certificate_record(method, cert["kind"], cert["statement"], cert["domain"], cert["verdict"],
                               boxes=cert.get("boxes", 0), seconds=cert.get("seconds", 0.0), witness=cert.get("witness"),
-                              proof=cert, **extra)
+                              proof=cert, needs=cert.get("needs"), covers=cert.get("covers"), **extra)

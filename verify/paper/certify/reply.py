@@ -323,7 +323,8 @@ def line_capture_lower_bound(params_exact: Mapping[str, Number], E0: tuple[Numbe
     cert = prove_positive(f, {"t": (fmpq(0), tm), "w": W_RANGE}, max_boxes=max_boxes, derivative=derivative,
                           monotone=monotone, split=split)
     verdict = {True: "proven", False: "not reached", None: "undecided"}[cert.verdict]
-    return LineBound(verdict, str(tm), dom, cert.boxes, cert.seconds,
+    # the domain the prover itself ran (what the record's covers states), not the one built above
+    return LineBound(verdict, str(tm), {k: list(v) for k, v in cert.domain.items()}, cert.boxes, cert.seconds,
                      None if cert.min_lower == float("inf") else cert.min_lower,
                      cert.witness and {**cert.witness, "G": cert.witness_value}, cert.reason, line, cert.control)
 

@@ -25,6 +25,7 @@ from flint import arb, fmpq
 from verify.core import Status
 from verify.prover.arb import Number, dyadic_above
 from verify.prover.record import add_certificate, certificate_record
+from verify.paper.certify.needs import full_turn, interval
 from verify.paper.certify.reply import W_RANGE, _q, exact_direction, float_line_bound, line_capture_lower_bound
 from verify.paper.certify.reply_inequality import potential_inequality_certificate
 
@@ -96,6 +97,8 @@ def reply_bound_witness(params, state: tuple[float, float], alpha: float, speed:
     rec = certificate_record(
         method, "witness", WITNESS_STATEMENT, {"t": res.domain["t"], "w": res.domain["w"]},
         "proven" if ok else "undecided", boxes=res.boxes, seconds=secs,
+        # the bound must hold at every capture point of the circle, up to the claimed value's upper end
+        needs={"t": interval(0, claimed), "w": full_turn()}, covers=[res.domain],
         witness={"x": E0[0], "y": E0[1], "u_x": u[0], "u_y": u[1], "speed": _q(speed)},
         claimed_value=cl, claimed_enclosure=claimed_label, t_max=str(tm), min_G_lower_bound=res.min_G,
         potential_bound_float=fb, ocp_bound=ocp_bound, reason=res.reason, bound_verdict=res.verdict)
@@ -340,6 +343,8 @@ def value_lower_bound(params, state: tuple[float, float], alpha: float, speed: f
         method, "point", LOWER_BOUND_STATEMENT,
         {"t": ["0", str(t_ok if ok else (tries[-1]["t_max"] if tries else thr))], "w": [str(W_RANGE[0]), str(W_RANGE[1])]},
         "proven" if ok else "undecided", boxes=boxes, seconds=secs,
+        # every capture point of the circle, up to the threshold the value must exceed
+        needs={"t": interval(0, thr), "w": full_turn()}, covers=[res.domain] if ok else None,
         line={"E0": [str(E0[0]), str(E0[1])], "u": [str(u[0]), str(u[1])], "speed": str(sp_)},
         threshold=str(thr), threshold_label=threshold_label, T_lb=None if T_lb is None else str(T_lb),
         t_proven=None if not ok else str(t_ok), strong=strong, tight=tight, line_bound=line_bound,

@@ -5,9 +5,24 @@ from __future__ import annotations
 
 from verify.core import Outcome, Status
 from verify.paper.certify.lemma10 import ts_segment_certificate
+from verify.paper.certify.needs import boxes_of, rho_of, ts_arc
 from verify.prover.record import add_certificate, certificate_record
 
 __all__ = ["ts_certificate_method"]
+
+
+#: the sub-proofs whose boxes carry ``K > 0`` (B by dK/ds > 0 with the exact corner identity)
+K_BOXES = ("A1: K > 0 on [s_lo, s_hi] x [0, 1/2]", "A2: K > 0 on [s_lo + delta, s_hi] x [1/2, 1]",
+           "B: dK/ds > 0 on [s_lo, s_lo + delta] x [1/2, 1]")
+
+
+def _domains(cert: dict, params) -> dict:
+    """``needs`` (``s`` in ``[s_c, S]`` from the parameters, ``t`` in ``[0, 1]``) and ``covers`` (the proven boxes of
+    ``K > 0``; a missing one covers nothing) of the TS-segment certificate's record; none unless proven."""
+    if not cert.get("proven"):
+        return {}
+    rv, rd = rho_of(params.exact())
+    return {"needs": {"s": ts_arc(rv, rd), "t": ["0", "1"]}, "covers": boxes_of(cert.get("proofs") or {}, K_BOXES)}
 
 
 def ts_certificate_method(out: Outcome, params, method: str | None = None) -> tuple[dict, Status, str]:
@@ -43,7 +58,7 @@ def ts_certificate_method(out: Outcome, params, method: str | None = None) -> tu
              "t": ["0", "1"], **{k: v for k, v in pe.items()}},
             "proven" if cert["proven"] else ("refuted" if cert.get("refuted") else "undecided"),
             boxes=cert.get("boxes", 0), seconds=cert.get("seconds", 0.0), witness=cert.get("witness"),
-            reason=cert.get("reason", ""), proof=cert,
+            reason=cert.get("reason", ""), proof=cert, **_domains(cert, params),
             **({"memoized": cert["memoized"]} if "memoized" in cert else {})))
     if cert["proven"]:
         verdict = (Status.CERTIFIED,

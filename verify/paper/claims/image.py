@@ -294,6 +294,12 @@ def observation_6_2(ctx: Context) -> Outcome:
     out.evidence["arb_certificate_2d"] = oc
     oce = oc.get("certificate", {})
     st = Status.CERTIFIED if oc["proven"] else (Status.REFUTED if oce.get("verdict") is False else Status.FAILED)
+    if "certificate" in oc:
+        add_certificate(out.evidence, certificate_record(
+            "2d-arb-certificate", "point", oc["statement"], oce.get("domain") or {},
+            "proven" if oc["proven"] else ("refuted" if oce.get("verdict") is False else "undecided"),
+            boxes=oce.get("boxes", 0), seconds=oce.get("seconds", 0.0), witness=oce.get("witness"),
+            proof=oc, needs=oc.get("needs"), covers=oc.get("covers"), phi_TS=oc["phi_TS"]))
     out.method("2d-arb-certificate", st,
                (f"F(r, phi) < 0 proven by Arb branch-and-bound on the closed box phi in [0, {oc['phi_hi']}] (a dyadic bound above "
                 f"phi_TS in {oc['phi_TS']}), r in [0, l = {oc['params_exact']['l']}], with the parameters exactly "
@@ -333,7 +339,7 @@ def _box_method(out: Outcome, name: str, cert: dict):
     add_certificate(out.evidence, certificate_record(name, "parameter-box", cert.get("statement") or "not set up", box, verdict,
                                                      boxes=cert.get("boxes", 0), seconds=cert.get("seconds", 0.0),
                                                      witness=cert.get("witness"), reason=cert.get("reason", ""),
-                                                     proof=cert))
+                                                     proof=cert, needs=cert.get("needs"), covers=cert.get("covers")))
     where = ", ".join(f"{k} in [{v[0]}, {v[1]}]" if isinstance(v, list) else f"{k}: {v}" for k, v in box.items())
     cost = f"{cert.get('boxes', 0)} boxes, {cert.get('seconds', 0.0):.2f} s"
     if cert["proven"]:
