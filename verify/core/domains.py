@@ -135,9 +135,13 @@ def _show(q: Fraction) -> str:
 
 def describe_cell(cell: Mapping[str, tuple]) -> str:
     """An uncovered cell (:func:`uncovered`) in words: ``u in (1/8, 1/4), t in (1/2, 1)`` (long rationals shown to
-    10 digits; the decision was exact)."""
-    return ", ".join(f"{k} = {_show(a)}" if closed else f"{k} in ({_show(a)}, {_show(b)})"
-                     for k, (a, b, closed) in cell.items())
+    10 digits, with the width when that hides it; the decision was exact)."""
+    def part(k, a, b, closed):
+        if closed:
+            return f"{k} = {_show(a)}"
+        width = "" if _show(a) != _show(b) and len(str(a)) <= 12 and len(str(b)) <= 12 else f" (width {float(b - a):.3g})"
+        return f"{k} in ({_show(a)}, {_show(b)}){width}"
+    return ", ".join(part(k, *v) for k, v in cell.items())
 
 
 def domain_problems(certificate: Mapping[str, Any]) -> list[str]:

@@ -61,8 +61,6 @@ FRESH_FAULTS = (
      "kind": "smaller-domain",
      "note": "The TS-segment certificate (Lemma 10 / Lemma 4 on [0, phi_TS]) proves K > 0 on s up to a dyadic just below "
              "S instead of above it, so the segment to the TS end X(S) at the TS/BS junction is left out of the proof.",
-     "survives": "blind spot (issue 27 item 2, open): the TS segment certificate stops short of S; the domain string "
-                  "changes in the evidence but nothing compares it with the statement's",
      "batch": "fresh-27"},
     {"id": "fresh-ts-box-certificate-gap-in-u", "module": "certify", "path": "verify/paper/certify/lemma10.py",
      "old": "                setup[\"K\"], {\"u\": (delta, 1), \"t\": (half, 1), **pbox}, max_boxes=max_boxes, **opts)",
@@ -70,8 +68,6 @@ FRESH_FAULTS = (
      "kind": "smaller-domain",
      "note": "In the parameter-box TS-segment certificate the box A2 starts at u = 1/4 while the derivative box B ends at "
              "u = 1/8, so K > 0 (F(t X(s)) < 0 below the TS, Lemma 4) is never proven on u in [1/8, 1/4], t in [1/2, 1].",
-     "survives": "blind spot (issue 27 item 2, open): a gap in the box certificate's u range is not noticed; the "
-                  "proven part still certifies",
      "batch": "fresh-27"},
     {"id": "fresh-observation-6-2-angle-below-phi-ts", "module": "certify", "path": "verify/paper/certify/paper.py",
      "old": "        phi_hi = dyadic_above(phi_ts, 20)",
@@ -79,8 +75,6 @@ FRESH_FAULTS = (
      "kind": "smaller-domain",
      "note": "Observation 6.2 (2d) (F < 0 on [0, phi_TS] x [0, l], Eq. (A.2)) is proven up to a dyadic angle just below "
              "the enclosure of phi_TS rather than above it, so the rays next to the TS/BS junction are not covered.",
-     "survives": "blind spot (issue 27 item 2, open): Observation 6.2's certificate covers angles below phi_TS only, "
-                  "where the claim needs [0, phi_TS]",
      "batch": "fresh-27"},
     {"id": "fresh-inclusion-ts-extension-stops-at-S", "module": "certify", "path": "verify/paper/certify/inclusion.py",
      "old": "    ss = sc + u * (sp.pi / 2 - sc)",
@@ -89,8 +83,6 @@ FRESH_FAULTS = (
      "note": "Lemma 1's inequalities (identity (7) > 0 and x + b > 0) are proven on the TS arc [s_c, S] of each speed only, "
              "not on the extension to pi/2 that the radius-derivative argument needs where the TS of a slower speed lies "
              "beyond the faster speed's S.",
-     "survives": "blind spot (issue 27 item 2, open): the inclusion certificate's TS extension stops at S; a smaller "
-                  "domain still counts",
      "batch": "fresh-27"},
 
     # ----- fast-path: a fast float path with a precise fallback, slightly wrong or with a wrong trigger -----

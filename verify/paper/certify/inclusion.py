@@ -30,8 +30,7 @@ import sympy as sp
 
 from derivations.paths import retro_path, transition_surface
 from derivations.symbols import Ve, Vp, b, l, phi, rho_v, s, tau
-from flint import arb, fmpq
-
+from verify.paper.certify.needs import arc_fraction
 from verify.prover.arb import ArbFunction, Number, prove_positive
 from verify.paper.certify.partition import (ROTATE, STRAIGHT, _R, _barrier_identities, _boundary_radius, _box_frac, _frac,
                                             _identity_7_rhs, _key, _memo, _num, _state, _surfaces, _trig_zero, arb_region,
@@ -74,10 +73,11 @@ def inclusion_identities() -> dict[str, bool]:
 
 
 # ----- Lemma 1 -------------------------------------------------------------------------------------------------
-def _extended_ts_certificates(L, B_, v_box: tuple, max_boxes: int, d_box: tuple | None = None) -> dict:
+def _extended_ts_certificates(L, B_, v_box: tuple, max_boxes: int, d_box: tuple | None = None) -> tuple[dict, list]:
     """Arb over ``(u, v)`` (and ``d = rho_d`` if ``d_box``): identity (7) > 0 and ``x + b > 0`` for ``s`` in ``[s_c(v), pi/2]``.
 
-    ``s = s_c(v) + u (pi/2 - s_c(v))``, ``v = rho_v`` (``L``, ``B_`` the lengths, or ``l = 1``, ``b = d``).
+    ``s = s_c(v) + u (pi/2 - s_c(v))``, ``v = rho_v`` (``L``, ``B_`` the lengths, or ``l = 1``, ``b = d``). Returns the
+    certificates and the boxes they cover in the arc's coordinate ``w`` (a record's ``covers``).
     """
     u, v, d = sp.symbols("u v d", positive=True)
     bb = d if d_box is not None else _R(B_)
@@ -91,25 +91,11 @@ def _extended_ts_certificates(L, B_, v_box: tuple, max_boxes: int, d_box: tuple 
     box = {"u": (0, 1), "v": v_box, **({"d": d_box} if d_box is not None else {})}
     certs = {"(7) > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(R, vars_), box, max_boxes=max_boxes),
              "x + b > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(xb, vars_), box, max_boxes=max_boxes)}
-    # what the (u, v) boxes cover of the statement's arc, in its own coordinate w = (s - s_c(v)) / (pi/2 - s_c(v))
-    sc_need = sp.atan(v * bb / ll)
-    ends = [_arc_end((ss.subs(u, k) - sc_need) / (sp.pi / 2 - sc_need), vars_, box) for k in (0, 1)]
+    # what the (u, v) boxes cover of the statement's arc [s_c(v), pi/2], in its own coordinate (needs.arc_fraction)
+    ends = arc_fraction(ss, u, sp.atan(v * bb / ll), sp.pi / 2, vars_, box)
     covers = [{"w": ends, **{n: list(c.domain[n]) for n in c.domain if n != "u"}} for c in certs.values()
               if c.verdict is True]
     return certs, covers
-
-
-def _arc_end(expr: sp.Expr, vars_: list, box: dict) -> str:
-    """An end of the covered arc: exact when ``expr`` is a rational number, else its Arb enclosure over ``box`` (a
-    ball; the domain rule reads a proven end inward)."""
-    if expr.is_Rational:
-        return str(expr)
-    def q(v):
-        v = _frac(v)
-        return arb(fmpq(v.numerator, v.denominator))
-    balls = [q(box[str(x)][0]).union(q(box[str(x)][1])) for x in vars_]
-    val = ArbFunction.from_sympy(expr, vars_, gradient=False).value(*balls)
-    return val.str(20, radius=True) if val.is_finite() else "unbounded"   # unreadable: covers nothing
 
 
 def inclusion_range_certificate(params, v_lo: Number, v_hi: Number | None = None, *, max_boxes: int = 20_000) -> dict:
@@ -223,6 +209,8 @@ def inclusion_box_certificate(rho_v: tuple, rho_d: tuple, fraction_lo: Number, *
         c = _inclusion(num, f * rv[0], rv[1], max_boxes, rd, st)
         c["box"] = {"rho_v": [str(rv[0]), str(rv[1])], "rho_d": [str(rd[0]), str(rd[1])], "fraction_lo": str(f)}
         c["domain"] = {**c["box"], "pairs": "f rho_v <= rho_v' < rho_v'' <= rho_v for each rho_v of the box"}
+        # the statement's: the arc for every speed ratio of a pair, f rho_v_lo to rho_v_hi, and every rho_d of the box
+        c["needs"] = {"w": ["0", "1"], "v": [str(f * rv[0]), str(rv[1])], "d": [str(rd[0]), str(rd[1])]}
         return c
     return _memo(("inclusion-box", rv, rd, f, max_boxes), build)
 

@@ -18,9 +18,10 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any, Mapping
 
+import sympy as sp
 from flint import arb, fmpq
 
-__all__ = ["ball", "full_turn", "ts_arc", "phi_ts", "rho_of", "boxes_of", "interval"]
+__all__ = ["ball", "full_turn", "ts_arc", "phi_ts", "rho_of", "boxes_of", "interval", "arc_fraction"]
 
 
 def _arb(q: Any) -> arb:
@@ -96,4 +97,28 @@ def boxes_of(proofs: Mapping[str, Mapping[str, Any]], keys=None, rename: Mapping
         c = proofs.get(k) or {}
         if c.get("verdict") is True and isinstance(c.get("domain"), Mapping):
             out.append({rename.get(n, n): [str(v[0]), str(v[1])] for n, v in c["domain"].items()})
+    return out
+
+
+def arc_fraction(s_of_u: sp.Expr, u: sp.Symbol, start: sp.Expr, end: sp.Expr, variables, box: Mapping[str, Any]) -> list[str]:
+    """The part of the statement's arc ``[start, end]`` that a certificate's ``u`` in ``[0, 1]`` covers, in the arc's
+    own coordinate ``w = (s - start) / (end - start)``: ``[w(s_of_u(0)), w(s_of_u(1))]``.
+
+    ``s_of_u`` is the substitution the certificate's branch-and-bound ran (its own set-up); ``start`` and ``end`` are
+    the statement's, written by the caller from the paper's definitions. Each end is exact when it simplifies to a
+    rational number (``0`` and ``1`` for a correct set-up), else the Arb enclosure of its range over ``box``
+    (``name -> (lo, hi)``, the certificate's other coordinates), a ball the domain rule reads inward.
+    """
+    out = []
+    for k in (0, 1):
+        w = (s_of_u.subs(u, k) - start) / (end - start)
+        if not w.is_Rational:
+            w = sp.cancel(sp.expand(w))
+        if w.is_Rational:
+            out.append(str(w))
+            continue
+        from verify.prover.arb import ArbFunction   # deferred: the prover compiles SymPy
+        balls = [_arb(box[str(x)][0]).union(_arb(box[str(x)][1])) for x in variables]
+        val = ArbFunction.from_sympy(w, list(variables), gradient=False).value(*balls)
+        out.append(val.str(20, radius=True) if val.is_finite() else "unbounded")   # unreadable: covers nothing
     return out

@@ -87,6 +87,7 @@ from derivations.camera import projection, radial_map, xi_unit
 from derivations.paths import barrier, retro_path, transition_surface
 from derivations.symbols import Ve, Vp, b, l, phi, rho_v, s, tau, x, y
 from verify.paper.certify import lemma10
+from verify.paper.certify.needs import arc_fraction
 from verify.paper.game.surfaces import SingularSurfaces
 from verify.prover.arb import ArbFunction, Number, dyadic_above, enclosure, prove_positive
 from verify.prover.record import certificate_record
@@ -411,12 +412,16 @@ def _polar_witness(num: dict, radius_expr, end_xy, n: int = 24) -> dict | None:
 
 # ----- the polar description ---------------------------------------------------------------------------------
 def _ts_angle_certificate(num: dict, max_boxes: int):
-    """Arb: identity (7)'s right side > 0 for s = s_c + u (S - s_c), u in [0, 1] (the exact arc [s_c, S])."""
+    """Arb: identity (7)'s right side > 0 for s = s_c + u (S - s_c), u in [0, 1] (the exact arc [s_c, S]); with the
+    part of the arc it covers (``covers``, in the arc's own coordinate: :func:`~verify.paper.certify.needs.arc_fraction`)."""
     u = sp.Symbol("u", real=True)
     rv, rd = _R(num["rho_v"]), _R(num["rho_d"])
     sc, S = sp.atan(rv * rd), sp.acos(rv)
-    R = _identity_7_rhs().subs({l: _R(num["l"]), b: _R(num["b"]), rho_v: rv}).subs(s, sc + u * (S - sc))
-    return prove_positive(ArbFunction.from_sympy(R, [u]), {"u": (0, 1)}, max_boxes=max_boxes)
+    su = sc + u * (S - sc)
+    R = _identity_7_rhs().subs({l: _R(num["l"]), b: _R(num["b"]), rho_v: rv}).subs(s, su)
+    c = prove_positive(ArbFunction.from_sympy(R, [u]), {"u": (0, 1)}, max_boxes=max_boxes)
+    c.covers = [{"w": arc_fraction(su, u, sp.atan(rv * rd), sp.acos(rv), [u], {"u": (0, 1)})}] if c.verdict is True else []
+    return c
 
 
 def _root_test(params, num: dict) -> dict:
@@ -519,6 +524,8 @@ def _polar_certificate(params, num, root_test, max_boxes, barrier_radius, barrie
             [f"TS segment certificate: {rt['reason']}"] if rt and not rt["proven"] else [])
         verdict, reason = "undecided", "; ".join(parts) + ("; no rigorous counterexample found" if bad else "")
     out.update(proven=proven, verdict=verdict, reason=reason, witness=witness, seconds=time.perf_counter() - t0)
+    # identity (7) > 0 is needed on the whole TS arc [s_c, S] (w in [0, 1]; the TS segment part has its own record)
+    out["needs"], out["covers"] = {"w": ["0", "1"]}, getattr(cert, "covers", [])
     out["detail"] = _polar_detail(out, num)
     return out
 
@@ -599,6 +606,11 @@ def _polar_box(rv, rd, root_test, max_boxes) -> dict:
     sc, S = sp.atan(a * d), sp.acos(a)
     R = _identity_7_rhs().subs({l: 1, b: d, rho_v: a}).subs(s, sc + u * (S - sc))
     cert = prove_positive(ArbFunction.from_sympy(R, [u, a, d]), {"u": (0, 1), "a": rv, "d": rd}, max_boxes=max_boxes)
+    # identity (7) > 0 is needed on the TS arc [s_c, S] (w in [0, 1]) for every (rho_v, rho_d) of the asked box
+    out["needs"] = {"w": ["0", "1"], "rho_v": [str(rv[0]), str(rv[1])], "rho_d": [str(rd[0]), str(rd[1])]}
+    out["covers"] = ([{"w": arc_fraction(sc + u * (S - sc), u, sp.atan(a * d), sp.acos(a), [u, a, d],
+                                         {"u": (0, 1), "a": rv, "d": rd}),
+                       "rho_v": list(cert.domain["a"]), "rho_d": list(cert.domain["d"])}] if cert.verdict is True else [])
     ids = {**polar_identities(), **_barrier_identities()}
     out["identities"] = {k: ("proved" if v else "not proved") for k, v in ids.items()}
     out["ts_angle"] = cert.to_evidence()

@@ -295,11 +295,7 @@ def observation_6_2(ctx: Context) -> Outcome:
     oce = oc.get("certificate", {})
     st = Status.CERTIFIED if oc["proven"] else (Status.REFUTED if oce.get("verdict") is False else Status.FAILED)
     if "certificate" in oc:
-        add_certificate(out.evidence, certificate_record(
-            "2d-arb-certificate", "point", oc["statement"], oce.get("domain") or {},
-            "proven" if oc["proven"] else ("refuted" if oce.get("verdict") is False else "undecided"),
-            boxes=oce.get("boxes", 0), seconds=oce.get("seconds", 0.0), witness=oce.get("witness"),
-            proof=oc, needs=oc.get("needs"), covers=oc.get("covers"), phi_TS=oc["phi_TS"]))
+        add_certificate(out.evidence, arb_2d_record(oc))
     out.method("2d-arb-certificate", st,
                (f"F(r, phi) < 0 proven by Arb branch-and-bound on the closed box phi in [0, {oc['phi_hi']}] (a dyadic bound above "
                 f"phi_TS in {oc['phi_TS']}), r in [0, l = {oc['params_exact']['l']}], with the parameters exactly "
@@ -348,6 +344,17 @@ def _box_method(out: Outcome, name: str, cert: dict):
     return (Status.SKIPPED, f"not proven over the box: {cert.get('reason')} (box {where or 'none'}; {cost}); "
             + ("a rigorous counterexample at other parameters: a finding about them, " if cert.get("refuted") else "")
             + "it does not decide the claim at the run's parameters")
+
+
+def arb_2d_record(oc: dict) -> dict:
+    """The certificate record of Observation 6.2 (2d)'s Arb certificate
+    (:func:`~verify.paper.certify.paper.observation_6_2_certificate`), with the domain its statement needs."""
+    oce = oc["certificate"]
+    return certificate_record(
+        "2d-arb-certificate", "point", oc["statement"], oce.get("domain") or {},
+        "proven" if oc["proven"] else ("refuted" if oce.get("verdict") is False else "undecided"),
+        boxes=oce.get("boxes", 0), seconds=oce.get("seconds", 0.0), witness=oce.get("witness"),
+        proof=oc, needs=oc.get("needs"), covers=oc.get("covers"), phi_TS=oc["phi_TS"])
 
 
 def _observation_6_2_certified_parts(out: Outcome, ctx: Context) -> None:
