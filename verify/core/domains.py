@@ -135,11 +135,11 @@ def _show(q: Fraction) -> str:
 
 def describe_cell(cell: Mapping[str, tuple]) -> str:
     """An uncovered cell (:func:`uncovered`) in words: ``u in (1/8, 1/4), t in (1/2, 1)`` (long rationals shown to
-    10 digits, with the width when that hides it; the decision was exact)."""
+    10 digits, with the width when they hide it; the decision was exact)."""
     def part(k, a, b, closed):
         if closed:
             return f"{k} = {_show(a)}"
-        width = "" if _show(a) != _show(b) and len(str(a)) <= 12 and len(str(b)) <= 12 else f" (width {float(b - a):.3g})"
+        width = "" if _show(a) != _show(b) else f" (width {float(b - a):.3g})"
         return f"{k} in ({_show(a)}, {_show(b)}){width}"
     return ", ".join(part(k, *v) for k, v in cell.items())
 

@@ -445,6 +445,7 @@ def json_schema() -> dict[str, Any]:
     controls = {"type": "object", "required": list(NegativeControls.FIELDS), "additionalProperties": False,
                 "properties": {"count": {"type": "integer", "minimum": 0}, "passed": {"type": "boolean"},
                                "kinds": strings, "margin": {"type": ["number", "null"]}}}
+    pair = {"type": "array", "items": {"type": "string"}, "minItems": 2, "maxItems": 2}
     certificate = {"type": "object", "required": list(CertificateRecord.FIELDS),
                    "properties": {"method": {"type": "string"}, "kind": {"enum": list(KINDS)},
                                   "statement": {"type": "string"},
@@ -453,7 +454,11 @@ def json_schema() -> dict[str, Any]:
                                   "verdict": {"enum": list(VERDICTS)}, "boxes": {"type": "integer", "minimum": 0},
                                   "seconds": {"type": "number", "minimum": 0},
                                   "witness": {"type": ["object", "null"], "additionalProperties": {"type": "string"}},
-                                  "negative_control": controls}}
+                                  "negative_control": controls,
+                                  # the domain rule's (verify.core.domains): the needed box, the proven boxes
+                                  "needs": {"type": "object", "additionalProperties": pair},
+                                  "covers": {"type": "array", "items": {"type": "object", "additionalProperties": {
+                                      "anyOf": [{"type": "string"}, pair]}}}}}
     power = {"type": "object", "required": ["ladder"],
              "properties": {"ladder": {"type": "object", "required": ["hi"], "properties": {"hi": {"type": "number"}}},
                             "samples": {}, "seconds": {"type": "number"}, "meaning": {"type": "string"}}}

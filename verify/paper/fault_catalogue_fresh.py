@@ -52,8 +52,6 @@ FRESH_FAULTS = (
      "note": "The potential bound G(t, w) > 0 of the straight-line reply is proven for w in [0, 6.2] only, short of a full "
              "turn 2 pi, so the capture points X = E(t) + l (sin w, cos w) on an arc of about 5 degrees of the capture "
              "circle are never checked and the lower bound on the pursuer's best reply is not established.",
-     "survives": "blind spot (issue 27 item 2, open): the certificate proves its bound over less of the circle than "
-                  "the claim needs, and no check compares the recorded domain with the needed one",
      "batch": "fresh-27"},
     {"id": "fresh-ts-segment-arc-stops-below-S", "module": "certify", "path": "verify/paper/certify/lemma10.py",
      "old": "        s_lo, s_hi = _below(sca, 40), dyadic_above(Sa, 40)",

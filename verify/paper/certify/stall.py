@@ -32,6 +32,7 @@ import sympy as sp
 from flint import arb
 
 from verify.prover.arb import ArbFunction, CertificateError, dyadic_above, enclosure, prove_positive, to_fmpq
+from verify.paper.certify.needs import ts_arc
 from verify.prover.record import certificate_record
 from derivations.paths import transition_surface
 from derivations.symbols import Ve, Vp, b, l, rho_v, s as s_sym
@@ -132,6 +133,9 @@ def us_band_certificate(params, witness_xy: tuple[float, float] | None = None, m
          "the state in that band"),
         {"phi": ["0", str(phi0)], "r": [str(R1), "inf"], "s (TS arc)": [str(s_lo), str(s1)]},
         "proven" if proven else "undecided", boxes=cert.boxes, seconds=out["seconds"],
+        # |X(s)| < R1 is needed on the TS arc from its end s_c on the y-axis (enclosed apart) to s1, which defines phi0
+        needs={"s (TS arc)": [ts_arc(num[rho_v], num[b] / num[l])[0], str(s1)]},
+        covers=[{"s (TS arc)": list(cert.domain["s"])}] if cert.verdict is True else [],
         witness=None if witness_xy is None else {"x": out["witness"][0], "y": out["witness"][1],
                                                   "in_band": out["witness_in_band"]})
     return out
