@@ -22,9 +22,10 @@ RV, RD = fmpq(3, 5), fmpq(3, 4)          # the defaults' rho_v = Ve/Vp, rho_d = 
 BOX_V, BOX_D = (RV * fmpq(49, 50), RV * fmpq(51, 50)), (RD * fmpq(49, 50), RD * fmpq(51, 50))
 
 
-def _faulted(module: str, fault_id: str) -> types.ModuleType:
-    """A copy of ``module`` with the catalogue's fault applied (its own globals, so no memo is shared)."""
-    (f,) = [f for f in FRESH_FAULTS if f["id"] == fault_id]
+def _faulted(module: str, fault_id: str | None = None, old: str = "", new: str = "") -> types.ModuleType:
+    """A copy of ``module`` with the catalogue's fault (or ``old`` -> ``new``) applied (its own globals, so no memo is
+    shared)."""
+    f = [f for f in FRESH_FAULTS if f["id"] == fault_id][0] if fault_id else {"old": old, "new": new}
     mod = importlib.import_module(module)
     src = open(mod.__file__, encoding="utf-8").read()
     assert src.count(f["old"]) == 1, f"the fault's old snippet is not unique in {module}"
@@ -104,7 +105,18 @@ def test_ts_box_gap_in_u_is_caught():
     lemma10 = _faulted("verify.paper.certify.lemma10", "fresh-ts-box-certificate-gap-in-u")
     out = Outcome()
     _box_method(out, "m", lemma10.ts_segment_box_certificate(BOX_V, BOX_D, max_boxes=3_001))
-    assert "u in (1/8, 1/4), t in (1/2, 1)" in _one_problem(out.evidence["certificates"][0])
+    assert "w in (1/8, 1/4), t in (1/2, 1)" in _one_problem(out.evidence["certificates"][0])
+
+
+def test_a_box_set_up_whose_arc_map_stops_short_is_caught():
+    # the box certificate's own map s(u) = s_c + u (S - s_c), shrunk by 1 %: u in [0, 1] no longer reaches S; the
+    # record's covers are in the arc's own coordinate, with s_c and S written apart, so this shows
+    from verify.paper.claims.image import _box_method
+    lemma10 = _faulted("verify.paper.certify.lemma10", old="    s_of_u = sc + u * (S - sc)\n",
+                       new="    s_of_u = sc + u * (S - sc) * sp.Rational(99, 100)\n")
+    out = Outcome()
+    _box_method(out, "m", lemma10.ts_segment_box_certificate(BOX_V, BOX_D, max_boxes=3_003))
+    assert "w in (99/100, 1)" in _one_problem(out.evidence["certificates"][0])
 
 
 def test_observation_6_2_angle_below_phi_ts_is_caught():

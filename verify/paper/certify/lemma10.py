@@ -31,6 +31,7 @@ from derivations.paths import barrier, switching, transition_surface, usable_par
 from derivations.printed import barrier_radius_A3, quartic_A2
 from derivations.quartic import polar
 from derivations.symbols import Ve, Vp, b, l, phi, phi as phi_sym, r, rho_d, rho_v, s, s as s_sym, x as xs, y as ys
+from verify.paper.certify.needs import arc_fraction
 from verify.prover.roots import as_fmpq_poly, count_real_roots, isolate_real_roots, refine_root, root_count_control
 
 __all__ = ["ts_segment_certificate", "ts_segment_box_certificate", "sign_test_wedge", "lemma10_witness",
@@ -308,7 +309,7 @@ def _box_setup() -> dict:
     K_u = K_s.subs(s, s_of_u)
     return {"facts": facts, "symbols": (u, t, rv, rd, s), "K_s": K_s,
             "K": ArbFunction.from_sympy(K_u, [u, t, rv, rd]),
-            "dK/du": ArbFunction.from_sympy(sp.diff(K_u, u), [u, t, rv, rd]),
+            "dK/du": ArbFunction.from_sympy(sp.diff(K_u, u), [u, t, rv, rd]), "s(u)": s_of_u,
             "y": ArbFunction.from_sympy(Y1.subs(s, s_of_u), [u, rv, rd]),
             "S - s_c": ArbFunction.from_sympy(S - sc, [rv, rd])}
 
@@ -420,10 +421,16 @@ def ts_segment_box_certificate(rho_v: tuple[Number, Number], rho_d: tuple[Number
     box_txt = f"rho_v in [{rv_b[0]}, {rv_b[1]}], rho_d in [{rd_b[0]}, {rd_b[1]}], every l > 0"
     if s_range is None:
         # the statement's domain: the whole arc (u in [0, 1]), t in [0, 1], the asked box; the boxes of K > 0 as proven
-        out["needs"] = {"u": ["0", "1"], "t": ["0", "1"], "rho_v": [str(to_fmpq(a)) for a in rho_v],
+        # the arc in its own coordinate w = (s - s_c) / (S - s_c), s_c and S written here from their definitions
+        # (needs.arc_fraction), so a set-up whose s(u) misses part of [s_c, S] shows too
+        u_, _, rv_, rd_, _ = setup["symbols"]
+        out["needs"] = {"w": ["0", "1"], "t": ["0", "1"], "rho_v": [str(to_fmpq(a)) for a in rho_v],
                         "rho_d": [str(to_fmpq(a)) for a in rho_d]}
-        out["covers"] = [{n: list(v) for n, v in c.domain.items()} for k, c in proofs.items()
-                         if k.startswith(("A1:", "A2:", "B:")) and c.verdict is True]
+        out["covers"] = [{"w": arc_fraction(setup["s(u)"], u_, sp.atan(rv_ * rd_), sp.acos(rv_), [u_, rv_, rd_],
+                                            {"u": c.domain["u"], "rho_v": rv_b, "rho_d": rd_b},
+                                            at=tuple(c.domain["u"])),
+                          **{n: list(v) for n, v in c.domain.items() if n != "u"}}
+                         for k, c in proofs.items() if k.startswith(("A1:", "A2:", "B:")) and c.verdict is True]
     out.update(proven=bool(ok), refuted=bool(refuting), reason=reason, witness=w,
                proofs={k: c.to_evidence() for k, c in proofs.items()}, boxes=sum(c.boxes for c in proofs.values()),
                statement=(f"for every {box_txt}: F(t X(s)) < 0 for s in [s_c, S], t in [0, 1), so every ray of angle phi in "

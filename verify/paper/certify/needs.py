@@ -100,18 +100,21 @@ def boxes_of(proofs: Mapping[str, Mapping[str, Any]], keys=None, rename: Mapping
     return out
 
 
-def arc_fraction(s_of_u: sp.Expr, u: sp.Symbol, start: sp.Expr, end: sp.Expr, variables, box: Mapping[str, Any]) -> list[str]:
-    """The part of the statement's arc ``[start, end]`` that a certificate's ``u`` in ``[0, 1]`` covers, in the arc's
-    own coordinate ``w = (s - start) / (end - start)``: ``[w(s_of_u(0)), w(s_of_u(1))]``.
+def arc_fraction(s_of_u: sp.Expr, u: sp.Symbol, start: sp.Expr, end: sp.Expr, variables, box: Mapping[str, Any],
+                 at: tuple = (0, 1)) -> list[str]:
+    """The part of the statement's arc ``[start, end]`` that a certificate's ``u`` in ``at`` covers, in the arc's own
+    coordinate ``w = (s - start) / (end - start)``: ``[w(s_of_u(at[0])), w(s_of_u(at[1]))]``.
 
     ``s_of_u`` is the substitution the certificate's branch-and-bound ran (its own set-up); ``start`` and ``end`` are
     the statement's, written by the caller from the paper's definitions. Each end is exact when it simplifies to a
-    rational number (``0`` and ``1`` for a correct set-up), else the Arb enclosure of its range over ``box``
-    (``name -> (lo, hi)``, the certificate's other coordinates), a ball the domain rule reads inward.
+    rational number (``at`` itself for a correct set-up), else the Arb enclosure of its range over ``box``
+    (``name -> (lo, hi)``, the certificate's other coordinates), a ball the domain rule reads inward. ``w`` is
+    continuous in ``u``, so the image of ``at`` contains the interval between the two ends (and a reversed pair is
+    an empty box, which covers nothing).
     """
     out = []
-    for k in (0, 1):
-        w = (s_of_u.subs(u, k) - start) / (end - start)
+    for k in at:
+        w = (s_of_u.subs(u, sp.Rational(str(k))) - start) / (end - start)
         if not w.is_Rational:
             w = sp.cancel(sp.expand(w))
         if w.is_Rational:
