@@ -22,6 +22,7 @@ def test_endpoints_are_exact_rationals_or_balls_read_on_the_sound_side():
     assert endpoint("6.3", "up") == Fraction(63, 10) and endpoint("1e-3", "down") == Fraction(1, 1000)
     assert endpoint("[2 +/- 0.5]", "down") == Fraction(3, 2) and endpoint("[2 +/- 0.5]", "up") == Fraction(5, 2)
     assert endpoint("[+/- 1e-5]", "down") == Fraction(-1, 100000)
+    assert endpoint("[1.5e+2 +/- 1]", "up") == 151 and endpoint("[-2.5e-1 +/- 2.5e-1]", "up") == 0
     for bad in ("inf", "nan", "pi", "", "[1 +/- -1]"):
         with pytest.raises(ValueError):
             endpoint(bad, "up")
@@ -118,7 +119,7 @@ def test_a_smaller_domain_deviates_whatever_the_statuses():
     short = {**ok, "evidence": {"certificates": [_rec({"w": ["0", TWO_PI]}, [{"w": ["0", "31/5"]}])]}}
     assert deviates(short)
     ((name, what, pin),) = method_deviations(short)
-    assert name == "m" and "smaller domain" in what and "w in (31/5" in what and pin == "domain rule"
+    assert name == "m" and "smaller domain" in what and "w in (31/5" in what and pin == "the needed domain"
     # a claim skipped for a failing hypothesis is not judged
     assert domain_deviations({**short, "hypothesis_failed": True}) == []
     assert "exactly" in DOMAIN_RULE

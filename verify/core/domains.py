@@ -20,7 +20,7 @@ from typing import Any, Mapping, Sequence
 
 __all__ = ["endpoint", "uncovered", "domain_problems", "describe_cell"]
 
-_BALL = re.compile(r"^\[\s*([^\s+]*)\s*\+/-\s*([^\s\]]+)\s*\]$")
+_BALL = re.compile(r"^\[\s*(\S*?)\s*\+/-\s*([^\s\]]+)\s*\]$")
 
 
 def endpoint(text: Any, side: str) -> Fraction:

@@ -78,13 +78,13 @@ def domain_deviations(record: Mapping[str, Any]) -> list[tuple[str, str, str]]:
     """The certificates of a claim's record (``results.json``) that prove less than their statements need
     (:data:`DOMAIN_RULE`, :func:`verify.core.domains.domain_problems`).
 
-    ``(method, what, "domain rule")`` triples, one per shortfall of a ``proven`` record of
+    ``(method, what, "the needed domain")`` triples, one per shortfall of a ``proven`` record of
     ``evidence["certificates"]``. None for a claim skipped because a hypothesis fails.
     """
     if record.get("hypothesis_failed"):
         return []
     certs = (record.get("evidence") or {}).get("certificates") or ()
-    return [(str(c.get("method")), why, "domain rule") for c in certs if isinstance(c, Mapping)
+    return [(str(c.get("method")), why, "the needed domain") for c in certs if isinstance(c, Mapping)
             for why in domain_problems(c)]
 
 
