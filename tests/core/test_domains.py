@@ -131,3 +131,19 @@ def test_the_self_test_catches_a_rule_that_lets_a_smaller_domain_pass(monkeypatc
     monkeypatch.setattr(rules, "domain_problems", lambda c: [])
     with pytest.raises(rules.RuleSelfTestError, match="domain case"):
         rules.rule_self_test()
+
+
+def test_each_inequality_of_a_certificate_covers_the_need_on_its_own():
+    need = {"s": ["0", "1"], "t": ["0", "1"]}
+    both = {"K > 0": [{"s": ["0", "1"], "t": ["0", "1/2"]}, {"s": ["0", "1"], "t": ["1/2", "1"]}],
+            "y > 0": [{"s": ["0", "1"], "t": "any"}]}           # y does not involve t: it holds for every t
+    assert domain_problems(_rec(need, both)) == []
+    short = {**both, "y > 0": [{"s": ["0", "7/8"], "t": "any"}]}
+    (msg,) = domain_problems(_rec(need, short))
+    assert "(its part 'y > 0')" in msg and "s in (7/8, 1)" in msg
+    # a union across two inequalities proves neither where the other's box lies
+    split = {"K > 0": [{"s": ["0", "1/2"], "t": ["0", "1"]}], "y > 0": [{"s": ["1/2", "1"], "t": "any"}]}
+    assert len(domain_problems(_rec(need, split))) == 2
+    assert "0 box(es)" in domain_problems(_rec(need, {**both, "y > 0": []}))[0]
+    r = _rec(need, both)
+    assert CertificateRecord.from_dict(r).to_dict() == r and r["covers"]["y > 0"] == [{"s": ["0", "1"], "t": "any"}]

@@ -18,7 +18,10 @@ import re
 from fractions import Fraction
 from typing import Any, Mapping, Sequence
 
-__all__ = ["endpoint", "uncovered", "domain_problems", "describe_cell"]
+__all__ = ["ANY", "endpoint", "uncovered", "domain_problems", "describe_cell"]
+
+#: a proven box's value for a variable its inequality does not involve (it holds for every value of it)
+ANY = "any"
 
 _BALL = re.compile(r"^\[\s*(\S*?)\s*\+/-\s*([^\s\]]+)\s*\]$")
 
@@ -82,7 +85,8 @@ def uncovered(needs: Mapping[str, Any], boxes: Sequence[Mapping[str, Any]]) -> d
     needs : mapping
         ``name -> [lo, hi]`` (or one value: a point), endpoint strings (:func:`endpoint`).
     boxes : sequence of mapping
-        The proven boxes, ``name -> [lo, hi]`` or ``name -> value``.
+        The proven boxes, ``name -> [lo, hi]`` or ``name -> value``, or ``name -> "any"`` (:data:`ANY`: the proven
+        inequality does not involve that variable).
 
     Returns
     -------
@@ -102,8 +106,8 @@ def uncovered(needs: Mapping[str, Any], boxes: Sequence[Mapping[str, Any]]) -> d
             raise ValueError(f"the need for {k} is empty: [{needs[k][0]}, {needs[k][1]}]")
     proven = []
     for bx in boxes:
-        try:
-            iv = {k: _interval(bx[k], proven=True) for k in need if k in bx}
+        try:   # "any": the proven inequality does not involve the variable, so it holds for each of its values
+            iv = {k: need[k] if bx[k] == ANY else _interval(bx[k], proven=True) for k in need if k in bx}
         except ValueError:
             continue   # an unreadable proven box covers nothing
         if len(iv) == len(need) and all(lo <= hi for lo, hi in iv.values()):
@@ -149,7 +153,8 @@ def domain_problems(certificate: Mapping[str, Any]) -> list[str]:
     record is not ``proven`` or states no ``needs``; a witness whose rigor rests on a proof over a domain states it too).
 
     The proven domain is ``covers`` (the union of the boxes the branch-and-bound proved) when present, else the
-    record's ``domain``.
+    record's ``domain``. A certificate made of several inequalities states ``covers`` as ``part -> boxes``: each part
+    must cover the need on its own (a union across different inequalities proves none of them there).
 
     Parameters
     ----------
@@ -165,17 +170,24 @@ def domain_problems(certificate: Mapping[str, Any]) -> list[str]:
     if certificate.get("verdict") != "proven" or not needs:
         return []
     covers = certificate.get("covers")
-    boxes = covers if covers is not None else [certificate.get("domain") or {}]
+    parts = (dict(covers) if isinstance(covers, Mapping) else
+             {"": covers if covers is not None else [certificate.get("domain") or {}]})
     want = "; ".join(f"{k} in [{v[0]}, {v[1]}]" if isinstance(v, (list, tuple)) else f"{k} = {v}"
                      for k, v in needs.items())
-    try:
-        cell = uncovered(needs, boxes)
-    except ValueError as exc:
-        return [f"its needed domain cannot be read ({exc})"]
-    if cell is None:
-        return []
-    missing = [k for k in needs if not any(k in bx for bx in boxes)]
-    if missing:
-        return [f"its proven domain does not state {', '.join(missing)} (needs {want})"]
-    return [f"proves a smaller domain than its statement needs: {describe_cell(cell)} is not covered "
-            f"(needs {want}; proven on {len(boxes)} box(es))"]
+    out = []
+    for part, boxes in parts.items():
+        of = f" (its part {part!r})" if part else ""
+        boxes = list(boxes or ())
+        try:
+            cell = uncovered(needs, boxes)
+        except ValueError as exc:
+            return [f"its needed domain cannot be read ({exc})"]
+        if cell is None:
+            continue
+        missing = [k for k in needs if not any(k in bx for bx in boxes)]
+        if missing and boxes:
+            out.append(f"its proven domain{of} does not state {', '.join(missing)} (needs {want})")
+        else:
+            out.append(f"proves a smaller domain than its statement needs{of}: {describe_cell(cell) or 'all'} is not "
+                       f"covered (needs {want}; proven on {len(boxes)} box(es))")
+    return out

@@ -39,6 +39,12 @@ def _pair(v: Any) -> bool:
     return isinstance(v, (list, tuple)) and len(v) == 2 and all(isinstance(x, str) for x in v)
 
 
+def _covers_json(covers: Any) -> Any:
+    def boxes(v):
+        return [{k: (x if isinstance(x, str) else list(x)) for k, x in bx.items()} for bx in v]
+    return {k: boxes(v) for k, v in covers.items()} if isinstance(covers, Mapping) else boxes(covers)
+
+
 def _object(data: Any, what: str, required: tuple[str, ...] = ()) -> None:
     require(isinstance(data, Mapping), f"{what}: expected an object, got {type(data).__name__}")
     missing = [k for k in required if k not in data]
@@ -157,9 +163,10 @@ class CertificateRecord:
         The domain the statement needs, ``name -> [lo, hi]`` (exact rationals or Arb balls ``"[m +/- r]"``), computed
         by the producer independently of the certificate's set-up; a ``proven`` record whose proven domain does not
         contain it deviates (:data:`verify.core.rules.DOMAIN_RULE`). ``None``: not stated.
-    covers : tuple of mapping or None
-        The boxes the branch-and-bound proved, each ``name -> [lo, hi]`` (a union where the proof is piecewise);
-        ``None``: the proven domain is ``domain``.
+    covers : tuple of mapping, mapping or None
+        The boxes the branch-and-bound proved, each ``name -> [lo, hi]`` (a union where the proof is piecewise;
+        ``"any"`` for a variable the inequality does not involve), or ``part -> boxes`` for a certificate of several
+        inequalities (each must cover ``needs``); ``None``: the proven domain is ``domain``.
     """
 
     method: str
@@ -203,11 +210,15 @@ class CertificateRecord:
         require(self.needs is None or (isinstance(self.needs, Mapping) and all(
             isinstance(k, str) and _pair(v) for k, v in self.needs.items())),
               f"{what}: needs must map names to [lo, hi] string pairs, or be null")
-        require(self.covers is None or (isinstance(self.covers, (list, tuple)) and all(
-            isinstance(bx, Mapping) and all(isinstance(k, str) and (isinstance(v, str) or _pair(v))
-                                            for k, v in bx.items()) for bx in self.covers)),
-              f"{what}: covers must be a list of boxes mapping names to [lo, hi] string pairs, or be null")
-        if self.covers is not None:
+        def boxes(v: Any) -> bool:
+            return isinstance(v, (list, tuple)) and all(
+                isinstance(bx, Mapping) and all(isinstance(k, str) and (isinstance(x, str) or _pair(x))
+                                                for k, x in bx.items()) for bx in v)
+        require(self.covers is None or boxes(self.covers) or (isinstance(self.covers, Mapping) and all(
+            isinstance(k, str) and boxes(v) for k, v in self.covers.items())),
+              f"{what}: covers must be a list of boxes mapping names to [lo, hi] string pairs (or part -> such a "
+              f"list), or be null")
+        if self.covers is not None and not isinstance(self.covers, Mapping):
             object.__setattr__(self, "covers", tuple(self.covers))
         clash = sorted(set(self.extra) & set(self.FIELDS + self.OPTIONAL))
         require(not clash, f"{what}: extra repeats the field(s) {', '.join(clash)}")
@@ -230,8 +241,7 @@ class CertificateRecord:
                 "witness": None if self.witness is None else dict(self.witness),
                 "negative_control": self.negative_control.to_dict(),
                 **({} if self.needs is None else {"needs": {k: list(v) for k, v in self.needs.items()}}),
-                **({} if self.covers is None else {"covers": [{k: (v if isinstance(v, str) else list(v))
-                                                               for k, v in bx.items()} for bx in self.covers]}),
+                **({} if self.covers is None else {"covers": _covers_json(self.covers)}),
                 **self.extra}
 
     @classmethod

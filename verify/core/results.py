@@ -446,6 +446,7 @@ def json_schema() -> dict[str, Any]:
                 "properties": {"count": {"type": "integer", "minimum": 0}, "passed": {"type": "boolean"},
                                "kinds": strings, "margin": {"type": ["number", "null"]}}}
     pair = {"type": "array", "items": {"type": "string"}, "minItems": 2, "maxItems": 2}
+    boxes = {"type": "array", "items": {"type": "object", "additionalProperties": {"anyOf": [{"type": "string"}, pair]}}}
     certificate = {"type": "object", "required": list(CertificateRecord.FIELDS),
                    "properties": {"method": {"type": "string"}, "kind": {"enum": list(KINDS)},
                                   "statement": {"type": "string"},
@@ -457,8 +458,7 @@ def json_schema() -> dict[str, Any]:
                                   "negative_control": controls,
                                   # the domain rule's (verify.core.domains): the needed box, the proven boxes
                                   "needs": {"type": "object", "additionalProperties": pair},
-                                  "covers": {"type": "array", "items": {"type": "object", "additionalProperties": {
-                                      "anyOf": [{"type": "string"}, pair]}}}}}
+                                  "covers": {"anyOf": [boxes, {"type": "object", "additionalProperties": boxes}]}}}
     power = {"type": "object", "required": ["ladder"],
              "properties": {"ladder": {"type": "object", "required": ["hi"], "properties": {"hi": {"type": "number"}}},
                             "samples": {}, "seconds": {"type": "number"}, "meaning": {"type": "string"}}}

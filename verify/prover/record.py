@@ -50,7 +50,8 @@ def collect_controls(proof: Any) -> dict:
 def certificate_record(method: str, kind: str, statement: str, domain: Mapping[str, Any], verdict: str, *,
                        boxes: int = 0, seconds: float = 0.0, witness: Mapping[str, Any] | None = None,
                        proof: Any = None, needs: Mapping[str, Any] | None = None,
-                       covers: Sequence[Mapping[str, Any]] | None = None, **extra: Any) -> dict:
+                       covers: Sequence[Mapping[str, Any]] | Mapping[str, Sequence[Mapping[str, Any]]] | None = None,
+                       **extra: Any) -> dict:
     """The JSON record of one certificate or witness, built and validated as a :class:`CertificateRecord`.
 
     Parameters
@@ -81,9 +82,11 @@ def certificate_record(method: str, kind: str, statement: str, domain: Mapping[s
         irrational ends), computed from the parameters and the statement independently of the certificate's own
         set-up. A ``proven`` record whose proven domain does not contain it deviates
         (:data:`verify.core.rules.DOMAIN_RULE`).
-    covers : sequence of mapping, optional
-        The boxes the branch-and-bound actually proved (each ``name -> [lo, hi]``; a union where the proof is
-        piecewise, so a gap between boxes shows); without it the proven domain is ``domain``.
+    covers : sequence of mapping, or mapping, optional
+        The boxes the branch-and-bound actually proved (each ``name -> [lo, hi]``, ``"any"`` for a variable the
+        inequality does not involve; a union where the proof is piecewise, so a gap between boxes shows), or
+        ``part -> boxes`` when the certificate is several inequalities (each must cover ``needs``); without it the
+        proven domain is ``domain``.
     **extra
         Anything else worth keeping (enclosures, margins).
 
@@ -100,7 +103,9 @@ def certificate_record(method: str, kind: str, statement: str, domain: Mapping[s
                              witness=None if witness is None else {str(k): str(v) for k, v in witness.items()},
                              negative_control=controls_of(proof), extra=extra,
                              needs=None if needs is None else strs(needs),
-                             covers=None if covers is None else tuple(strs(bx) for bx in covers)).to_dict()
+                             covers=None if covers is None else (
+                                 {str(k): [strs(bx) for bx in v] for k, v in covers.items()}
+                                 if isinstance(covers, Mapping) else tuple(strs(bx) for bx in covers))).to_dict()
 
 
 def add_certificate(evidence: dict, record: Mapping[str, Any]) -> dict:

@@ -40,10 +40,11 @@ def _faulted(module: str, fault_id: str | None = None, old: str = "", new: str =
 
 
 def _one_problem(rec: dict) -> str:
+    """The domain rule's messages about ``rec`` (a proven record), joined; at least one."""
     assert rec["verdict"] == "proven", rec.get("reason")
     probs = domain_problems(rec)
-    assert len(probs) == 1, probs
-    return probs[0]
+    assert probs, "the smaller domain is not caught"
+    return " | ".join(probs)
 
 
 # ----- the needs: from the paper's definitions ------------------------------------------------------------------------
@@ -74,8 +75,11 @@ def test_every_certificate_at_the_defaults_covers_what_it_needs():
     for r in recs:
         assert r["verdict"] == "proven" and r["needs"] and r["covers"], r["statement"]
         assert domain_problems(r) == [], r["statement"]
-    # the TS arc is covered by three boxes (A1, A2, B), touching at s_lo + delta and t = 1/2
-    assert len(recs[0]["covers"]) == 3 and set(recs[0]["needs"]) == {"s", "t"}
+    # the TS arc: K > 0 by three boxes (A1, A2, B) touching at s_lo + delta and t = 1/2; y(s) > 0 for every t
+    assert len(recs[0]["covers"]["K > 0"]) == 3 and set(recs[0]["needs"]) == {"s", "t"}
+    assert recs[0]["covers"]["y(s) > 0"][0]["t"] == "any"
+    # the inclusion certificate's two inequalities each cover the arc
+    assert set(recs[3]["covers"]) == {"(7) > 0 on [s_c, pi/2]", "x + b > 0 on [s_c, pi/2]"}
 
 
 # ----- the five smaller-domain faults, caught ---------------------------------------------------------------------------
@@ -98,6 +102,19 @@ def test_ts_segment_arc_stopping_below_S_is_caught():
     rec = ts_method.certificate_record("m", "point", cert["statement"], {}, "proven", proof=cert,
                                        **ts_method._domains(cert, DEFAULTS))
     assert "s in (0.92729521" in _one_problem(rec)
+
+
+def test_one_inequality_cut_short_is_caught_though_the_others_cover_the_arc():
+    # y(s) > 0 proven on half the arc only, K > 0 on all of it: the union would cover, each part must
+    from verify.paper.certify import ts_method
+    lemma10 = _faulted("verify.paper.certify.lemma10",
+                       old='{"s": (s_lo, s_hi)}, max_boxes=max_boxes)\n    half = fmpq(1, 2)',
+                       new='{"s": (s_lo, (s_lo + s_hi) / 2)}, max_boxes=max_boxes)\n    half = fmpq(1, 2)')
+    cert = lemma10.ts_segment_certificate(DEFAULTS, max_boxes=100_002)
+    rec = ts_method.certificate_record("m", "point", cert["statement"], {}, "proven", proof=cert,
+                                       **ts_method._domains(cert, DEFAULTS))
+    (msg,) = domain_problems(rec)
+    assert "(its part 'y(s) > 0')" in msg and "s in (0.67" in msg
 
 
 def test_ts_box_gap_in_u_is_caught():

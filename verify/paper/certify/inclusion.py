@@ -73,11 +73,11 @@ def inclusion_identities() -> dict[str, bool]:
 
 
 # ----- Lemma 1 -------------------------------------------------------------------------------------------------
-def _extended_ts_certificates(L, B_, v_box: tuple, max_boxes: int, d_box: tuple | None = None) -> tuple[dict, list]:
+def _extended_ts_certificates(L, B_, v_box: tuple, max_boxes: int, d_box: tuple | None = None) -> tuple[dict, dict]:
     """Arb over ``(u, v)`` (and ``d = rho_d`` if ``d_box``): identity (7) > 0 and ``x + b > 0`` for ``s`` in ``[s_c(v), pi/2]``.
 
     ``s = s_c(v) + u (pi/2 - s_c(v))``, ``v = rho_v`` (``L``, ``B_`` the lengths, or ``l = 1``, ``b = d``). Returns the
-    certificates and the boxes they cover in the arc's coordinate ``w`` (a record's ``covers``).
+    certificates and, per inequality, the boxes it covers in the arc's coordinate ``w`` (a record's ``covers``).
     """
     u, v, d = sp.symbols("u v d", positive=True)
     bb = d if d_box is not None else _R(B_)
@@ -93,8 +93,8 @@ def _extended_ts_certificates(L, B_, v_box: tuple, max_boxes: int, d_box: tuple 
              "x + b > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(xb, vars_), box, max_boxes=max_boxes)}
     # what the (u, v) boxes cover of the statement's arc [s_c(v), pi/2], in its own coordinate (needs.arc_fraction)
     ends = arc_fraction(ss, u, sp.atan(v * bb / ll), sp.pi / 2, vars_, box)
-    covers = [{"w": ends, **{n: list(c.domain[n]) for n in c.domain if n != "u"}} for c in certs.values()
-              if c.verdict is True]
+    covers = {k: [{"w": ends, **{n: list(c.domain[n]) for n in c.domain if n != "u"}}] if c.verdict is True else []
+              for k, c in certs.items()}   # each inequality is needed on the whole arc
     return certs, covers
 
 

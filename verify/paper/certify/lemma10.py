@@ -31,6 +31,7 @@ from derivations.paths import barrier, switching, transition_surface, usable_par
 from derivations.printed import barrier_radius_A3, quartic_A2
 from derivations.quartic import polar
 from derivations.symbols import Ve, Vp, b, l, phi, phi as phi_sym, r, rho_d, rho_v, s, s as s_sym, x as xs, y as ys
+from verify.core.domains import ANY
 from verify.paper.certify.needs import arc_fraction
 from verify.prover.roots import as_fmpq_poly, count_real_roots, isolate_real_roots, refine_root, root_count_control
 
@@ -426,11 +427,15 @@ def ts_segment_box_certificate(rho_v: tuple[Number, Number], rho_d: tuple[Number
         u_, _, rv_, rd_, _ = setup["symbols"]
         out["needs"] = {"w": ["0", "1"], "t": ["0", "1"], "rho_v": [str(to_fmpq(a)) for a in rho_v],
                         "rho_d": [str(to_fmpq(a)) for a in rho_d]}
-        out["covers"] = [{"w": arc_fraction(setup["s(u)"], u_, sp.atan(rv_ * rd_), sp.acos(rv_), [u_, rv_, rd_],
-                                            {"u": c.domain["u"], "rho_v": rv_b, "rho_d": rd_b},
-                                            at=tuple(c.domain["u"])),
-                          **{n: list(v) for n, v in c.domain.items() if n != "u"}}
-                         for k, c in proofs.items() if k.startswith(("A1:", "A2:", "B:")) and c.verdict is True]
+        def in_w(c):
+            return {"w": arc_fraction(setup["s(u)"], u_, sp.atan(rv_ * rd_), sp.acos(rv_), [u_, rv_, rd_],
+                                      {"u": c.domain["u"], "rho_v": rv_b, "rho_d": rd_b}, at=tuple(c.domain["u"])),
+                    "t": ANY, **{n: list(v) for n, v in c.domain.items() if n != "u"}}
+        # two inequalities, each on the whole arc: K > 0 (A1, A2, B) and y(s) > 0 (it does not involve t)
+        out["covers"] = {"K > 0": [in_w(c) for k, c in proofs.items() if k.startswith(("A1:", "A2:", "B:"))
+                                   and c.verdict is True],
+                         "y(s) > 0": [in_w(c) for k, c in proofs.items() if k.startswith("y(s) > 0")
+                                      and c.verdict is True]}
     out.update(proven=bool(ok), refuted=bool(refuting), reason=reason, witness=w,
                proofs={k: c.to_evidence() for k, c in proofs.items()}, boxes=sum(c.boxes for c in proofs.values()),
                statement=(f"for every {box_txt}: F(t X(s)) < 0 for s in [s_c, S], t in [0, 1), so every ray of angle phi in "

@@ -25,6 +25,7 @@ from typing import Mapping
 import sympy as sp
 from flint import fmpq
 
+from verify.core.domains import ANY
 from verify.paper.certify.needs import interval, phi_ts as needed_phi_ts, rho_of
 from verify.prover.arb import ArbFunction, CertificateError, Number, dyadic_above, enclosure, prove_positive, sos_certificate, to_fmpq
 from derivations.camera import radial_map, xi_unit
@@ -399,7 +400,8 @@ def observation_6_2_box_certificate(rho_v: tuple[Number, Number], rho_d: tuple[N
     # the statement's domain: phi = v phi_TS over v in [0, 1], r in [0, l = 1], the asked box; what -F > 0 proved
     out["needs"] = {"v": ["0", "1"], "r": ["0", "1"], "rho_v": [str(to_fmpq(a)) for a in rho_v],
                     "rho_d": [str(to_fmpq(a)) for a in rho_d]}
-    out["covers"] = [{k: list(v) for k, v in proofs[fkey].domain.items()}] if ok else []
+    out["covers"] = {k: [{"v": ANY, "r": ANY, **{n: list(x) for n, x in c.domain.items()}}] if c.verdict is True else []
+                     for k, c in proofs.items()}   # each inequality on the whole box (x(S), y(S): of the parameters only)
     out.update(proven=bool(ok), refuted=bool(refuted), reason=reason,
                witness=proofs[fkey].witness if refuted else None,
                proofs={k: c.to_evidence() for k, c in proofs.items()}, boxes=sum(c.boxes for c in proofs.values()),

@@ -4,6 +4,7 @@ and ``theorem-5-corrected``."""
 from __future__ import annotations
 
 from verify.core import Outcome, Status
+from verify.core.domains import ANY
 from verify.paper.certify.lemma10 import ts_segment_certificate
 from verify.paper.certify.needs import boxes_of, rho_of, ts_arc
 from verify.prover.record import add_certificate, certificate_record
@@ -14,15 +15,22 @@ __all__ = ["ts_certificate_method"]
 #: the sub-proofs whose boxes carry ``K > 0`` (B by dK/ds > 0 with the exact corner identity)
 K_BOXES = ("A1: K > 0 on [s_lo, s_hi] x [0, 1/2]", "A2: K > 0 on [s_lo + delta, s_hi] x [1/2, 1]",
            "B: dK/ds > 0 on [s_lo, s_lo + delta] x [1/2, 1]")
+#: the sub-proof that the TS stays in the open upper half plane on the arc
+Y_BOX = "y(s) > 0 on [s_lo, s_hi] (the TS stays in the open upper half plane)"
 
 
 def _domains(cert: dict, params) -> dict:
     """``needs`` (``s`` in ``[s_c, S]`` from the parameters, ``t`` in ``[0, 1]``) and ``covers`` (the proven boxes of
-    ``K > 0``; a missing one covers nothing) of the TS-segment certificate's record; none unless proven."""
+    ``K > 0`` and of ``y(s) > 0``; a missing one covers nothing) of the TS-segment certificate's record; none unless
+    proven."""
     if not cert.get("proven"):
         return {}
     rv, rd = rho_of(params.exact())
-    return {"needs": {"s": ts_arc(rv, rd), "t": ["0", "1"]}, "covers": boxes_of(cert.get("proofs") or {}, K_BOXES)}
+    proofs = cert.get("proofs") or {}
+    # two inequalities, each needed on the whole arc: K > 0 (three boxes) and y(s) > 0 (it does not involve t)
+    return {"needs": {"s": ts_arc(rv, rd), "t": ["0", "1"]},
+            "covers": {"K > 0": boxes_of(proofs, K_BOXES),
+                       "y(s) > 0": [{**bx, "t": ANY} for bx in boxes_of(proofs, [Y_BOX])]}}
 
 
 def ts_certificate_method(out: Outcome, params, method: str | None = None) -> tuple[dict, Status, str]:
