@@ -17,9 +17,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
+from verify.core.coverage import coverage_kind
 from verify.core.evidence import (KINDS, VERDICTS, CertificateRecord, NegativeControls, PowerFigure,
                                   certificates_of, power_of)
 from verify.core.records import Erratum, MethodResult, RecordError, RunRecord, is_figure_entry, require
+from verify.core.findings import EVIDENCE, PROVENANCES, SEVERITIES
 from verify.core.rules import deviates, method_deviations
 from verify.core.status import Status
 
@@ -65,6 +67,9 @@ class ClaimResult:
         Each pinned sampled method's sample floor at the run's depth (:data:`verify.core.rules.STRENGTH_RULE`).
     expected_power : mapping
         ``method -> object -> eps``: the largest admissible smallest detected displacement at the run's depth.
+    expected_tolerance, expected_coverage : mapping
+        ``method -> name -> pin``: the largest admissible tolerance and the least coverage (a number, a span
+        ``{min, max}`` or a set) at the run's depth (:func:`verify.core.rules.bound_deviations`).
     title, location, statement, section, expected_reason : str
         The catalogue's text.
     depends, planned_methods, pending : tuple of str
@@ -101,6 +106,8 @@ class ClaimResult:
     expected_methods: Mapping[str, Status | str] = field(default_factory=dict)
     expected_samples: Mapping[str, int] = field(default_factory=dict)
     expected_power: Mapping[str, Mapping[str, float | None]] = field(default_factory=dict)
+    expected_tolerance: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
+    expected_coverage: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     title: str = ""
     location: str = ""
     statement: str = ""
@@ -127,7 +134,7 @@ class ClaimResult:
     power: tuple[PowerFigure, ...] = field(default=(), compare=False, repr=False)
 
     #: the strength pins, written after ``expected_methods`` when there are any
-    STRENGTH = ("expected_samples", "expected_power")
+    STRENGTH = ("expected_samples", "expected_power", "expected_tolerance", "expected_coverage")
     #: the catalogue's fields, in the order of the JSON form (after ``status``, ``expected``, ``expected_methods``)
     METADATA = ("title", "location", "statement", "section", "depends", "planned_methods", "pending",
                 "expected_reason", "expected_at", "corrects")
@@ -143,6 +150,8 @@ class ClaimResult:
                                **({"expected_samples": dict(self.expected_samples)} if self.expected_samples else {}),
                                **({"expected_power": {k: dict(v) for k, v in self.expected_power.items()}}
                                   if self.expected_power else {}),
+                               **{name: {k: dict(v) for k, v in getattr(self, name).items()}
+                                  for name in ("expected_tolerance", "expected_coverage") if getattr(self, name)},
                                "title": self.title, "location": self.location, "statement": self.statement,
                                "section": self.section, "depends": list(self.depends),
                                "planned_methods": list(self.planned_methods), "pending": list(self.pending),
@@ -199,6 +208,13 @@ class ClaimResult:
                                                    for e in v.values())
                     for v in (get("expected_power") or {}).values()),
                 f"{what}: expected_power must map methods to objects to a number or null")
+        require(all(isinstance(v, Mapping) and all(isinstance(t, (int, float)) and not isinstance(t, bool) and t >= 0
+                                                   for t in v.values())
+                    for v in (get("expected_tolerance") or {}).values()),
+                f"{what}: expected_tolerance must map methods to names to numbers >= 0")
+        require(all(isinstance(v, Mapping) and all(coverage_kind(c) for c in v.values())
+                    for v in (get("expected_coverage") or {}).values()),
+                f"{what}: expected_coverage must map methods to names to a number, a span {{min, max}} or a list")
         for name in ("methods", "errata", "figures", "derivation"):
             require(isinstance(get(name, []), list), f"{what}: {name} must be a list")
         require(get("seconds") is None or (isinstance(get("seconds"), (int, float))
@@ -224,6 +240,8 @@ class ClaimResult:
                               for k, v in (get("expected_methods") or {}).items()},
             expected_samples=dict(get("expected_samples") or {}),
             expected_power={k: dict(v) for k, v in (get("expected_power") or {}).items()},
+            expected_tolerance={k: dict(v) for k, v in (get("expected_tolerance") or {}).items()},
+            expected_coverage={k: dict(v) for k, v in (get("expected_coverage") or {}).items()},
             title=get("title", ""), location=get("location", ""), statement=get("statement", ""),
             section=get("section", ""), depends=_str_list(get("depends") or [], f"{what}: depends"),
             planned_methods=_str_list(get("planned_methods") or [], f"{what}: planned_methods"),
@@ -262,6 +280,8 @@ class ClaimResult:
                 "expected_methods": {k: str(v) for k, v in self.expected_methods.items()},
                 "expected_samples": dict(self.expected_samples),
                 "expected_power": {k: dict(v) for k, v in self.expected_power.items()},
+                "expected_tolerance": {k: dict(v) for k, v in self.expected_tolerance.items()},
+                "expected_coverage": {k: dict(v) for k, v in self.expected_coverage.items()},
                 "methods": [m.to_dict() for m in self.methods], "evidence": dict(self.evidence)}
 
 
@@ -283,6 +303,9 @@ class Results:
         ``id -> ClaimResult``, in catalogue order.
     errata : tuple of Erratum
         Every claim's errata, in claim order.
+    findings : tuple of dict
+        The root causes (:func:`verify.core.findings.finding_states`): each finding's declared fields and what the
+        run shows of it (``active``, ``claims_refuted``, ``errata_shown``, ``evidence_shown``, ``statuses``).
     environment : dict
         Python, platform, packages, commit.
     timing : dict
@@ -295,10 +318,12 @@ class Results:
     run: Mapping[str, Any] = field(default_factory=dict)
     claims: Mapping[str, ClaimResult] = field(default_factory=dict)
     errata: tuple[Erratum, ...] = ()
+    findings: tuple[Mapping[str, Any], ...] = ()
     environment: Mapping[str, Any] = field(default_factory=dict)
     timing: Mapping[str, Any] = field(default_factory=dict)
 
-    FIELDS = ("schema", "paper", "parameters", "run", "claims", "errata", "environment", "timing")
+    FIELDS = ("schema", "paper", "parameters", "run", "claims", "errata", "findings", "environment", "timing")
+    OPTIONAL = ("findings",)   # a document written before findings existed still reads
     RUN = ("quick", "thorough", "jobs", "only", "started", "finished", "rule_violations")
     TIMING = ("total_seconds", "claim_seconds", "cache_hits", "claims_run")
 
@@ -306,7 +331,8 @@ class Results:
         """JSON form (:attr:`FIELDS` in order)."""
         return {"schema": self.schema, "paper": self.paper, "parameters": dict(self.parameters), "run": dict(self.run),
                 "claims": {cid: c.to_dict() for cid, c in self.claims.items()},
-                "errata": [e.to_dict() for e in self.errata], "environment": dict(self.environment),
+                "errata": [e.to_dict() for e in self.errata], "findings": [dict(f) for f in self.findings],
+                "environment": dict(self.environment),
                 "timing": dict(self.timing)}
 
     @classmethod
@@ -319,7 +345,7 @@ class Results:
         unknown = sorted(set(data) - set(cls.FIELDS))
         require(not unknown, f"results: unknown field(s) {', '.join(map(str, unknown))}")
         if not partial:
-            missing = [k for k in cls.FIELDS if k not in data]
+            missing = [k for k in cls.FIELDS if k not in data and k not in cls.OPTIONAL]
             require(not missing, f"results: missing {', '.join(missing)}")
             for name, keys in (("run", cls.RUN), ("timing", cls.TIMING)):
                 require(isinstance(data[name], Mapping), f"results: {name} must be an object")
@@ -329,6 +355,10 @@ class Results:
         for name in ("parameters", "run", "claims", "environment", "timing"):
             require(isinstance(data.get(name) or {}, Mapping), f"results: {name} must be an object")
         require(isinstance(data.get("errata") or [], list), "results: errata must be a list")
+        findings = data.get("findings") or []
+        require(isinstance(findings, list) and all(isinstance(f, Mapping) and isinstance(f.get("id"), str)
+                                                   for f in findings),
+                "results: findings must be a list of objects with an id")
         claims = {cid: ClaimResult.from_dict(cid, c, partial) for cid, c in (data.get("claims") or {}).items()}
         try:
             errata = tuple(Erratum.from_dict(e) for e in data.get("errata") or ())
@@ -336,6 +366,7 @@ class Results:
             raise RecordError(f"results: errata: {exc}") from None
         return cls(schema=data["schema"], paper=data.get("paper") or "", parameters=dict(data.get("parameters") or {}),
                    run=dict(data.get("run") or {}), claims=claims, errata=errata,
+                   findings=tuple(dict(f) for f in findings),
                    environment=dict(data.get("environment") or {}), timing=dict(data.get("timing") or {}))
 
 
@@ -434,10 +465,17 @@ def json_schema() -> dict[str, Any]:
         The schema; :data:`SCHEMA_FILE` holds it as written.
     """
     strings = {"type": "array", "items": {"type": "string"}}
+    # a coverage figure (verify.core.coverage): a number, a span {min, max} (null: spans nothing) or a set
+    figure_schema = {"anyOf": [{"type": "number"},
+                               {"type": "object", "required": ["min", "max"], "additionalProperties": False,
+                                "properties": {"min": {"type": ["number", "null"]}, "max": {"type": ["number", "null"]}}},
+                               {"type": "array", "items": {"type": ["number", "string"]}}]}
     text_or_null = {"type": ["string", "null"]}
     method = {"type": "object", "required": ["name", "status", "detail"], "additionalProperties": False,
               "properties": {"name": {"type": "string"}, "status": _status_schema(), "detail": {"type": "string"},
-                             "samples": {"type": "integer", "minimum": 0}}}
+                             "samples": {"type": "integer", "minimum": 0},
+                             "tolerance": {"type": "object", "additionalProperties": {"type": "number", "minimum": 0}},
+                             "coverage": {"type": "object", "additionalProperties": figure_schema}}}
     erratum = {"type": "object", "required": ["kind", "printed", "derived", "detail"],
                "properties": {"kind": {"enum": ["typo", "notation", "hypothesis", "false"]},
                               **{k: {"type": "string"} for k in ("claim", "location", "printed", "derived",
@@ -477,6 +515,10 @@ def json_schema() -> dict[str, Any]:
                           "errata", "figures", "derivation", "seconds"],
              "properties": {"status": _status_schema(), "expected": _status_schema(), "expected_methods": statuses,
                             "expected_samples": floors, "expected_power": power_floors,
+                            "expected_tolerance": {"type": "object", "additionalProperties": {
+                                "type": "object", "additionalProperties": {"type": "number", "minimum": 0}}},
+                            "expected_coverage": {"type": "object", "additionalProperties": {
+                                "type": "object", "additionalProperties": figure_schema}},
                             **{k: {"type": "string"} for k in ("title", "location", "statement", "section",
                                                                 "expected_reason", "corrects")},
                             "depends": strings, "planned_methods": strings, "pending": strings,
@@ -487,10 +529,21 @@ def json_schema() -> dict[str, Any]:
                             "hypothesis_recheck": {"enum": list(RunRecord.RECHECKS)}, "error": text_or_null,
                             "traceback": text_or_null, "seconds": {"type": "number", "minimum": 0},
                             "cached": {"type": "boolean"}}}
+    evidence_kind = {"enum": list(EVIDENCE)}
+    finding = {"type": "object", "required": ["id", "cause", "severity", "provenance", "claims", "errata", "change",
+                                              "evidence", "active", "evidence_shown"],
+               "properties": {**{k: {"type": "string"} for k in ("id", "cause", "severity_text", "citation",
+                                                                  "location", "change")},
+                              "severity": {"enum": list(SEVERITIES)}, "provenance": {"enum": list(PROVENANCES)},
+                              "claims": strings, "errata": strings, "proof": strings, "evidence": evidence_kind,
+                              "active": {"type": "boolean"}, "claims_refuted": strings, "errata_shown": strings,
+                              "evidence_shown": {"enum": [*EVIDENCE, None]}, "statuses": statuses}}
     return {"$schema": "https://json-schema.org/draft/2020-12/schema", "title": "results.json",
-            "type": "object", "required": list(Results.FIELDS), "additionalProperties": False,
+            "type": "object", "required": [k for k in Results.FIELDS if k not in Results.OPTIONAL],
+            "additionalProperties": False,
             "properties": {"schema": {"const": SCHEMA}, "paper": {"type": "string"}, "parameters": {"type": "object"},
                            "run": {"type": "object", "required": list(Results.RUN)},
                            "claims": {"type": "object", "additionalProperties": claim},
-                           "errata": {"type": "array", "items": erratum}, "environment": {"type": "object"},
+                           "errata": {"type": "array", "items": erratum},
+                           "findings": {"type": "array", "items": finding}, "environment": {"type": "object"},
                            "timing": {"type": "object", "required": list(Results.TIMING)}}}

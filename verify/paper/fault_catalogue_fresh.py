@@ -99,8 +99,6 @@ FRESH_FAULTS = (
      "note": "r_phi = min R_phi (Lemma 4, Eq. (A.2)) is re-solved in 60-digit mpmath only when two positive roots are "
              "within 1e-6 relative instead of 1e-3, so near phi -> 0, where the TS root and the next one both tend to "
              "y_c, the float64 companion-matrix roots (off by ~sqrt(eps)) are kept.",
-     "survives": "blind spot (issue 27 item 3, open): the threshold at which the quartic's roots are redone in 60 "
-                  "digits is not pinned; at the sampled angles the float roots still agree",
      "batch": "fresh-27"},
     {"id": "fresh-quartic-small-leading-coefficient-threshold", "module": "surfaces",
      "path": "verify/paper/game/surfaces.py",
@@ -110,8 +108,14 @@ FRESH_FAULTS = (
      "note": "The mpmath fallback of the roots of F_phi (Eq. (A.2)) for a tiny leading coefficient sin^2 phi fires only "
              "below 1e-10 of the largest coefficient instead of 1e-6, so for small phi the companion matrix, which loses "
              "the small roots there, decides R_phi.",
-     "survives": "blind spot (issue 27 item 3, open): the threshold of the mpmath fallback for a tiny leading "
-                  "coefficient is not pinned; at the sampled angles the roots are the same either way",
+     "survives": "equivalent: measured against Arb, the companion matrix (one Newton step) is as accurate as the "
+                  "float64 coefficients allow wherever the 1e-10 threshold hands it angles the 1e-6 one sent to mpmath "
+                  "(worst 1.27 eps*cond over 1e-10 <= |c0|/max|c| < 1e-6; mpmath on the same float coefficients is no "
+                  "better), and it loses roots only below |c0|/max|c| = 1.7e-15 (400 log-spaced angles per speed), "
+                  "inside both thresholds. At the claims' angles: the roots differ at 4 (quick) / 12 (default) of "
+                  "observation-6-2's and lemma-4's, worst 0.918 eps*cond with the fault and without it (tolerance 64); "
+                  "theorem-5's phi* and root counts unchanged; theorem-5-corrected's r_phi identical at every wedge "
+                  "angle (its re-solve decides there; min-root-vs-arb)",
      "batch": "fresh-27"},
     {"id": "fresh-synthesis-kdtree-reach-one-spacing", "module": "synthesis", "path": "verify/paper/game/synthesis.py",
      "old": "            out.append((fam, q, sig, tree, 4.0 * spacing))",
@@ -128,8 +132,6 @@ FRESH_FAULTS = (
      "note": "Region III's inversion from the rotation's own start, the fallback beyond the table's last US start "
              "y0 = 40, fires only beyond radius 80 instead of 20, so Region III states between the table's end and 80 l "
              "are left without a characteristic (V and grad V nan).",
-     "survives": "equivalent at the paper's parameters: no claim's run executes the changed statement (the coverage "
-                  "map; the far inversion serves Region III states at 20-80 l, which no check samples)",
      "batch": "fresh-27"},
 
     # ----- symmetry: a localized break of x -> -x, y -> -y or time reversal -----
@@ -199,8 +201,6 @@ FRESH_FAULTS = (
      "kind": "loop",
      "note": "The third Runge-Kutta stage of the fixed-step loop of Eq. (1) (the image claims' loop) is taken from the "
              "first stage's slope, so the step is no longer fourth order and the capture times drift by O(dt^3) per step.",
-     "survives": "blind spot (issue 27 item 5, open): the image loop's RK4 with a wrong stage stays within the claims'"
-                  " tolerances at the loop's step; no reference compares the loop's motion itself",
      "batch": "fresh-27"},
     {"id": "fresh-rotation-limited-hold-max", "module": "simulator", "path": "verify/paper/game/play/sampled.py",
      "old": "    return min(float(dt), max_turn * params.b / params.Vp_max)",
@@ -217,8 +217,6 @@ FRESH_FAULTS = (
      "note": "A piecewise-constant speed schedule reports the speed before a jump at the jump time itself, and the "
              "simulator starts every segment at a jump, so the segment after a speed change of Ve(t) runs at the old "
              "speed (Lemma 2's phase B at Ve_max, with Pi_P(Ve(t)) on P(Ve_max)).",
-     "survives": "blind spot (issue 27 item 5, open), as the catalogue's switching-speed-edge-side: the speed at a "
-                  "jump instant is read by no motion",
      "batch": "fresh-27"},
 
     # ----- weakening: a change that can only make a check weaker -----
@@ -228,8 +226,6 @@ FRESH_FAULTS = (
      "kind": "weakening",
      "note": "The independent solve_ivp replay of the closed-loop play accepts capture times and capture points ten "
              "times farther from the exact simulator's (1e-7 (l/Vp + J) instead of 1e-8).",
-     "survives": "blind spot (issue 27 item 6, open): a loosened cross-check tolerance cannot change a status with "
-                  "correct code; the tolerance is not pinned",
      "batch": "fresh-27"},
     {"id": "fresh-mirror-relations-stop-at-first-missing", "module": "synthesis",
      "path": "verify/paper/game/symmetry.py",
@@ -239,8 +235,6 @@ FRESH_FAULTS = (
      "note": "The mirror relations of Eq. (1) stop at the first quantity the evaluated function does not return, so a "
              "function giving only the controls (u1, u2) or only the evader's direction has none of its x -> -x and "
              "y -> -y relations checked.",
-     "survives": "blind spot (issue 27 item 6, open): fewer mirror relations checked change no status with correct "
-                  "code; their count is not pinned",
      "batch": "fresh-27"},
     {"id": "fresh-upper-bound-fan-quarter-turn", "module": "hji", "path": "verify/paper/game/bounds.py",
      "old": "    headings = np.linspace(0, 2 * np.pi, HEADINGS[depth], endpoint=False)",
@@ -249,8 +243,6 @@ FRESH_FAULTS = (
      "note": "The fan of straight-line evaders searched against each pursuer feedback of the value's upper bound covers "
              "a quarter turn of world headings instead of the full circle, so the strongest evader is searched in one "
              "quadrant of directions only.",
-     "survives": "blind spot (issue 27 item 6, open): a quarter of the upper bound's fan of headings still gives an "
-                  "upper bound; the fan's coverage is not pinned",
      "batch": "fresh-27"},
     {"id": "fresh-polar-grid-quadrant-one-only", "module": "partition", "path": "verify/paper/game/sampling.py",
      "old": "    ph = np.linspace(-math.pi, math.pi, n_phi, endpoint=False) + math.pi / n_phi / 2",
@@ -258,8 +250,6 @@ FRESH_FAULTS = (
      "kind": "weakening",
      "note": "The polar grid of starts of Section 5's closed-loop games (Proposition 2) and of Theorem 4's capture runs "
              "covers quadrant I only instead of all four quadrants (a quarter of its angular range).",
-     "survives": "blind spot (issue 27 item 6, open): a polar grid of one quadrant changes no status with correct "
-                  "code; the sample's coverage of angles is not pinned",
      "batch": "fresh-27"},
     {"id": "fresh-best-line-fewer-headings", "module": "ocp", "path": "verify/paper/ocp.py",
      "old": "def best_straight_line(params: GameParameters, x0: float, y0: float, speed: float, n_alpha: int = 144,",
@@ -268,7 +258,5 @@ FRESH_FAULTS = (
      "note": "The evader's best committed straight line (the lower bound on the value against the pursuer's best "
              "rotate-then-straight reply) is scanned over 36 headings instead of 144 before its bounded refinement, so the "
              "refinement may start near a worse local maximum and the lower bound can only get lower.",
-     "survives": "blind spot (issue 27 item 6, open): fewer headings for the evader's best straight line give a lower "
-                  "bound still below the value; the heading count is not pinned",
      "batch": "fresh-27"},
 )

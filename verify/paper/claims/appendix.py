@@ -4,6 +4,8 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import flint
+import mpmath
 import numpy as np
 import sympy as sp
 
@@ -18,11 +20,13 @@ from verify.paper.certify.partition import as_record, polar_description_certific
 from verify.paper.certify.ts_method import ts_certificate_method
 from verify.paper.game import Partition
 from verify.paper.game.phase import barrier_phase_diagram
-from verify.paper.game.sampling import polar_samples
-from verify.paper.game.surfaces import quartic_positive_roots, quartic_value, smallest_positive_root
+from verify.paper.game.sampling import polar_coverage, polar_samples
+from verify.paper.game.surfaces import (_mp_quartic, quartic_coefficients, quartic_positive_roots, quartic_value,
+                                        smallest_positive_root)
 from verify.paper.game.theorem5 import extra_root_wedge, quartic_sign_is_reliable, theorem5_law
 from verify.prover.record import add_certificate, certificate_record
 from verify.core import Context, Outcome, Status, check, key_figure
+from verify.core.coverage import span
 from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
 from verify.paper.claims._power import smallest_detected
 from verify.paper.claims._spec import APPA, CORRECTED, claim
@@ -199,7 +203,13 @@ claim("lemma-7", "The barrier", "Lemma 7",
                        "numerical cross-check"),
       general=True, sampled=("phase-diagram",),
       expect="sympy-derivation=certified condition-printed-vs-derived=certified phase-diagram=verified",
-      samples="phase-diagram=160801|quick=6561")
+      samples="phase-diagram=160801|quick=6561",
+      coverage={
+          "phase-diagram": {
+              "rho_v": "0.02:0.98",
+              "rho_d": "0.02:1",
+          },
+      })
 
 
 @check("lemma-7")
@@ -227,12 +237,13 @@ def lemma_7(ctx: Context) -> Outcome:
               is_zero(same), "tan S > 0 for rho_v in (0, 1)": True if tanS_w.is_positive else None}
     facts_method(out, "condition-printed-vs-derived", facts2, "Lemma 7's condition")
     pd = barrier_phase_diagram(ctx.samples(401, 81), smallest_detected)
-    pd.pop("arrays")
+    RV, RD, _ = pd.pop("arrays")
     out.evidence["phase_diagram"] = pd
     out.method("phase-diagram", Status.VERIFIED if pd["disagree"] == 0 else Status.REFUTED,
                f"over a {pd['grid'][0]}x{pd['grid'][1]} grid of (rho_v, rho_d): the barrier (derived end point) reaches "
                f"the y-axis exactly where rho_v >= tan(S)/rho_d; {pd['disagree']} disagree",
-               samples=pd["agree"] + pd["disagree"])   # the grid points off the boundary (within 1e-12 of it: undecided)
+               samples=pd["agree"] + pd["disagree"],   # the grid points off the boundary (within 1e-12 of it: undecided)
+               coverage={"rho_v": span(RV), "rho_d": span(RD)})
     p = ctx.params
     out.evidence["at_parameters"] = {"rho_v": p.rho_v, "tan_S_over_rho_d": math.tan(p.S) / p.rho_d,
                                      "barrier_meets_y_axis": p.barrier_closes}
@@ -289,6 +300,11 @@ def _dense_samples(ctx: Context):
     return S, x, y, P.classify(x, y), np.hypot(x, y), np.arctan2(x, y)
 
 
+def _grid_coverage(S, x, y, mask) -> dict:
+    """The bearings and radii the compared states (``mask`` of the dense samples) span, measured."""
+    return polar_coverage(S.l, x[mask], y[mask])
+
+
 def sign_property_outcome(out: Outcome, ctx: Context) -> None:
     """Lemma 10's sign property, as stated (all of quadrant I) and on ``phi`` in ``(0, phi_TS)``."""
     S, x, y, c, r, ph = _dense_samples(ctx)
@@ -311,17 +327,18 @@ def sign_property_outcome(out: Outcome, ctx: Context) -> None:
         out.method("sign-property-as-stated", Status.REFUTED,
                    f"{int(bad.sum())} of {n_pos} sampled states with F > 0 lie in R_S (Region I), all with phi in "
                    f"[{ph[bad].min():.4f}, {ph[bad].max():.4f}] outside (0, phi_TS = {S.phi_TS:.4f}); first one in the evidence",
-                   samples=n_pos)
+                   samples=n_pos, coverage=_grid_coverage(S, x, y, positive))
     else:
         out.method("sign-property-as-stated", Status.VERIFIED, f"all {n_pos} sampled states with F > 0 lie in R_R",
-                   samples=n_pos)
+                   samples=n_pos, coverage=_grid_coverage(S, x, y, positive))
     if bad_band.any():
         out.method("sign-property-on-(0,phi_TS)", Status.REFUTED, f"{int(bad_band.sum())} counterexamples with phi in (0, phi_TS)",
-                   samples=n_band)
+                   samples=n_band, coverage=_grid_coverage(S, x, y, positive & band))
     else:
         out.method("sign-property-on-(0,phi_TS)", Status.VERIFIED,
                    f"all {n_band} sampled states with F > 0 and 0 < phi < phi_TS lie in R_R (rounding-safe samples; "
-                   f"grid reaching 1e-9 of the TS, the BS and the axes)", samples=n_band)
+                   f"grid reaching 1e-9 of the TS, the BS and the axes)", samples=n_band,
+                   coverage=_grid_coverage(S, x, y, positive & band))
     if bad.any():
         k = int(np.argmax(bad))
         out.erratum(
@@ -366,12 +383,12 @@ def theorem5_outcome(out: Outcome, ctx: Context) -> None:
         out.method("dense-grid-vs-partition", Status.REFUTED,
                    f"{int(wrong.sum())} of {n} states get the wrong control (phi up to {ph[wrong].max():.4g}); the search "
                    f"for angles where F_phi has extra positive roots found none (at most {wedge['max_roots']}), so the cause "
-                   "is not located: see the counterexamples and their roots", samples=n)
+                   "is not located: see the counterexamples and their roots", samples=n, coverage=_grid_coverage(S, x, y, ok))
     elif wrong.any():
         out.method("dense-grid-vs-partition", Status.REFUTED,
                    f"{int(wrong.sum())} of {n} states get the wrong control; all have phi < {ph[wrong].max():.4g}, where F_phi "
                    f"has three positive roots (phi < phi* = {wedge['phi_star']:.6g}): F < 0 between the 2nd and 3rd root "
-                   "although the state is above the TS (rotation)", samples=n)
+                   "although the state is above the TS (rotation)", samples=n, coverage=_grid_coverage(S, x, y, ok))
     if wrong.any() and wedge["phi_star"] is not None:
         i = int(idx[0])
         out.erratum(
@@ -387,7 +404,8 @@ def theorem5_outcome(out: Outcome, ctx: Context) -> None:
             witness=ex[0] if ex else None,
         )
     if not wrong.any():
-        out.method("dense-grid-vs-partition", Status.VERIFIED, f"all {n} states agree", samples=n)
+        out.method("dense-grid-vs-partition", Status.VERIFIED, f"all {n} states agree", samples=n,
+                   coverage=_grid_coverage(S, x, y, ok))
     if unassigned.any():
         out.evidence["note_unassigned"] = "Theorem 5 assigns no control on the BS (r = r_B) nor on the y-axis (phi = 0)"
 
@@ -401,7 +419,19 @@ claim("lemma-10", "The transition-surface quartic", "Lemma 10, Eq. (A.2)",
       general=True, sampled=("sign-property-as-stated", "sign-property-on-(0,phi_TS)"),
       expect="resultant-elimination=certified elimination-facts=certified sign-property-as-stated=refuted "
              "sign-property-on-(0,phi_TS)=verified sign-property=skipped arb-witness=refuted",
-      samples="sign-property-as-stated=82244|quick=9034 sign-property-on-(0,phi_TS)=22335|quick=2327")
+      samples="sign-property-as-stated=82244|quick=9034 sign-property-on-(0,phi_TS)=22335|quick=2327",
+      coverage={
+          "sign-property-as-stated": {
+              "bearings": "1e-05:1.570796326",
+              "bearing_arc": "1.570786326",
+              "radii": "1.000000001:8",
+          },
+          "sign-property-on-(0,phi_TS)": {
+              "bearings": "1e-05:0.5044412914",
+              "bearing_arc": "0.5044312914",
+              "radii": "1.096585611:8",
+          },
+      })
 
 
 @check("lemma-10")
@@ -459,7 +489,14 @@ claim("theorem-5", "State-feedback controls of [17]", "Theorem 5",
       expected=Status.REFUTED, expected_reason=("the sign test gives 'straight' on a wedge above the TS next to the US, "
                                                 "where F_phi has three positive roots"), requires_capture=True,
       general=True, sampled=("dense-grid-vs-partition",), expect="dense-grid-vs-partition=refuted arb-witness=refuted",
-      samples="dense-grid-vs-partition=91866|quick=11001")
+      samples="dense-grid-vs-partition=91866|quick=11001",
+      coverage={
+          "dense-grid-vs-partition": {
+              "bearings": "1e-09:1.570796326",
+              "bearing_arc": "1.570796325",
+              "radii": "1.000000001:8",
+          },
+      })
 
 
 @check("theorem-5")
@@ -553,7 +590,14 @@ claim("lemma-10-corrected", "The transition-surface quartic, sign property on (0
                        "[0, phi_TS]); the sampled states with F > 0 in the wedge all lie in the partition's R_R"), cost=8,
       general=True, sampled=("sign-property-on-(0,phi_TS)",),
       expect="resultant-elimination=certified sign-property-on-(0,phi_TS)=verified ts-segment-arb-certificate=certified",
-      samples="sign-property-on-(0,phi_TS)=22335|quick=2327")
+      samples="sign-property-on-(0,phi_TS)=22335|quick=2327",
+      coverage={
+          "sign-property-on-(0,phi_TS)": {
+              "bearings": "1e-05:0.5044412914",
+              "bearing_arc": "0.5044312914",
+              "radii": "1.096585611:8",
+          },
+      })
 
 
 @check("lemma-10-corrected")
@@ -569,7 +613,8 @@ def lemma_10_corrected(ctx: Context) -> Outcome:
     sign_property_outcome(scratch, ctx)
     band = next(m for m in scratch.methods if m.name == "sign-property-on-(0,phi_TS)")
     out.method("sign-property-on-(0,phi_TS)", band.status,
-               band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)", samples=band.samples)
+               band.detail + " (Partition.classify's R_R: the geometric partition, not the TS test)", samples=band.samples,
+               tolerance=band.tolerance, coverage=band.coverage)
     sp_ev = scratch.evidence["sign_property"]
     out.evidence["sign_property"] = {k: v for k, v in sp_ev.items() if k != "counterexamples"}
     cert, st, detail = ts_certificate_method(out, ctx.params, method="ts-segment-arb-certificate")
@@ -644,13 +689,128 @@ def _decide_corrected_law(out: Outcome, ctx: Context, law=None) -> dict:
                                              "of the TS and BS, angles within 1e-9 of the axes and of phi_TS")}
     if nw or nu:
         out.method("dense-grid-vs-partition", Status.REFUTED,
-                   f"{nw} of {n} states get the wrong control and {nu} none; first: {cmp['examples'][:1]}", samples=n)
+                   f"{nw} of {n} states get the wrong control and {nu} none; first: {cmp['examples'][:1]}", samples=n,
+                   coverage=_grid_coverage(cmp["S"], cmp["x"], cmp["y"], cmp["ok"]))
     else:
         out.method("dense-grid-vs-partition", Status.VERIFIED,
                    f"all {n} states agree with the geometric partition (the same grid and exclusions as theorem-5, plus "
                    f"{int((cmp['wedge'] & ~cmp['ok']).sum())} wedge states excluded in all; root test r >= min R_phi on "
-                   "(0, phi_TS), r_B and r >= l elsewhere as printed)", samples=n)
+                   "(0, phi_TS), r_B and r >= l elsewhere as printed)", samples=n,
+                   coverage=_grid_coverage(cmp["S"], cmp["x"], cmp["y"], cmp["ok"]))
     return cmp
+
+
+#: min-root-vs-arb: the largest relative error of ``r_phi`` (the float path and its 60-digit re-solve, as the claim
+#: calls them) against Arb. The claim leaves out states within ``1e-12 r`` of ``r_phi`` as within its rounding, so
+#: ``r_phi`` must be right well inside that band: a tenth of it. Achievable: the re-solve is exact to the final rounding
+#: (measured 0 ulp), and the float path, off by about ``eps cond`` (``cond`` the root's condition number for float64
+#: coefficients), is measured within it wherever the re-solve does not fire
+MIN_ROOT_TOL = 1e-13
+
+
+def arb_positive_roots(surfaces, phi_: float, prec: int = 400) -> np.ndarray:
+    """The positive real roots of ``F_phi`` (Eq. (A.2)) at the float ``phi_``, by Arb (python-flint), sorted.
+
+    The coefficients are evaluated in 120-digit mpmath at ``phi_`` exactly and every complex root is isolated by
+    ``acb_poly.roots`` to ``1e-40``: an independent root finder (the toolkit's precise path is mpmath's ``polyroots``).
+
+    Parameters
+    ----------
+    surfaces : SingularSurfaces
+        The game's surfaces.
+    phi_ : float
+        The angle.
+    prec : int
+        Arb's working precision in bits.
+
+    Returns
+    -------
+    numpy.ndarray
+        The midpoints of the real positive enclosures (a root whose imaginary enclosure contains 0 is real: the
+        isolating discs are disjoint and the polynomial is real); raises where Arb cannot isolate the roots.
+    """
+    with mpmath.workdps(120):
+        cs = [mpmath.nstr(f(mpmath.mpf(float(phi_))), 110) for f in _mp_quartic(surfaces)]
+    old = flint.ctx.prec
+    flint.ctx.prec = prec
+    try:
+        roots = flint.acb_poly([flint.acb(c) for c in reversed(cs)]).roots(tol=1e-40)
+        real = [float(z.real.mid()) for z in roots if z.imag.contains(0) and z.real > 0]
+    finally:
+        flint.ctx.prec = old
+    return np.sort(np.array(real))
+
+
+def min_root_vs_arb(surfaces, phis) -> dict:
+    """``r_phi`` as theorem-5-corrected computes it (:func:`~verify.paper.game.surfaces.smallest_positive_root`: the
+    float path, re-solved in 60 digits where its roots cluster) against Arb at the angles ``phis`` (issue 27, item 3).
+
+    At each angle: the returned ``r_phi`` against Arb's smallest positive root (relative, :data:`MIN_ROOT_TOL`); the
+    float path alone (:func:`~verify.paper.game.surfaces.quartic_positive_roots`) against it too: an angle where the
+    float path is off by more than the tolerance or misses a root is ill-conditioned for it, measured independently
+    of the re-solve's trigger, and the re-solve must have fired there (its count's floor).
+
+    Returns
+    -------
+    dict
+        ``ok`` and the evidence: the angles, the re-solves per reason, the ill-conditioned angles, the worst errors.
+    """
+    eps = float(np.finfo(float).eps)
+    ev = {"angles": 0, "fallbacks": {"empty": 0, "few": 0, "clustered": 0}, "ill_conditioned": 0,
+          "ill_without_fallback": [], "over_tolerance": [], "worst_relative_error": 0.0, "worst_phi": None,
+          "worst_float_path_error_where_kept": 0.0, "max_float_cond_where_kept": 0.0, "tolerance": MIN_ROOT_TOL}
+    for p in np.unique(np.asarray(phis, float)):
+        ref = arb_positive_roots(surfaces, float(p))
+        fb: dict = {}
+        got = float(smallest_positive_root(surfaces, np.array([p]), fb)[0])
+        raw = quartic_positive_roots(surfaces, float(p))
+        ev["angles"] += 1
+        for k, v in fb.items():
+            ev["fallbacks"][k] += v
+        if not len(ref):
+            ev["over_tolerance"].append({"phi": float(p), "r_phi": got, "arb": "no positive root"})
+            continue
+        r0 = float(ref[0])
+        err = abs(got - r0) / r0 if math.isfinite(got) else math.inf
+        raw_err = abs(float(raw[0]) - r0) / r0 if len(raw) == len(ref) else math.inf
+        if err > ev["worst_relative_error"] or ev["worst_phi"] is None:
+            ev["worst_relative_error"], ev["worst_phi"] = err, float(p)
+        if not err <= MIN_ROOT_TOL:
+            ev["over_tolerance"].append({"phi": float(p), "r_phi": got, "arb": r0, "relative_error": err,
+                                         "fallback": sorted(fb)})
+        if not raw_err <= MIN_ROOT_TOL:
+            ev["ill_conditioned"] += 1
+            if not fb:
+                ev["ill_without_fallback"].append({"phi": float(p), "float_path_error": raw_err, "returned_error": err})
+        elif not fb:
+            c = quartic_coefficients(surfaces, np.array(float(p)))
+            cond = float(np.polyval(np.abs(c), r0) / abs(r0 * np.polyval(np.polyder(c), r0)))
+            ev["worst_float_path_error_where_kept"] = max(ev["worst_float_path_error_where_kept"], raw_err)
+            ev["max_float_cond_where_kept"] = max(ev["max_float_cond_where_kept"], cond)
+    ev["worst_ulps"] = ev["worst_relative_error"] / eps
+    ev["ok"] = bool(ev["angles"]) and not ev["over_tolerance"] and not ev["ill_without_fallback"]
+    return ev
+
+
+def _min_root_vs_arb_method(out: Outcome, cmp: dict) -> None:
+    """Method ``min-root-vs-arb`` of theorem-5-corrected on the angles of its own wedge states."""
+    ev = min_root_vs_arb(cmp["S"], cmp["phi"][cmp["wedge"]])
+    out.evidence["min_root_vs_arb"] = ev
+    fb = ev["fallbacks"]
+    detail = (f"r_phi = min R_phi as the root test computes it (float companion matrix, re-solved in 60 digits where "
+              f"clustered, few or empty) against Arb's isolated roots at all {ev['angles']} angles of the claim's wedge "
+              f"states: worst relative error {ev['worst_relative_error']:.3g} ({ev['worst_ulps']:.3g} eps; tolerance "
+              f"{MIN_ROOT_TOL:g}, a tenth of the 1e-12 r band the comparison leaves out); the re-solve fired at "
+              f"{sum(fb.values())} angles ({fb['clustered']} clustered, {fb['few']} few, {fb['empty']} empty); it must "
+              f"fire at each of the {ev['ill_conditioned']} where the float path alone is measured off Arb by more than "
+              "the tolerance "
+              f"(where kept it is off by at most {ev['worst_float_path_error_where_kept']:.3g}, float-coefficient condition "
+              f"number up to {ev['max_float_cond_where_kept']:.3g})")
+    if not ev["ok"]:
+        detail += (f": {len(ev['over_tolerance'])} angles over the tolerance (first {ev['over_tolerance'][:1]}), "
+                   f"{len(ev['ill_without_fallback'])} ill-conditioned angles kept without the re-solve (first "
+                   f"{ev['ill_without_fallback'][:1]})")
+    out.method("min-root-vs-arb", Status.VERIFIED if ev["ok"] else Status.FAILED, detail, samples=ev["angles"])
 
 
 claim("theorem-5-corrected", "State-feedback controls of [17] with the root test", "Theorem 5",
@@ -660,17 +820,25 @@ claim("theorem-5-corrected", "State-feedback controls of [17] with the root test
       "tan phi* is the root of the discriminant of F_phi below which F_phi has three positive roots.",
       CORRECTED, depends=("lemma-10-corrected", "lemma-11", "lemma-4"), corrects="theorem-5", requires_capture=True,
       methods=("dense-grid-vs-partition", "sign-test-where-valid", "phi-star-exact", "min-root-is-TS-certificate",
-               "polar-description-certificate"),
+               "polar-description-certificate", "min-root-vs-arb"),
       certifying=("phi-star-exact", "min-root-is-TS-certificate", "polar-description-certificate"), expected=Status.CERTIFIED,
       expected_reason=("proved at the given parameters: min R_phi = r_TS (Arb TS certificate) and the polar description "
                        "of the partition (certified) make the root test the partition wherever Theorem 5 assigns a control "
                        "((1b), (1c), (2b) are the polar description's barrier clauses); the exact root counts along "
                        "x = m y (1 positive root above phi*, 3 simple ones below) decide where the printed sign test is "
                        "right; the dense grid and the sampled sign test are cross-checks"), cost=8,
-      general=True, sampled=("dense-grid-vs-partition", "sign-test-where-valid"),
+      general=True, sampled=("dense-grid-vs-partition", "sign-test-where-valid", "min-root-vs-arb"),
       expect="dense-grid-vs-partition=verified sign-test-where-valid=verified phi-star-exact=certified "
-             "min-root-is-TS-certificate=certified polar-description-certificate=certified",
-      samples="dense-grid-vs-partition=91866|quick=11001 sign-test-where-valid=31018|quick=4048")
+             "min-root-is-TS-certificate=certified polar-description-certificate=certified min-root-vs-arb=verified",
+      samples="dense-grid-vs-partition=91866|quick=11001 sign-test-where-valid=31018|quick=4048 "
+              "min-root-vs-arb=412|quick=134",
+      coverage={
+          "dense-grid-vs-partition": {
+              "bearings": "1e-09:1.570796326",
+              "bearing_arc": "1.570796325",
+              "radii": "1.000000001:8",
+          },
+      })
 
 
 @check("theorem-5-corrected")
@@ -678,6 +846,7 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
     """Theorem 5 with the root test on ``(0, phi_TS)``, and exactly where the printed sign test is right."""
     out = Outcome()
     cmp = _decide_corrected_law(out, ctx)
+    _min_root_vs_arb_method(out, cmp)
     # the exact wedge where F_phi has more than one positive root, hence where (2a)'s sign test can differ
     w = sign_test_wedge(ctx.params)
     out.evidence["sign_test_wedge"] = w

@@ -16,7 +16,8 @@ from verify.paper.game import PartitionStrategy, PursuitStrategy, SingularSurfac
 from verify.paper.game import hji
 from verify.paper.game.hji import _switching_functions
 from verify.paper.game.symmetry import difference, mirror_violations
-from verify.paper.game.bounds import axis_structure, bounds_states, lattice_step, value_bracket
+from verify.core.coverage import value_set
+from verify.paper.game.bounds import axis_structure, bounds_states, lattice_step, search_coverage, value_bracket
 from verify.paper.game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
 from verify.paper.game.play import play_sampled, rotation_limited_hold, straight_evader
 from verify.paper.ocp import best_straight_line
@@ -59,7 +60,26 @@ claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 
       general=True, cost=75, sampled=("hji-convergence", "synthesis-vs-hji", "optimal-play", "mirror-relations"),
       expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified "
              "mirror-relations=verified",
-      samples="hji-convergence=620|quick=137 synthesis-vs-hji=563|quick=117 optimal-play=4 mirror-relations=663|quick=415")
+      samples="hji-convergence=620|quick=137 synthesis-vs-hji=563|quick=117 optimal-play=4 mirror-relations=663|quick=415",
+      tolerance={
+          "mirror-relations": {
+              "quarter": "6.429122724e-11|quick=3.445981162e-11",
+              "V": "0.000623323452|quick=0.00059914276",
+              "Vx": "0.00623323452|quick=0.0029957138",
+              "Vy": "0.00623323452|quick=0.0029957138",
+              "u1": "0",
+              "u2": "0",
+              "sin_v2": "0.140121872|quick=0.06436274846",
+              "cos_v2": "0.140121872|quick=0.06436274846",
+          },
+      },
+      coverage={
+          "mirror-relations": {
+              "quarter relations": "14",
+              "whole-plane relations": "14",
+              "across-the-axes quantities": "5",
+          },
+      })
 
 
 @check("value-hji")
@@ -266,7 +286,10 @@ def mirror_method(out: Outcome, p: GameParameters, fine: hji.CaptureTimeField, q
                f"{tol_value:.1e}, {tol_g:.1e} = tol_T / h), wheels {wf['u1']:.2g} where decided; the quarter field's "
                f"central differences across the axes against the whole plane's at {xa.size} nodes: |d grad T| "
                f"{max(across['Vx']['max'], across['Vy']['max']):.2g}" + (f"; violated: {', '.join(bad)}" if bad else ""),
-               samples=int(x.size + xf.size + xa.size))
+               samples=int(x.size + xf.size + xa.size), tolerance={"quarter": MIRROR_EXACT * scale, **tols},
+               coverage={"quarter relations": sum(len(r) for r in res_q.values()),
+                         "whole-plane relations": sum(len(r) for r in res_f.values()),
+                         "across-the-axes quantities": len(across)})
     return out.evidence["mirror_relations"]
 
 
@@ -386,7 +409,24 @@ claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
                        "feedbacks against the strongest evaders found (upper), the HJI value between them"),
       general=True, cost=35, sampled=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall"),
       expect="lower-straight-line=verified upper-feedback=verified consistency=verified filippov-stall=verified",
-      samples="lower-straight-line=60|quick=42 upper-feedback=60|quick=42 consistency=60|quick=42 filippov-stall=6")
+      samples="lower-straight-line=60|quick=42 upper-feedback=60|quick=42 consistency=60|quick=42 filippov-stall=6",
+      tolerance={
+          "consistency": {
+              "upper": "0.02|quick=0.04",
+          },
+      },
+      coverage={
+          "lower-straight-line": {
+              "line headings": "144",
+              "line arc": "6.239552076",
+              "speeds": "0.3,0.6",
+          },
+          "upper-feedback": {
+              "fan headings": "12|quick=8",
+              "fan arc": "5.759586532|quick=5.497787144",
+              "speeds": "0.3,0.6",
+          },
+      })
 
 
 @check("value-bounds")
@@ -444,7 +484,8 @@ def value_bounds(ctx: Context) -> Outcome:
                f"{n} states; the evader's best straight line forces more than the synthesis's V at {len(above_syn)} "
                f"(by up to {max((r['lower'] - r['synthesis'] for r in above_syn), default=0.0):.3g}); the general OCP "
                f"reply beat the rotate-then-straight one at {len(beaten)} of {checked} states checked"
-               + (f"; no finite bound at {len(infinite)}" if infinite else ""), samples=n)
+               + (f"; no finite bound at {len(infinite)}" if infinite else ""), samples=n,
+               coverage={**search_coverage(runs.values(), "line"), "speeds": value_set(r["speed"] for r in rows)})
     # the bound is the best of the feedbacks (each guarantee is an upper bound); which of them captured from every
     # state is recorded (guarantee_by_pursuer, runs.*.pursuers_capturing_from_every_state) but not required: at the
     # default depth the HJI-gradient pursuer misses one Region II state, a finding about that feedback, not a fault
@@ -454,7 +495,8 @@ def value_bounds(ctx: Context) -> Outcome:
                f"a pursuer feedback captured every evader searched from {n - len(no_upper)} of {n} states"
                + (f" (not from every state: {', '.join(lacking)})" if lacking else "")
                + (f"; not within t_max from {[(r['x'], r['y'], r['speed']) for r in no_upper[:5]]}" if no_upper else ""),
-               samples=n)
+               samples=n, coverage={**search_coverage(runs.values(), "fan"),
+                                    "speeds": value_set(r["speed"] for r in rows)})
     if lo_bad or hji_bad:
         out.method("consistency", Status.REFUTED,
                    f"lower > upper at {len(lo_bad)} states, HJI outside [lower, upper] by more than its error bar at "
@@ -462,7 +504,7 @@ def value_bounds(ctx: Context) -> Outcome:
     else:
         out.method("consistency", Status.VERIFIED,
                    f"lower <= upper (+{tol:g}, the sampled loop's resolution) and the HJI value within its error bar of "
-                   f"[lower, upper] at all {n} states", samples=n)
+                   f"[lower, upper] at all {n} states", samples=n, tolerance={"upper": tol})
     paper_runs = stall["runs"]
     stalled = all(t is None for run in paper_runs for t in run["capture_time"])
     # the finding is the contrast: the paper's law stalls where a pursuer of the true value captures the same evader
