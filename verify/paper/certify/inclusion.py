@@ -30,6 +30,7 @@ import sympy as sp
 
 from derivations.paths import retro_path, transition_surface
 from derivations.symbols import Ve, Vp, b, l, phi, rho_v, s, tau
+from verify.paper.certify.needs import arc_fraction
 from verify.prover.arb import ArbFunction, Number, prove_positive
 from verify.paper.certify.partition import (ROTATE, STRAIGHT, _R, _barrier_identities, _boundary_radius, _box_frac, _frac,
                                             _identity_7_rhs, _key, _memo, _num, _state, _surfaces, _trig_zero, arb_region,
@@ -72,10 +73,11 @@ def inclusion_identities() -> dict[str, bool]:
 
 
 # ----- Lemma 1 -------------------------------------------------------------------------------------------------
-def _extended_ts_certificates(L, B_, v_box: tuple, max_boxes: int, d_box: tuple | None = None) -> dict:
+def _extended_ts_certificates(L, B_, v_box: tuple, max_boxes: int, d_box: tuple | None = None) -> tuple[dict, dict]:
     """Arb over ``(u, v)`` (and ``d = rho_d`` if ``d_box``): identity (7) > 0 and ``x + b > 0`` for ``s`` in ``[s_c(v), pi/2]``.
 
-    ``s = s_c(v) + u (pi/2 - s_c(v))``, ``v = rho_v`` (``L``, ``B_`` the lengths, or ``l = 1``, ``b = d``).
+    ``s = s_c(v) + u (pi/2 - s_c(v))``, ``v = rho_v`` (``L``, ``B_`` the lengths, or ``l = 1``, ``b = d``). Returns the
+    certificates and, per inequality, the boxes it covers in the arc's coordinate ``w`` (a record's ``covers``).
     """
     u, v, d = sp.symbols("u v d", positive=True)
     bb = d if d_box is not None else _R(B_)
@@ -87,8 +89,13 @@ def _extended_ts_certificates(L, B_, v_box: tuple, max_boxes: int, d_box: tuple 
     xb = (transition_surface().x + b).subs(sub).subs(s, ss)
     vars_ = [u, v] + ([d] if d_box is not None else [])
     box = {"u": (0, 1), "v": v_box, **({"d": d_box} if d_box is not None else {})}
-    return {"(7) > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(R, vars_), box, max_boxes=max_boxes),
-            "x + b > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(xb, vars_), box, max_boxes=max_boxes)}
+    certs = {"(7) > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(R, vars_), box, max_boxes=max_boxes),
+             "x + b > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(xb, vars_), box, max_boxes=max_boxes)}
+    # what the (u, v) boxes cover of the statement's arc [s_c(v), pi/2], in its own coordinate (needs.arc_fraction)
+    ends = arc_fraction(ss, u, sp.atan(v * bb / ll), sp.pi / 2, vars_, box)
+    covers = {k: [{"w": ends, **{n: list(c.domain[n]) for n in c.domain if n != "u"}}] if c.verdict is True else []
+              for k, c in certs.items()}   # each inequality is needed on the whole arc
+    return certs, covers
 
 
 def inclusion_range_certificate(params, v_lo: Number, v_hi: Number | None = None, *, max_boxes: int = 20_000) -> dict:
@@ -140,7 +147,11 @@ def _inclusion(num, lo, hi, max_boxes, d_box, statement: str | None = None) -> d
         out["detail"] = out["reason"]
         return out
     ids = {**polar_identities(), **_barrier_identities(), **inclusion_identities()}
-    certs = _extended_ts_certificates(num["l"], num["b"], (lo / Vp_, hi / Vp_), max_boxes, d_box)
+    certs, covers = _extended_ts_certificates(num["l"], num["b"], (lo / Vp_, hi / Vp_), max_boxes, d_box)
+    # the statement's domain: the arc [s_c(v), pi/2] (w in [0, 1]) for every speed ratio of the range (and rho_d box)
+    out["needs"] = {"w": ["0", "1"], "v": [str(lo / Vp_), str(hi / Vp_)],
+                    **({"d": [str(d_box[0]), str(d_box[1])]} if d_box is not None else {})}
+    out["covers"] = covers
     out["identities"] = {k: ("proved" if v else "not proved") for k, v in ids.items()}
     out["certificates"] = {k: c.to_evidence() for k, c in certs.items()}
     out["boxes"] = sum(c.boxes for c in certs.values())
@@ -198,6 +209,8 @@ def inclusion_box_certificate(rho_v: tuple, rho_d: tuple, fraction_lo: Number, *
         c = _inclusion(num, f * rv[0], rv[1], max_boxes, rd, st)
         c["box"] = {"rho_v": [str(rv[0]), str(rv[1])], "rho_d": [str(rd[0]), str(rd[1])], "fraction_lo": str(f)}
         c["domain"] = {**c["box"], "pairs": "f rho_v <= rho_v' < rho_v'' <= rho_v for each rho_v of the box"}
+        # the statement's: the arc for every speed ratio of a pair, f rho_v_lo to rho_v_hi, and every rho_d of the box
+        c["needs"] = {"w": ["0", "1"], "v": [str(f * rv[0]), str(rv[1])], "d": [str(rd[0]), str(rd[1])]}
         return c
     return _memo(("inclusion-box", rv, rd, f, max_boxes), build)
 
