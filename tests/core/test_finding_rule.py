@@ -54,3 +54,32 @@ def test_a_refutation_no_finding_explains_is_a_violation_and_an_inactive_finding
     states = {s["id"]: s for s in finding_states([one, idle], records)}
     assert states["f"]["active"] and not states["g"]["active"] and states["g"]["evidence_shown"] is None
     assert states["f"]["statuses"] == {"a": "refuted"}
+
+
+def test_a_claim_that_relies_on_a_contradicted_premise_must_state_its_scope():
+    """A finding's premise_of claims each say how their check keeps clear of the premise it contradicts; a scope
+    about a finding that does not list the claim is refused too (issue 28, item 2)."""
+    from verify.core.registry import Claim, Registry
+    from verify.core.status import Status
+
+    def reg(scope=(), premise_of=("c",)):
+        r = Registry()
+        r.add(Claim(id="c", title="C", location="L", statement="S.", section="1", expected=Status.VERIFIED,
+                    scope=tuple(scope)))
+        r.add(Claim(id="a", title="A", location="L", statement="S.", section="1", expected=Status.REFUTED))
+        r.add_finding(_f(claims=("a",), premise_of=premise_of))
+        return r
+    reg(scope=(("f", "the check plays the corrected law"),)).check_findings()
+    with pytest.raises(ValueError, match="contradicts a premise of c, which do\\(es\\) not state in its scope"):
+        reg().check_findings()
+    with pytest.raises(ValueError, match="states a scope about finding 'f', which does not list it"):
+        reg(scope=(("f", "x"),), premise_of=()).check_findings()
+
+
+def test_the_paper_claims_that_rest_on_a_contradicted_premise_state_their_scope():
+    from verify.core.registry import load_claims
+    r = load_claims()
+    relying = {c: f.id for f in r.findings for c in f.premise_of}
+    assert relying == {"commutative-diagram": "theorem-5-extra-roots", "table-1": "table-1-stall",
+                       "theorem-2": "table-1-stall", "theorem-4": "table-1-stall"}
+    assert all(dict(r[c].scope)[f] and r[c].metadata()["scope"][f] for c, f in relying.items())

@@ -40,7 +40,9 @@ FINDING_RULE = (
     "then its declared evidence must be shown by the run: a symbolic proof by the claim method it names ending "
     "certified or refuted, a rigorous witness by a refuting method of one of its claims that records a proven witness "
     "certificate, sampled evidence by a refuting method or an erratum. A breach is listed in results.json under "
-    "run.rule_violations.")
+    "run.rule_violations. A claim whose check relies on a premise a finding contradicts (the paper's law where the "
+    "finding shows it differs, a guarantee the finding breaks) states in its scope how it keeps clear of it; the "
+    "catalogue is refused otherwise.")
 
 
 class FindingError(ValueError):
@@ -89,6 +91,10 @@ class Finding:
         Where in the paper (section, equation, table).
     proof : tuple of str
         ``(claim, method)`` of the symbolic proof, when ``evidence == "symbolic proof"``.
+    premise_of : tuple of str
+        The claims whose checks rely on a premise this finding contradicts (the paper's law where the finding shows
+        it differs, a guarantee the finding breaks): each must state in its scope how it keeps clear of it
+        (``Claim.scope``; the registry refuses the catalogue otherwise).
     """
 
     id: str
@@ -102,6 +108,7 @@ class Finding:
     location: str = ""
     citation: str = ""
     proof: tuple[str, ...] = field(default=())
+    premise_of: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         def need(ok: bool, msg: str) -> None:
@@ -133,7 +140,8 @@ class Finding:
         return {"id": self.id, "cause": self.cause, "severity": self.severity,
                 "severity_text": SEVERITIES[self.severity], "provenance": self.provenance, "citation": self.citation,
                 "location": self.location, "claims": list(self.claims), "errata": list(self.errata),
-                "change": self.change, "evidence": self.evidence, "proof": list(self.proof)}
+                "change": self.change, "evidence": self.evidence, "proof": list(self.proof),
+                "premise_of": list(self.premise_of)}
 
 
 def _refuting_errata(records: Mapping[str, Mapping[str, Any]]) -> dict[str, list[str]]:

@@ -122,6 +122,7 @@ class Claim:
     pending_detail: str = ""
     cost: float = 1.0   # rough seconds at the default depth: a scheduling hint only (longest work first)
     corrects: str | None = None
+    scope: tuple[tuple[str, str], ...] = ()   # (finding id, how the check keeps clear of the premise it contradicts)
     general: bool = False   # stated for general parameters: the claim atlas maps it over (rho_v, rho_d)
     key_figure: KeyFigure | None = None
     expected_methods: tuple[tuple[str, Status], ...] = ()
@@ -210,7 +211,8 @@ class Claim:
                 "planned_methods": list(self.methods), "pending": list(self.pending),
                 "expected_reason": self.expected_reason,
                 **({"expected_at": {d: str(st) for d, st in self.expected_at}} if self.expected_at else {}),
-                **({"corrects": self.corrects} if self.corrects else {})}
+                **({"corrects": self.corrects} if self.corrects else {}),
+                **({"scope": dict(self.scope)} if self.scope else {})}
 
 
 Hypothesis = Callable[[Any], "str | None"]
@@ -512,9 +514,21 @@ class Registry:
         return tuple(self._findings.values())
 
     def check_findings(self) -> None:
-        """Refuse (``ValueError``) a finding that names an undeclared claim, in its claims, its errata or its proof."""
+        """Refuse (``ValueError``) a finding that names an undeclared claim (in its claims, errata, proof or
+        ``premise_of``), a claim of ``premise_of`` that does not state in its scope how it keeps clear of the premise
+        the finding contradicts, and a scope that names a finding which does not list the claim
+        (:data:`~verify.core.findings.FINDING_RULE`)."""
+        for c in self._claims.values():
+            for fid, _ in c.scope:
+                if fid not in self._findings or c.id not in self._findings[fid].premise_of:
+                    raise ValueError(f"claim {c.id!r} states a scope about finding {fid!r}, which does not list it "
+                                     "among the claims relying on the premise it contradicts (premise_of)")
         for f in self._findings.values():
-            stray = [c for c in (*f.explains, *f.proof[:1]) if c not in self._claims]
+            unstated = [c for c in f.premise_of if c in self._claims and f.id not in dict(self._claims[c].scope)]
+            if unstated:
+                raise ValueError(f"finding {f.id!r} contradicts a premise of {', '.join(unstated)}, which do(es) not "
+                                 "state in its scope how its check keeps clear of it")
+            stray = [c for c in (*f.explains, *f.proof[:1], *f.premise_of) if c not in self._claims]
             if stray:
                 raise ValueError(f"finding {f.id!r} names undeclared claim(s): {', '.join(stray)}")
             if f.proof and f.proof[1] not in self._claims[f.proof[0]].methods:

@@ -78,6 +78,9 @@ class ClaimResult:
         The expected status per depth where it differs.
     corrects : str or None
         The claim a corrected statement corrects.
+    scope : dict
+        ``finding id -> sentence``: how the claim's check keeps clear of a premise that the finding contradicts
+        (:data:`verify.core.findings.FINDING_RULE`).
     methods : tuple of MethodResult
         The methods' verdicts.
     evidence : dict
@@ -118,6 +121,7 @@ class ClaimResult:
     expected_reason: str = ""
     expected_at: Mapping[str, Status | str] | None = None
     corrects: str | None = None
+    scope: Mapping[str, str] = field(default_factory=dict)
     methods: tuple[MethodResult, ...] = ()
     evidence: Mapping[str, Any] = field(default_factory=dict)
     errata: tuple[Erratum, ...] = ()
@@ -137,7 +141,7 @@ class ClaimResult:
     STRENGTH = ("expected_samples", "expected_power", "expected_tolerance", "expected_coverage")
     #: the catalogue's fields, in the order of the JSON form (after ``status``, ``expected``, ``expected_methods``)
     METADATA = ("title", "location", "statement", "section", "depends", "planned_methods", "pending",
-                "expected_reason", "expected_at", "corrects")
+                "expected_reason", "expected_at", "corrects", "scope")
     #: the run record's fields, in the order of the JSON form (after the metadata)
     RECORD = tuple(f for f in RunRecord.FIELDS if f not in ("status", "expected"))
 
@@ -160,6 +164,8 @@ class ClaimResult:
             out["expected_at"] = {k: str(v) for k, v in self.expected_at.items()}
         if self.corrects:
             out["corrects"] = self.corrects
+        if self.scope:
+            out["scope"] = dict(self.scope)
         for name in self.RECORD:
             value = getattr(self, name)
             if value is None or (name == "hypothesis_failed" and not value):
@@ -248,7 +254,7 @@ class ClaimResult:
             pending=_str_list(get("pending") or [], f"{what}: pending"), expected_reason=get("expected_reason", ""),
             expected_at=None if get("expected_at") is None else
             {k: _word(v, f"{what}: expected_at[{k!r}]", partial) for k, v in get("expected_at").items()},
-            corrects=get("corrects"), methods=methods, evidence=evidence, errata=errata,
+            corrects=get("corrects"), scope=dict(get("scope") or {}), methods=methods, evidence=evidence, errata=errata,
             figures=tuple(dict(f) for f in get("figures") or ()),
             derivation=tuple(dict(d) for d in get("derivation") or ()),
             skip_reason=get("skip_reason"), hypothesis_failed=get("hypothesis_failed", False),
@@ -521,6 +527,7 @@ def json_schema() -> dict[str, Any]:
                                 "type": "object", "additionalProperties": figure_schema}},
                             **{k: {"type": "string"} for k in ("title", "location", "statement", "section",
                                                                 "expected_reason", "corrects")},
+                            "scope": {"type": "object", "additionalProperties": {"type": "string"}},
                             "depends": strings, "planned_methods": strings, "pending": strings,
                             "expected_at": statuses, "methods": {"type": "array", "items": method},
                             "evidence": evidence, "errata": {"type": "array", "items": erratum},
@@ -535,7 +542,8 @@ def json_schema() -> dict[str, Any]:
                "properties": {**{k: {"type": "string"} for k in ("id", "cause", "severity_text", "citation",
                                                                   "location", "change")},
                               "severity": {"enum": list(SEVERITIES)}, "provenance": {"enum": list(PROVENANCES)},
-                              "claims": strings, "errata": strings, "proof": strings, "evidence": evidence_kind,
+                              "claims": strings, "errata": strings, "proof": strings, "premise_of": strings,
+                              "evidence": evidence_kind,
                               "active": {"type": "boolean"}, "claims_refuted": strings, "errata_shown": strings,
                               "evidence_shown": {"enum": [*EVIDENCE, None]}, "statuses": statuses}}
     return {"$schema": "https://json-schema.org/draft/2020-12/schema", "title": "results.json",

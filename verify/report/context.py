@@ -173,6 +173,7 @@ def _claim_context(cid: str, rec: ClaimResult, claims: Mapping[str, Any], used_b
         "title": rec.title or cid,
         "location": rec.location,
         "statement": rec.statement,
+        "scope": [{"finding": f, "text": t} for f, t in rec.scope.items()],
         "section": rec.section,
         "status": status,
         "status_key": status_key(status),
@@ -259,6 +260,7 @@ def template_context(results: Results | Mapping[str, Any], figure_dir: Path, tex
                      for s in sorted(sections, key=_section_key)],
         "verdict": _verdict(claims, errata),
         "findings": findings(claims, top_errata, results.findings),
+        "findings_known": {f["id"] for f in results.findings if f.get("active")},   # those with a triage paragraph
         "rules": {"status": STATUS_RULE, "erratum": ERRATUM_RULE, "finding": FINDING_RULE},
         "errata": errata,
         "graph": dependency_graph_tikz(claims) if claims else "",

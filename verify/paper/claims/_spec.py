@@ -116,7 +116,7 @@ def parse_bound_pins(spec) -> tuple[list[tuple[str, str, object]], list[tuple[st
 
 def claim(id, title, location, statement, section, *, depends=(), methods=(), expect="", expected=Status.SKIPPED,
           expected_reason="", requires_capture=False, pending=(), issue=None, certifying=(), expected_at=(),
-          pending_detail="", cost=1.0, corrects=None, general=False, sampled=(), samples="",
+          pending_detail="", cost=1.0, corrects=None, general=False, sampled=(), samples="", scope=None,
           power=None, tolerance=None, coverage=None) -> Claim:
     """Declare one claim in :data:`verify.core.REGISTRY` with its whole spec (the fields of :class:`verify.core.Claim`).
 
@@ -131,6 +131,8 @@ def claim(id, title, location, statement, section, *, depends=(), methods=(), ex
     largest admissible smallest detected displacement of each object its power figure tests
     (:func:`parse_power_floors`): a weaker check deviates, whatever its status (:data:`verify.core.STRENGTH_RULE`). Both
     are the observed values of the seeded runs, printed by ``tests/golden/strength.py``, not typed by hand.
+    ``scope`` maps a finding (:mod:`verify.paper.claims.findings`) whose contradicted premise the check would rely on
+    to the sentence saying how it keeps clear of it (the finding lists the claim in ``premise_of``).
     ``tolerance`` and ``coverage`` pin, per sampled method, the largest tolerance it may judge with and the least its
     sample must span (``{method: {name: "value|quick=value"}}``, :func:`parse_bound_pins`), measured in the same runs.
     """
@@ -141,6 +143,7 @@ def claim(id, title, location, statement, section, *, depends=(), methods=(), ex
                            expected_reason=expected_reason, requires=("capture",) if requires_capture else (),
                            pending=tuple(pending), certifying=tuple(certifying), expected_at=tuple(expected_at),
                            pending_detail=pending_detail, cost=float(cost), corrects=corrects, general=general,
+                           scope=tuple((scope or {}).items()),
                            sampled=tuple(sampled)))
     base, at = parse_expectations(expect)
     REGISTRY.pin_methods(id, base, at)

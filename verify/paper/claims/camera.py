@@ -474,6 +474,10 @@ claim("commutative-diagram", "Congruent strategies", "Sec. 6.4",
       certifying=("reduction-certificate",), expected=Status.CERTIFIED, sampled=("boundary-images", "image-law-vs-partition"),
       expected_reason=("Theorem 3's reduction for each of the check's 14 camera tables (xi + psi > 0 exactly) and the certified "
                        "polar description; boundary images and the image law on dense states are cross-checks"),
+      scope={"theorem-5-extra-roots": (
+          "pi_RS is the time-optimal partition of Sec. 4 (the toolkit's classifier), not the law of [17] as printed in "
+          "Theorem 5, which differs from it in the wedge phi < phi*: the diagram is certified for the partition's law; "
+          "with Theorem 5's printed law it fails in that wedge")},
       cost=13, expect="boundary-images=verified image-law-vs-partition=verified reduction-certificate=certified",
       samples="boundary-images=268800|quick=67200 image-law-vs-partition=8400000|quick=840000")
 

@@ -500,6 +500,10 @@ claim("theorem-2", "Instantaneous speed alone does not help", "Theorem 2",
       "The strategies agree on R_S and R_R', differ on R_S' - R_S, and Lemma 2 witnesses start in R_S' - R_S.",
       SEC5, depends=("lemma-1", "lemma-2", "theorem-1"), requires_capture=True,
       methods=("dense-grid-controls", "witness-sampling", "conclusion"), expected=Status.VERIFIED,
+      scope={"table-1-stall": (
+          "the contrast is checked on the Lemma 2 witnesses' plays, where Pi_P(Ve_max) captures; a capture guarantee "
+          "of Pi_P(Ve_max) from every state is not claimed: as a feedback, Table 1's law stalls on the universal "
+          "surface")},
       expected_reason=("the region-by-region comparison on a dense grid, Lemma 2 witnesses from R_S' - R_S, and the "
                        "witness re-played: Pi_P(Ve(t)) uncaptured over 200 periods while Pi_P(Ve_max) captures; the "
                        "theorem's quantifier over every strategy using Ve(t) alone is not computed"),

@@ -42,7 +42,7 @@ FINDINGS = (
         severity="false-where-used", provenance="cited",
         citation="[17] (Appendix A: Lemmas 10, 11 and Theorem 5 were obtained in [17])",
         location="Appendix A, Theorem 5 (used by Theorem 3 and Sec. 6.4)",
-        claims=("theorem-5",), errata=("theorem-5:false",),
+        claims=("theorem-5",), errata=("theorem-5:false",), premise_of=("commutative-diagram",),
         change="Decide by the root on the TS: straight iff r < r_TS(phi), the smallest positive root of F_phi, or "
                "state the wedge phi < phi* as an exception of Theorem 5 and of the image law built on it.",
         evidence="rigorous witness"),
@@ -90,6 +90,7 @@ FINDINGS = (
         location="Table 1 (as the feedback Pi_P of Sec. 5 and the image law of Sec. 6); Abstract and Sec. 6.3 "
                  "(robust to noise)",
         claims=("image-robustness",), errata=("image-robustness:false", "universal-surface:false@value-bounds"),
+        premise_of=("table-1", "theorem-2", "theorem-4"),
         change="Give Table 1 a rule on and beside the universal surface (drive straight within a band around the "
                "axis, or a sliding rule), and state the robustness of the image law only for that corrected law.",
         evidence="rigorous witness"),

@@ -203,6 +203,9 @@ claim("table-1", "Pursuer controls per region", "Table 1, Fig. 2(b)",
       methods=("symmetry", "synthesis", "characteristics-vs-partition", "mirror-relations"), expected=Status.VERIFIED,
       expected_reason="numerical characteristics and the synthesis of V against the partition",
       general=True, sampled=("synthesis", "characteristics-vs-partition", "mirror-relations"),
+      scope={"table-1-stall": (
+          "Table 1 is checked as the controls of each region's optimal play (against the characteristics and the "
+          "synthesis), not as a state feedback: used as one, it stalls on the universal surface")},
       expect="symmetry=certified synthesis=verified characteristics-vs-partition=verified mirror-relations=verified",
       samples="synthesis=19678|quick=3217 characteristics-vs-partition=6547|quick=1947 mirror-relations=600",
       power={

@@ -32,7 +32,12 @@ __all__ = ["capture_basin", "escape_games", "BASIN_PAIRS", "CLOSED_PAIRS"]
 
 claim("theorem-4", "Capture from everywhere", "Theorem 4",
       "Capture from everywhere iff rho_v < |tan S| / rho_d.",
-      APPA, depends=("lemma-7",), methods=("phase-diagram", "capture-by-simulation", "capture-open-side",
+      APPA, depends=("lemma-7",),
+      scope={"table-1-stall": (
+          "capture is checked with the fastest of several pursuers, among them ones that do not stall (Table 1's law "
+          "with the pursuit law beside the y-axis, the pursuit law), not with Table 1's law as a feedback alone, which "
+          "stalls on the universal surface")},
+      methods=("phase-diagram", "capture-by-simulation", "capture-open-side",
                                            "escape-viability", "escape-closed-side", "capture-closed-side",
                                            "hji-capture-basin", "strategy-mirror"), expected=Status.FAILED,
       expected_reason=("undecided on the open side next to the boundary: at (rho_v, rho_d) = (0.8, 0.9) (open; it closes at "
