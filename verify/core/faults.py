@@ -591,7 +591,7 @@ def _run_faults(faults: Sequence[Fault], spec: FaultSpec, *, jobs: int, full: bo
     by_batch = _rates(rows, lambda r: r.get("batch") or "catalogue")
     # a hang is noticed, but by no check: it counts as a survivor
     detected = sum(r["outcome"] == "detected" for r in rows)
-    hang = f"the run did not finish within {timeout:.0f} s (3 x the baseline) and no check had deviated: a hang, not a catch"
+    hang = f"the run did not finish within {timeout:.0f} s (3 x the baseline x the probes at a time) and no check had deviated: a hang, not a catch"
     doc.update(valid=True, faults=rows, total=len(rows), detected=detected, timeouts=sum(r["outcome"] == "timeout" for r in rows),
                rate=round(detected / len(rows), 3) if rows else None, by_module=by_module, by_batch=by_batch,
                survivors=[{"id": r["id"], "module": r["module"], "note": r["note"], "claims_run": r["claims_run"],

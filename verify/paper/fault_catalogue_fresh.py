@@ -1,7 +1,8 @@
 """Fresh faults for issue 27, item 7: written without reading the checks, the tests or the old catalogue. Data only:
 one dict per fault with the fields of verify.core.faults.Fault (id, module, path, old, new, kind, note) and
-``batch`` = "fresh-27"; ``kind`` is the blind-spot kind. ``survives`` was added after the first run (2026-12-24:
-13 of 30 caught), naming the open item of issue 27 that should catch each survivor, or why it is equivalent."""
+``batch`` = "fresh-27"; ``kind`` is the blind-spot kind. The first run (2026-12-24) caught 13 of 30; the checks built
+for issue 27's items 2-6 since catch 29 (``make faults``, code adce1d4cc0b0). ``survives`` gives the measured reason of
+the one equivalent fault; the notes are as written blind."""
 
 FRESH_FAULTS = (
     # ----- wrong-hypothesis: a predicate deciding whether a hypothesis holds, wrong at the paper's parameters -----
