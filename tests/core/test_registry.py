@@ -716,3 +716,20 @@ def test_the_rule_self_test_catches_a_broken_rule(monkeypatch):
     monkeypatch.setattr(registry, "method_deviations", lambda rec: [])
     with pytest.raises(registry.RuleSelfTestError, match="deviation case"):
         registry.rule_self_test()
+
+
+#: the decimals a claim's expected_reason may quote: its configuration (grid steps, parameter points, ranges, the
+#: speed of a corrected statement), never a figure its run computes (issue 28: an expectation that quotes the run's
+#: own output makes "every status matched its expectation" circular)
+CONFIG_NUMBERS = {"lemma-1": {"0.15"}, "lemma-3": {"0.005", "0.1", "0.01", "0.5"},
+                  "theorem-4": {"0.8", "0.9", "0.9375"}, "value-hji": {"0.1", "0.05", "0.025", "0.0125"},
+                  "proposition-1-corrected": {"0.3"}}
+
+
+def test_expected_reasons_quote_no_figure_of_the_run():
+    import re
+    from verify.core.registry import load_claims
+    quoted = {c.id: set(re.findall(r"(?<![\w.])\d+\.\d+(?:e-?\d+)?", c.expected_reason)) for c in load_claims()}
+    extra = {cid: sorted(nums - CONFIG_NUMBERS.get(cid, set())) for cid, nums in quoted.items()
+             if nums - CONFIG_NUMBERS.get(cid, set())}
+    assert not extra, f"expected_reason quotes numbers that are not configuration: {extra}"

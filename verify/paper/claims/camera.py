@@ -207,8 +207,8 @@ claim("mirror-table", "Mirror parameters (xi, psi)", "Sec. 6.1, table",
       methods=("ray-trace-reflection", "ray-trace-parabolic", "sympy-closed-form", "ray-trace-hyperbolic-corrected",
                "ray-trace-hyperbolic-printed", "ray-trace-witness"), expected=Status.REFUTED,
       expected_reason=("the parabolic entry reproduces the orthographic ray trace exactly; the hyperbolic entry as printed "
-                       "does not (erratum, kind false): read with d_fv the focus-to-vertex distance its images are up to 7.9% "
-                       "off, and under no reading is it right without flipping the sign of 2 d_fv - 1 (xi + psi = 0 at "
+                       "does not (erratum, kind false): read with d_fv the focus-to-vertex distance its images do not "
+                       "match the ray trace, and under no reading is it right without flipping the sign of 2 d_fv - 1 (xi + psi = 0 at "
                        "d_fv = 1); the fix: d_fv a quarter of the latus rectum (notation) and the sign (typo)"),
       sampled=("ray-trace-reflection", "ray-trace-parabolic", "ray-trace-hyperbolic-corrected",
                "ray-trace-hyperbolic-printed"),

@@ -565,9 +565,10 @@ claim("partition-ocp-corrected", "Partition against minimum-time optimal control
       "OCP's two rotation senses tie (beside the DS), which neither confirms nor refutes.",
       CORRECTED, depends=("table-1",), requires_capture=True, corrects="partition-ocp",
       methods=("agreement", "later-capture", "first-action", "later-capture-certificate"), expected=Status.VERIFIED,
-      expected_reason=("numerical, the same CasADi solves as partition-ocp (309 states by default): L within 1e-5 (1 + V) "
-                       "of V at every untied state of Regions I, II, TS and BS; above V at every state of Region III and "
-                       "beside the US (by 0.031 to 0.097); first actions agree or tie"),
+      expected_reason=("numerical, the same CasADi solves as partition-ocp: the evader's straight-line bound L within "
+                       "1e-5 (1 + V) of V at every untied state of Regions I, II, TS and BS (the synthesis is the value "
+                       "there); L above V at every state of Region III and beside the US, which the corrected statement "
+                       "excludes (finding synthesis-off-axis); first actions agree or tie"),
       cost=10,
       general=True, sampled=("agreement", "later-capture", "first-action", "later-capture-certificate"),
       expect="agreement=verified later-capture=verified first-action=verified later-capture-certificate=certified",

@@ -335,10 +335,10 @@ claim("proposition-1-corrected", "Proposition 1 where it holds: Regions I and II
       "and only the HJI value speaks for J = V. Not shown: that Pi_P(Ve) guarantees J against every evader.",
       CORRECTED, depends=("table-1", "value-hji"), requires_capture=True, corrects="proposition-1",
       methods=("lower-bound-lines", "upper-bound-feedback", "hji-within-bars"), expected=Status.VERIFIED,
-      expected_reason=("on value-bounds' 17 states of Regions I and II of P(0.3) no straight line forces more than J (it "
-                       "reaches J at 14, falls short beside the DS at 3), the best sampled pursuer captures by J + 2 dt "
-                       "(at (0.375, 3.125) l next to the axis only with the hold halved: U - J = 0.021 at dt = 0.01, "
-                       "0.002 at dt = 0.005, a sampling effect) and the HJI value agrees within one bar at all 17"),
+      expected_reason=("on value-bounds' states of Regions I and II of P(Ve) at Ve = 0.3 no straight line forces more "
+                       "than J (the closed loop's capture time; it reaches J except beside the DS), the best sampled "
+                       "pursuer captures within J + 2 dt (next to the axis only with the hold halved: a sampling effect "
+                       "that shrinks with the hold) and the HJI value agrees with J within one error bar at every one"),
       cost=10,
       general=True, sampled=("lower-bound-lines", "upper-bound-feedback", "hji-within-bars"),
       expect="lower-bound-lines=verified upper-bound-feedback=verified hji-within-bars=verified",

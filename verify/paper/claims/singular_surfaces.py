@@ -133,10 +133,10 @@ claim("universal-surface-corrected", "The y-axis beyond y_c: straight pursuit ag
       CORRECTED, depends=("lemma-5", "value-hji"), requires_capture=True, corrects="universal-surface",
       methods=("radial-reply", "line-beats-radial", "oblique-heading", "bracket", "line-beats-radial-certificate"),
       expected=Status.VERIFIED,
-      expected_reason=("numerical: at 9 axis states (|y| = 1.05 to 5 y_c) the best committed line (23.5 to 5.2 deg off the "
-                       "axis) beats radial flight by 0.029 to 0.097 (CasADi lower bounds); the HJI heading at x = 0+ is "
-                       "22.8 to 14.7 deg, beyond 3 error bars; value-bounds' bracket is consistent at the 4 states inside "
-                       "the HJI box"),
+      expected_reason=("numerical: at axis states beyond y_c (|y| from just above y_c to 5 y_c) the evader's best "
+                       "committed line, oblique to the axis, beats radial flight (CasADi lower bounds, re-proven in Arb), "
+                       "so the pursuer's straight drive is not its best reply there; the HJI heading at x = 0+ is oblique "
+                       "beyond 3 error bars; value-bounds' bracket is consistent at the states inside the HJI box"),
       cost=10,
       general=True, sampled=("radial-reply", "line-beats-radial", "oblique-heading", "bracket",
                              "line-beats-radial-certificate"),

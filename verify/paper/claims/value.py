@@ -52,11 +52,11 @@ claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 
       methods=("hji-convergence", "synthesis-vs-hji", "optimal-play", "mirror-relations"), expected=Status.FAILED,
       expected_at=(("thorough", Status.REFUTED),),
       expected_reason=("undecided at the default grids (h = 0.1, 0.05, 0.025 l at Ve_max): Regions I and II agree within "
-                       "the HJI error bars (resolved to 2% of V); on the US and in Region III at Ve_max the HJI value lies "
-                       "above the synthesis by about 0.21 (median) against an error bar of about 0.12, short of the three "
-                       "error bars a disagreement needs. Refuted under --thorough (h down to 0.0125 l): US +0.21 +- 0.066, "
-                       "Region III +0.23 +- 0.057. The evader's optimal heading from the US is oblique (HJI and the best "
-                       "straight line agree), so the value has a corner on the axis"),
+                       "the HJI error bars; on the US and in Region III at Ve_max the HJI value lies above the synthesis "
+                       "(the synthesis is not the value there: finding synthesis-off-axis), but at these grids by less "
+                       "than the three error bars a disagreement needs; refuted under --thorough (h down to 0.0125 l), "
+                       "whose smaller error bars the gap exceeds three times over. The evader's optimal heading from the US is "
+                       "oblique (HJI and the best straight line agree), so the value has a corner on the axis"),
       general=True, cost=75, sampled=("hji-convergence", "synthesis-vs-hji", "optimal-play", "mirror-relations"),
       expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified "
              "mirror-relations=verified",
