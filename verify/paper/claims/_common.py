@@ -10,6 +10,13 @@ from verify.paper.params import GameParameters
 from verify.core import Erratum, Outcome, Status
 
 
+def witness_float(v: float) -> str:
+    """A witness coordinate as printed in an erratum or a method's detail: the shortest decimal that reads back as the
+    same float (``repr``), so that re-evaluating the printed state gives the quoted figure (issue 28, item 6; rounded
+    to 4 or 6 digits, a steep value function moves the quoted bound in its 4th digit)."""
+    return repr(float(v))
+
+
 def add_comparisons(out: Outcome, comparisons: Iterable[Comparison], key: str = "printed_vs_derived") -> list[Comparison]:
     """Record comparisons in the evidence and their errata in the outcome; return them."""
     comparisons = list(comparisons)

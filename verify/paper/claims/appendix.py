@@ -27,7 +27,7 @@ from verify.paper.game.theorem5 import extra_root_wedge, quartic_sign_is_reliabl
 from verify.prover.record import add_certificate, certificate_record
 from verify.core import Context, Outcome, Status, check, key_figure
 from verify.core.coverage import span
-from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex
+from verify.paper.claims._common import add_comparisons, facts_method, identity_method, is_zero, tex, witness_float
 from verify.paper.claims._power import smallest_detected
 from verify.paper.claims._spec import APPA, CORRECTED, claim
 
@@ -347,7 +347,7 @@ def sign_property_outcome(out: Outcome, ctx: Context) -> None:
             derived="true for phi in (0, phi_TS) only; near the barrier F > 0 inside Region I",
             printed_latex=r"F(r,\phi) > 0 \Rightarrow (r,\phi) \in R_R",
             derived_latex=r"F(r,\phi) > 0,\ 0<\phi<\phi_{TS} \Rightarrow (r,\phi) \in R_R",
-            detail=(f"counterexample: (x, y) = ({x[k]:.6g}, {y[k]:.6g}), phi = {ph[k]:.6g} in [phi_TS, S] = "
+            detail=(f"counterexample: (x, y) = ({witness_float(x[k])}, {witness_float(y[k])}), phi = {ph[k]:.6g} in [phi_TS, S] = "
                     f"[{S.phi_TS:.6g}, {S.usable_part_angle:.6g}], F = {F[k]:.3g} > 0, but the state is in Region I "
                     "(its straight path from the UP reaches it before the switch). Theorem 5 applies the test only "
                     "on (0, phi_TS), where it holds."),
@@ -399,7 +399,7 @@ def theorem5_outcome(out: Outcome, ctx: Context) -> None:
             derived_latex=r"\phi\in(0,\phi_{TS}):\ r \ge r_\phi = \min R_\phi \iff (r,\phi)\in R_R",
             detail=(f"for phi < phi* = {wedge['phi_star']:.6g} rad, F_phi has positive roots r_TS < r_2 < r_3 (the extra two lie on "
                     "the continuation of Eq. (9) to s near -pi, not on the TS); between r_2 and r_3, F < 0 but the state is above "
-                    f"the TS, in R_R. Example: (x, y) = ({x[i]:.6g}, {y[i]:.6g}), F = {quartic_value(S, r[i], ph[i]):.3g}: "
+                    f"the TS, in R_R. Example: (x, y) = ({witness_float(x[i])}, {witness_float(y[i])}), F = {quartic_value(S, r[i], ph[i]):.3g}: "
                     "Theorem 5 says straight, the partition rotates."),
             witness=ex[0] if ex else None,
         )

@@ -19,6 +19,7 @@ from verify.paper.game.play import simulate
 from verify.paper.params import DEFAULTS, GameParameters
 from verify.core import Context, Outcome, Status, check, key_figure
 from verify.paper.claims._spec import SEC5, claim
+from verify.paper.claims._common import witness_float
 
 __all__ = ["lemma_2", "theorem_2", "controls_by_region", "witness_search"]
 
@@ -623,7 +624,7 @@ def _conclusion(out: Outcome, ctx: Context, ok_a: bool, witness: Cycle | None, p
     out.evidence["conclusion_plays"] = {"periods": n, "pi_ve_t": inst, "pi_vmax": fixed,
                                         "start": None if witness is None else list(witness.q)}
     if st is Status.VERIFIED:
-        detail = (origin + f"from the Lemma 2 witness q = ({witness.q[0]:.6g}, {witness.q[1]:.6g}) in R_S' - R_S, the "
+        detail = (origin + f"from the Lemma 2 witness q = ({witness_float(witness.q[0])}, {witness_float(witness.q[1])}) in R_S' - R_S, the "
                   f"switching evader (Ve_max for {witness.t_A:.6g}, Ve for {witness.t_B:.6g}, repeated) is not captured by "
                   f"Pi_P(Ve(t)) over {n} periods (t = {inst['t_end']:.6g}; min |x|/l = {inst['min_distance_over_l']:.6g}: "
                   f"J = inf over the simulated horizon) while Pi_P(Ve_max) captures it at T = {fixed['capture_time']:.6g}: "

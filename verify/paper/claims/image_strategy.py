@@ -29,6 +29,7 @@ from verify.paper.image.strategy import (REALISTIC_MIRRORS, Camera, HysteresisIm
 from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._spec import CORRECTED, SEC6, claim
 from verify.core.timing import measure   # the one timing helper (shared with verify.paper.bench)
+from verify.paper.claims._common import witness_float
 from verify.paper.certify.partition import BOX_WIDTH, as_record, image_law_reduction, parameter_box, polar_description_box_certificate, polar_description_certificate
 from verify.paper.certify.stall import us_band_certificate
 from verify.paper.image.occlusion import detection_schedule, seven_point_frame_probability
@@ -976,7 +977,7 @@ def image_robustness(ctx: Context) -> Outcome:
                      "in place; a drive-straight band around the US image restores capture (image-robustness-corrected)"),
             detail=(f"default parameters, printed hyperbolic camera {REALISTIC_MIRRORS['hyperbolic']}, evader Gamma_P(Ve_max), "
                     f"noise {lv:g} px per frame at {FPS:g} fps: {sl[lv]} games captured against {sl[0.0]} without noise; "
-                    f"witness start {wit['start']}, sliding at ({wit['x']:.6g}, {wit['y']:.6g}) with controls "
+                    f"witness start {wit['start']}, sliding at ({witness_float(wit['x'])}, {witness_float(wit['y'])}) with controls "
                     f"{wit['controls_right']} / {wit['controls_left']} on the two sides (nu = 0), dr/dt = {wit['drdt_with_nu_0']:.3g}. "
                     "Sec. 7 foresees chattering and proposes hysteresis as future work; the hysteresis band does not restore "
                     f"capture either ({hyst} in the fixed-step loop)."),

@@ -26,7 +26,7 @@ from verify.paper.params import GameParameters
 from verify.prover.arb import NegativeControlError, dyadic_above
 from verify.core import Context, Outcome, Status, check, key_figure
 from verify.core.cache import Cache
-from verify.paper.claims._common import variant_parameters
+from verify.paper.claims._common import variant_parameters, witness_float
 from verify.paper.claims._spec import CORRECTED, SEC4, claim
 
 __all__ = ["variant_parameters", "partition_label", "lower_bound", "classify_bound", "classify_first_action",
@@ -316,7 +316,7 @@ def _bound_erratum(out: Outcome, rows: list[dict], parameter_sets: list[dict], c
         printed=("the time-optimal play of the partition (in Region III rotate in place until aligned, then straight, with "
                  "the evader fleeing along the axis) gives the capture time, the same as minimum-time optimal control"),
         derived=(f"in {', '.join(strata)} an evader committed to one straight line forces a later capture than the "
-                 f"synthesis of that play: at ({w['x']:.6g}, {w['y']:.6g}) with b = {q['b']:g}, Ve_max = {q['Ve_max']:g} "
+                 f"synthesis of that play: at ({witness_float(w['x'])}, {witness_float(w['y'])}) with b = {q['b']:g}, Ve_max = {q['Ve_max']:g} "
                  f"(l = {q['l']:g}, Vp = {q['Vp_max']:g}) the line bound is {w['lower_bound']:.6g} > V = "
                  f"{w['synthesis_value']:.6g} (by {w['gap']:.3g})"),
         detail=("CasADi/IPOPT minimum-time replies of the pursuer (rotate-then-straight, and an unstructured 60-interval "
@@ -384,7 +384,7 @@ def partition_ocp(ctx: Context) -> Outcome:
         w = bad[0]
         out.erratum(kind="false", location="Table 1",
                     printed="the partition's first pursuer action is the minimum-time one",
-                    derived=(f"at ({w['x']:.6g}, {w['y']:.6g}) (parameter set {w['params']}) the OCP's best reply to the "
+                    derived=(f"at ({witness_float(w['x'])}, {witness_float(w['y'])}) (parameter set {w['params']}) the OCP's best reply to the "
                              f"evader's best line starts with {w['ocp_action']}, the partition with {w['partition_action']}, "
                              "and the OCP's two turns do not tie"),
                     detail="CasADi rotate-then-straight and unstructured replies to the evader's best committed line",
@@ -412,7 +412,7 @@ def partition_ocp(ctx: Context) -> Outcome:
         w = _bound_erratum(out, rows, data["parameter_sets"])
         out.method("capture-time", Status.REFUTED,
                    f"the synthesis' V is not the value where the evader's committed line forces later capture: {summary}; "
-                   f"worst at ({w['x']:.4g}, {w['y']:.4g}) in {w['stratum']}: L = {w['lower_bound_L']:.6g} > V = "
+                   f"worst at ({witness_float(w['x'])}, {witness_float(w['y'])}) in {w['stratum']}: L = {w['lower_bound_L']:.6g} > V = "
                    f"{w['synthesis_V']:.6g}", samples=n)
     elif scan_short or below or any(r["bound"] == "undecided" for r in rows):
         out.method("capture-time", Status.FAILED,

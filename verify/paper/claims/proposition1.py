@@ -25,6 +25,7 @@ from verify.paper.game.strategies import EvaderStrategy, PartitionStrategy, Stra
 from verify.paper.ocp import best_reply_scan, general_min_time, solve_batch
 from verify.core import Context, Outcome, Status, check
 from verify.paper.claims._spec import CORRECTED, SEC5, claim
+from verify.paper.claims._common import witness_float
 
 __all__ = ["line_bound_verdict", "bracket_verdicts", "corrected_states", "LINE_TOL"]
 
@@ -137,13 +138,13 @@ def proposition_1(ctx: Context) -> Outcome:
         w = max(below, key=lambda r: r["ocp_value"] - r["J_closed_loop"])
         st = Status.REFUTED
         detail = (f"closed loop against the OCP value (evader's best straight line, pursuer's best reply): {summary}. "
-                  f"At ({w['x']:.4g}, {w['y']:.4g}) (Region {w['region']}) J(Pi_P(Ve), Gamma_P(Ve)) = {w['J_closed_loop']:.6g} "
+                  f"At ({witness_float(w['x'])}, {witness_float(w['y'])}) (Region {w['region']}) J(Pi_P(Ve), Gamma_P(Ve)) = {w['J_closed_loop']:.6g} "
                   f"but the evader can force {w['ocp_value']:.6g} on a straight line (against Pi_P(Ve) itself that line "
                   f"gives: {w['J_pi_ve_vs_best_line']}): Gamma_P(Ve) is not the evader's best reply there, so J is not the value")
         out.erratum(
             kind="false", location="Proposition 1",
             printed="V(x(t_s)) = J(x(t_s), Pi_P(Ve), Gamma_P(Ve)) for an evader at constant Ve",
-            derived=(f"at ({w['x']:.4g}, {w['y']:.4g}) (Region III of P({v:g})) J = {w['J_closed_loop']:.6g}, but an evader "
+            derived=(f"at ({witness_float(w['x'])}, {witness_float(w['y'])}) (Region III of P({v:g})) J = {w['J_closed_loop']:.6g}, but an evader "
                      f"on one straight line forces {w['best_reply_scan']:.6g} against the pursuer's best reply"),
             detail=("the closed-loop J is simulated exactly; the bound is the pursuer's best rotate-then-straight reply to the "
                     "line by a dense closed-form scan (no solver), matching IPOPT, and the unstructured OCP finds no faster "
