@@ -20,6 +20,9 @@ def _f(**kw):
     ("claims", (), "it must explain at least one"),
     ("change", " ", "change: say what to change"),
     ("id", "Has Space", "id: lowercase"),
+    ("severity", "false-where-used", "uses: where the paper uses it is named exactly when"),
+    ("severity", "informal-unsupported", "measured: what was measured is stated exactly when"),
+    ("uses", ("Sec. 2",), "uses: where the paper uses it is named exactly when"),
 ])
 def test_a_finding_outside_its_fields_is_refused_naming_the_field(field, value, words):
     with pytest.raises(FindingError, match=words.replace("(", r"\(").replace(")", r"\)")):

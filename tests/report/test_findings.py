@@ -89,7 +89,7 @@ def test_the_cover_counts_findings_and_the_triage_lists_them_gravest_first(tmp_p
     claims["wrong"]["errata"] = [_errata()[0]]
     fs = [Finding("typo-in-b", "A typo.", "typo", "this paper", errata=(), claims=("wrong",), change="Fix it."),
           Finding("wrong-lemma", "The lemma is false.", "false-where-used", "cited", citation="[3]",
-                  errata=("wrong:false",), change="Restrict it.")]
+                  errata=("wrong:false",), change="Restrict it.", uses=("Theorem 2's proof",))]
     states = finding_states(fs, claims)
     f = findings(claims, _errata(), states)
     assert f["headline"] == ("2 findings about the paper (1 false where the paper uses it), shown by 1 refuted "

@@ -40,7 +40,8 @@ FINDING_RULE = (
     "then its declared evidence must be shown by the run: a symbolic proof by the claim method it names ending "
     "certified or refuted, a rigorous witness by a refuting method of one of its claims that records a proven witness "
     "certificate, sampled evidence by a refuting method or an erratum. A breach is listed in results.json under "
-    "run.rule_violations. A claim whose check relies on a premise a finding contradicts (the paper's law where the "
+    "run.rule_violations. Its severity follows from what it says: a theorem false where the paper uses it names the "
+    "uses; an informal or comparative claim not supported says what was measured. A claim whose check relies on a premise a finding contradicts (the paper's law where the "
     "finding shows it differs, a guarantee the finding breaks) states in its scope how it keeps clear of it; the "
     "catalogue is refused otherwise.")
 
@@ -91,6 +92,12 @@ class Finding:
         Where in the paper (section, equation, table).
     proof : tuple of str
         ``(claim, method)`` of the symbolic proof, when ``evidence == "symbolic proof"``.
+    uses : tuple of str
+        Where the paper uses what the finding contradicts: required for severity ``false-where-used`` (a theorem
+        is false *where the paper uses it*; without a named use it is not that class).
+    measured : str
+        What was measured, required for severity ``informal-unsupported`` (an informal or comparative claim is not
+        refuted by a proof but by a measurement, which the finding states).
     premise_of : tuple of str
         The claims whose checks rely on a premise this finding contradicts (the paper's law where the finding shows
         it differs, a guarantee the finding breaks): each must state in its scope how it keeps clear of it
@@ -109,6 +116,8 @@ class Finding:
     citation: str = ""
     proof: tuple[str, ...] = field(default=())
     premise_of: tuple[str, ...] = ()
+    uses: tuple[str, ...] = ()
+    measured: str = ""
 
     def __post_init__(self) -> None:
         def need(ok: bool, msg: str) -> None:
@@ -127,6 +136,10 @@ class Finding:
             claim, kind, by = _parse_key(key)
             need(bool(claim) and bool(by) and kind in REFUTING,
                  f"errata: {key!r} is not '<claim>:<false|hypothesis>' or '<claim>:<false|hypothesis>@<claim>'")
+        need((self.severity == "false-where-used") == bool(self.uses),
+             "uses: where the paper uses it is named exactly when the severity is false-where-used")
+        need((self.severity == "informal-unsupported") == bool(self.measured.strip()),
+             "measured: what was measured is stated exactly when the severity is informal-unsupported")
         need((self.evidence == "symbolic proof") == (len(self.proof) == 2),
              "proof: (claim, method) is required exactly when the evidence is a symbolic proof")
 
@@ -141,7 +154,7 @@ class Finding:
                 "severity_text": SEVERITIES[self.severity], "provenance": self.provenance, "citation": self.citation,
                 "location": self.location, "claims": list(self.claims), "errata": list(self.errata),
                 "change": self.change, "evidence": self.evidence, "proof": list(self.proof),
-                "premise_of": list(self.premise_of)}
+                "premise_of": list(self.premise_of), "uses": list(self.uses), "measured": self.measured}
 
 
 def _refuting_errata(records: Mapping[str, Mapping[str, Any]]) -> dict[str, list[str]]:

@@ -543,6 +543,7 @@ def json_schema() -> dict[str, Any]:
                                                                   "location", "change")},
                               "severity": {"enum": list(SEVERITIES)}, "provenance": {"enum": list(PROVENANCES)},
                               "claims": strings, "errata": strings, "proof": strings, "premise_of": strings,
+                              "uses": strings, "measured": {"type": "string"},
                               "evidence": evidence_kind,
                               "active": {"type": "boolean"}, "claims_refuted": strings, "errata_shown": strings,
                               "evidence_shown": {"enum": [*EVIDENCE, None]}, "statuses": statuses}}

@@ -28,6 +28,9 @@ FINDINGS = (
         location="Sec. 4.2 (the universal surface, Table 1), Sec. 4.3, Proposition 1",
         claims=("universal-surface", "partition-ocp", "proposition-1"),
         errata=("universal-surface:false", "partition-ocp:false", "proposition-1:false"),
+        uses=("Proposition 1's proof, which takes Gamma_P(Ve) as the evader's optimal play",
+              "Theorem 1's proof, through the Nash property of the partition's strategies [29]",
+              "Sec. 5, where the capture times J are compared with the value V"),
         change="Restrict Proposition 1 (and every use of V as the value: Theorem 1's proof, Sec. 5) to Regions I and II "
                "and to the axis below y_c, or replace the synthesis beyond y_c and in Region III by the game's "
                "solution there; state the universal surface's value as an upper bound on the evader's payoff only "
@@ -43,6 +46,8 @@ FINDINGS = (
         citation="[17] (Appendix A: Lemmas 10, 11 and Theorem 5 were obtained in [17])",
         location="Appendix A, Theorem 5 (used by Theorem 3 and Sec. 6.4)",
         claims=("theorem-5",), errata=("theorem-5:false",), premise_of=("commutative-diagram",),
+        uses=("Theorem 3 and Sec. 6.4, which call the image law congruent with Theorem 5's state feedback",
+              "Sec. 4.2, where Table 1 is the state-feedback form of [17]"),
         change="Decide by the root on the TS: straight iff r < r_TS(phi), the smallest positive root of F_phi, or "
                "state the wedge phi < phi* as an exception of Theorem 5 and of the image law built on it.",
         evidence="rigorous witness"),
@@ -91,6 +96,9 @@ FINDINGS = (
                  "(robust to noise)",
         claims=("image-robustness",), errata=("image-robustness:false", "universal-surface:false@value-bounds"),
         premise_of=("table-1", "theorem-2", "theorem-4"),
+        uses=("Sec. 5, where Pi_P(Ve_max) and Pi_P(Ve) are played as state feedbacks (Theorem 1, Theorem 2)",
+              "Sec. 6, where the image-based law implements Table 1 as a feedback (Theorem 3, the robustness claim "
+              "of the Abstract and Sec. 6.3)"),
         change="Give Table 1 a rule on and beside the universal surface (drive straight within a band around the "
                "axis, or a sliding rule), and state the robustness of the image law only for that corrected law.",
         evidence="rigorous witness"),
