@@ -102,3 +102,23 @@ def test_the_cover_counts_findings_and_the_triage_lists_them_gravest_first(tmp_p
     assert f["headline"] in tex[:tex.index(r"\section{Executive summary}")]
     summary = tex[tex.index(r"\section{Executive summary}"):tex.index(r"\section{Summary of every claim}")]
     assert summary.index("wrong-") < summary.index("typo-") < summary.index(r"\subsection{The refuted claims}")
+
+
+def test_where_a_certified_claim_is_proven_is_read_from_its_certificates():
+    """Issue 28, item 3: a parameter box, a point only, or exact methods with no certificate; nothing for a claim that
+    is not certified."""
+    from verify.core.results import typed_claims
+    from verify.report.findings import proof_scope
+
+    def cert(kind, domain):
+        return {"method": "m", "kind": kind, "statement": "s", "domain": domain, "verdict": "proven", "boxes": 1,
+                "seconds": 0.1, "witness": None,
+                "negative_control": {"count": 1, "passed": True, "kinds": ["shifted"], "margin": 0.1}}
+    box = cert("parameter-box", {"rho_v": ["147/250", "153/250"], "s": ["0", "1"]})
+    recs = typed_claims({"b": _rec("certified", evidence={"certificates": [cert("point", {"s": ["0", "1"]}), box]}),
+                         "p": _rec("certified", evidence={"certificates": [cert("point", {"s": ["0", "1"]})]}),
+                         "e": _rec("certified"), "v": _rec("verified")})
+    assert proof_scope(recs["b"]) == ("box", "at the run's parameters and on a parameter box (rho_v in [147/250, "
+                                              "153/250]) (certificates)")
+    assert proof_scope(recs["p"])[0] == "point" and proof_scope(recs["e"])[0] == "exact"
+    assert proof_scope(recs["v"]) == ("", "")

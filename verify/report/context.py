@@ -18,7 +18,7 @@ from verify.core import ERRATUM_KINDS, ERRATUM_RULE, FINDING_RULE, STATUS_RULE, 
 from verify.core.results import ClaimResult, Results, as_results
 from verify.report.equations import display_math
 from verify.report.escape import claim_label, safe_math
-from verify.report.findings import findings
+from verify.report.findings import findings, proof_scope
 from verify.report.graph import dependency_graph_tikz
 from verify.report.records import STATUSES, UNKNOWN, status_key
 
@@ -174,6 +174,8 @@ def _claim_context(cid: str, rec: ClaimResult, claims: Mapping[str, Any], used_b
         "location": rec.location,
         "statement": rec.statement,
         "scope": [{"finding": f, "text": t} for f, t in rec.scope.items()],
+        "where": proof_scope(rec)[1],
+        "where_short": proof_scope(rec)[0],
         "section": rec.section,
         "status": status,
         "status_key": status_key(status),

@@ -17,7 +17,7 @@ from verify.core import REFUTING_KINDS, MethodResult, Status
 from verify.core.findings import SEVERITIES
 from verify.core.results import ClaimResult, typed_claims, typed_errata
 
-__all__ = ["claim_kind", "rests_on_refuted", "findings"]
+__all__ = ["claim_kind", "rests_on_refuted", "findings", "where_proven", "proof_scope"]
 
 _PASSED = (str(Status.CERTIFIED), str(Status.VERIFIED))
 
@@ -92,6 +92,30 @@ def _triage(root_causes: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     return sorted(rows, key=lambda r: order.index(r["severity"]) if r["severity"] in order else len(order))
 
 
+def proof_scope(rec: ClaimResult) -> tuple[str, str]:
+    """Where a certified claim is proven, read from its proven certificate records (issue 28, item 3): ``(tag,
+    sentence)``, the tag ``"box"`` (also on a parameter box around the run's parameters, its intervals named),
+    ``"point"`` (at the run's parameters only, exact rationals) or ``"exact"`` (exact methods, no certificate that
+    limits them to a parameter point); ``("", "")`` for a claim that is not certified."""
+    if rec.status != str(Status.CERTIFIED):
+        return "", ""
+    proven = [c for c in rec.certificates if c.verdict == "proven"]
+    boxes = [c for c in proven if c.kind == "parameter-box"]
+    if boxes:
+        dom = [f"{k} in [{', '.join(v)}]" if isinstance(v, (list, tuple)) else f"{k} {v}"
+               for k, v in boxes[0].domain.items() if k.startswith("rho")]
+        return "box", ("at the run's parameters and on a parameter box" + (f" ({'; '.join(dom)})" if dom else "")
+                       + " (certificates)")
+    if any(c.kind == "point" for c in proven):
+        return "point", "at the run's parameters only (exact rationals; certificates)"
+    return "exact", "by exact methods (SymPy, rational arithmetic); no certificate limits them to a parameter point"
+
+
+def where_proven(rec: ClaimResult) -> str:
+    """The sentence of :func:`proof_scope`."""
+    return proof_scope(rec)[1]
+
+
 def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list,
              root_causes: Sequence[Mapping[str, Any]] = ()) -> dict[str, Any]:
     """The executive summary and the consequence map of a run.
@@ -138,7 +162,8 @@ def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list
                           if fix else None),
         })
     survives = [{"id": c, "title": claims[c].title or c, "status": str(claims[c].status),
-                 "how": _decided_by(claims[c]), "rests_on": rests[c]}
+                 "how": _decided_by(claims[c]) + ([f"where: {where_proven(claims[c])}"] if where_proven(claims[c])
+                                                   else []), "rests_on": rests[c]}
                 for c in paper if claims[c].status in _PASSED]
     undecided = []
     bad = (str(Status.FAILED), str(Status.ERROR))
