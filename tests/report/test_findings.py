@@ -119,6 +119,6 @@ def test_where_a_certified_claim_is_proven_is_read_from_its_certificates():
                          "p": _rec("certified", evidence={"certificates": [cert("point", {"s": ["0", "1"]})]}),
                          "e": _rec("certified"), "v": _rec("verified")})
     assert proof_scope(recs["b"]) == ("box", "at the run's parameters and on a parameter box (rho_v in [147/250, "
-                                              "153/250]) (certificates)")
+                                              "153/250])")
     assert proof_scope(recs["p"])[0] == "point" and proof_scope(recs["e"])[0] == "exact"
     assert proof_scope(recs["v"]) == ("", "")

@@ -104,11 +104,10 @@ def proof_scope(rec: ClaimResult) -> tuple[str, str]:
     if boxes:
         dom = [f"{k} in [{', '.join(v)}]" if isinstance(v, (list, tuple)) else f"{k} {v}"
                for k, v in boxes[0].domain.items() if k.startswith("rho")]
-        return "box", ("at the run's parameters and on a parameter box" + (f" ({'; '.join(dom)})" if dom else "")
-                       + " (certificates)")
+        return "box", "at the run's parameters and on a parameter box" + (f" ({'; '.join(dom)})" if dom else "")
     if any(c.kind == "point" for c in proven):
-        return "point", "at the run's parameters only (exact rationals; certificates)"
-    return "exact", "by exact methods (SymPy, rational arithmetic); no certificate limits them to a parameter point"
+        return "point", "at the run's parameters only (exact rationals)"
+    return "exact", "exactly (SymPy, rational arithmetic): no certificate limits it to a parameter point"
 
 
 def where_proven(rec: ClaimResult) -> str:
