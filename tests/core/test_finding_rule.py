@@ -86,3 +86,24 @@ def test_the_paper_claims_that_rest_on_a_contradicted_premise_state_their_scope(
     assert relying == {"commutative-diagram": "theorem-5-extra-roots", "table-1": "table-1-stall",
                        "theorem-2": "table-1-stall", "theorem-4": "table-1-stall"}
     assert all(dict(r[c].scope)[f] and r[c].metadata()["scope"][f] for c, f in relying.items())
+
+
+def test_a_refuted_value_hji_carries_its_erratum_and_belongs_to_a_finding():
+    """value-hji refutes under --thorough only (HJI grids down to 0.0125 l): its record then carries an erratum of kind
+    false (the erratum rule; it ended error without one) and the finding synthesis-off-axis explains both."""
+    from verify.core import Outcome, Status
+    from verify.core.registry import load_claims
+    from verify.core.rules import erratum_rule_problems
+    from verify.paper.claims.value import not_the_value_erratum
+    out = Outcome()
+    not_the_value_erratum(out, "the synthesis is not the value: US +0.21 beyond 3 error bars")
+    errata = [e.for_claim("value-hji") for e in out.errata]
+    assert erratum_rule_problems("value-hji", Status.REFUTED, errata) == []
+    r = load_claims()
+    records = {"value-hji": {"status": "refuted", "methods": [{"name": "synthesis-vs-hji", "status": "refuted"}],
+                             "errata": [{"claim": "value-hji", "kind": "false"}]},
+               "universal-surface": {"status": "refuted", "methods": [{"name": "reply-bound-witness", "status": "refuted"}],
+                                     "errata": [{"claim": "universal-surface", "kind": "false"}],
+                                     "evidence": {"certificates": [{"method": "reply-bound-witness", "kind": "witness",
+                                                                    "verdict": "proven"}]}}}
+    assert finding_problems(r.findings, records) == []

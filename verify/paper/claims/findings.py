@@ -26,8 +26,8 @@ FINDINGS = (
         severity="false-where-used", provenance="cited",
         citation="[29] (Sec. 4: the partition and the evader's controls were found in [29])",
         location="Sec. 4.2 (the universal surface, Table 1), Sec. 4.3, Proposition 1",
-        claims=("universal-surface", "partition-ocp", "proposition-1"),
-        errata=("universal-surface:false", "partition-ocp:false", "proposition-1:false"),
+        claims=("universal-surface", "partition-ocp", "proposition-1", "value-hji"),   # value-hji: under --thorough
+        errata=("universal-surface:false", "partition-ocp:false", "proposition-1:false", "value-hji:false"),
         uses=("Proposition 1's proof, which takes Gamma_P(Ve) as the evader's optimal play",
               "Theorem 1's proof, through the Nash property of the partition's strategies [29]",
               "Sec. 5, where the capture times J are compared with the value V"),

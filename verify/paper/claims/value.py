@@ -173,7 +173,19 @@ def value_hji(ctx: Context) -> Outcome:
         st, detail = Status.VERIFIED, (f"every family agrees with the HJI value within its error bar, resolved to "
                                        f"{RESOLUTION:.0%}: {', '.join(good)}")
     out.method("synthesis-vs-hji", st, detail, samples=sum(fam["n"] for _, _, fam in rows))
+    if st is Status.REFUTED:
+        not_the_value_erratum(out, detail)
     return out
+
+
+def not_the_value_erratum(out: Outcome, detail: str) -> None:
+    """The erratum a refuted ``value-hji`` carries (the erratum rule: a refuted claim carries one of kind false): the
+    synthesis of [29], which Sec. 4 presents as the value and Proposition 1 and Sec. 5 use as such, is not the value
+    where the HJI solution lies above it beyond three error bars (finding synthesis-off-axis)."""
+    out.erratum(kind="false", location="Sec. 4 (the synthesis of [29]); its uses: Proposition 1, Sec. 5",
+                printed="the synthesis's V is the game's value (the minimum capture time of Eq. (1) with Eq. (8))",
+                derived="not where the HJI viscosity solution lies above it beyond three error bars",
+                detail=detail)
 
 
 #: the mirror method's states: this many in the quarter field's state box (a third within two grid spacings of the
