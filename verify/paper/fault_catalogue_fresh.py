@@ -1,8 +1,9 @@
 """Fresh faults for issue 27, item 7: written without reading the checks, the tests or the old catalogue. Data only:
 one dict per fault with the fields of verify.core.faults.Fault (id, module, path, old, new, kind, note) and
 ``batch`` = "fresh-27"; ``kind`` is the blind-spot kind. The first run (2026-12-24) caught 13 of 30; the checks built
-for issue 27's items 2-6 since catch 29 (``make faults``, code adce1d4cc0b0). ``survives`` gives the measured reason of
-the one equivalent fault; the notes are as written blind."""
+for issue 27's items 2-6 since caught 29 (``make faults``, code adce1d4cc0b0); one of them is equivalent since (the
+re-solve's conditioning clause), so 28. ``survives`` gives the measured reason of the two equivalent faults; the notes
+are as written blind."""
 
 FRESH_FAULTS = (
     # ----- wrong-hypothesis: a predicate deciding whether a hypothesis holds, wrong at the paper's parameters -----
@@ -100,6 +101,11 @@ FRESH_FAULTS = (
      "note": "r_phi = min R_phi (Lemma 4, Eq. (A.2)) is re-solved in 60-digit mpmath only when two positive roots are "
              "within 1e-6 relative instead of 1e-3, so near phi -> 0, where the TS root and the next one both tend to "
              "y_c, the float64 companion-matrix roots (off by ~sqrt(eps)) are kept.",
+     "survives": "equivalent since the re-solve also fires where the smallest root is ill-conditioned (8 kappa eps > "
+                 "1e-13, surfaces.ROOT_RTOL; added when min-root-vs-arb, which caught this fault, found the gap clause "
+                 "missing such an angle at the edge parameters p11): with the fault, at theorem-5-corrected's 134 quick "
+                 "wedge angles the re-solve fires at the same 16 (6 clustered, 10 ill-conditioned instead of 13 and 3) "
+                 "and the worst error of r_phi against Arb is the same 2.2e-15",
      "batch": "fresh-27"},
     {"id": "fresh-quartic-small-leading-coefficient-threshold", "module": "surfaces",
      "path": "verify/paper/game/surfaces.py",

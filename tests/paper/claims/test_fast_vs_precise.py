@@ -222,8 +222,9 @@ def test_the_min_root_is_right_to_the_tolerance_and_the_re_solve_fires_where_the
     f = m["min-root-vs-arb"]
     assert f.status is Status.VERIFIED and f.samples == ev["angles"] == 134, f
     # the floor, measured independently of the trigger: the float path alone is off Arb beyond 1e-13 at 13 angles
-    assert ev["ill_conditioned"] == 13 and ev["fallbacks"] == {"empty": 0, "few": 0, "clustered": 13}, ev
-    assert ev["worst_relative_error"] <= 1e-14 < appendix_claims.MIN_ROOT_TOL, ev     # measured 9.5e-15 (43 eps)
+    assert ev["ill_conditioned"] == 13 and ev["fallbacks"] == {"empty": 0, "few": 0, "clustered": 13,
+                                                              "ill-conditioned": 3}, ev
+    assert ev["worst_relative_error"] <= 1e-14 < appendix_claims.MIN_ROOT_TOL, ev     # measured 2.2e-15 (10 eps)
 
 
 def test_arb_reference_agrees_with_the_60_digit_solve():
@@ -233,18 +234,34 @@ def test_arb_reference_agrees_with_the_60_digit_solve():
         assert len(a) == len(b) and np.all(np.abs(a - b) <= 4 * np.finfo(float).eps * b), (ph, a, b)
 
 
-def test_the_pair_gap_threshold_fault_is_caught(monkeypatch):
-    """fresh-quartic-root-pair-gap-threshold: the re-solve only below a 1e-6 gap keeps the float roots at phi = 1e-6,
-    1e-5, 1e-4 (off Arb by 2.9e-11, 4.0e-13, 4.5e-13): no status of the dense grid changes (its states are 1e-9 from
-    the TS), the root test's r_phi is off beyond its tolerance and the re-solve misses ill-conditioned angles."""
+def test_the_pair_gap_threshold_fault_is_equivalent_since_the_conditioning_clause(monkeypatch):
+    """fresh-quartic-root-pair-gap-threshold: min-root-vs-arb caught it (the float roots at phi = 1e-6, 1e-5, 1e-4
+    kept, off Arb by up to 2.9e-11), then found the gap clause itself missing an ill-conditioned angle at the edge
+    parameters p11; since the re-solve also fires on the root's condition number, the gap's threshold changes no
+    r_phi: the same angles are re-solved (fewer as clustered, more as ill-conditioned), the same worst error."""
     fault, mod = _faulted_surfaces(monkeypatch, "fresh-quartic-root-pair-gap-threshold")
+    m0, ev0 = _min_root_method()
     monkeypatch.setattr(appendix_claims, "smallest_positive_root", mod.smallest_positive_root)
     m, ev = _min_root_method()
-    assert m["dense-grid-vs-partition"].status is Status.VERIFIED          # what the claim saw without the method
-    f = m["min-root-vs-arb"]
-    assert f.status is Status.FAILED and "over the tolerance" in f.detail, f
-    assert ev["worst_relative_error"] > 1e-11 and len(ev["ill_without_fallback"]) >= 3, ev
-    assert "survives" not in fault
+    assert m["min-root-vs-arb"].status is m0["min-root-vs-arb"].status is Status.VERIFIED
+    assert sum(ev["fallbacks"].values()) == sum(ev0["fallbacks"].values()) and not ev["ill_without_fallback"], ev
+    assert ev["fallbacks"]["clustered"] < ev0["fallbacks"]["clustered"]
+    assert ev["worst_relative_error"] == ev0["worst_relative_error"]
+    assert fault["survives"].startswith("equivalent")
+
+
+def test_the_conditioning_clause_re_solves_where_the_gap_clause_missed_at_p11():
+    """Edge parameters p11 (random0), phi = 1e-4: the pair's relative gap is 1.02e-3, just above the gap clause's
+    1e-3, and the float root was off Arb by 5.5e-12 (theorem-5-corrected undecided there); its condition number
+    (about 3900) sends it to the 60-digit re-solve."""
+    from verify.paper.params import GameParameters
+    p = GameParameters(l=1.1979, b=0.612, Vp_max=1.6852, Ve_max=1.0705, Ve=0.5691, q1=(1.351, 3.1329))
+    S = Partition.from_params(p).surfaces
+    fb: dict = {}
+    r = surfaces.smallest_positive_root(S, np.array([1e-4]), fallbacks=fb)[0]
+    assert fb == {"ill-conditioned": 1}, fb
+    ref = appendix_claims.arb_positive_roots(S, 1e-4)[0]
+    assert abs(r - ref) <= appendix_claims.MIN_ROOT_TOL * ref, (r, ref)
 
 
 def test_a_float_path_never_re_solved_is_caught(monkeypatch):
@@ -257,5 +274,6 @@ def test_a_float_path_never_re_solved_is_caught(monkeypatch):
     monkeypatch.setattr(appendix_claims, "smallest_positive_root", never)
     S = Partition.from_params(P).surfaces
     ev = appendix_claims.min_root_vs_arb(S, S.phi_TS * 10.0 ** -np.arange(3, 10))
-    assert not ev["ok"] and ev["fallbacks"] == {"empty": 0, "few": 0, "clustered": 0} and ev["ill_without_fallback"], ev
+    assert not ev["ok"] and ev["fallbacks"] == {"empty": 0, "few": 0, "clustered": 0, "ill-conditioned": 0} \
+        and ev["ill_without_fallback"], ev
     assert real is surfaces.smallest_positive_root

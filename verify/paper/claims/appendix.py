@@ -756,7 +756,7 @@ def min_root_vs_arb(surfaces, phis) -> dict:
         ``ok`` and the evidence: the angles, the re-solves per reason, the ill-conditioned angles, the worst errors.
     """
     eps = float(np.finfo(float).eps)
-    ev = {"angles": 0, "fallbacks": {"empty": 0, "few": 0, "clustered": 0}, "ill_conditioned": 0,
+    ev = {"angles": 0, "fallbacks": {"empty": 0, "few": 0, "clustered": 0, "ill-conditioned": 0}, "ill_conditioned": 0,
           "ill_without_fallback": [], "over_tolerance": [], "worst_relative_error": 0.0, "worst_phi": None,
           "worst_float_path_error_where_kept": 0.0, "max_float_cond_where_kept": 0.0, "tolerance": MIN_ROOT_TOL}
     for p in np.unique(np.asarray(phis, float)):

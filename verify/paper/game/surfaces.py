@@ -21,7 +21,8 @@ from derivations.printed import quartic_A2
 from derivations.symbols import Ve, Vp, b, l, phi, r as r_sym, rho_v, s
 from verify.paper.params import GameParameters, barrier_closes, switch_limit_angle, usable_part_angle
 
-__all__ = ["SingularSurfaces", "quartic_coefficients", "quartic_value", "quartic_positive_roots", "smallest_positive_root"]
+__all__ = ["SingularSurfaces", "quartic_coefficients", "quartic_value", "quartic_positive_roots", "smallest_positive_root",
+           "root_condition", "ROOT_RTOL", "ROOT_ERROR_FACTOR"]
 
 FloatArray = np.ndarray
 
@@ -250,13 +251,32 @@ def quartic_positive_roots(surfaces: SingularSurfaces, phi_: float, precise: boo
     return np.sort(real)
 
 
+#: the relative accuracy ``r_phi`` must have: a tenth of the ``1e-12 r`` band next to it that the claims leave out as
+#: rounding (:func:`smallest_positive_root` re-solves in 60 digits where the float root's estimated error exceeds it)
+ROOT_RTOL = 1e-13
+#: the float root's error estimate, ``ROOT_ERROR_FACTOR kappa eps``: the coefficients' own rounding (formulas with
+#: cancellation) makes the observed error up to about 6.4 times the first-order ``kappa eps`` (measured against Arb at
+#: the edge parameters p11, phi = 1e-4: 5.5e-12 against 8.6e-13)
+ROOT_ERROR_FACTOR = 8.0
+
+
+def root_condition(coefficients: FloatArray, r: float) -> float:
+    """The relative condition number of the simple root ``r`` of the polynomial (coefficients highest power first)
+    under relative perturbations of its coefficients: ``sum |c_k| r^k / (|p'(r)| r)`` (``inf`` at a multiple root)."""
+    c = np.asarray(coefficients, dtype=float)
+    dp = abs(float(np.polyval(np.polyder(c), r)))
+    return float(np.polyval(np.abs(c), abs(r))) / (dp * abs(r)) if dp > 0 and r != 0 else math.inf
+
+
 def smallest_positive_root(surfaces: SingularSurfaces, phi_: FloatArray, fallbacks: dict | None = None) -> FloatArray:
     """``r_phi = min R_phi`` (Lemma 4): the smallest positive root of ``F_phi`` (Eq. (A.2)) at each angle.
 
     Computed from the quartic alone (it does not consult the TS). Per distinct angle:
     :func:`quartic_positive_roots`, redone with 60-digit mpmath where two roots nearly coincide
     (relative gap below ``1e-3``: ``phi -> 0``, where the TS root and the next tend to ``y_c``), where
-    the float64 search finds fewer than three below ``phi = 1e-3`` (it may lose that pair) or none.
+    the float64 search finds fewer than three below ``phi = 1e-3`` (it may lose that pair) or none, and where the
+    smallest root is ill-conditioned (its estimated error ``ROOT_ERROR_FACTOR`` :func:`root_condition` ``eps``
+    exceeds :data:`ROOT_RTOL`: the pair's gap alone missed it at edge parameters).
     ``nan`` where ``R_phi`` is empty.
 
     Parameters
@@ -267,7 +287,7 @@ def smallest_positive_root(surfaces: SingularSurfaces, phi_: FloatArray, fallbac
         The angles.
     fallbacks : dict, optional
         Where given, the 60-digit re-solves are counted in it per distinct angle and reason: ``"empty"``, ``"few"``
-        (fewer than three roots below ``phi = 1e-3``) or ``"clustered"``.
+        (fewer than three roots below ``phi = 1e-3``), ``"clustered"`` or ``"ill-conditioned"``.
 
     Returns
     -------
@@ -280,9 +300,13 @@ def smallest_positive_root(surfaces: SingularSurfaces, phi_: FloatArray, fallbac
     for i, p in enumerate(uniq):
         R = quartic_positive_roots(surfaces, p)
         # near phi = 0 the TS root and the next nearly coincide: float64 may lose the pair (finding one root, not three)
-        if len(R) == 0 or (len(R) < 3 and p < 1e-3) or (len(R) > 1 and np.min(np.diff(R) / R[1:]) < 1e-3):
+        clustered = (len(R) > 1 and np.min(np.diff(R) / R[1:]) < 1e-3)
+        ill = len(R) > 0 and ROOT_ERROR_FACTOR * root_condition(quartic_coefficients(surfaces, p), R[0]) \
+            * np.finfo(float).eps > ROOT_RTOL
+        if len(R) == 0 or (len(R) < 3 and p < 1e-3) or clustered or ill:
             if fallbacks is not None:     # the reason from the condition's own clauses (no second threshold)
-                why = "empty" if len(R) == 0 else ("few" if len(R) < 3 and p < 1e-3 else "clustered")
+                why = ("empty" if len(R) == 0 else "few" if len(R) < 3 and p < 1e-3 else "clustered" if clustered
+                       else "ill-conditioned")
                 fallbacks[why] = fallbacks.get(why, 0) + 1
             R = quartic_positive_roots(surfaces, p, precise=True)
         if len(R):
