@@ -335,7 +335,7 @@ def claims_reaching(path: str, source: str, old: str, cmap: Mapping[str, Mapping
     chosen = _ran(cmap, {path: lines})
     if root is not None and chosen:
         first, last = _span(source, old)
-        nodes = _overlapped(ast.parse(source), first, last)
+        nodes = _overlapped(_parse(path, source), first, last)
         if nodes and all(at_import for _, at_import in nodes):
             tree = _Tree(root, {path: source})
             effect: dict[str, set[int]] | None = {}

@@ -260,7 +260,7 @@ def _env(tree: Path, tmp: Path, pure: Path | None = None) -> dict[str, str]:
 class _Probe:
     """A probe started on a faulted copy (:func:`_start_probe`), ended by :func:`_end_probe`."""
     tmp: Path
-    proc: subprocess.Popen | None
+    proc: subprocess.Popen
     t0: float
     timeout: float
 

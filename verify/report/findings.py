@@ -17,7 +17,7 @@ from verify.core import REFUTING_KINDS, MethodResult, Status
 from verify.core.findings import SEVERITIES
 from verify.core.results import ClaimResult, typed_claims, typed_errata
 
-__all__ = ["claim_kind", "rests_on_refuted", "findings", "where_proven", "proof_scope"]
+__all__ = ["claim_kind", "rests_on_refuted", "findings", "proof_scope"]
 
 _PASSED = (str(Status.CERTIFIED), str(Status.VERIFIED))
 
@@ -110,11 +110,6 @@ def proof_scope(rec: ClaimResult) -> tuple[str, str]:
     return "exact", "exactly (SymPy, rational arithmetic): no certificate limits it to a parameter point"
 
 
-def where_proven(rec: ClaimResult) -> str:
-    """The sentence of :func:`proof_scope`."""
-    return proof_scope(rec)[1]
-
-
 def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list,
              root_causes: Sequence[Mapping[str, Any]] = ()) -> dict[str, Any]:
     """The executive summary and the consequence map of a run.
@@ -161,8 +156,8 @@ def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list
                           if fix else None),
         })
     survives = [{"id": c, "title": claims[c].title or c, "status": str(claims[c].status),
-                 "how": _decided_by(claims[c]) + ([f"where: {where_proven(claims[c])}"] if where_proven(claims[c])
-                                                   else []), "rests_on": rests[c]}
+                 "how": _decided_by(claims[c]) + [f"where: {w}" for w in proof_scope(claims[c])[1:] if w],
+                 "rests_on": rests[c]}
                 for c in paper if claims[c].status in _PASSED]
     undecided = []
     bad = (str(Status.FAILED), str(Status.ERROR))

@@ -297,12 +297,12 @@ def smallest_positive_root(surfaces: SingularSurfaces, phi_: FloatArray, fallbac
     phi_ = np.asarray(phi_, dtype=float)
     uniq, inv = np.unique(phi_.ravel(), return_inverse=True)
     out = np.full(uniq.shape, np.nan)
+    C = quartic_coefficients(surfaces, uniq)   # once, vectorized: the conditioning clause reads them per angle
     for i, p in enumerate(uniq):
         R = quartic_positive_roots(surfaces, p)
         # near phi = 0 the TS root and the next nearly coincide: float64 may lose the pair (finding one root, not three)
         clustered = (len(R) > 1 and np.min(np.diff(R) / R[1:]) < 1e-3)
-        ill = len(R) > 0 and ROOT_ERROR_FACTOR * root_condition(quartic_coefficients(surfaces, p), R[0]) \
-            * np.finfo(float).eps > ROOT_RTOL
+        ill = len(R) > 0 and ROOT_ERROR_FACTOR * root_condition(C[:, i], R[0]) * np.finfo(float).eps > ROOT_RTOL
         if len(R) == 0 or (len(R) < 3 and p < 1e-3) or clustered or ill:
             if fallbacks is not None:     # the reason from the condition's own clauses (no second threshold)
                 why = ("empty" if len(R) == 0 else "few" if len(R) < 3 and p < 1e-3 else "clustered" if clustered
