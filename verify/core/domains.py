@@ -174,6 +174,8 @@ def domain_problems(certificate: Mapping[str, Any]) -> list[str]:
              {"": covers if covers is not None else [certificate.get("domain") or {}]})
     want = "; ".join(f"{k} in [{v[0]}, {v[1]}]" if isinstance(v, (list, tuple)) else f"{k} = {v}"
                      for k, v in needs.items())
+    if not parts:   # a proof of no part proves nothing of what is needed
+        return [f"proves a smaller domain than its statement needs: its covers name no part (needs {want})"]
     out = []
     for part, boxes in parts.items():
         of = f" (its part {part!r})" if part else ""
@@ -181,7 +183,8 @@ def domain_problems(certificate: Mapping[str, Any]) -> list[str]:
         try:
             cell = uncovered(needs, boxes)
         except ValueError as exc:
-            return [f"its needed domain cannot be read ({exc})"]
+            out.append(f"its needed domain cannot be read{of} ({exc})")
+            continue
         if cell is None:
             continue
         missing = [k for k in needs if not any(k in bx for bx in boxes)]

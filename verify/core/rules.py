@@ -352,7 +352,11 @@ def _domain_self_test(ok: Mapping[str, Any]) -> list[str]:
              (rec({"w": ["0", pi]}, [{"w": ["0", "22/7"]}]), False),
              (rec({"w": ["0", "1"], "t": ["0", "1"]}, [{"w": ["0", "1"], "t": ["0", "1/2"]},
                                                       {"w": ["1/4", "1"], "t": ["1/2", "1"]}]), True),
-             (rec({"w": ["0", "1"]}, [{"w": ["0", "1/2"]}], verdict="undecided"), False)]
+             (rec({"w": ["0", "1"]}, [{"w": ["0", "1/2"]}], verdict="undecided"), False),
+             # per part: each inequality must cover the need on its own; a proof of no part covers nothing
+             (rec({"w": ["0", "1"]}, {"a": [{"w": ["0", "1"]}], "b": [{"w": ["0", "1/2"]}]}), True),
+             (rec({"w": ["0", "1"]}, {"a": [{"w": ["0", "1"]}], "b": [{"w": ["0", "1"]}]}), False),
+             (rec({"w": ["0", "1"]}, {}), True)]
     return [f"domain case {i}: deviates {deviates(r)!r} (expected {want!r})" for i, (r, want) in enumerate(cases)
             if deviates(r) is not want]
 

@@ -92,8 +92,9 @@ def _extended_ts_certificates(L, B_, v_box: tuple, max_boxes: int, d_box: tuple 
     certs = {"(7) > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(R, vars_), box, max_boxes=max_boxes),
              "x + b > 0 on [s_c, pi/2]": prove_positive(ArbFunction.from_sympy(xb, vars_), box, max_boxes=max_boxes)}
     # what the (u, v) boxes cover of the statement's arc [s_c(v), pi/2], in its own coordinate (needs.arc_fraction)
-    ends = arc_fraction(ss, u, sp.atan(v * bb / ll), sp.pi / 2, vars_, box)
-    covers = {k: [{"w": ends, **{n: list(c.domain[n]) for n in c.domain if n != "u"}}] if c.verdict is True else []
+    # from each proof's recorded domain (the box it ran, not the one asked for): a shrunk range shows
+    covers = {k: [{"w": arc_fraction(ss, u, sp.atan(v * bb / ll), sp.pi / 2, vars_, c.domain, at=tuple(c.domain["u"])),
+                   **{n: list(c.domain[n]) for n in c.domain if n != "u"}}] if c.verdict is True else []
               for k, c in certs.items()}   # each inequality is needed on the whole arc
     return certs, covers
 

@@ -420,7 +420,9 @@ def _ts_angle_certificate(num: dict, max_boxes: int):
     su = sc + u * (S - sc)
     R = _identity_7_rhs().subs({l: _R(num["l"]), b: _R(num["b"]), rho_v: rv}).subs(s, su)
     c = prove_positive(ArbFunction.from_sympy(R, [u]), {"u": (0, 1)}, max_boxes=max_boxes)
-    c.covers = [{"w": arc_fraction(su, u, sp.atan(rv * rd), sp.acos(rv), [u], {"u": (0, 1)})}] if c.verdict is True else []
+    # from the box the prover ran (its recorded domain), not the one asked for: a shrunk range shows
+    c.covers = ([{"w": arc_fraction(su, u, sp.atan(rv * rd), sp.acos(rv), [u], c.domain, at=tuple(c.domain["u"]))}]
+                if c.verdict is True else [])
     return c
 
 
@@ -608,8 +610,8 @@ def _polar_box(rv, rd, root_test, max_boxes) -> dict:
     cert = prove_positive(ArbFunction.from_sympy(R, [u, a, d]), {"u": (0, 1), "a": rv, "d": rd}, max_boxes=max_boxes)
     # identity (7) > 0 is needed on the TS arc [s_c, S] (w in [0, 1]) for every (rho_v, rho_d) of the asked box
     out["needs"] = {"w": ["0", "1"], "rho_v": [str(rv[0]), str(rv[1])], "rho_d": [str(rd[0]), str(rd[1])]}
-    out["covers"] = ([{"w": arc_fraction(sc + u * (S - sc), u, sp.atan(a * d), sp.acos(a), [u, a, d],
-                                         {"u": (0, 1), "a": rv, "d": rd}),
+    out["covers"] = ([{"w": arc_fraction(sc + u * (S - sc), u, sp.atan(a * d), sp.acos(a), [u, a, d], cert.domain,
+                                         at=tuple(cert.domain["u"])),
                        "rho_v": list(cert.domain["a"]), "rho_d": list(cert.domain["d"])}] if cert.verdict is True else [])
     ids = {**polar_identities(), **_barrier_identities()}
     out["identities"] = {k: ("proved" if v else "not proved") for k, v in ids.items()}

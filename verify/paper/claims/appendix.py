@@ -21,8 +21,8 @@ from verify.paper.certify.ts_method import ts_certificate_method
 from verify.paper.game import Partition
 from verify.paper.game.phase import barrier_phase_diagram
 from verify.paper.game.sampling import polar_coverage, polar_samples
-from verify.paper.game.surfaces import (_mp_quartic, quartic_coefficients, quartic_positive_roots, quartic_value,
-                                        smallest_positive_root)
+from verify.paper.game.surfaces import (ROOT_RTOL, _mp_quartic, quartic_coefficients, quartic_positive_roots,
+                                        quartic_value, root_condition, smallest_positive_root)
 from verify.paper.game.theorem5 import extra_root_wedge, quartic_sign_is_reliable, theorem5_law
 from verify.prover.record import add_certificate, certificate_record
 from verify.core import Context, Outcome, Status, check, key_figure
@@ -705,7 +705,7 @@ def _decide_corrected_law(out: Outcome, ctx: Context, law=None) -> dict:
 #: ``r_phi`` must be right well inside that band: a tenth of it. Achievable: the re-solve is exact to the final rounding
 #: (measured 0 ulp), and the float path, off by about ``eps cond`` (``cond`` the root's condition number for float64
 #: coefficients), is measured within it wherever the re-solve does not fire
-MIN_ROOT_TOL = 1e-13
+MIN_ROOT_TOL = ROOT_RTOL   # the root finder's own accuracy target (surfaces.ROOT_RTOL): one number
 
 
 def arb_positive_roots(surfaces, phi_: float, prec: int = 400) -> np.ndarray:
@@ -783,8 +783,7 @@ def min_root_vs_arb(surfaces, phis) -> dict:
             if not fb:
                 ev["ill_without_fallback"].append({"phi": float(p), "float_path_error": raw_err, "returned_error": err})
         elif not fb:
-            c = quartic_coefficients(surfaces, np.array(float(p)))
-            cond = float(np.polyval(np.abs(c), r0) / abs(r0 * np.polyval(np.polyder(c), r0)))
+            cond = root_condition(quartic_coefficients(surfaces, np.array(float(p))), r0)
             ev["worst_float_path_error_where_kept"] = max(ev["worst_float_path_error_where_kept"], raw_err)
             ev["max_float_cond_where_kept"] = max(ev["max_float_cond_where_kept"], cond)
     ev["worst_ulps"] = ev["worst_relative_error"] / eps

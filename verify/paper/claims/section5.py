@@ -286,9 +286,12 @@ def proposition_2(ctx: Context) -> Outcome:
     X, Y = polar_grid(p.l, n_r, n_phi)
     speeds = section5_speeds(p, ctx.samples(5, 3))
     rows, violations, worst, worst_bad = [], [], None, None
+    judged: list = []   # (speed, x, y) of the pairs compared: the coverage is what was judged, not what was asked
     pairs = _pair_plays(p, [(v, X, Y) for v in speeds])
     for k, (v, ((_, a), (_, b))) in enumerate(zip(speeds, pairs)):
         ok = a.captured & b.captured
+        if ok.any():
+            judged.append((v, X[ok], Y[ok]))
         d = a.capture_time - b.capture_time
         bad = ok & (d > J_TOL * (1 + b.capture_time))
         for i in np.flatnonzero(bad)[:10]:
@@ -333,7 +336,9 @@ def proposition_2(ctx: Context) -> Outcome:
                   "; the reference does not reproduce the violation: undecided" if total else "")
                + ("" if cc.all_agree else "; the exact simulation is not reproduced on these games: undecided"),
                samples=sum(r["both_captured"] for r in rows),   # the pairs compared: both runs captured
-               tolerance={"J": J_TOL, "replay": cc.rel_tol}, coverage=polar_coverage(p.l, X, Y, speeds))
+               tolerance={"J": J_TOL, "replay": cc.rel_tol},
+               coverage=polar_coverage(p.l, np.concatenate([j[1] for j in judged] or [X[:0]]),
+                                       np.concatenate([j[2] for j in judged] or [Y[:0]]), [j[0] for j in judged]))
     return out
 
 

@@ -183,7 +183,8 @@ def usable_part_geometric(out: Outcome, ctx: Context) -> None:
         return (c.straight != want) & ~c.near_boundary & (c.region != Region.DS)
     bad = disagree(P)
     c0 = P.classify(xs, ys)
-    judged = int((~c0.near_boundary & (c0.region != Region.DS)).sum())   # the states disagree() can count
+    counted = ~c0.near_boundary & (c0.region != Region.DS)   # the states disagree() can count
+    judged = int(counted.sum())
     s_ = np.concatenate([a for _, a in rings])
     power = {label: smallest_detected(lambda e, k=Perturbation.DISPLACEMENTS[label]: bool(
                  (disagree(P.perturbed(**{k[0]: k[1] * e})) & ~bad).any()))
@@ -208,7 +209,8 @@ def usable_part_geometric(out: Outcome, ctx: Context) -> None:
                f"{len(s_)} angles" + (f"; {int(bad.sum())} disagree" if bad.any() else "")
                + "; power: the UP's end (cos S) or the BS displaced by "
                + (f"{worst:.1e}" if worst is not None else "-") + " (relative) or more is detected", samples=judged,
-               coverage={"bearings": span(np.arctan2(xs, ys)), "bearing_arc": circle_arc(np.arctan2(xs, ys))})
+               coverage={"bearings": span(np.arctan2(xs[counted], ys[counted])),
+                         "bearing_arc": circle_arc(np.arctan2(xs[counted], ys[counted]))})
 
 
 claim("usable-part", "The usable part", "Sec. 4.2",

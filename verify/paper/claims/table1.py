@@ -334,20 +334,19 @@ def _synthesis_verdict(Sy, x, y, h, F, Fs, a, b_, Vp: float, far=None) -> dict:
     """The synthesis method's figures and verdict from sampled fields: ``F`` at the states, ``Fs`` at their four
     neighbours ``+-h``, ``a``/``b_`` on the two sides of the surfaces V must be continuous across (the TS, the US), at
     the offsets 1e-5 and 1e-7 (lists of two fields, the surfaces' points concatenated). ``far`` marks the far-field
-    states (boolean, the shape of ``x``): the main equation is judged there with the costate gradient, which the
-    finite-difference gradient is compared with as everywhere."""
+    states (boolean, the shape of ``x``): the main equation's finite-difference residual is judged there relative to
+    the residual's own sensitivity to the gradient, which grows with the distance (the rotation term)."""
     same = (F.family > 0) & (F.family != 6) & np.all([G.family == F.family for G in Fs], axis=0)
     far = np.zeros(np.shape(x), bool) if far is None else far
     gx, gy = (Fs[0].V - Fs[1].V) / (2 * h), (Fs[2].V - Fs[3].V) / (2 * h)
-    near = same & ~far
-    res_fd = np.abs(Sy.main_equation_residual(x, y, gx, gy))[near]
+    res_fd = np.abs(Sy.main_equation_residual(x, y, gx, gy))[same]
     # the residual is linear in the gradient, and a central difference's error is relative to |grad V| (h^2 |d3V| / |dV|):
     # it is compared relative to 1 + |grad V| Vp (steep and curved next to the capture circle's usable part). Far out
-    # the residual's rotation term multiplies that error by r Vp / b, and rounding (eps V / h) grows with V: there the
-    # costate gradient is put into the main equation, and the finite difference only checks it
-    res_rel = res_fd / (1 + np.hypot(F.Vx, F.Vy)[near] * Vp)
-    res_far = (np.abs(Sy.main_equation_residual(x, y, F.Vx, F.Vy)) / (1 + np.hypot(F.Vx, F.Vy) * Vp))[same & far]
-    res_rel = np.concatenate([res_rel, res_far])
+    # the residual's rotation term multiplies the gradient's error by r Vp / b (and rounding, eps V / h, grows with
+    # V): there the residual is relative to 1 + |grad V| (Vp (1 + r / b) + Ve), its sensitivity to the gradient
+    S = Sy.partition.surfaces
+    sens = Vp + np.where(far, Vp * np.hypot(x, y) / S.b + S.rho_v * Vp, 0.0)
+    res_rel = res_fd / (1 + np.hypot(F.Vx, F.Vy)[same] * sens[same])
     grad_err = (np.hypot(gx - F.Vx, gy - F.Vy) / np.hypot(F.Vx, F.Vy))[same]
     J = [np.abs(ai.V - bi.V) for ai, bi in zip(a, b_)]
     t = SYNTHESIS_TOL
@@ -427,19 +426,20 @@ def mirror_outcome(out: Outcome, Sy: Synthesis, seed: int) -> dict:
     # relative to 1 + |Q|: the relation's scale at the worst state
     here = evaluate(x, y)
     scale = 1.0 + max(float(np.nanmax(np.abs(np.where(np.isfinite(v), v, np.nan)))) for v in here.values())
-    bad = {f"{m}: {rel}": r for m, rels in res.items() for rel, r in rels.items() if not r["max"] <= MIRROR_TOL * scale}
+    tol = MIRROR_TOL * scale   # the one tolerance: compared with, reported and pinned
+    bad = {f"{m}: {rel}": r for m, rels in res.items() for rel, r in rels.items() if not r["max"] <= tol}
     worst_v = max(r["max"] for rels in res.values() for r in rels.values())
     n = 2 * x.size
-    out.evidence["mirror_relations"] = {"states": int(x.size), "tolerance": MIRROR_TOL * scale, "relations": res,
+    out.evidence["mirror_relations"] = {"states": int(x.size), "tolerance": tol, "relations": res,
                                         "violated": sorted(bad)}
     out.method("mirror-relations", Status.VERIFIED if not bad else Status.REFUTED,
                f"{x.size} states (a third within 0.05 l of each axis) and their images under x -> -x and y -> -y: V "
                "even; V_x odd in x, V_y odd in y; the partition's wheels swap (u1 <-> u2) under x -> -x and change sign "
                "under y -> -y; the evader's sin v2 odd in x, cos v2 odd in y (Eq. (1)); largest violation "
-               f"{worst_v:.2g} (tolerance {MIRROR_TOL * scale:.1e}: exact folding)"
+               f"{worst_v:.2g} (tolerance {tol:.1e}: exact folding)"
                + (f"; violated: {', '.join(sorted(bad))}" if bad else ""), samples=n,
-               tolerance={"mirror": MIRROR_TOL * scale},
-               coverage={"relations": sum(len(rels) for rels in res.values())})   # the relations actually compared
+               tolerance={"mirror": tol},   # the relations that compared at least one state
+               coverage={"relations": sum(r["n"] > 0 for rels in res.values() for r in rels.values())})
     return res
 
 
@@ -481,8 +481,8 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
         "families": counts, "compared_off_the_surfaces": int(same.sum()),
         "main_equation_residual_with_finite_difference_gradient_max": float(res_fd.max()),
         "main_equation_residual_with_finite_difference_gradient_relative_to_1_plus_grad_V_Vp_max": float(res_rel.max()),
-        "far_field_residual": "the main equation with the costate's grad V (the finite difference's error is "
-                              "amplified by r Vp / b there), in the relative figure above",
+        "far_field_residual": "relative to 1 + |grad V| (Vp (1 + r / b) + Ve) there (the finite difference's "
+                              "error is amplified by the residual's rotation term), in the relative figure above",
         "main_equation_residual_with_costate_max": float(res_cost.max()),
         "finite_difference_vs_costate_gradient_relative_max": float(grad_err.max()),
         "jump_across_TS_and_US_at_relative_offsets_1e-5_1e-7": jumps, "jump_ratio_1e-7_over_1e-5_max_over_points":
@@ -500,8 +500,8 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
     out.method("synthesis", Status.VERIFIED if ok else Status.FAILED,
                f"V from the characteristics on {n_box} states of [-4l, 4l]^2 and {n_far} of the far field (radius 4l to "
                f"500l, log-uniform): main-equation residual with finite-difference "
-               f"grad V <= {res_fd.max():.1e} in the box ({res_rel.max():.1e} relative to 1 + |grad V| Vp, with the "
-               "costate's grad V in the far field, at most 1e-4); finite-difference vs costate gradient <= "
+               f"grad V <= {res_fd.max():.1e} ({res_rel.max():.1e} relative to 1 + |grad V| Vp, to "
+               "1 + |grad V| (Vp (1 + r/b) + Ve) in the far field, at most 1e-4); finite-difference vs costate gradient <= "
                f"{grad_err.max():.1e}; "
                f"jump across the TS and the US {jumps[0]:.1e} -> {jumps[1]:.1e} as the offset shrinks 1e-5 -> 1e-7 (at "
                f"every one of {ss.size} TS and {yu.size} US points by at least 4x: {v['shrinks']}); "

@@ -133,25 +133,26 @@ def _strategy_mirror(out: Outcome, ctx: Context) -> None:
     players = {"Pi_P(Ve_max)": PartitionStrategy(p, p.Ve_max), "pursuit law": PursuitStrategy(p),
                "Pi_P + pursuit beside the axis": USPursuitPursuer(p, p.Ve_max)}
     rows, bad, n, relations = {}, [], 0, 0
+    tol = MIRROR_TOL * (1 + p.Vp_max)   # the one tolerance: compared with, reported and pinned
     for name, player in players.items():
         res = controls_mirror(player.controls, x, y)
         rows[name] = res
         for mirror, rels in res.items():
             for rel, r in rels.items():
                 n += r["n"]
-                relations += 1
-                if not r["max"] <= MIRROR_TOL * (1 + p.Vp_max):
+                relations += r["n"] > 0   # a relation that compared no state is not a relation checked
+                if not r["max"] <= tol:
                     bad.append(f"{name}, {mirror}: {rel} (off by {r['max']:.3g} at ({r['x']:.4g}, {r['y']:.4g}))")
     # no relation compared (a pursuer without wheels, a mirror dropped): 0.0, and the count of relations says so
     worst_v = max((r["max"] for res in rows.values() for rels in res.values() for r in rels.values()), default=0.0)
-    out.evidence["strategy_mirror"] = {"states": int(x.size), "tolerance": MIRROR_TOL * (1 + p.Vp_max),
+    out.evidence["strategy_mirror"] = {"states": int(x.size), "tolerance": tol,
                                        "players": rows, "violated": bad}
     out.method("strategy-mirror", Status.VERIFIED if not bad else Status.REFUTED,
                f"{', '.join(players)} at {x.size} states (a third within 0.05 l of each axis) and their images under "
                "x -> -x (u1 <-> u2) and y -> -y (u -> -u), Eq. (1); largest violation "
-               f"{worst_v:.2g} (tolerance {MIRROR_TOL * (1 + p.Vp_max):.1e}: the laws fold exactly)"
+               f"{worst_v:.2g} (tolerance {tol:.1e}: the laws fold exactly)"
                + (f"; violated: {'; '.join(bad[:4])}" if bad else ""), samples=n,
-               tolerance={"mirror": MIRROR_TOL * (1 + p.Vp_max)}, coverage={"relations": relations})
+               tolerance={"mirror": tol}, coverage={"relations": relations})
 
 
 def _ratio_params(p0: GameParameters, rv: float, rd: float) -> GameParameters:

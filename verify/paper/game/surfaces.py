@@ -254,9 +254,10 @@ def quartic_positive_roots(surfaces: SingularSurfaces, phi_: float, precise: boo
 #: the relative accuracy ``r_phi`` must have: a tenth of the ``1e-12 r`` band next to it that the claims leave out as
 #: rounding (:func:`smallest_positive_root` re-solves in 60 digits where the float root's estimated error exceeds it)
 ROOT_RTOL = 1e-13
-#: the float root's error estimate, ``ROOT_ERROR_FACTOR kappa eps``: the coefficients' own rounding (formulas with
-#: cancellation) makes the observed error up to about 6.4 times the first-order ``kappa eps`` (measured against Arb at
-#: the edge parameters p11, phi = 1e-4: 5.5e-12 against 8.6e-13)
+#: the float root's error estimate, ``ROOT_ERROR_FACTOR kappa eps``, empirical: the coefficients' own rounding
+#: (formulas with cancellation) made the observed error up to about 6.4 times the first-order ``kappa eps`` (measured
+#: against Arb at the edge parameters p11, phi = 1e-4: 5.5e-12 against 8.6e-13); min-root-vs-arb polices it (an
+#: angle off Arb beyond ROOT_RTOL without the re-solve fails the claim)
 ROOT_ERROR_FACTOR = 8.0
 
 
