@@ -231,8 +231,8 @@ claim("usable-part", "The usable part", "Sec. 4.2",
       },
       coverage={
           "geometric-partition": {
-              "bearings": "-3.141592654:3.141592654",
-              "bearing_arc": "6.280986192|quick=6.280043715",
+              "bearings": "-3.141278494:3.141278494|quick=-3.138451060:3.138451060",
+              "bearing_arc": "6.280986192|quick=6.276902121",
           },
       })
 
