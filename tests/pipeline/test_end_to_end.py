@@ -105,16 +105,28 @@ def test_pdf_built(run):
 
 @pytest.mark.skipif(not TEX, reason="pdflatex/latexmk not installed (.ci/run installs them)")
 def test_report_stays_on_the_page(run):
-    """The real report of the run (not a synthetic one): no box overfull by more than 10 pt, under 66 pages."""
+    """The real report of the run (not a synthetic one): no box overfull by more than 10 pt, at most 60 pages, the
+    main body at most 40, the consequence map legible, no note cut."""
     import re
     out, _ = run
     log = (out / "build" / "proof-check.log").read_text(errors="replace")
     wide = [float(w) for w in re.findall(r"^Overfull \\[hv]box \(([\d.]+)pt too \w+\)", log, flags=re.M) if float(w) > 10]
     assert not wide, wide
     pages = int(re.search(r"Output written on \S+ \((\d+) pages?", log).group(1))
-    # a budget against bloat (issue 12 cut 102 pages to 58); issue 13 added the certificates table (about two
-    # pages) and some 20 methods: 61 pages for the quick run, 62 for the default one
-    assert pages < 66, pages
+    # issue 28: at most 60 pages in all, the main body (the title page to the errata) at most 40, the machine
+    # evidence in the appendix (the appendix's first page number is the count of pages before it: the title page
+    # has none)
+    aux = (out / "build" / "proof-check.aux").read_text(errors="replace")
+    appendix = int(re.search(r"\\newlabel\{sec:appendix\}\{\{[^}]*\}\{(\d+)\}", aux).group(1))
+    assert pages <= 60 and appendix <= 40, (pages, appendix)
+    # every drawing scaled to fit (the consequence map's parts) keeps its 7 pt labels at 6 pt or more
+    natural = [float(w) for w in re.findall(r"^fitpicture: natural width ([\d.]+)pt", log, flags=re.M)]
+    shown = [float(w) for w in re.findall(r"^fitpicture: shown width ([\d.]+)pt", log, flags=re.M)]
+    assert natural and len(natural) == len(shown)
+    assert min(7 * s / n for n, s in zip(natural, shown)) >= 6, list(zip(natural, shown))
+    # no note is cut: every check's text is printed whole
+    tex = (out / "proof-check.tex").read_text()
+    assert not re.search(r"\\ldots\{\} \{\\footnotesize\\emph\{\(\d+ characters", tex)
 
 
 def test_the_findings_explain_every_refutation_once_and_show_their_evidence(quick_run):

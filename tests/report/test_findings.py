@@ -47,7 +47,9 @@ def test_the_summary_names_what_is_wrong_what_survives_and_the_consequences():
     (w,) = f["wrong"]
     assert w["id"] == "wrong" and w["kind"] == "false" and w["reason"] == "what holds instead"
     assert w["corrected"] == {"id": "wrong-corrected", "status": "verified", "statement": "S."}
-    assert [s["id"] for s in f["survives"]] == ["base", "uses-wrong", "apart"]
+    # the paper's claims that hold, then the corrected form of the refuted one (it survives as corrected)
+    assert [s["id"] for s in f["survives"]] == ["base", "uses-wrong", "apart", "wrong-corrected"]
+    assert [s["corrects"] for s in f["survives"]] == ["", "", "", "wrong"]
     assert {c["id"]: c["confirmed"] for c in f["consequences"]} == {"uses-wrong": True, "uses-uses": False}
     assert {u["id"] for u in f["undecided"]} == {"uses-uses", "value"}
 

@@ -301,11 +301,34 @@ def test_derivation_label_typesets_math():
     assert rescape.derivation_label("bad $x^{2$ brace") == r"bad \$x\textasciicircum{}\{2\$ brace"
 
 
+@pytest.mark.parametrize("text, shown, kept", [
+    ("outside (0, phi_TS) and F_phi < 0 on [0, r_TS(phi))",
+     [r"\ensuremath{\phi_{TS}}", r"\ensuremath{F_{\phi}}", r"\ensuremath{r_{TS}}", r"\ensuremath{\phi}"], []),
+    ("p = b^2/(2a), d/sqrt(d^2+4p^2), rho_v^4 rho_d^2 < 1",
+     [r"\ensuremath{b^2}", r"\ensuremath{d^2}", r"4\ensuremath{p^2}", r"\ensuremath{\rho_v^4}", r"\ensuremath{\rho_d^2}"], []),
+    ("r_bar_1, tau_s, t_max, Gamma_P(Ve_max), eps",
+     [r"\ensuremath{\bar{r}_{1}}", r"\ensuremath{\tau_{s}}", r"\ensuremath{t_{\max}}", r"\ensuremath{\Gamma_{P(V_e^{\max})}}",
+      r"\ensuremath{\varepsilon}"], []),
+    ("see verify/paper/certify/reply_values.py, run.rule_violations and negative_controls; 1e-9, x = 3, a $ sign",
+     [r"\texttt{negative\_\allowbreak{}controls}"], [r"reply\_\allowbreak{}values", r"rule\_\allowbreak{}violations", "1e-", r"\$"]),
+])
+def test_prose_typesets_plain_text_symbols_and_leaves_paths_alone(text, shown, kept):
+    """Issue 28: no raw ASCII identifiers in prose. Symbols become math, code identifiers typewriter; paths, JSON
+    paths, numbers and a stray dollar stay text; the result is pure ASCII LaTeX."""
+    tex = rescape.prose_text(text)
+    for piece in shown + kept:
+        assert piece in tex, (piece, tex)
+    for piece in kept:
+        assert r"\ensuremath{" + piece not in tex and r"\texttt{" + piece not in tex
+    assert tex.isascii()
+    assert rescape.prose_text(None) == ""
+
+
 def test_caption_typesets_the_papers_symbols():
     tex = rescape.caption_text("Time Pi_P(Ve) saves over Pi_P(Ve_max) on R_S' - R_S; rho_v = 0.6; $x^2$; file_name")
     assert r"\ensuremath{\Pi_{P(V_e)}}" in tex and r"\ensuremath{\Pi_{P(V_e^{\max})}}" in tex
     assert r"\ensuremath{R_S' - R_S}" in tex and r"\ensuremath{\rho_v}" in tex and r"\ensuremath{x^2}" in tex
-    assert r"file\_name" in tex
+    assert r"\texttt{file\_\allowbreak{}name}" in tex   # a code identifier, in typewriter
     assert rescape.caption_text("Vendor's Venn diagram") == "Vendor's Venn diagram"  # whole words only
 
 
@@ -350,6 +373,37 @@ def test_graph_nodes_edges_and_layers(doc, request):
     for layer in layout.layers:
         xs = [layout.x[c] for c in layer]
         assert xs == sorted(xs)
+
+
+def test_graph_parts_split_the_map_into_whole_sections_that_fit_the_page(catalogue):
+    """The consequence map in parts (issue 28): every claim is drawn in full in exactly one part, a corrected
+    statement with the claim it corrects; every arrow of the whole map is drawn in some part (from a ghost box when
+    its tail lies in another part); and each part is narrow enough for 6 pt labels on a 17 cm line."""
+    claims = catalogue["claims"]
+    parts = rgraph.graph_parts(claims)
+    assert len(parts) > 1 and sorted(c for p in parts for c in p) == sorted(claims)
+    part_of = {c: k for k, p in enumerate(parts) for c in p}
+    for c, r in claims.items():
+        if r.get("corrects") in claims:
+            assert part_of[c] == part_of[r["corrects"]]
+    drawn = set()
+    for p in parts:
+        tikz = rgraph.dependency_graph_tikz(claims, part=p)
+        nodes, edges = _parse_tikz(tikz)
+        full = {n for n, lab in nodes.items() if lab in {rescape.claim_label(c) for c in p}}
+        assert len(full) == len(p)
+        assert tikz.count("claim, ghost") == len(nodes) - len(p)   # the others are ghosts
+        assert all(dst in {rescape.claim_label(c) for c in p} for _, dst in edges)   # arrows end in the part
+        drawn |= edges
+        assert rgraph.graph_width(claims, p) * 6 / 7 <= 17.0
+    _, whole = _parse_tikz(dependency_graph_tikz(claims))
+    assert drawn == whole
+    # a ghost sits just above its first user, not in the top layer
+    d, ghosts = rgraph._part_claims(rgraph.typed_claims(claims), parts[-1])
+    layout = rgraph.layout_graph(d, sink=ghosts)
+    for g in ghosts:
+        users = [layout.layer_of[v] for u, v in layout.edges if u == g]
+        assert layout.layer_of[g] == min(users) - 1
 
 
 def test_graph_layering_is_longest_path():
@@ -782,5 +836,5 @@ def test_the_robustness_section_shows_controls_power_and_faults(tmp_path):
     (tmp_path / "bad.json").write_text("{}")
     assert load_faults(tmp_path / "bad.json") is None and load_faults(tmp_path / "none.json") is None
     tex = render_tex(doc, tmp_path, tmp_path / "r.tex", faults=faults).read_text()
-    assert "Checks that can fail" in tex and "eqfault" in tex and "never reached" in tex
+    assert "checks that can fail" in tex and "eqfault" in tex and "never reached" in tex
     assert "No fault-injection run" in render_tex(doc, tmp_path, tmp_path / "n.tex").read_text()

@@ -19,7 +19,7 @@ from verify.core.results import ClaimResult, Results, as_results
 from verify.report.equations import display_math
 from verify.report.escape import claim_label, safe_math
 from verify.report.findings import findings, proof_scope
-from verify.report.graph import dependency_graph_tikz
+from verify.report.graph import dependency_graph_tikz, graph_parts
 from verify.report.records import STATUSES, UNKNOWN, status_key
 
 __all__ = ["template_context"]
@@ -50,6 +50,17 @@ def _section_key(section: str) -> tuple:
     if m:
         return (1, m.group(1), 0, section)
     return (2, section, 0, section)
+
+
+def _graph_parts(claims: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """The consequence map in parts of whole sections (:func:`~verify.report.graph.graph_parts`), each with the
+    titles of its sections and its TikZ drawing; empty without claims."""
+    parts = graph_parts(claims) if claims else []
+    out = []
+    for ids in parts:
+        secs = list(dict.fromkeys(_section_title(claims[c].section) for c in ids))
+        out.append({"sections": secs, "tikz": dependency_graph_tikz(claims, part=ids)})
+    return out
 
 
 def _section_title(section: str) -> str:
@@ -264,7 +275,7 @@ def template_context(results: Results | Mapping[str, Any], figure_dir: Path, tex
         "findings_known": {f["id"] for f in results.findings if f.get("active")},   # those with a triage paragraph
         "rules": {"status": STATUS_RULE, "erratum": ERRATUM_RULE, "finding": FINDING_RULE},
         "errata": errata,
-        "graph": dependency_graph_tikz(claims) if claims else "",
+        "graph": _graph_parts(claims),
         "parameters": [(k, v, _PARAMETER_NOTES.get(k, "")) for k, v in params.items()],
         "derived": [(k, v, _PARAMETER_NOTES.get(k, "")) for k, v in derived.items()],
         "environment": env,

@@ -13,7 +13,7 @@ import unicodedata
 from typing import Any
 
 __all__ = ["latex_escape", "plain_text", "heading", "claim_label", "format_number", "safe_math", "verbatim",
-           "math_text", "derivation_label", "caption_text"]
+           "math_text", "derivation_label", "caption_text", "prose_text"]
 
 _VERBATIM_WIDTH = 96    # columns of a verbatim block (tracebacks, multi-line strings)
 
@@ -81,6 +81,10 @@ def _fold(ch: str) -> str:
     return f"[U+{ord(ch):04X}]"
 
 
+#: digits of a number after which breakable text may break it (exact witnesses have 16-digit terms)
+_DIGIT_RUN = 8
+
+
 def latex_escape(text: Any, breakable: bool = False) -> str:
     """Escape free text for LaTeX text mode.
 
@@ -90,7 +94,8 @@ def latex_escape(text: Any, breakable: bool = False) -> str:
         The text; anything else is converted with ``str`` (``None`` gives "").
     breakable : bool, optional
         Also allow line breaks after ``_``, ``-``, ``/``, ``=`` and ``.``
-        between letters, for identifiers and paths in narrow table columns.
+        between letters, and inside a run of more than :data:`_DIGIT_RUN` digits, for identifiers, paths and
+        exact rationals in narrow table columns.
 
     Returns
     -------
@@ -123,6 +128,10 @@ def latex_escape(text: Any, breakable: bool = False) -> str:
         elif ord(ch) < 128:
             out.append(ch)
             if breakable and (ch in "/=*,(" or (ch == "." and s[i + 1:i + 2].isalpha())):
+                out.append(r"\allowbreak{}")
+            elif breakable and ch.isdigit() and s[i + 1:i + 2].isdigit() \
+                    and (i + 1 - len(s[:i + 1].rstrip("0123456789"))) % _DIGIT_RUN == 0:
+                # an exact rational's numerator or denominator is longer than a narrow column
                 out.append(r"\allowbreak{}")
         elif ch in _UNICODE:
             out.append(_UNICODE[ch][0])
@@ -158,13 +167,15 @@ def plain_text(text: Any) -> str:
     return "".join(out)
 
 
-def heading(text: Any) -> str:
+def heading(text: Any, prose: bool = False) -> str:
     """Escaped text for a sectioning command, with an ASCII form for the PDF bookmarks.
 
     Parameters
     ----------
     text : Any
         The heading's free text.
+    prose : bool, optional
+        Typeset its plain-text symbols as math (:func:`prose_text`), for a claim's title.
 
     Returns
     -------
@@ -172,7 +183,7 @@ def heading(text: Any) -> str:
         :func:`latex_escape` of ``text``; when escaping changed it, wrapped in
         ``\\texorpdfstring`` with a plain ASCII form for the bookmarks.
     """
-    tex = latex_escape(text)
+    tex = prose_text(text) if prose else latex_escape(text)
     if tex == text:
         return tex
     # In bookmarks only letters, digits and simple punctuation survive cleanly.
@@ -394,6 +405,97 @@ def _symbol_pieces(text: str) -> list[tuple[bool, str]]:
     return out
 
 
+#: the Greek letters checks spell out, as words or as a symbol's base or subscript
+_GREEK = {name: "\\" + name for name in ("alpha", "beta", "gamma", "delta", "theta", "kappa", "lambda", "mu", "nu", "xi",
+                                          "pi", "rho", "sigma", "tau", "phi", "psi", "omega", "Gamma", "Delta", "Theta",
+                                          "Lambda", "Xi", "Pi", "Sigma", "Phi", "Psi", "Omega")}
+_GREEK["eps"] = r"\varepsilon"
+_FUNCTIONS = ("sin", "cos", "tan", "exp", "log")
+# a plain-text symbol: a base, subscripts after underscores, a power; not inside a path, a JSON path or a word
+_GENERIC = re.compile(r"(?<![A-Za-z_/.\\])([A-Za-z][A-Za-z0-9]*)((?:_[A-Za-z0-9]+)*)(\^[0-9]+)?(?![A-Za-z0-9_])")
+
+
+def _subscript(sub: str) -> str:
+    """One subscript of a plain-text symbol in math: a Greek name as its letter, ``max``/``min`` as operators, the
+    rest as written (``TS``, ``fv``: as the paper's named symbols are set)."""
+    if sub in _GREEK:
+        return _GREEK[sub]
+    if sub in ("max", "min"):
+        return "\\" + sub
+    return sub
+
+
+def _generic_symbol(m: re.Match) -> tuple[str, str] | None:
+    """``("math", tex)`` for a plain-text symbol (``phi_TS``, ``r_bar_1``, ``d^2``, ``tau_s``, a Greek name),
+    ``("code", text)`` for an identifier of the code (a word with underscores, ``negative_controls``), None for a word
+    of text."""
+    base, subs, power = m.group(1), [x for x in m.group(2).split("_") if x], m.group(3) or ""
+    if not power and m.string[m.end():m.end() + 1] == "/":
+        return None   # a directory of a path
+    letter = len(base) == 1 or re.fullmatch(r"[A-Za-z][0-9]+", base)
+    if not (base in _GREEK or (subs and letter) or power):
+        return ("code", m.group(0)) if subs else None
+    head = _GREEK.get(base) or ("\\" + base if base in _FUNCTIONS else
+                                base[0] + "_{" + base[1:] + "}" if letter and len(base) > 1 else base)
+    if "bar" in subs:
+        subs.remove("bar")
+        head = r"\bar{" + head + "}"
+    tex = head + ("_{" + ",".join(_subscript(x) for x in subs) + "}" if subs else "")
+    return "math", tex + power
+
+
+def _generic_pieces(text: str) -> list[tuple[bool | str, str]]:
+    """Plain text cut into pieces: ``(True, math)`` for the symbols :func:`_generic_symbol` recognizes, ``("code",
+    text)`` for code identifiers, ``(False, text)`` for the rest."""
+    out: list[tuple[bool | str, str]] = []
+    i = 0
+    for m in _GENERIC.finditer(text):
+        kind = _generic_symbol(m)
+        if kind is None:
+            continue
+        if m.start() > i:
+            out.append((False, text[i:m.start()]))
+        out.append((True, kind[1]) if kind[0] == "math" else ("code", kind[1]))
+        i = m.end()
+    if i < len(text):
+        out.append((False, text[i:]))
+    return out
+
+
+def _typeset(text: Any, generic: bool, breakable: bool) -> str:
+    """Plain text with ``$...$`` math kept and the paper's symbols (and, when ``generic``, any plain-text symbol and
+    code identifier) typeset; the shared core of :func:`caption_text` and :func:`prose_text`."""
+    if text is None:
+        return ""
+    segments = _math_segments(str(text)) or [(False, str(text))]
+    pieces: list[tuple[bool | str, str]] = []
+    for is_math, piece in segments:
+        if is_math:
+            pieces.append((True, piece) if _balanced(piece) else (False, "$" + piece + "$"))
+            continue
+        for known, sub in _symbol_pieces(piece):
+            pieces.extend(_generic_pieces(sub) if generic and not known else [(known, sub)])
+    merged: list[tuple[bool | str, str]] = []
+    for is_math, piece in pieces:
+        power = re.match(r"\^[0-9]+", piece) if is_math is False and generic else None
+        if power and merged and merged[-1][0] is True:   # a named symbol's power: rho_v^4
+            merged[-1] = (True, merged[-1][1] + power.group(0))
+            piece = piece[power.end():]
+            if not piece:
+                continue
+        if (is_math is True and len(merged) >= 2 and merged[-2][0] is True and merged[-1][0] is False
+                and merged[-1][1].strip() in ("-", "+", "=", "<", ">", "<=", ">=")):
+            op = {"<=": r"\le", ">=": r"\ge"}.get(merged[-1][1].strip(), merged[-1][1].strip())
+            merged[-2:] = [(True, f"{merged[-2][1]} {op} {piece}")]
+        elif is_math is True and merged and merged[-1][0] is True:
+            merged[-1] = (True, merged[-1][1] + " " + piece)
+        else:
+            merged.append((is_math, piece))
+    return "".join(r"\ensuremath{" + safe_math(piece) + "}" if is_math is True else
+                   r"\texttt{" + latex_escape(piece, breakable=True) + "}" if is_math == "code" else
+                   latex_escape(piece, breakable=breakable) for is_math, piece in merged)
+
+
 def caption_text(text: Any) -> str:
     """A figure caption: ``$...$`` math kept, the paper's symbols written in plain text typeset as math.
 
@@ -407,27 +509,28 @@ def caption_text(text: Any) -> str:
     str
         As :func:`math_text`, and outside the math the names ``R_S``, ``R_S'``, ``Pi_P(Ve)``,
         ``Pi_P(Ve_max)``, ``Gamma_P(Ve)``, ``P(Ve_max)``, ``Ve_max``, ``Ve``, ``rho_v``, ``y_c``,
-        ``q1``... (whole words only) become their symbols; ``A - B`` between two symbols is one
-        formula with a minus sign. Everything else is escaped.
+        ``q1``... (whole words only) become their symbols, and so does any plain-text symbol
+        (:func:`prose_text`); ``A - B`` between two symbols is one formula with a minus sign. Everything
+        else is escaped.
     """
-    if text is None:
-        return ""
-    segments = _math_segments(str(text)) or [(False, str(text))]
-    pieces: list[tuple[bool, str]] = []
-    for is_math, piece in segments:
-        if is_math:
-            pieces.append((True, piece) if _balanced(piece) else (False, "$" + piece + "$"))
-        else:
-            pieces.extend(_symbol_pieces(piece))
-    merged: list[tuple[bool, str]] = []
-    for is_math, piece in pieces:
-        if (is_math and len(merged) >= 2 and merged[-2][0] and not merged[-1][0]
-                and merged[-1][1].strip() in ("-", "+", "=", "<", ">", "<=", ">=")):
-            op = {"<=": r"\le", ">=": r"\ge"}.get(merged[-1][1].strip(), merged[-1][1].strip())
-            merged[-2:] = [(True, f"{merged[-2][1]} {op} {piece}")]
-        elif is_math and merged and merged[-1][0]:
-            merged[-1] = (True, merged[-1][1] + " " + piece)
-        else:
-            merged.append((is_math, piece))
-    return "".join(r"\ensuremath{" + safe_math(piece) + "}" if is_math else latex_escape(piece)
-                   for is_math, piece in merged)
+    return _typeset(text, generic=True, breakable=False)
+
+
+def prose_text(text: Any) -> str:
+    """A sentence of a check or of the catalogue, as prose (issue 28: no raw ASCII identifiers in prose).
+
+    Parameters
+    ----------
+    text : Any
+        Free text: a statement, a method's detail, an erratum, a finding's cause.
+
+    Returns
+    -------
+    str
+        As :func:`caption_text`, and besides the paper's named symbols every plain-text symbol becomes math (a
+        Greek name, a letter with subscripts such as ``phi_TS``, ``r_bar_1``, ``tau_s``, a power such as ``d^2``;
+        not inside a path or a JSON path), a code identifier with underscores is set in typewriter, and the rest
+        is escaped with line breaks allowed (:func:`latex_escape`, ``breakable``).
+    """
+    return _typeset(text, generic=True, breakable=True)
+

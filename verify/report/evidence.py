@@ -17,7 +17,7 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
-from verify.report.escape import format_number, latex_escape, verbatim
+from verify.report.escape import format_number, latex_escape, prose_text, verbatim
 
 __all__ = ["render_evidence", "compact", "format_value", "json_path", "PAGE_LINES"]
 
@@ -26,7 +26,7 @@ PAGE_LINES = 10
 
 _INLINE_NUMBERS = 8     # a numeric list this short is shown whole
 _HEAD_NUMBERS = 6       # numbers shown of a longer one
-_MAX_STRING = 600       # characters shown of a long string (its path names the whole text)
+_MAX_STRING = 2000      # characters shown of a long string (its path names the whole text); the notes of checks are shorter
 _VERBATIM_LINES = 14    # lines shown of a multi-line string
 _INLINE_CHARS = 90      # a nested value this short (as text) is shown inline in a table cell
 _TOP_KEYS = 40          # entries of the evidence dict itself shown at every level of detail
@@ -150,11 +150,13 @@ def _scalar(v: Any, path: str = "") -> str:
         special = {"inf": r"\ensuremath{\infty}", "-inf": r"\ensuremath{-\infty}", "nan": r"\texttt{nan}"}
         if v in special:
             return special[v]
+        # a sentence is prose (its symbols as math); a single token (a name, a path) is escaped as it is
+        text = prose_text if " " in v.strip() else (lambda t: latex_escape(t, breakable=True))
         if len(v) > _MAX_STRING:
             cut = v.rfind(" ", 0, _MAX_STRING)
             cut = cut if cut > _MAX_STRING // 2 else _MAX_STRING
-            return latex_escape(v[:cut], breakable=True) + r"\ldots{} " + _note(f"{len(v)} characters", path)
-        return latex_escape(v, breakable=True)
+            return text(v[:cut]) + r"\ldots{} " + _note(f"{len(v)} characters", path)
+        return text(v)
     return format_number(v)
 
 

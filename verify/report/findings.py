@@ -88,7 +88,9 @@ def _triage(root_causes: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
         affected = list(dict.fromkeys([*f.get("claims_refuted", []),
                                        *(k.partition("@")[0].rpartition(":")[0] for k in f.get("errata_shown", []))]))
         rows.append({**f, "affected": affected, "severity_text": SEVERITIES.get(f["severity"], f["severity"]),
-                     "source": f["provenance"] if f["provenance"] != "cited" else f"cited: {f.get('citation', '')}"})
+                     "source": f["provenance"] if f["provenance"] != "cited" else f"cited: {f.get('citation', '')}",
+                     "source_short": (f["provenance"] if f["provenance"] != "cited" else
+                                      "from " + ", ".join(re.findall(r"\[\d+\]", f.get("citation", ""))[:1] or ["a cited work"]))})
     return sorted(rows, key=lambda r: order.index(r["severity"]) if r["severity"] in order else len(order))
 
 
@@ -129,8 +131,9 @@ def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list
         ``headline`` (for the cover: the findings, when the run has them), ``triage`` (the active findings,
         gravest first, :func:`_triage`), ``beyond`` (the claims beyond the paper), ``wrong`` (one row per refuted paper claim: id, title, location,
         kind and reason from the erratum that carries the refutation, and the corrected claim's id, status and
-        statement), ``survives`` (the paper claims certified or verified, with the methods that decided them and
-        the refuted claims they rest on), ``undecided`` (failed/error claims with the first undecided method's
+        statement), ``survives`` (the paper claims certified or verified, then the corrected statements that
+        hold, each with its paper section, its proof scope, the methods that decided it and the refuted claims it
+        rests on), ``undecided`` (failed/error claims with the first undecided method's
         reason), ``consequences`` (every claim resting on a refuted one, with its status and whether its own
         methods confirmed it) and the counts.
     """
@@ -155,10 +158,16 @@ def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list
             "corrected": ({"id": fix, "status": str(claims[fix].status), "statement": claims[fix].statement}
                           if fix else None),
         })
+    # the paper's claims that hold, and the refuted ones whose corrected statement holds (in the corrected form)
     survives = [{"id": c, "title": claims[c].title or c, "status": str(claims[c].status),
+                 "section": claims[c].section, "scope": proof_scope(claims[c])[0],
                  "how": _decided_by(claims[c]) + [f"where: {w}" for w in proof_scope(claims[c])[1:] if w],
-                 "rests_on": rests[c]}
+                 "rests_on": rests[c], "corrects": ""}
                 for c in paper if claims[c].status in _PASSED]
+    survives += [{"id": fix, "title": claims[fix].title or fix, "status": str(claims[fix].status),
+                  "section": claims[cid].section, "scope": proof_scope(claims[fix])[0],
+                  "how": _decided_by(claims[fix]), "rests_on": rests[fix], "corrects": cid}
+                 for cid, fix in corrected_of.items() if cid in paper and claims[fix].status in _PASSED]
     undecided = []
     bad = (str(Status.FAILED), str(Status.ERROR))
     for cid, rec in claims.items():

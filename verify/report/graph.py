@@ -17,21 +17,21 @@ the claim that depends on it.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any, Hashable, Mapping
+from dataclasses import dataclass, replace
+from typing import Any, Hashable, Iterable, Mapping
 
 from verify.core.results import ClaimResult, typed_claims
 from verify.report.escape import claim_label, latex_escape
 from verify.report.findings import rests_on_refuted
 from verify.report.records import status_key
 
-__all__ = ["GraphLayout", "layout_graph", "dependency_graph_tikz"]
+__all__ = ["GraphLayout", "layout_graph", "dependency_graph_tikz", "graph_parts", "graph_width"]
 
 # Geometry in centimetres (TikZ's default unit).
 _LAYER_GAP = 1.25      # vertical distance between layers
 _CHAR_WIDTH = 0.13     # estimated width of one \scriptsize sans-serif character
 _BOX_PADDING = 0.35    # inner sep on both sides plus the rounded border
-_NODE_GAP = 0.45       # minimum white space between two boxes of a layer
+_NODE_GAP = 0.35       # minimum white space between two boxes of a layer (a part of the graph fits a portrait page at 6 pt)
 _DUMMY_WIDTH = 0.15    # room an edge passing through a layer needs
 _SWEEPS = 12           # barycentre sweeps (alternating down and up)
 _PLACEMENT_ROUNDS = 6  # coordinate relaxation rounds
@@ -160,7 +160,7 @@ def _place(desired: list[float], gaps: list[float]) -> list[float]:
     return [(a + b) / 2 for a, b in zip(left, right)]
 
 
-def layout_graph(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> GraphLayout:
+def layout_graph(claims: Mapping[str, ClaimResult | Mapping[str, Any]], sink: Iterable[str] = ()) -> GraphLayout:
     """Lay the claim dependency graph out in layers.
 
     Parameters
@@ -168,6 +168,9 @@ def layout_graph(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> Graph
     claims : Mapping[str, ClaimResult]
         ``results.claims`` (JSON forms are read partially): each record's ``depends`` names the claims
         it uses. Dependencies on ids that are not keys are ignored.
+    sink : iterable of str, optional
+        Claims without dependencies drawn just above their first user instead of in the top layer (the ghosts of a
+        part, :func:`dependency_graph_tikz`, which would otherwise all crowd the top layer).
 
     Returns
     -------
@@ -184,6 +187,10 @@ def layout_graph(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> Graph
     ids = list(claims)
     edges = _edges(claims)
     layer_of = _longest_path_layers(ids, edges)
+    for cid in sink:
+        users = [layer_of[v] for u, v in edges if u == cid]
+        if users and not any(v == cid for _, v in edges):
+            layer_of[cid] = min(users) - 1
     n_layers = 1 + max(layer_of.values(), default=-1)
 
     # Split long edges into unit segments through dummy nodes (tuples, so they never clash with ids).
@@ -289,14 +296,87 @@ def layout_graph(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> Graph
     )
 
 
-def dependency_graph_tikz(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> str:
-    """Draw the claim dependency graph as a ``tikzpicture``.
+def _part_claims(claims: Mapping[str, ClaimResult], part: Iterable[str]) -> tuple[dict[str, ClaimResult], set[str]]:
+    """The claims of one part of the graph and its *ghosts*: the direct dependencies (and corrected claims) of the
+    part that lie outside it, drawn without dependencies of their own so that the part's arrows have a tail."""
+    ids = [cid for cid in claims if cid in set(part)]
+    outside = {dep for cid in ids for dep in (*claims[cid].depends, claims[cid].corrects or "")
+               if dep in claims and dep not in ids}
+    drawn = {cid: (claims[cid] if cid in ids else replace(claims[cid], depends=(), corrects=None))
+             for cid in claims if cid in ids or cid in outside}
+    return drawn, outside
+
+
+def graph_parts(claims: Mapping[str, ClaimResult | Mapping[str, Any]], max_nodes: int = 18) -> list[tuple[str, ...]]:
+    """Split the claims into parts of whole sections for a graph each (so each fits a portrait page at its type size).
+
+    A corrected statement goes with the claim it corrects. The other claims go by section, the sections in the order
+    of their dependencies (a section before those that use it; the report's order among the rest), packed greedily:
+    a part is closed when the next section would take it beyond ``max_nodes`` claims (a larger section is a part of
+    its own).
+
+    Parameters
+    ----------
+    claims : Mapping[str, ClaimResult]
+        ``results.claims``, in the report's order.
+    max_nodes : int, optional
+        The most claims of a part before the corrected statements join it (its ghosts, the dependencies outside
+        it, are not counted).
+
+    Returns
+    -------
+    list of tuple of str
+        The claim ids of each part, in the report's order; together every claim exactly once.
+    """
+    claims = typed_claims(claims)
+    corrected = {cid: rec.corrects for cid, rec in claims.items() if rec.corrects in claims}
+    sections: dict[str, list[str]] = {}
+    for cid, rec in claims.items():
+        if cid not in corrected:
+            sections.setdefault(rec.section, []).append(cid)
+    section_of = {cid: sec for sec, ids in sections.items() for cid in ids}
+    uses = {sec: {section_of[d] for cid in ids for d in claims[cid].depends if d in section_of} - {sec}
+            for sec, ids in sections.items()}
+    order: list[str] = []
+    while len(order) < len(sections):
+        rest = [sec for sec in sections if sec not in order]
+        ready = [sec for sec in rest if uses[sec] <= set(order)]
+        order.append((ready or rest)[0])   # a cycle between sections: the report's order
+    parts: list[list[str]] = []
+    for sec in order:
+        if parts and len(parts[-1]) + len(sections[sec]) <= max_nodes:
+            parts[-1].extend(sections[sec])
+        else:
+            parts.append(list(sections[sec]))
+    part_of = {cid: k for k, ids in enumerate(parts) for cid in ids}
+    for cid, parent in corrected.items():
+        while parent in corrected:
+            parent = corrected[parent]
+        part_of[cid] = part_of[parent]
+    return [tuple(cid for cid in claims if part_of[cid] == k) for k in range(len(parts))]
+
+
+def graph_width(claims: Mapping[str, ClaimResult | Mapping[str, Any]], part: Iterable[str] | None = None) -> float:
+    """The natural width (cm) of a drawn graph or part: from the leftmost to the rightmost box edge."""
+    claims = typed_claims(claims)
+    claims, ghosts = _part_claims(claims, part) if part is not None else (claims, set())
+    layout = layout_graph(claims, sink=ghosts)
+    if not layout.x:
+        return 0.0
+    return (max(layout.x[c] + _width(c) / 2 for c in layout.x) - min(layout.x[c] - _width(c) / 2 for c in layout.x))
+
+
+def dependency_graph_tikz(claims: Mapping[str, ClaimResult | Mapping[str, Any]], part: Iterable[str] | None = None) -> str:
+    """Draw the claim dependency graph, or one part of it, as a ``tikzpicture``.
 
     Parameters
     ----------
     claims : Mapping[str, ClaimResult]
         ``results.claims`` (id -> record with ``status``, ``expected`` and
         ``depends``; JSON forms are read partially), in any order.
+    part : iterable of str, optional
+        Draw only these claims (:func:`graph_parts`), with their direct dependencies outside the part as *ghosts*:
+        dashed white boxes, linked to their claims like the others, without arrows of their own.
 
     Returns
     -------
@@ -317,7 +397,11 @@ def dependency_graph_tikz(claims: Mapping[str, ClaimResult | Mapping[str, Any]])
         If the dependencies contain a cycle.
     """
     claims = typed_claims(claims)
-    layout = layout_graph(claims)
+    full = claims
+    ghosts: set[str] = set()
+    if part is not None:
+        claims, ghosts = _part_claims(claims, part)
+    layout = layout_graph(claims, sink=ghosts)
     name = {cid: f"n{i}" for i, cid in enumerate(claims)}
     lines = [
         r"\begin{tikzpicture}[",
@@ -327,17 +411,23 @@ def dependency_graph_tikz(claims: Mapping[str, ClaimResult | Mapping[str, Any]])
         r"  rests/.style={double=strefuted, double distance=0.9pt, draw=white, line width=0.5pt},",
         r"  fromrefuted/.style={draw=strefuted!85!black, line width=0.7pt},",
         r"  corrects/.style={densely dotted, draw=black!80, line width=0.8pt},",
+        r"  ghost/.style={draw=black!60, dashed, fill=white, text=black!70},",
         r"  dep/.style={-{Stealth[length=1.6mm, width=1.2mm]}, draw=black!55, line width=0.45pt,",
         r"              rounded corners=4pt},",
         r"]",
     ]
-    rests = rests_on_refuted(claims)
+    rests = rests_on_refuted(full)
     for cid, rec in claims.items():
         key = status_key(str(rec.status))
-        style = (f"claim, fill=st{key}, text=sttext{key}" + (", rests" if rests[cid] else "")
-                 + (", deviates" if rec.deviates() else ""))
+        if cid in ghosts:
+            # drawn in its own part; here only the tail of the arrows that leave it
+            style, colour = "claim, ghost", "black!70"
+        else:
+            style = (f"claim, fill=st{key}, text=sttext{key}" + (", rests" if rests[cid] else "")
+                     + (", deviates" if rec.deviates() else ""))
+            colour = f"sttext{key}"
         # An explicit colour inside the link: hyperref's link colour would be unreadable on dark fills.
-        text = rf"\hyperref[{claim_label(cid)}]{{\textcolor{{sttext{key}}}{{{latex_escape(cid)}}}}}"
+        text = rf"\hyperref[{claim_label(cid)}]{{\textcolor{{{colour}}}{{{latex_escape(cid)}}}}}"
         lines.append(rf"\node[{style}] ({name[cid]}) at ({layout.x[cid]:.3f},{layout.y(cid):.3f}) {{{text}}};")
     for u, v in layout.edges:
         via = "".join(f" -- ({px:.3f},{py:.3f})" for px, py in layout.routes[(u, v)])

@@ -30,7 +30,7 @@ from verify.core.results import Results, as_results
 from verify.report.context import template_context
 from verify.report.atlas import atlas_context
 from verify.report.robustness import robustness_context
-from verify.report.escape import (caption_text, claim_label, derivation_label, format_number, heading, latex_escape, safe_math,
+from verify.report.escape import (caption_text, prose_text, claim_label, derivation_label, format_number, heading, latex_escape, safe_math,
                      verbatim)
 from verify.report.evidence import format_value, render_evidence
 
@@ -85,6 +85,7 @@ def _environment() -> jinja2.Environment:
         dlabel=derivation_label,
         step=derivation_step,
         caption=caption_text,
+        prose=prose_text,
         label=claim_label,
         verbatim=verbatim,
         math=safe_math,
