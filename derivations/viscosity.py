@@ -46,7 +46,7 @@ from derivations.model import reduced_kinematics
 from derivations.paths import retro_path
 from derivations.symbols import Ve, Vp, Vx, Vy, b, s, tau, u1, u2, v1, v2, x, y
 
-__all__ = ["AxisViscosity", "axis_viscosity", "PIECES", "resolve_abs"]
+__all__ = ["AxisViscosity", "axis_viscosity", "PIECES", "resolve_abs", "check_holds"]
 
 #: the pursuer's two plays on the pieces of the subdifferential: straight for ``0 <= p <= b c / y``, rotation beyond
 PIECES = ("straight", "rotate")
@@ -96,6 +96,16 @@ def resolve_abs(expr: sp.Expr, at: dict) -> sp.Expr:
     return expr.replace(sp.Abs, rep)
 
 
+def check_holds(name: str, value) -> bool:
+    """Whether one entry of :attr:`AxisViscosity.checks` holds: a ``*_residual`` is zero (each entry of a tuple), a
+    ``*_positive`` / ``*_negative`` / ``*_signs`` fact is ``True`` (SymPy decided it; ``None``, undecided, does not
+    hold)."""
+    vals = value if isinstance(value, tuple) else (value,)
+    if name.endswith("_residual"):
+        return all(sp.sympify(v) == 0 for v in vals)
+    return all(v is True for v in vals)
+
+
 @derivation
 def axis_viscosity() -> AxisViscosity:
     """Derive the value, the one-sided gradients and the viscosity test on the US (module docstring)."""
@@ -120,7 +130,7 @@ def axis_viscosity() -> AxisViscosity:
     a_root, a_other = ((kk + sgn * Ve * disc) / (kk**2 - Ve**2) for sgn in (1, -1))
     checks["root_quadratic_residual"] = tuple(sp.simplify(sp.together(sp.expand(quad.subs(_a, r))))
                                               for r in (a_root, a_other))
-    checks["quadratic_degree"] = sp.degree(quad, _a)
+    checks["quadratic_degree_residual"] = sp.degree(quad, _a) - 2
     # Vp Y / b > Ve on the US (y > y_c = l Vp / Ve >= b Vp / Ve as l >= b, so Vp y / b > Vp^2 / Ve > Ve)
     on_us = {_Y: b * (Ve + _d) / Ve + _q}
 

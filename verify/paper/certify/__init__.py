@@ -11,14 +11,15 @@
   with (the US exactly, Region III by a Krawczyk test); :mod:`~verify.paper.certify.reply_inequality` the machine
   check of its key inequality; :mod:`~verify.paper.certify.reply_methods` the reply-bound witnesses of the
   refutations and the certified lower bounds of the corrected statements, as a check's methods.
-* :mod:`verify.paper.certify.mirror` (the printed hyperbolic mirror entry against an Arb ray trace) and
-  :mod:`verify.paper.certify.stall` (the band of Region III around the US where the image law stalls).
+* :mod:`verify.paper.certify.mirror` (the printed hyperbolic mirror entry against an Arb ray trace),
+  :mod:`verify.paper.certify.stall` (the band of Region III around the US where the image law stalls) and
+  :mod:`verify.paper.certify.viscosity` (the synthesis against Isaacs' equation on the US, in the viscosity sense).
 
 Everything public is re-exported here; the general prover's names come from :mod:`verify.prover`.
 """
 
 from verify.paper.certify import (inclusion, lemma10, mirror, paper, partition, reply, reply_inequality, reply_methods,
-                                  reply_values, stall, ts_method)
+                                  reply_values, stall, ts_method, viscosity)
 from verify.paper.certify.lemma10 import *  # noqa: F401,F403
 from verify.paper.certify.mirror import *  # noqa: F401,F403
 from verify.paper.certify.paper import *  # noqa: F401,F403
@@ -30,5 +31,6 @@ from verify.paper.certify.reply_methods import *  # noqa: F401,F403
 from verify.paper.certify.reply_values import *  # noqa: F401,F403
 from verify.paper.certify.stall import *  # noqa: F401,F403
 from verify.paper.certify.ts_method import *  # noqa: F401,F403
+from verify.paper.certify.viscosity import *  # noqa: F401,F403
 
-__all__ = [n for m in (paper, lemma10, ts_method, partition, inclusion, reply, reply_values, reply_inequality, reply_methods, mirror, stall) for n in m.__all__]
+__all__ = [n for m in (paper, lemma10, ts_method, partition, inclusion, reply, reply_values, reply_inequality, reply_methods, mirror, stall, viscosity) for n in m.__all__]

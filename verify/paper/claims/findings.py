@@ -35,7 +35,10 @@ FINDINGS = (
                "and to the axis below y_c, or replace the synthesis beyond y_c and in Region III by the game's "
                "solution there; state the universal surface's value as an upper bound on the evader's payoff only "
                "where it is proven.",
-        evidence="rigorous witness"),
+        # the exact argument: on the axis beyond y_c the synthesis violates Isaacs' equation in the viscosity sense
+        # (derivations/viscosity.py, for all parameters; re-proven in Arb); the rigorous witnesses (reply-bound-witness)
+        # give the evader's forced excess at sampled states
+        evidence="symbolic proof", proof=("universal-surface", "viscosity-supersolution")),
     Finding(
         "theorem-5-extra-roots",
         cause="Theorem 5's sign test of the Lemma 10 quartic does not decide the partition in the wedge phi < phi*: "

@@ -12,10 +12,14 @@ import math
 import time
 
 import numpy as np
+import sympy as sp
 from flint import arb
 
 from verify.paper.certify.reply_methods import SLACK, lower_bound_method, record_lower_bound_method, record_witness_method, witness_method
 from verify.paper.certify.reply_values import us_value
+from verify.paper.certify.viscosity import (closed_form_figures, heading_certificate, supersolution_violation,
+                                            supersolution_violation_box)
+from verify.prover.record import add_certificate
 from verify.paper.game import Synthesis, hji
 from verify.paper.game.bounds import axis_structure, lattice_step, search_coverage, value_bracket
 from verify.paper.game.reference import RESOLUTION, ValueReference, hji_states, ridge_has_corner, ridge_slopes
@@ -29,14 +33,19 @@ from verify.paper.claims._spec import CORRECTED, SEC4, claim
 claim("universal-surface", "The universal surface", "Sec. 4.2, Table 1",
       "On the US (the y-axis beyond y_c) the time-optimal pursuer motion is a straight line, with "
       "the evader running directly away.",
-      SEC4, depends=("lemma-5", "table-1"), methods=("radial-flight-consistency", "evader-optimality-ocp", "reply-bound-witness"),
+      SEC4, depends=("lemma-5", "table-1"),
+      methods=("radial-flight-consistency", "evader-optimality-ocp", "reply-bound-witness", "viscosity-supersolution"),
       expected=Status.REFUTED, expected_reason=("an evader running on a straight line off the axis forces a later "
                                                 "capture than radial flight (CasADi lower bound on the value, re-proven "
                                                 "in Arb by reply-bound-witness: every pursuer control captures after "
-                                                "the exact printed value)"),
+                                                "the exact printed value); and exactly, for all parameters, the printed "
+                                                "value violates Isaacs' equation on the axis in the viscosity sense "
+                                                "(viscosity-supersolution: at its convex kink a subgradient has "
+                                                "min_u max_v p.f + 1 > 0; SymPy, re-proven in Arb)"),
       requires_capture=True,
       general=True, sampled=("radial-flight-consistency", "evader-optimality-ocp"),
-      expect="radial-flight-consistency=verified evader-optimality-ocp=refuted reply-bound-witness=refuted",
+      expect="radial-flight-consistency=verified evader-optimality-ocp=refuted reply-bound-witness=refuted "
+             "viscosity-supersolution=refuted",
       samples="radial-flight-consistency=7|quick=4 evader-optimality-ocp=7|quick=4")
 
 
@@ -46,6 +55,7 @@ def universal_surface(ctx: Context) -> Outcome:
 
     ``reply-bound-witness`` re-proves each refuting state in Arb (:mod:`verify.paper.certify.reply`): against the OCP's
     line, rounded to an exact one, every pursuer control captures after the exact printed value.
+    ``viscosity-supersolution`` is the exact local argument (:func:`_us_viscosity`).
     """
     out = Outcome()
     p = ctx.params
@@ -93,7 +103,93 @@ def universal_surface(ctx: Context) -> Outcome:
                    "undecided: no straight line beats radial flight on the sampled US states (a lower bound at or below "
                    "the printed value neither confirms nor refutes it)", samples=len(rows))
     _us_reply_bound(out, p, rows, res, ctx)
+    _us_viscosity(out, p, rows, ctx)
     return out
+
+
+def _us_viscosity(out: Outcome, p: GameParameters, rows: list[dict], ctx: Context) -> None:
+    """``viscosity-supersolution``: Isaacs' equation at the US in the viscosity sense (:mod:`derivations.viscosity`,
+    certificates :mod:`verify.paper.certify.viscosity`).
+
+    On the axis beyond ``y_c`` the printed ``V_s = (y - l)/(Vp - Ve)`` meets Region III with the one-sided gradients
+    ``(+-a, c)``, ``a > 0``: a convex kink, ``D^- V_s = {(p, c): |p| <= a}``. The value of the game is a viscosity
+    solution of ``H(x, DV) = min_u max_v DV . f + 1 = 0`` (Evans-Souganidis; for minimum-time games with a continuous
+    value, Bardi and Capuzzo-Dolcetta, Ch. VIII), so every subgradient must have ``H <= 0``; at ``p* = (b c / y, c)``
+    ``H = Ve c b^2 / (y (y + sqrt(y^2 + b^2))) > 0``. Refuted when every identity of the derivation holds (a proof
+    for all parameters with ``0 < Ve < Vp``, ``l >= b``), the run's parameters satisfy those hypotheses, and the Arb
+    certificates at the run's parameters (an interval of ``y``, and the evader's best heading at each sampled state)
+    and over a parameter box are proven. The OCP's line headings of the same states are reported beside it.
+    """
+    from derivations.viscosity import axis_viscosity, check_holds   # the derivation is loaded once per process
+    t0 = time.perf_counter()
+    A = axis_viscosity()
+    broken = [k for k, v in A.checks.items() if not check_holds(k, v)]
+    ex = p.exact()
+    hyp = 0 < ex["Ve_max"] < ex["Vp_max"] and ex["l"] >= ex["b"]
+    top = ctx.pick(20, quick=10)
+    iv = supersolution_violation(p, y_over_y_c=(1, top), max_boxes=ctx.samples(20_000, 5_000, 100_000))
+    bx = supersolution_violation_box(max_boxes=ctx.samples(40_000, 10_000, 200_000))
+    add_certificate(out.evidence, iv["record"])
+    add_certificate(out.evidence, bx["record"])
+    states = []
+    for row in rows:
+        if row["y"] <= 0:
+            continue                                  # the certificates are stated on the upper half-axis
+        f = closed_form_figures(p, row["y"])
+        h = heading_certificate(p, row["y"], floor=0.9 * f["margin"], max_boxes=ctx.samples(20_000, 5_000, 100_000))
+        add_certificate(out.evidence, h["record"])
+        states.append({"y": row["y"], "y_over_y_c": row["y"] * p.Ve_max / (p.l * p.Vp_max), "a": f["a"],
+                       "p_star": f["p_star"], "local_rate": f["margin"], "certified_rate": h["margin"],
+                       "heading_deg": f["heading_deg"], "exact_heading_deg": h["psi_deg"], "heading_proven": h["proven"],
+                       "pursuer_commits_rate": f["pursuer_commits"], "ocp_line_heading_deg": abs(row["evader_best_alpha_deg"]),
+                       "ocp_gain": row["gain"]})
+    ok = not broken and hyp and iv["proven"] and bx["proven"] and all(s_["heading_proven"] for s_ in states)
+    out.evidence["viscosity"] = {
+        "states": states, "checks": {k: str(v) for k, v in A.checks.items()}, "broken_checks": broken,
+        "hypotheses_hold": hyp, "interval": {k: iv[k] for k in ("proven", "margin", "y", "y_over_y_c", "boxes", "reason")},
+        "box": {k: bx[k] for k in ("proven", "margin", "domain", "boxes")},
+        "formulas": {"value_on_axis": str(A.value_on_axis), "c": str(A.c), "a": str(A.a),
+                     "H": {k: str(v) for k, v in A.hamiltonian.items()}, "p_star": str(A.kink_subgradient),
+                     "margin": str(A.margin), "heading": str(A.heading), "pursuer_commits": str(A.pursuer_commits)},
+        "seconds": round(time.perf_counter() - t0, 4)}
+    out.derive(r"\max_{p \in D^-V_s(0,y)} H\big((0,y), p\big)", sp.latex(A.margin) + r" > 0")
+    out.derive(r"p^*,\ \psi^*", sp.latex(sp.Tuple(A.kink_subgradient, A.heading)))
+    figs = "; ".join(f"y = {s_['y']:.4g}: heading {s_['heading_deg']:.1f} deg (line {s_['ocp_line_heading_deg']:.1f}), "
+                     f"rate {s_['local_rate']:.4g} (certified >= {s_['certified_rate']:.4g})" for s_ in states)
+    if not ok:
+        why = (f"derivation identities not shown: {broken}" if broken else
+               "the run's parameters are outside the proof's hypotheses (0 < Ve < Vp, l >= b)" if not hyp else
+               f"Arb: {iv['reason'] if not iv['proven'] else 'the box' if not bx['proven'] else 'a heading certificate'}"
+               " not proven")
+        out.method("viscosity-supersolution", Status.FAILED, f"undecided: {why}")
+        return
+    out.method("viscosity-supersolution", Status.REFUTED,
+               "exact: on the y-axis beyond y_c the printed value V_s = (y - l)/(Vp - Ve) (c = 1/(Vp - Ve)) meets "
+               "Region III with one-sided gradients (+-a, c), a > 0 the root of 1 - Vp y a / b + Ve sqrt(a^2 + c^2) = 0 "
+               "(from Region III's characteristic map): a convex kink, subdifferential {(p, c): |p| <= a}. Isaacs' "
+               "H(x, p) = min_u max_v p . f + 1 is 1 - Vp c + Ve sqrt(p^2 + c^2) (straight) for p <= b c / y and "
+               "1 - Vp y p / b + Ve sqrt(p^2 + c^2) (rotate) beyond: 0 at p = 0 and p = a, largest at the pursuer's "
+               "indifference p* = b c / y with H = Ve c b^2 / (y (y + sqrt(y^2 + b^2))) > 0, so V_s is not a viscosity "
+               f"supersolution (SymPy, for all y > y_c and all parameters with 0 < Ve < Vp, l >= b; {len(A.checks)} "
+               "identities and signs). The value is one (Evans-Souganidis; Bardi and Capuzzo-Dolcetta Ch. VIII), so it differs from "
+               "V_s in every neighbourhood of each such state. The same number is the instantaneous game on V_s's "
+               "one-sided derivative c w_y + a |w_x| with the evader committing first: its best heading is "
+               "psi* = atan(b / y) off the axis, and the pursuer's best reply turns to keep it on the axis "
+               "(omega = -e_x / y) at the reduced speed Vp - b |omega|. Arb at the run's parameters: proven on "
+               f"y / y_c in [1, {top}] (margin >= {iv['margin']:.3g}, at the far end), over rho_v in "
+               f"[{bx['domain']['rho_v'][0]}, {bx['domain']['rho_v'][1]}], rho_d in [{bx['domain']['rho_d'][0]}, "
+               f"{bx['domain']['rho_d'][1]}], y / y_c in [{bx['domain']['eta'][0]}, {bx['domain']['eta'][1]}] "
+               f"(margin >= {bx['margin']:.3g}), and against the exact heading near psi* every pursuer control leaves "
+               f"V_s + t increasing: {figs}")
+    if not out.errata:
+        out.erratum(
+            kind="false", location="Sec. 4.2, Table 1 (US), Lemma 5",
+            printed="on the US the pursuer goes straight and the evader runs directly away (V = (y - l)/(Vp - Ve))",
+            derived=("V_s violates Isaacs' equation there in the viscosity sense: max over its subdifferential of "
+                     "min_u max_v p . f + 1 = Ve c b^2 / (y (y + sqrt(y^2 + b^2))) > 0, at the evader's heading "
+                     "atan(b / y) off the axis"),
+            detail="derivations/viscosity.py, re-proven in Arb by verify/paper/certify/viscosity.py",
+            witness={"y": states[0]["y"] if states else None, "local_rate": states[0]["local_rate"] if states else None})
 
 
 def _us_reply_bound(out: Outcome, p: GameParameters, rows: list[dict], res: list[dict], ctx: Context) -> None:
