@@ -212,7 +212,7 @@ def test_a_broken_solver_claiming_a_later_capture_is_not_certified(monkeypatch):
     m = {r.name: r for r in out.methods}
     assert m["evader-optimality-ocp"].status is Status.REFUTED
     assert m["reply-bound-witness"].status is Status.FAILED and m["reply-bound-witness"].detail.startswith("undecided")
-    certs = out.evidence["certificates"]
+    certs = [c for c in out.evidence["certificates"] if c["method"] == "reply-bound-witness"]
     assert certs and all(c["verdict"] == "undecided" and c["kind"] == "witness" for c in certs)
 
 

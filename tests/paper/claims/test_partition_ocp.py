@@ -186,7 +186,8 @@ def test_universal_surface_corrected_fails_when_no_line_beats_radial_flight(monk
 
 
 def test_universal_surface_below_the_printed_value_is_undecided(monkeypatch):
-    """universal-surface: bounds at or below the printed US value neither confirm nor refute it (no erratum)."""
+    """universal-surface: bounds at or below the printed US value neither confirm nor refute it (no erratum of the
+    OCP's); the exact viscosity argument, which does not use the OCP, still refutes, with its own erratum."""
     p = DEFAULTS
 
     def radial_only(params, states, speed, jobs=2, **kw):
@@ -194,7 +195,10 @@ def test_universal_surface_below_the_printed_value_is_undecided(monkeypatch):
                  "action": "straight", "general_converged": False} for x, y in states]
     monkeypatch.setattr(singular_surfaces, "solve_batch", radial_only)
     out = REGISTRY["universal-surface"].check(Context(params=p, quick=True, jobs=1))
-    assert _methods(out)["evader-optimality-ocp"].status is Status.FAILED and not out.errata
+    assert _methods(out)["evader-optimality-ocp"].status is Status.FAILED
+    assert not [e for e in out.errata if "CasADi" in e.detail]
+    assert _methods(out)["viscosity-supersolution"].status is Status.REFUTED
+    assert [e.detail for e in out.errata] == ["derivations/viscosity.py, re-proven in Arb by verify/paper/certify/viscosity.py"]
 
 
 def test_a_first_action_disagreement_refutes_with_an_erratum(monkeypatch, no_figure):
