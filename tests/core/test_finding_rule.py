@@ -102,8 +102,14 @@ def test_a_refuted_value_hji_carries_its_erratum_and_belongs_to_a_finding():
     r = load_claims()
     records = {"value-hji": {"status": "refuted", "methods": [{"name": "synthesis-vs-hji", "status": "refuted"}],
                              "errata": [{"claim": "value-hji", "kind": "false"}]},
-               "universal-surface": {"status": "refuted", "methods": [{"name": "reply-bound-witness", "status": "refuted"}],
+               "universal-surface": {"status": "refuted", "methods": [{"name": "reply-bound-witness", "status": "refuted"},
+                                                                      {"name": "viscosity-supersolution",
+                                                                       "status": "refuted"}],
                                      "errata": [{"claim": "universal-surface", "kind": "false"}],
                                      "evidence": {"certificates": [{"method": "reply-bound-witness", "kind": "witness",
                                                                     "verdict": "proven"}]}}}
     assert finding_problems(r.findings, records) == []
+    # the finding's symbolic proof is universal-surface's viscosity-supersolution: a run without it shows less
+    records["universal-surface"]["methods"] = records["universal-surface"]["methods"][:1]
+    assert finding_problems(r.findings, records) == [
+        "finding 'synthesis-off-axis' declares symbolic proof as its evidence but the run shows rigorous witness"]
