@@ -7,7 +7,8 @@ viscosity supersolution of Isaacs' equation there. The certificates here re-prov
 Arb, from Eq. (1) itself rather than from the closed-form maximum:
 
 * :func:`supersolution_violation`: on an interval of ``y`` beyond ``y_c`` (at the run's parameters) or on a box of
-  ``(rho_v, rho_d, y / y_c)`` (:func:`supersolution_violation_box`; ``l = Vp = 1``, which loses nothing: the test is
+  ``(rho_v, rho_d, y / y_c)`` (:func:`supersolution_violation_box`, the claim method asks for the box around the
+  run's ratios of :func:`~verify.paper.certify.partition.parameter_box`; ``l = Vp = 1``, which loses nothing: the test is
   invariant under the scalings of length and time), by branch-and-bound: (i) ``a(y) - p*(y) > 0`` (``p*`` is in
   the subdifferential) and (ii) for each of the four vertices ``u`` of the control square,
   ``1 + (p*, c) . f(0, y, u, 0) + Ve |(p*, c)| > 0``. A linear function of ``u`` takes its minimum over the square

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import time
+from fractions import Fraction
 
 import numpy as np
 import sympy as sp
@@ -17,6 +18,7 @@ from flint import arb
 
 from verify.paper.certify.reply_methods import SLACK, lower_bound_method, record_lower_bound_method, record_witness_method, witness_method
 from verify.paper.certify.reply_values import us_value
+from verify.paper.certify.partition import BOX_WIDTH, parameter_box
 from verify.paper.certify.viscosity import (closed_form_figures, heading_certificate, supersolution_violation,
                                             supersolution_violation_box)
 from verify.prover.record import add_certificate
@@ -128,7 +130,10 @@ def _us_viscosity(out: Outcome, p: GameParameters, rows: list[dict], ctx: Contex
     hyp = 0 < ex["Ve_max"] < ex["Vp_max"] and ex["l"] >= ex["b"]
     top = ctx.pick(20, quick=10)
     iv = supersolution_violation(p, y_over_y_c=(1, top), max_boxes=ctx.samples(20_000, 5_000, 100_000))
-    bx = supersolution_violation_box(max_boxes=ctx.samples(40_000, 10_000, 200_000))
+    (rv0, rv1), (rd0, rd1) = parameter_box(p, ctx.pick(BOX_WIDTH["default"], quick=BOX_WIDTH["quick"],
+                                                       thorough=BOX_WIDTH["thorough"]))
+    bx = supersolution_violation_box(rho_v=(rv0, rv1), rho_d=(rd0, min(rd1, Fraction(1))),   # l >= b (Eq. (4))
+                                     max_boxes=ctx.samples(40_000, 10_000, 200_000))
     add_certificate(out.evidence, iv["record"])
     add_certificate(out.evidence, bx["record"])
     states = []
@@ -143,7 +148,8 @@ def _us_viscosity(out: Outcome, p: GameParameters, rows: list[dict], ctx: Contex
                        "heading_deg": f["heading_deg"], "exact_heading_deg": h["psi_deg"], "heading_proven": h["proven"],
                        "pursuer_commits_rate": f["pursuer_commits"], "ocp_line_heading_deg": abs(row["evader_best_alpha_deg"]),
                        "ocp_gain": row["gain"]})
-    ok = not broken and hyp and iv["proven"] and bx["proven"] and all(s_["heading_proven"] for s_ in states)
+    # the box is about parameters around the run's: not proven there, it is reported and does not decide the run's
+    ok = not broken and hyp and iv["proven"] and all(s_["heading_proven"] for s_ in states)
     out.evidence["viscosity"] = {
         "states": states, "checks": {k: str(v) for k, v in A.checks.items()}, "broken_checks": broken,
         "hypotheses_hold": hyp, "interval": {k: iv[k] for k in ("proven", "margin", "y", "y_over_y_c", "boxes", "reason")},
@@ -159,7 +165,7 @@ def _us_viscosity(out: Outcome, p: GameParameters, rows: list[dict], ctx: Contex
     if not ok:
         why = (f"derivation identities not shown: {broken}" if broken else
                "the run's parameters are outside the proof's hypotheses (0 < Ve < Vp, l >= b)" if not hyp else
-               f"Arb: {iv['reason'] if not iv['proven'] else 'the box' if not bx['proven'] else 'a heading certificate'}"
+               f"Arb: {iv['reason'] if not iv['proven'] else 'a heading certificate'}"
                " not proven")
         out.method("viscosity-supersolution", Status.FAILED, f"undecided: {why}")
         return
@@ -176,11 +182,12 @@ def _us_viscosity(out: Outcome, p: GameParameters, rows: list[dict], ctx: Contex
                "one-sided derivative c w_y + a |w_x| with the evader committing first: its best heading is "
                "psi* = atan(b / y) off the axis, and the pursuer's best reply turns to keep it on the axis "
                "(omega = -e_x / y) at the reduced speed Vp - b |omega|. Arb at the run's parameters: proven on "
-               f"y / y_c in [1, {top}] (margin >= {iv['margin']:.3g}, at the far end), over rho_v in "
-               f"[{bx['domain']['rho_v'][0]}, {bx['domain']['rho_v'][1]}], rho_d in [{bx['domain']['rho_d'][0]}, "
-               f"{bx['domain']['rho_d'][1]}], y / y_c in [{bx['domain']['eta'][0]}, {bx['domain']['eta'][1]}] "
-               f"(margin >= {bx['margin']:.3g}), and against the exact heading near psi* every pursuer control leaves "
-               f"V_s + t increasing: {figs}")
+               f"y / y_c in [1, {top}] (margin >= {iv['margin']:.3g}, at the far end), "
+               + (f"over rho_v in [{bx['domain']['rho_v'][0]}, {bx['domain']['rho_v'][1]}], rho_d in "
+                  f"[{bx['domain']['rho_d'][0]}, {bx['domain']['rho_d'][1]}], y / y_c in [{bx['domain']['eta'][0]}, "
+                  f"{bx['domain']['eta'][1]}] (margin >= {bx['margin']:.3g})" if bx["proven"] else
+                  "not proven over the parameter box around the run's (reported in the certificates)")
+               + f", and against the exact heading near psi* every pursuer control leaves V_s + t increasing: {figs}")
     if not out.errata:
         out.erratum(
             kind="false", location="Sec. 4.2, Table 1 (US), Lemma 5",
