@@ -106,7 +106,7 @@ def test_pdf_built(run):
 @pytest.mark.skipif(not TEX, reason="pdflatex/latexmk not installed (.ci/run installs them)")
 def test_report_stays_on_the_page(run):
     """The real report of the run (not a synthetic one): no box overfull by more than 10 pt, at most 60 pages, the
-    main body at most 40, the consequence map legible, no note cut."""
+    main body at most 40, the consequence map legible, no figure text below 6 pt at print size, no note cut."""
     import re
     out, _ = run
     log = (out / "build" / "proof-check.log").read_text(errors="replace")
@@ -124,6 +124,11 @@ def test_report_stays_on_the_page(run):
     shown = [float(w) for w in re.findall(r"^fitpicture: shown width ([\d.]+)pt", log, flags=re.M)]
     assert natural and len(natural) == len(shown)
     assert min(7 * s / n for n, s in zip(natural, shown)) >= 6, list(zip(natural, shown))
+    # every figure's smallest text at print size (its drawn size times the scale it is printed at) is 6 pt or more
+    from verify.report.build import figure_fonts
+    fonts = figure_fonts(log, out)
+    assert len(fonts) == len(re.findall(r"^reportfigure: ", log, flags=re.M)) > 0
+    assert min(f for _, f in fonts) >= 6, sorted(fonts, key=lambda f: f[1])[:3]
     # no note is cut: every check's text is printed whole
     tex = (out / "proof-check.tex").read_text()
     assert not re.search(r"\\ldots\{\} \{\\footnotesize\\emph\{\(\d+ characters", tex)

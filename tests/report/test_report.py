@@ -324,6 +324,24 @@ def test_prose_typesets_plain_text_symbols_and_leaves_paths_alone(text, shown, k
     assert rescape.prose_text(None) == ""
 
 
+def test_figure_fonts_at_print_size(tmp_path):
+    """A figure's smallest text at print size is its drawn size times the printed scale (issue 28): save_figure
+    records the drawn size in the PDF, the report's log the printed width."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from verify.core.io import save_figure
+    from verify.report.build import figure_fonts
+    fig, ax = plt.subplots(figsize=(4, 3))
+    ax.plot([0, 1], [0, 1])
+    ax.tick_params(labelsize=9)
+    ax.text(0.5, 0.5, "small", fontsize=5)
+    name = save_figure(fig, tmp_path / "figures", "f")
+    width = float(re.search(rb"/MediaBox \[ *[\d.]+ +[\d.]+ +([\d.]+)", (tmp_path / "figures" / name).read_bytes()).group(1))
+    log = f"reportfigure: figures/{name} shown width {width / 2:.5f}pt\nreportfigure: figures/missing.pdf shown width 1pt\n"
+    assert figure_fonts(log, tmp_path) == [(f"figures/{name}", pytest.approx(2.5))]   # the 5 pt text at half size
+
+
 def test_caption_typesets_the_papers_symbols():
     tex = rescape.caption_text("Time Pi_P(Ve) saves over Pi_P(Ve_max) on R_S' - R_S; rho_v = 0.6; $x^2$; file_name")
     assert r"\ensuremath{\Pi_{P(V_e)}}" in tex and r"\ensuremath{\Pi_{P(V_e^{\max})}}" in tex
@@ -506,7 +524,7 @@ def test_render_synthetic(synthetic, figure_dir, tmp_path):
         assert rf"\kindbox{{{kind}}}{{{kind}}}" in tex
     assert r"\fiteq{b \le l}" in tex  # printed/derived LaTeX in math mode
     rel = Path(os.path.relpath(figure_dir / "fig_ok.pdf", out.parent)).as_posix()
-    assert rf"\includegraphics[width=\linewidth,height=0.36\textheight,keepaspectratio]{{{rel}}}" in tex
+    assert rf"\reportfigure[width=\linewidth,height=0.36\textheight,keepaspectratio]{{{rel}}}" in tex
     assert "What fig ok shows." in tex   # the caption, not the file name
     assert r"A very long expression (\ensuremath{\rho}\_v \ensuremath{\le} 1):" in tex  # a text label stays text
     assert r"\texttt{missing\_\allowbreak{}fig.\allowbreak{}pdf} is missing from the figure directory" in tex
@@ -705,7 +723,7 @@ def test_stress_report_has_no_wide_overfull_box(stress, figure_dir, tmp_path):
 def test_every_figure_has_a_caption_that_is_not_its_file_name(stress, figure_dir, tmp_path):
     tex = render_tex(stress, figure_dir, tmp_path / "p.tex").read_text()
     captions = re.findall(r"\\caption\{(.*)\}\n", tex)
-    included = re.findall(r"\\includegraphics\[[^]]*\]\{([^}]*)\}", tex)
+    included = re.findall(r"\\(?:includegraphics|reportfigure)\[[^]#]*\]\{([^}#]*)\}", tex)   # not the macro's own
     assert included and len(captions) == len(included)
     for caption, path in zip(captions, included):
         text = caption.split(r"{\footnotesize")[0].strip()

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 __all__ = ["ROOT", "PACKAGES", "versions", "git_commit", "environment", "write_bytes_atomic", "write_json_atomic",
-           "save_figure", "run_entry_point"]
+           "save_figure", "figure_min_font", "MIN_FONT_KEYWORD", "run_entry_point"]
 
 #: the repository root (the directory holding ``verify/`` and ``derivations/``)
 ROOT = Path(__file__).resolve().parents[2]
@@ -159,13 +159,30 @@ def write_json_atomic(path: Path, data: Any) -> None:
     write_bytes_atomic(path, (json.dumps(data, indent=1, sort_keys=False) + "\n").encode("utf-8"))
 
 
+#: the PDF keyword under which :func:`save_figure` records a figure's smallest font size (pt, at its drawn size)
+MIN_FONT_KEYWORD = "min-font-pt"
+
+
+def figure_min_font(fig: Any) -> float | None:
+    """The smallest font size (pt) of the visible, non-empty texts of a matplotlib figure at its drawn size (tick
+    labels, labels, legends, annotations; a mathtext sub- or superscript is smaller than its text's size, which is
+    what is counted); None if it has no text."""
+    from matplotlib.text import Text
+    sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
+    return min(sizes) if sizes else None
+
+
 def save_figure(fig: Any, figure_dir: Path, name: str) -> str:
     """Write the matplotlib figure ``fig`` as ``name.pdf`` and ``name.png`` into ``figure_dir`` (created if missing),
-    close it, and return ``name.pdf`` (the file name a record's figure entry holds)."""
+    close it, and return ``name.pdf`` (the file name a record's figure entry holds). The PDF's keywords carry its
+    smallest font size (``min-font-pt=...``, :func:`figure_min_font`), so that the report can state it at print
+    size."""
     import matplotlib.pyplot as plt  # lazily: only checks that draw load matplotlib
     figure_dir = Path(figure_dir)
     figure_dir.mkdir(parents=True, exist_ok=True)
-    fig.savefig(figure_dir / f"{name}.pdf", bbox_inches="tight", dpi=200)   # dpi: of the rasterized meshes only
+    smallest = figure_min_font(fig)
+    meta = {"Keywords": f"{MIN_FONT_KEYWORD}={smallest:g}"} if smallest is not None else {}
+    fig.savefig(figure_dir / f"{name}.pdf", bbox_inches="tight", dpi=200, metadata=meta)   # dpi: of rasterized meshes
     fig.savefig(figure_dir / f"{name}.png", dpi=150, bbox_inches="tight")
     plt.close(fig)
     return f"{name}.pdf"

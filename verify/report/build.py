@@ -15,13 +15,14 @@ import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from verify.core.io import MIN_FONT_KEYWORD
 from verify.core.results import load_results
 from verify.report import tex as _tex
 from verify.report.atlas import ATLAS_FILES, latest_atlas, load_atlas
 from verify.report.robustness import FAULTS_FILE, load_faults
 from verify.report.render import render_tex
 
-__all__ = ["BuildResult", "build_pdf", "build_report"]
+__all__ = ["BuildResult", "build_pdf", "build_report", "figure_fonts"]
 
 
 @dataclass(frozen=True)
@@ -101,6 +102,40 @@ def _run(cmd: list[str], cwd: Path, timeout: float) -> tuple[int | None, str]:
     return proc.returncode, out
 
 
+def figure_fonts(log: str, tex_dir: Path) -> list[tuple[str, float]]:
+    """Each included figure's smallest font size at print size (pt), from a LaTeX log and the figures' PDFs.
+
+    The template's ``\\reportfigure`` writes each figure's printed width to the log; the figure's PDF holds its drawn
+    width (its MediaBox) and its smallest font size at that width (the keyword that
+    :func:`verify.core.io.save_figure` writes), so the printed size is their product with the scale.
+
+    Parameters
+    ----------
+    log : str
+        The LaTeX log of the report.
+    tex_dir : Path
+        The directory the report's figure paths are relative to (the ``.tex`` file's).
+
+    Returns
+    -------
+    list of (str, float)
+        ``(figure path, smallest font in pt at print size)``, in the order included; a figure without the keyword
+        (drawn by another tool) or not found is left out.
+    """
+    out = []
+    for path, shown in re.findall(r"^reportfigure: (.+?) shown width ([\d.]+)pt", _unwrap_log(log), flags=re.M):
+        pdf = (Path(tex_dir) / path.strip())
+        try:
+            head = pdf.read_bytes()
+        except OSError:
+            continue
+        box = re.search(rb"/MediaBox \[ *[\d.]+ +[\d.]+ +([\d.]+) +[\d.]+ *\]", head)
+        font = re.search(rb"/Keywords \(" + MIN_FONT_KEYWORD.encode() + rb"=([\d.eE+-]+)\)", head)
+        if box and font:
+            out.append((path.strip(), float(font.group(1)) * float(shown) / float(box.group(1))))
+    return out
+
+
 def build_pdf(tex_path: Path, timeout: float = 300) -> BuildResult:
     """Compile a .tex file with latexmk in a build directory and copy the PDF next to it.
 
@@ -156,6 +191,10 @@ def build_pdf(tex_path: Path, timeout: float = 300) -> BuildResult:
     info = f"wrote {pdf}" + (f" ({pages.group(1)} pages)" if pages else "")
     if overfull:
         info += f"; {overfull} overfull {'box' if overfull == 1 else 'boxes'}"
+    fonts = figure_fonts(log, tex_path.parent)
+    if fonts:
+        name, size = min(fonts, key=lambda f: f[1])
+        info += f"; smallest figure text {size:.1f} pt ({Path(name).name})"
     if warnings:
         return BuildResult(pdf, False, f"{info}; undefined references: {len(warnings)} (see {log_path})", warnings)
     return BuildResult(pdf, True, info, [])

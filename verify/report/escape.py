@@ -81,7 +81,7 @@ def _fold(ch: str) -> str:
     return f"[U+{ord(ch):04X}]"
 
 
-#: digits of a number after which breakable text may break it (exact witnesses have 16-digit terms)
+#: digits of a number or a hash after which breakable text may break it (exact witnesses have 16-digit terms)
 _DIGIT_RUN = 8
 
 
@@ -94,8 +94,8 @@ def latex_escape(text: Any, breakable: bool = False) -> str:
         The text; anything else is converted with ``str`` (``None`` gives "").
     breakable : bool, optional
         Also allow line breaks after ``_``, ``-``, ``/``, ``=`` and ``.``
-        between letters, and inside a run of more than :data:`_DIGIT_RUN` digits, for identifiers, paths and
-        exact rationals in narrow table columns.
+        between letters, and inside a run of more than :data:`_DIGIT_RUN` digits or hexadecimal digits, for
+        identifiers, paths, exact rationals and hashes in narrow table columns.
 
     Returns
     -------
@@ -110,6 +110,9 @@ def latex_escape(text: Any, breakable: bool = False) -> str:
         return ""
     s = str(text)
     out = []
+    # the places a long number or hexadecimal hash may break: after every _DIGIT_RUN characters of its run
+    runs = {m.start() + k - 1 for m in re.finditer(r"[0-9a-f]{%d,}" % (_DIGIT_RUN + 1), s) if re.search(r"\d", m.group())
+            for k in range(_DIGIT_RUN, len(m.group()), _DIGIT_RUN)} if breakable else set()
     for i, ch in enumerate(s):
         if ch in _SPECIAL:
             out.append(_SPECIAL[ch])
@@ -129,9 +132,8 @@ def latex_escape(text: Any, breakable: bool = False) -> str:
             out.append(ch)
             if breakable and (ch in "/=*,(" or (ch == "." and s[i + 1:i + 2].isalpha())):
                 out.append(r"\allowbreak{}")
-            elif breakable and ch.isdigit() and s[i + 1:i + 2].isdigit() \
-                    and (i + 1 - len(s[:i + 1].rstrip("0123456789"))) % _DIGIT_RUN == 0:
-                # an exact rational's numerator or denominator is longer than a narrow column
+            elif breakable and i in runs:
+                # an exact rational's numerator or denominator, or a commit hash, is longer than a narrow column
                 out.append(r"\allowbreak{}")
         elif ch in _UNICODE:
             out.append(_UNICODE[ch][0])

@@ -33,6 +33,7 @@ _TOP_KEYS = 40          # entries of the evidence dict itself shown at every lev
 _TABLE_COLUMNS = 6      # columns of one table; more keys are split over several tables
 _LONG_KEY = 40          # characters; longer evidence keys are typeset as body text, not as a label
 _CHARS_PER_LINE = 100   # of body text, to estimate heights
+_NATURAL_TABLE_CHARS = 34   # a table this narrow (characters) keeps its natural width: the appendix's columns hold ~45
 
 
 @dataclass(frozen=True)
@@ -213,7 +214,7 @@ def _table(header: list[str], rows: list[list[str]], widths: list[int], label_co
     With ``label_col`` the first column holds row names: as narrow as they are when short.
     """
     n = len(header)
-    if sum(widths) + 2 * n <= 70:
+    if sum(widths) + 2 * n <= _NATURAL_TABLE_CHARS:
         spec = "l" * n
         begin, end = rf"\begin{{tabular}}{{@{{}}{spec}@{{}}}}", r"\end{tabular}"
     else:

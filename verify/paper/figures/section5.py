@@ -12,7 +12,7 @@ import numpy as np
 
 from verify.paper.params import GameParameters
 from verify.paper.figures.section4 import _draw_partition
-from verify.paper.figures.style import WIDTH, _Curve, _length, _time
+from verify.paper.figures.style import MAX_HEIGHT, WIDTH, _Curve, _length, _time
 from verify.paper.game import Partition
 
 if TYPE_CHECKING:
@@ -85,7 +85,7 @@ class CycleDrawing:
 
 def theorem1_figure(p: GameParameters, plays: Theorem1Plays, extent: float = 1.6) -> Figure:
     """Fig. 5: the plays of ``Pi_P(Ve)`` and ``Pi_P(Ve_max)`` from ``q1`` against ``Gamma_P(Ve)``, reduced and realistic space."""
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(WIDTH, 4.6), layout="constrained")
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(WIDTH, MAX_HEIGHT), layout="constrained")
     _draw_partition(a1, p, p.Ve_max, "tab:blue", "$P(V_e^{\\max})$", extent)
     _draw_partition(a1, p, p.Ve, "tab:cyan", "$P(V_e)$", extent)
     th = np.linspace(0, 2 * np.pi, 300)
@@ -119,7 +119,7 @@ def theorem1_figure(p: GameParameters, plays: Theorem1Plays, extent: float = 1.6
 def omega_map_figure(p: GameParameters, data: OmegaMaps) -> Figure:
     """Corollary 1: the time ``Pi_P(Ve)`` saves over ``Pi_P(Ve_max)`` on ``R_S' - R_S`` (quadrant I), one panel per speed."""
     maps, extent = data.maps, data.extent
-    fig, axes = plt.subplots(1, len(maps), figsize=(WIDTH, 1.3 + WIDTH / max(len(maps), 2)), squeeze=False,
+    fig, axes = plt.subplots(1, len(maps), figsize=(WIDTH, min(1.3 + WIDTH / max(len(maps), 2), MAX_HEIGHT)), squeeze=False,
                              layout="constrained", sharey=True)
     th = np.linspace(0, np.pi / 2, 100)
     top = max([float(np.nanmax(img)) for _, img in maps if np.isfinite(img).any()] + [1e-12])
@@ -142,7 +142,7 @@ def lemma2_cycle_figure(p: GameParameters, data: CycleDrawing, extent: float = 1
     along and across the chord ``q -> q2`` (the arcs nearly overlap at true scale); the realistic space.
     """
     A, B = Partition.from_params(p), Partition.from_params(p, p.Ve)
-    fig, m = plt.subplot_mosaic([["A", "L"], ["B", "C"]], figsize=(WIDTH, 6.0), layout="constrained")
+    fig, m = plt.subplot_mosaic([["A", "L"], ["B", "C"]], figsize=(WIDTH, MAX_HEIGHT), layout="constrained")
     axes = [m["A"], m["B"], m["C"]]
     g = np.linspace(0, extent, 500)
     X, Y = np.meshgrid(g, g)

@@ -21,7 +21,7 @@ from verify.paper.image.mirrors import HyperbolicMirror, ParabolicMirror, fit_sc
 from verify.paper.image.projection import UnifiedCamera
 from verify.paper.image.strategy import ImageStrategy
 from verify.paper.params import GameParameters
-from verify.paper.figures.style import WIDTH, _legend_below, _legend_right, _length, _numeric, _square
+from verify.paper.figures.style import MAX_HEIGHT, WIDTH, _legend_below, _legend_right, _length, _numeric, _square
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -123,7 +123,7 @@ def fig8_mirror_projection_figure(p: GameParameters, cameras=None, samples: int 
     sy = np.concatenate([[1.1, 1.15, -1.2, 2.5 * p.y_c], rad * np.cos(ang)])
     samples = sx.size
     straight = Partition.from_params(p).classify(sx, sy).straight
-    fig, axes = plt.subplots(1, len(cameras), figsize=(WIDTH, 1.6 + WIDTH / max(len(cameras), 2)), squeeze=False,
+    fig, axes = plt.subplots(1, len(cameras), figsize=(WIDTH, min(1.6 + WIDTH / max(len(cameras), 2), MAX_HEIGHT)), squeeze=False,
                              layout="constrained")
     axes = axes[0]
     for ax, (title, cam, mirror) in zip(axes, cameras):
@@ -160,7 +160,7 @@ def image_partition_figure(p: GameParameters, cameras: Mapping[str, UnifiedCamer
     ``cameras`` maps a panel title to its :class:`~verify.paper.image.projection.UnifiedCamera`, one panel each.
     """
     S = SingularSurfaces.from_params(p)
-    fig, axes = plt.subplots(1, len(cameras), figsize=(WIDTH, 1.5 + WIDTH / max(len(cameras), 2)), squeeze=False,
+    fig, axes = plt.subplots(1, len(cameras), figsize=(WIDTH, min(1.5 + WIDTH / max(len(cameras), 2), MAX_HEIGHT)), squeeze=False,
                              layout="constrained")
     axes = axes[0]
     rng = np.random.default_rng(seed)
@@ -199,7 +199,7 @@ def image_robustness_figure(data: RobustnessCurves) -> Figure:
     curves, exact_rows, fixed_rows = data.curves, data.exact_rows, data.fixed_rows
     with plt.rc_context({"font.size": 8, "legend.fontsize": 8, "axes.titlesize": 8.5, "axes.labelsize": 8,
                          "xtick.labelsize": 8, "ytick.labelsize": 8}):
-        fig, axes = plt.subplots(2, 2, figsize=(6.6, 6.0))
+        fig, axes = plt.subplots(2, 2, figsize=(WIDTH, MAX_HEIGHT))
         (ax, ax2), (ax3, lax) = axes
         for (cname, c), col in zip(curves.items(), ("tab:blue", "tab:red")):
             rows = [r for r in c["rows"] if r["sigma_px"] > 0]
@@ -223,7 +223,7 @@ def image_robustness_figure(data: RobustnessCurves) -> Figure:
         ax2.set_xlabel("pixel noise sigma (px)")
         ax2.set_ylabel("fraction of games captured")
         ax2.set_ylim(-0.05, 1.05)
-        ax2.set_title("(b) closed loop vs Gamma_P(Ve_max)")
+        ax2.set_title(r"(b) closed loop vs $\Gamma_{P(V_e^{\max})}$")
         if data.count:
             q = np.linspace(0, 1, 101)
             ax3.plot(q, q, color="0.4", lw=1, label="(c) usable frame, one point: p")

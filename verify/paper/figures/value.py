@@ -14,7 +14,7 @@ from matplotlib.patches import Patch
 from verify.paper.game import Synthesis, hji
 from verify.paper.params import GameParameters
 from verify.paper.figures.section4 import _draw_partition
-from verify.paper.figures.style import WIDTH, _legend_below, _legend_right, _length, _square, _time
+from verify.paper.figures.style import MAX_HEIGHT, WIDTH, _legend_below, _legend_right, _length, _square, _time
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -67,7 +67,7 @@ def hji_gap_figure(p: GameParameters, study: HjiFields) -> Figure:
     F = Synthesis.from_params(p, speed=speed).value(X, Y)
     value, error, _ = hji.group_extrapolation(hji.extrapolate(fields, X, Y), F.family)  # as value-hji: family orders
     gap = np.where(np.hypot(X, Y) > p.l, value - F.V, np.nan)
-    fig, ax = _square(height=min(1.4 + 3.4 * y_s / x_s, 6.0))
+    fig, ax = _square(height=min(1.4 + 3.4 * y_s / x_s, MAX_HEIGHT))
     lim = float(np.nanpercentile(np.abs(gap), 99)) or 1e-3
     # rasterized: as vector PDF the 161 x 161 mesh is 26k paths and took seconds to write
     pc = ax.pcolormesh(X, Y, gap, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto", rasterized=True)
@@ -107,7 +107,7 @@ def hji_controls_figure(p: GameParameters, study: HjiFields) -> Figure:
     code[np.hypot(X, Y) <= p.l] = np.nan
     colors = ["#9ecae1", "#fdae6b", "#a1d99b", "#bcbddc"]
     names = ["straight", "rotate cw (toward +x)", "rotate ccw", "backward"]
-    fig, ax = _square(height=min(0.8 + 3.6 * y_s / x_s, 6.0))
+    fig, ax = _square(height=min(0.8 + 3.6 * y_s / x_s, MAX_HEIGHT))
     ax.pcolormesh(X, Y, code, cmap=ListedColormap(colors), vmin=-0.5, vmax=3.5, shading="auto", rasterized=True)
     _draw_partition(ax, p, speed, "k", "Table 1", y_s)
     fig.legend(handles=[Patch(color=c, label=n) for c, n in zip(colors, names)] +
@@ -126,7 +126,7 @@ def value_bounds_axis_figure(p: GameParameters, data: AxisBounds) -> Figure:
     synthesis against ``y`` (``data.rows``: the evidence records of ``value-bounds`` with ``x == 0``)."""
     rows = data.rows
     speeds = sorted({r["speed"] for r in rows}, reverse=True)
-    fig, axes = plt.subplots(1, len(speeds), figsize=(WIDTH, 3.9), squeeze=False, layout="constrained")
+    fig, axes = plt.subplots(1, len(speeds), figsize=(WIDTH, MAX_HEIGHT), squeeze=False, layout="constrained")
     for ax, sp_ in zip(axes[0], speeds):
         rr = sorted((r for r in rows if r["speed"] == sp_), key=lambda r: r["y"])
         yv = np.array([r["y"] for r in rr])
