@@ -89,8 +89,9 @@ def test_the_paper_claims_that_rest_on_a_contradicted_premise_state_their_scope(
 
 
 def test_a_refuted_value_hji_carries_its_erratum_and_belongs_to_a_finding():
-    """value-hji refutes under --thorough only (HJI grids down to 0.0125 l): its record then carries an erratum of kind
-    false (the erratum rule; it ended error without one) and the finding synthesis-off-axis explains both."""
+    """value-hji refutes through universal-surface's exact argument (and its HJI comparison under --thorough): its
+    record then carries an erratum of kind false (the erratum rule; it ended error without one) and the finding
+    synthesis-off-axis explains both."""
     from verify.core import Outcome, Status
     from verify.core.registry import load_claims
     from verify.core.rules import erratum_rule_problems

@@ -146,3 +146,26 @@ def test_the_findings_explain_every_refutation_once_and_show_their_evidence(quic
     assert refuted and all(sum(c in f["claims"] for f in states.values()) == 1 for c in refuted)
     assert all(f["active"] for f in states.values()), [i for i, f in states.items() if not f["active"]]
     assert all(EVIDENCE.index(f["evidence_shown"]) <= EVIDENCE.index(f["evidence"]) for f in states.values())
+
+
+def test_the_printed_line_witnesses_reproduce_their_bounds(run):
+    """Reproducible from the page (issue 28, item 6): each committed-line witness that Appendix II prints (exact state,
+    direction and speed), re-evaluated from the printed text, gives the potential bound the page quotes, above the
+    claimed value it refutes."""
+    import re
+    from fractions import Fraction
+    from verify.paper.certify.reply import float_line_bound
+    from verify.paper.params import DEFAULTS as P
+    out, _ = run
+    tex = (out / "proof-check.tex").read_text()
+    plain = tex.replace(r"\allowbreak{}", "").replace(r"\_", "_")
+    items = re.findall(r"^\\item .*?\\texttt\{reply-bound-witness\}: (.*)$", plain, flags=re.M)
+    assert len(items) >= 3, items       # universal-surface, partition-ocp, proposition-1 at least
+    for item in items:
+        f = dict(re.findall(r"\\texttt\{(\w+)\} = ([^,;]+?)(?=[,;.]\s|\.$|;|,)", item))
+        E0 = (float(Fraction(f["x"])), float(Fraction(f["y"])))
+        u = (float(Fraction(f["u_x"])), float(Fraction(f["u_y"])))
+        bound = float_line_bound(P.l, P.b, P.Vp_max, float(Fraction(f["speed"])), E0, u)
+        assert bound == pytest.approx(float(f["potential_bound_float"]), rel=1e-9), item
+        claimed = float(re.match(r"\[?\s*(-?[\d.]+)", f["claimed_value"]).group(1))
+        assert bound > claimed and float(Fraction(f["t_max"])) > claimed, item

@@ -52,6 +52,11 @@ def _section_key(section: str) -> tuple:
     return (2, section, 0, section)
 
 
+#: about how many lines of a claim's evidence the appendix shows (beside its methods' details, which are shown whole;
+#: results.json keeps the evidence whole, at the paths the summaries name)
+EVIDENCE_LINES = 7
+
+
 def _graph_parts(claims: Mapping[str, Any]) -> list[dict[str, Any]]:
     """The consequence map in parts of whole sections (:func:`~verify.report.graph.graph_parts`), each with the
     titles of its sections and its TikZ drawing; empty without claims."""
@@ -276,6 +281,7 @@ def template_context(results: Results | Mapping[str, Any], figure_dir: Path, tex
         "rules": {"status": STATUS_RULE, "erratum": ERRATUM_RULE, "finding": FINDING_RULE},
         "errata": errata,
         "graph": _graph_parts(claims),
+        "evidence_lines": EVIDENCE_LINES,
         "parameters": [(k, v, _PARAMETER_NOTES.get(k, "")) for k, v in params.items()],
         "derived": [(k, v, _PARAMETER_NOTES.get(k, "")) for k, v in derived.items()],
         "environment": env,

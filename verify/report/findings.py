@@ -229,11 +229,13 @@ def certificates(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> dict[
         ``rows`` (one per claim, method and kind: the first record's statement and domain, ``records`` (how many),
         ``verdicts`` (``"81 proven"``), ``boxes`` and ``seconds`` summed), ``records`` (how many in all), ``counts``
         (records per kind and verdict), ``boxes`` and ``seconds`` in all, ``certified`` (the claims whose status is
-        certified), ``refuted_without_witness`` (refuted claims with no decided witness method) and
-        ``parameter_box_findings`` (parameter-box records that did not prove their statement, one row each).
+        certified), ``refuted_without_witness`` (refuted claims with no decided witness method),
+        ``parameter_box_findings`` (parameter-box records that did not prove their statement, one row each) and
+        ``witnesses`` (the first proven witness record of each claim and method: its counterexample's exact fields
+        and the scalar figures it quotes; issue 28, reproducible from the page).
     """
     groups: dict[tuple, dict] = {}
-    findings_ = []
+    findings_, witnesses, seen = [], [], set()
     counts: dict[str, dict[str, int]] = {}
     n = boxes = 0
     seconds = 0.0
@@ -253,6 +255,13 @@ def certificates(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> dict[
             g["by_verdict"][verdict] = g["by_verdict"].get(verdict, 0) + 1
             g["boxes"] += b
             g["seconds"] += t
+            if kind == "witness" and verdict == "proven" and c.witness and (cid, c.method) not in seen:
+                seen.add((cid, c.method))   # the first of a method's witnesses (its records keep them all)
+                # the counterexample exactly (its fields are exact rationals), with the figures the record quotes
+                witnesses.append({"id": cid, "method": c.method, "witness": dict(c.witness),
+                                  "figures": {k: v for k, v in c.extra.items()
+                                              if isinstance(v, (int, float, str)) and not isinstance(v, bool)
+                                              and len(str(v)) <= 60}})
             if kind == "parameter-box" and verdict != "proven":
                 findings_.append({"id": cid, "method": c.method, "domain": dom, "verdict": verdict,
                                   "reason": c.extra.get("reason") or "", "witness": c.witness})
@@ -268,4 +277,4 @@ def certificates(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> dict[
             "certified": [c for c, r in claims.items() if r.status == str(Status.CERTIFIED)],
             "refuted_without_witness": [c for c, r in claims.items()
                                         if r.status == str(Status.REFUTED) and _witness_method(r) is None],
-            "parameter_box_findings": findings_}
+            "parameter_box_findings": findings_, "witnesses": witnesses}

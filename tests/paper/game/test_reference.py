@@ -98,8 +98,11 @@ def test_expectation_can_depend_on_the_depth():
               expected_at=(("thorough", Status.REFUTED),))
     assert c.expected_for("default") is Status.FAILED and c.expected_for("quick") is Status.FAILED
     assert c.expected_for("thorough") is Status.REFUTED
-    assert REGISTRY["value-hji"].expected_for("thorough") is Status.REFUTED
-    assert REGISTRY["value-hji"].expected_for("default") is Status.FAILED
+    # value-hji is refuted at every depth through universal-surface's exact argument; its HJI comparison alone
+    # decides only under --thorough
+    assert all(REGISTRY["value-hji"].expected_for(d) is Status.REFUTED for d in ("quick", "default", "thorough"))
+    m = REGISTRY["value-hji"].expected_methods_for("quick")
+    assert m["isaacs-on-the-axis"] is Status.REFUTED
 
 
 def test_the_ds_is_a_corner_of_the_hji_value():
@@ -127,3 +130,27 @@ def test_hji_capture_basin_tells_the_two_sides_of_theorem_4():
         found[q.barrier_closes] = capture_basin(hji.solve_fields([spec], progress=False), 1.0, 4.0)
     assert found[True]["stationary"] and not found[True]["growing"]
     assert found[False]["growing"] and not found[False]["stationary"]
+
+
+def _fam(n, verdict="agrees", disagree=0, below=0, gap=0.0, err=0.01):
+    return {"n": n, "verdict": verdict, "disagree": disagree, "below": below, "extrapolated_median_gap": gap,
+            "median_error": err, "agree": n - disagree, "resolved": verdict == "agrees"}
+
+
+def test_value_hji_corrected_decides_agreement_where_the_synthesis_is_the_value_and_the_side_where_it_is_not():
+    """value-hji-corrected (issue 28): Regions I and II refute on a state beyond three error bars and verify only with a
+    resolved agreeing family; beside the axis only an HJI value below the synthesis refutes (above is the side the
+    exact argument gives)."""
+    from verify.paper.claims.value import hji_consistency
+    ok = {"set0": {"I": _fam(7, "undecided"), "II": _fam(1, "undecided"), "US": _fam(4, "undecided", gap=0.2),
+                   "III": _fam(17, "disagrees", disagree=3, gap=0.2)},
+          "set1": {"I": _fam(20), "II": _fam(26), "US": _fam(7), "III": _fam(35)}}
+    (s1, d1, n1), (s2, d2, n2) = hji_consistency(ok)
+    assert (s1, n1, s2, n2) == (Status.VERIFIED, 54, Status.VERIFIED, 63) and "set1 / I" in d1
+    broken = {**ok, "set1": {**ok["set1"], "II": _fam(26, "disagrees", disagree=2)}}        # the synthesis off in II
+    assert hji_consistency(broken)[0][0] is Status.REFUTED
+    unresolved = {lab: {k: _fam(f["n"], "undecided") for k, f in fs.items()} for lab, fs in ok.items()}
+    assert hji_consistency(unresolved)[0][0] is Status.FAILED
+    below = {**ok, "set0": {**ok["set0"], "III": _fam(17, "disagrees", disagree=3, below=1, gap=-0.2)}}
+    assert hji_consistency(below)[1][0] is Status.REFUTED
+    assert hji_consistency({"s": {"I": _fam(3)}})[1][0] is Status.FAILED                    # nothing beside the axis

@@ -70,7 +70,7 @@ ORDER = (
     # beyond the paper
     "value-hji", "value-bounds", "value-solution",
     # corrected statements
-    "partition-ocp-corrected", "universal-surface-corrected", "proposition-1-corrected", "mirror-table-corrected",
+    "value-hji-corrected", "partition-ocp-corrected", "universal-surface-corrected", "proposition-1-corrected", "mirror-table-corrected",
     "image-robustness-corrected", "lemma-10-corrected", "theorem-5-corrected",
 )
 

@@ -19,14 +19,16 @@ __all__ = ["FINDINGS"]
 FINDINGS = (
     Finding(
         "synthesis-off-axis",
-        cause="On the y-axis beyond y_c and in Region III the synthesis of [29] is not the value: an evader that "
-              "commits to a straight line off the axis forces the pursuer's best reply to take longer than the "
-              "synthesis's V, so the universal surface's play (pursuer straight, evader radially away) and the "
-              "partition's Region III play are not optimal there.",
+        cause="On the y-axis beyond y_c and in Region III the synthesis of [29] is not the value: on the axis its V "
+              "(y - l)/(Vp - Ve) has a convex corner at which Isaacs' equation fails in the viscosity sense (for "
+              "every 0 < Ve < Vp and l >= b: the evader's best local heading is atan(b/y) off the axis, to either "
+              "side), and an evader that commits to a straight line off the axis forces the pursuer's best reply to "
+              "take longer than the synthesis's V, so the universal surface's play (pursuer straight, evader "
+              "radially away) and the partition's Region III play are not optimal there.",
         severity="false-where-used", provenance="cited",
         citation="[29] (Sec. 4: the partition and the evader's controls were found in [29])",
         location="Sec. 4.2 (the universal surface, Table 1), Sec. 4.3, Proposition 1",
-        claims=("universal-surface", "partition-ocp", "proposition-1", "value-hji"),   # value-hji: under --thorough
+        claims=("universal-surface", "partition-ocp", "proposition-1", "value-hji"),
         errata=("universal-surface:false", "partition-ocp:false", "proposition-1:false", "value-hji:false"),
         uses=("Proposition 1's proof, which takes Gamma_P(Ve) as the evader's optimal play",
               "Theorem 1's proof, through the Nash property of the partition's strategies [29]",

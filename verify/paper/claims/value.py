@@ -9,11 +9,13 @@ A family of the synthesis *agrees* where the extrapolated gap lies inside the HJ
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
 from verify.paper.game import PartitionStrategy, PursuitStrategy, SingularSurfaces, Synthesis
 from verify.paper.game import hji
+from verify.paper.certify.viscosity import closed_form_figures, supersolution_violation
 from verify.paper.game.hji import _switching_functions
 from verify.paper.game.symmetry import difference, mirror_violations
 from verify.core.coverage import value_set
@@ -23,9 +25,10 @@ from verify.paper.game.play import play_sampled, rotation_limited_hold, straight
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 from verify.prover.arb import NegativeControlError
+from verify.prover.record import add_certificate
 from verify.core import Context, Outcome, Status, check, key_figure
 from verify.paper.claims._common import variant_parameters
-from verify.paper.claims._spec import BEYOND, claim
+from verify.paper.claims._spec import BEYOND, CORRECTED, claim
 
 __all__ = ["filippov_stall", "line_candidate", "pursuit_law_control"]
 
@@ -48,18 +51,20 @@ def _study(p: GameParameters, speed: float, fields, step: float):
 claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 (Eq. (1), (8)), beyond the paper",
       "The value built by the paper's synthesis equals the viscosity solution of the Hamilton-Jacobi-Isaacs equation "
       "of Eq. (1) (minimum capture time), family by family, at both speeds.",
-      BEYOND, depends=("table-1",), requires_capture=True,
-      methods=("hji-convergence", "synthesis-vs-hji", "optimal-play", "mirror-relations"), expected=Status.FAILED,
-      expected_at=(("thorough", Status.REFUTED),),
-      expected_reason=("undecided at the default grids (h = 0.1, 0.05, 0.025 l at Ve_max): Regions I and II agree within "
-                       "the HJI error bars; on the US and in Region III at Ve_max the HJI value lies above the synthesis "
-                       "(the synthesis is not the value there: finding synthesis-off-axis), but at these grids by less "
-                       "than the three error bars a disagreement needs; refuted under --thorough (h down to 0.0125 l), "
-                       "whose smaller error bars the gap exceeds three times over. The evader's optimal heading from the US is "
-                       "oblique (HJI and the best straight line agree), so the value has a corner on the axis"),
+      BEYOND, depends=("table-1", "universal-surface"), requires_capture=True,
+      methods=("hji-convergence", "synthesis-vs-hji", "optimal-play", "mirror-relations", "isaacs-on-the-axis"),
+      expected=Status.REFUTED,
+      expected_reason=("refuted through universal-surface's exact argument, re-run here at both speeds: on the y-axis "
+                       "beyond y_c the synthesis fails the viscosity supersolution test of Isaacs' equation (certified "
+                       "in Arb), so it is not the viscosity solution there (finding synthesis-off-axis); the HJI "
+                       "comparison is expected to agree in Regions I and II and to lie above the synthesis on the US "
+                       "and in Region III by less than three of the default grids' error bars (undecided there), and "
+                       "to decide alone only with the finer grids of --thorough (h down to 0.0125 l). The evader's "
+                       "optimal heading from the US is expected oblique (HJI and the best straight line), so the "
+                       "value has a corner on the axis"),
       general=True, cost=75, sampled=("hji-convergence", "synthesis-vs-hji", "optimal-play", "mirror-relations"),
       expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified "
-             "mirror-relations=verified",
+             "mirror-relations=verified isaacs-on-the-axis=refuted",
       samples="hji-convergence=620|quick=137 synthesis-vs-hji=563|quick=117 optimal-play=4 mirror-relations=663|quick=415",
       tolerance={
           "mirror-relations": {
@@ -173,18 +178,54 @@ def value_hji(ctx: Context) -> Outcome:
         st, detail = Status.VERIFIED, (f"every family agrees with the HJI value within its error bar, resolved to "
                                        f"{RESOLUTION:.0%}: {', '.join(good)}")
     out.method("synthesis-vs-hji", st, detail, samples=sum(fam["n"] for _, _, fam in rows))
-    if st is Status.REFUTED:
-        not_the_value_erratum(out, detail)
+    axis = isaacs_on_the_axis(out, p, ctx)
+    if st is Status.REFUTED or axis is Status.REFUTED:
+        not_the_value_erratum(out, "; ".join(m.detail for m in out.methods
+                                             if m.name in ("isaacs-on-the-axis", "synthesis-vs-hji")
+                                             and m.status is Status.REFUTED))
     return out
+
+
+def isaacs_on_the_axis(out: Outcome, p: GameParameters, ctx: Context) -> Status:
+    """Method ``isaacs-on-the-axis``: the claim decided through its dependency ``universal-surface`` (issue 28, item
+    2). Its exact argument (:func:`verify.paper.certify.viscosity.supersolution_violation`: on the y-axis beyond
+    ``y_c`` the synthesis's V fails the viscosity supersolution test of Isaacs' equation, proven in Arb), re-run at
+    both speeds of the claim: where it is proven the synthesis is not the viscosity solution, whatever the HJI's
+    error bars; where it is not, the method is undecided."""
+    top = ctx.pick(20, quick=10)
+    rows, proven = [], []
+    for speed in (p.Ve_max, p.Ve):
+        # the argument is about P(speed): the game with top speed `speed` (its own lower speed plays no part)
+        q = p if speed == p.Ve_max else replace(p, Ve_max=speed, Ve=speed / 2)
+        iv = supersolution_violation(q, y_over_y_c=(1, top), max_boxes=ctx.samples(20_000, 5_000, 100_000))
+        proven.append(bool(iv["proven"]))
+        add_certificate(out.evidence, {**iv["record"], "method": "isaacs-on-the-axis"})
+        rows.append({"speed": speed, "proven": bool(iv["proven"]), "margin": iv["margin"],
+                     "y_over_y_c": [1, top], "boxes": iv["boxes"]})
+    out.evidence["isaacs_on_the_axis"] = rows
+    what = ", ".join(f"V = {r['speed']:g}: " + (f"proven, H(p*) >= {r['margin']:.3g}" if r["proven"] else "not proven")
+                     for r in rows)
+    if all(proven):
+        st = Status.REFUTED
+        detail = (f"the synthesis is not the viscosity solution on the y-axis beyond y_c at either speed: it fails "
+                  f"the supersolution test of Isaacs' equation there (universal-surface's exact argument, re-run in "
+                  f"Arb on y in [1, {top}] y_c: {what})")
+    else:
+        st = Status.FAILED
+        detail = f"undecided: universal-surface's exact argument is not proven at every speed ({what})"
+    out.method("isaacs-on-the-axis", st, detail)
+    return st
 
 
 def not_the_value_erratum(out: Outcome, detail: str) -> None:
     """The erratum a refuted ``value-hji`` carries (the erratum rule: a refuted claim carries one of kind false): the
     synthesis of [29], which Sec. 4 presents as the value and Proposition 1 and Sec. 5 use as such, is not the value
-    where the HJI solution lies above it beyond three error bars (finding synthesis-off-axis)."""
+    on the y-axis beyond ``y_c`` (the exact argument) nor where the HJI solution lies above it beyond three error bars
+    (finding synthesis-off-axis)."""
     out.erratum(kind="false", location="Sec. 4 (the synthesis of [29]); its uses: Proposition 1, Sec. 5",
                 printed="the synthesis's V is the game's value (the minimum capture time of Eq. (1) with Eq. (8))",
-                derived="not where the HJI viscosity solution lies above it beyond three error bars",
+                derived="not on the y-axis beyond y_c, where it fails Isaacs' equation in the viscosity sense, nor where "
+                        "the HJI viscosity solution lies above it beyond three error bars",
                 detail=detail)
 
 
@@ -351,8 +392,14 @@ def _structure_method(out: Outcome, p: GameParameters, fields, x, y, F, E: hji.E
     if not rows:
         out.method("optimal-play", Status.SKIPPED, "the US starts beyond the HJI state box")
         return
+    for r in rows:   # the exact argument's heading (universal-surface's viscosity test: atan(b/y)) beside both
+        r["exact_local_heading_deg"] = closed_form_figures(p, r["y"])["heading_deg"] if r.get("y", 0) > 0 else None
+        r["exact_within_hji_bars"] = (r["exact_local_heading_deg"] is not None and np.isfinite(r["hji_heading_error_deg"])
+                                      and abs(r["exact_local_heading_deg"] - r["hji_heading_deg"])
+                                      <= r["hji_heading_error_deg"])
     heads = ", ".join(f"{r['y_over_y_c']:g} y_c: {r['hji_heading_deg']:.1f} +- {r['hji_heading_error_deg']:.1f} deg (line "
-                      f"{r['line_heading_deg']:.1f})" for r in rows if np.isfinite(r["hji_heading_error_deg"]))
+                      f"{r['line_heading_deg']:.1f}, exact local {r['exact_local_heading_deg']:.1f})"
+                      for r in rows if np.isfinite(r["hji_heading_error_deg"]))
     if st["decided_rows"] < len(rows):
         heads += f" ({len(rows) - st['decided_rows']} higher y not reached by a grid within the horizon)"
     bands = ", ".join(f"{r['straight_band_half_width']:.3g}" for r in rows if r["straight_band_half_width"] is not None)
@@ -361,7 +408,10 @@ def _structure_method(out: Outcome, p: GameParameters, fields, x, y, F, E: hji.E
                (f"beside the US at Ve_max the evader's optimal heading is oblique, not radial (Table 1), by two independent "
                 f"methods: the HJI gradient at x = 0+ gives {heads} (beyond 3 error bars from radial: {st['oblique']}), "
                 f"and the best straight line from the axis beats radial flight at every y ({st['line_oblique']}); the two "
-                f"headings differ by at most {st['max_heading_difference_deg']:.2g} deg. So the value has a corner on the "
+                f"headings differ by at most {st['max_heading_difference_deg']:.2g} deg; the exact argument's local heading "
+                f"atan(b/y) (universal-surface) lies within the HJI's error bar at "
+                f"{sum(bool(r['exact_within_hji_bars']) for r in rows)} of "
+                f"{sum(bool(np.isfinite(r['hji_heading_error_deg'])) for r in rows)} states. So the value has a corner on the "
                 f"axis (the evader picks a side) and the US is not universal. The pursuer's controls of Table 1 survive: "
                 f"straight on the axis, rotating beside it (wheel patterns by family in the evidence); the HJI straight "
                 f"band around the axis has half-width {bands} l at h = {rows[0]['h']:g} l (about 4 h: the grid's smearing "
@@ -409,6 +459,83 @@ def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_
                             "mean_forward_speed": r.mean_nu.tolist(), "fraction_rotating": r.rotating.tolist()})
     out["hji_pursuer_capture_time"] = [None if not np.isfinite(t) else float(t) for t in hjip.capture_time]
     out["t_max"] = t_max
+    return out
+
+
+#: the families of the synthesis where it is the value (value-hji-corrected) and those beside the y-axis beyond y_c,
+#: where it is not (the US itself and Region III, which it bounds)
+VALUE_FAMILIES, NOT_VALUE_FAMILIES = ("I", "II"), ("US", "III")
+
+claim("value-hji-corrected", "The synthesis against the HJI solution: the value in Regions I and II, below it by the axis",
+      "Sec. 4 (Eq. (1), (8)), beyond the paper (corrected)",
+      "Changed against value-hji: the synthesis is not the viscosity solution on the y-axis beyond y_c (value-hji, "
+      "through universal-surface's exact argument). At the paper's parameters and both speeds, the HJI solution agrees "
+      "with the synthesis in Regions I and II (no state beyond three HJI error bars, and at least one of these "
+      "families resolved to 2% of V and agreeing), and on the y-axis beyond y_c and in Region III no state has the "
+      "HJI value below the synthesis beyond three error bars: the value there is at least the synthesis's, within the "
+      "HJI's accuracy.",
+      CORRECTED, depends=("value-hji",), requires_capture=True, corrects="value-hji",
+      methods=("agrees-in-regions-i-ii", "not-below-beside-the-axis"), expected=Status.VERIFIED,
+      expected_reason=("numerical: the same HJI fields as value-hji (from the cache); in Regions I and II no state of "
+                       "either speed lies beyond three error bars and the lower speed's families are resolved and "
+                       "agree; beside the axis the HJI value lies above the synthesis, the side the exact argument "
+                       "gives"),
+      cost=10, sampled=("agrees-in-regions-i-ii", "not-below-beside-the-axis"),
+      expect="agrees-in-regions-i-ii=verified not-below-beside-the-axis=verified",
+      samples="agrees-in-regions-i-ii=167|quick=54 not-below-beside-the-axis=220|quick=63")
+
+
+def hji_consistency(fams: dict[str, dict[str, dict]]) -> tuple[tuple[Status, str, int], tuple[Status, str, int]]:
+    """The two methods of ``value-hji-corrected`` from :func:`~verify.paper.game.reference.compare_families`'s output
+    per case (``label -> family -> record``): ``(status, detail, samples)`` for the agreement in
+    :data:`VALUE_FAMILIES` and for the side of the HJI value in :data:`NOT_VALUE_FAMILIES`.
+
+    Regions I and II are refuted by a state beyond three error bars, verified when none is and at least one family is
+    resolved and agrees, undecided otherwise; beside the axis a state with the HJI value below the synthesis beyond
+    three error bars refutes, none verifies."""
+    agree = [(lab, name, f) for lab, fs in fams.items() for name, f in fs.items() if name in VALUE_FAMILIES]
+    side = [(lab, name, f) for lab, fs in fams.items() for name, f in fs.items() if name in NOT_VALUE_FAMILIES]
+    bad = [f"{lab} / {name}: {f['disagree']} of {f['n']}" for lab, name, f in agree if f["disagree"]]
+    good = [f"{lab} / {name}" for lab, name, f in agree if f["verdict"] == "agrees"]
+    n_agree = sum(f["n"] for _, _, f in agree)
+    if bad:
+        first = (Status.REFUTED, f"states beyond three HJI error bars: {'; '.join(bad)}", n_agree)
+    elif good:
+        first = (Status.VERIFIED, f"no state of {n_agree} beyond three HJI error bars; resolved to {RESOLUTION:.0%} of V "
+                 f"and agreeing: {', '.join(good)}; the others agree within their (wider) error bars", n_agree)
+    else:
+        first = (Status.FAILED, f"no state beyond three error bars, but no family is resolved to {RESOLUTION:.0%} of V",
+                 n_agree)
+    below = [f"{lab} / {name}: {f['below']} of {f['n']}" for lab, name, f in side if f["below"]]
+    n_side = sum(f["n"] for _, _, f in side)
+    gaps = ", ".join(f"{lab.split(':')[0]} {name} {f['extrapolated_median_gap']:+.3g} +- {f['median_error']:.2g}"
+                     for lab, name, f in side)
+    second = ((Status.REFUTED, f"the HJI value lies below the synthesis beyond three error bars: {'; '.join(below)}",
+               n_side) if below else
+              (Status.VERIFIED, f"no state of {n_side} has the HJI value below the synthesis beyond three error bars "
+               f"(median gaps HJI - synthesis: {gaps})", n_side) if side else
+              (Status.FAILED, "no state of the US or Region III in the HJI box", 0))
+    return first, second
+
+
+@check("value-hji-corrected")
+def value_hji_corrected(ctx: Context) -> Outcome:
+    """value-hji's HJI fields at the paper's parameters (both speeds, from the cache) against the synthesis: agreement
+    where it is the value, the side of the HJI value where it is not (:func:`hji_consistency`)."""
+    out = Outcome()
+    p = ctx.params
+    step = lattice_step(ctx.depth)
+    cases = [(p, speed, hji.reference_depth(p, speed, ctx.depth)) for speed in (p.Ve_max, p.Ve)]
+    solved = hji.solve_fields([s for q, speed, dep in cases for s in hji.grid_sequence(q, speed, dep)])
+    fams = {}
+    for k, (q, speed, _) in enumerate(cases):
+        fams[f"set{k}: V={speed:.3g} (paper)"] = _study(q, speed, solved[3 * k:3 * k + 3], step)[4]
+    (s1, d1, n1), (s2, d2, n2) = hji_consistency(fams)
+    out.method("agrees-in-regions-i-ii", s1, d1, samples=n1)
+    out.method("not-below-beside-the-axis", s2, d2, samples=n2)
+    out.evidence["families"] = {lab: {name: {k: f[k] for k in ("n", "extrapolated_median_gap", "median_error",
+                                                                "agree", "disagree", "below", "resolved", "verdict")}
+                                         for name, f in fs.items()} for lab, fs in fams.items()}
     return out
 
 

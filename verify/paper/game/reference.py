@@ -45,7 +45,8 @@ def hji_states(params: GameParameters, speed: float, step: float) -> tuple[np.nd
 
 def compare_families(E: hji.Extrapolated, V: np.ndarray, family: np.ndarray, x, y, tol: float = 1e-6) -> dict:
     """Per synthesis family: per-grid and extrapolated gaps (HJI minus synthesis, signed), agreement counts, the
-    disagreeing states. ``tol`` is the synthesis's own accuracy, added to the error bar.
+    disagreeing states (``below``: how many of them have the HJI value below the synthesis). ``tol`` is the
+    synthesis's own accuracy, added to the error bar.
 
     Verdicts: ``disagrees`` if a state of the asymptotic range lies beyond three error bars; ``agrees`` if two thirds
     of the states lie within one and the error bars resolve :data:`RESOLUTION`; otherwise ``undecided``."""
@@ -78,6 +79,8 @@ def compare_families(E: hji.Extrapolated, V: np.ndarray, family: np.ndarray, x, 
             "median_order": orders.get(code),
             "monotone": int(E.monotone[m].sum()),
             "agree": int(agree.sum()), "undecided": int((~agree & ~beyond).sum()), "disagree": int(beyond.sum()),
+            # of those beyond three error bars, the states where the HJI value lies below the synthesis
+            "below": int((beyond & (gap[m] < 0)).sum()),
             "disagreeing_states": rows[:12],
             "resolved": resolved,
             "verdict": ("disagrees" if beyond.any() else
