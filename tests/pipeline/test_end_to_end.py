@@ -150,11 +150,10 @@ def test_the_findings_explain_every_refutation_once_and_show_their_evidence(quic
 
 def test_the_printed_line_witnesses_reproduce_their_bounds(run):
     """Reproducible from the page (issue 28, item 6): each committed-line witness that Appendix II prints (exact state,
-    direction and speed), re-evaluated from the printed text, gives the potential bound the page quotes, above the
-    claimed value it refutes."""
+    direction and speed), read back from the generated text alone, gives the potential bound the page quotes, above
+    the claimed value it refutes (the run's own reproducer, fed the printed fields instead of the record)."""
     import re
-    from fractions import Fraction
-    from verify.paper.certify.reply import float_line_bound
+    from verify.paper.claims.reproduce import line_witness_reproduces
     from verify.paper.params import DEFAULTS as P
     out, _ = run
     tex = (out / "proof-check.tex").read_text()
@@ -162,10 +161,7 @@ def test_the_printed_line_witnesses_reproduce_their_bounds(run):
     items = re.findall(r"^\\item .*?\\texttt\{reply-bound-witness\}: (.*)$", plain, flags=re.M)
     assert len(items) >= 3, items       # universal-surface, partition-ocp, proposition-1 at least
     for item in items:
-        f = dict(re.findall(r"\\texttt\{(\w+)\} = ([^,;]+?)(?=[,;.]\s|\.$|;|,)", item))
-        E0 = (float(Fraction(f["x"])), float(Fraction(f["y"])))
-        u = (float(Fraction(f["u_x"])), float(Fraction(f["u_y"])))
-        bound = float_line_bound(P.l, P.b, P.Vp_max, float(Fraction(f["speed"])), E0, u)
-        assert bound == pytest.approx(float(f["potential_bound_float"]), rel=1e-9), item
-        claimed = float(re.match(r"\[?\s*(-?[\d.]+)", f["claimed_value"]).group(1))
-        assert bound > claimed and float(Fraction(f["t_max"])) > claimed, item
+        printed = dict(re.findall(r"\\texttt\{(\w+)\} = ([^,;]+?)(?=[,;.]\s|\.$|;|,)", item))
+        record = {"witness": {k: printed[k] for k in ("x", "y", "u_x", "u_y", "speed")},
+                  **{k: printed[k] for k in ("potential_bound_float", "claimed_value", "t_max")}}
+        assert line_witness_reproduces(record, P) is None, item

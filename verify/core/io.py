@@ -167,7 +167,7 @@ def figure_min_font(fig: Any) -> float | None:
     """The smallest font size (pt) of the visible, non-empty texts of a matplotlib figure at its drawn size (tick
     labels, labels, legends, annotations; a mathtext sub- or superscript is smaller than its text's size, which is
     what is counted); None if it has no text."""
-    from matplotlib.text import Text
+    from matplotlib.text import Text  # lazily: only checks that draw load matplotlib
     sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
     return min(sizes) if sizes else None
 

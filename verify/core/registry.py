@@ -265,6 +265,7 @@ class Registry:
         self._rechecks: dict[str, Recheck] = {}
         self._reference: Any = None
         self._findings: dict[str, Finding] = {}
+        self._reproducers: dict[str, Any] = {}
         self.paper = paper
         self._canonical: Callable[[Any], Any] | None = None
         self.units = ""
@@ -507,6 +508,23 @@ class Registry:
             raise ValueError(f"finding {finding.id!r} declared twice")
         self._findings[finding.id] = finding
         return finding
+
+    def add_reproducer(self, method: str, reproducer: Any = None) -> Any:
+        """Declare how a witness method's records are re-evaluated from their printed fields (a
+        :data:`~verify.core.reproduce.Reproducer`; judged at the end of every run by
+        :data:`~verify.core.reproduce.REPRODUCIBILITY_RULE`); one per method name. Without ``reproducer``, a
+        decorator that declares the function it decorates; with it, returns it."""
+        if reproducer is None:
+            return lambda fn: self.add_reproducer(method, fn)
+        if method in self._reproducers:
+            raise ValueError(f"a reproducer for method {method!r} declared twice")
+        self._reproducers[method] = reproducer
+        return reproducer
+
+    @property
+    def reproducers(self) -> dict[str, Any]:
+        """The declared reproducers, by witness method name."""
+        return dict(self._reproducers)
 
     @property
     def findings(self) -> tuple[Finding, ...]:

@@ -34,6 +34,7 @@ from verify.core.records import Erratum, MethodResult, Outcome, RecordError, Run
 from verify.core.registry import Claim, HypothesisNotMet, HypothesisVerdict, Registry, load_claims
 from verify.core.results import SCHEMA, ClaimResult, Results, typed_claims
 from verify.core.findings import finding_problems, finding_rule_self_test, finding_states
+from verify.core.reproduce import reproduction_problems, reproduction_self_test
 from verify.core.rules import (apply_empty_sample_rule, empty_sample_problem, erratum_rule_problems, rule_self_test,
                                rule_violations, summarize)
 from verify.core.status import Status
@@ -373,6 +374,7 @@ def run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = N
 def _run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = None) -> dict[str, Any]:
     rule_self_test()
     finding_rule_self_test()
+    reproduction_self_test()
     registry = _load_checks()
     given = cfg.params
     cfg = replace(cfg, params=registry.canonical(given))   # what the checks see and the cache keys (any units: one entry)
@@ -458,7 +460,8 @@ def _run_claims(cfg: RunConfig, on_result: Callable[[str, dict], None] | None = 
         run={"quick": cfg.quick, "thorough": cfg.thorough, "jobs": cfg.jobs, "only": list(cfg.ids) if cfg.ids else None,
              "started": started, "finished": datetime.now(timezone.utc).isoformat(timespec="seconds"),
              "rule_violations": rule_violations(claims_json) + finding_problems(
-                 registry.findings, claims_json, corrected=[c for c in claims_json if registry[c].corrects]),
+                 registry.findings, claims_json, corrected=[c for c in claims_json if registry[c].corrects])
+                 + reproduction_problems(registry.reproducers, claims_json, cfg.params),
              "canonical_parameters": cfg.params.to_dict(), "units": registry.units},
         claims=claims_out,
         errata=tuple(e for c in claims_out.values() for e in c.errata),

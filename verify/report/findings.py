@@ -226,7 +226,8 @@ def certificates(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> dict[
     Returns
     -------
     dict
-        ``rows`` (one per claim, method and kind: the first record's statement and domain, ``records`` (how many),
+        ``rows`` (one per claim, method and kind: the first record's statement (``same_as``: the first row with
+        the same statement, whose text it does not repeat) and domain, ``records`` (how many),
         ``verdicts`` (``"81 proven"``), ``boxes`` and ``seconds`` summed), ``records`` (how many in all), ``counts``
         (records per kind and verdict), ``boxes`` and ``seconds`` in all, ``certified`` (the claims whose status is
         certified), ``refuted_without_witness`` (refuted claims with no decided witness method),
@@ -266,7 +267,10 @@ def certificates(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> dict[
                 findings_.append({"id": cid, "method": c.method, "domain": dom, "verdict": verdict,
                                   "reason": c.extra.get("reason") or "", "witness": c.witness})
     rows = list(groups.values())
+    first: dict[str, dict] = {}
     for g in rows:   # the table's text: the claim's section keeps every record whole
+        g["same_as"] = first.get(g["statement"])    # a statement printed once: the later rows point to its first row
+        first.setdefault(g["statement"], {"id": g["id"], "method": g["method"]})
         g["statement"] = _clip(g["statement"], 170)
         g["verdicts"] = ", ".join(f"{k} {v}" if g["records"] > 1 else k for k, v in sorted(g["by_verdict"].items()))
         if g["records"] > 1:

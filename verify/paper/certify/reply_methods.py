@@ -88,7 +88,7 @@ def reply_bound_witness(params, state: tuple[float, float], alpha: float, speed:
     secs = time.perf_counter() - t0
     ok = res.verdict == "proven"
     heading = math.degrees(math.atan2(float(u[0]), float(u[1])))
-    cl = claimed.str(12, radius=True)
+    cl = claimed.str(20, radius=True)   # enough digits that the printed ball lies below t_max (reproducible)
     summary = (f"({float(state[0]):.4g}, {float(state[1]):.4g}) on the line {heading:.4g} deg: "
                + (f"rigorous, every pursuer control captures after t_max = {float(tm):.15g} > {cl} "
                   f"(min G >= {res.min_G:.3g}, {res.boxes} boxes, {secs:.2f} s)" if ok else
