@@ -53,8 +53,11 @@ def test_json_lists_every_catalogue_id(run, catalogue_ids):
         assert data["claims"][cid]["status"] == "certified", cid
     for cid in REFUTED:
         assert data["claims"][cid]["status"] == "refuted", cid
-        # issue 13: each refutation also rests on a counterexample enclosed in ball arithmetic
-        assert any("witness" in m["name"] and m["status"] == "refuted" for m in data["claims"][cid]["methods"]), cid
+        # issue 13: each refutation also rests on a counterexample enclosed in ball arithmetic, or (issue 28) on an
+        # exact argument whose certificate the refuting method carries
+        proven = {c["method"] for c in data["claims"][cid]["evidence"].get("certificates", ()) if c["verdict"] == "proven"}
+        assert any(m["status"] == "refuted" and ("witness" in m["name"] or m["name"] in proven)
+                   for m in data["claims"][cid]["methods"]), cid
     for cid in NUMERIC:
         assert data["claims"][cid]["status"] == "verified", cid
     assert sum(r["status"] == "certified" for r in data["claims"].values()) >= 22   # issue 13

@@ -211,8 +211,11 @@ def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list
 
 
 def _witness_method(rec: ClaimResult) -> MethodResult | None:
-    """The claim's rigorous-witness method (a name with ``witness``) that decided, if any."""
-    return next((m for m in rec.methods if "witness" in m.name and m.status == str(Status.REFUTED)), None)
+    """The claim's rigorous refuting method, if any: a witness method (a name with ``witness``) that refuted, or a
+    refuting method whose refutation a proven certificate record of its own carries (an exact argument)."""
+    proven = {c.method for c in rec.certificates if c.verdict == "proven"}
+    return next((m for m in rec.methods if m.status == str(Status.REFUTED)
+                 and ("witness" in m.name or m.name in proven)), None)
 
 
 def certificates(claims: Mapping[str, ClaimResult | Mapping[str, Any]]) -> dict[str, Any]:
