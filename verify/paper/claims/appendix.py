@@ -927,9 +927,12 @@ def theorem_5_corrected(ctx: Context) -> Outcome:
 # ----- key figures for the claim atlas (verify.paper.atlas) ---------------------------------------------------------------
 @key_figure("theorem-5", "phi*", "deg")
 def _phi_star(evidence, params):
-    """The wedge angle phi* below which F_phi has extra roots (Theorem 5's sign test fails there)."""
-    phi = (evidence.get("extra_roots") or {}).get("phi_star")
-    return None if phi is None else math.degrees(phi)
+    """The wedge angle phi* below which F_phi has extra roots (Theorem 5's sign test fails there); 0 where the search
+    (:func:`~verify.paper.game.theorem5.extra_root_wedge`) ran and found no angle with extra roots: no wedge."""
+    wedge = evidence.get("extra_roots")
+    if wedge is None:
+        return None
+    return 0.0 if wedge.get("phi_star") is None else math.degrees(wedge["phi_star"])
 
 
 @key_figure("lemma-7", "tan(S)/rho_d - rho_v")

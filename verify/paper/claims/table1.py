@@ -22,13 +22,14 @@ from verify.paper.game.characteristics import retro_characteristic, up_costate, 
 from verify.paper.game.partition import Perturbation
 from verify.paper.game.symmetry import MIRROR_TOL, mirror_states, mirror_violations
 from verify.paper.game.synthesis import UnresolvedStateWarning
-from verify.core import Context, Outcome, Status, check
+from verify.core import Context, Outcome, Status, check, key_figure
 from verify.core.coverage import circle_arc, span
 from verify.paper.claims._common import facts_method, is_zero
 from verify.paper.claims._power import record_power, smallest_detected
 from verify.paper.claims._spec import SEC4, claim
+from verify.paper.certify.stall import us_band_certificate
 
-__all__ = ["symmetry_facts"]
+__all__ = ["feedback_stall", "symmetry_facts"]
 
 
 def symmetry_facts() -> dict:
@@ -307,6 +308,7 @@ def table_1(ctx: Context) -> Outcome:
     })
     synthesis_outcome(out, ctx)
     mirror_outcome(out, Synthesis.from_params(ctx.params), ctx.seed)
+    out.evidence["feedback_stall"] = feedback_stall(p)
     n_bad = sum(v["disagree"] for v in tally.values())
     worst = max((v for v in power.values() if v is not None), default=None)
     blind = [k for k, v in power.items() if v is None]
@@ -517,3 +519,34 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
                                             caption="Fig. 2(a) reproduced: Regions I, II and III of quadrant I (and the fan of paths at (0, y_c)) from the synthesis, with the singular surfaces."))
     out.figures.append(ctx.save_figure(value_function_figure(ctx.params), "value_function",
                                             caption="The synthesised capture time V (contours) and the evader's optimal heading of Eq. (8) (arrows) over the whole plane."))
+
+
+def feedback_stall(p) -> dict:
+    """The stall that table-1's scope names (finding ``table-1-stall``), measured at ``p``: the band of Region III
+    around the US beyond ``y_c`` (Lemma 5) where Table 1's law, used as a state feedback, rotates in place (``nu = 0``)
+    toward the axis from both sides and holds the bearing there (:func:`~verify.paper.certify.stall.us_band_certificate`,
+    steps 1-2, proven in Arb): the pursuer does not translate, so an evader running away is never captured.
+
+    Evidence, not a method: Table 1 is checked as each region's optimal controls, which the band agrees with (Region
+    III rotates); the band refutes only the law's use as a feedback (``image-robustness``'s ``stall-witness``).
+
+    Returns
+    -------
+    dict
+        The certificate's ``proven``, ``reason``, ``phi0``/``phi0_deg`` (the band's half-width), ``R1``/``R1_float``
+        (the radius from which it holds), ``y_c``, ``rotation_dominates`` (``Vp/b > Ve/R1``, exact) and the
+        branch-and-bound's ``radius_bound``, without its certificate record (that is the witness method's).
+    """
+    band = us_band_certificate(p)
+    band.pop("record", None)
+    return band
+
+
+# ----- key figures for the claim atlas (verify.paper.atlas) ---------------------------------------------------------------
+@key_figure("table-1", "stall band phi0", "deg")
+def _stall_band(evidence, params):
+    """The half-width of the certified band around the US (:func:`feedback_stall`) in which Table 1's law as a feedback
+    stalls, for ``r >= R1`` (just above ``y_c``): a lower bound (the certificate's TS arc is its first eighth past
+    ``s_c``; the stall may reach wider angles), ``None`` where the band is not proven."""
+    band = evidence.get("feedback_stall") or {}
+    return band.get("phi0_deg") if band.get("proven") else None
