@@ -6,7 +6,9 @@ grid's ``ve_fraction``) and the paper's ``q1``, and a cell's verdicts are about 
 :func:`~verify.core.runner.run_cached` (same checks, same content-hashed cache) on a :class:`~verify.core.engine.DaskEngine`.
 Every task's record is reduced to its status, the reason when it is not a pass, the methods' statuses and the
 claim's key figure (:class:`~verify.core.KeyFigure`). The result is ``reports/atlas.json`` (:data:`SCHEMA`,
-described in the README) and one status map per claim.
+described in the README) and one map per claim: of its key figure where it has one (status as markers), else of its
+status (:func:`~verify.paper.figures.atlas_map_figure`). The :data:`HEADLINE` claims are the paper's findings the
+report shows first.
 """
 from __future__ import annotations
 
@@ -30,7 +32,7 @@ from verify.paper import claims  # noqa: F401  (registers the checks and key fig
 from verify.paper.params import DEFAULTS, GameParameters, ParameterError
 from verify.core import REGISTRY, RunRecord, Status
 
-__all__ = ["AtlasGrid", "AtlasError", "HEAVY_SECONDS", "heavy_claims", "COARSE", "atlas_claims", "map_data", "draw_maps", "write_atlas",
+__all__ = ["AtlasGrid", "AtlasError", "HEAVY_SECONDS", "heavy_claims", "HEADLINE", "COARSE", "atlas_claims", "map_data", "draw_maps", "write_atlas",
            "default_workers", "run_atlas", "run_cell", "status_counts", "SCHEMA", "DEPTHS", "MAX_CELLS", "ROUND",
            "cost_estimate", "format_duration", "check_grid_size", "check_figure_dir", "check_output_file"]
 
@@ -50,11 +52,13 @@ def heavy_claims() -> list[str]:
     return [c.id for c in REGISTRY if c.general and c.cost >= HEAVY_SECONDS]
 
 
-#: the coarse atlas of `make verify` (5 x 5 cells, about 45 s cold on 2 cores, cluster start-up and maps included;
-#: with usable-part and lemma-11 as well it took 67 s, over the 60 s budget): cheap general claims, among them one
-#: refuted (theorem-5, with its key figure phi*), one with the barrier's margin (lemma-7) and one skipped where the
-#: barrier closes
-COARSE = ("lemma-7", "lemma-8", "lemma-9", "theorem-5", "lemma-10-corrected")
+#: the headline findings the coarse atlas maps by their key figures: the evader's gain over the printed value on the
+#: universal surface, Theorem 5's wedge phi* and the band where Table 1's law stalls as a feedback
+HEADLINE = ("universal-surface", "theorem-5", "table-1")
+
+#: the coarse atlas of `make verify` (5 x 5 cells): cheap general claims, the :data:`HEADLINE` ones first, then the
+#: barrier's margin (lemma-7) and claims skipped where the barrier closes
+COARSE = (*HEADLINE, "lemma-7", "lemma-8", "lemma-9", "lemma-10-corrected")
 
 #: the most cells an atlas runs (20 x 20). The default claims declare 32 s a cell (:func:`cost_estimate`; the 10 x 10
 #: `make atlas` took 28 min on two workers, as the declared costs predict), so 400 cells are about 3.6 h of worker time,
@@ -327,9 +331,11 @@ def _reason(record: RunRecord) -> str | None:
     return (text or "no reason recorded")[:600]
 
 
-def run_cell(claim_id: str, params: dict[str, Any], depth: str, figure_dir: str, cache_dir: str | None,
+def run_cell(claim_id: str, params: dict[str, Any], depth: str, figure_dir: str | None, cache_dir: str | None,
              code: str, *after: Any) -> dict[str, Any]:
     """One (cell, claim) task, on a worker: the claim's record through the runner's cache, reduced for the atlas.
+
+    ``figure_dir`` is where the check's own figures go, ``None``: none is drawn (no verdict depends on a figure).
 
     ``after`` are the results of the same cell's tasks this one runs after (the claim's ``run_after``: a corrected
     statement reuses its claim's solves from the file caches); they are not read.
@@ -346,7 +352,8 @@ def run_cell(claim_id: str, params: dict[str, Any], depth: str, figure_dir: str,
                 "methods": {}, "key_figure": None}
     p = GameParameters.from_mapping(params, source="atlas cell")
     cfg = RunConfig(params=p, quick=depth == "quick", thorough=depth == "thorough", jobs=1, variants=False,
-                    cache_dir=Path(cache_dir) if cache_dir else None, figure_dir=Path(figure_dir), progress=False)
+                    cache_dir=Path(cache_dir) if cache_dir else None,
+                    figure_dir=Path(figure_dir) if figure_dir else None, progress=False)
     record = RunRecord.from_dict(run_cached(claim_id, cfg))   # through the record's schema
     claim = REGISTRY[claim_id]
     value, note = None, None
@@ -414,8 +421,9 @@ def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str
     cache_dir : Path or None
         The root of the one cache (:mod:`verify.core.cache`; ``None``: no cache).
     work_dir : Path or None
-        Where the checks' own figures go, one folder per cell (default ``.cache/atlas`` beside the cache, or a
-        temporary folder without a cache).
+        Where the checks' own figures go, one folder per cell; ``None`` (default): the checks draw none. The atlas
+        keeps only verdicts and key figures, and no verdict depends on a figure (:meth:`~verify.core.Context.save_figure`): drawing
+        them was half of table-1's time a cell.
 
     Returns
     -------
@@ -427,8 +435,6 @@ def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
     t0 = time.perf_counter()
     code = code_hash()
-    work = Path(work_dir) if work_dir else (Path(cache_dir) / "atlas" if cache_dir else
-                                            Path(tempfile.mkdtemp(prefix="atlas-")))
     cells = []
     tasks, where = [], {}
     for (i, j, v, d), p in zip(grid.cells(), grid.cell_params()):
@@ -439,8 +445,9 @@ def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str
         for cid in REGISTRY.order(claim_ids):   # a claim's run_after first: its task waits for theirs
             where[keys[cid]] = (cell, cid)
             after = tuple(keys[d] for d in REGISTRY[cid].run_after if d in keys)
-            tasks.append((keys[cid], (cid, _primary(p), depth, str(_cell_dir(work, p)),
-                                      None if cache_dir is None else str(cache_dir), code), after))
+            figs = None if work_dir is None else str(_cell_dir(Path(work_dir), p))
+            tasks.append((keys[cid], (cid, _primary(p), depth, figs, None if cache_dir is None else str(cache_dir), code),
+                          after))
     bar = progress_bar(len(tasks), progress, desc="atlas", unit="task")
     for key, result in engine.map_unordered(run_cell, tasks):
         cell, cid = where[key]
@@ -457,7 +464,7 @@ def run_atlas(grid: AtlasGrid, claim_ids: Sequence[str], engine: Any, depth: str
         claim = REGISTRY[cid]
         sts = [c["results"][cid]["status"] for c in cells]
         kf = claim.key_figure
-        per_claim[cid] = {"title": claim.title, "location": claim.location,
+        per_claim[cid] = {"title": claim.title, "location": claim.location, "headline": cid in HEADLINE,
                           "key_figure": None if kf is None else {"name": kf.name, "unit": kf.unit},
                           "expected_at_paper": str(claim.expected_for(depth)), "counts": status_counts(sts),
                           "ranges": _ranges(cells, cid),
@@ -499,7 +506,8 @@ def map_data(atlas: dict[str, Any], claim_id: str):
 
 
 def draw_maps(atlas: dict[str, Any], figure_dir: Path) -> dict[str, str]:
-    """Draw and save one status map per claim (``atlas-<id>.pdf``); returns claim id -> file name."""
+    """Draw and save one map per claim (``atlas-<id>.pdf``, :func:`~verify.paper.figures.atlas_map_figure`: of its key
+    figure where it has one, else of its status); returns claim id -> file name."""
     from verify.paper.figures import atlas_map_figure   # lazily: the figures load matplotlib
     out = {}
     for cid in atlas["claims"]:
