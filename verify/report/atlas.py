@@ -2,12 +2,14 @@
 
 The report reads the latest ``atlas.json`` and the maps it names; it never runs the atlas. Each claim gets its
 status counts, the parameter range of each status (the smallest box of ``(rho_v, rho_d)`` holding its cells, which
-the map refines) and the range of its key figure.
+the map refines), the range of its key figure and why cells have none; the headline claims (the atlas's
+``headline``) come first.
 """
 from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -65,8 +67,9 @@ def atlas_context(atlas: Mapping[str, Any] | None, figure_dir: Path, tex_dir: Pa
     dict or None
         ``grid`` (axes' ranges and sizes, ``ve_fraction``), ``depth``, ``engine``, ``timing``, ``counts``,
         ``started``/``finished`` and ``claims``: per claim its ``id``, ``title``, ``counts``, ``text`` (the
-        parameter range of each status, LaTeX), ``key_figure`` (name, unit, smallest and largest value) and
-        ``figure`` (resolved like a claim's figures).
+        parameter range of each status, LaTeX), ``key_figure`` (name, unit, smallest and largest value),
+        ``no_key_figure`` (why cells have none, with their count), ``headline`` and ``figure`` (resolved like a
+        claim's figures); the headline claims first.
     """
     if not atlas:
         return None
@@ -82,6 +85,13 @@ def atlas_context(atlas: Mapping[str, Any] | None, figure_dir: Path, tex_dir: Pa
             if r.get("status") in ("failed", "error") and r.get("reason"):
                 reasons[r["reason"][:300]] = reasons.get(r["reason"][:300], 0) + 1
         kf = info.get("key_figure")
+        absent: dict[str, int] = {}   # why a cell has no key figure: its status and the reason's first clause
+        for c in cells if kf else ():
+            r = c.get("results", {}).get(cid) or {}
+            if r and r.get("key_figure") is None:
+                why = r.get("reason") or r.get("key_figure_note") or "the run gives none"
+                why = f"{r.get('status')}, " + re.split(r" \(|; ", why, maxsplit=1)[0][:300]   # the cell's numbers follow
+                absent[why] = absent.get(why, 0) + 1
         fig = (atlas.get("figures") or {}).get(cid)
         claims.append({
             "id": cid, "title": info.get("title", ""), "counts": info.get("counts", {}),
@@ -89,7 +99,9 @@ def atlas_context(atlas: Mapping[str, Any] | None, figure_dir: Path, tex_dir: Pa
             "key_figure": None if not kf else {"name": kf["name"], "unit": kf.get("unit", ""),
                                                "min": min(values) if values else None,
                                                "max": max(values) if values else None, "n": len(values)},
+            "headline": bool(info.get("headline")),
             "undecided": sorted(reasons.items(), key=lambda kv: -kv[1])[:3],
+            "no_key_figure": sorted(absent.items(), key=lambda kv: -kv[1])[:3],
             "figure": (_figures([{"file": fig, "caption": f"{cid} over the atlas grid"}], figure_dir, tex_dir)[0]
                        if fig else None),
         })
@@ -99,4 +111,4 @@ def atlas_context(atlas: Mapping[str, Any] | None, figure_dir: Path, tex_dir: Pa
             "counts": [(st, (atlas.get("counts") or {}).get(st, 0)) for st in _ORDER
                        if (atlas.get("counts") or {}).get(st)],
             "started": atlas.get("started"), "finished": atlas.get("finished"), "code": (atlas.get("code") or "")[:12],
-            "claims": claims}
+            "claims": sorted(claims, key=lambda a: not a["headline"])}   # stable: the atlas's order otherwise
