@@ -2,22 +2,32 @@
 from __future__ import annotations
 
 import os
+from fractions import Fraction
 from pathlib import Path
+import re
 import signal
 import threading
 import time
 
+import numpy as np
 import pytest
 
-from verify.paper.atlas import (AtlasError, AtlasGrid, _primary, atlas_claims, map_data, run_atlas, run_cell, status_counts)
+from verify.paper.atlas import (COARSE, HEADLINE, AtlasError, AtlasGrid, _primary, atlas_claims, draw_maps, map_data,
+                                run_atlas, run_cell, status_counts)
 from verify.cli import atlas_main
 from verify.core import REGISTRY
-from verify.core.runner import code_hash
+from verify.core.io import ROOT
+from verify.core.runner import code_hash, run_one
+from verify.paper.params import DEFAULTS
 
 #: cheap general claims with a key figure or a parameter-dependent verdict (one skips where the barrier closes)
 CLAIMS = ("lemma-8", "theorem-5")
 #: two rho_v by one rho_d (not square, so a transposed map is caught); the barrier closes at (0.9, 1.0) only
 GRID = AtlasGrid.regular(2, 1, (0.2, 0.9), (1.0, 1.0))
+
+
+#: the headline claims' grid: the paper's point and, at the paper's rho_d, a rho_v where the barrier closes
+HEAD_GRID = AtlasGrid((DEFAULTS.rho_v, 0.9), (DEFAULTS.rho_d,))
 
 
 def _verdicts(atlas):
@@ -39,6 +49,16 @@ def reference(engine, tmp_path_factory):
     cache = tmp_path_factory.mktemp("atlas-cache")
     atlas = run_atlas(GRID, CLAIMS, engine, cache_dir=cache, progress=False)
     return atlas, cache
+
+
+@pytest.fixture(scope="module")
+def headline(engine, tmp_path_factory):
+    """The headline claims over :data:`HEAD_GRID`, and each one's full run at the paper's parameters (the pipeline's:
+    parameter variants on), run beside the atlas on the same workers."""
+    full = {cid: engine.client.submit(run_one, cid, DEFAULTS, True, None, jobs=1, key=f"full-{cid}", pure=False)
+            for cid in HEADLINE}
+    atlas = run_atlas(HEAD_GRID, HEADLINE, engine, cache_dir=tmp_path_factory.mktemp("headline-cache"), progress=False)
+    return atlas, {cid: f.result() for cid, f in full.items()}
 
 
 def test_the_grid_and_its_parameters():
@@ -233,3 +253,93 @@ def test_an_atlas_cell_is_about_its_own_parameters_only():
     rows = [{"params": 0, "stratum": "III", "gap": 0.01}, {"params": 1, "stratum": "III", "gap": 0.5},
             {"params": 0, "stratum": "II", "gap": 0.9}]
     assert REGISTRY["partition-ocp"].key_figure.value({"rows_by_state": rows}, DEFAULTS) == 0.01
+
+
+# ----- the headline findings: the universal-surface excess, Theorem 5's wedge, the stall of Table 1's feedback -----------
+def _cell(atlas, rho_v):
+    return next(c for c in atlas["cells"] if c["rho_v"] == rho_v)
+
+
+def test_the_coarse_atlas_maps_the_headline_claims_by_their_key_figures():
+    assert COARSE[:len(HEADLINE)] == HEADLINE and set(HEADLINE) <= set(atlas_claims())   # cheap and general
+    assert all(REGISTRY[c].key_figure is not None for c in HEADLINE)
+
+
+def test_the_paper_cell_shows_each_headline_claims_own_key_figure(headline):
+    """At the paper's point the atlas's key figure is the full claim's (the pipeline's run, variants on), read by the
+    same reader from the same check; the statuses are the catalogue's."""
+    atlas, full = headline
+    res = _cell(atlas, DEFAULTS.rho_v)["results"]
+    for cid in HEADLINE:
+        want = REGISTRY[cid].key_figure.value(full[cid]["evidence"], DEFAULTS)
+        assert want is not None and res[cid]["key_figure"] == pytest.approx(want, rel=1e-9), cid
+        assert res[cid]["status"] == full[cid]["status"] == str(REGISTRY[cid].expected_for("quick")), cid
+
+
+def test_the_headline_figures_are_positive_exactly_where_the_finding_holds(headline):
+    """universal-surface: a gain > 0 where refuted (each refuting state's line beats radial flight). theorem-5: phi* > 0
+    exactly where refuted. table-1: the stall band where its certificate is proven (every open cell), none where the
+    barrier closes, with the skip's reason, as the certificate itself says there."""
+    from verify.paper.certify.stall import us_band_certificate
+    atlas, full = headline
+    ran = [c for c in atlas["cells"] if not c["barrier_closes"]]
+    assert ran and len(ran) < len(atlas["cells"])
+    for c in ran:
+        r = c["results"]
+        assert r["universal-surface"]["status"] != "refuted" or r["universal-surface"]["key_figure"] > 0
+        assert (r["theorem-5"]["key_figure"] > 0) == (r["theorem-5"]["status"] == "refuted")
+    band = full["table-1"]["evidence"]["feedback_stall"]
+    assert band["proven"] and band["phi0_deg"] == _cell(atlas, DEFAULTS.rho_v)["results"]["table-1"]["key_figure"] > 0
+    assert band["R1_float"] > float(Fraction(band["y_c"]))   # the band lies beyond the US's start (Lemma 5)
+    closed = next(c for c in atlas["cells"] if c["barrier_closes"])
+    for cid in HEADLINE:
+        r = closed["results"][cid]
+        assert r["status"] == "skipped" and r["key_figure"] is None and "barrier closes" in r["reason"], cid
+    assert not us_band_certificate(HEAD_GRID.params(closed["rho_v"], closed["rho_d"]))["proven"]
+
+
+#: the report's text width (points): A4 (21 cm) less the margins of proof-check.tex.j2's geometry
+_GEOMETRY = (ROOT / "reports" / "templates" / "proof-check.tex.j2").read_text()
+TEXT_WIDTH_PT = (21.0 - 2 * float(re.search(r"margin=([0-9.]+)cm", _GEOMETRY).group(1))) / 2.54 * 72
+
+
+def _smallest_printed_font(fig, pdf) -> float:
+    """The smallest text of ``fig`` (points) once the report scales its PDF to a map's minipage (0.49 of the text
+    width; a mathtext sub- or superscript at 0.7 of its text's size)."""
+    from matplotlib.text import Text
+    width = float(re.search(rb"/MediaBox \[ *0 0 ([0-9.]+)", pdf.read_bytes()).group(1))
+    scale = 0.49 * TEXT_WIDTH_PT / width
+    sizes = [t.get_fontsize() * (0.7 if re.search(r"\$[^$]*[_^]", t.get_text()) else 1.0)
+             for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
+    return min(sizes) * scale
+
+
+def test_the_headline_maps_are_drawn_readable_and_shown_first(headline, tmp_path):
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PathCollection
+
+    from verify.paper.figures import atlas_map_figure
+    from verify.report.render import render_tex
+    atlas, _ = headline
+    template = (ROOT / "reports" / "templates" / "atlas.tex.j2").read_text()
+    assert "\\begin{minipage}[t]{0.49\\linewidth}" in template and "\\includegraphics[width=\\linewidth]" in template
+    files = draw_maps(atlas, tmp_path / "figs")
+    for cid in HEADLINE:
+        m = map_data(atlas, cid)
+        assert m.has_values and (tmp_path / "figs" / files[cid]).is_file()
+        fig = atlas_map_figure(m)
+        try:
+            ax, cbar = fig.axes[0], fig.axes[1]
+            assert cbar.get_ylabel() == f"{m.value_name} [{m.value_unit}]"
+            # one hatched cell per cell without a value (the skipped one), every cell a status marker
+            assert sum(bool(p.get_hatch()) for p in ax.patches) == int((~np.isfinite(m.value)).sum()) == 1
+            assert sum(len(c.get_offsets()) for c in ax.collections if isinstance(c, PathCollection)) == m.status.size
+            assert _smallest_printed_font(fig, tmp_path / "figs" / files[cid]) >= 6.0
+        finally:
+            plt.close(fig)
+    tex = render_tex({"schema": 1, "claims": {}}, tmp_path / "figs", tmp_path / "a.tex",
+                     atlas=dict(atlas, figures=files)).read_text()
+    assert "\\paragraph{The headline findings.}" in tex
+    at = [tex.index(f"atlas-{cid}.pdf") for cid in HEADLINE]
+    assert at == sorted(at)
+    assert "No key figure in 1 cell(s) (hatched): skipped" in tex
