@@ -52,15 +52,17 @@ class Context:
         under the name the report refers to. ``caption`` says what the figure shows, in plain text (the
         report typesets ``$...$`` as math); a file name is not a caption. In a run without figures
         (``figure_dir`` is ``None``) the figure is closed unwritten and the entry is ``None``, which the
-        runner leaves out of the record.
+        runner leaves out of the record. ``fig`` may be a function of no argument that draws it: it is then
+        called only in a run with figures (drawing one can cost a check's whole time, as in the atlas's cells).
         """
         if not is_figure_entry({"file": f"{name}.pdf", "caption": caption}):   # with figures or without
             raise RecordError(f"figure {name!r}: the caption must say what the figure shows (got {caption!r})")
         if self.figure_dir is None:   # a run without figures: the verdict never depends on one
-            import matplotlib.pyplot as plt   # lazily, as in verify.core.io.save_figure
-            plt.close(fig)
+            if not callable(fig):
+                import matplotlib.pyplot as plt   # lazily, as in verify.core.io.save_figure
+                plt.close(fig)
             return None
-        return {"file": save_figure(fig, self.figure_dir, name), "caption": caption}
+        return {"file": save_figure(fig() if callable(fig) else fig, self.figure_dir, name), "caption": caption}
 
     def samples(self, full: int, quick: int, thorough: int | None = None) -> int:
         """The sample count for this run depth; ``thorough`` defaults to ``full``."""

@@ -286,7 +286,7 @@ def table_1(ctx: Context) -> Outcome:
         "meaning": ("the smallest relative displacement of each boundary of the partition (the others unchanged) for which "
                     "some state that the partition gets right disagrees; None: not detected up to the ladder's top")})
     from verify.paper.figures import partition_figure  # lazy: the figures load matplotlib
-    out.figures.append(ctx.save_figure(partition_figure(ctx.params), "fig2b_partition",
+    out.figures.append(ctx.save_figure(lambda: partition_figure(ctx.params), "fig2b_partition",
                                             caption="Fig. 2(b) reproduced: R_S (drive straight) and R_R (rotate in place) of P(Ve_max) over the four quadrants, from the toolkit's classifier."))
     out.evidence.update({
         "samples_and_disagreements": tally,
@@ -515,9 +515,9 @@ def synthesis_outcome(out: Outcome, ctx: Context) -> None:
                tolerance=v["tolerance"],
                coverage={"x": span(xb / S.l), "y": span(yb / S.l), "bearing_arc": circle_arc(np.arctan2(xb, yb)),
                          "far_radius": span(r_far / S.l), "far_bearing_arc": circle_arc(th_far)})
-    out.figures.append(ctx.save_figure(regions_figure(ctx.params), "fig2a_regions",
+    out.figures.append(ctx.save_figure(lambda: regions_figure(ctx.params), "fig2a_regions",
                                             caption="Fig. 2(a) reproduced: Regions I, II and III of quadrant I (and the fan of paths at (0, y_c)) from the synthesis, with the singular surfaces."))
-    out.figures.append(ctx.save_figure(value_function_figure(ctx.params), "value_function",
+    out.figures.append(ctx.save_figure(lambda: value_function_figure(ctx.params), "value_function",
                                             caption="The synthesised capture time V (contours) and the evader's optimal heading of Eq. (8) (arrows) over the whole plane."))
 
 
