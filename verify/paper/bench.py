@@ -465,8 +465,7 @@ def _atlas_pass(grid, ids, workers: int) -> tuple[dict, float]:
     with DaskEngine.local(workers) as eng:
         eng.client.run(lambda: __import__("verify.paper.claims"))   # the workers' imports are start-up, not cells
         start = time.perf_counter() - t0
-        with tempfile.TemporaryDirectory(prefix="bench-atlas-") as tmp:
-            atlas = run_atlas(grid, ids, eng, cache_dir=None, work_dir=Path(tmp), progress=False)
+        atlas = run_atlas(grid, ids, eng, cache_dir=None, progress=False)   # as the atlas runs: no figures in the cells
     return atlas, start
 
 
