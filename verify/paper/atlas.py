@@ -57,7 +57,9 @@ def heavy_claims() -> list[str]:
 HEADLINE = ("universal-surface", "theorem-5", "table-1")
 
 #: the coarse atlas of `make verify` (5 x 5 cells): cheap general claims, the :data:`HEADLINE` ones first, then the
-#: barrier's margin (lemma-7) and claims skipped where the barrier closes
+#: barrier's margin (lemma-7) and claims skipped where the barrier closes. Cold on 2 cores shared with other jobs
+#: (load 4-7), in adjacent runs: 139 s and 93 s wall without the two headline claims added, 179 s and 135 s with them
+#: (+40 s, +42 s; the 60 s budget); CPU 85-90 s -> 162-173 s
 COARSE = (*HEADLINE, "lemma-7", "lemma-8", "lemma-9", "lemma-10-corrected")
 
 #: the most cells an atlas runs (20 x 20). The default claims declare 32 s a cell (:func:`cost_estimate`; the 10 x 10
