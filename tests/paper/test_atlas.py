@@ -322,7 +322,7 @@ def test_the_headline_maps_are_drawn_readable_and_shown_first(headline, tmp_path
     from verify.report.render import render_tex
     atlas, _ = headline
     template = (ROOT / "reports" / "templates" / "atlas.tex.j2").read_text()
-    assert "\\begin{minipage}[t]{0.49\\linewidth}" in template and "\\includegraphics[width=\\linewidth]" in template
+    assert "\\begin{minipage}[t]{0.49\\linewidth}" in template and "\\reportfigure[width=\\linewidth]" in template
     files = draw_maps(atlas, tmp_path / "figs")
     for cid in HEADLINE:
         m = map_data(atlas, cid)
