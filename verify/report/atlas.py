@@ -68,7 +68,8 @@ def atlas_context(atlas: Mapping[str, Any] | None, figure_dir: Path, tex_dir: Pa
         ``grid`` (axes' ranges and sizes, ``ve_fraction``), ``depth``, ``engine``, ``timing``, ``counts``,
         ``started``/``finished`` and ``claims``: per claim its ``id``, ``title``, ``counts``, ``text`` (the
         parameter range of each status, LaTeX), ``key_figure`` (name, unit, smallest and largest value),
-        ``no_key_figure`` (why cells have none, with their count), ``headline`` and ``figure`` (resolved like a
+        ``no_key_figure`` (why cells have none, with their count), ``headline``, ``uniform`` (one status in every
+        cell and no key figure: the report gives its sentence, not its map) and ``figure`` (resolved like a
         claim's figures); the headline claims first.
     """
     if not atlas:
@@ -100,6 +101,8 @@ def atlas_context(atlas: Mapping[str, Any] | None, figure_dir: Path, tex_dir: Pa
                                                "min": min(values) if values else None,
                                                "max": max(values) if values else None, "n": len(values)},
             "headline": bool(info.get("headline")),
+            # one status in every cell and no key figure: the sentence says all the map would
+            "uniform": not values and sum(1 for n in (info.get("counts") or {}).values() if n) == 1,
             "undecided": sorted(reasons.items(), key=lambda kv: -kv[1])[:3],
             "no_key_figure": sorted(absent.items(), key=lambda kv: -kv[1])[:3],
             "figure": (_figures([{"file": fig, "caption": f"{cid} over the atlas grid"}], figure_dir, tex_dir)[0]

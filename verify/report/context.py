@@ -54,7 +54,7 @@ def _section_key(section: str) -> tuple:
 
 #: about how many lines of a claim's evidence the appendix shows (beside its methods' details, which are shown whole;
 #: results.json keeps the evidence whole, at the paths the summaries name)
-EVIDENCE_LINES = 7
+EVIDENCE_LINES = 6
 
 
 def _graph_parts(claims: Mapping[str, Any]) -> list[dict[str, Any]]:
