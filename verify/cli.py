@@ -12,7 +12,7 @@ Exit codes
    method stops confirming deviates too)
 2  bad usage or invalid parameters (the message names the field and the allowed range)
 3  at least one check crashed (status ``error``)
-4  the claims are as expected but the report (its ``.tex`` or its PDF) failed to build
+4  the claims are as expected but the report (its ``.tex``, its PDF or its site ``reports/site/``) failed to build
 5  the results could not be written (the message names the file and the error; the table is still printed). It
    wins over 1, 3 and 4: the ``results.json`` on disk, if any, is not this run's, and no report is built from it
 130  interrupted (Ctrl-C): the workers are ended and the previous ``results.json`` is left as it was
@@ -42,6 +42,7 @@ from verify.core import REGISTRY, Status, UnknownClaimError
 from verify.core.results import Results, load_results, typed_claims
 from verify.core.runner import RunConfig, run_claims, unexpected
 from verify.report import build_report
+from verify.report.site import build_site
 
 __all__ = ["main", "atlas_main", "build_parser", "build_atlas_parser", "EXIT_OK", "EXIT_DEVIATION", "EXIT_USAGE", "EXIT_ERROR",
            "EXIT_REPORT", "EXIT_WRITE", "EXIT_INTERRUPTED"]
@@ -378,6 +379,11 @@ def _run_and_report(cfg: RunConfig, args: argparse.Namespace, ids: tuple[str, ..
             return EXIT_REPORT if code == EXIT_OK else code
         print(res.message)
         if not res.ok and code == EXIT_OK:
+            code = EXIT_REPORT
+        # the site after the PDF, from the same results.json (which it only reads): its failure is a report failure
+        site = build_site(json_path, figure_dir)
+        print(site.message if site.ok else f"error: {site.message}", file=sys.stdout if site.ok else sys.stderr)
+        if not site.ok and code == EXIT_OK:
             code = EXIT_REPORT
     return code
 

@@ -33,6 +33,7 @@ from verify.report.robustness import robustness_context
 from verify.report.escape import (caption_text, prose_text, claim_label, derivation_label, format_number, heading, latex_escape, safe_math,
                      verbatim)
 from verify.report.evidence import format_value, render_evidence
+from verify.report.site import SITE_DIR, claim_page
 
 __all__ = ["TEMPLATE_DIR", "TEMPLATE_NAME", "render_tex"]
 
@@ -89,6 +90,7 @@ def _environment() -> jinja2.Environment:
         label=claim_label,
         verbatim=verbatim,
         math=safe_math,
+        sitepage=lambda cid: f"{SITE_DIR}/{claim_page(cid)}",
         seconds=lambda s: "--" if s is None else f"{float(s):.2f}",
     )
     return env
