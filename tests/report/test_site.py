@@ -134,6 +134,15 @@ def test_site_failure_is_reported_not_raised(tmp_path):
     assert not res.ok and "site not built" in res.message
 
 
+def test_site_never_empties_a_foreign_directory(tmp_path):
+    (tmp_path / "results.json").write_text(json.dumps(_synthetic()))
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "notes.txt").write_text("keep")
+    res = build_site(tmp_path / "results.json", tmp_path, tmp_path / "mine")
+    assert not res.ok and (tmp_path / "mine" / "notes.txt").read_text() == "keep"
+    assert build_site(tmp_path / "results.json", tmp_path).ok and build_site(tmp_path / "results.json", tmp_path).ok
+
+
 # ------------------------------------------------------------------------------------------------ the quick run's site
 
 @pytest.fixture(scope="module")
@@ -208,7 +217,15 @@ def _viewport(drv, width: int, height: int, mobile: bool = False) -> None:
 
 
 def _overflow(drv) -> int:
-    return drv.execute_script("return document.documentElement.scrollWidth - document.documentElement.clientWidth;")
+    """How far the page is wider than the viewport (px), once its layout has settled: a page just loaded under a
+    new device emulation can be measured before its viewport applies, so a positive width is measured again, for
+    up to a second (a real overflow stays)."""
+    for _ in range(10):
+        over = drv.execute_script("return document.documentElement.scrollWidth - document.documentElement.clientWidth;")
+        if over <= 0:
+            return over
+        time.sleep(0.1)
+    return over
 
 
 def test_browser_pages_load_offline(browser, quick_site):

@@ -3,7 +3,8 @@
 :func:`build_site` writes an index (the findings' triage, the status counts, a filter box over the claims), one
 page per claim and per finding, the dependency graph as an SVG whose nodes link to the claims' pages, the atlas
 maps and a gallery of the figures. The site works offline, from ``file://`` and from any static server: every
-asset is a file of the site (figures are copied in), the mathematics is MathML (``latex2mathml``; plain text
+asset is a file of the site (figures are copied in, as SVG where poppler's ``pdftocairo`` converts their PDFs,
+else as their PNGs), the mathematics is MathML (``latex2mathml``; plain text
 where a formula does not convert) and nothing is fetched from the network.
 
 What is shown comes from the PDF report's own builders: the claims, statuses, proof scopes, triage and
@@ -19,6 +20,7 @@ import json
 import os
 import re
 import shutil
+import subprocess
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -239,12 +241,40 @@ def _table(header: list[str], rows: list[list[str]], cls: str = "") -> str:
 
 # ---------------------------------------------------------------------------------------------------- figures
 
+#: seconds for one PDF -> SVG conversion (a figure takes a fraction of a second; past this the PNG is shown)
+_SVG_TIMEOUT = 20.0
+
+
+def _pdf_to_svg(pdf: Path, svg: Path) -> bool:
+    """Convert a figure's PDF to SVG with poppler's ``pdftocairo`` (vector, so it survives zooming; rasterized
+    meshes stay embedded images); False when the tool is missing or fails."""
+    tool = shutil.which("pdftocairo")
+    if tool is None:
+        return False
+    try:
+        proc = subprocess.run([tool, "-svg", str(pdf), str(svg)], capture_output=True, timeout=_SVG_TIMEOUT,
+                              stdin=subprocess.DEVNULL)
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+    if proc.returncode != 0 or not svg.is_file():
+        svg.unlink(missing_ok=True)
+        return False
+    return True
+
+
 def _copy_figure(name: str, figure_dir: Path, out_dir: Path, copied: dict[str, str]) -> str | None:
-    """Copy a figure into the site (SVG preferred, else PNG, else JPEG) and return its site path, or None."""
+    """Put a figure into the site and return its site path, or None: an SVG beside it, else its PDF converted to
+    SVG (:func:`_pdf_to_svg`), else its PNG (or JPEG) copied."""
     if name in copied:
         return copied[name]
     base = figure_dir / name
     stem = base.with_suffix("") if base.suffix.lower() in (".pdf", ".png", ".svg", ".jpg", ".jpeg") else base
+    pdf, svg = stem.with_suffix(".pdf"), stem.with_suffix(".svg")
+    if not svg.is_file() and pdf.is_file():
+        rel = f"figures/{_slug(svg.name)}"
+        if _pdf_to_svg(pdf, out_dir / rel):
+            copied[name] = rel
+            return rel
     for ext in (".svg", ".png", ".jpg", ".jpeg"):
         src = stem.with_suffix(ext)
         if src.is_file():
@@ -575,7 +605,7 @@ def write_site(results: Results, figure_dir: Path, out_dir: Path, atlas: dict | 
     figure_dir : Path
         The directory the claims' figure paths are relative to.
     out_dir : Path
-        The site's directory; it is emptied first (it holds nothing but the last site).
+        The site's directory; an earlier site there is replaced (any other non-empty directory is refused).
     atlas : dict, optional
         The parsed atlas (:func:`verify.report.atlas.load_atlas`).
 
@@ -583,9 +613,17 @@ def write_site(results: Results, figure_dir: Path, out_dir: Path, atlas: dict | 
     -------
     int
         How many HTML pages were written.
+
+    Raises
+    ------
+    FileExistsError
+        If ``out_dir`` is a non-empty directory that is not a site.
     """
     out_dir, figure_dir = Path(out_dir), Path(figure_dir)
     if out_dir.exists():
+        # only an earlier site (or nothing) is replaced: a mistyped directory is never emptied
+        if any(out_dir.iterdir()) and not (out_dir / "assets" / "site.css").is_file():
+            raise FileExistsError(f"{out_dir} holds files that are not a site; not replacing it")
         shutil.rmtree(out_dir)
     for sub in ("assets", "claims", "findings", "figures"):
         (out_dir / sub).mkdir(parents=True, exist_ok=True)
