@@ -161,7 +161,7 @@ def _css() -> str:
         "pre{white-space:pre-wrap;overflow-wrap:anywhere;background:#f7f7f7;padding:.4rem;max-width:100%}",
         "code{overflow-wrap:anywhere}",
         "math[display=block]{display:block;overflow-x:auto;max-width:100%}",
-        "img{max-width:100%;height:auto}figure{margin:1rem 0}figcaption{font-size:.92em;color:#333}",
+        "img{max-width:100%;height:auto}figure img{width:48rem}figure{margin:1rem 0}figcaption{font-size:.92em;color:#333}",
         ".badge{display:inline-block;padding:0 .45rem;border-radius:.3rem;font-size:.9em;white-space:nowrap}",
         ".deviates{color:#b00;font-weight:bold}",
         ".scroll{overflow-x:auto;max-width:100%;border:1px solid #eee}",
