@@ -144,6 +144,13 @@ def _prose(text: str) -> str:
     return "".join(out)
 
 
+def _latex_words(text: str) -> str:
+    """LaTeX text (the atlas's ranges) as the plain text :func:`_prose` takes: commands and braces dropped outside
+    ``$...$``, the math kept for MathML."""
+    parts = re.split(r"(\$[^$]+\$)", text or "")
+    return "".join(p if p.startswith("$") else re.sub(r"\\[a-zA-Z]+\s*|[{}]", "", p) for p in parts)
+
+
 # ---------------------------------------------------------------------------------------------------- page frame
 
 def _css() -> str:
@@ -490,8 +497,8 @@ def _claim_body(c: dict[str, Any], rec: ClaimResult, ctx: dict[str, Any], fdx: d
             cap = str(f.get("caption") or "") if isinstance(f, Mapping) else ""
             parts.append(_figure_html(name, cap, figure_dir, out_dir, copied, up))
         if atlas_fig and atlas_fig.get("figure"):
-            parts.append(_figure_html(atlas_fig["figure"]["name"], f"{cid} over the atlas grid: {atlas_fig['text']}",
-                                      figure_dir, out_dir, copied, up))
+            cap = f"{cid} over the atlas grid: {_latex_words(atlas_fig['text'])}"
+            parts.append(_figure_html(atlas_fig["figure"]["name"], cap, figure_dir, out_dir, copied, up))
     parts.append('<h2 id="evidence">Evidence</h2>')
     if rec.free_evidence:
         parts.append(render_evidence_html(rec.free_evidence, f"claims.{cid}.evidence"))
@@ -572,7 +579,7 @@ def _atlas_body(atlas: dict | None, figure_dir: Path, out_dir: Path, copied: dic
     parts = ["<h1>Atlas</h1>", f"<p>The claims stated for general parameters over rho_v in {g['rho_v']}, rho_d in "
              f"{g['rho_d']} ({_e(g['shape'])} cells, depth {_e(atlas.get('depth'))}).</p>"]
     for a in atlas["claims"]:
-        text = re.sub(r"[{}]|\\[a-zA-Z]+", "", a["text"])   # the atlas text is LaTeX: its plain words
+        text = _latex_words(a["text"])
         parts.append(f'<h2 id="{_e(_slug(a["id"]))}">{_claim_link(a["id"], known, "")}: {_e(a["title"])}</h2>'
                      f"<p>{_prose(text)}</p>")
         if a.get("figure"):
