@@ -189,8 +189,9 @@ def test_the_report_shows_the_latest_atlas_and_says_when_there_is_none(reference
     none = render_tex({"schema": 1, "claims": {}}, figs, tmp_path / "none.tex").read_text()
     assert "No claim atlas was found" in none and "\\section{The claim atlas}" not in none
     tex = render_tex({"schema": 1, "claims": {}}, figs, tmp_path / "a.tex", atlas=doc).read_text()
-    assert "\\section{The claim atlas}" in tex and "atlas-theorem-5.pdf" in tex and "atlas-lemma-8.pdf" in tex
-    assert "2\\,$\\times$\\,1" in tex and "certified in 2 of 2 cells" in tex   # lemma-8 holds at every cell
+    assert "\\section{The claim atlas}" in tex and "atlas-theorem-5.pdf" in tex
+    assert "2\\,$\\times$\\,1" in tex and "certified in 2 of 2 cells" in tex   # lemma-8 holds at every cell:
+    assert "atlas-lemma-8.pdf" not in tex    # a uniform map (one status, no key figure) is that sentence, not drawn
     # the latest finished atlas wins, whichever file holds it
     old = dict(doc, finished="2000-01-01T00:00:00+00:00", depth="thorough")
     (tmp_path / "atlas.json").write_text(json.dumps(old))

@@ -791,8 +791,9 @@ def test_report_modules_are_layered():
         "escape": set(), "tex": set(), "records": set(), "equations": {"escape"}, "evidence": {"escape"},
         "findings": set(), "graph": {"escape", "records", "findings"},
         "context": {"escape", "equations", "records", "graph", "findings"}, "atlas": {"context"}, "robustness": set(),
-        "render": {"atlas", "context", "escape", "evidence", "robustness"},
+        "render": {"atlas", "context", "escape", "evidence", "robustness", "site"},   # site: each claim's page name
         "build": {"atlas", "render", "robustness", "tex"},
+        "html_evidence": {"evidence"}, "site": {"atlas", "context", "graph", "html_evidence", "records"},
         "__init__": {"build", "graph", "render", "tex"},
     }
     assert set(graph) == set(below)  # in particular no latex.py: it was split by job

@@ -345,7 +345,7 @@ def graph_svg(claims: Mapping[str, ClaimResult], up: str = "") -> str:
                    'marker-end="url(#arrow)"/>')
     for cid in layout.x:
         rec = claims[cid]
-        st = STATUS_COLOURS.get(status_key(str(rec.status)), STATUS_COLOURS[UNKNOWN])
+        st = _FILL.get(status_key(str(rec.status)), _FILL[UNKNOWN])
         border = ' stroke="#c00" stroke-width="2.5" stroke-dasharray="4,2"' if rec.deviates() else ' stroke="#333"'
         w = width[cid]
         out.append(f'<a href="{up}{claim_page(cid)}" class="node" data-claim="{_e(cid)}">'
@@ -359,8 +359,8 @@ def graph_svg(claims: Mapping[str, ClaimResult], up: str = "") -> str:
 
 
 #: each status key's fill (hex) and text colour, from :class:`verify.core.Status`
-STATUS_COLOURS: dict[str, tuple[str, str]] = {s.value: (s.colour, s.text_colour) for s in STATUSES}
-STATUS_COLOURS[UNKNOWN] = ("888888", "white")
+_FILL: dict[str, tuple[str, str]] = {s.value: (s.colour, s.text_colour) for s in STATUSES}
+_FILL[UNKNOWN] = ("888888", "white")
 
 
 # ---------------------------------------------------------------------------------------------------- source links
