@@ -141,6 +141,13 @@ def test_site_never_empties_a_foreign_directory(tmp_path):
     res = build_site(tmp_path / "results.json", tmp_path, tmp_path / "mine")
     assert not res.ok and (tmp_path / "mine" / "notes.txt").read_text() == "keep"
     assert build_site(tmp_path / "results.json", tmp_path).ok and build_site(tmp_path / "results.json", tmp_path).ok
+    # a directory holding only the browser tests' screenshots is the site's: built there, the screenshots kept
+    shots = tmp_path / "fresh" / "_screens"
+    shots.mkdir(parents=True)
+    (shots / "index-1280x800.png").write_bytes(b"png")
+    assert build_site(tmp_path / "results.json", tmp_path, tmp_path / "fresh").ok
+    assert (tmp_path / "fresh" / "index.html").is_file() and (shots / "index-1280x800.png").read_bytes() == b"png"
+    assert build_site(tmp_path / "results.json", tmp_path, tmp_path / "fresh").ok and (shots / "index-1280x800.png").is_file()
 
 
 # ------------------------------------------------------------------------------------------------ the quick run's site
@@ -294,6 +301,11 @@ def test_browser_layout_filter_graph_and_screens(browser, quick_site, quick_run)
     drv.get((quick_site / claim_page(cid)).as_uri())
     drv.save_screenshot(str(screens / f"claim-{cid}-390x844.png"))
     assert (screens / "index-1280x800.png").stat().st_size > 0
+    # and where `make verify` writes the site (reports/site/_screens/ of this checkout, gitignored): the issue's place
+    kept = Path(__file__).resolve().parents[2] / "reports" / "site" / "_screens"
+    kept.mkdir(parents=True, exist_ok=True)
+    for shot in screens.glob("*.png"):
+        shutil.copy2(shot, kept / shot.name)
 
 
 def test_browser_over_http(browser, quick_site):

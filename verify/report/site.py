@@ -628,10 +628,16 @@ def write_site(results: Results, figure_dir: Path, out_dir: Path, atlas: dict | 
     """
     out_dir, figure_dir = Path(out_dir), Path(figure_dir)
     if out_dir.exists():
-        # only an earlier site (or nothing) is replaced: a mistyped directory is never emptied
-        if any(out_dir.iterdir()) and not (out_dir / "assets" / "site.css").is_file():
+        # only an earlier site (or nothing) is replaced: a mistyped directory is never emptied; the browser tests'
+        # screenshots (SCREENS) are the site's own and are kept
+        others = [p for p in out_dir.iterdir() if p.name != SCREENS]
+        if others and not (out_dir / "assets" / "site.css").is_file():
             raise FileExistsError(f"{out_dir} holds files that are not a site; not replacing it")
-        shutil.rmtree(out_dir)
+        for p in others:
+            if p.is_dir():
+                shutil.rmtree(p)
+            else:
+                p.unlink()
     for sub in ("assets", "claims", "findings", "figures"):
         (out_dir / sub).mkdir(parents=True, exist_ok=True)
     ctx = template_context(results, figure_dir, out_dir)
@@ -667,6 +673,10 @@ def write_site(results: Results, figure_dir: Path, out_dir: Path, atlas: dict | 
                                                               ctx["known"]), 0))
     _write(out_dir / "figures.html", _page("Figures", _figures_body(gallery), 0))
     return pages + 4
+
+
+#: the site's subdirectory of screenshots (written by its browser tests; a rebuild keeps it)
+SCREENS = "_screens"
 
 
 def build_site(results_path: Path, figure_dir: Path, out_dir: Path | None = None,
