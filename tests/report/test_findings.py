@@ -95,7 +95,7 @@ def test_the_cover_counts_findings_and_the_triage_lists_them_gravest_first(tmp_p
     states = finding_states(fs, claims)
     f = findings(claims, _errata(), states)
     assert f["headline"] == ("2 findings about the paper (1 false where the paper uses it), shown by 1 refuted "
-                             "claims of 5 and 2 errata")
+                             "claims of its 5 and 2 errata on them")
     assert [t["id"] for t in f["triage"]] == ["wrong-lemma", "typo-in-b"]
     assert f["triage"][0]["source"] == "cited: [3]" and f["triage"][0]["affected"] == ["wrong"]
     results = {"schema": 1, "paper": "P", "parameters": {}, "run": {}, "claims": claims, "errata": _errata(),

@@ -191,7 +191,7 @@ def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list
         grave = sum(1 for t in triage if t["severity"] == "false-where-used")
         headline = (f"{len(triage)} {'finding' if len(triage) == 1 else 'findings'} about the paper ({grave} false "
                     f"where the paper uses {'it' if grave == 1 else 'them'}), shown by {len(wrong)} refuted claims of "
-                    f"{len(paper)} and {paper_errata} {'erratum' if paper_errata == 1 else 'errata'}")
+                    f"its {len(paper)} and {paper_errata} {'erratum' if paper_errata == 1 else 'errata'} on them")
     return {
         "headline": headline,
         "triage": triage,
