@@ -36,3 +36,14 @@ def test_the_verdicts_do_not_depend_on_the_units(quick_records, tmp_path, length
         rec, paper = res["claims"][cid], quick_records[cid]
         assert rec["status"] == paper["status"], (cid, rec["status"], rec.get("error"))
         assert [(m["name"], m["status"]) for m in rec["methods"]] == [(m["name"], m["status"]) for m in paper["methods"]]
+
+
+def test_value_bounds_states_say_which_side_is_rigorous(quick_records):
+    """CLAIMS.md's evidence of value-bounds, per state: both sides and whether each is rigorous (a certified argument)
+    or sampled; only rigorous sides make a bracket. Both are sampled today (issue 29 is to certify them)."""
+    states = quick_records["value-bounds"]["evidence"]["states"]
+    keys = {"x", "y", "speed", "lower", "upper", "lower_rigorous", "upper_rigorous", "hji", "hji_error", "synthesis",
+            "family"}
+    assert states and all(keys <= set(s) for s in states)
+    assert all(isinstance(s["lower_rigorous"], bool) and isinstance(s["upper_rigorous"], bool) for s in states)
+    assert not any(s["lower_rigorous"] or s["upper_rigorous"] for s in states)   # nothing certifies a side yet

@@ -204,6 +204,9 @@ def value_bracket(p: GameParameters, speed: float, fields, states, orders: dict,
                      "synthesis": float(F.V[i]), "family": FAMILY_NAMES[int(F.family[i])],
                      "lower_alpha": alphas[i], "lower_structured": float(structured[i]), "lower_general_ocp": gen[i],
                      "upper_worst_evader": worst[i],
+                     # CLAIMS.md: each side says whether it is rigorous; both are sampled here (the lower bound the
+                     # OCP's best committed line, the upper the worst evader class searched): no side is certified yet
+                     "lower_rigorous": False, "upper_rigorous": False,
                      "guarantee_by_pursuer": {pu.name(): float(G[k, i]) if np.isfinite(G[k, i]) else None
                                               for k, pu in enumerate(pursuers)}})
     scans = [sc for sc in scans if sc]   # the states outside the capture disc: their line scans
