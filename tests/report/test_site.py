@@ -128,6 +128,27 @@ def test_small_site_has_every_page_and_resolving_links(small_site):
     assert "<math" in page and "http://" not in page.replace('xmlns="http://www.w3.org/', "")
 
 
+def test_results_text_cannot_inject_markup(tmp_path):
+    """Free text of results.json is escaped everywhere, and a formula whose MathML would carry markup (latex2mathml
+    copies \\text{} verbatim) is shown as its escaped source: no page holds an element the results put there."""
+    doc = _synthetic()
+    bad = "<script>alert(1)</script>"
+    claim = doc["claims"]["eq-1"]
+    claim.update(title=f"A {bad} lemma", location=bad, statement=f"Text $\\text{{</math>{bad}}}$ and $x^2$.",
+                 evidence={bad: {"<img src=x>": bad}})
+    claim["methods"][0]["detail"] = bad
+    doc["findings"][0]["cause"] = bad
+    (tmp_path / "results.json").write_text(json.dumps(doc))
+    res = build_site(tmp_path / "results.json", tmp_path)
+    assert res.ok, res.message
+    pages = list(res.out_dir.rglob("*.html"))
+    assert len(pages) >= 3
+    for page in pages:
+        text = page.read_text()
+        assert "<script>alert" not in text and "<img src=x>" not in text, page.name
+    assert "&lt;script&gt;" in (res.out_dir / claim_page("eq-1")).read_text()   # shown, as text
+
+
 def test_site_failure_is_reported_not_raised(tmp_path):
     (tmp_path / "results.json").write_text("{not json")
     res = build_site(tmp_path / "results.json", tmp_path)
@@ -249,18 +270,6 @@ def test_browser_pages_load_offline(browser, quick_site):
             bad.append(f"{page.relative_to(quick_site)}: errors {errs} requests {off}")
     assert bad == []
     assert len(pages) > 3
-
-
-def test_browser_anchors_resolve(browser, quick_site):
-    """The anchors as the browser sees them: every in-page link's target id exists in the loaded DOM."""
-    drv = browser
-    page = next(iter(sorted((quick_site / "claims").glob("*.html"))))
-    drv.get(page.as_uri())
-    missing = drv.execute_script(
-        "return Array.from(document.querySelectorAll('a[href*=\"#\"]')).filter(function (a) {"
-        " var u = new URL(a.href); return u.pathname === location.pathname && u.hash.length > 1"
-        " && !document.getElementById(decodeURIComponent(u.hash.slice(1))); }).map(function (a) { return a.href; });")
-    assert missing == []
 
 
 def test_browser_layout_filter_graph_and_screens(browser, quick_site, quick_run):

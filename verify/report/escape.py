@@ -464,9 +464,9 @@ def _generic_pieces(text: str) -> list[tuple[bool | str, str]]:
     return out
 
 
-def _typeset(text: Any, generic: bool, breakable: bool) -> str:
-    """Plain text with ``$...$`` math kept and the paper's symbols (and, when ``generic``, any plain-text symbol and
-    code identifier) typeset; the shared core of :func:`caption_text` and :func:`prose_text`."""
+def _typeset(text: Any, breakable: bool) -> str:
+    """Plain text with ``$...$`` math kept, the paper's named symbols, any plain-text symbol and code identifier
+    typeset; the shared core of :func:`caption_text` and :func:`prose_text`."""
     if text is None:
         return ""
     segments = _math_segments(str(text)) or [(False, str(text))]
@@ -476,10 +476,10 @@ def _typeset(text: Any, generic: bool, breakable: bool) -> str:
             pieces.append((True, piece) if _balanced(piece) else (False, "$" + piece + "$"))
             continue
         for known, sub in _symbol_pieces(piece):
-            pieces.extend(_generic_pieces(sub) if generic and not known else [(known, sub)])
+            pieces.extend([(known, sub)] if known else _generic_pieces(sub))
     merged: list[tuple[bool | str, str]] = []
     for is_math, piece in pieces:
-        power = re.match(r"\^[0-9]+", piece) if is_math is False and generic else None
+        power = re.match(r"\^[0-9]+", piece) if is_math is False else None
         if power and merged and merged[-1][0] is True:   # a named symbol's power: rho_v^4
             merged[-1] = (True, merged[-1][1] + power.group(0))
             piece = piece[power.end():]
@@ -515,7 +515,7 @@ def caption_text(text: Any) -> str:
         (:func:`prose_text`); ``A - B`` between two symbols is one formula with a minus sign. Everything
         else is escaped.
     """
-    return _typeset(text, generic=True, breakable=False)
+    return _typeset(text, breakable=False)
 
 
 def prose_text(text: Any) -> str:
@@ -529,10 +529,10 @@ def prose_text(text: Any) -> str:
     Returns
     -------
     str
-        As :func:`caption_text`, and besides the paper's named symbols every plain-text symbol becomes math (a
-        Greek name, a letter with subscripts such as ``phi_TS``, ``r_bar_1``, ``tau_s``, a power such as ``d^2``;
-        not inside a path or a JSON path), a code identifier with underscores is set in typewriter, and the rest
-        is escaped with line breaks allowed (:func:`latex_escape`, ``breakable``).
+        As :func:`caption_text` (the paper's named symbols and every plain-text symbol as math: a Greek name, a
+        letter with subscripts such as ``phi_TS``, ``r_bar_1``, ``tau_s``, a power such as ``d^2``; not inside a
+        path or a JSON path; a code identifier with underscores in typewriter), with line breaks allowed in the
+        text (:func:`latex_escape`, ``breakable``), for table cells and narrow columns.
     """
-    return _typeset(text, generic=True, breakable=True)
+    return _typeset(text, breakable=True)
 

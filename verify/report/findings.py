@@ -4,7 +4,7 @@ Three kinds of claim are told apart: the paper's own claims (the catalogue's ids
 corrected statements (``<id>-corrected``, with ``corrects``), and the claims beyond the paper (section ``B``:
 the game's true value). The summary says what is wrong with the paper (each refuted claim, with the
 erratum that carries the refutation and the corrected statement, if any), what survives (each paper claim
-certified or verified, with the methods that decided it) and what is undecided. The consequence map follows
+certified or verified, with where it is proven) and what is undecided. The consequence map follows
 the declared dependencies: every claim that rests, directly or through others, on a refuted claim, and
 whether its own methods confirmed it anyway.
 """
@@ -67,16 +67,6 @@ def _clip(text: str, n: int) -> str:
     return cut.rstrip(",;:") + " ..."
 
 
-def _decided_by(rec: ClaimResult) -> list[str]:
-    """The methods that certified or verified the claim, grouped by status (``certified: a, b``, ``verified: c``)."""
-    out = []
-    for st in _PASSED:
-        names = [m.name for m in rec.methods if m.status == st]
-        if names:
-            out.append(f"{st}: {', '.join(names)}")
-    return out
-
-
 def _triage(root_causes: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """The active findings (``results.json`` ``findings``, :func:`verify.core.findings.finding_states`), gravest
     first (by severity, then as declared), with the claims each affects in this run."""
@@ -132,8 +122,7 @@ def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list
         gravest first, :func:`_triage`), ``beyond`` (the claims beyond the paper), ``wrong`` (one row per refuted paper claim: id, title, location,
         kind and reason from the erratum that carries the refutation, and the corrected claim's id, status and
         statement), ``survives`` (the paper claims certified or verified, then the corrected statements that
-        hold, each with its paper section, its proof scope, the methods that decided it and the refuted claims it
-        rests on), ``undecided`` (failed/error claims with the first undecided method's
+        hold, each with its paper section, its proof scope and the refuted claims it rests on), ``undecided`` (failed/error claims with the first undecided method's
         reason), ``consequences`` (every claim resting on a refuted one, with its status and whether its own
         methods confirmed it) and the counts.
     """
@@ -160,13 +149,11 @@ def findings(claims: Mapping[str, ClaimResult | Mapping[str, Any]], errata: list
         })
     # the paper's claims that hold, and the refuted ones whose corrected statement holds (in the corrected form)
     survives = [{"id": c, "title": claims[c].title or c, "status": str(claims[c].status),
-                 "section": claims[c].section, "scope": proof_scope(claims[c])[0],
-                 "how": _decided_by(claims[c]) + [f"where: {w}" for w in proof_scope(claims[c])[1:] if w],
-                 "rests_on": rests[c], "corrects": ""}
+                 "section": claims[c].section, "scope": proof_scope(claims[c])[0], "rests_on": rests[c], "corrects": ""}
                 for c in paper if claims[c].status in _PASSED]
     survives += [{"id": fix, "title": claims[fix].title or fix, "status": str(claims[fix].status),
-                  "section": claims[cid].section, "scope": proof_scope(claims[fix])[0],
-                  "how": _decided_by(claims[fix]), "rests_on": rests[fix], "corrects": cid}
+                  "section": claims[cid].section, "scope": proof_scope(claims[fix])[0], "rests_on": rests[fix],
+                  "corrects": cid}
                  for cid, fix in corrected_of.items() if cid in paper and claims[fix].status in _PASSED]
     undecided = []
     bad = (str(Status.FAILED), str(Status.ERROR))

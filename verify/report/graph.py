@@ -299,7 +299,8 @@ def layout_graph(claims: Mapping[str, ClaimResult | Mapping[str, Any]], sink: It
 def _part_claims(claims: Mapping[str, ClaimResult], part: Iterable[str]) -> tuple[dict[str, ClaimResult], set[str]]:
     """The claims of one part of the graph and its *ghosts*: the direct dependencies (and corrected claims) of the
     part that lie outside it, drawn without dependencies of their own so that the part's arrows have a tail."""
-    ids = [cid for cid in claims if cid in set(part)]
+    keep = set(part)
+    ids = [cid for cid in claims if cid in keep]
     outside = {dep for cid in ids for dep in (*claims[cid].depends, claims[cid].corrects or "")
                if dep in claims and dep not in ids}
     drawn = {cid: (claims[cid] if cid in ids else replace(claims[cid], depends=(), corrects=None))

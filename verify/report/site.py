@@ -129,9 +129,29 @@ def math_html(latex: str, display: bool = False) -> str:
     try:
         # imported here: latex2mathml is needed by the site only, not by the PDF or the runner
         from latex2mathml.converter import convert
-        return convert(latex, display="block" if display else "inline")
+        out = convert(latex, display="block" if display else "inline")
+        if _is_mathml(out):
+            return out
     except Exception:   # noqa: BLE001  (any formula the converter cannot read is shown as its source)
-        return f'<code class="tex">{_e(latex)}</code>'
+        pass
+    return f'<code class="tex">{_e(latex)}</code>'
+
+
+#: the MathML Core elements a converted formula may hold; anything else (the converter copies \text{} verbatim, so a
+#: result's text could smuggle markup in) makes the formula shown as its escaped source
+_MATHML_TAGS = frozenset(
+    "math semantics annotation mrow mi mn mo ms mtext mspace mfrac msqrt mroot mstyle merror mpadded mphantom "
+    "msub msup msubsup munder mover munderover mmultiscripts mprescripts none mtable mtr mtd".split())
+
+
+def _is_mathml(markup: str) -> bool:
+    """True if ``markup`` parses as XML made of MathML elements only (no other element can be injected)."""
+    import xml.etree.ElementTree as ET  # imported here: only the site converts formulas
+    try:
+        root = ET.fromstring(markup)
+    except ET.ParseError:
+        return False
+    return all(el.tag.rsplit("}", 1)[-1] in _MATHML_TAGS for el in root.iter())
 
 
 def _prose(text: str) -> str:
@@ -464,7 +484,7 @@ def _claim_body(c: dict[str, Any], rec: ClaimResult, ctx: dict[str, Any], fdx: d
 
     parts.append('<h2 id="controls">Negative controls and power</h2>')
     nc = rec.controls
-    parts.append(f"<p>{nc.count} negative controls" + (f" ({', '.join(nc.kinds)})" if nc.kinds else "")
+    parts.append(f"<p>{nc.count} negative controls" + (f" ({_e(', '.join(nc.kinds))})" if nc.kinds else "")
                  + (f", {'all passed' if nc.passed else 'NOT all passed'}" if nc.count else "")
                  + (f"; smallest certified margin {nc.margin!r}" if nc.margin is not None else "") + ".</p>")
     if rec.power:
@@ -576,8 +596,8 @@ def _atlas_body(atlas: dict | None, figure_dir: Path, out_dir: Path, copied: dic
     if not atlas:
         return "<h1>Atlas</h1><p>No atlas was computed for this run (<code>python -m verify atlas</code>).</p>"
     g = atlas["grid"]
-    parts = ["<h1>Atlas</h1>", f"<p>The claims stated for general parameters over rho_v in {g['rho_v']}, rho_d in "
-             f"{g['rho_d']} ({_e(g['shape'])} cells, depth {_e(atlas.get('depth'))}).</p>"]
+    parts = ["<h1>Atlas</h1>", f"<p>The claims stated for general parameters over rho_v in {_e(g['rho_v'])}, rho_d in "
+             f"{_e(g['rho_d'])} ({_e(g['shape'])} cells, depth {_e(atlas.get('depth'))}).</p>"]
     for a in atlas["claims"]:
         text = _latex_words(a["text"])
         parts.append(f'<h2 id="{_e(_slug(a["id"]))}">{_claim_link(a["id"], known, "")}: {_e(a["title"])}</h2>'

@@ -30,7 +30,7 @@ from verify.core import Context, Outcome, Status, check, key_figure
 from verify.paper.claims._common import variant_parameters
 from verify.paper.claims._spec import BEYOND, CORRECTED, claim
 
-__all__ = ["filippov_stall", "line_candidate", "pursuit_law_control"]
+__all__ = ["filippov_stall", "line_candidate", "paper_cases", "pursuit_law_control"]
 
 
 def _study(p: GameParameters, speed: float, fields, step: float):
@@ -46,6 +46,13 @@ def _study(p: GameParameters, speed: float, fields, step: float):
               "domain": [f.spec.x_max, f.spec.y_max]} for f in fields]
     unreached = int((~E.reached).sum())
     return fields, (x, y), F, E, fams, grids, unreached
+
+
+def paper_cases(p: GameParameters, depth: str) -> list[tuple[GameParameters, float, str]]:
+    """value-hji's HJI cases at the run's parameters: ``(params, speed, grid depth)`` for ``Ve_max`` at the run's
+    depth and ``Ve`` one level coarser (:func:`~verify.paper.game.hji.reference_depth`); value-hji-corrected reads
+    the same fields (from the cache)."""
+    return [(p, speed, hji.reference_depth(p, speed, depth)) for speed in (p.Ve_max, p.Ve)]
 
 
 claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 (Eq. (1), (8)), beyond the paper",
@@ -97,7 +104,7 @@ def value_hji(ctx: Context) -> Outcome:
     step = lattice_step(ctx.depth)
     # Ve_max at the run's depth, Ve one level coarser (hji.reference_depth); the other parameter sets of partition-ocp
     # one level coarser too (the budget of issue 10)
-    cases = [(p, speed, hji.reference_depth(p, speed, depth)) for speed in (p.Ve_max, p.Ve)]
+    cases = paper_cases(p, depth)
     if ctx.pick(True, quick=False) and ctx.variants:
         cases += [(q, q.Ve_max, hji.COARSER[depth]) for q in variant_parameters(p)[1:]]
     specs = [hji.grid_sequence(q, speed, dep) for q, speed, dep in cases]
@@ -502,7 +509,7 @@ def hji_consistency(fams: dict[str, dict[str, dict]]) -> tuple[tuple[Status, str
         first = (Status.REFUTED, f"states beyond three HJI error bars: {'; '.join(bad)}", n_agree)
     elif good:
         first = (Status.VERIFIED, f"no state of {n_agree} beyond three HJI error bars; resolved to {RESOLUTION:.0%} of V "
-                 f"and agreeing: {', '.join(good)}; the others agree within their (wider) error bars", n_agree)
+                 f"and agreeing: {', '.join(good)}; the others within three of their (wider) error bars", n_agree)
     else:
         first = (Status.FAILED, f"no state beyond three error bars, but no family is resolved to {RESOLUTION:.0%} of V",
                  n_agree)
@@ -525,7 +532,7 @@ def value_hji_corrected(ctx: Context) -> Outcome:
     out = Outcome()
     p = ctx.params
     step = lattice_step(ctx.depth)
-    cases = [(p, speed, hji.reference_depth(p, speed, ctx.depth)) for speed in (p.Ve_max, p.Ve)]
+    cases = paper_cases(p, ctx.depth)
     solved = hji.solve_fields([s for q, speed, dep in cases for s in hji.grid_sequence(q, speed, dep)])
     fams = {}
     for k, (q, speed, _) in enumerate(cases):
