@@ -58,11 +58,13 @@ HEADING_STATEMENT = (
 _VERTICES = ((1, 1), (1, -1), (-1, -1), (-1, 1))
 
 
-def _exact(params) -> dict:
-    """The game's numbers as SymPy rationals (from their shortest decimals, :meth:`GameParameters.exact`)."""
+def _exact(params, speed=None) -> dict:
+    """The game's numbers as SymPy rationals (from their shortest decimals, :meth:`GameParameters.exact`), the
+    evader's speed that of ``P(speed)`` (default ``Ve_max``)."""
     ex = params.exact()
+    ve = ex["Ve_max"] if speed is None else Fraction(str(speed))
     return {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
-            Ve: sp.Rational(str(ex["Ve_max"]))}
+            Ve: sp.Rational(ve.numerator, ve.denominator)}
 
 
 def axis_functions(one_sided: tuple[sp.Expr, sp.Expr] | None = None) -> dict:
@@ -111,7 +113,7 @@ def _prove(expr: sp.Expr, var: sp.Symbol, lo, hi, max_boxes: int, gradient: bool
 
 
 def supersolution_violation(params, *, y_over_y_c: tuple[Fraction, Fraction] = (Fraction(1), Fraction(20)),
-                            max_boxes: int = 20_000, one_sided=None) -> dict:
+                            max_boxes: int = 20_000, one_sided=None, speed=None) -> dict:
     """Prove ``H(x, p*) > 0`` with ``p*`` in ``D^- V_s(x)`` at every ``x = (0, y)``, ``y / y_c`` in ``y_over_y_c``.
 
     Parameters
@@ -124,6 +126,8 @@ def supersolution_violation(params, *, y_over_y_c: tuple[Fraction, Fraction] = (
         Budget of each branch-and-bound (five of them).
     one_sided : (a, c), optional
         A replacement one-sided gradient (:func:`axis_functions`).
+    speed : float, optional
+        The evader's speed of the partition ``P(speed)`` the synthesis is built for (default ``Ve_max``).
 
     Returns
     -------
@@ -133,7 +137,7 @@ def supersolution_violation(params, *, y_over_y_c: tuple[Fraction, Fraction] = (
         evidence) and ``record`` (:func:`~verify.prover.record.certificate_record`, kind ``point``).
     """
     t0 = time.perf_counter()
-    num = _exact(params)
+    num = _exact(params, speed)
     F = axis_functions(one_sided)
     y_c = num[l] * num[Vp] / num[Ve]
     lo, hi = (y_c * sp.Rational(f.numerator, f.denominator) for f in y_over_y_c)
@@ -155,7 +159,8 @@ def supersolution_violation(params, *, y_over_y_c: tuple[Fraction, Fraction] = (
     out["seconds"] = time.perf_counter() - t0
     out["record"] = certificate_record(
         METHOD, "point", SUPERSOLUTION_STATEMENT + f", at every y in [{lo}, {hi}] (y / y_c in "
-        f"[{y_over_y_c[0]}, {y_over_y_c[1]}])", {"y": [str(lo), str(hi)]}, "proven" if proven else "undecided",
+        f"[{y_over_y_c[0]}, {y_over_y_c[1]}]) of P(Ve = {num[Ve]})", {"y": [str(lo), str(hi)]},
+        "proven" if proven else "undecided",
         boxes=boxes, seconds=out["seconds"], proof=list(proofs.values()),
         needs={"y": [str(lo), str(hi)]}, covers=[{"y": list(p["domain"]["y"])} for p in proofs.values()]
         if proven else [], margin=margin)

@@ -9,7 +9,6 @@ A family of the synthesis *agrees* where the extrapolated gap lies inside the HJ
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 
@@ -199,12 +198,14 @@ def isaacs_on_the_axis(out: Outcome, p: GameParameters, ctx: Context) -> Status:
     ``y_c`` the synthesis's V fails the viscosity supersolution test of Isaacs' equation, proven in Arb), re-run at
     both speeds of the claim: where it is proven the synthesis is not the viscosity solution, whatever the HJI's
     error bars; where it is not, the method is undecided."""
+    from derivations.viscosity import axis_viscosity, check_holds   # the derivation is loaded once per process
+    A = axis_viscosity()
+    broken = [k for k, v in A.checks.items() if not check_holds(k, v)]   # the argument itself, as universal-surface
     top = ctx.pick(20, quick=10)
     rows, proven = [], []
     for speed in (p.Ve_max, p.Ve):
-        # the argument is about P(speed): the game with top speed `speed` (its own lower speed plays no part)
-        q = p if speed == p.Ve_max else replace(p, Ve_max=speed, Ve=speed / 2)
-        iv = supersolution_violation(q, y_over_y_c=(1, top), max_boxes=ctx.samples(20_000, 5_000, 100_000))
+        iv = supersolution_violation(p, y_over_y_c=(1, top), max_boxes=ctx.samples(20_000, 5_000, 100_000),
+                                     speed=speed)
         proven.append(bool(iv["proven"]))
         add_certificate(out.evidence, {**iv["record"], "method": "isaacs-on-the-axis"})
         rows.append({"speed": speed, "proven": bool(iv["proven"]), "margin": iv["margin"],
@@ -212,7 +213,10 @@ def isaacs_on_the_axis(out: Outcome, p: GameParameters, ctx: Context) -> Status:
     out.evidence["isaacs_on_the_axis"] = rows
     what = ", ".join(f"V = {r['speed']:g}: " + (f"proven, H(p*) >= {r['margin']:.3g}" if r["proven"] else "not proven")
                      for r in rows)
-    if all(proven):
+    if broken:
+        st = Status.FAILED
+        detail = f"undecided: the derivation's identities {', '.join(broken)} do not hold ({what})"
+    elif all(proven):
         st = Status.REFUTED
         detail = (f"the synthesis is not the viscosity solution on the y-axis beyond y_c at either speed: it fails "
                   f"the supersolution test of Isaacs' equation there (universal-surface's exact argument, re-run in "
@@ -485,8 +489,9 @@ claim("value-hji-corrected", "The synthesis against the HJI solution: the value 
       methods=("agrees-in-regions-i-ii", "not-below-beside-the-axis"), expected=Status.VERIFIED,
       expected_reason=("numerical: the same HJI fields as value-hji (from the cache); in Regions I and II no state of "
                        "either speed lies beyond three error bars and the lower speed's families are resolved and "
-                       "agree; beside the axis the HJI value lies above the synthesis, the side the exact argument "
-                       "gives"),
+                       "agree; beside the axis no state has the HJI value below the synthesis beyond three error bars "
+                       "(a weak test where the bars are wide: the side is that of the rigorous line witnesses of "
+                       "universal-surface and partition-ocp, which the exact argument does not give)"),
       cost=10, sampled=("agrees-in-regions-i-ii", "not-below-beside-the-axis"),
       expect="agrees-in-regions-i-ii=verified not-below-beside-the-axis=verified",
       samples="agrees-in-regions-i-ii=167|quick=54 not-below-beside-the-axis=220|quick=63")
@@ -520,7 +525,9 @@ def hji_consistency(fams: dict[str, dict[str, dict]]) -> tuple[tuple[Status, str
     second = ((Status.REFUTED, f"the HJI value lies below the synthesis beyond three error bars: {'; '.join(below)}",
                n_side) if below else
               (Status.VERIFIED, f"no state of {n_side} has the HJI value below the synthesis beyond three error bars "
-               f"(median gaps HJI - synthesis: {gaps})", n_side) if side else
+               f"(median gaps HJI - synthesis: {gaps}; resolved to {RESOLUTION:.0%} of V: "
+               f"{', '.join(f'{lab} / {name}' for lab, name, f in side if f['resolved']) or 'none'}, so elsewhere "
+               f"only a gap below of three error bars could show)", n_side) if side else
               (Status.FAILED, "no state of the US or Region III in the HJI box", 0))
     return first, second
 
