@@ -40,10 +40,23 @@ def test_the_verdicts_do_not_depend_on_the_units(quick_records, tmp_path, length
 
 def test_value_bounds_states_say_which_side_is_rigorous(quick_records):
     """CLAIMS.md's evidence of value-bounds, per state: both sides and whether each is rigorous (a certified argument)
-    or sampled; only rigorous sides make a bracket. Both are sampled today (issue 29 is to certify them)."""
+    or sampled; only rigorous sides make a bracket. Every lower side is proven (the committed line's reply bound or
+    radial flight); the upper side on the y-axis (the tracking pursuer) and in the straight drive's set, and nowhere
+    else yet (issue 29)."""
+    from verify.paper.game.tracking import straight_set
+    from verify.paper.params import GameParameters
+    p = GameParameters()
     states = quick_records["value-bounds"]["evidence"]["states"]
     keys = {"x", "y", "speed", "lower", "upper", "lower_rigorous", "upper_rigorous", "hji", "hji_error", "synthesis",
             "family"}
     assert states and all(keys <= set(s) for s in states)
     assert all(isinstance(s["lower_rigorous"], bool) and isinstance(s["upper_rigorous"], bool) for s in states)
-    assert not any(s["lower_rigorous"] or s["upper_rigorous"] for s in states)   # nothing certifies a side yet
+    assert all(s["lower_rigorous"] for s in states)
+    for s in states:
+        reachable = s["x"] == 0.0 or bool(straight_set(p, s["speed"], s["x"], s["y"]))
+        assert s["upper_rigorous"] == reachable, s
+        if s["upper_rigorous"]:
+            assert s["lower"] <= s["upper"] and s["bracket_width"] == (s["upper"] - s["lower"]) / s["upper"]
+        # a proven lower side never exceeds the sampled pursuers' guarantee by more than the loop's resolution
+        if s["upper_sampled"] is not None:
+            assert s["lower"] <= s["upper_sampled"] + 0.04

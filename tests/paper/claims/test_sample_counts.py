@@ -23,6 +23,8 @@ PASSED = ("verified", "certified")
 #: existence statement (a scenario, a cycle, a game), which like a refutation needs no count; a search that finds
 #: none leaves the method failed, so it cannot pass over nothing
 NOT_SAMPLED = {
+    ("value-solution", "structure"): "the derivation's identities and V*'s whole lattice (Isaacs' residual, continuity), "
+                                     "not a sample of states",
     ("theorem-1", "exact-simulation"): "Theorem 1's one scenario: the two plays from q1 (or the searched start)",
     ("lemma-2", "return-map-root"): "the witness cycle, a root of the return map",
     ("lemma-2", "long-run"): "the witness cycle's one long game (its horizon in periods is in the evidence)",

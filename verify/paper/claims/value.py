@@ -14,6 +14,8 @@ import numpy as np
 
 from verify.paper.game import PartitionStrategy, PursuitStrategy, SingularSurfaces, Synthesis
 from verify.paper.game import hji
+from verify.paper.game.hji import paper_cases
+from verify.paper.certify.tracking import certified_bracket
 from verify.paper.certify.viscosity import closed_form_figures, supersolution_violation
 from verify.paper.game.hji import _switching_functions
 from verify.paper.game.symmetry import difference, mirror_violations
@@ -29,7 +31,7 @@ from verify.core import Context, Outcome, Status, check, key_figure
 from verify.paper.claims._common import variant_parameters
 from verify.paper.claims._spec import BEYOND, CORRECTED, claim
 
-__all__ = ["filippov_stall", "line_candidate", "paper_cases", "pursuit_law_control"]
+__all__ = ["filippov_stall", "line_candidate", "pursuit_law_control"]
 
 
 def _study(p: GameParameters, speed: float, fields, step: float):
@@ -45,13 +47,6 @@ def _study(p: GameParameters, speed: float, fields, step: float):
               "domain": [f.spec.x_max, f.spec.y_max]} for f in fields]
     unreached = int((~E.reached).sum())
     return fields, (x, y), F, E, fams, grids, unreached
-
-
-def paper_cases(p: GameParameters, depth: str) -> list[tuple[GameParameters, float, str]]:
-    """value-hji's HJI cases at the run's parameters: ``(params, speed, grid depth)`` for ``Ve_max`` at the run's
-    depth and ``Ve`` one level coarser (:func:`~verify.paper.game.hji.reference_depth`); value-hji-corrected reads
-    the same fields (from the cache)."""
-    return [(p, speed, hji.reference_depth(p, speed, depth)) for speed in (p.Ve_max, p.Ve)]
 
 
 claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 (Eq. (1), (8)), beyond the paper",
@@ -557,12 +552,18 @@ claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
       "At sampled states on and beside the y-axis, in Regions I-III and beside the DS, the value lies between what "
       "the evader can force and what a pursuer feedback guarantees, and the HJI value lies between the two.",
       BEYOND, depends=("value-hji",), requires_capture=True,
-      methods=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall"), expected=Status.VERIFIED,
+      methods=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall", "rigorous-bracket"),
+      expected=Status.VERIFIED,
       expected_reason=("numerical bounds: straight-line evaders against the best reply (lower), three sampled-data pursuer "
-                       "feedbacks against the strongest evaders found (upper), the HJI value between them"),
-      general=True, cost=35, sampled=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall"),
-      expect="lower-straight-line=verified upper-feedback=verified consistency=verified filippov-stall=verified",
-      samples="lower-straight-line=60|quick=42 upper-feedback=60|quick=42 consistency=60|quick=42 filippov-stall=6",
+                       "feedbacks against the strongest evaders found (upper), the HJI value between them; every lower "
+                       "side proven in Arb (the committed line's reply bound, or radial flight), the upper side proven "
+                       "on the y-axis (the tracking pursuer) and in the straight drive's set, the HJI within three "
+                       "error bars of every proven bracket"),
+      general=True, cost=35, sampled=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall",
+                                      "rigorous-bracket"),
+      expect="lower-straight-line=verified upper-feedback=verified consistency=verified filippov-stall=verified "
+             "rigorous-bracket=verified",
+      samples="lower-straight-line=60|quick=42 upper-feedback=60|quick=42 consistency=60|quick=42 filippov-stall=6 rigorous-bracket=60|quick=42",
       tolerance={
           "consistency": {
               "upper": "0.02|quick=0.04",
@@ -605,12 +606,15 @@ def value_bounds(ctx: Context) -> Outcome:
         if speed == p.Ve_max:
             stall = filippov_stall(p, speed, fields[-1])
     n = len(rows)
+    bracket = _certify_sides(p, rows)
     tol = 2 * max(i["dt"] for i in runs.values())  # the sampled loop's capture time is accurate to O(dt)
-    lo_bad = [r for r in rows if r["upper"] is not None and r["lower"] > r["upper"] + tol]
+    # a rigorous lower side above a rigorous upper one is a contradiction of two proofs (no tolerance)
+    lo_bad = [r for r in rows if r["upper"] is not None and r["lower"] > r["upper"] + (
+        0.0 if r["lower_rigorous"] and r["upper_rigorous"] else tol)]
     hji_bad = [r for r in rows if r["hji"] is not None and (r["hji"] + r["hji_error"] < r["lower"] - 1e-6 or
                                                            (r["upper"] is not None and r["hji"] - r["hji_error"] > r["upper"] + tol))]
-    no_upper = [r for r in rows if r["upper"] is None]
-    above_syn = [r for r in rows if r["lower"] > r["synthesis"] + 1e-6 * (1 + r["synthesis"])]
+    no_upper = [r for r in rows if r["upper_sampled"] is None]
+    above_syn = [r for r in rows if r["lower_line"] > r["synthesis"] + 1e-6 * (1 + r["synthesis"])]
     out.evidence.update({
         "states": rows, "runs": runs, "filippov_stall": stall,
         "evader_classes": {"lower": "committed straight lines in the realistic space (scan of 144 headings, then a "
@@ -623,8 +627,13 @@ def value_bounds(ctx: Context) -> Outcome:
                                      "searched against each: the HJI-gradient evader, the synthesis's Gamma_P(V), the lower "
                                      "bound's line and a fan of straight lines; upper = the smallest of the pursuers' latest "
                                      "captures found")},
-        "caveat": ("lower is a bound on the value up to the optimality of the pursuer's reply; upper bounds the value only "
-                   "as far as the evader search found the worst evader against that feedback"),
+        "caveat": ("lower_line is the OCP's committed line (a bound up to the optimality of the pursuer's reply) and "
+                   "upper_sampled bounds the value only as far as the evader search found the worst evader; lower and "
+                   "upper are proven where lower_rigorous / upper_rigorous say so: the line's reply bound or radial "
+                   "flight (verify.paper.certify.tracking.certified_bracket), the tracking pursuer on the y-axis and "
+                   "the straight drive in its set (derivations.tracking); the tracking pursuer reads the evader's "
+                   "velocity (an Elliott-Kalton strategy), so its bound is on the upper value, the value under Isaacs' "
+                   "condition"),
         "lower_above_synthesis": len(above_syn),
     })
     # the bound holds only if the rotate-then-straight reply is the pursuer's best: the unstructured OCP must not beat it
@@ -635,7 +644,7 @@ def value_bounds(ctx: Context) -> Outcome:
     checked = sum(r["lower_general_ocp"] is not None for r in rows)
     out.method("lower-straight-line", Status.VERIFIED if not (beaten or infinite) else Status.FAILED,
                f"{n} states; the evader's best straight line forces more than the synthesis's V at {len(above_syn)} "
-               f"(by up to {max((r['lower'] - r['synthesis'] for r in above_syn), default=0.0):.3g}); the general OCP "
+               f"(by up to {max((r['lower_line'] - r['synthesis'] for r in above_syn), default=0.0):.3g}); the general OCP "
                f"reply beat the rotate-then-straight one at {len(beaten)} of {checked} states checked"
                + (f"; no finite bound at {len(infinite)}" if infinite else ""), samples=n,
                coverage={**search_coverage(runs.values(), "line"), "speeds": value_set(r["speed"] for r in rows)})
@@ -658,6 +667,9 @@ def value_bounds(ctx: Context) -> Outcome:
         out.method("consistency", Status.VERIFIED,
                    f"lower <= upper (+{tol:g}, the sampled loop's resolution) and the HJI value within its error bar of "
                    f"[lower, upper] at all {n} states", samples=n, tolerance={"upper": tol})
+    st, detail = _bracket_method(p, rows, bracket)
+    out.method("rigorous-bracket", st, detail, samples=n)
+    out.evidence["bracket"] = bracket
     paper_runs = stall["runs"]
     stalled = all(t is None for run in paper_runs for t in run["capture_time"])
     # the finding is the contrast: the paper's law stalls where a pursuer of the true value captures the same evader
@@ -683,35 +695,65 @@ def value_bounds(ctx: Context) -> Outcome:
     axis = [r for r in rows if r["x"] == 0.0]
     if axis:  # a slow evader's US starts beyond the state box (y_c > 4 l): no axis states to draw
         out.figures.append(ctx.save_figure(value_bounds_axis_figure(p, AxisBounds(tuple(axis))), "value_bounds_axis",
-                caption="Along the y-axis at both speeds: the lower bound, the HJI value with its error bar, the upper bound and the synthesis's V against y."))
+                caption="Along the y-axis at both speeds: the proven lower bound, the proven upper bound (the tracking pursuer's guarantee, the corrected V* there), the sampled upper estimate, the HJI value with its error bar and the synthesis's V against y."))
     else:
         out.evidence["axis_figure"] = "no states on the y-axis inside the box (y_c beyond it at both speeds)"
     return out
 
 
+def _certify_sides(p: GameParameters, rows: list[dict]) -> dict:
+    """Make each row's sides rigorous where a proof reaches (:func:`~verify.paper.certify.tracking.certified_bracket`):
+    ``lower``/``upper`` become the proven bounds (``*_rigorous`` true), the sampled figures stay as ``lower_line`` (the
+    OCP's committed line) and ``upper_sampled`` (the feedbacks' worst evader found). Returns the bracket's summary:
+    per group of states the widths ``(upper - lower) / upper`` of the rigorous brackets."""
+    groups: dict[str, dict] = {}
+    for r in rows:
+        c = certified_bracket(p, r["speed"], r["x"], r["y"], alpha=r["lower_alpha"], line_bound=r["lower"])
+        r["lower_line"], r["upper_sampled"] = r["lower"], r["upper"]
+        r["lower"], r["lower_rigorous"], r["lower_by"] = c["lower"], True, c["lower_by"]
+        if c["upper"] is not None:
+            r["upper"], r["upper_rigorous"], r["upper_by"] = c["upper"], True, c["upper_by"]
+        r["bracket_proofs"] = {"lower": c["lower_proof"], "upper": c["upper_proof"]}
+        r["bracket_width"] = ((r["upper"] - r["lower"]) / r["upper"]) if r["upper_rigorous"] else None
+        g = groups.setdefault(f"{r['kind']} (V={r['speed']:g})", {"states": 0, "rigorous": 0, "widths": []})
+        g["states"] += 1
+        if r["bracket_width"] is not None:
+            g["rigorous"] += 1
+            g["widths"].append(round(r["bracket_width"], 6))
+    for g in groups.values():
+        g["within_2_percent"] = sum(w <= 0.02 for w in g["widths"])
+        g["largest_width"] = max(g["widths"], default=None)
+    return groups
+
+
+def _bracket_method(p: GameParameters, rows: list[dict], bracket: dict) -> tuple[Status, str]:
+    """``rigorous-bracket``: every state has a proven lower side; where both sides are proven they are consistent and
+    the HJI value lies within three of its error bars of the bracket (an independent computation: a miss points to
+    a fault in it or in a proof)."""
+    both = [r for r in rows if r["lower_rigorous"] and r["upper_rigorous"]]
+    crossed = [r for r in both if r["lower"] > r["upper"]]
+    missed = [r for r in both if r["hji"] is not None and r["hji_error"] is not None
+              and (r["hji"] + 3 * r["hji_error"] < r["lower"] or r["hji"] - 3 * r["hji_error"] > r["upper"])]
+    unproven = [r for r in rows if not r["lower_rigorous"]]
+    axis = bracket.get(f"axis above y_c (V={p.Ve_max:g})", {})
+    status = Status.VERIFIED if not (crossed or missed or unproven) else Status.FAILED
+    detail = (f"a proven lower side at {len(rows) - len(unproven)} of {len(rows)} states, a proven upper side at "
+              f"{len(both)} (the tracking pursuer on the y-axis, the straight drive in its set); on the axis beyond y_c "
+              f"at Ve_max the bracket is at most 2% wide at {axis.get('within_2_percent', 0)} of "
+              f"{axis.get('rigorous', 0)} states (widest {100 * (axis.get('largest_width') or 0):.2g}%); "
+              f"no proven upper side off the axis outside the straight set (Region III, beside the axis, beside the DS)")
+    if crossed:
+        detail += f"; the proofs contradict each other at {[(r['x'], r['y'], r['speed']) for r in crossed[:4]]}"
+    if missed:
+        detail += (f"; the HJI value misses the proven bracket by more than three error bars at "
+                   f"{[(r['x'], r['y'], r['speed']) for r in missed[:4]]}")
+    return status, detail
+
+
 # ----- key figures for the claim atlas (verify.paper.atlas) ---------------------------------------------------------------
 @key_figure("value-bounds", "worst gap lower - synthesis", "l/Vp")
 def _worst_lower_gap(evidence, params):
-    """The largest excess of the rigorous-up-to-reply lower bound on the value over the synthesis."""
+    """The largest excess of the proven lower bound on the value over the synthesis."""
     gaps = [s["lower"] - s["synthesis"] for s in evidence.get("states", [])
             if s.get("lower") is not None and s.get("synthesis") is not None]
     return max(gaps) * params.Vp_max / params.l if gaps else None
-
-
-claim("value-solution", "The corrected synthesis near the y-axis", "beyond the paper",
-      "Where the paper's synthesis is not the value (on and beside the y-axis beyond y_c, in Region III), the corrected "
-      "synthesis: its singular surfaces, which player is indifferent where, both players' controls, its value V* "
-      "against the HJI value and inside the bracket of value-bounds, and its strategies realizing V* in closed loop.",
-      BEYOND, depends=("value-bounds",), requires_capture=True,
-      methods=("structure", "value-vs-hji", "inside-bracket", "closed-loop"),
-      pending=("structure", "value-vs-hji", "inside-bracket", "closed-loop"), expected=Status.FAILED,
-      pending_detail="the corrected synthesis is built in issue 29",
-      expected_reason="registered before it is built (issue 29): every method is pending, and a pending method is "
-                      "undecided, so the claim is failed",
-      expect="structure=skipped value-vs-hji=skipped inside-bracket=skipped closed-loop=skipped")
-
-
-@check("value-solution")
-def value_solution(ctx: Context) -> Outcome:
-    """Registered ahead of its construction (issue 29): every declared method is pending, so nothing is decided."""
-    return Outcome()

@@ -122,8 +122,9 @@ def hji_controls_figure(p: GameParameters, study: HjiFields) -> Figure:
 
 
 def value_bounds_axis_figure(p: GameParameters, data: AxisBounds) -> Figure:
-    """Along the y-axis, both speeds: the lower bound, the HJI value with its error bar, the upper bound and the
-    synthesis against ``y`` (``data.rows``: the evidence records of ``value-bounds`` with ``x == 0``)."""
+    """Along the y-axis, both speeds: the proven lower and upper bounds (the upper is the tracking pursuer's guarantee,
+    ``V*`` on the axis), the sampled upper estimate, the HJI value with its error bar and the synthesis against ``y``
+    (``data.rows``: the evidence records of ``value-bounds`` with ``x == 0``)."""
     rows = data.rows
     speeds = sorted({r["speed"] for r in rows}, reverse=True)
     fig, axes = plt.subplots(1, len(speeds), figsize=(WIDTH, MAX_HEIGHT), squeeze=False, layout="constrained")
@@ -132,8 +133,11 @@ def value_bounds_axis_figure(p: GameParameters, data: AxisBounds) -> Figure:
         yv = np.array([r["y"] for r in rr])
         get = lambda k: np.array([np.nan if r[k] is None else r[k] for r in rr], float)
         ax.plot(yv, get("synthesis"), "k-", lw=1.2, label="synthesis (paper)")
-        ax.plot(yv, get("lower"), "v-", color="tab:blue", ms=4, label="lower: best straight line")
-        ax.plot(yv, get("upper"), "^-", color="tab:red", ms=4, label="upper: HJI pursuer vs worst evader found")
+        ax.plot(yv, get("lower"), "v-", color="tab:blue", ms=4, label="lower (proven): committed line or radial")
+        ax.plot(yv, get("upper"), "^-", color="tab:red", ms=4, label="upper (proven): tracking pursuer, $V^*$")
+        if all("upper_sampled" in r for r in rr):
+            ax.plot(yv, get("upper_sampled"), "^:", color="tab:red", ms=3, alpha=0.5,
+                    label="sampled: feedbacks vs worst evader found")
         ax.errorbar(yv, get("hji"), yerr=get("hji_error"), fmt="o", color="tab:green", ms=3, capsize=2,
                     label="HJI (extrapolated)")
         ax.axvline(p.l * p.Vp_max / sp_, color="0.5", ls=":", lw=1)

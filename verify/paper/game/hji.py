@@ -47,6 +47,7 @@ from verify.paper.game.surfaces import SingularSurfaces
 
 __all__ = ["GridSpec", "CaptureTimeField", "HJIPursuer", "Extrapolated", "grid_sequence", "solve_field", "solve_fields",
            "solve_sequence", "solve_sequences", "extrapolate", "group_extrapolation", "richardson", "reference_domain", "reference_depth",
+           "paper_cases",
            "DEPTHS", "COARSER",
            "MAX_TRUSTED_ORDER"]
 
@@ -68,6 +69,13 @@ def reference_depth(params: GameParameters, speed: float, depth: str) -> str:
     if depth not in DEPTHS:
         raise ValueError(f"depth: one of {sorted(DEPTHS)}, got {depth!r}")
     return depth if math.isclose(speed, params.Ve_max) else COARSER[depth]
+
+
+def paper_cases(p: GameParameters, depth: str) -> list[tuple[GameParameters, float, str]]:
+    """value-hji's HJI cases at the run's parameters: ``(params, speed, grid depth)`` for ``Ve_max`` at the run's
+    depth and ``Ve`` one level coarser (:func:`reference_depth`); value-hji-corrected and value-solution read the
+    same fields (from the cache)."""
+    return [(p, speed, reference_depth(p, speed, depth)) for speed in (p.Ve_max, p.Ve)]
 
 
 def reference_domain(params: GameParameters, speed: float) -> tuple[float, float, float, float, float]:

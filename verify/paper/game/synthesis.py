@@ -167,22 +167,22 @@ class Synthesis:
         y_c0 = _num(y_c)
         fam_fan = Family("fan", 4, sc, th3, lambda q: (_0, y_c0), lambda q: q,
                          lambda q: rotation_costate_magnitude(S, y_c, q), lambda q: np.full_like(q, l / V))
-        # the costate leaving the US (us_costate), from its V_x alone: V_y is the constant 1/(Vp - V)
-        Vy3 = 1.0 / (Vp - V)
-
-        def angle3(vx):
-            return np.arctan2(vx, Vy3)
-
-        def rho3(vx):
-            return np.hypot(vx, Vy3)
-
-        def costate3(q):
-            vx = us_tributary_vx(S, q)
-            return angle3(vx), rho3(vx)
-        fam_III = Family("III", 5, y_c, 1e6 * y_c, lambda q: (_0, q),
-                         lambda q: angle3(us_tributary_vx(S, q)), lambda q: rho3(us_tributary_vx(S, q)),
-                         lambda q: (q - l) / (Vp - V), costate3)
+        fam_III = Family("III", 5, y_c, 1e6 * y_c, lambda q: (_0, q), lambda q: self._region3_costate(q)[0],
+                         lambda q: self._region3_costate(q)[1], self._region3_start_value, self._region3_costate)
         return [fam_II, fam_fan, fam_III]
+
+    def _region3_start_value(self, q):
+        """``V`` at the US point ``(0, q)`` Region III's characteristics leave: the printed ``(q - l)/(Vp - V)``."""
+        l, _, Vp, V, _, _ = self._k
+        return (q - l) / (Vp - V)
+
+    def _region3_costate(self, q):
+        """``(direction, |costate|)`` of the characteristic leaving the US at ``(0, q)`` (:meth:`us_costate`), from its
+        ``V_x`` alone: ``V_y`` is the constant ``1/(Vp - V)``."""
+        _, _, Vp, V, _, _ = self._k
+        vx = us_tributary_vx(self.partition.surfaces, q)
+        Vy3 = 1.0 / (Vp - V)
+        return np.arctan2(vx, Vy3), np.hypot(vx, Vy3)
 
     # ----- one family: forward map and its end ---------------------------------------------------
     def _state(self, fam: Family, q, sig):

@@ -1,0 +1,160 @@
+"""The y-axis beyond ``y_c`` as a tracking surface: a pursuer strategy with a proven capture time (issue 29).
+
+The paper's synthesis is not the value on the axis beyond ``y_c = l Vp / Ve`` (finding synthesis-off-axis,
+:mod:`derivations.viscosity`). This module derives what replaces it there, from Eq. (1)
+(:func:`derivations.model.reduced_kinematics`) and Isaacs' equation (:func:`derivations.hamiltonian.isaacs`):
+
+* **Tracking.** A pursuer that sees the evader's velocity ``e`` (an Elliott-Kalton non-anticipative strategy) keeps a
+  state ``(0, y)`` on the axis by turning at ``omega = -e_x / y`` (``xdot = 0``) and spends the rest of its wheel budget
+  ``|nu| + b |omega| <= Vp`` driving: ``nu = Vp - b |e_x| / y`` (one wheel at ``Vp``, the other at
+  ``Vp - 2 b |e_x| / y``, inside the square for ``y >= b Ve / Vp``). Then ``ydot = -Vp + b |e_x| / y + e_y``, and over
+  the evader's disc the largest ``ydot`` is ``-(Vp - Ve sqrt(1 + b^2 / y^2))`` at the heading ``atan(b / y)`` off the
+  axis: the *closing rate* ``Vp - Ve sqrt(1 + b^2/y^2)`` (positive for ``y > Ve b / sqrt(Vp^2 - Ve^2)``).
+* **Straight drive below y_c.** A pursuer that drives straight (``omega = 0``) moves the reduced frame by
+  translation, so after ``T`` the evader lies in the disc of radius ``Ve T`` about ``(0, y - Vp T)``. At
+  ``T = (y - l)/(Vp - Ve)`` that disc lies in the capture disc exactly when ``y <= l Vp / Ve = y_c`` (Lemma 5's
+  ``y_c``): from ``(0, y)``, ``y <= y_c``, capture by ``(y - l)/(Vp - Ve)`` against every evader.
+* **Radial flight.** Fleeing radially, ``rdot = Ve - nu y / r >= Ve - Vp`` whatever the pursuer does (the turn rate
+  drops out): capture not before ``(r - l)/(Vp - Ve)`` from any state. With the line above, the value on the axis for
+  ``y <= y_c`` is ``(y - l)/(Vp - Ve)`` exactly.
+* **The axis beyond y_c.** Tracking from ``(0, y)`` down to ``(0, y_c)``, then driving straight, captures every
+  evader by ``U(y) = (y_c - l)/(Vp - Ve) + F(y) - F(y_c)``, ``F' = 1/(Vp - Ve sqrt(1 + b^2/s^2))``, with the closed
+  form :attr:`TrackingSurface.antiderivative`. Switching to the straight drive higher is not possible (the disc
+  no longer fits) and lower is worse (the closing rate is below ``Vp - Ve``): ``U`` is the best such composite.
+* **Isaacs' equation at the corner.** With the one-sided gradients ``(+-a, C)`` of a convex kink on the axis
+  (``a >= b C / y``), the largest ``H`` over the subdifferential is at ``p* = b C / y``:
+  ``H = 1 - (Vp - Ve sqrt(1 + b^2/y^2)) C``, zero exactly when ``C`` is the tracking rate ``1 / closing rate``. A
+  value with that kink passes the viscosity supersolution test with equality: the axis is then a universal surface
+  on which the pursuer's control is singular (it tracks) and the evader heads ``atan(b / y)`` off the axis. This is
+  the structure the conjecture ``V*(0, y) = U(y)`` rests on; ``U`` itself is proven only as an upper bound.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from derivations._persist import derivation
+from derivations.hamiltonian import isaacs
+from derivations.model import reduced_kinematics
+from derivations.symbols import Ve, Vp, Vx, Vy, b, l, u1, u2, v1, v2, x, y
+from derivations.viscosity import check_holds  # one rule for a derived fact (re-exported)
+
+__all__ = ["TrackingSurface", "tracking_surface", "check_holds"]
+
+_s = sp.Symbol("s", positive=True)                 # a point y = s on the axis
+_T = sp.Symbol("T", positive=True)                 # a time
+_C = sp.Symbol("C", positive=True)                 # V_y on the axis
+_q = sp.Symbol("q", positive=True)                 # a positive offset
+_k = sp.Symbol("k", positive=True)                 # sqrt(Vp^2 - Ve^2)
+_psi = sp.Symbol("psi", real=True)                 # the evader's heading off the axis
+_nu, _om = sp.symbols("nu omega", real=True)
+
+
+@dataclass(frozen=True)
+class TrackingSurface:
+    """The tracking surface on the y-axis (module docstring), in closed form.
+
+    Expressions in ``y`` (or ``s``), ``l``, ``b``, ``V_p``, ``V_e``. ``checks`` maps a name to a SymPy expression that
+    is identically zero (``*_residual``) or to the bool SymPy decides (``*_positive``): the facts used, each derived.
+    """
+
+    closing_rate: sp.Expr          # Vp - Ve sqrt(1 + b^2/y^2): the slowest approach under tracking
+    tracking_rate: sp.Expr         # 1 / closing_rate: dU/dy beyond y_c
+    heading: sp.Expr               # atan(b / y): the evader's best heading against tracking
+    tracking_omega: sp.Expr        # the pursuer's turn rate that keeps x = 0, in the evader's e_x (symbol ``e_x``)
+    wheels: tuple                  # (u1, u2) while tracking an evader with e_x > 0
+    straight_time: sp.Expr         # (y - l)/(Vp - Ve): the straight drive's guarantee for y <= y_c
+    y_c: sp.Expr                   # l Vp / Ve: where the straight drive's disc stops fitting
+    straight_set: sp.Expr          # k |x| + Ve y - Vp l (<= 0: the straight drive captures every evader)
+    straight_set_time: sp.Expr     # the straight drive's guaranteed capture time from a state of that set
+    antiderivative: sp.Expr        # F(s), F' = tracking_rate(s) for s > Ve b / sqrt(Vp^2 - Ve^2)
+    upper_bound: sp.Expr           # U(y) for y >= y_c
+    corner_hamiltonian: sp.Expr    # H((b C / y, C)) at (0, y): 1 - closing_rate C
+    checks: dict
+
+
+@derivation
+def tracking_surface() -> TrackingSurface:
+    """Derive the tracking closing rate, the straight drive's guarantee, ``U`` and the corner's Hamiltonian."""
+    checks: dict = {}
+    kin, I = reduced_kinematics(), isaacs()
+    ex, ey = sp.symbols("e_x e_y", real=True)
+    # --- Eq. (1) in (nu, omega) with the evader's velocity e: the wheels u1 = nu - b omega, u2 = nu + b omega
+    uni = {u1: _nu - b * _om, u2: _nu + b * _om}
+    ev = {v1 * sp.sin(v2): ex, v1 * sp.cos(v2): ey}
+    xdot = sp.expand(kin.xdot.subs(uni)).subs(ev)
+    ydot = sp.expand(kin.ydot.subs(uni)).subs(ev)
+    # --- tracking at (0, y): xdot = 0 fixes omega; the rest of the budget drives
+    om_track = sp.solve(sp.Eq(xdot.subs(x, 0), 0), _om)[0]
+    checks["tracking_omega_residual"] = sp.simplify(om_track + ex / y)
+    nu_track = Vp - b * sp.Abs(om_track)
+    yd = sp.simplify(ydot.subs({x: 0, _om: om_track, _nu: nu_track}))
+    # the evader at speed Ve, heading psi in [0, pi/2] off the axis (e_x >= 0; the other side by x -> -x)
+    yd_psi = yd.subs({ex: Ve * sp.sin(_psi), ey: Ve * sp.cos(_psi)}).subs(sp.Abs(sp.sin(_psi)), sp.sin(_psi))
+    yd_psi = yd_psi.subs(sp.Abs(Ve * sp.sin(_psi) / y), Ve * sp.sin(_psi) / y)
+    heading = sp.atan(b / y)
+    checks["heading_stationary_residual"] = sp.simplify(sp.diff(yd_psi, _psi).subs(_psi, heading).subs(y, _s))
+    closing = Vp - Ve * sp.sqrt(1 + b**2 / y**2)
+    checks["closing_rate_residual"] = sp.simplify((yd_psi.subs(_psi, heading) + closing).subs(y, _s))
+    # a maximum: the function Ve (cos psi + (b/y) sin psi) - Vp has second derivative -(its value + Vp) < 0
+    checks["heading_maximum_residual"] = sp.simplify(sp.diff(yd_psi, _psi, 2) + (yd_psi + Vp))
+    # the wheels while tracking an evader with e_x > 0 (omega < 0: the right wheel at Vp - 2 b e_x / y)
+    wheels = tuple(sp.simplify(w.subs({_nu: nu_track, _om: om_track}).subs(sp.Abs(ex / y), ex / y)) for w in
+                   (uni[u1], uni[u2]))
+    checks["wheels_residual"] = (sp.simplify(wheels[0] - Vp), sp.simplify(wheels[1] - (Vp - 2 * b * ex / y)))
+    # inside the square when 2 b Ve / y <= 2 Vp, i.e. y >= b Ve / Vp, which holds beyond y_c (l >= b, Ve < Vp)
+    # --- radial flight: r rdot = x xdot + y ydot with e = Ve (x, y)/r; the turn rate drops out
+    rr = sp.sqrt(x**2 + y**2)
+    rdot_r = sp.expand((x * xdot + y * ydot).subs({ex: Ve * x / rr, ey: Ve * y / rr}))
+    checks["radial_turn_free_residual"] = sp.simplify(sp.diff(rdot_r, _om))
+    checks["radial_rate_residual"] = sp.simplify(rdot_r - (Ve * rr - _nu * y))
+    # --- the straight drive: at T = (y - l)/(Vp - Ve) the disc of radius Ve T about (0, y - Vp T) touches the capture
+    # disc from inside (|y - Vp T| + Ve T = l), with y - Vp T >= 0 exactly for y <= l Vp / Ve
+    T_s = (y - l) / (Vp - Ve)
+    centre = sp.simplify(y - Vp * T_s)
+    checks["straight_fit_residual"] = sp.simplify(centre + Ve * T_s - l)
+    y_c = sp.solve(sp.Eq(centre, 0), y)[0]
+    checks["y_c_residual"] = sp.simplify(y_c - l * Vp / Ve)
+    checks["centre_sign_residual"] = sp.simplify(centre - Ve * (y_c - y) / (Vp - Ve))
+    # off the axis: f(T) = |(x, y - Vp T)| + Ve T - l is convex in T, stationary where (y - Vp T) / |.| = Ve / Vp,
+    # i.e. y - Vp T = Ve |x| / k, and its minimum there is (k |x| + Ve y - Vp l) / Vp: the straight drive captures
+    # every evader from (x, y) (y >= Ve |x| / k) iff k |x| + Ve y <= Vp l; on the axis iff y <= y_c
+    kk = sp.sqrt(Vp**2 - Ve**2)
+    ax = sp.Symbol("X", positive=True)                                  # |x|
+    f_T = sp.sqrt(ax**2 + (y - Vp * _T) ** 2) + Ve * _T - l
+    T_star = (y - Ve * ax / kk) / Vp
+    vk = {Vp: sp.sqrt(_k**2 + Ve**2)}                                    # Vp > Ve: Vp^2 - Ve^2 = k^2
+    checks["straight_set_stationary_residual"] = sp.simplify(sp.diff(f_T, _T).subs(_T, T_star).subs(vk))
+    checks["straight_set_minimum_residual"] = sp.simplify(
+        (f_T.subs(_T, T_star) - (kk * ax + Ve * y - Vp * l) / Vp).subs(vk))
+    straight_set = kk * sp.Abs(x) + Ve * y - Vp * l
+    # the first T with f(T) = 0: (Vp^2 - Ve^2) T^2 - 2 (Vp y - Ve l) T + x^2 + y^2 - l^2 = 0, the smaller root
+    disc_ = (Vp * y - Ve * l) ** 2 - kk**2 * (x**2 + y**2 - l**2)
+    set_time = ((Vp * y - Ve * l) - sp.sqrt(disc_)) / kk**2
+    checks["straight_set_time_residual"] = sp.simplify(sp.expand(
+        (kk**2 * _T**2 - 2 * (Vp * y - Ve * l) * _T + x**2 + y**2 - l**2).subs(_T, set_time)))
+    checks["straight_set_axis_residual"] = sp.simplify(set_time.subs(x, 0).subs(y, y_c + 0 * y) - T_s.subs(y, y_c))
+    # --- U: F' = 1/closing rate, in closed form with k = sqrt(Vp^2 - Ve^2) (valid for k s > Ve b)
+    u = sp.sqrt(_s**2 + b**2)
+    F = ((Vp * _s + Ve * u) / _k**2
+         + Vp * Ve * b / (2 * _k**3) * (sp.log((_k * _s - Ve * b) / (_k * _s + Ve * b))
+                                        + sp.log((_k * u - Vp * b) / (_k * u + Vp * b))))
+    dF = sp.diff(F, _s)
+    rate_s = 1 / closing.subs(y, _s)
+    on_k = {Vp: sp.sqrt(_k**2 + Ve**2)}
+    checks["antiderivative_residual"] = sp.simplify(sp.radsimp(sp.together((dF - rate_s).subs(on_k))))
+    F_y = F.subs(_k, sp.sqrt(Vp**2 - Ve**2))
+    U = T_s.subs(y, y_c) + F_y.subs(_s, y) - F_y.subs(_s, y_c)
+    # --- Isaacs' H at the corner's kink subgradient p* = (b C / y, C), on the axis
+    Hc = I.main_equation.subs({x: 0, y: _s, Vx: b * _C / _s, Vy: _C})
+    Hc = sp.simplify(Hc.replace(sp.Abs, lambda g: g if sp.simplify(g.subs({_C: 1, _s: 2, b: 1})).is_nonnegative else -g))
+    checks["corner_residual"] = sp.simplify(sp.radsimp(Hc - (1 - closing.subs(y, _s) * _C)))
+    # H = 0 at C = 1 / closing rate: the tracking rate is the smallest C a kink there admits
+    checks["corner_zero_residual"] = sp.simplify(Hc.subs(_C, rate_s))
+    # the closing rate below y_c's straight rate Vp - Ve: tracking is slower, so the switch is best at y_c
+    gap = Ve * b**2 / (_s * (_s + sp.sqrt(_s**2 + b**2)))
+    checks["closing_gap_residual"] = sp.simplify(sp.radsimp((Vp - Ve) - closing.subs(y, _s) - gap))
+    checks["closing_below_straight_positive"] = gap.is_positive
+    return TrackingSurface(closing, 1 / closing, heading, om_track, wheels, T_s, y_c, straight_set, set_time, F, U,
+                           Hc.subs(_s, y), checks)

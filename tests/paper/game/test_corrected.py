@@ -1,0 +1,83 @@
+"""The corrected synthesis (:mod:`verify.paper.game.corrected`): what it keeps, what it changes, and that a broken
+correction is caught by value-solution's structure check."""
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+from verify.paper.claims.value_solution import _jumps, _structure
+from verify.paper.game import Synthesis
+from verify.paper.game.corrected import CorrectedSynthesis, corrected_evader
+from verify.paper.game.tracking import axis_upper_bound
+from verify.paper.params import GameParameters
+
+P = GameParameters()
+
+
+@pytest.fixture(scope="module", params=[0.6, 0.3])
+def pair(request):
+    v = request.param
+    y_c = P.l * P.Vp_max / v
+    g = np.linspace(0.0, 3 * y_c, 120)
+    X, Y = (a.ravel() for a in np.meshgrid(g, g, indexing="ij"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return v, X, Y, CorrectedSynthesis.from_params(P, v).value(X, Y), Synthesis.from_params(P, v).value(X, Y)
+
+
+def test_regions_i_and_ii_are_the_papers_and_the_rest_is_not_below(pair):
+    v, X, Y, C, S = pair
+    kept = np.isin(C.family, (0, 1, 3)) & (C.family == S.family)
+    assert np.count_nonzero(kept) > 500
+    assert np.array_equal(C.V[kept], S.V[kept])
+    both = np.isfinite(C.V) & np.isfinite(S.V)
+    assert np.all(C.V[both] >= S.V[both] - 1e-9)                     # the correction only raises the value
+    changed = both & np.isin(C.family, (2, 4, 5, 6))
+    assert np.count_nonzero(C.V[changed] > S.V[changed] + 1e-6) > 0.5 * np.count_nonzero(changed)
+
+
+def test_on_the_axis_it_is_the_tracking_bound_and_isaacs_holds_off_it(pair):
+    v, X, Y, C, S = pair
+    on = C.family == 2
+    assert np.allclose(C.V[on], axis_upper_bound(P, v, Y[on]), rtol=1e-13)
+    rot = np.isin(C.family, (3, 4, 5, 6))
+    res = CorrectedSynthesis.from_params(P, v).main_equation_residual(X[rot], Y[rot], C.Vx[rot], C.Vy[rot])
+    assert np.nanmax(np.abs(res)) < 1e-9
+
+
+def test_a_correction_that_does_not_meet_the_axis_is_caught(monkeypatch):
+    """Shift U on the axis only (Region III keeps the true start values): the seam check of value-solution's structure
+    method fails, and the fault-free synthesis passes it."""
+    from verify.paper.game import hji
+    Cs = {v: CorrectedSynthesis.from_params(P, v) for v in (0.6,)}
+    fields = {0.6: hji.solve_sequences(P, (0.6,), "quick")[0]}
+    ok, _, ev = _structure(P, Cs, fields)
+    assert ok.value == "verified" and ev["V=0.6"]["axis_seam"] < 1e-5
+    real = CorrectedSynthesis.value
+
+    def shifted(self, x, y):
+        F = real(self, x, y)
+        return type(F)(np.where(F.family == 2, F.V + 0.05, F.V), F.Vx, F.Vy, F.family)
+    monkeypatch.setattr(CorrectedSynthesis, "value", shifted)
+    bad, detail, ev = _structure(P, Cs, fields)
+    assert bad.value == "failed" and ev["V=0.6"]["axis_seam"] > 0.04
+
+
+def test_jumps_flag_a_discontinuity():
+    class F:
+        pass
+    g = np.linspace(0, 1, 50)
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    f = F()
+    f.V, f.Vx, f.Vy, f.family = X + Y + (X > 0.5) * 0.3, np.ones_like(X), np.ones_like(X), np.full(X.shape, 5)
+    j = _jumps(f, X, Y, g[1] - g[0])
+    assert j and all(abs(r["from"][0] - 0.5) < 0.03 for r in j)
+    f.V = X + Y
+    assert not _jumps(f, X, Y, g[1] - g[0])
+
+
+def test_the_corrected_evader_heads_atan_b_over_y_on_the_axis():
+    sx, cy = corrected_evader(P, 0.6).direction(np.zeros(3), np.array([2.0, 3.0, 4.0]))
+    assert np.allclose(np.arctan2(sx, cy), np.arctan(P.b / np.array([2.0, 3.0, 4.0])))

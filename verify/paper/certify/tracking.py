@@ -1,0 +1,174 @@
+"""A rigorous upper bound on the value on the y-axis: the tracking pursuer's guarantee ``U(y)`` in Arb (issue 29).
+
+:mod:`derivations.tracking` proves that the pursuer which tracks the evader on the axis down to ``y_c`` and then drives
+straight captures every evader from ``(0, y)`` by ``U(y)``; the strategy reads the evader's current velocity (an
+Elliott-Kalton non-anticipative strategy), so ``U`` bounds the upper value, which equals the value because Isaacs'
+condition holds (Eq. (1) separates the players). Here its hypotheses are checked exactly at the run's rational
+parameters and ``U`` is enclosed in an Arb ball from the derivation's closed form.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+import sympy as sp
+from flint import fmpq
+
+from derivations.symbols import Ve, Vp, b, l, y
+from derivations.tracking import check_holds, tracking_surface
+from verify.paper.params import GameParameters
+from verify.prover.arb import dyadic_above, enclosure
+
+__all__ = ["axis_upper_bound_ball", "tracking_hypotheses", "straight_drive_bound_ball", "certified_bracket"]
+
+
+def tracking_hypotheses(params: GameParameters, speed, y_state) -> tuple[bool, str]:
+    """Check, in exact rationals, what :mod:`derivations.tracking`'s guarantee at ``(0, y_state)`` needs.
+
+    Returns ``(holds, reason)``: the derivation's identities hold, ``0 < speed < Vp``, ``y_state >= l``, and beyond
+    ``y_c = l Vp / speed`` the closing rate is positive at ``y_c`` (it increases with ``y``) and the tracking wheels
+    stay in the square (``y_c >= b speed / Vp``).
+    """
+    T = tracking_surface()
+    failed = sorted(k for k, v in T.checks.items() if not check_holds(k, v))
+    if failed:
+        return False, f"the derivation's identities do not hold: {failed}"
+    ex = params.exact()
+    L, B, P, V, Y = (Fraction(v) for v in (ex["l"], ex["b"], ex["Vp_max"], Fraction(repr(float(speed))),
+                                          Fraction(repr(float(y_state)))))
+    if not 0 < V < P:
+        return False, f"speed must satisfy 0 < speed < Vp_max = {P}, got {V}"
+    if Y < L:
+        return False, f"the state (0, {Y}) lies inside the capture disc (l = {L})"
+    yc = L * P / V
+    if Y > yc:
+        if not P * P * yc * yc > V * V * (yc * yc + B * B):
+            return False, (f"the tracking pursuer does not close in at y_c = {float(yc):.6g}: Vp <= Ve sqrt(1 + b^2/y_c^2)")
+        if not yc >= B * V / P:
+            return False, "the tracking wheels leave the square at y_c (y_c < b Ve / Vp)"
+    return True, ""
+
+
+def axis_upper_bound_ball(params: GameParameters, speed, y_state, bits: int = 40) -> dict:
+    """Enclose ``U(y_state)`` (:mod:`derivations.tracking`) in Arb at the exact parameters.
+
+    Parameters
+    ----------
+    params : GameParameters
+        Taken exactly (their shortest decimals).
+    speed : float
+        The evader's speed (exact at its shortest decimal).
+    y_state : float
+        The state ``(0, y_state)``.
+    bits : int
+        The dyadic rounding of the stated bound.
+
+    Returns
+    -------
+    dict
+        ``holds`` (the hypotheses, :func:`tracking_hypotheses`), ``reason``; when they hold ``ball`` (the Arb
+        enclosure, a string), ``bound`` (a dyadic rational above it, a string: the value at ``(0, y_state)`` is at
+        most this) and ``bound_float``, and ``piece`` (``straight`` up to ``y_c``, ``tracking`` beyond).
+    """
+    ok, why = tracking_hypotheses(params, speed, y_state)
+    if not ok:
+        return {"holds": False, "reason": why}
+    T = tracking_surface()
+    ex = params.exact()
+    sub = {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
+           Ve: sp.Rational(repr(float(speed))), y: sp.Rational(repr(float(y_state)))}
+    y_c = T.y_c.subs(sub)
+    piece = "straight" if sub[y] <= y_c else "tracking"
+    expr = (T.straight_time if piece == "straight" else T.upper_bound).subs(sub)
+    (ball,) = enclosure(expr)
+    q = dyadic_above(ball, bits)
+    return {"holds": True, "reason": "", "ball": ball.str(20, radius=True), "bound": str(q), "bound_float": float(q),
+            "piece": piece}
+
+
+def _exact_subs(params: GameParameters, speed) -> dict:
+    ex = params.exact()
+    return {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
+            Ve: sp.Rational(repr(float(speed)))}
+
+
+def straight_drive_bound_ball(params: GameParameters, speed, x_state, y_state, bits: int = 40) -> dict:
+    """The straight drive's guarantee from ``(x_state, y_state)`` (:mod:`derivations.tracking`), where it applies.
+
+    The state must lie in the straight set ``k |x| + Ve y <= Vp l`` with ``y >= Ve |x| / k`` (decided exactly: the
+    set's condition is squared into rationals); then ``bound`` (a dyadic rational, string) is above an Arb ball of the
+    guaranteed capture time. Returns ``holds: False`` with the reason otherwise.
+    """
+    sub = _exact_subs(params, speed)
+    X, Y = sp.Rational(repr(float(abs(x_state)))), sp.Rational(repr(float(y_state)))
+    L, P, V = sub[l], sub[Vp], sub[Ve]
+    if not 0 < V < P:
+        return {"holds": False, "reason": f"speed must satisfy 0 < speed < Vp_max = {P}, got {V}"}
+    k2 = P**2 - V**2
+    # k X <= P L - V Y  and  k Y >= V X, with k = sqrt(k2) > 0: both squared with their signs checked
+    in_set = P * L - V * Y >= 0 and k2 * X**2 <= (P * L - V * Y) ** 2 and Y >= 0 and k2 * Y**2 >= V**2 * X**2
+    if not in_set:
+        return {"holds": False, "reason": "not in the straight set k |x| + Ve y <= Vp l, y >= Ve |x| / k"}
+    if X**2 + Y**2 <= L**2:
+        return {"holds": False, "reason": "inside the capture disc"}
+    T = tracking_surface()
+    (ball,) = enclosure(T.straight_set_time.subs({**sub, sp.Symbol("x", real=True): X, y: Y}))
+    q = dyadic_above(ball, bits)
+    return {"holds": True, "reason": "", "ball": ball.str(20, radius=True), "bound": str(q), "bound_float": float(q),
+            "piece": "straight set"}
+
+
+def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha: float | None = None,
+                      line_bound: float | None = None, max_boxes: int = 20_000) -> dict:
+    """The rigorous sides of the value's bracket at one state.
+
+    * lower: the larger of the radial-flight bound ``(r - l)/(Vp - Ve)`` (:mod:`derivations.tracking`, enclosed in
+      Arb) and, given the evader's line ``alpha`` and its float bound ``line_bound``, the line bound proven by
+      :func:`~verify.paper.certify.reply_methods.value_lower_bound` (every pursuer control captures after it);
+    * upper: on the y-axis the tracking pursuer's ``U(y)`` (:func:`axis_upper_bound_ball`), in the straight set the
+      straight drive's guarantee (:func:`straight_drive_bound_ball`), elsewhere none.
+
+    Returns
+    -------
+    dict
+        ``lower`` (float, rounded down from the proven rational), ``lower_by`` (``radial``/``line``), ``lower_proof``,
+        ``upper`` (float or ``None``), ``upper_by``, ``upper_proof`` (the enclosures and reasons).
+    """
+    from verify.paper.certify.reply_methods import value_lower_bound   # the reply bound loads the prover's machinery
+    sub = _exact_subs(params, speed)
+    X, Y = sp.Rational(repr(float(x_state))), sp.Rational(repr(float(y_state)))
+    (radial,) = enclosure((sp.sqrt(X**2 + Y**2) - sub[l]) / (sub[Vp] - sub[Ve]))
+    lo, lo_by, lo_proof = float(radial.lower()), "radial", {"ball": radial.str(15, radius=True)}
+    # float(lower()) may round up by an ulp: step one ulp down to stay below the ball
+    lo = float(np.nextafter(lo, -np.inf))
+    if alpha is not None and line_bound is not None and np.isfinite(line_bound) and line_bound > lo:
+        res = value_lower_bound(params, (float(x_state), float(y_state)), float(alpha), float(speed),
+                                _floor_rational(lo), line_bound=float(line_bound), max_boxes=max_boxes)
+        lo_proof = {"radial_ball": lo_proof["ball"], "line": res["summary"], "t_proven": res["t_proven"],
+                    "boxes": res["boxes"], "seconds": round(res["seconds"], 3)}
+        if res["proven"] and res["t_ok"] is not None:
+            t = float(np.nextafter(float(res["t_ok"]), -np.inf))
+            if t > lo:
+                lo, lo_by = t, "line"
+    up, up_by, up_proof = None, None, {}
+    if float(x_state) == 0.0:
+        u = axis_upper_bound_ball(params, speed, y_state)
+        if u["holds"]:
+            up, up_by = u["bound_float"], f"tracking pursuer ({u['piece']})"
+        up_proof = u
+    else:
+        u = straight_drive_bound_ball(params, speed, x_state, y_state)
+        if u["holds"]:
+            up, up_by = u["bound_float"], "straight drive"
+        up_proof = u
+    if up is not None:
+        up = float(np.nextafter(up, np.inf))
+    return {"lower": lo, "lower_by": lo_by, "lower_proof": lo_proof, "upper": up, "upper_by": up_by,
+            "upper_proof": up_proof}
+
+
+def _floor_rational(v: float) -> fmpq:
+    """A rational at or below the float ``v`` (its exact binary value)."""
+    n, d = float(v).as_integer_ratio()
+    return fmpq(n, d)
+

@@ -1,0 +1,301 @@
+"""Beyond the paper: the corrected synthesis where the paper's fails (issue 29): ``value-solution``.
+
+``V*`` (:class:`~verify.paper.game.corrected.CorrectedSynthesis`) is the paper's construction with the universal
+surface replaced by the tracking surface of :mod:`derivations.tracking`: on the y-axis beyond ``y_c`` the pursuer
+tracks and the evader heads ``atan(b / y)`` off the axis, and Region III is rebuilt from that surface. The check holds
+``V*`` against the derivation's identities and Isaacs' equation, against the HJI solution (independent of it), against
+the rigorous bracket (:func:`~verify.paper.certify.tracking.certified_bracket`), and in closed loop: the corrected
+players against each other realize ``V*``, and neither gains against the other's strongest opponents found.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from derivations.tracking import check_holds, tracking_surface
+from verify.core import Context, Outcome, Status, check
+from verify.paper.certify.tracking import certified_bracket
+from verify.paper.claims._spec import BEYOND, claim
+from verify.paper.game import PursuitStrategy, Synthesis, hji
+from verify.paper.game.bounds import axis_structure, lattice_step
+from verify.paper.game.corrected import CorrectedPursuer, CorrectedSynthesis, corrected_evader
+from verify.paper.game.play import play_sampled_matches, reduced_evader, straight_evader
+from verify.paper.game.play.players import Match
+from verify.paper.game.reference import compare_families, hji_states
+from verify.paper.game.strategies import BandedPartitionStrategy, EvaderStrategy
+from verify.paper.game.tracking import tracking_feasible
+from verify.paper.ocp import best_straight_line
+from verify.paper.params import GameParameters
+
+__all__ = ["solution_states"]
+
+#: the families ``V*`` changes (tracking surface, fan, Region III, beside the DS) and the ones it keeps (I, II)
+CHANGED, KEPT = (2, 4, 5, 6), (1, 3)
+
+
+claim("value-solution", "The corrected synthesis near the y-axis", "beyond the paper",
+      "Where the paper's synthesis is not the value (on and beside the y-axis beyond y_c, in Region III), the corrected "
+      "synthesis: its singular surfaces, which player is indifferent where, both players' controls, its value V* "
+      "against the HJI value and inside the bracket of value-bounds, and its strategies realizing V* in closed loop.",
+      BEYOND, depends=("value-bounds",), requires_capture=True,
+      methods=("structure", "value-vs-hji", "inside-bracket", "closed-loop"), expected=Status.VERIFIED,
+      expected_reason=("V* is the paper's construction with the US replaced by the tracking surface (derived; its "
+                       "value on the axis is the tracking pursuer's proven guarantee U, its optimality a conjecture "
+                       "that rests on the corner condition); it is expected to agree with the HJI family by family, to "
+                       "lie in every proven bracket, and the corrected players to realize it in sampled data to O(dt)"),
+      general=True, cost=25, sampled=("value-vs-hji", "inside-bracket", "closed-loop"),
+      expect="structure=verified value-vs-hji=verified inside-bracket=verified closed-loop=verified",
+      samples="value-vs-hji=387|quick=117 inside-bracket=62|quick=52 closed-loop=7",
+      tolerance={
+          "inside-bracket": {
+              "value": "1e-09",
+          },
+          "closed-loop": {
+              "loop": "0.0819430792|quick=0.08598281641",
+          },
+      })
+
+
+def solution_states(p: GameParameters, speed: float, C: CorrectedSynthesis, rng, n_region3: int) -> list[tuple[str, float, float]]:
+    """States ``(kind, x, y)`` where ``V*`` is held against the bracket at one speed: 10 on the y-axis beyond ``y_c``
+    (``y / y_c`` from 1.05 to 3), 3 beside it (``x = 0.1 l``), ``n_region3`` drawn by ``rng`` from ``V*``'s Region III
+    on a lattice of step ``0.125 l`` up to ``r = 3 y_c``, and 3 beside the DS."""
+    y_c = C.partition.surfaces.y_c
+    out = [("axis above y_c", 0.0, f * y_c) for f in (1.05, 1.1, 1.2, 1.3, 1.4, 1.5, 1.75, 2.0, 2.5, 3.0)]
+    out += [("beside axis", 0.1 * p.l, f * y_c) for f in (1.1, 1.3, 1.5)]
+    g = np.arange(0.0625, 3 * y_c, 0.125) * p.l
+    X, Y = (a.ravel() for a in np.meshgrid(g, g, indexing="ij"))
+    keep = (np.hypot(X, Y) < 3 * y_c) & (X > 0.2 * p.l)
+    X, Y = X[keep], Y[keep]
+    fam = C.value(X, Y).family
+    idx = np.flatnonzero(fam == 5)
+    out += [("III", float(X[i]), float(Y[i])) for i in rng.choice(idx, size=min(n_region3, idx.size), replace=False)]
+    out += [("beside DS", f * p.l, 0.05 * p.l) for f in (1.5, 1.75, 2.0)]
+    return out
+
+
+#: nodes per side of the lattice V*'s continuity and Isaacs' equation are checked on (over [0, 3 y_c]^2)
+LATTICE = 300
+
+
+def _jumps(F, X, Y, h: float) -> list[dict]:
+    """Neighbour pairs of a lattice field ``F`` (``(n, n)`` arrays, spacing ``h``) whose difference exceeds three
+    local Lipschitz bounds ``h max(|grad V|)`` of the pair (pairs with a captured node left out: the value jumps at
+    the capture circle's non-usable part), worst first."""
+    V, G, fam = F.V, np.hypot(F.Vx, F.Vy), F.family
+    out = []
+    for axis in (0, 1):
+        a = [slice(None)] * 2
+        b = [slice(None)] * 2
+        a[axis], b[axis] = slice(0, -1), slice(1, None)
+        a, b = tuple(a), tuple(b)
+        d = np.abs(V[b] - V[a])
+        loc = h * np.fmax(G[a], G[b])
+        ok = (fam[a] > 0) & (fam[b] > 0) & np.isfinite(d) & np.isfinite(loc)
+        ratio = np.where(ok, d / np.where(loc > 0, loc, np.inf), 0.0)
+        for i in zip(*np.nonzero(ratio > 3)):
+            out.append({"ratio": float(ratio[i]), "jump": float(d[i]),
+                        "families": (int(fam[a][i]), int(fam[b][i])),
+                        "from": [float(X[a][i]), float(Y[a][i])], "to": [float(X[b][i]), float(Y[b][i])]})
+    return sorted(out, key=lambda j: -j["ratio"])
+
+
+def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Status, str, dict]:
+    """The derivation's identities, Isaacs' main equation on V*'s families, V*'s continuity, and the HJI's heading at
+    the axis against atan(b / y)."""
+    T = tracking_surface()
+    failed = sorted(k for k, v in T.checks.items() if not check_holds(k, v))
+    ev: dict = {"identities": len(T.checks), "identities_failed": failed}
+    ok = not failed
+    notes = []
+    for speed, C in Cs.items():
+        y_c = C.partition.surfaces.y_c
+        g = np.linspace(0.0, 3 * y_c, LATTICE)
+        h = float(g[1] - g[0])
+        X, Y = np.meshgrid(g, g, indexing="ij")
+        F = C.value(X, Y)
+        # Isaacs' main equation on the rotation families (the tracking surface's kink: corner_zero_residual, exact)
+        rot = np.isin(F.family, (3, 4, 5, 6))
+        res = np.abs(C.main_equation_residual(X[rot], Y[rot], F.Vx[rot], F.Vy[rot]))
+        res = res[np.isfinite(res)]
+        jumps = _jumps(F, X, Y, h)
+        changed = [j for j in jumps if j["families"][0] in CHANGED or j["families"][1] in CHANGED]
+        # the axis: V* from Region III at x = 1e-7 against U on the axis (the start value of its characteristics)
+        ya = y_c * np.array([1.05, 1.3, 1.7, 2.5])
+        seam = float(np.max(np.abs(C.value(np.full(4, 1e-7), ya).V - C.value(np.zeros(4), ya).V)))
+        unresolved = int(np.count_nonzero(F.family == -1))
+        ax = axis_structure(p, speed, fields_by_speed[speed])
+        heads = [{"y": r["y"], "hji_deg": r["hji_heading_deg"], "error_deg": r["hji_heading_error_deg"],
+                  "tracking_deg": math.degrees(math.atan(p.b / r["y"]))} for r in ax["rows"]
+                 if np.isfinite(r["hji_heading_deg"]) and np.isfinite(r["hji_heading_error_deg"])]
+        off = [r for r in heads if abs(r["hji_deg"] - r["tracking_deg"]) > 3 * r["error_deg"]]
+        ev[f"V={speed:g}"] = {"main_equation_max_residual": float(res.max()) if res.size else None,
+                              "lattice_step": h, "lattice_states": int(X.size), "unresolved_states": unresolved,
+                              "jumps_beyond_three_local_bounds": jumps[:8], "jumps_at_changed_families": len(changed),
+                              "axis_seam": seam, "headings": heads}
+        good = res.size and res.max() <= 1e-8 and not changed and seam <= 1e-5 and not off
+        ok &= bool(good)
+        notes.append(f"V = {speed:g}: main-equation residual <= {res.max():.1e} on {res.size} rotation states; on a "
+                     f"{h:.3g} lattice {len(jumps)} neighbour jumps beyond three local Lipschitz bounds, "
+                     f"{len(changed)} of them at a changed family (the others are the paper's, at the capture disc); "
+                     f"Region III meets U on the axis to {seam:.1e}; the HJI heading from the axis within three error "
+                     f"bars of atan(b/y) at {len(heads) - len(off)} of {len(heads)} heights")
+    detail = (f"{len(T.checks) - len(failed)} of {len(T.checks)} identities of the tracking surface hold; " + "; ".join(notes)
+              + " (conjectured, not proven: that U is the value on the axis, i.e. that the evader can force it)")
+    return (Status.VERIFIED if ok else Status.FAILED), detail, ev
+
+
+@check("value-solution")
+def value_solution(ctx: Context) -> Outcome:
+    """V* (the synthesis with the tracking surface) against Isaacs' equation, the HJI, the proven bracket and play."""
+    out = Outcome()
+    p = ctx.params
+    speeds = (p.Ve_max, p.Ve)
+    blocked = [v for v in speeds if not tracking_feasible(p, v)]
+    if blocked:
+        why = (f"the tracking pursuer does not close in at y_c for speed {blocked} (Vp <= Ve sqrt(1 + b^2/y_c^2)): "
+               "the corrected synthesis is not built there")
+        out.method("structure", Status.SKIPPED, why)
+        out.method("value-vs-hji", Status.SKIPPED, why)
+        out.method("inside-bracket", Status.SKIPPED, why)
+        out.method("closed-loop", Status.SKIPPED, why)
+        return out
+    Cs = {v: CorrectedSynthesis.from_params(p, v) for v in speeds}
+    cases = hji.paper_cases(p, ctx.depth)
+    solved = hji.solve_fields([s for q, v, dep in cases for s in hji.grid_sequence(q, v, dep)])
+    fields_by_speed = {v: solved[3 * k:3 * k + 3] for k, (_, v, _) in enumerate(cases)}
+
+    st, detail, ev = _structure(p, Cs, fields_by_speed)
+    out.method("structure", st, detail)
+    out.evidence["structure"] = ev
+
+    # --- V* against the HJI on value-hji's lattice, family by family (compare_families' rule)
+    fams, n_cmp, paper_fams = {}, 0, {}
+    for v in speeds:
+        x, y = hji_states(p, v, lattice_step(ctx.depth))
+        F = Cs[v].value(x, y)
+        E = hji.extrapolate(fields_by_speed[v], x, y)
+        fams[f"V={v:g}"] = compare_families(E, F.V, F.family, x, y)
+        S = Synthesis.from_params(p, speed=v).value(x, y)
+        paper_fams[f"V={v:g}"] = {k: f["verdict"] for k, f in compare_families(E, S.V, S.family, x, y).items()}
+        n_cmp += int(np.count_nonzero(E.reached & np.isfinite(F.V)))
+    dis = [(lab, name) for lab, fs in fams.items() for name, f in fs.items() if f["verdict"] == "disagrees"]
+    agree = [(lab, name) for lab, fs in fams.items() for name, f in fs.items() if f["verdict"] == "agrees"]
+    out.method("value-vs-hji", Status.VERIFIED if not dis and agree else Status.FAILED,
+               f"{n_cmp} states at both speeds: no family of V* beyond three HJI error bars"
+               + (f" except {dis}" if dis else "") + f"; resolved and agreeing: {agree}; the paper's synthesis on the "
+               f"same states: {paper_fams}", samples=n_cmp)
+    out.evidence["families"] = {lab: {name: {k: f[k] for k in ("n", "extrapolated_median_gap", "extrapolated_worst_gap",
+                                                                "median_error", "agree", "undecided", "disagree",
+                                                                "resolved", "verdict")}
+                                      for name, f in fs.items()} for lab, fs in fams.items()}
+    out.evidence["paper_synthesis_families"] = paper_fams
+
+    # --- V* inside the proven bracket
+    rng = np.random.default_rng(ctx.seed + 29)
+    rows = []
+    for v in speeds:
+        for kind, x0, y0 in solution_states(p, v, Cs[v], rng, ctx.samples(20, 14, 40) if v == p.Ve_max else ctx.samples(10, 6, 20)):
+            line, alpha = best_straight_line(p, x0, y0, v)
+            c = certified_bracket(p, v, x0, y0, alpha=alpha, line_bound=line)
+            Vs = float(Cs[v].value(x0, y0).V)
+            rows.append({"x": x0, "y": y0, "speed": v, "kind": kind, "value": Vs, "lower": c["lower"],
+                         "upper": c["upper"], "lower_by": c["lower_by"], "upper_by": c["upper_by"],
+                         "width": None if c["upper"] is None else (c["upper"] - c["lower"]) / c["upper"]})
+    # V* is a float from Newton iterations converged to 1e-9 (1 + |X|) in the state: 1e-9 (1 + V*) in the value
+    tol = lambda r: 1e-9 * (1 + abs(r["value"]))   # noqa: E731
+    below = [r for r in rows if r["value"] < r["lower"] - tol(r)]
+    above = [r for r in rows if r["upper"] is not None and r["value"] > r["upper"] + tol(r)]
+    axis = [r for r in rows if r["kind"] == "axis above y_c" and r["speed"] == p.Ve_max]
+    r3 = [r for r in rows if r["kind"] == "III" and r["speed"] == p.Ve_max]
+    narrow = [r for r in axis if r["width"] is not None and r["width"] <= 0.02]
+    out.method("inside-bracket", Status.VERIFIED if not (below or above) else Status.REFUTED,
+               f"V* within the proven bracket at all {len(rows) - len(below) - len(above)} of {len(rows)} states "
+               f"(lower: the committed line's reply bound or radial flight; upper: the tracking pursuer on the axis, "
+               f"where V* is that bound by construction, and the straight drive in its set); on the axis beyond y_c at "
+               f"Ve_max the bracket is at most 2% wide at {len(narrow)} of {len(axis)} states (widest "
+               f"{100 * max((r['width'] for r in axis), default=0):.2g}%); in Region III ({len(r3)} states) no upper side "
+               f"is proven, and V* exceeds the lower side by {100 * max(((r['value'] - r['lower']) / r['value'] for r in r3), default=0):.2g}% at most"
+               + (f"; below the lower side at {[(r['x'], r['y'], r['speed']) for r in below[:4]]}" if below else "")
+               + (f"; above the upper side at {[(r['x'], r['y'], r['speed']) for r in above[:4]]}" if above else ""),
+               samples=len(rows), tolerance={"value": 1e-9})
+    out.evidence["states"] = rows
+
+    # --- closed loop: the corrected players against each other and against the strongest opponents found; the same
+    # loop plays item 4's table (the paper's strategies against the strongest opponents found)
+    v = p.Ve_max
+    y_c = Cs[v].partition.surfaces.y_c
+    starts = [(0.0, 1.2 * y_c), (0.0, 1.5 * y_c), (0.1 * p.l, 1.3 * y_c)]
+    starts += [(r["x"], r["y"]) for r in sorted(r3, key=lambda r: r["value"])[:3]] + [(1.5 * p.l, 0.05 * p.l)]
+    xs, ys = np.array([s[0] for s in starts]), np.array([s[1] for s in starts])
+    Vstar = Cs[v].value(xs, ys).V
+    fine = fields_by_speed[v][-1]
+    holds = (0.008, 0.004)
+    t_max = 1.25 * float(np.max(Vstar)) + 1.0
+    fan = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    lines = straight_evader(np.tile(fan, xs.size))
+    rx, ry = np.repeat(xs, 24), np.repeat(ys, 24)
+    paper_p, paper_e = BandedPartitionStrategy(p, v, band=0.05 * p.l), EvaderStrategy(p, v)
+    hji_e = reduced_evader(fine.evader_direction)
+    loops = {}
+    for dt in holds:
+        band = 3 * p.Vp_max / p.b * dt      # the tracking turn's band: stable and without overshoot at this hold
+        cp, ce = CorrectedPursuer(p, v, band), corrected_evader(p, v)
+        named = {"corrected vs corrected": Match(cp.controls, ce, xs, ys),
+                 "corrected pursuer vs 24 straight lines": Match(cp.controls, lines, rx, ry),
+                 "corrected pursuer vs the HJI evader": Match(cp.controls, hji_e, xs, ys),
+                 "corrected pursuer vs the paper's evader Gamma_P": Match(cp.controls, paper_e, xs, ys),
+                 "the HJI pursuer vs the corrected evader": Match(hji.HJIPursuer(fine, paper_p).controls, ce, xs, ys),
+                 "the paper's pursuer Pi_P (US band 0.05) vs the corrected evader": Match(paper_p.controls, ce, xs, ys),
+                 "the pursuit law vs the corrected evader": Match(PursuitStrategy(p).controls, ce, xs, ys)}
+        if dt == holds[-1]:
+            named.update({"the paper's pursuer vs 24 straight lines": Match(paper_p.controls, lines, rx, ry),
+                          "the paper's pursuer vs the HJI evader": Match(paper_p.controls, hji_e, xs, ys),
+                          "the HJI pursuer vs the paper's evader": Match(hji.HJIPursuer(fine, paper_p).controls,
+                                                                         paper_e, xs, ys)})
+        plays = play_sampled_matches(p, list(named.values()), v, dt=dt, t_max=t_max)
+        loops[dt] = {k: (pl.capture_time.reshape(xs.size, 24).max(axis=1) if "24 straight" in k else pl.capture_time)
+                     for k, pl in zip(named, plays)}
+    fine_dt, coarse_dt = holds[-1], holds[0]
+    # the sampled loop realizes the exact strategies to O(dt): the tolerance is 3 (1 + V*) dt at the finer hold, and the
+    # error must shrink from the coarser hold
+    tol_cl = 3 * fine_dt * (1 + Vstar)
+    err_f = np.abs(loops[fine_dt]["corrected vs corrected"] - Vstar)
+    err_c = np.abs(loops[coarse_dt]["corrected vs corrected"] - Vstar)
+    realized = bool(np.all(err_f <= tol_cl) and np.all(err_f <= err_c + 1e-9))
+    L = loops[fine_dt]
+    p_worst = np.max(np.stack([L[k] for k in L if k.startswith("corrected pursuer")]), axis=0)
+    e_best = np.min(np.stack([L[k] for k in L if k.endswith("corrected evader")]), axis=0)
+    saddle = bool(np.all(p_worst <= Vstar + tol_cl) and np.all(e_best >= Vstar - tol_cl))
+    out.method("closed-loop", Status.VERIFIED if realized and saddle else Status.FAILED,
+               f"from {xs.size} states at Ve_max: the corrected players realize V* to {err_c.max():.2g} (hold "
+               f"{coarse_dt:g}) and {err_f.max():.2g} (hold {fine_dt:g}); against the corrected pursuer the strongest "
+               f"evader found forces V* {np.max(p_worst - Vstar):+.2g} at most, and against the corrected evader the "
+               f"strongest pursuer found captures at V* {np.min(e_best - Vstar):+.2g} at the earliest (tolerance "
+               f"3 (1 + V*) dt = {tol_cl.max():.2g}; t_max = {t_max:.3g})",
+               samples=xs.size, tolerance={"loop": float(tol_cl.max())})
+
+    def _f(a):
+        return [None if not np.isfinite(t) else round(float(t), 4) for t in a]
+    out.evidence["closed_loop"] = {"starts": [[float(a), float(b)] for a, b in starts], "V*": _f(Vstar), "t_max": t_max,
+                                   "holds": {str(dt): {k: _f(a) for k, a in d.items()} for dt, d in loops.items()}}
+    # --- item 4: what the paper's strategies give away against the strongest opponents found (finer hold)
+    S = Synthesis.from_params(p, speed=v).value(xs, ys).V
+    pp = np.max(np.stack([L["the paper's pursuer vs 24 straight lines"], L["the paper's pursuer vs the HJI evader"],
+                          L["the paper's pursuer Pi_P (US band 0.05) vs the corrected evader"]]), axis=0)
+    pe = np.min(np.stack([L["corrected pursuer vs the paper's evader Gamma_P"],
+                          L["the HJI pursuer vs the paper's evader"]]), axis=0)
+    cc = L["corrected vs corrected"]
+    out.evidence["players"] = [
+        {"x": float(a), "y": float(b), "V*": float(w), "paper V_s": float(sv),
+         "paper's pursuer vs the strongest evader found": None if not np.isfinite(q) else float(q),
+         "paper's evader vs the strongest pursuer found": None if not np.isfinite(e) else float(e),
+         "corrected vs corrected": None if not np.isfinite(c) else float(c),
+         "paper's pursuer gives away": None if not np.isfinite(q) else float(q - w),
+         "paper's evader gives away": None if not np.isfinite(e) else float(w - e)}
+        for a, b, w, sv, q, e, c in zip(xs, ys, Vstar, S, pp, pe, cc)]
+    out.evidence["players_note"] = (f"sampled data at hold {fine_dt:g}; None: no capture within t_max = {t_max:.3g} "
+                                    "(the paper's pursuer stalls); 'gives away' is against the strongest opponent found, "
+                                    "so it bounds what the strategy loses from below")
+    return out

@@ -1,0 +1,154 @@
+"""The corrected play on the y-axis (issue 29): the tracking pursuer, its guarantee and the evader that holds it.
+
+Everything here is :mod:`derivations.tracking` compiled to NumPy:
+
+* :func:`axis_upper_bound`: ``U(y)``, the capture time the tracking-then-straight pursuer guarantees from ``(0, y)``
+  against every evader (``(y - l)/(Vp - Ve)`` up to ``y_c``, then the tracking integral); the rigorous enclosure is
+  :func:`verify.paper.certify.tracking.axis_upper_bound_ball`;
+* :func:`tracking_feasible`: whether the tracking pursuer closes in beyond ``y_c`` (closing rate positive there);
+* :func:`tracking_controls` and :class:`TrackingPursuer`: a state feedback for the simulator that approximates the
+  tracking strategy in sampled data (the exact strategy reads the evader's velocity, an Elliott-Kalton strategy; a
+  state feedback can only follow it with a high-gain turn, so its capture times approach ``U`` as the hold and the
+  gain's band shrink);
+* :func:`tracking_evader`: the evader's best heading against it, ``atan(b / y)`` off the axis, on the side of ``x``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+import sympy as sp
+
+from derivations.symbols import Ve, Vp, b, l, x, y
+from derivations.tracking import tracking_surface
+from verify.paper.game.play import reduced_evader
+from verify.paper.params import GameParameters
+
+__all__ = ["axis_upper_bound", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
+           "tracking_controls", "TrackingPursuer", "tracking_evader"]
+
+
+@lru_cache(maxsize=None)
+def _compiled():
+    T = tracking_surface()
+    args = (y, l, b, Vp, Ve)
+    xy = (x, y, l, b, Vp, Ve)
+    return (sp.lambdify(args, T.upper_bound, "numpy"), sp.lambdify(args, T.straight_time, "numpy"),
+            sp.lambdify(args, T.closing_rate, "numpy"), sp.lambdify(xy, T.straight_set, "numpy"),
+            sp.lambdify(xy, T.straight_set_time, "numpy"))
+
+
+def tracking_value(l: float, b: float, Vp: float, V: float, y) -> np.ndarray:
+    """``U(y)`` of :mod:`derivations.tracking` beyond ``y_c`` as a function of the game's numbers (no checks: the
+    value at ``y < y_c`` is the formula's, not the straight drive's; see :func:`axis_upper_bound`)."""
+    return _compiled()[0](np.asarray(y, float), l, b, Vp, V)
+
+
+def tracking_rate(l: float, b: float, Vp: float, V: float, y) -> np.ndarray:
+    """``dU/dy = 1 / (Vp - V sqrt(1 + b^2/y^2))``: the value's slope along the tracking surface."""
+    return 1.0 / _compiled()[2](np.asarray(y, float), l, b, Vp, V)
+
+
+def closing_rate(p: GameParameters, speed: float, y) -> np.ndarray:
+    """The tracking closing rate ``Vp - Ve sqrt(1 + b^2/y^2)`` at ``(0, y)`` (:mod:`derivations.tracking`)."""
+    return _compiled()[2](np.asarray(y, float), p.l, p.b, p.Vp_max, speed)
+
+
+def tracking_feasible(p: GameParameters, speed: float) -> bool:
+    """Whether the tracking pursuer closes in everywhere beyond ``y_c = l Vp / speed`` (the closing rate decreases
+    towards the axis's foot, so it is enough at ``y_c``); when it does not, :func:`axis_upper_bound` is ``inf`` beyond
+    ``y_c``."""
+    return bool(closing_rate(p, speed, p.l * p.Vp_max / speed) > 0)
+
+
+def axis_upper_bound(p: GameParameters, speed: float, y) -> np.ndarray:
+    """``U(y)`` (:mod:`derivations.tracking`): the straight drive's ``(y - l)/(Vp - Ve)`` up to ``y_c``, the tracking
+    integral beyond; ``inf`` beyond ``y_c`` where :func:`tracking_feasible` fails; ``nan`` inside the capture disc.
+
+    Parameters
+    ----------
+    p : GameParameters
+    speed : float
+        The evader's speed ``Ve`` (``0 < speed < Vp``).
+    y : array_like
+        Points ``(0, y)`` of the axis, any shape.
+
+    Returns
+    -------
+    ndarray, the shape of ``y``
+    """
+    yy = np.asarray(y, float)
+    U, Ts = _compiled()[:2]
+    y_c = p.l * p.Vp_max / speed
+    with np.errstate(invalid="ignore", divide="ignore"):
+        beyond = U(np.maximum(yy, y_c), p.l, p.b, p.Vp_max, speed) if tracking_feasible(p, speed) else np.inf
+        out = np.where(yy <= y_c, Ts(yy, p.l, p.b, p.Vp_max, speed), beyond)
+    return np.where(yy >= p.l, out, np.nan)
+
+
+def tracking_controls(p: GameParameters, x, y, band: float) -> tuple[np.ndarray, np.ndarray]:
+    """The tracking turn as a state feedback: ``omega = -(Vp / b) clip(theta / band, -1, 1)`` with ``theta =
+    atan2(x, y)`` the evader's bearing off the heading, and ``nu = Vp - b |omega|`` (:mod:`derivations.tracking`).
+
+    Beyond ``band`` (radians) it turns in place; inside, proportionally, driving with what the turn leaves. In sampled
+    data with hold ``dt`` the bearing's update is stable for ``band > (Vp / b) dt / 2`` and does not overshoot for
+    ``band >= (Vp / b) dt``. Returns the wheels ``(u1, u2) = (nu - b omega, nu + b omega)``, the states' shape.
+    """
+    x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+    om = -(p.Vp_max / p.b) * np.clip(np.arctan2(x, y) / band, -1.0, 1.0)
+    nu = p.Vp_max - p.b * np.abs(om)
+    return nu - p.b * om, nu + p.b * om
+
+
+@dataclass(frozen=True, eq=False)
+class TrackingPursuer:
+    """The tracking strategy as a state feedback (a :class:`~verify.paper.game.protocols.Pursuer`).
+
+    In :func:`straight_set` (where the straight drive captures every evader; on the axis ``y <= y_c``) it drives
+    straight; elsewhere it turns towards the evader by :func:`tracking_controls` (``band`` in radians of bearing), in
+    place while the bearing exceeds ``band`` (behind it too). Not the corrected pursuer off the axis (that is
+    :class:`~verify.paper.game.corrected.CorrectedPursuer`): this one's guarantee is proven from the axis only.
+    """
+
+    params: GameParameters
+    speed: float
+    band: float = 0.01
+
+    def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
+        """The wheel speeds ``(u1, u2)`` at reduced states ``(x, y)``."""
+        p = self.params
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        u1, u2 = tracking_controls(p, x, y, self.band)
+        straight = straight_set(p, self.speed, x, y) & (y > 0)
+        return np.where(straight, p.Vp_max, u1), np.where(straight, p.Vp_max, u2)
+
+
+def straight_set(p: GameParameters, speed: float, x, y) -> np.ndarray:
+    """Where driving straight captures every evader (:mod:`derivations.tracking`): ``k |x| + Ve y <= Vp l`` with
+    ``k = sqrt(Vp^2 - Ve^2)``, ``y >= 0``; forward invariant under the straight drive; on the axis ``y <= y_c``."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    return _compiled()[3](x, y, p.l, p.b, p.Vp_max, speed) <= 0
+
+
+def straight_capture_time(p: GameParameters, speed: float, x, y) -> np.ndarray:
+    """The straight drive's guaranteed capture time from states of :func:`straight_set` (``nan`` outside):
+    the first ``T`` at which the evader's disc of radius ``Ve T`` about ``(x, y - Vp T)`` lies in the capture disc."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    with np.errstate(invalid="ignore"):
+        T = _compiled()[4](x, y, p.l, p.b, p.Vp_max, speed)
+    return np.where(straight_set(p, speed, x, y), T, np.nan)
+
+
+def tracking_evader(p: GameParameters):
+    """The evader's best heading against tracking, ``atan(b / y)`` off the pursuer's heading on the side of ``x``
+    (``+x`` on the axis), as a reduced-frame feedback for the simulator."""
+
+    def direction(x, y):
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        side = np.where(x >= 0, 1.0, -1.0)
+        n = np.hypot(y, p.b)
+        return side * p.b / n, y / n
+
+    return reduced_evader(direction)
+
