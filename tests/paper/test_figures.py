@@ -106,6 +106,13 @@ CASES = {
     "image_robustness_figure": _robustness,
     "hji_controls_figure": _hji_controls,
     "value_bounds_axis_figure": _axis_bounds,
+    "players_table_figure": lambda p: F.players_table_figure(p, F.PlayersTable((
+        {"x": 0.0, "y": 2.0, "paper V_s": 2.5, "V*": 2.6155, "lower": 2.574, "upper": 2.6155,
+         "paper's pursuer vs the strongest evader found": None, "paper's evader vs the strongest pursuer found": 2.617,
+         "corrected vs corrected": 2.6172},
+        {"x": 1.0, "y": 1.7, "paper V_s": 3.58, "V*": 3.76, "lower": 3.7, "upper": None,
+         "paper's pursuer vs the strongest evader found": 4.1, "paper's evader vs the strongest pursuer found": 3.76,
+         "corrected vs corrected": 3.761}), 8.3, 0.004)),
     "atlas_map_figure": _atlas_map,
 }
 # drawn only from real HJI solves (three grids, Richardson extrapolation): covered by the pipeline's run

@@ -117,7 +117,7 @@ def test_corrected_claims_are_declared():
         c = REGISTRY[cid]
         assert c.corrects == of and c.check is not None and c.expected is Status.VERIFIED
     assert set(REGISTRY["partition-ocp-corrected"].methods) == {"agreement", "later-capture", "first-action",
-                                                                 "later-capture-certificate"}
+                                                                 "later-capture-certificate", "corrected-value"}
 
 
 def test_partition_corrected_decides_and_fails_on_a_perturbed_synthesis():

@@ -20,6 +20,7 @@ from verify.paper.certify.reply_methods import (SLACK, lower_bound_method, recor
                                                witness_method)
 from verify.paper.certify.reply_values import synthesis_value_enclosure, value_enclosure_from_float
 from verify.paper.game import Synthesis
+from verify.paper.game.corrected import CorrectedSynthesis
 from verify.paper.ocp import (BOUND_MEANING, BOUND_RTOL, TURN_TIE_TOL, best_straight_line, classify_bound, general_min_time,
                               is_turn_tie, lower_bound, solve_batch)
 from verify.paper.params import GameParameters
@@ -560,19 +561,24 @@ claim("partition-ocp-corrected", "Partition against minimum-time optimal control
       "attained from below; that the pursuer can hold the evader to V is not shown by this method), at a tie (near the "
       "DS) L may lie below V, and no L exceeds V in these strata nor beside the DS; (b) in Region III and beside the US "
       "the synthesis's V (the paper's play: rotate until aligned, then straight, the evader fleeing along the axis) is "
-      "not the value: L > V at every sampled state, so the evader forces a later capture by at least L - V; (c) in every "
+      "not the value: L > V at every sampled state, so the evader forces a later capture by at least L - V, and the "
+      "value there is the corrected synthesis' V* of value-solution (L <= V*; conjectured the value, see there); (c) in every "
       "stratum the OCP's first pursuer action against the evader's best line equals the partition's, except where the "
       "OCP's two rotation senses tie (beside the DS), which neither confirms nor refutes.",
       CORRECTED, depends=("table-1",), requires_capture=True, corrects="partition-ocp",
-      methods=("agreement", "later-capture", "first-action", "later-capture-certificate"), expected=Status.VERIFIED,
+      methods=("agreement", "later-capture", "first-action", "later-capture-certificate", "corrected-value"),
+      expected=Status.VERIFIED,
       expected_reason=("numerical, the same CasADi solves as partition-ocp: the evader's straight-line bound L within "
                        "1e-5 (1 + V) of V at every untied state of Regions I, II, TS and BS (the synthesis is the value "
                        "there); L above V at every state of Region III and beside the US, which the corrected statement "
                        "excludes (finding synthesis-off-axis); first actions agree or tie"),
       cost=10,
-      general=True, sampled=("agreement", "later-capture", "first-action", "later-capture-certificate"),
-      expect="agreement=verified later-capture=verified first-action=verified later-capture-certificate=certified",
-      samples="agreement=228|quick=26 later-capture=81|quick=9 first-action=303|quick=33 later-capture-certificate=81|quick=9")
+      general=True, sampled=("agreement", "later-capture", "first-action", "later-capture-certificate",
+                             "corrected-value"),
+      expect="agreement=verified later-capture=verified first-action=verified later-capture-certificate=certified "
+             "corrected-value=verified",
+      samples="agreement=228|quick=26 later-capture=81|quick=9 first-action=303|quick=33 later-capture-certificate=81|quick=9 corrected-value=81|quick=9",
+      tolerance={"corrected-value": {"ocp": "0.002"}})
 
 
 @check("partition-ocp-corrected")
@@ -590,6 +596,7 @@ def partition_ocp_corrected(ctx: Context) -> Outcome:
     out.method("later-capture", *decided["later-capture"], samples=counts["later-capture"])
     out.method("first-action", *decided["first-action"], samples=counts["first-action"])
     _later_capture_certificate(out, rows, data["parameter_sets"], ctx)
+    _corrected_value(out, rows, data["parameter_sets"], ctx)
     out.evidence.update({
         "states": len(rows), "parameter_sets": data["parameter_sets"], "by_stratum": stratum_table(rows),
         "strata": {"agreement": AGREEMENT_STRATA, "later_capture": LATER_STRATA, "neither": NEITHER_STRATA},
@@ -597,6 +604,39 @@ def partition_ocp_corrected(ctx: Context) -> Outcome:
         "solves_from_cache": data.get("from_cache", False),
         "gap_sign": "gap = L - V, L the evader's line bound (a lower bound on the value), V the synthesis"})
     return out
+
+
+def _corrected_value(out: Outcome, rows: list[dict], parameter_sets: list[dict], ctx: Context) -> None:
+    """``corrected-value``: at the states of :data:`LATER_STRATA` the corrected synthesis' ``V*``
+    (:class:`~verify.paper.game.corrected.CorrectedSynthesis`, value-solution) is the value the statement points to:
+    the evader's committed-line bound ``L`` (a lower bound on the value) must not exceed it beyond the OCP's
+    discretization, 2e-3 (1 + L) (the 40-interval solves, as in value-bounds); the margin ``V* - L`` is what the
+    evader's closed-loop play adds to its best committed line. A parameter set where ``V*`` is not built (the tracking
+    pursuer does not close in at ``y_c``) is skipped, named."""
+    later = [r for r in rows if r["stratum"] in LATER_STRATA and math.isfinite(r["lower_bound"])]
+    built, skipped = {}, []
+    for k in sorted({r["params"] for r in later}):
+        q = _parameter_set(ctx, parameter_sets, k)
+        try:
+            built[k] = CorrectedSynthesis.from_params(q, q.Ve_max)
+        except ValueError as exc:
+            skipped.append(f"set {k}: {exc}")
+    judged = [r for r in later if r["params"] in built]
+    if not judged:
+        out.method("corrected-value", Status.SKIPPED, "no state of Region III or beside the US with V* built"
+                   + (f" ({'; '.join(skipped)})" if skipped else ""))
+        return
+    vstar = {id(r): float(built[r["params"]].value(r["x"], r["y"]).V) for r in judged}
+    above = [r for r in judged if r["lower_bound"] > vstar[id(r)] + 2e-3 * (1 + r["lower_bound"])]
+    gaps = [vstar[id(r)] - r["lower_bound"] for r in judged]
+    raised = [vstar[id(r)] - r["synthesis_value"] for r in judged]
+    out.method("corrected-value", Status.VERIFIED if not above else Status.FAILED,
+               f"at {len(judged)} states of Region III and beside the US the corrected synthesis' V* is not below the "
+               f"evader's committed-line bound L (V* - L from {min(gaps):.3g} to {max(gaps):.3g}, within the OCP's "
+               f"2e-3 (1 + L)); V* exceeds the paper's V by {min(raised):.3g} to {max(raised):.3g} there"
+               + (f"; L above V* at {[(r['params'], r['x'], r['y']) for r in above[:4]]}" if above else "")
+               + (f"; not built: {'; '.join(skipped)}" if skipped else ""), samples=len(judged),
+               tolerance={"ocp": 2e-3})
 
 
 def _later_capture_certificate(out: Outcome, rows: list[dict], parameter_sets: list[dict], ctx: Context) -> None:

@@ -23,6 +23,7 @@ from verify.paper.certify.viscosity import (closed_form_figures, heading_certifi
                                             supersolution_violation_box)
 from verify.prover.record import add_certificate
 from verify.paper.game import Synthesis, hji
+from verify.paper.certify.tracking import axis_upper_bound_ball
 from verify.paper.game.bounds import axis_structure, lattice_step, search_coverage, value_bracket
 from verify.paper.game.reference import RESOLUTION, ValueReference, hji_states, ridge_has_corner, ridge_slopes
 from verify.paper.ocp import (BOUND_RTOL, classify_bound, lower_bound, solve_batch,
@@ -230,11 +231,16 @@ claim("universal-surface-corrected", "The y-axis beyond y_c: straight pursuit ag
       "later capture against the pursuer's best reply, so the value exceeds (|y| - l)/(Vp - Ve) by at least that line's "
       "excess; where the HJI state box reaches, the HJI evader's heading at x = 0+ is oblique beyond three error bars, "
       "and the value lies between that lower bound and the guarantee of the best sampled-data pursuer feedback found "
-      "(a bound only as far as the evader search goes), with the HJI value in that bracket within its error bar. The "
-      "pursuer's optimal first action on the axis is not decided (against a committed oblique line its best reply first "
-      "turns toward the line's side).",
+      "(a bound only as far as the evader search goes), with the HJI value in that bracket within its error bar. It is "
+      "at most U(|y|) = (y_c - l)/(Vp - Ve) + int_{y_c}^{|y|} ds / (Vp - Ve sqrt(1 + b^2/s^2)), the guarantee of a "
+      "pursuer that tracks the evader on the axis (turning at -e_x/y, driving at Vp - b |omega|) down to y_c and then "
+      "drives straight (proven); the corrected synthesis of value-solution takes U as the value (its optimality for "
+      "the evader, heading atan(b/|y|) off the axis, is supported by the HJI, not proven); there the pursuer's first "
+      "action on the axis is to track, and against a committed oblique line its best reply first turns toward the "
+      "line's side.",
       CORRECTED, depends=("lemma-5", "value-hji"), requires_capture=True, corrects="universal-surface",
-      methods=("radial-reply", "line-beats-radial", "oblique-heading", "bracket", "line-beats-radial-certificate"),
+      methods=("radial-reply", "line-beats-radial", "oblique-heading", "bracket", "line-beats-radial-certificate",
+               "tracking-bound"),
       expected=Status.VERIFIED,
       expected_reason=("numerical: at axis states beyond y_c (|y| from just above y_c to 5 y_c) the evader's best "
                        "committed line, oblique to the axis, beats radial flight (CasADi lower bounds, re-proven in Arb), "
@@ -242,10 +248,10 @@ claim("universal-surface-corrected", "The y-axis beyond y_c: straight pursuit ag
                        "beyond 3 error bars; value-bounds' bracket is consistent at the states inside the HJI box"),
       cost=10,
       general=True, sampled=("radial-reply", "line-beats-radial", "oblique-heading", "bracket",
-                             "line-beats-radial-certificate"),
+                             "line-beats-radial-certificate", "tracking-bound"),
       expect="radial-reply=verified line-beats-radial=verified oblique-heading=verified "
-             "bracket=verified line-beats-radial-certificate=certified",
-      samples="radial-reply=9|quick=5 line-beats-radial=9|quick=5 oblique-heading=4|quick=2 bracket=4|quick=2 line-beats-radial-certificate=9|quick=5",
+             "bracket=verified line-beats-radial-certificate=certified tracking-bound=verified",
+      samples="radial-reply=9|quick=5 line-beats-radial=9|quick=5 oblique-heading=4|quick=2 bracket=4|quick=2 line-beats-radial-certificate=9|quick=5 tracking-bound=9|quick=5",
       tolerance={
           "bracket": {
               "upper": "0.02|quick=0.04",
@@ -316,6 +322,7 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
                f"{at}; the pursuer's best reply to it "
                f"first {sorted({r['reply_to_line'] for r in rows})} (it knows the line's side)", samples=len(rows))
     _line_beats_radial_certificate(out, p, rows, res, ctx)
+    _tracking_bound(out, p, speed, rows)
     if not above:
         return out
     # inside the HJI state box: value-bounds' machinery (same functions, same fields) at the y > 0 states
@@ -370,6 +377,36 @@ def universal_surface_corrected(ctx: Context) -> Outcome:
                   if bad else ""), samples=len(brows), tolerance={"upper": tol},
                coverage={**search_coverage([info], "line"), **search_coverage([info], "fan")})
     return out
+
+
+def _tracking_bound(out: Outcome, p: GameParameters, speed: float, rows: list[dict]) -> None:
+    """``tracking-bound``: at each axis state the value is at most ``U(|y|)``, the guarantee of the pursuer that tracks
+    the evader on the axis down to ``y_c`` and then drives straight (:mod:`derivations.tracking`, its hypotheses checked
+    exactly and ``U`` enclosed in Arb by :func:`~verify.paper.certify.tracking.axis_upper_bound_ball`); with the
+    committed line's lower bound the value lies in ``[L, U]``. By the symmetry ``y -> -y`` (both wheels negated) the
+    bound at ``-y`` is the one at ``y``."""
+    got = []
+    for r in rows:
+        u = axis_upper_bound_ball(p, speed, abs(r["y"]))
+        r["tracking_bound"] = u.get("bound_float")
+        r["tracking_bound_ball"] = u.get("ball")
+        got.append(u)
+    held = [r for r, u in zip(rows, got) if u["holds"]]
+    why = sorted({u["reason"] for u in got if not u["holds"]})
+    if not held:
+        out.method("tracking-bound", Status.SKIPPED, f"the tracking guarantee's hypotheses fail: {why}")
+        return
+    crossed = [r for r in held if r["lower_bound"] > r["tracking_bound"]]
+    widths = [(r["tracking_bound"] - r["lower_bound"]) / r["tracking_bound"] for r in held]
+    out.method("tracking-bound", Status.VERIFIED if not crossed and len(held) == len(rows) else Status.FAILED,
+               f"at {len(held)} of {len(rows)} axis states the value is at most U(|y|) (the tracking pursuer, proven: "
+               f"Arb enclosures of the closed form, hypotheses checked exactly), so it lies in [line bound, U] of "
+               f"relative width {min(widths):.2g} to {max(widths):.2g}; U exceeds the printed (|y| - l)/(Vp - Ve) by "
+               f"{min(r['tracking_bound'] - r['radial_time'] for r in held):.3g} to "
+               f"{max(r['tracking_bound'] - r['radial_time'] for r in held):.3g}"
+               + (f"; the line's bound exceeds U at {[r['y'] for r in crossed]} (a contradiction of two proofs)"
+                  if crossed else "") + (f"; not applicable at the others: {why}" if why else ""),
+               samples=len(rows))
 
 
 def _line_beats_radial_certificate(out: Outcome, p: GameParameters, rows: list[dict], res: list[dict], ctx: Context) -> None:

@@ -106,7 +106,7 @@ def value_hji(ctx: Context) -> Outcome:
     solved = hji.solve_fields([s for seq in specs for s in seq] + [mirror_spec])  # one JAX start-up for all
     studies, rows, all_verdicts = {}, [], {}
     region_i_ok, region_i_bars, region_i_n = [], [], []
-    paper_fast = None
+    paper_fast, paper_studies = None, []
     for k, (q, speed, dep) in enumerate(cases):
         fields, (x, y), F, E, fams, grids, unreached = _study(q, speed, solved[3 * k:3 * k + 3], step)
         if k == 0:   # the paper's parameters at Ve_max: the lattice the structure below is read on
@@ -122,12 +122,12 @@ def value_hji(ctx: Context) -> Outcome:
             region_i_bars.append(fams["I"]["median_error"])
             region_i_n.append(fams["I"]["n"])
         if q is p:
-            study = HjiFields(speed, tuple(fields))
-            out.figures.append(ctx.save_figure(hji_gap_figure(q, study), f"hji_gap_V{speed:g}".replace(".", "_"),
-                caption=f"The extrapolated HJI capture time minus the synthesis's V at evader speed {speed:g}, with the contours where the gap is one and three HJI error bars, over the partition."))
-            if speed == p.Ve_max:
-                out.figures.append(ctx.save_figure(hji_controls_figure(q, study), "hji_controls",
-                caption="The pursuer's controls read from the HJI gradient (finest grid) over the partition of Table 1."))
+            paper_studies.append(HjiFields(speed, tuple(fields)))
+    if paper_studies:   # both speeds in one figure, then the controls at Ve_max
+        out.figures.append(ctx.save_figure(hji_gap_figure(p, paper_studies), "hji_gap",
+            caption="The extrapolated HJI capture time minus the synthesis's V at both evader speeds, with the contours where the gap is one and three HJI error bars, over the partition."))
+        out.figures.append(ctx.save_figure(hji_controls_figure(p, paper_studies[0]), "hji_controls",
+            caption="The pursuer's controls read from the HJI gradient (finest grid) over the partition of Table 1."))
     # the mirror boundary conditions against the whole plane, on the coarsest grid of the paper's case, at the nodes
     # reached before the tube first touches an outer edge of either domain: from then on the edges' extrapolation
     # feeds in and the two solves differ by their far boundaries, not by the mirror (a slow evader's long horizon)

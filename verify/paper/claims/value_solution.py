@@ -295,7 +295,23 @@ def value_solution(ctx: Context) -> Outcome:
          "paper's pursuer gives away": None if not np.isfinite(q) else float(q - w),
          "paper's evader gives away": None if not np.isfinite(e) else float(w - e)}
         for a, b, w, sv, q, e, c in zip(xs, ys, Vstar, S, pp, pe, cc)]
-    out.evidence["players_note"] = (f"sampled data at hold {fine_dt:g}; None: no capture within t_max = {t_max:.3g} "
-                                    "(the paper's pursuer stalls); 'gives away' is against the strongest opponent found, "
-                                    "so it bounds what the strategy loses from below")
+    brk = {(r["x"], r["y"]): r for r in rows if r["speed"] == v}
+    for row in out.evidence["players"]:
+        b = brk.get((row["x"], row["y"]))
+        row["lower"], row["upper"] = (b["lower"], b["upper"]) if b else (None, None)
+    out.evidence["players_note"] = (
+        f"sampled data at hold {fine_dt:g}; None: no capture within t_max = {t_max:.3g} (the paper's pursuer stalls); "
+        "'gives away' is against the strongest opponent found, so it bounds what the strategy loses from below. The "
+        "paper's evader runs radially on the axis itself (in exact play against the tracking pursuer that gives away "
+        "V* - V_s: the closing rate is then Vp - Ve) but beside it along the paper's Region III costate, within about "
+        "1 degree of atan(b/y); in sampled data the state leaves the axis after one hold, so it loses less than the "
+        "loop's resolution")
+    if all(r["lower"] is not None for r in out.evidence["players"]):
+        from verify.paper.figures import PlayersTable, players_table_figure  # lazy: the figures load matplotlib
+        out.figures.append(ctx.save_figure(
+            lambda: players_table_figure(p, PlayersTable(tuple(out.evidence["players"]), t_max, fine_dt)),
+            "value_solution_players",
+            caption=("The players at Ve_max from seven states: the paper's value, the corrected V*, the proven "
+                     "bracket, the paper's pursuer against the strongest evader found (it stalls), the paper's evader "
+                     "against the strongest pursuer found, and the corrected players against each other.")))
     return out

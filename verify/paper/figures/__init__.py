@@ -21,7 +21,8 @@ from verify.paper.figures.section4 import OcpTrajectories, singular_surfaces_fig
 from verify.paper.figures.section5 import Theorem1Plays, OmegaMaps, CycleDrawing, theorem1_figure, omega_map_figure, lemma2_cycle_figure
 from verify.paper.figures.section6 import RobustnessCurves, radial_map_figure, fig10_roots_figure, fig8_mirror_projection_figure, image_partition_figure, image_robustness_figure
 from verify.paper.figures.appendix import PhaseDiagram, phase_diagram_figure
-from verify.paper.figures.value import HjiFields, AxisBounds, hji_gap_figure, hji_controls_figure, value_bounds_axis_figure
+from verify.paper.figures.value import (HjiFields, AxisBounds, PlayersTable, hji_gap_figure, hji_controls_figure,
+                                       value_bounds_axis_figure, players_table_figure)
 from verify.paper.figures.atlas import AtlasMap, atlas_map_figure
 
 __all__ = ["PhaseDiagram", "OcpTrajectories", "Theorem1Plays", "OmegaMaps", "CycleDrawing", "RobustnessCurves",
@@ -29,4 +30,5 @@ __all__ = ["PhaseDiagram", "OcpTrajectories", "Theorem1Plays", "OmegaMaps", "Cyc
            "two_partitions_figure", "fig10_roots_figure", "regions_figure", "value_function_figure",
            "ocp_trajectories_figure", "theorem1_figure", "omega_map_figure", "lemma2_cycle_figure",
            "fig8_mirror_projection_figure", "image_partition_figure", "image_robustness_figure", "hji_gap_figure",
-           "hji_controls_figure", "value_bounds_axis_figure", "AtlasMap", "atlas_map_figure"]
+           "hji_controls_figure", "value_bounds_axis_figure", "PlayersTable", "players_table_figure", "AtlasMap",
+           "atlas_map_figure"]

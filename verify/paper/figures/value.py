@@ -14,14 +14,15 @@ from matplotlib.patches import Patch
 from verify.paper.game import Synthesis, hji
 from verify.paper.params import GameParameters
 from verify.paper.figures.section4 import _draw_partition
-from verify.paper.figures.style import MAX_HEIGHT, WIDTH, _legend_below, _legend_right, _length, _square, _time
+from verify.paper.figures.style import MAX_HEIGHT, WIDTH, _legend_below, _length, _square, _time
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from verify.paper.game.hji import CaptureTimeField
 
-__all__ = ["HjiFields", "AxisBounds", "hji_gap_figure", "hji_controls_figure", "value_bounds_axis_figure"]
+__all__ = ["HjiFields", "AxisBounds", "PlayersTable", "hji_gap_figure", "hji_controls_figure", "value_bounds_axis_figure",
+           "players_table_figure"]
 
 
 @dataclass(frozen=True)
@@ -59,38 +60,47 @@ def _hji_box(p: GameParameters, speed: float, n: int = 161):
     return X, Y, x_s, y_s
 
 
-def hji_gap_figure(p: GameParameters, study: HjiFields) -> Figure:
-    """Quadrant I: the extrapolated HJI capture time minus the synthesis's ``V``, with the contours where the gap is
-    one and three HJI error bars, over the partition ``P(speed)``."""
-    speed, fields = study.speed, study.fields
-    X, Y, x_s, y_s = _hji_box(p, speed)
-    F = Synthesis.from_params(p, speed=speed).value(X, Y)
-    value, error, _ = hji.group_extrapolation(hji.extrapolate(fields, X, Y), F.family)  # as value-hji: family orders
-    gap = np.where(np.hypot(X, Y) > p.l, value - F.V, np.nan)
-    fig, ax = _square(height=min(1.4 + 3.4 * y_s / x_s, MAX_HEIGHT))
-    lim = float(np.nanpercentile(np.abs(gap), 99)) or 1e-3
-    # rasterized: as vector PDF the 161 x 161 mesh is 26k paths and took seconds to write
-    pc = ax.pcolormesh(X, Y, gap, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto", rasterized=True)
-    cb = fig.colorbar(pc, ax=ax, shrink=0.8, location="bottom")
-    cb.set_label(_time(p, r"gap $T_{\mathrm{HJI}} - V_{\mathrm{synthesis}}$ (extrapolated)"))
-    z = np.abs(gap) / error
-    ax.contour(X, Y, z, levels=[1.0], colors="0.35", linewidths=0.8, linestyles="--")
-    ax.contour(X, Y, z, levels=[3.0], colors="k", linewidths=1.0)
-    _draw_partition(ax, p, speed, "tab:green", f"P({speed:g})", y_s)
+def hji_gap_figure(p: GameParameters, studies: Sequence[HjiFields]) -> Figure:
+    """Quadrant I, one panel per study (evader speed): the extrapolated HJI capture time minus the synthesis's ``V``,
+    with the contours where the gap is one and three HJI error bars, over the partition ``P(speed)``; one colour scale
+    per panel, the legend shared below."""
+    boxes = [_hji_box(p, st.speed, n=121) for st in studies]
+    aspect = max(y_s / x_s for _, _, x_s, y_s in boxes)
+    n = len(studies)
+    fig, axes = plt.subplots(1, n, figsize=(WIDTH, min(1.6 + 0.42 * WIDTH * aspect / max(n, 1) * 2, MAX_HEIGHT)),
+                             squeeze=False, layout="constrained")
+    for ax, st, (X, Y, x_s, y_s) in zip(axes[0], studies, boxes):
+        speed, fields = st.speed, st.fields
+        F = Synthesis.from_params(p, speed=speed).value(X, Y)
+        value, error, _ = hji.group_extrapolation(hji.extrapolate(fields, X, Y), F.family)  # value-hji's family orders
+        gap = np.where(np.hypot(X, Y) > p.l, value - F.V, np.nan)
+        lim = float(np.nanpercentile(np.abs(gap), 99)) or 1e-3
+        # rasterized: as vector PDF the mesh is thousands of paths and took seconds to write
+        pc = ax.pcolormesh(X, Y, gap, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto", rasterized=True)
+        cb = fig.colorbar(pc, ax=ax, shrink=0.8, location="bottom")
+        cb.set_label(_time(p, r"$T_{\mathrm{HJI}} - V_{\mathrm{synthesis}}$"))
+        z = np.abs(gap) / error
+        ax.contour(X, Y, z, levels=[1.0], colors="0.35", linewidths=0.8, linestyles="--")
+        ax.contour(X, Y, z, levels=[3.0], colors="k", linewidths=1.0)
+        _draw_partition(ax, p, speed, "tab:green", f"P({speed:g})", y_s)
+        th = np.linspace(0, np.pi / 2, 100)
+        ax.fill(np.r_[0, p.l * np.sin(th)], np.r_[0, p.l * np.cos(th)], color="0.85")
+        ax.set_xlim(0, x_s)
+        ax.set_ylim(0, y_s)
+        ax.set_aspect("equal")
+        ax.set_xlabel(_length("x", p))
+        ax.set_title(f"$V_e = {speed:g}$")
+    axes[0][0].set_ylabel(_length("y", p, "(heading)"))
+    ax = axes[0][0]
     ax.plot([], [], color="0.35", ls="--", lw=0.8, label="gap = 1 error bar")
     ax.plot([], [], color="k", lw=1.0, label="gap = 3 error bars")
-    th = np.linspace(0, np.pi / 2, 100)
-    ax.fill(np.r_[0, p.l * np.sin(th)], np.r_[0, p.l * np.cos(th)], color="0.85")
     ax.fill([], [], color="0.85", label="capture disc")
     ax.plot([], [], color="tab:green", lw=3, label="UP, US (thick)")
     ax.plot([], [], color="tab:green", lw=1.8, ls="--", label="BS (dashed)")
-    ax.set_xlim(0, x_s)
-    ax.set_ylim(0, y_s)
-    ax.set_aspect("equal")
-    ax.set_xlabel(_length("x", p))
-    ax.set_ylabel(_length("y", p, "(heading)"))
-    _legend_right(fig, ax)
-    ax.set_title(f"HJI value minus the paper's synthesis, $V_e = {speed:g}$")
+    handles, labels = ax.get_legend_handles_labels()
+    keep = [i for i, lab in enumerate(labels) if lab in ("gap = 1 error bar", "gap = 3 error bars", "capture disc",
+                                                          "UP, US (thick)", "BS (dashed)")]
+    fig.legend([handles[i] for i in keep], [labels[i] for i in keep], loc="outside lower center", ncols=3)
     return fig
 
 
@@ -146,4 +156,57 @@ def value_bounds_axis_figure(p: GameParameters, data: AxisBounds) -> Figure:
         ax.set_ylabel(_time(p))
         ax.set_title(f"$V_e = {sp_:g}$")
     _legend_below(fig, axes[0][0], ncols=2)
+    return fig
+
+
+@dataclass(frozen=True)
+class PlayersTable:
+    """What the paper's strategies give away against the corrected ones, for :func:`players_table_figure`.
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        ``value-solution``'s ``players`` records: ``x``, ``y``, ``paper V_s``, ``V*``, ``lower``, ``upper`` (the proven
+        bracket; ``upper`` ``None`` where no side is proven), the paper's pursuer against the strongest evader found
+        (``None``: no capture within ``t_max``), the paper's evader against the strongest pursuer found, and the
+        corrected players against each other.
+    t_max : float
+        The horizon of the plays (a stall is shown as ``> t_max``).
+    hold : float
+        The sampled-data hold of the plays.
+    """
+    rows: Sequence[Mapping[str, Any]]
+    t_max: float
+    hold: float
+
+
+def players_table_figure(p: GameParameters, data: PlayersTable) -> Figure:
+    """The players' table of issue 29 (item 4) drawn as a table: per start state, the paper's value ``V_s``, the
+    corrected ``V*``, the proven bracket, and the capture times of the paper's pursuer against the strongest evader
+    found, of the paper's evader against the strongest pursuer found, and of the corrected players against each
+    other (sampled data)."""
+    cols = ["state $(x, y)$", "$V_s$ (paper)", "$V^*$", "proven bracket", "$\\Pi_P$ vs best\nevader found",
+            "$\\Gamma_P$ vs best\npursuer found", "corrected vs\ncorrected"]
+
+    def num(v):
+        return "--" if v is None else f"{v:.3f}"
+    cells = []
+    for r in data.rows:
+        br = f"[{r['lower']:.3f}, {num(r['upper'])}]"
+        pp = r["paper's pursuer vs the strongest evader found"]
+        cells.append([f"({r['x']:.3g}, {r['y']:.3g})", num(r["paper V_s"]), num(r["V*"]), br,
+                      f"> {data.t_max:.3g} (stalls)" if pp is None else num(pp),
+                      num(r["paper's evader vs the strongest pursuer found"]), num(r["corrected vs corrected"])])
+    fig, ax = plt.subplots(figsize=(WIDTH, 0.5 + 0.24 * (len(cells) + 2)), layout="constrained")
+    ax.axis("off")
+    tab = ax.table(cellText=cells, colLabels=cols, loc="center", cellLoc="center",
+                   colWidths=[0.15, 0.11, 0.09, 0.17, 0.18, 0.16, 0.14])
+    tab.auto_set_font_size(False)
+    tab.set_fontsize(7)
+    tab.scale(1.0, 1.35)
+    for (i, _), cell in tab.get_celld().items():
+        if i == 0:
+            cell.set_height(cell.get_height() * 1.9)
+            cell.set_text_props(fontweight="bold")
+    ax.set_title(f"$V_e = {p.Ve_max:g}$: sampled data at hold {data.hold:g}; '--': no proven upper side", fontsize=8)
     return fig
