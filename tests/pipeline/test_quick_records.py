@@ -60,3 +60,20 @@ def test_value_bounds_states_say_which_side_is_rigorous(quick_records):
         # a proven lower side never exceeds the sampled pursuers' guarantee by more than the loop's resolution
         if s["upper_sampled"] is not None:
             assert s["lower"] <= s["upper_sampled"] + 0.04
+
+
+def test_value_solution_states_carry_the_catalogued_evidence(quick_records):
+    """CLAIMS.md's evidence of value-solution, per state: V* with the proven bracket and the HJI value; V* inside every
+    proven side (to the synthesis' Newton accuracy), and the paper's pursuer stalls in the players' table."""
+    rec = quick_records["value-solution"]
+    states = rec["evidence"]["states"]
+    keys = {"x", "y", "speed", "value", "lower", "upper", "hji", "hji_error"}
+    assert states and all(keys <= set(s) for s in states)
+    for s in states:
+        assert s["value"] >= s["lower"] - 1e-9 * (1 + s["value"])
+        assert s["upper"] is None or s["value"] <= s["upper"] + 1e-9 * (1 + s["value"])
+    on_axis = [s for s in states if s["x"] == 0.0]
+    assert on_axis and all(s["upper"] is not None for s in on_axis)
+    players = rec["evidence"]["players"]
+    assert players and all(r["corrected vs corrected"] is not None for r in players)
+    assert any(r["paper's pursuer vs the strongest evader found"] is None for r in players)

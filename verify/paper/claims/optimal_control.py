@@ -578,7 +578,11 @@ claim("partition-ocp-corrected", "Partition against minimum-time optimal control
       expect="agreement=verified later-capture=verified first-action=verified later-capture-certificate=certified "
              "corrected-value=verified",
       samples="agreement=228|quick=26 later-capture=81|quick=9 first-action=303|quick=33 later-capture-certificate=81|quick=9 corrected-value=81|quick=9",
-      tolerance={"corrected-value": {"ocp": "0.002"}})
+      tolerance={
+          "corrected-value": {
+              "ocp": "0.002",
+          },
+      })
 
 
 @check("partition-ocp-corrected")

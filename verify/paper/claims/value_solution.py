@@ -52,7 +52,7 @@ claim("value-solution", "The corrected synthesis near the y-axis", "beyond the p
               "value": "1e-09",
           },
           "closed-loop": {
-              "loop": "0.0819430792|quick=0.08598281641",
+              "loop": "0.09551663498|quick=0.1015811605",
           },
       })
 
@@ -60,11 +60,11 @@ claim("value-solution", "The corrected synthesis near the y-axis", "beyond the p
 def solution_states(p: GameParameters, speed: float, C: CorrectedSynthesis, rng, n_region3: int) -> list[tuple[str, float, float]]:
     """States ``(kind, x, y)`` where ``V*`` is held against the bracket at one speed: 10 on the y-axis beyond ``y_c``
     (``y / y_c`` from 1.05 to 3), 3 beside it (``x = 0.1 l``), ``n_region3`` drawn by ``rng`` from ``V*``'s Region III
-    on a lattice of step ``0.125 l`` up to ``r = 3 y_c``, and 3 beside the DS."""
+    on the centres of a 48 x 48 lattice of ``[0, 3 y_c]^2`` (inside ``r = 3 y_c``), and 3 beside the DS."""
     y_c = C.partition.surfaces.y_c
     out = [("axis above y_c", 0.0, f * y_c) for f in (1.05, 1.1, 1.2, 1.3, 1.4, 1.5, 1.75, 2.0, 2.5, 3.0)]
     out += [("beside axis", 0.1 * p.l, f * y_c) for f in (1.1, 1.3, 1.5)]
-    g = np.arange(0.0625, 3 * y_c, 0.125) * p.l
+    g = (np.arange(48) + 0.5) * (3 * y_c / 48)       # 48 x 48 cells of [0, 3 y_c]^2 (y_c may be 100 l)
     X, Y = (a.ravel() for a in np.meshgrid(g, g, indexing="ij"))
     keep = (np.hypot(X, Y) < 3 * y_c) & (X > 0.2 * p.l)
     X, Y = X[keep], Y[keep]
@@ -74,6 +74,30 @@ def solution_states(p: GameParameters, speed: float, C: CorrectedSynthesis, rng,
     out += [("beside DS", f * p.l, 0.05 * p.l) for f in (1.5, 1.75, 2.0)]
     return out
 
+
+#: the corrected synthesis' singular surfaces and both players' controls (derivations.tracking, the families of
+#: CorrectedSynthesis); what is derived and what is conjectured
+STRUCTURE = {
+    "tracking surface (the y-axis beyond y_c)": (
+        "a universal surface of the pursuer: it tracks, turning at omega = -e_x / y and driving at Vp - b |omega| (one "
+        "wheel at Vp, the other at Vp - 2 b |e_x| / y: a singular control between straight drive and rotation, where its "
+        "switching function sigma_2 vanishes at the kink's subgradient p* = (b C / y, C)); the evader heads atan(b / y) "
+        "off the axis, on either side (it picks one: the value has a convex corner there); the state slides along the "
+        "axis at the closing rate Vp - Ve sqrt(1 + b^2 / y^2), and V* = U(y). Derived: the pursuer's guarantee "
+        "(proven), the corner condition H(p*) = 0; conjectured: that the evader can force U (the HJI agrees)"),
+    "straight drive's set (k |x| + Ve y <= Vp l)": (
+        "the pursuer drives straight and captures every evader (proven); it meets the axis at y_c, where the tracking "
+        "surface ends and the paper's straight pursuit (Region I) takes over; the evader flees radially there"),
+    "Region III (beside the axis, and beside the DS)": (
+        "rebuilt from the tracking surface: in retro-time the pursuer turns in place towards the evader and the evader "
+        "runs straight in the world along the costate (a, C(q)) it leaves the axis with, a the root of the rotation "
+        "branch's main equation at V_y = C(q); V* = U(q) + sigma"),
+    "fan at (0, y_c)": "the paper's fan of rotating characteristics, widened to the corrected axis costate at y_c",
+    "Regions I and II, the TS, the BS, the DS": "the paper's (the HJI and the OCP agree with them)",
+    "straight band on the axis": (
+        "none: the pursuer tracks (its turn rate is e_x / y, not zero); the HJI's straight band of about 4 h is its "
+        "grid's smearing of the corner (value-hji)"),
+}
 
 #: nodes per side of the lattice V*'s continuity and Isaacs' equation are checked on (over [0, 3 y_c]^2)
 LATTICE = 300
@@ -168,14 +192,15 @@ def value_solution(ctx: Context) -> Outcome:
 
     st, detail, ev = _structure(p, Cs, fields_by_speed)
     out.method("structure", st, detail)
-    out.evidence["structure"] = ev
+    out.evidence["structure"] = {**ev, "surfaces": STRUCTURE}
 
     # --- V* against the HJI on value-hji's lattice, family by family (compare_families' rule)
-    fams, n_cmp, paper_fams = {}, 0, {}
+    fams, n_cmp, paper_fams, orders = {}, 0, {}, {}
     for v in speeds:
         x, y = hji_states(p, v, lattice_step(ctx.depth))
         F = Cs[v].value(x, y)
         E = hji.extrapolate(fields_by_speed[v], x, y)
+        orders[v] = hji.group_extrapolation(E, F.family)[2]
         fams[f"V={v:g}"] = compare_families(E, F.V, F.family, x, y)
         S = Synthesis.from_params(p, speed=v).value(x, y)
         paper_fams[f"V={v:g}"] = {k: f["verdict"] for k, f in compare_families(E, S.V, S.family, x, y).items()}
@@ -220,6 +245,13 @@ def value_solution(ctx: Context) -> Outcome:
                + (f"; below the lower side at {[(r['x'], r['y'], r['speed']) for r in below[:4]]}" if below else "")
                + (f"; above the upper side at {[(r['x'], r['y'], r['speed']) for r in above[:4]]}" if above else ""),
                samples=len(rows), tolerance={"value": 1e-9})
+    for v in speeds:   # CLAIMS.md's evidence per state: the HJI value and its error bar (None outside its box)
+        mine = [r for r in rows if r["speed"] == v]
+        xs_, ys_ = np.array([r["x"] for r in mine]), np.array([r["y"] for r in mine])
+        E = hji.extrapolate(fields_by_speed[v], xs_, ys_)
+        hv, he, _ = hji.group_extrapolation(E, Cs[v].value(xs_, ys_).family, orders[v])
+        for r, a, e in zip(mine, hv, he):
+            r["hji"], r["hji_error"] = (float(a), float(e)) if np.isfinite(a) and np.isfinite(e) else (None, None)
     out.evidence["states"] = rows
 
     # --- closed loop: the corrected players against each other and against the strongest opponents found; the same
@@ -229,14 +261,26 @@ def value_solution(ctx: Context) -> Outcome:
     starts = [(0.0, 1.2 * y_c), (0.0, 1.5 * y_c), (0.1 * p.l, 1.3 * y_c)]
     starts += [(r["x"], r["y"]) for r in sorted(r3, key=lambda r: r["value"])[:3]] + [(1.5 * p.l, 0.05 * p.l)]
     xs, ys = np.array([s[0] for s in starts]), np.array([s[1] for s in starts])
-    Vstar = Cs[v].value(xs, ys).V
+    Fs = Cs[v].value(xs, ys)
+    Vstar = Fs.V
+    # the plays start where V* changes the paper's value (a changed family), and cost holds in proportion to V*:
+    # starts beyond 20 l / Vp (a slow evader's y_c far out) are left out
+    near = np.isfinite(Vstar) & (Vstar <= 20 * p.l / p.Vp_max) & np.isin(Fs.family, CHANGED)
+    if not near.any():
+        out.method("closed-loop", Status.SKIPPED, f"no start in a changed family with V* below 20 l/Vp (y_c = "
+                   f"{y_c:.4g} l): the sampled plays would take more than 5000 holds each")
+        return out
+    starts = [s_ for s_, k in zip(starts, near) if k]
+    xs, ys, Vstar = xs[near], ys[near], Vstar[near]
     fine = fields_by_speed[v][-1]
     holds = (0.008, 0.004)
     t_max = 1.25 * float(np.max(Vstar)) + 1.0
     fan = np.linspace(0, 2 * np.pi, 24, endpoint=False)
     lines = straight_evader(np.tile(fan, xs.size))
     rx, ry = np.repeat(xs, 24), np.repeat(ys, 24)
-    paper_p, paper_e = BandedPartitionStrategy(p, v, band=0.05 * p.l), EvaderStrategy(p, v)
+    # Gamma_P through the nan-safe reduced feedback (as value-bounds plays it): where the paper's synthesis has no
+    # characteristic through a state (family -1) it runs along the heading instead of leaving the game undefined
+    paper_p, paper_e = BandedPartitionStrategy(p, v, band=0.05 * p.l), reduced_evader(EvaderStrategy(p, v).direction)
     hji_e = reduced_evader(fine.evader_direction)
     loops = {}
     for dt in holds:

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from verify.paper.game.hji import _switching_functions
 from verify.paper.game.partition import Partition
 from verify.paper.game.synthesis import Synthesis, ValueField, _shared
 from verify.paper.game.play import reduced_evader
@@ -135,9 +136,11 @@ class CorrectedPursuer:
     (:func:`~verify.paper.game.tracking.straight_set`, proven to capture) it drives straight; elsewhere within
     ``band`` radians of bearing from its heading it tracks (:func:`~verify.paper.game.tracking.tracking_controls`;
     the exact strategy reads the evader's velocity, a state feedback follows it with this high-gain turn); beyond the
-    band it plays the paper's ``Pi_P(V)`` (Table 1: in place towards the evader in Regions II and III, straight in
-    Region I). The paper's law alone stalls beside the corner ``(0, y_c)`` against an evader heading ``atan(b/y)``
-    off the axis (both sides rotate towards it), as on the US. A :class:`~verify.paper.game.protocols.Pursuer`."""
+    band it plays Isaacs' minimizer on ``grad V*`` (``u_i = -Vp sign(sigma_i)``, Eq. (8): in place towards the evader
+    in Regions II and III, straight in Region I, as Table 1), and the paper's ``Pi_P(V)`` where ``V*`` gives no
+    gradient or a switching function vanishes. The paper's law alone stalls beside the corner ``(0, y_c)`` against an
+    evader heading ``atan(b/y)`` off the axis (both sides rotate towards it), as on the US.
+    A :class:`~verify.paper.game.protocols.Pursuer`."""
 
     params: GameParameters
     speed: float
@@ -147,11 +150,20 @@ class CorrectedPursuer:
         if not self.band > 0:
             raise ValueError(f"band: must be > 0, got {self.band}")
         self._paper = PartitionStrategy(self.params, self.speed)
+        self._synthesis = CorrectedSynthesis.from_params(self.params, self.speed)
 
     def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
         """``(u1, u2)`` at states ``(x, y)``."""
         x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
         u1, u2 = self._paper.controls(x, y)
+        # Isaacs' minimizer on grad V* (Eq. (8)): u_i = -Vp sign(sigma_i); the paper's law where V* gives no gradient or
+        # a switching function vanishes (on the DS the family V* takes decides the side, not a draw)
+        F = self._synthesis.value(x, y)
+        s1, s2 = _switching_functions()[0](x, y, F.Vx, F.Vy, self.params.b), _switching_functions()[1](
+            x, y, F.Vx, F.Vy, self.params.b)
+        ok = np.isfinite(s1) & np.isfinite(s2) & (s1 != 0) & (s2 != 0)
+        Vp = self.params.Vp_max
+        u1, u2 = np.where(ok, -Vp * np.sign(s1), u1), np.where(ok, -Vp * np.sign(s2), u2)
         t1, t2 = tracking_controls(self.params, x, y, self.band)
         on = (np.abs(np.arctan2(x, y)) < self.band) & (y > 0)
         u1, u2 = np.where(on, t1, u1), np.where(on, t2, u2)
