@@ -418,8 +418,10 @@ def _structure_method(out: Outcome, p: GameParameters, fields, x, y, F, E: hji.E
                 f"atan(b/y) (universal-surface) lies within the HJI's error bar at "
                 f"{sum(bool(r['exact_within_hji_bars']) for r in rows)} of "
                 f"{sum(bool(np.isfinite(r['hji_heading_error_deg'])) for r in rows)} states. So the value has a corner on the "
-                f"axis (the evader picks a side) and the US is not universal. The pursuer's controls of Table 1 survive: "
-                f"straight on the axis, rotating beside it (wheel patterns by family in the evidence); the HJI straight "
+                f"axis (the evader picks a side) and the US is not universal. At the HJI's resolution the pursuer's "
+                f"controls of Table 1 survive: straight on the axis, rotating beside it (wheel patterns by family in the "
+                f"evidence; value-solution's tracking surface refines 'straight' on the axis to one wheel at Vp and the "
+                f"other at Vp - 2 b |e_x| / y); the HJI straight "
                 f"band around the axis has half-width {bands} l at h = {rows[0]['h']:g} l (about 4 h: the grid's smearing "
                 f"of the corner)"), samples=len(rows))
 

@@ -28,7 +28,9 @@ Caveat, found by the CasADi check (``partition-ocp``, ``universal-surface``): in
 the US the value built here — the paper's description of that play, rotate until aligned and
 then run straight with the evader fleeing along the axis — is *below* what an evader running on
 one straight line off the axis can force against the pursuer's best reply, so it is not the game
-value there; Regions I and II agree with the optimal control to 1e-7.
+value there; Regions I and II agree with the optimal control to 1e-7. The corrected synthesis
+(:class:`~verify.paper.game.corrected.CorrectedSynthesis`) replaces the US by the tracking surface and rebuilds Region III
+from it, through the hooks :meth:`Synthesis._region3_start_value` and :meth:`Synthesis._region3_costate`.
 """
 from __future__ import annotations
 
