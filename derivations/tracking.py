@@ -134,7 +134,10 @@ def tracking_surface() -> TrackingSurface:
     set_time = ((Vp * y - Ve * l) - sp.sqrt(disc_)) / kk**2
     checks["straight_set_time_residual"] = sp.simplify(sp.expand(
         (kk**2 * _T**2 - 2 * (Vp * y - Ve * l) * _T + x**2 + y**2 - l**2).subs(_T, set_time)))
-    checks["straight_set_axis_residual"] = sp.simplify(set_time.subs(x, 0).subs(y, y_c + 0 * y) - T_s.subs(y, y_c))
+    # on the axis below y_c (y = y_c - q, q > 0, so Vp l - Ve y = Ve q > 0) it is the straight drive's (y - l)/(Vp - Ve)
+    below = {y: y_c - _q}
+    checks["straight_set_axis_residual"] = sp.simplify(sp.radsimp(
+        (set_time.subs(x, 0).subs(below) - T_s.subs(below)).subs(vk)))
     # --- U: F' = 1/closing rate, in closed form with k = sqrt(Vp^2 - Ve^2) (valid for k s > Ve b)
     u = sp.sqrt(_s**2 + b**2)
     F = ((Vp * _s + Ve * u) / _k**2

@@ -14,8 +14,9 @@ import numpy as np
 import sympy as sp
 from flint import fmpq
 
-from derivations.symbols import Ve, Vp, b, l, y
+from derivations.symbols import Ve, Vp, b, l, x, y
 from derivations.tracking import check_holds, tracking_surface
+from verify.paper.certify.reply_methods import value_lower_bound
 from verify.paper.params import GameParameters
 from verify.prover.arb import dyadic_above, enclosure
 
@@ -74,16 +75,19 @@ def axis_upper_bound_ball(params: GameParameters, speed, y_state, bits: int = 40
     if not ok:
         return {"holds": False, "reason": why}
     T = tracking_surface()
-    ex = params.exact()
-    sub = {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
-           Ve: sp.Rational(repr(float(speed))), y: sp.Rational(repr(float(y_state)))}
+    sub = {**_exact_subs(params, speed), y: sp.Rational(repr(float(y_state)))}
     y_c = T.y_c.subs(sub)
     piece = "straight" if sub[y] <= y_c else "tracking"
     expr = (T.straight_time if piece == "straight" else T.upper_bound).subs(sub)
+    return {"holds": True, "reason": "", **_stated_bound(expr, bits), "piece": piece}
+
+
+def _stated_bound(expr: sp.Expr, bits: int) -> dict:
+    """The Arb ball of the constant ``expr``, a dyadic rational above it, and a float at or above that rational (one
+    ulp up from the nearest float, so that a float comparison never sees less than the proven bound)."""
     (ball,) = enclosure(expr)
     q = dyadic_above(ball, bits)
-    return {"holds": True, "reason": "", "ball": ball.str(20, radius=True), "bound": str(q), "bound_float": float(q),
-            "piece": piece}
+    return {"ball": ball.str(20, radius=True), "bound": str(q), "bound_float": float(np.nextafter(float(q), np.inf))}
 
 
 def _exact_subs(params: GameParameters, speed) -> dict:
@@ -112,9 +116,7 @@ def straight_drive_bound_ball(params: GameParameters, speed, x_state, y_state, b
     if X**2 + Y**2 <= L**2:
         return {"holds": False, "reason": "inside the capture disc"}
     T = tracking_surface()
-    (ball,) = enclosure(T.straight_set_time.subs({**sub, sp.Symbol("x", real=True): X, y: Y}))
-    q = dyadic_above(ball, bits)
-    return {"holds": True, "reason": "", "ball": ball.str(20, radius=True), "bound": str(q), "bound_float": float(q),
+    return {"holds": True, "reason": "", **_stated_bound(T.straight_set_time.subs({**sub, x: X, y: Y}), bits),
             "piece": "straight set"}
 
 
@@ -134,7 +136,6 @@ def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha:
         ``lower`` (float, rounded down from the proven rational), ``lower_by`` (``radial``/``line``), ``lower_proof``,
         ``upper`` (float or ``None``), ``upper_by``, ``upper_proof`` (the enclosures and reasons).
     """
-    from verify.paper.certify.reply_methods import value_lower_bound   # the reply bound loads the prover's machinery
     sub = _exact_subs(params, speed)
     X, Y = sp.Rational(repr(float(x_state))), sp.Rational(repr(float(y_state)))
     (radial,) = enclosure((sp.sqrt(X**2 + Y**2) - sub[l]) / (sub[Vp] - sub[Ve]))
@@ -161,8 +162,6 @@ def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha:
         if u["holds"]:
             up, up_by = u["bound_float"], "straight drive"
         up_proof = u
-    if up is not None:
-        up = float(np.nextafter(up, np.inf))
     return {"lower": lo, "lower_by": lo_by, "lower_proof": lo_proof, "upper": up, "upper_by": up_by,
             "upper_proof": up_proof}
 

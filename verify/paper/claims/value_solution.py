@@ -224,10 +224,13 @@ def value_solution(ctx: Context) -> Outcome:
         for kind, x0, y0 in solution_states(p, v, Cs[v], rng, ctx.samples(20, 14, 40) if v == p.Ve_max else ctx.samples(10, 6, 20)):
             line, alpha = best_straight_line(p, x0, y0, v)
             c = certified_bracket(p, v, x0, y0, alpha=alpha, line_bound=line)
-            Vs = float(Cs[v].value(x0, y0).V)
-            rows.append({"x": x0, "y": y0, "speed": v, "kind": kind, "value": Vs, "lower": c["lower"],
+            rows.append({"x": x0, "y": y0, "speed": v, "kind": kind, "value": None, "lower": c["lower"],
                          "upper": c["upper"], "lower_by": c["lower_by"], "upper_by": c["upper_by"],
                          "width": None if c["upper"] is None else (c["upper"] - c["lower"]) / c["upper"]})
+    for v in speeds:
+        mine = [r for r in rows if r["speed"] == v]
+        for r, val in zip(mine, Cs[v].value(np.array([r["x"] for r in mine]), np.array([r["y"] for r in mine])).V):
+            r["value"] = float(val)
     # V* is a float from Newton iterations converged to 1e-9 (1 + |X|) in the state: 1e-9 (1 + V*) in the value
     tol = lambda r: 1e-9 * (1 + abs(r["value"]))   # noqa: E731
     below = [r for r in rows if r["value"] < r["lower"] - tol(r)]
@@ -343,13 +346,17 @@ def value_solution(ctx: Context) -> Outcome:
     for row in out.evidence["players"]:
         b = brk.get((row["x"], row["y"]))
         row["lower"], row["upper"] = (b["lower"], b["upper"]) if b else (None, None)
+    # Gamma_P beside the axis runs along the paper's Region III costate leaving (0, y): its angle off atan(b/y)
+    ya = ys[(xs == 0.0) & (ys > y_c)]
+    vx, vy = Synthesis.from_params(p, speed=v).us_costate(ya)
+    off = np.degrees(np.abs(np.arctan2(vx, vy) - np.arctan(p.b / ya)))
     out.evidence["players_note"] = (
         f"sampled data at hold {fine_dt:g}; None: no capture within t_max = {t_max:.3g} (the paper's pursuer stalls); "
         "'gives away' is against the strongest opponent found, so it bounds what the strategy loses from below. The "
         "paper's evader runs radially on the axis itself (in exact play against the tracking pursuer that gives away "
-        "V* - V_s: the closing rate is then Vp - Ve) but beside it along the paper's Region III costate, within about "
-        "1 degree of atan(b/y); in sampled data the state leaves the axis after one hold, so it loses less than the "
-        "loop's resolution")
+        "V* - V_s: the closing rate is then Vp - Ve) but beside it along the paper's Region III costate, "
+        f"{', '.join(f'{d:.2g}' for d in off)} deg off atan(b/y) at y = {', '.join(f'{q:.3g}' for q in ya)}; in sampled "
+        "data the state leaves the axis after one hold, so it loses less than the loop's resolution")
     if all(r["lower"] is not None for r in out.evidence["players"]):
         from verify.paper.figures import PlayersTable, players_table_figure  # lazy: the figures load matplotlib
         out.figures.append(ctx.save_figure(

@@ -67,7 +67,8 @@ def hji_gap_figure(p: GameParameters, studies: Sequence[HjiFields]) -> Figure:
     boxes = [_hji_box(p, st.speed, n=121) for st in studies]
     aspect = max(y_s / x_s for _, _, x_s, y_s in boxes)
     n = len(studies)
-    fig, axes = plt.subplots(1, n, figsize=(WIDTH, min(1.6 + 0.42 * WIDTH * aspect / max(n, 1) * 2, MAX_HEIGHT)),
+    # panels of width WIDTH / n at the tallest box's aspect, plus room for the colour bars and the legend
+    fig, axes = plt.subplots(1, n, figsize=(WIDTH, min(1.6 + 0.84 * WIDTH * aspect / n, MAX_HEIGHT)),
                              squeeze=False, layout="constrained")
     for ax, st, (X, Y, x_s, y_s) in zip(axes[0], studies, boxes):
         speed, fields = st.speed, st.fields

@@ -30,7 +30,8 @@ from verify.paper.game.partition import Partition
 from verify.paper.game.synthesis import Synthesis, ValueField, _shared
 from verify.paper.game.play import reduced_evader
 from verify.paper.game.strategies import PartitionStrategy
-from verify.paper.game.tracking import straight_set, tracking_controls, tracking_rate, tracking_value
+from verify.paper.game.tracking import (straight_set, tracking_controls, tracking_feasible, tracking_heading,
+                                        tracking_rate, tracking_value)
 from verify.paper.params import GameParameters
 
 __all__ = ["CorrectedSynthesis", "CorrectedPursuer", "corrected_evader"]
@@ -53,7 +54,7 @@ class CorrectedSynthesis(Synthesis):
         if part.surfaces.barrier_closes:
             raise ValueError("the barrier closes for these parameters: the synthesis assumes capture from everywhere")
         S = part.surfaces
-        if not S.Vp > S.speed * np.sqrt(1 + (S.b / S.y_c) ** 2):
+        if not tracking_feasible(params, S.speed):
             raise ValueError(f"speed = {S.speed}: the tracking pursuer does not close in at y_c = {S.y_c:.6g} "
                              "(Vp <= Ve sqrt(1 + b^2/y_c^2)); the corrected synthesis is not built there")
         return _shared(cls, part)
@@ -159,8 +160,8 @@ class CorrectedPursuer:
         # Isaacs' minimizer on grad V* (Eq. (8)): u_i = -Vp sign(sigma_i); the paper's law where V* gives no gradient or
         # a switching function vanishes (on the DS the family V* takes decides the side, not a draw)
         F = self._synthesis.value(x, y)
-        s1, s2 = _switching_functions()[0](x, y, F.Vx, F.Vy, self.params.b), _switching_functions()[1](
-            x, y, F.Vx, F.Vy, self.params.b)
+        sigma1, sigma2 = _switching_functions()
+        s1, s2 = sigma1(x, y, F.Vx, F.Vy, self.params.b), sigma2(x, y, F.Vx, F.Vy, self.params.b)
         ok = np.isfinite(s1) & np.isfinite(s2) & (s1 != 0) & (s2 != 0)
         Vp = self.params.Vp_max
         u1, u2 = np.where(ok, -Vp * np.sign(s1), u1), np.where(ok, -Vp * np.sign(s2), u2)
@@ -180,13 +181,12 @@ def corrected_evader(params: GameParameters, speed: float):
     """The corrected evader: along ``grad V*`` (Eq. (8) on :class:`CorrectedSynthesis`), and on the tracking surface
     at ``atan(b / y)`` off the axis (towards ``+x``), where the kink's subgradient ``p* = (b C / y, C)`` points."""
     C = CorrectedSynthesis.from_params(params, speed)
-    b = params.b
 
     def direction(x, y):
         F = C.value(x, y)
         sx, cy = F.evader_direction
         on = F.family == 2
-        n = np.hypot(np.abs(y), b)
-        return np.where(on, b / n, sx), np.where(on, np.abs(y) / n * np.sign(np.where(y == 0, 1.0, y)), cy)
+        tx, ty = tracking_heading(params, x, y)
+        return np.where(on, tx, sx), np.where(on, ty, cy)
 
     return reduced_evader(direction)

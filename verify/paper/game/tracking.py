@@ -26,7 +26,7 @@ from verify.paper.game.play import reduced_evader
 from verify.paper.params import GameParameters
 
 __all__ = ["axis_upper_bound", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
-           "tracking_controls", "TrackingPursuer", "tracking_evader"]
+           "tracking_controls", "tracking_heading", "TrackingPursuer", "tracking_evader"]
 
 
 @lru_cache(maxsize=None)
@@ -140,15 +140,17 @@ def straight_capture_time(p: GameParameters, speed: float, x, y) -> np.ndarray:
     return np.where(straight_set(p, speed, x, y), T, np.nan)
 
 
+def tracking_heading(p: GameParameters, x, y) -> tuple[np.ndarray, np.ndarray]:
+    """``(sin v2, cos v2)`` of the evader's best heading against tracking (:mod:`derivations.tracking`): ``atan(b/|y|)``
+    off the pursuer's heading line (forwards for ``y >= 0``, backwards behind), on the side of ``x`` (``+x`` on the
+    axis). Arrays of the states' broadcast shape."""
+    x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+    side = np.where(x >= 0, 1.0, -1.0)
+    n = np.hypot(y, p.b)
+    return side * p.b / n, y / n
+
+
 def tracking_evader(p: GameParameters):
-    """The evader's best heading against tracking, ``atan(b / y)`` off the pursuer's heading on the side of ``x``
-    (``+x`` on the axis), as a reduced-frame feedback for the simulator."""
-
-    def direction(x, y):
-        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
-        side = np.where(x >= 0, 1.0, -1.0)
-        n = np.hypot(y, p.b)
-        return side * p.b / n, y / n
-
-    return reduced_evader(direction)
+    """:func:`tracking_heading` as a reduced-frame feedback for the simulator."""
+    return reduced_evader(lambda x, y: tracking_heading(p, x, y))
 
