@@ -27,6 +27,18 @@ The paper's synthesis is not the value on the axis beyond ``y_c = l Vp / Ve`` (f
   value with that kink passes the viscosity supersolution test with equality: the axis is then a universal surface
   on which the pursuer's control is singular (it tracks) and the evader heads ``atan(b / y)`` off the axis. This is
   the structure the conjecture ``V*(0, y) = U(y)`` rests on; ``U`` itself is proven only as an upper bound.
+* **Rotate, then track.** Off the axis a pursuer that turns in place towards the evader (wheels ``(Vp, -Vp)`` for
+  ``x > 0``: ``nu = 0``, ``omega = -Vp / b``) does not move in the world, and the evader's bearing off its heading
+  ``phi = atan2(x, y)`` changes at ``phidot = -Vp / b + (y e_x - x e_y) / r^2``, so ``phidot <= -(Vp/b - Ve/l)`` while
+  ``r >= l`` (Cauchy-Schwarz; positive as ``b <= l``, ``Ve < Vp``): the bearing reaches 0 (the evader on the
+  heading, where the tracking pursuer takes over with ``U``) by ``S = phi_0 / (Vp/b - Ve/l)``, unless the evader is
+  captured first. At the bearing's zero at time ``s`` the evader is on the ray at angle ``Vp s / b`` from the heading
+  the pursuer started with, within ``Ve s`` of its start ``E_0``, so at most :attr:`TrackingSurface.rotation_reach`
+  ``= r cos(delta) + sqrt(Ve^2 s^2 - r^2 sin^2 delta)`` from the pursuer (``delta = Vp s / b - phi_0``,
+  ``r = |E_0|``). Hence the pursuer captures every evader by ``sup_{0 <= s <= S} [s + U(rotation_reach(s))]`` with
+  ``U`` nondecreasing and 0 inside the disc (a capture during the turn at time ``t`` is no later than the turn's end
+  with the evader standing still there, which the supremum covers). Behind (``y < 0``) the pursuer turns towards its
+  back and tracks in reverse (the game is symmetric under ``y -> -y`` with the wheels' signs changed).
 """
 from __future__ import annotations
 
@@ -49,6 +61,8 @@ _q = sp.Symbol("q", positive=True)                 # a positive offset
 _k = sp.Symbol("k", positive=True)                 # sqrt(Vp^2 - Ve^2)
 _psi = sp.Symbol("psi", real=True)                 # the evader's heading off the axis
 _nu, _om = sp.symbols("nu omega", real=True)
+_r = sp.Symbol("r", positive=True)                 # the evader's distance at the start of a turn
+_d = sp.Symbol("delta", real=True)                 # the ray's angle off the start's bearing
 
 
 @dataclass(frozen=True)
@@ -71,6 +85,8 @@ class TrackingSurface:
     antiderivative: sp.Expr        # F(s), F' = tracking_rate(s) for s > Ve b / sqrt(Vp^2 - Ve^2)
     upper_bound: sp.Expr           # U(y) for y >= y_c
     corner_hamiltonian: sp.Expr    # H((b C / y, C)) at (0, y): 1 - closing_rate C
+    rotation_bearing_rate: sp.Expr  # phidot while turning in place towards an evader at x > 0, in (e_x, e_y)
+    rotation_reach: sp.Expr        # in r, delta, T (= s): the farthest point of the ray within Ve s of the start
     checks: dict
 
 
@@ -159,5 +175,15 @@ def tracking_surface() -> TrackingSurface:
     gap = Ve * b**2 / (_s * (_s + sp.sqrt(_s**2 + b**2)))
     checks["closing_gap_residual"] = sp.simplify(sp.radsimp((Vp - Ve) - closing.subs(y, _s) - gap))
     checks["closing_below_straight_positive"] = gap.is_positive
+    # --- rotate, then track: in place towards an evader at x > 0 (wheels (Vp, -Vp), inside the square)
+    rot = {_nu: 0, _om: -Vp / b}
+    checks["rotation_wheels_residual"] = (sp.simplify(uni[u1].subs(rot) - Vp), sp.simplify(uni[u2].subs(rot) + Vp))
+    bearing_rate = sp.simplify(((y * xdot - x * ydot) / (x**2 + y**2)).subs(rot))
+    checks["rotation_bearing_rate_residual"] = sp.simplify(bearing_rate - (-Vp / b + (y * ex - x * ey) / (x**2 + y**2)))
+    # the ray's farthest point within the disc of radius Ve s about the start: the larger root of
+    # rho^2 - 2 rho r cos(delta) + r^2 = Ve^2 s^2
+    reach = _r * sp.cos(_d) + sp.sqrt(Ve**2 * _T**2 - _r**2 * sp.sin(_d) ** 2)
+    checks["rotation_reach_residual"] = sp.simplify(sp.expand(reach**2 - 2 * reach * _r * sp.cos(_d) + _r**2
+                                                              - Ve**2 * _T**2))
     return TrackingSurface(closing, 1 / closing, heading, om_track, wheels, T_s, y_c, straight_set, set_time, F, U,
-                           Hc.subs(_s, y), checks)
+                           Hc.subs(_s, y), bearing_rate, reach, checks)

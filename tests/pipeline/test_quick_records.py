@@ -41,9 +41,9 @@ def test_the_verdicts_do_not_depend_on_the_units(quick_records, tmp_path, length
 def test_value_bounds_states_say_which_side_is_rigorous(quick_records):
     """CLAIMS.md's evidence of value-bounds, per state: both sides and whether each is rigorous (a certified argument)
     or sampled; only rigorous sides make a bracket. Every lower side is proven (the committed line's reply bound or
-    radial flight); the upper side on the y-axis (the tracking pursuer) and in the straight drive's set, and nowhere
-    else yet (issue 29)."""
-    from verify.paper.game.tracking import straight_set
+    radial flight), and every upper side: the tracking pursuer on the y-axis ahead, elsewhere the smaller of the
+    straight drive's guarantee in its set and the rotate-then-track pursuer's (issue 29)."""
+    from verify.paper.game.tracking import rotation_upper_bound, straight_capture_time, straight_set
     from verify.paper.params import GameParameters
     p = GameParameters()
     states = quick_records["value-bounds"]["evidence"]["states"]
@@ -53,10 +53,13 @@ def test_value_bounds_states_say_which_side_is_rigorous(quick_records):
     assert all(isinstance(s["lower_rigorous"], bool) and isinstance(s["upper_rigorous"], bool) for s in states)
     assert all(s["lower_rigorous"] for s in states)
     for s in states:
-        reachable = s["x"] == 0.0 or bool(straight_set(p, s["speed"], s["x"], s["y"]))
-        assert s["upper_rigorous"] == reachable, s
-        if s["upper_rigorous"]:
-            assert s["lower"] <= s["upper"] and s["bracket_width"] == (s["upper"] - s["lower"]) / s["upper"]
+        assert s["upper_rigorous"], s
+        assert s["lower"] <= s["upper"] and s["bracket_width"] == (s["upper"] - s["lower"]) / s["upper"]
+        if s["x"] != 0.0:    # the smaller proven guarantee, to the Arb bound's 1e-8 over the float supremum
+            g = float(rotation_upper_bound(p, s["speed"], s["x"], s["y"]))
+            if straight_set(p, s["speed"], s["x"], s["y"]):
+                g = min(g, float(straight_capture_time(p, s["speed"], s["x"], s["y"])))
+            assert g - 1e-12 * (1 + g) <= s["upper"] <= g + 1e-8 * (1 + g), s
         # a proven lower side never exceeds the sampled pursuers' guarantee by more than the loop's resolution
         if s["upper_sampled"] is not None:
             assert s["lower"] <= s["upper_sampled"] + 0.04
@@ -72,8 +75,10 @@ def test_value_solution_states_carry_the_catalogued_evidence(quick_records):
     for s in states:
         assert s["value"] >= s["lower"] - 1e-9 * (1 + s["value"])
         assert s["upper"] is None or s["value"] <= s["upper"] + 1e-9 * (1 + s["value"])
-    on_axis = [s for s in states if s["x"] == 0.0]
-    assert on_axis and all(s["upper"] is not None for s in on_axis)
+    assert all(s["upper"] is not None for s in states)
+    # in Region III the proven upper side is the rotate-then-track guarantee, which V* equals
+    r3 = [s for s in states if s["kind"] == "III"]
+    assert r3 and all(abs(s["upper"] - s["value"]) <= 1e-8 * (1 + s["value"]) for s in r3)
     players = rec["evidence"]["players"]
     assert players and all(r["corrected vs corrected"] is not None for r in players)
     assert any(r["paper's pursuer vs the strongest evader found"] is None for r in players)

@@ -11,7 +11,8 @@ P = GameParameters()
 
 def _row(**kw):
     base = {"x": 0.0, "y": 2.0, "speed": 0.6, "kind": "axis above y_c", "lower": 2.574, "upper": 2.6155,
-            "lower_rigorous": True, "upper_rigorous": True, "hji": 2.63, "hji_error": 0.085}
+            "lower_rigorous": True, "upper_rigorous": True, "hji": 2.63, "hji_error": 0.085,
+            "upper_by": "tracking pursuer (tracking)"}
     return {**base, **kw}
 
 

@@ -5,6 +5,11 @@ straight captures every evader from ``(0, y)`` by ``U(y)``; the strategy reads t
 Elliott-Kalton non-anticipative strategy), so ``U`` bounds the upper value, which equals the value because Isaacs'
 condition holds (Eq. (1) separates the players). Here its hypotheses are checked exactly at the run's rational
 parameters and ``U`` is enclosed in an Arb ball from the derivation's closed form.
+
+Off the axis, :func:`rotation_bound_ball` encloses the rotate-then-track pursuer's guarantee
+``sup_{0 <= s <= S} [s + U(reach(s))]`` (:mod:`derivations.tracking`) by branch and bound in Arb over the turn's
+length ``s``, with the mean-value form where the reach is smooth: a one-dimensional supremum, so the bound is tight to
+the requested tolerance.
 """
 from __future__ import annotations
 
@@ -12,15 +17,16 @@ from fractions import Fraction
 
 import numpy as np
 import sympy as sp
-from flint import fmpq
+from flint import arb, fmpq
 
 from derivations.symbols import Ve, Vp, b, l, x, y
 from derivations.tracking import check_holds, tracking_surface
 from verify.paper.certify.reply_methods import value_lower_bound
 from verify.paper.params import GameParameters
-from verify.prover.arb import dyadic_above, enclosure
+from verify.prover.arb import ArbFunction, dyadic_above, enclosure, interval, to_fmpq
 
-__all__ = ["axis_upper_bound_ball", "tracking_hypotheses", "straight_drive_bound_ball", "certified_bracket"]
+__all__ = ["axis_upper_bound_ball", "tracking_hypotheses", "straight_drive_bound_ball", "rotation_bound_ball",
+           "certified_bracket"]
 
 
 def tracking_hypotheses(params: GameParameters, speed, y_state) -> tuple[bool, str]:
@@ -90,6 +96,12 @@ def _stated_bound(expr: sp.Expr, bits: int) -> dict:
     return {"ball": ball.str(20, radius=True), "bound": str(q), "bound_float": float(np.nextafter(float(q), np.inf))}
 
 
+def _stated_bound_arb(ball: arb, bits: int) -> dict:
+    """:func:`_stated_bound` for a ball already enclosed."""
+    q = dyadic_above(ball, bits)
+    return {"ball": ball.str(20, radius=True), "bound": str(q), "bound_float": float(np.nextafter(float(q), np.inf))}
+
+
 def _exact_subs(params: GameParameters, speed) -> dict:
     ex = params.exact()
     return {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
@@ -120,6 +132,129 @@ def straight_drive_bound_ball(params: GameParameters, speed, x_state, y_state, b
             "piece": "straight set"}
 
 
+def rotation_bound_ball(params: GameParameters, speed, x_state, y_state, *, tol: float = 1e-10,
+                        max_intervals: int = 4000, bits: int = 40) -> dict:
+    """Enclose the rotate-then-track pursuer's guarantee from ``(x_state, y_state)`` (:mod:`derivations.tracking`).
+
+    The bound is ``sup_{0 <= s <= S} g(s)``, ``g(s) = s + U+(reach(s))`` (``U+`` is ``U``, nondecreasing, and 0
+    inside the disc), over the turn's length ``S = phi_0 / (Vp/b - Ve/l)``. Branch and bound over ``s`` in Arb at the
+    exact parameters: on an interval ``I`` the larger ``s`` plus ``U+`` at the reach's upper end, or (where the reach
+    is smooth on ``I``) the mean-value form ``g(m) + |g'(I)| |I| / 2`` with ``g' = 1 + U'(reach) reach'`` (``U'`` the
+    hull of its pieces' slopes, Lebourg's theorem across the kinks at ``l`` and ``y_c``); intervals are split until
+    their bound is within ``tol (1 + g)`` of the best point value found. Where the reach is empty on ``I`` (the ray
+    misses the evader's disc) ``I`` holds no alignment and bounds nothing.
+
+    Returns
+    -------
+    dict
+        ``holds`` and ``reason`` (the axis guarantee's hypotheses, :func:`tracking_hypotheses`, and
+        ``Vp/b > Ve/l``); when they hold ``bound`` (a dyadic rational above every interval's bound, a string),
+        ``bound_float`` (a float at or above it), ``best`` (the largest point value of ``g`` found: the bound is
+        within ``gap`` of the supremum), ``gap``, ``s_best``, ``turn`` (``S``'s upper end), ``intervals``.
+    """
+    ok, why = tracking_hypotheses(params, speed, max(float(params.l), float(np.hypot(x_state, y_state))))
+    if not ok:
+        return {"holds": False, "reason": why}
+    sub = _exact_subs(params, speed)
+    L, B, P, V = (to_fmpq(str(sub[k])) for k in (l, b, Vp, Ve))
+    om, kappa = P / B, P / B - V / L
+    if not kappa > 0:
+        return {"holds": False, "reason": "the turn does not gain on the evader's bearing: Vp/b <= Ve/l"}
+    X, Y = abs(to_fmpq(float(x_state))), abs(to_fmpq(float(y_state)))
+    r0 = (arb(X) ** 2 + arb(Y) ** 2).sqrt()
+    if not r0 > arb(L):
+        return {"holds": False, "reason": "the state is not outside the capture disc"}
+    phi0 = arb.atan2(arb(X), arb(Y))
+    reach, U_track, rate = _rotation_functions(params, speed)
+    y_c, straight_rate = L * P / V, arb(1) / (arb(P) - arb(V))
+    l_a, y_c_a = arb(L), arb(y_c)
+
+    def U_plus(rho: arb) -> arb:   # U+ at an exact point (the upper end of a reach's ball)
+        if rho <= l_a:
+            return arb(0)
+        if rho <= y_c_a:
+            return (rho - l_a) * straight_rate
+        return U_track.value(rho)
+
+    def slope(rho: arb) -> arb:    # the hull of U+'s slopes over the ball rho
+        lo, hi = rho.lower(), rho.upper()
+        parts = []
+        if lo < l_a:
+            parts.append(arb(0))
+        if hi > l_a and lo < y_c_a:
+            parts.append(straight_rate)
+        if hi > y_c_a:
+            parts.append(arb(1) / rate.value(arb.union(lo if lo > y_c_a else y_c_a, hi)))
+        out = parts[0]
+        for q in parts[1:]:
+            out = arb.union(out, q)
+        return out
+
+    def at(sball: arb) -> tuple[arb, arb] | None:   # (reach, d reach / ds) on a ball of s, None where it is empty
+        d = arb(om) * sball - phi0
+        rho = reach.value(sball, d, r0)
+        if rho.is_nan():
+            return None
+        g = reach.gradient(sball, d, r0)
+        return rho, g[0] + arb(om) * g[1]
+
+    S = phi0 / arb(kappa)
+    S_hi = _exact_upper(S)
+    best, s_best = -np.inf, 0.0
+    accepted: list[arb] = []
+    todo = [(fmpq(0), S_hi)]
+    n = 0
+    while todo:
+        a, c = todo.pop()
+        n += 1
+        ball = interval(a, c)
+        got = at(ball)
+        if got is None:
+            continue
+        rho, drho = got
+        ub = arb(c) + U_plus(rho.upper())
+        m = (a + c) / 2
+        gm = at(arb(m))
+        if gm is not None and not gm[0].is_nan():
+            lo_val = arb(m) + (U_plus(gm[0].lower()) if gm[0].lower() > l_a else arb(0))
+            if float(lo_val.lower()) > best:
+                best, s_best = float(lo_val.lower()), float(m)
+            if drho.is_finite() and rho.lower() > 0:
+                gd = arb(1) + slope(rho) * drho
+                mv = arb(m) + U_plus(gm[0].upper()) + max(abs(gd.lower()), abs(gd.upper())) * arb((c - a) / 2)
+                if mv.upper() < ub.upper():
+                    ub = mv
+        if float(ub.upper()) <= best + tol * (1 + abs(best)) or n >= max_intervals:
+            accepted.append(ub.upper())
+        else:
+            todo += [(a, m), (m, c)]
+    if not accepted:
+        return {"holds": False, "reason": "no alignment in the turn (the ray never meets the evader's disc)"}
+    top = accepted[0]
+    for u in accepted[1:]:
+        top = u if u > top else top
+    return {"holds": True, "reason": "", **_stated_bound_arb(top, bits), "best": best, "s_best": s_best,
+            "gap": float(top.upper()) - best, "turn": float(S_hi), "intervals": n,
+            "budget_exhausted": n >= max_intervals}
+
+
+def _exact_upper(x: arb) -> fmpq:
+    """The upper end of ``x`` as an exact rational."""
+    man, exp = (int(v) for v in x.upper().man_exp())
+    return fmpq(man << exp) if exp >= 0 else fmpq(man, 1 << -exp)
+
+
+def _rotation_functions(params: GameParameters, speed):
+    """The derivation's reach (in ``s, delta, r``), ``U`` beyond ``y_c`` and the closing rate (in ``y``), compiled to
+    Arb at the exact parameters."""
+    T = tracking_surface()
+    sub = _exact_subs(params, speed)
+    s_, d_, r_ = sorted(T.rotation_reach.free_symbols - {Ve}, key=str)     # T (the time s), delta, r
+    return (ArbFunction.from_sympy(T.rotation_reach.subs(sub), (s_, d_, r_)),
+            ArbFunction.from_sympy(T.upper_bound.subs(sub), (y,), gradient=False),
+            ArbFunction.from_sympy(T.closing_rate.subs(sub), (y,), gradient=False))
+
+
 def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha: float | None = None,
                       line_bound: float | None = None, max_boxes: int = 20_000) -> dict:
     """The rigorous sides of the value's bracket at one state.
@@ -127,8 +262,9 @@ def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha:
     * lower: the larger of the radial-flight bound ``(r - l)/(Vp - Ve)`` (:mod:`derivations.tracking`, enclosed in
       Arb) and, given the evader's line ``alpha`` and its float bound ``line_bound``, the line bound proven by
       :func:`~verify.paper.certify.reply_methods.value_lower_bound` (every pursuer control captures after it);
-    * upper: on the y-axis the tracking pursuer's ``U(y)`` (:func:`axis_upper_bound_ball`), in the straight set the
-      straight drive's guarantee (:func:`straight_drive_bound_ball`), elsewhere none.
+    * upper: on the y-axis ahead the tracking pursuer's ``U(y)`` (:func:`axis_upper_bound_ball`); elsewhere the
+      smaller of the straight drive's guarantee in its set (:func:`straight_drive_bound_ball`) and the
+      rotate-then-track pursuer's (:func:`rotation_bound_ball`).
 
     Returns
     -------
@@ -152,7 +288,7 @@ def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha:
             if t > lo:
                 lo, lo_by = t, "line"
     up, up_by, up_proof = None, None, {}
-    if float(x_state) == 0.0:
+    if float(x_state) == 0.0 and float(y_state) > 0:
         u = axis_upper_bound_ball(params, speed, y_state)
         if u["holds"]:
             up, up_by = u["bound_float"], f"tracking pursuer ({u['piece']})"
@@ -161,7 +297,10 @@ def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha:
         u = straight_drive_bound_ball(params, speed, x_state, y_state)
         if u["holds"]:
             up, up_by = u["bound_float"], "straight drive"
-        up_proof = u
+        rot = rotation_bound_ball(params, speed, x_state, y_state)
+        if rot["holds"] and (up is None or rot["bound_float"] < up):
+            up, up_by = rot["bound_float"], "rotate-then-track pursuer"
+        up_proof = {"straight drive": u, "rotate-then-track": rot}
     return {"lower": lo, "lower_by": lo_by, "lower_proof": lo_proof, "upper": up, "upper_by": up_by,
             "upper_proof": up_proof}
 

@@ -558,9 +558,10 @@ claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
       expected=Status.VERIFIED,
       expected_reason=("numerical bounds: straight-line evaders against the best reply (lower), three sampled-data pursuer "
                        "feedbacks against the strongest evaders found (upper), the HJI value between them; every lower "
-                       "side proven in Arb (the committed line's reply bound, or radial flight), the upper side proven "
-                       "on the y-axis (the tracking pursuer) and in the straight drive's set, the HJI within three "
-                       "error bars of every proven bracket"),
+                       "side proven in Arb (the committed line's reply bound, or radial flight), every upper side "
+                       "proven (the tracking pursuer on the y-axis, the straight drive in its set, the "
+                       "rotate-then-track pursuer elsewhere), the HJI within three error bars of every proven "
+                       "bracket"),
       general=True, cost=35, sampled=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall",
                                       "rigorous-bracket"),
       expect="lower-straight-line=verified upper-feedback=verified consistency=verified filippov-stall=verified "
@@ -632,8 +633,9 @@ def value_bounds(ctx: Context) -> Outcome:
         "caveat": ("lower_line is the OCP's committed line (a bound up to the optimality of the pursuer's reply) and "
                    "upper_sampled bounds the value only as far as the evader search found the worst evader; lower and "
                    "upper are proven where lower_rigorous / upper_rigorous say so: the line's reply bound or radial "
-                   "flight (verify.paper.certify.tracking.certified_bracket), the tracking pursuer on the y-axis and "
-                   "the straight drive in its set (derivations.tracking); the tracking pursuer reads the evader's "
+                   "flight (verify.paper.certify.tracking.certified_bracket), the tracking pursuer on the y-axis, "
+                   "the straight drive in its set and the rotate-then-track pursuer elsewhere (derivations.tracking); "
+                   "the tracking pursuer reads the evader's "
                    "velocity (an Elliott-Kalton strategy), so its bound is on the upper value, the value under Isaacs' "
                    "condition"),
         "lower_above_synthesis": len(above_syn),
@@ -737,13 +739,12 @@ def _bracket_method(p: GameParameters, rows: list[dict], bracket: dict) -> tuple
     missed = [r for r in both if r["hji"] is not None and r["hji_error"] is not None
               and (r["hji"] + 3 * r["hji_error"] < r["lower"] or r["hji"] - 3 * r["hji_error"] > r["upper"])]
     unproven = [r for r in rows if not r["lower_rigorous"]]
-    axis = bracket.get(f"axis above y_c (V={p.Ve_max:g})", {})
     status = Status.VERIFIED if not (crossed or missed or unproven) else Status.FAILED
+    by = sorted({r["upper_by"] for r in both})
+    widths = "; ".join(f"{name}: at most 2% wide at {g['within_2_percent']} of {g['rigorous']} (widest "
+                       f"{100 * (g['largest_width'] or 0):.2g}%)" for name, g in bracket.items() if g["rigorous"])
     detail = (f"a proven lower side at {len(rows) - len(unproven)} of {len(rows)} states, a proven upper side at "
-              f"{len(both)} (the tracking pursuer on the y-axis, the straight drive in its set); on the axis beyond y_c "
-              f"at Ve_max the bracket is at most 2% wide at {axis.get('within_2_percent', 0)} of "
-              f"{axis.get('rigorous', 0)} states (widest {100 * (axis.get('largest_width') or 0):.2g}%); "
-              f"no proven upper side off the axis outside the straight set (Region III, beside the axis, beside the DS)")
+              f"{len(both)} ({', '.join(by)}); per group of states: {widths}")
     if crossed:
         detail += f"; the proofs contradict each other at {[(r['x'], r['y'], r['speed']) for r in crossed[:4]]}"
     if missed:

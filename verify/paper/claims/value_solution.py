@@ -24,7 +24,7 @@ from verify.paper.game.play import play_sampled_matches, reduced_evader, straigh
 from verify.paper.game.play.players import Match
 from verify.paper.game.reference import compare_families, hji_states
 from verify.paper.game.strategies import BandedPartitionStrategy, EvaderStrategy
-from verify.paper.game.tracking import tracking_feasible
+from verify.paper.game.tracking import rotation_upper_bound, tracking_feasible
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 
@@ -39,16 +39,23 @@ claim("value-solution", "The corrected synthesis near the y-axis", "beyond the p
       "synthesis: its singular surfaces, which player is indifferent where, both players' controls, its value V* "
       "against the HJI value and inside the bracket of value-bounds, and its strategies realizing V* in closed loop.",
       BEYOND, depends=("value-bounds",), requires_capture=True,
-      methods=("structure", "value-vs-hji", "inside-bracket", "closed-loop"), expected=Status.VERIFIED,
+      methods=("structure", "value-vs-hji", "inside-bracket", "rotation-guarantee", "closed-loop"),
+      expected=Status.VERIFIED,
       expected_reason=("V* is the paper's construction with the US replaced by the tracking surface (derived; its "
                        "value on the axis is the tracking pursuer's proven guarantee U, its optimality a conjecture "
                        "that rests on the corner condition); it is expected to agree with the HJI family by family, to "
-                       "lie in every proven bracket, and the corrected players to realize it in sampled data to O(dt)"),
-      general=True, cost=25, sampled=("value-vs-hji", "inside-bracket", "closed-loop"),
-      expect="structure=verified value-vs-hji=verified inside-bracket=verified closed-loop=verified",
-      samples="value-vs-hji=387|quick=117 inside-bracket=62|quick=52 closed-loop=7",
+                       "lie in every proven bracket, to equal the rotate-then-track pursuer's proven guarantee in "
+                       "Region III and stay below it elsewhere, and the corrected players to realize it in sampled "
+                       "data to O(dt)"),
+      general=True, cost=25, sampled=("value-vs-hji", "inside-bracket", "rotation-guarantee", "closed-loop"),
+      expect="structure=verified value-vs-hji=verified inside-bracket=verified rotation-guarantee=verified "
+             "closed-loop=verified",
+      samples="value-vs-hji=387|quick=117 inside-bracket=62|quick=52 rotation-guarantee=19587 closed-loop=7",
       tolerance={
           "inside-bracket": {
+              "value": "1e-09",
+          },
+          "rotation-guarantee": {
               "value": "1e-09",
           },
           "closed-loop": {
@@ -101,6 +108,55 @@ STRUCTURE = {
 
 #: nodes per side of the lattice V*'s continuity and Isaacs' equation are checked on (over [0, 3 y_c]^2)
 LATTICE = 300
+#: nodes per side of the lattice V* is held against the rotate-then-track guarantee on (over [0, 3 y_c]^2)
+GUARANTEE_LATTICE = 100
+
+
+def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]:
+    """``V*`` against the rotate-then-track pursuer's guarantee (:func:`~verify.paper.game.tracking.rotation_upper_bound`,
+    an independent one-dimensional supremum; proven in Arb at the bracket's states): never above it (it bounds the
+    value), and equal to it in Region III, whose characteristics are that pursuer's play against the evader running
+    straight to its best alignment point, except where the supremum aligns at or below ``y_c`` (the fan's apex, where
+    the straight drive's set, which the guarantee does not use, is entered first)."""
+    ev, notes, ok, refuted = {}, [], True, False     # refuted: V* above the guarantee somewhere
+    n = 0
+    for speed, C in Cs.items():
+        y_c = C.partition.surfaces.y_c
+        g = np.linspace(0.0, 3 * y_c, GUARANTEE_LATTICE)
+        X, Y = np.meshgrid(g, g, indexing="ij")
+        F = C.value(X, Y)
+        on = (F.family > 0) & np.isfinite(F.V)
+        UB, _, rho = rotation_upper_bound(p, speed, X[on], Y[on], alignment=True)
+        V, fam = F.V[on], F.family[on]
+        # V* converged to 1e-9 (1 + V*) (its Newton tolerance); the supremum is refined to far below that
+        tol = 1e-9 * (1 + np.abs(V))
+        above = V > UB + tol
+        r3 = fam == 5
+        corner = rho <= y_c * (1 + 1e-6)
+        unequal = r3 & ~corner & (np.abs(UB - V) > tol)
+        n += int(on.sum())
+        worst = [{"x": float(a), "y": float(b), "V*": float(v), "guarantee": float(u)}
+                 for a, b, v, u in zip(X[on][above], Y[on][above], V[above], UB[above])][:6]
+        ev[f"V={speed:g}"] = {"states": int(on.sum()), "above_guarantee": int(above.sum()), "worst_above": worst,
+                              "region3_states": int(r3.sum()), "region3_equal": int((r3 & ~unequal & ~corner).sum()),
+                              "region3_corner_alignment": int((r3 & corner).sum()),
+                              "region3_unequal": int(unequal.sum()),
+                              "region3_max_difference": float(np.max(np.abs(UB - V)[r3 & ~corner], initial=0.0)),
+                              "largest_excess_elsewhere": float(np.max((UB - V)[~r3], initial=0.0))}
+        refuted |= bool(above.any())
+        ok &= not unequal.any()
+        e = ev[f"V={speed:g}"]
+        notes.append(f"V = {speed:g}: {e['states']} lattice states, V* above the guarantee at {e['above_guarantee']}; "
+                     f"in Region III equal to it at {e['region3_equal']} of {e['region3_states']} (largest difference "
+                     f"{e['region3_max_difference']:.1e}; {e['region3_corner_alignment']} align at or below y_c, "
+                     f"{e['region3_unequal']} differ)")
+    detail = ("V* against the rotate-then-track pursuer's guarantee sup_s [s + U(reach(s))] (an upper bound on the "
+              "value; tolerance 1e-9 (1 + V*), V*'s Newton tolerance): " + "; ".join(notes))
+    # V* above a proven upper bound is not the value there: a fault of the construction (not of the paper), so FAILED
+    status = Status.VERIFIED if ok and not refuted else Status.FAILED
+    if refuted:
+        detail += "; V* is above a proven upper bound on the value, so it is not the value there"
+    return status, detail, {**ev, "samples": n}
 
 
 def _jumps(F, X, Y, h: float) -> list[dict]:
@@ -183,6 +239,7 @@ def value_solution(ctx: Context) -> Outcome:
         out.method("structure", Status.SKIPPED, why)
         out.method("value-vs-hji", Status.SKIPPED, why)
         out.method("inside-bracket", Status.SKIPPED, why)
+        out.method("rotation-guarantee", Status.SKIPPED, why)
         out.method("closed-loop", Status.SKIPPED, why)
         return out
     Cs = {v: CorrectedSynthesis.from_params(p, v) for v in speeds}
@@ -238,16 +295,26 @@ def value_solution(ctx: Context) -> Outcome:
     axis = [r for r in rows if r["kind"] == "axis above y_c" and r["speed"] == p.Ve_max]
     r3 = [r for r in rows if r["kind"] == "III" and r["speed"] == p.Ve_max]
     narrow = [r for r in axis if r["width"] is not None and r["width"] <= 0.02]
-    out.method("inside-bracket", Status.VERIFIED if not (below or above) else Status.REFUTED,
+    narrow3 = [r for r in r3 if r["width"] is not None and r["width"] <= 0.02]
+    proven3 = [r for r in r3 if r["upper"] is not None]
+    at_top = max((abs(r["upper"] - r["value"]) / (1 + r["value"]) for r in proven3), default=0.0)
+    # V* outside a proven bracket is not the value there: a fault of the construction, not of the paper (FAILED)
+    out.method("inside-bracket", Status.VERIFIED if not (below or above) else Status.FAILED,
                f"V* within the proven bracket at all {len(rows) - len(below) - len(above)} of {len(rows)} states "
                f"(lower: the committed line's reply bound or radial flight; upper: the tracking pursuer on the axis, "
-               f"where V* is that bound by construction, and the straight drive in its set); on the axis beyond y_c at "
-               f"Ve_max the bracket is at most 2% wide at {len(narrow)} of {len(axis)} states (widest "
-               f"{100 * max((r['width'] for r in axis), default=0):.2g}%); in Region III ({len(r3)} states) no upper side "
-               f"is proven, and V* exceeds the lower side by {100 * max(((r['value'] - r['lower']) / r['value'] for r in r3), default=0):.2g}% at most"
+               f"where V* is that bound by construction, the straight drive in its set, the rotate-then-track pursuer "
+               f"elsewhere); on the axis beyond y_c at Ve_max the bracket is at most 2% wide at {len(narrow)} of "
+               f"{len(axis)} states (widest {100 * max((r['width'] for r in axis), default=0):.2g}%); in Region III "
+               f"an upper side is proven at {len(proven3)} of {len(r3)} states, V* within {at_top:.1e} (1 + V*) of it, "
+               f"and the bracket is at most 2% wide at {len(narrow3)} (widest "
+               f"{100 * max((r['width'] for r in proven3), default=0):.2g}%: the lower side, the committed line, is "
+               f"the wide one)"
                + (f"; below the lower side at {[(r['x'], r['y'], r['speed']) for r in below[:4]]}" if below else "")
                + (f"; above the upper side at {[(r['x'], r['y'], r['speed']) for r in above[:4]]}" if above else ""),
                samples=len(rows), tolerance={"value": 1e-9})
+    st, detail, ev = _rotation_guarantee(p, Cs)
+    out.method("rotation-guarantee", st, detail, samples=ev.pop("samples"), tolerance={"value": 1e-9})
+    out.evidence["rotation_guarantee"] = ev
     for v in speeds:   # CLAIMS.md's evidence per state: the HJI value and its error bar (None outside its box)
         mine = [r for r in rows if r["speed"] == v]
         xs_, ys_ = np.array([r["x"] for r in mine]), np.array([r["y"] for r in mine])

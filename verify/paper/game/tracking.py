@@ -10,7 +10,10 @@ Everything here is :mod:`derivations.tracking` compiled to NumPy:
   tracking strategy in sampled data (the exact strategy reads the evader's velocity, an Elliott-Kalton strategy; a
   state feedback can only follow it with a high-gain turn, so its capture times approach ``U`` as the hold and the
   gain's band shrink);
-* :func:`tracking_evader`: the evader's best heading against it, ``atan(b / y)`` off the axis, on the side of ``x``.
+* :func:`tracking_evader`: the evader's best heading against it, ``atan(b / y)`` off the axis, on the side of ``x``;
+* :func:`rotation_upper_bound`: off the axis, the capture time the rotate-then-track pursuer guarantees (it turns in
+  place towards the evader, then tracks): ``sup_s [s + U(reach(s))]`` over the turn's length; the rigorous enclosure
+  is :func:`verify.paper.certify.tracking.rotation_bound_ball`.
 """
 from __future__ import annotations
 
@@ -25,7 +28,7 @@ from derivations.tracking import tracking_surface
 from verify.paper.game.play import reduced_evader
 from verify.paper.params import GameParameters
 
-__all__ = ["axis_upper_bound", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
+__all__ = ["axis_upper_bound", "rotation_upper_bound", "rotation_turn_bound", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
            "tracking_controls", "tracking_heading", "TrackingPursuer", "tracking_evader"]
 
 
@@ -34,9 +37,10 @@ def _compiled():
     T = tracking_surface()
     args = (y, l, b, Vp, Ve)
     xy = (x, y, l, b, Vp, Ve)
+    s, d, r = sorted(T.rotation_reach.free_symbols - {Ve}, key=str)     # T (the time s), delta, r
     return (sp.lambdify(args, T.upper_bound, "numpy"), sp.lambdify(args, T.straight_time, "numpy"),
             sp.lambdify(args, T.closing_rate, "numpy"), sp.lambdify(xy, T.straight_set, "numpy"),
-            sp.lambdify(xy, T.straight_set_time, "numpy"))
+            sp.lambdify(xy, T.straight_set_time, "numpy"), sp.lambdify((r, d, s, Ve), T.rotation_reach, "numpy"))
 
 
 def tracking_value(l: float, b: float, Vp: float, V: float, y) -> np.ndarray:
@@ -85,6 +89,80 @@ def axis_upper_bound(p: GameParameters, speed: float, y) -> np.ndarray:
         beyond = U(np.maximum(yy, y_c), p.l, p.b, p.Vp_max, speed) if tracking_feasible(p, speed) else np.inf
         out = np.where(yy <= y_c, Ts(yy, p.l, p.b, p.Vp_max, speed), beyond)
     return np.where(yy >= p.l, out, np.nan)
+
+
+def rotation_turn_bound(p: GameParameters, speed: float, x, y) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(r, phi, S)``: the distance, the bearing ``phi = atan2(|x|, |y|)`` off the nearer end of the heading line and
+    the longest the rotate-then-track pursuer turns, ``S = phi / (Vp/b - Ve/l)`` (:mod:`derivations.tracking`)."""
+    x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+    phi = np.arctan2(np.abs(x), np.abs(y))
+    return np.hypot(x, y), phi, phi / (p.Vp_max / p.b - speed / p.l)
+
+
+def rotation_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257, refine: int = 60,
+                         alignment: bool = False):
+    """The rotate-then-track pursuer's guarantee from ``(x, y)`` (:mod:`derivations.tracking`): it turns in place
+    towards the evader (towards its back for ``y < 0``) until the bearing is 0, then tracks (``U``); against every
+    evader the capture comes by ``sup_{0 <= s <= S} [s + U(reach(s))]``.
+
+    In floats: the supremum is scanned on ``n`` points of the part of ``[0, S]`` where the heading's ray can meet the
+    evader's disc (``|Vp s / b - phi| <= asin(Ve S / r)``) and refined around the best by golden sections
+    (``refine`` steps, relative bracket ``0.618^refine``); the rigorous enclosure is
+    :func:`verify.paper.certify.tracking.rotation_bound_ball`. On the axis (``S = 0``) it is ``U(|y|)``.
+
+    Parameters
+    ----------
+    p : GameParameters
+    speed : float
+        The evader's speed.
+    x, y : array_like
+        Reduced states outside the capture disc, broadcast together (shape ``(...)``).
+    alignment : bool
+        Also return where the supremum is found: the turn's length ``s*`` and the distance ``reach(s*)`` at which the
+        evader is on the heading.
+
+    Returns
+    -------
+    ndarray, the states' shape (and, with ``alignment``, ``s*`` and ``reach(s*)`` of that shape)
+    """
+    r, phi, S = (np.ravel(v)[:, None] for v in rotation_turn_bound(p, speed, x, y))
+    shape = np.broadcast(np.asarray(x), np.asarray(y)).shape
+    om = p.Vp_max / p.b
+
+    def reach(s):
+        with np.errstate(invalid="ignore"):
+            return _compiled()[5](r, om * s - phi, s, speed)
+
+    def g(s):
+        rho = reach(s)
+        U = axis_upper_bound(p, speed, np.maximum(rho, p.l))
+        return np.where(np.isfinite(rho), s + np.where(rho > p.l, U, 0.0), -np.inf)
+
+    # the ray meets the evader's disc only where |omega s - phi| <= asin(Ve s / r) <= asin(Ve S / r) =: w (all rays
+    # once the disc may hold the origin): scan that window of [0, S], narrow for a slow evader far out
+    with np.errstate(invalid="ignore"):
+        w = np.where(speed * S < r, np.arcsin(np.minimum(speed * S / r, 1.0)), np.inf)
+    s_lo = np.clip((phi - w) / om, 0.0, S)
+    s_hi = np.clip((phi + w) / om, 0.0, S)
+    s = s_lo + (s_hi - s_lo) * np.linspace(0.0, 1.0, n)[None, :]
+    G = g(s)
+    i = np.argmax(G, axis=1)[:, None]
+    lo = np.take_along_axis(s, np.maximum(i - 1, 0), 1)
+    hi = np.take_along_axis(s, np.minimum(i + 1, n - 1), 1)
+    best = np.take_along_axis(G, i, 1)
+    w = (np.sqrt(5.0) - 1.0) / 2.0
+    a, c = hi - w * (hi - lo), lo + w * (hi - lo)
+    ga, gc = g(a), g(c)
+    for _ in range(refine):
+        left = ga >= gc
+        lo, hi = np.where(left, lo, a), np.where(left, c, hi)
+        a, c = np.where(left, hi - w * (hi - lo), c), np.where(left, a, lo + w * (hi - lo))
+        ga, gc = np.where(left, g(a), gc), np.where(left, ga, g(c))
+    top = np.maximum(best, np.maximum(ga, gc))
+    if not alignment:
+        return top.reshape(shape)
+    s_top = np.where(best >= np.maximum(ga, gc), np.take_along_axis(s, i, 1), np.where(ga >= gc, a, c))
+    return top.reshape(shape), s_top.reshape(shape), reach(s_top).reshape(shape)
 
 
 def tracking_controls(p: GameParameters, x, y, band: float) -> tuple[np.ndarray, np.ndarray]:
