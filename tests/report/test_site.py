@@ -171,6 +171,27 @@ def test_site_never_empties_a_foreign_directory(tmp_path):
     assert build_site(tmp_path / "results.json", tmp_path, tmp_path / "fresh").ok and (shots / "index-1280x800.png").is_file()
 
 
+def test_a_failed_build_leaves_the_earlier_site_whole(tmp_path, monkeypatch):
+    """The pages go into a fresh sibling directory that replaces the site only when complete: a build that fails
+    half-way keeps the earlier site as it was and leaves no temporary directory behind."""
+    import verify.report.site as site
+    (tmp_path / "results.json").write_text(json.dumps(_synthetic()))
+    assert build_site(tmp_path / "results.json", tmp_path).ok
+    out = tmp_path / site.SITE_DIR
+    before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    real = site._write_pages
+
+    def half(results, figure_dir, out_dir, atlas):
+        real(results, figure_dir, out_dir, atlas)
+        (out_dir / "index.html").write_text("half")
+        raise OSError("disk full")
+    monkeypatch.setattr(site, "_write_pages", half)
+    res = build_site(tmp_path / "results.json", tmp_path)
+    assert not res.ok and "disk full" in res.message
+    assert {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
+
+
 # ------------------------------------------------------------------------------------------------ the quick run's site
 
 @pytest.fixture(scope="module")

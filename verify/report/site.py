@@ -21,6 +21,7 @@ import os
 import re
 import shutil
 import subprocess
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -625,6 +626,9 @@ def _write(path: Path, text: str) -> None:
 def write_site(results: Results, figure_dir: Path, out_dir: Path, atlas: dict | None = None) -> int:
     """Write the site for a typed results document; the number of HTML pages.
 
+    The pages are written into a fresh directory beside ``out_dir`` and moved into place when all are written, so
+    a failed or interrupted build leaves the earlier site (or nothing), never a half-written one.
+
     Parameters
     ----------
     results : Results
@@ -653,11 +657,28 @@ def write_site(results: Results, figure_dir: Path, out_dir: Path, atlas: dict | 
         others = [p for p in out_dir.iterdir() if p.name != SCREENS]
         if others and not (out_dir / "assets" / "site.css").is_file():
             raise FileExistsError(f"{out_dir} holds files that are not a site; not replacing it")
-        for p in others:
-            if p.is_dir():
-                shutil.rmtree(p)
-            else:
-                p.unlink()
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    # a sibling, so that every relative link (figures, sources) is the same from it as from out_dir
+    fresh = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
+    try:
+        pages = _write_pages(results, figure_dir, fresh, atlas)
+        if (out_dir / SCREENS).is_dir():
+            shutil.move(str(out_dir / SCREENS), str(fresh / SCREENS))
+        old = None
+        if out_dir.exists():
+            old = out_dir.with_name(f"{fresh.name}.old")
+            out_dir.rename(old)
+        fresh.rename(out_dir)
+    except BaseException:
+        shutil.rmtree(fresh, ignore_errors=True)
+        raise
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+    return pages
+
+
+def _write_pages(results: Results, figure_dir: Path, out_dir: Path, atlas: dict | None) -> int:
+    """:func:`write_site`'s pages, written into the empty directory ``out_dir``."""
     for sub in ("assets", "claims", "findings", "figures"):
         (out_dir / sub).mkdir(parents=True, exist_ok=True)
     ctx = template_context(results, figure_dir, out_dir)
