@@ -159,3 +159,14 @@ def test_inclusion_extension_stopping_at_S_is_caught():
 def test_the_caught_faults_no_longer_say_they_survive(fault_id):
     (f,) = [f for f in FRESH_FAULTS if f["id"] == fault_id]
     assert f["kind"] == "smaller-domain" and "survives" not in f
+
+
+def test_the_axis_supersolution_proof_over_a_shifted_stretch_is_caught():
+    """The supersolution proof's ``needs`` is the stretch ``[y_c, 20 y_c]`` computed from the parameters alone
+    (:func:`~verify.paper.certify.needs.axis_stretch`); a set-up whose ``y_c`` is off (``l`` read as ``b``) proves a
+    shorter stretch and the domain rule says so."""
+    mod = _faulted("verify.paper.certify.viscosity", old="    y_c = num[l] * num[Vp] / num[Ve]\n",
+                   new="    y_c = num[b] * num[Vp] / num[Ve]\n")
+    good = importlib.import_module("verify.paper.certify.viscosity").supersolution_violation(DEFAULTS)["record"]
+    assert good["verdict"] == "proven" and not domain_problems(good)
+    assert "y" in _one_problem(mod.supersolution_violation(DEFAULTS)["record"])

@@ -9,7 +9,8 @@ statement needs shows, and a fault that moves the certificate's own bounds does 
 * ``S = acos(rho_v)`` (the usable part's end, Lemma 7), ``s_c = atan(rho_v rho_d)`` (the TS end on the y-axis,
   Lemma 5/Eq. (9) at ``x(s_c) = 0``);
 * ``phi_TS = atan(x(S) / y(S))`` with ``x, y`` of Eq. (9) at ``s = S`` in closed form (``cos S = rho_v``);
-* the full turn ``[0, 2 pi]``.
+* the full turn ``[0, 2 pi]``;
+* a stretch of the y-axis in units of ``y_c = l Vp / Ve`` (Lemma 5), in exact rationals.
 
 Balls are written ``"[m +/- r]"`` (:func:`verify.core.domains.endpoint` reads them on the sound side).
 """
@@ -21,7 +22,7 @@ from typing import Any, Mapping
 import sympy as sp
 from flint import arb, fmpq
 
-__all__ = ["ball", "full_turn", "ts_arc", "phi_ts", "rho_of", "boxes_of", "interval", "arc_fraction"]
+__all__ = ["ball", "full_turn", "ts_arc", "phi_ts", "rho_of", "boxes_of", "interval", "arc_fraction", "axis_stretch"]
 
 
 def _arb(q: Any) -> arb:
@@ -44,6 +45,15 @@ def rho_of(params_exact: Mapping[str, Any]) -> tuple[Fraction, Fraction]:
     ``b``, ``Vp_max``, ``Ve_max``)."""
     ex = {k: Fraction(str(v)) for k, v in params_exact.items() if k in ("l", "b", "Vp_max", "Ve_max")}
     return ex["Ve_max"] / ex["Vp_max"], ex["b"] / ex["l"]
+
+
+def axis_stretch(params_exact: Mapping[str, Any], speed: Any, y_over_y_c: tuple[Any, Any]) -> list[str]:
+    """``[f0 y_c, f1 y_c]`` with ``y_c = l Vp / Ve`` (Lemma 5), exactly, from ``GameParameters.exact()`` and the
+    evader's speed (its shortest decimal; ``None``: ``Ve_max``)."""
+    ex = {k: Fraction(str(v)) for k, v in params_exact.items() if k in ("l", "Vp_max", "Ve_max")}
+    ve = ex["Ve_max"] if speed is None else Fraction(repr(float(speed)))
+    y_c = ex["l"] * ex["Vp_max"] / ve
+    return interval(*(y_c * Fraction(str(f)) for f in y_over_y_c))
 
 
 def full_turn() -> list[str]:

@@ -34,6 +34,7 @@ import sympy as sp
 from derivations.model import reduced_kinematics
 from derivations.symbols import Ve, Vp, b, l, u1, u2, v1, v2, x, y
 from derivations.viscosity import axis_viscosity
+from verify.paper.certify.needs import axis_stretch
 from verify.prover.arb import ArbFunction, prove_positive, to_fmpq
 from verify.prover.record import certificate_record
 
@@ -162,8 +163,8 @@ def supersolution_violation(params, *, y_over_y_c: tuple[Fraction, Fraction] = (
         f"[{y_over_y_c[0]}, {y_over_y_c[1]}]) of P(Ve = {num[Ve]})", {"y": [str(lo), str(hi)]},
         "proven" if proven else "undecided",
         boxes=boxes, seconds=out["seconds"], proof=list(proofs.values()),
-        needs={"y": [str(lo), str(hi)]}, covers=[{"y": list(p["domain"]["y"])} for p in proofs.values()]
-        if proven else [], margin=margin)
+        needs={"y": axis_stretch(params.exact(), speed, y_over_y_c)},
+        covers=[{"y": list(p["domain"]["y"])} for p in proofs.values()] if proven else [], margin=margin)
     return out
 
 
