@@ -18,7 +18,7 @@ from derivations.hamiltonian import isaacs
 from derivations.model import reduced_kinematics
 from derivations.symbols import Ve, Vp, Vx, Vy, b, l, omega, phi, rho, rho_d, rho_v, s, tau, u1, u2, v1, v2, x, y
 
-__all__ = ["UsablePart", "usable_part", "RetroPath", "retro_path", "Switching", "switching",
+__all__ = ["UsablePart", "usable_part", "RetroPath", "retro_path", "RotatingPath", "rotating_path", "Switching", "switching",
            "TransitionSurface", "transition_surface", "Barrier", "barrier", "QUADRANTS"]
 
 #: sign patterns (sign sin s, sign cos s) of the four quadrants of the reduced space
@@ -103,6 +103,41 @@ def retro_path() -> RetroPath:
     tc = [c for c in tc if c != 0 and not c.has(sp.sin(s))] or tc
     tau_c = sp.simplify(tc[0])
     return RetroPath((xf, yf), (xb, yb), tau_c, sp.simplify(yf.subs(tau, tau_c)), sp.simplify(yb.subs(tau, tau_c)))
+
+
+@dataclass(frozen=True)
+class RotatingPath:
+    """A retro-time path while the pursuer turns in place (Regions II, III and the fan, Table 1).
+
+    With the wheels ``(u1, u2) = (Vp, -Vp)`` (``nu = 0``, ``omega = -Vp / b``) the costate is constant in the world,
+    so the evader runs along a fixed world direction whose angle off the robot's heading grows at ``Vp / b`` in
+    retro-time: ``v2(sigma) = theta + Vp sigma / b``. From ``(x0, y0)`` with ``(sin theta, cos theta) = (st, ct)``
+    the path is ``X(sigma) = R(Vp sigma / b) ((x0, y0) - Ve sigma (st, ct))`` (``R`` clockwise); ``residual`` is
+    ``dX/dsigma + f`` along it (zero: it solves the retro-time equations ``dX/dsigma = -f``).
+    """
+
+    x: sp.Expr
+    y: sp.Expr
+    symbols: tuple            # (x0, y0, st, ct, sigma)
+    residual: tuple
+
+
+@derivation
+def rotating_path() -> RotatingPath:
+    """The closed-form retro path of a turn in place, checked against ``dX/dsigma = -f`` (Eq. (1))."""
+    k = reduced_kinematics()
+    x0, y0, st, ct = sp.symbols("x0 y0 st ct", real=True)
+    sig = sp.Symbol("sigma", nonnegative=True)
+    D = Vp * sig / b
+    r0, r1 = x0 - Ve * sig * st, y0 - Ve * sig * ct
+    X = sp.cos(D) * r0 + sp.sin(D) * r1
+    Y = sp.cos(D) * r1 - sp.sin(D) * r0
+    # v2 = theta + D: its sine and cosine from (st, ct) by the addition formulas
+    sv, cv = st * sp.cos(D) + ct * sp.sin(D), ct * sp.cos(D) - st * sp.sin(D)
+    on = {u1: Vp, u2: -Vp, v1: Ve}
+    f = [e.subs(on).subs({sp.sin(v2): sv, sp.cos(v2): cv}).subs({x: X, y: Y}) for e in (k.xdot, k.ydot)]
+    res = tuple(sp.simplify(sp.expand(sp.diff(Z, sig) + fz)) for Z, fz in zip((X, Y), f))
+    return RotatingPath(X, Y, (x0, y0, st, ct, sig), res)
 
 
 @dataclass(frozen=True)

@@ -43,7 +43,7 @@ import sympy as sp
 from derivations._persist import derivation
 from derivations.hamiltonian import isaacs
 from derivations.model import reduced_kinematics
-from derivations.paths import retro_path
+from derivations.paths import retro_path, rotating_path
 from derivations.symbols import Ve, Vp, Vx, Vy, b, s, tau, u1, u2, v1, v2, x, y
 
 __all__ = ["AxisViscosity", "axis_viscosity", "PIECES", "resolve_abs", "check_holds"]
@@ -144,11 +144,11 @@ def axis_viscosity() -> AxisViscosity:
     # --- Region III's forward map (y0, sigma) -> X at sigma = 0 (the synthesis's _rotate_xy) and the gradient of
     # V_s = V0(y0) + sigma it gives: J^T p = (dV0/dy0, 1)
     th_s, th_c = _a / rho_a, _C / rho_a                                   # sin, cos of the costate direction
-    om = Vp / b                                                           # the retro-time turn rate, u = (Vp, -Vp)
-    sig = sp.Symbol("sigma", nonnegative=True)
-    r0, r1 = -Ve * sig * th_s, _Y - Ve * sig * th_c                       # P0 - Ve sigma d, P0 = (0, y0)
-    Xr = sp.cos(om * sig) * r0 + sp.sin(om * sig) * r1
-    Yr = sp.cos(om * sig) * r1 - sp.sin(om * sig) * r0
+    R = rotating_path()                                                   # the turn in place, u = (Vp, -Vp)
+    x0_, y0_, st_, ct_, sig = R.symbols
+    at = {x0_: 0, y0_: _Y, st_: th_s, ct_: th_c}                          # from P0 = (0, y0) along the costate
+    Xr, Yr = R.x.subs(at), R.y.subs(at)
+    checks["rotating_path_residual"] = R.residual
     J = sp.Matrix([[Xr.diff(_Y), Xr.diff(sig)], [Yr.diff(_Y), Yr.diff(sig)]]).subs(sig, 0)
     # det J = -(Vp Y / b - Ve sin theta) < 0 (speed_gap_positive, |sin theta| <= 1): the map is a local diffeomorphism
     checks["jacobian_determinant_residual"] = sp.simplify(J.det() + (kk - Ve * th_s))

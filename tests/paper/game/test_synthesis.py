@@ -3,7 +3,10 @@ import math
 
 import numpy as np
 import pytest
+import sympy as sp
 
+from derivations.paths import rotating_path
+from derivations.symbols import Ve, Vp, b
 from verify.paper.game import (ConstantSpeed, DegradingSpeed, EvaderStrategy, PartitionStrategy, Synthesis,
                          SwitchingSpeed)
 from verify.paper.params import DEFAULTS, GameParameters
@@ -108,3 +111,18 @@ def test_classify_names_every_region():
     codes, u1, u2 = syn.classify(x, y)
     assert [Synthesis.REGION_NAMES[int(c)] for c in codes] == list(pts)
     assert (u1[0], u2[0]) == (1.0, 1.0) and (u1[1], u2[1]) == (1.0, -1.0)
+
+
+def test_the_rotation_forward_map_is_the_derived_path():
+    """``Synthesis._rotate_xy`` (NumPy, the families' forward map) against the turn in place derived and checked
+    against ``dX/dsigma = -f`` in :func:`derivations.paths.rotating_path`."""
+    p = GameParameters()
+    S = Synthesis.from_params(p)
+    R = rotating_path()
+    assert R.residual == (0, 0)
+    f = sp.lambdify(R.symbols, [e.subs({Ve: p.Ve_max, Vp: p.Vp_max, b: p.b}) for e in (R.x, R.y)], "numpy")
+    rng = np.random.default_rng(3)
+    x0, y0, th, sig = rng.uniform(-2, 2, 50), rng.uniform(1, 4, 50), rng.uniform(-3, 3, 50), rng.uniform(0, 3, 50)
+    X, Y, _ = S._rotate_xy(x0, y0, th, sig)
+    Xd, Yd = f(x0, y0, np.sin(th), np.cos(th), sig)
+    assert np.max(np.abs(X - Xd)) < 1e-12 and np.max(np.abs(Y - Yd)) < 1e-12

@@ -19,6 +19,8 @@ import numpy as np
 import sympy as sp
 from flint import arb, fmpq
 
+from derivations.paths import rotating_path
+from derivations.symbols import Ve as Ve_, Vp as Vp_, b as b_
 from verify.prover.arb import ArbFunction, Number, to_fmpq
 from verify.paper.certify.reply import _q
 
@@ -37,7 +39,7 @@ def _region3_system(l, b, Vp, V):
 
     The costate leaving the US (``characteristics.us_tributary_costate``): ``V_y = 1/(Vp - V)``,
     ``V_x = (a + V sqrt(1 + V_y^2 (a^2 - V^2)))/(a^2 - V^2)`` with ``a = Vp q / b``; the evader runs along it,
-    the pursuer turns in place: ``X = R(Vp sigma / b)((0, q) - V sigma d)`` (``R`` clockwise), and the value is
+    the pursuer turns in place (:func:`derivations.paths.rotating_path`), and the value is
     ``(q - l)/(Vp - V) + sigma`` (``Synthesis.families``, Region III).
     """
     q, sg, x0, y0 = sp.symbols("q sigma x0 y0", positive=True)   # q >= y_c, sigma > 0 in Region III
@@ -45,10 +47,10 @@ def _region3_system(l, b, Vp, V):
     Vy = 1 / (Vp - V)
     Vx = (a + V * sp.sqrt(1 + Vy**2 * (a**2 - V**2))) / (a**2 - V**2)
     n = sp.sqrt(Vx**2 + Vy**2)
-    r0, r1 = -V * sg * Vx / n, q - V * sg * Vy / n
-    th = Vp * sg / b
-    F1 = sp.cos(th) * r0 + sp.sin(th) * r1 - x0
-    F2 = -sp.sin(th) * r0 + sp.cos(th) * r1 - y0
+    R = rotating_path()
+    px0, py0, st, ct, sig = R.symbols
+    at = {Ve_: V, Vp_: Vp, b_: b, px0: 0, py0: q, st: Vx / n, ct: Vy / n, sig: sg}
+    F1, F2 = R.x.subs(at) - x0, R.y.subs(at) - y0
     return (q, sg, x0, y0), (F1, F2), (q - l) / (Vp - V) + sg
 
 
