@@ -26,6 +26,7 @@ from functools import lru_cache
 import sympy as sp
 from flint import arb, ctx as flint_ctx, fmpq, fmpq_poly
 
+from verify.paper.certify.exact import exact_substitution
 from verify.prover.arb import ArbFunction, CertificateError, Number, dyadic_above, enclosure, prove_positive, to_fmpq
 from derivations.paths import barrier, switching, transition_surface, usable_part
 from derivations.printed import barrier_radius_A3, quartic_A2
@@ -75,11 +76,7 @@ def _precision(bits: int):
 
 
 def _exact(params) -> dict:
-    ex = params.exact()
-    num = {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
-           Ve: sp.Rational(str(ex["Ve_max"]))}
-    num[rho_v] = num[Ve] / num[Vp]
-    return num
+    return exact_substitution(params, with_rho_v=True)
 
 
 def _cartesian_F(num: dict, x: sp.Symbol, y: sp.Symbol) -> sp.Expr:
@@ -601,10 +598,7 @@ def _witness_functions(key: tuple, prec: int) -> dict:
 
     Constants are rounded when compiled, so the precision is part of the key.
     """
-    ex = dict(key)
-    num = {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
-           Ve: sp.Rational(str(ex["Ve_max"]))}
-    num[rho_v] = num[Ve] / num[Vp]
+    num = exact_substitution(dict(key), with_rho_v=True)
     TS = transition_surface()
     xe, ye = (sp.sympify(e).subs(num) for e in barrier().end)
     with _precision(prec):

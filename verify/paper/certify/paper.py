@@ -25,6 +25,7 @@ from typing import Mapping
 import sympy as sp
 from flint import fmpq
 
+from verify.paper.certify.exact import exact_substitution
 from verify.core.domains import ANY
 from verify.paper.certify.needs import interval, phi_ts as needed_phi_ts, rho_of
 from verify.prover.arb import ArbFunction, CertificateError, Number, dyadic_above, enclosure, prove_positive, sos_certificate, to_fmpq
@@ -214,9 +215,7 @@ def observation_6_2_certificate(params, max_boxes: int = 200_000, derivative: bo
         ``proven``, ``phi_TS`` (enclosure), ``phi_hi``, the certificate and the exact parameters.
     """
     ex = params.exact()
-    num = {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
-           Ve: sp.Rational(str(ex["Ve_max"]))}
-    num[rho_v] = num[Ve] / num[Vp]
+    num = exact_substitution(ex, with_rho_v=True)
     xe, ye = (sp.nsimplify(sp.sympify(e).subs(num)) for e in barrier().end)
     xa, ya = enclosure(xe, ye)
     if not (xa > 0 and ya > 0):

@@ -31,6 +31,7 @@ import numpy as np
 import sympy as sp
 from flint import arb
 
+from verify.paper.certify.exact import exact_substitution
 from verify.prover.arb import ArbFunction, CertificateError, dyadic_above, enclosure, prove_positive, to_fmpq
 from verify.paper.certify.needs import ts_arc
 from verify.prover.record import certificate_record
@@ -60,10 +61,7 @@ def us_band_certificate(params, witness_xy: tuple[float, float] | None = None, m
         the time and a certificate record (kind ``witness``).
     """
     t0 = time.perf_counter()
-    ex = params.exact()
-    num = {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
-           Ve: sp.Rational(str(ex["Ve_max"]))}
-    num[rho_v] = num[Ve] / num[Vp]
+    num = exact_substitution(params, with_rho_v=True)
     out: dict = {"proven": False}
     ts = ts_segment_certificate(params)
     out["ts_certificate_proven"] = bool(ts.get("proven"))

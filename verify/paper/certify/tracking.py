@@ -21,6 +21,7 @@ from flint import arb, fmpq
 
 from derivations.symbols import Ve, Vp, b, l, x, y
 from derivations.tracking import check_holds, tracking_surface
+from verify.paper.certify.exact import exact_substitution
 from verify.paper.certify.reply_methods import value_lower_bound
 from verify.paper.params import GameParameters
 from verify.prover.arb import ArbFunction, dyadic_above, enclosure, interval, to_fmpq
@@ -103,9 +104,7 @@ def _stated_bound_arb(ball: arb, bits: int) -> dict:
 
 
 def _exact_subs(params: GameParameters, speed) -> dict:
-    ex = params.exact()
-    return {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
-            Ve: sp.Rational(repr(float(speed)))}
+    return exact_substitution(params, float(speed))
 
 
 def straight_drive_bound_ball(params: GameParameters, speed, x_state, y_state, bits: int = 40) -> dict:

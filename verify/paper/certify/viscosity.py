@@ -34,6 +34,7 @@ import sympy as sp
 from derivations.model import reduced_kinematics
 from derivations.symbols import Ve, Vp, b, l, u1, u2, v1, v2, x, y
 from derivations.viscosity import axis_viscosity
+from verify.paper.certify.exact import exact_substitution
 from verify.paper.certify.needs import axis_stretch
 from verify.prover.arb import ArbFunction, prove_positive, to_fmpq
 from verify.prover.record import certificate_record
@@ -62,10 +63,7 @@ _VERTICES = ((1, 1), (1, -1), (-1, -1), (-1, 1))
 def _exact(params, speed=None) -> dict:
     """The game's numbers as SymPy rationals (from their shortest decimals, :meth:`GameParameters.exact`), the
     evader's speed that of ``P(speed)`` (default ``Ve_max``)."""
-    ex = params.exact()
-    ve = ex["Ve_max"] if speed is None else Fraction(str(speed))
-    return {l: sp.Rational(str(ex["l"])), b: sp.Rational(str(ex["b"])), Vp: sp.Rational(str(ex["Vp_max"])),
-            Ve: sp.Rational(ve.numerator, ve.denominator)}
+    return exact_substitution(params, speed)
 
 
 def axis_functions(one_sided: tuple[sp.Expr, sp.Expr] | None = None) -> dict:

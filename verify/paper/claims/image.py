@@ -13,6 +13,7 @@ from derivations.compare import compare
 from derivations.paths import barrier
 from derivations.quartic import eliminate_s, polar
 from derivations.symbols import Ve, Vp, b, d, d_fv, l, phi, psi, r, rho_d, rho_v, xi, z0
+from verify.paper.certify.exact import exact_substitution
 from verify.paper.certify import R_RANGE, lemma3_certificate, observation_6_2_certificate, observation_6_2_sos
 from verify.paper.certify.lemma10 import sign_test_wedge, ts_segment_box_certificate
 from verify.paper.certify.paper import observation_6_2_box_certificate
@@ -274,9 +275,7 @@ def observation_6_2(ctx: Context) -> Outcome:
     poly = sp.Poly(sp.expand(F), r)
     lead = sp.simplify(poly.LC())
     p = ctx.params
-    ex = p.exact()
-    num = {Ve: sp.Rational(str(ex["Ve_max"])), Vp: sp.Rational(str(ex["Vp_max"])), l: sp.Rational(str(ex["l"])),
-           b: sp.Rational(str(ex["b"]))}
+    num = exact_substitution(p)
     end_exact = [sp.sympify(e).subs(num) for e in barrier().end]      # the TS/BS junction (x(S), y(S)), exactly
     end = [float(e) for e in end_exact]
     phi_ts = math.atan2(end[0], end[1])
