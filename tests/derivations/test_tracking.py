@@ -126,3 +126,16 @@ def test_tracking_pursuer_keeps_its_bound_and_a_straight_pursuer_does_not():
         return P.Vp_max * one, P.Vp_max * one
     beaten = play_sampled(P, straight, straight_evader(fan), np.zeros(48), np.full(48, 3.0), speed, dt=0.002, t_max=20)
     assert not np.all(beaten.capture_time <= U[1] + 1e-2)
+
+
+def test_the_float_straight_set_is_the_exact_one():
+    """:func:`straight_set` (floats) decides as :func:`straight_drive_bound_ball` (exact rationals) on a lattice
+    around the disc, the lower edges ``k y >= Ve |x|`` included: beside the disc near the x-axis the straight drive
+    never captures (the closest approach is now), though ``k |x| + Ve y <= Vp l`` holds there."""
+    g = np.linspace(-1.6, 1.6, 33)
+    X, Y = (a.ravel() for a in np.meshgrid(g, g))
+    out = np.hypot(X, Y) > 1.0 + 1e-9
+    fl = straight_set(P, 0.6, X[out], Y[out])
+    ex = np.array([straight_drive_bound_ball(P, 0.6, a, c)["holds"] for a, c in zip(X[out], Y[out])])
+    assert fl.any() and np.array_equal(fl, ex)
+    assert not straight_set(P, 0.6, 1.03, 0.02) and np.isnan(straight_capture_time(P, 0.6, 1.03, 0.02))

@@ -204,9 +204,12 @@ class TrackingPursuer:
 
 def straight_set(p: GameParameters, speed: float, x, y) -> np.ndarray:
     """Where driving straight captures every evader (:mod:`derivations.tracking`): ``k |x| + Ve y <= Vp l`` with
-    ``k = sqrt(Vp^2 - Ve^2)``, ``y >= 0``; forward invariant under the straight drive; on the axis ``y <= y_c``."""
+    ``k y >= Ve |x|`` (``k = sqrt(Vp^2 - Ve^2)``; below that edge the disc's closest approach is now, so a state
+    outside the capture disc there is never captured by driving straight); forward invariant under the straight
+    drive; on the axis ``0 <= y <= y_c``."""
     x, y = np.asarray(x, float), np.asarray(y, float)
-    return _compiled()[3](x, y, p.l, p.b, p.Vp_max, speed) <= 0
+    k = np.sqrt(p.Vp_max**2 - speed**2)
+    return (_compiled()[3](x, y, p.l, p.b, p.Vp_max, speed) <= 0) & (k * y >= speed * np.abs(x))
 
 
 def straight_capture_time(p: GameParameters, speed: float, x, y) -> np.ndarray:
