@@ -87,6 +87,10 @@ class TrackingSurface:
     corner_hamiltonian: sp.Expr    # H((b C / y, C)) at (0, y): 1 - closing_rate C
     rotation_bearing_rate: sp.Expr  # phidot while turning in place towards an evader at x > 0, in (e_x, e_y)
     rotation_reach: sp.Expr        # in r, delta, T (= s): the farthest point of the ray within Ve s of the start
+    edge_time: sp.Expr             # the straight drive's guarantee on the straight set's front edge, in x (= |x|)
+    edge_corner: sp.Expr           # x of the front edge's end on the capture circle: k l / Vp
+    edge_entry: sp.Expr            # in z_x, z_y, T: the front edge's smallest x within Ve T of (z_x, z_y)
+    edge_entry_discriminant: sp.Expr  # its discriminant (no point of the edge is within reach where it is < 0)
     checks: dict
 
 
@@ -185,5 +189,26 @@ def tracking_surface() -> TrackingSurface:
     reach = _r * sp.cos(_d) + sp.sqrt(Ve**2 * _T**2 - _r**2 * sp.sin(_d) ** 2)
     checks["rotation_reach_residual"] = sp.simplify(sp.expand(reach**2 - 2 * reach * _r * sp.cos(_d) + _r**2
                                                               - Ve**2 * _T**2))
+    # --- rotate, then drive: the front edge k x + Ve y = Vp l (x >= 0) of the straight set, y = (Vp l - k x)/Ve.
+    # The disc fits exactly there (a double root), so the guarantee is linear in x: l/Ve at (0, y_c), 0 at the corner
+    ye = (Vp * l - kk * ax) / Ve
+    on_edge = {x: ax, y: ye}
+    checks["edge_double_root_residual"] = sp.simplify(sp.expand(disc_.subs(on_edge)))
+    edge_time = l / Ve - Vp * ax / (kk * Ve)
+    checks["edge_time_residual"] = sp.simplify(sp.radsimp(((Vp * y - Ve * l) / kk**2).subs(on_edge) - edge_time))
+    corner = kk * l / Vp
+    checks["edge_corner_on_circle_residual"] = sp.simplify(sp.expand((corner**2 + ye.subs(ax, corner) ** 2 - l**2)
+                                                                     .subs(vk)))
+    checks["edge_corner_time_residual"] = sp.simplify(edge_time.subs(ax, corner))
+    # the edge's points within Ve T of (z_x, z_y): (1 + m^2) x^2 - 2 x (z_x + m (y_c - z_y)) + z_x^2 + (y_c - z_y)^2
+    # - Ve^2 T^2 <= 0 with m = k / Ve; the smallest is the smaller root
+    zx, zy = sp.symbols("z_x z_y", real=True)
+    m_ = kk / Ve
+    a2, be = 1 + m_**2, zx + m_ * (y_c - zy)
+    ga = zx**2 + (y_c - zy) ** 2 - Ve**2 * _T**2
+    disc_e = be**2 - a2 * ga
+    entry = (be - sp.sqrt(disc_e)) / a2
+    checks["edge_entry_residual"] = sp.simplify(sp.expand(((entry - zx) ** 2 + (ye.subs(ax, entry) - zy) ** 2
+                                                           - Ve**2 * _T**2)))
     return TrackingSurface(closing, 1 / closing, heading, om_track, wheels, T_s, y_c, straight_set, set_time, F, U,
-                           Hc.subs(_s, y), bearing_rate, reach, checks)
+                           Hc.subs(_s, y), bearing_rate, reach, edge_time, corner, entry, disc_e, checks)

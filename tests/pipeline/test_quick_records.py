@@ -41,9 +41,10 @@ def test_the_verdicts_do_not_depend_on_the_units(quick_records, tmp_path, length
 def test_value_bounds_states_say_which_side_is_rigorous(quick_records):
     """CLAIMS.md's evidence of value-bounds, per state: both sides and whether each is rigorous (a certified argument)
     or sampled; only rigorous sides make a bracket. Every lower side is proven (the committed line's reply bound or
-    radial flight), and every upper side: the tracking pursuer on the y-axis ahead, elsewhere the smaller of the
-    straight drive's guarantee in its set and the rotate-then-track pursuer's (issue 29)."""
-    from verify.paper.game.tracking import rotation_upper_bound, straight_capture_time, straight_set
+    radial flight), and every upper side: the tracking pursuer on the y-axis ahead, elsewhere the smallest of the
+    straight drive's guarantee in its set, the rotate-then-track and the rotate-then-drive pursuers' (issue 29)."""
+    from verify.paper.game.tracking import (rotate_then_drive_upper_bound, rotation_upper_bound,
+                                            straight_capture_time, straight_set)
     from verify.paper.params import GameParameters
     p = GameParameters()
     states = quick_records["value-bounds"]["evidence"]["states"]
@@ -56,7 +57,8 @@ def test_value_bounds_states_say_which_side_is_rigorous(quick_records):
         assert s["upper_rigorous"], s
         assert s["lower"] <= s["upper"] and s["bracket_width"] == (s["upper"] - s["lower"]) / s["upper"]
         if s["x"] != 0.0:    # the smaller proven guarantee, to the Arb bound's 1e-8 over the float supremum
-            g = float(rotation_upper_bound(p, s["speed"], s["x"], s["y"]))
+            g = min(float(rotation_upper_bound(p, s["speed"], s["x"], s["y"])),
+                    float(rotate_then_drive_upper_bound(p, s["speed"], s["x"], s["y"])))
             if straight_set(p, s["speed"], s["x"], s["y"]):
                 g = min(g, float(straight_capture_time(p, s["speed"], s["x"], s["y"])))
             assert g - 1e-12 * (1 + g) <= s["upper"] <= g + 1e-8 * (1 + g), s

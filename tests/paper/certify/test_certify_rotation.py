@@ -8,11 +8,12 @@ import numpy as np
 import pytest
 
 from verify.core import Status
-from verify.paper.certify.tracking import certified_bracket, rotation_bound_ball
+from verify.paper.certify.tracking import certified_bracket, rotate_then_drive_bound_ball, rotation_bound_ball
 from verify.paper.claims import value_solution
 from verify.paper.game.corrected import CorrectedSynthesis, corrected_evader
 from verify.paper.game.play import play_sampled, straight_evader
-from verify.paper.game.tracking import TrackingPursuer, axis_upper_bound, rotation_upper_bound
+from verify.paper.game.tracking import (TrackingPursuer, axis_upper_bound, rotate_then_drive_upper_bound,
+                                       rotation_upper_bound, straight_capture_time)
 from verify.paper.params import GameParameters
 
 P = GameParameters()
@@ -114,3 +115,57 @@ def test_a_wrong_guarantee_is_caught(monkeypatch):
         status, detail, ev = value_solution._rotation_guarantee(P, Cs)
         assert status is Status.FAILED and says in detail
     assert ev["V=0.6"]["region3_unequal"] > 1000
+
+
+@pytest.mark.parametrize("state", [(0.875, 0.625), (0.625, 0.875), (1.5, 0.05), (1.375, 1.375)])
+def test_the_rotate_then_drive_bound_encloses_its_float(state):
+    """Region II, beside the DS and Region III: the Arb bound is above the float supremum and within 1e-8 of it,
+    without spending its budget."""
+    R = rotate_then_drive_bound_ball(P, 0.6, *state)
+    f = float(rotate_then_drive_upper_bound(P, 0.6, *state))
+    assert R["holds"] and not R["budget_exhausted"]
+    assert f <= R["bound_float"] <= f + 1e-8 * (1 + f) and R["gap"] <= 1e-8 * (1 + f)
+
+
+def test_a_state_on_the_edge_of_the_straight_set():
+    """Within rounding of the straight set's front edge (exactly just outside it; the float test says inside): the
+    entry is a tangency at a turn of about 1e-11, which the interval arithmetic resolves only to its dependency, so
+    the bound spends its budget and is 1% loose, but stays above the straight drive's time it converges to."""
+    x, y = 0.15151515151515152, 1.4646464646464648
+    R = rotate_then_drive_bound_ball(P, 0.6, x, y)
+    T = float(straight_capture_time(P, 0.6, x, y))
+    assert R["holds"] and R["budget_exhausted"] and T <= R["bound_float"] <= 1.01 * T
+
+
+@pytest.mark.parametrize("speed", [0.6, 0.3])
+def test_rotate_then_drive_is_the_straight_drive_in_region_i_and_never_below_the_value(speed):
+    """In the straight set (Region I here) the guarantee is the straight drive's, which is V* there; elsewhere V* is
+    never above it, and in Region II it is above V* (the paper's pursuer switches at the TS, later than the set's
+    edge) but below the rotate-then-track guarantee somewhere."""
+    C = CorrectedSynthesis.from_params(P, speed)
+    g = np.linspace(0.05, 4.0, 30)
+    X, Y = (a.ravel() for a in np.meshgrid(g, g))
+    F = C.value(X, Y)
+    on = (F.family > 0) & np.isfinite(F.V)
+    D = rotate_then_drive_upper_bound(P, speed, X[on], Y[on])
+    V, fam = F.V[on], F.family[on]
+    assert np.all(V <= D + 1e-9 * (1 + V))
+    one = fam == 1
+    assert one.sum() > 5 and np.allclose(D[one], V[one], rtol=1e-12, atol=1e-12)
+    two = fam == 3
+    assert np.all(D[two] > V[two]) and np.any(D[two] < rotation_upper_bound(P, speed, X[on][two], Y[on][two]))
+    assert np.array_equal(D[one], straight_capture_time(P, speed, X[on][one], Y[on][one]))
+
+
+def test_the_rotate_then_drive_bound_holds_in_sampled_play():
+    """The tracking pursuer is that pursuer as a state feedback (straight in the set, a turn in place outside it and
+    the tracking band): from Region II states no straight-line evader of a fan of 24 runs past the guarantee
+    (hold 2e-3, band 5e-3, to 1e-2 as above)."""
+    speed = 0.6
+    x0, y0 = np.array([0.875, 0.625]), np.array([0.625, 0.875])
+    ub = rotate_then_drive_upper_bound(P, speed, x0, y0)
+    fan = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    lines = play_sampled(P, TrackingPursuer(P, speed, band=0.005), straight_evader(np.tile(fan, 2)),
+                         np.repeat(x0, 24), np.repeat(y0, 24), speed, dt=0.002, t_max=20)
+    worst = lines.capture_time.reshape(2, 24).max(axis=1)
+    assert np.all(worst <= ub + 1e-2) and np.all(worst >= ub - 0.2)

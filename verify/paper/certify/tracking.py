@@ -27,7 +27,7 @@ from verify.paper.params import GameParameters
 from verify.prover.arb import ArbFunction, dyadic_above, enclosure, interval, to_fmpq
 
 __all__ = ["axis_upper_bound_ball", "tracking_hypotheses", "straight_drive_bound_ball", "rotation_bound_ball",
-           "certified_bracket"]
+           "rotate_then_drive_bound_ball", "certified_bracket"]
 
 
 def tracking_hypotheses(params: GameParameters, speed, y_state) -> tuple[bool, str]:
@@ -154,16 +154,36 @@ def rotation_bound_ball(params: GameParameters, speed, x_state, y_state, *, tol:
     ok, why = tracking_hypotheses(params, speed, max(float(params.l), float(np.hypot(x_state, y_state))))
     if not ok:
         return {"holds": False, "reason": why}
+    start = _turn_start(params, speed, x_state, y_state)
+    if isinstance(start, str):
+        return {"holds": False, "reason": start}
+    om, kappa, r0, phi0 = start
+    upper_on, value_at = _axis_events(params, speed, r0, phi0, om)
+    return _turn_bound(upper_on, value_at, phi0, kappa, tol, max_intervals, bits,
+                       "no alignment in the turn (the ray never meets the evader's disc)")
+
+
+def _turn_start(params: GameParameters, speed, x_state, y_state):
+    """``(omega, kappa, r0, phi0)`` of a turn in place from the folded state ``(|x|, |y|)`` (exact rationals and
+    balls; ``kappa = Vp/b - Ve/l``, the bearing's least rate of fall), or the reason there is no such bound."""
     sub = _exact_subs(params, speed)
     L, B, P, V = (to_fmpq(str(sub[k])) for k in (l, b, Vp, Ve))
     om, kappa = P / B, P / B - V / L
     if not kappa > 0:
-        return {"holds": False, "reason": "the turn does not gain on the evader's bearing: Vp/b <= Ve/l"}
+        return "the turn does not gain on the evader's bearing: Vp/b <= Ve/l"
     X, Y = abs(to_fmpq(float(x_state))), abs(to_fmpq(float(y_state)))
     r0 = (arb(X) ** 2 + arb(Y) ** 2).sqrt()
     if not r0 > arb(L):
-        return {"holds": False, "reason": "the state is not outside the capture disc"}
-    phi0 = arb.atan2(arb(X), arb(Y))
+        return "the state is not outside the capture disc"
+    return om, kappa, r0, arb.atan2(arb(X), arb(Y))
+
+
+def _axis_events(params: GameParameters, speed, r0: arb, phi0: arb, om: fmpq, beyond_y_c: bool = False):
+    """``(upper_on, value_at)`` of the alignment events for :func:`_supremum`: ``s + U+(reach(s))`` bounded on an
+    interval of ``s`` by ``U+`` at the reach's upper end or the mean-value form (:func:`rotation_bound_ball`);
+    ``beyond_y_c``: only alignments at ``reach >= y_c`` count (:func:`rotate_then_drive_bound_ball`)."""
+    sub = _exact_subs(params, speed)
+    L, P, V = (to_fmpq(str(sub[k])) for k in (l, Vp, Ve))
     reach, U_track, rate = _rotation_functions(params, speed)
     y_c, straight_rate = L * P / V, arb(1) / (arb(P) - arb(V))
     l_a, y_c_a = arb(L), arb(y_c)
@@ -197,8 +217,130 @@ def rotation_bound_ball(params: GameParameters, speed, x_state, y_state, *, tol:
         g = reach.gradient(sball, d, r0)
         return rho, g[0] + arb(om) * g[1]
 
-    S = phi0 / arb(kappa)
-    S_hi = _exact_upper(S)
+    def upper_on(a: fmpq, c: fmpq) -> arb | None:
+        got = at(interval(a, c))
+        if got is None or (beyond_y_c and got[0].upper() < y_c_a):
+            return None
+        rho, drho = got
+        ub = arb(c) + U_plus(rho.upper())
+        m = (a + c) / 2
+        gm = at(arb(m))
+        if gm is not None and drho.is_finite() and rho.lower() > 0:
+            gd = arb(1) + slope(rho) * drho
+            mv = arb(m) + U_plus(gm[0].upper()) + max(abs(gd.lower()), abs(gd.upper())) * arb((c - a) / 2)
+            if mv.upper() < ub.upper():
+                ub = mv
+        return ub
+
+    def value_at(m: fmpq) -> float | None:
+        gm = at(arb(m))
+        if gm is None or gm[0].is_nan() or (beyond_y_c and not gm[0].lower() >= y_c_a):
+            return None
+        return float((arb(m) + (U_plus(gm[0].lower()) if gm[0].lower() > l_a else arb(0))).lower())
+
+    return upper_on, value_at
+
+
+def rotate_then_drive_bound_ball(params: GameParameters, speed, x_state, y_state, *, tol: float = 1e-10,
+                                 max_intervals: int = 6000, bits: int = 40) -> dict:
+    """Enclose the guarantee of the pursuer that turns in place until the state enters the straight set or the evader
+    is on the heading beyond ``y_c`` (:func:`~verify.paper.game.tracking.rotate_then_drive_upper_bound`, derived in
+    :mod:`derivations.tracking`), by the branch and bound of :func:`rotation_bound_ball` over the turn's length.
+
+    On an interval of ``s`` the axis events are bounded as there (their reach must reach ``y_c``), the edge events
+    by ``s`` plus the edge's guarantee at the lower end of the entry's ball (the guarantee falls along the edge), or
+    by the mean-value form where the entry is smooth and inside the edge. States of the straight set are the straight
+    drive's (:func:`straight_drive_bound_ball`): ``holds`` is false for them, with that reason. Returns the fields of
+    :func:`rotation_bound_ball`.
+    """
+    ok, why = tracking_hypotheses(params, speed, max(float(params.l), float(np.hypot(x_state, y_state))))
+    if not ok:
+        return {"holds": False, "reason": why}
+    if straight_drive_bound_ball(params, speed, x_state, y_state)["holds"]:
+        return {"holds": False, "reason": "in the straight set: the straight drive's guarantee applies"}
+    start = _turn_start(params, speed, x_state, y_state)
+    if isinstance(start, str):
+        return {"holds": False, "reason": start}
+    om, kappa, r0, phi0 = start
+    axis_upper, axis_value = _axis_events(params, speed, r0, phi0, om, beyond_y_c=True)
+    entry, disc, edge_time, x_c, fall = _edge_functions(params, speed)
+
+    def edge_upper(a: fmpq, c: fmpq) -> arb | None:
+        sb = interval(a, c)
+        d = disc.value(sb, phi0, r0)
+        x1 = entry.value(sb, phi0, r0)
+        if d.upper() < 0 or x1.is_nan() or x1.lower() > x_c:
+            return None
+        lo = x1.lower() if x1.lower() > 0 else arb(0)
+        ub = arb(c) + edge_time.value(lo)
+        if d.lower() > 0 and x1.lower() > 0 and x1.upper() < x_c:      # smooth: the mean-value form
+            m = (a + c) / 2
+            xm = entry.value(arb(m), phi0, r0)
+            dx = entry.gradient(sb, phi0, r0)[0]
+            slope_ = arb(1) - fall * dx
+            mv = arb(m) + edge_time.value(xm.lower()) + max(abs(slope_.lower()), abs(slope_.upper())) * arb((c - a) / 2)
+            if mv.upper() < ub.upper():
+                ub = mv
+        return ub
+
+    def upper_on(a: fmpq, c: fmpq) -> arb | None:
+        u = [v for v in (axis_upper(a, c), edge_upper(a, c)) if v is not None]
+        if not u:
+            return None
+        return u[0] if len(u) == 1 or u[0].upper() > u[1].upper() else u[1]
+
+    def value_at(m: fmpq) -> float | None:
+        # a value the function (nearly) attains, for the search's termination only (the bound is the accepted
+        # intervals' balls): a discriminant within rounding of 0 (a tangency) counts
+        vals = [v for v in (axis_value(m),) if v is not None]
+        x1, d = entry.value(arb(m), phi0, r0), disc.value(arb(m), phi0, r0)
+        if d.upper() >= 0 and not x1.is_nan() and x1.upper() <= x_c:
+            vals.append(float((arb(m) + edge_time.value(x1.upper() if x1.upper() > 0 else arb(0))).lower()))
+        return max(vals) if vals else None
+
+    return _turn_bound(upper_on, value_at, phi0, kappa, tol, max_intervals, bits, "no event in the turn")
+
+
+def _edge_functions(params: GameParameters, speed):
+    """The derivation's front-edge entry ``x_min(s)`` and its discriminant, with the turning pursuer's view of the
+    evader's start ``z = r (sin(phi - omega s), cos(phi - omega s))``, in ``s, phi, r``; the edge's guarantee in
+    ``x``; the corner ``x_c`` (a ball); and the guarantee's fall ``Vp / (k Ve)`` per unit of ``x`` (a ball)."""
+    T = tracking_surface()
+    sub = _exact_subs(params, speed)
+    s_ = (T.rotation_reach.free_symbols - {Ve}) & T.edge_entry.free_symbols
+    (s_,) = s_
+    zx, zy = sorted(T.edge_entry.free_symbols - {Ve, Vp, l, s_}, key=str)
+    ph, rr = sp.symbols("phi r", real=True)
+    om = sub[Vp] / sub[b]
+    Z = {zx: rr * sp.sin(ph - om * s_), zy: rr * sp.cos(ph - om * s_)}
+    X = (T.edge_time.free_symbols - {Ve, Vp, l}).pop()
+    et = T.edge_time.subs(sub)
+    (x_c,) = enclosure(T.edge_corner.subs(sub))
+    (fall,) = enclosure(-sp.diff(et, X))
+    return (ArbFunction.from_sympy(T.edge_entry.subs(sub).subs(Z), (s_, ph, rr)),
+            ArbFunction.from_sympy(T.edge_entry_discriminant.subs(sub).subs(Z), (s_, ph, rr), gradient=False),
+            ArbFunction.from_sympy(et, (X,), gradient=False), x_c, fall)
+
+
+def _turn_bound(upper_on, value_at, phi0: arb, kappa: fmpq, tol: float, max_intervals: int, bits: int,
+                none: str) -> dict:
+    """The supremum over the turn ``[0, phi0 / kappa]`` (:func:`_supremum`) as a stated bound's record."""
+    S_hi = _exact_upper(phi0 / arb(kappa))
+    found = _supremum(upper_on, value_at, S_hi, tol, max_intervals)
+    if found is None:
+        return {"holds": False, "reason": none}
+    top, best, s_best, n = found
+    return {"holds": True, "reason": "", **_stated_bound_arb(top, bits), "best": best, "s_best": s_best,
+            "gap": float(top.upper()) - best, "turn": float(S_hi), "intervals": n,
+            "budget_exhausted": n >= max_intervals}
+
+
+def _supremum(upper_on, value_at, S_hi: fmpq, tol: float, max_intervals: int):
+    """Branch and bound for ``sup`` over ``[0, S_hi]`` of a function given by ``upper_on(a, c)`` (a ball above it on
+    ``[a, c]``, or ``None`` where the interval holds no event) and ``value_at(m)`` (a value it attains, or ``None``):
+    intervals are halved until their bound is within ``tol (1 + best)`` of the best value found, or the budget is
+    spent (then every interval left is taken with its bound). Returns ``(bound, best, s_best, intervals)``, the bound
+    an exact point above every interval's ball, or ``None`` when no interval holds an event."""
     best, s_best = -np.inf, 0.0
     accepted: list[arb] = []
     todo = [(fmpq(0), S_hi)]
@@ -206,35 +348,25 @@ def rotation_bound_ball(params: GameParameters, speed, x_state, y_state, *, tol:
     while todo:
         a, c = todo.pop()
         n += 1
-        ball = interval(a, c)
-        got = at(ball)
-        if got is None:
+        ub = upper_on(a, c)
+        if ub is None:
             continue
-        rho, drho = got
-        ub = arb(c) + U_plus(rho.upper())
         m = (a + c) / 2
-        gm = at(arb(m))
-        if gm is not None and not gm[0].is_nan():
-            lo_val = arb(m) + (U_plus(gm[0].lower()) if gm[0].lower() > l_a else arb(0))
-            if float(lo_val.lower()) > best:
-                best, s_best = float(lo_val.lower()), float(m)
-            if drho.is_finite() and rho.lower() > 0:
-                gd = arb(1) + slope(rho) * drho
-                mv = arb(m) + U_plus(gm[0].upper()) + max(abs(gd.lower()), abs(gd.upper())) * arb((c - a) / 2)
-                if mv.upper() < ub.upper():
-                    ub = mv
-        if float(ub.upper()) <= best + tol * (1 + abs(best)) or n >= max_intervals:
+        # the midpoint, and the turn's ends (a supremum at s = 0: the state on an edge it enters at once)
+        for t in (m,) + ((a,) if a == 0 else ()) + ((c,) if c == S_hi else ()):
+            v = value_at(t)
+            if v is not None and v > best:
+                best, s_best = v, float(t)
+        if a == c or float(ub.upper()) <= best + tol * (1 + abs(best)) or n >= max_intervals:
             accepted.append(ub.upper())
         else:
             todo += [(a, m), (m, c)]
     if not accepted:
-        return {"holds": False, "reason": "no alignment in the turn (the ray never meets the evader's disc)"}
+        return None
     top = accepted[0]
     for u in accepted[1:]:
         top = u if u > top else top
-    return {"holds": True, "reason": "", **_stated_bound_arb(top, bits), "best": best, "s_best": s_best,
-            "gap": float(top.upper()) - best, "turn": float(S_hi), "intervals": n,
-            "budget_exhausted": n >= max_intervals}
+    return top, best, s_best, n
 
 
 def _exact_upper(x: arb) -> fmpq:
@@ -262,8 +394,9 @@ def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha:
       Arb) and, given the evader's line ``alpha`` and its float bound ``line_bound``, the line bound proven by
       :func:`~verify.paper.certify.reply_methods.value_lower_bound` (every pursuer control captures after it);
     * upper: on the y-axis ahead the tracking pursuer's ``U(y)`` (:func:`axis_upper_bound_ball`); elsewhere the
-      smaller of the straight drive's guarantee in its set (:func:`straight_drive_bound_ball`) and the
-      rotate-then-track pursuer's (:func:`rotation_bound_ball`).
+      smallest of the straight drive's guarantee in its set (:func:`straight_drive_bound_ball`), the
+      rotate-then-track pursuer's (:func:`rotation_bound_ball`) and the rotate-then-drive pursuer's
+      (:func:`rotate_then_drive_bound_ball`).
 
     Returns
     -------
@@ -299,7 +432,10 @@ def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha:
         rot = rotation_bound_ball(params, speed, x_state, y_state)
         if rot["holds"] and (up is None or rot["bound_float"] < up):
             up, up_by = rot["bound_float"], "rotate-then-track pursuer"
-        up_proof = {"straight drive": u, "rotate-then-track": rot}
+        drive = rotate_then_drive_bound_ball(params, speed, x_state, y_state)
+        if drive["holds"] and (up is None or drive["bound_float"] < up):
+            up, up_by = drive["bound_float"], "rotate-then-drive pursuer"
+        up_proof = {"straight drive": u, "rotate-then-track": rot, "rotate-then-drive": drive}
     return {"lower": lo, "lower_by": lo_by, "lower_proof": lo_proof, "upper": up, "upper_by": up_by,
             "upper_proof": up_proof}
 

@@ -24,7 +24,7 @@ from verify.paper.game.play import play_sampled_matches, reduced_evader, straigh
 from verify.paper.game.play.players import Match
 from verify.paper.game.reference import compare_families, hji_states
 from verify.paper.game.strategies import BandedPartitionStrategy, EvaderStrategy
-from verify.paper.game.tracking import rotation_upper_bound, tracking_feasible
+from verify.paper.game.tracking import rotate_then_drive_upper_bound, rotation_upper_bound, tracking_feasible
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 
@@ -112,12 +112,20 @@ LATTICE = 300
 GUARANTEE_LATTICE = 100
 
 
+def _quantiles(a: np.ndarray) -> dict | None:
+    """The median and the largest of ``a`` (``None`` when empty)."""
+    return {"median": float(np.median(a)), "max": float(np.max(a))} if a.size else None
+
+
 def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]:
     """``V*`` against the rotate-then-track pursuer's guarantee (:func:`~verify.paper.game.tracking.rotation_upper_bound`,
-    an independent one-dimensional supremum; proven in Arb at the bracket's states): never above it (it bounds the
-    value), and equal to it in Region III, whose characteristics are that pursuer's play against the evader running
-    straight to its best alignment point, except where the supremum aligns at or below ``y_c`` (the fan's apex, where
-    the straight drive's set, which the guarantee does not use, is entered first)."""
+    an independent one-dimensional supremum; proven in Arb at the bracket's states) and the rotate-then-drive
+    pursuer's (:func:`~verify.paper.game.tracking.rotate_then_drive_upper_bound`): never above either (each bounds
+    the value), and equal to the first in Region III, whose characteristics are that pursuer's play against the
+    evader running straight to its best alignment point, except where the supremum aligns at or below ``y_c`` (the
+    fan's apex, where the straight drive's set, which that guarantee does not use, is entered first). In Region II
+    the better guarantee's excess over ``V*`` is reported: the paper's pursuer switches to the straight drive at the
+    TS, which neither guarantee uses."""
     ev, notes, ok, refuted = {}, [], True, False     # refuted: V* above the guarantee somewhere
     n = 0
     for speed, C in Cs.items():
@@ -127,10 +135,11 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
         F = C.value(X, Y)
         on = (F.family > 0) & np.isfinite(F.V)
         UB, _, rho = rotation_upper_bound(p, speed, X[on], Y[on], alignment=True)
+        drive = rotate_then_drive_upper_bound(p, speed, X[on], Y[on])
         V, fam = F.V[on], F.family[on]
-        # V* converged to 1e-9 (1 + V*) (its Newton tolerance); the supremum is refined to far below that
+        # V* converged to 1e-9 (1 + V*) (its Newton tolerance); the suprema are refined to far below that
         tol = 1e-9 * (1 + np.abs(V))
-        above = V > UB + tol
+        above = V > np.minimum(UB, drive) + tol
         r3 = fam == 5
         corner = rho <= y_c * (1 + 1e-6)
         unequal = r3 & ~corner & (np.abs(UB - V) > tol)
@@ -142,16 +151,22 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
                               "region3_corner_alignment": int((r3 & corner).sum()),
                               "region3_unequal": int(unequal.sum()),
                               "region3_max_difference": float(np.max(np.abs(UB - V)[r3 & ~corner], initial=0.0)),
-                              "largest_excess_elsewhere": float(np.max((UB - V)[~r3], initial=0.0))}
+                              "largest_excess_elsewhere": float(np.max((UB - V)[~r3], initial=0.0)),
+                              "region2_best_guarantee_over_V*": _quantiles(
+                                  ((np.minimum(UB, drive) - V) / V)[fam == 3])}
         refuted |= bool(above.any())
         ok &= not unequal.any()
         e = ev[f"V={speed:g}"]
-        notes.append(f"V = {speed:g}: {e['states']} lattice states, V* above the guarantee at {e['above_guarantee']}; "
+        q2 = e["region2_best_guarantee_over_V*"]
+        notes.append(f"V = {speed:g}: {e['states']} lattice states, V* above a guarantee at {e['above_guarantee']}; "
                      f"in Region III equal to it at {e['region3_equal']} of {e['region3_states']} (largest difference "
                      f"{e['region3_max_difference']:.1e}; {e['region3_corner_alignment']} align at or below y_c, "
-                     f"{e['region3_unequal']} differ)")
-    detail = ("V* against the rotate-then-track pursuer's guarantee sup_s [s + U(reach(s))] (an upper bound on the "
-              "value; tolerance 1e-9 (1 + V*), V*'s Newton tolerance): " + "; ".join(notes))
+                     f"{e['region3_unequal']} differ); in Region II the better guarantee is "
+                     + (f"{100 * q2['median']:.2g}% (median) and {100 * q2['max']:.2g}% (largest) above V*" if q2
+                        else "not sampled"))
+    detail = ("V* against the rotate-then-track pursuer's guarantee sup_s [s + U(reach(s))] and the "
+              "rotate-then-drive pursuer's (it drives straight once the state is in the straight set), each an upper "
+              "bound on the value (tolerance 1e-9 (1 + V*), V*'s Newton tolerance): " + "; ".join(notes))
     # V* above a proven upper bound is not the value there: a fault of the construction (not of the paper), so FAILED
     status = Status.VERIFIED if ok and not refuted else Status.FAILED
     if refuted:
@@ -302,8 +317,8 @@ def value_solution(ctx: Context) -> Outcome:
     out.method("inside-bracket", Status.VERIFIED if not (below or above) else Status.FAILED,
                f"V* within the proven bracket at all {len(rows) - len(below) - len(above)} of {len(rows)} states "
                f"(lower: the committed line's reply bound or radial flight; upper: the tracking pursuer on the axis, "
-               f"where V* is that bound by construction, the straight drive in its set, the rotate-then-track pursuer "
-               f"elsewhere); on the axis beyond y_c at Ve_max the bracket is at most 2% wide at {len(narrow)} of "
+               f"where V* is that bound by construction, the straight drive in its set, the rotate-then-track and "
+               f"rotate-then-drive pursuers elsewhere); on the axis beyond y_c at Ve_max the bracket is at most 2% wide at {len(narrow)} of "
                f"{len(axis)} states (widest {100 * max((r['width'] for r in axis), default=0):.2g}%); in Region III "
                f"an upper side is proven at {len(proven3)} of {len(r3)} states, V* within {at_top:.1e} (1 + V*) of it, "
                f"and the bracket is at most 2% wide at {len(narrow3)} (widest "

@@ -28,7 +28,7 @@ from derivations.tracking import tracking_surface
 from verify.paper.game.play import reduced_evader
 from verify.paper.params import GameParameters
 
-__all__ = ["axis_upper_bound", "rotation_upper_bound", "rotation_turn_bound", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
+__all__ = ["axis_upper_bound", "rotation_upper_bound", "rotate_then_drive_upper_bound", "rotation_turn_bound", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
            "tracking_controls", "tracking_heading", "TrackingPursuer", "tracking_evader"]
 
 
@@ -38,9 +38,16 @@ def _compiled():
     args = (y, l, b, Vp, Ve)
     xy = (x, y, l, b, Vp, Ve)
     s, d, r = sorted(T.rotation_reach.free_symbols - {Ve}, key=str)     # T (the time s), delta, r
+    zx, zy = sorted(T.edge_entry.free_symbols - {Ve, Vp, l, s}, key=str)
+    X = (T.edge_time.free_symbols - {Ve, Vp, l}).pop()
     return (sp.lambdify(args, T.upper_bound, "numpy"), sp.lambdify(args, T.straight_time, "numpy"),
             sp.lambdify(args, T.closing_rate, "numpy"), sp.lambdify(xy, T.straight_set, "numpy"),
-            sp.lambdify(xy, T.straight_set_time, "numpy"), sp.lambdify((r, d, s, Ve), T.rotation_reach, "numpy"))
+            # the set's time with its discriminant clamped at 0: on the set's front edge it is a double root, which
+            # rounding can push below 0 (outside the set it is not used)
+            sp.lambdify(xy, T.straight_set_time, [{"sqrt": lambda v: np.sqrt(np.maximum(v, 0.0))}, "numpy"]),
+            sp.lambdify((r, d, s, Ve), T.rotation_reach, "numpy"),
+            sp.lambdify((zx, zy, s, l, Vp, Ve), [T.edge_entry, T.edge_entry_discriminant], "numpy"),
+            sp.lambdify((X, l, Vp, Ve), T.edge_time, "numpy"), sp.lambdify((l, Vp, Ve), T.edge_corner, "numpy"))
 
 
 def tracking_value(l: float, b: float, Vp: float, V: float, y) -> np.ndarray:
@@ -138,13 +145,28 @@ def rotation_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257, re
         U = axis_upper_bound(p, speed, np.maximum(rho, p.l))
         return np.where(np.isfinite(rho), s + np.where(rho > p.l, U, 0.0), -np.inf)
 
-    # the ray meets the evader's disc only where |omega s - phi| <= asin(Ve s / r) <= asin(Ve S / r) =: w (all rays
-    # once the disc may hold the origin): scan that window of [0, S], narrow for a slow evader far out
+    top, s_top = _refined_sup(g, _alignment_window(p, speed, r, phi, S, n), refine)
+    if not alignment:
+        return top.reshape(shape)
+    return top.reshape(shape), s_top.reshape(shape), reach(s_top).reshape(shape)
+
+
+def _alignment_window(p: GameParameters, speed: float, r, phi, S, n: int) -> np.ndarray:
+    """``n`` turn lengths per state (``(N, n)``) over the part of ``[0, S]`` where the heading's ray can meet the
+    evader's disc: ``|omega s - phi| <= asin(Ve s / r) <= asin(Ve S / r) =: w`` (all of it once the disc may hold
+    the origin), narrow for a slow evader far out."""
+    om = p.Vp_max / p.b
     with np.errstate(invalid="ignore"):
         w = np.where(speed * S < r, np.arcsin(np.minimum(speed * S / r, 1.0)), np.inf)
     s_lo = np.clip((phi - w) / om, 0.0, S)
     s_hi = np.clip((phi + w) / om, 0.0, S)
-    s = s_lo + (s_hi - s_lo) * np.linspace(0.0, 1.0, n)[None, :]
+    return s_lo + (s_hi - s_lo) * np.linspace(0.0, 1.0, n)[None, :]
+
+
+def _refined_sup(g, s: np.ndarray, refine: int) -> tuple[np.ndarray, np.ndarray]:
+    """The largest ``g`` on the scan ``s`` (``(N, n)``, each row increasing), refined by golden sections between the
+    best point's neighbours: ``(sup, where)``, each ``(N, 1)``."""
+    n = s.shape[1]
     G = g(s)
     i = np.argmax(G, axis=1)[:, None]
     lo = np.take_along_axis(s, np.maximum(i - 1, 0), 1)
@@ -159,10 +181,60 @@ def rotation_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257, re
         a, c = np.where(left, hi - w * (hi - lo), c), np.where(left, a, lo + w * (hi - lo))
         ga, gc = np.where(left, g(a), gc), np.where(left, ga, g(c))
     top = np.maximum(best, np.maximum(ga, gc))
-    if not alignment:
-        return top.reshape(shape)
-    s_top = np.where(best >= np.maximum(ga, gc), np.take_along_axis(s, i, 1), np.where(ga >= gc, a, c))
-    return top.reshape(shape), s_top.reshape(shape), reach(s_top).reshape(shape)
+    where = np.where(best >= np.maximum(ga, gc), np.take_along_axis(s, i, 1), np.where(ga >= gc, a, c))
+    return top, where
+
+
+def rotate_then_drive_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257, refine: int = 60) -> np.ndarray:
+    """The guarantee of the pursuer that turns in place towards the evader until the state enters the straight set
+    (then drives straight) or the evader is on the heading beyond ``y_c`` (then tracks), :mod:`derivations.tracking`.
+
+    From a state of the straight set it is the straight drive's time. Elsewhere, against every evader, the first of
+    those events comes by the turn's end ``S``, at a point of the set's front edge or of the axis beyond ``y_c``
+    within ``Ve s`` of where the evader started (in the world, where the turning pursuer stands still), so the
+    capture comes by ``sup_{0 <= s <= S} max(s + U(reach(s)) [reach(s) >= y_c], s + edge_time(x_min(s)))`` with
+    ``x_min(s)`` the front edge's point nearest the axis within reach (the straight drive's guarantee falls along
+    the edge, from ``l / Ve`` at ``(0, y_c)`` to 0 at the capture circle). A capture during the turn happens
+    outside the set, beyond the usable part, and is no later than the turn would have brought the evader, standing
+    still there, into the set at the edge's corner. Not smaller than :func:`rotation_upper_bound` everywhere (the
+    straight drive from the edge can be slower than turning on): the best proven bound is the smaller.
+
+    Floats (scans of the alignment window and of ``[0, S]``, refined as :func:`rotation_upper_bound`); the rigorous
+    enclosure is :func:`verify.paper.certify.tracking.rotate_then_drive_bound_ball`. Shapes as
+    :func:`rotation_upper_bound`.
+    """
+    xa, ya = (np.abs(np.ravel(v)) for v in np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float)))
+    shape = np.broadcast(np.asarray(x), np.asarray(y)).shape
+    r, phi, S = (v[:, None] for v in rotation_turn_bound(p, speed, xa, ya))
+    om, l, Vp = p.Vp_max / p.b, p.l, p.Vp_max
+    y_c = l * Vp / speed
+    entry, edge_time, corner = _compiled()[6:9]
+    x_c = corner(l, Vp, speed)
+
+    m = np.sqrt(Vp**2 - speed**2) / speed
+
+    def on_axis(s):      # alignment beyond y_c, then tracking
+        with np.errstate(invalid="ignore"):
+            rho = _compiled()[5](r, om * s - phi, s, speed)
+            return np.where(np.isfinite(rho) & (rho >= y_c), s + axis_upper_bound(p, speed, np.maximum(rho, y_c)),
+                            -np.inf)
+
+    def on_edge(s):      # entry at the front edge's point nearest the axis within reach, then the straight drive
+        with np.errstate(invalid="ignore"):
+            zx, zy = r * np.sin(phi - om * s), r * np.cos(phi - om * s)
+            x1, disc = entry(zx, zy, s, l, Vp, speed)
+            x2 = 2 * (zx + m * (y_c - zy)) / (1 + m * m) - x1                  # the other root
+            ok = (disc >= 0) & (x1 <= x_c) & (x2 >= 0)
+            return np.where(ok, s + edge_time(np.clip(x1, 0.0, None), l, Vp, speed), -np.inf)
+
+    # each event kind's supremum refined on its own (the axis's lies in the alignment window)
+    top = np.maximum(_refined_sup(on_axis, _alignment_window(p, speed, r, phi, S, n), refine)[0],
+                     _refined_sup(on_edge, S * np.linspace(0.0, 1.0, n)[None, :], refine)[0])[:, 0]
+    inside = straight_set(p, speed, xa, ya)
+    top = np.where(inside, straight_capture_time(p, speed, xa, ya), top)
+    # on the axis there is no turn: the guarantee is U (the straight drive's below y_c, tracking beyond)
+    top = np.where(xa == 0, axis_upper_bound(p, speed, ya), top)
+    return top.reshape(shape)
 
 
 def tracking_controls(p: GameParameters, x, y, band: float) -> tuple[np.ndarray, np.ndarray]:
