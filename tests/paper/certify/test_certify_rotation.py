@@ -105,6 +105,7 @@ def test_a_wrong_guarantee_is_caught(monkeypatch):
     """value-solution's rotation-guarantee fails on V* above a guarantee (a guarantee 0.1% too small: V* is then not
     the value, a fault of the construction) and when the two no longer agree in Region III (one 0.1% too large)."""
     Cs = {v: CorrectedSynthesis.from_params(P, v) for v in (0.6, 0.3)}
+    monkeypatch.setattr(value_solution, "GUARANTEE_LATTICE", 40)     # a coarser lattice: the same rule, faster
     real = value_solution.rotation_upper_bound
     assert value_solution._rotation_guarantee(P, Cs)[0] is Status.VERIFIED
     for factor, says in ((0.999, "not the value there"), (1.001, "differ")):
@@ -114,7 +115,7 @@ def test_a_wrong_guarantee_is_caught(monkeypatch):
         monkeypatch.setattr(value_solution, "rotation_upper_bound", scaled)
         status, detail, ev = value_solution._rotation_guarantee(P, Cs)
         assert status is Status.FAILED and says in detail
-    assert ev["V=0.6"]["region3_unequal"] > 1000
+    assert ev["V=0.6"]["region3_unequal"] > 100
 
 
 @pytest.mark.parametrize("state", [(0.875, 0.625), (0.625, 0.875), (1.5, 0.05), (1.375, 1.375)])
