@@ -90,6 +90,7 @@ class TrackingSurface:
     edge_time: sp.Expr             # the straight drive's guarantee on the straight set's front edge, in x (= |x|)
     edge_corner: sp.Expr           # x of the front edge's end on the capture circle: k l / Vp
     edge_entry: sp.Expr            # in z_x, z_y, T: the front edge's smallest x within Ve T of (z_x, z_y)
+    edge_exit: sp.Expr             # ... and its largest (the edge's line meets the disc between the two)
     edge_entry_discriminant: sp.Expr  # its discriminant (no point of the edge is within reach where it is < 0)
     checks: dict
 
@@ -207,8 +208,8 @@ def tracking_surface() -> TrackingSurface:
     a2, be = 1 + m_**2, zx + m_ * (y_c - zy)
     ga = zx**2 + (y_c - zy) ** 2 - Ve**2 * _T**2
     disc_e = be**2 - a2 * ga
-    entry = (be - sp.sqrt(disc_e)) / a2
-    checks["edge_entry_residual"] = sp.simplify(sp.expand(((entry - zx) ** 2 + (ye.subs(ax, entry) - zy) ** 2
-                                                           - Ve**2 * _T**2)))
+    entry, exit_ = (be - sp.sqrt(disc_e)) / a2, (be + sp.sqrt(disc_e)) / a2
+    for name, root in (("edge_entry_residual", entry), ("edge_exit_residual", exit_)):
+        checks[name] = sp.simplify(sp.expand((root - zx) ** 2 + (ye.subs(ax, root) - zy) ** 2 - Ve**2 * _T**2))
     return TrackingSurface(closing, 1 / closing, heading, om_track, wheels, T_s, y_c, straight_set, set_time, F, U,
-                           Hc.subs(_s, y), bearing_rate, reach, edge_time, corner, entry, disc_e, checks)
+                           Hc.subs(_s, y), bearing_rate, reach, edge_time, corner, entry, exit_, disc_e, checks)

@@ -263,13 +263,13 @@ def rotate_then_drive_bound_ball(params: GameParameters, speed, x_state, y_state
         return {"holds": False, "reason": start}
     om, kappa, r0, phi0 = start
     axis_upper, axis_value = _axis_events(params, speed, r0, phi0, om, beyond_y_c=True)
-    entry, disc, edge_time, x_c, fall = _edge_functions(params, speed)
+    entry, exit_, disc, edge_time, x_c, fall = _edge_functions(params, speed)
 
     def edge_upper(a: fmpq, c: fmpq) -> arb | None:
         sb = interval(a, c)
         d = disc.value(sb, phi0, r0)
         x1 = entry.value(sb, phi0, r0)
-        if d.upper() < 0 or x1.is_nan() or x1.lower() > x_c:
+        if d.upper() < 0 or x1.is_nan() or x1.lower() > x_c or exit_.value(sb, phi0, r0).upper() < 0:
             return None
         lo = x1.lower() if x1.lower() > 0 else arb(0)
         ub = arb(c) + edge_time.value(lo)
@@ -302,7 +302,7 @@ def rotate_then_drive_bound_ball(params: GameParameters, speed, x_state, y_state
 
 
 def _edge_functions(params: GameParameters, speed):
-    """The derivation's front-edge entry ``x_min(s)`` and its discriminant, with the turning pursuer's view of the
+    """The derivation's front-edge entry ``x_min(s)``, exit and discriminant, with the turning pursuer's view of the
     evader's start ``z = r (sin(phi - omega s), cos(phi - omega s))``, in ``s, phi, r``; the edge's guarantee in
     ``x``; the corner ``x_c`` (a ball); and the guarantee's fall ``Vp / (k Ve)`` per unit of ``x`` (a ball)."""
     T = tracking_surface()
@@ -318,6 +318,7 @@ def _edge_functions(params: GameParameters, speed):
     (x_c,) = enclosure(T.edge_corner.subs(sub))
     (fall,) = enclosure(-sp.diff(et, X))
     return (ArbFunction.from_sympy(T.edge_entry.subs(sub).subs(Z), (s_, ph, rr)),
+            ArbFunction.from_sympy(T.edge_exit.subs(sub).subs(Z), (s_, ph, rr), gradient=False),
             ArbFunction.from_sympy(T.edge_entry_discriminant.subs(sub).subs(Z), (s_, ph, rr), gradient=False),
             ArbFunction.from_sympy(et, (X,), gradient=False), x_c, fall)
 

@@ -46,7 +46,7 @@ def _compiled():
             # rounding can push below 0 (outside the set it is not used)
             sp.lambdify(xy, T.straight_set_time, [{"sqrt": lambda v: np.sqrt(np.maximum(v, 0.0))}, "numpy"]),
             sp.lambdify((r, d, s, Ve), T.rotation_reach, "numpy"),
-            sp.lambdify((zx, zy, s, l, Vp, Ve), [T.edge_entry, T.edge_entry_discriminant], "numpy"),
+            sp.lambdify((zx, zy, s, l, Vp, Ve), [T.edge_entry, T.edge_exit, T.edge_entry_discriminant], "numpy"),
             sp.lambdify((X, l, Vp, Ve), T.edge_time, "numpy"), sp.lambdify((l, Vp, Ve), T.edge_corner, "numpy"))
 
 
@@ -211,8 +211,6 @@ def rotate_then_drive_upper_bound(p: GameParameters, speed: float, x, y, n: int 
     entry, edge_time, corner = _compiled()[6:9]
     x_c = corner(l, Vp, speed)
 
-    m = np.sqrt(Vp**2 - speed**2) / speed
-
     def on_axis(s):      # alignment beyond y_c, then tracking
         with np.errstate(invalid="ignore"):
             rho = _compiled()[5](r, om * s - phi, s, speed)
@@ -222,8 +220,7 @@ def rotate_then_drive_upper_bound(p: GameParameters, speed: float, x, y, n: int 
     def on_edge(s):      # entry at the front edge's point nearest the axis within reach, then the straight drive
         with np.errstate(invalid="ignore"):
             zx, zy = r * np.sin(phi - om * s), r * np.cos(phi - om * s)
-            x1, disc = entry(zx, zy, s, l, Vp, speed)
-            x2 = 2 * (zx + m * (y_c - zy)) / (1 + m * m) - x1                  # the other root
+            x1, x2, disc = entry(zx, zy, s, l, Vp, speed)
             ok = (disc >= 0) & (x1 <= x_c) & (x2 >= 0)
             return np.where(ok, s + edge_time(np.clip(x1, 0.0, None), l, Vp, speed), -np.inf)
 
