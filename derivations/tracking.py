@@ -81,6 +81,7 @@ class TrackingSurface:
     straight_time: sp.Expr         # (y - l)/(Vp - Ve): the straight drive's guarantee for y <= y_c
     y_c: sp.Expr                   # l Vp / Ve: where the straight drive's disc stops fitting
     straight_set: sp.Expr          # k |x| + Ve y - Vp l (<= 0: the straight drive captures every evader)
+    straight_set_lower: sp.Expr    # Ve |x| - k y (<= 0 too: the closest approach T* is not in the past)
     straight_set_time: sp.Expr     # the straight drive's guaranteed capture time from a state of that set
     antiderivative: sp.Expr        # F(s), F' = tracking_rate(s) for s > Ve b / sqrt(Vp^2 - Ve^2)
     upper_bound: sp.Expr           # U(y) for y >= y_c
@@ -150,6 +151,8 @@ def tracking_surface() -> TrackingSurface:
     checks["straight_set_minimum_residual"] = sp.simplify(
         (f_T.subs(_T, T_star) - (kk * ax + Ve * y - Vp * l) / Vp).subs(vk))
     straight_set = kk * sp.Abs(x) + Ve * y - Vp * l
+    straight_set_lower = Ve * sp.Abs(x) - kk * y
+    checks["straight_set_lower_residual"] = sp.simplify((Vp * kk * T_star + straight_set_lower.subs(x, ax)).subs(vk))
     # the first T with f(T) = 0: (Vp^2 - Ve^2) T^2 - 2 (Vp y - Ve l) T + x^2 + y^2 - l^2 = 0, the smaller root
     disc_ = (Vp * y - Ve * l) ** 2 - kk**2 * (x**2 + y**2 - l**2)
     set_time = ((Vp * y - Ve * l) - sp.sqrt(disc_)) / kk**2
@@ -211,5 +214,6 @@ def tracking_surface() -> TrackingSurface:
     entry, exit_ = (be - sp.sqrt(disc_e)) / a2, (be + sp.sqrt(disc_e)) / a2
     for name, root in (("edge_entry_residual", entry), ("edge_exit_residual", exit_)):
         checks[name] = sp.simplify(sp.expand((root - zx) ** 2 + (ye.subs(ax, root) - zy) ** 2 - Ve**2 * _T**2))
-    return TrackingSurface(closing, 1 / closing, heading, om_track, wheels, T_s, y_c, straight_set, set_time, F, U,
+    return TrackingSurface(closing, 1 / closing, heading, om_track, wheels, T_s, y_c, straight_set,
+                           straight_set_lower, set_time, F, U,
                            Hc.subs(_s, y), bearing_rate, reach, edge_time, corner, entry, exit_, disc_e, checks)

@@ -366,3 +366,26 @@ def test_site_alone_builds_fast(quick_run, tmp_path):
     assert time.monotonic() - t0 < 15
     shutil.rmtree(tmp_path / "site", ignore_errors=True)
     assert os.path.exists(out / "results.json")
+
+
+def test_a_failed_swap_puts_the_earlier_site_and_its_screenshots_back(tmp_path, monkeypatch):
+    """If moving the fresh pages into place fails after the earlier site was moved aside, the earlier site (and the
+    browser tests' screenshots it held) are put back."""
+    import pathlib
+    import verify.report.site as site
+    (tmp_path / "results.json").write_text(json.dumps(_synthetic()))
+    assert build_site(tmp_path / "results.json", tmp_path).ok
+    out = tmp_path / site.SITE_DIR
+    (out / site.SCREENS).mkdir()
+    (out / site.SCREENS / "a.png").write_bytes(b"png")
+    index = (out / "index.html").read_bytes()
+    real = pathlib.Path.rename
+
+    def rename(self, target):
+        if self.name.startswith(".") and not self.name.endswith(".old"):     # the fresh directory's move
+            raise OSError("cross-device")
+        return real(self, target)
+    monkeypatch.setattr(pathlib.Path, "rename", rename)
+    assert not build_site(tmp_path / "results.json", tmp_path).ok
+    assert (out / "index.html").read_bytes() == index and (out / site.SCREENS / "a.png").read_bytes() == b"png"
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []

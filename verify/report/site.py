@@ -660,16 +660,21 @@ def write_site(results: Results, figure_dir: Path, out_dir: Path, atlas: dict | 
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     # a sibling, so that every relative link (figures, sources) is the same from it as from out_dir
     fresh = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
+    old = None
     try:
         pages = _write_pages(results, figure_dir, fresh, atlas)
         if (out_dir / SCREENS).is_dir():
             shutil.move(str(out_dir / SCREENS), str(fresh / SCREENS))
-        old = None
         if out_dir.exists():
             old = out_dir.with_name(f"{fresh.name}.old")
             out_dir.rename(old)
         fresh.rename(out_dir)
     except BaseException:
+        if old is not None and not out_dir.exists():
+            old.rename(out_dir)                    # the earlier site back in place
+            old = None
+        if (fresh / SCREENS).is_dir() and out_dir.is_dir() and not (out_dir / SCREENS).exists():
+            shutil.move(str(fresh / SCREENS), str(out_dir / SCREENS))
         shutil.rmtree(fresh, ignore_errors=True)
         raise
     if old is not None:

@@ -92,9 +92,7 @@ def axis_upper_bound_ball(params: GameParameters, speed, y_state, bits: int = 40
 def _stated_bound(expr: sp.Expr, bits: int) -> dict:
     """The Arb ball of the constant ``expr``, a dyadic rational above it, and a float at or above that rational (one
     ulp up from the nearest float, so that a float comparison never sees less than the proven bound)."""
-    (ball,) = enclosure(expr)
-    q = dyadic_above(ball, bits)
-    return {"ball": ball.str(20, radius=True), "bound": str(q), "bound_float": float(np.nextafter(float(q), np.inf))}
+    return _stated_bound_arb(enclosure(expr)[0], bits)
 
 
 def _stated_bound_arb(ball: arb, bits: int) -> dict:

@@ -126,7 +126,7 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
     fan's apex, where the straight drive's set, which that guarantee does not use, is entered first). In Region II
     the better guarantee's excess over ``V*`` is reported: the paper's pursuer switches to the straight drive at the
     TS, which neither guarantee uses."""
-    ev, notes, ok, refuted = {}, [], True, False     # refuted: V* above the guarantee somewhere
+    ev, notes, ok, above_any = {}, [], True, False
     n = 0
     for speed, C in Cs.items():
         y_c = C.partition.surfaces.y_c
@@ -139,13 +139,15 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
         V, fam = F.V[on], F.family[on]
         # V* converged to 1e-9 (1 + V*) (its Newton tolerance); the suprema are refined to far below that
         tol = 1e-9 * (1 + np.abs(V))
-        above = V > np.minimum(UB, drive) + tol
+        best = np.minimum(UB, drive)
+        above = V > best + tol
         r3 = fam == 5
+        # the supremum at U's kink y_c: its refined maximizer lies within rounding of y_c (1e-6 is far above that)
         corner = rho <= y_c * (1 + 1e-6)
         unequal = r3 & ~corner & (np.abs(UB - V) > tol)
         n += int(on.sum())
         worst = [{"x": float(a), "y": float(b), "V*": float(v), "guarantee": float(u)}
-                 for a, b, v, u in zip(X[on][above], Y[on][above], V[above], UB[above])][:6]
+                 for a, b, v, u in zip(X[on][above], Y[on][above], V[above], best[above])][:6]
         ev[f"V={speed:g}"] = {"states": int(on.sum()), "above_guarantee": int(above.sum()), "worst_above": worst,
                               "region3_states": int(r3.sum()), "region3_equal": int((r3 & ~unequal & ~corner).sum()),
                               "region3_corner_alignment": int((r3 & corner).sum()),
@@ -153,8 +155,8 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
                               "region3_max_difference": float(np.max(np.abs(UB - V)[r3 & ~corner], initial=0.0)),
                               "largest_excess_elsewhere": float(np.max((UB - V)[~r3], initial=0.0)),
                               "region2_best_guarantee_over_V*": _quantiles(
-                                  ((np.minimum(UB, drive) - V) / V)[fam == 3])}
-        refuted |= bool(above.any())
+                                  ((best - V) / V)[fam == 3])}
+        above_any |= bool(above.any())
         ok &= not unequal.any()
         e = ev[f"V={speed:g}"]
         q2 = e["region2_best_guarantee_over_V*"]
@@ -168,8 +170,8 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
               "rotate-then-drive pursuer's (it drives straight once the state is in the straight set), each an upper "
               "bound on the value (tolerance 1e-9 (1 + V*), V*'s Newton tolerance): " + "; ".join(notes))
     # V* above a proven upper bound is not the value there: a fault of the construction (not of the paper), so FAILED
-    status = Status.VERIFIED if ok and not refuted else Status.FAILED
-    if refuted:
+    status = Status.VERIFIED if ok and not above_any else Status.FAILED
+    if above_any:
         detail += "; V* is above a proven upper bound on the value, so it is not the value there"
     return status, detail, {**ev, "samples": n}
 

@@ -41,7 +41,8 @@ def _compiled():
     zx, zy = sorted(T.edge_entry.free_symbols - {Ve, Vp, l, s}, key=str)
     X = (T.edge_time.free_symbols - {Ve, Vp, l}).pop()
     return (sp.lambdify(args, T.upper_bound, "numpy"), sp.lambdify(args, T.straight_time, "numpy"),
-            sp.lambdify(args, T.closing_rate, "numpy"), sp.lambdify(xy, T.straight_set, "numpy"),
+            sp.lambdify(args, T.closing_rate, "numpy"),
+            sp.lambdify(xy, [T.straight_set, T.straight_set_lower], "numpy"),
             # the set's time with its discriminant clamped at 0: on the set's front edge it is a double root, which
             # rounding can push below 0 (outside the set it is not used)
             sp.lambdify(xy, T.straight_set_time, [{"sqrt": lambda v: np.sqrt(np.maximum(v, 0.0))}, "numpy"]),
@@ -134,21 +135,24 @@ def rotation_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257, re
     """
     r, phi, S = (np.ravel(v)[:, None] for v in rotation_turn_bound(p, speed, x, y))
     shape = np.broadcast(np.asarray(x), np.asarray(y)).shape
-    om = p.Vp_max / p.b
-
-    def reach(s):
-        with np.errstate(invalid="ignore"):
-            return _compiled()[5](r, om * s - phi, s, speed)
 
     def g(s):
-        rho = reach(s)
-        U = axis_upper_bound(p, speed, np.maximum(rho, p.l))
-        return np.where(np.isfinite(rho), s + np.where(rho > p.l, U, 0.0), -np.inf)
+        return _alignment_event(p, speed, r, phi, s, -np.inf)[0]
 
     top, s_top = _refined_sup(g, _alignment_window(p, speed, r, phi, S, n), refine)
     if not alignment:
         return top.reshape(shape)
-    return top.reshape(shape), s_top.reshape(shape), reach(s_top).reshape(shape)
+    return top.reshape(shape), s_top.reshape(shape), _alignment_event(p, speed, r, phi, s_top, -np.inf)[1].reshape(shape)
+
+
+def _alignment_event(p: GameParameters, speed: float, r, phi, s, from_reach: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(s + U+(reach(s)), reach(s))`` of the evader on the heading after a turn ``s``: ``U`` from the reach on
+    (``0`` below ``l``: captured during the turn), ``-inf`` where the ray misses the evader's disc or the reach is
+    below ``from_reach`` (the rotate-then-drive pursuer counts alignments beyond ``y_c`` only)."""
+    with np.errstate(invalid="ignore"):
+        rho = _compiled()[5](r, p.Vp_max / p.b * s - phi, s, speed)
+        U = np.where(rho > p.l, axis_upper_bound(p, speed, np.maximum(rho, p.l)), 0.0)
+        return np.where(np.isfinite(rho) & (rho >= from_reach), s + U, -np.inf), rho
 
 
 def _alignment_window(p: GameParameters, speed: float, r, phi, S, n: int) -> np.ndarray:
@@ -196,7 +200,7 @@ def rotate_then_drive_upper_bound(p: GameParameters, speed: float, x, y, n: int 
     ``x_min(s)`` the front edge's point nearest the axis within reach (the straight drive's guarantee falls along
     the edge, from ``l / Ve`` at ``(0, y_c)`` to 0 at the capture circle). A capture during the turn happens
     outside the set, beyond the usable part, and is no later than the turn would have brought the evader, standing
-    still there, into the set at the edge's corner. Not smaller than :func:`rotation_upper_bound` everywhere (the
+    still there, into the set at the edge's corner. Not everywhere smaller than :func:`rotation_upper_bound` (the
     straight drive from the edge can be slower than turning on): the best proven bound is the smaller.
 
     Floats (scans of the alignment window and of ``[0, S]``, refined as :func:`rotation_upper_bound`); the rigorous
@@ -212,10 +216,7 @@ def rotate_then_drive_upper_bound(p: GameParameters, speed: float, x, y, n: int 
     x_c = corner(l, Vp, speed)
 
     def on_axis(s):      # alignment beyond y_c, then tracking
-        with np.errstate(invalid="ignore"):
-            rho = _compiled()[5](r, om * s - phi, s, speed)
-            return np.where(np.isfinite(rho) & (rho >= y_c), s + axis_upper_bound(p, speed, np.maximum(rho, y_c)),
-                            -np.inf)
+        return _alignment_event(p, speed, r, phi, s, y_c)[0]
 
     def on_edge(s):      # entry at the front edge's point nearest the axis within reach, then the straight drive
         with np.errstate(invalid="ignore"):
@@ -277,8 +278,8 @@ def straight_set(p: GameParameters, speed: float, x, y) -> np.ndarray:
     outside the capture disc there is never captured by driving straight); forward invariant under the straight
     drive; on the axis ``0 <= y <= y_c``."""
     x, y = np.asarray(x, float), np.asarray(y, float)
-    k = np.sqrt(p.Vp_max**2 - speed**2)
-    return (_compiled()[3](x, y, p.l, p.b, p.Vp_max, speed) <= 0) & (k * y >= speed * np.abs(x))
+    front, lower = _compiled()[3](x, y, p.l, p.b, p.Vp_max, speed)
+    return (front <= 0) & (lower <= 0)
 
 
 def straight_capture_time(p: GameParameters, speed: float, x, y) -> np.ndarray:
