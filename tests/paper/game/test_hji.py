@@ -178,3 +178,79 @@ def test_value_bounds_with_the_us_beyond_the_box(tmp_path):
     p = GameParameters(Ve_max=0.1, Ve=0.05)
     rec = runner.run_one("value-bounds", p, True, str(tmp_path))
     assert rec["status"] != "error", rec.get("error")
+
+
+# --- the numerical Hamiltonians (verify.paper.game._hji_worker), in NumPy: JAX stays in the solver's process
+
+
+def _gu_nodes(n, rng, spec_b=P.b):
+    from verify.paper.game._hji_worker import _affine_parts
+    X, Y = rng.uniform(-4, 4, n), rng.uniform(-4, 4, n)
+    G = _affine_parts({"b": spec_b})(X, Y)
+    return [[np.broadcast_to(np.asarray(G[i][j], float), X.shape) for j in range(2)] for i in range(2)]
+
+
+def test_hamiltonian_is_the_min_max_of_eq1():
+    # brute force over the wheels' box (its vertices: the form is linear in u) and a fine circle of evader headings
+    from verify.paper.game._hji_worker import hamiltonian
+    rng = np.random.default_rng(3)
+    g = _gu_nodes(200, rng)
+    Pc, Qc = rng.normal(size=200), rng.normal(size=200)
+    Vp, Ve = P.Vp_max, P.Ve_max
+    wheels = [(s1 * Vp, s2 * Vp) for s1 in (-1, 1) for s2 in (-1, 1)]
+    pursuer = np.min([Pc * (g[0][0] * u1 + g[0][1] * u2) + Qc * (g[1][0] * u1 + g[1][1] * u2) for u1, u2 in wheels], 0)
+    th = np.linspace(0, 2 * np.pi, 20001)
+    evader = np.max(Ve * (np.outer(Pc, np.cos(th)) + np.outer(Qc, np.sin(th))), 1)
+    assert np.allclose(hamiltonian(np, g, Vp, Ve, Pc, Qc), pursuer + evader, atol=1e-6)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_godunov_flux_is_the_extremum_over_the_interval(seed):
+    # max over [pl, pr] if pl <= pr, min over [pr, pl] otherwise: against a dense scan of the interval
+    from verify.paper.game._hji_worker import godunov_x_hamiltonian, hamiltonian
+    rng = np.random.default_rng(seed)
+    n = 300
+    g = _gu_nodes(n, rng)
+    pl, pr, Q = rng.normal(0, 2, n), rng.normal(0, 2, n), rng.normal(0, 2, n)
+    Q[:20] = 0.0                                   # a zero y-derivative: the stationary points sit at P = 0
+    pr[20:40] = pl[20:40]                          # a degenerate interval: H itself (consistency)
+    Vp, Ve = P.Vp_max, P.Ve_max
+    got = godunov_x_hamiltonian(np, g, Vp, Ve, pl, pr, Q)
+    s = np.linspace(0, 1, 4001)[:, None]
+    grid = np.minimum(pl, pr) + s * np.abs(pr - pl)
+    H = hamiltonian(np, [[np.broadcast_to(e, grid.shape) for e in row] for row in g], Vp, Ve, grid, Q)
+    want = np.where(pl <= pr, H.max(0), H.min(0))
+    # the scan's own resolution: |dH/dP| <= Ve + Vp (|g00| + |g01|), times half the scan step
+    slack = (Ve + Vp * (np.abs(g[0][0]) + np.abs(g[0][1]))) * np.abs(pr - pl) / 4000
+    assert np.all(np.abs(got - want) <= slack + 1e-12)
+    assert np.allclose(got[20:40], hamiltonian(np, [[e[20:40] for e in row] for row in g], Vp, Ve, pl[20:40], Q[20:40]))
+    # Lax-Friedrichs' value at the same data lies beyond Godunov's on the dissipative side (the smearing it measures)
+    alpha = Ve + Vp * (np.abs(g[0][0]) + np.abs(g[0][1]))
+    lf = hamiltonian(np, g, Vp, Ve, (pl + pr) / 2, Q) + alpha * (pr - pl) / 2
+    assert np.all(np.where(pl <= pr, lf >= got - 1e-12, lf <= got + 1e-12))
+
+
+def test_grid_spec_rejects_an_unknown_scheme():
+    with pytest.raises(ValueError, match="scheme"):
+        hji.GridSpec.for_params(P, 0.6, 0.1, scheme="upwind")
+    with pytest.raises(ValueError, match="domain"):
+        hji.GridSpec.for_params(P, 0.6, 0.1, domain="half")
+
+
+def test_godunov_removes_the_lag_on_the_tracking_surface(fields):
+    # on the y-axis beyond y_c the value is U(y) (derivations.tracking; U is proven an upper bound, the HJI converges to
+    # it): at h = 0.05 l Lax-Friedrichs lags by about 6% of U, Godunov's flux by under 1%; both converge to U
+    from verify.paper.game.surfaces import SingularSurfaces
+    from verify.paper.game.corrected import CorrectedSynthesis
+    lf = hji.solve_fields(hji.grid_sequence(P, P.Ve_max, "quick", scheme="lax-friedrichs"), progress=False)
+    y_c = SingularSurfaces.from_params(P, P.Ve_max).y_c
+    y = np.linspace(1.1, 1.8, 8) * y_c
+    x = np.zeros_like(y)
+    U = CorrectedSynthesis.from_params(P, speed=P.Ve_max).value(x, y).V
+    god, lax = fields[-1].value(x, y), lf[-1].value(x, y)
+    assert np.all(np.isfinite(god)) and np.all(np.isfinite(lax))
+    assert np.max(np.abs(god - U) / U) < 0.01
+    assert np.min((lax - U) / U) > 0.04
+    for seq in (fields, lf):   # both sequences approach U as h halves
+        e = [np.max(np.abs(f.value(x, y) - U)) for f in seq]
+        assert e[0] > e[1] > e[2]

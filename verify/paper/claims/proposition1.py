@@ -70,9 +70,9 @@ claim("proposition-1", "Pi_P(Ve) attains the value at constant speed", "Proposit
                        "on a straight line than J(Pi_P(Ve), Gamma_P(Ve)), so that J is not the value there; "
                        "reply-bound-witness makes it rigorous (Arb potential bound against the Krawczyk-enclosed J)"),
       general=True, cost=12, sampled=("closed-loop-vs-synthesis", "closed-loop-vs-ocp", "closed-loop-vs-hji"),
-      expect="closed-loop-vs-synthesis=verified closed-loop-vs-ocp=refuted closed-loop-vs-hji=failed|quick=verified "
+      expect="closed-loop-vs-synthesis=verified closed-loop-vs-ocp=refuted closed-loop-vs-hji=refuted|quick=failed "
              "reply-bound-witness=refuted",
-      samples="closed-loop-vs-synthesis=18|quick=6 closed-loop-vs-ocp=18|quick=6 closed-loop-vs-hji=26|quick=9")
+      samples="closed-loop-vs-synthesis=18|quick=6 closed-loop-vs-ocp=18|quick=6 closed-loop-vs-hji=28|quick=9")
 
 
 @check("proposition-1")

@@ -436,8 +436,8 @@ claim("dispersal-surface", "The dispersal surface", "Sec. 4.2",
       expected_reason=("turning to the front and to the back tie against the evader's best line (CasADi); the HJI value "
                        "has a ridge with a corner there and its pursuer takes the two tied rotations on the two sides"),
       requires_capture=True,
-      general=True, cost=30, sampled=("mirror-tie", "hji-corner"), expect="mirror-tie=verified hji-corner=verified|quick=skipped",
-      samples="mirror-tie=5|quick=3 hji-corner=3|quick=0")
+      general=True, cost=30, sampled=("mirror-tie", "hji-corner"), expect="mirror-tie=verified hji-corner=verified",
+      samples="mirror-tie=5|quick=3 hji-corner=3|quick=2")
 
 
 @check("dispersal-surface")

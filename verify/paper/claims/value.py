@@ -53,30 +53,34 @@ claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 
       "The value built by the paper's synthesis equals the viscosity solution of the Hamilton-Jacobi-Isaacs equation "
       "of Eq. (1) (minimum capture time), family by family, at both speeds.",
       BEYOND, depends=("table-1", "universal-surface"), requires_capture=True,
-      methods=("hji-convergence", "synthesis-vs-hji", "optimal-play", "mirror-relations", "isaacs-on-the-axis"),
+      methods=("hji-convergence", "two-schemes", "synthesis-vs-hji", "optimal-play", "mirror-relations",
+               "isaacs-on-the-axis"),
       expected=Status.REFUTED,
       expected_reason=("refuted through universal-surface's exact argument, re-run here at both speeds: on the y-axis "
                        "beyond y_c the synthesis fails the viscosity supersolution test of Isaacs' equation (certified "
                        "in Arb), so it is not the viscosity solution there (finding synthesis-off-axis); the HJI "
-                       "comparison is expected to agree in Regions I and II and to lie above the synthesis on the US "
-                       "and in Region III by less than three of the default grids' error bars (undecided there), and "
-                       "to decide alone only with the finer grids of --thorough (h down to 0.0125 l). The evader's "
+                       "comparison refutes it too, at every depth: it is expected to agree in Regions I and II and to "
+                       "lie above the synthesis on the US and in Region III by many error bars at Ve_max at the "
+                       "default grids (Godunov's flux in x resolves the value's corner on the axis, which the "
+                       "library's Lax-Friedrichs step smears), and the library's own step to extrapolate to the same "
+                       "value within its much wider error bars (two-schemes). The evader's "
                        "optimal heading from the US is expected oblique (HJI and the best straight line), so the "
                        "value has a corner on the axis"),
-      general=True, cost=75, sampled=("hji-convergence", "synthesis-vs-hji", "optimal-play", "mirror-relations"),
-      expect="hji-convergence=verified synthesis-vs-hji=failed|thorough=refuted optimal-play=verified "
+      general=True, cost=75, sampled=("hji-convergence", "two-schemes", "synthesis-vs-hji", "optimal-play",
+                                      "mirror-relations"),
+      expect="hji-convergence=verified two-schemes=verified synthesis-vs-hji=refuted optimal-play=verified "
              "mirror-relations=verified isaacs-on-the-axis=refuted",
-      samples="hji-convergence=620|quick=137 synthesis-vs-hji=563|quick=117 optimal-play=4 mirror-relations=663|quick=415",
+      samples="hji-convergence=678|quick=176 two-schemes=71|quick=26 synthesis-vs-hji=613|quick=123 optimal-play=4 mirror-relations=689|quick=469",
       tolerance={
           "mirror-relations": {
-              "quarter": "6.429122724e-11|quick=3.445981162e-11",
-              "V": "0.000623323452|quick=0.00059914276",
-              "Vx": "0.00623323452|quick=0.0029957138",
-              "Vy": "0.00623323452|quick=0.0029957138",
+              "quarter": "6.377638819e-11|quick=3.393986417e-11",
+              "V": "0.0006191759249|quick=0.0005971511423",
+              "Vx": "0.006191759249|quick=0.002985755711",
+              "Vy": "0.006191759249|quick=0.002985755711",
               "u1": "0",
               "u2": "0",
-              "sin_v2": "0.140121872|quick=0.06436274846",
-              "cos_v2": "0.140121872|quick=0.06436274846",
+              "sin_v2": "0.1457633262|quick=0.07046229645",
+              "cos_v2": "0.1457633262|quick=0.07046229645",
           },
       },
       coverage={
@@ -103,10 +107,15 @@ def value_hji(ctx: Context) -> Outcome:
         cases += [(q, q.Ve_max, hji.COARSER[depth]) for q in variant_parameters(p)[1:]]
     specs = [hji.grid_sequence(q, speed, dep) for q, speed, dep in cases]
     mirror_spec = specs[0][0].full_plane()
-    solved = hji.solve_fields([s for seq in specs for s in seq] + [mirror_spec])  # one JAX start-up for all
+    # the library's own Lax-Friedrichs step, one grid level coarser, at the paper's parameters and Ve_max (two-schemes)
+    lf_specs = hji.grid_sequence(p, p.Ve_max, hji.COARSER[depth], scheme="lax-friedrichs")
+    # the domain's margin: the coarsest grid of each of the paper's two cases again, its far edges one l further out
+    wide_specs = [specs[k][0].widened(p.l) for k in range(2)]
+    solved = hji.solve_fields([s for seq in specs for s in seq] + [mirror_spec] + lf_specs + wide_specs)  # one JAX start
+    wide_fields, lf_fields, solved = solved[-2:], solved[-5:-2], solved[:-5]
     studies, rows, all_verdicts = {}, [], {}
     region_i_ok, region_i_bars, region_i_n = [], [], []
-    paper_fast, paper_studies = None, []
+    paper_fast, paper_studies, margin_rows = None, [], []
     for k, (q, speed, dep) in enumerate(cases):
         fields, (x, y), F, E, fams, grids, unreached = _study(q, speed, solved[3 * k:3 * k + 3], step)
         if k == 0:   # the paper's parameters at Ve_max: the lattice the structure below is read on
@@ -123,6 +132,14 @@ def value_hji(ctx: Context) -> Outcome:
             region_i_n.append(fams["I"]["n"])
         if q is p:
             paper_studies.append(HjiFields(speed, tuple(fields)))
+        if k < 2:   # the domain's margin (one more l at the far edges) at the study's states, on the coarsest grid
+            wide = wide_fields[k].value(x, y)
+            both = np.isfinite(wide) & np.isfinite(E.values[0])
+            _, err_k, _ = hji.group_extrapolation(E, F.family)
+            margin_rows.append({"speed": speed, "h": fields[0].spec.h, "states": int(both.sum()),
+                                "max_abs_change": float(np.max(np.abs(wide[both] - E.values[0][both]))) if both.any()
+                                else float("nan"),
+                                "median_error_bar": float(np.nanmedian(err_k[E.reached]))})
     if paper_studies:   # both speeds in one figure, then the controls at Ve_max
         out.figures.append(ctx.save_figure(hji_gap_figure(p, paper_studies), "hji_gap",
             caption="The extrapolated HJI capture time minus the synthesis's V at both evader speeds, with the contours where the gap is one and three HJI error bars, over the partition."))
@@ -142,24 +159,36 @@ def value_hji(ctx: Context) -> Outcome:
         "mirror_check": {"h": quarter.spec.h, "nodes": int(both.sum()), "max_abs_difference": mirror_diff,
                          "outer_edge_first_reached_at": t_edge if math.isfinite(t_edge) else None,
                          "seconds_quarter": round(quarter.seconds, 2), "seconds_full": round(full.seconds, 2)},
-        "method": ("hj_reachability 0.7: WENO5 + TVD-RK3, Lax-Friedrichs dissipation, CFL 0.75, float32; the minimum "
+        "method": ("hj_reachability 0.7's grid, boundary conditions and WENO5 one-sided derivatives; Godunov's "
+                   "numerical Hamiltonian in x (the exact extremum of H over the interval of the two one-sided "
+                   "x-derivatives: the viscosity condition at the value's kink on the y-axis) with Lax-Friedrichs "
+                   "dissipation in y, TVD-RK3, CFL 0.75, float32 (verify.paper.game._hji_worker); the minimum "
                    "capture time is the first time the backward reachable tube of the capture disc covers a state "
                    "(linear interpolation between snapshots one grid spacing apart in time); the quarter plane with "
                    "mirror boundaries; three grids halving h; per state the observed order p = log2(d1/d2) and the "
-                   "Richardson value with the grid convergence index 1.25|d2|/(2^p - 1) as its error (outside the "
-                   "asymptotic range: the finest value with 3 max|d|)"),
+                   "Richardson value with the grid convergence index 1.25 max(|d2|, |d1|/2^p)/(2^p - 1) as its error, "
+                   "p capped at 1 (outside the asymptotic range: the finest value with 3 max|d|); two-schemes "
+                   "compares the limit with the library's own Lax-Friedrichs step"),
         "gap_sign": "gap = HJI - synthesis: positive means the synthesis is below the value (the evader can force more)",
     })
     tol_mirror = 1e-4 * float(np.nanmax(a[both])) if both.any() else 0.0
-    conv_ok = all(region_i_ok) and bool(region_i_ok) and mirror_diff <= tol_mirror
+    # the domain is wide enough if one more l at its far edges moves no compared state by a tenth of the median bar
+    margin_ok = all(r["states"] > 0 and r["max_abs_change"] <= 0.1 * r["median_error_bar"] for r in margin_rows)
+    out.evidence["domain_margin"] = margin_rows
+    conv_ok = all(region_i_ok) and bool(region_i_ok) and mirror_diff <= tol_mirror and margin_ok
     out.method("hji-convergence", Status.VERIFIED if conv_ok else Status.FAILED,
                f"the solver reproduces Region I's closed-form time within its own error bars in "
                f"{sum(region_i_ok)}/{len(region_i_ok)} cases (median bars {', '.join(f'{e:.2g}' for e in region_i_bars)}); "
                f"quarter plane vs whole plane: max |dT| = {mirror_diff:.2e} "
                f"(tolerance {tol_mirror:.1e}, float32 rounding over the horizon) on {int(both.sum())} nodes"
                + (f" reached before the tube touches an outer edge (t = {t_edge:.3g}; later the far boundaries differ)"
-                  if math.isfinite(t_edge) else ""),
+                  if math.isfinite(t_edge) else "")
+               + "; the domain's margin: one more l at the far edges moves the compared states by at most "
+               + ", ".join(f"{r['max_abs_change']:.1e} (V = {r['speed']:g}, h = {r['h']:g}, median bar "
+                           f"{r['median_error_bar']:.1e})" for r in margin_rows)
+               + " (allowed: a tenth of the median bar)",
                samples=sum(region_i_n) + int(both.sum()))   # Region I's states in every case and the mirror's nodes
+    two_schemes_method(out, *paper_fast, lf_fields)
     _structure_method(out, p, *paper_fast)
     mirror_method(out, p, solved[2], quarter, full, t_edge, tol_mirror, ctx.seed)
     bad = sorted(k for k, v in all_verdicts.items() if v == "disagrees")
@@ -185,6 +214,54 @@ def value_hji(ctx: Context) -> Outcome:
                                              if m.name in ("isaacs-on-the-axis", "synthesis-vs-hji")
                                              and m.status is Status.REFUTED))
     return out
+
+
+def two_schemes_method(out: Outcome, fields, x, y, F, E: hji.Extrapolated, lf_fields) -> dict:
+    """Method ``two-schemes``: the reference solve (Godunov's flux in ``x``, :mod:`verify.paper.game._hji_worker`)
+    against ``hj_reachability``'s own Lax-Friedrichs step on grids one level coarser, at the paper's parameters and
+    ``Ve_max``, on value-hji's lattice ``x, y`` (synthesis ``F``, reference extrapolation ``E``). Two monotone,
+    consistent schemes converge to the one viscosity solution, so their extrapolated values must agree within three
+    of their combined error bars (both with the synthesis's family orders, :func:`~verify.paper.game.hji.
+    group_extrapolation`) wherever both grid sequences converge monotonically; a state beyond fails the method (the
+    reference flux is then not trusted). The evidence gives both schemes' median error bars per family: what the
+    flux paid."""
+    Elf = hji.extrapolate(lf_fields, x, y)
+    v_g, e_g, _ = hji.group_extrapolation(E, F.family)
+    v_l, e_l, _ = hji.group_extrapolation(Elf, F.family)
+    m = E.reached & Elf.reached & E.monotone & Elf.monotone
+    z = np.abs(v_g - v_l) / (e_g + e_l)
+    beyond = m & (z > 3)
+    per = {}
+    for code in sorted(set(int(c) for c in F.family[m])):
+        k = m & (F.family == code)
+        if code > 0 and k.any():
+            per[FAMILY_NAMES[code]] = {"n": int(k.sum()), "median_error_godunov": float(np.median(e_g[k])),
+                                       "median_error_lax_friedrichs": float(np.median(e_l[k])),
+                                       "median_difference": float(np.median(v_g[k] - v_l[k])),
+                                       "worst_combined_bars": float(z[k].max())}
+    info = {"lax_friedrichs_grids": [f.spec.h for f in lf_fields], "godunov_grids": [f.spec.h for f in fields],
+            "states": int(m.sum()), "beyond_three_combined_bars": int(beyond.sum()), "families": per,
+            "seconds": {"godunov": round(sum(f.seconds for f in fields), 2),
+                        "lax_friedrichs": round(sum(f.seconds for f in lf_fields), 2)}}
+    out.evidence["two_schemes"] = info
+    bars = "; ".join(f"{n}: {r['median_error_godunov']:.2g} against {r['median_error_lax_friedrichs']:.2g}"
+                     for n, r in per.items())
+    if not m.any():
+        st, detail = Status.FAILED, "undecided: no state where both grid sequences converge monotonically"
+    elif beyond.any():
+        i = int(np.flatnonzero(beyond)[np.argmax(z[beyond])])
+        st = Status.FAILED
+        detail = (f"the reference flux and the library's Lax-Friedrichs step disagree beyond three combined error bars "
+                  f"at {int(beyond.sum())} of {int(m.sum())} states (worst ({x[i]:.3g}, {y[i]:.3g}): "
+                  f"{v_g[i]:.5g} +- {e_g[i]:.2g} against {v_l[i]:.5g} +- {e_l[i]:.2g})")
+    else:
+        st = Status.VERIFIED
+        detail = (f"Godunov's flux in x (h = {', '.join(f'{f.spec.h:g}' for f in fields)}) and the library's "
+                  f"Lax-Friedrichs step (h = {', '.join(f'{f.spec.h:g}' for f in lf_fields)}) extrapolate to one value "
+                  f"within three combined error bars at all {int(m.sum())} states where both converge monotonically "
+                  f"(worst {float(z[m].max()):.2f} bars); median error bars, Godunov against Lax-Friedrichs: {bars}")
+    out.method("two-schemes", st, detail, samples=int(m.sum()))
+    return info
 
 
 def isaacs_on_the_axis(out: Outcome, p: GameParameters, ctx: Context) -> Status:
@@ -491,7 +568,7 @@ claim("value-hji-corrected", "The synthesis against the HJI solution: the value 
                        "universal-surface and partition-ocp, which the exact argument does not give)"),
       cost=10, sampled=("agrees-in-regions-i-ii", "not-below-beside-the-axis"),
       expect="agrees-in-regions-i-ii=verified not-below-beside-the-axis=verified",
-      samples="agrees-in-regions-i-ii=167|quick=54 not-below-beside-the-axis=220|quick=63")
+      samples="agrees-in-regions-i-ii=167|quick=54 not-below-beside-the-axis=230|quick=69")
 
 
 def hji_consistency(fams: dict[str, dict[str, dict]]) -> tuple[tuple[Status, str, int], tuple[Status, str, int]]:

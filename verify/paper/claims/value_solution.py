@@ -50,7 +50,7 @@ claim("value-solution", "The corrected synthesis near the y-axis", "beyond the p
       general=True, cost=25, sampled=("value-vs-hji", "inside-bracket", "rotation-guarantee", "closed-loop"),
       expect="structure=verified value-vs-hji=verified inside-bracket=verified rotation-guarantee=verified "
              "closed-loop=verified",
-      samples="value-vs-hji=387|quick=117 inside-bracket=62|quick=52 rotation-guarantee=19587 closed-loop=7",
+      samples="value-vs-hji=397|quick=123 inside-bracket=62|quick=52 rotation-guarantee=19587 closed-loop=7",
       tolerance={
           "inside-bracket": {
               "value": "1e-09",

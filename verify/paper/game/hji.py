@@ -3,9 +3,12 @@
 The minimum capture time ``T(q)`` of Eq. (1) (pursuer's wheels in ``[-Vp, Vp]^2`` minimizing,
 evader's velocity in the disc ``|w| <= V`` maximizing, target the capture disc ``|q| <= l``)
 is the first time the backward reachable tube of the disc covers ``q``. The tube is computed
-by ``hj_reachability`` (WENO5 in space, TVD-RK3 in time, Lax-Friedrichs dissipation), a
-level-set library independent of this project's synthesis: only Eq. (1) is shared, taken from
-``derivations.model.affine_form`` and lambdified to JAX (:mod:`._hji_worker`).
+on ``hj_reachability``'s grid (WENO5 one-sided derivatives, TVD-RK3 in time), a level-set library independent
+of this project's synthesis: only Eq. (1) is shared, taken from ``derivations.model.affine_form``
+(:mod:`._hji_worker`). The numerical Hamiltonian (:attr:`GridSpec.scheme`) is Godunov's in ``x`` and
+Lax-Friedrichs's in ``y`` by default, the library's Lax-Friedrichs in both as the cross-check: Lax-Friedrichs
+smears the value's convex kink on the y-axis beyond ``y_c`` into an ``O(h)`` lag of about 3% of V at the default
+grids, Godunov's flux does not (:mod:`._hji_worker` gives the measurements).
 
 * Symmetry: Eq. (1) is invariant under ``x -> -x`` (the wheels swapped) and ``y -> -y`` (both
   wheel speeds negated), so the solve runs on the quarter plane with mirror boundary conditions
@@ -46,14 +49,17 @@ from derivations.symbols import Vx, Vy, b, x, y
 from verify.paper.game.surfaces import SingularSurfaces
 
 __all__ = ["GridSpec", "CaptureTimeField", "HJIPursuer", "Extrapolated", "grid_sequence", "solve_field", "solve_fields",
-           "solve_sequence", "solve_sequences", "extrapolate", "group_extrapolation", "richardson", "reference_domain", "reference_depth",
+           "solve_sequence", "solve_sequences", "extrapolate", "group_extrapolation", "richardson", "gci_difference", "reference_domain", "reference_depth",
            "paper_cases",
-           "DEPTHS", "COARSER",
+           "DEPTHS", "COARSER", "SCHEMES",
            "MAX_TRUSTED_ORDER"]
 
 _ROOT = Path(__file__).resolve().parents[3]
 #: the one cache (namespace ``hji``); ``VERIFY_CACHE`` moves it
 CACHE = Cache()
+
+#: the numerical Hamiltonians (:attr:`GridSpec.scheme`): the reference first
+SCHEMES = ("godunov", "lax-friedrichs")
 
 #: grid spacings (in units of ``l``) of each run depth: each sequence halves twice
 DEPTHS = {"quick": (0.2, 0.1, 0.05), "default": (0.1, 0.05, 0.025), "thorough": (0.05, 0.025, 0.0125)}
@@ -100,7 +106,9 @@ class GridSpec:
     """One level-set solve: the game's numbers, the grid spacing ``h``, the domain and the horizon (all floats).
 
     ``domain`` is ``"quarter"`` (``[0, x_max] x [0, y_max]``, mirror boundaries on both axes) or
-    ``"full"`` (``[-x_max, x_max] x [-y_max, y_max]``, extrapolation at every edge).
+    ``"full"`` (``[-x_max, x_max] x [-y_max, y_max]``, extrapolation at every edge). ``scheme`` is one of
+    :data:`SCHEMES`: ``"godunov"`` (Godunov's flux in ``x``, Lax-Friedrichs in ``y``; the reference) or
+    ``"lax-friedrichs"`` (the library's own step; the cross-check).
     """
 
     l: float
@@ -114,11 +122,18 @@ class GridSpec:
     snapshot: float
     domain: str = "quarter"
     accuracy: str = "very_high"
+    scheme: str = "godunov"
+
+    def __post_init__(self):
+        if self.scheme not in SCHEMES:
+            raise ValueError(f"scheme: one of {SCHEMES}, got {self.scheme!r}")
+        if self.domain not in ("quarter", "full"):
+            raise ValueError(f"domain: 'quarter' or 'full', got {self.domain!r}")
 
     @classmethod
     def for_params(cls, params: GameParameters, speed: float, h: float, domain: str = "quarter",
-                   horizon: float | None = None) -> "GridSpec":
-        """The reference solve of :func:`reference_domain` at spacing ``h`` (units of ``l``)."""
+                   horizon: float | None = None, scheme: str = "godunov") -> "GridSpec":
+        """The reference solve of :func:`reference_domain` at spacing ``h`` (units of ``l``) with ``scheme``."""
         if not 0 < speed < params.Vp_max:
             raise ValueError(f"speed: must satisfy 0 < speed < Vp_max = {params.Vp_max}, got {speed}")
         if not h > 0:
@@ -126,11 +141,16 @@ class GridSpec:
         xm, ym, _, _, hor = reference_domain(params, speed)
         hh = h * params.l
         return cls(params.l, params.b, params.Vp_max, float(speed), hh, xm, ym,
-                   float(horizon if horizon is not None else hor), hh / params.Vp_max, domain)
+                   float(horizon if horizon is not None else hor), hh / params.Vp_max, domain, scheme=scheme)
 
     def full_plane(self) -> "GridSpec":
         """The same solve on the whole plane (the check of the mirror boundary conditions)."""
         return GridSpec(**{**asdict(self), "domain": "full"})
+
+    def widened(self, margin: float) -> "GridSpec":
+        """The same solve with the far edges moved out by ``margin`` (a multiple of ``h``: the nodes stay where they
+        are), the check that the domain's own margin beyond the compared states is enough."""
+        return GridSpec(**{**asdict(self), "x_max": self.x_max + margin, "y_max": self.y_max + margin})
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -307,11 +327,12 @@ def solve_field(spec: GridSpec, progress: bool = True, cache: bool = True) -> Ca
     return solve_fields([spec], progress=progress, cache=cache)[0]
 
 
-def grid_sequence(params: GameParameters, speed: float, depth: str = "default") -> list[GridSpec]:
-    """The three nested grids of a run depth (``quick``, ``default``, ``thorough``), coarsest first."""
+def grid_sequence(params: GameParameters, speed: float, depth: str = "default",
+                  scheme: str = "godunov") -> list[GridSpec]:
+    """The three nested grids of a run depth (``quick``, ``default``, ``thorough``) with ``scheme``, coarsest first."""
     if depth not in DEPTHS:
         raise ValueError(f"depth: one of {sorted(DEPTHS)}, got {depth!r}")
-    return [GridSpec.for_params(params, speed, h) for h in DEPTHS[depth]]
+    return [GridSpec.for_params(params, speed, h, scheme=scheme) for h in DEPTHS[depth]]
 
 
 def solve_sequence(params: GameParameters, speed: float, depth: str = "default",
@@ -338,10 +359,10 @@ class Extrapolated:
     """Per state (each of the states' shape): the finest value, the observed order, the extrapolated value and its
     error estimate, and whether the three grids converge monotonically (the asymptotic range).
 
-    ``error`` is the grid convergence index ``Fs |T_3 - T_2| / (2^p - 1)`` with ``Fs = 1.25``
-    (Roache) where the convergence is monotone with ``p`` in ``[0.5, 4]``, ``p`` capped at
-    :data:`MAX_TRUSTED_ORDER` for the value and the error (``order`` is the observed one); elsewhere
-    the finest value is kept and ``error = 3 max(|T_1 - T_2|, |T_2 - T_3|)``.
+    ``error`` is the grid convergence index ``Fs d / (2^p - 1)`` with ``Fs = 1.25`` (Roache) where the convergence
+    is monotone with ``p`` in ``[0.5, 4]``, ``p`` capped at :data:`MAX_TRUSTED_ORDER` for the value and the error
+    (``order`` is the observed one), and ``d = max(|T_2 - T_3|, |T_1 - T_2| / 2^p)`` (:func:`gci_difference`);
+    elsewhere the finest value is kept and ``error = 3 max(|T_1 - T_2|, |T_2 - T_3|)``.
     """
 
     values: np.ndarray      # (3, ...) coarsest first
@@ -364,13 +385,23 @@ class Extrapolated:
 MAX_TRUSTED_ORDER = 1.0
 
 
+def gci_difference(d1: np.ndarray, d2: np.ndarray, order) -> np.ndarray:
+    """The difference a GCI error bar scales: ``max(|d2|, |d1| / 2^p)`` for the coarse and fine differences
+    ``d1 = T_1 - T_2``, ``d2 = T_2 - T_3`` at the trusted order ``p``. At order ``p`` the fine difference is the coarse
+    one over ``2^p``; a fine difference much smaller than that is a near-crossing of the grids' errors, not
+    convergence (measured: at the quick grids a Region II state had ``d1/d2 = 16``, and the bar from ``d2`` alone put
+    the closed-form value 3.8 bars away; the default grids put it 0.4 bars away), so it may not shrink the bar."""
+    return np.maximum(np.abs(d2), np.abs(d1) / 2.0 ** order)
+
+
 def richardson(values: np.ndarray, order: float) -> tuple[np.ndarray, np.ndarray]:
-    """Extrapolated value and GCI error ``1.25 |T_3 - T_2| / (2^p - 1)`` of three grids (``values`` shape ``(3, ...)``)
-    at one given order ``p`` (for example a family's median observed order: pointwise orders are noisy), capped at
-    :data:`MAX_TRUSTED_ORDER`."""
-    d2 = values[1] - values[2]
-    denom = 2.0 ** min(float(order), MAX_TRUSTED_ORDER) - 1.0
-    return values[2] - d2 / denom, 1.25 * np.abs(d2) / denom
+    """Extrapolated value and GCI error ``1.25 d / (2^p - 1)`` (``d``: :func:`gci_difference`) of three grids
+    (``values`` shape ``(3, ...)``) at one given order ``p`` (for example a family's median observed order: pointwise
+    orders are noisy), capped at :data:`MAX_TRUSTED_ORDER`."""
+    d1, d2 = values[0] - values[1], values[1] - values[2]
+    p = min(float(order), MAX_TRUSTED_ORDER)
+    denom = 2.0 ** p - 1.0
+    return values[2] - d2 / denom, 1.25 * gci_difference(d1, d2, p) / denom
 
 
 def group_extrapolation(E: Extrapolated, groups: np.ndarray, orders: dict | None = None
@@ -410,9 +441,11 @@ def extrapolate(fields: Sequence[CaptureTimeField], x, y) -> Extrapolated:
         ratio = d1 / d2
         p = np.log2(ratio)
         mono = np.isfinite(p) & (d1 * d2 > 0) & (p >= 0.5) & (p <= 4.0)
-        denom = np.where(mono, 2.0 ** np.minimum(p, MAX_TRUSTED_ORDER) - 1.0, 1.0)
+        trusted = np.where(mono, np.minimum(p, MAX_TRUSTED_ORDER), 1.0)
+        denom = 2.0 ** trusted - 1.0
         value = np.where(mono, T[2] - d2 / denom, T[2])
-        error = np.where(mono, 1.25 * np.abs(d2) / denom, 3.0 * np.maximum(np.abs(d1), np.abs(d2)))
+        error = np.where(mono, 1.25 * gci_difference(d1, d2, trusted) / denom,
+                         3.0 * np.maximum(np.abs(d1), np.abs(d2)))
     ok = np.all(np.isfinite(T), axis=0)
     nan = np.full(T[2].shape, np.nan)
     return Extrapolated(T, T[2], np.where(mono & ok, p, np.nan), np.where(ok, value, nan), np.where(ok, error, nan),
