@@ -291,7 +291,35 @@ def bench_hji() -> list[Benchmark]:
     return out
 
 
+def bench_hji_flux() -> list[Benchmark]:
+    """The reference flux (Godunov's in ``x``) against the library's Lax-Friedrichs step on the default sequence at
+    ``Ve_max`` (no cache): the solve time, and the error on the y-axis beyond ``y_c`` against ``U`` (proven upper
+    bound, which the HJI converges to: ``value-solution``), finest grid and extrapolated value."""
+    from verify.paper.game import SingularSurfaces, hji
+    from verify.paper.game.corrected import CorrectedSynthesis
+    from verify.paper.params import DEFAULTS
+    p = DEFAULTS
+    runs = {s: hji.solve_fields(hji.grid_sequence(p, p.Ve_max, "default", scheme=s), progress=False, cache=False)
+            for s in ("godunov", "lax-friedrichs")}
+    y_c = SingularSurfaces.from_params(p, p.Ve_max).y_c
+    y = np.linspace(1.1, 1.8, 15) * y_c
+    x = np.zeros_like(y)
+    U = CorrectedSynthesis.from_params(p, speed=p.Ve_max).value(x, y).V
+    err = {}
+    for s, fields in runs.items():
+        E = hji.extrapolate(fields, x, y)
+        err[s] = (float(np.max(np.abs(fields[-1].value(x, y) - U) / U)), float(np.median(E.error / U)))
+    t = {s: sum(f.seconds for f in fields) for s, fields in runs.items()}
+    g, lf = err["godunov"], err["lax-friedrichs"]
+    return [Benchmark("hji_godunov_flux_solve", t["godunov"], "s", t["lax-friedrichs"], t["lax-friedrichs"] / t["godunov"],
+                      "the three default grids at Ve_max; baseline = hj_reachability's own Lax-Friedrichs step"),
+            Benchmark("hji_godunov_flux_axis_error", g[0], "rel", lf[0], lf[0] / g[0],
+                      f"largest |T - U|/U on the y-axis at 1.1-1.8 y_c, finest default grid (h = 0.025 l); median "
+                      f"error bar / U: {g[1]:.2g} (Godunov) against {lf[1]:.2g} (Lax-Friedrichs)")]
+
+
 BENCHMARKS.append(bench_hji)
+BENCHMARKS.append(bench_hji_flux)
 
 
 def bench_reply_bound() -> Benchmark:

@@ -227,6 +227,14 @@ FAULTS = (
      "note": "The Richardson extrapolation of the level-set capture time steps away from the grid limit instead of "
              "toward it, biasing the independent HJI value the synthesis is compared with."},
 
+    {"id": "hji-godunov-extremum-swap", "module": "hji", "path": "verify/paper/game/_hji_worker.py",
+     "old": "return xp.where(pl <= pr, top, bottom)",
+     "new": "return xp.where(pl <= pr, bottom, top)",
+     "kind": "swap",
+     "note": "The level-set solve's Godunov flux takes the minimum of H over the one-sided derivatives' interval at a "
+             "convex kink and the maximum at a concave one, the reverse of the viscosity condition, so the reference "
+             "HJI value the synthesis and V* are compared with is a different function."},
+
     # ----- cycle (verify/paper/game/cycle.py) ------------------------------------------------------------------------
     {"id": "cycle-schedule-speeds-swap", "module": "cycle", "path": "verify/paper/game/cycle.py",
      "old": "return cls((float(t_A),), (params.Ve_max, params.Ve), period=float(t_A) + float(t_B))",
