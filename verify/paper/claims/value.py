@@ -486,6 +486,7 @@ def _structure_method(out: Outcome, p: GameParameters, fields, x, y, F, E: hji.E
     if st["decided_rows"] < len(rows):
         heads += f" ({len(rows) - st['decided_rows']} higher y not reached by a grid within the horizon)"
     bands = ", ".join(f"{r['straight_band_half_width']:.3g}" for r in rows if r["straight_band_half_width"] is not None)
+    widths = [r["straight_band_half_width"] / r["h"] for r in rows if r["straight_band_half_width"] is not None]
     ok = st["oblique"] and st["line_oblique"]
     out.method("optimal-play", Status.VERIFIED if ok else Status.FAILED,
                (f"beside the US at Ve_max the evader's optimal heading is oblique, not radial (Table 1), by two independent "
@@ -499,8 +500,8 @@ def _structure_method(out: Outcome, p: GameParameters, fields, x, y, F, E: hji.E
                 f"controls of Table 1 survive: straight on the axis, rotating beside it (wheel patterns by family in the "
                 f"evidence; value-solution's tracking surface refines 'straight' on the axis to one wheel at Vp and the "
                 f"other at Vp - 2 b |e_x| / y); the HJI straight "
-                f"band around the axis has half-width {bands} l at h = {rows[0]['h']:g} l (about 4 h: the grid's smearing "
-                f"of the corner)"), samples=len(rows))
+                f"band around the axis has half-width {bands} l at h = {rows[0]['h']:g} l "
+                f"({', '.join(f'{w:.2g}' for w in widths)} h: the grid's smearing of the corner)"), samples=len(rows))
 
 
 # ----- value-bounds ---------------------------------------------------------------------------------------------

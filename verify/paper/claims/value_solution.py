@@ -102,8 +102,8 @@ STRUCTURE = {
     "fan at (0, y_c)": "the paper's fan of rotating characteristics, widened to the corrected axis costate at y_c",
     "Regions I and II, the TS, the BS, the DS": "the paper's (the HJI and the OCP agree with them)",
     "straight band on the axis": (
-        "none: the pursuer tracks (its turn rate is e_x / y, not zero); the HJI's straight band of about 4 h is its "
-        "grid's smearing of the corner (value-hji)"),
+        "none: the pursuer tracks (its turn rate is e_x / y, not zero); the HJI's straight band of a grid spacing or "
+        "two is its grid's smearing of the corner (value-hji)"),
 }
 
 #: nodes per side of the lattice V*'s continuity and Isaacs' equation are checked on (over [0, 3 y_c]^2)
