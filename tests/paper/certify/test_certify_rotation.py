@@ -170,3 +170,17 @@ def test_the_rotate_then_drive_bound_holds_in_sampled_play():
                          np.repeat(x0, 24), np.repeat(y0, 24), speed, dt=0.002, t_max=20)
     worst = lines.capture_time.reshape(2, 24).max(axis=1)
     assert np.all(worst <= ub + 1e-2) and np.all(worst >= ub - 0.2)
+
+
+def test_a_fast_turn_sweeping_the_state_into_the_straight_set_is_seen():
+    """A narrow robot (edge set p03, b = 0.05 l) at Ve = 0.3 just outside the set's front edge: the turn sweeps the
+    evader's start across the edge's line in a window of turns narrower than the scan's step. The float bound once
+    missed it and returned -inf (a V* 'above a proven bound'); it now scans around the crossing, stays below the Arb
+    enclosure and above V*."""
+    p = GameParameters(l=1.0, b=0.05, Vp_max=1.0, Ve_max=0.6, Ve=0.3, q1=(0.8363, 0.6261))
+    x, y = 0.10101010101010101, 3.0303030303030303
+    f = float(rotate_then_drive_upper_bound(p, 0.3, x, y))
+    R = rotate_then_drive_bound_ball(p, 0.3, x, y)
+    V = float(CorrectedSynthesis.from_params(p, 0.3).value(np.array([x]), np.array([y])).V[0])
+    assert np.isfinite(f) and R["holds"]
+    assert V <= f <= R["bound_float"]

@@ -189,6 +189,27 @@ def _refined_sup(g, s: np.ndarray, refine: int) -> tuple[np.ndarray, np.ndarray]
     return top, where
 
 
+def _edge_crossing_windows(p: GameParameters, speed: float, r, phi, S, n: int) -> list[np.ndarray]:
+    """``n`` turn lengths per state (``(N, n)`` each) around the two crossings of the straight set's front-edge line
+    ``k x + Ve y = Vp l`` by the evader's start as the pursuer turns (the evader standing still): its signed distance
+    to the line is ``d(s) = r sin(phi + beta - omega s) - l`` with ``beta = atan2(Ve, k)``, and the evader's disc of
+    radius ``Ve s`` meets the line only where ``|d(s)| <= Ve s``, within about ``Ve s0 / |d'(s0)|`` of a crossing
+    ``s0``; each window is twice that wide (all of ``[0, S]`` near a tangency)."""
+    om, l = p.Vp_max / p.b, p.l
+    beta = np.arctan2(speed, np.sqrt(p.Vp_max ** 2 - speed ** 2))
+    out = []
+    with np.errstate(invalid="ignore", divide="ignore"):
+        a = np.arcsin(np.clip(l / r, -1.0, 1.0))
+        for theta in (a, np.pi - a):
+            s0 = (phi + beta - theta) / om
+            slope = np.abs(r * om * np.cos(theta))                        # |d'(s0)|
+            half = np.where(slope > 2 * speed, 2 * speed * np.abs(s0) / np.maximum(slope - speed, 1e-300), np.inf)
+            lo = np.clip(np.where(np.isfinite(half), s0 - half, 0.0), 0.0, S)
+            hi = np.clip(np.where(np.isfinite(half), s0 + half, S), 0.0, S)
+            out.append(lo + (hi - lo) * np.linspace(0.0, 1.0, n)[None, :])
+    return out
+
+
 def rotate_then_drive_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257, refine: int = 60) -> np.ndarray:
     """The guarantee of the pursuer that turns in place towards the evader until the state enters the straight set
     (then drives straight) or the evader is on the heading beyond ``y_c`` (then tracks), :mod:`derivations.tracking`.
@@ -225,9 +246,12 @@ def rotate_then_drive_upper_bound(p: GameParameters, speed: float, x, y, n: int 
             ok = (disc >= 0) & (x1 <= x_c) & (x2 >= 0)
             return np.where(ok, s + edge_time(np.clip(x1, 0.0, None), l, Vp, speed), -np.inf)
 
-    # each event kind's supremum refined on its own (the axis's lies in the alignment window)
+    # each event kind's supremum refined on its own (the axis's lies in the alignment window; the edge's on all of
+    # [0, S] and around each crossing of the edge's line by the evader standing still, where a fast turn sweeps the
+    # state across the line in a window narrower than the scan's step)
+    edge = [S * np.linspace(0.0, 1.0, n)[None, :]] + _edge_crossing_windows(p, speed, r, phi, S, n)
     top = np.maximum(_refined_sup(on_axis, _alignment_window(p, speed, r, phi, S, n), refine)[0],
-                     _refined_sup(on_edge, S * np.linspace(0.0, 1.0, n)[None, :], refine)[0])[:, 0]
+                     np.max([_refined_sup(on_edge, w, refine)[0] for w in edge], axis=0))[:, 0]
     inside = straight_set(p, speed, xa, ya)
     top = np.where(inside, straight_capture_time(p, speed, xa, ya), top)
     # on the axis there is no turn: the guarantee is U (the straight drive's below y_c, tracking beyond)
