@@ -237,6 +237,20 @@ def _closed_loop_vs_hji(out: Outcome, p, v: float, X, Y, J, regions, ctx: Contex
     out.method("closed-loop-vs-hji", st, "J(Pi_P(V), Gamma_P(V)) against the HJI value: " + "; ".join(parts) + note
                + ("; J lies below the value beyond three error bars: Gamma_P(V) is not the evader's best reply there"
                   if beyond else ""), samples=sum(d["n"] for c in cases.values() for d in c["by_region"].values()))
+    if beyond and not any(e.kind == "false" for e in out.errata):
+        # the refutation stands on the HJI alone (no straight line confirmed above J): the erratum names its witness
+        c, w = max(((c, r) for c in cases.values() for r in c["states"] if r["beyond_3_bars"]),
+                   key=lambda cr: abs(cr[1]["hji"] - cr[1]["J"]) / cr[1]["hji_error"])
+        side = "below" if w["J"] < w["hji"] else "above"
+        out.erratum(
+            kind="false", location="Proposition 1",
+            printed="V(x(t_s)) = J(x(t_s), Pi_P(Ve), Gamma_P(Ve)) for an evader at constant Ve",
+            derived=(f"at ({witness_float(w['x'])}, {witness_float(w['y'])}) (Region {w['region']}, V = {c['speed']:g}) "
+                     f"J = {w['J']:.6g} lies {side} the HJI value {w['hji']:.6g} +- {w['hji_error']:.2g} by more than "
+                     f"three error bars"),
+            detail=("the closed-loop J is simulated exactly; the HJI value is the level-set solution of Eq. (1) "
+                    "(value-hji), extrapolated over three grids with its grid-convergence error bar; no straight-line "
+                    "evader was confirmed to force more than J at these states, so the refutation rests on the HJI"))
 
 
 # ----- Proposition 1, corrected ------------------------------------------------------------------------
