@@ -23,6 +23,7 @@ from verify.core.coverage import value_set
 from verify.paper.game.bounds import axis_structure, bounds_states, lattice_step, search_coverage, value_bracket
 from verify.paper.game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
 from verify.paper.game.play import play_sampled, rotation_limited_hold, straight_evader
+from verify.paper.game.tracking import TrackingPursuer, axis_upper_bound
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 from verify.prover.arb import NegativeControlError
@@ -529,7 +530,10 @@ def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_
     Off the axis above ``y_c`` both sides rotate toward it (Table 1, Region III), so the closed loop slides on
     the axis; Filippov's solution there is the convex combination of the two in-place rotations that keeps
     ``xdot = 0``: ``nu = 0``, ``omega = w_x / y``. The sampled loop shows the same: the pursuer turns to keep the
-    evader ahead and does not advance. Against the same evader the HJI pursuer captures.
+    evader ahead and does not advance. Against the same evader the tracking pursuer captures (the positive control:
+    its guarantee ``U(y)`` is proven, :mod:`derivations.tracking`; its band of bearings ``2 (Vp / b) dt`` keeps its
+    sampled turn from overshooting), and so does the HJI-gradient pursuer where its grid resolves the corner
+    (reported: for a narrow robot, ``b`` near ``h``, its own sampled turn chatters on the axis too).
     """
     y_c = SingularSurfaces.from_params(p, speed).y_c
     y0 = np.array([1.2, 1.4]) * y_c
@@ -539,11 +543,16 @@ def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_
     paper = PartitionStrategy(p, speed)
     out = {"evader": "straight line 20 deg off the initial heading, at speed V", "y0": y0.tolist(), "runs": []}
     hjip = play_sampled(p, field.pursuer_controls, ev, x0, y0, speed, dt=dts[0], t_max=t_max)
+    band = max(0.01, 2.0 * p.Vp_max / p.b * dts[0])
+    track = play_sampled(p, TrackingPursuer(p, speed, band=band).controls, ev, x0, y0, speed, dt=dts[0], t_max=t_max)
     for dt in dts:
         r = play_sampled(p, paper.controls, ev, x0, y0, speed, dt=dt, t_max=t_max)
         out["runs"].append({"dt": dt, "capture_time": [None if not np.isfinite(t) else float(t) for t in r.capture_time],
                             "mean_forward_speed": r.mean_nu.tolist(), "fraction_rotating": r.rotating.tolist()})
     out["hji_pursuer_capture_time"] = [None if not np.isfinite(t) else float(t) for t in hjip.capture_time]
+    out["tracking_pursuer_capture_time"] = [None if not np.isfinite(t) else float(t) for t in track.capture_time]
+    out["tracking_band"] = band
+    out["tracking_guarantee_U"] = axis_upper_bound(p, speed, y0).tolist()
     out["t_max"] = t_max
     return out
 
@@ -757,13 +766,16 @@ def value_bounds(ctx: Context) -> Outcome:
     paper_runs = stall["runs"]
     stalled = all(t is None for run in paper_runs for t in run["capture_time"])
     # the finding is the contrast: the paper's law stalls where a pursuer of the true value captures the same evader
-    hji_captures = all(t is not None for t in stall["hji_pursuer_capture_time"])
-    out.method("filippov-stall", Status.VERIFIED if stalled and hji_captures else Status.FAILED,
+    captures = all(t is not None for t in stall["tracking_pursuer_capture_time"])
+    out.method("filippov-stall", Status.VERIFIED if stalled and captures else Status.FAILED,
                f"Pi_P({p.Ve_max:g}) in sampled data from the US (y = 1.2 y_c, 1.4 y_c) against an evader 20 deg off the axis: "
                + "; ".join(f"dt = {run['dt']:g}: captures {run['capture_time']}, mean forward speed "
                            f"{np.round(run['mean_forward_speed'], 3).tolist()}" for run in paper_runs)
-               + f"; the HJI pursuer captures at {np.round(np.array(stall['hji_pursuer_capture_time'], float), 3).tolist()}",
-               samples=sum(len(run["capture_time"]) for run in paper_runs) + len(stall["hji_pursuer_capture_time"]))
+               + f"; against the same evader the tracking pursuer (band {stall['tracking_band']:.3g} rad) captures at "
+               f"{np.round(np.array(stall['tracking_pursuer_capture_time'], float), 3).tolist()} (its proven guarantee "
+               f"U = {np.round(stall['tracking_guarantee_U'], 3).tolist()} in continuous time), the HJI-gradient pursuer "
+               f"at {np.round(np.array(stall['hji_pursuer_capture_time'], float), 3).tolist()}",
+               samples=sum(len(run["capture_time"]) for run in paper_runs) + len(stall["tracking_pursuer_capture_time"]))
     if stalled:
         out.erratum(
             claim="universal-surface", kind="false",
