@@ -385,7 +385,7 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
 
     The same machinery as ``proposition-1`` and ``value-bounds``: ``J`` by the exact closed loop
     (:func:`~verify.paper.game.play.simulate`), ``L`` and ``U`` by value-bounds' :func:`~verify.paper.game.bounds.value_bracket` (best
-    committed straight line against the best reply; three sampled-data pursuer feedbacks against the strongest
+    committed straight line against the best reply; four sampled-data pursuer feedbacks against the strongest
     evaders searched), the HJI value extrapolated over three grids with its error bar.
     """
     out = Outcome()
@@ -450,8 +450,8 @@ def proposition_1_corrected(ctx: Context) -> Outcome:
     worst_up = max((r["upper"] - r["J"] for r in up_ok), default=float("nan"))
     out.method("upper-bound-feedback", st_up,
                f"against {info['straight_line_headings']} straight lines, the HJI evader, Gamma_P(Ve) and the lower bound's "
-               f"line, the best of three sampled-data pursuers (dt = {info['dt']:g}: Pi_P({v:g}) with a US band, the "
-               f"HJI-gradient pursuer, pursuit) captures by J + 2 dt at {len(up_ok)} of {len(rows) - len(uncaught)} "
+               f"line, the best of four sampled-data pursuers (dt = {info['dt']:g}: Pi_P({v:g}) with a US band, the "
+               f"HJI-gradient pursuer, pursuit, tracking) captures by J + 2 dt at {len(up_ok)} of {len(rows) - len(uncaught)} "
                f"states (largest U - J {worst_up:+.3g})"
                + (f"; {len(refined)} state(s) where U > J + {tol_u:g} at dt = {info['dt']:g} were replayed with the hold "
                   f"halved: {refined}" if refined else "")

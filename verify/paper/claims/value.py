@@ -507,7 +507,7 @@ def _structure_method(out: Outcome, p: GameParameters, fields, x, y, F, E: hji.E
 
 # ----- value-bounds ---------------------------------------------------------------------------------------------
 def pursuit_law_control(p: GameParameters, dt: float = 0.02, t_max: float = 20.0) -> dict:
-    """The positive control of the pursuit law (one of value-bounds' three feedbacks; issue 15): it must capture a
+    """The positive control of the pursuit law (one of value-bounds' four feedbacks; issue 15): it must capture a
     motionless evader (speed 1e-9) from four starts around the pursuer within ``t_max``, with the hold the upper bound's
     plays use (:func:`~verify.paper.game.play.rotation_limited_hold`: a narrow robot, ``b = 0.05 l``, overshoots its
     held rotation at ``dt = 0.02`` and never captures from behind). The upper bound takes the best of the feedbacks, so
@@ -543,8 +543,9 @@ def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_
     paper = PartitionStrategy(p, speed)
     out = {"evader": "straight line 20 deg off the initial heading, at speed V", "y0": y0.tolist(), "runs": []}
     hjip = play_sampled(p, field.pursuer_controls, ev, x0, y0, speed, dt=dts[0], t_max=t_max)
-    band = max(0.01, 2.0 * p.Vp_max / p.b * dts[0])
-    track = play_sampled(p, TrackingPursuer(p, speed, band=band).controls, ev, x0, y0, speed, dt=dts[0], t_max=t_max)
+    tracker = TrackingPursuer.for_hold(p, speed, dts[0])
+    band = tracker.band
+    track = play_sampled(p, tracker.controls, ev, x0, y0, speed, dt=dts[0], t_max=t_max)
     for dt in dts:
         r = play_sampled(p, paper.controls, ev, x0, y0, speed, dt=dt, t_max=t_max)
         out["runs"].append({"dt": dt, "capture_time": [None if not np.isfinite(t) else float(t) for t in r.capture_time],
@@ -643,7 +644,7 @@ claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
       BEYOND, depends=("value-hji",), requires_capture=True,
       methods=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall", "rigorous-bracket"),
       expected=Status.VERIFIED,
-      expected_reason=("numerical bounds: straight-line evaders against the best reply (lower), three sampled-data pursuer "
+      expected_reason=("numerical bounds: straight-line evaders against the best reply (lower), four sampled-data pursuer "
                        "feedbacks against the strongest evaders found (upper), the HJI value between them; every lower "
                        "side proven in Arb (the committed line's reply bound, or radial flight), every upper side "
                        "proven (the tracking pursuer on the y-axis, the straight drive in its set, the "
@@ -712,9 +713,10 @@ def value_bounds(ctx: Context) -> Outcome:
                                     "bounded search) against the pursuer's best rotate-then-straight reply (closed form, "
                                     "scanned and refined in t1); on and beside the axis the smaller of that and the general "
                                     "multiple-shooting reply (IPOPT, 40 intervals) at the same line",
-                           "upper": ("three pursuer feedbacks sampled every dt (zero-order hold, exact motions over each "
+                           "upper": ("four pursuer feedbacks sampled every dt (zero-order hold, exact motions over each "
                                      "hold): the wheels read from the HJI gradient (finest grid), Pi_P(V) with a band "
-                                     "|x| < 0.05 l on the US where it goes straight, and a continuous pursuit law; evaders "
+                                     "|x| < 0.05 l on the US where it goes straight, a continuous pursuit law, and the "
+                                     "tracking pursuer (rotate-then-track as a feedback, band 2 (Vp/b) dt); evaders "
                                      "searched against each: the HJI-gradient evader, the synthesis's Gamma_P(V), the lower "
                                      "bound's line and a fan of straight lines; upper = the smallest of the pursuers' latest "
                                      "captures found")},

@@ -24,6 +24,7 @@ from verify.paper.game.play import Match, play_sampled_matches, reduced_evader, 
 from verify.paper.game.strategies import BandedPartitionStrategy, EvaderStrategy, PursuitStrategy
 from verify.paper.game.surfaces import SingularSurfaces
 from verify.paper.game.synthesis import Synthesis
+from verify.paper.game.tracking import TrackingPursuer
 from verify.paper.ocp import best_reply_scan, best_straight_line, general_min_time
 from verify.paper.params import GameParameters
 
@@ -136,8 +137,8 @@ def value_bracket(p: GameParameters, speed: float, fields, states, orders: dict,
     Lower: the evader's best committed straight line against the pursuer's best rotate-then-straight reply
     (:func:`~verify.paper.ocp.best_straight_line`; with ``general``, on and beside the axis the smaller of that and the
     unstructured multiple-shooting reply). HJI: the value extrapolated over the three ``fields`` with the lattice's
-    family ``orders`` (:func:`~verify.paper.game.hji.group_extrapolation`). Upper: three sampled-data pursuer feedbacks
-    (the HJI gradient's wheels, ``Pi_P(V)`` with a band on the US, the pursuit law), each against the strongest evader
+    family ``orders`` (:func:`~verify.paper.game.hji.group_extrapolation`). Upper: four sampled-data pursuer feedbacks
+    (the HJI gradient's wheels, ``Pi_P(V)`` with a band on the US, the pursuit law, the tracking pursuer), each against the strongest evader
     found (the HJI evader, ``Gamma_P(V)``, the lower bound's line, a fan of straight lines); the best guarantee.
 
     ``depth`` picks the sampled-data hold (:data:`HOLD`, cut by
@@ -167,9 +168,11 @@ def value_bracket(p: GameParameters, speed: float, fields, states, orders: dict,
     lower = np.array(lower)
     fine = fields[-1]
     banded = BandedPartitionStrategy(p, speed, band=0.05 * p.l)
-    pursuers = [hji.HJIPursuer(fine, banded), banded, PursuitStrategy(p)]
     # the run depth's hold, short enough that a rotating pursuer turns at most 0.1 rad per hold (b = 0.05 l needs 0.005)
     dt = rotation_limited_hold(p, hold if hold is not None else HOLD[depth])
+    # the tracking pursuer (rotate-then-track as a feedback) too: on the axis the HJI gradient's own sampled turn
+    # chatters where its grid resolves the corner sharply and the robot is narrow (edge sets p03, p07)
+    pursuers = [hji.HJIPursuer(fine, banded), banded, PursuitStrategy(p), TrackingPursuer.for_hold(p, speed, dt)]
     t_max = 1.5 * fine.spec.horizon
     headings = np.linspace(0, 2 * np.pi, HEADINGS[depth], endpoint=False)
     evaders = {"HJI evader": reduced_evader(fine.evader_direction),

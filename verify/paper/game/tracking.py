@@ -295,6 +295,16 @@ class TrackingPursuer:
         straight = straight_set(p, self.speed, x, y) & (y > 0)
         return np.where(straight, p.Vp_max, u1), np.where(straight, p.Vp_max, u2)
 
+    def name(self) -> str:
+        """``tracking pursuer`` with its band."""
+        return f"tracking pursuer (band {self.band:.3g} rad)"
+
+    @classmethod
+    def for_hold(cls, params: GameParameters, speed: float, dt: float) -> "TrackingPursuer":
+        """The tracking pursuer for a sampled loop with hold ``dt``: band ``max(0.01, 2 (Vp / b) dt)``, wide enough
+        that its held turn does not overshoot the heading (:func:`tracking_controls`)."""
+        return cls(params, speed, band=max(0.01, 2.0 * params.Vp_max / params.b * dt))
+
 
 def straight_set(p: GameParameters, speed: float, x, y) -> np.ndarray:
     """Where driving straight captures every evader (:mod:`derivations.tracking`): ``k |x| + Ve y <= Vp l`` with
