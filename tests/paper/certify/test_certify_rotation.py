@@ -184,3 +184,21 @@ def test_a_fast_turn_sweeping_the_state_into_the_straight_set_is_seen():
     V = float(CorrectedSynthesis.from_params(p, 0.3).value(np.array([x]), np.array([y])).V[0])
     assert np.isfinite(f) and R["holds"]
     assert V <= f <= R["bound_float"]
+
+
+def test_the_tracking_pursuer_reverses_towards_an_evader_behind_it():
+    """The tracking pursuer is the rotate-then-track pursuer as a feedback on the whole plane: under ``y -> -y`` its
+    wheels change sign (the game's mirror), so an evader behind it is met by reversing, and from states behind it no
+    straight-line evader of a fan runs past the proven guarantee (hold 2e-3, band 5e-3: to 3e-2). Before, it turned
+    to face such an evader, half a turn that the guarantee does not pay for."""
+    pursuer = TrackingPursuer(P, 0.6, band=0.005)
+    x, y = np.array([0.3, 1.2, 2.0, 0.0]), np.array([1.5, 0.4, 2.5, 2.0])
+    u1, u2 = pursuer.controls(x, y)
+    m1, m2 = pursuer.controls(x, -y)
+    assert np.array_equal(m1, -u1) and np.array_equal(m2, -u2)
+    x0, y0 = np.array([0.5, 1.3]), np.array([-1.6, -2.1])
+    ub = rotation_upper_bound(P, 0.6, x0, y0)
+    fan = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    lines = play_sampled(P, pursuer, straight_evader(np.tile(fan, 2)), np.repeat(x0, 16), np.repeat(y0, 16), 0.6,
+                         dt=0.002, t_max=30)
+    assert np.all(lines.capture_time.reshape(2, 16).max(axis=1) <= ub + 3e-2)

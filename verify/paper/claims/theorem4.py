@@ -21,6 +21,8 @@ from verify.paper.game.play import (Match, play_sampled_matches, reduced_evader,
                                     straight_evader)
 from verify.paper.game.sampling import polar_coverage, polar_grid
 from verify.paper.game.strategies import USPursuitPursuer
+from verify.paper.game.tracking import TrackingPursuer, rotation_upper_bound
+from verify.paper.certify.tracking import tracking_hypotheses
 from verify.paper.game.symmetry import MIRROR_TOL, controls_mirror, mirror_states
 from verify.paper.params import GameParameters, barrier_closes
 from verify.core import Context, Outcome, Status, check
@@ -39,16 +41,16 @@ claim("theorem-4", "Capture from everywhere", "Theorem 4",
           "stalls on the universal surface")},
       methods=("phase-diagram", "capture-by-simulation", "capture-open-side",
                                            "escape-viability", "escape-closed-side", "capture-closed-side",
-                                           "hji-capture-basin", "strategy-mirror"), expected=Status.FAILED,
-      expected_reason=("undecided on the open side next to the boundary: at (rho_v, rho_d) = (0.8, 0.9) (open; it closes at "
-                       "rho_d = 0.9375) no non-stalling pursuer tried captures Gamma_P or the support-line evader within "
-                       "t_max in sampled data (the exact Pi_P captures Gamma_P there but chatters against other evaders); "
-                       "decided elsewhere: the boundary, capture of every evader class from every sampled start at three "
-                       "open pairs, escape of the support-line evader behind a closed barrier (with its margin bound), "
-                       "capture from the region contiguous to the UP, and the HJI basin"),
+                                           "hji-capture-basin", "strategy-mirror"), expected=Status.VERIFIED,
+      expected_reason=("numerical on both sides: the boundary, capture of every evader class from every sampled start at "
+                       "the open pairs (next to the boundary, at (rho_v, rho_d) = (0.8, 0.9), by the tracking pursuer, "
+                       "whose continuous-time guarantee is proven, where Pi_P with the pursuit law leaves Gamma_P and "
+                       "the support-line evader uncaptured within its horizon), escape of the support-line evader behind "
+                       "a closed barrier (with its margin bound), capture from the region contiguous to the UP, and the "
+                       "HJI basin"),
       general=True, cost=40, sampled=("phase-diagram", "capture-by-simulation", "capture-open-side", "escape-viability",
                                       "escape-closed-side", "capture-closed-side", "hji-capture-basin", "strategy-mirror"),
-      expect="phase-diagram=verified capture-by-simulation=verified capture-open-side=failed "
+      expect="phase-diagram=verified capture-by-simulation=verified capture-open-side=verified "
              "escape-viability=verified escape-closed-side=verified capture-closed-side=verified "
              "hji-capture-basin=verified strategy-mirror=verified",
       samples="phase-diagram=160801|quick=6561 capture-by-simulation=2016|quick=144 capture-open-side=1680|quick=448 escape-viability=91821|quick=42664 escape-closed-side=488|quick=88 capture-closed-side=348|quick=60 hji-capture-basin=3394|quick=702 strategy-mirror=3280",
@@ -235,47 +237,69 @@ def _open_evaders(q: GameParameters) -> dict:
 
 
 def _capture_open_side(out: Outcome, ctx: Context) -> None:
-    """``capture-open-side``: with the barrier open, a pursuer that does not stall (:class:`USPursuitPursuer`: Pi_P
-    with the pursuit law beside the axis where Pi_P rotates) captures every evader class tried, in sampled data
-    (zero-order hold, exact motions per hold). A game not captured by ``t_max`` is undecided."""
+    """``capture-open-side``: with the barrier open, one pursuer that does not stall captures every evader class tried
+    from every start, in sampled data (zero-order hold, exact motions per hold). Two are played per pair:
+    :class:`USPursuitPursuer` (Pi_P with the pursuit law beside the axis where Pi_P rotates) within ``t_max = 2 (3 l /
+    (Vp - Ve) + pi b / Vp)``, and the tracking pursuer (:class:`~verify.paper.game.tracking.TrackingPursuer`, the
+    rotate-then-track pursuer as a feedback) where its hypotheses hold, within 1.25 times its proven continuous-time
+    guarantee from the starts plus one (:func:`~verify.paper.game.tracking.rotation_upper_bound`; near the boundary
+    the tracking closes in slowly, so its captures can take longer than the fixed horizon). A pair is decided by a
+    pursuer that captured all its games; a game not captured by its horizon is undecided."""
     p0 = ctx.params
     n_r, n_phi = ctx.pick((5, 12), quick=(4, 8), thorough=(10, 24))
-    rows, pursuer_name, starts = [], None, []
+    rows, names, starts = [], set(), []
     for ve, rd in _open_pairs(ctx):
         q = _ratio_params(p0, ve, rd)
         if q.barrier_closes:
             continue
         X, Y = polar_grid(q.l, n_r, n_phi, r_max=4.0)
         starts.append((X, Y))
-        pu = USPursuitPursuer(q, q.Ve_max)
-        pursuer_name = pu.name()
         evaders = _open_evaders(q)
         dt = rotation_limited_hold(q, 0.01)
         # twice the straight-chase time from 4 l plus a half turn
-        t_max = 2.0 * (3.0 * q.l / (q.Vp_max - q.Ve_max) + math.pi * q.b / q.Vp_max)
-        plays = play_sampled_matches(q, [Match(pu.controls, e, X, Y) for e in evaders.values()], q.Ve_max, dt=dt, t_max=t_max)
-        per = {}
-        for name, pl in zip(evaders, plays):
-            cap = np.isfinite(pl.capture_time)
-            per[name] = {"captured": int(cap.sum()), "of": int(X.size),
-                         "latest_capture": float(pl.capture_time[cap].max()) if cap.any() else None,
-                         "not_captured_from": [(float(X[i]), float(Y[i])) for i in np.flatnonzero(~cap)[:3]]}
-        rows.append({"rho_v": ve, "rho_d": q.rho_d, "dt": dt, "t_max": t_max, "evaders": per})
+        pursuers = [(USPursuitPursuer(q, q.Ve_max), 2.0 * (3.0 * q.l / (q.Vp_max - q.Ve_max) + math.pi * q.b / q.Vp_max))]
+        if tracking_hypotheses(q, q.Ve_max, 4.0 * q.l)[0]:
+            guarantee = rotation_upper_bound(q, q.Ve_max, X, Y)
+            if np.all(np.isfinite(guarantee)):
+                pursuers.append((TrackingPursuer.for_hold(q, q.Ve_max, dt), 1.25 * float(np.max(guarantee)) + q.l / q.Vp_max))
+        matches = [Match(pu.controls, e, X, Y) for pu, _ in pursuers for e in evaders.values()]
+        plays = iter(play_sampled_matches(q, matches, q.Ve_max, dt=dt, t_max=max(t for _, t in pursuers)))
+        by = {}
+        for pu, t_max in pursuers:
+            names.add(pu.name())
+            per = {}
+            for name in evaders:
+                T = next(plays).capture_time
+                cap = np.isfinite(T) & (T <= t_max)
+                per[name] = {"captured": int(cap.sum()), "of": int(X.size),
+                             "latest_capture": float(T[cap].max()) if cap.any() else None,
+                             "not_captured_from": [(float(X[i]), float(Y[i])) for i in np.flatnonzero(~cap)[:3]]}
+            by[pu.name()] = {"t_max": t_max, "evaders": per,
+                             "captured": sum(v["captured"] for v in per.values()),
+                             "of": sum(v["of"] for v in per.values())}
+        best = max(by, key=lambda k: by[k]["captured"])
+        rows.append({"rho_v": ve, "rho_d": q.rho_d, "dt": dt, "pursuers": by, "deciding_pursuer": best,
+                     "decided": by[best]["captured"] == by[best]["of"]})
     if not rows:
         out.method("capture-open-side", Status.SKIPPED, "no open (rho_v, rho_d) pair to play (the barrier closes)")
         return
-    games = sum(v["of"] for r in rows for v in r["evaders"].values())
-    caught = sum(v["captured"] for r in rows for v in r["evaders"].values())
+    games = sum(r["pursuers"][r["deciding_pursuer"]]["of"] for r in rows)
+    caught = sum(r["pursuers"][r["deciding_pursuer"]]["captured"] for r in rows)
     out.evidence["capture_open_side"] = {
-        "pursuer": pursuer_name, "rows": rows,
+        "pursuers": sorted(names), "rows": rows,
         "starts": f"polar grid {n_r} x {n_phi} on l < r <= 4 l, all bearings",
         "loop": "sampled data: both feedbacks held over each dt (rotation-limited hold), exact motions per hold"}
-    short = [(r["rho_v"], r["rho_d"], k, v["of"] - v["captured"]) for r in rows for k, v in r["evaders"].items()
-             if v["captured"] < v["of"]]
-    out.method("capture-open-side", Status.VERIFIED if caught == games else Status.FAILED,
-               f"barrier open, {len(rows)} (rho_v, rho_d) pairs, sampled data, pursuer {pursuer_name}: captured from "
-               f"{caught} of {games} starts (polar grid {n_r} x {n_phi} on l < r <= 4 l per pair and evader; evaders "
-               f"{', '.join(_open_evaders(_ratio_params(p0, 0.5, 0.5)))}) within t_max = 2 (3 l/(Vp - Ve) + pi b/Vp)"
+    short = [(r["rho_v"], r["rho_d"], k, v["of"] - v["captured"]) for r in rows if not r["decided"]
+             for k, v in r["pursuers"][r["deciding_pursuer"]]["evaders"].items() if v["captured"] < v["of"]]
+    how = "; ".join(f"({r['rho_v']:g}, {r['rho_d']:g}): {r['deciding_pursuer']} "
+                    f"{r['pursuers'][r['deciding_pursuer']]['captured']}/{r['pursuers'][r['deciding_pursuer']]['of']} "
+                    f"(t_max {r['pursuers'][r['deciding_pursuer']]['t_max']:.3g})"
+                    + "".join(f", {k} {v['captured']}/{v['of']}" for k, v in r["pursuers"].items()
+                              if k != r["deciding_pursuer"]) for r in rows)
+    out.method("capture-open-side", Status.VERIFIED if all(r["decided"] for r in rows) else Status.FAILED,
+               f"barrier open, {len(rows)} (rho_v, rho_d) pairs, sampled data, the best of the pursuers per pair "
+               f"captured from {caught} of {games} starts (polar grid {n_r} x {n_phi} on l < r <= 4 l per pair and "
+               f"evader; evaders {', '.join(_open_evaders(_ratio_params(p0, 0.5, 0.5)))}): {how}"
                + ("" if not short else "; undecided (not captured within t_max), as (rho_v, rho_d, evader, games): "
                   + "; ".join(f"({a:g}, {b_:g}, {k}, {n})" for a, b_, k, n in short[:6])), samples=games,
                coverage=_starts_coverage(p0.l, starts))

@@ -279,8 +279,10 @@ class TrackingPursuer:
 
     In :func:`straight_set` (where the straight drive captures every evader; on the axis ``y <= y_c``) it drives
     straight; elsewhere it turns towards the evader by :func:`tracking_controls` (``band`` in radians of bearing), in
-    place while the bearing exceeds ``band`` (behind it too). Not the corrected pursuer off the axis (that is
-    :class:`~verify.paper.game.corrected.CorrectedPursuer`): this one's guarantee is proven from the axis only.
+    place while the bearing exceeds ``band``. An evader behind it (``y < 0``) it treats by the game's mirror
+    ``y -> -y`` (the wheels change sign): it turns its back to the evader and reverses, as the rotate-then-track
+    pursuer of :func:`rotation_upper_bound` does. So it is that pursuer as a state feedback (up to its band and hold);
+    not the corrected pursuer off the axis (that is :class:`~verify.paper.game.corrected.CorrectedPursuer`).
     """
 
     params: GameParameters
@@ -291,9 +293,11 @@ class TrackingPursuer:
         """The wheel speeds ``(u1, u2)`` at reduced states ``(x, y)``."""
         p = self.params
         x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
-        u1, u2 = tracking_controls(p, x, y, self.band)
-        straight = straight_set(p, self.speed, x, y) & (y > 0)
-        return np.where(straight, p.Vp_max, u1), np.where(straight, p.Vp_max, u2)
+        ya = np.abs(y)               # behind: the mirror y -> -y, the wheels negated
+        sign = np.where(y < 0, -1.0, 1.0)
+        u1, u2 = tracking_controls(p, x, ya, self.band)
+        straight = straight_set(p, self.speed, x, ya) & (ya > 0)
+        return sign * np.where(straight, p.Vp_max, u1), sign * np.where(straight, p.Vp_max, u2)
 
     def name(self) -> str:
         """``tracking pursuer`` with its band."""
