@@ -153,4 +153,4 @@ def test_value_hji_corrected_decides_agreement_where_the_synthesis_is_the_value_
     assert hji_consistency(unresolved)[0][0] is Status.FAILED
     below = {**ok, "set0": {**ok["set0"], "III": _fam(17, "disagrees", disagree=3, below=1, gap=-0.2)}}
     assert hji_consistency(below)[1][0] is Status.REFUTED
-    assert hji_consistency({"s": {"I": _fam(3)}})[1][0] is Status.FAILED                    # nothing beside the axis
+    assert hji_consistency({"s": {"I": _fam(3)}})[1][0] is Status.SKIPPED                   # nothing beside the axis

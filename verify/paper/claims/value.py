@@ -589,7 +589,7 @@ def hji_consistency(fams: dict[str, dict[str, dict]]) -> tuple[tuple[Status, str
 
     Regions I and II are refuted by a state beyond three error bars, verified when none is and at least one family is
     resolved and agrees, undecided otherwise; beside the axis a state with the HJI value below the synthesis beyond
-    three error bars refutes, none verifies."""
+    three error bars refutes, none verifies, and no such state in the HJI box skips."""
     agree = [(lab, name, f) for lab, fs in fams.items() for name, f in fs.items() if name in VALUE_FAMILIES]
     side = [(lab, name, f) for lab, fs in fams.items() for name, f in fs.items() if name in NOT_VALUE_FAMILIES]
     bad = [f"{lab} / {name}: {f['disagree']} of {f['n']}" for lab, name, f in agree if f["disagree"]]
@@ -613,7 +613,8 @@ def hji_consistency(fams: dict[str, dict[str, dict]]) -> tuple[tuple[Status, str
                f"(median gaps HJI - synthesis: {gaps}; resolved to {RESOLUTION:.0%} of V: "
                f"{', '.join(f'{lab} / {name}' for lab, name, f in side if f['resolved']) or 'none'}, so elsewhere "
                f"only a gap below of three error bars could show)", n_side) if side else
-              (Status.FAILED, "no state of the US or Region III in the HJI box", 0))
+              (Status.SKIPPED, "no state of the US or Region III lies in the HJI state box at these parameters "
+               "(the US starts at y_c, beyond the box for a slow evader): nothing to compare", 0))
     return first, second
 
 
