@@ -163,7 +163,7 @@ def value_hji(ctx: Context) -> Outcome:
         "method": ("hj_reachability 0.7's grid, boundary conditions and WENO5 one-sided derivatives; Godunov's "
                    "numerical Hamiltonian in x (the exact extremum of H over the interval of the two one-sided "
                    "x-derivatives: the viscosity condition at the value's kink on the y-axis) with Lax-Friedrichs "
-                   "dissipation in y, TVD-RK3, CFL 0.75, float32 (verify.paper.game._hji_worker); the minimum "
+                   "dissipation in y, TVD-RK3, CFL 0.75, float64 (verify.paper.game._hji_worker); the minimum "
                    "capture time is the first time the backward reachable tube of the capture disc covers a state "
                    "(linear interpolation between snapshots one grid spacing apart in time); the quarter plane with "
                    "mirror boundaries; three grids halving h; per state the observed order p = log2(d1/d2) and the "
@@ -181,7 +181,7 @@ def value_hji(ctx: Context) -> Outcome:
                f"the solver reproduces Region I's closed-form time within its own error bars in "
                f"{sum(region_i_ok)}/{len(region_i_ok)} cases (median bars {', '.join(f'{e:.2g}' for e in region_i_bars)}); "
                f"quarter plane vs whole plane: max |dT| = {mirror_diff:.2e} "
-               f"(tolerance {tol_mirror:.1e}, float32 rounding over the horizon) on {int(both.sum())} nodes"
+               f"(tolerance {tol_mirror:.1e}, rounding over the horizon) on {int(both.sum())} nodes"
                + (f" reached before the tube touches an outer edge (t = {t_edge:.3g}; later the far boundaries differ)"
                   if math.isfinite(t_edge) else "")
                + "; the domain's margin: one more l at the far edges moves the compared states by at most "
@@ -362,7 +362,7 @@ def mirror_method(out: Outcome, p: GameParameters, fine: hji.CaptureTimeField, q
       folds the state and restores the signs, tolerance :data:`MIRROR_EXACT`);
     * ``whole plane``: the whole-plane solve ``full`` (no mirror built in) at its interior nodes (three nodes, the WENO5
       stencil's half-width, from every edge) reached before the tube touches an outer edge: the discrete scheme on a
-      grid symmetric about both axes is symmetric up to its float32 rounding, which ``hji-convergence`` bounds by
+      grid symmetric about both axes is symmetric up to its rounding, which ``hji-convergence`` bounds by
       ``tol_value`` on ``T``; a central difference of two values each within ``tol_value`` is within
       ``tol_value / h`` (the gradient's tolerance); the heading's within ``tol_value / (h |grad T|)``; a wheel is
       compared where its switching function's sign is decided within the gradient's tolerance;

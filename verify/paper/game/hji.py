@@ -108,7 +108,11 @@ class GridSpec:
     ``domain`` is ``"quarter"`` (``[0, x_max] x [0, y_max]``, mirror boundaries on both axes) or
     ``"full"`` (``[-x_max, x_max] x [-y_max, y_max]``, extrapolation at every edge). ``scheme`` is one of
     :data:`SCHEMES`: ``"godunov"`` (Godunov's flux in ``x``, Lax-Friedrichs in ``y``; the reference) or
-    ``"lax-friedrichs"`` (the library's own step; the cross-check).
+    ``"lax-friedrichs"`` (the library's own step; the cross-check). ``x64``: the solve in float64 (the reference's
+    default) or float32 (the library's default, the cross-check's). Float32's rounding, accumulated over the many
+    steps a narrow robot's CFL number needs, biases ``T`` by up to about ``4e-4`` (measured at edge set p14,
+    ``b = 0.11 l``: the three quick grids then moved away from the proven bracket together, their error bars
+    narrower than the bias); float64 costs about 1.5 times the time.
     """
 
     l: float
@@ -123,6 +127,7 @@ class GridSpec:
     domain: str = "quarter"
     accuracy: str = "very_high"
     scheme: str = "godunov"
+    x64: bool = True
 
     def __post_init__(self):
         if self.scheme not in SCHEMES:
@@ -141,7 +146,8 @@ class GridSpec:
         xm, ym, _, _, hor = reference_domain(params, speed)
         hh = h * params.l
         return cls(params.l, params.b, params.Vp_max, float(speed), hh, xm, ym,
-                   float(horizon if horizon is not None else hor), hh / params.Vp_max, domain, scheme=scheme)
+                   float(horizon if horizon is not None else hor), hh / params.Vp_max, domain, scheme=scheme,
+                   x64=scheme == "godunov")
 
     def full_plane(self) -> "GridSpec":
         """The same solve on the whole plane (the check of the mirror boundary conditions)."""
