@@ -172,7 +172,8 @@ def value_hji(ctx: Context) -> Outcome:
                    "compares the limit with the library's own Lax-Friedrichs step"),
         "gap_sign": "gap = HJI - synthesis: positive means the synthesis is below the value (the evader can force more)",
     })
-    tol_mirror = 1e-4 * float(np.nanmax(a[both])) if both.any() else 0.0
+    # float64 rounding over the horizon (measured: 1e-14 at the paper's parameters; float32 needed 1e-4)
+    tol_mirror = 1e-9 * float(np.nanmax(a[both])) if both.any() else 0.0
     # the domain is wide enough if one more l at its far edges moves no compared state by a tenth of the median bar
     margin_ok = all(r["states"] > 0 and r["max_abs_change"] <= 0.1 * r["median_error_bar"] for r in margin_rows)
     out.evidence["domain_margin"] = margin_rows

@@ -201,6 +201,9 @@ class CaptureTimeField:
         corner with positive weight is not finite."""
         fx = (X - self.x[0]) / self.spec.h
         fy = (Y - self.y[0]) / self.spec.h
+        # a state on a node up to the coordinates' rounding is that node: a weight of 1e-15 on an unreached neighbour
+        # must not make it unreached (the whole plane's nodes -x_max + k h and the quarter's k h differ in the last bit)
+        fx, fy = (np.where(np.abs(f - np.rint(f)) < 1e-9, np.rint(f), f) for f in (fx, fy))
         inside = (fx >= 0) & (fy >= 0) & (fx <= len(self.x) - 1) & (fy <= len(self.y) - 1)
         i = np.clip(np.floor(fx).astype(int), 0, len(self.x) - 2)
         j = np.clip(np.floor(fy).astype(int), 0, len(self.y) - 2)
