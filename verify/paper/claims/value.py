@@ -71,17 +71,17 @@ claim("value-hji", "The synthesis against an independent HJI solution", "Sec. 4 
                                       "mirror-relations"),
       expect="hji-convergence=verified two-schemes=verified synthesis-vs-hji=refuted optimal-play=verified "
              "mirror-relations=verified isaacs-on-the-axis=refuted",
-      samples="hji-convergence=678|quick=176 two-schemes=71|quick=26 synthesis-vs-hji=613|quick=123 optimal-play=4 mirror-relations=689|quick=469",
+      samples="hji-convergence=718|quick=193 two-schemes=71|quick=26 synthesis-vs-hji=613|quick=123 optimal-play=4 mirror-relations=792|quick=516",
       tolerance={
           "mirror-relations": {
-              "quarter": "6.377638819e-11|quick=3.393986417e-11",
-              "V": "0.0006191759249|quick=0.0005971511423",
-              "Vx": "0.006191759249|quick=0.002985755711",
-              "Vy": "0.006191759249|quick=0.002985755711",
+              "quarter": "6.377861065e-11|quick=3.394030917e-11",
+              "V": "6.246484875e-09|quick=6.217683748e-09",
+              "Vx": "6.246484875e-08|quick=3.108841874e-08",
+              "Vy": "6.246484875e-08|quick=3.108841874e-08",
               "u1": "0",
               "u2": "0",
-              "sin_v2": "0.1457633262|quick=0.07046229645",
-              "cos_v2": "0.1457633262|quick=0.07046229645",
+              "sin_v2": "1.470516399e-06|quick=7.336706156e-07",
+              "cos_v2": "1.470516399e-06|quick=7.336706156e-07",
           },
       },
       coverage={
@@ -395,7 +395,8 @@ def mirror_method(out: Outcome, p: GameParameters, fine: hji.CaptureTimeField, q
     res_f = mirror_violations(_field_quantities(full, tol_g, p), xf, yf)
     # the heading: grad T / |grad T| moves by at most 2 |d grad T| / |grad T|, bounded below by _grad_floor
     tol_h = 2 * tol_g / float(np.min(_grad_floor(p, full.spec.speed, xf, yf))) if xf.size else 0.0
-    near = ok & ((np.abs(X) <= 2 * H) | (np.abs(Y) <= 2 * H))
+    # within two spacings, up to the node coordinates' rounding (-x_max + k h lands a bit beyond 2 h in float64)
+    near = ok & ((np.abs(X) <= 2 * H * (1 + 1e-9)) | (np.abs(Y) <= 2 * H * (1 + 1e-9)))
     xa, ya = X[near], Y[near]
     fa, qa = _field_quantities(full, tol_g)(xa, ya), _field_quantities(quarter, tol_g)(xa, ya)
     across = {}
