@@ -241,10 +241,11 @@ def _capture_open_side(out: Outcome, ctx: Context) -> None:
     from every start, in sampled data (zero-order hold, exact motions per hold). Two are played per pair:
     :class:`USPursuitPursuer` (Pi_P with the pursuit law beside the axis where Pi_P rotates) within ``t_max = 2 (3 l /
     (Vp - Ve) + pi b / Vp)``, and the tracking pursuer (:class:`~verify.paper.game.tracking.TrackingPursuer`, the
-    rotate-then-track pursuer as a feedback) where its hypotheses hold, within 1.25 times its proven continuous-time
-    guarantee from the starts plus one (:func:`~verify.paper.game.tracking.rotation_upper_bound`; near the boundary
-    the tracking closes in slowly, so its captures can take longer than the fixed horizon). A pair is decided by a
-    pursuer that captured all its games; a game not captured by its horizon is undecided."""
+    rotate-then-track pursuer as a feedback) where its hypotheses hold and the first left games open, within 1.25
+    times its proven continuous-time guarantee from the starts plus one
+    (:func:`~verify.paper.game.tracking.rotation_upper_bound`; near the boundary the tracking closes in slowly, so its
+    captures can take longer than the fixed horizon). A pair is decided by a pursuer that captured all its games; a
+    game not captured by its horizon is undecided."""
     p0 = ctx.params
     n_r, n_phi = ctx.pick((5, 12), quick=(4, 8), thorough=(10, 24))
     rows, names, starts = [], set(), []
@@ -262,14 +263,14 @@ def _capture_open_side(out: Outcome, ctx: Context) -> None:
             guarantee = rotation_upper_bound(q, q.Ve_max, X, Y)
             if np.all(np.isfinite(guarantee)):
                 pursuers.append((TrackingPursuer.for_hold(q, q.Ve_max, dt), 1.25 * float(np.max(guarantee)) + q.l / q.Vp_max))
-        matches = [Match(pu.controls, e, X, Y) for pu, _ in pursuers for e in evaders.values()]
-        plays = iter(play_sampled_matches(q, matches, q.Ve_max, dt=dt, t_max=max(t for _, t in pursuers)))
         by = {}
-        for pu, t_max in pursuers:
+        for pu, t_max in pursuers:   # cheapest first: the next pursuer plays only where the last left games open
+            plays = play_sampled_matches(q, [Match(pu.controls, e, X, Y) for e in evaders.values()], q.Ve_max, dt=dt,
+                                         t_max=t_max)
             names.add(pu.name())
             per = {}
-            for name in evaders:
-                T = next(plays).capture_time
+            for name, pl in zip(evaders, plays):
+                T = pl.capture_time
                 cap = np.isfinite(T) & (T <= t_max)
                 per[name] = {"captured": int(cap.sum()), "of": int(X.size),
                              "latest_capture": float(T[cap].max()) if cap.any() else None,
@@ -277,6 +278,8 @@ def _capture_open_side(out: Outcome, ctx: Context) -> None:
             by[pu.name()] = {"t_max": t_max, "evaders": per,
                              "captured": sum(v["captured"] for v in per.values()),
                              "of": sum(v["of"] for v in per.values())}
+            if by[pu.name()]["captured"] == by[pu.name()]["of"]:
+                break
         best = max(by, key=lambda k: by[k]["captured"])
         rows.append({"rho_v": ve, "rho_d": q.rho_d, "dt": dt, "pursuers": by, "deciding_pursuer": best,
                      "decided": by[best]["captured"] == by[best]["of"]})
