@@ -254,3 +254,11 @@ def test_godunov_removes_the_lag_on_the_tracking_surface(fields):
     for seq in (fields, lf):   # both sequences approach U as h halves
         e = [np.max(np.abs(f.value(x, y) - U)) for f in seq]
         assert e[0] > e[1] > e[2]
+
+
+def test_a_widened_domain_keeps_the_nodes():
+    s = hji.GridSpec.for_params(P, 0.6, 0.1)
+    w = s.widened(P.l)
+    assert w.shape == (s.shape[0] + 10, s.shape[1] + 10) and w.h == s.h
+    with pytest.raises(ValueError, match="margin"):
+        s.widened(0.15 * P.l)

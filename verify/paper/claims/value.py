@@ -546,7 +546,6 @@ def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_
     out = {"evader": "straight line 20 deg off the initial heading, at speed V", "y0": y0.tolist(), "runs": []}
     hjip = play_sampled(p, field.pursuer_controls, ev, x0, y0, speed, dt=dts[0], t_max=t_max)
     tracker = TrackingPursuer.for_hold(p, speed, dts[0])
-    band = tracker.band
     track = play_sampled(p, tracker.controls, ev, x0, y0, speed, dt=dts[0], t_max=t_max)
     for dt in dts:
         r = play_sampled(p, paper.controls, ev, x0, y0, speed, dt=dt, t_max=t_max)
@@ -554,7 +553,7 @@ def filippov_stall(p: GameParameters, speed: float, field, dts=(0.01, 0.002), t_
                             "mean_forward_speed": r.mean_nu.tolist(), "fraction_rotating": r.rotating.tolist()})
     out["hji_pursuer_capture_time"] = [None if not np.isfinite(t) else float(t) for t in hjip.capture_time]
     out["tracking_pursuer_capture_time"] = [None if not np.isfinite(t) else float(t) for t in track.capture_time]
-    out["tracking_band"] = band
+    out["tracking_band"] = tracker.band
     out["tracking_guarantee_U"] = axis_upper_bound(p, speed, y0).tolist()
     out["t_max"] = t_max
     return out

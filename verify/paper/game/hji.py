@@ -156,6 +156,9 @@ class GridSpec:
     def widened(self, margin: float) -> "GridSpec":
         """The same solve with the far edges moved out by ``margin`` (a multiple of ``h``: the nodes stay where they
         are), the check that the domain's own margin beyond the compared states is enough."""
+        steps = margin / self.h
+        if not (margin > 0 and math.isclose(steps, round(steps), rel_tol=0, abs_tol=1e-9)):
+            raise ValueError(f"margin: a positive multiple of h = {self.h:g}, got {margin!r}")
         return GridSpec(**{**asdict(self), "x_max": self.x_max + margin, "y_max": self.y_max + margin})
 
     @property
