@@ -39,6 +39,19 @@ The paper's synthesis is not the value on the axis beyond ``y_c = l Vp / Ve`` (f
   ``U`` nondecreasing and 0 inside the disc (a capture during the turn at time ``t`` is no later than the turn's end
   with the evader standing still there, which the supremum covers). Behind (``y < 0``) the pursuer turns towards its
   back and tracks in reverse (the game is symmetric under ``y -> -y`` with the wheels' signs changed).
+* **Rotate, then switch at the TS.** The paper's pursuer in Region II turns in place until the state reaches Region I
+  (bounded, in quadrant I, by the UP, the barrier, the TS and the axis up to ``y_c``), then drives straight. From a
+  point of a straight retro-time path from the UP (Eq. (11); Region I, the TS and the barrier are made of them) at
+  retro-time ``tau`` the straight drive's disc of radius ``Ve tau`` about ``(x, y - Vp tau)`` is tangent to the capture
+  circle from inside, so the straight drive captures every evader from there by ``tau``: by ``tau_s(s) = b cos s /
+  (Vp sin s)`` from the TS point of parameter ``s`` (falling in ``s``, from ``l / Ve`` at ``(0, y_c)``), and along the
+  barrier by ``tau`` falling linearly from ``tau_s(S) = b Ve / (Vp k)`` at its TS end to 0 at the BUP. From a state
+  outside the straight set (so outside Region I, which that set contains), the first event of the turn is an entry
+  through the TS or the barrier, or an alignment on the axis beyond ``y_c`` (tracking, ``U``), at a point within
+  ``Ve s`` of where the evader started; a capture during the turn is through the non-usable part of the circle, and
+  the turn, with the evader standing still there, would have brought it to the BUP later. So the pursuer captures
+  by ``sup_s`` of ``s`` plus the entry curve's guarantee at its point nearest ``(0, y_c)`` within reach, or ``s +
+  U(reach(s))``.
 """
 from __future__ import annotations
 
@@ -49,7 +62,9 @@ import sympy as sp
 from derivations._persist import derivation
 from derivations.hamiltonian import isaacs
 from derivations.model import reduced_kinematics
-from derivations.symbols import Ve, Vp, Vx, Vy, b, l, u1, u2, v1, v2, x, y
+from derivations.paths import barrier, retro_path, switching, transition_surface, usable_part
+from derivations.symbols import Ve, Vp, Vx, Vy, b, l, rho_d, rho_v, tau, u1, u2, v1, v2, x, y
+from derivations.symbols import s as s_up
 from derivations.viscosity import check_holds  # one rule for a derived fact (re-exported)
 
 __all__ = ["TrackingSurface", "tracking_surface", "check_holds"]
@@ -93,6 +108,10 @@ class TrackingSurface:
     edge_entry: sp.Expr            # in z_x, z_y, T: the front edge's smallest x within Ve T of (z_x, z_y)
     edge_exit: sp.Expr             # ... and its largest (the edge's line meets the disc between the two)
     edge_entry_discriminant: sp.Expr  # its discriminant (no point of the edge is within reach where it is < 0)
+    ts_point: tuple                # (x, y) of the TS point of UP angle s (Eq. (9))
+    ts_time: sp.Expr               # tau_s(s): the straight drive's guarantee there (falls in s)
+    barrier_ends: tuple            # ((x, y) of the BUP, (x, y) of the barrier's TS end)
+    barrier_end_time: sp.Expr      # tau_s(S) = b Ve / (Vp k): the guarantee at the TS end (linear to 0 at the BUP)
     checks: dict
 
 
@@ -214,6 +233,28 @@ def tracking_surface() -> TrackingSurface:
     entry, exit_ = (be - sp.sqrt(disc_e)) / a2, (be + sp.sqrt(disc_e)) / a2
     for name, root in (("edge_entry_residual", entry), ("edge_exit_residual", exit_)):
         checks[name] = sp.simplify(sp.expand((root - zx) ** 2 + (ye.subs(ax, root) - zy) ** 2 - Ve**2 * _T**2))
+    # --- rotate, then switch at the TS: the straight drive from a straight retro-time path from the UP at retro-time
+    # tau captures by tau (its disc is tangent to the capture circle from inside then)
+    P, W, Bar, S_up = retro_path(), switching(), barrier(), usable_part().angle
+    X_, Y_ = P.forward
+    checks["up_path_straight_fit_residual"] = sp.simplify(sp.expand(X_**2 + (Y_ - Vp * tau) ** 2 - (l - Ve * tau) ** 2))
+    TS = transition_surface()
+    rv = {rho_v: Ve / Vp}
+    ts_point = (TS.x.subs(rv), TS.y.subs(rv))
+    checks["ts_on_up_path_residual"] = tuple(sp.simplify(a - e.subs(tau, W.tau_s)) for a, e in zip(ts_point, P.forward))
+    checks["ts_time_falls_residual"] = sp.simplify(sp.diff(W.tau_s, s_up) + b / (Vp * sp.sin(s_up) ** 2))
+    checks["ts_start_residual"] = (sp.simplify(sp.expand_trig(ts_point[0].subs(s_up, W.s_c.subs(rho_d, b / l).subs(rv)))),
+                                   sp.simplify(sp.expand_trig(ts_point[1].subs(s_up, W.s_c.subs(rho_d, b / l).subs(rv))
+                                                              - y_c)),
+                                   sp.simplify(sp.expand_trig(W.tau_s.subs(s_up, W.s_c.subs(rho_d, b / l).subs(rv))
+                                                              - l / Ve)))
+    checks["barrier_end_on_ts_residual"] = tuple(sp.simplify(sp.expand_trig(a.subs(s_up, S_up)) - e)
+                                                 for a, e in zip(ts_point, Bar.end))
+    end_time = b * Ve / (Vp * kk)
+    checks["barrier_end_time_residual"] = sp.simplify(sp.expand_trig(W.tau_s.subs(s_up, S_up)) - end_time)
+    checks["barrier_on_up_path_residual"] = tuple(sp.simplify(e.subs(s_up, S_up).subs(tau, end_time) - a)
+                                                  for a, e in zip(Bar.end, P.forward))
     return TrackingSurface(closing, 1 / closing, heading, om_track, wheels, T_s, y_c, straight_set,
                            straight_set_lower, set_time, F, U,
-                           Hc.subs(_s, y), bearing_rate, reach, edge_time, corner, entry, exit_, disc_e, checks)
+                           Hc.subs(_s, y), bearing_rate, reach, edge_time, corner, entry, exit_, disc_e,
+                           ts_point, W.tau_s, (Bar.start, Bar.end), end_time, checks)

@@ -20,14 +20,16 @@ import sympy as sp
 from flint import arb, fmpq
 
 from derivations.symbols import Ve, Vp, b, l, x, y
+from derivations.symbols import s as s_up
 from derivations.tracking import check_holds, tracking_surface
 from verify.paper.certify.exact import exact_substitution
 from verify.paper.certify.reply_methods import value_lower_bound
+from verify.paper.game.tracking import rotate_to_ts_upper_bound
 from verify.paper.params import GameParameters
 from verify.prover.arb import ArbFunction, dyadic_above, enclosure, interval, to_fmpq
 
 __all__ = ["axis_upper_bound_ball", "tracking_hypotheses", "straight_drive_bound_ball", "rotation_bound_ball",
-           "rotate_then_drive_bound_ball", "certified_bracket"]
+           "rotate_then_drive_bound_ball", "rotate_to_ts_bound_ball", "outside_region_one", "certified_bracket"]
 
 
 def tracking_hypotheses(params: GameParameters, speed, y_state) -> tuple[bool, str]:
@@ -281,11 +283,7 @@ def rotate_then_drive_bound_ball(params: GameParameters, speed, x_state, y_state
                 ub = mv
         return ub
 
-    def upper_on(a: fmpq, c: fmpq) -> arb | None:
-        u = [v for v in (axis_upper(a, c), edge_upper(a, c)) if v is not None]
-        if not u:
-            return None
-        return u[0] if len(u) == 1 or u[0].upper() > u[1].upper() else u[1]
+    upper_on = _larger_upper(axis_upper, edge_upper)
 
     def value_at(m: fmpq) -> float | None:
         # a value the function (nearly) attains, for the search's termination only (the bound is the accepted
@@ -297,6 +295,197 @@ def rotate_then_drive_bound_ball(params: GameParameters, speed, x_state, y_state
         return max(vals) if vals else None
 
     return _turn_bound(upper_on, value_at, phi0, kappa, tol, max_intervals, bits, "no event in the turn")
+
+
+def outside_region_one(params: GameParameters, speed, x_state, y_state) -> bool:
+    """Whether ``(|x_state|, |y_state|)`` is proven outside Region I of ``P(speed)`` (closed), in Arb at the exact
+    parameters: no straight retro-time path from the UP, ``(l - Ve tau)(sin s, cos s) + (0, Vp tau)`` with ``0 <= s
+    <= S`` and ``0 <= tau <= min(l / Ve, tau_s(s))`` (:mod:`derivations.tracking`), passes through it. A path through
+    ``z`` has ``tau`` a root of ``|z - (0, Vp tau)| = l - Ve tau`` and ``s = atan2(x, y - Vp tau)``; each of the two
+    roots is excluded by its ``tau`` outside ``[0, l / Ve]``, its ``s`` beyond ``S`` or ``tau > tau_s(s)``."""
+    sub = _exact_subs(params, speed)
+    L, B, P, V = (to_fmpq(str(sub[k])) for k in (l, b, Vp, Ve))
+    X, Y = abs(to_fmpq(float(x_state))), abs(to_fmpq(float(y_state)))
+    k2, Bq = P * P - V * V, P * Y - V * L
+    disc = Bq * Bq - k2 * (X * X + Y * Y - L * L)
+    if disc < 0:
+        return True
+    (S,) = enclosure(sp.acos(sub[Ve] / sub[Vp]))
+    sq = arb(disc).sqrt()
+    for sign in (-1, 1):
+        t = (arb(Bq) + sign * sq) / arb(k2)
+        if t < 0 or t > arb(L / V):
+            continue
+        sv = arb.atan2(arb(X), arb(Y) - arb(P) * t)
+        if sv > S:
+            continue
+        if X > 0 and t > arb(B) * sv.cos() / (arb(P) * sv.sin()):
+            continue
+        return False
+    return True
+
+
+def _entry_functions(params: GameParameters, speed):
+    """The entry curve of :class:`~verify.paper.game.tracking.EntryCurve` in Arb at the exact parameters: ``point``
+    (a cell ``[ta, tb]`` of ``theta`` -> balls ``(x, y)`` over it, and with ``slopes`` also ``dx/dtheta, dy/dtheta,
+    dT/dtheta``; a cell lies on one piece) and ``upper_time`` (``theta`` -> a ball above the straight drive's guarantee at every point of
+    parameter ``>= theta``: the guarantee falls along the curve)."""
+    T = tracking_surface()
+    sub = _exact_subs(params, speed)
+    fx, fy, ft = (ArbFunction.from_sympy(e.subs(sub), (s_up,)) for e in (*T.ts_point, T.ts_time))
+    S, s_c = enclosure(sp.acos(sub[Ve] / sub[Vp]), sp.atan(sub[Ve] * sub[b] / (sub[Vp] * sub[l])))
+    (bx, by), (ex, ey) = (enclosure(*pt) for pt in ((c.subs(sub) for c in q) for q in T.barrier_ends))
+    (t_end,) = enclosure(T.barrier_end_time.subs(sub))
+    one = fmpq(1)
+
+    def point(ta: fmpq, tb: fmpq, slopes: bool = False) -> tuple[arb, ...]:
+        if tb <= one:
+            sv, ds = s_c + interval(ta, tb) * (S - s_c), S - s_c
+            if not slopes:
+                return fx.value(sv), fy.value(sv)
+            return (fx.value(sv), fy.value(sv), fx.gradient(sv)[0] * ds, fy.gradient(sv)[0] * ds,
+                    ft.gradient(sv)[0] * ds)
+        w = interval(ta - one, tb - one)
+        return (ex + w * (bx - ex), ey + w * (by - ey)) + ((bx - ex, by - ey, -t_end) if slopes else ())
+
+    def upper_time(ta: fmpq) -> arb:
+        if ta < one:
+            sv = s_c + arb(ta) * (S - s_c)
+            return ft.value(arb.union(sv, S.lower()) if sv > S.lower() else sv)   # never past S (tau_s falls)
+        return t_end * (arb(1) - arb(ta - one))
+
+    return point, upper_time
+
+
+def rotate_to_ts_bound_ball(params: GameParameters, speed, x_state, y_state, *, tol: float = 1e-7,
+                            max_intervals: int = 4000, bits: int = 40) -> dict:
+    """Enclose the guarantee of the pursuer that turns in place until the state enters Region I through the TS or the
+    barrier (then drives straight) or the evader is on the heading beyond ``y_c`` (then tracks)
+    (:func:`~verify.paper.game.tracking.rotate_to_ts_upper_bound`, derived in :mod:`derivations.tracking`), by the
+    branch and bound of :func:`rotation_bound_ball` over the turn's length.
+
+    The state must be proven outside Region I (:func:`outside_region_one`). On an interval ``[a, c]`` of the turn
+    the evader's start, as the turning pursuer sees it, lies in a ball ``Z`` (Arb's sine and cosine of the interval)
+    and the evader within ``Ve c`` of it; the curve's cells, in order, are excluded where their enclosure is farther
+    than that from ``Z``, down to cells of the interval's width, and the interval's bound is ``c`` plus the guarantee
+    at the first cell not excluded (every point the evader can reach then lies at or after it, where the guarantee is
+    smaller). The axis events are bounded as in :func:`rotate_then_drive_bound_ball`. The convergence is linear in the
+    interval's width (no mean-value form), so ``tol`` is looser than there. Returns the fields of
+    :func:`rotation_bound_ball`.
+    """
+    ok, why = tracking_hypotheses(params, speed, max(float(params.l), float(np.hypot(x_state, y_state))))
+    if not ok:
+        return {"holds": False, "reason": why}
+    if float(x_state) == 0.0:
+        return {"holds": False, "reason": "on the axis: the tracking pursuer's guarantee applies"}
+    if not outside_region_one(params, speed, x_state, y_state):
+        return {"holds": False, "reason": "not proven outside Region I: the straight drive's guarantee applies"}
+    start = _turn_start(params, speed, x_state, y_state)
+    if isinstance(start, str):
+        return {"holds": False, "reason": start}
+    om, kappa, r0, phi0 = start
+    axis_upper, axis_value = _axis_events(params, speed, r0, phi0, om, beyond_y_c=True)
+    point, upper_time = _entry_functions(params, speed)
+    V = to_fmpq(str(_exact_subs(params, speed)[Ve]))
+    # cells of theta: the finest an interval's search goes, and the midpoint's (the guarantee falls by at most a
+    # few units per unit of theta, so 2^-28 moves it by about 1e-8, well below the tolerance)
+    finest, fine = fmpq(1, 1 << 44), fmpq(1, 1 << 28)
+
+    def centre(tb: arb) -> tuple[arb, arb]:
+        ang = phi0 - arb(om) * tb
+        return r0 * ang.sin(), r0 * ang.cos()
+
+    def first_cell(tb: arb, rad: fmpq, eta: fmpq) -> fmpq | None:
+        zx, zy = centre(tb)
+        r2 = arb(rad * rad)
+
+        def search(ta: fmpq, tc: fmpq) -> fmpq | None:
+            px, py = point(ta, tc)
+            if (px - zx) ** 2 + (py - zy) ** 2 > r2:
+                return None
+            if tc - ta <= eta:
+                return ta
+            m = (ta + tc) / 2
+            got = search(ta, m)
+            return got if got is not None else search(m, tc)
+
+        got = search(fmpq(0), fmpq(1))
+        return got if got is not None else search(fmpq(1), fmpq(2))
+
+    def mean_value(a: fmpq, c: fmpq, ta: fmpq, eta: fmpq) -> arb | None:
+        # On [a, c] the first entry is a smooth branch theta*(t) where a cell [ta, tb] after the excluded ones holds
+        # it for every t: its far end inside every disc (G(t, tb) < 0, G = |P - Z(t)|^2 - (Ve t)^2) and G strictly
+        # falling along it (G_theta < 0), and its near end not inside (G(t, ta) >= 0: after excluded cells, or proven
+        # at theta = 0). Then F(t) = t + T(theta*(t)) has F' = 1 - T' G_t / G_theta, and F <= F(m) + |F'| (c - a)/2.
+        tb_i = interval(a, c)
+        zx, zy = centre(tb_i)
+        ang = phi0 - arb(om) * tb_i
+        zdx, zdy = -arb(om) * r0 * ang.cos(), arb(om) * r0 * ang.sin()
+        lo_r2 = arb(V * a) ** 2
+        if ta == 0:
+            px, py = point(ta, ta)[:2]
+            if not (px - zx) ** 2 + (py - zy) ** 2 > arb(V * c) ** 2:
+                return None
+        width = eta
+        for _ in range(24):
+            tb = ta + width
+            if (ta < 1 < tb) or tb > 2:
+                return None
+            ex_, ey_ = point(tb, tb)[:2]
+            if (ex_ - zx) ** 2 + (ey_ - zy) ** 2 < lo_r2:
+                break
+            width *= 2
+        else:
+            return None
+        px, py, dpx, dpy, dT = point(ta, tb, slopes=True)
+        qx, qy = px - zx, py - zy
+        G_th = 2 * (qx * dpx + qy * dpy)
+        if not G_th < 0:
+            return None
+        G_t = -2 * (qx * zdx + qy * zdy) - 2 * arb(V) ** 2 * tb_i
+        slope = arb(1) - dT * G_t / G_th
+        m = (a + c) / 2
+        tm = first_cell(arb(m), V * m, fine)
+        if tm is None:
+            return None
+        return arb(m) + upper_time(tm) + max(abs(slope.lower()), abs(slope.upper())) * arb((c - a) / 2)
+
+    def curve_upper(a: fmpq, c: fmpq) -> arb | None:
+        eta = max(min(c - a, fmpq(1, 64)), finest)
+        ta = first_cell(interval(a, c), V * c, eta)
+        if ta is None:
+            return None
+        ub = arb(c) + upper_time(ta)
+        mv = mean_value(a, c, ta, eta)
+        if mv is not None and mv.upper() < ub.upper():
+            ub = mv
+        return ub
+
+    upper_on = _larger_upper(axis_upper, curve_upper)
+
+    def value_at(m: fmpq) -> float | None:
+        # a value the function (nearly) attains, for the search's termination only (the bound is the accepted
+        # intervals' balls): the guarantee at the end of the first finest cell within reach
+        vals = [v for v in (axis_value(m),) if v is not None]
+        ta = first_cell(arb(m), V * m, fine)
+        if ta is not None:
+            vals.append(float((arb(m) + upper_time(min(ta + fine, fmpq(2)))).lower()))
+        return max(vals) if vals else None
+
+    return _turn_bound(upper_on, value_at, phi0, kappa, tol, max_intervals, bits, "no event in the turn")
+
+
+def _larger_upper(*bounds):
+    """``upper_on(a, c)`` of :func:`_supremum` for several event kinds: the largest of their balls (by upper end), or
+    ``None`` where none holds an event."""
+    def upper_on(a: fmpq, c: fmpq) -> arb | None:
+        top = None
+        for f in bounds:
+            v = f(a, c)
+            if v is not None and (top is None or v.upper() > top.upper()):
+                top = v
+        return top
+    return upper_on
 
 
 def _edge_functions(params: GameParameters, speed):
@@ -394,8 +583,9 @@ def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha:
       :func:`~verify.paper.certify.reply_methods.value_lower_bound` (every pursuer control captures after it);
     * upper: on the y-axis ahead the tracking pursuer's ``U(y)`` (:func:`axis_upper_bound_ball`); elsewhere the
       smallest of the straight drive's guarantee in its set (:func:`straight_drive_bound_ball`), the
-      rotate-then-track pursuer's (:func:`rotation_bound_ball`) and the rotate-then-drive pursuer's
-      (:func:`rotate_then_drive_bound_ball`).
+      rotate-then-track pursuer's (:func:`rotation_bound_ball`), the rotate-then-drive pursuer's
+      (:func:`rotate_then_drive_bound_ball`) and the rotate-to-TS pursuer's (:func:`rotate_to_ts_bound_ball`, the
+      paper's Region II play; tried where its float guarantee is below the others').
 
     Returns
     -------
@@ -434,7 +624,15 @@ def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha:
         drive = rotate_then_drive_bound_ball(params, speed, x_state, y_state)
         if drive["holds"] and (up is None or drive["bound_float"] < up):
             up, up_by = drive["bound_float"], "rotate-then-drive pursuer"
-        up_proof = {"straight drive": u, "rotate-then-track": rot, "rotate-then-drive": drive}
+        # the TS pursuer's enclosure costs about ten times the others': tried where its float guarantee is lower
+        est = float(rotate_to_ts_upper_bound(params, float(speed), float(x_state), float(y_state)))
+        if np.isfinite(est) and (up is None or est < up * (1 - 1e-6)):
+            ts = rotate_to_ts_bound_ball(params, speed, x_state, y_state)
+            if ts["holds"] and (up is None or ts["bound_float"] < up):
+                up, up_by = ts["bound_float"], "rotate-to-TS pursuer"
+        else:
+            ts = {"holds": False, "reason": "not tried: its float guarantee is not below the best proven bound"}
+        up_proof = {"straight drive": u, "rotate-then-track": rot, "rotate-then-drive": drive, "rotate-to-TS": ts}
     return {"lower": lo, "lower_by": lo_by, "lower_proof": lo_proof, "upper": up, "upper_by": up_by,
             "upper_proof": up_proof}
 

@@ -24,7 +24,8 @@ from verify.paper.game.play import play_sampled_matches, reduced_evader, straigh
 from verify.paper.game.play.players import Match
 from verify.paper.game.reference import compare_families, hji_states
 from verify.paper.game.strategies import BandedPartitionStrategy, EvaderStrategy
-from verify.paper.game.tracking import rotate_then_drive_upper_bound, rotation_upper_bound, tracking_feasible
+from verify.paper.game.tracking import (rotate_then_drive_upper_bound, rotate_to_ts_upper_bound, rotation_upper_bound,
+                                        tracking_feasible)
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 
@@ -45,8 +46,8 @@ claim("value-solution", "The corrected synthesis near the y-axis", "beyond the p
                        "value on the axis is the tracking pursuer's proven guarantee U, its optimality a conjecture "
                        "that rests on the corner condition); it is expected to agree with the HJI family by family, to "
                        "lie in every proven bracket, to equal the rotate-then-track pursuer's proven guarantee in "
-                       "Region III and stay below it elsewhere, and the corrected players to realize it in sampled "
-                       "data to O(dt)"),
+                       "Region III and the rotate-to-TS pursuer's in Region II and stay below them elsewhere, and the "
+                       "corrected players to realize it in sampled data to O(dt)"),
       general=True, cost=25, sampled=("value-vs-hji", "inside-bracket", "rotation-guarantee", "closed-loop"),
       expect="structure=verified value-vs-hji=verified inside-bracket=verified rotation-guarantee=verified "
              "closed-loop=verified",
@@ -119,13 +120,14 @@ def _quantiles(a: np.ndarray) -> dict | None:
 
 def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]:
     """``V*`` against the rotate-then-track pursuer's guarantee (:func:`~verify.paper.game.tracking.rotation_upper_bound`,
-    an independent one-dimensional supremum; proven in Arb at the bracket's states) and the rotate-then-drive
-    pursuer's (:func:`~verify.paper.game.tracking.rotate_then_drive_upper_bound`): never above either (each bounds
-    the value), and equal to the first in Region III, whose characteristics are that pursuer's play against the
+    an independent one-dimensional supremum; proven in Arb at the bracket's states), the rotate-then-drive pursuer's
+    (:func:`~verify.paper.game.tracking.rotate_then_drive_upper_bound`) and, in Region II, the rotate-to-TS pursuer's
+    (:func:`~verify.paper.game.tracking.rotate_to_ts_upper_bound`, the paper's Region II play): never above any (each
+    bounds the value); equal to the first in Region III, whose characteristics are that pursuer's play against the
     evader running straight to its best alignment point, except where the supremum aligns at or below ``y_c`` (the
-    fan's apex, where the straight drive's set, which that guarantee does not use, is entered first). In Region II
-    the better guarantee's excess over ``V*`` is reported: the paper's pursuer switches to the straight drive at the
-    TS, which neither guarantee uses."""
+    fan's apex, where the straight drive's set, which that guarantee does not use, is entered first); and equal to the
+    third in Region II, whose characteristics are the paper's pursuer turning until the TS against the evader running
+    straight to its best point of it."""
     ev, notes, ok, above_any = {}, [], True, False
     n = 0
     for speed, C in Cs.items():
@@ -137,14 +139,18 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
         UB, _, rho = rotation_upper_bound(p, speed, X[on], Y[on], alignment=True)
         drive = rotate_then_drive_upper_bound(p, speed, X[on], Y[on])
         V, fam = F.V[on], F.family[on]
+        r2 = fam == 3
+        ts = np.full(V.shape, np.inf)
+        ts[r2] = rotate_to_ts_upper_bound(p, speed, X[on][r2], Y[on][r2])
         # V* converged to 1e-9 (1 + V*) (its Newton tolerance); the suprema are refined to far below that
         tol = 1e-9 * (1 + np.abs(V))
-        best = np.minimum(UB, drive)
+        best = np.minimum(np.minimum(UB, drive), ts)
         above = V > best + tol
         r3 = fam == 5
         # the supremum at U's kink y_c: its refined maximizer lies within rounding of y_c (1e-6 is far above that)
         corner = rho <= y_c * (1 + 1e-6)
         unequal = r3 & ~corner & (np.abs(UB - V) > tol)
+        unequal2 = r2 & (np.abs(ts - V) > tol)
         n += int(on.sum())
         worst = [{"x": float(a), "y": float(b), "V*": float(v), "guarantee": float(u)}
                  for a, b, v, u in zip(X[on][above], Y[on][above], V[above], best[above])][:6]
@@ -154,20 +160,24 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
                               "region3_unequal": int(unequal.sum()),
                               "region3_max_difference": float(np.max(np.abs(UB - V)[r3 & ~corner], initial=0.0)),
                               "largest_excess_elsewhere": float(np.max((UB - V)[~r3], initial=0.0)),
-                              "region2_best_guarantee_over_V*": _quantiles(
-                                  ((best - V) / V)[fam == 3])}
+                              "region2_states": int(r2.sum()), "region2_equal_ts": int((r2 & ~unequal2).sum()),
+                              "region2_max_difference": float(np.max(np.abs(ts - V)[r2], initial=0.0)),
+                              "region2_drive_over_V*": _quantiles(((np.minimum(UB, drive) - V) / V)[r2])}
         above_any |= bool(above.any())
-        ok &= not unequal.any()
+        ok &= not unequal.any() and not unequal2.any()
         e = ev[f"V={speed:g}"]
-        q2 = e["region2_best_guarantee_over_V*"]
+        q2 = e["region2_drive_over_V*"]
         notes.append(f"V = {speed:g}: {e['states']} lattice states, V* above a guarantee at {e['above_guarantee']}; "
                      f"in Region III equal to it at {e['region3_equal']} of {e['region3_states']} (largest difference "
                      f"{e['region3_max_difference']:.1e}; {e['region3_corner_alignment']} align at or below y_c, "
-                     f"{e['region3_unequal']} differ); in Region II the better guarantee is "
+                     f"{e['region3_unequal']} differ); in Region II equal to the rotate-to-TS guarantee at "
+                     f"{e['region2_equal_ts']} of {e['region2_states']} (largest difference "
+                     f"{e['region2_max_difference']:.1e}), where the better of the other two is "
                      + (f"{100 * q2['median']:.2g}% (median) and {100 * q2['max']:.2g}% (largest) above V*" if q2
                         else "not sampled"))
-    detail = ("V* against the rotate-then-track pursuer's guarantee sup_s [s + U(reach(s))] and the "
-              "rotate-then-drive pursuer's (it drives straight once the state is in the straight set), each an upper "
+    detail = ("V* against the rotate-then-track pursuer's guarantee sup_s [s + U(reach(s))], the "
+              "rotate-then-drive pursuer's (it drives straight once the state is in the straight set) and in Region II "
+              "the rotate-to-TS pursuer's (it drives straight once the state is in Region I), each an upper "
               "bound on the value (tolerance 1e-9 (1 + V*), V*'s Newton tolerance): " + "; ".join(notes))
     # V* above a proven upper bound is not the value there: a fault of the construction (not of the paper), so FAILED
     status = Status.VERIFIED if ok and not above_any else Status.FAILED
@@ -319,8 +329,8 @@ def value_solution(ctx: Context) -> Outcome:
     out.method("inside-bracket", Status.VERIFIED if not (below or above) else Status.FAILED,
                f"V* within the proven bracket at all {len(rows) - len(below) - len(above)} of {len(rows)} states "
                f"(lower: the committed line's reply bound or radial flight; upper: the tracking pursuer on the axis, "
-               f"where V* is that bound by construction, the straight drive in its set, the rotate-then-track and "
-               f"rotate-then-drive pursuers elsewhere); on the axis beyond y_c at Ve_max the bracket is at most 2% wide at {len(narrow)} of "
+               f"where V* is that bound by construction, the straight drive in its set, the rotate-then-track, "
+               f"rotate-then-drive and rotate-to-TS pursuers elsewhere); on the axis beyond y_c at Ve_max the bracket is at most 2% wide at {len(narrow)} of "
                f"{len(axis)} states (widest {100 * max((r['width'] for r in axis), default=0):.2g}%); in Region III "
                f"an upper side is proven at {len(proven3)} of {len(r3)} states, V* within {at_top:.1e} (1 + V*) of it, "
                f"and the bracket is at most 2% wide at {len(narrow3)} (widest "

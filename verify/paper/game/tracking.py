@@ -13,7 +13,11 @@ Everything here is :mod:`derivations.tracking` compiled to NumPy:
 * :func:`tracking_evader`: the evader's best heading against it, ``atan(b / y)`` off the axis, on the side of ``x``;
 * :func:`rotation_upper_bound`: off the axis, the capture time the rotate-then-track pursuer guarantees (it turns in
   place towards the evader, then tracks): ``sup_s [s + U(reach(s))]`` over the turn's length; the rigorous enclosure
-  is :func:`verify.paper.certify.tracking.rotation_bound_ball`.
+  is :func:`verify.paper.certify.tracking.rotation_bound_ball`;
+* :func:`rotate_then_drive_upper_bound` and :func:`rotate_to_ts_upper_bound`: the same turn, ended when the state
+  enters the straight set (its front edge) or Region I (the TS or the barrier, the paper's switch), then the straight
+  drive; enclosed by :func:`~verify.paper.certify.tracking.rotate_then_drive_bound_ball` and
+  :func:`~verify.paper.certify.tracking.rotate_to_ts_bound_ball`.
 """
 from __future__ import annotations
 
@@ -24,11 +28,13 @@ import numpy as np
 import sympy as sp
 
 from derivations.symbols import Ve, Vp, b, l, x, y
+from derivations.symbols import s as s_up
 from derivations.tracking import tracking_surface
 from verify.paper.game.play import reduced_evader
 from verify.paper.params import GameParameters
 
-__all__ = ["axis_upper_bound", "rotation_upper_bound", "rotate_then_drive_upper_bound", "rotation_turn_bound", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
+__all__ = ["axis_upper_bound", "rotation_upper_bound", "rotate_then_drive_upper_bound", "rotate_to_ts_upper_bound",
+           "entry_curve", "rotation_turn_bound", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
            "tracking_controls", "tracking_heading", "TrackingPursuer", "tracking_evader"]
 
 
@@ -259,6 +265,224 @@ def rotate_then_drive_upper_bound(p: GameParameters, speed: float, x, y, n: int 
     return top.reshape(shape)
 
 
+@dataclass(frozen=True)
+class EntryCurve:
+    """Region I's entry curve in quadrant I (:mod:`derivations.tracking`, "rotate, then switch at the TS"): the TS
+    (Eq. (9)) from ``(0, y_c)`` to its end on the barrier, then the barrier to the BUP, with the straight drive's
+    guarantee at each point, which falls along it from ``l / Ve`` to 0. One parameter ``theta`` in ``[0, 2]``: the TS
+    at UP angle ``s = s_c + theta (S - s_c)`` for ``theta <= 1``, the barrier at ``w = theta - 1`` of the way from
+    its TS end to the BUP. Build with :func:`entry_curve`."""
+
+    s_c: float
+    S: float
+    end: tuple[float, float]        # the barrier's TS end
+    bup: tuple[float, float]
+    end_time: float                 # tau_s(S)
+    _ts: object                     # the derivation's (x(s), y(s), tau_s(s)), lambdified
+    _k: tuple                       # (l, b, Vp, Ve)
+
+    def point(self, theta) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(x, y, T)`` at parameters ``theta`` (any shape): the point and the straight drive's guarantee there."""
+        th = np.asarray(theta, float)
+        sv = self.s_c + np.minimum(th, 1.0) * (self.S - self.s_c)
+        tx, ty, tt = (np.broadcast_to(v, th.shape) for v in self._ts(sv, *self._k))
+        w = np.clip(th - 1.0, 0.0, 1.0)
+        on_ts = th <= 1.0
+        return (np.where(on_ts, tx, self.end[0] + w * (self.bup[0] - self.end[0])),
+                np.where(on_ts, ty, self.end[1] + w * (self.bup[1] - self.end[1])),
+                np.where(on_ts, tt, self.end_time * (1.0 - w)))
+
+
+@lru_cache(maxsize=64)
+def _entry_curve(L: float, B: float, P: float, V: float) -> EntryCurve:
+    T = tracking_surface()
+    ts = sp.lambdify((s_up, l, b, Vp, Ve), [*T.ts_point, T.ts_time], "numpy")
+    sub = {l: L, b: B, Vp: P, Ve: V}
+    (bx, by), (ex, ey) = ((float(c.subs(sub)) for c in pt) for pt in T.barrier_ends)
+    return EntryCurve(float(np.arctan(V / P * B / L)), float(np.arccos(V / P)), (ex, ey), (bx, by),
+                      float(T.barrier_end_time.subs(sub)), ts, (L, B, P, V))
+
+
+def entry_curve(p: GameParameters, speed: float) -> EntryCurve:
+    """Region I's entry curve of ``P(speed)`` (:class:`EntryCurve`)."""
+    return _entry_curve(float(p.l), float(p.b), float(p.Vp_max), float(speed))
+
+
+def _first_entry(curve: EntryCurve, zx, zy, rad, k: int = 64, sub: int = 32, bisect: int = 44) -> np.ndarray:
+    """The guarantee ``T`` at the first point of ``curve`` (smallest ``theta``) within ``rad`` of ``(zx, zy)``, for
+    arrays of one shape; ``-inf`` where none is found.
+
+    The curve is cut into ``2 k`` chords; a chord is a candidate where its distance to the centre is at most ``rad``
+    plus the curve's sagitta over it. On the first candidates in order (up to four) the curve is scanned at ``sub + 1``
+    points and at the chord's point nearest the centre, and the first point inside is bisected against the point
+    before it. A disc that meets the curve only between those points is missed: floats, not a proof (that is
+    :func:`verify.paper.certify.tracking.rotate_to_ts_bound_ball`)."""
+    th = np.concatenate([np.linspace(0.0, 1.0, k + 1), np.linspace(1.0, 2.0, k + 1)[1:]])
+    cx, cy, _ = curve.point(th)
+    mx, my, _ = curve.point(0.5 * (th[:-1] + th[1:]))
+    ax_, ay_, dx, dy = cx[:-1], cy[:-1], np.diff(cx), np.diff(cy)
+    L2 = np.maximum(dx * dx + dy * dy, 1e-300)
+    # the curve's largest offset from a chord, at its midpoint (twice that: the offset's bound off the midpoint)
+    sag = 2.0 * np.abs((mx - ax_) * dy - (my - ay_) * dx) / np.sqrt(L2) + 1e-12
+    shape = np.shape(zx)
+    zx, zy, rad = (np.ravel(v).astype(float) for v in np.broadcast_arrays(zx, zy, rad))
+    out = np.full(zx.shape, -np.inf)
+    step = max(1, 2 ** 20 // th.size)
+    grid = np.linspace(0.0, 1.0, sub + 1)
+    for i in range(0, zx.size, step):
+        px, py, pr = zx[i:i + step, None], zy[i:i + step, None], rad[i:i + step, None]
+        u = np.clip(((px - ax_) * dx + (py - ay_) * dy) / L2, 0.0, 1.0)
+        cand = np.hypot(ax_ + u * dx - px, ay_ + u * dy - py) <= pr + sag
+        res = out[i:i + step]
+        todo = np.flatnonzero(cand.any(axis=1))
+        for _ in range(4):                       # the first candidate chords in order
+            if not todo.size:
+                break
+            c = cand[todo]
+            j = np.argmax(c, axis=1)
+            cand[todo, j] = False
+            qx0, qy0, qr = px[todo], py[todo], pr[todo]
+            t0, t1 = th[j], th[j + 1]
+            pts = np.sort(t0[:, None] + (t1 - t0)[:, None] * np.concatenate(
+                [np.broadcast_to(grid, (j.size, grid.size)), u[todo, j][:, None]], axis=1), axis=1)
+            qx, qy, _ = curve.point(pts)
+            dist = np.hypot(qx - qx0, qy - qy0)
+            inn = dist <= qr
+            hit = inn.any(axis=1)
+            m = np.argmax(inn, axis=1)
+            rows = np.arange(m.size)
+            hi = pts[rows, m]
+            lo = np.where(m > 0, pts[rows, np.maximum(m - 1, 0)], t0)
+            # a disc smaller than the scan's step: the curve's point nearest the centre, by golden sections around
+            # the nearest scanned point
+            miss = np.flatnonzero(~hit)
+            if miss.size:
+                n_ = np.argmin(dist[miss], axis=1)
+                a_ = pts[miss, np.maximum(n_ - 1, 0)]
+                b_ = pts[miss, np.minimum(n_ + 1, pts.shape[1] - 1)]
+                zx_, zy_, zr_ = qx0[miss, 0], qy0[miss, 0], qr[miss, 0]
+
+                def d_(t, zx_=zx_, zy_=zy_):
+                    ex, ey, _ = curve.point(t)
+                    return np.hypot(ex - zx_, ey - zy_)
+                g = 0.5 * (np.sqrt(5.0) - 1.0)
+                c_, e_ = b_ - g * (b_ - a_), a_ + g * (b_ - a_)
+                dc, de = d_(c_), d_(e_)
+                for _ in range(40):
+                    left = dc <= de
+                    a_, b_ = np.where(left, a_, c_), np.where(left, e_, b_)
+                    c_, e_ = np.where(left, b_ - g * (b_ - a_), e_), np.where(left, c_, a_ + g * (b_ - a_))
+                    dc, de = np.where(left, d_(c_), de), np.where(left, dc, d_(e_))
+                tc = np.where(dc <= de, c_, e_)
+                got = np.minimum(dc, de) <= zr_
+                hit[miss] = got
+                before = np.sum(pts[miss] < tc[:, None], axis=1) - 1      # the scanned point before it (outside)
+                hi[miss] = tc
+                lo[miss] = np.where(before >= 0, pts[miss, np.maximum(before, 0)], t0[miss])
+            h = np.flatnonzero(hit)
+            lo, hi = lo[h], hi[h]
+            cx0, cy0, cr0 = qx0[h, 0], qy0[h, 0], qr[h, 0]
+            for _ in range(bisect):
+                mid = 0.5 * (lo + hi)
+                qx, qy, _ = curve.point(mid)
+                ii = np.hypot(qx - cx0, qy - cy0) <= cr0
+                lo, hi = np.where(ii, lo, mid), np.where(ii, mid, hi)
+            res[todo[h]] = curve.point(hi)[2]
+            todo = todo[~hit]
+            todo = todo[cand[todo].any(axis=1)]
+    return out.reshape(shape)
+
+
+def in_region_one(p: GameParameters, speed: float, x, y) -> np.ndarray:
+    """Whether ``(|x|, |y|)`` lies in Region I of ``P(speed)`` (closed): on a straight retro-time path from the UP,
+    ``(l - Ve tau)(sin s, cos s) + (0, Vp tau)`` with ``0 <= s <= S`` and ``0 <= tau <= min(l / Ve, tau_s(s))``
+    (:mod:`derivations.tracking`). Either root ``tau`` of ``|z - (0, Vp tau)| = l - Ve tau`` with its ``s =
+    atan2(x, y - Vp tau)`` may be the path's; floats (the rigorous test is in
+    :func:`verify.paper.certify.tracking.rotate_to_ts_bound_ball`). The states' shape."""
+    x, y = (np.abs(np.asarray(v, float)) for v in np.broadcast_arrays(x, y))
+    l, Vp = p.l, p.Vp_max
+    k2 = Vp * Vp - speed * speed
+    B = Vp * y - speed * l
+    disc = B * B - k2 * (x * x + y * y - l * l)
+    S = np.arccos(speed / Vp)
+    out = np.zeros(x.shape, bool)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        for sign in (-1.0, 1.0):
+            t = (B + sign * np.sqrt(disc)) / k2
+            sv = np.arctan2(x, y - Vp * t)
+            ts = p.b * np.cos(sv) / (Vp * np.sin(sv))
+            eps = 1e-12 * (1.0 + np.abs(t))
+            ok = (disc >= 0) & (t >= -eps) & (t <= l / speed + eps) & (sv >= -1e-12) & (sv <= S + 1e-12)
+            out |= ok & ((sv <= 0) | (t <= ts + eps))
+    return out
+
+
+def _curve_crossing_windows(p: GameParameters, speed: float, curve: EntryCurve, r, phi, S, n: int) -> np.ndarray:
+    """``n`` turn lengths per state (``(N, n)``) around the time the evader's start, standing still, crosses the
+    entry curve as the pursuer turns (its point at radius ``r``, if any): the disc of radius ``Ve s`` meets the curve
+    only within about ``Ve s0 / (r omega |e_phi . n|)`` of that time (``n`` the curve's normal); the window is twice
+    that wide (all of ``[0, S]`` where the crossing is slow)."""
+    om = p.Vp_max / p.b
+    th = np.linspace(0.0, 2.0, 2049)
+    cx, cy, _ = curve.point(th)
+    cr, cphi = np.hypot(cx, cy), np.arctan2(cx, cy)
+    tx, ty = np.gradient(cx), np.gradient(cy)
+    # e_phi . n at each curve point (e_phi = (cos phi, -sin phi), n = (ty, -tx) / |t|)
+    incidence = np.abs(np.cos(cphi) * ty + np.sin(cphi) * tx) / np.hypot(tx, ty)
+    order = np.argsort(cr)
+    r1 = r[:, 0]
+    phi_star = np.interp(r1, cr[order], cphi[order], left=np.nan, right=np.nan)
+    inc = np.interp(r1, cr[order], incidence[order], left=np.nan, right=np.nan)
+    s0 = (phi[:, 0] - phi_star) / om
+    rate = r1 * om * inc
+    with np.errstate(invalid="ignore", divide="ignore"):
+        half = np.where(rate > 2 * speed, 2 * speed * np.abs(s0) / np.maximum(rate - speed, 1e-300), np.inf)
+    ok = np.isfinite(s0) & np.isfinite(half)
+    lo = np.clip(np.where(ok, s0 - half, 0.0), 0.0, S[:, 0])
+    hi = np.clip(np.where(ok, s0 + half, S[:, 0]), 0.0, S[:, 0])
+    return lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, n)[None, :]
+
+
+def rotate_to_ts_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257, refine: int = 60) -> np.ndarray:
+    """The guarantee of the paper's Region II pursuer with the tracking surface: it turns in place towards the evader
+    until the state enters Region I (through the TS or the barrier: then it drives straight) or the evader is on the
+    heading beyond ``y_c`` (then it tracks), :mod:`derivations.tracking` ("rotate, then switch at the TS").
+
+    From a state of Region I (:func:`in_region_one`) it is the straight drive's time; on the axis ``U``.
+    Elsewhere the capture comes by ``sup_{0 <= s <= S} max(s + U(reach(s)) [reach(s) >= y_c], s + T(theta_min(s)))``
+    with ``T(theta_min(s))`` the straight drive's guarantee at the entry curve's first point (:class:`EntryCurve`)
+    within ``Ve s`` of the evader's start as the turning pursuer sees it. In Region II this is the paper's play, so it
+    equals ``V*`` there (measured in ``value-solution``).
+
+    Floats (the alignment window, ``[0, S]`` and the window where the evader's start crosses the curve, scanned and
+    refined as :func:`rotation_upper_bound`; the curve scanned then bisected); the rigorous enclosure is
+    :func:`verify.paper.certify.tracking.rotate_to_ts_bound_ball`. Shapes as :func:`rotation_upper_bound`.
+    """
+    xa, ya = (np.abs(np.ravel(v)) for v in np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float)))
+    shape = np.broadcast(np.asarray(x), np.asarray(y)).shape
+    r, phi, S = (v[:, None] for v in rotation_turn_bound(p, speed, xa, ya))
+    om = p.Vp_max / p.b
+    y_c = p.l * p.Vp_max / speed
+    curve = entry_curve(p, speed)
+
+    def on_axis(s):      # alignment beyond y_c, then tracking
+        return _alignment_event(p, speed, r, phi, s, y_c)[0]
+
+    def on_curve(s):     # entry at the curve's first point within reach, then the straight drive
+        zx, zy = r * np.sin(phi - om * s), r * np.cos(phi - om * s)
+        return s + _first_entry(curve, zx, zy, speed * s)
+
+    windows = [S * np.linspace(0.0, 1.0, n)[None, :], _curve_crossing_windows(p, speed, curve, r, phi, S, n)]
+    top = np.maximum(_refined_sup(on_axis, _alignment_window(p, speed, r, phi, S, n), refine)[0],
+                     np.max([_refined_sup(on_curve, w, refine)[0] for w in windows], axis=0))[:, 0]
+    inside = in_region_one(p, speed, xa, ya)
+    with np.errstate(invalid="ignore"):
+        T = _compiled()[4](xa, ya, p.l, p.b, p.Vp_max, speed)
+    top = np.where(inside, T, top)
+    top = np.where(xa == 0, axis_upper_bound(p, speed, ya), top)
+    return top.reshape(shape)
+
+
 def tracking_controls(p: GameParameters, x, y, band: float) -> tuple[np.ndarray, np.ndarray]:
     """The tracking turn as a state feedback: ``omega = -(Vp / b) clip(theta / band, -1, 1)`` with ``theta =
     atan2(x, y)`` the evader's bearing off the heading, and ``nu = Vp - b |omega|`` (:mod:`derivations.tracking`).
@@ -282,12 +506,15 @@ class TrackingPursuer:
     place while the bearing exceeds ``band``. An evader behind it (``y < 0``) it treats by the game's mirror
     ``y -> -y`` (the wheels change sign): it turns its back to the evader and reverses, as the rotate-then-track
     pursuer of :func:`rotation_upper_bound` does. So it is that pursuer as a state feedback (up to its band and hold);
-    not the corrected pursuer off the axis (that is :class:`~verify.paper.game.corrected.CorrectedPursuer`).
+    not the corrected pursuer off the axis (that is :class:`~verify.paper.game.corrected.CorrectedPursuer`). With
+    ``switch_at_ts`` it drives straight in Region I only (:func:`in_region_one`), the paper's switch at the TS: the
+    pursuer of :func:`rotate_to_ts_upper_bound`.
     """
 
     params: GameParameters
     speed: float
     band: float = 0.01
+    switch_at_ts: bool = False
 
     def controls(self, x, y, t=None, speed=None) -> tuple[np.ndarray, np.ndarray]:
         """The wheel speeds ``(u1, u2)`` at reduced states ``(x, y)``."""
@@ -296,12 +523,13 @@ class TrackingPursuer:
         ya = np.abs(y)               # behind: the mirror y -> -y, the wheels negated
         sign = np.where(y < 0, -1.0, 1.0)
         u1, u2 = tracking_controls(p, x, ya, self.band)
-        straight = straight_set(p, self.speed, x, ya) & (ya > 0)
+        into = in_region_one if self.switch_at_ts else straight_set
+        straight = into(p, self.speed, x, ya) & (ya > 0)
         return sign * np.where(straight, p.Vp_max, u1), sign * np.where(straight, p.Vp_max, u2)
 
     def name(self) -> str:
-        """``tracking pursuer`` with its band."""
-        return f"tracking pursuer (band {self.band:.3g} rad)"
+        """``tracking pursuer`` with its band (and its switch, if at the TS)."""
+        return f"tracking pursuer (band {self.band:.3g} rad{', straight in Region I' if self.switch_at_ts else ''})"
 
     @classmethod
     def for_hold(cls, params: GameParameters, speed: float, dt: float) -> "TrackingPursuer":
