@@ -42,9 +42,10 @@ def test_value_bounds_states_say_which_side_is_rigorous(quick_records):
     """CLAIMS.md's evidence of value-bounds, per state: both sides and whether each is rigorous (a certified argument)
     or sampled; only rigorous sides make a bracket. Every lower side is proven (the committed line's reply bound or
     radial flight), and every upper side: the tracking pursuer on the y-axis ahead, elsewhere the smallest of the
-    straight drive's guarantee in its set, the rotate-then-track and the rotate-then-drive pursuers' (issue 29)."""
-    from verify.paper.game.tracking import (rotate_then_drive_upper_bound, rotation_upper_bound,
-                                            straight_capture_time, straight_set)
+    straight drive's guarantee in its set, the rotate-then-track, rotate-then-drive and rotate-to-TS pursuers'
+    (issue 29)."""
+    from verify.paper.game.tracking import (rotate_then_drive_upper_bound, rotate_to_ts_upper_bound,
+                                            rotation_upper_bound, straight_capture_time, straight_set)
     from verify.paper.params import GameParameters
     p = GameParameters()
     states = quick_records["value-bounds"]["evidence"]["states"]
@@ -61,7 +62,11 @@ def test_value_bounds_states_say_which_side_is_rigorous(quick_records):
                     float(rotate_then_drive_upper_bound(p, s["speed"], s["x"], s["y"])))
             if straight_set(p, s["speed"], s["x"], s["y"]):
                 g = min(g, float(straight_capture_time(p, s["speed"], s["x"], s["y"])))
-            assert g - 1e-12 * (1 + g) <= s["upper"] <= g + 1e-8 * (1 + g), s
+            # the rotate-to-TS pursuer's Arb bound converges linearly away from its smooth branch: to 1e-7 (1 + g)
+            ts = float(rotate_to_ts_upper_bound(p, s["speed"], s["x"], s["y"]))
+            slack = 1e-6 if ts < g else 1e-8
+            g = min(g, ts)
+            assert g - 1e-12 * (1 + g) <= s["upper"] <= g + slack * (1 + g), s
         # a proven lower side never exceeds the sampled pursuers' guarantee by more than the loop's resolution
         if s["upper_sampled"] is not None:
             assert s["lower"] <= s["upper_sampled"] + 0.04

@@ -650,9 +650,8 @@ claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
                        "feedbacks against the strongest evaders found (upper), the HJI value between them; every lower "
                        "side proven in Arb (the committed line's reply bound, or radial flight), every upper side "
                        "proven (the tracking pursuer on the y-axis, the straight drive in its set, the "
-                       "rotate-then-track and rotate-then-drive pursuers elsewhere), the HJI within three error bars "
-                       "of every proven "
-                       "bracket"),
+                       "rotate-then-track, rotate-then-drive and rotate-to-TS pursuers elsewhere), the HJI within "
+                       "three error bars of every proven bracket"),
       general=True, cost=35, sampled=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall",
                                       "rigorous-bracket"),
       expect="lower-straight-line=verified upper-feedback=verified consistency=verified filippov-stall=verified "
@@ -726,8 +725,8 @@ def value_bounds(ctx: Context) -> Outcome:
                    "upper_sampled bounds the value only as far as the evader search found the worst evader; lower and "
                    "upper are proven where lower_rigorous / upper_rigorous say so: the line's reply bound or radial "
                    "flight (verify.paper.certify.tracking.certified_bracket), the tracking pursuer on the y-axis, "
-                   "the straight drive in its set and the rotate-then-track and rotate-then-drive pursuers elsewhere "
-                   "(derivations.tracking); "
+                   "the straight drive in its set and the rotate-then-track, rotate-then-drive and rotate-to-TS "
+                   "pursuers elsewhere (derivations.tracking); "
                    "the tracking pursuer reads the evader's "
                    "velocity (an Elliott-Kalton strategy), so its bound is on the upper value, the value under Isaacs' "
                    "condition"),
