@@ -235,6 +235,18 @@ FAULTS = (
              "convex kink and the maximum at a concave one, the reverse of the viscosity condition, so the reference "
              "HJI value the synthesis and V* are compared with is a different function."},
 
+    # ----- the tracking pursuers' guarantees (verify/paper/game/tracking.py) ----------------------------------------
+    {"id": "ts-entry-guarantee-short", "module": "strategies", "path": "verify/paper/game/tracking.py",
+     "old": "        return (np.where(on_ts, tx, self.end[0] + w * (self.bup[0] - self.end[0])),\n"
+            "                np.where(on_ts, ty, self.end[1] + w * (self.bup[1] - self.end[1])),\n"
+            "                np.where(on_ts, tt, self.end_time * (1.0 - w)))",
+     "new": "        return (np.where(on_ts, tx, self.end[0] + w * (self.bup[0] - self.end[0])),\n"
+            "                np.where(on_ts, ty, self.end[1] + w * (self.bup[1] - self.end[1])),\n"
+            "                np.where(on_ts, 0.995 * tt, self.end_time * (1.0 - w)))",
+     "kind": "constant",
+     "note": "The straight drive's guarantee from a TS point, tau_s(s), taken 0.5% short in the rotate-to-TS pursuer's "
+             "guarantee, so the bound it gives in Region II falls below the value there."},
+
     # ----- cycle (verify/paper/game/cycle.py) ------------------------------------------------------------------------
     {"id": "cycle-schedule-speeds-swap", "module": "cycle", "path": "verify/paper/game/cycle.py",
      "old": "return cls((float(t_A),), (params.Ve_max, params.Ve), period=float(t_A) + float(t_B))",
