@@ -322,6 +322,63 @@ BENCHMARKS.append(bench_hji)
 BENCHMARKS.append(bench_hji_flux)
 
 
+def bench_ts_guarantee() -> list[Benchmark]:
+    """The rotate-to-TS pursuer's guarantee (issue 29), both fast paths against plain baselines, paper parameters at
+    ``Ve_max``:
+
+    * floats, at 12 Region II states: :func:`~verify.paper.game.tracking.rotate_to_ts_upper_bound` (candidate chords,
+      golden sections, bisection) against a dense scan (3001 turn lengths by 6001 points of the entry curve), with
+      each one's largest distance from ``V*`` (which equals the guarantee there);
+    * Arb, at ``(0.5, 1.05)``: :func:`~verify.paper.certify.tracking.rotate_to_ts_bound_ball` with the mean-value form
+      on the first-entry branch against the same branch and bound without it (it spends its budget of 4000
+      intervals), the bound's excess over ``V*`` in the note."""
+    from verify.paper.certify.tracking import rotate_to_ts_bound_ball
+    from verify.paper.game.corrected import CorrectedSynthesis
+    from verify.paper.game.tracking import entry_curve, rotate_to_ts_upper_bound, rotation_turn_bound
+    from verify.paper.params import DEFAULTS
+    p, V = DEFAULTS, DEFAULTS.Ve_max
+    C = CorrectedSynthesis.from_params(p, V)
+    g = np.linspace(0.05, 1.6, 32)
+    X, Y = (a.ravel() for a in np.meshgrid(g, g))
+    two = np.flatnonzero(C.value(X, Y).family == 3)
+    pick = two[np.linspace(0, two.size - 1, 12).astype(int)]
+    x, y = X[pick], Y[pick]
+    Vs = C.value(x, y).V
+    t0 = time.perf_counter()
+    fast = rotate_to_ts_upper_bound(p, V, x, y)
+    t_fast = time.perf_counter() - t0
+    curve = entry_curve(p, V)
+    cx, cy, cT = curve.point(np.linspace(0.0, 2.0, 6001))
+    t0 = time.perf_counter()
+    dense = []
+    for xi, yi in zip(x, y):
+        r, phi, S = (float(np.ravel(v)[0]) for v in rotation_turn_bound(p, V, xi, yi))
+        s = np.linspace(0.0, S, 3001)[:, None]
+        zx, zy = r * np.sin(phi - p.Vp_max / p.b * s), r * np.cos(phi - p.Vp_max / p.b * s)
+        inside = np.hypot(cx[None, :] - zx, cy[None, :] - zy) <= V * s
+        first = np.where(inside.any(axis=1), cT[np.argmax(inside, axis=1)], -np.inf)
+        dense.append(float(np.max(s[:, 0] + first)))
+    t_dense = time.perf_counter() - t0
+    e_fast, e_dense = float(np.max(np.abs(fast - Vs) / Vs)), float(np.max(np.abs(np.array(dense) - Vs) / Vs))
+    t0 = time.perf_counter()
+    mv = rotate_to_ts_bound_ball(p, V, 0.5, 1.05)
+    t_mv = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    plain = rotate_to_ts_bound_ball(p, V, 0.5, 1.05, mean_value=False)
+    t_plain = time.perf_counter() - t0
+    v0 = float(C.value(np.array([0.5]), np.array([1.05])).V[0])
+    return [Benchmark("ts_guarantee_float", t_fast, "s", t_dense, t_dense / t_fast,
+                      f"12 Region II states; largest |bound - V*| / V*: {e_fast:.1e} (fast) against {e_dense:.1e} "
+                      "(dense scan)"),
+            Benchmark("ts_guarantee_arb", t_mv, "s", t_plain, t_plain / t_mv,
+                      f"(0.5, 1.05), tol 1e-7: {mv['intervals']} intervals, bound - V* = "
+                      f"{mv['bound_float'] - v0:.1e} (mean-value form) against {plain['intervals']} intervals"
+                      f"{' (budget spent)' if plain['budget_exhausted'] else ''}, {plain['bound_float'] - v0:.1e}")]
+
+
+BENCHMARKS.append(bench_ts_guarantee)
+
+
 def bench_reply_bound() -> Benchmark:
     """The reply-bound certificate at universal-surface's witness: Arb branch-and-bound against plain bisection.
 

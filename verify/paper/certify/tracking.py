@@ -358,7 +358,7 @@ def _entry_functions(params: GameParameters, speed):
 
 
 def rotate_to_ts_bound_ball(params: GameParameters, speed, x_state, y_state, *, tol: float = 1e-7,
-                            max_intervals: int = 4000, bits: int = 40) -> dict:
+                            max_intervals: int = 4000, bits: int = 40, mean_value: bool = True) -> dict:
     """Enclose the guarantee of the pursuer that turns in place until the state enters Region I through the TS or the
     barrier (then drives straight) or the evader is on the heading beyond ``y_c`` (then tracks)
     (:func:`~verify.paper.game.tracking.rotate_to_ts_upper_bound`, derived in :mod:`derivations.tracking`), by the
@@ -369,9 +369,11 @@ def rotate_to_ts_bound_ball(params: GameParameters, speed, x_state, y_state, *, 
     and the evader within ``Ve c`` of it; the curve's cells, in order, are excluded where their enclosure is farther
     than that from ``Z``, down to cells of the interval's width, and the interval's bound is ``c`` plus the guarantee
     at the first cell not excluded (every point the evader can reach then lies at or after it, where the guarantee is
-    smaller). The axis events are bounded as in :func:`rotate_then_drive_bound_ball`. The convergence is linear in the
-    interval's width (no mean-value form), so ``tol`` is looser than there. Returns the fields of
-    :func:`rotation_bound_ball`.
+    smaller). That bound converges linearly in the interval's width; where a cell ``[ta, tb]`` after the excluded ones
+    is proven to hold the first entry for every ``t`` of the interval as one smooth branch (``G(t, tb) < 0`` and
+    ``G_theta < 0`` on the box, ``G = |P - Z(t)|^2 - (Ve t)^2``), the mean-value form ``F(m) + |F'| (c - a) / 2`` with
+    ``F' = 1 - T' G_t / G_theta`` replaces it (``mean_value=False``, the benchmark's baseline, leaves it out). The axis
+    events are bounded as in :func:`rotate_then_drive_bound_ball`. Returns the fields of :func:`rotation_bound_ball`.
     """
     ok, why = tracking_hypotheses(params, speed, max(float(params.l), float(np.hypot(x_state, y_state))))
     if not ok:
@@ -412,7 +414,7 @@ def rotate_to_ts_bound_ball(params: GameParameters, speed, x_state, y_state, *, 
         got = search(fmpq(0), fmpq(1))
         return got if got is not None else search(fmpq(1), fmpq(2))
 
-    def mean_value(a: fmpq, c: fmpq, ta: fmpq, eta: fmpq) -> arb | None:
+    def first_entry_mean_value(a: fmpq, c: fmpq, ta: fmpq, eta: fmpq) -> arb | None:
         # On [a, c] the first entry is a smooth branch theta*(t) where a cell [ta, tb] after the excluded ones holds
         # it for every t: its far end inside every disc (G(t, tb) < 0, G = |P - Z(t)|^2 - (Ve t)^2) and G strictly
         # falling along it (G_theta < 0), and its near end not inside (G(t, ta) >= 0: after excluded cells, or proven
@@ -456,7 +458,7 @@ def rotate_to_ts_bound_ball(params: GameParameters, speed, x_state, y_state, *, 
         if ta is None:
             return None
         ub = arb(c) + upper_time(ta)
-        mv = mean_value(a, c, ta, eta)
+        mv = first_entry_mean_value(a, c, ta, eta) if mean_value else None
         if mv is not None and mv.upper() < ub.upper():
             ub = mv
         return ub
@@ -575,7 +577,7 @@ def _rotation_functions(params: GameParameters, speed):
 
 
 def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha: float | None = None,
-                      line_bound: float | None = None, max_boxes: int = 20_000) -> dict:
+                      line_bound: float | None = None, max_boxes: int = 20_000, ts_estimate: float | None = None) -> dict:
     """The rigorous sides of the value's bracket at one state.
 
     * lower: the larger of the radial-flight bound ``(r - l)/(Vp - Ve)`` (:mod:`derivations.tracking`, enclosed in
@@ -585,7 +587,8 @@ def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha:
       smallest of the straight drive's guarantee in its set (:func:`straight_drive_bound_ball`), the
       rotate-then-track pursuer's (:func:`rotation_bound_ball`), the rotate-then-drive pursuer's
       (:func:`rotate_then_drive_bound_ball`) and the rotate-to-TS pursuer's (:func:`rotate_to_ts_bound_ball`, the
-      paper's Region II play; tried where its float guarantee is below the others').
+      paper's Region II play; tried where its float guarantee, ``ts_estimate`` if given (a batch of states computes
+      it at once, :func:`~verify.paper.game.tracking.rotate_to_ts_upper_bound`), is below the others').
 
     Returns
     -------
@@ -625,7 +628,8 @@ def certified_bracket(params: GameParameters, speed, x_state, y_state, *, alpha:
         if drive["holds"] and (up is None or drive["bound_float"] < up):
             up, up_by = drive["bound_float"], "rotate-then-drive pursuer"
         # the TS pursuer's enclosure costs about ten times the others': tried where its float guarantee is lower
-        est = float(rotate_to_ts_upper_bound(params, float(speed), float(x_state), float(y_state)))
+        est = (float(rotate_to_ts_upper_bound(params, float(speed), float(x_state), float(y_state)))
+               if ts_estimate is None else float(ts_estimate))
         if np.isfinite(est) and (up is None or est < up * (1 - 1e-6)):
             ts = rotate_to_ts_bound_ball(params, speed, x_state, y_state)
             if ts["holds"] and (up is None or ts["bound_float"] < up):

@@ -23,7 +23,7 @@ from verify.core.coverage import value_set
 from verify.paper.game.bounds import axis_structure, bounds_states, lattice_step, search_coverage, value_bracket
 from verify.paper.game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
 from verify.paper.game.play import play_sampled, rotation_limited_hold, straight_evader
-from verify.paper.game.tracking import TrackingPursuer, axis_upper_bound
+from verify.paper.game.tracking import TrackingPursuer, axis_upper_bound, rotate_to_ts_upper_bound
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 from verify.prover.arb import NegativeControlError
@@ -806,8 +806,14 @@ def _certify_sides(p: GameParameters, rows: list[dict]) -> dict:
     OCP's committed line) and ``upper_sampled`` (the feedbacks' worst evader found). Returns the bracket's summary:
     per group of states the widths ``(upper - lower) / upper`` of the rigorous brackets."""
     groups: dict[str, dict] = {}
-    for r in rows:
-        c = certified_bracket(p, r["speed"], r["x"], r["y"], alpha=r["lower_alpha"], line_bound=r["lower"])
+    ts = {}         # the rotate-to-TS pursuer's float guarantee, a batch per speed (it decides whether to enclose it)
+    for v in {r["speed"] for r in rows}:
+        mine = [i for i, r in enumerate(rows) if r["speed"] == v]
+        est = rotate_to_ts_upper_bound(p, v, np.array([rows[i]["x"] for i in mine]), np.array([rows[i]["y"] for i in mine]))
+        ts.update(zip(mine, est.tolist()))
+    for i, r in enumerate(rows):
+        c = certified_bracket(p, r["speed"], r["x"], r["y"], alpha=r["lower_alpha"], line_bound=r["lower"],
+                              ts_estimate=ts[i])
         r["lower_line"], r["upper_sampled"] = r["lower"], r["upper"]
         r["lower"], r["lower_rigorous"], r["lower_by"] = c["lower"], True, c["lower_by"]
         if c["upper"] is not None:

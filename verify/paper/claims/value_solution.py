@@ -305,9 +305,12 @@ def value_solution(ctx: Context) -> Outcome:
     rng = np.random.default_rng(ctx.seed + 29)
     rows = []
     for v in speeds:
-        for kind, x0, y0 in solution_states(p, v, Cs[v], rng, ctx.samples(20, 14, 40) if v == p.Ve_max else ctx.samples(10, 6, 20)):
+        states = solution_states(p, v, Cs[v], rng, ctx.samples(20, 14, 40) if v == p.Ve_max else ctx.samples(10, 6, 20))
+        # the rotate-to-TS pursuer's float guarantee as a batch (the bracket encloses it where it is the lowest)
+        ts = rotate_to_ts_upper_bound(p, v, np.array([s[1] for s in states]), np.array([s[2] for s in states]))
+        for (kind, x0, y0), est in zip(states, ts.tolist()):
             line, alpha = best_straight_line(p, x0, y0, v)
-            c = certified_bracket(p, v, x0, y0, alpha=alpha, line_bound=line)
+            c = certified_bracket(p, v, x0, y0, alpha=alpha, line_bound=line, ts_estimate=est)
             rows.append({"x": x0, "y": y0, "speed": v, "kind": kind, "value": None, "lower": c["lower"],
                          "upper": c["upper"], "lower_by": c["lower_by"], "upper_by": c["upper_by"],
                          "width": None if c["upper"] is None else (c["upper"] - c["lower"]) / c["upper"]})

@@ -189,7 +189,8 @@ def _refined_sup(g, s: np.ndarray, refine: int) -> tuple[np.ndarray, np.ndarray]
         left = ga >= gc
         lo, hi = np.where(left, lo, a), np.where(left, c, hi)
         a, c = np.where(left, hi - w * (hi - lo), c), np.where(left, a, lo + w * (hi - lo))
-        ga, gc = np.where(left, g(a), gc), np.where(left, ga, g(c))
+        gn = g(np.where(left, a, c))        # the one new point per row
+        ga, gc = np.where(left, gn, gc), np.where(left, ga, gn)
     top = np.maximum(best, np.maximum(ga, gc))
     where = np.where(best >= np.maximum(ga, gc), np.take_along_axis(s, i, 1), np.where(ga >= gc, a, c))
     return top, where
@@ -220,7 +221,7 @@ def rotate_then_drive_upper_bound(p: GameParameters, speed: float, x, y, n: int 
     """The guarantee of the pursuer that turns in place towards the evader until the state enters the straight set
     (then drives straight) or the evader is on the heading beyond ``y_c`` (then tracks), :mod:`derivations.tracking`.
 
-    From a state of the straight set it is the straight drive's time. Elsewhere, against every evader, the first of
+    From a state of the straight set it is the straight drive's time (0 in the capture disc). Elsewhere, against every evader, the first of
     those events comes by the turn's end ``S``, at a point of the set's front edge or of the axis beyond ``y_c``
     within ``Ve s`` of where the evader started (in the world, where the turning pursuer stands still), so the
     capture comes by ``sup_{0 <= s <= S} max(s + U(reach(s)) [reach(s) >= y_c], s + edge_time(x_min(s)))`` with
@@ -262,6 +263,7 @@ def rotate_then_drive_upper_bound(p: GameParameters, speed: float, x, y, n: int 
     top = np.where(inside, straight_capture_time(p, speed, xa, ya), top)
     # on the axis there is no turn: the guarantee is U (the straight drive's below y_c, tracking beyond)
     top = np.where(xa == 0, axis_upper_bound(p, speed, ya), top)
+    top = np.where(np.hypot(xa, ya) <= p.l, 0.0, top)        # captured already
     return top.reshape(shape)
 
 
@@ -308,14 +310,14 @@ def entry_curve(p: GameParameters, speed: float) -> EntryCurve:
     return _entry_curve(float(p.l), float(p.b), float(p.Vp_max), float(speed))
 
 
-def _first_entry(curve: EntryCurve, zx, zy, rad, k: int = 64, sub: int = 32, bisect: int = 44) -> np.ndarray:
+def _first_entry(curve: EntryCurve, zx, zy, rad, k: int = 64, sub: int = 32, iterations: int = 14) -> np.ndarray:
     """The guarantee ``T`` at the first point of ``curve`` (smallest ``theta``) within ``rad`` of ``(zx, zy)``, for
     arrays of one shape; ``-inf`` where none is found.
 
     The curve is cut into ``2 k`` chords; a chord is a candidate where its distance to the centre is at most ``rad``
     plus the curve's sagitta over it. On the first candidates in order (up to four) the curve is scanned at ``sub + 1``
-    points and at the chord's point nearest the centre, and the first point inside is bisected against the point
-    before it. A disc that meets the curve only between those points is missed: floats, not a proof (that is
+    points and at the chord's point nearest the centre, and the crossing between the first point inside and the
+    point before it is found by the Illinois method. A disc that meets the curve only between those points is missed: floats, not a proof (that is
     :func:`verify.paper.certify.tracking.rotate_to_ts_bound_ball`)."""
     th = np.concatenate([np.linspace(0.0, 1.0, k + 1), np.linspace(1.0, 2.0, k + 1)[1:]])
     cx, cy, _ = curve.point(th)
@@ -382,11 +384,23 @@ def _first_entry(curve: EntryCurve, zx, zy, rad, k: int = 64, sub: int = 32, bis
             h = np.flatnonzero(hit)
             lo, hi = lo[h], hi[h]
             cx0, cy0, cr0 = qx0[h, 0], qy0[h, 0], qr[h, 0]
-            for _ in range(bisect):
-                mid = 0.5 * (lo + hi)
-                qx, qy, _ = curve.point(mid)
-                ii = np.hypot(qx - cx0, qy - cy0) <= cr0
-                lo, hi = np.where(ii, lo, mid), np.where(ii, mid, hi)
+
+            def gap(t, cx0=cx0, cy0=cy0, cr0=cr0):       # > 0 outside the disc, <= 0 inside
+                ex, ey, _ = curve.point(t)
+                return np.hypot(ex - cx0, ey - cy0) - cr0
+            # the crossing between lo (outside) and hi (inside) by the Illinois method (regula falsi that halves the
+            # retained end's value): superlinear on the smooth gap, and it keeps the bracket
+            g_lo, g_hi = gap(lo), gap(hi)
+            side = np.zeros(lo.shape, np.int8)
+            for _ in range(iterations):
+                den = g_hi - g_lo
+                t = np.where(den < 0, hi - g_hi * (hi - lo) / np.where(den < 0, den, -1.0), 0.5 * (lo + hi))
+                t = np.where((t > lo) & (t < hi), t, 0.5 * (lo + hi))
+                gt = gap(t)
+                inside = gt <= 0
+                hi, g_hi = np.where(inside, t, hi), np.where(inside, gt, np.where(side == 1, 0.5 * g_hi, g_hi))
+                lo, g_lo = np.where(inside, lo, t), np.where(inside, np.where(side == -1, 0.5 * g_lo, g_lo), gt)
+                side = np.where(inside, -1, 1).astype(np.int8)
             res[todo[h]] = curve.point(hi)[2]
             todo = todo[~hit]
             todo = todo[cand[todo].any(axis=1)]
@@ -421,7 +435,8 @@ def _curve_crossing_windows(p: GameParameters, speed: float, curve: EntryCurve, 
     """``n`` turn lengths per state (``(N, n)``) around the time the evader's start, standing still, crosses the
     entry curve as the pursuer turns (its point at radius ``r``, if any): the disc of radius ``Ve s`` meets the curve
     only within about ``Ve s0 / (r omega |e_phi . n|)`` of that time (``n`` the curve's normal); the window is twice
-    that wide (all of ``[0, S]`` where the crossing is slow)."""
+    that wide (all of ``[0, S]`` where the crossing is slow). ``None`` where no state has such a window (the scan of
+    ``[0, S]`` covers them)."""
     om = p.Vp_max / p.b
     th = np.linspace(0.0, 2.0, 2049)
     cx, cy, _ = curve.point(th)
@@ -438,6 +453,8 @@ def _curve_crossing_windows(p: GameParameters, speed: float, curve: EntryCurve, 
     with np.errstate(invalid="ignore", divide="ignore"):
         half = np.where(rate > 2 * speed, 2 * speed * np.abs(s0) / np.maximum(rate - speed, 1e-300), np.inf)
     ok = np.isfinite(s0) & np.isfinite(half)
+    if not ok.any():
+        return None
     lo = np.clip(np.where(ok, s0 - half, 0.0), 0.0, S[:, 0])
     hi = np.clip(np.where(ok, s0 + half, S[:, 0]), 0.0, S[:, 0])
     return lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, n)[None, :]
@@ -448,7 +465,8 @@ def rotate_to_ts_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257
     until the state enters Region I (through the TS or the barrier: then it drives straight) or the evader is on the
     heading beyond ``y_c`` (then it tracks), :mod:`derivations.tracking` ("rotate, then switch at the TS").
 
-    From a state of Region I (:func:`in_region_one`) it is the straight drive's time; on the axis ``U``.
+    From a state of Region I (:func:`in_region_one`) it is the straight drive's time; on the axis ``U``; 0 in the
+    capture disc.
     Elsewhere the capture comes by ``sup_{0 <= s <= S} max(s + U(reach(s)) [reach(s) >= y_c], s + T(theta_min(s)))``
     with ``T(theta_min(s))`` the straight drive's guarantee at the entry curve's first point (:class:`EntryCurve`)
     within ``Ve s`` of the evader's start as the turning pursuer sees it. In Region II this is the paper's play, so it
@@ -472,7 +490,10 @@ def rotate_to_ts_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257
         zx, zy = r * np.sin(phi - om * s), r * np.cos(phi - om * s)
         return s + _first_entry(curve, zx, zy, speed * s)
 
-    windows = [S * np.linspace(0.0, 1.0, n)[None, :], _curve_crossing_windows(p, speed, curve, r, phi, S, n)]
+    windows = [S * np.linspace(0.0, 1.0, n)[None, :]]
+    crossing = _curve_crossing_windows(p, speed, curve, r, phi, S, n)
+    if crossing is not None:
+        windows.append(crossing)
     top = np.maximum(_refined_sup(on_axis, _alignment_window(p, speed, r, phi, S, n), refine)[0],
                      np.max([_refined_sup(on_curve, w, refine)[0] for w in windows], axis=0))[:, 0]
     inside = in_region_one(p, speed, xa, ya)
@@ -480,6 +501,7 @@ def rotate_to_ts_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257
         T = _compiled()[4](xa, ya, p.l, p.b, p.Vp_max, speed)
     top = np.where(inside, T, top)
     top = np.where(xa == 0, axis_upper_bound(p, speed, ya), top)
+    top = np.where(np.hypot(xa, ya) <= p.l, 0.0, top)        # captured already
     return top.reshape(shape)
 
 
