@@ -78,6 +78,20 @@ def test_jumps_flag_a_discontinuity():
     assert not _jumps(f, X, Y, g[1] - g[0])
 
 
+def test_jumps_across_the_barrier_are_told_apart():
+    """The value jumps across the barrier (Lemma 7): a jump along a segment standing for it is marked
+    ``across_barrier``; the same jump with the barrier elsewhere is not."""
+    class F:
+        pass
+    g = np.linspace(0, 1, 50)
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    f = F()
+    f.V, f.Vx, f.Vy, f.family = X + Y + (X > 0.5) * 0.3, np.ones_like(X), np.ones_like(X), np.full(X.shape, 5)
+    on = _jumps(f, X, Y, g[1] - g[0], barrier=((0.5, -0.1), (0.5, 1.1)))
+    off = _jumps(f, X, Y, g[1] - g[0], barrier=((0.2, -0.1), (0.2, 1.1)))
+    assert on and all(j["across_barrier"] for j in on) and not any(j["across_barrier"] for j in off)
+
+
 def test_the_corrected_evader_heads_atan_b_over_y_on_the_axis():
     sx, cy = corrected_evader(P, 0.6).direction(np.zeros(3), np.array([2.0, 3.0, 4.0]))
     assert np.allclose(np.arctan2(sx, cy), np.arctan(P.b / np.array([2.0, 3.0, 4.0])))

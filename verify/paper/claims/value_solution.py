@@ -186,10 +186,19 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
     return status, detail, {**ev, "samples": n}
 
 
-def _jumps(F, X, Y, h: float) -> list[dict]:
+def _crosses(p0, p1, q0, q1) -> bool:
+    """Whether the segments ``p0 p1`` and ``q0 q1`` meet (orientations of each pair's ends about the other)."""
+    def side(a, b, c):
+        return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+    return (side(p0, p1, q0) * side(p0, p1, q1) <= 0) and (side(q0, q1, p0) * side(q0, q1, p1) <= 0)
+
+
+def _jumps(F, X, Y, h: float, barrier=None) -> list[dict]:
     """Neighbour pairs of a lattice field ``F`` (``(n, n)`` arrays, spacing ``h``) whose difference exceeds three
     local Lipschitz bounds ``h max(|grad V|)`` of the pair (pairs with a captured node left out: the value jumps at
-    the capture circle's non-usable part), worst first."""
+    the capture circle's non-usable part), worst first. With ``barrier`` (its two ends, the BUP and its TS end) each
+    pair says whether it straddles it (``across_barrier``): the barrier of Lemma 7 is where the value jumps, between
+    the states captured through the UP and those that first go round it."""
     V, G, fam = F.V, np.hypot(F.Vx, F.Vy), F.family
     out = []
     for axis in (0, 1):
@@ -202,9 +211,10 @@ def _jumps(F, X, Y, h: float) -> list[dict]:
         ok = (fam[a] > 0) & (fam[b] > 0) & np.isfinite(d) & np.isfinite(loc)
         ratio = np.where(ok, d / np.where(loc > 0, loc, np.inf), 0.0)
         for i in zip(*np.nonzero(ratio > 3)):
+            p0, p1 = (float(X[a][i]), float(Y[a][i])), (float(X[b][i]), float(Y[b][i]))
             out.append({"ratio": float(ratio[i]), "jump": float(d[i]),
-                        "families": (int(fam[a][i]), int(fam[b][i])),
-                        "from": [float(X[a][i]), float(Y[a][i])], "to": [float(X[b][i]), float(Y[b][i])]})
+                        "families": (int(fam[a][i]), int(fam[b][i])), "from": list(p0), "to": list(p1),
+                        "across_barrier": bool(barrier is not None and _crosses(p0, p1, *barrier))})
     return sorted(out, key=lambda j: -j["ratio"])
 
 
@@ -226,8 +236,10 @@ def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Stat
         rot = np.isin(F.family, (3, 4, 5, 6))
         res = np.abs(C.main_equation_residual(X[rot], Y[rot], F.Vx[rot], F.Vy[rot]))
         res = res[np.isfinite(res)]
-        jumps = _jumps(F, X, Y, h)
-        changed = [j for j in jumps if j["families"][0] in CHANGED or j["families"][1] in CHANGED]
+        S = C.partition.surfaces
+        jumps = _jumps(F, X, Y, h, barrier=(S.bup, S.barrier_end))
+        changed = [j for j in jumps if (j["families"][0] in CHANGED or j["families"][1] in CHANGED)
+                   and not j["across_barrier"]]
         # the axis: V* from Region III at x = 1e-7 against U on the axis (the start value of its characteristics)
         ya = y_c * np.array([1.05, 1.3, 1.7, 2.5])
         seam = float(np.max(np.abs(C.value(np.full(4, 1e-7), ya).V - C.value(np.zeros(4), ya).V)))
@@ -245,7 +257,8 @@ def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Stat
         ok &= bool(good)
         notes.append(f"V = {speed:g}: main-equation residual <= {res.max():.1e} on {res.size} rotation states; on a "
                      f"{h:.3g} lattice {len(jumps)} neighbour jumps beyond three local Lipschitz bounds, "
-                     f"{len(changed)} of them at a changed family (the others are the paper's, at the capture disc); "
+                     f"{len(changed)} of them at a changed family off the barrier (the others are the paper's, at the "
+                     f"capture disc, or across the barrier: {sum(j['across_barrier'] for j in jumps)}); "
                      f"Region III meets U on the axis to {seam:.1e}; the HJI heading from the axis within three error "
                      f"bars of atan(b/y) at {len(heads) - len(off)} of {len(heads)} heights")
     detail = (f"{len(T.checks) - len(failed)} of {len(T.checks)} identities of the tracking surface hold; " + "; ".join(notes)
