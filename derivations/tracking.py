@@ -45,8 +45,10 @@ The paper's synthesis is not the value on the axis beyond ``y_c = l Vp / Ve`` (f
   retro-time ``tau`` the straight drive's disc of radius ``Ve tau`` about ``(x, y - Vp tau)`` is tangent to the capture
   circle from inside, so the straight drive captures every evader from there by ``tau``: by ``tau_s(s) = b cos s /
   (Vp sin s)`` from the TS point of parameter ``s`` (falling in ``s``, from ``l / Ve`` at ``(0, y_c)``), and along the
-  barrier by ``tau`` falling linearly from ``tau_s(S) = b Ve / (Vp k)`` at its TS end to 0 at the BUP. From a state
-  outside the straight set (so outside Region I, which that set contains), the first event of the turn is an entry
+  barrier by ``tau`` falling linearly from ``tau_s(S) = b Ve / (Vp k)`` at its TS end to 0 at the BUP. The map
+  ``(s, tau) -> `` the path's point has Jacobian ``(l - Ve tau)(Vp cos s - Ve) > 0`` inside its domain, so Region I's
+  edge, off the circle and the axis, is the TS and the barrier. From a state outside Region I (the straight set
+  contains it), the first event of the turn is an entry
   through the TS or the barrier, or an alignment on the axis beyond ``y_c`` (tracking, ``U``), at a point within
   ``Ve s`` of where the evader started; a capture during the turn is through the non-usable part of the circle, and
   the turn, with the evader standing still there, would have brought it to the BUP later. So the pursuer captures
@@ -238,6 +240,11 @@ def tracking_surface() -> TrackingSurface:
     P, W, Bar, S_up = retro_path(), switching(), barrier(), usable_part().angle
     X_, Y_ = P.forward
     checks["up_path_straight_fit_residual"] = sp.simplify(sp.expand(X_**2 + (Y_ - Vp * tau) ** 2 - (l - Ve * tau) ** 2))
+    # the map (s, tau) -> (X, Y) has Jacobian (l - Ve tau)(Vp cos s - Ve), nonzero for s < S, tau < l/Ve: a local
+    # diffeomorphism inside, so Region I's edge off the circle and the axis is the image of its domain's edge (the TS,
+    # the barrier s = S, the apex), whatever the map does globally
+    jac = sp.Matrix([[sp.diff(X_, s_up), sp.diff(X_, tau)], [sp.diff(Y_, s_up), sp.diff(Y_, tau)]]).det()
+    checks["up_path_jacobian_residual"] = sp.simplify(jac - (l - Ve * tau) * (Vp * sp.cos(s_up) - Ve))
     TS = transition_surface()
     rv = {rho_v: Ve / Vp}
     ts_point = (TS.x.subs(rv), TS.y.subs(rv))

@@ -22,7 +22,7 @@ P = GameParameters()
 
 def test_the_derivations_facts_hold():
     T = tracking_surface()
-    for name in ("up_path_straight_fit_residual", "ts_on_up_path_residual", "ts_time_falls_residual",
+    for name in ("up_path_straight_fit_residual", "up_path_jacobian_residual", "ts_on_up_path_residual", "ts_time_falls_residual",
                  "ts_start_residual", "barrier_end_on_ts_residual", "barrier_end_time_residual",
                  "barrier_on_up_path_residual"):
         assert check_holds(name, T.checks[name]), name

@@ -7,7 +7,7 @@ import warnings
 import numpy as np
 import pytest
 
-from verify.paper.claims.value_solution import _jumps, _structure
+from verify.paper.claims.value_solution import _crosses, _jumps, _structure
 from verify.paper.game import Synthesis
 from verify.paper.game.corrected import CorrectedSynthesis, corrected_evader
 from verify.paper.game.tracking import axis_upper_bound
@@ -90,6 +90,8 @@ def test_jumps_across_the_barrier_are_told_apart():
     on = _jumps(f, X, Y, g[1] - g[0], barrier=((0.5, -0.1), (0.5, 1.1)))
     off = _jumps(f, X, Y, g[1] - g[0], barrier=((0.2, -0.1), (0.2, 1.1)))
     assert on and all(j["across_barrier"] for j in on) and not any(j["across_barrier"] for j in off)
+    # collinear but apart, and touching at an end
+    assert not _crosses((0, 0), (1, 0), (2, 0), (3, 0)) and _crosses((0, 0), (1, 0), (1, 0), (1, 1))
 
 
 def test_the_corrected_evader_heads_atan_b_over_y_on_the_axis():

@@ -187,10 +187,12 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
 
 
 def _crosses(p0, p1, q0, q1) -> bool:
-    """Whether the segments ``p0 p1`` and ``q0 q1`` meet (orientations of each pair's ends about the other)."""
+    """Whether the segments ``p0 p1`` and ``q0 q1`` meet (orientations of each pair's ends about the other, and their
+    boxes overlapping, which settles the collinear case)."""
     def side(a, b, c):
         return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-    return (side(p0, p1, q0) * side(p0, p1, q1) <= 0) and (side(q0, q1, p0) * side(q0, q1, p1) <= 0)
+    boxes = all(min(p0[k], p1[k]) <= max(q0[k], q1[k]) and min(q0[k], q1[k]) <= max(p0[k], p1[k]) for k in (0, 1))
+    return boxes and side(p0, p1, q0) * side(p0, p1, q1) <= 0 and side(q0, q1, p0) * side(q0, q1, p1) <= 0
 
 
 def _jumps(F, X, Y, h: float, barrier=None) -> list[dict]:
