@@ -62,9 +62,9 @@ def test_value_bounds_states_say_which_side_is_rigorous(quick_records):
                     float(rotate_then_drive_upper_bound(p, s["speed"], s["x"], s["y"])))
             if straight_set(p, s["speed"], s["x"], s["y"]):
                 g = min(g, float(straight_capture_time(p, s["speed"], s["x"], s["y"])))
-            # the rotate-to-TS pursuer's Arb bound converges linearly away from its smooth branch: to 1e-7 (1 + g)
+            # the rotate-to-TS pursuer's Arb bound is searched to 1e-7 (1 + g) (its tol; then rounded up to a dyadic)
             ts = float(rotate_to_ts_upper_bound(p, s["speed"], s["x"], s["y"]))
-            slack = 1e-6 if ts < g else 1e-8
+            slack = 2e-7 if ts < g else 1e-8
             g = min(g, ts)
             assert g - 1e-12 * (1 + g) <= s["upper"] <= g + slack * (1 + g), s
         # a proven lower side never exceeds the sampled pursuers' guarantee by more than the loop's resolution

@@ -93,7 +93,8 @@ def test_the_arb_bound_encloses_the_float_and_the_value(state):
     R = rotate_to_ts_bound_ball(P, 0.6, *state)
     f = float(rotate_to_ts_upper_bound(P, 0.6, *state))
     assert R["holds"] and not R["budget_exhausted"]
-    assert f <= R["bound_float"] <= f + 1e-6 * (1 + f) and R["gap"] <= 1e-6 * (1 + f)
+    # searched to its tol 1e-7 (1 + f), then rounded up to a dyadic
+    assert f <= R["bound_float"] <= f + 2e-7 * (1 + f) and R["gap"] <= 2e-7 * (1 + f)
 
 
 def test_states_it_does_not_cover_are_refused_with_the_reason():

@@ -9,6 +9,7 @@ import pytest
 
 from verify.paper.claims.value_solution import _crosses, _jumps, _structure
 from verify.paper.game import Synthesis
+from verify.paper.game.synthesis import ValueField
 from verify.paper.game.corrected import CorrectedSynthesis, corrected_evader
 from verify.paper.game.tracking import axis_upper_bound
 from verify.paper.params import GameParameters
@@ -65,30 +66,27 @@ def test_a_correction_that_does_not_meet_the_axis_is_caught(monkeypatch):
     assert bad.value == "failed" and ev["V=0.6"]["axis_seam"] > 0.04
 
 
-def test_jumps_flag_a_discontinuity():
-    class F:
-        pass
+def _stepped(step: float = 0.3):
+    """A lattice field on [0, 1]^2 with a jump of ``step`` at x = 0.5 (family 5, unit gradients): ``(F, X, Y, h)``."""
     g = np.linspace(0, 1, 50)
     X, Y = np.meshgrid(g, g, indexing="ij")
-    f = F()
-    f.V, f.Vx, f.Vy, f.family = X + Y + (X > 0.5) * 0.3, np.ones_like(X), np.ones_like(X), np.full(X.shape, 5)
-    j = _jumps(f, X, Y, g[1] - g[0])
+    F = ValueField(X + Y + (X > 0.5) * step, np.ones_like(X), np.ones_like(X), np.full(X.shape, 5))
+    return F, X, Y, g[1] - g[0]
+
+
+def test_jumps_flag_a_discontinuity():
+    f, X, Y, h = _stepped()
+    j = _jumps(f, X, Y, h)
     assert j and all(abs(r["from"][0] - 0.5) < 0.03 for r in j)
-    f.V = X + Y
-    assert not _jumps(f, X, Y, g[1] - g[0])
+    assert not _jumps(*_stepped(0.0))
 
 
 def test_jumps_across_the_barrier_are_told_apart():
     """The value jumps across the barrier (Lemma 7): a jump along a segment standing for it is marked
     ``across_barrier``; the same jump with the barrier elsewhere is not."""
-    class F:
-        pass
-    g = np.linspace(0, 1, 50)
-    X, Y = np.meshgrid(g, g, indexing="ij")
-    f = F()
-    f.V, f.Vx, f.Vy, f.family = X + Y + (X > 0.5) * 0.3, np.ones_like(X), np.ones_like(X), np.full(X.shape, 5)
-    on = _jumps(f, X, Y, g[1] - g[0], barrier=((0.5, -0.1), (0.5, 1.1)))
-    off = _jumps(f, X, Y, g[1] - g[0], barrier=((0.2, -0.1), (0.2, 1.1)))
+    f, X, Y, h = _stepped()
+    on = _jumps(f, X, Y, h, barrier=((0.5, -0.1), (0.5, 1.1)))
+    off = _jumps(f, X, Y, h, barrier=((0.2, -0.1), (0.2, 1.1)))
     assert on and all(j["across_barrier"] for j in on) and not any(j["across_barrier"] for j in off)
     # collinear but apart, and touching at an end
     assert not _crosses((0, 0), (1, 0), (2, 0), (3, 0)) and _crosses((0, 0), (1, 0), (1, 0), (1, 1))

@@ -14,12 +14,14 @@ the requested tolerance.
 from __future__ import annotations
 
 from fractions import Fraction
+from functools import lru_cache
 
 import numpy as np
 import sympy as sp
 from flint import arb, fmpq
 
-from derivations.symbols import Ve, Vp, b, l, x, y
+from derivations.paths import switching, usable_part
+from derivations.symbols import Ve, Vp, b, l, rho_d, rho_v, x, y
 from derivations.symbols import s as s_up
 from derivations.tracking import check_holds, tracking_surface
 from verify.paper.certify.exact import exact_substitution
@@ -151,16 +153,28 @@ def rotation_bound_ball(params: GameParameters, speed, x_state, y_state, *, tol:
         ``bound_float`` (a float at or above it), ``best`` (the largest point value of ``g`` found: the bound is
         within ``gap`` of the supremum), ``gap``, ``s_best``, ``turn`` (``S``'s upper end), ``intervals``.
     """
-    ok, why = tracking_hypotheses(params, speed, max(float(params.l), float(np.hypot(x_state, y_state))))
-    if not ok:
-        return {"holds": False, "reason": why}
-    start = _turn_start(params, speed, x_state, y_state)
-    if isinstance(start, str):
-        return {"holds": False, "reason": start}
+    start = _turn_case(params, speed, x_state, y_state)
+    if isinstance(start, dict):
+        return start
     om, kappa, r0, phi0 = start
     upper_on, value_at = _axis_events(params, speed, r0, phi0, om)
     return _turn_bound(upper_on, value_at, phi0, kappa, tol, max_intervals, bits,
                        "no alignment in the turn (the ray never meets the evader's disc)")
+
+
+def _turn_case(params: GameParameters, speed, x_state, y_state, refuse=None):
+    """The turn's start (:func:`_turn_start`) for a turning pursuer's bound, or the record ``{"holds": False,
+    "reason": ...}`` of why there is none: the axis guarantee's hypotheses (:func:`tracking_hypotheses`) at the
+    state's distance, then ``refuse()`` (a reason the pursuer does not turn from there, or ``None``), then the turn's
+    own conditions."""
+    ok, why = tracking_hypotheses(params, speed, max(float(params.l), float(np.hypot(x_state, y_state))))
+    if ok and refuse is not None:
+        why = refuse()
+        ok = why is None
+    if not ok:
+        return {"holds": False, "reason": why}
+    start = _turn_start(params, speed, x_state, y_state)
+    return {"holds": False, "reason": start} if isinstance(start, str) else start
 
 
 def _turn_start(params: GameParameters, speed, x_state, y_state):
@@ -253,14 +267,11 @@ def rotate_then_drive_bound_ball(params: GameParameters, speed, x_state, y_state
     drive's (:func:`straight_drive_bound_ball`): ``holds`` is false for them, with that reason. Returns the fields of
     :func:`rotation_bound_ball`.
     """
-    ok, why = tracking_hypotheses(params, speed, max(float(params.l), float(np.hypot(x_state, y_state))))
-    if not ok:
-        return {"holds": False, "reason": why}
-    if straight_drive_bound_ball(params, speed, x_state, y_state)["holds"]:
-        return {"holds": False, "reason": "in the straight set: the straight drive's guarantee applies"}
-    start = _turn_start(params, speed, x_state, y_state)
-    if isinstance(start, str):
-        return {"holds": False, "reason": start}
+    start = _turn_case(params, speed, x_state, y_state,
+                       refuse=lambda: ("in the straight set: the straight drive's guarantee applies"
+                                       if straight_drive_bound_ball(params, speed, x_state, y_state)["holds"] else None))
+    if isinstance(start, dict):
+        return start
     om, kappa, r0, phi0 = start
     axis_upper, axis_value = _axis_events(params, speed, r0, phi0, om, beyond_y_c=True)
     entry, exit_, disc, edge_time, x_c, fall = _edge_functions(params, speed)
@@ -304,38 +315,49 @@ def outside_region_one(params: GameParameters, speed, x_state, y_state) -> bool:
     ``z`` has ``tau`` a root of ``|z - (0, Vp tau)| = l - Ve tau`` and ``s = atan2(x, y - Vp tau)``; each of the two
     roots is excluded by its ``tau`` outside ``[0, l / Ve]``, its ``s`` beyond ``S`` or ``tau > tau_s(s)``."""
     sub = _exact_subs(params, speed)
-    L, B, P, V = (to_fmpq(str(sub[k])) for k in (l, b, Vp, Ve))
+    L, P, V = (to_fmpq(str(sub[k])) for k in (l, Vp, Ve))
     X, Y = abs(to_fmpq(float(x_state))), abs(to_fmpq(float(y_state)))
     k2, Bq = P * P - V * V, P * Y - V * L
     disc = Bq * Bq - k2 * (X * X + Y * Y - L * L)
     if disc < 0:
         return True
-    (S,) = enclosure(sp.acos(sub[Ve] / sub[Vp]))
+    F = _entry_arb(params, float(speed))
     sq = arb(disc).sqrt()
     for sign in (-1, 1):
         t = (arb(Bq) + sign * sq) / arb(k2)
         if t < 0 or t > arb(L / V):
             continue
         sv = arb.atan2(arb(X), arb(Y) - arb(P) * t)
-        if sv > S:
+        if sv > F["S"]:
             continue
-        if X > 0 and t > arb(B) * sv.cos() / (arb(P) * sv.sin()):
+        if X > 0 and t > F["time"].value(sv):
             continue
         return False
     return True
 
 
-def _entry_functions(params: GameParameters, speed):
-    """The entry curve of :class:`~verify.paper.game.tracking.EntryCurve` in Arb at the exact parameters: ``point``
-    (a cell ``[ta, tb]`` of ``theta`` -> balls ``(x, y)`` over it, and with ``slopes`` also ``dx/dtheta, dy/dtheta,
-    dT/dtheta``; a cell lies on one piece) and ``upper_time`` (``theta`` -> a ball above the straight drive's guarantee at every point of
-    parameter ``>= theta``: the guarantee falls along the curve)."""
+@lru_cache(maxsize=32)
+def _entry_arb(params: GameParameters, speed: float) -> dict:
+    """The derivation's TS (``x``, ``y``, ``time`` = ``tau_s``, in ``s``, compiled with their slopes), the UP angles
+    ``S`` and ``s_c``, the barrier's ends and ``tau_s(S)``, in Arb at the exact parameters (once per game)."""
     T = tracking_surface()
     sub = _exact_subs(params, speed)
     fx, fy, ft = (ArbFunction.from_sympy(e.subs(sub), (s_up,)) for e in (*T.ts_point, T.ts_time))
-    S, s_c = enclosure(sp.acos(sub[Ve] / sub[Vp]), sp.atan(sub[Ve] * sub[b] / (sub[Vp] * sub[l])))
+    ratios = {rho_v: sub[Ve] / sub[Vp], rho_d: sub[b] / sub[l]}
+    S, s_c = enclosure(usable_part().angle.subs(sub), switching().s_c.subs(ratios))
     (bx, by), (ex, ey) = (enclosure(*pt) for pt in ((c.subs(sub) for c in q) for q in T.barrier_ends))
     (t_end,) = enclosure(T.barrier_end_time.subs(sub))
+    return {"x": fx, "y": fy, "time": ft, "S": S, "s_c": s_c, "bup": (bx, by), "end": (ex, ey), "end_time": t_end}
+
+
+def _entry_functions(params: GameParameters, speed):
+    """The entry curve of :class:`~verify.paper.game.tracking.EntryCurve` in Arb at the exact parameters: ``point``
+    (a cell ``[ta, tb]`` of ``theta`` -> balls ``(x, y)`` over it, and with ``slopes`` also ``dx/dtheta, dy/dtheta,
+    dT/dtheta``; a cell lies on one piece) and ``upper_time`` (``theta`` -> a ball above the straight drive's
+    guarantee at every point of parameter ``>= theta``: the guarantee falls along the curve)."""
+    F = _entry_arb(params, float(speed))
+    fx, fy, ft, S, s_c, t_end = F["x"], F["y"], F["time"], F["S"], F["s_c"], F["end_time"]
+    (bx, by), (ex, ey) = F["bup"], F["end"]
     one = fmpq(1)
 
     def point(ta: fmpq, tb: fmpq, slopes: bool = False) -> tuple[arb, ...]:
@@ -375,16 +397,12 @@ def rotate_to_ts_bound_ball(params: GameParameters, speed, x_state, y_state, *, 
     ``F' = 1 - T' G_t / G_theta`` replaces it (``mean_value=False``, the benchmark's baseline, leaves it out). The axis
     events are bounded as in :func:`rotate_then_drive_bound_ball`. Returns the fields of :func:`rotation_bound_ball`.
     """
-    ok, why = tracking_hypotheses(params, speed, max(float(params.l), float(np.hypot(x_state, y_state))))
-    if not ok:
-        return {"holds": False, "reason": why}
-    if float(x_state) == 0.0:
-        return {"holds": False, "reason": "on the axis: the tracking pursuer's guarantee applies"}
-    if not outside_region_one(params, speed, x_state, y_state):
-        return {"holds": False, "reason": "not proven outside Region I: the straight drive's guarantee applies"}
-    start = _turn_start(params, speed, x_state, y_state)
-    if isinstance(start, str):
-        return {"holds": False, "reason": start}
+    start = _turn_case(params, speed, x_state, y_state, refuse=lambda: (
+        "on the axis: the tracking pursuer's guarantee applies" if float(x_state) == 0.0 else
+        None if outside_region_one(params, speed, x_state, y_state) else
+        "not proven outside Region I: the straight drive's guarantee applies"))
+    if isinstance(start, dict):
+        return start
     om, kappa, r0, phi0 = start
     axis_upper, axis_value = _axis_events(params, speed, r0, phi0, om, beyond_y_c=True)
     point, upper_time = _entry_functions(params, speed)

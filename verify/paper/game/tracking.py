@@ -31,7 +31,7 @@ from derivations.symbols import Ve, Vp, b, l, x, y
 from derivations.symbols import s as s_up
 from derivations.tracking import tracking_surface
 from verify.paper.game.play import reduced_evader
-from verify.paper.params import GameParameters
+from verify.paper.params import GameParameters, switch_limit_angle, usable_part_angle
 
 __all__ = ["axis_upper_bound", "rotation_upper_bound", "rotate_then_drive_upper_bound", "rotate_to_ts_upper_bound",
            "entry_curve", "rotation_turn_bound", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
@@ -173,6 +173,21 @@ def _alignment_window(p: GameParameters, speed: float, r, phi, S, n: int) -> np.
     return s_lo + (s_hi - s_lo) * np.linspace(0.0, 1.0, n)[None, :]
 
 
+def _golden(g, lo, hi, iterations: int):
+    """Golden sections for the largest ``g`` on ``[lo, hi]`` (arrays, one bracket per element), one new point per
+    step: the last two interior points ``a < c`` and their values ``(a, c, g(a), g(c))``."""
+    w = (np.sqrt(5.0) - 1.0) / 2.0
+    a, c = hi - w * (hi - lo), lo + w * (hi - lo)
+    ga, gc = g(a), g(c)
+    for _ in range(iterations):
+        left = ga >= gc
+        lo, hi = np.where(left, lo, a), np.where(left, c, hi)
+        a, c = np.where(left, hi - w * (hi - lo), c), np.where(left, a, lo + w * (hi - lo))
+        gn = g(np.where(left, a, c))        # the one new point per element
+        ga, gc = np.where(left, gn, gc), np.where(left, ga, gn)
+    return a, c, ga, gc
+
+
 def _refined_sup(g, s: np.ndarray, refine: int) -> tuple[np.ndarray, np.ndarray]:
     """The largest ``g`` on the scan ``s`` (``(N, n)``, each row increasing), refined by golden sections between the
     best point's neighbours: ``(sup, where)``, each ``(N, 1)``."""
@@ -182,15 +197,7 @@ def _refined_sup(g, s: np.ndarray, refine: int) -> tuple[np.ndarray, np.ndarray]
     lo = np.take_along_axis(s, np.maximum(i - 1, 0), 1)
     hi = np.take_along_axis(s, np.minimum(i + 1, n - 1), 1)
     best = np.take_along_axis(G, i, 1)
-    w = (np.sqrt(5.0) - 1.0) / 2.0
-    a, c = hi - w * (hi - lo), lo + w * (hi - lo)
-    ga, gc = g(a), g(c)
-    for _ in range(refine):
-        left = ga >= gc
-        lo, hi = np.where(left, lo, a), np.where(left, c, hi)
-        a, c = np.where(left, hi - w * (hi - lo), c), np.where(left, a, lo + w * (hi - lo))
-        gn = g(np.where(left, a, c))        # the one new point per row
-        ga, gc = np.where(left, gn, gc), np.where(left, ga, gn)
+    a, c, ga, gc = _golden(g, lo, hi, refine)
     top = np.maximum(best, np.maximum(ga, gc))
     where = np.where(best >= np.maximum(ga, gc), np.take_along_axis(s, i, 1), np.where(ga >= gc, a, c))
     return top, where
@@ -283,6 +290,10 @@ class EntryCurve:
     _ts: object                     # the derivation's (x(s), y(s), tau_s(s)), lambdified
     _k: tuple                       # (l, b, Vp, Ve)
 
+    def ts_time(self, s) -> np.ndarray:
+        """``tau_s(s)`` (Lemma 6) at UP angles ``s``: the straight drive's guarantee from the TS point of angle ``s``."""
+        return np.asarray(self._ts(np.asarray(s, float), *self._k)[2], float)
+
     def point(self, theta) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(x, y, T)`` at parameters ``theta`` (any shape): the point and the straight drive's guarantee there."""
         th = np.asarray(theta, float)
@@ -301,7 +312,7 @@ def _entry_curve(L: float, B: float, P: float, V: float) -> EntryCurve:
     ts = sp.lambdify((s_up, l, b, Vp, Ve), [*T.ts_point, T.ts_time], "numpy")
     sub = {l: L, b: B, Vp: P, Ve: V}
     (bx, by), (ex, ey) = ((float(c.subs(sub)) for c in pt) for pt in T.barrier_ends)
-    return EntryCurve(float(np.arctan(V / P * B / L)), float(np.arccos(V / P)), (ex, ey), (bx, by),
+    return EntryCurve(switch_limit_angle(V / P, B / L), usable_part_angle(V / P), (ex, ey), (bx, by),
                       float(T.barrier_end_time.subs(sub)), ts, (L, B, P, V))
 
 
@@ -364,19 +375,12 @@ def _first_entry(curve: EntryCurve, zx, zy, rad, k: int = 64, sub: int = 32, ite
                 b_ = pts[miss, np.minimum(n_ + 1, pts.shape[1] - 1)]
                 zx_, zy_, zr_ = qx0[miss, 0], qy0[miss, 0], qr[miss, 0]
 
-                def d_(t, zx_=zx_, zy_=zy_):
+                def closeness(t, zx_=zx_, zy_=zy_):          # minus the distance to the centre
                     ex, ey, _ = curve.point(t)
-                    return np.hypot(ex - zx_, ey - zy_)
-                g = 0.5 * (np.sqrt(5.0) - 1.0)
-                c_, e_ = b_ - g * (b_ - a_), a_ + g * (b_ - a_)
-                dc, de = d_(c_), d_(e_)
-                for _ in range(40):
-                    left = dc <= de
-                    a_, b_ = np.where(left, a_, c_), np.where(left, e_, b_)
-                    c_, e_ = np.where(left, b_ - g * (b_ - a_), e_), np.where(left, c_, a_ + g * (b_ - a_))
-                    dc, de = np.where(left, d_(c_), de), np.where(left, dc, d_(e_))
-                tc = np.where(dc <= de, c_, e_)
-                got = np.minimum(dc, de) <= zr_
+                    return -np.hypot(ex - zx_, ey - zy_)
+                c_, e_, gc_, ge_ = _golden(closeness, a_, b_, 40)
+                tc = np.where(gc_ >= ge_, c_, e_)
+                got = -np.maximum(gc_, ge_) <= zr_
                 hit[miss] = got
                 before = np.sum(pts[miss] < tc[:, None], axis=1) - 1      # the scanned point before it (outside)
                 hi[miss] = tc
@@ -418,13 +422,14 @@ def in_region_one(p: GameParameters, speed: float, x, y) -> np.ndarray:
     k2 = Vp * Vp - speed * speed
     B = Vp * y - speed * l
     disc = B * B - k2 * (x * x + y * y - l * l)
-    S = np.arccos(speed / Vp)
+    curve = entry_curve(p, speed)
+    S = curve.S
     out = np.zeros(x.shape, bool)
     with np.errstate(invalid="ignore", divide="ignore"):
         for sign in (-1.0, 1.0):
             t = (B + sign * np.sqrt(disc)) / k2
             sv = np.arctan2(x, y - Vp * t)
-            ts = p.b * np.cos(sv) / (Vp * np.sin(sv))
+            ts = curve.ts_time(sv)
             eps = 1e-12 * (1.0 + np.abs(t))
             ok = (disc >= 0) & (t >= -eps) & (t <= l / speed + eps) & (sv >= -1e-12) & (sv <= S + 1e-12)
             out |= ok & ((sv <= 0) | (t <= ts + eps))
