@@ -39,6 +39,15 @@ The paper's synthesis is not the value on the axis beyond ``y_c = l Vp / Ve`` (f
   ``U`` nondecreasing and 0 inside the disc (a capture during the turn at time ``t`` is no later than the turn's end
   with the evader standing still there, which the supremum covers). Behind (``y < 0``) the pursuer turns towards its
   back and tracks in reverse (the game is symmetric under ``y -> -y`` with the wheels' signs changed).
+* **Region III's characteristics.** From ``(0, q)`` with the corner's costate ``p* = (b C / q, C)`` (``C`` the
+  tracking rate; it solves the rotation branch's main equation, so Region III's start costate ``(a, C)`` has
+  ``a = b C / q`` exactly), in retro-time the pursuer turns in place and the evader runs along the costate; the costate
+  rotates with the frame (``dp/dsigma = dH/dz``), ``|p|`` and ``p x z = b C`` stay constant, and so does the turn's
+  ``H = 1 - closing C = 0``. The other vertices' ``H`` exceed the turn's by ``Vp (C - V_y)`` (straight), ``Vp (C +
+  V_y)`` (reverse) and ``2 Vp C`` (the other turn); with ``V_y = |p| cos(theta + Vp sigma / b)``, ``C = |p| cos
+  theta``, ``theta = atan(b / q)``, the turn is Isaacs' minimizer exactly up to ``sigma = (b / Vp)(pi - 2 theta)``,
+  where the reverse drive ties with it. A state's label is ``q = b / sqrt(((Vp - 1/C)/Ve)^2 - 1)`` with ``C = (p x
+  z) / b``.
 * **Rotate, then switch at the TS.** The paper's pursuer in Region II turns in place until the state reaches Region I
   (bounded, in quadrant I, by the UP, the barrier, the TS and the axis up to ``y_c``), then drives straight. From a
   point of a straight retro-time path from the UP (Eq. (11); Region I, the TS and the barrier are made of them) at
@@ -64,7 +73,7 @@ import sympy as sp
 from derivations._persist import derivation
 from derivations.hamiltonian import isaacs
 from derivations.model import reduced_kinematics
-from derivations.paths import barrier, retro_path, switching, transition_surface, usable_part
+from derivations.paths import barrier, retro_path, rotating_path, switching, transition_surface, usable_part
 from derivations.symbols import Ve, Vp, Vx, Vy, b, l, rho_d, rho_v, tau, u1, u2, v1, v2, x, y
 from derivations.symbols import s as s_up
 from derivations.viscosity import check_holds  # one rule for a derived fact (re-exported)
@@ -114,6 +123,11 @@ class TrackingSurface:
     ts_time: sp.Expr               # tau_s(s): the straight drive's guarantee there (falls in s)
     barrier_ends: tuple            # ((x, y) of the BUP, (x, y) of the barrier's TS end)
     barrier_end_time: sp.Expr      # tau_s(S) = b Ve / (Vp k): the guarantee at the TS end (linear to 0 at the BUP)
+    region3_path: tuple            # (x, y) of Region III's characteristic from (0, q) after retro-time sigma (s, sigma)
+    region3_costate: tuple         # (V_x, V_y) along it, with C the tracking rate at q (symbol C)
+    region3_margins: tuple         # H of the straight, reverse and other-turn vertices minus the turn's, along it
+    region3_switch_time: sp.Expr   # (b / Vp)(pi - 2 atan(b / q)): where the reverse vertex ties with the turn
+    region3_label: sp.Expr         # q of the characteristic through a state, from C = (p x z) / b
     checks: dict
 
 
@@ -261,7 +275,53 @@ def tracking_surface() -> TrackingSurface:
     checks["barrier_end_time_residual"] = sp.simplify(sp.expand_trig(W.tau_s.subs(s_up, S_up)) - end_time)
     checks["barrier_on_up_path_residual"] = tuple(sp.simplify(e.subs(s_up, S_up).subs(tau, end_time) - a)
                                                   for a, e in zip(Bar.end, P.forward))
+    # --- Region III's characteristics (the corrected synthesis): from (0, q) with the corner's costate p* = (b C / q, C)
+    # (C the tracking rate), in retro-time the pursuer turns in place (wheels (Vp, -Vp)) and the evader runs along the
+    # costate. p* solves the rotation branch's main equation 1 - Vp q a / b + Ve |(a, C)| = 0 (so a = b C / q exactly)
+    a_ = b * _C / _s
+    rho3 = _C * sp.sqrt(1 + b**2 / _s**2)
+    checks["region3_start_residual"] = sp.simplify(sp.radsimp(
+        (1 - Vp * _s * a_ / b + Ve * rho3) - (1 - closing.subs(y, _s) * _C)))
+    R = rotating_path()
+    px0, py0, st, ct, sig = R.symbols
+    start = {px0: 0, py0: _s, st: b / sp.sqrt(b**2 + _s**2), ct: _s / sp.sqrt(b**2 + _s**2)}
+    X3, Y3 = R.x.subs(start), R.y.subs(start)
+    D = Vp * sig / b
+    P3x, P3y = sp.cos(D) * a_ + sp.sin(D) * _C, sp.cos(D) * _C - sp.sin(D) * a_
+    # the costate rotates with the frame: dp/dsigma = dH/dz (retro-time) on the turning vertex
+    Hv = {}
+    for name, (w1, w2) in {"turn": (Vp, -Vp), "straight": (Vp, Vp), "reverse": (-Vp, -Vp), "other": (-Vp, Vp)}.items():
+        f = [e.subs({u1: w1, u2: w2, v1: 0}) for e in (kin.xdot, kin.ydot)]
+        Hv[name] = 1 + Vx * f[0] + Vy * f[1] + Ve * sp.sqrt(Vx**2 + Vy**2)
+    dH = [sp.diff(Hv["turn"], v) for v in (x, y)]
+    on3 = {x: X3, y: Y3, Vx: P3x, Vy: P3y}
+    checks["region3_costate_residual"] = tuple(sp.simplify(sp.diff(Pk, sig) - g.subs(on3)) for Pk, g in
+                                               zip((P3x, P3y), dH))
+    # the evader's heading on the path (rotating_path's v2 = theta + D) is the costate's direction
+    sv, cv = (st * sp.cos(D) + ct * sp.sin(D)).subs(start), (ct * sp.cos(D) - st * sp.sin(D)).subs(start)
+    checks["region3_heading_residual"] = (sp.simplify(sv * rho3 - P3x), sp.simplify(cv * rho3 - P3y))
+    # |p| stays rho3 and H on the turning vertex stays its start value 1 - closing C (0 at the tracking rate)
+    Hs = {k: sp.simplify(sp.expand_trig(h.subs(on3)).subs(sp.sqrt(P3x**2 + P3y**2), rho3)) for k, h in Hv.items()}
+    norm = sp.simplify(sp.expand(P3x**2 + P3y**2 - rho3**2))
+    checks["region3_norm_residual"] = norm
+    Hs = {k: sp.simplify(h.subs(sp.sqrt(sp.simplify(sp.expand(P3x**2 + P3y**2))), rho3)) for k, h in Hs.items()}
+    checks["region3_turn_hamiltonian_residual"] = sp.simplify(sp.radsimp(Hs["turn"] - (1 - closing.subs(y, _s) * _C)))
+    # the other vertices' margins over the turn: Vp (C - V_y), Vp (C + V_y) and 2 Vp C; with V_y = rho cos(theta + D),
+    # C = rho cos(theta), theta = atan(b / q): Isaacs' minimum is the turn exactly while D <= pi - 2 theta
+    th3 = sp.atan(b / _s)
+    margins = (Vp * (_C - P3y), Vp * (_C + P3y), 2 * Vp * _C)
+    checks["region3_margins_residual"] = tuple(sp.simplify(sp.radsimp(Hs[k] - Hs["turn"] - m)) for k, m in
+                                               zip(("straight", "reverse", "other"), margins))
+    checks["region3_costate_angle_residual"] = sp.simplify(sp.expand_trig(P3y - rho3 * sp.cos(th3 + D)))
+    switch = b * (sp.pi - 2 * th3) / Vp
+    checks["region3_switch_residual"] = sp.simplify(sp.expand_trig((_C + P3y).subs(sig, switch)))
+    # a state's label: p x z = b C is constant along the characteristic (the turn's H is), and C(q) is the tracking
+    # rate, falling in q: q = b / sqrt(((Vp - 1/C) / Ve)^2 - 1)
+    checks["region3_invariant_residual"] = sp.simplify(sp.expand_trig(sp.expand(P3x * Y3 - P3y * X3 - b * _C)))
+    label = b / sp.sqrt(((Vp - 1 / _C) / Ve) ** 2 - 1)
+    checks["region3_label_residual"] = sp.simplify(sp.radsimp(label.subs(_C, rate_s) - _s))
     return TrackingSurface(closing, 1 / closing, heading, om_track, wheels, T_s, y_c, straight_set,
                            straight_set_lower, set_time, F, U,
                            Hc.subs(_s, y), bearing_rate, reach, edge_time, corner, entry, exit_, disc_e,
-                           ts_point, W.tau_s, (Bar.start, Bar.end), end_time, checks)
+                           ts_point, W.tau_s, (Bar.start, Bar.end), end_time, (X3, Y3), (P3x, P3y), margins, switch,
+                           label, checks)

@@ -50,12 +50,20 @@ def test_on_the_axis_it_is_the_tracking_bound_and_isaacs_holds_off_it(pair):
 
 def test_a_correction_that_does_not_meet_the_axis_is_caught(monkeypatch):
     """Shift U on the axis only (Region III keeps the true start values): the seam check of value-solution's structure
-    method fails, and the fault-free synthesis passes it."""
+    method fails, and the fault-free synthesis passes it; so does a reverse drive's tie moved into Region III."""
     from verify.paper.game import hji
     Cs = {v: CorrectedSynthesis.from_params(P, v) for v in (0.6,)}
     fields = {0.6: hji.solve_sequences(P, (0.6,), "quick")[0]}
     ok, _, ev = _structure(P, Cs, fields)
     assert ok.value == "verified" and ev["V=0.6"]["axis_seam"] < 1e-5
+    assert ev["V=0.6"]["region3_smallest_margin_to_the_tie"] > 0.1 and ev["V=0.6"]["region3_value_identity_max"] < 1e-9
+    # a tie a third as late (turning in place would stop being the pursuer's minimizer inside Region III) is caught
+    import verify.paper.claims.value_solution as vs
+    real_tie = vs.region3_switch_time
+    monkeypatch.setattr(vs, "region3_switch_time", lambda p, q: real_tie(p, q) / 3)
+    early, detail, _ = _structure(P, Cs, fields)
+    assert early.value == "failed" and "is not Isaacs' minimizer" in detail
+    monkeypatch.setattr(vs, "region3_switch_time", real_tie)
     real = CorrectedSynthesis.value
 
     def shifted(self, x, y):

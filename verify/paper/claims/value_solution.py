@@ -20,12 +20,13 @@ from verify.paper.claims._spec import BEYOND, claim
 from verify.paper.game import PursuitStrategy, Synthesis, hji
 from verify.paper.game.bounds import axis_structure, lattice_step
 from verify.paper.game.corrected import CorrectedPursuer, CorrectedSynthesis, corrected_evader
+from verify.paper.game.synthesis import ValueField
 from verify.paper.game.play import play_sampled_matches, reduced_evader, straight_evader
 from verify.paper.game.play.players import Match
 from verify.paper.game.reference import compare_families, hji_states
 from verify.paper.game.strategies import BandedPartitionStrategy, EvaderStrategy
-from verify.paper.game.tracking import (rotate_then_drive_upper_bound, rotate_to_ts_upper_bound, rotation_upper_bound,
-                                        tracking_feasible)
+from verify.paper.game.tracking import (region3_switch_time, rotate_then_drive_upper_bound, rotate_to_ts_upper_bound,
+                                        rotation_upper_bound, tracking_feasible)
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 
@@ -246,6 +247,15 @@ def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Stat
         ya = y_c * np.array([1.05, 1.3, 1.7, 2.5])
         seam = float(np.max(np.abs(C.value(np.full(4, 1e-7), ya).V - C.value(np.zeros(4), ya).V)))
         unresolved = int(np.count_nonzero(F.family == -1))
+        # Isaacs' minimum along Region III's characteristics: the turn is the pursuer's minimizer up to the reverse
+        # drive's tie sigma_tie(q) (derivation's region3_margins_residual, region3_switch_residual); each state's (q,
+        # sigma) read off grad V* alone (region3_labels), so V* = U(q) + sigma also checks the inversion
+        r3 = (F.family == 5) & (X > 0) & np.isfinite(F.V)
+        F3 = ValueField(F.V[r3], F.Vx[r3], F.Vy[r3], F.family[r3])
+        q3, s3 = C.region3_labels(X[r3], Y[r3], F3)
+        margin = region3_switch_time(p, q3) - s3
+        identity = np.abs(C.axis_value(q3) + s3 - F3.V) / (1 + F3.V)
+        tie_ok = bool(r3.any() and np.all(np.isfinite(margin)) and margin.min() > 0)
         ax = axis_structure(p, speed, fields_by_speed[speed])
         heads = [{"y": r["y"], "hji_deg": r["hji_heading_deg"], "error_deg": r["hji_heading_error_deg"],
                   "tracking_deg": math.degrees(math.atan(p.b / r["y"]))} for r in ax["rows"]
@@ -254,14 +264,25 @@ def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Stat
         ev[f"V={speed:g}"] = {"main_equation_max_residual": float(res.max()) if res.size else None,
                               "lattice_step": h, "lattice_states": int(X.size), "unresolved_states": unresolved,
                               "jumps_beyond_three_local_bounds": jumps[:8], "jumps_at_changed_families": len(changed),
-                              "axis_seam": seam, "headings": heads}
-        good = res.size and res.max() <= 1e-8 and not changed and seam <= 1e-5 and not off
+                              "axis_seam": seam, "headings": heads,
+                              "region3_states": int(r3.sum()),
+                              "region3_smallest_margin_to_the_tie": float(np.min(margin)) if r3.any() else None,
+                              "region3_largest_sigma": float(np.max(s3)) if r3.any() else None,
+                              "region3_value_identity_max": float(np.nanmax(identity)) if r3.any() else None}
+        good = res.size and res.max() <= 1e-8 and not changed and seam <= 1e-5 and not off and tie_ok
         ok &= bool(good)
         notes.append(f"V = {speed:g}: main-equation residual <= {res.max():.1e} on {res.size} rotation states; on a "
                      f"{h:.3g} lattice {len(jumps)} neighbour jumps beyond three local Lipschitz bounds, "
                      f"{len(changed)} of them at a changed family off the barrier (the others are the paper's, at the "
                      f"capture disc, or across the barrier: {sum(j['across_barrier'] for j in jumps)}); "
-                     f"Region III meets U on the axis to {seam:.1e}; the HJI heading from the axis within three error "
+                     f"Region III meets U on the axis to {seam:.1e}; "
+                     + (f"turning in place is Isaacs' minimizer at all {int(r3.sum())} Region III states (their retro-"
+                        f"times below the reverse drive's tie (b/Vp)(pi - 2 atan(b/q)) by at least {margin.min():.2g}; "
+                        f"V* = U(q) + sigma from grad V* alone to {np.nanmax(identity):.1e} (1 + V*)); "
+                        if tie_ok else f"turning in place is not Isaacs' minimizer at some of the {int(r3.sum())} "
+                        f"Region III states (smallest margin to the reverse drive's tie "
+                        f"{np.min(margin, initial=np.inf):.2g}); ")
+                     + f"the HJI heading from the axis within three error "
                      f"bars of atan(b/y) at {len(heads) - len(off)} of {len(heads)} heights")
     detail = (f"{len(T.checks) - len(failed)} of {len(T.checks)} identities of the tracking surface hold; " + "; ".join(notes)
               + " (conjectured, not proven: that U is the value on the axis, i.e. that the evader can force it)")

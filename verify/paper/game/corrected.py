@@ -30,8 +30,8 @@ from verify.paper.game.partition import Partition
 from verify.paper.game.synthesis import Synthesis, ValueField, _shared
 from verify.paper.game.play import reduced_evader
 from verify.paper.game.strategies import PartitionStrategy
-from verify.paper.game.tracking import (straight_set, tracking_controls, tracking_feasible, tracking_heading,
-                                        tracking_rate, tracking_value)
+from verify.paper.game.tracking import (region3_label, straight_set, tracking_controls, tracking_feasible,
+                                        tracking_heading, tracking_rate, tracking_value)
 from verify.paper.params import GameParameters
 
 __all__ = ["CorrectedSynthesis", "CorrectedPursuer", "corrected_evader"]
@@ -114,6 +114,18 @@ class CorrectedSynthesis(Synthesis):
         """``(direction, |costate|)`` of the characteristic leaving the tracking surface at ``(0, q)``: ``(a, C(q))``."""
         th, rho, _ = self._us_tributary(q)
         return th, rho
+
+    def region3_labels(self, x, y, F: ValueField | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """``(q, sigma)`` of the Region III characteristic through states ``(x, y)`` (quadrant I, ``x > 0``) read off
+        ``grad V*`` alone (:mod:`derivations.tracking`): ``q`` from the invariant ``p x z = b C(q)``, ``sigma`` from the
+        costate's turn ``theta(q) + Vp sigma / b`` off the axis (``theta = atan(b / q)``), so ``V* = U(q) + sigma`` is
+        an independent check of the inversion. ``F`` is ``value(x, y)`` if already computed."""
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        F = self.value(x, y) if F is None else F
+        _, b, Vp, V, _, _ = self._k
+        q = region3_label(b, Vp, V, (F.Vx * y - F.Vy * x) / b)
+        turn = np.mod(np.arctan2(F.Vx, F.Vy) - np.arctan2(b, q), 2 * np.pi)
+        return q, b * turn / Vp
 
     def value(self, x, y) -> ValueField:
         """``V*``, ``grad V*`` and the family at states ``(x, y)`` (as :meth:`Synthesis.value`); on the tracking surface

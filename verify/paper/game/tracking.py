@@ -34,7 +34,7 @@ from verify.paper.game.play import reduced_evader
 from verify.paper.params import GameParameters, switch_limit_angle, usable_part_angle
 
 __all__ = ["axis_upper_bound", "rotation_upper_bound", "rotate_then_drive_upper_bound", "rotate_to_ts_upper_bound",
-           "entry_curve", "rotation_turn_bound", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
+           "entry_curve", "rotation_turn_bound", "region3_switch_time", "region3_label", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
            "tracking_controls", "tracking_heading", "TrackingPursuer", "tracking_evader"]
 
 
@@ -54,7 +54,33 @@ def _compiled():
             sp.lambdify(xy, T.straight_set_time, [{"sqrt": lambda v: np.sqrt(np.maximum(v, 0.0))}, "numpy"]),
             sp.lambdify((r, d, s, Ve), T.rotation_reach, "numpy"),
             sp.lambdify((zx, zy, s, l, Vp, Ve), [T.edge_entry, T.edge_exit, T.edge_entry_discriminant], "numpy"),
-            sp.lambdify((X, l, Vp, Ve), T.edge_time, "numpy"), sp.lambdify((l, Vp, Ve), T.edge_corner, "numpy"))
+            sp.lambdify((X, l, Vp, Ve), T.edge_time, "numpy"), sp.lambdify((l, Vp, Ve), T.edge_corner, "numpy"),
+            sp.lambdify(((T.region3_switch_time.free_symbols - {b, Vp}).pop(), b, Vp), T.region3_switch_time, "numpy"),
+            sp.lambdify(((T.region3_label.free_symbols - {b, Vp, Ve}).pop(), b, Vp, Ve), T.region3_label, "numpy"))
+
+
+def region3_switch_time(p: GameParameters, q) -> np.ndarray:
+    """``(b / Vp)(pi - 2 atan(b / q))``: the retro-time up to which turning in place is Isaacs' minimizer along Region
+    III's characteristic from ``(0, q)`` (:mod:`derivations.tracking`; there the reverse drive ties with the turn).
+
+    Parameters
+    ----------
+    p : GameParameters
+    q : array_like
+        Start heights ``q >= y_c`` on the axis, any shape.
+
+    Returns
+    -------
+    ndarray, the shape of ``q``
+    """
+    return _compiled()[9](np.asarray(q, float), p.b, p.Vp_max)
+
+
+def region3_label(b: float, Vp: float, V: float, rate) -> np.ndarray:
+    """The start height ``q`` of the Region III characteristic whose invariant ``(p x z) / b`` is ``rate`` (the tracking
+    rate ``C(q)``, inverted in closed form, :mod:`derivations.tracking`); ``nan`` where no ``q`` has that rate."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return _compiled()[10](np.asarray(rate, float), b, Vp, V)
 
 
 def tracking_value(l: float, b: float, Vp: float, V: float, y) -> np.ndarray:
