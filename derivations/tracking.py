@@ -46,7 +46,8 @@ The paper's synthesis is not the value on the axis beyond ``y_c = l Vp / Ve`` (f
   ``H = 1 - closing C = 0``. The other vertices' ``H`` exceed the turn's by ``Vp (C - V_y)`` (straight), ``Vp (C +
   V_y)`` (reverse) and ``2 Vp C`` (the other turn); with ``V_y = |p| cos(theta + Vp sigma / b)``, ``C = |p| cos
   theta``, ``theta = atan(b / q)``, the turn is Isaacs' minimizer exactly up to ``sigma = (b / Vp)(pi - 2 theta)``,
-  where the reverse drive ties with it. A state's label is ``q = b / sqrt(((Vp - 1/C)/Ve)^2 - 1)`` with ``C = (p x
+  where the reverse drive ties with it. The map ``(q, sigma) -> (x, y)`` has a Jacobian affine in ``sigma``,
+  negative at ``sigma = 0``, so it folds only once, at :attr:`TrackingSurface.region3_fold_time`. A state's label is ``q = b / sqrt(((Vp - 1/C)/Ve)^2 - 1)`` with ``C = (p x
   z) / b``.
 * **Rotate, then switch at the TS.** The paper's pursuer in Region II turns in place until the state reaches Region I
   (bounded, in quadrant I, by the UP, the barrier, the TS and the axis up to ``y_c``), then drives straight. From a
@@ -128,6 +129,8 @@ class TrackingSurface:
     region3_margins: tuple         # H of the straight, reverse and other-turn vertices minus the turn's, along it
     region3_switch_time: sp.Expr   # (b / Vp)(pi - 2 atan(b / q)): where the reverse vertex ties with the turn
     region3_label: sp.Expr         # q of the characteristic through a state, from C = (p x z) / b
+    region3_jacobian: sp.Expr      # det d(x, y)/d(q, sigma) along Region III's characteristics: affine in sigma
+    region3_fold_time: sp.Expr     # the sigma where that determinant vanishes (beyond the tie: no fold before it)
     checks: dict
 
 
@@ -320,8 +323,17 @@ def tracking_surface() -> TrackingSurface:
     checks["region3_invariant_residual"] = sp.simplify(sp.expand_trig(sp.expand(P3x * Y3 - P3y * X3 - b * _C)))
     label = b / sp.sqrt(((Vp - 1 / _C) / Ve) ** 2 - 1)
     checks["region3_label_residual"] = sp.simplify(sp.radsimp(label.subs(_C, rate_s) - _s))
+    # the map (q, sigma) -> (x, y): its Jacobian is affine in sigma, negative at sigma = 0 (Ve b^2 < Vp q |(b, q)|),
+    # vanishing once, at the fold time; so it is nonzero on [0, sigma_tie] wherever the fold time exceeds the tie
+    jac3 = sp.simplify(sp.expand_trig(sp.Matrix([[sp.diff(X3, _s), sp.diff(X3, sig)],
+                                                 [sp.diff(Y3, _s), sp.diff(Y3, sig)]]).det()))
+    checks["region3_jacobian_affine_residual"] = sp.simplify(sp.diff(jac3, sig, 2))
+    j0, j1 = sp.simplify(jac3.subs(sig, 0)), sp.simplify(sp.diff(jac3, sig))
+    rb = sp.sqrt(b**2 + _s**2)
+    checks["region3_jacobian_start_residual"] = sp.simplify(j0 - (Ve * b**2 - Vp * _s * rb) / (b * rb))
+    fold = sp.simplify(-j0 / j1)
     return TrackingSurface(closing, 1 / closing, heading, om_track, wheels, T_s, y_c, straight_set,
                            straight_set_lower, set_time, F, U,
                            Hc.subs(_s, y), bearing_rate, reach, edge_time, corner, entry, exit_, disc_e,
                            ts_point, W.tau_s, (Bar.start, Bar.end), end_time, (X3, Y3), (P3x, P3y), margins, switch,
-                           label, checks)
+                           label, jac3, fold, checks)

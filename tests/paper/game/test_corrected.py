@@ -63,6 +63,7 @@ def test_a_correction_that_does_not_meet_the_axis_is_caught(monkeypatch):
     monkeypatch.setattr(vs, "region3_switch_time", lambda p, q: real_tie(p, q) / 3)
     early, detail, _ = _structure(P, Cs, fields)
     assert early.value == "failed" and "is not Isaacs' minimizer" in detail
+    assert ev["V=0.6"]["region3_smallest_margin_to_the_fold"] > 1
     monkeypatch.setattr(vs, "region3_switch_time", real_tie)
     real = CorrectedSynthesis.value
 

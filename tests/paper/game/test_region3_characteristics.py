@@ -16,7 +16,7 @@ from scipy.integrate import solve_ivp
 from derivations.symbols import Ve, Vp, b
 from derivations.tracking import tracking_surface
 from verify.paper.game.corrected import CorrectedSynthesis
-from verify.paper.game.tracking import region3_switch_time, tracking_rate
+from verify.paper.game.tracking import region3_fold_time, region3_switch_time, tracking_rate
 from verify.paper.params import GameParameters
 
 P = GameParameters()                                     # l = 1, b = 0.75, Vp = 1, Ve_max = 0.6
@@ -99,3 +99,20 @@ def test_the_labels_read_off_grad_v_star_give_the_path_through_the_state():
     qb, sb = C.region3_labels(X[r3], Y[r3], bent)
     xb, yb = path(qb, sb)
     assert np.nanmedian(np.hypot(xb - X[r3], yb - Y[r3])) > 1e-3
+
+
+@pytest.mark.parametrize("speed,q_over_yc", [(0.6, 1.0), (0.6, 3.0), (0.3, 1.2)])
+def test_the_map_folds_once_at_the_derived_time(speed, q_over_yc):
+    """The Jacobian of ``(q, sigma) -> (x, y)`` by central differences of the closed-form path changes sign once, at
+    :func:`region3_fold_time`, which lies beyond the reverse drive's tie."""
+    q = q_over_yc * P.l * P.Vp_max / speed
+    fold = float(region3_fold_time(P, speed, q))
+    assert fold > float(region3_switch_time(P, q))
+    path, _ = _closed_form(speed)
+    sig = np.linspace(0, 1.5 * fold, 301)
+    e = 1e-6 * q
+    (xq1, yq1), (xq0, yq0) = path(q + e, sig), path(q - e, sig)
+    (xs1, ys1), (xs0, ys0) = path(q, sig + 1e-7), path(q, sig - 1e-7)
+    J = ((xq1 - xq0) * (ys1 - ys0) - (yq1 - yq0) * (xs1 - xs0)) / (2 * e * 2e-7)
+    assert J[0] < 0 and np.count_nonzero(np.diff(np.sign(J))) == 1
+    assert sig[np.argmax(J > 0)] == pytest.approx(fold, abs=2 * (sig[1] - sig[0]))

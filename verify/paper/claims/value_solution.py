@@ -25,7 +25,7 @@ from verify.paper.game.play import play_sampled_matches, reduced_evader, straigh
 from verify.paper.game.play.players import Match
 from verify.paper.game.reference import compare_families, hji_states
 from verify.paper.game.strategies import BandedPartitionStrategy, EvaderStrategy
-from verify.paper.game.tracking import (region3_switch_time, rotate_then_drive_upper_bound, rotate_to_ts_upper_bound,
+from verify.paper.game.tracking import (region3_fold_time, region3_switch_time, rotate_then_drive_upper_bound, rotate_to_ts_upper_bound,
                                         rotation_upper_bound, tracking_feasible)
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
@@ -254,8 +254,9 @@ def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Stat
         F3 = ValueField(F.V[r3], F.Vx[r3], F.Vy[r3], F.family[r3])
         q3, s3 = C.region3_labels(X[r3], Y[r3], F3)
         margin = region3_switch_time(p, q3) - s3
+        fold = region3_fold_time(p, speed, q3) - s3          # the map's Jacobian is nonzero before its fold
         identity = np.abs(C.axis_value(q3) + s3 - F3.V) / (1 + F3.V)
-        tie_ok = bool(r3.any() and np.all(np.isfinite(margin)) and margin.min() > 0)
+        tie_ok = bool(r3.any() and np.all(np.isfinite(margin)) and margin.min() > 0 and np.all(fold > 0))
         ax = axis_structure(p, speed, fields_by_speed[speed])
         heads = [{"y": r["y"], "hji_deg": r["hji_heading_deg"], "error_deg": r["hji_heading_error_deg"],
                   "tracking_deg": math.degrees(math.atan(p.b / r["y"]))} for r in ax["rows"]
@@ -268,6 +269,7 @@ def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Stat
                               "region3_states": int(r3.sum()),
                               "region3_smallest_margin_to_the_tie": float(np.min(margin)) if r3.any() else None,
                               "region3_largest_sigma": float(np.max(s3)) if r3.any() else None,
+                              "region3_smallest_margin_to_the_fold": float(np.min(fold)) if r3.any() else None,
                               "region3_value_identity_max": float(np.nanmax(identity)) if r3.any() else None}
         good = res.size and res.max() <= 1e-8 and not changed and seam <= 1e-5 and not off and tie_ok
         ok &= bool(good)
@@ -277,11 +279,11 @@ def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Stat
                      f"capture disc, or across the barrier: {sum(j['across_barrier'] for j in jumps)}); "
                      f"Region III meets U on the axis to {seam:.1e}; "
                      + (f"turning in place is Isaacs' minimizer at all {int(r3.sum())} Region III states (their retro-"
-                        f"times below the reverse drive's tie (b/Vp)(pi - 2 atan(b/q)) by at least {margin.min():.2g}; "
-                        f"V* = U(q) + sigma from grad V* alone to {np.nanmax(identity):.1e} (1 + V*)); "
-                        if tie_ok else f"turning in place is not Isaacs' minimizer at some of the {int(r3.sum())} "
-                        f"Region III states (smallest margin to the reverse drive's tie "
-                        f"{np.min(margin, initial=np.inf):.2g}); ")
+                        f"times below the reverse drive's tie (b/Vp)(pi - 2 atan(b/q)) by at least {margin.min():.2g}, "
+                        f"and below the fold of the map (q, sigma) -> (x, y) by at least {fold.min():.2g}; V* = U(q) + sigma from grad V* alone to {np.nanmax(identity):.1e} (1 + V*)); "
+                        if tie_ok else f"turning in place is not Isaacs' minimizer, or the characteristics fold, at "
+                        f"some of the {int(r3.sum())} Region III states (smallest margins to the reverse drive's tie "
+                        f"{np.min(margin, initial=np.inf):.2g}, to the fold {np.min(fold, initial=np.inf):.2g}); ")
                      + f"the HJI heading from the axis within three error "
                      f"bars of atan(b/y) at {len(heads) - len(off)} of {len(heads)} heights")
     detail = (f"{len(T.checks) - len(failed)} of {len(T.checks)} identities of the tracking surface hold; " + "; ".join(notes)

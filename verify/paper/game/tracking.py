@@ -34,7 +34,8 @@ from verify.paper.game.play import reduced_evader
 from verify.paper.params import GameParameters, switch_limit_angle, usable_part_angle
 
 __all__ = ["axis_upper_bound", "rotation_upper_bound", "rotate_then_drive_upper_bound", "rotate_to_ts_upper_bound",
-           "entry_curve", "rotation_turn_bound", "region3_switch_time", "region3_label", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
+           "entry_curve", "rotation_turn_bound", "region3_switch_time", "region3_label",
+           "region3_fold_time", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
            "tracking_controls", "tracking_heading", "TrackingPursuer", "tracking_evader"]
 
 
@@ -56,7 +57,9 @@ def _compiled():
             sp.lambdify((zx, zy, s, l, Vp, Ve), [T.edge_entry, T.edge_exit, T.edge_entry_discriminant], "numpy"),
             sp.lambdify((X, l, Vp, Ve), T.edge_time, "numpy"), sp.lambdify((l, Vp, Ve), T.edge_corner, "numpy"),
             sp.lambdify(((T.region3_switch_time.free_symbols - {b, Vp}).pop(), b, Vp), T.region3_switch_time, "numpy"),
-            sp.lambdify(((T.region3_label.free_symbols - {b, Vp, Ve}).pop(), b, Vp, Ve), T.region3_label, "numpy"))
+            sp.lambdify(((T.region3_label.free_symbols - {b, Vp, Ve}).pop(), b, Vp, Ve), T.region3_label, "numpy"),
+            sp.lambdify(((T.region3_fold_time.free_symbols - {b, Vp, Ve}).pop(), b, Vp, Ve), T.region3_fold_time,
+                        "numpy"))
 
 
 def region3_switch_time(p: GameParameters, q) -> np.ndarray:
@@ -74,6 +77,15 @@ def region3_switch_time(p: GameParameters, q) -> np.ndarray:
     ndarray, the shape of ``q``
     """
     return _compiled()[9](np.asarray(q, float), p.b, p.Vp_max)
+
+
+def region3_fold_time(p: GameParameters, speed: float, q) -> np.ndarray:
+    """The retro-time where Region III's map ``(q, sigma) -> (x, y)`` folds along the characteristic from ``(0, q)``
+    (its Jacobian, affine in ``sigma`` and negative at 0, vanishes there; :mod:`derivations.tracking`); ``inf``
+    where it never does."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = _compiled()[11](np.asarray(q, float), p.b, p.Vp_max, speed)
+    return np.where(t > 0, t, np.inf)
 
 
 def region3_label(b: float, Vp: float, V: float, rate) -> np.ndarray:
