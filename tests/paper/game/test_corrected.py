@@ -104,3 +104,19 @@ def test_jumps_across_the_barrier_are_told_apart():
 def test_the_corrected_evader_heads_atan_b_over_y_on_the_axis():
     sx, cy = corrected_evader(P, 0.6).direction(np.zeros(3), np.array([2.0, 3.0, 4.0]))
     assert np.allclose(np.arctan2(sx, cy), np.arctan(P.b / np.array([2.0, 3.0, 4.0])))
+
+
+def test_a_loop_realizes_the_value_directly_or_by_first_order_convergence():
+    from verify.paper.claims.value_solution import _loop_realizes, _richardson
+    V, tol = np.array([10.0, 10.0, 10.0, 10.0]), 0.1
+    # within the tolerance at the finer hold; first order with a large constant (50 dt); stalled; diverging
+    fine = np.array([10.05, 10.2, 11.0, 10.5])
+    coarse = np.array([10.08, 10.4, 11.0, 10.3])
+    direct, rich = _loop_realizes(fine, coarse, V, tol)
+    assert direct.tolist() == [True, False, False, False]
+    assert rich.tolist() == [False, True, False, False]
+    # super-linear convergence overshoots the first-order extrapolant: not accepted
+    d2, r2 = _loop_realizes(np.array([10.5]), np.array([12.0]), V[:1], tol)
+    assert not d2[0] and not r2[0]
+    assert np.isinf(_richardson(np.array([np.inf]), np.array([12.0]))[0])
+    assert _richardson(np.array([11.0]), np.array([np.inf]))[0] == 11.0

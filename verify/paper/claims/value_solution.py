@@ -119,6 +119,25 @@ def _quantiles(a: np.ndarray) -> dict | None:
     return {"median": float(np.median(a)), "max": float(np.max(a))} if a.size else None
 
 
+def _richardson(fine, coarse) -> np.ndarray:
+    """First-order Richardson extrapolant ``2 T(dt) - T(2 dt)`` of capture times at holds ``dt`` and ``2 dt``; ``inf``
+    where the finer hold's play does not capture (nothing to extrapolate), the finer value where only it captures."""
+    fine, coarse = np.asarray(fine, float), np.asarray(coarse, float)
+    with np.errstate(invalid="ignore"):
+        return np.where(np.isfinite(fine) & np.isfinite(coarse), 2 * fine - coarse, fine)
+
+
+def _loop_realizes(fine, coarse, value, tol) -> tuple[np.ndarray, np.ndarray]:
+    """Whether sampled plays at holds ``dt`` (``fine``) and ``2 dt`` (``coarse``) realize ``value``, per state:
+    ``direct`` (the finer hold within ``tol``, its error not above the coarser's) or ``by_richardson`` (otherwise: the
+    error at least shrinks to 0.6 of the coarser's, as first-order convergence halves it, and the Richardson
+    extrapolant :func:`_richardson` is within ``tol``)."""
+    err_f, err_c = np.abs(fine - value), np.abs(coarse - value)
+    direct = (err_f <= tol) & (err_f <= err_c + 1e-9)
+    by_richardson = ~direct & (err_f <= 0.6 * err_c) & (np.abs(_richardson(fine, coarse) - value) <= tol)
+    return direct, by_richardson
+
+
 def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]:
     """``V*`` against the rotate-then-track pursuer's guarantee (:func:`~verify.paper.game.tracking.rotation_upper_bound`,
     an independent one-dimensional supremum; proven in Arb at the bracket's states), the rotate-then-drive pursuer's
@@ -411,7 +430,7 @@ def value_solution(ctx: Context) -> Outcome:
     starts = [s_ for s_, k in zip(starts, near) if k]
     xs, ys, Vstar = xs[near], ys[near], Vstar[near]
     fine = fields_by_speed[v][-1]
-    holds = (0.008, 0.004)
+    holds = (0.008, 0.004)              # a halving: the Richardson extrapolant below assumes it
     t_max = 1.25 * float(np.max(Vstar)) + 1.0
     fan = np.linspace(0, 2 * np.pi, 24, endpoint=False)
     lines = straight_evader(np.tile(fan, xs.size))
@@ -441,21 +460,34 @@ def value_solution(ctx: Context) -> Outcome:
                      for k, pl in zip(named, plays)}
     fine_dt, coarse_dt = holds[-1], holds[0]
     # the sampled loop realizes the exact strategies to O(dt): the tolerance is 3 (1 + V*) dt at the finer hold, and the
-    # error must shrink from the coarser hold
+    # error must shrink from the coarser hold. Where the closing rate is slim (the error's constant grows like its
+    # inverse) the finer hold's error may exceed that tolerance while the loop still converges at first order: there
+    # the error must halve with the hold (ratio at most 0.6) and the first-order Richardson extrapolant
+    # 2 T(dt) - T(2 dt) must meet the same tolerance
     tol_cl = 3 * fine_dt * (1 + Vstar)
-    err_f = np.abs(loops[fine_dt]["corrected vs corrected"] - Vstar)
-    err_c = np.abs(loops[coarse_dt]["corrected vs corrected"] - Vstar)
-    realized = bool(np.all(err_f <= tol_cl) and np.all(err_f <= err_c + 1e-9))
-    L = loops[fine_dt]
-    p_worst = np.max(np.stack([L[k] for k in L if k.startswith("corrected pursuer")]), axis=0)
-    e_best = np.min(np.stack([L[k] for k in L if k.endswith("corrected evader")]), axis=0)
-    saddle = bool(np.all(p_worst <= Vstar + tol_cl) and np.all(e_best >= Vstar - tol_cl))
+    L, Lc = loops[fine_dt], loops[coarse_dt]
+    T_f, T_c = L["corrected vs corrected"], Lc["corrected vs corrected"]
+    err_f, err_c, err_r = np.abs(T_f - Vstar), np.abs(T_c - Vstar), np.abs(_richardson(T_f, T_c) - Vstar)
+    direct, by_richardson = _loop_realizes(T_f, T_c, Vstar, tol_cl)
+    realized = bool(np.all(direct | by_richardson))
+    p_keys = [k for k in L if k.startswith("corrected pursuer")]
+    e_keys = [k for k in L if k.endswith("corrected evader")]
+    p_worst = np.max(np.stack([L[k] for k in p_keys]), axis=0)
+    e_best = np.min(np.stack([L[k] for k in e_keys]), axis=0)
+    p_worst_r = np.max(np.stack([_richardson(L[k], Lc[k]) for k in p_keys]), axis=0)
+    e_best_r = np.min(np.stack([_richardson(L[k], Lc[k]) for k in e_keys]), axis=0)
+    saddle = bool(np.all((p_worst <= Vstar + tol_cl) | (by_richardson & (p_worst_r <= Vstar + tol_cl)))
+                  and np.all((e_best >= Vstar - tol_cl) | (by_richardson & (e_best_r >= Vstar - tol_cl))))
+    extrap = (f"; at {int(by_richardson.sum())} of {xs.size} the finer hold's error is above the tolerance (closing "
+              f"rate slim) and the loop converges at first order (error ratio at most {np.max((err_f / err_c)[by_richardson]):.2g}), "
+              f"its Richardson extrapolant 2 T(dt) - T(2 dt) within {np.max(err_r[by_richardson]):.2g} of V*, and the "
+              f"strongest opponents' extrapolants within the tolerance" if by_richardson.any() else "")
     out.method("closed-loop", Status.VERIFIED if realized and saddle else Status.FAILED,
                f"from {xs.size} states at Ve_max: the corrected players realize V* to {err_c.max():.2g} (hold "
                f"{coarse_dt:g}) and {err_f.max():.2g} (hold {fine_dt:g}); against the corrected pursuer the strongest "
                f"evader found forces V* {np.max(p_worst - Vstar):+.2g} at most, and against the corrected evader the "
                f"strongest pursuer found captures at V* {np.min(e_best - Vstar):+.2g} at the earliest (tolerance "
-               f"3 (1 + V*) dt = {tol_cl.max():.2g}; t_max = {t_max:.3g})",
+               f"3 (1 + V*) dt = {tol_cl.max():.2g}; t_max = {t_max:.3g})" + extrap,
                samples=xs.size, tolerance={"loop": float(tol_cl.max())})
 
     def _f(a):
