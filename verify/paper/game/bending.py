@@ -1,0 +1,171 @@
+"""How far ``V*`` can be bent down family by family: the measurement behind the lower side's plan (issue 29).
+
+An evader-side certificate ``W = max(W0, W1, ...)`` with ``W1 = V* - c - K psi`` needs, at each of the four wheel
+vertices ``v``, ``H_v(p) - K grad(psi) . (f_v + Ve p_hat) >= 0`` (``p = grad V*``, ``H_v = 1 + p . f_v + Ve |p|``;
+README, "Open: a lower side near V*"). With ``psi = phi(sigma)``, ``sigma`` a family's retro-time, the optimal vertex
+has ``grad(sigma) . (f_v + Ve p_hat) = -1`` and asks only ``phi' >= 0``; every other vertex allows
+``K phi' <= H_v / (grad(sigma) . (f_v + Ve p_hat))`` where that denominator is positive. This module evaluates those
+rates on Region III's characteristics (closed form, :mod:`derivations.tracking`) and on Region I's straight retro-time
+paths from the UP (:func:`derivations.paths.retro_path`), and whether the largest common bending closes each family
+below radial flight ``W0 = (r - l)/(Vp - Ve)`` before its end. Floats, not a proof: the Arb certificate is the open
+step. ``python -m verify.paper.game.bending`` prints the measurement at the paper's parameters.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+import sympy as sp
+
+from derivations.paths import retro_path
+from derivations.symbols import Ve, Vp, b, l, tau
+from derivations.symbols import s as s_up
+from derivations.tracking import tracking_surface
+from verify.paper.game.corrected import CorrectedSynthesis
+from verify.paper.params import GameParameters
+
+__all__ = ["VERTICES", "region3_bending_rate", "region1_bending_rate", "Region3Closure", "region3_closure",
+           "region1_closure"]
+
+#: the wheel vertices ``(u1, u2) / Vp`` of the control square
+VERTICES = {"turn": (1, -1), "straight": (1, 1), "reverse": (-1, -1), "other turn": (-1, 1)}
+
+
+@lru_cache(maxsize=None)
+def _region3_map():
+    """Region III's path, costate and the path's partial derivatives in ``(q, sigma)``, compiled (``C`` an argument)."""
+    T = tracking_surface()
+    X, Y = T.region3_path
+    (q,) = {v for v in X.free_symbols if v.name == "s"}
+    (sig,) = {v for v in X.free_symbols if v.name == "sigma"}
+    (C,) = {v for v in T.region3_costate[0].free_symbols if v.name == "C"}
+    exprs = [X, Y, *T.region3_costate, sp.diff(X, q), sp.diff(X, sig), sp.diff(Y, q), sp.diff(Y, sig)]
+    return sp.lambdify((q, sig, C, l, b, Vp, Ve), exprs, "numpy")
+
+
+def _rates(X, Y, Px, Py, gx, gy, Vp_, b_, V_, optimal_vertex: str = "turn"):
+    """The largest ``K phi'`` each non-optimal vertex allows, and the optimal vertex's denominator (``-1``; its ``H``
+    is 0 along the characteristic, by the derivation)."""
+    rho = np.hypot(Px, Py)
+    ex, ey = Px / rho, Py / rho
+    out, optimal = np.full(np.shape(X), np.inf), None
+    for name, (w1, w2) in VERTICES.items():
+        nu, om = (w1 + w2) / 2 * Vp_, (w2 - w1) * Vp_ / (2 * b_)
+        fx, fy = om * Y + V_ * ex, -nu - om * X + V_ * ey
+        H = 1 + Px * om * Y + Py * (-nu - om * X) + V_ * rho
+        d = gx * fx + gy * fy
+        if name == optimal_vertex:
+            optimal = d
+            continue
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = np.where(d > 0, np.minimum(out, H / np.where(d > 0, d, 1.0)), out)
+    return out, optimal
+
+
+def region3_bending_rate(C: CorrectedSynthesis, q, sigma) -> tuple[np.ndarray, np.ndarray]:
+    """``(rate, d_turn)`` on Region III's characteristic from ``(0, q)`` after retro-time ``sigma`` (broadcast):
+    the largest ``K phi'(sigma)`` the straight, reverse and other-turn vertices allow, and the turning vertex's
+    ``grad(sigma) . (f + Ve p_hat)`` (``-1``: the flow runs down ``sigma`` at unit rate, so it allows any
+    ``phi' >= 0``). ``grad(sigma)`` is the second row of the inverse of ``d(x, y)/d(q, sigma)``."""
+    l_, b_, Vp_, V_, _, _ = C._k
+    q, sigma = np.broadcast_arrays(np.asarray(q, float), np.asarray(sigma, float))
+    rate = C.axis_rate(q)
+    X, Y, Px, Py, xq, xs, yq, ys = _region3_map()(q, sigma, rate, l_, b_, Vp_, V_)
+    det = xq * ys - xs * yq
+    gx, gy = -yq / det, xq / det
+    out, d_turn = _rates(X, Y, Px, Py, gx, gy, Vp_, b_, V_)
+    return out, d_turn
+
+
+@lru_cache(maxsize=None)
+def _region1_map():
+    X, Y = retro_path().forward
+    return sp.lambdify((s_up, tau, l, Vp, Ve), [X, Y, sp.diff(X, s_up), sp.diff(X, tau), sp.diff(Y, s_up),
+                                                sp.diff(Y, tau)], "numpy")
+
+
+def region1_bending_rate(p: GameParameters, speed: float, s, t) -> tuple[np.ndarray, np.ndarray]:
+    """``(rate, d_straight)`` on Region I's straight retro-time path from the UP point of angle ``s`` at retro-time
+    ``t`` (Eq. (11)): the costate is ``(sin s, cos s) / (Vp cos s - Ve)`` (the straight vertex's ``H = 0``), the
+    largest ``K phi_I'(tau)`` the other vertices allow, and the straight vertex's denominator (``-1``)."""
+    s, t = np.broadcast_arrays(np.asarray(s, float), np.asarray(t, float))
+    X, Y, xs, xt, ys, yt = _region1_map()(s, t, p.l, p.Vp_max, speed)
+    rho = 1.0 / (p.Vp_max * np.cos(s) - speed)
+    Px, Py = rho * np.sin(s), rho * np.cos(s)
+    det = xs * yt - xt * ys                  # (l - Ve tau)(Vp cos s - Ve): 0 only at the apex tau = l / Ve
+    with np.errstate(divide="ignore", invalid="ignore"):
+        gx, gy = -ys / det, xs / det
+    out, d_straight = _rates(X, Y, Px, Py, gx, gy, p.Vp_max, p.b, speed, optimal_vertex="straight")
+    return out, d_straight
+
+
+@dataclass(frozen=True)
+class Region3Closure:
+    """Region III closed off by the largest common ``phi``: for each landing height ``q`` (``q / y_c`` in
+    ``ratios``) the retro-time where the characteristic stops being ``V*``'s (another branch takes over), ``V* - W0``
+    there and ``K phi`` there, with ``phi' `` the smallest rate over the characteristics ``q <= y0``."""
+
+    ratios: np.ndarray
+    end: np.ndarray
+    gap_at_end: np.ndarray
+    bend_at_end: np.ndarray
+
+    @property
+    def shortfall(self) -> float:
+        """``max_q (V* - W0 - K phi)`` at the ends: the shift ``c`` still needed (negative: closed with room)."""
+        return float(np.max(self.gap_at_end - self.bend_at_end))
+
+
+def region3_closure(C: CorrectedSynthesis, y0_ratio: float, n_chars: int = 9, n_sigma: int = 2000,
+                    sigma_max: float = 3.0) -> Region3Closure:
+    """Whether ``phi(sigma)`` bending, at the smallest rate the vertices allow over Region III's characteristics
+    landing at ``q`` in ``[y_c, y0]`` (``y0 = y0_ratio y_c``), brings ``W1`` below ``W0`` at each one's end."""
+    l_, _, Vp_, V_, y_c, _ = C._k
+    ratios = np.linspace(1.02, y0_ratio, n_chars)
+    sig = np.linspace(1e-4, sigma_max, n_sigma)
+    Q, Sg = np.meshgrid(ratios * y_c, sig, indexing="ij")
+    rate, _ = region3_bending_rate(C, Q, Sg)
+    X, Y, *_ = _region3_map()(Q, Sg, C.axis_rate(Q), *C._k[:4])
+    F = C.value(X, Y)
+    own = np.abs(F.V - (C.axis_value(Q) + Sg)) <= 1e-6 * (1 + np.abs(F.V))
+    end = np.where((~own).any(axis=1), np.argmax(~own, axis=1), n_sigma - 1)
+    common = np.min(np.minimum(rate, 50.0), axis=0)           # phi' the same for every characteristic
+    phi = np.concatenate([[0.0], np.cumsum(0.5 * (common[1:] + common[:-1]) * np.diff(sig))])
+    W0 = (np.hypot(X, Y) - l_) / (Vp_ - V_)
+    k = np.arange(n_chars)
+    return Region3Closure(ratios, sig[end], (C.axis_value(Q) + Sg - W0)[k, end], phi[end])
+
+
+def region1_closure(p: GameParameters, speed: float, n_s: int = 300, n_tau: int = 600,
+                    tau_min: float = 0.01) -> tuple[float, float, float]:
+    """``(max of V* - W0 - K phi_I(tau) over Region I at retro-times tau >= tau_min, the same over all of it, max of
+    V* - W0)`` with ``phi_I'`` the smallest rate the vertices allow over Region I at each retro-time. All three
+    vanish on the UP (``tau = 0``); the first negative and the second zero mean that Region I lies below ``W0`` for
+    every shift ``c > 0``."""
+    C = CorrectedSynthesis.from_params(p, speed)
+    S = float(np.arccos(speed / p.Vp_max))
+    ss, ts = np.linspace(1e-3, S - 1e-3, n_s), np.linspace(0.0, p.l / speed, n_tau)
+    Sg, Tg = np.meshgrid(ss, ts, indexing="ij")
+    X, Y, *_ = _region1_map()(Sg, Tg, p.l, p.Vp_max, speed)
+    F = C.value(X, Y)
+    own = (F.family == 1) & (np.abs(F.V - Tg) <= 1e-6 * (1 + Tg))
+    rate, _ = region1_bending_rate(p, speed, Sg, Tg)
+    r_own = np.where(own, np.minimum(rate, 50.0), np.inf)
+    common = np.min(r_own, axis=0)
+    common = np.where(np.isfinite(common), common, 50.0)     # no state of Region I at that retro-time
+    phi = np.concatenate([[0.0], np.cumsum(0.5 * (common[1:] + common[:-1]) * np.diff(ts))])
+    gap = np.where(own, Tg - (np.hypot(X, Y) - p.l) / (p.Vp_max - speed), np.nan)
+    excess = gap - phi[None, :]
+    return float(np.nanmax(excess[:, ts >= tau_min])), float(np.nanmax(excess)), float(np.nanmax(gap))
+
+
+if __name__ == "__main__":     # pragma: no cover - the README's measurement
+    P = GameParameters()
+    C = CorrectedSynthesis.from_params(P)
+    for y0 in (1.2, 1.6, 2.0, 3.0, 4.0):
+        R = region3_closure(C, y0)
+        print(f"Region III, y0 = {y0} y_c: ends sigma {R.end.min():.3g}-{R.end.max():.3g}, V* - W0 there "
+              f"{R.gap_at_end.min():.3g}-{R.gap_at_end.max():.3g}, shift still needed {R.shortfall:+.3f}")
+    away, excess, gap = region1_closure(P, P.Ve_max)
+    print(f"Region I: max V* - W0 = {gap:.3f}, max (V* - W0 - K phi_I) = {excess:+.4f} ({away:+.4f} for tau >= 0.01)")
