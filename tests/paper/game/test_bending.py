@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from verify.paper.game.bending import region1_bending_rate, region1_closure, region3_bending_rate, region3_closure
+from verify.paper.game.bending import (family_bending_rates, region1_bending_rate, region1_closure, region3_bending_rate,
+                                      region3_closure)
 from verify.paper.game.corrected import CorrectedSynthesis
 from verify.paper.params import GameParameters
 
@@ -41,3 +42,19 @@ def test_the_closures(C):
     assert np.all(near.end > 1.0) and np.all(near.gap_at_end > 3.0)
     away, everywhere, gap = region1_closure(P, P.Ve_max, n_s=100, n_tau=200)
     assert away < 0 and abs(everywhere) < 1e-9 and 0.3 < gap < 0.35
+
+
+def test_the_generic_family_map_agrees_with_the_closed_form_and_pins_region_ii_at_the_ts(C):
+    y_c = C.partition.surfaces.y_c
+    q, sig = np.meshgrid(y_c * np.array([1.1, 2.0]), np.array([0.2, 0.6, 1.0]), indexing="ij")
+    R3 = family_bending_rates(C, "III", q, sig)
+    closed, _ = region3_bending_rate(C, q, sig)
+    # central differences (steps 1e-6, 1e-7) against the closed-form Jacobian: agreement to 1e-5 relative
+    assert np.allclose(R3["phi_rate"], closed, rtol=1e-5)
+    assert np.allclose(R3["phi_turn"], -1, atol=1e-6) and np.allclose(R3["G_turn"], 0, atol=1e-6)
+    II = {f.name: f for f in C.families}["II"]
+    s_ts = np.linspace(II.q_lo, II.q_hi, 7)[1:-1]
+    R2 = family_bending_rates(C, "II", s_ts[:, None], np.array([1e-4, 0.1])[None, :])
+    assert np.all(R2["own"]) and np.allclose(R2["phi_turn"], -1, atol=1e-6)
+    assert np.all(R2["G_rate"][:, 0] < 0.01) and np.all(R2["G_rate"][:, 1] > 0.5)   # pinned on the TS only
+    assert 0.25 < np.max(R2["gap"][:, 0]) < 0.32                                      # V* - W0 along the TS

@@ -25,8 +25,8 @@ from derivations.tracking import tracking_surface
 from verify.paper.game.corrected import CorrectedSynthesis
 from verify.paper.params import GameParameters
 
-__all__ = ["VERTICES", "region3_bending_rate", "region1_bending_rate", "Region3Closure", "region3_closure",
-           "region1_closure"]
+__all__ = ["VERTICES", "region3_bending_rate", "region1_bending_rate", "family_bending_rates", "Region3Closure",
+           "region3_closure", "region1_closure"]
 
 #: the wheel vertices ``(u1, u2) / Vp`` of the control square
 VERTICES = {"turn": (1, -1), "straight": (1, 1), "reverse": (-1, -1), "other turn": (-1, 1)}
@@ -100,6 +100,50 @@ def region1_bending_rate(p: GameParameters, speed: float, s, t) -> tuple[np.ndar
     return out, d_straight
 
 
+def family_bending_rates(C: CorrectedSynthesis, name: str, label, sigma) -> dict:
+    """The bending rates on one of ``V*``'s rotating families (``"II"``, ``"fan"``, ``"III"``: the synthesis's own map
+    from a label and a retro-time, differentiated by central differences): ``phi`` (by the retro-time) and ``G`` (by
+    the label), each with the turning vertex's denominator (``-1`` and ``0``), and ``V* - W0`` along.
+
+    Parameters
+    ----------
+    C : CorrectedSynthesis
+    name : str
+        The family.
+    label, sigma : array_like
+        The characteristic's label (Region II: the TS point's UP angle; the fan: the costate's angle; Region III:
+        ``q``) and the retro-time, broadcast together.
+
+    Returns
+    -------
+    dict
+        ``phi_rate``, ``phi_turn``, ``G_rate``, ``G_turn``, ``gap`` (``V0 + sigma - W0``) and ``own`` (where ``V*`` is
+        this characteristic's value), each of the broadcast shape.
+    """
+    f = {fam.name: fam for fam in C.families}[name]
+    l_, b_, Vp_, V_, _, _ = C._k
+    q, sig = np.broadcast_arrays(np.asarray(label, float), np.asarray(sigma, float))
+
+    def at(qq, ss):
+        (x, y), ang = C._state(f, qq, ss)
+        rho = f.costate(qq)[1]
+        return x, y, rho * np.sin(ang), rho * np.cos(ang)
+    X, Y, Px, Py = at(q, sig)
+    e, es = 1e-6 * np.maximum(np.abs(q), 1e-3), 1e-7        # relative steps: a label may be an angle or a height
+    (xp, yp, _, _), (xm, ym, _, _) = at(q + e, sig), at(q - e, sig)
+    (xs1, ys1, _, _), (xs0, ys0, _, _) = at(q, sig + es), at(q, sig - es)
+    xq, yq, xs, ys = (xp - xm) / (2 * e), (yp - ym) / (2 * e), (xs1 - xs0) / (2 * es), (ys1 - ys0) / (2 * es)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        det = xq * ys - xs * yq
+        phi_rate, phi_turn = _rates(X, Y, Px, Py, -yq / det, xq / det, Vp_, b_, V_)
+        G_rate, G_turn = _rates(X, Y, Px, Py, ys / det, -xs / det, Vp_, b_, V_)
+    V = f.V0(q) + sig
+    F = C.value(X, Y)
+    own = np.abs(F.V - V) <= 1e-6 * (1 + np.abs(F.V))
+    return {"phi_rate": phi_rate, "phi_turn": phi_turn, "G_rate": G_rate, "G_turn": G_turn,
+            "gap": V - (np.hypot(X, Y) - l_) / (Vp_ - V_), "own": own}
+
+
 @dataclass(frozen=True)
 class Region3Closure:
     """Region III closed off by the largest common ``phi``: for each landing height ``q`` (``q / y_c`` in
@@ -167,5 +211,12 @@ if __name__ == "__main__":     # pragma: no cover - the README's measurement
         R = region3_closure(C, y0)
         print(f"Region III, y0 = {y0} y_c: ends sigma {R.end.min():.3g}-{R.end.max():.3g}, V* - W0 there "
               f"{R.gap_at_end.min():.3g}-{R.gap_at_end.max():.3g}, shift still needed {R.shortfall:+.3f}")
+    II = {f.name: f for f in C.families}["II"]
+    s_ts = np.linspace(II.q_lo, II.q_hi, 9)[1:-1]
+    R2 = family_bending_rates(C, "II", s_ts[:, None], np.array([1e-4, 0.1])[None, :])
+    print(f"Region II on the TS (UP angles {s_ts[0]:.3f}-{s_ts[-1]:.3f}): V* - W0 {R2['gap'][0, 0]:.3f}-"
+          f"{R2['gap'][-1, 0]:.3f}; G allowed {np.max(R2['G_rate'][:, 0]):.2g} there and "
+          f"{np.min(R2['G_rate'][:, 1]):.2g}-{np.max(R2['G_rate'][:, 1]):.2g} at sigma = 0.1; phi allowed "
+          f"{np.min(R2['phi_rate'][:, 0]):.2g}-{np.max(R2['phi_rate'][:, 0]):.2g}")
     away, excess, gap = region1_closure(P, P.Ve_max)
     print(f"Region I: max V* - W0 = {gap:.3f}, max (V* - W0 - K phi_I) = {excess:+.4f} ({away:+.4f} for tau >= 0.01)")
