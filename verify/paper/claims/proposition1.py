@@ -17,7 +17,7 @@ import numpy as np
 from verify.paper.certify.reply_methods import record_witness_method, witness_method
 from verify.paper.certify.reply_values import synthesis_value_enclosure
 from verify.paper.game import PursuitStrategy, Synthesis, hji
-from verify.paper.game.bounds import bounds_states, lattice_step, search_coverage, value_bracket
+from verify.paper.game.bounds import bounds_states, lattice_step, refine_upper, search_coverage, value_bracket
 from verify.paper.game.crosscheck import cross_check_sampled
 from verify.paper.game.reference import FAMILY_NAMES, ValueReference, hji_states
 from verify.paper.game.play import Match, reduced_evader, simulate, simulate_matches
@@ -316,27 +316,19 @@ def corrected_states(p, v: float, ctx: Context):
 
 def _refine_upper(p, v: float, fields, orders, ctx: Context, rows: list, dt: float, halvings: int = 2) -> list:
     """Replay the upper bound, with the hold halved up to ``halvings`` times, at the captured rows whose ``U`` exceeds
-    ``J + 2 dt``; a row keeps the finest replay and its tolerance ``2 dt'`` (``upper_tol``). A sampled pursuer's
-    lateness shrinks with its hold where it is a sampling effect, and stays where ``J`` is not what the evaders allow.
-    Returns one line per replayed state (``(x, y): U - J at each hold``)."""
-    late = [r for r in rows if math.isfinite(r["J"]) and not (r["upper"] is not None and r["upper"] <= r["J"] + 2 * dt)]
-    notes = {id(r): [] for r in late}
-    hold = dt
-    for _ in range(halvings):
-        if not late:
-            break
-        hold /= 2
-        states = [(r["kind"], r["x"], r["y"]) for r in late]
-        again, info = value_bracket(p, v, fields, states, orders, ctx.depth, general=False, hold=hold)
-        still = []
-        for r, b in zip(late, again):
-            r["upper"], r["upper_tol"], r["upper_hold"] = b["upper"], 2 * info["dt"], info["dt"]
-            notes[id(r)].append(f"dt = {info['dt']:g}: U - J = " + (f"{b['upper'] - r['J']:+.3g}" if b["upper"] is not None
-                                                                   else "no capture"))
-            if not (b["upper"] is not None and b["upper"] <= r["J"] + 2 * info["dt"]):
-                still.append(r)
-        late = still
-    return [f"({r['x']:.3f}, {r['y']:.3f}): " + ", ".join(notes[id(r)]) for r in rows if id(r) in notes]
+    ``J + 2 dt`` (:func:`~verify.paper.game.bounds.refine_upper`); a row keeps the finest replay and its tolerance
+    ``2 dt'`` (``upper_tol``). A sampled pursuer's lateness shrinks with its hold where it is a sampling effect, and
+    stays where ``J`` is not what the evaders allow. Returns one line per replayed state (``(x, y): U - J at each
+    hold``)."""
+    def resolved(r, u, hold):
+        return not math.isfinite(r["J"]) or (u is not None and u <= r["J"] + 2 * hold)
+    history = refine_upper(p, v, fields, orders, ctx.depth, rows, dt, resolved, halvings)
+    for r in rows:
+        if id(r) in history and history[id(r)]:
+            r["upper_tol"] = 2 * r["upper_hold"]
+    return [f"({r['x']:.3f}, {r['y']:.3f}): " + ", ".join(
+        f"dt = {h:g}: U - J = " + (f"{u - r['J']:+.3g}" if u is not None else "no capture") for h, u in history[id(r)])
+        for r in rows if id(r) in history]
 
 
 claim("proposition-1-corrected", "Proposition 1 where it holds: Regions I and II", "Proposition 1 (corrected)",

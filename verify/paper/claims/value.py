@@ -20,10 +20,12 @@ from verify.paper.certify.viscosity import closed_form_figures, supersolution_vi
 from verify.paper.game.hji import _switching_functions
 from verify.paper.game.symmetry import difference, mirror_violations
 from verify.core.coverage import value_set
-from verify.paper.game.bounds import axis_structure, bounds_states, lattice_step, search_coverage, value_bracket
+from verify.paper.game.bounds import (axis_structure, bounds_states, lattice_step, refine_upper, search_coverage,
+                                      value_bracket)
 from verify.paper.game.reference import FAMILY_NAMES, RESOLUTION, compare_families, control_structure, hji_states
 from verify.paper.game.play import play_sampled, rotation_limited_hold, straight_evader
-from verify.paper.game.tracking import TrackingPursuer, axis_upper_bound, rotate_to_ts_upper_bound
+from verify.paper.game.tracking import (TrackingPursuer, axis_upper_bound, rotate_to_ts_upper_bound,
+                                        rotation_upper_bound)
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 from verify.prover.arb import NegativeControlError
@@ -694,8 +696,19 @@ def value_bounds(ctx: Context) -> Outcome:
         _, _, orders = hji.group_extrapolation(E, fam)
         states = bounds_states(p, speed, (lx, ly), fam, E.reached, rng, per)
         r, info = value_bracket(p, speed, fields, states, orders, ctx.depth, general=ctx.pick(True, quick=False))
+        # where no sampled pursuer captured within t_max (a slim closing rate against the tracking band, or a value
+        # beyond the HJI's horizon: edge set p07), the hold is halved up to twice and the horizon reaches 1.25 times
+        # the rotate-then-track pursuer's float guarantee there
+        late = [row for row in r if row["upper"] is None]
+        guarantee = rotation_upper_bound(p, speed, [row["x"] for row in late], [row["y"] for row in late]) if late else []
+        horizon = max([info["t_max"]] + [1.25 * g + 1.0 for g in np.ravel(guarantee) if np.isfinite(g)])
+        replay_t_max = min(horizon, 100.0 * p.l / p.Vp_max)
+        replays = refine_upper(p, speed, fields, orders, ctx.depth, r, info["dt"], lambda row, u, hold: u is not None,
+                               t_max=replay_t_max)
         rows += r
-        runs[f"V={speed:g}"] = {**info, "grids": [f.spec.h for f in fields]}
+        runs[f"V={speed:g}"] = {**info, "grids": [f.spec.h for f in fields], "replay_t_max": replay_t_max,
+                                "replayed_at_finer_holds": [{"x": row["x"], "y": row["y"], "replays": replays[id(row)]}
+                                                            for row in r if id(row) in replays]}
         if speed == p.Ve_max:
             stall = filippov_stall(p, speed, fields[-1])
     n = len(rows)
@@ -749,10 +762,13 @@ def value_bounds(ctx: Context) -> Outcome:
     # default depth the HJI-gradient pursuer misses one Region II state, a finding about that feedback, not a fault
     kind = lambda nm: nm.split(" (")[0]   # noqa: E731  (the feedback, without its speed and grid)
     lacking = sorted({kind(nm) for r in rows for nm, v in r["guarantee_by_pursuer"].items() if v is None})
+    holds = [h for i in runs.values() for rp in i["replayed_at_finer_holds"] for h, _ in rp["replays"]]
     out.method("upper-feedback", Status.VERIFIED if not no_upper else Status.FAILED,
                f"a pursuer feedback captured every evader searched from {n - len(no_upper)} of {n} states"
                + (f" (not from every state: {', '.join(lacking)})" if lacking else "")
-               + (f"; not within t_max from {[(r['x'], r['y'], r['speed']) for r in no_upper[:5]]}" if no_upper else ""),
+               + (f"; not within t_max from {[(r['x'], r['y'], r['speed']) for r in no_upper[:5]]}" if no_upper else "")
+               + (f"; replayed with the hold halved (down to {min(holds):g}) where no pursuer had captured: "
+                  f"{sum(len(i['replayed_at_finer_holds']) for i in runs.values())} states" if holds else ""),
                samples=n, coverage={**search_coverage(runs.values(), "fan"),
                                     "speeds": value_set(r["speed"] for r in rows)})
     if lo_bad or hji_bad:

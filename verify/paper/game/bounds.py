@@ -28,7 +28,7 @@ from verify.paper.game.tracking import TrackingPursuer
 from verify.paper.ocp import best_reply_scan, best_straight_line, general_min_time
 from verify.paper.params import GameParameters
 
-__all__ = ["value_bracket", "search_coverage", "bounds_states", "axis_structure", "lattice_step", "HOLD", "HEADINGS", "LATTICE_STEP"]
+__all__ = ["value_bracket", "refine_upper", "search_coverage", "bounds_states", "axis_structure", "lattice_step", "HOLD", "HEADINGS", "LATTICE_STEP"]
 
 #: per run depth: the sampled-data hold of the upper bound's feedbacks before the rotation limit (a rotating pursuer
 #: turns at most 0.1 rad per hold)
@@ -131,7 +131,7 @@ def search_coverage(infos, which: str) -> dict:
 
 
 def value_bracket(p: GameParameters, speed: float, fields, states, orders: dict, depth: str, general: bool,
-                  hold: float | None = None) -> tuple[list[dict], dict]:
+                  hold: float | None = None, t_max: float | None = None) -> tuple[list[dict], dict]:
     """The value bracketed at ``states`` (``(kind, x, y)``, as from :func:`bounds_states`) at one evader ``speed``.
 
     Lower: the evader's best committed straight line against the pursuer's best rotate-then-straight reply
@@ -143,7 +143,8 @@ def value_bracket(p: GameParameters, speed: float, fields, states, orders: dict,
 
     ``depth`` picks the sampled-data hold (:data:`HOLD`, cut by
     :func:`~verify.paper.game.play.rotation_limited_hold`) and the fan (:data:`HEADINGS`); ``hold`` overrides the
-    depth's hold (a refinement where it cannot resolve the upper bound). Returns the rows (one per state) and the run's
+    depth's hold (a refinement where it cannot resolve the upper bound), ``t_max`` the plays' horizon (default 1.5 times
+    the HJI's). Returns the rows (one per state) and the run's
     settings (``dt``, ``t_max``, the fan's size, the pursuers that captured from every state).
     """
     xs = np.array([s[1] for s in states])
@@ -173,7 +174,7 @@ def value_bracket(p: GameParameters, speed: float, fields, states, orders: dict,
     # the tracking pursuer (rotate-then-track as a feedback) too: on the axis the HJI gradient's own sampled turn
     # chatters where its grid resolves the corner sharply and the robot is narrow (edge sets p03, p07)
     pursuers = [hji.HJIPursuer(fine, banded), banded, PursuitStrategy(p), TrackingPursuer.for_hold(p, speed, dt)]
-    t_max = 1.5 * fine.spec.horizon
+    t_max = 1.5 * fine.spec.horizon if t_max is None else t_max
     headings = np.linspace(0, 2 * np.pi, HEADINGS[depth], endpoint=False)
     evaders = {"HJI evader": reduced_evader(fine.evader_direction),
                "synthesis evader Gamma_P": reduced_evader(EvaderStrategy(p, speed).direction),
@@ -220,3 +221,34 @@ def value_bracket(p: GameParameters, speed: float, fields, states, orders: dict,
                   "pursuers_capturing_from_every_state": [pu.name() for k, pu in enumerate(pursuers)
                                                           if np.all(np.isfinite(G[k]))]}
 
+
+def refine_upper(p: GameParameters, speed: float, fields, orders: dict, depth: str, rows: list, dt: float,
+                 resolved, halvings: int = 2, t_max: float | None = None) -> dict:
+    """Replay :func:`value_bracket`'s sampled upper side, with the hold halved up to ``halvings`` times, at the
+    ``rows`` (its own, changed in place) where ``resolved(row, upper, dt)`` is false: a sampled pursuer's lateness, or
+    a stall, shrinks with its hold where it is a sampling effect (a slim closing rate against the tracking band).
+    A replayed row keeps the finest replay's ``upper`` and its hold (``upper_hold``); ``t_max`` is the replays' horizon
+    (default :func:`value_bracket`'s).
+
+    Returns
+    -------
+    dict
+        ``id(row) -> [(hold, upper), ...]``, one entry per replay of that row.
+    """
+    late = [r for r in rows if not resolved(r, r["upper"], dt)]
+    history = {id(r): [] for r in late}
+    hold = dt
+    for _ in range(halvings):
+        if not late:
+            break
+        hold /= 2
+        again, info = value_bracket(p, speed, fields, [(r["kind"], r["x"], r["y"]) for r in late], orders, depth,
+                                    general=False, hold=hold, t_max=t_max)
+        still = []
+        for r, b in zip(late, again):
+            r["upper"], r["upper_hold"] = b["upper"], info["dt"]
+            history[id(r)].append((info["dt"], b["upper"]))
+            if not resolved(r, b["upper"], info["dt"]):
+                still.append(r)
+        late = still
+    return history
