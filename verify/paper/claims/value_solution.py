@@ -275,7 +275,8 @@ def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Stat
         margin = region3_switch_time(p, q3) - s3
         fold = region3_fold_time(p, speed, q3) - s3          # the map's Jacobian is nonzero before its fold
         identity = np.abs(C.axis_value(q3) + s3 - F3.V) / (1 + F3.V)
-        tie_ok = bool(r3.any() and np.all(np.isfinite(margin)) and margin.min() > 0 and np.all(fold > 0))
+        # no Region III state on the lattice: nothing to hold (vacuous)
+        tie_ok = bool(not r3.any() or (np.all(np.isfinite(margin)) and margin.min() > 0 and np.all(fold > 0)))
         ax = axis_structure(p, speed, fields_by_speed[speed])
         heads = [{"y": r["y"], "hji_deg": r["hji_heading_deg"], "error_deg": r["hji_heading_error_deg"],
                   "tracking_deg": math.degrees(math.atan(p.b / r["y"]))} for r in ax["rows"]
@@ -300,7 +301,8 @@ def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Stat
                      + (f"turning in place is Isaacs' minimizer at all {int(r3.sum())} Region III states (their retro-"
                         f"times below the reverse drive's tie (b/Vp)(pi - 2 atan(b/q)) by at least {margin.min():.2g}, "
                         f"and below the fold of the map (q, sigma) -> (x, y) by at least {fold.min():.2g}; V* = U(q) + sigma from grad V* alone to {np.nanmax(identity):.1e} (1 + V*)); "
-                        if tie_ok else f"turning in place is not Isaacs' minimizer, or the characteristics fold, at "
+                        if tie_ok and r3.any() else "no Region III state on the lattice; " if tie_ok else
+                        f"turning in place is not Isaacs' minimizer, or the characteristics fold, at "
                         f"some of the {int(r3.sum())} Region III states (smallest margins to the reverse drive's tie "
                         f"{np.min(margin, initial=np.inf):.2g}, to the fold {np.min(fold, initial=np.inf):.2g}); ")
                      + f"the HJI heading from the axis within three error "
