@@ -25,8 +25,8 @@ from verify.paper.game.play import play_sampled_matches, reduced_evader, straigh
 from verify.paper.game.play.players import Match
 from verify.paper.game.reference import compare_families, hji_states
 from verify.paper.game.strategies import BandedPartitionStrategy, EvaderStrategy
-from verify.paper.game.tracking import (region3_fold_time, region3_switch_time, rotate_then_drive_upper_bound, rotate_to_ts_upper_bound,
-                                        rotation_upper_bound, tracking_feasible)
+from verify.paper.game.tracking import (region3_fold_time, region3_switch_time, rotate_then_drive_upper_bound,
+                                        rotate_to_ts_upper_bound, rotation_upper_bound, tracking_feasible)
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 
@@ -300,7 +300,8 @@ def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Stat
                      f"Region III meets U on the axis to {seam:.1e}; "
                      + (f"turning in place is Isaacs' minimizer at all {int(r3.sum())} Region III states (their retro-"
                         f"times below the reverse drive's tie (b/Vp)(pi - 2 atan(b/q)) by at least {margin.min():.2g}, "
-                        f"and below the fold of the map (q, sigma) -> (x, y) by at least {fold.min():.2g}; V* = U(q) + sigma from grad V* alone to {np.nanmax(identity):.1e} (1 + V*)); "
+                        f"and below the fold of the map (q, sigma) -> (x, y) by at least {fold.min():.2g}; V* = U(q) + "
+                        f"sigma from grad V* alone to {np.nanmax(identity):.1e} (1 + V*)); "
                         if tie_ok and r3.any() else "no Region III state on the lattice; " if tie_ok else
                         f"turning in place is not Isaacs' minimizer, or the characteristics fold, at "
                         f"some of the {int(r3.sum())} Region III states (smallest margins to the reverse drive's tie "
@@ -481,8 +482,8 @@ def value_solution(ctx: Context) -> Outcome:
     saddle = bool(np.all((p_worst <= Vstar + tol_cl) | (by_richardson & (p_worst_r <= Vstar + tol_cl)))
                   and np.all((e_best >= Vstar - tol_cl) | (by_richardson & (e_best_r >= Vstar - tol_cl))))
     extrap = (f"; at {int(by_richardson.sum())} of {xs.size} the finer hold's error is above the tolerance (closing "
-              f"rate slim) and the loop converges at first order (error ratio at most {np.max((err_f / err_c)[by_richardson]):.2g}), "
-              f"its Richardson extrapolant 2 T(dt) - T(2 dt) within {np.max(err_r[by_richardson]):.2g} of V*, and the "
+              f"rate slim) and the loop converges at first order (error ratio at most "
+              f"{np.max((err_f / err_c)[by_richardson]):.2g}), its Richardson extrapolant 2 T(dt) - T(2 dt) within {np.max(err_r[by_richardson]):.2g} of V*, and the "
               f"strongest opponents' extrapolants within the tolerance" if by_richardson.any() else "")
     out.method("closed-loop", Status.VERIFIED if realized and saddle else Status.FAILED,
                f"from {xs.size} states at Ve_max: the corrected players realize V* to {err_c.max():.2g} (hold "
