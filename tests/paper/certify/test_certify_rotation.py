@@ -4,6 +4,8 @@ equality with the corrected synthesis in Region III (two independent computation
 synthesis's inversion of its characteristics), the bound kept in sampled play, and a wrong guarantee caught."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -22,6 +24,10 @@ P = GameParameters()
 def test_on_the_axis_it_is_U_and_it_respects_the_games_symmetries():
     ys = np.array([1.2, 2.0, 3.5])
     assert np.array_equal(rotation_upper_bound(P, 0.6, np.zeros(3), ys), axis_upper_bound(P, 0.6, ys))
+    # in the capture disc it is 0 (captured already: no turn, aligned where it stands), as the other guarantees
+    g, s_star, reach = rotation_upper_bound(P, 0.6, np.array([0.3, 0.0]), np.array([0.3, -0.9]), alignment=True)
+    assert np.array_equal(g, [0.0, 0.0]) and np.array_equal(s_star, [0.0, 0.0])
+    assert np.allclose(reach, [math.hypot(0.3, 0.3), 0.9])
     x, y = np.array([0.4, 1.3, 2.2]), np.array([1.9, 0.8, 0.3])
     ub = rotation_upper_bound(P, 0.6, x, y)
     for sx, sy in ((-1, 1), (1, -1), (-1, -1)):      # x -> -x (wheels swap), y -> -y (reverse: wheels change sign)

@@ -168,7 +168,7 @@ def rotation_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257, re
     speed : float
         The evader's speed.
     x, y : array_like
-        Reduced states outside the capture disc, broadcast together (shape ``(...)``).
+        Reduced states, broadcast together (shape ``(...)``); 0 in the capture disc (captured already).
     alignment : bool
         Also return where the supremum is found: the turn's length ``s*`` and the distance ``reach(s*)`` at which the
         evader is on the heading.
@@ -184,9 +184,12 @@ def rotation_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257, re
         return _alignment_event(p, speed, r, phi, s, -np.inf)[0]
 
     top, s_top = _refined_sup(g, _alignment_window(p, speed, r, phi, S, n), refine)
+    inside = r <= p.l                                         # captured already: no turn
+    top, s_top = np.where(inside, 0.0, top), np.where(inside, 0.0, s_top)
     if not alignment:
         return top.reshape(shape)
-    return top.reshape(shape), s_top.reshape(shape), _alignment_event(p, speed, r, phi, s_top, -np.inf)[1].reshape(shape)
+    reach = np.where(inside, r, _alignment_event(p, speed, r, phi, s_top, -np.inf)[1])
+    return top.reshape(shape), s_top.reshape(shape), reach.reshape(shape)
 
 
 def _alignment_event(p: GameParameters, speed: float, r, phi, s, from_reach: float) -> tuple[np.ndarray, np.ndarray]:
