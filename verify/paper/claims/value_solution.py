@@ -26,7 +26,8 @@ from verify.paper.game.play.players import Match
 from verify.paper.game.reference import compare_families, hji_states
 from verify.paper.game.strategies import BandedPartitionStrategy, EvaderStrategy
 from verify.paper.game.tracking import (region3_fold_time, region3_switch_time, rotate_then_drive_upper_bound,
-                                        rotate_to_ts_upper_bound, rotation_upper_bound, tracking_feasible)
+                                        rotate_to_ts_upper_bound, rotation_upper_bound, straight_evader_alignment_time,
+                                        tracking_feasible)
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 
@@ -145,7 +146,10 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
     (:func:`~verify.paper.game.tracking.rotate_to_ts_upper_bound`, the paper's Region II play): never above any (each
     bounds the value); equal to the first in Region III, whose characteristics are that pursuer's play against the
     evader running straight to its best alignment point, except where the supremum aligns at or below ``y_c`` (the
-    fan's apex, where the straight drive's set, which that guarantee does not use, is entered first); and equal to the
+    fan's apex, where the straight drive's set, which that guarantee does not use, is entered first) and where that
+    guarantee is loose (its disc ignores that the alignment must be the first): there equal to the same pursuer's
+    capture time against the best straight-running evader, first alignment exact
+    (:func:`~verify.paper.game.tracking.straight_evader_alignment_time`); and equal to the
     third in Region II, whose characteristics are the paper's pursuer turning until the TS against the evader running
     straight to its best point of it."""
     ev, notes, ok, above_any = {}, [], True, False
@@ -170,6 +174,13 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
         # the supremum at U's kink y_c: its refined maximizer lies within rounding of y_c (1e-6 is far above that)
         corner = rho <= y_c * (1 + 1e-6)
         unequal = r3 & ~corner & (np.abs(UB - V) > tol)
+        # where the guarantee is loose (its disc ignores that the alignment must be the first: a slowly closing
+        # bearing, edge set p07) Region III's V* must still be that pursuer's play against the best straight-running
+        # evader, its first alignment exact (an independent one-dimensional search; a payoff, not a bound)
+        straight = np.full(V.shape, np.nan)
+        if unequal.any():
+            straight[unequal] = straight_evader_alignment_time(p, speed, X[on][unequal], Y[on][unequal])
+        explained = unequal & (np.abs(straight - V) <= tol)
         unequal2 = r2 & (np.abs(ts - V) > tol)
         n += int(on.sum())
         worst = [{"x": float(a), "y": float(b), "V*": float(v), "guarantee": float(u)}
@@ -178,19 +189,27 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
                               "region3_states": int(r3.sum()), "region3_equal": int((r3 & ~unequal & ~corner).sum()),
                               "region3_corner_alignment": int((r3 & corner).sum()),
                               "region3_unequal": int(unequal.sum()),
+                              "region3_equal_straight_evader": int(explained.sum()),
+                              "region3_straight_evader_max_difference": float(np.max(np.abs(straight - V)[unequal],
+                                                                                     initial=0.0)),
                               "region3_max_difference": float(np.max(np.abs(UB - V)[r3 & ~corner], initial=0.0)),
                               "largest_excess_elsewhere": float(np.max((UB - V)[~r3], initial=0.0)),
                               "region2_states": int(r2.sum()), "region2_equal_ts": int((r2 & ~unequal2).sum()),
                               "region2_max_difference": float(np.max(np.abs(ts - V)[r2], initial=0.0)),
                               "region2_drive_over_V*": _quantiles(((np.minimum(UB, drive) - V) / V)[r2])}
         above_any |= bool(above.any())
-        ok &= not unequal.any() and not unequal2.any()
+        ok &= not (unequal & ~explained).any() and not unequal2.any()
         e = ev[f"V={speed:g}"]
         q2 = e["region2_drive_over_V*"]
         notes.append(f"V = {speed:g}: {e['states']} lattice states, V* above a guarantee at {e['above_guarantee']}; "
                      f"in Region III equal to it at {e['region3_equal']} of {e['region3_states']} (largest difference "
                      f"{e['region3_max_difference']:.1e}; {e['region3_corner_alignment']} align at or below y_c, "
-                     f"{e['region3_unequal']} differ); in Region II equal to the rotate-to-TS guarantee at "
+                     f"{e['region3_unequal']} differ"
+                     + (f": there the guarantee is loose, and V* is that pursuer's capture time against the best "
+                        f"straight-running evader, its first alignment exact, at {e['region3_equal_straight_evader']} "
+                        f"of them (largest difference {e['region3_straight_evader_max_difference']:.1e}; not proven an "
+                        f"upper bound there)" if e["region3_unequal"] else "")
+                     + f"); in Region II equal to the rotate-to-TS guarantee at "
                      f"{e['region2_equal_ts']} of {e['region2_states']} (largest difference "
                      f"{e['region2_max_difference']:.1e}), where the better of the other two is "
                      + (f"{100 * q2['median']:.2g}% (median) and {100 * q2['max']:.2g}% (largest) above V*" if q2

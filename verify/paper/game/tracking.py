@@ -35,7 +35,7 @@ from verify.paper.params import GameParameters, switch_limit_angle, usable_part_
 
 __all__ = ["axis_upper_bound", "rotation_upper_bound", "rotate_then_drive_upper_bound", "rotate_to_ts_upper_bound",
            "entry_curve", "rotation_turn_bound", "region3_switch_time", "region3_label",
-           "region3_fold_time", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
+           "region3_fold_time", "straight_evader_alignment_time", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
            "tracking_controls", "tracking_heading", "TrackingPursuer", "tracking_evader"]
 
 
@@ -190,6 +190,54 @@ def rotation_upper_bound(p: GameParameters, speed: float, x, y, n: int = 257, re
         return top.reshape(shape)
     reach = np.where(inside, r, _alignment_event(p, speed, r, phi, s_top, -np.inf)[1])
     return top.reshape(shape), s_top.reshape(shape), reach.reshape(shape)
+
+
+def straight_evader_alignment_time(p: GameParameters, speed: float, x, y, n: int = 361, refine: int = 40,
+                                   iterations: int = 60) -> np.ndarray:
+    """The rotate-then-track pursuer's capture time against the best evader running straight in the world, its first
+    alignment exact: ``sup_beta [t_a(beta) + U(reach)]`` over the evader's headings ``beta``, where ``t_a`` is the
+    first time the bearing reaches 0 and ``reach`` the evader's distance then (or the time the line enters the capture
+    disc, if that comes first).
+
+    The pursuer does not move while it turns, and the bearing falls strictly, at least at ``Vp/b - Ve/l``, while the
+    evader is outside the disc (:mod:`derivations.tracking`'s ``rotation_bearing_rate``), so ``t_a`` is the one root of
+    the bearing on ``[0, S]``, found by bisection (``iterations`` steps); the supremum is scanned on ``n`` headings
+    around the radial one and refined by golden sections (``refine`` steps). This is a payoff against one class of
+    evaders, a lower estimate of the pursuer's guarantee, whose upper bound is :func:`rotation_upper_bound` (it lets
+    the evader be anywhere on the ray within ``Ve s`` of its start, not only where it first aligns). Region III's
+    characteristics are such plays. Shapes as :func:`rotation_upper_bound`; 0 in the capture disc.
+    """
+    r, phi, S = (np.ravel(v)[:, None] for v in rotation_turn_bound(p, speed, x, y))
+    shape = np.broadcast(np.asarray(x), np.asarray(y)).shape
+    x0, y0 = r * np.sin(phi), r * np.cos(phi)        # the quadrant-I state of the game's symmetries
+    om, l_ = p.Vp_max / p.b, p.l
+
+    def payoff(beta):
+        ux, uy = np.sin(beta), np.cos(beta)
+        with np.errstate(invalid="ignore"):
+            pd = x0 * ux + y0 * uy
+            disc = pd * pd - (r * r - l_ * l_)
+            t_in = (-pd - np.sqrt(np.maximum(disc, 0.0))) / speed
+            t_cap = np.where((disc >= 0) & (t_in >= 0), t_in, np.inf)
+
+        def bearing(t):      # phi + (the evader's turn about the pursuer since the start) - omega t
+            ex, ey = x0 + speed * t * ux, y0 + speed * t * uy
+            return phi + np.arctan2(y0 * ex - x0 * ey, x0 * ex + y0 * ey) - om * t
+        lo, hi = np.zeros_like(beta), np.broadcast_to(np.minimum(S, t_cap), beta.shape).copy()
+        captured = (bearing(hi) > 0) & (hi < S)            # the line enters the disc before the heading reaches it
+        for _ in range(iterations):
+            mid = 0.5 * (lo + hi)
+            pos = bearing(mid) > 0
+            lo, hi = np.where(pos, mid, lo), np.where(pos, hi, mid)
+        t_a = 0.5 * (lo + hi)
+        rho = np.hypot(x0 + speed * t_a * ux, y0 + speed * t_a * uy)
+        U = axis_upper_bound(p, speed, np.maximum(rho, l_))
+        return np.where(captured, np.broadcast_to(t_cap, beta.shape), t_a + U)
+    radial = np.arctan2(x0, y0)
+    betas = radial + np.linspace(-np.pi, np.pi, n)[None, :]
+    top, _ = _refined_sup(payoff, betas, refine)
+    top = np.where(r <= l_, 0.0, np.where(phi == 0, axis_upper_bound(p, speed, np.maximum(r, l_)), top))
+    return top.reshape(shape)
 
 
 def _alignment_event(p: GameParameters, speed: float, r, phi, s, from_reach: float) -> tuple[np.ndarray, np.ndarray]:
