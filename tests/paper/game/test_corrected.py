@@ -120,3 +120,15 @@ def test_a_loop_realizes_the_value_directly_or_by_first_order_convergence():
     assert not d2[0] and not r2[0]
     assert np.isinf(_richardson(np.array([np.inf]), np.array([12.0]))[0])
     assert _richardson(np.array([11.0]), np.array([np.inf]))[0] == 11.0
+
+
+def test_the_observed_order_recovers_the_limit_and_refuses_a_loop_that_does_not_converge():
+    from verify.paper.claims.value_solution import _observed_order
+    dts = np.array([0.008, 0.004, 0.002])
+    for q in (1.0, 1.5, 2.0):                                   # T(dt) = 10 + 40 dt^q
+        T0, order = _observed_order(*(10 + 40 * dts ** q))
+        assert order == pytest.approx(q) and T0 == pytest.approx(10.0, abs=1e-9)
+    # oscillating, stalled and growing differences: no order
+    for T in ([11.0, 10.5, 10.9], [11.0, 11.0, 11.0], [10.2, 10.4, 10.9]):
+        T0, order = _observed_order(*np.array(T))
+        assert np.isnan(T0) and np.isnan(order)

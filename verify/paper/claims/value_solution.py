@@ -139,6 +139,18 @@ def _loop_realizes(fine, coarse, value, tol) -> tuple[np.ndarray, np.ndarray]:
     return direct, by_richardson
 
 
+def _observed_order(T1, T2, T3) -> tuple[np.ndarray, np.ndarray]:
+    """``(T0, order)`` from capture times at holds ``4 dt``, ``2 dt``, ``dt``: the observed order ``log2(d1 / d2)`` of
+    the differences ``d1 = T1 - T2``, ``d2 = T2 - T3`` and the extrapolant ``T3 - d2 / (2^order - 1)`` (Richardson with
+    the order measured, not assumed); ``nan`` where the differences do not shrink with one sign."""
+    T1, T2, T3 = (np.asarray(a, float) for a in (T1, T2, T3))
+    d1, d2 = T1 - T2, T2 - T3
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ok = np.isfinite(d1) & np.isfinite(d2) & (d1 * d2 > 0) & (np.abs(d1) > np.abs(d2))
+        order = np.where(ok, np.log2(np.abs(d1) / np.abs(d2)), np.nan)
+        return np.where(ok, T3 - d2 / (2.0 ** order - 1.0), np.nan), order
+
+
 def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]:
     """``V*`` against the rotate-then-track pursuer's guarantee (:func:`~verify.paper.game.tracking.rotation_upper_bound`,
     an independent one-dimensional supremum; proven in Arb at the bracket's states), the rotate-then-drive pursuer's
@@ -491,7 +503,22 @@ def value_solution(ctx: Context) -> Outcome:
     T_f, T_c = L["corrected vs corrected"], Lc["corrected vs corrected"]
     err_f, err_c, err_r = np.abs(T_f - Vstar), np.abs(T_c - Vstar), np.abs(_richardson(T_f, T_c) - Vstar)
     direct, by_richardson = _loop_realizes(T_f, T_c, Vstar, tol_cl)
-    realized = bool(np.all(direct | by_richardson))
+    # where neither decides (the loop converging faster than first order: edge set p07), a third hold dt / 2 measures
+    # the order: the Richardson extrapolant with the observed order (between 0.5 and 3) must meet the tolerance
+    pending = ~(direct | by_richardson)
+    by_order, order, third = np.zeros_like(pending), np.full(xs.size, np.nan), {}
+    if pending.any():
+        dt3 = fine_dt / 2
+        cp3 = CorrectedPursuer(p, v, 3 * p.Vp_max / p.b * dt3)
+        (pl,) = play_sampled_matches(p, [Match(cp3.controls, corrected_evader(p, v), xs[pending], ys[pending])], v,
+                                     dt=dt3, t_max=t_max)
+        T3 = np.full(xs.size, np.nan)
+        T3[pending] = pl.capture_time
+        T0, order = _observed_order(T_c, T_f, T3)
+        by_order = pending & (order >= 0.5) & (order <= 3.0) & (np.abs(T0 - Vstar) <= tol_cl)
+        third = {"hold": dt3, "capture_times": [None if not np.isfinite(a) else round(float(a), 4) for a in T3],
+                 "order": [None if not np.isfinite(a) else round(float(a), 3) for a in order]}
+    realized = bool(np.all(direct | by_richardson | by_order))
     p_keys = [k for k in L if k.startswith("corrected pursuer")]
     e_keys = [k for k in L if k.endswith("corrected evader")]
     p_worst = np.max(np.stack([L[k] for k in p_keys]), axis=0)
@@ -504,6 +531,12 @@ def value_solution(ctx: Context) -> Outcome:
               f"rate slim) and the loop converges at first order (error ratio at most "
               f"{np.max((err_f / err_c)[by_richardson]):.2g}), its Richardson extrapolant 2 T(dt) - T(2 dt) within {np.max(err_r[by_richardson]):.2g} of V*, and the "
               f"strongest opponents' extrapolants within the tolerance" if by_richardson.any() else "")
+    if pending.any():
+        extrap += (f"; at {int(pending.sum())} neither decides and a third hold ({third['hold']:g}) measures the "
+                   f"order: {np.nanmin(order[pending]):.2g}-{np.nanmax(order[pending]):.2g}, the extrapolant with it "
+                   f"within the tolerance at {int(by_order.sum())} of them" if np.isfinite(order[pending]).any() else
+                   f"; at {int(pending.sum())} neither decides and a third hold ({third['hold']:g}) shows no "
+                   "converging order")
     out.method("closed-loop", Status.VERIFIED if realized and saddle else Status.FAILED,
                f"from {xs.size} states at Ve_max: the corrected players realize V* to {err_c.max():.2g} (hold "
                f"{coarse_dt:g}) and {err_f.max():.2g} (hold {fine_dt:g}); against the corrected pursuer the strongest "
@@ -515,6 +548,7 @@ def value_solution(ctx: Context) -> Outcome:
     def _f(a):
         return [None if not np.isfinite(t) else round(float(t), 4) for t in a]
     out.evidence["closed_loop"] = {"starts": [[float(a), float(b)] for a, b in starts], "V*": _f(Vstar), "t_max": t_max,
+                                   "third_hold": third,
                                    "holds": {str(dt): {k: _f(a) for k, a in d.items()} for dt, d in loops.items()}}
     # --- item 4: what the paper's strategies give away against the strongest opponents found (finer hold)
     S = Synthesis.from_params(p, speed=v).value(xs, ys).V
