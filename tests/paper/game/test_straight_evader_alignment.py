@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from verify.paper.game.corrected import CorrectedSynthesis
-from verify.paper.game.tracking import axis_upper_bound, rotation_upper_bound, straight_evader_alignment_time
+from verify.paper.game.tracking import (axis_upper_bound, disc_alignment_is_first, rotation_upper_bound,
+                                        straight_evader_alignment_time)
 from verify.paper.params import GameParameters
 
 P = GameParameters()
@@ -46,9 +47,16 @@ def test_it_is_region_iii_and_below_the_disc_guarantee(which):
     # V*'s Newton tolerance 1e-9 (1 + V*); the corner states (alignment at y_c) aside, which the check leaves out
     close = np.abs(G - V) <= 1e-9 * (1 + V)
     assert close.mean() > 0.98
+    # the disc guarantee's maximizer is a straight runner's first alignment exactly where it equals V*
+    _, s_star, reach = rotation_upper_bound(p, p.Ve_max, x, y, alignment=True)
+    first = disc_alignment_is_first(p, p.Ve_max, x, y, s_star, reach)
+    equal = np.abs(UB - V) <= 1e-9 * (1 + V)
+    assert np.mean(first == equal) > 0.98
     if which == "p07":
         assert np.count_nonzero(UB - V > 1.0) > 20            # the disc guarantee is loose there, G is not
-        assert np.all(close[UB - V > 1.0])
+        assert np.all(close[UB - V > 1.0]) and not np.any(first[UB - V > 1.0])
+    else:
+        assert first.mean() > 0.98
 
 
 def test_symmetry_the_axis_and_the_disc():

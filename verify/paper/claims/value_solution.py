@@ -27,7 +27,7 @@ from verify.paper.game.reference import compare_families, hji_states
 from verify.paper.game.strategies import BandedPartitionStrategy, EvaderStrategy
 from verify.paper.game.tracking import (region3_fold_time, region3_switch_time, rotate_then_drive_upper_bound,
                                         rotate_to_ts_upper_bound, rotation_upper_bound, straight_evader_alignment_time,
-                                        tracking_feasible)
+                                        tracking_feasible, disc_alignment_is_first)
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
 
@@ -172,7 +172,7 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
         X, Y = np.meshgrid(g, g, indexing="ij")
         F = C.value(X, Y)
         on = (F.family > 0) & np.isfinite(F.V)
-        UB, _, rho = rotation_upper_bound(p, speed, X[on], Y[on], alignment=True)
+        UB, s_star, rho = rotation_upper_bound(p, speed, X[on], Y[on], alignment=True)
         drive = rotate_then_drive_upper_bound(p, speed, X[on], Y[on])
         V, fam = F.V[on], F.family[on]
         r2 = fam == 3
@@ -186,13 +186,16 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
         # the supremum at U's kink y_c: its refined maximizer lies within rounding of y_c (1e-6 is far above that)
         corner = rho <= y_c * (1 + 1e-6)
         unequal = r3 & ~corner & (np.abs(UB - V) > tol)
-        # where the guarantee is loose (its disc ignores that the alignment must be the first: a slowly closing
-        # bearing, edge set p07) Region III's V* must still be that pursuer's play against the best straight-running
-        # evader, its first alignment exact (an independent one-dimensional search; a payoff, not a bound)
+        # where the guarantee can be loose (its maximizer is no first alignment of a straight runner: its disc ignores
+        # that the alignment must be the first; a slowly closing bearing, edge set p07) Region III's V* must still be
+        # that pursuer's play against the best straight-running evader, its first alignment exact (an independent
+        # one-dimensional search; a payoff, not a bound). Where the maximizer is a first alignment the guarantee is a
+        # straight runner's payoff, and V* must equal it
+        loose = unequal & ~disc_alignment_is_first(p, speed, X[on], Y[on], s_star, rho)
         straight = np.full(V.shape, np.nan)
-        if unequal.any():
-            straight[unequal] = straight_evader_alignment_time(p, speed, X[on][unequal], Y[on][unequal])
-        explained = unequal & (np.abs(straight - V) <= tol)
+        if loose.any():
+            straight[loose] = straight_evader_alignment_time(p, speed, X[on][loose], Y[on][loose])
+        explained = loose & (np.abs(straight - V) <= tol)
         unequal2 = r2 & (np.abs(ts - V) > tol)
         n += int(on.sum())
         worst = [{"x": float(a), "y": float(b), "V*": float(v), "guarantee": float(u)}
@@ -202,7 +205,8 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
                               "region3_corner_alignment": int((r3 & corner).sum()),
                               "region3_unequal": int(unequal.sum()),
                               "region3_equal_straight_evader": int(explained.sum()),
-                              "region3_straight_evader_max_difference": float(np.max(np.abs(straight - V)[unequal],
+                              "region3_loose": int(loose.sum()),
+                              "region3_straight_evader_max_difference": float(np.max(np.abs(straight - V)[loose],
                                                                                      initial=0.0)),
                               "region3_max_difference": float(np.max(np.abs(UB - V)[r3 & ~corner], initial=0.0)),
                               "largest_excess_elsewhere": float(np.max((UB - V)[~r3], initial=0.0)),
@@ -217,10 +221,12 @@ def _rotation_guarantee(p: GameParameters, Cs: dict) -> tuple[Status, str, dict]
                      f"in Region III equal to it at {e['region3_equal']} of {e['region3_states']} (largest difference "
                      f"{e['region3_max_difference']:.1e}; {e['region3_corner_alignment']} align at or below y_c, "
                      f"{e['region3_unequal']} differ"
-                     + (f": there the guarantee is loose, and V* is that pursuer's capture time against the best "
-                        f"straight-running evader, its first alignment exact, at {e['region3_equal_straight_evader']} "
-                        f"of them (largest difference {e['region3_straight_evader_max_difference']:.1e}; not proven an "
-                        f"upper bound there)" if e["region3_unequal"] else "")
+                     + (f": at {e['region3_loose']} of them the guarantee's maximizer is no first alignment of a "
+                        f"straight runner (the guarantee loose), and there V* is that pursuer's capture time against the "
+                        f"best straight-running evader, its first alignment exact, at "
+                        f"{e['region3_equal_straight_evader']} (largest difference "
+                        f"{e['region3_straight_evader_max_difference']:.1e}; not proven an upper bound there)"
+                        if e["region3_unequal"] else "")
                      + f"); in Region II equal to the rotate-to-TS guarantee at "
                      f"{e['region2_equal_ts']} of {e['region2_states']} (largest difference "
                      f"{e['region2_max_difference']:.1e}), where the better of the other two is "

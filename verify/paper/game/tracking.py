@@ -35,7 +35,7 @@ from verify.paper.params import GameParameters, switch_limit_angle, usable_part_
 
 __all__ = ["axis_upper_bound", "rotation_upper_bound", "rotate_then_drive_upper_bound", "rotate_to_ts_upper_bound",
            "entry_curve", "rotation_turn_bound", "region3_switch_time", "region3_label",
-           "region3_fold_time", "straight_evader_alignment_time", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
+           "region3_fold_time", "straight_evader_alignment_time", "disc_alignment_is_first", "tracking_feasible", "closing_rate", "tracking_value", "tracking_rate", "straight_set", "straight_capture_time",
            "tracking_controls", "tracking_heading", "TrackingPursuer", "tracking_evader"]
 
 
@@ -238,6 +238,28 @@ def straight_evader_alignment_time(p: GameParameters, speed: float, x, y, n: int
     top, _ = _refined_sup(payoff, betas, refine)
     top = np.where(r <= l_, 0.0, np.where(phi == 0, axis_upper_bound(p, speed, np.maximum(r, l_)), top))
     return top.reshape(shape)
+
+
+def disc_alignment_is_first(p: GameParameters, speed: float, x, y, s_star, reach) -> np.ndarray:
+    """Whether the rotate-then-track guarantee's maximizer (the turn ``s_star`` and the distance ``reach`` on the
+    heading then, :func:`rotation_upper_bound` with ``alignment``) is a first alignment of an evader that runs straight
+    to that point at constant speed: the bearing along that path (it falls strictly while the evader is outside the
+    disc, so it is 0 at ``s_star`` exactly when it was not 0 before) is 0 at ``s_star``, not ``-2 pi``, and the path
+    stays outside the capture disc. Where it is not, the guarantee's disc lets the evader be where a straight runner
+    cannot first align, and the guarantee can be loose; where it is, the guarantee is a straight runner's payoff."""
+    r, phi, _ = (np.ravel(v) for v in rotation_turn_bound(p, speed, x, y))
+    s_star, reach = np.ravel(np.asarray(s_star, float)), np.ravel(np.asarray(reach, float))
+    om = p.Vp_max / p.b
+    x0, y0 = r * np.sin(phi), r * np.cos(phi)
+    px, py = reach * np.sin(om * s_star), reach * np.cos(om * s_star)
+    bearing = phi + np.arctan2(y0 * px - x0 * py, x0 * px + y0 * py) - om * s_star
+    # the segment's closest approach to the pursuer
+    dx, dy = px - x0, py - y0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = np.clip(-(x0 * dx + y0 * dy) / (dx * dx + dy * dy), 0.0, 1.0)
+    closest = np.hypot(x0 + u * dx, y0 + u * dy)
+    first = (np.abs(bearing) <= 1e-6) & (np.nan_to_num(closest, nan=r) > p.l)
+    return (first | (s_star <= 0)).reshape(np.broadcast(np.asarray(x), np.asarray(y)).shape)
 
 
 def _alignment_event(p: GameParameters, speed: float, r, phi, s, from_reach: float) -> tuple[np.ndarray, np.ndarray]:
