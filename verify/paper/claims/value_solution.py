@@ -509,20 +509,28 @@ def value_solution(ctx: Context) -> Outcome:
     T_f, T_c = L["corrected vs corrected"], Lc["corrected vs corrected"]
     err_f, err_c, err_r = np.abs(T_f - Vstar), np.abs(T_c - Vstar), np.abs(_richardson(T_f, T_c) - Vstar)
     direct, by_richardson = _loop_realizes(T_f, T_c, Vstar, tol_cl)
-    # where neither decides (the loop converging faster than first order: edge set p07), a third hold dt / 2 measures
-    # the order: the Richardson extrapolant with the observed order (between 0.5 and 3) must meet the tolerance
+    # where neither decides (the loop converging faster than first order: edge set p07), further holds dt / 2, dt / 4
+    # measure the order from the last three: the Richardson extrapolant with it (between 0.5 and 3) must meet the
+    # tolerance
     pending = ~(direct | by_richardson)
     by_order, order, third = np.zeros_like(pending), np.full(xs.size, np.nan), {}
-    if pending.any():
-        dt3 = fine_dt / 2
-        cp3 = CorrectedPursuer(p, v, 3 * p.Vp_max / p.b * dt3)
-        (pl,) = play_sampled_matches(p, [Match(cp3.controls, corrected_evader(p, v), xs[pending], ys[pending])], v,
-                                     dt=dt3, t_max=t_max)
+    times, hold = [T_c, T_f], fine_dt
+    for _ in range(2):                     # up to two more halvings, each at the states still undecided
+        todo = pending & ~by_order
+        if not todo.any():
+            break
+        hold /= 2
+        cp3 = CorrectedPursuer(p, v, 3 * p.Vp_max / p.b * hold)
+        (pl,) = play_sampled_matches(p, [Match(cp3.controls, corrected_evader(p, v), xs[todo], ys[todo])], v,
+                                     dt=hold, t_max=t_max)
         T3 = np.full(xs.size, np.nan)
-        T3[pending] = pl.capture_time
-        T0, order = _observed_order(T_c, T_f, T3)
-        by_order = pending & (order >= 0.5) & (order <= 3.0) & (np.abs(T0 - Vstar) <= tol_cl)
-        third = {"hold": dt3, "capture_times": [None if not np.isfinite(a) else round(float(a), 4) for a in T3],
+        T3[todo] = pl.capture_time
+        times.append(T3)
+        T0, o = _observed_order(times[-3], times[-2], T3)
+        order = np.where(todo, o, order)
+        by_order |= todo & (o >= 0.5) & (o <= 3.0) & (np.abs(T0 - Vstar) <= tol_cl)
+        third = {"hold": hold, "holds": [coarse_dt, fine_dt] + [fine_dt / 2 ** (k + 1) for k in range(len(times) - 2)],
+                 "capture_times": [[None if not np.isfinite(a) else round(float(a), 4) for a in T] for T in times[2:]],
                  "order": [None if not np.isfinite(a) else round(float(a), 3) for a in order]}
     realized = bool(np.all(direct | by_richardson | by_order))
     p_keys = [k for k in L if k.startswith("corrected pursuer")]
@@ -538,10 +546,11 @@ def value_solution(ctx: Context) -> Outcome:
               f"{np.max((err_f / err_c)[by_richardson]):.2g}), its Richardson extrapolant 2 T(dt) - T(2 dt) within {np.max(err_r[by_richardson]):.2g} of V*, and the "
               f"strongest opponents' extrapolants within the tolerance" if by_richardson.any() else "")
     if pending.any():
-        extrap += (f"; at {int(pending.sum())} neither decides and a third hold ({third['hold']:g}) measures the "
-                   f"order: {np.nanmin(order[pending]):.2g}-{np.nanmax(order[pending]):.2g}, the extrapolant with it "
-                   f"within the tolerance at {int(by_order.sum())} of them" if np.isfinite(order[pending]).any() else
-                   f"; at {int(pending.sum())} neither decides and a third hold ({third['hold']:g}) shows no "
+        extrap += (f"; at {int(pending.sum())} neither decides and finer holds (down to {third['hold']:g}) measure "
+                   f"the order: {np.nanmin(order[pending]):.2g}-{np.nanmax(order[pending]):.2g} from the last three, "
+                   f"the extrapolant with it within the tolerance at {int(by_order.sum())} of them"
+                   if np.isfinite(order[pending]).any() else
+                   f"; at {int(pending.sum())} neither decides and finer holds (down to {third['hold']:g}) show no "
                    "converging order")
     out.method("closed-loop", Status.VERIFIED if realized and saddle else Status.FAILED,
                f"from {xs.size} states at Ve_max: the corrected players realize V* to {err_c.max():.2g} (hold "
