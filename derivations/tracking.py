@@ -293,9 +293,10 @@ def tracking_surface() -> TrackingSurface:
     P3x, P3y = sp.cos(D) * a_ + sp.sin(D) * _C, sp.cos(D) * _C - sp.sin(D) * a_
     # the costate rotates with the frame: dp/dsigma = dH/dz (retro-time) on the turning vertex
     Hv = {}
+    norm_p = sp.Symbol("P", positive=True)            # |p|, apart: it does not depend on the state (dH/dz)
     for name, (w1, w2) in {"turn": (Vp, -Vp), "straight": (Vp, Vp), "reverse": (-Vp, -Vp), "other": (-Vp, Vp)}.items():
         f = [e.subs({u1: w1, u2: w2, v1: 0}) for e in (kin.xdot, kin.ydot)]
-        Hv[name] = 1 + Vx * f[0] + Vy * f[1] + Ve * sp.sqrt(Vx**2 + Vy**2)
+        Hv[name] = 1 + Vx * f[0] + Vy * f[1] + Ve * norm_p
     dH = [sp.diff(Hv["turn"], v) for v in (x, y)]
     on3 = {x: X3, y: Y3, Vx: P3x, Vy: P3y}
     checks["region3_costate_residual"] = tuple(sp.simplify(sp.diff(Pk, sig) - g.subs(on3)) for Pk, g in
@@ -304,10 +305,8 @@ def tracking_surface() -> TrackingSurface:
     sv, cv = (st * sp.cos(D) + ct * sp.sin(D)).subs(start), (ct * sp.cos(D) - st * sp.sin(D)).subs(start)
     checks["region3_heading_residual"] = (sp.simplify(sv * rho3 - P3x), sp.simplify(cv * rho3 - P3y))
     # |p| stays rho3 and H on the turning vertex stays its start value 1 - closing C (0 at the tracking rate)
-    Hs = {k: sp.simplify(sp.expand_trig(h.subs(on3)).subs(sp.sqrt(P3x**2 + P3y**2), rho3)) for k, h in Hv.items()}
-    norm = sp.simplify(sp.expand(P3x**2 + P3y**2 - rho3**2))
-    checks["region3_norm_residual"] = norm
-    Hs = {k: sp.simplify(h.subs(sp.sqrt(sp.simplify(sp.expand(P3x**2 + P3y**2))), rho3)) for k, h in Hs.items()}
+    checks["region3_norm_residual"] = sp.simplify(sp.expand(P3x**2 + P3y**2 - rho3**2))
+    Hs = {k: sp.simplify(sp.expand_trig(h.subs(on3).subs(norm_p, rho3))) for k, h in Hv.items()}
     checks["region3_turn_hamiltonian_residual"] = sp.simplify(sp.radsimp(Hs["turn"] - (1 - closing.subs(y, _s) * _C)))
     # the other vertices' margins over the turn: Vp (C - V_y), Vp (C + V_y) and 2 Vp C; with V_y = rho cos(theta + D),
     # C = rho cos(theta), theta = atan(b / q): Isaacs' minimum is the turn exactly while D <= pi - 2 theta

@@ -328,6 +328,17 @@ def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Stat
                               "region3_largest_sigma": float(np.max(s3)) if r3.any() else None,
                               "region3_smallest_margin_to_the_fold": float(np.min(fold)) if r3.any() else None,
                               "region3_value_identity_max": float(np.nanmax(identity)) if r3.any() else None}
+        if not r3.any():
+            r3_note = "no Region III state on the lattice; "
+        elif tie_ok:
+            r3_note = (f"turning in place is Isaacs' minimizer at all {int(r3.sum())} Region III states (their retro-"
+                       f"times below the reverse drive's tie (b/Vp)(pi - 2 atan(b/q)) by at least {margin.min():.2g}, "
+                       f"and below the fold of the map (q, sigma) -> (x, y) by at least {fold.min():.2g}; V* = U(q) + "
+                       f"sigma from grad V* alone to {np.nanmax(identity):.1e} (1 + V*)); ")
+        else:
+            r3_note = (f"turning in place is not Isaacs' minimizer, or the characteristics fold, at some of the "
+                       f"{int(r3.sum())} Region III states (smallest margins to the reverse drive's tie "
+                       f"{np.min(margin):.2g}, to the fold {np.min(fold):.2g}); ")
         good = res.size and res.max() <= 1e-8 and not changed and seam <= 1e-5 and not off and tie_ok
         ok &= bool(good)
         notes.append(f"V = {speed:g}: main-equation residual <= {res.max():.1e} on {res.size} rotation states; on a "
@@ -335,14 +346,7 @@ def _structure(p: GameParameters, Cs: dict, fields_by_speed: dict) -> tuple[Stat
                      f"{len(changed)} of them at a changed family off the barrier (the others are the paper's, at the "
                      f"capture disc, or across the barrier: {sum(j['across_barrier'] for j in jumps)}); "
                      f"Region III meets U on the axis to {seam:.1e}; "
-                     + (f"turning in place is Isaacs' minimizer at all {int(r3.sum())} Region III states (their retro-"
-                        f"times below the reverse drive's tie (b/Vp)(pi - 2 atan(b/q)) by at least {margin.min():.2g}, "
-                        f"and below the fold of the map (q, sigma) -> (x, y) by at least {fold.min():.2g}; V* = U(q) + "
-                        f"sigma from grad V* alone to {np.nanmax(identity):.1e} (1 + V*)); "
-                        if tie_ok and r3.any() else "no Region III state on the lattice; " if tie_ok else
-                        f"turning in place is not Isaacs' minimizer, or the characteristics fold, at "
-                        f"some of the {int(r3.sum())} Region III states (smallest margins to the reverse drive's tie "
-                        f"{np.min(margin, initial=np.inf):.2g}, to the fold {np.min(fold, initial=np.inf):.2g}); ")
+                     + r3_note
                      + f"the HJI heading from the axis within three error "
                      f"bars of atan(b/y) at {len(heads) - len(off)} of {len(heads)} heights")
     detail = (f"{len(T.checks) - len(failed)} of {len(T.checks)} identities of the tracking surface hold; " + "; ".join(notes)

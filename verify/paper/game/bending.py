@@ -22,7 +22,10 @@ from derivations.paths import retro_path
 from derivations.symbols import Ve, Vp, b, l, tau
 from derivations.symbols import s as s_up
 from derivations.tracking import tracking_surface
+from verify.paper.game.characteristics import up_costate_magnitude
 from verify.paper.game.corrected import CorrectedSynthesis
+from verify.paper.game.play.motion import wheel_motion
+from verify.paper.game.surfaces import SingularSurfaces
 from verify.paper.params import GameParameters
 
 __all__ = ["VERTICES", "region3_bending_rate", "region1_bending_rate", "family_bending_rates", "Region3Closure",
@@ -51,7 +54,7 @@ def _rates(X, Y, Px, Py, gx, gy, Vp_, b_, V_, optimal_vertex: str = "turn"):
     ex, ey = Px / rho, Py / rho
     out, optimal = np.full(np.shape(X), np.inf), None
     for name, (w1, w2) in VERTICES.items():
-        nu, om = (w1 + w2) / 2 * Vp_, (w2 - w1) * Vp_ / (2 * b_)
+        nu, om = wheel_motion(w1 * Vp_, w2 * Vp_, b_)
         fx, fy = om * Y + V_ * ex, -nu - om * X + V_ * ey
         H = 1 + Px * om * Y + Py * (-nu - om * X) + V_ * rho
         d = gx * fx + gy * fy
@@ -91,13 +94,19 @@ def region1_bending_rate(p: GameParameters, speed: float, s, t) -> tuple[np.ndar
     largest ``K phi_I'(tau)`` the other vertices allow, and the straight vertex's denominator (``-1``)."""
     s, t = np.broadcast_arrays(np.asarray(s, float), np.asarray(t, float))
     X, Y, xs, xt, ys, yt = _region1_map()(s, t, p.l, p.Vp_max, speed)
-    rho = 1.0 / (p.Vp_max * np.cos(s) - speed)
+    rho = up_costate_magnitude(SingularSurfaces.from_params(p, speed), s)
     Px, Py = rho * np.sin(s), rho * np.cos(s)
     det = xs * yt - xt * ys                  # (l - Ve tau)(Vp cos s - Ve): 0 only at the apex tau = l / Ve
     with np.errstate(divide="ignore", invalid="ignore"):
         gx, gy = -ys / det, xs / det
     out, d_straight = _rates(X, Y, Px, Py, gx, gy, p.Vp_max, p.b, speed, optimal_vertex="straight")
     return out, d_straight
+
+
+def _own(F, V) -> np.ndarray:
+    """Where ``V*`` (the field ``F``) is the characteristic's value ``V``: to 1e-6 (1 + |V*|), far above ``V*``'s Newton
+    tolerance and far below a jump to another branch."""
+    return np.abs(F.V - V) <= 1e-6 * (1 + np.abs(F.V))
 
 
 def family_bending_rates(C: CorrectedSynthesis, name: str, label, sigma) -> dict:
@@ -139,7 +148,7 @@ def family_bending_rates(C: CorrectedSynthesis, name: str, label, sigma) -> dict
         G_rate, G_turn = _rates(X, Y, Px, Py, ys / det, -xs / det, Vp_, b_, V_)
     V = f.V0(q) + sig
     F = C.value(X, Y)
-    own = np.abs(F.V - V) <= 1e-6 * (1 + np.abs(F.V))
+    own = _own(F, V)
     return {"phi_rate": phi_rate, "phi_turn": phi_turn, "G_rate": G_rate, "G_turn": G_turn,
             "gap": V - (np.hypot(X, Y) - l_) / (Vp_ - V_), "own": own}
 
@@ -172,7 +181,7 @@ def region3_closure(C: CorrectedSynthesis, y0_ratio: float, n_chars: int = 9, n_
     rate, _ = region3_bending_rate(C, Q, Sg)
     X, Y, *_ = _region3_map()(Q, Sg, C.axis_rate(Q), *C._k[:4])
     F = C.value(X, Y)
-    own = np.abs(F.V - (C.axis_value(Q) + Sg)) <= 1e-6 * (1 + np.abs(F.V))
+    own = _own(F, C.axis_value(Q) + Sg)
     end = np.where((~own).any(axis=1), np.argmax(~own, axis=1), n_sigma - 1)
     common = np.min(np.minimum(rate, 50.0), axis=0)           # phi' the same for every characteristic
     phi = np.concatenate([[0.0], np.cumsum(0.5 * (common[1:] + common[:-1]) * np.diff(sig))])
@@ -193,7 +202,7 @@ def region1_closure(p: GameParameters, speed: float, n_s: int = 300, n_tau: int 
     Sg, Tg = np.meshgrid(ss, ts, indexing="ij")
     X, Y, *_ = _region1_map()(Sg, Tg, p.l, p.Vp_max, speed)
     F = C.value(X, Y)
-    own = (F.family == 1) & (np.abs(F.V - Tg) <= 1e-6 * (1 + Tg))
+    own = (F.family == 1) & _own(F, Tg)
     rate, _ = region1_bending_rate(p, speed, Sg, Tg)
     r_own = np.where(own, np.minimum(rate, 50.0), np.inf)
     common = np.min(r_own, axis=0)

@@ -220,9 +220,8 @@ def straight_evader_alignment_time(p: GameParameters, speed: float, x, y, n: int
             t_in = (-pd - np.sqrt(np.maximum(disc, 0.0))) / speed
             t_cap = np.where((disc >= 0) & (t_in >= 0), t_in, np.inf)
 
-        def bearing(t):      # phi + (the evader's turn about the pursuer since the start) - omega t
-            ex, ey = x0 + speed * t * ux, y0 + speed * t * uy
-            return phi + np.arctan2(y0 * ex - x0 * ey, x0 * ex + y0 * ey) - om * t
+        def bearing(t):
+            return _bearing(phi, x0, y0, x0 + speed * t * ux, y0 + speed * t * uy, om * t)
         lo, hi = np.zeros_like(beta), np.broadcast_to(np.minimum(S, t_cap), beta.shape).copy()
         captured = (bearing(hi) > 0) & (hi < S)            # the line enters the disc before the heading reaches it
         for _ in range(iterations):
@@ -240,6 +239,13 @@ def straight_evader_alignment_time(p: GameParameters, speed: float, x, y, n: int
     return top.reshape(shape)
 
 
+def _bearing(phi, x0, y0, ex, ey, turned):
+    """The evader's bearing off the pursuer's heading once the heading has turned by ``turned`` and the evader has
+    moved from ``(x0, y0)`` (bearing ``phi``) to ``(ex, ey)`` along a straight line: ``phi`` plus the evader's turn about
+    the pursuer (less than ``pi`` along a line that misses it) minus ``turned``. Angles from ``+y`` towards ``+x``."""
+    return phi + np.arctan2(y0 * ex - x0 * ey, x0 * ex + y0 * ey) - turned
+
+
 def disc_alignment_is_first(p: GameParameters, speed: float, x, y, s_star, reach) -> np.ndarray:
     """Whether the rotate-then-track guarantee's maximizer (the turn ``s_star`` and the distance ``reach`` on the
     heading then, :func:`rotation_upper_bound` with ``alignment``) is a first alignment of an evader that runs straight
@@ -252,7 +258,7 @@ def disc_alignment_is_first(p: GameParameters, speed: float, x, y, s_star, reach
     om = p.Vp_max / p.b
     x0, y0 = r * np.sin(phi), r * np.cos(phi)
     px, py = reach * np.sin(om * s_star), reach * np.cos(om * s_star)
-    bearing = phi + np.arctan2(y0 * px - x0 * py, x0 * px + y0 * py) - om * s_star
+    bearing = _bearing(phi, x0, y0, px, py, om * s_star)
     # the segment's closest approach to the pursuer
     dx, dy = px - x0, py - y0
     with np.errstate(invalid="ignore", divide="ignore"):
