@@ -320,6 +320,12 @@ def tracking_surface() -> TrackingSurface:
     # a state's label: p x z = b C is constant along the characteristic (the turn's H is), and C(q) is the tracking
     # rate, falling in q: q = b / sqrt(((Vp - 1/C) / Ve)^2 - 1)
     checks["region3_invariant_residual"] = sp.simplify(sp.expand_trig(sp.expand(P3x * Y3 - P3y * X3 - b * _C)))
+    # the costate is the gradient of U(q) + sigma wherever the map (q, sigma) -> (x, y) is regular: p . dz/dq = C = U'(q)
+    # for every sigma, and p . dz/dsigma = 1 at the tracking rate (the turn's H = 0); the evader's certificate uses it
+    checks["region3_gradient_label_residual"] = sp.simplify(sp.expand_trig(sp.expand(
+        P3x * sp.diff(X3, _s) + P3y * sp.diff(Y3, _s) - _C)))
+    checks["region3_gradient_time_residual"] = sp.simplify(sp.expand_trig(sp.expand(
+        P3x * sp.diff(X3, sig) + P3y * sp.diff(Y3, sig))).subs(_C, rate_s) - 1)
     label = b / sp.sqrt(((Vp - 1 / _C) / Ve) ** 2 - 1)
     checks["region3_label_residual"] = sp.simplify(sp.radsimp(label.subs(_C, rate_s) - _s))
     # the map (q, sigma) -> (x, y): its Jacobian is affine in sigma, negative at sigma = 0 (Ve b^2 < Vp q |(b, q)|),

@@ -35,7 +35,8 @@ def test_every_identity_of_the_derivation_holds():
             "straight_fit_residual", "y_c_residual", "straight_set_minimum_residual", "straight_set_time_residual",
             "antiderivative_residual", "corner_residual", "corner_zero_residual", "closing_below_straight_positive",
             "region3_start_residual", "region3_costate_residual", "region3_margins_residual", "region3_switch_residual",
-            "region3_invariant_residual", "region3_label_residual"}
+            "region3_invariant_residual", "region3_label_residual", "region3_gradient_label_residual",
+            "region3_gradient_time_residual"}
     assert used <= set(T.checks)
     # the check of a residual can fail: the closing rate off by b^2 / y^3
     assert not check_holds("closing_rate_residual", sp.simplify(T.closing_rate - T.closing_rate + b**2 / y**3))

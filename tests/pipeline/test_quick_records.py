@@ -72,6 +72,27 @@ def test_value_bounds_states_say_which_side_is_rigorous(quick_records):
             assert s["lower"] <= s["upper_sampled"] + 0.04
 
 
+def test_value_bounds_evader_certificate_closes_the_bracket_to_two_percent(quick_records):
+    """Issue 29's goal, read from the quick run: the evader's certificate is proven whole at Ve_max, and its proven
+    lower side against the proven upper side is at most 2% wide at 9 states on the y-axis beyond y_c and at 20 or more
+    Region III states, with V* and the HJI value (within three error bars) inside the bracket at every state."""
+    rec = quick_records["value-bounds"]
+    methods = {m["name"]: m["status"] for m in rec["methods"]}
+    assert methods["lower-certificate"] == "certified"
+    ev = rec["evidence"]["evader_certificate"]
+    assert ev["certificate"]["proven"] and all(ev["certificate"]["parts"].values())
+    assert ev["sampled_decrease"]["least_rate_plus_one"] >= -1e-7
+    states = ev["states"]
+    tight = lambda kind: sum(s["width"] <= 0.02 for s in states if s["kind"] == kind)   # noqa: E731
+    assert tight("axis above y_c") >= 9 and tight("III") >= 20
+    for s in states:
+        assert s["lower"] <= s["V_star"] <= s["upper"] * (1 + 1e-9), s
+        assert s["hji"] - 3 * s["hji_error"] <= s["upper"] and s["hji"] + 3 * s["hji_error"] >= s["lower"], s
+    # the value-bounds rows it reaches take the certificate's lower side
+    rows = [r for r in rec["evidence"]["states"] if r.get("lower_by") == "evader certificate"]
+    assert rows and all(r["bracket_width"] <= 0.02 for r in rows if r["kind"] == "axis above y_c")
+
+
 def test_value_solution_states_carry_the_catalogued_evidence(quick_records):
     """CLAIMS.md's evidence of value-solution, per state: V* with the proven bracket and the HJI value; V* inside every
     proven side (to the synthesis' Newton accuracy), and the paper's pursuer stalls in the players' table."""

@@ -15,7 +15,10 @@ import numpy as np
 from verify.paper.game import PartitionStrategy, PursuitStrategy, SingularSurfaces, Synthesis
 from verify.paper.game import hji
 from verify.paper.game.hji import paper_cases
-from verify.paper.certify.tracking import certified_bracket
+from verify.paper.game.bending import certificate_decrease_samples
+from verify.paper.game.corrected import CorrectedSynthesis
+from verify.paper.certify.evader import certify_evader, design_evader_certificate, evader_lower_bound
+from verify.paper.certify.tracking import axis_upper_bound_ball, certified_bracket, rotation_bound_ball
 from verify.paper.certify.viscosity import closed_form_figures, supersolution_violation
 from verify.paper.game.hji import _switching_functions
 from verify.paper.game.symmetry import difference, mirror_violations
@@ -646,7 +649,8 @@ claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
       "At sampled states on and beside the y-axis, in Regions I-III and beside the DS, the value lies between what "
       "the evader can force and what a pursuer feedback guarantees, and the HJI value lies between the two.",
       BEYOND, depends=("value-hji",), requires_capture=True,
-      methods=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall", "rigorous-bracket"),
+      methods=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall", "rigorous-bracket",
+               "lower-certificate"),
       expected=Status.VERIFIED,
       expected_reason=("numerical bounds: straight-line evaders against the best reply (lower), four sampled-data pursuer "
                        "feedbacks against the strongest evaders found (upper), the HJI value between them; every lower "
@@ -655,10 +659,10 @@ claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
                        "rotate-then-track, rotate-then-drive and rotate-to-TS pursuers elsewhere), the HJI within "
                        "three error bars of every proven bracket"),
       general=True, cost=35, sampled=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall",
-                                      "rigorous-bracket"),
+                                      "rigorous-bracket", "lower-certificate"),
       expect="lower-straight-line=verified upper-feedback=verified consistency=verified filippov-stall=verified "
-             "rigorous-bracket=verified",
-      samples="lower-straight-line=60|quick=42 upper-feedback=60|quick=42 consistency=60|quick=42 filippov-stall=6 rigorous-bracket=60|quick=42",
+             "rigorous-bracket=verified lower-certificate=certified",
+      samples="lower-straight-line=60|quick=42 upper-feedback=60|quick=42 consistency=60|quick=42 filippov-stall=6 rigorous-bracket=60|quick=42 lower-certificate=120",
       tolerance={
           "consistency": {
               "upper": "0.02|quick=0.04",
@@ -688,6 +692,7 @@ def value_bounds(ctx: Context) -> Outcome:
     rng = np.random.default_rng(ctx.seed + 10)
     per = ctx.samples(7, 3, 12)
     rows, runs, stall = [], {}, None
+    evader: dict = {"skipped": "the certificate is built at Ve_max only"}
     speeds = (p.Ve_max, p.Ve)
     for speed, fields in zip(speeds, hji.solve_sequences(p, speeds, ctx.depth)):
         lx, ly = hji_states(p, speed, lattice_step(ctx.depth))   # value-hji's lattice: its family orders
@@ -711,8 +716,9 @@ def value_bounds(ctx: Context) -> Outcome:
                                                             for row in r if id(row) in replays]}
         if speed == p.Ve_max:
             stall = filippov_stall(p, speed, fields[-1])
+            evader = _evader_certificate(p, speed, fields, orders)
     n = len(rows)
-    bracket = _certify_sides(p, rows)
+    bracket = _certify_sides(p, rows, evader)
     tol = 2 * max(i["dt"] for i in runs.values())  # the sampled loop's capture time is accurate to O(dt)
     # a rigorous lower side above a rigorous upper one is a contradiction of two proofs (no tolerance)
     lo_bad = [r for r in rows if r["upper"] is not None and r["lower"] > r["upper"] + (
@@ -782,6 +788,9 @@ def value_bounds(ctx: Context) -> Outcome:
     st, detail = _bracket_method(p, rows, bracket)
     out.method("rigorous-bracket", st, detail, samples=n)
     out.evidence["bracket"] = bracket
+    st, detail, n_ev = _evader_method(evader)
+    out.method("lower-certificate", st, detail, samples=n_ev)
+    out.evidence["evader_certificate"] = {k: v for k, v in evader.items() if k != "design_object"}
     paper_runs = stall["runs"]
     stalled = all(t is None for run in paper_runs for t in run["capture_time"])
     # the finding is the contrast: the paper's law stalls where a pursuer of the true value captures the same evader
@@ -816,7 +825,95 @@ def value_bounds(ctx: Context) -> Outcome:
     return out
 
 
-def _certify_sides(p: GameParameters, rows: list[dict]) -> dict:
+def _evader_certificate(p: GameParameters, speed: float, fields, orders) -> dict:
+    """The evader's certificate at ``speed`` (:mod:`verify.paper.certify.evader`) for the labels up to ``1.9 y_c``, and
+    the bracket it closes at its states: the y-axis at ``1.1 ... 1.9 y_c`` and the Region III states of the HJI
+    lattice (step ``l / 4``) whose labels lie inside its rectangle; per state the proven lower side, the proven
+    upper side (the tracking pursuer on the axis, the rotate-then-track pursuer in Region III), ``V*``, the HJI value
+    with its error bar and the width ``(upper - lower) / upper``."""
+    try:
+        C = CorrectedSynthesis.from_params(p, speed)
+    except ValueError as e:
+        return {"skipped": f"no corrected synthesis at Ve = {speed:g}: {e}"}
+    y_c = C._k[4]
+    D = design_evader_certificate(p, speed, 1.9 * y_c)
+    if D is None:
+        return {"skipped": "no design: the vertices allow no bending on Region III's rectangle at these parameters"}
+    cert = certify_evader(p, speed, D)
+    # the same statement sampled in floats, with none of the proof's formulas: a fault in either shows as a disagreement
+    sampled = certificate_decrease_samples(C, D)
+    lx, ly = hji_states(p, speed, 0.25)
+    F = C.value(lx, ly)
+    m = (F.family == 5) & (lx > 0)
+    xs = np.concatenate([np.zeros(9), lx[m]])
+    ys = np.concatenate([y_c * np.linspace(1.1, 1.9, 9), ly[m]])
+    kinds = ["axis above y_c"] * 9 + ["III"] * int(m.sum())
+    fam = Synthesis.from_params(p, speed=speed).value(xs, ys).family
+    hv, he, _ = hji.group_extrapolation(hji.extrapolate(fields, xs, ys), fam, orders)
+    Vs = C.value(xs, ys).V
+    states = []
+    for kind, xx, yy, hvi, hei, v in zip(kinds, xs, ys, hv, he, Vs):
+        lo = evader_lower_bound(p, speed, D, float(xx), float(yy)) if cert["proven"] else {"lower": None,
+                                                                                             "reason": "not proven"}
+        if lo["lower"] is None:
+            continue                                         # outside the rectangle (or unproven): not a state of it
+        up = (axis_upper_bound_ball(p, speed, float(yy)) if xx == 0 else rotation_bound_ball(p, speed, float(xx), float(yy)))
+        upper = up["bound_float"] if up.get("holds") else None
+        if kind == "III" and lo["sigma"] > float(D.sigma_a):
+            kind = "III, bent (sigma > sigma_a)"
+        states.append({"kind": kind, "x": float(xx), "y": float(yy), "q": lo["q"], "sigma": lo["sigma"],
+                       "lower": lo["lower"], "upper": upper, "V_star": float(v),
+                       "hji": float(hvi) if np.isfinite(hvi) else None, "hji_error": float(hei) if np.isfinite(hei) else None,
+                       "width": (upper - lo["lower"]) / upper if upper else None})
+    return {"speed": speed, "certificate": cert, "sampled_decrease": sampled, "design_object": D, "states": states}
+
+
+def _evader_method(ev: dict) -> tuple[Status, str, int]:
+    """``lower-certificate``: the certificate is proven whole, and at its states the proven lower side lies below the
+    proven upper side, ``V*`` between them, and the HJI value within three error bars of the bracket."""
+    if "skipped" in ev:
+        return Status.SKIPPED, ev["skipped"], 0
+    cert, states = ev["certificate"], ev["states"]
+    if not cert["proven"]:
+        bad = [k for k, v in cert["parts"].items() if not v]
+        return Status.FAILED, f"the evader's certificate is not proven: {', '.join(bad)}", 0
+    # the central difference's error: O(h^2) W'' + rounding / h, below 1e-9 at h = 1e-5 (the certificate's margin
+    # at the turning vertex alone is 1 - lam = 0.019)
+    dec = ev["sampled_decrease"]
+    if dec["least_rate_plus_one"] < -1e-7:
+        return (Status.FAILED, f"the proof holds but the sampled decrease does not: dW/dt + 1 = "
+                f"{dec['least_rate_plus_one']:.3g} at {dec['where']} (a fault in the proof or in the sampling)", 0)
+    crossed = [s for s in states if s["upper"] is not None and s["lower"] > s["upper"]]
+    outside = [s for s in states if s["upper"] is not None and not (
+        s["lower"] <= s["V_star"] * (1 + 1e-9) and s["V_star"] <= s["upper"] * (1 + 1e-9))]
+    missed = [s for s in states if s["hji"] is not None and s["hji_error"] is not None and s["upper"] is not None
+              and (s["hji"] + 3 * s["hji_error"] < s["lower"] or s["hji"] - 3 * s["hji_error"] > s["upper"])]
+    no_upper = [s for s in states if s["upper"] is None]
+    D = cert["design"]
+    groups = {}
+    for s in states:
+        g = groups.setdefault(s["kind"], [])
+        if s["width"] is not None:
+            g.append(s["width"])
+    widths = "; ".join(f"{k}: at most 2% wide at {sum(w <= 0.02 for w in ws)} of {len(ws)} (widest {100 * max(ws):.3g}%)"
+                       for k, ws in groups.items() if ws)
+    detail = (f"the evader's certificate on Region III's rectangle q in [{D['q_lo']:.4g}, {D['q_hi']:.4g}], sigma in "
+              f"[0, {D['sigma_hi']:.4g}] (lam = {D['lam']:g}, phi = 0 up to sigma = {D['sigma_a']:.3g}, G = 0 up to "
+              f"q = {D['q_ramp']:.4g}) is proven ({sum(v['boxes'] for v in cert['vertices'].values())} vertex boxes, "
+              f"{cert['jordan']['segments']} edge segments, {cert['gamma']['line']} committed lines and "
+              f"{cert['gamma']['radial']} radial flights on the edge, {cert['seconds']:.3g} s; sampled in floats at "
+              f"{dec['samples']} points, dW/dt + 1 >= {dec['least_rate_plus_one']:.3g}); at {len(states)} states "
+              f"the proven bracket: {widths}")
+    if crossed:
+        return Status.REFUTED, detail + f"; the proven sides contradict each other at {[(s['x'], s['y']) for s in crossed[:4]]}", len(states)
+    if outside or missed or no_upper or not states:
+        detail += (f"; V* outside the bracket at {len(outside)}, the HJI value beyond three error bars at {len(missed)}, "
+                   f"no proven upper side at {len(no_upper)}")
+        return Status.FAILED, detail, len(states)
+    return Status.CERTIFIED, detail + "; V* and the HJI value (within three error bars) inside it at every one", len(states)
+
+
+def _certify_sides(p: GameParameters, rows: list[dict], evader: dict | None = None) -> dict:
     """Make each row's sides rigorous where a proof reaches (:func:`~verify.paper.certify.tracking.certified_bracket`):
     ``lower``/``upper`` become the proven bounds (``*_rigorous`` true), the sampled figures stay as ``lower_line`` (the
     OCP's committed line) and ``upper_sampled`` (the feedbacks' worst evader found). Returns the bracket's summary:
@@ -832,6 +929,11 @@ def _certify_sides(p: GameParameters, rows: list[dict]) -> dict:
                               ts_estimate=ts[i])
         r["lower_line"], r["upper_sampled"] = r["lower"], r["upper"]
         r["lower"], r["lower_rigorous"], r["lower_by"] = c["lower"], True, c["lower_by"]
+        if evader and evader.get("certificate", {}).get("proven") and r["speed"] == evader["speed"]:
+            e = evader_lower_bound(p, r["speed"], evader["design_object"], r["x"], r["y"])
+            if e["lower"] is not None and e["lower"] > r["lower"]:
+                r["lower"], r["lower_by"] = e["lower"], "evader certificate"
+                c["lower_proof"] = {**c["lower_proof"], "evader_certificate": e}
         if c["upper"] is not None:
             r["upper"], r["upper_rigorous"], r["upper_by"] = c["upper"], True, c["upper_by"]
         r["bracket_proofs"] = {"lower": c["lower_proof"], "upper": c["upper_proof"]}

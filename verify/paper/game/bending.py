@@ -29,7 +29,8 @@ from verify.paper.game.surfaces import SingularSurfaces
 from verify.paper.params import GameParameters
 
 __all__ = ["VERTICES", "region3_bending_rate", "region1_bending_rate", "family_bending_rates", "Region3Closure",
-           "region3_closure", "region1_closure"]
+           "region3_closure", "region1_closure", "region3_path_points", "region3_path_jacobian",
+           "certificate_phi_rates", "certificate_decrease_samples"]
 
 #: the wheel vertices ``(u1, u2) / Vp`` of the control square
 VERTICES = {"turn": (1, -1), "straight": (1, 1), "reverse": (-1, -1), "other turn": (-1, 1)}
@@ -79,6 +80,102 @@ def region3_bending_rate(C: CorrectedSynthesis, q, sigma) -> tuple[np.ndarray, n
     gx, gy = -yq / det, xq / det
     out, d_turn = _rates(X, Y, Px, Py, gx, gy, Vp_, b_, V_)
     return out, d_turn
+
+
+def region3_path_points(C: CorrectedSynthesis, q, sigma) -> tuple[np.ndarray, np.ndarray]:
+    """``(x, y)`` on Region III's characteristic from ``(0, q)`` after retro-time ``sigma`` (closed form, broadcast)."""
+    l_, b_, Vp_, V_, _, _ = C._k
+    q, sigma = np.broadcast_arrays(np.asarray(q, float), np.asarray(sigma, float))
+    X, Y, *_ = _region3_map()(q, sigma, C.axis_rate(q), l_, b_, Vp_, V_)
+    return X, Y
+
+
+def region3_path_jacobian(C: CorrectedSynthesis, q: float, sigma: float) -> np.ndarray:
+    """``d(x, y)/d(q, sigma)`` at one point of Region III's map (closed form), a 2x2 array."""
+    l_, b_, Vp_, V_, _, _ = C._k
+    *_, xq, xs, yq, ys = _region3_map()(float(q), float(sigma), float(C.axis_rate(q)), l_, b_, Vp_, V_)
+    return np.array([[float(xq), float(xs)], [float(yq), float(ys)]])
+
+
+def certificate_phi_rates(C: CorrectedSynthesis, q, sigma, slack: float, g, label: bool = False):
+    """What the evader's certificate (:mod:`verify.paper.certify.evader`) allows on Region III's characteristics, in
+    floats: with the vertex inequality ``slack + H_v - phi' grad(sigma) . w_v - g grad(q) . w_v >= 0`` (``slack =
+    (1 - lam)/lam``) at the straight, reverse and other-turn vertices, ``(allowed, need)``: the largest ``phi'``
+    (where ``grad(sigma) . w_v > 0``) and the smallest (where it is negative; ``inf`` where it is 0 and the rest
+    fails). With ``label``, the largest ``g`` with ``phi' = 0`` instead (where ``grad(q) . w_v > 0``).
+    """
+    l_, b_, Vp_, V_, _, _ = C._k
+    q, sigma, g = np.broadcast_arrays(np.asarray(q, float), np.asarray(sigma, float), np.asarray(g, float))
+    X, Y, Px, Py, xq, xs, yq, ys = _region3_map()(q, sigma, C.axis_rate(q), l_, b_, Vp_, V_)
+    det = xq * ys - xs * yq
+    rho = np.hypot(Px, Py)
+    allowed, need = np.full(q.shape, np.inf), np.full(q.shape, -np.inf)
+    for name, (w1, w2) in VERTICES.items():
+        if name == "turn":
+            continue
+        nu, om = wheel_motion(w1 * Vp_, w2 * Vp_, b_)
+        fx, fy = om * Y + V_ * Px / rho, -nu - om * X + V_ * Py / rho
+        H = 1 + Px * om * Y + Py * (-nu - om * X) + V_ * rho
+        ds = (-yq * fx + xq * fy) / det
+        dq = (ys * fx - xs * fy) / det
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if label:
+                allowed = np.where(dq > 0, np.minimum(allowed, (slack + H) / np.where(dq > 0, dq, 1.0)), allowed)
+                continue
+            m = slack + H - g * dq
+            allowed = np.where(ds > 0, np.minimum(allowed, m / np.where(ds > 0, ds, 1.0)), allowed)
+            need = np.where(ds < 0, np.maximum(need, m / np.where(ds < 0, ds, -1.0)), need)
+            need = np.where((ds == 0) & (m < 0), np.inf, need)
+    return allowed if label else (allowed, need)
+
+
+def certificate_decrease_samples(C: CorrectedSynthesis, design, n: int = 4000, seed: int = 0,
+                                  h: float = 1e-5) -> dict:
+    """The evader's certificate sampled in floats, independently of its proof: at ``n`` random points of the rectangle
+    ``Q`` (seeded), the rate of ``W`` along each wheel vertex with the evader on the costate, ``dW/dt = (W(z + h w) -
+    W(z - h w)) / (2 h)``, with ``W`` read by inverting the map (Newton) and ``w = f_v + Ve p_hat``: the certificate
+    says ``dW/dt >= -1`` everywhere. No gradient formula, margin or rate of the proof enters. ``design`` is an
+    :class:`~verify.paper.certify.evader.EvaderDesign`.
+
+    Returns
+    -------
+    dict
+        ``samples``, ``least_rate_plus_one`` (the smallest ``dW/dt + 1`` over samples and vertices, ``>= 0`` up to
+        the difference's error, about ``1e-9``), where it is (``q``, ``sigma``, ``vertex``) and ``h``.
+    """
+    l_, b_, Vp_, V_, _, _ = C._k
+    lam = float(design.lam)
+    knots = np.array([float(k) for k in design.knots])
+    phi_k = np.array([float(design.phi(k)) for k in design.knots])
+    rng = np.random.default_rng(seed)
+    q = rng.uniform(float(design.q_lo), float(design.q_hi), n)
+    sg = rng.uniform(0.0, float(design.sigma_hi), n)
+
+    def W_of(qq, ss):
+        G = float(design.g) * np.maximum(0.0, qq - float(design.q_ramp))
+        return lam * (C.axis_value(qq) + ss - np.interp(ss, knots, phi_k) - G)
+
+    def labels(zx, zy, qq, ss):
+        for _ in range(8):
+            X, Y, _, _, xq, xs, yq, ys = _region3_map()(qq, ss, C.axis_rate(qq), l_, b_, Vp_, V_)
+            det = xq * ys - xs * yq
+            ex, ey = zx - X, zy - Y
+            qq, ss = qq + (ys * ex - xs * ey) / det, ss + (-yq * ex + xq * ey) / det
+        return qq, ss
+
+    X, Y, Px, Py, *_ = _region3_map()(q, sg, C.axis_rate(q), l_, b_, Vp_, V_)
+    rho = np.hypot(Px, Py)
+    least, where = np.inf, None
+    for name, (w1, w2) in VERTICES.items():
+        nu, om = wheel_motion(w1 * Vp_, w2 * Vp_, b_)
+        wx, wy = om * Y + V_ * Px / rho, -nu - om * X + V_ * Py / rho
+        Wp = W_of(*labels(X + h * wx, Y + h * wy, q, sg))
+        Wm = W_of(*labels(X - h * wx, Y - h * wy, q, sg))
+        rate = (Wp - Wm) / (2 * h) + 1.0
+        k = int(np.nanargmin(rate))
+        if rate[k] < least:
+            least, where = float(rate[k]), {"q": float(q[k]), "sigma": float(sg[k]), "vertex": name}
+    return {"samples": n, "least_rate_plus_one": least, "where": where, "h": h}
 
 
 @lru_cache(maxsize=None)
