@@ -87,7 +87,8 @@ def test_value_bounds_evader_certificate_closes_the_bracket_to_two_percent(quick
     assert tight("axis above y_c") >= 9 and tight("III") >= 20
     for s in states:
         assert s["lower"] <= s["V_star"] <= s["upper"] * (1 + 1e-9), s
-        assert s["hji"] - 3 * s["hji_error"] <= s["upper"] and s["hji"] + 3 * s["hji_error"] >= s["lower"], s
+        if s["hji"] is not None and s["hji_error"] is not None:     # None: beyond the HJI's domain
+            assert s["hji"] - 3 * s["hji_error"] <= s["upper"] and s["hji"] + 3 * s["hji_error"] >= s["lower"], s
     # the value-bounds rows it reaches take the certificate's lower side
     rows = [r for r in rec["evidence"]["states"] if r.get("lower_by") == "evader certificate"]
     assert rows and all(r["bracket_width"] <= 0.02 for r in rows if r["kind"] == "axis above y_c")

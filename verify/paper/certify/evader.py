@@ -51,14 +51,16 @@ from derivations.symbols import Ve, Vp, b, l, u1, u2, v1, x, y
 from derivations.tracking import check_holds, tracking_surface
 from verify.paper.certify.exact import exact_substitution
 from verify.paper.certify.reply import exact_direction, line_capture_lower_bound
-from verify.paper.game.bending import certificate_phi_rates
+from verify.paper.game.bending import certificate_phi_rates, region3_path_jacobian, region3_path_points
 from verify.paper.game.corrected import CorrectedSynthesis
+from verify.paper.game.tracking import region3_fold_time, region3_switch_time
 from verify.paper.ocp import best_straight_line
 from verify.paper.params import GameParameters
-from verify.prover.arb import ArbFunction, prove_positive
+from verify.prover.record import certificate_record
+from verify.prover.arb import ArbFunction, _compile, prove_positive
 
-__all__ = ["EvaderDesign", "design_evader_certificate", "certify_evader", "evader_lower_bound", "STATEMENT",
-           "DERIVED_FACTS"]
+__all__ = ["EvaderDesign", "design_evader_certificate", "certify_evader", "evader_lower_bound",
+           "certificate_record_of", "STATEMENT", "DERIVED_FACTS"]
 
 #: what the certificate proves (the record's statement)
 STATEMENT = ("the evader forces capture no earlier than W(z0) = lam (U(q) + sigma - phi(sigma) - G(q)) from every "
@@ -125,7 +127,6 @@ def _dyadic(v: float, bits: int = 10, up: bool = False) -> Fraction:
 
 
 def _retro_radius(C: CorrectedSynthesis, q: float, sigma):
-    from verify.paper.game.bending import region3_path_points
     X, Y = region3_path_points(C, q, sigma)
     return np.hypot(X, Y)
 
@@ -151,7 +152,6 @@ def design_evader_certificate(params: GameParameters, speed: float, q_top: float
     sig = np.linspace(0.0, 3.0 * b_ / Vp_ * math.pi, 4001)
     rho = _retro_radius(C, float(q_lo), sig)
     inside = np.flatnonzero(rho <= 1.05 * l_)
-    from verify.paper.game.tracking import region3_fold_time, region3_switch_time
     ends = [sig[inside[0]] if inside.size else np.inf, float(region3_switch_time(params, float(q_lo))),
             float(region3_fold_time(params, speed, float(q_lo)))]
     sigma_hi = _dyadic(0.9 * min(ends))
@@ -234,7 +234,6 @@ def _compiled(key: tuple, what: str, with_slopes: bool = False) -> ArbFunction:
 @lru_cache(maxsize=None)
 def _map_functions(key: tuple):
     """``(X, Y, Xq, Xs, Yq, Ys, U)`` compiled together for Arb balls of ``(q, sigma)``."""
-    from verify.prover.arb import _compile
     E = _exprs(key)
     return _compile([E[k] for k in ("X", "Y", "Xq", "Xs", "Yq", "Ys", "U")], [E["q"], E["sigma"]])
 
@@ -259,8 +258,12 @@ def _W_ball(D: EvaderDesign, U: arb, qlo: Fraction, qhi: Fraction, slo: Fraction
 # ----- the proofs ------------------------------------------------------------------------------------------------
 def _prove(f: ArbFunction, box: dict, max_boxes: int) -> dict:
     c = prove_positive(f, box, max_boxes=max_boxes)
-    return {"verdict": c.verdict, "boxes": c.boxes, "seconds": round(c.seconds, 3), "margin": c.min_lower,
-            "reason": c.reason, "witness": c.witness}
+    out = {"verdict": c.verdict, "boxes": c.boxes, "seconds": round(c.seconds, 3), "margin": c.min_lower,
+           "reason": c.reason, "witness": c.witness,
+           "box": {k: [str(v[0]), str(v[1])] for k, v in box.items() if k in (_Q, "sigma")}}
+    if c.control:
+        out["negative_control"] = c.control
+    return out
 
 
 def _vertex_proofs(D: EvaderDesign, key: tuple, max_boxes: int) -> dict:
@@ -270,19 +273,26 @@ def _vertex_proofs(D: EvaderDesign, key: tuple, max_boxes: int) -> dict:
     out = {}
     for name in _VERTICES:
         f = _compiled(key, name, with_slopes=True)
-        runs, worst = [], None
+        runs, worst, covers = [], None, []
         q_pieces = [(D.q_lo, D.q_ramp, Fraction(0)), (D.q_ramp, D.q_hi, D.g)]
         for s0, s1, a in zip(D.knots, D.knots[1:], D.rates):
             for q0, q1, g in q_pieces:
                 r = _prove(f, {_Q: (q0, q1), "sigma": (s0, s1), "a": (a, a), "g": (g, g),
                                "slack": (slack, slack)}, max_boxes)
                 runs.append(r)
-                if r["verdict"] is not True:
-                    worst = worst or {"q": [str(q0), str(q1)], "sigma": [str(s0), str(s1)], **r}
-        out[name] = {"proven": all(r["verdict"] is True for r in runs), "pieces": len(runs),
+                if r["verdict"] is True:
+                    covers.append(r["box"])
+                elif worst is None:
+                    worst = {"q": [str(q0), str(q1)], "sigma": [str(s0), str(s1)], **r}
+            if worst is not None:
+                break                                       # one failed piece decides: the rest is not needed
+        out[name] = {"proven": worst is None and all(r["verdict"] is True for r in runs), "pieces": len(runs),
                      "boxes": sum(r["boxes"] for r in runs), "seconds": round(sum(r["seconds"] for r in runs), 2),
                      "least_margin": min((r["margin"] for r in runs if r["verdict"] is True), default=None),
-                     "failed": worst}
+                     "failed": worst, "covers": covers,
+                     # one piece's negative controls stand for the rest (the same function, other slopes)
+                     **({"negative_control": runs[0]["negative_control"]} if runs and "negative_control" in runs[0]
+                        else {})}
     return out
 
 
@@ -328,15 +338,19 @@ def _jordan_arc(images: list[dict]) -> dict:
     off_axis = all(im["X"] > 0 for im in images[1:-1])
     overlap = (lo[:, None, 0] <= hi[None, :, 0]) & (lo[None, :, 0] <= hi[:, None, 0]) & \
               (lo[:, None, 1] <= hi[None, :, 1]) & (lo[None, :, 1] <= hi[:, None, 1])
+    def monotone(i0: int, i1: int) -> bool:
+        """The tangents of segments ``i0 .. i1`` in one open half-plane (the sum's): the arc's projection on it is
+        strictly monotone there, so the arc is injective on their union."""
+        ts = [images[k]["t"] for k in range(i0, i1 + 1)]
+        unit = [(float(t[0].mid()), float(t[1].mid())) for t in ts]
+        d = [sum(u[c] / math.hypot(*u) for u in unit) for c in (0, 1)]      # the unit tangents' sum: a bisector
+        dq = [fmpq(*Fraction(v).limit_denominator(10**6).as_integer_ratio()) for v in d]
+        return all(t[0] * dq[0] + t[1] * dq[1] > 0 for t in ts)
+    # boxes of segments a few apart may overlap near a sharp bend or a short edge: accepted where the arc is
+    # monotone over the whole run between them
     i, j = np.nonzero(np.triu(overlap, 2))
-    bad_pairs = [(int(a), int(c)) for a, c in zip(i, j)]
-    bad_adjacent = []
-    for k in range(n - 1):
-        A, B = images[k]["t"], images[k + 1]["t"]
-        d = np.array([float((A[0] + B[0]).mid()), float((A[1] + B[1]).mid())])
-        dq = [fmpq(*Fraction(float(v)).limit_denominator(10**6).as_integer_ratio()) for v in d]
-        if not all(t[0] * dq[0] + t[1] * dq[1] > 0 for t in (A, B)):
-            bad_adjacent.append(k)
+    bad_pairs = [(int(a), int(c)) for a, c in zip(i, j) if c - a > 4 or not monotone(int(a), int(c))]
+    bad_adjacent = [k for k in range(n - 1) if not monotone(k, k + 1)]
     return {"proven": off_axis and not bad_pairs and not bad_adjacent, "segments": n,
             "off_axis": off_axis, "overlapping_pairs": bad_pairs[:5],
             "adjacent_pairs_not_monotone": bad_adjacent[:5]}
@@ -402,7 +416,7 @@ def _gamma(D: EvaderDesign, params: GameParameters, speed, images: list[dict], d
         if d >= depth:
             stats["failed"].append({"edge": im["edge"], "q": [str(q0), str(q1)], "sigma": [str(s0), str(s1)],
                                     "W": float(need), "radial": float(radial.lower())})
-            continue
+            break                                           # one unclosed segment decides
         # split along the edge
         if q0 == q1:
             sm = (s0 + s1) / 2
@@ -448,7 +462,11 @@ def certify_evader(params: GameParameters, speed, D: EvaderDesign, *, segments: 
     vertices = _vertex_proofs(D, key, max_boxes)
     images = _segment_images(D, key, _edges(D, segments))
     jordan = _jordan_arc(images)
-    gamma = _gamma(D, params, speed, images)
+    if all(v["proven"] for v in vertices.values()):
+        gamma = _gamma(D, params, speed, images)
+    else:                                                   # the certificate fails already: the edge is not needed
+        gamma = {"proven": False, "segments": 0, "radial": 0, "line": 0, "headings_searched": 0, "failed": [],
+                 "reason": "not tried: a vertex inequality is not proven"}
     parts = {"identities": not failed, "jacobian": jac["verdict"] is True, "outside_disc": disc["verdict"] is True,
              "right_half": x_near["verdict"] is True and x_far["verdict"] is True,
              "vertices": all(v["proven"] for v in vertices.values()), "jordan": jordan["proven"],
@@ -457,6 +475,22 @@ def certify_evader(params: GameParameters, speed, D: EvaderDesign, *, segments: 
             "identities": {"used": list(DERIVED_FACTS), "failed": failed}, "vertices": vertices, "jacobian": jac,
             "outside_disc": disc, "right_half": {"near_axis": x_near, "beyond": x_far}, "jordan": jordan,
             "gamma": gamma, "seconds": round(time.perf_counter() - t0, 2)}
+
+
+def certificate_record_of(cert: dict, method: str) -> dict:
+    """The certificate as one :func:`~verify.prover.record.certificate_record` (kind ``point``): domain and needs the
+    rectangle ``Q`` in ``(q, sigma)``, covers per inequality (the vertex proofs' pieces must tile it)."""
+    D = cert["design"]["exact"]
+    Q = {_Q: [D["q_lo"], D["q_hi"]], "sigma": ["0", D["knots"][-1]]}
+    covers = {name: v["covers"] for name, v in cert["vertices"].items()}
+    for part in ("jacobian", "outside_disc"):
+        if cert[part]["verdict"] is True:
+            covers[part] = [cert[part]["box"]]
+    proof = {k: cert[k] for k in ("vertices", "jacobian", "outside_disc", "right_half")}
+    return certificate_record(method, "point", STATEMENT, Q, "proven" if cert["proven"] else "undecided",
+                              boxes=sum(v["boxes"] for v in cert["vertices"].values()) + cert["jacobian"]["boxes"]
+                              + cert["outside_disc"]["boxes"], seconds=cert["seconds"], proof=proof, needs=Q,
+                              covers=covers)
 
 
 # ----- the lower side at a state -----------------------------------------------------------------------------------
@@ -483,7 +517,6 @@ def evader_lower_bound(params: GameParameters, speed, D: EvaderDesign, x_state: 
     q0, s0 = (float(v[0]) for v in C.region3_labels(np.array([xs]), np.array([ys]), F))
     if not (np.isfinite(q0) and np.isfinite(s0)):
         return {"lower": None, "reason": "no Region III label"}
-    from verify.paper.game.bending import region3_path_points, region3_path_jacobian
     for _ in range(30):                                        # Newton on the map (floats)
         X, Y = region3_path_points(C, q0, s0)
         J = region3_path_jacobian(C, q0, s0)
