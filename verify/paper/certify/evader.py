@@ -122,13 +122,12 @@ class EvaderDesign:
 
 
 def _dyadic(v: float, bits: int = 10, up: bool = False) -> Fraction:
+    """``v`` rounded to ``bits`` significant binary digits (relative: the same design in any units)."""
+    if v <= 0:
+        return Fraction(0)
+    k = bits - math.floor(math.log2(v))
     f = math.ceil if up else math.floor
-    return Fraction(f(v * 2**bits), 2**bits)
-
-
-def _retro_radius(C: CorrectedSynthesis, q: float, sigma):
-    X, Y = region3_path_points(C, q, sigma)
-    return np.hypot(X, Y)
+    return Fraction(f(v * 2.0**k)) / Fraction(2) ** k if k >= 0 else Fraction(f(v / 2.0**-k)) * Fraction(2) ** -k
 
 
 def design_evader_certificate(params: GameParameters, speed: float, q_top: float, *, lam: Fraction = Fraction(981, 1000),
@@ -150,7 +149,7 @@ def design_evader_certificate(params: GameParameters, speed: float, q_top: float
     if q_ramp <= q_lo:
         return None
     sig = np.linspace(0.0, 3.0 * b_ / Vp_ * math.pi, 4001)
-    rho = _retro_radius(C, float(q_lo), sig)
+    rho = np.hypot(*region3_path_points(C, float(q_lo), sig))
     inside = np.flatnonzero(rho <= 1.05 * l_)
     ends = [sig[inside[0]] if inside.size else np.inf, float(region3_switch_time(params, float(q_lo))),
             float(region3_fold_time(params, speed, float(q_lo)))]

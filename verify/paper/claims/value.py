@@ -862,8 +862,8 @@ def _evader_certificate(p: GameParameters, speed: float, fields, orders) -> dict
             continue                                         # outside the rectangle (or unproven): not a state of it
         up = (axis_upper_bound_ball(p, speed, float(yy)) if xx == 0 else rotation_bound_ball(p, speed, float(xx), float(yy)))
         upper = up["bound_float"] if up.get("holds") else None
-        if kind == "III" and lo["sigma"] > float(D.sigma_a):
-            kind = "III, bent (sigma > sigma_a)"
+        if kind == "III" and (lo["sigma"] > float(D.sigma_a) or lo["q"] > float(D.q_ramp)):
+            kind = "III, bent (sigma > sigma_a or q > q_ramp)"
         states.append({"kind": kind, "x": float(xx), "y": float(yy), "q": lo["q"], "sigma": lo["sigma"],
                        "lower": lo["lower"], "upper": upper, "V_star": float(v),
                        "hji": float(hvi) if np.isfinite(hvi) else None, "hji_error": float(hei) if np.isfinite(hei) else None,
