@@ -658,7 +658,8 @@ claim("value-bounds", "Two-sided bounds on the value", "beyond the paper",
                        "side proven in Arb (the committed line's reply bound, or radial flight), every upper side "
                        "proven (the tracking pursuer on the y-axis, the straight drive in its set, the "
                        "rotate-then-track, rotate-then-drive and rotate-to-TS pursuers elsewhere), the HJI within "
-                       "three error bars of every proven bracket"),
+                       "three error bars of every proven bracket; on the y-axis beyond y_c and in Region III the lower "
+                       "side is the evader's certificate, certified (lower-certificate)"),
       general=True, cost=35, sampled=("lower-straight-line", "upper-feedback", "consistency", "filippov-stall",
                                       "rigorous-bracket", "lower-certificate"),
       expect="lower-straight-line=verified upper-feedback=verified consistency=verified filippov-stall=verified "
