@@ -848,7 +848,7 @@ def _evader_certificate(p: GameParameters, speed: float, fields, orders) -> dict
     sampled = certificate_decrease_samples(C, D)
     lx, ly = hji_states(p, speed, 0.25)
     F = C.value(lx, ly)
-    m = (F.family == 5) & (lx > 0)
+    m = (F.family == 5) & (lx > 0)                          # family 5: Region III (bounds_states' codes)
     xs = np.concatenate([np.zeros(9), lx[m]])
     ys = np.concatenate([y_c * np.linspace(1.1, 1.9, 9), ly[m]])
     kinds = ["axis above y_c"] * 9 + ["III"] * int(m.sum())
@@ -894,6 +894,7 @@ def _evader_method(ev: dict) -> tuple[Status, str, int]:
         return (Status.FAILED, f"the proof holds but the sampled decrease does not: dW/dt + 1 = "
                 f"{dec['least_rate_plus_one']:.3g} at {dec['where']} (a fault in the proof or in the sampling)", 0)
     crossed = [s for s in states if s["upper"] is not None and s["lower"] > s["upper"]]
+    # V* is a float (Newton's inversion, to about 1e-12 relative), the sides proven: 1e-9 is room for the float only
     outside = [s for s in states if s["upper"] is not None and not (
         s["lower"] <= s["V_star"] * (1 + 1e-9) and s["V_star"] <= s["upper"] * (1 + 1e-9))]
     missed = [s for s in states if s["hji"] is not None and s["hji_error"] is not None and s["upper"] is not None
