@@ -131,12 +131,14 @@ def _dyadic(v: float, bits: int = 10, up: bool = False) -> Fraction:
 
 
 def design_evader_certificate(params: GameParameters, speed: float, q_top: float, *, lam: Fraction = Fraction(981, 1000),
-                              pieces: int = 32, safety: float = 0.9) -> EvaderDesign | None:
+                              pieces: int = 32, safety: float = 0.9,
+                              sigma_a_fraction: Fraction = Fraction(3, 8)) -> EvaderDesign | None:
     """A design for the targets with labels up to ``q_top`` (floats; the proof is :func:`certify_evader`).
 
     ``q_lo = 1.05 y_c`` (the committed line is within 0.3% of ``V*`` there), ``q_ramp`` just above ``q_top`` and
     ``q_hi`` a third of the way further; ``sigma_hi`` 0.9 of the retro-time where the ``q_lo`` characteristic reaches
-    ``1.05 l``, of its tie and of its fold; ``sigma_a = 3/8 sigma_hi``; ``g`` half the slope the vertices allow on the
+    ``1.05 l``, of its tie and of its fold; ``sigma_a = sigma_a_fraction sigma_hi`` (later: more states unbent, less
+    room to close the edge); ``g`` half the slope the vertices allow on the
     ramp without ``phi``; ``phi'`` on each of ``pieces`` pieces ``safety`` times the smallest rate the vertices allow
     there (:func:`~verify.paper.game.bending.certificate_phi_rates`). ``None`` where no positive design exists.
     """
@@ -157,7 +159,7 @@ def design_evader_certificate(params: GameParameters, speed: float, q_top: float
     if sigma_hi <= 0:
         return None
     knots = tuple(sigma_hi * k / pieces for k in range(pieces + 1))
-    k_a = round(3 * pieces / 8)
+    k_a = round(sigma_a_fraction * pieces)
     qs = np.linspace(float(q_lo), float(q_hi), 97)
     ramp = qs >= float(q_ramp)
     g_allowed = certificate_phi_rates(C, qs[ramp][:, None], np.linspace(0, float(sigma_hi), 400)[None, :], slack,

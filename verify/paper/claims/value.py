@@ -9,6 +9,7 @@ A family of the synthesis *agrees* where the extrapolated gap lies inside the HJ
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numpy as np
 
@@ -829,6 +830,10 @@ def value_bounds(ctx: Context) -> Outcome:
     return out
 
 
+#: where the evader's certificate starts its bending, as fractions of its rectangle's retro-time, tried in order
+SIGMA_A_FRACTIONS = (Fraction(7, 8), Fraction(3, 4), Fraction(3, 8))
+
+
 def _evader_certificate(p: GameParameters, speed: float, fields, orders) -> dict:
     """The evader's certificate at ``speed`` (:mod:`verify.paper.certify.evader`) for the labels up to ``1.9 y_c``, and
     the bracket it closes at its states: the y-axis at ``1.1 ... 1.9 y_c`` and the Region III states of the HJI
@@ -840,10 +845,21 @@ def _evader_certificate(p: GameParameters, speed: float, fields, orders) -> dict
     except ValueError as e:
         return {"skipped": f"no corrected synthesis at Ve = {speed:g}: {e}"}
     y_c = C._k[4]
-    D = design_evader_certificate(p, speed, 1.9 * y_c)
+    # the latest start of the bending first (the most states unbent), earlier ones where the edge does not close
+    tried, D, cert = [], None, None
+    for frac in SIGMA_A_FRACTIONS:
+        Dk = design_evader_certificate(p, speed, 1.9 * y_c, sigma_a_fraction=frac)
+        if Dk is None:
+            tried.append({"sigma_a_fraction": str(frac), "design": None})
+            continue
+        D, cert = Dk, certify_evader(p, speed, Dk)
+        tried.append({"sigma_a_fraction": str(frac), "sigma_a": float(D.sigma_a), "proven": cert["proven"],
+                      "not_proven": [k for k, v in cert["parts"].items() if not v]})
+        if cert["proven"]:
+            break
     if D is None:
         return {"skipped": "no design: the vertices allow no bending on Region III's rectangle at these parameters"}
-    cert = certify_evader(p, speed, D)
+    cert["designs_tried"] = tried
     # the same statement sampled in floats, with none of the proof's formulas: a fault in either shows as a disagreement
     sampled = certificate_decrease_samples(C, D)
     lx, ly = hji_states(p, speed, 0.25)
