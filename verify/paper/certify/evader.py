@@ -368,7 +368,11 @@ def _gamma(D: EvaderDesign, params: GameParameters, speed, images: list[dict], d
     stats = {"segments": 0, "radial": 0, "line": 0, "headings_searched": 0, "line_seconds": 0.0, "failed": []}
     last: list = []
     t0 = time.perf_counter()
-    stack = [(im, 0) for im in reversed(images)]     # popped in the arc's order
+    # the far edge first, then q = q_hi, then the axis edge q = q_lo (the costliest, many committed lines, and the one
+    # that closes first): a design that does not close fails early; within an edge, the arc's order
+    rank = {"sigma = sigma_hi": 0, "q = q_hi": 1, "q = q_lo": 2}
+    order = sorted(range(len(images)), key=lambda k: (rank[images[k]["edge"]], k))
+    stack = [(images[k], 0) for k in reversed(order)]
     F = _map_functions(key)
     while stack:
         im, d = stack.pop()
