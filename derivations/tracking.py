@@ -133,6 +133,15 @@ class TrackingSurface:
     region3_fold_time: sp.Expr     # the sigma where that determinant vanishes (beyond the tie: no fold before it)
     checks: dict
 
+    def region3_symbols(self) -> tuple[sp.Symbol, sp.Symbol, sp.Symbol]:
+        """``(q, sigma, C)`` of Region III's fields: the label (the symbol named ``s``), the retro-time and the
+        tracking rate at ``q`` (the costate's symbol)."""
+        X = self.region3_path[0]
+        (q,) = {v for v in X.free_symbols if v.name == "s"}
+        (sig,) = {v for v in X.free_symbols if v.name == "sigma"}
+        (C,) = {v for v in self.region3_costate[0].free_symbols if v.name == "C"}
+        return q, sig, C
+
 
 @derivation
 def tracking_surface() -> TrackingSurface:

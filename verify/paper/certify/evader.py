@@ -51,7 +51,7 @@ from derivations.symbols import Ve, Vp, b, l, u1, u2, v1, x, y
 from derivations.tracking import check_holds, tracking_surface
 from verify.paper.certify.exact import exact_substitution
 from verify.paper.certify.reply import exact_direction, line_capture_lower_bound
-from verify.paper.game.bending import certificate_phi_rates, region3_path_jacobian, region3_path_points
+from verify.paper.game.bending import VERTICES, certificate_phi_rates, region3_invert, region3_path_points
 from verify.paper.game.corrected import CorrectedSynthesis
 from verify.paper.game.tracking import region3_fold_time, region3_switch_time
 from verify.paper.ocp import best_straight_line
@@ -75,7 +75,7 @@ DERIVED_FACTS = ("region3_costate_residual", "region3_heading_residual", "region
                  "region3_gradient_label_residual", "region3_gradient_time_residual", "antiderivative_residual")
 
 _Q = "s"    # the derivation's name of the label q (the start height on the axis)
-_VERTICES = {"straight": (1, 1), "reverse": (-1, -1), "other turn": (-1, 1)}   # the turn (1, -1) needs only phi' >= 0
+_VERTICES = {k: v for k, v in VERTICES.items() if k != "turn"}   # the turn needs only phi' >= 0
 
 
 @dataclass(frozen=True)
@@ -184,11 +184,7 @@ def design_evader_certificate(params: GameParameters, speed: float, q_top: float
 @lru_cache(maxsize=None)
 def _symbols():
     T = tracking_surface()
-    X, Y = T.region3_path
-    (q,) = {v for v in X.free_symbols if v.name == "s"}
-    (sg,) = {v for v in X.free_symbols if v.name == "sigma"}
-    (C,) = {v for v in T.region3_costate[0].free_symbols if v.name == "C"}
-    return T, q, sg, C
+    return (T, *T.region3_symbols())
 
 
 @lru_cache(maxsize=None)
@@ -204,9 +200,7 @@ def _exprs(key: tuple) -> dict:
     Xq, Xs, Yq, Ys = sp.diff(X, q), sp.diff(X, sg), sp.diff(Y, q), sp.diff(Y, sg)
     J = Xq * Ys - Xs * Yq
     kin = reduced_kinematics()
-    margins = dict(zip(("straight", "reverse", "other turn"),
-                       (m.subs(sub).subs(Csym, rate).subs(T.region3_costate[1].subs(sub).subs(Csym, rate), Py)
-                        for m in T.region3_margins)))
+    margins = dict(zip(("straight", "reverse", "other turn"), (m.subs(sub).subs(Csym, rate) for m in T.region3_margins)))
     out = {"q": q, "sigma": sg, "a": a, "g": g, "X": X, "Y": Y, "J": J, "Xq": Xq, "Xs": Xs, "Yq": Yq, "Ys": Ys,
            "U": T.upper_bound.subs(y, q).subs(sub), "rho2": X**2 + Y**2}
     lam_slack = sp.Symbol("slack", positive=True)
@@ -522,13 +516,7 @@ def evader_lower_bound(params: GameParameters, speed, D: EvaderDesign, x_state: 
     q0, s0 = (float(v[0]) for v in C.region3_labels(np.array([xs]), np.array([ys]), F))
     if not (np.isfinite(q0) and np.isfinite(s0)):
         return {"lower": None, "reason": "no Region III label"}
-    for _ in range(30):                                        # Newton on the map (floats)
-        X, Y = region3_path_points(C, q0, s0)
-        J = region3_path_jacobian(C, q0, s0)
-        dq, ds = np.linalg.solve(J, [xs - float(X), ys - float(Y)])
-        q0, s0 = q0 + dq, s0 + ds
-        if abs(dq) + abs(ds) < 1e-15:
-            break
+    q0, s0 = (float(v) for v in region3_invert(C, xs, ys, q0, s0, iterations=30))   # Newton on the map (floats)
     r = 1e-12 * max(1.0, abs(q0))                              # Newton's labels are good to about 1e-15
     qlo, qhi = Fraction(q0 - r), Fraction(q0 + r)
     slo, shi = Fraction(s0 - r), Fraction(s0 + r)
@@ -546,9 +534,9 @@ def _krawczyk(key: tuple, qi: tuple, si: tuple, z: tuple) -> bool:
     there."""
     F = _map_functions(key)
     qm, sm = (qi[0] + qi[1]) / 2, (si[0] + si[1]) / 2
-    Xc, Yc, *_ = F(arb(_fq(qm)), arb(_fq(sm)))
+    Xc, Yc, *centre, _ = F(arb(_fq(qm)), arb(_fq(sm)))
     _, _, Xq, Xs, Yq, Ys, _ = F(_ball(*qi), _ball(*si))
-    _, _, a, b_, c, d, _ = (float(v.mid()) for v in F(arb(_fq(qm)), arb(_fq(sm))))
+    a, b_, c, d = (float(v.mid()) for v in centre)
     det = a * d - b_ * c
     Yinv = [[d / det, -b_ / det], [-c / det, a / det]]
     Y_ = [[arb(_fq(Fraction(v))) for v in row] for row in Yinv]

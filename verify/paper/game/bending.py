@@ -24,12 +24,12 @@ from derivations.symbols import s as s_up
 from derivations.tracking import tracking_surface
 from verify.paper.game.characteristics import up_costate_magnitude
 from verify.paper.game.corrected import CorrectedSynthesis
-from verify.paper.game.play.motion import wheel_motion
+from verify.paper.game.play.motion import reduced_velocity, wheel_motion
 from verify.paper.game.surfaces import SingularSurfaces
 from verify.paper.params import GameParameters
 
 __all__ = ["VERTICES", "region3_bending_rate", "region1_bending_rate", "family_bending_rates", "Region3Closure",
-           "region3_closure", "region1_closure", "region3_path_points", "region3_path_jacobian",
+           "region3_closure", "region1_closure", "region3_path_points", "region3_invert",
            "certificate_phi_rates", "certificate_decrease_samples"]
 
 #: the wheel vertices ``(u1, u2) / Vp`` of the control square
@@ -41,23 +41,26 @@ def _region3_map():
     """Region III's path, costate and the path's partial derivatives in ``(q, sigma)``, compiled (``C`` an argument)."""
     T = tracking_surface()
     X, Y = T.region3_path
-    (q,) = {v for v in X.free_symbols if v.name == "s"}
-    (sig,) = {v for v in X.free_symbols if v.name == "sigma"}
-    (C,) = {v for v in T.region3_costate[0].free_symbols if v.name == "C"}
+    q, sig, C = T.region3_symbols()
     exprs = [X, Y, *T.region3_costate, sp.diff(X, q), sp.diff(X, sig), sp.diff(Y, q), sp.diff(Y, sig)]
     return sp.lambdify((q, sig, C, l, b, Vp, Ve), exprs, "numpy")
+
+
+def _vertex_flows(X, Y, Px, Py, Vp_, b_, V_):
+    """Per wheel vertex ``(name, w_x, w_y, H)``: the state's velocity ``w = f_v + Ve p_hat`` with the evader along the
+    costate ``p`` (Eq. (1)) and ``H_v = 1 + p . f_v + Ve |p| = 1 + p . w``."""
+    rho = np.hypot(Px, Py)
+    for name, (w1, w2) in VERTICES.items():
+        nu, om = wheel_motion(w1 * Vp_, w2 * Vp_, b_)
+        wx, wy = reduced_velocity(X, Y, nu, om, V_ * Px / rho, V_ * Py / rho)
+        yield name, wx, wy, 1 + Px * wx + Py * wy
 
 
 def _rates(X, Y, Px, Py, gx, gy, Vp_, b_, V_, optimal_vertex: str = "turn"):
     """The largest ``K phi'`` each non-optimal vertex allows, and the optimal vertex's denominator (``-1``; its ``H``
     is 0 along the characteristic, by the derivation)."""
-    rho = np.hypot(Px, Py)
-    ex, ey = Px / rho, Py / rho
     out, optimal = np.full(np.shape(X), np.inf), None
-    for name, (w1, w2) in VERTICES.items():
-        nu, om = wheel_motion(w1 * Vp_, w2 * Vp_, b_)
-        fx, fy = om * Y + V_ * ex, -nu - om * X + V_ * ey
-        H = 1 + Px * om * Y + Py * (-nu - om * X) + V_ * rho
+    for name, fx, fy, H in _vertex_flows(X, Y, Px, Py, Vp_, b_, V_):
         d = gx * fx + gy * fy
         if name == optimal_vertex:
             optimal = d
@@ -90,11 +93,17 @@ def region3_path_points(C: CorrectedSynthesis, q, sigma) -> tuple[np.ndarray, np
     return X, Y
 
 
-def region3_path_jacobian(C: CorrectedSynthesis, q: float, sigma: float) -> np.ndarray:
-    """``d(x, y)/d(q, sigma)`` at one point of Region III's map (closed form), a 2x2 array."""
+def region3_invert(C: CorrectedSynthesis, x, y, q, sigma, iterations: int = 8) -> tuple[np.ndarray, np.ndarray]:
+    """The labels ``(q, sigma)`` of states ``(x, y)`` on Region III's map, by Newton from ``(q, sigma)`` (broadcast;
+    quadratic convergence, so a few steps from a close start reach rounding)."""
     l_, b_, Vp_, V_, _, _ = C._k
-    *_, xq, xs, yq, ys = _region3_map()(float(q), float(sigma), float(C.axis_rate(q)), l_, b_, Vp_, V_)
-    return np.array([[float(xq), float(xs)], [float(yq), float(ys)]])
+    x, y, q, sigma = np.broadcast_arrays(*(np.asarray(v, float) for v in (x, y, q, sigma)))
+    for _ in range(iterations):
+        X, Y, _, _, xq, xs, yq, ys = _region3_map()(q, sigma, C.axis_rate(q), l_, b_, Vp_, V_)
+        det = xq * ys - xs * yq
+        ex, ey = x - X, y - Y
+        q, sigma = q + (ys * ex - xs * ey) / det, sigma + (-yq * ex + xq * ey) / det
+    return q, sigma
 
 
 def certificate_phi_rates(C: CorrectedSynthesis, q, sigma, slack: float, g, label: bool = False):
@@ -108,14 +117,10 @@ def certificate_phi_rates(C: CorrectedSynthesis, q, sigma, slack: float, g, labe
     q, sigma, g = np.broadcast_arrays(np.asarray(q, float), np.asarray(sigma, float), np.asarray(g, float))
     X, Y, Px, Py, xq, xs, yq, ys = _region3_map()(q, sigma, C.axis_rate(q), l_, b_, Vp_, V_)
     det = xq * ys - xs * yq
-    rho = np.hypot(Px, Py)
     allowed, need = np.full(q.shape, np.inf), np.full(q.shape, -np.inf)
-    for name, (w1, w2) in VERTICES.items():
+    for name, fx, fy, H in _vertex_flows(X, Y, Px, Py, Vp_, b_, V_):
         if name == "turn":
             continue
-        nu, om = wheel_motion(w1 * Vp_, w2 * Vp_, b_)
-        fx, fy = om * Y + V_ * Px / rho, -nu - om * X + V_ * Py / rho
-        H = 1 + Px * om * Y + Py * (-nu - om * X) + V_ * rho
         ds = (-yq * fx + xq * fy) / det
         dq = (ys * fx - xs * fy) / det
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -155,22 +160,11 @@ def certificate_decrease_samples(C: CorrectedSynthesis, design, n: int = 4000, s
         G = float(design.g) * np.maximum(0.0, qq - float(design.q_ramp))
         return lam * (C.axis_value(qq) + ss - np.interp(ss, knots, phi_k) - G)
 
-    def labels(zx, zy, qq, ss):
-        for _ in range(8):
-            X, Y, _, _, xq, xs, yq, ys = _region3_map()(qq, ss, C.axis_rate(qq), l_, b_, Vp_, V_)
-            det = xq * ys - xs * yq
-            ex, ey = zx - X, zy - Y
-            qq, ss = qq + (ys * ex - xs * ey) / det, ss + (-yq * ex + xq * ey) / det
-        return qq, ss
-
     X, Y, Px, Py, *_ = _region3_map()(q, sg, C.axis_rate(q), l_, b_, Vp_, V_)
-    rho = np.hypot(Px, Py)
     least, where = np.inf, None
-    for name, (w1, w2) in VERTICES.items():
-        nu, om = wheel_motion(w1 * Vp_, w2 * Vp_, b_)
-        wx, wy = om * Y + V_ * Px / rho, -nu - om * X + V_ * Py / rho
-        Wp = W_of(*labels(X + h * wx, Y + h * wy, q, sg))
-        Wm = W_of(*labels(X - h * wx, Y - h * wy, q, sg))
+    for name, wx, wy, _ in _vertex_flows(X, Y, Px, Py, Vp_, b_, V_):
+        Wp = W_of(*region3_invert(C, X + h * wx, Y + h * wy, q, sg))
+        Wm = W_of(*region3_invert(C, X - h * wx, Y - h * wy, q, sg))
         rate = (Wp - Wm) / (2 * h) + 1.0
         k = int(np.nanargmin(rate))
         if rate[k] < least:

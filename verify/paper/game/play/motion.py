@@ -16,7 +16,8 @@ import math
 
 import numpy as np
 
-__all__ = ["frame", "reduced", "pose", "wheel_motion", "world_start", "interpolated_capture", "rk4_reduced_step"]
+__all__ = ["frame", "reduced", "pose", "wheel_motion", "reduced_velocity", "world_start", "interpolated_capture",
+           "rk4_reduced_step"]
 
 
 def frame(th):
@@ -95,6 +96,13 @@ def wheel_motion(u1, u2, b: float):
         ``nu = (u1 + u2) / 2``, ``omega = (u2 - u1) / (2 b)``.
     """
     return 0.5 * (u1 + u2), (u2 - u1) / (2 * b)
+
+
+def reduced_velocity(x, y, nu, om, ex, ey):
+    """Eq. (1): the reduced state's velocity ``(om y + e_x, -nu - om x + e_y)`` for the pursuer's forward speed ``nu``
+    and turn rate ``om`` (:func:`wheel_motion`) and the evader's velocity ``(e_x, e_y)`` in the robot frame (arrays
+    broadcast)."""
+    return om * y + ex, -nu - om * x + ey
 
 
 def world_start(x0, y0):
